@@ -1,0 +1,86 @@
+cmake_minimum_required(VERSION 3.25)
+project(sitenav VERSION 0.1.0 LANGUAGES CXX)
+
+option(SITENAV_BUILD_APPS "Build the sitenav CLI" ON)
+option(SITENAV_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(SITENAV_BUILD_BENCH "Build the Google Benchmark suites and the peers (OMPL, BGL)" OFF)
+option(SITENAV_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+option(SITENAV_FUZZ "Build the libFuzzer targets (clang)" OFF)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+add_compile_options(-Wall -Wextra -Wpedantic)
+
+if(SITENAV_SANITIZE OR SITENAV_FUZZ)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(PNG REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+find_package(Threads REQUIRED)
+
+# --- core library: the pipeline, standard library and Eigen only -------------------------------
+file(GLOB_RECURSE SITENAV_CORE_SOURCES CONFIGURE_DEPENDS
+  src/core/*.cpp src/grid/*.cpp src/planning/*.cpp src/trajectory/*.cpp
+  src/tracking/*.cpp src/simulation/*.cpp src/localization/*.cpp)
+add_library(sitenav ${SITENAV_CORE_SOURCES})
+add_library(sitenav::sitenav ALIAS sitenav)
+target_include_directories(sitenav PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_link_libraries(sitenav PUBLIC Eigen3::Eigen Threads::Threads)
+
+# --- io: map loaders, YAML/JSON files ---------------------------------------------------------
+file(GLOB_RECURSE SITENAV_IO_SOURCES CONFIGURE_DEPENDS src/io/*.cpp)
+if(SITENAV_IO_SOURCES)
+  add_library(sitenav_io ${SITENAV_IO_SOURCES})
+  target_link_libraries(sitenav_io PUBLIC sitenav PRIVATE yaml-cpp nlohmann_json::nlohmann_json PNG::PNG)
+else()
+  add_library(sitenav_io INTERFACE)
+  target_link_libraries(sitenav_io INTERFACE sitenav)
+endif()
+add_library(sitenav::io ALIAS sitenav_io)
+
+# --- render: Cairo pictures (PNG/SVG) ---------------------------------------------------------
+file(GLOB_RECURSE SITENAV_RENDER_SOURCES CONFIGURE_DEPENDS src/render/*.cpp)
+if(SITENAV_RENDER_SOURCES)
+  add_library(sitenav_render ${SITENAV_RENDER_SOURCES})
+  target_link_libraries(sitenav_render PUBLIC sitenav PRIVATE PkgConfig::CAIRO)
+else()
+  add_library(sitenav_render INTERFACE)
+  target_link_libraries(sitenav_render INTERFACE sitenav)
+endif()
+add_library(sitenav::render ALIAS sitenav_render)
+
+if(SITENAV_BUILD_APPS AND NOT SITENAV_FUZZ)
+  find_package(CLI11 REQUIRED)
+  file(GLOB SITENAV_APP_SOURCES CONFIGURE_DEPENDS apps/sitenav/*.cpp)
+  add_executable(sitenav_cli ${SITENAV_APP_SOURCES})
+  set_target_properties(sitenav_cli PROPERTIES OUTPUT_NAME sitenav)
+  target_link_libraries(sitenav_cli PRIVATE sitenav sitenav_io sitenav_render CLI11::CLI11
+                        nlohmann_json::nlohmann_json yaml-cpp)
+  target_compile_definitions(sitenav_cli PRIVATE SITENAV_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+endif()
+
+if(SITENAV_BUILD_TESTS AND NOT SITENAV_FUZZ)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+if(SITENAV_FUZZ)
+  add_subdirectory(fuzz)
+endif()
+
+if(SITENAV_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,49 @@
+# sitenav — the two commands: `make demo` and `make test`. Everything installs itself.
+JOBS ?= $(shell nproc 2>/dev/null || echo 2)
+FUZZ_SECONDS ?= 5
+CMAKE_COMMON := -DCMAKE_EXPORT_COMPILE_COMMANDS=ON
+
+.PHONY: all deps build demo test test-release test-asan test-fuzz bench bench-deps clean
+
+all: build
+
+deps:
+	@bash scripts/install-deps.sh
+
+build: deps
+	cmake -S . -B build/release -DCMAKE_BUILD_TYPE=Release $(CMAKE_COMMON) > /dev/null
+	cmake --build build/release -j $(JOBS) -- --no-print-directory
+	@echo "CLI: build/release/bin/sitenav"
+
+demo: build
+	mkdir -p out
+	build/release/bin/sitenav demo --out-dir out
+
+test: test-release test-asan test-fuzz
+
+test-release: build
+	ctest --test-dir build/release --output-on-failure -j $(JOBS) --timeout 900
+
+# Unit tests again under AddressSanitizer + UndefinedBehaviorSanitizer (tests labelled `slow` skipped).
+test-asan: deps
+	cmake -S . -B build/asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSITENAV_SANITIZE=ON -DSITENAV_BUILD_APPS=OFF $(CMAKE_COMMON) > /dev/null
+	cmake --build build/asan -j $(JOBS)
+	ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
+	  ctest --test-dir build/asan --output-on-failure -j $(JOBS) -LE slow --timeout 900
+
+# libFuzzer targets for every parser, a few seconds each from the seed corpus in fuzz/corpus.
+test-fuzz: deps
+	CC=clang CXX=clang++ cmake -S . -B build/fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSITENAV_FUZZ=ON $(CMAKE_COMMON) > /dev/null
+	cmake --build build/fuzz -j $(JOBS) --target fuzzers
+	bash scripts/run-fuzzers.sh build/fuzz/fuzz $(FUZZ_SECONDS)
+
+bench-deps:
+	@bash scripts/install-deps.sh --bench
+
+bench: bench-deps
+	cmake -S . -B build/bench -DCMAKE_BUILD_TYPE=Release -DSITENAV_BUILD_BENCH=ON $(CMAKE_COMMON) > /dev/null
+	cmake --build build/bench -j $(JOBS)
+	bash scripts/run-bench.sh build/bench
+
+clean:
+	rm -rf build out

@@ -1,0 +1,13 @@
+# Google Benchmark suites: bench/bench_<name>.cpp -> bench_<name>. Peers (OMPL, BGL) in bench/peers/.
+find_package(benchmark REQUIRED)
+file(GLOB SITENAV_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp)
+foreach(src ${SITENAV_BENCH_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE sitenav sitenav_io benchmark::benchmark)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(${name} PRIVATE SITENAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endforeach()
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/peers/CMakeLists.txt)
+  add_subdirectory(peers)
+endif()

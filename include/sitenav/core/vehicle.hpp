@@ -1,0 +1,42 @@
+#pragma once
+/// \file The machine's parameters (SPEC §4). These in-class defaults are the only place the
+/// built-in Thor figures are written; vehicles/thor.yaml spells them out and a test keeps both equal.
+#include <array>
+#include <cmath>
+
+#include "sitenav/core/pose.hpp"
+
+namespace sitenav {
+
+/// Geometry and actuator limits of an Ackermann-steered machine, reference point = rear axle.
+struct VehicleParams {
+  double wheelbase = 2.8;                       ///< [m] rear to front axle
+  double max_steering = deg2rad(30.0);          ///< [rad] steering angle limit (symmetric)
+  double length_front = 6.0;                    ///< [m] footprint extends this far ahead of the rear axle
+  double length_rear = 3.0;                     ///< [m] footprint extends this far behind the rear axle
+  double width = 2.55;                          ///< [m] footprint width
+  double max_speed_forward = 1.4;               ///< [m/s]
+  double max_speed_backward = 0.8;              ///< [m/s] (magnitude)
+  double max_acceleration = 0.5;                ///< [m/s^2] (magnitude, also braking)
+  double max_steering_rate = deg2rad(20.0);     ///< [rad/s]
+  double steering_dead_time = 0.2;              ///< [s] pure delay of the steering actuator
+  double steering_time_constant = 0.3;          ///< [s] first-order lag of the steering actuator
+  double speed_time_constant = 0.5;             ///< [s] first-order lag of the drive
+
+  /// Minimum turning radius of the rear axle [m].
+  double minTurningRadius() const { return wheelbase / std::tan(max_steering); }
+  /// Largest drivable path curvature [1/m].
+  double maxCurvature() const { return std::tan(max_steering) / wheelbase; }
+  double length() const { return length_front + length_rear; }
+  /// Footprint corners in the world for a pose: rear-right, front-right, front-left, rear-left.
+  std::array<Vec2, 4> footprint(const Pose2& p) const {
+    const Vec2 f = p.heading();
+    const Vec2 l(-f.y(), f.x());
+    const Vec2 o = p.position();
+    const double hw = width / 2.0;
+    return {o - length_rear * f - hw * l, o + length_front * f - hw * l,
+            o + length_front * f + hw * l, o - length_rear * f + hw * l};
+  }
+};
+
+}  // namespace sitenav

@@ -1,0 +1,23 @@
+#!/usr/bin/env bash
+# Installs the Debian packages sitenav needs; idempotent (does nothing when all are present).
+# Usage: scripts/install-deps.sh [--bench]   (--bench adds the peer libraries OMPL and Boost Graph)
+set -euo pipefail
+pkgs=(cmake make g++ clang lld pkg-config libeigen3-dev libyaml-cpp-dev nlohmann-json3-dev
+      libcli11-dev libcairo2-dev libpng-dev libgtest-dev libgmock-dev libbenchmark-dev)
+if [[ "${1:-}" == "--bench" ]]; then
+  pkgs+=(libompl-dev libboost-graph-dev)
+fi
+missing=()
+for p in "${pkgs[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+if ((${#missing[@]} == 0)); then
+  exit 0
+fi
+echo "install-deps: installing ${missing[*]}" >&2
+if [[ $(id -u) -eq 0 ]]; then SUDO=(); else SUDO=(sudo); fi
+export DEBIAN_FRONTEND=noninteractive
+"${SUDO[@]}" apt-get update -qq
+"${SUDO[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"

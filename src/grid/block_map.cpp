@@ -1,0 +1,28 @@
+#include "sitenav/grid/block_map.hpp"
+
+#include <stdexcept>
+
+namespace sitenav {
+
+GridMap makeBlockMap(const GridMap& grid, int k) {
+  if (k < 1) throw std::invalid_argument("makeBlockMap: block size must be >= 1");
+  const int bw = (grid.width() + k - 1) / k;
+  const int bh = (grid.height() + k - 1) / k;
+  GridMap blocks(bw, bh, grid.resolution() * k, grid.origin());
+  auto& out = blocks.mutableData();
+  const auto& in = grid.data();
+  for (int j = 0; j < grid.height(); ++j) {
+    const std::size_t row = grid.index(0, j);
+    const std::size_t brow = blocks.index(0, j / k);
+    for (int i = 0; i < grid.width(); ++i)
+      if (in[row + static_cast<std::size_t>(i)] != 0) out[brow + static_cast<std::size_t>(i / k)] = 1;
+  }
+  // Blocks that reach beyond the map edge hold outside (occupied) cells.
+  if (grid.width() % k != 0)
+    for (int bj = 0; bj < bh; ++bj) blocks.set(bw - 1, bj, true);
+  if (grid.height() % k != 0)
+    for (int bi = 0; bi < bw; ++bi) blocks.set(bi, bh - 1, true);
+  return blocks;
+}
+
+}  // namespace sitenav

@@ -1,0 +1,33 @@
+#include "sitenav/grid/grid_map.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace sitenav {
+
+GridMap::GridMap(int width, int height, double resolution, Vec2 origin, bool fill_occupied)
+    : width_(width), height_(height), resolution_(resolution), origin_(std::move(origin)) {
+  if (width < 0 || height < 0) throw std::invalid_argument("GridMap: negative size");
+  if (!(resolution > 0.0) || !std::isfinite(resolution))
+    throw std::invalid_argument("GridMap: resolution must be positive");
+  cells_.assign(static_cast<std::size_t>(width) * static_cast<std::size_t>(height),
+                fill_occupied ? 1 : 0);
+}
+
+Cell GridMap::worldToCell(double x, double y) const {
+  const double fx = std::floor((x - origin_.x()) / resolution_);
+  const double fy = std::floor((y - origin_.y()) / resolution_);
+  // Clamp far-away points to just outside the map so the int conversion stays defined.
+  auto clampToInt = [](double v, int n) {
+    if (!std::isfinite(v)) return -1;
+    return static_cast<int>(std::clamp(v, -1.0, static_cast<double>(n)));
+  };
+  return {clampToInt(fx, width_), clampToInt(fy, height_)};
+}
+
+std::size_t GridMap::occupiedCount() const {
+  return static_cast<std::size_t>(std::count(cells_.begin(), cells_.end(), std::uint8_t{1}));
+}
+
+}  // namespace sitenav
