@@ -1,0 +1,73 @@
+#pragma once
+/// \file Pictures like the paper's figures (Cairo): PNG or SVG chosen by the file extension.
+/// Colours follow the paper: obstacles black, grown cells orange, occupied blocks green,
+/// forward path blue, backward red, driven path pink; poses as oriented rectangles with an arrow.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "sitenav/core/pose.hpp"
+#include "sitenav/core/vehicle.hpp"
+#include "sitenav/grid/grid_map.hpp"
+
+namespace sitenav::render {
+
+struct Color {
+  double r = 0, g = 0, b = 0, a = 1;
+};
+namespace colors {
+inline constexpr Color kObstacle{0.0, 0.0, 0.0};
+inline constexpr Color kGrown{1.0, 0.55, 0.0};
+inline constexpr Color kBlock{0.55, 0.85, 0.45, 0.6};
+inline constexpr Color kForward{0.1, 0.3, 0.95};
+inline constexpr Color kBackward{0.9, 0.1, 0.1};
+inline constexpr Color kDriven{1.0, 0.3, 0.75};
+inline constexpr Color kStart{0.2, 0.2, 0.2};
+inline constexpr Color kTarget{0.85, 0.0, 0.0};
+inline constexpr Color kFinal{0.1, 0.3, 0.95};
+inline constexpr Color kEstimate{0.0, 0.6, 0.6};
+inline constexpr Color kGps{0.5, 0.5, 0.5, 0.5};
+}  // namespace colors
+
+/// What part of the world to draw and how large.
+struct View {
+  Vec2 min = Vec2::Zero();           ///< [m] lower-left corner of the drawn area
+  Vec2 max = Vec2(100.0, 100.0);     ///< [m] upper-right corner
+  double pixels_per_metre = 8.0;     ///< scale; the image is clamped to at most max_pixels a side
+  int max_pixels = 4000;
+  /// The whole map.
+  static View of(const GridMap& map, double pixels_per_metre = 0.0);
+  /// A box around some points with a margin [m], clipped to nothing (may leave the map).
+  static View around(const std::vector<Vec2>& points, double margin, double pixels_per_metre = 8.0);
+};
+
+/// A drawing surface in world coordinates. Throws sitenav::InputError when the file cannot be
+/// written or the extension is neither .png nor .svg.
+class Canvas {
+ public:
+  Canvas(const std::string& path, const View& view);
+  ~Canvas();
+  Canvas(const Canvas&) = delete;
+  Canvas& operator=(const Canvas&) = delete;
+
+  /// The map layers: blocks (green, below), grown cells (orange), original obstacles (black).
+  /// `grown` and `blocks` may be null.
+  void drawMap(const GridMap& original, const GridMap* grown = nullptr,
+               const GridMap* blocks = nullptr);
+  void drawPolyline(const std::vector<Vec2>& points, const Color& color, double width_px = 2.0);
+  void drawPoints(const std::vector<Vec2>& points, const Color& color, double radius_px = 1.5);
+  /// The machine's footprint rectangle at a pose with an arrow to the front.
+  void drawPose(const Pose2& pose, const VehicleParams& vehicle, const Color& color,
+                double width_px = 2.0);
+  void drawText(const Vec2& at, const std::string& text, const Color& color = {}, double size_px = 14);
+  /// A scale bar in metres in the lower-left corner.
+  void drawScaleBar();
+  /// Writes the file (also done by the destructor if not called). \throws InputError
+  void finish();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace sitenav::render
