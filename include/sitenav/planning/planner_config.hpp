@@ -1,0 +1,28 @@
+#pragma once
+/// \file Every tunable of the lattice planner, defaults in exactly this one place (SPEC §2.5-2.7).
+#include <cstddef>
+#include <optional>
+
+namespace sitenav {
+
+struct PlannerConfig {
+  /// Block size k in cells. Default (nullopt): derived from the machine's minimum turning radius
+  /// so that a 45-degree turn per block is drivable: k = round(0.8 * R_min / resolution), >= 1.
+  std::optional<int> block_size_cells;
+  /// Region growing in cells. Default (nullopt): ceil((width / 2 + safety_margin) / resolution).
+  std::optional<int> growth_cells;
+  double safety_margin = 0.25;          ///< [m] added to half the machine width for the default growth
+  double backward_factor = 2.0;         ///< cost multiplier of a backward step (>= 1 keeps forward preferred)
+  double turn_cost = 1.0;               ///< [m] added when the heading changes by 45 degrees
+  double gear_change_cost = 20.0;       ///< [m] added when the gear differs from the state's gear
+  /// [m] distance of the alternate goal pose behind (forward arrival) or in front of (backward
+  /// arrival) the target (Fig. 5). Default (nullopt): two blocks.
+  std::optional<double> approach_distance;
+  bool allow_backward = true;           ///< false: forward motions only (and forward arrival only)
+  double trivial_opening_angle_deg = 10.0;  ///< Fig. 6: opening angle of trivial path planning
+  std::size_t max_expansions = 5'000'000;   ///< search budget (states taken from the open list)
+  double max_time_s = 5.0;                  ///< [s] search time budget
+  std::size_t budget_check_interval = 1024; ///< check time / cancel every N expansions
+};
+
+}  // namespace sitenav

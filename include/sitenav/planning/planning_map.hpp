@@ -1,0 +1,33 @@
+#pragma once
+/// \file The per-site preparation shared by every query: grown grid and block map (paper
+/// section II). Immutable after construction: any number of threads may plan on it at once.
+#include "sitenav/core/vehicle.hpp"
+#include "sitenav/grid/grid_map.hpp"
+#include "sitenav/planning/planner_config.hpp"
+
+namespace sitenav {
+
+class PlanningMap {
+ public:
+  /// Grows the obstacles (Algorithm 1) and builds the block map. \throws std::invalid_argument
+  /// for an empty map or a non-positive block size / negative growth in the config.
+  PlanningMap(GridMap original, const VehicleParams& vehicle, const PlannerConfig& config = {});
+
+  const GridMap& original() const { return original_; }  ///< the map as loaded
+  const GridMap& grown() const { return grown_; }        ///< after region growing
+  const GridMap& blocks() const { return blocks_; }      ///< block map of the grown map
+  int blockSize() const { return block_size_; }          ///< k [cells]
+  int growth() const { return growth_; }                 ///< [cells]
+  double blockLength() const { return block_size_ * original_.resolution(); }  ///< [m]
+  const VehicleParams& vehicle() const { return vehicle_; }
+
+ private:
+  GridMap original_;
+  GridMap grown_;
+  GridMap blocks_;
+  int block_size_ = 1;
+  int growth_ = 0;
+  VehicleParams vehicle_;
+};
+
+}  // namespace sitenav
