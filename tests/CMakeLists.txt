@@ -5,9 +5,14 @@ include(GoogleTest)
 
 add_library(sitenav_testsupport INTERFACE)
 target_include_directories(sitenav_testsupport INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+if(TARGET sitenav_cli)
+  set(SITENAV_CLI_FILE "$<TARGET_FILE:sitenav_cli>")
+else()
+  set(SITENAV_CLI_FILE "")
+endif()
 target_compile_definitions(sitenav_testsupport INTERFACE
   SITENAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  SITENAV_CLI_PATH="$<IF:$<TARGET_EXISTS:sitenav_cli>,$<TARGET_FILE:sitenav_cli>,>")
+  SITENAV_CLI_PATH="${SITENAV_CLI_FILE}")
 
 file(GLOB SITENAV_TEST_STAGES LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*)
 foreach(stage_dir ${SITENAV_TEST_STAGES})
