@@ -21,7 +21,27 @@ std::optional<LocalizationMode> localizationModeFromString(const std::string& s)
 /// Tunables of the EKF (process noise etc.); defaults in one place.
 struct EkfConfig {
   double gate_chi2 = 13.8;  ///< Mahalanobis gate for a GPS fix (2 dof, p = 0.999); larger = accepted
-  // (the localization owner adds further fields here, each with a default and a unit)
+  double yaw_gate_chi2 = 10.83;  ///< Mahalanobis gate for an IMU yaw (1 dof, p = 0.999)
+  /// After this many GPS fixes rejected in a row the next one is accepted anyway, with the
+  /// position covariance inflated by the innovation (so a filter that drifted away cannot lock
+  /// itself out forever). 0 disables the recovery.
+  int gate_recovery_count = 10;
+  bool estimate_gyro_bias = true;           ///< 4-state filter (x, y, yaw, gyro bias) when true
+  /// Initial position std. dev. [m]; negative = the GPS sigma (the start pose is as good as a fix).
+  double initial_position_sigma_m = -1.0;
+  /// Initial yaw std. dev. [rad]; negative = the IMU yaw sigma.
+  double initial_yaw_sigma = -1.0;
+  double initial_gyro_bias_sigma = 0.005;   ///< [rad/s] prior on the gyro bias
+  /// Model error of the unicycle prediction (wheel slip, scale error), a random walk on each
+  /// position coordinate [m/sqrt(s)] on top of the odometry noise.
+  double position_random_walk = 0.01;
+  double yaw_random_walk = 0.001;           ///< [rad/sqrt(s)] model error of the yaw prediction
+  double gyro_bias_random_walk = 1e-4;      ///< [rad/s/sqrt(s)] drift of the gyro bias
+  /// Relative speed error per odometry sample (wheel-radius uncertainty) added to the
+  /// odometry speed noise: sigma_v^2 = odometry_speed_sigma^2 + (speed_scale_sigma * v)^2.
+  double speed_scale_sigma = 0.01;
+  /// Longest prediction step [s]: a gap without odometry is bridged in steps of this size.
+  double max_predict_step = 0.1;
 };
 
 /// A localizer receives the measurements as they arrive (time-ordered) and answers with an
@@ -44,6 +64,12 @@ class Localizer {
 /// Creates a localizer of the given mode. `gps_sigma` / `yaw_sigma` are the sensors' configured
 /// standard deviations [m], [rad] (the EKF uses them as its measurement noise).
 std::unique_ptr<Localizer> makeLocalizer(LocalizationMode mode, double gps_sigma, double yaw_sigma,
+                                         const EkfConfig& ekf = {});
+
+struct SensorConfig;
+/// As above, with every sensor noise (GPS, IMU yaw, odometry speed and gyro sigmas and rates)
+/// taken from the sensor configuration the simulator uses.
+std::unique_ptr<Localizer> makeLocalizer(LocalizationMode mode, const SensorConfig& sensors,
                                          const EkfConfig& ekf = {});
 
 }  // namespace sitenav

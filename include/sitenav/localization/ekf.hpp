@@ -1,0 +1,76 @@
+#pragma once
+/// \file Extended Kalman filter localization (beyond the paper, which used raw fixes):
+/// predicts with wheel odometry speed and gyro yaw rate (unicycle about the rear axle),
+/// corrects with GPS position and absolute IMU yaw, gates outliers by Mahalanobis distance.
+#include <Eigen/Core>
+
+#include "sitenav/localization/localizer.hpp"
+
+namespace sitenav {
+
+/// Measurement / input noise the filter assumes (normally the sensors' configured values).
+struct EkfNoise {
+  double gps_sigma = 1.0;       ///< [m] per coordinate
+  double yaw_sigma = 0.0044;    ///< [rad] absolute IMU yaw
+  double speed_sigma = 0.02;    ///< [m/s] per odometry sample
+  double gyro_sigma = 0.002;    ///< [rad/s] per gyro sample
+};
+
+/// Counters of the measurement updates (for tests and diagnostics).
+struct EkfStats {
+  int gps_accepted = 0;
+  int gps_rejected = 0;   ///< fixes outside the gate (not used)
+  int gps_recovered = 0;  ///< fixes accepted by the recovery rule after a run of rejections
+  int yaw_accepted = 0;
+  int yaw_rejected = 0;
+  int predictions = 0;
+};
+
+/// State (x [m], y [m], yaw [rad], gyro bias [rad/s]); with EkfConfig::estimate_gyro_bias =
+/// false the bias stays 0 with zero variance, which makes it the 3-state (x, y, yaw) filter.
+/// Fixed-size Eigen matrices only: nothing allocates after construction.
+class EkfLocalizer final : public Localizer {
+ public:
+  using State = Eigen::Vector4d;
+  using Covariance = Eigen::Matrix4d;
+
+  explicit EkfLocalizer(const EkfNoise& noise, const EkfConfig& config = {});
+
+  void reset(double t, const Pose2& initial) override;
+  /// Like reset(), with an explicit initial covariance of (x, y, yaw) and bias estimate.
+  void reset(double t, const Pose2& initial, const Eigen::Matrix3d& pose_covariance,
+             double gyro_bias = 0.0);
+  void onGps(double t, const Vec2& position) override;
+  void onImuYaw(double t, double yaw) override;
+  void onOdometry(double t, double speed, double yaw_rate) override;
+  Estimate estimate(double t) const override;
+
+  /// Propagates the filter by dt [s] with the held odometry input (the predict step).
+  void predict(double dt);
+
+  const State& state() const { return x_; }
+  const Covariance& covariance() const { return P_; }
+  double time() const { return t_; }
+  double gyroBias() const { return x_(3); }
+  const EkfStats& stats() const { return stats_; }
+  /// Squared Mahalanobis distance of the last GPS innovation (before gating).
+  double lastGpsMahalanobis2() const { return last_gps_d2_; }
+
+ private:
+  void predictTo(double t);
+  static void propagate(State& x, Covariance& P, double v, double w_meas, double dt,
+                        const EkfNoise& noise, const EkfConfig& cfg);
+
+  EkfNoise noise_;
+  EkfConfig config_;
+  State x_ = State::Zero();
+  Covariance P_ = Covariance::Zero();
+  double t_ = 0.0;
+  double speed_ = 0.0;     ///< [m/s] held odometry speed
+  double yaw_rate_ = 0.0;  ///< [rad/s] held raw gyro reading (bias not removed)
+  int consecutive_rejections_ = 0;
+  double last_gps_d2_ = 0.0;
+  EkfStats stats_;
+};
+
+}  // namespace sitenav

@@ -1,0 +1,191 @@
+#include "sitenav/localization/ekf.hpp"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+
+namespace sitenav {
+
+namespace {
+constexpr int kX = 0, kY = 1, kYaw = 2, kBias = 3;
+}  // namespace
+
+EkfLocalizer::EkfLocalizer(const EkfNoise& noise, const EkfConfig& config)
+    : noise_(noise), config_(config) {
+  reset(0.0, Pose2{});
+}
+
+void EkfLocalizer::reset(double t, const Pose2& initial) {
+  const double sp = config_.initial_position_sigma_m >= 0.0 ? config_.initial_position_sigma_m
+                                                            : noise_.gps_sigma;
+  const double sy = config_.initial_yaw_sigma >= 0.0 ? config_.initial_yaw_sigma : noise_.yaw_sigma;
+  Eigen::Matrix3d P0 = Eigen::Matrix3d::Zero();
+  P0(0, 0) = P0(1, 1) = sp * sp;
+  P0(2, 2) = sy * sy;
+  reset(t, initial, P0, 0.0);
+}
+
+void EkfLocalizer::reset(double t, const Pose2& initial, const Eigen::Matrix3d& pose_covariance,
+                         double gyro_bias) {
+  t_ = t;
+  x_ << initial.x, initial.y, normalizeAngle(initial.yaw), 0.0;
+  P_.setZero();
+  P_.topLeftCorner<3, 3>() = pose_covariance;
+  if (config_.estimate_gyro_bias) {
+    x_(kBias) = gyro_bias;
+    P_(kBias, kBias) = config_.initial_gyro_bias_sigma * config_.initial_gyro_bias_sigma;
+  }
+  speed_ = 0.0;
+  yaw_rate_ = 0.0;
+  consecutive_rejections_ = 0;
+  last_gps_d2_ = 0.0;
+  stats_ = {};
+}
+
+// Unicycle about the rear axle (the rear axle of a kinematic bicycle moves along its heading):
+// x' = x + v dt cos(yaw + w dt / 2), y' = y + v dt sin(yaw + w dt / 2), yaw' = yaw + w dt,
+// with w = gyro - bias (midpoint heading: second-order exact for a constant turn).
+void EkfLocalizer::propagate(State& x, Covariance& P, double v, double w_meas, double dt,
+                             const EkfNoise& noise, const EkfConfig& cfg) {
+  const double w = w_meas - x(kBias);
+  const double th = x(kYaw) + 0.5 * w * dt;
+  const double c = std::cos(th), s = std::sin(th);
+  const double vdt = v * dt;
+
+  Covariance F = Covariance::Identity();
+  F(kX, kYaw) = -vdt * s;
+  F(kY, kYaw) = vdt * c;
+  if (cfg.estimate_gyro_bias) {
+    // d th / d bias = -dt / 2, d yaw' / d bias = -dt
+    F(kX, kBias) = 0.5 * vdt * dt * s;
+    F(kY, kBias) = -0.5 * vdt * dt * c;
+    F(kYaw, kBias) = -dt;
+  }
+  // Input noise: speed and gyro samples are held over dt, so their errors integrate linearly.
+  Eigen::Matrix<double, 4, 2> G = Eigen::Matrix<double, 4, 2>::Zero();
+  G(kX, 0) = dt * c;
+  G(kY, 0) = dt * s;
+  G(kX, 1) = -0.5 * vdt * dt * s;
+  G(kY, 1) = 0.5 * vdt * dt * c;
+  G(kYaw, 1) = dt;
+  const double sv2 = noise.speed_sigma * noise.speed_sigma +
+                     (cfg.speed_scale_sigma * v) * (cfg.speed_scale_sigma * v);
+  const double sw2 = noise.gyro_sigma * noise.gyro_sigma;
+
+  x(kX) += vdt * c;
+  x(kY) += vdt * s;
+  x(kYaw) = normalizeAngle(x(kYaw) + w * dt);
+
+  Covariance Q = G * Eigen::Vector2d(sv2, sw2).asDiagonal() * G.transpose();
+  Q(kX, kX) += cfg.position_random_walk * cfg.position_random_walk * dt;
+  Q(kY, kY) += cfg.position_random_walk * cfg.position_random_walk * dt;
+  Q(kYaw, kYaw) += cfg.yaw_random_walk * cfg.yaw_random_walk * dt;
+  if (cfg.estimate_gyro_bias)
+    Q(kBias, kBias) += cfg.gyro_bias_random_walk * cfg.gyro_bias_random_walk * dt;
+  P = F * P * F.transpose() + Q;
+}
+
+void EkfLocalizer::predict(double dt) {
+  if (!(dt > 0.0)) return;
+  const double step = config_.max_predict_step > 0.0 ? config_.max_predict_step : dt;
+  while (dt > 0.0) {
+    const double h = std::min(dt, step);
+    propagate(x_, P_, speed_, yaw_rate_, h, noise_, config_);
+    dt -= h;
+  }
+  ++stats_.predictions;
+}
+
+void EkfLocalizer::predictTo(double t) {
+  if (t > t_) {
+    predict(t - t_);
+    t_ = t;
+  }
+  // A measurement stamped before the filter's time is applied as if current (no retrodiction).
+}
+
+void EkfLocalizer::onOdometry(double t, double speed, double yaw_rate) {
+  predictTo(t);  // zero-order hold: the previous sample drove the filter up to t
+  speed_ = speed;
+  yaw_rate_ = yaw_rate;
+}
+
+void EkfLocalizer::onGps(double t, const Vec2& position) {
+  predictTo(t);
+  const Eigen::Vector2d nu = position - x_.head<2>();
+  const double r = noise_.gps_sigma * noise_.gps_sigma;
+  Eigen::Matrix2d S = P_.topLeftCorner<2, 2>();
+  S(0, 0) += r;
+  S(1, 1) += r;
+  const Eigen::Matrix2d Sinv = S.inverse();
+  const double d2 = nu.dot(Sinv * nu);
+  last_gps_d2_ = d2;
+  if (!(d2 <= config_.gate_chi2)) {
+    ++consecutive_rejections_;
+    if (config_.gate_recovery_count <= 0 || consecutive_rejections_ <= config_.gate_recovery_count) {
+      ++stats_.gps_rejected;
+      return;
+    }
+    // Recovery: a long run of fixes all far away means the filter, not the receiver, is wrong.
+    // Inflate the position covariance by the innovation's outer product, which makes this
+    // fix's Mahalanobis distance d2 / (1 + d2) < 1 and lets the filter jump towards it.
+    P_.topLeftCorner<2, 2>() += nu * nu.transpose();
+    S = P_.topLeftCorner<2, 2>();
+    S(0, 0) += r;
+    S(1, 1) += r;
+    ++stats_.gps_recovered;
+  } else {
+    ++stats_.gps_accepted;
+  }
+  consecutive_rejections_ = 0;
+  // H = [I2 0]: K = P H^T S^-1 = P(:, 0:2) S^-1
+  const Eigen::Matrix<double, 4, 2> K = P_.leftCols<2>() * S.inverse();
+  x_ += K * nu;
+  x_(kYaw) = normalizeAngle(x_(kYaw));
+  // Joseph form keeps P symmetric positive semi-definite in finite precision.
+  Covariance IKH = Covariance::Identity();
+  IKH.leftCols<2>() -= K;
+  P_ = IKH * P_ * IKH.transpose() + K * (r * K.transpose());
+}
+
+void EkfLocalizer::onImuYaw(double t, double yaw) {
+  predictTo(t);
+  const double nu = normalizeAngle(yaw - x_(kYaw));  // wrap: 179 deg vs -179 deg is 2 deg apart
+  const double r = noise_.yaw_sigma * noise_.yaw_sigma;
+  const double S = P_(kYaw, kYaw) + r;
+  if (!(S > 0.0)) return;
+  if (!(nu * nu / S <= config_.yaw_gate_chi2)) {
+    ++stats_.yaw_rejected;
+    // The absolute yaw has no recovery counter: a rejected yaw is rare and the filter's yaw
+    // variance grows with the gyro, which widens the gate by itself.
+    return;
+  }
+  ++stats_.yaw_accepted;
+  const Eigen::Vector4d K = P_.col(kYaw) / S;
+  x_ += K * nu;
+  x_(kYaw) = normalizeAngle(x_(kYaw));
+  Covariance IKH = Covariance::Identity();
+  IKH.col(kYaw) -= K;
+  P_ = IKH * P_ * IKH.transpose() + (r * K) * K.transpose();
+}
+
+Estimate EkfLocalizer::estimate(double t) const {
+  State x = x_;
+  Covariance P = P_;
+  double dt = t - t_;
+  const double step = config_.max_predict_step > 0.0 ? config_.max_predict_step : dt;
+  while (dt > 0.0) {
+    const double h = std::min(dt, step);
+    propagate(x, P, speed_, yaw_rate_, h, noise_, config_);
+    dt -= h;
+  }
+  Estimate e;
+  e.time = t;
+  e.pose = Pose2{x(kX), x(kY), normalizeAngle(x(kYaw))};
+  e.speed = speed_;
+  e.covariance = P.topLeftCorner<3, 3>();
+  e.valid = std::isfinite(x(kX)) && std::isfinite(x(kY)) && std::isfinite(x(kYaw));
+  return e;
+}
+
+}  // namespace sitenav
