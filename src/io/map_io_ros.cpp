@@ -1,0 +1,325 @@
+// ROS map_server maps: YAML metadata, PGM/PNG images, and the pixel -> occupancy rules.
+#include <png.h>
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <limits>
+
+#include "map_io_detail.hpp"
+#include "sitenav/io/error.hpp"
+#include "sitenav/io/map_io.hpp"
+
+namespace sitenav {
+
+using detail::quote;
+
+const char* toString(RosMapMode m) {
+  switch (m) {
+    case RosMapMode::Trinary: return "trinary";
+    case RosMapMode::Scale: return "scale";
+    case RosMapMode::Raw: return "raw";
+  }
+  return "unknown";
+}
+
+namespace {
+
+std::string cellLimitMessage(std::size_t w, std::size_t h, std::size_t max_cells) {
+  return "image of " + std::to_string(w) + " x " + std::to_string(h) +
+         " pixels exceeds the limit of " + std::to_string(max_cells) + " cells";
+}
+
+bool overLimit(std::size_t w, std::size_t h, std::size_t max_cells) {
+  return h != 0 && w > max_cells / h;
+}
+
+// --- YAML keys ---
+
+YAML::Node requiredKey(const YAML::Node& doc, const char* key, const std::string& src) {
+  const YAML::Node n = doc[key];
+  if (!n.IsDefined() || n.IsNull()) throw InputError(src, std::string("missing key '") + key + "'");
+  return n;
+}
+
+double numberOf(const YAML::Node& n, const std::string& what, const std::string& src) {
+  double v = 0.0;
+  if (!n.IsScalar() || !detail::parseDouble(detail::trim(n.Scalar()), v))
+    throw InputError(src, what + " must be a finite number" +
+                              (n.IsScalar() ? ", got " + quote(n.Scalar()) : std::string()));
+  return v;
+}
+
+double threshold(const YAML::Node& doc, const char* key, const std::string& src) {
+  const double v = numberOf(requiredKey(doc, key, src), std::string("key '") + key + "'", src);
+  if (v < 0.0 || v > 1.0)
+    throw InputError(src, std::string("key '") + key + "' must lie in [0, 1], got " + std::to_string(v));
+  return v;
+}
+
+}  // namespace
+
+RosMapMetadata parseRosMapYaml(const std::string& yaml_text, const std::string& src) {
+  YAML::Node doc;
+  try {
+    doc = YAML::Load(yaml_text);
+  } catch (const YAML::Exception& e) {
+    throw InputError(src, "invalid YAML at line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
+  }
+  if (!doc.IsMap()) throw InputError(src, "expected a YAML mapping of map_server keys");
+  RosMapMetadata m;
+  try {
+    const YAML::Node image = requiredKey(doc, "image", src);
+    if (!image.IsScalar() || image.Scalar().empty())
+      throw InputError(src, "key 'image' must be a file name");
+    m.image = image.Scalar();
+
+    m.resolution = numberOf(requiredKey(doc, "resolution", src), "key 'resolution'", src);
+    if (!(m.resolution > 0.0)) throw InputError(src, "key 'resolution' must be positive");
+
+    const YAML::Node origin = requiredKey(doc, "origin", src);
+    if (!origin.IsSequence() || origin.size() != 3)
+      throw InputError(src, "key 'origin' must be a list [x, y, yaw]");
+    const double ox = numberOf(origin[0], "origin x", src);
+    const double oy = numberOf(origin[1], "origin y", src);
+    const double yaw = numberOf(origin[2], "origin yaw", src);
+    if (std::abs(yaw) > 1e-12)
+      throw InputError(src, "origin yaw " + std::to_string(yaw) +
+                                " rad is not supported: only maps with yaw 0 (axis-aligned) can be loaded");
+    m.origin = Vec2(ox, oy);
+    m.origin_yaw = 0.0;
+
+    const YAML::Node negate = requiredKey(doc, "negate", src);
+    const std::string nv = negate.IsScalar() ? std::string(detail::trim(negate.Scalar())) : std::string();
+    if (nv == "0" || nv == "false" || nv == "False" || nv == "FALSE") m.negate = false;
+    else if (nv == "1" || nv == "true" || nv == "True" || nv == "TRUE") m.negate = true;
+    else throw InputError(src, "key 'negate' must be 0 or 1" + (negate.IsScalar() ? ", got " + quote(nv) : std::string()));
+
+    m.occupied_thresh = threshold(doc, "occupied_thresh", src);
+    m.free_thresh = threshold(doc, "free_thresh", src);
+    if (m.free_thresh > m.occupied_thresh)
+      throw InputError(src, "free_thresh " + std::to_string(m.free_thresh) + " is above occupied_thresh " +
+                                std::to_string(m.occupied_thresh));
+
+    const YAML::Node mode = doc["mode"];
+    if (mode.IsDefined() && !mode.IsNull()) {
+      const std::string mv = mode.IsScalar() ? std::string(detail::trim(mode.Scalar())) : std::string();
+      if (mv == "trinary") m.mode = RosMapMode::Trinary;
+      else if (mv == "scale") m.mode = RosMapMode::Scale;
+      else if (mv == "raw") m.mode = RosMapMode::Raw;
+      else throw InputError(src, "key 'mode' must be trinary, scale or raw" +
+                                     (mode.IsScalar() ? ", got " + quote(mv) : std::string()));
+    }
+  } catch (const YAML::Exception& e) {
+    throw InputError(src, "invalid map_server YAML: " + e.msg);
+  }
+  return m;
+}
+
+// --- PGM ---
+
+namespace {
+
+/// Reads PGM header tokens and ASCII samples; '#' starts a comment up to the end of the line.
+class PgmScanner {
+ public:
+  PgmScanner(const std::string& bytes, const std::string& src) : b_(bytes), src_(src) {}
+  std::size_t pos = 2;
+
+  void skipSpaceAndComments() {
+    while (pos < b_.size()) {
+      const char c = b_[pos];
+      if (c == '#') {
+        while (pos < b_.size() && b_[pos] != '\n' && b_[pos] != '\r') ++pos;
+      } else if (c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\v' || c == '\f') {
+        ++pos;
+      } else {
+        break;
+      }
+    }
+  }
+  /// A non-negative decimal integer up to `limit`.
+  std::uint64_t number(const char* what, std::uint64_t limit) {
+    skipSpaceAndComments();
+    if (pos >= b_.size()) throw InputError(src_, std::string("truncated PGM: missing ") + what);
+    if (b_[pos] < '0' || b_[pos] > '9')
+      throw InputError(src_, std::string("PGM: bad ") + what + " " + quote(std::string_view(b_).substr(pos, 12)));
+    std::uint64_t v = 0;
+    while (pos < b_.size() && b_[pos] >= '0' && b_[pos] <= '9') {
+      v = v * 10 + static_cast<std::uint64_t>(b_[pos] - '0');
+      if (v > limit) throw InputError(src_, std::string("PGM: ") + what + " is too large");
+      ++pos;
+    }
+    return v;
+  }
+
+ private:
+  const std::string& b_;
+  const std::string& src_;
+};
+
+}  // namespace
+
+RasterImage decodePgm(const std::string& bytes, const std::string& src, std::size_t max_cells) {
+  if (bytes.size() < 2 || bytes[0] != 'P' || (bytes[1] != '5' && bytes[1] != '2'))
+    throw InputError(src, "not a PGM image (expected magic P5 or P2)");
+  const bool binary = bytes[1] == '5';
+  PgmScanner sc(bytes, src);
+  constexpr std::uint64_t kMaxSide = 1u << 30;
+  const auto w = static_cast<std::size_t>(sc.number("width", kMaxSide));
+  const auto h = static_cast<std::size_t>(sc.number("height", kMaxSide));
+  const auto maxval = static_cast<int>(sc.number("maxval", 65535));
+  if (w == 0 || h == 0) throw InputError(src, "PGM has no pixels (" + std::to_string(w) + " x " + std::to_string(h) + ")");
+  if (maxval == 0) throw InputError(src, "PGM maxval must be 1..65535, got 0");
+  if (overLimit(w, h, max_cells)) throw InputError(src, cellLimitMessage(w, h, max_cells));
+  RasterImage img;
+  img.width = static_cast<int>(w);
+  img.height = static_cast<int>(h);
+  img.channels = 1;
+  img.max_value = maxval;
+  const std::size_t n = w * h;
+  if (binary) {
+    // Exactly one whitespace byte separates maxval from the raster.
+    if (sc.pos >= bytes.size()) throw InputError(src, "truncated PGM: no pixel data");
+    const char sep = bytes[sc.pos];
+    if (sep != ' ' && sep != '\t' && sep != '\n' && sep != '\r')
+      throw InputError(src, "PGM: expected whitespace after maxval");
+    ++sc.pos;
+    const std::size_t bps = maxval < 256 ? 1 : 2;
+    const std::size_t have = bytes.size() - sc.pos;
+    if (have / bps < n)
+      throw InputError(src, "truncated pixel data: expected " + std::to_string(n * bps) + " bytes for " +
+                                std::to_string(w) + " x " + std::to_string(h) + " pixels, got " +
+                                std::to_string(have));
+    img.samples.resize(n);
+    const auto* p = reinterpret_cast<const unsigned char*>(bytes.data() + sc.pos);
+    for (std::size_t k = 0; k < n; ++k) {
+      const int v = bps == 1 ? p[k] : (p[2 * k] << 8) | p[2 * k + 1];
+      if (v > maxval)
+        throw InputError(src, "PGM pixel " + std::to_string(k) + " value " + std::to_string(v) +
+                                  " exceeds maxval " + std::to_string(maxval));
+      img.samples[k] = static_cast<std::uint16_t>(v);
+    }
+  } else {
+    img.samples.resize(n);
+    for (std::size_t k = 0; k < n; ++k) {
+      sc.skipSpaceAndComments();
+      if (sc.pos >= bytes.size())
+        throw InputError(src, "truncated pixel data: " + std::to_string(k) + " of " + std::to_string(n) +
+                                  " samples in the P2 image");
+      const auto v = static_cast<int>(sc.number("sample", 65535));
+      if (v > maxval)
+        throw InputError(src, "PGM sample " + std::to_string(k) + " value " + std::to_string(v) +
+                                  " exceeds maxval " + std::to_string(maxval));
+      img.samples[k] = static_cast<std::uint16_t>(v);
+    }
+  }
+  return img;
+}
+
+// --- PNG ---
+
+RasterImage decodePng(const std::string& bytes, const std::string& src, std::size_t max_cells) {
+  png_image png;
+  std::memset(&png, 0, sizeof png);
+  png.version = PNG_IMAGE_VERSION;
+  if (!png_image_begin_read_from_memory(&png, bytes.data(), bytes.size())) {
+    const std::string msg = png.message;
+    png_image_free(&png);
+    throw InputError(src, "invalid PNG: " + msg);
+  }
+  const std::size_t w = png.width, h = png.height;
+  if (w == 0 || h == 0 || overLimit(w, h, max_cells)) {
+    png_image_free(&png);
+    throw InputError(src, w == 0 || h == 0 ? std::string("PNG has no pixels") : cellLimitMessage(w, h, max_cells));
+  }
+  const bool color = (png.format & PNG_FORMAT_FLAG_COLOR) != 0;
+  const bool alpha = (png.format & PNG_FORMAT_FLAG_ALPHA) != 0;
+  png.format = (color ? PNG_FORMAT_RGB : PNG_FORMAT_GRAY) | (alpha ? PNG_FORMAT_FLAG_ALPHA : 0u);
+  std::vector<unsigned char> buffer(PNG_IMAGE_SIZE(png));
+  if (!png_image_finish_read(&png, nullptr, buffer.data(), 0, nullptr)) {
+    const std::string msg = png.message;
+    png_image_free(&png);
+    throw InputError(src, "invalid or truncated PNG: " + msg);
+  }
+  png_image_free(&png);
+  RasterImage img;
+  img.width = static_cast<int>(w);
+  img.height = static_cast<int>(h);
+  img.channels = static_cast<int>(PNG_IMAGE_PIXEL_CHANNELS(png.format));
+  img.max_value = 255;
+  img.samples.assign(buffer.begin(), buffer.end());
+  return img;
+}
+
+RasterImage decodeImage(const std::string& bytes, const std::string& src, std::size_t max_cells) {
+  static constexpr unsigned char kPngMagic[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  if (bytes.size() >= 8 && std::memcmp(bytes.data(), kPngMagic, 8) == 0) return decodePng(bytes, src, max_cells);
+  if (bytes.size() >= 2 && bytes[0] == 'P' && (bytes[1] == '5' || bytes[1] == '2'))
+    return decodePgm(bytes, src, max_cells);
+  throw InputError(src, "unsupported image format (expected a PGM P5/P2 or a PNG)");
+}
+
+// --- pixels -> occupancy ---
+
+GridMap rosImageToGrid(const RosMapMetadata& meta, const RasterImage& image, const std::string& src,
+                       const MapLoadOptions& options) {
+  const std::size_t w = static_cast<std::size_t>(std::max(image.width, 0));
+  const std::size_t h = static_cast<std::size_t>(std::max(image.height, 0));
+  if (w == 0 || h == 0) throw InputError(src, "image has no pixels");
+  if (image.channels < 1 || image.channels > 4 || image.max_value < 1 ||
+      image.samples.size() != w * h * static_cast<std::size_t>(image.channels))
+    throw InputError(src, "inconsistent image buffer");
+  if (overLimit(w, h, options.max_cells)) throw InputError(src, cellLimitMessage(w, h, options.max_cells));
+  const int ch = image.channels;
+  const int color_channels = ch >= 3 ? 3 : 1;
+  const bool has_alpha = ch == 2 || ch == 4;
+  const double maxv = image.max_value;
+  const std::uint8_t unknown = options.unknown_is_occupied ? 1 : 0;
+  GridMap map(image.width, image.height, meta.resolution, meta.origin);
+  auto& cells = map.mutableData();
+  for (std::size_t r = 0; r < h; ++r) {
+    const std::size_t j = h - 1 - r;  // image row 0 is the top (SPEC §1)
+    for (std::size_t i = 0; i < w; ++i) {
+      const std::uint16_t* px = &image.samples[(r * w + i) * static_cast<std::size_t>(ch)];
+      double sum = 0.0;
+      for (int c = 0; c < color_channels; ++c) sum += px[c];
+      const double avg = sum / color_channels;
+      std::uint8_t v = unknown;
+      if (meta.mode == RosMapMode::Raw) {
+        // Raw: the sample itself is the occupancy in percent; > 100 is unknown.
+        if (avg <= 100.0) {
+          const double p = avg / 100.0;
+          v = p > meta.occupied_thresh ? 1 : (p < meta.free_thresh ? 0 : unknown);
+        }
+      } else if (meta.mode == RosMapMode::Scale && has_alpha && px[ch - 1] < image.max_value) {
+        v = unknown;  // map_server: a transparent pixel is unknown in scale mode
+      } else {
+        // map_server: occupancy probability p = (255 - shade) / 255, or shade / 255 when negated.
+        const double shade = avg / maxv;
+        const double p = meta.negate ? shade : 1.0 - shade;
+        v = p > meta.occupied_thresh ? 1 : (p < meta.free_thresh ? 0 : unknown);
+      }
+      cells[j * w + i] = v;
+    }
+  }
+  return map;
+}
+
+GridMap loadRosMap(const std::string& yaml_path, const MapLoadOptions& options) {
+  const RosMapMetadata meta = parseRosMapYaml(readFileBytes(yaml_path), yaml_path);
+  std::filesystem::path image_path(meta.image);
+  if (image_path.is_relative()) image_path = std::filesystem::path(yaml_path).parent_path() / image_path;
+  const std::string ip = image_path.string();
+  std::string bytes;
+  try {
+    bytes = readFileBytes(ip);
+  } catch (const InputError& e) {
+    throw InputError(yaml_path, "image " + quote(meta.image, 200) + " cannot be read (" + e.what() + ")");
+  }
+  const RasterImage image = decodeImage(bytes, ip, options.max_cells);
+  return rosImageToGrid(meta, image, ip, options);
+}
+
+}  // namespace sitenav
