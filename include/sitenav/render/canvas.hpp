@@ -34,11 +34,19 @@ struct View {
   Vec2 min = Vec2::Zero();           ///< [m] lower-left corner of the drawn area
   Vec2 max = Vec2(100.0, 100.0);     ///< [m] upper-right corner
   double pixels_per_metre = 8.0;     ///< scale; the image is clamped to at most max_pixels a side
-  int max_pixels = 4000;
-  /// The whole map.
+  int max_pixels = 4000;              ///< [px] largest image side
+  /// The whole map. With pixels_per_metre <= 0 a scale is chosen: about 1600 px on the longer
+  /// side, at least 2 px per cell where that fits in max_pixels, an integer number of pixels per
+  /// cell when a cell is at least one pixel (crisp cell edges), never more than max_pixels a side.
   static View of(const GridMap& map, double pixels_per_metre = 0.0);
   /// A box around some points with a margin [m], clipped to nothing (may leave the map).
   static View around(const std::vector<Vec2>& points, double margin, double pixels_per_metre = 8.0);
+};
+
+/// One line of a legend: a colour swatch and its label.
+struct LegendEntry {
+  std::string label;
+  Color color;
 };
 
 /// A drawing surface in world coordinates. Throws sitenav::InputError when the file cannot be
@@ -62,8 +70,25 @@ class Canvas {
   void drawText(const Vec2& at, const std::string& text, const Color& color = {}, double size_px = 14);
   /// A scale bar in metres in the lower-left corner.
   void drawScaleBar();
+  /// A closed polygon in world coordinates, stroked with `stroke` and filled with `fill`
+  /// (use alpha 0 for no fill).
+  void drawPolygon(const std::vector<Vec2>& points, const Color& stroke, const Color& fill,
+                   double width_px = 1.5);
+  /// An arrow from `from` to `to` (world), head size in pixels.
+  void drawArrow(const Vec2& from, const Vec2& to, const Color& color, double width_px = 2.0,
+                 double head_px = 10.0);
+  /// A legend box in the upper-right corner (a line swatch per entry).
+  void drawLegend(const std::vector<LegendEntry>& entries);
+  /// A caption (one line per entry) in the upper-left corner on a white backing.
+  void drawCaption(const std::vector<std::string>& lines);
   /// Writes the file (also done by the destructor if not called). \throws InputError
   void finish();
+
+  int widthPx() const;              ///< [px] image width
+  int heightPx() const;             ///< [px] image height
+  double pixelsPerMetre() const;    ///< [px/m] the scale actually used (after clamping)
+  /// Pixel coordinates (x right, y down, origin at the image's upper-left corner) of a world point.
+  Vec2 toPixel(const Vec2& world) const;
 
  private:
   struct Impl;

@@ -1,0 +1,507 @@
+// Cairo implementation of the Canvas: pictures in the style of the paper's figures.
+#include "sitenav/render/canvas.hpp"
+
+#include <cairo-svg.h>
+#include <cairo.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+
+#include "sitenav/io/error.hpp"
+
+namespace sitenav::render {
+namespace {
+
+/// The view's scale clamped so that no image side exceeds max_pixels.
+double clampedScale(const View& v) {
+  const Vec2 ext = v.max - v.min;
+  double ppm = v.pixels_per_metre;
+  const double longest = std::max(ext.x(), ext.y());
+  if (longest * ppm > v.max_pixels) ppm = v.max_pixels / longest;
+  return ppm;
+}
+
+std::string lowerExtension(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return ext;
+}
+
+/// A "nice" scale-bar length (1, 2 or 5 times a power of ten) not above `metres`.
+double niceLength(double metres) {
+  if (!(metres > 0.0)) return 1.0;
+  const double p = std::pow(10.0, std::floor(std::log10(metres)));
+  for (double m : {5.0, 2.0, 1.0}) {
+    if (m * p <= metres) return m * p;
+  }
+  return p;
+}
+
+std::string formatMetres(double m) {
+  char buf[32];
+  if (m >= 1.0) {
+    std::snprintf(buf, sizeof buf, "%.0f m", m);
+  } else {
+    std::snprintf(buf, sizeof buf, "%.2g m", m);
+  }
+  return buf;
+}
+
+/// Premultiplied native-endian ARGB32 pixel, the layout of CAIRO_FORMAT_ARGB32.
+std::uint32_t premultiplied(const Color& c) {
+  auto ch = [](double v) {
+    return static_cast<std::uint32_t>(std::lround(std::clamp(v, 0.0, 1.0) * 255.0));
+  };
+  const double a = std::clamp(c.a, 0.0, 1.0);
+  return (ch(a) << 24) | (ch(c.r * a) << 16) | (ch(c.g * a) << 8) | ch(c.b * a);
+}
+
+}  // namespace
+
+View View::of(const GridMap& map, double pixels_per_metre) {
+  View v;
+  v.min = map.origin();
+  v.max = map.origin() + Vec2(map.width() * map.resolution(), map.height() * map.resolution());
+  const double longest = std::max({v.max.x() - v.min.x(), v.max.y() - v.min.y(), 1e-9});
+  if (pixels_per_metre > 0.0) {
+    v.pixels_per_metre = pixels_per_metre;
+    return v;
+  }
+  // About 1600 px on the longer side is legible on a screen and in a document; at least 2 px
+  // a cell so single cells stay visible, unless that breaks the size limit.
+  double px_per_cell = 1600.0 / longest * map.resolution();
+  px_per_cell = std::max(px_per_cell, 2.0);
+  const double limit = v.max_pixels / longest * map.resolution();
+  px_per_cell = std::min(px_per_cell, limit);
+  // Whole pixels per cell give crisp, equally wide cells under the nearest filter.
+  if (px_per_cell >= 1.0) px_per_cell = std::floor(px_per_cell);
+  v.pixels_per_metre = px_per_cell / map.resolution();
+  return v;
+}
+
+View View::around(const std::vector<Vec2>& points, double margin, double pixels_per_metre) {
+  if (points.empty()) throw std::invalid_argument("View::around: no points");
+  View v;
+  v.min = points.front();
+  v.max = points.front();
+  for (const Vec2& p : points) {
+    v.min = v.min.cwiseMin(p);
+    v.max = v.max.cwiseMax(p);
+  }
+  v.min -= Vec2::Constant(margin);
+  v.max += Vec2::Constant(margin);
+  v.pixels_per_metre = pixels_per_metre;
+  return v;
+}
+
+struct Canvas::Impl {
+  std::string path;
+  bool svg = false;
+  View view;
+  double ppm = 1.0;
+  int width = 1;
+  int height = 1;
+  cairo_surface_t* surface = nullptr;
+  cairo_t* cr = nullptr;
+  bool finished = false;
+
+  ~Impl() {
+    if (cr) cairo_destroy(cr);
+    if (surface) cairo_surface_destroy(surface);
+  }
+
+  Vec2 px(const Vec2& w) const {
+    return {(w.x() - view.min.x()) * ppm, (view.max.y() - w.y()) * ppm};
+  }
+  void checkOpen() const {
+    if (finished) throw std::logic_error("Canvas: drawing after finish() on " + path);
+  }
+  void setColor(const Color& c) { cairo_set_source_rgba(cr, c.r, c.g, c.b, c.a); }
+
+  /// One map layer: the visible cells of `map` rasterised at one pixel per cell in `color`
+  /// (transparent elsewhere), then scaled up with the nearest filter — one image per layer
+  /// instead of one rectangle per cell keeps big maps fast and SVG files small.
+  void drawLayer(const GridMap& map, const Color& color) {
+    if (map.empty()) return;
+    const double res = map.resolution();
+    const int i0 = std::max(0, static_cast<int>(std::floor((view.min.x() - map.origin().x()) / res)));
+    const int j0 = std::max(0, static_cast<int>(std::floor((view.min.y() - map.origin().y()) / res)));
+    const int i1 = std::min(map.width(), static_cast<int>(std::ceil((view.max.x() - map.origin().x()) / res)));
+    const int j1 = std::min(map.height(), static_cast<int>(std::ceil((view.max.y() - map.origin().y()) / res)));
+    if (i1 <= i0 || j1 <= j0) return;
+    const int w = i1 - i0;
+    const int h = j1 - j0;
+    cairo_surface_t* img = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, w, h);
+    if (cairo_surface_status(img) != CAIRO_STATUS_SUCCESS) {
+      cairo_surface_destroy(img);
+      throw InputError(path, "cannot allocate a map layer of " + std::to_string(w) + " x " +
+                                 std::to_string(h) + " cells");
+    }
+    cairo_surface_flush(img);
+    unsigned char* data = cairo_image_surface_get_data(img);
+    const int stride = cairo_image_surface_get_stride(img);
+    const std::uint32_t on = premultiplied(color);
+    const auto& cells = map.data();
+    for (int r = 0; r < h; ++r) {
+      const int j = j1 - 1 - r;  // image rows run top-down, grid rows bottom-up
+      auto* row = reinterpret_cast<std::uint32_t*>(data + static_cast<std::ptrdiff_t>(r) * stride);
+      const std::size_t base = map.index(i0, j);
+      for (int c = 0; c < w; ++c) row[c] = cells[base + static_cast<std::size_t>(c)] ? on : 0u;
+    }
+    cairo_surface_mark_dirty(img);
+
+    cairo_save(cr);
+    const Vec2 top_left = px(map.origin() + Vec2(i0 * res, j1 * res));
+    cairo_translate(cr, top_left.x(), top_left.y());
+    const double s = res * ppm;
+    cairo_scale(cr, s, s);
+    cairo_set_source_surface(cr, img, 0.0, 0.0);
+    cairo_pattern_set_filter(cairo_get_source(cr), CAIRO_FILTER_NEAREST);
+    cairo_rectangle(cr, 0.0, 0.0, w, h);
+    cairo_fill(cr);
+    cairo_restore(cr);
+    cairo_surface_destroy(img);
+  }
+
+  void moveLine(const std::vector<Vec2>& pts) {
+    cairo_new_path(cr);
+    for (std::size_t k = 0; k < pts.size(); ++k) {
+      const Vec2 p = px(pts[k]);
+      if (k == 0) {
+        cairo_move_to(cr, p.x(), p.y());
+      } else {
+        cairo_line_to(cr, p.x(), p.y());
+      }
+    }
+  }
+
+  void font(double size_px, bool bold = false) {
+    cairo_select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL,
+                           bold ? CAIRO_FONT_WEIGHT_BOLD : CAIRO_FONT_WEIGHT_NORMAL);
+    cairo_set_font_size(cr, size_px);
+  }
+};
+
+Canvas::Canvas(const std::string& path, const View& view) : impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  m.path = path;
+  const std::string ext = lowerExtension(path);
+  if (ext == ".svg") {
+    m.svg = true;
+  } else if (ext != ".png") {
+    throw InputError(path, "unsupported image extension '" + ext + "' (use .png or .svg)");
+  }
+  const Vec2 size = view.max - view.min;
+  if (!(size.x() > 0.0 && size.y() > 0.0 && std::isfinite(size.x()) && std::isfinite(size.y())) ||
+      !(view.pixels_per_metre > 0.0) || view.max_pixels < 1) {
+    throw InputError(path, "empty or invalid picture area");
+  }
+  // Fail before drawing rather than after: a missing folder or a folder in the file's place.
+  namespace fs = std::filesystem;
+  const fs::path parent = fs::path(path).parent_path();
+  std::error_code ec;
+  if (!parent.empty() && !fs::is_directory(parent, ec)) {
+    throw InputError(path, "cannot write image: folder '" + parent.string() + "' does not exist");
+  }
+  if (fs::is_directory(path, ec)) throw InputError(path, "cannot write image: is a folder");
+
+  m.view = view;
+  m.ppm = clampedScale(view);
+  m.width = std::clamp(static_cast<int>(std::ceil(size.x() * m.ppm - 1e-6)), 1, view.max_pixels);
+  m.height = std::clamp(static_cast<int>(std::ceil(size.y() * m.ppm - 1e-6)), 1, view.max_pixels);
+  if (m.svg) {
+    m.surface = cairo_svg_surface_create(path.c_str(), m.width, m.height);
+  } else {
+    m.surface = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, m.width, m.height);
+  }
+  if (cairo_surface_status(m.surface) != CAIRO_STATUS_SUCCESS) {
+    const std::string why = cairo_status_to_string(cairo_surface_status(m.surface));
+    throw InputError(path, "cannot create image: " + why);
+  }
+  m.cr = cairo_create(m.surface);
+  // A white page; the area beyond any map stays white too until drawMap shades it.
+  cairo_set_source_rgb(m.cr, 1.0, 1.0, 1.0);
+  cairo_paint(m.cr);
+}
+
+Canvas::~Canvas() {
+  if (impl_ && !impl_->finished) {
+    try {
+      finish();
+    } catch (...) {
+      // A destructor must not throw; callers who care call finish() themselves.
+    }
+  }
+}
+
+void Canvas::drawMap(const GridMap& original, const GridMap* grown, const GridMap* blocks) {
+  Impl& m = *impl_;
+  m.checkOpen();
+  if (original.empty()) return;
+  // Beyond the map edge everything counts as occupied (SPEC §1): shade it light grey.
+  const Vec2 lo = m.px(original.origin());
+  const Vec2 hi = m.px(original.origin() + Vec2(original.width() * original.resolution(),
+                                                original.height() * original.resolution()));
+  cairo_save(m.cr);
+  cairo_set_source_rgb(m.cr, 0.82, 0.82, 0.82);
+  cairo_rectangle(m.cr, 0, 0, m.width, m.height);
+  cairo_rectangle(m.cr, lo.x(), hi.y(), hi.x() - lo.x(), lo.y() - hi.y());
+  cairo_set_fill_rule(m.cr, CAIRO_FILL_RULE_EVEN_ODD);
+  cairo_fill(m.cr);
+  cairo_restore(m.cr);
+  // Paper Fig. 2 / Fig. 12 layering: coarse blocks below, grown cells, real obstacles on top.
+  if (blocks) m.drawLayer(*blocks, colors::kBlock);
+  if (grown) m.drawLayer(*grown, colors::kGrown);
+  m.drawLayer(original, colors::kObstacle);
+  cairo_save(m.cr);
+  cairo_set_source_rgb(m.cr, 0.45, 0.45, 0.45);
+  cairo_set_line_width(m.cr, 1.0);
+  cairo_rectangle(m.cr, lo.x(), hi.y(), hi.x() - lo.x(), lo.y() - hi.y());
+  cairo_stroke(m.cr);
+  cairo_restore(m.cr);
+}
+
+void Canvas::drawPolyline(const std::vector<Vec2>& points, const Color& color, double width_px) {
+  Impl& m = *impl_;
+  m.checkOpen();
+  if (points.size() < 2) return;
+  cairo_save(m.cr);
+  m.moveLine(points);
+  m.setColor(color);
+  cairo_set_line_width(m.cr, width_px);
+  cairo_set_line_join(m.cr, CAIRO_LINE_JOIN_ROUND);
+  cairo_set_line_cap(m.cr, CAIRO_LINE_CAP_ROUND);
+  cairo_stroke(m.cr);
+  cairo_restore(m.cr);
+}
+
+void Canvas::drawPoints(const std::vector<Vec2>& points, const Color& color, double radius_px) {
+  Impl& m = *impl_;
+  m.checkOpen();
+  cairo_save(m.cr);
+  m.setColor(color);
+  cairo_new_path(m.cr);
+  for (const Vec2& w : points) {
+    const Vec2 p = m.px(w);
+    cairo_new_sub_path(m.cr);
+    cairo_arc(m.cr, p.x(), p.y(), radius_px, 0.0, 2.0 * kPi);
+  }
+  cairo_fill(m.cr);
+  cairo_restore(m.cr);
+}
+
+void Canvas::drawPolygon(const std::vector<Vec2>& points, const Color& stroke, const Color& fill,
+                         double width_px) {
+  Impl& m = *impl_;
+  m.checkOpen();
+  if (points.size() < 2) return;
+  cairo_save(m.cr);
+  m.moveLine(points);
+  cairo_close_path(m.cr);
+  if (fill.a > 0.0) {
+    m.setColor(fill);
+    cairo_fill_preserve(m.cr);
+  }
+  m.setColor(stroke);
+  cairo_set_line_width(m.cr, width_px);
+  cairo_set_line_join(m.cr, CAIRO_LINE_JOIN_MITER);
+  cairo_stroke(m.cr);
+  cairo_restore(m.cr);
+}
+
+void Canvas::drawArrow(const Vec2& from, const Vec2& to, const Color& color, double width_px,
+                       double head_px) {
+  Impl& m = *impl_;
+  m.checkOpen();
+  const Vec2 a = m.px(from);
+  const Vec2 b = m.px(to);
+  const Vec2 d = b - a;
+  const double len = d.norm();
+  if (!(len > 1e-9)) return;
+  const Vec2 u = d / len;
+  const Vec2 n(-u.y(), u.x());
+  const double head = std::min(head_px, 0.6 * len);
+  const Vec2 base = b - head * u;  // the shaft ends where the head begins, so the tip is sharp
+  cairo_save(m.cr);
+  m.setColor(color);
+  cairo_set_line_width(m.cr, width_px);
+  cairo_set_line_cap(m.cr, CAIRO_LINE_CAP_BUTT);
+  cairo_move_to(m.cr, a.x(), a.y());
+  cairo_line_to(m.cr, base.x(), base.y());
+  cairo_stroke(m.cr);
+  const Vec2 l = base + 0.5 * head * n;
+  const Vec2 r = base - 0.5 * head * n;
+  cairo_move_to(m.cr, b.x(), b.y());
+  cairo_line_to(m.cr, l.x(), l.y());
+  cairo_line_to(m.cr, r.x(), r.y());
+  cairo_close_path(m.cr);
+  cairo_fill(m.cr);
+  cairo_restore(m.cr);
+}
+
+void Canvas::drawPose(const Pose2& pose, const VehicleParams& vehicle, const Color& color,
+                      double width_px) {
+  Impl& m = *impl_;
+  m.checkOpen();
+  const auto fp = vehicle.footprint(pose);
+  Color fill = color;
+  fill.a = 0.12;
+  drawPolygon({fp.begin(), fp.end()}, color, fill, width_px);
+  // The arrow runs from the rear axle (the reference point) to near the front edge, as in the
+  // paper's figures, so heading and reference point are both readable.
+  const Vec2 from = pose.position();
+  const Vec2 to = pose.position() + pose.heading() * (0.85 * vehicle.length_front);
+  const double head_px = std::clamp(0.45 * vehicle.width * m.ppm, 5.0, 18.0);
+  drawArrow(from, to, color, width_px, head_px);
+  drawPoints({from}, color, std::max(1.5, 1.2 * width_px));
+}
+
+void Canvas::drawText(const Vec2& at, const std::string& text, const Color& color, double size_px) {
+  Impl& m = *impl_;
+  m.checkOpen();
+  const Vec2 p = m.px(at);
+  cairo_save(m.cr);
+  m.font(size_px);
+  m.setColor(color);
+  cairo_move_to(m.cr, p.x(), p.y());
+  cairo_show_text(m.cr, text.c_str());
+  cairo_restore(m.cr);
+}
+
+void Canvas::drawScaleBar() {
+  Impl& m = *impl_;
+  m.checkOpen();
+  // About a fifth of the picture wide, rounded to 1/2/5 x 10^n metres.
+  const double metres = niceLength(0.2 * m.width / m.ppm);
+  const double len = metres * m.ppm;
+  const double fs = std::clamp(m.height / 40.0, 10.0, 16.0);
+  const double bar_h = std::max(4.0, 0.4 * fs);
+  const double pad = 0.5 * fs;
+  const double x0 = 1.2 * fs;
+  const double y_bottom = m.height - 1.0 * fs;
+  const std::string label = formatMetres(metres);
+  cairo_save(m.cr);
+  m.font(fs);
+  cairo_text_extents_t te;
+  cairo_text_extents(m.cr, label.c_str(), &te);
+  const double box_w = std::max(len, te.x_advance) + 2 * pad;
+  const double box_h = bar_h + fs + 2.5 * pad;
+  cairo_set_source_rgba(m.cr, 1, 1, 1, 0.85);
+  cairo_rectangle(m.cr, x0 - pad, y_bottom - box_h + pad, box_w, box_h);
+  cairo_fill(m.cr);
+  // Two halves, black and white, like a surveyor's bar.
+  const double yb = y_bottom - bar_h;
+  cairo_set_source_rgb(m.cr, 0, 0, 0);
+  cairo_rectangle(m.cr, x0, yb, len / 2, bar_h);
+  cairo_fill(m.cr);
+  cairo_set_line_width(m.cr, 1.0);
+  cairo_rectangle(m.cr, x0 + 0.5, yb + 0.5, len - 1.0, bar_h - 1.0);
+  cairo_stroke(m.cr);
+  cairo_move_to(m.cr, x0, yb - 0.5 * pad);
+  cairo_show_text(m.cr, label.c_str());
+  cairo_restore(m.cr);
+}
+
+void Canvas::drawLegend(const std::vector<LegendEntry>& entries) {
+  Impl& m = *impl_;
+  m.checkOpen();
+  if (entries.empty()) return;
+  const double fs = std::clamp(m.height / 45.0, 10.0, 15.0);
+  const double line_h = 1.45 * fs;
+  const double swatch = 1.8 * fs;
+  const double pad = 0.6 * fs;
+  cairo_save(m.cr);
+  m.font(fs);
+  double text_w = 0.0;
+  for (const auto& e : entries) {
+    cairo_text_extents_t te;
+    cairo_text_extents(m.cr, e.label.c_str(), &te);
+    text_w = std::max(text_w, te.x_advance);
+  }
+  const double box_w = swatch + pad + text_w + 2 * pad;
+  const double box_h = 2 * pad + (entries.size() - 1) * line_h + 1.1 * fs;
+  const double x0 = m.width - box_w - pad;
+  const double y0 = pad;
+  cairo_set_source_rgba(m.cr, 1, 1, 1, 0.88);
+  cairo_rectangle(m.cr, x0, y0, box_w, box_h);
+  cairo_fill_preserve(m.cr);
+  cairo_set_source_rgb(m.cr, 0.5, 0.5, 0.5);
+  cairo_set_line_width(m.cr, 1.0);
+  cairo_stroke(m.cr);
+  for (std::size_t k = 0; k < entries.size(); ++k) {
+    const double yc = y0 + pad + k * line_h + 0.55 * fs;
+    Color c = entries[k].color;
+    c.a = std::max(c.a, 0.8);  // translucent layers still need a visible swatch
+    m.setColor(c);
+    cairo_rectangle(m.cr, x0 + pad, yc - 0.3 * fs, swatch, 0.6 * fs);
+    cairo_fill(m.cr);
+    cairo_set_source_rgb(m.cr, 0, 0, 0);
+    cairo_move_to(m.cr, x0 + pad + swatch + pad, yc + 0.35 * fs);
+    cairo_show_text(m.cr, entries[k].label.c_str());
+  }
+  cairo_restore(m.cr);
+}
+
+void Canvas::drawCaption(const std::vector<std::string>& lines) {
+  Impl& m = *impl_;
+  m.checkOpen();
+  if (lines.empty()) return;
+  const double fs = std::clamp(m.height / 45.0, 10.0, 15.0);
+  const double line_h = 1.4 * fs;
+  const double pad = 0.6 * fs;
+  cairo_save(m.cr);
+  double text_w = 0.0;
+  for (std::size_t k = 0; k < lines.size(); ++k) {
+    m.font(fs, k == 0);
+    cairo_text_extents_t te;
+    cairo_text_extents(m.cr, lines[k].c_str(), &te);
+    text_w = std::max(text_w, te.x_advance);
+  }
+  const double box_h = 2 * pad + (lines.size() - 1) * line_h + 1.1 * fs;
+  cairo_set_source_rgba(m.cr, 1, 1, 1, 0.88);
+  cairo_rectangle(m.cr, pad, pad, text_w + 2 * pad, box_h);
+  cairo_fill_preserve(m.cr);
+  cairo_set_source_rgb(m.cr, 0.5, 0.5, 0.5);
+  cairo_set_line_width(m.cr, 1.0);
+  cairo_stroke(m.cr);
+  cairo_set_source_rgb(m.cr, 0, 0, 0);
+  for (std::size_t k = 0; k < lines.size(); ++k) {
+    m.font(fs, k == 0);  // the first line is the title
+    cairo_move_to(m.cr, 2 * pad, 2 * pad + k * line_h + 0.8 * fs);
+    cairo_show_text(m.cr, lines[k].c_str());
+  }
+  cairo_restore(m.cr);
+}
+
+void Canvas::finish() {
+  Impl& m = *impl_;
+  if (m.finished) return;
+  m.finished = true;
+  cairo_status_t st = cairo_status(m.cr);
+  if (st == CAIRO_STATUS_SUCCESS) {
+    if (m.svg) {
+      cairo_surface_finish(m.surface);
+      st = cairo_surface_status(m.surface);
+    } else {
+      cairo_surface_flush(m.surface);
+      st = cairo_surface_write_to_png(m.surface, m.path.c_str());
+    }
+  }
+  if (st != CAIRO_STATUS_SUCCESS) {
+    throw InputError(m.path, std::string("cannot write image: ") + cairo_status_to_string(st));
+  }
+}
+
+int Canvas::widthPx() const { return impl_->width; }
+int Canvas::heightPx() const { return impl_->height; }
+double Canvas::pixelsPerMetre() const { return impl_->ppm; }
+Vec2 Canvas::toPixel(const Vec2& world) const { return impl_->px(world); }
+
+}  // namespace sitenav::render
