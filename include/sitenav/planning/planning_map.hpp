@@ -7,6 +7,10 @@
 
 namespace sitenav {
 
+/// Default block size k [cells] (SPEC §2 step 3 / issue 3): round(0.8 * R_min / resolution),
+/// at least 1, so that a 45-degree turn per block is drivable (4 cells for Thor at 1 m).
+int defaultBlockSize(const VehicleParams& vehicle, double resolution);
+
 class PlanningMap {
  public:
   /// Grows the obstacles (Algorithm 1) and builds the block map. \throws std::invalid_argument

@@ -1,0 +1,217 @@
+#pragma once
+/// \file A generic A* over a dense state index, templated on a node policy (the idea of
+/// nav2_smac_planner: search apart from the problem). The policy supplies neighbours with edge
+/// costs, the heuristic and the goal test; this file supplies the open list, the g-values and
+/// parents, the budgets (expansions, time, checked every N expansions, a cancel hook) and path
+/// extraction. Storage lives in a reusable AStarWorkspace: after the first query on a given
+/// state count nothing is allocated per query or per expansion (generation stamps replace
+/// clearing).
+///
+/// Policy requirements (all const):
+///   std::size_t stateCount();                         // dense index range [0, n)
+///   float heuristic(std::uint32_t s);                 // admissible; +inf = goal unreachable
+///   bool isGoal(std::uint32_t s);
+///   template <class Emit> void expand(std::uint32_t s, Emit&& emit);  // emit(succ, cost >= 0)
+#include <chrono>
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <limits>
+#include <span>
+#include <utility>
+#include <vector>
+
+namespace sitenav {
+
+enum class AStarOutcome {
+  Found,            ///< goal reached; cost is optimal when the heuristic is admissible
+  NoPath,           ///< open list exhausted (within the cost bound, when one was given)
+  BudgetExhausted,  ///< max expansions or max time reached
+  Cancelled,        ///< the cancel hook returned true
+};
+
+inline const char* toString(AStarOutcome o) {
+  switch (o) {
+    case AStarOutcome::Found: return "found";
+    case AStarOutcome::NoPath: return "no_path";
+    case AStarOutcome::BudgetExhausted: return "budget_exhausted";
+    case AStarOutcome::Cancelled: return "cancelled";
+  }
+  return "unknown";
+}
+
+/// Limits of one search. The time and cancel checks run every `check_interval` expansions.
+struct AStarBudget {
+  std::size_t max_expansions = std::numeric_limits<std::size_t>::max();
+  double max_time_s = std::numeric_limits<double>::infinity();  ///< [s]
+  std::size_t check_interval = 1024;
+  const std::function<bool()>* cancel = nullptr;  ///< optional; true = stop
+  /// Time already spent elsewhere in the same query [s] (counts against max_time_s).
+  double elapsed_before_s = 0.0;
+};
+
+struct AStarResult {
+  AStarOutcome outcome = AStarOutcome::NoPath;
+  std::uint32_t goal = 0;     ///< the goal state reached (valid when Found)
+  float cost = 0.0f;          ///< g of the goal (valid when Found)
+  std::size_t expansions = 0; ///< states taken from the open list (stale entries not counted)
+};
+
+/// Reusable search storage for one thread. 12 bytes per state plus the open list.
+class AStarWorkspace {
+ public:
+  static constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
+
+  /// Makes room for `n` states (keeps the storage when it is large enough) and starts a new
+  /// generation, which logically resets every g-value to +inf in O(1).
+  void reset(std::size_t n) {
+    if (nodes_.size() < n) nodes_.resize(n, Node{0.0f, kNone, 0});
+    if (++stamp_ == 0) {  // wrapped: clear once every 2^32 queries
+      for (auto& nd : nodes_) nd.stamp = 0;
+      stamp_ = 1;
+    }
+    heap_.clear();
+  }
+
+  bool reached(std::uint32_t s) const { return nodes_[s].stamp == stamp_; }
+  float g(std::uint32_t s) const {
+    return reached(s) ? nodes_[s].g : std::numeric_limits<float>::infinity();
+  }
+  std::uint32_t parent(std::uint32_t s) const { return reached(s) ? nodes_[s].parent : kNone; }
+
+  /// The states from a start to `goal` (inclusive), in driving order. \pre reached(goal)
+  void extractPath(std::uint32_t goal, std::vector<std::uint32_t>& out) const {
+    out.clear();
+    for (std::uint32_t s = goal; s != kNone; s = nodes_[s].parent) out.push_back(s);
+    for (std::size_t a = 0, b = out.size() - 1; a < b; ++a, --b) std::swap(out[a], out[b]);
+  }
+
+  /// Bytes currently held (for the memory estimate of a query).
+  std::size_t bytes() const {
+    return nodes_.capacity() * sizeof(Node) + heap_.capacity() * sizeof(Entry);
+  }
+
+  /// A* from every state in `starts` (all at g = 0) to the first goal state taken from the
+  /// open list. States whose f = g + h reaches `cost_bound` are pruned (used to stop a second
+  /// search as soon as it cannot beat a path already found). A state is re-opened when a
+  /// cheaper g is found, so the result stays optimal for an admissible heuristic even when float
+  /// rounding makes it marginally inconsistent.
+  template <class Policy>
+  AStarResult search(const Policy& policy, std::span<const std::uint32_t> starts,
+                     const AStarBudget& budget,
+                     float cost_bound = std::numeric_limits<float>::infinity());
+
+ private:
+  struct Node {
+    float g;
+    std::uint32_t parent;
+    std::uint32_t stamp;
+  };
+  struct Entry {
+    float f;
+    float g;
+    std::uint32_t s;
+  };
+  // Min-heap on f; on equal f the larger g first (deeper states finish ties faster).
+  static bool before(const Entry& a, const Entry& b) {
+    return a.f < b.f || (a.f == b.f && a.g > b.g);
+  }
+  void push(const Entry& e) {
+    heap_.push_back(e);
+    std::size_t i = heap_.size() - 1;
+    while (i > 0) {
+      const std::size_t p = (i - 1) / 2;
+      if (!before(heap_[i], heap_[p])) break;
+      std::swap(heap_[i], heap_[p]);
+      i = p;
+    }
+  }
+  Entry pop() {
+    const Entry top = heap_.front();
+    heap_.front() = heap_.back();
+    heap_.pop_back();
+    const std::size_t n = heap_.size();
+    std::size_t i = 0;
+    for (;;) {
+      const std::size_t l = 2 * i + 1;
+      if (l >= n) break;
+      std::size_t m = l;
+      if (l + 1 < n && before(heap_[l + 1], heap_[l])) m = l + 1;
+      if (!before(heap_[m], heap_[i])) break;
+      std::swap(heap_[m], heap_[i]);
+      i = m;
+    }
+    return top;
+  }
+
+  std::vector<Node> nodes_;
+  std::vector<Entry> heap_;
+  std::uint32_t stamp_ = 0;
+};
+
+template <class Policy>
+AStarResult AStarWorkspace::search(const Policy& policy, std::span<const std::uint32_t> starts,
+                                   const AStarBudget& budget, float cost_bound) {
+  using Clock = std::chrono::steady_clock;
+  const auto t0 = Clock::now();
+  AStarResult res;
+  reset(policy.stateCount());
+  for (const std::uint32_t s : starts) {
+    const float h = policy.heuristic(s);
+    if (!(h < cost_bound)) continue;  // also drops h = +inf (goal unreachable from s)
+    auto& nd = nodes_[s];
+    if (nd.stamp == stamp_) continue;  // duplicate start
+    nd = {0.0f, AStarWorkspace::kNone, stamp_};
+    push({h, 0.0f, s});
+  }
+  const std::size_t interval = budget.check_interval == 0 ? 1 : budget.check_interval;
+  std::size_t until_check = interval;
+  while (!heap_.empty()) {
+    const auto e = pop();
+    if (e.g > nodes_[e.s].g) continue;  // stale entry: a cheaper copy was pushed later
+    if (policy.isGoal(e.s)) {
+      res.outcome = AStarOutcome::Found;
+      res.goal = e.s;
+      res.cost = e.g;
+      return res;
+    }
+    if (res.expansions >= budget.max_expansions) {
+      res.outcome = AStarOutcome::BudgetExhausted;
+      return res;
+    }
+    ++res.expansions;
+    if (--until_check == 0) {
+      until_check = interval;
+      if (budget.cancel && *budget.cancel && (*budget.cancel)()) {
+        res.outcome = AStarOutcome::Cancelled;
+        return res;
+      }
+      const double t = std::chrono::duration<double>(Clock::now() - t0).count();
+      if (t + budget.elapsed_before_s > budget.max_time_s) {
+        res.outcome = AStarOutcome::BudgetExhausted;
+        return res;
+      }
+    }
+    policy.expand(e.s, [&](std::uint32_t v, float c) {
+      const float ng = e.g + c;
+      auto& nd = nodes_[v];
+      if (nd.stamp == stamp_ && !(ng < nd.g)) return;
+      const float h = policy.heuristic(v);
+      if (!(ng + h < cost_bound)) return;  // pruned, or h = +inf
+      nd = {ng, e.s, stamp_};
+      push({ng + h, ng, v});
+    });
+  }
+  res.outcome = AStarOutcome::NoPath;
+  return res;
+}
+
+/// Free-function spelling of AStarWorkspace::search.
+template <class Policy>
+AStarResult runAStar(const Policy& policy, AStarWorkspace& ws, std::span<const std::uint32_t> starts,
+                     const AStarBudget& budget,
+                     float cost_bound = std::numeric_limits<float>::infinity()) {
+  return ws.search(policy, starts, budget, cost_bound);
+}
+
+}  // namespace sitenav

@@ -1,0 +1,41 @@
+#include "sitenav/planning/planning_map.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+#include "sitenav/grid/block_map.hpp"
+#include "sitenav/grid/region_growing.hpp"
+
+namespace sitenav {
+
+int defaultBlockSize(const VehicleParams& vehicle, double resolution) {
+  // Paper section II: a 45-degree turn per block must be drivable. The turn's chord spans about
+  // 0.77 R_min (2 R sin 22.5 deg), so k = round(0.8 R_min / res): 4 cells for Thor at 1 m.
+  const double k = std::round(0.8 * vehicle.minTurningRadius() / resolution);
+  return std::isfinite(k) && k >= 1.0 ? static_cast<int>(k) : 1;
+}
+
+PlanningMap::PlanningMap(GridMap original, const VehicleParams& vehicle, const PlannerConfig& config)
+    : original_(std::move(original)), vehicle_(vehicle) {
+  if (original_.empty()) throw std::invalid_argument("PlanningMap: the map is empty");
+  const double res = original_.resolution();
+  block_size_ = config.block_size_cells.value_or(defaultBlockSize(vehicle, res));
+  if (block_size_ < 1)
+    throw std::invalid_argument("PlanningMap: block_size_cells must be >= 1, got " +
+                                std::to_string(block_size_));
+  if (config.growth_cells) {
+    growth_ = *config.growth_cells;
+  } else {
+    if (!(config.safety_margin >= 0.0) || !std::isfinite(config.safety_margin))
+      throw std::invalid_argument("PlanningMap: safety_margin must be finite and >= 0");
+    growth_ = defaultGrowth(vehicle.width, config.safety_margin, res);
+  }
+  if (growth_ < 0)
+    throw std::invalid_argument("PlanningMap: growth_cells must be >= 0, got " + std::to_string(growth_));
+  grown_ = regionGrowing(original_, growth_);  // Algorithm 1 (square, O(cells))
+  blocks_ = makeBlockMap(grown_, block_size_);
+}
+
+}  // namespace sitenav
