@@ -279,6 +279,31 @@ GridMap rosImageToGrid(const RosMapMetadata& meta, const RasterImage& image, con
   const std::uint8_t unknown = options.unknown_is_occupied ? 1 : 0;
   GridMap map(image.width, image.height, meta.resolution, meta.origin);
   auto& cells = map.mutableData();
+  if (ch == 1) {
+    // Gray images (the usual case): one table lookup per pixel, same rule as below.
+    std::vector<std::uint8_t> table(static_cast<std::size_t>(image.max_value) + 1);
+    for (int v = 0; v <= image.max_value; ++v) {
+      std::uint8_t out = unknown;
+      if (meta.mode == RosMapMode::Raw) {
+        if (v <= 100) {
+          const double p = v / 100.0;
+          out = p > meta.occupied_thresh ? 1 : (p < meta.free_thresh ? 0 : unknown);
+        }
+      } else {
+        const double shade = v / maxv;
+        const double p = meta.negate ? shade : 1.0 - shade;
+        out = p > meta.occupied_thresh ? 1 : (p < meta.free_thresh ? 0 : unknown);
+      }
+      table[static_cast<std::size_t>(v)] = out;
+    }
+    for (std::size_t r = 0; r < h; ++r) {
+      const std::uint16_t* src_row = &image.samples[r * w];
+      std::uint8_t* dst = &cells[(h - 1 - r) * w];  // image row 0 is the top (SPEC §1)
+      for (std::size_t i = 0; i < w; ++i)
+        dst[i] = src_row[i] <= image.max_value ? table[src_row[i]] : unknown;
+    }
+    return map;
+  }
   for (std::size_t r = 0; r < h; ++r) {
     const std::size_t j = h - 1 - r;  // image row 0 is the top (SPEC §1)
     for (std::size_t i = 0; i < w; ++i) {
