@@ -250,7 +250,7 @@ void Canvas::drawMap(const GridMap& original, const GridMap* grown, const GridMa
   const Vec2 hi = m.px(original.origin() + Vec2(original.width() * original.resolution(),
                                                 original.height() * original.resolution()));
   cairo_save(m.cr);
-  cairo_set_source_rgb(m.cr, 0.82, 0.82, 0.82);
+  cairo_set_source_rgb(m.cr, 0.9, 0.9, 0.9);
   cairo_rectangle(m.cr, 0, 0, m.width, m.height);
   cairo_rectangle(m.cr, lo.x(), hi.y(), hi.x() - lo.x(), lo.y() - hi.y());
   cairo_set_fill_rule(m.cr, CAIRO_FILL_RULE_EVEN_ODD);

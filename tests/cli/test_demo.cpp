@@ -1,0 +1,106 @@
+// `sitenav demo` end to end: exits 0, prints its summary and writes its pictures.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "support/test_data.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct CliRun {
+  int code = -1;
+  std::string out;
+  std::string err;
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream f(p);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+CliRun runCli(const std::string& args, const fs::path& tmp) {
+  const fs::path out = tmp / "stdout.txt";
+  const fs::path err = tmp / "stderr.txt";
+  const std::string cmd = "'" + sitenav::test::cliPath() + "' " + args + " >'" + out.string() +
+                          "' 2>'" + err.string() + "'";
+  const int st = std::system(cmd.c_str());
+  CliRun r;
+  r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  r.out = slurp(out);
+  r.err = slurp(err);
+  return r;
+}
+
+class DemoCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (sitenav::test::cliPath().empty()) GTEST_SKIP() << "CLI not built";
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    tmp_ = fs::temp_directory_path() /
+           ("sitenav_demo_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
+    fs::remove_all(tmp_);
+    fs::create_directories(tmp_);
+  }
+  void TearDown() override {
+    if (!tmp_.empty()) fs::remove_all(tmp_);
+  }
+  fs::path tmp_;
+};
+
+bool isPng(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  char magic[8] = {};
+  f.read(magic, 8);
+  return f && std::string(magic + 1, 3) == "PNG";
+}
+
+}  // namespace
+
+TEST_F(DemoCli, ExitsZeroAndWritesPictures) {
+  const fs::path dir = tmp_ / "pictures" / "nested";  // created by the demo
+  const CliRun r = runCli("demo --out-dir '" + dir.string() + "'", tmp_);
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  EXPECT_TRUE(r.err.empty()) << r.err;
+  const fs::path route = dir / "demo_route.png";
+  ASSERT_TRUE(fs::exists(route));
+  EXPECT_TRUE(isPng(route));
+  EXPECT_GT(fs::file_size(route), 1000u);
+  // Every picture the demo names on stdout exists and is a PNG.
+  int pictures = 0;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    if (e.path().extension() == ".png") {
+      ++pictures;
+      EXPECT_TRUE(isPng(e.path())) << e.path();
+      EXPECT_NE(r.out.find(e.path().filename().string()), std::string::npos) << e.path();
+    }
+  }
+  EXPECT_GE(pictures, 1);
+  // The summary names the site and every task.
+  EXPECT_NE(r.out.find("200 x 120"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("long_drive"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("parallel_move"), std::string::npos) << r.out;
+}
+
+TEST_F(DemoCli, OutDirThatIsAFileIsExitTwo) {
+  const fs::path file = tmp_ / "a_file";
+  std::ofstream(file) << "x";
+  const CliRun r = runCli("demo --out-dir '" + file.string() + "'", tmp_);
+  EXPECT_EQ(r.code, 2) << r.out << r.err;
+  EXPECT_NE(r.err.find("--out-dir"), std::string::npos) << r.err;
+}
+
+TEST_F(DemoCli, HelpWorks) {
+  const CliRun r = runCli("demo --help", tmp_);
+  EXPECT_EQ(r.code, 0);
+  EXPECT_NE(r.out.find("--out-dir"), std::string::npos) << r.out;
+}
