@@ -43,14 +43,18 @@ void EkfLocalizer::reset(double t, const Pose2& initial, const Eigen::Matrix3d& 
 }
 
 // Unicycle about the rear axle (the rear axle of a kinematic bicycle moves along its heading):
-// x' = x + v dt cos(yaw + w dt / 2), y' = y + v dt sin(yaw + w dt / 2), yaw' = yaw + w dt,
-// with w = gyro - bias (midpoint heading: second-order exact for a constant turn).
+// the exact arc for a constant speed and turn rate over dt,
+// x' = x + c cos(yaw + w dt / 2), y' = y + c sin(yaw + w dt / 2), yaw' = yaw + w dt,
+// with w = gyro - bias and chord c = v dt sinc(w dt / 2). The Jacobians drop the sinc's
+// derivative (a relative term of (w dt)^2 / 12, below 1e-6 at the odometry rate).
 void EkfLocalizer::propagate(State& x, Covariance& P, double v, double w_meas, double dt,
                              const EkfNoise& noise, const EkfConfig& cfg) {
   const double w = w_meas - x(kBias);
   const double th = x(kYaw) + 0.5 * w * dt;
   const double c = std::cos(th), s = std::sin(th);
-  const double vdt = v * dt;
+  const double h = 0.5 * w * dt;
+  const double sinc = std::abs(h) < 1e-4 ? 1.0 - h * h / 6.0 : std::sin(h) / h;
+  const double vdt = v * dt * sinc;
 
   Covariance F = Covariance::Identity();
   F(kX, kYaw) = -vdt * s;
