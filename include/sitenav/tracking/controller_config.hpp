@@ -1,0 +1,53 @@
+#pragma once
+/// \file Every tunable of the path follower (paper section III, SPEC §2.10), defaults in exactly
+/// this one place. The values were tuned on the simulated Thor (SPEC §4 actuators); the method
+/// and the figures are in docs/TRACKING.md.
+namespace sitenav {
+
+struct ControllerConfig {
+  // --- look-ahead point, equation 10: l = (l_b + l_v |v|, 0) in the RCS --------------------------
+  double look_ahead_base = 2.5;   ///< l_b [m] static part (covers the steering dead time and lag)
+  double look_ahead_speed = 1.0;  ///< l_v [s] speed-proportional part
+
+  // --- steering law, equation 11 -------------------------------------------------------------------
+  double kp1 = 1.0;               ///< overall gain [-]
+  double kp2 = 0.4;               ///< lateral gain [1/s] (argument of atan is kp2 d_e / v)
+  double ki = 0.02;               ///< integral gain [1/s^2]
+  double kd = 0.0;                ///< derivative gain [-]
+  double integral_window = 5.0;   ///< T [s] sliding window of the lateral-error integral
+  double min_speed = 0.3;         ///< [m/s] substitute for |v| below it in atan(... / v)
+  /// Beyond the paper: share of the path curvature at p fed forward as atan(L k sgn v) [-].
+  /// 0 gives the paper's pure equation 11.
+  double curvature_feedforward = 1.0;
+  int error_filter_samples = 3;     ///< moving average length on d_e and theta_e [samples]
+  int steering_filter_samples = 3;  ///< moving average length on the steering output [samples]
+  double rate_hz = 20.0;            ///< [Hz] controller rate (the simulator calls step() at it)
+  double closest_point_window = 6.0;///< [m] arc-length window of the warm-started closest point
+
+  // --- speed profile ----------------------------------------------------------------------------------
+  double cruise_speed_forward = 1.4;    ///< [m/s] capped by the vehicle's max forward speed
+  double cruise_speed_backward = 0.8;   ///< [m/s] capped by the vehicle's max backward speed
+  double acceleration = 0.4;            ///< [m/s^2] planned acceleration (<= vehicle limit)
+  double deceleration = 0.3;            ///< [m/s^2] planned braking toward each segment end
+  double max_lateral_acceleration = 0.25; ///< [m/s^2] v <= sqrt(a_lat / |k|)
+  double curvature_preview = 3.0;       ///< [m] the curvature limit looks this far ahead
+  double profile_spacing = 0.25;        ///< [m] resolution of the precomputed speed profile
+  double creep_speed = 0.12;            ///< [m/s] final fine approach speed at each segment end
+  double creep_distance = 1.0;          ///< [m] length of the fine approach before a stop
+
+  // --- arrival ---------------------------------------------------------------------------------------
+  double standstill_speed = 0.01;       ///< [m/s] |v| below it counts as standing
+  double stop_margin = 0.01;
+  /// [s] standstill at the start of every segment (gear change): the steering is already set for
+  /// the new segment while the machine stands, so it does not start with straight wheels.
+  double segment_start_hold = 1.0;            ///< [m] extra distance added to the predicted stopping distance
+  double goal_position_tolerance = 0.3; ///< [m] final estimate within it -> reached, else stopped short
+  double goal_heading_tolerance_deg = 3.0; ///< [deg] final heading within it -> reached
+
+  // --- aborts --------------------------------------------------------------------------------------------
+  double max_lateral_error = 3.0;       ///< [m] rear-axle distance from the path that aborts
+  double no_progress_time = 30.0;       ///< [s] no 0.1 m of progress for this long aborts
+  double localization_timeout = 1.0;    ///< [s] invalid estimates for this long abort
+};
+
+}  // namespace sitenav

@@ -1,0 +1,103 @@
+#pragma once
+/// \file The path follower: drives a Trajectory segment by segment with the lateral controller
+/// (paper section III) and the speed profile; stops at every direction change, changes gear at
+/// standstill and arrives on the target. Call shape after ruckig: construct once, then
+/// `step(estimate, measured_speed, dt)` in the control loop; nothing allocates in step().
+#include <string>
+
+#include "sitenav/core/vehicle.hpp"
+#include "sitenav/localization/estimate.hpp"
+#include "sitenav/tracking/controller_config.hpp"
+#include "sitenav/tracking/lateral_controller.hpp"
+#include "sitenav/tracking/speed_profile.hpp"
+#include "sitenav/trajectory/trajectory.hpp"
+
+namespace sitenav {
+
+enum class FollowerStatus {
+  Driving,            ///< following a segment
+  ChangingDirection,  ///< standing at a segment end / start: braking, gear change, pre-steering
+  Reached,            ///< standing at the target within the goal tolerances (by the estimate)
+  StoppedShort,       ///< standing at the end of the last segment but outside the tolerances
+  Aborted,            ///< gave up, see AbortReason
+};
+enum class AbortReason {
+  None,
+  LateralErrorLimit,     ///< the rear axle left the path by more than max_lateral_error
+  NoProgress,            ///< no progress along the segment for no_progress_time
+  LocalizationInvalid,   ///< invalid estimates for longer than localization_timeout
+  EmptyTrajectory,       ///< nothing to follow
+};
+/// "driving" | "changing_direction" | "reached" | "stopped_short" | "aborted".
+const char* toString(FollowerStatus s);
+/// "none" | "lateral_error_limit" | "no_progress" | "localization_invalid" | "empty_trajectory".
+const char* toString(AbortReason r);
+/// True for the final states (Reached, StoppedShort, Aborted).
+inline bool isFinal(FollowerStatus s) {
+  return s == FollowerStatus::Reached || s == FollowerStatus::StoppedShort ||
+         s == FollowerStatus::Aborted;
+}
+
+/// The follower's output for one control period.
+struct Command {
+  double speed = 0.0;       ///< [m/s] signed speed set-point (sign = gear; 0 = stop)
+  double steering = 0.0;    ///< [rad] steering set-point, left positive
+  Gear gear = Gear::Forward;///< the segment's driving direction
+  FollowerStatus status = FollowerStatus::ChangingDirection;
+  AbortReason abort_reason = AbortReason::None;
+  int segment = 0;          ///< index of the segment being driven
+  // Diagnostics of this step
+  double lateral_error = 0.0;   ///< [m] d_e at the look-ahead point (left positive)
+  double heading_error = 0.0;   ///< [rad] theta_e at the look-ahead point
+  double rear_lateral_error = 0.0; ///< [m] signed distance of the rear axle from the segment
+  double remaining = 0.0;       ///< [m] rear-axle distance to the segment end along the path
+  Vec2 look_ahead = Vec2::Zero();  ///< [m] world position of the look-ahead point
+};
+
+class PathFollower {
+ public:
+  /// Keeps a copy of the trajectory. An empty trajectory makes every step() abort.
+  PathFollower(Trajectory trajectory, const VehicleParams& vehicle = {},
+               const ControllerConfig& config = {});
+
+  /// Back to the first segment, all memory cleared (the machine stands at the start).
+  void reset();
+  /// One control period: \param estimate localization's pose (and validity);
+  /// \param measured_speed signed wheel speed [m/s]; \param dt time since the last call [s].
+  Command step(const Estimate& estimate, double measured_speed, double dt);
+
+  FollowerStatus status() const { return status_; }
+  AbortReason abortReason() const { return abort_; }
+  int segment() const { return segment_; }
+  const Trajectory& trajectory() const { return trajectory_; }
+  const ControllerConfig& config() const { return config_; }
+  const SpeedProfile& speedProfile() const { return profile_; }
+  /// The target pose (the last segment's last waypoint).
+  const Pose2& target() const { return target_; }
+
+ private:
+  void startSegment(int index, const Pose2& pose);
+  Command finalCommand(Command c) const;
+
+  Trajectory trajectory_;
+  VehicleParams vehicle_;
+  ControllerConfig config_;
+  SpeedProfile profile_;
+  LateralController controller_;
+  Pose2 target_;
+  FollowerStatus status_ = FollowerStatus::ChangingDirection;
+  AbortReason abort_ = AbortReason::None;
+  int segment_ = 0;
+  bool segment_started_ = false;
+  bool stopping_ = false;
+  double time_ = 0.0;            ///< [s] follower clock
+  double hold_until_ = 0.0;      ///< [s] standstill hold (gear change, pre-steering) ends
+  double u_rear_ = 0.0;
+  double u_look_ = 0.0;
+  double best_progress_ = 0.0;   ///< [m] along the current segment
+  double progress_time_ = 0.0;   ///< [s] when best_progress_ last grew by 0.1 m
+  double invalid_since_ = -1.0;  ///< [s] start of the current run of invalid estimates
+  double last_steering_ = 0.0;
+};
+
+}  // namespace sitenav

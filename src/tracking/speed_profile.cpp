@@ -1,0 +1,91 @@
+#include "sitenav/tracking/speed_profile.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace sitenav {
+
+double stoppingDistance(double speed, const VehicleParams& vehicle) {
+  const double v = std::abs(speed);
+  const double tau = std::max(0.0, vehicle.speed_time_constant);
+  const double a = vehicle.max_acceleration > 0.0 ? vehicle.max_acceleration : 1e9;
+  if (tau == 0.0) return v * v / (2.0 * a);
+  const double v_sat = a * tau;  // above it the braking is acceleration-limited
+  if (v <= v_sat) return v * tau;
+  return (v * v - v_sat * v_sat) / (2.0 * a) + v_sat * tau;
+}
+
+SpeedProfile::SpeedProfile(const Trajectory& trajectory, const VehicleParams& vehicle,
+                           const ControllerConfig& config)
+    : vehicle_(vehicle), config_(config), spacing_(std::max(0.01, config.profile_spacing)) {
+  const double creep = std::max(1e-3, config.creep_speed);
+  for (const TrajectorySegment& seg : trajectory.segments()) {
+    const double len = seg.curve.empty() ? 0.0 : seg.curve.length();
+    lengths_.push_back(len);
+    const int n = std::max(2, static_cast<int>(std::ceil(len / spacing_)) + 1);
+    std::vector<double> v(static_cast<std::size_t>(n));
+    const bool fwd = seg.direction == Gear::Forward;
+    const double cruise = std::min(fwd ? config.cruise_speed_forward : config.cruise_speed_backward,
+                                   fwd ? vehicle.max_speed_forward : vehicle.max_speed_backward);
+    // Curvature limit v <= sqrt(a_lat / |k|), previewed over the next curvature_preview metres
+    // so the machine is already slow when the bend (and the steering rate it needs) arrives.
+    std::vector<double> kmax(static_cast<std::size_t>(n), 0.0);
+    for (int i = 0; i < n; ++i) {
+      const double s = std::min(len, i * spacing_);
+      if (!seg.curve.empty()) kmax[static_cast<std::size_t>(i)] =
+          std::abs(seg.curve.curvature(seg.curve.paramAtArcLength(s)));
+    }
+    const int preview = static_cast<int>(std::ceil(config.curvature_preview / spacing_));
+    for (int i = 0; i < n; ++i) {
+      double k = 0.0;
+      for (int j = i; j < std::min(n, i + preview + 1); ++j) k = std::max(k, kmax[static_cast<std::size_t>(j)]);
+      double lim = cruise;
+      if (k > 1e-9 && config.max_lateral_acceleration > 0.0)
+        lim = std::min(lim, std::sqrt(config.max_lateral_acceleration / k));
+      // The fine approach: creep over the last creep_distance metres.
+      if (len - i * spacing_ <= config.creep_distance) lim = std::min(lim, creep);
+      v[static_cast<std::size_t>(i)] = std::max(creep, lim);
+    }
+    // Backward pass: brake at `deceleration` toward every lower limit ahead (ends at creep).
+    v.back() = creep;
+    for (int i = n - 2; i >= 0; --i) {
+      const double ds = std::min(len, (i + 1) * spacing_) - i * spacing_;
+      v[static_cast<std::size_t>(i)] = std::min(
+          v[static_cast<std::size_t>(i)],
+          std::sqrt(v[static_cast<std::size_t>(i + 1)] * v[static_cast<std::size_t>(i + 1)] +
+                    2.0 * config.deceleration * std::max(0.0, ds)));
+    }
+    // Forward pass: accelerate from a creep at the segment start.
+    v.front() = std::min(v.front(), creep);
+    for (int i = 1; i < n; ++i) {
+      const double ds = std::min(len, i * spacing_) - (i - 1) * spacing_;
+      v[static_cast<std::size_t>(i)] = std::min(
+          v[static_cast<std::size_t>(i)],
+          std::sqrt(v[static_cast<std::size_t>(i - 1)] * v[static_cast<std::size_t>(i - 1)] +
+                    2.0 * config.acceleration * std::max(0.0, ds)));
+    }
+    limits_.push_back(std::move(v));
+  }
+}
+
+double SpeedProfile::speedAt(int segment, double s) const {
+  if (segment < 0 || segment >= segmentCount()) return 0.0;
+  const auto& v = limits_[static_cast<std::size_t>(segment)];
+  const double len = lengths_[static_cast<std::size_t>(segment)];
+  const double sc = std::clamp(s, 0.0, len);
+  const double x = sc / spacing_;
+  const auto i = std::min(static_cast<std::size_t>(x), v.size() - 1);
+  if (i + 1 >= v.size()) return v.back();
+  const double s0 = static_cast<double>(i) * spacing_;
+  const double s1 = std::min(len, s0 + spacing_);
+  const double f = s1 > s0 ? std::clamp((sc - s0) / (s1 - s0), 0.0, 1.0) : 0.0;
+  return v[i] + f * (v[i + 1] - v[i]);
+}
+
+bool SpeedProfile::shouldStop(double remaining, double measured_speed, double controller_dt) const {
+  const double v = std::abs(measured_speed);
+  return remaining <= stoppingDistance(v, vehicle_) + 0.5 * v * std::max(0.0, controller_dt) +
+                          config_.stop_margin;
+}
+
+}  // namespace sitenav
