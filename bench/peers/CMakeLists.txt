@@ -1,0 +1,23 @@
+# ---- peers helper: sitenav vs OMPL (RRT*, BIT*, RRTConnect) on shared problem sets --------------
+# peer_compare runs every planner on every problem and logs one CSV row per run
+# (scripts/bench-peers.sh, summarised by scripts/summarize_peers.py into docs/benchmarks/peers.md).
+# Debian's omplConfig.cmake sets OMPL_INCLUDE_DIRS / OMPL_LIBRARIES (no imported target).
+find_package(ompl QUIET)
+if(OMPL_FOUND)
+  # Debian's config also lists libboost_filesystem.so / libboost_system.so, whose -dev packages
+  # libompl-dev does not pull in; libompl.so already links them, so keep only what exists.
+  set(PEERS_OMPL_LIBS "")
+  foreach(lib ${OMPL_LIBRARIES})
+    if(NOT IS_ABSOLUTE "${lib}" OR EXISTS "${lib}")
+      list(APPEND PEERS_OMPL_LIBS "${lib}")
+    endif()
+  endforeach()
+  add_executable(peer_compare ${CMAKE_CURRENT_SOURCE_DIR}/peer_compare.cpp)
+  target_include_directories(peer_compare SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
+  target_include_directories(peer_compare PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(peer_compare PRIVATE sitenav sitenav_io ${PEERS_OMPL_LIBS})
+  target_compile_definitions(peer_compare PRIVATE SITENAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+else()
+  message(WARNING "OMPL not found: bench/peers/peer_compare is not built (scripts/install-deps.sh --bench)")
+endif()
+# ---- end peers helper ----------------------------------------------------------------------------

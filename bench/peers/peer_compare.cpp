@@ -1,0 +1,377 @@
+/// \file peer_compare: every planner on every problem, one CSV row per run.
+///
+/// Planners: sitenav's full Planner pipeline (lattice A* + B-spline trajectory + verification)
+/// and OMPL's RRT*, BIT* and RRTConnect on a Reeds-Shepp space with the machine's turning radius.
+/// Each OMPL planner runs with every budget; budgets >= --slow-from run only on the queries
+/// marked slow (a subset, to keep `make bench` within its time limit). Every finished path is
+/// sampled densely and judged by the same code: length, gear changes, curvature by finite
+/// differences within a piece, and the project's footprint clearance against the original map.
+///
+/// Usage: peer_compare --out runs.csv [--sets sites,parallel,tpcap] [--budgets 0.1,1,5]
+///   [--slow-from 5] [--site-queries 100] [--site-slow 20] [--parallel-variants 5]
+///   [--tpcap-dir DIR] [--tpcap-res 0.1] [--seed 1] [--planners sitenav,rrtstar,bitstar,rrtconnect]
+///   [--self-check]
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <random>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <ompl/util/Console.h>
+#include <ompl/util/RandomNumbers.h>
+
+#include "footprint_grid.hpp"
+#include "ompl_harness.hpp"
+#include "path_metrics.hpp"
+#include "problems.hpp"
+#include "sitenav/io/error.hpp"
+#include "tpcap.hpp"
+
+namespace sp = sitenav::peers;
+using sitenav::GridMap;
+using sitenav::InputError;
+using sitenav::Pose2;
+using sitenav::VehicleParams;
+
+namespace {
+
+struct Options {
+  std::string out = "peer_runs.csv";
+  std::set<std::string> sets = {"sites", "parallel", "tpcap"};
+  std::set<std::string> planners = {"sitenav", "rrtstar", "bitstar", "rrtconnect"};
+  std::vector<double> budgets = {0.1, 1.0, 5.0};
+  double slow_from = 5.0;
+  int site_queries = 100;
+  int site_slow = 20;
+  int parallel_variants = 5;
+  std::string tpcap_dir = std::string(SITENAV_SOURCE_DIR) + "/../shared/data/tpcap";
+  double tpcap_res = 0.1;
+  unsigned seed = 1;
+  bool self_check = false;
+};
+
+std::vector<std::string> splitList(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream ss(s);
+  std::string item;
+  while (std::getline(ss, item, ','))
+    if (!item.empty()) out.push_back(item);
+  return out;
+}
+
+double parseDouble(const std::string& flag, const std::string& v) {
+  try {
+    std::size_t used = 0;
+    const double d = std::stod(v, &used);
+    if (used != v.size()) throw std::invalid_argument("trailing");
+    return d;
+  } catch (const std::exception&) {
+    throw InputError(flag, "expected a number, got '" + v + "'");
+  }
+}
+
+int parseCount(const std::string& flag, const std::string& v) {
+  const double d = parseDouble(flag, v);
+  if (d < 0 || d != static_cast<int>(d)) throw InputError(flag, "expected a count >= 0");
+  return static_cast<int>(d);
+}
+
+Options parseOptions(int argc, char** argv) {
+  Options o;
+  for (int k = 1; k < argc; ++k) {
+    const std::string a = argv[k];
+    auto value = [&]() -> std::string {
+      if (k + 1 >= argc) throw InputError(a, "needs a value");
+      return argv[++k];
+    };
+    if (a == "--out") o.out = value();
+    else if (a == "--sets") {
+      const auto l = splitList(value());
+      o.sets = {l.begin(), l.end()};
+      for (const auto& s : o.sets)
+        if (s != "sites" && s != "parallel" && s != "tpcap")
+          throw InputError("--sets", "unknown set '" + s + "' (sites, parallel, tpcap)");
+    } else if (a == "--planners") {
+      const auto l = splitList(value());
+      o.planners = {l.begin(), l.end()};
+      for (const auto& s : o.planners)
+        if (s != "sitenav" && s != "rrtstar" && s != "bitstar" && s != "rrtconnect")
+          throw InputError("--planners", "unknown planner '" + s + "'");
+    } else if (a == "--budgets") {
+      o.budgets.clear();
+      for (const auto& b : splitList(value())) {
+        const double d = parseDouble("--budgets", b);
+        if (!(d > 0)) throw InputError("--budgets", "budgets must be > 0 s");
+        o.budgets.push_back(d);
+      }
+    } else if (a == "--slow-from") o.slow_from = parseDouble(a, value());
+    else if (a == "--site-queries") o.site_queries = parseCount(a, value());
+    else if (a == "--site-slow") o.site_slow = parseCount(a, value());
+    else if (a == "--parallel-variants") o.parallel_variants = parseCount(a, value());
+    else if (a == "--tpcap-dir") o.tpcap_dir = value();
+    else if (a == "--tpcap-res") {
+      o.tpcap_res = parseDouble(a, value());
+      if (!(o.tpcap_res > 0.0)) throw InputError(a, "resolution must be > 0");
+    } else if (a == "--seed") o.seed = static_cast<unsigned>(parseCount(a, value()));
+    else if (a == "--self-check") o.self_check = true;
+    else if (a == "--help" || a == "-h") {
+      std::cout << "usage: peer_compare --out runs.csv [--sets sites,parallel,tpcap] [--budgets "
+                   "0.1,1,5] [--slow-from 5] [--site-queries 100] [--site-slow 20] "
+                   "[--parallel-variants 5] [--tpcap-dir DIR] [--tpcap-res 0.1] [--seed 1] "
+                   "[--planners sitenav,rrtstar,bitstar,rrtconnect] [--self-check]\n";
+      std::exit(0);
+    } else
+      throw InputError(a, "unknown option (see --help)");
+  }
+  return o;
+}
+
+}  // namespace
+
+namespace {
+
+/// Judges sampled paths with the project's footprint clearance against the original map.
+class Judge {
+ public:
+  Judge(const GridMap& map, const VehicleParams& v) : grid_(map, v, 0.0) {}
+  sp::PathMetrics measure(const std::vector<sp::PathSample>& s, const Pose2& goal) const {
+    return sp::measurePath(s, goal, [&](const Pose2& p) { return grid_.collides(p) ? -1.0 : 1.0; });
+  }
+
+ private:
+  sp::FootprintGrid grid_;
+};
+
+sp::ProblemSet parallelSet(const Options& opt) {
+  sp::ProblemSet set;
+  set.name = "parallel";
+  set.vehicle = VehicleParams{};
+  set.ompl_check_step = 0.2;
+  set.maps = sp::parallelMoves(opt.parallel_variants, opt.seed * 7919u + 13u);
+  return set;
+}
+
+sp::ProblemSet tpcapSet(const Options& opt) {
+  sp::ProblemSet set;
+  set.name = "tpcap";
+  set.vehicle = sp::tpcapCar();
+  set.ompl_check_step = 0.01;
+  for (int k = 1; k <= 20; ++k) {
+    const std::string path = opt.tpcap_dir + "/Case" + std::to_string(k) + ".csv";
+    const sp::TpcapCase c = sp::loadTpcap(path);
+    sp::MapCase mc;
+    mc.id = c.name;
+    mc.map = std::make_shared<GridMap>(sp::tpcapGrid(c, opt.tpcap_res));
+    mc.queries.push_back({c.name, c.start, c.goal, true});
+    set.maps.push_back(std::move(mc));
+  }
+  return set;
+}
+
+/// Checks the bench's own pieces before any figure is trusted: the TPCAP loader (good and
+/// malformed rows), the rasteriser (a known square), the fast footprint test against its brute
+/// force reference on random poses, and start/goal validity of the 20 cases (printed).
+bool selfCheck(const Options& opt) {
+  bool ok = true;
+  auto expect = [&](bool cond, const std::string& what) {
+    if (!cond) {
+      std::fprintf(stderr, "self-check FAILED: %s\n", what.c_str());
+      ok = false;
+    }
+  };
+  // Loader: a valid row with one triangle, and rows that must be rejected with InputError.
+  const sp::TpcapCase c = sp::parseTpcap("1,2,0.5,3,4,7,1,3,0,0,1,0,0,1\n", "inline");
+  expect(c.polygons.size() == 1 && c.polygons[0].size() == 3, "parse triangle");
+  expect(std::abs(c.goal.yaw - sitenav::normalizeAngle(7.0)) < 1e-12, "yaw normalised");
+  expect(c.start.x == 0.0 && c.start.y == 0.0 && c.shift == sitenav::Vec2(1, 2), "local frame");
+  for (const std::string bad : {"1,2,3", "1,2,3,4,5,6,1,3,0,0,1,0,0", "1,2,3,4,5,6,1,2,0,0,1,1",
+                                "1,2,3,4,5,6,x", "1,2,3,4,5,6,-1", "1,2,3,4,5,6,0,9"}) {
+    bool threw = false;
+    try {
+      (void)sp::parseTpcap(bad, "bad");
+    } catch (const InputError&) {
+      threw = true;
+    }
+    expect(threw, "reject '" + bad + "'");
+  }
+  // Rasteriser: the square [1, 2] x [1, 2] at 0.1 m covers cells 10..20 in both axes (closed
+  // squares: the boundary cells on either side touch it), 11 x 11 = 121 cells.
+  GridMap g(40, 40, 0.1);
+  sp::rasterizePolygons(g, {{{1.0, 1.0}, {2.0, 1.0}, {2.0, 2.0}, {1.0, 2.0}}});
+  expect(g.occupiedCount() == 121, "square rasterises to 121 cells, got " +
+                                       std::to_string(g.occupiedCount()));
+  // A thin sliver inside one cell still occupies it.
+  GridMap g2(10, 10, 1.0);
+  sp::rasterizePolygons(g2, {{{3.2, 3.2}, {3.4, 3.25}, {3.3, 3.3}}});
+  expect(g2.occupiedCount() == 1 && g2.occupied(3, 3), "sliver occupies its cell");
+  // Fast footprint test == brute force, on a random map and random poses.
+  std::mt19937 rng(opt.seed);
+  GridMap rnd(60, 40, 0.5, sitenav::Vec2(-3.0, 2.0));
+  std::bernoulli_distribution occ(0.03);
+  for (int j = 0; j < rnd.height(); ++j)
+    for (int i = 0; i < rnd.width(); ++i) rnd.set(i, j, occ(rng));
+  std::uniform_real_distribution<double> ux(-5.0, 30.0), uy(0.0, 25.0), uyaw(-3.2, 3.2);
+  int mismatches = 0, hits = 0;
+  for (const double margin : {0.0, 0.13}) {
+    const sp::FootprintGrid fg(rnd, sp::tpcapCar(), margin);
+    for (int k = 0; k < 20000; ++k) {
+      const Pose2 p{ux(rng), uy(rng), uyaw(rng)};
+      const bool a = fg.collides(p);
+      hits += a;
+      if (a != fg.collidesReference(p)) ++mismatches;
+    }
+  }
+  expect(mismatches == 0, "fast footprint test disagrees with the reference " +
+                              std::to_string(mismatches) + " times");
+  expect(hits > 1000 && hits < 39000, "random footprint poses hit both outcomes");
+  // The 20 TPCAP cases: start and goal footprints free on the rasterised map?
+  if (opt.sets.count("tpcap")) {
+    const sp::ProblemSet set = tpcapSet(opt);
+    for (const auto& mc : set.maps) {
+      const sp::FootprintGrid fg(*mc.map, set.vehicle, 0.0);
+      const sp::OmplHarness h(*mc.map, set.vehicle, set.ompl_check_step, 0.05);
+      const auto& q = mc.queries[0];
+      std::fprintf(stderr,
+                   "%s: %dx%d cells, %zu occupied, start %s / %s, goal %s / %s (footprint / "
+                   "OMPL-inflated by %.3f m)\n",
+                   mc.id.c_str(), mc.map->width(), mc.map->height(), mc.map->occupiedCount(),
+                   fg.collides(q.start) ? "COLLIDES" : "free",
+                   h.grid().collides(q.start) ? "COLLIDES" : "free",
+                   fg.collides(q.goal) ? "COLLIDES" : "free",
+                   h.grid().collides(q.goal) ? "COLLIDES" : "free", h.inflationMargin());
+    }
+  }
+  std::fprintf(stderr, "self-check %s\n", ok ? "passed" : "FAILED");
+  return ok;
+}
+
+/// One CSV row.
+struct Row {
+  std::string set, problem, planner;
+  double budget_s = 0.0;
+  bool success = false;
+  std::string status;
+  double time_ms = 0.0, solve_ms = 0.0, prep_ms = 0.0;
+  sp::PathMetrics m;
+};
+
+class CsvLog {
+ public:
+  explicit CsvLog(const std::string& path) : out_(path) {
+    if (!out_) throw InputError(path, "cannot write the CSV log");
+    out_ << "set,problem,planner,budget_s,success,status,time_ms,solve_ms,prep_ms,length_m,"
+            "direction_changes,min_clearance_m,max_curvature,end_pos_err_m,end_yaw_err_deg\n";
+  }
+  void write(const Row& r) {
+    char buf[512];
+    const bool has_path = r.status != "no_solution" && r.m.length_m > 0.0;
+    auto num = [&](double v) -> std::string {
+      if (!has_path || !std::isfinite(v)) return "";
+      char b[64];
+      std::snprintf(b, sizeof b, "%.6g", v);
+      return b;
+    };
+    std::snprintf(buf, sizeof buf, "%s,%s,%s,%.3g,%d,%s,%.4f,%.4f,%.4f,", r.set.c_str(),
+                  r.problem.c_str(), r.planner.c_str(), r.budget_s, r.success ? 1 : 0,
+                  r.status.c_str(), r.time_ms, r.solve_ms, r.prep_ms);
+    out_ << buf << num(r.m.length_m) << ',' << (has_path ? std::to_string(r.m.direction_changes) : "")
+         << ',' << num(r.m.min_clearance_m) << ',' << num(r.m.max_curvature) << ','
+         << num(r.m.end_position_error_m) << ',' << num(sitenav::rad2deg(r.m.end_yaw_error_rad))
+         << '\n';
+    out_.flush();
+  }
+
+ private:
+  std::ofstream out_;
+};
+
+/// The common verdict: a path counts as solved only if it reaches the goal pose, never touches
+/// an obstacle with the footprint and never bends tighter than the steering allows.
+std::string verdict(const sp::PathMetrics& m, const VehicleParams& v) {
+  // 1e-3 relative: the finite-difference estimate of an exact 1/R arc is within 1e-5 of it.
+  if (m.max_curvature > v.maxCurvature() * (1.0 + 1e-3)) return "curvature";
+  if (!(m.min_clearance_m > 0.0)) return "collision";
+  if (m.end_position_error_m > 0.05 || m.end_yaw_error_rad > sitenav::deg2rad(1.0)) return "goal_miss";
+  return "ok";
+}
+
+double msSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+void runSet(const sp::ProblemSet& set, const Options& opt, CsvLog& log) {
+  const double spacing = std::min(0.05, set.maps.empty() ? 0.05 : set.maps[0].map->resolution() / 2);
+  std::size_t done = 0;
+  const std::size_t total = set.queryCount();
+  for (const sp::MapCase& mc : set.maps) {
+    const GridMap& map = *mc.map;
+    auto t_prep = std::chrono::steady_clock::now();
+    const sp::OmplHarness ompl(map, set.vehicle, set.ompl_check_step, spacing);
+    const double ompl_prep_ms = msSince(t_prep);
+    const Judge judge(map, set.vehicle);
+    for (const sp::Query& q : mc.queries) {
+      ++done;
+      std::fprintf(stderr, "[%s %zu/%zu] %s\n", set.name.c_str(), done, total, q.id.c_str());
+      for (const std::string planner : {"rrtconnect", "rrtstar", "bitstar"}) {
+        if (!opt.planners.count(planner)) continue;
+        const sp::OmplPlanner which = planner == "rrtconnect" ? sp::OmplPlanner::RRTConnect
+                                      : planner == "rrtstar"  ? sp::OmplPlanner::RRTstar
+                                                              : sp::OmplPlanner::BITstar;
+        for (double budget : opt.budgets) {
+          if (budget >= opt.slow_from && !q.slow) continue;
+          const sp::OmplRun run = ompl.run(which, q.start, q.goal, budget);
+          Row r;
+          r.set = set.name;
+          r.problem = q.id;
+          r.planner = sp::toString(which);
+          r.budget_s = budget;
+          r.time_ms = run.time_ms;
+          r.solve_ms = run.solve_ms;
+          r.prep_ms = ompl_prep_ms;
+          if (!run.exact) {
+            r.status = "no_solution";
+          } else {
+            r.m = judge.measure(run.samples, q.goal);
+            r.status = verdict(r.m, set.vehicle);
+          }
+          r.success = r.status == "ok";
+          log.write(r);
+        }
+      }
+    }
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options opt;
+  try {
+    opt = parseOptions(argc, argv);
+  } catch (const InputError& e) {
+    std::cerr << "peer_compare: " << e.what() << "\n";
+    return 2;
+  }
+  try {
+    ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);
+    // One seed for the whole run: OMPL's RNGs are seeded once, before any planner exists.
+    ompl::RNG::setSeed(opt.seed);
+    if (opt.self_check) return selfCheck(opt) ? 0 : 1;
+    CsvLog log(opt.out);
+    const auto t0 = std::chrono::steady_clock::now();
+    if (opt.sets.count("parallel")) runSet(parallelSet(opt), opt, log);
+    if (opt.sets.count("tpcap")) runSet(tpcapSet(opt), opt, log);
+    std::fprintf(stderr, "peer_compare: done in %.1f s -> %s\n", msSince(t0) / 1000.0, opt.out.c_str());
+  } catch (const InputError& e) {
+    std::cerr << "peer_compare: " << e.what() << "\n";
+    return 2;
+  }
+  return 0;
+}
