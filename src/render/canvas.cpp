@@ -157,10 +157,23 @@ struct Canvas::Impl {
     }
     cairo_surface_mark_dirty(img);
 
-    cairo_save(cr);
     const Vec2 top_left = px(map.origin() + Vec2(i0 * res, j1 * res));
-    cairo_translate(cr, top_left.x(), top_left.y());
     const double s = res * ppm;
+    if (svg) {
+      // SVG viewers smooth an upscaled embedded image (cairo 1.16 writes no image-rendering
+      // hint), which blurs the cells: embed it already scaled to the picture's pixels instead.
+      cairo_surface_t* big = upscaled(img, w, h, s);
+      cairo_surface_destroy(img);
+      cairo_save(cr);
+      cairo_set_source_surface(cr, big, top_left.x(), top_left.y());
+      cairo_rectangle(cr, top_left.x(), top_left.y(), w * s, h * s);
+      cairo_fill(cr);
+      cairo_restore(cr);
+      cairo_surface_destroy(big);
+      return;
+    }
+    cairo_save(cr);
+    cairo_translate(cr, top_left.x(), top_left.y());
     cairo_scale(cr, s, s);
     cairo_set_source_surface(cr, img, 0.0, 0.0);
     cairo_pattern_set_filter(cairo_get_source(cr), CAIRO_FILTER_NEAREST);
@@ -168,6 +181,27 @@ struct Canvas::Impl {
     cairo_fill(cr);
     cairo_restore(cr);
     cairo_surface_destroy(img);
+  }
+
+  /// `img` (w x h) scaled by `s` with the nearest filter into a new image surface.
+  cairo_surface_t* upscaled(cairo_surface_t* img, int w, int h, double s) {
+    const int bw = std::max(1, static_cast<int>(std::ceil(w * s)));
+    const int bh = std::max(1, static_cast<int>(std::ceil(h * s)));
+    cairo_surface_t* big = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, bw, bh);
+    if (cairo_surface_status(big) != CAIRO_STATUS_SUCCESS) {
+      cairo_surface_destroy(big);
+      cairo_surface_destroy(img);
+      throw InputError(path, "cannot allocate a map layer of " + std::to_string(bw) + " x " +
+                                 std::to_string(bh) + " pixels");
+    }
+    cairo_t* c = cairo_create(big);
+    cairo_scale(c, s, s);
+    cairo_set_source_surface(c, img, 0.0, 0.0);
+    cairo_pattern_set_filter(cairo_get_source(c), CAIRO_FILTER_NEAREST);
+    cairo_rectangle(c, 0.0, 0.0, w, h);
+    cairo_fill(c);
+    cairo_destroy(c);
+    return big;
   }
 
   void moveLine(const std::vector<Vec2>& pts) {
