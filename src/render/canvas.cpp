@@ -409,6 +409,34 @@ void Canvas::drawText(const Vec2& at, const std::string& text, const Color& colo
   cairo_restore(m.cr);
 }
 
+void Canvas::drawSamples(const std::vector<TrajectorySample>& samples, double width_px) {
+  impl_->checkOpen();
+  std::size_t a = 0;
+  while (a < samples.size()) {
+    std::size_t b = a;
+    std::vector<Vec2> piece;
+    while (b < samples.size() && samples[b].segment == samples[a].segment &&
+           samples[b].direction == samples[a].direction) {
+      piece.push_back(samples[b].pose.position());
+      ++b;
+    }
+    drawPolyline(piece, samples[a].direction == Gear::Forward ? colors::kForward : colors::kBackward,
+                 width_px);
+    a = b;
+  }
+}
+
+void Canvas::drawWaypoints(const std::vector<PathSegment>& segments, double radius_px) {
+  impl_->checkOpen();
+  for (const PathSegment& s : segments) {
+    std::vector<Vec2> pts;
+    for (const Pose2& p : s.waypoints) pts.push_back(p.position());
+    const Color c = s.direction == Gear::Forward ? colors::kForward : colors::kBackward;
+    drawPoints(pts, {1, 1, 1}, radius_px + 1.0);
+    drawPoints(pts, c, radius_px);
+  }
+}
+
 void Canvas::drawScaleBar() {
   Impl& m = *impl_;
   m.checkOpen();

@@ -305,3 +305,36 @@ TEST_F(CanvasTest, DrawingAfterFinishIsMisuse) {
   EXPECT_NO_THROW(c.finish());
   EXPECT_THROW(c.drawScaleBar(), std::logic_error);
 }
+
+TEST_F(CanvasTest, SamplesAreColouredByDirection) {
+  GridMap m(30, 20, 1.0);
+  std::vector<TrajectorySample> samples;
+  for (int k = 0; k <= 20; ++k) {  // forward along y = 5, then backward along y = 15
+    TrajectorySample s;
+    s.pose = {5.0 + k, 5.0, 0.0};
+    s.segment = 0;
+    samples.push_back(s);
+  }
+  for (int k = 0; k <= 20; ++k) {
+    TrajectorySample s;
+    s.pose = {25.0 - k, 15.0, 0.0};
+    s.direction = Gear::Backward;
+    s.segment = 1;
+    samples.push_back(s);
+  }
+  const std::string png = file("samples.png");
+  Canvas c(png, View::of(m, 10.0));
+  c.drawMap(m);
+  c.drawSamples(samples, 5.0);
+  c.drawWaypoints({PathSegment{Gear::Forward, {{5, 5, 0}, {25, 5, 0}}}});
+  c.finish();
+  const Vec2 f = c.toPixel({15.0, 5.0});
+  expectColor(pixelAt(png, static_cast<int>(f.x()), static_cast<int>(f.y())), colors::kForward);
+  const Vec2 b = c.toPixel({15.0, 15.0});
+  expectColor(pixelAt(png, static_cast<int>(b.x()), static_cast<int>(b.y())), colors::kBackward);
+  // No connecting line between the two pieces (a new piece starts at the segment change).
+  const Vec2 mid = c.toPixel({25.0, 10.0});
+  expectColor(pixelAt(png, static_cast<int>(mid.x()), static_cast<int>(mid.y())), {1, 1, 1});
+  const Vec2 w = c.toPixel({5.0, 5.0});
+  expectColor(pixelAt(png, static_cast<int>(w.x()), static_cast<int>(w.y())), colors::kForward);
+}

@@ -9,6 +9,8 @@
 #include "sitenav/core/pose.hpp"
 #include "sitenav/core/vehicle.hpp"
 #include "sitenav/grid/grid_map.hpp"
+#include "sitenav/planning/path.hpp"
+#include "sitenav/trajectory/trajectory.hpp"
 
 namespace sitenav::render {
 
@@ -77,6 +79,11 @@ class Canvas {
   /// An arrow from `from` to `to` (world), head size in pixels.
   void drawArrow(const Vec2& from, const Vec2& to, const Color& color, double width_px = 2.0,
                  double head_px = 10.0);
+  /// A sampled trajectory (Trajectory::sample): forward pieces blue, backward red, as in the
+  /// paper's Fig. 14; a new piece starts wherever the segment changes.
+  void drawSamples(const std::vector<TrajectorySample>& samples, double width_px = 3.0);
+  /// The planner's waypoints as dots in their segment's direction colour.
+  void drawWaypoints(const std::vector<PathSegment>& segments, double radius_px = 3.0);
   /// A legend box in the upper-right corner (a line swatch per entry).
   void drawLegend(const std::vector<LegendEntry>& entries);
   /// A caption (one line per entry) in the upper-left corner on a white backing.
