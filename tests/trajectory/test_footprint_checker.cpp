@@ -1,0 +1,121 @@
+// Footprint clearance against the original map, checked against a brute force.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "sitenav/trajectory/footprint_checker.hpp"
+#include "sitenav/trajectory/local_interpolation.hpp"
+
+using namespace sitenav;
+
+namespace {
+
+double segDist(const Vec2& p, const Vec2& a, const Vec2& b) {
+  const Vec2 ab = b - a;
+  const double t = std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+  return (a + t * ab - p).norm();
+}
+double cross(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
+bool segsCross(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& d) {
+  const double d1 = cross(b - a, c - a), d2 = cross(b - a, d - a);
+  const double d3 = cross(d - c, a - c), d4 = cross(d - c, b - c);
+  return d1 * d2 <= 0 && d3 * d4 <= 0;
+}
+bool inside(const Vec2& p, const std::array<Vec2, 4>& poly) {
+  for (int i = 0; i < 4; ++i)
+    if (cross(poly[(i + 1) % 4] - poly[i], p - poly[i]) < 0) return false;
+  return true;
+}
+
+// Brute force: every obstacle square (and the frame outside the map) against the rectangle by
+// edge-to-edge distances; overlap detected by edge crossings / containment (returns -1 then).
+double bruteClearance(const GridMap& m, const VehicleParams& v, const Pose2& pose) {
+  const auto r = v.footprint(pose);
+  double best = 1e300;
+  const double h = m.resolution() / 2;
+  for (int j = -3; j < m.height() + 3; ++j) {
+    for (int i = -3; i < m.width() + 3; ++i) {
+      if (!m.occupied(i, j)) continue;
+      const Vec2 c = m.cellCenter(i, j);
+      const std::array<Vec2, 4> sq = {c + Vec2(-h, -h), c + Vec2(h, -h), c + Vec2(h, h), c + Vec2(-h, h)};
+      bool overlap = inside(sq[0], r) || inside(r[0], sq);
+      double d = 1e300;
+      for (int a = 0; a < 4; ++a)
+        for (int b = 0; b < 4; ++b) {
+          if (segsCross(r[a], r[(a + 1) % 4], sq[b], sq[(b + 1) % 4])) overlap = true;
+          d = std::min({d, segDist(r[a], sq[b], sq[(b + 1) % 4]), segDist(sq[b], r[a], r[(a + 1) % 4])});
+        }
+      if (overlap) return -1.0;
+      best = std::min(best, d);
+    }
+  }
+  return best;
+}
+
+}  // namespace
+
+TEST(FootprintChecker, ClearanceMatchesBruteForce) {
+  std::mt19937 rng(5);
+  VehicleParams v;
+  for (int trial = 0; trial < 12; ++trial) {
+    const double res = trial % 3 == 0 ? 0.5 : 1.0;
+    GridMap m(40, 30, res, Vec2(-3.0, 2.0));
+    std::bernoulli_distribution occ(0.03);
+    for (int j = 0; j < m.height(); ++j)
+      for (int i = 0; i < m.width(); ++i) m.set(i, j, occ(rng));
+    const FootprintChecker fc(m, v);
+    std::uniform_real_distribution<double> ux(m.origin().x() - 2, m.origin().x() + m.width() * res + 2);
+    std::uniform_real_distribution<double> uy(m.origin().y() - 2, m.origin().y() + m.height() * res + 2);
+    std::uniform_real_distribution<double> uyaw(-kPi, kPi);
+    for (int q = 0; q < 60; ++q) {
+      const Pose2 p{ux(rng), uy(rng), uyaw(rng)};
+      const double bf = bruteClearance(m, v, p);
+      const double c = fc.clearance(p, 100.0);
+      if (bf < 0) {
+        EXPECT_LE(c, 0.0) << trial << " " << q;
+      } else {
+        EXPECT_NEAR(c, bf, 1e-9) << trial << " " << q;
+      }
+      EXPECT_LE(fc.clearanceLowerBound(p), std::max(bf, 0.0) + 1e-9);
+    }
+  }
+}
+
+TEST(FootprintChecker, TrajectoryMinimumAndContacts) {
+  GridMap m(60, 40, 1.0);
+  m.set(30, 25, true);  // one obstacle 5 m left of a straight drive along y = 20
+  VehicleParams v;
+  const FootprintChecker fc(m, v);
+  const Trajectory t = interpolatePath({{Gear::Forward, {{10, 20, 0}, {45, 20, 0}}}});
+  TrajectoryCheckOptions o;
+  const TrajectoryCheck c = fc.check(t, o);
+  // Obstacle square spans y in [25, 26]; the footprint's left side is at y = 21.275.
+  EXPECT_NEAR(c.min_clearance_m, 25.0 - 21.275, 1e-9);
+  EXPECT_TRUE(c.ok());
+  EXPECT_NEAR(c.max_abs_curvature, 0.0, 1e-9);
+  o.required_clearance_m = 4.0;
+  const TrajectoryCheck c2 = fc.check(t, o);
+  ASSERT_EQ(c2.contacts.size(), 1u);
+  EXPECT_NEAR(c2.contacts[0].value, 3.725, 1e-9);
+  // The worst pose has the obstacle between rear (x - 3) and front (x + 6) of the machine.
+  EXPECT_GE(c2.contacts[0].pose.x + 6.0, 30.0 - 1e-6);
+  EXPECT_LE(c2.contacts[0].pose.x - 3.0, 31.0 + 1e-6);
+  // Driving into the map edge is a contact: the outside counts as occupied.
+  const Trajectory out = interpolatePath({{Gear::Forward, {{10, 20, 0}, {57, 20, 0}}}});
+  EXPECT_LE(fc.check(out).min_clearance_m, 0.0);
+  EXPECT_FALSE(fc.check(out).ok());
+}
+
+TEST(FootprintChecker, CurvatureLimit) {
+  GridMap m(100, 100, 1.0);
+  const FootprintChecker fc(m, VehicleParams{});
+  // A 90-degree turn of radius ~3 m is far tighter than Thor's 4.85 m.
+  const Trajectory t = interpolatePath({{Gear::Forward, {{40, 40, 0}, {43, 43, kPi / 2}}}});
+  const TrajectoryCheck c = fc.check(t);
+  EXPECT_FALSE(c.curvatureOk());
+  EXPECT_GT(c.max_abs_curvature, VehicleParams{}.maxCurvature());
+  EXPECT_NEAR(c.max_abs_curvature, t.maxAbsCurvature(0.01), 0.02);
+  const Trajectory wide = interpolatePath({{Gear::Forward, {{20, 20, 0}, {40, 40, kPi / 2}}}});
+  EXPECT_TRUE(fc.check(wide).curvatureOk());
+}
