@@ -1,16 +1,151 @@
-// Placeholder until the route subcommand lands; replaced by its implementation.
+// `sitenav route`: one holonomic route between two world points, or a MovingAI batch.
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
 #include <iostream>
+#include <optional>
 
 #include "commands.hpp"
+#include "sitenav/grid/region_growing.hpp"
+#include "sitenav/grid/route_search.hpp"
+#include "sitenav/io/error.hpp"
+#include "sitenav/io/map_io.hpp"
+#include "sitenav/io/movingai.hpp"
+#include "sitenav/render/canvas.hpp"
 
 namespace sitenav::cli {
 
+namespace {
+
+struct RouteOptions {
+  std::string map;
+  std::string from, to;
+  std::string image;
+  std::string scen;
+  std::string csv;
+  int growth = 0;
+};
+
+/// The relative tolerance of the MovingAI comparison (issue: |diff| <= 1e-4 relative).
+constexpr double kLengthTolerance = 1e-4;
+
+bool lengthMatches(double length, double optimum) {
+  return std::abs(length - optimum) <= kLengthTolerance * std::max(optimum, 1.0);
+}
+
+int runSingle(const RouteOptions& o, const GridMap& original, const GridMap& grid) {
+  if (!o.scen.empty() || !o.csv.empty())
+    throw InputError("--scen/--csv", "cannot be combined with --from/--to");
+  const Vec2 from = parsePoint("--from", o.from);
+  const Vec2 to = parsePoint("--to", o.to);
+  const Cell a = grid.worldToCell(from), b = grid.worldToCell(to);
+  if (!grid.inside(a)) throw InputError("--from", "point " + o.from + " lies outside the map");
+  if (!grid.inside(b)) throw InputError("--to", "point " + o.to + " lies outside the map");
+  RouteSearch search(grid);
+  const RouteResult r = search.findPath(a, b);
+  if (!o.image.empty()) {
+    render::Canvas canvas(o.image, render::View::of(original));
+    canvas.drawMap(original, o.growth > 0 ? &grid : nullptr);
+    if (r) {
+      std::vector<Vec2> pts;
+      pts.reserve(r.cells.size());
+      for (const Cell& c : r.cells) pts.push_back(grid.cellCenter(c));
+      canvas.drawPolyline(pts, render::colors::kForward, 3.0);
+    }
+    canvas.drawPoints({from}, render::colors::kStart, 5.0);
+    canvas.drawPoints({to}, render::colors::kTarget, 5.0);
+    canvas.drawScaleBar();
+    canvas.finish();
+  }
+  if (!r) {
+    std::cerr << "sitenav route: no route: " << toString(r.status) << '\n';
+    return 1;
+  }
+  std::printf("length %.6f m\ncells %zu\nexpansions %zu\n", r.length * grid.resolution(), r.cells.size(),
+              r.expansions);
+  return 0;
+}
+
+int runScen(const RouteOptions& o, const GridMap& grid) {
+  if (!o.from.empty() || !o.to.empty() || !o.image.empty())
+    throw InputError("--scen", "cannot be combined with --from/--to/--image");
+  const auto lines = loadScen(o.scen);
+  for (const auto& s : lines)
+    if (s.map_width != grid.width() || s.map_height != grid.height())
+      throw InputError(o.scen, "line " + std::to_string(s.line) + ": map size " + std::to_string(s.map_width) +
+                                   " x " + std::to_string(s.map_height) + " differs from " + o.map + " (" +
+                                   std::to_string(grid.width()) + " x " + std::to_string(grid.height()) + ")");
+  std::ofstream csv;
+  if (!o.csv.empty()) {
+    csv.open(o.csv);
+    if (!csv) throw InputError(o.csv, "cannot write file");
+    csv << "index,startx,starty,goalx,goaly,length,expansions,time_us\n";
+  }
+  const bool progress = ::isatty(STDERR_FILENO) == 1;
+  RouteSearch search(grid);
+  std::size_t matched = 0;
+  double total_us = 0.0;
+  char buf[256];
+  for (std::size_t k = 0; k < lines.size(); ++k) {
+    const auto& s = lines[k];
+    const Cell a = movingAiCell(grid, s.start_x, s.start_y), b = movingAiCell(grid, s.goal_x, s.goal_y);
+    const auto t0 = std::chrono::steady_clock::now();
+    const RouteResult r = search.findPath(a, b);
+    const double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+    total_us += us;
+    const double length = r ? r.length : -1.0;
+    // GPPC scenario files mark a pair without a route by an optimum of 0 with start != goal.
+    const bool expect_none = s.optimal_length == 0.0 && !(a == b);
+    if (r ? !expect_none && lengthMatches(length, s.optimal_length) : expect_none) ++matched;
+    if (csv.is_open()) {
+      // Unreachable: length -1.
+      std::snprintf(buf, sizeof buf, "%zu,%d,%d,%d,%d,%.8f,%zu,%.2f\n", k, s.start_x, s.start_y, s.goal_x,
+                    s.goal_y, length, r.expansions, us);
+      csv << buf;
+    }
+    if (progress && (k % 200 == 0 || k + 1 == lines.size()))
+      std::fprintf(stderr, "\r%zu/%zu", k + 1, lines.size());
+  }
+  if (progress) std::fputc('\n', stderr);
+  if (csv.is_open()) {
+    csv.close();
+    if (!csv) throw InputError(o.csv, "write error");
+  }
+  std::printf("matched %zu of %zu lengths (within %g relative)\nmean %.1f us per query\n", matched,
+              lines.size(), kLengthTolerance, lines.empty() ? 0.0 : total_us / static_cast<double>(lines.size()));
+  return matched == lines.size() ? 0 : 1;
+}
+
+}  // namespace
+
 void addRouteCommand(CLI::App& app, Runner& run) {
-  auto* sub = app.add_subcommand("route", "(not available in this build yet)");
-  sub->callback([&run] {
-    run = [] {
-      std::cerr << "sitenav route: not available in this build yet\n";
-      return 2;
+  auto opts = std::make_shared<RouteOptions>();
+  auto* sub = app.add_subcommand(
+      "route", "Shortest 8-connected route (no corner cutting) between two points, or a MovingAI batch");
+  sub->add_option("--map", opts->map, "Map: ROS map_server .yaml, MovingAI .map or ASCII .grid")->required();
+  sub->add_option("--from", opts->from, "Start x,y [m]");
+  sub->add_option("--to", opts->to, "Goal x,y [m]");
+  sub->add_option("--image", opts->image, "Draw the map and route (.png or .svg)");
+  sub->add_option("--growth", opts->growth, "Region growing iterations before the search [cells]");
+  sub->add_option("--scen", opts->scen, "MovingAI .scen file: run every query (lengths in cells)");
+  sub->add_option("--csv", opts->csv, "With --scen: per-query CSV output");
+  sub->callback([opts, &run] {
+    run = [opts] {
+      const RouteOptions& o = *opts;
+      // Options first, so a bad value is reported before any file is read.
+      if (!o.from.empty()) parsePoint("--from", o.from);
+      if (!o.to.empty()) parsePoint("--to", o.to);
+      if (o.growth < 0) throw InputError("--growth", "must be >= 0, got " + std::to_string(o.growth));
+      if (o.scen.empty() && (o.from.empty() || o.to.empty()))
+        throw InputError("route", "needs --from and --to, or --scen");
+      const GridMap original = loadMap(o.map);
+      std::optional<GridMap> grown;
+      if (o.growth > 0) grown = regionGrowing(original, o.growth);
+      const GridMap& grid = grown ? *grown : original;
+      return o.scen.empty() ? runSingle(o, original, grid) : runScen(o, grid);
     };
   });
 }

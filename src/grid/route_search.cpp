@@ -1,9 +1,10 @@
 #include "sitenav/grid/route_search.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdlib>
-#include <functional>
+#include <cstring>
 
 namespace sitenav {
 
@@ -17,103 +18,348 @@ const char* toString(RouteStatus s) {
   return "unknown";
 }
 
-double octileDistance(Cell a, Cell b) {
-  const double dx = std::abs(a.i - b.i);
-  const double dy = std::abs(a.j - b.j);
-  return std::max(dx, dy) + (std::sqrt(2.0) - 1.0) * std::min(dx, dy);
-}
-
-RouteSearch::RouteSearch(const GridMap& map) : map_(&map) {
-  g_.resize(map.cellCount());
-  parent_.resize(map.cellCount());
-  stamp_.assign(map.cellCount(), 0);
-}
-
 namespace {
-constexpr int kDi[8] = {1, 1, 0, -1, -1, -1, 0, 1};
-constexpr int kDj[8] = {0, 1, 1, 1, 0, -1, -1, -1};
-constexpr float kCost[8] = {1.0f, 1.41421356f, 1.0f, 1.41421356f, 1.0f, 1.41421356f, 1.0f, 1.41421356f};
+constexpr double kSqrt2 = 1.41421356237309504880;
+constexpr float kSqrt2f = 1.41421356f;
+
+double octile(int dx, int dy) {
+  dx = std::abs(dx);
+  dy = std::abs(dy);
+  return dx > dy ? dx + (kSqrt2 - 1.0) * dy : dy + (kSqrt2 - 1.0) * dx;
+}
+
+inline bool testBit(const std::uint64_t* words, int bit) { return (words[bit >> 6] >> (bit & 63)) & 1u; }
+inline void setBit(std::uint64_t* words, int bit) { words[bit >> 6] |= std::uint64_t{1} << (bit & 63); }
+
+/// Scans a line of free bits `c` from bit `s` towards higher bits for the first bit t > s that
+/// is blocked or has a forced neighbour: a side line (`a` or `b`) free at t but blocked at t-1.
+/// With no corner cutting that is exactly where a route may leave the line sideways and no
+/// other route of equal length could have done so earlier (the jump point condition).
+/// The blocked border guarantees a stop inside the words.
+inline int scanUp(const std::uint64_t* c, const std::uint64_t* a, const std::uint64_t* b, int s) {
+  int k = (s + 1) >> 6;
+  std::uint64_t mask = ~std::uint64_t{0} << ((s + 1) & 63);
+  for (;; ++k, mask = ~std::uint64_t{0}) {
+    const std::uint64_t a_prev = (a[k] << 1) | (k > 0 ? a[k - 1] >> 63 : 0);
+    const std::uint64_t b_prev = (b[k] << 1) | (k > 0 ? b[k - 1] >> 63 : 0);
+    const std::uint64_t stop = (~c[k] | (a[k] & ~a_prev) | (b[k] & ~b_prev)) & mask;
+    if (stop) return (k << 6) + std::countr_zero(stop);
+  }
+}
+
+/// The mirror of scanUp: the first bit t < s (towards lower bits) blocked or with a side line
+/// free at t but blocked at t+1. `words` = words per line.
+inline int scanDown(const std::uint64_t* c, const std::uint64_t* a, const std::uint64_t* b, int s, int words) {
+  int k = (s - 1) >> 6;
+  std::uint64_t mask = ~std::uint64_t{0} >> (63 - ((s - 1) & 63));
+  for (;; --k, mask = ~std::uint64_t{0}) {
+    const std::uint64_t a_next = (a[k] >> 1) | (k + 1 < words ? a[k + 1] << 63 : 0);
+    const std::uint64_t b_next = (b[k] >> 1) | (k + 1 < words ? b[k + 1] << 63 : 0);
+    const std::uint64_t stop = (~c[k] | (a[k] & ~a_next) | (b[k] & ~b_next)) & mask;
+    if (stop) return (k << 6) + 63 - std::countl_zero(stop);
+  }
+}
 }  // namespace
+
+double octileDistance(Cell a, Cell b) { return octile(a.i - b.i, a.j - b.j); }
+
+RouteSearch::RouteSearch(const GridMap& map) : map_(&map) {}
+
+// --- radix heap ---------------------------------------------------------------------------------
+
+void RouteSearch::RadixHeap::clear() {
+  for (auto& b : buckets_) b.clear();
+  last_ = 0;
+  size_ = 0;
+}
+
+int RouteSearch::RadixHeap::bucketOf(std::uint32_t key, std::uint32_t last) {
+  return key == last ? 0 : 32 - std::countl_zero(key ^ last);
+}
+
+void RouteSearch::RadixHeap::push(std::uint32_t key, std::uint32_t value) {
+  buckets_[bucketOf(key, last_)].emplace_back(key, value);
+  ++size_;
+}
+
+std::pair<std::uint32_t, std::uint32_t> RouteSearch::RadixHeap::pop() {
+  if (buckets_[0].empty()) {
+    int i = 1;
+    while (buckets_[i].empty()) ++i;
+    std::uint32_t lo = buckets_[i][0].first;
+    for (const auto& e : buckets_[i]) lo = std::min(lo, e.first);
+    last_ = lo;
+    for (const auto& e : buckets_[i]) buckets_[bucketOf(e.first, last_)].push_back(e);
+    buckets_[i].clear();
+  }
+  const auto e = buckets_[0].back();
+  buckets_[0].pop_back();
+  --size_;
+  return e;
+}
+
+// --- Dijkstra distance field --------------------------------------------------------------------
+
+std::size_t RouteSearch::distanceField(Cell source, std::vector<float>& out) {
+  const GridMap& m = *map_;
+  out.assign(m.cellCount(), kUnreachable);
+  if (m.occupied(source)) return 0;
+  const int w = m.width(), h = m.height();
+  const int pw = w + 2;  // one blocked cell of border on every side: no bounds checks below
+  const std::size_t pn = static_cast<std::size_t>(pw) * static_cast<std::size_t>(h + 2);
+  padded_free_.assign(pn, 0);
+  padded_dist_.assign(pn, kUnreachable);
+  const auto& cells = m.data();
+  for (int j = 0; j < h; ++j) {
+    const std::uint8_t* src = &cells[static_cast<std::size_t>(j) * static_cast<std::size_t>(w)];
+    std::uint8_t* dst = &padded_free_[static_cast<std::size_t>(j + 1) * static_cast<std::size_t>(pw) + 1];
+    for (int i = 0; i < w; ++i) dst[i] = src[i] == 0;
+  }
+  const std::ptrdiff_t off[8] = {1, -1, pw, -pw, pw + 1, pw - 1, -pw + 1, -pw - 1};
+  const std::uint8_t* fr = padded_free_.data();
+  float* dist = padded_dist_.data();
+  const auto s = static_cast<std::uint32_t>((source.j + 1) * pw + source.i + 1);
+  radix_.clear();
+  dist[s] = 0.0f;
+  radix_.push(0u, s);
+  std::size_t expansions = 0;
+  while (!radix_.empty()) {
+    const auto [key, u] = radix_.pop();
+    const float du = dist[u];
+    if (key != std::bit_cast<std::uint32_t>(du)) continue;  // stale entry
+    ++expansions;
+    auto relax = [&](std::ptrdiff_t v, float nd) {
+      if (nd < dist[v]) {
+        dist[v] = nd;
+        radix_.push(std::bit_cast<std::uint32_t>(nd), static_cast<std::uint32_t>(v));
+      }
+    };
+    const std::ptrdiff_t ui = u;
+    const bool e = fr[ui + 1], wv = fr[ui - 1], n = fr[ui + pw], so = fr[ui - pw];
+    if (e) relax(ui + off[0], du + 1.0f);
+    if (wv) relax(ui + off[1], du + 1.0f);
+    if (n) relax(ui + off[2], du + 1.0f);
+    if (so) relax(ui + off[3], du + 1.0f);
+    // A diagonal move needs both orthogonal neighbours free (no corner cutting).
+    if (n && e && fr[ui + off[4]]) relax(ui + off[4], du + kSqrt2f);
+    if (n && wv && fr[ui + off[5]]) relax(ui + off[5], du + kSqrt2f);
+    if (so && e && fr[ui + off[6]]) relax(ui + off[6], du + kSqrt2f);
+    if (so && wv && fr[ui + off[7]]) relax(ui + off[7], du + kSqrt2f);
+  }
+  for (int j = 0; j < h; ++j)
+    std::memcpy(&out[static_cast<std::size_t>(j) * static_cast<std::size_t>(w)],
+                &padded_dist_[static_cast<std::size_t>(j + 1) * static_cast<std::size_t>(pw) + 1],
+                static_cast<std::size_t>(w) * sizeof(float));
+  return expansions;
+}
+
+// --- jump point search --------------------------------------------------------------------------
+
+struct RouteSearch::Jump {
+  bool found = false;
+  int x = 0, y = 0;
+  int steps = 0;  ///< moves from the origin along the jump direction
+};
+
+void RouteSearch::prepareJumpPoints() {
+  const GridMap& m = *map_;
+  const int w = m.width(), h = m.height();
+  if (w == snap_w_ && h == snap_h_ && snapshot_.size() == m.cellCount() &&
+      (m.cellCount() == 0 || std::memcmp(snapshot_.data(), m.data().data(), m.cellCount()) == 0))
+    return;
+  snap_w_ = w;
+  snap_h_ = h;
+  snapshot_ = m.data();
+  row_words_ = (w + 2 + 63) / 64;
+  col_words_ = (h + 2 + 63) / 64;
+  rows_.assign(static_cast<std::size_t>(row_words_) * static_cast<std::size_t>(h + 2), 0);
+  cols_.assign(static_cast<std::size_t>(col_words_) * static_cast<std::size_t>(w + 2), 0);
+  for (int y = 0; y < h; ++y) {
+    std::uint64_t* row = &rows_[static_cast<std::size_t>(y + 1) * static_cast<std::size_t>(row_words_)];
+    const std::uint8_t* src = &snapshot_[static_cast<std::size_t>(y) * static_cast<std::size_t>(w)];
+    for (int x = 0; x < w; ++x) {
+      if (src[x]) continue;
+      setBit(row, x + 1);
+      setBit(&cols_[static_cast<std::size_t>(x + 1) * static_cast<std::size_t>(col_words_)], y + 1);
+    }
+  }
+  const std::size_t n = m.cellCount();
+  if (g_.size() != n) {
+    g_.assign(n, 0.0);
+    parent_.assign(n, 0);
+    stamp_.assign(n, 0);
+    current_stamp_ = 0;
+  }
+}
+
+bool RouteSearch::freeCell(int x, int y) const {
+  // Rows cover x, y in [-1, width] x [-1, height]; callers stay within one step of the map.
+  return testBit(&rows_[static_cast<std::size_t>(y + 1) * static_cast<std::size_t>(row_words_)], x + 1);
+}
+
+RouteSearch::Jump RouteSearch::jumpStraight(int x, int y, int dx, int dy, Cell goal) const {
+  Jump j;
+  if (dy == 0) {
+    const std::size_t rw = static_cast<std::size_t>(row_words_);
+    const std::uint64_t* c = &rows_[static_cast<std::size_t>(y + 1) * rw];
+    const std::uint64_t* a = c + rw;  // row y + 1
+    const std::uint64_t* b = c - rw;  // row y - 1
+    const int s = x + 1;
+    if (dx > 0) {
+      const int t = scanUp(c, a, b, s);
+      if (goal.j == y && goal.i + 1 > s && goal.i + 1 <= t) return {true, goal.i, y, goal.i + 1 - s};
+      if (testBit(c, t)) return {true, t - 1, y, t - s};
+    } else {
+      const int t = scanDown(c, a, b, s, row_words_);
+      if (goal.j == y && goal.i + 1 < s && goal.i + 1 >= t) return {true, goal.i, y, s - goal.i - 1};
+      if (testBit(c, t)) return {true, t - 1, y, s - t};
+    }
+  } else {
+    const std::size_t cw = static_cast<std::size_t>(col_words_);
+    const std::uint64_t* c = &cols_[static_cast<std::size_t>(x + 1) * cw];
+    const std::uint64_t* a = c + cw;  // column x + 1
+    const std::uint64_t* b = c - cw;  // column x - 1
+    const int s = y + 1;
+    if (dy > 0) {
+      const int t = scanUp(c, a, b, s);
+      if (goal.i == x && goal.j + 1 > s && goal.j + 1 <= t) return {true, x, goal.j, goal.j + 1 - s};
+      if (testBit(c, t)) return {true, x, t - 1, t - s};
+    } else {
+      const int t = scanDown(c, a, b, s, col_words_);
+      if (goal.i == x && goal.j + 1 < s && goal.j + 1 >= t) return {true, x, goal.j, s - goal.j - 1};
+      if (testBit(c, t)) return {true, x, t - 1, s - t};
+    }
+  }
+  return j;
+}
+
+RouteSearch::Jump RouteSearch::jumpDiagonal(int x, int y, int dx, int dy, Cell goal) const {
+  int steps = 0;
+  // No corner cutting: each diagonal step needs both orthogonal neighbours free.
+  while (freeCell(x + dx, y) && freeCell(x, y + dy) && freeCell(x + dx, y + dy)) {
+    x += dx;
+    y += dy;
+    ++steps;
+    if (x == goal.i && y == goal.j) return {true, x, y, steps};
+    // A diagonal cell is a jump point when a straight jump along either component finds one.
+    if (jumpStraight(x, y, dx, 0, goal).found || jumpStraight(x, y, 0, dy, goal).found)
+      return {true, x, y, steps};
+  }
+  return {};
+}
 
 RouteResult RouteSearch::findPath(Cell start, Cell goal) {
   RouteResult res;
   const GridMap& m = *map_;
   if (m.occupied(start)) { res.status = RouteStatus::StartOccupied; return res; }
   if (m.occupied(goal)) { res.status = RouteStatus::GoalOccupied; return res; }
-  if (++current_stamp_ == 0) { std::fill(stamp_.begin(), stamp_.end(), 0); current_stamp_ = 1; }
-  const auto s = static_cast<std::uint32_t>(m.index(start.i, start.j));
-  const auto t = static_cast<std::uint32_t>(m.index(goal.i, goal.j));
-  auto h = [&](std::uint32_t idx) {
-    const Cell c = m.cellOfIndex(idx);
-    return static_cast<float>(octileDistance(c, goal));
-  };
-  heap_.clear();
-  g_[s] = 0.0f; parent_[s] = s; stamp_[s] = current_stamp_;
-  heap_.push_back({h(s), s});
-  auto cmp = std::greater<>();
-  while (!heap_.empty()) {
-    std::pop_heap(heap_.begin(), heap_.end(), cmp);
-    const auto [f, u] = heap_.back();
-    heap_.pop_back();
-    const Cell cu = m.cellOfIndex(u);
-    if (f > g_[u] + h(u) + 1e-4f) continue;  // stale entry
+  prepareJumpPoints();
+  if (++current_stamp_ == 0) {
+    std::fill(stamp_.begin(), stamp_.end(), 0u);
+    current_stamp_ = 1;
+  }
+  const int w = m.width();
+  auto idx = [w](int x, int y) { return static_cast<std::uint32_t>(y) * static_cast<std::uint32_t>(w) + static_cast<std::uint32_t>(x); };
+  const std::uint32_t s = idx(start.i, start.j), t = idx(goal.i, goal.j);
+  // Ties on f go to the larger g (deeper node), which reaches the goal with fewer expansions.
+  auto worse = [](const OpenEntry& a, const OpenEntry& b) { return a.f > b.f || (a.f == b.f && a.g < b.g); };
+  open_.clear();
+  g_[s] = 0.0;
+  parent_[s] = s;
+  stamp_[s] = current_stamp_;
+  open_.push_back({octile(start.i - goal.i, start.j - goal.j), 0.0, s});
+  bool reached = false;
+  while (!open_.empty()) {
+    std::pop_heap(open_.begin(), open_.end(), worse);
+    const OpenEntry cur = open_.back();
+    open_.pop_back();
+    const std::uint32_t u = cur.cell;
+    if (cur.g > g_[u]) continue;  // stale entry
     ++res.expansions;
-    if (u == t) break;
-    for (int d = 0; d < 8; ++d) {
-      const int ni = cu.i + kDi[d], nj = cu.j + kDj[d];
-      if (m.occupied(ni, nj)) continue;
-      if ((d & 1) && (m.occupied(cu.i + kDi[d], cu.j) || m.occupied(cu.i, cu.j + kDj[d]))) continue;
-      const auto v = static_cast<std::uint32_t>(m.index(ni, nj));
-      const float ng = g_[u] + kCost[d];
+    if (u == t) {
+      reached = true;
+      break;
+    }
+    const int ux = static_cast<int>(u % static_cast<std::uint32_t>(w)), uy = static_cast<int>(u / static_cast<std::uint32_t>(w));
+    const std::uint32_t p = parent_[u];
+    // Directions worth searching from u given the direction it was reached in (pruning rules
+    // of jump point search without corner cutting): never straight back.
+    int dirs[8][2];
+    int nd = 0;
+    auto add = [&](int dx, int dy) { dirs[nd][0] = dx; dirs[nd][1] = dy; ++nd; };
+    const bool e = freeCell(ux + 1, uy), wv = freeCell(ux - 1, uy), n = freeCell(ux, uy + 1), so = freeCell(ux, uy - 1);
+    auto diagOk = [&](int dx, int dy) {
+      return (dx > 0 ? e : wv) && (dy > 0 ? n : so) && freeCell(ux + dx, uy + dy);
+    };
+    if (p == u) {
+      if (e) add(1, 0);
+      if (wv) add(-1, 0);
+      if (n) add(0, 1);
+      if (so) add(0, -1);
+      for (int dx : {1, -1})
+        for (int dy : {1, -1})
+          if (diagOk(dx, dy)) add(dx, dy);
+    } else {
+      const int px = static_cast<int>(p % static_cast<std::uint32_t>(w)), py = static_cast<int>(p / static_cast<std::uint32_t>(w));
+      const int dx = (ux > px) - (ux < px), dy = (uy > py) - (uy < py);
+      if (dx != 0 && dy != 0) {
+        if (dx > 0 ? e : wv) add(dx, 0);
+        if (dy > 0 ? n : so) add(0, dy);
+        if (diagOk(dx, dy)) add(dx, dy);
+      } else if (dx != 0) {
+        if (dx > 0 ? e : wv) add(dx, 0);
+        if (n) add(0, 1);
+        if (so) add(0, -1);
+        if (diagOk(dx, 1)) add(dx, 1);
+        if (diagOk(dx, -1)) add(dx, -1);
+      } else {
+        if (dy > 0 ? n : so) add(0, dy);
+        if (e) add(1, 0);
+        if (wv) add(-1, 0);
+        if (diagOk(1, dy)) add(1, dy);
+        if (diagOk(-1, dy)) add(-1, dy);
+      }
+    }
+    for (int k = 0; k < nd; ++k) {
+      const int dx = dirs[k][0], dy = dirs[k][1];
+      const Jump j = (dx != 0 && dy != 0) ? jumpDiagonal(ux, uy, dx, dy, goal) : jumpStraight(ux, uy, dx, dy, goal);
+      if (!j.found) continue;
+      const std::uint32_t v = idx(j.x, j.y);
+      const double ng = cur.g + j.steps * ((dx != 0 && dy != 0) ? kSqrt2 : 1.0);
       if (stamp_[v] != current_stamp_ || ng < g_[v]) {
-        stamp_[v] = current_stamp_; g_[v] = ng; parent_[v] = u;
-        heap_.push_back({ng + h(v), v});
-        std::push_heap(heap_.begin(), heap_.end(), cmp);
+        stamp_[v] = current_stamp_;
+        g_[v] = ng;
+        parent_[v] = u;
+        open_.push_back({ng + octile(j.x - goal.i, j.y - goal.j), ng, v});
+        std::push_heap(open_.begin(), open_.end(), worse);
       }
     }
   }
-  if (stamp_[t] != current_stamp_) { res.status = RouteStatus::Unreachable; return res; }
+  if (!reached) {
+    res.status = RouteStatus::Unreachable;
+    return res;
+  }
   res.status = RouteStatus::Ok;
   res.length = g_[t];
-  for (std::uint32_t v = t;; v = parent_[v]) {
-    res.cells.push_back(m.cellOfIndex(v));
-    if (v == s) break;
+  // Jump points joined by straight or diagonal runs: unroll every cell.
+  for (std::uint32_t v = t;;) {
+    const std::uint32_t p = parent_[v];
+    int x = static_cast<int>(v % static_cast<std::uint32_t>(w)), y = static_cast<int>(v / static_cast<std::uint32_t>(w));
+    const int px = static_cast<int>(p % static_cast<std::uint32_t>(w)), py = static_cast<int>(p / static_cast<std::uint32_t>(w));
+    const int dx = (px > x) - (px < x), dy = (py > y) - (py < y);
+    while (x != px || y != py) {
+      res.cells.push_back({x, y});
+      x += dx;
+      y += dy;
+    }
+    if (p == v) {
+      res.cells.push_back({x, y});
+      break;
+    }
+    v = p;
   }
   std::reverse(res.cells.begin(), res.cells.end());
   return res;
-}
-
-std::size_t RouteSearch::distanceField(Cell source, std::vector<float>& out) {
-  const GridMap& m = *map_;
-  out.assign(m.cellCount(), kUnreachable);
-  std::size_t expansions = 0;
-  if (m.occupied(source)) return 0;
-  const auto s = static_cast<std::uint32_t>(m.index(source.i, source.j));
-  heap_.clear();
-  out[s] = 0.0f;
-  heap_.push_back({0.0f, s});
-  auto cmp = std::greater<>();
-  while (!heap_.empty()) {
-    std::pop_heap(heap_.begin(), heap_.end(), cmp);
-    const auto [d0, u] = heap_.back();
-    heap_.pop_back();
-    if (d0 > out[u]) continue;
-    ++expansions;
-    const Cell cu = m.cellOfIndex(u);
-    for (int d = 0; d < 8; ++d) {
-      const int ni = cu.i + kDi[d], nj = cu.j + kDj[d];
-      if (m.occupied(ni, nj)) continue;
-      if ((d & 1) && (m.occupied(cu.i + kDi[d], cu.j) || m.occupied(cu.i, cu.j + kDj[d]))) continue;
-      const auto v = static_cast<std::uint32_t>(m.index(ni, nj));
-      const float nd = out[u] + kCost[d];
-      if (nd < out[v]) {
-        out[v] = nd;
-        heap_.push_back({nd, v});
-        std::push_heap(heap_.begin(), heap_.end(), cmp);
-      }
-    }
-  }
-  return expansions;
 }
 
 }  // namespace sitenav

@@ -3,7 +3,9 @@
 /// Moves cost 1 and sqrt(2) (in cells); a diagonal move needs both orthogonal neighbours free
 /// (no corner cutting). Also the lattice planner's obstacle-aware heuristic (distance field).
 #include <cstddef>
+#include <cstdint>
 #include <limits>
+#include <utility>
 #include <vector>
 
 #include "sitenav/grid/grid_map.hpp"
@@ -30,22 +32,65 @@ class RouteSearch {
 
   explicit RouteSearch(const GridMap& map);
 
-  /// Optimal point-to-point route (A* with the octile heuristic).
+  /// Optimal point-to-point route: A* with the octile heuristic over jump points (Harabor &
+  /// Grastien's jump point search, in its no-corner-cutting form, with bit-parallel straight
+  /// jumps). `expansions` counts expanded jump points; `cells` lists every cell of the route.
+  /// Reads the map's current cells (a changed map is picked up at the next call).
   RouteResult findPath(Cell start, Cell goal);
 
   /// Dijkstra from `source`: `out[map.index(i, j)]` = route length in cells to every cell,
   /// kUnreachable where no route exists (and on occupied cells). Returns the expansions.
+  /// Exact up to float rounding of the sums (radix heap on the float keys, no approximation).
   std::size_t distanceField(Cell source, std::vector<float>& out);
 
   const GridMap& map() const { return *map_; }
 
  private:
+  /// A monotone priority queue on 32-bit keys (non-negative float bit patterns order like the
+  /// floats), as Dijkstra pops keys in non-decreasing order. Buckets keep their capacity.
+  class RadixHeap {
+   public:
+    void clear();
+    bool empty() const { return size_ == 0; }
+    void push(std::uint32_t key, std::uint32_t value);
+    std::pair<std::uint32_t, std::uint32_t> pop();  ///< (key, value) with the smallest key
+
+   private:
+    static int bucketOf(std::uint32_t key, std::uint32_t last);
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> buckets_[33];
+    std::uint32_t last_ = 0;
+    std::size_t size_ = 0;
+  };
+  struct OpenEntry {
+    double f;            ///< g + h [cells]
+    double g;            ///< [cells]
+    std::uint32_t cell;  ///< row-major index
+  };
+  struct Jump;
+
+  /// (Re)builds the jump-point bit rows/columns when the map's cells changed since the last call
+  /// (the lattice planner reuses one RouteSearch over an overlay map it edits between queries).
+  void prepareJumpPoints();
+  bool freeCell(int x, int y) const;
+  Jump jumpStraight(int x, int y, int dx, int dy, Cell goal) const;
+  Jump jumpDiagonal(int x, int y, int dx, int dy, Cell goal) const;
+
   const GridMap* map_;
-  std::vector<float> g_;
+  // Jump point search (findPath): free cells as bits, rows (bit x+1) and columns (bit y+1),
+  // with a blocked border, so a straight jump scans 64 cells per step.
+  int snap_w_ = -1, snap_h_ = -1;
+  std::vector<std::uint8_t> snapshot_;  ///< the cells the bit sets were built from
+  std::vector<std::uint64_t> rows_, cols_;
+  int row_words_ = 0, col_words_ = 0;
+  std::vector<double> g_;
   std::vector<std::uint32_t> parent_;
   std::vector<std::uint32_t> stamp_;
   std::uint32_t current_stamp_ = 0;
-  std::vector<std::pair<float, std::uint32_t>> heap_;
+  std::vector<OpenEntry> open_;
+  // Dijkstra (distanceField): padded free mask (border blocked) and distances, radix heap.
+  std::vector<std::uint8_t> padded_free_;
+  std::vector<float> padded_dist_;
+  RadixHeap radix_;
 };
 
 /// Octile distance between two cells (the admissible heuristic of the 8-connected grid).
