@@ -302,6 +302,36 @@ void Canvas::drawMap(const GridMap& original, const GridMap* grown, const GridMa
   cairo_restore(m.cr);
 }
 
+void Canvas::drawCellGrid(const GridMap& map, const Color& color, double min_px_per_cell) {
+  Impl& m = *impl_;
+  m.checkOpen();
+  const double res = map.resolution();
+  if (map.empty() || res * m.ppm < min_px_per_cell) return;
+  const int i0 = std::max(0, static_cast<int>(std::floor((m.view.min.x() - map.origin().x()) / res)));
+  const int j0 = std::max(0, static_cast<int>(std::floor((m.view.min.y() - map.origin().y()) / res)));
+  const int i1 = std::min(map.width(), static_cast<int>(std::ceil((m.view.max.x() - map.origin().x()) / res)));
+  const int j1 = std::min(map.height(), static_cast<int>(std::ceil((m.view.max.y() - map.origin().y()) / res)));
+  if (i1 <= i0 || j1 <= j0) return;
+  cairo_save(m.cr);
+  m.setColor(color);
+  cairo_set_line_width(m.cr, 1.0);
+  const Vec2 lo = m.px(map.origin() + Vec2(i0 * res, j0 * res));
+  const Vec2 hi = m.px(map.origin() + Vec2(i1 * res, j1 * res));
+  // Half-pixel offsets put the 1 px lines on pixel centres (sharp, not two grey pixels).
+  for (int i = i0; i <= i1; ++i) {
+    const double x = std::round(m.px(map.origin() + Vec2(i * res, 0.0)).x()) + 0.5;
+    cairo_move_to(m.cr, x, hi.y());
+    cairo_line_to(m.cr, x, lo.y());
+  }
+  for (int j = j0; j <= j1; ++j) {
+    const double y = std::round(m.px(map.origin() + Vec2(0.0, j * res)).y()) + 0.5;
+    cairo_move_to(m.cr, lo.x(), y);
+    cairo_line_to(m.cr, hi.x(), y);
+  }
+  cairo_stroke(m.cr);
+  cairo_restore(m.cr);
+}
+
 void Canvas::drawPolyline(const std::vector<Vec2>& points, const Color& color, double width_px) {
   Impl& m = *impl_;
   m.checkOpen();

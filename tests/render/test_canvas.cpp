@@ -338,3 +338,31 @@ TEST_F(CanvasTest, SamplesAreColouredByDirection) {
   const Vec2 w = c.toPixel({5.0, 5.0});
   expectColor(pixelAt(png, static_cast<int>(w.x()), static_cast<int>(w.y())), colors::kForward);
 }
+
+TEST_F(CanvasTest, CellGridShowsOnFreeGroundOnlyAndOnlyWhenCellsAreLarge) {
+  GridMap m(10, 10, 1.0);
+  m.set(5, 5, true);
+  const Color line{0.5, 0.5, 0.5};
+  {
+    const std::string png = file("grid.png");
+    Canvas c(png, View::of(m, 20.0));
+    c.drawCellGrid(m, line, 8.0);
+    c.drawMap(m);
+    c.finish();
+    // The boundary between cells 2 and 3 at x = 3 m, in the middle of row 2.
+    const Vec2 on = c.toPixel({3.0, 2.5});
+    expectColor(pixelAt(png, static_cast<int>(std::round(on.x())), static_cast<int>(on.y())), line);
+    const Vec2 inside = c.toPixel({2.5, 2.5});
+    expectColor(pixelAt(png, static_cast<int>(inside.x()), static_cast<int>(inside.y())), {1, 1, 1});
+    // Covered by the obstacle cell.
+    const Vec2 occ = c.toPixel({5.0, 5.5});
+    expectColor(pixelAt(png, static_cast<int>(std::round(occ.x())) + 2, static_cast<int>(occ.y())),
+                colors::kObstacle);
+  }
+  const std::string png = file("nogrid.png");
+  Canvas c(png, View::of(m, 4.0));
+  c.drawCellGrid(m, line, 8.0);
+  c.finish();
+  const Vec2 on = c.toPixel({3.0, 2.5});
+  expectColor(pixelAt(png, static_cast<int>(std::round(on.x())), static_cast<int>(on.y())), {1, 1, 1});
+}

@@ -64,6 +64,11 @@ class Canvas {
   /// `grown` and `blocks` may be null.
   void drawMap(const GridMap& original, const GridMap* grown = nullptr,
                const GridMap* blocks = nullptr);
+  /// Thin lines on the cell boundaries of `map`, only when a cell is at least
+  /// `min_px_per_cell` pixels wide. Call before drawMap: the layers then cover the lines on
+  /// occupied cells and the grid shows on free ground only.
+  void drawCellGrid(const GridMap& map, const Color& color = {0.86, 0.86, 0.86},
+                    double min_px_per_cell = 8.0);
   void drawPolyline(const std::vector<Vec2>& points, const Color& color, double width_px = 2.0);
   void drawPoints(const std::vector<Vec2>& points, const Color& color, double radius_px = 1.5);
   /// The machine's footprint rectangle at a pose with an arrow to the front.
