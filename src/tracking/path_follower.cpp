@@ -148,8 +148,22 @@ Command PathFollower::step(const Estimate& estimate, double measured_speed, doub
 
   // Steering: look-ahead point (equation 10), errors at its closest point, equation 11.
   const Vec2 la = lookAheadPoint(pose, v, gear, config_);
-  const TrackingErrors e = trackingErrors(seg.curve, la, travel_yaw, u_look_, window);
+  TrackingErrors e = trackingErrors(seg.curve, la, travel_yaw, u_look_, window);
   u_look_ = e.u;
+  if (config_.curvature_compensation) {
+    // The errors of a perfectly placed machine: rear axle at its projection, heading along the
+    // path there. Subtracting them leaves only the real deviation (see ControllerConfig).
+    const double ref_yaw = normalizeAngle(travel_yaw + rear.heading);
+    const Vec2 ref_la = rear.point + (la - pose.position()).norm() * Vec2(std::cos(ref_yaw), std::sin(ref_yaw));
+    const TrackingErrors ref = trackingErrors(seg.curve, ref_la, ref_yaw, u_look_, window);
+    e.lateral -= ref.lateral;
+    e.heading = normalizeAngle(e.heading - ref.heading);
+  }
+  if (config_.curvature_feedforward != 0.0) {
+    // Feed-forward curvature a little ahead of the rear axle: the steering needs that long.
+    const double s_ff = along + std::abs(v) * config_.feedforward_preview_time;
+    e.curvature = s_ff >= length ? 0.0 : seg.curve.curvature(seg.curve.paramAtArcLength(s_ff));
+  }
   cmd.look_ahead = la;
   cmd.lateral_error = e.lateral;
   cmd.heading_error = e.heading;

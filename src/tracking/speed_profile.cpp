@@ -22,7 +22,7 @@ SpeedProfile::SpeedProfile(const Trajectory& trajectory, const VehicleParams& ve
   for (const TrajectorySegment& seg : trajectory.segments()) {
     const double len = seg.curve.empty() ? 0.0 : seg.curve.length();
     lengths_.push_back(len);
-    const int n = std::max(2, static_cast<int>(std::ceil(len / spacing_)) + 1);
+    const int n = std::max(2, static_cast<int>(std::ceil(len / spacing_ - 1e-6)) + 1);
     std::vector<double> v(static_cast<std::size_t>(n));
     const bool fwd = seg.direction == Gear::Forward;
     const double cruise = std::min(fwd ? config.cruise_speed_forward : config.cruise_speed_backward,
@@ -43,7 +43,7 @@ SpeedProfile::SpeedProfile(const Trajectory& trajectory, const VehicleParams& ve
       if (k > 1e-9 && config.max_lateral_acceleration > 0.0)
         lim = std::min(lim, std::sqrt(config.max_lateral_acceleration / k));
       // The fine approach: creep over the last creep_distance metres.
-      if (len - i * spacing_ <= config.creep_distance) lim = std::min(lim, creep);
+      if (len - i * spacing_ <= config.creep_distance + 1e-6) lim = std::min(lim, creep);
       v[static_cast<std::size_t>(i)] = std::max(creep, lim);
     }
     // Backward pass: brake at `deceleration` toward every lower limit ahead (ends at creep).

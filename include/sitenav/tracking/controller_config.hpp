@@ -16,9 +16,15 @@ struct ControllerConfig {
   double kd = 0.0;                ///< derivative gain [-]
   double integral_window = 5.0;   ///< T [s] sliding window of the lateral-error integral
   double min_speed = 0.3;         ///< [m/s] substitute for |v| below it in atan(... / v)
-  /// Beyond the paper: share of the path curvature at p fed forward as atan(L k sgn v) [-].
-  /// 0 gives the paper's pure equation 11.
+  /// Beyond the paper: share of the path curvature fed forward as atan(L k sgn v) [-], k taken
+  /// feedforward_preview_time ahead of the rear axle's projection. 0 = the paper's equation 11.
   double curvature_feedforward = 1.0;
+  double feedforward_preview_time = 0.6;  ///< [s] ~ dead time + lag + filter delay of the steering
+  /// Beyond the paper: subtract from d_e and theta_e the errors the look-ahead point would show
+  /// if the machine sat exactly on the path (rear axle on it, heading along it). On a bend the
+  /// straight look-ahead ray leaves the path even when tracking is perfect; without this the
+  /// controller steers too hard and cuts corners on the inside (the paper's observation).
+  bool curvature_compensation = true;
   int error_filter_samples = 3;     ///< moving average length on d_e and theta_e [samples]
   int steering_filter_samples = 3;  ///< moving average length on the steering output [samples]
   double rate_hz = 20.0;            ///< [Hz] controller rate (the simulator calls step() at it)

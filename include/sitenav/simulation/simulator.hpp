@@ -1,0 +1,101 @@
+#pragma once
+/// \file The closed loop of paper section IV: the simulated machine (VehicleModel at dt), the
+/// sensors and the localizer, the path follower at its own rate; clearance measured on the TRUE
+/// footprint against the original map. One call = one deterministic run of a seed, so a Monte
+/// Carlo runner can call it from any thread.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "sitenav/core/vehicle.hpp"
+#include "sitenav/grid/grid_map.hpp"
+#include "sitenav/localization/localizer.hpp"
+#include "sitenav/simulation/sensor_sim.hpp"
+#include "sitenav/simulation/sensors.hpp"
+#include "sitenav/simulation/vehicle_model.hpp"
+#include "sitenav/tracking/controller_config.hpp"
+#include "sitenav/tracking/path_follower.hpp"
+#include "sitenav/trajectory/trajectory.hpp"
+
+namespace sitenav {
+
+/// Outcome of a run (SPEC §3 result.json "status").
+enum class SimStatus {
+  Reached,       ///< the follower arrived within its tolerances
+  StoppedShort,  ///< the follower stopped at the end outside its tolerances
+  Aborted,       ///< the follower gave up (see SimResult::abort_reason)
+  Collision,     ///< the true footprint touched an original obstacle cell
+  Timeout,       ///< max_time elapsed
+  NoPath,        ///< nothing to drive: the planner failed
+};
+/// "reached" | "stopped_short" | "aborted" | "collision" | "timeout" | "no_path".
+const char* toString(SimStatus s);
+
+struct SimulationConfig {
+  double dt = 0.01;              ///< [s] vehicle integration step
+  double max_time = 600.0;       ///< [s] simulated time limit
+  std::uint64_t seed = 1;        ///< seeds every noise source of the run
+  LocalizationMode localization = LocalizationMode::Exact;
+  SensorConfig sensors;          ///< noisy modes only
+  EkfConfig ekf;                 ///< mode ekf only
+  bool record_trace = true;      ///< fill SimResult::trace / estimates (off for Monte Carlo)
+  bool record_gps = false;       ///< keep the GPS fixes (pictures)
+  double clearance_cap = 10.0;   ///< [m] clearances are searched up to this distance
+};
+
+/// What to drive: the trajectory planned from `start` to `goal` on `map`.
+struct SimulationProblem {
+  const GridMap* map = nullptr;  ///< ORIGINAL (not grown) site map; null = no clearance check
+  Trajectory trajectory;         ///< the planner's trajectory
+  Pose2 start;                   ///< where the machine stands at t = 0
+  Pose2 goal;                    ///< the target pose (final errors are measured against it)
+  VehicleParams vehicle;
+  ControllerConfig controller;
+  double planning_time_ms = 0.0; ///< reported in the result
+};
+
+/// One trace row [t, x, y, yaw, v, steer] of the TRUE state (SPEC §3).
+struct TraceRow {
+  double t = 0.0;      ///< [s]
+  double x = 0.0;      ///< [m]
+  double y = 0.0;      ///< [m]
+  double yaw = 0.0;    ///< [rad]
+  double v = 0.0;      ///< [m/s] signed
+  double steer = 0.0;  ///< [rad] actual steering angle
+};
+
+struct SimResult {
+  SimStatus status = SimStatus::NoPath;
+  AbortReason abort_reason = AbortReason::None;
+  std::string message;
+  double final_position_error_m = 0.0;   ///< true rear axle to the goal position
+  double final_heading_error_deg = 0.0;  ///< |true yaw - goal yaw|
+  double rms_lateral_error_m = 0.0;      ///< true rear axle to the current segment, while moving
+  double max_lateral_error_m = 0.0;
+  double min_clearance_m = 0.0;          ///< true footprint vs original obstacles (<= 0 contact)
+  double duration_s = 0.0;               ///< simulated time until the end of the run
+  double distance_m = 0.0;               ///< driven distance
+  double planning_time_ms = 0.0;
+  int segments_driven = 0;               ///< segments started (direction changes + 1)
+  Pose2 final_pose;                      ///< true pose at the end
+  Pose2 final_estimate;                  ///< the localizer's pose at the end
+  std::vector<TraceRow> trace;           ///< at the controller rate
+  std::vector<Pose2> estimates;          ///< the estimated pose for every trace row
+  std::vector<GpsFix> gps_fixes;         ///< when record_gps
+};
+
+/// Runs one closed-loop drive. Deterministic: the same problem and config give the same result,
+/// bit for bit. Never throws on ordinary failure (statuses); \throws std::invalid_argument for
+/// a non-positive dt or an invalid SensorConfig in a noisy mode (validate first).
+SimResult simulate(const SimulationProblem& problem, const SimulationConfig& config);
+
+/// The result of a run that never started because planning failed (status NoPath).
+SimResult noPathResult(const std::string& message, double planning_time_ms);
+
+/// Distance [m] between the machine's footprint at `pose` and the nearest occupied cell of
+/// `map` (cells as squares; outside the map counts as occupied), searched up to `cap`: returns
+/// `cap` when nothing is nearer, <= 0 on contact (0 for touching or overlapping).
+double footprintClearance(const GridMap& map, const VehicleParams& vehicle, const Pose2& pose,
+                          double cap);
+
+}  // namespace sitenav
