@@ -204,14 +204,22 @@ struct Canvas::Impl {
     return big;
   }
 
+  /// The points as a path; a non-finite point (a NaN from a failed computation) breaks the
+  /// line instead of putting the whole Cairo context into an error state.
   void moveLine(const std::vector<Vec2>& pts) {
     cairo_new_path(cr);
-    for (std::size_t k = 0; k < pts.size(); ++k) {
-      const Vec2 p = px(pts[k]);
-      if (k == 0) {
-        cairo_move_to(cr, p.x(), p.y());
-      } else {
+    bool pen_down = false;
+    for (const Vec2& w : pts) {
+      if (!w.allFinite()) {
+        pen_down = false;
+        continue;
+      }
+      const Vec2 p = px(w);
+      if (pen_down) {
         cairo_line_to(cr, p.x(), p.y());
+      } else {
+        cairo_move_to(cr, p.x(), p.y());
+        pen_down = true;
       }
     }
   }
@@ -353,6 +361,7 @@ void Canvas::drawPoints(const std::vector<Vec2>& points, const Color& color, dou
   m.setColor(color);
   cairo_new_path(m.cr);
   for (const Vec2& w : points) {
+    if (!w.allFinite()) continue;
     const Vec2 p = m.px(w);
     cairo_new_sub_path(m.cr);
     cairo_arc(m.cr, p.x(), p.y(), radius_px, 0.0, 2.0 * kPi);
@@ -384,6 +393,7 @@ void Canvas::drawArrow(const Vec2& from, const Vec2& to, const Color& color, dou
                        double head_px) {
   Impl& m = *impl_;
   m.checkOpen();
+  if (!from.allFinite() || !to.allFinite()) return;
   const Vec2 a = m.px(from);
   const Vec2 b = m.px(to);
   const Vec2 d = b - a;
@@ -414,6 +424,7 @@ void Canvas::drawPose(const Pose2& pose, const VehicleParams& vehicle, const Col
                       double width_px) {
   Impl& m = *impl_;
   m.checkOpen();
+  if (!std::isfinite(pose.x) || !std::isfinite(pose.y) || !std::isfinite(pose.yaw)) return;
   const auto fp = vehicle.footprint(pose);
   Color fill = color;
   fill.a = 0.12;
@@ -430,6 +441,7 @@ void Canvas::drawPose(const Pose2& pose, const VehicleParams& vehicle, const Col
 void Canvas::drawText(const Vec2& at, const std::string& text, const Color& color, double size_px) {
   Impl& m = *impl_;
   m.checkOpen();
+  if (!at.allFinite()) return;
   const Vec2 p = m.px(at);
   cairo_save(m.cr);
   m.font(size_px);

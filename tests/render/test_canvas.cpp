@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <random>
 #include <unistd.h>
 #include <string>
@@ -365,4 +366,23 @@ TEST_F(CanvasTest, CellGridShowsOnFreeGroundOnlyAndOnlyWhenCellsAreLarge) {
   c.finish();
   const Vec2 on = c.toPixel({3.0, 2.5});
   expectColor(pixelAt(png, static_cast<int>(std::round(on.x())), static_cast<int>(on.y())), {1, 1, 1});
+}
+
+TEST_F(CanvasTest, NonFiniteCoordinatesAreSkippedNotFatal) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  GridMap m(20, 20, 1.0);
+  const std::string png = file("nan.png");
+  Canvas c(png, View::of(m, 10.0));
+  c.drawMap(m);
+  c.drawPolyline({{2, 2}, {nan, 5}, {18, 2}, {18, 18}}, colors::kForward, 4.0);
+  c.drawPoints({{nan, nan}, {10, 10}}, colors::kGps, 3.0);
+  c.drawPose({nan, 1.0, 0.0}, VehicleParams{}, colors::kTarget);
+  c.drawArrow({1, 1}, {nan, 1}, colors::kTarget);
+  c.drawText({nan, 0}, "x");
+  EXPECT_NO_THROW(c.finish());
+  // The piece after the NaN is still drawn; the piece across it is not.
+  const Vec2 right = c.toPixel({18.0, 10.0});
+  expectColor(pixelAt(png, static_cast<int>(right.x()), static_cast<int>(right.y())), colors::kForward);
+  const Vec2 gap = c.toPixel({10.0, 2.0});
+  expectColor(pixelAt(png, static_cast<int>(gap.x()), static_cast<int>(gap.y())), {1, 1, 1});
 }
