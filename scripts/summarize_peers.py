@@ -150,6 +150,35 @@ def main():
       "sums) is excluded for both and logged as `prep_ms`. Time, length, gear changes, "
       "clearance and curvature statistics are over successful runs.\n")
 
+    w("**Problem sets** (all seeded; regenerate with the command above):\n")
+    w("- *sites*: construction sites from `generateSite` with start/goal pairs from "
+      "`generateQueries` (the planner benchmark's generator), Thor (`VehicleParams` defaults: "
+      "9 m x 2.55 m footprint, Reeds-Shepp radius 4.85 m), 1 m cells. The 5 s budgets run on "
+      "the first `--site-slow` queries only (to keep `make bench` within 30 minutes); the "
+      "length target compares sitenav with RRT* 5 s on exactly those.")
+    w("- *parallel*: the paper's Figs. 13-14 built in code (`bench/peers/problems.hpp`): an "
+      "80 m x 60 m fenced yard, a pile 2-5 m in front of the footprint, target 5 m to the left, "
+      "parallel (fig13) or rotated 180° (fig14); `--parallel-variants` seeded scenes per move.")
+    w("- *tpcap*: the 20 TPCAP cases (`../shared/data/tpcap`) with `vehicles/tpcap_car.yaml` "
+      "(wheelbase 2.8 m, overhangs 0.96 / 0.929 m, width 1.942 m, 0.75 rad steering: radius "
+      "3.006 m). The area of interest (start/goal box +- 8 m) is rasterised at 0.1 m; a cell is "
+      "occupied iff its closed square meets a polygon, so free cells never hide obstacle area "
+      "and every path judged clear is clear of the true polygons; the price is at most one cell "
+      "(0.1 m) of extra obstacle, against 0.02-0.4 m of clearance at the tightest start/goal "
+      "poses (a 0.05 m grid would give back 0.05 m but quadruple the cells).\n")
+    w("**OMPL set-up** (OMPL 1.5.2, Debian): `ReedsSheppStateSpace(R_min)`, bounds = map "
+      "extent, `SimpleSetup` with a state validity checker that tests the footprint rectangle "
+      "(cells as squares, outside occupied) against the original map in O(columns) with "
+      "per-column prefix counts. Motions are checked every 0.1 m (sites, parallel) / 0.01 m "
+      "(tpcap) and the checker's rectangle is inflated by half the largest distance a footprint "
+      "point can move between two checks (0.11 m / 0.012 m), so that an accepted motion is "
+      "collision-free in between and OMPL's paths are not failed by the common judge for a "
+      "discretisation that is ours. Planners with default parameters: RRT*, BIT* (run to the "
+      "budget), RRTConnect (stops at its first solution; the budget is its time limit); each "
+      "solution goes through `SimpleSetup::simplifySolution` (PathSimplifier) for at most the "
+      "budget. OMPL's RNG is seeded once per run (`--seed`); time-bounded planners are not "
+      "bit-reproducible, so repeated runs vary by a few percent.\n")
+
     checks = []
     for set_name in ["sites", "parallel", "tpcap"] + sorted(set(by_set) - {"sites", "parallel", "tpcap"}):
         if set_name not in by_set:
@@ -233,8 +262,10 @@ def main():
             for p in sorted(problems, key=case_no):
                 cells = []
                 srun = [r for r in cfgs.get(sit, []) if r["problem"] == p]
-                s_ok = "yes" if srun and srun[0]["success"] else "no"
+                s_ok = ("yes" if srun[0]["success"] else "no") if srun else "–"
                 s_status = srun[0]["status"] if srun else "–"
+                if srun and srun[0].get("note") and not srun[0]["success"]:
+                    s_status += ": " + srun[0]["note"].replace("|", "/")
                 for k in keys:
                     if k == sit:
                         continue

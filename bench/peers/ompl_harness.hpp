@@ -42,6 +42,7 @@ struct OmplRun {
   bool exact = false;                ///< OMPL reported an exact solution
   double time_ms = 0.0;              ///< [ms] wall time: solve + simplify
   double solve_ms = 0.0;             ///< [ms] wall time of solve() alone
+  std::string status;                ///< OMPL's PlannerStatus as text
   std::vector<PathSample> samples;   ///< dense samples of the simplified path (empty if none)
 };
 
@@ -99,6 +100,7 @@ class OmplHarness {
     const ob::PlannerStatus status = ss.solve(budget_s);
     const auto t1 = std::chrono::steady_clock::now();
     out.exact = status == ob::PlannerStatus::EXACT_SOLUTION && ss.haveExactSolutionPath();
+    out.status = status.asString();
     if (out.exact) ss.simplifySolution(budget_s);
     const auto t2 = std::chrono::steady_clock::now();
     out.solve_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
@@ -153,7 +155,9 @@ class OmplHarness {
     auto* se2 = s->as<ompl::base::SE2StateSpace::StateType>();
     se2->setX(p.x);
     se2->setY(p.y);
-    se2->setYaw(p.yaw);
+    // OMPL's SO(2) bounds are [-pi, pi); ours (-pi, pi]: pi itself must become -pi.
+    const double yaw = normalizeAngle(p.yaw);
+    se2->setYaw(yaw >= kPi ? yaw - 2.0 * kPi : yaw);
   }
 
   VehicleParams vehicle_;

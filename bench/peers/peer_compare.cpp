@@ -32,6 +32,9 @@
 #include "path_metrics.hpp"
 #include "problems.hpp"
 #include "sitenav/io/error.hpp"
+#include "sitenav/planning/planner.hpp"
+#include "sitenav/planning/planning_map.hpp"
+#include "sitenav/trajectory/footprint_checker.hpp"
 #include "tpcap.hpp"
 
 namespace sp = sitenav::peers;
@@ -53,6 +56,8 @@ struct Options {
   int parallel_variants = 5;
   std::string tpcap_dir = std::string(SITENAV_SOURCE_DIR) + "/../shared/data/tpcap";
   double tpcap_res = 0.1;
+  int tpcap_block = 0;    ///< sitenav block size on TPCAP [cells]; 0 = planner default
+  int tpcap_growth = -1;  ///< sitenav region growing on TPCAP [cells]; -1 = planner default
   unsigned seed = 1;
   bool self_check = false;
 };
@@ -119,7 +124,9 @@ Options parseOptions(int argc, char** argv) {
     else if (a == "--tpcap-res") {
       o.tpcap_res = parseDouble(a, value());
       if (!(o.tpcap_res > 0.0)) throw InputError(a, "resolution must be > 0");
-    } else if (a == "--seed") o.seed = static_cast<unsigned>(parseCount(a, value()));
+    } else if (a == "--tpcap-block") o.tpcap_block = parseCount(a, value());
+    else if (a == "--tpcap-growth") o.tpcap_growth = parseCount(a, value());
+    else if (a == "--seed") o.seed = static_cast<unsigned>(parseCount(a, value()));
     else if (a == "--self-check") o.self_check = true;
     else if (a == "--help" || a == "-h") {
       std::cout << "usage: peer_compare --out runs.csv [--sets sites,parallel,tpcap] [--budgets "
@@ -137,23 +144,48 @@ Options parseOptions(int argc, char** argv) {
 
 namespace {
 
-/// Judges sampled paths with the project's footprint clearance against the original map.
+/// Judges sampled paths with the project's footprint checker (footprint rectangle against the
+/// original map, cells as squares, outside occupied) — the same object for every planner.
 class Judge {
  public:
-  Judge(const GridMap& map, const VehicleParams& v) : grid_(map, v, 0.0) {}
+  Judge(const GridMap& map, const VehicleParams& v) : checker_(map, v) {}
   sp::PathMetrics measure(const std::vector<sp::PathSample>& s, const Pose2& goal) const {
-    return sp::measurePath(s, goal, [&](const Pose2& p) { return grid_.collides(p) ? -1.0 : 1.0; });
+    return sp::measurePath(s, goal, [&](const Pose2& p) { return checker_.clearance(p); });
   }
 
  private:
-  sp::FootprintGrid grid_;
+  sitenav::FootprintChecker checker_;
 };
+
+/// sitenav's samples in the judge's format: the trajectory sampled at `spacing`, one piece per
+/// spline segment.
+std::vector<sp::PathSample> samplesOf(const sitenav::Trajectory& t, double spacing) {
+  std::vector<sp::PathSample> out;
+  for (const sitenav::TrajectorySample& s : t.sample(spacing))
+    out.push_back({s.pose, s.direction, s.segment});
+  return out;
+}
+
+/// 100 queries by default: 10 sites x 10 (300 / 500 / 1000 m in turn), the slow budgets on
+/// ceil(site_slow / sites) queries of every site.
+sp::ProblemSet sitesSet(const Options& opt) {
+  sp::ProblemSet set;
+  set.name = "sites";
+  set.vehicle = VehicleParams{};
+  set.ompl_check_step = 0.1;
+  const int n_sites = std::max(1, std::min(10, opt.site_queries));
+  const int per_site = (opt.site_queries + n_sites - 1) / n_sites;
+  const int slow_per_site = (opt.site_slow + n_sites - 1) / n_sites;
+  set.maps = sp::constructionSites(n_sites, per_site, slow_per_site, opt.seed, set.vehicle,
+                                   set.sitenav_config);
+  return set;
+}
 
 sp::ProblemSet parallelSet(const Options& opt) {
   sp::ProblemSet set;
   set.name = "parallel";
   set.vehicle = VehicleParams{};
-  set.ompl_check_step = 0.2;
+  set.ompl_check_step = 0.1;
   set.maps = sp::parallelMoves(opt.parallel_variants, opt.seed * 7919u + 13u);
   return set;
 }
@@ -163,6 +195,11 @@ sp::ProblemSet tpcapSet(const Options& opt) {
   set.name = "tpcap";
   set.vehicle = sp::tpcapCar();
   set.ompl_check_step = 0.01;
+  // A parking lot is not a construction site: the footprint must only stay clear (the judge's
+  // rule for every planner), not 0.25 m away — several TPCAP poses are themselves closer.
+  set.sitenav_traj.required_clearance_m = 0.0;
+  if (opt.tpcap_block > 0) set.sitenav_config.block_size_cells = opt.tpcap_block;
+  if (opt.tpcap_growth >= 0) set.sitenav_config.growth_cells = opt.tpcap_growth;
   for (int k = 1; k <= 20; ++k) {
     const std::string path = opt.tpcap_dir + "/Case" + std::to_string(k) + ".csv";
     const sp::TpcapCase c = sp::loadTpcap(path);
@@ -260,14 +297,26 @@ struct Row {
   std::string status;
   double time_ms = 0.0, solve_ms = 0.0, prep_ms = 0.0;
   sp::PathMetrics m;
+  std::string note;  ///< the planner's own message (sitenav), free text
 };
+
+/// Free text as one CSV field: quoted, inner quotes doubled, line breaks flattened.
+std::string csvText(const std::string& t) {
+  std::string out = "\"";
+  for (char ch : t) {
+    if (ch == '"') out += "\"\"";
+    else if (ch == '\n' || ch == '\r') out += ' ';
+    else out += ch;
+  }
+  return out + "\"";
+}
 
 class CsvLog {
  public:
   explicit CsvLog(const std::string& path) : out_(path) {
     if (!out_) throw InputError(path, "cannot write the CSV log");
     out_ << "set,problem,planner,budget_s,success,status,time_ms,solve_ms,prep_ms,length_m,"
-            "direction_changes,min_clearance_m,max_curvature,end_pos_err_m,end_yaw_err_deg\n";
+            "direction_changes,min_clearance_m,max_curvature,end_pos_err_m,end_yaw_err_deg,note\n";
   }
   void write(const Row& r) {
     char buf[512];
@@ -284,7 +333,7 @@ class CsvLog {
     out_ << buf << num(r.m.length_m) << ',' << (has_path ? std::to_string(r.m.direction_changes) : "")
          << ',' << num(r.m.min_clearance_m) << ',' << num(r.m.max_curvature) << ','
          << num(r.m.end_position_error_m) << ',' << num(sitenav::rad2deg(r.m.end_yaw_error_rad))
-         << '\n';
+         << ',' << csvText(r.note) << '\n';
     out_.flush();
   }
 
@@ -316,9 +365,37 @@ void runSet(const sp::ProblemSet& set, const Options& opt, CsvLog& log) {
     const sp::OmplHarness ompl(map, set.vehicle, set.ompl_check_step, spacing);
     const double ompl_prep_ms = msSince(t_prep);
     const Judge judge(map, set.vehicle);
+    std::shared_ptr<const sitenav::PlanningMap> pmap;
+    double sitenav_prep_ms = 0.0;
+    if (opt.planners.count("sitenav")) {
+      t_prep = std::chrono::steady_clock::now();
+      pmap = std::make_shared<const sitenav::PlanningMap>(map, set.vehicle, set.sitenav_config);
+      sitenav_prep_ms = msSince(t_prep);
+    }
     for (const sp::Query& q : mc.queries) {
       ++done;
       std::fprintf(stderr, "[%s %zu/%zu] %s\n", set.name.c_str(), done, total, q.id.c_str());
+      if (pmap) {
+        const sitenav::Planner planner(pmap, set.sitenav_config, set.sitenav_traj);
+        const auto t0 = std::chrono::steady_clock::now();
+        const sitenav::PlanResult res = planner.plan(q.start, q.goal);
+        Row r;
+        r.time_ms = r.solve_ms = msSince(t0);
+        r.set = set.name;
+        r.problem = q.id;
+        r.planner = "sitenav";
+        r.budget_s = set.sitenav_config.max_time_s;
+        r.prep_ms = sitenav_prep_ms;
+        if (res.status != sitenav::PlanStatus::Ok) {
+          r.status = sitenav::toString(res.status);
+          r.note = res.message;
+        } else {
+          r.m = judge.measure(samplesOf(res.trajectory, spacing), q.goal);
+          r.status = verdict(r.m, set.vehicle);
+        }
+        r.success = r.status == "ok";
+        log.write(r);
+      }
       for (const std::string planner : {"rrtconnect", "rrtstar", "bitstar"}) {
         if (!opt.planners.count(planner)) continue;
         const sp::OmplPlanner which = planner == "rrtconnect" ? sp::OmplPlanner::RRTConnect
@@ -335,6 +412,7 @@ void runSet(const sp::ProblemSet& set, const Options& opt, CsvLog& log) {
           r.time_ms = run.time_ms;
           r.solve_ms = run.solve_ms;
           r.prep_ms = ompl_prep_ms;
+          r.note = run.status;
           if (!run.exact) {
             r.status = "no_solution";
           } else {
@@ -366,6 +444,7 @@ int main(int argc, char** argv) {
     if (opt.self_check) return selfCheck(opt) ? 0 : 1;
     CsvLog log(opt.out);
     const auto t0 = std::chrono::steady_clock::now();
+    if (opt.sets.count("sites")) runSet(sitesSet(opt), opt, log);
     if (opt.sets.count("parallel")) runSet(parallelSet(opt), opt, log);
     if (opt.sets.count("tpcap")) runSet(tpcapSet(opt), opt, log);
     std::fprintf(stderr, "peer_compare: done in %.1f s -> %s\n", msSince(t0) / 1000.0, opt.out.c_str());

@@ -10,7 +10,10 @@
 
 #include "sitenav/core/vehicle.hpp"
 #include "sitenav/grid/grid_map.hpp"
+#include "sitenav/grid/site_generator.hpp"
+#include "sitenav/planning/planner.hpp"
 #include "sitenav/planning/planner_config.hpp"
+#include "sitenav/planning/planning_map.hpp"
 #include "tpcap.hpp"
 
 namespace sitenav::peers {
@@ -33,8 +36,9 @@ struct MapCase {
 struct ProblemSet {
   std::string name;             ///< "sites", "parallel", "tpcap"
   VehicleParams vehicle;
-  PlannerConfig sitenav_config; ///< sitenav's planner configuration for this set
-  double ompl_check_step = 0.25;  ///< [m] OMPL motion-check spacing (about a quarter cell... see .cpp)
+  PlannerConfig sitenav_config;      ///< sitenav's lattice configuration for this set
+  TrajectoryConfig sitenav_traj;     ///< sitenav's trajectory configuration for this set
+  double ompl_check_step = 0.1;      ///< [m] OMPL motion-check spacing
   std::vector<MapCase> maps;
   std::size_t queryCount() const {
     std::size_t n = 0;
@@ -83,6 +87,34 @@ inline std::vector<MapCase> parallelMoves(int variants, std::uint32_t seed) {
     mc.queries.push_back({"fig13_v" + std::to_string(v), start, Pose2{start.x, start.y + 5.0, 0.0}, true});
     mc.queries.push_back(
         {"fig14_v" + std::to_string(v), start, Pose2{start.x, start.y + 5.0, kPi}, true});
+    out.push_back(std::move(mc));
+  }
+  return out;
+}
+
+/// Generated construction sites (the planner benchmark's generator): `n_sites` seeded sites
+/// whose side cycles through 300, 500 and 1000 m, 1 m cells, `per_site` start/goal pairs each
+/// 20-90 % of the side apart. The first `slow_per_site` queries of every site also run with the
+/// slow budgets.
+inline std::vector<MapCase> constructionSites(int n_sites, int per_site, int slow_per_site,
+                                              std::uint64_t seed, const VehicleParams& vehicle,
+                                              const PlannerConfig& config) {
+  static constexpr double kSizes[] = {300.0, 500.0, 1000.0};
+  std::vector<MapCase> out;
+  for (int k = 0; k < n_sites; ++k) {
+    SiteGeneratorConfig sc;
+    sc.size_m = kSizes[k % 3];
+    sc.seed = seed * 1000 + static_cast<std::uint64_t>(k);
+    auto map = std::make_shared<GridMap>(generateSite(sc));
+    const PlanningMap pm(*map, vehicle, config);
+    const auto pairs = generateQueries(pm, static_cast<std::size_t>(per_site), 0.2 * sc.size_m,
+                                       0.9 * sc.size_m, sc.seed + 7);
+    MapCase mc;
+    mc.id = "site" + std::to_string(k) + "_" + std::to_string(static_cast<int>(sc.size_m)) + "m";
+    mc.map = map;
+    for (std::size_t q = 0; q < pairs.size(); ++q)
+      mc.queries.push_back({mc.id + "_q" + std::to_string(q), pairs[q].first, pairs[q].second,
+                            static_cast<int>(q) < slow_per_site});
     out.push_back(std::move(mc));
   }
   return out;
