@@ -9,6 +9,7 @@
 #include <sstream>
 #include <string>
 
+#include "sitenav/grid/demo_site.hpp"
 #include "support/test_data.hpp"
 
 namespace fs = std::filesystem;
@@ -75,6 +76,14 @@ TEST_F(DemoCli, ExitsZeroAndWritesPictures) {
   ASSERT_TRUE(fs::exists(route));
   EXPECT_TRUE(isPng(route));
   EXPECT_GT(fs::file_size(route), 1000u);
+  // A plan and a drive picture per task.
+  for (const sitenav::DemoTask& t : sitenav::demoTasks()) {
+    for (const std::string kind : {"plan", "sim"}) {
+      const fs::path p = dir / ("demo_" + kind + "_" + t.name + ".png");
+      EXPECT_TRUE(fs::exists(p)) << p;
+      EXPECT_TRUE(isPng(p)) << p;
+    }
+  }
   // Every picture the demo names on stdout exists and is a PNG.
   int pictures = 0;
   for (const auto& e : fs::directory_iterator(dir)) {
@@ -84,11 +93,13 @@ TEST_F(DemoCli, ExitsZeroAndWritesPictures) {
       EXPECT_NE(r.out.find(e.path().filename().string()), std::string::npos) << e.path();
     }
   }
-  EXPECT_GE(pictures, 1);
+  EXPECT_EQ(pictures, 1 + 2 * static_cast<int>(sitenav::demoTasks().size()));
   // The summary names the site and every task.
   EXPECT_NE(r.out.find("200 x 120"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("long_drive"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("parallel_move"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("every task reached"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("NOT every task"), std::string::npos) << r.out;
 }
 
 TEST_F(DemoCli, OutDirThatIsAFileIsExitTwo) {
