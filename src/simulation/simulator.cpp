@@ -1,7 +1,6 @@
 #include "sitenav/simulation/simulator.hpp"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -23,81 +22,6 @@ const char* toString(SimStatus s) {
   return "unknown";
 }
 
-namespace {
-
-double cross(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
-
-double pointSegmentDistance(const Vec2& p, const Vec2& a, const Vec2& b) {
-  const Vec2 ab = b - a;
-  const double l2 = ab.squaredNorm();
-  const double t = l2 > 0.0 ? std::clamp((p - a).dot(ab) / l2, 0.0, 1.0) : 0.0;
-  return (p - (a + t * ab)).norm();
-}
-
-/// Separating-axis test of two convex quadrilaterals (corners in order).
-bool overlaps(const std::array<Vec2, 4>& a, const std::array<Vec2, 4>& b) {
-  for (const auto* poly : {&a, &b}) {
-    for (int e = 0; e < 4; ++e) {
-      const Vec2 edge = (*poly)[(e + 1) % 4] - (*poly)[e];
-      const Vec2 axis(-edge.y(), edge.x());
-      double amin = std::numeric_limits<double>::infinity(), amax = -amin;
-      double bmin = amin, bmax = -amin;
-      for (const Vec2& p : a) { const double d = axis.dot(p); amin = std::min(amin, d); amax = std::max(amax, d); }
-      for (const Vec2& p : b) { const double d = axis.dot(p); bmin = std::min(bmin, d); bmax = std::max(bmax, d); }
-      if (amax < bmin || bmax < amin) return false;
-    }
-  }
-  return true;
-}
-
-double polygonDistance(const std::array<Vec2, 4>& a, const std::array<Vec2, 4>& b) {
-  if (overlaps(a, b)) return 0.0;
-  double d = std::numeric_limits<double>::infinity();
-  for (int i = 0; i < 4; ++i) {
-    for (int e = 0; e < 4; ++e) {
-      d = std::min(d, pointSegmentDistance(a[i], b[e], b[(e + 1) % 4]));
-      d = std::min(d, pointSegmentDistance(b[i], a[e], a[(e + 1) % 4]));
-    }
-  }
-  return d;
-}
-
-}  // namespace
-
-double footprintClearance(const GridMap& map, const VehicleParams& vehicle, const Pose2& pose,
-                          double cap) {
-  const std::array<Vec2, 4> rect = vehicle.footprint(pose);
-  double lo_x = rect[0].x(), hi_x = lo_x, lo_y = rect[0].y(), hi_y = lo_y;
-  for (const Vec2& c : rect) {
-    lo_x = std::min(lo_x, c.x()); hi_x = std::max(hi_x, c.x());
-    lo_y = std::min(lo_y, c.y()); hi_y = std::max(hi_y, c.y());
-  }
-  const Cell c0 = map.worldToCell(lo_x - cap, lo_y - cap);
-  const Cell c1 = map.worldToCell(hi_x + cap, hi_y + cap);
-  const double res = map.resolution();
-  const double half_diag = res * std::sqrt(0.5);
-  const Vec2 f = pose.heading();
-  const Vec2 o = pose.position();
-  const double hw = vehicle.width / 2.0;
-  double best = cap;
-  for (int j = c0.j; j <= c1.j; ++j) {
-    for (int i = c0.i; i <= c1.i; ++i) {
-      if (!map.occupied(i, j)) continue;
-      // Cheap bound first: distance of the cell centre to the rectangle, minus half a diagonal.
-      const Vec2 d = map.cellCenter(i, j) - o;
-      const double u = d.dot(f);
-      const double v = cross(f, d);
-      const double du = std::max({-vehicle.length_rear - u, 0.0, u - vehicle.length_front});
-      const double dv = std::max(std::abs(v) - hw, 0.0);
-      if (std::hypot(du, dv) - half_diag >= best) continue;
-      const Vec2 lo = map.origin() + Vec2(i * res, j * res);
-      const std::array<Vec2, 4> cell{lo, lo + Vec2(res, 0.0), lo + Vec2(res, res), lo + Vec2(0.0, res)};
-      best = std::min(best, polygonDistance(rect, cell));
-      if (best <= 0.0) return 0.0;
-    }
-  }
-  return best;
-}
 
 SimResult noPathResult(const std::string& message, double planning_time_ms) {
   SimResult r;
@@ -137,6 +61,9 @@ SimResult simulate(const SimulationProblem& problem, const SimulationConfig& con
     sensors->reset(0.0);
     sensors->setRecording(config.record_gps);
   }
+
+  std::shared_ptr<const FootprintChecker> checker = problem.checker;
+  if (!checker && problem.map) checker = std::make_shared<FootprintChecker>(*problem.map, veh);
 
   const double rate = problem.controller.rate_hz > 0.0 ? problem.controller.rate_hz : 20.0;
   const long steps_per_tick = std::max(1L, std::lround(1.0 / (rate * config.dt)));
@@ -194,8 +121,8 @@ SimResult simulate(const SimulationProblem& problem, const SimulationConfig& con
         max_lat = std::max(max_lat, std::abs(te.lateral));
         ++lat_samples;
       }
-      if (problem.map) {
-        min_clear = std::min(min_clear, footprintClearance(*problem.map, veh, s.pose, config.clearance_cap));
+      if (checker) {
+        min_clear = std::min(min_clear, checker->clearance(s.pose, config.clearance_cap));
         if (min_clear <= 0.0) {
           status = SimStatus::Collision;
           r.message = "the footprint touched an obstacle";
@@ -232,7 +159,7 @@ SimResult simulate(const SimulationProblem& problem, const SimulationConfig& con
   r.final_heading_error_deg = rad2deg(std::abs(normalizeAngle(s.pose.yaw - problem.goal.yaw)));
   r.rms_lateral_error_m = lat_samples > 0 ? std::sqrt(sum_sq / static_cast<double>(lat_samples)) : 0.0;
   r.max_lateral_error_m = max_lat;
-  r.min_clearance_m = problem.map ? min_clear : config.clearance_cap;
+  r.min_clearance_m = min_clear;
   if (sensors && config.record_gps) r.gps_fixes = sensors->gpsFixes();
   if (r.message.empty()) r.message = toString(status);
   return r;

@@ -142,14 +142,3 @@ TEST(ClosedLoop, TimeoutAndEmptyTrajectory) {
   EXPECT_STREQ(toString(SimStatus::StoppedShort), "stopped_short");
 }
 
-TEST(FootprintClearance, MatchesGeometry) {
-  GridMap map(40, 40, 1.0);
-  map.set(20, 20, true);  // the square [20,21] x [20,21]
-  VehicleParams v;
-  // Machine facing east, rear axle at (10, 20.5): front edge at x = 16, 4 m from the cell.
-  EXPECT_NEAR(footprintClearance(map, v, {10.0, 20.5, 0.0}, 10.0), 4.0, 1e-9);
-  // Beside it: the left edge at y = 20.5 - 1.275 ... choose the machine 3 m south of the cell.
-  EXPECT_NEAR(footprintClearance(map, v, {20.5, 20.0 - 1.275 - 3.0, 0.0}, 10.0), 3.0, 1e-9);
-  EXPECT_LE(footprintClearance(map, v, {18.0, 20.5, 0.0}, 10.0), 0.0);
-  EXPECT_NEAR(footprintClearance(map, v, {5.0, 5.0, 0.0}, 2.0), 2.0, 1e-12);  // capped
-}

@@ -4,6 +4,7 @@
 /// footprint against the original map. One call = one deterministic run of a seed, so a Monte
 /// Carlo runner can call it from any thread.
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -15,6 +16,7 @@
 #include "sitenav/simulation/vehicle_model.hpp"
 #include "sitenav/tracking/controller_config.hpp"
 #include "sitenav/tracking/path_follower.hpp"
+#include "sitenav/trajectory/footprint_checker.hpp"
 #include "sitenav/trajectory/trajectory.hpp"
 
 namespace sitenav {
@@ -45,7 +47,10 @@ struct SimulationConfig {
 
 /// What to drive: the trajectory planned from `start` to `goal` on `map`.
 struct SimulationProblem {
-  const GridMap* map = nullptr;  ///< ORIGINAL (not grown) site map; null = no clearance check
+  /// Clearance of the TRUE footprint against the ORIGINAL (not grown) map; prepared once per
+  /// site and shared by any number of runs. Null: a checker is built from `map` (if set).
+  std::shared_ptr<const FootprintChecker> checker;
+  const GridMap* map = nullptr;  ///< ORIGINAL site map when no checker is given; both null = no check
   Trajectory trajectory;         ///< the planner's trajectory
   Pose2 start;                   ///< where the machine stands at t = 0
   Pose2 goal;                    ///< the target pose (final errors are measured against it)
@@ -91,11 +96,5 @@ SimResult simulate(const SimulationProblem& problem, const SimulationConfig& con
 
 /// The result of a run that never started because planning failed (status NoPath).
 SimResult noPathResult(const std::string& message, double planning_time_ms);
-
-/// Distance [m] between the machine's footprint at `pose` and the nearest occupied cell of
-/// `map` (cells as squares; outside the map counts as occupied), searched up to `cap`: returns
-/// `cap` when nothing is nearer, <= 0 on contact (0 for touching or overlapping).
-double footprintClearance(const GridMap& map, const VehicleParams& vehicle, const Pose2& pose,
-                          double cap);
 
 }  // namespace sitenav
