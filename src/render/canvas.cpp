@@ -541,9 +541,7 @@ void Canvas::drawLegend(const std::vector<LegendEntry>& entries) {
   cairo_stroke(m.cr);
   for (std::size_t k = 0; k < entries.size(); ++k) {
     const double yc = y0 + pad + k * line_h + 0.55 * fs;
-    Color c = entries[k].color;
-    c.a = std::max(c.a, 0.8);  // translucent layers still need a visible swatch
-    m.setColor(c);
+    m.setColor(entries[k].color);  // translucent as on the map: the swatch shows what one sees
     cairo_rectangle(m.cr, x0 + pad, yc - 0.3 * fs, swatch, 0.6 * fs);
     cairo_fill(m.cr);
     cairo_set_source_rgb(m.cr, 0, 0, 0);
