@@ -1,10 +1,13 @@
 #!/usr/bin/env bash
 # sitenav against its peers (issue 7): runs bench/peers/peer_compare on every problem set and
 # summarises the per-run CSV into docs/benchmarks/peers.md. Called by scripts/run-bench.sh.
-# Usage: scripts/bench-peers.sh BUILD_DIR [extra peer_compare flags, e.g. --site-queries 10]
-# The defaults keep the whole run near 15 minutes on one core: 100 site queries with the 0.1 s and
-# 1 s budgets, the first 20 of them also with 5 s; 5 variants of each parallel move; all 20 TPCAP
-# cases with every budget.
+# Usage: scripts/bench-peers.sh BUILD_DIR [peer_compare flags]
+#   Without flags it runs the full default comparison; given flags replace the defaults
+#   (--out is always BUILD_DIR/peers/peer_runs.csv), e.g. a quick look:
+#   scripts/bench-peers.sh build/bench --site-queries 10 --site-slow 2 --parallel-variants 1
+# Defaults (about 15 minutes on one core): 100 site queries with the 0.1 s and 1 s budgets, 20 of
+# them also with 5 s; 5 variants of each parallel move and all 20 TPCAP cases with every budget;
+# the sitenav block/growth sweep on TPCAP.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${1:?usage: bench-peers.sh BUILD_DIR [peer_compare flags]}"
@@ -17,9 +20,14 @@ fi
 out_dir="$build/peers"
 mkdir -p "$out_dir"
 "$bin" --self-check
-args=(--out "$out_dir/peer_runs.csv" --sets sites,parallel,tpcap --budgets 0.1,1,5 --slow-from 5
-      --site-queries 100 --site-slow 20 --parallel-variants 5 --tpcap-res 0.1 --seed 1 "$@")
-echo "bench-peers: $bin ${args[*]}" >&2
-"$bin" "${args[@]}"
-python3 "$root/scripts/summarize_peers.py" "$out_dir/peer_runs.csv" "$root/docs/benchmarks/peers.md" \
-  --command "make bench  # = scripts/bench-peers.sh $build $*, i.e. peer_compare ${args[*]}"
+if (($# > 0)); then
+  flags=("$@")
+else
+  flags=(--sets sites,parallel,tpcap --budgets 0.1,1,5 --slow-from 5 --site-queries 100
+         --site-slow 20 --parallel-variants 5 --tpcap-res 0.1 --tpcap-sweep --seed 1)
+fi
+csv="$out_dir/peer_runs.csv"
+echo "bench-peers: $bin ${flags[*]} --out $csv" >&2
+"$bin" "${flags[@]}" --out "$csv"
+python3 "$root/scripts/summarize_peers.py" "$csv" "$root/docs/benchmarks/peers.md" \
+  --command "scripts/bench-peers.sh $build${*:+ $*}   # (run by make bench) = $bin ${flags[*]} --out $csv"

@@ -68,9 +68,14 @@ def load(path):
     return rows
 
 
+def is_sweep(planner):
+    """sitenav tuning-sweep variants (sitenav_b<k>_g<growth>), reported apart."""
+    return planner.startswith("sitenav_")
+
+
 def config_key(r):
-    """sitenav has one configuration; OMPL planners one per budget."""
-    return (r["planner"], None if r["planner"] == "sitenav" else r["budget_s"])
+    """sitenav (and its sweep variants) have one configuration; OMPL planners one per budget."""
+    return (r["planner"], None if r["planner"].startswith("sitenav") else r["budget_s"])
 
 
 def config_name(key):
@@ -183,7 +188,9 @@ def main():
     for set_name in ["sites", "parallel", "tpcap"] + sorted(set(by_set) - {"sites", "parallel", "tpcap"}):
         if set_name not in by_set:
             continue
-        cfgs = by_set[set_name]
+        cfgs_all = by_set[set_name]
+        sweep = {k: v for k, v in cfgs_all.items() if is_sweep(k[0])}
+        cfgs = {k: v for k, v in cfgs_all.items() if not is_sweep(k[0])}
         keys = sorted(cfgs, key=order)
         problems = sorted({r["problem"] for runs in cfgs.values() for r in runs})
         w(f"\n## {SET_TITLES.get(set_name, set_name)}\n")
@@ -251,6 +258,32 @@ def main():
                                "same problems)", not worst,
                                "; ".join(worst) if worst else
                                f"sitenav {100 * st[sit]['rate']:.0f} %"))
+
+        if sweep:
+            w("\nsitenav tuning sweep on this set (block size k in cells, growth in cells, `def` = "
+              "the paper's default ceil((width / 2 + 0.25 m) / res)); `sitenav` above is the "
+              "configuration chosen in `bench/peers/peer_compare.cpp`.\n")
+            w("| variant | success | time median [ms] | statuses |")
+            w("|---|---:|---:|---|")
+            def sweep_order(k):
+                parts = k[0].split("_")  # sitenav, b<k>, g<growth>|gdef
+                try:
+                    b = int(parts[1][1:])
+                    g = -1 if parts[2] == "gdef" else int(parts[2][1:])
+                except (IndexError, ValueError):
+                    b, g = 0, 0
+                return (b, g)
+            for k in sorted(sweep, key=sweep_order):
+                runs = sweep[k]
+                s_ = stats(runs)
+                counts = defaultdict(int)
+                for r in runs:
+                    counts[r["status"]] += 1
+                w(f"| {k[0]} | {s_['ok']} of {s_['n']} | {fmt(s_['t50'])} | "
+                  + ", ".join(f"{n} {st_}" for st_, n in sorted(counts.items())) + " |")
+            solved_any = {r["problem"] for runs in sweep.values() for r in runs if r["success"]}
+            w(f"\nCases solved by at least one variant: {len(solved_any)} "
+              f"({', '.join(sorted(solved_any)) or 'none'}).\n")
 
         if set_name == "tpcap":
             w("\nPer case: which planners solved it feasibly (any budget), and sitenav's status.\n")

@@ -9,7 +9,8 @@
 ///
 /// Usage: peer_compare --out runs.csv [--sets sites,parallel,tpcap] [--budgets 0.1,1,5]
 ///   [--slow-from 5] [--site-queries 100] [--site-slow 20] [--parallel-variants 5]
-///   [--tpcap-dir DIR] [--tpcap-res 0.1] [--seed 1] [--planners sitenav,rrtstar,bitstar,rrtconnect]
+///   [--tpcap-dir DIR] [--tpcap-res 0.1] [--tpcap-block 12] [--tpcap-growth 3] [--tpcap-sweep]
+///   [--seed 1] [--planners sitenav,rrtstar,bitstar,rrtconnect]
 ///   [--self-check]
 #include <algorithm>
 #include <chrono>
@@ -18,6 +19,7 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <optional>
 #include <random>
 #include <set>
 #include <sstream>
@@ -58,6 +60,7 @@ struct Options {
   double tpcap_res = 0.1;
   int tpcap_block = 0;    ///< sitenav block size on TPCAP [cells]; 0 = planner default
   int tpcap_growth = -1;  ///< sitenav region growing on TPCAP [cells]; -1 = planner default
+  bool tpcap_sweep = false;  ///< also log sitenav with 12 block/growth combinations on TPCAP
   unsigned seed = 1;
   bool self_check = false;
 };
@@ -127,11 +130,13 @@ Options parseOptions(int argc, char** argv) {
     } else if (a == "--tpcap-block") o.tpcap_block = parseCount(a, value());
     else if (a == "--tpcap-growth") o.tpcap_growth = parseCount(a, value());
     else if (a == "--seed") o.seed = static_cast<unsigned>(parseCount(a, value()));
+    else if (a == "--tpcap-sweep") o.tpcap_sweep = true;
     else if (a == "--self-check") o.self_check = true;
     else if (a == "--help" || a == "-h") {
       std::cout << "usage: peer_compare --out runs.csv [--sets sites,parallel,tpcap] [--budgets "
                    "0.1,1,5] [--slow-from 5] [--site-queries 100] [--site-slow 20] "
                    "[--parallel-variants 5] [--tpcap-dir DIR] [--tpcap-res 0.1] [--seed 1] "
+                   "[--tpcap-block CELLS] [--tpcap-growth CELLS] [--tpcap-sweep] "
                    "[--planners sitenav,rrtstar,bitstar,rrtconnect] [--self-check]\n";
       std::exit(0);
     } else
@@ -198,8 +203,25 @@ sp::ProblemSet tpcapSet(const Options& opt) {
   // A parking lot is not a construction site: the footprint must only stay clear (the judge's
   // rule for every planner), not 0.25 m away — several TPCAP poses are themselves closer.
   set.sitenav_traj.required_clearance_m = 0.0;
-  if (opt.tpcap_block > 0) set.sitenav_config.block_size_cells = opt.tpcap_block;
-  if (opt.tpcap_growth >= 0) set.sitenav_config.growth_cells = opt.tpcap_growth;
+  // The paper's defaults (block 0.8 R_min = 24 cells, growth = half width + 0.25 m = 13 cells)
+  // put most TPCAP start or goal cells inside grown obstacles; the chosen default (1.2 m blocks,
+  // 0.3 m growth) keeps them free and leaves collision to the footprint verification. The sweep
+  // (--tpcap-sweep) logs the alternatives under their own names.
+  set.sitenav_config.block_size_cells = opt.tpcap_block > 0 ? opt.tpcap_block : 12;
+  set.sitenav_config.growth_cells = opt.tpcap_growth >= 0 ? opt.tpcap_growth : 3;
+  if (opt.tpcap_sweep) {
+    for (const int b : {8, 12, 16, 24}) {
+      for (const int g : {-1, 0, 3}) {
+        if (b == set.sitenav_config.block_size_cells && g == set.sitenav_config.growth_cells)
+          continue;  // that one is "sitenav" itself
+        sp::ProblemSet::SitenavVariant v{"", set.sitenav_config, set.sitenav_traj};
+        v.config.block_size_cells = b;
+        v.config.growth_cells = g < 0 ? std::nullopt : std::optional<int>(g);
+        v.name = "sitenav_b" + std::to_string(b) + "_g" + (g < 0 ? std::string("def") : std::to_string(g));
+        set.sitenav_variants.push_back(v);
+      }
+    }
+  }
   for (int k = 1; k <= 20; ++k) {
     const std::string path = opt.tpcap_dir + "/Case" + std::to_string(k) + ".csv";
     const sp::TpcapCase c = sp::loadTpcap(path);
@@ -365,27 +387,42 @@ void runSet(const sp::ProblemSet& set, const Options& opt, CsvLog& log) {
     const sp::OmplHarness ompl(map, set.vehicle, set.ompl_check_step, spacing);
     const double ompl_prep_ms = msSince(t_prep);
     const Judge judge(map, set.vehicle);
-    std::shared_ptr<const sitenav::PlanningMap> pmap;
-    double sitenav_prep_ms = 0.0;
+    // sitenav's per-site preparation (region growing, block map, the planner's own footprint
+    // checker) happens once per map, like the OMPL checker's, and is logged apart as prep_ms.
+    struct SitenavSide {
+      std::string name;
+      double budget_s;
+      std::optional<sitenav::Planner> planner;
+      double prep_ms = 0.0;
+    };
+    std::vector<SitenavSide> sitenavs;
     if (opt.planners.count("sitenav")) {
-      t_prep = std::chrono::steady_clock::now();
-      pmap = std::make_shared<const sitenav::PlanningMap>(map, set.vehicle, set.sitenav_config);
-      sitenav_prep_ms = msSince(t_prep);
+      std::vector<sp::ProblemSet::SitenavVariant> all = {
+          {"sitenav", set.sitenav_config, set.sitenav_traj}};
+      all.insert(all.end(), set.sitenav_variants.begin(), set.sitenav_variants.end());
+      for (const auto& v : all) {
+        SitenavSide side{v.name, v.config.max_time_s, std::nullopt, 0.0};
+        t_prep = std::chrono::steady_clock::now();
+        side.planner.emplace(
+            std::make_shared<const sitenav::PlanningMap>(map, set.vehicle, v.config), v.config,
+            v.traj);
+        side.prep_ms = msSince(t_prep);
+        sitenavs.push_back(std::move(side));
+      }
     }
     for (const sp::Query& q : mc.queries) {
       ++done;
       std::fprintf(stderr, "[%s %zu/%zu] %s\n", set.name.c_str(), done, total, q.id.c_str());
-      if (pmap) {
-        const sitenav::Planner planner(pmap, set.sitenav_config, set.sitenav_traj);
+      for (const SitenavSide& side : sitenavs) {
         const auto t0 = std::chrono::steady_clock::now();
-        const sitenav::PlanResult res = planner.plan(q.start, q.goal);
+        const sitenav::PlanResult res = side.planner->plan(q.start, q.goal);
         Row r;
         r.time_ms = r.solve_ms = msSince(t0);
         r.set = set.name;
         r.problem = q.id;
-        r.planner = "sitenav";
-        r.budget_s = set.sitenav_config.max_time_s;
-        r.prep_ms = sitenav_prep_ms;
+        r.planner = side.name;
+        r.budget_s = side.budget_s;
+        r.prep_ms = side.prep_ms;
         if (res.status != sitenav::PlanStatus::Ok) {
           r.status = sitenav::toString(res.status);
           r.note = res.message;

@@ -38,6 +38,14 @@ struct ProblemSet {
   VehicleParams vehicle;
   PlannerConfig sitenav_config;      ///< sitenav's lattice configuration for this set
   TrajectoryConfig sitenav_traj;     ///< sitenav's trajectory configuration for this set
+  /// Extra sitenav configurations logged under their own planner name (a tuning sweep shown
+  /// beside the chosen configuration, so that "we tried" is measured, not claimed).
+  struct SitenavVariant {
+    std::string name;
+    PlannerConfig config;
+    TrajectoryConfig traj;
+  };
+  std::vector<SitenavVariant> sitenav_variants;
   double ompl_check_step = 0.1;      ///< [m] OMPL motion-check spacing
   std::vector<MapCase> maps;
   std::size_t queryCount() const {
