@@ -4,10 +4,11 @@
 # Usage: scripts/bench-peers.sh BUILD_DIR [peer_compare flags]
 #   Without flags it runs the full default comparison; given flags replace the defaults
 #   (--out is always BUILD_DIR/peers/peer_runs.csv), e.g. a quick look:
-#   scripts/bench-peers.sh build/bench --site-queries 10 --site-slow 2 --parallel-variants 1
-# Defaults (about 15 minutes on one core): 100 site queries with the 0.1 s and 1 s budgets, 20 of
-# them also with 5 s; 5 variants of each parallel move and all 20 TPCAP cases with every budget;
-# the sitenav block/growth sweep on TPCAP.
+#   scripts/bench-peers.sh build/bench --site-queries 10 --parallel-variants 1 --budgets 0.1,1
+# Defaults (about 15 minutes on one core): sitenav and RRTConnect (all budgets) on 100 site
+# queries; RRT* and BIT* with 0.1 s on all 100, 1 s on 50, 5 s on 10 of them (they always use their
+# whole budget); 3 variants of each parallel move and all 20 TPCAP cases with every budget for
+# everyone; the sitenav block/growth sweep on TPCAP.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${1:?usage: bench-peers.sh BUILD_DIR [peer_compare flags]}"
@@ -23,8 +24,8 @@ mkdir -p "$out_dir"
 if (($# > 0)); then
   flags=("$@")
 else
-  flags=(--sets sites,parallel,tpcap --budgets 0.1,1,5 --slow-from 5 --site-queries 100
-         --site-slow 20 --parallel-variants 5 --tpcap-res 0.1 --tpcap-sweep --seed 1)
+  flags=(--sets sites,parallel,tpcap --budgets 0.1,1,5 --budget-queries 1=50,5=10
+         --site-queries 100 --parallel-variants 3 --tpcap-res 0.1 --tpcap-sweep --seed 1)
 fi
 csv="$out_dir/peer_runs.csv"
 echo "bench-peers: $bin ${flags[*]} --out $csv" >&2

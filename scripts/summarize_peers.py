@@ -158,9 +158,11 @@ def main():
     w("**Problem sets** (all seeded; regenerate with the command above):\n")
     w("- *sites*: construction sites from `generateSite` with start/goal pairs from "
       "`generateQueries` (the planner benchmark's generator), Thor (`VehicleParams` defaults: "
-      "9 m x 2.55 m footprint, Reeds-Shepp radius 4.85 m), 1 m cells. The 5 s budgets run on "
-      "the first `--site-slow` queries only (to keep `make bench` within 30 minutes); the "
-      "length target compares sitenav with RRT* 5 s on exactly those.")
+      "9 m x 2.55 m footprint, Reeds-Shepp radius 4.85 m), 1 m cells. sitenav and RRTConnect (which stops at its first solution) run every query "
+      "with every budget; RRT* and BIT*, which always spend their whole budget, run budget b on "
+      "the first N_b queries only (`--budget-queries`, interleaved over the sites) to keep "
+      "`make bench` within 30 minutes — the `runs` column shows N_b; the length target "
+      "compares sitenav with RRT* 5 s on exactly those queries.")
     w("- *parallel*: the paper's Figs. 13-14 built in code (`bench/peers/problems.hpp`): an "
       "80 m x 60 m fenced yard, a pile 2-5 m in front of the footprint, target 5 m to the left, "
       "parallel (fig13) or rotated 180° (fig14); `--parallel-variants` seeded scenes per move.")

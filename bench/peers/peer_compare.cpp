@@ -2,13 +2,15 @@
 ///
 /// Planners: sitenav's full Planner pipeline (lattice A* + B-spline trajectory + verification)
 /// and OMPL's RRT*, BIT* and RRTConnect on a Reeds-Shepp space with the machine's turning radius.
-/// Each OMPL planner runs with every budget; budgets >= --slow-from run only on the queries
-/// marked slow (a subset, to keep `make bench` within its time limit). Every finished path is
+/// Each OMPL planner runs with every budget. RRTConnect (which stops at its first solution) runs
+/// every budget on every query; RRT* and BIT* (which always use their whole budget) run budget b
+/// on the first N_b queries of a set only, --budget-queries b=N_b,... (to keep `make bench`
+/// within its time limit; the rank interleaves maps). Every finished path is
 /// sampled densely and judged by the same code: length, gear changes, curvature by finite
 /// differences within a piece, and the project's footprint clearance against the original map.
 ///
 /// Usage: peer_compare --out runs.csv [--sets sites,parallel,tpcap] [--budgets 0.1,1,5]
-///   [--slow-from 5] [--site-queries 100] [--site-slow 20] [--parallel-variants 5]
+///   [--budget-queries 1=50,5=10] [--site-queries 100] [--parallel-variants 5]
 ///   [--tpcap-dir DIR] [--tpcap-res 0.1] [--tpcap-block 12] [--tpcap-growth 3] [--tpcap-sweep]
 ///   [--seed 1] [--planners sitenav,rrtstar,bitstar,rrtconnect]
 ///   [--self-check]
@@ -52,9 +54,9 @@ struct Options {
   std::set<std::string> sets = {"sites", "parallel", "tpcap"};
   std::set<std::string> planners = {"sitenav", "rrtstar", "bitstar", "rrtconnect"};
   std::vector<double> budgets = {0.1, 1.0, 5.0};
-  double slow_from = 5.0;
+  /// Budget [s] -> how many queries of a set RRT* and BIT* run it on (absent: all).
+  std::map<double, int> budget_queries;
   int site_queries = 100;
-  int site_slow = 20;
   int parallel_variants = 5;
   std::string tpcap_dir = std::string(SITENAV_SOURCE_DIR) + "/../shared/data/tpcap";
   double tpcap_res = 0.1;
@@ -119,9 +121,16 @@ Options parseOptions(int argc, char** argv) {
         if (!(d > 0)) throw InputError("--budgets", "budgets must be > 0 s");
         o.budgets.push_back(d);
       }
-    } else if (a == "--slow-from") o.slow_from = parseDouble(a, value());
-    else if (a == "--site-queries") o.site_queries = parseCount(a, value());
-    else if (a == "--site-slow") o.site_slow = parseCount(a, value());
+    } else if (a == "--budget-queries") {
+      o.budget_queries.clear();
+      for (const auto& item : splitList(value())) {
+        const auto eq = item.find('=');
+        if (eq == std::string::npos)
+          throw InputError("--budget-queries", "expected budget=count, got '" + item + "'");
+        o.budget_queries[parseDouble("--budget-queries", item.substr(0, eq))] =
+            parseCount("--budget-queries", item.substr(eq + 1));
+      }
+    } else if (a == "--site-queries") o.site_queries = parseCount(a, value());
     else if (a == "--parallel-variants") o.parallel_variants = parseCount(a, value());
     else if (a == "--tpcap-dir") o.tpcap_dir = value();
     else if (a == "--tpcap-res") {
@@ -134,7 +143,7 @@ Options parseOptions(int argc, char** argv) {
     else if (a == "--self-check") o.self_check = true;
     else if (a == "--help" || a == "-h") {
       std::cout << "usage: peer_compare --out runs.csv [--sets sites,parallel,tpcap] [--budgets "
-                   "0.1,1,5] [--slow-from 5] [--site-queries 100] [--site-slow 20] "
+                   "0.1,1,5] [--budget-queries 1=50,5=10] [--site-queries 100] "
                    "[--parallel-variants 5] [--tpcap-dir DIR] [--tpcap-res 0.1] [--seed 1] "
                    "[--tpcap-block CELLS] [--tpcap-growth CELLS] [--tpcap-sweep] "
                    "[--planners sitenav,rrtstar,bitstar,rrtconnect] [--self-check]\n";
@@ -171,8 +180,8 @@ std::vector<sp::PathSample> samplesOf(const sitenav::Trajectory& t, double spaci
   return out;
 }
 
-/// 100 queries by default: 10 sites x 10 (300 / 500 / 1000 m in turn), the slow budgets on
-/// ceil(site_slow / sites) queries of every site.
+/// 100 queries by default: 10 sites x 10 (300 / 500 / 1000 m in turn); --site-queries is
+/// rounded up to a multiple of the number of sites (min(10, queries)).
 sp::ProblemSet sitesSet(const Options& opt) {
   sp::ProblemSet set;
   set.name = "sites";
@@ -180,8 +189,7 @@ sp::ProblemSet sitesSet(const Options& opt) {
   set.ompl_check_step = 0.1;
   const int n_sites = std::max(1, std::min(10, opt.site_queries));
   const int per_site = (opt.site_queries + n_sites - 1) / n_sites;
-  const int slow_per_site = (opt.site_slow + n_sites - 1) / n_sites;
-  set.maps = sp::constructionSites(n_sites, per_site, slow_per_site, opt.seed, set.vehicle,
+  set.maps = sp::constructionSites(n_sites, per_site, opt.seed, set.vehicle,
                                    set.sitenav_config);
   return set;
 }
@@ -228,7 +236,7 @@ sp::ProblemSet tpcapSet(const Options& opt) {
     sp::MapCase mc;
     mc.id = c.name;
     mc.map = std::make_shared<GridMap>(sp::tpcapGrid(c, opt.tpcap_res));
-    mc.queries.push_back({c.name, c.start, c.goal, true});
+    mc.queries.push_back({c.name, c.start, c.goal, k - 1});
     set.maps.push_back(std::move(mc));
   }
   return set;
@@ -439,7 +447,10 @@ void runSet(const sp::ProblemSet& set, const Options& opt, CsvLog& log) {
                                       : planner == "rrtstar"  ? sp::OmplPlanner::RRTstar
                                                               : sp::OmplPlanner::BITstar;
         for (double budget : opt.budgets) {
-          if (budget >= opt.slow_from && !q.slow) continue;
+          if (which != sp::OmplPlanner::RRTConnect) {
+            const auto limit = opt.budget_queries.find(budget);
+            if (limit != opt.budget_queries.end() && q.rank >= limit->second) continue;
+          }
           const sp::OmplRun run = ompl.run(which, q.start, q.goal, budget);
           Row r;
           r.set = set.name;

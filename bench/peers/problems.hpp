@@ -22,7 +22,9 @@ struct Query {
   std::string id;  ///< unique within the set
   Pose2 start;
   Pose2 goal;
-  bool slow = false;  ///< also run with the slow (5 s) budgets
+  /// Position in the set's run order, interleaved over maps (query 0 of every map first), so
+  /// that "the first N queries" of a budget subset are spread over all maps.
+  int rank = 0;
 };
 
 /// One map and the queries planned on it (the per-map preparation of every planner is shared
@@ -92,9 +94,10 @@ inline std::vector<MapCase> parallelMoves(int variants, std::uint32_t seed) {
     MapCase mc;
     mc.id = "parallel_v" + std::to_string(v);
     mc.map = map;
-    mc.queries.push_back({"fig13_v" + std::to_string(v), start, Pose2{start.x, start.y + 5.0, 0.0}, true});
     mc.queries.push_back(
-        {"fig14_v" + std::to_string(v), start, Pose2{start.x, start.y + 5.0, kPi}, true});
+        {"fig13_v" + std::to_string(v), start, Pose2{start.x, start.y + 5.0, 0.0}, 2 * v});
+    mc.queries.push_back(
+        {"fig14_v" + std::to_string(v), start, Pose2{start.x, start.y + 5.0, kPi}, 2 * v + 1});
     out.push_back(std::move(mc));
   }
   return out;
@@ -102,9 +105,8 @@ inline std::vector<MapCase> parallelMoves(int variants, std::uint32_t seed) {
 
 /// Generated construction sites (the planner benchmark's generator): `n_sites` seeded sites
 /// whose side cycles through 300, 500 and 1000 m, 1 m cells, `per_site` start/goal pairs each
-/// 20-90 % of the side apart. The first `slow_per_site` queries of every site also run with the
-/// slow budgets.
-inline std::vector<MapCase> constructionSites(int n_sites, int per_site, int slow_per_site,
+/// 20-90 % of the side apart.
+inline std::vector<MapCase> constructionSites(int n_sites, int per_site,
                                               std::uint64_t seed, const VehicleParams& vehicle,
                                               const PlannerConfig& config) {
   static constexpr double kSizes[] = {300.0, 500.0, 1000.0};
@@ -122,7 +124,7 @@ inline std::vector<MapCase> constructionSites(int n_sites, int per_site, int slo
     mc.map = map;
     for (std::size_t q = 0; q < pairs.size(); ++q)
       mc.queries.push_back({mc.id + "_q" + std::to_string(q), pairs[q].first, pairs[q].second,
-                            static_cast<int>(q) < slow_per_site});
+                            static_cast<int>(q) * n_sites + k});
     out.push_back(std::move(mc));
   }
   return out;
