@@ -129,6 +129,49 @@ struct Canvas::Impl {
   /// (transparent elsewhere), then scaled up with the nearest filter — one image per layer
   /// instead of one rectangle per cell keeps big maps fast and SVG files small.
   void drawLayer(const GridMap& map, const Color& color) {
+    const std::uint32_t on = premultiplied(color);
+    const auto& cells = map.data();
+    drawRaster(map, [&](std::size_t idx, int, int) { return cells[idx] ? on : 0u; });
+  }
+
+  /// All three layers in one image when they share the original's cell grid (the usual case:
+  /// the grown map has the same geometry, the block map k-times coarser cells from the same
+  /// origin): one pass over the cells and one composite instead of three.
+  bool drawComposite(const GridMap& original, const GridMap* grown, const GridMap* blocks) {
+    const double res = original.resolution();
+    auto same = [&](const GridMap& g) {
+      return g.width() == original.width() && g.height() == original.height() &&
+             g.resolution() == res && g.origin() == original.origin();
+    };
+    if (grown && !same(*grown)) return false;
+    int k = 0;
+    if (blocks) {
+      const double ratio = blocks->resolution() / res;
+      k = static_cast<int>(std::lround(ratio));
+      if (k < 1 || std::abs(ratio - k) > 1e-9 || blocks->origin() != original.origin() ||
+          blocks->width() < (original.width() + k - 1) / k ||
+          blocks->height() < (original.height() + k - 1) / k) {
+        return false;
+      }
+    }
+    const std::uint32_t black = premultiplied(colors::kObstacle);
+    const std::uint32_t orange = premultiplied(colors::kGrown);
+    const std::uint32_t green = premultiplied(colors::kBlock);
+    const auto& o = original.data();
+    const std::uint8_t* g = grown ? grown->data().data() : nullptr;
+    drawRaster(original, [&](std::size_t idx, int i, int j) -> std::uint32_t {
+      if (o[idx]) return black;
+      if (g && g[idx]) return orange;
+      if (blocks && blocks->occupied(i / k, j / k)) return green;
+      return 0u;
+    });
+    return true;
+  }
+
+  /// Rasterises the visible cells of `map` at one pixel per cell with `pixel(index, i, j)`
+  /// (premultiplied ARGB32) and paints the image scaled to the view with the nearest filter.
+  template <class PixelFn>
+  void drawRaster(const GridMap& map, PixelFn pixel) {
     if (map.empty()) return;
     const double res = map.resolution();
     const int i0 = std::max(0, static_cast<int>(std::floor((view.min.x() - map.origin().x()) / res)));
@@ -147,13 +190,11 @@ struct Canvas::Impl {
     cairo_surface_flush(img);
     unsigned char* data = cairo_image_surface_get_data(img);
     const int stride = cairo_image_surface_get_stride(img);
-    const std::uint32_t on = premultiplied(color);
-    const auto& cells = map.data();
     for (int r = 0; r < h; ++r) {
       const int j = j1 - 1 - r;  // image rows run top-down, grid rows bottom-up
       auto* row = reinterpret_cast<std::uint32_t*>(data + static_cast<std::ptrdiff_t>(r) * stride);
       const std::size_t base = map.index(i0, j);
-      for (int c = 0; c < w; ++c) row[c] = cells[base + static_cast<std::size_t>(c)] ? on : 0u;
+      for (int c = 0; c < w; ++c) row[c] = pixel(base + static_cast<std::size_t>(c), i0 + c, j);
     }
     cairo_surface_mark_dirty(img);
 
@@ -291,17 +332,22 @@ void Canvas::drawMap(const GridMap& original, const GridMap* grown, const GridMa
   const Vec2 lo = m.px(original.origin());
   const Vec2 hi = m.px(original.origin() + Vec2(original.width() * original.resolution(),
                                                 original.height() * original.resolution()));
+  const bool covers = lo.x() <= 0.0 && hi.y() <= 0.0 && hi.x() >= m.width && lo.y() >= m.height;
   cairo_save(m.cr);
   cairo_set_source_rgb(m.cr, 0.9, 0.9, 0.9);
-  cairo_rectangle(m.cr, 0, 0, m.width, m.height);
-  cairo_rectangle(m.cr, lo.x(), hi.y(), hi.x() - lo.x(), lo.y() - hi.y());
-  cairo_set_fill_rule(m.cr, CAIRO_FILL_RULE_EVEN_ODD);
-  cairo_fill(m.cr);
+  if (!covers) {
+    cairo_rectangle(m.cr, 0, 0, m.width, m.height);
+    cairo_rectangle(m.cr, lo.x(), hi.y(), hi.x() - lo.x(), lo.y() - hi.y());
+    cairo_set_fill_rule(m.cr, CAIRO_FILL_RULE_EVEN_ODD);
+    cairo_fill(m.cr);
+  }
   cairo_restore(m.cr);
   // Paper Fig. 2 / Fig. 12 layering: coarse blocks below, grown cells, real obstacles on top.
-  if (blocks) m.drawLayer(*blocks, colors::kBlock);
-  if (grown) m.drawLayer(*grown, colors::kGrown);
-  m.drawLayer(original, colors::kObstacle);
+  if (!m.drawComposite(original, grown, blocks)) {
+    if (blocks) m.drawLayer(*blocks, colors::kBlock);
+    if (grown) m.drawLayer(*grown, colors::kGrown);
+    m.drawLayer(original, colors::kObstacle);
+  }
   cairo_save(m.cr);
   cairo_set_source_rgb(m.cr, 0.45, 0.45, 0.45);
   cairo_set_line_width(m.cr, 1.0);

@@ -386,3 +386,40 @@ TEST_F(CanvasTest, NonFiniteCoordinatesAreSkippedNotFatal) {
   const Vec2 gap = c.toPixel({10.0, 2.0});
   expectColor(pixelAt(png, static_cast<int>(gap.x()), static_cast<int>(gap.y())), {1, 1, 1});
 }
+
+TEST_F(CanvasTest, LayersOnDifferentGridsAreDrawnOneByOne) {
+  // A block map that does not share the original's cell grid (other origin) takes the
+  // per-layer path; the colours must be the same as on the composite path.
+  GridMap m(20, 20, 1.0);
+  m.set(10, 10, true);
+  const GridMap g = regionGrowing(m, 1);
+  GridMap blocks(7, 7, 3.0, Vec2(-0.5, -0.5));
+  blocks.set(1, 1, true);  // covers x, y in [2.5, 5.5)
+  const std::string png = file("mixed.png");
+  Canvas c(png, View::of(m, 10.0));
+  c.drawMap(m, &g, &blocks);
+  c.finish();
+  auto at = [&](double x, double y) {
+    const Vec2 p = c.toPixel({x, y});
+    return pixelAt(png, static_cast<int>(p.x()), static_cast<int>(p.y()));
+  };
+  expectColor(at(10.5, 10.5), colors::kObstacle);
+  expectColor(at(11.5, 10.5), colors::kGrown);
+  const Color& k = colors::kBlock;
+  expectColor(at(4.0, 4.0), {k.r * k.a + (1 - k.a), k.g * k.a + (1 - k.a), k.b * k.a + (1 - k.a)});
+  expectColor(at(6.0, 4.0), {1, 1, 1});
+}
+
+TEST_F(CanvasTest, AreaBeyondTheMapIsShaded) {
+  GridMap m(10, 10, 1.0);
+  const std::string png = file("beyond.png");
+  Canvas c(png, View::around({{0, 0}, {10, 10}}, 5.0, 10.0));
+  c.drawMap(m);
+  c.finish();
+  const Vec2 out = c.toPixel({-2.0, 5.0});
+  const Rgba px = pixelAt(png, static_cast<int>(out.x()), static_cast<int>(out.y()));
+  EXPECT_LT(px.r, 250);
+  EXPECT_GT(px.r, 150);
+  const Vec2 in = c.toPixel({5.0, 5.0});
+  expectColor(pixelAt(png, static_cast<int>(in.x()), static_cast<int>(in.y())), {1, 1, 1});
+}
