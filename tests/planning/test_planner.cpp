@@ -1,0 +1,172 @@
+// The full pipeline: lattice plan -> drivable B-splines -> verification -> repair.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <memory>
+
+#include "sitenav/grid/demo_site.hpp"
+#include "sitenav/grid/site_generator.hpp"
+#include "sitenav/planning/planner.hpp"
+
+using namespace sitenav;
+
+namespace {
+
+GridMap openField(int w, int h) {
+  GridMap m(w, h, 1.0);
+  for (int i = 0; i < w; ++i) m.set(i, 0, true), m.set(i, h - 1, true);
+  for (int j = 0; j < h; ++j) m.set(0, j, true), m.set(w - 1, j, true);
+  return m;
+}
+
+void fillRect(GridMap& m, int x0, int y0, int x1, int y1) {
+  for (int j = y0; j < y1; ++j)
+    for (int i = x0; i < x1; ++i) m.set(i, j, true);
+}
+
+// Every promise of an ok plan: exact end poses, no contact, curvature within the limit,
+// segments alternate in gear and join where the machine stops.
+void expectValidPlan(const PlanResult& r, const Planner& p, const Pose2& start, const Pose2& goal) {
+  ASSERT_TRUE(r) << toString(r.status) << ": " << r.message;
+  const auto& segs = r.trajectory.segments();
+  ASSERT_FALSE(segs.empty());
+  const auto smp = r.trajectory.sample(0.25);
+  ASSERT_FALSE(smp.empty());
+  EXPECT_LE((smp.front().pose.position() - start.position()).norm(), 1e-9);
+  EXPECT_LE(std::abs(normalizeAngle(smp.front().pose.yaw - start.yaw)), 1e-6);
+  EXPECT_LE((smp.back().pose.position() - goal.position()).norm(), 1e-9);
+  EXPECT_LE(std::abs(normalizeAngle(smp.back().pose.yaw - goal.yaw)), 1e-6);
+  for (std::size_t i = 1; i < segs.size(); ++i) {
+    EXPECT_NE(segs[i].direction, segs[i - 1].direction);
+    const Vec2 a = segs[i - 1].curve.point(segs[i - 1].curve.uMax());
+    const Vec2 b = segs[i].curve.point(segs[i].curve.uMin());
+    EXPECT_LE((a - b).norm(), 1e-9);
+  }
+  const double kmax = p.map().vehicle().maxCurvature();
+  EXPECT_LE(r.trajectory.maxAbsCurvature(0.02), kmax);
+  EXPECT_LE(r.stats.max_abs_curvature, kmax);
+  // Independent re-check at a finer spacing.
+  TrajectoryCheckOptions o;
+  o.spacing = 0.05;
+  const TrajectoryCheck c = p.checker().check(r.trajectory, o);
+  EXPECT_GT(c.min_clearance_m, 0.0);
+  EXPECT_LE(c.max_abs_curvature, kmax);
+  EXPECT_GT(r.stats.min_clearance_m, p.trajectoryConfig().required_clearance_m);
+  EXPECT_NEAR(r.stats.length_m, r.trajectory.length(), 1e-9);
+  EXPECT_EQ(r.stats.direction_changes, static_cast<int>(segs.size()) - 1);
+}
+
+std::shared_ptr<const PlanningMap> prepare(GridMap m) {
+  return std::make_shared<const PlanningMap>(std::move(m), VehicleParams{});
+}
+
+}  // namespace
+
+TEST(Planner, Fig11ForwardInTheOpenIsTrivial) {
+  const Planner p(prepare(openField(100, 60)));
+  const Pose2 s{20, 30, 0}, g{60, 30, 0};
+  const PlanResult r = p.plan(s, g);
+  expectValidPlan(r, p, s, g);
+  EXPECT_TRUE(r.stats.trivial);
+  EXPECT_EQ(r.stats.expansions, 0u);
+  EXPECT_EQ(r.stats.repairs, 0);
+  EXPECT_NEAR(r.stats.length_m, 40.0, 1e-6);
+}
+
+TEST(Planner, Fig12aAroundAnObstacleForwardOnly) {
+  GridMap m = openField(200, 120);
+  fillRect(m, 80, 35, 120, 85);
+  const Planner p(prepare(m));
+  const Pose2 s{20, 60, 0}, g{180, 60, 0};
+  const PlanResult r = p.plan(s, g);
+  expectValidPlan(r, p, s, g);
+  EXPECT_EQ(r.stats.direction_changes, 0);
+  EXPECT_EQ(r.trajectory.segments()[0].direction, Gear::Forward);
+}
+
+TEST(Planner, Fig12bDemoSiteLongDrive) {
+  const Planner p(prepare(demoSite()));
+  for (const DemoTask& t : demoTasks()) {
+    const PlanResult r = p.plan(t.start, t.goal);
+    expectValidPlan(r, p, t.start, t.goal);
+    std::printf("%s: %s  %.1f m, %d changes, k %.3f, clearance %.2f, repairs %d, %.1f ms\n", t.name,
+                r.message.c_str(), r.stats.length_m, r.stats.direction_changes,
+                r.stats.max_abs_curvature, r.stats.min_clearance_m, r.stats.repairs,
+                r.stats.planning_time_ms);
+  }
+}
+
+TEST(Planner, Fig13ParallelMoveWithObstacleInFront) {
+  GridMap m = openField(100, 100);
+  fillRect(m, 62, 35, 66, 75);  // a wall 6 m ahead of the machine's front
+  const Planner p(prepare(m));
+  const Pose2 s{50, 50, 0}, g{50, 55, 0};
+  const PlanResult r = p.plan(s, g);
+  expectValidPlan(r, p, s, g);
+  EXPECT_GE(r.stats.direction_changes, 1);
+}
+
+TEST(Planner, Fig14ParallelRotated180HasBackwardSegments) {
+  // 15 m to the side: at 5 m the lattice's reversing 45-degree steps are not drivable by Thor
+  // with the default block size and the planner reports infeasible (docs/TRAJECTORY.md).
+  GridMap m = openField(100, 100);
+  fillRect(m, 62, 30, 66, 80);
+  const Planner p(prepare(m));
+  const Pose2 s{50, 50, 0}, g{50, 65, kPi};
+  const PlanResult r = p.plan(s, g);
+  expectValidPlan(r, p, s, g);
+  bool backward = false;
+  for (const auto& seg : r.trajectory.segments()) backward |= seg.direction == Gear::Backward;
+  EXPECT_TRUE(backward);
+}
+
+TEST(Planner, TypedFailures) {
+  GridMap m = openField(100, 60);
+  fillRect(m, 70, 20, 80, 40);
+  const Planner p(prepare(m));
+  EXPECT_EQ(p.plan({75, 30, 0}, {20, 30, 0}).status, PlanStatus::StartOccupied);
+  EXPECT_EQ(p.plan({20, 30, 0}, {75, 30, 0}).status, PlanStatus::GoalOccupied);
+  // The target's own cell is free but the machine's body would stand in the block.
+  const PlanResult r = p.plan({20, 30, 0}, {65, 30, 0});
+  EXPECT_FALSE(r);
+  EXPECT_FALSE(r.message.empty());
+  QueryOptions tiny;
+  PlannerConfig cfg;
+  cfg.max_expansions = 1;
+  const Planner pb(prepare(openField(100, 60)), cfg);
+  EXPECT_EQ(pb.plan({20, 30, 0}, {50, 40, kPi / 2}).status, PlanStatus::BudgetExhausted);
+}
+
+TEST(Planner, SeededRandomSitesKeepEveryPromise) {
+  // Rates are written to docs/TRAJECTORY.md (the slow test runs more).
+  std::map<PlanStatus, int> count;
+  int ok = 0, repaired = 0, smoothed = 0, n = 0;
+  for (std::uint64_t seed = 1; seed <= 2; ++seed) {
+    SiteGeneratorConfig sc;
+    sc.size_m = 250.0;
+    sc.seed = seed;
+    const auto map = prepare(generateSite(sc));
+    const Planner p(map);
+    for (const auto& [s, g] : generateQueries(*map, 5, 30.0, 200.0, seed * 7)) {
+      const PlanResult r = p.plan(s, g);
+      ++count[r.status];
+      ++n;
+      if (r) {
+        ++ok;
+        repaired += r.stats.repairs > 0;
+        smoothed += r.stats.smoothed_segments > 0;
+        expectValidPlan(r, p, s, g);
+      } else {
+        std::printf("seed %llu (%.1f,%.1f,%.0f)->(%.1f,%.1f,%.0f): %s: %s\n",
+                    static_cast<unsigned long long>(seed), s.x, s.y, rad2deg(s.yaw), g.x, g.y,
+                    rad2deg(g.yaw), toString(r.status), r.message.c_str());
+      }
+    }
+  }
+  std::printf("queries %d ok %d (smoothed %d, repaired %d) infeasible %d no_path %d\n", n, ok,
+              smoothed, repaired, count[PlanStatus::Infeasible], count[PlanStatus::NoPath]);
+  EXPECT_GE(n, 8);
+  EXPECT_GE(ok, n / 2);
+}
