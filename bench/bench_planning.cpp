@@ -1,0 +1,104 @@
+// Lattice planner benchmarks (issue 3 "Speed"): preparing a site (region growing + block map)
+// and planning on seeded generated construction sites of 250 m, 500 m, 1 km and 2 km at 1 m
+// cells, start/goal 100-1000 m apart (clamped to the site). Per-query figures are reported as
+// counters: median / p95 / max time [ms], mean expansions, success share, scratch memory [MB].
+//
+//   cmake -S . -B build/bench -DCMAKE_BUILD_TYPE=Release -DSITENAV_BUILD_BENCH=ON
+//   cmake --build build/bench --target bench_planning -j2
+//   build/bench/bin/bench_planning
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <chrono>
+#include <map>
+#include <memory>
+#include <vector>
+
+#include "sitenav/core/vehicle.hpp"
+#include "sitenav/grid/site_generator.hpp"
+#include "sitenav/planning/lattice_planner.hpp"
+#include "sitenav/planning/planning_map.hpp"
+
+namespace sitenav {
+namespace {
+
+constexpr std::uint64_t kSiteSeed = 42;
+constexpr std::uint64_t kQuerySeed = 7;
+constexpr std::size_t kQueries = 200;
+
+const GridMap& site(int size_m) {
+  static std::map<int, GridMap> cache;
+  auto it = cache.find(size_m);
+  if (it == cache.end()) {
+    SiteGeneratorConfig c;
+    c.size_m = size_m;
+    c.seed = kSiteSeed;
+    it = cache.emplace(size_m, generateSite(c)).first;
+  }
+  return it->second;
+}
+
+const PlanningMap& planningMap(int size_m) {
+  static std::map<int, std::unique_ptr<PlanningMap>> cache;
+  auto& p = cache[size_m];
+  if (!p) p = std::make_unique<PlanningMap>(site(size_m), VehicleParams{});
+  return *p;
+}
+
+void BM_Prepare(benchmark::State& state) {
+  const GridMap& m = site(static_cast<int>(state.range(0)));
+  for (auto _ : state) {
+    state.PauseTiming();
+    GridMap copy = m;  // the constructor takes the map by value; copying is not preparation
+    state.ResumeTiming();
+    PlanningMap pm(std::move(copy), VehicleParams{});
+    benchmark::DoNotOptimize(pm.blocks().data().data());
+  }
+  state.counters["cells"] = static_cast<double>(m.cellCount());
+}
+
+void BM_Plan(benchmark::State& state) {
+  const int size = static_cast<int>(state.range(0));
+  const PlanningMap& pm = planningMap(size);
+  const double max_d = std::min(1000.0, 0.9 * size);
+  const auto queries = generateQueries(pm, kQueries, 100.0, max_d, kQuerySeed);
+  std::vector<double> times_ms;
+  double expansions = 0.0, ok = 0.0, trivial = 0.0, peak_mb = 0.0;
+  std::size_t runs = 0;
+  planLattice(pm, {}, queries.front().first, queries.front().second);  // size the scratch once
+  for (auto _ : state) {
+    for (const auto& [s, g] : queries) {
+      const auto t0 = std::chrono::steady_clock::now();
+      const auto r = planLattice(pm, {}, s, g);
+      const auto t1 = std::chrono::steady_clock::now();
+      benchmark::DoNotOptimize(r.segments.data());
+      times_ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
+      expansions += static_cast<double>(r.stats.expansions);
+      ok += r.status == PlanStatus::Ok ? 1.0 : 0.0;
+      trivial += r.stats.trivial ? 1.0 : 0.0;
+      peak_mb = std::max(peak_mb, static_cast<double>(r.stats.workspace_bytes) / 1e6);
+      ++runs;
+    }
+  }
+  std::sort(times_ms.begin(), times_ms.end());
+  const auto pct = [&](double p) {
+    return times_ms[std::min(times_ms.size() - 1, static_cast<std::size_t>(p * times_ms.size()))];
+  };
+  state.counters["queries"] = static_cast<double>(queries.size());
+  state.counters["median_ms"] = pct(0.5);
+  state.counters["p95_ms"] = pct(0.95);
+  state.counters["max_ms"] = times_ms.back();
+  state.counters["expansions"] = expansions / static_cast<double>(runs);
+  state.counters["ok_share"] = ok / static_cast<double>(runs);
+  state.counters["trivial_share"] = trivial / static_cast<double>(runs);
+  state.counters["scratch_MB"] = peak_mb;
+  state.counters["blocks"] = static_cast<double>(pm.blocks().cellCount());
+}
+
+BENCHMARK(BM_Prepare)->Arg(250)->Arg(500)->Arg(1000)->Arg(2000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Plan)->Arg(250)->Arg(500)->Arg(1000)->Arg(2000)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+}  // namespace
+}  // namespace sitenav
+
+BENCHMARK_MAIN();
