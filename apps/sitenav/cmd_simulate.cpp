@@ -1,17 +1,183 @@
-// Placeholder until the simulate subcommand lands; replaced by its implementation.
+// `sitenav simulate SCENARIO.yaml`: plans the scenario's drive, then drives it in closed loop
+// (paper section IV) and writes result.json (SPEC §3) and optionally a picture like the paper's
+// Figs. 11-14: planned path (blue forward, red backward), driven rear-axle path (pink),
+// footprints at start, target and final pose. `--runs N > 1` runs the seeded Monte Carlo.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <exception>
 #include <iostream>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
 
 #include "commands.hpp"
+#include "sitenav/io/error.hpp"
+#include "sitenav/io/map_io.hpp"
+#include "sitenav/io/monte_carlo_json.hpp"
+#include "sitenav/io/result_json.hpp"
+#include "sitenav/io/scenario_io.hpp"
+#include "sitenav/planning/planner.hpp"
+#include "sitenav/planning/planning_map.hpp"
+#include "sitenav/render/canvas.hpp"
+#include "sitenav/simulation/monte_carlo.hpp"
+#include "sitenav/simulation/simulator.hpp"
 
 namespace sitenav::cli {
+namespace {
+
+struct SimulateOptions {
+  std::string scenario;
+  int runs = 1;
+  std::uint64_t seed = 0;
+  bool seed_given = false;
+  int threads = 0;
+  std::string output;
+  std::string image;
+};
+
+void drawRun(const std::string& path, const PlanningMap& pm, const PlanResult& plan,
+             const io::Scenario& sc, const SimResult& r) {
+  std::vector<Vec2> box{sc.start.position(), sc.goal.position()};
+  const std::vector<TrajectorySample> samples = plan.trajectory.sample(0.25);
+  for (const auto& s : samples) box.push_back(s.pose.position());
+  std::vector<Vec2> driven, estimated;
+  driven.reserve(r.trace.size());
+  for (const TraceRow& t : r.trace) driven.emplace_back(t.x, t.y);
+  for (const Pose2& p : r.estimates) estimated.push_back(p.position());
+  box.insert(box.end(), driven.begin(), driven.end());
+  render::View view = render::View::around(box, 15.0, 8.0);
+  // About 1000 px across the drive, then bands on the right (legend) and on top (caption) so
+  // neither hides the paths.
+  const Vec2 extent = view.max - view.min;
+  view.pixels_per_metre = std::clamp(1000.0 / std::max(extent.x(), extent.y()), 3.0, 24.0);
+  const double ppm = view.pixels_per_metre;
+  const Vec2 inner_max = view.max;
+  view.max += Vec2(230.0 / ppm, 60.0 / ppm);
+  render::Canvas c(path, view);
+  c.drawCellGrid(pm.original(), {0.88, 0.88, 0.88}, 10.0);
+  c.drawMap(pm.original(), &pm.grown(), &pm.blocks());
+  if (sc.simulation.localization != LocalizationMode::Exact) {
+    std::vector<Vec2> fixes;
+    for (const GpsFix& f : r.gps_fixes) fixes.push_back(f.position);
+    c.drawPoints(fixes, render::colors::kGps, 1.5);
+    c.drawPolyline(estimated, render::colors::kEstimate, 1.0);
+  }
+  c.drawSamples(samples, 4.0);
+  c.drawPolyline(driven, render::colors::kDriven, 2.0);
+  c.drawPose(sc.start, sc.vehicle, render::colors::kStart, 2.5);
+  c.drawPose(sc.goal, sc.vehicle, render::colors::kTarget, 2.5);
+  if (!r.trace.empty()) c.drawPose(r.final_pose, sc.vehicle, render::colors::kFinal, 2.0);
+  std::vector<render::LegendEntry> legend{{"planned forward", render::colors::kForward},
+                                          {"planned backward", render::colors::kBackward},
+                                          {"driven (rear axle)", render::colors::kDriven},
+                                          {"start", render::colors::kStart},
+                                          {"target", render::colors::kTarget},
+                                          {"final pose", render::colors::kFinal}};
+  if (sc.simulation.localization != LocalizationMode::Exact) {
+    legend.push_back({"estimated", render::colors::kEstimate});
+    legend.push_back({"GPS fixes", render::colors::kGps});
+  }
+  const render::Color white{1, 1, 1, 1};
+  c.drawPolygon({{inner_max.x(), view.min.y()}, {view.max.x(), view.min.y()}, {view.max.x(), view.max.y()},
+                 {inner_max.x(), view.max.y()}}, white, white, 0.0);
+  c.drawPolygon({{view.min.x(), inner_max.y()}, {view.max.x(), inner_max.y()}, {view.max.x(), view.max.y()},
+                 {view.min.x(), view.max.y()}}, white, white, 0.0);
+  c.drawLegend(legend);
+  char line[256];
+  std::snprintf(line, sizeof line, "%s (%s): final %.3f m, %.2f deg; lateral RMS %.3f m, max %.3f m",
+                toString(r.status), toString(sc.simulation.localization), r.final_position_error_m,
+                r.final_heading_error_deg, r.rms_lateral_error_m, r.max_lateral_error_m);
+  c.drawCaption({sc.source, line});
+  c.drawScaleBar();
+  c.finish();
+}
+
+int runSimulate(const SimulateOptions& opt) {
+  io::Scenario sc = io::loadScenario(opt.scenario);
+  if (opt.seed_given) sc.simulation.seed = opt.seed;
+  GridMap map = loadMap(sc.map_path);
+  std::shared_ptr<const PlanningMap> pm;
+  try {
+    pm = std::make_shared<const PlanningMap>(map, sc.vehicle, sc.planner);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(sc.source, std::string("planner: ") + e.what());
+  }
+  const Planner planner(pm, sc.planner);
+  const PlanResult plan = planner.plan(sc.start, sc.goal);
+
+  SimulationProblem problem;
+  problem.checker = std::make_shared<const FootprintChecker>(map, sc.vehicle);
+  problem.trajectory = plan.trajectory;
+  problem.start = sc.start;
+  problem.goal = sc.goal;
+  problem.vehicle = sc.vehicle;
+  problem.controller = sc.controller;
+  problem.planning_time_ms = plan.stats.planning_time_ms;
+
+  if (opt.runs > 1) {
+    if (!plan) {
+      std::cerr << "sitenav simulate: planning failed: " << toString(plan.status) << ": " << plan.message << '\n';
+      return 1;
+    }
+    MonteCarloConfig mc;
+    mc.runs = opt.runs;
+    mc.seed = sc.simulation.seed;
+    mc.threads = opt.threads;
+    SimulationConfig base = sc.simulation;
+    base.record_trace = false;
+    const MonteCarloResult res = runMonteCarlo(problem, base, mc);
+    if (!opt.output.empty()) io::writeMonteCarloJson(opt.output, res, mc.seed);
+    const MonteCarloSummary& s = res.summary;
+    std::printf("%d runs: success %.1f %%, final error p50 %.3f m p95 %.3f m, heading p95 %.2f deg, "
+                "contacts %d\n",
+                s.runs, 100.0 * s.success_rate, s.final_position_error_m.p50,
+                s.final_position_error_m.p95, s.final_heading_error_deg.p95, s.contacts);
+    return s.reached == s.runs ? 0 : 1;
+  }
+
+  SimResult r;
+  if (!plan) {
+    r = noPathResult(std::string(toString(plan.status)) + ": " + plan.message,
+                     plan.stats.planning_time_ms);
+    r.final_pose = sc.start;
+    r.final_position_error_m = (sc.start.position() - sc.goal.position()).norm();
+    r.final_heading_error_deg = rad2deg(std::abs(normalizeAngle(sc.start.yaw - sc.goal.yaw)));
+  } else {
+    SimulationConfig cfg = sc.simulation;
+    cfg.record_trace = true;
+    cfg.record_gps = !opt.image.empty();
+    r = simulate(problem, cfg);
+  }
+  if (!opt.output.empty()) io::writeResultJson(opt.output, r, true);
+  if (!opt.image.empty()) drawRun(opt.image, *pm, plan, sc, r);
+  std::printf("%s: final error %.3f m, %.2f deg; lateral RMS %.3f m, max %.3f m; clearance %.2f m; "
+              "%.1f s, %.1f m; planning %.1f ms\n",
+              toString(r.status), r.final_position_error_m, r.final_heading_error_deg,
+              r.rms_lateral_error_m, r.max_lateral_error_m, r.min_clearance_m, r.duration_s,
+              r.distance_m, r.planning_time_ms);
+  if (r.status != SimStatus::Reached && !r.message.empty()) std::cerr << "sitenav simulate: " << r.message << '\n';
+  return r.status == SimStatus::Reached ? 0 : 1;
+}
+
+}  // namespace
 
 void addSimulateCommand(CLI::App& app, Runner& run) {
-  auto* sub = app.add_subcommand("simulate", "(not available in this build yet)");
-  sub->callback([&run] {
-    run = [] {
-      std::cerr << "sitenav simulate: not available in this build yet\n";
-      return 2;
-    };
+  auto opt = std::make_shared<SimulateOptions>();
+  auto* sub = app.add_subcommand(
+      "simulate", "Plan a scenario's drive and follow it in closed loop (result.json, picture)");
+  sub->add_option("scenario", opt->scenario, "Scenario YAML (SPEC §3)")->required();
+  sub->add_option("--runs", opt->runs, "Number of seeded runs (> 1: Monte Carlo)")->check(CLI::PositiveNumber);
+  auto* seed = sub->add_option("--seed", opt->seed, "Base seed (overrides simulation.seed)");
+  sub->add_option("--threads", opt->threads, "Worker threads for --runs (0 = all cores)")
+      ->check(CLI::NonNegativeNumber);
+  sub->add_option("-o,--output", opt->output, "result.json to write");
+  sub->add_option("--image", opt->image, "Picture of the run (.png or .svg)");
+  sub->callback([&run, opt, seed] {
+    opt->seed_given = seed->count() > 0;
+    run = [opt] { return runSimulate(*opt); };
   });
 }
 

@@ -1,0 +1,17 @@
+#pragma once
+/// \file result.json of `sitenav simulate` (SPEC §3): status, final errors, lateral errors,
+/// clearance, duration, distance, planning time and the trace [t, x, y, yaw, v, steer].
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "sitenav/simulation/simulator.hpp"
+
+namespace sitenav::io {
+
+/// Every SPEC §3 key, plus message, abort_reason, segments_driven, final_pose, final_estimate;
+/// with `with_trace` the "trace" rows and the "estimates" [x, y, yaw] per row.
+nlohmann::json resultJson(const SimResult& result, bool with_trace = true);
+/// Writes resultJson() (pretty, 2 spaces). \throws InputError when the file cannot be written.
+void writeResultJson(const std::string& path, const SimResult& result, bool with_trace = true);
+
+}  // namespace sitenav::io

@@ -1,0 +1,40 @@
+#pragma once
+/// \file The scenario file of `sitenav simulate` (SPEC §3): map, start, goal, vehicle, planner,
+/// controller, localization and simulation settings. Every fault throws InputError naming the
+/// file and the key; unknown keys are refused (a typo must not silently fall back to a default).
+#include <string>
+
+#include <yaml-cpp/yaml.h>
+
+#include "sitenav/core/pose.hpp"
+#include "sitenav/core/vehicle.hpp"
+#include "sitenav/planning/planner_config.hpp"
+#include "sitenav/simulation/simulator.hpp"
+#include "sitenav/tracking/controller_config.hpp"
+
+namespace sitenav::io {
+
+struct Scenario {
+  std::string source;        ///< the scenario file as given
+  std::string map_path;      ///< resolved against the scenario file's folder
+  Pose2 start;               ///< start pose (yaw from `yaw_deg`)
+  Pose2 goal;                ///< target pose
+  std::string vehicle_path;  ///< resolved; empty = built-in Thor parameters
+  VehicleParams vehicle;
+  PlannerConfig planner;
+  ControllerConfig controller;
+  SimulationConfig simulation;  ///< dt, max_time, seed, localization mode, sensors, EKF
+};
+
+/// Reads a scenario file. \throws InputError naming the file and the key.
+Scenario loadScenario(const std::string& path);
+/// Parses scenario text; relative paths are resolved against `base_dir`.
+Scenario parseScenario(const std::string& yaml_text, const std::string& source,
+                       const std::string& base_dir);
+
+/// The `controller:` mapping: keys are ControllerConfig's member names; unknown keys, wrong
+/// types and out-of-range values throw InputError naming `source` and `controller.<key>`.
+ControllerConfig readControllerConfig(const YAML::Node& node, const std::string& source,
+                                      ControllerConfig base = {});
+
+}  // namespace sitenav::io

@@ -1,0 +1,50 @@
+#include "sitenav/io/result_json.hpp"
+
+#include <cmath>
+#include <fstream>
+
+#include "sitenav/io/error.hpp"
+
+namespace sitenav::io {
+
+namespace {
+/// JSON has no NaN/inf: write null rather than an invalid file.
+nlohmann::json num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+}  // namespace
+
+nlohmann::json resultJson(const SimResult& r, bool with_trace) {
+  nlohmann::json j;
+  j["status"] = toString(r.status);
+  j["message"] = r.message;
+  j["abort_reason"] = toString(r.abort_reason);
+  j["final_position_error_m"] = num(r.final_position_error_m);
+  j["final_heading_error_deg"] = num(r.final_heading_error_deg);
+  j["rms_lateral_error_m"] = num(r.rms_lateral_error_m);
+  j["max_lateral_error_m"] = num(r.max_lateral_error_m);
+  j["min_clearance_m"] = num(r.min_clearance_m);
+  j["duration_s"] = num(r.duration_s);
+  j["distance_m"] = num(r.distance_m);
+  j["planning_time_ms"] = num(r.planning_time_ms);
+  j["segments_driven"] = r.segments_driven;
+  j["final_pose"] = {num(r.final_pose.x), num(r.final_pose.y), num(r.final_pose.yaw)};
+  j["final_estimate"] = {num(r.final_estimate.x), num(r.final_estimate.y), num(r.final_estimate.yaw)};
+  if (with_trace) {
+    nlohmann::json trace = nlohmann::json::array();
+    for (const TraceRow& t : r.trace)
+      trace.push_back({num(t.t), num(t.x), num(t.y), num(t.yaw), num(t.v), num(t.steer)});
+    j["trace"] = std::move(trace);
+    nlohmann::json est = nlohmann::json::array();
+    for (const Pose2& p : r.estimates) est.push_back({num(p.x), num(p.y), num(p.yaw)});
+    j["estimates"] = std::move(est);
+  }
+  return j;
+}
+
+void writeResultJson(const std::string& path, const SimResult& result, bool with_trace) {
+  std::ofstream out(path);
+  if (!out) throw InputError(path, "cannot open for writing");
+  out << resultJson(result, with_trace).dump(2) << '\n';
+  if (!out) throw InputError(path, "write failed");
+}
+
+}  // namespace sitenav::io
