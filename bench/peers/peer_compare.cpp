@@ -11,7 +11,7 @@
 ///
 /// Usage: peer_compare --out runs.csv [--sets sites,parallel,tpcap] [--budgets 0.1,1,5]
 ///   [--budget-queries 1=50,5=10] [--site-queries 100] [--parallel-variants 5]
-///   [--tpcap-dir DIR] [--tpcap-res 0.1] [--tpcap-block 12] [--tpcap-growth 3] [--tpcap-sweep]
+///   [--tpcap-dir DIR] [--tpcap-vehicle vehicles/tpcap_car.yaml] [--tpcap-res 0.1] [--tpcap-block 12] [--tpcap-growth 3] [--tpcap-sweep]
 ///   [--seed 1] [--planners sitenav,rrtstar,bitstar,rrtconnect]
 ///   [--self-check]
 #include <algorithm>
@@ -35,6 +35,7 @@
 #include "ompl_harness.hpp"
 #include "path_metrics.hpp"
 #include "problems.hpp"
+#include "sitenav/io/config_io.hpp"
 #include "sitenav/io/error.hpp"
 #include "sitenav/planning/planner.hpp"
 #include "sitenav/planning/planning_map.hpp"
@@ -60,6 +61,7 @@ struct Options {
   int parallel_variants = 5;
   std::string tpcap_dir = std::string(SITENAV_SOURCE_DIR) + "/../shared/data/tpcap";
   double tpcap_res = 0.1;
+  std::string tpcap_vehicle = std::string(SITENAV_SOURCE_DIR) + "/vehicles/tpcap_car.yaml";
   int tpcap_block = 0;    ///< sitenav block size on TPCAP [cells]; 0 = planner default
   int tpcap_growth = -1;  ///< sitenav region growing on TPCAP [cells]; -1 = planner default
   bool tpcap_sweep = false;  ///< also log sitenav with 12 block/growth combinations on TPCAP
@@ -136,7 +138,8 @@ Options parseOptions(int argc, char** argv) {
     else if (a == "--tpcap-res") {
       o.tpcap_res = parseDouble(a, value());
       if (!(o.tpcap_res > 0.0)) throw InputError(a, "resolution must be > 0");
-    } else if (a == "--tpcap-block") o.tpcap_block = parseCount(a, value());
+    } else if (a == "--tpcap-vehicle") o.tpcap_vehicle = value();
+    else if (a == "--tpcap-block") o.tpcap_block = parseCount(a, value());
     else if (a == "--tpcap-growth") o.tpcap_growth = parseCount(a, value());
     else if (a == "--seed") o.seed = static_cast<unsigned>(parseCount(a, value()));
     else if (a == "--tpcap-sweep") o.tpcap_sweep = true;
@@ -145,7 +148,7 @@ Options parseOptions(int argc, char** argv) {
       std::cout << "usage: peer_compare --out runs.csv [--sets sites,parallel,tpcap] [--budgets "
                    "0.1,1,5] [--budget-queries 1=50,5=10] [--site-queries 100] "
                    "[--parallel-variants 5] [--tpcap-dir DIR] [--tpcap-res 0.1] [--seed 1] "
-                   "[--tpcap-block CELLS] [--tpcap-growth CELLS] [--tpcap-sweep] "
+                   "[--tpcap-vehicle YAML] [--tpcap-block CELLS] [--tpcap-growth CELLS] [--tpcap-sweep] "
                    "[--planners sitenav,rrtstar,bitstar,rrtconnect] [--self-check]\n";
       std::exit(0);
     } else
@@ -206,7 +209,7 @@ sp::ProblemSet parallelSet(const Options& opt) {
 sp::ProblemSet tpcapSet(const Options& opt) {
   sp::ProblemSet set;
   set.name = "tpcap";
-  set.vehicle = sp::tpcapCar();
+  set.vehicle = sitenav::loadVehicleFile(opt.tpcap_vehicle);
   set.ompl_check_step = 0.01;
   // A parking lot is not a construction site: the footprint must only stay clear (the judge's
   // rule for every planner), not 0.25 m away — several TPCAP poses are themselves closer.
@@ -298,6 +301,17 @@ bool selfCheck(const Options& opt) {
   expect(mismatches == 0, "fast footprint test disagrees with the reference " +
                               std::to_string(mismatches) + " times");
   expect(hits > 1000 && hits < 39000, "random footprint poses hit both outcomes");
+  // The car file says what the TPCAP rules say.
+  {
+    const VehicleParams file = sitenav::loadVehicleFile(opt.tpcap_vehicle);
+    const VehicleParams want = sp::tpcapCar();
+    expect(std::abs(file.wheelbase - want.wheelbase) < 1e-9 &&
+               std::abs(file.length_front - want.length_front) < 1e-9 &&
+               std::abs(file.length_rear - want.length_rear) < 1e-9 &&
+               std::abs(file.width - want.width) < 1e-9 &&
+               std::abs(file.max_steering - want.max_steering) < 1e-9,
+           opt.tpcap_vehicle + " matches the TPCAP car (2.8 m, 0.96 / 0.929 m, 1.942 m, 0.75 rad)");
+  }
   // The 20 TPCAP cases: start and goal footprints free on the rasterised map?
   if (opt.sets.count("tpcap")) {
     const sp::ProblemSet set = tpcapSet(opt);
@@ -499,6 +513,9 @@ int main(int argc, char** argv) {
   } catch (const InputError& e) {
     std::cerr << "peer_compare: " << e.what() << "\n";
     return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "peer_compare: " << e.what() << "\n";
+    return 1;
   }
   return 0;
 }
