@@ -63,7 +63,8 @@ def load(path):
     for r in rows:
         r["success"] = r["success"] == "1"
         r["budget_s"] = float(r["budget_s"])
-        for k in ("time_ms", "length_m", "min_clearance_m", "max_curvature", "direction_changes"):
+        for k in ("time_ms", "solve_ms", "length_m", "min_clearance_m", "max_curvature",
+                  "direction_changes"):
             r[k] = fnum(r[k])
     return rows
 
@@ -99,6 +100,7 @@ def stats(runs):
         "t50": quantile(t, 0.5),
         "t95": quantile(t, 0.95),
         "t50_all": quantile([r["time_ms"] for r in runs], 0.5),
+        "solve50": quantile([r["solve_ms"] for r in ok if r.get("solve_ms") is not None], 0.5),
         "len50": quantile([r["length_m"] for r in ok], 0.5),
         "dc50": quantile([r["direction_changes"] for r in ok], 0.5),
         "dcmax": max([int(r["direction_changes"]) for r in ok], default=None),
@@ -150,7 +152,10 @@ def main():
       "the path reaches the goal pose (<= 5 cm, <= 1°), its footprint never touches an obstacle "
       "(clearance > 0) and its curvature never exceeds tan(max steering) / wheelbase (+0.1 %). "
       "Times are wall-clock per query: sitenav's `Planner::plan` (search, trajectory, "
-      "verification, repairs); OMPL's `solve` plus `PathSimplifier` (at most the budget again). "
+      "verification, repairs); OMPL's `solve` plus `PathSimplifier` (given the budget again, "
+      "but OMPL simplifies at least once and checks its time limit only between passes, so on "
+      "long paths the simplification can take longer than the budget; the `solve` column shows "
+      "the planner alone). "
       "Per-map preparation (sitenav's region growing and block map; the OMPL checker's column "
       "sums) is excluded for both and logged as `prep_ms`. Time, length, gear changes, "
       "clearance and curvature statistics are over successful runs.\n")
@@ -197,16 +202,22 @@ def main():
         problems = sorted({r["problem"] for runs in cfgs.values() for r in runs})
         w(f"\n## {SET_TITLES.get(set_name, set_name)}\n")
         w(f"{len(problems)} problems. Command: `{args.command}`\n")
-        w("| planner | runs | success | time median [ms] | time p95 [ms] | length median [m] | "
-          "gear changes median (max) | min clearance [m] (median) | max curvature [1/m] |")
-        w("|---|---:|---:|---:|---:|---:|---:|---:|---:|")
+        w("| planner | runs | success | time median [ms] | time p95 [ms] | of which solve, median [ms] | length median [m] | "
+          "gear changes median (max) | min clearance [m] (median) | max curvature [1/m] | "
+          "failures |")
+        w("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|")
         st = {k: stats(cfgs[k]) for k in keys}
         for k in keys:
             s = st[k]
+            fails = defaultdict(int)
+            for r in cfgs[k]:
+                if not r["success"]:
+                    fails[r["status"]] += 1
             w(f"| {config_name(k)} | {s['n']} | {s['ok']} ({100 * s['rate']:.0f} %) | "
-              f"{fmt(s['t50'])} | {fmt(s['t95'])} | {fmt(s['len50'])} | "
+              f"{fmt(s['t50'])} | {fmt(s['t95'])} | {fmt(s['solve50'])} | {fmt(s['len50'])} | "
               f"{fmt(s['dc50'])} ({fmt(s['dcmax'])}) | {fmt(s['clr_min'])} ({fmt(s['clr50'])}) | "
-              f"{fmt(s['kmax'])} |")
+              f"{fmt(s['kmax'])} | "
+              + (", ".join(f"{n} {k_}" for k_, n in sorted(fails.items())) or "–") + " |")
         sit = ("sitenav", None)
         if sit in cfgs and len(keys) > 1:
             w("\nRatios sitenav / peer. Time: ratio of medians over each side's successful runs, "
@@ -238,7 +249,9 @@ def main():
                                    f"first simplified solution ({config_name(kbest)})",
                                    ratio is not None and ratio >= 10.0,
                                    f"{fmt(st[sit]['t50'])} ms vs {fmt(s_rc['t50'])} ms: "
-                                   f"{fmt(ratio)}x"))
+                                   f"{fmt(ratio)}x (against RRTConnect's solve alone, "
+                                   f"{fmt(s_rc['solve50'])} ms: "
+                                   f"{fmt(s_rc['solve50'] / st[sit]['t50'] if s_rc['solve50'] and st[sit]['t50'] else None)}x)"))
                 if rs5:
                     kbest = max(rs5, key=lambda k: k[1])
                     lr_med, lr_mean, n_both = paired_ratio(cfgs[sit], cfgs[kbest], "length_m")
