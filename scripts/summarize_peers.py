@@ -323,6 +323,19 @@ def main():
             for k in keys:
                 checks.append((f"tpcap: cases solved feasibly by {config_name(k)}", None,
                                f"{st[k]['ok']} of {st[k]['n']}"))
+            by_planner = defaultdict(set)
+            for k in keys:
+                for r in cfgs[k]:
+                    if r["success"]:
+                        by_planner[k[0]].add(r["problem"])
+            for planner in sorted(by_planner, key=lambda p_: order((p_, 0.0))):
+                if planner != "sitenav":
+                    checks.append((f"tpcap: cases solved by {planner} with at least one budget",
+                                   None, f"{len(by_planner[planner])} of {len(problems)}"))
+            union = set().union(*[v for p_, v in by_planner.items() if p_ != "sitenav"]) if by_planner else set()
+            checks.append(("tpcap: cases solved by any OMPL planner", None,
+                           f"{len(union)} of {len(problems)}; unsolved by all: "
+                           + (", ".join(sorted(set(problems) - union)) or "none")))
 
     if checks:
         w("\n## Must-show targets (issue 7)\n")
