@@ -1,18 +1,141 @@
-// Placeholder until the plan subcommand lands; replaced by its implementation.
+// `sitenav plan`: lattice plan + verified B-spline trajectory (paper section II, issue 4).
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
 #include <iostream>
+#include <memory>
+#include <stdexcept>
 
 #include "commands.hpp"
+#include "sitenav/io/config_io.hpp"
+#include "sitenav/io/error.hpp"
+#include "sitenav/io/map_io.hpp"
+#include "sitenav/io/plan_json.hpp"
+#include "sitenav/planning/planner.hpp"
+#include "sitenav/render/canvas.hpp"
 
 namespace sitenav::cli {
 
+namespace {
+
+struct PlanOptions {
+  std::string map, start, goal, vehicle, config, output, image;
+};
+
+void drawPlan(const std::string& path, const PlanningMap& pm, const PlanResult& r,
+              const Pose2& start, const Pose2& goal) {
+  const VehicleParams& v = pm.vehicle();
+  std::vector<Vec2> pts;
+  auto addPose = [&](const Pose2& p) {
+    for (const Vec2& c : v.footprint(p)) pts.push_back(c);
+  };
+  addPose(start);
+  addPose(goal);
+  const auto samples = r.trajectory.sample(0.25);
+  for (const auto& s : samples) pts.push_back(s.pose.position());
+  for (const auto& seg : r.segments)
+    for (const auto& w : seg.waypoints) pts.push_back(w.position());
+  const double margin = std::max(3.0 * v.length(), 10.0 * pm.original().resolution());
+  render::View view = render::View::around(pts, margin, 0.0);
+  // Stay on the map where it is smaller than the box.
+  const GridMap& m = pm.original();
+  const Vec2 mlo = m.origin(), mhi = m.origin() + Vec2(m.width(), m.height()) * m.resolution();
+  view.min = view.min.cwiseMax(mlo);
+  view.max = view.max.cwiseMin(mhi);
+  if (!(view.max.x() > view.min.x() && view.max.y() > view.min.y())) view = render::View::of(m);
+  const double span = std::max(view.max.x() - view.min.x(), view.max.y() - view.min.y());
+  view.pixels_per_metre = std::clamp(1400.0 / span, 1.0, 400.0);
+  render::Canvas canvas(path, view);
+  canvas.drawCellGrid(m);
+  canvas.drawMap(m, &pm.grown(), &pm.blocks());
+  // The footprint at each lattice waypoint (as in the paper's Figs. 12-14), light.
+  for (const auto& seg : r.segments) {
+    const render::Color c = seg.direction == Gear::Forward ? render::Color{0.1, 0.3, 0.95, 0.35}
+                                                            : render::Color{0.9, 0.1, 0.1, 0.35};
+    for (const auto& w : seg.waypoints) canvas.drawPose(w, v, c, 1.0);
+  }
+  if (!samples.empty()) canvas.drawSamples(samples, 3.0);
+  canvas.drawWaypoints(r.segments, 3.0);
+  canvas.drawPose(start, v, render::colors::kStart, 2.5);
+  canvas.drawPose(goal, v, render::colors::kTarget, 2.5);
+  char line[256];
+  std::vector<std::string> cap;
+  std::snprintf(line, sizeof line, "%s  %.1f m  %d gear change(s)", toString(r.status),
+                r.stats.length_m, r.stats.direction_changes);
+  cap.emplace_back(line);
+  if (r) {
+    std::snprintf(line, sizeof line, "max |k| %.3f 1/m (limit %.3f)  min clearance %.2f m",
+                  r.stats.max_abs_curvature, v.maxCurvature(), r.stats.min_clearance_m);
+    cap.emplace_back(line);
+  } else {
+    cap.push_back(r.message.substr(0, 110));
+  }
+  canvas.drawCaption(cap);
+  canvas.drawLegend({{"forward", render::colors::kForward},
+                     {"backward", render::colors::kBackward},
+                     {"start", render::colors::kStart},
+                     {"target", render::colors::kTarget}});
+  canvas.drawScaleBar();
+  canvas.finish();
+}
+
+int runPlan(const PlanOptions& o) {
+  if (!o.image.empty()) {
+    const std::string ext = std::filesystem::path(o.image).extension().string();
+    if (ext != ".png" && ext != ".svg")
+      throw InputError("--image", "'" + o.image + "': the picture must be a .png or .svg file");
+  }
+  const Pose2 start = parsePose("--start", o.start);
+  const Pose2 goal = parsePose("--goal", o.goal);
+  VehicleParams vehicle;
+  if (!o.vehicle.empty()) vehicle = loadVehicleFile(o.vehicle);
+  PlannerConfig config;
+  TrajectoryConfig tconfig;
+  if (!o.config.empty()) loadPlannerSettingsFile(o.config, config, tconfig);
+  GridMap map = loadMap(o.map);
+  std::shared_ptr<const PlanningMap> pm;
+  try {
+    pm = std::make_shared<const PlanningMap>(std::move(map), vehicle, config);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(o.config.empty() ? o.map : o.config, e.what());
+  }
+  const Planner planner(pm, config, tconfig);
+  const PlanResult r = planner.plan(start, goal);
+  if (!o.output.empty()) writePlanJson(o.output, r);
+  if (!o.image.empty()) drawPlan(o.image, *pm, r, start, goal);
+  std::printf("status %s\n%s\n", toString(r.status), r.message.c_str());
+  if (r) {
+    std::printf("segments %zu (", r.trajectory.segments().size());
+    for (std::size_t i = 0; i < r.trajectory.segments().size(); ++i)
+      std::printf("%s%s", i ? " " : "", toString(r.trajectory.segments()[i].direction));
+    std::printf(")\nlength %.2f m\ndirection changes %d\nmax |curvature| %.4f 1/m (limit %.4f)\n"
+                "min clearance %.2f m\n",
+                r.stats.length_m, r.stats.direction_changes, r.stats.max_abs_curvature,
+                vehicle.maxCurvature(), r.stats.min_clearance_m);
+  }
+  std::printf("expansions %zu\nrepairs %d\ntrivial %s\nplanning time %.2f ms\n", r.stats.expansions,
+              r.stats.repairs, r.stats.trivial ? "yes" : "no", r.stats.planning_time_ms);
+  if (!r) {
+    std::cerr << "sitenav plan: " << toString(r.status) << ": " << r.message << '\n';
+    return r.status == PlanStatus::InvalidInput ? 2 : 1;
+  }
+  return 0;
+}
+
+}  // namespace
+
 void addPlanCommand(CLI::App& app, Runner& run) {
-  auto* sub = app.add_subcommand("plan", "(not available in this build yet)");
-  sub->callback([&run] {
-    run = [] {
-      std::cerr << "sitenav plan: not available in this build yet\n";
-      return 2;
-    };
-  });
+  auto opts = std::make_shared<PlanOptions>();
+  auto* sub = app.add_subcommand(
+      "plan", "Plan a drivable, verified B-spline trajectory from a start to a target pose");
+  sub->add_option("--map", opts->map, "Site map: ROS map_server .yaml, MovingAI .map or .grid")->required();
+  sub->add_option("--start", opts->start, "Start pose x,y,yaw_deg (rear axle, world metres)")->required();
+  sub->add_option("--goal", opts->goal, "Target pose x,y,yaw_deg")->required();
+  sub->add_option("--vehicle", opts->vehicle, "Vehicle YAML (default: built-in Thor, vehicles/thor.yaml)");
+  sub->add_option("--config", opts->config, "Planner YAML (PlannerConfig keys, optional trajectory: {...})");
+  sub->add_option("-o,--output", opts->output, "Write plan.json (SPEC §3)");
+  sub->add_option("--image", opts->image, "Draw the plan (.png or .svg)");
+  sub->callback([opts, &run] { run = [opts] { return runPlan(*opts); }; });
 }
 
 }  // namespace sitenav::cli

@@ -1,0 +1,38 @@
+#pragma once
+/// \file YAML configuration files: the machine (vehicles/*.yaml, keys = VehicleParams field
+/// names, angles as `*_deg`) and the planner (PlannerConfig keys plus an optional `trajectory:`
+/// mapping of TrajectoryConfig keys). Only the keys present override the defaults; unknown keys
+/// and bad values throw InputError naming the file and the key.
+#include <string>
+
+#include <yaml-cpp/yaml.h>
+
+#include "sitenav/core/vehicle.hpp"
+#include "sitenav/planning/planner.hpp"
+#include "sitenav/planning/planner_config.hpp"
+
+namespace sitenav {
+
+/// Overrides the fields of `vehicle` named in `node` (a mapping). \throws InputError
+void readVehicle(const YAML::Node& node, const std::string& source, VehicleParams& vehicle);
+
+/// Overrides the fields of `config` named in `node`. A `trajectory:` key is read into
+/// `*trajectory`; when `trajectory` is null that key is refused. \throws InputError
+void readPlannerConfig(const YAML::Node& node, const std::string& source, PlannerConfig& config,
+                       TrajectoryConfig* trajectory = nullptr);
+
+/// Overrides the fields of `config` named in `node`. \throws InputError
+void readTrajectoryConfig(const YAML::Node& node, const std::string& source,
+                          TrajectoryConfig& config);
+
+/// A vehicle file on the built-in Thor defaults. \throws InputError
+VehicleParams loadVehicleFile(const std::string& path);
+
+/// A planner file on the defaults (a `trajectory:` mapping is refused here). \throws InputError
+PlannerConfig loadPlannerConfigFile(const std::string& path);
+
+/// A planner file with its optional `trajectory:` mapping. \throws InputError
+void loadPlannerSettingsFile(const std::string& path, PlannerConfig& config,
+                             TrajectoryConfig& trajectory);
+
+}  // namespace sitenav

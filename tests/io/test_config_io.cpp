@@ -1,0 +1,113 @@
+// Vehicle and planner YAML files.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "sitenav/io/config_io.hpp"
+#include "sitenav/io/error.hpp"
+#include "support/test_data.hpp"
+
+using namespace sitenav;
+
+namespace {
+
+std::string writeTemp(const std::string& name, const std::string& text) {
+  const auto p = std::filesystem::temp_directory_path() / ("sitenav_cfg_" + name);
+  std::ofstream(p) << text;
+  return p.string();
+}
+
+std::string errorOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST(ConfigIo, ThorYamlEqualsBuiltInDefaults) {
+  const VehicleParams f = loadVehicleFile((test::sourceDir() / "vehicles" / "thor.yaml").string());
+  const VehicleParams d;
+  EXPECT_DOUBLE_EQ(f.wheelbase, d.wheelbase);
+  EXPECT_NEAR(f.max_steering, d.max_steering, 1e-15);
+  EXPECT_DOUBLE_EQ(f.length_front, d.length_front);
+  EXPECT_DOUBLE_EQ(f.length_rear, d.length_rear);
+  EXPECT_DOUBLE_EQ(f.width, d.width);
+  EXPECT_DOUBLE_EQ(f.max_speed_forward, d.max_speed_forward);
+  EXPECT_DOUBLE_EQ(f.max_speed_backward, d.max_speed_backward);
+  EXPECT_DOUBLE_EQ(f.max_acceleration, d.max_acceleration);
+  EXPECT_NEAR(f.max_steering_rate, d.max_steering_rate, 1e-15);
+  EXPECT_DOUBLE_EQ(f.steering_dead_time, d.steering_dead_time);
+  EXPECT_DOUBLE_EQ(f.steering_time_constant, d.steering_time_constant);
+  EXPECT_DOUBLE_EQ(f.speed_time_constant, d.speed_time_constant);
+  // Every key of the file is a field: a file with one key per field and nothing else.
+  const YAML::Node n = YAML::LoadFile((test::sourceDir() / "vehicles" / "thor.yaml").string());
+  EXPECT_EQ(n.size(), 12u);
+}
+
+TEST(ConfigIo, OtherVehicleFilesLoad) {
+  for (const char* f : {"small_robot.yaml", "tpcap_car.yaml"}) {
+    const auto p = test::sourceDir() / "vehicles" / f;
+    if (!std::filesystem::exists(p)) continue;
+    const VehicleParams v = loadVehicleFile(p.string());
+    EXPECT_GT(v.maxCurvature(), 0.0) << f;
+  }
+  const VehicleParams r = loadVehicleFile((test::sourceDir() / "vehicles" / "small_robot.yaml").string());
+  EXPECT_NEAR(r.length(), 0.5, 1e-12);
+}
+
+TEST(ConfigIo, OverridesOnlyPresentKeys) {
+  VehicleParams v;
+  readVehicle(YAML::Load("width: 3.0\nmax_steering_deg: 40"), "inline", v);
+  EXPECT_DOUBLE_EQ(v.width, 3.0);
+  EXPECT_NEAR(v.max_steering, deg2rad(40.0), 1e-15);
+  EXPECT_DOUBLE_EQ(v.wheelbase, VehicleParams{}.wheelbase);
+  PlannerConfig c;
+  TrajectoryConfig t;
+  readPlannerConfig(YAML::Load("turn_cost: 3\nblock_size_cells: 5\ntrajectory: {required_clearance_m: 0.5, "
+                               "smoothing_lengths_m: [2, 4]}"),
+                    "inline", c, &t);
+  EXPECT_DOUBLE_EQ(c.turn_cost, 3.0);
+  EXPECT_EQ(c.block_size_cells.value(), 5);
+  EXPECT_DOUBLE_EQ(c.gear_change_cost, PlannerConfig{}.gear_change_cost);
+  EXPECT_DOUBLE_EQ(t.required_clearance_m, 0.5);
+  ASSERT_EQ(t.smoothing_lengths_m.size(), 2u);
+  // An empty file overrides nothing.
+  const auto empty = writeTemp("empty.yaml", "");
+  EXPECT_EQ(loadPlannerConfigFile(empty).max_expansions, PlannerConfig{}.max_expansions);
+}
+
+TEST(ConfigIo, BadValuesNameFileAndKey) {
+  const auto bad1 = writeTemp("bad1.yaml", "wheelbase: -1\n");
+  EXPECT_NE(errorOf([&] { loadVehicleFile(bad1); }).find("wheelbase"), std::string::npos);
+  EXPECT_NE(errorOf([&] { loadVehicleFile(bad1); }).find(bad1), std::string::npos);
+  const auto bad2 = writeTemp("bad2.yaml", "wheel_base: 2.0\n");
+  EXPECT_NE(errorOf([&] { loadVehicleFile(bad2); }).find("unknown key 'wheel_base'"), std::string::npos);
+  const auto bad3 = writeTemp("bad3.yaml", "width: wide\n");
+  EXPECT_NE(errorOf([&] { loadVehicleFile(bad3); }).find("width"), std::string::npos);
+  const auto bad4 = writeTemp("bad4.yaml", "max_steering_deg: 95\n");
+  EXPECT_NE(errorOf([&] { loadVehicleFile(bad4); }).find("max_steering_deg"), std::string::npos);
+  const auto bad5 = writeTemp("bad5.yaml", "width: [1, 2\n");
+  EXPECT_NE(errorOf([&] { loadVehicleFile(bad5); }).find("not valid YAML"), std::string::npos);
+  EXPECT_NE(errorOf([&] { loadVehicleFile("/nonexistent/v.yaml"); }).find("cannot open"), std::string::npos);
+  const auto bad6 = writeTemp("bad6.yaml", "- 1\n- 2\n");
+  EXPECT_NE(errorOf([&] { loadVehicleFile(bad6); }).find("mapping"), std::string::npos);
+  const auto bad7 = writeTemp("bad7.yaml", "block_size_cells: 2.5\n");
+  EXPECT_NE(errorOf([&] { loadPlannerConfigFile(bad7); }).find("block_size_cells"), std::string::npos);
+  const auto bad8 = writeTemp("bad8.yaml", "backward_factor: .nan\n");
+  EXPECT_NE(errorOf([&] { loadPlannerConfigFile(bad8); }).find("backward_factor"), std::string::npos);
+  const auto bad9 = writeTemp("bad9.yaml", "trajectory: {curvature_margin: 2}\n");
+  EXPECT_NE(errorOf([&] { loadPlannerConfigFile(bad9); }).find("trajectory"), std::string::npos);
+  PlannerConfig c;
+  TrajectoryConfig t;
+  EXPECT_NE(errorOf([&] { loadPlannerSettingsFile(bad9, c, t); }).find("trajectory.curvature_margin"),
+            std::string::npos);
+  const auto bad10 = writeTemp("bad10.yaml", "allow_backward: maybe\n");
+  EXPECT_NE(errorOf([&] { loadPlannerConfigFile(bad10); }).find("allow_backward"), std::string::npos);
+  const auto bad11 = writeTemp("bad11.yaml", "length_front: 0\nlength_rear: 0\n");
+  EXPECT_NE(errorOf([&] { loadVehicleFile(bad11); }).find("length"), std::string::npos);
+}
