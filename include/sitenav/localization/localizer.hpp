@@ -31,12 +31,12 @@ struct EkfConfig {
   double initial_position_sigma_m = -1.0;
   /// Initial yaw std. dev. [rad]; negative = the IMU yaw sigma.
   double initial_yaw_sigma = -1.0;
-  double initial_gyro_bias_sigma = 0.005;   ///< [rad/s] prior on the gyro bias
+  double initial_gyro_bias_sigma = 0.001;   ///< [rad/s] prior on the (calibrated) gyro bias
   /// Model error of the unicycle prediction (wheel slip, scale error), a random walk on each
   /// position coordinate [m/sqrt(s)] on top of the odometry noise.
   double position_random_walk = 0.01;
-  double yaw_random_walk = 0.001;           ///< [rad/sqrt(s)] model error of the yaw prediction
-  double gyro_bias_random_walk = 1e-4;      ///< [rad/s/sqrt(s)] drift of the gyro bias
+  double yaw_random_walk = 0.0005;          ///< [rad/sqrt(s)] model error of the yaw prediction
+  double gyro_bias_random_walk = 1e-5;      ///< [rad/s/sqrt(s)] drift of the gyro bias
   /// Relative speed error per odometry sample (wheel-radius uncertainty) added to the
   /// odometry speed noise: sigma_v^2 = odometry_speed_sigma^2 + (speed_scale_sigma * v)^2.
   double speed_scale_sigma = 0.01;
