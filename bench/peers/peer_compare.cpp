@@ -51,7 +51,7 @@ using sitenav::VehicleParams;
 namespace {
 
 struct Options {
-  std::string out = "peer_runs.csv";
+  std::string out;  ///< the CSV log (required unless --self-check)
   std::set<std::string> sets = {"sites", "parallel", "tpcap"};
   std::set<std::string> planners = {"sitenav", "rrtstar", "bitstar", "rrtconnect"};
   std::vector<double> budgets = {0.1, 1.0, 5.0};
@@ -504,6 +504,7 @@ int main(int argc, char** argv) {
     // One seed for the whole run: OMPL's RNGs are seeded once, before any planner exists.
     ompl::RNG::setSeed(opt.seed);
     if (opt.self_check) return selfCheck(opt) ? 0 : 1;
+    if (opt.out.empty()) throw InputError("--out", "missing: where to write the CSV log");
     CsvLog log(opt.out);
     const auto t0 = std::chrono::steady_clock::now();
     if (opt.sets.count("sites")) runSet(sitesSet(opt), opt, log);
