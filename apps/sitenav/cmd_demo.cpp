@@ -18,11 +18,10 @@
 #include "sitenav/grid/region_growing.hpp"
 #include "sitenav/grid/route_search.hpp"
 #include "sitenav/io/error.hpp"
-#include "sitenav/planning/lattice_planner.hpp"
+#include "sitenav/planning/planner.hpp"
 #include "sitenav/planning/planning_map.hpp"
 #include "sitenav/render/canvas.hpp"
 #include "sitenav/simulation/simulator.hpp"
-#include "sitenav/trajectory/local_interpolation.hpp"
 
 namespace sitenav::cli {
 namespace {
@@ -126,7 +125,8 @@ int runDemo(const std::string& out_dir) {
 
   // --- the site, grown and blocked (paper section II) -----------------------------------------
   auto t0 = Clock::now();
-  const PlanningMap pm(demoSite(), thor, config);
+  const auto shared_map = std::make_shared<const PlanningMap>(demoSite(), thor, config);
+  const PlanningMap& pm = *shared_map;
   const double prep_ms = msSince(t0);
   const GridMap& site = pm.original();
   const GridMap& grown = pm.grown();
@@ -183,18 +183,21 @@ int runDemo(const std::string& out_dir) {
   }
 
   // --- plan and drive every task ----------------------------------------------------------------
+  t0 = Clock::now();
+  const Planner planner(shared_map, config);
+  const double planner_ms = msSince(t0);
+  std::printf("  planner    prepared in %.1f ms (footprint checker, fallback block maps)\n\n",
+              planner_ms);
   std::vector<TaskOutcome> outcomes;
   for (const DemoTask& task : tasks) {
     TaskOutcome out;
     out.name = task.name;
-    t0 = Clock::now();
-    const LatticePlanResult plan = planLattice(pm, config, task.start, task.goal);
-    Trajectory trajectory;
-    if (plan) trajectory = interpolatePath(plan.segments);
-    out.planning_ms = msSince(t0);
+    const PlanResult plan = planner.plan(task.start, task.goal);
+    const Trajectory& trajectory = plan.trajectory;
+    out.planning_ms = plan.stats.planning_time_ms;
     out.plan_status = plan.status;
-    out.length_m = trajectory.length();
-    out.direction_changes = plan.segments.empty() ? 0 : static_cast<int>(plan.segments.size()) - 1;
+    out.length_m = plan.stats.length_m;
+    out.direction_changes = plan.stats.direction_changes;
     const std::vector<TrajectorySample> samples =
         trajectory.empty() ? std::vector<TrajectorySample>{} : trajectory.sample(0.1);
 
@@ -223,13 +226,23 @@ int runDemo(const std::string& out_dir) {
           next_s = samples[k].s + spacing;
         }
       }
+      // The lattice path the spline was made from (thin), then the trajectory itself.
+      for (const PathSegment& seg : plan.segments) {
+        std::vector<Vec2> pts;
+        for (const Pose2& p : seg.waypoints) pts.push_back(p.position());
+        render::Color col =
+            seg.direction == Gear::Forward ? render::colors::kForward : render::colors::kBackward;
+        col.a = 0.4;
+        c.drawPolyline(pts, col, 1.5);
+      }
       c.drawSamples(samples, 3.0);
       c.drawWaypoints(plan.segments, 3.0);
       c.drawPose(task.start, thor, render::colors::kStart, 2.5);
       c.drawPose(task.goal, thor, render::colors::kTarget, 2.5);
       auto legend = mapLegend(pm.blockSize());
-      legend.push_back({"forward", render::colors::kForward});
-      legend.push_back({"backward", render::colors::kBackward});
+      legend.push_back({"trajectory forward", render::colors::kForward});
+      legend.push_back({"trajectory backward", render::colors::kBackward});
+      legend.push_back({"lattice path (A*)", {0.1, 0.3, 0.95, 0.4}});
       legend.push_back({fmt("footprint every %.0f m", spacing), ghost});
       legend.push_back({"footprint at gear change", {0.3, 0.3, 0.3}});
       legend.push_back({"start pose", render::colors::kStart});
