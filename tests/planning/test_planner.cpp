@@ -6,8 +6,11 @@
 #include <map>
 #include <memory>
 
+#include "support/test_data.hpp"
+
 #include "sitenav/grid/demo_site.hpp"
 #include "sitenav/grid/site_generator.hpp"
+#include "sitenav/io/map_io.hpp"
 #include "sitenav/planning/planner.hpp"
 
 using namespace sitenav;
@@ -169,4 +172,79 @@ TEST(Planner, SeededRandomSitesKeepEveryPromise) {
               smoothed, repaired, count[PlanStatus::Infeasible], count[PlanStatus::NoPath]);
   EXPECT_GE(n, 8);
   EXPECT_GE(ok, n / 2);
+}
+
+// Golden: the paper's situations on the committed scenario maps (scenarios/paper/maps), the
+// pictures in docs/img/plan_fig*.png are made from the same inputs with `sitenav plan`.
+TEST(Planner, GoldenPaperScenarios) {
+  struct Case {
+    const char* map;
+    Pose2 start, goal;
+  };
+  const Case cases[] = {
+      {"fig11_open.grid", {12, 20, 0}, {60, 20, 0}},
+      {"fig12a_obstacle.grid", {15, 40, 0}, {125, 40, 0}},
+      {"fig12b_passages.grid", {15, 80, 0}, {160, 50, 0}},
+      {"fig13_parallel.grid", {25, 20, 0}, {25, 25, 0}},
+      {"fig14_parallel_rotated.grid", {25, 20, 0}, {25, 25, kPi}},
+  };
+  const auto dir = test::sourceDir() / "scenarios" / "paper" / "maps";
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.map);
+    const Planner p(prepare(loadMap((dir / c.map).string())));
+    const PlanResult r = p.plan(c.start, c.goal);
+    expectValidPlan(r, p, c.start, c.goal);
+    const std::string m = c.map;
+    if (m.starts_with("fig11")) {
+      EXPECT_TRUE(r.stats.trivial);
+      EXPECT_NEAR(r.stats.length_m, 48.0, 1e-6);
+    }
+    if (m.starts_with("fig12")) {
+      EXPECT_EQ(r.stats.direction_changes, 0);  // long drives: forward only
+      EXPECT_LT(r.stats.length_m, 1.25 * (c.goal.position() - c.start.position()).norm());
+    }
+    if (m.starts_with("fig13")) {
+      EXPECT_GE(r.stats.direction_changes, 1);
+    }
+    if (m.starts_with("fig14")) {
+      EXPECT_LE(std::abs(normalizeAngle(r.trajectory.sample(1.0).back().pose.yaw - kPi)), 1e-6);
+    }
+  }
+}
+
+// Rates for docs/TRAJECTORY.md (run by hand: --gtest_also_run_disabled_tests
+// --gtest_filter='*Rates*'): 6 seeded 250 m sites x 25 queries 30-200 m apart.
+TEST(Planner, DISABLED_RepairAndInfeasibleRates) {
+  std::map<PlanStatus, int> count;
+  int n = 0, ok = 0, paper = 0, smoothed_only = 0, replanned = 0, coarse = 0;
+  std::vector<double> times;
+  for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+    SiteGeneratorConfig sc;
+    sc.size_m = 250.0;
+    sc.seed = seed;
+    const auto map = prepare(generateSite(sc));
+    const Planner p(map);
+    for (const auto& [s, g] : generateQueries(*map, 25, 30.0, 200.0, seed * 101)) {
+      const PlanResult r = p.plan(s, g);
+      ++n;
+      ++count[r.status];
+      times.push_back(r.stats.planning_time_ms);
+      if (!r) continue;
+      ++ok;
+      expectValidPlan(r, p, s, g);
+      if (r.stats.block_size_cells != map->blockSize()) ++coarse;
+      else if (r.stats.repairs > 0) ++replanned;
+      else if (r.stats.smoothed_segments > 0) ++smoothed_only;
+      else ++paper;
+    }
+  }
+  std::sort(times.begin(), times.end());
+  std::printf("queries %d: ok %d (paper splines as they are %d, smoothed %d, re-planned %d, "
+              "coarser blocks %d); infeasible %d, no_path %d, budget %d, other %d\n",
+              n, ok, paper, smoothed_only, replanned, coarse, count[PlanStatus::Infeasible],
+              count[PlanStatus::NoPath], count[PlanStatus::BudgetExhausted],
+              n - ok - count[PlanStatus::Infeasible] - count[PlanStatus::NoPath] -
+                  count[PlanStatus::BudgetExhausted]);
+  std::printf("time ms: median %.1f p95 %.1f max %.1f\n", times[times.size() / 2],
+              times[times.size() * 95 / 100], times.back());
 }
