@@ -1,3 +1,10 @@
+# Peer libraries, only for comparison benchmarks (never linked into sitenav itself).
+# Boost Graph Library: A* on the same 8-connected, no-corner-cutting grid as RouteSearch.
+find_package(Boost 1.70 REQUIRED)
+add_executable(bench_route_bgl bench_route_bgl.cpp)
+target_link_libraries(bench_route_bgl PRIVATE sitenav sitenav_io Boost::boost benchmark::benchmark)
+target_compile_definitions(bench_route_bgl PRIVATE SITENAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
 # ---- peers helper: sitenav vs OMPL (RRT*, BIT*, RRTConnect) on shared problem sets --------------
 # peer_compare runs every planner on every problem and logs one CSV row per run
 # (scripts/bench-peers.sh, summarised by scripts/summarize_peers.py into docs/benchmarks/peers.md).
