@@ -7,8 +7,8 @@
 #include <memory>
 #include <sstream>
 
-#include "sitenav/grid/route_search.hpp"
 #include "sitenav/planning/astar.hpp"
+#include "sitenav/planning/heuristic.hpp"
 #include "sitenav/planning/lattice.hpp"
 #include "sitenav/planning/post_process.hpp"
 #include "sitenav/planning/sector_rule.hpp"
@@ -19,31 +19,28 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+/// States the reverse reachability check may visit before it gives up (a lattice dead end is
+/// small; a goal that is reachable is found by A* anyway).
+constexpr std::size_t kReverseCheckCap = 8192;
+
 /// Per-thread scratch of one query: the overlay block map, the heuristic's distance field, the
 /// route search that computes it and the A* storage. Reused by every query of the thread, so a
 /// query allocates only when it meets a larger map than any before.
 struct QueryWorkspace {
-  GridMap blocks;
-  std::vector<float> field;
-  std::unique_ptr<RouteSearch> route;
-  int route_w = -1;
-  int route_h = -1;
+  GridMap blocks;      ///< the query's block map (overlay applied)
+  PaddedMask mask;     ///< its free blocks with a blocked border
+  std::vector<float> field;  ///< heuristic distance field [blocks], padded indexing
+  TwoQueueDistanceField solver;
   AStarWorkspace astar;
   std::vector<std::uint32_t> path;
+  std::vector<std::uint32_t> seen;   ///< generation stamps of the reverse reachability check
+  std::uint32_t seen_stamp = 0;
+  std::vector<std::uint32_t> frontier;
 
-  RouteSearch& routeSearch() {
-    if (!route || route_w != blocks.width() || route_h != blocks.height()) {
-      route = std::make_unique<RouteSearch>(blocks);  // points at `blocks`, whose address is stable
-      route_w = blocks.width();
-      route_h = blocks.height();
-    }
-    return *route;
-  }
   std::size_t bytes() const {
-    const std::size_t cells = blocks.cellCount();
-    // RouteSearch holds g, parent and stamp (12 bytes per block) plus its heap.
-    return astar.bytes() + field.capacity() * sizeof(float) + cells + (route ? cells * 12 : 0) +
-           path.capacity() * sizeof(std::uint32_t);
+    return astar.bytes() + field.capacity() * sizeof(float) + blocks.cellCount() + mask.free.capacity() +
+           path.capacity() * sizeof(std::uint32_t) + seen.capacity() * sizeof(std::uint32_t) +
+           frontier.capacity() * sizeof(std::uint32_t);
   }
 };
 
@@ -52,48 +49,122 @@ QueryWorkspace& workspace() {
   return ws;
 }
 
-/// The lattice of Fig. 3 on one query's block map as an A* node policy. Dense state index
-/// ((by * width + bx) * 8 + heading) * 2 + (gear backward ? 1 : 0).
+/// The lattice of Fig. 3 on one query's block map as an A* node policy. Dense state index over
+/// the padded block grid: (cell * 8 + heading) * 2 + (gear backward ? 1 : 0), cell = the padded
+/// block index (by + 1) * (width + 2) + bx + 1, so neighbours are fixed offsets, the border is
+/// blocked and no bounds checks or divisions are needed while expanding.
 struct LatticePolicy {
-  const GridMap* blocks = nullptr;
-  int bw = 0;
-  int bh = 0;
+  const std::uint8_t* free = nullptr;  ///< padded free mask of the query's blocks
+  std::ptrdiff_t stride = 0;           ///< padded width
+  std::size_t cells = 0;               ///< padded cell count
   const float* field = nullptr;  ///< [blocks] 8-connected route length to the goal block
   float hscale = 1.0f;           ///< block length * min(1, backward_factor)
+  /// Added for states whose gear differs from the arrival gear, indexed by gear bit: at least
+  /// one gear change is still ahead. Consistent: [g != a] <= [g != m] + [m != a] for any motion
+  /// gear m, and a motion in a gear other than the state's pays the change.
+  float gear_term[2] = {0.0f, 0.0f};
   std::uint32_t goal = 0;
+  const FreeSpaceTable* table = nullptr;  ///< heading/gear-aware bound near the goal (may be null)
+  int goal_x = 0;  ///< padded column of the goal block
+  int goal_y = 0;  ///< padded row of the goal block
   bool allow_backward = true;
   /// cost[state gear index][motion][new heading diagonal]
   float cost[2][6][2] = {};
+  std::ptrdiff_t step[8] = {};  ///< padded offset of d(h)
 
-  static std::uint32_t index(int bw, int bx, int by, int h, int gear) {
-    return ((static_cast<std::uint32_t>(by) * static_cast<std::uint32_t>(bw) +
-             static_cast<std::uint32_t>(bx)) * 8u + static_cast<std::uint32_t>(h)) * 2u +
+  void init(const PaddedMask& m) {
+    free = m.free.data();
+    stride = m.stride;
+    cells = m.size();
+    for (int h = 0; h < 8; ++h) step[h] = lattice::kStepY[h] * stride + lattice::kStepX[h];
+  }
+  static std::uint32_t index(std::size_t cell, int h, int gear) {
+    return (static_cast<std::uint32_t>(cell) * 8u + static_cast<std::uint32_t>(h)) * 2u +
            (gear < 0 ? 1u : 0u);
   }
-  static LatticeState decode(int bw, std::uint32_t s) {
+  LatticeState decode(std::uint32_t s) const {
     const std::uint32_t cell = s >> 4;
-    return {static_cast<int>(cell % static_cast<std::uint32_t>(bw)),
-            static_cast<int>(cell / static_cast<std::uint32_t>(bw)),
+    const auto w = static_cast<std::uint32_t>(stride);
+    return {static_cast<int>(cell % w) - 1, static_cast<int>(cell / w) - 1,
             static_cast<std::int8_t>((s >> 1) & 7u), static_cast<std::int8_t>((s & 1u) ? -1 : 1)};
   }
+  /// Whether the motion from `cell` with gear `g` into new heading `h` is free (target block and,
+  /// for a diagonal, both orthogonal neighbours: no corner cutting).
+  bool motionFree(std::ptrdiff_t cell, int g, int h) const {
+    if (!free[cell + g * step[h]]) return false;
+    if (lattice::isDiagonal(h) &&
+        (!free[cell + g * lattice::kStepX[h]] || !free[cell + g * lattice::kStepY[h] * stride]))
+      return false;
+    return true;
+  }
 
-  std::size_t stateCount() const { return static_cast<std::size_t>(bw) * bh * 16; }
-  float heuristic(std::uint32_t s) const { return field[s >> 4] * hscale; }
+  std::size_t stateCount() const { return cells * 16; }
+  /// max(block distance field + gear term, free-space lattice cost near the goal): both
+  /// admissible, so is their maximum.
+  float heuristic(std::uint32_t s) const {
+    const std::uint32_t cell = s >> 4;
+    const float base = field[cell] * hscale + gear_term[s & 1u];
+    if (table == nullptr) return base;
+    const auto w = static_cast<std::uint32_t>(stride);
+    const int dx = static_cast<int>(cell % w) - goal_x;
+    const int dy = static_cast<int>(cell / w) - goal_y;
+    return std::max(base, table->at(dx, dy, static_cast<int>((s >> 1) & 7u), static_cast<int>(s & 1u)));
+  }
   bool isGoal(std::uint32_t s) const { return s == goal; }
 
   template <class Emit>
   void expand(std::uint32_t s, Emit&& emit) const {
-    const LatticeState st = decode(bw, s);
-    const int gi = (s & 1u) ? 1 : 0;
-    for (int m = 0; m < 6; ++m) {
-      const lattice::Motion& mo = lattice::kMotions[m];
-      if (mo.gear < 0 && !allow_backward) continue;
-      if (!lattice::motionFree(*blocks, st, mo)) continue;
-      const int h = lattice::turnHeading(st.heading, mo.turn);
-      emit(index(bw, st.bx + mo.gear * lattice::kStepX[h], st.by + mo.gear * lattice::kStepY[h], h,
-                 mo.gear),
-           cost[gi][m][h & 1]);
+    const auto cell = static_cast<std::ptrdiff_t>(s >> 4);
+    const int h0 = static_cast<int>((s >> 1) & 7u);
+    const int gi = static_cast<int>(s & 1u);
+    const int nm = allow_backward ? 6 : 3;
+    for (int m = 0; m < nm; ++m) {
+      const lattice::Motion& mo = lattice::kMotions[static_cast<std::size_t>(m)];
+      const int h = lattice::turnHeading(h0, mo.turn);
+      if (!motionFree(cell, mo.gear, h)) continue;
+      emit(index(static_cast<std::size_t>(cell + mo.gear * step[h]), h, mo.gear), cost[gi][m][h & 1]);
     }
+  }
+
+  /// Reverse reachability from the goal state over predecessor motions, up to `cap` states.
+  /// Returns true when it proves that no seed can reach the goal (the goal's backward-reachable
+  /// set is exhausted without meeting a seed): a dead end the block distance field cannot see,
+  /// e.g. a pocket that can only be left in the wrong heading. Cheap, and it spares A* the
+  /// exploration of every state reachable from the start.
+  bool provesUnreachable(QueryWorkspace& ws, std::uint32_t seed_f, std::uint32_t seed_b,
+                         std::size_t cap) const {
+    if (ws.seen.size() < stateCount()) ws.seen.resize(stateCount(), 0);
+    if (++ws.seen_stamp == 0) {
+      std::fill(ws.seen.begin(), ws.seen.end(), 0);
+      ws.seen_stamp = 1;
+    }
+    const std::uint32_t stamp = ws.seen_stamp;
+    ws.frontier.clear();
+    ws.frontier.push_back(goal);
+    ws.seen[goal] = stamp;
+    for (std::size_t head = 0; head < ws.frontier.size(); ++head) {
+      if (ws.frontier.size() > cap) return false;  // too large to decide cheaply
+      const std::uint32_t v = ws.frontier[head];
+      const auto cell = static_cast<std::ptrdiff_t>(v >> 4);
+      const int h = static_cast<int>((v >> 1) & 7u);
+      const int g = (v & 1u) ? -1 : 1;
+      // v was reached by a motion of gear g into heading h from cell - g * d(h) with the
+      // heading h - turn, in either gear.
+      const std::ptrdiff_t pc = cell - g * step[h];
+      if (!free[pc] || !motionFree(pc, g, h)) continue;
+      for (int turn = -1; turn <= 1; ++turn) {
+        const int ph = lattice::turnHeading(h, -turn);
+        for (int pg = 1; pg >= -1; pg -= 2) {
+          if (pg < 0 && !allow_backward) continue;
+          const std::uint32_t u = index(static_cast<std::size_t>(pc), ph, pg);
+          if (u == seed_f || u == seed_b) return false;  // reachable (in the unweighted sense)
+          if (ws.seen[u] == stamp) continue;
+          ws.seen[u] = stamp;
+          ws.frontier.push_back(u);
+        }
+      }
+    }
+    return true;
   }
 };
 
@@ -120,9 +191,14 @@ std::string validate(const PlanningMap& map, const PlannerConfig& c, const Pose2
   if (!(c.max_time_s > 0.0)) return "max_time_s must be > 0";
   if (o.arrival == Gear::Backward && !c.allow_backward)
     return "arrival backward requested but allow_backward is false";
-  if (static_cast<double>(map.blocks().cellCount()) * 16.0 >= 4.0e9)
+  if (static_cast<double>(map.blocks().width() + 2) * (map.blocks().height() + 2) * 16.0 >= 4.0e9)
     return "block map too large for the lattice index";
   return {};
+}
+
+double octileBlocks(Cell a, Cell b) {
+  const double dx = std::abs(a.i - b.i), dy = std::abs(a.j - b.j);
+  return (std::max(dx, dy) + (std::sqrt(2.0) - 1.0) * std::min(dx, dy)) * (1.0 - 1e-6);
 }
 
 struct ArrivalOutcome {
@@ -216,24 +292,43 @@ LatticePlanResult planLattice(const PlanningMap& map, const PlannerConfig& confi
     }
     out.usable = true;
     out.approach_cost = approach * (arr == Gear::Forward ? 1.0 : config.backward_factor);
+    {
+      // A bound without obstacles first: when even the free-space lattice cost (or the octile
+      // distance) plus the approach cannot beat the path in hand, skip this arrival's field
+      // and search altogether.
+      const Cell gb0 = blockOfPosition(map, alt);
+      double lb = octileBlocks(sb, gb0) * block_len * std::min(1.0, config.backward_factor);
+      const auto t = FreeSpaceTable::get(config, block_len, goal_h, sign(arr));
+      lb = std::max(lb, static_cast<double>(std::min(t->at(sb.i - gb0.i, sb.j - gb0.j, start_h, 0),
+                                                     t->at(sb.i - gb0.i, sb.j - gb0.j, start_h, 1))));
+      if (lb + out.approach_cost >= best_total) {
+        out.why = std::string(toString(arr)) + " arrival: cannot be cheaper (free-space bound)";
+        continue;
+      }
+    }
     buildQueryBlocks(map, options.blocked_blocks, start.position(), alt, ws.blocks);
+    ws.mask.assign(ws.blocks);
     const Cell gb = blockOfPosition(map, alt);
-    RouteSearch& rs = ws.routeSearch();
-    rs.distanceField(gb, ws.field);
-    if (!(ws.field[ws.blocks.index(sb.i, sb.j)] < RouteSearch::kUnreachable)) {
+    const std::size_t gcell = ws.mask.index(gb.i, gb.j);
+    const std::size_t scell = ws.mask.index(sb.i, sb.j);
+    ws.solver.compute(ws.mask, gcell, ws.field);
+    if (!(ws.field[scell] < TwoQueueDistanceField::kUnreachable)) {
       // The heuristic's distance field already proves it: no block route at all.
       out.why = std::string(toString(arr)) + " arrival: goal block unreachable from the start block";
       continue;
     }
     LatticePolicy pol;
-    pol.blocks = &ws.blocks;
-    pol.bw = ws.blocks.width();
-    pol.bh = ws.blocks.height();
+    pol.init(ws.mask);
     pol.field = ws.field.data();
     // Admissible and consistent: every motion moves one block at >= min(1, backward_factor)
     // times its length; the tiny shrink absorbs float rounding of the field.
     pol.hscale = static_cast<float>(block_len * std::min(1.0, config.backward_factor) * (1.0 - 1e-5));
-    pol.goal = LatticePolicy::index(pol.bw, gb.i, gb.j, goal_h, sign(arr));
+    pol.goal = LatticePolicy::index(gcell, goal_h, sign(arr));
+    const auto table = FreeSpaceTable::get(config, block_len, goal_h, sign(arr));
+    pol.table = table.get();
+    pol.goal_x = gb.i + 1;
+    pol.goal_y = gb.j + 1;
+    pol.gear_term[arr == Gear::Forward ? 1 : 0] = static_cast<float>(config.gear_change_cost * (1.0 - 1e-5));
     pol.allow_backward = config.allow_backward;
     for (int gi = 0; gi < 2; ++gi)
       for (int m = 0; m < 6; ++m)
@@ -245,9 +340,14 @@ LatticePlanResult planLattice(const PlanningMap& map, const PlannerConfig& confi
         }
     // The start has no gear yet (SPEC §2.5): seeding both gears at g = 0 gives exactly the
     // costs of a gear-less start, since each seed's own gear pays no change.
-    std::uint32_t seeds[2] = {LatticePolicy::index(pol.bw, sb.i, sb.j, start_h, 1),
-                              LatticePolicy::index(pol.bw, sb.i, sb.j, start_h, -1)};
+    std::uint32_t seeds[2] = {LatticePolicy::index(scell, start_h, 1),
+                              LatticePolicy::index(scell, start_h, -1)};
     const std::size_t nseeds = config.allow_backward ? 2 : 1;
+    if (seeds[0] != pol.goal && seeds[nseeds - 1] != pol.goal &&
+        pol.provesUnreachable(ws, seeds[0], seeds[nseeds - 1], kReverseCheckCap)) {
+      out.why = std::string(toString(arr)) + " arrival: the alternate goal state is a lattice dead end";
+      continue;
+    }
     budget.max_expansions = config.max_expansions > res.stats.expansions
                                 ? config.max_expansions - res.stats.expansions
                                 : 0;
@@ -262,7 +362,7 @@ LatticePlanResult planLattice(const PlanningMap& map, const PlannerConfig& confi
     if (ar.outcome == AStarOutcome::Found) {
       ws.astar.extractPath(ar.goal, ws.path);
       out.states.clear();
-      for (std::uint32_t s : ws.path) out.states.push_back(LatticePolicy::decode(pol.bw, s));
+      for (std::uint32_t s : ws.path) out.states.push_back(pol.decode(s));
       out.states.front().gear = 0;  // the start state has no gear yet
       out.cost = ar.cost;
       if (out.cost + out.approach_cost < best_total) {

@@ -1,0 +1,100 @@
+#pragma once
+/// \file The lattice planner's obstacle-aware heuristic: the exact 8-connected route length
+/// (moves 1 and sqrt 2, no corner cutting) from the goal block to every block, on a padded
+/// free mask (one blocked block of border on every side, so no bounds checks).
+///
+/// Same field as RouteSearch::distanceField (a test keeps them equal), computed differently:
+/// with only two edge weights, Dijkstra needs no heap. Popped keys never decrease, so the keys
+/// pushed along orthogonal moves (key + 1) and along diagonal moves (key + sqrt 2) each arrive in
+/// non-decreasing order: two FIFO queues replace the priority queue, O(1) per operation.
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+#include "sitenav/grid/grid_map.hpp"
+
+namespace sitenav {
+
+/// A GridMap's free cells with one occupied cell of border: index (j + 1) * (width + 2) + i + 1.
+struct PaddedMask {
+  int width = 0;   ///< unpadded width [cells]
+  int height = 0;  ///< unpadded height [cells]
+  int stride = 2;  ///< width + 2
+  std::vector<std::uint8_t> free;  ///< 1 = free
+
+  void assign(const GridMap& map);
+  std::size_t index(int i, int j) const {
+    return static_cast<std::size_t>(j + 1) * static_cast<std::size_t>(stride) +
+           static_cast<std::size_t>(i + 1);
+  }
+  std::size_t size() const { return free.size(); }
+};
+
+/// Reusable exact distance-field solver (two-queue Dijkstra). Not thread-safe: one per thread.
+class TwoQueueDistanceField {
+ public:
+  static constexpr float kUnreachable = std::numeric_limits<float>::infinity();
+
+  /// Distances [cells] from `source` (padded index) to every padded cell of `mask`, into `out`
+  /// (resized to mask.size(); kUnreachable where no route exists and on occupied cells).
+  /// Returns the number of cells settled.
+  std::size_t compute(const PaddedMask& mask, std::size_t source, std::vector<float>& out);
+
+ private:
+  struct Entry {
+    float key;
+    std::uint32_t cell;
+  };
+  std::vector<Entry> orth_;
+  std::vector<Entry> diag_;
+};
+
+}  // namespace sitenav
+
+#include <memory>
+
+#include "sitenav/planning/planner_config.hpp"
+
+namespace sitenav {
+
+/// Heading- and gear-aware part of the heuristic (the "non-holonomic without obstacles" idea of
+/// Hybrid A*): the exact lattice cost-to-go in free space from every state within `radius` blocks
+/// of the goal state to it, for one goal heading, arrival gear and cost set. Obstacles only make
+/// paths longer, so this is a lower bound near the goal, where the block distance field knows
+/// nothing of the turns and gear changes a maneuver needs. Built once per cost set by a backward
+/// Dijkstra over a window `radius + margin` blocks wide (the margin keeps every optimal free-space
+/// path from the inner square inside the window; a test compares with a larger window) and
+/// shared by all threads (immutable).
+class FreeSpaceTable {
+ public:
+  static constexpr int kRadius = 12;  ///< [blocks] half side of the square the table answers
+  static constexpr int kMargin = 12;  ///< [blocks] extra window beyond the radius
+
+  /// The table for this goal heading (0..7), arrival gear (+1 / -1) and the cost terms of
+  /// `config` at `block_length` [m]; cached (thread-safe).
+  static std::shared_ptr<const FreeSpaceTable> get(const PlannerConfig& config, double block_length,
+                                                   int goal_heading, int arrival_gear);
+
+  /// Builds a table with an explicit window margin (tests).
+  FreeSpaceTable(const PlannerConfig& config, double block_length, int goal_heading,
+                 int arrival_gear, int margin);
+
+  /// Cost-to-go [m] of the state at block offset (dx, dy) from the goal block, heading h, gear
+  /// bit gi (0 forward, 1 backward); 0 outside the radius (no information).
+  float at(int dx, int dy, int h, int gi) const {
+    if (dx < -kRadius || dx > kRadius || dy < -kRadius || dy > kRadius) return 0.0f;
+    return cost_[idx(dx, dy, h, gi, kRadius)];
+  }
+
+ private:
+  static std::size_t idx(int dx, int dy, int h, int gi, int r) {
+    const int side = 2 * r + 1;
+    return ((static_cast<std::size_t>(dy + r) * static_cast<std::size_t>(side) +
+             static_cast<std::size_t>(dx + r)) * 8u + static_cast<std::size_t>(h)) * 2u +
+           static_cast<std::size_t>(gi);
+  }
+  std::vector<float> cost_;  ///< inner square only
+};
+
+}  // namespace sitenav

@@ -1,0 +1,149 @@
+#include "sitenav/planning/heuristic.hpp"
+
+#include <cmath>
+
+namespace sitenav {
+
+void PaddedMask::assign(const GridMap& map) {
+  width = map.width();
+  height = map.height();
+  stride = width + 2;
+  free.assign(static_cast<std::size_t>(stride) * static_cast<std::size_t>(height + 2), 0);
+  const auto& cells = map.data();
+  for (int j = 0; j < height; ++j) {
+    const std::uint8_t* src = &cells[map.index(0, j)];
+    std::uint8_t* dst = &free[index(0, j)];
+    for (int i = 0; i < width; ++i) dst[i] = src[i] == 0 ? 1 : 0;
+  }
+}
+
+std::size_t TwoQueueDistanceField::compute(const PaddedMask& mask, std::size_t source,
+                                           std::vector<float>& out) {
+  out.assign(mask.size(), kUnreachable);
+  if (source >= mask.size() || mask.free[source] == 0) return 0;
+  const std::ptrdiff_t pw = mask.stride;
+  const std::uint8_t* fr = mask.free.data();
+  float* dist = out.data();
+  orth_.clear();
+  diag_.clear();
+  std::size_t ho = 0, hd = 0;  // queue heads (the vectors keep their capacity between calls)
+  constexpr float kDiag = 1.41421356237f;
+  dist[source] = 0.0f;
+  orth_.push_back({0.0f, static_cast<std::uint32_t>(source)});
+  std::size_t settled = 0;
+  while (ho < orth_.size() || hd < diag_.size()) {
+    Entry e;
+    if (hd >= diag_.size() || (ho < orth_.size() && orth_[ho].key <= diag_[hd].key)) e = orth_[ho++];
+    else e = diag_[hd++];
+    if (e.key > dist[e.cell]) continue;  // stale: improved after this push
+    ++settled;
+    const std::ptrdiff_t u = e.cell;
+    const float dn = e.key + 1.0f, dd = e.key + kDiag;
+    const bool E = fr[u + 1] != 0, W = fr[u - 1] != 0, N = fr[u + pw] != 0, S = fr[u - pw] != 0;
+    auto relax = [&](std::ptrdiff_t v, float nd, std::vector<Entry>& q) {
+      if (nd < dist[v]) {
+        dist[v] = nd;
+        q.push_back({nd, static_cast<std::uint32_t>(v)});
+      }
+    };
+    if (E) relax(u + 1, dn, orth_);
+    if (W) relax(u - 1, dn, orth_);
+    if (N) relax(u + pw, dn, orth_);
+    if (S) relax(u - pw, dn, orth_);
+    // A diagonal move needs both orthogonal neighbours free (no corner cutting).
+    if (E && N && fr[u + pw + 1]) relax(u + pw + 1, dd, diag_);
+    if (W && N && fr[u + pw - 1]) relax(u + pw - 1, dd, diag_);
+    if (E && S && fr[u - pw + 1]) relax(u - pw + 1, dd, diag_);
+    if (W && S && fr[u - pw - 1]) relax(u - pw - 1, dd, diag_);
+  }
+  return settled;
+}
+
+}  // namespace sitenav
+
+#include <map>
+#include <mutex>
+#include <queue>
+#include <tuple>
+
+#include "sitenav/planning/lattice.hpp"
+
+namespace sitenav {
+
+FreeSpaceTable::FreeSpaceTable(const PlannerConfig& config, double block_length, int goal_heading,
+                               int arrival_gear, int margin) {
+  const int R = kRadius + margin;
+  const int side = 2 * R + 1;
+  const std::size_t n = static_cast<std::size_t>(side) * static_cast<std::size_t>(side) * 16u;
+  std::vector<double> d(n, std::numeric_limits<double>::infinity());
+  const lattice::Costs costs(config, block_length);
+  using Q = std::pair<double, std::size_t>;
+  std::priority_queue<Q, std::vector<Q>, std::greater<>> pq;
+  const std::size_t g0 = idx(0, 0, goal_heading, arrival_gear > 0 ? 0 : 1, R);
+  d[g0] = 0.0;
+  pq.push({0.0, g0});
+  while (!pq.empty()) {
+    const auto [dv, v] = pq.top();
+    pq.pop();
+    if (dv > d[v]) continue;
+    const int gi = static_cast<int>(v & 1u), h = static_cast<int>((v >> 1) & 7u);
+    const std::size_t cell = v >> 4;
+    const int dx = static_cast<int>(cell % static_cast<std::size_t>(side)) - R;
+    const int dy = static_cast<int>(cell / static_cast<std::size_t>(side)) - R;
+    const int g = gi == 0 ? 1 : -1;
+    if (g < 0 && !config.allow_backward) continue;
+    // v was reached by a motion of gear g into heading h from (dx, dy) - g d(h).
+    const int px = dx - g * lattice::kStepX[static_cast<std::size_t>(h)];
+    const int py = dy - g * lattice::kStepY[static_cast<std::size_t>(h)];
+    if (px < -R || px > R || py < -R || py > R) continue;
+    for (int turn = -1; turn <= 1; ++turn) {
+      const int ph = lattice::turnHeading(h, -turn);
+      for (int pg : {1, -1}) {
+        if (pg < 0 && !config.allow_backward) continue;
+        const lattice::Motion m{static_cast<std::int8_t>(g), static_cast<std::int8_t>(turn)};
+        const double c = costs.motion(pg, m, ph);
+        const std::size_t u = idx(px, py, ph, pg > 0 ? 0 : 1, R);
+        if (dv + c < d[u]) {
+          d[u] = dv + c;
+          pq.push({d[u], u});
+        }
+      }
+    }
+  }
+  const int r = kRadius;
+  cost_.assign(static_cast<std::size_t>(2 * r + 1) * static_cast<std::size_t>(2 * r + 1) * 16u, 0.0f);
+  for (int dy = -r; dy <= r; ++dy)
+    for (int dx = -r; dx <= r; ++dx)
+      for (int h = 0; h < 8; ++h)
+        for (int gi = 0; gi < 2; ++gi) {
+          const double v = d[idx(dx, dy, h, gi, R)];
+          // Unreachable inside the window (e.g. backward states when backward is not allowed):
+          // no information rather than +inf, so the table never prunes.
+          cost_[idx(dx, dy, h, gi, r)] =
+              std::isfinite(v) ? static_cast<float>(v * (1.0 - 1e-5)) : 0.0f;
+        }
+}
+
+std::shared_ptr<const FreeSpaceTable> FreeSpaceTable::get(const PlannerConfig& config,
+                                                          double block_length, int goal_heading,
+                                                          int arrival_gear) {
+  using Key = std::tuple<double, double, double, double, bool, int, int>;
+  static std::mutex mutex;
+  static std::map<Key, std::shared_ptr<const FreeSpaceTable>> cache;
+  const Key key{block_length, config.backward_factor, config.turn_cost, config.gear_change_cost,
+                config.allow_backward, goal_heading, arrival_gear};
+  std::lock_guard<std::mutex> lock(mutex);
+  auto& slot = cache[key];
+  if (!slot) {
+    if (cache.size() > 256) {  // many cost sets (tests sweeping them): keep memory bounded
+      cache.clear();
+      return std::make_shared<const FreeSpaceTable>(config, block_length, goal_heading,
+                                                    arrival_gear, kMargin);
+    }
+    slot = std::make_shared<const FreeSpaceTable>(config, block_length, goal_heading, arrival_gear,
+                                                  kMargin);
+  }
+  return slot;
+}
+
+}  // namespace sitenav

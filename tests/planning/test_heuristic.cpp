@@ -1,0 +1,70 @@
+// The heuristic's pieces: the two-queue distance field equals RouteSearch::distanceField, and
+// the free-space table is window-independent (its margin suffices) and a lower bound.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "sitenav/grid/route_search.hpp"
+#include "sitenav/planning/heuristic.hpp"
+
+namespace sitenav {
+namespace {
+
+TEST(Heuristic, TwoQueueFieldEqualsRouteSearchField) {
+  std::mt19937 rng(77);
+  TwoQueueDistanceField tq;
+  PaddedMask mask;
+  std::vector<float> a, b;
+  for (int t = 0; t < 300; ++t) {
+    const int w = 1 + static_cast<int>(rng() % 60), h = 1 + static_cast<int>(rng() % 60);
+    GridMap m(w, h, 1.0);
+    const double density = (rng() % 40) / 100.0;
+    std::bernoulli_distribution occ(density);
+    for (int j = 0; j < h; ++j)
+      for (int i = 0; i < w; ++i) m.set(i, j, occ(rng));
+    const Cell src{static_cast<int>(rng() % static_cast<unsigned>(w)),
+                   static_cast<int>(rng() % static_cast<unsigned>(h))};
+    RouteSearch rs(m);
+    rs.distanceField(src, a);
+    mask.assign(m);
+    tq.compute(mask, mask.index(src.i, src.j), b);
+    for (int j = 0; j < h; ++j)
+      for (int i = 0; i < w; ++i) {
+        const float x = a[m.index(i, j)], y = b[mask.index(i, j)];
+        if (std::isinf(x)) {
+          ASSERT_TRUE(std::isinf(y)) << t << " " << i << "," << j;
+        } else {
+          ASSERT_NEAR(x, y, 1e-4 * (1.0 + x)) << t << " " << i << "," << j;
+        }
+      }
+  }
+}
+
+TEST(Heuristic, FreeSpaceTableDoesNotDependOnTheWindow) {
+  PlannerConfig c;
+  for (int gh : {0, 1, 6}) {
+    for (int arr : {1, -1}) {
+      const FreeSpaceTable small(c, 4.0, gh, arr, FreeSpaceTable::kMargin);
+      const FreeSpaceTable large(c, 4.0, gh, arr, FreeSpaceTable::kMargin + 16);
+      const int r = FreeSpaceTable::kRadius;
+      for (int dy = -r; dy <= r; ++dy)
+        for (int dx = -r; dx <= r; ++dx)
+          for (int h = 0; h < 8; ++h)
+            for (int gi = 0; gi < 2; ++gi)
+              ASSERT_FLOAT_EQ(small.at(dx, dy, h, gi), large.at(dx, dy, h, gi))
+                  << gh << " " << arr << " " << dx << "," << dy << " h" << h << " g" << gi;
+      // The goal state costs nothing; everything else at least the straight-line block steps.
+      EXPECT_FLOAT_EQ(small.at(0, 0, gh, arr > 0 ? 0 : 1), 0.0f);
+      EXPECT_GE(small.at(5, 0, gh, 0), 4.0f * 5.0f * 0.999f);
+      EXPECT_FLOAT_EQ(small.at(r + 1, 0, 0, 0), 0.0f) << "outside the radius: no information";
+    }
+  }
+  // Turning around in place costs maneuvers: the opposite heading at the goal block is
+  // expensive (gear changes or a loop), which the block distance field cannot see.
+  const FreeSpaceTable t(c, 4.0, 0, 1, FreeSpaceTable::kMargin);
+  EXPECT_GT(t.at(0, 0, 4, 0), 20.0f);
+}
+
+}  // namespace
+}  // namespace sitenav
