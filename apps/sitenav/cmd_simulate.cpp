@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include <unistd.h>
+
 #include "commands.hpp"
 #include "sitenav/io/error.hpp"
 #include "sitenav/io/map_io.hpp"
@@ -105,7 +107,7 @@ int runSimulate(const SimulateOptions& opt) {
   } catch (const std::invalid_argument& e) {
     throw InputError(sc.source, std::string("planner: ") + e.what());
   }
-  const Planner planner(pm, sc.planner);
+  const Planner planner(pm, sc.planner, sc.trajectory);
   const PlanResult plan = planner.plan(sc.start, sc.goal);
 
   SimulationProblem problem;
@@ -126,6 +128,12 @@ int runSimulate(const SimulateOptions& opt) {
     mc.runs = opt.runs;
     mc.seed = sc.simulation.seed;
     mc.threads = opt.threads;
+    if (isatty(2)) {  // progress only for a person watching, never into logs or pipes
+      mc.progress = [](int done, int total) {
+        std::fprintf(stderr, "\r%d/%d runs", done, total);
+        if (done == total) std::fputc('\n', stderr);
+      };
+    }
     SimulationConfig base = sc.simulation;
     base.record_trace = false;
     const MonteCarloResult res = runMonteCarlo(problem, base, mc);
