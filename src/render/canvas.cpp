@@ -63,6 +63,27 @@ std::uint32_t premultiplied(const Color& c) {
   return (ch(a) << 24) | (ch(c.r * a) << 16) | (ch(c.g * a) << 8) | ch(c.b * a);
 }
 
+/// The cells [i0, i1) x [j0, j1) of `map` that a view shows (clamped in floating point first, so
+/// a view far from the map cannot overflow an int).
+struct CellRange {
+  int i0 = 0, j0 = 0, i1 = 0, j1 = 0;
+  bool empty() const { return i1 <= i0 || j1 <= j0; }
+};
+CellRange visibleCells(const GridMap& map, const View& view) {
+  if (map.empty()) return {};
+  const double res = map.resolution();
+  auto cell = [](double v, int hi, bool up) {
+    const double c = up ? std::ceil(v) : std::floor(v);
+    return static_cast<int>(std::clamp(c, 0.0, static_cast<double>(hi)));
+  };
+  CellRange r;
+  r.i0 = cell((view.min.x() - map.origin().x()) / res, map.width(), false);
+  r.j0 = cell((view.min.y() - map.origin().y()) / res, map.height(), false);
+  r.i1 = cell((view.max.x() - map.origin().x()) / res, map.width(), true);
+  r.j1 = cell((view.max.y() - map.origin().y()) / res, map.height(), true);
+  return r;
+}
+
 }  // namespace
 
 View View::of(const GridMap& map, double pixels_per_metre) {
@@ -172,15 +193,10 @@ struct Canvas::Impl {
   /// (premultiplied ARGB32) and paints the image scaled to the view with the nearest filter.
   template <class PixelFn>
   void drawRaster(const GridMap& map, PixelFn pixel) {
-    if (map.empty()) return;
-    const double res = map.resolution();
-    const int i0 = std::max(0, static_cast<int>(std::floor((view.min.x() - map.origin().x()) / res)));
-    const int j0 = std::max(0, static_cast<int>(std::floor((view.min.y() - map.origin().y()) / res)));
-    const int i1 = std::min(map.width(), static_cast<int>(std::ceil((view.max.x() - map.origin().x()) / res)));
-    const int j1 = std::min(map.height(), static_cast<int>(std::ceil((view.max.y() - map.origin().y()) / res)));
-    if (i1 <= i0 || j1 <= j0) return;
-    const int w = i1 - i0;
-    const int h = j1 - j0;
+    const CellRange r = visibleCells(map, view);
+    if (r.empty()) return;
+    const int w = r.i1 - r.i0;
+    const int h = r.j1 - r.j0;
     cairo_surface_t* img = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, w, h);
     if (cairo_surface_status(img) != CAIRO_STATUS_SUCCESS) {
       cairo_surface_destroy(img);
@@ -190,59 +206,55 @@ struct Canvas::Impl {
     cairo_surface_flush(img);
     unsigned char* data = cairo_image_surface_get_data(img);
     const int stride = cairo_image_surface_get_stride(img);
-    for (int r = 0; r < h; ++r) {
-      const int j = j1 - 1 - r;  // image rows run top-down, grid rows bottom-up
-      auto* row = reinterpret_cast<std::uint32_t*>(data + static_cast<std::ptrdiff_t>(r) * stride);
-      const std::size_t base = map.index(i0, j);
-      for (int c = 0; c < w; ++c) row[c] = pixel(base + static_cast<std::size_t>(c), i0 + c, j);
+    for (int row_k = 0; row_k < h; ++row_k) {
+      const int j = r.j1 - 1 - row_k;  // image rows run top-down, grid rows bottom-up
+      auto* row = reinterpret_cast<std::uint32_t*>(data + static_cast<std::ptrdiff_t>(row_k) * stride);
+      const std::size_t base = map.index(r.i0, j);
+      for (int c = 0; c < w; ++c) row[c] = pixel(base + static_cast<std::size_t>(c), r.i0 + c, j);
     }
     cairo_surface_mark_dirty(img);
 
-    const Vec2 top_left = px(map.origin() + Vec2(i0 * res, j1 * res));
+    const double res = map.resolution();
+    const Vec2 top_left = px(map.origin() + Vec2(r.i0 * res, r.j1 * res));
     const double s = res * ppm;
     if (svg) {
       // SVG viewers smooth an upscaled embedded image (cairo 1.16 writes no image-rendering
-      // hint), which blurs the cells: embed it already scaled to the picture's pixels instead.
-      cairo_surface_t* big = upscaled(img, w, h, s);
+      // hint), which blurs the cells: embed it already scaled to the picture's pixels instead,
+      // cut to the picture (so a deep zoom cannot ask for a giant image).
+      cairo_surface_t* big = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, width, height);
+      if (cairo_surface_status(big) != CAIRO_STATUS_SUCCESS) {
+        cairo_surface_destroy(big);
+        cairo_surface_destroy(img);
+        throw InputError(path, "cannot allocate a map layer of " + std::to_string(width) +
+                                   " x " + std::to_string(height) + " pixels");
+      }
+      cairo_t* c = cairo_create(big);
+      paintScaled(c, img, top_left, s, w, h);
+      cairo_destroy(c);
       cairo_surface_destroy(img);
       cairo_save(cr);
-      cairo_set_source_surface(cr, big, top_left.x(), top_left.y());
-      cairo_rectangle(cr, top_left.x(), top_left.y(), w * s, h * s);
-      cairo_fill(cr);
+      cairo_set_source_surface(cr, big, 0.0, 0.0);
+      cairo_paint(cr);
       cairo_restore(cr);
       cairo_surface_destroy(big);
       return;
     }
-    cairo_save(cr);
-    cairo_translate(cr, top_left.x(), top_left.y());
-    cairo_scale(cr, s, s);
-    cairo_set_source_surface(cr, img, 0.0, 0.0);
-    cairo_pattern_set_filter(cairo_get_source(cr), CAIRO_FILTER_NEAREST);
-    cairo_rectangle(cr, 0.0, 0.0, w, h);
-    cairo_fill(cr);
-    cairo_restore(cr);
+    paintScaled(cr, img, top_left, s, w, h);
     cairo_surface_destroy(img);
   }
 
-  /// `img` (w x h) scaled by `s` with the nearest filter into a new image surface.
-  cairo_surface_t* upscaled(cairo_surface_t* img, int w, int h, double s) {
-    const int bw = std::max(1, static_cast<int>(std::ceil(w * s)));
-    const int bh = std::max(1, static_cast<int>(std::ceil(h * s)));
-    cairo_surface_t* big = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, bw, bh);
-    if (cairo_surface_status(big) != CAIRO_STATUS_SUCCESS) {
-      cairo_surface_destroy(big);
-      cairo_surface_destroy(img);
-      throw InputError(path, "cannot allocate a map layer of " + std::to_string(bw) + " x " +
-                                 std::to_string(bh) + " pixels");
-    }
-    cairo_t* c = cairo_create(big);
+  /// Paints the w x h cell image `img` with its upper-left corner at `top_left` [px], each
+  /// cell `s` pixels wide, nearest filter (crisp cell edges).
+  static void paintScaled(cairo_t* c, cairo_surface_t* img, const Vec2& top_left, double s, int w,
+                          int h) {
+    cairo_save(c);
+    cairo_translate(c, top_left.x(), top_left.y());
     cairo_scale(c, s, s);
     cairo_set_source_surface(c, img, 0.0, 0.0);
     cairo_pattern_set_filter(cairo_get_source(c), CAIRO_FILTER_NEAREST);
     cairo_rectangle(c, 0.0, 0.0, w, h);
     cairo_fill(c);
-    cairo_destroy(c);
-    return big;
+    cairo_restore(c);
   }
 
   /// The points as a path; a non-finite point (a NaN from a failed computation) breaks the
@@ -361,11 +373,9 @@ void Canvas::drawCellGrid(const GridMap& map, const Color& color, double min_px_
   m.checkOpen();
   const double res = map.resolution();
   if (map.empty() || res * m.ppm < min_px_per_cell) return;
-  const int i0 = std::max(0, static_cast<int>(std::floor((m.view.min.x() - map.origin().x()) / res)));
-  const int j0 = std::max(0, static_cast<int>(std::floor((m.view.min.y() - map.origin().y()) / res)));
-  const int i1 = std::min(map.width(), static_cast<int>(std::ceil((m.view.max.x() - map.origin().x()) / res)));
-  const int j1 = std::min(map.height(), static_cast<int>(std::ceil((m.view.max.y() - map.origin().y()) / res)));
-  if (i1 <= i0 || j1 <= j0) return;
+  const CellRange r = visibleCells(map, m.view);
+  if (r.empty()) return;
+  const int i0 = r.i0, j0 = r.j0, i1 = r.i1, j1 = r.j1;
   cairo_save(m.cr);
   m.setColor(color);
   cairo_set_line_width(m.cr, 1.0);

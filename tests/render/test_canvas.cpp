@@ -423,3 +423,32 @@ TEST_F(CanvasTest, AreaBeyondTheMapIsShaded) {
   const Vec2 in = c.toPixel({5.0, 5.0});
   expectColor(pixelAt(png, static_cast<int>(in.x()), static_cast<int>(in.y())), {1, 1, 1});
 }
+
+TEST_F(CanvasTest, ExtremeViewsAreSafe) {
+  GridMap m(50, 50, 1.0);
+  m.set(25, 25, true);
+  const GridMap g = regionGrowing(m, 2);
+  // A deep zoom into one cell (thousands of pixels per cell), as PNG and SVG.
+  for (const char* name : {"zoom.png", "zoom.svg"}) {
+    View v = View::around({{25.5, 25.5}}, 0.2, 5000.0);
+    v.max_pixels = 800;
+    Canvas c(file(name), v);
+    c.drawCellGrid(m);
+    c.drawMap(m, &g);
+    c.finish();
+    EXPECT_GT(fs::file_size(file(name)), 0u);
+  }
+  {  // the centre of an obstacle cell fills the zoomed PNG
+    View v = View::around({{25.5, 25.5}}, 0.2, 5000.0);
+    v.max_pixels = 800;
+    Canvas c(file("zoom2.png"), v);
+    c.drawMap(m, &g);
+    c.finish();
+    expectColor(pixelAt(file("zoom2.png"), c.widthPx() / 2, c.heightPx() / 2), colors::kObstacle);
+  }
+  // A view far away from the map: nothing of the map, no overflow.
+  Canvas c(file("far.png"), View::around({{1e12, -1e12}}, 10.0, 4.0));
+  c.drawCellGrid(m);
+  c.drawMap(m, &g);
+  EXPECT_NO_THROW(c.finish());
+}
