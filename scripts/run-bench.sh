@@ -13,4 +13,5 @@ for b in "$dir"/bin/bench_*; do
   "$b" --benchmark_out="$out/$name.json" --benchmark_out_format=json | tee "$out/$name.txt"
   n=$((n + 1))
 done
+bash "$(dirname "${BASH_SOURCE[0]}")/bench-peers.sh" "$dir"  # sitenav vs OMPL -> docs/benchmarks/peers.md
 echo "bench: $n binaries, results in $out"
