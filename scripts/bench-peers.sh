@@ -29,6 +29,11 @@ else
 fi
 csv="$out_dir/peer_runs.csv"
 echo "bench-peers: $bin ${flags[*]} --out $csv" >&2
+load_start=$(cut -d' ' -f1-3 /proc/loadavg 2>/dev/null || echo "?")
+t0=$(date +%s)
 "$bin" "${flags[@]}" --out "$csv"
+t1=$(date +%s)
+load_end=$(cut -d' ' -f1-3 /proc/loadavg 2>/dev/null || echo "?")
 python3 "$root/scripts/summarize_peers.py" "$csv" "$root/docs/benchmarks/peers.md" \
+  --note "The run took $((t1 - t0)) s; load average (1, 5, 15 min) $load_start at its start, $load_end at its end (time-budgeted planners get less done on a busy machine)." \
   --command "scripts/bench-peers.sh $build${*:+ $*}   # (run by make bench) = $bin ${flags[*]} --out $csv"

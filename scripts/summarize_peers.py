@@ -127,6 +127,7 @@ def main():
     ap.add_argument("csv")
     ap.add_argument("out")
     ap.add_argument("--command", required=True, help="the exact command that produced the CSV")
+    ap.add_argument("--note", default="", help="free text for the header (e.g. machine load)")
     args = ap.parse_args()
     rows = load(args.csv)
 
@@ -149,7 +150,7 @@ def main():
     w(f"Source: {('git ' + rev) if rev else 'unknown revision'}. Machine: {platform.machine()}, {os.cpu_count()} cores, {platform.system()} "
       f"{platform.release()}; summarised {datetime.datetime.utcnow():%Y-%m-%d %H:%M} UTC from "
       f"`{os.path.basename(args.csv)}` ({len(rows)} runs). One thread; every planner in turn on the "
-      "same query before the next query starts.\n")
+      "same query before the next query starts." + (f" {args.note}" if args.note else "") + "\n")
     w("**How every path is judged (the same code for all planners).** sitenav's trajectory and "
       "OMPL's simplified Reeds-Shepp path are both sampled at <= 0.05 m (OMPL paths along their "
       "exact Reeds-Shepp pieces, cusps included). From those samples one function measures the "
