@@ -71,7 +71,14 @@ std::size_t TwoQueueDistanceField::compute(const PaddedMask& mask, std::size_t s
 namespace sitenav {
 
 FreeSpaceTable::FreeSpaceTable(const PlannerConfig& config, double block_length, int goal_heading,
-                               int arrival_gear, int margin) {
+                               int arrival_gear, int margin, bool use_symmetry)
+    : rot_(use_symmetry ? goal_heading / 2 : 0) {
+  cost_ = std::make_shared<const std::vector<float>>(compute(
+      config, block_length, use_symmetry ? goal_heading % 2 : goal_heading, arrival_gear, margin));
+}
+
+std::vector<float> FreeSpaceTable::compute(const PlannerConfig& config, double block_length,
+                                           int goal_heading, int arrival_gear, int margin) {
   const int R = kRadius + margin;
   const int side = 2 * R + 1;
   const std::size_t n = static_cast<std::size_t>(side) * static_cast<std::size_t>(side) * 16u;
@@ -111,6 +118,7 @@ FreeSpaceTable::FreeSpaceTable(const PlannerConfig& config, double block_length,
     }
   }
   const int r = kRadius;
+  std::vector<float> cost_;
   cost_.assign(static_cast<std::size_t>(2 * r + 1) * static_cast<std::size_t>(2 * r + 1) * 16u, 0.0f);
   for (int dy = -r; dy <= r; ++dy)
     for (int dx = -r; dx <= r; ++dx)
@@ -122,6 +130,7 @@ FreeSpaceTable::FreeSpaceTable(const PlannerConfig& config, double block_length,
           cost_[idx(dx, dy, h, gi, r)] =
               std::isfinite(v) ? static_cast<float>(v * (1.0 - 1e-5)) : 0.0f;
         }
+  return cost_;
 }
 
 std::shared_ptr<const FreeSpaceTable> FreeSpaceTable::get(const PlannerConfig& config,
@@ -129,21 +138,21 @@ std::shared_ptr<const FreeSpaceTable> FreeSpaceTable::get(const PlannerConfig& c
                                                           int arrival_gear) {
   using Key = std::tuple<double, double, double, double, bool, int, int>;
   static std::mutex mutex;
-  static std::map<Key, std::shared_ptr<const FreeSpaceTable>> cache;
+  static std::map<Key, std::shared_ptr<const std::vector<float>>> cache;
+  const int parity = goal_heading & 1;
   const Key key{block_length, config.backward_factor, config.turn_cost, config.gear_change_cost,
-                config.allow_backward, goal_heading, arrival_gear};
-  std::lock_guard<std::mutex> lock(mutex);
-  auto& slot = cache[key];
-  if (!slot) {
-    if (cache.size() > 256) {  // many cost sets (tests sweeping them): keep memory bounded
-      cache.clear();
-      return std::make_shared<const FreeSpaceTable>(config, block_length, goal_heading,
-                                                    arrival_gear, kMargin);
-    }
-    slot = std::make_shared<const FreeSpaceTable>(config, block_length, goal_heading, arrival_gear,
-                                                  kMargin);
+                config.allow_backward, parity, arrival_gear};
+  std::shared_ptr<const std::vector<float>> data;
+  {
+    std::lock_guard<std::mutex> lock(mutex);
+    if (cache.size() > 512) cache.clear();  // many cost sets (tests sweeping them): bounded memory
+    auto& slot = cache[key];
+    if (!slot)
+      slot = std::make_shared<const std::vector<float>>(
+          compute(config, block_length, parity, arrival_gear, kMargin));
+    data = slot;
   }
-  return slot;
+  return std::shared_ptr<const FreeSpaceTable>(new FreeSpaceTable(std::move(data), goal_heading / 2));
 }
 
 }  // namespace sitenav

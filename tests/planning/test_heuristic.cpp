@@ -43,10 +43,11 @@ TEST(Heuristic, TwoQueueFieldEqualsRouteSearchField) {
 
 TEST(Heuristic, FreeSpaceTableDoesNotDependOnTheWindow) {
   PlannerConfig c;
-  for (int gh : {0, 1, 6}) {
+  for (int gh : {0, 1, 3, 6}) {
     for (int arr : {1, -1}) {
+      // Symmetric (rotated E / NE table) against a direct computation in a larger window.
       const FreeSpaceTable small(c, 4.0, gh, arr, FreeSpaceTable::kMargin);
-      const FreeSpaceTable large(c, 4.0, gh, arr, FreeSpaceTable::kMargin + 16);
+      const FreeSpaceTable large(c, 4.0, gh, arr, FreeSpaceTable::kMargin + 12, false);
       const int r = FreeSpaceTable::kRadius;
       for (int dy = -r; dy <= r; ++dy)
         for (int dx = -r; dx <= r; ++dx)
@@ -58,6 +59,8 @@ TEST(Heuristic, FreeSpaceTableDoesNotDependOnTheWindow) {
       EXPECT_FLOAT_EQ(small.at(0, 0, gh, arr > 0 ? 0 : 1), 0.0f);
       EXPECT_GE(small.at(5, 0, gh, 0), 4.0f * 5.0f * 0.999f);
       EXPECT_FLOAT_EQ(small.at(r + 1, 0, 0, 0), 0.0f) << "outside the radius: no information";
+      const auto cached = FreeSpaceTable::get(c, 4.0, gh, arr);
+      EXPECT_FLOAT_EQ(cached->at(3, -2, 5, 1), small.at(3, -2, 5, 1));
     }
   }
   // Turning around in place costs maneuvers: the opposite heading at the goal block is

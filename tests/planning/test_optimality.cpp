@@ -182,12 +182,17 @@ TEST(LatticeOptimality, EqualsBruteForceDijkstraOnSeededRandomMaps) {
     PlannerConfig c;
     c.block_size_cells = k;
     c.growth_cells = 0;
-    const double bfs[] = {1.0, 1.5, 2.0, 3.0};
-    const double tcs[] = {0.0, 0.5, 1.0, 3.0};
-    const double gcs[] = {0.0, 5.0, 20.0};
-    c.backward_factor = bfs[pick(4)];
-    c.turn_cost = tcs[pick(4)];
-    c.gear_change_cost = gcs[pick(3)];
+    // Cost sets: the defaults, cheap and dear reversing, free and dear turns, no gear-change
+    // cost (each set builds its own free-space heuristic tables, so the list is kept short).
+    struct CostSet {
+      double bf, turn, gear;
+    };
+    constexpr CostSet kSets[] = {{2.0, 1.0, 20.0}, {1.0, 0.0, 0.0}, {3.0, 0.5, 5.0},
+                                 {1.5, 3.0, 20.0}, {1.0, 1.0, 5.0}, {2.0, 0.0, 0.0}};
+    const CostSet& cs = kSets[pick(6)];
+    c.backward_factor = cs.bf;
+    c.turn_cost = cs.turn;
+    c.gear_change_cost = cs.gear;
     c.allow_backward = pick(10) != 0;
     if (pick(3) == 0) c.approach_distance = static_cast<double>(pick(3) * k);
     const PlanningMap pm(m, VehicleParams{}, c);

@@ -68,33 +68,45 @@ namespace sitenav {
 /// shared by all threads (immutable).
 class FreeSpaceTable {
  public:
-  static constexpr int kRadius = 12;  ///< [blocks] half side of the square the table answers
-  static constexpr int kMargin = 12;  ///< [blocks] extra window beyond the radius
+  static constexpr int kRadius = 10;  ///< [blocks] half side of the square the table answers
+  static constexpr int kMargin = 10;  ///< [blocks] extra window beyond the radius
 
   /// The table for this goal heading (0..7), arrival gear (+1 / -1) and the cost terms of
-  /// `config` at `block_length` [m]; cached (thread-safe).
+  /// `config` at `block_length` [m]; cached (thread-safe). The lattice is symmetric under
+  /// 90-degree rotations, so only the E and NE goal headings are computed; the others rotate.
   static std::shared_ptr<const FreeSpaceTable> get(const PlannerConfig& config, double block_length,
                                                    int goal_heading, int arrival_gear);
 
-  /// Builds a table with an explicit window margin (tests).
+  /// Builds a table with an explicit window margin; `use_symmetry` false computes the goal
+  /// heading directly instead of rotating the E / NE table (tests).
   FreeSpaceTable(const PlannerConfig& config, double block_length, int goal_heading,
-                 int arrival_gear, int margin);
+                 int arrival_gear, int margin, bool use_symmetry = true);
 
   /// Cost-to-go [m] of the state at block offset (dx, dy) from the goal block, heading h, gear
   /// bit gi (0 forward, 1 backward); 0 outside the radius (no information).
   float at(int dx, int dy, int h, int gi) const {
     if (dx < -kRadius || dx > kRadius || dy < -kRadius || dy > kRadius) return 0.0f;
-    return cost_[idx(dx, dy, h, gi, kRadius)];
+    for (int r = 0; r < rot_; ++r) {  // into the computed table's frame: rotate by -90 degrees
+      const int t = dx;
+      dx = dy;
+      dy = -t;
+    }
+    return (*cost_)[idx(dx, dy, (h - 2 * rot_ + 16) & 7, gi, kRadius)];
   }
 
  private:
+  FreeSpaceTable(std::shared_ptr<const std::vector<float>> cost, int rot)
+      : cost_(std::move(cost)), rot_(rot) {}
+  static std::vector<float> compute(const PlannerConfig& config, double block_length,
+                                    int goal_heading, int arrival_gear, int margin);
   static std::size_t idx(int dx, int dy, int h, int gi, int r) {
     const int side = 2 * r + 1;
     return ((static_cast<std::size_t>(dy + r) * static_cast<std::size_t>(side) +
              static_cast<std::size_t>(dx + r)) * 8u + static_cast<std::size_t>(h)) * 2u +
            static_cast<std::size_t>(gi);
   }
-  std::vector<float> cost_;  ///< inner square only
+  std::shared_ptr<const std::vector<float>> cost_;  ///< inner square only, computed heading
+  int rot_ = 0;  ///< quarter turns from the computed heading to the goal heading
 };
 
 }  // namespace sitenav
