@@ -7,6 +7,7 @@
 #include <initializer_list>
 #include <sstream>
 
+#include "sitenav/io/config_io.hpp"
 #include "sitenav/io/error.hpp"
 
 namespace sitenav::io {
@@ -103,86 +104,6 @@ Pose2 readPose(const Fields& top, const char* key, const std::string& source) {
   for (const char* k : {"x", "y", "yaw_deg"})
     if (!f.has(k)) f.fail(f.name(k), "missing");
   return Pose2{f.number("x"), f.number("y"), normalizeAngle(deg2rad(f.number("yaw_deg")))};
-}
-
-/// A vehicle file (vehicles/thor.yaml): VehicleParams with angles in degrees.
-VehicleParams readVehicleFile(const std::string& path) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    throw InputError(path, "cannot open the vehicle file");
-  } catch (const YAML::Exception& e) {
-    throw InputError(path, std::string("not valid YAML: ") + e.what());
-  }
-  const Fields f(root, path, "");
-  f.onlyKeys({"wheelbase", "max_steering_deg", "length_front", "length_rear", "width",
-              "max_speed_forward", "max_speed_backward", "max_acceleration",
-              "max_steering_rate_deg", "steering_dead_time", "steering_time_constant",
-              "speed_time_constant"});
-  VehicleParams v;
-  f.positive("wheelbase", v.wheelbase);
-  double deg = rad2deg(v.max_steering);
-  f.number("max_steering_deg", deg, [](double d) { return d > 0 && d < 89; }, "in (0, 89)");
-  v.max_steering = deg2rad(deg);
-  f.nonNegative("length_front", v.length_front);
-  f.nonNegative("length_rear", v.length_rear);
-  f.positive("width", v.width);
-  f.positive("max_speed_forward", v.max_speed_forward);
-  f.positive("max_speed_backward", v.max_speed_backward);
-  f.positive("max_acceleration", v.max_acceleration);
-  deg = rad2deg(v.max_steering_rate);
-  f.positive("max_steering_rate_deg", deg);
-  v.max_steering_rate = deg2rad(deg);
-  f.nonNegative("steering_dead_time", v.steering_dead_time);
-  f.nonNegative("steering_time_constant", v.steering_time_constant);
-  f.nonNegative("speed_time_constant", v.speed_time_constant);
-  if (v.length() <= 0) f.fail("length_front", "the footprint needs a positive length");
-  return v;
-}
-
-/// The `planner:` overrides: PlannerConfig's member names.
-PlannerConfig readPlanner(const YAML::Node& node, const std::string& source) {
-  const Fields f(node, source, "planner");
-  f.onlyKeys({"block_size_cells", "growth_cells", "safety_margin", "backward_factor", "turn_cost",
-              "gear_change_cost", "approach_distance", "allow_backward", "trivial_opening_angle_deg",
-              "max_expansions", "max_time_s", "budget_check_interval"});
-  PlannerConfig c;
-  if (f.has("block_size_cells")) {
-    int k = 1;
-    f.integer("block_size_cells", k, 1, 1000);
-    c.block_size_cells = k;
-  }
-  if (f.has("growth_cells")) {
-    int g = 0;
-    f.integer("growth_cells", g, 0, 1000);
-    c.growth_cells = g;
-  }
-  f.nonNegative("safety_margin", c.safety_margin);
-  f.number("backward_factor", c.backward_factor, [](double d) { return d >= 1.0; }, ">= 1");
-  f.nonNegative("turn_cost", c.turn_cost);
-  f.nonNegative("gear_change_cost", c.gear_change_cost);
-  if (f.has("approach_distance")) {
-    double a = 0.0;
-    f.positive("approach_distance", a);
-    c.approach_distance = a;
-  }
-  f.boolean("allow_backward", c.allow_backward);
-  f.number("trivial_opening_angle_deg", c.trivial_opening_angle_deg,
-           [](double d) { return d >= 0 && d < 90; }, "in [0, 90)");
-  if (f.has("max_expansions")) {
-    double n = 0;
-    f.number("max_expansions", n, [](double d) { return d >= 1 && d == std::floor(d) && d < 1e12; },
-             "a positive integer");
-    c.max_expansions = static_cast<std::size_t>(n);
-  }
-  f.positive("max_time_s", c.max_time_s);
-  if (f.has("budget_check_interval")) {
-    int n = 1;
-    f.integer("budget_check_interval", n, 1, 1 << 30);
-    c.budget_check_interval = static_cast<std::size_t>(n);
-  }
-  return c;
 }
 
 void readLocalization(const YAML::Node& node, const std::string& source, SimulationConfig& sim) {
@@ -314,9 +235,9 @@ Scenario parseScenario(const std::string& yaml_text, const std::string& source,
     sc.goal = readPose(top, "goal", source);
     if (top.has("vehicle")) {
       sc.vehicle_path = resolve(base_dir, top.text("vehicle"));
-      sc.vehicle = readVehicleFile(sc.vehicle_path);
+      sc.vehicle = loadVehicleFile(sc.vehicle_path);  // io/config_io.hpp (one reader, no drift)
     }
-    if (top.has("planner")) sc.planner = readPlanner(top.child("planner"), source);
+    if (top.has("planner")) readPlannerConfig(top.child("planner"), source, sc.planner, &sc.trajectory);
     if (top.has("controller")) sc.controller = readControllerConfig(top.child("controller"), source);
     if (top.has("localization")) readLocalization(top.child("localization"), source, sc.simulation);
     if (top.has("simulation")) readSimulation(top.child("simulation"), source, sc.simulation);

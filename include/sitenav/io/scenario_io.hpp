@@ -8,6 +8,7 @@
 
 #include "sitenav/core/pose.hpp"
 #include "sitenav/core/vehicle.hpp"
+#include "sitenav/planning/planner.hpp"
 #include "sitenav/planning/planner_config.hpp"
 #include "sitenav/simulation/simulator.hpp"
 #include "sitenav/tracking/controller_config.hpp"
@@ -21,7 +22,8 @@ struct Scenario {
   Pose2 goal;                ///< target pose
   std::string vehicle_path;  ///< resolved; empty = built-in Thor parameters
   VehicleParams vehicle;
-  PlannerConfig planner;
+  PlannerConfig planner;        ///< `planner:` keys (io/config_io.hpp readPlannerConfig)
+  TrajectoryConfig trajectory;  ///< `planner: { trajectory: {...} }`
   ControllerConfig controller;
   SimulationConfig simulation;  ///< dt, max_time, seed, localization mode, sensors, EKF
 };
