@@ -7,15 +7,12 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <iostream>
 #include <string>
 #include <vector>
 
 #include "commands.hpp"
 #include "sitenav/core/vehicle.hpp"
-#include "sitenav/grid/block_map.hpp"
 #include "sitenav/grid/demo_site.hpp"
-#include "sitenav/grid/region_growing.hpp"
 #include "sitenav/grid/route_search.hpp"
 #include "sitenav/io/error.hpp"
 #include "sitenav/planning/planner.hpp"
@@ -34,7 +31,7 @@ double msSince(Clock::time_point t0) {
 }
 
 constexpr double kLegendBandPx = 250.0;  // [px] right band for the legend
-constexpr double kCaptionBandPx = 56.0;  // [px] top band for the caption
+constexpr double kCaptionBandPx = 68.0;  // [px] top band for the caption (two lines)
 
 /// `inner` plus a band on top for the caption and one on the right for the legend, so neither
 /// hides part of the site.
@@ -175,7 +172,9 @@ int runDemo(const std::string& out_dir) {
     legend.push_back({"target pose", render::colors::kTarget});
     decorate(canvas, view, legend,
              {"sitenav demo: holonomic 8-connected routes on the grown map",
-              "200 m x 120 m site, 1 m cells, growth " + std::to_string(pm.growth()) +
+              fmt("%.0f m x ", site.width() * site.resolution()) +
+                  fmt("%.0f m site, ", site.height() * site.resolution()) +
+                  fmt("%.2g m cells, growth ", site.resolution()) + std::to_string(pm.growth()) +
                   " cells, blocks of " + std::to_string(pm.blockSize()) + " cells"});
     canvas.finish();
     pictures.push_back(png);
@@ -284,9 +283,11 @@ int runDemo(const std::string& out_dir) {
       // The plan wide below, the driven path narrow on top: both stay visible where they agree.
       c.drawSamples(samples, 4.0);
       c.drawPolyline(driven, render::colors::kDriven, 2.0);
+      // Final pose below the target, the target thinner on top: both outlines stay visible
+      // when the machine arrives on the mark.
       c.drawPose(task.start, thor, render::colors::kStart, 2.5);
-      c.drawPose(task.goal, thor, render::colors::kTarget, 2.5);
-      if (!out.sim.trace.empty()) c.drawPose(out.sim.final_pose, thor, render::colors::kFinal, 2.0);
+      if (!out.sim.trace.empty()) c.drawPose(out.sim.final_pose, thor, render::colors::kFinal, 3.0);
+      c.drawPose(task.goal, thor, render::colors::kTarget, 1.5);
       auto legend = mapLegend(pm.blockSize());
       legend.push_back({"planned forward", render::colors::kForward});
       legend.push_back({"planned backward", render::colors::kBackward});
