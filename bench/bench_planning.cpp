@@ -8,6 +8,8 @@
 //   build/bench/bin/bench_planning
 #include <benchmark/benchmark.h>
 
+#include <time.h>
+
 #include <algorithm>
 #include <chrono>
 #include <map>
@@ -62,15 +64,24 @@ void BM_Plan(benchmark::State& state) {
   const PlanningMap& pm = planningMap(size);
   const double max_d = std::min(1000.0, 0.9 * size);
   const auto queries = generateQueries(pm, kQueries, 100.0, max_d, kQuerySeed);
-  std::vector<double> times_ms;
+  // Wall time and the thread's CPU time per query: on a shared, loaded machine the CPU time is
+  // the figure that does not depend on what else runs.
+  const auto cpu_ms = [] {
+    timespec ts{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
+  };
+  std::vector<double> times_ms, cpu_times_ms;
   double expansions = 0.0, ok = 0.0, trivial = 0.0, peak_mb = 0.0;
   std::size_t runs = 0;
   planLattice(pm, {}, queries.front().first, queries.front().second);  // size the scratch once
   for (auto _ : state) {
     for (const auto& [s, g] : queries) {
+      const double c0 = cpu_ms();
       const auto t0 = std::chrono::steady_clock::now();
       const auto r = planLattice(pm, {}, s, g);
       const auto t1 = std::chrono::steady_clock::now();
+      cpu_times_ms.push_back(cpu_ms() - c0);
       benchmark::DoNotOptimize(r.segments.data());
       times_ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
       expansions += static_cast<double>(r.stats.expansions);
@@ -81,9 +92,14 @@ void BM_Plan(benchmark::State& state) {
     }
   }
   std::sort(times_ms.begin(), times_ms.end());
-  const auto pct = [&](double p) {
-    return times_ms[std::min(times_ms.size() - 1, static_cast<std::size_t>(p * times_ms.size()))];
+  std::sort(cpu_times_ms.begin(), cpu_times_ms.end());
+  const auto pick = [](const std::vector<double>& v, double p) {
+    return v[std::min(v.size() - 1, static_cast<std::size_t>(p * static_cast<double>(v.size())))];
   };
+  const auto pct = [&](double p) { return pick(times_ms, p); };
+  state.counters["cpu_median_ms"] = pick(cpu_times_ms, 0.5);
+  state.counters["cpu_p95_ms"] = pick(cpu_times_ms, 0.95);
+  state.counters["cpu_max_ms"] = cpu_times_ms.back();
   state.counters["queries"] = static_cast<double>(queries.size());
   state.counters["median_ms"] = pct(0.5);
   state.counters["p95_ms"] = pct(0.95);
