@@ -65,39 +65,6 @@ double octileDistance(Cell a, Cell b) { return octile(a.i - b.i, a.j - b.j); }
 
 RouteSearch::RouteSearch(const GridMap& map) : map_(&map) {}
 
-// --- radix heap ---------------------------------------------------------------------------------
-
-void RouteSearch::RadixHeap::clear() {
-  for (auto& b : buckets_) b.clear();
-  last_ = 0;
-  size_ = 0;
-}
-
-int RouteSearch::RadixHeap::bucketOf(std::uint32_t key, std::uint32_t last) {
-  return key == last ? 0 : 32 - std::countl_zero(key ^ last);
-}
-
-void RouteSearch::RadixHeap::push(std::uint32_t key, std::uint32_t value) {
-  buckets_[bucketOf(key, last_)].emplace_back(key, value);
-  ++size_;
-}
-
-std::pair<std::uint32_t, std::uint32_t> RouteSearch::RadixHeap::pop() {
-  if (buckets_[0].empty()) {
-    int i = 1;
-    while (buckets_[i].empty()) ++i;
-    std::uint32_t lo = buckets_[i][0].first;
-    for (const auto& e : buckets_[i]) lo = std::min(lo, e.first);
-    last_ = lo;
-    for (const auto& e : buckets_[i]) buckets_[bucketOf(e.first, last_)].push_back(e);
-    buckets_[i].clear();
-  }
-  const auto e = buckets_[0].back();
-  buckets_[0].pop_back();
-  --size_;
-  return e;
-}
-
 // --- Dijkstra distance field --------------------------------------------------------------------
 
 std::size_t RouteSearch::distanceField(Cell source, std::vector<float>& out) {
@@ -107,44 +74,56 @@ std::size_t RouteSearch::distanceField(Cell source, std::vector<float>& out) {
   const int w = m.width(), h = m.height();
   const int pw = w + 2;  // one blocked cell of border on every side: no bounds checks below
   const std::size_t pn = static_cast<std::size_t>(pw) * static_cast<std::size_t>(h + 2);
-  padded_free_.assign(pn, 0);
+  constexpr std::uint8_t kFree = 1, kDone = 2;
+  padded_flags_.assign(pn, 0);
   padded_dist_.assign(pn, kUnreachable);
   const auto& cells = m.data();
   for (int j = 0; j < h; ++j) {
     const std::uint8_t* src = &cells[static_cast<std::size_t>(j) * static_cast<std::size_t>(w)];
-    std::uint8_t* dst = &padded_free_[static_cast<std::size_t>(j + 1) * static_cast<std::size_t>(pw) + 1];
-    for (int i = 0; i < w; ++i) dst[i] = src[i] == 0;
+    std::uint8_t* dst = &padded_flags_[static_cast<std::size_t>(j + 1) * static_cast<std::size_t>(pw) + 1];
+    for (int i = 0; i < w; ++i) dst[i] = src[i] == 0 ? kFree : 0;
   }
-  const std::ptrdiff_t off[8] = {1, -1, pw, -pw, pw + 1, pw - 1, -pw + 1, -pw - 1};
-  const std::uint8_t* fr = padded_free_.data();
+  std::uint8_t* fl = padded_flags_.data();
   float* dist = padded_dist_.data();
+  // Dial's algorithm with buckets of width 1: a move costs 1 or sqrt 2, so a cell relaxed from
+  // bucket k lands in bucket k + 1 or k + 2, never in k itself; every tentative distance in
+  // bucket k is therefore final and the bucket can be drained in any order. Three circular
+  // buckets suffice; a cell relaxed again (smaller distance) leaves a stale entry, skipped.
+  for (auto& b : buckets_) b.clear();
   const auto s = static_cast<std::uint32_t>((source.j + 1) * pw + source.i + 1);
-  radix_.clear();
   dist[s] = 0.0f;
-  radix_.push(0u, s);
-  std::size_t expansions = 0;
-  while (!radix_.empty()) {
-    const auto [key, u] = radix_.pop();
-    const float du = dist[u];
-    if (key != std::bit_cast<std::uint32_t>(du)) continue;  // stale entry
-    ++expansions;
-    auto relax = [&](std::ptrdiff_t v, float nd) {
-      if (nd < dist[v]) {
-        dist[v] = nd;
-        radix_.push(std::bit_cast<std::uint32_t>(nd), static_cast<std::uint32_t>(v));
-      }
-    };
-    const std::ptrdiff_t ui = u;
-    const bool e = fr[ui + 1], wv = fr[ui - 1], n = fr[ui + pw], so = fr[ui - pw];
-    if (e) relax(ui + off[0], du + 1.0f);
-    if (wv) relax(ui + off[1], du + 1.0f);
-    if (n) relax(ui + off[2], du + 1.0f);
-    if (so) relax(ui + off[3], du + 1.0f);
-    // A diagonal move needs both orthogonal neighbours free (no corner cutting).
-    if (n && e && fr[ui + off[4]]) relax(ui + off[4], du + kSqrt2f);
-    if (n && wv && fr[ui + off[5]]) relax(ui + off[5], du + kSqrt2f);
-    if (so && e && fr[ui + off[6]]) relax(ui + off[6], du + kSqrt2f);
-    if (so && wv && fr[ui + off[7]]) relax(ui + off[7], du + kSqrt2f);
+  buckets_[0].push_back(s);
+  std::size_t expansions = 0, pending = 1;
+  for (std::size_t k = 0; pending > 0; ++k) {
+    auto& bucket = buckets_[k % 3];
+    // New entries never go into the bucket being drained, so indices stay valid.
+    for (std::size_t q = 0; q < bucket.size(); ++q) {
+      const std::ptrdiff_t u = bucket[q];
+      --pending;
+      if (fl[u] & kDone) continue;
+      const float du = dist[u];
+      if (static_cast<std::size_t>(du) != k) continue;  // stale: moved to an earlier bucket
+      fl[u] |= kDone;
+      ++expansions;
+      auto relax = [&](std::ptrdiff_t v, float nd) {
+        if (!(fl[v] & kDone) && nd < dist[v]) {
+          dist[v] = nd;
+          buckets_[static_cast<std::size_t>(nd) % 3].push_back(static_cast<std::uint32_t>(v));
+          ++pending;
+        }
+      };
+      const bool e = fl[u + 1], wv = fl[u - 1], n = fl[u + pw], so = fl[u - pw];
+      if (e) relax(u + 1, du + 1.0f);
+      if (wv) relax(u - 1, du + 1.0f);
+      if (n) relax(u + pw, du + 1.0f);
+      if (so) relax(u - pw, du + 1.0f);
+      // A diagonal move needs both orthogonal neighbours free (no corner cutting).
+      if (n && e && fl[u + pw + 1]) relax(u + pw + 1, du + kSqrt2f);
+      if (n && wv && fl[u + pw - 1]) relax(u + pw - 1, du + kSqrt2f);
+      if (so && e && fl[u - pw + 1]) relax(u - pw + 1, du + kSqrt2f);
+      if (so && wv && fl[u - pw - 1]) relax(u - pw - 1, du + kSqrt2f);
+    }
+    bucket.clear();
   }
   for (int j = 0; j < h; ++j)
     std::memcpy(&out[static_cast<std::size_t>(j) * static_cast<std::size_t>(w)],

@@ -40,27 +40,13 @@ class RouteSearch {
 
   /// Dijkstra from `source`: `out[map.index(i, j)]` = route length in cells to every cell,
   /// kUnreachable where no route exists (and on occupied cells). Returns the expansions.
-  /// Exact up to float rounding of the sums (radix heap on the float keys, no approximation).
+  /// Exact up to float rounding of the sums: Dial's buckets of width 1 = the smallest move cost,
+  /// so every distance in the current bucket is final (no approximation).
   std::size_t distanceField(Cell source, std::vector<float>& out);
 
   const GridMap& map() const { return *map_; }
 
  private:
-  /// A monotone priority queue on 32-bit keys (non-negative float bit patterns order like the
-  /// floats), as Dijkstra pops keys in non-decreasing order. Buckets keep their capacity.
-  class RadixHeap {
-   public:
-    void clear();
-    bool empty() const { return size_ == 0; }
-    void push(std::uint32_t key, std::uint32_t value);
-    std::pair<std::uint32_t, std::uint32_t> pop();  ///< (key, value) with the smallest key
-
-   private:
-    static int bucketOf(std::uint32_t key, std::uint32_t last);
-    std::vector<std::pair<std::uint32_t, std::uint32_t>> buckets_[33];
-    std::uint32_t last_ = 0;
-    std::size_t size_ = 0;
-  };
   struct OpenEntry {
     double f;            ///< g + h [cells]
     double g;            ///< [cells]
@@ -87,10 +73,10 @@ class RouteSearch {
   std::vector<std::uint32_t> stamp_;
   std::uint32_t current_stamp_ = 0;
   std::vector<OpenEntry> open_;
-  // Dijkstra (distanceField): padded free mask (border blocked) and distances, radix heap.
-  std::vector<std::uint8_t> padded_free_;
+  // Dijkstra (distanceField): padded cell flags (border blocked), distances and Dial's buckets.
+  std::vector<std::uint8_t> padded_flags_;
   std::vector<float> padded_dist_;
-  RadixHeap radix_;
+  std::vector<std::uint32_t> buckets_[3];
 };
 
 /// Octile distance between two cells (the admissible heuristic of the 8-connected grid).
