@@ -88,7 +88,19 @@ void expectColor(const Rgba& px, const Color& c, int tol = 3) {
   EXPECT_NEAR(px.b, c.b * 255, tol);
 }
 
+/// Cairo keeps font caches for the life of the process; hand them back at the end so that
+/// LeakSanitizer (the ASan run of the suite) sees only real leaks.
+class ReleaseCairoCaches : public ::testing::Environment {
+ public:
+  void TearDown() override { cairo_debug_reset_static_data(); }
+};
+const auto* const kReleaseCaches = ::testing::AddGlobalTestEnvironment(new ReleaseCairoCaches);
+
 }  // namespace
+
+/// Fontconfig's configuration lives until exit by design (only FcFini frees it, and cairo does
+/// not call it): not a leak of ours. LeakSanitizer reads this hook in sanitizer builds.
+extern "C" const char* __lsan_default_suppressions() { return "leak:libfontconfig.so\n"; }
 
 TEST_F(CanvasTest, WritesNonEmptyPngAndSvg) {
   const GridMap m = smallMap();
