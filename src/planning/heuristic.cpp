@@ -18,7 +18,7 @@ void PaddedMask::assign(const GridMap& map) {
 }
 
 std::size_t TwoQueueDistanceField::compute(const PaddedMask& mask, std::size_t source,
-                                           std::vector<float>& out) {
+                                           std::vector<float>& out, float max_key) {
   out.assign(mask.size(), kUnreachable);
   if (source >= mask.size() || mask.free[source] == 0) return 0;
   const std::ptrdiff_t pw = mask.stride;
@@ -36,6 +36,7 @@ std::size_t TwoQueueDistanceField::compute(const PaddedMask& mask, std::size_t s
     if (hd >= diag_.size() || (ho < orth_.size() && orth_[ho].key <= diag_[hd].key)) e = orth_[ho++];
     else e = diag_[hd++];
     if (e.key > dist[e.cell]) continue;  // stale: improved after this push
+    if (e.key > max_key) break;          // everything closer than max_key is settled
     ++settled;
     const std::ptrdiff_t u = e.cell;
     const float dn = e.key + 1.0f, dd = e.key + kDiag;
@@ -56,6 +57,8 @@ std::size_t TwoQueueDistanceField::compute(const PaddedMask& mask, std::size_t s
     if (E && S && fr[u - pw + 1]) relax(u - pw + 1, dd, diag_);
     if (W && S && fr[u - pw - 1]) relax(u - pw - 1, dd, diag_);
   }
+  if (max_key < kUnreachable)
+    for (float& d : out) d = d > max_key ? max_key : d;  // unsettled: >= max_key is all we know
   return settled;
 }
 

@@ -311,7 +311,16 @@ LatticePlanResult planLattice(const PlanningMap& map, const PlannerConfig& confi
     const Cell gb = blockOfPosition(map, alt);
     const std::size_t gcell = ws.mask.index(gb.i, gb.j);
     const std::size_t scell = ws.mask.index(sb.i, sb.j);
-    ws.solver.compute(ws.mask, gcell, ws.field);
+    const double hscale = block_len * std::min(1.0, config.backward_factor) * (1.0 - 1e-5);
+    // With a path in hand, the field is only needed up to the cost bound (see compute()).
+    const float max_key = std::isfinite(best_total)
+                              ? static_cast<float>((best_total - out.approach_cost) / hscale * (1.0 + 1e-6))
+                              : TwoQueueDistanceField::kUnreachable;
+    ws.solver.compute(ws.mask, gcell, ws.field, max_key);
+    if (std::isfinite(best_total) && !(ws.field[scell] < max_key)) {
+      out.why = std::string(toString(arr)) + " arrival: cannot be cheaper (block distance)";
+      continue;
+    }
     if (!(ws.field[scell] < TwoQueueDistanceField::kUnreachable)) {
       // The heuristic's distance field already proves it: no block route at all.
       out.why = std::string(toString(arr)) + " arrival: goal block unreachable from the start block";
@@ -322,7 +331,7 @@ LatticePlanResult planLattice(const PlanningMap& map, const PlannerConfig& confi
     pol.field = ws.field.data();
     // Admissible and consistent: every motion moves one block at >= min(1, backward_factor)
     // times its length; the tiny shrink absorbs float rounding of the field.
-    pol.hscale = static_cast<float>(block_len * std::min(1.0, config.backward_factor) * (1.0 - 1e-5));
+    pol.hscale = static_cast<float>(hscale);
     pol.goal = LatticePolicy::index(gcell, goal_h, sign(arr));
     const auto table = FreeSpaceTable::get(config, block_len, goal_h, sign(arr));
     pol.table = table.get();

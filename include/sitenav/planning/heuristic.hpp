@@ -39,7 +39,14 @@ class TwoQueueDistanceField {
   /// Distances [cells] from `source` (padded index) to every padded cell of `mask`, into `out`
   /// (resized to mask.size(); kUnreachable where no route exists and on occupied cells).
   /// Returns the number of cells settled.
-  std::size_t compute(const PaddedMask& mask, std::size_t source, std::vector<float>& out);
+  ///
+  /// With a finite `max_key` the sweep stops once every cell closer than max_key is settled and
+  /// every other cell (unreached, farther, or unreachable) is set to max_key: still a lower bound
+  /// of its distance and still consistent, and a search with a cost bound below max_key * scale
+  /// prunes those cells anyway. Used for the second alternate goal, whose search has the first
+  /// path's cost as a bound.
+  std::size_t compute(const PaddedMask& mask, std::size_t source, std::vector<float>& out,
+                      float max_key = kUnreachable);
 
  private:
   struct Entry {
