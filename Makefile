@@ -28,7 +28,7 @@ test-release: build
 test-asan: deps
 	cmake -S . -B build/asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSITENAV_SANITIZE=ON -DSITENAV_BUILD_APPS=OFF $(CMAKE_COMMON) > /dev/null
 	cmake --build build/asan -j $(JOBS)
-	ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
+	ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp \
 	  ctest --test-dir build/asan --output-on-failure -j $(JOBS) -LE slow --timeout 900
 
 # libFuzzer targets for every parser, a few seconds each from the seed corpus in fuzz/corpus.

@@ -3,7 +3,7 @@
 # Usage: scripts/install-deps.sh [--bench]   (--bench adds the peer libraries OMPL and Boost Graph)
 set -euo pipefail
 pkgs=(cmake make g++ clang lld pkg-config libeigen3-dev libyaml-cpp-dev nlohmann-json3-dev
-      libcli11-dev libcairo2-dev libpng-dev libgtest-dev libgmock-dev libbenchmark-dev)
+      libcli11-dev libcairo2-dev fonts-dejavu-core libpng-dev libgtest-dev libgmock-dev libbenchmark-dev)
 if [[ "${1:-}" == "--bench" ]]; then
   pkgs+=(libompl-dev libboost-graph-dev)
 fi
