@@ -41,6 +41,30 @@ TEST(Heuristic, TwoQueueFieldEqualsRouteSearchField) {
   }
 }
 
+TEST(Heuristic, BoundedFieldIsExactBelowTheBoundAndClampedAbove) {
+  GridMap m(50, 40, 1.0);
+  for (int j = 5; j < 35; ++j) m.set(25, j, true);
+  m.set(10, 30, true);
+  PaddedMask mask;
+  mask.assign(m);
+  TwoQueueDistanceField tq;
+  std::vector<float> full, bounded;
+  const std::size_t src = mask.index(5, 20);
+  tq.compute(mask, src, full);
+  const float K = 23.5f;
+  tq.compute(mask, src, bounded, K);
+  std::size_t exact = 0;
+  for (std::size_t c = 0; c < full.size(); ++c) {
+    if (full[c] <= K) {
+      ASSERT_FLOAT_EQ(bounded[c], full[c]) << c;
+      ++exact;
+    } else {
+      ASSERT_FLOAT_EQ(bounded[c], K) << c;  // a lower bound of the true (larger or infinite) value
+    }
+  }
+  EXPECT_GT(exact, 200u);
+}
+
 TEST(Heuristic, FreeSpaceTableDoesNotDependOnTheWindow) {
   PlannerConfig c;
   for (int gh : {0, 1, 3, 6}) {
