@@ -3,9 +3,10 @@
 /// Planners: sitenav's full Planner pipeline (lattice A* + B-spline trajectory + verification)
 /// and OMPL's RRT*, BIT* and RRTConnect on a Reeds-Shepp space with the machine's turning radius.
 /// Each OMPL planner runs with every budget. RRTConnect (which stops at its first solution) runs
-/// every budget on every query; RRT* and BIT* (which always use their whole budget) run budget b
-/// on the first N_b queries of a set only, --budget-queries b=N_b,... (to keep `make bench`
-/// within its time limit; the rank interleaves maps). Every finished path is
+/// every budget on every query; on the construction sites RRT* and BIT* (which always use their
+/// whole budget) run budget b on the first N_b queries only, --budget-queries b=N_b,... (to keep
+/// `make bench` within its time limit; the rank interleaves sites). The parallel moves and the
+/// TPCAP cases run every budget on every problem. Every finished path is
 /// sampled densely and judged by the same code: length, gear changes, curvature by finite
 /// differences within a piece, and the project's footprint clearance against the original map.
 ///
@@ -55,7 +56,7 @@ struct Options {
   std::set<std::string> sets = {"sites", "parallel", "tpcap"};
   std::set<std::string> planners = {"sitenav", "rrtstar", "bitstar", "rrtconnect"};
   std::vector<double> budgets = {0.1, 1.0, 5.0};
-  /// Budget [s] -> how many queries of a set RRT* and BIT* run it on (absent: all).
+  /// Budget [s] -> how many site queries RRT* and BIT* run it on (absent: all).
   std::map<double, int> budget_queries;
   int site_queries = 100;
   int parallel_variants = 5;
@@ -461,7 +462,7 @@ void runSet(const sp::ProblemSet& set, const Options& opt, CsvLog& log) {
                                       : planner == "rrtstar"  ? sp::OmplPlanner::RRTstar
                                                               : sp::OmplPlanner::BITstar;
         for (double budget : opt.budgets) {
-          if (which != sp::OmplPlanner::RRTConnect) {
+          if (which != sp::OmplPlanner::RRTConnect && set.name == "sites") {
             const auto limit = opt.budget_queries.find(budget);
             if (limit != opt.budget_queries.end() && q.rank >= limit->second) continue;
           }
