@@ -1,0 +1,7 @@
+image: m.pgm
+mode: scale
+resolution: 0.05
+origin: [-10.0, -10.0, 0.0]
+negate: 1
+occupied_thresh: 0.65
+free_thresh: 0.196
