@@ -16,7 +16,7 @@ constexpr std::array<double, 5> kGaussX = {0.0, -0.5384693101056831, 0.538469310
 constexpr std::array<double, 5> kGaussW = {0.5688888888888889, 0.4786286704993665,
                                            0.4786286704993665, 0.2369268850561891,
                                            0.2369268850561891};
-constexpr int kTableStepsPerSpan = 8;
+constexpr int kTableStepsPerSpan = 4;
 
 double cross(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
 

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numeric>
 
 namespace sitenav {
 namespace {
@@ -262,18 +261,40 @@ TrajectoryCheck FootprintChecker::check(const Trajectory& traj,
     }
     in_run = contact;
   }
-  std::vector<std::size_t> order(ps.size());
-  std::iota(order.begin(), order.end(), std::size_t{0});
-  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return ps[a].lb < ps[b].lb; });
-  for (std::size_t i : order) {
-    if (ps[i].lb >= best) break;
-    if (!std::isnan(exact[i])) continue;
-    const double cap = std::isfinite(best) ? best : ps[i].lb + 10.0;
-    const double e = exactClearance(ps[i].v.pose, cap);
+  // Exact values only below `limit`; a pose is skipped when its distance-field bound or the
+  // bound carried from the last exact pose (clearance is 1-Lipschitz in the motion of the
+  // footprint's farthest point) proves it cannot beat the best so far.
+  const double limit = req + std::max(opt.exact_below_m, 0.0);
+  const double r_far = std::hypot(std::max(vehicle_.length_front, vehicle_.length_rear), 0.5 * vehicle_.width);
+  double carried = -std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    if (i > 0) {
+      const double move = (ps[i].v.pose.position() - ps[i - 1].v.pose.position()).norm() +
+                          r_far * std::abs(normalizeAngle(ps[i].v.pose.yaw - ps[i - 1].v.pose.yaw));
+      carried -= move;
+    }
+    const double cap = std::min(best, limit);
+    if (!std::isnan(exact[i])) {
+      carried = exact[i];
+      continue;
+    }
+    if (ps[i].lb >= cap || carried >= cap) continue;
+    // Measured 1 m beyond the cap so that the carried bound skips the next poses.
+    const double e = exactClearance(ps[i].v.pose, cap + 1.0);
+    exact[i] = e;
+    carried = e;
     if (e < best) {
       best = e;
       best_i = i;
     }
+  }
+  if (!(best < limit)) {
+    // Everything is far: report the smallest distance-field bound.
+    out.min_clearance_exact = false;
+    best_i = 0;
+    for (std::size_t i = 1; i < ps.size(); ++i)
+      if (ps[i].lb < ps[best_i].lb) best_i = i;
+    best = std::max(ps[best_i].lb, limit);
   }
   out.min_clearance_m = best;
   out.min_clearance_at = ps[best_i].v;

@@ -89,7 +89,9 @@ TEST(FootprintChecker, TrajectoryMinimumAndContacts) {
   const FootprintChecker fc(m, v);
   const Trajectory t = interpolatePath({{Gear::Forward, {{10, 20, 0}, {45, 20, 0}}}});
   TrajectoryCheckOptions o;
+  o.exact_below_m = 10.0;
   const TrajectoryCheck c = fc.check(t, o);
+  EXPECT_TRUE(c.min_clearance_exact);
   // Obstacle square spans y in [25, 26]; the footprint's left side is at y = 21.275.
   EXPECT_NEAR(c.min_clearance_m, 25.0 - 21.275, 1e-9);
   EXPECT_TRUE(c.ok());
@@ -104,6 +106,13 @@ TEST(FootprintChecker, TrajectoryMinimumAndContacts) {
   // Driving into the map edge is a contact: the outside counts as occupied.
   const Trajectory out = interpolatePath({{Gear::Forward, {{10, 20, 0}, {57, 20, 0}}}});
   EXPECT_LE(fc.check(out).min_clearance_m, 0.0);
+  // Far from everything the reported minimum is a bound, never above the truth.
+  TrajectoryCheckOptions far;
+  far.exact_below_m = 1.0;
+  const TrajectoryCheck cf = fc.check(t, far);
+  EXPECT_FALSE(cf.min_clearance_exact);
+  EXPECT_LE(cf.min_clearance_m, 3.725 + 1e-9);
+  EXPECT_GE(cf.min_clearance_m, 1.0);
   EXPECT_FALSE(fc.check(out).ok());
 }
 

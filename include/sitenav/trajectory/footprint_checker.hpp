@@ -19,6 +19,10 @@ struct TrajectoryCheckOptions {
   double required_clearance_m = 0.0;  ///< [m] a pose is a contact when its clearance is <= this
   /// [1/m] curvature limit; <= 0: the vehicle's tan(max_steering) / wheelbase.
   double max_curvature = 0.0;
+  /// [m] min_clearance_m is exact when below required_clearance_m + this; above, it is the
+  /// conservative distance-field bound (min_clearance_exact = false): far clearances need no
+  /// precision and measuring them exactly costs most of the check.
+  double exact_below_m = 2.0;
 };
 
 /// One pose of a trajectory where a check fails (the worst pose of a contiguous failing run).
@@ -38,6 +42,7 @@ struct TrajectoryCheck {
   CheckViolation max_curvature_at;   ///< where |curvature| is largest
   double curvature_limit = 0.0;      ///< [1/m] the limit used
   double required_clearance_m = 0.0; ///< [m] the requirement used
+  bool min_clearance_exact = true;   ///< false: min_clearance_m is a lower bound (it is large)
   std::vector<CheckViolation> contacts;          ///< runs with clearance <= required
   std::vector<CheckViolation> curvature_excess;  ///< runs with |curvature| > limit
   std::size_t poses_checked = 0;

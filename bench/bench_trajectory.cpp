@@ -1,0 +1,118 @@
+// Trajectory generation + verification, closest-point queries (issue 4 "Speed").
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <memory>
+#include <random>
+
+#include "sitenav/grid/site_generator.hpp"
+#include "sitenav/planning/planner.hpp"
+#include "sitenav/trajectory/footprint_checker.hpp"
+#include "sitenav/trajectory/local_interpolation.hpp"
+
+using namespace sitenav;
+
+namespace {
+
+// A drivable 1 km drive along x with gentle bends (curvature <= 0.06 1/m), waypoints every 2 m
+// as the planner's smoothing produces them, on a 1100 m x 300 m site with obstacle rows 6 m
+// beside the path (so part of the poses need the exact clearance).
+struct Fixture {
+  GridMap map;
+  PathSegment seg;
+  Fixture() : map(1100, 300, 1.0) {
+    auto yOf = [](double x) { return 150.0 + 20.0 * std::sin(x / 60.0); };
+    for (int i = 0; i < map.width(); i += 3) {
+      const int yl = static_cast<int>(yOf(i + 0.5) + 7.0), yr = static_cast<int>(yOf(i + 0.5) - 8.0);
+      map.set(i, yl, true);
+      map.set(i, yr, true);
+    }
+    seg.direction = Gear::Forward;
+    double s = 0.0, x = 20.0;
+    while (s < 1000.0) {
+      const double dy = 20.0 / 60.0 * std::cos(x / 60.0);
+      seg.waypoints.push_back({x, yOf(x), std::atan2(dy, 1.0)});
+      const double step = 2.0 / std::sqrt(1.0 + dy * dy);
+      x += step;
+      s += 2.0;
+    }
+  }
+};
+
+const Fixture& fixture() {
+  static const Fixture f;
+  return f;
+}
+
+void BM_GenerateAndVerify1km(benchmark::State& state) {
+  const Fixture& f = fixture();
+  const FootprintChecker checker(f.map, VehicleParams{});  // per site, not per trajectory
+  double len = 0.0, clearance = 0.0;
+  for (auto _ : state) {
+    const Trajectory t = interpolatePath({f.seg});
+    const TrajectoryCheck c = checker.check(t, {});
+    benchmark::DoNotOptimize(c.min_clearance_m);
+    len = t.length();
+    clearance = c.min_clearance_m;
+  }
+  state.counters["length_m"] = len;
+  state.counters["min_clearance_m"] = clearance;
+}
+BENCHMARK(BM_GenerateAndVerify1km)->Unit(benchmark::kMillisecond);
+
+void BM_ClosestPointWarm(benchmark::State& state) {
+  const CubicBSpline c = interpolateWaypoints(fixture().seg.waypoints, Gear::Forward);
+  // A walk along the curve 0.4 m beside it in 5 cm steps (a tracker at 20 Hz and 1 m/s).
+  std::vector<Vec2> qs;
+  for (double s = 0.0; s < c.length(); s += 0.05) {
+    const double u = c.paramAtArcLength(s);
+    const Vec2 t = c.tangent(u);
+    qs.push_back(c.point(u) + 0.4 * Vec2(-t.y(), t.x()));
+  }
+  std::size_t i = 0;
+  double u = c.uMin();
+  for (auto _ : state) {
+    const ClosestPoint cp = c.closestPointNear(qs[i], u, 5.0);
+    u = cp.u;
+    benchmark::DoNotOptimize(cp.distance);
+    if (++i == qs.size()) i = 0, u = c.uMin();
+  }
+}
+BENCHMARK(BM_ClosestPointWarm);
+
+void BM_ClosestPointCold1km(benchmark::State& state) {
+  const CubicBSpline c = interpolateWaypoints(fixture().seg.waypoints, Gear::Forward);
+  std::mt19937 rng(1);
+  std::uniform_real_distribution<double> ux(0.0, 1050.0), uy(100.0, 200.0);
+  std::vector<Vec2> qs(4096);
+  for (auto& q : qs) q = Vec2(ux(rng), uy(rng));
+  std::size_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(c.closestPoint(qs[i]).distance);
+    i = (i + 1) & 4095;
+  }
+}
+BENCHMARK(BM_ClosestPointCold1km);
+
+// The whole pipeline (lattice + trajectory + verification + repair) on a generated 500 m site.
+void BM_PlannerGeneratedSite500(benchmark::State& state) {
+  SiteGeneratorConfig sc;
+  sc.size_m = 500.0;
+  sc.seed = 3;
+  auto map = std::make_shared<const PlanningMap>(generateSite(sc), VehicleParams{});
+  const Planner p(map);
+  const auto qs = generateQueries(*map, 32, 100.0, 400.0, 5);
+  std::size_t i = 0, ok = 0, n = 0;
+  for (auto _ : state) {
+    const PlanResult r = p.plan(qs[i].first, qs[i].second);
+    ok += r ? 1 : 0;
+    ++n;
+    i = (i + 1) % qs.size();
+  }
+  state.counters["ok_share"] = double(ok) / double(n);
+}
+BENCHMARK(BM_PlannerGeneratedSite500)->Unit(benchmark::kMillisecond)->Iterations(64);
+
+}  // namespace
+
+BENCHMARK_MAIN();
