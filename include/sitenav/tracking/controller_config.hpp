@@ -43,10 +43,10 @@ struct ControllerConfig {
 
   // --- arrival ---------------------------------------------------------------------------------------
   double standstill_speed = 0.01;       ///< [m/s] |v| below it counts as standing
-  double stop_margin = 0.01;
+  double stop_margin = 0.01;            ///< [m] extra distance added to the predicted stopping distance
   /// [s] standstill at the start of every segment (gear change): the steering is already set for
   /// the new segment while the machine stands, so it does not start with straight wheels.
-  double segment_start_hold = 1.0;            ///< [m] extra distance added to the predicted stopping distance
+  double segment_start_hold = 1.0;
   double goal_position_tolerance = 0.3; ///< [m] final estimate within it -> reached, else stopped short
   double goal_heading_tolerance_deg = 3.0; ///< [deg] final heading within it -> reached
 
