@@ -16,7 +16,7 @@ SEED=${SEED:-}   # empty: each scenario's own simulation.seed
 SITENAV=${SITENAV:-build/release/bin/sitenav}
 OUT=${OUT:-out/experiments}
 IMG=docs/img
-if [[ ! -x "$SITENAV" ]]; then
+if [[ -z ${REPORT_ONLY:-} && ! -x "$SITENAV" ]]; then
   cmake -S . -B build/release -DCMAKE_BUILD_TYPE=Release >/dev/null
   cmake --build build/release -j "$(nproc 2>/dev/null || echo 2)" --target sitenav_cli
   SITENAV=build/release/bin/sitenav
