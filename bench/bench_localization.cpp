@@ -2,7 +2,14 @@
 // closed-loop simulator exists, the 100-run Monte Carlo of the Fig. 12b long drive.
 #include <benchmark/benchmark.h>
 
+#include <memory>
+#include <string>
+
+#include "sitenav/io/map_io.hpp"
+#include "sitenav/io/scenario_io.hpp"
 #include "sitenav/localization/ekf.hpp"
+#include "sitenav/planning/planner.hpp"
+#include "sitenav/simulation/monte_carlo.hpp"
 #include "sitenav/simulation/sensor_sim.hpp"
 
 namespace sitenav {
@@ -83,6 +90,39 @@ void BM_SensorsIntoEkfPerStep(benchmark::State& state) {
   benchmark::DoNotOptimize(ekf.state());
 }
 BENCHMARK(BM_SensorsIntoEkfPerStep);
+
+/// 100 seeded runs of the Fig. 12b long drive (168 m, about 130 s simulated each) with the
+/// scenario's localization (range(0): 0 = Fig. 18 ekf 5 m, 1 = Fig. 18 simple 5 m) on 2
+/// threads; planning once, outside the timing.
+void BM_MonteCarloLongDrive100(benchmark::State& state) {
+  const std::string name = state.range(0) == 0 ? "fig18_passages_gps5_ekf" : "fig18_passages_gps5";
+  const io::Scenario sc =
+      io::loadScenario(std::string(SITENAV_SOURCE_DIR) + "/scenarios/paper/" + name + ".yaml");
+  const GridMap map = loadMap(sc.map_path);
+  auto pm = std::make_shared<const PlanningMap>(map, sc.vehicle, sc.planner);
+  const Planner planner(pm, sc.planner);
+  const PlanResult plan = planner.plan(sc.start, sc.goal);
+  if (!plan) {
+    state.SkipWithError("planning failed");
+    return;
+  }
+  SimulationProblem problem;
+  problem.checker = std::make_shared<const FootprintChecker>(map, sc.vehicle);
+  problem.trajectory = plan.trajectory;
+  problem.start = sc.start;
+  problem.goal = sc.goal;
+  problem.vehicle = sc.vehicle;
+  problem.controller = sc.controller;
+  MonteCarloConfig mc;
+  mc.runs = 100;
+  mc.threads = 2;
+  for (auto _ : state) {
+    const MonteCarloResult r = runMonteCarlo(problem, sc.simulation, mc);
+    benchmark::DoNotOptimize(r.summary.reached);
+  }
+  state.SetLabel(name);
+}
+BENCHMARK(BM_MonteCarloLongDrive100)->Arg(0)->Arg(1)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
 
 }  // namespace
 }  // namespace sitenav
