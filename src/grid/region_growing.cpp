@@ -8,18 +8,23 @@
 namespace sitenav {
 namespace {
 
-// One pass of a 1-D running "any occupied within radius r" along a line of n values, reading
-// with stride `in_stride` and writing with `out_stride`. Uses a prefix count so each output is
-// O(1): O(n) per line whatever r.
-void dilateLine(const std::uint8_t* in, std::size_t in_stride, std::uint8_t* out,
-                std::size_t out_stride, int n, int r, std::vector<int>& prefix) {
-  prefix.resize(static_cast<std::size_t>(n) + 1);
-  prefix[0] = 0;
-  for (int k = 0; k < n; ++k) prefix[k + 1] = prefix[k] + (in[k * in_stride] != 0 ? 1 : 0);
-  for (int k = 0; k < n; ++k) {
-    const int lo = std::max(0, k - r);
-    const int hi = std::min(n, k + r + 1);
-    out[k * out_stride] = (prefix[hi] - prefix[lo]) > 0 ? 1 : 0;
+// 1-D "any occupied within radius r" along one contiguous row of n values: a running count of
+// the occupied cells in the window [k - r, k + r], O(n) whatever r. The row is first copied into
+// `pad` with r free cells on either side so the loop has no edge branches.
+void dilateRow(const std::uint8_t* in, std::uint8_t* out, int n, int r,
+               std::vector<std::uint8_t>& pad) {
+  const auto ur = static_cast<std::size_t>(r);
+  pad.assign(static_cast<std::size_t>(n) + 2 * ur + 1, 0);
+  // Raw local pointers: byte stores may alias anything, so going through the vector would
+  // force a reload of its data pointer in every iteration.
+  std::uint8_t* p = pad.data();
+  for (int k = 0; k < n; ++k) p[ur + static_cast<std::size_t>(k)] = in[k] != 0 ? 1 : 0;
+  unsigned count = 0;
+  for (std::size_t k = 0; k < 2 * ur; ++k) count += p[k];
+  for (std::size_t k = 0; k < static_cast<std::size_t>(n); ++k) {
+    count += p[k + 2 * ur];  // window [k - r, k + r] in row coordinates
+    out[k] = count > 0 ? 1 : 0;
+    count -= p[k];
   }
 }
 
@@ -30,35 +35,57 @@ GridMap regionGrowing(const GridMap& map, int growth, GrowthShape shape) {
   if (growth == 0 || map.empty()) return map;
   const int w = map.width();
   const int h = map.height();
+  growth = std::min(growth, std::max(w, h));  // a larger growth cannot reach further
   GridMap out(w, h, map.resolution(), map.origin());
   if (shape == GrowthShape::Square) {
     // Chebyshev dilation = row dilation followed by column dilation (separable max filter).
-    std::vector<std::uint8_t> tmp(map.cellCount());
-    std::vector<int> prefix;
+    // Both passes walk memory row by row: the column pass keeps a running count of occupied
+    // cells per column over the sliding window of 2 * growth + 1 rows.
+    // The row-dilated rows live in a ring of 2 * growth + 2 rows (cache-resident), so no
+    // second full-size buffer is needed.
+    const auto uw = static_cast<std::size_t>(w);
+    const int ring_rows = 2 * growth + 2;
+    std::vector<std::uint8_t> ring_storage(static_cast<std::size_t>(ring_rows) * uw);
+    std::uint8_t* ring = ring_storage.data();  // raw pointers: see dilateRow
     const auto& src = map.data();
-    for (int j = 0; j < h; ++j)
-      dilateLine(&src[map.index(0, j)], 1, &tmp[map.index(0, j)], 1, w, growth, prefix);
+    std::vector<std::uint8_t> pad;
+    auto rowOf = [ring, ring_rows, uw](int row) {
+      return ring + static_cast<std::size_t>(row % ring_rows) * uw;
+    };
+    std::vector<std::uint32_t> count_storage(uw, 0);
+    std::uint32_t* count = count_storage.data();
+    auto addRow = [count, w](const std::uint8_t* r, std::uint32_t sign) {
+      for (int i = 0; i < w; ++i) count[i] += sign * r[i];
+    };
     auto& dst = out.mutableData();
-    for (int i = 0; i < w; ++i)
-      dilateLine(&tmp[map.index(i, 0)], static_cast<std::size_t>(w), &dst[map.index(i, 0)],
-                 static_cast<std::size_t>(w), h, growth, prefix);
+    int next = 0;  // next source row to dilate into the ring
+    for (int j = 0; j < h; ++j) {
+      while (next < h && next <= j + growth) {
+        dilateRow(&src[map.index(0, next)], rowOf(next), w, growth, pad);
+        addRow(rowOf(next), 1u);
+        ++next;
+      }
+      if (j - growth - 1 >= 0) addRow(rowOf(j - growth - 1), static_cast<std::uint32_t>(-1));
+      std::uint8_t* d = &dst[map.index(0, j)];
+      for (int i = 0; i < w; ++i) d[i] = count[i] != 0 ? 1 : 0;
+    }
     return out;
   }
   // Disc: for each row offset dy, the horizontal half-width is floor(sqrt(r^2 - dy^2)); dilate
   // each row once per half-width and OR the shifted rows. O(cells * growth), growth is small.
   const int r = growth;
   std::vector<std::vector<std::uint8_t>> rows_by_halfwidth(static_cast<std::size_t>(r) + 1);
-  std::vector<int> prefix;
   const auto& src = map.data();
+  std::vector<std::uint8_t> pad;
   for (int hw = 0; hw <= r; ++hw) {
     auto& buf = rows_by_halfwidth[static_cast<std::size_t>(hw)];
     buf.resize(map.cellCount());
-    for (int j = 0; j < h; ++j)
-      dilateLine(&src[map.index(0, j)], 1, &buf[map.index(0, j)], 1, w, hw, prefix);
+    for (int j = 0; j < h; ++j) dilateRow(&src[map.index(0, j)], &buf[map.index(0, j)], w, hw, pad);
   }
   auto& dst = out.mutableData();
   for (int dy = -r; dy <= r; ++dy) {
-    const int hw = static_cast<int>(std::floor(std::sqrt(static_cast<double>(r * r - dy * dy)) + 1e-9));
+    const int hw =
+        static_cast<int>(std::floor(std::sqrt(static_cast<double>(r * r - dy * dy)) + 1e-9));
     const auto& buf = rows_by_halfwidth[static_cast<std::size_t>(hw)];
     for (int j = 0; j < h; ++j) {
       const int sj = j + dy;
