@@ -98,21 +98,12 @@ void BM_MonteCarloLongDrive100(benchmark::State& state) {
   const std::string name = state.range(0) == 0 ? "fig18_passages_gps5_ekf" : "fig18_passages_gps5";
   const io::Scenario sc =
       io::loadScenario(std::string(SITENAV_SOURCE_DIR) + "/scenarios/paper/" + name + ".yaml");
-  const GridMap map = loadMap(sc.map_path);
-  auto pm = std::make_shared<const PlanningMap>(map, sc.vehicle, sc.planner);
-  const Planner planner(pm, sc.planner);
-  const PlanResult plan = planner.plan(sc.start, sc.goal);
-  if (!plan) {
+  const io::PreparedScenario prepared = io::prepareScenario(sc);
+  if (!prepared.plan) {
     state.SkipWithError("planning failed");
     return;
   }
-  SimulationProblem problem;
-  problem.checker = std::make_shared<const FootprintChecker>(map, sc.vehicle);
-  problem.trajectory = plan.trajectory;
-  problem.start = sc.start;
-  problem.goal = sc.goal;
-  problem.vehicle = sc.vehicle;
-  problem.controller = sc.controller;
+  const SimulationProblem& problem = prepared.problem;
   MonteCarloConfig mc;
   mc.runs = 100;
   mc.threads = 2;

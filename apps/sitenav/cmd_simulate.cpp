@@ -100,24 +100,9 @@ void drawRun(const std::string& path, const PlanningMap& pm, const PlanResult& p
 int runSimulate(const SimulateOptions& opt) {
   io::Scenario sc = io::loadScenario(opt.scenario);
   if (opt.seed_given) sc.simulation.seed = opt.seed;
-  GridMap map = loadMap(sc.map_path);
-  std::shared_ptr<const PlanningMap> pm;
-  try {
-    pm = std::make_shared<const PlanningMap>(map, sc.vehicle, sc.planner);
-  } catch (const std::invalid_argument& e) {
-    throw InputError(sc.source, std::string("planner: ") + e.what());
-  }
-  const Planner planner(pm, sc.planner, sc.trajectory);
-  const PlanResult plan = planner.plan(sc.start, sc.goal);
-
-  SimulationProblem problem;
-  problem.checker = std::make_shared<const FootprintChecker>(map, sc.vehicle);
-  problem.trajectory = plan.trajectory;
-  problem.start = sc.start;
-  problem.goal = sc.goal;
-  problem.vehicle = sc.vehicle;
-  problem.controller = sc.controller;
-  problem.planning_time_ms = plan.stats.planning_time_ms;
+  io::PreparedScenario prepared = io::prepareScenario(sc);
+  const PlanResult& plan = prepared.plan;
+  const SimulationProblem& problem = prepared.problem;
 
   if (opt.runs > 1) {
     if (!plan) {
@@ -160,7 +145,7 @@ int runSimulate(const SimulateOptions& opt) {
     r = simulate(problem, cfg);
   }
   if (!opt.output.empty()) io::writeResultJson(opt.output, r, true);
-  if (!opt.image.empty()) drawRun(opt.image, *pm, plan, sc, r);
+  if (!opt.image.empty()) drawRun(opt.image, *prepared.planning_map, plan, sc, r);
   std::printf("%s: final error %.3f m, %.2f deg; lateral RMS %.3f m, max %.3f m; clearance %.2f m; "
               "%.1f s, %.1f m; planning %.1f ms\n",
               toString(r.status), r.final_position_error_m, r.final_heading_error_deg,

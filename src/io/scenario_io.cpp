@@ -5,10 +5,15 @@
 #include <fstream>
 #include <functional>
 #include <initializer_list>
+#include <memory>
 #include <sstream>
+#include <stdexcept>
 
 #include "sitenav/io/config_io.hpp"
 #include "sitenav/io/error.hpp"
+#include "sitenav/io/map_io.hpp"
+#include "sitenav/planning/planning_map.hpp"
+#include "sitenav/trajectory/footprint_checker.hpp"
 
 namespace sitenav::io {
 
@@ -27,7 +32,9 @@ class Fields {
   [[noreturn]] void fail(const std::string& key, const std::string& what) const {
     throw InputError(source_, key + ": " + what);
   }
-  std::string name(const std::string& key) const { return prefix_.empty() ? key : prefix_ + "." + key; }
+  std::string name(const std::string& key) const {
+    return prefix_.empty() ? key : prefix_ + "." + key;
+  }
 
   /// Refuses any key not in `allowed`.
   void onlyKeys(std::initializer_list<const char*> allowed) const {
@@ -65,8 +72,14 @@ class Fields {
     if (!ok(d)) fail(name(key), std::string("must be ") + rule + ", got " + node_[key].Scalar());
     out = d;
   }
-  void positive(const char* key, double& out) const { number(key, out, [](double d) { return d > 0; }, "> 0"); }
-  void nonNegative(const char* key, double& out) const { number(key, out, [](double d) { return d >= 0; }, ">= 0"); }
+  void positive(const char* key, double& out) const {
+    number(
+        key, out, [](double d) { return d > 0; }, "> 0");
+  }
+  void nonNegative(const char* key, double& out) const {
+    number(
+        key, out, [](double d) { return d >= 0; }, ">= 0");
+  }
   void integer(const char* key, int& out, int lo, int hi) const {
     if (!has(key)) return;
     const double d = number(key);
@@ -124,10 +137,12 @@ void readLocalization(const YAML::Node& node, const std::string& source, Simulat
   f.nonNegative("imu_yaw_sigma_deg", s.imu_yaw_sigma_deg);
   f.positive("imu_rate_hz", s.imu_rate_hz);
   f.nonNegative("odometry_speed_sigma", s.odometry_speed_sigma);
-  f.number("odometry_scale_error", s.odometry_scale_error, [](double d) { return d > -1 && d < 1; },
-           "in (-1, 1)");
+  f.number(
+      "odometry_scale_error", s.odometry_scale_error, [](double d) { return d > -1 && d < 1; },
+      "in (-1, 1)");
   f.nonNegative("gyro_sigma", s.gyro_sigma);
-  f.number("gyro_bias", s.gyro_bias, [](double d) { return std::abs(d) < 1; }, "in (-1, 1) rad/s");
+  f.number(
+      "gyro_bias", s.gyro_bias, [](double d) { return std::abs(d) < 1; }, "in (-1, 1) rad/s");
   f.positive("odometry_rate_hz", s.odometry_rate_hz);
   std::string why;
   if (!validate(s, &why)) f.fail("localization", why);
@@ -147,8 +162,10 @@ void readLocalization(const YAML::Node& node, const std::string& source, Simulat
 void readSimulation(const YAML::Node& node, const std::string& source, SimulationConfig& sim) {
   const Fields f(node, source, "simulation");
   f.onlyKeys({"dt_s", "max_time_s", "seed"});
-  f.number("dt_s", sim.dt, [](double d) { return d > 0 && d <= 0.1; }, "in (0, 0.1]");
-  f.number("max_time_s", sim.max_time, [](double d) { return d > 0 && d <= 1e6; }, "in (0, 1e6]");
+  f.number(
+      "dt_s", sim.dt, [](double d) { return d > 0 && d <= 0.1; }, "in (0, 0.1]");
+  f.number(
+      "max_time_s", sim.max_time, [](double d) { return d > 0 && d <= 1e6; }, "in (0, 1e6]");
   if (f.has("seed")) {
     const YAML::Node v = f.child("seed");
     try {
@@ -171,14 +188,38 @@ std::string resolve(const std::string& base_dir, const std::string& p) {
 ControllerConfig readControllerConfig(const YAML::Node& node, const std::string& source,
                                       ControllerConfig c) {
   const Fields f(node, source, "controller");
-  f.onlyKeys({"look_ahead_base", "look_ahead_speed", "kp1", "kp2", "ki", "kd", "integral_window",
-              "min_speed", "curvature_feedforward", "feedforward_preview_time",
-              "curvature_compensation", "error_filter_samples", "steering_filter_samples",
-              "rate_hz", "closest_point_window", "cruise_speed_forward", "cruise_speed_backward",
-              "acceleration", "deceleration", "max_lateral_acceleration", "curvature_preview",
-              "profile_spacing", "creep_speed", "creep_distance", "standstill_speed", "stop_margin",
-              "segment_start_hold", "goal_position_tolerance", "goal_heading_tolerance_deg",
-              "max_lateral_error", "no_progress_time", "localization_timeout"});
+  f.onlyKeys({"look_ahead_base",
+              "look_ahead_speed",
+              "kp1",
+              "kp2",
+              "ki",
+              "kd",
+              "integral_window",
+              "min_speed",
+              "curvature_feedforward",
+              "feedforward_preview_time",
+              "curvature_compensation",
+              "error_filter_samples",
+              "steering_filter_samples",
+              "rate_hz",
+              "closest_point_window",
+              "cruise_speed_forward",
+              "cruise_speed_backward",
+              "acceleration",
+              "deceleration",
+              "max_lateral_acceleration",
+              "curvature_preview",
+              "profile_spacing",
+              "creep_speed",
+              "creep_distance",
+              "standstill_speed",
+              "stop_margin",
+              "segment_start_hold",
+              "goal_position_tolerance",
+              "goal_heading_tolerance_deg",
+              "max_lateral_error",
+              "no_progress_time",
+              "localization_timeout"});
   f.nonNegative("look_ahead_base", c.look_ahead_base);
   f.nonNegative("look_ahead_speed", c.look_ahead_speed);
   f.nonNegative("kp1", c.kp1);
@@ -192,7 +233,8 @@ ControllerConfig readControllerConfig(const YAML::Node& node, const std::string&
   f.boolean("curvature_compensation", c.curvature_compensation);
   f.integer("error_filter_samples", c.error_filter_samples, 1, 1000);
   f.integer("steering_filter_samples", c.steering_filter_samples, 1, 1000);
-  f.number("rate_hz", c.rate_hz, [](double d) { return d >= 1 && d <= 1000; }, "in [1, 1000]");
+  f.number(
+      "rate_hz", c.rate_hz, [](double d) { return d >= 1 && d <= 1000; }, "in [1, 1000]");
   f.positive("closest_point_window", c.closest_point_window);
   f.positive("cruise_speed_forward", c.cruise_speed_forward);
   f.positive("cruise_speed_backward", c.cruise_speed_backward);
@@ -200,7 +242,9 @@ ControllerConfig readControllerConfig(const YAML::Node& node, const std::string&
   f.positive("deceleration", c.deceleration);
   f.positive("max_lateral_acceleration", c.max_lateral_acceleration);
   f.nonNegative("curvature_preview", c.curvature_preview);
-  f.number("profile_spacing", c.profile_spacing, [](double d) { return d >= 0.01 && d <= 10; }, "in [0.01, 10]");
+  f.number(
+      "profile_spacing", c.profile_spacing, [](double d) { return d >= 0.01 && d <= 10; },
+      "in [0.01, 10]");
   f.positive("creep_speed", c.creep_speed);
   f.nonNegative("creep_distance", c.creep_distance);
   f.positive("standstill_speed", c.standstill_speed);
@@ -229,7 +273,8 @@ Scenario parseScenario(const std::string& yaml_text, const std::string& source,
     const Fields top(root, source, "");
     top.onlyKeys({"map", "start", "goal", "vehicle", "planner", "controller", "localization",
                   "simulation", "name", "description"});
-    if (!top.has("map")) top.fail("map", "missing (path of the site map, relative to the scenario)");
+    if (!top.has("map"))
+      top.fail("map", "missing (path of the site map, relative to the scenario)");
     sc.map_path = resolve(base_dir, top.text("map"));
     sc.start = readPose(top, "start", source);
     sc.goal = readPose(top, "goal", source);
@@ -237,8 +282,10 @@ Scenario parseScenario(const std::string& yaml_text, const std::string& source,
       sc.vehicle_path = resolve(base_dir, top.text("vehicle"));
       sc.vehicle = loadVehicleFile(sc.vehicle_path);  // io/config_io.hpp (one reader, no drift)
     }
-    if (top.has("planner")) readPlannerConfig(top.child("planner"), source, sc.planner, &sc.trajectory);
-    if (top.has("controller")) sc.controller = readControllerConfig(top.child("controller"), source);
+    if (top.has("planner"))
+      readPlannerConfig(top.child("planner"), source, sc.planner, &sc.trajectory);
+    if (top.has("controller"))
+      sc.controller = readControllerConfig(top.child("controller"), source);
     if (top.has("localization")) readLocalization(top.child("localization"), source, sc.simulation);
     if (top.has("simulation")) readSimulation(top.child("simulation"), source, sc.simulation);
   } catch (const YAML::Exception& e) {
@@ -255,6 +302,27 @@ Scenario loadScenario(const std::string& path) {
   if (in.bad()) throw InputError(path, "read failed");
   const fs::path parent = fs::path(path).parent_path();
   return parseScenario(ss.str(), path, parent.empty() ? std::string(".") : parent.string());
+}
+
+PreparedScenario prepareScenario(const Scenario& sc) {
+  PreparedScenario out;
+  GridMap map = loadMap(sc.map_path);
+  try {
+    out.planning_map = std::make_shared<const PlanningMap>(std::move(map), sc.vehicle, sc.planner);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(sc.source, std::string("planner: ") + e.what());
+  }
+  const Planner planner(out.planning_map, sc.planner, sc.trajectory);
+  out.plan = planner.plan(sc.start, sc.goal);
+  SimulationProblem& p = out.problem;
+  p.checker = std::make_shared<const FootprintChecker>(out.planning_map->original(), sc.vehicle);
+  p.trajectory = out.plan.trajectory;
+  p.start = sc.start;
+  p.goal = sc.goal;
+  p.vehicle = sc.vehicle;
+  p.controller = sc.controller;
+  p.planning_time_ms = out.plan.stats.planning_time_ms;
+  return out;
 }
 
 }  // namespace sitenav::io

@@ -2,14 +2,16 @@
 /// \file The scenario file of `sitenav simulate` (SPEC §3): map, start, goal, vehicle, planner,
 /// controller, localization and simulation settings. Every fault throws InputError naming the
 /// file and the key; unknown keys are refused (a typo must not silently fall back to a default).
-#include <string>
-
 #include <yaml-cpp/yaml.h>
+
+#include <memory>
+#include <string>
 
 #include "sitenav/core/pose.hpp"
 #include "sitenav/core/vehicle.hpp"
 #include "sitenav/planning/planner.hpp"
 #include "sitenav/planning/planner_config.hpp"
+#include "sitenav/planning/planning_map.hpp"
 #include "sitenav/simulation/simulator.hpp"
 #include "sitenav/tracking/controller_config.hpp"
 
@@ -27,6 +29,18 @@ struct Scenario {
   ControllerConfig controller;
   SimulationConfig simulation;  ///< dt, max_time, seed, localization mode, sensors, EKF
 };
+
+/// A scenario made ready to drive: its map loaded, the trajectory planned once from the start
+/// pose, and the simulation problem filled (footprint checker on the original map, trajectory,
+/// poses, vehicle, controller). `plan.status` tells whether planning succeeded.
+struct PreparedScenario {
+  std::shared_ptr<const PlanningMap> planning_map;  ///< original, grown and block maps
+  PlanResult plan;
+  SimulationProblem problem;
+};
+
+/// Loads the map and plans. \throws InputError for an unreadable map or a bad planner config.
+PreparedScenario prepareScenario(const Scenario& scenario);
 
 /// Reads a scenario file. \throws InputError naming the file and the key.
 Scenario loadScenario(const std::string& path);
