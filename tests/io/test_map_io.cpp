@@ -7,6 +7,7 @@
 #include "sitenav/io/error.hpp"
 #include "sitenav/io/map_io.hpp"
 #include "sitenav/io/movingai.hpp"
+#include "support/temp_files.hpp"
 #include "support/test_data.hpp"
 
 namespace fs = std::filesystem;
@@ -14,41 +15,10 @@ using namespace sitenav;
 
 namespace {
 
-/// A fresh temporary folder per test, removed at the end.
-class TempDir {
- public:
-  TempDir() {
-    static int counter = 0;
-    path_ = fs::temp_directory_path() /
-            ("sitenav_io_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
-    fs::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  std::string file(const std::string& name, const std::string& content) const {
-    const fs::path p = path_ / name;
-    std::ofstream(p, std::ios::binary) << content;
-    return p.string();
-  }
-  std::string path(const std::string& name) const { return (path_ / name).string(); }
+using test::TempDir;
+using test::expectInputError;
 
- private:
-  fs::path path_;
-};
 
-/// Expects an InputError whose message contains every fragment.
-template <class F>
-void expectInputError(F&& f, std::initializer_list<std::string> fragments) {
-  try {
-    f();
-    ADD_FAILURE() << "no InputError thrown";
-  } catch (const InputError& e) {
-    const std::string msg = e.what();
-    for (const auto& fr : fragments) EXPECT_NE(msg.find(fr), std::string::npos) << "message: " << msg << "\nmissing: " << fr;
-  }
-}
 
 const char* kSmall =
     "sitenav-grid\n"

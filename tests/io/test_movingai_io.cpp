@@ -4,23 +4,16 @@
 
 #include "sitenav/io/error.hpp"
 #include "sitenav/io/movingai.hpp"
+#include "support/temp_files.hpp"
 #include "support/test_data.hpp"
 
 namespace fs = std::filesystem;
 using namespace sitenav;
 
 namespace {
-template <class F>
-void expectInputError(F&& f, std::initializer_list<std::string> fragments) {
-  try {
-    f();
-    ADD_FAILURE() << "no InputError thrown";
-  } catch (const InputError& e) {
-    const std::string msg = e.what();
-    for (const auto& fr : fragments)
-      EXPECT_NE(msg.find(fr), std::string::npos) << "message: " << msg << "\nmissing: " << fr;
-  }
-}
+
+using test::TempDir;
+using test::expectInputError;
 }  // namespace
 
 TEST(MovingAiMap, ParsesTerrainAndFlips) {

@@ -8,6 +8,7 @@
 
 #include "sitenav/io/error.hpp"
 #include "sitenav/io/map_io.hpp"
+#include "support/temp_files.hpp"
 #include "support/test_data.hpp"
 
 namespace fs = std::filesystem;
@@ -15,40 +16,10 @@ using namespace sitenav;
 
 namespace {
 
-class TempDir {
- public:
-  TempDir() {
-    static int counter = 0;
-    path_ = fs::temp_directory_path() /
-            ("sitenav_ros_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
-    fs::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  std::string file(const std::string& name, const std::string& content) const {
-    const fs::path p = path_ / name;
-    std::ofstream(p, std::ios::binary) << content;
-    return p.string();
-  }
-  std::string path(const std::string& name) const { return (path_ / name).string(); }
+using test::TempDir;
+using test::expectInputError;
 
- private:
-  fs::path path_;
-};
 
-template <class F>
-void expectInputError(F&& f, std::initializer_list<std::string> fragments) {
-  try {
-    f();
-    ADD_FAILURE() << "no InputError thrown";
-  } catch (const InputError& e) {
-    const std::string msg = e.what();
-    for (const auto& fr : fragments)
-      EXPECT_NE(msg.find(fr), std::string::npos) << "message: " << msg << "\nmissing: " << fr;
-  }
-}
 
 std::string pgm5(int w, int h, const std::vector<std::uint8_t>& px, const std::string& comment = "") {
   std::string s = "P5\n" + comment + std::to_string(w) + " " + std::to_string(h) + "\n255\n";
@@ -322,8 +293,12 @@ TEST(RosMap, SharedMapsLoad) {
       for (int i : {0, e.w / 2, e.w - 1}) {
         const int v = img.samples[static_cast<std::size_t>(r) * static_cast<std::size_t>(e.w) + static_cast<std::size_t>(i)];
         const double p = meta.negate ? v / 255.0 : 1.0 - v / 255.0;
-        if (p > meta.occupied_thresh) EXPECT_TRUE(m.occupied(i, e.h - 1 - r));
-        if (p < meta.free_thresh) EXPECT_FALSE(m.occupied(i, e.h - 1 - r));
+        if (p > meta.occupied_thresh) {
+          EXPECT_TRUE(m.occupied(i, e.h - 1 - r));
+        }
+        if (p < meta.free_thresh) {
+          EXPECT_FALSE(m.occupied(i, e.h - 1 - r));
+        }
       }
     }
   }
