@@ -1,0 +1,620 @@
+/// \file Reeds-Shepp and Dubins shortest paths, written from the geometry of the two papers.
+///
+/// Every word is solved in the normalised frame of the start pose: start at the origin with
+/// heading 0, turning radius 1, goal (x, y, phi). A word is a sequence of pieces with signed
+/// lengths: the sign is the gear (+ forward, - backward) and a piece with steer k (+1 left,
+/// 0 straight, -1 right) changes the heading by k * (signed length). With that one rule the
+/// forward and the backward motion on an arc stay on the same circle (the one on the side the
+/// wheels are turned to), which is what makes the symmetries below exact.
+///
+/// Notation of the derivations (complex plane, z = x + i y): the centre of the left circle
+/// through a pose (p, h) is p + i e^{ih}, of the right circle p - i e^{ih}. Passing from one
+/// circle to the tangent circle of the other turning direction at heading h moves the centre by
+/// +-2 i e^{ih}; a straight piece of signed length u moves it by u e^{ih}. Requiring the last
+/// circle's centre to equal the goal's circle centre gives one complex equation in the two
+/// unknown lengths; the last length follows from the heading balance.
+///
+/// Symmetries (Reeds-Shepp 1990, section 8): if word W with lengths l goes from 0 to (x, y, phi)
+///   - timeflip: W with lengths -l goes to (-x, y, -phi),
+///   - reflect:  W with L and R swapped goes to (x, -y, -phi),
+///   - backwards: W in reverse order goes to (x cos phi + y sin phi, x sin phi - y cos phi, phi).
+/// So each base formula below, evaluated at the four (timeflip x reflect) images of the goal
+/// (and for CCC and CCSC also at the four images of the backwards goal) covers the 48 words of
+/// the paper's sufficient family: CSC, C|C|C, C|CC, CC|C, CC|CC, C|CC|C, C|C_{pi/2}SC,
+/// CSC_{pi/2}|C, C|C_{pi/2}SC_{pi/2}|C.
+#include "sitenav/planning/reeds_shepp.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+
+namespace sitenav {
+namespace {
+
+constexpr double kTwoPi = 2.0 * kPi;
+constexpr double kHalfPi = 0.5 * kPi;
+/// [normalised units] pieces shorter than this are dropped: moving the end by at most
+/// kZero * radius, far below the 1e-9 guarantee for any sane radius.
+constexpr double kZero = 1e-12;
+/// [normalised units] sign slack of the families' conditions (t >= 0, u <= 0, ...). Near a
+/// degenerate goal (a few 1e-6 radii away, a goal on the straight line up to the rounding of
+/// its coordinates) an angle from atan2 of two tiny numbers carries an error of order
+/// (coordinate rounding) / (distance), so a length that is truly 0 may come out as -1e-10.
+/// A length with the wrong sign by less than this adds two candidates: clamped to 0 (exact up to
+/// that error; the end-pose self-check decides) and as computed (always an exact path, with a
+/// micro-cusp). Any signed lengths of a word are a drivable path, so neither can be wrong.
+constexpr double kSlack = 1e-6;
+/// [normalised units] candidates whose total lengths differ by less than this are ties; the
+/// one with fewer cusps, then fewer pieces, wins (a straight drive should not come out as
+/// S + a 1e-17 arc or with a zero-length cusp).
+constexpr double kTie = 1e-11;
+/// [m], [rad] end-pose acceptance of the self-check (the public guarantee is 1e-9).
+constexpr double kEndTol = 5e-10;
+
+constexpr int kMaxPieces = 5;
+constexpr int kMaxCandidates = 128;
+
+constexpr std::int8_t kL = 1;
+constexpr std::int8_t kS = 0;
+constexpr std::int8_t kR = -1;
+
+/// One candidate word in the normalised frame.
+struct Word {
+  std::array<std::int8_t, kMaxPieces> steer{};
+  std::array<double, kMaxPieces> len{};  ///< signed, radius 1
+  int n = 0;
+  double total = 0.0;  ///< sum of |len|
+  int cusps = 0;       ///< gear changes between non-negligible pieces
+  int pieces = 0;      ///< non-negligible pieces
+};
+
+/// (-pi, pi] by at most a few branches: every argument here is a sum of a handful of angles
+/// already in (-pi, pi] (cheaper than fmod in the inner loop).
+inline double wrapPi(double a) {
+  while (a > kPi) a -= kTwoPi;
+  while (a <= -kPi) a += kTwoPi;
+  return a;
+}
+
+/// [0, 2pi) for Dubins' forward-only arcs (a value just below 2pi may be the rounding noise of a
+/// zero arc; dubinsAdd also tries it as 0).
+inline double wrapTwoPi(double a) {
+  while (a >= kTwoPi) a -= kTwoPi;
+  while (a < 0.0) a += kTwoPi;
+  return a;
+}
+
+/// Fixed-capacity candidate pool: shortestReedsShepp allocates only the returned vector.
+struct Pool {
+  std::array<Word, kMaxCandidates> words;
+  int count = 0;
+
+  /// Adds a word given its steering pattern and signed lengths; `reflect` swaps L and R,
+  /// `flip` negates the lengths (timeflip), `reverse` reverses the order (backwards).
+  template <std::size_t N>
+  void add(const std::array<std::int8_t, N>& pattern, const std::array<double, N>& lengths,
+           bool flip, bool reflect, bool reverse) {
+    if (count >= kMaxCandidates) return;  // cannot happen with the families below
+    Word& w = words[static_cast<std::size_t>(count)];
+    w.n = static_cast<int>(N);
+    w.total = 0.0;
+    w.cusps = 0;
+    w.pieces = 0;
+    int last_gear = 0;
+    for (std::size_t i = 0; i < N; ++i) {
+      const std::size_t j = reverse ? N - 1 - i : i;
+      const std::int8_t st = reflect ? static_cast<std::int8_t>(-pattern[j]) : pattern[j];
+      const double l = flip ? -lengths[j] : lengths[j];
+      if (!std::isfinite(l)) return;
+      w.steer[i] = st;
+      w.len[i] = l;
+      const double al = std::abs(l);
+      w.total += al;
+      if (al > kZero) {
+        const int g = l > 0.0 ? 1 : -1;
+        if (last_gear != 0 && g != last_gear) ++w.cusps;
+        last_gear = g;
+        ++w.pieces;
+      }
+    }
+    ++count;
+  }
+
+  /// Adds a word whose family requires the sign `spec[i]` (+1: >= 0, -1: <= 0, 0: any) of
+  /// each length; see kSlack for the near-zero wrong signs.
+  template <std::size_t N>
+  void addChecked(const std::array<std::int8_t, N>& pattern, const std::array<double, N>& lengths,
+                  const std::array<std::int8_t, N>& spec, bool flip, bool reflect, bool reverse) {
+    std::array<double, N> clamped = lengths;
+    bool any = false;
+    for (std::size_t i = 0; i < N; ++i) {
+      const double l = lengths[i];
+      if (spec[i] * l >= 0.0) continue;
+      if (std::abs(l) > kSlack) return;
+      clamped[i] = 0.0;
+      any = true;
+    }
+    add(pattern, lengths, flip, reflect, reverse);
+    if (any) add(pattern, clamped, flip, reflect, reverse);
+  }
+};
+
+/// Goal in the normalised frame with its sine and cosine (computed once per query).
+struct Goal {
+  double x, y, phi, s, c;
+};
+
+/// The four images of a goal under timeflip and reflect, in the order
+/// (identity, timeflip, reflect, timeflip+reflect), with the flags that undo them.
+struct Image {
+  Goal g;
+  bool flip, reflect;
+};
+inline std::array<Image, 4> images(const Goal& g) {
+  return {{{{g.x, g.y, g.phi, g.s, g.c}, false, false},
+           {{-g.x, g.y, -g.phi, -g.s, g.c}, true, false},
+           {{g.x, -g.y, -g.phi, -g.s, g.c}, false, true},
+           {{-g.x, -g.y, g.phi, g.s, g.c}, true, true}}};
+}
+
+/// Backwards image (Reeds-Shepp 1990, section 8): the reversed word reaches this goal.
+inline Goal backwards(const Goal& g) {
+  return {g.x * g.c + g.y * g.s, g.x * g.s - g.y * g.c, g.phi, g.s, g.c};
+}
+
+// ---- base formulas (each returns false when the word does not exist for this goal) ---------
+
+/// L+ S+ L+ (CSC, Reeds-Shepp formula 8.1). The two left circles' centres differ by
+/// u e^{it}: (u, t) = polar(x - sin phi, y - 1 + cos phi), v = phi - t.
+inline bool lpSpLp(const Goal& g, std::array<double, 3>& l) {
+  const double xi = g.x - g.s;
+  const double eta = g.y - 1.0 + g.c;
+  const double u = std::hypot(xi, eta);
+  const double t = u > 0.0 ? std::atan2(eta, xi) : 0.0;
+  l = {t, u, wrapPi(g.phi - t)};
+  return true;
+}
+
+/// L+ S+ R+ (CSC, formula 8.2). Right goal circle minus left start circle:
+/// (xi, eta) = -2i e^{it} + u e^{it}, so |.|^2 = u^2 + 4 and arg = t - atan2(2, u); v = t - phi.
+inline bool lpSpRp(const Goal& g, std::array<double, 3>& l) {
+  const double xi = g.x + g.s;
+  const double eta = g.y - 1.0 - g.c;
+  const double rho2 = xi * xi + eta * eta;
+  if (rho2 < 4.0) return false;
+  const double u = std::sqrt(rho2 - 4.0);
+  const double t = wrapPi(std::atan2(eta, xi) + std::atan2(2.0, u));
+  l = {t, u, wrapPi(t - g.phi)};
+  return true;
+}
+
+/// L+ R- L (C|C|C and C|CC, formulas 8.3 / 8.4). Left goal centre minus left start centre:
+/// z = -2i e^{it} + 2i e^{i(t-u)} = 4 sin(u/2) e^{i(t - u/2)}, so |z| = 4 |sin(u/2)| and with
+/// u in [-pi, 0]: u = -2 asin(|z|/4), t = arg z + u/2 + pi, v = phi - t + u (either sign).
+inline bool lpRmL(const Goal& g, std::array<double, 3>& l) {
+  const double xi = g.x - g.s;
+  const double eta = g.y - 1.0 + g.c;
+  const double rho = std::hypot(xi, eta);
+  if (rho > 4.0) return false;
+  const double u = -2.0 * std::asin(std::min(1.0, 0.25 * rho));
+  const double t = wrapPi(std::atan2(eta, xi) + 0.5 * u + kPi);
+  l = {t, u, wrapPi(g.phi - t + u)};
+  return true;
+}
+
+/// L+ R+ L+ with the middle arc in [0, pi]: not in the paper's sufficient family, but a goal a
+/// rounding error off the straight line a few 1e-7 radii ahead has it as the only short exact
+/// answer (the paper's words reach it only in the limit). Same centre equation as lpRmL with
+/// z = 4 sin(u/2) e^{i(t - u/2)}, u = 2 asin(|z|/4), t = arg z + u/2, v = phi - t + u.
+inline bool lpRpLp(const Goal& g, std::array<double, 3>& l) {
+  const double xi = g.x - g.s;
+  const double eta = g.y - 1.0 + g.c;
+  const double rho = std::hypot(xi, eta);
+  if (rho > 4.0) return false;
+  const double u = 2.0 * std::asin(std::min(1.0, 0.25 * rho));
+  const double t = wrapPi(std::atan2(eta, xi) + 0.5 * u);
+  l = {t, u, wrapPi(g.phi - t + u)};
+  return true;
+}
+
+/// L+ R+ L- R- (CC_u|C_uC, formula 8.7), lengths (t, u, -u, v). Right goal centre minus left
+/// start centre: z = -2i e^{it}(1 - e^{-iu} + e^{-2iu}) = 2 (2 cos u - 1) e^{i(t - u - pi/2)}.
+/// Both branches of |z| = 2 |2 cos u - 1| are tried (cos u = (2 + |z|)/4 is the paper's;
+/// (2 - |z|)/4 only adds candidates, and each is exact by construction). v = t - 2u - phi.
+inline int lpRupLumRm(const Goal& g, std::array<std::array<double, 4>, 2>& out) {
+  const double xi = g.x + g.s;
+  const double eta = g.y - 1.0 - g.c;
+  const double rho = std::hypot(xi, eta);
+  const double theta = std::atan2(eta, xi);
+  int n = 0;
+  for (int branch = 0; branch < 2; ++branch) {
+    const double cu = branch == 0 ? 0.25 * (2.0 + rho) : 0.25 * (2.0 - rho);
+    if (cu > 1.0 || cu < -1.0) continue;
+    const double u = std::acos(cu);
+    const double t = wrapPi(theta + u + (branch == 0 ? kHalfPi : -kHalfPi));
+    out[static_cast<std::size_t>(n++)] = {t, u, -u, wrapPi(t - 2.0 * u - g.phi)};
+  }
+  return n;
+}
+
+/// L+ R- L- R+ (C|C_uC_u|C, formula 8.8), lengths (t, u, u, v) with u <= 0. Right goal centre
+/// minus left start centre: z = -2i e^{it}(2 - e^{-iu}), so |z|^2 = 4 (5 - 4 cos u) and
+/// arg z = t - pi/2 + atan2(sin u, 2 - cos u); v = t - phi.
+inline bool lpRumLumRp(const Goal& g, std::array<double, 4>& l) {
+  const double xi = g.x + g.s;
+  const double eta = g.y - 1.0 - g.c;
+  const double rho2 = xi * xi + eta * eta;
+  const double cu = (20.0 - rho2) / 16.0;
+  if (cu > 1.0 || cu < -1.0) return false;
+  const double u = -std::acos(cu);
+  const double su = std::sin(u);
+  const double t = wrapPi(std::atan2(eta, xi) + kHalfPi - std::atan2(su, 2.0 - cu));
+  l = {t, u, u, wrapPi(t - g.phi)};
+  return true;
+}
+
+/// L+ R-_{pi/2} S- L- (C|C_{pi/2}SC, formula 8.9), lengths (t, -pi/2, u, v). After the right
+/// arc the heading is t + pi/2; left goal centre minus left start centre:
+/// z = e^{it}(-2 + i (u - 2)), so u = 2 - sqrt(|z|^2 - 4) and t = arg z - atan2(u - 2, -2);
+/// v = phi - t - pi/2.
+inline bool lpRmSmLm(const Goal& g, std::array<double, 4>& l) {
+  const double xi = g.x - g.s;
+  const double eta = g.y - 1.0 + g.c;
+  const double rho2 = xi * xi + eta * eta;
+  if (rho2 < 4.0) return false;
+  const double w = std::sqrt(rho2 - 4.0);
+  const double t = wrapPi(std::atan2(eta, xi) + std::atan2(w, -2.0));
+  l = {t, -kHalfPi, 2.0 - w, wrapPi(g.phi - t - kHalfPi)};
+  return true;
+}
+
+/// L+ R-_{pi/2} S- R- (C|C_{pi/2}SC, formula 8.10), lengths (t, -pi/2, u, v). Right goal
+/// centre minus left start centre: z = e^{it} i (u - 2) = (2 - u) e^{i(t - pi/2)}, so
+/// u = 2 - |z|, t = arg z + pi/2, v = t + pi/2 - phi.
+inline bool lpRmSmRm(const Goal& g, std::array<double, 4>& l) {
+  const double xi = g.x + g.s;
+  const double eta = g.y - 1.0 - g.c;
+  const double rho = std::hypot(xi, eta);
+  if (rho < 2.0) return false;
+  const double t = wrapPi(std::atan2(eta, xi) + kHalfPi);
+  l = {t, -kHalfPi, 2.0 - rho, wrapPi(t + kHalfPi - g.phi)};
+  return true;
+}
+
+/// L+ R-_{pi/2} S- L-_{pi/2} R+ (C|C_{pi/2}SC_{pi/2}|C, formula 8.11), lengths
+/// (t, -pi/2, u, -pi/2, v). Right goal centre minus left start centre:
+/// z = e^{it}(-2 + i (u - 4)), so u = 4 - sqrt(|z|^2 - 4), t = arg z - atan2(u - 4, -2),
+/// v = t - phi.
+inline bool lpRmSLmRp(const Goal& g, std::array<double, 5>& l) {
+  const double xi = g.x + g.s;
+  const double eta = g.y - 1.0 - g.c;
+  const double rho2 = xi * xi + eta * eta;
+  if (rho2 < 4.0) return false;
+  const double w = std::sqrt(rho2 - 4.0);
+  const double t = wrapPi(std::atan2(eta, xi) + std::atan2(w, -2.0));
+  l = {t, -kHalfPi, 4.0 - w, -kHalfPi, wrapPi(t - g.phi)};
+  return true;
+}
+
+/// Evaluates every Reeds-Shepp family for the normalised goal.
+void reedsSheppCandidates(const Goal& goal, Pool& pool) {
+  using P3 = std::array<std::int8_t, 3>;
+  using P4 = std::array<std::int8_t, 4>;
+  using P5 = std::array<std::int8_t, 5>;
+  static constexpr P3 kLSL{kL, kS, kL}, kLSR{kL, kS, kR}, kLRL{kL, kR, kL};
+  static constexpr P4 kLRLR{kL, kR, kL, kR}, kLRSL{kL, kR, kS, kL}, kLRSR{kL, kR, kS, kR};
+  static constexpr P5 kLRSLR{kL, kR, kS, kL, kR};
+  // Sign of each length in the family (+1 forward, -1 backward, 0 either).
+  static constexpr P3 kPPP{1, 1, 1}, kPMA{1, -1, 0};
+  static constexpr P4 kPPMM{1, 1, -1, -1}, kPMMP{1, -1, -1, 1}, kPMMM{1, -1, -1, -1};
+  static constexpr P5 kPMMMP{1, -1, -1, -1, 1};
+
+  std::array<double, 3> l3{};
+  std::array<double, 4> l4{};
+  std::array<double, 5> l5{};
+  std::array<std::array<double, 4>, 2> l4x2{};
+  for (const Image& im : images(goal)) {
+    const bool f = im.flip, r = im.reflect;
+    if (lpSpLp(im.g, l3)) pool.addChecked(kLSL, l3, kPPP, f, r, false);
+    if (lpSpRp(im.g, l3)) pool.addChecked(kLSR, l3, kPPP, f, r, false);
+    if (lpRmL(im.g, l3)) pool.addChecked(kLRL, l3, kPMA, f, r, false);
+    if (lpRpLp(im.g, l3)) pool.addChecked(kLRL, l3, kPPP, f, r, false);
+    const int n = lpRupLumRm(im.g, l4x2);
+    for (int k = 0; k < n; ++k) pool.addChecked(kLRLR, l4x2[static_cast<std::size_t>(k)], kPPMM, f, r, false);
+    if (lpRumLumRp(im.g, l4)) pool.addChecked(kLRLR, l4, kPMMP, f, r, false);
+    if (lpRmSmLm(im.g, l4)) pool.addChecked(kLRSL, l4, kPMMM, f, r, false);
+    if (lpRmSmRm(im.g, l4)) pool.addChecked(kLRSR, l4, kPMMM, f, r, false);
+    if (lpRmSLmRp(im.g, l5)) pool.addChecked(kLRSLR, l5, kPMMMP, f, r, false);
+  }
+  // Backwards images: CC|C from C|CC and CSC_{pi/2}|C from C|C_{pi/2}SC (the other families are
+  // closed under reversal up to timeflip/reflect).
+  for (const Image& im : images(backwards(goal))) {
+    const bool f = im.flip, r = im.reflect;
+    if (lpRmL(im.g, l3)) pool.addChecked(kLRL, l3, kPMA, f, r, true);
+    if (lpRmSmLm(im.g, l4)) pool.addChecked(kLRSL, l4, kPMMM, f, r, true);
+    if (lpRmSmRm(im.g, l4)) pool.addChecked(kLRSR, l4, kPMMM, f, r, true);
+  }
+}
+
+// ---- Dubins (forward only; Dubins 1957), lengths in [0, 2pi) for the arcs ------------------
+
+/// L S L: same centre geometry as lpSpLp, arcs taken forward in [0, 2pi).
+inline bool dubinsLSL(const Goal& g, std::array<double, 3>& l) {
+  const double xi = g.x - g.s;
+  const double eta = g.y - 1.0 + g.c;
+  const double u = std::hypot(xi, eta);
+  const double t = u > 0.0 ? wrapTwoPi(std::atan2(eta, xi)) : 0.0;
+  l = {t, u, wrapTwoPi(g.phi - t)};
+  return true;
+}
+
+/// L S R: same geometry as lpSpRp.
+inline bool dubinsLSR(const Goal& g, std::array<double, 3>& l) {
+  const double xi = g.x + g.s;
+  const double eta = g.y - 1.0 - g.c;
+  const double rho2 = xi * xi + eta * eta;
+  if (rho2 < 4.0) return false;
+  const double u = std::sqrt(rho2 - 4.0);
+  const double t = wrapTwoPi(std::atan2(eta, xi) + std::atan2(2.0, u));
+  l = {t, u, wrapTwoPi(t - g.phi)};
+  return true;
+}
+
+/// L R L with the middle arc forward: z = 4 sin(u/2) e^{i(t - u/2)} with u in (0, 2pi); both
+/// u = 2 asin(|z|/4) and 2pi minus it are candidates.
+inline int dubinsLRL(const Goal& g, std::array<std::array<double, 3>, 2>& out) {
+  const double xi = g.x - g.s;
+  const double eta = g.y - 1.0 + g.c;
+  const double rho = std::hypot(xi, eta);
+  if (rho > 4.0) return 0;
+  const double theta = std::atan2(eta, xi);
+  const double u0 = 2.0 * std::asin(std::min(1.0, 0.25 * rho));
+  int n = 0;
+  for (const double u : {u0, kTwoPi - u0}) {
+    const double t = wrapTwoPi(theta + 0.5 * u);
+    out[static_cast<std::size_t>(n++)] = {t, u, wrapTwoPi(g.phi - t + u)};
+  }
+  return n;
+}
+
+/// Adds a Dubins word; an arc within kSlack below 2pi may be the rounding noise of a zero arc
+/// (a straight drive giving atan2(-1e-17, x)), so it is also tried as 0 (the self-check decides).
+void dubinsAdd(Pool& pool, const std::array<std::int8_t, 3>& pattern, const std::array<double, 3>& l,
+               bool flip, bool reflect) {
+  int near_full = 0;
+  for (std::size_t i = 0; i < 3; ++i)
+    if (pattern[i] != kS && l[i] > kTwoPi - kSlack) near_full |= 1 << i;
+  for (int mask = 0; mask < 8; ++mask) {
+    if ((mask & near_full) != mask) continue;
+    std::array<double, 3> v = l;
+    for (std::size_t i = 0; i < 3; ++i)
+      if (mask & (1 << i)) v[i] = 0.0;
+    pool.add(pattern, v, flip, reflect, false);
+  }
+}
+
+void dubinsCandidates(const Goal& goal, bool backward, Pool& pool) {
+  static constexpr std::array<std::int8_t, 3> kLSL{kL, kS, kL};
+  static constexpr std::array<std::int8_t, 3> kLSR{kL, kS, kR};
+  static constexpr std::array<std::int8_t, 3> kLRL{kL, kR, kL};
+  // Backward Dubins = forward Dubins to the timeflipped goal with negated lengths.
+  const auto im = images(goal);
+  std::array<double, 3> l3{};
+  std::array<std::array<double, 3>, 2> l3x2{};
+  for (const int k : backward ? std::array<int, 2>{1, 3} : std::array<int, 2>{0, 2}) {
+    const Image& m = im[static_cast<std::size_t>(k)];
+    if (dubinsLSL(m.g, l3)) dubinsAdd(pool, kLSL, l3, m.flip, m.reflect);  // LSL, RSR
+    if (dubinsLSR(m.g, l3)) dubinsAdd(pool, kLSR, l3, m.flip, m.reflect);  // LSR, RSL
+    const int n = dubinsLRL(m.g, l3x2);                                      // LRL, RLR
+    for (int j = 0; j < n; ++j) dubinsAdd(pool, kLRL, l3x2[static_cast<std::size_t>(j)], m.flip, m.reflect);
+  }
+}
+
+// ---- exact integration --------------------------------------------------------------------
+
+/// Unnormalised pose used while integrating (the yaw is normalised only on output so that a
+/// chain of pieces accumulates no wrap-around rounding).
+struct RawPose {
+  double x, y, yaw;
+};
+
+/// Drives signed distance `ds` [m] (gear sign times distance) with steer k on radius r.
+/// Closed form: the chord of an arc of signed curvature k/r and signed length ds has length
+/// 2 r sin(ds / 2r) and direction yaw + dyaw/2 (well conditioned also for tiny arcs).
+inline RawPose drive(const RawPose& p, int k, double ds, double r) {
+  if (k == 0) return {p.x + ds * std::cos(p.yaw), p.y + ds * std::sin(p.yaw), p.yaw};
+  const double dyaw = k * ds / r;
+  const double chord = 2.0 * r * std::sin(0.5 * ds / r);
+  const double dir = p.yaw + 0.5 * dyaw;
+  return {p.x + chord * std::cos(dir), p.y + chord * std::sin(dir), p.yaw + dyaw};
+}
+
+inline double signedLength(const PathPiece& pc) { return sign(pc.gear) * pc.length; }
+
+inline Pose2 toPose(const RawPose& p) { return {p.x, p.y, normalizeAngle(p.yaw)}; }
+
+/// Converts a normalised word into metric pieces: drops rounding-noise pieces and merges
+/// neighbours of equal steer and gear (e.g. L S(0) L -> L).
+int toPieces(const Word& w, double radius, std::array<PathPiece, kMaxPieces>& out) {
+  int n = 0;
+  for (int i = 0; i < w.n; ++i) {
+    const double l = w.len[static_cast<std::size_t>(i)];
+    if (std::abs(l) <= kZero) continue;
+    const Steer st = static_cast<Steer>(w.steer[static_cast<std::size_t>(i)]);
+    const Gear gear = l > 0.0 ? Gear::Forward : Gear::Backward;
+    if (n > 0 && out[static_cast<std::size_t>(n - 1)].steer == st &&
+        out[static_cast<std::size_t>(n - 1)].gear == gear) {
+      out[static_cast<std::size_t>(n - 1)].length += std::abs(l) * radius;
+    } else {
+      out[static_cast<std::size_t>(n++)] = PathPiece{st, gear, std::abs(l) * radius};
+    }
+  }
+  return n;
+}
+
+RawPose endOf(const Pose2& start, double radius, const PathPiece* pieces, int n) {
+  RawPose p{start.x, start.y, start.yaw};
+  for (int i = 0; i < n; ++i)
+    p = drive(p, static_cast<int>(pieces[i].steer), signedLength(pieces[i]), radius);
+  return p;
+}
+
+bool better(const Word& a, const Word& b) {
+  if (a.total < b.total - kTie) return true;
+  if (a.total > b.total + kTie) return false;
+  if (a.cusps != b.cusps) return a.cusps < b.cusps;
+  if (a.pieces != b.pieces) return a.pieces < b.pieces;
+  return a.total < b.total;
+}
+
+bool validInput(const Pose2& a, const Pose2& b, double radius) {
+  return std::isfinite(radius) && radius > 0.0 && std::isfinite(a.x) && std::isfinite(a.y) &&
+         std::isfinite(a.yaw) && std::isfinite(b.x) && std::isfinite(b.y) && std::isfinite(b.yaw);
+}
+
+Goal normalisedGoal(const Pose2& a, const Pose2& b, double radius) {
+  const double dx = b.x - a.x;
+  const double dy = b.y - a.y;
+  const double ca = std::cos(a.yaw);
+  const double sa = std::sin(a.yaw);
+  Goal g{};
+  g.x = (ca * dx + sa * dy) / radius;
+  g.y = (-sa * dx + ca * dy) / radius;
+  g.phi = normalizeAngle(b.yaw - a.yaw);
+  g.s = std::sin(g.phi);
+  g.c = std::cos(g.phi);
+  return g;
+}
+
+/// Picks the best candidate whose exact integration lands on b (the self-check guards the
+/// closed-form solutions against rounding in near-degenerate configurations); if none does,
+/// the one that lands nearest.
+std::optional<CurvePath> select(Pool& pool, const Pose2& a, const Pose2& b, double radius) {
+  CurvePath path;
+  path.start = Pose2{a.x, a.y, a.yaw};
+  path.radius = radius;
+  std::array<bool, kMaxCandidates> rejected{};
+  int fallback = -1;
+  double fallback_err = std::numeric_limits<double>::infinity();
+  std::array<PathPiece, kMaxPieces> pieces{};
+  for (int round = 0; round < pool.count; ++round) {
+    int best = -1;
+    for (int i = 0; i < pool.count; ++i) {
+      if (rejected[static_cast<std::size_t>(i)]) continue;
+      if (best < 0 || better(pool.words[static_cast<std::size_t>(i)], pool.words[static_cast<std::size_t>(best)])) best = i;
+    }
+    if (best < 0) break;
+    const int n = toPieces(pool.words[static_cast<std::size_t>(best)], radius, pieces);
+    const RawPose e = endOf(path.start, radius, pieces.data(), n);
+    const double err = std::max(std::hypot(e.x - b.x, e.y - b.y), std::abs(normalizeAngle(e.yaw - b.yaw)));
+    if (err <= kEndTol) {
+      path.pieces.assign(pieces.begin(), pieces.begin() + n);
+      return path;
+    }
+    if (err < fallback_err) {
+      fallback_err = err;
+      fallback = best;
+    }
+    rejected[static_cast<std::size_t>(best)] = true;
+  }
+  if (fallback >= 0) {
+    const int n = toPieces(pool.words[static_cast<std::size_t>(fallback)], radius, pieces);
+    path.pieces.assign(pieces.begin(), pieces.begin() + n);
+    return path;
+  }
+  return std::nullopt;  // unreachable for valid input: LSL (Reeds-Shepp or Dubins) always exists
+}
+
+}  // namespace
+
+// ---- CurvePath ----------------------------------------------------------------------------
+
+double CurvePath::length() const {
+  double s = 0.0;
+  for (const PathPiece& p : pieces) s += p.length;
+  return s;
+}
+
+int CurvePath::cusps() const {
+  int n = 0;
+  for (std::size_t i = 1; i < pieces.size(); ++i)
+    if (pieces[i].gear != pieces[i - 1].gear) ++n;
+  return n;
+}
+
+Pose2 CurvePath::poseAt(double s) const {
+  RawPose p{start.x, start.y, start.yaw};
+  if (!(s > 0.0)) return toPose(p);  // also NaN -> start
+  if (s >= length()) return toPose(endOf(start, radius, pieces.data(), static_cast<int>(pieces.size())));
+  for (const PathPiece& pc : pieces) {
+    if (s < pc.length) {
+      return toPose(drive(p, static_cast<int>(pc.steer), sign(pc.gear) * s, radius));
+    }
+    // Whole piece: the same expression as endOf, so piece ends agree bit for bit with the
+    // self-check in shortestReedsShepp and with toSegments.
+    p = drive(p, static_cast<int>(pc.steer), signedLength(pc), radius);
+    s -= pc.length;
+  }
+  return toPose(p);
+}
+
+Gear CurvePath::gearAt(double s) const {
+  if (pieces.empty()) return Gear::Forward;
+  for (const PathPiece& pc : pieces) {
+    if (!(s > pc.length)) return pc.gear;  // s on the boundary belongs to the earlier piece
+    s -= pc.length;
+  }
+  return pieces.back().gear;
+}
+
+std::vector<PathSegment> CurvePath::toSegments(double spacing) const {
+  std::vector<PathSegment> segments;
+  if (pieces.empty()) return segments;
+  // A non-positive or NaN spacing gives the piece boundaries only; a tiny one is raised so that
+  // no piece gets more than 1e6 steps (bounded memory for any input).
+  const double total = length();
+  double step = std::isfinite(spacing) && spacing > 0.0 ? spacing
+                                                       : std::numeric_limits<double>::infinity();
+  step = std::max(step, total * 1e-6);
+  RawPose p{start.x, start.y, start.yaw};
+  for (std::size_t i = 0; i < pieces.size(); ++i) {
+    const PathPiece& pc = pieces[i];
+    if (segments.empty() || segments.back().direction != pc.gear) {
+      PathSegment seg;
+      seg.direction = pc.gear;
+      // The cusp pose: the same value that ended the previous segment.
+      seg.waypoints.push_back(toPose(p));
+      segments.push_back(std::move(seg));
+    }
+    std::vector<Pose2>& wp = segments.back().waypoints;
+    const double steps = std::isfinite(step) ? std::ceil(pc.length / step) : 1.0;
+    const int n = std::max(1, static_cast<int>(steps));
+    const double ds = sign(pc.gear) * pc.length;
+    // Intermediate waypoints from the piece start (no drift along the piece); the piece end
+    // exactly as poseAt computes it.
+    for (int k = 1; k < n; ++k)
+      wp.push_back(toPose(drive(p, static_cast<int>(pc.steer), ds * k / n, radius)));
+    p = drive(p, static_cast<int>(pc.steer), ds, radius);
+    wp.push_back(toPose(p));
+  }
+  return segments;
+}
+
+// ---- public queries -----------------------------------------------------------------------
+
+std::optional<CurvePath> shortestReedsShepp(const Pose2& a, const Pose2& b, double radius) {
+  if (!validInput(a, b, radius)) return std::nullopt;
+  Pool pool;
+  reedsSheppCandidates(normalisedGoal(a, b, radius), pool);
+  return select(pool, a, b, radius);
+}
+
+std::optional<CurvePath> shortestDubins(const Pose2& a, const Pose2& b, double radius, Gear gear) {
+  if (!validInput(a, b, radius)) return std::nullopt;
+  Pool pool;
+  dubinsCandidates(normalisedGoal(a, b, radius), gear == Gear::Backward, pool);
+  return select(pool, a, b, radius);
+}
+
+}  // namespace sitenav
