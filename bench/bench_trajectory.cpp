@@ -44,21 +44,77 @@ const Fixture& fixture() {
   return f;
 }
 
+// What a check found and how much work it took (poses examined / bounded / measured exactly).
+struct Counts {
+  double min_clearance = 0.0, poses = 0.0, bounded = 0.0, measured = 0.0, ok = 0.0;
+  Counts() = default;
+  explicit Counts(const TrajectoryCheck& c)
+      : min_clearance(c.min_clearance_m), poses(double(c.poses_checked)),
+        bounded(double(c.poses_bounded)), measured(double(c.poses_measured)), ok(c.ok() ? 1.0 : 0.0) {}
+  void report(benchmark::State& state) const {
+    state.counters["min_clearance_m"] = min_clearance;
+    state.counters["poses"] = poses;
+    state.counters["bounded"] = bounded;
+    state.counters["measured"] = measured;
+    state.counters["ok"] = ok;
+  }
+};
+
 void BM_GenerateAndVerify1km(benchmark::State& state) {
   const Fixture& f = fixture();
   const FootprintChecker checker(f.map, VehicleParams{});  // per site, not per trajectory
-  double len = 0.0, clearance = 0.0;
+  double len = 0.0;
+  Counts n;
   for (auto _ : state) {
     const Trajectory t = interpolatePath({f.seg});
     const TrajectoryCheck c = checker.check(t, {});
-    benchmark::DoNotOptimize(c.min_clearance_m);
+    benchmark::DoNotOptimize(c.min_clearance_m);  // const: the read-only overload
     len = t.length();
-    clearance = c.min_clearance_m;
+    n = Counts(c);
   }
   state.counters["length_m"] = len;
-  state.counters["min_clearance_m"] = clearance;
+  n.report(state);
 }
 BENCHMARK(BM_GenerateAndVerify1km)->Unit(benchmark::kMillisecond);
+
+// The two halves of the above apart.
+void BM_Generate1km(benchmark::State& state) {
+  const Fixture& f = fixture();
+  for (auto _ : state) {
+    const Trajectory t = interpolatePath({f.seg});
+    benchmark::DoNotOptimize(t.length());
+  }
+}
+BENCHMARK(BM_Generate1km)->Unit(benchmark::kMillisecond);
+
+void BM_Verify1km(benchmark::State& state) {
+  const Fixture& f = fixture();
+  const FootprintChecker checker(f.map, VehicleParams{});
+  const Trajectory t = interpolatePath({f.seg});
+  for (auto _ : state) {
+    const TrajectoryCheck c = checker.check(t, {});
+    benchmark::DoNotOptimize(c.min_clearance_m);
+  }
+}
+BENCHMARK(BM_Verify1km)->Unit(benchmark::kMillisecond);
+
+// The same trajectory with an exact minimum everywhere (exact_below_m = 10 m): every pose
+// nearer than 10 m + required is measured or bounded to the last digit.
+void BM_Verify1kmExact10m(benchmark::State& state) {
+  const Fixture& f = fixture();
+  const FootprintChecker checker(f.map, VehicleParams{});
+  const Trajectory t = interpolatePath({f.seg});
+  TrajectoryCheckOptions o;
+  o.exact_below_m = 10.0;
+  Counts n;
+  for (auto _ : state) {
+    const TrajectoryCheck c = checker.check(t, o);
+    benchmark::DoNotOptimize(c.min_clearance_m);
+    n = Counts(c);
+  }
+  n.report(state);
+}
+BENCHMARK(BM_Verify1kmExact10m)->Unit(benchmark::kMillisecond);
 
 void BM_ClosestPointWarm(benchmark::State& state) {
   const CubicBSpline c = interpolateWaypoints(fixture().seg.waypoints, Gear::Forward);

@@ -204,6 +204,8 @@ void CubicBSpline::buildTables() {
   piece_p_.clear();
   span_piece_.clear();
   span_box_.clear();
+  span_bezier_.clear();
+  span_bezier_.reserve(spans_.size());
   u_table_.reserve(spans_.size() * kTableStepsPerSpan + 1);
   s_table_.reserve(spans_.size() * kTableStepsPerSpan + 1);
   u_table_.push_back(uMin());
@@ -231,6 +233,7 @@ void CubicBSpline::buildTables() {
       box[3] = std::max(box[3], v.y());
     }
     span_box_.push_back(box);
+    span_bezier_.push_back(bz);
     span_piece_.push_back(piece_u_.size() - 1);
     flatten(bz, a, b, kFlatness, 0, piece_u_, piece_p_);
   }

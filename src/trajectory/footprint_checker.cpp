@@ -1,7 +1,9 @@
 #include "sitenav/trajectory/footprint_checker.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <limits>
 
 namespace sitenav {
 namespace {
@@ -44,9 +46,8 @@ struct Rect {
   double hl, hw;
 };
 
-Rect rectOf(const VehicleParams& v, const Pose2& p) {
-  const Vec2 f = p.heading();
-  return {p.position() + 0.5 * (v.length_front - v.length_rear) * f, f, Vec2(-f.y(), f.x()),
+Rect rectOf(const VehicleParams& v, const Vec2& p, const Vec2& f) {
+  return {p + 0.5 * (v.length_front - v.length_rear) * f, f, Vec2(-f.y(), f.x()),
           0.5 * (v.length_front + v.length_rear), 0.5 * v.width};
 }
 
@@ -70,92 +71,191 @@ double rectSquareDistance(const Rect& r, const Vec2& cs, double h, double cut) {
       const Vec2 v = r.c + sx * r.hl * r.f + sy * r.hw * r.l;  // rectangle corner vs square
       const double dx = std::max(std::abs(v.x() - cs.x()) - h, 0.0);
       const double dy = std::max(std::abs(v.y() - cs.y()) - h, 0.0);
-      best = std::min(best, std::hypot(dx, dy));
+      best = std::min(best, std::sqrt(dx * dx + dy * dy));
       const Vec2 w = cs + Vec2(sx * h, sy * h) - r.c;  // square corner vs rectangle
       const double lx = std::max(std::abs(w.dot(r.f)) - r.hl, 0.0);
       const double ly = std::max(std::abs(w.dot(r.l)) - r.hw, 0.0);
-      best = std::min(best, std::hypot(lx, ly));
+      best = std::min(best, std::sqrt(lx * lx + ly * ly));
     }
   }
   return best;
 }
 
+double cross(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
+
+// Calls f(CheckPose) for every pose of trajectoryCheckPoses() until f returns false. Each span
+// is evaluated in its power basis (Horner) from its Bézier points, without de Boor or a span
+// search. At an interior knot (the interpolant is only C1 there: the curvature jumps) the pose
+// carries the one-sided curvature of larger magnitude.
+template <class F>
+void forEachCheckPose(const Trajectory& traj, double spacing, F&& f) {
+  if (!(spacing > 0.0)) spacing = 0.1;
+  // Guards a degenerate curve from an absurd sample count; real spans are metres long.
+  constexpr double kMaxStepsPerSpan = 1e7;
+  Vec2 last_heading = Vec2::UnitX();
+  for (std::size_t si = 0; si < traj.segments().size(); ++si) {
+    const TrajectorySegment& seg = traj.segments()[si];
+    const CubicBSpline& cv = seg.curve;
+    if (cv.empty()) continue;
+    const double gear = seg.direction == Gear::Forward ? 1.0 : -1.0;
+    double left_kappa = 0.0;  // curvature at t = 1 of the previous span
+    const std::size_t ns = cv.spanCount();
+    for (std::size_t k = 0; k < ns; ++k) {
+      const std::array<Vec2, 4>& b = cv.spanBezier(k);
+      // C(t) = b0 + c1 t + c2 t^2 + c3 t^3; C'(t) is the quadratic Bézier 3(b1-b0), 3(b2-b1),
+      // 3(b3-b2), so its speed never exceeds the largest of those (convex hull).
+      const Vec2 c1 = 3.0 * (b[1] - b[0]);
+      const Vec2 c2 = 3.0 * (b[2] - 2.0 * b[1] + b[0]);
+      const Vec2 c3 = b[3] - 3.0 * b[2] + 3.0 * b[1] - b[0];
+      const double vmax = 3.0 * std::max({(b[1] - b[0]).norm(), (b[2] - b[1]).norm(), (b[3] - b[2]).norm()});
+      const int n = static_cast<int>(std::clamp(std::ceil(vmax / spacing), 1.0, kMaxStepsPerSpan));
+      const double ua = cv.spanBegin(k), ub = cv.spanEnd(k);
+      const bool last_span = k + 1 == ns;
+      for (int i = 0; i <= n; ++i) {
+        const double t = i == n ? 1.0 : double(i) / n;
+        const Vec2 d1 = c1 + t * (2.0 * c2 + 3.0 * t * c3);
+        const Vec2 d2 = 2.0 * c2 + 6.0 * t * c3;
+        const double sp = d1.norm();
+        const double kappa = sp > 0.0 ? cross(d1, d2) / (sp * sp * sp) : 0.0;
+        if (i == n && !last_span) {  // the knot is emitted by the next span at t = 0
+          left_kappa = kappa;
+          break;
+        }
+        CheckPose cp;
+        cp.segment = static_cast<int>(si);
+        cp.u = i == n ? ub : ua + (ub - ua) * t;
+        cp.position = b[0] + t * (c1 + t * (c2 + t * c3));
+        if (sp > 0.0) last_heading = gear * d1 / sp;
+        cp.heading = last_heading;
+        cp.curvature = (i == 0 && k > 0 && std::abs(left_kappa) > std::abs(kappa)) ? left_kappa : kappa;
+        if (!f(cp)) return;
+      }
+    }
+  }
+}
+
 }  // namespace
+
+std::vector<CheckPose> trajectoryCheckPoses(const Trajectory& trajectory, double spacing) {
+  std::vector<CheckPose> out;
+  forEachCheckPose(trajectory, spacing, [&out](const CheckPose& p) {
+    out.push_back(p);
+    return true;
+  });
+  return out;
+}
 
 FootprintChecker::FootprintChecker(const GridMap& original, const VehicleParams& vehicle)
     : map_(original), vehicle_(vehicle) {
   const int w = map_.width(), h = map_.height();
   pw_ = w + 2;
   ph_ = h + 2;
-  const std::size_t n = static_cast<std::size_t>(pw_) * static_cast<std::size_t>(ph_);
-  std::vector<double> f(n);
+  occ_.assign(static_cast<std::size_t>(pw_) * static_cast<std::size_t>(ph_), 0);
   for (int j = -1; j <= h; ++j)
     for (int i = -1; i <= w; ++i)
-      f[static_cast<std::size_t>(j + 1) * pw_ + (i + 1)] = map_.occupied(i, j) ? 0.0 : kInf;
+      occ_[static_cast<std::size_t>(j + 1) * pw_ + (i + 1)] = map_.occupied(i, j) ? 1 : 0;
+  // Distance at the cell corners: the point of an obstacle square nearest to a corner of the
+  // grid is a corner of that square, so the exact distance to the squares is the distance to
+  // the nearest corner that touches an occupied cell (outside the padded map: occupied).
+  const int vw = pw_ + 1, vh = ph_ + 1;
+  auto occupiedPadded = [&](int I, int J) {
+    return I < 0 || J < 0 || I >= pw_ || J >= ph_ || occ_[static_cast<std::size_t>(J) * pw_ + I] != 0;
+  };
+  const std::size_t n = static_cast<std::size_t>(vw) * static_cast<std::size_t>(vh);
+  std::vector<double> f(n);
+  for (int b = 0; b < vh; ++b)
+    for (int a = 0; a < vw; ++a) {
+      const bool site = occupiedPadded(a - 1, b - 1) || occupiedPadded(a, b - 1) ||
+                        occupiedPadded(a - 1, b) || occupiedPadded(a, b);
+      f[static_cast<std::size_t>(b) * vw + a] = site ? 0.0 : kInf;
+    }
   // Separable EDT: columns, then rows.
-  const int m = std::max(pw_, ph_);
+  const int m = std::max(vw, vh);
   std::vector<double> line(m), out(m), z(m + 1);
   std::vector<int> v(m);
-  for (int i = 0; i < pw_; ++i) {
-    for (int j = 0; j < ph_; ++j) line[j] = f[static_cast<std::size_t>(j) * pw_ + i];
-    edt1d(line.data(), ph_, out.data(), v.data(), z.data());
-    for (int j = 0; j < ph_; ++j) f[static_cast<std::size_t>(j) * pw_ + i] = out[j];
+  for (int a = 0; a < vw; ++a) {
+    for (int b = 0; b < vh; ++b) line[b] = f[static_cast<std::size_t>(b) * vw + a];
+    edt1d(line.data(), vh, out.data(), v.data(), z.data());
+    for (int b = 0; b < vh; ++b) f[static_cast<std::size_t>(b) * vw + a] = out[b];
   }
-  dist_.resize(n);
-  for (int j = 0; j < ph_; ++j) {
-    double* row = &f[static_cast<std::size_t>(j) * pw_];
-    edt1d(row, pw_, out.data(), v.data(), z.data());
-    for (int i = 0; i < pw_; ++i) dist_[static_cast<std::size_t>(j) * pw_ + i] = static_cast<float>(std::sqrt(out[i]));
+  vdist_.resize(n);
+  for (int b = 0; b < vh; ++b) {
+    double* row = &f[static_cast<std::size_t>(b) * vw];
+    edt1d(row, vw, out.data(), v.data(), z.data());
+    for (int a = 0; a < vw; ++a) {
+      const double d = std::sqrt(out[a]);
+      float fd = static_cast<float>(d);
+      if (double(fd) > d) fd = std::nextafter(fd, 0.0f);  // stay a lower bound
+      vdist_[static_cast<std::size_t>(b) * vw + a] = fd;
+    }
   }
-  // Cover the footprint by discs along its length, each about as long as the machine is wide.
-  const double len = vehicle_.length();
-  const int nd = std::max(1, static_cast<int>(std::ceil(len / std::max(vehicle_.width, 1e-3))));
+  // Discs along the centre line, each piece at most 0.45 widths long: the radius exceeds the
+  // half width by < 0.12 m for Thor, so the bound stays tight beside lateral obstacles.
+  const double len = vehicle_.length(), wid = std::max(vehicle_.width, 1e-3);
+  const int nd = std::max(1, static_cast<int>(std::ceil(len / (0.45 * wid))));
   const double piece = len / nd;
   disc_radius_ = std::hypot(0.5 * piece, 0.5 * vehicle_.width);
-  for (int k = 0; k < nd; ++k) disc_offsets_.emplace_back(-vehicle_.length_rear + (k + 0.5) * piece, 0.0);
+  for (int k = 0; k < nd; ++k) disc_x_.push_back(-vehicle_.length_rear + (k + 0.5) * piece);
+  r_far_ = std::hypot(std::max(std::abs(vehicle_.length_front), std::abs(vehicle_.length_rear)),
+                      0.5 * vehicle_.width);
 }
 
-double FootprintChecker::cellDistance(const Vec2& p) const {
-  const Cell c = map_.worldToCell(p);
-  const int i = std::clamp(c.i + 1, 0, pw_ - 1), j = std::clamp(c.j + 1, 0, ph_ - 1);
+double FootprintChecker::pointDistance(const Vec2& x) const {
   const double res = map_.resolution();
-  // |p - centre| <= res/sqrt2 and an obstacle square reaches res/sqrt2 from its centre.
-  return dist_[static_cast<std::size_t>(j) * pw_ + i] * res - std::sqrt(2.0) * res;
+  // Corner lattice coordinates: corner (a, b) is at origin + res * (a - 1, b - 1).
+  const double gx = (x.x() - map_.origin().x()) / res + 1.0;
+  const double gy = (x.y() - map_.origin().y()) / res + 1.0;
+  if (!(gx >= 0.0 && gy >= 0.0 && gx <= pw_ && gy <= ph_)) return 0.0;  // beyond the frame
+  const int a = std::min(static_cast<int>(gx), pw_ - 1), b = std::min(static_cast<int>(gy), ph_ - 1);
+  const double fx = gx - a, fy = gy - b, ex = 1.0 - fx, ey = 1.0 - fy;
+  const std::size_t vw = static_cast<std::size_t>(pw_) + 1;
+  const float* d0 = &vdist_[static_cast<std::size_t>(b) * vw + a];
+  const float* d1 = d0 + vw;
+  // The distance is 1-Lipschitz: every corner of the point's cell gives a lower bound.
+  const double d = std::max(std::max(d0[0] - std::sqrt(fx * fx + fy * fy), d0[1] - std::sqrt(ex * ex + fy * fy)),
+                            std::max(d1[0] - std::sqrt(fx * fx + ey * ey), d1[1] - std::sqrt(ex * ex + ey * ey)));
+  return std::max(d, 0.0) * res;
 }
 
-double FootprintChecker::clearanceLowerBound(const Pose2& pose) const {
-  if (dist_.empty()) return -std::numeric_limits<double>::infinity();
-  const Vec2 f = pose.heading(), l(-f.y(), f.x());
+double FootprintChecker::lowerBound(const Vec2& p, const Vec2& f, double stop_below) const {
   double lb = std::numeric_limits<double>::infinity();
-  for (const Vec2& o : disc_offsets_)
-    lb = std::min(lb, cellDistance(pose.position() + o.x() * f + o.y() * l) - disc_radius_);
+  for (double x : disc_x_) {
+    lb = std::min(lb, pointDistance(p + x * f) - disc_radius_);
+    if (lb <= stop_below) break;
+  }
   return lb;
 }
 
-double FootprintChecker::exactClearance(const Pose2& pose, double cap) const {
+double FootprintChecker::clearanceLowerBound(const Pose2& pose) const {
+  if (vdist_.empty()) return -std::numeric_limits<double>::infinity();
+  return lowerBound(pose.position(), pose.heading(), -std::numeric_limits<double>::infinity());
+}
+
+double FootprintChecker::exactClearance(const Vec2& p, const Vec2& f, double cap) const {
   const double res = map_.resolution(), h = 0.5 * res;
-  const Rect r = rectOf(vehicle_, pose);
-  const auto corners = vehicle_.footprint(pose);
-  Vec2 lo = corners[0], hi = corners[0];
-  for (const Vec2& c : corners) {
-    lo = lo.cwiseMin(c);
-    hi = hi.cwiseMax(c);
-  }
+  const Rect r = rectOf(vehicle_, p, f);
+  const Vec2 ext = (r.hl * r.f).cwiseAbs() + (r.hw * r.l).cwiseAbs();
+  const Vec2 lo = r.c - ext, hi = r.c + ext;
   // Beyond the one-cell frame everything is occupied too: a corner out there is a contact.
-  const Vec2 mlo = map_.origin() - Vec2(res, res);
-  const Vec2 mhi = map_.origin() + Vec2((map_.width() + 1) * res, (map_.height() + 1) * res);
+  const Vec2 o = map_.origin();
+  const Vec2 mlo = o - Vec2(res, res);
+  const Vec2 mhi = o + Vec2((map_.width() + 1) * res, (map_.height() + 1) * res);
   const double out = std::max({mlo.x() - lo.x(), mlo.y() - lo.y(), hi.x() - mhi.x(), hi.y() - mhi.y()});
   if (out >= 0.0) return -std::max(out, res);
-  const Cell c0 = map_.worldToCell(lo - Vec2(cap, cap));
-  const Cell c1 = map_.worldToCell(hi + Vec2(cap, cap));
-  const int i0 = std::max(c0.i, -1), j0 = std::max(c0.j, -1);
-  const int i1 = std::min(c1.i, map_.width()), j1 = std::min(c1.j, map_.height());
+  // Padded cell range of the box grown by the cap (the box is inside the padded map).
+  auto cellOf = [&](double v, double org, int n) {
+    return std::clamp(static_cast<int>(std::floor((v - org) / res)) + 1, 0, n - 1);
+  };
+  const int i0 = cellOf(lo.x() - cap, o.x(), pw_), i1 = cellOf(hi.x() + cap, o.x(), pw_);
+  const int j0 = cellOf(lo.y() - cap, o.y(), ph_), j1 = cellOf(hi.y() + cap, o.y(), ph_);
   const double reach = std::hypot(r.hl, r.hw) + h * std::sqrt(2.0);
   double best = cap;
-  for (int j = j0; j <= j1; ++j) {
-    for (int i = i0; i <= i1; ++i) {
-      if (dist_[static_cast<std::size_t>(j + 1) * pw_ + (i + 1)] != 0.0f) continue;  // free
-      const Vec2 cs = map_.cellCenter(i, j);
+  for (int J = j0; J <= j1; ++J) {
+    const unsigned char* row = &occ_[static_cast<std::size_t>(J) * pw_];
+    const double cy = o.y() + (J - 0.5) * res;
+    for (int I = i0; I <= i1; ++I) {
+      if (!row[I]) continue;
+      const Vec2 cs(o.x() + (I - 0.5) * res, cy);
       if ((cs - r.c).norm() - reach >= best) continue;
       best = std::min(best, rectSquareDistance(r, cs, h, best));
     }
@@ -164,10 +264,11 @@ double FootprintChecker::exactClearance(const Pose2& pose, double cap) const {
 }
 
 double FootprintChecker::clearance(const Pose2& pose, double cap) const {
-  if (dist_.empty()) return -std::numeric_limits<double>::infinity();
-  const double lb = clearanceLowerBound(pose);
+  if (vdist_.empty()) return -std::numeric_limits<double>::infinity();
+  const Vec2 p = pose.position(), f = pose.heading();
+  const double lb = lowerBound(p, f, cap);
   if (lb >= cap) return lb;
-  return exactClearance(pose, cap);
+  return exactClearance(p, f, cap);
 }
 
 TrajectoryCheck FootprintChecker::check(const Trajectory& traj,
@@ -175,130 +276,128 @@ TrajectoryCheck FootprintChecker::check(const Trajectory& traj,
   TrajectoryCheck out;
   out.curvature_limit = opt.max_curvature > 0.0 ? opt.max_curvature : vehicle_.maxCurvature();
   out.required_clearance_m = opt.required_clearance_m;
-  const double spacing = opt.spacing > 0.0 ? opt.spacing : 0.1;
-  struct P {
-    CheckViolation v;
-    double lb;
-    double kappa;
-  };
-  std::vector<P> ps;
-  ps.reserve(static_cast<std::size_t>(traj.length() / spacing * 1.5) + 16);
-  double s0 = 0.0;
-  for (std::size_t si = 0; si < traj.segments().size(); ++si) {
-    const TrajectorySegment& seg = traj.segments()[si];
-    const CubicBSpline& cv = seg.curve;
-    if (cv.empty()) continue;
-    double s = s0;
-    Vec2 prev = cv.point(cv.uMin());
-    for (std::size_t k = 0; k < cv.spanCount(); ++k) {
-      const double a = cv.spanBegin(k), b = cv.spanEnd(k);
-      const double chord = cv.arcLengthAt(b) - cv.arcLengthAt(a);
-      // Uniform in u; the eq. 7 parameterisation keeps the speed within a small factor of its
-      // mean over a span, the 1.5 covers that.
-      const int n = std::max(1, static_cast<int>(std::ceil(1.5 * chord / spacing)));
-      for (int i = (k == 0 ? 0 : 1); i <= n; ++i) {
-        const double u = a + (b - a) * i / n;
-        Vec2 p, d1, d2;
-        cv.evaluate(u, p, d1, d2);
-        s += (p - prev).norm();
-        prev = p;
-        const double sp = d1.norm();
-        const double kappa = sp > 0.0 ? (d1.x() * d2.y() - d1.y() * d2.x()) / (sp * sp * sp) : 0.0;
-        const double ty = std::atan2(d1.y(), d1.x());
-        const Pose2 pose{p.x(), p.y(), normalizeAngle(seg.direction == Gear::Forward ? ty : ty + kPi)};
-        ps.push_back({{static_cast<int>(si), s, u, pose, 0.0}, clearanceLowerBound(pose), kappa});
-      }
-    }
-    s0 += cv.length();
-  }
-  out.poses_checked = ps.size();
-  if (ps.empty()) return out;
+  const double req = opt.required_clearance_m;
+  const double limit = req + std::max(opt.exact_below_m, 0.0);
+  const double klimit = out.curvature_limit;
+  const bool have_map = !vdist_.empty();
+  // A measurement reaches this far beyond what is needed, so that its value proves the next
+  // poses clear for a while (a wider look costs more cells per measurement).
+  constexpr double kMeasureBeyond = 1.0;
 
-  // Curvature: the worst pose of every run over the limit.
-  for (std::size_t i = 0; i < ps.size(); ++i) {
-    const double ak = std::abs(ps[i].kappa);
+  auto violation = [](const CheckPose& cp, double value) {
+    CheckViolation v;
+    v.segment = cp.segment;
+    v.u = cp.u;
+    v.pose = {cp.position.x(), cp.position.y(), std::atan2(cp.heading.y(), cp.heading.x())};
+    v.value = value;
+    return v;  // s is filled in at the end (arc length only for the reported poses)
+  };
+
+  double best = std::numeric_limits<double>::infinity();  // exact minimum (when found)
+  bool best_found = false;
+  CheckPose best_at;
+  double min_known = std::numeric_limits<double>::infinity();  // smallest proven bound
+  CheckPose min_known_at;
+  CheckPose max_kappa_at;
+  bool in_contact = false, in_excess = false;
+  int run_segment = -1;
+  double carried = -std::numeric_limits<double>::infinity();  // proven bound of this pose
+  Vec2 prev_p = Vec2::Zero(), prev_f = Vec2::UnitX();
+  bool first = true;
+
+  forEachCheckPose(traj, opt.spacing, [&](const CheckPose& cp) {
+    ++out.poses_checked;
+    const bool same_segment = cp.segment == run_segment;
+    run_segment = cp.segment;
+
+    // Curvature: the worst pose of every run over the limit.
+    const double ak = std::abs(cp.curvature);
     if (ak > out.max_abs_curvature) {
       out.max_abs_curvature = ak;
-      out.max_curvature_at = ps[i].v;
-      out.max_curvature_at.value = ak;
+      max_kappa_at = cp;
     }
-    if (ak > out.curvature_limit) {
-      const bool cont = i > 0 && std::abs(ps[i - 1].kappa) > out.curvature_limit &&
-                        ps[i - 1].v.segment == ps[i].v.segment;
-      if (!cont) out.curvature_excess.push_back(ps[i].v);
-      if (!cont || ak > out.curvature_excess.back().value) {
-        out.curvature_excess.back() = ps[i].v;
-        out.curvature_excess.back().value = ak;
+    if (ak > klimit) {
+      if (!in_excess || !same_segment) {
+        out.curvature_excess.push_back(violation(cp, ak));
+      } else if (ak > out.curvature_excess.back().value) {
+        out.curvature_excess.back() = violation(cp, ak);
       }
     }
-  }
+    in_excess = ak > klimit;
 
-  // Clearance: exact where the bound does not prove the requirement, then branch and bound
-  // over the cheap lower bounds for the overall minimum.
-  const double req = opt.required_clearance_m;
-  std::vector<double> exact(ps.size(), std::numeric_limits<double>::quiet_NaN());
-  double best = std::numeric_limits<double>::infinity();
-  std::size_t best_i = 0;
-  bool in_run = false;
-  for (std::size_t i = 0; i < ps.size(); ++i) {
+    // Clearance. Every footprint point moves at most |dp| + r_far * |df| from the previous
+    // pose (a rotation by dtheta moves a point at radius r by r * |2 sin(dtheta / 2)| =
+    // r * |df|), and the clearance is 1-Lipschitz in that motion.
+    if (!first) carried -= (cp.position - prev_p).norm() + r_far_ * (cp.heading - prev_f).norm();
+    first = false;
+    prev_p = cp.position;
+    prev_f = cp.heading;
+    // Below T a pose matters: it may be a contact (<= req) or improve the exact minimum.
+    const double T = std::max({std::min(best, limit), req, 0.0});
+    double known = carried;
     bool contact = false;
-    if (ps[i].lb <= req) {
-      exact[i] = exactClearance(ps[i].v.pose, req + 1.0);
-      contact = exact[i] <= req;
-      if (exact[i] < best) {
-        best = exact[i];
-        best_i = i;
+    if (!(carried > T)) {
+      double lb = -std::numeric_limits<double>::infinity();
+      if (have_map) {
+        ++out.poses_bounded;
+        lb = lowerBound(cp.position, cp.heading, T);
       }
+      if (lb > T) {
+        known = carried = lb;
+      } else {
+        double e = -std::numeric_limits<double>::infinity();
+        if (have_map) {
+          ++out.poses_measured;
+          e = exactClearance(cp.position, cp.heading, T + kMeasureBeyond);
+        }
+        known = carried = e;
+        // Exact when below the cap T + kMeasureBeyond, which is above both limits used here.
+        if (e < best && (e < limit || e <= req)) {
+          best = e;
+          best_found = true;
+          best_at = cp;
+        }
+        contact = e <= req;
+      }
+    }
+    if (known < min_known) {
+      min_known = known;
+      min_known_at = cp;
     }
     if (contact) {
-      if (!in_run || ps[i - 1].v.segment != ps[i].v.segment) {
-        out.contacts.push_back(ps[i].v);
-        out.contacts.back().value = exact[i];
-      } else if (exact[i] < out.contacts.back().value) {
-        out.contacts.back() = ps[i].v;
-        out.contacts.back().value = exact[i];
+      if (!in_contact || !same_segment) {
+        out.contacts.push_back(violation(cp, known));
+      } else if (known < out.contacts.back().value) {
+        out.contacts.back() = violation(cp, known);
       }
     }
-    in_run = contact;
-  }
-  // Exact values only below `limit`; a pose is skipped when its distance-field bound or the
-  // bound carried from the last exact pose (clearance is 1-Lipschitz in the motion of the
-  // footprint's farthest point) proves it cannot beat the best so far.
-  const double limit = req + std::max(opt.exact_below_m, 0.0);
-  const double r_far = std::hypot(std::max(vehicle_.length_front, vehicle_.length_rear), 0.5 * vehicle_.width);
-  double carried = -std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i < ps.size(); ++i) {
-    if (i > 0) {
-      const double move = (ps[i].v.pose.position() - ps[i - 1].v.pose.position()).norm() +
-                          r_far * std::abs(normalizeAngle(ps[i].v.pose.yaw - ps[i - 1].v.pose.yaw));
-      carried -= move;
-    }
-    const double cap = std::min(best, limit);
-    if (!std::isnan(exact[i])) {
-      carried = exact[i];
-      continue;
-    }
-    if (ps[i].lb >= cap || carried >= cap) continue;
-    // Measured 1 m beyond the cap so that the carried bound skips the next poses.
-    const double e = exactClearance(ps[i].v.pose, cap + 1.0);
-    exact[i] = e;
-    carried = e;
-    if (e < best) {
-      best = e;
-      best_i = i;
-    }
-  }
-  if (!(best < limit)) {
-    // Everything is far: report the smallest distance-field bound.
+    in_contact = contact;
+    return !(contact && opt.stop_at_first_contact);
+  });
+  if (out.poses_checked == 0) return out;
+
+  if (out.max_abs_curvature > 0.0) out.max_curvature_at = violation(max_kappa_at, out.max_abs_curvature);
+  if (best_found) {
+    out.min_clearance_m = best;
+    out.min_clearance_at = violation(best_at, best);
+  } else {
+    // Everything is farther than `limit`: report the smallest proven bound (>= limit).
     out.min_clearance_exact = false;
-    best_i = 0;
-    for (std::size_t i = 1; i < ps.size(); ++i)
-      if (ps[i].lb < ps[best_i].lb) best_i = i;
-    best = std::max(ps[best_i].lb, limit);
+    out.min_clearance_m = min_known;
+    out.min_clearance_at = violation(min_known_at, min_known);
   }
-  out.min_clearance_m = best;
-  out.min_clearance_at = ps[best_i].v;
-  out.min_clearance_at.value = best;
+  // Arc length of the reported poses from the trajectory start.
+  std::vector<double> s0(traj.segments().size() + 1, 0.0);
+  for (std::size_t i = 0; i < traj.segments().size(); ++i)
+    s0[i + 1] = s0[i] + traj.segments()[i].curve.length();
+  auto fill = [&](CheckViolation& v) {
+    v.s = s0[static_cast<std::size_t>(v.segment)] +
+          traj.segments()[static_cast<std::size_t>(v.segment)].curve.arcLengthAt(v.u);
+  };
+  fill(out.min_clearance_at);
+  fill(out.max_curvature_at);
+  for (CheckViolation& v : out.contacts) fill(v);
+  for (CheckViolation& v : out.curvature_excess) fill(v);
   return out;
 }
 

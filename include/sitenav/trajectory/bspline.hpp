@@ -1,5 +1,6 @@
 #pragma once
 /// \file Cubic B-spline curve (paper section II, trajectory generation; NURBS Book §9.3.4).
+#include <array>
 #include <cstddef>
 #include <vector>
 
@@ -54,6 +55,9 @@ class CubicBSpline {
   /// Parameter interval of span i.
   double spanBegin(std::size_t i) const { return knots_[spans_[i]]; }
   double spanEnd(std::size_t i) const { return knots_[spans_[i] + 1]; }
+  /// Bézier control points of span i (the same cubic on [spanBegin(i), spanEnd(i)] mapped to
+  /// t in [0, 1]); the convex hull of b[1]-b[0], b[2]-b[1], b[3]-b[2] (times 3) bounds C'(t).
+  const std::array<Vec2, 4>& spanBezier(std::size_t i) const { return span_bezier_[i]; }
   /// Largest |curvature| sampled `samples_per_span` times uniformly in u over every span [1/m].
   double maxAbsCurvature(int samples_per_span = 32) const;
 
@@ -81,6 +85,7 @@ class CubicBSpline {
   std::vector<Vec2> piece_p_;
   std::vector<std::size_t> span_piece_;
   std::vector<Eigen::Vector4d> span_box_;  // min x, min y, max x, max y
+  std::vector<std::array<Vec2, 4>> span_bezier_;
 };
 
 }  // namespace sitenav

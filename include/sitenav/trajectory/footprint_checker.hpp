@@ -23,7 +23,24 @@ struct TrajectoryCheckOptions {
   /// conservative distance-field bound (min_clearance_exact = false): far clearances need no
   /// precision and measuring them exactly costs most of the check.
   double exact_below_m = 2.0;
+  /// Return as soon as the first contact is found (for early rejection of candidates): then
+  /// `contacts` holds that one pose and every other figure describes only the poses up to it.
+  bool stop_at_first_contact = false;
 };
+
+/// One pose check() examines. Every span of every segment is sampled uniformly in its
+/// parameter, n = ceil(max speed / spacing) steps, the max speed bounded by the span's Bézier
+/// derivative polygon: consecutive poses are at most `spacing` apart in arc length.
+struct CheckPose {
+  int segment = 0;          ///< trajectory segment index
+  double u = 0.0;           ///< curve parameter within the segment
+  Vec2 position = Vec2::Zero();  ///< [m] rear axle
+  Vec2 heading = Vec2::UnitX();  ///< unit machine heading (opposite the tangent when reversing)
+  double curvature = 0.0;   ///< [1/m] signed curvature of the travelled curve
+};
+
+/// The poses check() examines at `spacing` [m] (<= 0: 0.1), in order (for tests and tools).
+std::vector<CheckPose> trajectoryCheckPoses(const Trajectory& trajectory, double spacing);
 
 /// One pose of a trajectory where a check fails (the worst pose of a contiguous failing run).
 struct CheckViolation {
@@ -45,16 +62,25 @@ struct TrajectoryCheck {
   bool min_clearance_exact = true;   ///< false: min_clearance_m is a lower bound (it is large)
   std::vector<CheckViolation> contacts;          ///< runs with clearance <= required
   std::vector<CheckViolation> curvature_excess;  ///< runs with |curvature| > limit
+  /// Poses examined (trajectoryCheckPoses): the curvature of each is evaluated, and each is
+  /// either proven clear by a conservative bound or measured exactly.
   std::size_t poses_checked = 0;
+  std::size_t poses_bounded = 0;   ///< poses whose distance-field lower bound was evaluated
+  std::size_t poses_measured = 0;  ///< poses whose clearance was measured exactly
   bool clearanceOk() const { return contacts.empty(); }
   bool curvatureOk() const { return curvature_excess.empty(); }
   bool ok() const { return clearanceOk() && curvatureOk(); }
 };
 
-/// Prepared once per site from the original map: a Euclidean distance transform of the obstacle
-/// cells (a frame of occupied cells around the map: outside counts as occupied) gives a cheap
-/// lower bound of a footprint's clearance; poses whose bound is small are measured exactly
-/// against the obstacle squares nearby (separating axes). Immutable, thread-safe.
+/// Prepared once per site from the original map: an exact Euclidean distance transform at the
+/// cell corners to the obstacle squares (a frame of occupied cells around the map: outside
+/// counts as occupied) gives a cheap lower bound of a footprint's clearance (discs along the
+/// rectangle); poses whose bound is small are measured exactly against the obstacle squares
+/// nearby (separating axes). Along a trajectory the clearance is 1-Lipschitz in the motion of
+/// the footprint, so a pose whose bound (or measurement) exceeds what is needed by D proves the
+/// next poses clear until their footprint points have moved D (each moves at most
+/// |position step| + farthest corner radius * |heading step|): most poses need no look-up at
+/// all. Immutable, thread-safe.
 class FootprintChecker {
  public:
   FootprintChecker() = default;
@@ -67,22 +93,30 @@ class FootprintChecker {
   /// Cheap conservative lower bound of clearance(pose) (a few distance-field look-ups).
   double clearanceLowerBound(const Pose2& pose) const;
 
-  /// Checks a whole trajectory at `options.spacing`.
+  /// Checks a whole trajectory at `options.spacing` (the poses of trajectoryCheckPoses):
+  /// contacts, the minimum clearance below required + exact_below_m and every curvature are
+  /// exact at those poses; no allocation beyond the result's vectors.
   TrajectoryCheck check(const Trajectory& trajectory, const TrajectoryCheckOptions& options = {}) const;
 
   const VehicleParams& vehicle() const { return vehicle_; }
   const GridMap& map() const { return map_; }
 
  private:
-  double exactClearance(const Pose2& pose, double cap) const;
-  double cellDistance(const Vec2& p) const;  // lower bound of distance p -> nearest obstacle square
+  // Position p of the rear axle, unit heading f.
+  double exactClearance(const Vec2& p, const Vec2& f, double cap) const;
+  // Lower bound; stops early (returning a value <= stop_below) once one disc is that close.
+  double lowerBound(const Vec2& p, const Vec2& f, double stop_below) const;
+  double pointDistance(const Vec2& x) const;  // lower bound of distance x -> obstacle squares [m]
 
   GridMap map_;
   VehicleParams vehicle_;
-  int pw_ = 0, ph_ = 0;      // padded size (map + one cell frame)
-  std::vector<float> dist_;  // centre-to-centre distance to the nearest obstacle cell [cells]
-  std::vector<Vec2> disc_offsets_;  // disc centres in the vehicle frame (x forward, y left)
-  double disc_radius_ = 0.0;
+  int pw_ = 0, ph_ = 0;         // padded size (map + one cell frame)
+  std::vector<unsigned char> occ_;  // padded occupancy, row-major
+  std::vector<float> vdist_;    // (pw_+1) x (ph_+1) cell corners: exact distance to the nearest
+                                // obstacle square [cells]
+  std::vector<double> disc_x_;  // disc centres on the centre line, forward of the rear axle [m]
+  double disc_radius_ = 0.0;    // [m]
+  double r_far_ = 0.0;          // [m] farthest footprint point from the rear axle
 };
 
 }  // namespace sitenav
