@@ -28,3 +28,10 @@ else()
   message(WARNING "OMPL not found: bench/peers/peer_compare is not built (scripts/install-deps.sh --bench)")
 endif()
 # ---- end peers helper ----------------------------------------------------------------------------
+
+# ---- reeds_shepp helper: sitenav's Reeds-Shepp lengths vs OMPL's ReedsSheppStateSpace ----------
+if(OMPL_FOUND)
+  add_executable(rs_vs_ompl ${CMAKE_CURRENT_SOURCE_DIR}/rs_vs_ompl.cpp)
+  target_include_directories(rs_vs_ompl SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
+  target_link_libraries(rs_vs_ompl PRIVATE sitenav ${PEERS_OMPL_LIBS})
+endif()

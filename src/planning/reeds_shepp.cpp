@@ -41,9 +41,11 @@ constexpr double kZero = 1e-12;
 /// degenerate goal (a few 1e-6 radii away, a goal on the straight line up to the rounding of
 /// its coordinates) an angle from atan2 of two tiny numbers carries an error of order
 /// (coordinate rounding) / (distance), so a length that is truly 0 may come out as -1e-10.
-/// A length with the wrong sign by less than this adds two candidates: clamped to 0 (exact up to
-/// that error; the end-pose self-check decides) and as computed (always an exact path, with a
-/// micro-cusp). Any signed lengths of a word are a drivable path, so neither can be wrong.
+/// A length with the wrong sign by less than this adds candidates: as computed (always an
+/// exact path, with a micro-cusp: any signed lengths of a word are drivable), clamped to 0, and
+/// with every arc this short snapped to 0 (a goal 1e-6 m ahead and 1e-14 m to the side is
+/// reached by the straight line to within the self-check's tolerance; its exact answer is a
+/// micro-manoeuvre of sqrt(1e-14 r) length). The end-pose self-check decides.
 constexpr double kSlack = 1e-6;
 /// [normalised units] candidates whose total lengths differ by less than this are ties; the
 /// one with fewer cusps, then fewer pieces, wins (a straight drive should not come out as
@@ -53,20 +55,22 @@ constexpr double kTie = 1e-11;
 constexpr double kEndTol = 5e-10;
 
 constexpr int kMaxPieces = 5;
-constexpr int kMaxCandidates = 128;
+constexpr int kMaxCandidates = 160;
 
 constexpr std::int8_t kL = 1;
 constexpr std::int8_t kS = 0;
 constexpr std::int8_t kR = -1;
 
 /// One candidate word in the normalised frame.
+/// (No member initialisers: the pool's 160 words would be zeroed on every query.)
 struct Word {
-  std::array<std::int8_t, kMaxPieces> steer{};
-  std::array<double, kMaxPieces> len{};  ///< signed, radius 1
-  int n = 0;
-  double total = 0.0;  ///< sum of |len|
-  int cusps = 0;       ///< gear changes between non-negligible pieces
-  int pieces = 0;      ///< non-negligible pieces
+  std::array<std::int8_t, kMaxPieces> steer;
+  std::array<double, kMaxPieces> len;  ///< signed, radius 1
+  int n;
+  double total;  ///< sum of |len|
+  int cusps;     ///< gear changes between non-negligible pieces
+  int pieces;    ///< non-negligible pieces
+  bool rejected; ///< failed the end-pose self-check
 };
 
 /// (-pi, pi] by at most a few branches: every argument here is a sum of a handful of angles
@@ -89,18 +93,28 @@ inline double wrapTwoPi(double a) {
 struct Pool {
   std::array<Word, kMaxCandidates> words;
   int count = 0;
+  /// Shortest total added so far; families whose lower bound exceeds it are skipped before
+  /// their expensive trigonometry (unless `prune` is off: the retry after a failed self-check).
+  double best = std::numeric_limits<double>::infinity();
+  bool prune = true;
+
+  /// True if a word of at least `bound` total length cannot win.
+  bool hopeless(double bound) const { return prune && bound > best + kTie; }
 
   /// Adds a word given its steering pattern and signed lengths; `reflect` swaps L and R,
   /// `flip` negates the lengths (timeflip), `reverse` reverses the order (backwards).
+  /// Only `exact` words (lengths as the formulas gave them) lower the pruning bound: a clamped
+  /// or snapped variant may fail the self-check and must not hide the word that passes.
   template <std::size_t N>
   void add(const std::array<std::int8_t, N>& pattern, const std::array<double, N>& lengths,
-           bool flip, bool reflect, bool reverse) {
+           bool flip, bool reflect, bool reverse, bool exact = true) {
     if (count >= kMaxCandidates) return;  // cannot happen with the families below
     Word& w = words[static_cast<std::size_t>(count)];
     w.n = static_cast<int>(N);
     w.total = 0.0;
     w.cusps = 0;
     w.pieces = 0;
+    w.rejected = false;
     int last_gear = 0;
     for (std::size_t i = 0; i < N; ++i) {
       const std::size_t j = reverse ? N - 1 - i : i;
@@ -118,6 +132,7 @@ struct Pool {
         ++w.pieces;
       }
     }
+    if (exact) best = std::min(best, w.total);
     ++count;
   }
 
@@ -126,79 +141,139 @@ struct Pool {
   template <std::size_t N>
   void addChecked(const std::array<std::int8_t, N>& pattern, const std::array<double, N>& lengths,
                   const std::array<std::int8_t, N>& spec, bool flip, bool reflect, bool reverse) {
+    double total = 0.0;
+    for (const double l : lengths) total += std::abs(l);
+    if (hopeless(total - static_cast<double>(N) * kSlack)) return;  // nor can its variants win
     std::array<double, N> clamped = lengths;
-    bool any = false;
+    std::array<double, N> snapped = lengths;
+    bool any_clamped = false, any_snapped = false;
     for (std::size_t i = 0; i < N; ++i) {
       const double l = lengths[i];
+      if (pattern[i] != kS && l != 0.0 && std::abs(l) <= kSlack) {  // arcs only
+        snapped[i] = 0.0;
+        any_snapped = true;
+      }
       if (spec[i] * l >= 0.0) continue;
       if (std::abs(l) > kSlack) return;
       clamped[i] = 0.0;
-      any = true;
+      any_clamped = true;
     }
     add(pattern, lengths, flip, reflect, reverse);
-    if (any) add(pattern, clamped, flip, reflect, reverse);
+    if (any_clamped) add(pattern, clamped, flip, reflect, reverse, false);
+    if (any_snapped && snapped != clamped) add(pattern, snapped, flip, reflect, reverse, false);
   }
 };
 
-/// Goal in the normalised frame with its sine and cosine (computed once per query).
-struct Goal {
-  double x, y, phi, s, c;
+/// A vector between two circle centres; its direction is computed on first use only (the
+/// pruning skips most atan2 calls for far goals).
+struct CentreDiff {
+  double xi = 0.0, eta = 0.0;
+  double rho2 = 0.0;  ///< squared length
+  double rho = 0.0;   ///< length
+  double rho2m4 = 0.0;  ///< rho2 - 4 without cancellation (the CSC words with opposite turns)
+  mutable double th = 0.0;
+  mutable bool has_th = false;
+
+  /// `eta_plus2` = y + 2, passed in because the caller can form it without cancellation.
+  void set(double x, double y, double eta_plus2) {
+    xi = x;
+    eta = y;
+    rho2 = x * x + y * y;
+    rho = std::sqrt(rho2);
+    rho2m4 = x * x + (y - 2.0) * eta_plus2;
+    has_th = false;
+  }
+  double theta() const {
+    if (!has_th) {
+      th = rho2 > 0.0 ? std::atan2(eta, xi) : 0.0;
+      has_th = true;
+    }
+    return th;
+  }
 };
 
-/// The four images of a goal under timeflip and reflect, in the order
-/// (identity, timeflip, reflect, timeflip+reflect), with the flags that undo them.
+/// A centre difference seen in one image: the base vector, possibly with its x component
+/// negated (direction pi - theta, one atan2 serves both).
+struct CentreView {
+  const CentreDiff* d = nullptr;
+  bool mirror = false;
+  double rho2() const { return d->rho2; }
+  double rho() const { return d->rho; }
+  double rho2m4() const { return d->rho2m4; }
+  double xi() const { return mirror ? -d->xi : d->xi; }
+  double eta() const { return d->eta; }
+  /// arg(this) + atan2(b, a) with one atan2: the direction of this vector rotated by the
+  /// angle of (a, b) (the product of the two complex numbers).
+  double thetaPlus(double a, double b) const {
+    const double x = xi(), y = eta();
+    return std::atan2(y * a + x * b, x * a - y * b);
+  }
+  double theta() const { return mirror ? (d->rho2 > 0.0 ? wrapPi(kPi - d->theta()) : 0.0) : d->theta(); }
+};
+
+/// One image of the normalised goal (see the file comment) with the two centre differences
+/// every formula needs, in the unit-radius start frame:
+///   ll: left goal circle minus left start circle  = (x - sin phi, y - 1 + cos phi),
+///   lr: right goal circle minus left start circle = (x + sin phi, y - 1 - cos phi).
 struct Image {
-  Goal g;
-  bool flip, reflect;
+  double phi = 0.0;
+  CentreView ll, lr;
+  bool flip = false, reflect = false;
 };
-inline std::array<Image, 4> images(const Goal& g) {
-  return {{{{g.x, g.y, g.phi, g.s, g.c}, false, false},
-           {{-g.x, g.y, -g.phi, -g.s, g.c}, true, false},
-           {{g.x, -g.y, -g.phi, -g.s, g.c}, false, true},
-           {{-g.x, -g.y, g.phi, g.s, g.c}, true, true}}};
-}
 
-/// Backwards image (Reeds-Shepp 1990, section 8): the reversed word reaches this goal.
-inline Goal backwards(const Goal& g) {
-  return {g.x * g.c + g.y * g.s, g.x * g.s - g.y * g.c, g.phi, g.s, g.c};
-}
+/// The four images (identity, timeflip, reflect, timeflip+reflect) of goal (x, y, phi):
+/// timeflip maps (x, y, phi) to (-x, y, -phi), which only negates the x components of ll and lr;
+/// reflect maps it to (x, -y, -phi), whose ll and lr are (x + sin phi, -y - 1 + cos phi) and
+/// (x - sin phi, -y - 1 - cos phi). So four vectors (and at most four atan2) serve all images.
+struct Images {
+  std::array<CentreDiff, 4> base;
+  std::array<Image, 4> im;
+  Images(double x, double y, double phi, double s, double c) {
+    // 1 - cos phi without cancellation for small phi: near-straight goals need it (the
+    // opposite-turn CSC words take the square root of |lr|^2 - 4, which is tiny there).
+    const double omc = c > 0.0 ? s * s / (1.0 + c) : 1.0 - c;
+    base[0].set(x - s, y - omc, y - omc + 2.0);          // ll, identity
+    base[1].set(x + s, y - 2.0 + omc, y + omc);          // lr, identity
+    base[2].set(x + s, -y - omc, -y - omc + 2.0);        // ll, reflect
+    base[3].set(x - s, -y - 2.0 + omc, -y + omc);        // lr, reflect
+    im[0] = {phi, {&base[0], false}, {&base[1], false}, false, false};
+    im[1] = {-phi, {&base[0], true}, {&base[1], true}, true, false};
+    im[2] = {-phi, {&base[2], false}, {&base[3], false}, false, true};
+    im[3] = {phi, {&base[2], true}, {&base[3], true}, true, true};
+  }
+  Images(const Images&) = delete;  // the views point into `base`
+  Images& operator=(const Images&) = delete;
+};
 
 // ---- base formulas (each returns false when the word does not exist for this goal) ---------
 
 /// L+ S+ L+ (CSC, Reeds-Shepp formula 8.1). The two left circles' centres differ by
-/// u e^{it}: (u, t) = polar(x - sin phi, y - 1 + cos phi), v = phi - t.
-inline bool lpSpLp(const Goal& g, std::array<double, 3>& l) {
-  const double xi = g.x - g.s;
-  const double eta = g.y - 1.0 + g.c;
-  const double u = std::hypot(xi, eta);
-  const double t = u > 0.0 ? std::atan2(eta, xi) : 0.0;
-  l = {t, u, wrapPi(g.phi - t)};
+/// u e^{it}: (u, t) = polar(ll), v = phi - t.
+inline bool lpSpLp(const Image& g, const Pool& pool, std::array<double, 3>& l) {
+  if (pool.hopeless(g.ll.rho())) return false;
+  const double t = g.ll.theta();
+  l = {t, g.ll.rho(), wrapPi(g.phi - t)};
   return true;
 }
 
-/// L+ S+ R+ (CSC, formula 8.2). Right goal circle minus left start circle:
-/// (xi, eta) = -2i e^{it} + u e^{it}, so |.|^2 = u^2 + 4 and arg = t - atan2(2, u); v = t - phi.
-inline bool lpSpRp(const Goal& g, std::array<double, 3>& l) {
-  const double xi = g.x + g.s;
-  const double eta = g.y - 1.0 - g.c;
-  const double rho2 = xi * xi + eta * eta;
-  if (rho2 < 4.0) return false;
-  const double u = std::sqrt(rho2 - 4.0);
-  const double t = wrapPi(std::atan2(eta, xi) + std::atan2(2.0, u));
+/// L+ S+ R+ (CSC, formula 8.2). lr = -2i e^{it} + u e^{it}, so |lr|^2 = u^2 + 4 and
+/// arg lr = t - atan2(2, u); v = t - phi.
+inline bool lpSpRp(const Image& g, const Pool& pool, std::array<double, 3>& l) {
+  if (g.lr.rho2m4() < 0.0) return false;
+  const double u = std::sqrt(g.lr.rho2m4());
+  if (pool.hopeless(u)) return false;
+  const double t = g.lr.thetaPlus(u, 2.0);  // arg lr + atan2(2, u)
   l = {t, u, wrapPi(t - g.phi)};
   return true;
 }
 
-/// L+ R- L (C|C|C and C|CC, formulas 8.3 / 8.4). Left goal centre minus left start centre:
-/// z = -2i e^{it} + 2i e^{i(t-u)} = 4 sin(u/2) e^{i(t - u/2)}, so |z| = 4 |sin(u/2)| and with
-/// u in [-pi, 0]: u = -2 asin(|z|/4), t = arg z + u/2 + pi, v = phi - t + u (either sign).
-inline bool lpRmL(const Goal& g, std::array<double, 3>& l) {
-  const double xi = g.x - g.s;
-  const double eta = g.y - 1.0 + g.c;
-  const double rho = std::hypot(xi, eta);
-  if (rho > 4.0) return false;
-  const double u = -2.0 * std::asin(std::min(1.0, 0.25 * rho));
-  const double t = wrapPi(std::atan2(eta, xi) + 0.5 * u + kPi);
+/// L+ R- L (C|C|C and C|CC, formulas 8.3 / 8.4). ll = -2i e^{it} + 2i e^{i(t-u)} =
+/// 4 sin(u/2) e^{i(t - u/2)}, so |ll| = 4 |sin(u/2)| and with u in [-pi, 0]:
+/// u = -2 asin(|ll|/4), t = arg ll + u/2 + pi, v = phi - t + u (either sign).
+inline bool lpRmL(const Image& g, const Pool& pool, std::array<double, 3>& l) {
+  if (g.ll.rho() > 4.0 || pool.hopeless(0.5 * g.ll.rho())) return false;  // |u| >= |ll| / 2
+  const double u = -2.0 * std::asin(std::min(1.0, 0.25 * g.ll.rho()));
+  const double t = wrapPi(g.ll.theta() + 0.5 * u + kPi);
   l = {t, u, wrapPi(g.phi - t + u)};
   return true;
 }
@@ -206,98 +281,93 @@ inline bool lpRmL(const Goal& g, std::array<double, 3>& l) {
 /// L+ R+ L+ with the middle arc in [0, pi]: not in the paper's sufficient family, but a goal a
 /// rounding error off the straight line a few 1e-7 radii ahead has it as the only short exact
 /// answer (the paper's words reach it only in the limit). Same centre equation as lpRmL with
-/// z = 4 sin(u/2) e^{i(t - u/2)}, u = 2 asin(|z|/4), t = arg z + u/2, v = phi - t + u.
-inline bool lpRpLp(const Goal& g, std::array<double, 3>& l) {
-  const double xi = g.x - g.s;
-  const double eta = g.y - 1.0 + g.c;
-  const double rho = std::hypot(xi, eta);
-  if (rho > 4.0) return false;
-  const double u = 2.0 * std::asin(std::min(1.0, 0.25 * rho));
-  const double t = wrapPi(std::atan2(eta, xi) + 0.5 * u);
+/// ll = 4 sin(u/2) e^{i(t - u/2)}, u = 2 asin(|ll|/4), t = arg ll + u/2, v = phi - t + u.
+inline bool lpRpLp(const Image& g, const Pool& pool, std::array<double, 3>& l) {
+  if (g.ll.rho() > 4.0 || pool.hopeless(0.5 * g.ll.rho())) return false;
+  const double u = 2.0 * std::asin(std::min(1.0, 0.25 * g.ll.rho()));
+  const double t = wrapPi(g.ll.theta() + 0.5 * u);
   l = {t, u, wrapPi(g.phi - t + u)};
   return true;
 }
 
-/// L+ R+ L- R- (CC_u|C_uC, formula 8.7), lengths (t, u, -u, v). Right goal centre minus left
-/// start centre: z = -2i e^{it}(1 - e^{-iu} + e^{-2iu}) = 2 (2 cos u - 1) e^{i(t - u - pi/2)}.
-/// Both branches of |z| = 2 |2 cos u - 1| are tried (cos u = (2 + |z|)/4 is the paper's;
-/// (2 - |z|)/4 only adds candidates, and each is exact by construction). v = t - 2u - phi.
-inline int lpRupLumRm(const Goal& g, std::array<std::array<double, 4>, 2>& out) {
-  const double xi = g.x + g.s;
-  const double eta = g.y - 1.0 - g.c;
-  const double rho = std::hypot(xi, eta);
-  const double theta = std::atan2(eta, xi);
+/// L+ R+ L- R- (CC_u|C_uC, formula 8.7), lengths (t, u, -u, v).
+/// lr = -2i e^{it}(1 - e^{-iu} + e^{-2iu}) = 2 (2 cos u - 1) e^{i(t - u - pi/2)}.
+/// Both branches of |lr| = 2 |2 cos u - 1| are tried (cos u = (2 + |lr|)/4 is the paper's;
+/// (2 - |lr|)/4 only adds candidates, each exact by construction). v = t - 2u - phi.
+inline int lpRupLumRm(const Image& g, const Pool& pool, std::array<std::array<double, 4>, 2>& out) {
+  if (g.lr.rho() > 6.0) return 0;
   int n = 0;
   for (int branch = 0; branch < 2; ++branch) {
-    const double cu = branch == 0 ? 0.25 * (2.0 + rho) : 0.25 * (2.0 - rho);
+    const double cu = branch == 0 ? 0.25 * (2.0 + g.lr.rho()) : 0.25 * (2.0 - g.lr.rho());
     if (cu > 1.0 || cu < -1.0) continue;
     const double u = std::acos(cu);
-    const double t = wrapPi(theta + u + (branch == 0 ? kHalfPi : -kHalfPi));
+    if (pool.hopeless(2.0 * u)) continue;
+    const double t = wrapPi(g.lr.theta() + u + (branch == 0 ? kHalfPi : -kHalfPi));
     out[static_cast<std::size_t>(n++)] = {t, u, -u, wrapPi(t - 2.0 * u - g.phi)};
   }
   return n;
 }
 
-/// L+ R- L- R+ (C|C_uC_u|C, formula 8.8), lengths (t, u, u, v) with u <= 0. Right goal centre
-/// minus left start centre: z = -2i e^{it}(2 - e^{-iu}), so |z|^2 = 4 (5 - 4 cos u) and
-/// arg z = t - pi/2 + atan2(sin u, 2 - cos u); v = t - phi.
-inline bool lpRumLumRp(const Goal& g, std::array<double, 4>& l) {
-  const double xi = g.x + g.s;
-  const double eta = g.y - 1.0 - g.c;
-  const double rho2 = xi * xi + eta * eta;
-  const double cu = (20.0 - rho2) / 16.0;
+/// L+ R- L- R+ (C|C_uC_u|C, formula 8.8), lengths (t, u, u, v) with u <= 0.
+/// lr = -2i e^{it}(2 - e^{-iu}), so |lr|^2 = 4 (5 - 4 cos u) and
+/// arg lr = t - pi/2 + atan2(sin u, 2 - cos u); v = t - phi.
+inline bool lpRumLumRp(const Image& g, const Pool& pool, std::array<double, 4>& l) {
+  const double cu = (20.0 - g.lr.rho2()) / 16.0;
   if (cu > 1.0 || cu < -1.0) return false;
   const double u = -std::acos(cu);
+  if (pool.hopeless(-2.0 * u)) return false;
   const double su = std::sin(u);
-  const double t = wrapPi(std::atan2(eta, xi) + kHalfPi - std::atan2(su, 2.0 - cu));
+  const double t = wrapPi(g.lr.thetaPlus(2.0 - cu, -su) + kHalfPi);  // arg lr - atan2(su, 2 - cu)
   l = {t, u, u, wrapPi(t - g.phi)};
   return true;
 }
 
 /// L+ R-_{pi/2} S- L- (C|C_{pi/2}SC, formula 8.9), lengths (t, -pi/2, u, v). After the right
-/// arc the heading is t + pi/2; left goal centre minus left start centre:
-/// z = e^{it}(-2 + i (u - 2)), so u = 2 - sqrt(|z|^2 - 4) and t = arg z - atan2(u - 2, -2);
-/// v = phi - t - pi/2.
-inline bool lpRmSmLm(const Goal& g, std::array<double, 4>& l) {
-  const double xi = g.x - g.s;
-  const double eta = g.y - 1.0 + g.c;
-  const double rho2 = xi * xi + eta * eta;
-  if (rho2 < 4.0) return false;
-  const double w = std::sqrt(rho2 - 4.0);
-  const double t = wrapPi(std::atan2(eta, xi) + std::atan2(w, -2.0));
+/// arc the heading is t + pi/2; ll = e^{it}(-2 + i (u - 2)), so u = 2 - sqrt(|ll|^2 - 4) and
+/// t = arg ll - atan2(u - 2, -2); v = phi - t - pi/2.
+inline bool lpRmSmLm(const Image& g, const Pool& pool, std::array<double, 4>& l) {
+  if (g.ll.rho2m4() < 0.0) return false;
+  const double w = std::sqrt(g.ll.rho2m4());
+  if (pool.hopeless(kHalfPi + std::abs(2.0 - w))) return false;
+  const double t = g.ll.thetaPlus(-2.0, w);  // arg ll + atan2(w, -2)
   l = {t, -kHalfPi, 2.0 - w, wrapPi(g.phi - t - kHalfPi)};
   return true;
 }
 
-/// L+ R-_{pi/2} S- R- (C|C_{pi/2}SC, formula 8.10), lengths (t, -pi/2, u, v). Right goal
-/// centre minus left start centre: z = e^{it} i (u - 2) = (2 - u) e^{i(t - pi/2)}, so
-/// u = 2 - |z|, t = arg z + pi/2, v = t + pi/2 - phi.
-inline bool lpRmSmRm(const Goal& g, std::array<double, 4>& l) {
-  const double xi = g.x + g.s;
-  const double eta = g.y - 1.0 - g.c;
-  const double rho = std::hypot(xi, eta);
-  if (rho < 2.0) return false;
-  const double t = wrapPi(std::atan2(eta, xi) + kHalfPi);
-  l = {t, -kHalfPi, 2.0 - rho, wrapPi(t + kHalfPi - g.phi)};
+/// L+ R-_{pi/2} S- R- (C|C_{pi/2}SC, formula 8.10), lengths (t, -pi/2, u, v).
+/// lr = e^{it} i (u - 2) = (2 - u) e^{i(t - pi/2)}, so u = 2 - |lr|, t = arg lr + pi/2,
+/// v = t + pi/2 - phi.
+inline bool lpRmSmRm(const Image& g, const Pool& pool, std::array<double, 4>& l) {
+  if (g.lr.rho() < 2.0 || pool.hopeless(kHalfPi + g.lr.rho() - 2.0)) return false;
+  const double t = wrapPi(g.lr.theta() + kHalfPi);
+  l = {t, -kHalfPi, 2.0 - g.lr.rho(), wrapPi(t + kHalfPi - g.phi)};
   return true;
 }
 
 /// L+ R-_{pi/2} S- L-_{pi/2} R+ (C|C_{pi/2}SC_{pi/2}|C, formula 8.11), lengths
-/// (t, -pi/2, u, -pi/2, v). Right goal centre minus left start centre:
-/// z = e^{it}(-2 + i (u - 4)), so u = 4 - sqrt(|z|^2 - 4), t = arg z - atan2(u - 4, -2),
-/// v = t - phi.
-inline bool lpRmSLmRp(const Goal& g, std::array<double, 5>& l) {
-  const double xi = g.x + g.s;
-  const double eta = g.y - 1.0 - g.c;
-  const double rho2 = xi * xi + eta * eta;
-  if (rho2 < 4.0) return false;
-  const double w = std::sqrt(rho2 - 4.0);
-  const double t = wrapPi(std::atan2(eta, xi) + std::atan2(w, -2.0));
+/// (t, -pi/2, u, -pi/2, v). lr = e^{it}(-2 + i (u - 4)), so u = 4 - sqrt(|lr|^2 - 4),
+/// t = arg lr - atan2(u - 4, -2), v = t - phi.
+inline bool lpRmSLmRp(const Image& g, const Pool& pool, std::array<double, 5>& l) {
+  if (g.lr.rho2m4() < 0.0) return false;
+  const double w = std::sqrt(g.lr.rho2m4());
+  if (pool.hopeless(kPi + std::abs(4.0 - w))) return false;
+  const double t = g.lr.thetaPlus(-2.0, w);  // arg lr + atan2(w, -2)
   l = {t, -kHalfPi, 4.0 - w, -kHalfPi, wrapPi(t - g.phi)};
   return true;
 }
 
-/// Evaluates every Reeds-Shepp family for the normalised goal.
+/// Normalised goal: b in a's frame, lengths in radii.
+struct Goal {
+  double x, y, phi, s, c;
+};
+
+/// Backwards image (Reeds-Shepp 1990, section 8): the reversed word reaches this goal.
+inline Goal backwards(const Goal& g) {
+  return {g.x * g.c + g.y * g.s, g.x * g.s - g.y * g.c, g.phi, g.s, g.c};
+}
+
+/// Evaluates every Reeds-Shepp family for the normalised goal: the cheap CSC words first, so
+/// that their length prunes the others before their trigonometry.
 void reedsSheppCandidates(const Goal& goal, Pool& pool) {
   using P3 = std::array<std::int8_t, 3>;
   using P4 = std::array<std::int8_t, 4>;
@@ -314,83 +384,79 @@ void reedsSheppCandidates(const Goal& goal, Pool& pool) {
   std::array<double, 4> l4{};
   std::array<double, 5> l5{};
   std::array<std::array<double, 4>, 2> l4x2{};
-  for (const Image& im : images(goal)) {
+  const Images direct(goal.x, goal.y, goal.phi, goal.s, goal.c);
+  for (const Image& im : direct.im) {
+    if (lpSpLp(im, pool, l3)) pool.addChecked(kLSL, l3, kPPP, im.flip, im.reflect, false);
+    if (lpSpRp(im, pool, l3)) pool.addChecked(kLSR, l3, kPPP, im.flip, im.reflect, false);
+  }
+  for (const Image& im : direct.im) {
     const bool f = im.flip, r = im.reflect;
-    if (lpSpLp(im.g, l3)) pool.addChecked(kLSL, l3, kPPP, f, r, false);
-    if (lpSpRp(im.g, l3)) pool.addChecked(kLSR, l3, kPPP, f, r, false);
-    if (lpRmL(im.g, l3)) pool.addChecked(kLRL, l3, kPMA, f, r, false);
-    if (lpRpLp(im.g, l3)) pool.addChecked(kLRL, l3, kPPP, f, r, false);
-    const int n = lpRupLumRm(im.g, l4x2);
+    if (lpRmL(im, pool, l3)) pool.addChecked(kLRL, l3, kPMA, f, r, false);
+    if (lpRpLp(im, pool, l3)) pool.addChecked(kLRL, l3, kPPP, f, r, false);
+    const int n = lpRupLumRm(im, pool, l4x2);
     for (int k = 0; k < n; ++k) pool.addChecked(kLRLR, l4x2[static_cast<std::size_t>(k)], kPPMM, f, r, false);
-    if (lpRumLumRp(im.g, l4)) pool.addChecked(kLRLR, l4, kPMMP, f, r, false);
-    if (lpRmSmLm(im.g, l4)) pool.addChecked(kLRSL, l4, kPMMM, f, r, false);
-    if (lpRmSmRm(im.g, l4)) pool.addChecked(kLRSR, l4, kPMMM, f, r, false);
-    if (lpRmSLmRp(im.g, l5)) pool.addChecked(kLRSLR, l5, kPMMMP, f, r, false);
+    if (lpRumLumRp(im, pool, l4)) pool.addChecked(kLRLR, l4, kPMMP, f, r, false);
+    if (lpRmSmLm(im, pool, l4)) pool.addChecked(kLRSL, l4, kPMMM, f, r, false);
+    if (lpRmSmRm(im, pool, l4)) pool.addChecked(kLRSR, l4, kPMMM, f, r, false);
+    if (lpRmSLmRp(im, pool, l5)) pool.addChecked(kLRSLR, l5, kPMMMP, f, r, false);
   }
   // Backwards images: CC|C from C|CC and CSC_{pi/2}|C from C|C_{pi/2}SC (the other families are
   // closed under reversal up to timeflip/reflect).
-  for (const Image& im : images(backwards(goal))) {
+  const Goal bk = backwards(goal);
+  const Images back(bk.x, bk.y, bk.phi, bk.s, bk.c);
+  for (const Image& im : back.im) {
     const bool f = im.flip, r = im.reflect;
-    if (lpRmL(im.g, l3)) pool.addChecked(kLRL, l3, kPMA, f, r, true);
-    if (lpRmSmLm(im.g, l4)) pool.addChecked(kLRSL, l4, kPMMM, f, r, true);
-    if (lpRmSmRm(im.g, l4)) pool.addChecked(kLRSR, l4, kPMMM, f, r, true);
+    if (lpRmL(im, pool, l3)) pool.addChecked(kLRL, l3, kPMA, f, r, true);
+    if (lpRmSmLm(im, pool, l4)) pool.addChecked(kLRSL, l4, kPMMM, f, r, true);
+    if (lpRmSmRm(im, pool, l4)) pool.addChecked(kLRSR, l4, kPMMM, f, r, true);
   }
 }
 
 // ---- Dubins (forward only; Dubins 1957), lengths in [0, 2pi) for the arcs ------------------
 
 /// L S L: same centre geometry as lpSpLp, arcs taken forward in [0, 2pi).
-inline bool dubinsLSL(const Goal& g, std::array<double, 3>& l) {
-  const double xi = g.x - g.s;
-  const double eta = g.y - 1.0 + g.c;
-  const double u = std::hypot(xi, eta);
-  const double t = u > 0.0 ? wrapTwoPi(std::atan2(eta, xi)) : 0.0;
-  l = {t, u, wrapTwoPi(g.phi - t)};
+inline bool dubinsLSL(const Image& g, std::array<double, 3>& l) {
+  const double t = wrapTwoPi(g.ll.theta());
+  l = {t, g.ll.rho(), wrapTwoPi(g.phi - t)};
   return true;
 }
 
 /// L S R: same geometry as lpSpRp.
-inline bool dubinsLSR(const Goal& g, std::array<double, 3>& l) {
-  const double xi = g.x + g.s;
-  const double eta = g.y - 1.0 - g.c;
-  const double rho2 = xi * xi + eta * eta;
-  if (rho2 < 4.0) return false;
-  const double u = std::sqrt(rho2 - 4.0);
-  const double t = wrapTwoPi(std::atan2(eta, xi) + std::atan2(2.0, u));
+inline bool dubinsLSR(const Image& g, std::array<double, 3>& l) {
+  if (g.lr.rho2m4() < 0.0) return false;
+  const double u = std::sqrt(g.lr.rho2m4());
+  const double t = wrapTwoPi(g.lr.thetaPlus(u, 2.0));
   l = {t, u, wrapTwoPi(t - g.phi)};
   return true;
 }
 
-/// L R L with the middle arc forward: z = 4 sin(u/2) e^{i(t - u/2)} with u in (0, 2pi); both
-/// u = 2 asin(|z|/4) and 2pi minus it are candidates.
-inline int dubinsLRL(const Goal& g, std::array<std::array<double, 3>, 2>& out) {
-  const double xi = g.x - g.s;
-  const double eta = g.y - 1.0 + g.c;
-  const double rho = std::hypot(xi, eta);
-  if (rho > 4.0) return 0;
-  const double theta = std::atan2(eta, xi);
-  const double u0 = 2.0 * std::asin(std::min(1.0, 0.25 * rho));
+/// L R L with the middle arc forward: ll = 4 sin(u/2) e^{i(t - u/2)} with u in (0, 2pi); both
+/// u = 2 asin(|ll|/4) and 2pi minus it are candidates.
+inline int dubinsLRL(const Image& g, std::array<std::array<double, 3>, 2>& out) {
+  if (g.ll.rho() > 4.0) return 0;
+  const double u0 = 2.0 * std::asin(std::min(1.0, 0.25 * g.ll.rho()));
   int n = 0;
   for (const double u : {u0, kTwoPi - u0}) {
-    const double t = wrapTwoPi(theta + 0.5 * u);
+    const double t = wrapTwoPi(g.ll.theta() + 0.5 * u);
     out[static_cast<std::size_t>(n++)] = {t, u, wrapTwoPi(g.phi - t + u)};
   }
   return n;
 }
 
 /// Adds a Dubins word; an arc within kSlack below 2pi may be the rounding noise of a zero arc
-/// (a straight drive giving atan2(-1e-17, x)), so it is also tried as 0 (the self-check decides).
+/// (a straight drive giving atan2(-1e-17, x)), so it is also tried as 0, and so is an arc
+/// shorter than kSlack (the self-check decides).
 void dubinsAdd(Pool& pool, const std::array<std::int8_t, 3>& pattern, const std::array<double, 3>& l,
                bool flip, bool reflect) {
-  int near_full = 0;
+  int near_full = 0;  // also tiny arcs: snapped to 0 as in Pool::addChecked
   for (std::size_t i = 0; i < 3; ++i)
-    if (pattern[i] != kS && l[i] > kTwoPi - kSlack) near_full |= 1 << i;
+    if (pattern[i] != kS && (l[i] > kTwoPi - kSlack || (l[i] > 0.0 && l[i] <= kSlack))) near_full |= 1 << i;
   for (int mask = 0; mask < 8; ++mask) {
     if ((mask & near_full) != mask) continue;
     std::array<double, 3> v = l;
     for (std::size_t i = 0; i < 3; ++i)
       if (mask & (1 << i)) v[i] = 0.0;
-    pool.add(pattern, v, flip, reflect, false);
+    pool.add(pattern, v, flip, reflect, false, mask == 0);
   }
 }
 
@@ -399,14 +465,14 @@ void dubinsCandidates(const Goal& goal, bool backward, Pool& pool) {
   static constexpr std::array<std::int8_t, 3> kLSR{kL, kS, kR};
   static constexpr std::array<std::int8_t, 3> kLRL{kL, kR, kL};
   // Backward Dubins = forward Dubins to the timeflipped goal with negated lengths.
-  const auto im = images(goal);
+  const Images im(goal.x, goal.y, goal.phi, goal.s, goal.c);
   std::array<double, 3> l3{};
   std::array<std::array<double, 3>, 2> l3x2{};
   for (const int k : backward ? std::array<int, 2>{1, 3} : std::array<int, 2>{0, 2}) {
-    const Image& m = im[static_cast<std::size_t>(k)];
-    if (dubinsLSL(m.g, l3)) dubinsAdd(pool, kLSL, l3, m.flip, m.reflect);  // LSL, RSR
-    if (dubinsLSR(m.g, l3)) dubinsAdd(pool, kLSR, l3, m.flip, m.reflect);  // LSR, RSL
-    const int n = dubinsLRL(m.g, l3x2);                                      // LRL, RLR
+    const Image& m = im.im[static_cast<std::size_t>(k)];
+    if (dubinsLSL(m, l3)) dubinsAdd(pool, kLSL, l3, m.flip, m.reflect);  // LSL, RSR
+    if (dubinsLSR(m, l3)) dubinsAdd(pool, kLSR, l3, m.flip, m.reflect);  // LSR, RSL
+    const int n = dubinsLRL(m, l3x2);                                   // LRL, RLR
     for (int j = 0; j < n; ++j) dubinsAdd(pool, kLRL, l3x2[static_cast<std::size_t>(j)], m.flip, m.reflect);
   }
 }
@@ -489,19 +555,19 @@ Goal normalisedGoal(const Pose2& a, const Pose2& b, double radius) {
 
 /// Picks the best candidate whose exact integration lands on b (the self-check guards the
 /// closed-form solutions against rounding in near-degenerate configurations); if none does,
-/// the one that lands nearest.
-std::optional<CurvePath> select(Pool& pool, const Pose2& a, const Pose2& b, double radius) {
+/// the one that lands nearest when `fallback_ok`, otherwise nullopt.
+std::optional<CurvePath> select(Pool& pool, const Pose2& a, const Pose2& b, double radius,
+                                bool fallback_ok) {
   CurvePath path;
   path.start = Pose2{a.x, a.y, a.yaw};
   path.radius = radius;
-  std::array<bool, kMaxCandidates> rejected{};
   int fallback = -1;
   double fallback_err = std::numeric_limits<double>::infinity();
   std::array<PathPiece, kMaxPieces> pieces{};
   for (int round = 0; round < pool.count; ++round) {
     int best = -1;
     for (int i = 0; i < pool.count; ++i) {
-      if (rejected[static_cast<std::size_t>(i)]) continue;
+      if (pool.words[static_cast<std::size_t>(i)].rejected) continue;
       if (best < 0 || better(pool.words[static_cast<std::size_t>(i)], pool.words[static_cast<std::size_t>(best)])) best = i;
     }
     if (best < 0) break;
@@ -516,9 +582,9 @@ std::optional<CurvePath> select(Pool& pool, const Pose2& a, const Pose2& b, doub
       fallback_err = err;
       fallback = best;
     }
-    rejected[static_cast<std::size_t>(best)] = true;
+    pool.words[static_cast<std::size_t>(best)].rejected = true;
   }
-  if (fallback >= 0) {
+  if (fallback >= 0 && fallback_ok) {
     const int n = toPieces(pool.words[static_cast<std::size_t>(fallback)], radius, pieces);
     path.pieces.assign(pieces.begin(), pieces.begin() + n);
     return path;
@@ -605,16 +671,22 @@ std::vector<PathSegment> CurvePath::toSegments(double spacing) const {
 
 std::optional<CurvePath> shortestReedsShepp(const Pose2& a, const Pose2& b, double radius) {
   if (!validInput(a, b, radius)) return std::nullopt;
+  const Goal g = normalisedGoal(a, b, radius);
   Pool pool;
-  reedsSheppCandidates(normalisedGoal(a, b, radius), pool);
-  return select(pool, a, b, radius);
+  reedsSheppCandidates(g, pool);
+  if (auto p = select(pool, a, b, radius, false)) return p;
+  // No candidate passed the self-check: one the pruning skipped may, so try them all.
+  Pool all;
+  all.prune = false;
+  reedsSheppCandidates(g, all);
+  return select(all, a, b, radius, true);
 }
 
 std::optional<CurvePath> shortestDubins(const Pose2& a, const Pose2& b, double radius, Gear gear) {
   if (!validInput(a, b, radius)) return std::nullopt;
   Pool pool;
   dubinsCandidates(normalisedGoal(a, b, radius), gear == Gear::Backward, pool);
-  return select(pool, a, b, radius);
+  return select(pool, a, b, radius, true);
 }
 
 }  // namespace sitenav

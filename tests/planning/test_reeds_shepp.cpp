@@ -297,7 +297,7 @@ TEST(ReedsShepp, DistanceIsSymmetric) {
     const auto ba = shortestReedsShepp(c.b, c.a, c.r);
     ASSERT_TRUE(ab && ba);
     ASSERT_NEAR(ab->length(), ba->length(), 1e-9 * std::max(1.0, ab->length()))
-        << i << " " << word(*ab) << " vs " << word(*ba);
+        << i << " " << word(*ab) << " vs " << word(*ba) << describe(c);
   }
 }
 
