@@ -405,6 +405,51 @@ ClosestPoint CubicBSpline::closestPointNear(const Vec2& q, double u_prev, double
   return best;
 }
 
+namespace {
+
+// Distance of the origin from the triangle a, b, c (0 inside).
+double originToTriangle(const Vec2& a, const Vec2& b, const Vec2& c) {
+  const double s1 = cross(b - a, -a), s2 = cross(c - b, -b), s3 = cross(a - c, -c);
+  if ((s1 >= 0 && s2 >= 0 && s3 >= 0) || (s1 <= 0 && s2 <= 0 && s3 <= 0)) return 0.0;
+  auto seg = [](const Vec2& p, const Vec2& q) {
+    const Vec2 pq = q - p;
+    const double l2 = pq.squaredNorm();
+    const double t = l2 > 0.0 ? std::clamp(-p.dot(pq) / l2, 0.0, 1.0) : 0.0;
+    return (p + t * pq).norm();
+  };
+  return std::min({seg(a, b), seg(b, c), seg(c, a)});
+}
+
+}  // namespace
+
+double CubicBSpline::spanCurvatureBound(std::size_t i) const {
+  const std::array<Vec2, 4>& b = span_bezier_[i];
+  // Power basis in t in [0, 1]: C' = c1 + 2 c2 t + 3 c3 t^2, C'' = 2 c2 + 6 c3 t, and
+  // C' x C'' = 2 (c1 x c2) + 6 (c1 x c3) t + 6 (c2 x c3) t^2 (the cubic terms cancel).
+  const Vec2 c1 = 3.0 * (b[1] - b[0]);
+  const Vec2 c2 = 3.0 * (b[2] - 2.0 * b[1] + b[0]);
+  const Vec2 c3 = b[3] - 3.0 * b[2] + 3.0 * b[1] - b[0];
+  const double x12 = cross(c1, c2), x13 = cross(c1, c3), x23 = cross(c2, c3);
+  auto q = [&](double t) { return 2.0 * x12 + t * (6.0 * x13 + 6.0 * x23 * t); };
+  auto d1 = [&](double t) { return Vec2(c1 + t * (2.0 * c2 + 3.0 * t * c3)); };
+  auto d2 = [&](double t) { return Vec2(2.0 * c2 + 6.0 * t * c3); };
+  double bound = 0.0;
+  for (int h = 0; h < 2; ++h) {
+    const double t0 = 0.5 * h, t1 = t0 + 0.5;
+    double qmax = std::max(std::abs(q(t0)), std::abs(q(t1)));
+    if (x23 != 0.0) {
+      const double tv = -x13 / (2.0 * x23);
+      if (tv > t0 && tv < t1) qmax = std::max(qmax, std::abs(q(tv)));
+    }
+    // C' on [t0, t1] is the quadratic Bézier d1(t0), d1(t0) + (t1 - t0) / 2 d2(t0), d1(t1).
+    const Vec2 p0 = d1(t0);
+    const double vmin = originToTriangle(p0, p0 + 0.5 * (t1 - t0) * d2(t0), d1(t1));
+    if (!(vmin > 0.0)) return std::numeric_limits<double>::infinity();
+    bound = std::max(bound, qmax / (vmin * vmin * vmin));
+  }
+  return bound;
+}
+
 double CubicBSpline::maxAbsCurvature(int samples_per_span) const {
   double m = 0.0;
   const int n = std::max(samples_per_span, 1);

@@ -83,54 +83,86 @@ double rectSquareDistance(const Rect& r, const Vec2& cs, double h, double cut) {
 
 double cross(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
 
-// Calls f(CheckPose) for every pose of trajectoryCheckPoses() until f returns false. Each span
-// is evaluated in its power basis (Horner) from its Bézier points, without de Boor or a span
-// search. At an interior knot (the interpolant is only C1 there: the curvature jumps) the pose
-// carries the one-sided curvature of larger magnitude.
+double kappaOf(const Vec2& d1, const Vec2& d2) {
+  const double sp = d1.norm();
+  return sp > 0.0 ? cross(d1, d2) / (sp * sp * sp) : 0.0;
+}
+
+// One span of a segment as the pose grid sees it: evaluated in its power basis (Horner) from
+// its Bézier points, without de Boor or a span search. Poses are t = i / n for i < n, and
+// i = n on the last span of a segment (the other knots are emitted by the next span at t = 0).
+struct SpanView {
+  const CubicBSpline* curve = nullptr;
+  std::size_t index = 0;  // span index within the curve
+  int segment = 0;
+  double gear = 1.0;      // +1 forward, -1 backward: machine heading = gear * tangent
+  Vec2 b0, c1, c2, c3;    // C(t) = b0 + c1 t + c2 t^2 + c3 t^3, t in [0, 1]
+  double vmax = 0.0;      // upper bound of |dC/dt| over the span: arc length <= vmax
+  int n = 1;              // steps of the span
+  bool last = false;      // last span of its segment: emits t = 1 as well
+  double left_kappa = 0.0;  // curvature just before t = 0 (end of the previous span), else 0
+
+  SpanView(const TrajectorySegment& seg, int si, std::size_t k, double spacing) {
+    // Guards a degenerate curve from an absurd sample count; real spans are metres long.
+    constexpr double kMaxStepsPerSpan = 1e7;
+    curve = &seg.curve;
+    index = k;
+    segment = si;
+    gear = seg.direction == Gear::Forward ? 1.0 : -1.0;
+    const std::array<Vec2, 4>& b = seg.curve.spanBezier(k);
+    b0 = b[0];
+    c1 = 3.0 * (b[1] - b[0]);
+    c2 = 3.0 * (b[2] - 2.0 * b[1] + b[0]);
+    c3 = b[3] - 3.0 * b[2] + 3.0 * b[1] - b[0];
+    // C'(t) is the quadratic Bézier 3(b1-b0), 3(b2-b1), 3(b3-b2): its speed never exceeds the
+    // largest of those (convex hull), so steps of vmax / n <= spacing in arc length.
+    vmax = 3.0 * std::max({(b[1] - b[0]).norm(), (b[2] - b[1]).norm(), (b[3] - b[2]).norm()});
+    n = static_cast<int>(std::clamp(std::ceil(vmax / spacing), 1.0, kMaxStepsPerSpan));
+    last = k + 1 == seg.curve.spanCount();
+    if (k > 0) {
+      // The interpolant is only C1 at its knots: the curvature jumps there, and the knot pose
+      // carries the one-sided value of larger magnitude.
+      const std::array<Vec2, 4>& p = seg.curve.spanBezier(k - 1);
+      left_kappa = kappaOf(3.0 * (p[3] - p[2]), 6.0 * (p[3] - 2.0 * p[2] + p[1]));
+    }
+  }
+  int poseCount() const { return n + (last ? 1 : 0); }
+  Vec2 d1(double t) const { return c1 + t * (2.0 * c2 + 3.0 * t * c3); }
+  Vec2 d2(double t) const { return 2.0 * c2 + 6.0 * t * c3; }
+  Vec2 point(double t) const { return b0 + t * (c1 + t * (c2 + t * c3)); }
+  double tOf(int i) const { return i == n ? 1.0 : double(i) / n; }
+  double uOf(int i) const {
+    const double ua = curve->spanBegin(index), ub = curve->spanEnd(index);
+    return i == n ? ub : ua + (ub - ua) * tOf(i);
+  }
+  // Heading where the speed vanishes: the direction the curve leaves in (C'' there).
+  Vec2 headingAt(const Vec2& d1t, double sp, double t) const {
+    if (sp > 0.0) return gear * d1t / sp;
+    const Vec2 a = d2(t);
+    return a.norm() > 0.0 ? Vec2(gear * a.normalized()) : Vec2(Vec2::UnitX());
+  }
+  CheckPose pose(int i) const {
+    const double t = tOf(i);
+    const Vec2 v = d1(t);
+    const double sp = v.norm();
+    const double kappa = sp > 0.0 ? cross(v, d2(t)) / (sp * sp * sp) : 0.0;
+    CheckPose cp;
+    cp.segment = segment;
+    cp.u = uOf(i);
+    cp.position = point(t);
+    cp.heading = headingAt(v, sp, t);
+    cp.curvature = (i == 0 && std::abs(left_kappa) > std::abs(kappa)) ? left_kappa : kappa;
+    return cp;
+  }
+};
+
 template <class F>
-void forEachCheckPose(const Trajectory& traj, double spacing, F&& f) {
+void forEachSpan(const Trajectory& traj, double spacing, F&& f) {
   if (!(spacing > 0.0)) spacing = 0.1;
-  // Guards a degenerate curve from an absurd sample count; real spans are metres long.
-  constexpr double kMaxStepsPerSpan = 1e7;
-  Vec2 last_heading = Vec2::UnitX();
   for (std::size_t si = 0; si < traj.segments().size(); ++si) {
     const TrajectorySegment& seg = traj.segments()[si];
-    const CubicBSpline& cv = seg.curve;
-    if (cv.empty()) continue;
-    const double gear = seg.direction == Gear::Forward ? 1.0 : -1.0;
-    double left_kappa = 0.0;  // curvature at t = 1 of the previous span
-    const std::size_t ns = cv.spanCount();
-    for (std::size_t k = 0; k < ns; ++k) {
-      const std::array<Vec2, 4>& b = cv.spanBezier(k);
-      // C(t) = b0 + c1 t + c2 t^2 + c3 t^3; C'(t) is the quadratic Bézier 3(b1-b0), 3(b2-b1),
-      // 3(b3-b2), so its speed never exceeds the largest of those (convex hull).
-      const Vec2 c1 = 3.0 * (b[1] - b[0]);
-      const Vec2 c2 = 3.0 * (b[2] - 2.0 * b[1] + b[0]);
-      const Vec2 c3 = b[3] - 3.0 * b[2] + 3.0 * b[1] - b[0];
-      const double vmax = 3.0 * std::max({(b[1] - b[0]).norm(), (b[2] - b[1]).norm(), (b[3] - b[2]).norm()});
-      const int n = static_cast<int>(std::clamp(std::ceil(vmax / spacing), 1.0, kMaxStepsPerSpan));
-      const double ua = cv.spanBegin(k), ub = cv.spanEnd(k);
-      const bool last_span = k + 1 == ns;
-      for (int i = 0; i <= n; ++i) {
-        const double t = i == n ? 1.0 : double(i) / n;
-        const Vec2 d1 = c1 + t * (2.0 * c2 + 3.0 * t * c3);
-        const Vec2 d2 = 2.0 * c2 + 6.0 * t * c3;
-        const double sp = d1.norm();
-        const double kappa = sp > 0.0 ? cross(d1, d2) / (sp * sp * sp) : 0.0;
-        if (i == n && !last_span) {  // the knot is emitted by the next span at t = 0
-          left_kappa = kappa;
-          break;
-        }
-        CheckPose cp;
-        cp.segment = static_cast<int>(si);
-        cp.u = i == n ? ub : ua + (ub - ua) * t;
-        cp.position = b[0] + t * (c1 + t * (c2 + t * c3));
-        if (sp > 0.0) last_heading = gear * d1 / sp;
-        cp.heading = last_heading;
-        cp.curvature = (i == 0 && k > 0 && std::abs(left_kappa) > std::abs(kappa)) ? left_kappa : kappa;
-        if (!f(cp)) return;
-      }
-    }
+    for (std::size_t k = 0; k < seg.curve.spanCount(); ++k)
+      if (!f(SpanView(seg, static_cast<int>(si), k, spacing))) return;
   }
 }
 
@@ -138,8 +170,8 @@ void forEachCheckPose(const Trajectory& traj, double spacing, F&& f) {
 
 std::vector<CheckPose> trajectoryCheckPoses(const Trajectory& trajectory, double spacing) {
   std::vector<CheckPose> out;
-  forEachCheckPose(trajectory, spacing, [&out](const CheckPose& p) {
-    out.push_back(p);
+  forEachSpan(trajectory, spacing, [&out](const SpanView& sv) {
+    for (int i = 0; i < sv.poseCount(); ++i) out.push_back(sv.pose(i));
     return true;
   });
   return out;
@@ -280,6 +312,7 @@ TrajectoryCheck FootprintChecker::check(const Trajectory& traj,
   const double limit = req + std::max(opt.exact_below_m, 0.0);
   const double klimit = out.curvature_limit;
   const bool have_map = !vdist_.empty();
+  constexpr double kInfD = std::numeric_limits<double>::infinity();
   // A measurement reaches this far beyond what is needed, so that its value proves the next
   // poses clear for a while (a wider look costs more cells per measurement).
   constexpr double kMeasureBeyond = 1.0;
@@ -293,86 +326,139 @@ TrajectoryCheck FootprintChecker::check(const Trajectory& traj,
     return v;  // s is filled in at the end (arc length only for the reported poses)
   };
 
-  double best = std::numeric_limits<double>::infinity();  // exact minimum (when found)
+  // A curvature the maximum will reach (that of real poses: the spans' first), so that poses
+  // of spans whose analytic bound stays below it need no curvature evaluated. Not when
+  // stopping early: the figures then describe the poses before the stop.
+  double kappa_floor = 0.0;
+  if (!opt.stop_at_first_contact)
+    for (const TrajectorySegment& seg : traj.segments())
+      for (std::size_t k = 0; k < seg.curve.spanCount(); ++k) {
+        const std::array<Vec2, 4>& b = seg.curve.spanBezier(k);
+        kappa_floor = std::max(kappa_floor, std::abs(kappaOf(3.0 * (b[1] - b[0]), 6.0 * (b[2] - 2.0 * b[1] + b[0]))));
+      }
+
+  double best = kInfD;  // exact minimum (when found)
   bool best_found = false;
   CheckPose best_at;
-  double min_known = std::numeric_limits<double>::infinity();  // smallest proven bound
+  double min_known = kInfD;  // smallest proven bound (over the poses not measured below limit)
   CheckPose min_known_at;
   CheckPose max_kappa_at;
   bool in_contact = false, in_excess = false;
   int run_segment = -1;
-  double carried = -std::numeric_limits<double>::infinity();  // proven bound of this pose
-  Vec2 prev_p = Vec2::Zero(), prev_f = Vec2::UnitX();
+  double carried = -kInfD;  // proven clearance bound of the current pose
   bool first = true;
+  double last_step = 0.0;                             // bound of the previous span's steps
+  Vec2 seg_end_p = Vec2::Zero(), seg_end_f = Vec2::UnitX();  // end pose of the last segment
 
-  forEachCheckPose(traj, opt.spacing, [&](const CheckPose& cp) {
-    ++out.poses_checked;
-    const bool same_segment = cp.segment == run_segment;
-    run_segment = cp.segment;
-
-    // Curvature: the worst pose of every run over the limit.
-    const double ak = std::abs(cp.curvature);
-    if (ak > out.max_abs_curvature) {
-      out.max_abs_curvature = ak;
-      max_kappa_at = cp;
-    }
-    if (ak > klimit) {
-      if (!in_excess || !same_segment) {
-        out.curvature_excess.push_back(violation(cp, ak));
-      } else if (ak > out.curvature_excess.back().value) {
-        out.curvature_excess.back() = violation(cp, ak);
+  forEachSpan(traj, opt.spacing, [&](const SpanView& sv) {
+    // Every footprint point moves at most (arc length) * (1 + r_far * |curvature|) from one
+    // pose to the next (position plus rotation at radius <= r_far), and the clearance is
+    // 1-Lipschitz in that motion: a bound that exceeds what is needed by D proves the next
+    // D / step poses without a look-up.
+    const double kub = std::max(sv.curve->spanCurvatureBound(sv.index) * (1.0 + 1e-9), std::abs(sv.left_kappa));
+    // (An infinite bound: the speed may vanish, the heading may turn at once.)
+    const double step = std::isfinite(kub) ? sv.vmax / sv.n * (1.0 + r_far_ * kub) : kInfD;
+    // No pose of the span can exceed the limit or raise the maximum: no curvature needed.
+    const bool kappa_free = kub <= klimit && kub < std::max(kappa_floor, out.max_abs_curvature);
+    if (sv.segment != run_segment) in_contact = in_excess = false;
+    run_segment = sv.segment;
+    const int count = sv.poseCount();
+    for (int i = 0; i < count; ++i) {
+      // The motion from the previous pose: a step of this span, of the previous span (its last
+      // step ends at this span's t = 0), or the jump from the end of the previous segment.
+      if (!first) {
+        if (i > 0) {
+          carried -= step;
+        } else if (sv.index > 0) {
+          carried -= last_step;
+        } else {
+          const Vec2 v = sv.d1(0.0);
+          carried -= (sv.b0 - seg_end_p).norm() + r_far_ * (sv.headingAt(v, v.norm(), 0.0) - seg_end_f).norm();
+        }
       }
-    }
-    in_excess = ak > klimit;
-
-    // Clearance. Every footprint point moves at most |dp| + r_far * |df| from the previous
-    // pose (a rotation by dtheta moves a point at radius r by r * |2 sin(dtheta / 2)| =
-    // r * |df|), and the clearance is 1-Lipschitz in that motion.
-    if (!first) carried -= (cp.position - prev_p).norm() + r_far_ * (cp.heading - prev_f).norm();
-    first = false;
-    prev_p = cp.position;
-    prev_f = cp.heading;
-    // Below T a pose matters: it may be a contact (<= req) or improve the exact minimum.
-    const double T = std::max({std::min(best, limit), req, 0.0});
-    double known = carried;
-    bool contact = false;
-    if (!(carried > T)) {
-      double lb = -std::numeric_limits<double>::infinity();
-      if (have_map) {
-        ++out.poses_bounded;
-        lb = lowerBound(cp.position, cp.heading, T);
+      // Below T a pose matters: it may be a contact (<= req) or improve the exact minimum.
+      const double T = std::max({std::min(best, limit), req, 0.0});
+      if (kappa_free && carried > T) {
+        // Skip every further pose the bound still covers: carried - j * step > T.
+        const double room = (carried - T) / step;  // +inf for a span of no length
+        const int j = static_cast<int>(std::min(double(count - 1 - i), std::max(std::ceil(room) - 1.0, 0.0)));
+        i += j;
+        carried -= j * step;
+        out.poses_checked += static_cast<std::size_t>(j) + 1;
+        if (carried < min_known) {
+          min_known = carried;
+          min_known_at = sv.pose(i);
+        }
+        in_contact = in_excess = false;
+        continue;
       }
-      if (lb > T) {
-        known = carried = lb;
-      } else {
-        double e = -std::numeric_limits<double>::infinity();
+      const CheckPose cp = sv.pose(i);
+      ++out.poses_checked;
+      first = false;
+
+      // Curvature: the worst pose of every run over the limit.
+      const double ak = std::abs(cp.curvature);
+      if (ak > out.max_abs_curvature) {
+        out.max_abs_curvature = ak;
+        max_kappa_at = cp;
+      }
+      if (ak > klimit) {
+        if (!in_excess) {
+          out.curvature_excess.push_back(violation(cp, ak));
+        } else if (ak > out.curvature_excess.back().value) {
+          out.curvature_excess.back() = violation(cp, ak);
+        }
+      }
+      in_excess = ak > klimit;
+
+      // Clearance: carried bound, else the distance-field bound, else measured.
+      double known = carried;
+      bool contact = false;
+      if (!(carried > T)) {
+        double lb = -kInfD;
         if (have_map) {
-          ++out.poses_measured;
-          e = exactClearance(cp.position, cp.heading, T + kMeasureBeyond);
+          ++out.poses_bounded;
+          lb = lowerBound(cp.position, cp.heading, T);
         }
-        known = carried = e;
-        // Exact when below the cap T + kMeasureBeyond, which is above both limits used here.
-        if (e < best && (e < limit || e <= req)) {
-          best = e;
-          best_found = true;
-          best_at = cp;
+        if (lb > T) {
+          known = carried = lb;
+        } else {
+          double e = -kInfD;
+          if (have_map) {
+            ++out.poses_measured;
+            e = exactClearance(cp.position, cp.heading, T + kMeasureBeyond);
+          }
+          known = carried = e;
+          // Exact when below the cap T + kMeasureBeyond, which is above both limits used here.
+          if (e < best && (e < limit || e <= req)) {
+            best = e;
+            best_found = true;
+            best_at = cp;
+          }
+          contact = e <= req;
         }
-        contact = e <= req;
       }
-    }
-    if (known < min_known) {
-      min_known = known;
-      min_known_at = cp;
-    }
-    if (contact) {
-      if (!in_contact || !same_segment) {
-        out.contacts.push_back(violation(cp, known));
-      } else if (known < out.contacts.back().value) {
-        out.contacts.back() = violation(cp, known);
+      if (known < min_known) {
+        min_known = known;
+        min_known_at = cp;
       }
+      if (contact) {
+        if (!in_contact) {
+          out.contacts.push_back(violation(cp, known));
+        } else if (known < out.contacts.back().value) {
+          out.contacts.back() = violation(cp, known);
+        }
+      }
+      in_contact = contact;
+      if (contact && opt.stop_at_first_contact) return false;
     }
-    in_contact = contact;
-    return !(contact && opt.stop_at_first_contact);
+    last_step = step;
+    if (sv.last) {
+      const Vec2 v = sv.d1(1.0);
+      seg_end_p = sv.point(1.0);
+      seg_end_f = sv.headingAt(v, v.norm(), 1.0);
+    }
+    return true;
   });
   if (out.poses_checked == 0) return out;
 

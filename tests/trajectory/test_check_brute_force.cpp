@@ -109,6 +109,37 @@ Brute bruteForce(const FootprintChecker& fc, const Trajectory& t, double spacing
 
 }  // namespace
 
+TEST(CheckPoses, SpanCurvatureBoundHoldsAndIsTight) {
+  std::mt19937 rng(3);
+  double worst_ratio = 0.0;
+  int finite = 0;
+  for (int trial = 0; trial < 30; ++trial) {
+    const GridMap m = randomMap(rng, 1.0);
+    const Trajectory t = randomTrajectory(rng, m);
+    for (const TrajectorySegment& seg : t.segments()) {
+      const CubicBSpline& cv = seg.curve;
+      for (std::size_t k = 0; k < cv.spanCount(); ++k) {
+        const double a = cv.spanBegin(k), b = cv.spanEnd(k);
+        double dense = 0.0;
+        for (int i = 0; i <= 400; ++i) {
+          // Strictly inside the span: curvature(u) at a knot takes the next span.
+          const double u = a + (b - a) * std::clamp(i / 400.0, 1e-9, 1.0 - 1e-9);
+          dense = std::max(dense, std::abs(cv.curvature(u)));
+        }
+        const double bound = cv.spanCurvatureBound(k);
+        EXPECT_GE(bound, dense * (1.0 - 1e-9)) << trial << " span " << k;
+        if (std::isfinite(bound) && dense > 1e-3) {
+          ++finite;
+          worst_ratio = std::max(worst_ratio, bound / dense);
+        }
+      }
+    }
+  }
+  EXPECT_GT(finite, 100);
+  // Not uselessly loose on these gentle curves (it lets the checker skip whole spans).
+  EXPECT_LT(worst_ratio, 10.0);
+}
+
 TEST(CheckPoses, SpacingAndCurveAgreement) {
   std::mt19937 rng(11);
   for (int trial = 0; trial < 20; ++trial) {

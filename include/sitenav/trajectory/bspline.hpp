@@ -60,6 +60,10 @@ class CubicBSpline {
   const std::array<Vec2, 4>& spanBezier(std::size_t i) const { return span_bezier_[i]; }
   /// Largest |curvature| sampled `samples_per_span` times uniformly in u over every span [1/m].
   double maxAbsCurvature(int samples_per_span = 32) const;
+  /// Upper bound of |curvature| over the whole of span i [1/m] (infinity when the speed may
+  /// vanish there): |C' x C''| (a quadratic) at its maximum over |C'|^3 at the distance of the
+  /// origin from the Bézier hull of C', on both halves of the span.
+  double spanCurvatureBound(std::size_t i) const;
 
   /// Chord tolerance [m] of the linear pieces used by the closest-point search.
   static constexpr double kFlatness = 2e-3;
