@@ -2,13 +2,11 @@
 # with GPS noise sigma 2 m (white, 10 Hz) and 0.25 deg IMU yaw noise;
 # localization simple (the paper's: latest fix + latest yaw).
 # Same map, start and goal as fig13_parallel.yaml; only the localization differs.
-# max_lateral_error: the paper's machine had no lateral-error abort; with noisy estimates the
-# estimated rear axle is routinely more than the default 3 m off the path (raw 5 m fixes, or
-# the filter's first fixes), so the abort is widened for every noisy scenario alike.
+# No per-scenario widening of the lateral-error abort: the follower scales it by the estimate's
+# own uncertainty (max(3 m, 6 sigma across the path), controller.lateral_abort_sigmas).
 name: fig15c_parallel_gps2
 map: maps/fig13_parallel.grid
 start: { x: 25.0, y: 20.0, yaw_deg: 0 }
 goal:  { x: 25.0, y: 25.0, yaw_deg: 0 }
-controller: { max_lateral_error: 30.0 }
 localization: { mode: simple, gps_sigma_m: 2, gps_rate_hz: 10, imu_yaw_sigma_deg: 0.25 }
 simulation: { dt_s: 0.01, max_time_s: 300, seed: 1 }

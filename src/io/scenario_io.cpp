@@ -149,13 +149,16 @@ void readLocalization(const YAML::Node& node, const std::string& source, Simulat
   if (f.has("ekf")) {
     const Fields e(f.child("ekf"), source, "localization.ekf");
     e.onlyKeys({"gate_chi2", "yaw_gate_chi2", "gate_recovery_count", "estimate_gyro_bias",
-                "position_random_walk", "yaw_random_walk"});
+                "position_random_walk", "position_random_walk_per_m", "yaw_random_walk",
+                "yaw_random_walk_per_m"});
     e.positive("gate_chi2", sim.ekf.gate_chi2);
     e.positive("yaw_gate_chi2", sim.ekf.yaw_gate_chi2);
     e.integer("gate_recovery_count", sim.ekf.gate_recovery_count, 0, 1'000'000);
     e.boolean("estimate_gyro_bias", sim.ekf.estimate_gyro_bias);
     e.nonNegative("position_random_walk", sim.ekf.position_random_walk);
+    e.nonNegative("position_random_walk_per_m", sim.ekf.position_random_walk_per_m);
     e.nonNegative("yaw_random_walk", sim.ekf.yaw_random_walk);
+    e.nonNegative("yaw_random_walk_per_m", sim.ekf.yaw_random_walk_per_m);
   }
 }
 
@@ -217,7 +220,16 @@ ControllerConfig readControllerConfig(const YAML::Node& node, const std::string&
               "segment_start_hold",
               "goal_position_tolerance",
               "goal_heading_tolerance_deg",
+              "settle",
+              "settle_distance",
+              "settle_sigma",
+              "settle_max_sigma",
+              "settle_max_time",
+              "settle_check_time",
+              "settle_approach_speed",
+              "speed_filter_samples",
               "max_lateral_error",
+              "lateral_abort_sigmas",
               "no_progress_time",
               "localization_timeout"});
   f.nonNegative("look_ahead_base", c.look_ahead_base);
@@ -252,7 +264,16 @@ ControllerConfig readControllerConfig(const YAML::Node& node, const std::string&
   f.nonNegative("segment_start_hold", c.segment_start_hold);
   f.positive("goal_position_tolerance", c.goal_position_tolerance);
   f.positive("goal_heading_tolerance_deg", c.goal_heading_tolerance_deg);
+  f.boolean("settle", c.settle);
+  f.nonNegative("settle_distance", c.settle_distance);
+  f.positive("settle_sigma", c.settle_sigma);
+  f.positive("settle_max_sigma", c.settle_max_sigma);
+  f.nonNegative("settle_max_time", c.settle_max_time);
+  f.positive("settle_check_time", c.settle_check_time);
+  f.positive("settle_approach_speed", c.settle_approach_speed);
+  f.integer("speed_filter_samples", c.speed_filter_samples, 1, 1000);
   f.positive("max_lateral_error", c.max_lateral_error);
+  f.nonNegative("lateral_abort_sigmas", c.lateral_abort_sigmas);
   f.positive("no_progress_time", c.no_progress_time);
   f.positive("localization_timeout", c.localization_timeout);
   return c;

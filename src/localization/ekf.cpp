@@ -38,6 +38,10 @@ void EkfLocalizer::reset(double t, const Pose2& initial, const Eigen::Matrix3d& 
   speed_ = 0.0;
   yaw_rate_ = 0.0;
   consecutive_rejections_ = 0;
+  speed_hist_.fill(0.0);
+  hist_count_ = hist_head_ = 0;
+  hist_sum_ = 0.0;
+  standing_ = false;
   last_gps_d2_ = 0.0;
   stats_ = {};
 }
@@ -48,7 +52,18 @@ void EkfLocalizer::reset(double t, const Pose2& initial, const Eigen::Matrix3d& 
 // with w = gyro - bias and chord c = v dt sinc(w dt / 2). The Jacobians drop the sinc's
 // derivative (a relative term of (w dt)^2 / 12, below 1e-6 at the odometry rate).
 void EkfLocalizer::propagate(State& x, Covariance& P, double v, double w_meas, double dt,
-                             const EkfNoise& noise, const EkfConfig& cfg) {
+                             bool standing, const EkfNoise& noise, const EkfConfig& cfg) {
+  if (standing) {
+    // Zero-velocity update: the true speed and yaw rate are 0, so the state stays (F = I) and
+    // the noisy samples are not integrated; only the time-driven random walks remain.
+    const double q_pos = cfg.position_random_walk * cfg.position_random_walk * dt;
+    P(kX, kX) += q_pos;
+    P(kY, kY) += q_pos;
+    P(kYaw, kYaw) += cfg.yaw_random_walk * cfg.yaw_random_walk * dt;
+    if (cfg.estimate_gyro_bias)
+      P(kBias, kBias) += cfg.gyro_bias_random_walk * cfg.gyro_bias_random_walk * dt;
+    return;
+  }
   const double w = w_meas - x(kBias);
   const double th = x(kYaw) + 0.5 * w * dt;
   const double c = std::cos(th), s = std::sin(th);
@@ -81,9 +96,12 @@ void EkfLocalizer::propagate(State& x, Covariance& P, double v, double w_meas, d
   x(kYaw) = normalizeAngle(x(kYaw) + w * dt);
 
   Covariance Q = G * Eigen::Vector2d(sv2, sw2).asDiagonal() * G.transpose();
-  Q(kX, kX) += cfg.position_random_walk * cfg.position_random_walk * dt;
-  Q(kY, kY) += cfg.position_random_walk * cfg.position_random_walk * dt;
-  Q(kYaw, kYaw) += cfg.yaw_random_walk * cfg.yaw_random_walk * dt;
+  const double q_pos = cfg.position_random_walk * cfg.position_random_walk * dt +
+                       cfg.position_random_walk_per_m * cfg.position_random_walk_per_m * std::abs(v) * dt;
+  Q(kX, kX) += q_pos;
+  Q(kY, kY) += q_pos;
+  Q(kYaw, kYaw) += cfg.yaw_random_walk * cfg.yaw_random_walk * dt +
+                   cfg.yaw_random_walk_per_m * cfg.yaw_random_walk_per_m * std::abs(v) * dt;
   if (cfg.estimate_gyro_bias)
     Q(kBias, kBias) += cfg.gyro_bias_random_walk * cfg.gyro_bias_random_walk * dt;
   P = F * P * F.transpose() + Q;
@@ -94,7 +112,7 @@ void EkfLocalizer::predict(double dt) {
   const double step = config_.max_predict_step > 0.0 ? config_.max_predict_step : dt;
   while (dt > 0.0) {
     const double h = std::min(dt, step);
-    propagate(x_, P_, speed_, yaw_rate_, h, noise_, config_);
+    propagate(x_, P_, speed_, yaw_rate_, h, standing_, noise_, config_);
     dt -= h;
   }
   ++stats_.predictions;
@@ -112,6 +130,23 @@ void EkfLocalizer::onOdometry(double t, double speed, double yaw_rate) {
   predictTo(t);  // zero-order hold: the previous sample drove the filter up to t
   speed_ = speed;
   yaw_rate_ = yaw_rate;
+  const int n = std::min(config_.zero_velocity_samples, kMaxZeroVelocitySamples);
+  if (n > 0 && std::isfinite(speed)) {
+    // Running mean of the last n speeds (ring buffer): a standing machine averages to ~0,
+    // a machine creeping at 0.12 m/s never does.
+    if (hist_count_ == n) hist_sum_ -= speed_hist_[static_cast<std::size_t>(hist_head_)];
+    else ++hist_count_;
+    speed_hist_[static_cast<std::size_t>(hist_head_)] = speed;
+    hist_sum_ += speed;
+    hist_head_ = (hist_head_ + 1) % n;
+    // The latest sample alone ends a standstill as soon as it is implausible for a standing
+    // machine (beyond 3 sigma of the odometry noise): the start of a drive is not swallowed by
+    // the averaging window.
+    const double sample_limit = std::max(config_.zero_velocity_speed, 3.0 * noise_.speed_sigma);
+    standing_ = hist_count_ == n && std::abs(hist_sum_ / n) < config_.zero_velocity_speed &&
+                std::abs(speed) < sample_limit;
+    if (standing_) ++stats_.standstill_samples;
+  }
 }
 
 void EkfLocalizer::onGps(double t, const Vec2& position) {
@@ -180,7 +215,7 @@ Estimate EkfLocalizer::estimate(double t) const {
   const double step = config_.max_predict_step > 0.0 ? config_.max_predict_step : dt;
   while (dt > 0.0) {
     const double h = std::min(dt, step);
-    propagate(x, P, speed_, yaw_rate_, h, noise_, config_);
+    propagate(x, P, speed_, yaw_rate_, h, standing_, noise_, config_);
     dt -= h;
   }
   Estimate e;

@@ -96,8 +96,9 @@ SimResult simulate(const SimulationProblem& problem, const SimulationConfig& con
     }
     if (k % steps_per_tick == 0) {
       const Estimate est = localizer->estimate(t);
-      // The wheel-speed measurement the follower reads: the drive's own speed sensor.
-      const Command c = follower.step(est, s.speed, k == 0 ? 0.0 : tick_dt);
+      // The speed the follower reads is the localizer's: the measured wheel odometry (with its
+      // noise) in the noisy modes, the true speed only with exact localization.
+      const Command c = follower.step(est, est.speed, k == 0 ? 0.0 : tick_dt);
       vcmd.speed = c.speed;
       vcmd.steering = c.steering;
       if (config.record_trace) {

@@ -9,6 +9,7 @@ const char* toString(FollowerStatus s) {
   switch (s) {
     case FollowerStatus::Driving: return "driving";
     case FollowerStatus::ChangingDirection: return "changing_direction";
+    case FollowerStatus::Settling: return "settling";
     case FollowerStatus::Reached: return "reached";
     case FollowerStatus::StoppedShort: return "stopped_short";
     case FollowerStatus::Aborted: return "aborted";
@@ -33,7 +34,8 @@ PathFollower::PathFollower(Trajectory trajectory, const VehicleParams& vehicle,
       vehicle_(vehicle),
       config_(config),
       profile_(trajectory_, vehicle, config),
-      controller_(vehicle, config) {
+      controller_(vehicle, config),
+      speed_filter_(std::max(1, config.speed_filter_samples)) {
   if (!trajectory_.empty()) {
     const TrajectorySegment& last = trajectory_.segments().back();
     if (!last.waypoints.empty()) {
@@ -60,7 +62,48 @@ void PathFollower::reset() {
   progress_time_ = 0.0;
   invalid_since_ = -1.0;
   last_steering_ = 0.0;
+  speed_filter_.reset();
+  settle_ = Settle::None;
+  settle_s_ = hold_start_ = check_time_ = check_sigma_ = settle_time_ = 0.0;
   controller_.reset();
+}
+
+namespace {
+/// Position std. dev. of an estimate [m]: sqrt of the largest eigenvalue of its 2x2 block.
+double positionSigma(const Estimate& e) {
+  const double a = e.covariance(0, 0), b = e.covariance(0, 1), c = e.covariance(1, 1);
+  const double lmax = 0.5 * (a + c) + std::sqrt(0.25 * (a - c) * (a - c) + b * b);
+  return std::isfinite(lmax) && lmax > 0.0 ? std::sqrt(lmax) : 0.0;
+}
+/// Std. dev. of an estimate across a direction of travel `yaw` [m]: sqrt(n^T P n).
+double lateralSigma(const Estimate& e, double yaw) {
+  const double nx = -std::sin(yaw), ny = std::cos(yaw);
+  const double v = nx * nx * e.covariance(0, 0) + 2.0 * nx * ny * e.covariance(0, 1) +
+                   ny * ny * e.covariance(1, 1);
+  return std::isfinite(v) && v > 0.0 ? std::sqrt(v) : 0.0;
+}
+}  // namespace
+
+void PathFollower::beginHold(double sigma) {
+  settle_ = Settle::Holding;
+  hold_start_ = time_;
+  check_time_ = time_;
+  check_sigma_ = sigma;
+  status_ = FollowerStatus::Settling;
+}
+
+bool PathFollower::holdFinished(double sigma) {
+  const double held = time_ - hold_start_;
+  // At least the segment-start hold: the drive has come to rest and the fixes start to average.
+  if (held < config_.segment_start_hold) return false;
+  if (sigma <= config_.settle_sigma || held >= config_.settle_max_time) return true;
+  if (time_ - check_time_ >= config_.settle_check_time) {
+    // Standing no longer shrinks the covariance (a localizer without averaging): stop waiting.
+    if (sigma > 0.98 * check_sigma_) return true;
+    check_time_ = time_;
+    check_sigma_ = sigma;
+  }
+  return false;
 }
 
 void PathFollower::startSegment(int index, const Pose2& pose) {
@@ -77,6 +120,12 @@ void PathFollower::startSegment(int index, const Pose2& pose) {
   progress_time_ = time_;
   hold_until_ = time_ + config_.segment_start_hold;
   status_ = FollowerStatus::ChangingDirection;
+  settle_ = Settle::None;
+  if (config_.settle && index + 1 == static_cast<int>(trajectory_.segments().size())) {
+    settle_ = Settle::Pending;
+    // A last segment shorter than settle_distance settles at its start (after the gear change).
+    settle_s_ = std::max(best_progress_, curve.length() - config_.settle_distance);
+  }
 }
 
 Command PathFollower::finalCommand(Command c) const {
@@ -112,7 +161,12 @@ Command PathFollower::step(const Estimate& estimate, double measured_speed, doub
   }
   invalid_since_ = -1.0;
   const double v = std::isfinite(measured_speed) ? measured_speed : 0.0;
+  // Stop prediction and standstill read the averaged speed: one noisy odometry sample near zero
+  // must not count as standing while the machine still rolls.
+  const double v_avg = speed_filter_.push(v);
   const Pose2& pose = estimate.pose;
+  const double sigma = positionSigma(estimate);
+  cmd.position_sigma = sigma;
   if (!segment_started_) startSegment(0, pose);
 
   const auto& seg = trajectory_.segments()[static_cast<std::size_t>(segment_)];
@@ -132,7 +186,12 @@ Command PathFollower::step(const Estimate& estimate, double measured_speed, doub
   cmd.gear = gear;
   cmd.segment = segment_;
 
-  if (std::abs(rear.lateral) > config_.max_lateral_error) {
+  // The abort limit widens with the estimate's uncertainty across the path: 4 sigma of a 5 m fix
+  // is no evidence that the machine left the path.
+  const double path_yaw = normalizeAngle(travel_yaw + rear.heading);
+  cmd.lateral_limit = std::max(config_.max_lateral_error,
+                               config_.lateral_abort_sigmas * lateralSigma(estimate, path_yaw));
+  if (std::abs(rear.lateral) > cmd.lateral_limit) {
     status_ = FollowerStatus::Aborted;
     abort_ = AbortReason::LateralErrorLimit;
     return finalCommand(cmd);
@@ -140,6 +199,8 @@ Command PathFollower::step(const Estimate& estimate, double measured_speed, doub
   if (along > best_progress_ + 0.1) {
     best_progress_ = along;
     progress_time_ = time_;
+  } else if (settle_ == Settle::Holding || time_ < hold_until_) {
+    progress_time_ = time_;  // standing on purpose is not a lack of progress
   } else if (time_ - progress_time_ > config_.no_progress_time && !stopping_) {
     status_ = FollowerStatus::Aborted;
     abort_ = AbortReason::NoProgress;
@@ -171,12 +232,47 @@ Command PathFollower::step(const Estimate& estimate, double measured_speed, doub
   last_steering_ = cmd.steering;
 
   // Speed: hold at the segment start, follow the profile, stop on the projected remaining distance.
-  const bool standing = std::abs(v) < config_.standstill_speed;
+  const bool standing = std::abs(v_avg) < config_.standstill_speed;
+  const bool settle_worth = sigma > config_.settle_sigma && sigma <= config_.settle_max_sigma;
+  // What counts for the hold is the uncertainty on ARRIVAL: the heading error carries the
+  // position sideways over the distance still to drive (sigma_yaw * remaining), and standing does
+  // not shrink it, so a poorer heading needs a tighter position before the machine moves on.
+  const double yaw_var = estimate.covariance(2, 2);
+  const double drift = std::max(0.0, remaining) *
+                       (std::isfinite(yaw_var) && yaw_var > 0.0 ? std::sqrt(yaw_var) : 0.0);
+  const double arrival_sigma = std::sqrt(sigma * sigma + drift * drift);
+  if (settle_ == Settle::Pending && along >= settle_s_ - 1e-9 && time_ >= hold_until_) {
+    // At the settle point (a short last segment: its start) or past it: hold if it helps.
+    if (settle_worth && standing) beginHold(arrival_sigma);
+    else if (!settle_worth || along > settle_s_ + 0.5) settle_ = Settle::Done;
+  }
+  if (settle_ == Settle::Pending && along < settle_s_ && settle_worth) settle_ = Settle::Approaching;
   if (time_ < hold_until_) {
     status_ = FollowerStatus::ChangingDirection;
     cmd.speed = 0.0;
+  } else if (settle_ == Settle::Holding) {
+    cmd.speed = 0.0;
+    status_ = FollowerStatus::Settling;
+    settle_time_ += std::max(0.0, dt);
+    if (holdFinished(arrival_sigma)) {
+      settle_ = Settle::DoneAfterHold;
+      // Restart: the drive accelerates from rest and the profile resumes.
+      progress_time_ = time_;
+    }
+  } else if (settle_ == Settle::Approaching) {
+    // Brake toward the settle stop like toward a segment end; hold once standing there.
+    const double to_stop = settle_s_ - along;
+    status_ = FollowerStatus::Driving;
+    if (profile_.shouldStop(to_stop, v_avg, dt) || to_stop <= 0.0) {
+      cmd.speed = 0.0;
+      if (standing) beginHold(arrival_sigma);
+    } else {
+      const double creep = config_.creep_speed;
+      const double cap = std::sqrt(creep * creep + 2.0 * config_.deceleration * to_stop);
+      cmd.speed = sign(gear) * std::min(profile_.speedAt(segment_, along), cap);
+    }
   } else {
-    if (!stopping_ && profile_.shouldStop(remaining, v, dt)) stopping_ = true;
+    if (!stopping_ && profile_.shouldStop(remaining, v_avg, dt)) stopping_ = true;
     if (stopping_) {
       cmd.speed = 0.0;
       const bool last = segment_ + 1 >= static_cast<int>(trajectory_.segments().size());
@@ -197,7 +293,9 @@ Command PathFollower::step(const Estimate& estimate, double measured_speed, doub
       }
     } else {
       status_ = FollowerStatus::Driving;
-      cmd.speed = sign(gear) * profile_.speedAt(segment_, along);
+      double speed = profile_.speedAt(segment_, along);
+      if (settle_ == Settle::DoneAfterHold) speed = std::min(speed, config_.settle_approach_speed);
+      cmd.speed = sign(gear) * speed;
     }
   }
   cmd.status = status_;

@@ -113,6 +113,40 @@ TEST(ScenarioIo, BadValuesNameFileAndKey) {
   EXPECT_NE(errorOf("- a\n- b\n").find("mapping"), std::string::npos);
 }
 
+TEST(ScenarioIo, SettleAndAbortKeys) {
+  // The follower's settle hold, speed filter and sigma-scaled lateral abort, and the EKF's
+  // distance-based random walks: parsed, and refused with the key named when out of range.
+  const std::string g = replaced(
+      replaced(kGood, "controller: { kp2: 0.5,",
+               "controller: { settle: false, settle_distance: 5, settle_sigma: 0.03, "
+               "settle_max_time: 40, speed_filter_samples: 4, lateral_abort_sigmas: 5, kp2: 0.5,"),
+      "gps_rate_hz: 5 }",
+      "gps_rate_hz: 5, ekf: { position_random_walk_per_m: 0.002, yaw_random_walk_per_m: 0.0001 } }");
+  const io::Scenario sc = io::parseScenario(g, "good.yaml", "/base");
+  EXPECT_FALSE(sc.controller.settle);
+  EXPECT_DOUBLE_EQ(sc.controller.settle_distance, 5.0);
+  EXPECT_DOUBLE_EQ(sc.controller.settle_sigma, 0.03);
+  EXPECT_DOUBLE_EQ(sc.controller.settle_max_time, 40.0);
+  EXPECT_EQ(sc.controller.speed_filter_samples, 4);
+  EXPECT_DOUBLE_EQ(sc.controller.lateral_abort_sigmas, 5.0);
+  EXPECT_DOUBLE_EQ(sc.simulation.ekf.position_random_walk_per_m, 0.002);
+  EXPECT_DOUBLE_EQ(sc.simulation.ekf.yaw_random_walk_per_m, 0.0001);
+  const std::vector<std::pair<std::string, std::string>> bad{
+      {replaced(g, "settle_sigma: 0.03", "settle_sigma: 0"), "controller.settle_sigma"},
+      {replaced(g, "settle_max_time: 40", "settle_max_time: -1"), "controller.settle_max_time"},
+      {replaced(g, "speed_filter_samples: 4", "speed_filter_samples: 0"), "controller.speed_filter_samples"},
+      {replaced(g, "lateral_abort_sigmas: 5", "lateral_abort_sigmas: -2"), "controller.lateral_abort_sigmas"},
+      {replaced(g, "settle: false", "settle: sometimes"), "controller.settle"},
+      {replaced(g, "position_random_walk_per_m: 0.002", "position_random_walk_per_m: -0.1"),
+       "localization.ekf.position_random_walk_per_m"},
+  };
+  for (const auto& [text, key] : bad) {
+    const std::string msg = errorOf(text);
+    EXPECT_NE(msg.find("bad.yaml"), std::string::npos) << key << ": " << msg;
+    EXPECT_NE(msg.find(key), std::string::npos) << key << ": " << msg;
+  }
+}
+
 TEST(ScenarioIo, FilesAndVehicle) {
   const auto dir = std::filesystem::temp_directory_path() / "sitenav_test_scenario_io";
   std::filesystem::create_directories(dir);

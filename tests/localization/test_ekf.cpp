@@ -69,6 +69,88 @@ TEST(Ekf, StandingStillAveragesTheFixes) {
   EXPECT_EQ(ekf.stats().gps_accepted, 601);
 }
 
+TEST(Ekf, ZeroVelocityFreezesPoseAndHeading) {
+  // A standing machine: odometry reads only noise, the gyro only noise. With the zero-velocity
+  // update the pose stays where it is and the heading variance hardly grows; without it the
+  // speed and gyro noise (and the bias uncertainty) are integrated into pose and heading.
+  SensorConfig s;  // default odometry 0.02 m/s, gyro 0.002 rad/s
+  const Pose2 truth{3.0, 4.0, 0.5};
+  double growth[2] = {0.0, 0.0};
+  for (const bool zupt : {true, false}) {
+    EkfConfig cfg;
+    cfg.zero_velocity_samples = zupt ? 25 : 0;
+    EkfLocalizer ekf(noiseOf(s), cfg);
+    ekf.reset(0.0, truth);
+    NormalStream n(7);
+    const double var0 = ekf.covariance()(2, 2);
+    for (int k = 1; k <= 3000; ++k)  // 60 s of odometry at 50 Hz, no GPS or IMU
+      ekf.onOdometry(k * 0.02, s.odometry_speed_sigma * n(), s.gyro_sigma * n());
+    const Estimate e = ekf.estimate(60.0);
+    growth[zupt ? 0 : 1] = ekf.covariance()(2, 2) - var0;
+    if (zupt) {
+      // Only the window's first samples and the rare noisy ones (mean or sample beyond the
+      // limits) count as moving.
+      EXPECT_GT(ekf.stats().standstill_samples, 2800);
+      EXPECT_LT((e.pose.position() - truth.position()).norm(), 0.01);
+      EXPECT_LT(std::abs(e.pose.yaw - truth.yaw), 2e-3);
+    } else {
+      EXPECT_FALSE(ekf.standing());
+      EXPECT_EQ(ekf.stats().standstill_samples, 0);
+    }
+  }
+  EXPECT_GT(growth[1], 1e-3);  // 60 s of bias uncertainty 0.001 rad/s
+  EXPECT_LT(growth[0], 0.01 * growth[1]);
+}
+
+TEST(Ekf, CreepingIsNotStanding) {
+  // 0.12 m/s (the follower's creep) with 0.02 m/s odometry noise never averages to a standstill,
+  // and the start of a drive ends a standstill within a few samples.
+  SensorConfig s;
+  EkfLocalizer ekf(noiseOf(s));
+  ekf.reset(0.0, Pose2{});
+  NormalStream n(11);
+  int k = 1;
+  for (; k <= 100; ++k) ekf.onOdometry(k * 0.02, s.odometry_speed_sigma * n(), 0.0);
+  EXPECT_TRUE(ekf.standing());
+  int moving_after = -1;
+  for (int i = 0; i < 1000; ++i, ++k) {
+    ekf.onOdometry(k * 0.02, 0.12 + s.odometry_speed_sigma * n(), 0.0);
+    if (!ekf.standing() && moving_after < 0) moving_after = i;
+    if (i > 30) {
+      ASSERT_FALSE(ekf.standing()) << "sample " << i;
+    }
+  }
+  EXPECT_GE(moving_after, 0);
+  EXPECT_LE(moving_after, 3);
+  // 20 s at 0.12 m/s: 2.4 m driven and estimated.
+  EXPECT_NEAR(ekf.estimate(k * 0.02).pose.x, 2.4, 0.1);
+}
+
+TEST(Ekf, StandingShrinksThePositionCovarianceBelowTheDrivingLevel) {
+  // Slip is a per-distance model error: standing, the fixes average the position down like
+  // 1/sqrt(N); a per-time random walk of the same size would hold it at (q R / f)^(1/4).
+  SensorConfig s;
+  s.gps_sigma_m = 1.0;
+  const Pose2 truth{0.0, 0.0, 0.0};
+  auto sigmaAfter = [&](const EkfConfig& cfg, double t_end) {
+    SensorSimulator sensors(s, 5);
+    EkfLocalizer ekf(noiseOf(s), cfg);
+    ekf.reset(0.0, truth);
+    sensors.reset(0.0);
+    const int steps = static_cast<int>(t_end / 0.01);
+    for (int k = 0; k <= steps; ++k) sensors.update(k * 0.01, truth, 0.0, 0.0, ekf);
+    return std::sqrt(ekf.covariance()(0, 0));
+  };
+  const double per_distance = sigmaAfter(EkfConfig{}, 60.0);
+  EkfConfig per_time;
+  per_time.position_random_walk = 0.01;
+  per_time.position_random_walk_per_m = 0.0;
+  const double with_time_walk = sigmaAfter(per_time, 60.0);
+  EXPECT_NEAR(per_distance, 1.0 / std::sqrt(601.0 + 1.0), 0.004);  // 601 fixes + the prior
+  EXPECT_GT(with_time_walk, 0.05);
+  EXPECT_LT(per_distance, 0.75 * with_time_walk);
+}
+
 TEST(Ekf, GateRejectsAnOutlier) {
   EkfLocalizer ekf(EkfNoise{});  // GPS sigma 1 m
   ekf.reset(0.0, Pose2{0, 0, 0}, Eigen::Matrix3d::Identity() * 0.01);
@@ -196,7 +278,9 @@ TEST(Ekf, NeesIsConsistentWhenTheModelMatches) {
   s.gps_sigma_m = 2.0;
   EkfConfig cfg;
   cfg.position_random_walk = 0.0;
+  cfg.position_random_walk_per_m = 0.0;
   cfg.yaw_random_walk = 0.0;
+  cfg.yaw_random_walk_per_m = 0.0;
   cfg.gyro_bias_random_walk = 0.0;
   cfg.speed_scale_sigma = 0.0;
   cfg.initial_gyro_bias_sigma = 1e-6;

@@ -3,6 +3,7 @@
 /// predicts with wheel odometry speed and gyro yaw rate (unicycle about the rear axle),
 /// corrects with GPS position and absolute IMU yaw, gates outliers by Mahalanobis distance.
 #include <Eigen/Core>
+#include <array>
 
 #include "sitenav/localization/localizer.hpp"
 
@@ -24,6 +25,7 @@ struct EkfStats {
   int yaw_accepted = 0;
   int yaw_rejected = 0;
   int predictions = 0;
+  int standstill_samples = 0;  ///< odometry samples taken as standstill (zero-velocity update)
 };
 
 /// State (x [m], y [m], yaw [rad], gyro bias [rad/s]); with EkfConfig::estimate_gyro_bias =
@@ -55,10 +57,13 @@ class EkfLocalizer final : public Localizer {
   const EkfStats& stats() const { return stats_; }
   /// Squared Mahalanobis distance of the last GPS innovation (before gating).
   double lastGpsMahalanobis2() const { return last_gps_d2_; }
+  /// True while the odometry says the machine stands (EkfConfig::zero_velocity_samples).
+  bool standing() const { return standing_; }
 
  private:
   void predictTo(double t);
-  static void propagate(State& x, Covariance& P, double v, double w_meas, double dt,
+  /// \param standing zero-velocity update: the pose stays, only the time random walks grow P.
+  static void propagate(State& x, Covariance& P, double v, double w_meas, double dt, bool standing,
                         const EkfNoise& noise, const EkfConfig& cfg);
 
   EkfNoise noise_;
@@ -69,6 +74,12 @@ class EkfLocalizer final : public Localizer {
   double speed_ = 0.0;     ///< [m/s] held odometry speed
   double yaw_rate_ = 0.0;  ///< [rad/s] held raw gyro reading (bias not removed)
   int consecutive_rejections_ = 0;
+  static constexpr int kMaxZeroVelocitySamples = 64;
+  std::array<double, kMaxZeroVelocitySamples> speed_hist_{};  ///< last odometry speeds (ring)
+  int hist_count_ = 0;
+  int hist_head_ = 0;
+  double hist_sum_ = 0.0;
+  bool standing_ = false;
   double last_gps_d2_ = 0.0;
   EkfStats stats_;
 };

@@ -32,14 +32,30 @@ struct EkfConfig {
   /// Initial yaw std. dev. [rad]; negative = the IMU yaw sigma.
   double initial_yaw_sigma = -1.0;
   double initial_gyro_bias_sigma = 0.001;   ///< [rad/s] prior on the (calibrated) gyro bias
-  /// Model error of the unicycle prediction (wheel slip, scale error), a random walk on each
-  /// position coordinate [m/sqrt(s)] on top of the odometry noise.
-  double position_random_walk = 0.01;
-  double yaw_random_walk = 0.0005;          ///< [rad/sqrt(s)] model error of the yaw prediction
+  /// Model error of the unicycle prediction that grows with TIME, a random walk on each position
+  /// coordinate [m/sqrt(s)] on top of the odometry noise (a machine that may be pushed while it
+  /// stands). 0 = none: a standing machine stays where it is.
+  double position_random_walk = 0.0;
+  /// Model error that grows with the DISTANCE driven (wheel slip, scale error), a random walk on
+  /// each position coordinate [m/sqrt(m)]: variance += rw^2 |v| dt. Slip needs motion, so at
+  /// standstill the GPS fixes average down the position covariance (the follower's settle hold
+  /// relies on it). 0.0085 m/sqrt(m) equals the former 0.01 m/sqrt(s) at the 1.4 m/s cruise.
+  double position_random_walk_per_m = 0.0085;
+  double yaw_random_walk = 0.0;             ///< [rad/sqrt(s)] model error of the yaw prediction (time)
+  /// [rad/sqrt(m)] model error of the yaw prediction per distance driven (slip in bends, steering
+  /// geometry): variance += rw^2 |v| dt. 0.00042 equals the former 0.0005 rad/sqrt(s) at 1.4 m/s;
+  /// at standstill the heading does not wander.
+  double yaw_random_walk_per_m = 0.00042;
   double gyro_bias_random_walk = 1e-5;      ///< [rad/s/sqrt(s)] drift of the gyro bias
   /// Relative speed error per odometry sample (wheel-radius uncertainty) added to the
   /// odometry speed noise: sigma_v^2 = odometry_speed_sigma^2 + (speed_scale_sigma * v)^2.
   double speed_scale_sigma = 0.01;
+  /// Zero-velocity detection (ZUPT / zero angular rate): when the mean of the last
+  /// zero_velocity_samples odometry speeds is below zero_velocity_speed in magnitude, the machine
+  /// stands, so the prediction neither integrates the speed noise into the position nor the gyro
+  /// noise into the heading (a standing machine does not turn). 0 samples = off; at most 64.
+  int zero_velocity_samples = 25;
+  double zero_velocity_speed = 0.01;        ///< [m/s] see zero_velocity_samples
   /// Longest prediction step [s]: a gap without odometry is bridged in steps of this size.
   double max_predict_step = 0.1;
 };

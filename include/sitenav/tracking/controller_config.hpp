@@ -50,8 +50,36 @@ struct ControllerConfig {
   double goal_position_tolerance = 0.3; ///< [m] final estimate within it -> reached, else stopped short
   double goal_heading_tolerance_deg = 3.0; ///< [deg] final heading within it -> reached
 
+  // --- settling in noisy localization (beyond the paper) ----------------------------------------
+  // A filtered estimate (EKF) knows the position only to its covariance while driving; standing
+  // still, the GPS fixes average its position error down (no slip without motion). The follower
+  // therefore stops settle_distance before the end of the last segment (or holds at that segment's
+  // start when it is shorter), waits until the estimate's position standard deviation
+  // sigma = sqrt(largest eigenvalue of covariance[x, y]) is below settle_sigma, then drives the
+  // rest at a capped speed, correcting the lateral offset the settled estimate reveals.
+  // Nothing changes when sigma is already below settle_sigma (exact localization) or above
+  // settle_max_sigma (a localizer that reports its raw sensor noise, e.g. `simple`, cannot
+  // average by standing).
+  bool settle = true;                   ///< false = never settle
+  double settle_distance = 8.0;         ///< [m] the settle stop lies this far before the target
+  double settle_sigma = 0.04;           ///< [m] hold until the position std. dev. is below it
+  double settle_max_sigma = 0.75;       ///< [m] no settle stop when the std. dev. is above it
+  double settle_max_time = 90.0;        ///< [s] longest settle hold
+  /// [s] the hold also ends when the std. dev. fell by less than 2 % over this long (waiting
+  /// no longer helps).
+  double settle_check_time = 5.0;
+  double settle_approach_speed = 0.5;   ///< [m/s] speed cap from the settle stop to the target
+  /// Moving average of the measured speed [samples] for the stop prediction and the standstill
+  /// test: a noisy wheel-speed reading must not fake a standstill while the machine still rolls.
+  int speed_filter_samples = 10;
+
   // --- aborts --------------------------------------------------------------------------------------------
-  double max_lateral_error = 3.0;       ///< [m] rear-axle distance from the path that aborts
+  /// [m] rear-axle distance from the path that aborts; the limit actually used is
+  /// max(max_lateral_error, lateral_abort_sigmas * sigma_lat), sigma_lat = the estimate's std.
+  /// dev. across the path, so a noisy estimate widens it by itself.
+  double max_lateral_error = 3.0;
+  double lateral_abort_sigmas = 6.0;    ///< [-] see max_lateral_error (a per-step test: 6 sigma keeps
+                                        ///< false aborts below 1e-5 per run of thousands of steps)
   double no_progress_time = 30.0;       ///< [s] no 0.1 m of progress for this long aborts
   double localization_timeout = 1.0;    ///< [s] invalid estimates for this long abort
 };

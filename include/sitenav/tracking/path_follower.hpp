@@ -17,6 +17,7 @@ namespace sitenav {
 enum class FollowerStatus {
   Driving,            ///< following a segment
   ChangingDirection,  ///< standing at a segment end / start: braking, gear change, pre-steering
+  Settling,           ///< standing before the target until the estimate has settled
   Reached,            ///< standing at the target within the goal tolerances (by the estimate)
   StoppedShort,       ///< standing at the end of the last segment but outside the tolerances
   Aborted,            ///< gave up, see AbortReason
@@ -28,7 +29,7 @@ enum class AbortReason {
   LocalizationInvalid,   ///< invalid estimates for longer than localization_timeout
   EmptyTrajectory,       ///< nothing to follow
 };
-/// "driving" | "changing_direction" | "reached" | "stopped_short" | "aborted".
+/// "driving" | "changing_direction" | "settling" | "reached" | "stopped_short" | "aborted".
 const char* toString(FollowerStatus s);
 /// "none" | "lateral_error_limit" | "no_progress" | "localization_invalid" | "empty_trajectory".
 const char* toString(AbortReason r);
@@ -51,6 +52,8 @@ struct Command {
   double heading_error = 0.0;   ///< [rad] theta_e at the look-ahead point
   double rear_lateral_error = 0.0; ///< [m] signed distance of the rear axle from the segment
   double remaining = 0.0;       ///< [m] rear-axle distance to the segment end along the path
+  double position_sigma = 0.0;  ///< [m] the estimate's position std. dev. (largest axis)
+  double lateral_limit = 0.0;   ///< [m] the lateral-error abort limit used this step
   Vec2 look_ahead = Vec2::Zero();  ///< [m] world position of the look-ahead point
 };
 
@@ -63,7 +66,8 @@ class PathFollower {
   /// Back to the first segment, all memory cleared (the machine stands at the start).
   void reset();
   /// One control period: \param estimate localization's pose (and validity);
-  /// \param measured_speed signed wheel speed [m/s]; \param dt time since the last call [s].
+  /// \param measured_speed signed wheel speed [m/s] as the odometry measures it (noisy);
+  /// \param dt time since the last call [s].
   Command step(const Estimate& estimate, double measured_speed, double dt);
 
   FollowerStatus status() const { return status_; }
@@ -74,10 +78,17 @@ class PathFollower {
   const SpeedProfile& speedProfile() const { return profile_; }
   /// The target pose (the last segment's last waypoint).
   const Pose2& target() const { return target_; }
+  /// [s] time spent in settle holds so far.
+  double settleTime() const { return settle_time_; }
 
  private:
   void startSegment(int index, const Pose2& pose);
   Command finalCommand(Command c) const;
+  /// Settle stop of the last segment: none, not yet decided, braking toward it, standing in it,
+  /// passed without a hold, passed after a hold (speed capped to the target).
+  enum class Settle { None, Pending, Approaching, Holding, Done, DoneAfterHold };
+  void beginHold(double sigma);
+  bool holdFinished(double sigma);
 
   Trajectory trajectory_;
   VehicleParams vehicle_;
@@ -98,6 +109,13 @@ class PathFollower {
   double progress_time_ = 0.0;   ///< [s] when best_progress_ last grew by 0.1 m
   double invalid_since_ = -1.0;  ///< [s] start of the current run of invalid estimates
   double last_steering_ = 0.0;
+  MovingAverage speed_filter_;   ///< measured speed
+  Settle settle_ = Settle::None;
+  double settle_s_ = 0.0;        ///< [m] arc length of the settle stop on the last segment
+  double hold_start_ = 0.0;      ///< [s] start of the current settle hold
+  double check_time_ = 0.0;      ///< [s] last "is it still improving" check
+  double check_sigma_ = 0.0;     ///< [m] sigma at that check
+  double settle_time_ = 0.0;     ///< [s] accumulated settle hold
 };
 
 }  // namespace sitenav
