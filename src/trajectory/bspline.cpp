@@ -214,17 +214,25 @@ void CubicBSpline::buildTables() {
   piece_p_.push_back(point(uMin()));
   for (std::size_t k : spans_) {
     const double a = knots_[k], b = knots_[k + 1];
-    for (int i = 1; i <= kTableStepsPerSpan; ++i) {
-      const double u0 = a + (b - a) * (i - 1) / kTableStepsPerSpan;
-      const double u1 = i == kTableStepsPerSpan ? b : a + (b - a) * i / kTableStepsPerSpan;
-      s_table_.push_back(s_table_.back() + spanArcLength(k, u0, u1));
-      u_table_.push_back(u1);
-    }
     // Bézier form of the span from its end points and end derivatives (exact for a cubic).
     Vec2 pa, da, pb, db;
     evalSpan(k, a, &pa, &da, nullptr);
     evalSpan(k, b, &pb, &db, nullptr);
     const std::array<Vec2, 4> bz = {pa, pa + da * (b - a) / 3.0, pb - db * (b - a) / 3.0, pb};
+    // Arc length per table step: Gauss-Legendre on the speed |dC/dt| in the Bézier parameter
+    // t in [0, 1] (the same integral as over u; Horner instead of de Boor per node).
+    const Vec2 c1 = 3.0 * (bz[1] - bz[0]), c2 = 3.0 * (bz[2] - 2.0 * bz[1] + bz[0]);
+    const Vec2 c3 = bz[3] - 3.0 * bz[2] + 3.0 * bz[1] - bz[0];
+    for (int i = 1; i <= kTableStepsPerSpan; ++i) {
+      const double t0 = double(i - 1) / kTableStepsPerSpan, h = 0.5 / kTableStepsPerSpan;
+      double len = 0.0;
+      for (int g = 0; g < 5; ++g) {
+        const double t = t0 + h * (1.0 + kGaussX[g]);
+        len += kGaussW[g] * Vec2(c1 + t * (2.0 * c2 + 3.0 * t * c3)).norm();
+      }
+      s_table_.push_back(s_table_.back() + len * h);
+      u_table_.push_back(i == kTableStepsPerSpan ? b : a + (b - a) * i / kTableStepsPerSpan);
+    }
     Eigen::Vector4d box(bz[0].x(), bz[0].y(), bz[0].x(), bz[0].y());
     for (const Vec2& v : bz) {
       box[0] = std::min(box[0], v.x());

@@ -19,12 +19,13 @@ struct TrajectoryCheckOptions {
   double required_clearance_m = 0.0;  ///< [m] a pose is a contact when its clearance is <= this
   /// [1/m] curvature limit; <= 0: the vehicle's tan(max_steering) / wheelbase.
   double max_curvature = 0.0;
-  /// [m] min_clearance_m is exact when below required_clearance_m + this; above, it is the
-  /// conservative distance-field bound (min_clearance_exact = false): far clearances need no
-  /// precision and measuring them exactly costs most of the check.
+  /// [m] min_clearance_m is exact when below required_clearance_m + this; above, it is a
+  /// proven lower bound >= required + this (min_clearance_exact = false), often close to it:
+  /// far clearances need no precision and measuring them exactly costs most of the check.
   double exact_below_m = 2.0;
   /// Return as soon as the first contact is found (for early rejection of candidates): then
-  /// `contacts` holds that one pose and every other figure describes only the poses up to it.
+  /// `contacts` holds that one pose (the first of its run, not the worst) and every other
+  /// figure describes only the poses up to it.
   bool stop_at_first_contact = false;
 };
 
@@ -62,8 +63,10 @@ struct TrajectoryCheck {
   bool min_clearance_exact = true;   ///< false: min_clearance_m is a lower bound (it is large)
   std::vector<CheckViolation> contacts;          ///< runs with clearance <= required
   std::vector<CheckViolation> curvature_excess;  ///< runs with |curvature| > limit
-  /// Poses examined (trajectoryCheckPoses): the curvature of each is evaluated, and each is
-  /// either proven clear by a conservative bound or measured exactly.
+  /// Poses covered (those of trajectoryCheckPoses, up to a stop): the curvature of each is
+  /// evaluated or bounded analytically (its span's bound is within the limit and below the
+  /// maximum), its clearance proven by a conservative bound or measured exactly. Most poses
+  /// are covered without being evaluated at all (see FootprintChecker).
   std::size_t poses_checked = 0;
   std::size_t poses_bounded = 0;   ///< poses whose distance-field lower bound was evaluated
   std::size_t poses_measured = 0;  ///< poses whose clearance was measured exactly
@@ -79,8 +82,9 @@ struct TrajectoryCheck {
 /// nearby (separating axes). Along a trajectory the clearance is 1-Lipschitz in the motion of
 /// the footprint, so a pose whose bound (or measurement) exceeds what is needed by D proves the
 /// next poses clear until their footprint points have moved D (each moves at most
-/// |position step| + farthest corner radius * |heading step|): most poses need no look-up at
-/// all. Immutable, thread-safe.
+/// arc length * (1 + farthest corner radius * |curvature|), the curvature bounded per spline
+/// span by CubicBSpline::spanCurvatureBound): most poses need no look-up at all.
+/// Immutable, thread-safe.
 class FootprintChecker {
  public:
   FootprintChecker() = default;
