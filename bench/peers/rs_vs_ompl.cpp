@@ -74,35 +74,33 @@ int main(int argc, char** argv) {
                             std::abs(sitenav::normalizeAngle(e.yaw - pairs[i].b.yaw))});
     }
 
-    // OMPL: one state space per radius (the mixed set has a new radius per pair, so the space
-    // is built outside the timed loop for the fixed-radius sets only).
+    // OMPL: one state space of radius 1 with every pair scaled by 1 / r (OMPL normalises by
+    // the radius internally, so this is the same computation; it avoids building a space per
+    // radius for the mixed set).
     std::vector<double> theirs(pairs.size());
     double ompl_ns = 0.0;
     {
-      std::vector<std::shared_ptr<ompl::base::ReedsSheppStateSpace>> spaces;
-      for (const Pair& p : pairs)
-        if (spaces.empty() || mix.lo < 0) spaces.push_back(std::make_shared<ompl::base::ReedsSheppStateSpace>(p.r));
+      const auto space = std::make_shared<ompl::base::ReedsSheppStateSpace>(1.0);
       std::vector<ompl::base::State*> sa, sb;
-      for (std::size_t i = 0; i < pairs.size(); ++i) {
-        auto& sp = *spaces[mix.lo < 0 ? i : 0];
-        ompl::base::State* x = sp.allocState();
-        ompl::base::State* y = sp.allocState();
+      for (const Pair& p : pairs) {
+        ompl::base::State* x = space->allocState();
+        ompl::base::State* y = space->allocState();
         auto* xs = x->as<ompl::base::SE2StateSpace::StateType>();
         auto* ys = y->as<ompl::base::SE2StateSpace::StateType>();
-        xs->setXY(pairs[i].a.x, pairs[i].a.y);
-        xs->setYaw(pairs[i].a.yaw);
-        ys->setXY(pairs[i].b.x, pairs[i].b.y);
-        ys->setYaw(pairs[i].b.yaw);
+        xs->setXY(p.a.x / p.r, p.a.y / p.r);
+        xs->setYaw(p.a.yaw);
+        ys->setXY(p.b.x / p.r, p.b.y / p.r);
+        ys->setYaw(p.b.yaw);
         sa.push_back(x);
         sb.push_back(y);
       }
       t0 = std::chrono::steady_clock::now();
-      for (std::size_t i = 0; i < pairs.size(); ++i) theirs[i] = spaces[mix.lo < 0 ? i : 0]->distance(sa[i], sb[i]);
+      for (std::size_t i = 0; i < pairs.size(); ++i) theirs[i] = pairs[i].r * space->distance(sa[i], sb[i]);
       t1 = std::chrono::steady_clock::now();
       ompl_ns = std::chrono::duration<double, std::nano>(t1 - t0).count() / static_cast<double>(n);
       for (std::size_t i = 0; i < pairs.size(); ++i) {
-        spaces[mix.lo < 0 ? i : 0]->freeState(sa[i]);
-        spaces[mix.lo < 0 ? i : 0]->freeState(sb[i]);
+        space->freeState(sa[i]);
+        space->freeState(sb[i]);
       }
     }
 
@@ -128,6 +126,7 @@ int main(int argc, char** argv) {
                 "worst end error %.3g m | ours %.0f ns/query, OMPL %.0f ns/query (ratio %.2f)\n",
                 mix.name, n, max_rel, shorter, max_shorter, longer, max_longer, worst_end, ours_ns, ompl_ns,
                 ompl_ns / ours_ns);
+    std::fflush(stdout);
     if (longer > 0 || worst_end > 1e-9) status = 1;
   }
   return status;

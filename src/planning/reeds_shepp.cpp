@@ -164,15 +164,16 @@ struct Pool {
   }
 };
 
-/// A vector between two circle centres; its direction is computed on first use only (the
-/// pruning skips most atan2 calls for far goals).
+/// A vector between two circle centres, with the functions of it that the formulas need,
+/// each computed on first use only: the pruning skips most of them for far goals, and the two
+/// images that share the vector (identity and timeflip, or reflect and both) share them all
+/// except the direction, which mirroring maps to pi - theta.
 struct CentreDiff {
   double xi = 0.0, eta = 0.0;
-  double rho2 = 0.0;  ///< squared length
-  double rho = 0.0;   ///< length
+  double rho2 = 0.0;    ///< squared length
+  double rho = 0.0;     ///< length
   double rho2m4 = 0.0;  ///< rho2 - 4 without cancellation (the CSC words with opposite turns)
-  mutable double th = 0.0;
-  mutable bool has_th = false;
+  double w = 0.0;       ///< sqrt(rho2m4) if rho2m4 >= 0
 
   /// `eta_plus2` = y + 2, passed in because the caller can form it without cancellation.
   void set(double x, double y, double eta_plus2) {
@@ -181,33 +182,49 @@ struct CentreDiff {
     rho2 = x * x + y * y;
     rho = std::sqrt(rho2);
     rho2m4 = x * x + (y - 2.0) * eta_plus2;
-    has_th = false;
+    w = rho2m4 > 0.0 ? std::sqrt(rho2m4) : 0.0;
+    have_ = 0;
   }
-  double theta() const {
-    if (!has_th) {
-      th = rho2 > 0.0 ? std::atan2(eta, xi) : 0.0;
-      has_th = true;
+  /// arg of the vector [rad].
+  double theta() const { return cached(kTheta, th_, [&] { return rho2 > 0.0 ? std::atan2(eta, xi) : 0.0; }); }
+  /// asin(rho / 4), the half middle arc of the CCC words (rho <= 4).
+  double asinQuarter() const { return cached(kAsin, asin_, [&] { return std::asin(std::min(1.0, 0.25 * rho)); }); }
+  /// atan2(2, w), the tangent angle of the opposite-turn CSC words (rho2m4 >= 0).
+  double alpha() const { return cached(kAlpha, alpha_, [&] { return std::atan2(2.0, w); }); }
+  /// atan2(w, -2), of the C|C_{pi/2}SC and C|C_{pi/2}SC_{pi/2}|C words (rho2m4 >= 0).
+  double beta() const { return cached(kBeta, beta_, [&] { return std::atan2(w, -2.0); }); }
+  /// acos((2 + rho) / 4) and acos((2 - rho) / 4), the two CC|CC branches.
+  double acosPlus() const { return cached(kAcosP, acosp_, [&] { return std::acos(0.25 * (2.0 + rho)); }); }
+  double acosMinus() const { return cached(kAcosM, acosm_, [&] { return std::acos(0.25 * (2.0 - rho)); }); }
+  /// u = -acos((20 - rho2) / 16) of the C|CC|C word (|(20 - rho2) / 16| <= 1) and
+  /// atan2(sin u, 2 - cos u).
+  double uCccc() const { return cached(kUc, uc_, [&] { return -std::acos((20.0 - rho2) / 16.0); }); }
+  double gamma() const {
+    return cached(kGamma, gamma_, [&] { return std::atan2(std::sin(uCccc()), 2.0 - (20.0 - rho2) / 16.0); });
+  }
+
+ private:
+  enum : unsigned { kTheta = 1, kAsin = 2, kAlpha = 4, kBeta = 8, kAcosP = 16, kAcosM = 32, kGamma = 64, kUc = 128 };
+  template <class F>
+  double cached(unsigned bit, double& slot, F f) const {
+    if (!(have_ & bit)) {
+      slot = f();
+      have_ |= bit;
     }
-    return th;
+    return slot;
   }
+  mutable unsigned have_ = 0;
+  mutable double th_ = 0.0, asin_ = 0.0, alpha_ = 0.0, beta_ = 0.0, acosp_ = 0.0, acosm_ = 0.0, gamma_ = 0.0, uc_ = 0.0;
 };
 
 /// A centre difference seen in one image: the base vector, possibly with its x component
-/// negated (direction pi - theta, one atan2 serves both).
+/// negated (direction pi - theta).
 struct CentreView {
   const CentreDiff* d = nullptr;
   bool mirror = false;
   double rho2() const { return d->rho2; }
   double rho() const { return d->rho; }
   double rho2m4() const { return d->rho2m4; }
-  double xi() const { return mirror ? -d->xi : d->xi; }
-  double eta() const { return d->eta; }
-  /// arg(this) + atan2(b, a) with one atan2: the direction of this vector rotated by the
-  /// angle of (a, b) (the product of the two complex numbers).
-  double thetaPlus(double a, double b) const {
-    const double x = xi(), y = eta();
-    return std::atan2(y * a + x * b, x * a - y * b);
-  }
   double theta() const { return mirror ? (d->rho2 > 0.0 ? wrapPi(kPi - d->theta()) : 0.0) : d->theta(); }
 };
 
@@ -260,9 +277,9 @@ inline bool lpSpLp(const Image& g, const Pool& pool, std::array<double, 3>& l) {
 /// arg lr = t - atan2(2, u); v = t - phi.
 inline bool lpSpRp(const Image& g, const Pool& pool, std::array<double, 3>& l) {
   if (g.lr.rho2m4() < 0.0) return false;
-  const double u = std::sqrt(g.lr.rho2m4());
+  const double u = g.lr.d->w;
   if (pool.hopeless(u)) return false;
-  const double t = g.lr.thetaPlus(u, 2.0);  // arg lr + atan2(2, u)
+  const double t = wrapPi(g.lr.theta() + g.lr.d->alpha());
   l = {t, u, wrapPi(t - g.phi)};
   return true;
 }
@@ -272,7 +289,7 @@ inline bool lpSpRp(const Image& g, const Pool& pool, std::array<double, 3>& l) {
 /// u = -2 asin(|ll|/4), t = arg ll + u/2 + pi, v = phi - t + u (either sign).
 inline bool lpRmL(const Image& g, const Pool& pool, std::array<double, 3>& l) {
   if (g.ll.rho() > 4.0 || pool.hopeless(0.5 * g.ll.rho())) return false;  // |u| >= |ll| / 2
-  const double u = -2.0 * std::asin(std::min(1.0, 0.25 * g.ll.rho()));
+  const double u = -2.0 * g.ll.d->asinQuarter();
   const double t = wrapPi(g.ll.theta() + 0.5 * u + kPi);
   l = {t, u, wrapPi(g.phi - t + u)};
   return true;
@@ -284,7 +301,7 @@ inline bool lpRmL(const Image& g, const Pool& pool, std::array<double, 3>& l) {
 /// ll = 4 sin(u/2) e^{i(t - u/2)}, u = 2 asin(|ll|/4), t = arg ll + u/2, v = phi - t + u.
 inline bool lpRpLp(const Image& g, const Pool& pool, std::array<double, 3>& l) {
   if (g.ll.rho() > 4.0 || pool.hopeless(0.5 * g.ll.rho())) return false;
-  const double u = 2.0 * std::asin(std::min(1.0, 0.25 * g.ll.rho()));
+  const double u = 2.0 * g.ll.d->asinQuarter();
   const double t = wrapPi(g.ll.theta() + 0.5 * u);
   l = {t, u, wrapPi(g.phi - t + u)};
   return true;
@@ -300,7 +317,7 @@ inline int lpRupLumRm(const Image& g, const Pool& pool, std::array<std::array<do
   for (int branch = 0; branch < 2; ++branch) {
     const double cu = branch == 0 ? 0.25 * (2.0 + g.lr.rho()) : 0.25 * (2.0 - g.lr.rho());
     if (cu > 1.0 || cu < -1.0) continue;
-    const double u = std::acos(cu);
+    const double u = branch == 0 ? g.lr.d->acosPlus() : g.lr.d->acosMinus();
     if (pool.hopeless(2.0 * u)) continue;
     const double t = wrapPi(g.lr.theta() + u + (branch == 0 ? kHalfPi : -kHalfPi));
     out[static_cast<std::size_t>(n++)] = {t, u, -u, wrapPi(t - 2.0 * u - g.phi)};
@@ -314,10 +331,9 @@ inline int lpRupLumRm(const Image& g, const Pool& pool, std::array<std::array<do
 inline bool lpRumLumRp(const Image& g, const Pool& pool, std::array<double, 4>& l) {
   const double cu = (20.0 - g.lr.rho2()) / 16.0;
   if (cu > 1.0 || cu < -1.0) return false;
-  const double u = -std::acos(cu);
+  const double u = g.lr.d->uCccc();
   if (pool.hopeless(-2.0 * u)) return false;
-  const double su = std::sin(u);
-  const double t = wrapPi(g.lr.thetaPlus(2.0 - cu, -su) + kHalfPi);  // arg lr - atan2(su, 2 - cu)
+  const double t = wrapPi(g.lr.theta() + kHalfPi - g.lr.d->gamma());
   l = {t, u, u, wrapPi(t - g.phi)};
   return true;
 }
@@ -327,9 +343,9 @@ inline bool lpRumLumRp(const Image& g, const Pool& pool, std::array<double, 4>& 
 /// t = arg ll - atan2(u - 2, -2); v = phi - t - pi/2.
 inline bool lpRmSmLm(const Image& g, const Pool& pool, std::array<double, 4>& l) {
   if (g.ll.rho2m4() < 0.0) return false;
-  const double w = std::sqrt(g.ll.rho2m4());
+  const double w = g.ll.d->w;
   if (pool.hopeless(kHalfPi + std::abs(2.0 - w))) return false;
-  const double t = g.ll.thetaPlus(-2.0, w);  // arg ll + atan2(w, -2)
+  const double t = wrapPi(g.ll.theta() + g.ll.d->beta());
   l = {t, -kHalfPi, 2.0 - w, wrapPi(g.phi - t - kHalfPi)};
   return true;
 }
@@ -349,9 +365,9 @@ inline bool lpRmSmRm(const Image& g, const Pool& pool, std::array<double, 4>& l)
 /// t = arg lr - atan2(u - 4, -2), v = t - phi.
 inline bool lpRmSLmRp(const Image& g, const Pool& pool, std::array<double, 5>& l) {
   if (g.lr.rho2m4() < 0.0) return false;
-  const double w = std::sqrt(g.lr.rho2m4());
+  const double w = g.lr.d->w;
   if (pool.hopeless(kPi + std::abs(4.0 - w))) return false;
-  const double t = g.lr.thetaPlus(-2.0, w);  // arg lr + atan2(w, -2)
+  const double t = wrapPi(g.lr.theta() + g.lr.d->beta());
   l = {t, -kHalfPi, 4.0 - w, -kHalfPi, wrapPi(t - g.phi)};
   return true;
 }
@@ -424,8 +440,8 @@ inline bool dubinsLSL(const Image& g, std::array<double, 3>& l) {
 /// L S R: same geometry as lpSpRp.
 inline bool dubinsLSR(const Image& g, std::array<double, 3>& l) {
   if (g.lr.rho2m4() < 0.0) return false;
-  const double u = std::sqrt(g.lr.rho2m4());
-  const double t = wrapTwoPi(g.lr.thetaPlus(u, 2.0));
+  const double u = g.lr.d->w;
+  const double t = wrapTwoPi(g.lr.theta() + g.lr.d->alpha());
   l = {t, u, wrapTwoPi(t - g.phi)};
   return true;
 }
@@ -434,7 +450,7 @@ inline bool dubinsLSR(const Image& g, std::array<double, 3>& l) {
 /// u = 2 asin(|ll|/4) and 2pi minus it are candidates.
 inline int dubinsLRL(const Image& g, std::array<std::array<double, 3>, 2>& out) {
   if (g.ll.rho() > 4.0) return 0;
-  const double u0 = 2.0 * std::asin(std::min(1.0, 0.25 * g.ll.rho()));
+  const double u0 = 2.0 * g.ll.d->asinQuarter();
   int n = 0;
   for (const double u : {u0, kTwoPi - u0}) {
     const double t = wrapTwoPi(g.ll.theta() + 0.5 * u);
@@ -638,11 +654,11 @@ std::vector<PathSegment> CurvePath::toSegments(double spacing) const {
   std::vector<PathSegment> segments;
   if (pieces.empty()) return segments;
   // A non-positive or NaN spacing gives the piece boundaries only; a tiny one is raised so that
-  // no piece gets more than 1e6 steps (bounded memory for any input).
+  // the whole path gets at most 1e5 steps (bounded memory for any input: 2 km at 2 cm).
   const double total = length();
   double step = std::isfinite(spacing) && spacing > 0.0 ? spacing
                                                        : std::numeric_limits<double>::infinity();
-  step = std::max(step, total * 1e-6);
+  step = std::max(step, total * 1e-5);
   RawPose p{start.x, start.y, start.yaw};
   for (std::size_t i = 0; i < pieces.size(); ++i) {
     const PathPiece& pc = pieces[i];

@@ -552,7 +552,8 @@ TEST(ReedsShepp, ToSegmentsWithoutSpacingGivesBoundariesAndTinySpacingIsBounded)
   EXPECT_EQ(p->toSegments(std::numeric_limits<double>::quiet_NaN()).size(), static_cast<std::size_t>(p->cusps() + 1));
   std::size_t n = 0;
   for (const auto& s : p->toSegments(1e-300)) n += s.waypoints.size();
-  EXPECT_LE(n, 6'000'000u);
+  EXPECT_LE(n, 100'000u + 2 * p->pieces.size());
+  EXPECT_GE(n, 99'000u);  // raised to length / 1e5, not to boundaries only
 }
 
 }  // namespace

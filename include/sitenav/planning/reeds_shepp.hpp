@@ -48,20 +48,26 @@ struct CurvePath {
   /// included, each segment's last waypoint exactly where the next one starts (the cusp), the
   /// path's last waypoint the exact end pose (poseAt(length()), bit for bit). Empty for an
   /// empty path. A `spacing` that is not > 0 (or NaN) gives the piece boundaries only; a spacing
-  /// below length() * 1e-6 is raised to that (bounded memory).
+  /// below length() * 1e-5 is raised to that (at most 1e5 + pieces waypoints).
   std::vector<PathSegment> toSegments(double spacing) const;
 };
 
 /// The shortest Reeds-Shepp path from `a` to `b` with turning radius `radius` [m] (every word
-/// family of the 1990 paper, with the time-flip / reflection / backwards symmetries). Its end
-/// pose equals `b` to 1e-9 m / 1e-9 rad (every candidate is integrated in closed form and
-/// checked before it is returned). nullopt only when radius is not > 0 or a pose is not
-/// finite. a == b gives an empty path. Ties (lengths within 1e-11 * radius) go to the word with
-/// fewer cusps, then fewer pieces. Allocates only the returned pieces vector.
+/// family of the 1990 paper, with the time-flip / reflection / backwards symmetries; lengths
+/// agree with OMPL's ReedsSheppStateSpace to 4e-12 relative on 300 000 random pairs, see
+/// docs/benchmarks/reeds_shepp.md). Its end pose poseAt(length()) equals `b` to 1e-9 m /
+/// 1e-9 rad: every candidate is integrated in closed form and checked (to 5e-10) before it is
+/// returned. A goal that is a rounding error off a trivial answer (1e-6 m straight ahead and
+/// 1e-14 m aside) gets the trivial answer when it passes that check, not the exact
+/// micro-manoeuvre. nullopt only when radius is not finite and > 0 or a pose is not finite.
+/// a == b gives an empty path. Ties (lengths within 1e-11 * radius) go to the word with fewer
+/// cusps, then fewer pieces. Allocates only the returned pieces vector (about 1-3 us per call
+/// on the 2-core build machine, 3x faster than OMPL's).
 std::optional<CurvePath> shortestReedsShepp(const Pose2& a, const Pose2& b, double radius);
 
-/// The shortest Dubins path from `a` to `b` driven entirely in gear `gear` (backward: the
-/// forward Dubins path from b to a driven in reverse). Same guarantees as shortestReedsShepp.
+/// The shortest Dubins path from `a` to `b` (words LSL, RSR, LSR, RSL, RLR, LRL) driven entirely
+/// in gear `gear`. Backward is the time-flipped forward problem, which has the length of the
+/// forward Dubins path from b to a driven in reverse. Same guarantees as shortestReedsShepp.
 std::optional<CurvePath> shortestDubins(const Pose2& a, const Pose2& b, double radius,
                                         Gear gear = Gear::Forward);
 
