@@ -283,8 +283,9 @@ double FootprintChecker::exactClearance(const Vec2& p, const Vec2& f, double cap
   const double reach = std::hypot(r.hl, r.hw) + h * std::sqrt(2.0);
   double best = cap;
   for (int J = j0; J <= j1; ++J) {
-    const unsigned char* row = &occ_[static_cast<std::size_t>(J) * pw_];
     const double cy = o.y() + (J - 0.5) * res;
+    if (std::abs(cy - r.c.y()) - reach >= best) continue;  // the whole row is too far
+    const unsigned char* row = &occ_[static_cast<std::size_t>(J) * pw_];
     for (int I = i0; I <= i1; ++I) {
       if (!row[I]) continue;
       const Vec2 cs(o.x() + (I - 0.5) * res, cy);
