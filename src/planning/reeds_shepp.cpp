@@ -21,7 +21,15 @@
 /// So each base formula below, evaluated at the four (timeflip x reflect) images of the goal
 /// (and for CCC and CCSC also at the four images of the backwards goal) covers the 48 words of
 /// the paper's sufficient family: CSC, C|C|C, C|CC, CC|C, CC|CC, C|CC|C, C|C_{pi/2}SC,
-/// CSC_{pi/2}|C, C|C_{pi/2}SC_{pi/2}|C.
+/// CSC_{pi/2}|C, C|C_{pi/2}SC_{pi/2}|C. Two kinds of extra candidates only make the search
+/// robust, never wrong (every signed-length word is a drivable path): the cusp-free CCC words
+/// and, for lengths within kSlack of a family's sign condition, clamped and snapped variants.
+/// The chosen word is integrated in closed form from the start pose and must land on the goal
+/// (kEndTol) before it is returned; otherwise the next shortest is tried.
+///
+/// Formula numbers refer to section 8 of J. A. Reeds, L. A. Shepp, "Optimal paths for a car
+/// that goes both forwards and backwards", Pacific J. Math. 145(2), 1990; the derivations in the
+/// comments are this file's own (centre-difference equations above).
 #include "sitenav/planning/reeds_shepp.hpp"
 
 #include <algorithm>
