@@ -106,8 +106,9 @@ struct Pool {
   double best = std::numeric_limits<double>::infinity();
   bool prune = true;
 
-  /// True if a word of at least `bound` total length cannot win.
-  bool hopeless(double bound) const { return prune && bound > best + kTie; }
+  /// True if a word of at least `bound` total length cannot win (nor its clamped or snapped
+  /// variants, which are shorter by at most a few kSlack).
+  bool hopeless(double bound) const { return prune && bound - 5.0 * kSlack > best + kTie; }
 
   /// Adds a word given its steering pattern and signed lengths; `reflect` swaps L and R,
   /// `flip` negates the lengths (timeflip), `reverse` reverses the order (backwards).
@@ -271,11 +272,15 @@ struct Images {
 };
 
 // ---- base formulas (each returns false when the word does not exist for this goal) ---------
+//
+// Pruning bounds: besides the straight or fixed-arc lengths, the two free arcs t and v of every
+// word are tied by the heading balance, t + v = c (mod 2pi) or t - v = c, so
+// |t| + |v| >= |wrapPi(c)| before either is computed (no trigonometry).
 
 /// L+ S+ L+ (CSC, Reeds-Shepp formula 8.1). The two left circles' centres differ by
 /// u e^{it}: (u, t) = polar(ll), v = phi - t.
 inline bool lpSpLp(const Image& g, const Pool& pool, std::array<double, 3>& l) {
-  if (pool.hopeless(g.ll.rho())) return false;
+  if (pool.hopeless(g.ll.rho() + std::abs(g.phi))) return false;  // t + v = phi
   const double t = g.ll.theta();
   l = {t, g.ll.rho(), wrapPi(g.phi - t)};
   return true;
@@ -286,7 +291,7 @@ inline bool lpSpLp(const Image& g, const Pool& pool, std::array<double, 3>& l) {
 inline bool lpSpRp(const Image& g, const Pool& pool, std::array<double, 3>& l) {
   if (g.lr.rho2m4() < 0.0) return false;
   const double u = g.lr.d->w;
-  if (pool.hopeless(u)) return false;
+  if (pool.hopeless(u + std::abs(g.phi))) return false;  // t - v = phi
   const double t = wrapPi(g.lr.theta() + g.lr.d->alpha());
   l = {t, u, wrapPi(t - g.phi)};
   return true;
@@ -326,7 +331,7 @@ inline int lpRupLumRm(const Image& g, const Pool& pool, std::array<std::array<do
     const double cu = branch == 0 ? 0.25 * (2.0 + g.lr.rho()) : 0.25 * (2.0 - g.lr.rho());
     if (cu > 1.0 || cu < -1.0) continue;
     const double u = branch == 0 ? g.lr.d->acosPlus() : g.lr.d->acosMinus();
-    if (pool.hopeless(2.0 * u)) continue;
+    if (pool.hopeless(2.0 * u + std::abs(wrapPi(g.phi + 2.0 * u)))) continue;  // t - v = phi + 2u
     const double t = wrapPi(g.lr.theta() + u + (branch == 0 ? kHalfPi : -kHalfPi));
     out[static_cast<std::size_t>(n++)] = {t, u, -u, wrapPi(t - 2.0 * u - g.phi)};
   }
@@ -340,7 +345,7 @@ inline bool lpRumLumRp(const Image& g, const Pool& pool, std::array<double, 4>& 
   const double cu = (20.0 - g.lr.rho2()) / 16.0;
   if (cu > 1.0 || cu < -1.0) return false;
   const double u = g.lr.d->uCccc();
-  if (pool.hopeless(-2.0 * u)) return false;
+  if (pool.hopeless(-2.0 * u + std::abs(g.phi))) return false;  // t - v = phi
   const double t = wrapPi(g.lr.theta() + kHalfPi - g.lr.d->gamma());
   l = {t, u, u, wrapPi(t - g.phi)};
   return true;
@@ -352,7 +357,7 @@ inline bool lpRumLumRp(const Image& g, const Pool& pool, std::array<double, 4>& 
 inline bool lpRmSmLm(const Image& g, const Pool& pool, std::array<double, 4>& l) {
   if (g.ll.rho2m4() < 0.0) return false;
   const double w = g.ll.d->w;
-  if (pool.hopeless(kHalfPi + std::abs(2.0 - w))) return false;
+  if (pool.hopeless(kHalfPi + std::abs(2.0 - w) + std::abs(wrapPi(g.phi - kHalfPi)))) return false;  // t + v
   const double t = wrapPi(g.ll.theta() + g.ll.d->beta());
   l = {t, -kHalfPi, 2.0 - w, wrapPi(g.phi - t - kHalfPi)};
   return true;
@@ -362,7 +367,8 @@ inline bool lpRmSmLm(const Image& g, const Pool& pool, std::array<double, 4>& l)
 /// lr = e^{it} i (u - 2) = (2 - u) e^{i(t - pi/2)}, so u = 2 - |lr|, t = arg lr + pi/2,
 /// v = t + pi/2 - phi.
 inline bool lpRmSmRm(const Image& g, const Pool& pool, std::array<double, 4>& l) {
-  if (g.lr.rho() < 2.0 || pool.hopeless(kHalfPi + g.lr.rho() - 2.0)) return false;
+  if (g.lr.rho() < 2.0 || pool.hopeless(kHalfPi + g.lr.rho() - 2.0 + std::abs(wrapPi(g.phi - kHalfPi))))
+    return false;  // t - v = phi - pi/2
   const double t = wrapPi(g.lr.theta() + kHalfPi);
   l = {t, -kHalfPi, 2.0 - g.lr.rho(), wrapPi(t + kHalfPi - g.phi)};
   return true;
@@ -374,7 +380,7 @@ inline bool lpRmSmRm(const Image& g, const Pool& pool, std::array<double, 4>& l)
 inline bool lpRmSLmRp(const Image& g, const Pool& pool, std::array<double, 5>& l) {
   if (g.lr.rho2m4() < 0.0) return false;
   const double w = g.lr.d->w;
-  if (pool.hopeless(kPi + std::abs(4.0 - w))) return false;
+  if (pool.hopeless(kPi + std::abs(4.0 - w) + std::abs(g.phi))) return false;  // t - v = phi
   const double t = wrapPi(g.lr.theta() + g.lr.d->beta());
   l = {t, -kHalfPi, 4.0 - w, -kHalfPi, wrapPi(t - g.phi)};
   return true;
