@@ -82,6 +82,13 @@ double lateralSigma(const Estimate& e, double yaw) {
                    ny * ny * e.covariance(1, 1);
   return std::isfinite(v) && v > 0.0 ? std::sqrt(v) : 0.0;
 }
+/// Std. dev. across the path after driving `distance` more metres with the present heading
+/// error [m]: sqrt(J P J^T), J = (-sin yaw, cos yaw, distance).
+double arrivalLateralSigma(const Estimate& e, double yaw, double distance) {
+  const Eigen::Vector3d J(-std::sin(yaw), std::cos(yaw), distance);
+  const double v = J.dot(e.covariance * J);
+  return std::isfinite(v) && v > 0.0 ? std::sqrt(v) : 0.0;
+}
 }  // namespace
 
 void PathFollower::beginHold(double sigma) {
@@ -92,11 +99,11 @@ void PathFollower::beginHold(double sigma) {
   status_ = FollowerStatus::Settling;
 }
 
-bool PathFollower::holdFinished(double sigma) {
+bool PathFollower::holdFinished(double arrival_sigma, double sigma) {
   const double held = time_ - hold_start_;
   // At least the segment-start hold: the drive has come to rest and the fixes start to average.
   if (held < config_.segment_start_hold) return false;
-  if (sigma <= config_.settle_sigma || held >= config_.settle_max_time) return true;
+  if (arrival_sigma <= config_.settle_sigma || held >= config_.settle_max_time) return true;
   if (time_ - check_time_ >= config_.settle_check_time) {
     // Standing no longer shrinks the covariance (a localizer without averaging): stop waiting.
     if (sigma > 0.98 * check_sigma_) return true;
@@ -234,16 +241,15 @@ Command PathFollower::step(const Estimate& estimate, double measured_speed, doub
   // Speed: hold at the segment start, follow the profile, stop on the projected remaining distance.
   const bool standing = std::abs(v_avg) < config_.standstill_speed;
   const bool settle_worth = sigma > config_.settle_sigma && sigma <= config_.settle_max_sigma;
-  // What counts for the hold is the uncertainty on ARRIVAL: the heading error carries the
-  // position sideways over the distance still to drive (sigma_yaw * remaining), and standing does
-  // not shrink it, so a poorer heading needs a tighter position before the machine moves on.
-  const double yaw_var = estimate.covariance(2, 2);
-  const double drift = std::max(0.0, remaining) *
-                       (std::isfinite(yaw_var) && yaw_var > 0.0 ? std::sqrt(yaw_var) : 0.0);
-  const double arrival_sigma = std::sqrt(sigma * sigma + drift * drift);
+  // What counts for the hold is the uncertainty on ARRIVAL: a heading error carries the position
+  // sideways over the distance still to drive, lateral' = lateral + D psi_err (D = remaining),
+  // and standing does not shrink it, so a poorer heading needs a tighter position before the
+  // machine moves on. Linear propagation with J = (n_x, n_y, D), n the path normal:
+  // sigma_lat'^2 = J P J^T, which keeps the correlation of lateral and heading error.
+  const double arrival_sigma = std::max(sigma, arrivalLateralSigma(estimate, path_yaw, std::max(0.0, remaining)));
   if (settle_ == Settle::Pending && along >= settle_s_ - 1e-9 && time_ >= hold_until_) {
     // At the settle point (a short last segment: its start) or past it: hold if it helps.
-    if (settle_worth && standing) beginHold(arrival_sigma);
+    if (settle_worth && standing) beginHold(sigma);
     else if (!settle_worth || along > settle_s_ + 0.5) settle_ = Settle::Done;
   }
   if (settle_ == Settle::Pending && along < settle_s_ && settle_worth) settle_ = Settle::Approaching;
@@ -254,7 +260,7 @@ Command PathFollower::step(const Estimate& estimate, double measured_speed, doub
     cmd.speed = 0.0;
     status_ = FollowerStatus::Settling;
     settle_time_ += std::max(0.0, dt);
-    if (holdFinished(arrival_sigma)) {
+    if (holdFinished(arrival_sigma, sigma)) {
       settle_ = Settle::DoneAfterHold;
       // Restart: the drive accelerates from rest and the profile resumes.
       progress_time_ = time_;
@@ -265,7 +271,7 @@ Command PathFollower::step(const Estimate& estimate, double measured_speed, doub
     status_ = FollowerStatus::Driving;
     if (profile_.shouldStop(to_stop, v_avg, dt) || to_stop <= 0.0) {
       cmd.speed = 0.0;
-      if (standing) beginHold(arrival_sigma);
+      if (standing) beginHold(sigma);
     } else {
       const double creep = config_.creep_speed;
       const double cap = std::sqrt(creep * creep + 2.0 * config_.deceleration * to_stop);

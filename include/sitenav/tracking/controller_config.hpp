@@ -64,7 +64,7 @@ struct ControllerConfig {
   double settle_distance = 8.0;         ///< [m] the settle stop lies this far before the target
   double settle_sigma = 0.04;           ///< [m] hold until the position std. dev. is below it
   double settle_max_sigma = 0.75;       ///< [m] no settle stop when the std. dev. is above it
-  double settle_max_time = 90.0;        ///< [s] longest settle hold
+  double settle_max_time = 120.0;       ///< [s] longest settle hold
   /// [s] the hold also ends when the std. dev. fell by less than 2 % over this long (waiting
   /// no longer helps).
   double settle_check_time = 5.0;

@@ -88,7 +88,9 @@ class PathFollower {
   /// passed without a hold, passed after a hold (speed capped to the target).
   enum class Settle { None, Pending, Approaching, Holding, Done, DoneAfterHold };
   void beginHold(double sigma);
-  bool holdFinished(double sigma);
+  /// True when the hold may end: the predicted sigma on arrival is small enough, the time is
+  /// up, or the position sigma has stopped shrinking.
+  bool holdFinished(double arrival_sigma, double sigma);
 
   Trajectory trajectory_;
   VehicleParams vehicle_;
