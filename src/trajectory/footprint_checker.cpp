@@ -276,7 +276,8 @@ double FootprintChecker::exactClearance(const Vec2& p, const Vec2& f, double cap
   if (out >= 0.0) return -std::max(out, res);
   // Padded cell range of the box grown by the cap (the box is inside the padded map).
   auto cellOf = [&](double v, double org, int n) {
-    return std::clamp(static_cast<int>(std::floor((v - org) / res)) + 1, 0, n - 1);
+    const double c = std::floor((v - org) / res) + 1.0;  // clamped before the int conversion
+    return c >= 0.0 ? static_cast<int>(std::min(c, double(n - 1))) : 0;
   };
   const int i0 = cellOf(lo.x() - cap, o.x(), pw_), i1 = cellOf(hi.x() + cap, o.x(), pw_);
   const int j0 = cellOf(lo.y() - cap, o.y(), ph_), j1 = cellOf(hi.y() + cap, o.y(), ph_);
