@@ -30,7 +30,8 @@ const std::vector<Pair>& pairs(int mix) {
   if (v.empty()) {
     std::mt19937_64 rng(mix == 0 ? 101 : 202);
     std::uniform_real_distribution<double> ang(-kPi, kPi);
-    std::uniform_real_distribution<double> dist(mix == 0 ? 0.0 : 5.0, mix == 0 ? 6.0 * kRadius : 100.0);
+    std::uniform_real_distribution<double> dist(mix == 0 ? 0.0 : 5.0,
+                                                mix == 0 ? 6.0 * kRadius : 100.0);
     std::uniform_real_distribution<double> pos(-200.0, 200.0);
     for (std::size_t i = 0; i < kPairs; ++i) {
       const Pose2 a{pos(rng), pos(rng), ang(rng)};
@@ -51,7 +52,8 @@ void BM_ShortestReedsShepp(benchmark::State& state) {
     benchmark::DoNotOptimize(path);
     total += path->length();
   }
-  state.counters["mean_len_m"] = benchmark::Counter(total / static_cast<double>(state.iterations()));
+  state.counters["mean_len_m"] =
+      benchmark::Counter(total / static_cast<double>(state.iterations()));
 }
 BENCHMARK(BM_ShortestReedsShepp)->Arg(0)->Arg(1)->ArgName("far");
 
@@ -69,7 +71,8 @@ BENCHMARK(BM_ShortestDubins)->Arg(0)->Arg(1)->ArgName("far");
 void BM_PoseAt(benchmark::State& state) {
   const auto& v = pairs(0);
   std::vector<CurvePath> paths;
-  for (std::size_t i = 0; i < 256; ++i) paths.push_back(*shortestReedsShepp(v[i].a, v[i].b, kRadius));
+  for (std::size_t i = 0; i < 256; ++i)
+    paths.push_back(*shortestReedsShepp(v[i].a, v[i].b, kRadius));
   std::size_t i = 0;
   for (auto _ : state) {
     const CurvePath& p = paths[i++ % paths.size()];
@@ -81,7 +84,8 @@ BENCHMARK(BM_PoseAt);
 void BM_ToSegments(benchmark::State& state) {
   const auto& v = pairs(0);
   std::vector<CurvePath> paths;
-  for (std::size_t i = 0; i < 256; ++i) paths.push_back(*shortestReedsShepp(v[i].a, v[i].b, kRadius));
+  for (std::size_t i = 0; i < 256; ++i)
+    paths.push_back(*shortestReedsShepp(v[i].a, v[i].b, kRadius));
   std::size_t i = 0;
   for (auto _ : state) {
     auto segs = paths[i++ % paths.size()].toSegments(0.5);

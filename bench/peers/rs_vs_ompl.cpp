@@ -10,6 +10,9 @@
 //
 // Our endpoint is checked too (the end pose of every path equals the goal to 1e-9), so a
 // shorter length than OMPL's can never come from a path that misses the goal.
+#include <ompl/base/ScopedState.h>
+#include <ompl/base/spaces/ReedsSheppStateSpace.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -17,9 +20,6 @@
 #include <cstdlib>
 #include <random>
 #include <vector>
-
-#include <ompl/base/ScopedState.h>
-#include <ompl/base/spaces/ReedsSheppStateSpace.h>
 
 #include "sitenav/planning/reeds_shepp.hpp"
 
@@ -42,7 +42,9 @@ struct Mix {
 int main(int argc, char** argv) {
   const int n = argc > 1 ? std::max(1, std::atoi(argv[1])) : 10000;
   const unsigned seed = argc > 2 ? static_cast<unsigned>(std::atoi(argv[2])) : 1u;
-  const Mix mixes[] = {{"near (0-6 r)", 0.0, 6.0}, {"far (1-20 r)", 1.0, 20.0}, {"mixed radius 0.5-20 m, 0-100 m", -1, -1}};
+  const Mix mixes[] = {{"near (0-6 r)", 0.0, 6.0},
+                       {"far (1-20 r)", 1.0, 20.0},
+                       {"mixed radius 0.5-20 m, 0-100 m", -1, -1}};
   int status = 0;
   for (const Mix& mix : mixes) {
     std::mt19937_64 rng(seed);
@@ -51,7 +53,8 @@ int main(int argc, char** argv) {
     std::vector<Pair> pairs;
     for (int i = 0; i < n; ++i) {
       const double r = mix.lo < 0 ? 0.5 + 19.5 * unit(rng) : 4.85;
-      const double d = mix.lo < 0 ? 100.0 * unit(rng) : r * (mix.lo + (mix.hi - mix.lo) * unit(rng));
+      const double d =
+          mix.lo < 0 ? 100.0 * unit(rng) : r * (mix.lo + (mix.hi - mix.lo) * unit(rng));
       const Pose2 a{-100.0 + 200.0 * unit(rng), -100.0 + 200.0 * unit(rng), ang(rng)};
       const double dir = ang(rng);
       pairs.push_back({a, {a.x + d * std::cos(dir), a.y + d * std::sin(dir), ang(rng)}, r});
@@ -66,7 +69,8 @@ int main(int argc, char** argv) {
       ours[i] = p ? p->length() : -1.0;
     }
     auto t1 = std::chrono::steady_clock::now();
-    const double ours_ns = std::chrono::duration<double, std::nano>(t1 - t0).count() / static_cast<double>(n);
+    const double ours_ns =
+        std::chrono::duration<double, std::nano>(t1 - t0).count() / static_cast<double>(n);
     for (std::size_t i = 0; i < pairs.size(); ++i) {
       const auto p = sitenav::shortestReedsShepp(pairs[i].a, pairs[i].b, pairs[i].r);
       const Pose2 e = p->poseAt(p->length());
@@ -95,7 +99,8 @@ int main(int argc, char** argv) {
         sb.push_back(y);
       }
       t0 = std::chrono::steady_clock::now();
-      for (std::size_t i = 0; i < pairs.size(); ++i) theirs[i] = pairs[i].r * space->distance(sa[i], sb[i]);
+      for (std::size_t i = 0; i < pairs.size(); ++i)
+        theirs[i] = pairs[i].r * space->distance(sa[i], sb[i]);
       t1 = std::chrono::steady_clock::now();
       ompl_ns = std::chrono::duration<double, std::nano>(t1 - t0).count() / static_cast<double>(n);
       for (std::size_t i = 0; i < pairs.size(); ++i) {
@@ -117,15 +122,19 @@ int main(int argc, char** argv) {
         ++longer;
         max_longer = std::max(max_longer, rel);
         if (longer <= 5)
-          std::printf("  longer than OMPL: a=(%.17g,%.17g,%.17g) b=(%.17g,%.17g,%.17g) r=%.17g ours=%.12g ompl=%.12g\n",
-                      pairs[i].a.x, pairs[i].a.y, pairs[i].a.yaw, pairs[i].b.x, pairs[i].b.y, pairs[i].b.yaw,
-                      pairs[i].r, ours[i], theirs[i]);
+          std::printf(
+              "  longer than OMPL: a=(%.17g,%.17g,%.17g) b=(%.17g,%.17g,%.17g) r=%.17g ours=%.12g "
+              "ompl=%.12g\n",
+              pairs[i].a.x, pairs[i].a.y, pairs[i].a.yaw, pairs[i].b.x, pairs[i].b.y,
+              pairs[i].b.yaw, pairs[i].r, ours[i], theirs[i]);
       }
     }
-    std::printf("%-32s pairs %d | max |rel diff| %.3g | ours shorter %d (max %.3g) | ours longer %d (max %.3g) | "
-                "worst end error %.3g m | ours %.0f ns/query, OMPL %.0f ns/query (ratio %.2f)\n",
-                mix.name, n, max_rel, shorter, max_shorter, longer, max_longer, worst_end, ours_ns, ompl_ns,
-                ompl_ns / ours_ns);
+    std::printf(
+        "%-32s pairs %d | max |rel diff| %.3g | ours shorter %d (max %.3g) | ours longer %d (max "
+        "%.3g) | "
+        "worst end error %.3g m | ours %.0f ns/query, OMPL %.0f ns/query (ratio %.2f)\n",
+        mix.name, n, max_rel, shorter, max_shorter, longer, max_longer, worst_end, ours_ns, ompl_ns,
+        ompl_ns / ours_ns);
     std::fflush(stdout);
     if (longer > 0 || worst_end > 1e-9) status = 1;
   }

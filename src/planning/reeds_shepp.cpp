@@ -75,10 +75,10 @@ struct Word {
   std::array<std::int8_t, kMaxPieces> steer;
   std::array<double, kMaxPieces> len;  ///< signed, radius 1
   int n;
-  double total;  ///< sum of |len|
-  int cusps;     ///< gear changes between non-negligible pieces
-  int pieces;    ///< non-negligible pieces
-  bool rejected; ///< failed the end-pose self-check
+  double total;   ///< sum of |len|
+  int cusps;      ///< gear changes between non-negligible pieces
+  int pieces;     ///< non-negligible pieces
+  bool rejected;  ///< failed the end-pose self-check
 };
 
 /// (-pi, pi] by at most a few branches: every argument here is a sum of a handful of angles
@@ -195,25 +195,49 @@ struct CentreDiff {
     have_ = 0;
   }
   /// arg of the vector [rad].
-  double theta() const { return cached(kTheta, th_, [&] { return rho2 > 0.0 ? std::atan2(eta, xi) : 0.0; }); }
+  double theta() const {
+    return cached(kTheta, th_, [&] { return rho2 > 0.0 ? std::atan2(eta, xi) : 0.0; });
+  }
   /// asin(rho / 4), the half middle arc of the CCC words (rho <= 4).
-  double asinQuarter() const { return cached(kAsin, asin_, [&] { return std::asin(std::min(1.0, 0.25 * rho)); }); }
+  double asinQuarter() const {
+    return cached(kAsin, asin_, [&] { return std::asin(std::min(1.0, 0.25 * rho)); });
+  }
   /// atan2(2, w), the tangent angle of the opposite-turn CSC words (rho2m4 >= 0).
-  double alpha() const { return cached(kAlpha, alpha_, [&] { return std::atan2(2.0, w); }); }
+  double alpha() const {
+    return cached(kAlpha, alpha_, [&] { return std::atan2(2.0, w); });
+  }
   /// atan2(w, -2), of the C|C_{pi/2}SC and C|C_{pi/2}SC_{pi/2}|C words (rho2m4 >= 0).
-  double beta() const { return cached(kBeta, beta_, [&] { return std::atan2(w, -2.0); }); }
+  double beta() const {
+    return cached(kBeta, beta_, [&] { return std::atan2(w, -2.0); });
+  }
   /// acos((2 + rho) / 4) and acos((2 - rho) / 4), the two CC|CC branches.
-  double acosPlus() const { return cached(kAcosP, acosp_, [&] { return std::acos(0.25 * (2.0 + rho)); }); }
-  double acosMinus() const { return cached(kAcosM, acosm_, [&] { return std::acos(0.25 * (2.0 - rho)); }); }
+  double acosPlus() const {
+    return cached(kAcosP, acosp_, [&] { return std::acos(0.25 * (2.0 + rho)); });
+  }
+  double acosMinus() const {
+    return cached(kAcosM, acosm_, [&] { return std::acos(0.25 * (2.0 - rho)); });
+  }
   /// u = -acos((20 - rho2) / 16) of the C|CC|C word (|(20 - rho2) / 16| <= 1) and
   /// atan2(sin u, 2 - cos u).
-  double uCccc() const { return cached(kUc, uc_, [&] { return -std::acos((20.0 - rho2) / 16.0); }); }
+  double uCccc() const {
+    return cached(kUc, uc_, [&] { return -std::acos((20.0 - rho2) / 16.0); });
+  }
   double gamma() const {
-    return cached(kGamma, gamma_, [&] { return std::atan2(std::sin(uCccc()), 2.0 - (20.0 - rho2) / 16.0); });
+    return cached(kGamma, gamma_,
+                  [&] { return std::atan2(std::sin(uCccc()), 2.0 - (20.0 - rho2) / 16.0); });
   }
 
  private:
-  enum : unsigned { kTheta = 1, kAsin = 2, kAlpha = 4, kBeta = 8, kAcosP = 16, kAcosM = 32, kGamma = 64, kUc = 128 };
+  enum : unsigned {
+    kTheta = 1,
+    kAsin = 2,
+    kAlpha = 4,
+    kBeta = 8,
+    kAcosP = 16,
+    kAcosM = 32,
+    kGamma = 64,
+    kUc = 128
+  };
   template <class F>
   double cached(unsigned bit, double& slot, F f) const {
     if (!(have_ & bit)) {
@@ -223,7 +247,8 @@ struct CentreDiff {
     return slot;
   }
   mutable unsigned have_ = 0;
-  mutable double th_ = 0.0, asin_ = 0.0, alpha_ = 0.0, beta_ = 0.0, acosp_ = 0.0, acosm_ = 0.0, gamma_ = 0.0, uc_ = 0.0;
+  mutable double th_ = 0.0, asin_ = 0.0, alpha_ = 0.0, beta_ = 0.0, acosp_ = 0.0, acosm_ = 0.0,
+                 gamma_ = 0.0, uc_ = 0.0;
 };
 
 /// A centre difference seen in one image: the base vector, possibly with its x component
@@ -234,7 +259,9 @@ struct CentreView {
   double rho2() const { return d->rho2; }
   double rho() const { return d->rho; }
   double rho2m4() const { return d->rho2m4; }
-  double theta() const { return mirror ? (d->rho2 > 0.0 ? wrapPi(kPi - d->theta()) : 0.0) : d->theta(); }
+  double theta() const {
+    return mirror ? (d->rho2 > 0.0 ? wrapPi(kPi - d->theta()) : 0.0) : d->theta();
+  }
 };
 
 /// One image of the normalised goal (see the file comment) with the two centre differences
@@ -258,10 +285,10 @@ struct Images {
     // 1 - cos phi without cancellation for small phi: near-straight goals need it (the
     // opposite-turn CSC words take the square root of |lr|^2 - 4, which is tiny there).
     const double omc = c > 0.0 ? s * s / (1.0 + c) : 1.0 - c;
-    base[0].set(x - s, y - omc, y - omc + 2.0);          // ll, identity
-    base[1].set(x + s, y - 2.0 + omc, y + omc);          // lr, identity
-    base[2].set(x + s, -y - omc, -y - omc + 2.0);        // ll, reflect
-    base[3].set(x - s, -y - 2.0 + omc, -y + omc);        // lr, reflect
+    base[0].set(x - s, y - omc, y - omc + 2.0);    // ll, identity
+    base[1].set(x + s, y - 2.0 + omc, y + omc);    // lr, identity
+    base[2].set(x + s, -y - omc, -y - omc + 2.0);  // ll, reflect
+    base[3].set(x - s, -y - 2.0 + omc, -y + omc);  // lr, reflect
     im[0] = {phi, {&base[0], false}, {&base[1], false}, false, false};
     im[1] = {-phi, {&base[0], true}, {&base[1], true}, true, false};
     im[2] = {-phi, {&base[2], false}, {&base[3], false}, false, true};
@@ -357,7 +384,8 @@ inline bool lpRumLumRp(const Image& g, const Pool& pool, std::array<double, 4>& 
 inline bool lpRmSmLm(const Image& g, const Pool& pool, std::array<double, 4>& l) {
   if (g.ll.rho2m4() < 0.0) return false;
   const double w = g.ll.d->w;
-  if (pool.hopeless(kHalfPi + std::abs(2.0 - w) + std::abs(wrapPi(g.phi - kHalfPi)))) return false;  // t + v
+  if (pool.hopeless(kHalfPi + std::abs(2.0 - w) + std::abs(wrapPi(g.phi - kHalfPi))))
+    return false;  // t + v
   const double t = wrapPi(g.ll.theta() + g.ll.d->beta());
   l = {t, -kHalfPi, 2.0 - w, wrapPi(g.phi - t - kHalfPi)};
   return true;
@@ -367,7 +395,8 @@ inline bool lpRmSmLm(const Image& g, const Pool& pool, std::array<double, 4>& l)
 /// lr = e^{it} i (u - 2) = (2 - u) e^{i(t - pi/2)}, so u = 2 - |lr|, t = arg lr + pi/2,
 /// v = t + pi/2 - phi.
 inline bool lpRmSmRm(const Image& g, const Pool& pool, std::array<double, 4>& l) {
-  if (g.lr.rho() < 2.0 || pool.hopeless(kHalfPi + g.lr.rho() - 2.0 + std::abs(wrapPi(g.phi - kHalfPi))))
+  if (g.lr.rho() < 2.0 ||
+      pool.hopeless(kHalfPi + g.lr.rho() - 2.0 + std::abs(wrapPi(g.phi - kHalfPi))))
     return false;  // t - v = phi - pi/2
   const double t = wrapPi(g.lr.theta() + kHalfPi);
   l = {t, -kHalfPi, 2.0 - g.lr.rho(), wrapPi(t + kHalfPi - g.phi)};
@@ -424,7 +453,8 @@ void reedsSheppCandidates(const Goal& goal, Pool& pool) {
     if (lpRmL(im, pool, l3)) pool.addChecked(kLRL, l3, kPMA, f, r, false);
     if (lpRpLp(im, pool, l3)) pool.addChecked(kLRL, l3, kPPP, f, r, false);
     const int n = lpRupLumRm(im, pool, l4x2);
-    for (int k = 0; k < n; ++k) pool.addChecked(kLRLR, l4x2[static_cast<std::size_t>(k)], kPPMM, f, r, false);
+    for (int k = 0; k < n; ++k)
+      pool.addChecked(kLRLR, l4x2[static_cast<std::size_t>(k)], kPPMM, f, r, false);
     if (lpRumLumRp(im, pool, l4)) pool.addChecked(kLRLR, l4, kPMMP, f, r, false);
     if (lpRmSmLm(im, pool, l4)) pool.addChecked(kLRSL, l4, kPMMM, f, r, false);
     if (lpRmSmRm(im, pool, l4)) pool.addChecked(kLRSR, l4, kPMMM, f, r, false);
@@ -476,11 +506,12 @@ inline int dubinsLRL(const Image& g, std::array<std::array<double, 3>, 2>& out) 
 /// Adds a Dubins word; an arc within kSlack below 2pi may be the rounding noise of a zero arc
 /// (a straight drive giving atan2(-1e-17, x)), so it is also tried as 0, and so is an arc
 /// shorter than kSlack (the self-check decides).
-void dubinsAdd(Pool& pool, const std::array<std::int8_t, 3>& pattern, const std::array<double, 3>& l,
-               bool flip, bool reflect) {
+void dubinsAdd(Pool& pool, const std::array<std::int8_t, 3>& pattern,
+               const std::array<double, 3>& l, bool flip, bool reflect) {
   int near_full = 0;  // also tiny arcs: snapped to 0 as in Pool::addChecked
   for (std::size_t i = 0; i < 3; ++i)
-    if (pattern[i] != kS && (l[i] > kTwoPi - kSlack || (l[i] > 0.0 && l[i] <= kSlack))) near_full |= 1 << i;
+    if (pattern[i] != kS && (l[i] > kTwoPi - kSlack || (l[i] > 0.0 && l[i] <= kSlack)))
+      near_full |= 1 << i;
   for (int mask = 0; mask < 8; ++mask) {
     if ((mask & near_full) != mask) continue;
     std::array<double, 3> v = l;
@@ -502,8 +533,9 @@ void dubinsCandidates(const Goal& goal, bool backward, Pool& pool) {
     const Image& m = im.im[static_cast<std::size_t>(k)];
     if (dubinsLSL(m, l3)) dubinsAdd(pool, kLSL, l3, m.flip, m.reflect);  // LSL, RSR
     if (dubinsLSR(m, l3)) dubinsAdd(pool, kLSR, l3, m.flip, m.reflect);  // LSR, RSL
-    const int n = dubinsLRL(m, l3x2);                                   // LRL, RLR
-    for (int j = 0; j < n; ++j) dubinsAdd(pool, kLRL, l3x2[static_cast<std::size_t>(j)], m.flip, m.reflect);
+    const int n = dubinsLRL(m, l3x2);                                    // LRL, RLR
+    for (int j = 0; j < n; ++j)
+      dubinsAdd(pool, kLRL, l3x2[static_cast<std::size_t>(j)], m.flip, m.reflect);
   }
 }
 
@@ -598,12 +630,15 @@ std::optional<CurvePath> select(Pool& pool, const Pose2& a, const Pose2& b, doub
     int best = -1;
     for (int i = 0; i < pool.count; ++i) {
       if (pool.words[static_cast<std::size_t>(i)].rejected) continue;
-      if (best < 0 || better(pool.words[static_cast<std::size_t>(i)], pool.words[static_cast<std::size_t>(best)])) best = i;
+      if (best < 0 || better(pool.words[static_cast<std::size_t>(i)],
+                             pool.words[static_cast<std::size_t>(best)]))
+        best = i;
     }
     if (best < 0) break;
     const int n = toPieces(pool.words[static_cast<std::size_t>(best)], radius, pieces);
     const RawPose e = endOf(path.start, radius, pieces.data(), n);
-    const double err = std::max(std::hypot(e.x - b.x, e.y - b.y), std::abs(normalizeAngle(e.yaw - b.yaw)));
+    const double err =
+        std::max(std::hypot(e.x - b.x, e.y - b.y), std::abs(normalizeAngle(e.yaw - b.yaw)));
     if (err <= kEndTol) {
       path.pieces.assign(pieces.begin(), pieces.begin() + n);
       return path;
@@ -642,7 +677,8 @@ int CurvePath::cusps() const {
 Pose2 CurvePath::poseAt(double s) const {
   RawPose p{start.x, start.y, start.yaw};
   if (!(s > 0.0)) return toPose(p);  // also NaN -> start
-  if (s >= length()) return toPose(endOf(start, radius, pieces.data(), static_cast<int>(pieces.size())));
+  if (s >= length())
+    return toPose(endOf(start, radius, pieces.data(), static_cast<int>(pieces.size())));
   for (const PathPiece& pc : pieces) {
     if (s < pc.length) {
       return toPose(drive(p, static_cast<int>(pc.steer), sign(pc.gear) * s, radius));
@@ -670,8 +706,8 @@ std::vector<PathSegment> CurvePath::toSegments(double spacing) const {
   // A non-positive or NaN spacing gives the piece boundaries only; a tiny one is raised so that
   // the whole path gets at most 1e5 steps (bounded memory for any input: 2 km at 2 cm).
   const double total = length();
-  double step = std::isfinite(spacing) && spacing > 0.0 ? spacing
-                                                       : std::numeric_limits<double>::infinity();
+  double step =
+      std::isfinite(spacing) && spacing > 0.0 ? spacing : std::numeric_limits<double>::infinity();
   step = std::max(step, total * 1e-5);
   RawPose p{start.x, start.y, start.yaw};
   for (std::size_t i = 0; i < pieces.size(); ++i) {

@@ -49,8 +49,8 @@ struct Case {
 /// The case in full precision, for reproducing a failure.
 std::string describe(const Case& c) {
   char buf[256];
-  std::snprintf(buf, sizeof buf, " a=(%.17g, %.17g, %.17g) b=(%.17g, %.17g, %.17g) r=%.17g", c.a.x, c.a.y,
-                c.a.yaw, c.b.x, c.b.y, c.b.yaw, c.r);
+  std::snprintf(buf, sizeof buf, " a=(%.17g, %.17g, %.17g) b=(%.17g, %.17g, %.17g) r=%.17g", c.a.x,
+                c.a.y, c.a.yaw, c.b.x, c.b.y, c.b.yaw, c.r);
   return buf;
 }
 
@@ -64,8 +64,10 @@ class CaseGen {
     Pose2 b;
     const int kind = static_cast<int>(uni(0.0, 10.0));
     switch (kind) {
-      case 0: b = a; break;  // identical
-      case 1: {              // pure straight, forward or backward
+      case 0:
+        b = a;
+        break;   // identical
+      case 1: {  // pure straight, forward or backward
         const double d = std::exp(uni(std::log(1e-6), std::log(1000.0))) * (coin() ? 1 : -1);
         b = driveRef(a, 0, d, r);
         break;
@@ -84,7 +86,8 @@ class CaseGen {
       case 4: {  // tiny distances
         const double d = std::exp(uni(std::log(1e-9), std::log(1e-2)));
         const double dir = uni(-kPi, kPi);
-        b = {a.x + d * std::cos(dir), a.y + d * std::sin(dir), normalizeAngle(a.yaw + uni(-kPi, kPi))};
+        b = {a.x + d * std::cos(dir), a.y + d * std::sin(dir),
+             normalizeAngle(a.yaw + uni(-kPi, kPi))};
         if (coin()) b.yaw = a.yaw;
         break;
       }
@@ -129,7 +132,8 @@ void expectWellFormed(const CurvePath& p, const Case& c, const char* what) {
   for (std::size_t i = 0; i < p.pieces.size(); ++i) {
     EXPECT_GT(p.pieces[i].length, 0.0) << what << " piece " << i;
     if (i > 0) {
-      EXPECT_TRUE(p.pieces[i].steer != p.pieces[i - 1].steer || p.pieces[i].gear != p.pieces[i - 1].gear)
+      EXPECT_TRUE(p.pieces[i].steer != p.pieces[i - 1].steer ||
+                  p.pieces[i].gear != p.pieces[i - 1].gear)
           << what << " pieces " << i - 1 << "," << i << " should have been merged" << describe(c);
     }
   }
@@ -141,7 +145,8 @@ void expectWellFormed(const CurvePath& p, const Case& c, const char* what) {
 /// Independent re-integration of the pieces with driveRef.
 Pose2 endRef(const CurvePath& p) {
   Pose2 q = p.start;
-  for (const PathPiece& pc : p.pieces) q = driveRef(q, static_cast<int>(pc.steer), sign(pc.gear) * pc.length, p.radius);
+  for (const PathPiece& pc : p.pieces)
+    q = driveRef(q, static_cast<int>(pc.steer), sign(pc.gear) * pc.length, p.radius);
   return q;
 }
 
@@ -167,7 +172,8 @@ TEST(ReedsShepp, EndPoseExactOnRandomPairs) {
     worst = std::max(worst, e);
     worst_ref = std::max(worst_ref, poseError(endRef(*p), c.b));
     ASSERT_LE(e, kEndTol) << "case " << i << " r=" << c.r << " a=(" << c.a.x << "," << c.a.y << ","
-                          << c.a.yaw << ") b=(" << c.b.x << "," << c.b.y << "," << c.b.yaw << ") " << word(*p);
+                          << c.a.yaw << ") b=(" << c.b.x << "," << c.b.y << "," << c.b.yaw << ") "
+                          << word(*p);
   }
   EXPECT_LE(worst_ref, 1e-8);  // the independent integration agrees (looser: it subtracts centres)
   RecordProperty("worst_end_error", std::to_string(worst));
@@ -258,7 +264,8 @@ TEST(ReedsShepp, InvalidInputGivesNullopt) {
     EXPECT_FALSE(shortestDubins(a, b, r).has_value()) << r;
     EXPECT_FALSE(shortestDubins(a, b, r, Gear::Backward).has_value()) << r;
   }
-  for (const Pose2& bad : {Pose2{nan, 0, 0}, Pose2{0, inf, 0}, Pose2{0, 0, nan}, Pose2{-inf, 0, 0}}) {
+  for (const Pose2& bad :
+       {Pose2{nan, 0, 0}, Pose2{0, inf, 0}, Pose2{0, 0, nan}, Pose2{-inf, 0, 0}}) {
     EXPECT_FALSE(shortestReedsShepp(a, bad, 2.0).has_value());
     EXPECT_FALSE(shortestReedsShepp(bad, b, 2.0).has_value());
     EXPECT_FALSE(shortestDubins(bad, b, 2.0).has_value());
@@ -277,7 +284,8 @@ TEST(ReedsShepp, NotLongerThanDubinsNotShorterThanEuclid) {
     const auto db = shortestDubins(c.a, c.b, c.r, Gear::Backward);
     ASSERT_TRUE(rs && df && db);
     const double tol = 1e-9 * std::max(1.0, df->length());
-    ASSERT_LE(rs->length(), std::min(df->length(), db->length()) + tol) << i << " " << word(*rs) << describe(c);
+    ASSERT_LE(rs->length(), std::min(df->length(), db->length()) + tol)
+        << i << " " << word(*rs) << describe(c);
     ASSERT_GE(rs->length(), std::hypot(c.b.x - c.a.x, c.b.y - c.a.y) - 1e-9) << i;
     // Dubins forward a->b is Dubins backward b->a driven the other way.
     const auto rev = shortestDubins(c.b, c.a, c.r, Gear::Backward);
@@ -308,8 +316,8 @@ TEST(ReedsShepp, InvariantUnderRigidTransform) {
     const Case c = gen.next();
     const double rot = gen.uni(-kPi, kPi), tx = gen.uni(-300, 300), ty = gen.uni(-300, 300);
     auto move = [&](const Pose2& p) {
-      return Pose2{std::cos(rot) * p.x - std::sin(rot) * p.y + tx, std::sin(rot) * p.x + std::cos(rot) * p.y + ty,
-                   normalizeAngle(p.yaw + rot)};
+      return Pose2{std::cos(rot) * p.x - std::sin(rot) * p.y + tx,
+                   std::sin(rot) * p.x + std::cos(rot) * p.y + ty, normalizeAngle(p.yaw + rot)};
     };
     const auto p = shortestReedsShepp(c.a, c.b, c.r);
     const auto q = shortestReedsShepp(move(c.a), move(c.b), c.r);
@@ -317,7 +325,8 @@ TEST(ReedsShepp, InvariantUnderRigidTransform) {
     ASSERT_NEAR(p->length(), q->length(), holderTol(*p, c.r)) << i << describe(c);
     // Scaling everything by s scales the length by s.
     const double s = 2.5;
-    const auto big = shortestReedsShepp({c.a.x * s, c.a.y * s, c.a.yaw}, {c.b.x * s, c.b.y * s, c.b.yaw}, c.r * s);
+    const auto big = shortestReedsShepp({c.a.x * s, c.a.y * s, c.a.yaw},
+                                        {c.b.x * s, c.b.y * s, c.b.yaw}, c.r * s);
     ASSERT_TRUE(big);
     ASSERT_NEAR(big->length(), s * p->length(), s * holderTol(*p, c.r)) << i << describe(c);
   }
@@ -340,8 +349,10 @@ TEST(ReedsShepp, SubpathsOfShortestPathsAreShortest) {
     const auto tail = shortestReedsShepp(m, c.b, c.r);
     ASSERT_TRUE(head && tail);
     const double tol = holderTol(*p, c.r);
-    ASSERT_NEAR(head->length(), s, tol) << i << " " << word(*p) << " at s=" << s << " head " << word(*head) << describe(c);
-    ASSERT_NEAR(tail->length(), p->length() - s, tol) << i << " " << word(*p) << " tail " << word(*tail);
+    ASSERT_NEAR(head->length(), s, tol)
+        << i << " " << word(*p) << " at s=" << s << " head " << word(*head) << describe(c);
+    ASSERT_NEAR(tail->length(), p->length() - s, tol)
+        << i << " " << word(*p) << " tail " << word(*tail);
     // Triangle inequality through an unrelated third pose.
     const Case d = gen.next();
     const auto ac = shortestReedsShepp(c.a, d.b, c.r);
@@ -383,13 +394,14 @@ TEST(ReedsShepp, NoRandomWordIsShorter) {
     ASSERT_TRUE(p);
     CurvePath ref;
     ref.pieces = {{Steer::Straight, Gear::Forward, len}};
-    ASSERT_LE(p->length(), len + holderTol(ref, r)) << i << " random " << w << " beats " << word(*p) << describe(c);
+    ASSERT_LE(p->length(), len + holderTol(ref, r))
+        << i << " random " << w << " beats " << word(*p) << describe(c);
     if (p->length() < len - 1e-6) ++improved;
     if (forward_only) {
       const auto d = shortestDubins(a, b, r);
       ASSERT_TRUE(d);
-      ASSERT_LE(d->length(), len + holderTol(ref, r)) << i << " random " << w << " beats Dubins " << word(*d)
-                                                       << describe(c);
+      ASSERT_LE(d->length(), len + holderTol(ref, r))
+          << i << " random " << w << " beats Dubins " << word(*d) << describe(c);
     }
   }
   EXPECT_GT(improved, n / 2);
@@ -403,7 +415,8 @@ TEST(Dubins, AllSixWordsOccurAndBackwardIsTimeReversal) {
     const auto p = shortestDubins(c.a, c.b, c.r);
     ASSERT_TRUE(p);
     std::string w;
-    for (const PathPiece& pc : p->pieces) w += pc.steer == Steer::Left ? 'L' : pc.steer == Steer::Right ? 'R' : 'S';
+    for (const PathPiece& pc : p->pieces)
+      w += pc.steer == Steer::Left ? 'L' : pc.steer == Steer::Right ? 'R' : 'S';
     if (w.size() == 3) words.insert(w);
   }
   for (const char* w : {"LSL", "RSR", "LSR", "RSL", "RLR", "LRL"}) EXPECT_TRUE(words.count(w)) << w;
@@ -428,8 +441,10 @@ TEST(ReedsShepp, GearAtAndCusps) {
   CurvePath p;
   p.start = {0, 0, 0};
   p.radius = 2.0;
-  p.pieces = {{Steer::Left, Gear::Forward, 1.0}, {Steer::Right, Gear::Backward, 2.0},
-              {Steer::Straight, Gear::Backward, 0.5}, {Steer::Left, Gear::Forward, 1.5}};
+  p.pieces = {{Steer::Left, Gear::Forward, 1.0},
+              {Steer::Right, Gear::Backward, 2.0},
+              {Steer::Straight, Gear::Backward, 0.5},
+              {Steer::Left, Gear::Forward, 1.5}};
   EXPECT_DOUBLE_EQ(p.length(), 5.0);
   EXPECT_EQ(p.cusps(), 2);
   EXPECT_EQ(p.gearAt(-1.0), Gear::Forward);
@@ -442,7 +457,7 @@ TEST(ReedsShepp, GearAtAndCusps) {
   EXPECT_EQ(p.gearAt(99.0), Gear::Forward);
   // Heading convention: backward Right increases yaw, backward Left decreases it.
   const Pose2 q = p.poseAt(1.0);
-  EXPECT_NEAR(q.yaw, 0.5, 1e-15);  // L+ 1 m on r = 2
+  EXPECT_NEAR(q.yaw, 0.5, 1e-15);                    // L+ 1 m on r = 2
   EXPECT_NEAR(p.poseAt(3.0).yaw, 0.5 + 1.0, 1e-15);  // R- 2 m: +1 rad
   CurvePath lb;
   lb.radius = 1.0;
@@ -475,7 +490,8 @@ TEST(ReedsShepp, PoseAtIsContinuousAndCurvatureBounded) {
       // The machine moves along its heading (forward) or against it (backward); an interval
       // that contains a cusp is skipped (it goes out and back).
       if (step > 1e-9 && p->gearAt(s - h) == p->gearAt(s)) {
-        const double along = ((q.x - prev.x) * std::cos(prev.yaw) + (q.y - prev.y) * std::sin(prev.yaw)) / step;
+        const double along =
+            ((q.x - prev.x) * std::cos(prev.yaw) + (q.y - prev.y) * std::sin(prev.yaw)) / step;
         ASSERT_GT(std::abs(along), 0.99) << i << " s=" << s << " " << word(*p) << describe(c);
         ASSERT_EQ(along > 0 ? Gear::Forward : Gear::Backward, p->gearAt(s - 0.5 * h)) << i;
       }
@@ -518,7 +534,8 @@ TEST(ReedsShepp, ToSegmentsSplitsAtCuspsWithSpacingAndExactEnd) {
         const Pose2& v = sg.waypoints[w];
         // Chord <= arc <= spacing.
         ASSERT_LE(std::hypot(v.x - u.x, v.y - u.y), spacing * (1 + 1e-12)) << i;
-        ASSERT_GT(std::hypot(v.x - u.x, v.y - u.y) + std::abs(normalizeAngle(v.yaw - u.yaw)), 0.0) << i;
+        ASSERT_GT(std::hypot(v.x - u.x, v.y - u.y) + std::abs(normalizeAngle(v.yaw - u.yaw)), 0.0)
+            << i;
       }
       // Every piece boundary of this segment is a waypoint.
       while (piece < p->pieces.size() && p->pieces[piece].gear == sg.direction) {
@@ -549,7 +566,8 @@ TEST(ReedsShepp, ToSegmentsWithoutSpacingGivesBoundariesAndTinySpacingIsBounded)
   std::size_t boundary_points = 0;
   for (const auto& s : p->toSegments(0.0)) boundary_points += s.waypoints.size();
   EXPECT_EQ(boundary_points, p->pieces.size() + 1 + static_cast<std::size_t>(p->cusps()));
-  EXPECT_EQ(p->toSegments(std::numeric_limits<double>::quiet_NaN()).size(), static_cast<std::size_t>(p->cusps() + 1));
+  EXPECT_EQ(p->toSegments(std::numeric_limits<double>::quiet_NaN()).size(),
+            static_cast<std::size_t>(p->cusps() + 1));
   std::size_t n = 0;
   for (const auto& s : p->toSegments(1e-300)) n += s.waypoints.size();
   EXPECT_LE(n, 100'000u + 2 * p->pieces.size());

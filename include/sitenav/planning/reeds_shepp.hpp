@@ -38,8 +38,8 @@ struct CurvePath {
   double radius = 1.0;            ///< [m] turning radius of the arcs
   std::vector<PathPiece> pieces;  ///< in driving order; consecutive pieces differ in steer or gear
 
-  double length() const;          ///< [m] sum of piece lengths
-  int cusps() const;              ///< gear changes along the path
+  double length() const;  ///< [m] sum of piece lengths
+  int cusps() const;      ///< gear changes along the path
   /// Pose after driving arc length s in [0, length()] (clamped); yaw = machine heading.
   Pose2 poseAt(double s) const;
   /// Gear at arc length s (the gear of the piece containing s; at a cusp, the earlier piece).
