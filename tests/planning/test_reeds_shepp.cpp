@@ -436,8 +436,7 @@ TEST(Dubins, AllSixWordsOccurAndBackwardIsTimeReversal) {
 }
 
 TEST(ReedsShepp, GearAtAndCusps) {
-  // A pose straight behind and slightly to the side, turned: needs at least one cusp? Build the
-  // path explicitly instead and check the accessors on it.
+  // A hand-built path with two cusps, so that the accessors are checked against known values.
   CurvePath p;
   p.start = {0, 0, 0};
   p.radius = 2.0;
