@@ -17,14 +17,20 @@ namespace {
 
 constexpr double kEndTol = 1e-9;  // [m], [rad] the public guarantee
 
-/// Number of random cases; SITENAV_RS_CASES scales it up (seed: SITENAV_RS_SEED).
+// slow_reeds_shepp.cpp includes this file with SITENAV_RS_SCALE > 1: the same tests with more
+// cases and other seeds, in the `slow` label.
+#ifndef SITENAV_RS_SCALE
+#define SITENAV_RS_SCALE 1
+#endif
+
+/// Number of random cases; SITENAV_RS_CASES overrides it (seed: SITENAV_RS_SEED).
 int caseCount(int base) {
   if (const char* e = std::getenv("SITENAV_RS_CASES")) return std::max(1, std::atoi(e));
-  return base;
+  return base * SITENAV_RS_SCALE;
 }
 unsigned seed() {
   if (const char* e = std::getenv("SITENAV_RS_SEED")) return static_cast<unsigned>(std::atoi(e));
-  return 20261214u;
+  return 20261214u + 1000u * (SITENAV_RS_SCALE - 1);
 }
 
 double poseError(const Pose2& p, const Pose2& q) {
