@@ -116,6 +116,28 @@ void BM_Verify1kmExact10m(benchmark::State& state) {
 }
 BENCHMARK(BM_Verify1kmExact10m)->Unit(benchmark::kMillisecond);
 
+// The planner's case: many checks of short pieces (30 m, the fixture's first 15 waypoints),
+// clear, and with an obstacle on the path 15 m in (with and without stop_at_first_contact).
+void BM_VerifyPiece30m(benchmark::State& state) {
+  const Fixture& f = fixture();
+  GridMap map = f.map;
+  const bool blocked = state.range(0) != 0;
+  if (blocked) map.set(map.worldToCell(f.seg.waypoints[8].position()), true);
+  const FootprintChecker checker(map, VehicleParams{});
+  PathSegment piece{Gear::Forward, {f.seg.waypoints.begin(), f.seg.waypoints.begin() + 15}};
+  const Trajectory t = interpolatePath({piece});
+  TrajectoryCheckOptions o;
+  o.stop_at_first_contact = state.range(1) != 0;
+  Counts n;
+  for (auto _ : state) {
+    const TrajectoryCheck c = checker.check(t, o);
+    benchmark::DoNotOptimize(c.min_clearance_m);
+    n = Counts(c);
+  }
+  n.report(state);
+}
+BENCHMARK(BM_VerifyPiece30m)->ArgNames({"blocked", "stop"})->Args({0, 0})->Args({1, 0})->Args({1, 1});
+
 void BM_ClosestPointWarm(benchmark::State& state) {
   const CubicBSpline c = interpolateWaypoints(fixture().seg.waypoints, Gear::Forward);
   // A walk along the curve 0.4 m beside it in 5 cm steps (a tracker at 20 Hz and 1 m/s).

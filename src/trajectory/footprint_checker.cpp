@@ -475,12 +475,11 @@ TrajectoryCheck FootprintChecker::check(const Trajectory& traj,
     out.min_clearance_at = violation(min_known_at, min_known);
   }
   // Arc length of the reported poses from the trajectory start.
-  std::vector<double> s0(traj.segments().size() + 1, 0.0);
-  for (std::size_t i = 0; i < traj.segments().size(); ++i)
-    s0[i + 1] = s0[i] + traj.segments()[i].curve.length();
   auto fill = [&](CheckViolation& v) {
-    v.s = s0[static_cast<std::size_t>(v.segment)] +
-          traj.segments()[static_cast<std::size_t>(v.segment)].curve.arcLengthAt(v.u);
+    const std::size_t seg = static_cast<std::size_t>(v.segment);
+    double s = traj.segments()[seg].curve.arcLengthAt(v.u);
+    for (std::size_t i = 0; i < seg; ++i) s += traj.segments()[i].curve.length();
+    v.s = s;
   };
   fill(out.min_clearance_at);
   fill(out.max_curvature_at);
