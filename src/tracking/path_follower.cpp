@@ -171,6 +171,9 @@ Command PathFollower::step(const Estimate& estimate, double measured_speed, doub
   // Stop prediction and standstill read the averaged speed: one noisy odometry sample near zero
   // must not count as standing while the machine still rolls.
   const double v_avg = speed_filter_.push(v);
+  // For the stop prediction the smaller of sample and average: the average lags a braking
+  // machine (it would predict too long a stop and stop early), a single sample is noisy.
+  const double v_stop = std::min(std::abs(v), std::abs(v_avg));
   const Pose2& pose = estimate.pose;
   const double sigma = positionSigma(estimate);
   cmd.position_sigma = sigma;
@@ -269,7 +272,7 @@ Command PathFollower::step(const Estimate& estimate, double measured_speed, doub
     // Brake toward the settle stop like toward a segment end; hold once standing there.
     const double to_stop = settle_s_ - along;
     status_ = FollowerStatus::Driving;
-    if (profile_.shouldStop(to_stop, v_avg, dt) || to_stop <= 0.0) {
+    if (profile_.shouldStop(to_stop, v_stop, dt) || to_stop <= 0.0) {
       cmd.speed = 0.0;
       if (standing) beginHold(sigma);
     } else {
@@ -278,7 +281,7 @@ Command PathFollower::step(const Estimate& estimate, double measured_speed, doub
       cmd.speed = sign(gear) * std::min(profile_.speedAt(segment_, along), cap);
     }
   } else {
-    if (!stopping_ && profile_.shouldStop(remaining, v_avg, dt)) stopping_ = true;
+    if (!stopping_ && profile_.shouldStop(remaining, v_stop, dt)) stopping_ = true;
     if (stopping_) {
       cmd.speed = 0.0;
       const bool last = segment_ + 1 >= static_cast<int>(trajectory_.segments().size());

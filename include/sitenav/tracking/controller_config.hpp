@@ -69,8 +69,9 @@ struct ControllerConfig {
   /// no longer helps).
   double settle_check_time = 5.0;
   double settle_approach_speed = 0.5;   ///< [m/s] speed cap from the settle stop to the target
-  /// Moving average of the measured speed [samples] for the stop prediction and the standstill
-  /// test: a noisy wheel-speed reading must not fake a standstill while the machine still rolls.
+  /// Moving average of the measured speed [samples] for the standstill test (a noisy wheel-speed
+  /// reading must not fake a standstill while the machine still rolls) and, the smaller of it and
+  /// the latest sample, for the stop prediction.
   int speed_filter_samples = 10;
 
   // --- aborts --------------------------------------------------------------------------------------------
