@@ -281,7 +281,8 @@ double FootprintChecker::exactClearance(const Vec2& p, const Vec2& f, double cap
   };
   const int i0 = cellOf(lo.x() - cap, o.x(), pw_), i1 = cellOf(hi.x() + cap, o.x(), pw_);
   const int j0 = cellOf(lo.y() - cap, o.y(), ph_), j1 = cellOf(hi.y() + cap, o.y(), ph_);
-  const double reach = std::hypot(r.hl, r.hw) + h * std::sqrt(2.0);
+  const double hd = h * std::sqrt(2.0);
+  const double reach = std::hypot(r.hl, r.hw) + hd;
   double best = cap;
   for (int J = j0; J <= j1; ++J) {
     const double cy = o.y() + (J - 0.5) * res;
@@ -290,7 +291,18 @@ double FootprintChecker::exactClearance(const Vec2& p, const Vec2& f, double cap
     for (int I = i0; I <= i1; ++I) {
       if (!row[I]) continue;
       const Vec2 cs(o.x() + (I - 0.5) * res, cy);
-      if ((cs - r.c).norm() - reach >= best) continue;
+      const Vec2 d = cs - r.c;
+      if (best >= 0.0) {
+        // A gap: the square lies within h sqrt(2) of its centre, so it cannot come nearer
+        // when its centre is best + h sqrt(2) or more from the rectangle (rectangle frame).
+        const double ax = std::max(std::abs(d.dot(r.f)) - r.hl, 0.0);
+        const double ay = std::max(std::abs(d.dot(r.l)) - r.hw, 0.0);
+        if (ax * ax + ay * ay >= (best + hd) * (best + hd)) continue;
+      } else if (std::max(std::abs(d.x()), std::abs(d.y())) - reach >= best) {
+        // An overlap: along the world axes (two of the separating axes) the overlap is at
+        // most reach - |d.x| and reach - |d.y|, so no deeper one is possible.
+        continue;
+      }
       best = std::min(best, rectSquareDistance(r, cs, h, best));
     }
   }
