@@ -16,7 +16,8 @@ namespace {
 
 // A drivable 1 km drive along x with gentle bends (curvature <= 0.06 1/m), waypoints every 2 m
 // as the planner's smoothing produces them, on a 1100 m x 300 m site with obstacle rows 6 m
-// beside the path (so part of the poses need the exact clearance).
+// beside the path (a loose clearance bound would need the exact measurement at many poses;
+// BM_Verify1kmExact10m asks for the exact minimum everywhere).
 struct Fixture {
   GridMap map;
   PathSegment seg;
