@@ -165,9 +165,9 @@ L.append("Where the final error of the long drive comes from (ekf, medians over 
          "sqrt(J P J^T) with J = (normal, remaining distance) — the heading error times the distance "
          "still to drive — is below 0.04 m (at most 120 s); a poorer heading therefore holds longer "
          f"(mean duration {d16:.0f} s with 0.25°, {d19:.0f} s with 20°); (2) it then drives the last 8 m at "
-         "0.5 m/s and corrects the lateral offset the settled estimate revealed; (3) the stop and the "
-         "standstill test read the averaged measured odometry speed, so a noisy sample cannot fake a "
-         "standstill.\n")
+         "0.5 m/s and corrects the lateral offset the settled estimate revealed; (3) the standstill test "
+         "reads the averaged measured odometry speed, so a noisy sample cannot fake a standstill, and "
+         "the stop prediction the smaller of sample and average (the average lags while braking).\n")
 
 # ---- the paper's trends with simple ---------------------------------------------------------
 def s(n, k="final_position_error_m", q="p50"): return D[n]["summary"][k][q]
