@@ -136,7 +136,10 @@ void readTrajectoryConfig(const YAML::Node& node, const std::string& source, Tra
   const Reader r(node, source, "trajectory");
   r.onlyKeys({"required_clearance_m", "curvature_margin", "check_spacing_m", "resample_spacing_m",
               "waypoint_spacing_m", "smoothing_lengths_m", "try_paper_waypoints",
-              "max_local_repairs", "reweight_factor", "max_replans", "fallback_block_increments"});
+              "max_local_repairs", "reweight_factor", "max_replans", "fallback_block_increments",
+              "fallback_block_divisors",
+              "curve_shortcut", "curve_radius_factors", "curve_waypoint_spacing_m",
+              "curve_cost_slack_m", "curve_clearance_margin_m"});
   TrajectoryConfig out = t;
   r.nonNegative("required_clearance_m", out.required_clearance_m);
   r.real("curvature_margin", out.curvature_margin, 0.0, 1.0, true, "in (0, 1]");
@@ -162,17 +165,40 @@ void readTrajectoryConfig(const YAML::Node& node, const std::string& source, Tra
   r.integer("max_local_repairs", out.max_local_repairs, 0, 100);
   r.real("reweight_factor", out.reweight_factor, 1.0, 1e6, true, "> 1");
   r.integer("max_replans", out.max_replans, 0, 100);
-  if (r.has("fallback_block_increments")) {
-    const YAML::Node s = r.child("fallback_block_increments");
-    if (!s.IsSequence()) r.fail("fallback_block_increments", "expected a list of integers");
-    out.fallback_block_increments.clear();
+  const auto intList = [&r](const char* key, std::vector<int>& list, int lo, int hi) {
+    if (!r.has(key)) return;
+    const YAML::Node s = r.child(key);
+    if (!s.IsSequence()) r.fail(key, "expected a list of integers");
+    list.clear();
     for (const auto& e : s) {
       int k = 0;
-      if (!e.IsScalar() || !YAML::convert<int>::decode(e, k) || k < 1 || k > 20)
-        r.fail("fallback_block_increments", "expected integers in [1, 20]");
-      out.fallback_block_increments.push_back(k);
+      if (!e.IsScalar() || !YAML::convert<int>::decode(e, k) || k < lo || k > hi)
+        r.fail(key, "expected integers in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+      list.push_back(k);
+    }
+  };
+  intList("fallback_block_increments", out.fallback_block_increments, 1, 20);
+  intList("fallback_block_divisors", out.fallback_block_divisors, 2, 16);
+  r.boolean("curve_shortcut", out.curve_shortcut);
+  if (r.has("curve_radius_factors")) {
+    const YAML::Node s = r.child("curve_radius_factors");
+    if (!s.IsSequence() || s.size() == 0)
+      r.fail("curve_radius_factors", "expected a non-empty list of factors >= 1");
+    out.curve_radius_factors.clear();
+    for (const auto& e : s) {
+      double d = 0.0;
+      if (!e.IsScalar() || !YAML::convert<double>::decode(e, d) || !(std::isfinite(d) && d >= 1.0 && d <= 100.0))
+        r.fail("curve_radius_factors", "expected numbers in [1, 100] (multiples of the minimum turning radius)");
+      out.curve_radius_factors.push_back(d);
     }
   }
+  r.positive("curve_waypoint_spacing_m", out.curve_waypoint_spacing_m);
+  if (r.has("curve_cost_slack_m")) {
+    double d = 0.0;
+    r.nonNegative("curve_cost_slack_m", d);
+    out.curve_cost_slack_m = d;
+  }
+  r.nonNegative("curve_clearance_margin_m", out.curve_clearance_margin_m);
   t = out;
 }
 

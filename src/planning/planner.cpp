@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -54,6 +55,22 @@ bool betterAttempt(const TrajectoryCheck& a, const TrajectoryCheck& b) {
   if (a.curvatureOk() != b.curvatureOk()) return a.curvatureOk();
   if (a.curvatureOk()) return a.min_clearance_m > b.min_clearance_m;
   return a.max_abs_curvature < b.max_abs_curvature;
+}
+
+std::string curveMessage(const PlanResult& r) {
+  std::string m = r.stats.analytic_shot ? "analytic shot, " : "lattice shortcut by ";
+  m += std::to_string(r.stats.curves) + " curve(s), " + std::to_string(r.trajectory.segments().size()) +
+       " segment(s), " + fmt(r.stats.length_m, 1) + " m, min clearance " +
+       fmt(r.stats.min_clearance_m) + " m";
+  if (r.stats.repairs) m += ", " + std::to_string(r.stats.repairs) + " repair(s)";
+  return m;
+}
+
+bool curveConfigValid(const TrajectoryConfig& tc) {
+  for (double f : tc.curve_radius_factors)
+    if (!(f >= 1.0 && std::isfinite(f))) return false;
+  return tc.curve_waypoint_spacing_m > 0.0 && tc.curve_clearance_margin_m >= 0.0 &&
+         (!tc.curve_cost_slack_m || *tc.curve_cost_slack_m >= 0.0);
 }
 
 }  // namespace
@@ -238,6 +255,14 @@ Planner::Planner(std::shared_ptr<const PlanningMap> map, PlannerConfig config,
     : map_(std::move(map)), config_(config), traj_config_(std::move(trajectory)) {
   if (!map_) throw std::invalid_argument("Planner: null PlanningMap");
   checker_ = FootprintChecker(map_->original(), map_->vehicle());
+  for (int div : traj_config_.fallback_block_divisors) {
+    const int k = map_->blockSize() / std::max(div, 1);
+    if (div <= 1 || k < 1 || k == map_->blockSize()) continue;
+    PlannerConfig c = config_;
+    c.block_size_cells = k;
+    c.growth_cells = map_->growth();
+    fallbacks_.push_back(std::make_shared<const PlanningMap>(map_->original(), map_->vehicle(), c));
+  }
   for (int inc : traj_config_.fallback_block_increments) {
     if (inc <= 0) continue;
     PlannerConfig c = config_;
@@ -247,15 +272,67 @@ Planner::Planner(std::shared_ptr<const PlanningMap> map, PlannerConfig config,
   }
 }
 
+bool Planner::planCurves(const std::vector<PathAnchor>& anchors, double slack, PlanResult& res) const {
+  const TrajectoryConfig& tc = traj_config_;
+  if (anchors.size() < 2) return false;
+  CurveRules rules;
+  rules.clearance_m = tc.required_clearance_m + tc.curve_clearance_margin_m;
+  rules.check_spacing_m = tc.check_spacing_m;
+  rules.backward_factor = config_.backward_factor;
+  rules.gear_change_cost = config_.gear_change_cost;
+  rules.allow_backward = config_.allow_backward;
+  TrajectoryCheckOptions opt;
+  opt.spacing = tc.check_spacing_m;
+  opt.required_clearance_m = tc.required_clearance_m;
+  opt.max_curvature = tc.curvature_margin * checker_.vehicle().maxCurvature();
+  for (double f : tc.curve_radius_factors) {
+    rules.radius = f * checker_.vehicle().minTurningRadius();
+    const auto curves = shortcutAnchors(anchors, checker_, rules, slack);
+    if (!curves || curves->empty()) continue;
+    std::vector<PathSegment> segs;
+    Trajectory traj = curveTrajectory(*curves, tc.curve_waypoint_spacing_m, &segs);
+    if (traj.empty()) continue;
+    TrajectoryCheck check = checker_.check(traj, opt);
+    if (!check.ok()) continue;
+    // The plan's figures are those of the standard check (the curvature limit of the machine).
+    TrajectoryCheckOptions report = opt;
+    report.max_curvature = 0.0;
+    res.check = checker_.check(traj, report);
+    res.segments = std::move(segs);
+    res.trajectory = std::move(traj);
+    res.stats.length_m = res.trajectory.length();
+    res.stats.direction_changes = static_cast<int>(res.trajectory.segments().size()) - 1;
+    res.stats.max_abs_curvature = res.check.max_abs_curvature;
+    res.stats.min_clearance_m = res.check.min_clearance_m;
+    res.stats.curves = static_cast<int>(curves->size());
+    res.stats.path_cost = 0.0;
+    int gear = 0;
+    for (const CurvePath& c : *curves) {
+      res.stats.path_cost += curveCost(c, gear, rules);
+      if (!c.pieces.empty()) gear = sign(c.pieces.back().gear);
+    }
+    res.stats.analytic_shot = anchors.size() == 2 || curves->size() == 1;
+    res.stats.smoothed_segments = 0;
+    return true;
+  }
+  return false;
+}
+
 PlanResult Planner::plan(const Pose2& start, const Pose2& goal, const QueryOptions& options) const {
   const auto t0 = Clock::now();
   PlanResult first = planOn(*map_, start, goal, options);
-  // Coarser blocks give gentler lattice turns: the fallback when repair on the site's own block
-  // map cannot produce a drivable trajectory.
+  // Fallback block maps. Finer blocks (only with curves: the lattice is then just the guide,
+  // its sharp turns are not driven) pass gaps the site's blocks close: after no_path or
+  // infeasible. Coarser blocks give gentler lattice turns: after infeasible.
   std::size_t expansions = first.stats.expansions;
   int repairs = first.stats.repairs;
-  if (first.status == PlanStatus::Infeasible && !first.message.starts_with("the ")) {
+  const bool footprint_fails = first.status == PlanStatus::Infeasible && first.message.starts_with("the ");
+  const bool retry = !footprint_fails && (first.status == PlanStatus::Infeasible ||
+                                          (first.status == PlanStatus::NoPath && traj_config_.curve_shortcut));
+  if (retry) {
     for (const auto& fb : fallbacks_) {
+      const bool finer = fb->blockSize() < map_->blockSize();
+      if (finer ? !traj_config_.curve_shortcut : first.status != PlanStatus::Infeasible) continue;
       PlanResult r = planOn(*fb, start, goal, options);
       expansions += r.stats.expansions;
       repairs += r.stats.repairs + 1;
@@ -266,6 +343,20 @@ PlanResult Planner::plan(const Pose2& start, const Pose2& goal, const QueryOptio
         r.message += " (block size " + std::to_string(fb->blockSize()) + " cells)";
         return r;
       }
+    }
+  }
+  // The lattice found nothing drivable (or nothing at all, e.g. a start inside the grown
+  // obstacles that the real footprint clears): the analytic shot alone, at any cost.
+  if (traj_config_.curve_shortcut && !first && first.status != PlanStatus::InvalidInput &&
+      !(first.status == PlanStatus::Infeasible && first.message.starts_with("the "))) {
+    PlanResult r;
+    if (planCurves({{start, 0, 0.0}, {goal, 0, 0.0}}, std::numeric_limits<double>::infinity(), r)) {
+      r.status = PlanStatus::Ok;
+      r.stats.expansions = expansions;
+      r.stats.repairs = repairs;
+      r.message = curveMessage(r) + " (the lattice gave " + toString(first.status) + ")";
+      r.stats.planning_time_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+      return r;
     }
   }
   first.stats.expansions = expansions;
@@ -290,7 +381,7 @@ PlanResult Planner::planOn(const PlanningMap& pmap, const Pose2& start, const Po
   if (!(tc.curvature_margin > 0.0 && tc.curvature_margin <= 1.0) || !(tc.check_spacing_m > 0.0) ||
       !(tc.resample_spacing_m > 0.0) || !(tc.waypoint_spacing_m > 0.0) ||
       !(tc.required_clearance_m >= 0.0) || tc.max_replans < 0 || tc.max_local_repairs < 0 ||
-      !(tc.reweight_factor > 1.0))
+      !(tc.reweight_factor > 1.0) || !curveConfigValid(tc))
     return finish(PlanStatus::InvalidInput, "invalid trajectory configuration");
 
   QueryOptions q = options;
@@ -323,6 +414,14 @@ PlanResult Planner::planOn(const PlanningMap& pmap, const Pose2& start, const Po
         return finish(PlanStatus::Infeasible, "the target footprint is " + fmt(cg) +
                                                   " m from an obstacle (required > " +
                                                   fmt(tc.required_clearance_m) + " m)");
+    }
+    // The paper's trivial straight path (Fig. 6) keeps its own spline; the curves take over when
+    // it fails and is re-planned.
+    if (tc.curve_shortcut && !lat.stats.trivial &&
+        planCurves(latticeAnchors(lat, pmap, cfg, start, goal),
+                   tc.curve_cost_slack_m.value_or(pmap.blockLength()), res)) {
+      res.stats.trivial = false;
+      return finish(PlanStatus::Ok, curveMessage(res));
     }
     std::vector<TrajectorySegment> segs;
     std::vector<Cell> conflicts;
@@ -404,6 +503,7 @@ PlanResult Planner::planOn(const PlanningMap& pmap, const Pose2& start, const Po
       break;
     }
     if (all_ok && res.check.ok()) {
+      res.stats.path_cost = lat.stats.cost + lat.stats.approach_cost;
       return finish(PlanStatus::Ok,
                     std::to_string(res.trajectory.segments().size()) + " segment(s), " +
                         fmt(res.stats.length_m, 1) + " m, min clearance " +

@@ -65,6 +65,13 @@ std::shared_ptr<const PlanningMap> prepare(GridMap m) {
   return std::make_shared<const PlanningMap>(std::move(m), VehicleParams{});
 }
 
+// The paper's method alone: splines of the lattice waypoints and their repairs, no curves.
+TrajectoryConfig paperOnly() {
+  TrajectoryConfig t;
+  t.curve_shortcut = false;
+  return t;
+}
+
 }  // namespace
 
 TEST(Planner, Fig11ForwardInTheOpenIsTrivial) {
@@ -104,11 +111,17 @@ TEST(Planner, Fig12bDemoSiteLongDrive) {
 TEST(Planner, Fig13ParallelMoveWithObstacleInFront) {
   GridMap m = openField(100, 100);
   fillRect(m, 62, 35, 66, 75);  // a wall 6 m ahead of the machine's front
-  const Planner p(prepare(m));
+  const Planner p(prepare(m), PlannerConfig{}, paperOnly());
   const Pose2 s{50, 50, 0}, g{50, 55, 0};
   const PlanResult r = p.plan(s, g);
   expectValidPlan(r, p, s, g);
   EXPECT_GE(r.stats.direction_changes, 1);
+  // With curves the planner may prefer another manoeuvre, never a costlier one.
+  const Planner pc(p.mapPtr());
+  const PlanResult c = pc.plan(s, g);
+  expectValidPlan(c, pc, s, g);
+  EXPECT_GT(c.stats.curves, 0);
+  EXPECT_LE(c.stats.path_cost, r.stats.path_cost + p.map().blockLength());
 }
 
 TEST(Planner, Fig14ParallelRotated180HasBackwardSegments) {
@@ -116,13 +129,75 @@ TEST(Planner, Fig14ParallelRotated180HasBackwardSegments) {
   // with the default block size and the planner reports infeasible (docs/TRAJECTORY.md).
   GridMap m = openField(100, 100);
   fillRect(m, 62, 30, 66, 80);
-  const Planner p(prepare(m));
+  const Planner p(prepare(m), PlannerConfig{}, paperOnly());
   const Pose2 s{50, 50, 0}, g{50, 65, kPi};
   const PlanResult r = p.plan(s, g);
   expectValidPlan(r, p, s, g);
   bool backward = false;
   for (const auto& seg : r.trajectory.segments()) backward |= seg.direction == Gear::Backward;
   EXPECT_TRUE(backward);
+}
+
+// Beyond the paper: a tight parallel move is one Reeds-Shepp curve (the analytic shot), drivable
+// by construction and shorter than any lattice path.
+TEST(Planner, ParallelMoveIsOneAnalyticCurve) {
+  const Planner p(prepare(openField(100, 100)));
+  const Pose2 s{50, 50, 0}, g{50, 55, 0};
+  const PlanResult r = p.plan(s, g);
+  expectValidPlan(r, p, s, g);
+  EXPECT_TRUE(r.stats.analytic_shot) << r.message;
+  EXPECT_EQ(r.stats.curves, 1);
+  const Planner lattice_only(p.mapPtr(), PlannerConfig{}, paperOnly());
+  const PlanResult l = lattice_only.plan(s, g);
+  if (l) {
+    EXPECT_LT(r.stats.path_cost, l.stats.path_cost);
+  }
+}
+
+// The lattice refuses a start whose cell is inside the grown obstacles although the machine's
+// real footprint stands clear; the analytic shot still drives out.
+TEST(Planner, StartInsideGrownObstaclesButFootprintClear) {
+  GridMap m = openField(100, 100);
+  fillRect(m, 1, 1, 99, 48);  // a wall whose top edge is y = 48
+  PlannerConfig wide;
+  wide.safety_margin = 1.0;  // growth 3 cells: the start cell (row 50) is grown
+  const Planner p(std::make_shared<const PlanningMap>(m, VehicleParams{}, wide), wide);
+  const Pose2 s{30, 50.9, 0}, g{70, 58, 0};  // footprint 1.625 m above the wall
+  EXPECT_EQ(planLattice(p.map(), p.config(), s, g).status, PlanStatus::StartOccupied);
+  const PlanResult r = p.plan(s, g);
+  expectValidPlan(r, p, s, g);
+  EXPECT_NE(r.message.find("start_occupied"), std::string::npos) << r.message;
+  EXPECT_EQ(Planner(p.mapPtr(), wide, paperOnly()).plan(s, g).status, PlanStatus::StartOccupied);
+}
+
+// The shortcut replaces lattice detours: on seeded sites it solves at least as many queries as
+// the paper's splines with their repairs, with shorter paths.
+TEST(Planner, CurveShortcutSolvesMoreWithShorterPaths) {
+  int ok_curves = 0, ok_paper = 0, both = 0;
+  double ratio_sum = 0.0;
+  const TrajectoryConfig paper = paperOnly();
+  for (std::uint64_t seed = 3; seed <= 4; ++seed) {
+    SiteGeneratorConfig sc;
+    sc.size_m = 250.0;
+    sc.seed = seed;
+    const auto map = prepare(generateSite(sc));
+    const Planner pc(map), pp(map, PlannerConfig{}, paper);
+    for (const auto& [s, g] : generateQueries(*map, 6, 30.0, 200.0, seed * 13)) {
+      const PlanResult rc = pc.plan(s, g), rp = pp.plan(s, g);
+      ok_curves += rc ? 1 : 0;
+      ok_paper += rp ? 1 : 0;
+      if (rc) expectValidPlan(rc, pc, s, g);
+      if (rc && rp) {
+        ++both;
+        ratio_sum += rc.stats.length_m / rp.stats.length_m;
+      }
+    }
+  }
+  std::printf("ok with curves %d, paper %d; mean length ratio %.3f over %d\n", ok_curves, ok_paper,
+              both ? ratio_sum / both : 0.0, both);
+  EXPECT_GE(ok_curves, ok_paper);
+  ASSERT_GT(both, 3);
+  EXPECT_LT(ratio_sum / both, 0.99);
 }
 
 TEST(Planner, TypedFailures) {
@@ -138,7 +213,8 @@ TEST(Planner, TypedFailures) {
   QueryOptions tiny;
   PlannerConfig cfg;
   cfg.max_expansions = 1;
-  const Planner pb(prepare(openField(100, 60)), cfg);
+  // (with curves an open field is one analytic shot whatever the lattice's budget)
+  const Planner pb(prepare(openField(100, 60)), cfg, paperOnly());
   EXPECT_EQ(pb.plan({20, 30, 0}, {50, 40, kPi / 2}).status, PlanStatus::BudgetExhausted);
 }
 
@@ -191,9 +267,13 @@ TEST(Planner, GoldenPaperScenarios) {
   const auto dir = test::sourceDir() / "scenarios" / "paper" / "maps";
   for (const Case& c : cases) {
     SCOPED_TRACE(c.map);
-    const Planner p(prepare(loadMap((dir / c.map).string())));
+    const Planner p(prepare(loadMap((dir / c.map).string())), PlannerConfig{}, paperOnly());
     const PlanResult r = p.plan(c.start, c.goal);
     expectValidPlan(r, p, c.start, c.goal);
+    const Planner pc(p.mapPtr());
+    const PlanResult rc = pc.plan(c.start, c.goal);
+    expectValidPlan(rc, pc, c.start, c.goal);
+    EXPECT_LE(rc.stats.path_cost, r.stats.path_cost + p.map().blockLength());
     const std::string m = c.map;
     if (m.starts_with("fig11")) {
       EXPECT_TRUE(r.stats.trivial);
@@ -216,7 +296,7 @@ TEST(Planner, GoldenPaperScenarios) {
 // --gtest_filter='*Rates*'): 6 seeded 250 m sites x 25 queries 30-200 m apart.
 TEST(Planner, DISABLED_RepairAndInfeasibleRates) {
   std::map<PlanStatus, int> count;
-  int n = 0, ok = 0, paper = 0, smoothed_only = 0, replanned = 0, coarse = 0;
+  int n = 0, ok = 0, paper = 0, smoothed_only = 0, replanned = 0, coarse = 0, shot = 0, cut = 0;
   std::vector<double> times;
   for (std::uint64_t seed = 1; seed <= 6; ++seed) {
     SiteGeneratorConfig sc;
@@ -229,19 +309,27 @@ TEST(Planner, DISABLED_RepairAndInfeasibleRates) {
       ++n;
       ++count[r.status];
       times.push_back(r.stats.planning_time_ms);
-      if (!r) continue;
+      if (!r) {
+        std::printf("  seed %llu (%.1f,%.1f,%.0f)->(%.1f,%.1f,%.0f): %s: %s\n",
+                    static_cast<unsigned long long>(seed), s.x, s.y, rad2deg(s.yaw), g.x, g.y,
+                    rad2deg(g.yaw), toString(r.status), r.message.c_str());
+        continue;
+      }
       ++ok;
       expectValidPlan(r, p, s, g);
-      if (r.stats.block_size_cells != map->blockSize()) ++coarse;
+      if (r.stats.analytic_shot) ++shot;
+      else if (r.stats.curves > 0) ++cut;
+      else if (r.stats.block_size_cells != map->blockSize()) ++coarse;
       else if (r.stats.repairs > 0) ++replanned;
       else if (r.stats.smoothed_segments > 0) ++smoothed_only;
       else ++paper;
     }
   }
   std::sort(times.begin(), times.end());
-  std::printf("queries %d: ok %d (paper splines as they are %d, smoothed %d, re-planned %d, "
-              "coarser blocks %d); infeasible %d, no_path %d, budget %d, other %d\n",
-              n, ok, paper, smoothed_only, replanned, coarse, count[PlanStatus::Infeasible],
+  std::printf("queries %d: ok %d (analytic shot %d, lattice shortcut by curves %d, paper splines "
+              "as they are %d, smoothed %d, re-planned %d, coarser blocks %d); infeasible %d, "
+              "no_path %d, budget %d, other %d\n",
+              n, ok, shot, cut, paper, smoothed_only, replanned, coarse, count[PlanStatus::Infeasible],
               count[PlanStatus::NoPath], count[PlanStatus::BudgetExhausted],
               n - ok - count[PlanStatus::Infeasible] - count[PlanStatus::NoPath] -
                   count[PlanStatus::BudgetExhausted]);

@@ -4,9 +4,11 @@
 /// and repair when a check fails. No `ok` plan violates either check.
 #include <cstddef>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "sitenav/planning/curve_shortcut.hpp"
 #include "sitenav/planning/lattice_planner.hpp"
 #include "sitenav/planning/path.hpp"
 #include "sitenav/planning/plan_status.hpp"
@@ -41,6 +43,23 @@ struct TrajectoryConfig {
   /// Fallback block sizes tried when no trajectory on the site's block map passes: the site's
   /// block size plus each of these (coarser blocks = gentler 45-degree turns), prepared once.
   std::vector<int> fallback_block_increments = {1, 2};
+  /// Finer fallback block maps (block size / each divisor), tried first after `no_path` or
+  /// `infeasible` when curve_shortcut is on: they pass gaps the site's blocks close.
+  std::vector<int> fallback_block_divisors = {2};
+  /// Beyond the paper (planning/curve_shortcut.hpp): join lattice poses far apart by Dubins /
+  /// Reeds-Shepp curves (the first attempt from the start is the analytic shot to the exact
+  /// goal), drivable by construction; the paper's spline of the lattice waypoints and its
+  /// repairs are the fallback. Also tried alone when the lattice finds nothing.
+  bool curve_shortcut = true;
+  /// Turning radii of the curves as multiples of the machine's minimum radius, tried in order;
+  /// each must be >= 1 / curvature_margin so the spline through the curve keeps the margin.
+  std::vector<double> curve_radius_factors = {1.1, 1.4};
+  double curve_waypoint_spacing_m = 1.0;  ///< [m] spline waypoints along the curves
+  /// [m] a curve may cost this much more than the lattice path it replaces (the exact start and
+  /// goal lie up to half a block off the lattice). Default (nullopt): one block length.
+  std::optional<double> curve_cost_slack_m;
+  /// [m] extra clearance demanded of the curves (the spline through them deviates slightly).
+  double curve_clearance_margin_m = 0.05;
 };
 
 /// Figures of one planning query (SPEC §3 plan.json "stats").
@@ -57,6 +76,12 @@ struct PlanStats {
   int local_repairs = 0;          ///< local reweightings of the smoothing over all segments
   double lattice_cost = 0.0;      ///< [m] lattice cost of the final search
   int block_size_cells = 0;       ///< block size of the lattice that gave the plan
+  int curves = 0;                 ///< Dubins / Reeds-Shepp curves of the trajectory (0: spline of
+                                  ///< the lattice waypoints, the paper's method)
+  bool analytic_shot = false;     ///< one curve from the start to the exact goal
+  /// [m] cost of the returned path in the lattice's cost model: length x (1 | backward_factor)
+  /// + gear_change_cost per change (+ turn_cost per 45-degree step for lattice splines).
+  double path_cost = 0.0;
 };
 
 struct PlanResult {
@@ -81,6 +106,7 @@ class Planner {
   PlanResult plan(const Pose2& start, const Pose2& goal, const QueryOptions& options = {}) const;
 
   const PlanningMap& map() const { return *map_; }
+  const std::shared_ptr<const PlanningMap>& mapPtr() const { return map_; }
   const PlannerConfig& config() const { return config_; }
   const TrajectoryConfig& trajectoryConfig() const { return traj_config_; }
   const FootprintChecker& checker() const { return checker_; }
@@ -88,6 +114,9 @@ class Planner {
  private:
   PlanResult planOn(const PlanningMap& map, const Pose2& start, const Pose2& goal,
                     const QueryOptions& options) const;
+  /// Curves through `anchors` (curve_shortcut.hpp), verified; fills `res` and returns true when
+  /// an attempt passes the full check.
+  bool planCurves(const std::vector<PathAnchor>& anchors, double slack, PlanResult& res) const;
 
   std::shared_ptr<const PlanningMap> map_;
   std::vector<std::shared_ptr<const PlanningMap>> fallbacks_;  // coarser block maps

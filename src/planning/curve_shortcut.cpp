@@ -1,0 +1,208 @@
+#include "sitenav/planning/curve_shortcut.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+
+#include "sitenav/planning/lattice.hpp"
+#include "sitenav/trajectory/local_interpolation.hpp"
+
+namespace sitenav {
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+}  // namespace
+
+double curveCost(const CurvePath& path, int gear_before, const CurveRules& rules) {
+  double cost = 0.0;
+  int gear = gear_before;
+  for (const PathPiece& p : path.pieces) {
+    const int g = sign(p.gear);
+    cost += p.length * (g > 0 ? 1.0 : rules.backward_factor);
+    if (gear != 0 && g != gear) cost += rules.gear_change_cost;
+    gear = g;
+  }
+  return cost;
+}
+
+bool curveIsClear(const CurvePath& path, const FootprintChecker& checker, const CurveRules& rules) {
+  const VehicleParams& v = checker.vehicle();
+  // Farthest footprint point from the rear axle: a heading change dpsi moves it r_far * dpsi.
+  const double r_far = std::hypot(std::max(v.length_front, v.length_rear), 0.5 * v.width);
+  const double lipschitz = 1.0 + r_far / std::max(path.radius, 1e-9);
+  const double total = path.length();
+  const double step = std::max(rules.check_spacing_m, 1e-3);
+  double s = 0.0;
+  for (;;) {
+    const Pose2 p = path.poseAt(s);
+    double c = checker.clearanceLowerBound(p);
+    if (c <= rules.clearance_m) {
+      c = checker.clearance(p, rules.clearance_m + 2.0);
+      if (c <= rules.clearance_m) return false;
+    }
+    if (s >= total) return true;
+    s = std::min(total, s + std::max(step, (c - rules.clearance_m) / lipschitz));
+  }
+}
+
+std::optional<CurvePath> connectPoses(const Pose2& a, int gear_before, const Pose2& b,
+                                      double max_cost, const FootprintChecker& checker,
+                                      const CurveRules& rules) {
+  std::array<std::optional<CurvePath>, 3> cand;
+  cand[0] = shortestDubins(a, b, rules.radius, Gear::Forward);
+  if (rules.allow_backward) {
+    cand[1] = shortestDubins(a, b, rules.radius, Gear::Backward);
+    cand[2] = shortestReedsShepp(a, b, rules.radius);
+  }
+  std::array<double, 3> cost;
+  for (std::size_t k = 0; k < 3; ++k)
+    cost[k] = cand[k] ? curveCost(*cand[k], gear_before, rules) : kInf;
+  // Cheapest first; a clear curve ends the search (three candidates: selection by hand).
+  for (int r = 0; r < 3; ++r) {
+    std::size_t k = 0;
+    for (std::size_t m = 1; m < 3; ++m)
+      if (cost[m] < cost[k]) k = m;
+    if (!std::isfinite(cost[k]) || !(cost[k] <= max_cost)) break;
+    cost[k] = kInf;
+    if (curveIsClear(*cand[k], checker, rules)) return std::move(cand[k]);
+  }
+  return std::nullopt;
+}
+
+std::vector<PathAnchor> latticeAnchors(const LatticePlanResult& lat, const PlanningMap& map,
+                                       const PlannerConfig& config, const Pose2& start,
+                                       const Pose2& goal) {
+  std::vector<PathAnchor> out;
+  out.push_back({start, 0, 0.0});
+  const double block_len = map.blockLength();
+  const lattice::Costs costs(config, block_len);
+  if (lat.stats.trivial || lat.states.empty()) {
+    out.push_back({goal, sign(lat.stats.arrival), lat.stats.cost});
+    return out;
+  }
+  const GridMap& blocks = map.blocks();
+  double cost = 0.0;
+  for (std::size_t k = 1; k < lat.states.size(); ++k) {
+    const LatticeState& s = lat.states[k];
+    const LatticeState& prev = lat.states[k - 1];
+    const double len = block_len * (lattice::isDiagonal(s.heading) ? std::sqrt(2.0) : 1.0);
+    cost += len * (s.gear > 0 ? 1.0 : config.backward_factor);
+    if (s.heading != prev.heading) cost += config.turn_cost;
+    if (prev.gear != 0 && prev.gear != s.gear) cost += config.gear_change_cost;
+    const Vec2 c = blocks.cellCenter(s.bx, s.by);
+    out.push_back({Pose2{c.x(), c.y(), lattice::headingYaw(s.heading)}, s.gear, cost});
+  }
+  out.push_back({goal, sign(lat.stats.arrival), cost + lat.stats.approach_cost});
+  return out;
+}
+
+std::optional<std::vector<CurvePath>> shortcutAnchors(const std::vector<PathAnchor>& anchors,
+                                                      const FootprintChecker& checker,
+                                                      const CurveRules& rules, double slack) {
+  std::vector<CurvePath> out;
+  if (anchors.size() < 2) return out;
+  const std::size_t last = anchors.size() - 1;
+  std::size_t i = 0;
+  int gear = 0;  // gear the machine arrives in at anchor i
+  while (i < last) {
+    const PathAnchor& a = anchors[i];
+    auto tryTo = [&](std::size_t j) {
+      return connectPoses(a.pose, gear, anchors[j].pose, anchors[j].cost - a.cost + slack, checker,
+                          rules);
+    };
+    std::optional<CurvePath> best;
+    std::size_t best_j = 0;
+    if (auto c = tryTo(last)) {
+      best = std::move(c);
+      best_j = last;
+    } else {
+      // Gallop: i+1, i+2, i+4, ... while connections succeed; then bisect towards the first
+      // failure. The neighbours right after a tight lattice turn may be unreachable while a
+      // later anchor is, so the first few are all tried before giving up.
+      std::size_t ok = i, fail = last;
+      for (std::size_t j = i + 1; j < std::min(last, i + 4) && !best; ++j) {
+        if (auto c = tryTo(j)) {
+          best = std::move(c);
+          best_j = ok = j;
+        }
+      }
+      if (!best) return std::nullopt;
+      for (std::size_t stepn = 2 * (ok - i); ok + 1 < fail;) {
+        const std::size_t j = std::min(fail - 1, i + stepn);
+        if (j <= ok) break;
+        if (auto c = tryTo(j)) {
+          best = std::move(c);
+          best_j = ok = j;
+          stepn *= 2;
+        } else {
+          fail = j;
+          break;
+        }
+      }
+      while (ok + 1 < fail) {
+        const std::size_t j = ok + (fail - ok) / 2;
+        if (auto c = tryTo(j)) {
+          best = std::move(c);
+          best_j = ok = j;
+        } else {
+          fail = j;
+        }
+      }
+    }
+    if (!best->pieces.empty()) {
+      gear = sign(best->pieces.back().gear);
+      out.push_back(std::move(*best));
+    }
+    i = best_j;
+  }
+  return out;
+}
+
+std::vector<PathSegment> curvesToSegments(const std::vector<CurvePath>& curves, double spacing) {
+  std::vector<PathSegment> out;
+  for (const CurvePath& c : curves) {
+    for (PathSegment& s : c.toSegments(spacing)) {
+      if (s.waypoints.size() < 2) continue;
+      if (!out.empty() && out.back().direction == s.direction) {
+        // Same gear across the junction of two curves: one drive, the shared pose once.
+        out.back().waypoints.insert(out.back().waypoints.end(), s.waypoints.begin() + 1,
+                                    s.waypoints.end());
+      } else {
+        out.push_back(std::move(s));
+      }
+    }
+  }
+  return out;
+}
+
+Trajectory curveTrajectory(const std::vector<CurvePath>& curves, double spacing,
+                           std::vector<PathSegment>* segments) {
+  std::vector<PathSegment> segs = curvesToSegments(curves, spacing);
+  std::vector<TrajectorySegment> ts;
+  ts.reserve(segs.size());
+  for (PathSegment& s : segs) {
+    s.waypoints = removeRepeatedWaypoints(s.waypoints);
+    if (s.waypoints.size() < 2) continue;
+    std::vector<Vec2> pts, tan;
+    pts.reserve(s.waypoints.size());
+    tan.reserve(s.waypoints.size());
+    for (const Pose2& w : s.waypoints) {
+      pts.push_back(w.position());
+      tan.push_back(travelDirection(w, s.direction));
+    }
+    TrajectorySegment t;
+    t.direction = s.direction;
+    t.curve = interpolateWithTangents(pts, tan);
+    t.waypoints = s.waypoints;
+    ts.push_back(std::move(t));
+  }
+  if (segments) {
+    segs.erase(std::remove_if(segs.begin(), segs.end(),
+                              [](const PathSegment& s) { return s.waypoints.size() < 2; }),
+               segs.end());
+    *segments = std::move(segs);
+  }
+  return Trajectory(std::move(ts));
+}
+
+}  // namespace sitenav

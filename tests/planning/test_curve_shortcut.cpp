@@ -1,0 +1,116 @@
+// Curve connections (planning/curve_shortcut.hpp): cost, the conservative clearance check, and
+// the greedy shortcut's contract.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+#include "sitenav/planning/curve_shortcut.hpp"
+
+using namespace sitenav;
+
+namespace {
+
+GridMap blobs(std::mt19937_64& rng, int size) {
+  GridMap m(size, size, 0.5);
+  std::uniform_int_distribution<int> pos(0, size - 1), ext(1, 6);
+  for (int b = 0; b < 12; ++b) {
+    const int x = pos(rng), y = pos(rng), w = ext(rng), h = ext(rng);
+    for (int j = y; j < std::min(size, y + h); ++j)
+      for (int i = x; i < std::min(size, x + w); ++i) m.set(i, j, true);
+  }
+  return m;
+}
+
+}  // namespace
+
+TEST(CurveShortcut, CostCountsBackwardDrivingAndGearChanges) {
+  CurvePath c;
+  c.radius = 5.0;
+  c.pieces = {{Steer::Straight, Gear::Forward, 3.0}, {Steer::Left, Gear::Backward, 2.0},
+              {Steer::Straight, Gear::Forward, 1.0}};
+  CurveRules r;
+  r.backward_factor = 2.0;
+  r.gear_change_cost = 20.0;
+  EXPECT_DOUBLE_EQ(curveCost(c, 0, r), 3.0 + 4.0 + 1.0 + 40.0);
+  EXPECT_DOUBLE_EQ(curveCost(c, 1, r), 48.0);
+  EXPECT_DOUBLE_EQ(curveCost(c, -1, r), 68.0);  // arriving backward: a change before the first piece
+}
+
+// The skip-ahead check against a dense exact one: it never calls a curve clear that comes
+// closer than the requirement by more than one check step allows, and never refuses a curve
+// that keeps a margin of one step.
+TEST(CurveShortcut, ClearCheckAgreesWithADenseExactCheck) {
+  std::mt19937_64 rng(7);
+  const VehicleParams v;
+  CurveRules rules;
+  rules.radius = 1.1 * v.minTurningRadius();
+  rules.clearance_m = 0.25;
+  const double r_far = std::hypot(v.length_front, 0.5 * v.width);
+  const double slack = rules.check_spacing_m * (1.0 + r_far / rules.radius) + 1e-9;
+  int clear = 0, blocked = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    const GridMap m = blobs(rng, 120);
+    const FootprintChecker checker(m, v);
+    std::uniform_real_distribution<double> xy(10.0, 50.0), yaw(-kPi, kPi);
+    const Pose2 a{xy(rng), xy(rng), yaw(rng)}, b{xy(rng), xy(rng), yaw(rng)};
+    const auto c = shortestReedsShepp(a, b, rules.radius);
+    ASSERT_TRUE(c);
+    double dense = 1e9;
+    for (double s = 0.0; s <= c->length(); s += 0.02) dense = std::min(dense, checker.clearance(c->poseAt(s), 3.0));
+    dense = std::min(dense, checker.clearance(c->poseAt(c->length()), 3.0));
+    const bool ok = curveIsClear(*c, checker, rules);
+    if (ok) {
+      ++clear;
+      EXPECT_GT(dense, rules.clearance_m - slack) << "trial " << trial;
+    } else {
+      ++blocked;
+      EXPECT_LE(dense, rules.clearance_m + slack) << "trial " << trial;
+    }
+  }
+  EXPECT_GT(clear, 10);
+  EXPECT_GT(blocked, 10);
+}
+
+TEST(CurveShortcut, ConnectionPrefersForwardAndRespectsTheCostBound) {
+  const VehicleParams v;
+  GridMap m(200, 200, 0.5);
+  const FootprintChecker checker(m, v);
+  CurveRules rules;
+  rules.radius = 6.0;
+  const Pose2 a{20, 50, 0}, b{30, 50, 0};
+  const auto c = connectPoses(a, 0, b, 1e9, checker, rules);
+  ASSERT_TRUE(c);
+  EXPECT_NEAR(c->length(), 10.0, 1e-9);
+  EXPECT_EQ(c->cusps(), 0);
+  EXPECT_FALSE(connectPoses(a, 0, b, 9.9, checker, rules));
+  // 10 m straight behind: reversing (backward_factor per metre) is cheaper than a forward loop
+  // (2 pi r + 10 m).
+  const auto back = connectPoses(b, 0, a, 1e9, checker, rules);
+  ASSERT_TRUE(back);
+  EXPECT_EQ(back->pieces.front().gear, Gear::Backward);
+  EXPECT_NEAR(curveCost(*back, 0, rules), 20.0, 1e-9);
+  rules.allow_backward = false;
+  const auto fwd = connectPoses(b, 0, a, 1e9, checker, rules);
+  ASSERT_TRUE(fwd);
+  for (const PathPiece& p : fwd->pieces) EXPECT_EQ(p.gear, Gear::Forward);
+}
+
+TEST(CurveShortcut, SegmentsMergeSameGearAndEndExactly) {
+  const double r = 5.0;
+  const Pose2 a{0, 0, 0}, m{10, 5, kPi / 2}, b{0, 20, kPi};
+  const auto c1 = shortestDubins(a, m, r), c2 = shortestDubins(m, b, r);
+  ASSERT_TRUE(c1 && c2);
+  const auto segs = curvesToSegments({*c1, *c2}, 1.0);
+  ASSERT_EQ(segs.size(), 1u);
+  EXPECT_LE((segs.front().waypoints.front().position() - a.position()).norm(), 1e-9);
+  EXPECT_LE((segs.back().waypoints.back().position() - b.position()).norm(), 1e-9);
+  for (std::size_t i = 1; i < segs[0].waypoints.size(); ++i)
+    EXPECT_LE((segs[0].waypoints[i].position() - segs[0].waypoints[i - 1].position()).norm(), 1.0 + 1e-9);
+  const Trajectory t = curveTrajectory({*c1, *c2}, 1.0);
+  ASSERT_EQ(t.segments().size(), 1u);
+  EXPECT_NEAR(t.length(), c1->length() + c2->length(), 0.05);
+  // The spline through the arcs with their exact tangents bends like the arcs.
+  EXPECT_LE(t.maxAbsCurvature(0.02), 1.05 / r);
+}
