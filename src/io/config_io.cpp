@@ -138,7 +138,8 @@ void readTrajectoryConfig(const YAML::Node& node, const std::string& source, Tra
               "waypoint_spacing_m", "smoothing_lengths_m", "try_paper_waypoints",
               "max_local_repairs", "reweight_factor", "max_replans", "fallback_block_increments",
               "fallback_block_divisors",
-              "curve_shortcut", "curve_radius_factors", "curve_waypoint_spacing_m",
+              "curve_shortcut", "curve_radius_factors", "curve_waypoint_spacing_m", "curve_exact_tangents", "curve_smoothing_m",
+              "curve_final_straight_m",
               "curve_cost_slack_m", "curve_clearance_margin_m"});
   TrajectoryConfig out = t;
   r.nonNegative("required_clearance_m", out.required_clearance_m);
@@ -193,6 +194,12 @@ void readTrajectoryConfig(const YAML::Node& node, const std::string& source, Tra
     }
   }
   r.positive("curve_waypoint_spacing_m", out.curve_waypoint_spacing_m);
+  r.boolean("curve_exact_tangents", out.curve_exact_tangents);
+  if (r.has("curve_final_straight_m")) {
+    double d = 0.0;
+    r.nonNegative("curve_final_straight_m", d);
+    out.curve_final_straight_m = d;
+  }
   if (r.has("curve_cost_slack_m")) {
     double d = 0.0;
     r.nonNegative("curve_cost_slack_m", d);

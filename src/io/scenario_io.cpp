@@ -212,6 +212,7 @@ ControllerConfig readControllerConfig(const YAML::Node& node, const std::string&
               "deceleration",
               "max_lateral_acceleration",
               "curvature_preview",
+              "steering_rate_share",
               "profile_spacing",
               "creep_speed",
               "creep_distance",
@@ -254,6 +255,8 @@ ControllerConfig readControllerConfig(const YAML::Node& node, const std::string&
   f.positive("deceleration", c.deceleration);
   f.positive("max_lateral_acceleration", c.max_lateral_acceleration);
   f.nonNegative("curvature_preview", c.curvature_preview);
+  f.number("steering_rate_share", c.steering_rate_share, [](double x) { return x >= 0.0 && x <= 1.0; },
+           "in [0, 1]");
   f.number(
       "profile_spacing", c.profile_spacing, [](double d) { return d >= 0.01 && d <= 10; },
       "in [0.01, 10]");

@@ -11,6 +11,7 @@
 namespace sitenav {
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kDense = 0.05;  // [m] sampling of the curves before even re-spacing
 }  // namespace
 
 double curveCost(const CurvePath& path, int gear_before, const CurveRules& rules) {
@@ -176,8 +177,30 @@ std::vector<PathSegment> curvesToSegments(const std::vector<CurvePath>& curves, 
 }
 
 Trajectory curveTrajectory(const std::vector<CurvePath>& curves, double spacing,
-                           std::vector<PathSegment>* segments) {
-  std::vector<PathSegment> segs = curvesToSegments(curves, spacing);
+                           bool exact_tangents, std::vector<PathSegment>* segments) {
+  std::vector<PathSegment> segs = curvesToSegments(curves, exact_tangents ? spacing : kDense);
+  if (!exact_tangents) {
+    // Eq. 1 estimates tangents from the neighbouring chords: it wants evenly spaced waypoints,
+    // so pick them at equal arc length from a dense sampling (not at the piece boundaries).
+    for (PathSegment& s : segs) {
+      const std::vector<Pose2>& d = s.waypoints;
+      if (d.size() < 3) continue;
+      std::vector<double> cum(d.size(), 0.0);
+      for (std::size_t i = 1; i < d.size(); ++i)
+        cum[i] = cum[i - 1] + (d[i].position() - d[i - 1].position()).norm();
+      const int n = std::max(1, static_cast<int>(std::lround(cum.back() / spacing)));
+      std::vector<Pose2> w = {d.front()};
+      std::size_t k = 0;
+      for (int m = 1; m < n; ++m) {
+        const double target = cum.back() * m / n;
+        while (k + 1 < d.size() && cum[k + 1] <= target) ++k;
+        const std::size_t pick = k + 1 < d.size() && cum[k + 1] - target < target - cum[k] ? k + 1 : k;
+        if (pick > 0 && pick + 1 < d.size()) w.push_back(d[pick]);
+      }
+      w.push_back(d.back());
+      s.waypoints = std::move(w);
+    }
+  }
   std::vector<TrajectorySegment> ts;
   ts.reserve(segs.size());
   for (PathSegment& s : segs) {
@@ -192,7 +215,8 @@ Trajectory curveTrajectory(const std::vector<CurvePath>& curves, double spacing,
     }
     TrajectorySegment t;
     t.direction = s.direction;
-    t.curve = interpolateWithTangents(pts, tan);
+    t.curve = exact_tangents ? interpolateWithTangents(pts, tan)
+                             : interpolateWaypoints(s.waypoints, s.direction);
     t.waypoints = s.waypoints;
     ts.push_back(std::move(t));
   }

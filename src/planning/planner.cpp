@@ -272,7 +272,9 @@ Planner::Planner(std::shared_ptr<const PlanningMap> map, PlannerConfig config,
   }
 }
 
-bool Planner::planCurves(const std::vector<PathAnchor>& anchors, double slack, PlanResult& res) const {
+bool Planner::planCurves(const std::vector<PathAnchor>& anchors, double slack,
+                         const std::vector<Gear>& arrivals, double final_straight_m,
+                         PlanResult& res) const {
   const TrajectoryConfig& tc = traj_config_;
   if (anchors.size() < 2) return false;
   CurveRules rules;
@@ -285,37 +287,99 @@ bool Planner::planCurves(const std::vector<PathAnchor>& anchors, double slack, P
   opt.spacing = tc.check_spacing_m;
   opt.required_clearance_m = tc.required_clearance_m;
   opt.max_curvature = tc.curvature_margin * checker_.vehicle().maxCurvature();
-  for (double f : tc.curve_radius_factors) {
-    rules.radius = f * checker_.vehicle().minTurningRadius();
-    const auto curves = shortcutAnchors(anchors, checker_, rules, slack);
-    if (!curves || curves->empty()) continue;
-    std::vector<PathSegment> segs;
-    Trajectory traj = curveTrajectory(*curves, tc.curve_waypoint_spacing_m, &segs);
-    if (traj.empty()) continue;
-    TrajectoryCheck check = checker_.check(traj, opt);
-    if (!check.ok()) continue;
-    // The plan's figures are those of the standard check (the curvature limit of the machine).
-    TrajectoryCheckOptions report = opt;
-    report.max_curvature = 0.0;
-    res.check = checker_.check(traj, report);
-    res.segments = std::move(segs);
-    res.trajectory = std::move(traj);
-    res.stats.length_m = res.trajectory.length();
-    res.stats.direction_changes = static_cast<int>(res.trajectory.segments().size()) - 1;
-    res.stats.max_abs_curvature = res.check.max_abs_curvature;
-    res.stats.min_clearance_m = res.check.min_clearance_m;
-    res.stats.curves = static_cast<int>(curves->size());
-    res.stats.path_cost = 0.0;
+  const Pose2 goal = anchors.back().pose;
+  const auto costOf = [&rules](const std::vector<CurvePath>& curves) {
+    double cost = 0.0;
     int gear = 0;
-    for (const CurvePath& c : *curves) {
-      res.stats.path_cost += curveCost(c, gear, rules);
+    for (const CurvePath& c : curves) {
+      cost += curveCost(c, gear, rules);
       if (!c.pieces.empty()) gear = sign(c.pieces.back().gear);
     }
-    res.stats.analytic_shot = anchors.size() == 2 || curves->size() == 1;
-    res.stats.smoothed_segments = 0;
-    return true;
+    return cost;
+  };
+  for (double f : tc.curve_radius_factors) {
+    rules.radius = f * checker_.vehicle().minTurningRadius();
+    // Like the paper's alternate goal (Fig. 5): the curves end `final_straight_m` before the
+    // target and a straight drive in the arrival gear finishes, so the machine arrives settled
+    // on its heading. Without room for it, the curves go to the target itself.
+    std::vector<std::pair<double, std::vector<CurvePath>>> found;
+    for (Gear arr : arrivals) {
+      for (double len : {final_straight_m, 0.0}) {
+        std::vector<PathAnchor> a = anchors;
+        CurvePath straight;
+        if (len > 0.0) {
+          a.back().pose.x -= sign(arr) * len * std::cos(goal.yaw);
+          a.back().pose.y -= sign(arr) * len * std::sin(goal.yaw);
+          straight.start = a.back().pose;
+          straight.radius = rules.radius;
+          straight.pieces = {{Steer::Straight, arr, len}};
+          if (!curveIsClear(straight, checker_, rules)) continue;
+        }
+        auto curves = shortcutAnchors(a, checker_, rules, slack);
+        if (!curves || (curves->empty() && len <= 0.0)) continue;
+        if (len > 0.0) curves->push_back(std::move(straight));
+        const double cost = costOf(*curves);
+        found.emplace_back(cost, std::move(*curves));
+        break;
+      }
+    }
+    std::sort(found.begin(), found.end(),
+              [](const auto& x, const auto& y) { return x.first < y.first; });
+    for (auto& [cost, curves] : found) {
+      std::vector<PathSegment> segs;
+      Trajectory traj;
+      if (tc.curve_smoothing_m > 0.0) {
+        // Steering takes time: the curvature steps between arcs and lines are spread over about
+        // curve_smoothing_m by the same smoothing spline as the lattice repair (verified below).
+        TrajectoryConfig sm = tc;
+        sm.try_paper_waypoints = false;
+        sm.smoothing_lengths_m = {tc.curve_smoothing_m};
+        sm.max_local_repairs = 2;
+        std::vector<TrajectorySegment> ts;
+        bool ok = true;
+        segs = curvesToSegments(curves, 0.25);
+        for (const PathSegment& ps : segs) {
+          TrajectoryCheck c;
+          double L = 0.0;
+          int local = 0;
+          ts.push_back(makeDrivableSegment(ps, checker_, sm, c, L, local));
+          if (!c.ok()) {
+            ok = false;
+            break;
+          }
+        }
+        if (ok) {
+          for (std::size_t i = 0; i < segs.size(); ++i) segs[i].waypoints = ts[i].waypoints;
+          traj = Trajectory(std::move(ts));
+        }
+      }
+      if (traj.empty() || !checker_.check(traj, opt).ok())
+        traj = curveTrajectory(curves, tc.curve_waypoint_spacing_m, tc.curve_exact_tangents, &segs);
+      if (traj.empty()) continue;
+      if (!checker_.check(traj, opt).ok()) continue;
+      // The plan's figures are those of the standard check (the curvature limit of the machine).
+      TrajectoryCheckOptions report = opt;
+      report.max_curvature = 0.0;
+      res.check = checker_.check(traj, report);
+      res.segments = std::move(segs);
+      res.trajectory = std::move(traj);
+      res.stats.length_m = res.trajectory.length();
+      res.stats.direction_changes = static_cast<int>(res.trajectory.segments().size()) - 1;
+      res.stats.max_abs_curvature = res.check.max_abs_curvature;
+      res.stats.min_clearance_m = res.check.min_clearance_m;
+      res.stats.curves = static_cast<int>(curves.size());
+      res.stats.analytic_shot = anchors.size() == 2;
+      res.stats.path_cost = cost;
+      res.stats.smoothed_segments = 0;
+      return true;
+    }
   }
   return false;
+}
+
+double Planner::finalStraight(const PlanningMap& pmap) const {
+  return traj_config_.curve_final_straight_m.value_or(
+      config_.approach_distance.value_or(2.0 * pmap.blockLength()));
 }
 
 PlanResult Planner::plan(const Pose2& start, const Pose2& goal, const QueryOptions& options) const {
@@ -350,7 +414,10 @@ PlanResult Planner::plan(const Pose2& start, const Pose2& goal, const QueryOptio
   if (traj_config_.curve_shortcut && !first && first.status != PlanStatus::InvalidInput &&
       !(first.status == PlanStatus::Infeasible && first.message.starts_with("the "))) {
     PlanResult r;
-    if (planCurves({{start, 0, 0.0}, {goal, 0, 0.0}}, std::numeric_limits<double>::infinity(), r)) {
+    std::vector<Gear> arrivals = {Gear::Forward};
+    if (config_.allow_backward) arrivals.push_back(Gear::Backward);
+    if (planCurves({{start, 0, 0.0}, {goal, 0, 0.0}}, std::numeric_limits<double>::infinity(),
+                   arrivals, finalStraight(*map_), r)) {
       r.status = PlanStatus::Ok;
       r.stats.expansions = expansions;
       r.stats.repairs = repairs;
@@ -419,7 +486,8 @@ PlanResult Planner::planOn(const PlanningMap& pmap, const Pose2& start, const Po
     // it fails and is re-planned.
     if (tc.curve_shortcut && !lat.stats.trivial &&
         planCurves(latticeAnchors(lat, pmap, cfg, start, goal),
-                   tc.curve_cost_slack_m.value_or(pmap.blockLength()), res)) {
+                   tc.curve_cost_slack_m.value_or(pmap.blockLength()), {lat.stats.arrival},
+                   finalStraight(pmap), res)) {
       res.stats.trivial = false;
       return finish(PlanStatus::Ok, curveMessage(res));
     }

@@ -72,9 +72,11 @@ std::optional<std::vector<CurvePath>> shortcutAnchors(const std::vector<PathAnch
 /// at most `spacing` [m] apart; the last waypoint is the last curve's exact end.
 std::vector<PathSegment> curvesToSegments(const std::vector<CurvePath>& curves, double spacing);
 
-/// The trajectory of curve segments: each spline interpolates the waypoints with the curves'
-/// exact tangents (eqs. 3-9 with the tangents given instead of eq. 1), so it follows the arcs.
+/// The trajectory of curve segments. `exact_tangents`: each spline interpolates the waypoints
+/// with the curves' own tangents (eqs. 3-9 with the tangents given instead of eq. 1), so it
+/// follows the arcs closely, curvature steps included; otherwise the paper's eqs. 1-9 on the
+/// waypoints, which spread each curvature step over the neighbouring spans (easier to steer).
 Trajectory curveTrajectory(const std::vector<CurvePath>& curves, double spacing,
-                           std::vector<PathSegment>* segments = nullptr);
+                           bool exact_tangents = true, std::vector<PathSegment>* segments = nullptr);
 
 }  // namespace sitenav

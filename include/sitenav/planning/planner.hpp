@@ -53,11 +53,26 @@ struct TrajectoryConfig {
   bool curve_shortcut = true;
   /// Turning radii of the curves as multiples of the machine's minimum radius, tried in order;
   /// each must be >= 1 / curvature_margin so the spline through the curve keeps the margin.
-  std::vector<double> curve_radius_factors = {1.1, 1.4};
+  /// Large radii first: a machine follows a gentle arc far better (its steering needs time to
+  /// change, and a curvature step between two arcs is a steering jump), tight radii where only
+  /// they fit.
+  std::vector<double> curve_radius_factors = {1.7, 1.3, 1.1};
   double curve_waypoint_spacing_m = 1.0;  ///< [m] spline waypoints along the curves
+  /// true: the splines take the curves' own tangents at the waypoints (close to the arcs);
+  /// false: eqs. 1-9 on the waypoints (curvature steps spread over the spans).
+  bool curve_exact_tangents = true;
+  /// [m] smoothing length applied to the curves (0 = none): a machine cannot step its steering
+  /// from one arc to the next, so the curvature steps are spread over about this length by the
+  /// smoothing spline of the lattice repair; the exact curves are the fallback.
+  double curve_smoothing_m = 0.0;
   /// [m] a curve may cost this much more than the lattice path it replaces (the exact start and
   /// goal lie up to half a block off the lattice). Default (nullopt): one block length.
   std::optional<double> curve_cost_slack_m;
+  /// [m] the curves end this far before the target and a straight drive in the arrival gear
+  /// finishes (the paper's alternate goal, Fig. 5: the machine arrives settled on its heading).
+  /// Default (nullopt): two block lengths (the lattice's approach distance). Without room for it
+  /// the curves end at the target.
+  std::optional<double> curve_final_straight_m;
   /// [m] extra clearance demanded of the curves (the spline through them deviates slightly).
   double curve_clearance_margin_m = 0.05;
 };
@@ -116,7 +131,11 @@ class Planner {
                     const QueryOptions& options) const;
   /// Curves through `anchors` (curve_shortcut.hpp), verified; fills `res` and returns true when
   /// an attempt passes the full check.
-  bool planCurves(const std::vector<PathAnchor>& anchors, double slack, PlanResult& res) const;
+  /// `arrivals`: the arrival gears to try (the cheapest passing one wins); the curves end
+  /// `final_straight_m` before the target, a straight drive in the arrival gear finishes.
+  bool planCurves(const std::vector<PathAnchor>& anchors, double slack,
+                  const std::vector<Gear>& arrivals, double final_straight_m, PlanResult& res) const;
+  double finalStraight(const PlanningMap& map) const;
 
   std::shared_ptr<const PlanningMap> map_;
   std::vector<std::shared_ptr<const PlanningMap>> fallbacks_;  // coarser block maps

@@ -37,6 +37,10 @@ struct ControllerConfig {
   double deceleration = 0.3;            ///< [m/s^2] planned braking toward each segment end
   double max_lateral_acceleration = 0.25; ///< [m/s^2] v <= sqrt(a_lat / |k|)
   double curvature_preview = 3.0;       ///< [m] the curvature limit looks this far ahead
+  /// Share of the steering actuator's rate (VehicleParams::max_steering_rate) the path itself may
+  /// demand: v <= share * rate / |d delta / ds|, with delta = atan(wheelbase * k) along the path,
+  /// so a curvature step is driven slowly enough to steer through it. 0 = no such limit.
+  double steering_rate_share = 0.5;
   double profile_spacing = 0.25;        ///< [m] resolution of the precomputed speed profile
   double creep_speed = 0.12;            ///< [m/s] final fine approach speed at each segment end
   double creep_distance = 1.0;          ///< [m] length of the fine approach before a stop
