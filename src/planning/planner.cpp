@@ -302,7 +302,12 @@ bool Planner::planCurves(const std::vector<PathAnchor>& anchors, double slack,
     // Like the paper's alternate goal (Fig. 5): the curves end `final_straight_m` before the
     // target and a straight drive in the arrival gear finishes, so the machine arrives settled
     // on its heading. Without room for it, the curves go to the target itself.
-    std::vector<std::pair<double, std::vector<CurvePath>>> found;
+    struct Found {
+      double cost;
+      bool shot;
+      std::vector<CurvePath> curves;
+    };
+    std::vector<Found> found;
     for (Gear arr : arrivals) {
       for (double len : {final_straight_m, 0.0}) {
         std::vector<PathAnchor> a = anchors;
@@ -317,15 +322,17 @@ bool Planner::planCurves(const std::vector<PathAnchor>& anchors, double slack,
         }
         auto curves = shortcutAnchors(a, checker_, rules, slack);
         if (!curves || (curves->empty() && len <= 0.0)) continue;
+        const bool shot = curves->size() == 1;
         if (len > 0.0) curves->push_back(std::move(straight));
         const double cost = costOf(*curves);
-        found.emplace_back(cost, std::move(*curves));
+        // One curve from the start to the approach: the analytic shot.
+        found.push_back({cost, shot, std::move(*curves)});
         break;
       }
     }
     std::sort(found.begin(), found.end(),
-              [](const auto& x, const auto& y) { return x.first < y.first; });
-    for (auto& [cost, curves] : found) {
+              [](const Found& x, const Found& y) { return x.cost < y.cost; });
+    for (auto& [cost, shot, curves] : found) {
       std::vector<PathSegment> segs;
       Trajectory traj;
       if (tc.curve_smoothing_m > 0.0) {
@@ -368,7 +375,7 @@ bool Planner::planCurves(const std::vector<PathAnchor>& anchors, double slack,
       res.stats.max_abs_curvature = res.check.max_abs_curvature;
       res.stats.min_clearance_m = res.check.min_clearance_m;
       res.stats.curves = static_cast<int>(curves.size());
-      res.stats.analytic_shot = anchors.size() == 2;
+      res.stats.analytic_shot = shot;
       res.stats.path_cost = cost;
       res.stats.smoothed_segments = 0;
       return true;
