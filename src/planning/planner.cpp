@@ -432,6 +432,32 @@ PlanResult Planner::plan(const Pose2& start, const Pose2& goal, const QueryOptio
       r.stats.planning_time_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
       return r;
     }
+    // The lattice cannot arrive with the target's heading (both alternate goals blocked or dead
+    // ends): a lattice path to the target position with another heading, and curves turn the
+    // machine onto the exact target (at any cost: this is the last resort).
+    if (first.status == PlanStatus::NoPath || first.status == PlanStatus::Infeasible) {
+      for (int k : {1, -1, 2, -2, 3, -3, 4}) {
+        const Pose2 g2{goal.x, goal.y, normalizeAngle(goal.yaw + k * kPi / 4)};
+        const LatticePlanResult lat = planLattice(*map_, config_, start, g2, options);
+        expansions += lat.stats.expansions;
+        if (!lat) continue;
+        std::vector<PathAnchor> anchors = latticeAnchors(lat, *map_, config_, start, g2);
+        anchors.push_back({goal, anchors.back().gear, std::numeric_limits<double>::infinity()});
+        if (planCurves(anchors, traj_config_.curve_cost_slack_m.value_or(map_->blockLength()),
+                       arrivals, finalStraight(*map_), r)) {
+          r.status = PlanStatus::Ok;
+          r.stats.expansions = expansions;
+          r.stats.repairs = repairs + 1;
+          r.stats.lattice_cost = lat.stats.cost;
+          r.message = curveMessage(r) + " (lattice to the target position at " +
+                      fmt(rad2deg(g2.yaw), 0) + " deg; with the target heading it gave " +
+                      toString(first.status) + ")";
+          r.stats.planning_time_ms =
+              std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+          return r;
+        }
+      }
+    }
   }
   first.stats.expansions = expansions;
   first.stats.repairs = repairs;
