@@ -191,6 +191,10 @@ sp::ProblemSet sitesSet(const Options& opt) {
   set.name = "sites";
   set.vehicle = VehicleParams{};
   set.ompl_check_step = 0.1;
+  // One rule for every planner, the judge's: the footprint stays clear (OMPL's validity checker
+  // asks no more). sitenav's own default of 0.25 m would refuse queries whose start or goal
+  // footprint is closer than that, which the peers are allowed to solve.
+  set.sitenav_traj.required_clearance_m = 0.0;
   const int n_sites = std::max(1, std::min(10, opt.site_queries));
   const int per_site = (opt.site_queries + n_sites - 1) / n_sites;
   set.maps = sp::constructionSites(n_sites, per_site, opt.seed, set.vehicle,
@@ -203,6 +207,7 @@ sp::ProblemSet parallelSet(const Options& opt) {
   set.name = "parallel";
   set.vehicle = VehicleParams{};
   set.ompl_check_step = 0.1;
+  set.sitenav_traj.required_clearance_m = 0.0;  // the judge's rule, as for the sites
   set.maps = sp::parallelMoves(opt.parallel_variants, opt.seed * 7919u + 13u);
   return set;
 }
