@@ -10,3 +10,6 @@ start: { x: 25.0, y: 20.0, yaw_deg: 0 }
 goal:  { x: 25.0, y: 25.0, yaw_deg: 0 }
 localization: { mode: ekf, gps_sigma_m: 5, gps_rate_hz: 10, imu_yaw_sigma_deg: 0.25 }
 simulation: { dt_s: 0.01, max_time_s: 300, seed: 1 }
+# The paper's method, as in fig13_parallel.yaml (the reversing manoeuvre; with curves the
+# planner's cost model prefers a forward loop here).
+planner: { trajectory: { curve_shortcut: false } }

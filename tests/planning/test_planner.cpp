@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <map>
 #include <memory>
 
@@ -294,7 +295,10 @@ TEST(Planner, GoldenPaperScenarios) {
 
 // Rates for docs/TRAJECTORY.md (run by hand: --gtest_also_run_disabled_tests
 // --gtest_filter='*Rates*'): 6 seeded 250 m sites x 25 queries 30-200 m apart.
+// SITENAV_PAPER_ONLY=1 measures the paper's method alone (curve_shortcut off).
 TEST(Planner, DISABLED_RepairAndInfeasibleRates) {
+  const bool paper_only = std::getenv("SITENAV_PAPER_ONLY") != nullptr;
+  std::printf("%s\n", paper_only ? "paper's method only" : "defaults (curves on)");
   std::map<PlanStatus, int> count;
   int n = 0, ok = 0, paper = 0, smoothed_only = 0, replanned = 0, coarse = 0, shot = 0, cut = 0;
   std::vector<double> times;
@@ -303,7 +307,7 @@ TEST(Planner, DISABLED_RepairAndInfeasibleRates) {
     sc.size_m = 250.0;
     sc.seed = seed;
     const auto map = prepare(generateSite(sc));
-    const Planner p(map);
+    const Planner p(map, PlannerConfig{}, paper_only ? paperOnly() : TrajectoryConfig{});
     for (const auto& [s, g] : generateQueries(*map, 25, 30.0, 200.0, seed * 101)) {
       const PlanResult r = p.plan(s, g);
       ++n;
