@@ -138,7 +138,7 @@ void readTrajectoryConfig(const YAML::Node& node, const std::string& source, Tra
               "waypoint_spacing_m", "smoothing_lengths_m", "try_paper_waypoints",
               "max_local_repairs", "reweight_factor", "max_replans", "fallback_block_increments",
               "fallback_block_divisors",
-              "curve_shortcut", "curve_radius_factors", "curve_waypoint_spacing_m", "curve_exact_tangents", "curve_smoothing_m",
+              "curve_shortcut", "curve_radius_factors", "curve_waypoint_spacing_m", "curve_exact_tangents",
               "curve_final_straight_m",
               "curve_cost_slack_m", "curve_clearance_margin_m"});
   TrajectoryConfig out = t;

@@ -334,34 +334,7 @@ bool Planner::planCurves(const std::vector<PathAnchor>& anchors, double slack,
               [](const Found& x, const Found& y) { return x.cost < y.cost; });
     for (auto& [cost, shot, curves] : found) {
       std::vector<PathSegment> segs;
-      Trajectory traj;
-      if (tc.curve_smoothing_m > 0.0) {
-        // Steering takes time: the curvature steps between arcs and lines are spread over about
-        // curve_smoothing_m by the same smoothing spline as the lattice repair (verified below).
-        TrajectoryConfig sm = tc;
-        sm.try_paper_waypoints = false;
-        sm.smoothing_lengths_m = {tc.curve_smoothing_m};
-        sm.max_local_repairs = 2;
-        std::vector<TrajectorySegment> ts;
-        bool ok = true;
-        segs = curvesToSegments(curves, 0.25);
-        for (const PathSegment& ps : segs) {
-          TrajectoryCheck c;
-          double L = 0.0;
-          int local = 0;
-          ts.push_back(makeDrivableSegment(ps, checker_, sm, c, L, local));
-          if (!c.ok()) {
-            ok = false;
-            break;
-          }
-        }
-        if (ok) {
-          for (std::size_t i = 0; i < segs.size(); ++i) segs[i].waypoints = ts[i].waypoints;
-          traj = Trajectory(std::move(ts));
-        }
-      }
-      if (traj.empty() || !checker_.check(traj, opt).ok())
-        traj = curveTrajectory(curves, tc.curve_waypoint_spacing_m, tc.curve_exact_tangents, &segs);
+      Trajectory traj = curveTrajectory(curves, tc.curve_waypoint_spacing_m, tc.curve_exact_tangents, &segs);
       if (traj.empty()) continue;
       if (!checker_.check(traj, opt).ok()) continue;
       // The plan's figures are those of the standard check (the curvature limit of the machine).

@@ -76,6 +76,18 @@ TEST(ConfigIo, OverridesOnlyPresentKeys) {
   EXPECT_DOUBLE_EQ(c.gear_change_cost, PlannerConfig{}.gear_change_cost);
   EXPECT_DOUBLE_EQ(t.required_clearance_m, 0.5);
   ASSERT_EQ(t.smoothing_lengths_m.size(), 2u);
+  readPlannerConfig(YAML::Load("trajectory: {curve_shortcut: false, curve_radius_factors: [2, 1.2], "
+                               "curve_final_straight_m: 3, curve_cost_slack_m: 0, "
+                               "fallback_block_divisors: [3], curve_exact_tangents: false}"),
+                    "inline", c, &t);
+  EXPECT_FALSE(t.curve_shortcut);
+  EXPECT_FALSE(t.curve_exact_tangents);
+  ASSERT_EQ(t.curve_radius_factors.size(), 2u);
+  EXPECT_DOUBLE_EQ(t.curve_radius_factors[1], 1.2);
+  EXPECT_DOUBLE_EQ(t.curve_final_straight_m.value(), 3.0);
+  EXPECT_DOUBLE_EQ(t.curve_cost_slack_m.value(), 0.0);
+  ASSERT_EQ(t.fallback_block_divisors.size(), 1u);
+  EXPECT_EQ(t.fallback_block_divisors[0], 3);
   // An empty file overrides nothing.
   const auto empty = writeTemp("empty.yaml", "");
   EXPECT_EQ(loadPlannerConfigFile(empty).max_expansions, PlannerConfig{}.max_expansions);
@@ -108,6 +120,16 @@ TEST(ConfigIo, BadValuesNameFileAndKey) {
             std::string::npos);
   const auto bad10 = writeTemp("bad10.yaml", "allow_backward: maybe\n");
   EXPECT_NE(errorOf([&] { loadPlannerConfigFile(bad10); }).find("allow_backward"), std::string::npos);
+  for (const char* text : {"trajectory: {curve_radius_factors: [0.9]}\n", "trajectory: {curve_radius_factors: []}\n",
+                           "trajectory: {curve_radius_factors: 1.5}\n", "trajectory: {curve_final_straight_m: -1}\n",
+                           "trajectory: {fallback_block_divisors: [1]}\n", "trajectory: {curve_shortcut: 2}\n",
+                           "trajectory: {curve_waypoint_spacing_m: 0}\n"}) {
+    const auto bad = writeTemp("bad_curves.yaml", text);
+    const std::string key = std::string(text).substr(13, std::string(text).find(':', 13) - 13);
+    EXPECT_NE(errorOf([&] { loadPlannerSettingsFile(bad, c, t); }).find("key 'trajectory." + key + "'"),
+              std::string::npos)
+        << text;
+  }
   const auto bad11 = writeTemp("bad11.yaml", "length_front: 0\nlength_rear: 0\n");
   EXPECT_NE(errorOf([&] { loadVehicleFile(bad11); }).find("length"), std::string::npos);
 }

@@ -61,10 +61,6 @@ struct TrajectoryConfig {
   /// true: the splines take the curves' own tangents at the waypoints (close to the arcs);
   /// false: eqs. 1-9 on the waypoints (curvature steps spread over the spans).
   bool curve_exact_tangents = true;
-  /// [m] smoothing length applied to the curves (0 = none): a machine cannot step its steering
-  /// from one arc to the next, so the curvature steps are spread over about this length by the
-  /// smoothing spline of the lattice repair; the exact curves are the fallback.
-  double curve_smoothing_m = 0.0;
   /// [m] a curve may cost this much more than the lattice path it replaces (the exact start and
   /// goal lie up to half a block off the lattice). Default (nullopt): one block length.
   std::optional<double> curve_cost_slack_m;
