@@ -319,12 +319,16 @@ bool Planner::planCurves(const std::vector<PathAnchor>& anchors, double slack,
           straight.radius = rules.radius;
           straight.pieces = {{Steer::Straight, arr, len}};
           if (!curveIsClear(straight, checker_, rules)) continue;
+          // The straight's cost is part of the bound on the curves to it.
+          a.back().cost -= curveCost(straight, 0, rules);
         }
         auto curves = shortcutAnchors(a, checker_, rules, slack);
         if (!curves || (curves->empty() && len <= 0.0)) continue;
         const bool shot = curves->size() == 1;
         if (len > 0.0) curves->push_back(std::move(straight));
         const double cost = costOf(*curves);
+        // A gear change onto the final straight is not in the bound of the curves to it.
+        if (cost > anchors.back().cost + slack + 1e-9) continue;
         // One curve from the start to the approach: the analytic shot.
         found.push_back({cost, shot, std::move(*curves)});
         break;

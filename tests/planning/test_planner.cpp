@@ -147,12 +147,13 @@ TEST(Planner, ParallelMoveIsOneAnalyticCurve) {
   const PlanResult r = p.plan(s, g);
   expectValidPlan(r, p, s, g);
   EXPECT_TRUE(r.stats.analytic_shot) << r.message;
-  EXPECT_EQ(r.stats.curves, 2);  // the shot and the straight final approach
-  const Planner lattice_only(p.mapPtr(), PlannerConfig{}, paperOnly());
-  const PlanResult l = lattice_only.plan(s, g);
-  ASSERT_TRUE(l);
+  EXPECT_GE(r.stats.curves, 1);  // the shot (and the straight final approach when it fits the cost)
+  EXPECT_LE(r.stats.curves, 2);
   // The curves may cost up to the slack (one block) more than the lattice path they replace.
-  EXPECT_LE(r.stats.path_cost, l.stats.path_cost + p.map().blockLength());
+  const LatticePlanResult l = planLattice(p.map(), p.config(), s, g);
+  ASSERT_TRUE(l);
+  EXPECT_LE(r.stats.path_cost, l.stats.cost + l.stats.approach_cost + p.map().blockLength() + 1e-9)
+      << r.message;
 }
 
 // The lattice refuses a start whose cell is inside the grown obstacles although the machine's

@@ -53,10 +53,9 @@ struct TrajectoryConfig {
   bool curve_shortcut = true;
   /// Turning radii of the curves as multiples of the machine's minimum radius, tried in order;
   /// each must be >= 1 / curvature_margin so the spline through the curve keeps the margin.
-  /// Large radii first: a machine follows a gentle arc far better (its steering needs time to
-  /// change, and a curvature step between two arcs is a steering jump), tight radii where only
-  /// they fit.
-  std::vector<double> curve_radius_factors = {1.7, 1.3, 1.1};
+  /// Tight radii first (shorter paths); the speed profile slows the machine where a curvature
+  /// step needs steering time (ControllerConfig::steering_rate_share), so they track well.
+  std::vector<double> curve_radius_factors = {1.1, 1.3, 1.7};
   double curve_waypoint_spacing_m = 1.0;  ///< [m] spline waypoints along the curves
   /// true: the splines take the curves' own tangents at the waypoints (close to the arcs);
   /// false: eqs. 1-9 on the waypoints (curvature steps spread over the spans).
