@@ -3,6 +3,7 @@
 #include <cmath>
 #include <initializer_list>
 #include <limits>
+#include <optional>
 
 #include "sitenav/io/error.hpp"
 
@@ -59,6 +60,13 @@ class Reader {
   }
   void positive(const char* key, double& out) const {
     real(key, out, 0.0, std::numeric_limits<double>::max(), true, "> 0");
+  }
+  /// An optional setting: left as it is when the key is absent.
+  void nonNegative(const char* key, std::optional<double>& out) const {
+    if (!has(key)) return;
+    double d = 0.0;
+    nonNegative(key, d);
+    out = d;
   }
   void nonNegative(const char* key, double& out) const {
     real(key, out, 0.0, std::numeric_limits<double>::max(), false, ">= 0");
@@ -195,16 +203,8 @@ void readTrajectoryConfig(const YAML::Node& node, const std::string& source, Tra
   }
   r.positive("curve_waypoint_spacing_m", out.curve_waypoint_spacing_m);
   r.boolean("curve_exact_tangents", out.curve_exact_tangents);
-  if (r.has("curve_final_straight_m")) {
-    double d = 0.0;
-    r.nonNegative("curve_final_straight_m", d);
-    out.curve_final_straight_m = d;
-  }
-  if (r.has("curve_cost_slack_m")) {
-    double d = 0.0;
-    r.nonNegative("curve_cost_slack_m", d);
-    out.curve_cost_slack_m = d;
-  }
+  r.nonNegative("curve_final_straight_m", out.curve_final_straight_m);
+  r.nonNegative("curve_cost_slack_m", out.curve_cost_slack_m);
   r.nonNegative("curve_clearance_margin_m", out.curve_clearance_margin_m);
   t = out;
 }
@@ -230,11 +230,7 @@ void readPlannerConfig(const YAML::Node& node, const std::string& source, Planne
   r.real("backward_factor", out.backward_factor, 1.0, 1e6, false, ">= 1");
   r.nonNegative("turn_cost", out.turn_cost);
   r.nonNegative("gear_change_cost", out.gear_change_cost);
-  if (r.has("approach_distance")) {
-    double a = 0.0;
-    r.nonNegative("approach_distance", a);
-    out.approach_distance = a;
-  }
+  r.nonNegative("approach_distance", out.approach_distance);
   r.boolean("allow_backward", out.allow_backward);
   r.real("trivial_opening_angle_deg", out.trivial_opening_angle_deg, 0.0, 90.0, false, "in [0, 90]");
   r.integer("max_expansions", out.max_expansions, 1, 4'000'000'000'000LL);
