@@ -11,7 +11,8 @@
 namespace sitenav {
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr double kDense = 0.05;  // [m] sampling of the curves before even re-spacing
+constexpr double kDense = 0.05;
+constexpr std::size_t kReedsSheppWords = 4;  // Reeds-Shepp words tried per connection  // [m] sampling of the curves before even re-spacing
 }  // namespace
 
 double curveCost(const CurvePath& path, int gear_before, const CurveRules& rules) {
@@ -49,19 +50,22 @@ bool curveIsClear(const CurvePath& path, const FootprintChecker& checker, const 
 std::optional<CurvePath> connectPoses(const Pose2& a, int gear_before, const Pose2& b,
                                       double max_cost, const FootprintChecker& checker,
                                       const CurveRules& rules) {
-  std::array<std::optional<CurvePath>, 3> cand;
+  // Candidates: the Dubins paths in either gear and the shortest Reeds-Shepp words (the
+  // runners-up matter when the shortest touches an obstacle, e.g. turning in a corridor).
+  std::array<std::optional<CurvePath>, 2 + kReedsSheppWords> cand;
   cand[0] = shortestDubins(a, b, rules.radius, Gear::Forward);
   if (rules.allow_backward) {
     cand[1] = shortestDubins(a, b, rules.radius, Gear::Backward);
-    cand[2] = shortestReedsShepp(a, b, rules.radius);
+    std::vector<CurvePath> rs = reedsSheppPaths(a, b, rules.radius, kReedsSheppWords);
+    for (std::size_t k = 0; k < rs.size(); ++k) cand[2 + k] = std::move(rs[k]);
   }
-  std::array<double, 3> cost;
-  for (std::size_t k = 0; k < 3; ++k)
+  std::array<double, 2 + kReedsSheppWords> cost;
+  for (std::size_t k = 0; k < cand.size(); ++k)
     cost[k] = cand[k] ? curveCost(*cand[k], gear_before, rules) : kInf;
-  // Cheapest first; a clear curve ends the search (three candidates: selection by hand).
-  for (int r = 0; r < 3; ++r) {
+  // Cheapest first; a clear curve ends the search.
+  for (std::size_t r = 0; r < cand.size(); ++r) {
     std::size_t k = 0;
-    for (std::size_t m = 1; m < 3; ++m)
+    for (std::size_t m = 1; m < cand.size(); ++m)
       if (cost[m] < cost[k]) k = m;
     if (!std::isfinite(cost[k]) || !(cost[k] <= max_cost)) break;
     cost[k] = kInf;

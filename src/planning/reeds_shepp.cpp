@@ -748,6 +748,44 @@ std::optional<CurvePath> shortestReedsShepp(const Pose2& a, const Pose2& b, doub
   return select(all, a, b, radius, true);
 }
 
+std::vector<CurvePath> reedsSheppPaths(const Pose2& a, const Pose2& b, double radius,
+                                       std::size_t max_paths) {
+  std::vector<CurvePath> out;
+  if (!validInput(a, b, radius) || max_paths == 0) return out;
+  Pool pool;
+  pool.prune = false;  // every family: the caller wants the runners-up too
+  reedsSheppCandidates(normalisedGoal(a, b, radius), pool);
+  while (out.size() < max_paths) {
+    std::optional<CurvePath> p = select(pool, a, b, radius, false);  // rejects what it skips
+    if (!p) break;
+    // Mark the returned word too, so the next round yields the next one.
+    for (int i = 0; i < pool.count; ++i) {
+      Word& w = pool.words[static_cast<std::size_t>(i)];
+      if (w.rejected) continue;
+      std::array<PathPiece, kMaxPieces> pieces{};
+      const int n = toPieces(w, radius, pieces);
+      bool same = static_cast<std::size_t>(n) == p->pieces.size();
+      for (int k = 0; same && k < n; ++k) {
+        const PathPiece& x = pieces[static_cast<std::size_t>(k)];
+        const PathPiece& y = p->pieces[static_cast<std::size_t>(k)];
+        same = x.steer == y.steer && x.gear == y.gear && std::abs(x.length - y.length) <= 1e-9;
+      }
+      if (same) w.rejected = true;
+    }
+    // The same path may come from two symmetric families: keep it once.
+    bool dup = false;
+    for (const CurvePath& q : out) {
+      bool same = q.pieces.size() == p->pieces.size();
+      for (std::size_t k = 0; same && k < q.pieces.size(); ++k)
+        same = q.pieces[k].steer == p->pieces[k].steer && q.pieces[k].gear == p->pieces[k].gear &&
+               std::abs(q.pieces[k].length - p->pieces[k].length) <= 1e-9;
+      dup = dup || same;
+    }
+    if (!dup) out.push_back(std::move(*p));
+  }
+  return out;
+}
+
 std::optional<CurvePath> shortestDubins(const Pose2& a, const Pose2& b, double radius, Gear gear) {
   if (!validInput(a, b, radius)) return std::nullopt;
   Pool pool;

@@ -114,3 +114,31 @@ TEST(CurveShortcut, SegmentsMergeSameGearAndEndExactly) {
   // The spline through the arcs with their exact tangents bends like the arcs.
   EXPECT_LE(t.maxAbsCurvature(0.02), 1.05 / r);
 }
+
+TEST(CurveShortcut, ReedsSheppRunnersUpAreSortedDistinctAndExact) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> xy(-20.0, 20.0), yaw(-kPi, kPi);
+  for (int trial = 0; trial < 300; ++trial) {
+    const Pose2 a{xy(rng), xy(rng), yaw(rng)}, b{xy(rng), xy(rng), yaw(rng)};
+    const auto paths = reedsSheppPaths(a, b, 5.0, 4);
+    const auto best = shortestReedsShepp(a, b, 5.0);
+    ASSERT_TRUE(best);
+    ASSERT_GE(paths.size(), 2u) << "trial " << trial;
+    EXPECT_NEAR(paths.front().length(), best->length(), 1e-9);
+    for (std::size_t i = 0; i < paths.size(); ++i) {
+      const Pose2 e = paths[i].poseAt(paths[i].length());
+      EXPECT_LE((e.position() - b.position()).norm(), 1e-9);
+      EXPECT_LE(std::abs(normalizeAngle(e.yaw - b.yaw)), 1e-9);
+      if (i > 0) {
+        EXPECT_GE(paths[i].length(), paths[i - 1].length() - 1e-12);
+        bool same = paths[i].pieces.size() == paths[i - 1].pieces.size();
+        for (std::size_t k = 0; same && k < paths[i].pieces.size(); ++k)
+          same = paths[i].pieces[k].steer == paths[i - 1].pieces[k].steer &&
+                 paths[i].pieces[k].gear == paths[i - 1].pieces[k].gear &&
+                 std::abs(paths[i].pieces[k].length - paths[i - 1].pieces[k].length) <= 1e-9;
+        EXPECT_FALSE(same);
+      }
+    }
+  }
+  EXPECT_TRUE(reedsSheppPaths(Pose2{0, 0, 0}, Pose2{1, 1, 0}, -1.0, 4).empty());
+}

@@ -5,6 +5,7 @@
 /// only; L. E. Dubins, Amer. J. Math. 79, 1957). The planner uses them as an analytic shot to the
 /// exact goal and to shortcut lattice paths, so that every piece it adds is drivable by
 /// construction (|curvature| <= 1 / radius).
+#include <cstddef>
 #include <cstdint>
 #include <optional>
 #include <vector>
@@ -64,6 +65,12 @@ struct CurvePath {
 /// cusps, then fewer pieces. Allocates only the returned pieces vector (about 1-3 us per call
 /// on the 2-core build machine, 3x faster than OMPL's).
 std::optional<CurvePath> shortestReedsShepp(const Pose2& a, const Pose2& b, double radius);
+
+/// Up to `max_paths` distinct Reeds-Shepp paths from `a` to `b` (every word family, each end
+/// self-checked like shortestReedsShepp's), shortest first: the runners-up a planner can try
+/// when the shortest one touches an obstacle. Empty for invalid input.
+std::vector<CurvePath> reedsSheppPaths(const Pose2& a, const Pose2& b, double radius,
+                                       std::size_t max_paths);
 
 /// The shortest Dubins path from `a` to `b` (words LSL, RSR, LSR, RSL, RLR, LRL) driven entirely
 /// in gear `gear`. Backward is the time-flipped forward problem, which has the length of the
