@@ -90,10 +90,11 @@ std::vector<PathAnchor> latticeAnchors(const LatticePlanResult& lat, const Plann
   for (std::size_t k = 1; k < lat.states.size(); ++k) {
     const LatticeState& s = lat.states[k];
     const LatticeState& prev = lat.states[k - 1];
-    const double len = block_len * (lattice::isDiagonal(s.heading) ? std::sqrt(2.0) : 1.0);
-    cost += len * (s.gear > 0 ? 1.0 : config.backward_factor);
-    if (s.heading != prev.heading) cost += config.turn_cost;
-    if (prev.gear != 0 && prev.gear != s.gear) cost += config.gear_change_cost;
+    // The motion that led here (heading change of at most one step, SPEC §2.5), costed by the
+    // lattice's own table.
+    const int dh = (s.heading - prev.heading + lattice::kHeadings) % lattice::kHeadings;
+    const lattice::Motion m{s.gear, static_cast<std::int8_t>(dh == 0 ? 0 : dh == 1 ? 1 : -1)};
+    cost += costs.motion(prev.gear, m, prev.heading);
     const Vec2 c = blocks.cellCenter(s.bx, s.by);
     out.push_back({Pose2{c.x(), c.y(), lattice::headingYaw(s.heading)}, s.gear, cost});
   }

@@ -283,10 +283,10 @@ bool Planner::planCurves(const std::vector<PathAnchor>& anchors, double slack,
   rules.backward_factor = config_.backward_factor;
   rules.gear_change_cost = config_.gear_change_cost;
   rules.allow_backward = config_.allow_backward;
-  TrajectoryCheckOptions opt;
-  opt.spacing = tc.check_spacing_m;
-  opt.required_clearance_m = tc.required_clearance_m;
-  opt.max_curvature = tc.curvature_margin * checker_.vehicle().maxCurvature();
+  TrajectoryCheckOptions report;  // max_curvature 0: the machine's limit
+  report.spacing = tc.check_spacing_m;
+  report.required_clearance_m = tc.required_clearance_m;
+  const double aim_curvature = tc.curvature_margin * checker_.vehicle().maxCurvature();
   const Pose2 goal = anchors.back().pose;
   const auto costOf = [&rules](const std::vector<CurvePath>& curves) {
     double cost = 0.0;
@@ -340,11 +340,11 @@ bool Planner::planCurves(const std::vector<PathAnchor>& anchors, double slack,
       std::vector<PathSegment> segs;
       Trajectory traj = curveTrajectory(curves, tc.curve_waypoint_spacing_m, tc.curve_exact_tangents, &segs);
       if (traj.empty()) continue;
-      if (!checker_.check(traj, opt).ok()) continue;
-      // The plan's figures are those of the standard check (the curvature limit of the machine).
-      TrajectoryCheckOptions report = opt;
-      report.max_curvature = 0.0;
-      res.check = checker_.check(traj, report);
+      // One check against the machine's limit (the plan's figures); the planner's own aim is
+      // the margin below it, read off the exact maximum.
+      TrajectoryCheck check = checker_.check(traj, report);
+      if (!check.clearanceOk() || check.max_abs_curvature > aim_curvature) continue;
+      res.check = std::move(check);
       res.segments = std::move(segs);
       res.trajectory = std::move(traj);
       res.stats.length_m = res.trajectory.length();

@@ -748,6 +748,17 @@ std::optional<CurvePath> shortestReedsShepp(const Pose2& a, const Pose2& b, doub
   return select(all, a, b, radius, true);
 }
 
+namespace {
+// The same pieces: steering, gear and length (to 1e-9 m).
+bool samePieces(const PathPiece* a, std::size_t n, const std::vector<PathPiece>& b) {
+  if (n != b.size()) return false;
+  for (std::size_t k = 0; k < n; ++k)
+    if (a[k].steer != b[k].steer || a[k].gear != b[k].gear || std::abs(a[k].length - b[k].length) > 1e-9)
+      return false;
+  return true;
+}
+}  // namespace
+
 std::vector<CurvePath> reedsSheppPaths(const Pose2& a, const Pose2& b, double radius,
                                        std::size_t max_paths) {
   std::vector<CurvePath> out;
@@ -764,23 +775,11 @@ std::vector<CurvePath> reedsSheppPaths(const Pose2& a, const Pose2& b, double ra
       if (w.rejected) continue;
       std::array<PathPiece, kMaxPieces> pieces{};
       const int n = toPieces(w, radius, pieces);
-      bool same = static_cast<std::size_t>(n) == p->pieces.size();
-      for (int k = 0; same && k < n; ++k) {
-        const PathPiece& x = pieces[static_cast<std::size_t>(k)];
-        const PathPiece& y = p->pieces[static_cast<std::size_t>(k)];
-        same = x.steer == y.steer && x.gear == y.gear && std::abs(x.length - y.length) <= 1e-9;
-      }
-      if (same) w.rejected = true;
+      if (samePieces(pieces.data(), static_cast<std::size_t>(n), p->pieces)) w.rejected = true;
     }
     // The same path may come from two symmetric families: keep it once.
     bool dup = false;
-    for (const CurvePath& q : out) {
-      bool same = q.pieces.size() == p->pieces.size();
-      for (std::size_t k = 0; same && k < q.pieces.size(); ++k)
-        same = q.pieces[k].steer == p->pieces[k].steer && q.pieces[k].gear == p->pieces[k].gear &&
-               std::abs(q.pieces[k].length - p->pieces[k].length) <= 1e-9;
-      dup = dup || same;
-    }
+    for (const CurvePath& q : out) dup = dup || samePieces(q.pieces.data(), q.pieces.size(), p->pieces);
     if (!dup) out.push_back(std::move(*p));
   }
   return out;
