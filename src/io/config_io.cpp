@@ -148,7 +148,7 @@ void readTrajectoryConfig(const YAML::Node& node, const std::string& source, Tra
               "fallback_block_divisors",
               "curve_shortcut", "curve_radius_factors", "curve_waypoint_spacing_m", "curve_exact_tangents",
               "curve_final_straight_m",
-              "curve_cost_slack_m", "curve_clearance_margin_m"});
+              "curve_cost_slack_m", "curve_clearance_margin_m", "hybrid_fallback", "hybrid"});
   TrajectoryConfig out = t;
   r.nonNegative("required_clearance_m", out.required_clearance_m);
   r.real("curvature_margin", out.curvature_margin, 0.0, 1.0, true, "in (0, 1]");
@@ -206,6 +206,21 @@ void readTrajectoryConfig(const YAML::Node& node, const std::string& source, Tra
   r.nonNegative("curve_final_straight_m", out.curve_final_straight_m);
   r.nonNegative("curve_cost_slack_m", out.curve_cost_slack_m);
   r.nonNegative("curve_clearance_margin_m", out.curve_clearance_margin_m);
+  r.boolean("hybrid_fallback", out.hybrid_fallback);
+  if (r.has("hybrid")) {
+    const Reader h(r.child("hybrid"), source, "trajectory.hybrid");
+    h.onlyKeys({"cell_m", "headings", "step_m", "max_expansions", "max_time_s"});
+    HybridSearchConfig& hc = out.hybrid;
+    for (auto [key, value] : {std::pair{"cell_m", &hc.cell_m}, std::pair{"step_m", &hc.step_m}}) {
+      if (!h.has(key)) continue;
+      double d = 0.0;
+      h.positive(key, d);
+      *value = d;
+    }
+    h.integer("headings", hc.headings, 4, 4096);
+    h.integer("max_expansions", hc.max_expansions, 1, 4'000'000'000'000LL);
+    h.positive("max_time_s", hc.max_time_s);
+  }
   t = out;
 }
 

@@ -11,8 +11,8 @@
 namespace sitenav {
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr double kDense = 0.05;
-constexpr std::size_t kReedsSheppWords = 4;  // Reeds-Shepp words tried per connection  // [m] sampling of the curves before even re-spacing
+constexpr double kDense = 0.05;  // [m] sampling of the curves before even re-spacing
+constexpr std::size_t kReedsSheppWords = 4;  // Reeds-Shepp words tried per connection
 }  // namespace
 
 double curveCost(const CurvePath& path, int gear_before, const CurveRules& rules) {
@@ -34,13 +34,20 @@ bool curveIsClear(const CurvePath& path, const FootprintChecker& checker, const 
   const double lipschitz = 1.0 + r_far / std::max(path.radius, 1e-9);
   const double total = path.length();
   const double step = std::max(rules.check_spacing_m, 1e-3);
+  const double taper = std::max(rules.end_taper_m, 1e-9);
+  // Demanded clearance at arc length s (the skip-ahead below uses the full clearance_m, which
+  // bounds it from above).
+  const auto demand = [&](double s) {
+    const double near_end = std::min(s, total - s);
+    return rules.clearance_m - rules.end_relief_m * std::max(0.0, 1.0 - near_end / taper);
+  };
   double s = 0.0;
   for (;;) {
     const Pose2 p = path.poseAt(s);
     double c = checker.clearanceLowerBound(p);
     if (c <= rules.clearance_m) {
       c = checker.clearance(p, rules.clearance_m + 2.0);
-      if (c <= rules.clearance_m) return false;
+      if (c <= demand(s)) return false;
     }
     if (s >= total) return true;
     s = std::min(total, s + std::max(step, (c - rules.clearance_m) / lipschitz));

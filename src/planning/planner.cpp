@@ -277,12 +277,7 @@ bool Planner::planCurves(const std::vector<PathAnchor>& anchors, double slack,
                          PlanResult& res) const {
   const TrajectoryConfig& tc = traj_config_;
   if (anchors.size() < 2) return false;
-  CurveRules rules;
-  rules.clearance_m = tc.required_clearance_m + tc.curve_clearance_margin_m;
-  rules.check_spacing_m = tc.check_spacing_m;
-  rules.backward_factor = config_.backward_factor;
-  rules.gear_change_cost = config_.gear_change_cost;
-  rules.allow_backward = config_.allow_backward;
+  CurveRules rules = curveRules(1.0);  // the radius is set per factor below
   TrajectoryCheckOptions report;  // max_curvature 0: the machine's limit
   report.spacing = tc.check_spacing_m;
   report.required_clearance_m = tc.required_clearance_m;
@@ -361,6 +356,21 @@ bool Planner::planCurves(const std::vector<PathAnchor>& anchors, double slack,
   return false;
 }
 
+CurveRules Planner::curveRules(double radius_factor) const {
+  const TrajectoryConfig& tc = traj_config_;
+  CurveRules rules;
+  rules.radius = radius_factor * checker_.vehicle().minTurningRadius();
+  rules.clearance_m = tc.required_clearance_m + tc.curve_clearance_margin_m;
+  // The trajectory passes exactly through the curves' end poses: no spline margin there.
+  rules.end_relief_m = tc.curve_clearance_margin_m;
+  rules.end_taper_m = tc.curve_waypoint_spacing_m;
+  rules.check_spacing_m = tc.check_spacing_m;
+  rules.backward_factor = config_.backward_factor;
+  rules.gear_change_cost = config_.gear_change_cost;
+  rules.allow_backward = config_.allow_backward;
+  return rules;
+}
+
 double Planner::finalStraight(const PlanningMap& pmap) const {
   return traj_config_.curve_final_straight_m.value_or(
       config_.approach_distance.value_or(2.0 * pmap.blockLength()));
@@ -374,6 +384,7 @@ PlanResult Planner::plan(const Pose2& start, const Pose2& goal, const QueryOptio
   // infeasible. Coarser blocks give gentler lattice turns: after infeasible.
   std::size_t expansions = first.stats.expansions;
   int repairs = first.stats.repairs;
+  std::string fallback_note;  // why the hybrid search fallback did not give the plan
   const bool footprint_fails = first.status == PlanStatus::Infeasible && first.message.starts_with("the ");
   const bool retry = !footprint_fails && (first.status == PlanStatus::Infeasible ||
                                           (first.status == PlanStatus::NoPath && traj_config_.curve_shortcut));
@@ -409,6 +420,31 @@ PlanResult Planner::plan(const Pose2& start, const Pose2& goal, const QueryOptio
       r.stats.planning_time_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
       return r;
     }
+    // The lattice cannot represent the manoeuvre (a slot barely longer than the machine, a turn
+    // across a corridor): hybrid A* over curve primitives with the analytic shot, then the
+    // shortcut over its poses.
+    if (traj_config_.hybrid_fallback && !traj_config_.curve_radius_factors.empty()) {
+      HybridSearchConfig hc = traj_config_.hybrid;
+      hc.arrival = options.arrival;
+      const HybridSearchResult hs = hybridSearch(
+          checker_, curveRules(traj_config_.curve_radius_factors.front()), start, goal, hc,
+          options.cancel);
+      expansions += hs.expansions;
+      fallback_note = "; " + (hs ? std::string("hybrid search: its path failed the trajectory check")
+                                 : hs.message);
+      // A tiny slack: the shortcut re-derives each primitive as a Dubins path (rounding).
+      if (hs && planCurves(hs.anchors, 1e-6 * (1.0 + hs.cost), {Gear(hs.anchors.back().gear)},
+                           finalStraight(*map_), r)) {
+        r.status = PlanStatus::Ok;
+        r.stats.expansions = expansions;
+        r.stats.repairs = repairs + 1;
+        r.stats.hybrid_search = true;
+        r.message = curveMessage(r) + " (hybrid search, " + std::to_string(hs.expansions) +
+                    " expansions; the lattice gave " + toString(first.status) + ")";
+        r.stats.planning_time_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+        return r;
+      }
+    }
     // The lattice cannot arrive with the target's heading (both alternate goals blocked or dead
     // ends): a lattice path to the target position with another heading, and curves turn the
     // machine onto the exact target (at any cost: this is the last resort).
@@ -436,6 +472,7 @@ PlanResult Planner::plan(const Pose2& start, const Pose2& goal, const QueryOptio
       }
     }
   }
+  first.message += fallback_note;
   first.stats.expansions = expansions;
   first.stats.repairs = repairs;
   first.stats.planning_time_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();

@@ -363,6 +363,13 @@ TrajectoryCheck FootprintChecker::check(const Trajectory& traj,
   bool first = true;
   double last_step = 0.0;                             // bound of the previous span's steps
   Vec2 seg_end_p = Vec2::Zero(), seg_end_f = Vec2::UnitX();  // end pose of the last segment
+  // The previous evaluated pose when it is this pose's direct neighbour in the same segment: a
+  // heading that turns by more than 90 degrees between two neighbours is a cusp inside one gear
+  // (the speed of the spline vanishes and the tangent reverses). The curvature formula misses a
+  // cusp on a straight line (C' x C'' = 0 there), so it is reported as the finite-difference
+  // curvature of the turn.
+  bool have_prev = false;
+  Vec2 prev_p = Vec2::Zero(), prev_f = Vec2::UnitX();
 
   forEachSpan(traj, opt.spacing, [&](const SpanView& sv) {
     // Every footprint point moves at most (arc length) * (1 + r_far * |curvature|) from one
@@ -374,7 +381,7 @@ TrajectoryCheck FootprintChecker::check(const Trajectory& traj,
     const double step = std::isfinite(kub) ? sv.vmax / sv.n * (1.0 + r_far_ * kub) : kInfD;
     // No pose of the span can exceed the limit or raise the maximum: no curvature needed.
     const bool kappa_free = kub <= klimit && kub < std::max(kappa_floor, out.max_abs_curvature);
-    if (sv.segment != run_segment) in_contact = in_excess = false;
+    if (sv.segment != run_segment) in_contact = in_excess = have_prev = false;
     run_segment = sv.segment;
     const int count = sv.poseCount();
     for (int i = 0; i < count; ++i) {
@@ -403,7 +410,7 @@ TrajectoryCheck FootprintChecker::check(const Trajectory& traj,
           min_known = carried;
           min_known_at = sv.pose(i);
         }
-        in_contact = in_excess = false;
+        in_contact = in_excess = have_prev = false;
         continue;
       }
       const CheckPose cp = sv.pose(i);
@@ -411,7 +418,14 @@ TrajectoryCheck FootprintChecker::check(const Trajectory& traj,
       first = false;
 
       // Curvature: the worst pose of every run over the limit.
-      const double ak = std::abs(cp.curvature);
+      double ak = std::abs(cp.curvature);
+      if (have_prev && prev_f.dot(cp.heading) < 0.0) {
+        const double turn = std::acos(std::clamp(prev_f.dot(cp.heading), -1.0, 1.0));
+        ak = std::max(ak, turn / std::max((cp.position - prev_p).norm(), 1e-9));
+      }
+      have_prev = true;
+      prev_p = cp.position;
+      prev_f = cp.heading;
       if (ak > out.max_abs_curvature) {
         out.max_abs_curvature = ak;
         max_kappa_at = cp;

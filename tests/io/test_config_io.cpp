@@ -88,6 +88,15 @@ TEST(ConfigIo, OverridesOnlyPresentKeys) {
   EXPECT_DOUBLE_EQ(t.curve_cost_slack_m.value(), 0.0);
   ASSERT_EQ(t.fallback_block_divisors.size(), 1u);
   EXPECT_EQ(t.fallback_block_divisors[0], 3);
+  readPlannerConfig(YAML::Load("trajectory: {hybrid_fallback: false, hybrid: {cell_m: 0.25, "
+                               "headings: 36, step_m: 0.7, max_expansions: 1000, max_time_s: 0.5}}"),
+                    "inline", c, &t);
+  EXPECT_FALSE(t.hybrid_fallback);
+  EXPECT_DOUBLE_EQ(t.hybrid.cell_m.value(), 0.25);
+  EXPECT_DOUBLE_EQ(t.hybrid.step_m.value(), 0.7);
+  EXPECT_EQ(t.hybrid.headings, 36);
+  EXPECT_EQ(t.hybrid.max_expansions, 1000u);
+  EXPECT_DOUBLE_EQ(t.hybrid.max_time_s, 0.5);
   // An empty file overrides nothing.
   const auto empty = writeTemp("empty.yaml", "");
   EXPECT_EQ(loadPlannerConfigFile(empty).max_expansions, PlannerConfig{}.max_expansions);
@@ -123,10 +132,18 @@ TEST(ConfigIo, BadValuesNameFileAndKey) {
   for (const char* text : {"trajectory: {curve_radius_factors: [0.9]}\n", "trajectory: {curve_radius_factors: []}\n",
                            "trajectory: {curve_radius_factors: 1.5}\n", "trajectory: {curve_final_straight_m: -1}\n",
                            "trajectory: {fallback_block_divisors: [1]}\n", "trajectory: {curve_shortcut: 2}\n",
-                           "trajectory: {curve_waypoint_spacing_m: 0}\n"}) {
+                           "trajectory: {curve_waypoint_spacing_m: 0}\n", "trajectory: {hybrid_fallback: 3}\n"}) {
     const auto bad = writeTemp("bad_curves.yaml", text);
     const std::string key = std::string(text).substr(13, std::string(text).find(':', 13) - 13);
     EXPECT_NE(errorOf([&] { loadPlannerSettingsFile(bad, c, t); }).find("key 'trajectory." + key + "'"),
+              std::string::npos)
+        << text;
+  }
+  for (const char* text : {"trajectory: {hybrid: {headings: 2}}\n", "trajectory: {hybrid: {cell_m: 0}}\n",
+                           "trajectory: {hybrid: {step: 1}}\n", "trajectory: {hybrid: {max_time_s: -1}}\n"}) {
+    const auto bad = writeTemp("bad_hybrid.yaml", text);
+    const std::string key = std::string(text).substr(22, std::string(text).find(':', 22) - 22);
+    EXPECT_NE(errorOf([&] { loadPlannerSettingsFile(bad, c, t); }).find("key 'trajectory.hybrid." + key + "'"),
               std::string::npos)
         << text;
   }

@@ -102,7 +102,14 @@ Brute bruteForce(const FootprintChecker& fc, const Trajectory& t, double spacing
     const CubicBSpline& cv = t.segments()[static_cast<std::size_t>(p.segment)].curve;
     // curvature(u) takes the span starting at u; the span ending there is just below it.
     const double left = cv.curvature(std::max(cv.uMin(), p.u - 1e-10 * (cv.uMax() - cv.uMin())));
-    b.kappa.push_back(std::max(std::abs(cv.curvature(p.u)), std::abs(left)));
+    double k = std::max(std::abs(cv.curvature(p.u)), std::abs(left));
+    // A heading reversed between neighbouring poses of one segment: a cusp inside the gear,
+    // its finite-difference curvature (the formula gives 0 on a straight-line cusp).
+    const std::size_t i = b.kappa.size();
+    if (i > 0 && b.poses[i - 1].segment == p.segment && b.poses[i - 1].heading.dot(p.heading) < 0.0)
+      k = std::max(k, std::acos(std::clamp(b.poses[i - 1].heading.dot(p.heading), -1.0, 1.0)) /
+                          std::max((p.position - b.poses[i - 1].position).norm(), 1e-9));
+    b.kappa.push_back(k);
   }
   return b;
 }

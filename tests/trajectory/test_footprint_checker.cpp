@@ -128,3 +128,22 @@ TEST(FootprintChecker, CurvatureLimit) {
   const Trajectory wide = interpolatePath({{Gear::Forward, {{20, 20, 0}, {40, 40, kPi / 2}}}});
   EXPECT_TRUE(fc.check(wide).curvatureOk());
 }
+
+// A spline that runs out along a straight line and comes back in the same gear has a cusp: its
+// speed vanishes and the tangent reverses, while C' x C'' stays 0 (no curvature by the formula).
+// No machine drives that without a gear change: the check must call it a curvature excess.
+TEST(FootprintChecker, CuspInsideOneGearIsACurvatureExcess) {
+  GridMap m(100, 100, 1.0);
+  const FootprintChecker fc(m, VehicleParams{});
+  TrajectorySegment seg;
+  seg.direction = Gear::Backward;
+  // Backward from (50, 50) heading west (travel east) to x = 55, then back to (50, 50): the
+  // tangent of travel is +x on the way out and -x on the way back.
+  // Eq. 1 gives the middle waypoint the mean of its chords' directions, which cancel.
+  seg.waypoints = {{50, 50, kPi}, {52.5, 50, kPi}, {55, 50, kPi}, {52.5, 50, 0.0}, {50, 50, 0.0}};
+  seg.curve = interpolateWaypoints(seg.waypoints, seg.direction);
+  const Trajectory t({seg});
+  const TrajectoryCheck c = fc.check(t);
+  EXPECT_FALSE(c.curvatureOk());
+  EXPECT_GT(c.max_abs_curvature, 10.0 * VehicleParams{}.maxCurvature());
+}

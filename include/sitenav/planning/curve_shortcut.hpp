@@ -37,14 +37,20 @@ struct CurveRules {
   double backward_factor = 2.0;    ///< cost multiplier of backward driving (PlannerConfig)
   double gear_change_cost = 20.0;  ///< [m] per gear change (PlannerConfig)
   bool allow_backward = true;      ///< false: forward Dubins only
+  /// [m] the curve's two end poses need only clearance_m - end_relief_m: the trajectory passes
+  /// through them exactly (fixed start and goal poses, curve joints with their exact tangents),
+  /// so the margin for the spline's deviation is not needed there. The demand rises linearly
+  /// back to clearance_m within end_taper_m of arc length from each end. 0: no relief.
+  double end_relief_m = 0.0;
+  double end_taper_m = 1.0;        ///< [m] > 0
 };
 
 /// Lattice cost of driving `path` when the machine arrives in `gear_before` (0 = standing, no
 /// gear yet): length x (1 | backward_factor) + gear_change_cost per gear change.
 double curveCost(const CurvePath& path, int gear_before, const CurveRules& rules);
 
-/// True when the footprint keeps more than `rules.clearance_m` from every obstacle of the
-/// checker's map all along `path`. Conservative between samples: where the distance-field bound
+/// True when the footprint keeps more than `rules.clearance_m` (less the end relief near the
+/// ends) from every obstacle of the checker's map all along `path`. Conservative between samples: where the distance-field bound
 /// leaves a margin D the check skips ahead by D / (1 + r_far / radius) (no footprint point can
 /// move further in that arc length), elsewhere it measures exactly every check_spacing_m.
 bool curveIsClear(const CurvePath& path, const FootprintChecker& checker, const CurveRules& rules);

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "sitenav/planning/curve_shortcut.hpp"
+#include "sitenav/planning/hybrid_search.hpp"
 #include "sitenav/planning/lattice_planner.hpp"
 #include "sitenav/planning/path.hpp"
 #include "sitenav/planning/plan_status.hpp"
@@ -70,6 +71,11 @@ struct TrajectoryConfig {
   std::optional<double> curve_final_straight_m;
   /// [m] extra clearance demanded of the curves (the spline through them deviates slightly).
   double curve_clearance_margin_m = 0.05;
+  /// Beyond the paper (planning/hybrid_search.hpp): when neither the lattice nor the analytic
+  /// shot gives a drivable plan, a hybrid A* search over curve primitives (radius: the first
+  /// curve_radius_factors entry), then the curve shortcut over its poses. Needs curve_shortcut.
+  bool hybrid_fallback = true;
+  HybridSearchConfig hybrid;  ///< its tunables (cell size, headings, step, budgets)
 };
 
 /// Figures of one planning query (SPEC §3 plan.json "stats").
@@ -89,6 +95,7 @@ struct PlanStats {
   int curves = 0;                 ///< Dubins / Reeds-Shepp curves of the trajectory (0: spline of
                                   ///< the lattice waypoints, the paper's method)
   bool analytic_shot = false;     ///< one curve from the start to the exact goal
+  bool hybrid_search = false;     ///< the plan came from the hybrid search fallback
   /// [m] cost of the returned path in the lattice's cost model: length x (1 | backward_factor)
   /// + gear_change_cost per change (+ turn_cost per 45-degree step for lattice splines).
   double path_cost = 0.0;
@@ -131,6 +138,8 @@ class Planner {
   bool planCurves(const std::vector<PathAnchor>& anchors, double slack,
                   const std::vector<Gear>& arrivals, double final_straight_m, PlanResult& res) const;
   double finalStraight(const PlanningMap& map) const;
+  /// The curve rules of this planner at radius_factor x R_min.
+  CurveRules curveRules(double radius_factor) const;
 
   std::shared_ptr<const PlanningMap> map_;
   std::vector<std::shared_ptr<const PlanningMap>> fallbacks_;  // coarser block maps

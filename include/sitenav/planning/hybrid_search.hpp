@@ -1,0 +1,71 @@
+#pragma once
+/// \file Beyond the paper: a hybrid A* search for what the block lattice cannot represent —
+/// parking in a slot barely longer than the machine, turning across a corridor, goals whose
+/// alternate goal poses (Fig. 5) are blocked. The idea is Dolgov, Thrun, Montemerlo and Diebel's
+/// ("Path planning for autonomous vehicles in unknown semi-structured environments", IJRR 29(5),
+/// 2010), written here from its description:
+///  - states are continuous poses; the closed set is discretised in (x, y, heading, gear) cells;
+///  - motion primitives are arcs of the curve radius to the left and right and a straight, in
+///    both gears, each checked with the footprint against the ORIGINAL map (curveIsClear);
+///  - the heuristic is the larger of the obstacle-free Reeds-Shepp (or Dubins) length and the
+///    2-D route length on the map grown by the largest disc around the rear axle inside the
+///    footprint (a valid pose never has its axle in such a grown cell);
+///  - every few expansions (every expansion near the goal) the analytic shot: connectPoses from
+///    the expanded pose to the exact goal. The first clear shot ends the search.
+/// The result is a chain of anchors joined by drivable curves, with costs in the lattice's units,
+/// ready for shortcutAnchors / the Planner's curve pipeline.
+#include <cstddef>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "sitenav/core/pose.hpp"
+#include "sitenav/planning/curve_shortcut.hpp"
+#include "sitenav/planning/plan_status.hpp"
+#include "sitenav/planning/reeds_shepp.hpp"
+#include "sitenav/trajectory/footprint_checker.hpp"
+
+namespace sitenav {
+
+/// Tunables of the hybrid search (defaults in this one place).
+struct HybridSearchConfig {
+  /// [m] side of a closed-set cell. Default (nullopt): max(map resolution, R_min / 10).
+  std::optional<double> cell_m;
+  int headings = 72;  ///< heading bins of the closed set (5 degrees)
+  /// [m] length of a motion primitive. Default (nullopt): 1.5 cell diagonals, so that every
+  /// primitive leaves its cell.
+  std::optional<double> step_m;
+  std::size_t max_expansions = 300'000;  ///< states taken from the open list
+  double max_time_s = 3.0;               ///< [s] search time budget
+  /// The analytic shot is tried at every expansion within this many primitive steps of the goal
+  /// (heuristic distance), and every `shot_interval` expansions farther away.
+  double shot_radius_steps = 8.0;
+  int shot_interval = 8;
+  /// Force the arrival gear (nullopt: either).
+  std::optional<Gear> arrival;
+};
+
+struct HybridSearchResult {
+  PlanStatus status = PlanStatus::NoPath;
+  std::string message;
+  /// The start (gear 0, cost 0), the pose after every primitive, and the exact goal, each with
+  /// the gear that reaches it and the cost from the start (curveCost units, SPEC §2.5).
+  std::vector<PathAnchor> anchors;
+  /// curves[k] joins anchors[k] to anchors[k + 1]; the last one is the analytic shot.
+  std::vector<CurvePath> curves;
+  std::size_t expansions = 0;
+  double cost = 0.0;  ///< [m] anchors.back().cost
+  explicit operator bool() const { return status == PlanStatus::Ok; }
+};
+
+/// Searches from `start` to `goal` on the checker's map with `rules` (radius, clearance, costs,
+/// backward allowed). Never throws on ordinary failure: NoPath when the reachable space is
+/// exhausted, BudgetExhausted on the expansion / time budget or when `cancel` returns true,
+/// InvalidInput for a non-finite pose or a bad configuration.
+HybridSearchResult hybridSearch(const FootprintChecker& checker, const CurveRules& rules,
+                                const Pose2& start, const Pose2& goal,
+                                const HybridSearchConfig& config = {},
+                                const std::function<bool()>& cancel = {});
+
+}  // namespace sitenav

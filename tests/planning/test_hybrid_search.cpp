@@ -1,0 +1,194 @@
+// Hybrid A* fallback (planning/hybrid_search.hpp): its contract on its own, and the Planner's
+// use of it where the block lattice cannot represent the manoeuvre.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "sitenav/planning/hybrid_search.hpp"
+#include "sitenav/planning/planner.hpp"
+
+using namespace sitenav;
+
+namespace {
+
+void fillRect(GridMap& m, double x0, double y0, double x1, double y1) {
+  const Cell a = m.worldToCell(x0, y0), b = m.worldToCell(x1, y1);
+  for (int j = std::min(a.j, b.j); j <= std::max(a.j, b.j); ++j)
+    for (int i = std::min(a.i, b.i); i <= std::max(a.i, b.i); ++i) m.set(i, j, true);
+}
+
+CurveRules thorRules(const VehicleParams& v) {
+  CurveRules r;
+  r.radius = 1.1 * v.minTurningRadius();
+  r.clearance_m = 0.3;
+  return r;
+}
+
+double poseGap(const Pose2& a, const Pose2& b) {
+  return std::max(std::hypot(a.x - b.x, a.y - b.y), std::abs(normalizeAngle(a.yaw - b.yaw)));
+}
+
+// The returned chain is what the header promises: exact start and goal, consecutive curves
+// joined at the anchors, every curve clear, costs adding up.
+void expectValidChain(const HybridSearchResult& r, const FootprintChecker& checker,
+                      const CurveRules& rules, const Pose2& start, const Pose2& goal) {
+  ASSERT_TRUE(r) << r.message;
+  ASSERT_EQ(r.anchors.size(), r.curves.size() + 1);
+  EXPECT_LT(poseGap(r.anchors.front().pose, start), 1e-12);
+  EXPECT_LT(poseGap(r.anchors.back().pose, goal), 1e-12);
+  double cost = 0.0;
+  int gear = 0;
+  for (std::size_t k = 0; k < r.curves.size(); ++k) {
+    const CurvePath& c = r.curves[k];
+    EXPECT_LT(poseGap(c.start, r.anchors[k].pose), 1e-9) << k;
+    EXPECT_LT(poseGap(c.poseAt(c.length()), r.anchors[k + 1].pose), 1e-6) << k;
+    EXPECT_TRUE(curveIsClear(c, checker, rules)) << k;
+    cost += curveCost(c, gear, rules);
+    gear = sign(c.pieces.back().gear);
+    EXPECT_NEAR(r.anchors[k + 1].cost, cost, 1e-6 * (1.0 + cost)) << k;
+    EXPECT_EQ(r.anchors[k + 1].gear, gear) << k;
+  }
+  EXPECT_NEAR(r.cost, cost, 1e-6 * (1.0 + cost));
+}
+
+// A corridor 13 m wide with a dead end: Thor (9 m long, R_min 4.85 m) must turn round in it.
+GridMap deadEndCorridor() {
+  GridMap m(80, 40, 0.5);
+  fillRect(m, 0.0, 0.0, 40.0, 6.99);   // south wall
+  fillRect(m, 0.0, 20.0, 40.0, 20.0);  // north wall from y = 20
+  fillRect(m, 0.0, 0.0, 0.49, 20.0);   // closed west end
+  return m;
+}
+
+}  // namespace
+
+TEST(HybridSearch, TurnsRoundInADeadEndCorridor) {
+  const VehicleParams v;
+  const GridMap m = deadEndCorridor();
+  const FootprintChecker checker(m, v);
+  const CurveRules rules = thorRules(v);
+  const Pose2 start{12.0, 13.5, kPi}, goal{12.0, 13.5, 0.0};  // same place, facing the other way
+  const HybridSearchResult r = hybridSearch(checker, rules, start, goal);
+  expectValidChain(r, checker, rules, start, goal);
+  EXPECT_GT(r.expansions, 0u);
+}
+
+TEST(HybridSearch, RandomQueriesGiveValidChains) {
+  std::mt19937_64 rng(11);
+  const VehicleParams v;
+  const CurveRules rules = thorRules(v);
+  int solved = 0;
+  for (int trial = 0; trial < 12; ++trial) {
+    GridMap m(120, 120, 0.5);
+    std::uniform_real_distribution<double> p(8.0, 52.0), yaw(-kPi, kPi), ext(1.0, 4.0);
+    for (int b = 0; b < 10; ++b) {
+      const double x = p(rng), y = p(rng);
+      fillRect(m, x, y, x + ext(rng), y + ext(rng));
+    }
+    const FootprintChecker checker(m, v);
+    Pose2 s{p(rng), p(rng), yaw(rng)}, g{p(rng), p(rng), yaw(rng)};
+    if (checker.clearance(s) <= rules.clearance_m || checker.clearance(g) <= rules.clearance_m)
+      continue;
+    HybridSearchConfig cfg;
+    cfg.max_time_s = 20.0;  // sanitizer builds are slow; the expansion budget still bounds it
+    const HybridSearchResult r = hybridSearch(checker, rules, s, g, cfg);
+    if (r.status == PlanStatus::NoPath) continue;  // a random scene may enclose a pose
+    expectValidChain(r, checker, rules, s, g);
+    ++solved;
+  }
+  EXPECT_GE(solved, 6);
+}
+
+TEST(HybridSearch, ForcedArrivalGearIsKept) {
+  const VehicleParams v;
+  const GridMap m(100, 100, 0.5);
+  const FootprintChecker checker(m, v);
+  const CurveRules rules = thorRules(v);
+  const Pose2 s{15.0, 25.0, 0.0}, g{35.0, 25.0, 0.0};  // straight ahead: forward unless forced
+  HybridSearchConfig cfg;
+  cfg.arrival = Gear::Backward;
+  const HybridSearchResult r = hybridSearch(checker, rules, s, g, cfg);
+  expectValidChain(r, checker, rules, s, g);
+  EXPECT_EQ(r.anchors.back().gear, -1);
+  cfg.arrival = Gear::Forward;
+  const HybridSearchResult f = hybridSearch(checker, rules, s, g, cfg);
+  expectValidChain(f, checker, rules, s, g);
+  EXPECT_EQ(f.anchors.back().gear, 1);
+  EXPECT_LT(f.cost, r.cost);
+}
+
+// A pen around the goal whose only gap (1.5 m) is narrower than the machine: the 2-D route of
+// the rear axle on the conservatively grown map already proves that there is no path.
+TEST(HybridSearch, GoalBehindANarrowGapIsNoPath) {
+  const VehicleParams v;
+  GridMap m(80, 80, 0.5);
+  fillRect(m, 20.0, 20.0, 34.0, 20.49);
+  fillRect(m, 20.0, 33.5, 34.0, 34.0);
+  fillRect(m, 20.0, 20.0, 20.49, 34.0);
+  fillRect(m, 33.5, 20.0, 34.0, 26.0);
+  fillRect(m, 33.5, 27.5, 34.0, 34.0);  // the gap: y in (26.5, 27.5)
+  const FootprintChecker checker(m, v);
+  const Pose2 s{8.0, 8.0, 0.0}, g{27.0, 27.0, 0.0};
+  const HybridSearchResult r = hybridSearch(checker, thorRules(v), s, g);
+  EXPECT_EQ(r.status, PlanStatus::NoPath) << r.message;
+  EXPECT_TRUE(r.anchors.empty());
+  EXPECT_EQ(r.expansions, 0u);
+}
+
+TEST(HybridSearch, BudgetsAndCancelStopIt) {
+  const VehicleParams v;
+  const GridMap m = deadEndCorridor();
+  const FootprintChecker checker(m, v);
+  const CurveRules rules = thorRules(v);
+  const Pose2 start{12.0, 13.5, kPi}, goal{12.0, 13.5, 0.0};
+  HybridSearchConfig cfg;
+  cfg.max_expansions = 20;
+  const HybridSearchResult b = hybridSearch(checker, rules, start, goal, cfg);
+  EXPECT_EQ(b.status, PlanStatus::BudgetExhausted) << b.message;
+  int calls = 0;
+  const HybridSearchResult c =
+      hybridSearch(checker, rules, start, goal, {}, [&calls] { return ++calls > 0; });
+  EXPECT_EQ(c.status, PlanStatus::BudgetExhausted) << c.message;
+  EXPECT_EQ(calls, 1);
+}
+
+TEST(HybridSearch, RejectsBadInput) {
+  const VehicleParams v;
+  const GridMap m(40, 40, 0.5);
+  const FootprintChecker checker(m, v);
+  const CurveRules rules = thorRules(v);
+  const Pose2 ok{10.0, 10.0, 0.0};
+  EXPECT_EQ(hybridSearch(checker, rules, {NAN, 1.0, 0.0}, ok).status, PlanStatus::InvalidInput);
+  HybridSearchConfig bad;
+  bad.headings = 2;
+  EXPECT_EQ(hybridSearch(checker, rules, ok, ok, bad).status, PlanStatus::InvalidInput);
+  bad = {};
+  bad.cell_m = -1.0;
+  EXPECT_EQ(hybridSearch(checker, rules, ok, ok, bad).status, PlanStatus::InvalidInput);
+}
+
+// The Planner falls back to the hybrid search where the lattice has no way: turning round in a
+// dead-end corridor narrower than the lattice's 45-degree turns need, and the plan is verified.
+TEST(HybridSearch, PlannerFallsBackToItAndVerifies) {
+  const VehicleParams v;
+  auto pm = std::make_shared<const PlanningMap>(deadEndCorridor(), v);
+  const Planner planner(pm);
+  const Pose2 start{12.0, 13.5, kPi}, goal{12.0, 13.5, 0.0};
+  const PlanResult r = planner.plan(start, goal);
+  ASSERT_TRUE(r) << r.message;
+  EXPECT_TRUE(r.check.ok());
+  EXPECT_GT(r.stats.min_clearance_m, planner.trajectoryConfig().required_clearance_m);
+  EXPECT_GE(r.stats.direction_changes, 1);
+  const std::vector<TrajectorySample> samples = r.trajectory.sample(0.1);
+  ASSERT_FALSE(samples.empty());
+  EXPECT_LT(poseGap(samples.front().pose, start), 1e-6);
+  EXPECT_LT(poseGap(samples.back().pose, goal), 1e-6);
+  TrajectoryConfig off;
+  off.hybrid_fallback = false;
+  const Planner without(pm, {}, off);
+  const PlanResult w = without.plan(start, goal);
+  if (!w) {
+    EXPECT_TRUE(r.stats.hybrid_search);
+  }
+}
