@@ -13,7 +13,7 @@
 /// Usage: peer_compare --out runs.csv [--sets sites,parallel,tpcap] [--budgets 0.1,1,5]
 ///   [--budget-queries 1=50,5=10] [--site-queries 100] [--parallel-variants 5]
 ///   [--tpcap-dir DIR] [--tpcap-vehicle vehicles/tpcap_car.yaml] [--tpcap-res 0.1] [--tpcap-block 12] [--tpcap-growth 3] [--tpcap-sweep]
-///   [--seed 1] [--planners sitenav,rrtstar,bitstar,rrtconnect]
+///   [--seed 1] [--planners sitenav,rrtstar,bitstar,rrtconnect] [--sitenav-config planner.yaml]
 ///   [--self-check]
 #include <algorithm>
 #include <chrono>
@@ -66,6 +66,8 @@ struct Options {
   int tpcap_block = 0;    ///< sitenav block size on TPCAP [cells]; 0 = planner default
   int tpcap_growth = -1;  ///< sitenav region growing on TPCAP [cells]; -1 = planner default
   bool tpcap_sweep = false;  ///< also log sitenav with 12 block/growth combinations on TPCAP
+  /// Planner settings file (docs/FORMATS.md) applied on top of each set's sitenav settings.
+  std::string sitenav_config;
   unsigned seed = 1;
   bool self_check = false;
 };
@@ -144,12 +146,13 @@ Options parseOptions(int argc, char** argv) {
     else if (a == "--tpcap-growth") o.tpcap_growth = parseCount(a, value());
     else if (a == "--seed") o.seed = static_cast<unsigned>(parseCount(a, value()));
     else if (a == "--tpcap-sweep") o.tpcap_sweep = true;
+    else if (a == "--sitenav-config") o.sitenav_config = value();
     else if (a == "--self-check") o.self_check = true;
     else if (a == "--help" || a == "-h") {
       std::cout << "usage: peer_compare --out runs.csv [--sets sites,parallel,tpcap] [--budgets "
                    "0.1,1,5] [--budget-queries 1=50,5=10] [--site-queries 100] "
                    "[--parallel-variants 5] [--tpcap-dir DIR] [--tpcap-res 0.1] [--seed 1] "
-                   "[--tpcap-vehicle YAML] [--tpcap-block CELLS] [--tpcap-growth CELLS] [--tpcap-sweep] "
+                   "[--tpcap-vehicle YAML] [--tpcap-block CELLS] [--tpcap-growth CELLS] [--tpcap-sweep] [--sitenav-config YAML] "
                    "[--planners sitenav,rrtstar,bitstar,rrtconnect] [--self-check]\n";
       std::exit(0);
     } else
@@ -184,6 +187,12 @@ std::vector<sp::PathSample> samplesOf(const sitenav::Trajectory& t, double spaci
   return out;
 }
 
+/// The --sitenav-config file over a set's own sitenav settings (only the keys it names).
+void applySettings(const Options& opt, sp::ProblemSet& set) {
+  if (!opt.sitenav_config.empty())
+    sitenav::loadPlannerSettingsFile(opt.sitenav_config, set.sitenav_config, set.sitenav_traj);
+}
+
 /// 100 queries by default: 10 sites x 10 (300 / 500 / 1000 m in turn); --site-queries is
 /// rounded up to a multiple of the number of sites (min(10, queries)).
 sp::ProblemSet sitesSet(const Options& opt) {
@@ -195,6 +204,7 @@ sp::ProblemSet sitesSet(const Options& opt) {
   // asks no more). sitenav's own default of 0.25 m would refuse queries whose start or goal
   // footprint is closer than that, which the peers are allowed to solve.
   set.sitenav_traj.required_clearance_m = 0.0;
+  applySettings(opt, set);
   const int n_sites = std::max(1, std::min(10, opt.site_queries));
   const int per_site = (opt.site_queries + n_sites - 1) / n_sites;
   set.maps = sp::constructionSites(n_sites, per_site, opt.seed, set.vehicle,
@@ -208,6 +218,7 @@ sp::ProblemSet parallelSet(const Options& opt) {
   set.vehicle = VehicleParams{};
   set.ompl_check_step = 0.1;
   set.sitenav_traj.required_clearance_m = 0.0;  // the judge's rule, as for the sites
+  applySettings(opt, set);
   set.maps = sp::parallelMoves(opt.parallel_variants, opt.seed * 7919u + 13u);
   return set;
 }
@@ -226,6 +237,7 @@ sp::ProblemSet tpcapSet(const Options& opt) {
   // (--tpcap-sweep) logs the alternatives under their own names.
   set.sitenav_config.block_size_cells = opt.tpcap_block > 0 ? opt.tpcap_block : 12;
   set.sitenav_config.growth_cells = opt.tpcap_growth >= 0 ? opt.tpcap_growth : 3;
+  applySettings(opt, set);
   if (opt.tpcap_sweep) {
     for (const int b : {8, 12, 16, 24}) {
       for (const int g : {-1, 0, 3}) {

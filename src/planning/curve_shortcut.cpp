@@ -13,6 +13,10 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kDense = 0.05;  // [m] sampling of the curves before even re-spacing
 constexpr std::size_t kReedsSheppWords = 4;  // Reeds-Shepp words tried per connection
+// [m] how far beyond the demanded clearance a pose near an obstacle is measured: farther lets the
+// walk skip further, but the measurement scans more cells (0.5 was fastest on both the sites and
+// TPCAP among 0.25, 0.5, 1 and 2).
+constexpr double kLook = 0.5;
 }  // namespace
 
 double curveCost(const CurvePath& path, int gear_before, const CurveRules& rules) {
@@ -28,6 +32,11 @@ double curveCost(const CurvePath& path, int gear_before, const CurveRules& rules
 }
 
 bool curveIsClear(const CurvePath& path, const FootprintChecker& checker, const CurveRules& rules) {
+  return curveIsClearFrom(path, checker, rules, std::numeric_limits<double>::quiet_NaN(), nullptr);
+}
+
+bool curveIsClearFrom(const CurvePath& path, const FootprintChecker& checker,
+                      const CurveRules& rules, double start_clearance, double* end_clearance) {
   const VehicleParams& v = checker.vehicle();
   // Farthest footprint point from the rear axle: a heading change dpsi moves it r_far * dpsi.
   const double r_far = std::hypot(std::max(v.length_front, v.length_rear), 0.5 * v.width);
@@ -43,13 +52,17 @@ bool curveIsClear(const CurvePath& path, const FootprintChecker& checker, const 
   };
   double s = 0.0;
   for (;;) {
-    const Pose2 p = path.poseAt(s);
-    double c = checker.clearanceLowerBound(p);
-    if (c <= rules.clearance_m) {
-      c = checker.clearance(p, rules.clearance_m + 2.0);
-      if (c <= demand(s)) return false;
+    double c = start_clearance;
+    if (s > 0.0 || std::isnan(c)) {
+      const Pose2 p = path.poseAt(s);
+      c = checker.clearanceLowerBound(p);
+      if (c <= rules.clearance_m) c = checker.clearance(p, rules.clearance_m + kLook);
     }
-    if (s >= total) return true;
+    if (c <= demand(s)) return false;
+    if (s >= total) {
+      if (end_clearance) *end_clearance = c;
+      return true;
+    }
     s = std::min(total, s + std::max(step, (c - rules.clearance_m) / lipschitz));
   }
 }
@@ -169,6 +182,16 @@ std::optional<std::vector<CurvePath>> shortcutAnchors(const std::vector<PathAnch
     i = best_j;
   }
   return out;
+}
+
+double chainCost(const std::vector<CurvePath>& curves, const CurveRules& rules) {
+  double cost = 0.0;
+  int gear = 0;
+  for (const CurvePath& c : curves) {
+    cost += curveCost(c, gear, rules);
+    if (!c.pieces.empty()) gear = sign(c.pieces.back().gear);
+  }
+  return cost;
 }
 
 std::vector<PathSegment> curvesToSegments(const std::vector<CurvePath>& curves, double spacing) {

@@ -20,6 +20,7 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 struct Node {
   Pose2 pose;
   double g = 0.0;
+  double clearance = std::numeric_limits<double>::quiet_NaN();  // as curveIsClearFrom measured it
   int gear = 0;         // gear of the motion that reached it (0: the start)
   int parent = -1;
   std::int8_t prim = -1;  // index into the primitive table
@@ -141,7 +142,7 @@ HybridSearchResult hybridSearch(const FootprintChecker& checker, const CurveRule
   std::unordered_map<std::uint64_t, int> index;  // closed-set cell -> best node
   using Entry = std::pair<double, int>;          // (f, node)
   std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open;
-  nodes.push_back({start, 0.0, 0, -1, -1, false});
+  nodes.push_back({start, 0.0, std::numeric_limits<double>::quiet_NaN(), 0, -1, -1, false});
   index[keyOf(start, 0)] = 0;
   open.push({heuristic(start), 0});
 
@@ -167,8 +168,16 @@ HybridSearchResult hybridSearch(const FootprintChecker& checker, const CurveRule
   };
 
   const double shot_radius = config.shot_radius_steps * step;
+  // The cheapest solution so far: the node it leaves from and its shot.
+  double best_cost = kInf;
+  int best_node = -1;
+  CurvePath best_shot;
+  std::size_t first_found = 0;  // expansions when the first solution was found
   while (!open.empty()) {
     const auto [f, ni] = open.top();
+    if (best_node >= 0 && (f * (1.0 + config.solution_slack) >= best_cost ||
+                           res.expansions >= first_found + config.improve_expansions))
+      return finish(best_node, std::move(best_shot));
     open.pop();
     if (nodes[ni].closed) continue;
     nodes[ni].closed = true;
@@ -176,19 +185,30 @@ HybridSearchResult hybridSearch(const FootprintChecker& checker, const CurveRule
     if (res.expansions % 256 == 0) {
       if (cancel && cancel()) return fail(PlanStatus::BudgetExhausted, "hybrid search: cancelled");
       const double el = std::chrono::duration<double>(Clock::now() - t0).count();
-      if (el > config.max_time_s)
+      if (el > config.max_time_s) {
+        if (best_node >= 0) return finish(best_node, std::move(best_shot));
         return fail(PlanStatus::BudgetExhausted, "hybrid search: time budget used up after " +
                                                      std::to_string(res.expansions) + " expansions");
+      }
     }
-    if (res.expansions > config.max_expansions)
+    if (res.expansions > config.max_expansions) {
+      if (best_node >= 0) return finish(best_node, std::move(best_shot));
       return fail(PlanStatus::BudgetExhausted, "hybrid search: expansion budget used up");
+    }
     const Node cur = nodes[ni];
     const double h = f - cur.g;
     // The analytic shot (connectPoses: Dubins in either gear and the shortest Reeds-Shepp words).
     if (h <= shot_radius || res.expansions % static_cast<std::size_t>(config.shot_interval) == 1) {
-      if (auto shot = connectPoses(cur.pose, cur.gear, goal, kInf, checker, rules)) {
+      // Only shots cheaper than the best solution so far are worth checking.
+      if (auto shot = connectPoses(cur.pose, cur.gear, goal, best_cost - cur.g, checker, rules)) {
         const int arrive = shot->pieces.empty() ? cur.gear : sign(shot->pieces.back().gear);
-        if (!config.arrival || arrive == sign(*config.arrival)) return finish(ni, std::move(*shot));
+        const double total = cur.g + curveCost(*shot, cur.gear, rules);
+        if ((!config.arrival || arrive == sign(*config.arrival)) && total < best_cost) {
+          if (best_node < 0) first_found = res.expansions;
+          best_cost = total;
+          best_node = ni;
+          best_shot = std::move(*shot);
+        }
       }
     }
     for (std::size_t pi = 0; pi < prims.size(); ++pi) {
@@ -201,20 +221,22 @@ HybridSearchResult hybridSearch(const FootprintChecker& checker, const CurveRule
       const auto it = index.find(key);
       if (it != index.end() && (nodes[it->second].closed || nodes[it->second].g <= g + 1e-9))
         continue;
-      if (!curveIsClear(c, checker, rules)) continue;
+      double c_end = 0.0;
+      if (!curveIsClearFrom(c, checker, rules, cur.clearance, &c_end)) continue;
       const double hn = heuristic(end);
       if (!std::isfinite(hn)) continue;
       if (it != index.end()) {
-        nodes[it->second] = {end, g, gear, ni, static_cast<std::int8_t>(pi), false};
+        nodes[it->second] = {end, g, c_end, gear, ni, static_cast<std::int8_t>(pi), false};
         open.push({g + hn, it->second});
       } else {
-        nodes.push_back({end, g, gear, ni, static_cast<std::int8_t>(pi), false});
+        nodes.push_back({end, g, c_end, gear, ni, static_cast<std::int8_t>(pi), false});
         const int id = static_cast<int>(nodes.size()) - 1;
         index.emplace(key, id);
         open.push({g + hn, id});
       }
     }
   }
+  if (best_node >= 0) return finish(best_node, std::move(best_shot));
   return fail(PlanStatus::NoPath, "hybrid search: no path after " +
                                       std::to_string(res.expansions) + " expansions");
 }

@@ -283,15 +283,6 @@ bool Planner::planCurves(const std::vector<PathAnchor>& anchors, double slack,
   report.required_clearance_m = tc.required_clearance_m;
   const double aim_curvature = tc.curvature_margin * checker_.vehicle().maxCurvature();
   const Pose2 goal = anchors.back().pose;
-  const auto costOf = [&rules](const std::vector<CurvePath>& curves) {
-    double cost = 0.0;
-    int gear = 0;
-    for (const CurvePath& c : curves) {
-      cost += curveCost(c, gear, rules);
-      if (!c.pieces.empty()) gear = sign(c.pieces.back().gear);
-    }
-    return cost;
-  };
   for (double f : tc.curve_radius_factors) {
     rules.radius = f * checker_.vehicle().minTurningRadius();
     // Like the paper's alternate goal (Fig. 5): the curves end `final_straight_m` before the
@@ -321,7 +312,7 @@ bool Planner::planCurves(const std::vector<PathAnchor>& anchors, double slack,
         if (!curves || (curves->empty() && len <= 0.0)) continue;
         const bool shot = curves->size() == 1;
         if (len > 0.0) curves->push_back(std::move(straight));
-        const double cost = costOf(*curves);
+        const double cost = chainCost(*curves, rules);
         // A gear change onto the final straight is not in the bound of the curves to it.
         if (cost > anchors.back().cost + slack + 1e-9) continue;
         // One curve from the start to the approach: the analytic shot.
@@ -379,13 +370,46 @@ double Planner::finalStraight(const PlanningMap& pmap) const {
 PlanResult Planner::plan(const Pose2& start, const Pose2& goal, const QueryOptions& options) const {
   const auto t0 = Clock::now();
   PlanResult first = planOn(*map_, start, goal, options);
+  std::size_t expansions = first.stats.expansions;
+  int repairs = first.stats.repairs;
+  const auto done = [&](PlanResult r, int extra_repairs, const std::string& note) {
+    r.status = PlanStatus::Ok;
+    r.stats.expansions = expansions;
+    r.stats.repairs = repairs + extra_repairs;
+    r.message += note;
+    r.stats.planning_time_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+    return r;
+  };
+  // No fallback helps when the fixed start or target footprint itself is too close.
+  const bool footprint_fails = first.status == PlanStatus::Infeasible && first.message.starts_with("the ");
+  const bool curves = traj_config_.curve_shortcut && !first &&
+                      first.status != PlanStatus::InvalidInput && !footprint_fails;
+  std::string fallback_note;  // why the hybrid search did not give the plan
+  // The lattice cannot represent the manoeuvre (a slot barely longer than the machine, a turn
+  // across a corridor, blocked alternate goals) or found nothing drivable: hybrid A* over curve
+  // primitives with the analytic shot, then the curve shortcut over its poses.
+  if (curves && traj_config_.hybrid_fallback && !traj_config_.curve_radius_factors.empty()) {
+    HybridSearchConfig hc = traj_config_.hybrid;
+    hc.arrival = options.arrival;
+    const HybridSearchResult hs = hybridSearch(
+        checker_, curveRules(traj_config_.curve_radius_factors.front()), start, goal, hc,
+        options.cancel);
+    expansions += hs.expansions;
+    fallback_note = "; " + (hs ? std::string("hybrid search: its path failed the trajectory check")
+                               : hs.message);
+    PlanResult r;
+    // A tiny slack: the shortcut re-derives each primitive as a Dubins path (rounding).
+    if (hs && planCurves(hs.anchors, 1e-6 * (1.0 + hs.cost), {Gear(hs.anchors.back().gear)},
+                         finalStraight(*map_), r)) {
+      r.stats.hybrid_search = true;
+      r.message = curveMessage(r);
+      return done(std::move(r), 1, " (hybrid search, " + std::to_string(hs.expansions) +
+                                       " expansions; the lattice gave " + toString(first.status) + ")");
+    }
+  }
   // Fallback block maps. Finer blocks (only with curves: the lattice is then just the guide,
   // its sharp turns are not driven) pass gaps the site's blocks close: after no_path or
   // infeasible. Coarser blocks give gentler lattice turns: after infeasible.
-  std::size_t expansions = first.stats.expansions;
-  int repairs = first.stats.repairs;
-  std::string fallback_note;  // why the hybrid search fallback did not give the plan
-  const bool footprint_fails = first.status == PlanStatus::Infeasible && first.message.starts_with("the ");
   const bool retry = !footprint_fails && (first.status == PlanStatus::Infeasible ||
                                           (first.status == PlanStatus::NoPath && traj_config_.curve_shortcut));
   if (retry) {
@@ -395,55 +419,19 @@ PlanResult Planner::plan(const Pose2& start, const Pose2& goal, const QueryOptio
       PlanResult r = planOn(*fb, start, goal, options);
       expansions += r.stats.expansions;
       repairs += r.stats.repairs + 1;
-      if (r) {
-        r.stats.expansions = expansions;
-        r.stats.repairs = repairs;
-        r.stats.planning_time_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-        r.message += " (block size " + std::to_string(fb->blockSize()) + " cells)";
-        return r;
-      }
+      if (r) return done(std::move(r), 0, " (block size " + std::to_string(fb->blockSize()) + " cells)");
     }
   }
-  // The lattice found nothing drivable (or nothing at all, e.g. a start inside the grown
-  // obstacles that the real footprint clears): the analytic shot alone, at any cost.
-  if (traj_config_.curve_shortcut && !first && first.status != PlanStatus::InvalidInput &&
-      !(first.status == PlanStatus::Infeasible && first.message.starts_with("the "))) {
+  if (curves) {
+    // The analytic shot alone, at any cost (e.g. a start inside the grown obstacles that the
+    // real footprint clears, when the hybrid search is off or ran out of budget).
     PlanResult r;
     std::vector<Gear> arrivals = {Gear::Forward};
     if (config_.allow_backward) arrivals.push_back(Gear::Backward);
     if (planCurves({{start, 0, 0.0}, {goal, 0, 0.0}}, std::numeric_limits<double>::infinity(),
                    arrivals, finalStraight(*map_), r)) {
-      r.status = PlanStatus::Ok;
-      r.stats.expansions = expansions;
-      r.stats.repairs = repairs;
-      r.message = curveMessage(r) + " (the lattice gave " + toString(first.status) + ")";
-      r.stats.planning_time_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-      return r;
-    }
-    // The lattice cannot represent the manoeuvre (a slot barely longer than the machine, a turn
-    // across a corridor): hybrid A* over curve primitives with the analytic shot, then the
-    // shortcut over its poses.
-    if (traj_config_.hybrid_fallback && !traj_config_.curve_radius_factors.empty()) {
-      HybridSearchConfig hc = traj_config_.hybrid;
-      hc.arrival = options.arrival;
-      const HybridSearchResult hs = hybridSearch(
-          checker_, curveRules(traj_config_.curve_radius_factors.front()), start, goal, hc,
-          options.cancel);
-      expansions += hs.expansions;
-      fallback_note = "; " + (hs ? std::string("hybrid search: its path failed the trajectory check")
-                                 : hs.message);
-      // A tiny slack: the shortcut re-derives each primitive as a Dubins path (rounding).
-      if (hs && planCurves(hs.anchors, 1e-6 * (1.0 + hs.cost), {Gear(hs.anchors.back().gear)},
-                           finalStraight(*map_), r)) {
-        r.status = PlanStatus::Ok;
-        r.stats.expansions = expansions;
-        r.stats.repairs = repairs + 1;
-        r.stats.hybrid_search = true;
-        r.message = curveMessage(r) + " (hybrid search, " + std::to_string(hs.expansions) +
-                    " expansions; the lattice gave " + toString(first.status) + ")";
-        r.stats.planning_time_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-        return r;
-      }
+      r.message = curveMessage(r);
+      return done(std::move(r), 0, " (the lattice gave " + std::string(toString(first.status)) + ")");
     }
     // The lattice cannot arrive with the target's heading (both alternate goals blocked or dead
     // ends): a lattice path to the target position with another heading, and curves turn the
@@ -458,16 +446,11 @@ PlanResult Planner::plan(const Pose2& start, const Pose2& goal, const QueryOptio
         anchors.push_back({goal, anchors.back().gear, std::numeric_limits<double>::infinity()});
         if (planCurves(anchors, traj_config_.curve_cost_slack_m.value_or(map_->blockLength()),
                        arrivals, finalStraight(*map_), r)) {
-          r.status = PlanStatus::Ok;
-          r.stats.expansions = expansions;
-          r.stats.repairs = repairs + 1;
           r.stats.lattice_cost = lat.stats.cost;
-          r.message = curveMessage(r) + " (lattice to the target position at " +
-                      fmt(rad2deg(g2.yaw), 0) + " deg; with the target heading it gave " +
-                      toString(first.status) + ")";
-          r.stats.planning_time_ms =
-              std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-          return r;
+          r.message = curveMessage(r);
+          return done(std::move(r), 1,
+                      " (lattice to the target position at " + fmt(rad2deg(g2.yaw), 0) +
+                          " deg; with the target heading it gave " + toString(first.status) + ")");
         }
       }
     }

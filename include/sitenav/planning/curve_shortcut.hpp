@@ -55,6 +55,12 @@ double curveCost(const CurvePath& path, int gear_before, const CurveRules& rules
 /// move further in that arc length), elsewhere it measures exactly every check_spacing_m.
 bool curveIsClear(const CurvePath& path, const FootprintChecker& checker, const CurveRules& rules);
 
+/// curveIsClear when the start pose's clearance is already known (`start_clearance`: what this
+/// check measured there before, e.g. as the previous curve's end; NaN = measure it). On success
+/// `end_clearance` (if not null) receives the end pose's value for the next curve.
+bool curveIsClearFrom(const CurvePath& path, const FootprintChecker& checker,
+                      const CurveRules& rules, double start_clearance, double* end_clearance);
+
 /// The cheapest clear connection a -> b among Dubins forward, Dubins backward and Reeds-Shepp
 /// (backward ones only when allowed) whose cost does not exceed `max_cost`; nullopt if none.
 std::optional<CurvePath> connectPoses(const Pose2& a, int gear_before, const Pose2& b,
@@ -73,6 +79,9 @@ std::vector<PathAnchor> latticeAnchors(const LatticePlanResult& lattice, const P
 std::optional<std::vector<CurvePath>> shortcutAnchors(const std::vector<PathAnchor>& anchors,
                                                       const FootprintChecker& checker,
                                                       const CurveRules& rules, double cost_slack_m);
+
+/// Cost of a chain of curves driven one after the other from standing (curveCost summed).
+double chainCost(const std::vector<CurvePath>& curves, const CurveRules& rules);
 
 /// Single-gear planner segments of consecutive curves (same-gear neighbours merged), waypoints
 /// at most `spacing` [m] apart; the last waypoint is the last curve's exact end.

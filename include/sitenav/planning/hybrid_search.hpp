@@ -11,7 +11,8 @@
 ///    2-D route length on the map grown by the largest disc around the rear axle inside the
 ///    footprint (a valid pose never has its axle in such a grown cell);
 ///  - every few expansions (every expansion near the goal) the analytic shot: connectPoses from
-///    the expanded pose to the exact goal. The first clear shot ends the search.
+///    the expanded pose to the exact goal. A clear shot is a solution; the search goes on for a
+///    while to find a cheaper one (HybridSearchConfig::solution_slack).
 /// The result is a chain of anchors joined by drivable curves, with costs in the lattice's units,
 /// ready for shortcutAnchors / the Planner's curve pipeline.
 #include <cstddef>
@@ -42,6 +43,12 @@ struct HybridSearchConfig {
   /// (heuristic distance), and every `shot_interval` expansions farther away.
   double shot_radius_steps = 8.0;
   int shot_interval = 8;
+  /// A clear shot is a solution, but not necessarily a good one (a shot from far away may take
+  /// a long way round). The search goes on until the open list's smallest f times
+  /// (1 + solution_slack) reaches the best solution's cost, or for improve_expansions more
+  /// expansions, and returns the cheapest solution found.
+  double solution_slack = 0.05;  ///< see above
+  std::size_t improve_expansions = 500;
   /// Force the arrival gear (nullopt: either).
   std::optional<Gear> arrival;
 };
