@@ -23,7 +23,7 @@ SET_TITLES = {
     "parallel": "Parallel moves of Figs. 13-14 (Thor, 1 m cells)",
     "tpcap": "TPCAP parking cases (passenger car, 0.1 m cells)",
 }
-PLANNER_ORDER = ["sitenav", "ompl_rrtconnect", "ompl_rrtstar", "ompl_bitstar"]
+PLANNER_ORDER = ["sitenav", "sitenav_length", "ompl_rrtconnect", "ompl_rrtstar", "ompl_bitstar"]
 
 
 def fnum(v):
@@ -72,7 +72,7 @@ def load(path):
 
 def is_sweep(planner):
     """sitenav tuning-sweep variants (sitenav_b<k>_g<growth>), reported apart."""
-    return planner.startswith("sitenav_")
+    return planner.startswith("sitenav_b")
 
 
 def config_key(r):
@@ -227,24 +227,36 @@ def main():
               f"{fmt(s['kmax'])} | "
               + (", ".join(f"{n} {k_}" for k_, n in sorted(fails.items())) or "–") + " |")
         sit = ("sitenav", None)
-        if sit in cfgs and len(keys) > 1:
-            w("\nRatios sitenav / peer. Time: ratio of medians over each side's successful runs, "
+        sit_len = ("sitenav_length", None)
+
+        def ratio_table(me):
+            w(f"\nRatios {me[0]} / peer. Time: ratio of medians over each side's successful runs, "
               "and the paired median over problems both solved; length: paired median (mean) over "
-              "problems both solved; success: sitenav's rate on that peer's problems minus the peer's.\n")
+              f"problems both solved; success: {me[0]}'s rate on that peer's problems minus the peer's.\n")
             w("| peer | both solved | time ratio (medians) | time ratio (paired median) | "
               "length ratio paired median (mean) | success difference |")
             w("|---|---:|---:|---:|---:|---:|")
             for k in keys:
-                if k == sit:
+                if k == me or (me != sit and k[0].startswith("sitenav")):
                     continue
-                tp_med, _, n_both = paired_ratio(cfgs[sit], cfgs[k], "time_ms")
-                lr_med, lr_mean, _ = paired_ratio(cfgs[sit], cfgs[k], "length_m")
+                tp_med, _, n_both = paired_ratio(cfgs[me], cfgs[k], "time_ms")
+                lr_med, lr_mean, _ = paired_ratio(cfgs[me], cfgs[k], "length_m")
                 peer_problems = {r["problem"] for r in cfgs[k]}
-                sit_on = [r for r in cfgs[sit] if r["problem"] in peer_problems]
+                sit_on = [r for r in cfgs[me] if r["problem"] in peer_problems]
                 sit_rate = sum(r["success"] for r in sit_on) / len(sit_on) if sit_on else 0.0
-                tr = (st[sit]["t50"] / st[k]["t50"]) if st[sit]["t50"] and st[k]["t50"] else None
+                tr = (st[me]["t50"] / st[k]["t50"]) if st[me]["t50"] and st[k]["t50"] else None
                 w(f"| {config_name(k)} | {n_both} | {fmt(tr)} | {fmt(tp_med)} | "
                   f"{fmt(lr_med)} ({fmt(lr_mean)}) | {100 * (sit_rate - st[k]['rate']):+.0f} pp |")
+
+        if sit_len in cfgs:
+            w("\n`sitenav_length` is sitenav with OMPL's objective, path length "
+              "(`gear_change_cost: 0`, `backward_factor: 1`); `sitenav` keeps the paper's cost "
+              "(a gear change costs 20 m, backward metres count twice), so it takes longer forward "
+              "paths where a peer reverses.")
+        if sit in cfgs and len(keys) > 1:
+            ratio_table(sit)
+            if sit_len in cfgs:
+                ratio_table(sit_len)
 
             if set_name == "sites":
                 rc = [k for k in keys if k[0] == "ompl_rrtconnect"]
@@ -262,14 +274,18 @@ def main():
                                    f"{fmt(s_rc['solve50'] / st[sit]['t50'] if s_rc['solve50'] and st[sit]['t50'] else None)}x)"))
                 if rs5:
                     kbest = max(rs5, key=lambda k: k[1])
-                    lr_med, lr_mean, n_both = paired_ratio(cfgs[sit], cfgs[kbest], "length_m")
-                    checks.append((f"sites: sitenav path length <= 1.05x {config_name(kbest)}'s "
-                                   f"(paired median over {n_both} problems both solved)",
-                                   lr_med is not None and lr_med <= 1.05,
-                                   f"median {fmt(lr_med)}, mean {fmt(lr_mean)}"))
+                    for me, what in ((sit, "the paper's cost"), (sit_len, "objective: length, as RRT*")):
+                        if me not in cfgs:
+                            continue
+                        lr_med, lr_mean, n_both = paired_ratio(cfgs[me], cfgs[kbest], "length_m")
+                        checks.append((f"sites: {me[0]} ({what}) path length <= 1.05x "
+                                       f"{config_name(kbest)}'s (paired median over {n_both} "
+                                       "problems both solved)",
+                                       lr_med is not None and lr_med <= 1.05,
+                                       f"median {fmt(lr_med)}, mean {fmt(lr_mean)}"))
                 worst = []
                 for k in keys:
-                    if k == sit:
+                    if k[0].startswith("sitenav"):
                         continue
                     peer_problems = {r["problem"] for r in cfgs[k]}
                     sit_on = [r for r in cfgs[sit] if r["problem"] in peer_problems]

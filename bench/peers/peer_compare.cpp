@@ -193,6 +193,16 @@ void applySettings(const Options& opt, sp::ProblemSet& set) {
     sitenav::loadPlannerSettingsFile(opt.sitenav_config, set.sitenav_config, set.sitenav_traj);
 }
 
+/// sitenav with OMPL's objective, path length (no gear change cost, backward metres count once),
+/// logged as "sitenav_length": the paper's cost model makes sitenav drive further forward where
+/// RRT* reverses, so lengths compare fairly only under the same objective.
+void addLengthVariant(sp::ProblemSet& set) {
+  sp::ProblemSet::SitenavVariant v{"sitenav_length", set.sitenav_config, set.sitenav_traj};
+  v.config.gear_change_cost = 0.0;
+  v.config.backward_factor = 1.0;
+  set.sitenav_variants.push_back(v);
+}
+
 /// 100 queries by default: 10 sites x 10 (300 / 500 / 1000 m in turn); --site-queries is
 /// rounded up to a multiple of the number of sites (min(10, queries)).
 sp::ProblemSet sitesSet(const Options& opt) {
@@ -205,6 +215,7 @@ sp::ProblemSet sitesSet(const Options& opt) {
   // footprint is closer than that, which the peers are allowed to solve.
   set.sitenav_traj.required_clearance_m = 0.0;
   applySettings(opt, set);
+  addLengthVariant(set);
   const int n_sites = std::max(1, std::min(10, opt.site_queries));
   const int per_site = (opt.site_queries + n_sites - 1) / n_sites;
   set.maps = sp::constructionSites(n_sites, per_site, opt.seed, set.vehicle,
@@ -219,6 +230,7 @@ sp::ProblemSet parallelSet(const Options& opt) {
   set.ompl_check_step = 0.1;
   set.sitenav_traj.required_clearance_m = 0.0;  // the judge's rule, as for the sites
   applySettings(opt, set);
+  addLengthVariant(set);
   set.maps = sp::parallelMoves(opt.parallel_variants, opt.seed * 7919u + 13u);
   return set;
 }
