@@ -209,7 +209,8 @@ void readTrajectoryConfig(const YAML::Node& node, const std::string& source, Tra
   r.boolean("hybrid_fallback", out.hybrid_fallback);
   if (r.has("hybrid")) {
     const Reader h(r.child("hybrid"), source, "trajectory.hybrid");
-    h.onlyKeys({"cell_m", "headings", "step_m", "max_expansions", "max_time_s"});
+    h.onlyKeys({"cell_m", "headings", "step_m", "max_expansions", "max_time_s", "refinements",
+                "refinement_factor"});
     HybridSearchConfig& hc = out.hybrid;
     for (auto [key, value] : {std::pair{"cell_m", &hc.cell_m}, std::pair{"step_m", &hc.step_m}}) {
       if (!h.has(key)) continue;
@@ -220,6 +221,8 @@ void readTrajectoryConfig(const YAML::Node& node, const std::string& source, Tra
     h.integer("headings", hc.headings, 4, 4096);
     h.integer("max_expansions", hc.max_expansions, 1, 4'000'000'000'000LL);
     h.positive("max_time_s", hc.max_time_s);
+    h.integer("refinements", hc.refinements, 0, 10);
+    h.real("refinement_factor", hc.refinement_factor, 0.0, 0.999, true, "in (0, 1)");
   }
   t = out;
 }

@@ -73,6 +73,7 @@ nlohmann::json planToJson(const PlanResult& r, double spacing) {
                 {"trivial", st.trivial},
                 {"curves", st.curves},
                 {"analytic_shot", st.analytic_shot},
+                {"hybrid_search", st.hybrid_search},
                 {"path_cost", st.path_cost},
                 {"repairs", st.repairs},
                 {"smoothed_segments", st.smoothed_segments},

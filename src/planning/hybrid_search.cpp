@@ -1,6 +1,7 @@
 #include "sitenav/planning/hybrid_search.hpp"
 
 #include <algorithm>
+#include <cstdio>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -72,12 +73,11 @@ class RouteField {
   std::vector<float> dist_;
 };
 
-}  // namespace
-
-HybridSearchResult hybridSearch(const FootprintChecker& checker, const CurveRules& rules,
-                                const Pose2& start, const Pose2& goal,
-                                const HybridSearchConfig& config,
-                                const std::function<bool()>& cancel) {
+// One search at the configured resolution (config.cell_m and step_m set).
+HybridSearchResult searchOnce(const FootprintChecker& checker, const CurveRules& rules,
+                              const Pose2& start, const Pose2& goal,
+                              const HybridSearchConfig& config,
+                              const std::function<bool()>& cancel) {
   const auto t0 = Clock::now();
   HybridSearchResult res;
   auto fail = [&](PlanStatus st, std::string msg) {
@@ -86,9 +86,7 @@ HybridSearchResult hybridSearch(const FootprintChecker& checker, const CurveRule
     return res;
   };
   const GridMap& map = checker.map();
-  const VehicleParams& v = checker.vehicle();
-  const double cell = config.cell_m.value_or(std::max(map.resolution(), 0.1 * v.minTurningRadius()));
-  const double step = config.step_m.value_or(1.5 * std::sqrt(2.0) * cell);
+  const double cell = *config.cell_m, step = *config.step_m;
   const bool finite = std::isfinite(start.x) && std::isfinite(start.y) && std::isfinite(start.yaw) &&
                       std::isfinite(goal.x) && std::isfinite(goal.y) && std::isfinite(goal.yaw);
   if (!finite) return fail(PlanStatus::InvalidInput, "hybrid search: non-finite start or goal");
@@ -239,6 +237,43 @@ HybridSearchResult hybridSearch(const FootprintChecker& checker, const CurveRule
   if (best_node >= 0) return finish(best_node, std::move(best_shot));
   return fail(PlanStatus::NoPath, "hybrid search: no path after " +
                                       std::to_string(res.expansions) + " expansions");
+}
+
+}  // namespace
+
+HybridSearchResult hybridSearch(const FootprintChecker& checker, const CurveRules& rules,
+                                const Pose2& start, const Pose2& goal,
+                                const HybridSearchConfig& config,
+                                const std::function<bool()>& cancel) {
+  HybridSearchConfig c = config;
+  const VehicleParams& v = checker.vehicle();
+  c.cell_m = config.cell_m.value_or(std::max(checker.map().resolution(), 0.1 * v.minTurningRadius()));
+  c.step_m = config.step_m.value_or(1.5 * std::sqrt(2.0) * *c.cell_m);
+  if (config.refinements < 0 || !(config.refinement_factor > 0.0 && config.refinement_factor < 1.0)) {
+    HybridSearchResult r;
+    r.status = PlanStatus::InvalidInput;
+    r.message = "hybrid search: invalid configuration";
+    return r;
+  }
+  std::size_t expansions = 0;
+  for (int level = 0;; ++level) {
+    HybridSearchResult r = searchOnce(checker, rules, start, goal, c, cancel);
+    expansions += r.expansions;
+    // Only a search that exhausted its space at this resolution is worth repeating finer (not
+    // the 2-D proof, which holds at every resolution, and not a budget stop).
+    if (r.status != PlanStatus::NoPath || r.expansions == 0 || level >= config.refinements) {
+      r.expansions = expansions;
+      if (level > 0) {
+        char buf[96];
+        std::snprintf(buf, sizeof buf, " (refined %d time(s): cell %.3g m, step %.3g m)", level,
+                      *c.cell_m, *c.step_m);
+        r.message += buf;
+      }
+      return r;
+    }
+    c.cell_m = *c.cell_m * config.refinement_factor;
+    c.step_m = *c.step_m * config.refinement_factor;
+  }
 }
 
 }  // namespace sitenav

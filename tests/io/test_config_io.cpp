@@ -89,7 +89,8 @@ TEST(ConfigIo, OverridesOnlyPresentKeys) {
   ASSERT_EQ(t.fallback_block_divisors.size(), 1u);
   EXPECT_EQ(t.fallback_block_divisors[0], 3);
   readPlannerConfig(YAML::Load("trajectory: {hybrid_fallback: false, hybrid: {cell_m: 0.25, "
-                               "headings: 36, step_m: 0.7, max_expansions: 1000, max_time_s: 0.5}}"),
+                               "headings: 36, step_m: 0.7, max_expansions: 1000, max_time_s: 0.5, "
+                               "refinements: 1, refinement_factor: 0.5}}"),
                     "inline", c, &t);
   EXPECT_FALSE(t.hybrid_fallback);
   EXPECT_DOUBLE_EQ(t.hybrid.cell_m.value(), 0.25);
@@ -97,6 +98,8 @@ TEST(ConfigIo, OverridesOnlyPresentKeys) {
   EXPECT_EQ(t.hybrid.headings, 36);
   EXPECT_EQ(t.hybrid.max_expansions, 1000u);
   EXPECT_DOUBLE_EQ(t.hybrid.max_time_s, 0.5);
+  EXPECT_EQ(t.hybrid.refinements, 1);
+  EXPECT_DOUBLE_EQ(t.hybrid.refinement_factor, 0.5);
   // An empty file overrides nothing.
   const auto empty = writeTemp("empty.yaml", "");
   EXPECT_EQ(loadPlannerConfigFile(empty).max_expansions, PlannerConfig{}.max_expansions);
@@ -140,7 +143,8 @@ TEST(ConfigIo, BadValuesNameFileAndKey) {
         << text;
   }
   for (const char* text : {"trajectory: {hybrid: {headings: 2}}\n", "trajectory: {hybrid: {cell_m: 0}}\n",
-                           "trajectory: {hybrid: {step: 1}}\n", "trajectory: {hybrid: {max_time_s: -1}}\n"}) {
+                           "trajectory: {hybrid: {step: 1}}\n", "trajectory: {hybrid: {max_time_s: -1}}\n",
+                           "trajectory: {hybrid: {refinement_factor: 1}}\n"}) {
     const auto bad = writeTemp("bad_hybrid.yaml", text);
     const std::string key = std::string(text).substr(22, std::string(text).find(':', 22) - 22);
     EXPECT_NE(errorOf([&] { loadPlannerSettingsFile(bad, c, t); }).find("key 'trajectory.hybrid." + key + "'"),

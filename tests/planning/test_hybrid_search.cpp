@@ -63,12 +63,17 @@ GridMap deadEndCorridor() {
 
 }  // namespace
 
-TEST(HybridSearch, TurnsRoundInADeadEndCorridor) {
+// Thor turning round where it stands in the dead-end corridor.
+class DeadEndCorridor : public ::testing::Test {
+ protected:
   const VehicleParams v;
   const GridMap m = deadEndCorridor();
-  const FootprintChecker checker(m, v);
+  const FootprintChecker checker{m, v};
   const CurveRules rules = thorRules(v);
   const Pose2 start{12.0, 13.5, kPi}, goal{12.0, 13.5, 0.0};  // same place, facing the other way
+};
+
+TEST_F(DeadEndCorridor, HybridSearchTurnsRound) {
   const HybridSearchResult r = hybridSearch(checker, rules, start, goal);
   expectValidChain(r, checker, rules, start, goal);
   EXPECT_GT(r.expansions, 0u);
@@ -136,12 +141,7 @@ TEST(HybridSearch, GoalBehindANarrowGapIsNoPath) {
   EXPECT_EQ(r.expansions, 0u);
 }
 
-TEST(HybridSearch, BudgetsAndCancelStopIt) {
-  const VehicleParams v;
-  const GridMap m = deadEndCorridor();
-  const FootprintChecker checker(m, v);
-  const CurveRules rules = thorRules(v);
-  const Pose2 start{12.0, 13.5, kPi}, goal{12.0, 13.5, 0.0};
+TEST_F(DeadEndCorridor, HybridSearchBudgetsAndCancelStopIt) {
   HybridSearchConfig cfg;
   cfg.max_expansions = 20;
   const HybridSearchResult b = hybridSearch(checker, rules, start, goal, cfg);
@@ -151,6 +151,23 @@ TEST(HybridSearch, BudgetsAndCancelStopIt) {
       hybridSearch(checker, rules, start, goal, {}, [&calls] { return ++calls > 0; });
   EXPECT_EQ(c.status, PlanStatus::BudgetExhausted) << c.message;
   EXPECT_EQ(calls, 1);
+}
+
+// Too coarse a search exhausts its states in the dead-end corridor (its steps are too long to
+// turn round in it); the refinements repeat it finer and find the way.
+TEST_F(DeadEndCorridor, HybridSearchRefinesWhenTheCoarseSearchRunsOutOfStates) {
+  HybridSearchConfig coarse;
+  coarse.cell_m = 3.0;
+  coarse.step_m = 6.0;
+  coarse.refinements = 0;
+  const HybridSearchResult once = hybridSearch(checker, rules, start, goal, coarse);
+  ASSERT_EQ(once.status, PlanStatus::NoPath) << once.message;
+  EXPECT_GT(once.expansions, 0u);
+  coarse.refinements = 3;
+  const HybridSearchResult refined = hybridSearch(checker, rules, start, goal, coarse);
+  expectValidChain(refined, checker, rules, start, goal);
+  EXPECT_NE(refined.message.find("refined"), std::string::npos) << refined.message;
+  EXPECT_GT(refined.expansions, once.expansions);
 }
 
 TEST(HybridSearch, RejectsBadInput) {
@@ -165,6 +182,9 @@ TEST(HybridSearch, RejectsBadInput) {
   EXPECT_EQ(hybridSearch(checker, rules, ok, ok, bad).status, PlanStatus::InvalidInput);
   bad = {};
   bad.cell_m = -1.0;
+  EXPECT_EQ(hybridSearch(checker, rules, ok, ok, bad).status, PlanStatus::InvalidInput);
+  bad = {};
+  bad.refinement_factor = 1.0;
   EXPECT_EQ(hybridSearch(checker, rules, ok, ok, bad).status, PlanStatus::InvalidInput);
 }
 

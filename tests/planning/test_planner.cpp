@@ -301,7 +301,7 @@ TEST(Planner, DISABLED_RepairAndInfeasibleRates) {
   const bool paper_only = std::getenv("SITENAV_PAPER_ONLY") != nullptr;
   std::printf("%s\n", paper_only ? "paper's method only" : "defaults (curves on)");
   std::map<PlanStatus, int> count;
-  int n = 0, ok = 0, paper = 0, smoothed_only = 0, replanned = 0, coarse = 0, shot = 0, cut = 0;
+  int n = 0, ok = 0, paper = 0, smoothed_only = 0, replanned = 0, coarse = 0, shot = 0, cut = 0, hybrid = 0;
   std::vector<double> times;
   for (std::uint64_t seed = 1; seed <= 6; ++seed) {
     SiteGeneratorConfig sc;
@@ -322,7 +322,8 @@ TEST(Planner, DISABLED_RepairAndInfeasibleRates) {
       }
       ++ok;
       expectValidPlan(r, p, s, g);
-      if (r.stats.analytic_shot) ++shot;
+      if (r.stats.hybrid_search) ++hybrid;
+      else if (r.stats.analytic_shot) ++shot;
       else if (r.stats.curves > 0) ++cut;
       else if (r.stats.block_size_cells != map->blockSize()) ++coarse;
       else if (r.stats.repairs > 0) ++replanned;
@@ -331,10 +332,10 @@ TEST(Planner, DISABLED_RepairAndInfeasibleRates) {
     }
   }
   std::sort(times.begin(), times.end());
-  std::printf("queries %d: ok %d (analytic shot %d, lattice shortcut by curves %d, paper splines "
-              "as they are %d, smoothed %d, re-planned %d, coarser blocks %d); infeasible %d, "
-              "no_path %d, budget %d, other %d\n",
-              n, ok, shot, cut, paper, smoothed_only, replanned, coarse, count[PlanStatus::Infeasible],
+  std::printf("queries %d: ok %d (analytic shot %d, lattice shortcut by curves %d, hybrid search %d, "
+              "paper splines as they are %d, smoothed %d, re-planned %d, coarser blocks %d); "
+              "infeasible %d, no_path %d, budget %d, other %d\n",
+              n, ok, shot, cut, hybrid, paper, smoothed_only, replanned, coarse, count[PlanStatus::Infeasible],
               count[PlanStatus::NoPath], count[PlanStatus::BudgetExhausted],
               n - ok - count[PlanStatus::Infeasible] - count[PlanStatus::NoPath] -
                   count[PlanStatus::BudgetExhausted]);

@@ -37,8 +37,12 @@ struct HybridSearchConfig {
   /// [m] length of a motion primitive. Default (nullopt): 1.5 cell diagonals, so that every
   /// primitive leaves its cell.
   std::optional<double> step_m;
-  std::size_t max_expansions = 300'000;  ///< states taken from the open list
-  double max_time_s = 3.0;               ///< [s] search time budget
+  std::size_t max_expansions = 300'000;  ///< states taken from the open list (per search)
+  double max_time_s = 3.0;               ///< [s] time budget (per search)
+  /// A search that runs out of states (no path at this resolution, not the 2-D proof) is
+  /// repeated up to `refinements` times with cell and step scaled by refinement_factor each.
+  int refinements = 2;
+  double refinement_factor = 2.0 / 3.0;  ///< in (0, 1)
   /// The analytic shot is tried at every expansion within this many primitive steps of the goal
   /// (heuristic distance), and every `shot_interval` expansions farther away.
   double shot_radius_steps = 8.0;
