@@ -250,9 +250,9 @@ def main():
 
         if sit_len in cfgs:
             w("\n`sitenav_length` is sitenav with OMPL's objective, path length "
-              "(`gear_change_cost: 0`, `backward_factor: 1`); `sitenav` keeps the paper's cost "
+              "(`gear_change_cost: 0`, `backward_factor: 1`, `curve_final_straight_worth: 0`); `sitenav` keeps the paper's cost "
               "(a gear change costs 20 m, backward metres count twice), so it takes longer forward "
-              "paths where a peer reverses.")
+              "paths where a peer reverses, and a straight final approach for a precise arrival.")
         if sit in cfgs and len(keys) > 1:
             ratio_table(sit)
             if sit_len in cfgs:

@@ -193,13 +193,15 @@ void applySettings(const Options& opt, sp::ProblemSet& set) {
     sitenav::loadPlannerSettingsFile(opt.sitenav_config, set.sitenav_config, set.sitenav_traj);
 }
 
-/// sitenav with OMPL's objective, path length (no gear change cost, backward metres count once),
+/// sitenav with OMPL's objective, path length (no gear change cost, backward metres count once,
+/// the final straight approach only where it costs nothing),
 /// logged as "sitenav_length": the paper's cost model makes sitenav drive further forward where
 /// RRT* reverses, so lengths compare fairly only under the same objective.
 void addLengthVariant(sp::ProblemSet& set) {
   sp::ProblemSet::SitenavVariant v{"sitenav_length", set.sitenav_config, set.sitenav_traj};
   v.config.gear_change_cost = 0.0;
   v.config.backward_factor = 1.0;
+  v.traj.curve_final_straight_worth = 0.0;  // no preference for a straight arrival either
   set.sitenav_variants.push_back(v);
 }
 

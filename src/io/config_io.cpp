@@ -147,7 +147,7 @@ void readTrajectoryConfig(const YAML::Node& node, const std::string& source, Tra
               "max_local_repairs", "reweight_factor", "max_replans", "fallback_block_increments",
               "fallback_block_divisors",
               "curve_shortcut", "curve_radius_factors", "curve_waypoint_spacing_m", "curve_exact_tangents",
-              "curve_final_straight_m",
+              "curve_final_straight_m", "curve_final_straight_worth",
               "curve_cost_slack_m", "curve_clearance_margin_m", "hybrid_fallback", "hybrid"});
   TrajectoryConfig out = t;
   r.nonNegative("required_clearance_m", out.required_clearance_m);
@@ -204,6 +204,7 @@ void readTrajectoryConfig(const YAML::Node& node, const std::string& source, Tra
   r.positive("curve_waypoint_spacing_m", out.curve_waypoint_spacing_m);
   r.boolean("curve_exact_tangents", out.curve_exact_tangents);
   r.nonNegative("curve_final_straight_m", out.curve_final_straight_m);
+  r.real("curve_final_straight_worth", out.curve_final_straight_worth, 0.0, 1.0, false, "in [0, 1]");
   r.nonNegative("curve_cost_slack_m", out.curve_cost_slack_m);
   r.nonNegative("curve_clearance_margin_m", out.curve_clearance_margin_m);
   r.boolean("hybrid_fallback", out.hybrid_fallback);

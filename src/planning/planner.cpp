@@ -70,6 +70,7 @@ bool curveConfigValid(const TrajectoryConfig& tc) {
   for (double f : tc.curve_radius_factors)
     if (!(f >= 1.0 && std::isfinite(f))) return false;
   return tc.curve_waypoint_spacing_m > 0.0 && tc.curve_clearance_margin_m >= 0.0 &&
+         tc.curve_final_straight_worth >= 0.0 && tc.curve_final_straight_worth <= 1.0 &&
          (!tc.curve_cost_slack_m || *tc.curve_cost_slack_m >= 0.0);
 }
 
@@ -289,13 +290,26 @@ bool Planner::planCurves(const std::vector<PathAnchor>& anchors, double slack,
     // target and a straight drive in the arrival gear finishes, so the machine arrives settled
     // on its heading. Without room for it, the curves go to the target itself.
     struct Found {
+      double rank;  // cost, less the straight's worth when the plan ends with the final straight
       double cost;
       bool shot;
       std::vector<CurvePath> curves;
     };
     std::vector<Found> found;
+    // The final straight is worth this much [m]: a plan without it is preferred only when it is
+    // cheaper by more (in a tight parallel move the straight may double the path).
+    const double worth = tc.curve_final_straight_worth * final_straight_m;
+    // No path from the start to the goal can cost less than the obstacle-free shortest one.
+    const std::optional<CurvePath> free_path =
+        rules.allow_backward ? shortestReedsShepp(anchors.front().pose, goal, rules.radius)
+                             : shortestDubins(anchors.front().pose, goal, rules.radius);
+    const double lower_bound = free_path ? free_path->length() : 0.0;
     for (Gear arr : arrivals) {
-      for (double len : {final_straight_m, 0.0}) {
+      double with_straight = std::numeric_limits<double>::infinity();
+      const std::vector<double> lengths =
+          final_straight_m > 0.0 ? std::vector<double>{final_straight_m, 0.0} : std::vector<double>{0.0};
+      for (double len : lengths) {
+        if (len <= 0.0 && with_straight - worth <= lower_bound) break;  // cannot be beaten
         std::vector<PathAnchor> a = anchors;
         CurvePath straight;
         if (len > 0.0) {
@@ -316,13 +330,13 @@ bool Planner::planCurves(const std::vector<PathAnchor>& anchors, double slack,
         // A gear change onto the final straight is not in the bound of the curves to it.
         if (cost > anchors.back().cost + slack + 1e-9) continue;
         // One curve from the start to the approach: the analytic shot.
-        found.push_back({cost, shot, std::move(*curves)});
-        break;
+        found.push_back({len > 0.0 ? cost - worth : cost, cost, shot, std::move(*curves)});
+        if (len > 0.0) with_straight = cost;
       }
     }
     std::sort(found.begin(), found.end(),
-              [](const Found& x, const Found& y) { return x.cost < y.cost; });
-    for (auto& [cost, shot, curves] : found) {
+              [](const Found& x, const Found& y) { return x.rank < y.rank; });
+    for (auto& [rank, cost, shot, curves] : found) {
       std::vector<PathSegment> segs;
       Trajectory traj = curveTrajectory(curves, tc.curve_waypoint_spacing_m, tc.curve_exact_tangents, &segs);
       if (traj.empty()) continue;

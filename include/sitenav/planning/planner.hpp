@@ -69,6 +69,11 @@ struct TrajectoryConfig {
   /// Default (nullopt): two block lengths (the lattice's approach distance). Without room for it
   /// the curves end at the target.
   std::optional<double> curve_final_straight_m;
+  /// The final straight is worth this fraction of its length [0, 1]: a plan without it is
+  /// preferred only when it is cheaper by more. 1 (default) keeps it wherever it costs less than
+  /// its own length (arrival precision first: the Fig. 14 move without it arrives 0.26 m / 1.3
+  /// degrees off instead of 0.015 m); 0 = the cheapest plan whatever the arrival.
+  double curve_final_straight_worth = 1.0;
   /// [m] extra clearance demanded of the curves (the spline through them deviates slightly).
   double curve_clearance_margin_m = 0.05;
   /// Beyond the paper (planning/hybrid_search.hpp): when neither the lattice nor the analytic
