@@ -78,13 +78,15 @@ TEST(ConfigIo, OverridesOnlyPresentKeys) {
   ASSERT_EQ(t.smoothing_lengths_m.size(), 2u);
   readPlannerConfig(YAML::Load("trajectory: {curve_shortcut: false, curve_radius_factors: [2, 1.2], "
                                "curve_final_straight_m: 3, curve_cost_slack_m: 0, "
-                               "fallback_block_divisors: [3], curve_exact_tangents: false}"),
+                               "fallback_block_divisors: [3], curve_exact_tangents: false, "
+                               "curve_final_straight_worth: 0.25}"),
                     "inline", c, &t);
   EXPECT_FALSE(t.curve_shortcut);
   EXPECT_FALSE(t.curve_exact_tangents);
   ASSERT_EQ(t.curve_radius_factors.size(), 2u);
   EXPECT_DOUBLE_EQ(t.curve_radius_factors[1], 1.2);
   EXPECT_DOUBLE_EQ(t.curve_final_straight_m.value(), 3.0);
+  EXPECT_DOUBLE_EQ(t.curve_final_straight_worth, 0.25);
   EXPECT_DOUBLE_EQ(t.curve_cost_slack_m.value(), 0.0);
   ASSERT_EQ(t.fallback_block_divisors.size(), 1u);
   EXPECT_EQ(t.fallback_block_divisors[0], 3);
@@ -135,7 +137,8 @@ TEST(ConfigIo, BadValuesNameFileAndKey) {
   for (const char* text : {"trajectory: {curve_radius_factors: [0.9]}\n", "trajectory: {curve_radius_factors: []}\n",
                            "trajectory: {curve_radius_factors: 1.5}\n", "trajectory: {curve_final_straight_m: -1}\n",
                            "trajectory: {fallback_block_divisors: [1]}\n", "trajectory: {curve_shortcut: 2}\n",
-                           "trajectory: {curve_waypoint_spacing_m: 0}\n", "trajectory: {hybrid_fallback: 3}\n"}) {
+                           "trajectory: {curve_waypoint_spacing_m: 0}\n", "trajectory: {hybrid_fallback: 3}\n",
+                           "trajectory: {curve_final_straight_worth: 2}\n"}) {
     const auto bad = writeTemp("bad_curves.yaml", text);
     const std::string key = std::string(text).substr(13, std::string(text).find(':', 13) - 13);
     EXPECT_NE(errorOf([&] { loadPlannerSettingsFile(bad, c, t); }).find("key 'trajectory." + key + "'"),
