@@ -17,6 +17,8 @@ constexpr std::size_t kReedsSheppWords = 4;  // Reeds-Shepp words tried per conn
 // walk skip further, but the measurement scans more cells (0.5 was fastest on both the sites and
 // TPCAP among 0.25, 0.5, 1 and 2).
 constexpr double kLook = 0.5;
+// [m] smallest step of the walk (the resolution of the planner's fine verification).
+constexpr double kMinStep = 0.002;
 }  // namespace
 
 double curveCost(const CurvePath& path, int gear_before, const CurveRules& rules) {
@@ -42,10 +44,9 @@ bool curveIsClearFrom(const CurvePath& path, const FootprintChecker& checker,
   const double r_far = std::hypot(std::max(v.length_front, v.length_rear), 0.5 * v.width);
   const double lipschitz = 1.0 + r_far / std::max(path.radius, 1e-9);
   const double total = path.length();
-  const double step = std::max(rules.check_spacing_m, 1e-3);
   const double taper = std::max(rules.end_taper_m, 1e-9);
-  // Demanded clearance at arc length s (the skip-ahead below uses the full clearance_m, which
-  // bounds it from above).
+  // Demanded clearance at arc length s: clearance_m, relieved near the ends down to `floor`.
+  const double floor = rules.clearance_m - rules.end_relief_m;
   const auto demand = [&](double s) {
     const double near_end = std::min(s, total - s);
     return rules.clearance_m - rules.end_relief_m * std::max(0.0, 1.0 - near_end / taper);
@@ -63,7 +64,10 @@ bool curveIsClearFrom(const CurvePath& path, const FootprintChecker& checker,
       if (end_clearance) *end_clearance = c;
       return true;
     }
-    s = std::min(total, s + std::max(step, (c - rules.clearance_m) / lipschitz));
+    // The next pose is at most as far as the clearance above the floor proves (1-Lipschitz
+    // clearance, footprint points moving <= lipschitz per metre), so the whole curve keeps
+    // more than `floor`; where the bound allows more than a check step, it skips ahead.
+    s = std::min(total, s + std::max(kMinStep, (c - floor) / lipschitz));
   }
 }
 

@@ -279,9 +279,6 @@ bool Planner::planCurves(const std::vector<PathAnchor>& anchors, double slack,
   const TrajectoryConfig& tc = traj_config_;
   if (anchors.size() < 2) return false;
   CurveRules rules = curveRules(1.0);  // the radius is set per factor below
-  TrajectoryCheckOptions report;  // max_curvature 0: the machine's limit
-  report.spacing = tc.check_spacing_m;
-  report.required_clearance_m = tc.required_clearance_m;
   const double aim_curvature = tc.curvature_margin * checker_.vehicle().maxCurvature();
   const Pose2 goal = anchors.back().pose;
   for (double f : tc.curve_radius_factors) {
@@ -342,7 +339,7 @@ bool Planner::planCurves(const std::vector<PathAnchor>& anchors, double slack,
       if (traj.empty()) continue;
       // One check against the machine's limit (the plan's figures); the planner's own aim is
       // the margin below it, read off the exact maximum.
-      TrajectoryCheck check = checker_.check(traj, report);
+      TrajectoryCheck check = verify(traj);
       if (!check.clearanceOk() || check.max_abs_curvature > aim_curvature) continue;
       res.check = std::move(check);
       res.segments = std::move(segs);
@@ -361,6 +358,36 @@ bool Planner::planCurves(const std::vector<PathAnchor>& anchors, double slack,
   return false;
 }
 
+TrajectoryCheck Planner::verify(const Trajectory& traj) const {
+  const TrajectoryConfig& tc = traj_config_;
+  TrajectoryCheckOptions opt;  // max_curvature 0: the machine's limit
+  opt.spacing = tc.check_spacing_m;
+  opt.required_clearance_m = tc.required_clearance_m;
+  TrajectoryCheck check = checker_.check(traj, opt);
+  if (!check.clearanceOk()) return check;
+  // Between two checked poses (at most `spacing` apart) every footprint point moves at most
+  // L = 1 + r_far * max curvature per metre, and the clearance is 1-Lipschitz in that motion: a
+  // clearance above required + L * spacing / 2 at every pose proves it everywhere between them.
+  // Where the poses cannot prove it, the check is repeated at kFineSpacing with that margin for
+  // the finer spacing (2.3 mm for the TPCAP car, 2.9 mm for Thor) added to the requirement, so
+  // the whole trajectory is proven clear.
+  constexpr double kFineSpacing = 0.002;  // [m]
+  const VehicleParams& v = checker_.vehicle();
+  const double r_far = std::hypot(std::max(v.length_front, v.length_rear), 0.5 * v.width);
+  const double lipschitz = 1.0 + r_far * v.maxCurvature();
+  if (check.min_clearance_m > opt.required_clearance_m + 0.5 * lipschitz * opt.spacing ||
+      opt.spacing <= kFineSpacing)
+    return check;
+  TrajectoryCheckOptions fine = opt;
+  fine.spacing = kFineSpacing;
+  fine.required_clearance_m = opt.required_clearance_m + 0.5 * lipschitz * kFineSpacing;
+  fine.stop_at_first_contact = true;
+  fine.exact_below_m = 0.0;  // only contacts matter here: poses the bound proves are skipped
+  TrajectoryCheck f = checker_.check(traj, fine);
+  if (!f.clearanceOk()) check.contacts = std::move(f.contacts);
+  return check;
+}
+
 CurveRules Planner::curveRules(double radius_factor) const {
   const TrajectoryConfig& tc = traj_config_;
   CurveRules rules;
@@ -369,7 +396,6 @@ CurveRules Planner::curveRules(double radius_factor) const {
   // The trajectory passes exactly through the curves' end poses: no spline margin there.
   rules.end_relief_m = tc.curve_clearance_margin_m;
   rules.end_taper_m = tc.curve_waypoint_spacing_m;
-  rules.check_spacing_m = tc.check_spacing_m;
   rules.backward_factor = config_.backward_factor;
   rules.gear_change_cost = config_.gear_change_cost;
   rules.allow_backward = config_.allow_backward;
@@ -601,10 +627,7 @@ PlanResult Planner::planOn(const PlanningMap& pmap, const Pose2& start, const Po
     }
     res.segments = in;
     res.trajectory = Trajectory(std::move(segs));
-    TrajectoryCheckOptions opt;
-    opt.spacing = tc.check_spacing_m;
-    opt.required_clearance_m = tc.required_clearance_m;
-    res.check = checker_.check(res.trajectory, opt);
+    res.check = verify(res.trajectory);
     res.stats.length_m = res.trajectory.length();
     res.stats.direction_changes =
         res.trajectory.empty() ? 0 : static_cast<int>(res.trajectory.segments().size()) - 1;

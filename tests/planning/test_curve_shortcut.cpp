@@ -39,8 +39,7 @@ TEST(CurveShortcut, CostCountsBackwardDrivingAndGearChanges) {
 }
 
 // The skip-ahead check against a dense exact one: it never calls a curve clear that comes
-// closer than the requirement by more than one check step allows, and never refuses a curve
-// that keeps a margin of one step.
+// closer than the requirement anywhere, and never refuses a curve that keeps a small margin.
 TEST(CurveShortcut, ClearCheckAgreesWithADenseExactCheck) {
   std::mt19937_64 rng(7);
   const VehicleParams v;
@@ -48,7 +47,9 @@ TEST(CurveShortcut, ClearCheckAgreesWithADenseExactCheck) {
   rules.radius = 1.1 * v.minTurningRadius();
   rules.clearance_m = 0.25;
   const double r_far = std::hypot(v.length_front, 0.5 * v.width);
-  const double slack = rules.check_spacing_m * (1.0 + r_far / rules.radius) + 1e-9;
+  // A blocked verdict comes from one measured pose; the dense sampling below (0.02 m) lies
+  // within 0.01 m of it.
+  const double slack = 0.01 * (1.0 + r_far / rules.radius) + 1e-9;
   int clear = 0, blocked = 0;
   for (int trial = 0; trial < 300; ++trial) {
     const GridMap m = blobs(rng, 120);
@@ -63,7 +64,7 @@ TEST(CurveShortcut, ClearCheckAgreesWithADenseExactCheck) {
     const bool ok = curveIsClear(*c, checker, rules);
     if (ok) {
       ++clear;
-      EXPECT_GT(dense, rules.clearance_m - slack) << "trial " << trial;
+      EXPECT_GT(dense, rules.clearance_m) << "trial " << trial;  // proven between its poses
     } else {
       ++blocked;
       EXPECT_LE(dense, rules.clearance_m + slack) << "trial " << trial;

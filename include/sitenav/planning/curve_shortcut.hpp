@@ -33,7 +33,6 @@ struct PathAnchor {
 struct CurveRules {
   double radius = 5.0;             ///< [m] turning radius of the arcs
   double clearance_m = 0.25;       ///< [m] footprint clearance required along the curve (> this)
-  double check_spacing_m = 0.1;    ///< [m] pose spacing where the bound cannot skip ahead
   double backward_factor = 2.0;    ///< cost multiplier of backward driving (PlannerConfig)
   double gear_change_cost = 20.0;  ///< [m] per gear change (PlannerConfig)
   bool allow_backward = true;      ///< false: forward Dubins only
@@ -50,9 +49,10 @@ struct CurveRules {
 double curveCost(const CurvePath& path, int gear_before, const CurveRules& rules);
 
 /// True when the footprint keeps more than `rules.clearance_m` (less the end relief near the
-/// ends) from every obstacle of the checker's map all along `path`. Conservative between samples: where the distance-field bound
-/// leaves a margin D the check skips ahead by D / (1 + r_far / radius) (no footprint point can
-/// move further in that arc length), elsewhere it measures exactly every check_spacing_m.
+/// ends) from every obstacle of the checker's map at the poses it measures, and more than
+/// clearance_m - end_relief_m everywhere in between: from a pose with clearance c above that
+/// floor it moves on by (c - floor) / (1 + r_far / radius) (no footprint point can move further
+/// in that arc length), at least 2 mm.
 bool curveIsClear(const CurvePath& path, const FootprintChecker& checker, const CurveRules& rules);
 
 /// curveIsClear when the start pose's clearance is already known (`start_clearance`: what this

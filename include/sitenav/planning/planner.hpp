@@ -143,6 +143,10 @@ class Planner {
   bool planCurves(const std::vector<PathAnchor>& anchors, double slack,
                   const std::vector<Gear>& arrivals, double final_straight_m, PlanResult& res) const;
   double finalStraight(const PlanningMap& map) const;
+  /// The full check of a trajectory, proven between its poses: contacts = poses within the
+  /// required clearance (or within it plus the inter-pose margin of a 0.01 m re-check, where
+  /// the poses at check_spacing_m leave less than that margin).
+  TrajectoryCheck verify(const Trajectory& traj) const;
   /// The curve rules of this planner at radius_factor x R_min.
   CurveRules curveRules(double radius_factor) const;
 
