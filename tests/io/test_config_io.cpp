@@ -1,6 +1,7 @@
 // Vehicle and planner YAML files.
 #include <gtest/gtest.h>
 
+#include <cctype>
 #include <filesystem>
 #include <fstream>
 
@@ -138,21 +139,23 @@ TEST(ConfigIo, BadValuesNameFileAndKey) {
                            "trajectory: {curve_radius_factors: 1.5}\n", "trajectory: {curve_final_straight_m: -1}\n",
                            "trajectory: {fallback_block_divisors: [1]}\n", "trajectory: {curve_shortcut: 2}\n",
                            "trajectory: {curve_waypoint_spacing_m: 0}\n", "trajectory: {hybrid_fallback: 3}\n",
-                           "trajectory: {curve_final_straight_worth: 2}\n"}) {
-    const auto bad = writeTemp("bad_curves.yaml", text);
-    const std::string key = std::string(text).substr(13, std::string(text).find(':', 13) - 13);
-    EXPECT_NE(errorOf([&] { loadPlannerSettingsFile(bad, c, t); }).find("key 'trajectory." + key + "'"),
+                           "trajectory: {curve_final_straight_worth: 2}\n", "trajectory: {hybrid: {headings: 2}}\n",
+                           "trajectory: {hybrid: {cell_m: 0}}\n", "trajectory: {hybrid: {step: 1}}\n",
+                           "trajectory: {hybrid: {max_time_s: -1}}\n", "trajectory: {hybrid: {refinement_factor: 1}}\n"}) {
+    // The error names the full key path, e.g. trajectory.hybrid.headings.
+    std::string path, word;
+    for (const char* ch = text; *ch; ++ch) {
+      if (std::isalnum(static_cast<unsigned char>(*ch)) || *ch == '_') {
+        word += *ch;
+        continue;
+      }
+      if (*ch == ':' && !word.empty()) path += (path.empty() ? "" : ".") + word;
+      word.clear();
+    }
+    const auto bad = writeTemp("bad_trajectory.yaml", text);
+    EXPECT_NE(errorOf([&] { loadPlannerSettingsFile(bad, c, t); }).find("key '" + path + "'"),
               std::string::npos)
-        << text;
-  }
-  for (const char* text : {"trajectory: {hybrid: {headings: 2}}\n", "trajectory: {hybrid: {cell_m: 0}}\n",
-                           "trajectory: {hybrid: {step: 1}}\n", "trajectory: {hybrid: {max_time_s: -1}}\n",
-                           "trajectory: {hybrid: {refinement_factor: 1}}\n"}) {
-    const auto bad = writeTemp("bad_hybrid.yaml", text);
-    const std::string key = std::string(text).substr(22, std::string(text).find(':', 22) - 22);
-    EXPECT_NE(errorOf([&] { loadPlannerSettingsFile(bad, c, t); }).find("key 'trajectory.hybrid." + key + "'"),
-              std::string::npos)
-        << text;
+        << text << " (expected key '" << path << "')";
   }
   const auto bad11 = writeTemp("bad11.yaml", "length_front: 0\nlength_rear: 0\n");
   EXPECT_NE(errorOf([&] { loadVehicleFile(bad11); }).find("length"), std::string::npos);
