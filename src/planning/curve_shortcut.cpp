@@ -39,10 +39,8 @@ bool curveIsClear(const CurvePath& path, const FootprintChecker& checker, const 
 
 bool curveIsClearFrom(const CurvePath& path, const FootprintChecker& checker,
                       const CurveRules& rules, double start_clearance, double* end_clearance) {
-  const VehicleParams& v = checker.vehicle();
-  // Farthest footprint point from the rear axle: a heading change dpsi moves it r_far * dpsi.
-  const double r_far = std::hypot(std::max(v.length_front, v.length_rear), 0.5 * v.width);
-  const double lipschitz = 1.0 + r_far / std::max(path.radius, 1e-9);
+  // Per metre driven no footprint point moves further than this.
+  const double lipschitz = 1.0 + checker.reach() / std::max(path.radius, 1e-9);
   const double total = path.length();
   const double taper = std::max(rules.end_taper_m, 1e-9);
   // Demanded clearance at arc length s: clearance_m, relieved near the ends down to `floor`.

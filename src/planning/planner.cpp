@@ -366,15 +366,13 @@ TrajectoryCheck Planner::verify(const Trajectory& traj) const {
   TrajectoryCheck check = checker_.check(traj, opt);
   if (!check.clearanceOk()) return check;
   // Between two checked poses (at most `spacing` apart) every footprint point moves at most
-  // L = 1 + r_far * max curvature per metre, and the clearance is 1-Lipschitz in that motion: a
+  // L = 1 + reach * max curvature per metre, and the clearance is 1-Lipschitz in that motion: a
   // clearance above required + L * spacing / 2 at every pose proves it everywhere between them.
   // Where the poses cannot prove it, the check is repeated at kFineSpacing with that margin for
   // the finer spacing (2.3 mm for the TPCAP car, 2.9 mm for Thor) added to the requirement, so
   // the whole trajectory is proven clear.
   constexpr double kFineSpacing = 0.002;  // [m]
-  const VehicleParams& v = checker_.vehicle();
-  const double r_far = std::hypot(std::max(v.length_front, v.length_rear), 0.5 * v.width);
-  const double lipschitz = 1.0 + r_far * v.maxCurvature();
+  const double lipschitz = 1.0 + checker_.reach() * checker_.vehicle().maxCurvature();
   if (check.min_clearance_m > opt.required_clearance_m + 0.5 * lipschitz * opt.spacing ||
       opt.spacing <= kFineSpacing)
     return check;

@@ -104,6 +104,9 @@ class FootprintChecker {
 
   const VehicleParams& vehicle() const { return vehicle_; }
   const GridMap& map() const { return map_; }
+  /// [m] distance from the rear axle to the farthest footprint point: turning by dpsi moves no
+  /// footprint point further than reach() * dpsi.
+  double reach() const { return r_far_; }
 
  private:
   // Position p of the rear axle, unit heading f.
