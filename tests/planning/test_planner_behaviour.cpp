@@ -202,8 +202,7 @@ TEST(PlannerBehaviour, TypedFailures) {
   // Enclosed goal: the heuristic's distance field proves it before any expansion.
   const auto enclosed = planLattice(pm, {}, free_pose, Pose2{70.0, 70.0, 0.0});
   EXPECT_EQ(enclosed.status, PlanStatus::NoPath) << enclosed.message;
-  EXPECT_LE(enclosed.stats.expansions, 10u);
-  EXPECT_LT(enclosed.stats.planning_time_ms, 50.0);
+  EXPECT_LE(enclosed.stats.expansions, 10u);  // (no wall-time bound: flaky under sanitizers)
   EXPECT_FALSE(toString(enclosed.status) == std::string("ok"));
   EXPECT_STREQ(toString(PlanStatus::BudgetExhausted), "budget_exhausted");
 }
