@@ -64,7 +64,7 @@ bool curveIsClearFrom(const CurvePath& path, const FootprintChecker& checker,
     }
     // The next pose is at most as far as the clearance above the floor proves (1-Lipschitz
     // clearance, footprint points moving <= lipschitz per metre), so the whole curve keeps
-    // more than `floor`; where the bound allows more than a check step, it skips ahead.
+    // more than `floor`; far from obstacles that is a long skip, close to them kMinStep.
     s = std::min(total, s + std::max(kMinStep, (c - floor) / lipschitz));
   }
 }
