@@ -69,7 +69,8 @@ if(SITENAV_BUILD_APPS AND NOT SITENAV_FUZZ)
   set_target_properties(sitenav_cli PROPERTIES OUTPUT_NAME sitenav)
   target_link_libraries(sitenav_cli PRIVATE sitenav sitenav_io sitenav_render CLI11::CLI11
                         nlohmann_json::nlohmann_json yaml-cpp)
-  target_compile_definitions(sitenav_cli PRIVATE SITENAV_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+  target_compile_definitions(sitenav_cli PRIVATE SITENAV_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
+                            SITENAV_VERSION="${PROJECT_VERSION}")
 endif()
 
 if(SITENAV_BUILD_TESTS AND NOT SITENAV_FUZZ)

@@ -80,6 +80,9 @@ void drawPlan(const std::string& path, const PlanningMap& pm, const PlanResult& 
 }
 
 int runPlan(const PlanOptions& o) {
+  requireOption("--map", o.map);
+  requireOption("--start", o.start);
+  requireOption("--goal", o.goal);
   if (!o.image.empty()) {
     const std::string ext = std::filesystem::path(o.image).extension().string();
     if (ext != ".png" && ext != ".svg")
@@ -128,9 +131,9 @@ void addPlanCommand(CLI::App& app, Runner& run) {
   auto opts = std::make_shared<PlanOptions>();
   auto* sub = app.add_subcommand(
       "plan", "Plan a drivable, verified B-spline trajectory from a start to a target pose");
-  sub->add_option("--map", opts->map, "Site map: ROS map_server .yaml, MovingAI .map or .grid")->required();
-  sub->add_option("--start", opts->start, "Start pose x,y,yaw_deg (rear axle, world metres)")->required();
-  sub->add_option("--goal", opts->goal, "Target pose x,y,yaw_deg")->required();
+  sub->add_option("--map", opts->map, "Site map: ROS map_server .yaml, MovingAI .map or .grid (required)");
+  sub->add_option("--start", opts->start, "Start pose x,y,yaw_deg (rear axle, world metres; required)");
+  sub->add_option("--goal", opts->goal, "Target pose x,y,yaw_deg (required)");
   sub->add_option("--vehicle", opts->vehicle, "Vehicle YAML (default: built-in Thor, vehicles/thor.yaml)");
   sub->add_option("--config", opts->config, "Planner YAML (PlannerConfig keys, optional trajectory: {...})");
   sub->add_option("-o,--output", opts->output, "Write plan.json (SPEC §3)");

@@ -26,6 +26,7 @@ struct RouteOptions {
   std::string image;
   std::string scen;
   std::string csv;
+  std::string growth_text;
   int growth = 0;
 };
 
@@ -125,20 +126,21 @@ void addRouteCommand(CLI::App& app, Runner& run) {
   auto opts = std::make_shared<RouteOptions>();
   auto* sub = app.add_subcommand(
       "route", "Shortest 8-connected route (no corner cutting) between two points, or a MovingAI batch");
-  sub->add_option("--map", opts->map, "Map: ROS map_server .yaml, MovingAI .map or ASCII .grid")->required();
+  sub->add_option("--map", opts->map, "Map: ROS map_server .yaml, MovingAI .map or ASCII .grid (required)");
   sub->add_option("--from", opts->from, "Start x,y [m]");
   sub->add_option("--to", opts->to, "Goal x,y [m]");
   sub->add_option("--image", opts->image, "Draw the map and route (.png or .svg)");
-  sub->add_option("--growth", opts->growth, "Region growing iterations before the search [cells]");
+  sub->add_option("--growth", opts->growth_text, "Region growing iterations before the search [cells], 0..1000");
   sub->add_option("--scen", opts->scen, "MovingAI .scen file: run every query (lengths in cells)");
   sub->add_option("--csv", opts->csv, "With --scen: per-query CSV output");
   sub->callback([opts, &run] {
     run = [opts] {
-      const RouteOptions& o = *opts;
+      RouteOptions& o = *opts;
       // Options first, so a bad value is reported before any file is read.
+      requireOption("--map", o.map);
       if (!o.from.empty()) parsePoint("--from", o.from);
       if (!o.to.empty()) parsePoint("--to", o.to);
-      if (o.growth < 0) throw InputError("--growth", "must be >= 0, got " + std::to_string(o.growth));
+      if (!o.growth_text.empty()) o.growth = static_cast<int>(parseIntegerOption("--growth", o.growth_text, 0, 1000));
       if (o.scen.empty() && (o.from.empty() || o.to.empty()))
         throw InputError("route", "needs --from and --to, or --scen");
       const GridMap original = loadMap(o.map);

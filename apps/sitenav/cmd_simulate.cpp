@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <exception>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <stdexcept>
@@ -32,6 +33,7 @@ namespace {
 
 struct SimulateOptions {
   std::string scenario;
+  std::string runs_text, seed_text, threads_text;
   int runs = 1;
   std::uint64_t seed = 0;
   bool seed_given = false;
@@ -40,16 +42,23 @@ struct SimulateOptions {
   std::string image;
 };
 
-void drawRun(const std::string& path, const PlanningMap& pm, const PlanResult& plan,
-             const io::Scenario& sc, const SimResult& r) {
+// One run (with its estimate and GPS fixes when localization is noisy) or, with several runs,
+// every driven path overlaid as in the paper's Figs. 15-19, with each run's final position.
+void drawRuns(const std::string& path, const PlanningMap& pm, const PlanResult& plan,
+              const io::Scenario& sc, const std::vector<const SimResult*>& runs,
+              const std::string& caption) {
+  const bool single = runs.size() == 1;
   std::vector<Vec2> box{sc.start.position(), sc.goal.position()};
   const std::vector<TrajectorySample> samples = plan.trajectory.sample(0.25);
   for (const auto& s : samples) box.push_back(s.pose.position());
-  std::vector<Vec2> driven, estimated;
-  driven.reserve(r.trace.size());
-  for (const TraceRow& t : r.trace) driven.emplace_back(t.x, t.y);
-  for (const Pose2& p : r.estimates) estimated.push_back(p.position());
-  box.insert(box.end(), driven.begin(), driven.end());
+  std::vector<std::vector<Vec2>> driven(runs.size());
+  std::vector<Vec2> finals;
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    driven[i].reserve(runs[i]->trace.size());
+    for (const TraceRow& t : runs[i]->trace) driven[i].emplace_back(t.x, t.y);
+    if (!runs[i]->trace.empty()) finals.push_back(runs[i]->final_pose.position());
+    box.insert(box.end(), driven[i].begin(), driven[i].end());
+  }
   render::View view = render::View::around(box, 15.0, 8.0);
   // About 1000 px across the drive, then bands on the right (legend) and on top (caption) so
   // neither hides the paths.
@@ -61,24 +70,30 @@ void drawRun(const std::string& path, const PlanningMap& pm, const PlanResult& p
   render::Canvas c(path, view);
   c.drawCellGrid(pm.original(), {0.88, 0.88, 0.88}, 10.0);
   c.drawMap(pm.original(), &pm.grown(), &pm.blocks());
-  if (sc.simulation.localization != LocalizationMode::Exact) {
-    std::vector<Vec2> fixes;
-    for (const GpsFix& f : r.gps_fixes) fixes.push_back(f.position);
+  const bool noisy = sc.simulation.localization != LocalizationMode::Exact;
+  if (single && noisy) {
+    std::vector<Vec2> fixes, estimated;
+    for (const GpsFix& f : runs.front()->gps_fixes) fixes.push_back(f.position);
+    for (const Pose2& p : runs.front()->estimates) estimated.push_back(p.position());
     c.drawPoints(fixes, render::colors::kGps, 1.5);
     c.drawPolyline(estimated, render::colors::kEstimate, 1.0);
   }
   c.drawSamples(samples, 4.0);
-  c.drawPolyline(driven, render::colors::kDriven, 2.0);
+  render::Color path_color = render::colors::kDriven;
+  if (!single) path_color.a = 0.5;
+  for (const auto& d : driven) c.drawPolyline(d, path_color, single ? 2.0 : 1.0);
   c.drawPose(sc.start, sc.vehicle, render::colors::kStart, 2.5);
   c.drawPose(sc.goal, sc.vehicle, render::colors::kTarget, 2.5);
-  if (!r.trace.empty()) c.drawPose(r.final_pose, sc.vehicle, render::colors::kFinal, 2.0);
+  if (single && !runs.front()->trace.empty())
+    c.drawPose(runs.front()->final_pose, sc.vehicle, render::colors::kFinal, 2.0);
+  if (!single) c.drawPoints(finals, render::colors::kFinal, 2.0);
   std::vector<render::LegendEntry> legend{{"planned forward", render::colors::kForward},
                                           {"planned backward", render::colors::kBackward},
-                                          {"driven (rear axle)", render::colors::kDriven},
+                                          {single ? "driven (rear axle)" : "driven, every run", render::colors::kDriven},
                                           {"start", render::colors::kStart},
                                           {"target", render::colors::kTarget},
-                                          {"final pose", render::colors::kFinal}};
-  if (sc.simulation.localization != LocalizationMode::Exact) {
+                                          {single ? "final pose" : "final positions", render::colors::kFinal}};
+  if (single && noisy) {
     legend.push_back({"estimated", render::colors::kEstimate});
     legend.push_back({"GPS fixes", render::colors::kGps});
   }
@@ -88,16 +103,31 @@ void drawRun(const std::string& path, const PlanningMap& pm, const PlanResult& p
   c.drawPolygon({{view.min.x(), inner_max.y()}, {view.max.x(), inner_max.y()}, {view.max.x(), view.max.y()},
                  {view.min.x(), view.max.y()}}, white, white, 0.0);
   c.drawLegend(legend);
-  char line[256];
-  std::snprintf(line, sizeof line, "%s (%s): final %.3f m, %.2f deg; lateral RMS %.3f m, max %.3f m",
-                toString(r.status), toString(sc.simulation.localization), r.final_position_error_m,
-                r.final_heading_error_deg, r.rms_lateral_error_m, r.max_lateral_error_m);
-  c.drawCaption({sc.source, line});
+  c.drawCaption({sc.source, caption});
   c.drawScaleBar();
   c.finish();
 }
 
+std::string runCaption(const io::Scenario& sc, const SimResult& r) {
+  char line[256];
+  std::snprintf(line, sizeof line, "%s (%s): final %.3f m, %.2f deg; lateral RMS %.3f m, max %.3f m",
+                toString(r.status), toString(sc.simulation.localization), r.final_position_error_m,
+                r.final_heading_error_deg, r.rms_lateral_error_m, r.max_lateral_error_m);
+  return line;
+}
+
+/// The most runs `--image` draws (each run's path is kept, thinned to 0.25 m).
+constexpr int kMaxDrawnRuns = 1000;
+
 int runSimulate(const SimulateOptions& opt) {
+  if (!opt.image.empty()) {
+    const std::string ext = std::filesystem::path(opt.image).extension().string();
+    if (ext != ".png" && ext != ".svg")
+      throw InputError("--image", "'" + opt.image + "': the picture must be a .png or .svg file");
+    if (opt.runs > kMaxDrawnRuns)
+      throw InputError("--image", "draws at most " + std::to_string(kMaxDrawnRuns) + " runs, --runs is " +
+                                      std::to_string(opt.runs));
+  }
   io::Scenario sc = io::loadScenario(opt.scenario);
   if (opt.seed_given) sc.simulation.seed = opt.seed;
   io::PreparedScenario prepared = io::prepareScenario(sc);
@@ -113,6 +143,7 @@ int runSimulate(const SimulateOptions& opt) {
     mc.runs = opt.runs;
     mc.seed = sc.simulation.seed;
     mc.threads = opt.threads;
+    if (!opt.image.empty()) mc.trace_spacing_m = 0.25;
     if (isatty(2)) {  // progress only for a person watching, never into logs or pipes
       mc.progress = [](int done, int total) {
         std::fprintf(stderr, "\r%d/%d runs", done, total);
@@ -124,6 +155,15 @@ int runSimulate(const SimulateOptions& opt) {
     const MonteCarloResult res = runMonteCarlo(problem, base, mc);
     if (!opt.output.empty()) io::writeMonteCarloJson(opt.output, res, mc.seed);
     const MonteCarloSummary& s = res.summary;
+    if (!opt.image.empty()) {
+      std::vector<const SimResult*> runs;
+      for (const SimResult& r : res.runs) runs.push_back(&r);
+      char line[256];
+      std::snprintf(line, sizeof line, "%d runs (%s): %d reached, final error p50 %.3f m p95 %.3f m, contacts %d",
+                    s.runs, toString(sc.simulation.localization), s.reached, s.final_position_error_m.p50,
+                    s.final_position_error_m.p95, s.contacts);
+      drawRuns(opt.image, *prepared.planning_map, plan, sc, runs, line);
+    }
     std::printf("%d runs: success %.1f %%, final error p50 %.3f m p95 %.3f m, heading p95 %.2f deg, "
                 "contacts %d\n",
                 s.runs, 100.0 * s.success_rate, s.final_position_error_m.p50,
@@ -145,7 +185,7 @@ int runSimulate(const SimulateOptions& opt) {
     r = simulate(problem, cfg);
   }
   if (!opt.output.empty()) io::writeResultJson(opt.output, r, true);
-  if (!opt.image.empty()) drawRun(opt.image, *prepared.planning_map, plan, sc, r);
+  if (!opt.image.empty()) drawRuns(opt.image, *prepared.planning_map, plan, sc, {&r}, runCaption(sc, r));
   std::printf("%s: final error %.3f m, %.2f deg; lateral RMS %.3f m, max %.3f m; clearance %.2f m; "
               "%.1f s, %.1f m; planning %.1f ms\n",
               toString(r.status), r.final_position_error_m, r.final_heading_error_deg,
@@ -161,16 +201,23 @@ void addSimulateCommand(CLI::App& app, Runner& run) {
   auto opt = std::make_shared<SimulateOptions>();
   auto* sub = app.add_subcommand(
       "simulate", "Plan a scenario's drive and follow it in closed loop (result.json, picture)");
-  sub->add_option("scenario", opt->scenario, "Scenario YAML (SPEC §3)")->required();
-  sub->add_option("--runs", opt->runs, "Number of seeded runs (> 1: Monte Carlo)")->check(CLI::PositiveNumber);
-  auto* seed = sub->add_option("--seed", opt->seed, "Base seed (overrides simulation.seed)");
-  sub->add_option("--threads", opt->threads, "Worker threads for --runs (0 = all cores)")
-      ->check(CLI::NonNegativeNumber);
+  sub->add_option("scenario", opt->scenario, "Scenario YAML (docs/FORMATS.md; required)");
+  sub->add_option("--runs", opt->runs_text, "Number of seeded runs, 1..100000 (> 1: Monte Carlo)");
+  sub->add_option("--seed", opt->seed_text, "Base seed, 0..2^64-1 (overrides simulation.seed)");
+  sub->add_option("--threads", opt->threads_text, "Worker threads for --runs, 0..256 (0 = all cores)");
   sub->add_option("-o,--output", opt->output, "result.json to write");
   sub->add_option("--image", opt->image, "Picture of the run (.png or .svg)");
-  sub->callback([&run, opt, seed] {
-    opt->seed_given = seed->count() > 0;
-    run = [opt] { return runSimulate(*opt); };
+  sub->callback([&run, opt] {
+    run = [opt] {
+      SimulateOptions& o = *opt;
+      requireOption("scenario", o.scenario);
+      if (!o.runs_text.empty()) o.runs = static_cast<int>(parseIntegerOption("--runs", o.runs_text, 1, 100'000));
+      if (!o.threads_text.empty())
+        o.threads = static_cast<int>(parseIntegerOption("--threads", o.threads_text, 0, 256));
+      o.seed_given = !o.seed_text.empty();
+      if (o.seed_given) o.seed = parseSeedOption("--seed", o.seed_text);
+      return runSimulate(o);
+    };
   });
 }
 

@@ -2,6 +2,7 @@
 /// \file The CLI's subcommands. Each registers itself on the app and, when chosen, stores a
 /// runner that returns the exit code (0 success, 1 the job failed, 2 bad input).
 #include <CLI/CLI.hpp>
+#include <cstdint>
 #include <functional>
 #include <string>
 #include <vector>
@@ -21,7 +22,16 @@ void addDemoCommand(CLI::App& app, Runner& run);
 Vec2 parsePoint(const std::string& option, const std::string& text);
 /// Parses "x,y,yaw_deg" into a pose (yaw in radians). \throws InputError naming `option`.
 Pose2 parsePose(const std::string& option, const std::string& text);
-/// Splits on commas and parses finite doubles. \throws InputError naming `option`.
+/// Splits on commas and parses plain decimals (sitenav/io/numbers.hpp). \throws InputError
 std::vector<double> parseNumbers(const std::string& option, const std::string& text);
+/// A decimal integer option in [lo, hi]. \throws InputError naming `option`.
+std::int64_t parseIntegerOption(const std::string& option, const std::string& text, std::int64_t lo,
+                                std::int64_t hi);
+/// A seed: a decimal integer in [0, 2^64 - 1]. \throws InputError naming `option`.
+std::uint64_t parseSeedOption(const std::string& option, const std::string& text);
+/// \throws InputError "OPTION is required" when `value` is empty. Required options are checked
+/// here, after parsing, so that CLI11 names a misspelt option first (`--star`) instead of the
+/// required one it hides (`--start`).
+void requireOption(const std::string& option, const std::string& value);
 
 }  // namespace sitenav::cli

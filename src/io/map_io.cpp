@@ -4,10 +4,10 @@
 #include <algorithm>
 #include <array>
 #include <cctype>
+#include <cmath>
 #include <charconv>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 
 #include "map_io_detail.hpp"
 #include "sitenav/io/error.hpp"
@@ -17,24 +17,52 @@ namespace sitenav {
 
 using detail::quote;
 
-std::string readFileBytes(const std::string& path) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) throw InputError(path, "is a directory, not a file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, "cannot open file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  if (in.bad()) throw InputError(path, "read error");
-  return std::move(ss).str();
+namespace detail {
+
+void checkMapGeometry(double resolution, double origin_x, double origin_y, const std::string& source,
+                      const std::string& resolution_key, const std::string& origin_key) {
+  auto num = [](double v) {
+    std::array<char, 64> buf{};
+    const auto [p, ec] = std::to_chars(buf.data(), buf.data() + buf.size(), v);
+    return ec == std::errc() ? std::string(buf.data(), p) : std::string("?");
+  };
+  if (!(resolution >= map_limits::kMinResolution && resolution <= map_limits::kMaxResolution))
+    throw InputError(source, resolution_key + ": must be in [" + num(map_limits::kMinResolution) + ", " +
+                                 num(map_limits::kMaxResolution) + "] m per cell, got " + num(resolution));
+  if (!(std::abs(origin_x) <= map_limits::kMaxOriginAbs && std::abs(origin_y) <= map_limits::kMaxOriginAbs))
+    throw InputError(source, origin_key + ": x and y must lie within +-" + num(map_limits::kMaxOriginAbs) +
+                                 " m, got " + num(origin_x) + ", " + num(origin_y));
 }
+
+std::vector<std::string_view> splitLinesAtMost(std::string_view text, std::size_t max_lines,
+                                               const std::string& source) {
+  std::vector<std::string_view> lines = splitLines(text, max_lines);
+  if (lines.size() > max_lines)
+    throw InputError(source, "more than " + std::to_string(max_lines) + " lines (the limit of this format)");
+  return lines;
+}
+
+void checkMapSize(std::size_t w, std::size_t h, std::size_t max_cells, std::size_t max_side,
+                  const std::string& source, const char* what) {
+  const std::string size = std::to_string(w) + " x " + std::to_string(h);
+  if (w > max_side || h > max_side)
+    throw InputError(source, std::string(what) + " of " + size + " cells exceeds the limit of " +
+                                 std::to_string(max_side) + " cells per side");
+  if (h != 0 && w > max_cells / h)
+    throw InputError(source, std::string(what) + " of " + size + " cells exceeds the limit of " +
+                                 std::to_string(max_cells) + " cells");
+}
+
+}  // namespace detail
 
 GridMap loadMap(const std::string& path, const MapLoadOptions& options) {
   std::string ext = std::filesystem::path(path).extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(),
                  [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   if (ext == ".yaml" || ext == ".yml") return loadRosMap(path, options);
-  if (ext == ".map") return parseMovingAiMap(readFileBytes(path), path, options);
-  if (ext == ".grid") return parseAsciiGrid(readFileBytes(path), path, options);
+  const std::size_t limit = file_limits::textMap(options.max_cells);
+  if (ext == ".map") return parseMovingAiMap(readFileBytes(path, limit), path, options);
+  if (ext == ".grid") return parseAsciiGrid(readFileBytes(path, limit), path, options);
   throw InputError(path, "unknown map format '" + ext +
                              "' (expected .yaml/.yml ROS map_server, .map MovingAI or .grid ASCII)");
 }
@@ -43,7 +71,8 @@ GridMap loadMap(const std::string& path, const MapLoadOptions& options) {
 
 GridMap parseAsciiGrid(const std::string& text, const std::string& source_name,
                        const MapLoadOptions& options) {
-  const auto lines = detail::splitLines(text);
+  // Rows up to the side limit, and as many header and comment lines again.
+  const auto lines = detail::splitLinesAtMost(text, 2 * options.max_side + 1024, source_name);
   auto fail = [&](std::size_t line_index, const std::string& what) -> InputError {
     return InputError(source_name, "line " + std::to_string(line_index + 1) + ": " + what);
   };
@@ -66,12 +95,16 @@ GridMap parseAsciiGrid(const std::string& text, const std::string& source_name,
       if (have_resolution) throw fail(k, "duplicate 'resolution'");
       if (w.size() != 2 || !detail::parseDouble(w[1], resolution) || !(resolution > 0.0))
         throw fail(k, "'resolution' needs one positive number, got " + quote(line));
+      detail::checkMapGeometry(resolution, 0.0, 0.0, source_name,
+                               "line " + std::to_string(k + 1) + ": resolution", "origin");
       have_resolution = true;
     } else if (w[0] == "origin") {
       double x = 0, y = 0;
       if (have_origin) throw fail(k, "duplicate 'origin'");
       if (w.size() != 3 || !detail::parseDouble(w[1], x) || !detail::parseDouble(w[2], y))
         throw fail(k, "'origin' needs two numbers X Y, got " + quote(line));
+      detail::checkMapGeometry(map_limits::kMinResolution, x, y, source_name, "resolution",
+                               "line " + std::to_string(k + 1) + ": origin");
       origin = Vec2(x, y);
       have_origin = true;
     } else {
@@ -86,10 +119,7 @@ GridMap parseAsciiGrid(const std::string& text, const std::string& source_name,
   if (height > 0) {
     width = lines[first].size();
     if (width == 0) throw fail(first, "empty map row");
-    if (width > options.max_cells / height)
-      throw InputError(source_name, "map of " + std::to_string(width) + " x " + std::to_string(height) +
-                                        " cells exceeds the limit of " + std::to_string(options.max_cells) +
-                                        " cells");
+    detail::checkMapSize(width, height, options.max_cells, options.max_side, source_name);
   }
   GridMap map(static_cast<int>(width), static_cast<int>(height), resolution, origin);
   auto& cells = map.mutableData();

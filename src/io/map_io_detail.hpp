@@ -1,20 +1,22 @@
 #pragma once
 // Small text helpers shared by the map and scenario parsers (internal to sitenav_io).
-#include <cerrno>
-#include <charconv>
-#include <cmath>
-#include <cstdlib>
+#include <cstdint>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include "sitenav/io/numbers.hpp"
+
 namespace sitenav::detail {
 
-/// Splits text into lines; accepts "\n" and "\r\n" endings (a trailing '\r' is dropped).
-inline std::vector<std::string_view> splitLines(std::string_view text) {
+/// Splits text into lines; accepts "\n" and "\r\n" endings (a trailing '\r' is dropped). Stops
+/// after `max_lines + 1` lines, so that a caller can refuse a file with too many lines without
+/// holding them all.
+inline std::vector<std::string_view> splitLines(std::string_view text,
+                                                std::size_t max_lines = std::size_t(-1) - 1) {
   std::vector<std::string_view> lines;
   std::size_t pos = 0;
-  while (pos < text.size()) {
+  while (pos < text.size() && lines.size() <= max_lines) {
     std::size_t end = text.find('\n', pos);
     if (end == std::string_view::npos) end = text.size();
     std::string_view line = text.substr(pos, end - pos);
@@ -47,27 +49,36 @@ inline std::vector<std::string_view> words(std::string_view s) {
   return out;
 }
 
-/// A whole word as a finite double (strtod on a copy: from_chars for double is not everywhere).
-inline bool parseDouble(std::string_view s, double& out) {
-  if (s.empty() || s.size() > 64) return false;
-  const std::string copy(s);
-  char* end = nullptr;
-  errno = 0;
-  const double v = std::strtod(copy.c_str(), &end);
-  if (end != copy.c_str() + copy.size() || errno == ERANGE || !std::isfinite(v)) return false;
-  out = v;
+/// A whole word as a finite plain decimal (sitenav/io/numbers.hpp: one rule everywhere).
+inline bool parseDouble(std::string_view s, double& out) { return parseDecimal(s, out); }
+
+/// A whole word as an int (decimal, optional sign).
+inline bool parseInt(std::string_view s, int& out) {
+  std::int64_t v = 0;
+  if (!parseInteger(s, INT32_MIN, INT32_MAX, v)) return false;
+  out = static_cast<int>(v);
   return true;
 }
 
-/// A whole word as an int (decimal, optional leading '-').
-inline bool parseInt(std::string_view s, int& out) {
-  if (s.empty()) return false;
-  const char* b = s.data();
-  const char* e = s.data() + s.size();
-  if (*b == '+') ++b;
-  const auto [p, ec] = std::from_chars(b, e, out);
-  return ec == std::errc() && p == e;
+/// The first whitespace-delimited token at `pos` (for messages about a bad field).
+inline std::string_view tokenAt(std::string_view s, std::size_t pos) {
+  if (pos >= s.size()) return {};
+  std::size_t e = pos;
+  while (e < s.size() && !isSpace(s[e]) && s[e] != '\n' && e - pos < 40) ++e;
+  return s.substr(pos, e - pos);
 }
+
+/// The line list of a text file of at most `max_lines` lines. \throws InputError naming `source`
+std::vector<std::string_view> splitLinesAtMost(std::string_view text, std::size_t max_lines,
+                                               const std::string& source);
+
+/// Refuses a map resolution or origin outside map_limits, naming `source` and the key.
+void checkMapGeometry(double resolution, double origin_x, double origin_y, const std::string& source,
+                      const std::string& resolution_key, const std::string& origin_key);
+
+/// Refuses a map of `w` x `h` cells over the options' limits, naming `source`.
+void checkMapSize(std::size_t w, std::size_t h, std::size_t max_cells, std::size_t max_side,
+                  const std::string& source, const char* what = "map");
 
 /// Printable excerpt of untrusted text for error messages.
 inline std::string quote(std::string_view s, std::size_t max_len = 40) {

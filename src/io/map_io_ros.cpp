@@ -8,6 +8,7 @@
 #include <limits>
 
 #include "map_io_detail.hpp"
+#include "yaml_util.hpp"
 #include "sitenav/io/error.hpp"
 #include "sitenav/io/map_io.hpp"
 
@@ -25,15 +26,6 @@ const char* toString(RosMapMode m) {
 }
 
 namespace {
-
-std::string cellLimitMessage(std::size_t w, std::size_t h, std::size_t max_cells) {
-  return "image of " + std::to_string(w) + " x " + std::to_string(h) +
-         " pixels exceeds the limit of " + std::to_string(max_cells) + " cells";
-}
-
-bool overLimit(std::size_t w, std::size_t h, std::size_t max_cells) {
-  return h != 0 && w > max_cells / h;
-}
 
 // --- YAML keys ---
 
@@ -61,12 +53,7 @@ double threshold(const YAML::Node& doc, const char* key, const std::string& src)
 }  // namespace
 
 RosMapMetadata parseRosMapYaml(const std::string& yaml_text, const std::string& src) {
-  YAML::Node doc;
-  try {
-    doc = YAML::Load(yaml_text);
-  } catch (const YAML::Exception& e) {
-    throw InputError(src, "invalid YAML at line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
-  }
+  const YAML::Node doc = detail::loadYaml(yaml_text, src);
   if (!doc.IsMap()) throw InputError(src, "expected a YAML mapping of map_server keys");
   RosMapMetadata m;
   try {
@@ -76,7 +63,6 @@ RosMapMetadata parseRosMapYaml(const std::string& yaml_text, const std::string& 
     m.image = image.Scalar();
 
     m.resolution = numberOf(requiredKey(doc, "resolution", src), "key 'resolution'", src);
-    if (!(m.resolution > 0.0)) throw InputError(src, "key 'resolution' must be positive");
 
     const YAML::Node origin = requiredKey(doc, "origin", src);
     if (!origin.IsSequence() || origin.size() != 3)
@@ -87,6 +73,7 @@ RosMapMetadata parseRosMapYaml(const std::string& yaml_text, const std::string& 
     if (std::abs(yaw) > 1e-12)
       throw InputError(src, "origin yaw " + std::to_string(yaw) +
                                 " rad is not supported: only maps with yaw 0 (axis-aligned) can be loaded");
+    detail::checkMapGeometry(m.resolution, ox, oy, src, "key 'resolution'", "key 'origin'");
     m.origin = Vec2(ox, oy);
     m.origin_yaw = 0.0;
 
@@ -124,6 +111,7 @@ namespace {
 /// Reads PGM header tokens and ASCII samples; '#' starts a comment up to the end of the line.
 class PgmScanner {
  public:
+  static constexpr std::uint64_t kMaxNumber = std::uint64_t{1} << 40;
   PgmScanner(const std::string& bytes, const std::string& src) : b_(bytes), src_(src) {}
   std::size_t pos = 2;
 
@@ -141,14 +129,17 @@ class PgmScanner {
   }
   /// A non-negative decimal integer up to `limit`.
   std::uint64_t number(const char* what, std::uint64_t limit) {
+    if (limit > kMaxNumber) limit = kMaxNumber;
     skipSpaceAndComments();
     if (pos >= b_.size()) throw InputError(src_, std::string("truncated PGM: missing ") + what);
     if (b_[pos] < '0' || b_[pos] > '9')
-      throw InputError(src_, std::string("PGM: bad ") + what + " " + quote(std::string_view(b_).substr(pos, 12)));
+      throw InputError(src_, std::string("PGM: bad ") + what + " " + quote(detail::tokenAt(b_, pos)) +
+                                 " (expected a non-negative integer)");
     std::uint64_t v = 0;
     while (pos < b_.size() && b_[pos] >= '0' && b_[pos] <= '9') {
       v = v * 10 + static_cast<std::uint64_t>(b_[pos] - '0');
-      if (v > limit) throw InputError(src_, std::string("PGM: ") + what + " is too large");
+      if (v > limit)
+        throw InputError(src_, std::string("PGM: ") + what + " is larger than " + std::to_string(limit));
       ++pos;
     }
     return v;
@@ -161,18 +152,43 @@ class PgmScanner {
 
 }  // namespace
 
-RasterImage decodePgm(const std::string& bytes, const std::string& src, std::size_t max_cells) {
+namespace {
+
+struct PgmHeader {
+  std::size_t width = 0, height = 0;
+  int maxval = 0;
+  bool binary = true;
+  std::size_t data_offset = 0;  ///< the first byte after maxval (the separator of P5)
+};
+
+PgmHeader parsePgmHeader(const std::string& bytes, const std::string& src, std::size_t max_cells) {
   if (bytes.size() < 2 || bytes[0] != 'P' || (bytes[1] != '5' && bytes[1] != '2'))
     throw InputError(src, "not a PGM image (expected magic P5 or P2)");
-  const bool binary = bytes[1] == '5';
+  PgmHeader hd;
+  hd.binary = bytes[1] == '5';
   PgmScanner sc(bytes, src);
-  constexpr std::uint64_t kMaxSide = 1u << 30;
-  const auto w = static_cast<std::size_t>(sc.number("width", kMaxSide));
-  const auto h = static_cast<std::size_t>(sc.number("height", kMaxSide));
-  const auto maxval = static_cast<int>(sc.number("maxval", 65535));
-  if (w == 0 || h == 0) throw InputError(src, "PGM has no pixels (" + std::to_string(w) + " x " + std::to_string(h) + ")");
-  if (maxval == 0) throw InputError(src, "PGM maxval must be 1..65535, got 0");
-  if (overLimit(w, h, max_cells)) throw InputError(src, cellLimitMessage(w, h, max_cells));
+  const MapLoadOptions defaults;
+  hd.width = static_cast<std::size_t>(sc.number("width", defaults.max_side));
+  hd.height = static_cast<std::size_t>(sc.number("height", defaults.max_side));
+  hd.maxval = static_cast<int>(sc.number("maxval", 65535));
+  if (hd.width == 0 || hd.height == 0)
+    throw InputError(src, "PGM has no pixels (" + std::to_string(hd.width) + " x " + std::to_string(hd.height) + ")");
+  if (hd.maxval == 0) throw InputError(src, "PGM maxval must be 1..65535, got 0");
+  detail::checkMapSize(hd.width, hd.height, max_cells, defaults.max_side, src, "image");
+  if (sc.pos >= bytes.size()) throw InputError(src, "truncated PGM: no pixel data");
+  hd.data_offset = sc.pos;
+  return hd;
+}
+
+}  // namespace
+
+RasterImage decodePgm(const std::string& bytes, const std::string& src, std::size_t max_cells) {
+  const PgmHeader hd = parsePgmHeader(bytes, src, max_cells);
+  const bool binary = hd.binary;
+  const std::size_t w = hd.width, h = hd.height;
+  const int maxval = hd.maxval;
+  PgmScanner sc(bytes, src);
+  sc.pos = hd.data_offset;
   RasterImage img;
   img.width = static_cast<int>(w);
   img.height = static_cast<int>(h);
@@ -181,7 +197,6 @@ RasterImage decodePgm(const std::string& bytes, const std::string& src, std::siz
   const std::size_t n = w * h;
   if (binary) {
     // Exactly one whitespace byte separates maxval from the raster.
-    if (sc.pos >= bytes.size()) throw InputError(src, "truncated PGM: no pixel data");
     const char sep = bytes[sc.pos];
     if (sep != ' ' && sep != '\t' && sep != '\n' && sep != '\r')
       throw InputError(src, "PGM: expected whitespace after maxval");
@@ -220,19 +235,25 @@ RasterImage decodePgm(const std::string& bytes, const std::string& src, std::siz
 
 // --- PNG ---
 
-RasterImage decodePng(const std::string& bytes, const std::string& src, std::size_t max_cells) {
-  png_image png;
-  std::memset(&png, 0, sizeof png);
-  png.version = PNG_IMAGE_VERSION;
-  if (!png_image_begin_read_from_memory(&png, bytes.data(), bytes.size())) {
+namespace {
+
+/// Finishes a PNG read begun from memory or from a stream; frees `png` in every case.
+RasterImage finishPng(png_image& png, bool begun, const std::string& src, std::size_t max_cells) {
+  if (!begun) {
     const std::string msg = png.message;
     png_image_free(&png);
     throw InputError(src, "invalid PNG: " + msg);
   }
   const std::size_t w = png.width, h = png.height;
-  if (w == 0 || h == 0 || overLimit(w, h, max_cells)) {
+  if (w == 0 || h == 0) {
     png_image_free(&png);
-    throw InputError(src, w == 0 || h == 0 ? std::string("PNG has no pixels") : cellLimitMessage(w, h, max_cells));
+    throw InputError(src, "PNG has no pixels");
+  }
+  try {
+    detail::checkMapSize(w, h, max_cells, MapLoadOptions{}.max_side, src, "image");
+  } catch (const InputError&) {
+    png_image_free(&png);
+    throw;
   }
   const bool color = (png.format & PNG_FORMAT_FLAG_COLOR) != 0;
   const bool alpha = (png.format & PNG_FORMAT_FLAG_ALPHA) != 0;
@@ -253,12 +274,63 @@ RasterImage decodePng(const std::string& bytes, const std::string& src, std::siz
   return img;
 }
 
+png_image newPng() {
+  png_image png;
+  std::memset(&png, 0, sizeof png);
+  png.version = PNG_IMAGE_VERSION;
+  return png;
+}
+
+constexpr unsigned char kPngMagic[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+
+bool isPng(const std::string& bytes) { return bytes.size() >= 8 && std::memcmp(bytes.data(), kPngMagic, 8) == 0; }
+bool isPgm(const std::string& bytes) {
+  return bytes.size() >= 2 && bytes[0] == 'P' && (bytes[1] == '5' || bytes[1] == '2');
+}
+
+}  // namespace
+
+RasterImage decodePng(const std::string& bytes, const std::string& src, std::size_t max_cells) {
+  png_image png = newPng();
+  const bool begun = png_image_begin_read_from_memory(&png, bytes.data(), bytes.size()) != 0;
+  return finishPng(png, begun, src, max_cells);
+}
+
 RasterImage decodeImage(const std::string& bytes, const std::string& src, std::size_t max_cells) {
-  static constexpr unsigned char kPngMagic[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
-  if (bytes.size() >= 8 && std::memcmp(bytes.data(), kPngMagic, 8) == 0) return decodePng(bytes, src, max_cells);
-  if (bytes.size() >= 2 && bytes[0] == 'P' && (bytes[1] == '5' || bytes[1] == '2'))
-    return decodePgm(bytes, src, max_cells);
+  if (isPng(bytes)) return decodePng(bytes, src, max_cells);
+  if (isPgm(bytes)) return decodePgm(bytes, src, max_cells);
   throw InputError(src, "unsupported image format (expected a PGM P5/P2 or a PNG)");
+}
+
+RasterImage readImageFile(const std::string& path, std::size_t max_cells) {
+  InputFile file(path);
+  // The header: magic bytes, and the whole PGM header with its comments.
+  constexpr std::size_t kHeadBytes = std::size_t{64} << 10;
+  std::string bytes = file.read(kHeadBytes);
+  if (isPng(bytes)) {
+    // libpng reads the stream chunk by chunk up to IEND: what follows is never read.
+    file.rewind();
+    png_image png = newPng();
+    const bool begun = png_image_begin_read_from_stdio(&png, file.stream()) != 0;
+    return finishPng(png, begun, path, max_cells);
+  }
+  if (!isPgm(bytes)) throw InputError(path, "unsupported image format (expected a PGM P5/P2 or a PNG)");
+  PgmHeader hd;
+  try {
+    hd = parsePgmHeader(bytes, path, max_cells);
+  } catch (const InputError&) {
+    if (bytes.size() < file.size())
+      throw InputError(path, "PGM header (with its comments) longer than 64 KiB, or malformed");
+    throw;
+  }
+  // What the header declares, and no more: P5 one or two bytes per pixel after one separator;
+  // P2 at most 8 characters per sample (5 digits and separators) plus 64 KiB for comments.
+  const std::size_t n = hd.width * hd.height;
+  const std::size_t declared = hd.binary ? 1 + n * (hd.maxval < 256 ? 1 : 2) : 8 * n + kHeadBytes;
+  const std::size_t total = hd.data_offset + declared;
+  if (total > bytes.size()) bytes += file.read(total - bytes.size());
+  else bytes.resize(total);
+  return decodePgm(bytes, path, max_cells);
 }
 
 // --- pixels -> occupancy ---
@@ -271,7 +343,7 @@ GridMap rosImageToGrid(const RosMapMetadata& meta, const RasterImage& image, con
   if (image.channels < 1 || image.channels > 4 || image.max_value < 1 ||
       image.samples.size() != w * h * static_cast<std::size_t>(image.channels))
     throw InputError(src, "inconsistent image buffer");
-  if (overLimit(w, h, options.max_cells)) throw InputError(src, cellLimitMessage(w, h, options.max_cells));
+  detail::checkMapSize(w, h, options.max_cells, options.max_side, src, "image");
   const int ch = image.channels;
   const int color_channels = ch >= 3 ? 3 : 1;
   const bool has_alpha = ch == 2 || ch == 4;
@@ -333,17 +405,16 @@ GridMap rosImageToGrid(const RosMapMetadata& meta, const RasterImage& image, con
 }
 
 GridMap loadRosMap(const std::string& yaml_path, const MapLoadOptions& options) {
-  const RosMapMetadata meta = parseRosMapYaml(readFileBytes(yaml_path), yaml_path);
+  const RosMapMetadata meta = parseRosMapYaml(readFileBytes(yaml_path, file_limits::kSettings), yaml_path);
   std::filesystem::path image_path(meta.image);
   if (image_path.is_relative()) image_path = std::filesystem::path(yaml_path).parent_path() / image_path;
   const std::string ip = image_path.string();
-  std::string bytes;
+  RasterImage image;
   try {
-    bytes = readFileBytes(ip);
+    image = readImageFile(ip, options.max_cells);
   } catch (const InputError& e) {
-    throw InputError(yaml_path, "image " + quote(meta.image, 200) + " cannot be read (" + e.what() + ")");
+    throw InputError(yaml_path, "image " + quote(meta.image, 200) + ": " + e.what());
   }
-  const RasterImage image = decodeImage(bytes, ip, options.max_cells);
   return rosImageToGrid(meta, image, ip, options);
 }
 

@@ -11,7 +11,7 @@ namespace sitenav {
 using detail::quote;
 
 GridMap parseMovingAiMap(const std::string& text, const std::string& src, const MapLoadOptions& options) {
-  const auto lines = detail::splitLines(text);
+  const auto lines = detail::splitLinesAtMost(text, options.max_side + 1024, src);
   auto fail = [&](std::size_t k, const std::string& what) {
     return InputError(src, "line " + std::to_string(k + 1) + ": " + what);
   };
@@ -41,9 +41,7 @@ GridMap parseMovingAiMap(const std::string& text, const std::string& src, const 
   if (height < 0) throw InputError(src, "missing 'height' in the header");
   if (width < 0) throw InputError(src, "missing 'width' in the header");
   const auto uw = static_cast<std::size_t>(width), uh = static_cast<std::size_t>(height);
-  if (uw > options.max_cells / uh)
-    throw InputError(src, "map of " + std::to_string(width) + " x " + std::to_string(height) +
-                              " cells exceeds the limit of " + std::to_string(options.max_cells) + " cells");
+  detail::checkMapSize(uw, uh, options.max_cells, options.max_side, src);
   const std::size_t first = k + 1;
   std::size_t last = lines.size();
   while (last > first && detail::trim(lines[last - 1]).empty()) --last;
@@ -93,7 +91,7 @@ std::vector<std::string_view> scenFields(std::string_view line) {
 }  // namespace
 
 std::vector<ScenarioLine> parseScen(const std::string& text, const std::string& src) {
-  const auto lines = detail::splitLines(text);
+  const auto lines = detail::splitLinesAtMost(text, 2'000'000, src);
   std::vector<ScenarioLine> out;
   std::size_t k = 0;
   while (k < lines.size() && detail::trim(lines[k]).empty()) ++k;
@@ -135,6 +133,6 @@ std::vector<ScenarioLine> parseScen(const std::string& text, const std::string& 
   return out;
 }
 
-std::vector<ScenarioLine> loadScen(const std::string& path) { return parseScen(readFileBytes(path), path); }
+std::vector<ScenarioLine> loadScen(const std::string& path) { return parseScen(readFileBytes(path, file_limits::kTable), path); }
 
 }  // namespace sitenav

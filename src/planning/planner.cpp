@@ -405,9 +405,55 @@ double Planner::finalStraight(const PlanningMap& pmap) const {
       config_.approach_distance.value_or(2.0 * pmap.blockLength()));
 }
 
+std::optional<PlanResult> Planner::checkEnds(const Pose2& start, const Pose2& goal) const {
+  PlanResult r;
+  const auto decided = [&r](PlanStatus st, std::string msg) {
+    r.status = st;
+    r.message = std::move(msg);
+    return std::optional<PlanResult>(std::move(r));
+  };
+  const GridMap& m = map_->original();
+  for (const auto& [p, name] : {std::pair{&start, "start"}, std::pair{&goal, "goal"}}) {
+    if (!(std::isfinite(p->x) && std::isfinite(p->y) && std::isfinite(p->yaw)))
+      return decided(PlanStatus::InvalidInput, std::string(name) + " pose is not finite");
+    if (!m.inside(m.worldToCell(p->position())))
+      return decided(PlanStatus::InvalidInput, std::string(name) + " position lies outside the map");
+  }
+  if (m.occupiedAt(start.position()))
+    return decided(PlanStatus::StartOccupied, "the start position lies in an obstacle");
+  if (m.occupiedAt(goal.position()))
+    return decided(PlanStatus::GoalOccupied, "the target position lies in an obstacle");
+  // The end poses are fixed: if their footprints are too close, no search can help.
+  const double required = traj_config_.required_clearance_m;
+  const double cs = checker_.clearance(start, required + 1.0);
+  if (cs <= required)
+    return decided(PlanStatus::StartOccupied, "the start footprint is " + fmt(cs) +
+                                                  " m from an obstacle (required > " + fmt(required) + " m)");
+  const double cg = checker_.clearance(goal, required + 1.0);
+  if (cg <= required)
+    return decided(PlanStatus::GoalOccupied, "the target footprint is " + fmt(cg) +
+                                                 " m from an obstacle (required > " + fmt(required) + " m)");
+  // Already there (to rounding): nothing to drive.
+  constexpr double kSamePosition = 1e-6;  // [m]
+  constexpr double kSameYaw = 1e-6;       // [rad]
+  if ((start.position() - goal.position()).norm() <= kSamePosition &&
+      std::abs(normalizeAngle(start.yaw - goal.yaw)) <= kSameYaw) {
+    r.stats.min_clearance_m = cs;
+    r.stats.block_size_cells = map_->blockSize();
+    return decided(PlanStatus::Ok, "the start is the target: nothing to drive");
+  }
+  return std::nullopt;
+}
+
 PlanResult Planner::plan(const Pose2& start, const Pose2& goal, const QueryOptions& options) const {
   const auto t0 = Clock::now();
+  if (std::optional<PlanResult> ends = checkEnds(start, goal)) {
+    ends->stats.planning_time_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+    return std::move(*ends);
+  }
   PlanResult first = planOn(*map_, start, goal, options);
+  // A search that stopped on its budget proves nothing: a failure after one is budget_exhausted.
+  bool out_of_budget = first.status == PlanStatus::BudgetExhausted;
   std::size_t expansions = first.stats.expansions;
   int repairs = first.stats.repairs;
   const auto done = [&](PlanResult r, int extra_repairs, const std::string& note) {
@@ -418,10 +464,7 @@ PlanResult Planner::plan(const Pose2& start, const Pose2& goal, const QueryOptio
     r.stats.planning_time_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
     return r;
   };
-  // No fallback helps when the fixed start or target footprint itself is too close.
-  const bool footprint_fails = first.status == PlanStatus::Infeasible && first.message.starts_with("the ");
-  const bool curves = traj_config_.curve_shortcut && !first &&
-                      first.status != PlanStatus::InvalidInput && !footprint_fails;
+  const bool curves = traj_config_.curve_shortcut && !first && first.status != PlanStatus::InvalidInput;
   std::string fallback_note;  // why the hybrid search did not give the plan
   // The lattice cannot represent the manoeuvre (a slot barely longer than the machine, a turn
   // across a corridor, blocked alternate goals) or found nothing drivable: hybrid A* over curve
@@ -433,6 +476,7 @@ PlanResult Planner::plan(const Pose2& start, const Pose2& goal, const QueryOptio
         checker_, curveRules(traj_config_.curve_radius_factors.front()), start, goal, hc,
         options.cancel);
     expansions += hs.expansions;
+    out_of_budget = out_of_budget || hs.status == PlanStatus::BudgetExhausted;
     fallback_note = "; " + (hs ? std::string("hybrid search: its path failed the trajectory check")
                                : hs.message);
     PlanResult r;
@@ -448,14 +492,15 @@ PlanResult Planner::plan(const Pose2& start, const Pose2& goal, const QueryOptio
   // Fallback block maps. Finer blocks (only with curves: the lattice is then just the guide,
   // its sharp turns are not driven) pass gaps the site's blocks close: after no_path or
   // infeasible. Coarser blocks give gentler lattice turns: after infeasible.
-  const bool retry = !footprint_fails && (first.status == PlanStatus::Infeasible ||
-                                          (first.status == PlanStatus::NoPath && traj_config_.curve_shortcut));
+  const bool retry = first.status == PlanStatus::Infeasible ||
+                     (first.status == PlanStatus::NoPath && traj_config_.curve_shortcut);
   if (retry) {
     for (const auto& fb : fallbacks_) {
       const bool finer = fb->blockSize() < map_->blockSize();
       if (finer ? !traj_config_.curve_shortcut : first.status != PlanStatus::Infeasible) continue;
       PlanResult r = planOn(*fb, start, goal, options);
       expansions += r.stats.expansions;
+      out_of_budget = out_of_budget || r.status == PlanStatus::BudgetExhausted;
       repairs += r.stats.repairs + 1;
       if (r) return done(std::move(r), 0, " (block size " + std::to_string(fb->blockSize()) + " cells)");
     }
@@ -479,6 +524,7 @@ PlanResult Planner::plan(const Pose2& start, const Pose2& goal, const QueryOptio
         const Pose2 g2{goal.x, goal.y, normalizeAngle(goal.yaw + k * kPi / 4)};
         const LatticePlanResult lat = planLattice(*map_, config_, start, g2, options);
         expansions += lat.stats.expansions;
+        out_of_budget = out_of_budget || lat.status == PlanStatus::BudgetExhausted;
         if (!lat) continue;
         std::vector<PathAnchor> anchors = latticeAnchors(lat, *map_, config_, start, g2);
         anchors.push_back({goal, anchors.back().gear, std::numeric_limits<double>::infinity()});
@@ -494,6 +540,11 @@ PlanResult Planner::plan(const Pose2& start, const Pose2& goal, const QueryOptio
     }
   }
   first.message += fallback_note;
+  if (out_of_budget && first.status != PlanStatus::InvalidInput && first.status != PlanStatus::BudgetExhausted) {
+    first.message = "a search ran out of its budget (the lattice gave " + std::string(toString(first.status)) +
+                    ": " + first.message + ")";
+    first.status = PlanStatus::BudgetExhausted;
+  }
   first.stats.expansions = expansions;
   first.stats.repairs = repairs;
   first.stats.planning_time_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
@@ -537,18 +588,6 @@ PlanResult Planner::planOn(const PlanningMap& pmap, const Pose2& start, const Po
                     "no drivable trajectory: " + last_failure + "; repair re-plan " +
                         std::to_string(attempt) + " gave " + toString(lat.status) +
                         (lat.message.empty() ? "" : " (" + lat.message + ")"));
-    }
-    if (attempt == 0) {
-      // The end poses are fixed: if their footprints touch, no repair can help.
-      const double cs = checker_.clearance(start), cg = checker_.clearance(goal);
-      if (cs <= tc.required_clearance_m)
-        return finish(PlanStatus::Infeasible, "the start footprint is " + fmt(cs) +
-                                                  " m from an obstacle (required > " +
-                                                  fmt(tc.required_clearance_m) + " m)");
-      if (cg <= tc.required_clearance_m)
-        return finish(PlanStatus::Infeasible, "the target footprint is " + fmt(cg) +
-                                                  " m from an obstacle (required > " +
-                                                  fmt(tc.required_clearance_m) + " m)");
     }
     // The paper's trivial straight path (Fig. 6) keeps its own spline; the curves take over when
     // it fails and is re-planned.

@@ -100,6 +100,26 @@ MonteCarloSummary summarize(const std::vector<SimResult>& runs) {
   return s;
 }
 
+namespace {
+
+// Keeps the rows at least `spacing` [m] from the last kept one, and the last row.
+void thinTrace(SimResult& r, double spacing) {
+  r.estimates.clear();
+  r.estimates.shrink_to_fit();
+  if (r.trace.size() < 3) return;
+  std::vector<TraceRow> kept{r.trace.front()};
+  const double s2 = spacing * spacing;
+  for (std::size_t i = 1; i + 1 < r.trace.size(); ++i) {
+    const TraceRow& a = kept.back();
+    const TraceRow& b = r.trace[i];
+    if ((b.x - a.x) * (b.x - a.x) + (b.y - a.y) * (b.y - a.y) >= s2) kept.push_back(b);
+  }
+  kept.push_back(r.trace.back());
+  r.trace = std::move(kept);
+}
+
+}  // namespace
+
 MonteCarloResult runMonteCarlo(const SimulationProblem& problem, const SimulationConfig& base,
                                const MonteCarloConfig& mc) {
   if (mc.runs < 1) throw std::invalid_argument("runMonteCarlo: runs must be >= 1");
@@ -116,9 +136,11 @@ MonteCarloResult runMonteCarlo(const SimulationProblem& problem, const Simulatio
       [&](int i) {
         SimulationConfig c = base;  // per run: only the seed differs
         c.seed = out.seeds[static_cast<std::size_t>(i)];
-        c.record_trace = false;  // 100 traces of a long drive would be hundreds of MB
+        c.record_trace = mc.trace_spacing_m > 0.0;
         c.record_gps = false;
-        return simulate(problem, c);
+        SimResult r = simulate(problem, c);
+        if (c.record_trace) thinTrace(r, mc.trace_spacing_m);
+        return r;
       },
       mc.progress);
   out.wall_time_s =

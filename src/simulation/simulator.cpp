@@ -40,10 +40,16 @@ SimResult simulate(const SimulationProblem& problem, const SimulationConfig& con
   r.final_estimate = problem.start;
   const Trajectory& traj = problem.trajectory;
   if (traj.empty()) {
-    r.status = SimStatus::NoPath;
-    r.message = "empty trajectory";
+    // Nothing to drive: reached when the machine already stands on the target (a zero-length
+    // plan), otherwise there was no plan.
     r.final_position_error_m = (problem.start.position() - problem.goal.position()).norm();
     r.final_heading_error_deg = rad2deg(std::abs(normalizeAngle(problem.start.yaw - problem.goal.yaw)));
+    const bool there = r.final_position_error_m <= problem.controller.goal_position_tolerance &&
+                       r.final_heading_error_deg <= problem.controller.goal_heading_tolerance_deg;
+    r.status = there ? SimStatus::Reached : SimStatus::NoPath;
+    r.message = there ? "the start is the target: nothing to drive" : "empty trajectory";
+    r.min_clearance_m = problem.checker ? problem.checker->clearance(problem.start, config.clearance_cap)
+                                        : config.clearance_cap;
     return r;
   }
 

@@ -143,7 +143,7 @@ TEST_F(PlanCli, BadInputIsExit2WithOneLine) {
   expect2("--start 10,40,0 --goal 40,40,0", "--map");
   expect2("--map " + path("missing.grid") + " --start 10,40,0 --goal 40,40,0", "missing.grid");
   expect2(m + " --start 10,40,0 --goal 40,40,0 --bogus 1", "bogus");
-  const std::string v = write("bad_vehicle.yaml", "wheelbase: 2.8\nmax_steering_deg: -5\n");
+  const std::string v = write("bad_vehicle.yaml", "defaults: thor\nwheelbase: 2.8\nmax_steering_deg: -5\n");
   expect2(m + " --start 10,40,0 --goal 40,40,0 --vehicle " + v, "max_steering_deg");
   const std::string v2 = write("unknown_vehicle.yaml", "wheel_base: 2.8\n");
   expect2(m + " --start 10,40,0 --goal 40,40,0 --vehicle " + v2, "wheel_base");

@@ -109,14 +109,14 @@ TEST(ConfigIo, OverridesOnlyPresentKeys) {
 }
 
 TEST(ConfigIo, BadValuesNameFileAndKey) {
-  const auto bad1 = writeTemp("bad1.yaml", "wheelbase: -1\n");
+  const auto bad1 = writeTemp("bad1.yaml", "defaults: thor\nwheelbase: -1\n");
   EXPECT_NE(errorOf([&] { loadVehicleFile(bad1); }).find("wheelbase"), std::string::npos);
   EXPECT_NE(errorOf([&] { loadVehicleFile(bad1); }).find(bad1), std::string::npos);
   const auto bad2 = writeTemp("bad2.yaml", "wheel_base: 2.0\n");
-  EXPECT_NE(errorOf([&] { loadVehicleFile(bad2); }).find("unknown key 'wheel_base'"), std::string::npos);
-  const auto bad3 = writeTemp("bad3.yaml", "width: wide\n");
+  EXPECT_NE(errorOf([&] { loadVehicleFile(bad2); }).find("wheel_base: unknown key"), std::string::npos);
+  const auto bad3 = writeTemp("bad3.yaml", "defaults: thor\nwidth: wide\n");
   EXPECT_NE(errorOf([&] { loadVehicleFile(bad3); }).find("width"), std::string::npos);
-  const auto bad4 = writeTemp("bad4.yaml", "max_steering_deg: 95\n");
+  const auto bad4 = writeTemp("bad4.yaml", "defaults: thor\nmax_steering_deg: 95\n");
   EXPECT_NE(errorOf([&] { loadVehicleFile(bad4); }).find("max_steering_deg"), std::string::npos);
   const auto bad5 = writeTemp("bad5.yaml", "width: [1, 2\n");
   EXPECT_NE(errorOf([&] { loadVehicleFile(bad5); }).find("not valid YAML"), std::string::npos);
@@ -153,10 +153,10 @@ TEST(ConfigIo, BadValuesNameFileAndKey) {
       word.clear();
     }
     const auto bad = writeTemp("bad_trajectory.yaml", text);
-    EXPECT_NE(errorOf([&] { loadPlannerSettingsFile(bad, c, t); }).find("key '" + path + "'"),
+    EXPECT_NE(errorOf([&] { loadPlannerSettingsFile(bad, c, t); }).find(": " + path + ": "),
               std::string::npos)
         << text << " (expected key '" << path << "')";
   }
-  const auto bad11 = writeTemp("bad11.yaml", "length_front: 0\nlength_rear: 0\n");
+  const auto bad11 = writeTemp("bad11.yaml", "defaults: thor\nlength_front: 0\nlength_rear: 0\n");
   EXPECT_NE(errorOf([&] { loadVehicleFile(bad11); }).find("length"), std::string::npos);
 }

@@ -211,7 +211,7 @@ TEST(RosMap, BadYaml) {
     expectInputError(withYaml(without(key)), {"b.yaml", std::string("missing key '") + key + "'"});
   expectInputError(withYaml(replaced("resolution", "abc")), {"b.yaml", "resolution", "'abc'"});
   expectInputError(withYaml(replaced("resolution", "0.1x")), {"resolution"});
-  expectInputError(withYaml(replaced("resolution", "-1")), {"resolution", "positive"});
+  expectInputError(withYaml(replaced("resolution", "-1")), {"resolution", "[0.001, 100]"});
   expectInputError(withYaml(replaced("resolution", "[1, 2]")), {"resolution", "number"});
   expectInputError(withYaml(replaced("origin", "[0, 0]")), {"origin", "[x, y, yaw]"});
   expectInputError(withYaml(replaced("origin", "5")), {"origin"});
@@ -221,10 +221,10 @@ TEST(RosMap, BadYaml) {
   expectInputError(withYaml(replaced("occupied_thresh", "1.5")), {"occupied_thresh", "[0, 1]"});
   expectInputError(withYaml(replaced("free_thresh", "0.9")), {"free_thresh", "above"});
   expectInputError(withYaml(ok + "mode: fancy\n"), {"mode", "'fancy'"});
-  expectInputError(withYaml("image: [unclosed\n"), {"b.yaml", "invalid YAML"});
+  expectInputError(withYaml("image: [unclosed\n"), {"b.yaml", "not valid YAML"});
   expectInputError(withYaml("- a\n- b\n"), {"b.yaml", "mapping"});
   expectInputError(withYaml(""), {"b.yaml"});
-  expectInputError(withYaml(replaced("image", "nothere.pgm")), {"b.yaml", "nothere.pgm", "cannot be read"});
+  expectInputError(withYaml(replaced("image", "nothere.pgm")), {"b.yaml", "nothere.pgm", "cannot open"});
   d.file("t.txt", "hello");
   expectInputError(withYaml(replaced("image", "t.txt")), {"t.txt", "unsupported image format"});
 }
@@ -237,8 +237,8 @@ TEST(RosMap, BadPgm) {
   expectInputError([] { decodePgm("P5\n2 x\n255\n", "x.pgm"); }, {"bad height"});
   expectInputError([] { decodePgm("P5\n0 2\n255\n", "x.pgm"); }, {"no pixels"});
   expectInputError([] { decodePgm("P5\n1 1\n0\n\x01", "x.pgm"); }, {"maxval"});
-  expectInputError([] { decodePgm("P5\n1 1\n70000\n\x01", "x.pgm"); }, {"maxval", "too large"});
-  expectInputError([] { decodePgm("P5\n99999999999 1\n255\n", "x.pgm"); }, {"width", "too large"});
+  expectInputError([] { decodePgm("P5\n1 1\n70000\n\x01", "x.pgm"); }, {"maxval", "larger than 65535"});
+  expectInputError([] { decodePgm("P5\n99999999999 1\n255\n", "x.pgm"); }, {"width", "larger than"});
   expectInputError([] { decodePgm("P5\n20000 20000\n255\n", "x.pgm"); }, {"exceeds the limit of 100000000"});
   expectInputError([] { decodePgm("P5\n3 3\n255\n", "x.pgm", 8); }, {"limit of 8"});
   expectInputError([] { decodePgm("P2\n2 1\n255\n1\n", "x.pgm"); }, {"truncated pixel data", "1 of 2"});
@@ -287,8 +287,8 @@ TEST(RosMap, SharedMapsLoad) {
     // Some free space and some obstacles; the flip puts image row 0 at the top.
     EXPECT_GT(m.occupiedCount(), 0u);
     EXPECT_LT(m.occupiedCount(), m.cellCount());
-    const RasterImage img = decodePgm(readFileBytes((dir / (std::string(e.name) + ".pgm")).string()), "pgm");
-    const RosMapMetadata meta = parseRosMapYaml(readFileBytes(yaml), yaml);
+    const RasterImage img = decodePgm(readFileBytes((dir / (std::string(e.name) + ".pgm")).string(), file_limits::kTable), "pgm");
+    const RosMapMetadata meta = parseRosMapYaml(readFileBytes(yaml, file_limits::kSettings), yaml);
     for (int r : {0, e.h / 3, e.h - 1}) {
       for (int i : {0, e.w / 2, e.w - 1}) {
         const int v = img.samples[static_cast<std::size_t>(r) * static_cast<std::size_t>(e.w) + static_cast<std::size_t>(i)];

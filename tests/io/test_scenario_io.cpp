@@ -153,7 +153,7 @@ TEST(ScenarioIo, FilesAndVehicle) {
   EXPECT_THROW(io::loadScenario((dir / "missing.yaml").string()), InputError);
   {
     std::ofstream v(dir / "small.yaml");
-    v << "wheelbase: 0.5\nmax_steering_deg: 40\nwidth: 0.4\nlength_front: 0.6\nlength_rear: 0.2\n";
+    v << "defaults: thor\nwheelbase: 0.5\nmax_steering_deg: 40\nwidth: 0.4\nlength_front: 0.6\nlength_rear: 0.2\n";
     std::ofstream s(dir / "s.yaml");
     s << "map: site.grid\nvehicle: small.yaml\nstart: {x: 1, y: 1, yaw_deg: 0}\n"
          "goal: {x: 2, y: 2, yaw_deg: 0}\n";

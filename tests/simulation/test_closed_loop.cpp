@@ -137,7 +137,9 @@ TEST(ClosedLoop, TimeoutAndEmptyTrajectory) {
   const SimResult r = simulate(problemFor(segs), c);
   EXPECT_EQ(r.status, SimStatus::Timeout);
   EXPECT_NEAR(r.duration_s, 5.0, 1e-9);
-  SimulationProblem empty;
+  SimulationProblem empty;  // nothing to drive, and the machine stands on the target: reached
+  EXPECT_EQ(simulate(empty, SimulationConfig{}).status, SimStatus::Reached);
+  empty.goal = Pose2{10.0, 0.0, 0.0};  // nothing to drive towards a target 10 m away: no path
   EXPECT_EQ(simulate(empty, SimulationConfig{}).status, SimStatus::NoPath);
   EXPECT_STREQ(toString(SimStatus::StoppedShort), "stopped_short");
 }

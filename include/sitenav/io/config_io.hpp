@@ -2,7 +2,8 @@
 /// \file YAML configuration files: the machine (vehicles/*.yaml, keys = VehicleParams field
 /// names, angles as `*_deg`) and the planner (PlannerConfig keys plus an optional `trajectory:`
 /// mapping of TrajectoryConfig keys). Only the keys present override the defaults; unknown keys
-/// and bad values throw InputError naming the file and the key.
+/// and bad values throw InputError naming the file and the key
+/// (`<file>: <key>: ...`); every number has the range of docs/FORMATS.md.
 #include <string>
 
 #include <yaml-cpp/yaml.h>
@@ -18,14 +19,16 @@ void readVehicle(const YAML::Node& node, const std::string& source, VehicleParam
 
 /// Overrides the fields of `config` named in `node`. A `trajectory:` key is read into
 /// `*trajectory`; when `trajectory` is null that key is refused. \throws InputError
+/// Keys are named `prefix.key` in errors (e.g. `planner.gear_change_cost` in a scenario).
 void readPlannerConfig(const YAML::Node& node, const std::string& source, PlannerConfig& config,
-                       TrajectoryConfig* trajectory = nullptr);
+                       TrajectoryConfig* trajectory = nullptr, const std::string& prefix = "");
 
 /// Overrides the fields of `config` named in `node`. \throws InputError
 void readTrajectoryConfig(const YAML::Node& node, const std::string& source,
-                          TrajectoryConfig& config);
+                          TrajectoryConfig& config, const std::string& prefix = "trajectory");
 
-/// A vehicle file on the built-in Thor defaults. \throws InputError
+/// A vehicle file: every key of VehicleParams (docs/FORMATS.md), or `defaults: thor` and any of
+/// them. \throws InputError naming the file and the key
 VehicleParams loadVehicleFile(const std::string& path);
 
 /// A planner file on the defaults (a `trajectory:` mapping is refused here). \throws InputError

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "sitenav/grid/grid_map.hpp"
+#include "sitenav/io/read_file.hpp"
 
 namespace sitenav {
 
@@ -15,7 +16,16 @@ namespace sitenav {
 struct MapLoadOptions {
   bool unknown_is_occupied = true;      ///< ROS cells between the thresholds (unknown) occupied?
   std::size_t max_cells = 100'000'000;  ///< larger maps are refused (width * height)
+  std::size_t max_side = 200'000;       ///< wider or taller maps are refused [cells]
 };
+
+/// The valid geometry of a map file (docs/FORMATS.md): resolution and origin outside these are
+/// refused, naming the key.
+namespace map_limits {
+inline constexpr double kMinResolution = 1e-3;  ///< [m / cell]
+inline constexpr double kMaxResolution = 100.0;  ///< [m / cell]
+inline constexpr double kMaxOriginAbs = 1e7;     ///< [m] |origin x|, |origin y|
+}  // namespace map_limits
 
 /// Loads any supported map, chosen by the extension: `.yaml`/`.yml` (ROS map_server), `.map`
 /// (MovingAI), `.grid` (ASCII). \throws InputError on any fault.
@@ -69,6 +79,9 @@ RasterImage decodePng(const std::string& bytes, const std::string& source_name,
 /// Decodes PGM or PNG, recognised by the magic bytes. \throws InputError
 RasterImage decodeImage(const std::string& bytes, const std::string& source_name,
                         std::size_t max_cells = MapLoadOptions{}.max_cells);
+/// Reads a PGM or PNG file, no more of it than the image header declares (bytes after the
+/// raster or after the PNG's end are never read). \throws InputError naming the file
+RasterImage readImageFile(const std::string& path, std::size_t max_cells = MapLoadOptions{}.max_cells);
 /// Applies map_server's thresholds and mode to an image; flips it so that row 0 is the bottom.
 GridMap rosImageToGrid(const RosMapMetadata& meta, const RasterImage& image,
                        const std::string& source_name, const MapLoadOptions& options = {});
@@ -79,8 +92,5 @@ GridMap loadRosMap(const std::string& yaml_path, const MapLoadOptions& options =
 /// white (254), mode trinary, the map's resolution and origin (exact round trip through loadMap).
 /// \throws InputError when a file cannot be written.
 void saveRosMap(const GridMap& map, const std::string& yaml_path);
-
-/// Reads a whole file. \throws InputError when it cannot be opened or read.
-std::string readFileBytes(const std::string& path);
 
 }  // namespace sitenav

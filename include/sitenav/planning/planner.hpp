@@ -136,6 +136,10 @@ class Planner {
  private:
   PlanResult planOn(const PlanningMap& map, const Pose2& start, const Pose2& goal,
                     const QueryOptions& options) const;
+  /// The checks of the end poses before any search: finite and on the map, their cells free in
+  /// the original map, their footprints with the required clearance; and a start equal to the
+  /// target (a zero-length plan). A result when the query is decided by them.
+  std::optional<PlanResult> checkEnds(const Pose2& start, const Pose2& goal) const;
   /// Curves through `anchors` (curve_shortcut.hpp), verified; fills `res` and returns true when
   /// an attempt passes the full check.
   /// `arrivals`: the arrival gears to try (the cheapest passing one wins); the curves end

@@ -20,6 +20,9 @@ struct MonteCarloConfig {
   std::uint64_t seed = 1;           ///< base seed; run i uses mixSeed(seed, i)
   int threads = 0;                  ///< worker threads; 0 = std::thread::hardware_concurrency()
   MonteCarloProgress progress;      ///< optional
+  /// > 0: keep each run's trace, thinned to rows at least this far apart [m] (and the last row),
+  /// e.g. to draw every driven path; 0: no traces (a long drive's full traces are MBs per run).
+  double trace_spacing_m = 0.0;
 };
 
 /// p50 / p95 / max of one quantity over the runs (linear interpolation between order
@@ -63,7 +66,8 @@ MonteCarloSummary summarize(const std::vector<SimResult>& runs);
 /// Percentiles of a sample (empty sample -> zeros).
 Percentiles percentiles(std::vector<double> values);
 
-/// N seeded runs of one problem: `base` with seed = mixSeed(mc.seed, i) and no trace.
+/// N seeded runs of one problem: `base` with seed = mixSeed(mc.seed, i); traces as
+/// `mc.trace_spacing_m` says.
 /// \throws std::invalid_argument for runs < 1 or threads < 0.
 MonteCarloResult runMonteCarlo(const SimulationProblem& problem, const SimulationConfig& base,
                                const MonteCarloConfig& mc);
