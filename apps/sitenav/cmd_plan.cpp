@@ -2,15 +2,19 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <memory>
 #include <stdexcept>
+
+#include <unistd.h>
 
 #include "commands.hpp"
 #include "sitenav/io/config_io.hpp"
 #include "sitenav/io/error.hpp"
 #include "sitenav/io/map_io.hpp"
 #include "sitenav/io/plan_json.hpp"
+#include "sitenav/io/query_csv.hpp"
 #include "sitenav/planning/planner.hpp"
 #include "sitenav/render/canvas.hpp"
 
@@ -19,7 +23,7 @@ namespace sitenav::cli {
 namespace {
 
 struct PlanOptions {
-  std::string map, start, goal, vehicle, config, output, image;
+  std::string map, start, goal, vehicle, config, output, image, queries, csv;
 };
 
 void drawPlan(const std::string& path, const PlanningMap& pm, const PlanResult& r,
@@ -79,8 +83,58 @@ void drawPlan(const std::string& path, const PlanningMap& pm, const PlanResult& 
   canvas.finish();
 }
 
+struct Site {
+  VehicleParams vehicle;
+  std::shared_ptr<const PlanningMap> map;
+  std::unique_ptr<Planner> planner;
+};
+
+// The site prepared once: vehicle, planner settings, map, grown and block maps.
+Site prepareSite(const PlanOptions& o) {
+  Site site;
+  if (!o.vehicle.empty()) site.vehicle = loadVehicleFile(o.vehicle);
+  PlannerConfig config;
+  TrajectoryConfig tconfig;
+  if (!o.config.empty()) loadPlannerSettingsFile(o.config, config, tconfig);
+  GridMap map = loadMap(o.map);
+  try {
+    site.map = std::make_shared<const PlanningMap>(std::move(map), site.vehicle, config);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(o.config.empty() ? o.map : o.config, e.what());
+  }
+  site.planner = std::make_unique<Planner>(site.map, config, tconfig);
+  return site;
+}
+
+// `--queries Q.csv --csv OUT.csv`: every query on the site prepared once, a row each.
+int runBatch(const PlanOptions& o) {
+  requireOption("--csv", o.csv);
+  if (!o.start.empty() || !o.goal.empty() || !o.output.empty() || !o.image.empty())
+    throw InputError("--queries", "cannot be combined with --start, --goal, -o or --image");
+  const std::vector<io::PlanQuery> queries = io::loadQueryCsv(o.queries);
+  const Site site = prepareSite(o);
+  std::ofstream out(o.csv);
+  if (!out) throw InputError(o.csv, "cannot write file");
+  out << io::planCsvHeader() << '\n';
+  const bool progress = ::isatty(STDERR_FILENO) == 1;
+  std::size_t ok = 0;
+  for (std::size_t i = 0; i < queries.size(); ++i) {
+    const PlanResult r = site.planner->plan(queries[i].start, queries[i].goal);
+    ok += r ? 1 : 0;
+    out << io::planCsvRow(i, r) << '\n';
+    if (progress) std::fprintf(stderr, "\r%zu/%zu queries", i + 1, queries.size());
+  }
+  if (progress) std::fputc('\n', stderr);
+  out.close();
+  if (!out) throw InputError(o.csv, "write error");
+  std::printf("%zu queries: %zu ok, %zu failed\n", queries.size(), ok, queries.size() - ok);
+  return 0;
+}
+
 int runPlan(const PlanOptions& o) {
   requireOption("--map", o.map);
+  if (!o.queries.empty()) return runBatch(o);
+  if (!o.csv.empty()) throw InputError("--csv", "needs --queries");
   requireOption("--start", o.start);
   requireOption("--goal", o.goal);
   if (!o.image.empty()) {
@@ -90,23 +144,12 @@ int runPlan(const PlanOptions& o) {
   }
   const Pose2 start = parsePose("--start", o.start);
   const Pose2 goal = parsePose("--goal", o.goal);
-  VehicleParams vehicle;
-  if (!o.vehicle.empty()) vehicle = loadVehicleFile(o.vehicle);
-  PlannerConfig config;
-  TrajectoryConfig tconfig;
-  if (!o.config.empty()) loadPlannerSettingsFile(o.config, config, tconfig);
-  GridMap map = loadMap(o.map);
-  std::shared_ptr<const PlanningMap> pm;
-  try {
-    pm = std::make_shared<const PlanningMap>(std::move(map), vehicle, config);
-  } catch (const std::invalid_argument& e) {
-    throw InputError(o.config.empty() ? o.map : o.config, e.what());
-  }
-  const Planner planner(pm, config, tconfig);
-  const PlanResult r = planner.plan(start, goal);
+  const Site site = prepareSite(o);
+  const VehicleParams& vehicle = site.vehicle;
+  const PlanResult r = site.planner->plan(start, goal);
   if (!o.output.empty()) writePlanJson(o.output, r);
-  if (!o.image.empty()) drawPlan(o.image, *pm, r, start, goal);
-  std::printf("status %s\n%s\n", toString(r.status), r.message.c_str());
+  if (!o.image.empty()) drawPlan(o.image, *site.map, r, start, goal);
+  std::printf("status %s\nreason %s\n%s\n", toString(r.status), toString(r.reason), r.message.c_str());
   if (r) {
     std::printf("segments %zu (", r.trajectory.segments().size());
     for (std::size_t i = 0; i < r.trajectory.segments().size(); ++i)
@@ -116,8 +159,9 @@ int runPlan(const PlanOptions& o) {
                 r.stats.length_m, r.stats.direction_changes, r.stats.max_abs_curvature,
                 vehicle.maxCurvature(), r.stats.min_clearance_m);
   }
-  std::printf("expansions %zu\nrepairs %d\ntrivial %s\nplanning time %.2f ms\n", r.stats.expansions,
-              r.stats.repairs, r.stats.trivial ? "yes" : "no", r.stats.planning_time_ms);
+  std::printf("strategy %s\nexpansions %zu\nrepairs %d\ntrivial %s\nplanning time %.2f ms\n",
+              toString(r.strategy), r.stats.expansions, r.stats.repairs, r.stats.trivial ? "yes" : "no",
+              r.stats.planning_time_ms);
   if (!r) {
     std::cerr << "sitenav plan: " << toString(r.status) << ": " << r.message << '\n';
     return r.status == PlanStatus::InvalidInput ? 2 : 1;
@@ -138,6 +182,9 @@ void addPlanCommand(CLI::App& app, Runner& run) {
   sub->add_option("--config", opts->config, "Planner YAML (PlannerConfig keys, optional trajectory: {...})");
   sub->add_option("-o,--output", opts->output, "Write plan.json (SPEC §3)");
   sub->add_option("--image", opts->image, "Draw the plan (.png or .svg)");
+  sub->add_option("--queries", opts->queries,
+                  "Batch: query CSV (header sx,sy,syaw_deg,gx,gy,gyaw_deg), the site prepared once");
+  sub->add_option("--csv", opts->csv, "Batch: result CSV (index,status,reason,length_m,planning_time_ms,strategy,...)");
   sub->callback([opts, &run] { run = [opts] { return runPlan(*opts); }; });
 }
 

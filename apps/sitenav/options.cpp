@@ -9,9 +9,8 @@
 namespace sitenav::cli {
 
 namespace {
-// The ranges of pose numbers, as in the scenario file (docs/FORMATS.md).
-constexpr double kMaxCoordinate = 1e7;  // [m]
-constexpr double kMaxYawDeg = 360.0;    // [deg]
+using pose_limits::kMaxCoordinate;
+using pose_limits::kMaxYawDeg;
 }  // namespace
 
 std::vector<double> parseNumbers(const std::string& option, const std::string& text) {

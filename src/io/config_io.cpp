@@ -124,8 +124,12 @@ constexpr const char* kVehicleKeys[] = {
     "steering_time_constant", "speed_time_constant"};
 
 VehicleParams loadVehicleFile(const std::string& path) {
-  const YAML::Node doc = loadFile(path);
-  const Fields f(doc, path, "", false);
+  return parseVehicleFile(readFileBytes(path, file_limits::kSettings), path);
+}
+
+VehicleParams parseVehicleFile(const std::string& text, const std::string& path) {
+  const YAML::Node doc = detail::loadYaml(text, path);
+  const Fields f(doc, path, "");  // an empty file is an empty mapping: every key is missing
   VehicleParams v;
   readVehicle(doc, path, v);  // unknown keys and bad values first: a typo explains a missing key
   if (f.has("defaults")) {
@@ -152,6 +156,11 @@ PlannerConfig loadPlannerConfigFile(const std::string& path) {
 void loadPlannerSettingsFile(const std::string& path, PlannerConfig& config,
                              TrajectoryConfig& trajectory) {
   readPlannerConfig(loadFile(path), path, config, &trajectory);
+}
+
+void parsePlannerSettings(const std::string& text, const std::string& source, PlannerConfig& config,
+                          TrajectoryConfig& trajectory) {
+  readPlannerConfig(detail::loadYaml(text, source), source, config, &trajectory);
 }
 
 }  // namespace sitenav

@@ -49,6 +49,19 @@ inline std::vector<std::string_view> words(std::string_view s) {
   return out;
 }
 
+/// The fields of a line separated by `sep`, each trimmed (empty fields kept).
+inline std::vector<std::string_view> splitFields(std::string_view line, char sep) {
+  std::vector<std::string_view> out;
+  std::size_t pos = 0;
+  while (true) {
+    const std::size_t end = line.find(sep, pos);
+    out.push_back(trim(line.substr(pos, end == std::string_view::npos ? end : end - pos)));
+    if (end == std::string_view::npos) break;
+    pos = end + 1;
+  }
+  return out;
+}
+
 /// A whole word as a finite plain decimal (sitenav/io/numbers.hpp: one rule everywhere).
 inline bool parseDouble(std::string_view s, double& out) { return parseDecimal(s, out); }
 

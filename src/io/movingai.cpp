@@ -77,14 +77,7 @@ namespace {
 std::vector<std::string_view> scenFields(std::string_view line) {
   // Fields are tab-separated (map names may hold spaces); fall back to any whitespace.
   if (line.find('\t') == std::string_view::npos) return detail::words(line);
-  std::vector<std::string_view> out;
-  std::size_t pos = 0;
-  while (true) {
-    const std::size_t end = line.find('\t', pos);
-    out.push_back(detail::trim(line.substr(pos, end == std::string_view::npos ? end : end - pos)));
-    if (end == std::string_view::npos) break;
-    pos = end + 1;
-  }
+  std::vector<std::string_view> out = detail::splitFields(line, '\t');
   while (!out.empty() && out.back().empty()) out.pop_back();
   return out;
 }

@@ -22,6 +22,7 @@ nlohmann::json planToJson(const PlanResult& r, double spacing) {
   if (!(spacing > 0.0) || spacing > 0.25) spacing = 0.25;
   nlohmann::json j;
   j["status"] = toString(r.status);
+  j["reason"] = toString(r.reason);
   j["message"] = r.message;
   nlohmann::json segs = nlohmann::json::array();
   nlohmann::json samples = nlohmann::json::array();
@@ -65,6 +66,7 @@ nlohmann::json planToJson(const PlanResult& r, double spacing) {
   j["sample_spacing_m"] = spacing;
   const PlanStats& st = r.stats;
   j["stats"] = {{"planning_time_ms", st.planning_time_ms},
+                {"strategy", toString(r.strategy)},
                 {"expansions", st.expansions},
                 {"length_m", st.length_m},
                 {"direction_changes", st.direction_changes},

@@ -8,6 +8,7 @@
 #include "sitenav/io/config_io.hpp"
 #include "sitenav/io/error.hpp"
 #include "sitenav/io/map_io.hpp"
+#include "sitenav/io/numbers.hpp"
 #include "sitenav/planning/planning_map.hpp"
 #include "sitenav/trajectory/footprint_checker.hpp"
 #include "map_io_detail.hpp"
@@ -22,9 +23,8 @@ namespace fs = std::filesystem;
 
 using detail::Fields;
 
-/// The valid range of pose coordinates in files and on the command line (docs/FORMATS.md).
-constexpr double kMaxCoordinate = 1e7;  // [m]
-constexpr double kMaxYawDeg = 360.0;    // [deg]
+using pose_limits::kMaxCoordinate;
+using pose_limits::kMaxYawDeg;
 
 Pose2 readPose(const Fields& top, const char* key, const std::string& source) {
   if (!top.has(key)) top.fail(key, "missing (expected { x: .., y: .., yaw_deg: .. })");

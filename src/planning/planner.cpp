@@ -407,31 +407,34 @@ double Planner::finalStraight(const PlanningMap& pmap) const {
 
 std::optional<PlanResult> Planner::checkEnds(const Pose2& start, const Pose2& goal) const {
   PlanResult r;
-  const auto decided = [&r](PlanStatus st, std::string msg) {
+  const auto decided = [&r](PlanStatus st, PlanReason why, std::string msg) {
     r.status = st;
+    r.reason = why;
+    r.strategy = st == PlanStatus::Ok ? PlanStrategy::AlreadyThere : PlanStrategy::None;
     r.message = std::move(msg);
     return std::optional<PlanResult>(std::move(r));
   };
   const GridMap& m = map_->original();
   for (const auto& [p, name] : {std::pair{&start, "start"}, std::pair{&goal, "goal"}}) {
     if (!(std::isfinite(p->x) && std::isfinite(p->y) && std::isfinite(p->yaw)))
-      return decided(PlanStatus::InvalidInput, std::string(name) + " pose is not finite");
+      return decided(PlanStatus::InvalidInput, PlanReason::InvalidPose, std::string(name) + " pose is not finite");
     if (!m.inside(m.worldToCell(p->position())))
-      return decided(PlanStatus::InvalidInput, std::string(name) + " position lies outside the map");
+      return decided(PlanStatus::InvalidInput, PlanReason::OutsideMap,
+                     std::string(name) + " position lies outside the map");
   }
   if (m.occupiedAt(start.position()))
-    return decided(PlanStatus::StartOccupied, "the start position lies in an obstacle");
+    return decided(PlanStatus::StartOccupied, PlanReason::StartCellOccupied, "the start position lies in an obstacle");
   if (m.occupiedAt(goal.position()))
-    return decided(PlanStatus::GoalOccupied, "the target position lies in an obstacle");
+    return decided(PlanStatus::GoalOccupied, PlanReason::GoalCellOccupied, "the target position lies in an obstacle");
   // The end poses are fixed: if their footprints are too close, no search can help.
   const double required = traj_config_.required_clearance_m;
   const double cs = checker_.clearance(start, required + 1.0);
   if (cs <= required)
-    return decided(PlanStatus::StartOccupied, "the start footprint is " + fmt(cs) +
+    return decided(PlanStatus::StartOccupied, PlanReason::StartFootprintTooClose, "the start footprint is " + fmt(cs) +
                                                   " m from an obstacle (required > " + fmt(required) + " m)");
   const double cg = checker_.clearance(goal, required + 1.0);
   if (cg <= required)
-    return decided(PlanStatus::GoalOccupied, "the target footprint is " + fmt(cg) +
+    return decided(PlanStatus::GoalOccupied, PlanReason::GoalFootprintBlocked, "the target footprint is " + fmt(cg) +
                                                  " m from an obstacle (required > " + fmt(required) + " m)");
   // Already there (to rounding): nothing to drive.
   constexpr double kSamePosition = 1e-6;  // [m]
@@ -440,7 +443,7 @@ std::optional<PlanResult> Planner::checkEnds(const Pose2& start, const Pose2& go
       std::abs(normalizeAngle(start.yaw - goal.yaw)) <= kSameYaw) {
     r.stats.min_clearance_m = cs;
     r.stats.block_size_cells = map_->blockSize();
-    return decided(PlanStatus::Ok, "the start is the target: nothing to drive");
+    return decided(PlanStatus::Ok, PlanReason::None, "the start is the target: nothing to drive");
   }
   return std::nullopt;
 }
@@ -456,8 +459,10 @@ PlanResult Planner::plan(const Pose2& start, const Pose2& goal, const QueryOptio
   bool out_of_budget = first.status == PlanStatus::BudgetExhausted;
   std::size_t expansions = first.stats.expansions;
   int repairs = first.stats.repairs;
-  const auto done = [&](PlanResult r, int extra_repairs, const std::string& note) {
+  const auto done = [&](PlanResult r, PlanStrategy strategy, int extra_repairs, const std::string& note) {
     r.status = PlanStatus::Ok;
+    r.reason = PlanReason::None;
+    r.strategy = strategy;
     r.stats.expansions = expansions;
     r.stats.repairs = repairs + extra_repairs;
     r.message += note;
@@ -485,7 +490,7 @@ PlanResult Planner::plan(const Pose2& start, const Pose2& goal, const QueryOptio
                          finalStraight(*map_), r)) {
       r.stats.hybrid_search = true;
       r.message = curveMessage(r);
-      return done(std::move(r), 1, " (hybrid search, " + std::to_string(hs.expansions) +
+      return done(std::move(r), PlanStrategy::HybridSearch, 1, " (hybrid search, " + std::to_string(hs.expansions) +
                                        " expansions; the lattice gave " + toString(first.status) + ")");
     }
   }
@@ -502,7 +507,9 @@ PlanResult Planner::plan(const Pose2& start, const Pose2& goal, const QueryOptio
       expansions += r.stats.expansions;
       out_of_budget = out_of_budget || r.status == PlanStatus::BudgetExhausted;
       repairs += r.stats.repairs + 1;
-      if (r) return done(std::move(r), 0, " (block size " + std::to_string(fb->blockSize()) + " cells)");
+      if (r)
+        return done(std::move(r), finer ? PlanStrategy::FinerBlocks : PlanStrategy::CoarserBlocks, 0,
+                    " (block size " + std::to_string(fb->blockSize()) + " cells)");
     }
   }
   if (curves) {
@@ -514,7 +521,7 @@ PlanResult Planner::plan(const Pose2& start, const Pose2& goal, const QueryOptio
     if (planCurves({{start, 0, 0.0}, {goal, 0, 0.0}}, std::numeric_limits<double>::infinity(),
                    arrivals, finalStraight(*map_), r)) {
       r.message = curveMessage(r);
-      return done(std::move(r), 0, " (the lattice gave " + std::string(toString(first.status)) + ")");
+      return done(std::move(r), PlanStrategy::AnalyticShot, 0, " (the lattice gave " + std::string(toString(first.status)) + ")");
     }
     // The lattice cannot arrive with the target's heading (both alternate goals blocked or dead
     // ends): a lattice path to the target position with another heading, and curves turn the
@@ -532,7 +539,7 @@ PlanResult Planner::plan(const Pose2& start, const Pose2& goal, const QueryOptio
                        arrivals, finalStraight(*map_), r)) {
           r.stats.lattice_cost = lat.stats.cost;
           r.message = curveMessage(r);
-          return done(std::move(r), 1,
+          return done(std::move(r), PlanStrategy::RotatedHeading, 1,
                       " (lattice to the target position at " + fmt(rad2deg(g2.yaw), 0) +
                           " deg; with the target heading it gave " + toString(first.status) + ")");
         }
@@ -545,6 +552,8 @@ PlanResult Planner::plan(const Pose2& start, const Pose2& goal, const QueryOptio
                     ": " + first.message + ")";
     first.status = PlanStatus::BudgetExhausted;
   }
+  first.reason = defaultReason(first.status);
+  if (!first) first.strategy = PlanStrategy::None;
   first.stats.expansions = expansions;
   first.stats.repairs = repairs;
   first.stats.planning_time_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
@@ -596,6 +605,7 @@ PlanResult Planner::planOn(const PlanningMap& pmap, const Pose2& start, const Po
                    tc.curve_cost_slack_m.value_or(pmap.blockLength()), {lat.stats.arrival},
                    finalStraight(pmap), res)) {
       res.stats.trivial = false;
+      res.strategy = PlanStrategy::LatticeCurves;
       return finish(PlanStatus::Ok, curveMessage(res));
     }
     std::vector<TrajectorySegment> segs;
@@ -676,6 +686,7 @@ PlanResult Planner::planOn(const PlanningMap& pmap, const Pose2& start, const Po
     }
     if (all_ok && res.check.ok()) {
       res.stats.path_cost = lat.stats.cost + lat.stats.approach_cost;
+      res.strategy = lat.stats.trivial ? PlanStrategy::Trivial : PlanStrategy::Lattice;
       return finish(PlanStatus::Ok,
                     std::to_string(res.trajectory.segments().size()) + " segment(s), " +
                         fmt(res.stats.length_m, 1) + " m, min clearance " +

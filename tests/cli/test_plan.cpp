@@ -157,3 +157,44 @@ TEST_F(PlanCli, HelpIsExit0) {
   EXPECT_EQ(r.code, 0);
   EXPECT_NE(r.out.find("--goal"), std::string::npos);
 }
+
+// `--queries Q.csv --csv OUT.csv`: one row per query in input order, the header of the contract,
+// exit 0 whatever the statuses; each row as the same query planned alone.
+TEST_F(PlanCli, BatchQueriesCsvContract) {
+  const std::string q = write("q.csv",
+                              "sx,sy,syaw_deg,gx,gy,gyaw_deg\n"
+                              "15,15,0,65,35,90\n"
+                              "15,15,0,53,15,0\n"   // in the pile
+                              "20,30,90,20,30,90\n"  // already there
+                              "15,15,0,200,15,0\n");  // off the map
+  const CliRun r = run("--map " + path("site.grid") + " --queries " + q + " --csv " + path("out.csv"));
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  std::istringstream csv(slurp(path("out.csv")));
+  std::string line;
+  std::getline(csv, line);
+  EXPECT_EQ(line.rfind("index,status,reason,length_m,planning_time_ms,strategy", 0), 0u) << line;
+  std::vector<std::string> rows;
+  while (std::getline(csv, line)) rows.push_back(line);
+  ASSERT_EQ(rows.size(), 4u);
+  EXPECT_EQ(rows[0].rfind("0,ok,none,", 0), 0u) << rows[0];
+  EXPECT_EQ(rows[1].rfind("1,goal_occupied,goal_cell_occupied,", 0), 0u) << rows[1];
+  EXPECT_EQ(rows[2].rfind("2,ok,none,0.000,", 0), 0u) << rows[2];
+  EXPECT_NE(rows[2].find(",already_there,"), std::string::npos) << rows[2];
+  EXPECT_EQ(rows[3].rfind("3,invalid_input,outside_map,", 0), 0u) << rows[3];
+  // The first row's length is the single query's.
+  const CliRun one = run("--map " + path("site.grid") + " --start 15,15,0 --goal 65,35,90 -o " + path("one.json"));
+  ASSERT_EQ(one.code, 0);
+  const auto j = nlohmann::json::parse(slurp(path("one.json")));
+  char len[32];
+  std::snprintf(len, sizeof len, ",%.3f,", j.at("stats").at("length_m").get<double>());
+  EXPECT_NE(rows[0].find(std::string("ok,none") + len), std::string::npos) << rows[0] << " vs " << len;
+  EXPECT_EQ(j.at("reason"), "none");
+  EXPECT_TRUE(j.at("stats").at("strategy").is_string());
+  // Bad input names the file and the line; --csv without --queries, and mixing, are refused.
+  const std::string bad = write("bad.csv", "sx,sy,syaw_deg,gx,gy,gyaw_deg\n1,2,3,4,5\n");
+  const CliRun b = run("--map " + path("site.grid") + " --queries " + bad + " --csv " + path("o.csv"));
+  EXPECT_EQ(b.code, 2);
+  EXPECT_NE(b.err.find("bad.csv: line 2"), std::string::npos) << b.err;
+  EXPECT_EQ(run("--map " + path("site.grid") + " --start 1,1,0 --goal 2,2,0 --csv " + path("o.csv")).code, 2);
+  EXPECT_EQ(run("--map " + path("site.grid") + " --queries " + q + " --csv " + path("o.csv") + " --start 1,1,0").code, 2);
+}

@@ -212,3 +212,56 @@ TEST(HybridSearch, PlannerFallsBackToItAndVerifies) {
     EXPECT_TRUE(r.stats.hybrid_search);
   }
 }
+
+// The checks before any search decide a query at once, with a typed reason.
+TEST(PlannerEnds, DecidedBeforeAnySearch) {
+  GridMap m(80, 40, 0.5);
+  fillRect(m, 20.0, 5.0, 24.0, 9.0);  // a pile
+  auto pm = std::make_shared<const PlanningMap>(std::move(m), VehicleParams{});
+  const Planner planner(pm);
+  const Pose2 free_pose{8.0, 14.0, 0.0};
+  const PlanResult in_pile = planner.plan(free_pose, Pose2{22.0, 7.0, 0.0});
+  EXPECT_EQ(in_pile.status, PlanStatus::GoalOccupied);
+  EXPECT_EQ(in_pile.reason, PlanReason::GoalCellOccupied);
+  EXPECT_EQ(in_pile.stats.expansions, 0u);
+  const PlanResult touching = planner.plan(free_pose, Pose2{17.0, 7.0, 0.0});  // footprint in the pile
+  EXPECT_EQ(touching.status, PlanStatus::GoalOccupied) << touching.message;
+  EXPECT_EQ(touching.reason, PlanReason::GoalFootprintBlocked);
+  EXPECT_EQ(touching.stats.expansions, 0u);
+  const PlanResult start_touching = planner.plan(Pose2{17.0, 7.0, 0.0}, free_pose);
+  EXPECT_EQ(start_touching.status, PlanStatus::StartOccupied);
+  EXPECT_EQ(start_touching.reason, PlanReason::StartFootprintTooClose);
+  EXPECT_EQ(planner.plan(free_pose, Pose2{100.0, 7.0, 0.0}).reason, PlanReason::OutsideMap);
+  EXPECT_EQ(planner.plan(free_pose, Pose2{NAN, 7.0, 0.0}).reason, PlanReason::InvalidPose);
+  // The start is the target: a zero-length ok plan, nothing to drive.
+  const PlanResult same = planner.plan(free_pose, free_pose);
+  ASSERT_TRUE(same) << same.message;
+  EXPECT_TRUE(same.trajectory.empty());
+  EXPECT_EQ(same.stats.length_m, 0.0);
+  EXPECT_EQ(same.strategy, PlanStrategy::AlreadyThere);
+  EXPECT_GT(same.stats.min_clearance_m, 0.25);
+  // A millimetre away is a real query.
+  const PlanResult near = planner.plan(free_pose, Pose2{8.001, 14.0, 0.0});
+  EXPECT_NE(near.strategy, PlanStrategy::AlreadyThere);
+  EXPECT_STREQ(toString(PlanReason::GoalFootprintBlocked), "goal_footprint_blocked");
+  EXPECT_STREQ(toString(PlanStrategy::LatticeCurves), "lattice_curves");
+}
+
+// A failure after a search stopped on its budget proves nothing: budget_exhausted, not no_path.
+TEST(PlannerEnds, FallbackOutOfTimeIsBudgetExhausted) {
+  auto pm = std::make_shared<const PlanningMap>(deadEndCorridor(), VehicleParams{});
+  TrajectoryConfig tc;
+  tc.fallback_block_divisors.clear();
+  tc.fallback_block_increments.clear();
+  tc.hybrid.max_time_s = 1e-6;
+  const Planner planner(pm, {}, tc);
+  const Pose2 start{12.0, 13.5, kPi}, goal{12.0, 13.5, 0.0};
+  const PlanResult r = planner.plan(start, goal);
+  ASSERT_FALSE(r) << r.message;
+  EXPECT_EQ(r.status, PlanStatus::BudgetExhausted) << r.message;
+  EXPECT_EQ(r.reason, PlanReason::Budget);
+  // With its budget the hybrid search turns the machine round.
+  const PlanResult full = Planner(pm).plan(start, goal);
+  ASSERT_TRUE(full) << full.message;
+  EXPECT_EQ(full.strategy, PlanStrategy::HybridSearch);
+}

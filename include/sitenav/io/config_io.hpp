@@ -30,6 +30,8 @@ void readTrajectoryConfig(const YAML::Node& node, const std::string& source,
 /// A vehicle file: every key of VehicleParams (docs/FORMATS.md), or `defaults: thor` and any of
 /// them. \throws InputError naming the file and the key
 VehicleParams loadVehicleFile(const std::string& path);
+/// The text of a vehicle file, as loadVehicleFile reads it. \throws InputError naming `source`
+VehicleParams parseVehicleFile(const std::string& text, const std::string& source);
 
 /// A planner file on the defaults (a `trajectory:` mapping is refused here). \throws InputError
 PlannerConfig loadPlannerConfigFile(const std::string& path);
@@ -37,5 +39,8 @@ PlannerConfig loadPlannerConfigFile(const std::string& path);
 /// A planner file with its optional `trajectory:` mapping. \throws InputError
 void loadPlannerSettingsFile(const std::string& path, PlannerConfig& config,
                              TrajectoryConfig& trajectory);
+/// The text of a planner file, as loadPlannerSettingsFile reads it. \throws InputError
+void parsePlannerSettings(const std::string& text, const std::string& source, PlannerConfig& config,
+                          TrajectoryConfig& trajectory);
 
 }  // namespace sitenav

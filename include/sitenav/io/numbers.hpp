@@ -8,6 +8,12 @@
 
 namespace sitenav {
 
+/// The valid range of pose numbers in every file and on the command line (docs/FORMATS.md).
+namespace pose_limits {
+inline constexpr double kMaxCoordinate = 1e7;  ///< [m] |x|, |y|
+inline constexpr double kMaxYawDeg = 360.0;    ///< [deg] |yaw|
+}  // namespace pose_limits
+
 /// A whole word as a finite decimal number. False when the text breaks the rule above.
 bool parseDecimal(std::string_view text, double& out);
 

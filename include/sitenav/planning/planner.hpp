@@ -108,6 +108,8 @@ struct PlanStats {
 
 struct PlanResult {
   PlanStatus status = PlanStatus::NoPath;
+  PlanReason reason = PlanReason::None;      ///< why it failed (None when ok)
+  PlanStrategy strategy = PlanStrategy::None;  ///< what produced it (None when it failed)
   std::string message;
   std::vector<PathSegment> segments;  ///< the lattice path (post-processed poses, SPEC §2.8)
   Trajectory trajectory;              ///< verified B-spline per segment (empty unless ok)

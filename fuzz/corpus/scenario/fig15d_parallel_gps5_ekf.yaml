@@ -1,0 +1,15 @@
+# Paper Fig. 15d (the paper fails here): the parallel move 5 m to the side with an obstacle in front (Fig. 13 set-up)
+# with GPS noise sigma 5 m (white, 10 Hz) and 0.25 deg IMU yaw noise;
+# localization ekf (beyond the paper: odometry + gyro + GPS + IMU filter).
+# Same map, start and goal as fig13_parallel.yaml; only the localization differs.
+# No per-scenario widening of the lateral-error abort: the follower scales it by the estimate's
+# own uncertainty (max(3 m, 6 sigma across the path), controller.lateral_abort_sigmas).
+name: fig15d_parallel_gps5_ekf
+map: maps/fig13_parallel.grid
+start: { x: 25.0, y: 20.0, yaw_deg: 0 }
+goal:  { x: 25.0, y: 25.0, yaw_deg: 0 }
+localization: { mode: ekf, gps_sigma_m: 5, gps_rate_hz: 10, imu_yaw_sigma_deg: 0.25 }
+simulation: { dt_s: 0.01, max_time_s: 300, seed: 1 }
+# The paper's method, as in fig13_parallel.yaml (the reversing manoeuvre; with curves the
+# planner's cost model prefers a forward loop here).
+planner: { trajectory: { curve_shortcut: false } }

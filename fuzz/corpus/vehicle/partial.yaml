@@ -1,0 +1,2 @@
+defaults: thor
+width: 3.0
