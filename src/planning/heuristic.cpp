@@ -1,6 +1,10 @@
 #include "sitenav/planning/heuristic.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <limits>
+#include <vector>
 
 namespace sitenav {
 
@@ -66,7 +70,6 @@ std::size_t TwoQueueDistanceField::compute(const PaddedMask& mask, std::size_t s
 
 #include <map>
 #include <mutex>
-#include <queue>
 #include <tuple>
 
 #include "sitenav/planning/lattice.hpp"
@@ -87,38 +90,58 @@ std::vector<float> FreeSpaceTable::compute(const PlannerConfig& config, double b
   const std::size_t n = static_cast<std::size_t>(side) * static_cast<std::size_t>(side) * 16u;
   std::vector<double> d(n, std::numeric_limits<double>::infinity());
   const lattice::Costs costs(config, block_length);
-  using Q = std::pair<double, std::size_t>;
-  std::priority_queue<Q, std::vector<Q>, std::greater<>> pq;
+  // The cost of each predecessor motion, by (heading reached h, its gear bit gi, turn, the
+  // predecessor's gear bit pgi): 96 values instead of a cost evaluation per relaxation.
+  double motion_cost[8][2][3][2];
+  for (int h = 0; h < 8; ++h)
+    for (int gi = 0; gi < 2; ++gi)
+      for (int turn = -1; turn <= 1; ++turn)
+        for (int pgi = 0; pgi < 2; ++pgi) {
+          const lattice::Motion m{static_cast<std::int8_t>(gi == 0 ? 1 : -1), static_cast<std::int8_t>(turn)};
+          motion_cost[h][gi][turn + 1][pgi] = costs.motion(pgi == 0 ? 1 : -1, m, lattice::turnHeading(h, -turn));
+        }
+  // Backward Dijkstra with a bucket queue (Dial): every motion costs at least `width`, so a
+  // state in bucket k can only improve states in later buckets, and a bucket's states are final
+  // when it is reached. Exact, and without the heap's log factor.
+  const double width = block_length * std::min(1.0, costs.backward_factor);
+  if (!(width > 0.0)) return {};
+  std::vector<std::vector<std::uint32_t>> buckets(1);
+  const auto push = [&](std::size_t v, double dv) {
+    const auto k = static_cast<std::size_t>(dv / width);
+    if (k >= buckets.size()) buckets.resize(k + 1);
+    buckets[k].push_back(static_cast<std::uint32_t>(v));
+  };
   const std::size_t g0 = idx(0, 0, goal_heading, arrival_gear > 0 ? 0 : 1, R);
   d[g0] = 0.0;
-  pq.push({0.0, g0});
-  while (!pq.empty()) {
-    const auto [dv, v] = pq.top();
-    pq.pop();
-    if (dv > d[v]) continue;
-    const int gi = static_cast<int>(v & 1u), h = static_cast<int>((v >> 1) & 7u);
-    const std::size_t cell = v >> 4;
-    const int dx = static_cast<int>(cell % static_cast<std::size_t>(side)) - R;
-    const int dy = static_cast<int>(cell / static_cast<std::size_t>(side)) - R;
-    const int g = gi == 0 ? 1 : -1;
-    if (g < 0 && !config.allow_backward) continue;
-    // v was reached by a motion of gear g into heading h from (dx, dy) - g d(h).
-    const int px = dx - g * lattice::kStepX[static_cast<std::size_t>(h)];
-    const int py = dy - g * lattice::kStepY[static_cast<std::size_t>(h)];
-    if (px < -R || px > R || py < -R || py > R) continue;
-    for (int turn = -1; turn <= 1; ++turn) {
-      const int ph = lattice::turnHeading(h, -turn);
-      for (int pg : {1, -1}) {
-        if (pg < 0 && !config.allow_backward) continue;
-        const lattice::Motion m{static_cast<std::int8_t>(g), static_cast<std::int8_t>(turn)};
-        const double c = costs.motion(pg, m, ph);
-        const std::size_t u = idx(px, py, ph, pg > 0 ? 0 : 1, R);
-        if (dv + c < d[u]) {
-          d[u] = dv + c;
-          pq.push({d[u], u});
+  push(g0, 0.0);
+  for (std::size_t k = 0; k < buckets.size(); ++k) {
+    for (std::size_t q = 0; q < buckets[k].size(); ++q) {
+      const std::size_t v = buckets[k][q];
+      const double dv = d[v];
+      if (static_cast<std::size_t>(dv / width) != k) continue;  // stale: improved into an earlier bucket
+      const int gi = static_cast<int>(v & 1u), h = static_cast<int>((v >> 1) & 7u);
+      if (gi == 1 && !config.allow_backward) continue;
+      const std::size_t cell = v >> 4;
+      const int dx = static_cast<int>(cell % static_cast<std::size_t>(side)) - R;
+      const int dy = static_cast<int>(cell / static_cast<std::size_t>(side)) - R;
+      const int g = gi == 0 ? 1 : -1;
+      // v was reached by a motion of gear g into heading h from (dx, dy) - g d(h).
+      const int px = dx - g * lattice::kStepX[static_cast<std::size_t>(h)];
+      const int py = dy - g * lattice::kStepY[static_cast<std::size_t>(h)];
+      if (px < -R || px > R || py < -R || py > R) continue;
+      for (int turn = -1; turn <= 1; ++turn) {
+        const int ph = lattice::turnHeading(h, -turn);
+        for (int pgi = 0; pgi < (config.allow_backward ? 2 : 1); ++pgi) {
+          const double nd = dv + motion_cost[h][gi][turn + 1][pgi];
+          const std::size_t u = idx(px, py, ph, pgi, R);
+          if (nd < d[u]) {
+            d[u] = nd;
+            push(u, nd);
+          }
         }
       }
     }
+    std::vector<std::uint32_t>().swap(buckets[k]);  // done: free it
   }
   const int r = kRadius;
   std::vector<float> cost_;

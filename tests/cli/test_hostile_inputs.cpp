@@ -254,7 +254,9 @@ TEST_P(HostileInputs, ExitCodeAndOneNamingLine) {
     for (const char ch : r.err) EXPECT_TRUE(ch == '\n' || (ch >= 32 && ch < 127)) << "unprintable byte in: " << r.err;
   }
   std::printf("%-32s exit %d in %.3f s\n", c.name.c_str(), r.code, r.seconds);
-  if (c.name == "image_with_runs_draws_all") EXPECT_GT(fs::file_size(dir_ / "runs.png"), 1000u);
+  if (c.name == "image_with_runs_draws_all") {
+    EXPECT_GT(fs::file_size(dir_ / "runs.png"), 1000u);
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Table, HostileInputs, ::testing::ValuesIn(table()),

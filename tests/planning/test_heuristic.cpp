@@ -2,11 +2,14 @@
 // the free-space table is window-independent (its margin suffices) and a lower bound.
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include <cmath>
 #include <random>
 
 #include "sitenav/grid/route_search.hpp"
 #include "sitenav/planning/heuristic.hpp"
+#include "sitenav/planning/lattice.hpp"
 
 namespace sitenav {
 namespace {
@@ -91,6 +94,47 @@ TEST(Heuristic, FreeSpaceTableDoesNotDependOnTheWindow) {
   // expensive (gear changes or a loop), which the block distance field cannot see.
   const FreeSpaceTable t(c, 4.0, 0, 1, FreeSpaceTable::kMargin);
   EXPECT_GT(t.at(0, 0, 4, 0), 20.0f);
+}
+
+// The table is the exact free-space cost-to-go: at every state whose successors stay inside the
+// radius it satisfies Bellman's equation over the lattice motions (a check of the search that
+// does not repeat it).
+TEST(Heuristic, FreeSpaceTableSatisfiesBellmansEquation) {
+  for (const bool backward : {true, false}) {
+    PlannerConfig c;
+    c.allow_backward = backward;
+    const double block = 4.0;
+    const lattice::Costs costs(c, block);
+    const FreeSpaceTable t(c, block, 1, 1, FreeSpaceTable::kMargin, false);
+    constexpr double kScale = 1.0 - 1e-5;  // the stored values are shrunk by this (a strict bound)
+    const int r = FreeSpaceTable::kRadius - 1;
+    std::size_t checked = 0;
+    for (int dy = -r; dy <= r; ++dy)
+      for (int dx = -r; dx <= r; ++dx)
+        for (int h = 0; h < 8; ++h)
+          for (int gi = 0; gi < (backward ? 2 : 1); ++gi) {
+            if (dx == 0 && dy == 0 && h == 1 && gi == 0) continue;  // the goal state
+            double best = std::numeric_limits<double>::infinity();
+            for (int g : {1, -1}) {
+              if (g < 0 && !backward) continue;
+              for (int turn = -1; turn <= 1; ++turn) {
+                const lattice::Motion m{static_cast<std::int8_t>(g), static_cast<std::int8_t>(turn)};
+                const int nh = lattice::turnHeading(h, turn);
+                const int nx = dx + g * lattice::kStepX[static_cast<std::size_t>(nh)];
+                const int ny = dy + g * lattice::kStepY[static_cast<std::size_t>(nh)];
+                const float next = t.at(nx, ny, nh, g > 0 ? 0 : 1);
+                const bool is_goal = nx == 0 && ny == 0 && nh == 1 && g > 0;
+                if (next == 0.0f && !is_goal) continue;  // unreachable from there
+                best = std::min(best, kScale * costs.motion(gi == 0 ? 1 : -1, m, h) + next);
+              }
+            }
+            const float v = t.at(dx, dy, h, gi);
+            if (v == 0.0f) continue;  // no information (unreachable inside the window)
+            ASSERT_NEAR(v, best, 1e-3 * (1.0 + best)) << dx << "," << dy << " h" << h << " g" << gi;
+            ++checked;
+          }
+    EXPECT_GT(checked, 2800u);
+  }
 }
 
 }  // namespace
