@@ -13,6 +13,7 @@
 #include "sitenav/io/config_io.hpp"
 #include "sitenav/io/error.hpp"
 #include "sitenav/io/map_io.hpp"
+#include "sitenav/io/numbers.hpp"
 #include "sitenav/io/plan_json.hpp"
 #include "sitenav/io/query_csv.hpp"
 #include "sitenav/planning/planner.hpp"
@@ -23,7 +24,7 @@ namespace sitenav::cli {
 namespace {
 
 struct PlanOptions {
-  std::string map, start, goal, vehicle, config, output, image, queries, csv;
+  std::string map, start, goal, vehicle, config, output, image, queries, csv, time_budget;
 };
 
 void drawPlan(const std::string& path, const PlanningMap& pm, const PlanResult& r,
@@ -96,6 +97,12 @@ Site prepareSite(const PlanOptions& o) {
   PlannerConfig config;
   TrajectoryConfig tconfig;
   if (!o.config.empty()) loadPlannerSettingsFile(o.config, config, tconfig);
+  if (!o.time_budget.empty()) {
+    double s = 0.0;
+    if (!parseDecimal(o.time_budget, s) || !(s > 0.0 && s <= 3600.0))
+      throw InputError("--time-budget", "must be a number of seconds in (0, 3600], got '" + o.time_budget + "'");
+    config.time_budget_s = s;
+  }
   GridMap map = loadMap(o.map);
   try {
     site.map = std::make_shared<const PlanningMap>(std::move(map), site.vehicle, config);
@@ -182,6 +189,8 @@ void addPlanCommand(CLI::App& app, Runner& run) {
   sub->add_option("--config", opts->config, "Planner YAML (PlannerConfig keys, optional trajectory: {...})");
   sub->add_option("-o,--output", opts->output, "Write plan.json (SPEC §3)");
   sub->add_option("--image", opts->image, "Draw the plan (.png or .svg)");
+  sub->add_option("--time-budget", opts->time_budget,
+                  "One deadline for each query [s] (default 1, config key time_budget_s)");
   sub->add_option("--queries", opts->queries,
                   "Batch: query CSV (header sx,sy,syaw_deg,gx,gy,gyaw_deg), the site prepared once");
   sub->add_option("--csv", opts->csv, "Batch: result CSV (index,status,reason,length_m,planning_time_ms,strategy,...)");

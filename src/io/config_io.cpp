@@ -1,5 +1,8 @@
 #include "sitenav/io/config_io.hpp"
 
+#include <algorithm>
+
+#include "map_io_detail.hpp"
 #include "sitenav/io/error.hpp"
 #include "sitenav/io/read_file.hpp"
 #include "yaml_fields.hpp"
@@ -96,7 +99,8 @@ void readPlannerConfig(const YAML::Node& node, const std::string& source, Planne
   const Fields r(node, source, prefix);
   r.onlyKeys({"block_size_cells", "growth_cells", "safety_margin", "backward_factor", "turn_cost",
               "gear_change_cost", "approach_distance", "allow_backward", "trivial_opening_angle_deg",
-              "max_expansions", "max_time_s", "budget_check_interval", "trajectory"});
+              "max_expansions", "max_time_s", "budget_check_interval", "time_budget_s", "strategies",
+              "trajectory"});
   PlannerConfig out = c;
   r.integer("block_size_cells", out.block_size_cells, 1, 1000);
   r.integer("growth_cells", out.growth_cells, 0, 1000);
@@ -110,6 +114,21 @@ void readPlannerConfig(const YAML::Node& node, const std::string& source, Planne
   r.integer("max_expansions", out.max_expansions, 1, 100'000'000);
   r.range("max_time_s", out.max_time_s, 0.0, 3600.0, true);
   r.integer("budget_check_interval", out.budget_check_interval, 1, 1'000'000'000);
+  r.range("time_budget_s", out.time_budget_s, 0.0, 3600.0, true);
+  if (r.has("strategies")) {
+    const YAML::Node list = r.child("strategies");
+    const std::string expected =
+        "expected a list of strategies, each at most once, from: lattice, hybrid_search, finer_blocks, "
+        "coarser_blocks, analytic_shot, rotated_heading";
+    if (!list.IsSequence() || list.size() == 0) r.fail("strategies", expected);
+    out.strategies.clear();
+    for (const auto& e : list) {
+      const auto kind = e.IsScalar() ? strategyKindFromString(e.Scalar()) : std::nullopt;
+      if (!kind || std::find(out.strategies.begin(), out.strategies.end(), *kind) != out.strategies.end())
+        r.fail("strategies", expected + (e.IsScalar() ? ", got " + detail::quote(e.Scalar()) : std::string()));
+      out.strategies.push_back(*kind);
+    }
+  }
   if (r.has("trajectory")) {
     if (!trajectory) r.fail("trajectory", "not accepted here (planner settings only)");
     readTrajectoryConfig(r.child("trajectory"), source, *trajectory, r.name("trajectory"));

@@ -180,7 +180,7 @@ HybridSearchResult searchOnce(const FootprintChecker& checker, const CurveRules&
     if (nodes[ni].closed) continue;
     nodes[ni].closed = true;
     ++res.expansions;
-    if (res.expansions % 256 == 0) {
+    if (res.expansions % 64 == 0) {
       if (cancel && cancel()) return fail(PlanStatus::BudgetExhausted, "hybrid search: cancelled");
       const double el = std::chrono::duration<double>(Clock::now() - t0).count();
       if (el > config.max_time_s) {

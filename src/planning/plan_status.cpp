@@ -1,5 +1,7 @@
 #include "sitenav/planning/plan_status.hpp"
 
+#include "sitenav/planning/planner_config.hpp"
+
 namespace sitenav {
 
 const char* toString(PlanStatus s) {
@@ -30,6 +32,7 @@ const char* toString(PlanReason r) {
     case PlanReason::Unreachable: return "unreachable";
     case PlanReason::NoDrivableTrajectory: return "no_drivable_trajectory";
     case PlanReason::Budget: return "budget";
+    case PlanReason::Deadline: return "deadline";
   }
   return "unknown";
 }
@@ -48,6 +51,25 @@ const char* toString(PlanStrategy s) {
     case PlanStrategy::RotatedHeading: return "rotated_heading";
   }
   return "unknown";
+}
+
+const char* toString(StrategyKind k) {
+  switch (k) {
+    case StrategyKind::Lattice: return "lattice";
+    case StrategyKind::HybridSearch: return "hybrid_search";
+    case StrategyKind::FinerBlocks: return "finer_blocks";
+    case StrategyKind::CoarserBlocks: return "coarser_blocks";
+    case StrategyKind::AnalyticShot: return "analytic_shot";
+    case StrategyKind::RotatedHeading: return "rotated_heading";
+  }
+  return "unknown";
+}
+
+std::optional<StrategyKind> strategyKindFromString(std::string_view name) {
+  for (StrategyKind k : {StrategyKind::Lattice, StrategyKind::HybridSearch, StrategyKind::FinerBlocks,
+                         StrategyKind::CoarserBlocks, StrategyKind::AnalyticShot, StrategyKind::RotatedHeading})
+    if (name == toString(k)) return k;
+  return std::nullopt;
 }
 
 PlanReason defaultReason(PlanStatus s) {

@@ -12,8 +12,6 @@
 namespace sitenav {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
 // Solves the symmetric positive definite pentadiagonal system A x = b in place of b (two
 // right-hand sides, x and y): A(i,i) = d0[i], A(i,i+1) = d1[i], A(i,i+2) = d2[i]. Banded
 // Cholesky, O(n).
@@ -275,13 +273,14 @@ Planner::Planner(std::shared_ptr<const PlanningMap> map, PlannerConfig config,
 
 bool Planner::planCurves(const std::vector<PathAnchor>& anchors, double slack,
                          const std::vector<Gear>& arrivals, double final_straight_m,
-                         PlanResult& res) const {
+                         PlanResult& res, Clock::time_point deadline) const {
   const TrajectoryConfig& tc = traj_config_;
   if (anchors.size() < 2) return false;
   CurveRules rules = curveRules(1.0);  // the radius is set per factor below
   const double aim_curvature = tc.curvature_margin * checker_.vehicle().maxCurvature();
   const Pose2 goal = anchors.back().pose;
   for (double f : tc.curve_radius_factors) {
+    if (Clock::now() >= deadline) return false;
     rules.radius = f * checker_.vehicle().minTurningRadius();
     // Like the paper's alternate goal (Fig. 5): the curves end `final_straight_m` before the
     // target and a straight drive in the arrival gear finishes, so the machine arrives settled
@@ -334,6 +333,7 @@ bool Planner::planCurves(const std::vector<PathAnchor>& anchors, double slack,
     std::sort(found.begin(), found.end(),
               [](const Found& x, const Found& y) { return x.rank < y.rank; });
     for (auto& [rank, cost, shot, curves] : found) {
+      if (Clock::now() >= deadline) return false;
       std::vector<PathSegment> segs;
       Trajectory traj = curveTrajectory(curves, tc.curve_waypoint_spacing_m, tc.curve_exact_tangents, &segs);
       if (traj.empty()) continue;
@@ -448,120 +448,216 @@ std::optional<PlanResult> Planner::checkEnds(const Pose2& start, const Pose2& go
   return std::nullopt;
 }
 
+// One query on its way through the strategies: the problem, the deadline, what the strategies
+// before have found out.
+struct Planner::Query {
+  Pose2 start, goal;
+  QueryOptions options;  ///< the caller's, with the deadline added to `cancel`
+  Clock::time_point t0, deadline;
+  PlanResult lattice;    ///< the lattice strategy's result (no_path until it ran)
+  std::size_t expansions = 0;
+  int repairs = 0;
+  bool out_of_budget = false;  ///< some search stopped on its budget: a failure proves nothing
+  bool expired = false;        ///< the deadline ended the pipeline
+  std::string notes;           ///< why fallbacks failed, for the message
+  double leftS() const { return std::chrono::duration<double>(deadline - Clock::now()).count(); }
+  double elapsedMs() const { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
+};
+
 PlanResult Planner::plan(const Pose2& start, const Pose2& goal, const QueryOptions& options) const {
-  const auto t0 = Clock::now();
+  Query q;
+  q.t0 = Clock::now();
+  q.deadline = q.t0 + std::chrono::duration_cast<Clock::duration>(
+                          std::chrono::duration<double>(std::max(config_.time_budget_s, 0.0)));
+  q.start = start;
+  q.goal = goal;
+  q.options = options;
+  q.options.cancel = [user = options.cancel, deadline = q.deadline] {
+    return Clock::now() >= deadline || (user && user());
+  };
   if (std::optional<PlanResult> ends = checkEnds(start, goal)) {
-    ends->stats.planning_time_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+    ends->stats.planning_time_ms = q.elapsedMs();
     return std::move(*ends);
   }
-  PlanResult first = planOn(*map_, start, goal, options);
-  // A search that stopped on its budget proves nothing: a failure after one is budget_exhausted.
-  bool out_of_budget = first.status == PlanStatus::BudgetExhausted;
-  std::size_t expansions = first.stats.expansions;
-  int repairs = first.stats.repairs;
-  const auto done = [&](PlanResult r, PlanStrategy strategy, int extra_repairs, const std::string& note) {
-    r.status = PlanStatus::Ok;
+  // No strategy starts without a minimum of time; the ones with budgets of their own get
+  // min(their budget, what is left).
+  constexpr double kMinStrategyTimeS = 1e-4;
+  for (const StrategyKind kind : config_.strategies) {
+    if (q.leftS() < kMinStrategyTimeS) {
+      q.expired = true;
+      break;
+    }
+    PlanResult r = runStrategy(kind, q);
+    q.expansions += r.stats.expansions;
+    q.repairs += r.stats.repairs;
+    q.out_of_budget = q.out_of_budget || r.status == PlanStatus::BudgetExhausted;
+    if (!r) continue;
     r.reason = PlanReason::None;
-    r.strategy = strategy;
-    r.stats.expansions = expansions;
-    r.stats.repairs = repairs + extra_repairs;
-    r.message += note;
-    r.stats.planning_time_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+    r.stats.expansions = q.expansions;
+    r.stats.repairs = q.repairs;
+    r.stats.planning_time_ms = q.elapsedMs();
     return r;
-  };
-  const bool curves = traj_config_.curve_shortcut && !first && first.status != PlanStatus::InvalidInput;
-  std::string fallback_note;  // why the hybrid search did not give the plan
-  // The lattice cannot represent the manoeuvre (a slot barely longer than the machine, a turn
-  // across a corridor, blocked alternate goals) or found nothing drivable: hybrid A* over curve
-  // primitives with the analytic shot, then the curve shortcut over its poses.
-  if (curves && traj_config_.hybrid_fallback && !traj_config_.curve_radius_factors.empty()) {
-    HybridSearchConfig hc = traj_config_.hybrid;
-    hc.arrival = options.arrival;
-    const HybridSearchResult hs = hybridSearch(
-        checker_, curveRules(traj_config_.curve_radius_factors.front()), start, goal, hc,
-        options.cancel);
-    expansions += hs.expansions;
-    out_of_budget = out_of_budget || hs.status == PlanStatus::BudgetExhausted;
-    fallback_note = "; " + (hs ? std::string("hybrid search: its path failed the trajectory check")
-                               : hs.message);
-    PlanResult r;
-    // A tiny slack: the shortcut re-derives each primitive as a Dubins path (rounding).
-    if (hs && planCurves(hs.anchors, 1e-6 * (1.0 + hs.cost), {Gear(hs.anchors.back().gear)},
-                         finalStraight(*map_), r)) {
-      r.stats.hybrid_search = true;
-      r.message = curveMessage(r);
-      return done(std::move(r), PlanStrategy::HybridSearch, 1, " (hybrid search, " + std::to_string(hs.expansions) +
-                                       " expansions; the lattice gave " + toString(first.status) + ")");
+  }
+  return failure(q);
+}
+
+PlanResult Planner::runStrategy(StrategyKind kind, Query& q) const {
+  switch (kind) {
+    case StrategyKind::Lattice: return runLattice(q);
+    case StrategyKind::HybridSearch: return runHybridSearch(q);
+    case StrategyKind::FinerBlocks: return runBlockMaps(q, true);
+    case StrategyKind::CoarserBlocks: return runBlockMaps(q, false);
+    case StrategyKind::AnalyticShot: return runAnalyticShot(q);
+    case StrategyKind::RotatedHeading: return runRotatedHeading(q);
+  }
+  return {};
+}
+
+PlanResult Planner::failure(Query& q) const {
+  PlanResult r = std::move(q.lattice);
+  r.message += q.notes;
+  const bool expired = q.expired || Clock::now() >= q.deadline;
+  if (r.status != PlanStatus::InvalidInput && (expired || q.out_of_budget) && r.status != PlanStatus::BudgetExhausted) {
+    r.message = std::string(expired ? "the query's time budget ran out" : "a search ran out of its budget") +
+                " (the lattice gave " + toString(r.status) + ": " + r.message + ")";
+    r.status = PlanStatus::BudgetExhausted;
+  }
+  r.reason = r.status == PlanStatus::BudgetExhausted && expired ? PlanReason::Deadline : defaultReason(r.status);
+  r.strategy = PlanStrategy::None;
+  r.trajectory = Trajectory();
+  r.stats.expansions = q.expansions;
+  r.stats.repairs = q.repairs;
+  r.stats.planning_time_ms = q.elapsedMs();
+  return r;
+}
+
+// --- the strategies ------------------------------------------------------------------------
+
+PlanResult Planner::runLattice(Query& q) const {
+  PlanResult r = planOn(*map_, q.start, q.goal, q.options, q.deadline);
+  q.lattice = r;
+  return r;
+}
+
+bool Planner::curvesMayHelp(const Query& q) const {
+  return traj_config_.curve_shortcut && q.lattice.status != PlanStatus::InvalidInput &&
+         !traj_config_.curve_radius_factors.empty();
+}
+
+// The lattice cannot represent the manoeuvre (a slot barely longer than the machine, a turn
+// across a corridor, blocked alternate goals) or found nothing drivable: hybrid A* over curve
+// primitives with the analytic shot, then the curve shortcut over its poses.
+PlanResult Planner::runHybridSearch(Query& q) const {
+  PlanResult r;
+  if (!curvesMayHelp(q) || !traj_config_.hybrid_fallback) return r;
+  HybridSearchConfig hc = traj_config_.hybrid;
+  hc.arrival = q.options.arrival;
+  hc.max_time_s = std::min(hc.max_time_s, q.leftS());
+  const HybridSearchResult hs = hybridSearch(
+      checker_, curveRules(traj_config_.curve_radius_factors.front()), q.start, q.goal, hc, q.options.cancel);
+  r.stats.expansions = hs.expansions;
+  q.notes += "; " + (hs ? std::string("hybrid search: its path failed the trajectory check") : hs.message);
+  // A tiny slack: the shortcut re-derives each primitive as a Dubins path (rounding).
+  if (hs && planCurves(hs.anchors, 1e-6 * (1.0 + hs.cost), {Gear(hs.anchors.back().gear)},
+                       finalStraight(*map_), r, q.deadline)) {
+    r.status = PlanStatus::Ok;
+    r.strategy = PlanStrategy::HybridSearch;
+    r.stats.hybrid_search = true;
+    r.stats.expansions = hs.expansions;
+    r.stats.repairs = 1;
+    r.message = curveMessage(r) + " (hybrid search, " + std::to_string(hs.expansions) +
+                " expansions; the lattice gave " + toString(q.lattice.status) + ")";
+    return r;
+  }
+  r.status = hs.status == PlanStatus::BudgetExhausted ? PlanStatus::BudgetExhausted : PlanStatus::NoPath;
+  return r;
+}
+
+// Fallback block maps. Finer blocks (only with curves: the lattice is then just the guide, its
+// sharp turns are not driven) pass gaps the site's blocks close: after no_path or infeasible.
+// Coarser blocks give gentler lattice turns: after infeasible.
+PlanResult Planner::runBlockMaps(Query& q, bool finer) const {
+  PlanResult none;
+  const PlanStatus first = q.lattice.status;
+  if (finer ? !(traj_config_.curve_shortcut && (first == PlanStatus::NoPath || first == PlanStatus::Infeasible))
+            : first != PlanStatus::Infeasible)
+    return none;
+  for (const auto& fb : fallbacks_) {
+    if ((fb->blockSize() < map_->blockSize()) != finer) continue;
+    if (Clock::now() >= q.deadline) break;
+    PlanResult r = planOn(*fb, q.start, q.goal, q.options, q.deadline);
+    r.stats.repairs += 1;
+    if (r) {
+      r.strategy = finer ? PlanStrategy::FinerBlocks : PlanStrategy::CoarserBlocks;
+      r.message += " (block size " + std::to_string(fb->blockSize()) + " cells)";
+      r.stats.expansions += none.stats.expansions;
+      r.stats.repairs += none.stats.repairs;
+      return r;
+    }
+    none.stats.expansions += r.stats.expansions;
+    none.stats.repairs += r.stats.repairs;
+    if (r.status == PlanStatus::BudgetExhausted) none.status = PlanStatus::BudgetExhausted;
+  }
+  return none;
+}
+
+std::vector<Gear> Planner::arrivalGears() const {
+  std::vector<Gear> arrivals = {Gear::Forward};
+  if (config_.allow_backward) arrivals.push_back(Gear::Backward);
+  return arrivals;
+}
+
+// The analytic shot alone, at any cost (e.g. a start inside the grown obstacles that the real
+// footprint clears, when the hybrid search is off or ran out of budget).
+PlanResult Planner::runAnalyticShot(Query& q) const {
+  PlanResult r;
+  if (!curvesMayHelp(q) || q.lattice) return r;
+  if (planCurves({{q.start, 0, 0.0}, {q.goal, 0, 0.0}}, std::numeric_limits<double>::infinity(),
+                 arrivalGears(), finalStraight(*map_), r, q.deadline)) {
+    r.status = PlanStatus::Ok;
+    r.strategy = PlanStrategy::AnalyticShot;
+    r.message = curveMessage(r) + " (the lattice gave " + toString(q.lattice.status) + ")";
+    return r;
+  }
+  r.status = PlanStatus::NoPath;
+  return r;
+}
+
+// The lattice cannot arrive with the target's heading (both alternate goals blocked or dead
+// ends): a lattice path to the target position with another heading, and curves turn the
+// machine onto the exact target (at any cost: this is the last resort).
+PlanResult Planner::runRotatedHeading(Query& q) const {
+  PlanResult r;
+  const PlanStatus first = q.lattice.status;
+  if (!curvesMayHelp(q) || !(first == PlanStatus::NoPath || first == PlanStatus::Infeasible)) return r;
+  std::size_t expansions = 0;
+  for (int k : {1, -1, 2, -2, 3, -3, 4}) {
+    if (Clock::now() >= q.deadline) break;
+    const Pose2 g2{q.goal.x, q.goal.y, normalizeAngle(q.goal.yaw + k * kPi / 4)};
+    const LatticePlanResult lat = planLattice(*map_, config_, q.start, g2, q.options);
+    expansions += lat.stats.expansions;
+    if (lat.status == PlanStatus::BudgetExhausted) r.status = PlanStatus::BudgetExhausted;
+    if (!lat) continue;
+    std::vector<PathAnchor> anchors = latticeAnchors(lat, *map_, config_, q.start, g2);
+    anchors.push_back({q.goal, anchors.back().gear, std::numeric_limits<double>::infinity()});
+    if (planCurves(anchors, traj_config_.curve_cost_slack_m.value_or(map_->blockLength()), arrivalGears(),
+                   finalStraight(*map_), r, q.deadline)) {
+      r.status = PlanStatus::Ok;
+      r.strategy = PlanStrategy::RotatedHeading;
+      r.stats.lattice_cost = lat.stats.cost;
+      r.stats.expansions = expansions;
+      r.stats.repairs = 1;
+      r.message = curveMessage(r) + " (lattice to the target position at " + fmt(rad2deg(g2.yaw), 0) +
+                  " deg; with the target heading it gave " + toString(first) + ")";
+      return r;
     }
   }
-  // Fallback block maps. Finer blocks (only with curves: the lattice is then just the guide,
-  // its sharp turns are not driven) pass gaps the site's blocks close: after no_path or
-  // infeasible. Coarser blocks give gentler lattice turns: after infeasible.
-  const bool retry = first.status == PlanStatus::Infeasible ||
-                     (first.status == PlanStatus::NoPath && traj_config_.curve_shortcut);
-  if (retry) {
-    for (const auto& fb : fallbacks_) {
-      const bool finer = fb->blockSize() < map_->blockSize();
-      if (finer ? !traj_config_.curve_shortcut : first.status != PlanStatus::Infeasible) continue;
-      PlanResult r = planOn(*fb, start, goal, options);
-      expansions += r.stats.expansions;
-      out_of_budget = out_of_budget || r.status == PlanStatus::BudgetExhausted;
-      repairs += r.stats.repairs + 1;
-      if (r)
-        return done(std::move(r), finer ? PlanStrategy::FinerBlocks : PlanStrategy::CoarserBlocks, 0,
-                    " (block size " + std::to_string(fb->blockSize()) + " cells)");
-    }
-  }
-  if (curves) {
-    // The analytic shot alone, at any cost (e.g. a start inside the grown obstacles that the
-    // real footprint clears, when the hybrid search is off or ran out of budget).
-    PlanResult r;
-    std::vector<Gear> arrivals = {Gear::Forward};
-    if (config_.allow_backward) arrivals.push_back(Gear::Backward);
-    if (planCurves({{start, 0, 0.0}, {goal, 0, 0.0}}, std::numeric_limits<double>::infinity(),
-                   arrivals, finalStraight(*map_), r)) {
-      r.message = curveMessage(r);
-      return done(std::move(r), PlanStrategy::AnalyticShot, 0, " (the lattice gave " + std::string(toString(first.status)) + ")");
-    }
-    // The lattice cannot arrive with the target's heading (both alternate goals blocked or dead
-    // ends): a lattice path to the target position with another heading, and curves turn the
-    // machine onto the exact target (at any cost: this is the last resort).
-    if (first.status == PlanStatus::NoPath || first.status == PlanStatus::Infeasible) {
-      for (int k : {1, -1, 2, -2, 3, -3, 4}) {
-        const Pose2 g2{goal.x, goal.y, normalizeAngle(goal.yaw + k * kPi / 4)};
-        const LatticePlanResult lat = planLattice(*map_, config_, start, g2, options);
-        expansions += lat.stats.expansions;
-        out_of_budget = out_of_budget || lat.status == PlanStatus::BudgetExhausted;
-        if (!lat) continue;
-        std::vector<PathAnchor> anchors = latticeAnchors(lat, *map_, config_, start, g2);
-        anchors.push_back({goal, anchors.back().gear, std::numeric_limits<double>::infinity()});
-        if (planCurves(anchors, traj_config_.curve_cost_slack_m.value_or(map_->blockLength()),
-                       arrivals, finalStraight(*map_), r)) {
-          r.stats.lattice_cost = lat.stats.cost;
-          r.message = curveMessage(r);
-          return done(std::move(r), PlanStrategy::RotatedHeading, 1,
-                      " (lattice to the target position at " + fmt(rad2deg(g2.yaw), 0) +
-                          " deg; with the target heading it gave " + toString(first.status) + ")");
-        }
-      }
-    }
-  }
-  first.message += fallback_note;
-  if (out_of_budget && first.status != PlanStatus::InvalidInput && first.status != PlanStatus::BudgetExhausted) {
-    first.message = "a search ran out of its budget (the lattice gave " + std::string(toString(first.status)) +
-                    ": " + first.message + ")";
-    first.status = PlanStatus::BudgetExhausted;
-  }
-  first.reason = defaultReason(first.status);
-  if (!first) first.strategy = PlanStrategy::None;
-  first.stats.expansions = expansions;
-  first.stats.repairs = repairs;
-  first.stats.planning_time_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-  return first;
+  r.stats.expansions = expansions;
+  return r;
 }
 
 PlanResult Planner::planOn(const PlanningMap& pmap, const Pose2& start, const Pose2& goal,
-                           const QueryOptions& options) const {
+                           const QueryOptions& options, Clock::time_point deadline) const {
   const auto t0 = Clock::now();
   PlanResult res;
   auto finish = [&](PlanStatus st, std::string msg) {
@@ -587,6 +683,10 @@ PlanResult Planner::planOn(const PlanningMap& pmap, const Pose2& start, const Po
   const Cell goal_block = blocks.worldToCell(goal.position());
   std::string last_failure;
   for (int attempt = 0; attempt <= tc.max_replans; ++attempt) {
+    if (attempt > 0 && Clock::now() >= deadline) {
+      last_failure += "; the query's time budget ran out";
+      return finish(PlanStatus::BudgetExhausted, "no drivable trajectory yet: " + last_failure);
+    }
     LatticePlanResult lat = planLattice(pmap, cfg, start, goal, q);
     res.stats.expansions += lat.stats.expansions;
     res.stats.trivial = lat.stats.trivial;
@@ -603,7 +703,7 @@ PlanResult Planner::planOn(const PlanningMap& pmap, const Pose2& start, const Po
     if (tc.curve_shortcut && !lat.stats.trivial &&
         planCurves(latticeAnchors(lat, pmap, cfg, start, goal),
                    tc.curve_cost_slack_m.value_or(pmap.blockLength()), {lat.stats.arrival},
-                   finalStraight(pmap), res)) {
+                   finalStraight(pmap), res, deadline)) {
       res.stats.trivial = false;
       res.strategy = PlanStrategy::LatticeCurves;
       return finish(PlanStatus::Ok, curveMessage(res));

@@ -165,6 +165,12 @@ std::vector<Case> table() {
       {"inf_pose", {Y}, plan + "--start inf,8,0 --goal 25,8,0", 2, {"--start"}},
       {"growth_negative", {Y}, "route --map $D/yard.grid --from 2,2 --to 5,5 --growth -1", 2, {"--growth"}},
       {"route_point_1e400", {Y}, "route --map $D/yard.grid --from 1e400,2 --to 5,5", 2, {"--from"}},
+      {"time_budget_zero", {Y}, plan + "--start 10,8,0 --goal 25,8,0 --time-budget 0", 2, {"--time-budget"}},
+      {"time_budget_text", {Y}, plan + "--start 10,8,0 --goal 25,8,0 --time-budget soon", 2, {"--time-budget"}},
+      {"unknown_strategy", {Y, {"c.yaml", "strategies: [lattice, dijkstra]\n"}},
+       plan + "--start 10,8,0 --goal 25,8,0 --config $D/c.yaml", 2, {"c.yaml", "strategies", "'dijkstra'"}},
+      {"repeated_strategy", {Y, {"c.yaml", "strategies: [lattice, lattice]\n"}},
+       plan + "--start 10,8,0 --goal 25,8,0 --config $D/c.yaml", 2, {"c.yaml", "strategies"}},
       // --- planning outcomes ---
       {"start_equals_goal", {Y}, plan + "--start 20,8,0 --goal 20,8,0", 0, {"status ok", "length 0.00 m"}},
       {"goal_in_an_obstacle", {Y}, plan + "--start 10,8,0 --goal 42,15,0", 1,

@@ -151,3 +151,16 @@ TEST(QueryCsv, ParsesTheContractAndNamesTheLine) {
   r.reason = PlanReason::GoalFootprintBlocked;
   EXPECT_EQ(io::planCsvRow(3, r).rfind("3,goal_occupied,goal_footprint_blocked,0.000,", 0), 0u) << io::planCsvRow(3, r);
 }
+
+TEST(BoundedInput, DeadlineAndStrategyKeys) {
+  PlannerConfig c;
+  TrajectoryConfig t;
+  parsePlannerSettings("time_budget_s: 0.25\nstrategies: [hybrid_search, lattice]\n", "p.yaml", c, t);
+  EXPECT_DOUBLE_EQ(c.time_budget_s, 0.25);
+  ASSERT_EQ(c.strategies.size(), 2u);
+  EXPECT_EQ(c.strategies[0], StrategyKind::HybridSearch);
+  EXPECT_EQ(c.strategies[1], StrategyKind::Lattice);
+  expectInputError([&] { parsePlannerSettings("time_budget_s: 0\n", "p.yaml", c, t); }, {"time_budget_s", "(0, 3600]"});
+  expectInputError([&] { parsePlannerSettings("strategies: []\n", "p.yaml", c, t); }, {"strategies"});
+  expectInputError([&] { parsePlannerSettings("strategies: lattice\n", "p.yaml", c, t); }, {"strategies"});
+}

@@ -301,6 +301,7 @@ TEST(Planner, DISABLED_RepairAndInfeasibleRates) {
   const bool paper_only = std::getenv("SITENAV_PAPER_ONLY") != nullptr;
   std::printf("%s\n", paper_only ? "paper's method only" : "defaults (curves on)");
   std::map<PlanStatus, int> count;
+  std::map<std::string, int> by_strategy;
   int n = 0, ok = 0, paper = 0, smoothed_only = 0, replanned = 0, coarse = 0, shot = 0, cut = 0, hybrid = 0;
   std::vector<double> times;
   for (std::uint64_t seed = 1; seed <= 6; ++seed) {
@@ -321,6 +322,7 @@ TEST(Planner, DISABLED_RepairAndInfeasibleRates) {
         continue;
       }
       ++ok;
+      ++by_strategy[toString(r.strategy)];
       expectValidPlan(r, p, s, g);
       if (r.stats.hybrid_search) ++hybrid;
       else if (r.stats.analytic_shot) ++shot;
@@ -339,6 +341,98 @@ TEST(Planner, DISABLED_RepairAndInfeasibleRates) {
               count[PlanStatus::NoPath], count[PlanStatus::BudgetExhausted],
               n - ok - count[PlanStatus::Infeasible] - count[PlanStatus::NoPath] -
                   count[PlanStatus::BudgetExhausted]);
-  std::printf("time ms: median %.1f p95 %.1f max %.1f\n", times[times.size() / 2],
+  std::printf("by strategy:");
+  for (const auto& [name, k] : by_strategy) std::printf(" %s %d", name.c_str(), k);
+  std::printf("\ntime ms: median %.1f p95 %.1f max %.1f\n", times[times.size() / 2],
               times[times.size() * 95 / 100], times.back());
+}
+
+// --- the strategies: each gives a plan the strategies before it in its list could not --------
+
+namespace {
+
+PlannerConfig only(std::vector<StrategyKind> kinds) {
+  PlannerConfig c;
+  c.strategies = std::move(kinds);
+  return c;
+}
+
+// The lattice alone fails on (s, g); the lattice followed by `kind` gives a valid plan, from it.
+void expectOnlyWith(const std::shared_ptr<const PlanningMap>& map, const Pose2& s, const Pose2& g,
+                    StrategyKind kind, PlanStrategy expected) {
+  const PlanResult lattice_only = Planner(map, only({StrategyKind::Lattice})).plan(s, g);
+  EXPECT_FALSE(lattice_only) << toString(kind);
+  const Planner p(map, only({StrategyKind::Lattice, kind}));
+  const PlanResult r = p.plan(s, g);
+  expectValidPlan(r, p, s, g);
+  EXPECT_EQ(r.strategy, expected) << r.message;
+}
+
+}  // namespace
+
+TEST(Strategies, LatticeFirst) {
+  const Planner p(prepare(openField(100, 60)));
+  const Pose2 s{20.0, 20.0, 0.0}, g{70.0, 40.0, kPi / 2};
+  const PlanResult r = p.plan(s, g);
+  expectValidPlan(r, p, s, g);
+  EXPECT_EQ(r.strategy, PlanStrategy::LatticeCurves);
+}
+
+// A wall with an 8 m gap: the grown gap is narrower than one 4 m block wherever it lies, so the
+// site's blocks close it; the 2 m blocks of the finer map pass it.
+TEST(Strategies, FinerBlocksPassAGapTheSiteBlocksClose) {
+  GridMap m = openField(100, 90);
+  fillRect(m, 40, 1, 42, 41);  // x 40..41, y 1..40
+  fillRect(m, 40, 49, 42, 89);  // x 40..41, y 49..88
+  expectOnlyWith(prepare(std::move(m)), {20.0, 20.0, 0.0}, {70.0, 70.0, 0.0}, StrategyKind::FinerBlocks,
+                 PlanStrategy::FinerBlocks);
+}
+
+// The paper's method alone (no curves): the first generated query whose lattice spline cannot be
+// made drivable on the site's blocks, and is on a coarser block map.
+TEST(Strategies, CoarserBlocksGiveGentlerTurns) {
+  bool found = false;
+  for (std::uint64_t seed = 1; seed <= 6 && !found; ++seed) {
+    SiteGeneratorConfig sc;
+    sc.size_m = 250.0;
+    sc.seed = seed;
+    const auto map = prepare(generateSite(sc));
+    const Planner with(map, only({StrategyKind::Lattice, StrategyKind::CoarserBlocks}), paperOnly());
+    const Planner without(map, only({StrategyKind::Lattice}), paperOnly());
+    for (const auto& [s, g] : generateQueries(*map, 25, 30.0, 200.0, seed * 101)) {
+      const PlanResult r = with.plan(s, g);
+      if (r.strategy != PlanStrategy::CoarserBlocks) continue;
+      expectValidPlan(r, with, s, g);
+      const PlanResult w = without.plan(s, g);
+      EXPECT_EQ(w.status, PlanStatus::Infeasible) << w.message;
+      EXPECT_EQ(w.reason, PlanReason::NoDrivableTrajectory);
+      found = true;
+      break;
+    }
+  }
+  EXPECT_TRUE(found) << "no query needed the coarser block maps";
+}
+
+// A start 3 m from a wall: its cell is in the grown obstacles (the lattice refuses it), while the
+// real footprint keeps its clearance and one curve drives away.
+TEST(Strategies, AnalyticShotLeavesAStartInTheGrownObstacles) {
+  expectOnlyWith(prepare(openField(80, 40)), {20.0, 3.0, 0.0}, {50.0, 10.0, 0.0}, StrategyKind::AnalyticShot,
+                 PlanStrategy::AnalyticShot);
+}
+
+// A target across a 14 m corridor: both alternate goals (8 m in front and behind) lie in the
+// walls, so the lattice cannot arrive with the target's heading; it arrives along the corridor
+// and curves turn the machine onto the target.
+TEST(Strategies, RotatedHeadingArrivesAlongTheCorridor) {
+  GridMap m = openField(100, 34);
+  fillRect(m, 0, 0, 100, 10);   // y 0..9
+  fillRect(m, 0, 24, 100, 34);  // y 24..33
+  expectOnlyWith(prepare(std::move(m)), {15.0, 17.0, 0.0}, {60.0, 17.0, kPi / 2}, StrategyKind::RotatedHeading,
+                 PlanStrategy::RotatedHeading);
+}
+
+TEST(Strategies, NamesRoundTrip) {
+  for (StrategyKind k : PlannerConfig{}.strategies) EXPECT_EQ(strategyKindFromString(toString(k)), k);
+  EXPECT_FALSE(strategyKindFromString("dijkstra"));
+  EXPECT_EQ(PlannerConfig{}.strategies.front(), StrategyKind::Lattice);
 }

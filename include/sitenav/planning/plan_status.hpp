@@ -32,6 +32,7 @@ enum class PlanReason {
   Unreachable,             ///< "unreachable": the searches found no path
   NoDrivableTrajectory,    ///< "no_drivable_trajectory": paths, but none drivable and clear
   Budget,                  ///< "budget": a search stopped on its expansion or time budget, or was cancelled
+  Deadline,                ///< "deadline": the query's time_budget_s ran out before a plan was found
 };
 const char* toString(PlanReason r);
 

@@ -2,6 +2,7 @@
 /// \file The full planning pipeline (paper section II + issue 4): lattice A*, drivable B-spline
 /// trajectories per gear segment, verification against the original map and the steering limit,
 /// and repair when a check fails. No `ok` plan violates either check.
+#include <chrono>
 #include <cstddef>
 #include <memory>
 #include <optional>
@@ -136,8 +137,23 @@ class Planner {
   const FootprintChecker& checker() const { return checker_; }
 
  private:
+  using Clock = std::chrono::steady_clock;
+  struct Query;  // one query on its way through the strategies (planner.cpp)
+  PlanResult runStrategy(StrategyKind kind, Query& q) const;
+  // The strategies: each takes the query (problem, deadline, what earlier strategies found) and
+  // returns a verified plan or a typed failure (no_path when it does not apply).
+  PlanResult runLattice(Query& q) const;
+  PlanResult runHybridSearch(Query& q) const;
+  PlanResult runBlockMaps(Query& q, bool finer) const;
+  PlanResult runAnalyticShot(Query& q) const;
+  PlanResult runRotatedHeading(Query& q) const;
+  /// The failure of a query no strategy solved: the lattice's status, or budget_exhausted when
+  /// a search stopped on its budget or the deadline ended the pipeline.
+  PlanResult failure(Query& q) const;
+  bool curvesMayHelp(const Query& q) const;
+  std::vector<Gear> arrivalGears() const;
   PlanResult planOn(const PlanningMap& map, const Pose2& start, const Pose2& goal,
-                    const QueryOptions& options) const;
+                    const QueryOptions& options, Clock::time_point deadline) const;
   /// The checks of the end poses before any search: finite and on the map, their cells free in
   /// the original map, their footprints with the required clearance; and a start equal to the
   /// target (a zero-length plan). A result when the query is decided by them.
@@ -147,7 +163,8 @@ class Planner {
   /// `arrivals`: the arrival gears to try (the cheapest passing one wins); the curves end
   /// `final_straight_m` before the target, a straight drive in the arrival gear finishes.
   bool planCurves(const std::vector<PathAnchor>& anchors, double slack,
-                  const std::vector<Gear>& arrivals, double final_straight_m, PlanResult& res) const;
+                  const std::vector<Gear>& arrivals, double final_straight_m, PlanResult& res,
+                  Clock::time_point deadline) const;
   double finalStraight(const PlanningMap& map) const;
   /// The full check of a trajectory, proven between its poses: contacts = poses within the
   /// required clearance (or within it plus the inter-pose margin of a 0.01 m re-check, where

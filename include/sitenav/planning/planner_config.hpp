@@ -2,8 +2,24 @@
 /// \file Every tunable of the lattice planner, defaults in exactly this one place (SPEC §2.5-2.7).
 #include <cstddef>
 #include <optional>
+#include <string_view>
+#include <vector>
 
 namespace sitenav {
+
+/// The strategies of Planner::plan, tried in the order of PlannerConfig::strategies until one
+/// gives a verified plan (docs/PLANNING.md, "The strategies").
+enum class StrategyKind {
+  Lattice,         ///< "lattice": the paper's extended A* on the site's block map, curves, repairs
+  HybridSearch,    ///< "hybrid_search": hybrid A* over curve primitives with the analytic shot
+  FinerBlocks,     ///< "finer_blocks": the lattice on finer block maps (curves only)
+  CoarserBlocks,   ///< "coarser_blocks": the lattice on coarser block maps (gentler turns)
+  AnalyticShot,    ///< "analytic_shot": one curve from the start to the target, at any cost
+  RotatedHeading,  ///< "rotated_heading": the lattice to the target with another heading, curves onto it
+};
+const char* toString(StrategyKind k);
+/// The kind named `name` (as toString spells it); nullopt when there is none.
+std::optional<StrategyKind> strategyKindFromString(std::string_view name);
 
 struct PlannerConfig {
   /// Block size k in cells. Default (nullopt): derived from the machine's minimum turning radius
@@ -23,6 +39,13 @@ struct PlannerConfig {
   std::size_t max_expansions = 5'000'000;   ///< search budget (states taken from the open list)
   double max_time_s = 5.0;                  ///< [s] search time budget
   std::size_t budget_check_interval = 1024; ///< check time / cancel every N expansions
+  /// [s] one deadline for the whole Planner::plan call: every strategy gets what is left, none
+  /// starts without time for it; the call returns within about this (docs/PLANNING.md).
+  double time_budget_s = 1.0;
+  /// The strategies in the order they are tried (docs/PLANNING.md, "The strategies").
+  std::vector<StrategyKind> strategies = {StrategyKind::Lattice,       StrategyKind::HybridSearch,
+                                          StrategyKind::FinerBlocks,   StrategyKind::CoarserBlocks,
+                                          StrategyKind::AnalyticShot,  StrategyKind::RotatedHeading};
 };
 
 }  // namespace sitenav

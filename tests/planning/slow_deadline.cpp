@@ -1,0 +1,59 @@
+// One deadline per query (PlannerConfig::time_budget_s): a query that cannot be decided by
+// searching within its budget stops in time, whatever strategies are left. Wall-clock bounds,
+// so this file is `slow` (not run under the sanitizers, whose slowdown is not the planner's).
+#include <gtest/gtest.h>
+
+#include <atomic>
+
+#include "sitenav/planning/planner.hpp"
+
+using namespace sitenav;
+
+namespace {
+
+// A dead end 8 m wide at 0.5 m cells: the rear axle's 2-D route exists, but Thor (9 m long,
+// R_min 4.85 m) cannot turn round in it, so only exhausting the hybrid search (seconds at its
+// finest refinement) could prove no_path.
+std::shared_ptr<const PlanningMap> narrowDeadEnd() {
+  GridMap m(80, 40, 0.5);
+  for (int j = 0; j < 40; ++j)
+    for (int i = 0; i < 80; ++i) {
+      const double x = (i + 0.5) * 0.5, y = (j + 0.5) * 0.5;
+      if ((x <= 40.0 && (y <= 7.0 || y >= 15.0)) || x <= 0.5) m.set(i, j, true);
+    }
+  return std::make_shared<const PlanningMap>(std::move(m), VehicleParams{});
+}
+
+const Pose2 kStart{12.0, 11.0, kPi}, kGoal{12.0, 11.0, 0.0};
+
+}  // namespace
+
+TEST(Deadline, AQueryThatCannotBeDecidedInTimeStopsAtItsBudget) {
+  const auto map = narrowDeadEnd();
+  for (double budget : {0.02, 0.1, 0.4}) {
+    PlannerConfig c;
+    c.time_budget_s = budget;
+    const PlanResult r = Planner(map, c).plan(kStart, kGoal);
+    EXPECT_EQ(r.status, PlanStatus::BudgetExhausted) << budget << ": " << r.message;
+    EXPECT_EQ(r.reason, PlanReason::Deadline) << budget;
+    // The bound: budget x 1.1 + 5 ms.
+    EXPECT_LE(r.stats.planning_time_ms, budget * 1100.0 + 5.0) << budget;
+  }
+}
+
+TEST(Deadline, TheDefaultBudgetBoundsEveryQuery) {
+  const PlanResult r = Planner(narrowDeadEnd()).plan(kStart, kGoal);
+  EXPECT_EQ(r.status, PlanStatus::BudgetExhausted) << r.message;
+  EXPECT_LE(r.stats.planning_time_ms, PlannerConfig{}.time_budget_s * 1100.0 + 5.0);
+}
+
+TEST(Deadline, CancelStillStopsTheQuery) {
+  std::atomic<int> calls{0};
+  QueryOptions o;
+  o.cancel = [&] { return ++calls > 3; };
+  PlannerConfig c;
+  c.time_budget_s = 30.0;
+  const PlanResult r = Planner(narrowDeadEnd(), c).plan(kStart, kGoal, o);
+  EXPECT_EQ(r.status, PlanStatus::BudgetExhausted) << r.message;
+  EXPECT_LT(r.stats.planning_time_ms, 1000.0);
+}
