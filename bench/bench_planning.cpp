@@ -17,7 +17,7 @@
 #include <vector>
 
 #include "sitenav/core/vehicle.hpp"
-#include "sitenav/grid/site_generator.hpp"
+#include "sitenav/planning/site_generator.hpp"
 #include "sitenav/planning/lattice_planner.hpp"
 #include "sitenav/planning/planning_map.hpp"
 

@@ -5,7 +5,7 @@
 #include <memory>
 #include <random>
 
-#include "sitenav/grid/site_generator.hpp"
+#include "sitenav/planning/site_generator.hpp"
 #include "sitenav/planning/planner.hpp"
 #include "sitenav/trajectory/footprint_checker.hpp"
 #include "sitenav/trajectory/local_interpolation.hpp"

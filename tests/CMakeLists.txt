@@ -59,3 +59,7 @@ foreach(stage_dir ${SITENAV_TEST_STAGES})
     endif()
   endforeach()
 endforeach()
+
+# The pipeline's stages include only themselves and earlier stages (docs/ARCHITECTURE.md).
+add_test(NAME StageOrder COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check-stage-order.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(StageOrder PROPERTIES LABELS "structure")

@@ -10,7 +10,7 @@
 
 #include "sitenav/core/vehicle.hpp"
 #include "sitenav/grid/grid_map.hpp"
-#include "sitenav/grid/site_generator.hpp"
+#include "sitenav/planning/site_generator.hpp"
 #include "sitenav/planning/planner.hpp"
 #include "sitenav/planning/planner_config.hpp"
 #include "sitenav/planning/planning_map.hpp"

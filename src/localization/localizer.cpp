@@ -3,7 +3,7 @@
 #include "sitenav/localization/ekf.hpp"
 #include "sitenav/localization/exact_localizer.hpp"
 #include "sitenav/localization/simple_localizer.hpp"
-#include "sitenav/simulation/sensors.hpp"
+#include "sitenav/localization/sensor_config.hpp"
 
 namespace sitenav {
 

@@ -97,7 +97,7 @@ std::optional<CurvePath> connectPoses(const Pose2& a, int gear_before, const Pos
 }
 
 std::vector<PathAnchor> latticeAnchors(const LatticePlanResult& lat, const PlanningMap& map,
-                                       const PlannerConfig& config, const Pose2& start,
+                                       const SearchConfig& config, const Pose2& start,
                                        const Pose2& goal) {
   std::vector<PathAnchor> out;
   out.push_back({start, 0, 0.0});

@@ -76,14 +76,14 @@ std::size_t TwoQueueDistanceField::compute(const PaddedMask& mask, std::size_t s
 
 namespace sitenav {
 
-FreeSpaceTable::FreeSpaceTable(const PlannerConfig& config, double block_length, int goal_heading,
+FreeSpaceTable::FreeSpaceTable(const SearchConfig& config, double block_length, int goal_heading,
                                int arrival_gear, int margin, bool use_symmetry)
     : rot_(use_symmetry ? goal_heading / 2 : 0) {
   cost_ = std::make_shared<const std::vector<float>>(compute(
       config, block_length, use_symmetry ? goal_heading % 2 : goal_heading, arrival_gear, margin));
 }
 
-std::vector<float> FreeSpaceTable::compute(const PlannerConfig& config, double block_length,
+std::vector<float> FreeSpaceTable::compute(const SearchConfig& config, double block_length,
                                            int goal_heading, int arrival_gear, int margin) {
   const int R = kRadius + margin;
   const int side = 2 * R + 1;
@@ -159,7 +159,7 @@ std::vector<float> FreeSpaceTable::compute(const PlannerConfig& config, double b
   return cost_;
 }
 
-std::shared_ptr<const FreeSpaceTable> FreeSpaceTable::get(const PlannerConfig& config,
+std::shared_ptr<const FreeSpaceTable> FreeSpaceTable::get(const SearchConfig& config,
                                                           double block_length, int goal_heading,
                                                           int arrival_gear) {
   using Key = std::tuple<double, double, double, double, bool, int, int>;

@@ -168,7 +168,7 @@ struct LatticePolicy {
   }
 };
 
-std::string validate(const PlanningMap& map, const PlannerConfig& c, const Pose2& start,
+std::string validate(const PlanningMap& map, const SearchConfig& c, const Pose2& start,
                      const Pose2& goal, const QueryOptions& o) {
   const auto finite = [](const Pose2& p) {
     return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.yaw);
@@ -212,7 +212,7 @@ struct ArrivalOutcome {
 
 }  // namespace
 
-LatticePlanResult planLattice(const PlanningMap& map, const PlannerConfig& config,
+LatticePlanResult planLattice(const PlanningMap& map, const SearchConfig& config,
                               const Pose2& start_in, const Pose2& goal_in,
                               const QueryOptions& options) {
   const auto t0 = Clock::now();

@@ -17,7 +17,7 @@ int defaultBlockSize(const VehicleParams& vehicle, double resolution) {
   return std::isfinite(k) && k >= 1.0 ? static_cast<int>(k) : 1;
 }
 
-PlanningMap::PlanningMap(GridMap original, const VehicleParams& vehicle, const PlannerConfig& config)
+PlanningMap::PlanningMap(GridMap original, const VehicleParams& vehicle, const SiteConfig& config)
     : original_(std::move(original)), vehicle_(vehicle) {
   if (original_.empty()) throw std::invalid_argument("PlanningMap: the map is empty");
   const double res = original_.resolution();

@@ -43,7 +43,8 @@ TEST(Deadline, AQueryThatCannotBeDecidedInTimeStopsAtItsBudget) {
 
 TEST(Deadline, TheDefaultBudgetBoundsEveryQuery) {
   const PlanResult r = Planner(narrowDeadEnd()).plan(kStart, kGoal);
-  EXPECT_EQ(r.status, PlanStatus::BudgetExhausted) << r.message;
+  // On an idle machine the hybrid search may just finish its proof within the second.
+  EXPECT_TRUE(r.status == PlanStatus::BudgetExhausted || r.status == PlanStatus::NoPath) << r.message;
   EXPECT_LE(r.stats.planning_time_ms, PlannerConfig{}.time_budget_s * 1100.0 + 5.0);
 }
 

@@ -10,7 +10,7 @@
 #include "support/test_data.hpp"
 
 #include "sitenav/grid/demo_site.hpp"
-#include "sitenav/grid/site_generator.hpp"
+#include "sitenav/planning/site_generator.hpp"
 #include "sitenav/io/map_io.hpp"
 #include "sitenav/planning/planner.hpp"
 

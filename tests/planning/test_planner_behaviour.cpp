@@ -6,7 +6,7 @@
 #include <thread>
 #include <vector>
 
-#include "sitenav/grid/site_generator.hpp"
+#include "sitenav/planning/site_generator.hpp"
 #include "sitenav/planning/sector_rule.hpp"
 
 #include "sitenav/core/vehicle.hpp"

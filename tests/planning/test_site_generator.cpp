@@ -8,7 +8,7 @@
 
 #include "sitenav/core/vehicle.hpp"
 #include "sitenav/grid/route_search.hpp"
-#include "sitenav/grid/site_generator.hpp"
+#include "sitenav/planning/site_generator.hpp"
 #include "sitenav/planning/lattice_planner.hpp"
 #include "sitenav/planning/planning_map.hpp"
 #include "sitenav/render/canvas.hpp"

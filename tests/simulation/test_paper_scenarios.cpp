@@ -7,7 +7,7 @@
 #include <memory>
 #include <string>
 
-#include "sitenav/grid/site_generator.hpp"
+#include "sitenav/planning/site_generator.hpp"
 #include "sitenav/io/map_io.hpp"
 #include "sitenav/io/scenario_io.hpp"
 #include "sitenav/planning/planner.hpp"

@@ -8,7 +8,7 @@
 
 #include "sitenav/localization/localizer.hpp"
 #include "sitenav/simulation/sensor_sim.hpp"
-#include "sitenav/simulation/sensors.hpp"
+#include "sitenav/localization/sensor_config.hpp"
 
 namespace sitenav {
 namespace {

@@ -13,7 +13,7 @@
 
 #include "sitenav/core/pose.hpp"
 #include "sitenav/planning/lattice_planner.hpp"
-#include "sitenav/planning/path.hpp"
+#include "sitenav/core/path.hpp"
 #include "sitenav/planning/planner_config.hpp"
 #include "sitenav/planning/planning_map.hpp"
 #include "sitenav/planning/reeds_shepp.hpp"
@@ -70,7 +70,7 @@ std::optional<CurvePath> connectPoses(const Pose2& a, int gear_before, const Pos
 /// The anchors of a lattice result: the exact start, every state's block-centre pose with its
 /// lattice heading, and the exact goal (after the Fig. 5 approach), with cumulative costs.
 std::vector<PathAnchor> latticeAnchors(const LatticePlanResult& lattice, const PlanningMap& map,
-                                       const PlannerConfig& config, const Pose2& start,
+                                       const SearchConfig& config, const Pose2& start,
                                        const Pose2& goal);
 
 /// Greedy shortcut over `anchors`: from the current anchor, the farthest anchor (the goal first,

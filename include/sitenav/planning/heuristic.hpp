@@ -81,12 +81,12 @@ class FreeSpaceTable {
   /// The table for this goal heading (0..7), arrival gear (+1 / -1) and the cost terms of
   /// `config` at `block_length` [m]; cached (thread-safe). The lattice is symmetric under
   /// 90-degree rotations, so only the E and NE goal headings are computed; the others rotate.
-  static std::shared_ptr<const FreeSpaceTable> get(const PlannerConfig& config, double block_length,
+  static std::shared_ptr<const FreeSpaceTable> get(const SearchConfig& config, double block_length,
                                                    int goal_heading, int arrival_gear);
 
   /// Builds a table with an explicit window margin; `use_symmetry` false computes the goal
   /// heading directly instead of rotating the E / NE table (tests).
-  FreeSpaceTable(const PlannerConfig& config, double block_length, int goal_heading,
+  FreeSpaceTable(const SearchConfig& config, double block_length, int goal_heading,
                  int arrival_gear, int margin, bool use_symmetry = true);
 
   /// Cost-to-go [m] of the state at block offset (dx, dy) from the goal block, heading h, gear
@@ -104,7 +104,7 @@ class FreeSpaceTable {
  private:
   FreeSpaceTable(std::shared_ptr<const std::vector<float>> cost, int rot)
       : cost_(std::move(cost)), rot_(rot) {}
-  static std::vector<float> compute(const PlannerConfig& config, double block_length,
+  static std::vector<float> compute(const SearchConfig& config, double block_length,
                                     int goal_heading, int arrival_gear, int margin);
   static std::size_t idx(int dx, int dy, int h, int gi, int r) {
     const int side = 2 * r + 1;

@@ -69,7 +69,7 @@ struct Costs {
   double gear_change = 20.0;   ///< [m] when the motion's gear differs from the state's gear
 
   Costs() = default;
-  Costs(const PlannerConfig& c, double block_length)
+  Costs(const SearchConfig& c, double block_length)
       : straight(block_length),
         diagonal(block_length * std::sqrt(2.0)),
         backward_factor(c.backward_factor),

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "sitenav/planning/path.hpp"
+#include "sitenav/core/path.hpp"
 #include "sitenav/planning/plan_status.hpp"
 #include "sitenav/planning/planner_config.hpp"
 #include "sitenav/planning/planning_map.hpp"
@@ -61,7 +61,7 @@ struct LatticePlanResult {
 /// Plans from `start` to `goal` (exact poses; the goal heading is rounded to the nearest of the
 /// 8 lattice headings for the search and restored exactly in the output). Never throws on
 /// ordinary failure. Thread-safe for concurrent calls on one PlanningMap.
-LatticePlanResult planLattice(const PlanningMap& map, const PlannerConfig& config,
+LatticePlanResult planLattice(const PlanningMap& map, const SearchConfig& config,
                               const Pose2& start, const Pose2& goal,
                               const QueryOptions& options = {});
 

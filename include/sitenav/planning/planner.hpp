@@ -12,35 +12,20 @@
 #include "sitenav/planning/curve_shortcut.hpp"
 #include "sitenav/planning/hybrid_search.hpp"
 #include "sitenav/planning/lattice_planner.hpp"
-#include "sitenav/planning/path.hpp"
+#include "sitenav/core/path.hpp"
 #include "sitenav/planning/plan_status.hpp"
 #include "sitenav/planning/planner_config.hpp"
 #include "sitenav/planning/planning_map.hpp"
+#include "sitenav/trajectory/drivable_segment.hpp"
 #include "sitenav/trajectory/footprint_checker.hpp"
 #include "sitenav/trajectory/trajectory.hpp"
 
 namespace sitenav {
 
-/// How the planner makes a lattice path drivable and what it requires (defaults in one place).
-struct TrajectoryConfig {
-  /// [m] an `ok` trajectory keeps the footprint more than this from every original obstacle
-  /// (0 = no contact only). The start and target poses themselves must satisfy it too.
-  double required_clearance_m = 0.25;
-  /// The planner aims for |curvature| <= curvature_margin * tan(max steering) / wheelbase, so
-  /// checks at other sample spacings and the actuator lag leave some room. In (0, 1].
-  double curvature_margin = 0.95;
-  double check_spacing_m = 0.1;      ///< [m] pose spacing of the verification
-  double resample_spacing_m = 0.5;   ///< [m] polyline resampling before smoothing
-  double waypoint_spacing_m = 2.0;   ///< [m] spline waypoints taken from the smoothed polyline
-  /// [m] smoothing lengths tried in order after the paper's own waypoints fail (larger = rounder,
-  /// cuts corners more).
-  std::vector<double> smoothing_lengths_m = {2.0, 3.0, 4.0, 6.0, 8.0, 12.0};
-  bool try_paper_waypoints = true;   ///< first try eqs. 1-9 on the lattice waypoints as they are
-  /// Local repairs per smoothing length: where the footprint touches, the smoothed curve is
-  /// pulled back towards the lattice path (data weight x reweight_factor within one machine
-  /// length); where it bends too hard, it is smoothed more (weight / reweight_factor).
-  int max_local_repairs = 4;
-  double reweight_factor = 10.0;
+/// How the planner makes a lattice path drivable and what it requires (defaults in one place):
+/// the spline settings of the trajectory stage (SplineConfig) and the planner's own.
+struct TrajectoryConfig : SplineConfig {
+  TrajectoryConfig() = default;  // not an aggregate: `{}` is the default construction (GCC 12 warns otherwise)
   int max_replans = 4;               ///< repair re-plans with conflicting blocks blocked
   /// Fallback block sizes tried when no trajectory on the site's block map passes: the site's
   /// block size plus each of these (coarser blocks = gentler 45-degree turns), prepared once.
@@ -124,7 +109,7 @@ struct PlanResult {
 class Planner {
  public:
   /// \throws std::invalid_argument for a null map.
-  explicit Planner(std::shared_ptr<const PlanningMap> map, PlannerConfig config = {},
+  explicit Planner(std::shared_ptr<const PlanningMap> map, SearchConfig config = {},
                    TrajectoryConfig trajectory = {});
 
   /// Never throws on ordinary failure: the status says what happened.
@@ -132,7 +117,7 @@ class Planner {
 
   const PlanningMap& map() const { return *map_; }
   const std::shared_ptr<const PlanningMap>& mapPtr() const { return map_; }
-  const PlannerConfig& config() const { return config_; }
+  const SearchConfig& config() const { return config_; }
   const TrajectoryConfig& trajectoryConfig() const { return traj_config_; }
   const FootprintChecker& checker() const { return checker_; }
 
@@ -175,27 +160,9 @@ class Planner {
 
   std::shared_ptr<const PlanningMap> map_;
   std::vector<std::shared_ptr<const PlanningMap>> fallbacks_;  // coarser block maps
-  PlannerConfig config_;
+  SearchConfig config_;
   TrajectoryConfig traj_config_;
   FootprintChecker checker_;
 };
-
-/// Makes one gear segment drivable: the paper's spline on the lattice waypoints, then smoothed
-/// variants (curvature-penalised least squares of the resampled polyline, start and end poses
-/// fixed), each verified; returns the first that passes, or the least bad attempt.
-/// `check` receives the verification of the returned segment. Exposed for tests and benchmarks.
-/// `local_repairs` is incremented by the reweightings used.
-TrajectorySegment makeDrivableSegment(const PathSegment& segment, const FootprintChecker& checker,
-                                      const TrajectoryConfig& config, TrajectoryCheck& check,
-                                      double& smoothing_length_m, int& local_repairs);
-
-/// The lattice polyline of a segment resampled at about `spacing` [m] (first and last exact).
-std::vector<Vec2> resamplePolyline(const PathSegment& segment, double spacing);
-
-/// Smooths a resampled polyline `q`: minimises sum |second difference|^2 + sum w_i |p_i - q_i|^2
-/// with w_i = weight[i] * (h / L)^4 (h the step), p_0, p_m fixed and p_1, p_{m-1} one step along
-/// the end directions of travel `t0`, `tn`. `weight` empty = all 1.
-std::vector<Vec2> smoothPolyline(const std::vector<Vec2>& q, const Vec2& t0, const Vec2& tn,
-                                 double smoothing_length_m, const std::vector<double>& weight = {});
 
 }  // namespace sitenav

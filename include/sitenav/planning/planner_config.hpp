@@ -21,13 +21,18 @@ const char* toString(StrategyKind k);
 /// The kind named `name` (as toString spells it); nullopt when there is none.
 std::optional<StrategyKind> strategyKindFromString(std::string_view name);
 
-struct PlannerConfig {
+/// The site's preparation, fixed once by PlanningMap: region growing and block size.
+struct SiteConfig {
   /// Block size k in cells. Default (nullopt): derived from the machine's minimum turning radius
   /// so that a 45-degree turn per block is drivable: k = round(0.8 * R_min / resolution), >= 1.
   std::optional<int> block_size_cells;
   /// Region growing in cells. Default (nullopt): ceil((width / 2 + safety_margin) / resolution).
   std::optional<int> growth_cells;
   double safety_margin = 0.25;          ///< [m] added to half the machine width for the default growth
+};
+
+/// The planner's search on a prepared site: costs, budgets, the deadline, the strategies.
+struct SearchConfig {
   double backward_factor = 2.0;         ///< cost multiplier of a backward step (>= 1 keeps forward preferred)
   double turn_cost = 1.0;               ///< [m] added when the heading changes by 45 degrees
   double gear_change_cost = 20.0;       ///< [m] added when the gear differs from the state's gear
@@ -47,5 +52,9 @@ struct PlannerConfig {
                                           StrategyKind::FinerBlocks,   StrategyKind::CoarserBlocks,
                                           StrategyKind::AnalyticShot,  StrategyKind::RotatedHeading};
 };
+
+/// A planner settings file (`--config`, scenario `planner:`) holds both, as flat keys:
+/// PlanningMap takes the site part, Planner the search part (one configuration per object).
+struct PlannerConfig : SiteConfig, SearchConfig {};
 
 }  // namespace sitenav

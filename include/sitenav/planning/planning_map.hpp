@@ -15,7 +15,7 @@ class PlanningMap {
  public:
   /// Grows the obstacles (Algorithm 1) and builds the block map. \throws std::invalid_argument
   /// for an empty map or a non-positive block size / negative growth in the config.
-  PlanningMap(GridMap original, const VehicleParams& vehicle, const PlannerConfig& config = {});
+  PlanningMap(GridMap original, const VehicleParams& vehicle, const SiteConfig& config = {});
 
   const GridMap& original() const { return original_; }  ///< the map as loaded
   const GridMap& grown() const { return grown_; }        ///< after region growing

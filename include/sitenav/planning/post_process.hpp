@@ -5,7 +5,7 @@
 #include "sitenav/core/pose.hpp"
 #include "sitenav/grid/grid_map.hpp"
 #include "sitenav/planning/lattice_planner.hpp"
-#include "sitenav/planning/path.hpp"
+#include "sitenav/core/path.hpp"
 
 namespace sitenav {
 

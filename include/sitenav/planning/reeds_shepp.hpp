@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "sitenav/core/pose.hpp"
-#include "sitenav/planning/path.hpp"
+#include "sitenav/core/path.hpp"
 
 namespace sitenav {
 

@@ -9,7 +9,7 @@
 #include "sitenav/core/pose.hpp"
 #include "sitenav/core/vehicle.hpp"
 #include "sitenav/grid/grid_map.hpp"
-#include "sitenav/planning/path.hpp"
+#include "sitenav/core/path.hpp"
 #include "sitenav/trajectory/trajectory.hpp"
 
 namespace sitenav::render {

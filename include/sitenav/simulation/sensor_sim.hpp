@@ -9,7 +9,7 @@
 
 #include "sitenav/core/pose.hpp"
 #include "sitenav/localization/estimate.hpp"
-#include "sitenav/simulation/sensors.hpp"
+#include "sitenav/localization/sensor_config.hpp"
 
 namespace sitenav {
 

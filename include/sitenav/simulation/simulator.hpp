@@ -12,7 +12,7 @@
 #include "sitenav/grid/grid_map.hpp"
 #include "sitenav/localization/localizer.hpp"
 #include "sitenav/simulation/sensor_sim.hpp"
-#include "sitenav/simulation/sensors.hpp"
+#include "sitenav/localization/sensor_config.hpp"
 #include "sitenav/simulation/vehicle_model.hpp"
 #include "sitenav/tracking/controller_config.hpp"
 #include "sitenav/tracking/path_follower.hpp"

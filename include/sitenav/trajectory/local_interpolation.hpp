@@ -5,7 +5,7 @@
 #include <vector>
 
 #include "sitenav/core/pose.hpp"
-#include "sitenav/planning/path.hpp"
+#include "sitenav/core/path.hpp"
 #include "sitenav/trajectory/bspline.hpp"
 #include "sitenav/trajectory/trajectory.hpp"
 

@@ -2,7 +2,7 @@
 /// \file The trajectory the tracker follows: one B-spline per gear segment (paper section II).
 #include <vector>
 
-#include "sitenav/planning/path.hpp"
+#include "sitenav/core/path.hpp"
 #include "sitenav/trajectory/bspline.hpp"
 
 namespace sitenav {

@@ -1,6 +1,7 @@
 #pragma once
-/// \file Simulated sensors (paper section IV: virtual GPS receiver and IMU), every noise
-/// source seeded so one run is reproducible from its seed alone.
+/// \file The sensors' noise model (paper section IV: GPS receiver, IMU, odometry, gyro): what the
+/// simulator draws its errors from and what the localizers assume of their measurements. It
+/// lives with localization (below simulation) so that the localizers need nothing above them.
 #include <cstdint>
 #include <random>
 #include <string>

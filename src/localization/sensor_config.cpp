@@ -1,4 +1,4 @@
-#include "sitenav/simulation/sensors.hpp"
+#include "sitenav/localization/sensor_config.hpp"
 
 #include <cmath>
 #include <sstream>

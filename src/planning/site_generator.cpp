@@ -1,4 +1,4 @@
-#include "sitenav/grid/site_generator.hpp"
+#include "sitenav/planning/site_generator.hpp"
 
 #include <algorithm>
 #include <array>
