@@ -37,10 +37,29 @@ bool curveIsClear(const CurvePath& path, const FootprintChecker& checker, const 
   return curveIsClearFrom(path, checker, rules, std::numeric_limits<double>::quiet_NaN(), nullptr);
 }
 
+namespace {
+
+// Per metre driven by the rear axle, no footprint point moves further than this along `path`:
+// a point at (x, y) in the machine's frame moves at |(1 - k y, k x)| for curvature k, a norm of
+// an affine function, so its maximum over the rectangle lies at a corner; 1 on straights.
+double footprintSpeed(const CurvePath& path, const VehicleParams& v) {
+  double speed = 1.0;
+  for (const PathPiece& piece : path.pieces) {
+    if (piece.steer == Steer::Straight) continue;
+    const double k = 1.0 / std::max(path.radius, 1e-9);
+    for (double x : {-v.length_rear, v.length_front})
+      for (double y : {-0.5 * v.width, 0.5 * v.width})
+        speed = std::max(speed, std::hypot(1.0 - k * y, k * x));
+  }
+  return speed;
+}
+
+}  // namespace
+
 bool curveIsClearFrom(const CurvePath& path, const FootprintChecker& checker,
                       const CurveRules& rules, double start_clearance, double* end_clearance) {
   // Per metre driven no footprint point moves further than this.
-  const double lipschitz = 1.0 + checker.reach() / std::max(path.radius, 1e-9);
+  const double lipschitz = footprintSpeed(path, checker.vehicle());
   const double total = path.length();
   const double taper = std::max(rules.end_taper_m, 1e-9);
   // Demanded clearance at arc length s: clearance_m, relieved near the ends down to `floor`.
@@ -53,9 +72,7 @@ bool curveIsClearFrom(const CurvePath& path, const FootprintChecker& checker,
   for (;;) {
     double c = start_clearance;
     if (s > 0.0 || std::isnan(c)) {
-      const Pose2 p = path.poseAt(s);
-      c = checker.clearanceLowerBound(p);
-      if (c <= rules.clearance_m) c = checker.clearance(p, rules.clearance_m + kLook);
+      c = checker.clearanceAbove(path.poseAt(s), rules.clearance_m, rules.clearance_m + kLook);
     }
     if (c <= demand(s)) return false;
     if (s >= total) {

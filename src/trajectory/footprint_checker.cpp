@@ -186,6 +186,17 @@ FootprintChecker::FootprintChecker(const GridMap& original, const VehicleParams&
   for (int j = -1; j <= h; ++j)
     for (int i = -1; i <= w; ++i)
       occ_[static_cast<std::size_t>(j + 1) * pw_ + (i + 1)] = map_.occupied(i, j) ? 1 : 0;
+  boundary_.assign(occ_.size(), 0);
+  for (int J = 0; J < ph_; ++J)
+    for (int I = 0; I < pw_; ++I) {
+      const std::size_t k = static_cast<std::size_t>(J) * pw_ + I;
+      if (!occ_[k]) continue;
+      // Beyond the padded frame everything is occupied.
+      const auto freeAt = [&](int a, int b) {
+        return a >= 0 && b >= 0 && a < pw_ && b < ph_ && !occ_[static_cast<std::size_t>(b) * pw_ + a];
+      };
+      boundary_[k] = freeAt(I - 1, J) || freeAt(I + 1, J) || freeAt(I, J - 1) || freeAt(I, J + 1);
+    }
   // Distance at the cell corners: the point of an obstacle square nearest to a corner of the
   // grid is a corner of that square, so the exact distance to the squares is the distance to
   // the nearest corner that touches an occupied cell (outside the padded map: occupied).
@@ -263,6 +274,14 @@ double FootprintChecker::clearanceLowerBound(const Pose2& pose) const {
   return lowerBound(pose.position(), pose.heading(), -std::numeric_limits<double>::infinity());
 }
 
+double FootprintChecker::clearanceAbove(const Pose2& pose, double accept, double cap) const {
+  if (vdist_.empty()) return -std::numeric_limits<double>::infinity();
+  const Vec2 p = pose.position(), f = pose.heading();
+  const double lb = lowerBound(p, f, accept);  // stops as soon as it is no more than `accept`
+  if (lb > accept) return lb;
+  return exactClearance(p, f, cap);
+}
+
 double FootprintChecker::exactClearance(const Vec2& p, const Vec2& f, double cap) const {
   const double res = map_.resolution(), h = 0.5 * res;
   const Rect r = rectOf(vehicle_, p, f);
@@ -283,30 +302,41 @@ double FootprintChecker::exactClearance(const Vec2& p, const Vec2& f, double cap
   const int j0 = cellOf(lo.y() - cap, o.y(), ph_), j1 = cellOf(hi.y() + cap, o.y(), ph_);
   const double hd = h * std::sqrt(2.0);
   const double reach = std::hypot(r.hl, r.hw) + hd;
-  double best = cap;
-  for (int J = j0; J <= j1; ++J) {
-    const double cy = o.y() + (J - 0.5) * res;
-    if (std::abs(cy - r.c.y()) - reach >= best) continue;  // the whole row is too far
-    const unsigned char* row = &occ_[static_cast<std::size_t>(J) * pw_];
-    for (int I = i0; I <= i1; ++I) {
-      if (!row[I]) continue;
-      const Vec2 cs(o.x() + (I - 0.5) * res, cy);
-      const Vec2 d = cs - r.c;
-      if (best >= 0.0) {
-        // A gap: the square lies within h sqrt(2) of its centre, so it cannot come nearer
-        // when its centre is best + h sqrt(2) or more from the rectangle (rectangle frame).
-        const double ax = std::max(std::abs(d.dot(r.f)) - r.hl, 0.0);
-        const double ay = std::max(std::abs(d.dot(r.l)) - r.hw, 0.0);
-        if (ax * ax + ay * ay >= (best + hd) * (best + hd)) continue;
-      } else if (std::max(std::abs(d.x()), std::abs(d.y())) - reach >= best) {
-        // An overlap: along the world axes (two of the separating axes) the overlap is at
-        // most reach - |d.x| and reach - |d.y|, so no deeper one is possible.
-        continue;
+  const auto scan = [&](const std::vector<unsigned char>& cells) {
+    double best = cap;
+    for (int J = j0; J <= j1; ++J) {
+      const double cy = o.y() + (J - 0.5) * res;
+      if (std::abs(cy - r.c.y()) - reach >= best) continue;  // the whole row is too far
+      const unsigned char* row = &cells[static_cast<std::size_t>(J) * pw_];
+      for (int I = i0; I <= i1; ++I) {
+        if (!row[I]) continue;
+        const Vec2 cs(o.x() + (I - 0.5) * res, cy);
+        const Vec2 d = cs - r.c;
+        if (best >= 0.0) {
+          // A gap: the square lies within h sqrt(2) of its centre, so it cannot come nearer
+          // when its centre is best + h sqrt(2) or more from the rectangle (rectangle frame).
+          const double ax = std::max(std::abs(d.dot(r.f)) - r.hl, 0.0);
+          const double ay = std::max(std::abs(d.dot(r.l)) - r.hw, 0.0);
+          if (ax * ax + ay * ay >= (best + hd) * (best + hd)) continue;
+        } else if (std::max(std::abs(d.x()), std::abs(d.y())) - reach >= best) {
+          // An overlap: along the world axes (two of the separating axes) the overlap is at
+          // most reach - |d.x| and reach - |d.y|, so no deeper one is possible.
+          continue;
+        }
+        best = std::min(best, rectSquareDistance(r, cs, h, best));
       }
-      best = std::min(best, rectSquareDistance(r, cs, h, best));
     }
+    return best;
+  };
+  // A footprint that touches no boundary square and whose centre lies in a free cell touches
+  // no obstacle (it cannot reach an inner square without crossing the boundary), and its
+  // nearest obstacle point lies on a boundary square: the boundary alone gives the exact value.
+  const double on_boundary = scan(boundary_);
+  if (on_boundary >= 0.0) {
+    const int ci = cellOf(r.c.x(), o.x(), pw_), cj = cellOf(r.c.y(), o.y(), ph_);
+    if (!occ_[static_cast<std::size_t>(cj) * pw_ + ci]) return on_boundary;
   }
-  return best;
+  return scan(occ_);  // an overlap: its depth over every square
 }
 
 double FootprintChecker::clearance(const Pose2& pose, double cap) const {

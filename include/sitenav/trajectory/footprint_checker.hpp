@@ -96,6 +96,9 @@ class FootprintChecker {
   double clearance(const Pose2& pose, double cap = 5.0) const;
   /// Cheap conservative lower bound of clearance(pose) (a few distance-field look-ups).
   double clearanceLowerBound(const Pose2& pose) const;
+  /// The cheap lower bound when it is above `accept`, otherwise clearance(pose, cap): for walks
+  /// that only need to know the clearance exceeds a threshold (one bound, not two).
+  double clearanceAbove(const Pose2& pose, double accept, double cap) const;
 
   /// Checks a whole trajectory at `options.spacing` (the poses of trajectoryCheckPoses):
   /// contacts, the minimum clearance below required + exact_below_m and every curvature are
@@ -119,6 +122,10 @@ class FootprintChecker {
   VehicleParams vehicle_;
   int pw_ = 0, ph_ = 0;         // padded size (map + one cell frame)
   std::vector<unsigned char> occ_;  // padded occupancy, row-major
+  // Occupied padded cells with a free 4-neighbour (the obstacles' boundary): the nearest point
+  // of the obstacles to a footprint that touches none of them lies on one of these.
+  std::vector<unsigned char> boundary_;
+
   std::vector<float> vdist_;    // (pw_+1) x (ph_+1) cell corners: exact distance to the nearest
                                 // obstacle square [cells]
   std::vector<double> disc_x_;  // disc centres on the centre line, forward of the rear axle [m]
