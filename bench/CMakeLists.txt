@@ -11,3 +11,7 @@ endforeach()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/peers/CMakeLists.txt)
   add_subdirectory(peers)
 endif()
+
+# The held-out manoeuvres as files for scripts/heldout-eval.sh (not a benchmark binary itself).
+add_executable(heldout_export heldout_export.cpp)
+target_link_libraries(heldout_export PRIVATE sitenav sitenav_io)

@@ -5,7 +5,9 @@
 #include <cmath>
 #include <optional>
 #include <stdexcept>
+#include <vector>
 
+#include "sitenav/core/vehicle.hpp"
 #include "sitenav/planning/planning_map.hpp"
 
 namespace sitenav {
@@ -314,6 +316,133 @@ std::vector<std::pair<Pose2, Pose2>> generateQueries(const PlanningMap& map, std
     }
   }
   return out;
+}
+
+const char* toString(ManoeuvreFamily f) {
+  switch (f) {
+    case ManoeuvreFamily::ParallelMove: return "parallel";
+    case ManoeuvreFamily::Bay: return "bay";
+    case ManoeuvreFamily::DeadEnd: return "dead_end";
+    case ManoeuvreFamily::Yard: return "yard";
+  }
+  return "unknown";
+}
+
+namespace {
+
+// A scene in its own frame (x along the start heading), placed on a map at a yaw about the map
+// centre: rectangles to paint and the two poses.
+struct Scene {
+  double width_m = 80.0, height_m = 60.0;
+  double yaw = 0.0;                   // of the whole scene in the world
+  std::vector<std::array<double, 4>> boxes;  // centre x, y, half x, half y (scene frame)
+  Pose2 start, goal;                  // scene frame, relative to the scene centre
+};
+
+Manoeuvre place(const Scene& sc, ManoeuvreFamily family, std::uint64_t seed) {
+  Manoeuvre m;
+  m.family = family;
+  m.seed = seed;
+  const double res = 0.5;
+  m.map = GridMap(static_cast<int>(sc.width_m / res), static_cast<int>(sc.height_m / res), res);
+  const Vec2 centre(0.5 * sc.width_m, 0.5 * sc.height_m);
+  const double c = std::cos(sc.yaw), sn = std::sin(sc.yaw);
+  const auto world = [&](double x, double y) -> Vec2 { return centre + Vec2(c * x - sn * y, sn * x + c * y); };
+  Painter paint(m.map);
+  for (const auto& b : sc.boxes) paint.rect(world(b[0], b[1]), b[2], b[3], sc.yaw);
+  // The map's border is a fence.
+  for (int i = 0; i < m.map.width(); ++i) m.map.set(i, 0, true), m.map.set(i, m.map.height() - 1, true);
+  for (int j = 0; j < m.map.height(); ++j) m.map.set(0, j, true), m.map.set(m.map.width() - 1, j, true);
+  const auto pose = [&](const Pose2& p) {
+    const Vec2 w = world(p.x, p.y);
+    return Pose2{w.x(), w.y(), normalizeAngle(p.yaw + sc.yaw)};
+  };
+  m.start = pose(sc.start);
+  m.goal = pose(sc.goal);
+  return m;
+}
+
+Scene parallelMove(Rng& rng) {
+  Scene sc;
+  const double side = rng.uniform(4.0, 8.0) * (rng.uniform() < 0.5 ? -1.0 : 1.0);
+  const double along = rng.uniform(-6.0, 6.0);
+  const double ahead = rng.uniform(3.0, 8.0);  // gap from the front of the machine to the obstacle
+  const bool turned = rng.uniform() < 0.5;
+  sc.start = {0.0, 0.0, 0.0};
+  sc.goal = {along, side, turned ? kPi : 0.0};
+  // The obstacle in front of both poses (Fig. 13): a wall across, 20-34 m long.
+  const double front = std::max(0.0, along) + 6.0 + ahead;
+  sc.boxes.push_back({front + 1.0, 0.5 * side, 1.0, rng.uniform(10.0, 17.0)});
+  sc.yaw = rng.uniform(-kPi, kPi);
+  return sc;
+}
+
+Scene bay(Rng& rng) {
+  Scene sc;
+  sc.width_m = 90.0;
+  sc.height_m = 70.0;
+  const double gap = rng.uniform(4.8, 6.5), aisle = rng.uniform(14.0, 20.0);
+  const double len = 12.2, wid = 2.5;  // a 40 ft container, its long side across the row
+  // A row of containers below the aisle (their long axis along y), the bay between two of them.
+  const double row_y = -0.5 * aisle - 0.5 * len;
+  for (int k = -4; k <= 4; ++k) {
+    if (k == 0) continue;
+    const double x = k < 0 ? k * (wid + 0.3) - 0.5 * gap + 0.5 * wid + 0.3
+                           : k * (wid + 0.3) + 0.5 * gap - 0.5 * wid - 0.3;
+    sc.boxes.push_back({x, row_y, 0.5 * wid, 0.5 * len});
+  }
+  sc.boxes.push_back({0.0, row_y - 0.5 * len - 1.0, 6.0, 0.5});  // the bay's back wall
+  // The row across the aisle.
+  sc.boxes.push_back({0.0, 0.5 * aisle + 0.5 * len, 30.0, 0.5 * len});
+  const double start_x = rng.uniform(-25.0, -12.0);
+  sc.start = {start_x, rng.uniform(-2.0, 2.0), 0.0};
+  // Reversed into the bay: heading out of it (+y), the rear axle 4-6 m inside the row.
+  sc.goal = {rng.uniform(-0.1, 0.1) * (gap - 2.55), row_y + 0.5 * len - rng.uniform(4.0, 6.0), kPi / 2};
+  sc.yaw = rng.uniform(-kPi, kPi);
+  return sc;
+}
+
+Scene deadEnd(Rng& rng) {
+  Scene sc;
+  // Square: the machine, up to 26 m from the centre, stays clear of the map's fence at any yaw.
+  sc.width_m = 72.0;
+  sc.height_m = 72.0;
+  const double w = rng.uniform(13.0, 17.0);
+  // Walls along x, closed at the west end (x = -30).
+  sc.boxes.push_back({0.0, 0.5 * w + 3.0, 40.0, 3.0});
+  sc.boxes.push_back({0.0, -0.5 * w - 3.0, 40.0, 3.0});
+  sc.boxes.push_back({-33.0, 0.0, 3.0, 0.5 * w + 6.0});
+  const double x = rng.uniform(-20.0, -12.0), y = rng.uniform(-0.15, 0.15) * (w - 9.0);
+  sc.start = {x, y, kPi};  // facing the dead end
+  sc.goal = {x + rng.uniform(-3.0, 3.0), y, 0.0};
+  sc.yaw = rng.uniform(-kPi, kPi);
+  return sc;
+}
+
+}  // namespace
+
+Manoeuvre generateManoeuvre(ManoeuvreFamily family, std::uint64_t seed) {
+  Rng rng(seed * 0x2545F4914F6CDD1DULL + static_cast<std::uint64_t>(family));
+  if (family == ManoeuvreFamily::Yard) {
+    SiteGeneratorConfig sc;
+    sc.size_m = std::round(rng.uniform(250.0, 1000.0));
+    sc.seed = rng.next();
+    Manoeuvre m;
+    m.family = family;
+    m.seed = seed;
+    m.map = generateSite(sc);
+    const PlanningMap pm(m.map, VehicleParams{});
+    const auto q = generateQueries(pm, 1, 30.0, sc.size_m, rng.next());
+    if (!q.empty()) {
+      m.start = q.front().first;
+      m.goal = q.front().second;
+    }
+    return m;
+  }
+  const Scene sc = family == ManoeuvreFamily::ParallelMove ? parallelMove(rng)
+                   : family == ManoeuvreFamily::Bay         ? bay(rng)
+                                                            : deadEnd(rng);
+  return place(sc, family, seed);
 }
 
 }  // namespace sitenav

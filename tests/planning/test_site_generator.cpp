@@ -10,7 +10,9 @@
 #include "sitenav/grid/route_search.hpp"
 #include "sitenav/planning/site_generator.hpp"
 #include "sitenav/planning/lattice_planner.hpp"
+#include "sitenav/planning/planner.hpp"
 #include "sitenav/planning/planning_map.hpp"
+#include "sitenav/trajectory/footprint_checker.hpp"
 #include "sitenav/render/canvas.hpp"
 
 namespace sitenav {
@@ -117,6 +119,32 @@ TEST(SiteGenerator, FootprintCheckSeesObstaclesUnderTheMachine) {
   EXPECT_TRUE(footprintFree(pm, Pose2{20.5, 24.5, 0.0}));   // 4 m to the side
   EXPECT_FALSE(footprintFree(pm, Pose2{25.5, 17.0, kPi / 2}));
   EXPECT_FALSE(footprintFree(pm, Pose2{1.0, 20.0, 0.0})) << "rear beyond the map edge";
+}
+
+// The held-out manoeuvre families: deterministic, end poses clear by 0.5 m (not yards), and
+// solvable by the planner (the families are meant to be feasible).
+TEST(ManoeuvreGenerator, FamiliesAreDeterministicClearAndPlannable) {
+  for (ManoeuvreFamily f : {ManoeuvreFamily::ParallelMove, ManoeuvreFamily::Bay, ManoeuvreFamily::DeadEnd}) {
+    int ok = 0;
+    for (std::uint64_t seed = 1; seed <= 12; ++seed) {
+      const Manoeuvre m = generateManoeuvre(f, seed);
+      const Manoeuvre again = generateManoeuvre(f, seed);
+      ASSERT_EQ(m.map.data(), again.map.data());
+      EXPECT_EQ(m.start.x, again.start.x);
+      const FootprintChecker checker(m.map, VehicleParams{});
+      EXPECT_GE(checker.clearance(m.start), 0.5) << toString(f) << " " << seed;
+      EXPECT_GE(checker.clearance(m.goal), 0.5) << toString(f) << " " << seed;
+      const auto pm = std::make_shared<const PlanningMap>(m.map, VehicleParams{});
+      PlannerConfig c;
+      c.time_budget_s = 5.0;
+      ok += Planner(pm, c).plan(m.start, m.goal) ? 1 : 0;
+    }
+    EXPECT_GE(ok, 10) << toString(f);
+  }
+  const Manoeuvre y = generateManoeuvre(ManoeuvreFamily::Yard, 3);
+  EXPECT_GE(y.map.width(), 250);
+  EXPECT_LE(y.map.width(), 1000);
+  EXPECT_GT((y.start.position() - y.goal.position()).norm(), 29.0);
 }
 
 }  // namespace

@@ -45,4 +45,27 @@ std::vector<std::pair<Pose2, Pose2>> generateQueries(const PlanningMap& map, std
 /// True iff every original-map cell touched by the machine's footprint at `pose` is free.
 bool footprintFree(const PlanningMap& map, const Pose2& pose);
 
+/// The families of generated manoeuvres (held-out evaluation, docs/BENCHMARKS.md), each sized
+/// for Thor (9 m x 2.55 m, R_min 4.85 m):
+enum class ManoeuvreFamily {
+  ParallelMove,  ///< "parallel": 4-8 m to the side, -6..6 m along, an obstacle 3-8 m ahead; target heading kept or turned 180 degrees; the scene at a random yaw
+  Bay,           ///< "bay": from the aisle, reversing into a bay 4.8-6.5 m wide between containers
+  DeadEnd,       ///< "dead_end": turning round in a closed corridor 13-17 m wide
+  Yard,          ///< "yard": a generated site 250-1000 m across, a query 30 m to the site's size apart
+};
+const char* toString(ManoeuvreFamily f);
+
+struct Manoeuvre {
+  ManoeuvreFamily family = ManoeuvreFamily::ParallelMove;
+  std::uint64_t seed = 0;
+  GridMap map;  ///< 0.5 m cells (1 m for yards)
+  Pose2 start, goal;
+};
+
+/// One seeded manoeuvre of `family`, deterministic in (family, seed). In the parallel, bay and
+/// dead-end scenes both end poses keep the footprint at least 0.5 m from every obstacle; a
+/// yard's poses are generateQueries' (footprint free, possibly closer than the planner's
+/// required clearance, which the planner then reports as start / goal occupied).
+Manoeuvre generateManoeuvre(ManoeuvreFamily family, std::uint64_t seed);
+
 }  // namespace sitenav
