@@ -212,6 +212,20 @@ struct ArrivalOutcome {
 
 }  // namespace
 
+void prepareLatticeQueries(const PlanningMap& map, const SearchConfig& config) {
+  QueryWorkspace& ws = workspace();
+  ws.blocks = map.blocks();
+  ws.mask.assign(ws.blocks);
+  ws.field.assign(ws.mask.size(), 0.0f);
+  LatticePolicy pol;
+  pol.init(ws.mask);
+  ws.astar.reset(pol.stateCount());
+  if (ws.seen.size() < pol.stateCount()) ws.seen.resize(pol.stateCount(), 0);
+  for (int parity : {0, 1})
+    for (int gear : {1, -1})
+      if (gear > 0 || config.allow_backward) FreeSpaceTable::get(config, map.blockLength(), parity, gear);
+}
+
 LatticePlanResult planLattice(const PlanningMap& map, const SearchConfig& config,
                               const Pose2& start_in, const Pose2& goal_in,
                               const QueryOptions& options) {

@@ -50,6 +50,7 @@ Planner::Planner(std::shared_ptr<const PlanningMap> map, SearchConfig config,
     : map_(std::move(map)), config_(config), traj_config_(std::move(trajectory)) {
   if (!map_) throw std::invalid_argument("Planner: null PlanningMap");
   checker_ = FootprintChecker(map_->original(), map_->vehicle());
+  prepareLatticeQueries(*map_, config_);  // the first query pays no allocation
   for (int div : traj_config_.fallback_block_divisors) {
     const int k = map_->blockSize() / std::max(div, 1);
     if (div <= 1 || k < 1 || k == map_->blockSize()) continue;

@@ -58,6 +58,11 @@ struct LatticePlanResult {
   explicit operator bool() const { return status == PlanStatus::Ok; }
 };
 
+/// Prepares the calling thread's query scratch for `map` (the A* storage, the block mask and the
+/// heuristic field) and the free-space tables of `config`'s costs, so that the first query on a
+/// site pays no allocation: part of preparing a site (Planner's constructor calls it).
+void prepareLatticeQueries(const PlanningMap& map, const SearchConfig& config);
+
 /// Plans from `start` to `goal` (exact poses; the goal heading is rounded to the nearest of the
 /// 8 lattice headings for the search and restored exactly in the output). Never throws on
 /// ordinary failure. Thread-safe for concurrent calls on one PlanningMap.
