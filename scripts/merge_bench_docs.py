@@ -7,6 +7,7 @@ ROOT = pathlib.Path(__file__).resolve().parent.parent
 PARTS = [
     ("grid", "Grid: region growing, route search (issue 2)"),
     ("planning", "Lattice planner (issue 3)"),
+    ("heldout", "Held-out evaluation (issue 12)"),
     ("reeds_shepp", "Reeds-Shepp and Dubins curves (issues 4, 7)"),
     ("trajectory", "Trajectory generation and verification (issue 4)"),
     ("tracking", "Tracking and closed-loop simulation (issue 5)"),
