@@ -88,7 +88,7 @@ bool curveIsClearFrom(const CurvePath& path, const FootprintChecker& checker,
 
 std::optional<CurvePath> connectPoses(const Pose2& a, int gear_before, const Pose2& b,
                                       double max_cost, const FootprintChecker& checker,
-                                      const CurveRules& rules) {
+                                      const CurveRules& rules, int arrival_gear) {
   // Candidates: the Dubins paths in either gear and the shortest Reeds-Shepp words (the
   // runners-up matter when the shortest touches an obstacle, e.g. turning in a corridor).
   std::array<std::optional<CurvePath>, 2 + kReedsSheppWords> cand;
@@ -99,8 +99,11 @@ std::optional<CurvePath> connectPoses(const Pose2& a, int gear_before, const Pos
     for (std::size_t k = 0; k < rs.size(); ++k) cand[2 + k] = std::move(rs[k]);
   }
   std::array<double, 2 + kReedsSheppWords> cost;
-  for (std::size_t k = 0; k < cand.size(); ++k)
-    cost[k] = cand[k] ? curveCost(*cand[k], gear_before, rules) : kInf;
+  for (std::size_t k = 0; k < cand.size(); ++k) {
+    const bool arrives = !cand[k] || arrival_gear == 0 || cand[k]->pieces.empty() ||
+                         sign(cand[k]->pieces.back().gear) == arrival_gear;
+    cost[k] = cand[k] && arrives ? curveCost(*cand[k], gear_before, rules) : kInf;
+  }
   // Cheapest first; a clear curve ends the search.
   for (std::size_t r = 0; r < cand.size(); ++r) {
     std::size_t k = 0;
@@ -141,9 +144,12 @@ std::vector<PathAnchor> latticeAnchors(const LatticePlanResult& lat, const Plann
   return out;
 }
 
-std::optional<std::vector<CurvePath>> shortcutAnchors(const std::vector<PathAnchor>& anchors,
-                                                      const FootprintChecker& checker,
-                                                      const CurveRules& rules, double slack) {
+namespace {
+
+std::optional<std::vector<CurvePath>> shortcutGreedy(const std::vector<PathAnchor>& anchors,
+                                                    const FootprintChecker& checker,
+                                                    const CurveRules& rules, double slack,
+                                                    bool keep_gears) {
   std::vector<CurvePath> out;
   if (anchors.size() < 2) return out;
   const std::size_t last = anchors.size() - 1;
@@ -152,8 +158,9 @@ std::optional<std::vector<CurvePath>> shortcutAnchors(const std::vector<PathAnch
   while (i < last) {
     const PathAnchor& a = anchors[i];
     auto tryTo = [&](std::size_t j) {
+      const int arrival = keep_gears && j < last ? anchors[j].gear : 0;
       return connectPoses(a.pose, gear, anchors[j].pose, anchors[j].cost - a.cost + slack, checker,
-                          rules);
+                          rules, arrival);
     };
     std::optional<CurvePath> best;
     std::size_t best_j = 0;
@@ -201,6 +208,15 @@ std::optional<std::vector<CurvePath>> shortcutAnchors(const std::vector<PathAnch
     i = best_j;
   }
   return out;
+}
+
+}  // namespace
+
+std::optional<std::vector<CurvePath>> shortcutAnchors(const std::vector<PathAnchor>& anchors,
+                                                      const FootprintChecker& checker,
+                                                      const CurveRules& rules, double slack) {
+  if (auto chain = shortcutGreedy(anchors, checker, rules, slack, false)) return chain;
+  return shortcutGreedy(anchors, checker, rules, slack, true);
 }
 
 double chainCost(const std::vector<CurvePath>& curves, const CurveRules& rules) {

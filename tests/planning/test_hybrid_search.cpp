@@ -7,6 +7,7 @@
 
 #include "sitenav/planning/hybrid_search.hpp"
 #include "sitenav/planning/planner.hpp"
+#include "sitenav/planning/site_generator.hpp"
 
 using namespace sitenav;
 
@@ -264,4 +265,30 @@ TEST(PlannerEnds, FallbackOutOfTimeIsBudgetExhausted) {
   const PlanResult full = Planner(pm).plan(start, goal);
   ASSERT_TRUE(full) << full.message;
   EXPECT_EQ(full.strategy, PlanStrategy::HybridSearch);
+}
+
+// The curve shortcut always finds a chain over the hybrid search's anchors: the anchors' own
+// primitives are one. (A greedy shortcut that reached an anchor in the other gear could leave
+// the rest unreachable within its cost: held-out dead end 1027 failed so before the gear-keeping
+// retry.)
+TEST(HybridSearch, ShortcutOverItsAnchorsAlwaysExists) {
+  const VehicleParams v;
+  int searched = 0;
+  for (std::uint64_t seed : {1027ull, 1ull, 2ull, 3ull, 4ull, 5ull}) {
+    const Manoeuvre m = generateManoeuvre(ManoeuvreFamily::DeadEnd, seed);
+    const FootprintChecker checker(m.map, v);
+    CurveRules rules = thorRules(v);
+    rules.end_relief_m = 0.05;
+    rules.end_taper_m = 1.0;
+    const HybridSearchResult hs = hybridSearch(checker, rules, m.start, m.goal);
+    if (!hs) continue;
+    ++searched;
+    const auto chain = shortcutAnchors(hs.anchors, checker, rules, 1e-6 * (1.0 + hs.cost));
+    ASSERT_TRUE(chain.has_value()) << "seed " << seed;
+    EXPECT_LE(chainCost(*chain, rules), hs.cost * (1.0 + 1e-6) + 1e-6 * hs.anchors.size()) << seed;
+  }
+  EXPECT_GE(searched, 4);
+  const Manoeuvre m = generateManoeuvre(ManoeuvreFamily::DeadEnd, 1027);
+  const PlanResult r = Planner(std::make_shared<const PlanningMap>(m.map, v)).plan(m.start, m.goal);
+  EXPECT_TRUE(r) << r.message;
 }

@@ -63,9 +63,10 @@ bool curveIsClearFrom(const CurvePath& path, const FootprintChecker& checker,
 
 /// The cheapest clear connection a -> b among Dubins forward, Dubins backward and Reeds-Shepp
 /// (backward ones only when allowed) whose cost does not exceed `max_cost`; nullopt if none.
+/// `arrival_gear` +1 / -1 keeps only connections that arrive in that gear (0: any).
 std::optional<CurvePath> connectPoses(const Pose2& a, int gear_before, const Pose2& b,
                                       double max_cost, const FootprintChecker& checker,
-                                      const CurveRules& rules);
+                                      const CurveRules& rules, int arrival_gear = 0);
 
 /// The anchors of a lattice result: the exact start, every state's block-centre pose with its
 /// lattice heading, and the exact goal (after the Fig. 5 approach), with cumulative costs.
@@ -75,7 +76,10 @@ std::vector<PathAnchor> latticeAnchors(const LatticePlanResult& lattice, const P
 
 /// Greedy shortcut over `anchors`: from the current anchor, the farthest anchor (the goal first,
 /// then galloping and bisection) that a clear connection reaches at no more than the lattice's
-/// cost between them plus `cost_slack_m`. nullopt when some anchor cannot be left.
+/// cost between them plus `cost_slack_m`. nullopt when some anchor cannot be left. When the
+/// greedy chain gets stuck (a shortcut that reached an anchor in another gear than the anchors'
+/// path can leave the rest of the path unreachable within its cost), it is repeated with every
+/// intermediate anchor reached in the anchors' own gear, which the anchors' own chain satisfies.
 std::optional<std::vector<CurvePath>> shortcutAnchors(const std::vector<PathAnchor>& anchors,
                                                       const FootprintChecker& checker,
                                                       const CurveRules& rules, double cost_slack_m);
