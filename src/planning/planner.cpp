@@ -453,6 +453,104 @@ PlanResult Planner::runRotatedHeading(Query& q) const {
   return r;
 }
 
+// Splines for the lattice path's gear segments (the paper's, then smoothed and repaired): every
+// segment with something to drive, in `in` (their waypoints) and `segs`; the blocks where one
+// fails go to `conflicts`. True when every segment passed.
+bool Planner::splineSegments(const LatticePlanResult& lat, const PlanningMap& pmap, PlanResult& res,
+                             std::vector<PathSegment>& in, std::vector<TrajectorySegment>& segs,
+                             std::vector<Cell>& conflicts, std::string& last_failure) const {
+  bool all_ok = true;
+  res.stats.smoothed_segments = 0;
+  // The junction headings (where the machine stops and changes gear) are free: the next segment
+  // starts with the heading this one ends with.
+  for (const PathSegment& ps : lat.segments)
+    if (removeRepeatedWaypoints(ps.waypoints).size() >= 2) in.push_back(ps);
+  for (std::size_t si = 0; si < in.size(); ++si) {
+    TrajectoryCheck check;
+    double smoothing = 0.0;
+    TrajectorySegment ts = junctionSegment(in, si, check, smoothing, res.stats.local_repairs);
+    if (smoothing > 0.0) ++res.stats.smoothed_segments;
+    if (!check.ok()) {
+      all_ok = false;
+      addConflicts(check, pmap, conflicts);
+      if (std::string why = failureText(si, check); !why.empty()) last_failure = std::move(why);
+    }
+    segs.push_back(std::move(ts));
+  }
+  return all_ok;
+}
+
+// Segment si made drivable. Tangent handling at a gear change: the lattice heading, then
+// headings turned by up to 45 degrees; the first whose segment passes (or the lattice heading's)
+// is kept, and the next segment starts with it.
+TrajectorySegment Planner::junctionSegment(std::vector<PathSegment>& in, std::size_t si,
+                                           TrajectoryCheck& check, double& smoothing,
+                                           int& local_repairs) const {
+  const bool junction = si + 1 < in.size();
+  const double base = in[si].waypoints.back().yaw;
+  static constexpr double kOffsets[] = {0.0, kPi / 8, -kPi / 8, kPi / 4, -kPi / 4};
+  const std::size_t n_off = junction ? std::size(kOffsets) : 1;
+  TrajectorySegment kept;
+  for (std::size_t oi = 0; oi < n_off; ++oi) {
+    PathSegment cand = in[si];
+    if (junction) cand.waypoints.back().yaw = normalizeAngle(base + kOffsets[oi]);
+    TrajectoryCheck c;
+    double L = 0.0;
+    TrajectorySegment ts = makeDrivableSegment(cand, checker_, traj_config_, c, L, local_repairs);
+    if (c.ok() || oi == 0) {
+      kept = std::move(ts);
+      check = std::move(c);
+      smoothing = L;
+      in[si] = cand;
+      if (junction) in[si + 1].waypoints.front().yaw = cand.waypoints.back().yaw;
+    }
+    if (check.ok()) break;
+  }
+  return kept;
+}
+
+// The blocks under a failed check: the rear axle and the footprint centre where it touches, the
+// rear axle where the curve bends too hard.
+void Planner::addConflicts(const TrajectoryCheck& c, const PlanningMap& pmap, std::vector<Cell>& out) {
+  const GridMap& blocks = pmap.blocks();
+  const VehicleParams& v = pmap.vehicle();
+  for (const CheckViolation& x : c.contacts) {
+    out.push_back(blocks.worldToCell(x.pose.position()));
+    out.push_back(blocks.worldToCell(x.pose.position() + 0.5 * (v.length_front - v.length_rear) * x.pose.heading()));
+  }
+  for (const CheckViolation& x : c.curvature_excess) out.push_back(blocks.worldToCell(x.pose.position()));
+}
+
+std::string Planner::failureText(std::size_t si, const TrajectoryCheck& c) {
+  if (!c.contacts.empty()) {
+    const auto& x = c.contacts.front();
+    return "segment " + std::to_string(si) + ": footprint clearance " + fmt(x.value) + " m at (" +
+           fmt(x.pose.x, 1) + ", " + fmt(x.pose.y, 1) + ")";
+  }
+  if (!c.curvature_excess.empty()) {
+    const auto& x = c.curvature_excess.front();
+    return "segment " + std::to_string(si) + ": curvature " + fmt(x.value, 3) + " 1/m over the limit " +
+           fmt(c.curvature_limit, 3) + " at (" + fmt(x.pose.x, 1) + ", " + fmt(x.pose.y, 1) + ")";
+  }
+  return {};
+}
+
+// Repair (docs/TRAJECTORY.md §5): the conflicting blocks are blocked for the next search, never
+// the start or goal block. Returns how many were added.
+std::size_t Planner::blockConflicts(const std::vector<Cell>& conflicts, const Cell& start_block,
+                                    const Cell& goal_block, const PlanningMap& pmap, QueryOptions& q,
+                                    PlanResult& res) {
+  std::size_t added = 0;
+  for (const Cell& c : conflicts) {
+    if (!pmap.blocks().inside(c) || c == start_block || c == goal_block) continue;
+    if (std::find(q.blocked_blocks.begin(), q.blocked_blocks.end(), c) != q.blocked_blocks.end()) continue;
+    q.blocked_blocks.push_back(c);
+    res.blocked_blocks.push_back(c);
+    ++added;
+  }
+  return added;
+}
+
 PlanResult Planner::planOn(const PlanningMap& pmap, const Pose2& start, const Pose2& goal,
                            const QueryOptions& options, Clock::time_point deadline) const {
   const auto t0 = Clock::now();
@@ -476,8 +574,6 @@ PlanResult Planner::planOn(const PlanningMap& pmap, const Pose2& start, const Po
   const SearchConfig& cfg = config_;
   res.stats.block_size_cells = pmap.blockSize();
   const GridMap& blocks = pmap.blocks();
-  const Cell start_block = blocks.worldToCell(start.position());
-  const Cell goal_block = blocks.worldToCell(goal.position());
   std::string last_failure;
   for (int attempt = 0; attempt <= tc.max_replans; ++attempt) {
     if (attempt > 0 && Clock::now() >= deadline) {
@@ -505,70 +601,10 @@ PlanResult Planner::planOn(const PlanningMap& pmap, const Pose2& start, const Po
       res.strategy = PlanStrategy::LatticeCurves;
       return finish(PlanStatus::Ok, curveMessage(res));
     }
+    std::vector<PathSegment> in;
     std::vector<TrajectorySegment> segs;
     std::vector<Cell> conflicts;
-    bool all_ok = true;
-    res.stats.smoothed_segments = 0;
-    // Segments with something to drive; the junction headings (where the machine stops and
-    // changes gear) are free: the next segment starts with the heading this one ends with.
-    std::vector<PathSegment> in;
-    for (const PathSegment& ps : lat.segments)
-      if (removeRepeatedWaypoints(ps.waypoints).size() >= 2) in.push_back(ps);
-    const VehicleParams& v = pmap.vehicle();
-    for (std::size_t si = 0; si < in.size(); ++si) {
-      const bool junction = si + 1 < in.size();
-      const double base = in[si].waypoints.back().yaw;
-      // Tangent handling at a gear change: try the lattice heading, then headings turned by up
-      // to 45 degrees, and keep the first whose segment passes.
-      static constexpr double kOffsets[] = {0.0, kPi / 8, -kPi / 8, kPi / 4, -kPi / 4};
-      const std::size_t n_off = junction ? std::size(kOffsets) : 1;
-      TrajectoryCheck c0;
-      TrajectorySegment ts0;
-      double L0 = 0.0;
-      bool passed = false;
-      for (std::size_t oi = 0; oi < n_off; ++oi) {
-        PathSegment cand = in[si];
-        if (junction) cand.waypoints.back().yaw = normalizeAngle(base + kOffsets[oi]);
-        TrajectoryCheck c;
-        double L = 0.0;
-        TrajectorySegment ts = makeDrivableSegment(cand, checker_, tc, c, L, res.stats.local_repairs);
-        if (c.ok() || oi == 0) {
-          ts0 = std::move(ts);
-          c0 = std::move(c);
-          L0 = L;
-          in[si] = cand;
-          if (junction) in[si + 1].waypoints.front().yaw = cand.waypoints.back().yaw;
-        }
-        if (c0.ok()) {
-          passed = true;
-          break;
-        }
-      }
-      if (L0 > 0.0) ++res.stats.smoothed_segments;
-      if (!passed) {
-        all_ok = false;
-        const TrajectoryCheck& c = c0;
-        for (const CheckViolation& x : c.contacts) {
-          conflicts.push_back(blocks.worldToCell(x.pose.position()));
-          conflicts.push_back(blocks.worldToCell(
-              x.pose.position() + 0.5 * (v.length_front - v.length_rear) * x.pose.heading()));
-        }
-        for (const CheckViolation& x : c.curvature_excess)
-          conflicts.push_back(blocks.worldToCell(x.pose.position()));
-        if (!c.contacts.empty()) {
-          const auto& x = c.contacts.front();
-          last_failure = "segment " + std::to_string(si) + ": footprint clearance " +
-                         fmt(x.value) + " m at (" + fmt(x.pose.x, 1) + ", " + fmt(x.pose.y, 1) +
-                         ")";
-        } else if (!c.curvature_excess.empty()) {
-          const auto& x = c.curvature_excess.front();
-          last_failure = "segment " + std::to_string(si) + ": curvature " + fmt(x.value, 3) +
-                         " 1/m over the limit " + fmt(c.curvature_limit, 3) + " at (" +
-                         fmt(x.pose.x, 1) + ", " + fmt(x.pose.y, 1) + ")";
-        }
-      }
-      segs.push_back(std::move(ts0));
-    }
+    const bool all_ok = splineSegments(lat, pmap, res, in, segs, conflicts, last_failure);
     res.segments = in;
     res.trajectory = Trajectory(std::move(segs));
     res.check = verify(res.trajectory);
@@ -599,15 +635,8 @@ PlanResult Planner::planOn(const PlanningMap& pmap, const Pose2& start, const Po
       ++res.stats.repairs;
       continue;
     }
-    std::size_t added = 0;
-    for (const Cell& c : conflicts) {
-      if (!blocks.inside(c) || c == start_block || c == goal_block) continue;
-      if (std::find(q.blocked_blocks.begin(), q.blocked_blocks.end(), c) != q.blocked_blocks.end())
-        continue;
-      q.blocked_blocks.push_back(c);
-      res.blocked_blocks.push_back(c);
-      ++added;
-    }
+    const std::size_t added = blockConflicts(conflicts, blocks.worldToCell(start.position()),
+                                             blocks.worldToCell(goal.position()), pmap, q, res);
     if (added == 0) break;
     ++res.stats.repairs;
   }

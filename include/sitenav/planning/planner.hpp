@@ -139,6 +139,18 @@ class Planner {
   std::vector<Gear> arrivalGears() const;
   PlanResult planOn(const PlanningMap& map, const Pose2& start, const Pose2& goal,
                     const QueryOptions& options, Clock::time_point deadline) const;
+  // The pieces of planOn's paper path: splines per gear segment, their junction headings, the
+  // conflicts of a failed check and the repair's blocked blocks.
+  bool splineSegments(const LatticePlanResult& lat, const PlanningMap& pmap, PlanResult& res,
+                      std::vector<PathSegment>& in, std::vector<TrajectorySegment>& segs,
+                      std::vector<Cell>& conflicts, std::string& last_failure) const;
+  TrajectorySegment junctionSegment(std::vector<PathSegment>& in, std::size_t si, TrajectoryCheck& check,
+                                    double& smoothing, int& local_repairs) const;
+  static void addConflicts(const TrajectoryCheck& c, const PlanningMap& pmap, std::vector<Cell>& out);
+  static std::string failureText(std::size_t si, const TrajectoryCheck& c);
+  static std::size_t blockConflicts(const std::vector<Cell>& conflicts, const Cell& start_block,
+                                    const Cell& goal_block, const PlanningMap& pmap, QueryOptions& q,
+                                    PlanResult& res);
   /// The checks of the end poses before any search: finite and on the map, their cells free in
   /// the original map, their footprints with the required clearance; and a start equal to the
   /// target (a zero-length plan). A result when the query is decided by them.
