@@ -68,6 +68,55 @@ Planner::Planner(std::shared_ptr<const PlanningMap> map, SearchConfig config,
   }
 }
 
+// The curve chains through `anchors` at one radius (rules.radius), each ending in an arrival
+// gear of `arrivals`, with and without the final straight, within the anchors' cost + slack.
+std::vector<Planner::CurveCandidate> Planner::curveCandidates(const std::vector<PathAnchor>& anchors,
+                                                              double slack, const std::vector<Gear>& arrivals,
+                                                              double final_straight_m,
+                                                              const CurveRules& rules) const {
+  const TrajectoryConfig& tc = traj_config_;
+  const Pose2 goal = anchors.back().pose;
+  std::vector<CurveCandidate> found;
+  // The final straight is worth this much [m]: a plan without it is preferred only when it is
+  // cheaper by more (in a tight parallel move the straight may double the path).
+  const double worth = tc.curve_final_straight_worth * final_straight_m;
+  // No path from the start to the goal can cost less than the obstacle-free shortest one.
+  const std::optional<CurvePath> free_path =
+      rules.allow_backward ? shortestReedsShepp(anchors.front().pose, goal, rules.radius)
+                           : shortestDubins(anchors.front().pose, goal, rules.radius);
+  const double lower_bound = free_path ? free_path->length() : 0.0;
+  for (Gear arr : arrivals) {
+    double with_straight = std::numeric_limits<double>::infinity();
+    const std::vector<double> lengths =
+        final_straight_m > 0.0 ? std::vector<double>{final_straight_m, 0.0} : std::vector<double>{0.0};
+    for (double len : lengths) {
+      if (len <= 0.0 && with_straight - worth <= lower_bound) break;  // cannot be beaten
+      std::vector<PathAnchor> a = anchors;
+      CurvePath straight;
+      if (len > 0.0) {
+        a.back().pose.x -= sign(arr) * len * std::cos(goal.yaw);
+        a.back().pose.y -= sign(arr) * len * std::sin(goal.yaw);
+        straight.start = a.back().pose;
+        straight.radius = rules.radius;
+        straight.pieces = {{Steer::Straight, arr, len}};
+        if (!curveIsClear(straight, checker_, rules)) continue;
+        // The straight's cost is part of the bound on the curves to it.
+        a.back().cost -= curveCost(straight, 0, rules);
+      }
+      auto curves = shortcutAnchors(a, checker_, rules, slack);
+      if (!curves || (curves->empty() && len <= 0.0)) continue;
+      const bool shot = curves->size() == 1;  // one curve from the start to the approach
+      if (len > 0.0) curves->push_back(std::move(straight));
+      const double cost = chainCost(*curves, rules);
+      // A gear change onto the final straight is not in the bound of the curves to it.
+      if (cost > anchors.back().cost + slack + 1e-9) continue;
+      found.push_back({len > 0.0 ? cost - worth : cost, cost, shot, std::move(*curves)});
+      if (len > 0.0) with_straight = cost;
+    }
+  }
+  return found;
+}
+
 bool Planner::planCurves(const std::vector<PathAnchor>& anchors, double slack,
                          const std::vector<Gear>& arrivals, double final_straight_m,
                          PlanResult& res, Clock::time_point deadline) const {
@@ -75,60 +124,15 @@ bool Planner::planCurves(const std::vector<PathAnchor>& anchors, double slack,
   if (anchors.size() < 2) return false;
   CurveRules rules = curveRules(1.0);  // the radius is set per factor below
   const double aim_curvature = tc.curvature_margin * checker_.vehicle().maxCurvature();
-  const Pose2 goal = anchors.back().pose;
   for (double f : tc.curve_radius_factors) {
     if (Clock::now() >= deadline) return false;
     rules.radius = f * checker_.vehicle().minTurningRadius();
     // Like the paper's alternate goal (Fig. 5): the curves end `final_straight_m` before the
     // target and a straight drive in the arrival gear finishes, so the machine arrives settled
     // on its heading. Without room for it, the curves go to the target itself.
-    struct Found {
-      double rank;  // cost, less the straight's worth when the plan ends with the final straight
-      double cost;
-      bool shot;
-      std::vector<CurvePath> curves;
-    };
-    std::vector<Found> found;
-    // The final straight is worth this much [m]: a plan without it is preferred only when it is
-    // cheaper by more (in a tight parallel move the straight may double the path).
-    const double worth = tc.curve_final_straight_worth * final_straight_m;
-    // No path from the start to the goal can cost less than the obstacle-free shortest one.
-    const std::optional<CurvePath> free_path =
-        rules.allow_backward ? shortestReedsShepp(anchors.front().pose, goal, rules.radius)
-                             : shortestDubins(anchors.front().pose, goal, rules.radius);
-    const double lower_bound = free_path ? free_path->length() : 0.0;
-    for (Gear arr : arrivals) {
-      double with_straight = std::numeric_limits<double>::infinity();
-      const std::vector<double> lengths =
-          final_straight_m > 0.0 ? std::vector<double>{final_straight_m, 0.0} : std::vector<double>{0.0};
-      for (double len : lengths) {
-        if (len <= 0.0 && with_straight - worth <= lower_bound) break;  // cannot be beaten
-        std::vector<PathAnchor> a = anchors;
-        CurvePath straight;
-        if (len > 0.0) {
-          a.back().pose.x -= sign(arr) * len * std::cos(goal.yaw);
-          a.back().pose.y -= sign(arr) * len * std::sin(goal.yaw);
-          straight.start = a.back().pose;
-          straight.radius = rules.radius;
-          straight.pieces = {{Steer::Straight, arr, len}};
-          if (!curveIsClear(straight, checker_, rules)) continue;
-          // The straight's cost is part of the bound on the curves to it.
-          a.back().cost -= curveCost(straight, 0, rules);
-        }
-        auto curves = shortcutAnchors(a, checker_, rules, slack);
-        if (!curves || (curves->empty() && len <= 0.0)) continue;
-        const bool shot = curves->size() == 1;
-        if (len > 0.0) curves->push_back(std::move(straight));
-        const double cost = chainCost(*curves, rules);
-        // A gear change onto the final straight is not in the bound of the curves to it.
-        if (cost > anchors.back().cost + slack + 1e-9) continue;
-        // One curve from the start to the approach: the analytic shot.
-        found.push_back({len > 0.0 ? cost - worth : cost, cost, shot, std::move(*curves)});
-        if (len > 0.0) with_straight = cost;
-      }
-    }
+    std::vector<CurveCandidate> found = curveCandidates(anchors, slack, arrivals, final_straight_m, rules);
     std::sort(found.begin(), found.end(),
-              [](const Found& x, const Found& y) { return x.rank < y.rank; });
+              [](const CurveCandidate& x, const CurveCandidate& y) { return x.rank < y.rank; });
     for (auto& [rank, cost, shot, curves] : found) {
       if (Clock::now() >= deadline) return false;
       std::vector<PathSegment> segs;

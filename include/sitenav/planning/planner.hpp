@@ -162,6 +162,15 @@ class Planner {
   bool planCurves(const std::vector<PathAnchor>& anchors, double slack,
                   const std::vector<Gear>& arrivals, double final_straight_m, PlanResult& res,
                   Clock::time_point deadline) const;
+  struct CurveCandidate {
+    double rank;  // cost, less the straight's worth when the plan ends with the final straight
+    double cost;
+    bool shot;
+    std::vector<CurvePath> curves;
+  };
+  std::vector<CurveCandidate> curveCandidates(const std::vector<PathAnchor>& anchors, double slack,
+                                              const std::vector<Gear>& arrivals, double final_straight_m,
+                                              const CurveRules& rules) const;
   double finalStraight(const PlanningMap& map) const;
   /// The full check of a trajectory, proven between its poses: contacts = poses within the
   /// required clearance (or within it plus the inter-pose margin of a 0.01 m re-check, where
