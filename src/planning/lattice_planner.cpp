@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <memory>
 #include <sstream>
@@ -226,11 +227,142 @@ void prepareLatticeQueries(const PlanningMap& map, const SearchConfig& config) {
       if (gear > 0 || config.allow_backward) FreeSpaceTable::get(config, map.blockLength(), parity, gear);
 }
 
+namespace {
+
+// What the searches of one query share (planLattice's arrivals).
+struct LatticeQuery {
+  const PlanningMap& map;
+  const SearchConfig& config;
+  const QueryOptions& options;
+  Pose2 start, goal;
+  QueryWorkspace& ws;
+  double block_len = 0.0, approach = 0.0;
+  lattice::Costs costs;
+  int start_h = 0, goal_h = 0;
+  Cell sb;
+  AStarBudget budget;
+  double best_total = std::numeric_limits<double>::infinity();
+  std::size_t expansions = 0;
+  bool stopped = false;    // budget or cancel
+  bool cancelled = false;
+};
+
+// Why the alternate goal of arrival `arr` cannot be used (Fig. 5), or empty.
+std::string alternateGoalFault(const GridMap& grown, const Vec2& alt, const Pose2& goal, Gear arr) {
+  const std::string a = std::string(toString(arr)) + " arrival: ";
+  if (!grown.inside(grown.worldToCell(alt))) return a + "alternate goal outside the map";
+  if (grown.occupiedAt(alt)) return a + "alternate goal cell occupied";
+  if (!segmentFree(grown, alt, goal.position())) return a + "final approach crosses an obstacle";
+  return {};
+}
+
+// The lattice as an A* policy for one arrival: the query's blocks, the distance field, the
+// free-space table and the motion costs.
+void initPolicy(LatticePolicy& pol, const LatticeQuery& q, std::size_t gcell, const Cell& gb, Gear arr,
+                double hscale, const FreeSpaceTable* table) {
+  pol.init(q.ws.mask);
+  pol.field = q.ws.field.data();
+  // Admissible and consistent: every motion moves one block at >= min(1, backward_factor)
+  // times its length; the tiny shrink absorbs float rounding of the field.
+  pol.hscale = static_cast<float>(hscale);
+  pol.goal = LatticePolicy::index(gcell, q.goal_h, sign(arr));
+  pol.table = table;
+  pol.goal_x = gb.i + 1;
+  pol.goal_y = gb.j + 1;
+  pol.gear_term[arr == Gear::Forward ? 1 : 0] = static_cast<float>(q.config.gear_change_cost * (1.0 - 1e-5));
+  pol.allow_backward = q.config.allow_backward;
+  for (int gi = 0; gi < 2; ++gi)
+    for (int m = 0; m < 6; ++m)
+      for (int diag = 0; diag < 2; ++diag) {
+        // heading chosen so that turnHeading(heading, turn) has the wanted parity
+        const int h = lattice::turnHeading(diag, -lattice::kMotions[m].turn);
+        pol.cost[gi][m][diag] = static_cast<float>(q.costs.motion(gi == 0 ? 1 : -1, lattice::kMotions[m], h));
+      }
+}
+
+// The search of one arrival (Fig. 5): its alternate goal, bounds, distance field and A*.
+void searchArrival(LatticeQuery& q, Gear arr, ArrivalOutcome& out, const std::function<double()>& elapsed_s) {
+  const SearchConfig& config = q.config;
+  QueryWorkspace& ws = q.ws;
+  const std::string tag = std::string(toString(arr)) + " arrival: ";
+  // The alternate goal lies `approach` behind the target (forward arrival) or in front of it
+  // (backward arrival); the search ends there in the arrival gear.
+  const Vec2 alt = q.goal.position() - sign(arr) * q.approach * q.goal.heading();
+  if (std::string fault = alternateGoalFault(q.map.grown(), alt, q.goal, arr); !fault.empty()) {
+    out.why = std::move(fault);
+    return;
+  }
+  out.usable = true;
+  out.approach_cost = q.approach * (arr == Gear::Forward ? 1.0 : config.backward_factor);
+  const Cell gb = blockOfPosition(q.map, alt);
+  const auto table = FreeSpaceTable::get(config, q.block_len, q.goal_h, sign(arr));
+  // A bound without obstacles first: when even the free-space lattice cost (or the octile
+  // distance) plus the approach cannot beat the path in hand, skip the field and the search.
+  double lb = octileBlocks(q.sb, gb) * q.block_len * std::min(1.0, config.backward_factor);
+  lb = std::max(lb, static_cast<double>(std::min(table->at(q.sb.i - gb.i, q.sb.j - gb.j, q.start_h, 0),
+                                                 table->at(q.sb.i - gb.i, q.sb.j - gb.j, q.start_h, 1))));
+  if (lb + out.approach_cost >= q.best_total) {
+    out.why = tag + "cannot be cheaper (free-space bound)";
+    return;
+  }
+  buildQueryBlocks(q.map, q.options.blocked_blocks, q.start.position(), alt, ws.blocks);
+  ws.mask.assign(ws.blocks);
+  const std::size_t gcell = ws.mask.index(gb.i, gb.j);
+  const std::size_t scell = ws.mask.index(q.sb.i, q.sb.j);
+  const double hscale = q.block_len * std::min(1.0, config.backward_factor) * (1.0 - 1e-5);
+  // With a path in hand, the field is only needed up to the cost bound (see compute()).
+  const bool have = std::isfinite(q.best_total);
+  const float max_key = have ? static_cast<float>((q.best_total - out.approach_cost) / hscale * (1.0 + 1e-6))
+                             : TwoQueueDistanceField::kUnreachable;
+  ws.solver.compute(ws.mask, gcell, ws.field, max_key);
+  if (have && !(ws.field[scell] < max_key)) {
+    out.why = tag + "cannot be cheaper (block distance)";
+    return;
+  }
+  if (!(ws.field[scell] < TwoQueueDistanceField::kUnreachable)) {
+    // The heuristic's distance field already proves it: no block route at all.
+    out.why = tag + "goal block unreachable from the start block";
+    return;
+  }
+  LatticePolicy pol;
+  initPolicy(pol, q, gcell, gb, arr, hscale, table.get());
+  // The start has no gear yet (SPEC §2.5): seeding both gears at g = 0 gives exactly the
+  // costs of a gear-less start, since each seed's own gear pays no change.
+  std::uint32_t seeds[2] = {LatticePolicy::index(scell, q.start_h, 1), LatticePolicy::index(scell, q.start_h, -1)};
+  const std::size_t nseeds = config.allow_backward ? 2 : 1;
+  if (seeds[0] != pol.goal && seeds[nseeds - 1] != pol.goal &&
+      pol.provesUnreachable(ws, seeds[0], seeds[nseeds - 1], kReverseCheckCap)) {
+    out.why = tag + "the alternate goal state is a lattice dead end";
+    return;
+  }
+  q.budget.max_expansions = config.max_expansions > q.expansions ? config.max_expansions - q.expansions : 0;
+  q.budget.elapsed_before_s = elapsed_s();
+  const float bound = have ? static_cast<float>(q.best_total - out.approach_cost) : std::numeric_limits<float>::infinity();
+  const AStarResult ar = ws.astar.search(pol, std::span<const std::uint32_t>(seeds, nseeds), q.budget, bound);
+  q.expansions += ar.expansions;
+  out.outcome = ar.outcome;
+  if (ar.outcome == AStarOutcome::Found) {
+    ws.astar.extractPath(ar.goal, ws.path);
+    out.states.clear();
+    for (std::uint32_t st : ws.path) out.states.push_back(pol.decode(st));
+    out.states.front().gear = 0;  // the start state has no gear yet
+    out.cost = ar.cost;
+  } else if (ar.outcome == AStarOutcome::NoPath) {
+    out.why = tag + (std::isfinite(bound) ? "no cheaper path" : "no path");
+  } else {
+    q.stopped = true;
+    q.cancelled = ar.outcome == AStarOutcome::Cancelled;
+    out.why = tag + toString(ar.outcome);
+  }
+}
+
+}  // namespace
+
 LatticePlanResult planLattice(const PlanningMap& map, const SearchConfig& config,
                               const Pose2& start_in, const Pose2& goal_in,
                               const QueryOptions& options) {
   const auto t0 = Clock::now();
-  const auto elapsed_s = [&] { return std::chrono::duration<double>(Clock::now() - t0).count(); };
+  const std::function<double()> elapsed_s = [&] { return std::chrono::duration<double>(Clock::now() - t0).count(); };
   LatticePlanResult res;
   const auto finish = [&](PlanStatus st, std::string msg) {
     res.status = st;
@@ -261,13 +393,14 @@ LatticePlanResult planLattice(const PlanningMap& map, const SearchConfig& config
     }
   }
 
-  QueryWorkspace& ws = workspace();
   const double block_len = map.blockLength();
-  const double approach = config.approach_distance.value_or(2.0 * block_len);
-  const lattice::Costs costs(config, block_len);
-  const int start_h = lattice::nearestHeading(start.yaw);
-  const int goal_h = lattice::nearestHeading(goal.yaw);
-  const Cell sb = blockOfPosition(map, start.position());
+  LatticeQuery q{map, config, options, start, goal, workspace(), block_len,
+                 config.approach_distance.value_or(2.0 * block_len), lattice::Costs(config, block_len),
+                 lattice::nearestHeading(start.yaw), lattice::nearestHeading(goal.yaw),
+                 blockOfPosition(map, start.position()), {}};
+  q.budget.max_time_s = config.max_time_s;
+  q.budget.check_interval = config.budget_check_interval;
+  q.budget.cancel = options.cancel ? &options.cancel : nullptr;
 
   std::vector<Gear> arrivals;
   if (options.arrival) arrivals.push_back(*options.arrival);
@@ -275,154 +408,37 @@ LatticePlanResult planLattice(const PlanningMap& map, const SearchConfig& config
     arrivals.push_back(Gear::Forward);
     if (config.allow_backward) arrivals.push_back(Gear::Backward);
   }
-
-  AStarBudget budget;
-  budget.max_time_s = config.max_time_s;
-  budget.check_interval = config.budget_check_interval;
-  budget.cancel = options.cancel ? &options.cancel : nullptr;
-
-  double best_total = std::numeric_limits<double>::infinity();
   int best = -1;
   std::vector<ArrivalOutcome> outs(arrivals.size());
-  bool stopped = false;  // budget or cancel
-  bool cancelled = false;
-  for (std::size_t a = 0; a < arrivals.size() && !stopped; ++a) {
-    ArrivalOutcome& out = outs[a];
-    const Gear arr = arrivals[a];
-    // Fig. 5: the alternate goal lies `approach` behind the target (forward arrival) or in front
-    // of it (backward arrival); the search ends there in the arrival gear.
-    const Vec2 alt = goal.position() - sign(arr) * approach * goal.heading();
-    if (!grown.inside(grown.worldToCell(alt))) {
-      out.why = std::string(toString(arr)) + " arrival: alternate goal outside the map";
-      continue;
-    }
-    if (grown.occupiedAt(alt)) {
-      out.why = std::string(toString(arr)) + " arrival: alternate goal cell occupied";
-      continue;
-    }
-    if (!segmentFree(grown, alt, goal.position())) {
-      out.why = std::string(toString(arr)) + " arrival: final approach crosses an obstacle";
-      continue;
-    }
-    out.usable = true;
-    out.approach_cost = approach * (arr == Gear::Forward ? 1.0 : config.backward_factor);
-    {
-      // A bound without obstacles first: when even the free-space lattice cost (or the octile
-      // distance) plus the approach cannot beat the path in hand, skip this arrival's field
-      // and search altogether.
-      const Cell gb0 = blockOfPosition(map, alt);
-      double lb = octileBlocks(sb, gb0) * block_len * std::min(1.0, config.backward_factor);
-      const auto t = FreeSpaceTable::get(config, block_len, goal_h, sign(arr));
-      lb = std::max(lb, static_cast<double>(std::min(t->at(sb.i - gb0.i, sb.j - gb0.j, start_h, 0),
-                                                     t->at(sb.i - gb0.i, sb.j - gb0.j, start_h, 1))));
-      if (lb + out.approach_cost >= best_total) {
-        out.why = std::string(toString(arr)) + " arrival: cannot be cheaper (free-space bound)";
-        continue;
-      }
-    }
-    buildQueryBlocks(map, options.blocked_blocks, start.position(), alt, ws.blocks);
-    ws.mask.assign(ws.blocks);
-    const Cell gb = blockOfPosition(map, alt);
-    const std::size_t gcell = ws.mask.index(gb.i, gb.j);
-    const std::size_t scell = ws.mask.index(sb.i, sb.j);
-    const double hscale = block_len * std::min(1.0, config.backward_factor) * (1.0 - 1e-5);
-    // With a path in hand, the field is only needed up to the cost bound (see compute()).
-    const float max_key = std::isfinite(best_total)
-                              ? static_cast<float>((best_total - out.approach_cost) / hscale * (1.0 + 1e-6))
-                              : TwoQueueDistanceField::kUnreachable;
-    ws.solver.compute(ws.mask, gcell, ws.field, max_key);
-    if (std::isfinite(best_total) && !(ws.field[scell] < max_key)) {
-      out.why = std::string(toString(arr)) + " arrival: cannot be cheaper (block distance)";
-      continue;
-    }
-    if (!(ws.field[scell] < TwoQueueDistanceField::kUnreachable)) {
-      // The heuristic's distance field already proves it: no block route at all.
-      out.why = std::string(toString(arr)) + " arrival: goal block unreachable from the start block";
-      continue;
-    }
-    LatticePolicy pol;
-    pol.init(ws.mask);
-    pol.field = ws.field.data();
-    // Admissible and consistent: every motion moves one block at >= min(1, backward_factor)
-    // times its length; the tiny shrink absorbs float rounding of the field.
-    pol.hscale = static_cast<float>(hscale);
-    pol.goal = LatticePolicy::index(gcell, goal_h, sign(arr));
-    const auto table = FreeSpaceTable::get(config, block_len, goal_h, sign(arr));
-    pol.table = table.get();
-    pol.goal_x = gb.i + 1;
-    pol.goal_y = gb.j + 1;
-    pol.gear_term[arr == Gear::Forward ? 1 : 0] = static_cast<float>(config.gear_change_cost * (1.0 - 1e-5));
-    pol.allow_backward = config.allow_backward;
-    for (int gi = 0; gi < 2; ++gi)
-      for (int m = 0; m < 6; ++m)
-        for (int diag = 0; diag < 2; ++diag) {
-          // heading chosen so that turnHeading(heading, turn) has the wanted parity
-          const int h = lattice::turnHeading(diag, -lattice::kMotions[m].turn);
-          pol.cost[gi][m][diag] =
-              static_cast<float>(costs.motion(gi == 0 ? 1 : -1, lattice::kMotions[m], h));
-        }
-    // The start has no gear yet (SPEC §2.5): seeding both gears at g = 0 gives exactly the
-    // costs of a gear-less start, since each seed's own gear pays no change.
-    std::uint32_t seeds[2] = {LatticePolicy::index(scell, start_h, 1),
-                              LatticePolicy::index(scell, start_h, -1)};
-    const std::size_t nseeds = config.allow_backward ? 2 : 1;
-    if (seeds[0] != pol.goal && seeds[nseeds - 1] != pol.goal &&
-        pol.provesUnreachable(ws, seeds[0], seeds[nseeds - 1], kReverseCheckCap)) {
-      out.why = std::string(toString(arr)) + " arrival: the alternate goal state is a lattice dead end";
-      continue;
-    }
-    budget.max_expansions = config.max_expansions > res.stats.expansions
-                                ? config.max_expansions - res.stats.expansions
-                                : 0;
-    budget.elapsed_before_s = elapsed_s();
-    const float bound = std::isfinite(best_total)
-                            ? static_cast<float>(best_total - out.approach_cost)
-                            : std::numeric_limits<float>::infinity();
-    const AStarResult ar =
-        ws.astar.search(pol, std::span<const std::uint32_t>(seeds, nseeds), budget, bound);
-    res.stats.expansions += ar.expansions;
-    out.outcome = ar.outcome;
-    if (ar.outcome == AStarOutcome::Found) {
-      ws.astar.extractPath(ar.goal, ws.path);
-      out.states.clear();
-      for (std::uint32_t s : ws.path) out.states.push_back(pol.decode(s));
-      out.states.front().gear = 0;  // the start state has no gear yet
-      out.cost = ar.cost;
-      if (out.cost + out.approach_cost < best_total) {
-        best_total = out.cost + out.approach_cost;
-        best = static_cast<int>(a);
-      }
-    } else if (ar.outcome == AStarOutcome::NoPath) {
-      out.why = std::string(toString(arr)) +
-                (std::isfinite(bound) ? " arrival: no cheaper path" : " arrival: no path");
-    } else {
-      stopped = true;
-      cancelled = ar.outcome == AStarOutcome::Cancelled;
-      out.why = std::string(toString(arr)) + " arrival: " + toString(ar.outcome);
+  for (std::size_t a = 0; a < arrivals.size() && !q.stopped; ++a) {
+    searchArrival(q, arrivals[a], outs[a], elapsed_s);
+    if (outs[a].outcome == AStarOutcome::Found && outs[a].cost + outs[a].approach_cost < q.best_total) {
+      q.best_total = outs[a].cost + outs[a].approach_cost;
+      best = static_cast<int>(a);
     }
   }
-  res.stats.workspace_bytes = ws.bytes();
+  res.stats.expansions = q.expansions;
+  res.stats.workspace_bytes = q.ws.bytes();
 
-  if (cancelled) return finish(PlanStatus::BudgetExhausted, "cancelled");
+  if (q.cancelled) return finish(PlanStatus::BudgetExhausted, "cancelled");
   std::ostringstream msg;
   for (const auto& o : outs)
     if (!o.why.empty()) msg << (msg.tellp() > 0 ? "; " : "") << o.why;
   if (best < 0) {
-    if (stopped) return finish(PlanStatus::BudgetExhausted, msg.str());
+    if (q.stopped) return finish(PlanStatus::BudgetExhausted, msg.str());
     bool any_usable = false;
     for (const auto& o : outs) any_usable = any_usable || o.usable;
     return finish(PlanStatus::NoPath, any_usable ? msg.str() : "no usable alternate goal: " + msg.str());
   }
   const ArrivalOutcome& win = outs[static_cast<std::size_t>(best)];
   const Gear arr = arrivals[static_cast<std::size_t>(best)];
-  // Rebuild the winner's overlay geometry is not needed: block centres depend only on the grid.
   res.states = win.states;
   res.stats.cost = win.cost;
   res.stats.approach_cost = win.approach_cost;
   res.stats.arrival = arr;
   res.segments = postProcess(res.states, map.blocks(), start, goal, arr);
   std::string summary = std::string("lattice path, ") + toString(arr) + " arrival";
-  if (stopped) summary += " (other arrival stopped by the budget: " + msg.str() + ")";
+  if (q.stopped) summary += " (other arrival stopped by the budget: " + msg.str() + ")";
   return finish(PlanStatus::Ok, summary);
 }
 
