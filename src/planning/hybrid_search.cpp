@@ -5,7 +5,9 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <limits>
+#include <optional>
 #include <queue>
 #include <unordered_map>
 
@@ -74,169 +76,199 @@ class RouteField {
 };
 
 // One search at the configured resolution (config.cell_m and step_m set).
-HybridSearchResult searchOnce(const FootprintChecker& checker, const CurveRules& rules,
-                              const Pose2& start, const Pose2& goal,
-                              const HybridSearchConfig& config,
-                              const std::function<bool()>& cancel) {
-  const auto t0 = Clock::now();
-  HybridSearchResult res;
-  auto fail = [&](PlanStatus st, std::string msg) {
-    res.status = st;
-    res.message = std::move(msg);
-    return res;
-  };
-  const GridMap& map = checker.map();
-  const double cell = *config.cell_m, step = *config.step_m;
-  const bool finite = std::isfinite(start.x) && std::isfinite(start.y) && std::isfinite(start.yaw) &&
-                      std::isfinite(goal.x) && std::isfinite(goal.y) && std::isfinite(goal.yaw);
-  if (!finite) return fail(PlanStatus::InvalidInput, "hybrid search: non-finite start or goal");
-  if (map.empty() || !(cell > 0.0) || !(step > 0.0) || config.headings < 4 ||
-      config.headings > 4096 || !(rules.radius > 0.0) || !std::isfinite(rules.radius) ||
-      config.shot_interval < 1)
-    return fail(PlanStatus::InvalidInput, "hybrid search: invalid configuration");
-
-  // Primitives: forward (and backward) x left / straight / right.
-  std::vector<Primitive> prims;
-  for (Gear gr : {Gear::Forward, Gear::Backward}) {
-    if (gr == Gear::Backward && !rules.allow_backward) continue;
-    for (Steer st : {Steer::Left, Steer::Straight, Steer::Right}) prims.push_back({st, gr});
+class SearchOnce {
+ public:
+  SearchOnce(const FootprintChecker& checker, const CurveRules& rules, const Pose2& start, const Pose2& goal,
+             const HybridSearchConfig& config, const std::function<bool()>& cancel)
+      : checker_(checker), rules_(rules), start_(start), goal_(goal), config_(config), cancel_(cancel),
+        cell_(*config.cell_m), step_(*config.step_m) {
+    // Primitives: forward (and backward) x left / straight / right.
+    for (Gear gr : {Gear::Forward, Gear::Backward}) {
+      if (gr == Gear::Backward && !rules.allow_backward) continue;
+      for (Steer st : {Steer::Left, Steer::Straight, Steer::Right}) prims_.push_back({st, gr});
+    }
   }
-  auto primitive = [&](const Pose2& from, const Primitive& p) {
-    CurvePath c;
-    c.start = from;
-    c.radius = rules.radius;
-    c.pieces = {{p.steer, p.gear, step}};
-    return c;
-  };
 
-  // No 2-D route from the start cell to the goal cell on the conservatively grown map proves
-  // that no valid pose path exists either (the axle would have to cross a blocked cell).
-  const RouteField route(checker, goal);
-  if (!std::isfinite(route.at(start.position())))
-    return fail(PlanStatus::NoPath, "hybrid search: no route for the rear axle from the start to "
-                                    "the goal on the map grown by the footprint's inner disc");
-  auto heuristic = [&](const Pose2& p) {
-    double h = route.at(p.position());
+  HybridSearchResult run() {
+    const GridMap& map = checker_.map();
+    const bool finite = std::isfinite(start_.x) && std::isfinite(start_.y) && std::isfinite(start_.yaw) &&
+                        std::isfinite(goal_.x) && std::isfinite(goal_.y) && std::isfinite(goal_.yaw);
+    if (!finite) return fail(PlanStatus::InvalidInput, "hybrid search: non-finite start or goal");
+    if (map.empty() || !(cell_ > 0.0) || !(step_ > 0.0) || config_.headings < 4 || config_.headings > 4096 ||
+        !(rules_.radius > 0.0) || !std::isfinite(rules_.radius) || config_.shot_interval < 1)
+      return fail(PlanStatus::InvalidInput, "hybrid search: invalid configuration");
+    // No 2-D route from the start cell to the goal cell on the conservatively grown map proves
+    // that no valid pose path exists either (the axle would have to cross a blocked cell).
+    route_.emplace(checker_, goal_);
+    if (!std::isfinite(route_->at(start_.position())))
+      return fail(PlanStatus::NoPath, "hybrid search: no route for the rear axle from the start to "
+                                      "the goal on the map grown by the footprint's inner disc");
+    nodes_.push_back({start_, 0.0, std::numeric_limits<double>::quiet_NaN(), 0, -1, -1, false});
+    index_[keyOf(start_, 0)] = 0;
+    open_.push({heuristic(start_), 0});
+    const double shot_radius = config_.shot_radius_steps * step_;
+    while (!open_.empty()) {
+      const auto [f, ni] = open_.top();
+      if (best_node_ >= 0 && (f * (1.0 + config_.solution_slack) >= best_cost_ ||
+                              res_.expansions >= first_found_ + config_.improve_expansions))
+        return finish(best_node_, std::move(best_shot_));
+      open_.pop();
+      if (nodes_[ni].closed) continue;
+      nodes_[ni].closed = true;
+      ++res_.expansions;
+      if (std::optional<HybridSearchResult> stop = budgetStop()) return std::move(*stop);
+      const double h = f - nodes_[ni].g;
+      // The analytic shot (connectPoses: Dubins in either gear and the shortest Reeds-Shepp words).
+      if (h <= shot_radius || res_.expansions % static_cast<std::size_t>(config_.shot_interval) == 1) tryShot(ni);
+      expand(ni);
+    }
+    if (best_node_ >= 0) return finish(best_node_, std::move(best_shot_));
+    return fail(PlanStatus::NoPath, "hybrid search: no path after " + std::to_string(res_.expansions) + " expansions");
+  }
+
+ private:
+  HybridSearchResult fail(PlanStatus st, std::string msg) {
+    res_.status = st;
+    res_.message = std::move(msg);
+    return res_;
+  }
+
+  // The search's budgets (time every 64 expansions, the caller's cancel, expansions): the best
+  // solution so far, or budget_exhausted.
+  std::optional<HybridSearchResult> budgetStop() {
+    if (res_.expansions % 64 == 0) {
+      if (cancel_ && cancel_()) return fail(PlanStatus::BudgetExhausted, "hybrid search: cancelled");
+      const double el = std::chrono::duration<double>(Clock::now() - t0_).count();
+      if (el > config_.max_time_s) {
+        if (best_node_ >= 0) return finish(best_node_, std::move(best_shot_));
+        return fail(PlanStatus::BudgetExhausted, "hybrid search: time budget used up after " +
+                                                     std::to_string(res_.expansions) + " expansions");
+      }
+    }
+    if (res_.expansions > config_.max_expansions) {
+      if (best_node_ >= 0) return finish(best_node_, std::move(best_shot_));
+      return fail(PlanStatus::BudgetExhausted, "hybrid search: expansion budget used up");
+    }
+    return std::nullopt;
+  }
+
+  double heuristic(const Pose2& p) const {
+    double h = route_->at(p.position());
     if (!std::isfinite(h)) return kInf;
-    const std::optional<CurvePath> free = rules.allow_backward
-                                              ? shortestReedsShepp(p, goal, rules.radius)
-                                              : shortestDubins(p, goal, rules.radius);
+    const std::optional<CurvePath> free = rules_.allow_backward ? shortestReedsShepp(p, goal_, rules_.radius)
+                                                                : shortestDubins(p, goal_, rules_.radius);
     if (free) h = std::max(h, free->length());
     return h;
-  };
+  }
 
-  const Vec2 origin = map.origin();
-  const int H = config.headings;
-  auto keyOf = [&](const Pose2& p, int gear) -> std::uint64_t {
-    const auto ix = static_cast<std::int64_t>(std::floor((p.x - origin.x()) / cell)) + (1 << 20);
-    const auto iy = static_cast<std::int64_t>(std::floor((p.y - origin.y()) / cell)) + (1 << 20);
+  std::uint64_t keyOf(const Pose2& p, int gear) const {
+    const Vec2 origin = checker_.map().origin();
+    const int H = config_.headings;
+    const auto ix = static_cast<std::int64_t>(std::floor((p.x - origin.x()) / cell_)) + (1 << 20);
+    const auto iy = static_cast<std::int64_t>(std::floor((p.y - origin.y()) / cell_)) + (1 << 20);
     int ih = static_cast<int>(std::lround(normalizeAngle(p.yaw) / (2.0 * kPi) * H)) % H;
     if (ih < 0) ih += H;
     return (static_cast<std::uint64_t>(ix) << 36) ^ (static_cast<std::uint64_t>(iy) << 14) ^
            (static_cast<std::uint64_t>(ih) << 1) ^ static_cast<std::uint64_t>(gear < 0 ? 1 : 0);
-  };
+  }
 
-  std::vector<Node> nodes;
-  std::unordered_map<std::uint64_t, int> index;  // closed-set cell -> best node
-  using Entry = std::pair<double, int>;          // (f, node)
-  std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open;
-  nodes.push_back({start, 0.0, std::numeric_limits<double>::quiet_NaN(), 0, -1, -1, false});
-  index[keyOf(start, 0)] = 0;
-  open.push({heuristic(start), 0});
+  CurvePath primitive(const Pose2& from, const Primitive& p) const {
+    CurvePath c;
+    c.start = from;
+    c.radius = rules_.radius;
+    c.pieces = {{p.steer, p.gear, step_}};
+    return c;
+  }
 
-  auto finish = [&](int last, CurvePath shot) {
-    std::vector<int> chain;
-    for (int n = last; n >= 0; n = nodes[n].parent) chain.push_back(n);
-    std::reverse(chain.begin(), chain.end());
-    res.anchors.push_back({start, 0, 0.0});
-    for (std::size_t k = 1; k < chain.size(); ++k) {
-      const Node& n = nodes[chain[k]];
-      res.curves.push_back(primitive(nodes[n.parent].pose, prims[n.prim]));
-      res.anchors.push_back({n.pose, n.gear, n.g});
+  // Only shots cheaper than the best solution so far are worth checking.
+  void tryShot(int ni) {
+    const Node& cur = nodes_[ni];
+    auto shot = connectPoses(cur.pose, cur.gear, goal_, best_cost_ - cur.g, checker_, rules_);
+    if (!shot) return;
+    const int arrive = shot->pieces.empty() ? cur.gear : sign(shot->pieces.back().gear);
+    const double total = cur.g + curveCost(*shot, cur.gear, rules_);
+    if ((!config_.arrival || arrive == sign(*config_.arrival)) && total < best_cost_) {
+      if (best_node_ < 0) first_found_ = res_.expansions;
+      best_cost_ = total;
+      best_node_ = ni;
+      best_shot_ = std::move(*shot);
     }
-    const Node& n = nodes[last];
-    res.cost = n.g + curveCost(shot, n.gear, rules);
-    const int arrive = shot.pieces.empty() ? n.gear : sign(shot.pieces.back().gear);
-    if (!shot.pieces.empty()) res.curves.push_back(std::move(shot));
-    res.anchors.push_back({goal, arrive, res.cost});
-    res.status = PlanStatus::Ok;
-    res.message = "hybrid search: " + std::to_string(res.expansions) + " expansions, " +
-                  std::to_string(res.curves.size()) + " curves";
-    return res;
-  };
+  }
 
-  const double shot_radius = config.shot_radius_steps * step;
-  // The cheapest solution so far: the node it leaves from and its shot.
-  double best_cost = kInf;
-  int best_node = -1;
-  CurvePath best_shot;
-  std::size_t first_found = 0;  // expansions when the first solution was found
-  while (!open.empty()) {
-    const auto [f, ni] = open.top();
-    if (best_node >= 0 && (f * (1.0 + config.solution_slack) >= best_cost ||
-                           res.expansions >= first_found + config.improve_expansions))
-      return finish(best_node, std::move(best_shot));
-    open.pop();
-    if (nodes[ni].closed) continue;
-    nodes[ni].closed = true;
-    ++res.expansions;
-    if (res.expansions % 64 == 0) {
-      if (cancel && cancel()) return fail(PlanStatus::BudgetExhausted, "hybrid search: cancelled");
-      const double el = std::chrono::duration<double>(Clock::now() - t0).count();
-      if (el > config.max_time_s) {
-        if (best_node >= 0) return finish(best_node, std::move(best_shot));
-        return fail(PlanStatus::BudgetExhausted, "hybrid search: time budget used up after " +
-                                                     std::to_string(res.expansions) + " expansions");
-      }
-    }
-    if (res.expansions > config.max_expansions) {
-      if (best_node >= 0) return finish(best_node, std::move(best_shot));
-      return fail(PlanStatus::BudgetExhausted, "hybrid search: expansion budget used up");
-    }
-    const Node cur = nodes[ni];
-    const double h = f - cur.g;
-    // The analytic shot (connectPoses: Dubins in either gear and the shortest Reeds-Shepp words).
-    if (h <= shot_radius || res.expansions % static_cast<std::size_t>(config.shot_interval) == 1) {
-      // Only shots cheaper than the best solution so far are worth checking.
-      if (auto shot = connectPoses(cur.pose, cur.gear, goal, best_cost - cur.g, checker, rules)) {
-        const int arrive = shot->pieces.empty() ? cur.gear : sign(shot->pieces.back().gear);
-        const double total = cur.g + curveCost(*shot, cur.gear, rules);
-        if ((!config.arrival || arrive == sign(*config.arrival)) && total < best_cost) {
-          if (best_node < 0) first_found = res.expansions;
-          best_cost = total;
-          best_node = ni;
-          best_shot = std::move(*shot);
-        }
-      }
-    }
-    for (std::size_t pi = 0; pi < prims.size(); ++pi) {
-      const CurvePath c = primitive(cur.pose, prims[pi]);
-      Pose2 end = c.poseAt(step);
+  void expand(int ni) {
+    const Node cur = nodes_[ni];
+    for (std::size_t pi = 0; pi < prims_.size(); ++pi) {
+      const CurvePath c = primitive(cur.pose, prims_[pi]);
+      Pose2 end = c.poseAt(step_);
       end.yaw = normalizeAngle(end.yaw);
-      const int gear = sign(prims[pi].gear);
+      const int gear = sign(prims_[pi].gear);
       const std::uint64_t key = keyOf(end, gear);
-      const double g = cur.g + curveCost(c, cur.gear, rules);
-      const auto it = index.find(key);
-      if (it != index.end() && (nodes[it->second].closed || nodes[it->second].g <= g + 1e-9))
-        continue;
+      const double g = cur.g + curveCost(c, cur.gear, rules_);
+      const auto it = index_.find(key);
+      if (it != index_.end() && (nodes_[it->second].closed || nodes_[it->second].g <= g + 1e-9)) continue;
       double c_end = 0.0;
-      if (!curveIsClearFrom(c, checker, rules, cur.clearance, &c_end)) continue;
+      if (!curveIsClearFrom(c, checker_, rules_, cur.clearance, &c_end)) continue;
       const double hn = heuristic(end);
       if (!std::isfinite(hn)) continue;
-      if (it != index.end()) {
-        nodes[it->second] = {end, g, c_end, gear, ni, static_cast<std::int8_t>(pi), false};
-        open.push({g + hn, it->second});
+      const Node node{end, g, c_end, gear, ni, static_cast<std::int8_t>(pi), false};
+      if (it != index_.end()) {
+        nodes_[it->second] = node;
+        open_.push({g + hn, it->second});
       } else {
-        nodes.push_back({end, g, c_end, gear, ni, static_cast<std::int8_t>(pi), false});
-        const int id = static_cast<int>(nodes.size()) - 1;
-        index.emplace(key, id);
-        open.push({g + hn, id});
+        nodes_.push_back(node);
+        const int id = static_cast<int>(nodes_.size()) - 1;
+        index_.emplace(key, id);
+        open_.push({g + hn, id});
       }
     }
   }
-  if (best_node >= 0) return finish(best_node, std::move(best_shot));
-  return fail(PlanStatus::NoPath, "hybrid search: no path after " +
-                                      std::to_string(res.expansions) + " expansions");
+
+  HybridSearchResult finish(int last, CurvePath shot) {
+    std::vector<int> chain;
+    for (int n = last; n >= 0; n = nodes_[n].parent) chain.push_back(n);
+    std::reverse(chain.begin(), chain.end());
+    res_.anchors.push_back({start_, 0, 0.0});
+    for (std::size_t k = 1; k < chain.size(); ++k) {
+      const Node& n = nodes_[chain[k]];
+      res_.curves.push_back(primitive(nodes_[n.parent].pose, prims_[n.prim]));
+      res_.anchors.push_back({n.pose, n.gear, n.g});
+    }
+    const Node& n = nodes_[last];
+    res_.cost = n.g + curveCost(shot, n.gear, rules_);
+    const int arrive = shot.pieces.empty() ? n.gear : sign(shot.pieces.back().gear);
+    if (!shot.pieces.empty()) res_.curves.push_back(std::move(shot));
+    res_.anchors.push_back({goal_, arrive, res_.cost});
+    res_.status = PlanStatus::Ok;
+    res_.message = "hybrid search: " + std::to_string(res_.expansions) + " expansions, " +
+                   std::to_string(res_.curves.size()) + " curves";
+    return res_;
+  }
+
+  const FootprintChecker& checker_;
+  const CurveRules& rules_;
+  const Pose2 start_, goal_;
+  const HybridSearchConfig& config_;
+  const std::function<bool()>& cancel_;
+  const double cell_, step_;
+  const Clock::time_point t0_ = Clock::now();
+  std::vector<Primitive> prims_;
+  std::optional<RouteField> route_;  // built once the inputs are known to be valid
+  HybridSearchResult res_;
+  std::vector<Node> nodes_;
+  std::unordered_map<std::uint64_t, int> index_;  // closed-set cell -> best node
+  using Entry = std::pair<double, int>;           // (f, node)
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open_;
+  // The cheapest solution so far: the node it leaves from and its shot.
+  double best_cost_ = kInf;
+  int best_node_ = -1;
+  CurvePath best_shot_;
+  std::size_t first_found_ = 0;  // expansions when the first solution was found
+};
+
+HybridSearchResult searchOnce(const FootprintChecker& checker, const CurveRules& rules, const Pose2& start,
+                              const Pose2& goal, const HybridSearchConfig& config,
+                              const std::function<bool()>& cancel) {
+  return SearchOnce(checker, rules, start, goal, config, cancel).run();
 }
 
 }  // namespace

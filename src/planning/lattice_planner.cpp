@@ -356,6 +356,19 @@ void searchArrival(LatticeQuery& q, Gear arr, ArrivalOutcome& out, const std::fu
   }
 }
 
+// The paper's trivial straight path (Fig. 6) into `res` when it applies.
+bool takeTrivialPath(const GridMap& grown, const SearchConfig& config, const Pose2& start, const Pose2& goal,
+                     LatticePlanResult& res) {
+  auto seg = trivialPath(grown, start, goal, deg2rad(config.trivial_opening_angle_deg), config.allow_backward);
+  if (!seg) return false;
+  const double len = (goal.position() - start.position()).norm();
+  res.stats.trivial = true;
+  res.stats.arrival = seg->direction;
+  res.stats.cost = len * (seg->direction == Gear::Forward ? 1.0 : config.backward_factor);
+  res.segments.push_back(std::move(*seg));
+  return true;
+}
+
 }  // namespace
 
 LatticePlanResult planLattice(const PlanningMap& map, const SearchConfig& config,
@@ -381,17 +394,8 @@ LatticePlanResult planLattice(const PlanningMap& map, const SearchConfig& config
     return finish(PlanStatus::GoalOccupied, "the goal cell is occupied in the grown map");
 
   // Fig. 6: trivial path planning before any search.
-  if (!options.disable_trivial) {
-    if (auto seg = trivialPath(grown, start, goal, deg2rad(config.trivial_opening_angle_deg),
-                               config.allow_backward)) {
-      const double len = (goal.position() - start.position()).norm();
-      res.stats.trivial = true;
-      res.stats.arrival = seg->direction;
-      res.stats.cost = len * (seg->direction == Gear::Forward ? 1.0 : config.backward_factor);
-      res.segments.push_back(std::move(*seg));
-      return finish(PlanStatus::Ok, std::string("trivial ") + toString(res.stats.arrival) + " path");
-    }
-  }
+  if (!options.disable_trivial && takeTrivialPath(grown, config, start, goal, res))
+    return finish(PlanStatus::Ok, std::string("trivial ") + toString(res.stats.arrival) + " path");
 
   const double block_len = map.blockLength();
   LatticeQuery q{map, config, options, start, goal, workspace(), block_len,
@@ -402,12 +406,9 @@ LatticePlanResult planLattice(const PlanningMap& map, const SearchConfig& config
   q.budget.check_interval = config.budget_check_interval;
   q.budget.cancel = options.cancel ? &options.cancel : nullptr;
 
-  std::vector<Gear> arrivals;
-  if (options.arrival) arrivals.push_back(*options.arrival);
-  else {
-    arrivals.push_back(Gear::Forward);
-    if (config.allow_backward) arrivals.push_back(Gear::Backward);
-  }
+  const std::vector<Gear> arrivals = options.arrival ? std::vector<Gear>{*options.arrival}
+                                     : config.allow_backward ? std::vector<Gear>{Gear::Forward, Gear::Backward}
+                                                             : std::vector<Gear>{Gear::Forward};
   int best = -1;
   std::vector<ArrivalOutcome> outs(arrivals.size());
   for (std::size_t a = 0; a < arrivals.size() && !q.stopped; ++a) {

@@ -31,6 +31,20 @@ std::string curveMessage(const PlanResult& r) {
   return m;
 }
 
+bool curveConfigValid(const TrajectoryConfig& tc);
+
+std::string splineMessage(const PlanResult& r) {
+  return std::to_string(r.trajectory.segments().size()) + " segment(s), " + fmt(r.stats.length_m, 1) +
+         " m, min clearance " + fmt(r.stats.min_clearance_m) + " m" +
+         (r.stats.repairs ? ", " + std::to_string(r.stats.repairs) + " repair(s)" : std::string());
+}
+
+bool trajectoryConfigValid(const TrajectoryConfig& tc) {
+  return tc.curvature_margin > 0.0 && tc.curvature_margin <= 1.0 && tc.check_spacing_m > 0.0 &&
+         tc.resample_spacing_m > 0.0 && tc.waypoint_spacing_m > 0.0 && tc.required_clearance_m >= 0.0 &&
+         tc.max_replans >= 0 && tc.max_local_repairs >= 0 && tc.reweight_factor > 1.0 && curveConfigValid(tc);
+}
+
 bool curveConfigValid(const TrajectoryConfig& tc) {
   for (double f : tc.curve_radius_factors)
     if (!(f >= 1.0 && std::isfinite(f))) return false;
@@ -555,6 +569,18 @@ std::size_t Planner::blockConflicts(const std::vector<Cell>& conflicts, const Ce
   return added;
 }
 
+// The paper path's trajectory and its verified figures into `res`.
+void Planner::setTrajectory(PlanResult& res, std::vector<PathSegment> segments, Trajectory traj) const {
+  res.segments = std::move(segments);
+  res.trajectory = std::move(traj);
+  res.check = verify(res.trajectory);
+  res.stats.length_m = res.trajectory.length();
+  res.stats.direction_changes =
+      res.trajectory.empty() ? 0 : static_cast<int>(res.trajectory.segments().size()) - 1;
+  res.stats.max_abs_curvature = res.check.max_abs_curvature;
+  res.stats.min_clearance_m = res.check.min_clearance_m;
+}
+
 PlanResult Planner::planOn(const PlanningMap& pmap, const Pose2& start, const Pose2& goal,
                            const QueryOptions& options, Clock::time_point deadline) const {
   const auto t0 = Clock::now();
@@ -568,11 +594,7 @@ PlanResult Planner::planOn(const PlanningMap& pmap, const Pose2& start, const Po
     return res;
   };
   const TrajectoryConfig& tc = traj_config_;
-  if (!(tc.curvature_margin > 0.0 && tc.curvature_margin <= 1.0) || !(tc.check_spacing_m > 0.0) ||
-      !(tc.resample_spacing_m > 0.0) || !(tc.waypoint_spacing_m > 0.0) ||
-      !(tc.required_clearance_m >= 0.0) || tc.max_replans < 0 || tc.max_local_repairs < 0 ||
-      !(tc.reweight_factor > 1.0) || !curveConfigValid(tc))
-    return finish(PlanStatus::InvalidInput, "invalid trajectory configuration");
+  if (!trajectoryConfigValid(tc)) return finish(PlanStatus::InvalidInput, "invalid trajectory configuration");
 
   QueryOptions q = options;
   const SearchConfig& cfg = config_;
@@ -609,14 +631,7 @@ PlanResult Planner::planOn(const PlanningMap& pmap, const Pose2& start, const Po
     std::vector<TrajectorySegment> segs;
     std::vector<Cell> conflicts;
     const bool all_ok = splineSegments(lat, pmap, res, in, segs, conflicts, last_failure);
-    res.segments = in;
-    res.trajectory = Trajectory(std::move(segs));
-    res.check = verify(res.trajectory);
-    res.stats.length_m = res.trajectory.length();
-    res.stats.direction_changes =
-        res.trajectory.empty() ? 0 : static_cast<int>(res.trajectory.segments().size()) - 1;
-    res.stats.max_abs_curvature = res.check.max_abs_curvature;
-    res.stats.min_clearance_m = res.check.min_clearance_m;
+    setTrajectory(res, std::move(in), Trajectory(std::move(segs)));
     if (res.trajectory.empty()) {
       last_failure = "the path has no length";
       break;
@@ -624,12 +639,7 @@ PlanResult Planner::planOn(const PlanningMap& pmap, const Pose2& start, const Po
     if (all_ok && res.check.ok()) {
       res.stats.path_cost = lat.stats.cost + lat.stats.approach_cost;
       res.strategy = lat.stats.trivial ? PlanStrategy::Trivial : PlanStrategy::Lattice;
-      return finish(PlanStatus::Ok,
-                    std::to_string(res.trajectory.segments().size()) + " segment(s), " +
-                        fmt(res.stats.length_m, 1) + " m, min clearance " +
-                        fmt(res.stats.min_clearance_m) + " m" +
-                        (res.stats.repairs ? ", " + std::to_string(res.stats.repairs) + " repair(s)"
-                                           : std::string()));
+      return finish(PlanStatus::Ok, splineMessage(res));
     }
     if (last_failure.empty()) last_failure = "verification failed";
     // Repair: a trivial straight shortcut cannot be reshaped, search instead; otherwise block

@@ -146,6 +146,7 @@ class Planner {
                       std::vector<Cell>& conflicts, std::string& last_failure) const;
   TrajectorySegment junctionSegment(std::vector<PathSegment>& in, std::size_t si, TrajectoryCheck& check,
                                     double& smoothing, int& local_repairs) const;
+  void setTrajectory(PlanResult& res, std::vector<PathSegment> segments, Trajectory traj) const;
   static void addConflicts(const TrajectoryCheck& c, const PlanningMap& pmap, std::vector<Cell>& out);
   static std::string failureText(std::size_t si, const TrajectoryCheck& c);
   static std::size_t blockConflicts(const std::vector<Cell>& conflicts, const Cell& start_block,
