@@ -37,7 +37,7 @@ file(GLOB_RECURSE SITENAV_CORE_SOURCES CONFIGURE_DEPENDS
 add_library(sitenav ${SITENAV_CORE_SOURCES})
 add_library(sitenav::sitenav ALIAS sitenav)
 target_include_directories(sitenav PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(sitenav PUBLIC Eigen3::Eigen Threads::Threads)
 
 # --- io: map loaders, YAML/JSON files ---------------------------------------------------------
@@ -61,6 +61,8 @@ else()
   target_link_libraries(sitenav_render INTERFACE sitenav)
 endif()
 add_library(sitenav::render ALIAS sitenav_render)
+set_target_properties(sitenav_io PROPERTIES EXPORT_NAME io)
+set_target_properties(sitenav_render PROPERTIES EXPORT_NAME render)
 
 if(SITENAV_BUILD_APPS AND NOT SITENAV_FUZZ)
   find_package(CLI11 REQUIRED)
@@ -71,6 +73,25 @@ if(SITENAV_BUILD_APPS AND NOT SITENAV_FUZZ)
                         nlohmann_json::nlohmann_json yaml-cpp)
   target_compile_definitions(sitenav_cli PRIVATE SITENAV_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
                             SITENAV_VERSION="${PROJECT_VERSION}")
+endif()
+
+# --- install: headers, libraries, the CLI and the CMake package sitenav::{sitenav,io,render} --
+if(NOT SITENAV_FUZZ AND NOT SITENAV_SANITIZE)
+  include(GNUInstallDirs)
+  include(CMakePackageConfigHelpers)
+  install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  install(TARGETS sitenav sitenav_io sitenav_render EXPORT sitenavTargets
+          ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  if(TARGET sitenav_cli)
+    install(TARGETS sitenav_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  endif()
+  install(EXPORT sitenavTargets NAMESPACE sitenav:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/sitenav)
+  configure_package_config_file(cmake/sitenavConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/sitenavConfig.cmake
+                                INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/sitenav)
+  write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/sitenavConfigVersion.cmake
+                                   COMPATIBILITY SameMinorVersion)
+  install(FILES ${CMAKE_CURRENT_BINARY_DIR}/sitenavConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/sitenavConfigVersion.cmake
+          DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/sitenav)
 endif()
 
 if(SITENAV_BUILD_TESTS AND NOT SITENAV_FUZZ)

@@ -3,7 +3,9 @@ JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 FUZZ_SECONDS ?= 5
 CMAKE_COMMON := -DCMAKE_EXPORT_COMPILE_COMMANDS=ON
 
-.PHONY: all deps build demo test test-release test-asan test-fuzz bench bench-deps clean
+PREFIX ?= /usr/local
+
+.PHONY: all deps build demo install test test-release test-embed test-asan test-fuzz bench bench-deps clean
 
 all: build
 
@@ -19,10 +21,23 @@ demo: build
 	mkdir -p out
 	build/release/bin/sitenav demo --out-dir out
 
-test: test-release test-asan test-fuzz
+# Installs the headers, libraries, the CLI and the CMake package (lib/cmake/sitenav) into PREFIX.
+install: build
+	cmake --install build/release --prefix $(PREFIX)
+
+test: test-release test-embed test-asan test-fuzz
 
 test-release: build
 	ctest --test-dir build/release --output-on-failure -j $(JOBS) --timeout 900
+
+# examples/embed built against a temporary install prefix (find_package(sitenav)); its plan must
+# be the CLI's, to the millimetre.
+test-embed: build
+	rm -rf build/embed-prefix build/embed
+	cmake --install build/release --prefix build/embed-prefix > /dev/null
+	cmake -S examples/embed -B build/embed -DCMAKE_PREFIX_PATH=$(CURDIR)/build/embed-prefix > /dev/null
+	cmake --build build/embed -- --no-print-directory > /dev/null
+	@bash scripts/check-embed.sh build/embed/plan_once build/embed-prefix/bin/sitenav
 
 # Unit tests again under AddressSanitizer + UndefinedBehaviorSanitizer (tests labelled `slow` skipped).
 test-asan: deps
