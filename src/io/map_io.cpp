@@ -21,11 +21,7 @@ namespace detail {
 
 void checkMapGeometry(double resolution, double origin_x, double origin_y, const std::string& source,
                       const std::string& resolution_key, const std::string& origin_key) {
-  auto num = [](double v) {
-    std::array<char, 64> buf{};
-    const auto [p, ec] = std::to_chars(buf.data(), buf.data() + buf.size(), v);
-    return ec == std::errc() ? std::string(buf.data(), p) : std::string("?");
-  };
+  const auto num = shortestDecimal;
   if (!(resolution >= map_limits::kMinResolution && resolution <= map_limits::kMaxResolution))
     throw InputError(source, resolution_key + ": must be in [" + num(map_limits::kMinResolution) + ", " +
                                  num(map_limits::kMaxResolution) + "] m per cell, got " + num(resolution));
@@ -142,17 +138,11 @@ GridMap parseAsciiGrid(const std::string& text, const std::string& source_name,
   return map;
 }
 
-namespace {
-std::string formatDouble(double v) {
-  std::array<char, 64> buf{};
-  const auto [p, ec] = std::to_chars(buf.data(), buf.data() + buf.size(), v);
-  return ec == std::errc() ? std::string(buf.data(), p) : std::string("0");
-}
-}  // namespace
+using detail::shortestDecimal;
 
 std::string toAsciiGrid(const GridMap& map) {
-  std::string out = "sitenav-grid\nresolution " + formatDouble(map.resolution()) + "\norigin " +
-                    formatDouble(map.origin().x()) + " " + formatDouble(map.origin().y()) + "\nmap\n";
+  std::string out = "sitenav-grid\nresolution " + shortestDecimal(map.resolution()) + "\norigin " +
+                    shortestDecimal(map.origin().x()) + " " + shortestDecimal(map.origin().y()) + "\nmap\n";
   out.reserve(out.size() + map.cellCount() + static_cast<std::size_t>(map.height()));
   for (int j = map.height() - 1; j >= 0; --j) {
     for (int i = 0; i < map.width(); ++i) out += map.occupied(i, j) ? '#' : '.';
@@ -189,8 +179,8 @@ void saveRosMap(const GridMap& map, const std::string& yaml_path) {
   }
   out << "image: \"" << image_name << "\"\n"
       << "mode: trinary\n"
-      << "resolution: " << formatDouble(map.resolution()) << "\n"
-      << "origin: [" << formatDouble(map.origin().x()) << ", " << formatDouble(map.origin().y())
+      << "resolution: " << shortestDecimal(map.resolution()) << "\n"
+      << "origin: [" << shortestDecimal(map.origin().x()) << ", " << shortestDecimal(map.origin().y())
       << ", 0]\n"
       << "negate: 0\n"
       << "occupied_thresh: 0.65\n"

@@ -1,5 +1,6 @@
 #pragma once
 // Small text helpers shared by the map and scenario parsers (internal to sitenav_io).
+#include <charconv>
 #include <cstdint>
 #include <string>
 #include <string_view>
@@ -84,6 +85,13 @@ inline std::string_view tokenAt(std::string_view s, std::size_t pos) {
 /// The line list of a text file of at most `max_lines` lines. \throws InputError naming `source`
 std::vector<std::string_view> splitLinesAtMost(std::string_view text, std::size_t max_lines,
                                                const std::string& source);
+
+/// The shortest decimal that reads back as `v` (round trip), for files and messages.
+inline std::string shortestDecimal(double v) {
+  char buf[64];
+  const auto [p, ec] = std::to_chars(buf, buf + sizeof buf, v);
+  return ec == std::errc() ? std::string(buf, p) : std::string("0");
+}
 
 /// Refuses a map resolution or origin outside map_limits, naming `source` and the key.
 void checkMapGeometry(double resolution, double origin_x, double origin_y, const std::string& source,

@@ -14,11 +14,7 @@ namespace sitenav::detail {
 
 namespace {
 
-std::string num(double v) {
-  std::array<char, 64> buf{};
-  const auto [p, ec] = std::to_chars(buf.data(), buf.data() + buf.size(), v);
-  return ec == std::errc() ? std::string(buf.data(), p) : std::string("?");
-}
+std::string num(double v) { return shortestDecimal(v); }
 
 std::string rule(double lo, double hi, bool lo_open) {
   return std::string("in ") + (lo_open ? "(" : "[") + num(lo) + ", " + num(hi) + "]";

@@ -350,7 +350,7 @@ PlanResult Planner::failure(Query& q) const {
 
 PlanResult Planner::runLattice(Query& q) const {
   PlanResult r = planOn(*map_, q.start, q.goal, q.options, q.deadline);
-  q.lattice = r;
+  if (!r) q.lattice = r;  // the later strategies read the failure; a plan is returned as it is
   return r;
 }
 
