@@ -12,3 +12,5 @@ max_steering_rate_deg: 90.0   # [deg/s]
 steering_dead_time: 0.05      # [s]
 steering_time_constant: 0.1   # [s]
 speed_time_constant: 0.2      # [s]
+arrival_tolerance_m: 0.02     # [m] the follower re-approaches until it is this close
+arrival_tolerance_deg: 1.0    # [deg]

@@ -14,3 +14,5 @@ max_steering_rate_deg: 20.0   # [deg/s]
 steering_dead_time: 0.2       # [s]
 steering_time_constant: 0.3   # [s]
 speed_time_constant: 0.5      # [s]
+arrival_tolerance_m: 0.05     # [m] on the mark: the follower re-approaches until this close
+arrival_tolerance_deg: 0.5    # [deg]

@@ -4,6 +4,7 @@
 #include <fstream>
 
 #include "sitenav/io/error.hpp"
+#include "sitenav/io/result_json.hpp"
 
 namespace sitenav::io {
 
@@ -31,6 +32,9 @@ nlohmann::json runJson(const SimResult& r, int index, std::uint64_t seed) {
           {"distance_m", num(r.distance_m)},
           {"planning_time_ms", num(r.planning_time_ms)},
           {"segments_driven", r.segments_driven},
+          {"corrections", r.corrections},
+          {"uncertain_wait_s", num(r.uncertain_wait_s)},
+          {"consistency_2sigma", consistencyJson(r)},
           {"final_pose", {num(r.final_pose.x), num(r.final_pose.y), num(r.final_pose.yaw)}},
           {"final_estimate",
            {num(r.final_estimate.x), num(r.final_estimate.y), num(r.final_estimate.yaw)}}};
@@ -50,6 +54,10 @@ nlohmann::json summaryJson(const MonteCarloSummary& s) {
           {"min_clearance_m", num(s.min_clearance_m)},
           {"min_clearance_p05_m", num(s.min_clearance_p05_m)},
           {"contacts", s.contacts},
+          {"consistency_2sigma", s.consistency_samples > 0
+                                     ? num(static_cast<double>(s.consistency_inside) /
+                                           static_cast<double>(s.consistency_samples))
+                                     : nlohmann::json()},
           {"status_counts", counts},
           {"mean_duration_s", num(s.mean_duration_s)}};
 }

@@ -12,6 +12,11 @@ namespace {
 nlohmann::json num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 }  // namespace
 
+nlohmann::json consistencyJson(const SimResult& r) {
+  if (r.consistency_samples <= 0) return nlohmann::json(nullptr);
+  return num(static_cast<double>(r.consistency_inside) / static_cast<double>(r.consistency_samples));
+}
+
 nlohmann::json resultJson(const SimResult& r, bool with_trace) {
   nlohmann::json j;
   j["status"] = toString(r.status);
@@ -26,6 +31,9 @@ nlohmann::json resultJson(const SimResult& r, bool with_trace) {
   j["distance_m"] = num(r.distance_m);
   j["planning_time_ms"] = num(r.planning_time_ms);
   j["segments_driven"] = r.segments_driven;
+  j["corrections"] = r.corrections;
+  j["uncertain_wait_s"] = num(r.uncertain_wait_s);
+  j["consistency_2sigma"] = consistencyJson(r);
   j["final_pose"] = {num(r.final_pose.x), num(r.final_pose.y), num(r.final_pose.yaw)};
   j["final_estimate"] = {num(r.final_estimate.x), num(r.final_estimate.y), num(r.final_estimate.yaw)};
   if (with_trace) {

@@ -134,6 +134,13 @@ ControllerConfig readControllerConfig(const YAML::Node& node, const std::string&
               "segment_start_hold",
               "goal_position_tolerance",
               "goal_heading_tolerance_deg",
+              "max_corrections",
+              "correction_distance",
+              "correction_max_sigma_share",
+              "uncertainty_k",
+              "uncertainty_clearance_m",
+              "uncertainty_wait_max_s",
+              "uncertainty_horizon",
               "settle",
               "settle_distance",
               "settle_sigma",
@@ -176,6 +183,13 @@ ControllerConfig readControllerConfig(const YAML::Node& node, const std::string&
   f.range("segment_start_hold", c.segment_start_hold, 0.0, 60.0);
   f.range("goal_position_tolerance", c.goal_position_tolerance, 0.0, 100.0, true);
   f.range("goal_heading_tolerance_deg", c.goal_heading_tolerance_deg, 0.0, 180.0, true);
+  f.integer("max_corrections", c.max_corrections, 0, 100);
+  f.range("correction_distance", c.correction_distance, 0.0, 1000.0);
+  f.range("correction_max_sigma_share", c.correction_max_sigma_share, 0.0, 100.0);
+  f.range("uncertainty_k", c.uncertainty_k, 0.0, 100.0);
+  f.range("uncertainty_clearance_m", c.uncertainty_clearance_m, 0.0, 100.0);
+  f.range("uncertainty_wait_max_s", c.uncertainty_wait_max_s, 0.0, 86400.0);
+  f.range("uncertainty_horizon", c.uncertainty_horizon, 0.0, 1000.0);
   f.boolean("settle", c.settle);
   f.range("settle_distance", c.settle_distance, 0.0, 1000.0);
   f.range("settle_sigma", c.settle_sigma, 0.0, 100.0, true);
@@ -229,7 +243,6 @@ Scenario loadScenario(const std::string& path) {
 }
 
 PreparedScenario prepareScenario(const Scenario& sc) {
-  PreparedScenario out;
   GridMap map;
   try {
     map = loadMap(sc.map_path);
@@ -237,6 +250,11 @@ PreparedScenario prepareScenario(const Scenario& sc) {
     // Name the scenario and its key: the map path came from there.
     throw InputError(sc.source, std::string("map: ") + e.what());
   }
+  return prepareScenario(sc, std::move(map));
+}
+
+PreparedScenario prepareScenario(const Scenario& sc, GridMap map) {
+  PreparedScenario out;
   try {
     out.planning_map = std::make_shared<const PlanningMap>(std::move(map), sc.vehicle, sc.planner);
   } catch (const std::invalid_argument& e) {

@@ -78,6 +78,8 @@ MonteCarloSummary summarize(const std::vector<SimResult>& runs) {
     ++s.status_counts[static_cast<std::size_t>(r.status)];
     if (r.status == SimStatus::Reached) ++s.reached;
     if (r.min_clearance_m <= 0.0) ++s.contacts;
+    s.consistency_samples += r.consistency_samples;
+    s.consistency_inside += r.consistency_inside;
     pos.push_back(r.final_position_error_m);
     head.push_back(r.final_heading_error_deg);
     rms.push_back(r.rms_lateral_error_m);

@@ -18,6 +18,7 @@ const char* toString(SimStatus s) {
     case SimStatus::Collision: return "collision";
     case SimStatus::Timeout: return "timeout";
     case SimStatus::NoPath: return "no_path";
+    case SimStatus::StoppedUncertain: return "stopped_uncertain";
   }
   return "unknown";
 }
@@ -30,6 +31,18 @@ SimResult noPathResult(const std::string& message, double planning_time_ms) {
   r.planning_time_ms = planning_time_ms;
   return r;
 }
+
+namespace {
+/// Filter consistency: per position axis, is the true error within 2 sigma of the estimate's own?
+void countConsistency(const Estimate& est, const Pose2& truth, SimResult& r) {
+  const double e[2] = {truth.x - est.pose.x, truth.y - est.pose.y};
+  for (int i = 0; i < 2; ++i) {
+    const double var = est.covariance(i, i);
+    ++r.consistency_samples;
+    if (std::isfinite(var) && std::abs(e[i]) <= 2.0 * std::sqrt(std::max(0.0, var))) ++r.consistency_inside;
+  }
+}
+}  // namespace
 
 SimResult simulate(const SimulationProblem& problem, const SimulationConfig& config) {
   if (!(config.dt > 0.0) || !std::isfinite(config.dt))
@@ -56,7 +69,11 @@ SimResult simulate(const SimulationProblem& problem, const SimulationConfig& con
   const VehicleParams& veh = problem.vehicle;
   VehicleModel model(veh, config.dt);
   model.reset(problem.start, traj.segments().front().direction);
-  PathFollower follower(traj, veh, problem.controller);
+  std::shared_ptr<const FootprintChecker> checker = problem.checker;
+  if (!checker && problem.map) checker = std::make_shared<FootprintChecker>(*problem.map, veh);
+  // The follower knows the site map (as the machine does): the uncertainty rule and the
+  // arrival corrections check against it.
+  PathFollower follower(traj, veh, problem.controller, checker);
   std::unique_ptr<Localizer> localizer = makeLocalizer(config.localization, config.sensors, config.ekf);
   localizer->reset(0.0, problem.start);
   // Sensor feeds: the exact mode reads the truth (onTruth); the noisy modes get GPS, IMU yaw,
@@ -67,9 +84,6 @@ SimResult simulate(const SimulationProblem& problem, const SimulationConfig& con
     sensors->reset(0.0);
     sensors->setRecording(config.record_gps);
   }
-
-  std::shared_ptr<const FootprintChecker> checker = problem.checker;
-  if (!checker && problem.map) checker = std::make_shared<FootprintChecker>(*problem.map, veh);
 
   const double rate = problem.controller.rate_hz > 0.0 ? problem.controller.rate_hz : 20.0;
   const long steps_per_tick = std::max(1L, std::lround(1.0 / (rate * config.dt)));
@@ -112,7 +126,8 @@ SimResult simulate(const SimulationProblem& problem, const SimulationConfig& con
         r.estimates.push_back(est.pose);
       }
       // Lateral error of the TRUE rear axle against the segment the follower drives.
-      const auto& seg = traj.segments()[static_cast<std::size_t>(c.segment)];
+      // The follower's trajectory: the plan and any re-approach it appended.
+      const auto& seg = follower.trajectory().segments()[static_cast<std::size_t>(c.segment)];
       if (c.segment != seg_index) {
         seg_index = c.segment;
         u_true = seg.curve.closestPointNear(s.pose.position(), seg.curve.uMin(),
@@ -136,12 +151,16 @@ SimResult simulate(const SimulationProblem& problem, const SimulationConfig& con
           done = true;
         }
       }
+      if (sensors) countConsistency(est, s.pose, r);
       if (!done && isFinal(c.status)) {
-        status = c.status == FollowerStatus::Reached        ? SimStatus::Reached
-                 : c.status == FollowerStatus::StoppedShort ? SimStatus::StoppedShort
-                                                            : SimStatus::Aborted;
+        status = c.status == FollowerStatus::Reached            ? SimStatus::Reached
+                 : c.status == FollowerStatus::StoppedShort     ? SimStatus::StoppedShort
+                 : c.status == FollowerStatus::StoppedUncertain ? SimStatus::StoppedUncertain
+                                                                : SimStatus::Aborted;
         r.abort_reason = c.abort_reason;
         if (status == SimStatus::Aborted) r.message = std::string("aborted: ") + toString(c.abort_reason);
+        if (status == SimStatus::StoppedUncertain)
+          r.message = "stopped: the localization uncertainty did not fit the clearance";
         done = true;
       }
       if (done) {
@@ -167,6 +186,8 @@ SimResult simulate(const SimulationProblem& problem, const SimulationConfig& con
   r.rms_lateral_error_m = lat_samples > 0 ? std::sqrt(sum_sq / static_cast<double>(lat_samples)) : 0.0;
   r.max_lateral_error_m = max_lat;
   r.min_clearance_m = min_clear;
+  r.corrections = follower.corrections();
+  r.uncertain_wait_s = follower.uncertainWaitTime();
   if (sensors && config.record_gps) r.gps_fixes = sensors->gpsFixes();
   if (r.message.empty()) r.message = toString(status);
   return r;

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "sitenav/trajectory/local_interpolation.hpp"
+
 namespace sitenav {
 
 const char* toString(FollowerStatus s) {
@@ -10,6 +12,8 @@ const char* toString(FollowerStatus s) {
     case FollowerStatus::Driving: return "driving";
     case FollowerStatus::ChangingDirection: return "changing_direction";
     case FollowerStatus::Settling: return "settling";
+    case FollowerStatus::WaitingForLocalization: return "waiting_for_localization";
+    case FollowerStatus::StoppedUncertain: return "stopped_uncertain";
     case FollowerStatus::Reached: return "reached";
     case FollowerStatus::StoppedShort: return "stopped_short";
     case FollowerStatus::Aborted: return "aborted";
@@ -24,18 +28,24 @@ const char* toString(AbortReason r) {
     case AbortReason::NoProgress: return "no_progress";
     case AbortReason::LocalizationInvalid: return "localization_invalid";
     case AbortReason::EmptyTrajectory: return "empty_trajectory";
+    case AbortReason::Localization: return "localization";
   }
   return "unknown";
 }
 
 PathFollower::PathFollower(Trajectory trajectory, const VehicleParams& vehicle,
-                           const ControllerConfig& config)
+                           const ControllerConfig& config,
+                           std::shared_ptr<const FootprintChecker> site)
     : trajectory_(std::move(trajectory)),
       vehicle_(vehicle),
       config_(config),
       profile_(trajectory_, vehicle, config),
       controller_(vehicle, config),
-      speed_filter_(std::max(1, config.speed_filter_samples)) {
+      speed_filter_(std::max(1, config.speed_filter_samples)),
+      site_(std::move(site)) {
+  const double ahead = std::max(vehicle.length_front, vehicle.length_rear);
+  footprint_radius_ = std::hypot(ahead, 0.5 * vehicle.width);
+  original_segments_ = trajectory_.segments().size();
   if (!trajectory_.empty()) {
     const TrajectorySegment& last = trajectory_.segments().back();
     if (!last.waypoints.empty()) {
@@ -65,6 +75,16 @@ void PathFollower::reset() {
   speed_filter_.reset();
   settle_ = Settle::None;
   settle_s_ = hold_start_ = check_time_ = check_sigma_ = settle_time_ = 0.0;
+  if (trajectory_.segments().size() > original_segments_) {
+    // Drop the re-approaches of the previous run.
+    std::vector<TrajectorySegment> segs(trajectory_.segments().begin(),
+                                        trajectory_.segments().begin() + static_cast<std::ptrdiff_t>(original_segments_));
+    trajectory_ = Trajectory(std::move(segs));
+    profile_ = SpeedProfile(trajectory_, vehicle_, config_);
+  }
+  corrections_ = 0;
+  wait_since_ = -1.0;
+  wait_time_ = 0.0;
   controller_.reset();
 }
 
@@ -109,6 +129,109 @@ bool PathFollower::holdFinished(double arrival_sigma, double sigma) {
     if (sigma > 0.98 * check_sigma_) return true;
     check_time_ = time_;
     check_sigma_ = sigma;
+  }
+  return false;
+}
+
+namespace {
+/// The machine pose at arc length s of a segment (yaw = heading: the tangent's, turned round
+/// when reversing).
+Pose2 poseAt(const TrajectorySegment& seg, double s) {
+  const double u = seg.curve.paramAtArcLength(std::clamp(s, 0.0, seg.curve.length()));
+  const Vec2 p = seg.curve.point(u);
+  const Vec2 t = seg.curve.tangent(u);
+  const double yaw = std::atan2(t.y(), t.x()) + (seg.direction == Gear::Backward ? kPi : 0.0);
+  return Pose2{p.x(), p.y(), normalizeAngle(yaw)};
+}
+}  // namespace
+
+double PathFollower::uncertaintySpeedCap(const Pose2& pose, double sigma_fp, double along,
+                                         double v_stop) const {
+  const double need = requiredClearance(sigma_fp);
+  constexpr double kCap = 10.0;
+  if (site_->clearanceAbove(pose, need, kCap) < need) return 0.0;
+  const auto& seg = trajectory_.segments()[static_cast<std::size_t>(segment_)];
+  const double cruise = std::max(config_.cruise_speed_forward, config_.cruise_speed_backward);
+  const double horizon = config_.uncertainty_horizon > 0.0
+                             ? config_.uncertainty_horizon
+                             : stoppingDistance(cruise, vehicle_) + cruise * cruise / (2.0 * config_.deceleration) + 2.0;
+  const double length = seg.curve.length();
+  constexpr double kStep = 0.5;  // [m] the clearance is 1-Lipschitz in the motion: fine enough
+  for (double d = kStep; d <= horizon && along + d <= length + kStep; d += kStep) {
+    const Pose2 q = poseAt(seg, along + d);
+    if (site_->clearanceAbove(q, need, kCap) >= need) continue;
+    // Stop a step before it; the drive follows the set-point with its lag (speed_time_constant)
+    // and the controller period, which the present speed rolls on.
+    const double lag = vehicle_.speed_time_constant + (config_.rate_hz > 0.0 ? 1.0 / config_.rate_hz : 0.05);
+    const double room = d - kStep - std::abs(v_stop) * lag;
+    if (room <= 0.0) return 0.0;
+    return std::sqrt(2.0 * config_.deceleration * room);
+  }
+  return kCap;
+}
+
+void PathFollower::applyUncertainty(Command& cmd, const Pose2& pose, double sigma_fp, double along,
+                                    double v_stop, bool standing, double dt) {
+  if (!site_ || !(config_.uncertainty_k > 0.0) || cmd.speed == 0.0) {
+    wait_since_ = -1.0;
+    return;
+  }
+  const double cap = uncertaintySpeedCap(pose, sigma_fp, along, v_stop);
+  if (cap >= config_.creep_speed || (cap > 0.0 && !standing)) {
+    wait_since_ = -1.0;
+    if (std::abs(cmd.speed) > cap) cmd.speed = std::copysign(cap, cmd.speed);
+    return;
+  }
+  // It does not fit (here or just ahead): brake, and wait standing for a better fix.
+  cmd.speed = 0.0;
+  status_ = FollowerStatus::WaitingForLocalization;
+  progress_time_ = time_;  // waiting on purpose is not a lack of progress
+  if (!standing) return;
+  if (wait_since_ < 0.0) wait_since_ = time_;
+  wait_time_ += std::max(0.0, dt);
+  if (time_ - wait_since_ >= config_.uncertainty_wait_max_s) {
+    status_ = FollowerStatus::StoppedUncertain;
+    abort_ = AbortReason::Localization;
+  }
+}
+
+bool PathFollower::correctionFits(const TrajectorySegment& seg, double sigma_fp) const {
+  const double kmax = 0.9 * vehicle_.maxCurvature();
+  const double need = std::max(requiredClearance(sigma_fp), config_.uncertainty_clearance_m);
+  const double length = seg.curve.length();
+  const int n = std::max(2, static_cast<int>(std::ceil(length / 0.1)) + 1);
+  for (int i = 0; i < n; ++i) {
+    const double s = length * i / (n - 1);
+    const double u = seg.curve.paramAtArcLength(s);
+    if (!(std::abs(seg.curve.curvature(u)) <= kmax)) return false;
+    if (site_->clearanceAbove(poseAt(seg, s), need, 10.0) < need) return false;
+  }
+  return true;
+}
+
+bool PathFollower::startCorrection(const Pose2& pose, double sigma_fp) {
+  if (!site_ || corrections_ >= config_.max_corrections) return false;
+  const Gear g = trajectory_.segments().back().direction;
+  const Gear away = g == Gear::Forward ? Gear::Backward : Gear::Forward;
+  const Vec2 d = target_.heading() * sign(g);  // direction of travel on arrival
+  const double d0 = config_.correction_distance > 0.0
+                        ? config_.correction_distance
+                        : 2.0 * vehicle_.wheelbase + config_.look_ahead_base;
+  for (const double f : {1.0, 0.7, 0.5, 1.4}) {
+    const Vec2 q = target_.position() - f * d0 * d;
+    const Pose2 pre{q.x(), q.y(), target_.yaw};
+    if ((pre.position() - pose.position()).norm() < 0.5) continue;
+    TrajectorySegment a{away, interpolateWaypoints({pose, pre}, away), {pose, pre}};
+    TrajectorySegment b{g, interpolateWaypoints({pre, target_}, g), {pre, target_}};
+    if (!correctionFits(a, sigma_fp) || !correctionFits(b, sigma_fp)) continue;
+    std::vector<TrajectorySegment> segs = trajectory_.segments();
+    segs.push_back(std::move(a));
+    segs.push_back(std::move(b));
+    trajectory_ = Trajectory(std::move(segs));
+    profile_ = SpeedProfile(trajectory_, vehicle_, config_);  // allocates: once per correction
+    ++corrections_;
+    startSegment(segment_ + 1, pose);
+    return true;
   }
   return false;
 }
@@ -177,6 +300,9 @@ Command PathFollower::step(const Estimate& estimate, double measured_speed, doub
   const Pose2& pose = estimate.pose;
   const double sigma = positionSigma(estimate);
   cmd.position_sigma = sigma;
+  const double sigma_yaw = std::sqrt(std::max(0.0, estimate.covariance(2, 2)));
+  const double sigma_fp = sigma + footprint_radius_ * (std::isfinite(sigma_yaw) ? sigma_yaw : 0.0);
+  cmd.footprint_sigma = sigma_fp;
   if (!segment_started_) startSegment(0, pose);
 
   const auto& seg = trajectory_.segments()[static_cast<std::size_t>(segment_)];
@@ -290,11 +416,20 @@ Command PathFollower::step(const Estimate& estimate, double measured_speed, doub
         if (last) {
           const double pos_err = (pose.position() - target_.position()).norm();
           const double yaw_err = std::abs(normalizeAngle(pose.yaw - target_.yaw));
-          status_ = (pos_err <= config_.goal_position_tolerance &&
-                     yaw_err <= deg2rad(config_.goal_heading_tolerance_deg))
-                        ? FollowerStatus::Reached
-                        : FollowerStatus::StoppedShort;
-          return finalCommand(cmd);
+          const bool on_mark = pos_err <= vehicle_.arrival_tolerance_m &&
+                               yaw_err <= deg2rad(vehicle_.arrival_tolerance_deg);
+          const bool knows = sigma <= config_.correction_max_sigma_share * vehicle_.arrival_tolerance_m;
+          if (on_mark || !knows || !startCorrection(pose, sigma_fp)) {
+            status_ = (pos_err <= config_.goal_position_tolerance &&
+                       yaw_err <= deg2rad(config_.goal_heading_tolerance_deg))
+                          ? FollowerStatus::Reached
+                          : FollowerStatus::StoppedShort;
+            return finalCommand(cmd);
+          }
+          cmd.gear = trajectory_.segments()[static_cast<std::size_t>(segment_)].direction;
+          cmd.segment = segment_;
+          cmd.status = status_;
+          return cmd;
         }
         startSegment(segment_ + 1, pose);
         cmd.gear = trajectory_.segments()[static_cast<std::size_t>(segment_)].direction;
@@ -307,6 +442,8 @@ Command PathFollower::step(const Estimate& estimate, double measured_speed, doub
       cmd.speed = sign(gear) * speed;
     }
   }
+  applyUncertainty(cmd, pose, sigma_fp, along, v_stop, standing, dt);
+  if (isFinal(status_)) return finalCommand(cmd);
   cmd.status = status_;
   cmd.abort_reason = abort_;
   return cmd;

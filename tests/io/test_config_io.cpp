@@ -45,9 +45,11 @@ TEST(ConfigIo, ThorYamlEqualsBuiltInDefaults) {
   EXPECT_DOUBLE_EQ(f.steering_dead_time, d.steering_dead_time);
   EXPECT_DOUBLE_EQ(f.steering_time_constant, d.steering_time_constant);
   EXPECT_DOUBLE_EQ(f.speed_time_constant, d.speed_time_constant);
+  EXPECT_DOUBLE_EQ(f.arrival_tolerance_m, d.arrival_tolerance_m);
+  EXPECT_DOUBLE_EQ(f.arrival_tolerance_deg, d.arrival_tolerance_deg);
   // Every key of the file is a field: a file with one key per field and nothing else.
   const YAML::Node n = YAML::LoadFile((test::sourceDir() / "vehicles" / "thor.yaml").string());
-  EXPECT_EQ(n.size(), 12u);
+  EXPECT_EQ(n.size(), 14u);
 }
 
 TEST(ConfigIo, OtherVehicleFilesLoad) {
@@ -59,6 +61,17 @@ TEST(ConfigIo, OtherVehicleFilesLoad) {
   }
   const VehicleParams r = loadVehicleFile((test::sourceDir() / "vehicles" / "small_robot.yaml").string());
   EXPECT_NEAR(r.length(), 0.5, 1e-12);
+  EXPECT_DOUBLE_EQ(r.arrival_tolerance_m, 0.02);
+}
+
+TEST(ConfigIo, ArrivalToleranceScalesWithTheMachineWhenNotGiven) {
+  // A 4.5 m machine without the key gets half of Thor's 0.05 m; a tiny one the 0.01 m floor.
+  const VehicleParams half = parseVehicleFile("defaults: thor\nlength_front: 3.0\nlength_rear: 1.5\n", "h.yaml");
+  EXPECT_NEAR(half.arrival_tolerance_m, 0.025, 1e-12);
+  EXPECT_DOUBLE_EQ(half.arrival_tolerance_deg, 0.5);
+  const VehicleParams tiny = parseVehicleFile("defaults: thor\nlength_front: 0.2\nlength_rear: 0.1\n", "t.yaml");
+  EXPECT_DOUBLE_EQ(tiny.arrival_tolerance_m, 0.01);
+  EXPECT_THROW(parseVehicleFile("defaults: thor\narrival_tolerance_m: 0\n", "z.yaml"), InputError);
 }
 
 TEST(ConfigIo, OverridesOnlyPresentKeys) {

@@ -120,14 +120,25 @@ TEST(ClosedLoop, ClearanceOnTrueFootprintAndCollision) {
   // Front of the machine at 25 + 6 = 31 m, the wall at 40 m; the map edge (outside counts as
   // occupied) 14 - 3 = 11 m behind and 15 - 1.275 = 13.7 m beside: the wall is nearest, 9 m.
   EXPECT_NEAR(r.min_clearance_m, 9.0, 0.15);
-  // Driving through the wall is detected on the true footprint.
+  // Driving through the wall is detected on the true footprint (the paper's follower, without
+  // the uncertainty rule, which would stop before the wall).
   segs = {{Gear::Forward, {{14, 15, 0}, {45, 15, 0}}}};
   p = problemFor(segs);
   p.map = &map;
+  p.controller.uncertainty_k = 0.0;
   r = simulate(p, SimulationConfig{});
   EXPECT_EQ(r.status, SimStatus::Collision);
   EXPECT_LE(r.min_clearance_m, 0.0);
   EXPECT_LT(r.final_pose.x, 40.0 - 5.9);
+  // With the rule the machine stops before the wall, keeps the clearance and says why.
+  p.controller = ControllerConfig{};
+  p.controller.uncertainty_wait_max_s = 5.0;
+  r = simulate(p, SimulationConfig{});
+  EXPECT_EQ(r.status, SimStatus::StoppedUncertain);
+  EXPECT_EQ(r.abort_reason, AbortReason::Localization);
+  EXPECT_GE(r.min_clearance_m, p.controller.uncertainty_clearance_m);
+  EXPECT_LT(r.min_clearance_m, 0.6);
+  EXPECT_GE(r.uncertain_wait_s, 5.0);
 }
 
 TEST(ClosedLoop, TimeoutAndEmptyTrajectory) {

@@ -1,6 +1,7 @@
 #pragma once
 /// \file The machine's parameters (SPEC §4). These in-class defaults are the only place the
 /// built-in Thor figures are written; vehicles/thor.yaml spells them out and a test keeps both equal.
+#include <algorithm>
 #include <array>
 #include <cmath>
 
@@ -22,12 +23,20 @@ struct VehicleParams {
   double steering_dead_time = 0.2;              ///< [s] pure delay of the steering actuator
   double steering_time_constant = 0.3;          ///< [s] first-order lag of the steering actuator
   double speed_time_constant = 0.5;             ///< [s] first-order lag of the drive
+  /// On the mark (issue 13): the follower corrects (re-approaches the target) until its estimate
+  /// is within these of the target pose. A vehicle file without them scales Thor's figures to
+  /// its length (defaultArrivalTolerance).
+  double arrival_tolerance_m = 0.05;            ///< [m] rear-axle position
+  double arrival_tolerance_deg = 0.5;           ///< [deg] heading
 
   /// Minimum turning radius of the rear axle [m].
   double minTurningRadius() const { return wheelbase / std::tan(max_steering); }
   /// Largest drivable path curvature [1/m].
   double maxCurvature() const { return std::tan(max_steering) / wheelbase; }
   double length() const { return length_front + length_rear; }
+  /// Thor's 0.05 m arrival tolerance scaled by the footprint length (9 m for Thor), at least
+  /// 0.01 m: what a vehicle file that does not give `arrival_tolerance_m` gets.
+  double defaultArrivalTolerance() const { return std::max(0.01, 0.05 * length() / 9.0); }
   /// Footprint corners in the world for a pose: rear-right, front-right, front-left, rear-left.
   std::array<Vec2, 4> footprint(const Pose2& p) const {
     const Vec2 f = p.heading();

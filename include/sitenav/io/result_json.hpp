@@ -11,6 +11,9 @@ namespace sitenav::io {
 /// Every SPEC §3 key, plus message, abort_reason, segments_driven, final_pose, final_estimate;
 /// with `with_trace` the "trace" rows and the "estimates" [x, y, yaw] per row.
 nlohmann::json resultJson(const SimResult& result, bool with_trace = true);
+/// The share of consistency samples with the true error within 2 sigma (null without samples,
+/// e.g. exact localization).
+nlohmann::json consistencyJson(const SimResult& result);
 /// Writes resultJson() (pretty, 2 spaces). \throws InputError when the file cannot be written.
 void writeResultJson(const std::string& path, const SimResult& result, bool with_trace = true);
 

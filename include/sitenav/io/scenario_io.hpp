@@ -41,6 +41,9 @@ struct PreparedScenario {
 
 /// Loads the map and plans. \throws InputError for an unreadable map or a bad planner config.
 PreparedScenario prepareScenario(const Scenario& scenario);
+/// As above on a map given in memory (scenario.map_path is not read), e.g. a generated one.
+/// \throws InputError for a bad planner config.
+PreparedScenario prepareScenario(const Scenario& scenario, GridMap map);
 
 /// Reads a scenario file. \throws InputError naming the file and the key.
 Scenario loadScenario(const std::string& path);

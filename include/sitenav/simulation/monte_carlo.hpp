@@ -44,7 +44,9 @@ struct MonteCarloSummary {
   double min_clearance_m = 0.0;       ///< [m] smallest clearance of any run
   double min_clearance_p05_m = 0.0;   ///< [m] 5th percentile of the per-run minimum clearance
   int contacts = 0;                   ///< runs whose clearance fell to <= 0 (contact)
-  std::array<int, 6> status_counts{}; ///< indexed by SimStatus
+  long consistency_samples = 0;       ///< SimResult::consistency_* summed over the runs
+  long consistency_inside = 0;
+  std::array<int, 7> status_counts{}; ///< indexed by SimStatus
   double mean_duration_s = 0.0;       ///< [s] simulated time per run
 };
 

@@ -29,8 +29,12 @@ enum class SimStatus {
   Collision,     ///< the true footprint touched an original obstacle cell
   Timeout,       ///< max_time elapsed
   NoPath,        ///< nothing to drive: the planner failed
+  /// the follower stopped because the estimate's uncertainty did not fit the clearance and did
+  /// not shrink in time (abort_reason localization)
+  StoppedUncertain,
 };
-/// "reached" | "stopped_short" | "aborted" | "collision" | "timeout" | "no_path".
+/// "reached" | "stopped_short" | "aborted" | "collision" | "timeout" | "no_path" |
+/// "stopped_uncertain".
 const char* toString(SimStatus s);
 
 struct SimulationConfig {
@@ -84,6 +88,12 @@ struct SimResult {
   int segments_driven = 0;               ///< segments started (direction changes + 1)
   Pose2 final_pose;                      ///< true pose at the end
   Pose2 final_estimate;                  ///< the localizer's pose at the end
+  int corrections = 0;                   ///< re-approaches driven to get on the mark
+  double uncertain_wait_s = 0.0;         ///< [s] stood waiting for the uncertainty to fit
+  /// Filter consistency (noisy modes): per controller tick and position axis (x, y), how often
+  /// the true error was within twice the estimate's own standard deviation on that axis.
+  long consistency_samples = 0;
+  long consistency_inside = 0;
   std::vector<TraceRow> trace;           ///< at the controller rate
   std::vector<Pose2> estimates;          ///< the estimated pose for every trace row
   std::vector<GpsFix> gps_fixes;         ///< when record_gps

@@ -51,8 +51,38 @@ struct ControllerConfig {
   /// [s] standstill at the start of every segment (gear change): the steering is already set for
   /// the new segment while the machine stands, so it does not start with straight wheels.
   double segment_start_hold = 1.0;
-  double goal_position_tolerance = 0.3; ///< [m] final estimate within it -> reached, else stopped short
+  /// [m] final estimate within it -> reached, else stopped short (the acceptance bound; the
+  /// follower first corrects towards the vehicle's tighter arrival tolerance, see below).
+  double goal_position_tolerance = 0.3;
   double goal_heading_tolerance_deg = 3.0; ///< [deg] final heading within it -> reached
+
+  // --- on the mark: corrections (beyond the paper) ----------------------------------------------
+  // Standing at the end of the last segment with the estimate outside the vehicle's arrival
+  // tolerance (VehicleParams::arrival_tolerance_m / _deg), the follower drives a re-approach, as
+  // parking systems do: away from the target against the arrival direction to a pre-pose
+  // correction_distance before it (an S-curve that takes out the lateral and heading offset), then
+  // straight onto the target. Each candidate is checked against the site (clearance as the
+  // uncertainty rule below asks) and the steering limit; none fits: no correction.
+  int max_corrections = 3;              ///< re-approaches per run; 0 = accept the first stop
+  /// [m] pre-pose distance before the target; <= 0 = 2 wheelbases + look_ahead_base (Thor 8.1 m).
+  /// Shorter candidates (x0.7, x0.5) are tried when the first does not fit.
+  double correction_distance = 0.0;
+  /// [-] correct only while the estimate's position std. dev. is below this share of the arrival
+  /// tolerance: a correction cannot do better than the estimate knows.
+  double correction_max_sigma_share = 1.0;
+
+  // --- uncertainty: never drive where it does not fit (beyond the paper) -----------------------
+  // The machine moves only where its footprint, grown by uncertainty_k x sigma_fp, keeps
+  // uncertainty_clearance_m from every obstacle of the site map: sigma_fp = sigma_pos (largest axis
+  // of the estimate's position covariance) + r x sigma_yaw, r the footprint corner farthest from the
+  // rear axle. It checks the pose it stands at and the planned poses uncertainty_horizon ahead; it
+  // slows so that it can stop before the first that does not fit, stops there and waits (standing
+  // lets the fixes average) at most uncertainty_wait_max_s, then reports stopped_uncertain.
+  // Needs the site map (PathFollower's clearance checker); 0 = off (the paper's follower).
+  double uncertainty_k = 2.0;           ///< [-] k
+  double uncertainty_clearance_m = 0.05;///< [m] what the grown footprint keeps
+  double uncertainty_wait_max_s = 60.0; ///< [s] longest wait for the uncertainty to fit
+  double uncertainty_horizon = 0.0;     ///< [m] look-ahead of the check; <= 0 = the stopping distance at cruise + 2 m
 
   // --- settling in noisy localization (beyond the paper) ----------------------------------------
   // A filtered estimate (EKF) knows the position only to its covariance while driving; standing

@@ -3,6 +3,7 @@
 /// (paper section III) and the speed profile; stops at every direction change, changes gear at
 /// standstill and arrives on the target. Call shape after ruckig: construct once, then
 /// `step(estimate, measured_speed, dt)` in the control loop; nothing allocates in step().
+#include <memory>
 #include <string>
 
 #include "sitenav/core/vehicle.hpp"
@@ -10,6 +11,7 @@
 #include "sitenav/tracking/controller_config.hpp"
 #include "sitenav/tracking/lateral_controller.hpp"
 #include "sitenav/tracking/speed_profile.hpp"
+#include "sitenav/trajectory/footprint_checker.hpp"
 #include "sitenav/trajectory/trajectory.hpp"
 
 namespace sitenav {
@@ -18,9 +20,11 @@ enum class FollowerStatus {
   Driving,            ///< following a segment
   ChangingDirection,  ///< standing at a segment end / start: braking, gear change, pre-steering
   Settling,           ///< standing before the target until the estimate has settled
+  WaitingForLocalization, ///< standing: the uncertainty-grown footprint does not fit here or ahead
   Reached,            ///< standing at the target within the goal tolerances (by the estimate)
   StoppedShort,       ///< standing at the end of the last segment but outside the tolerances
   Aborted,            ///< gave up, see AbortReason
+  StoppedUncertain,   ///< stopped for good: the uncertainty did not fit in time (AbortReason::Localization)
 };
 enum class AbortReason {
   None,
@@ -28,15 +32,18 @@ enum class AbortReason {
   NoProgress,            ///< no progress along the segment for no_progress_time
   LocalizationInvalid,   ///< invalid estimates for longer than localization_timeout
   EmptyTrajectory,       ///< nothing to follow
+  Localization,          ///< the estimate was too uncertain for the clearance (stopped_uncertain)
 };
-/// "driving" | "changing_direction" | "settling" | "reached" | "stopped_short" | "aborted".
+/// "driving" | "changing_direction" | "settling" | "waiting_for_localization" | "reached" |
+/// "stopped_short" | "aborted" | "stopped_uncertain".
 const char* toString(FollowerStatus s);
-/// "none" | "lateral_error_limit" | "no_progress" | "localization_invalid" | "empty_trajectory".
+/// "none" | "lateral_error_limit" | "no_progress" | "localization_invalid" | "empty_trajectory" |
+/// "localization".
 const char* toString(AbortReason r);
-/// True for the final states (Reached, StoppedShort, Aborted).
+/// True for the final states (Reached, StoppedShort, Aborted, StoppedUncertain).
 inline bool isFinal(FollowerStatus s) {
   return s == FollowerStatus::Reached || s == FollowerStatus::StoppedShort ||
-         s == FollowerStatus::Aborted;
+         s == FollowerStatus::Aborted || s == FollowerStatus::StoppedUncertain;
 }
 
 /// The follower's output for one control period.
@@ -53,6 +60,7 @@ struct Command {
   double rear_lateral_error = 0.0; ///< [m] signed distance of the rear axle from the segment
   double remaining = 0.0;       ///< [m] rear-axle distance to the segment end along the path
   double position_sigma = 0.0;  ///< [m] the estimate's position std. dev. (largest axis)
+  double footprint_sigma = 0.0; ///< [m] sigma_fp of the uncertainty rule (ControllerConfig)
   double lateral_limit = 0.0;   ///< [m] the lateral-error abort limit used this step
   Vec2 look_ahead = Vec2::Zero();  ///< [m] world position of the look-ahead point
 };
@@ -60,8 +68,11 @@ struct Command {
 class PathFollower {
  public:
   /// Keeps a copy of the trajectory. An empty trajectory makes every step() abort.
+  /// \param site clearance of the footprint against the site map (original obstacles): with it
+  /// the follower keeps the uncertainty rule and can correct its arrival; without it, neither.
   PathFollower(Trajectory trajectory, const VehicleParams& vehicle = {},
-               const ControllerConfig& config = {});
+               const ControllerConfig& config = {},
+               std::shared_ptr<const FootprintChecker> site = nullptr);
 
   /// Back to the first segment, all memory cleared (the machine stands at the start).
   void reset();
@@ -80,6 +91,10 @@ class PathFollower {
   const Pose2& target() const { return target_; }
   /// [s] time spent in settle holds so far.
   double settleTime() const { return settle_time_; }
+  /// Re-approaches driven so far (their segments are appended to trajectory()).
+  int corrections() const { return corrections_; }
+  /// [s] time stood waiting for the uncertainty to fit.
+  double uncertainWaitTime() const { return wait_time_; }
 
  private:
   void startSegment(int index, const Pose2& pose);
@@ -91,6 +106,20 @@ class PathFollower {
   /// True when the hold may end: the predicted sigma on arrival is small enough, the time is
   /// up, or the position sigma has stopped shrinking.
   bool holdFinished(double arrival_sigma, double sigma);
+  /// Largest speed magnitude that lets the machine stop before the first pose (where it stands,
+  /// then the segment ahead) whose footprint grown by k sigma_fp does not fit; 0 = stand.
+  double uncertaintySpeedCap(const Pose2& pose, double sigma_fp, double along, double v_stop) const;
+  /// The uncertainty rule on a commanded speed; waits, or ends the run when waiting is over.
+  void applyUncertainty(Command& cmd, const Pose2& pose, double sigma_fp, double along,
+                        double v_stop, bool standing, double dt);
+  /// Appends a re-approach to the target from `pose` and starts it; false when none fits.
+  bool startCorrection(const Pose2& pose, double sigma_fp);
+  /// True when every pose of `seg` (0.1 m apart) keeps the grown footprint clear and the
+  /// curvature within the steering limit.
+  bool correctionFits(const TrajectorySegment& seg, double sigma_fp) const;
+  double requiredClearance(double sigma_fp) const {
+    return config_.uncertainty_k * sigma_fp + config_.uncertainty_clearance_m;
+  }
 
   Trajectory trajectory_;
   VehicleParams vehicle_;
@@ -118,6 +147,12 @@ class PathFollower {
   double check_time_ = 0.0;      ///< [s] last "is it still improving" check
   double check_sigma_ = 0.0;     ///< [m] sigma at that check
   double settle_time_ = 0.0;     ///< [s] accumulated settle hold
+  std::shared_ptr<const FootprintChecker> site_;
+  double footprint_radius_ = 0.0;///< [m] farthest footprint corner from the rear axle
+  std::size_t original_segments_ = 0;  ///< the planned segments (corrections come after them)
+  int corrections_ = 0;
+  double wait_since_ = -1.0;     ///< [s] start of the current uncertainty wait (< 0: none)
+  double wait_time_ = 0.0;       ///< [s] accumulated uncertainty waits
 };
 
 }  // namespace sitenav

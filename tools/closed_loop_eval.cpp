@@ -1,0 +1,174 @@
+// Closed-loop evaluation on generated manoeuvres (issue 13, docs/EXPERIMENTS.md "Held-out
+// manoeuvres"): for each family and seed, generateManoeuvre() gives the site and the poses, the
+// default planner plans once, and `--runs` seeded runs drive it with the localization, sensors,
+// controller and vehicle of a scenario template (a scenario file without map, start and goal).
+// Prints one CSV row per manoeuvre (--csv) and a markdown summary per family on stdout.
+#include <yaml-cpp/yaml.h>
+
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "sitenav/io/error.hpp"
+#include "sitenav/io/scenario_io.hpp"
+#include "sitenav/planning/site_generator.hpp"
+#include "sitenav/simulation/monte_carlo.hpp"
+
+using namespace sitenav;
+
+namespace {
+
+struct Family {
+  ManoeuvreFamily family;
+  const char* name;
+};
+constexpr Family kFamilies[] = {{ManoeuvreFamily::ParallelMove, "parallel"},
+                                {ManoeuvreFamily::Bay, "bay"},
+                                {ManoeuvreFamily::DeadEnd, "dead_end"},
+                                {ManoeuvreFamily::Yard, "yard"}};
+
+/// The template with the manoeuvre's poses put in (the map is given in memory).
+io::Scenario scenarioFor(const YAML::Node& tmpl, const std::string& source, const Manoeuvre& m) {
+  YAML::Node n = YAML::Clone(tmpl);
+  n["map"] = "generated.grid";
+  auto pose = [](const Pose2& p) {
+    YAML::Node q;
+    q["x"] = p.x;
+    q["y"] = p.y;
+    q["yaw_deg"] = rad2deg(p.yaw);
+    return q;
+  };
+  n["start"] = pose(m.start);
+  n["goal"] = pose(m.goal);
+  YAML::Emitter e;
+  e.SetDoublePrecision(17);
+  e << n;
+  return io::parseScenario(e.c_str(), source, std::filesystem::path(source).parent_path().string());
+}
+
+/// Everything the family summary needs of the runs of all its manoeuvres.
+struct Tally {
+  int manoeuvres = 0, no_plan = 0;
+  std::vector<SimResult> runs;
+};
+
+double share(int n, int d) { return d > 0 ? 100.0 * n / d : 0.0; }
+
+void printSummary(const std::string& name, const Tally& t, double tol_m, double tol_deg) {
+  const MonteCarloSummary s = summarize(t.runs);
+  int within = 0, good = 0, reached_est_ok = 0;
+  long samples = 0, inside = 0;
+  for (const SimResult& r : t.runs) {
+    if (r.final_position_error_m <= tol_m && r.final_heading_error_deg <= tol_deg) ++within;
+    if (r.final_position_error_m <= 1.0 && r.final_heading_error_deg <= 5.0) ++good;
+    samples += r.consistency_samples;
+    inside += r.consistency_inside;
+    (void)reached_est_ok;
+  }
+  std::printf("| %s | %d (%d not planned) | %d | ", name.c_str(), t.manoeuvres, t.no_plan, s.runs);
+  for (std::size_t i = 0; i < s.status_counts.size(); ++i)
+    if (s.status_counts[i] > 0) std::printf("%s %d ", toString(static_cast<SimStatus>(i)), s.status_counts[i]);
+  std::printf("| %d | %.1f %% | %.1f %% | %.3f / %.3f / %.3f | %.2f / %.2f | %.3f / %.3f | %.2f | %.1f %% |\n",
+              s.contacts, share(within, s.runs), share(good, s.runs), s.final_position_error_m.p50,
+              s.final_position_error_m.p95, s.final_position_error_m.max, s.final_heading_error_deg.p95,
+              s.final_heading_error_deg.max, s.rms_lateral_error_m.p50, s.rms_lateral_error_m.max,
+              s.min_clearance_m, samples > 0 ? 100.0 * static_cast<double>(inside) / static_cast<double>(samples) : 0.0);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"closed-loop evaluation on generated manoeuvres"};
+  std::string tmpl_path, families = "parallel,bay,dead_end,yard", csv_path;
+  std::uint64_t first = 1, last = 10;
+  int runs = 20, threads = 0;
+  double tol_m = 0.10, tol_deg = 1.0;
+  app.add_option("--template", tmpl_path, "scenario file without map/start/goal")->required();
+  app.add_option("--families", families, "comma-separated: parallel,bay,dead_end,yard");
+  app.add_option("--first-seed", first)->required();
+  app.add_option("--last-seed", last)->required();
+  app.add_option("--runs", runs, "seeded runs per manoeuvre")->check(CLI::Range(1, 100000));
+  app.add_option("--threads", threads)->check(CLI::Range(0, 256));
+  app.add_option("--csv", csv_path, "one row per manoeuvre");
+  app.add_option("--tolerance-m", tol_m, "the 'within' column's position bound [m]");
+  app.add_option("--tolerance-deg", tol_deg, "the 'within' column's heading bound [deg]");
+  CLI11_PARSE(app, argc, argv);
+  try {
+    const YAML::Node tmpl = YAML::LoadFile(tmpl_path);
+    std::ofstream csv;
+    if (!csv_path.empty()) {
+      csv.open(csv_path);
+      csv << "family,seed,plan_status,runs,reached,stopped_uncertain,stopped_short,collision,other,"
+             "final_error_p50_m,final_error_max_m,heading_error_max_deg,rms_lateral_max_m,min_clearance_m\n";
+    }
+    std::map<std::string, Tally> tallies;
+    std::vector<std::string> order;
+    std::stringstream fs(families);
+    for (std::string name; std::getline(fs, name, ',');) {
+      const Family* fam = nullptr;
+      for (const Family& f : kFamilies)
+        if (name == f.name) fam = &f;
+      if (!fam) {
+        std::fprintf(stderr, "closed_loop_eval: --families: unknown family '%s'\n", name.c_str());
+        return 2;
+      }
+      order.push_back(name);
+      Tally& t = tallies[name];
+      for (std::uint64_t seed = first; seed <= last; ++seed) {
+        const Manoeuvre m = generateManoeuvre(fam->family, seed);
+        const io::Scenario sc = scenarioFor(tmpl, tmpl_path, m);
+        const io::PreparedScenario p = io::prepareScenario(sc, m.map);
+        ++t.manoeuvres;
+        if (!p.plan) {
+          ++t.no_plan;
+          if (csv) csv << name << ',' << seed << ',' << toString(p.plan.status) << ",0,0,0,0,0,0,,,,,\n";
+          continue;
+        }
+        MonteCarloConfig mc;
+        mc.runs = runs;
+        mc.seed = mixSeed(sc.simulation.seed, seed);
+        mc.threads = threads;
+        SimulationConfig base = sc.simulation;
+        base.record_trace = false;
+        const MonteCarloResult r = runMonteCarlo(p.problem, base, mc);
+        const MonteCarloSummary& s = r.summary;
+        auto count = [&](SimStatus st) { return s.status_counts[static_cast<std::size_t>(st)]; };
+        const int other = s.runs - count(SimStatus::Reached) - count(SimStatus::StoppedUncertain) -
+                          count(SimStatus::StoppedShort) - count(SimStatus::Collision);
+        if (csv)
+          csv << name << ',' << seed << ",ok," << s.runs << ',' << count(SimStatus::Reached) << ','
+              << count(SimStatus::StoppedUncertain) << ',' << count(SimStatus::StoppedShort) << ','
+              << count(SimStatus::Collision) << ',' << other << ',' << s.final_position_error_m.p50 << ','
+              << s.final_position_error_m.max << ',' << s.final_heading_error_deg.max << ','
+              << s.rms_lateral_error_m.max << ',' << s.min_clearance_m << '\n';
+        t.runs.insert(t.runs.end(), r.runs.begin(), r.runs.end());
+      }
+    }
+    std::printf("| family | manoeuvres | runs | statuses | contacts | within %.2f m / %.1f deg | within 1 m / 5 deg | "
+                "final error p50 / p95 / max [m] | heading p95 / max [deg] | RMS lateral p50 / max [m] | "
+                "min clearance [m] | true error within 2 sigma |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n",
+                tol_m, tol_deg);
+    Tally all;
+    for (const std::string& name : order) {
+      const Tally& t = tallies[name];
+      printSummary(name, t, tol_m, tol_deg);
+      all.manoeuvres += t.manoeuvres;
+      all.no_plan += t.no_plan;
+      all.runs.insert(all.runs.end(), t.runs.begin(), t.runs.end());
+    }
+    if (order.size() > 1) printSummary("all", all, tol_m, tol_deg);
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "closed_loop_eval: %s\n", e.what());
+    return 2;
+  } catch (const YAML::Exception& e) {
+    std::fprintf(stderr, "closed_loop_eval: %s: %s\n", tmpl_path.c_str(), e.what());
+    return 2;
+  }
+  return 0;
+}
