@@ -17,7 +17,9 @@
 
 #include "sitenav/io/error.hpp"
 #include "sitenav/io/scenario_io.hpp"
+#include "sitenav/planning/planning_map.hpp"
 #include "sitenav/planning/site_generator.hpp"
+#include "sitenav/simulation/sensor_sim.hpp"
 #include "sitenav/simulation/monte_carlo.hpp"
 
 using namespace sitenav;
@@ -31,7 +33,24 @@ struct Family {
 constexpr Family kFamilies[] = {{ManoeuvreFamily::ParallelMove, "parallel"},
                                 {ManoeuvreFamily::Bay, "bay"},
                                 {ManoeuvreFamily::DeadEnd, "dead_end"},
-                                {ManoeuvreFamily::Yard, "yard"}};
+                                {ManoeuvreFamily::Yard, "yard"},
+                                {ManoeuvreFamily::Yard, "long_drive"}};
+
+/// "long_drive": a drive of at least 100 m across the seed's yard between two poses that keep
+/// the footprint `end_clearance` [m] from every obstacle (the yard family's own poses may stand
+/// next to a building). Falls back to the yard's poses when none is found.
+Manoeuvre longDrive(std::uint64_t seed, double end_clearance) {
+  Manoeuvre m = generateManoeuvre(ManoeuvreFamily::Yard, seed);
+  const PlanningMap pm(m.map, VehicleParams{});
+  const FootprintChecker checker(m.map, VehicleParams{});
+  for (const auto& [s, g] : generateQueries(pm, 200, 100.0, 1000.0, mixSeed(seed, 77))) {
+    if (checker.clearance(s, 10.0) < end_clearance || checker.clearance(g, 10.0) < end_clearance) continue;
+    m.start = s;
+    m.goal = g;
+    return m;
+  }
+  return m;
+}
 
 /// The template with the manoeuvre's poses put in (the map is given in memory).
 io::Scenario scenarioFor(const YAML::Node& tmpl, const std::string& source, const Manoeuvre& m) {
@@ -56,6 +75,7 @@ io::Scenario scenarioFor(const YAML::Node& tmpl, const std::string& source, cons
 struct Tally {
   int manoeuvres = 0, no_plan = 0;
   std::vector<SimResult> runs;
+  int open_runs = 0, open_reached = 0;  ///< runs on routes whose planned clearance >= --open-clearance
 };
 
 double share(int n, int d) { return d > 0 ? 100.0 * n / d : 0.0; }
@@ -74,8 +94,8 @@ void printSummary(const std::string& name, const Tally& t, double tol_m, double 
   std::printf("| %s | %d (%d not planned) | %d | ", name.c_str(), t.manoeuvres, t.no_plan, s.runs);
   for (std::size_t i = 0; i < s.status_counts.size(); ++i)
     if (s.status_counts[i] > 0) std::printf("%s %d ", toString(static_cast<SimStatus>(i)), s.status_counts[i]);
-  std::printf("| %d | %.1f %% | %.1f %% | %.3f / %.3f / %.3f | %.2f / %.2f | %.3f / %.3f | %.2f | %.1f %% |\n",
-              s.contacts, share(within, s.runs), share(good, s.runs), s.final_position_error_m.p50,
+  std::printf("| %d | %d / %d | %.1f %% | %.1f %% | %.3f / %.3f / %.3f | %.2f / %.2f | %.3f / %.3f | %.2f | %.1f %% |\n",
+              s.contacts, t.open_reached, t.open_runs, share(within, s.runs), share(good, s.runs), s.final_position_error_m.p50,
               s.final_position_error_m.p95, s.final_position_error_m.max, s.final_heading_error_deg.p95,
               s.final_heading_error_deg.max, s.rms_lateral_error_m.p50, s.rms_lateral_error_m.max,
               s.min_clearance_m, samples > 0 ? 100.0 * static_cast<double>(inside) / static_cast<double>(samples) : 0.0);
@@ -88,7 +108,7 @@ int main(int argc, char** argv) {
   std::string tmpl_path, families = "parallel,bay,dead_end,yard", csv_path;
   std::uint64_t first = 1, last = 10;
   int runs = 20, threads = 0;
-  double tol_m = 0.10, tol_deg = 1.0;
+  double tol_m = 0.10, tol_deg = 1.0, open_clearance = 3.0;
   app.add_option("--template", tmpl_path, "scenario file without map/start/goal")->required();
   app.add_option("--families", families, "comma-separated: parallel,bay,dead_end,yard");
   app.add_option("--first-seed", first)->required();
@@ -98,6 +118,8 @@ int main(int argc, char** argv) {
   app.add_option("--csv", csv_path, "one row per manoeuvre");
   app.add_option("--tolerance-m", tol_m, "the 'within' column's position bound [m]");
   app.add_option("--tolerance-deg", tol_deg, "the 'within' column's heading bound [deg]");
+  app.add_option("--open-clearance-m", open_clearance,
+                 "routes whose planned footprint clearance (start and goal included) is at least this count as open");
   CLI11_PARSE(app, argc, argv);
   try {
     const YAML::Node tmpl = YAML::LoadFile(tmpl_path);
@@ -121,7 +143,8 @@ int main(int argc, char** argv) {
       order.push_back(name);
       Tally& t = tallies[name];
       for (std::uint64_t seed = first; seed <= last; ++seed) {
-        const Manoeuvre m = generateManoeuvre(fam->family, seed);
+        const Manoeuvre m = name == "long_drive" ? longDrive(seed, open_clearance + 1.0)
+                                                 : generateManoeuvre(fam->family, seed);
         const io::Scenario sc = scenarioFor(tmpl, tmpl_path, m);
         const io::PreparedScenario p = io::prepareScenario(sc, m.map);
         ++t.manoeuvres;
@@ -148,11 +171,15 @@ int main(int argc, char** argv) {
               << s.final_position_error_m.max << ',' << s.final_heading_error_deg.max << ','
               << s.rms_lateral_error_m.max << ',' << s.min_clearance_m << '\n';
         t.runs.insert(t.runs.end(), r.runs.begin(), r.runs.end());
+        if (p.plan.stats.min_clearance_m >= open_clearance) {
+          t.open_runs += s.runs;
+          t.open_reached += count(SimStatus::Reached);
+        }
       }
     }
-    std::printf("| family | manoeuvres | runs | statuses | contacts | within %.2f m / %.1f deg | within 1 m / 5 deg | "
+    std::printf("| family | manoeuvres | runs | statuses | contacts | reached on open routes | within %.2f m / %.1f deg | within 1 m / 5 deg | "
                 "final error p50 / p95 / max [m] | heading p95 / max [deg] | RMS lateral p50 / max [m] | "
-                "min clearance [m] | true error within 2 sigma |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n",
+                "min clearance [m] | true error within 2 sigma |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
                 tol_m, tol_deg);
     Tally all;
     for (const std::string& name : order) {
@@ -161,6 +188,8 @@ int main(int argc, char** argv) {
       all.manoeuvres += t.manoeuvres;
       all.no_plan += t.no_plan;
       all.runs.insert(all.runs.end(), t.runs.begin(), t.runs.end());
+      all.open_runs += t.open_runs;
+      all.open_reached += t.open_reached;
     }
     if (order.size() > 1) printSummary("all", all, tol_m, tol_deg);
   } catch (const InputError& e) {

@@ -39,11 +39,58 @@ Pose2 readPose(const Fields& top, const char* key, const std::string& source) {
   return Pose2{x, y, normalizeAngle(deg2rad(yaw_deg))};
 }
 
+GnssQuality readQuality(const Fields& f, const char* key, bool allow_none) {
+  const std::string q = f.text(key);
+  const auto quality = gnssQualityFromString(q);
+  if (!quality || (!allow_none && *quality == GnssQuality::None))
+    f.fail(key, std::string("expected rtk_fixed, rtk_float, single") + (allow_none ? " or none" : "") +
+                    ", got " + detail::quote(q));
+  return *quality;
+}
+
+/// `localization.gnss`: the receiver model (docs/LOCALIZATION.md "GNSS receiver").
+void readGnss(const YAML::Node& node, const std::string& source, GnssReceiverConfig& g) {
+  const Fields f(node, source, "localization.gnss", false);
+  f.onlyKeys({"nominal", "rtk_fixed", "rtk_float", "single", "episodes", "float_rate_per_h",
+              "float_mean_s", "outage_rate_per_h", "outage_mean_s"});
+  g.enabled = true;
+  if (f.has("nominal")) g.nominal = readQuality(f, "nominal", false);
+  const std::pair<const char*, GnssQualityNoise*> qualities[] = {
+      {"rtk_fixed", &g.rtk_fixed}, {"rtk_float", &g.rtk_float}, {"single", &g.single}};
+  for (const auto& [key, noise] : qualities) {
+    if (!f.has(key)) continue;
+    GnssQualityNoise& n = *noise;
+    const Fields q(f.child(key), source, std::string("localization.gnss.") + key, false);
+    q.onlyKeys({"sigma_m", "correlation_time_s"});
+    q.range("sigma_m", n.sigma_m, 0.0, 1000.0, true);
+    q.range("correlation_time_s", n.correlation_time_s, 0.0, 1e6);
+  }
+  f.range("float_rate_per_h", g.float_rate_per_h, 0.0, 3600.0);
+  f.range("float_mean_s", g.float_mean_s, 0.0, 1e6, true);
+  f.range("outage_rate_per_h", g.outage_rate_per_h, 0.0, 3600.0);
+  f.range("outage_mean_s", g.outage_mean_s, 0.0, 1e6, true);
+  if (!f.has("episodes")) return;
+  const YAML::Node list = f.child("episodes");
+  if (!list.IsSequence()) f.fail("episodes", "expected a list of { t, duration_s, quality }");
+  if (list.size() > 10000) f.fail("episodes", "at most 10000 episodes");
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const Fields e(list[i], source, "localization.gnss.episodes[" + std::to_string(i) + "]", false);
+    e.onlyKeys({"t", "duration_s", "quality"});
+    for (const char* k : {"t", "duration_s", "quality"})
+      if (!e.has(k)) e.fail(k, "missing");
+    GnssEpisode ep;
+    e.range("t", ep.t, 0.0, 1e7);
+    e.range("duration_s", ep.duration_s, 0.0, 1e7, true);
+    ep.quality = readQuality(e, "quality", true);
+    g.episodes.push_back(ep);
+  }
+}
+
 void readLocalization(const YAML::Node& node, const std::string& source, SimulationConfig& sim) {
   const Fields f(node, source, "localization", false);
   f.onlyKeys({"mode", "gps_sigma_m", "gps_rate_hz", "gps_correlation_time_s", "imu_yaw_sigma_deg",
               "imu_rate_hz", "odometry_speed_sigma", "odometry_scale_error", "gyro_sigma",
-              "gyro_bias", "odometry_rate_hz", "ekf"});
+              "gyro_bias", "odometry_rate_hz", "gnss", "ekf"});
   if (f.has("mode")) {
     const std::string m = f.text("mode");
     const auto mode = localizationModeFromString(m);
@@ -61,13 +108,20 @@ void readLocalization(const YAML::Node& node, const std::string& source, Simulat
   f.range("gyro_sigma", s.gyro_sigma, 0.0, 1.0);
   f.range("gyro_bias", s.gyro_bias, -0.5, 0.5);
   f.range("odometry_rate_hz", s.odometry_rate_hz, 0.0, 1000.0, true);
+  if (f.has("gnss")) {
+    if (f.has("gps_sigma_m") || f.has("gps_correlation_time_s"))
+      f.fail("gnss", "give the receiver model or gps_sigma_m / gps_correlation_time_s, not both");
+    readGnss(f.child("gnss"), source, s.gnss);
+  }
   std::string why;
   if (!validate(s, &why)) throw InputError(source, "localization: " + why);
   if (f.has("ekf")) {
     const Fields e(f.child("ekf"), source, "localization.ekf", false);
     e.onlyKeys({"gate_chi2", "yaw_gate_chi2", "gate_recovery_count", "estimate_gyro_bias",
                 "position_random_walk", "position_random_walk_per_m", "yaw_random_walk",
-                "yaw_random_walk_per_m"});
+                "yaw_random_walk_per_m", "estimate_gnss_bias", "gnss_white_share"});
+    e.boolean("estimate_gnss_bias", sim.ekf.estimate_gnss_bias);
+    e.range("gnss_white_share", sim.ekf.gnss_white_share, 0.0, 1.0, true);
     e.range("gate_chi2", sim.ekf.gate_chi2, 0.0, 1e6, true);
     e.range("yaw_gate_chi2", sim.ekf.yaw_gate_chi2, 0.0, 1e6, true);
     e.integer("gate_recovery_count", sim.ekf.gate_recovery_count, 0, 1'000'000);
@@ -242,6 +296,17 @@ Scenario loadScenario(const std::string& path) {
   return parseScenario(text, path, parent.empty() ? std::string(".") : parent.string());
 }
 
+double uncertaintyClearance(const Scenario& sc) {
+  const ControllerConfig& c = sc.controller;
+  if (sc.simulation.localization == LocalizationMode::Exact || !(c.uncertainty_k > 0.0)) return 0.0;
+  const SensorConfig& s = sc.simulation.sensors;
+  const GnssQualityNoise n = s.gnssNoise(s.gnss.enabled ? s.gnss.nominal : GnssQuality::Single);
+  if (!(n.correlation_time_s > 0.0)) return 0.0;  // white fixes average down while standing
+  const VehicleParams& v = sc.vehicle;
+  const double r = std::hypot(std::max(v.length_front, v.length_rear), 0.5 * v.width);
+  return c.uncertainty_k * (n.sigma_m + r * deg2rad(s.imu_yaw_sigma_deg)) + c.uncertainty_clearance_m;
+}
+
 PreparedScenario prepareScenario(const Scenario& sc) {
   GridMap map;
   try {
@@ -260,8 +325,26 @@ PreparedScenario prepareScenario(const Scenario& sc, GridMap map) {
   } catch (const std::invalid_argument& e) {
     throw InputError(sc.source, std::string("planner: ") + e.what());
   }
-  const Planner planner(out.planning_map, sc.planner, sc.trajectory);
-  out.plan = planner.plan(sc.start, sc.goal);
+  const double wide = uncertaintyClearance(sc);
+  if (wide > sc.trajectory.required_clearance_m) {
+    // The planner uses the uncertainty too: first a route whose footprint keeps the clearance
+    // the follower will need (k sigma of a correlated receiver error does not average away), on
+    // a map grown by it; the ordinary route when there is none (the follower then waits where
+    // it does not fit, or stops uncertain).
+    PlannerConfig pc = sc.planner;
+    pc.safety_margin = std::max(pc.safety_margin, wide);
+    TrajectoryConfig tc = sc.trajectory;
+    tc.required_clearance_m = wide;
+    try {
+      auto wide_map = std::make_shared<const PlanningMap>(out.planning_map->original(), sc.vehicle, pc);
+      PlanResult r = Planner(wide_map, pc, tc).plan(sc.start, sc.goal);
+      if (r) out.plan = std::move(r);
+    } catch (const std::invalid_argument&) {
+      // A growth the planner refuses (too large for the map): keep the ordinary route.
+    }
+    out.uncertainty_clearance_m = wide;
+  }
+  if (!out.plan) out.plan = Planner(out.planning_map, sc.planner, sc.trajectory).plan(sc.start, sc.goal);
   SimulationProblem& p = out.problem;
   p.checker = std::make_shared<const FootprintChecker>(out.planning_map->original(), sc.vehicle);
   p.trajectory = out.plan.trajectory;

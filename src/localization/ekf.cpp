@@ -7,7 +7,7 @@
 namespace sitenav {
 
 namespace {
-constexpr int kX = 0, kY = 1, kYaw = 2, kBias = 3;
+constexpr int kX = 0, kY = 1, kYaw = 2, kBias = 3, kBx = 4;  // kBx, kBx + 1: the GNSS error
 }  // namespace
 
 EkfLocalizer::EkfLocalizer(const EkfNoise& noise, const EkfConfig& config)
@@ -28,8 +28,11 @@ void EkfLocalizer::reset(double t, const Pose2& initial) {
 void EkfLocalizer::reset(double t, const Pose2& initial, const Eigen::Matrix3d& pose_covariance,
                          double gyro_bias) {
   t_ = t;
-  x_ << initial.x, initial.y, normalizeAngle(initial.yaw), 0.0;
+  x_.setZero();
+  x_.head<3>() << initial.x, initial.y, normalizeAngle(initial.yaw);
   P_.setZero();
+  bias_quality_ = GnssQuality::None;
+  bias_tau_ = bias_var_ = 0.0;
   P_.topLeftCorner<3, 3>() = pose_covariance;
   if (config_.estimate_gyro_bias) {
     x_(kBias) = gyro_bias;
@@ -52,7 +55,20 @@ void EkfLocalizer::reset(double t, const Pose2& initial, const Eigen::Matrix3d& 
 // with w = gyro - bias and chord c = v dt sinc(w dt / 2). The Jacobians drop the sinc's
 // derivative (a relative term of (w dt)^2 / 12, below 1e-6 at the odometry rate).
 void EkfLocalizer::propagate(State& x, Covariance& P, double v, double w_meas, double dt,
-                             bool standing, const EkfNoise& noise, const EkfConfig& cfg) {
+                             bool standing) const {
+  const EkfNoise& noise = noise_;
+  const EkfConfig& cfg = config_;
+  if (bias_quality_ != GnssQuality::None) {
+    // The GNSS error is a first-order Gauss-Markov process: b' = a b + w, a = exp(-dt / tau),
+    // var(w) = sigma_b^2 (1 - a^2), so its variance tends to sigma_b^2 whatever the fixes say.
+    const double a = std::exp(-dt / bias_tau_);
+    x.segment<2>(kBx) *= a;
+    P.middleRows<2>(kBx) *= a;
+    P.middleCols<2>(kBx) *= a;
+    const double q = bias_var_ * (1.0 - a * a);
+    P(kBx, kBx) += q;
+    P(kBx + 1, kBx + 1) += q;
+  }
   if (standing) {
     // Zero-velocity update: the true speed and yaw rate are 0, so the state stays (F = I) and
     // the noisy samples are not integrated; only the time-driven random walks remain.
@@ -81,7 +97,7 @@ void EkfLocalizer::propagate(State& x, Covariance& P, double v, double w_meas, d
     F(kYaw, kBias) = -dt;
   }
   // Input noise: speed and gyro samples are held over dt, so their errors integrate linearly.
-  Eigen::Matrix<double, 4, 2> G = Eigen::Matrix<double, 4, 2>::Zero();
+  Eigen::Matrix<double, 6, 2> G = Eigen::Matrix<double, 6, 2>::Zero();
   G(kX, 0) = dt * c;
   G(kY, 0) = dt * s;
   G(kX, 1) = -0.5 * vdt * dt * s;
@@ -112,7 +128,7 @@ void EkfLocalizer::predict(double dt) {
   const double step = config_.max_predict_step > 0.0 ? config_.max_predict_step : dt;
   while (dt > 0.0) {
     const double h = std::min(dt, step);
-    propagate(x_, P_, speed_, yaw_rate_, h, standing_, noise_, config_);
+    propagate(x_, P_, speed_, yaw_rate_, h, standing_);
     dt -= h;
   }
   ++stats_.predictions;
@@ -150,14 +166,41 @@ void EkfLocalizer::onOdometry(double t, double speed, double yaw_rate) {
 }
 
 void EkfLocalizer::onGps(double t, const Vec2& position) {
+  onGnss(t, GnssFix{position, GnssQuality::Single, noise_.gps_sigma});
+}
+
+void EkfLocalizer::switchGnssModel(GnssQuality quality, double sigma, double tau) {
+  const bool correlated = config_.estimate_gnss_bias && tau > 0.0;
+  const GnssQuality wanted = correlated ? quality : GnssQuality::None;
+  if (wanted == bias_quality_) return;
+  // A new quality's error is a new process: nothing known of it but its stationary spread.
+  x_.segment<2>(kBx).setZero();
+  P_.middleRows<2>(kBx).setZero();
+  P_.middleCols<2>(kBx).setZero();
+  bias_quality_ = wanted;
+  bias_tau_ = correlated ? tau : 0.0;
+  const double w = std::clamp(config_.gnss_white_share, 0.0, 1.0);
+  bias_var_ = correlated ? sigma * sigma * (1.0 - w * w) : 0.0;
+  P_(kBx, kBx) = P_(kBx + 1, kBx + 1) = bias_var_;
+}
+
+void EkfLocalizer::onGnss(double t, const GnssFix& fix) {
   predictTo(t);
-  const Eigen::Vector2d nu = position - x_.head<2>();
-  const double r = noise_.gps_sigma * noise_.gps_sigma;
-  Eigen::Matrix2d S = P_.topLeftCorner<2, 2>();
-  S(0, 0) += r;
-  S(1, 1) += r;
-  const Eigen::Matrix2d Sinv = S.inverse();
-  const double d2 = nu.dot(Sinv * nu);
+  if (fix.quality == GnssQuality::None || !(fix.sigma_m > 0.0)) return;
+  const double tau = noise_.gnss_correlation_time_s[static_cast<std::size_t>(fix.quality)];
+  switchGnssModel(fix.quality, fix.sigma_m, tau);
+  // z = p + b + v: H = [I2 0 0 I2] with the GNSS error states, [I2 0 0 0] without.
+  Eigen::Matrix<double, 2, 6> H = Eigen::Matrix<double, 2, 6>::Zero();
+  H.leftCols<2>().setIdentity();
+  double r = fix.sigma_m * fix.sigma_m;
+  if (bias_quality_ != GnssQuality::None) {
+    H.middleCols<2>(kBx).setIdentity();
+    const double w = std::clamp(config_.gnss_white_share, 1e-3, 1.0);
+    r = w * w * fix.sigma_m * fix.sigma_m;
+  }
+  const Eigen::Vector2d nu = fix.position - H * x_;
+  Eigen::Matrix2d S = H * P_ * H.transpose() + r * Eigen::Matrix2d::Identity();
+  const double d2 = nu.dot(S.inverse() * nu);
   last_gps_d2_ = d2;
   if (!(d2 <= config_.gate_chi2)) {
     ++consecutive_rejections_;
@@ -169,21 +212,17 @@ void EkfLocalizer::onGps(double t, const Vec2& position) {
     // Inflate the position covariance by the innovation's outer product, which makes this
     // fix's Mahalanobis distance d2 / (1 + d2) < 1 and lets the filter jump towards it.
     P_.topLeftCorner<2, 2>() += nu * nu.transpose();
-    S = P_.topLeftCorner<2, 2>();
-    S(0, 0) += r;
-    S(1, 1) += r;
+    S = H * P_ * H.transpose() + r * Eigen::Matrix2d::Identity();
     ++stats_.gps_recovered;
   } else {
     ++stats_.gps_accepted;
   }
   consecutive_rejections_ = 0;
-  // H = [I2 0]: K = P H^T S^-1 = P(:, 0:2) S^-1
-  const Eigen::Matrix<double, 4, 2> K = P_.leftCols<2>() * S.inverse();
+  const Eigen::Matrix<double, 6, 2> K = P_ * H.transpose() * S.inverse();
   x_ += K * nu;
   x_(kYaw) = normalizeAngle(x_(kYaw));
   // Joseph form keeps P symmetric positive semi-definite in finite precision.
-  Covariance IKH = Covariance::Identity();
-  IKH.leftCols<2>() -= K;
+  const Covariance IKH = Covariance::Identity() - K * H;
   P_ = IKH * P_ * IKH.transpose() + K * (r * K.transpose());
 }
 
@@ -200,7 +239,7 @@ void EkfLocalizer::onImuYaw(double t, double yaw) {
     return;
   }
   ++stats_.yaw_accepted;
-  const Eigen::Vector4d K = P_.col(kYaw) / S;
+  const State K = P_.col(kYaw) / S;
   x_ += K * nu;
   x_(kYaw) = normalizeAngle(x_(kYaw));
   Covariance IKH = Covariance::Identity();
@@ -215,7 +254,7 @@ Estimate EkfLocalizer::estimate(double t) const {
   const double step = config_.max_predict_step > 0.0 ? config_.max_predict_step : dt;
   while (dt > 0.0) {
     const double h = std::min(dt, step);
-    propagate(x, P, speed_, yaw_rate_, h, standing_, noise_, config_);
+    propagate(x, P, speed_, yaw_rate_, h, standing_);
     dt -= h;
   }
   Estimate e;

@@ -44,6 +44,8 @@ std::unique_ptr<Localizer> makeLocalizer(LocalizationMode mode, const SensorConf
       noise.yaw_sigma = deg2rad(sensors.imu_yaw_sigma_deg);
       noise.speed_sigma = sensors.odometry_speed_sigma;
       noise.gyro_sigma = sensors.gyro_sigma;
+      for (const GnssQuality q : {GnssQuality::RtkFixed, GnssQuality::RtkFloat, GnssQuality::Single})
+        noise.gnss_correlation_time_s[static_cast<std::size_t>(q)] = sensors.gnssNoise(q).correlation_time_s;
       return std::make_unique<EkfLocalizer>(noise, ekf);
     }
   }

@@ -16,6 +16,22 @@ bool fail(std::string* error, const char* key, double value, const char* rule) {
 }
 }  // namespace
 
+const char* toString(GnssQuality q) {
+  switch (q) {
+    case GnssQuality::RtkFixed: return "rtk_fixed";
+    case GnssQuality::RtkFloat: return "rtk_float";
+    case GnssQuality::Single: return "single";
+    case GnssQuality::None: return "none";
+  }
+  return "unknown";
+}
+
+std::optional<GnssQuality> gnssQualityFromString(const std::string& s) {
+  for (GnssQuality q : {GnssQuality::RtkFixed, GnssQuality::RtkFloat, GnssQuality::Single, GnssQuality::None})
+    if (s == toString(q)) return q;
+  return std::nullopt;
+}
+
 bool validate(const SensorConfig& c, std::string* error) {
   struct NonNegative {
     const char* key;
@@ -44,6 +60,14 @@ bool validate(const SensorConfig& c, std::string* error) {
                 "must be a relative error in (-0.5, 0.5)");
   if (!std::isfinite(c.gyro_bias) || std::abs(c.gyro_bias) > 1.0)
     return fail(error, "gyro_bias", c.gyro_bias, "must be a finite rate within [-1, 1] rad/s");
+  for (const GnssQuality q : {GnssQuality::RtkFixed, GnssQuality::RtkFloat, GnssQuality::Single}) {
+    const GnssQualityNoise& n = c.gnss.noise(q);
+    if (!std::isfinite(n.sigma_m) || n.sigma_m <= 0.0 || !std::isfinite(n.correlation_time_s) ||
+        n.correlation_time_s < 0.0)
+      return fail(error, toString(q), n.sigma_m, "needs sigma_m > 0 and correlation_time_s >= 0");
+  }
+  if (c.gnss.enabled && c.gnss.nominal == GnssQuality::None)
+    return fail(error, "gnss.nominal", 0.0, "must be a fix quality, not none");
   if (c.imu_yaw_sigma_deg > 180.0)
     return fail(error, "imu_yaw_sigma_deg", c.imu_yaw_sigma_deg, "must be <= 180");
   return true;

@@ -18,6 +18,11 @@ void SimpleLocalizer::onGps(double t, const Vec2& position) {
   pose_.y = position.y();
 }
 
+void SimpleLocalizer::onGnss(double t, const GnssFix& fix) {
+  onGps(t, fix.position);
+  gps_var_ = fix.sigma_m * fix.sigma_m;
+}
+
 void SimpleLocalizer::onImuYaw(double t, double yaw) {
   t_ = t;
   pose_.yaw = normalizeAngle(yaw);

@@ -39,7 +39,8 @@ double NormalStream::operator()() {
 
 namespace {
 // Stream indices of mixSeed(run seed, i): fixed forever so seeds keep their meaning.
-constexpr std::uint64_t kGpsStream = 101, kImuStream = 102, kOdoStream = 103, kGyroStream = 104;
+constexpr std::uint64_t kGpsStream = 101, kImuStream = 102, kOdoStream = 103, kGyroStream = 104,
+                        kEpisodeStream = 105;
 }  // namespace
 
 SensorSimulator::SensorSimulator(const SensorConfig& config, std::uint64_t seed)
@@ -54,11 +55,14 @@ void SensorSimulator::reset(double t0) {
   imu_noise_.seed(mixSeed(seed_, kImuStream));
   odo_noise_.seed(mixSeed(seed_, kOdoStream));
   gyro_noise_.seed(mixSeed(seed_, kGyroStream));
+  episode_rng_.seed(mixSeed(seed_, kEpisodeStream));
   t0_ = t0;
   gps_k_ = imu_k_ = odo_k_ = 0;
-  gps_started_ = false;
-  last_gps_t_ = t0;
-  gps_error_.setZero();
+  gps_started_.fill(false);
+  last_gps_t_.fill(t0);
+  for (Vec2& e : gps_error_) e.setZero();
+  quality_index_ = 2;
+  float_episode_ = outage_episode_ = RandomEpisode{t0, t0};
   fixes_.clear();
   estimates_.clear();
 }
@@ -88,26 +92,57 @@ void SensorSimulator::update(double t, const Pose2& truth, double true_speed,
     const double yaw = truth.yaw + deg2rad(config_.imu_yaw_sigma_deg) * imu_noise_();
     sink.onImuYaw(t, normalizeAngle(yaw));
   }
-  if (due(t, t0_, config_.gps_rate_hz, gps_k_)) {
-    const double sigma = config_.gps_sigma_m;
-    const double nx = gps_noise_(), ny = gps_noise_();
-    if (config_.gps_correlation_time_s > 0.0 && gps_started_) {
-      // First-order Gauss-Markov, exact discretisation: stationary std. dev. sigma,
-      // autocorrelation exp(-dt / tau) whatever the fix interval.
-      const double a = std::exp(-(t - last_gps_t_) / config_.gps_correlation_time_s);
-      const double b = sigma * std::sqrt(std::max(0.0, 1.0 - a * a));
-      gps_error_ = a * gps_error_ + b * Vec2(nx, ny);
-    } else {
-      gps_error_ = sigma * Vec2(nx, ny);  // white, or the stationary start of the process
-    }
-    gps_started_ = true;
-    last_gps_t_ = t;
-    const Vec2 fix = truth.position() + gps_error_;
-    sink.onGps(t, fix);
-    if (recording_) {
-      fixes_.push_back({t, fix});
-      estimates_.push_back(sink.estimate(t));
-    }
+  if (due(t, t0_, config_.gps_rate_hz, gps_k_)) emitGnss(t, truth, sink);
+}
+
+bool SensorSimulator::randomActive(double t, double rate_per_h, double mean_s, RandomEpisode& e) {
+  if (!(rate_per_h > 0.0) || !(mean_s > 0.0)) return false;
+  while (t >= e.end) {
+    // Exponential gaps (Poisson arrivals) and exponential durations.
+    e.start = e.end - std::log(episode_rng_.uniform()) * 3600.0 / rate_per_h;
+    e.end = e.start - std::log(episode_rng_.uniform()) * mean_s;
+  }
+  return t >= e.start;
+}
+
+GnssQuality SensorSimulator::qualityAt(double t) {
+  const GnssReceiverConfig& g = config_.gnss;
+  if (!g.enabled) return GnssQuality::Single;
+  GnssQuality q = g.nominal;
+  auto worse = [&q](GnssQuality e) { q = std::max(q, e); };  // the enum runs best to worst
+  for (const GnssEpisode& e : g.episodes)
+    if (t >= e.t && t < e.t + e.duration_s) worse(e.quality);
+  if (randomActive(t, g.float_rate_per_h, g.float_mean_s, float_episode_)) worse(GnssQuality::RtkFloat);
+  if (randomActive(t, g.outage_rate_per_h, g.outage_mean_s, outage_episode_)) worse(GnssQuality::None);
+  return q;
+}
+
+void SensorSimulator::emitGnss(double t, const Pose2& truth, Localizer& sink) {
+  const GnssQuality quality = qualityAt(t);
+  const double nx = gps_noise_(), ny = gps_noise_();
+  if (quality == GnssQuality::None) return;  // an outage: no fix at all
+  const std::size_t i = static_cast<std::size_t>(quality);
+  const GnssQualityNoise noise = config_.gnssNoise(quality);
+  const double sigma = noise.sigma_m;
+  Vec2& err = gps_error_[i];
+  if (noise.correlation_time_s > 0.0 && gps_started_[i]) {
+    // First-order Gauss-Markov, exact discretisation: stationary std. dev. sigma,
+    // autocorrelation exp(-dt / tau) whatever the fix interval (also across an episode of
+    // another quality: the process ran on meanwhile).
+    const double a = std::exp(-(t - last_gps_t_[i]) / noise.correlation_time_s);
+    const double b = sigma * std::sqrt(std::max(0.0, 1.0 - a * a));
+    err = a * err + b * Vec2(nx, ny);
+  } else {
+    err = sigma * Vec2(nx, ny);  // white, or the stationary start of the process
+  }
+  gps_started_[i] = true;
+  last_gps_t_[i] = t;
+  quality_index_ = i;
+  const Vec2 fix = truth.position() + err;
+  sink.onGnss(t, GnssFix{fix, quality, sigma});
+  if (recording_) {
+    fixes_.push_back({t, fix});
+    estimates_.push_back(sink.estimate(t));
   }
 }
 

@@ -182,6 +182,10 @@ void PathFollower::applyUncertainty(Command& cmd, const Pose2& pose, double sigm
     if (std::abs(cmd.speed) > cap) cmd.speed = std::copysign(cap, cmd.speed);
     return;
   }
+  applyUncertaintyWait(cmd, standing, dt);
+}
+
+void PathFollower::applyUncertaintyWait(Command& cmd, bool standing, double dt) {
   // It does not fit (here or just ahead): brake, and wait standing for a better fix.
   cmd.speed = 0.0;
   status_ = FollowerStatus::WaitingForLocalization;
@@ -256,6 +260,12 @@ void PathFollower::startSegment(int index, const Pose2& pose) {
     // A last segment shorter than settle_distance settles at its start (after the gear change).
     settle_s_ = std::max(best_progress_, curve.length() - config_.settle_distance);
   }
+}
+
+Command PathFollower::finalCommandKeep(Command c) const {
+  c = finalCommand(c);
+  c.status = status_;
+  return c;
 }
 
 Command PathFollower::finalCommand(Command c) const {
@@ -419,11 +429,23 @@ Command PathFollower::step(const Estimate& estimate, double measured_speed, doub
           const bool on_mark = pos_err <= vehicle_.arrival_tolerance_m &&
                                yaw_err <= deg2rad(vehicle_.arrival_tolerance_deg);
           const bool knows = sigma <= config_.correction_max_sigma_share * vehicle_.arrival_tolerance_m;
-          if (on_mark || !knows || !startCorrection(pose, sigma_fp)) {
-            status_ = (pos_err <= config_.goal_position_tolerance &&
-                       yaw_err <= deg2rad(config_.goal_heading_tolerance_deg))
-                          ? FollowerStatus::Reached
-                          : FollowerStatus::StoppedShort;
+          const bool accepted = pos_err <= config_.goal_position_tolerance &&
+                                yaw_err <= deg2rad(config_.goal_heading_tolerance_deg);
+          // Correct towards the arrival tolerance while the estimate knows enough to, and in any
+          // case when the stop is outside the acceptance bound.
+          const bool correct = !on_mark && (knows || !accepted);
+          if (!correct || !startCorrection(pose, sigma_fp)) {
+            if (accepted) {
+              status_ = FollowerStatus::Reached;
+            } else if (correct && corrections_ < config_.max_corrections && site_ &&
+                       config_.uncertainty_k * sigma_fp > 0.01) {
+              // A re-approach would be needed but does not fit with this uncertainty: wait for
+              // a better fix like anywhere else (retried every tick), then stop uncertain.
+              applyUncertaintyWait(cmd, standing, dt);
+              if (!isFinal(status_)) return finalCommandKeep(cmd);
+            } else {
+              status_ = FollowerStatus::StoppedShort;
+            }
             return finalCommand(cmd);
           }
           cmd.gear = trajectory_.segments()[static_cast<std::size_t>(segment_)].direction;

@@ -156,7 +156,7 @@ TEST(Ekf, GateRejectsAnOutlier) {
   ekf.reset(0.0, Pose2{0, 0, 0}, Eigen::Matrix3d::Identity() * 0.01);
   ekf.onGps(0.1, Vec2(0.3, -0.2));
   ASSERT_EQ(ekf.stats().gps_accepted, 1);
-  const Eigen::Vector4d before = ekf.state();
+  const EkfLocalizer::State before = ekf.state();
   ekf.onGps(0.2, Vec2(30.0, 0.0));  // 30 sigma away
   EXPECT_EQ(ekf.stats().gps_rejected, 1);
   EXPECT_GT(ekf.lastGpsMahalanobis2(), EkfConfig{}.gate_chi2);

@@ -37,7 +37,14 @@ struct PreparedScenario {
   std::shared_ptr<const PlanningMap> planning_map;  ///< original, grown and block maps
   PlanResult plan;
   SimulationProblem problem;
+  /// [m] > 0: the clearance the route was first planned with (uncertaintyClearance).
+  double uncertainty_clearance_m = 0.0;
 };
+
+/// The clearance the follower's uncertainty rule will need of a route under the scenario's
+/// receiver: k (sigma + r sigma_yaw) + uncertainty_clearance_m for a correlated nominal error,
+/// 0 for exact localization, white fixes or the rule off (ControllerConfig::uncertainty_k).
+double uncertaintyClearance(const Scenario& scenario);
 
 /// Loads the map and plans. \throws InputError for an unreadable map or a bad planner config.
 PreparedScenario prepareScenario(const Scenario& scenario);

@@ -15,6 +15,9 @@ struct EkfNoise {
   double yaw_sigma = 0.0044;    ///< [rad] absolute IMU yaw
   double speed_sigma = 0.02;    ///< [m/s] per odometry sample
   double gyro_sigma = 0.002;    ///< [rad/s] per gyro sample
+  /// Correlation time [s] of each fix quality's error (rtk_fixed, rtk_float, single), as the
+  /// receiver's datasheet gives it; the sigma comes with every fix.
+  std::array<double, 3> gnss_correlation_time_s{0.0, 0.0, 0.0};
 };
 
 /// Counters of the measurement updates (for tests and diagnostics).
@@ -28,13 +31,15 @@ struct EkfStats {
   int standstill_samples = 0;  ///< odometry samples taken as standstill (zero-velocity update)
 };
 
-/// State (x [m], y [m], yaw [rad], gyro bias [rad/s]); with EkfConfig::estimate_gyro_bias =
-/// false the bias stays 0 with zero variance, which makes it the 3-state (x, y, yaw) filter.
-/// Fixed-size Eigen matrices only: nothing allocates after construction.
+/// State (x [m], y [m], yaw [rad], gyro bias [rad/s], GNSS error bx, by [m]); with
+/// EkfConfig::estimate_gyro_bias = false the gyro bias stays 0 with zero variance; the GNSS error
+/// states are used only while the fixes' quality has a correlation time > 0 (else they are 0 with
+/// zero variance, which makes it the 3- or 4-state filter). Fixed-size Eigen matrices only:
+/// nothing allocates after construction.
 class EkfLocalizer final : public Localizer {
  public:
-  using State = Eigen::Vector4d;
-  using Covariance = Eigen::Matrix4d;
+  using State = Eigen::Matrix<double, 6, 1>;
+  using Covariance = Eigen::Matrix<double, 6, 6>;
 
   explicit EkfLocalizer(const EkfNoise& noise, const EkfConfig& config = {});
 
@@ -42,7 +47,9 @@ class EkfLocalizer final : public Localizer {
   /// Like reset(), with an explicit initial covariance of (x, y, yaw) and bias estimate.
   void reset(double t, const Pose2& initial, const Eigen::Matrix3d& pose_covariance,
              double gyro_bias = 0.0);
+  /// A fix of the legacy receiver: quality single, sigma EkfNoise::gps_sigma.
   void onGps(double t, const Vec2& position) override;
+  void onGnss(double t, const GnssFix& fix) override;
   void onImuYaw(double t, double yaw) override;
   void onOdometry(double t, double speed, double yaw_rate) override;
   Estimate estimate(double t) const override;
@@ -63,8 +70,9 @@ class EkfLocalizer final : public Localizer {
  private:
   void predictTo(double t);
   /// \param standing zero-velocity update: the pose stays, only the time random walks grow P.
-  static void propagate(State& x, Covariance& P, double v, double w_meas, double dt, bool standing,
-                        const EkfNoise& noise, const EkfConfig& cfg);
+  void propagate(State& x, Covariance& P, double v, double w_meas, double dt, bool standing) const;
+  /// Starts (or drops, tau <= 0) the GNSS error states for a new fix quality.
+  void switchGnssModel(GnssQuality quality, double sigma, double tau);
 
   EkfNoise noise_;
   EkfConfig config_;
@@ -81,6 +89,10 @@ class EkfLocalizer final : public Localizer {
   double hist_sum_ = 0.0;
   bool standing_ = false;
   double last_gps_d2_ = 0.0;
+  /// The quality whose correlated error the GNSS states carry (None: the states are off).
+  GnssQuality bias_quality_ = GnssQuality::None;
+  double bias_tau_ = 0.0;  ///< [s] its correlation time
+  double bias_var_ = 0.0;  ///< [m^2] its stationary variance per coordinate
   EkfStats stats_;
 };
 

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "sitenav/localization/estimate.hpp"
+#include "sitenav/localization/sensor_config.hpp"
 
 namespace sitenav {
 
@@ -58,6 +59,22 @@ struct EkfConfig {
   double zero_velocity_speed = 0.01;        ///< [m/s] see zero_velocity_samples
   /// Longest prediction step [s]: a gap without odometry is bridged in steps of this size.
   double max_predict_step = 0.1;
+  /// Correlated GNSS error (issue 13): when the fix quality's correlation time is > 0 the filter
+  /// carries the receiver's error as two Gauss-Markov states (bx, by) that the fixes measure
+  /// together with the position, z = p + b + v, so standing still does not average a slowly
+  /// wandering error away as if the fixes were independent. false = fixes taken as white.
+  bool estimate_gnss_bias = true;
+  /// Share of a correlated fix's sigma taken as white noise v (the rest is the bias state):
+  /// keeps the innovation covariance regular.
+  double gnss_white_share = 0.1;
+};
+
+/// What a GNSS receiver reports with a position: its fix quality and its own sigma (the error
+/// itself is hidden, as on a real receiver).
+struct GnssFix {
+  Vec2 position = Vec2::Zero();            ///< [m] measured rear-axle position
+  GnssQuality quality = GnssQuality::Single;
+  double sigma_m = 1.0;                    ///< [m] reported std. dev. per coordinate
 };
 
 /// A localizer receives the measurements as they arrive (time-ordered) and answers with an
@@ -70,6 +87,8 @@ class Localizer {
   /// The simulator's true pose and speed, used only by Exact.
   virtual void onTruth(double t, const Pose2& truth, double speed) { (void)t; (void)truth; (void)speed; }
   virtual void onGps(double t, const Vec2& position) { (void)t; (void)position; }
+  /// A fix with its quality; the default ignores the quality (onGps).
+  virtual void onGnss(double t, const GnssFix& fix) { onGps(t, fix.position); }
   virtual void onImuYaw(double t, double yaw) { (void)t; (void)yaw; }
   /// Wheel odometry speed [m/s, signed] and gyro yaw rate [rad/s].
   virtual void onOdometry(double t, double speed, double yaw_rate) { (void)t; (void)speed; (void)yaw_rate; }
@@ -82,7 +101,6 @@ class Localizer {
 std::unique_ptr<Localizer> makeLocalizer(LocalizationMode mode, double gps_sigma, double yaw_sigma,
                                          const EkfConfig& ekf = {});
 
-struct SensorConfig;
 /// As above, with every sensor noise (GPS, IMU yaw, odometry speed and gyro sigmas and rates)
 /// taken from the sensor configuration the simulator uses.
 std::unique_ptr<Localizer> makeLocalizer(LocalizationMode mode, const SensorConfig& sensors,

@@ -14,6 +14,8 @@ class SimpleLocalizer final : public Localizer {
   SimpleLocalizer(double gps_sigma, double yaw_sigma);
   void reset(double t, const Pose2& initial) override;
   void onGps(double t, const Vec2& position) override;
+  /// As onGps; the covariance becomes the fix's reported sigma.
+  void onGnss(double t, const GnssFix& fix) override;
   void onImuYaw(double t, double yaw) override;
   void onOdometry(double t, double speed, double yaw_rate) override;
   Estimate estimate(double t) const override;

@@ -3,6 +3,7 @@
 /// virtual sensors; beyond the paper: correlated GPS noise, odometry scale error, gyro bias).
 /// Every sensor draws from its own random stream derived from one run seed, so a run is
 /// reproducible from its seed alone and adding a sensor never changes another's noise.
+#include <array>
 #include <cstdint>
 #include <random>
 #include <vector>
@@ -68,18 +69,33 @@ class SensorSimulator {
   const std::vector<Estimate>& estimatesAtFixes() const { return estimates_; }
   const SensorConfig& config() const { return config_; }
 
-  /// The current GPS error [m] (the Gauss-Markov state; the last white draw otherwise).
-  const Vec2& gpsError() const { return gps_error_; }
+  /// The current GPS error [m] of the quality of the last fix (the Gauss-Markov state; the last
+  /// white draw otherwise).
+  const Vec2& gpsError() const { return gps_error_[quality_index_]; }
+  /// The receiver's fix quality at time t (nominal, or the worst of the episodes active then).
+  /// Call with non-decreasing t (the random episodes are drawn as time goes on).
+  GnssQuality qualityAt(double t);
 
  private:
+  /// A Poisson process of episodes: the current or next one is [start, end).
+  struct RandomEpisode {
+    double start = 0.0, end = 0.0;
+  };
+  bool randomActive(double t, double rate_per_h, double mean_s, RandomEpisode& e);
+  void emitGnss(double t, const Pose2& truth, Localizer& sink);
+
   SensorConfig config_;
   std::uint64_t seed_;
-  NormalStream gps_noise_, imu_noise_, odo_noise_, gyro_noise_;
+  NormalStream gps_noise_, imu_noise_, odo_noise_, gyro_noise_, episode_rng_;
   double t0_ = 0.0;
   std::int64_t gps_k_ = 0, imu_k_ = 0, odo_k_ = 0;  ///< index of the next due sample per sensor
-  double last_gps_t_ = 0.0;
-  bool gps_started_ = false;
-  Vec2 gps_error_ = Vec2::Zero();
+  // One Gauss-Markov error state per fix quality (rtk_fixed, rtk_float, single): each quality's
+  // error is its own process, so a float episode does not inherit the fixed error.
+  std::array<double, 3> last_gps_t_{};
+  std::array<bool, 3> gps_started_{};
+  std::array<Vec2, 3> gps_error_{Vec2::Zero(), Vec2::Zero(), Vec2::Zero()};
+  std::size_t quality_index_ = 2;
+  RandomEpisode float_episode_, outage_episode_;
   bool recording_ = false;
   std::vector<GpsFix> fixes_;
   std::vector<Estimate> estimates_;

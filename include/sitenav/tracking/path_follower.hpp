@@ -112,6 +112,10 @@ class PathFollower {
   /// The uncertainty rule on a commanded speed; waits, or ends the run when waiting is over.
   void applyUncertainty(Command& cmd, const Pose2& pose, double sigma_fp, double along,
                         double v_stop, bool standing, double dt);
+  /// Stands and counts the wait; after uncertainty_wait_max_s the run ends stopped_uncertain.
+  void applyUncertaintyWait(Command& cmd, bool standing, double dt);
+  /// A standing command that keeps the current (non-final) status.
+  Command finalCommandKeep(Command c) const;
   /// Appends a re-approach to the target from `pose` and starts it; false when none fits.
   bool startCorrection(const Pose2& pose, double sigma_fp);
   /// True when every pose of `seg` (0.1 m apart) keeps the grown footprint clear and the

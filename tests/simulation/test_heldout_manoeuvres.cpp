@@ -1,0 +1,81 @@
+// Issue 13 in closed loop on generated manoeuvres (planning/site_generator.hpp), seeds of their
+// own (not those of docs/EXPERIMENTS.md): on the mark with exact localization, and never a
+// contact under correlated GNSS error (sigma 1 m, tau 60 s) with the EKF.
+#include <gtest/gtest.h>
+
+#include "sitenav/io/scenario_io.hpp"
+#include "sitenav/planning/site_generator.hpp"
+#include "sitenav/simulation/monte_carlo.hpp"
+
+using namespace sitenav;
+
+namespace {
+
+io::Scenario scenarioFor(const Manoeuvre& m, const std::string& localization) {
+  char text[512];
+  std::snprintf(text, sizeof text,
+                "map: generated.grid\nstart: { x: %.17g, y: %.17g, yaw_deg: %.17g }\n"
+                "goal: { x: %.17g, y: %.17g, yaw_deg: %.17g }\nlocalization: %s\n"
+                "simulation: { max_time_s: 900, seed: 5 }\n",
+                m.start.x, m.start.y, rad2deg(m.start.yaw), m.goal.x, m.goal.y, rad2deg(m.goal.yaw),
+                localization.c_str());
+  return io::parseScenario(text, "heldout.yaml", ".");
+}
+
+std::vector<SimResult> drive(ManoeuvreFamily f, std::uint64_t seed, const std::string& loc, int runs) {
+  const Manoeuvre m = generateManoeuvre(f, seed);
+  const io::Scenario sc = scenarioFor(m, loc);
+  const io::PreparedScenario p = io::prepareScenario(sc, m.map);
+  EXPECT_TRUE(static_cast<bool>(p.plan)) << toString(f) << " " << seed << ": " << p.plan.message;
+  if (!p.plan) return {};
+  MonteCarloConfig mc;
+  mc.runs = runs;
+  mc.seed = seed;
+  mc.threads = 2;
+  SimulationConfig base = sc.simulation;
+  base.record_trace = false;
+  return runMonteCarlo(p.problem, base, mc).runs;
+}
+
+}  // namespace
+
+TEST(HeldoutManoeuvres, ExactLocalizationEndsOnTheMark) {
+  for (ManoeuvreFamily f : {ManoeuvreFamily::ParallelMove, ManoeuvreFamily::Bay, ManoeuvreFamily::DeadEnd}) {
+    for (std::uint64_t seed = 501; seed <= 508; ++seed) {
+      for (const SimResult& r : drive(f, seed, "{ mode: exact }", 1)) {
+        EXPECT_EQ(r.status, SimStatus::Reached) << toString(f) << " " << seed << ": " << r.message;
+        EXPECT_LE(r.final_position_error_m, 0.10) << toString(f) << " " << seed;
+        EXPECT_LE(r.final_heading_error_deg, 1.0) << toString(f) << " " << seed;
+        EXPECT_GT(r.min_clearance_m, 0.0) << toString(f) << " " << seed;
+      }
+    }
+  }
+}
+
+TEST(HeldoutManoeuvres, CorrelatedGnssNeverTouches) {
+  int reached = 0, uncertain = 0, total = 0;
+  for (ManoeuvreFamily f : {ManoeuvreFamily::ParallelMove, ManoeuvreFamily::Bay, ManoeuvreFamily::DeadEnd}) {
+    for (std::uint64_t seed = 601; seed <= 603; ++seed) {
+      for (const SimResult& r : drive(f, seed, "{ mode: ekf, gps_sigma_m: 1.0, gps_correlation_time_s: 60 }", 6)) {
+        ++total;
+        EXPECT_GT(r.min_clearance_m, 0.0) << toString(f) << " " << seed;
+        EXPECT_TRUE(r.status == SimStatus::Reached || r.status == SimStatus::StoppedUncertain)
+            << toString(f) << " " << seed << ": " << toString(r.status);
+        if (r.status == SimStatus::Reached) {
+          ++reached;
+          // Reached means the machine's own estimate was within the acceptance bound.
+          EXPECT_LE((r.final_estimate.position() - r.final_pose.position()).norm(), 5.0);
+        }
+        if (r.status == SimStatus::StoppedUncertain) {
+          ++uncertain;
+          EXPECT_EQ(r.abort_reason, AbortReason::Localization);
+        }
+        // The filter's sigma is honest: the truth lies within 2 sigma most of the time.
+        if (r.consistency_samples > 0)
+          EXPECT_GE(static_cast<double>(r.consistency_inside) / r.consistency_samples, 0.7);
+      }
+    }
+  }
+  EXPECT_EQ(reached + uncertain, total);
+  EXPECT_GT(total, 0);
+}
