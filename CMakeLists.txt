@@ -6,6 +6,7 @@ option(SITENAV_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(SITENAV_BUILD_BENCH "Build the Google Benchmark suites and the peers (OMPL, BGL)" OFF)
 option(SITENAV_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(SITENAV_FUZZ "Build the libFuzzer targets (clang)" OFF)
+option(SITENAV_BUILD_PYTHON "Build the Python module sitenav (pybind11, numpy)" ON)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -75,12 +76,6 @@ if(SITENAV_BUILD_APPS AND NOT SITENAV_FUZZ)
                             SITENAV_VERSION="${PROJECT_VERSION}")
 endif()
 
-# Development tools (not installed): tools/closed_loop_eval drives generated manoeuvres.
-if(SITENAV_BUILD_APPS AND NOT SITENAV_FUZZ AND NOT SITENAV_SANITIZE)
-  add_executable(closed_loop_eval tools/closed_loop_eval.cpp)
-  target_link_libraries(closed_loop_eval PRIVATE sitenav sitenav_io CLI11::CLI11 yaml-cpp)
-endif()
-
 # --- install: headers, libraries, the CLI and the CMake package sitenav::{sitenav,io,render} --
 if(NOT SITENAV_FUZZ AND NOT SITENAV_SANITIZE)
   include(GNUInstallDirs)
@@ -103,6 +98,16 @@ endif()
 if(SITENAV_BUILD_TESTS AND NOT SITENAV_FUZZ)
   enable_testing()
   add_subdirectory(tests)
+endif()
+
+# --- the Python module (not in the sanitizer and fuzzing builds: Python is not instrumented) ---
+if(SITENAV_BUILD_PYTHON AND NOT SITENAV_FUZZ AND NOT SITENAV_SANITIZE)
+  # The system interpreter, whose packages scripts/install-deps.sh installs, unless one is named
+  # (a pyenv or venv python first on PATH has no Debian numpy).
+  if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3)
+  endif()
+  add_subdirectory(python)
 endif()
 
 if(SITENAV_FUZZ)

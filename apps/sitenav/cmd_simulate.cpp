@@ -1,5 +1,5 @@
 // `sitenav simulate SCENARIO.yaml`: plans the scenario's drive, then drives it in closed loop
-// (paper section IV) and writes result.json (SPEC §3) and optionally a picture like the paper's
+// (paper section IV) and writes result.json (docs/FORMATS.md) and optionally a picture like the paper's
 // Figs. 11-14: planned path (blue forward, red backward), driven rear-axle path (pink),
 // footprints at start, target and final pose. `--runs N > 1` runs the seeded Monte Carlo.
 #include <algorithm>
@@ -17,11 +17,13 @@
 #include <unistd.h>
 
 #include "commands.hpp"
+#include "progress.hpp"
 #include "sitenav/io/error.hpp"
 #include "sitenav/io/map_io.hpp"
 #include "sitenav/io/monte_carlo_json.hpp"
 #include "sitenav/io/result_json.hpp"
 #include "sitenav/io/scenario_io.hpp"
+#include "sitenav/io/scenario_run.hpp"
 #include "sitenav/planning/planner.hpp"
 #include "sitenav/planning/planning_map.hpp"
 #include "sitenav/render/canvas.hpp"
@@ -132,7 +134,6 @@ int runSimulate(const SimulateOptions& opt) {
   if (opt.seed_given) sc.simulation.seed = opt.seed;
   io::PreparedScenario prepared = io::prepareScenario(sc);
   const PlanResult& plan = prepared.plan;
-  const SimulationProblem& problem = prepared.problem;
 
   if (opt.runs > 1) {
     if (!plan) {
@@ -144,15 +145,10 @@ int runSimulate(const SimulateOptions& opt) {
     mc.seed = sc.simulation.seed;
     mc.threads = opt.threads;
     if (!opt.image.empty()) mc.trace_spacing_m = 0.25;
-    if (isatty(2)) {  // progress only for a person watching, never into logs or pipes
-      mc.progress = [](int done, int total) {
-        std::fprintf(stderr, "\r%d/%d runs", done, total);
-        if (done == total) std::fputc('\n', stderr);
-      };
-    }
-    SimulationConfig base = sc.simulation;
-    base.record_trace = false;
-    const MonteCarloResult res = runMonteCarlo(problem, base, mc);
+    // A person at a terminal sees one line rewritten in place; a log gets a line every tenth.
+    auto progress = std::make_shared<ProgressReporter>(stderr, isatty(2) == 1, "sitenav simulate", "runs");
+    mc.progress = [progress](int done, int total) { progress->update(done, total); };
+    const MonteCarloResult res = io::driveScenarioRuns(sc, prepared, mc);
     if (!opt.output.empty()) io::writeMonteCarloJson(opt.output, res, mc.seed);
     const MonteCarloSummary& s = res.summary;
     if (!opt.image.empty()) {
@@ -171,19 +167,7 @@ int runSimulate(const SimulateOptions& opt) {
     return s.reached == s.runs ? 0 : 1;
   }
 
-  SimResult r;
-  if (!plan) {
-    r = noPathResult(std::string(toString(plan.status)) + ": " + plan.message,
-                     plan.stats.planning_time_ms);
-    r.final_pose = sc.start;
-    r.final_position_error_m = (sc.start.position() - sc.goal.position()).norm();
-    r.final_heading_error_deg = rad2deg(std::abs(normalizeAngle(sc.start.yaw - sc.goal.yaw)));
-  } else {
-    SimulationConfig cfg = sc.simulation;
-    cfg.record_trace = true;
-    cfg.record_gps = !opt.image.empty();
-    r = simulate(problem, cfg);
-  }
+  const SimResult r = io::driveScenario(sc, prepared, !opt.image.empty());
   if (!opt.output.empty()) io::writeResultJson(opt.output, r, true);
   if (!opt.image.empty()) drawRuns(opt.image, *prepared.planning_map, plan, sc, {&r}, runCaption(sc, r));
   std::printf("%s: final error %.3f m, %.2f deg; lateral RMS %.3f m, max %.3f m; clearance %.2f m; "

@@ -87,10 +87,12 @@ nlohmann::json planToJson(const PlanResult& r, double spacing) {
   return j;
 }
 
+std::string planJsonText(const PlanResult& r, double spacing) { return planToJson(r, spacing).dump(1) + '\n'; }
+
 void writePlanJson(const std::string& path, const PlanResult& r, double spacing) {
   std::ofstream out(path);
   if (!out) throw InputError(path, "cannot write the plan file");
-  out << planToJson(r, spacing).dump(1) << '\n';
+  out << planJsonText(r, spacing);
   if (!out) throw InputError(path, "error while writing the plan file");
 }
 

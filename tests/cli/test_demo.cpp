@@ -10,6 +10,7 @@
 #include <string>
 
 #include "sitenav/grid/demo_site.hpp"
+#include "support/cli_run.hpp"
 #include "support/test_data.hpp"
 
 namespace fs = std::filesystem;
@@ -22,24 +23,9 @@ struct CliRun {
   std::string err;
 };
 
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
-
 CliRun runCli(const std::string& args, const fs::path& tmp) {
-  const fs::path out = tmp / "stdout.txt";
-  const fs::path err = tmp / "stderr.txt";
-  const std::string cmd = "'" + sitenav::test::cliPath() + "' " + args + " >'" + out.string() +
-                          "' 2>'" + err.string() + "'";
-  const int st = std::system(cmd.c_str());
-  CliRun r;
-  r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  r.out = slurp(out);
-  r.err = slurp(err);
-  return r;
+  const auto r = sitenav::test::runCliIn(tmp.string(), args);
+  return {r.code, r.out, r.err};
 }
 
 class DemoCli : public ::testing::Test {

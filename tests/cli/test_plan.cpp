@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "support/cli_run.hpp"
 #include "support/test_data.hpp"
 
 namespace fs = std::filesystem;
@@ -54,14 +55,8 @@ class PlanCli : public ::testing::Test {
     return ss.str();
   }
   CliRun run(const std::string& args) {
-    const std::string out = path("stdout.txt"), err = path("stderr.txt");
-    const std::string cmd = "'" + sitenav::test::cliPath() + "' plan " + args + " >'" + out + "' 2>'" + err + "'";
-    const int rc = std::system(cmd.c_str());
-    CliRun r;
-    r.code = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-    r.out = slurp(out);
-    r.err = slurp(err);
-    return r;
+    const auto r = sitenav::test::runCliIn(dir_.string(), "plan " + args);
+    return {r.code, r.out, r.err};
   }
   fs::path dir_;
 };

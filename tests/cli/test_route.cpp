@@ -5,6 +5,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "support/cli_run.hpp"
 #include "support/test_data.hpp"
 
 namespace fs = std::filesystem;
@@ -43,22 +44,8 @@ class RouteCli : public ::testing::Test {
     return ss.str();
   }
   CliRun run(const std::string& args) {
-    const fs::path out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
-    std::string cmd = "'";  // built piecewise: GCC 12 warns (-Wrestrict) on one long chain
-    cmd += sitenav::test::cliPath();
-    cmd += "' route ";
-    cmd += args;
-    cmd += " > '";
-    cmd += out.string();
-    cmd += "' 2> '";
-    cmd += err.string();
-    cmd += "'";
-    const int status = std::system(cmd.c_str());
-    CliRun r;
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = slurp(out);
-    r.err = slurp(err);
-    return r;
+    const auto r = sitenav::test::runCliIn(dir_.string(), "route " + args);
+    return {r.code, r.out, r.err};
   }
   static int lines(const std::string& s) { return static_cast<int>(std::count(s.begin(), s.end(), '\n')); }
   fs::path dir_;

@@ -1,5 +1,5 @@
 #pragma once
-/// \file plan.json of `sitenav plan` (SPEC §3), key for key, plus a few extra keys.
+/// \file plan.json of `sitenav plan` (docs/FORMATS.md, schema docs/schema/plan.schema.json).
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -16,7 +16,11 @@ namespace sitenav {
 /// "lattice_segments". Angles in radians.
 nlohmann::json planToJson(const PlanResult& result, double sample_spacing = 0.25);
 
-/// Writes planToJson(result) to `path`. \throws InputError when the file cannot be written.
+/// The text of plan.json as `sitenav plan -o` writes it (one writer for the CLI and the Python
+/// module): planToJson indented by one space, a final newline.
+std::string planJsonText(const PlanResult& result, double sample_spacing = 0.25);
+
+/// Writes planJsonText(result) to `path`. \throws InputError when the file cannot be written.
 void writePlanJson(const std::string& path, const PlanResult& result, double sample_spacing = 0.25);
 
 }  // namespace sitenav
