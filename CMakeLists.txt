@@ -76,6 +76,12 @@ if(SITENAV_BUILD_APPS AND NOT SITENAV_FUZZ)
                             SITENAV_VERSION="${PROJECT_VERSION}")
 endif()
 
+# Development tools (not installed): tools/closed_loop_eval drives generated manoeuvres.
+if(SITENAV_BUILD_APPS AND NOT SITENAV_FUZZ AND NOT SITENAV_SANITIZE)
+  add_executable(closed_loop_eval tools/closed_loop_eval.cpp)
+  target_link_libraries(closed_loop_eval PRIVATE sitenav sitenav_io CLI11::CLI11 yaml-cpp)
+endif()
+
 # --- install: headers, libraries, the CLI and the CMake package sitenav::{sitenav,io,render} --
 if(NOT SITENAV_FUZZ AND NOT SITENAV_SANITIZE)
   include(GNUInstallDirs)
