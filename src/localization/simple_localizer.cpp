@@ -1,5 +1,8 @@
 #include "sitenav/localization/simple_localizer.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 namespace sitenav {
 
 SimpleLocalizer::SimpleLocalizer(double gps_sigma, double yaw_sigma)
@@ -10,10 +13,12 @@ void SimpleLocalizer::reset(double t, const Pose2& initial) {
   pose_ = initial;
   pose_.yaw = normalizeAngle(pose_.yaw);
   speed_ = 0.0;
+  fix_t_ = t;
 }
 
 void SimpleLocalizer::onGps(double t, const Vec2& position) {
   t_ = t;
+  fix_t_ = t;
   pose_.x = position.x();
   pose_.y = position.y();
 }
@@ -39,8 +44,12 @@ Estimate SimpleLocalizer::estimate(double t) const {
   e.pose = pose_;
   e.speed = speed_;
   e.covariance.setZero();
-  e.covariance(0, 0) = gps_var_;
-  e.covariance(1, 1) = gps_var_;
+  // The fix ages without a new one (an outage): the machine may have moved |v| age since, so the
+  // reported sigma grows by it instead of pretending the old fix is current.
+  const double age = std::max(0.0, t - fix_t_ - 0.2);
+  const double sigma = std::sqrt(gps_var_) + std::abs(speed_) * age;
+  e.covariance(0, 0) = sigma * sigma;
+  e.covariance(1, 1) = sigma * sigma;
   e.covariance(2, 2) = yaw_var_;
   return e;
 }

@@ -59,9 +59,11 @@ TEST(SimpleLocalizer, InitialPoseUntilTheFirstFix) {
   EXPECT_DOUBLE_EQ(e.pose.y, 2.0);
   EXPECT_DOUBLE_EQ(e.pose.yaw, 0.5);
   EXPECT_DOUBLE_EQ(e.speed, 0.7);
-  EXPECT_DOUBLE_EQ(e.covariance(0, 0), 4.0);
-  EXPECT_DOUBLE_EQ(e.covariance(1, 1), 4.0);
+  // No fix for 0.5 s while the odometry says 0.7 m/s: the sigma grows by |v| x (age - 0.2 s).
+  EXPECT_NEAR(e.covariance(0, 0), (2.0 + 0.7 * 0.3) * (2.0 + 0.7 * 0.3), 1e-12);
+  EXPECT_NEAR(e.covariance(1, 1), (2.0 + 0.7 * 0.3) * (2.0 + 0.7 * 0.3), 1e-12);
   EXPECT_NEAR(e.covariance(2, 2), deg2rad(1.0) * deg2rad(1.0), 1e-15);
+  EXPECT_DOUBLE_EQ(loc.estimate(0.1).covariance(0, 0), 4.0);  // a fresh "fix" (the start pose)
 }
 
 TEST(SimpleLocalizer, EqualsTheLatestFixAndYaw) {

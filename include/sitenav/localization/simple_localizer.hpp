@@ -7,7 +7,7 @@ namespace sitenav {
 
 /// Position = latest GPS fix, yaw = latest IMU yaw, speed = latest wheel odometry; before the
 /// first fix (or yaw) the initial pose. No extrapolation: the paper's follower acted on the raw
-/// fix, so this mode keeps its lag and its jumps. Covariance = the sensors' configured noise.
+/// fix, so this mode keeps its lag and its jumps. Covariance = the latest fix's sigma, grown by |v| x its age beyond 0.2 s (an outage).
 class SimpleLocalizer final : public Localizer {
  public:
   /// \param gps_sigma [m], \param yaw_sigma [rad] the sensors' configured std. deviations.
@@ -26,6 +26,7 @@ class SimpleLocalizer final : public Localizer {
   double t_ = 0.0;
   Pose2 pose_;
   double speed_ = 0.0;
+  double fix_t_ = 0.0;  ///< [s] time of the latest fix (the start pose counts as one)
 };
 
 }  // namespace sitenav
