@@ -25,6 +25,7 @@ namespace {
 
 struct PlanOptions {
   std::string map, start, goal, vehicle, config, output, image, queries, csv, time_budget;
+  bool cells = false;  ///< --start / --goal in map cells (column, row from the top)
 };
 
 void drawPlan(const std::string& path, const PlanningMap& pm, const PlanResult& r,
@@ -118,6 +119,7 @@ int runBatch(const PlanOptions& o) {
   requireOption("--csv", o.csv);
   if (!o.start.empty() || !o.goal.empty() || !o.output.empty() || !o.image.empty())
     throw InputError("--queries", "cannot be combined with --start, --goal, -o or --image");
+  if (o.cells) throw InputError("--cells", "goes with --start and --goal, not with --queries");
   const std::vector<io::PlanQuery> queries = io::loadQueryCsv(o.queries);
   const Site site = prepareSite(o);
   std::ofstream out(o.csv);
@@ -149,9 +151,16 @@ int runPlan(const PlanOptions& o) {
     if (ext != ".png" && ext != ".svg")
       throw InputError("--image", "'" + o.image + "': the picture must be a .png or .svg file");
   }
-  const Pose2 start = parsePose("--start", o.start);
-  const Pose2 goal = parsePose("--goal", o.goal);
+  Pose2 start = parsePose("--start", o.start);
+  Pose2 goal = parsePose("--goal", o.goal);
   const Site site = prepareSite(o);
+  if (o.cells) {
+    const GridMap& m = site.map->original();
+    const Vec2 s = cellToWorld("--start", o.start, start.position(), m);
+    const Vec2 g = cellToWorld("--goal", o.goal, goal.position(), m);
+    start = {s.x(), s.y(), start.yaw};
+    goal = {g.x(), g.y(), goal.yaw};
+  }
   const VehicleParams& vehicle = site.vehicle;
   const PlanResult r = site.planner->plan(start, goal);
   if (!o.output.empty()) writePlanJson(o.output, r);
@@ -187,7 +196,9 @@ void addPlanCommand(CLI::App& app, Runner& run) {
   sub->add_option("--goal", opts->goal, "Target pose x,y,yaw_deg (required)");
   sub->add_option("--vehicle", opts->vehicle, "Vehicle YAML (default: built-in Thor, vehicles/thor.yaml)");
   sub->add_option("--config", opts->config, "Planner YAML (PlannerConfig keys, optional trajectory: {...})");
-  sub->add_option("-o,--output", opts->output, "Write plan.json (SPEC §3)");
+  sub->add_flag("--cells", opts->cells,
+                "--start/--goal x,y are map cells: column, row from the top (MovingAI), the cell centre");
+  sub->add_option("-o,--output", opts->output, "Write plan.json (docs/FORMATS.md)");
   sub->add_option("--image", opts->image, "Draw the plan (.png or .svg)");
   sub->add_option("--time-budget", opts->time_budget,
                   "One deadline for each query [s] (default 1, config key time_budget_s)");

@@ -28,6 +28,7 @@ struct RouteOptions {
   std::string csv;
   std::string growth_text;
   int growth = 0;
+  bool cells = false;  ///< --from / --to in map cells (column, row from the top)
 };
 
 /// The relative tolerance of the MovingAI comparison (issue: |diff| <= 1e-4 relative).
@@ -40,8 +41,12 @@ bool lengthMatches(double length, double optimum) {
 int runSingle(const RouteOptions& o, const GridMap& original, const GridMap& grid) {
   if (!o.scen.empty() || !o.csv.empty())
     throw InputError("--scen/--csv", "cannot be combined with --from/--to");
-  const Vec2 from = parsePoint("--from", o.from);
-  const Vec2 to = parsePoint("--to", o.to);
+  Vec2 from = parsePoint("--from", o.from);
+  Vec2 to = parsePoint("--to", o.to);
+  if (o.cells) {
+    from = cellToWorld("--from", o.from, from, original);
+    to = cellToWorld("--to", o.to, to, original);
+  }
   const Cell a = grid.worldToCell(from), b = grid.worldToCell(to);
   if (!grid.inside(a)) throw InputError("--from", "point " + o.from + " lies outside the map");
   if (!grid.inside(b)) throw InputError("--to", "point " + o.to + " lies outside the map");
@@ -73,6 +78,7 @@ int runSingle(const RouteOptions& o, const GridMap& original, const GridMap& gri
 int runScen(const RouteOptions& o, const GridMap& grid) {
   if (!o.from.empty() || !o.to.empty() || !o.image.empty())
     throw InputError("--scen", "cannot be combined with --from/--to/--image");
+  if (o.cells) throw InputError("--cells", "goes with --from and --to; a .scen file is in cells already");
   const auto lines = loadScen(o.scen);
   for (const auto& s : lines)
     if (s.map_width != grid.width() || s.map_height != grid.height())
@@ -129,6 +135,8 @@ void addRouteCommand(CLI::App& app, Runner& run) {
   sub->add_option("--map", opts->map, "Map: ROS map_server .yaml, MovingAI .map or ASCII .grid (required)");
   sub->add_option("--from", opts->from, "Start x,y [m]");
   sub->add_option("--to", opts->to, "Goal x,y [m]");
+  sub->add_flag("--cells", opts->cells,
+                "--from/--to x,y are map cells: column, row from the top (MovingAI), the cell centre");
   sub->add_option("--image", opts->image, "Draw the map and route (.png or .svg)");
   sub->add_option("--growth", opts->growth_text, "Region growing iterations before the search [cells], 0..1000");
   sub->add_option("--scen", opts->scen, "MovingAI .scen file: run every query (lengths in cells)");

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "sitenav/core/pose.hpp"
+#include "sitenav/grid/grid_map.hpp"
 
 namespace sitenav::cli {
 
@@ -22,6 +23,12 @@ void addDemoCommand(CLI::App& app, Runner& run);
 Vec2 parsePoint(const std::string& option, const std::string& text);
 /// Parses "x,y,yaw_deg" into a pose (yaw in radians). \throws InputError naming `option`.
 Pose2 parsePose(const std::string& option, const std::string& text);
+/// `--cells`: a point given in map cells, x = column counted from the left, y = row counted from
+/// the TOP of the map as its file shows it (MovingAI's convention, also the image rows of a ROS
+/// map and the text rows of a .grid), both whole numbers; the result is that cell's centre in
+/// world metres. `cell` is the parsed x,y of `text`. \throws InputError naming `option` for a
+/// fraction or a cell outside the map.
+Vec2 cellToWorld(const std::string& option, const std::string& text, const Vec2& cell, const GridMap& map);
 /// Splits on commas and parses plain decimals (sitenav/io/numbers.hpp). \throws InputError
 std::vector<double> parseNumbers(const std::string& option, const std::string& text);
 /// A decimal integer option in [lo, hi]. \throws InputError naming `option`.

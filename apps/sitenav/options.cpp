@@ -56,6 +56,19 @@ Pose2 parsePose(const std::string& option, const std::string& text) {
   return {v[0], v[1], normalizeAngle(deg2rad(v[2]))};
 }
 
+Vec2 cellToWorld(const std::string& option, const std::string& text, const Vec2& cell, const GridMap& map) {
+  if (cell.x() != std::floor(cell.x()) || cell.y() != std::floor(cell.y()))
+    throw InputError(option, "with --cells x and y are whole cell numbers (column, row from the top), got '" +
+                                 text + "'");
+  const auto col = static_cast<long long>(cell.x()), row = static_cast<long long>(cell.y());
+  if (col < 0 || row < 0 || col >= map.width() || row >= map.height())
+    throw InputError(option, "cell " + std::to_string(col) + "," + std::to_string(row) +
+                                 " lies outside the map (columns 0.." + std::to_string(map.width() - 1) +
+                                 ", rows 0.." + std::to_string(map.height() - 1) + " from the top)");
+  // Row r from the top is grid row height-1-r from the bottom (docs/FORMATS.md, "Conventions").
+  return map.cellCenter(static_cast<int>(col), map.height() - 1 - static_cast<int>(row));
+}
+
 std::int64_t parseIntegerOption(const std::string& option, const std::string& text, std::int64_t lo,
                                 std::int64_t hi) {
   std::int64_t v = 0;
