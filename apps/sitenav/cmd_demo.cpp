@@ -30,34 +30,10 @@ double msSince(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
 
-constexpr double kLegendBandPx = 250.0;  // [px] right band for the legend
-constexpr double kCaptionBandPx = 68.0;  // [px] top band for the caption (two lines)
-
-/// `inner` plus a band on top for the caption and one on the right for the legend, so neither
-/// hides part of the site.
-render::View framed(render::View inner) {
-  const double ppm = inner.pixels_per_metre;
-  inner.max += Vec2(kLegendBandPx / ppm, kCaptionBandPx / ppm);
-  return inner;
-}
-
-/// Paints the bands of a framed view white (the map may continue under them), then the
-/// legend, the caption and the scale bar.
-void decorate(render::Canvas& c, const render::View& view,
-              const std::vector<render::LegendEntry>& legend,
+/// Draws the legend, the caption and the scale bar in the bands of the picture's frame
+/// (render::Frame::standard), so none of them hides part of the site.
+void decorate(render::Canvas& c, const std::vector<render::LegendEntry>& legend,
               const std::vector<std::string>& caption) {
-  const double ppm = view.pixels_per_metre;
-  const Vec2 inner_max = view.max - Vec2(kLegendBandPx / ppm, kCaptionBandPx / ppm);
-  const render::Color white{1, 1, 1};
-  c.drawPolygon({{inner_max.x(), view.min.y()}, {view.max.x(), view.min.y()},
-                 {view.max.x(), view.max.y()}, {inner_max.x(), view.max.y()}},
-                white, white, 1.0);
-  c.drawPolygon({{view.min.x(), inner_max.y()}, {view.max.x(), inner_max.y()},
-                 {view.max.x(), view.max.y()}, {view.min.x(), view.max.y()}},
-                white, white, 1.0);
-  c.drawPolyline({{view.min.x(), inner_max.y()}, {inner_max.x(), inner_max.y()},
-                  {inner_max.x(), view.min.y()}},
-                 {0.45, 0.45, 0.45}, 1.0);
   c.drawLegend(legend);
   c.drawCaption(caption);
   c.drawScaleBar();
@@ -83,14 +59,8 @@ std::vector<Vec2> footprintCorners(const VehicleParams& v, const Pose2& p) {
 
 /// The site's map layers (paper Fig. 12), with the cell grid when the cells are large.
 void drawSite(render::Canvas& c, const PlanningMap& pm) {
-  c.drawCellGrid(pm.original(), {0.88, 0.88, 0.88}, 10.0);
+  c.drawCellGrid(pm.original(), render::colors::kCellGrid, 10.0);
   c.drawMap(pm.original(), &pm.grown(), &pm.blocks());
-}
-
-std::vector<render::LegendEntry> mapLegend(int block_size) {
-  return {{"original obstacle", render::colors::kObstacle},
-          {"grown (region growing)", render::colors::kGrown},
-          {"occupied block (" + std::to_string(block_size) + " cells)", render::colors::kBlock}};
 }
 
 /// What the demo learns about one task.
@@ -144,14 +114,14 @@ int runDemo(const std::string& out_dir) {
   // --- holonomic routes on the grown map (foundation issue) -----------------------------------
   {
     const std::string png = (dir / "demo_route.png").string();
-    const render::View view = framed(render::View::of(site));
-    render::Canvas canvas(png, view);
+    const render::View view = render::View::of(site);
+    render::Canvas canvas(png, view, render::Frame::standard(2));
     drawSite(canvas, pm);
     std::printf("  %-14s %-10s %10s %12s %10s\n", "route", "status", "length_m", "expansions",
                 "time_ms");
     RouteSearch search(grown);
-    const render::Color route_colors[] = {render::colors::kForward, {0.55, 0.1, 0.75}};
-    auto legend = mapLegend(pm.blockSize());
+    const render::Color route_colors[] = {render::colors::kForward, {0.0, 0.55, 0.55}};
+    auto legend = render::mapLegend(true, true, pm.blockSize());
     for (std::size_t k = 0; k < tasks.size(); ++k) {
       const DemoTask& task = tasks[k];
       t0 = Clock::now();
@@ -168,9 +138,9 @@ int runDemo(const std::string& out_dir) {
       canvas.drawPose(task.goal, thor, render::colors::kTarget, 2.0);
       legend.push_back({std::string("route ") + task.name, color});
     }
-    legend.push_back({"start pose", render::colors::kStart});
-    legend.push_back({"target pose", render::colors::kTarget});
-    decorate(canvas, view, legend,
+    legend.push_back({"start pose", render::colors::kStart, render::Swatch::Pose});
+    legend.push_back({"target pose", render::colors::kTarget, render::Swatch::Pose});
+    decorate(canvas, legend,
              {"sitenav demo: holonomic 8-connected routes on the grown map",
               fmt("%.0f m x ", site.width() * site.resolution()) +
                   fmt("%.0f m site, ", site.height() * site.resolution()) +
@@ -207,8 +177,8 @@ int runDemo(const std::string& out_dir) {
 
     {  // plan picture: spline forward blue / backward red, footprints along it (Fig. 14)
       const std::string png = (dir / ("demo_plan_" + out.name + ".png")).string();
-      const render::View view = framed(zoomed(region, site));
-      render::Canvas c(png, view);
+      const render::View view = zoomed(region, site);
+      render::Canvas c(png, view, render::Frame::standard(2));
       drawSite(c, pm);
       // Footprints along the path (about 20 over its length, at least 6 m apart) and at every
       // gear change, so the swept area and the manoeuvre can be read off the picture.
@@ -238,15 +208,15 @@ int runDemo(const std::string& out_dir) {
       c.drawWaypoints(plan.segments, 3.0);
       c.drawPose(task.start, thor, render::colors::kStart, 2.5);
       c.drawPose(task.goal, thor, render::colors::kTarget, 2.5);
-      auto legend = mapLegend(pm.blockSize());
+      auto legend = render::mapLegend(true, true, pm.blockSize());
       legend.push_back({"trajectory forward", render::colors::kForward});
       legend.push_back({"trajectory backward", render::colors::kBackward});
       legend.push_back({"lattice path (A*)", {0.1, 0.3, 0.95, 0.4}});
-      legend.push_back({fmt("footprint every %.0f m", spacing), ghost});
-      legend.push_back({"footprint at gear change", {0.3, 0.3, 0.3}});
-      legend.push_back({"start pose", render::colors::kStart});
-      legend.push_back({"target pose", render::colors::kTarget});
-      decorate(c, view, legend,
+      legend.push_back({fmt("footprint every %.0f m", spacing), ghost, render::Swatch::Pose});
+      legend.push_back({"footprint at gear change", {0.3, 0.3, 0.3}, render::Swatch::Pose});
+      legend.push_back({"start pose", render::colors::kStart, render::Swatch::Pose});
+      legend.push_back({"target pose", render::colors::kTarget, render::Swatch::Pose});
+      decorate(c, legend,
                {"plan " + out.name + ": " + toString(plan.status),
                 fmt("%.1f m, ", out.length_m) + std::to_string(out.direction_changes) +
                     " direction changes, " + fmt("%.1f ms", out.planning_ms)});
@@ -277,8 +247,8 @@ int runDemo(const std::string& out_dir) {
       for (const TraceRow& r : out.sim.trace) driven.emplace_back(r.x, r.y);
       std::vector<Vec2> box = region;
       box.insert(box.end(), driven.begin(), driven.end());
-      const render::View view = framed(zoomed(box, site));
-      render::Canvas c(png, view);
+      const render::View view = zoomed(box, site);
+      render::Canvas c(png, view, render::Frame::standard(2));
       drawSite(c, pm);
       // The plan wide below, the driven path narrow on top: both stay visible where they agree.
       c.drawSamples(samples, 4.0);
@@ -288,14 +258,14 @@ int runDemo(const std::string& out_dir) {
       c.drawPose(task.start, thor, render::colors::kStart, 2.5);
       if (!out.sim.trace.empty()) c.drawPose(out.sim.final_pose, thor, render::colors::kFinal, 3.0);
       c.drawPose(task.goal, thor, render::colors::kTarget, 1.5);
-      auto legend = mapLegend(pm.blockSize());
+      auto legend = render::mapLegend(true, true, pm.blockSize());
       legend.push_back({"planned forward", render::colors::kForward});
       legend.push_back({"planned backward", render::colors::kBackward});
       legend.push_back({"driven (rear axle)", render::colors::kDriven});
-      legend.push_back({"start pose", render::colors::kStart});
-      legend.push_back({"target pose", render::colors::kTarget});
-      legend.push_back({"final pose", render::colors::kFinal});
-      decorate(c, view, legend,
+      legend.push_back({"start pose", render::colors::kStart, render::Swatch::Pose});
+      legend.push_back({"target pose", render::colors::kTarget, render::Swatch::Pose});
+      legend.push_back({"final pose", render::colors::kFinal, render::Swatch::Pose});
+      decorate(c, legend,
                {"drive " + out.name + " (exact localization): " + toString(out.sim.status),
                 fmt("final error %.3f m, ", out.sim.final_position_error_m) +
                     fmt("%.2f deg, ", out.sim.final_heading_error_deg) +

@@ -51,23 +51,10 @@ void drawPlan(const std::string& path, const PlanningMap& pm, const PlanResult& 
   if (!(view.max.x() > view.min.x() && view.max.y() > view.min.y())) view = render::View::of(m);
   const double span = std::max(view.max.x() - view.min.x(), view.max.y() - view.min.y());
   view.pixels_per_metre = std::clamp(1400.0 / span, 1.0, 400.0);
-  render::Canvas canvas(path, view);
-  canvas.drawCellGrid(m);
-  canvas.drawMap(m, &pm.grown(), &pm.blocks());
-  // The footprint at each lattice waypoint (as in the paper's Figs. 12-14), light.
-  for (const auto& seg : r.segments) {
-    const render::Color c = seg.direction == Gear::Forward ? render::Color{0.1, 0.3, 0.95, 0.35}
-                                                            : render::Color{0.9, 0.1, 0.1, 0.35};
-    for (const auto& w : seg.waypoints) canvas.drawPose(w, v, c, 1.0);
-  }
-  if (!samples.empty()) canvas.drawSamples(samples, 3.0);
-  canvas.drawWaypoints(r.segments, 3.0);
-  canvas.drawPose(start, v, render::colors::kStart, 2.5);
-  canvas.drawPose(goal, v, render::colors::kTarget, 2.5);
   char line[256];
   std::vector<std::string> cap;
-  std::snprintf(line, sizeof line, "%s  %.1f m  %d gear change(s)", toString(r.status),
-                r.stats.length_m, r.stats.direction_changes);
+  std::snprintf(line, sizeof line, "plan: %s  %.1f m  %d gear change(s)  (%s)", toString(r.status),
+                r.stats.length_m, r.stats.direction_changes, toString(r.strategy));
   cap.emplace_back(line);
   if (r) {
     std::snprintf(line, sizeof line, "max |k| %.3f 1/m (limit %.3f)  min clearance %.2f m",
@@ -76,11 +63,35 @@ void drawPlan(const std::string& path, const PlanningMap& pm, const PlanResult& 
   } else {
     cap.push_back(r.message.substr(0, 110));
   }
+  // Title, legend and scale bar in bands around the map: none of them hides the start or target.
+  render::Canvas canvas(path, view, render::Frame::standard(static_cast<int>(cap.size())));
+  canvas.drawCellGrid(m);
+  canvas.drawMap(m, &pm.grown(), &pm.blocks());
+  // The footprint at each lattice waypoint (as in the paper's Figs. 12-14), light.
+  const render::Color fwd_print{0.1, 0.3, 0.95, 0.35}, back_print{0.9, 0.1, 0.1, 0.35};
+  bool any_forward = false, any_backward = false;
+  for (const auto& seg : r.segments) {
+    (seg.direction == Gear::Forward ? any_forward : any_backward) = true;
+    for (const auto& w : seg.waypoints) canvas.drawPose(w, v, seg.direction == Gear::Forward ? fwd_print : back_print, 1.0);
+  }
+  if (!samples.empty()) canvas.drawSamples(samples, 3.0);
+  canvas.drawWaypoints(r.segments, 3.0);
+  canvas.drawPose(start, v, render::colors::kStart, 2.5);
+  canvas.drawPose(goal, v, render::colors::kTarget, 2.5);
   canvas.drawCaption(cap);
-  canvas.drawLegend({{"forward", render::colors::kForward},
-                     {"backward", render::colors::kBackward},
-                     {"start", render::colors::kStart},
-                     {"target", render::colors::kTarget}});
+  using render::Swatch;
+  std::vector<render::LegendEntry> legend = render::mapLegend(true, true, pm.blockSize());
+  legend.insert(legend.end(), {{"forward (spline, waypoints)", render::colors::kForward},
+                               {"backward (spline, waypoints)", render::colors::kBackward}});
+  if (any_forward) legend.push_back({"footprint at forward waypoint", fwd_print, Swatch::Pose});
+  if (any_backward) legend.push_back({"footprint at backward waypoint", back_print, Swatch::Pose});
+  legend.insert(legend.end(), {{"start pose", render::colors::kStart, Swatch::Pose},
+                               {"target pose", render::colors::kTarget, Swatch::Pose}});
+  if (canvas.pixelsPerMetre() * m.resolution() >= 8.0) {  // drawCellGrid's threshold
+    std::snprintf(line, sizeof line, "cell grid (%g m)", m.resolution());
+    legend.push_back({line, render::colors::kCellGrid});
+  }
+  canvas.drawLegend(legend);
   canvas.drawScaleBar();
   canvas.finish();
 }

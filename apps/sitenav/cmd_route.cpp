@@ -38,6 +38,33 @@ bool lengthMatches(double length, double optimum) {
   return std::abs(length - optimum) <= kLengthTolerance * std::max(optimum, 1.0);
 }
 
+void drawRoute(const RouteOptions& o, const GridMap& original, const GridMap& grid, const RouteResult& r,
+               const Vec2& from, const Vec2& to) {
+  char line[256];
+  if (r) std::snprintf(line, sizeof line, "route: %.2f m, %zu cells, %zu expansions", r.length * grid.resolution(),
+                       r.cells.size(), r.expansions);
+  else std::snprintf(line, sizeof line, "route: none (%s)", toString(r.status));
+  const std::vector<std::string> caption{line, o.map + (o.growth > 0 ? ", growth " + std::to_string(o.growth) : "")};
+  render::Canvas canvas(o.image, render::View::of(original), render::Frame::standard(2));
+  canvas.drawMap(original, o.growth > 0 ? &grid : nullptr);
+  if (r) {
+    std::vector<Vec2> pts;
+    pts.reserve(r.cells.size());
+    for (const Cell& c : r.cells) pts.push_back(grid.cellCenter(c));
+    canvas.drawPolyline(pts, render::colors::kForward, 3.0);
+  }
+  canvas.drawPoints({from}, render::colors::kStart, 5.0);
+  canvas.drawPoints({to}, render::colors::kTarget, 5.0);
+  std::vector<render::LegendEntry> legend = render::mapLegend(o.growth > 0, false);
+  legend.insert(legend.end(), {{"route (8-connected)", render::colors::kForward},
+                               {"from", render::colors::kStart, render::Swatch::Dot},
+                               {"to", render::colors::kTarget, render::Swatch::Dot}});
+  canvas.drawLegend(legend);
+  canvas.drawCaption(caption);
+  canvas.drawScaleBar();
+  canvas.finish();
+}
+
 int runSingle(const RouteOptions& o, const GridMap& original, const GridMap& grid) {
   if (!o.scen.empty() || !o.csv.empty())
     throw InputError("--scen/--csv", "cannot be combined with --from/--to");
@@ -52,20 +79,7 @@ int runSingle(const RouteOptions& o, const GridMap& original, const GridMap& gri
   if (!grid.inside(b)) throw InputError("--to", "point " + o.to + " lies outside the map");
   RouteSearch search(grid);
   const RouteResult r = search.findPath(a, b);
-  if (!o.image.empty()) {
-    render::Canvas canvas(o.image, render::View::of(original));
-    canvas.drawMap(original, o.growth > 0 ? &grid : nullptr);
-    if (r) {
-      std::vector<Vec2> pts;
-      pts.reserve(r.cells.size());
-      for (const Cell& c : r.cells) pts.push_back(grid.cellCenter(c));
-      canvas.drawPolyline(pts, render::colors::kForward, 3.0);
-    }
-    canvas.drawPoints({from}, render::colors::kStart, 5.0);
-    canvas.drawPoints({to}, render::colors::kTarget, 5.0);
-    canvas.drawScaleBar();
-    canvas.finish();
-  }
+  if (!o.image.empty()) drawRoute(o, original, grid, r, from, to);
   if (!r) {
     std::cerr << "sitenav route: no route: " << toString(r.status) << '\n';
     return 1;

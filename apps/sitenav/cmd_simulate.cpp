@@ -62,15 +62,11 @@ void drawRuns(const std::string& path, const PlanningMap& pm, const PlanResult& 
     box.insert(box.end(), driven[i].begin(), driven[i].end());
   }
   render::View view = render::View::around(box, 15.0, 8.0);
-  // About 1000 px across the drive, then bands on the right (legend) and on top (caption) so
-  // neither hides the paths.
+  // About 1000 px across the drive; the caption, legend and scale bar go in bands around it.
   const Vec2 extent = view.max - view.min;
   view.pixels_per_metre = std::clamp(1000.0 / std::max(extent.x(), extent.y()), 3.0, 24.0);
-  const double ppm = view.pixels_per_metre;
-  const Vec2 inner_max = view.max;
-  view.max += Vec2(230.0 / ppm, 60.0 / ppm);
-  render::Canvas c(path, view);
-  c.drawCellGrid(pm.original(), {0.88, 0.88, 0.88}, 10.0);
+  render::Canvas c(path, view, render::Frame::standard(2));
+  c.drawCellGrid(pm.original(), render::colors::kCellGrid, 10.0);
   c.drawMap(pm.original(), &pm.grown(), &pm.blocks());
   const bool noisy = sc.simulation.localization != LocalizationMode::Exact;
   if (single && noisy) {
@@ -89,21 +85,22 @@ void drawRuns(const std::string& path, const PlanningMap& pm, const PlanResult& 
   if (single && !runs.front()->trace.empty())
     c.drawPose(runs.front()->final_pose, sc.vehicle, render::colors::kFinal, 2.0);
   if (!single) c.drawPoints(finals, render::colors::kFinal, 2.0);
-  std::vector<render::LegendEntry> legend{{"planned forward", render::colors::kForward},
-                                          {"planned backward", render::colors::kBackward},
-                                          {single ? "driven (rear axle)" : "driven, every run", render::colors::kDriven},
-                                          {"start", render::colors::kStart},
-                                          {"target", render::colors::kTarget},
-                                          {single ? "final pose" : "final positions", render::colors::kFinal}};
+  using render::Swatch;
+  std::vector<render::LegendEntry> legend = render::mapLegend(true, true, pm.blockSize());
+  if (c.shadedOutside()) legend.push_back({"outside the map", render::colors::kOutside, Swatch::Area});
+  legend.insert(legend.end(),
+                {{"planned forward", render::colors::kForward},
+                 {"planned backward", render::colors::kBackward},
+                 {single ? "driven (rear axle)" : "driven, every run", path_color},
+                 {"start pose", render::colors::kStart, Swatch::Pose},
+                 {"target pose", render::colors::kTarget, Swatch::Pose},
+                 {single ? "final pose" : "final positions", render::colors::kFinal,
+                  single ? Swatch::Pose : Swatch::Dot}});
   if (single && noisy) {
-    legend.push_back({"estimated", render::colors::kEstimate});
-    legend.push_back({"GPS fixes", render::colors::kGps});
+    legend.push_back({"estimated (localization)", render::colors::kEstimate});
+    legend.push_back({"GPS fixes", render::colors::kGps, Swatch::Dot});
   }
-  const render::Color white{1, 1, 1, 1};
-  c.drawPolygon({{inner_max.x(), view.min.y()}, {view.max.x(), view.min.y()}, {view.max.x(), view.max.y()},
-                 {inner_max.x(), view.max.y()}}, white, white, 0.0);
-  c.drawPolygon({{view.min.x(), inner_max.y()}, {view.max.x(), inner_max.y()}, {view.max.x(), view.max.y()},
-                 {view.min.x(), view.max.y()}}, white, white, 0.0);
+  if (c.pixelsPerMetre() * pm.original().resolution() >= 10.0) legend.push_back({"cell grid", render::colors::kCellGrid});
   c.drawLegend(legend);
   c.drawCaption({sc.source, caption});
   c.drawScaleBar();

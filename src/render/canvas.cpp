@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
+#include <numbers>
 #include <stdexcept>
 #include <string>
 
@@ -129,6 +130,10 @@ struct Canvas::Impl {
   double ppm = 1.0;
   int width = 1;
   int height = 1;
+  Frame frame;
+  int map_w = 1;  ///< [px] the map area (the whole image when unframed)
+  int map_h = 1;
+  bool outside = false;
   cairo_surface_t* surface = nullptr;
   cairo_t* cr = nullptr;
   bool finished = false;
@@ -139,7 +144,13 @@ struct Canvas::Impl {
   }
 
   Vec2 px(const Vec2& w) const {
-    return {(w.x() - view.min.x()) * ppm, (view.max.y() - w.y()) * ppm};
+    return {frame.left + (w.x() - view.min.x()) * ppm, frame.top + (view.max.y() - w.y()) * ppm};
+  }
+  bool framed() const { return !frame.empty(); }
+  /// Decorations draw in the bands: lift the map area's clip until the matching restore.
+  void beginDecoration() {
+    cairo_save(cr);
+    cairo_reset_clip(cr);
   }
   void checkOpen() const {
     if (finished) throw std::logic_error("Canvas: drawing after finish() on " + path);
@@ -284,7 +295,28 @@ struct Canvas::Impl {
   }
 };
 
-Canvas::Canvas(const std::string& path, const View& view) : impl_(std::make_unique<Impl>()) {
+Frame Frame::standard(int caption_lines) {
+  Frame f;
+  f.top = 14 + 21 * std::max(caption_lines, 1);
+  f.right = 270;
+  f.bottom = 40;
+  f.left = 12;
+  f.min_height = 340;
+  return f;
+}
+
+std::vector<LegendEntry> mapLegend(bool grown, bool blocks, int block_size_cells) {
+  std::vector<LegendEntry> out{{"obstacle (map)", colors::kObstacle, Swatch::Area}};
+  if (grown) out.push_back({"grown (region growing)", colors::kGrown, Swatch::Area});
+  if (blocks)
+    out.push_back({block_size_cells > 0 ? "occupied block (" + std::to_string(block_size_cells) + " cells)"
+                                        : "occupied block",
+                   colors::kBlock, Swatch::Area});
+  return out;
+}
+
+Canvas::Canvas(const std::string& path, const View& view, const Frame& frame)
+    : impl_(std::make_unique<Impl>()) {
   Impl& m = *impl_;
   m.path = path;
   const std::string ext = lowerExtension(path);
@@ -309,8 +341,13 @@ Canvas::Canvas(const std::string& path, const View& view) : impl_(std::make_uniq
 
   m.view = view;
   m.ppm = clampedScale(view);
-  m.width = std::clamp(static_cast<int>(std::ceil(size.x() * m.ppm - 1e-6)), 1, view.max_pixels);
-  m.height = std::clamp(static_cast<int>(std::ceil(size.y() * m.ppm - 1e-6)), 1, view.max_pixels);
+  if (frame.top < 0 || frame.right < 0 || frame.bottom < 0 || frame.left < 0 || frame.min_height < 0)
+    throw std::invalid_argument("Canvas: negative frame band");
+  m.frame = frame;
+  m.map_w = std::clamp(static_cast<int>(std::ceil(size.x() * m.ppm - 1e-6)), 1, view.max_pixels);
+  m.map_h = std::clamp(static_cast<int>(std::ceil(size.y() * m.ppm - 1e-6)), 1, view.max_pixels);
+  m.width = frame.left + m.map_w + frame.right;
+  m.height = frame.top + std::max(m.map_h, frame.min_height) + frame.bottom;
   if (m.svg) {
     m.surface = cairo_svg_surface_create(path.c_str(), m.width, m.height);
   } else {
@@ -324,6 +361,11 @@ Canvas::Canvas(const std::string& path, const View& view) : impl_(std::make_uniq
   // A white page; the area beyond any map stays white too until drawMap shades it.
   cairo_set_source_rgb(m.cr, 1.0, 1.0, 1.0);
   cairo_paint(m.cr);
+  if (m.framed()) {
+    // Everything but the decorations stays inside the map area.
+    cairo_rectangle(m.cr, frame.left, frame.top, m.map_w, m.map_h);
+    cairo_clip(m.cr);
+  }
 }
 
 Canvas::~Canvas() {
@@ -340,15 +382,17 @@ void Canvas::drawMap(const GridMap& original, const GridMap* grown, const GridMa
   Impl& m = *impl_;
   m.checkOpen();
   if (original.empty()) return;
-  // Beyond the map edge everything counts as occupied (SPEC §1): shade it light grey.
+  // Beyond the map edge everything counts as occupied (docs/FORMATS.md, "Conventions"): shade it light grey.
   const Vec2 lo = m.px(original.origin());
   const Vec2 hi = m.px(original.origin() + Vec2(original.width() * original.resolution(),
                                                 original.height() * original.resolution()));
-  const bool covers = lo.x() <= 0.0 && hi.y() <= 0.0 && hi.x() >= m.width && lo.y() >= m.height;
+  const double x0 = m.frame.left, y0 = m.frame.top;
+  const bool covers = lo.x() <= x0 && hi.y() <= y0 && hi.x() >= x0 + m.map_w && lo.y() >= y0 + m.map_h;
   cairo_save(m.cr);
-  cairo_set_source_rgb(m.cr, 0.9, 0.9, 0.9);
+  m.setColor(colors::kOutside);
   if (!covers) {
-    cairo_rectangle(m.cr, 0, 0, m.width, m.height);
+    m.outside = true;
+    cairo_rectangle(m.cr, x0, y0, m.map_w, m.map_h);
     cairo_rectangle(m.cr, lo.x(), hi.y(), hi.x() - lo.x(), lo.y() - hi.y());
     cairo_set_fill_rule(m.cr, CAIRO_FILL_RULE_EVEN_ODD);
     cairo_fill(m.cr);
@@ -538,16 +582,28 @@ void Canvas::drawWaypoints(const std::vector<PathSegment>& segments, double radi
 void Canvas::drawScaleBar() {
   Impl& m = *impl_;
   m.checkOpen();
-  // About a fifth of the picture wide, rounded to 1/2/5 x 10^n metres.
-  const double metres = niceLength(0.2 * m.width / m.ppm);
+  // About a fifth of the map area wide, rounded to 1/2/5 x 10^n metres.
+  const double metres = niceLength(0.2 * m.map_w / m.ppm);
   const double len = metres * m.ppm;
+  const std::string label = formatMetres(metres);
+  m.beginDecoration();
+  if (m.framed()) {
+    // In the bottom band, just under the map's lower-left corner, the label beside the bar.
+    const double fs = 12.0, bar_h = 6.0;
+    const double x0 = m.frame.left, yb = m.frame.top + m.map_h + 0.5 * (m.frame.bottom - bar_h);
+    drawScaleBarAt(x0, yb, len, bar_h);
+    m.font(fs);
+    cairo_set_source_rgb(m.cr, 0, 0, 0);
+    cairo_move_to(m.cr, x0 + len + 8.0, yb + bar_h);
+    cairo_show_text(m.cr, label.c_str());
+    cairo_restore(m.cr);
+    return;
+  }
   const double fs = std::clamp(m.height / 40.0, 10.0, 16.0);
   const double bar_h = std::max(4.0, 0.4 * fs);
   const double pad = 0.5 * fs;
   const double x0 = 1.2 * fs;
   const double y_bottom = m.height - 1.0 * fs;
-  const std::string label = formatMetres(metres);
-  cairo_save(m.cr);
   m.font(fs);
   cairo_text_extents_t te;
   cairo_text_extents(m.cr, label.c_str(), &te);
@@ -556,28 +612,33 @@ void Canvas::drawScaleBar() {
   cairo_set_source_rgba(m.cr, 1, 1, 1, 0.85);
   cairo_rectangle(m.cr, x0 - pad, y_bottom - box_h + pad, box_w, box_h);
   cairo_fill(m.cr);
-  // Two halves, black and white, like a surveyor's bar.
   const double yb = y_bottom - bar_h;
-  cairo_set_source_rgb(m.cr, 0, 0, 0);
-  cairo_rectangle(m.cr, x0, yb, len / 2, bar_h);
-  cairo_fill(m.cr);
-  cairo_set_line_width(m.cr, 1.0);
-  cairo_rectangle(m.cr, x0 + 0.5, yb + 0.5, len - 1.0, bar_h - 1.0);
-  cairo_stroke(m.cr);
+  drawScaleBarAt(x0, yb, len, bar_h);
   cairo_move_to(m.cr, x0, yb - 0.5 * pad);
   cairo_show_text(m.cr, label.c_str());
   cairo_restore(m.cr);
+}
+
+void Canvas::drawScaleBarAt(double x0, double yb, double len, double bar_h) {
+  cairo_t* cr = impl_->cr;
+  // Two halves, black and white, like a surveyor's bar.
+  cairo_set_source_rgb(cr, 0, 0, 0);
+  cairo_rectangle(cr, x0, yb, len / 2, bar_h);
+  cairo_fill(cr);
+  cairo_set_line_width(cr, 1.0);
+  cairo_rectangle(cr, x0 + 0.5, yb + 0.5, len - 1.0, bar_h - 1.0);
+  cairo_stroke(cr);
 }
 
 void Canvas::drawLegend(const std::vector<LegendEntry>& entries) {
   Impl& m = *impl_;
   m.checkOpen();
   if (entries.empty()) return;
-  const double fs = std::clamp(m.height / 45.0, 10.0, 15.0);
+  const double fs = m.framed() ? 13.0 : std::clamp(m.height / 45.0, 10.0, 15.0);
   const double line_h = 1.45 * fs;
   const double swatch = 1.8 * fs;
   const double pad = 0.6 * fs;
-  cairo_save(m.cr);
+  m.beginDecoration();
   m.font(fs);
   double text_w = 0.0;
   for (const auto& e : entries) {
@@ -587,8 +648,9 @@ void Canvas::drawLegend(const std::vector<LegendEntry>& entries) {
   }
   const double box_w = swatch + pad + text_w + 2 * pad;
   const double box_h = 2 * pad + (entries.size() - 1) * line_h + 1.1 * fs;
-  const double x0 = m.width - box_w - pad;
-  const double y0 = pad;
+  // Framed: in the right band beside the map's top; otherwise over the map's upper-right corner.
+  const double x0 = m.framed() ? m.frame.left + m.map_w + 12.0 : m.width - box_w - pad;
+  const double y0 = m.framed() ? m.frame.top : pad;
   cairo_set_source_rgba(m.cr, 1, 1, 1, 0.88);
   cairo_rectangle(m.cr, x0, y0, box_w, box_h);
   cairo_fill_preserve(m.cr);
@@ -597,11 +659,32 @@ void Canvas::drawLegend(const std::vector<LegendEntry>& entries) {
   cairo_stroke(m.cr);
   for (std::size_t k = 0; k < entries.size(); ++k) {
     const double yc = y0 + pad + k * line_h + 0.55 * fs;
+    const double sx = x0 + pad;
     m.setColor(entries[k].color);  // translucent as on the map: the swatch shows what one sees
-    cairo_rectangle(m.cr, x0 + pad, yc - 0.3 * fs, swatch, 0.6 * fs);
-    cairo_fill(m.cr);
+    switch (entries[k].swatch) {
+      case Swatch::Line:
+        cairo_rectangle(m.cr, sx, yc - 0.15 * fs, swatch, 0.3 * fs);
+        cairo_fill(m.cr);
+        break;
+      case Swatch::Area:
+        cairo_rectangle(m.cr, sx + 0.2 * swatch, yc - 0.45 * fs, 0.9 * fs, 0.9 * fs);
+        cairo_fill_preserve(m.cr);
+        cairo_set_source_rgb(m.cr, 0.5, 0.5, 0.5);
+        cairo_set_line_width(m.cr, 0.8);
+        cairo_stroke(m.cr);
+        break;
+      case Swatch::Dot:
+        cairo_arc(m.cr, sx + 0.5 * swatch, yc, 0.25 * fs, 0.0, 2 * std::numbers::pi);
+        cairo_fill(m.cr);
+        break;
+      case Swatch::Pose:
+        cairo_set_line_width(m.cr, 2.0);
+        cairo_rectangle(m.cr, sx + 1.0, yc - 0.3 * fs, swatch - 2.0, 0.6 * fs);
+        cairo_stroke(m.cr);
+        break;
+    }
     cairo_set_source_rgb(m.cr, 0, 0, 0);
-    cairo_move_to(m.cr, x0 + pad + swatch + pad, yc + 0.35 * fs);
+    cairo_move_to(m.cr, sx + swatch + pad, yc + 0.35 * fs);
     cairo_show_text(m.cr, entries[k].label.c_str());
   }
   cairo_restore(m.cr);
@@ -611,10 +694,22 @@ void Canvas::drawCaption(const std::vector<std::string>& lines) {
   Impl& m = *impl_;
   m.checkOpen();
   if (lines.empty()) return;
+  m.beginDecoration();
+  if (m.framed()) {
+    // In the top band, on the white page: the title bold, then the details.
+    const double fs = 14.0, line_h = 21.0;
+    cairo_set_source_rgb(m.cr, 0, 0, 0);
+    for (std::size_t k = 0; k < lines.size(); ++k) {
+      m.font(k == 0 ? 15.0 : fs, k == 0);
+      cairo_move_to(m.cr, m.frame.left, 8.0 + k * line_h + fs);
+      cairo_show_text(m.cr, lines[k].c_str());
+    }
+    cairo_restore(m.cr);
+    return;
+  }
   const double fs = std::clamp(m.height / 45.0, 10.0, 15.0);
   const double line_h = 1.4 * fs;
   const double pad = 0.6 * fs;
-  cairo_save(m.cr);
   double text_w = 0.0;
   for (std::size_t k = 0; k < lines.size(); ++k) {
     m.font(fs, k == 0);
@@ -658,6 +753,10 @@ void Canvas::finish() {
 }
 
 int Canvas::widthPx() const { return impl_->width; }
+std::array<int, 4> Canvas::mapAreaPx() const {
+  return {impl_->frame.left, impl_->frame.top, impl_->map_w, impl_->map_h};
+}
+bool Canvas::shadedOutside() const { return impl_->outside; }
 int Canvas::heightPx() const { return impl_->height; }
 double Canvas::pixelsPerMetre() const { return impl_->ppm; }
 Vec2 Canvas::toPixel(const Vec2& world) const { return impl_->px(world); }
