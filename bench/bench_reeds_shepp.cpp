@@ -16,7 +16,7 @@
 namespace sitenav {
 namespace {
 
-constexpr double kRadius = 4.85;  // [m] the excavator's minimum turning radius (SPEC defaults)
+constexpr double kRadius = 4.85;  // [m] the excavator's minimum turning radius (Thor's defaults)
 constexpr std::size_t kPairs = 4096;
 
 struct Pair {

@@ -370,14 +370,14 @@ GridMap rosImageToGrid(const RosMapMetadata& meta, const RasterImage& image, con
     }
     for (std::size_t r = 0; r < h; ++r) {
       const std::uint16_t* src_row = &image.samples[r * w];
-      std::uint8_t* dst = &cells[(h - 1 - r) * w];  // image row 0 is the top (SPEC §1)
+      std::uint8_t* dst = &cells[(h - 1 - r) * w];  // image row 0 is the top (docs/FORMATS.md, "Conventions")
       for (std::size_t i = 0; i < w; ++i)
         dst[i] = src_row[i] <= image.max_value ? table[src_row[i]] : unknown;
     }
     return map;
   }
   for (std::size_t r = 0; r < h; ++r) {
-    const std::size_t j = h - 1 - r;  // image row 0 is the top (SPEC §1)
+    const std::size_t j = h - 1 - r;  // image row 0 is the top (docs/FORMATS.md, "Conventions")
     for (std::size_t i = 0; i < w; ++i) {
       const std::uint16_t* px = &image.samples[(r * w + i) * static_cast<std::size_t>(ch)];
       double sum = 0.0;

@@ -132,7 +132,7 @@ std::vector<PathAnchor> latticeAnchors(const LatticePlanResult& lat, const Plann
   for (std::size_t k = 1; k < lat.states.size(); ++k) {
     const LatticeState& s = lat.states[k];
     const LatticeState& prev = lat.states[k - 1];
-    // The motion that led here (heading change of at most one step, SPEC §2.5), costed by the
+    // The motion that led here (heading change of at most one step), costed by the
     // lattice's own table.
     const int dh = (s.heading - prev.heading + lattice::kHeadings) % lattice::kHeadings;
     const lattice::Motion m{s.gear, static_cast<std::int8_t>(dh == 0 ? 0 : dh == 1 ? 1 : -1)};

@@ -326,7 +326,7 @@ void searchArrival(LatticeQuery& q, Gear arr, ArrivalOutcome& out, const std::fu
   }
   LatticePolicy pol;
   initPolicy(pol, q, gcell, gb, arr, hscale, table.get());
-  // The start has no gear yet (SPEC §2.5): seeding both gears at g = 0 gives exactly the
+  // The start has no gear yet (docs/PLANNING.md): seeding both gears at g = 0 gives exactly the
   // costs of a gear-less start, since each seed's own gear pays no change.
   std::uint32_t seeds[2] = {LatticePolicy::index(scell, q.start_h, 1), LatticePolicy::index(scell, q.start_h, -1)};
   const std::size_t nseeds = config.allow_backward ? 2 : 1;

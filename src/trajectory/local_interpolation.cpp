@@ -83,7 +83,7 @@ CubicBSpline interpolateWithTangents(const std::vector<Vec2>& Q, const std::vect
     const Vec2 p2 = Q[k + 1] - alpha / 3.0 * tk1;
     ctrl.push_back(p1);  // eq. 8 order: Q_0, P_{0,1}, P_{0,2}, P_{1,1}, ..., P_{n-1,2}, Q_n
     ctrl.push_back(p2);
-    // Eq. 7 as corrected (SPEC §2.9): u_{k+1} = u_k + 3 |P_{k,1} - P_{k,0}| (= u_k + alpha).
+    // Eq. 7 as corrected (docs/TRAJECTORY.md, "measured tension"): u_{k+1} = u_k + 3 |P_{k,1} - P_{k,0}| (= u_k + alpha).
     u[k + 1] = u[k] + 3.0 * (p1 - Q[k]).norm();
   }
   ctrl.push_back(Q[n]);

@@ -29,7 +29,7 @@ std::vector<TrajectorySample> Trajectory::sample(double spacing) const {
       TrajectorySample t;
       t.s = s0 + s;
       // The curve runs in the direction of travel; the machine's heading is opposite when
-      // reversing (SPEC §1).
+      // reversing (docs/FORMATS.md, "Conventions").
       const double travel_yaw = std::atan2(d1.y(), d1.x());
       t.pose = {p.x(), p.y(),
                 normalizeAngle(seg.direction == Gear::Forward ? travel_yaw : travel_yaw + kPi)};

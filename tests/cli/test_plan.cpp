@@ -1,4 +1,4 @@
-// `sitenav plan` end to end: plan.json keys (SPEC §3), exit codes 0/1/2, pictures, bad input.
+// `sitenav plan` end to end: plan.json keys (docs/FORMATS.md), exit codes 0/1/2, pictures, bad input.
 #include <gtest/gtest.h>
 #include <unistd.h>
 

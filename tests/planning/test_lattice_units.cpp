@@ -18,7 +18,7 @@
 namespace sitenav {
 namespace {
 
-// ---- Fig. 3 / SPEC §2.5: the whole transition table, written out by hand ----------------------
+// ---- Fig. 3 / docs/PLANNING.md: the whole transition table, written out by hand ----------------------
 // For each heading: the six children (forward straight, left, right; backward straight, left,
 // right) as block offset and new heading. Forward moves along the new heading, backward against.
 struct Child {

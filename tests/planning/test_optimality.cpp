@@ -1,7 +1,7 @@
 // Optimality of the lattice A* (issue 3 "Must show"): on seeded random small maps the planner's
-// cost equals a brute-force Dijkstra over the same lattice (SPEC §2.5, written here again from
-// the SPEC text), including the sector-rule overlay (SPEC §2.4) and both alternate goals
-// (SPEC §2.6); no-path cases agree; every returned state is free in the query's block map and
+// cost equals a brute-force Dijkstra over the same lattice (written here again from the motion
+// rules of docs/PLANNING.md), including the sector-rule overlay and both alternate goals; no-path
+// cases agree; every returned state is free in the query's block map and
 // consecutive states are joined by a legal motion.
 #include <gtest/gtest.h>
 
@@ -30,7 +30,7 @@ struct Move {
   double cost;
 };
 
-// All legal motions from (bx, by, h, gear) on `blocks`, straight from the SPEC §2.5 text.
+// All legal motions from (bx, by, h, gear) on `blocks`, straight from the docs/PLANNING.md text.
 std::vector<Move> children(const GridMap& blocks, const PlannerConfig& c, double L, int bx, int by,
                            int h, int gear) {
   std::vector<Move> out;

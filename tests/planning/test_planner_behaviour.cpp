@@ -1,5 +1,5 @@
 // Behaviour of the lattice planner in the paper's situations (Figs. 6, 12-14) and its typed
-// failures (SPEC §2 steps 4-8).
+// failures (docs/PLANNING.md).
 #include <gtest/gtest.h>
 
 #include <cmath>

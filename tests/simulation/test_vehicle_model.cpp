@@ -1,4 +1,4 @@
-// The simulated machine: bicycle geometry and the SPEC §4 actuators.
+// The simulated machine: bicycle geometry and the docs/FORMATS.md, "Vehicle" actuators.
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -165,8 +165,8 @@ TEST(LocalInterpolation, RepeatedWaypointsRemoved) {
 }
 
 TEST(LocalInterpolation, MeasuredTensionOfTheSpec) {
-  // SPEC §2.9: the lattice 90-degree turn peaks at ~0.39 1/m for b = 4 m; without the
-  // waypoint (b, 2b) 0.215 (the figures of the SPEC are reproduced with (-2b, 0) kept).
+  // docs/TRAJECTORY.md: the lattice 90-degree turn peaks at ~0.39 1/m for b = 4 m; without the
+  // waypoint (b, 2b) 0.215 (the figures of docs/TRAJECTORY.md are reproduced with (-2b, 0) kept).
   const double b = 4.0;
   const std::vector<Pose2> full = {{-2 * b, 0, 0}, {0, 0, 0}, {b, b, kPi / 4}, {b, 2 * b, kPi / 2},
                                    {b, 4 * b, kPi / 2}};

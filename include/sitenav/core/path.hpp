@@ -1,6 +1,6 @@
 #pragma once
 /// \file The planner's output path: segments of world poses, split where the gear changes
-/// (SPEC §2.8). This is the trajectory stage's input.
+/// (docs/PLANNING.md). This is the trajectory stage's input.
 #include <vector>
 
 #include "sitenav/core/pose.hpp"

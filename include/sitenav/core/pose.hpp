@@ -1,5 +1,5 @@
 #pragma once
-/// \file Basic geometric value types shared by every pipeline stage (SPEC §1 conventions).
+/// \file Basic geometric value types shared by every pipeline stage (the conventions of docs/FORMATS.md).
 #include <Eigen/Core>
 #include <cmath>
 #include <cstdint>

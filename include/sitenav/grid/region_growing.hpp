@@ -19,7 +19,7 @@ GridMap regionGrowing(const GridMap& map, int growth, GrowthShape shape = Growth
 /// The literal Algorithm 1 (O(cells * growth)); the reference the fast version is tested against.
 GridMap regionGrowingReference(const GridMap& map, int growth);
 
-/// Default growth for a machine (SPEC §2.2): ceil((width / 2 + safety margin) / resolution).
+/// Default growth for a machine (docs/PLANNING.md): ceil((width / 2 + safety margin) / resolution).
 int defaultGrowth(double vehicle_width, double safety_margin, double resolution);
 
 }  // namespace sitenav

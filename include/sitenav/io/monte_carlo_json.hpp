@@ -1,5 +1,5 @@
 #pragma once
-/// \file JSON of a Monte Carlo run set (SPEC §3 result.json with `--runs N`): "runs" (one
+/// \file JSON of a Monte Carlo run set (docs/FORMATS.md result.json with `--runs N`): "runs" (one
 /// object per run, the keys of a single result without the trace) and "summary".
 #include <nlohmann/json.hpp>
 #include <string>

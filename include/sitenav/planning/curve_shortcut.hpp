@@ -2,7 +2,7 @@
 /// \file Beyond the paper: drivable-by-construction paths from Reeds-Shepp / Dubins curves.
 ///
 /// The paper interpolates the lattice's block-centre waypoints and hopes the spline is drivable;
-/// with 45-degree turns per 4 m block it often is not (SPEC §2.9, "measured tension"). Here the
+/// with 45-degree turns per 4 m block it often is not (docs/TRAJECTORY.md, "measured tension"). Here the
 /// lattice path is only the guide: its poses become anchors, and a greedy shortcut joins
 /// anchors far apart by the cheapest curvature-bounded curve (Dubins in one gear or Reeds-Shepp)
 /// whose footprint stays clear of the ORIGINAL map. The first attempt from the start is the
@@ -26,7 +26,7 @@ namespace sitenav {
 struct PathAnchor {
   Pose2 pose;
   int gear = 0;       ///< gear of the motion that reaches it (+1 / -1), 0 for the start
-  double cost = 0.0;  ///< [m] lattice cost from the start (SPEC §2.5 units)
+  double cost = 0.0;  ///< [m] lattice cost from the start (docs/PLANNING.md units)
 };
 
 /// What a curve connection must satisfy.

@@ -61,7 +61,7 @@ struct HybridSearchResult {
   PlanStatus status = PlanStatus::NoPath;
   std::string message;
   /// The start (gear 0, cost 0), the pose after every primitive, and the exact goal, each with
-  /// the gear that reaches it and the cost from the start (curveCost units, SPEC §2.5).
+  /// the gear that reaches it and the cost from the start (curveCost units).
   std::vector<PathAnchor> anchors;
   /// curves[k] joins anchors[k] to anchors[k + 1]; the last one is the analytic shot.
   std::vector<CurvePath> curves;

@@ -1,5 +1,5 @@
 #pragma once
-/// \file The state lattice of paper Fig. 3 as data (SPEC §2.5): the 8 compass headings, their unit
+/// \file The state lattice of paper Fig. 3 as data (docs/PLANNING.md): the 8 compass headings, their unit
 /// block steps d(h), the six motions and their cost. Shared by the search, the post-processing
 /// and the tests; contains no search logic.
 #include <array>
@@ -49,7 +49,7 @@ inline LatticeState apply(const LatticeState& s, const Motion& m) {
 }
 
 /// Whether motion `m` from `s` is allowed on `blocks`: the target block is free and, for a
-/// diagonal step, both orthogonal neighbour blocks are free (no corner cutting, SPEC §2.5).
+/// diagonal step, both orthogonal neighbour blocks are free (no corner cutting).
 inline bool motionFree(const GridMap& blocks, const LatticeState& s, const Motion& m) {
   const int h = turnHeading(s.heading, m.turn);
   const int dx = m.gear * kStepX[h];
@@ -60,7 +60,7 @@ inline bool motionFree(const GridMap& blocks, const LatticeState& s, const Motio
   return true;
 }
 
-/// The cost terms of SPEC §2.5, resolved for one block length.
+/// The cost terms of docs/PLANNING.md, resolved for one block length.
 struct Costs {
   double straight = 1.0;       ///< [m] orthogonal step k * res
   double diagonal = std::sqrt(2.0);  ///< [m] diagonal step k * res * sqrt 2

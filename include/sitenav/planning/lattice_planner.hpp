@@ -1,7 +1,7 @@
 #pragma once
 /// \file The extended A* of paper section II on the block map: states with heading and driving
 /// direction (Fig. 3), start/goal sector rule (Fig. 4), alternate goal poses (Fig. 5), trivial
-/// path planning (Fig. 6) and post-processing (Fig. 7) — SPEC §2 steps 4-8.
+/// path planning (Fig. 6) and post-processing (Fig. 7) — docs/PLANNING.md.
 #include <cstddef>
 #include <cstdint>
 #include <functional>
@@ -40,7 +40,7 @@ struct QueryOptions {
 
 struct LatticeStats {
   std::size_t expansions = 0;   ///< over both alternate-goal searches
-  double cost = 0.0;            ///< lattice cost of the returned path (SPEC §2.5 units: metres)
+  double cost = 0.0;            ///< lattice cost of the returned path (metres, docs/PLANNING.md)
   double approach_cost = 0.0;   ///< [m] cost of the final straight approach (Fig. 5); the
                                 ///< arrival with the smaller cost + approach_cost is kept
   std::size_t workspace_bytes = 0;  ///< scratch memory held by the query's thread [bytes]
@@ -52,7 +52,7 @@ struct LatticeStats {
 struct LatticePlanResult {
   PlanStatus status = PlanStatus::NoPath;
   std::string message;                ///< human-readable reason / summary
-  std::vector<PathSegment> segments;  ///< post-processed world poses (SPEC §2.8)
+  std::vector<PathSegment> segments;  ///< post-processed world poses (docs/PLANNING.md)
   std::vector<LatticeState> states;   ///< raw lattice path, start ... alternate goal
   LatticeStats stats;
   explicit operator bool() const { return status == PlanStatus::Ok; }

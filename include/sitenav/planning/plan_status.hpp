@@ -1,5 +1,5 @@
 #pragma once
-/// \file Typed outcome of planning (SPEC §3 plan.json "status").
+/// \file Typed outcome of planning (docs/FORMATS.md plan.json "status").
 namespace sitenav {
 
 enum class PlanStatus {

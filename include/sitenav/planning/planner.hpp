@@ -69,7 +69,7 @@ struct TrajectoryConfig : SplineConfig {
   HybridSearchConfig hybrid;  ///< its tunables (cell size, headings, step, budgets)
 };
 
-/// Figures of one planning query (SPEC §3 plan.json "stats").
+/// Figures of one planning query (docs/FORMATS.md plan.json "stats").
 struct PlanStats {
   double planning_time_ms = 0.0;  ///< [ms] everything: search, trajectory, verification, repair
   std::size_t expansions = 0;     ///< lattice expansions over every (re-)plan
@@ -97,7 +97,7 @@ struct PlanResult {
   PlanReason reason = PlanReason::None;      ///< why it failed (None when ok)
   PlanStrategy strategy = PlanStrategy::None;  ///< what produced it (None when it failed)
   std::string message;
-  std::vector<PathSegment> segments;  ///< the lattice path (post-processed poses, SPEC §2.8)
+  std::vector<PathSegment> segments;  ///< the lattice path (post-processed poses)
   Trajectory trajectory;              ///< verified B-spline per segment (empty unless ok)
   PlanStats stats;
   TrajectoryCheck check;              ///< verification of `trajectory` (or of the last attempt)

@@ -1,5 +1,5 @@
 #pragma once
-/// \file Every tunable of the lattice planner, defaults in exactly this one place (SPEC §2.5-2.7).
+/// \file Every tunable of the lattice planner, defaults in exactly this one place (docs/PLANNING.md).
 #include <cstddef>
 #include <optional>
 #include <string_view>

@@ -7,7 +7,7 @@
 
 namespace sitenav {
 
-/// Default block size k [cells] (SPEC §2 step 3 / issue 3): round(0.8 * R_min / resolution),
+/// Default block size k [cells] (docs/PLANNING.md, "Preparation"): round(0.8 * R_min / resolution),
 /// at least 1, so that a 45-degree turn per block is drivable (4 cells for Thor at 1 m).
 int defaultBlockSize(const VehicleParams& vehicle, double resolution);
 

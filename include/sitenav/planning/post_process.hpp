@@ -1,5 +1,5 @@
 #pragma once
-/// \file Post-processing of the lattice path (paper Fig. 7, SPEC §2.8).
+/// \file Post-processing of the lattice path (paper Fig. 7).
 #include <vector>
 
 #include "sitenav/core/pose.hpp"

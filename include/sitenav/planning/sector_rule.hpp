@@ -1,5 +1,5 @@
 #pragma once
-/// \file The start/goal sector rule of paper Fig. 4 (SPEC §2.4) and the per-query block map
+/// \file The start/goal sector rule of paper Fig. 4 (docs/PLANNING.md) and the per-query block map
 /// overlay it lives in. The shared PlanningMap is never modified.
 #include <vector>
 

@@ -1,5 +1,5 @@
 #pragma once
-/// \file Trivial path planning of paper Fig. 6 (SPEC §2.7) and the straight-line check it uses.
+/// \file Trivial path planning of paper Fig. 6 (docs/PLANNING.md) and the straight-line check it uses.
 #include <optional>
 
 #include "sitenav/core/pose.hpp"

@@ -1,6 +1,6 @@
 #pragma once
-/// \file Verification of a trajectory (beyond the paper, SPEC §2.9 / issue 4): the machine's
-/// footprint rectangle (SPEC §4) against the ORIGINAL (ungrown) map, and |curvature| against
+/// \file Verification of a trajectory (beyond the paper, docs/TRAJECTORY.md / issue 4): the machine's
+/// footprint rectangle (docs/FORMATS.md, "Vehicle") against the ORIGINAL (ungrown) map, and |curvature| against
 /// tan(max steering) / wheelbase.
 #include <cstddef>
 #include <limits>

@@ -1,6 +1,6 @@
 #pragma once
 /// \file Local cubic B-spline interpolation of waypoints, paper equations 1-9 (Piegl & Tiller,
-/// The NURBS Book §9.3.4) with the corrections of SPEC §2.9: end tangents in the direction of
+/// The NURBS Book §9.3.4) with the corrections of docs/TRAJECTORY.md: end tangents in the direction of
 /// travel and the parameter step u_{k+1} = u_k + 3 |P_{k,1} - P_{k,0}| (eq. 7 as corrected).
 #include <vector>
 

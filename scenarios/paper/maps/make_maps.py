@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Writes the site maps of the paper's experiments (SPEC §5) in the ASCII .grid format.
+"""Writes the site maps of the paper's experiments (docs/EXPERIMENTS.md) in the ASCII .grid format.
 
 The paper's maps are not published; these sites follow its descriptions, 1 m cells:
   fig11_open.grid      forward drive in the open (Fig. 11)
