@@ -5,7 +5,7 @@ CMAKE_COMMON := -DCMAKE_EXPORT_COMPILE_COMMANDS=ON
 
 PREFIX ?= /usr/local
 
-.PHONY: all deps build demo install test test-release test-embed test-asan test-fuzz bench bench-deps clean
+.PHONY: all deps build demo readme-images install test test-release test-embed test-asan test-fuzz bench bench-deps clean
 
 all: build
 
@@ -21,7 +21,12 @@ demo: build
 	mkdir -p out
 	build/release/bin/sitenav demo --out-dir out
 
-# Installs the headers, libraries, the CLI and the CMake package (lib/cmake/sitenav) into PREFIX.
+# The pictures of README.md and docs/TRAJECTORY.md (docs/img/), made by the CLI.
+readme-images: build
+	bash scripts/readme-images.sh build/release/bin/sitenav
+
+# Installs the headers, libraries, the CLI, the CMake package (lib/cmake/sitenav) and the Python
+# module (lib/python3/dist-packages) into PREFIX.
 install: build
 	cmake --install build/release --prefix $(PREFIX)
 
@@ -38,6 +43,8 @@ test-embed: build
 	cmake -S examples/embed -B build/embed -DCMAKE_PREFIX_PATH=$(CURDIR)/build/embed-prefix > /dev/null
 	cmake --build build/embed -- --no-print-directory > /dev/null
 	@bash scripts/check-embed.sh build/embed/plan_once build/embed-prefix/bin/sitenav
+	PYTHONPATH=build/embed-prefix/lib/python3/dist-packages /usr/bin/python3 -c \
+	  'import sitenav; print("embed: python module", sitenav.__version__, "from the prefix")'
 
 # Unit tests again under AddressSanitizer + UndefinedBehaviorSanitizer (tests labelled `slow` skipped).
 test-asan: deps

@@ -171,3 +171,15 @@ def test_the_gil_is_released_while_simulating():
     assert result["r"]["summary"]["success_rate"] == 1.0
     # Held GIL: the loop would not run at all until the drive ends.
     assert elapsed > 0.1 and ticks >= 0.3 * elapsed / 0.0015, (ticks, elapsed)
+
+
+def test_the_example_script_runs(tmp_path):
+    import os
+    import subprocess
+    import sys
+    env = dict(os.environ, PYTHONPATH=os.path.dirname(os.path.abspath(sitenav.__file__)))
+    r = subprocess.run([sys.executable, str(ROOT / "examples/python/plan_and_plot.py"), str(FIG14_MAP),
+                        str(tmp_path / "plot.png")], capture_output=True, text=True, timeout=300, cwd=tmp_path,
+                       env=env)
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert r.stdout.startswith("ok (none):")
