@@ -183,3 +183,22 @@ def test_the_example_script_runs(tmp_path):
                        env=env)
     assert r.returncode == 0, r.stdout + r.stderr
     assert r.stdout.startswith("ok (none):")
+
+
+def test_planning_from_threads_gives_the_sequential_plans():
+    # One planner shared by several threads (the GIL is released): the same plans as one by one.
+    p = sitenav.Planner(sitenav.load_map(str(FIG14_MAP)), config={"time_budget_s": 10})
+    queries = [((25, 20, 0), (25, 25, math.pi)), ((25, 20, 0), (40, 30, math.pi / 2)),
+               ((10, 10, 0), (60, 40, 0)), ((25, 20, 0), (70, 10, -math.pi / 2))] * 2
+    one_by_one = [without_time(p.plan(start=a, goal=b).to_json()) for a, b in queries]
+    parallel = [None] * len(queries)
+
+    def work(i):
+        parallel[i] = without_time(p.plan(start=queries[i][0], goal=queries[i][1]).to_json())
+
+    threads = [threading.Thread(target=work, args=(i,)) for i in range(len(queries))]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert parallel == one_by_one
