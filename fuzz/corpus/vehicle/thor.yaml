@@ -1,4 +1,4 @@
-# Thor, the 18 t wheeled excavator of the paper (SPEC §4; assumed typical figures of a Volvo
+# Thor, the 18 t wheeled excavator of the paper (docs/FORMATS.md, "Vehicle"; assumed typical figures of a Volvo
 # EW180-class machine). Reference point = centre of the rear axle. Keys = VehicleParams fields,
 # angles in degrees (*_deg). tests/io/test_config_io.cpp keeps this file equal to the built-in
 # defaults (include/sitenav/core/vehicle.hpp).

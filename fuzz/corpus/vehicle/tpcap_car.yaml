@@ -1,6 +1,6 @@
 # TPCAP passenger car (IEEE ITSC 2022 trajectory planning competition for automated parking),
 # used by the peer benchmark (bench/peers/, docs/benchmarks/peers.md) on the 20 TPCAP cases.
-# Reference point = centre of the rear axle (SPEC §1). Figures from the TPCAP rules as quoted in
+# Reference point = centre of the rear axle (docs/FORMATS.md, "Conventions"). Figures from the TPCAP rules as quoted in
 # ../shared/data/README.md: wheelbase 2.8 m, front overhang 0.96 m, rear overhang 0.929 m,
 # width 1.942 m; a typical car's maximum steering of 0.75 rad (= 42.9718 deg), which gives a
 # minimum turning radius of 2.8 / tan(0.75) = 3.006 m.
