@@ -4,7 +4,8 @@
 find_package(Python3 REQUIRED COMPONENTS Interpreter Development.Module)
 find_package(pybind11 2.6 CONFIG REQUIRED)
 
-pybind11_add_module(sitenav_python sitenav_module.cpp)
+# NO_EXTRAS: no link-time optimisation (its serial-LTRANS note would be the build's only warning).
+pybind11_add_module(sitenav_python NO_EXTRAS sitenav_module.cpp)
 set_target_properties(sitenav_python PROPERTIES OUTPUT_NAME sitenav
                       LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)
 target_link_libraries(sitenav_python PRIVATE sitenav sitenav_io)

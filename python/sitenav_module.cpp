@@ -34,6 +34,19 @@ namespace {
 /// nlohmann JSON -> Python objects, through the json module (exact, and no second converter).
 py::object toPython(const nlohmann::json& j) { return py::module_::import("json").attr("loads")(j.dump()); }
 
+/// A str or os.PathLike (pathlib.Path) as a file name; nullopt for anything else.
+std::optional<std::string> pathOf(const py::object& o) {
+  if (py::isinstance<py::str>(o)) return o.cast<std::string>();
+  if (py::hasattr(o, "__fspath__")) return py::module_::import("os").attr("fspath")(o).cast<std::string>();
+  return std::nullopt;
+}
+
+/// A file name argument. \throws InputError naming `what` when `o` is no str or path.
+std::string pathArg(const char* what, const py::object& o) {
+  if (auto p = pathOf(o)) return *p;
+  throw InputError(what, "must be a file name (str or os.PathLike)");
+}
+
 /// A dict of file keys as the text the file parsers read (JSON is YAML).
 std::string dictText(const py::dict& d) { return py::module_::import("json").attr("dumps")(d).cast<std::string>(); }
 
@@ -90,10 +103,10 @@ Pose2 poseArg(const char* name, const std::vector<double>& p) {
 class PyPlanner {
  public:
   PyPlanner(const GridMap& map, const py::object& vehicle, const py::object& config) {
-    if (py::isinstance<py::str>(vehicle)) vehicle_ = loadVehicleFile(vehicle.cast<std::string>());
+    if (auto path = pathOf(vehicle)) vehicle_ = loadVehicleFile(*path);
     else if (py::isinstance<py::dict>(vehicle)) vehicle_ = parseVehicleFile(dictText(vehicle), "vehicle");
     else if (!vehicle.is_none()) throw InputError("vehicle", "must be None, a YAML file path or a dict");
-    if (py::isinstance<py::str>(config)) loadPlannerSettingsFile(config.cast<std::string>(), config_, trajectory_);
+    if (auto path = pathOf(config)) loadPlannerSettingsFile(*path, config_, trajectory_);
     else if (py::isinstance<py::dict>(config)) parsePlannerSettings(dictText(config), "config", config_, trajectory_);
     else if (!config.is_none()) throw InputError("config", "must be None, a YAML file path or a dict");
     try {
@@ -161,8 +174,9 @@ py::list segmentsList(const PlanResult& r) {
   return out;
 }
 
-py::dict simulateScenario(const std::string& path, long long runs, std::optional<long long> seed,
+py::dict simulateScenario(const py::object& scenario, long long runs, std::optional<long long> seed,
                           std::optional<long long> threads) {
+  const std::string path = pathArg("scenario", scenario);
   if (runs < 1 || runs > 100'000) throw InputError("runs", "must be an integer in [1, 100000]");
   if (seed && *seed < 0) throw InputError("seed", "must be an integer >= 0");
   if (threads && (*threads < 0 || *threads > 256)) throw InputError("threads", "must be an integer in [0, 256]");
@@ -230,7 +244,7 @@ PYBIND11_MODULE(sitenav, m) {
                std::to_string(g.resolution()) + " m>";
       });
 
-  m.def("load_map", [](const std::string& path) { return loadMap(path); }, py::arg("path"),
+  m.def("load_map", [](const py::object& path) { return loadMap(pathArg("path", path)); }, py::arg("path"),
         "Loads a ROS map_server .yaml, a MovingAI .map or an ASCII .grid, as the CLI does");
 
   py::class_<PlanResult>(m, "PlanResult", "The outcome of Planner.plan (the words of plan.json)")

@@ -202,3 +202,13 @@ def test_planning_from_threads_gives_the_sequential_plans():
     for t in threads:
         t.join()
     assert parallel == one_by_one
+
+
+def test_paths_may_be_pathlib_paths():
+    import pathlib
+    m = sitenav.load_map(pathlib.Path(FIG14_MAP))
+    p = sitenav.Planner(m, vehicle=pathlib.Path(ROOT / "vehicles/thor.yaml"))
+    assert p.plan(start=(25, 20, 0), goal=(25, 25, math.pi)).ok
+    assert sitenav.simulate(pathlib.Path(FIG13))["status"] == "reached"
+    with pytest.raises(ValueError, match="path"):
+        sitenav.load_map(3)
