@@ -49,3 +49,27 @@ TEST(ProgressCli, OneRunPrintsNoProgress) {
 }
 
 }  // namespace
+
+// On a terminal (a pseudo-terminal made by util-linux `script`): one line rewritten in place.
+TEST(ProgressCli, OnATerminalOneLineRewrittenInPlace) {
+  if (sitenav::test::cliPath().empty()) GTEST_SKIP() << "CLI not built";
+  if (std::system("command -v script >/dev/null 2>&1") != 0) GTEST_SKIP() << "no `script` to make a terminal";
+  sitenav::test::TempDir dir;
+  const std::string scenario = (sitenav::test::sourceDir() / "scenarios/paper/fig11_forward_open.yaml").string();
+  std::string inner = "'";
+  inner += sitenav::test::cliPath();
+  inner += "' simulate '";
+  inner += scenario;
+  inner += "' --runs 20 --threads 2";
+  const std::string out = dir.path("tty.txt");
+  std::string cmd = "script -qec \"";
+  cmd += inner;
+  cmd += "\" /dev/null > '";
+  cmd += out;
+  cmd += "' 2>&1 </dev/null";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  const std::string text = sitenav::test::slurp(out);
+  EXPECT_NE(text.find("\r20/20 runs (100 %), "), std::string::npos) << text;
+  EXPECT_NE(text.find("runs/s, 0 s left"), std::string::npos) << text;
+  EXPECT_EQ(text.find("sitenav simulate: "), std::string::npos) << "the log form on a terminal:\n" << text;
+}
