@@ -1,4 +1,4 @@
-// The scenario file of `sitenav simulate` (SPEC §3): every key understood, every bad value an
+// The scenario file of `sitenav simulate` (docs/FORMATS.md, "Scenario"): every key understood, every bad value an
 // InputError naming the file and the key.
 #include <gtest/gtest.h>
 
