@@ -30,10 +30,14 @@ double msSince(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
 
-/// Draws the legend, the caption and the scale bar in the bands of the picture's frame
+/// drawSite draws the cell grid where a cell is at least this wide [px].
+constexpr double kCellGridPx = 10.0;
+
+/// Draws the legend (with the cell grid's entry when it is drawn), the caption and the scale bar in the bands of the picture's frame
 /// (render::Frame::standard), so none of them hides part of the site.
-void decorate(render::Canvas& c, const std::vector<render::LegendEntry>& legend,
+void decorate(render::Canvas& c, const GridMap& site, std::vector<render::LegendEntry> legend,
               const std::vector<std::string>& caption) {
+  if (c.pixelsPerMetre() * site.resolution() >= kCellGridPx) legend.push_back({"cell grid", render::colors::kCellGrid});
   c.drawLegend(legend);
   c.drawCaption(caption);
   c.drawScaleBar();
@@ -59,7 +63,7 @@ std::vector<Vec2> footprintCorners(const VehicleParams& v, const Pose2& p) {
 
 /// The site's map layers (paper Fig. 12), with the cell grid when the cells are large.
 void drawSite(render::Canvas& c, const PlanningMap& pm) {
-  c.drawCellGrid(pm.original(), render::colors::kCellGrid, 10.0);
+  c.drawCellGrid(pm.original(), render::colors::kCellGrid, kCellGridPx);
   c.drawMap(pm.original(), &pm.grown(), &pm.blocks());
 }
 
@@ -140,7 +144,7 @@ int runDemo(const std::string& out_dir) {
     }
     legend.push_back({"start pose", render::colors::kStart, render::Swatch::Pose});
     legend.push_back({"target pose", render::colors::kTarget, render::Swatch::Pose});
-    decorate(canvas, legend,
+    decorate(canvas, site, legend,
              {"sitenav demo: holonomic 8-connected routes on the grown map",
               fmt("%.0f m x ", site.width() * site.resolution()) +
                   fmt("%.0f m site, ", site.height() * site.resolution()) +
@@ -216,7 +220,7 @@ int runDemo(const std::string& out_dir) {
       legend.push_back({"footprint at gear change", {0.3, 0.3, 0.3}, render::Swatch::Pose});
       legend.push_back({"start pose", render::colors::kStart, render::Swatch::Pose});
       legend.push_back({"target pose", render::colors::kTarget, render::Swatch::Pose});
-      decorate(c, legend,
+      decorate(c, site, legend,
                {"plan " + out.name + ": " + toString(plan.status),
                 fmt("%.1f m, ", out.length_m) + std::to_string(out.direction_changes) +
                     " direction changes, " + fmt("%.1f ms", out.planning_ms)});
@@ -265,7 +269,7 @@ int runDemo(const std::string& out_dir) {
       legend.push_back({"start pose", render::colors::kStart, render::Swatch::Pose});
       legend.push_back({"target pose", render::colors::kTarget, render::Swatch::Pose});
       legend.push_back({"final pose", render::colors::kFinal, render::Swatch::Pose});
-      decorate(c, legend,
+      decorate(c, site, legend,
                {"drive " + out.name + " (exact localization): " + toString(out.sim.status),
                 fmt("final error %.3f m, ", out.sim.final_position_error_m) +
                     fmt("%.2f deg, ", out.sim.final_heading_error_deg) +
