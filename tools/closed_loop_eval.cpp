@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "sitenav/io/error.hpp"
+#include "sitenav/io/map_io.hpp"
 #include "sitenav/io/scenario_io.hpp"
 #include "sitenav/planning/planning_map.hpp"
 #include "sitenav/planning/site_generator.hpp"
@@ -52,10 +53,10 @@ Manoeuvre longDrive(std::uint64_t seed, double end_clearance) {
   return m;
 }
 
-/// The template with the manoeuvre's poses put in (the map is given in memory).
-io::Scenario scenarioFor(const YAML::Node& tmpl, const std::string& source, const Manoeuvre& m) {
+/// The template with the manoeuvre's poses and `map` put in, as YAML text.
+std::string scenarioText(const YAML::Node& tmpl, const Manoeuvre& m, const std::string& map) {
   YAML::Node n = YAML::Clone(tmpl);
-  n["map"] = "generated.grid";
+  n["map"] = map;
   auto pose = [](const Pose2& p) {
     YAML::Node q;
     q["x"] = p.x;
@@ -68,7 +69,19 @@ io::Scenario scenarioFor(const YAML::Node& tmpl, const std::string& source, cons
   YAML::Emitter e;
   e.SetDoublePrecision(17);
   e << n;
-  return io::parseScenario(e.c_str(), source, std::filesystem::path(source).parent_path().string());
+  return e.c_str();
+}
+
+/// The template with the manoeuvre's poses put in (the map is given in memory).
+io::Scenario scenarioFor(const YAML::Node& tmpl, const std::string& source, const Manoeuvre& m) {
+  return io::parseScenario(scenarioText(tmpl, m, "generated.grid"), source,
+                           std::filesystem::path(source).parent_path().string());
+}
+
+void dumpScenario(const std::string& dir, const std::string& stem, const YAML::Node& tmpl, const Manoeuvre& m) {
+  std::filesystem::create_directories(dir);
+  std::ofstream(std::filesystem::path(dir) / (stem + ".grid")) << toAsciiGrid(m.map);
+  std::ofstream(std::filesystem::path(dir) / (stem + ".yaml")) << scenarioText(tmpl, m, stem + ".grid") << '\n';
 }
 
 /// Everything the family summary needs of the runs of all its manoeuvres.
@@ -118,6 +131,9 @@ int main(int argc, char** argv) {
   app.add_option("--csv", csv_path, "one row per manoeuvre");
   app.add_option("--tolerance-m", tol_m, "the 'within' column's position bound [m]");
   app.add_option("--tolerance-deg", tol_deg, "the 'within' column's heading bound [deg]");
+  std::string dump_dir;
+  app.add_option("--dump-dir", dump_dir,
+                 "write each manoeuvre as DIR/<family>_<seed>.grid + .yaml, a scenario for `sitenav simulate`");
   app.add_option("--open-clearance-m", open_clearance,
                  "routes whose planned footprint clearance (start and goal included) is at least this count as open");
   CLI11_PARSE(app, argc, argv);
@@ -146,6 +162,7 @@ int main(int argc, char** argv) {
         const Manoeuvre m = name == "long_drive" ? longDrive(seed, open_clearance + 1.0)
                                                  : generateManoeuvre(fam->family, seed);
         const io::Scenario sc = scenarioFor(tmpl, tmpl_path, m);
+        if (!dump_dir.empty()) dumpScenario(dump_dir, name + "_" + std::to_string(seed), tmpl, m);
         const io::PreparedScenario p = io::prepareScenario(sc, m.map);
         ++t.manoeuvres;
         if (!p.plan) {

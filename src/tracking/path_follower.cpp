@@ -84,6 +84,7 @@ void PathFollower::reset() {
   }
   corrections_ = 0;
   wait_since_ = -1.0;
+  wait_stalled_ = false;
   wait_time_ = 0.0;
   controller_.reset();
 }
@@ -145,12 +146,32 @@ Pose2 poseAt(const TrajectorySegment& seg, double s) {
 }
 }  // namespace
 
-double PathFollower::uncertaintySpeedCap(const Pose2& pose, double sigma_fp, double along,
+double PathFollower::uncertaintySpeedCap(const Pose2& pose, double sigma_fp, double k, double along,
                                          double v_stop) const {
-  const double need = requiredClearance(sigma_fp);
+  const double need = k * sigma_fp + config_.uncertainty_clearance_m;
   constexpr double kCap = 10.0;
   if (site_->clearanceAbove(pose, need, kCap) < need) return 0.0;
   const auto& seg = trajectory_.segments()[static_cast<std::size_t>(segment_)];
+  // Where the machine is going, not only where the plan goes: off the path (a poor estimate
+  // steers it away) the planned poses ahead may be clear while its own course is not. The arc
+  // of the present steering over the stopping distance must fit, or it brakes now.
+  {
+    const double g = sign(seg.direction);
+    const double kappa = std::tan(last_steering_) / vehicle_.wheelbase;
+    // Not past the segment end: the machine stops there anyway (a turn that ends before a wall
+    // must not be extrapolated into it).
+    const double reach = std::min(stoppingDistance(std::abs(v_stop), vehicle_) + 0.5,
+                                  seg.curve.length() - along);
+    constexpr double kArcStep = 0.25;
+    Pose2 q = pose;
+    for (double d = kArcStep; d <= reach + 1e-9; d += kArcStep) {
+      const double mid = q.yaw + 0.5 * g * kappa * kArcStep;
+      q.x += g * kArcStep * std::cos(mid);
+      q.y += g * kArcStep * std::sin(mid);
+      q.yaw = normalizeAngle(q.yaw + g * kappa * kArcStep);
+      if (site_->clearanceAbove(q, need, kCap) < need) return 0.0;
+    }
+  }
   const double cruise = std::max(config_.cruise_speed_forward, config_.cruise_speed_backward);
   const double horizon = config_.uncertainty_horizon > 0.0
                              ? config_.uncertainty_horizon
@@ -174,26 +195,48 @@ void PathFollower::applyUncertainty(Command& cmd, const Pose2& pose, double sigm
                                     double v_stop, bool standing, double dt) {
   if (!site_ || !(config_.uncertainty_k > 0.0) || cmd.speed == 0.0) {
     wait_since_ = -1.0;
+    wait_stalled_ = false;
     return;
   }
-  const double cap = uncertaintySpeedCap(pose, sigma_fp, along, v_stop);
+  // Hysteresis: a machine that stopped for its uncertainty moves on only when one more sigma
+  // fits (so it does not creep along the edge of the bound, stopping and going), unless waiting
+  // has stopped helping; then the bound itself is enough.
+  const bool waiting = wait_since_ >= 0.0;
+  const double k = config_.uncertainty_k + (waiting && !wait_stalled_ ? 1.0 : 0.0);
+  const double cap = uncertaintySpeedCap(pose, sigma_fp, k, along, v_stop);
   if (cap >= config_.creep_speed || (cap > 0.0 && !standing)) {
     wait_since_ = -1.0;
+    wait_stalled_ = false;
     if (std::abs(cmd.speed) > cap) cmd.speed = std::copysign(cap, cmd.speed);
     return;
   }
-  applyUncertaintyWait(cmd, standing, dt);
+  applyUncertaintyWait(cmd, sigma_fp, standing, dt);
 }
 
-void PathFollower::applyUncertaintyWait(Command& cmd, bool standing, double dt) {
+void PathFollower::applyUncertaintyWait(Command& cmd, double sigma_fp, bool standing, double dt) {
   // It does not fit (here or just ahead): brake, and wait standing for a better fix.
   cmd.speed = 0.0;
   status_ = FollowerStatus::WaitingForLocalization;
   progress_time_ = time_;  // waiting on purpose is not a lack of progress
   if (!standing) return;
-  if (wait_since_ < 0.0) wait_since_ = time_;
+  if (wait_since_ < 0.0) {
+    wait_since_ = wait_check_time_ = time_;
+    wait_check_sigma_ = sigma_fp;
+  }
   wait_time_ += std::max(0.0, dt);
-  if (time_ - wait_since_ >= config_.uncertainty_wait_max_s) {
+  bool hopeless = time_ - wait_since_ >= config_.uncertainty_wait_max_s;
+  if (time_ - wait_check_time_ >= config_.settle_check_time) {
+    // Waiting helps while the fixes still average the uncertainty down (white errors); a
+    // correlated error or a localizer that reports its raw sensor noise stays: first drop the
+    // hysteresis sigma, then stop waiting.
+    if (sigma_fp >= 0.98 * wait_check_sigma_) {
+      if (wait_stalled_) hopeless = true;
+      wait_stalled_ = true;
+    }
+    wait_check_time_ = time_;
+    wait_check_sigma_ = sigma_fp;
+  }
+  if (hopeless) {
     status_ = FollowerStatus::StoppedUncertain;
     abort_ = AbortReason::Localization;
   }
@@ -441,7 +484,7 @@ Command PathFollower::step(const Estimate& estimate, double measured_speed, doub
                        config_.uncertainty_k * sigma_fp > 0.01) {
               // A re-approach would be needed but does not fit with this uncertainty: wait for
               // a better fix like anywhere else (retried every tick), then stop uncertain.
-              applyUncertaintyWait(cmd, standing, dt);
+              applyUncertaintyWait(cmd, sigma_fp, standing, dt);
               if (!isFinal(status_)) return finalCommandKeep(cmd);
             } else {
               status_ = FollowerStatus::StoppedShort;

@@ -194,7 +194,11 @@ TEST(HybridSearch, RejectsBadInput) {
 TEST(HybridSearch, PlannerFallsBackToItAndVerifies) {
   const VehicleParams v;
   auto pm = std::make_shared<const PlanningMap>(deadEndCorridor(), v);
-  const Planner planner(pm);
+  // This test is about the fallback, not the deadline: a budget that a sanitizer build on a
+  // loaded machine cannot exhaust (the default second did, once).
+  SearchConfig sc;
+  sc.time_budget_s = 60.0;
+  const Planner planner(pm, sc);
   const Pose2 start{12.0, 13.5, kPi}, goal{12.0, 13.5, 0.0};
   const PlanResult r = planner.plan(start, goal);
   ASSERT_TRUE(r) << r.message;
@@ -207,7 +211,7 @@ TEST(HybridSearch, PlannerFallsBackToItAndVerifies) {
   EXPECT_LT(poseGap(samples.back().pose, goal), 1e-6);
   TrajectoryConfig off;
   off.hybrid_fallback = false;
-  const Planner without(pm, {}, off);
+  const Planner without(pm, sc, off);
   const PlanResult w = without.plan(start, goal);
   if (!w) {
     EXPECT_TRUE(r.stats.hybrid_search);

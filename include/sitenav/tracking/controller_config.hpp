@@ -77,11 +77,13 @@ struct ControllerConfig {
   // of the estimate's position covariance) + r x sigma_yaw, r the footprint corner farthest from the
   // rear axle. It checks the pose it stands at and the planned poses uncertainty_horizon ahead; it
   // slows so that it can stop before the first that does not fit, stops there and waits (standing
-  // lets the fixes average) at most uncertainty_wait_max_s, then reports stopped_uncertain.
+  // lets the fixes average) while sigma_fp still shrinks by 2 % per settle_check_time, at most
+  // uncertainty_wait_max_s, then reports stopped_uncertain. Having stopped, it moves on only when
+  // (k + 1) sigma_fp fits, or k sigma_fp once waiting no longer shrinks sigma_fp.
   // Needs the site map (PathFollower's clearance checker); 0 = off (the paper's follower).
-  double uncertainty_k = 2.0;           ///< [-] k
+  double uncertainty_k = 3.0;           ///< [-] k (3: 0.13 % one-sided per look for an honest sigma)
   double uncertainty_clearance_m = 0.05;///< [m] what the grown footprint keeps
-  double uncertainty_wait_max_s = 60.0; ///< [s] longest wait for the uncertainty to fit
+  double uncertainty_wait_max_s = 300.0;///< [s] longest wait for the uncertainty to fit
   double uncertainty_horizon = 0.0;     ///< [m] look-ahead of the check; <= 0 = the stopping distance at cruise + 2 m
 
   // --- settling in noisy localization (beyond the paper) ----------------------------------------

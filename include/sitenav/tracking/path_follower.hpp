@@ -108,12 +108,14 @@ class PathFollower {
   bool holdFinished(double arrival_sigma, double sigma);
   /// Largest speed magnitude that lets the machine stop before the first pose (where it stands,
   /// then the segment ahead) whose footprint grown by k sigma_fp does not fit; 0 = stand.
-  double uncertaintySpeedCap(const Pose2& pose, double sigma_fp, double along, double v_stop) const;
+  double uncertaintySpeedCap(const Pose2& pose, double sigma_fp, double k, double along,
+                             double v_stop) const;
   /// The uncertainty rule on a commanded speed; waits, or ends the run when waiting is over.
   void applyUncertainty(Command& cmd, const Pose2& pose, double sigma_fp, double along,
                         double v_stop, bool standing, double dt);
-  /// Stands and counts the wait; after uncertainty_wait_max_s the run ends stopped_uncertain.
-  void applyUncertaintyWait(Command& cmd, bool standing, double dt);
+  /// Stands and counts the wait; the run ends stopped_uncertain after uncertainty_wait_max_s,
+  /// or as soon as sigma_fp stops shrinking (by 2 % per settle_check_time).
+  void applyUncertaintyWait(Command& cmd, double sigma_fp, bool standing, double dt);
   /// A standing command that keeps the current (non-final) status.
   Command finalCommandKeep(Command c) const;
   /// Appends a re-approach to the target from `pose` and starts it; false when none fits.
@@ -157,6 +159,9 @@ class PathFollower {
   int corrections_ = 0;
   double wait_since_ = -1.0;     ///< [s] start of the current uncertainty wait (< 0: none)
   double wait_time_ = 0.0;       ///< [s] accumulated uncertainty waits
+  double wait_check_time_ = 0.0; ///< [s] last "does waiting still help" check
+  double wait_check_sigma_ = 0.0;///< [m] sigma_fp at that check
+  bool wait_stalled_ = false;    ///< waiting stopped shrinking sigma_fp once (no hysteresis then)
 };
 
 }  // namespace sitenav
