@@ -106,6 +106,7 @@ class PyPlanner {
     if (auto path = pathOf(vehicle)) vehicle_ = loadVehicleFile(*path);
     else if (py::isinstance<py::dict>(vehicle)) vehicle_ = parseVehicleFile(dictText(vehicle), "vehicle");
     else if (!vehicle.is_none()) throw InputError("vehicle", "must be None, a YAML file path or a dict");
+    applyVehicleMargins(vehicle_, config_, trajectory_);  // the machine's margin; `config` may override
     if (auto path = pathOf(config)) loadPlannerSettingsFile(*path, config_, trajectory_);
     else if (py::isinstance<py::dict>(config)) parsePlannerSettings(dictText(config), "config", config_, trajectory_);
     else if (!config.is_none()) throw InputError("config", "must be None, a YAML file path or a dict");

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Regenerates docs/EXPERIMENTS.md: the paper's noisy-localization experiments (section IV,
-# Figs. 15-19, SPEC §5), each scenario driven RUNS times with `simple` (the paper's) and `ekf`
+# Figs. 15-19), each scenario driven RUNS times with `simple` (the paper's) and `ekf`
 # localization, summary numbers beside the paper's findings, the targets checked, and a
 # picture of a representative run per scenario (docs/img/exp_*.png).
 #

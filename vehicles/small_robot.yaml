@@ -14,3 +14,4 @@ steering_time_constant: 0.1   # [s]
 speed_time_constant: 0.2      # [s]
 arrival_tolerance_m: 0.02     # [m] the follower re-approaches until it is this close
 arrival_tolerance_deg: 1.0    # [deg]
+safety_margin_m: 0.05         # [m] grown obstacles and planned clearance (Thor: 0.25)

@@ -16,3 +16,4 @@ steering_time_constant: 0.3   # [s]
 speed_time_constant: 0.5      # [s]
 arrival_tolerance_m: 0.05     # [m] on the mark: the follower re-approaches until this close
 arrival_tolerance_deg: 0.5    # [deg]
+safety_margin_m: 0.25         # [m] added to half the width when growing obstacles; planned clearance

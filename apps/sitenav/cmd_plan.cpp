@@ -108,6 +108,7 @@ Site prepareSite(const PlanOptions& o) {
   if (!o.vehicle.empty()) site.vehicle = loadVehicleFile(o.vehicle);
   PlannerConfig config;
   TrajectoryConfig tconfig;
+  applyVehicleMargins(site.vehicle, config, tconfig);  // the machine's margin; --config may override
   if (!o.config.empty()) loadPlannerSettingsFile(o.config, config, tconfig);
   if (!o.time_budget.empty()) {
     double s = 0.0;

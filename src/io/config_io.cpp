@@ -26,7 +26,7 @@ void readVehicle(const YAML::Node& node, const std::string& source, VehicleParam
   r.onlyKeys({"defaults", "wheelbase", "max_steering_deg", "length_front", "length_rear", "width",
               "max_speed_forward", "max_speed_backward", "max_acceleration",
               "max_steering_rate_deg", "steering_dead_time", "steering_time_constant",
-              "speed_time_constant", "arrival_tolerance_m", "arrival_tolerance_deg"});
+              "speed_time_constant", "arrival_tolerance_m", "arrival_tolerance_deg", "safety_margin_m"});
   VehicleParams out = v;
   r.range("wheelbase", out.wheelbase, 0.0, 20.0, true);
   r.angleDeg("max_steering_deg", out.max_steering, 0.0, 89.0, true);
@@ -46,6 +46,7 @@ void readVehicle(const YAML::Node& node, const std::string& source, VehicleParam
   if (!r.has("arrival_tolerance_m")) out.arrival_tolerance_m = out.defaultArrivalTolerance();
   r.range("arrival_tolerance_m", out.arrival_tolerance_m, 0.0, 10.0, true);
   r.range("arrival_tolerance_deg", out.arrival_tolerance_deg, 0.0, 45.0, true);
+  r.range("safety_margin_m", out.safety_margin_m, 0.0, 10.0);
   v = out;
 }
 

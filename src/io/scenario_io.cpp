@@ -278,6 +278,7 @@ Scenario parseScenario(const std::string& yaml_text, const std::string& source,
       sc.vehicle_path = resolve(base_dir, top.text("vehicle"));
       sc.vehicle = loadVehicleFile(sc.vehicle_path);  // io/config_io.hpp (one reader, no drift)
     }
+    applyVehicleMargins(sc.vehicle, sc.planner, sc.trajectory);  // `planner:` may override
     if (top.has("planner"))
       readPlannerConfig(top.child("planner"), source, sc.planner, &sc.trajectory, "planner");
     if (top.has("controller"))

@@ -154,8 +154,10 @@ double PathFollower::uncertaintySpeedCap(const Pose2& pose, double sigma_fp, dou
   const auto& seg = trajectory_.segments()[static_cast<std::size_t>(segment_)];
   // Where the machine is going, not only where the plan goes: off the path (a poor estimate
   // steers it away) the planned poses ahead may be clear while its own course is not. The arc
-  // of the present steering over the stopping distance must fit, or it brakes now.
-  {
+  // of the present steering over the stopping distance must fit, or it brakes now. Only with an
+  // uncertain estimate: a known pose follows the plan, whose poses are checked below (the
+  // constant-steering arc would clip corners the plan turns away from).
+  if (k * sigma_fp > 0.01) {
     const double g = sign(seg.direction);
     const double kappa = std::tan(last_steering_) / vehicle_.wheelbase;
     // Not past the segment end: the machine stops there anyway (a turn that ends before a wall

@@ -49,7 +49,8 @@ TEST(ConfigIo, ThorYamlEqualsBuiltInDefaults) {
   EXPECT_DOUBLE_EQ(f.arrival_tolerance_deg, d.arrival_tolerance_deg);
   // Every key of the file is a field: a file with one key per field and nothing else.
   const YAML::Node n = YAML::LoadFile((test::sourceDir() / "vehicles" / "thor.yaml").string());
-  EXPECT_EQ(n.size(), 14u);
+  EXPECT_DOUBLE_EQ(f.safety_margin_m, d.safety_margin_m);
+  EXPECT_EQ(n.size(), 15u);
 }
 
 TEST(ConfigIo, OtherVehicleFilesLoad) {

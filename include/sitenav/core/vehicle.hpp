@@ -1,5 +1,5 @@
 #pragma once
-/// \file The machine's parameters (SPEC §4). These in-class defaults are the only place the
+/// \file The machine's parameters (vehicle file keys in docs/FORMATS.md). These in-class defaults are the only place the
 /// built-in Thor figures are written; vehicles/thor.yaml spells them out and a test keeps both equal.
 #include <algorithm>
 #include <array>
@@ -28,6 +28,10 @@ struct VehicleParams {
   /// its length (defaultArrivalTolerance).
   double arrival_tolerance_m = 0.05;            ///< [m] rear-axle position
   double arrival_tolerance_deg = 0.5;           ///< [deg] heading
+  /// [m] the machine's safety margin: what the planner adds to half its width when growing the
+  /// obstacles and the clearance a planned trajectory keeps (applyVehicleMargins; a planner
+  /// config may still override both). A vehicle file without it gets Thor's.
+  double safety_margin_m = 0.25;
 
   /// Minimum turning radius of the rear axle [m].
   double minTurningRadius() const { return wheelbase / std::tan(max_steering); }

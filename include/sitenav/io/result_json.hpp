@@ -1,5 +1,5 @@
 #pragma once
-/// \file result.json of `sitenav simulate` (SPEC §3): status, final errors, lateral errors,
+/// \file result.json of `sitenav simulate` (docs/FORMATS.md): status, final errors, lateral errors,
 /// clearance, duration, distance, planning time and the trace [t, x, y, yaw, v, steer].
 #include <nlohmann/json.hpp>
 #include <string>
@@ -8,7 +8,7 @@
 
 namespace sitenav::io {
 
-/// Every SPEC §3 key, plus message, abort_reason, segments_driven, final_pose, final_estimate;
+/// Every key of docs/FORMATS.md "result.json", plus message, abort_reason, segments_driven, final_pose, final_estimate;
 /// with `with_trace` the "trace" rows and the "estimates" [x, y, yaw] per row.
 nlohmann::json resultJson(const SimResult& result, bool with_trace = true);
 /// The share of consistency samples with the true error within 2 sigma (null without samples,

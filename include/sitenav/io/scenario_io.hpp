@@ -1,5 +1,5 @@
 #pragma once
-/// \file The scenario file of `sitenav simulate` (SPEC §3): map, start, goal, vehicle, planner,
+/// \file The scenario file of `sitenav simulate` (docs/FORMATS.md): map, start, goal, vehicle, planner,
 /// controller, localization and simulation settings. Every fault throws InputError naming the
 /// file and the key; unknown keys are refused (a typo must not silently fall back to a default).
 #include <yaml-cpp/yaml.h>

@@ -1,6 +1,6 @@
 #pragma once
 /// \file Localization: turns sensor measurements into the Estimate the follower reads
-/// (paper section IV: exact "virtual localization sensor" and "simple" GPS + IMU; SPEC §3).
+/// (paper section IV: exact "virtual localization sensor" and "simple" GPS + IMU; docs/LOCALIZATION.md).
 #include <memory>
 #include <optional>
 #include <string>

@@ -30,6 +30,7 @@ struct TrajectoryConfig : SplineConfig {
   /// Fallback block sizes tried when no trajectory on the site's block map passes: the site's
   /// block size plus each of these (coarser blocks = gentler 45-degree turns), prepared once.
   std::vector<int> fallback_block_increments = {1, 2};
+
   /// Finer fallback block maps (block size / each divisor), tried first after `no_path` or
   /// `infeasible` when curve_shortcut is on: they pass gaps the site's blocks close.
   std::vector<int> fallback_block_divisors = {2};
@@ -68,6 +69,15 @@ struct TrajectoryConfig : SplineConfig {
   bool hybrid_fallback = true;
   HybridSearchConfig hybrid;  ///< its tunables (cell size, headings, step, budgets)
 };
+
+/// The machine's safety margin (VehicleParams::safety_margin_m) as the planner's: the region
+/// growing margin and the trajectory's required clearance. Call it before reading a planner
+/// config, so that the config may override either.
+inline void applyVehicleMargins(const VehicleParams& vehicle, PlannerConfig& config,
+                                TrajectoryConfig& trajectory) {
+  config.safety_margin = vehicle.safety_margin_m;
+  trajectory.required_clearance_m = vehicle.safety_margin_m;
+}
 
 /// Figures of one planning query (docs/FORMATS.md plan.json "stats").
 struct PlanStats {

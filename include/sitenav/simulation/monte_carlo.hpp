@@ -1,5 +1,5 @@
 #pragma once
-/// \file Monte Carlo over seeded closed-loop runs (SPEC §3 `--runs N`): run i uses the seed
+/// \file Monte Carlo over seeded closed-loop runs (`sitenav simulate --runs N`): run i uses the seed
 /// mixSeed(base seed, i), runs are spread over T threads through a work queue and collected by
 /// index, so the result is identical whatever T.
 #include <array>

@@ -21,7 +21,7 @@
 
 namespace sitenav {
 
-/// Outcome of a run (SPEC §3 result.json "status").
+/// Outcome of a run (result.json "status", docs/FORMATS.md).
 enum class SimStatus {
   Reached,       ///< the follower arrived within its tolerances
   StoppedShort,  ///< the follower stopped at the end outside its tolerances
@@ -63,7 +63,7 @@ struct SimulationProblem {
   double planning_time_ms = 0.0; ///< reported in the result
 };
 
-/// One trace row [t, x, y, yaw, v, steer] of the TRUE state (SPEC §3).
+/// One trace row [t, x, y, yaw, v, steer] of the TRUE state (result.json "trace").
 struct TraceRow {
   double t = 0.0;      ///< [s]
   double x = 0.0;      ///< [m]

@@ -1,6 +1,6 @@
 #pragma once
 /// \file The simulated machine: a kinematic bicycle about the rear axle with the actuators of
-/// SPEC §4 (steering dead time, first-order lag, rate limit, saturation; speed lag and
+/// VehicleParams (steering dead time, first-order lag, rate limit, saturation; speed lag and
 /// acceleration limit; gear changes only at standstill). Fixed-step and deterministic.
 #include <cstddef>
 #include <vector>

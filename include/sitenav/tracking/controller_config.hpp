@@ -1,6 +1,6 @@
 #pragma once
-/// \file Every tunable of the path follower (paper section III, SPEC §2.10), defaults in exactly
-/// this one place. The values were tuned on the simulated Thor (SPEC §4 actuators); the method
+/// \file Every tunable of the path follower (paper section III), defaults in exactly
+/// this one place. The values were tuned on the simulated Thor (the actuators of core/vehicle.hpp); the method
 /// and the figures are in docs/TRACKING.md.
 namespace sitenav {
 
