@@ -114,7 +114,10 @@ L.append("`reached` = the follower stopped within its tolerances (0.3 m, 3° by 
          "σ the estimate's own standard deviation across the path (no per-scenario widening). With a "
          "filtered estimate it stops 8 m before the target and holds until the estimate has settled "
          "(see below and [TRACKING.md](TRACKING.md)); `simple` reports its raw sensor noise as its "
-         "covariance and never holds.\n")
+         "covariance and never holds. The `simple` scenarios run the paper's follower (`uncertainty_k: 0`, "
+         "`max_corrections: 0`); the `ekf` ones ours, which never drives where its footprint grown by 3σ "
+         "of the estimate does not fit and re-approaches the target until it is within the vehicle's "
+         "arrival tolerance (see [TRACKING.md](TRACKING.md)).\n")
 
 # ---- targets ----------------------------------------------------------------------------------
 def ok(b): return "**met**" if b else "**not met**"

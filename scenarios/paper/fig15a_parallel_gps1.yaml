@@ -13,3 +13,6 @@ simulation: { dt_s: 0.01, max_time_s: 300, seed: 1 }
 # The paper's method, as in fig13_parallel.yaml (the reversing manoeuvre; with curves the
 # planner's cost model prefers a forward loop here).
 planner: { trajectory: { curve_shortcut: false } }
+# The paper's follower: no uncertainty rule and no re-approach (docs/TRACKING.md); the
+# _ekf twin drives with both.
+controller: { uncertainty_k: 0, max_corrections: 0 }

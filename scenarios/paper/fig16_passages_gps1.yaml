@@ -10,3 +10,6 @@ start: { x: 15.0, y: 80.0, yaw_deg: 0 }
 goal:  { x: 160.0, y: 50.0, yaw_deg: 0 }
 localization: { mode: simple, gps_sigma_m: 1, gps_rate_hz: 10, imu_yaw_sigma_deg: 0.25 }
 simulation: { dt_s: 0.01, max_time_s: 600, seed: 1 }
+# The paper's follower: no uncertainty rule and no re-approach (docs/TRACKING.md); the
+# _ekf twin drives with both.
+controller: { uncertainty_k: 0, max_corrections: 0 }
