@@ -150,7 +150,7 @@ bool Planner::planCurves(const std::vector<PathAnchor>& anchors, double slack,
     for (auto& [rank, cost, shot, curves] : found) {
       if (Clock::now() >= deadline) return false;
       std::vector<PathSegment> segs;
-      Trajectory traj = curveTrajectory(curves, tc.curve_waypoint_spacing_m, tc.curve_exact_tangents, &segs);
+      Trajectory traj = curveTrajectory(curves, curveWaypointSpacing(), tc.curve_exact_tangents, &segs);
       if (traj.empty()) continue;
       // One check against the machine's limit (the plan's figures); the planner's own aim is
       // the margin below it, read off the exact maximum.
@@ -208,11 +208,17 @@ CurveRules Planner::curveRules(double radius_factor) const {
   rules.clearance_m = tc.required_clearance_m + tc.curve_clearance_margin_m;
   // The trajectory passes exactly through the curves' end poses: no spline margin there.
   rules.end_relief_m = tc.curve_clearance_margin_m;
-  rules.end_taper_m = tc.curve_waypoint_spacing_m;
+  rules.end_taper_m = curveWaypointSpacing();
   rules.backward_factor = config_.backward_factor;
   rules.gear_change_cost = config_.gear_change_cost;
   rules.allow_backward = config_.allow_backward;
   return rules;
+}
+
+double Planner::curveWaypointSpacing() const {
+  // A small machine's curves are short: a quarter of its turning radius at most, so a 0.5 m
+  // robot's spline follows its arcs (Thor's 4.85 m radius keeps the configured 1 m).
+  return std::min(traj_config_.curve_waypoint_spacing_m, 0.25 * checker_.vehicle().minTurningRadius());
 }
 
 double Planner::finalStraight(const PlanningMap& pmap) const {

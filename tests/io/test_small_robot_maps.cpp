@@ -26,6 +26,9 @@ TEST_P(SmallRobotMap, PlansWithTheVehicleFileAlone) {
   TrajectoryConfig trajectory;
   applyVehicleMargins(robot, config, trajectory);
   EXPECT_DOUBLE_EQ(trajectory.required_clearance_m, 0.05);
+  // Planning, not the deadline, is tested: a sanitizer build is 5-10x slower than the 1 s
+  // default was made for.
+  config.time_budget_s = 30.0;
   auto map = std::make_shared<const PlanningMap>(loadMap(path.string()), robot, config);
   const Planner planner(map, config, trajectory);
   // Pairs 1-8 m apart whose footprints are free and in one region of the grown map (what the
@@ -44,10 +47,8 @@ TEST_P(SmallRobotMap, PlansWithTheVehicleFileAlone) {
   EXPECT_GE(tried, 3) << GetParam() << ": too few drivable pairs";
 }
 
-// turtlebot3_world and tb3_sandbox are not here yet: in their 0.75 m lanes between the pillars
-// the block map (7 cells of 0.05 m) closes every lane and the hybrid search's paths fail the
-// trajectory check (issue 15, open).
 INSTANTIATE_TEST_SUITE_P(RosMaps, SmallRobotMap,
-                         ::testing::Values("depot", "warehouse", "100by100_10", "100by100_20"));
+                         ::testing::Values("turtlebot3_world", "tb3_sandbox", "depot", "warehouse",
+                                           "100by100_10", "100by100_20"));
 
 }  // namespace

@@ -44,7 +44,7 @@ struct TrajectoryConfig : SplineConfig {
   /// Tight radii first (shorter paths); the speed profile slows the machine where a curvature
   /// step needs steering time (ControllerConfig::steering_rate_share), so they track well.
   std::vector<double> curve_radius_factors = {1.1, 1.3, 1.7};
-  double curve_waypoint_spacing_m = 1.0;  ///< [m] spline waypoints along the curves
+  double curve_waypoint_spacing_m = 1.0;  ///< [m] spline waypoints along the curves (at most R_min / 4)
   /// true: the splines take the curves' own tangents at the waypoints (close to the arcs);
   /// false: eqs. 1-9 on the waypoints (curvature steps spread over the spans).
   bool curve_exact_tangents = true;
@@ -183,6 +183,8 @@ class Planner {
                                               const std::vector<Gear>& arrivals, double final_straight_m,
                                               const CurveRules& rules) const;
   double finalStraight(const PlanningMap& map) const;
+  /// [m] curve_waypoint_spacing_m, at most a quarter of the machine's minimum turning radius.
+  double curveWaypointSpacing() const;
   /// The full check of a trajectory, proven between its poses: contacts = poses within the
   /// required clearance (or within it plus the inter-pose margin of a 0.01 m re-check, where
   /// the poses at check_spacing_m leave less than that margin).
