@@ -231,7 +231,7 @@ void PathFollower::applyUncertaintyWait(Command& cmd, double sigma_fp, bool stan
     // Waiting helps while the fixes still average the uncertainty down (white errors); a
     // correlated error or a localizer that reports its raw sensor noise stays: first drop the
     // hysteresis sigma, then stop waiting.
-    if (sigma_fp >= 0.98 * wait_check_sigma_) {
+    if (sigma_fp >= 0.995 * wait_check_sigma_) {
       if (wait_stalled_) hopeless = true;
       wait_stalled_ = true;
     }

@@ -77,7 +77,7 @@ struct ControllerConfig {
   // of the estimate's position covariance) + r x sigma_yaw, r the footprint corner farthest from the
   // rear axle. It checks the pose it stands at and the planned poses uncertainty_horizon ahead; it
   // slows so that it can stop before the first that does not fit, stops there and waits (standing
-  // lets the fixes average) while sigma_fp still shrinks by 2 % per settle_check_time, at most
+  // lets the fixes average) while sigma_fp still shrinks by 0.5 % per settle_check_time, at most
   // uncertainty_wait_max_s, then reports stopped_uncertain. Having stopped, it moves on only when
   // (k + 1) sigma_fp fits, or k sigma_fp once waiting no longer shrinks sigma_fp.
   // Needs the site map (PathFollower's clearance checker); 0 = off (the paper's follower).

@@ -114,7 +114,7 @@ class PathFollower {
   void applyUncertainty(Command& cmd, const Pose2& pose, double sigma_fp, double along,
                         double v_stop, bool standing, double dt);
   /// Stands and counts the wait; the run ends stopped_uncertain after uncertainty_wait_max_s,
-  /// or as soon as sigma_fp stops shrinking (by 2 % per settle_check_time).
+  /// or as soon as sigma_fp stops shrinking (by 0.5 % per settle_check_time).
   void applyUncertaintyWait(Command& cmd, double sigma_fp, bool standing, double dt);
   /// A standing command that keeps the current (non-final) status.
   Command finalCommandKeep(Command c) const;
