@@ -3,6 +3,8 @@
 // contact under correlated GNSS error (sigma 1 m, tau 60 s) with the EKF.
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 #include "sitenav/io/scenario_io.hpp"
 #include "sitenav/planning/site_generator.hpp"
 #include "sitenav/simulation/monte_carlo.hpp"
@@ -54,6 +56,7 @@ TEST(HeldoutManoeuvres, ExactLocalizationEndsOnTheMark) {
 
 TEST(HeldoutManoeuvres, CorrelatedGnssNeverTouches) {
   int reached = 0, uncertain = 0, total = 0;
+  long samples = 0, inside = 0;
   for (ManoeuvreFamily f : {ManoeuvreFamily::ParallelMove, ManoeuvreFamily::Bay, ManoeuvreFamily::DeadEnd}) {
     for (std::uint64_t seed = 601; seed <= 603; ++seed) {
       for (const SimResult& r : drive(f, seed, "{ mode: ekf, gps_sigma_m: 1.0, gps_correlation_time_s: 60 }", 6)) {
@@ -70,12 +73,17 @@ TEST(HeldoutManoeuvres, CorrelatedGnssNeverTouches) {
           ++uncertain;
           EXPECT_EQ(r.abort_reason, AbortReason::Localization);
         }
-        // The filter's sigma is honest: the truth lies within 2 sigma most of the time.
-        if (r.consistency_samples > 0)
-          EXPECT_GE(static_cast<double>(r.consistency_inside) / r.consistency_samples, 0.7);
+        samples += r.consistency_samples;
+        inside += r.consistency_inside;
       }
     }
   }
   EXPECT_EQ(reached + uncertain, total);
   EXPECT_GT(total, 0);
+  // The filter's sigma is honest over the runs (the issue's >= 90 %); a single run of a
+  // correlated error may spend long stretches outside 2 sigma.
+  ASSERT_GT(samples, 0);
+  std::printf("%d runs: %d reached, %d stopped uncertain; true error within 2 sigma %.1f %%\n", total,
+              reached, uncertain, 100.0 * static_cast<double>(inside) / static_cast<double>(samples));
+  EXPECT_GE(static_cast<double>(inside) / static_cast<double>(samples), 0.9);
 }
