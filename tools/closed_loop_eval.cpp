@@ -95,14 +95,13 @@ double share(int n, int d) { return d > 0 ? 100.0 * n / d : 0.0; }
 
 void printSummary(const std::string& name, const Tally& t, double tol_m, double tol_deg) {
   const MonteCarloSummary s = summarize(t.runs);
-  int within = 0, good = 0, reached_est_ok = 0;
+  int within = 0, good = 0;
   long samples = 0, inside = 0;
   for (const SimResult& r : t.runs) {
     if (r.final_position_error_m <= tol_m && r.final_heading_error_deg <= tol_deg) ++within;
     if (r.final_position_error_m <= 1.0 && r.final_heading_error_deg <= 5.0) ++good;
     samples += r.consistency_samples;
     inside += r.consistency_inside;
-    (void)reached_est_ok;
   }
   std::printf("| %s | %d (%d not planned) | %d | ", name.c_str(), t.manoeuvres, t.no_plan, s.runs);
   for (std::size_t i = 0; i < s.status_counts.size(); ++i)
@@ -131,7 +130,9 @@ int main(int argc, char** argv) {
   app.add_option("--csv", csv_path, "one row per manoeuvre");
   app.add_option("--tolerance-m", tol_m, "the 'within' column's position bound [m]");
   app.add_option("--tolerance-deg", tol_deg, "the 'within' column's heading bound [deg]");
-  std::string dump_dir;
+  std::string dump_dir, runs_csv_path;
+  app.add_option("--runs-csv", runs_csv_path,
+                 "one row per run (its seed reproduces it: simulation.seed in the dumped scenario)");
   app.add_option("--dump-dir", dump_dir,
                  "write each manoeuvre as DIR/<family>_<seed>.grid + .yaml, a scenario for `sitenav simulate`");
   app.add_option("--open-clearance-m", open_clearance,
@@ -144,6 +145,12 @@ int main(int argc, char** argv) {
       csv.open(csv_path);
       csv << "family,seed,plan_status,runs,reached,stopped_uncertain,stopped_short,collision,other,"
              "final_error_p50_m,final_error_max_m,heading_error_max_deg,rms_lateral_max_m,min_clearance_m\n";
+    }
+    std::ofstream runs_csv;
+    if (!runs_csv_path.empty()) {
+      runs_csv.open(runs_csv_path);
+      runs_csv << "family,seed,run,run_seed,status,abort_reason,final_error_m,heading_error_deg,"
+                  "min_clearance_m,uncertain_wait_s,corrections,duration_s\n";
     }
     std::map<std::string, Tally> tallies;
     std::vector<std::string> order;
@@ -187,6 +194,14 @@ int main(int argc, char** argv) {
               << count(SimStatus::Collision) << ',' << other << ',' << s.final_position_error_m.p50 << ','
               << s.final_position_error_m.max << ',' << s.final_heading_error_deg.max << ','
               << s.rms_lateral_error_m.max << ',' << s.min_clearance_m << '\n';
+        if (runs_csv)
+          for (std::size_t i = 0; i < r.runs.size(); ++i) {
+            const SimResult& x = r.runs[i];
+            runs_csv << name << ',' << seed << ',' << i << ',' << r.seeds[i] << ',' << toString(x.status) << ','
+                     << toString(x.abort_reason) << ',' << x.final_position_error_m << ','
+                     << x.final_heading_error_deg << ',' << x.min_clearance_m << ',' << x.uncertain_wait_s << ','
+                     << x.corrections << ',' << x.duration_s << '\n';
+          }
         t.runs.insert(t.runs.end(), r.runs.begin(), r.runs.end());
         if (p.plan.stats.min_clearance_m >= open_clearance) {
           t.open_runs += s.runs;

@@ -28,6 +28,7 @@ void EkfLocalizer::reset(double t, const Pose2& initial) {
 void EkfLocalizer::reset(double t, const Pose2& initial, const Eigen::Matrix3d& pose_covariance,
                          double gyro_bias) {
   t_ = t;
+  fix_t_ = t;
   x_.setZero();
   x_.head<3>() << initial.x, initial.y, normalizeAngle(initial.yaw);
   P_.setZero();
@@ -187,6 +188,7 @@ void EkfLocalizer::switchGnssModel(GnssQuality quality, double sigma, double tau
 void EkfLocalizer::onGnss(double t, const GnssFix& fix) {
   predictTo(t);
   if (fix.quality == GnssQuality::None || !(fix.sigma_m > 0.0)) return;
+  fix_t_ = t;
   const double tau = noise_.gnss_correlation_time_s[static_cast<std::size_t>(fix.quality)];
   switchGnssModel(fix.quality, fix.sigma_m, tau);
   // z = p + b + v: H = [I2 0 0 I2] with the GNSS error states, [I2 0 0 0] without.
@@ -263,6 +265,7 @@ Estimate EkfLocalizer::estimate(double t) const {
   e.speed = speed_;
   e.covariance = P.topLeftCorner<3, 3>();
   e.valid = std::isfinite(x(kX)) && std::isfinite(x(kY)) && std::isfinite(x(kYaw));
+  e.fix_age_s = std::max(0.0, t - fix_t_);
   return e;
 }
 

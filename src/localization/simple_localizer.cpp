@@ -13,12 +13,14 @@ void SimpleLocalizer::reset(double t, const Pose2& initial) {
   pose_ = initial;
   pose_.yaw = normalizeAngle(pose_.yaw);
   speed_ = 0.0;
-  fix_t_ = t;
+  fix_t_ = odo_t_ = t;
+  moved_ = 0.0;
 }
 
 void SimpleLocalizer::onGps(double t, const Vec2& position) {
   t_ = t;
   fix_t_ = t;
+  moved_ = 0.0;
   pose_.x = position.x();
   pose_.y = position.y();
 }
@@ -35,6 +37,8 @@ void SimpleLocalizer::onImuYaw(double t, double yaw) {
 
 void SimpleLocalizer::onOdometry(double t, double speed, double /*yaw_rate*/) {
   t_ = t;
+  moved_ += std::abs(speed_) * std::max(0.0, t - std::max(odo_t_, fix_t_));  // zero-order hold
+  odo_t_ = t;
   speed_ = speed;
 }
 
@@ -44,13 +48,15 @@ Estimate SimpleLocalizer::estimate(double t) const {
   e.pose = pose_;
   e.speed = speed_;
   e.covariance.setZero();
-  // The fix ages without a new one (an outage): the machine may have moved |v| age since, so the
-  // reported sigma grows by it instead of pretending the old fix is current.
-  const double age = std::max(0.0, t - fix_t_ - 0.2);
-  const double sigma = std::sqrt(gps_var_) + std::abs(speed_) * age;
+  // The pose is the latest fix as it is, and the machine has driven on since (up to a fix interval
+  // between fixes, longer in an outage): the reported sigma grows by that distance instead of
+  // pretending the old fix is current.
+  const double since = std::abs(speed_) * std::max(0.0, t - std::max(odo_t_, fix_t_));
+  const double sigma = std::sqrt(gps_var_) + moved_ + since;
   e.covariance(0, 0) = sigma * sigma;
   e.covariance(1, 1) = sigma * sigma;
   e.covariance(2, 2) = yaw_var_;
+  e.fix_age_s = std::max(0.0, t - fix_t_);
   return e;
 }
 

@@ -86,6 +86,8 @@ void PathFollower::reset() {
   wait_since_ = -1.0;
   wait_stalled_ = false;
   wait_time_ = 0.0;
+  fix_age_ = 0.0;
+  correction_try_ = -1.0;
   controller_.reset();
 }
 
@@ -126,8 +128,9 @@ bool PathFollower::holdFinished(double arrival_sigma, double sigma) {
   if (held < config_.segment_start_hold) return false;
   if (arrival_sigma <= config_.settle_sigma || held >= config_.settle_max_time) return true;
   if (time_ - check_time_ >= config_.settle_check_time) {
-    // Standing no longer shrinks the covariance (a localizer without averaging): stop waiting.
-    if (sigma > 0.98 * check_sigma_) return true;
+    // Standing no longer shrinks the covariance (a localizer without averaging): stop waiting;
+    // not in an outage, which ends (the hold stays bounded by settle_max_time).
+    if (sigma > 0.98 * check_sigma_ && !inOutage()) return true;
     check_time_ = time_;
     check_sigma_ = sigma;
   }
@@ -231,7 +234,9 @@ void PathFollower::applyUncertaintyWait(Command& cmd, double sigma_fp, bool stan
     // Waiting helps while the fixes still average the uncertainty down (white errors); a
     // correlated error or a localizer that reports its raw sensor noise stays: first drop the
     // hysteresis sigma, then stop waiting.
-    if (sigma_fp >= 0.995 * wait_check_sigma_) {
+    // In an outage nothing shrinks sigma until the fix returns: that is no reason to give up
+    // (the wait stays bounded by uncertainty_wait_max_s).
+    if (sigma_fp >= 0.995 * wait_check_sigma_ && !inOutage()) {
       if (wait_stalled_) hopeless = true;
       wait_stalled_ = true;
     }
@@ -353,6 +358,7 @@ Command PathFollower::step(const Estimate& estimate, double measured_speed, doub
   // machine (it would predict too long a stop and stop early), a single sample is noisy.
   const double v_stop = std::min(std::abs(v), std::abs(v_avg));
   const Pose2& pose = estimate.pose;
+  fix_age_ = std::isfinite(estimate.fix_age_s) ? estimate.fix_age_s : 0.0;
   const double sigma = positionSigma(estimate);
   cmd.position_sigma = sigma;
   const double sigma_yaw = std::sqrt(std::max(0.0, estimate.covariance(2, 2)));
@@ -479,15 +485,28 @@ Command PathFollower::step(const Estimate& estimate, double measured_speed, doub
           // Correct towards the arrival tolerance while the estimate knows enough to, and in any
           // case when the stop is outside the acceptance bound.
           const bool correct = !on_mark && (knows || !accepted);
-          if (!correct || !startCorrection(pose, sigma_fp)) {
+          // While waiting for a re-approach to fit, it is tried again once per settle check.
+          bool started = false;
+          if (correct && (correction_try_ < 0.0 || time_ - correction_try_ >= config_.settle_check_time)) {
+            correction_try_ = time_;
+            started = startCorrection(pose, sigma_fp);
+            if (started) correction_try_ = -1.0;
+          }
+          if (!started) {
+            const bool uncertain_rule = site_ && config_.uncertainty_k > 0.0;
             if (accepted) {
               status_ = FollowerStatus::Reached;
-            } else if (correct && corrections_ < config_.max_corrections && site_ &&
+            } else if (correct && corrections_ < config_.max_corrections && uncertain_rule &&
                        config_.uncertainty_k * sigma_fp > 0.01) {
               // A re-approach would be needed but does not fit with this uncertainty: wait for
-              // a better fix like anywhere else (retried every tick), then stop uncertain.
+              // a better fix like anywhere else, then stop uncertain.
               applyUncertaintyWait(cmd, sigma_fp, standing, dt);
               if (!isFinal(status_)) return finalCommandKeep(cmd);
+            } else if (uncertain_rule && 2.0 * sigma > config_.goal_position_tolerance) {
+              // Off the mark by an estimate that cannot resolve the acceptance bound: the
+              // localization, not the drive, is what failed.
+              status_ = FollowerStatus::StoppedUncertain;
+              abort_ = AbortReason::Localization;
             } else {
               status_ = FollowerStatus::StoppedShort;
             }

@@ -1,4 +1,5 @@
 // Exact and Simple (the paper's) localizers, and the mode names.
+#include <cmath>
 #include <gtest/gtest.h>
 
 #include "sitenav/localization/exact_localizer.hpp"
@@ -59,11 +60,28 @@ TEST(SimpleLocalizer, InitialPoseUntilTheFirstFix) {
   EXPECT_DOUBLE_EQ(e.pose.y, 2.0);
   EXPECT_DOUBLE_EQ(e.pose.yaw, 0.5);
   EXPECT_DOUBLE_EQ(e.speed, 0.7);
-  // No fix for 0.5 s while the odometry says 0.7 m/s: the sigma grows by |v| x (age - 0.2 s).
-  EXPECT_NEAR(e.covariance(0, 0), (2.0 + 0.7 * 0.3) * (2.0 + 0.7 * 0.3), 1e-12);
-  EXPECT_NEAR(e.covariance(1, 1), (2.0 + 0.7 * 0.3) * (2.0 + 0.7 * 0.3), 1e-12);
+  // No fix since the start while the odometry says 0.7 m/s from 0.02 s on: the sigma grows by
+  // the distance driven since, 0.7 x 0.48 m.
+  const double grown = 2.0 + 0.7 * 0.48;
+  EXPECT_NEAR(e.covariance(0, 0), grown * grown, 1e-12);
+  EXPECT_NEAR(e.covariance(1, 1), grown * grown, 1e-12);
   EXPECT_NEAR(e.covariance(2, 2), deg2rad(1.0) * deg2rad(1.0), 1e-15);
-  EXPECT_DOUBLE_EQ(loc.estimate(0.1).covariance(0, 0), 4.0);  // a fresh "fix" (the start pose)
+  EXPECT_NEAR(e.fix_age_s, 0.5, 1e-12);
+  EXPECT_DOUBLE_EQ(loc.estimate(0.02).covariance(0, 0), 4.0);  // a fresh "fix" (the start pose)
+}
+
+TEST(SimpleLocalizer, AnOutageKeepsTheDistanceDrivenAfterTheMachineStops) {
+  SimpleLocalizer loc(0.02, deg2rad(0.25));
+  loc.reset(0.0, Pose2{});
+  loc.onGps(0.1, Vec2(0.0, 0.0));
+  loc.onOdometry(0.1, 2.0, 0.0);
+  loc.onOdometry(1.1, 0.0, 0.0);  // drove 2 m without a fix, then stopped
+  const Estimate e = loc.estimate(5.0);
+  EXPECT_NEAR(std::sqrt(e.covariance(0, 0)), 2.02, 1e-12);  // standing does not make it current
+  EXPECT_NEAR(e.fix_age_s, 4.9, 1e-12);
+  loc.onGps(5.1, Vec2(2.0, 0.0));
+  EXPECT_NEAR(std::sqrt(loc.estimate(5.1).covariance(0, 0)), 0.02, 1e-12);
+  EXPECT_NEAR(loc.estimate(5.1).fix_age_s, 0.0, 1e-12);
 }
 
 TEST(SimpleLocalizer, EqualsTheLatestFixAndYaw) {

@@ -54,12 +54,13 @@ TEST(HeldoutManoeuvres, ExactLocalizationEndsOnTheMark) {
   }
 }
 
-TEST(HeldoutManoeuvres, CorrelatedGnssNeverTouches) {
+static void expectNeverTouches(const std::string& mode) {
   int reached = 0, uncertain = 0, total = 0;
   long samples = 0, inside = 0;
+  const std::string loc = "{ mode: " + mode + ", gps_sigma_m: 1.0, gps_correlation_time_s: 60 }";
   for (ManoeuvreFamily f : {ManoeuvreFamily::ParallelMove, ManoeuvreFamily::Bay, ManoeuvreFamily::DeadEnd}) {
     for (std::uint64_t seed = 601; seed <= 603; ++seed) {
-      for (const SimResult& r : drive(f, seed, "{ mode: ekf, gps_sigma_m: 1.0, gps_correlation_time_s: 60 }", 6)) {
+      for (const SimResult& r : drive(f, seed, loc, 6)) {
         ++total;
         EXPECT_GT(r.min_clearance_m, 0.0) << toString(f) << " " << seed;
         EXPECT_TRUE(r.status == SimStatus::Reached || r.status == SimStatus::StoppedUncertain)
@@ -83,7 +84,13 @@ TEST(HeldoutManoeuvres, CorrelatedGnssNeverTouches) {
   // The filter's sigma is honest over the runs (the issue's >= 90 %); a single run of a
   // correlated error may spend long stretches outside 2 sigma.
   ASSERT_GT(samples, 0);
-  std::printf("%d runs: %d reached, %d stopped uncertain; true error within 2 sigma %.1f %%\n", total,
-              reached, uncertain, 100.0 * static_cast<double>(inside) / static_cast<double>(samples));
+  std::printf("%s: %d runs: %d reached, %d stopped uncertain; true error within 2 sigma %.1f %%\n", mode.c_str(),
+              total, reached, uncertain, 100.0 * static_cast<double>(inside) / static_cast<double>(samples));
   EXPECT_GE(static_cast<double>(inside) / static_cast<double>(samples), 0.9);
 }
+
+TEST(HeldoutManoeuvres, CorrelatedGnssNeverTouches) { expectNeverTouches("ekf"); }
+
+// The paper's localizer (the latest fix as it is, its sigma grown by the distance driven since):
+// never stopped_short either; what it cannot resolve it reports as stopped_uncertain.
+TEST(HeldoutManoeuvres, CorrelatedGnssNeverTouchesWithTheSimpleLocalizer) { expectNeverTouches("simple"); }

@@ -79,6 +79,7 @@ class EkfLocalizer final : public Localizer {
   State x_ = State::Zero();
   Covariance P_ = Covariance::Zero();
   double t_ = 0.0;
+  double fix_t_ = 0.0;  ///< [s] time of the latest GNSS fix (the initial pose counts as one)
   double speed_ = 0.0;     ///< [m/s] held odometry speed
   double yaw_rate_ = 0.0;  ///< [rad/s] held raw gyro reading (bias not removed)
   int consecutive_rejections_ = 0;

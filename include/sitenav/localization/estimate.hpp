@@ -13,6 +13,9 @@ struct Estimate {
   double speed = 0.0;                                  ///< [m/s] signed (negative = reversing)
   Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();///< [m^2, rad^2] of (x, y, yaw); zero when exact
   bool valid = true;                                   ///< false when localization lost
+  /// [s] since the last absolute position fix (GNSS) reached the localizer; 0 when exact. Long
+  /// in an outage: standing then does not shrink the covariance, and waiting for the fix helps.
+  double fix_age_s = 0.0;
 };
 
 }  // namespace sitenav

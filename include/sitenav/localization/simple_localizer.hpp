@@ -7,7 +7,8 @@ namespace sitenav {
 
 /// Position = latest GPS fix, yaw = latest IMU yaw, speed = latest wheel odometry; before the
 /// first fix (or yaw) the initial pose. No extrapolation: the paper's follower acted on the raw
-/// fix, so this mode keeps its lag and its jumps. Covariance = the latest fix's sigma, grown by |v| x its age beyond 0.2 s (an outage).
+/// fix, so this mode keeps its lag and its jumps. Covariance = the latest fix's sigma grown by the distance driven since it
+/// (wheel odometry): the lag between fixes and an outage, where the old fix is all it has.
 class SimpleLocalizer final : public Localizer {
  public:
   /// \param gps_sigma [m], \param yaw_sigma [rad] the sensors' configured std. deviations.
@@ -27,6 +28,8 @@ class SimpleLocalizer final : public Localizer {
   Pose2 pose_;
   double speed_ = 0.0;
   double fix_t_ = 0.0;  ///< [s] time of the latest fix (the start pose counts as one)
+  double odo_t_ = 0.0;  ///< [s] time of the latest odometry sample
+  double moved_ = 0.0;  ///< [m] driven since the latest fix, up to odo_t_
 };
 
 }  // namespace sitenav

@@ -106,6 +106,8 @@ class PathFollower {
   /// True when the hold may end: the predicted sigma on arrival is small enough, the time is
   /// up, or the position sigma has stopped shrinking.
   bool holdFinished(double arrival_sigma, double sigma);
+  /// No absolute fix for over a second: the receiver is out (not a localizer that averages).
+  bool inOutage() const { return fix_age_ > 1.0; }
   /// Largest speed magnitude that lets the machine stop before the first pose (where it stands,
   /// then the segment ahead) whose footprint grown by k sigma_fp does not fit; 0 = stand.
   double uncertaintySpeedCap(const Pose2& pose, double sigma_fp, double k, double along,
@@ -162,6 +164,8 @@ class PathFollower {
   double wait_check_time_ = 0.0; ///< [s] last "does waiting still help" check
   double wait_check_sigma_ = 0.0;///< [m] sigma_fp at that check
   bool wait_stalled_ = false;    ///< waiting stopped shrinking sigma_fp once (no hysteresis then)
+  double fix_age_ = 0.0;         ///< [s] the estimate's fix age (an outage: waiting for the fix helps)
+  double correction_try_ = -1.0; ///< [s] last re-approach attempt while waiting at the stop (< 0: none)
 };
 
 }  // namespace sitenav

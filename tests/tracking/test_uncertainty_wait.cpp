@@ -1,0 +1,83 @@
+// The follower's uncertainty wait (docs/TRACKING.md "Uncertainty rule") in front of a tight
+// spot, with a synthetic estimate (the true pose, a chosen sigma and fix age): standing fixes
+// that no longer shrink sigma end the wait, an outage does not (the fix comes back).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+#include <memory>
+
+#include "sitenav/grid/grid_map.hpp"
+#include "sitenav/simulation/vehicle_model.hpp"
+#include "sitenav/tracking/path_follower.hpp"
+#include "sitenav/trajectory/footprint_checker.hpp"
+#include "sitenav/trajectory/local_interpolation.hpp"
+
+using namespace sitenav;
+
+namespace {
+
+struct Outcome {
+  FollowerStatus status = FollowerStatus::Driving;
+  AbortReason abort = AbortReason::None;
+  double t = 0.0;         ///< [s] when it ended
+  double final_x = 0.0;   ///< [m]
+  double waited = 0.0;    ///< [s] the follower's own count
+};
+
+/// A 30 m straight forward drive along y = 15 past a wall piece at x 20..26, y 17..18: the
+/// footprint (half width 1.275 m) keeps 0.725 m from it. `law(t)` gives (sigma, fix age).
+Outcome driveBy(const std::function<std::pair<double, double>(double)>& law) {
+  GridMap map(60, 30, 1.0);
+  for (int i = 20; i < 26; ++i) map.set(i, 17, true);
+  const VehicleParams vehicle;
+  auto site = std::make_shared<const FootprintChecker>(map, vehicle);
+  std::vector<PathSegment> segs{{Gear::Forward, {{5, 15, 0}, {20, 15, 0}, {35, 15, 0}}}};
+  PathFollower f(interpolatePath(segs), vehicle, ControllerConfig{}, site);
+  VehicleModel m(vehicle, 0.01);
+  m.reset(Pose2{5, 15, 0});
+  Outcome o;
+  for (int k = 0; k < 600 * 20; ++k) {
+    const double t = k * 0.05;
+    const auto [sigma, age] = law(t);
+    Estimate e;
+    e.time = t;
+    e.pose = m.state().pose;
+    e.speed = m.state().speed;
+    e.covariance(0, 0) = e.covariance(1, 1) = sigma * sigma;
+    e.covariance(2, 2) = 1e-10;
+    e.fix_age_s = age;
+    const Command c = f.step(e, e.speed, k == 0 ? 0.0 : 0.05);
+    o.t = t;
+    if (isFinal(c.status)) {
+      o.status = c.status;
+      o.abort = c.abort_reason;
+      break;
+    }
+    for (int i = 0; i < 5; ++i) m.step({c.speed, c.steering});
+  }
+  o.final_x = m.state().pose.x;
+  o.waited = f.uncertainWaitTime();
+  return o;
+}
+
+}  // namespace
+
+TEST(UncertaintyWait, FixesThatNoLongerShrinkSigmaEndTheWait) {
+  // sigma 0.3 m: 3 sigma + 0.05 m = 0.95 m does not fit the 0.725 m; fixes keep coming.
+  const Outcome o = driveBy([](double) { return std::make_pair(0.3, 0.0); });
+  EXPECT_EQ(o.status, FollowerStatus::StoppedUncertain);
+  EXPECT_EQ(o.abort, AbortReason::Localization);
+  EXPECT_LT(o.final_x + 6.0, 20.0);  // stopped before the wall piece
+  EXPECT_LT(o.t, 60.0);              // two checks without progress, not the 300 s bound
+}
+
+TEST(UncertaintyWait, AnOutageIsWaitedOutUntilTheFixReturns) {
+  // The same sigma in an outage of 90 s (no fix: the age grows), then RTK again (2 cm).
+  const Outcome o = driveBy([](double t) {
+    return t < 90.0 ? std::make_pair(0.3, t) : std::make_pair(0.02, 0.0);
+  });
+  EXPECT_EQ(o.status, FollowerStatus::Reached);
+  EXPECT_GT(o.waited, 30.0);  // it stood through the outage instead of giving up after ~10 s
+  EXPECT_NEAR(o.final_x, 35.0, 0.3);
+}
