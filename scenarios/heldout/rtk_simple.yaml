@@ -3,4 +3,4 @@
 localization:
   mode: simple
   gnss: { nominal: rtk_fixed, float_rate_per_h: 30, float_mean_s: 40, outage_rate_per_h: 20, outage_mean_s: 15 }
-simulation: { dt_s: 0.01, max_time_s: 900, seed: 13 }
+simulation: { dt_s: 0.01, max_time_s: 1800, seed: 13 }

@@ -195,6 +195,7 @@ ControllerConfig readControllerConfig(const YAML::Node& node, const std::string&
               "uncertainty_clearance_m",
               "uncertainty_wait_max_s",
               "uncertainty_horizon",
+              "uncertainty_start_hold_s",
               "settle",
               "settle_distance",
               "settle_sigma",
@@ -244,6 +245,7 @@ ControllerConfig readControllerConfig(const YAML::Node& node, const std::string&
   f.range("uncertainty_clearance_m", c.uncertainty_clearance_m, 0.0, 100.0);
   f.range("uncertainty_wait_max_s", c.uncertainty_wait_max_s, 0.0, 86400.0);
   f.range("uncertainty_horizon", c.uncertainty_horizon, 0.0, 1000.0);
+  f.range("uncertainty_start_hold_s", c.uncertainty_start_hold_s, 0.0, 86400.0);
   f.boolean("settle", c.settle);
   f.range("settle_distance", c.settle_distance, 0.0, 1000.0);
   f.range("settle_sigma", c.settle_sigma, 0.0, 100.0, true);
@@ -302,10 +304,13 @@ double uncertaintyClearance(const Scenario& sc) {
   if (sc.simulation.localization == LocalizationMode::Exact || !(c.uncertainty_k > 0.0)) return 0.0;
   const SensorConfig& s = sc.simulation.sensors;
   const GnssQualityNoise n = s.gnssNoise(s.gnss.enabled ? s.gnss.nominal : GnssQuality::Single);
-  if (!(n.correlation_time_s > 0.0)) return 0.0;  // white fixes average down while standing
+  // A correlated error does not average away; white fixes do, over the hold at the segment
+  // start (ControllerConfig::uncertainty_start_hold_s): sigma / sqrt(the fixes of that hold).
+  const double fixes = std::max(1.0, s.gps_rate_hz * c.uncertainty_start_hold_s);
+  const double sigma = n.correlation_time_s > 0.0 ? n.sigma_m : n.sigma_m / std::sqrt(fixes);
   const VehicleParams& v = sc.vehicle;
   const double r = std::hypot(std::max(v.length_front, v.length_rear), 0.5 * v.width);
-  return c.uncertainty_k * (n.sigma_m + r * deg2rad(s.imu_yaw_sigma_deg)) + c.uncertainty_clearance_m;
+  return c.uncertainty_k * (sigma + r * deg2rad(s.imu_yaw_sigma_deg)) + c.uncertainty_clearance_m;
 }
 
 PreparedScenario prepareScenario(const Scenario& sc) {

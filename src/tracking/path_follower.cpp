@@ -249,6 +249,51 @@ void PathFollower::applyUncertaintyWait(Command& cmd, double sigma_fp, bool stan
   }
 }
 
+double PathFollower::segmentClearance() const {
+  const auto& seg = trajectory_.segments()[static_cast<std::size_t>(segment_)];
+  const double length = seg.curve.length();
+  constexpr double kStep = 0.5, kExactBelow = 4.0;
+  double least = 10.0;
+  for (double s = 0.0;; s += kStep) {
+    least = std::min(least, site_->clearanceAbove(poseAt(seg, std::min(s, length)), kExactBelow, 10.0));
+    if (s >= length) break;
+  }
+  return least;
+}
+
+bool PathFollower::holdForSegment(double sigma_fp, double dt) {
+  if (start_hold_done_) return false;
+  const double k = config_.uncertainty_k;
+  if (!site_ || !(k > 0.0) || !(config_.uncertainty_start_hold_s > 0.0) || !(k * sigma_fp > 0.01) ||
+      !segment_started_) {
+    start_hold_done_ = true;
+    return false;
+  }
+  // Computed once per segment, when it first matters (an uncertain estimate at its start).
+  if (start_hold_since_ < 0.0) {
+    start_hold_since_ = start_check_time_ = time_;
+    start_check_sigma_ = sigma_fp;
+    segment_clearance_ = segmentClearance();
+  }
+  if ((k + 1.0) * sigma_fp + config_.uncertainty_clearance_m <= segment_clearance_ ||
+      time_ - start_hold_since_ >= config_.uncertainty_start_hold_s) {
+    start_hold_done_ = true;
+    return false;
+  }
+  if (time_ - start_check_time_ >= config_.settle_check_time) {
+    // Standing no longer helps (a correlated error, a localizer without averaging): drive, and
+    // let the rule stop the machine where it must.
+    if (sigma_fp >= 0.995 * start_check_sigma_ && !inOutage()) {
+      start_hold_done_ = true;
+      return false;
+    }
+    start_check_time_ = time_;
+    start_check_sigma_ = sigma_fp;
+  }
+  wait_time_ += std::max(0.0, dt);
+  return true;
+}
+
 bool PathFollower::correctionFits(const TrajectorySegment& seg, double sigma_fp) const {
   const double kmax = 0.9 * vehicle_.maxCurvature();
   const double need = std::max(requiredClearance(sigma_fp), config_.uncertainty_clearance_m);
@@ -305,6 +350,8 @@ void PathFollower::startSegment(int index, const Pose2& pose) {
   hold_until_ = time_ + config_.segment_start_hold;
   status_ = FollowerStatus::ChangingDirection;
   settle_ = Settle::None;
+  start_hold_done_ = false;
+  start_hold_since_ = -1.0;
   if (config_.settle && index + 1 == static_cast<int>(trajectory_.segments().size())) {
     settle_ = Settle::Pending;
     // A last segment shorter than settle_distance settles at its start (after the gear change).
@@ -446,6 +493,10 @@ Command PathFollower::step(const Estimate& estimate, double measured_speed, doub
   if (time_ < hold_until_) {
     status_ = FollowerStatus::ChangingDirection;
     cmd.speed = 0.0;
+  } else if (holdForSegment(sigma_fp, dt)) {
+    status_ = FollowerStatus::WaitingForLocalization;
+    cmd.speed = 0.0;
+    progress_time_ = time_;
   } else if (settle_ == Settle::Holding) {
     cmd.speed = 0.0;
     status_ = FollowerStatus::Settling;

@@ -42,8 +42,10 @@ struct PreparedScenario {
 };
 
 /// The clearance the follower's uncertainty rule will need of a route under the scenario's
-/// receiver: k (sigma + r sigma_yaw) + uncertainty_clearance_m for a correlated nominal error,
-/// 0 for exact localization, white fixes or the rule off (ControllerConfig::uncertainty_k).
+/// receiver: k (sigma + r sigma_yaw) + uncertainty_clearance_m, sigma the nominal fix sigma for a
+/// correlated error and for white fixes what the segment-start hold averages them down to
+/// (sigma / sqrt(rate x uncertainty_start_hold_s)); 0 for exact localization or the rule off
+/// (ControllerConfig::uncertainty_k).
 double uncertaintyClearance(const Scenario& scenario);
 
 /// Loads the map and plans. \throws InputError for an unreadable map or a bad planner config.

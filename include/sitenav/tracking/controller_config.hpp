@@ -85,6 +85,11 @@ struct ControllerConfig {
   double uncertainty_clearance_m = 0.05;///< [m] what the grown footprint keeps
   double uncertainty_wait_max_s = 300.0;///< [s] longest wait for the uncertainty to fit
   double uncertainty_horizon = 0.0;     ///< [m] look-ahead of the check; <= 0 = the stopping distance at cruise + 2 m
+  /// [s] longest hold at a segment's start (where the machine stands anyway, on its plan) for the
+  /// segment's narrowest place to fit (k + 1) sigma_fp, while standing still shrinks sigma_fp:
+  /// the fixes average where the machine is on its path, not after a noisy drive has taken it
+  /// off the path next to an obstacle. 0 = none.
+  double uncertainty_start_hold_s = 120.0;
 
   // --- settling in noisy localization (beyond the paper) ----------------------------------------
   // A filtered estimate (EKF) knows the position only to its covariance while driving; standing

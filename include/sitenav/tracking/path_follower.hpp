@@ -98,6 +98,11 @@ class PathFollower {
 
  private:
   void startSegment(int index, const Pose2& pose);
+  /// True while the machine should stand at the segment start for its uncertainty to fit the
+  /// segment's narrowest place (ControllerConfig::uncertainty_start_hold_s).
+  bool holdForSegment(double sigma_fp, double dt);
+  /// [m] the planned footprint clearance of the current segment's narrowest pose (exact up to 4 m).
+  double segmentClearance() const;
   Command finalCommand(Command c) const;
   /// Settle stop of the last segment: none, not yet decided, braking toward it, standing in it,
   /// passed without a hold, passed after a hold (speed capped to the target).
@@ -165,7 +170,11 @@ class PathFollower {
   double wait_check_sigma_ = 0.0;///< [m] sigma_fp at that check
   bool wait_stalled_ = false;    ///< waiting stopped shrinking sigma_fp once (no hysteresis then)
   double fix_age_ = 0.0;         ///< [s] the estimate's fix age (an outage: waiting for the fix helps)
-  double correction_try_ = -1.0; ///< [s] last re-approach attempt while waiting at the stop (< 0: none)
+  double correction_try_ = -1.0;
+  double segment_clearance_ = 0.0;///< [m] segmentClearance() of the current segment
+  bool start_hold_done_ = false; ///< the segment-start hold of this segment is over
+  double start_hold_since_ = -1.0;
+  double start_check_time_ = 0.0, start_check_sigma_ = 0.0; ///< [s] last re-approach attempt while waiting at the stop (< 0: none)
 };
 
 }  // namespace sitenav
