@@ -88,26 +88,26 @@ void readGnss(const YAML::Node& node, const std::string& source, GnssReceiverCon
 
 void readLocalization(const YAML::Node& node, const std::string& source, SimulationConfig& sim) {
   const Fields f(node, source, "localization", false);
-  f.onlyKeys({"mode", "gps_sigma_m", "gps_rate_hz", "gps_correlation_time_s", "imu_yaw_sigma_deg",
-              "imu_rate_hz", "odometry_speed_sigma", "odometry_scale_error", "gyro_sigma",
-              "gyro_bias", "odometry_rate_hz", "gnss", "ekf"});
+  static const std::vector<detail::KeySpec<SensorConfig>> kSensorKeys{
+      {"gps_sigma_m", &SensorConfig::gps_sigma_m, 0.0, 1000.0},
+      {"gps_rate_hz", &SensorConfig::gps_rate_hz, 0.0, 1000.0, true},
+      {"gps_correlation_time_s", &SensorConfig::gps_correlation_time_s, 0.0, 1e6},
+      {"imu_yaw_sigma_deg", &SensorConfig::imu_yaw_sigma_deg, 0.0, 180.0},
+      {"imu_rate_hz", &SensorConfig::imu_rate_hz, 0.0, 1000.0, true},
+      {"odometry_speed_sigma", &SensorConfig::odometry_speed_sigma, 0.0, 10.0},
+      {"odometry_scale_error", &SensorConfig::odometry_scale_error, -0.5, 0.5},
+      {"gyro_sigma", &SensorConfig::gyro_sigma, 0.0, 1.0},
+      {"gyro_bias", &SensorConfig::gyro_bias, -0.5, 0.5},
+      {"odometry_rate_hz", &SensorConfig::odometry_rate_hz, 0.0, 1000.0, true},
+  };
+  SensorConfig& s = sim.sensors;
+  detail::readKeys(f, kSensorKeys, s, {"mode", "gnss", "ekf"});
   if (f.has("mode")) {
     const std::string m = f.text("mode");
     const auto mode = localizationModeFromString(m);
     if (!mode) f.fail("mode", "expected exact, simple or ekf, got " + detail::quote(m));
     sim.localization = *mode;
   }
-  SensorConfig& s = sim.sensors;
-  f.range("gps_sigma_m", s.gps_sigma_m, 0.0, 1000.0);
-  f.range("gps_rate_hz", s.gps_rate_hz, 0.0, 1000.0, true);
-  f.range("gps_correlation_time_s", s.gps_correlation_time_s, 0.0, 1e6);
-  f.range("imu_yaw_sigma_deg", s.imu_yaw_sigma_deg, 0.0, 180.0);
-  f.range("imu_rate_hz", s.imu_rate_hz, 0.0, 1000.0, true);
-  f.range("odometry_speed_sigma", s.odometry_speed_sigma, 0.0, 10.0);
-  f.range("odometry_scale_error", s.odometry_scale_error, -0.5, 0.5);
-  f.range("gyro_sigma", s.gyro_sigma, 0.0, 1.0);
-  f.range("gyro_bias", s.gyro_bias, -0.5, 0.5);
-  f.range("odometry_rate_hz", s.odometry_rate_hz, 0.0, 1000.0, true);
   if (f.has("gnss")) {
     if (f.has("gps_sigma_m") || f.has("gps_correlation_time_s"))
       f.fail("gnss", "give the receiver model or gps_sigma_m / gps_correlation_time_s, not both");
@@ -116,20 +116,19 @@ void readLocalization(const YAML::Node& node, const std::string& source, Simulat
   std::string why;
   if (!validate(s, &why)) throw InputError(source, "localization: " + why);
   if (f.has("ekf")) {
-    const Fields e(f.child("ekf"), source, "localization.ekf", false);
-    e.onlyKeys({"gate_chi2", "yaw_gate_chi2", "gate_recovery_count", "estimate_gyro_bias",
-                "position_random_walk", "position_random_walk_per_m", "yaw_random_walk",
-                "yaw_random_walk_per_m", "estimate_gnss_bias", "gnss_white_share"});
-    e.boolean("estimate_gnss_bias", sim.ekf.estimate_gnss_bias);
-    e.range("gnss_white_share", sim.ekf.gnss_white_share, 0.0, 1.0, true);
-    e.range("gate_chi2", sim.ekf.gate_chi2, 0.0, 1e6, true);
-    e.range("yaw_gate_chi2", sim.ekf.yaw_gate_chi2, 0.0, 1e6, true);
-    e.integer("gate_recovery_count", sim.ekf.gate_recovery_count, 0, 1'000'000);
-    e.boolean("estimate_gyro_bias", sim.ekf.estimate_gyro_bias);
-    e.range("position_random_walk", sim.ekf.position_random_walk, 0.0, 100.0);
-    e.range("position_random_walk_per_m", sim.ekf.position_random_walk_per_m, 0.0, 100.0);
-    e.range("yaw_random_walk", sim.ekf.yaw_random_walk, 0.0, 10.0);
-    e.range("yaw_random_walk_per_m", sim.ekf.yaw_random_walk_per_m, 0.0, 10.0);
+    static const std::vector<detail::KeySpec<EkfConfig>> kEkfKeys{
+        {"gate_chi2", &EkfConfig::gate_chi2, 0.0, 1e6, true},
+        {"yaw_gate_chi2", &EkfConfig::yaw_gate_chi2, 0.0, 1e6, true},
+        {"gate_recovery_count", &EkfConfig::gate_recovery_count, 0, 1'000'000},
+        {"estimate_gyro_bias", &EkfConfig::estimate_gyro_bias},
+        {"position_random_walk", &EkfConfig::position_random_walk, 0.0, 100.0},
+        {"position_random_walk_per_m", &EkfConfig::position_random_walk_per_m, 0.0, 100.0},
+        {"yaw_random_walk", &EkfConfig::yaw_random_walk, 0.0, 10.0},
+        {"yaw_random_walk_per_m", &EkfConfig::yaw_random_walk_per_m, 0.0, 10.0},
+        {"estimate_gnss_bias", &EkfConfig::estimate_gnss_bias},
+        {"gnss_white_share", &EkfConfig::gnss_white_share, 0.0, 1.0, true},
+    };
+    detail::readKeys(Fields(f.child("ekf"), source, "localization.ekf", false), kEkfKeys, sim.ekf);
   }
 }
 
@@ -157,107 +156,60 @@ std::string resolve(const std::string& base_dir, const std::string& p) {
 
 ControllerConfig readControllerConfig(const YAML::Node& node, const std::string& source,
                                       ControllerConfig c) {
-  const Fields f(node, source, "controller", false);
-  f.onlyKeys({"look_ahead_base",
-              "look_ahead_speed",
-              "kp1",
-              "kp2",
-              "ki",
-              "kd",
-              "integral_window",
-              "min_speed",
-              "curvature_feedforward",
-              "feedforward_preview_time",
-              "curvature_compensation",
-              "error_filter_samples",
-              "steering_filter_samples",
-              "rate_hz",
-              "closest_point_window",
-              "cruise_speed_forward",
-              "cruise_speed_backward",
-              "acceleration",
-              "deceleration",
-              "max_lateral_acceleration",
-              "curvature_preview",
-              "steering_rate_share",
-              "profile_spacing",
-              "creep_speed",
-              "creep_distance",
-              "standstill_speed",
-              "stop_margin",
-              "segment_start_hold",
-              "goal_position_tolerance",
-              "goal_heading_tolerance_deg",
-              "max_corrections",
-              "correction_distance",
-              "correction_max_sigma_share",
-              "uncertainty_k",
-              "uncertainty_clearance_m",
-              "uncertainty_wait_max_s",
-              "uncertainty_horizon",
-              "uncertainty_start_hold_s",
-              "settle",
-              "settle_distance",
-              "settle_sigma",
-              "settle_max_sigma",
-              "settle_max_time",
-              "settle_check_time",
-              "settle_approach_speed",
-              "speed_filter_samples",
-              "max_lateral_error",
-              "lateral_abort_sigmas",
-              "no_progress_time",
-              "localization_timeout"});
-  f.range("look_ahead_base", c.look_ahead_base, 0.0, 100.0);
-  f.range("look_ahead_speed", c.look_ahead_speed, 0.0, 100.0);
-  f.range("kp1", c.kp1, 0.0, 100.0);
-  f.range("kp2", c.kp2, 0.0, 100.0);
-  f.range("ki", c.ki, 0.0, 100.0);
-  f.range("kd", c.kd, 0.0, 100.0);
-  f.range("integral_window", c.integral_window, 0.0, 100.0);
-  f.range("min_speed", c.min_speed, 0.0, 10.0, true);
-  f.range("curvature_feedforward", c.curvature_feedforward, 0.0, 10.0);
-  f.range("feedforward_preview_time", c.feedforward_preview_time, 0.0, 10.0);
-  f.boolean("curvature_compensation", c.curvature_compensation);
-  f.integer("error_filter_samples", c.error_filter_samples, 1, 1000);
-  f.integer("steering_filter_samples", c.steering_filter_samples, 1, 1000);
-  f.range("rate_hz", c.rate_hz, 1.0, 1000.0);
-  f.range("closest_point_window", c.closest_point_window, 0.0, 1000.0, true);
-  f.range("cruise_speed_forward", c.cruise_speed_forward, 0.0, 30.0, true);
-  f.range("cruise_speed_backward", c.cruise_speed_backward, 0.0, 30.0, true);
-  f.range("acceleration", c.acceleration, 0.0, 20.0, true);
-  f.range("deceleration", c.deceleration, 0.0, 20.0, true);
-  f.range("max_lateral_acceleration", c.max_lateral_acceleration, 0.0, 20.0, true);
-  f.range("curvature_preview", c.curvature_preview, 0.0, 100.0);
-  f.range("steering_rate_share", c.steering_rate_share, 0.0, 1.0);
-  f.range("profile_spacing", c.profile_spacing, 0.01, 10.0);
-  f.range("creep_speed", c.creep_speed, 0.0, 10.0, true);
-  f.range("creep_distance", c.creep_distance, 0.0, 100.0);
-  f.range("standstill_speed", c.standstill_speed, 0.0, 1.0, true);
-  f.range("stop_margin", c.stop_margin, 0.0, 100.0);
-  f.range("segment_start_hold", c.segment_start_hold, 0.0, 60.0);
-  f.range("goal_position_tolerance", c.goal_position_tolerance, 0.0, 100.0, true);
-  f.range("goal_heading_tolerance_deg", c.goal_heading_tolerance_deg, 0.0, 180.0, true);
-  f.integer("max_corrections", c.max_corrections, 0, 100);
-  f.range("correction_distance", c.correction_distance, 0.0, 1000.0);
-  f.range("correction_max_sigma_share", c.correction_max_sigma_share, 0.0, 100.0);
-  f.range("uncertainty_k", c.uncertainty_k, 0.0, 100.0);
-  f.range("uncertainty_clearance_m", c.uncertainty_clearance_m, 0.0, 100.0);
-  f.range("uncertainty_wait_max_s", c.uncertainty_wait_max_s, 0.0, 86400.0);
-  f.range("uncertainty_horizon", c.uncertainty_horizon, 0.0, 1000.0);
-  f.range("uncertainty_start_hold_s", c.uncertainty_start_hold_s, 0.0, 86400.0);
-  f.boolean("settle", c.settle);
-  f.range("settle_distance", c.settle_distance, 0.0, 1000.0);
-  f.range("settle_sigma", c.settle_sigma, 0.0, 100.0, true);
-  f.range("settle_max_sigma", c.settle_max_sigma, 0.0, 1000.0, true);
-  f.range("settle_max_time", c.settle_max_time, 0.0, 3600.0);
-  f.range("settle_check_time", c.settle_check_time, 0.0, 3600.0, true);
-  f.range("settle_approach_speed", c.settle_approach_speed, 0.0, 10.0, true);
-  f.integer("speed_filter_samples", c.speed_filter_samples, 1, 1000);
-  f.range("max_lateral_error", c.max_lateral_error, 0.0, 1000.0, true);
-  f.range("lateral_abort_sigmas", c.lateral_abort_sigmas, 0.0, 100.0);
-  f.range("no_progress_time", c.no_progress_time, 0.0, 3600.0, true);
-  f.range("localization_timeout", c.localization_timeout, 0.0, 3600.0, true);
+  // Every key once: name, member, range (docs/FORMATS.md "controller").
+  static const std::vector<detail::KeySpec<ControllerConfig>> kKeys{
+    {"look_ahead_base", &ControllerConfig::look_ahead_base, 0.0, 100.0},
+    {"look_ahead_speed", &ControllerConfig::look_ahead_speed, 0.0, 100.0},
+    {"kp1", &ControllerConfig::kp1, 0.0, 100.0},
+    {"kp2", &ControllerConfig::kp2, 0.0, 100.0},
+    {"ki", &ControllerConfig::ki, 0.0, 100.0},
+    {"kd", &ControllerConfig::kd, 0.0, 100.0},
+    {"integral_window", &ControllerConfig::integral_window, 0.0, 100.0},
+    {"min_speed", &ControllerConfig::min_speed, 0.0, 10.0, true},
+    {"curvature_feedforward", &ControllerConfig::curvature_feedforward, 0.0, 10.0},
+    {"feedforward_preview_time", &ControllerConfig::feedforward_preview_time, 0.0, 10.0},
+    {"curvature_compensation", &ControllerConfig::curvature_compensation},
+    {"error_filter_samples", &ControllerConfig::error_filter_samples, 1, 1000},
+    {"steering_filter_samples", &ControllerConfig::steering_filter_samples, 1, 1000},
+    {"rate_hz", &ControllerConfig::rate_hz, 1.0, 1000.0},
+    {"closest_point_window", &ControllerConfig::closest_point_window, 0.0, 1000.0, true},
+    {"cruise_speed_forward", &ControllerConfig::cruise_speed_forward, 0.0, 30.0, true},
+    {"cruise_speed_backward", &ControllerConfig::cruise_speed_backward, 0.0, 30.0, true},
+    {"acceleration", &ControllerConfig::acceleration, 0.0, 20.0, true},
+    {"deceleration", &ControllerConfig::deceleration, 0.0, 20.0, true},
+    {"max_lateral_acceleration", &ControllerConfig::max_lateral_acceleration, 0.0, 20.0, true},
+    {"curvature_preview", &ControllerConfig::curvature_preview, 0.0, 100.0},
+    {"steering_rate_share", &ControllerConfig::steering_rate_share, 0.0, 1.0},
+    {"profile_spacing", &ControllerConfig::profile_spacing, 0.01, 10.0},
+    {"creep_speed", &ControllerConfig::creep_speed, 0.0, 10.0, true},
+    {"creep_distance", &ControllerConfig::creep_distance, 0.0, 100.0},
+    {"standstill_speed", &ControllerConfig::standstill_speed, 0.0, 1.0, true},
+    {"stop_margin", &ControllerConfig::stop_margin, 0.0, 100.0},
+    {"segment_start_hold", &ControllerConfig::segment_start_hold, 0.0, 60.0},
+    {"goal_position_tolerance", &ControllerConfig::goal_position_tolerance, 0.0, 100.0, true},
+    {"goal_heading_tolerance_deg", &ControllerConfig::goal_heading_tolerance_deg, 0.0, 180.0, true},
+    {"max_corrections", &ControllerConfig::max_corrections, 0, 100},
+    {"correction_distance", &ControllerConfig::correction_distance, 0.0, 1000.0},
+    {"correction_max_sigma_share", &ControllerConfig::correction_max_sigma_share, 0.0, 100.0},
+    {"uncertainty_k", &ControllerConfig::uncertainty_k, 0.0, 100.0},
+    {"uncertainty_clearance_m", &ControllerConfig::uncertainty_clearance_m, 0.0, 100.0},
+    {"uncertainty_wait_max_s", &ControllerConfig::uncertainty_wait_max_s, 0.0, 86400.0},
+    {"uncertainty_horizon", &ControllerConfig::uncertainty_horizon, 0.0, 1000.0},
+    {"uncertainty_start_hold_s", &ControllerConfig::uncertainty_start_hold_s, 0.0, 86400.0},
+    {"settle", &ControllerConfig::settle},
+    {"settle_distance", &ControllerConfig::settle_distance, 0.0, 1000.0},
+    {"settle_sigma", &ControllerConfig::settle_sigma, 0.0, 100.0, true},
+    {"settle_max_sigma", &ControllerConfig::settle_max_sigma, 0.0, 1000.0, true},
+    {"settle_max_time", &ControllerConfig::settle_max_time, 0.0, 3600.0},
+    {"settle_check_time", &ControllerConfig::settle_check_time, 0.0, 3600.0, true},
+    {"settle_approach_speed", &ControllerConfig::settle_approach_speed, 0.0, 10.0, true},
+    {"speed_filter_samples", &ControllerConfig::speed_filter_samples, 1, 1000},
+    {"max_lateral_error", &ControllerConfig::max_lateral_error, 0.0, 1000.0, true},
+    {"lateral_abort_sigmas", &ControllerConfig::lateral_abort_sigmas, 0.0, 100.0},
+    {"no_progress_time", &ControllerConfig::no_progress_time, 0.0, 3600.0, true},
+    {"localization_timeout", &ControllerConfig::localization_timeout, 0.0, 3600.0, true},
+  };
+  detail::readKeys(Fields(node, source, "controller", false), kKeys, c);
   return c;
 }
 
@@ -308,8 +260,7 @@ double uncertaintyClearance(const Scenario& sc) {
   // start (ControllerConfig::uncertainty_start_hold_s): sigma / sqrt(the fixes of that hold).
   const double fixes = std::max(1.0, s.gps_rate_hz * c.uncertainty_start_hold_s);
   const double sigma = n.correlation_time_s > 0.0 ? n.sigma_m : n.sigma_m / std::sqrt(fixes);
-  const VehicleParams& v = sc.vehicle;
-  const double r = std::hypot(std::max(v.length_front, v.length_rear), 0.5 * v.width);
+  const double r = sc.vehicle.footprintRadius();
   return c.uncertainty_k * (sigma + r * deg2rad(s.imu_yaw_sigma_deg)) + c.uncertainty_clearance_m;
 }
 

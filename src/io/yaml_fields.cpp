@@ -39,6 +39,10 @@ std::string Fields::name(const std::string& key) const {
 }
 
 void Fields::onlyKeys(std::initializer_list<const char*> allowed) const {
+  onlyKeys(std::vector<const char*>(allowed));
+}
+
+void Fields::onlyKeys(const std::vector<const char*>& allowed) const {
   if (!node_ || !node_.IsMap()) return;
   for (const auto& kv : node_) {
     const std::string k = kv.first.IsScalar() ? kv.first.Scalar() : std::string("(complex key)");

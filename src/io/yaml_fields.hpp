@@ -8,6 +8,8 @@
 #include <initializer_list>
 #include <optional>
 #include <string>
+#include <variant>
+#include <vector>
 
 namespace sitenav::detail {
 
@@ -23,6 +25,7 @@ class Fields {
 
   /// Refuses any key not in `allowed`, listing the allowed ones.
   void onlyKeys(std::initializer_list<const char*> allowed) const;
+  void onlyKeys(const std::vector<const char*>& allowed) const;
   bool has(const char* key) const;
   YAML::Node child(const char* key) const;
 
@@ -54,5 +57,31 @@ class Fields {
   std::string source_;
   std::string prefix_;
 };
+
+/// One key of a settings struct T: its name, the member it sets and (numbers) its range. A
+/// section read through a table of these names each key once, for the allowed list and the read.
+template <class T>
+struct KeySpec {
+  const char* key;
+  std::variant<double T::*, int T::*, bool T::*> member;
+  double lo = 0.0, hi = 0.0;
+  bool lo_open = false;  ///< (lo, hi] instead of [lo, hi]
+};
+
+/// Refuses keys outside `table` and `other` (keys the caller reads itself), then reads every
+/// key of `table` present into `out`.
+template <class T>
+void readKeys(const Fields& f, const std::vector<KeySpec<T>>& table, T& out,
+              std::initializer_list<const char*> other = {}) {
+  std::vector<const char*> allowed(other);
+  for (const KeySpec<T>& k : table) allowed.push_back(k.key);
+  f.onlyKeys(allowed);
+  for (const KeySpec<T>& k : table) {
+    if (auto* d = std::get_if<double T::*>(&k.member)) f.range(k.key, out.**d, k.lo, k.hi, k.lo_open);
+    else if (auto* i = std::get_if<int T::*>(&k.member))
+      f.integer(k.key, out.**i, static_cast<std::int64_t>(k.lo), static_cast<std::int64_t>(k.hi));
+    else f.boolean(k.key, out.*std::get<bool T::*>(k.member));
+  }
+}
 
 }  // namespace sitenav::detail

@@ -43,8 +43,7 @@ PathFollower::PathFollower(Trajectory trajectory, const VehicleParams& vehicle,
       controller_(vehicle, config),
       speed_filter_(std::max(1, config.speed_filter_samples)),
       site_(std::move(site)) {
-  const double ahead = std::max(vehicle.length_front, vehicle.length_rear);
-  footprint_radius_ = std::hypot(ahead, 0.5 * vehicle.width);
+  footprint_radius_ = vehicle.footprintRadius();
   original_segments_ = trajectory_.segments().size();
   if (!trajectory_.empty()) {
     const TrajectorySegment& last = trajectory_.segments().back();
@@ -85,6 +84,7 @@ void PathFollower::reset() {
   corrections_ = 0;
   wait_since_ = -1.0;
   wait_stalled_ = false;
+  off_plan_ = false;
   wait_time_ = 0.0;
   fix_age_ = 0.0;
   correction_try_ = -1.0;
@@ -151,10 +151,25 @@ Pose2 poseAt(const TrajectorySegment& seg, double s) {
 
 double PathFollower::uncertaintySpeedCap(const Pose2& pose, double sigma_fp, double k, double along,
                                          double v_stop) const {
-  const double need = k * sigma_fp + config_.uncertainty_clearance_m;
+  const double need = requiredClearance(sigma_fp, k);
   constexpr double kCap = 10.0;
-  if (site_->clearanceAbove(pose, need, kCap) < need) return 0.0;
+  const double here = site_->clearanceAbove(pose, off_plan_ ? 4.0 : need, kCap);
+  if (here < need) return 0.0;
   const auto& seg = trajectory_.segments()[static_cast<std::size_t>(segment_)];
+  // The drive follows a speed set-point with its lag and the controller period.
+  const double lag = vehicle_.speed_time_constant + (config_.rate_hz > 0.0 ? 1.0 / config_.rate_hz : 0.05);
+  double cap = kCap;
+  if (off_plan_ && k * sigma_fp > 0.01) {
+    // Off the plan (the estimate jumped back after an outage, the drive ran wide) the planned
+    // poses ahead say little of where the machine goes, nor does the commanded steering, which
+    // the wheels follow late: never faster than it can stop within the clearance it has. Driving
+    // a metre changes the clearance by at most 1 + r kappa_max metres (a translation of one
+    // metre and a turn of kappa_max radians, which moves no footprint point more than r).
+    const double room = (here - need) / (1.0 + footprint_radius_ * vehicle_.maxCurvature()) -
+                        std::abs(v_stop) * lag;
+    if (room <= 0.0) return 0.0;
+    cap = std::sqrt(2.0 * config_.deceleration * room);
+  }
   // Where the machine is going, not only where the plan goes: off the path (a poor estimate
   // steers it away) the planned poses ahead may be clear while its own course is not. The arc
   // of the present steering over the stopping distance must fit, or it brakes now. Only with an
@@ -186,14 +201,12 @@ double PathFollower::uncertaintySpeedCap(const Pose2& pose, double sigma_fp, dou
   for (double d = kStep; d <= horizon && along + d <= length + kStep; d += kStep) {
     const Pose2 q = poseAt(seg, along + d);
     if (site_->clearanceAbove(q, need, kCap) >= need) continue;
-    // Stop a step before it; the drive follows the set-point with its lag (speed_time_constant)
-    // and the controller period, which the present speed rolls on.
-    const double lag = vehicle_.speed_time_constant + (config_.rate_hz > 0.0 ? 1.0 / config_.rate_hz : 0.05);
+    // Stop a step before it, allowing for what the present speed rolls on during the lag.
     const double room = d - kStep - std::abs(v_stop) * lag;
     if (room <= 0.0) return 0.0;
-    return std::sqrt(2.0 * config_.deceleration * room);
+    return std::min(cap, std::sqrt(2.0 * config_.deceleration * room));
   }
-  return kCap;
+  return cap;
 }
 
 void PathFollower::applyUncertainty(Command& cmd, const Pose2& pose, double sigma_fp, double along,
@@ -275,7 +288,7 @@ bool PathFollower::holdForSegment(double sigma_fp, double dt) {
     start_check_sigma_ = sigma_fp;
     segment_clearance_ = segmentClearance();
   }
-  if ((k + 1.0) * sigma_fp + config_.uncertainty_clearance_m <= segment_clearance_ ||
+  if (requiredClearance(sigma_fp, k + 1.0) <= segment_clearance_ ||
       time_ - start_hold_since_ >= config_.uncertainty_start_hold_s) {
     start_hold_done_ = true;
     return false;
@@ -296,7 +309,7 @@ bool PathFollower::holdForSegment(double sigma_fp, double dt) {
 
 bool PathFollower::correctionFits(const TrajectorySegment& seg, double sigma_fp) const {
   const double kmax = 0.9 * vehicle_.maxCurvature();
-  const double need = std::max(requiredClearance(sigma_fp), config_.uncertainty_clearance_m);
+  const double need = requiredClearance(sigma_fp);
   const double length = seg.curve.length();
   const int n = std::max(2, static_cast<int>(std::ceil(length / 0.1)) + 1);
   for (int i = 0; i < n; ++i) {
@@ -426,6 +439,8 @@ Command PathFollower::step(const Estimate& estimate, double measured_speed, doub
   const double along = seg.curve.arcLengthAt(rear.u) + rear.beyond;
   const double remaining = length - along;
   cmd.rear_lateral_error = rear.lateral;
+  // Off the plan: the uncertainty rule then also bounds the speed by the clearance at hand.
+  off_plan_ = std::abs(rear.lateral) > kOffPlanLateral || std::abs(rear.heading) > kOffPlanHeading;
   cmd.remaining = remaining;
   cmd.gear = gear;
   cmd.segment = segment_;

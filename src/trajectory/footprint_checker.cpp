@@ -239,8 +239,7 @@ FootprintChecker::FootprintChecker(const GridMap& original, const VehicleParams&
   const double piece = len / nd;
   disc_radius_ = std::hypot(0.5 * piece, 0.5 * vehicle_.width);
   for (int k = 0; k < nd; ++k) disc_x_.push_back(-vehicle_.length_rear + (k + 0.5) * piece);
-  r_far_ = std::hypot(std::max(std::abs(vehicle_.length_front), std::abs(vehicle_.length_rear)),
-                      0.5 * vehicle_.width);
+  r_far_ = vehicle_.footprintRadius();
 }
 
 double FootprintChecker::pointDistance(const Vec2& x) const {

@@ -38,6 +38,11 @@ struct VehicleParams {
   /// Largest drivable path curvature [1/m].
   double maxCurvature() const { return std::tan(max_steering) / wheelbase; }
   double length() const { return length_front + length_rear; }
+  /// [m] distance from the rear axle to the farthest footprint corner (6.13 m for Thor): turning
+  /// by dpsi moves no footprint point further than footprintRadius() * dpsi.
+  double footprintRadius() const {
+    return std::hypot(std::max(std::abs(length_front), std::abs(length_rear)), 0.5 * width);
+  }
   /// Thor's 0.05 m arrival tolerance scaled by the footprint length (9 m for Thor), at least
   /// 0.01 m: what a vehicle file that does not give `arrival_tolerance_m` gets.
   double defaultArrivalTolerance() const { return std::max(0.01, 0.05 * length() / 9.0); }

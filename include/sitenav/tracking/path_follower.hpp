@@ -130,9 +130,12 @@ class PathFollower {
   /// True when every pose of `seg` (0.1 m apart) keeps the grown footprint clear and the
   /// curvature within the steering limit.
   bool correctionFits(const TrajectorySegment& seg, double sigma_fp) const;
-  double requiredClearance(double sigma_fp) const {
-    return config_.uncertainty_k * sigma_fp + config_.uncertainty_clearance_m;
+  /// [m] what the footprint must keep with footprint sigma `sigma_fp` and `k` sigmas (default:
+  /// uncertainty_k): k sigma_fp + uncertainty_clearance_m.
+  double requiredClearance(double sigma_fp, double k) const {
+    return k * sigma_fp + config_.uncertainty_clearance_m;
   }
+  double requiredClearance(double sigma_fp) const { return requiredClearance(sigma_fp, config_.uncertainty_k); }
 
   Trajectory trajectory_;
   VehicleParams vehicle_;
@@ -171,6 +174,9 @@ class PathFollower {
   bool wait_stalled_ = false;    ///< waiting stopped shrinking sigma_fp once (no hysteresis then)
   double fix_age_ = 0.0;         ///< [s] the estimate's fix age (an outage: waiting for the fix helps)
   double correction_try_ = -1.0;
+  bool off_plan_ = false;        ///< the rear axle is farther than kOffPlanLateral / kOffPlanHeading off its segment
+  static constexpr double kOffPlanLateral = 0.3;     ///< [m] (exact runs stay within ~0.15 m RMS)
+  static constexpr double kOffPlanHeading = 0.1745;  ///< [rad] 10 deg
   double segment_clearance_ = 0.0;///< [m] segmentClearance() of the current segment
   bool start_hold_done_ = false; ///< the segment-start hold of this segment is over
   double start_hold_since_ = -1.0;
