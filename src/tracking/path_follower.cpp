@@ -85,6 +85,8 @@ void PathFollower::reset() {
   wait_since_ = -1.0;
   wait_stalled_ = false;
   off_plan_ = false;
+  off_plan_until_ = -1.0;
+  have_last_pose_ = false;
   wait_time_ = 0.0;
   fix_age_ = 0.0;
   correction_try_ = -1.0;
@@ -439,8 +441,17 @@ Command PathFollower::step(const Estimate& estimate, double measured_speed, doub
   const double along = seg.curve.arcLengthAt(rear.u) + rear.beyond;
   const double remaining = length - along;
   cmd.rear_lateral_error = rear.lateral;
-  // Off the plan: the uncertainty rule then also bounds the speed by the clearance at hand.
-  off_plan_ = std::abs(rear.lateral) > kOffPlanLateral || std::abs(rear.heading) > kOffPlanHeading;
+  // Off the plan: the uncertainty rule then also bounds the speed by the clearance at hand, until
+  // the machine has been back on it for kOffPlanHold (the controller's transient: the heading
+  // error of the way back swings the footprint for a while). An estimate that jumps (a fix
+  // returning after an outage, a change of fix quality) starts that transient too.
+  const bool jumped = have_last_pose_ && (pose.position() - last_pose_.position()).norm() >
+                                             std::abs(v) * std::max(0.0, dt) + kOffPlanLateral;
+  if (jumped || std::abs(rear.lateral) > kOffPlanLateral || std::abs(rear.heading) > kOffPlanHeading)
+    off_plan_until_ = time_ + kOffPlanHold;
+  off_plan_ = time_ < off_plan_until_;
+  last_pose_ = pose;
+  have_last_pose_ = true;
   cmd.remaining = remaining;
   cmd.gear = gear;
   cmd.segment = segment_;

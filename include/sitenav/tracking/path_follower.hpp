@@ -174,7 +174,11 @@ class PathFollower {
   bool wait_stalled_ = false;    ///< waiting stopped shrinking sigma_fp once (no hysteresis then)
   double fix_age_ = 0.0;         ///< [s] the estimate's fix age (an outage: waiting for the fix helps)
   double correction_try_ = -1.0;
-  bool off_plan_ = false;        ///< the rear axle is farther than kOffPlanLateral / kOffPlanHeading off its segment
+  bool off_plan_ = false;        ///< off its segment (kOffPlanLateral / kOffPlanHeading), or was within kOffPlanHold
+  double off_plan_until_ = -1.0; ///< [s]
+  Pose2 last_pose_;              ///< the previous tick's estimate (jump detection)
+  bool have_last_pose_ = false;
+  static constexpr double kOffPlanHold = 3.0;        ///< [s]
   static constexpr double kOffPlanLateral = 0.3;     ///< [m] (exact runs stay within ~0.15 m RMS)
   static constexpr double kOffPlanHeading = 0.1745;  ///< [rad] 10 deg
   double segment_clearance_ = 0.0;///< [m] segmentClearance() of the current segment
