@@ -14,6 +14,6 @@ root=$(cd "$(dirname "$0")/.." && pwd)
     echo; echo "### $t"; echo
     "$build/bin/closed_loop_eval" --template "$root/scenarios/heldout/$t.yaml" \
       --families parallel,bay,dead_end,long_drive --first-seed "$first" --last-seed "$last" \
-      --runs "$runs" --threads 2 $tol
+      --runs "$runs" --threads 2 --time-budget 30 $tol
   done
 } > "$out"

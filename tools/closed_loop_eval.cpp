@@ -131,6 +131,11 @@ int main(int argc, char** argv) {
   app.add_option("--tolerance-m", tol_m, "the 'within' column's position bound [m]");
   app.add_option("--tolerance-deg", tol_deg, "the 'within' column's heading bound [deg]");
   std::string dump_dir, runs_csv_path;
+  double time_budget = 0.0;
+  app.add_option("--time-budget", time_budget,
+                 "planning deadline per manoeuvre [s] (default: the template's, 1 s): a large one makes "
+                 "the plans, and so the figures, independent of the machine's load")
+      ->check(CLI::Range(0.0, 3600.0));
   app.add_option("--runs-csv", runs_csv_path,
                  "one row per run (its seed reproduces it: simulation.seed in the dumped scenario)");
   app.add_option("--dump-dir", dump_dir,
@@ -168,7 +173,8 @@ int main(int argc, char** argv) {
       for (std::uint64_t seed = first; seed <= last; ++seed) {
         const Manoeuvre m = name == "long_drive" ? longDrive(seed, open_clearance + 1.0)
                                                  : generateManoeuvre(fam->family, seed);
-        const io::Scenario sc = scenarioFor(tmpl, tmpl_path, m);
+        io::Scenario sc = scenarioFor(tmpl, tmpl_path, m);
+        if (time_budget > 0.0) sc.planner.time_budget_s = time_budget;
         if (!dump_dir.empty()) dumpScenario(dump_dir, name + "_" + std::to_string(seed), tmpl, m);
         const io::PreparedScenario p = io::prepareScenario(sc, m.map);
         ++t.manoeuvres;

@@ -213,20 +213,30 @@ double PathFollower::uncertaintySpeedCap(const Pose2& pose, double sigma_fp, dou
 
 void PathFollower::applyUncertainty(Command& cmd, const Pose2& pose, double sigma_fp, double along,
                                     double v_stop, bool standing, double dt) {
-  if (!site_ || !(config_.uncertainty_k > 0.0) || cmd.speed == 0.0) {
+  if (!site_ || !(config_.uncertainty_k > 0.0)) {
     wait_since_ = -1.0;
     wait_stalled_ = false;
     return;
   }
+  // Standing for another reason (a hold, the final stop) neither ends a wait nor starts one:
+  // a wait ends when the machine moves on, or with its bound.
+  if (cmd.speed == 0.0) return;
   // Hysteresis: a machine that stopped for its uncertainty moves on only when one more sigma
   // fits (so it does not creep along the edge of the bound, stopping and going), unless waiting
   // has stopped helping; then the bound itself is enough.
   const bool waiting = wait_since_ >= 0.0;
   const double k = config_.uncertainty_k + (waiting && !wait_stalled_ ? 1.0 : 0.0);
   const double cap = uncertaintySpeedCap(pose, sigma_fp, k, along, v_stop);
-  if (cap >= config_.creep_speed || (cap > 0.0 && !standing)) {
-    wait_since_ = -1.0;
-    wait_stalled_ = false;
+  // Below creep speed the machine follows the cap down only while it still rolls: a cap that
+  // stays just above zero must not keep it inching for ever outside the (bounded) wait.
+  const bool rolling = !standing && v_stop > 0.5 * config_.creep_speed;
+  if (cap >= config_.creep_speed || (cap > 0.0 && rolling)) {
+    // The wait is over once the machine has got somewhere: moving off and stopping again within
+    // a metre is the same wait (its bound holds; no stop-and-go for ever at the edge).
+    if (wait_since_ < 0.0 || (pose.position() - wait_position_).norm() >= 1.0) {
+      wait_since_ = -1.0;
+      wait_stalled_ = false;
+    }
     if (std::abs(cmd.speed) > cap) cmd.speed = std::copysign(cap, cmd.speed);
     return;
   }
@@ -242,6 +252,7 @@ void PathFollower::applyUncertaintyWait(Command& cmd, double sigma_fp, bool stan
   if (wait_since_ < 0.0) {
     wait_since_ = wait_check_time_ = time_;
     wait_check_sigma_ = sigma_fp;
+    wait_position_ = last_pose_.position();
   }
   wait_time_ += std::max(0.0, dt);
   bool hopeless = time_ - wait_since_ >= config_.uncertainty_wait_max_s;
@@ -462,8 +473,13 @@ Command PathFollower::step(const Estimate& estimate, double measured_speed, doub
   cmd.lateral_limit = std::max(config_.max_lateral_error,
                                config_.lateral_abort_sigmas * lateralSigma(estimate, path_yaw));
   if (std::abs(rear.lateral) > cmd.lateral_limit) {
-    status_ = FollowerStatus::Aborted;
-    abort_ = AbortReason::LateralErrorLimit;
+    // A machine that stands does not leave its path: an estimate that walks off it then is the
+    // localization failing (a correlated error wandering during a wait), not the drive.
+    // So is one that inches in and out of an uncertainty wait.
+    const bool still = (std::abs(v_avg) < config_.standstill_speed || wait_since_ >= 0.0) && site_ &&
+                       config_.uncertainty_k > 0.0;
+    status_ = still ? FollowerStatus::StoppedUncertain : FollowerStatus::Aborted;
+    abort_ = still ? AbortReason::Localization : AbortReason::LateralErrorLimit;
     return finalCommand(cmd);
   }
   if (along > best_progress_ + 0.1) {

@@ -170,6 +170,7 @@ class PathFollower {
   double wait_since_ = -1.0;     ///< [s] start of the current uncertainty wait (< 0: none)
   double wait_time_ = 0.0;       ///< [s] accumulated uncertainty waits
   double wait_check_time_ = 0.0; ///< [s] last "does waiting still help" check
+  Vec2 wait_position_ = Vec2::Zero(); ///< [m] the estimate where the current wait began
   double wait_check_sigma_ = 0.0;///< [m] sigma_fp at that check
   bool wait_stalled_ = false;    ///< waiting stopped shrinking sigma_fp once (no hysteresis then)
   double fix_age_ = 0.0;         ///< [s] the estimate's fix age (an outage: waiting for the fix helps)
