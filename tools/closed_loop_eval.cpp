@@ -155,7 +155,7 @@ int main(int argc, char** argv) {
     if (!runs_csv_path.empty()) {
       runs_csv.open(runs_csv_path);
       runs_csv << "family,seed,run,run_seed,status,abort_reason,final_error_m,heading_error_deg,"
-                  "min_clearance_m,uncertain_wait_s,corrections,duration_s\n";
+                  "min_clearance_m,uncertain_wait_s,corrections,duration_s,estimate_error_m,localization_error_m\n";
     }
     std::map<std::string, Tally> tallies;
     std::vector<std::string> order;
@@ -206,7 +206,9 @@ int main(int argc, char** argv) {
             runs_csv << name << ',' << seed << ',' << i << ',' << r.seeds[i] << ',' << toString(x.status) << ','
                      << toString(x.abort_reason) << ',' << x.final_position_error_m << ','
                      << x.final_heading_error_deg << ',' << x.min_clearance_m << ',' << x.uncertain_wait_s << ','
-                     << x.corrections << ',' << x.duration_s << '\n';
+                     << x.corrections << ',' << x.duration_s << ','
+                     << (x.final_estimate.position() - m.goal.position()).norm() << ','
+                     << (x.final_estimate.position() - x.final_pose.position()).norm() << '\n';
           }
         t.runs.insert(t.runs.end(), r.runs.begin(), r.runs.end());
         if (p.plan.stats.min_clearance_m >= open_clearance) {
