@@ -34,7 +34,7 @@ find_package(Threads REQUIRED)
 # --- core library: the pipeline, standard library and Eigen only -------------------------------
 file(GLOB_RECURSE SITENAV_CORE_SOURCES CONFIGURE_DEPENDS
   src/core/*.cpp src/grid/*.cpp src/planning/*.cpp src/trajectory/*.cpp
-  src/tracking/*.cpp src/simulation/*.cpp src/localization/*.cpp)
+  src/tracking/*.cpp src/navigation/*.cpp src/simulation/*.cpp src/localization/*.cpp)
 add_library(sitenav ${SITENAV_CORE_SOURCES})
 add_library(sitenav::sitenav ALIAS sitenav)
 target_include_directories(sitenav PUBLIC

@@ -1,11 +1,11 @@
 #!/usr/bin/env bash
 # Fails when an include runs against the documented order of the pipeline's stages
 # (docs/ARCHITECTURE.md): a stage may include only itself and the stages before it.
-#   core -> grid -> trajectory -> planning -> localization -> tracking -> simulation -> io -> render
+#   core -> grid -> trajectory -> planning -> localization -> tracking -> navigation -> simulation -> io -> render
 # (apps/, tests/, bench/, fuzz/ and examples/ stand above every stage.)
 set -euo pipefail
 root=${1:-$(cd "$(dirname "$0")/.." && pwd)}
-stages=(core grid trajectory planning localization tracking simulation io render)
+stages=(core grid trajectory planning localization tracking navigation simulation io render)
 declare -A rank
 for i in "${!stages[@]}"; do rank[${stages[$i]}]=$i; done
 bad=0 checked=0

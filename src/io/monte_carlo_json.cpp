@@ -18,26 +18,10 @@ nlohmann::json pct(const Percentiles& p) {
 }  // namespace
 
 nlohmann::json runJson(const SimResult& r, int index, std::uint64_t seed) {
-  return {{"index", index},
-          {"seed", seed},
-          {"status", toString(r.status)},
-          {"message", r.message},
-          {"abort_reason", toString(r.abort_reason)},
-          {"final_position_error_m", num(r.final_position_error_m)},
-          {"final_heading_error_deg", num(r.final_heading_error_deg)},
-          {"rms_lateral_error_m", num(r.rms_lateral_error_m)},
-          {"max_lateral_error_m", num(r.max_lateral_error_m)},
-          {"min_clearance_m", num(r.min_clearance_m)},
-          {"duration_s", num(r.duration_s)},
-          {"distance_m", num(r.distance_m)},
-          {"planning_time_ms", num(r.planning_time_ms)},
-          {"segments_driven", r.segments_driven},
-          {"corrections", r.corrections},
-          {"uncertain_wait_s", num(r.uncertain_wait_s)},
-          {"consistency_2sigma", consistencyJson(r)},
-          {"final_pose", {num(r.final_pose.x), num(r.final_pose.y), num(r.final_pose.yaw)}},
-          {"final_estimate",
-           {num(r.final_estimate.x), num(r.final_estimate.y), num(r.final_estimate.yaw)}}};
+  nlohmann::json j = runFieldsJson(r);  // every key of a single run but the trace
+  j["index"] = index;
+  j["seed"] = seed;
+  return j;
 }
 
 nlohmann::json summaryJson(const MonteCarloSummary& s) {

@@ -17,7 +17,7 @@ nlohmann::json consistencyJson(const SimResult& r) {
   return num(static_cast<double>(r.consistency_inside) / static_cast<double>(r.consistency_samples));
 }
 
-nlohmann::json resultJson(const SimResult& r, bool with_trace) {
+nlohmann::json runFieldsJson(const SimResult& r) {
   nlohmann::json j;
   j["status"] = toString(r.status);
   j["message"] = r.message;
@@ -34,8 +34,21 @@ nlohmann::json resultJson(const SimResult& r, bool with_trace) {
   j["corrections"] = r.corrections;
   j["uncertain_wait_s"] = num(r.uncertain_wait_s);
   j["consistency_2sigma"] = consistencyJson(r);
+  j["replans"] = r.replans;
+  j["wait_s"] = num(r.wait_s);
+  j["events_seen"] = r.events_seen;
+  j["mover_contacts"] = r.mover_contacts;
+  nlohmann::json recs = nlohmann::json::array();
+  for (const ReplanRecord& x : r.replan_records)
+    recs.push_back({{"t", num(x.t)}, {"reason", x.reason}, {"planning_time_ms", num(x.planning_time_ms)}, {"ok", x.ok}});
+  j["replan_records"] = std::move(recs);
   j["final_pose"] = {num(r.final_pose.x), num(r.final_pose.y), num(r.final_pose.yaw)};
   j["final_estimate"] = {num(r.final_estimate.x), num(r.final_estimate.y), num(r.final_estimate.yaw)};
+  return j;
+}
+
+nlohmann::json resultJson(const SimResult& r, bool with_trace) {
+  nlohmann::json j = runFieldsJson(r);
   if (with_trace) {
     nlohmann::json trace = nlohmann::json::array();
     for (const TraceRow& t : r.trace)

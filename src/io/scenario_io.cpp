@@ -132,6 +132,91 @@ void readLocalization(const YAML::Node& node, const std::string& source, Simulat
   }
 }
 
+/// `events`: boxes that appear (add_box) and go (remove_box: the index of an add_box among all
+/// add_box events, file order, from 0), in time order.
+void readEvents(const YAML::Node& list, const std::string& source, SiteDynamics& d) {
+  const Fields top(YAML::Node(YAML::NodeType::Map), source, "", false);
+  if (!list.IsSequence()) top.fail("events", "expected a list of { t, add_box | remove_box }");
+  if (list.size() > 10000) top.fail("events", "at most 10000 events");
+  std::vector<int> add_events;   // event index of add_box k
+  std::vector<bool> removed;
+  double last_t = 0.0;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const Fields e(list[i], source, "events[" + std::to_string(i) + "]", false);
+    e.onlyKeys({"t", "add_box", "remove_box"});
+    if (!e.has("t")) e.fail("t", "missing");
+    SiteEvent ev;
+    e.range("t", ev.t, 0.0, 1e7);
+    if (ev.t < last_t) e.fail("t", "events must be in time order (" + detail::shortestDecimal(ev.t) + " after " +
+                                       detail::shortestDecimal(last_t) + ")");
+    last_t = ev.t;
+    if (e.has("add_box") == e.has("remove_box")) e.fail("add_box", "give exactly one of add_box and remove_box");
+    if (e.has("add_box")) {
+      const Fields b(e.child("add_box"), source, "events[" + std::to_string(i) + "].add_box", false);
+      b.onlyKeys({"x", "y", "yaw_deg", "length", "width"});
+      for (const char* k : {"x", "y", "length", "width"})
+        if (!b.has(k)) b.fail(k, "missing");
+      b.range("x", ev.box.x, -kMaxCoordinate, kMaxCoordinate);
+      b.range("y", ev.box.y, -kMaxCoordinate, kMaxCoordinate);
+      b.angleDeg("yaw_deg", ev.box.yaw, -kMaxYawDeg, kMaxYawDeg);
+      b.range("length", ev.box.length, 0.0, 1e5, true);
+      b.range("width", ev.box.width, 0.0, 1e5, true);
+      ev.add = true;
+      ev.box_id = static_cast<int>(add_events.size());
+      add_events.push_back(static_cast<int>(i));
+      removed.push_back(false);
+    } else {
+      int k = 0;
+      e.integer("remove_box", k, 0, 9999);
+      if (k >= static_cast<int>(add_events.size()))
+        e.fail("remove_box", "no add_box " + std::to_string(k) + " before this event (" +
+                                 std::to_string(add_events.size()) + " so far)");
+      if (removed[static_cast<std::size_t>(k)]) e.fail("remove_box", "box " + std::to_string(k) + " is removed already");
+      removed[static_cast<std::size_t>(k)] = true;
+      ev.add = false;
+      ev.box_id = k;
+      ev.box = d.events[static_cast<std::size_t>(add_events[static_cast<std::size_t>(k)])].box;
+    }
+    d.events.push_back(ev);
+  }
+}
+
+/// `movers`: machines driving polylines.
+void readMovers(const YAML::Node& list, const std::string& source, SiteDynamics& d) {
+  const Fields top(YAML::Node(YAML::NodeType::Map), source, "", false);
+  if (!list.IsSequence()) top.fail("movers", "expected a list of { length, width, speed, start_t, loop, path }");
+  if (list.size() > 1000) top.fail("movers", "at most 1000 movers");
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const std::string name = "movers[" + std::to_string(i) + "]";
+    const Fields f(list[i], source, name, false);
+    f.onlyKeys({"length", "width", "speed", "start_t", "loop", "path"});
+    for (const char* k : {"length", "width", "speed", "path"})
+      if (!f.has(k)) f.fail(k, "missing");
+    Mover m;
+    f.range("length", m.length, 0.0, 1e4, true);
+    f.range("width", m.width, 0.0, 1e4, true);
+    f.range("speed", m.speed, 0.0, 100.0, true);
+    f.range("start_t", m.start_t, 0.0, 1e7);
+    f.boolean("loop", m.loop);
+    const YAML::Node path = f.child("path");
+    const std::string what = "expected a list of 2 to 10000 points [x, y] (numbers within +-" +
+                             detail::shortestDecimal(kMaxCoordinate) + " m)";
+    if (!path.IsSequence() || path.size() < 2 || path.size() > 10000) f.fail("path", what);
+    for (const auto& pt : path) {
+      double x = 0.0, y = 0.0;
+      const bool ok = pt.IsSequence() && pt.size() == 2 && pt[0].IsScalar() && pt[1].IsScalar() &&
+                      parseDecimal(detail::trim(pt[0].Scalar()), x) && parseDecimal(detail::trim(pt[1].Scalar()), y) &&
+                      std::abs(x) <= kMaxCoordinate && std::abs(y) <= kMaxCoordinate;
+      if (!ok) f.fail("path", what);
+      m.path.emplace_back(x, y);
+    }
+    double length = 0.0;
+    for (std::size_t j = 1; j < m.path.size(); ++j) length += (m.path[j] - m.path[j - 1]).norm();
+    if (!(length > 0.0)) f.fail("path", "the points must not all coincide");
+    d.movers.push_back(std::move(m));
+  }
+}
+
 /// At most this many simulation steps per run (max_time_s / dt_s): bounds time and the trace.
 constexpr double kMaxSteps = 1e7;
 
@@ -222,7 +307,7 @@ Scenario parseScenario(const std::string& yaml_text, const std::string& source,
   try {
     const Fields top(root, source, "", false);
     top.onlyKeys({"map", "start", "goal", "vehicle", "planner", "controller", "localization",
-                  "simulation", "name", "description"});
+                  "simulation", "name", "description", "events", "movers", "perception", "navigation"});
     if (!top.has("map"))
       top.fail("map", "missing (path of the site map, relative to the scenario)");
     sc.map_path = resolve(base_dir, top.text("map"));
@@ -239,6 +324,25 @@ Scenario parseScenario(const std::string& yaml_text, const std::string& source,
       sc.controller = readControllerConfig(top.child("controller"), source);
     if (top.has("localization")) readLocalization(top.child("localization"), source, sc.simulation);
     if (top.has("simulation")) readSimulation(top.child("simulation"), source, sc.simulation);
+    if (top.has("events")) readEvents(top.child("events"), source, sc.dynamics);
+    if (top.has("movers")) readMovers(top.child("movers"), source, sc.dynamics);
+    if (top.has("perception")) {
+      const Fields f(top.child("perception"), source, "perception", false);
+      f.onlyKeys({"range_m"});
+      f.range("range_m", sc.dynamics.perception_range_m, 0.0, 1e6, true);
+    }
+    if (top.has("navigation")) {
+      static const std::vector<detail::KeySpec<NavigatorConfig>> kNavKeys{
+          {"replan_retry_s", &NavigatorConfig::replan_retry_s, 0.0, 3600.0, true},
+          {"blocked_after_s", &NavigatorConfig::blocked_after_s, 0.0, 86400.0},
+          {"max_replans_per_min", &NavigatorConfig::max_replans_per_min, 0, 10000},
+          {"mover_horizon_s", &NavigatorConfig::mover_horizon_s, 0.0, 600.0},
+          {"mover_margin_m", &NavigatorConfig::mover_margin_m, 0.0, 100.0},
+          {"blocked_clearance_m", &NavigatorConfig::blocked_clearance_m, 0.0, 100.0},
+          {"monitor_spacing_m", &NavigatorConfig::monitor_spacing_m, 0.01, 100.0},
+      };
+      detail::readKeys(Fields(top.child("navigation"), source, "navigation", false), kNavKeys, sc.navigation);
+    }
   } catch (const YAML::Exception& e) {
     throw InputError(source, std::string("malformed scenario: ") + e.what());
   }
@@ -310,6 +414,19 @@ PreparedScenario prepareScenario(const Scenario& sc, GridMap map) {
   p.vehicle = sc.vehicle;
   p.controller = sc.controller;
   p.planning_time_ms = out.plan.stats.planning_time_ms;
+  if (!sc.dynamics.empty()) {
+    auto nav = std::make_shared<NavigationProblem>();
+    nav->map = std::make_shared<const GridMap>(out.planning_map->original());
+    nav->start = sc.start;
+    nav->goal = sc.goal;
+    nav->vehicle = sc.vehicle;
+    nav->planner = sc.planner;
+    nav->trajectory = sc.trajectory;
+    nav->controller = sc.controller;
+    nav->navigator = sc.navigation;
+    nav->dynamics = sc.dynamics;
+    out.navigation = std::move(nav);
+  }
   return out;
 }
 

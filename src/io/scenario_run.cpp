@@ -7,6 +7,13 @@ namespace sitenav::io {
 
 SimResult driveScenario(const Scenario& sc, const PreparedScenario& prepared, bool record_gps) {
   const PlanResult& plan = prepared.plan;
+  if (prepared.navigation) {
+    // A changing site: the navigator plans, monitors and replans (no plan now may come later).
+    SimulationConfig cfg = sc.simulation;
+    cfg.record_trace = true;
+    cfg.record_gps = record_gps;
+    return simulateNavigation(*prepared.navigation, cfg);
+  }
   if (!plan) {
     SimResult r = noPathResult(std::string(toString(plan.status)) + ": " + plan.message,
                                plan.stats.planning_time_ms);
@@ -23,9 +30,10 @@ SimResult driveScenario(const Scenario& sc, const PreparedScenario& prepared, bo
 
 MonteCarloResult driveScenarioRuns(const Scenario& sc, const PreparedScenario& prepared,
                                    const MonteCarloConfig& mc) {
-  if (!prepared.plan) throw std::invalid_argument("driveScenarioRuns: the scenario's plan failed");
   SimulationConfig base = sc.simulation;
   base.record_trace = false;
+  if (prepared.navigation) return runMonteCarlo(*prepared.navigation, base, mc);
+  if (!prepared.plan) throw std::invalid_argument("driveScenarioRuns: the scenario's plan failed");
   return runMonteCarlo(prepared.problem, base, mc);
 }
 

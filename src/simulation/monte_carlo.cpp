@@ -122,8 +122,9 @@ void thinTrace(SimResult& r, double spacing) {
 
 }  // namespace
 
-MonteCarloResult runMonteCarlo(const SimulationProblem& problem, const SimulationConfig& base,
-                               const MonteCarloConfig& mc) {
+namespace {
+template <class Simulate>
+MonteCarloResult runSeeded(const Simulate& simulate_one, const SimulationConfig& base, const MonteCarloConfig& mc) {
   if (mc.runs < 1) throw std::invalid_argument("runMonteCarlo: runs must be >= 1");
   if (mc.threads < 0) throw std::invalid_argument("runMonteCarlo: threads must be >= 0");
   int threads = mc.threads;
@@ -140,7 +141,7 @@ MonteCarloResult runMonteCarlo(const SimulationProblem& problem, const Simulatio
         c.seed = out.seeds[static_cast<std::size_t>(i)];
         c.record_trace = mc.trace_spacing_m > 0.0;
         c.record_gps = false;
-        SimResult r = simulate(problem, c);
+        SimResult r = simulate_one(c);
         if (c.record_trace) thinTrace(r, mc.trace_spacing_m);
         return r;
       },
@@ -150,6 +151,17 @@ MonteCarloResult runMonteCarlo(const SimulationProblem& problem, const Simulatio
   out.threads_used = std::max(1, std::min(threads, mc.runs));
   out.summary = summarize(out.runs);
   return out;
+}
+}  // namespace
+
+MonteCarloResult runMonteCarlo(const SimulationProblem& problem, const SimulationConfig& base,
+                               const MonteCarloConfig& mc) {
+  return runSeeded([&](const SimulationConfig& c) { return simulate(problem, c); }, base, mc);
+}
+
+MonteCarloResult runMonteCarlo(const NavigationProblem& problem, const SimulationConfig& base,
+                               const MonteCarloConfig& mc) {
+  return runSeeded([&](const SimulationConfig& c) { return simulateNavigation(problem, c); }, base, mc);
 }
 
 }  // namespace sitenav

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "sitenav/tracking/lateral_controller.hpp"
+#include "run_tally.hpp"
 
 namespace sitenav {
 
@@ -19,6 +20,7 @@ const char* toString(SimStatus s) {
     case SimStatus::Timeout: return "timeout";
     case SimStatus::NoPath: return "no_path";
     case SimStatus::StoppedUncertain: return "stopped_uncertain";
+    case SimStatus::Blocked: return "blocked";
   }
   return "unknown";
 }
@@ -32,17 +34,6 @@ SimResult noPathResult(const std::string& message, double planning_time_ms) {
   return r;
 }
 
-namespace {
-/// Filter consistency: per position axis, is the true error within 2 sigma of the estimate's own?
-void countConsistency(const Estimate& est, const Pose2& truth, SimResult& r) {
-  const double e[2] = {truth.x - est.pose.x, truth.y - est.pose.y};
-  for (int i = 0; i < 2; ++i) {
-    const double var = est.covariance(i, i);
-    ++r.consistency_samples;
-    if (std::isfinite(var) && std::abs(e[i]) <= 2.0 * std::sqrt(std::max(0.0, var))) ++r.consistency_inside;
-  }
-}
-}  // namespace
 
 SimResult simulate(const SimulationProblem& problem, const SimulationConfig& config) {
   if (!(config.dt > 0.0) || !std::isfinite(config.dt))
@@ -95,10 +86,8 @@ SimResult simulate(const SimulationProblem& problem, const SimulationConfig& con
     r.estimates.reserve(std::min<std::size_t>(rows, 1'000'000));
   }
 
-  double min_clear = config.clearance_cap;
-  double sum_sq = 0.0;
-  double max_lat = 0.0;
-  long lat_samples = 0;
+  detail::RunTally tally;
+  tally.min_clear = config.clearance_cap;
   int seg_index = -1;
   double u_true = 0.0;
   VehicleCommand vcmd;
@@ -138,29 +127,20 @@ SimResult simulate(const SimulationProblem& problem, const SimulationConfig& con
       const TrackingErrors te = trackingErrors(seg.curve, s.pose.position(), travel_yaw, u_true,
                                                problem.controller.closest_point_window);
       u_true = te.u;
-      if (std::abs(s.speed) > problem.controller.standstill_speed) {
-        sum_sq += te.lateral * te.lateral;
-        max_lat = std::max(max_lat, std::abs(te.lateral));
-        ++lat_samples;
-      }
+      if (std::abs(s.speed) > problem.controller.standstill_speed) tally.lateral(te.lateral);
       if (checker) {
-        min_clear = std::min(min_clear, checker->clearance(s.pose, config.clearance_cap));
-        if (min_clear <= 0.0) {
+        tally.min_clear = std::min(tally.min_clear, checker->clearance(s.pose, config.clearance_cap));
+        if (tally.min_clear <= 0.0) {
           status = SimStatus::Collision;
           r.message = "the footprint touched an obstacle";
           done = true;
         }
       }
-      if (sensors) countConsistency(est, s.pose, r);
+      if (sensors) detail::RunTally::consistency(est, s.pose, r);
       if (!done && isFinal(c.status)) {
-        status = c.status == FollowerStatus::Reached            ? SimStatus::Reached
-                 : c.status == FollowerStatus::StoppedShort     ? SimStatus::StoppedShort
-                 : c.status == FollowerStatus::StoppedUncertain ? SimStatus::StoppedUncertain
-                                                                : SimStatus::Aborted;
+        status = detail::simStatusOf(c.status);
         r.abort_reason = c.abort_reason;
-        if (status == SimStatus::Aborted) r.message = std::string("aborted: ") + toString(c.abort_reason);
-        if (status == SimStatus::StoppedUncertain)
-          r.message = "stopped: the localization uncertainty did not fit the clearance";
+        r.message = detail::messageOf(status, c.abort_reason);
         done = true;
       }
       if (done) {
@@ -176,16 +156,7 @@ SimResult simulate(const SimulationProblem& problem, const SimulationConfig& con
     r.final_estimate = localizer->estimate(static_cast<double>(k) * config.dt).pose;
   }
 
-  const VehicleState& s = model.state();
-  r.status = status;
-  r.final_pose = s.pose;
-  r.duration_s = static_cast<double>(k) * config.dt;
-  r.distance_m = s.distance;
-  r.final_position_error_m = (s.pose.position() - problem.goal.position()).norm();
-  r.final_heading_error_deg = rad2deg(std::abs(normalizeAngle(s.pose.yaw - problem.goal.yaw)));
-  r.rms_lateral_error_m = lat_samples > 0 ? std::sqrt(sum_sq / static_cast<double>(lat_samples)) : 0.0;
-  r.max_lateral_error_m = max_lat;
-  r.min_clearance_m = min_clear;
+  tally.finish(r, status, model.state(), problem.goal, static_cast<double>(k) * config.dt);
   r.corrections = follower.corrections();
   r.uncertain_wait_s = follower.uncertainWaitTime();
   if (sensors && config.record_gps) r.gps_fixes = sensors->gpsFixes();

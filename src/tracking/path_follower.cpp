@@ -139,17 +139,6 @@ bool PathFollower::holdFinished(double arrival_sigma, double sigma) {
   return false;
 }
 
-namespace {
-/// The machine pose at arc length s of a segment (yaw = heading: the tangent's, turned round
-/// when reversing).
-Pose2 poseAt(const TrajectorySegment& seg, double s) {
-  const double u = seg.curve.paramAtArcLength(std::clamp(s, 0.0, seg.curve.length()));
-  const Vec2 p = seg.curve.point(u);
-  const Vec2 t = seg.curve.tangent(u);
-  const double yaw = std::atan2(t.y(), t.x()) + (seg.direction == Gear::Backward ? kPi : 0.0);
-  return Pose2{p.x(), p.y(), normalizeAngle(yaw)};
-}
-}  // namespace
 
 double PathFollower::uncertaintySpeedCap(const Pose2& pose, double sigma_fp, double k, double along,
                                          double v_stop) const {
@@ -201,7 +190,7 @@ double PathFollower::uncertaintySpeedCap(const Pose2& pose, double sigma_fp, dou
   const double length = seg.curve.length();
   constexpr double kStep = 0.5;  // [m] the clearance is 1-Lipschitz in the motion: fine enough
   for (double d = kStep; d <= horizon && along + d <= length + kStep; d += kStep) {
-    const Pose2 q = poseAt(seg, along + d);
+    const Pose2 q = seg.poseAt(along + d);
     if (site_->clearanceAbove(q, need, kCap) >= need) continue;
     // Stop a step before it, allowing for what the present speed rolls on during the lag.
     const double room = d - kStep - std::abs(v_stop) * lag;
@@ -281,7 +270,7 @@ double PathFollower::segmentClearance() const {
   constexpr double kStep = 0.5, kExactBelow = 4.0;
   double least = 10.0;
   for (double s = 0.0;; s += kStep) {
-    least = std::min(least, site_->clearanceAbove(poseAt(seg, std::min(s, length)), kExactBelow, 10.0));
+    least = std::min(least, site_->clearanceAbove(seg.poseAt(std::min(s, length)), kExactBelow, 10.0));
     if (s >= length) break;
   }
   return least;
@@ -329,7 +318,7 @@ bool PathFollower::correctionFits(const TrajectorySegment& seg, double sigma_fp)
     const double s = length * i / (n - 1);
     const double u = seg.curve.paramAtArcLength(s);
     if (!(std::abs(seg.curve.curvature(u)) <= kmax)) return false;
-    if (site_->clearanceAbove(poseAt(seg, s), need, 10.0) < need) return false;
+    if (site_->clearanceAbove(seg.poseAt(s), need, 10.0) < need) return false;
   }
   return true;
 }

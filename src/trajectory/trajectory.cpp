@@ -5,6 +5,14 @@
 
 namespace sitenav {
 
+Pose2 TrajectorySegment::poseAt(double s) const {
+  const double u = curve.paramAtArcLength(std::clamp(s, 0.0, curve.length()));
+  const Vec2 p = curve.point(u);
+  const Vec2 t = curve.tangent(u);
+  const double yaw = std::atan2(t.y(), t.x()) + (direction == Gear::Backward ? kPi : 0.0);
+  return Pose2{p.x(), p.y(), normalizeAngle(yaw)};
+}
+
 double Trajectory::length() const {
   double l = 0.0;
   for (const auto& s : segments_) l += s.curve.length();

@@ -13,6 +13,9 @@ namespace sitenav::io {
 nlohmann::json resultJson(const SimResult& result, bool with_trace = true);
 /// The share of consistency samples with the true error within 2 sigma (null without samples,
 /// e.g. exact localization).
+/// Every key of one run except `trace` / `estimates` (docs/FORMATS.md "result.json"), shared by
+/// result.json and the runs of a Monte Carlo set.
+nlohmann::json runFieldsJson(const SimResult& r);
 nlohmann::json consistencyJson(const SimResult& result);
 /// Writes resultJson() (pretty, 2 spaces). \throws InputError when the file cannot be written.
 void writeResultJson(const std::string& path, const SimResult& result, bool with_trace = true);

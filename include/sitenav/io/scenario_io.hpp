@@ -9,9 +9,11 @@
 
 #include "sitenav/core/pose.hpp"
 #include "sitenav/core/vehicle.hpp"
+#include "sitenav/navigation/navigator.hpp"
 #include "sitenav/planning/planner.hpp"
 #include "sitenav/planning/planner_config.hpp"
 #include "sitenav/planning/planning_map.hpp"
+#include "sitenav/simulation/navigation_sim.hpp"
 #include "sitenav/simulation/simulator.hpp"
 #include "sitenav/tracking/controller_config.hpp"
 
@@ -28,6 +30,9 @@ struct Scenario {
   TrajectoryConfig trajectory;  ///< `planner: { trajectory: {...} }`
   ControllerConfig controller;
   SimulationConfig simulation;  ///< dt, max_time, seed, localization mode, sensors, EKF
+  /// `events`, `movers`, `perception` (issue 16): a changing site; empty = the static one.
+  SiteDynamics dynamics;
+  NavigatorConfig navigation;   ///< `navigation:` keys (docs/NAVIGATION.md)
 };
 
 /// A scenario made ready to drive: its map loaded, the trajectory planned once from the start
@@ -39,6 +44,9 @@ struct PreparedScenario {
   SimulationProblem problem;
   /// [m] > 0: the clearance the route was first planned with (uncertaintyClearance).
   double uncertainty_clearance_m = 0.0;
+  /// A changing site (the scenario has events or movers): what simulateNavigation drives, the
+  /// Navigator planning from the start itself; null on a static site.
+  std::shared_ptr<const NavigationProblem> navigation;
 };
 
 /// The clearance the follower's uncertainty rule will need of a route under the scenario's

@@ -7,6 +7,7 @@
 #include <functional>
 #include <vector>
 
+#include "sitenav/simulation/navigation_sim.hpp"
 #include "sitenav/simulation/simulator.hpp"
 
 namespace sitenav {
@@ -46,7 +47,7 @@ struct MonteCarloSummary {
   int contacts = 0;                   ///< runs whose clearance fell to <= 0 (contact)
   long consistency_samples = 0;       ///< SimResult::consistency_* summed over the runs
   long consistency_inside = 0;
-  std::array<int, 7> status_counts{}; ///< indexed by SimStatus
+  std::array<int, 8> status_counts{}; ///< indexed by SimStatus
   double mean_duration_s = 0.0;       ///< [s] simulated time per run
 };
 
@@ -72,6 +73,9 @@ Percentiles percentiles(std::vector<double> values);
 /// `mc.trace_spacing_m` says.
 /// \throws std::invalid_argument for runs < 1 or threads < 0.
 MonteCarloResult runMonteCarlo(const SimulationProblem& problem, const SimulationConfig& base,
+                               const MonteCarloConfig& mc);
+/// The same on a changing site (simulateNavigation per run).
+MonteCarloResult runMonteCarlo(const NavigationProblem& problem, const SimulationConfig& base,
                                const MonteCarloConfig& mc);
 
 }  // namespace sitenav

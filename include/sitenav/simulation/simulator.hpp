@@ -13,6 +13,7 @@
 #include "sitenav/localization/localizer.hpp"
 #include "sitenav/simulation/sensor_sim.hpp"
 #include "sitenav/localization/sensor_config.hpp"
+#include "sitenav/navigation/navigator.hpp"
 #include "sitenav/simulation/vehicle_model.hpp"
 #include "sitenav/tracking/controller_config.hpp"
 #include "sitenav/tracking/path_follower.hpp"
@@ -32,9 +33,11 @@ enum class SimStatus {
   /// the follower stopped because the estimate's uncertainty did not fit the clearance and did
   /// not shrink in time (abort_reason localization)
   StoppedUncertain,
+  /// no path to the target for NavigatorConfig::blocked_after_s on a changing site (issue 16)
+  Blocked,
 };
 /// "reached" | "stopped_short" | "aborted" | "collision" | "timeout" | "no_path" |
-/// "stopped_uncertain".
+/// "stopped_uncertain" | "blocked".
 const char* toString(SimStatus s);
 
 struct SimulationConfig {
@@ -94,6 +97,13 @@ struct SimResult {
   /// the true error was within twice the estimate's own standard deviation on that axis.
   long consistency_samples = 0;
   long consistency_inside = 0;
+  // A changing site (issue 16; zero / empty on a static one).
+  int replans = 0;                       ///< plans made after the first
+  double wait_s = 0.0;                   ///< [s] yielding to movers or standing without a path
+  int events_seen = 0;                   ///< site changes the machine learnt of
+  int mover_contacts = 0;                ///< ticks a mover touched the standing machine (not its fault)
+  std::vector<ReplanRecord> replan_records;  ///< every plan after the first
+  std::vector<Trajectory> plans;         ///< every plan driven (pictures), the first included
   std::vector<TraceRow> trace;           ///< at the controller rate
   std::vector<Pose2> estimates;          ///< the estimated pose for every trace row
   std::vector<GpsFix> gps_fixes;         ///< when record_gps

@@ -13,6 +13,9 @@ struct TrajectorySegment {
   Gear direction = Gear::Forward;
   CubicBSpline curve;
   std::vector<Pose2> waypoints;  ///< the poses it interpolates (after duplicate removal)
+  /// The machine pose at arc length s (clamped to the curve): yaw = the machine's heading (the
+  /// tangent's, turned round when reversing).
+  Pose2 poseAt(double s) const;
 };
 
 /// A sample along the trajectory.

@@ -1,0 +1,143 @@
+#pragma once
+/// \file The navigator (issue 16, docs/NAVIGATION.md): the loop the machine runs on a changing
+/// site — plan, follow, monitor, replan. It owns the goal, the site map as it is known now, the
+/// plan and the follower. Struct in (the time, the pose estimate, map changes since the last
+/// cycle, the perceived movers), struct out (the command and the navigator's state); no I/O.
+/// The simulator drives it, and so could a real machine.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "sitenav/grid/grid_map.hpp"
+#include "sitenav/localization/estimate.hpp"
+#include "sitenav/navigation/site_changes.hpp"
+#include "sitenav/planning/planner.hpp"
+#include "sitenav/planning/planning_map.hpp"
+#include "sitenav/tracking/path_follower.hpp"
+#include "sitenav/trajectory/footprint_checker.hpp"
+
+namespace sitenav {
+
+/// The navigator's state (result.json `status` is derived from it).
+enum class NavState {
+  Planning,  ///< braking to a stop to plan from where the machine stands
+  Driving,   ///< following the plan
+  Yielding,  ///< stopped or stopping for a mover whose predicted footprint meets the route
+  Waiting,   ///< no path now: standing, retrying every replan_retry_s
+  Reached,   ///< on the target
+  Blocked,   ///< no path for blocked_after_s: gave up (final)
+  Stopped,   ///< the follower ended otherwise (its status tells why; final)
+};
+/// "planning" | "driving" | "yielding" | "waiting" | "reached" | "blocked" | "stopped".
+const char* toString(NavState s);
+inline bool isFinal(NavState s) { return s == NavState::Reached || s == NavState::Blocked || s == NavState::Stopped; }
+
+/// Defaults in this one place (docs/NAVIGATION.md, "Parameters").
+struct NavigatorConfig {
+  double replan_retry_s = 5.0;       ///< [s] without a path: plan again this often
+  double blocked_after_s = 120.0;    ///< [s] without a path this long: blocked
+  int max_replans_per_min = 10;      ///< replans in any 60 s window; more wait (no replan storms)
+  double mover_horizon_s = 6.0;      ///< [s] movers are predicted this far ahead (constant velocity)
+  double mover_margin_m = 0.5;       ///< [m] the machine's and a mover's footprints keep this apart
+  double blocked_clearance_m = 0.05; ///< [m] a planned pose closer than this to a new obstacle blocks
+  double monitor_spacing_m = 0.5;    ///< [m] poses of the remaining trajectory checked
+};
+
+/// A change of the site since the last cycle: a box that appeared (`add`) or went.
+struct MapChange {
+  int id = 0;        ///< the box's identity (the scenario's add_box index)
+  SiteBox box;
+  bool add = true;
+};
+
+struct NavigatorInput {
+  double t = 0.0;                 ///< [s]
+  double dt = 0.0;                ///< [s] since the last cycle (0 on the first)
+  Estimate estimate;
+  double measured_speed = 0.0;    ///< [m/s] signed
+  std::vector<MapChange> changes; ///< since the last cycle (perceived ones only)
+  std::vector<MoverState> movers; ///< perceived now
+};
+
+struct NavigatorOutput {
+  Command command;                ///< speed and steering set-points (the follower's, or a brake)
+  NavState state = NavState::Planning;
+};
+
+/// One replan: when, why, and what it cost.
+struct ReplanRecord {
+  double t = 0.0;                  ///< [s]
+  std::string reason;              ///< "blocked" (a change blocked the route) | "retry" | "reopened"
+  double planning_time_ms = 0.0;   ///< [ms] map update (since the change) + planning, wall clock
+  bool ok = false;                 ///< a verified plan came out
+};
+
+class Navigator {
+ public:
+  /// `site`: the map as known at the start (the original). \throws std::invalid_argument as
+  /// PlanningMap does for an unusable map or config.
+  Navigator(const GridMap& site, const VehicleParams& vehicle, const PlannerConfig& planner,
+            const TrajectoryConfig& trajectory, const ControllerConfig& controller,
+            const NavigatorConfig& config = {});
+
+  /// Sets the goal and plans from `pose` at time t (the initial plan; a failure starts waiting).
+  /// Returns the plan's result.
+  const PlanResult& setGoal(const Pose2& goal, const Pose2& pose, double t);
+  NavigatorOutput step(const NavigatorInput& in);
+
+  NavState state() const { return state_; }
+  /// The follower's status and abort reason when the state is Stopped.
+  FollowerStatus followerStatus() const { return follower_ ? follower_->status() : FollowerStatus::Aborted; }
+  AbortReason abortReason() const { return follower_ ? follower_->abortReason() : AbortReason::None; }
+  const std::vector<ReplanRecord>& replans() const { return replans_; }
+  const std::vector<Trajectory>& plans() const { return plans_; }  ///< every plan driven, in order
+  double waitTime() const { return wait_s_; }                      ///< [s] yielding or without a path
+  int eventsSeen() const { return events_seen_; }
+  const GridMap& map() const { return map_; }
+  const std::shared_ptr<const FootprintChecker>& checker() const { return checker_; }
+  const PathFollower* follower() const { return follower_.get(); }
+  const PlanResult& lastPlan() const { return last_plan_; }
+  int corrections() const { return corrections_; }
+  double uncertainWaitTime() const { return uncertain_wait_s_ + (follower_ ? follower_->uncertainWaitTime() : 0.0); }
+
+ private:
+  void applyChanges(const std::vector<MapChange>& changes);
+  bool routeBlocked(const std::vector<SiteBox>& added) const;
+  enum class MoverAction { Go, Yield };
+  /// True when the machine, driving on along its segment, comes within mover_margin_m of a mover
+  /// (constant velocity) over the horizon.
+  bool meetsMover(const std::vector<MoverState>& movers, double speed) const;
+  MoverAction moverAction(const std::vector<MoverState>& movers, double speed) const;
+  bool tryPlan(const Pose2& pose, double t, const std::string& reason);
+  Command brake() const;
+
+  GridMap original_, map_;
+  VehicleParams vehicle_;
+  PlannerConfig planner_config_;
+  TrajectoryConfig trajectory_config_;
+  ControllerConfig controller_;
+  NavigatorConfig config_;
+  std::shared_ptr<const PlanningMap> planning_map_;
+  std::shared_ptr<const FootprintChecker> checker_;
+  std::vector<std::pair<int, SiteBox>> boxes_;  ///< active added boxes
+  std::unique_ptr<PathFollower> follower_;
+  Pose2 goal_;
+  NavState state_ = NavState::Planning;
+  PlanResult last_plan_;
+  std::vector<ReplanRecord> replans_;
+  std::vector<Trajectory> plans_;
+  std::vector<double> replan_times_;  ///< [s] for the rate limit
+  double map_update_ms_ = 0.0;        ///< [ms] spent absorbing changes since the last plan
+  double no_path_since_ = -1.0, next_retry_ = 0.0;
+  bool reopened_ = false;             ///< a box went since the last failed plan: retry now
+  double wait_s_ = 0.0;
+  double yield_since_ = 0.0;          ///< [s] start of the current yield
+  int events_seen_ = 0;
+  double remaining_ = 0.0;            ///< [m] the follower's distance to its segment's end
+  double last_steering_ = 0.0;
+  Gear last_gear_ = Gear::Forward;
+  int corrections_ = 0;               ///< of followers replaced by a replan
+  double uncertain_wait_s_ = 0.0;     ///< of followers replaced by a replan
+};
+
+}  // namespace sitenav

@@ -1,0 +1,250 @@
+#include "sitenav/navigation/navigator.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+
+namespace sitenav {
+
+const char* toString(NavState s) {
+  switch (s) {
+    case NavState::Planning: return "planning";
+    case NavState::Driving: return "driving";
+    case NavState::Yielding: return "yielding";
+    case NavState::Waiting: return "waiting";
+    case NavState::Reached: return "reached";
+    case NavState::Blocked: return "blocked";
+    case NavState::Stopped: return "stopped";
+  }
+  return "unknown";
+}
+
+namespace {
+using Clock = std::chrono::steady_clock;
+double msSince(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+/// Calls f(pose) for the poses of the follower's remaining trajectory, `spacing` apart, from its
+/// present progress on, at most `reach` metres; stops when f returns true (and returns true).
+template <class F>
+bool forRemaining(const PathFollower& f, int segment, double remaining, double spacing, double reach, F&& fn) {
+  const auto& segs = f.trajectory().segments();
+  double walked = 0.0;
+  for (std::size_t i = static_cast<std::size_t>(std::max(0, segment)); i < segs.size(); ++i) {
+    const double length = segs[i].curve.length();
+    double s = i == static_cast<std::size_t>(segment) ? std::clamp(length - remaining, 0.0, length) : 0.0;
+    for (;; s += spacing) {
+      const double at = std::min(s, length);
+      if (fn(segs[i].poseAt(at))) return true;
+      walked += spacing;
+      if (walked > reach || at >= length) break;
+    }
+    if (walked > reach) break;
+  }
+  return false;
+}
+}  // namespace
+
+Navigator::Navigator(const GridMap& site, const VehicleParams& vehicle, const PlannerConfig& planner,
+                     const TrajectoryConfig& trajectory, const ControllerConfig& controller,
+                     const NavigatorConfig& config)
+    : original_(site),
+      map_(site),
+      vehicle_(vehicle),
+      planner_config_(planner),
+      trajectory_config_(trajectory),
+      controller_(controller),
+      config_(config) {
+  planning_map_ = std::make_shared<const PlanningMap>(map_, vehicle_, planner_config_);
+  checker_ = std::make_shared<const FootprintChecker>(map_, vehicle_);
+}
+
+const PlanResult& Navigator::setGoal(const Pose2& goal, const Pose2& pose, double t) {
+  goal_ = goal;
+  follower_.reset();
+  no_path_since_ = -1.0;
+  tryPlan(pose, t, "initial");
+  return last_plan_;
+}
+
+void Navigator::applyChanges(const std::vector<MapChange>& changes) {
+  if (changes.empty()) return;
+  const auto t0 = Clock::now();
+  std::vector<SiteBox> added;
+  for (const MapChange& c : changes) {
+    ++events_seen_;
+    if (c.add) {
+      boxes_.emplace_back(c.id, c.box);
+      for (const Cell& cell : cellsInside(map_, c.box)) map_.set(cell, true);
+      added.push_back(c.box);
+      continue;
+    }
+    const auto it = std::find_if(boxes_.begin(), boxes_.end(), [&](const auto& b) { return b.first == c.id; });
+    if (it == boxes_.end()) continue;
+    const SiteBox gone = it->second;
+    boxes_.erase(it);
+    // Free again unless occupied in the original map or by another box still there.
+    for (const Cell& cell : cellsInside(map_, gone)) map_.set(cell, original_.occupied(cell));
+    for (const auto& kept : boxes_)
+      for (const Cell& cell : cellsInside(map_, kept.second)) map_.set(cell, true);
+    reopened_ = true;
+  }
+  // Prepare the site again (region growing, blocks, distance fields) and the clearance checker.
+  planning_map_ = std::make_shared<const PlanningMap>(map_, vehicle_, planner_config_);
+  checker_ = std::make_shared<const FootprintChecker>(map_, vehicle_);
+  map_update_ms_ += msSince(t0);
+  if (state_ == NavState::Driving && follower_ && routeBlocked(added)) state_ = NavState::Planning;
+}
+
+bool Navigator::routeBlocked(const std::vector<SiteBox>& added) const {
+  if (added.empty() || !follower_) return false;
+  // Only where the map changed: poses whose footprint can reach an added box.
+  const double r_fp = vehicle_.footprintRadius() + config_.blocked_clearance_m;
+  std::vector<std::pair<Vec2, double>> zones;
+  for (const SiteBox& b : added) zones.emplace_back(Vec2(b.x, b.y), 0.5 * std::hypot(b.length, b.width) + r_fp);
+  const double need = config_.blocked_clearance_m;
+  return forRemaining(*follower_, follower_->segment(), remaining_, config_.monitor_spacing_m, 1e9,
+                      [&](const Pose2& p) {
+                        bool near = false;
+                        for (const auto& [c, r] : zones) near = near || (p.position() - c).norm() <= r;
+                        return near && checker_->clearanceAbove(p, need, 10.0) < need;
+                      });
+}
+
+bool Navigator::meetsMover(const std::vector<MoverState>& movers, double v0) const {
+  // The machine on its current segment (it stops at the segment's end anyway), driving on
+  // (accelerating to cruise), against each mover at constant velocity.
+  const auto& seg = follower_->trajectory().segments()[static_cast<std::size_t>(follower_->segment())];
+  const double length = seg.curve.length();
+  const double s0 = std::clamp(length - remaining_, 0.0, length);
+  const double cruise = seg.direction == Gear::Backward ? controller_.cruise_speed_backward : controller_.cruise_speed_forward;
+  constexpr double kTimeStep = 0.25;
+  double s = s0, v = std::abs(v0);
+  for (double tau = 0.0; tau <= config_.mover_horizon_s + 1e-9; tau += kTimeStep) {
+    const OrientedBox machine = footprintBox(seg.poseAt(std::min(s, length)), vehicle_);
+    for (const MoverState& m : movers) {
+      OrientedBox b = m.box;
+      b.centre += tau * m.velocity;
+      if (overlap(machine, b, config_.mover_margin_m)) return true;
+    }
+    v = std::min(std::max(cruise, v), v + controller_.acceleration * kTimeStep);
+    s += v * kTimeStep;
+  }
+  return false;
+}
+
+Navigator::MoverAction Navigator::moverAction(const std::vector<MoverState>& movers, double speed) const {
+  if (movers.empty() || !follower_ || follower_->trajectory().empty()) return MoverAction::Go;
+  // Driving on meets a mover: stop and wait until it does not (a machine already on a crossing
+  // that can clear it in time drives on). A mover that drives into the standing machine is
+  // reported apart.
+  return meetsMover(movers, speed) ? MoverAction::Yield : MoverAction::Go;
+}
+
+bool Navigator::tryPlan(const Pose2& pose, double t, const std::string& reason) {
+  // No replan storms: at most max_replans_per_min in any 60 s.
+  replan_times_.erase(std::remove_if(replan_times_.begin(), replan_times_.end(),
+                                     [&](double x) { return x <= t - 60.0; }),
+                      replan_times_.end());
+  if (reason != "initial" && config_.max_replans_per_min > 0 &&
+      static_cast<int>(replan_times_.size()) >= config_.max_replans_per_min) {
+    state_ = NavState::Waiting;
+    next_retry_ = replan_times_.front() + 60.0;
+    if (no_path_since_ < 0.0) no_path_since_ = t;
+    return false;
+  }
+  replan_times_.push_back(t);
+  const auto t0 = Clock::now();
+  last_plan_ = Planner(planning_map_, planner_config_, trajectory_config_).plan(pose, goal_);
+  ReplanRecord rec;
+  rec.t = t;
+  rec.reason = reason;
+  rec.planning_time_ms = map_update_ms_ + msSince(t0);
+  rec.ok = static_cast<bool>(last_plan_);
+  map_update_ms_ = 0.0;
+  replans_.push_back(rec);
+  reopened_ = false;
+  if (!last_plan_) {
+    state_ = NavState::Waiting;
+    if (no_path_since_ < 0.0) no_path_since_ = t;
+    next_retry_ = t + config_.replan_retry_s;
+    return false;
+  }
+  if (follower_) {
+    corrections_ += follower_->corrections();
+    uncertain_wait_s_ += follower_->uncertainWaitTime();
+  }
+  follower_ = std::make_unique<PathFollower>(last_plan_.trajectory, vehicle_, controller_, checker_);
+  plans_.push_back(last_plan_.trajectory);
+  no_path_since_ = -1.0;
+  remaining_ = last_plan_.trajectory.empty() ? 0.0 : last_plan_.trajectory.segments().front().curve.length();
+  state_ = NavState::Driving;
+  return true;
+}
+
+Command Navigator::brake() const {
+  Command c;
+  c.speed = 0.0;
+  c.steering = last_steering_;
+  c.gear = last_gear_;
+  c.status = FollowerStatus::Settling;
+  c.segment = follower_ ? follower_->segment() : 0;
+  return c;
+}
+
+NavigatorOutput Navigator::step(const NavigatorInput& in) {
+  NavigatorOutput out;
+  if (isFinal(state_)) {
+    out.command = brake();
+    if (follower_) out.command.status = follower_->status();
+    out.state = state_;
+    return out;
+  }
+  applyChanges(in.changes);
+  const bool standing = std::abs(in.measured_speed) < std::max(controller_.standstill_speed, 0.02);
+  const double dt = std::max(0.0, in.dt);
+  if (state_ == NavState::Driving || state_ == NavState::Yielding) {
+    if (moverAction(in.movers, in.measured_speed) == MoverAction::Yield) {
+      if (state_ != NavState::Yielding) yield_since_ = in.t;
+      state_ = NavState::Yielding;
+      wait_s_ += dt;
+      // A mover that stays in the way (parked on the route) blocks like an obstacle.
+      if (in.t - yield_since_ >= config_.blocked_after_s) state_ = NavState::Blocked;
+      out.command = brake();
+      out.state = state_;
+      return out;
+    }
+    state_ = NavState::Driving;
+  }
+  if (state_ == NavState::Planning) {
+    // Brake to a stop, then plan from where the machine stands (it stops before any gear change).
+    out.command = brake();
+    if (standing) tryPlan(in.estimate.pose, in.t, "blocked");
+    out.state = state_;
+    return out;
+  }
+  if (state_ == NavState::Waiting) {
+    wait_s_ += dt;
+    out.command = brake();
+    if (no_path_since_ >= 0.0 && in.t - no_path_since_ >= config_.blocked_after_s) {
+      state_ = NavState::Blocked;
+    } else if (standing && (in.t >= next_retry_ || reopened_)) {
+      tryPlan(in.estimate.pose, in.t, reopened_ ? "reopened" : "retry");
+    }
+    out.state = state_;
+    return out;
+  }
+  // Driving.
+  Command c = follower_->step(in.estimate, in.measured_speed, in.dt);
+  remaining_ = c.remaining;
+  last_steering_ = c.steering;
+  last_gear_ = c.gear;
+  if (isFinal(c.status)) state_ = c.status == FollowerStatus::Reached ? NavState::Reached : NavState::Stopped;
+  out.command = c;
+  out.state = state_;
+  return out;
+}
+
+}  // namespace sitenav

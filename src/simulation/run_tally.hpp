@@ -1,0 +1,63 @@
+#pragma once
+// What both closed loops (simulate, simulateNavigation) tally while they run and how they fill
+// the result's final fields: one definition of each figure of result.json (internal header).
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "sitenav/localization/estimate.hpp"
+#include "sitenav/simulation/simulator.hpp"
+
+namespace sitenav::detail {
+
+struct RunTally {
+  double sum_sq = 0.0, max_lat = 0.0;
+  long lat_samples = 0;
+  double min_clear = 0.0;
+
+  /// The true rear axle's lateral error while the machine moves.
+  void lateral(double lat) {
+    sum_sq += lat * lat;
+    max_lat = std::max(max_lat, std::abs(lat));
+    ++lat_samples;
+  }
+  /// Filter consistency: per position axis, is the true error within 2 sigma of the estimate's own?
+  static void consistency(const Estimate& est, const Pose2& truth, SimResult& r) {
+    const double e[2] = {truth.x - est.pose.x, truth.y - est.pose.y};
+    for (int i = 0; i < 2; ++i) {
+      const double var = est.covariance(i, i);
+      ++r.consistency_samples;
+      if (std::isfinite(var) && std::abs(e[i]) <= 2.0 * std::sqrt(std::max(0.0, var))) ++r.consistency_inside;
+    }
+  }
+  /// The final fields of `r` from the machine's last state.
+  void finish(SimResult& r, SimStatus status, const VehicleState& s, const Pose2& goal, double duration) const {
+    r.status = status;
+    r.final_pose = s.pose;
+    r.duration_s = duration;
+    r.distance_m = s.distance;
+    r.final_position_error_m = (s.pose.position() - goal.position()).norm();
+    r.final_heading_error_deg = rad2deg(std::abs(normalizeAngle(s.pose.yaw - goal.yaw)));
+    r.rms_lateral_error_m = lat_samples > 0 ? std::sqrt(sum_sq / static_cast<double>(lat_samples)) : 0.0;
+    r.max_lateral_error_m = max_lat;
+    r.min_clearance_m = min_clear;
+  }
+};
+
+/// The run's status when the follower ended with `f`.
+inline SimStatus simStatusOf(FollowerStatus f) {
+  return f == FollowerStatus::Reached            ? SimStatus::Reached
+         : f == FollowerStatus::StoppedShort     ? SimStatus::StoppedShort
+         : f == FollowerStatus::StoppedUncertain ? SimStatus::StoppedUncertain
+                                                 : SimStatus::Aborted;
+}
+
+/// result.json `message` of a run that ended with `status`.
+inline std::string messageOf(SimStatus status, AbortReason reason) {
+  if (status == SimStatus::Aborted) return std::string("aborted: ") + toString(reason);
+  if (status == SimStatus::StoppedUncertain) return "stopped: the localization uncertainty did not fit the clearance";
+  if (status == SimStatus::Blocked) return "blocked: no path to the target";
+  return toString(status);
+}
+
+}  // namespace sitenav::detail

@@ -1,0 +1,132 @@
+// Live navigation on a changing site (issue 16): the Navigator in closed loop
+// (simulateNavigation) with boxes that appear and go and machines that move.
+#include <gtest/gtest.h>
+
+#include <memory>
+
+#include "sitenav/simulation/navigation_sim.hpp"
+
+using namespace sitenav;
+
+namespace {
+
+/// A 140 x 60 m yard with a wall across it at x 60..62, open only between y 20 and 40 (a
+/// passage 20 m wide) when `passage`, open over y 0..20 and 40..60 too when not.
+NavigationProblem yard(bool passage_only) {
+  auto map = std::make_shared<GridMap>(140, 60, 1.0);
+  for (int j = 0; j < 60; ++j)
+    for (int i = 60; i < 62; ++i)
+      if ((j < 20 || j >= 40) && (passage_only || (j >= 5 && j < 55))) map->set(i, j, true);
+  NavigationProblem p;
+  p.map = map;
+  p.start = Pose2{20.0, 30.0, 0.0};
+  p.goal = Pose2{115.0, 30.0, 0.0};
+  p.planner.time_budget_s = 30.0;  // planning is tested, not the deadline
+  p.navigator.blocked_after_s = 60.0;
+  return p;
+}
+
+SiteEvent addBox(double t, int id, double x, double y, double length, double width) {
+  SiteEvent e;
+  e.t = t;
+  e.add = true;
+  e.box = SiteBox{x, y, 0.0, length, width};
+  e.box_id = id;
+  return e;
+}
+
+SiteEvent removeBox(double t, const SiteEvent& added) {
+  SiteEvent e = added;
+  e.t = t;
+  e.add = false;
+  return e;
+}
+
+SimulationConfig config(double max_time = 600.0) {
+  SimulationConfig c;
+  c.max_time = max_time;
+  c.record_trace = false;
+  return c;
+}
+
+}  // namespace
+
+TEST(Navigation, AStaticSiteIsDrivenAsBefore) {
+  const SimResult r = simulateNavigation(yard(true), config());
+  EXPECT_EQ(r.status, SimStatus::Reached) << r.message;
+  EXPECT_EQ(r.replans, 0);
+  EXPECT_EQ(r.events_seen, 0);
+  EXPECT_LE(r.final_position_error_m, 0.10);
+  EXPECT_GT(r.min_clearance_m, 0.0);
+  EXPECT_EQ(r.plans.size(), 1u);
+}
+
+TEST(Navigation, APileDroppedOnTheRouteIsDrivenAround) {
+  NavigationProblem p = yard(false);
+  // 8 s in, a pile fills the 20 m passage the straight route takes; the ways round stay open.
+  p.dynamics.events = {addBox(8.0, 0, 61.0, 30.0, 12.0, 22.0)};
+  const SimResult r = simulateNavigation(p, config());
+  EXPECT_EQ(r.status, SimStatus::Reached) << r.message;
+  EXPECT_GE(r.replans, 1);
+  EXPECT_EQ(r.events_seen, 1);
+  ASSERT_FALSE(r.replan_records.empty());
+  EXPECT_EQ(r.replan_records.front().reason, "blocked");
+  EXPECT_TRUE(r.replan_records.back().ok);
+  EXPECT_GT(r.min_clearance_m, 0.0);  // against the pile too
+  EXPECT_GE(r.plans.size(), 2u);
+}
+
+TEST(Navigation, AClosedPassageWithoutADetourEndsBlocked) {
+  NavigationProblem p = yard(true);
+  p.dynamics.events = {addBox(8.0, 0, 61.0, 30.0, 4.0, 22.0)};
+  const SimResult r = simulateNavigation(p, config());
+  EXPECT_EQ(r.status, SimStatus::Blocked) << r.message;
+  // Within the documented wait: blocked_after_s after the first failed plan (plus the braking).
+  EXPECT_LE(r.duration_s, 8.0 + 20.0 + p.navigator.blocked_after_s);
+  EXPECT_GE(r.wait_s, p.navigator.blocked_after_s - 1.0);
+  EXPECT_GT(r.min_clearance_m, 0.0);
+  for (const ReplanRecord& rec : r.replan_records) EXPECT_FALSE(rec.ok);
+  // No replan storm: at most one try per replan_retry_s.
+  EXPECT_LE(r.replans, static_cast<int>(p.navigator.blocked_after_s / p.navigator.replan_retry_s) + 2);
+}
+
+TEST(Navigation, APassageClosedAndReopenedIsWaitedFor) {
+  NavigationProblem p = yard(true);
+  const SiteEvent fence = addBox(8.0, 0, 61.0, 30.0, 4.0, 22.0);
+  p.dynamics.events = {fence, removeBox(40.0, fence)};
+  const SimResult r = simulateNavigation(p, config());
+  EXPECT_EQ(r.status, SimStatus::Reached) << r.message;
+  EXPECT_EQ(r.events_seen, 2);
+  EXPECT_GT(r.wait_s, 10.0);
+  ASSERT_FALSE(r.replan_records.empty());
+  EXPECT_EQ(r.replan_records.back().reason, "reopened");
+  EXPECT_TRUE(r.replan_records.back().ok);
+}
+
+TEST(Navigation, AMoverCrossingTheRouteIsYieldedTo) {
+  NavigationProblem p = yard(false);
+  Mover truck;
+  truck.length = 8.0;
+  truck.width = 3.0;
+  truck.speed = 1.5;
+  truck.start_t = 0.0;
+  truck.path = {Vec2(45.0, 58.0), Vec2(45.0, 2.0)};  // crosses the route at x 45 at about t = 19 s
+  p.dynamics.movers = {truck};
+  const SimResult r = simulateNavigation(p, config());
+  EXPECT_EQ(r.status, SimStatus::Reached) << r.message;
+  EXPECT_GT(r.wait_s, 1.0);         // it stopped for the truck
+  EXPECT_GT(r.min_clearance_m, 0.0);
+  EXPECT_EQ(r.mover_contacts, 0);
+}
+
+TEST(Navigation, ChangesBeyondThePerceptionRangeAreLearntLate) {
+  NavigationProblem p = yard(false);
+  p.dynamics.events = {addBox(1.0, 0, 61.0, 30.0, 12.0, 22.0)};
+  p.dynamics.perception_range_m = 15.0;
+  const SimResult r = simulateNavigation(p, config());
+  EXPECT_EQ(r.status, SimStatus::Reached) << r.message;
+  ASSERT_FALSE(r.replan_records.empty());
+  // The pile is 41 m away at t = 1 s: the machine learns of it only when it is within 15 m.
+  EXPECT_GT(r.replan_records.front().t, 10.0);
+  EXPECT_GT(r.min_clearance_m, 0.0);
+}
