@@ -80,6 +80,8 @@ endif()
 if(SITENAV_BUILD_APPS AND NOT SITENAV_FUZZ AND NOT SITENAV_SANITIZE)
   add_executable(closed_loop_eval tools/closed_loop_eval.cpp)
   target_link_libraries(closed_loop_eval PRIVATE sitenav sitenav_io CLI11::CLI11 yaml-cpp)
+  add_executable(live_eval tools/live_eval.cpp)
+  target_link_libraries(live_eval PRIVATE sitenav sitenav_io CLI11::CLI11 yaml-cpp)
 endif()
 
 # --- install: headers, libraries, the CLI and the CMake package sitenav::{sitenav,io,render} --

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 
 
 namespace sitenav {
@@ -113,34 +114,50 @@ bool Navigator::routeBlocked(const std::vector<SiteBox>& added) const {
                       });
 }
 
-bool Navigator::meetsMover(const std::vector<MoverState>& movers, double v0) const {
+double Navigator::meetsMover(const std::vector<MoverState>& movers, double v0, bool stop) const {
   // The machine on its current segment (it stops at the segment's end anyway), driving on
-  // (accelerating to cruise), against each mover at constant velocity.
+  // (accelerating to cruise) or braking now, against each mover at constant velocity. Returns
+  // the first time [s] they come within mover_margin_m, infinity when not within the horizon.
   const auto& seg = follower_->trajectory().segments()[static_cast<std::size_t>(follower_->segment())];
   const double length = seg.curve.length();
-  const double s0 = std::clamp(length - remaining_, 0.0, length);
-  const double cruise = seg.direction == Gear::Backward ? controller_.cruise_speed_backward : controller_.cruise_speed_forward;
-  constexpr double kTimeStep = 0.25;
-  double s = s0, v = std::abs(v0);
+  constexpr double kTimeStep = 0.5;
+  double s = std::clamp(length - remaining_, 0.0, length), v = std::abs(v0);
   for (double tau = 0.0; tau <= config_.mover_horizon_s + 1e-9; tau += kTimeStep) {
     const OrientedBox machine = footprintBox(seg.poseAt(std::min(s, length)), vehicle_);
     for (const MoverState& m : movers) {
       OrientedBox b = m.box;
       b.centre += tau * m.velocity;
-      if (overlap(machine, b, config_.mover_margin_m)) return true;
+      if (overlap(machine, b, config_.mover_margin_m)) return tau;
     }
-    v = std::min(std::max(cruise, v), v + controller_.acceleration * kTimeStep);
+    // The drive follows its set-point with a lag before it brakes.
+    if (stop) v = tau < vehicle_.speed_time_constant ? v : std::max(0.0, v - controller_.deceleration * kTimeStep);
+    else v = std::min(follower_->speedProfile().speedAt(follower_->segment(), std::min(s, length)),
+                      v + controller_.acceleration * kTimeStep);
     s += v * kTimeStep;
   }
-  return false;
+  return std::numeric_limits<double>::infinity();
 }
 
-Navigator::MoverAction Navigator::moverAction(const std::vector<MoverState>& movers, double speed) const {
+Navigator::MoverAction Navigator::moverAction(const std::vector<MoverState>& movers, double speed,
+                                              const Vec2& here) const {
   if (movers.empty() || !follower_ || follower_->trajectory().empty()) return MoverAction::Go;
-  // Driving on meets a mover: stop and wait until it does not (a machine already on a crossing
-  // that can clear it in time drives on). A mover that drives into the standing machine is
+  // Movers that cannot come near within the horizon, whatever either does, need no closer look.
+  const double cruise = std::max(controller_.cruise_speed_forward, controller_.cruise_speed_backward);
+  bool any = false;
+  for (const MoverState& m : movers) {
+    const double reach = (cruise + m.velocity.norm()) * config_.mover_horizon_s + vehicle_.footprintRadius() +
+                         std::hypot(m.box.half_length, m.box.half_width) + 2.0 * config_.mover_margin_m;
+    any = any || (m.box.centre - here).norm() <= reach;
+  }
+  if (!any) return MoverAction::Go;
+  // Driving on meets a mover: stop and wait until it does not. But a machine already in a
+  // mover's way (on a crossing) that would be met standing too drives on when that meets it
+  // later, or not at all: it clears the way. A mover that drives into the standing machine is
   // reported apart.
-  return meetsMover(movers, speed) ? MoverAction::Yield : MoverAction::Go;
+  const double go = meetsMover(movers, speed, false);
+  if (!std::isfinite(go)) return MoverAction::Go;
+  const double stand = meetsMover(movers, speed, true);
+  return std::isfinite(stand) && go > stand ? MoverAction::Go : MoverAction::Yield;
 }
 
 bool Navigator::tryPlan(const Pose2& pose, double t, const std::string& reason) {
@@ -206,7 +223,12 @@ NavigatorOutput Navigator::step(const NavigatorInput& in) {
   const bool standing = std::abs(in.measured_speed) < std::max(controller_.standstill_speed, 0.02);
   const double dt = std::max(0.0, in.dt);
   if (state_ == NavState::Driving || state_ == NavState::Yielding) {
-    if (moverAction(in.movers, in.measured_speed) == MoverAction::Yield) {
+    // The prediction looks 20 s ahead: a new look every kMoverCheckPeriod is enough.
+    if (in.t - mover_check_t_ >= kMoverCheckPeriod - 1e-9 || in.movers.empty()) {
+      mover_check_t_ = in.t;
+      mover_action_ = moverAction(in.movers, in.measured_speed, in.estimate.pose.position());
+    }
+    if (mover_action_ == MoverAction::Yield) {
       if (state_ != NavState::Yielding) yield_since_ = in.t;
       state_ = NavState::Yielding;
       wait_s_ += dt;

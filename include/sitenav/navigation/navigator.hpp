@@ -37,7 +37,7 @@ struct NavigatorConfig {
   double replan_retry_s = 5.0;       ///< [s] without a path: plan again this often
   double blocked_after_s = 120.0;    ///< [s] without a path this long: blocked
   int max_replans_per_min = 10;      ///< replans in any 60 s window; more wait (no replan storms)
-  double mover_horizon_s = 6.0;      ///< [s] movers are predicted this far ahead (constant velocity)
+  double mover_horizon_s = 20.0;     ///< [s] movers are predicted this far ahead (constant velocity)
   double mover_margin_m = 0.5;       ///< [m] the machine's and a mover's footprints keep this apart
   double blocked_clearance_m = 0.05; ///< [m] a planned pose closer than this to a new obstacle blocks
   double monitor_spacing_m = 0.5;    ///< [m] poses of the remaining trajectory checked
@@ -104,10 +104,10 @@ class Navigator {
   void applyChanges(const std::vector<MapChange>& changes);
   bool routeBlocked(const std::vector<SiteBox>& added) const;
   enum class MoverAction { Go, Yield };
-  /// True when the machine, driving on along its segment, comes within mover_margin_m of a mover
-  /// (constant velocity) over the horizon.
-  bool meetsMover(const std::vector<MoverState>& movers, double speed) const;
-  MoverAction moverAction(const std::vector<MoverState>& movers, double speed) const;
+  /// [s] when the machine, driving on along its segment (or braking now, `stop`), first comes
+  /// within mover_margin_m of a mover (constant velocity); infinity: not within the horizon.
+  double meetsMover(const std::vector<MoverState>& movers, double speed, bool stop) const;
+  MoverAction moverAction(const std::vector<MoverState>& movers, double speed, const Vec2& here) const;
   bool tryPlan(const Pose2& pose, double t, const std::string& reason);
   Command brake() const;
 
@@ -132,6 +132,9 @@ class Navigator {
   bool reopened_ = false;             ///< a box went since the last failed plan: retry now
   double wait_s_ = 0.0;
   double yield_since_ = 0.0;          ///< [s] start of the current yield
+  static constexpr double kMoverCheckPeriod = 0.25;  ///< [s]
+  double mover_check_t_ = -1e9;       ///< [s] the last mover look
+  MoverAction mover_action_ = MoverAction::Go;
   int events_seen_ = 0;
   double remaining_ = 0.0;            ///< [m] the follower's distance to its segment's end
   double last_steering_ = 0.0;

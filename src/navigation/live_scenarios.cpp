@@ -1,0 +1,181 @@
+#include "sitenav/navigation/live_scenarios.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <memory>
+#include <random>
+
+#include "sitenav/planning/planner.hpp"
+#include "sitenav/planning/planning_map.hpp"
+
+namespace sitenav {
+
+namespace {
+
+constexpr std::array<std::pair<LiveFamily, const char*>, 6> kNames{{
+    {LiveFamily::PileOnRoute, "pile_on_route"},
+    {LiveFamily::ClosedDetour, "closed_detour"},
+    {LiveFamily::ClosedNoDetour, "closed_no_detour"},
+    {LiveFamily::ClosedReopened, "closed_reopened"},
+    {LiveFamily::MoverCrossing, "mover_crossing"},
+    {LiveFamily::MoverAlong, "mover_along"},
+}};
+
+/// Uniform numbers from a 64-bit Mersenne Twister, computed here so a seed means the same site
+/// with every standard library.
+class Draw {
+ public:
+  explicit Draw(std::uint64_t seed) : rng_(seed * 0x9E3779B97F4A7C15ULL + 16) {}
+  double operator()(double a, double b) { return a + (b - a) * static_cast<double>(rng_() >> 11) * 0x1.0p-53; }
+
+ private:
+  std::mt19937_64 rng_;
+};
+
+struct Passage {
+  double y = 0.0, width = 0.0;  ///< [m] centre and width
+};
+
+void fill(GridMap& map, double x0, double y0, double x1, double y1) {
+  const Cell a = map.worldToCell(x0, y0), b = map.worldToCell(x1, y1);
+  for (int j = std::max(0, a.j); j <= std::min(map.height() - 1, b.j); ++j)
+    for (int i = std::max(0, a.i); i <= std::min(map.width() - 1, b.i); ++i) map.set(i, j, true);
+}
+
+/// The route the machine would take on the static site (the default planner).
+Trajectory plannedRoute(const LiveScenario& s) {
+  const VehicleParams thor;
+  PlannerConfig pc;
+  TrajectoryConfig tc;
+  applyVehicleMargins(thor, pc, tc);
+  pc.time_budget_s = 30.0;  // the generator must not depend on the machine's load
+  auto pm = std::make_shared<const PlanningMap>(s.map, thor, pc);
+  const PlanResult r = Planner(pm, pc, tc).plan(s.start, s.goal);
+  return r ? r.trajectory : Trajectory{};
+}
+
+/// The pose at arc length `s` along the whole trajectory.
+Pose2 poseAlong(const Trajectory& t, double s) {
+  for (const TrajectorySegment& seg : t.segments()) {
+    if (s <= seg.curve.length()) return seg.poseAt(s);
+    s -= seg.curve.length();
+  }
+  return t.segments().back().poseAt(t.segments().back().curve.length());
+}
+
+}  // namespace
+
+const char* toString(LiveFamily f) {
+  for (const auto& [k, n] : kNames)
+    if (k == f) return n;
+  return "unknown";
+}
+
+std::optional<LiveFamily> liveFamilyFromString(const std::string& s) {
+  for (const auto& [k, n] : kNames)
+    if (s == n) return k;
+  return std::nullopt;
+}
+
+LiveScenario generateLiveScenario(LiveFamily family, std::uint64_t seed) {
+  Draw draw(seed * 8 + static_cast<std::uint64_t>(family));
+  const double W = std::round(draw(160.0, 260.0)), H = std::round(draw(70.0, 110.0));
+  LiveScenario sc{GridMap(static_cast<int>(W), static_cast<int>(H), 1.0), {}, {}, {}, true};
+  const double xw = std::round(draw(0.4, 0.6) * W);  // the wall across the yard, 3 m thick
+  const bool two = family == LiveFamily::PileOnRoute || family == LiveFamily::ClosedDetour ||
+                   family == LiveFamily::MoverCrossing || family == LiveFamily::MoverAlong;
+  std::vector<Passage> passages;
+  if (two) {
+    passages.push_back({draw(0.2, 0.35) * H, draw(12.0, 18.0)});
+    passages.push_back({draw(0.65, 0.8) * H, draw(12.0, 18.0)});
+  } else {
+    passages.push_back({draw(0.35, 0.65) * H, draw(12.0, 18.0)});
+  }
+  double y = 0.0;
+  for (const Passage& p : passages) {
+    fill(sc.map, xw, y, xw + 2.0, p.y - 0.5 * p.width - 0.5);
+    y = p.y + 0.5 * p.width + 0.5;
+  }
+  fill(sc.map, xw, y, xw + 2.0, H);
+  // A few piles that stay (material, containers), clear of the passages, start and goal.
+  sc.start = Pose2{draw(18.0, 28.0), draw(0.3, 0.7) * H, draw(-0.5, 0.5)};
+  sc.goal = Pose2{W - draw(22.0, 32.0), draw(0.3, 0.7) * H, draw(-0.5, 0.5)};
+  for (int n = static_cast<int>(draw(2.0, 6.0)); n > 0; --n) {
+    const double cx = draw(10.0, W - 10.0), cy = draw(8.0, H - 8.0), hw = draw(2.0, 5.0), hh = draw(2.0, 5.0);
+    bool clear = (Vec2(cx, cy) - sc.start.position()).norm() > 22.0 && (Vec2(cx, cy) - sc.goal.position()).norm() > 22.0 &&
+                 std::abs(cx - xw) > 14.0;
+    if (clear) fill(sc.map, cx - hw, cy - hh, cx + hw, cy + hh);
+  }
+  const Trajectory route = plannedRoute(sc);
+  if (route.empty()) return sc;  // no route on the static site: the generator's caller counts it
+  const double length = route.length();
+  SiteDynamics& d = sc.dynamics;
+  // The passage the route takes: where it crosses the wall.
+  Passage used = passages.front();
+  for (double s = 0.0; s <= length; s += 0.5) {
+    const Pose2 p = poseAlong(route, s);
+    if (std::abs(p.x - (xw + 1.0)) < 0.5) {
+      for (const Passage& q : passages)
+        if (std::abs(p.y - q.y) < std::abs(p.y - used.y)) used = q;
+      break;
+    }
+  }
+  const SiteBox fence{xw + 1.0, used.y, 0.0, 5.0, used.width + 3.0};
+  auto event = [](double t, const SiteBox& b, int id, bool add) {
+    SiteEvent e;
+    e.t = t;
+    e.add = add;
+    e.box = b;
+    e.box_id = id;
+    return e;
+  };
+  switch (family) {
+    case LiveFamily::PileOnRoute: {
+      const double t = draw(3.0, 15.0);
+      // Ahead of where the machine can be by then, before the wall (a pile in the passage
+      // would be ClosedDetour).
+      const double s = std::clamp(draw(1.4 * t + 20.0, 1.4 * t + 45.0), 0.0, length - 25.0);
+      const Pose2 p = poseAlong(route, s);
+      if (std::abs(p.x - xw) < 12.0) break;  // too near the wall: a quiet site instead
+      d.events.push_back(event(t, SiteBox{p.x, p.y, p.yaw, draw(6.0, 12.0), draw(8.0, 14.0)}, 0, true));
+      break;
+    }
+    case LiveFamily::ClosedDetour:
+    case LiveFamily::ClosedNoDetour:
+    case LiveFamily::ClosedReopened: {
+      // Closed long before the machine can get there (it drives at most 1.4 m/s).
+      const double reach_t = std::max(0.0, (xw - sc.start.x - 15.0) / 1.4);
+      const double t = std::min(draw(3.0, 15.0), 0.5 * reach_t);
+      d.events.push_back(event(t, fence, 0, true));
+      if (family == LiveFamily::ClosedReopened) d.events.push_back(event(t + draw(40.0, 100.0), fence, 0, false));
+      sc.path_exists = family != LiveFamily::ClosedNoDetour;
+      break;
+    }
+    case LiveFamily::MoverCrossing: {
+      Mover m;
+      m.speed = draw(1.0, 3.0);
+      m.start_t = draw(0.0, 20.0);
+      m.loop = true;
+      const double x = draw(0.3, 0.8) * (xw - sc.start.x) + sc.start.x;
+      m.path = {Vec2(x, 5.0), Vec2(x, H - 5.0)};
+      d.movers.push_back(m);
+      break;
+    }
+    case LiveFamily::MoverAlong: {
+      Mover m;
+      m.speed = draw(0.6, 0.9);
+      m.start_t = 0.0;
+      const double s0 = draw(25.0, 35.0), run = std::min(draw(30.0, 50.0), length - s0 - 20.0);
+      for (double s = s0; s <= s0 + run; s += 5.0) m.path.push_back(poseAlong(route, s).position());
+      const Pose2 last = poseAlong(route, s0 + run);
+      const double side = draw(0.0, 1.0) < 0.5 ? 1.0 : -1.0;  // turns off to a side and parks
+      m.path.push_back(last.position() + 18.0 * side * Vec2(-std::sin(last.yaw), std::cos(last.yaw)));
+      if (m.path.size() >= 2) d.movers.push_back(m);
+      break;
+    }
+  }
+  return sc;
+}
+
+}  // namespace sitenav
