@@ -424,6 +424,7 @@ PreparedScenario prepareScenario(const Scenario& sc, GridMap map) {
     nav->trajectory = sc.trajectory;
     nav->controller = sc.controller;
     nav->navigator = sc.navigation;
+    nav->navigator.route_clearance_m = std::max(nav->navigator.route_clearance_m, wide);
     nav->dynamics = sc.dynamics;
     out.navigation = std::move(nav);
   }

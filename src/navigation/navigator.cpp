@@ -58,7 +58,24 @@ Navigator::Navigator(const GridMap& site, const VehicleParams& vehicle, const Pl
       trajectory_config_(trajectory),
       controller_(controller),
       config_(config) {
+  wide_config_ = planner_config_;
+  wide_trajectory_ = trajectory_config_;
+  wide_config_.safety_margin = std::max(wide_config_.safety_margin, config_.route_clearance_m);
+  wide_trajectory_.required_clearance_m = config_.route_clearance_m;
+  prepareMaps();
+}
+
+void Navigator::prepareMaps() {
+  // Region growing, blocks and distance fields of the site as known now, and its checker.
   planning_map_ = std::make_shared<const PlanningMap>(map_, vehicle_, planner_config_);
+  wide_map_.reset();
+  if (config_.route_clearance_m > trajectory_config_.required_clearance_m) {
+    try {
+      wide_map_ = std::make_shared<const PlanningMap>(map_, vehicle_, wide_config_);
+    } catch (const std::invalid_argument&) {
+      // A growth the planner refuses (too large for the map): ordinary routes only.
+    }
+  }
   checker_ = std::make_shared<const FootprintChecker>(map_, vehicle_);
 }
 
@@ -92,9 +109,7 @@ void Navigator::applyChanges(const std::vector<MapChange>& changes) {
       for (const Cell& cell : cellsInside(map_, kept.second)) map_.set(cell, true);
     reopened_ = true;
   }
-  // Prepare the site again (region growing, blocks, distance fields) and the clearance checker.
-  planning_map_ = std::make_shared<const PlanningMap>(map_, vehicle_, planner_config_);
-  checker_ = std::make_shared<const FootprintChecker>(map_, vehicle_);
+  prepareMaps();
   map_update_ms_ += msSince(t0);
   if (state_ == NavState::Driving && follower_ && routeBlocked(added)) state_ = NavState::Planning;
 }
@@ -127,7 +142,7 @@ double Navigator::meetsMover(const std::vector<MoverState>& movers, double v0, b
     for (const MoverState& m : movers) {
       OrientedBox b = m.box;
       b.centre += tau * m.velocity;
-      if (overlap(machine, b, config_.mover_margin_m)) return tau;
+      if (overlap(machine, b, margin_)) return tau;
     }
     // The drive follows its set-point with a lag before it brakes.
     if (stop) v = tau < vehicle_.speed_time_constant ? v : std::max(0.0, v - controller_.deceleration * kTimeStep);
@@ -146,7 +161,7 @@ Navigator::MoverAction Navigator::moverAction(const std::vector<MoverState>& mov
   bool any = false;
   for (const MoverState& m : movers) {
     const double reach = (cruise + m.velocity.norm()) * config_.mover_horizon_s + vehicle_.footprintRadius() +
-                         std::hypot(m.box.half_length, m.box.half_width) + 2.0 * config_.mover_margin_m;
+                         std::hypot(m.box.half_length, m.box.half_width) + 2.0 * margin_;
     any = any || (m.box.centre - here).norm() <= reach;
   }
   if (!any) return MoverAction::Go;
@@ -174,7 +189,9 @@ bool Navigator::tryPlan(const Pose2& pose, double t, const std::string& reason) 
   }
   replan_times_.push_back(t);
   const auto t0 = Clock::now();
-  last_plan_ = Planner(planning_map_, planner_config_, trajectory_config_).plan(pose, goal_);
+  last_plan_ = PlanResult{};
+  if (wide_map_) last_plan_ = Planner(wide_map_, wide_config_, wide_trajectory_).plan(pose, goal_);
+  if (!last_plan_) last_plan_ = Planner(planning_map_, planner_config_, trajectory_config_).plan(pose, goal_);
   ReplanRecord rec;
   rec.t = t;
   rec.reason = reason;
@@ -226,6 +243,15 @@ NavigatorOutput Navigator::step(const NavigatorInput& in) {
     // The prediction looks 20 s ahead: a new look every kMoverCheckPeriod is enough.
     if (in.t - mover_check_t_ >= kMoverCheckPeriod - 1e-9 || in.movers.empty()) {
       mover_check_t_ = in.t;
+      // The margin grows with the estimate's uncertainty as the follower's clearance does:
+      // k sigma_fp (ControllerConfig::uncertainty_k; sigma_fp = sigma_pos + r sigma_yaw).
+      const Eigen::Matrix3d& P = in.estimate.covariance;
+      const double a = P(0, 0), b = P(0, 1), c = P(1, 1);
+      const double lmax = 0.5 * (a + c) + std::sqrt(0.25 * (a - c) * (a - c) + b * b);
+      const double sigma_fp = (std::isfinite(lmax) && lmax > 0.0 ? std::sqrt(lmax) : 0.0) +
+                              vehicle_.footprintRadius() * std::sqrt(std::max(0.0, P(2, 2)));
+      // Each rectangle grows by half of what they keep apart.
+      margin_ = 0.5 * (config_.mover_margin_m + controller_.uncertainty_k * (std::isfinite(sigma_fp) ? sigma_fp : 0.0));
       mover_action_ = moverAction(in.movers, in.measured_speed, in.estimate.pose.position());
     }
     if (mover_action_ == MoverAction::Yield) {

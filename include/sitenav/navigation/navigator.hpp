@@ -38,9 +38,13 @@ struct NavigatorConfig {
   double blocked_after_s = 120.0;    ///< [s] without a path this long: blocked
   int max_replans_per_min = 10;      ///< replans in any 60 s window; more wait (no replan storms)
   double mover_horizon_s = 20.0;     ///< [s] movers are predicted this far ahead (constant velocity)
-  double mover_margin_m = 0.5;       ///< [m] the machine's and a mover's footprints keep this apart
+  double mover_margin_m = 1.0;       ///< [m] the machine's and a mover's footprints keep this apart (+ k sigma_fp)
   double blocked_clearance_m = 0.05; ///< [m] a planned pose closer than this to a new obstacle blocks
   double monitor_spacing_m = 0.5;    ///< [m] poses of the remaining trajectory checked
+  /// [m] > the trajectory's required clearance: every plan is first made with this clearance
+  /// (safety margin and required clearance), the ordinary route when there is none — what the
+  /// follower's uncertainty rule will need (io::uncertaintyClearance). 0: ordinary routes only.
+  double route_clearance_m = 0.0;
 };
 
 /// A change of the site since the last cycle: a box that appeared (`add`) or went.
@@ -118,6 +122,10 @@ class Navigator {
   ControllerConfig controller_;
   NavigatorConfig config_;
   std::shared_ptr<const PlanningMap> planning_map_;
+  std::shared_ptr<const PlanningMap> wide_map_;  ///< grown by route_clearance_m (null: none)
+  PlannerConfig wide_config_;
+  TrajectoryConfig wide_trajectory_;
+  void prepareMaps();
   std::shared_ptr<const FootprintChecker> checker_;
   std::vector<std::pair<int, SiteBox>> boxes_;  ///< active added boxes
   std::unique_ptr<PathFollower> follower_;
@@ -135,6 +143,7 @@ class Navigator {
   static constexpr double kMoverCheckPeriod = 0.25;  ///< [s]
   double mover_check_t_ = -1e9;       ///< [s] the last mover look
   MoverAction mover_action_ = MoverAction::Go;
+  double margin_ = 0.0;               ///< [m] each footprint's growth in the mover look
   int events_seen_ = 0;
   double remaining_ = 0.0;            ///< [m] the follower's distance to its segment's end
   double last_steering_ = 0.0;
