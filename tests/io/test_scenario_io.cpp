@@ -205,3 +205,52 @@ TEST(ResultJson, EverySpecKey) {
   EXPECT_TRUE(j["min_clearance_m"].is_null());  // never an invalid JSON number
   EXPECT_FALSE(io::resultJson(r, false).contains("trace"));
 }
+
+// A changing site (issue 16): events, movers, perception, navigation.
+TEST(ScenarioIo, ChangingSiteKeys) {
+  const std::string live = std::string(kGood) + R"(
+events:
+  - { t: 15.0, add_box: { x: 100.0, y: 27.0, yaw_deg: 90, length: 12.0, width: 54.0 } }
+  - { t: 20.0, add_box: { x: 10.0, y: 7.0, length: 2.0, width: 4.0 } }
+  - { t: 120.0, remove_box: 0 }
+movers:
+  - { length: 8.0, width: 3.0, speed: 2.0, start_t: 5.0, loop: true, path: [[100.0, 3.0], [100.0, 77.0]] }
+perception: { range_m: 60 }
+navigation: { blocked_after_s: 30, max_replans_per_min: 4 }
+)";
+  const io::Scenario sc = io::parseScenario(live, "live.yaml", "/base");
+  ASSERT_EQ(sc.dynamics.events.size(), 3u);
+  EXPECT_TRUE(sc.dynamics.events[0].add);
+  EXPECT_NEAR(sc.dynamics.events[0].box.yaw, kPi / 2, 1e-12);
+  EXPECT_EQ(sc.dynamics.events[1].box_id, 1);
+  EXPECT_FALSE(sc.dynamics.events[2].add);
+  EXPECT_EQ(sc.dynamics.events[2].box_id, 0);
+  EXPECT_DOUBLE_EQ(sc.dynamics.events[2].box.width, 54.0);  // the removed box
+  ASSERT_EQ(sc.dynamics.movers.size(), 1u);
+  EXPECT_TRUE(sc.dynamics.movers[0].loop);
+  EXPECT_EQ(sc.dynamics.movers[0].path.size(), 2u);
+  EXPECT_DOUBLE_EQ(sc.dynamics.perception_range_m, 60.0);
+  EXPECT_DOUBLE_EQ(sc.navigation.blocked_after_s, 30.0);
+  EXPECT_EQ(sc.navigation.max_replans_per_min, 4);
+  EXPECT_TRUE(io::parseScenario(kGood, "static.yaml", "/base").dynamics.empty());
+
+  const std::pair<std::string, std::string> bad[] = {
+      {"t: 20.0, add_box", "t: 10.0, add_box"},                      // out of time order
+      {"remove_box: 0", "remove_box: 2"},                            // no such add_box yet
+      {"remove_box: 0 }", "remove_box: 0, add_box: { x: 1, y: 1, length: 1, width: 1 } }"},  // both
+      {"length: 2.0, width: 4.0", "length: 2.0, width: 0"},          // empty box
+      {"yaw_deg: 90,", "yaw_deg: 90, height: 3,"},                   // unknown key
+      {"[[100.0, 3.0], [100.0, 77.0]]", "[[100.0, 3.0]]"},           // one point
+      {"[[100.0, 3.0], [100.0, 77.0]]", "[[100.0, 3.0], [100.0]]"},  // not a point
+      {"speed: 2.0", "speed: 0"},                                    // a mover that never moves
+      {"range_m: 60", "range_m: 0"},
+      {"max_replans_per_min: 4", "max_replans_per_min: -1"},
+  };
+  for (const auto& [from, to] : bad) {
+    const std::string e = errorOf(replaced(live, from, to));
+    EXPECT_NE(e.find("bad.yaml"), std::string::npos) << to << ": " << e;
+  }
+  EXPECT_NE(errorOf(replaced(live, "remove_box: 0", "remove_box: 2")).find("events[2].remove_box"), std::string::npos);
+  const std::string twice = replaced(live, "movers:", "  - { t: 130.0, remove_box: 0 }\nmovers:");
+  EXPECT_NE(errorOf(twice).find("removed already"), std::string::npos) << errorOf(twice);
+}

@@ -4,6 +4,7 @@
 
 #include <memory>
 
+#include "sitenav/navigation/live_scenarios.hpp"
 #include "sitenav/simulation/navigation_sim.hpp"
 
 using namespace sitenav;
@@ -130,3 +131,37 @@ TEST(Navigation, ChangesBeyondThePerceptionRangeAreLearntLate) {
   EXPECT_GT(r.replan_records.front().t, 10.0);
   EXPECT_GT(r.min_clearance_m, 0.0);
 }
+
+// One test per generated family (navigation/live_scenarios.hpp) on seeds of their own, with
+// exact localization and with the EKF under white 1 m GNSS: never a contact the machine caused;
+// reached where a path exists, blocked where none does.
+namespace {
+void expectFamily(LiveFamily f, LocalizationMode mode) {
+  for (std::uint64_t seed = 901; seed <= 903; ++seed) {
+    const LiveScenario s = generateLiveScenario(f, seed);
+    NavigationProblem p;
+    p.map = std::make_shared<const GridMap>(s.map);
+    p.start = s.start;
+    p.goal = s.goal;
+    applyVehicleMargins(p.vehicle, p.planner, p.trajectory);
+    p.planner.time_budget_s = 30.0;  // planning is tested, not the deadline
+    p.dynamics = s.dynamics;
+    SimulationConfig c = config(900.0);
+    c.localization = mode;
+    c.seed = seed;
+    const SimResult r = simulateNavigation(p, c);
+    const std::string what = std::string(toString(f)) + " " + std::to_string(seed) + ": " + r.message;
+    EXPECT_GT(r.min_clearance_m, 0.0) << what;
+    EXPECT_EQ(r.status, s.path_exists ? SimStatus::Reached : SimStatus::Blocked) << what;
+    if (!s.path_exists) EXPECT_LE(r.wait_s, p.navigator.blocked_after_s + 1.0) << what;
+  }
+}
+}  // namespace
+
+class LiveFamilies : public ::testing::TestWithParam<LiveFamily> {};
+TEST_P(LiveFamilies, ExactLocalization) { expectFamily(GetParam(), LocalizationMode::Exact); }
+TEST_P(LiveFamilies, EkfWithWhiteGnss) { expectFamily(GetParam(), LocalizationMode::Ekf); }
+INSTANTIATE_TEST_SUITE_P(Navigation, LiveFamilies,
+                         ::testing::Values(LiveFamily::PileOnRoute, LiveFamily::ClosedDetour, LiveFamily::ClosedNoDetour,
+                                           LiveFamily::ClosedReopened, LiveFamily::MoverCrossing, LiveFamily::MoverAlong),
+                         [](const auto& info) { return std::string(toString(info.param)); });
