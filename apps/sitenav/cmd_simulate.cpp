@@ -51,8 +51,15 @@ void drawRuns(const std::string& path, const PlanningMap& pm, const PlanResult& 
               const std::string& caption) {
   const bool single = runs.size() == 1;
   std::vector<Vec2> box{sc.start.position(), sc.goal.position()};
-  const std::vector<TrajectorySample> samples = plan.trajectory.sample(0.25);
-  for (const auto& s : samples) box.push_back(s.pose.position());
+  // Every plan driven (a changing site), else the one plan.
+  std::vector<std::vector<TrajectorySample>> plans;
+  if (single && !runs.front()->plans.empty()) {
+    for (const Trajectory& t : runs.front()->plans) plans.push_back(t.sample(0.25));
+  } else {
+    plans.push_back(plan.trajectory.sample(0.25));
+  }
+  for (const auto& samples : plans)
+    for (const auto& s : samples) box.push_back(s.pose.position());
   std::vector<std::vector<Vec2>> driven(runs.size());
   std::vector<Vec2> finals;
   for (std::size_t i = 0; i < runs.size(); ++i) {
@@ -76,7 +83,23 @@ void drawRuns(const std::string& path, const PlanningMap& pm, const PlanResult& 
     c.drawPoints(fixes, render::colors::kGps, 1.5);
     c.drawPolyline(estimated, render::colors::kEstimate, 1.0);
   }
-  c.drawSamples(samples, 4.0);
+  // A changing site: the boxes (with the time they appear, and go) and the movers' paths.
+  const SiteDynamics& dyn = sc.dynamics;
+  for (const SiteEvent& e : dyn.events) {
+    if (!e.add) continue;
+    const OrientedBox b = toOrientedBox(e.box);
+    const Vec2 u(std::cos(b.yaw), std::sin(b.yaw)), w(-u.y(), u.x());
+    c.drawPolygon({b.centre + b.half_length * u + b.half_width * w, b.centre - b.half_length * u + b.half_width * w,
+                   b.centre - b.half_length * u - b.half_width * w, b.centre + b.half_length * u - b.half_width * w},
+                  render::colors::kSiteBox, render::colors::kSiteBoxFill, 2.0);
+    std::string label = "t " + std::to_string(static_cast<int>(std::lround(e.t))) + " s";
+    for (const SiteEvent& r : dyn.events)
+      if (!r.add && r.box_id == e.box_id) label += " - " + std::to_string(static_cast<int>(std::lround(r.t))) + " s";
+    c.drawText(b.centre, label, render::colors::kSiteBox, 13);
+  }
+  for (const Mover& m : dyn.movers) c.drawPolyline(m.path, render::colors::kMover, 2.0);
+  // Earlier plans thinner: the last one is what the machine drove to the end.
+  for (std::size_t i = 0; i < plans.size(); ++i) c.drawSamples(plans[i], i + 1 == plans.size() ? 4.0 : 2.0);
   render::Color path_color = render::colors::kDriven;
   if (!single) path_color.a = 0.5;
   for (const auto& d : driven) c.drawPolyline(d, path_color, single ? 2.0 : 1.0);
@@ -96,6 +119,10 @@ void drawRuns(const std::string& path, const PlanningMap& pm, const PlanResult& 
                  {"target pose", render::colors::kTarget, Swatch::Pose},
                  {single ? "final pose" : "final positions", render::colors::kFinal,
                   single ? Swatch::Pose : Swatch::Dot}});
+  if (std::any_of(dyn.events.begin(), dyn.events.end(), [](const SiteEvent& e) { return e.add; }))
+    legend.push_back({"box (appears at t, goes at t)", render::colors::kSiteBox, Swatch::Area});
+  if (!dyn.movers.empty()) legend.push_back({"mover's path", render::colors::kMover});
+  if (plans.size() > 1) legend.push_back({"earlier plans (thin)", render::colors::kForward});
   if (single && noisy) {
     legend.push_back({"estimated (localization)", render::colors::kEstimate});
     legend.push_back({"GPS fixes", render::colors::kGps, Swatch::Dot});

@@ -32,6 +32,9 @@ inline constexpr Color kEstimate{0.0, 0.75, 0.85};
 inline constexpr Color kGps{0.5, 0.5, 0.5, 0.5};
 inline constexpr Color kOutside{0.9, 0.9, 0.9};  ///< beyond the map edge (occupied)
 inline constexpr Color kCellGrid{0.86, 0.86, 0.86};
+inline constexpr Color kSiteBox{0.45, 0.25, 0.05};        ///< a box that appears on a changing site
+inline constexpr Color kSiteBoxFill{0.45, 0.25, 0.05, 0.25};
+inline constexpr Color kMover{0.95, 0.6, 0.0};            ///< a mover's path and rectangle
 }  // namespace colors
 
 /// What part of the world to draw and how large.
