@@ -29,7 +29,8 @@ struct Outcome {
 /// A 30 m straight forward drive along y = 15 past a wall piece at x 20..26, y 17..18: the
 /// footprint (half width 1.275 m) keeps 0.725 m from it. `law(t)` gives (sigma, fix age).
 Outcome driveBy(const std::function<std::pair<double, double>(double, bool)>& law,
-               const ControllerConfig& cfg = {}) {
+               const ControllerConfig& cfg = {},
+               const std::function<double(double)>& lateral_offset = [](double) { return 0.0; }) {
   GridMap map(60, 30, 1.0);
   for (int i = 20; i < 26; ++i) map.set(i, 17, true);
   const VehicleParams vehicle;
@@ -45,6 +46,7 @@ Outcome driveBy(const std::function<std::pair<double, double>(double, bool)>& la
     Estimate e;
     e.time = t;
     e.pose = m.state().pose;
+    e.pose.y += lateral_offset(t);
     e.speed = m.state().speed;
     e.covariance(0, 0) = e.covariance(1, 1) = sigma * sigma;
     e.covariance(2, 2) = 1e-10;
@@ -104,4 +106,16 @@ TEST(UncertaintyWait, TheFixesAverageAtTheSegmentStartNotNextToTheObstacle) {
   no_hold.uncertainty_start_hold_s = 0.0;
   const Outcome late = driveBy(averaging, no_hold);
   EXPECT_GT(late.waiting_max_x, 8.0);
+}
+
+TEST(UncertaintyWait, AnEstimateThatWalksOffThePathWhileTheMachineStandsIsTheLocalization) {
+  // sigma 0.5 m (shrinking slowly, so the wait goes on) does not fit the wall piece, so the
+  // machine stands and waits; meanwhile its estimate wanders 4 m to the side (a correlated
+  // error). It did not leave its path: the run ends stopped_uncertain (localization), not as a
+  // lateral-error abort of the drive.
+  const Outcome o = driveBy([](double t, bool) { return std::make_pair(0.5 * std::exp(-t / 300.0), 0.0); }, ControllerConfig{},
+                            [](double t) { return t < 20.0 ? 0.0 : std::min(4.0, 0.2 * (t - 20.0)); });
+  EXPECT_EQ(o.status, FollowerStatus::StoppedUncertain);
+  EXPECT_EQ(o.abort, AbortReason::Localization);
+  EXPECT_LT(o.final_x + 6.0, 20.0);
 }
