@@ -22,6 +22,7 @@
 #include "sitenav/planning/site_generator.hpp"
 #include "sitenav/simulation/sensor_sim.hpp"
 #include "sitenav/simulation/monte_carlo.hpp"
+#include "scenario_yaml.hpp"
 
 using namespace sitenav;
 
@@ -55,21 +56,7 @@ Manoeuvre longDrive(std::uint64_t seed, double end_clearance) {
 
 /// The template with the manoeuvre's poses and `map` put in, as YAML text.
 std::string scenarioText(const YAML::Node& tmpl, const Manoeuvre& m, const std::string& map) {
-  YAML::Node n = YAML::Clone(tmpl);
-  n["map"] = map;
-  auto pose = [](const Pose2& p) {
-    YAML::Node q;
-    q["x"] = p.x;
-    q["y"] = p.y;
-    q["yaw_deg"] = rad2deg(p.yaw);
-    return q;
-  };
-  n["start"] = pose(m.start);
-  n["goal"] = pose(m.goal);
-  YAML::Emitter e;
-  e.SetDoublePrecision(17);
-  e << n;
-  return e.c_str();
+  return tools::emit(tools::withPoses(tmpl, map, m.start, m.goal));
 }
 
 /// The template with the manoeuvre's poses put in (the map is given in memory).

@@ -21,6 +21,7 @@
 #include "sitenav/navigation/live_scenarios.hpp"
 #include "sitenav/simulation/monte_carlo.hpp"
 #include "sitenav/simulation/sensor_sim.hpp"
+#include "scenario_yaml.hpp"
 
 using namespace sitenav;
 
@@ -29,17 +30,7 @@ namespace {
 /// The template with the site's poses, map path and dynamics put in, as YAML text (a scenario
 /// `sitenav simulate` runs).
 std::string scenarioText(const YAML::Node& tmpl, const LiveScenario& s, const std::string& map) {
-  YAML::Node n = YAML::Clone(tmpl);
-  n["map"] = map;
-  auto pose = [](const Pose2& p) {
-    YAML::Node q;
-    q["x"] = p.x;
-    q["y"] = p.y;
-    q["yaw_deg"] = rad2deg(p.yaw);
-    return q;
-  };
-  n["start"] = pose(s.start);
-  n["goal"] = pose(s.goal);
+  YAML::Node n = tools::withPoses(tmpl, map, s.start, s.goal);
   YAML::Node events(YAML::NodeType::Sequence);
   for (const SiteEvent& e : s.dynamics.events) {
     YAML::Node ev;
@@ -77,10 +68,7 @@ std::string scenarioText(const YAML::Node& tmpl, const LiveScenario& s, const st
     movers.push_back(y);
   }
   if (movers.size() > 0) n["movers"] = movers;
-  YAML::Emitter e;
-  e.SetDoublePrecision(17);
-  e << n;
-  return e.c_str();
+  return tools::emit(n);
 }
 
 double percentile(std::vector<double> v, double q) {

@@ -30,8 +30,7 @@ Pose2 readPose(const Fields& top, const char* key, const std::string& source) {
   if (!top.has(key)) top.fail(key, "missing (expected { x: .., y: .., yaw_deg: .. })");
   const Fields f(top.child(key), source, key, false);
   f.onlyKeys({"x", "y", "yaw_deg"});
-  for (const char* k : {"x", "y", "yaw_deg"})
-    if (!f.has(k)) f.fail(k, "missing");
+  f.requireKeys({"x", "y", "yaw_deg"});
   double x = 0.0, y = 0.0, yaw_deg = 0.0;
   f.range("x", x, -kMaxCoordinate, kMaxCoordinate);
   f.range("y", y, -kMaxCoordinate, kMaxCoordinate);
@@ -76,8 +75,7 @@ void readGnss(const YAML::Node& node, const std::string& source, GnssReceiverCon
   for (std::size_t i = 0; i < list.size(); ++i) {
     const Fields e(list[i], source, "localization.gnss.episodes[" + std::to_string(i) + "]", false);
     e.onlyKeys({"t", "duration_s", "quality"});
-    for (const char* k : {"t", "duration_s", "quality"})
-      if (!e.has(k)) e.fail(k, "missing");
+    e.requireKeys({"t", "duration_s", "quality"});
     GnssEpisode ep;
     e.range("t", ep.t, 0.0, 1e7);
     e.range("duration_s", ep.duration_s, 0.0, 1e7, true);
@@ -154,8 +152,7 @@ void readEvents(const YAML::Node& list, const std::string& source, SiteDynamics&
     if (e.has("add_box")) {
       const Fields b(e.child("add_box"), source, "events[" + std::to_string(i) + "].add_box", false);
       b.onlyKeys({"x", "y", "yaw_deg", "length", "width"});
-      for (const char* k : {"x", "y", "length", "width"})
-        if (!b.has(k)) b.fail(k, "missing");
+      b.requireKeys({"x", "y", "length", "width"});
       b.range("x", ev.box.x, -kMaxCoordinate, kMaxCoordinate);
       b.range("y", ev.box.y, -kMaxCoordinate, kMaxCoordinate);
       b.angleDeg("yaw_deg", ev.box.yaw, -kMaxYawDeg, kMaxYawDeg);
@@ -190,8 +187,7 @@ void readMovers(const YAML::Node& list, const std::string& source, SiteDynamics&
     const std::string name = "movers[" + std::to_string(i) + "]";
     const Fields f(list[i], source, name, false);
     f.onlyKeys({"length", "width", "speed", "start_t", "loop", "path"});
-    for (const char* k : {"length", "width", "speed", "path"})
-      if (!f.has(k)) f.fail(k, "missing");
+    f.requireKeys({"length", "width", "speed", "path"});
     Mover m;
     f.range("length", m.length, 0.0, 1e4, true);
     f.range("width", m.width, 0.0, 1e4, true);

@@ -59,6 +59,11 @@ void Fields::onlyKeys(const std::vector<const char*>& allowed) const {
 
 bool Fields::has(const char* key) const { return node_ && node_.IsMap() && node_[key]; }
 
+void Fields::requireKeys(std::initializer_list<const char*> keys) const {
+  for (const char* k : keys)
+    if (!has(k)) fail(k, "missing");
+}
+
 YAML::Node Fields::child(const char* key) const { return node_[key]; }
 
 double Fields::number(const char* key) const {

@@ -27,6 +27,8 @@ class Fields {
   void onlyKeys(std::initializer_list<const char*> allowed) const;
   void onlyKeys(const std::vector<const char*>& allowed) const;
   bool has(const char* key) const;
+  /// Fails with "<key>: missing" for the first of `keys` that is absent.
+  void requireKeys(std::initializer_list<const char*> keys) const;
   YAML::Node child(const char* key) const;
 
   /// The key's value as a plain decimal number. \throws InputError when it is not one.

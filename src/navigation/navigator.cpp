@@ -245,13 +245,9 @@ NavigatorOutput Navigator::step(const NavigatorInput& in) {
       mover_check_t_ = in.t;
       // The margin grows with the estimate's uncertainty as the follower's clearance does:
       // k sigma_fp (ControllerConfig::uncertainty_k; sigma_fp = sigma_pos + r sigma_yaw).
-      const Eigen::Matrix3d& P = in.estimate.covariance;
-      const double a = P(0, 0), b = P(0, 1), c = P(1, 1);
-      const double lmax = 0.5 * (a + c) + std::sqrt(0.25 * (a - c) * (a - c) + b * b);
-      const double sigma_fp = (std::isfinite(lmax) && lmax > 0.0 ? std::sqrt(lmax) : 0.0) +
-                              vehicle_.footprintRadius() * std::sqrt(std::max(0.0, P(2, 2)));
       // Each rectangle grows by half of what they keep apart.
-      margin_ = 0.5 * (config_.mover_margin_m + controller_.uncertainty_k * (std::isfinite(sigma_fp) ? sigma_fp : 0.0));
+      margin_ = 0.5 * (config_.mover_margin_m +
+                       controller_.uncertainty_k * in.estimate.footprintSigma(vehicle_.footprintRadius()));
       mover_action_ = moverAction(in.movers, in.measured_speed, in.estimate.pose.position());
     }
     if (mover_action_ == MoverAction::Yield) {

@@ -94,12 +94,6 @@ void PathFollower::reset() {
 }
 
 namespace {
-/// Position std. dev. of an estimate [m]: sqrt of the largest eigenvalue of its 2x2 block.
-double positionSigma(const Estimate& e) {
-  const double a = e.covariance(0, 0), b = e.covariance(0, 1), c = e.covariance(1, 1);
-  const double lmax = 0.5 * (a + c) + std::sqrt(0.25 * (a - c) * (a - c) + b * b);
-  return std::isfinite(lmax) && lmax > 0.0 ? std::sqrt(lmax) : 0.0;
-}
 /// Std. dev. of an estimate across a direction of travel `yaw` [m]: sqrt(n^T P n).
 double lateralSigma(const Estimate& e, double yaw) {
   const double nx = -std::sin(yaw), ny = std::cos(yaw);
@@ -421,10 +415,9 @@ Command PathFollower::step(const Estimate& estimate, double measured_speed, doub
   const double v_stop = std::min(std::abs(v), std::abs(v_avg));
   const Pose2& pose = estimate.pose;
   fix_age_ = std::isfinite(estimate.fix_age_s) ? estimate.fix_age_s : 0.0;
-  const double sigma = positionSigma(estimate);
+  const double sigma = estimate.positionSigma();
   cmd.position_sigma = sigma;
-  const double sigma_yaw = std::sqrt(std::max(0.0, estimate.covariance(2, 2)));
-  const double sigma_fp = sigma + footprint_radius_ * (std::isfinite(sigma_yaw) ? sigma_yaw : 0.0);
+  const double sigma_fp = estimate.footprintSigma(footprint_radius_);
   cmd.footprint_sigma = sigma_fp;
   if (!segment_started_) startSegment(0, pose);
 

@@ -153,7 +153,9 @@ void expectFamily(LiveFamily f, LocalizationMode mode) {
     const std::string what = std::string(toString(f)) + " " + std::to_string(seed) + ": " + r.message;
     EXPECT_GT(r.min_clearance_m, 0.0) << what;
     EXPECT_EQ(r.status, s.path_exists ? SimStatus::Reached : SimStatus::Blocked) << what;
-    if (!s.path_exists) EXPECT_LE(r.wait_s, p.navigator.blocked_after_s + 1.0) << what;
+    if (!s.path_exists) {
+      EXPECT_LE(r.wait_s, p.navigator.blocked_after_s + 1.0) << what;
+    }
   }
 }
 }  // namespace
