@@ -25,4 +25,19 @@ GridMap makeBlockMap(const GridMap& grid, int k) {
   return blocks;
 }
 
+void updateBlockMap(const GridMap& grid, int k, const CellRect& cells, GridMap& blocks) {
+  if (k < 1) throw std::invalid_argument("updateBlockMap: block size must be >= 1");
+  if (blocks.width() != (grid.width() + k - 1) / k || blocks.height() != (grid.height() + k - 1) / k)
+    throw std::invalid_argument("updateBlockMap: the block map does not fit the grid");
+  const CellRect c = cells.clipped(grid.width(), grid.height());
+  if (c.empty()) return;
+  for (int bj = c.j0 / k; bj <= c.j1 / k; ++bj)
+    for (int bi = c.i0 / k; bi <= c.i1 / k; ++bi) {
+      bool occ = false;  // cells beyond the map edge count as occupied (grid.occupied)
+      for (int j = bj * k; j < (bj + 1) * k && !occ; ++j)
+        for (int i = bi * k; i < (bi + 1) * k && !occ; ++i) occ = grid.occupied(i, j);
+      blocks.set(bi, bj, occ);
+    }
+}
+
 }  // namespace sitenav

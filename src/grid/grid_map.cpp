@@ -26,6 +26,27 @@ Cell GridMap::worldToCell(double x, double y) const {
   return {clampToInt(fx, width_), clampToInt(fy, height_)};
 }
 
+void CellRect::include(Cell c) {
+  if (empty()) {
+    *this = {c.i, c.j, c.i, c.j};
+    return;
+  }
+  i0 = std::min(i0, c.i);
+  j0 = std::min(j0, c.j);
+  i1 = std::max(i1, c.i);
+  j1 = std::max(j1, c.j);
+}
+
+CellRect CellRect::grown(int r) const {
+  if (empty()) return *this;
+  return {i0 - r, j0 - r, i1 + r, j1 + r};
+}
+
+CellRect CellRect::clipped(int width, int height) const {
+  CellRect c{std::max(i0, 0), std::max(j0, 0), std::min(i1, width - 1), std::min(j1, height - 1)};
+  return c.empty() ? CellRect{} : c;
+}
+
 std::size_t GridMap::occupiedCount() const {
   return static_cast<std::size_t>(std::count(cells_.begin(), cells_.end(), std::uint8_t{1}));
 }

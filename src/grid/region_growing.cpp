@@ -98,6 +98,27 @@ GridMap regionGrowing(const GridMap& map, int growth, GrowthShape shape) {
   return out;
 }
 
+CellRect regrowRegion(const GridMap& original, int growth, const CellRect& changed, GridMap& grown,
+                      GrowthShape shape) {
+  if (growth < 0) throw std::invalid_argument("regrowRegion: negative growth");
+  if (grown.width() != original.width() || grown.height() != original.height())
+    throw std::invalid_argument("regrowRegion: the grown map and the original differ in size");
+  const int w = original.width(), h = original.height();
+  const int g = std::min(growth, std::max(w, h));
+  const CellRect out = changed.grown(g).clipped(w, h);
+  if (out.empty()) return out;
+  // Every original cell within `growth` of the window: the sub-map grows exactly as the whole.
+  const CellRect src = out.grown(g).clipped(w, h);
+  GridMap sub(src.i1 - src.i0 + 1, src.j1 - src.j0 + 1, original.resolution());
+  for (int j = src.j0; j <= src.j1; ++j)
+    std::copy_n(&original.data()[original.index(src.i0, j)], sub.width(), &sub.mutableData()[sub.index(0, j - src.j0)]);
+  const GridMap sub_grown = regionGrowing(sub, g, shape);
+  for (int j = out.j0; j <= out.j1; ++j)
+    std::copy_n(&sub_grown.data()[sub_grown.index(out.i0 - src.i0, j - src.j0)], out.i1 - out.i0 + 1,
+                &grown.mutableData()[grown.index(out.i0, j)]);
+  return out;
+}
+
 GridMap regionGrowingReference(const GridMap& map, int growth) {
   GridMap cur = map;
   for (int it = 0; it < growth; ++it) {

@@ -58,25 +58,22 @@ Navigator::Navigator(const GridMap& site, const VehicleParams& vehicle, const Pl
       trajectory_config_(trajectory),
       controller_(controller),
       config_(config) {
-  wide_config_ = planner_config_;
-  wide_trajectory_ = trajectory_config_;
-  wide_config_.safety_margin = std::max(wide_config_.safety_margin, config_.route_clearance_m);
-  wide_trajectory_.required_clearance_m = config_.route_clearance_m;
-  prepareMaps();
-}
-
-void Navigator::prepareMaps() {
-  // Region growing, blocks and distance fields of the site as known now, and its checker.
-  planning_map_ = std::make_shared<const PlanningMap>(map_, vehicle_, planner_config_);
-  wide_map_.reset();
+  // Region growing, blocks and distance fields of the site as known at the start, once; every
+  // change later redoes them only where it reaches.
+  auto checker = std::make_shared<const FootprintChecker>(map_, vehicle_, config_.field_cap_m);
+  planner_.emplace(std::make_shared<const PlanningMap>(map_, vehicle_, planner_config_), planner_config_,
+                   trajectory_config_, checker);
   if (config_.route_clearance_m > trajectory_config_.required_clearance_m) {
+    PlannerConfig wide = planner_config_;
+    TrajectoryConfig wide_trajectory = trajectory_config_;
+    wide.safety_margin = std::max(wide.safety_margin, config_.route_clearance_m);
+    wide_trajectory.required_clearance_m = config_.route_clearance_m;
     try {
-      wide_map_ = std::make_shared<const PlanningMap>(map_, vehicle_, wide_config_);
+      wide_planner_.emplace(std::make_shared<const PlanningMap>(map_, vehicle_, wide), wide, wide_trajectory, checker);
     } catch (const std::invalid_argument&) {
       // A growth the planner refuses (too large for the map): ordinary routes only.
     }
   }
-  checker_ = std::make_shared<const FootprintChecker>(map_, vehicle_);
 }
 
 const PlanResult& Navigator::setGoal(const Pose2& goal, const Pose2& pose, double t) {
@@ -91,11 +88,15 @@ void Navigator::applyChanges(const std::vector<MapChange>& changes) {
   if (changes.empty()) return;
   const auto t0 = Clock::now();
   std::vector<SiteBox> added;
+  CellRect changed;  // the cells that changed
   for (const MapChange& c : changes) {
     ++events_seen_;
     if (c.add) {
       boxes_.emplace_back(c.id, c.box);
-      for (const Cell& cell : cellsInside(map_, c.box)) map_.set(cell, true);
+      for (const Cell& cell : cellsInside(map_, c.box)) {
+        map_.set(cell, true);
+        changed.include(cell);
+      }
       added.push_back(c.box);
       continue;
     }
@@ -104,13 +105,23 @@ void Navigator::applyChanges(const std::vector<MapChange>& changes) {
     const SiteBox gone = it->second;
     boxes_.erase(it);
     // Free again unless occupied in the original map or by another box still there.
-    for (const Cell& cell : cellsInside(map_, gone)) map_.set(cell, original_.occupied(cell));
+    for (const Cell& cell : cellsInside(map_, gone)) {
+      map_.set(cell, original_.occupied(cell));
+      changed.include(cell);
+    }
     for (const auto& kept : boxes_)
       for (const Cell& cell : cellsInside(map_, kept.second)) map_.set(cell, true);
     reopened_ = true;
   }
-  prepareMaps();
-  map_update_ms_ += msSince(t0);
+  // Incremental re-preparation: region growing, blocks and the distance field only where the
+  // change reaches.
+  if (!changed.empty()) {
+    planner_ = planner_->withChanges(map_, changed);
+    if (wide_planner_) wide_planner_ = wide_planner_->withChanges(map_, changed);
+  }
+  const double ms = msSince(t0);
+  map_update_ms_ += ms;
+  map_update_total_ms_ += ms;
   if (state_ == NavState::Driving && follower_ && routeBlocked(added)) state_ = NavState::Planning;
 }
 
@@ -125,7 +136,7 @@ bool Navigator::routeBlocked(const std::vector<SiteBox>& added) const {
                       [&](const Pose2& p) {
                         bool near = false;
                         for (const auto& [c, r] : zones) near = near || (p.position() - c).norm() <= r;
-                        return near && checker_->clearanceAbove(p, need, 10.0) < need;
+                        return near && planner_->checker().clearanceAbove(p, need, 10.0) < need;
                       });
 }
 
@@ -190,8 +201,8 @@ bool Navigator::tryPlan(const Pose2& pose, double t, const std::string& reason) 
   replan_times_.push_back(t);
   const auto t0 = Clock::now();
   last_plan_ = PlanResult{};
-  if (wide_map_) last_plan_ = Planner(wide_map_, wide_config_, wide_trajectory_).plan(pose, goal_);
-  if (!last_plan_) last_plan_ = Planner(planning_map_, planner_config_, trajectory_config_).plan(pose, goal_);
+  if (wide_planner_) last_plan_ = wide_planner_->plan(pose, goal_);
+  if (!last_plan_) last_plan_ = planner_->plan(pose, goal_);
   ReplanRecord rec;
   rec.t = t;
   rec.reason = reason;
@@ -210,7 +221,7 @@ bool Navigator::tryPlan(const Pose2& pose, double t, const std::string& reason) 
     corrections_ += follower_->corrections();
     uncertain_wait_s_ += follower_->uncertainWaitTime();
   }
-  follower_ = std::make_unique<PathFollower>(last_plan_.trajectory, vehicle_, controller_, checker_);
+  follower_ = std::make_unique<PathFollower>(last_plan_.trajectory, vehicle_, controller_, planner_->checkerPtr());
   plans_.push_back(last_plan_.trajectory);
   no_path_since_ = -1.0;
   remaining_ = last_plan_.trajectory.empty() ? 0.0 : last_plan_.trajectory.segments().front().curve.length();

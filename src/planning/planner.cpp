@@ -59,11 +59,13 @@ bool curveConfigValid(const TrajectoryConfig& tc) {
 
 
 
-Planner::Planner(std::shared_ptr<const PlanningMap> map, SearchConfig config,
-                 TrajectoryConfig trajectory)
-    : map_(std::move(map)), config_(config), traj_config_(std::move(trajectory)) {
+Planner::Planner(std::shared_ptr<const PlanningMap> map, SearchConfig config, TrajectoryConfig trajectory,
+                 std::shared_ptr<const FootprintChecker> checker)
+    : map_(std::move(map)), config_(config), traj_config_(std::move(trajectory)), checker_(std::move(checker)) {
   if (!map_) throw std::invalid_argument("Planner: null PlanningMap");
-  checker_ = FootprintChecker(map_->original(), map_->vehicle());
+  if (!checker_) checker_ = std::make_shared<const FootprintChecker>(map_->original(), map_->vehicle());
+  if (checker_->map().width() != map_->original().width() || checker_->map().height() != map_->original().height())
+    throw std::invalid_argument("Planner: the checker is not of the map's size");
   prepareLatticeQueries(*map_, config_);  // the first query pays no allocation
   for (int div : traj_config_.fallback_block_divisors) {
     const int k = map_->blockSize() / std::max(div, 1);
@@ -80,6 +82,15 @@ Planner::Planner(std::shared_ptr<const PlanningMap> map, SearchConfig config,
     c.growth_cells = map_->growth();
     fallbacks_.push_back(std::make_shared<const PlanningMap>(map_->original(), map_->vehicle(), c));
   }
+}
+
+Planner Planner::withChanges(const GridMap& original, const CellRect& changed) const {
+  Planner out = *this;  // the configs, and the pointers to what the change cannot reach
+  out.map_ = std::make_shared<const PlanningMap>(map_->withChanges(original, changed));
+  for (auto& f : out.fallbacks_) f = std::make_shared<const PlanningMap>(f->withChanges(original, changed));
+  out.checker_ = std::make_shared<const FootprintChecker>(checker_->withChanges(original, changed));
+  prepareLatticeQueries(*out.map_, out.config_);
+  return out;
 }
 
 // The curve chains through `anchors` at one radius (rules.radius), each ending in an arrival
@@ -113,11 +124,11 @@ std::vector<Planner::CurveCandidate> Planner::curveCandidates(const std::vector<
         straight.start = a.back().pose;
         straight.radius = rules.radius;
         straight.pieces = {{Steer::Straight, arr, len}};
-        if (!curveIsClear(straight, checker_, rules)) continue;
+        if (!curveIsClear(straight, *checker_, rules)) continue;
         // The straight's cost is part of the bound on the curves to it.
         a.back().cost -= curveCost(straight, 0, rules);
       }
-      auto curves = shortcutAnchors(a, checker_, rules, slack);
+      auto curves = shortcutAnchors(a, *checker_, rules, slack);
       if (!curves || (curves->empty() && len <= 0.0)) continue;
       const bool shot = curves->size() == 1;  // one curve from the start to the approach
       if (len > 0.0) curves->push_back(std::move(straight));
@@ -137,10 +148,10 @@ bool Planner::planCurves(const std::vector<PathAnchor>& anchors, double slack,
   const TrajectoryConfig& tc = traj_config_;
   if (anchors.size() < 2) return false;
   CurveRules rules = curveRules(1.0);  // the radius is set per factor below
-  const double aim_curvature = tc.curvature_margin * checker_.vehicle().maxCurvature();
+  const double aim_curvature = tc.curvature_margin * checker_->vehicle().maxCurvature();
   for (double f : tc.curve_radius_factors) {
     if (Clock::now() >= deadline) return false;
-    rules.radius = f * checker_.vehicle().minTurningRadius();
+    rules.radius = f * checker_->vehicle().minTurningRadius();
     // Like the paper's alternate goal (Fig. 5): the curves end `final_straight_m` before the
     // target and a straight drive in the arrival gear finishes, so the machine arrives settled
     // on its heading. Without room for it, the curves go to the target itself.
@@ -178,7 +189,7 @@ TrajectoryCheck Planner::verify(const Trajectory& traj) const {
   TrajectoryCheckOptions opt;  // max_curvature 0: the machine's limit
   opt.spacing = tc.check_spacing_m;
   opt.required_clearance_m = tc.required_clearance_m;
-  TrajectoryCheck check = checker_.check(traj, opt);
+  TrajectoryCheck check = checker_->check(traj, opt);
   if (!check.clearanceOk()) return check;
   // Between two checked poses (at most `spacing` apart) every footprint point moves at most
   // L = 1 + reach * max curvature per metre, and the clearance is 1-Lipschitz in that motion: a
@@ -187,7 +198,7 @@ TrajectoryCheck Planner::verify(const Trajectory& traj) const {
   // the finer spacing (2.3 mm for the TPCAP car, 2.9 mm for Thor) added to the requirement, so
   // the whole trajectory is proven clear.
   constexpr double kFineSpacing = 0.002;  // [m]
-  const double lipschitz = 1.0 + checker_.reach() * checker_.vehicle().maxCurvature();
+  const double lipschitz = 1.0 + checker_->reach() * checker_->vehicle().maxCurvature();
   if (check.min_clearance_m > opt.required_clearance_m + 0.5 * lipschitz * opt.spacing ||
       opt.spacing <= kFineSpacing)
     return check;
@@ -196,7 +207,7 @@ TrajectoryCheck Planner::verify(const Trajectory& traj) const {
   fine.required_clearance_m = opt.required_clearance_m + 0.5 * lipschitz * kFineSpacing;
   fine.stop_at_first_contact = true;
   fine.exact_below_m = 0.0;  // only contacts matter here: poses the bound proves are skipped
-  TrajectoryCheck f = checker_.check(traj, fine);
+  TrajectoryCheck f = checker_->check(traj, fine);
   if (!f.clearanceOk()) check.contacts = std::move(f.contacts);
   return check;
 }
@@ -204,7 +215,7 @@ TrajectoryCheck Planner::verify(const Trajectory& traj) const {
 CurveRules Planner::curveRules(double radius_factor) const {
   const TrajectoryConfig& tc = traj_config_;
   CurveRules rules;
-  rules.radius = radius_factor * checker_.vehicle().minTurningRadius();
+  rules.radius = radius_factor * checker_->vehicle().minTurningRadius();
   rules.clearance_m = tc.required_clearance_m + tc.curve_clearance_margin_m;
   // The trajectory passes exactly through the curves' end poses: no spline margin there.
   rules.end_relief_m = tc.curve_clearance_margin_m;
@@ -218,7 +229,7 @@ CurveRules Planner::curveRules(double radius_factor) const {
 double Planner::curveWaypointSpacing() const {
   // A small machine's curves are short: a quarter of its turning radius at most, so a 0.5 m
   // robot's spline follows its arcs (Thor's 4.85 m radius keeps the configured 1 m).
-  return std::min(traj_config_.curve_waypoint_spacing_m, 0.25 * checker_.vehicle().minTurningRadius());
+  return std::min(traj_config_.curve_waypoint_spacing_m, 0.25 * checker_->vehicle().minTurningRadius());
 }
 
 double Planner::finalStraight(const PlanningMap& pmap) const {
@@ -249,11 +260,11 @@ std::optional<PlanResult> Planner::checkEnds(const Pose2& start, const Pose2& go
     return decided(PlanStatus::GoalOccupied, PlanReason::GoalCellOccupied, "the target position lies in an obstacle");
   // The end poses are fixed: if their footprints are too close, no search can help.
   const double required = traj_config_.required_clearance_m;
-  const double cs = checker_.clearance(start, required + 1.0);
+  const double cs = checker_->clearance(start, required + 1.0);
   if (cs <= required)
     return decided(PlanStatus::StartOccupied, PlanReason::StartFootprintTooClose, "the start footprint is " + fmt(cs) +
                                                   " m from an obstacle (required > " + fmt(required) + " m)");
-  const double cg = checker_.clearance(goal, required + 1.0);
+  const double cg = checker_->clearance(goal, required + 1.0);
   if (cg <= required)
     return decided(PlanStatus::GoalOccupied, PlanReason::GoalFootprintBlocked, "the target footprint is " + fmt(cg) +
                                                  " m from an obstacle (required > " + fmt(required) + " m)");
@@ -375,7 +386,7 @@ PlanResult Planner::runHybridSearch(Query& q) const {
   hc.arrival = q.options.arrival;
   hc.max_time_s = std::min(hc.max_time_s, q.leftS());
   const HybridSearchResult hs = hybridSearch(
-      checker_, curveRules(traj_config_.curve_radius_factors.front()), q.start, q.goal, hc, q.options.cancel);
+      *checker_, curveRules(traj_config_.curve_radius_factors.front()), q.start, q.goal, hc, q.options.cancel);
   r.stats.expansions = hs.expansions;
   q.notes += "; " + (hs ? std::string("hybrid search: its path failed the trajectory check") : hs.message);
   // A tiny slack: the shortcut re-derives each primitive as a Dubins path (rounding).
@@ -520,7 +531,7 @@ TrajectorySegment Planner::junctionSegment(std::vector<PathSegment>& in, std::si
     if (junction) cand.waypoints.back().yaw = normalizeAngle(base + kOffsets[oi]);
     TrajectoryCheck c;
     double L = 0.0;
-    TrajectorySegment ts = makeDrivableSegment(cand, checker_, traj_config_, c, L, local_repairs);
+    TrajectorySegment ts = makeDrivableSegment(cand, *checker_, traj_config_, c, L, local_repairs);
     if (c.ok() || oi == 0) {
       kept = std::move(ts);
       check = std::move(c);

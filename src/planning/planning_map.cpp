@@ -38,4 +38,15 @@ PlanningMap::PlanningMap(GridMap original, const VehicleParams& vehicle, const S
   blocks_ = makeBlockMap(grown_, block_size_);
 }
 
+PlanningMap PlanningMap::withChanges(GridMap original, const CellRect& changed) const {
+  if (original.width() != original_.width() || original.height() != original_.height() ||
+      original.resolution() != original_.resolution() || original.origin() != original_.origin())
+    throw std::invalid_argument("PlanningMap::withChanges: the changed map has another size or frame");
+  PlanningMap out = *this;
+  out.original_ = std::move(original);
+  const CellRect grown = regrowRegion(out.original_, growth_, changed, out.grown_);  // Algorithm 1, locally
+  updateBlockMap(out.grown_, block_size_, grown, out.blocks_);
+  return out;
+}
+
 }  // namespace sitenav

@@ -11,33 +11,35 @@ namespace sitenav {
 
 namespace {
 
-/// The site as it truly is: the original map with the boxes present now.
+/// The site as it truly is: the original map with the boxes present now. Its checker (a
+/// capped distance field) is updated only where a box changes the map.
 class TrueSite {
  public:
-  TrueSite(const GridMap& original, const VehicleParams& v) : original_(original), map_(original), vehicle_(v) {
-    rebuild();
-  }
+  TrueSite(const GridMap& original, const VehicleParams& v, double field_cap_m)
+      : original_(original), map_(original), checker_(original, v, field_cap_m) {}
   void apply(const SiteEvent& e) {
+    CellRect changed;
     if (e.add) {
       boxes_.push_back(e);
     } else {
       boxes_.erase(std::remove_if(boxes_.begin(), boxes_.end(), [&](const SiteEvent& b) { return b.box_id == e.box_id; }),
                    boxes_.end());
     }
-    map_ = original_;
+    for (const Cell& c : cellsInside(map_, e.box)) {
+      map_.set(c, e.add || original_.occupied(c));
+      changed.include(c);
+    }
     for (const SiteEvent& b : boxes_)
       for (const Cell& c : cellsInside(map_, b.box)) map_.set(c, true);
-    rebuild();
+    if (!changed.empty()) checker_ = checker_.withChanges(map_, changed);
   }
-  const FootprintChecker& checker() const { return *checker_; }
+  const FootprintChecker& checker() const { return checker_; }
 
  private:
-  void rebuild() { checker_ = std::make_unique<FootprintChecker>(map_, vehicle_); }
   const GridMap& original_;
   GridMap map_;
-  VehicleParams vehicle_;
   std::vector<SiteEvent> boxes_;
-  std::unique_ptr<FootprintChecker> checker_;
+  FootprintChecker checker_;
 };
 
 bool perceived(double range, const Vec2& rear_axle, const OrientedBox& b) {
@@ -62,7 +64,7 @@ SimResult simulateNavigation(const NavigationProblem& problem, const SimulationC
   Navigator nav(*problem.map, veh, problem.planner, problem.trajectory, problem.controller, problem.navigator);
   const PlanResult& first = nav.setGoal(problem.goal, problem.start, 0.0);
   r.planning_time_ms = first.stats.planning_time_ms;
-  TrueSite site(*problem.map, veh);
+  TrueSite site(*problem.map, veh, problem.navigator.field_cap_m);
 
   VehicleModel model(veh, config.dt);
   model.reset(problem.start, first && !first.trajectory.empty() ? first.trajectory.segments().front().direction

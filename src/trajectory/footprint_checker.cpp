@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 namespace sitenav {
 namespace {
@@ -177,61 +178,18 @@ std::vector<CheckPose> trajectoryCheckPoses(const Trajectory& trajectory, double
   return out;
 }
 
-FootprintChecker::FootprintChecker(const GridMap& original, const VehicleParams& vehicle)
-    : map_(original), vehicle_(vehicle) {
+FootprintChecker::FootprintChecker(const GridMap& original, const VehicleParams& vehicle, double field_cap_m)
+    : map_(original), vehicle_(vehicle), field_cap_m_(field_cap_m) {
+  if (!(field_cap_m > 0.0)) throw std::invalid_argument("FootprintChecker: field_cap_m must be > 0");
   const int w = map_.width(), h = map_.height();
   pw_ = w + 2;
   ph_ = h + 2;
   occ_.assign(static_cast<std::size_t>(pw_) * static_cast<std::size_t>(ph_), 0);
-  for (int j = -1; j <= h; ++j)
-    for (int i = -1; i <= w; ++i)
-      occ_[static_cast<std::size_t>(j + 1) * pw_ + (i + 1)] = map_.occupied(i, j) ? 1 : 0;
   boundary_.assign(occ_.size(), 0);
-  for (int J = 0; J < ph_; ++J)
-    for (int I = 0; I < pw_; ++I) {
-      const std::size_t k = static_cast<std::size_t>(J) * pw_ + I;
-      if (!occ_[k]) continue;
-      // Beyond the padded frame everything is occupied.
-      const auto freeAt = [&](int a, int b) {
-        return a >= 0 && b >= 0 && a < pw_ && b < ph_ && !occ_[static_cast<std::size_t>(b) * pw_ + a];
-      };
-      boundary_[k] = freeAt(I - 1, J) || freeAt(I + 1, J) || freeAt(I, J - 1) || freeAt(I, J + 1);
-    }
-  // Distance at the cell corners: the point of an obstacle square nearest to a corner of the
-  // grid is a corner of that square, so the exact distance to the squares is the distance to
-  // the nearest corner that touches an occupied cell (outside the padded map: occupied).
-  const int vw = pw_ + 1, vh = ph_ + 1;
-  auto occupiedPadded = [&](int I, int J) {
-    return I < 0 || J < 0 || I >= pw_ || J >= ph_ || occ_[static_cast<std::size_t>(J) * pw_ + I] != 0;
-  };
-  const std::size_t n = static_cast<std::size_t>(vw) * static_cast<std::size_t>(vh);
-  std::vector<double> f(n);
-  for (int b = 0; b < vh; ++b)
-    for (int a = 0; a < vw; ++a) {
-      const bool site = occupiedPadded(a - 1, b - 1) || occupiedPadded(a, b - 1) ||
-                        occupiedPadded(a - 1, b) || occupiedPadded(a, b);
-      f[static_cast<std::size_t>(b) * vw + a] = site ? 0.0 : kInf;
-    }
-  // Separable EDT: columns, then rows.
-  const int m = std::max(vw, vh);
-  std::vector<double> line(m), out(m), z(m + 1);
-  std::vector<int> v(m);
-  for (int a = 0; a < vw; ++a) {
-    for (int b = 0; b < vh; ++b) line[b] = f[static_cast<std::size_t>(b) * vw + a];
-    edt1d(line.data(), vh, out.data(), v.data(), z.data());
-    for (int b = 0; b < vh; ++b) f[static_cast<std::size_t>(b) * vw + a] = out[b];
-  }
-  vdist_.resize(n);
-  for (int b = 0; b < vh; ++b) {
-    double* row = &f[static_cast<std::size_t>(b) * vw];
-    edt1d(row, vw, out.data(), v.data(), z.data());
-    for (int a = 0; a < vw; ++a) {
-      const double d = std::sqrt(out[a]);
-      float fd = static_cast<float>(d);
-      if (double(fd) > d) fd = std::nextafter(fd, 0.0f);  // stay a lower bound
-      vdist_[static_cast<std::size_t>(b) * vw + a] = fd;
-    }
-  }
+  const CellRect all{0, 0, pw_ - 1, ph_ - 1};
+  updateCells(all);
+  vdist_.resize(static_cast<std::size_t>(pw_ + 1) * static_cast<std::size_t>(ph_ + 1));
+  updateField(CellRect{0, 0, pw_, ph_}, CellRect{0, 0, pw_, ph_});
   // Discs along the centre line, each piece at most 0.45 widths long: the radius exceeds the
   // half width by < 0.12 m for Thor, so the bound stays tight beside lateral obstacles.
   const double len = vehicle_.length(), wid = std::max(vehicle_.width, 1e-3);
@@ -240,6 +198,85 @@ FootprintChecker::FootprintChecker(const GridMap& original, const VehicleParams&
   disc_radius_ = std::hypot(0.5 * piece, 0.5 * vehicle_.width);
   for (int k = 0; k < nd; ++k) disc_x_.push_back(-vehicle_.length_rear + (k + 0.5) * piece);
   r_far_ = vehicle_.footprintRadius();
+}
+
+void FootprintChecker::updateCells(const CellRect& padded) {
+  // Occupancy (padded cells) in the rectangle, then the boundary one cell around it.
+  for (int J = padded.j0; J <= padded.j1; ++J)
+    for (int I = padded.i0; I <= padded.i1; ++I)
+      occ_[static_cast<std::size_t>(J) * pw_ + I] = map_.occupied(I - 1, J - 1) ? 1 : 0;
+  const CellRect b = padded.grown(1).clipped(pw_, ph_);
+  // Beyond the padded frame everything is occupied.
+  const auto freeAt = [&](int a, int c) {
+    return a >= 0 && c >= 0 && a < pw_ && c < ph_ && !occ_[static_cast<std::size_t>(c) * pw_ + a];
+  };
+  for (int J = b.j0; J <= b.j1; ++J)
+    for (int I = b.i0; I <= b.i1; ++I) {
+      const std::size_t k = static_cast<std::size_t>(J) * pw_ + I;
+      boundary_[k] = occ_[k] && (freeAt(I - 1, J) || freeAt(I + 1, J) || freeAt(I, J - 1) || freeAt(I, J + 1));
+    }
+}
+
+void FootprintChecker::updateField(const CellRect& from, const CellRect& write) {
+  // Distance at the cell corners: the point of an obstacle square nearest to a corner of the
+  // grid is a corner of that square, so the exact distance to the squares is the distance to
+  // the nearest corner that touches an occupied cell (outside the padded map: occupied). The
+  // transform runs over the corners `from` (every site that can matter to `write`) and stores
+  // the corners `write`, at most field_cap_m_.
+  const int vw = pw_ + 1;
+  auto occupiedPadded = [&](int I, int J) {
+    return I < 0 || J < 0 || I >= pw_ || J >= ph_ || occ_[static_cast<std::size_t>(J) * pw_ + I] != 0;
+  };
+  const int fw = from.i1 - from.i0 + 1, fh = from.j1 - from.j0 + 1;
+  const std::size_t n = static_cast<std::size_t>(fw) * static_cast<std::size_t>(fh);
+  std::vector<double> f(n);
+  for (int b = 0; b < fh; ++b)
+    for (int a = 0; a < fw; ++a) {
+      const int A = a + from.i0, B = b + from.j0;
+      const bool site = occupiedPadded(A - 1, B - 1) || occupiedPadded(A, B - 1) || occupiedPadded(A - 1, B) ||
+                        occupiedPadded(A, B);
+      f[static_cast<std::size_t>(b) * fw + a] = site ? 0.0 : kInf;
+    }
+  // Separable EDT: columns, then rows.
+  const int m = std::max(fw, fh);
+  std::vector<double> line(m), out(m), z(m + 1);
+  std::vector<int> v(m);
+  for (int a = 0; a < fw; ++a) {
+    for (int b = 0; b < fh; ++b) line[b] = f[static_cast<std::size_t>(b) * fw + a];
+    edt1d(line.data(), fh, out.data(), v.data(), z.data());
+    for (int b = 0; b < fh; ++b) f[static_cast<std::size_t>(b) * fw + a] = out[b];
+  }
+  const double cap = field_cap_m_ / map_.resolution();  // [cells]
+  for (int b = write.j0; b <= write.j1; ++b) {
+    double* row = &f[static_cast<std::size_t>(b - from.j0) * fw];
+    edt1d(row, fw, out.data(), v.data(), z.data());
+    for (int a = write.i0; a <= write.i1; ++a) {
+      const double d = std::min(std::sqrt(out[a - from.i0]), cap);
+      float fd = static_cast<float>(d);
+      if (double(fd) > d) fd = std::nextafter(fd, 0.0f);  // stay a lower bound
+      vdist_[static_cast<std::size_t>(b) * vw + a] = fd;
+    }
+  }
+}
+
+FootprintChecker FootprintChecker::withChanges(const GridMap& map, const CellRect& changed) const {
+  if (map.width() != map_.width() || map.height() != map_.height() || map.resolution() != map_.resolution() ||
+      map.origin() != map_.origin())
+    throw std::invalid_argument("FootprintChecker::withChanges: the changed map has another size or frame");
+  if (!std::isfinite(field_cap_m_) || vdist_.empty()) return FootprintChecker(map, vehicle_, field_cap_m_);
+  FootprintChecker out = *this;
+  out.map_ = map;
+  const CellRect cells = CellRect{changed.i0 + 1, changed.j0 + 1, changed.i1 + 1, changed.j1 + 1}.clipped(pw_, ph_);
+  if (cells.empty()) return out;
+  out.updateCells(cells);
+  // A changed cell changes the sites at its four corners; a corner's capped distance depends
+  // only on the sites within the cap, so the corners within the cap of those sites are
+  // rewritten from the sites within the cap of them.
+  const int c = static_cast<int>(std::ceil(field_cap_m_ / map_.resolution())) + 1;
+  const CellRect sites{cells.i0, cells.j0, cells.i1 + 1, cells.j1 + 1};
+  const CellRect write = sites.grown(c).clipped(pw_ + 1, ph_ + 1);
+  out.updateField(write.grown(c).clipped(pw_ + 1, ph_ + 1), write);
+  return out;
 }
 
 double FootprintChecker::pointDistance(const Vec2& x) const {

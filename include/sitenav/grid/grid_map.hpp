@@ -15,6 +15,20 @@ struct Cell {
   friend bool operator==(const Cell&, const Cell&) = default;
 };
 
+/// An axis-aligned rectangle of cells, bounds inclusive (i0..i1, j0..j1); empty when i1 < i0 or
+/// j1 < j0. Used for what changed in a map (incremental re-preparation, docs/NAVIGATION.md).
+struct CellRect {
+  int i0 = 0, j0 = 0, i1 = -1, j1 = -1;
+  bool empty() const { return i1 < i0 || j1 < j0; }
+  /// The smallest rectangle holding this one and the cell.
+  void include(Cell c);
+  /// Grown by r cells on every side (an empty rectangle stays empty).
+  CellRect grown(int r) const;
+  /// The part inside a width x height map.
+  CellRect clipped(int width, int height) const;
+  friend bool operator==(const CellRect&, const CellRect&) = default;
+};
+
 /// Binary occupancy grid with a resolution and a world origin (the lower-left corner of cell
 /// (0, 0)). Cell centre = origin + ((i + 0.5) res, (j + 0.5) res). Anything outside is occupied.
 class GridMap {

@@ -16,6 +16,14 @@ enum class GrowthShape {
 /// here: growing only spreads the map's own occupied cells. \pre growth >= 0
 GridMap regionGrowing(const GridMap& map, int growth, GrowthShape shape = GrowthShape::Square);
 
+/// Incremental region growing: `grown` is regionGrowing(old original, growth, shape) and the
+/// original changed only inside `changed`; rewrites the cells of `grown` the change can reach
+/// (`changed` grown by `growth`, clipped to the map) from `original` so that `grown` equals
+/// regionGrowing(original, growth, shape) again, in O(size of that window). Returns the window.
+/// \throws std::invalid_argument for a negative growth or maps of different sizes.
+CellRect regrowRegion(const GridMap& original, int growth, const CellRect& changed, GridMap& grown,
+                      GrowthShape shape = GrowthShape::Square);
+
 /// The literal Algorithm 1 (O(cells * growth)); the reference the fast version is tested against.
 GridMap regionGrowingReference(const GridMap& map, int growth);
 

@@ -5,6 +5,7 @@
 /// cycle, the perceived movers), struct out (the command and the navigator's state); no I/O.
 /// The simulator drives it, and so could a real machine.
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -45,6 +46,10 @@ struct NavigatorConfig {
   /// (safety margin and required clearance), the ordinary route when there is none — what the
   /// follower's uncertainty rule will need (io::uncertaintyClearance). 0: ordinary routes only.
   double route_clearance_m = 0.0;
+  /// [m] the checkers' distance fields hold distances up to this (FootprintChecker field_cap_m):
+  /// a change is absorbed by redoing the field only within this of it (docs/NAVIGATION.md,
+  /// "Incremental re-preparation"). Larger: fewer look-ups on open ground, costlier changes.
+  double field_cap_m = 30.0;
 };
 
 /// A change of the site since the last cycle: a box that appeared (`add`) or went.
@@ -98,7 +103,9 @@ class Navigator {
   double waitTime() const { return wait_s_; }                      ///< [s] yielding or without a path
   int eventsSeen() const { return events_seen_; }
   const GridMap& map() const { return map_; }
-  const std::shared_ptr<const FootprintChecker>& checker() const { return checker_; }
+  const std::shared_ptr<const FootprintChecker>& checker() const { return planner_->checkerPtr(); }
+  /// [ms] spent absorbing map changes (map, region growing, blocks, checker), over the run.
+  double mapUpdateTime() const { return map_update_total_ms_; }
   const PathFollower* follower() const { return follower_.get(); }
   const PlanResult& lastPlan() const { return last_plan_; }
   int corrections() const { return corrections_; }
@@ -121,12 +128,10 @@ class Navigator {
   TrajectoryConfig trajectory_config_;
   ControllerConfig controller_;
   NavigatorConfig config_;
-  std::shared_ptr<const PlanningMap> planning_map_;
-  std::shared_ptr<const PlanningMap> wide_map_;  ///< grown by route_clearance_m (null: none)
-  PlannerConfig wide_config_;
-  TrajectoryConfig wide_trajectory_;
-  void prepareMaps();
-  std::shared_ptr<const FootprintChecker> checker_;
+  // The site prepared as known now: the ordinary planner and the wide-route one (grown by
+  // route_clearance_m; none when not wanted or refused), sharing one checker; updated in place of
+  // a rebuild on every change (Planner::withChanges).
+  std::optional<Planner> planner_, wide_planner_;
   std::vector<std::pair<int, SiteBox>> boxes_;  ///< active added boxes
   std::unique_ptr<PathFollower> follower_;
   Pose2 goal_;
@@ -136,6 +141,7 @@ class Navigator {
   std::vector<Trajectory> plans_;
   std::vector<double> replan_times_;  ///< [s] for the rate limit
   double map_update_ms_ = 0.0;        ///< [ms] spent absorbing changes since the last plan
+  double map_update_total_ms_ = 0.0;  ///< [ms] over the run
   double no_path_since_ = -1.0, next_retry_ = 0.0;
   bool reopened_ = false;             ///< a box went since the last failed plan: retry now
   double wait_s_ = 0.0;

@@ -118,9 +118,18 @@ struct PlanResult {
 /// Plans on one prepared site; any number of threads may call plan() at once.
 class Planner {
  public:
-  /// \throws std::invalid_argument for a null map.
+  /// `checker`: the verification checker of map->original() (e.g. one with a finite field cap,
+  /// for withChanges); null: one is built. \throws std::invalid_argument for a null map or a
+  /// checker of another size.
   explicit Planner(std::shared_ptr<const PlanningMap> map, SearchConfig config = {},
-                   TrajectoryConfig trajectory = {});
+                   TrajectoryConfig trajectory = {}, std::shared_ptr<const FootprintChecker> checker = nullptr);
+
+  /// The planner of the same site after its original map changed inside `changed` (cells):
+  /// the block maps (this planner's and its fallbacks') and the checker are redone only as far
+  /// as the change reaches (docs/NAVIGATION.md, "Incremental re-preparation"). It plans as a
+  /// planner built from scratch on `original` would (with a checker of the same field cap).
+  /// \throws std::invalid_argument for a map of another size or frame.
+  Planner withChanges(const GridMap& original, const CellRect& changed) const;
 
   /// Never throws on ordinary failure: the status says what happened.
   PlanResult plan(const Pose2& start, const Pose2& goal, const QueryOptions& options = {}) const;
@@ -129,7 +138,8 @@ class Planner {
   const std::shared_ptr<const PlanningMap>& mapPtr() const { return map_; }
   const SearchConfig& config() const { return config_; }
   const TrajectoryConfig& trajectoryConfig() const { return traj_config_; }
-  const FootprintChecker& checker() const { return checker_; }
+  const FootprintChecker& checker() const { return *checker_; }
+  const std::shared_ptr<const FootprintChecker>& checkerPtr() const { return checker_; }
 
  private:
   using Clock = std::chrono::steady_clock;
@@ -196,7 +206,7 @@ class Planner {
   std::vector<std::shared_ptr<const PlanningMap>> fallbacks_;  // coarser block maps
   SearchConfig config_;
   TrajectoryConfig traj_config_;
-  FootprintChecker checker_;
+  std::shared_ptr<const FootprintChecker> checker_;
 };
 
 }  // namespace sitenav

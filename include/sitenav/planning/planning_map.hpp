@@ -17,6 +17,12 @@ class PlanningMap {
   /// for an empty map or a non-positive block size / negative growth in the config.
   PlanningMap(GridMap original, const VehicleParams& vehicle, const SiteConfig& config = {});
 
+  /// The preparation of `original` (this map's size), which differs from this map's original
+  /// only inside `changed`: region growing and blocks are redone only as far as the change
+  /// reaches (docs/NAVIGATION.md, "Incremental re-preparation"). The result equals
+  /// PlanningMap(original, vehicle, same config). \throws std::invalid_argument for another size.
+  PlanningMap withChanges(GridMap original, const CellRect& changed) const;
+
   const GridMap& original() const { return original_; }  ///< the map as loaded
   const GridMap& grown() const { return grown_; }        ///< after region growing
   const GridMap& blocks() const { return blocks_; }      ///< block map of the grown map

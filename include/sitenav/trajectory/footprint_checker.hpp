@@ -88,7 +88,19 @@ struct TrajectoryCheck {
 class FootprintChecker {
  public:
   FootprintChecker() = default;
-  FootprintChecker(const GridMap& original, const VehicleParams& vehicle);
+  /// `field_cap_m`: the distance field holds distances up to this [m] (a lower bound either
+  /// way); a finite cap lets withChanges() update it locally. Infinite by default (exact
+  /// everywhere). \throws std::invalid_argument for a cap <= 0.
+  FootprintChecker(const GridMap& original, const VehicleParams& vehicle,
+                   double field_cap_m = std::numeric_limits<double>::infinity());
+
+  /// The checker of `map` (this checker's size and frame), which differs from this checker's
+  /// map only inside `changed` (cells): with a finite field cap only the cells and distances the
+  /// change can reach are redone (docs/NAVIGATION.md, "Incremental re-preparation"); the result
+  /// equals FootprintChecker(map, vehicle, cap). With an infinite cap it is built from scratch.
+  /// \throws std::invalid_argument for a map of another size or frame.
+  FootprintChecker withChanges(const GridMap& map, const CellRect& changed) const;
+  double fieldCap() const { return field_cap_m_; }  ///< [m]
 
   /// Smallest distance [m] between the footprint rectangle at `pose` and an obstacle cell
   /// (a square of the map's resolution, or anything outside the map); negative = penetration
@@ -117,9 +129,14 @@ class FootprintChecker {
   // Lower bound; stops early (returning a value <= stop_below) once one disc is that close.
   double lowerBound(const Vec2& p, const Vec2& f, double stop_below) const;
   double pointDistance(const Vec2& x) const;  // lower bound of distance x -> obstacle squares [m]
+  // occ_ in the padded-cell rectangle and boundary_ one cell around it, from map_.
+  void updateCells(const CellRect& padded);
+  // The distance field at the corners `write`, from the sites at the corners `from`.
+  void updateField(const CellRect& from, const CellRect& write);
 
   GridMap map_;
   VehicleParams vehicle_;
+  double field_cap_m_ = std::numeric_limits<double>::infinity();
   int pw_ = 0, ph_ = 0;         // padded size (map + one cell frame)
   std::vector<unsigned char> occ_;  // padded occupancy, row-major
   // Occupied padded cells with a free 4-neighbour (the obstacles' boundary): the nearest point
