@@ -40,7 +40,7 @@ nlohmann::json runFieldsJson(const SimResult& r) {
   j["mover_contacts"] = r.mover_contacts;
   nlohmann::json recs = nlohmann::json::array();
   for (const ReplanRecord& x : r.replan_records)
-    recs.push_back({{"t", num(x.t)}, {"reason", x.reason}, {"planning_time_ms", num(x.planning_time_ms)}, {"ok", x.ok}});
+    recs.push_back({{"t", num(x.t)}, {"reason", x.reason}, {"planning_time_ms", num(x.planning_time_ms)}, {"ok", x.ok}, {"rejoined", x.rejoined}});
   j["replan_records"] = std::move(recs);
   j["final_pose"] = {num(r.final_pose.x), num(r.final_pose.y), num(r.final_pose.yaw)};
   j["final_estimate"] = {num(r.final_estimate.x), num(r.final_estimate.y), num(r.final_estimate.yaw)};

@@ -337,6 +337,7 @@ Scenario parseScenario(const std::string& yaml_text, const std::string& source,
           {"blocked_clearance_m", &NavigatorConfig::blocked_clearance_m, 0.0, 100.0},
           {"monitor_spacing_m", &NavigatorConfig::monitor_spacing_m, 0.01, 100.0},
           {"field_cap_m", &NavigatorConfig::field_cap_m, 1.0, 1000.0},
+          {"rejoin_after_m", &NavigatorConfig::rejoin_after_m, 0.0, 10000.0},
       };
       detail::readKeys(Fields(top.child("navigation"), source, "navigation", false), kNavKeys, sc.navigation);
     }

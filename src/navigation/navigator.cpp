@@ -27,8 +27,9 @@ double msSince(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
 
-/// Calls f(pose) for the poses of the follower's remaining trajectory, `spacing` apart, from its
-/// present progress on, at most `reach` metres; stops when f returns true (and returns true).
+/// Calls f(pose, segment, arc length in it) for the poses of the follower's remaining trajectory,
+/// `spacing` apart, from its present progress on, at most `reach` metres; stops when f returns
+/// true (and returns true).
 template <class F>
 bool forRemaining(const PathFollower& f, int segment, double remaining, double spacing, double reach, F&& fn) {
   const auto& segs = f.trajectory().segments();
@@ -38,7 +39,7 @@ bool forRemaining(const PathFollower& f, int segment, double remaining, double s
     double s = i == static_cast<std::size_t>(segment) ? std::clamp(length - remaining, 0.0, length) : 0.0;
     for (;; s += spacing) {
       const double at = std::min(s, length);
-      if (fn(segs[i].poseAt(at))) return true;
+      if (fn(segs[i].poseAt(at), static_cast<int>(i), at)) return true;
       walked += spacing;
       if (walked > reach || at >= length) break;
     }
@@ -125,19 +126,70 @@ void Navigator::applyChanges(const std::vector<MapChange>& changes) {
   if (state_ == NavState::Driving && follower_ && routeBlocked(added)) state_ = NavState::Planning;
 }
 
-bool Navigator::routeBlocked(const std::vector<SiteBox>& added) const {
+bool Navigator::routeBlocked(const std::vector<SiteBox>& added) {
+  blocked_segment_ = -1;
   if (added.empty() || !follower_) return false;
   // Only where the map changed: poses whose footprint can reach an added box.
   const double r_fp = vehicle_.footprintRadius() + config_.blocked_clearance_m;
   std::vector<std::pair<Vec2, double>> zones;
   for (const SiteBox& b : added) zones.emplace_back(Vec2(b.x, b.y), 0.5 * std::hypot(b.length, b.width) + r_fp);
   const double need = config_.blocked_clearance_m;
-  return forRemaining(*follower_, follower_->segment(), remaining_, config_.monitor_spacing_m, 1e9,
-                      [&](const Pose2& p) {
-                        bool near = false;
-                        for (const auto& [c, r] : zones) near = near || (p.position() - c).norm() <= r;
-                        return near && planner_->checker().clearanceAbove(p, need, 10.0) < need;
-                      });
+  // Every blocked pose of the remaining plan: the last one tells where a detour may rejoin it.
+  forRemaining(*follower_, follower_->segment(), remaining_, config_.monitor_spacing_m, 1e9,
+               [&](const Pose2& p, int seg, double s) {
+                 bool near = false;
+                 for (const auto& [c, r] : zones) near = near || (p.position() - c).norm() <= r;
+                 if (near && planner_->checker().clearanceAbove(p, need, 10.0) < need) {
+                   blocked_segment_ = seg;
+                   blocked_s_ = s;
+                 }
+                 return false;
+               });
+  return blocked_segment_ >= 0;
+}
+
+std::vector<Trajectory> Navigator::rejoinTails() const {
+  if (!(config_.rejoin_after_m > 0.0) || blocked_segment_ < 0 || !follower_) return {};
+  const auto& segs = follower_->trajectory().segments();
+  const auto b = static_cast<std::size_t>(blocked_segment_);
+  const double length = segs[b].curve.length();
+  // Past the blocked part within its segment, a few candidates kRoom apart (a tail too short to
+  // drive is none), then the next segment (the stop at the segment's end is a pose the old plan
+  // reaches): the rejoin pose is a goal, and the lattice cannot reach every pose on a road.
+  constexpr double kMinTail = 5.0, kStep = 10.0;  // [m]
+  constexpr int kCandidates = 3;
+  std::vector<Trajectory> out;
+  const auto rest = [&](std::vector<TrajectorySegment> tail) {
+    tail.insert(tail.end(), segs.begin() + static_cast<std::ptrdiff_t>(b) + 1, segs.end());
+    return Trajectory(std::move(tail));
+  };
+  for (int k = 0; k < kCandidates; ++k) {
+    const double s = blocked_s_ + config_.rejoin_after_m + k * kStep;
+    if (s >= length - kMinTail) break;
+    out.push_back(rest({segs[b].tailFrom(s)}));
+  }
+  if (out.size() < static_cast<std::size_t>(kCandidates) && b + 1 < segs.size()) out.push_back(rest({}));
+  return out;
+}
+
+bool Navigator::rejoin(const Planner& planner, const Pose2& pose, const std::vector<Trajectory>& tails) {
+  // The lattice alone tries each rejoin pose (quick; the next pose when one is a lattice dead
+  // end). The slower strategies are left to the plan to the goal, which needs no rejoin pose.
+  QueryOptions quick;
+  quick.strategies = {StrategyKind::Lattice};
+  for (const Trajectory& tail : tails) {
+    PlanResult part = planner.plan(pose, tail.segments().front().poseAt(0.0), quick);
+    // What the change may have blocked further on too: the tail verified on the map as known
+    // now, with this planner's clearance.
+    if (part && !part.trajectory.empty() && planner.verify(tail).clearanceOk()) {
+      std::vector<TrajectorySegment> segs = part.trajectory.segments();
+      segs.insert(segs.end(), tail.segments().begin(), tail.segments().end());
+      part.trajectory = Trajectory(std::move(segs));
+      last_plan_ = std::move(part);
+      return true;
+    }
+  }
+  return false;
 }
 
 double Navigator::meetsMover(const std::vector<MoverState>& movers, double v0, bool stop) const {
@@ -201,13 +253,26 @@ bool Navigator::tryPlan(const Pose2& pose, double t, const std::string& reason) 
   replan_times_.push_back(t);
   const auto t0 = Clock::now();
   last_plan_ = PlanResult{};
-  if (wide_planner_) last_plan_ = wide_planner_->plan(pose, goal_);
-  if (!last_plan_) last_plan_ = planner_->plan(pose, goal_);
+  bool rejoined = false;
+  // The wide route first (the clearance the uncertainty rule will need), then the ordinary one;
+  // with each, around a change, first a detour back onto the old plan past it, the rest of the
+  // old plan kept, else a plan to the goal.
+  const std::vector<Trajectory> tails = reason == "blocked" ? rejoinTails() : std::vector<Trajectory>{};
+  for (const Planner* p : {wide_planner_ ? &*wide_planner_ : nullptr, &*planner_}) {
+    if (!p) continue;
+    if (rejoin(*p, pose, tails)) {
+      rejoined = true;
+      break;
+    }
+    last_plan_ = p->plan(pose, goal_);
+    if (last_plan_) break;
+  }
   ReplanRecord rec;
   rec.t = t;
   rec.reason = reason;
   rec.planning_time_ms = map_update_ms_ + msSince(t0);
   rec.ok = static_cast<bool>(last_plan_);
+  rec.rejoined = rejoined;
   map_update_ms_ = 0.0;
   replans_.push_back(rec);
   reopened_ = false;

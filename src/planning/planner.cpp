@@ -314,7 +314,7 @@ PlanResult Planner::plan(const Pose2& start, const Pose2& goal, const QueryOptio
   // No strategy starts without a minimum of time; the ones with budgets of their own get
   // min(their budget, what is left).
   constexpr double kMinStrategyTimeS = 1e-4;
-  for (const StrategyKind kind : config_.strategies) {
+  for (const StrategyKind kind : options.strategies.empty() ? config_.strategies : options.strategies) {
     if (q.leftS() < kMinStrategyTimeS) {
       q.expired = true;
       break;

@@ -83,6 +83,39 @@ CubicBSpline::CubicBSpline(std::vector<double> knots, std::vector<Vec2> control_
   buildTables();
 }
 
+CubicBSpline CubicBSpline::tailFrom(double u) const {
+  if (!(u > uMin() && u < uMax())) return *this;
+  std::vector<double> U = knots_;
+  std::vector<Vec2> P = ctrl_;
+  constexpr int p = 3;
+  for (;;) {
+    const int mult = static_cast<int>(std::count(U.begin(), U.end(), u));
+    if (mult >= p) break;
+    // Boehm: one insertion of u in the span k with U[k] <= u < U[k+1].
+    const std::size_t k = static_cast<std::size_t>(std::upper_bound(U.begin(), U.end(), u) - U.begin()) - 1;
+    std::vector<Vec2> Q(P.size() + 1);
+    for (std::size_t i = 0; i < Q.size(); ++i) {
+      if (i + p <= k) {
+        Q[i] = P[i];
+      } else if (i > k) {
+        Q[i] = P[i - 1];
+      } else {
+        const double a = (u - U[i]) / (U[i + p] - U[i]);
+        Q[i] = a * P[i] + (1.0 - a) * P[i - 1];
+      }
+    }
+    U.insert(U.begin() + static_cast<std::ptrdiff_t>(k) + 1, u);
+    P = std::move(Q);
+  }
+  // The knots after u, clamped by a fourth u; as many last control points as that needs.
+  std::vector<double> tail_knots(4, u);
+  for (double x : U)
+    if (x > u) tail_knots.push_back(x);
+  const std::size_t n = tail_knots.size() - 4;
+  std::vector<Vec2> tail_ctrl(P.end() - static_cast<std::ptrdiff_t>(n), P.end());
+  return CubicBSpline(std::move(tail_knots), std::move(tail_ctrl));
+}
+
 double CubicBSpline::uMin() const { return knots_.empty() ? 0.0 : knots_[3]; }
 double CubicBSpline::uMax() const { return knots_.empty() ? 0.0 : knots_[ctrl_.size()]; }
 

@@ -13,6 +13,32 @@ Pose2 TrajectorySegment::poseAt(double s) const {
   return Pose2{p.x(), p.y(), normalizeAngle(yaw)};
 }
 
+TrajectorySegment TrajectorySegment::tailFrom(double s) const {
+  if (!(s > 0.0 && s < curve.length())) return *this;
+  const double u = curve.paramAtArcLength(s);
+  TrajectorySegment out;
+  out.direction = direction;
+  out.curve = curve.tailFrom(u);
+  out.waypoints.push_back(poseAt(s));
+  // The waypoints beyond u. An interpolated curve passes its waypoints at its knots, in order: a
+  // walk along the knots finds each; a waypoint at no knot is projected (the global search).
+  const std::vector<double>& ks = curve.knots();
+  std::size_t j = 0;
+  for (const Pose2& w : waypoints) {
+    std::size_t k = j;
+    while (k < ks.size() && (curve.point(ks[k]) - w.position()).norm() > 1e-6) ++k;
+    double uw = 0.0;
+    if (k < ks.size()) {
+      uw = ks[k];
+      j = k;
+    } else {
+      uw = curve.closestPoint(w.position()).u;
+    }
+    if (uw > u) out.waypoints.push_back(w);
+  }
+  return out;
+}
+
 double Trajectory::length() const {
   double l = 0.0;
   for (const auto& s : segments_) l += s.curve.length();

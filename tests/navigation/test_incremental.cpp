@@ -122,5 +122,23 @@ TEST(IncrementalPreparation, NavigatorAbsorbsChangesWithoutRebuilding) {
   const FootprintChecker scratch(expect, v, nc.field_cap_m);
   std::mt19937 rng(1613);
   for (const Pose2& p : randomPoses(rng, expect, 200)) ASSERT_EQ(nav.checker()->clearance(p, 5.0), scratch.clearance(p, 5.0));
-  if (nav.state() == NavState::Driving) EXPECT_TRUE(scratch.check(nav.lastPlan().trajectory).clearanceOk());
+  // The replan is a detour back onto the old plan: it starts where the machine stands, ends on
+  // the goal, and is clear of the pile on the map as known now.
+  ASSERT_EQ(nav.state(), NavState::Driving);
+  EXPECT_TRUE(nav.replans().back().rejoined);
+  const Trajectory& t = nav.lastPlan().trajectory;
+  EXPECT_LT((t.segments().front().poseAt(0.0).position() - queries[0].first.position()).norm(), 1e-6);
+  const auto& last = t.segments().back();
+  EXPECT_LT((last.poseAt(last.curve.length()).position() - queries[0].second.position()).norm(), 1e-3);
+  EXPECT_LT((last.waypoints.back().position() - queries[0].second.position()).norm(), 1e-9);  // the follower's target
+  EXPECT_TRUE(scratch.check(t).clearanceOk());
+
+  // Without rejoining: a plan to the goal.
+  nc.rejoin_after_m = 0.0;
+  Navigator direct(original, v, pc, TrajectoryConfig{}, ControllerConfig{}, nc);
+  ASSERT_TRUE(direct.setGoal(queries[0].second, queries[0].first, 0.0));
+  direct.step(in);
+  ASSERT_EQ(direct.replans().size(), 2u);
+  EXPECT_FALSE(direct.replans().back().rejoined);
+  EXPECT_TRUE(direct.replans().back().ok);
 }

@@ -68,6 +68,28 @@ TEST(BSpline, ArcLengthTableInvertsAndMatchesPolyline) {
   }
 }
 
+TEST(BSpline, TailFromIsTheSameCurveFromThere) {
+  std::mt19937 rng(1616);
+  for (int trial = 0; trial < 20; ++trial) {
+    const CubicBSpline s = interpolateWaypoints(randomWaypoints(rng, 8), Gear::Forward);
+    std::uniform_real_distribution<double> frac(0.01, 0.99);
+    // Also at a knot (multiplicity 1 or more already).
+    const double u = trial % 4 == 0 ? s.knots()[5] : s.uMin() + frac(rng) * (s.uMax() - s.uMin());
+    const CubicBSpline t = s.tailFrom(u);
+    EXPECT_EQ(t.uMin(), u);
+    EXPECT_EQ(t.uMax(), s.uMax());
+    for (int i = 0; i <= 50; ++i) {
+      const double v = u + (s.uMax() - u) * i / 50.0;
+      ASSERT_LT((t.point(v) - s.point(v)).norm(), 1e-9) << "trial " << trial << " v " << v;
+      ASSERT_LT((t.derivative(v) - s.derivative(v)).norm(), 1e-7);
+    }
+    EXPECT_NEAR(t.length(), s.length() - s.arcLengthAt(u), 1e-3);  // (quadrature of a partial span)
+  }
+  const CubicBSpline s = interpolateWaypoints(randomWaypoints(rng, 5), Gear::Forward);
+  EXPECT_EQ(s.tailFrom(s.uMin()).knots(), s.knots());  // not inside: the whole curve
+  EXPECT_EQ(s.tailFrom(s.uMax() + 1.0).knots(), s.knots());
+}
+
 TEST(LocalInterpolation, InterpolatesEveryWaypointWithEq1And2Tangents) {
   std::mt19937 rng(42);
   for (int trial = 0; trial < 200; ++trial) {

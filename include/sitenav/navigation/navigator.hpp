@@ -50,6 +50,10 @@ struct NavigatorConfig {
   /// a change is absorbed by redoing the field only within this of it (docs/NAVIGATION.md,
   /// "Incremental re-preparation"). Larger: fewer look-ups on open ground, costlier changes.
   double field_cap_m = 30.0;
+  /// [m] a replan for a blocked route first plans only to the old plan this far past its last
+  /// blocked pose (or to the end of that segment) and keeps the rest of the old plan, verified
+  /// on the map as known now; when that fails, it plans to the goal. 0: always to the goal.
+  double rejoin_after_m = 15.0;
 };
 
 /// A change of the site since the last cycle: a box that appeared (`add`) or went.
@@ -79,6 +83,7 @@ struct ReplanRecord {
   std::string reason;              ///< "blocked" (a change blocked the route) | "retry" | "reopened"
   double planning_time_ms = 0.0;   ///< [ms] map update (since the change) + planning, wall clock
   bool ok = false;                 ///< a verified plan came out
+  bool rejoined = false;           ///< a detour back onto the old plan, whose rest it keeps
 };
 
 class Navigator {
@@ -113,7 +118,13 @@ class Navigator {
 
  private:
   void applyChanges(const std::vector<MapChange>& changes);
-  bool routeBlocked(const std::vector<SiteBox>& added) const;
+  /// True when an added box blocks the remaining trajectory; records the last blocked pose.
+  bool routeBlocked(const std::vector<SiteBox>& added);
+  /// The old plan past the blocked part, from each candidate rejoin pose on, in order (empty:
+  /// none; not yet verified on the map as known now).
+  std::vector<Trajectory> rejoinTails() const;
+  /// A detour with `planner` from `pose` onto one of the tails, the tail appended, as last_plan_.
+  bool rejoin(const Planner& planner, const Pose2& pose, const std::vector<Trajectory>& tails);
   enum class MoverAction { Go, Yield };
   /// [s] when the machine, driving on along its segment (or braking now, `stop`), first comes
   /// within mover_margin_m of a mover (constant velocity); infinity: not within the horizon.
@@ -152,6 +163,8 @@ class Navigator {
   double margin_ = 0.0;               ///< [m] each footprint's growth in the mover look
   int events_seen_ = 0;
   double remaining_ = 0.0;            ///< [m] the follower's distance to its segment's end
+  int blocked_segment_ = -1;          ///< the last blocked pose of the plan: segment (-1: none)
+  double blocked_s_ = 0.0;            ///< [m] and arc length in it
   double last_steering_ = 0.0;
   Gear last_gear_ = Gear::Forward;
   int corrections_ = 0;               ///< of followers replaced by a replan

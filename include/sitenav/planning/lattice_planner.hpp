@@ -36,6 +36,9 @@ struct QueryOptions {
   bool disable_trivial = false;
   /// Polled every budget_check_interval expansions; returning true stops with BudgetExhausted.
   std::function<bool()> cancel;
+  /// Planner::plan: the strategies of this query only, in order (empty: the planner's
+  /// SearchConfig::strategies), e.g. a quick lattice-only try before the whole cascade.
+  std::vector<StrategyKind> strategies;
 };
 
 struct LatticeStats {

@@ -140,6 +140,11 @@ class Planner {
   const TrajectoryConfig& trajectoryConfig() const { return traj_config_; }
   const FootprintChecker& checker() const { return *checker_; }
   const std::shared_ptr<const FootprintChecker>& checkerPtr() const { return checker_; }
+  /// The full check of a trajectory, proven between its poses: contacts = poses within the
+  /// required clearance (or within it plus the inter-pose margin of a 0.01 m re-check, where
+  /// the poses at check_spacing_m leave less than that margin).
+  TrajectoryCheck verify(const Trajectory& traj) const;
+
 
  private:
   using Clock = std::chrono::steady_clock;
@@ -195,10 +200,6 @@ class Planner {
   double finalStraight(const PlanningMap& map) const;
   /// [m] curve_waypoint_spacing_m, at most a quarter of the machine's minimum turning radius.
   double curveWaypointSpacing() const;
-  /// The full check of a trajectory, proven between its poses: contacts = poses within the
-  /// required clearance (or within it plus the inter-pose margin of a 0.01 m re-check, where
-  /// the poses at check_spacing_m leave less than that margin).
-  TrajectoryCheck verify(const Trajectory& traj) const;
   /// The curve rules of this planner at radius_factor x R_min.
   CurveRules curveRules(double radius_factor) const;
 

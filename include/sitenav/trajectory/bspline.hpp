@@ -24,6 +24,11 @@ class CubicBSpline {
   /// (size, order, not clamped, zero range) or a value is not finite.
   CubicBSpline(std::vector<double> knots, std::vector<Vec2> control_points);
 
+  /// The part of the curve from parameter u on (Boehm's knot insertion up to multiplicity 3 at
+  /// u, NURBS Book A5.1): the same points for the same parameters, clamped at u.
+  /// \pre uMin() < u < uMax() (else the whole curve is returned)
+  CubicBSpline tailFrom(double u) const;
+
   static constexpr int degree() { return 3; }
   const std::vector<double>& knots() const { return knots_; }
   const std::vector<Vec2>& controlPoints() const { return ctrl_; }

@@ -16,6 +16,9 @@ struct TrajectorySegment {
   /// The machine pose at arc length s (clamped to the curve): yaw = the machine's heading (the
   /// tangent's, turned round when reversing).
   Pose2 poseAt(double s) const;
+  /// The segment from arc length s on (0 < s < length; else the whole segment): the same curve
+  /// from there (CubicBSpline::tailFrom), its waypoints the pose at s and those beyond it.
+  TrajectorySegment tailFrom(double s) const;
 };
 
 /// A sample along the trajectory.
