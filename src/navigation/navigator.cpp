@@ -85,13 +85,13 @@ const PlanResult& Navigator::setGoal(const Pose2& goal, const Pose2& pose, doubl
   return last_plan_;
 }
 
-void Navigator::applyChanges(const std::vector<MapChange>& changes) {
+void Navigator::applyChanges(const std::vector<MapChange>& changes, bool site) {
   if (changes.empty()) return;
   const auto t0 = Clock::now();
   std::vector<SiteBox> added;
   CellRect changed;  // the cells that changed
   for (const MapChange& c : changes) {
-    ++events_seen_;
+    if (site) ++events_seen_;
     if (c.add) {
       boxes_.emplace_back(c.id, c.box);
       for (const Cell& cell : cellsInside(map_, c.box)) {
@@ -123,7 +123,54 @@ void Navigator::applyChanges(const std::vector<MapChange>& changes) {
   const double ms = msSince(t0);
   map_update_ms_ += ms;
   map_update_total_ms_ += ms;
-  if (state_ == NavState::Driving && follower_ && routeBlocked(added)) state_ = NavState::Planning;
+  if ((state_ == NavState::Driving || state_ == NavState::Yielding) && follower_ && routeBlocked(added)) {
+    state_ = NavState::Planning;
+    plan_reason_ = "blocked";
+  }
+}
+
+namespace {
+constexpr double kParkedSpeed = 0.1;  // [m/s] a mover slower than this stands
+int parkedBoxId(int mover_id) { return -2 - mover_id; }  // apart from the site's boxes (>= 0)
+}  // namespace
+
+std::vector<MoverState> Navigator::unparkMovers(const std::vector<MoverState>& movers) {
+  std::vector<MapChange> gone;
+  std::vector<MoverState> out;
+  for (const MoverState& m : movers) {
+    const auto it = std::find(parked_.begin(), parked_.end(), m.id);
+    if (m.id < 0 || it == parked_.end()) {
+      out.push_back(m);
+    } else if (m.velocity.norm() >= kParkedSpeed) {
+      gone.push_back(MapChange{parkedBoxId(m.id), SiteBox{}, false});
+      parked_.erase(it);
+      out.push_back(m);
+    }
+  }
+  applyChanges(gone, false);
+  return out;
+}
+
+bool Navigator::parkMovers(const std::vector<MoverState>& movers, const Estimate& estimate, double speed) {
+  std::vector<MapChange> park;
+  const OrientedBox machine = footprintBox(estimate.pose, vehicle_);
+  for (const MoverState& m : movers) {
+    if (m.id < 0 || m.velocity.norm() >= kParkedSpeed) continue;
+    if (!std::isfinite(meetsMover({m}, speed, false))) continue;  // not one the machine yields to
+    // Grown by the margin the machine keeps from movers (the plan's clearance adds k sigma),
+    // but not over the machine: it must be able to plan from where it stands.
+    const double grow = std::clamp(distance(machine, m.box) - 0.2, 0.0, config_.mover_margin_m);
+    const SiteBox box{m.box.centre.x(), m.box.centre.y(), m.box.yaw, 2.0 * (m.box.half_length + grow),
+                      2.0 * (m.box.half_width + grow)};
+    park.push_back(MapChange{parkedBoxId(m.id), box, true});
+    parked_.push_back(m.id);
+  }
+  if (park.empty()) return false;
+  applyChanges(park, false);
+  // Whether or not the box blocks the route: the plan and its follower must know of it.
+  state_ = NavState::Planning;
+  plan_reason_ = "parked_mover";
+  return true;
 }
 
 bool Navigator::routeBlocked(const std::vector<SiteBox>& added) {
@@ -257,7 +304,8 @@ bool Navigator::tryPlan(const Pose2& pose, double t, const std::string& reason) 
   // The wide route first (the clearance the uncertainty rule will need), then the ordinary one;
   // with each, around a change, first a detour back onto the old plan past it, the rest of the
   // old plan kept, else a plan to the goal.
-  const std::vector<Trajectory> tails = reason == "blocked" ? rejoinTails() : std::vector<Trajectory>{};
+  const std::vector<Trajectory> tails =
+      reason == "blocked" || reason == "parked_mover" ? rejoinTails() : std::vector<Trajectory>{};
   for (const Planner* p : {wide_planner_ ? &*wide_planner_ : nullptr, &*planner_}) {
     if (!p) continue;
     if (rejoin(*p, pose, tails)) {
@@ -267,6 +315,7 @@ bool Navigator::tryPlan(const Pose2& pose, double t, const std::string& reason) 
     last_plan_ = p->plan(pose, goal_);
     if (last_plan_) break;
   }
+  blocked_segment_ = -1;  // used up
   ReplanRecord rec;
   rec.t = t;
   rec.reason = reason;
@@ -313,6 +362,7 @@ NavigatorOutput Navigator::step(const NavigatorInput& in) {
     return out;
   }
   applyChanges(in.changes);
+  movers_ = unparkMovers(in.movers);
   const bool standing = std::abs(in.measured_speed) < std::max(controller_.standstill_speed, 0.02);
   const double dt = std::max(0.0, in.dt);
   if (state_ == NavState::Driving || state_ == NavState::Yielding) {
@@ -324,14 +374,20 @@ NavigatorOutput Navigator::step(const NavigatorInput& in) {
       // Each rectangle grows by half of what they keep apart.
       margin_ = 0.5 * (config_.mover_margin_m +
                        controller_.uncertainty_k * in.estimate.footprintSigma(vehicle_.footprintRadius()));
-      mover_action_ = moverAction(in.movers, in.measured_speed, in.estimate.pose.position());
+      mover_action_ = moverAction(movers_, in.measured_speed, in.estimate.pose.position());
     }
     if (mover_action_ == MoverAction::Yield) {
       if (state_ != NavState::Yielding) yield_since_ = in.t;
       state_ = NavState::Yielding;
       wait_s_ += dt;
-      // A mover that stays in the way (parked on the route) blocks like an obstacle.
-      if (in.t - yield_since_ >= config_.blocked_after_s) state_ = NavState::Blocked;
+      // Movers that stand in the way are taken into the map and planned around; one that stays
+      // in the way otherwise blocks like an obstacle.
+      if (config_.parked_mover_after_s > 0.0 && in.t - yield_since_ >= config_.parked_mover_after_s &&
+          parkMovers(movers_, in.estimate, in.measured_speed)) {
+        mover_action_ = MoverAction::Go;
+      } else if (in.t - yield_since_ >= config_.blocked_after_s) {
+        state_ = NavState::Blocked;
+      }
       out.command = brake();
       out.state = state_;
       return out;
@@ -341,7 +397,7 @@ NavigatorOutput Navigator::step(const NavigatorInput& in) {
   if (state_ == NavState::Planning) {
     // Brake to a stop, then plan from where the machine stands (it stops before any gear change).
     out.command = brake();
-    if (standing) tryPlan(in.estimate.pose, in.t, "blocked");
+    if (standing) tryPlan(in.estimate.pose, in.t, plan_reason_);
     out.state = state_;
     return out;
   }

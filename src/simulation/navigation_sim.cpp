@@ -123,6 +123,7 @@ SimResult simulateNavigation(const NavigationProblem& problem, const SimulationC
     std::vector<MoverState> movers_now;
     for (const Mover& m : dyn.movers) {
       movers_now.push_back(moverAt(m, t));
+      movers_now.back().id = static_cast<int>(movers_now.size()) - 1;
       if (perceived(dyn.perception_range_m, s.pose.position(), movers_now.back().box)) in.movers.push_back(movers_now.back());
     }
     const NavigatorOutput out = nav.step(in);

@@ -120,6 +120,30 @@ TEST(Navigation, AMoverCrossingTheRouteIsYieldedTo) {
   EXPECT_EQ(r.mover_contacts, 0);
 }
 
+TEST(Navigation, AMoverParkedBesideTheRouteIsTakenIntoTheMapAndDrivenAround) {
+  // A truck drives up to the route and parks with its front 0.5 m short of the straight route
+  // along y 30 (the machine's footprint reaches y 28.7): the 1 m the machine keeps from movers
+  // does not fit, but a way round it does.
+  NavigationProblem p = yard(false);
+  Mover truck;
+  truck.length = 8.0;
+  truck.width = 3.0;
+  truck.speed = 1.5;
+  truck.path = {Vec2(40.0, 2.0), Vec2(40.0, 24.2)};  // parked: its front at y 28.2
+  p.dynamics.movers = {truck};
+  const SimResult r = simulateNavigation(p, config());
+  EXPECT_EQ(r.status, SimStatus::Reached) << r.message;
+  ASSERT_FALSE(r.replan_records.empty());
+  EXPECT_EQ(r.replan_records.front().reason, "parked_mover");
+  EXPECT_GT(r.min_clearance_m, 0.0);
+  EXPECT_EQ(r.mover_contacts, 0);
+
+  // Without parking the truck stays in the way: blocked after blocked_after_s.
+  p.navigator.parked_mover_after_s = 0.0;
+  const SimResult b = simulateNavigation(p, config());
+  EXPECT_EQ(b.status, SimStatus::Blocked) << b.message;
+}
+
 TEST(Navigation, ChangesBeyondThePerceptionRangeAreLearntLate) {
   NavigationProblem p = yard(false);
   p.dynamics.events = {addBox(1.0, 0, 61.0, 30.0, 12.0, 22.0)};

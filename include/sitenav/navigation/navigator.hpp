@@ -54,6 +54,10 @@ struct NavigatorConfig {
   /// blocked pose (or to the end of that segment) and keeps the rest of the old plan, verified
   /// on the map as known now; when that fails, it plans to the goal. 0: always to the goal.
   double rejoin_after_m = 15.0;
+  /// [s] yielding this long to movers that stand still (below 0.1 m/s, with an id): they are
+  /// taken into the map as obstacles (their rectangle grown by up to mover_margin_m) and planned
+  /// around until they move again. 0: never (a parked mover blocks after blocked_after_s).
+  double parked_mover_after_s = 10.0;
 };
 
 /// A change of the site since the last cycle: a box that appeared (`add`) or went.
@@ -80,7 +84,7 @@ struct NavigatorOutput {
 /// One replan: when, why, and what it cost.
 struct ReplanRecord {
   double t = 0.0;                  ///< [s]
-  std::string reason;              ///< "blocked" (a change blocked the route) | "retry" | "reopened"
+  std::string reason;              ///< "blocked" (a change blocked the route) | "parked_mover" | "retry" | "reopened"
   double planning_time_ms = 0.0;   ///< [ms] map update (since the change) + planning, wall clock
   bool ok = false;                 ///< a verified plan came out
   bool rejoined = false;           ///< a detour back onto the old plan, whose rest it keeps
@@ -117,7 +121,13 @@ class Navigator {
   double uncertainWaitTime() const { return uncertain_wait_s_ + (follower_ ? follower_->uncertainWaitTime() : 0.0); }
 
  private:
-  void applyChanges(const std::vector<MapChange>& changes);
+  /// `site`: changes of the site (counted in events_seen), else the navigator's own (parked movers).
+  void applyChanges(const std::vector<MapChange>& changes, bool site = true);
+  /// The perceived movers less the parked ones (which the map holds); parked movers that move
+  /// again leave the map.
+  std::vector<MoverState> unparkMovers(const std::vector<MoverState>& movers);
+  /// Takes the standing movers the machine yields to into the map; true when it took any.
+  bool parkMovers(const std::vector<MoverState>& movers, const Estimate& estimate, double speed);
   /// True when an added box blocks the remaining trajectory; records the last blocked pose.
   bool routeBlocked(const std::vector<SiteBox>& added);
   /// The old plan past the blocked part, from each candidate rejoin pose on, in order (empty:
@@ -160,9 +170,12 @@ class Navigator {
   static constexpr double kMoverCheckPeriod = 0.25;  ///< [s]
   double mover_check_t_ = -1e9;       ///< [s] the last mover look
   MoverAction mover_action_ = MoverAction::Go;
+  std::vector<MoverState> movers_;    ///< perceived at the last mover look, less the parked ones
   double margin_ = 0.0;               ///< [m] each footprint's growth in the mover look
   int events_seen_ = 0;
   double remaining_ = 0.0;            ///< [m] the follower's distance to its segment's end
+  std::vector<int> parked_;           ///< ids of the movers the map holds as obstacles
+  std::string plan_reason_ = "blocked";  ///< why the Planning state plans
   int blocked_segment_ = -1;          ///< the last blocked pose of the plan: segment (-1: none)
   double blocked_s_ = 0.0;            ///< [m] and arc length in it
   double last_steering_ = 0.0;

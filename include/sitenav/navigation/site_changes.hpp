@@ -53,6 +53,7 @@ struct Mover {
 struct MoverState {
   OrientedBox box;
   Vec2 velocity = Vec2::Zero();  ///< [m/s]
+  int id = -1;                   ///< the same mover keeps its id from cycle to cycle (-1: unknown)
 };
 
 /// The mover at time t.
