@@ -43,6 +43,17 @@ SiteEvent removeBox(double t, const SiteEvent& added) {
   return e;
 }
 
+/// An 8 x 3 m truck driving the polyline at `speed` from t = 0.
+Mover truck(std::vector<Vec2> path, double speed) {
+  Mover m;
+  m.length = 8.0;
+  m.width = 3.0;
+  m.speed = speed;
+  m.start_t = 0.0;
+  m.path = std::move(path);
+  return m;
+}
+
 SimulationConfig config(double max_time = 600.0) {
   SimulationConfig c;
   c.max_time = max_time;
@@ -106,13 +117,7 @@ TEST(Navigation, APassageClosedAndReopenedIsWaitedFor) {
 
 TEST(Navigation, AMoverCrossingTheRouteIsYieldedTo) {
   NavigationProblem p = yard(false);
-  Mover truck;
-  truck.length = 8.0;
-  truck.width = 3.0;
-  truck.speed = 1.5;
-  truck.start_t = 0.0;
-  truck.path = {Vec2(45.0, 58.0), Vec2(45.0, 2.0)};  // crosses the route at x 45 at about t = 19 s
-  p.dynamics.movers = {truck};
+  p.dynamics.movers = {truck({Vec2(45.0, 58.0), Vec2(45.0, 2.0)}, 1.5)};  // crosses x 45 at about t = 19 s
   const SimResult r = simulateNavigation(p, config());
   EXPECT_EQ(r.status, SimStatus::Reached) << r.message;
   EXPECT_GT(r.wait_s, 1.0);         // it stopped for the truck
@@ -125,12 +130,7 @@ TEST(Navigation, AMoverParkedBesideTheRouteIsTakenIntoTheMapAndDrivenAround) {
   // along y 30 (the machine's footprint reaches y 28.7): the 1 m the machine keeps from movers
   // does not fit, but a way round it does.
   NavigationProblem p = yard(false);
-  Mover truck;
-  truck.length = 8.0;
-  truck.width = 3.0;
-  truck.speed = 1.5;
-  truck.path = {Vec2(40.0, 2.0), Vec2(40.0, 24.2)};  // parked: its front at y 28.2
-  p.dynamics.movers = {truck};
+  p.dynamics.movers = {truck({Vec2(40.0, 2.0), Vec2(40.0, 24.2)}, 1.5)};  // parked: its front at y 28.2
   const SimResult r = simulateNavigation(p, config());
   EXPECT_EQ(r.status, SimStatus::Reached) << r.message;
   ASSERT_FALSE(r.replan_records.empty());
