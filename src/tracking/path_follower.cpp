@@ -168,13 +168,21 @@ double PathFollower::uncertaintySpeedCap(const Pose2& pose, double sigma_fp, dou
     const double reach = std::min(stoppingDistance(std::abs(v_stop), vehicle_) + 0.5,
                                   seg.curve.length() - along);
     constexpr double kArcStep = 0.25;
+    // Along the arc every footprint point moves at most (1 + r |kappa|) per metre and the
+    // clearance is 1-Lipschitz in that motion: a pose clear by D more than needed proves the
+    // poses within D / (1 + r |kappa|) clear too, without a look-up.
+    const double arc_lipschitz = 1.0 + footprint_radius_ * std::abs(kappa);
+    double proven = 0.0;  // [m] of arc proven clear
     Pose2 q = pose;
     for (double d = kArcStep; d <= reach + 1e-9; d += kArcStep) {
       const double mid = q.yaw + 0.5 * g * kappa * kArcStep;
       q.x += g * kArcStep * std::cos(mid);
       q.y += g * kArcStep * std::sin(mid);
       q.yaw = normalizeAngle(q.yaw + g * kappa * kArcStep);
-      if (site_->clearanceAbove(q, need, kCap) < need) return 0.0;
+      if (d < proven) continue;
+      const double c = site_->clearanceAbove(q, need, kCap);
+      if (c < need) return 0.0;
+      proven = d + (c - need) / arc_lipschitz;
     }
   }
   const double cruise = std::max(config_.cruise_speed_forward, config_.cruise_speed_backward);
@@ -183,9 +191,17 @@ double PathFollower::uncertaintySpeedCap(const Pose2& pose, double sigma_fp, dou
                              : stoppingDistance(cruise, vehicle_) + cruise * cruise / (2.0 * config_.deceleration) + 2.0;
   const double length = seg.curve.length();
   constexpr double kStep = 0.5;  // [m] the clearance is 1-Lipschitz in the motion: fine enough
+  // As above along the planned curve (its curvature is within the machine's limit).
+  const double lipschitz = 1.0 + footprint_radius_ * vehicle_.maxCurvature();
+  double proven = 0.0;  // [m] beyond `along` proven clear
   for (double d = kStep; d <= horizon && along + d <= length + kStep; d += kStep) {
+    if (d < proven) continue;
     const Pose2 q = seg.poseAt(along + d);
-    if (site_->clearanceAbove(q, need, kCap) >= need) continue;
+    const double c = site_->clearanceAbove(q, need, kCap);
+    if (c >= need) {
+      proven = d + (c - need) / lipschitz;
+      continue;
+    }
     // Stop a step before it, allowing for what the present speed rolls on during the lag.
     const double room = d - kStep - std::abs(v_stop) * lag;
     if (room <= 0.0) return 0.0;
