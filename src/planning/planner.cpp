@@ -291,6 +291,7 @@ struct Planner::Query {
   int repairs = 0;
   bool out_of_budget = false;  ///< some search stopped on its budget: a failure proves nothing
   bool expired = false;        ///< the deadline ended the pipeline
+  bool reach_checked = false;  ///< the 2-D reachability proof ran
   std::string notes;           ///< why fallbacks failed, for the message
   double leftS() const { return std::chrono::duration<double>(deadline - Clock::now()).count(); }
   double elapsedMs() const { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
@@ -323,7 +324,14 @@ PlanResult Planner::plan(const Pose2& start, const Pose2& goal, const QueryOptio
     q.expansions += r.stats.expansions;
     q.repairs += r.stats.repairs;
     q.out_of_budget = q.out_of_budget || r.status == PlanStatus::BudgetExhausted;
-    if (!r) continue;
+    if (!r) {
+      // The first failure: before any slower strategy, the 2-D proof that none can succeed.
+      if (!q.reach_checked) {
+        q.reach_checked = true;
+        if (!checker_->mayConnect(start, goal, traj_config_.required_clearance_m)) return unreachable(q);
+      }
+      continue;
+    }
     r.reason = PlanReason::None;
     r.stats.expansions = q.expansions;
     r.stats.repairs = q.repairs;
@@ -343,6 +351,18 @@ PlanResult Planner::runStrategy(StrategyKind kind, Query& q) const {
     case StrategyKind::RotatedHeading: return runRotatedHeading(q);
   }
   return {};
+}
+
+PlanResult Planner::unreachable(Query& q) const {
+  PlanResult r;
+  r.status = PlanStatus::NoPath;
+  r.reason = PlanReason::Unreachable;
+  r.strategy = PlanStrategy::None;
+  r.message = "no path: the machine's footprint cannot pass between the start and the target (2-D reachability)";
+  r.stats.expansions = q.expansions;
+  r.stats.repairs = q.repairs;
+  r.stats.planning_time_ms = q.elapsedMs();
+  return r;
 }
 
 PlanResult Planner::failure(Query& q) const {

@@ -279,6 +279,58 @@ FootprintChecker FootprintChecker::withChanges(const GridMap& map, const CellRec
   return out;
 }
 
+bool FootprintChecker::mayConnect(const Pose2& start, const Pose2& goal, double clearance) const {
+  if (vdist_.empty()) return true;
+  const double res = map_.resolution();
+  const double reach = 0.5 * std::min(vehicle_.length(), vehicle_.width) + std::max(clearance, 0.0);  // [m]
+  // A cell may hold the centre unless every point of it is within `reach` of one obstacle
+  // square: the farthest point of cell c from square o is res * |o - c| away (corner to corner,
+  // |.| in cells), so an obstacle cell at offset (di, dj) with res^2 (di^2 + dj^2) <= reach^2
+  // rules c out. A corner of the cell farther than `reach` from every obstacle (the distance
+  // field is exact there) lets it in at once.
+  const double r_cells = reach / res;
+  std::vector<std::pair<int, int>> offsets;
+  const int n = static_cast<int>(std::floor(r_cells));
+  for (int dj = -n; dj <= n; ++dj)
+    for (int di = -n; di <= n; ++di)
+      if (double(di) * di + double(dj) * dj <= r_cells * r_cells) offsets.emplace_back(di, dj);
+  const std::size_t vw = static_cast<std::size_t>(pw_) + 1;
+  const auto passable = [&](int I, int J) {  // padded cell (I, J): corners (I, J) .. (I + 1, J + 1)
+    const float* d0 = &vdist_[static_cast<std::size_t>(J) * vw + static_cast<std::size_t>(I)];
+    const float* d1 = d0 + vw;
+    if (std::max({d0[0], d0[1], d1[0], d1[1]}) > r_cells) return true;
+    for (const auto& [di, dj] : offsets)
+      if (map_.occupied(I - 1 + di, J - 1 + dj)) return false;  // (outside the map: occupied)
+    return true;
+  };
+  const auto centreCell = [&](const Pose2& p) {
+    const Vec2 c = p.position() + 0.5 * (vehicle_.length_front - vehicle_.length_rear) * p.heading();
+    const Cell k = map_.worldToCell(c);
+    return Cell{k.i + 1, k.j + 1};  // padded
+  };
+  const auto inPadded = [&](const Cell& c) { return c.i >= 0 && c.j >= 0 && c.i < pw_ && c.j < ph_; };
+  const Cell a = centreCell(start), b = centreCell(goal);
+  if (!inPadded(a) || !inPadded(b) || !passable(a.i, a.j) || !passable(b.i, b.j)) return true;  // (the end checks decide)
+  std::vector<unsigned char> seen(static_cast<std::size_t>(pw_) * static_cast<std::size_t>(ph_), 0);
+  std::vector<Cell> stack{a};
+  seen[static_cast<std::size_t>(a.j) * pw_ + a.i] = 1;
+  while (!stack.empty()) {
+    const Cell c = stack.back();
+    stack.pop_back();
+    if (c == b) return true;
+    for (int dj = -1; dj <= 1; ++dj)
+      for (int di = -1; di <= 1; ++di) {
+        const Cell nb{c.i + di, c.j + dj};
+        if (!inPadded(nb)) continue;
+        unsigned char& seen_nb = seen[static_cast<std::size_t>(nb.j) * pw_ + nb.i];
+        if (seen_nb || !passable(nb.i, nb.j)) continue;
+        seen_nb = 1;
+        stack.push_back(nb);
+      }
+  }
+  return false;
+}
+
 double FootprintChecker::pointDistance(const Vec2& x) const {
   const double res = map_.resolution();
   // Corner lattice coordinates: corner (a, b) is at origin + res * (a - 1, b - 1).

@@ -220,6 +220,26 @@ TEST(Planner, TypedFailures) {
   EXPECT_EQ(pb.plan({20, 30, 0}, {50, 40, kPi / 2}).status, PlanStatus::BudgetExhausted);
 }
 
+TEST(Planner, AClosedWallIsProvenUnreachableBeforeTheSlowStrategies) {
+  // A wall across the field with a gap narrower than the machine (2.55 m): no strategy can pass.
+  GridMap m = openField(100, 60);
+  fillRect(m, 50, 0, 52, 29);
+  fillRect(m, 50, 31, 52, 60);  // a 2-cell gap: rows 29 and 30
+  const Planner p(prepare(m));
+  const PlanResult r = p.plan({20, 30, 0}, {80, 30, 0});
+  EXPECT_EQ(r.status, PlanStatus::NoPath);
+  EXPECT_EQ(r.reason, PlanReason::Unreachable);
+  EXPECT_NE(r.message.find("2-D reachability"), std::string::npos) << r.message;
+  EXPECT_FALSE(p.checker().mayConnect({20, 30, 0}, {80, 30, 0}, 0.0));
+  // A gap of 4 m is not disproved (whether the machine can turn through it is the searches' job).
+  GridMap wide = openField(100, 60);
+  fillRect(wide, 50, 0, 52, 28);
+  fillRect(wide, 50, 32, 52, 60);  // rows 28..31
+  EXPECT_TRUE(Planner(prepare(wide)).checker().mayConnect({20, 30, 0}, {80, 30, 0}, 0.0));
+  // Clearance counts: 4 m less the machine's width leaves 0.72 m each side.
+  EXPECT_FALSE(Planner(prepare(wide)).checker().mayConnect({20, 30, 0}, {80, 30, 0}, 1.5));
+}
+
 TEST(Planner, SeededRandomSitesKeepEveryPromise) {
   // Rates are written to docs/TRAJECTORY.md (the slow test runs more).
   std::map<PlanStatus, int> count;
@@ -239,6 +259,7 @@ TEST(Planner, SeededRandomSitesKeepEveryPromise) {
         repaired += r.stats.repairs > 0;
         smoothed += r.stats.smoothed_segments > 0;
         expectValidPlan(r, p, s, g);
+        EXPECT_TRUE(p.checker().mayConnect(s, g, p.trajectoryConfig().required_clearance_m));  // sound
       } else {
         std::printf("seed %llu (%.1f,%.1f,%.0f)->(%.1f,%.1f,%.0f): %s: %s\n",
                     static_cast<unsigned long long>(seed), s.x, s.y, rad2deg(s.yaw), g.x, g.y,

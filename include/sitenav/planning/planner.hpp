@@ -150,6 +150,7 @@ class Planner {
   using Clock = std::chrono::steady_clock;
   struct Query;  // one query on its way through the strategies (planner.cpp)
   PlanResult runStrategy(StrategyKind kind, Query& q) const;
+  PlanResult unreachable(Query& q) const;  // the 2-D proof: no strategy can succeed
   // The strategies: each takes the query (problem, deadline, what earlier strategies found) and
   // returns a verified plan or a typed failure (no_path when it does not apply).
   PlanResult runLattice(Query& q) const;

@@ -117,6 +117,15 @@ class FootprintChecker {
   /// exact at those poses; no allocation beyond the result's vectors.
   TrajectoryCheck check(const Trajectory& trajectory, const TrajectoryCheckOptions& options = {}) const;
 
+  /// A 2-D reachability proof: false only when no motion of the machine from `start` to `goal`
+  /// (any curvature, any gear) can keep the footprint's clearance above `clearance` [m] all the
+  /// way. Along such a motion the footprint's centre keeps more than min(length, width) / 2 +
+  /// clearance from every obstacle, so it stays in one 8-connected set of cells where that may
+  /// hold (a cell is ruled out when all its points are that close to one obstacle cell): a flood
+  /// fill from the start's cell that never meets the goal's proves there is no path. True = not
+  /// disproved.
+  bool mayConnect(const Pose2& start, const Pose2& goal, double clearance) const;
+
   const VehicleParams& vehicle() const { return vehicle_; }
   const GridMap& map() const { return map_; }
   /// [m] distance from the rear axle to the farthest footprint point: turning by dpsi moves no
