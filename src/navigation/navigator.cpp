@@ -365,6 +365,15 @@ NavigatorOutput Navigator::step(const NavigatorInput& in) {
   movers_ = unparkMovers(in.movers);
   const bool standing = std::abs(in.measured_speed) < std::max(controller_.standstill_speed, 0.02);
   const double dt = std::max(0.0, in.dt);
+  if (state_ == NavState::Yielding && follower_ && !follower_->trajectory().empty()) {
+    // The follower is not stepped while the navigator brakes: the machine's progress along the
+    // segment (what the mover look predicts from) comes from the estimate meanwhile.
+    const auto& seg = follower_->trajectory().segments()[static_cast<std::size_t>(follower_->segment())];
+    const double length = seg.curve.length();
+    const double u0 = seg.curve.paramAtArcLength(std::clamp(length - remaining_, 0.0, length));
+    const double s = seg.curve.arcLengthAt(seg.curve.closestPointNear(in.estimate.pose.position(), u0, 5.0).u);
+    remaining_ = std::min(remaining_, std::max(0.0, length - s));
+  }
   if (state_ == NavState::Driving || state_ == NavState::Yielding) {
     // The prediction looks 20 s ahead: a new look every kMoverCheckPeriod is enough.
     if (in.t - mover_check_t_ >= kMoverCheckPeriod - 1e-9 || in.movers.empty()) {
