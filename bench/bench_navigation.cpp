@@ -2,7 +2,7 @@
 // re-preparation"): a pile is dropped on the route ahead of the machine, which stands some way
 // before it; the change is absorbed and a new verified plan made from where the machine stands.
 //
-//   BM_ReplanNavigator    the Navigator: the change absorbed (Planner::withChanges: region
+//   BM_ReplanNavigator/route_clearance_cm:C   the Navigator (C: its wide route, 0 = none): the change absorbed (Planner::withChanges: region
 //                         growing, blocks, distance field redone only where the pile reaches),
 //                         a detour planned back onto the old plan past the pile, the rest of the
 //                         old plan verified again (its ReplanRecord::planning_time_ms)
@@ -157,6 +157,10 @@ const auto kFromScratch = [](const Scenario& s) { return scratchPlanner(s.map, P
 
 void BM_ReplanNavigator(benchmark::State& state) {
   const auto& all = scenarios();
+  // Arg: the wide route's clearance [cm] (NavigatorConfig::route_clearance_m; 300: about what
+  // the uncertainty rule needs under a 1 m GNSS receiver, k = 3): the wide planner tries first.
+  NavigatorConfig nc;
+  nc.route_clearance_m = static_cast<double>(state.range(0)) / 100.0;
   std::vector<double> ms;
   double ok = 0.0, rejoined = 0.0;
   for (auto _ : state) {
@@ -165,7 +169,7 @@ void BM_ReplanNavigator(benchmark::State& state) {
     for (const Scenario& s : all) {
       state.PauseTiming();
       Navigator nav(s.before->map().original(), VehicleParams{}, PlannerConfig{}, TrajectoryConfig{},
-                    ControllerConfig{});
+                    ControllerConfig{}, nc);
       nav.setGoal(s.goal, s.start, 0.0);
       NavigatorInput in;
       in.t = 1.0;
@@ -198,7 +202,7 @@ void BM_AbsorbFromScratch(benchmark::State& state) { runReplans(state, kFromScra
 
 BENCHMARK(BM_AbsorbIncremental)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_AbsorbFromScratch)->Unit(benchmark::kMillisecond)->Iterations(1);
-BENCHMARK(BM_ReplanNavigator)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_ReplanNavigator)->ArgName("route_clearance_cm")->Arg(0)->Arg(300)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_ReplanIncremental)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_ReplanFromScratch)->Unit(benchmark::kMillisecond)->Iterations(1);
 

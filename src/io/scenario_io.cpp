@@ -339,6 +339,7 @@ Scenario parseScenario(const std::string& yaml_text, const std::string& source,
           {"field_cap_m", &NavigatorConfig::field_cap_m, 1.0, 1000.0},
           {"rejoin_after_m", &NavigatorConfig::rejoin_after_m, 0.0, 10000.0},
           {"parked_mover_after_s", &NavigatorConfig::parked_mover_after_s, 0.0, 86400.0},
+          {"wide_replan_budget_s", &NavigatorConfig::wide_replan_budget_s, 0.0, 3600.0},
       };
       detail::readKeys(Fields(top.child("navigation"), source, "navigation", false), kNavKeys, sc.navigation);
     }

@@ -117,8 +117,10 @@ void Navigator::applyChanges(const std::vector<MapChange>& changes, bool site) {
   // Incremental re-preparation: region growing, blocks and the distance field only where the
   // change reaches.
   if (!changed.empty()) {
-    planner_ = planner_->withChanges(map_, changed);
-    if (wide_planner_) wide_planner_ = wide_planner_->withChanges(map_, changed);
+    // One checker for both planners, updated once.
+    auto checker = std::make_shared<const FootprintChecker>(planner_->checker().withChanges(map_, changed));
+    planner_ = planner_->withChanges(map_, changed, checker);
+    if (wide_planner_) wide_planner_ = wide_planner_->withChanges(map_, changed, checker);
   }
   const double ms = msSince(t0);
   map_update_ms_ += ms;
@@ -225,10 +227,11 @@ bool Navigator::rejoin(const Planner& planner, const Pose2& pose, const std::vec
   QueryOptions quick;
   quick.strategies = {StrategyKind::Lattice};
   for (const Trajectory& tail : tails) {
-    PlanResult part = planner.plan(pose, tail.segments().front().poseAt(0.0), quick);
     // What the change may have blocked further on too: the tail verified on the map as known
-    // now, with this planner's clearance.
-    if (part && !part.trajectory.empty() && planner.verify(tail).clearanceOk()) {
+    // now, with this planner's clearance (an old plan of the ordinary route is no wide one).
+    if (!planner.verify(tail).clearanceOk()) continue;
+    PlanResult part = planner.plan(pose, tail.segments().front().poseAt(0.0), quick);
+    if (part && !part.trajectory.empty()) {
       std::vector<TrajectorySegment> segs = part.trajectory.segments();
       segs.insert(segs.end(), tail.segments().begin(), tail.segments().end());
       part.trajectory = Trajectory(std::move(segs));
@@ -306,13 +309,26 @@ bool Navigator::tryPlan(const Pose2& pose, double t, const std::string& reason) 
   // old plan kept, else a plan to the goal.
   const std::vector<Trajectory> tails =
       reason == "blocked" || reason == "parked_mover" ? rejoinTails() : std::vector<Trajectory>{};
-  for (const Planner* p : {wide_planner_ ? &*wide_planner_ : nullptr, &*planner_}) {
+  // An obstacle that appeared cannot open a wide route the last plan could not have: after an
+  // ordinary plan, a blocked route is replanned with the ordinary planner only.
+  const bool narrowed = reason == "blocked" || reason == "parked_mover";
+  const Planner* wide = wide_planner_ && (plan_wide_ || !narrowed) ? &*wide_planner_ : nullptr;
+  for (const Planner* p : {wide, static_cast<const Planner*>(&*planner_)}) {
     if (!p) continue;
+    plan_wide_ = p == wide;
     if (rejoin(*p, pose, tails)) {
       rejoined = true;
       break;
     }
-    last_plan_ = p->plan(pose, goal_);
+    // The wide route is a preference: on a replan, not found within its budget, the ordinary
+    // route is taken.
+    QueryOptions options;
+    if (p == wide && reason != "initial" && config_.wide_replan_budget_s > 0.0) {
+      const auto until = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                            std::chrono::duration<double>(config_.wide_replan_budget_s));
+      options.cancel = [until] { return Clock::now() >= until; };
+    }
+    last_plan_ = p->plan(pose, goal_, options);
     if (last_plan_) break;
   }
   blocked_segment_ = -1;  // used up

@@ -84,11 +84,15 @@ Planner::Planner(std::shared_ptr<const PlanningMap> map, SearchConfig config, Tr
   }
 }
 
-Planner Planner::withChanges(const GridMap& original, const CellRect& changed) const {
+Planner Planner::withChanges(const GridMap& original, const CellRect& changed,
+                             std::shared_ptr<const FootprintChecker> checker) const {
   Planner out = *this;  // the configs, and the pointers to what the change cannot reach
   out.map_ = std::make_shared<const PlanningMap>(map_->withChanges(original, changed));
   for (auto& f : out.fallbacks_) f = std::make_shared<const PlanningMap>(f->withChanges(original, changed));
-  out.checker_ = std::make_shared<const FootprintChecker>(checker_->withChanges(original, changed));
+  out.checker_ = checker ? std::move(checker)
+                         : std::make_shared<const FootprintChecker>(checker_->withChanges(original, changed));
+  if (out.checker_->map().width() != original.width() || out.checker_->map().height() != original.height())
+    throw std::invalid_argument("Planner::withChanges: the checker is not of the map's size");
   prepareLatticeQueries(*out.map_, out.config_);
   return out;
 }
@@ -315,7 +319,9 @@ PlanResult Planner::plan(const Pose2& start, const Pose2& goal, const QueryOptio
   // No strategy starts without a minimum of time; the ones with budgets of their own get
   // min(their budget, what is left).
   constexpr double kMinStrategyTimeS = 1e-4;
-  for (const StrategyKind kind : options.strategies.empty() ? config_.strategies : options.strategies) {
+  const std::vector<StrategyKind>& strategies = options.strategies.empty() ? config_.strategies : options.strategies;
+  for (std::size_t si = 0; si < strategies.size(); ++si) {
+    const StrategyKind kind = strategies[si];
     if (q.leftS() < kMinStrategyTimeS) {
       q.expired = true;
       break;
@@ -326,7 +332,7 @@ PlanResult Planner::plan(const Pose2& start, const Pose2& goal, const QueryOptio
     q.out_of_budget = q.out_of_budget || r.status == PlanStatus::BudgetExhausted;
     if (!r) {
       // The first failure: before any slower strategy, the 2-D proof that none can succeed.
-      if (!q.reach_checked) {
+      if (!q.reach_checked && si + 1 < strategies.size()) {
         q.reach_checked = true;
         if (!checker_->mayConnect(start, goal, traj_config_.required_clearance_m)) return unreachable(q);
       }

@@ -46,6 +46,10 @@ struct NavigatorConfig {
   /// (safety margin and required clearance), the ordinary route when there is none — what the
   /// follower's uncertainty rule will need (io::uncertaintyClearance). 0: ordinary routes only.
   double route_clearance_m = 0.0;
+  /// [s] a replan's wide route (route_clearance_m) gets at most this of the planner's
+  /// time_budget_s; the ordinary route follows when it finds none in time (the first plan gets
+  /// the whole budget). <= 0: the whole budget.
+  double wide_replan_budget_s = 0.1;
   /// [m] the checkers' distance fields hold distances up to this (FootprintChecker field_cap_m):
   /// a change is absorbed by redoing the field only within this of it (docs/NAVIGATION.md,
   /// "Incremental re-preparation"). Larger: fewer look-ups on open ground, costlier changes.
@@ -176,6 +180,7 @@ class Navigator {
   double remaining_ = 0.0;            ///< [m] the follower's distance to its segment's end
   std::vector<int> parked_;           ///< ids of the movers the map holds as obstacles
   std::string plan_reason_ = "blocked";  ///< why the Planning state plans
+  bool plan_wide_ = false;            ///< the plan driven now is a wide-route one
   int blocked_segment_ = -1;          ///< the last blocked pose of the plan: segment (-1: none)
   double blocked_s_ = 0.0;            ///< [m] and arc length in it
   double last_steering_ = 0.0;

@@ -128,8 +128,10 @@ class Planner {
   /// the block maps (this planner's and its fallbacks') and the checker are redone only as far
   /// as the change reaches (docs/NAVIGATION.md, "Incremental re-preparation"). It plans as a
   /// planner built from scratch on `original` would (with a checker of the same field cap).
-  /// \throws std::invalid_argument for a map of another size or frame.
-  Planner withChanges(const GridMap& original, const CellRect& changed) const;
+  /// `checker`: the checker of `original`, already updated (planners that share one; null: this
+  /// planner's is updated). \throws std::invalid_argument for a map of another size or frame.
+  Planner withChanges(const GridMap& original, const CellRect& changed,
+                      std::shared_ptr<const FootprintChecker> checker = nullptr) const;
 
   /// Never throws on ordinary failure: the status says what happened.
   PlanResult plan(const Pose2& start, const Pose2& goal, const QueryOptions& options = {}) const;
