@@ -13,6 +13,7 @@ PARTS = [
     ("tracking", "Tracking and closed-loop simulation (issue 5)"),
     ("localization", "Localization and Monte Carlo (issue 6)"),
     ("peers", "Peers: OMPL, Boost Graph, TPCAP (issue 7)"),
+    ("navigation", "Live navigation: replan latency on 1 km² sites (issue 16)"),
 ]
 
 out = [(ROOT / "docs/benchmarks/summary.md").read_text().rstrip() + "\n"]
