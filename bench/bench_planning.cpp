@@ -19,6 +19,7 @@
 #include "sitenav/core/vehicle.hpp"
 #include "sitenav/planning/site_generator.hpp"
 #include "sitenav/planning/lattice_planner.hpp"
+#include "sitenav/planning/planner.hpp"
 #include "sitenav/planning/planning_map.hpp"
 
 namespace sitenav {
@@ -111,6 +112,36 @@ void BM_Plan(benchmark::State& state) {
   state.counters["blocks"] = static_cast<double>(pm.blocks().cellCount());
 }
 
+// Issue 12, "fail fast": a target fenced in on the 1 km site (a closed ring of wall 30 m across
+// around a free spot): the whole Planner (default strategies) until it reports no_path. The 2-D
+// proof (FootprintChecker::mayConnect) ends it after the lattice's failure.
+void BM_ProvenNoPath(benchmark::State& state) {
+  GridMap m = site(1000);
+  const PlanningMap free_map(m, VehicleParams{});
+  const auto q = generateQueries(free_map, 1, 300.0, 600.0, 11);
+  if (q.empty()) {
+    state.SkipWithError("no query");
+    return;
+  }
+  const Vec2 g = q[0].second.position();
+  for (int j = -16; j <= 16; ++j)
+    for (int i = -16; i <= 16; ++i) {
+      const bool ring = std::max(std::abs(i), std::abs(j)) >= 15;
+      const Cell c = m.worldToCell(g + Vec2(i, j));
+      m.set(c, ring || m.occupied(c));
+      if (!ring) m.set(c, false);
+    }
+  const Planner planner(std::make_shared<const PlanningMap>(m, VehicleParams{}));
+  PlanResult r;
+  for (auto _ : state) {
+    r = planner.plan(q[0].first, q[0].second);
+    benchmark::DoNotOptimize(r.status);
+  }
+  state.counters["no_path"] = r.status == PlanStatus::NoPath && r.reason == PlanReason::Unreachable ? 1.0 : 0.0;
+  state.counters["planning_ms"] = r.stats.planning_time_ms;
+}
+
+BENCHMARK(BM_ProvenNoPath)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Prepare)->Arg(250)->Arg(500)->Arg(1000)->Arg(2000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Plan)->Arg(250)->Arg(500)->Arg(1000)->Arg(2000)->Unit(benchmark::kMillisecond)->Iterations(1);
 

@@ -311,24 +311,33 @@ bool FootprintChecker::mayConnect(const Pose2& start, const Pose2& goal, double 
   const auto inPadded = [&](const Cell& c) { return c.i >= 0 && c.j >= 0 && c.i < pw_ && c.j < ph_; };
   const Cell a = centreCell(start), b = centreCell(goal);
   if (!inPadded(a) || !inPadded(b) || !passable(a.i, a.j) || !passable(b.i, b.j)) return true;  // (the end checks decide)
+  // Two floods, one from each end, a step each in turn: the smaller region (an enclosed target,
+  // a start in a closed yard) is exhausted first, which proves the ends apart; the floods
+  // meeting proves nothing.
   std::vector<unsigned char> seen(static_cast<std::size_t>(pw_) * static_cast<std::size_t>(ph_), 0);
-  std::vector<Cell> stack{a};
+  std::vector<Cell> stacks[2] = {{a}, {b}};
   seen[static_cast<std::size_t>(a.j) * pw_ + a.i] = 1;
-  while (!stack.empty()) {
-    const Cell c = stack.back();
-    stack.pop_back();
-    if (c == b) return true;
-    for (int dj = -1; dj <= 1; ++dj)
-      for (int di = -1; di <= 1; ++di) {
-        const Cell nb{c.i + di, c.j + dj};
-        if (!inPadded(nb)) continue;
-        unsigned char& seen_nb = seen[static_cast<std::size_t>(nb.j) * pw_ + nb.i];
-        if (seen_nb || !passable(nb.i, nb.j)) continue;
-        seen_nb = 1;
-        stack.push_back(nb);
-      }
+  if (seen[static_cast<std::size_t>(b.j) * pw_ + b.i]) return true;
+  seen[static_cast<std::size_t>(b.j) * pw_ + b.i] = 2;
+  for (;;) {
+    for (int side = 0; side < 2; ++side) {
+      std::vector<Cell>& stack = stacks[side];
+      if (stack.empty()) return false;  // this end's region is exhausted without the other's
+      const unsigned char mine = static_cast<unsigned char>(side + 1), theirs = static_cast<unsigned char>(2 - side);
+      const Cell c = stack.back();
+      stack.pop_back();
+      for (int dj = -1; dj <= 1; ++dj)
+        for (int di = -1; di <= 1; ++di) {
+          const Cell nb{c.i + di, c.j + dj};
+          if (!inPadded(nb)) continue;
+          unsigned char& seen_nb = seen[static_cast<std::size_t>(nb.j) * pw_ + nb.i];
+          if (seen_nb == theirs) return true;
+          if (seen_nb || !passable(nb.i, nb.j)) continue;
+          seen_nb = mine;
+          stack.push_back(nb);
+        }
+    }
   }
-  return false;
 }
 
 double FootprintChecker::pointDistance(const Vec2& x) const {

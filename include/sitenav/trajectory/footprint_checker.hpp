@@ -121,9 +121,9 @@ class FootprintChecker {
   /// (any curvature, any gear) can keep the footprint's clearance above `clearance` [m] all the
   /// way. Along such a motion the footprint's centre keeps more than min(length, width) / 2 +
   /// clearance from every obstacle, so it stays in one 8-connected set of cells where that may
-  /// hold (a cell is ruled out when all its points are that close to one obstacle cell): a flood
-  /// fill from the start's cell that never meets the goal's proves there is no path. True = not
-  /// disproved.
+  /// hold (a cell is ruled out when all its points are that close to one obstacle cell): flood
+  /// fills from both ends, a step each in turn, one exhausted without meeting the other, prove
+  /// there is no path. True = not disproved.
   bool mayConnect(const Pose2& start, const Pose2& goal, double clearance) const;
 
   const VehicleParams& vehicle() const { return vehicle_; }
