@@ -57,6 +57,20 @@ TEST_F(SimulateCli, ReachesAndWritesResultAndPicture) {
   EXPECT_GT(fs::file_size(png), 1000u);
 }
 
+// Changing-site runs that once failed (scenarios/regression, issue 16): each reaches without
+// touching anything.
+TEST_F(SimulateCli, ChangingSiteRegressionsReach) {
+  for (const char* name : {"mover_crossing_23_white1_ekf.yaml", "mover_along_116_correlated_ekf.yaml"}) {
+    SCOPED_TRACE(name);
+    const auto scen = sitenav::test::sourceDir() / "scenarios" / "regression" / name;
+    const auto out = dir_ / "result.json";
+    EXPECT_EQ(runCli("simulate \"" + scen.string() + "\" -o \"" + out.string() + "\""), 0);
+    const auto j = nlohmann::json::parse(slurp(out));
+    EXPECT_EQ(j["status"], "reached");
+    EXPECT_GT(j["min_clearance_m"].get<double>(), 0.0);
+  }
+}
+
 TEST_F(SimulateCli, NoPathExitsOne) {
   {
     std::ofstream m(dir_ / "walled.grid");
