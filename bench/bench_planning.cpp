@@ -18,6 +18,7 @@
 
 #include "sitenav/core/vehicle.hpp"
 #include "sitenav/planning/site_generator.hpp"
+#include "sitenav/planning/heuristic.hpp"
 #include "sitenav/planning/lattice_planner.hpp"
 #include "sitenav/planning/planner.hpp"
 #include "sitenav/planning/planning_map.hpp"
@@ -141,6 +142,16 @@ void BM_ProvenNoPath(benchmark::State& state) {
   state.counters["planning_ms"] = r.stats.planning_time_ms;
 }
 
+// Issue 12: the one-off free-space heuristic table (one of the four a process computes).
+void BM_FreeSpaceTable(benchmark::State& state) {
+  const SearchConfig c;
+  for (auto _ : state) {
+    const FreeSpaceTable t(c, 4.0, 0, 1, FreeSpaceTable::kMargin);
+    benchmark::DoNotOptimize(t.at(3, 2, 1, 0));
+  }
+}
+
+BENCHMARK(BM_FreeSpaceTable)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ProvenNoPath)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Prepare)->Arg(250)->Arg(500)->Arg(1000)->Arg(2000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Plan)->Arg(250)->Arg(500)->Arg(1000)->Arg(2000)->Unit(benchmark::kMillisecond)->Iterations(1);

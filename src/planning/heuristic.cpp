@@ -105,12 +105,20 @@ std::vector<float> FreeSpaceTable::compute(const SearchConfig& config, double bl
   // when it is reached. Exact, and without the heap's log factor.
   const double width = block_length * std::min(1.0, costs.backward_factor);
   if (!(width > 0.0)) return {};
+  const double inv_width = 1.0 / width;
   std::vector<std::vector<std::uint32_t>> buckets(1);
   const auto push = [&](std::size_t v, double dv) {
-    const auto k = static_cast<std::size_t>(dv / width);
+    const auto k = static_cast<std::size_t>(dv * inv_width);
     if (k >= buckets.size()) buckets.resize(k + 1);
     buckets[k].push_back(static_cast<std::uint32_t>(v));
   };
+  // Block offsets of each cell of the window (no division per relaxation).
+  std::vector<std::int16_t> cell_dx(static_cast<std::size_t>(side) * static_cast<std::size_t>(side)), cell_dy(cell_dx.size());
+  for (int y = 0; y < side; ++y)
+    for (int x = 0; x < side; ++x) {
+      cell_dx[static_cast<std::size_t>(y) * static_cast<std::size_t>(side) + static_cast<std::size_t>(x)] = static_cast<std::int16_t>(x - R);
+      cell_dy[static_cast<std::size_t>(y) * static_cast<std::size_t>(side) + static_cast<std::size_t>(x)] = static_cast<std::int16_t>(y - R);
+    }
   const std::size_t g0 = idx(0, 0, goal_heading, arrival_gear > 0 ? 0 : 1, R);
   d[g0] = 0.0;
   push(g0, 0.0);
@@ -118,12 +126,11 @@ std::vector<float> FreeSpaceTable::compute(const SearchConfig& config, double bl
     for (std::size_t q = 0; q < buckets[k].size(); ++q) {
       const std::size_t v = buckets[k][q];
       const double dv = d[v];
-      if (static_cast<std::size_t>(dv / width) != k) continue;  // stale: improved into an earlier bucket
+      if (static_cast<std::size_t>(dv * inv_width) != k) continue;  // stale: improved into an earlier bucket
       const int gi = static_cast<int>(v & 1u), h = static_cast<int>((v >> 1) & 7u);
       if (gi == 1 && !config.allow_backward) continue;
       const std::size_t cell = v >> 4;
-      const int dx = static_cast<int>(cell % static_cast<std::size_t>(side)) - R;
-      const int dy = static_cast<int>(cell / static_cast<std::size_t>(side)) - R;
+      const int dx = cell_dx[cell], dy = cell_dy[cell];
       const int g = gi == 0 ? 1 : -1;
       // v was reached by a motion of gear g into heading h from (dx, dy) - g d(h).
       const int px = dx - g * lattice::kStepX[static_cast<std::size_t>(h)];

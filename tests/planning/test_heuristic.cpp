@@ -69,7 +69,12 @@ TEST(Heuristic, BoundedFieldIsExactBelowTheBoundAndClampedAbove) {
 }
 
 TEST(Heuristic, FreeSpaceTableDoesNotDependOnTheWindow) {
-  PlannerConfig c;
+  // The default costs and costlier gear changes, turns and reversing (wider manoeuvres).
+  PlannerConfig costly;
+  costly.gear_change_cost = 60.0;
+  costly.turn_cost = 4.0;
+  costly.backward_factor = 4.0;
+  for (const PlannerConfig& c : {PlannerConfig{}, costly})
   for (int gh : {0, 1, 3, 6}) {
     for (int arr : {1, -1}) {
       // Symmetric (rotated E / NE table) against a direct computation in a larger window.
@@ -92,7 +97,7 @@ TEST(Heuristic, FreeSpaceTableDoesNotDependOnTheWindow) {
   }
   // Turning around in place costs maneuvers: the opposite heading at the goal block is
   // expensive (gear changes or a loop), which the block distance field cannot see.
-  const FreeSpaceTable t(c, 4.0, 0, 1, FreeSpaceTable::kMargin);
+  const FreeSpaceTable t(PlannerConfig{}, 4.0, 0, 1, FreeSpaceTable::kMargin);
   EXPECT_GT(t.at(0, 0, 4, 0), 20.0f);
 }
 

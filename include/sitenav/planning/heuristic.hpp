@@ -76,7 +76,7 @@ namespace sitenav {
 class FreeSpaceTable {
  public:
   static constexpr int kRadius = 10;  ///< [blocks] half side of the square the table answers
-  static constexpr int kMargin = 10;  ///< [blocks] extra window beyond the radius
+  static constexpr int kMargin = 6;  ///< [blocks] extra window beyond the radius
 
   /// The table for this goal heading (0..7), arrival gear (+1 / -1) and the cost terms of
   /// `config` at `block_length` [m]; cached (thread-safe). The lattice is symmetric under
