@@ -37,6 +37,12 @@ void CellRect::include(Cell c) {
   j1 = std::max(j1, c.j);
 }
 
+void CellRect::unite(const CellRect& r) {
+  if (r.empty()) return;
+  include(Cell{r.i0, r.j0});
+  include(Cell{r.i1, r.j1});
+}
+
 CellRect CellRect::grown(int r) const {
   if (empty()) return *this;
   return {i0 - r, j0 - r, i1 + r, j1 + r};

@@ -94,10 +94,7 @@ void Navigator::applyChanges(const std::vector<MapChange>& changes, bool site) {
     if (site) ++events_seen_;
     if (c.add) {
       boxes_.emplace_back(c.id, c.box);
-      for (const Cell& cell : cellsInside(map_, c.box)) {
-        map_.set(cell, true);
-        changed.include(cell);
-      }
+      changed.unite(applyBox(map_, original_, c.box, true));
       added.push_back(c.box);
       continue;
     }
@@ -106,12 +103,9 @@ void Navigator::applyChanges(const std::vector<MapChange>& changes, bool site) {
     const SiteBox gone = it->second;
     boxes_.erase(it);
     // Free again unless occupied in the original map or by another box still there.
-    for (const Cell& cell : cellsInside(map_, gone)) {
-      map_.set(cell, original_.occupied(cell));
-      changed.include(cell);
-    }
-    for (const auto& kept : boxes_)
-      for (const Cell& cell : cellsInside(map_, kept.second)) map_.set(cell, true);
+    std::vector<SiteBox> kept;
+    for (const auto& b : boxes_) kept.push_back(b.second);
+    changed.unite(applyBox(map_, original_, gone, false, kept));
     reopened_ = true;
   }
   // Incremental re-preparation: region growing, blocks and the distance field only where the

@@ -77,6 +77,19 @@ std::vector<Cell> cellsInside(const GridMap& map, const SiteBox& box) {
   return out;
 }
 
+CellRect applyBox(GridMap& map, const GridMap& original, const SiteBox& box, bool add,
+                  const std::vector<SiteBox>& present) {
+  CellRect changed;
+  for (const Cell& c : cellsInside(map, box)) {
+    map.set(c, add || original.occupied(c));
+    changed.include(c);
+  }
+  if (!add)
+    for (const SiteBox& b : present)
+      for (const Cell& c : cellsInside(map, b)) map.set(c, true);
+  return changed;
+}
+
 MoverState moverAt(const Mover& m, double t) {
   MoverState s;
   s.box.half_length = 0.5 * m.length;

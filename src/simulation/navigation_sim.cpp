@@ -18,19 +18,15 @@ class TrueSite {
   TrueSite(const GridMap& original, const VehicleParams& v, double field_cap_m)
       : original_(original), map_(original), checker_(original, v, field_cap_m) {}
   void apply(const SiteEvent& e) {
-    CellRect changed;
     if (e.add) {
       boxes_.push_back(e);
     } else {
       boxes_.erase(std::remove_if(boxes_.begin(), boxes_.end(), [&](const SiteEvent& b) { return b.box_id == e.box_id; }),
                    boxes_.end());
     }
-    for (const Cell& c : cellsInside(map_, e.box)) {
-      map_.set(c, e.add || original_.occupied(c));
-      changed.include(c);
-    }
-    for (const SiteEvent& b : boxes_)
-      for (const Cell& c : cellsInside(map_, b.box)) map_.set(c, true);
+    std::vector<SiteBox> present;
+    for (const SiteEvent& b : boxes_) present.push_back(b.box);
+    const CellRect changed = applyBox(map_, original_, e.box, e.add, present);
     if (!changed.empty()) checker_ = checker_.withChanges(map_, changed);
   }
   const FootprintChecker& checker() const { return checker_; }
@@ -38,7 +34,7 @@ class TrueSite {
  private:
   const GridMap& original_;
   GridMap map_;
-  std::vector<SiteEvent> boxes_;
+  std::vector<SiteEvent> boxes_;  // present now
   FootprintChecker checker_;
 };
 

@@ -20,16 +20,6 @@ GridMap generated(std::uint64_t seed) {
   return generateSite(c);
 }
 
-// Adds (or clears back to the original) the box's cells; returns the changed cells.
-CellRect apply(GridMap& map, const GridMap& original, const SiteBox& box, bool add) {
-  CellRect r;
-  for (const Cell& c : cellsInside(map, box)) {
-    map.set(c, add || original.occupied(c));
-    r.include(c);
-  }
-  return r;
-}
-
 std::vector<Pose2> randomPoses(std::mt19937& rng, const GridMap& m, int n) {
   std::uniform_real_distribution<double> x(0.0, m.width() * m.resolution()), y(0.0, m.height() * m.resolution()),
       yaw(-M_PI, M_PI);
@@ -48,13 +38,13 @@ TEST(IncrementalPreparation, PlanningMapEqualsFromScratch) {
   PlanningMap inc(map, v, pc);
   const SiteBox boxes[] = {{100.0, 120.0, 0.3, 30.0, 8.0}, {40.0, 200.0, -1.2, 12.0, 54.0}, {245.0, 5.0, 0.0, 20.0, 20.0}};
   for (const SiteBox& b : boxes) {
-    inc = inc.withChanges(map, apply(map, original, b, true));
+    inc = inc.withChanges(map, applyBox(map, original, b, true));
     const PlanningMap scratch(map, v, pc);
     ASSERT_EQ(inc.original(), scratch.original());
     ASSERT_EQ(inc.grown(), scratch.grown());
     ASSERT_EQ(inc.blocks(), scratch.blocks());
   }
-  inc = inc.withChanges(map, apply(map, original, boxes[0], false));
+  inc = inc.withChanges(map, applyBox(map, original, boxes[0], false));
   EXPECT_EQ(inc.grown(), PlanningMap(map, v, pc).grown());
   EXPECT_EQ(inc.blocks(), PlanningMap(map, v, pc).blocks());
   EXPECT_THROW(inc.withChanges(GridMap(10, 10, 1.0), CellRect{0, 0, 1, 1}), std::invalid_argument);
@@ -81,7 +71,7 @@ TEST(IncrementalPreparation, PlannerPlansAsFromScratch) {
     if (!before || before.trajectory.empty()) continue;
     const auto& seg = before.trajectory.segments().front();
     const Pose2 mid = seg.poseAt(0.5 * seg.curve.length());
-    inc = inc.withChanges(map, apply(map, original, SiteBox{mid.x, mid.y, mid.yaw, 6.0, 6.0}, true));
+    inc = inc.withChanges(map, applyBox(map, original, SiteBox{mid.x, mid.y, mid.yaw, 6.0, 6.0}, true));
     const Planner scratch = make(map);
     const PlanResult a = inc.plan(queries[q].first, queries[q].second);
     const PlanResult b = scratch.plan(queries[q].first, queries[q].second);
@@ -117,7 +107,7 @@ TEST(IncrementalPreparation, NavigatorAbsorbsChangesWithoutRebuilding) {
   EXPECT_GT(nav.mapUpdateTime(), 0.0);
   // The navigator's checker is the one of the map as known now.
   GridMap expect = original;
-  apply(expect, original, SiteBox{ahead.x, ahead.y, ahead.yaw, 8.0, 8.0}, true);
+  applyBox(expect, original, SiteBox{ahead.x, ahead.y, ahead.yaw, 8.0, 8.0}, true);
   ASSERT_EQ(nav.map(), expect);
   const FootprintChecker scratch(expect, v, nc.field_cap_m);
   std::mt19937 rng(1613);

@@ -63,3 +63,18 @@ TEST(SiteChanges, MoversStandDriveAndLoop) {
   EXPECT_NEAR(c.box.centre.y(), 4.0, 1e-12);
   EXPECT_NEAR(c.velocity.y(), -2.0, 1e-12);
 }
+
+TEST(SiteChanges, ABoxThatGoesLeavesTheOriginalAndTheBoxesStillThere) {
+  GridMap original(20, 20, 1.0);
+  original.set(5, 5, true);
+  GridMap map = original;
+  const SiteBox a{5.0, 5.0, 0.0, 4.0, 4.0}, b{8.0, 5.0, 0.0, 4.0, 2.0};
+  const CellRect ra = applyBox(map, original, a, true);
+  EXPECT_EQ(ra, (CellRect{3, 3, 6, 6}));
+  applyBox(map, original, b, true);
+  EXPECT_TRUE(map.occupied(6, 5));
+  applyBox(map, original, a, false, {b});
+  EXPECT_TRUE(map.occupied(5, 5));   // the original obstacle
+  EXPECT_TRUE(map.occupied(6, 5));   // still b's
+  EXPECT_FALSE(map.occupied(4, 4));  // a's alone: free again
+}

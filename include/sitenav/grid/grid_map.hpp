@@ -22,6 +22,8 @@ struct CellRect {
   bool empty() const { return i1 < i0 || j1 < j0; }
   /// The smallest rectangle holding this one and the cell.
   void include(Cell c);
+  /// The smallest rectangle holding this one and `r`.
+  void unite(const CellRect& r);
   /// Grown by r cells on every side (an empty rectangle stays empty).
   CellRect grown(int r) const;
   /// The part inside a width x height map.

@@ -38,6 +38,11 @@ double distance(const OrientedBox& a, const OrientedBox& b);
 /// The cells of `map` whose centres lie inside the box (scenario semantics).
 std::vector<Cell> cellsInside(const GridMap& map, const SiteBox& box);
 
+/// A box appears (`add`: its cells become occupied) or goes (its cells are as in `original`
+/// again, except those a box still `present` holds). Returns the cells of `box`: what changed.
+CellRect applyBox(GridMap& map, const GridMap& original, const SiteBox& box, bool add,
+                  const std::vector<SiteBox>& present = {});
+
 /// A machine moving on the site: a rectangle whose centre drives along the polyline at `speed`
 /// from `start_t` (standing at the first point before), heading along the current piece; with
 /// `loop` it drives the polyline back and forth for ever, else it stands at the last point.
