@@ -12,11 +12,13 @@
 
 #include <algorithm>
 #include <chrono>
+#include <random>
 #include <map>
 #include <memory>
 #include <vector>
 
 #include "sitenav/core/vehicle.hpp"
+#include "sitenav/planning/curve_shortcut.hpp"
 #include "sitenav/planning/site_generator.hpp"
 #include "sitenav/planning/heuristic.hpp"
 #include "sitenav/planning/lattice_planner.hpp"
@@ -151,6 +153,86 @@ void BM_FreeSpaceTable(benchmark::State& state) {
   }
 }
 
+// Issue 12, "the hybrid search's collision test": what the hybrid search asks for every
+// primitive it expands (curveIsClearFrom of a 1.06 m arc or straight, both gears) at poses near
+// obstacles, where the exact clearance is needed: the bay and dead-end manoeuvres of tuning seeds
+// 1-10 (0.5 m cells), 200 poses each whose footprint lower bound is below 1 m and that are clear,
+// six primitives per pose. Reported per primitive (items/s) and the share found clear.
+struct PrimitiveCase {
+  std::shared_ptr<const FootprintChecker> checker;
+  std::vector<CurvePath> prims;
+};
+
+const std::vector<PrimitiveCase>& primitiveCases() {
+  static const std::vector<PrimitiveCase> cases = [] {
+    std::vector<PrimitiveCase> out;
+    const VehicleParams v;
+    for (ManoeuvreFamily fam : {ManoeuvreFamily::Bay, ManoeuvreFamily::DeadEnd})
+      for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+        const Manoeuvre m = generateManoeuvre(fam, seed);
+        PrimitiveCase pc;
+        pc.checker = std::make_shared<const FootprintChecker>(m.map, v);
+        std::mt19937 rng(static_cast<unsigned>(seed));
+        const Vec2 o = m.map.origin();
+        std::uniform_real_distribution<double> ux(o.x(), o.x() + m.map.width() * m.map.resolution());
+        std::uniform_real_distribution<double> uy(o.y(), o.y() + m.map.height() * m.map.resolution());
+        std::uniform_real_distribution<double> uyaw(-kPi, kPi);
+        const double step = 1.5 * std::sqrt(2.0) * 0.5;
+        for (int n = 0, tries = 0; n < 200 && tries < 200000; ++tries) {
+          const Pose2 p{ux(rng), uy(rng), uyaw(rng)};
+          if (pc.checker->clearanceLowerBound(p) >= 1.0 || pc.checker->clearance(p, 1.0) <= 0.3) continue;
+          ++n;
+          for (Gear g : {Gear::Forward, Gear::Backward})
+            for (Steer st : {Steer::Left, Steer::Straight, Steer::Right}) {
+              CurvePath c;
+              c.start = p;
+              c.radius = v.minTurningRadius();
+              c.pieces = {{st, g, step}};
+              pc.prims.push_back(c);
+            }
+        }
+        out.push_back(std::move(pc));
+      }
+    return out;
+  }();
+  return cases;
+}
+
+void BM_HybridPrimitiveCheck(benchmark::State& state) {
+  CurveRules rules;
+  rules.radius = VehicleParams{}.minTurningRadius();
+  rules.clearance_m = 0.30;
+  rules.end_relief_m = 0.05;
+  std::size_t n = 0, clear = 0;
+  for (auto _ : state) {
+    for (const PrimitiveCase& pc : primitiveCases())
+      for (const CurvePath& c : pc.prims) {
+        double end = 0.0;
+        const bool ok = curveIsClearFrom(c, *pc.checker, rules, std::numeric_limits<double>::quiet_NaN(), &end);
+        clear += ok ? 1 : 0;
+        ++n;
+        benchmark::DoNotOptimize(end);
+      }
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(n));
+  state.counters["clear_share"] = n ? static_cast<double>(clear) / static_cast<double>(n) : 0.0;
+}
+
+// The exact footprint clearance alone (capped at 0.75 m, as the curve walk asks) at the same poses.
+void BM_ExactClearanceNearObstacles(benchmark::State& state) {
+  std::size_t n = 0;
+  for (auto _ : state) {
+    for (const PrimitiveCase& pc : primitiveCases())
+      for (std::size_t k = 0; k < pc.prims.size(); k += 6) {
+        benchmark::DoNotOptimize(pc.checker->clearance(pc.prims[k].start, 0.75));
+        ++n;
+      }
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(n));
+}
+
+BENCHMARK(BM_HybridPrimitiveCheck)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ExactClearanceNearObstacles)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_FreeSpaceTable)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ProvenNoPath)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Prepare)->Arg(250)->Arg(500)->Arg(1000)->Arg(2000)->Unit(benchmark::kMillisecond);

@@ -9,6 +9,8 @@ dir=${1:?bench build dir, e.g. build/bench}
 first=${2:-1001}; last=${3:-1030}
 out=${4:-$dir/heldout}
 cli="$dir/bin/sitenav"
+# Optional planner settings for every query (PLANNER_CONFIG=file.yaml).
+cfg=(); [[ -n "${PLANNER_CONFIG:-}" ]] && cfg=(--config "$PLANNER_CONFIG")
 [[ -x "$cli" ]] || cli="$(dirname "$dir")/release/bin/sitenav"
 rm -rf "$out"; mkdir -p "$out"
 "$dir/bin/heldout_export" "$out" "$first" "$last" 10 >&2
@@ -22,7 +24,7 @@ while IFS=, read -r family seed map queries; do
   i=0
   while IFS=, read -r sx sy syaw gx gy gyaw; do
     [[ "$sx" == sx ]] && continue
-    "$cli" plan --map "$out/$map" --start "$sx,$sy,$syaw" --goal "$gx,$gy,$gyaw" -o "$out/one.json" >/dev/null 2>&1 || true
+    "$cli" plan "${cfg[@]}" --map "$out/$map" --start "$sx,$sy,$syaw" --goal "$gx,$gy,$gyaw" -o "$out/one.json" >/dev/null 2>&1 || true
     python3 - "$out/one.json" "$family" "$seed" "$i" >> "$results" <<'PY'
 import json, sys
 j = json.load(open(sys.argv[1])); s = j["stats"]
@@ -31,7 +33,7 @@ PY
     i=$((i + 1))
   done < "$out/$queries"
   # The map's queries in one batch (the site prepared once).
-  "$cli" plan --map "$out/$map" --queries "$out/$queries" --csv "$out/batch.csv" >/dev/null 2>&1
+  "$cli" plan "${cfg[@]}" --map "$out/$map" --queries "$out/$queries" --csv "$out/batch.csv" >/dev/null 2>&1
   tail -n +2 "$out/batch.csv" | while IFS=, read -r index status reason length ms strategy rest; do
     echo "$family,$seed,batch,$index,$status,$reason,$strategy,$ms,$length"
   done >> "$results"

@@ -86,7 +86,7 @@ void readTrajectoryConfig(const YAML::Node& node, const std::string& source, Tra
   if (r.has("hybrid")) {
     const Fields h(r.child("hybrid"), source, r.name("hybrid"));
     h.onlyKeys({"cell_m", "headings", "step_m", "max_expansions", "max_time_s", "refinements",
-                "refinement_factor"});
+                "refinement_factor", "heuristic_weight"});
     HybridSearchConfig& hc = out.hybrid;
     h.range("cell_m", hc.cell_m, 0.01, 100.0);
     h.integer("headings", hc.headings, 8, 1440);
@@ -95,6 +95,7 @@ void readTrajectoryConfig(const YAML::Node& node, const std::string& source, Tra
     h.range("max_time_s", hc.max_time_s, 0.0, 3600.0, true);
     h.integer("refinements", hc.refinements, 0, 10);
     h.range("refinement_factor", hc.refinement_factor, 0.0, 0.999, true);
+    h.range("heuristic_weight", hc.heuristic_weight, 1.0, 10.0);
   }
   t = out;
 }

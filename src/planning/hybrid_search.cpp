@@ -105,7 +105,7 @@ class SearchOnce {
                                       "the goal on the map grown by the footprint's inner disc");
     nodes_.push_back({start_, 0.0, std::numeric_limits<double>::quiet_NaN(), 0, -1, -1, false});
     index_[keyOf(start_, 0)] = 0;
-    open_.push({heuristic(start_), 0});
+    open_.push({config_.heuristic_weight * heuristic(start_), 0});
     const double shot_radius = config_.shot_radius_steps * step_;
     while (!open_.empty()) {
       const auto [f, ni] = open_.top();
@@ -117,7 +117,7 @@ class SearchOnce {
       nodes_[ni].closed = true;
       ++res_.expansions;
       if (std::optional<HybridSearchResult> stop = budgetStop()) return std::move(*stop);
-      const double h = f - nodes_[ni].g;
+      const double h = (f - nodes_[ni].g) / config_.heuristic_weight;
       // The analytic shot (connectPoses: Dubins in either gear and the shortest Reeds-Shepp words).
       if (h <= shot_radius || res_.expansions % static_cast<std::size_t>(config_.shot_interval) == 1) tryShot(ni);
       expand(ni);
@@ -213,12 +213,12 @@ class SearchOnce {
       const Node node{end, g, c_end, gear, ni, static_cast<std::int8_t>(pi), false};
       if (it != index_.end()) {
         nodes_[it->second] = node;
-        open_.push({g + hn, it->second});
+        open_.push({g + config_.heuristic_weight * hn, it->second});
       } else {
         nodes_.push_back(node);
         const int id = static_cast<int>(nodes_.size()) - 1;
         index_.emplace(key, id);
-        open_.push({g + hn, id});
+        open_.push({g + config_.heuristic_weight * hn, id});
       }
     }
   }

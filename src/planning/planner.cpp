@@ -42,7 +42,7 @@ std::string splineMessage(const PlanResult& r) {
 bool trajectoryConfigValid(const TrajectoryConfig& tc) {
   return tc.curvature_margin > 0.0 && tc.curvature_margin <= 1.0 && tc.check_spacing_m > 0.0 &&
          tc.resample_spacing_m > 0.0 && tc.waypoint_spacing_m > 0.0 && tc.required_clearance_m >= 0.0 &&
-         tc.max_replans >= 0 && tc.max_local_repairs >= 0 && tc.reweight_factor > 1.0 && curveConfigValid(tc);
+         tc.max_replans >= 0 && tc.max_local_repairs.value_or(0) >= 0 && tc.reweight_factor > 1.0 && curveConfigValid(tc);
 }
 
 bool curveConfigValid(const TrajectoryConfig& tc) {
@@ -63,6 +63,8 @@ Planner::Planner(std::shared_ptr<const PlanningMap> map, SearchConfig config, Tr
                  std::shared_ptr<const FootprintChecker> checker)
     : map_(std::move(map)), config_(config), traj_config_(std::move(trajectory)), checker_(std::move(checker)) {
   if (!map_) throw std::invalid_argument("Planner: null PlanningMap");
+  if (!traj_config_.max_local_repairs)
+    traj_config_.max_local_repairs = traj_config_.curve_shortcut ? 1 : SplineConfig::kPaperLocalRepairs;
   if (!checker_) checker_ = std::make_shared<const FootprintChecker>(map_->original(), map_->vehicle());
   if (checker_->map().width() != map_->original().width() || checker_->map().height() != map_->original().height())
     throw std::invalid_argument("Planner: the checker is not of the map's size");

@@ -188,9 +188,10 @@ TrajectorySegment makeDrivableSegment(const PathSegment& segment, const Footprin
       }
       return bi;
     };
+    const int max_repairs = cfg.max_local_repairs.value_or(SplineConfig::kPaperLocalRepairs);
     for (double L : cfg.smoothing_lengths_m) {
       std::vector<double> weight(q.size(), 1.0);
-      for (int rep = 0; rep <= cfg.max_local_repairs; ++rep) {
+      for (int rep = 0; rep <= max_repairs; ++rep) {
         const std::vector<Vec2> p = smoothPolyline(q, t0, tn, L, weight);
         const PathSegment wp = waypointsFromPolyline(p, segment, cfg.waypoint_spacing_m);
         TrajectorySegment cand;
@@ -198,7 +199,7 @@ TrajectorySegment makeDrivableSegment(const PathSegment& segment, const Footprin
         cand.waypoints = removeRepeatedWaypoints(wp.waypoints);
         cand.curve = interpolateWaypoints(cand.waypoints, segment.direction);
         if (consider(std::move(cand), L, c)) return best;
-        if (rep == cfg.max_local_repairs) break;
+        if (rep == max_repairs) break;
         // Local repair: pull the curve back to the lattice path where the footprint touches
         // (the lattice keeps the rear axle >= growth from obstacles), smooth more where it
         // bends too hard. Only the contacts when both fail: clearance is the hard part.

@@ -48,11 +48,16 @@ struct HybridSearchConfig {
   double shot_radius_steps = 8.0;
   int shot_interval = 8;
   /// A clear shot is a solution, but not necessarily a good one (a shot from far away may take
-  /// a long way round). The search goes on until the open list's smallest f times
+  /// a long way round). The search goes on until the open list's smallest f (weighted) times
   /// (1 + solution_slack) reaches the best solution's cost, or for improve_expansions more
   /// expansions, and returns the cheapest solution found.
   double solution_slack = 0.05;  ///< see above
   std::size_t improve_expansions = 500;
+  /// Weighted A*: f = g + heuristic_weight * h (1: admissible, exhaustive within the slack). A
+  /// greedier search expands far fewer states in bays and on long routes; its path is then
+  /// shortened by the curve shortcut. 2.5 was chosen on the tuning manoeuvres (seeds 1-30) and
+  /// TPCAP (docs/BENCHMARKS.md).
+  double heuristic_weight = 2.5;
   /// Force the arrival gear (nullopt: either).
   std::optional<Gear> arrival;
 };

@@ -3,6 +3,7 @@
 /// paper's local B-spline interpolation (eqs. 1-9) on the waypoints, then smoothed variants of
 /// the resampled polyline with local repairs, each verified against the map and the steering
 /// limit (docs/TRAJECTORY.md).
+#include <optional>
 #include <vector>
 
 #include "sitenav/core/path.hpp"
@@ -31,7 +32,12 @@ struct SplineConfig {
   /// Local repairs per smoothing length: where the footprint touches, the smoothed curve is
   /// pulled back towards the lattice path (data weight x reweight_factor within one machine
   /// length); where it bends too hard, it is smoothed more (weight / reweight_factor).
-  int max_local_repairs = 4;
+  /// Default (nullopt): kPaperLocalRepairs, except in a Planner with curves (curve_shortcut),
+  /// where it is 1: there the curves, the repair re-plans and the hybrid search make the plans
+  /// (one repair still rescues a finer block map's spline), and four repairs cost most of the
+  /// time of a query whose lattice path the curves cannot follow (docs/PLANNING.md).
+  std::optional<int> max_local_repairs;
+  static constexpr int kPaperLocalRepairs = 4;  ///< the paper's spline alone needs them (Fig. 13)
   double reweight_factor = 10.0;
 };
 
