@@ -40,21 +40,39 @@ struct Primitive {
 // A pose whose footprint is clear has its axle farther than r_in from every obstacle square, so
 // its cell centre is farther than r_in - (sqrt 2 / 2 - 1 / 2) res from every obstacle centre:
 // disc growth by g cells with g res below that never blocks a cell a valid pose can occupy.
+//
+// On a large map the field is computed on cells of k x k map cells (k >= 1, at most
+// kMaxRouteCells of them): a coarse cell is free when any of its map cells is. A route of the
+// axle through free map cells passes through free coarse cells (a diagonal step with both
+// orthogonal neighbours free stays so), so an unreachable coarse cell is still proof; the
+// length is then a guide with two coarse cells of slack (the search's heuristic is weighted).
 class RouteField {
  public:
+  static constexpr long kMaxRouteCells = 1L << 18;
+
   RouteField(const FootprintChecker& checker, const Pose2& goal) {
     const GridMap& map = checker.map();
     const VehicleParams& v = checker.vehicle();
-    res_ = map.resolution();
     const double r_in = std::max(0.0, std::min({0.5 * v.width, v.length_rear, v.length_front}));
-    const int grow = std::max(0, static_cast<int>(std::ceil((r_in - 0.2072 * res_) / res_)) - 1);
+    const double res = map.resolution();
+    const int grow = std::max(0, static_cast<int>(std::ceil((r_in - 0.2072 * res) / res)) - 1);
     const GridMap grown = grow > 0 ? regionGrowing(map, grow, GrowthShape::Disc) : map;
-    mask_.assign(grown);
+    const long cells = static_cast<long>(map.width()) * map.height();
+    k_ = std::max(1, static_cast<int>(std::ceil(std::sqrt(static_cast<double>(cells) / kMaxRouteCells))));
+    GridMap coarse = grown;
+    if (k_ > 1) {
+      coarse = GridMap((map.width() + k_ - 1) / k_, (map.height() + k_ - 1) / k_, res * k_, map.origin(), true);
+      for (int j = 0; j < map.height(); ++j)
+        for (int i = 0; i < map.width(); ++i)
+          if (!grown.occupied(i, j)) coarse.set(i / k_, j / k_, false);
+    }
+    mask_.assign(coarse);
     map_ = &map;
+    res_ = res * k_;
     const Cell gc = map.worldToCell(goal.position());
-    if (!map.inside(gc) || !mask_.free[mask_.index(gc.i, gc.j)]) return;  // no 2-D information
+    if (!map.inside(gc) || !mask_.free[mask_.index(gc.i / k_, gc.j / k_)]) return;  // no 2-D information
     TwoQueueDistanceField solver;
-    solver.compute(mask_, mask_.index(gc.i, gc.j), dist_);
+    solver.compute(mask_, mask_.index(gc.i / k_, gc.j / k_), dist_);
   }
   /// Lower-bound-like route length [m] from the cell of p; kInf where the 2-D route is blocked;
   /// 0 without information.
@@ -62,7 +80,7 @@ class RouteField {
     if (dist_.empty()) return 0.0;
     const Cell c = map_->worldToCell(p);
     if (!map_->inside(c)) return kInf;
-    const float d = dist_[mask_.index(c.i, c.j)];
+    const float d = dist_[mask_.index(c.i / k_, c.j / k_)];
     if (!std::isfinite(d)) return kInf;
     // Two cells of slack: the exact axle positions lie anywhere in their cells.
     return std::max(0.0, (static_cast<double>(d) - 2.0) * res_);
@@ -70,7 +88,8 @@ class RouteField {
 
  private:
   const GridMap* map_ = nullptr;
-  double res_ = 1.0;
+  double res_ = 1.0;  // [m] of a field cell
+  int k_ = 1;         // map cells per field cell and axis
   PaddedMask mask_;
   std::vector<float> dist_;
 };
@@ -78,10 +97,13 @@ class RouteField {
 // One search at the configured resolution (config.cell_m and step_m set).
 class SearchOnce {
  public:
+  // `route`: the 2-D route field, built by the first search that needs it and kept by the
+  // caller for the refined searches (it does not depend on the resolution).
   SearchOnce(const FootprintChecker& checker, const CurveRules& rules, const Pose2& start, const Pose2& goal,
-             const HybridSearchConfig& config, const std::function<bool()>& cancel)
+             const HybridSearchConfig& config, const std::function<bool()>& cancel,
+             std::optional<RouteField>& route)
       : checker_(checker), rules_(rules), start_(start), goal_(goal), config_(config), cancel_(cancel),
-        cell_(*config.cell_m), step_(*config.step_m) {
+        cell_(*config.cell_m), step_(*config.step_m), route_(route) {
     // Primitives: forward (and backward) x left / straight / right.
     for (Gear gr : {Gear::Forward, Gear::Backward}) {
       if (gr == Gear::Backward && !rules.allow_backward) continue;
@@ -99,7 +121,7 @@ class SearchOnce {
       return fail(PlanStatus::InvalidInput, "hybrid search: invalid configuration");
     // No 2-D route from the start cell to the goal cell on the conservatively grown map proves
     // that no valid pose path exists either (the axle would have to cross a blocked cell).
-    route_.emplace(checker_, goal_);
+    if (!route_) route_.emplace(checker_, goal_);
     if (!std::isfinite(route_->at(start_.position())))
       return fail(PlanStatus::NoPath, "hybrid search: no route for the rear axle from the start to "
                                       "the goal on the map grown by the footprint's inner disc");
@@ -252,7 +274,7 @@ class SearchOnce {
   const double cell_, step_;
   const Clock::time_point t0_ = Clock::now();
   std::vector<Primitive> prims_;
-  std::optional<RouteField> route_;  // built once the inputs are known to be valid
+  std::optional<RouteField>& route_;  // built once the inputs are known to be valid
   HybridSearchResult res_;
   std::vector<Node> nodes_;
   std::unordered_map<std::uint64_t, int> index_;  // closed-set cell -> best node
@@ -267,8 +289,8 @@ class SearchOnce {
 
 HybridSearchResult searchOnce(const FootprintChecker& checker, const CurveRules& rules, const Pose2& start,
                               const Pose2& goal, const HybridSearchConfig& config,
-                              const std::function<bool()>& cancel) {
-  return SearchOnce(checker, rules, start, goal, config, cancel).run();
+                              const std::function<bool()>& cancel, std::optional<RouteField>& route) {
+  return SearchOnce(checker, rules, start, goal, config, cancel, route).run();
 }
 
 }  // namespace
@@ -288,8 +310,9 @@ HybridSearchResult hybridSearch(const FootprintChecker& checker, const CurveRule
     return r;
   }
   std::size_t expansions = 0;
+  std::optional<RouteField> route;
   for (int level = 0;; ++level) {
-    HybridSearchResult r = searchOnce(checker, rules, start, goal, c, cancel);
+    HybridSearchResult r = searchOnce(checker, rules, start, goal, c, cancel, route);
     expansions += r.expansions;
     // Only a search that exhausted its space at this resolution is worth repeating finer (not
     // the 2-D proof, which holds at every resolution, and not a budget stop).
