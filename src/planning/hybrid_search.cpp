@@ -11,7 +11,6 @@
 #include <queue>
 #include <unordered_map>
 
-#include "sitenav/grid/region_growing.hpp"
 #include "sitenav/planning/heuristic.hpp"
 
 namespace sitenav {
@@ -48,7 +47,7 @@ struct Primitive {
 // length is then a guide with two coarse cells of slack (the search's heuristic is weighted).
 class RouteField {
  public:
-  static constexpr long kMaxRouteCells = 1L << 18;
+  static constexpr long kMaxRouteCells = 1L << 16;
 
   RouteField(const FootprintChecker& checker, const Pose2& goal) {
     const GridMap& map = checker.map();
@@ -56,16 +55,28 @@ class RouteField {
     const double r_in = std::max(0.0, std::min({0.5 * v.width, v.length_rear, v.length_front}));
     const double res = map.resolution();
     const int grow = std::max(0, static_cast<int>(std::ceil((r_in - 0.2072 * res) / res)) - 1);
-    const GridMap grown = grow > 0 ? regionGrowing(map, grow, GrowthShape::Disc) : map;
+    // The disc growth (as regionGrowing's Disc: half-width floor(sqrt(g^2 - dy^2)) per row
+    // offset dy), tested per map cell on the way: a field cell is free at its first map cell
+    // outside the grown obstacles, so open ground costs one test per field cell.
+    std::vector<std::pair<int, int>> disc;  // (dy, half-width)
+    for (int dy = -grow; dy <= grow; ++dy)
+      disc.push_back({dy, static_cast<int>(std::floor(std::sqrt(double(grow * grow - dy * dy))))});
+    const auto axle_free = [&](int i, int j) {
+      for (const auto& [dy, hw] : disc)
+        for (int dx = -hw; dx <= hw; ++dx)
+          if (map.occupied(i + dx, j + dy)) return false;
+      return true;
+    };
     const long cells = static_cast<long>(map.width()) * map.height();
     k_ = std::max(1, static_cast<int>(std::ceil(std::sqrt(static_cast<double>(cells) / kMaxRouteCells))));
-    GridMap coarse = grown;
-    if (k_ > 1) {
-      coarse = GridMap((map.width() + k_ - 1) / k_, (map.height() + k_ - 1) / k_, res * k_, map.origin(), true);
-      for (int j = 0; j < map.height(); ++j)
-        for (int i = 0; i < map.width(); ++i)
-          if (!grown.occupied(i, j)) coarse.set(i / k_, j / k_, false);
-    }
+    GridMap coarse((map.width() + k_ - 1) / k_, (map.height() + k_ - 1) / k_, res * k_, map.origin(), true);
+    for (int cj = 0; cj < coarse.height(); ++cj)
+      for (int ci = 0; ci < coarse.width(); ++ci) {
+        bool found = false;
+        for (int j = cj * k_; j < std::min(map.height(), (cj + 1) * k_) && !found; ++j)
+          for (int i = ci * k_; i < std::min(map.width(), (ci + 1) * k_) && !found; ++i) found = axle_free(i, j);
+        if (found) coarse.set(ci, cj, false);
+      }
     mask_.assign(coarse);
     map_ = &map;
     res_ = res * k_;
