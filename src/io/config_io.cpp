@@ -66,7 +66,11 @@ void readTrajectoryConfig(const YAML::Node& node, const std::string& source, Tra
   r.range("check_spacing_m", out.check_spacing_m, 0.001, 1.0);
   r.range("resample_spacing_m", out.resample_spacing_m, 0.01, 10.0);
   r.range("waypoint_spacing_m", out.waypoint_spacing_m, 0.05, 100.0);
-  r.numberList("smoothing_lengths_m", out.smoothing_lengths_m, 0.0, 1000.0, true, 16, false);
+  if (r.has("smoothing_lengths_m")) {
+    std::vector<double> lengths;
+    r.numberList("smoothing_lengths_m", lengths, 0.0, 1000.0, true, 16, false);
+    out.smoothing_lengths_m = std::move(lengths);
+  }
   r.boolean("try_paper_waypoints", out.try_paper_waypoints);
   r.integer("max_local_repairs", out.max_local_repairs, 0, 100);
   r.range("reweight_factor", out.reweight_factor, 1.0, kBig, true);

@@ -188,8 +188,8 @@ TrajectorySegment makeDrivableSegment(const PathSegment& segment, const Footprin
       }
       return bi;
     };
-    const int max_repairs = cfg.max_local_repairs.value_or(SplineConfig::kPaperLocalRepairs);
-    for (double L : cfg.smoothing_lengths_m) {
+    const int max_repairs = cfg.localRepairs();
+    for (double L : cfg.smoothingLengths()) {
       std::vector<double> weight(q.size(), 1.0);
       for (int rep = 0; rep <= max_repairs; ++rep) {
         const std::vector<Vec2> p = smoothPolyline(q, t0, tn, L, weight);

@@ -90,7 +90,7 @@ TEST(ConfigIo, OverridesOnlyPresentKeys) {
   EXPECT_EQ(c.block_size_cells.value(), 5);
   EXPECT_DOUBLE_EQ(c.gear_change_cost, PlannerConfig{}.gear_change_cost);
   EXPECT_DOUBLE_EQ(t.required_clearance_m, 0.5);
-  ASSERT_EQ(t.smoothing_lengths_m.size(), 2u);
+  ASSERT_EQ(t.smoothingLengths().size(), 2u);
   readPlannerConfig(YAML::Load("trajectory: {curve_shortcut: false, curve_radius_factors: [2, 1.2], "
                                "curve_final_straight_m: 3, curve_cost_slack_m: 0, "
                                "fallback_block_divisors: [3], curve_exact_tangents: false, "

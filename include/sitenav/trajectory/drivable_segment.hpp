@@ -3,6 +3,7 @@
 /// paper's local B-spline interpolation (eqs. 1-9) on the waypoints, then smoothed variants of
 /// the resampled polyline with local repairs, each verified against the map and the steering
 /// limit (docs/TRAJECTORY.md).
+#include <array>
 #include <optional>
 #include <vector>
 
@@ -26,18 +27,32 @@ struct SplineConfig {
   double resample_spacing_m = 0.5;   ///< [m] polyline resampling before smoothing
   double waypoint_spacing_m = 2.0;   ///< [m] spline waypoints taken from the smoothed polyline
   /// [m] smoothing lengths tried in order after the paper's own waypoints fail (larger = rounder,
-  /// cuts corners more).
-  std::vector<double> smoothing_lengths_m = {2.0, 3.0, 4.0, 6.0, 8.0, 12.0};
+  /// cuts corners more). Default (nullopt): kPaperSmoothingLengths, except in a Planner with
+  /// curves (curve_shortcut), where it is kCurveModeSmoothingLengths (see below).
+  std::optional<std::vector<double>> smoothing_lengths_m;
   bool try_paper_waypoints = true;   ///< first try eqs. 1-9 on the lattice waypoints as they are
   /// Local repairs per smoothing length: where the footprint touches, the smoothed curve is
   /// pulled back towards the lattice path (data weight x reweight_factor within one machine
   /// length); where it bends too hard, it is smoothed more (weight / reweight_factor).
-  /// Default (nullopt): kPaperLocalRepairs, except in a Planner with curves (curve_shortcut),
-  /// where it is 1: there the curves, the repair re-plans and the hybrid search make the plans
-  /// (one repair still rescues a finer block map's spline), and four repairs cost most of the
-  /// time of a query whose lattice path the curves cannot follow (docs/PLANNING.md).
+  /// Default (nullopt): kPaperLocalRepairs, except in a Planner with curves, where it is
+  /// kCurveModeLocalRepairs.
   std::optional<int> max_local_repairs;
-  static constexpr int kPaperLocalRepairs = 4;  ///< the paper's spline alone needs them (Fig. 13)
+  /// The paper's spline alone carries the plan: the full repair (Fig. 13 needs it).
+  static constexpr std::array<double, 6> kPaperSmoothingLengths = {2.0, 3.0, 4.0, 6.0, 8.0, 12.0};
+  static constexpr int kPaperLocalRepairs = 4;
+  /// With curves the spline is the fallback of the curves' fallback: the curves, the repair
+  /// re-plans and the hybrid search make the plans, and the full repair cost most of the time
+  /// of a query whose lattice path the curves cannot follow. One length and one repair keep
+  /// what the tests need (a finer block map's spline); chosen on the tuning manoeuvres (seeds
+  /// 1-30) and TPCAP (docs/PLANNING.md).
+  static constexpr std::array<double, 1> kCurveModeSmoothingLengths = {3.0};
+  static constexpr int kCurveModeLocalRepairs = 1;
+  /// The lists in use (the defaults resolved as without a Planner).
+  std::vector<double> smoothingLengths() const {
+    return smoothing_lengths_m.value_or(
+        std::vector<double>(kPaperSmoothingLengths.begin(), kPaperSmoothingLengths.end()));
+  }
+  int localRepairs() const { return max_local_repairs.value_or(kPaperLocalRepairs); }
   double reweight_factor = 10.0;
 };
 
