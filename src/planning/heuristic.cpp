@@ -73,6 +73,7 @@ std::size_t TwoQueueDistanceField::compute(const PaddedMask& mask, std::size_t s
 #include <tuple>
 
 #include "sitenav/planning/lattice.hpp"
+#include "free_space_defaults.hpp"
 
 namespace sitenav {
 
@@ -180,9 +181,12 @@ std::shared_ptr<const FreeSpaceTable> FreeSpaceTable::get(const SearchConfig& co
     std::lock_guard<std::mutex> lock(mutex);
     if (cache.size() > 512) cache.clear();  // many cost sets (tests sweeping them): bounded memory
     auto& slot = cache[key];
-    if (!slot)
-      slot = std::make_shared<const std::vector<float>>(
-          compute(config, block_length, parity, arrival_gear, kMargin));
+    if (!slot) {
+      if (const std::vector<float>* pre = detail::precomputedFreeSpaceTable(config, block_length, parity, arrival_gear))
+        slot = std::shared_ptr<const std::vector<float>>(std::shared_ptr<void>(), pre);  // static: not owned
+      else
+        slot = std::make_shared<const std::vector<float>>(compute(config, block_length, parity, arrival_gear, kMargin));
+    }
     data = slot;
   }
   return std::shared_ptr<const FreeSpaceTable>(new FreeSpaceTable(std::move(data), goal_heading / 2));

@@ -101,6 +101,29 @@ TEST(Heuristic, FreeSpaceTableDoesNotDependOnTheWindow) {
   EXPECT_GT(t.at(0, 0, 4, 0), 20.0f);
 }
 
+// The default costs' tables are precomputed at build time (tools/gen_free_space_tables.cpp):
+// FreeSpaceTable::get returns them, and they equal what the library computes now, entry by
+// entry, for every goal heading and arrival gear; other cost sets are still computed.
+TEST(Heuristic, PrecomputedDefaultTablesEqualTheComputedOnes) {
+  const SearchConfig d;
+  for (int gh = 0; gh < 8; ++gh)
+    for (int arr : {1, -1}) {
+      const auto pre = FreeSpaceTable::get(d, 4.0, gh, arr);
+      const FreeSpaceTable now(d, 4.0, gh, arr, FreeSpaceTable::kMargin);
+      const int r = FreeSpaceTable::kRadius;
+      for (int dy = -r; dy <= r; ++dy)
+        for (int dx = -r; dx <= r; ++dx)
+          for (int h = 0; h < 8; ++h)
+            for (int gi = 0; gi < 2; ++gi)
+              ASSERT_EQ(pre->at(dx, dy, h, gi), now.at(dx, dy, h, gi)) << gh << " " << arr << " " << dx << "," << dy;
+    }
+  SearchConfig other = d;
+  other.turn_cost = 2.5;
+  const auto t = FreeSpaceTable::get(other, 4.0, 0, 1);
+  EXPECT_EQ(t->at(2, 3, 1, 0), FreeSpaceTable(other, 4.0, 0, 1, FreeSpaceTable::kMargin).at(2, 3, 1, 0));
+  EXPECT_NE(t->at(2, 3, 1, 0), FreeSpaceTable::get(d, 4.0, 0, 1)->at(2, 3, 1, 0));
+}
+
 // The table is the exact free-space cost-to-go: at every state whose successors stay inside the
 // radius it satisfies Bellman's equation over the lattice motions (a check of the search that
 // does not repeat it).

@@ -89,6 +89,10 @@ class FreeSpaceTable {
   FreeSpaceTable(const SearchConfig& config, double block_length, int goal_heading,
                  int arrival_gear, int margin, bool use_symmetry = true);
 
+  /// The raw table (the computed E or NE goal heading's frame), for the build-time
+  /// precomputation of the default tables (tools/gen_free_space_tables.cpp).
+  const std::vector<float>& values() const { return *cost_; }
+
   /// Cost-to-go [m] of the state at block offset (dx, dy) from the goal block, heading h, gear
   /// bit gi (0 forward, 1 backward); 0 outside the radius (no information).
   float at(int dx, int dy, int h, int gi) const {
