@@ -142,6 +142,39 @@ TEST(HybridSearch, GoalBehindANarrowGapIsNoPath) {
   EXPECT_EQ(r.expansions, 0u);
 }
 
+// On a large map the route field runs on coarse cells (k x k map cells, here k = 6): a coarse
+// cell is free when one of its map cells is, so the coarse graph connects at least what the map
+// does, and a pen with thick walls is still proven closed before any expansion.
+TEST(HybridSearch, CoarseRouteFieldStillProvesAClosedPen) {
+  const VehicleParams v;
+  GridMap m(1400, 1400, 0.5);
+  fillRect(m, 300.0, 300.0, 340.0, 305.0);
+  fillRect(m, 300.0, 335.0, 340.0, 340.0);
+  fillRect(m, 300.0, 300.0, 305.0, 340.0);
+  fillRect(m, 335.0, 300.0, 340.0, 319.0);
+  fillRect(m, 335.0, 320.5, 340.0, 340.0);  // the gap: y in (319.5, 320.5), 1 m
+  const FootprintChecker checker(m, v);
+  const CurveRules rules = thorRules(v);
+  const HybridSearchResult r = hybridSearch(checker, rules, {100.0, 100.0, 0.0}, {320.0, 320.0, 0.0});
+  EXPECT_EQ(r.status, PlanStatus::NoPath) << r.message;
+  EXPECT_EQ(r.expansions, 0u);
+  // Outside the pen the same map plans: the coarse field guides, it does not block.
+  const HybridSearchResult ok = hybridSearch(checker, rules, {100.0, 100.0, 0.0}, {360.0, 320.0, kPi / 2});
+  expectValidChain(ok, checker, rules, {100.0, 100.0, 0.0}, {360.0, 320.0, kPi / 2});
+}
+
+// Weighted A* (the default heuristic_weight 2.5) against the admissible search (1): both give a
+// valid chain on the dead-end turn; the weighted one expands fewer states.
+TEST_F(DeadEndCorridor, WeightedSearchExpandsFewerStates) {
+  HybridSearchConfig admissible;
+  admissible.heuristic_weight = 1.0;
+  const HybridSearchResult a = hybridSearch(checker, rules, start, goal, admissible);
+  const HybridSearchResult w = hybridSearch(checker, rules, start, goal);
+  expectValidChain(a, checker, rules, start, goal);
+  expectValidChain(w, checker, rules, start, goal);
+  EXPECT_LT(w.expansions, a.expansions);
+}
+
 TEST_F(DeadEndCorridor, HybridSearchBudgetsAndCancelStopIt) {
   HybridSearchConfig cfg;
   cfg.max_expansions = 20;
