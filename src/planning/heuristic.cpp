@@ -22,7 +22,8 @@ void PaddedMask::assign(const GridMap& map) {
 }
 
 std::size_t TwoQueueDistanceField::compute(const PaddedMask& mask, std::size_t source,
-                                           std::vector<float>& out, float max_key) {
+                                           std::vector<float>& out, float max_key, std::size_t until,
+                                           float until_scale, float until_extra) {
   out.assign(mask.size(), kUnreachable);
   if (source >= mask.size() || mask.free[source] == 0) return 0;
   const std::ptrdiff_t pw = mask.stride;
@@ -42,6 +43,7 @@ std::size_t TwoQueueDistanceField::compute(const PaddedMask& mask, std::size_t s
     if (e.key > dist[e.cell]) continue;  // stale: improved after this push
     if (e.key > max_key) break;          // everything closer than max_key is settled
     ++settled;
+    if (e.cell == until) max_key = std::min(max_key, until_scale * e.key + until_extra);
     const std::ptrdiff_t u = e.cell;
     const float dn = e.key + 1.0f, dd = e.key + kDiag;
     const bool E = fr[u + 1] != 0, W = fr[u - 1] != 0, N = fr[u + pw] != 0, S = fr[u - pw] != 0;

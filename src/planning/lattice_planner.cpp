@@ -23,6 +23,8 @@ using Clock = std::chrono::steady_clock;
 /// States the reverse reachability check may visit before it gives up (a lattice dead end is
 /// small; a goal that is reachable is found by A* anyway).
 constexpr std::size_t kReverseCheckCap = 8192;
+// [blocks] slack of the heuristic field beyond twice the start's route length (searchArrival).
+constexpr float kFieldSlackBlocks = 32.0f;
 
 /// Per-thread scratch of one query: the overlay block map, the heuristic's distance field, the
 /// route search that computes it and the A* storage. Reused by every query of the thread, so a
@@ -314,7 +316,10 @@ void searchArrival(LatticeQuery& q, Gear arr, ArrivalOutcome& out, const std::fu
   const bool have = std::isfinite(q.best_total);
   const float max_key = have ? static_cast<float>((q.best_total - out.approach_cost) / hscale * (1.0 + 1e-6))
                              : TwoQueueDistanceField::kUnreachable;
-  ws.solver.compute(ws.mask, gcell, ws.field, max_key);
+  // Without one, up to twice the start block's route length plus kFieldSlackBlocks: a path
+  // costlier than that is rare, and even then the clamped field stays consistent (the search
+  // stays optimal, only less guided out there). On a large site this spares the far blocks.
+  ws.solver.compute(ws.mask, gcell, ws.field, max_key, scell, 2.0f, kFieldSlackBlocks);
   if (have && !(ws.field[scell] < max_key)) {
     out.why = tag + "cannot be cheaper (block distance)";
     return;

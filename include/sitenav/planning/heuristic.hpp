@@ -45,8 +45,15 @@ class TwoQueueDistanceField {
   /// of its distance and still consistent, and a search with a cost bound below max_key * scale
   /// prunes those cells anyway. Used for the second alternate goal, whose search has the first
   /// path's cost as a bound.
+  ///
+  /// With `until` (a padded index), once that cell is settled at distance d the sweep goes on
+  /// only to max_key = min(max_key, until_scale * d + until_extra), the same bound as above: a
+  /// search from `until` whose cost stays below that never needs the rest. An unreachable
+  /// `until` settles everything reachable, as without it.
   std::size_t compute(const PaddedMask& mask, std::size_t source, std::vector<float>& out,
-                      float max_key = kUnreachable);
+                      float max_key = kUnreachable, std::size_t until = kNoCell, float until_scale = 1.0f,
+                      float until_extra = 0.0f);
+  static constexpr std::size_t kNoCell = std::numeric_limits<std::size_t>::max();
 
  private:
   struct Entry {
