@@ -10,7 +10,7 @@
 
 namespace sitenav::detail {
 // The generator itself computes every table (heuristic.cpp asks this first).
-const std::vector<float>* precomputedFreeSpaceTable(const SearchConfig&, double, int, int) { return nullptr; }
+const std::vector<float>* precomputedFreeSpaceTable(int, int) { return nullptr; }
 }  // namespace sitenav::detail
 
 int main(int argc, char** argv) {
@@ -38,13 +38,7 @@ int main(int argc, char** argv) {
       std::fprintf(f, "};\n");
     }
   std::fprintf(f, "}  // namespace\n\n"
-                  "const std::vector<float>* precomputedFreeSpaceTable(const SearchConfig& c, double block_length,\n"
-                  "                                                    int parity, int arrival_gear) {\n"
-                  "  const SearchConfig d;\n"
-                  "  if (!(block_length == kPrecomputedBlockLength && c.backward_factor == d.backward_factor &&\n"
-                  "        c.turn_cost == d.turn_cost && c.gear_change_cost == d.gear_change_cost &&\n"
-                  "        c.allow_backward == d.allow_backward))\n"
-                  "    return nullptr;\n"
+                  "const std::vector<float>* precomputedFreeSpaceTable(int parity, int arrival_gear) {\n"
                   "  if (parity == 0) return arrival_gear > 0 ? &kTable0F : &kTable0B;\n"
                   "  if (parity == 1) return arrival_gear > 0 ? &kTable1F : &kTable1B;\n"
                   "  return nullptr;\n"

@@ -5,18 +5,15 @@
 // <= 1 ms per process).
 #include <vector>
 
-#include "sitenav/planning/planner_config.hpp"
-
 namespace sitenav::detail {
 
-/// The precomputed table (FreeSpaceTable::values() of FreeSpaceTable(config, block_length,
-/// parity, arrival_gear, FreeSpaceTable::kMargin)) when `config`'s cost terms and
-/// `block_length` are the defaults it was made for (SearchConfig{}, 4 m blocks: Thor at 1 m,
-/// 0.5 m and 0.25 m cells); nullptr otherwise.
-const std::vector<float>* precomputedFreeSpaceTable(const SearchConfig& config, double block_length, int parity,
-                                                    int arrival_gear);
+/// The precomputed table (FreeSpaceTable::values() of FreeSpaceTable(SearchConfig{},
+/// kPrecomputedBlockLength, parity, arrival_gear, FreeSpaceTable::kMargin)) for parity 0 / 1 and
+/// arrival gear +1 / -1; nullptr for anything else. FreeSpaceTable::get decides when a query's
+/// costs are the defaults it was made for.
+const std::vector<float>* precomputedFreeSpaceTable(int parity, int arrival_gear);
 
-/// The block length [m] the precomputed tables are for.
+/// The block length [m] the precomputed tables are for (Thor at 1 m, 0.5 m and 0.25 m cells).
 constexpr double kPrecomputedBlockLength = 4.0;
 
 }  // namespace sitenav::detail

@@ -176,15 +176,20 @@ std::shared_ptr<const FreeSpaceTable> FreeSpaceTable::get(const SearchConfig& co
   static std::mutex mutex;
   static std::map<Key, std::shared_ptr<const std::vector<float>>> cache;
   const int parity = goal_heading & 1;
-  const Key key{block_length, config.backward_factor, config.turn_cost, config.gear_change_cost,
-                config.allow_backward, parity, arrival_gear};
+  const auto keyOf = [&](const SearchConfig& c, double length) {
+    return Key{length, c.backward_factor, c.turn_cost, c.gear_change_cost, c.allow_backward, parity, arrival_gear};
+  };
+  const Key key = keyOf(config, block_length);
+  // The default costs' tables were computed at build time (free_space_defaults.hpp).
+  const bool precomputed = key == keyOf(SearchConfig{}, detail::kPrecomputedBlockLength);
   std::shared_ptr<const std::vector<float>> data;
   {
     std::lock_guard<std::mutex> lock(mutex);
     if (cache.size() > 512) cache.clear();  // many cost sets (tests sweeping them): bounded memory
     auto& slot = cache[key];
     if (!slot) {
-      if (const std::vector<float>* pre = detail::precomputedFreeSpaceTable(config, block_length, parity, arrival_gear))
+      const std::vector<float>* pre = precomputed ? detail::precomputedFreeSpaceTable(parity, arrival_gear) : nullptr;
+      if (pre)
         slot = std::shared_ptr<const std::vector<float>>(std::shared_ptr<void>(), pre);  // static: not owned
       else
         slot = std::make_shared<const std::vector<float>>(compute(config, block_length, parity, arrival_gear, kMargin));

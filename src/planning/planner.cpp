@@ -64,14 +64,7 @@ Planner::Planner(std::shared_ptr<const PlanningMap> map, SearchConfig config, Tr
     : map_(std::move(map)), config_(config), traj_config_(std::move(trajectory)), checker_(std::move(checker)) {
   if (!map_) throw std::invalid_argument("Planner: null PlanningMap");
   // The spline repair's defaults depend on whether the curves come first (SplineConfig).
-  if (!traj_config_.max_local_repairs)
-    traj_config_.max_local_repairs =
-        traj_config_.curve_shortcut ? SplineConfig::kCurveModeLocalRepairs : SplineConfig::kPaperLocalRepairs;
-  if (!traj_config_.smoothing_lengths_m) {
-    const auto& l = SplineConfig::kCurveModeSmoothingLengths;
-    traj_config_.smoothing_lengths_m =
-        traj_config_.curve_shortcut ? std::vector<double>(l.begin(), l.end()) : traj_config_.smoothingLengths();
-  }
+  traj_config_.resolveRepairDefaults(traj_config_.curve_shortcut);
   if (!checker_) checker_ = std::make_shared<const FootprintChecker>(map_->original(), map_->vehicle());
   if (checker_->map().width() != map_->original().width() || checker_->map().height() != map_->original().height())
     throw std::invalid_argument("Planner: the checker is not of the map's size");

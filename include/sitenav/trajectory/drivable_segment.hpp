@@ -47,6 +47,17 @@ struct SplineConfig {
   /// 1-30) and TPCAP (docs/PLANNING.md).
   static constexpr std::array<double, 1> kCurveModeSmoothingLengths = {3.0};
   static constexpr int kCurveModeLocalRepairs = 1;
+  /// Sets the unset repair knobs to their defaults: kCurveMode* when curves come first
+  /// (`curves_first`, the Planner with curve_shortcut), else kPaper*.
+  void resolveRepairDefaults(bool curves_first) {
+    if (!max_local_repairs) max_local_repairs = curves_first ? kCurveModeLocalRepairs : kPaperLocalRepairs;
+    if (!smoothing_lengths_m) {
+      if (curves_first)
+        smoothing_lengths_m.emplace(kCurveModeSmoothingLengths.begin(), kCurveModeSmoothingLengths.end());
+      else
+        smoothing_lengths_m.emplace(kPaperSmoothingLengths.begin(), kPaperSmoothingLengths.end());
+    }
+  }
   /// The lists in use (the defaults resolved as without a Planner).
   std::vector<double> smoothingLengths() const {
     return smoothing_lengths_m.value_or(
