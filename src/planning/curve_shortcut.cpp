@@ -19,6 +19,11 @@ constexpr std::size_t kReedsSheppWords = 4;  // Reeds-Shepp words tried per conn
 constexpr double kLook = 0.5;
 // [m] smallest step of the walk (the resolution of the planner's fine verification).
 constexpr double kMinStep = 0.002;
+// [m] longest interval of one swept test, and how far beyond its need the swept clearance is
+// measured (a cap just above the need prunes almost every square).
+constexpr double kSweepLength = 2.0;
+constexpr int kSweepSplits = 2;  // a failed swept test is halved this often before the fine walk
+constexpr double kSweptSlack = 1e-3;
 }  // namespace
 
 double curveCost(const CurvePath& path, int gear_before, const CurveRules& rules) {
@@ -54,36 +59,146 @@ double footprintSpeed(const CurvePath& path, const VehicleParams& v) {
   return speed;
 }
 
-}  // namespace
+// The walk of curveIsClearFrom along one curve.
+class CurveWalk {
+ public:
+  CurveWalk(const CurvePath& path, const FootprintChecker& checker, const CurveRules& rules)
+      : path_(path), checker_(checker), rules_(rules),
+        lipschitz_(footprintSpeed(path, checker.vehicle())),  // per metre, no point moves further
+        total_(path.length()),
+        floor_(rules.clearance_m - rules.end_relief_m) {}
 
-bool curveIsClearFrom(const CurvePath& path, const FootprintChecker& checker,
-                      const CurveRules& rules, double start_clearance, double* end_clearance) {
-  // Per metre driven no footprint point moves further than this.
-  const double lipschitz = footprintSpeed(path, checker.vehicle());
-  const double total = path.length();
-  const double taper = std::max(rules.end_taper_m, 1e-9);
-  // Demanded clearance at arc length s: clearance_m, relieved near the ends down to `floor`.
-  const double floor = rules.clearance_m - rules.end_relief_m;
-  const auto demand = [&](double s) {
-    const double near_end = std::min(s, total - s);
-    return rules.clearance_m - rules.end_relief_m * std::max(0.0, 1.0 - near_end / taper);
+  bool run(double start_clearance, double* end_clearance) const;
+
+ private:
+  // A proven prefix [a, end] of an interval [a, b]: every pose in it keeps more than the demand,
+  // c bounds the clearance at `end` from below; or a pose with no more than its demand (blocked);
+  // failed_to: where the interval that could not be proven ends.
+  struct Prefix {
+    double end = 0.0, c = 0.0;
+    bool blocked = false;
+    double failed_to = 0.0;
   };
-  double s = 0.0;
-  for (;;) {
-    double c = start_clearance;
-    if (s > 0.0 || std::isnan(c)) {
-      c = checker.clearanceAbove(path.poseAt(s), rules.clearance_m, rules.clearance_m + kLook);
+
+  // Demanded clearance at arc length s: clearance_m, relieved near the ends down to floor_.
+  double demand(double s) const {
+    const double near_end = std::min(s, total_ - s);
+    return rules_.clearance_m - rules_.end_relief_m * std::max(0.0, 1.0 - near_end / std::max(rules_.end_taper_m, 1e-9));
+  }
+  double measure(double s) const {
+    return checker_.clearanceAbove(path_.poseAt(s), rules_.clearance_m, rules_.clearance_m + kLook);
+  }
+  // Poses along one piece from its pose at arc length s0, by rotation about the turning centre
+  // (one sine and cosine per pose; yaw not normalised).
+  struct PieceMotion {
+    Pose2 from;
+    Vec2 f = Vec2::UnitX();  // from's heading
+    double s0 = 0.0, steer = 0.0, gear = 1.0, radius = 1.0;
+    Pose2 at(double s) const {
+      const double ds = gear * (s - s0);
+      if (steer == 0.0) return {from.x + ds * f.x(), from.y + ds * f.y(), from.yaw};
+      const double dyaw = steer * ds / radius;
+      const Vec2 q = -steer * radius * Vec2(-f.y(), f.x());  // from the turning centre
+      const Vec2 c = from.position() - q;
+      const double cs = std::cos(dyaw), sn = std::sin(dyaw);
+      return {c.x() + cs * q.x() - sn * q.y(), c.y() + sn * q.x() + cs * q.y(), from.yaw + dyaw};
     }
+  };
+  Prefix provePrefix(const PieceMotion& mo, double a, const Pose2& pa, double b, const Pose2& pb,
+                     int depth) const;
+
+  const CurvePath& path_;
+  const FootprintChecker& checker_;
+  const CurveRules& rules_;
+  double lipschitz_, total_, floor_;
+};
+
+// One swept test of [a, b] (within one piece), halved up to `depth` times where it fails. The
+// hull of the footprints at the ends of a straight is exactly its swept area; on an arc the
+// hull of the footprints at the ends and the middle keeps every footprint point within `bulge`
+// of it (the sagitta of a quarter of the turn at the farthest corner's radius about the
+// turning centre). A hull farther than the largest demand on [a, b] proves every pose of it.
+CurveWalk::Prefix CurveWalk::provePrefix(const PieceMotion& mo, double a, const Pose2& pa, double b,
+                                         const Pose2& pb, int depth) const {
+  const double m = 0.5 * (a + b);
+  const Pose2 pm = mo.at(m);
+  std::array<Pose2, 3> poses{pa, pb, Pose2{}};
+  std::size_t n = 2;
+  double bulge = 0.0;
+  if (mo.steer != 0.0) {
+    poses = {pa, pm, pb};
+    n = 3;
+    const VehicleParams& v = checker_.vehicle();
+    const double rho = std::hypot(std::max(std::abs(v.length_front), std::abs(v.length_rear)),
+                                  path_.radius + 0.5 * v.width);
+    bulge = rho * (1.0 - std::cos(0.25 * (b - a) / std::max(path_.radius, 1e-9)));
+  }
+  const double need = demand(std::clamp(0.5 * total_, a, b)) + bulge;  // demand peaks mid-curve
+  Vec2 nearest;
+  const double swept = checker_.sweptClearance(std::span<const Pose2>(poses.data(), n), need + kSweptSlack, need, &nearest);
+  if (swept > need) return {b, swept, false, b};  // the end footprint lies in the hull
+  // The square that failed the hull often blocks the interval's end pose (a real violation).
+  if (std::isfinite(nearest.x()) && checker_.squareDistance(pb, nearest, demand(b)) <= demand(b))
+    return {a, 0.0, true, b};
+  if (depth == 0) return {a, 0.0, false, b};
+  // Else it is measured (once, before the halves: they share that end).
+  if (depth == kSweepSplits &&
+      checker_.clearanceAbove(pb, rules_.clearance_m, rules_.clearance_m + kLook) <= demand(b))
+    return {a, 0.0, true, b};
+  const Prefix left = provePrefix(mo, a, pa, m, pm, depth - 1);
+  if (left.blocked || left.end < m) return left;
+  const Prefix right = provePrefix(mo, m, pm, b, pb, depth - 1);
+  if (right.blocked || right.end > m) return right;
+  return {m, left.c, false, right.failed_to};
+}
+
+bool CurveWalk::run(double start_clearance, double* end_clearance) const {
+  double s = 0.0, c = start_clearance;
+  double sweep_from = 0.0;  // no swept test starts before this (one failed up to there)
+  for (;;) {
+    if (std::isnan(c)) c = measure(s);
     if (c <= demand(s)) return false;
-    if (s >= total) {
+    if (s >= total_) {
       if (end_clearance) *end_clearance = c;
       return true;
     }
     // The next pose is at most as far as the clearance above the floor proves (1-Lipschitz
     // clearance, footprint points moving <= lipschitz per metre), so the whole curve keeps
-    // more than `floor`; far from obstacles that is a long skip, close to them kMinStep.
-    s = std::min(total, s + std::max(kMinStep, (c - floor) / lipschitz));
+    // more than the floor; far from obstacles that is a long skip, close to them kMinStep.
+    const double next = std::min(total_, s + std::max(kMinStep, (c - floor_) / lipschitz_));
+    if (next < total_ && s >= sweep_from) {
+      // Close to obstacles: swept tests instead of many short steps, within the current piece.
+      double piece_end = 0.0;
+      const PathPiece* piece = nullptr;
+      for (const PathPiece& pc : path_.pieces) {
+        piece_end += pc.length;
+        piece = &pc;
+        if (s < piece_end) break;
+      }
+      const double e = std::min({total_, piece_end, s + kSweepLength});
+      if (piece && e > next) {
+        const Pose2 ps = path_.poseAt(s);
+        const PieceMotion mo{ps, ps.heading(), s, static_cast<double>(piece->steer), static_cast<double>(sign(piece->gear)), path_.radius};
+        const Prefix p = provePrefix(mo, s, ps, e, mo.at(e), kSweepSplits);
+        if (p.blocked) return false;
+        sweep_from = p.failed_to;
+        if (p.end > s) {
+          s = p.end;
+          c = p.c;
+          continue;
+        }
+      }
+    }
+    s = next;
+    c = std::numeric_limits<double>::quiet_NaN();
   }
+}
+
+}  // namespace
+
+bool curveIsClearFrom(const CurvePath& path, const FootprintChecker& checker,
+                      const CurveRules& rules, double start_clearance, double* end_clearance) {
+  return CurveWalk(path, checker, rules).run(start_clearance, end_clearance);
 }
 
 std::optional<CurvePath> connectPoses(const Pose2& a, int gear_before, const Pose2& b,

@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
 #include <limits>
+#include <span>
 #include <stdexcept>
 
 namespace sitenav {
@@ -83,6 +85,90 @@ double rectSquareDistance(const Rect& r, const Vec2& cs, double h, double cut) {
 }
 
 double cross(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
+
+// A convex polygon, counter-clockwise, with the outward unit normal of each edge v[k] -> v[k+1].
+struct Hull {
+  static constexpr int kMax = 4 * FootprintChecker::kMaxSweptPoses;
+  std::array<Vec2, kMax> v, n;
+  int m = 0;
+  Vec2 lo, hi;  // bounding box
+};
+
+// The convex hull of the footprint rectangles at `poses` (Andrew's monotone chain; two poses
+// of one heading, a straight motion, give the rectangle from the rear one's back to the front
+// one's front directly).
+Hull footprintHull(const VehicleParams& vehicle, std::span<const Pose2> poses) {
+  std::array<Vec2, 2 * Hull::kMax> chain;  // counter-clockwise, the first point repeated last
+  int k = 0;
+  if (poses.size() == 2 && poses[0].yaw == poses[1].yaw) {
+    const bool ahead = (poses[1].position() - poses[0].position()).dot(poses[0].heading()) >= 0.0;
+    const std::array<Vec2, 4> back = vehicle.footprint(poses[ahead ? 0 : 1]);
+    const std::array<Vec2, 4> front = vehicle.footprint(poses[ahead ? 1 : 0]);
+    chain = {back[0], front[1], front[2], back[3], back[0]};  // rear-right, front-right, ...
+    k = 5;
+  } else {
+    std::array<Vec2, Hull::kMax> pts;
+    int np = 0;
+    for (const Pose2& p : poses)
+      for (const Vec2& c : vehicle.footprint(p)) pts[np++] = c;
+    for (int i = 1; i < np; ++i) {  // insertion sort by (x, y): a dozen points
+      const Vec2 p = pts[i];
+      int j = i;
+      for (; j > 0 && (p.x() < pts[j - 1].x() || (p.x() == pts[j - 1].x() && p.y() < pts[j - 1].y())); --j)
+        pts[j] = pts[j - 1];
+      pts[j] = p;
+    }
+    const auto turn = [&](const Vec2& a, const Vec2& b, const Vec2& c) { return cross(b - a, c - a); };
+    for (int i = 0; i < np; ++i) {  // lower chain
+      while (k >= 2 && turn(chain[k - 2], chain[k - 1], pts[i]) <= 0.0) --k;
+      chain[k++] = pts[i];
+    }
+    for (int i = np - 2, lower = k + 1; i >= 0; --i) {  // upper chain
+      while (k >= lower && turn(chain[k - 2], chain[k - 1], pts[i]) <= 0.0) --k;
+      chain[k++] = pts[i];
+    }
+  }
+  Hull h;
+  h.lo = h.hi = chain[0];
+  for (int i = 0; i + 1 < k && h.m < Hull::kMax; ++i) {  // the last point repeats the first
+    const Vec2 d = chain[i + 1] - chain[i];
+    const double len = d.norm();
+    if (!(len > 1e-12)) continue;
+    h.v[h.m] = chain[i];
+    h.n[h.m] = Vec2(d.y(), -d.x()) / len;
+    ++h.m;
+    h.lo = h.lo.cwiseMin(chain[i]);
+    h.hi = h.hi.cwiseMax(chain[i]);
+  }
+  return h;
+}
+
+// Signed distance between a convex polygon and an axis-aligned square (centre cs, half side h),
+// as rectSquareDistance: positive = gap (exact), otherwise the separating-axis overlap.
+double hullSquareDistance(const Hull& hull, const Vec2& cs, double h, double cut) {
+  double sep = std::max({hull.lo.x() - cs.x(), cs.x() - hull.hi.x(), hull.lo.y() - cs.y(), cs.y() - hull.hi.y()}) - h;
+  for (int k = 0; k < hull.m && sep < cut; ++k) {
+    const Vec2& nk = hull.n[k];
+    sep = std::max(sep, nk.dot(cs - hull.v[k]) - h * (std::abs(nk.x()) + std::abs(nk.y())));
+  }
+  if (sep <= 0.0 || sep >= cut) return sep;
+  // Disjoint: the closest pair is a polygon vertex and the square, or a polygon edge and the
+  // square's corner that lies farthest out along the edge's inward normal.
+  double best = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < hull.m; ++k) {
+    const Vec2& a = hull.v[k];
+    const Vec2& b = hull.v[k + 1 == hull.m ? 0 : k + 1];
+    const double dx = std::max(std::abs(a.x() - cs.x()) - h, 0.0);
+    const double dy = std::max(std::abs(a.y() - cs.y()) - h, 0.0);
+    best = std::min(best, dx * dx + dy * dy);
+    const Vec2& nk = hull.n[k];
+    const Vec2 q = cs - h * Vec2(nk.x() >= 0.0 ? 1.0 : -1.0, nk.y() >= 0.0 ? 1.0 : -1.0);
+    const Vec2 e = b - a;
+    const double t = std::clamp((q - a).dot(e) / e.squaredNorm(), 0.0, 1.0);
+    best = std::min(best, (q - a - t * e).squaredNorm());
+  }
+  return std::sqrt(best);
+}
 
 double kappaOf(const Vec2& d1, const Vec2& d2) {
   const double sp = d1.norm();
@@ -184,8 +270,8 @@ FootprintChecker::FootprintChecker(const GridMap& original, const VehicleParams&
   const int w = map_.width(), h = map_.height();
   pw_ = w + 2;
   ph_ = h + 2;
-  occ_.assign(static_cast<std::size_t>(pw_) * static_cast<std::size_t>(ph_), 0);
-  boundary_.assign(occ_.size(), 0);
+  occ_.reset(pw_, ph_);
+  boundary_.reset(pw_, ph_);
   const CellRect all{0, 0, pw_ - 1, ph_ - 1};
   updateCells(all);
   vdist_.resize(static_cast<std::size_t>(pw_ + 1) * static_cast<std::size_t>(ph_ + 1));
@@ -204,16 +290,15 @@ void FootprintChecker::updateCells(const CellRect& padded) {
   // Occupancy (padded cells) in the rectangle, then the boundary one cell around it.
   for (int J = padded.j0; J <= padded.j1; ++J)
     for (int I = padded.i0; I <= padded.i1; ++I)
-      occ_[static_cast<std::size_t>(J) * pw_ + I] = map_.occupied(I - 1, J - 1) ? 1 : 0;
+      occ_.set(I, J, map_.occupied(I - 1, J - 1));
   const CellRect b = padded.grown(1).clipped(pw_, ph_);
   // Beyond the padded frame everything is occupied.
   const auto freeAt = [&](int a, int c) {
-    return a >= 0 && c >= 0 && a < pw_ && c < ph_ && !occ_[static_cast<std::size_t>(c) * pw_ + a];
+    return a >= 0 && c >= 0 && a < pw_ && c < ph_ && !occ_.test(a, c);
   };
   for (int J = b.j0; J <= b.j1; ++J)
     for (int I = b.i0; I <= b.i1; ++I) {
-      const std::size_t k = static_cast<std::size_t>(J) * pw_ + I;
-      boundary_[k] = occ_[k] && (freeAt(I - 1, J) || freeAt(I + 1, J) || freeAt(I, J - 1) || freeAt(I, J + 1));
+      boundary_.set(I, J, occ_.test(I, J) && (freeAt(I - 1, J) || freeAt(I + 1, J) || freeAt(I, J - 1) || freeAt(I, J + 1)));
     }
 }
 
@@ -225,7 +310,7 @@ void FootprintChecker::updateField(const CellRect& from, const CellRect& write) 
   // the corners `write`, at most field_cap_m_.
   const int vw = pw_ + 1;
   auto occupiedPadded = [&](int I, int J) {
-    return I < 0 || J < 0 || I >= pw_ || J >= ph_ || occ_[static_cast<std::size_t>(J) * pw_ + I] != 0;
+    return I < 0 || J < 0 || I >= pw_ || J >= ph_ || occ_.test(I, J);
   };
   const int fw = from.i1 - from.i0 + 1, fh = from.j1 - from.j0 + 1;
   const std::size_t n = static_cast<std::size_t>(fw) * static_cast<std::size_t>(fh);
@@ -379,61 +464,112 @@ double FootprintChecker::clearanceAbove(const Pose2& pose, double accept, double
   return exactClearance(p, f, cap);
 }
 
+int FootprintChecker::paddedCell(double v, double org, int n) const {
+  // Clamped before the int conversion, which then truncates a non-negative value: the floor.
+  const double c = (v - org) / map_.resolution() + 1.0;
+  return c >= 0.0 ? static_cast<int>(std::min(c, double(n - 1))) : 0;
+}
+
+double FootprintChecker::beyondFrame(const Vec2& lo, const Vec2& hi) const {
+  const double res = map_.resolution();
+  const Vec2 o = map_.origin();
+  const Vec2 mlo = o - Vec2(res, res);
+  const Vec2 mhi = o + Vec2((map_.width() + 1) * res, (map_.height() + 1) * res);
+  return std::max({mlo.x() - lo.x(), mlo.y() - lo.y(), hi.x() - mhi.x(), hi.y() - mhi.y()});
+}
+
+bool FootprintChecker::freeAt(const Vec2& x) const {
+  const Vec2 o = map_.origin();
+  return !occ_.test(paddedCell(x.x(), o.x(), pw_), paddedCell(x.y(), o.y(), ph_));
+}
+
+template <class Dist>
+double FootprintChecker::scanSquares(const BitRows& cells, const Vec2& lo, const Vec2& hi,
+                                     double cap, double stop_below, Dist&& dist, Vec2* nearest) const {
+  const double res = map_.resolution(), h = 0.5 * res;
+  const Vec2 o = map_.origin();
+  // Padded cell range of the box grown by the cap (the box is inside the padded map).
+  const int i0 = paddedCell(lo.x() - cap, o.x(), pw_), i1 = paddedCell(hi.x() + cap, o.x(), pw_);
+  const int j0 = paddedCell(lo.y() - cap, o.y(), ph_), j1 = paddedCell(hi.y() + cap, o.y(), ph_);
+  double best = cap;
+  for (int J = j0; J <= j1; ++J) {
+    const double cy = o.y() + (J - 0.5) * res;
+    // The vertical gap between the row and the box is a separating axis: a lower bound of
+    // every signed distance in the row (gap or overlap).
+    if (std::max(lo.y() - cy, cy - hi.y()) - h >= best) continue;
+    const std::uint64_t* row = cells.row(J);
+    for (int w = i0 >> 6; w <= i1 >> 6; ++w) {
+      std::uint64_t bits = row[w];
+      if (w == i0 >> 6) bits &= ~std::uint64_t{0} << (i0 & 63);
+      if (w == i1 >> 6 && (i1 & 63) < 63) bits &= (std::uint64_t{1} << ((i1 & 63) + 1)) - 1;
+      for (; bits; bits &= bits - 1) {
+        const int I = w * 64 + std::countr_zero(bits);
+        const Vec2 cs(o.x() + (I - 0.5) * res, cy);
+        const double d = dist(cs, best);
+        if (!(d < best)) continue;
+        best = d;
+        if (nearest) *nearest = cs;
+        if (best < stop_below) return best;
+      }
+    }
+  }
+  return best;
+}
+
 double FootprintChecker::exactClearance(const Vec2& p, const Vec2& f, double cap) const {
   const double res = map_.resolution(), h = 0.5 * res;
   const Rect r = rectOf(vehicle_, p, f);
   const Vec2 ext = (r.hl * r.f).cwiseAbs() + (r.hw * r.l).cwiseAbs();
   const Vec2 lo = r.c - ext, hi = r.c + ext;
   // Beyond the one-cell frame everything is occupied too: a corner out there is a contact.
-  const Vec2 o = map_.origin();
-  const Vec2 mlo = o - Vec2(res, res);
-  const Vec2 mhi = o + Vec2((map_.width() + 1) * res, (map_.height() + 1) * res);
-  const double out = std::max({mlo.x() - lo.x(), mlo.y() - lo.y(), hi.x() - mhi.x(), hi.y() - mhi.y()});
+  const double out = beyondFrame(lo, hi);
   if (out >= 0.0) return -std::max(out, res);
-  // Padded cell range of the box grown by the cap (the box is inside the padded map).
-  auto cellOf = [&](double v, double org, int n) {
-    const double c = std::floor((v - org) / res) + 1.0;  // clamped before the int conversion
-    return c >= 0.0 ? static_cast<int>(std::min(c, double(n - 1))) : 0;
-  };
-  const int i0 = cellOf(lo.x() - cap, o.x(), pw_), i1 = cellOf(hi.x() + cap, o.x(), pw_);
-  const int j0 = cellOf(lo.y() - cap, o.y(), ph_), j1 = cellOf(hi.y() + cap, o.y(), ph_);
   const double hd = h * std::sqrt(2.0);
   const double reach = std::hypot(r.hl, r.hw) + hd;
-  const auto scan = [&](const std::vector<unsigned char>& cells) {
-    double best = cap;
-    for (int J = j0; J <= j1; ++J) {
-      const double cy = o.y() + (J - 0.5) * res;
-      if (std::abs(cy - r.c.y()) - reach >= best) continue;  // the whole row is too far
-      const unsigned char* row = &cells[static_cast<std::size_t>(J) * pw_];
-      for (int I = i0; I <= i1; ++I) {
-        if (!row[I]) continue;
-        const Vec2 cs(o.x() + (I - 0.5) * res, cy);
-        const Vec2 d = cs - r.c;
-        if (best >= 0.0) {
-          // A gap: the square lies within h sqrt(2) of its centre, so it cannot come nearer
-          // when its centre is best + h sqrt(2) or more from the rectangle (rectangle frame).
-          const double ax = std::max(std::abs(d.dot(r.f)) - r.hl, 0.0);
-          const double ay = std::max(std::abs(d.dot(r.l)) - r.hw, 0.0);
-          if (ax * ax + ay * ay >= (best + hd) * (best + hd)) continue;
-        } else if (std::max(std::abs(d.x()), std::abs(d.y())) - reach >= best) {
-          // An overlap: along the world axes (two of the separating axes) the overlap is at
-          // most reach - |d.x| and reach - |d.y|, so no deeper one is possible.
-          continue;
-        }
-        best = std::min(best, rectSquareDistance(r, cs, h, best));
-      }
+  const auto dist = [&](const Vec2& cs, double best) {
+    const Vec2 d = cs - r.c;
+    if (best >= 0.0) {
+      // A gap: the square lies within h sqrt(2) of its centre, so it cannot come nearer
+      // when its centre is best + h sqrt(2) or more from the rectangle (rectangle frame).
+      const double ax = std::max(std::abs(d.dot(r.f)) - r.hl, 0.0);
+      const double ay = std::max(std::abs(d.dot(r.l)) - r.hw, 0.0);
+      if (ax * ax + ay * ay >= (best + hd) * (best + hd)) return best;
+    } else if (std::max(std::abs(d.x()), std::abs(d.y())) - reach >= best) {
+      // An overlap: along the world axes (two of the separating axes) the overlap is at
+      // most reach - |d.x| and reach - |d.y|, so no deeper one is possible.
+      return best;
     }
-    return best;
+    return rectSquareDistance(r, cs, h, best);
   };
+  const double kNoStop = -std::numeric_limits<double>::infinity();
   // A footprint that touches no boundary square and whose centre lies in a free cell touches
   // no obstacle (it cannot reach an inner square without crossing the boundary), and its
   // nearest obstacle point lies on a boundary square: the boundary alone gives the exact value.
-  const double on_boundary = scan(boundary_);
-  if (on_boundary >= 0.0) {
-    const int ci = cellOf(r.c.x(), o.x(), pw_), cj = cellOf(r.c.y(), o.y(), ph_);
-    if (!occ_[static_cast<std::size_t>(cj) * pw_ + ci]) return on_boundary;
-  }
-  return scan(occ_);  // an overlap: its depth over every square
+  const double on_boundary = scanSquares(boundary_, lo, hi, cap, kNoStop, dist);
+  if (on_boundary >= 0.0 && freeAt(r.c)) return on_boundary;
+  return scanSquares(occ_, lo, hi, cap, kNoStop, dist);  // an overlap: its depth over every square
+}
+
+double FootprintChecker::sweptClearance(std::span<const Pose2> poses, double cap, double stop_below,
+                                        Vec2* nearest) const {
+  const double res = map_.resolution(), h = 0.5 * res;
+  if (vdist_.empty() || poses.empty()) return -std::numeric_limits<double>::infinity();
+  if (poses.size() > kMaxSweptPoses) throw std::invalid_argument("FootprintChecker::sweptClearance: more than 4 poses");
+  const Hull hull = footprintHull(vehicle_, poses);
+  if (beyondFrame(hull.lo, hull.hi) >= 0.0) return -res;
+  const auto dist = [&](const Vec2& cs, double best) { return hullSquareDistance(hull, cs, h, best); };
+  // As in exactClearance: the boundary squares alone decide, given one free point inside (the
+  // first footprint's centre); a value below max(stop_below, 0) ends the scan.
+  if (nearest) *nearest = Vec2::Constant(std::numeric_limits<double>::quiet_NaN());
+  const double on_boundary =
+      scanSquares(boundary_, hull.lo, hull.hi, cap, std::max(stop_below, 0.0), dist, nearest);
+  const Pose2& p = poses.front();
+  const Vec2 centre = p.position() + 0.5 * (vehicle_.length_front - vehicle_.length_rear) * p.heading();
+  return on_boundary >= 0.0 && freeAt(centre) ? on_boundary : -res;
+}
+
+double FootprintChecker::squareDistance(const Pose2& pose, const Vec2& square, double cut) const {
+  return rectSquareDistance(rectOf(vehicle_, pose.position(), pose.heading()), square, 0.5 * map_.resolution(), cut);
 }
 
 double FootprintChecker::clearance(const Pose2& pose, double cap) const {

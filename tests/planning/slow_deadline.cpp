@@ -13,15 +13,16 @@ using namespace sitenav;
 
 namespace {
 
-// A dead end 8 m wide at 0.5 m cells: the rear axle's 2-D route exists, but Thor (9 m long,
-// R_min 4.85 m) cannot turn round in it, so only exhausting the hybrid search (seconds at its
-// finest refinement) could prove no_path.
+// A closed corridor 8 m wide and 160 m long at 0.5 m cells: the rear axle's 2-D route exists,
+// but Thor (9 m long, R_min 4.85 m) cannot turn round in it, so only exhausting the hybrid
+// search at its finest refinement could prove no_path (1.8 s on this machine, 2026-12-20; a
+// corridor of 40 m took 0.28 s once the collision test had become 5x faster).
 std::shared_ptr<const PlanningMap> narrowDeadEnd() {
-  GridMap m(80, 40, 0.5);
+  GridMap m(320, 40, 0.5);
   for (int j = 0; j < 40; ++j)
-    for (int i = 0; i < 80; ++i) {
-      const double x = (i + 0.5) * 0.5, y = (j + 0.5) * 0.5;
-      if ((x <= 40.0 && (y <= 7.0 || y >= 15.0)) || x <= 0.5) m.set(i, j, true);
+    for (int i = 0; i < 320; ++i) {
+      const double y = (j + 0.5) * 0.5;
+      if (y <= 7.0 || y >= 15.0 || i == 0) m.set(i, j, true);
     }
   return std::make_shared<const PlanningMap>(std::move(m), VehicleParams{});
 }

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <random>
 
@@ -72,6 +73,65 @@ TEST(CurveShortcut, ClearCheckAgreesWithADenseExactCheck) {
   }
   EXPECT_GT(clear, 10);
   EXPECT_GT(blocked, 10);
+}
+
+// The hybrid search's use (issue 12's faster collision test: swept tests, halved where they
+// fail): short primitives near obstacles, with the relief at their ends and the start
+// clearance given. Clear: every pose (1 mm apart) keeps more than the relieved floor, and the
+// end clearance reported bounds the true one from below. Blocked: some pose comes within the
+// sampling's reach of its demand.
+TEST(CurveShortcut, PrimitiveCheckNearObstaclesAgreesWithADenseExactCheck) {
+  std::mt19937_64 rng(17);
+  const VehicleParams v;
+  CurveRules rules;
+  rules.radius = v.minTurningRadius();
+  rules.clearance_m = 0.30;
+  rules.end_relief_m = 0.05;
+  rules.end_taper_m = 1.0;
+  const double floor = rules.clearance_m - rules.end_relief_m;
+  const double speed = std::hypot(1.0 + 0.5 * v.width / rules.radius, v.length_front / rules.radius);
+  int clear = 0, blocked = 0;
+  for (int trial = 0; trial < 20; ++trial) {
+    const GridMap m = blobs(rng, 100);
+    const FootprintChecker checker(m, v);
+    std::uniform_real_distribution<double> xy(8.0, 42.0), yaw(-kPi, kPi), len(0.3, 2.5);
+    for (int q = 0; q < 20; ++q) {
+      Pose2 p;
+      double c0 = 0.0;
+      for (int tries = 0; tries < 1000 && !(c0 > rules.clearance_m && c0 < 0.8); ++tries) {
+        p = Pose2{xy(rng), xy(rng), yaw(rng)};  // near obstacles, clear at the start
+        c0 = checker.clearance(p, 0.8);
+      }
+      CurvePath c;
+      c.start = p;
+      c.radius = rules.radius;
+      const Steer steer = std::array{Steer::Left, Steer::Straight, Steer::Right}[q % 3];
+      c.pieces = {{steer, q % 2 ? Gear::Backward : Gear::Forward, len(rng)}};
+      const double total = c.length();
+      const auto demand = [&](double s) {
+        return rules.clearance_m - rules.end_relief_m * std::max(0.0, 1.0 - std::min(s, total - s) / rules.end_taper_m);
+      };
+      double worst_floor = 1e9, worst_demand = 1e9;
+      for (double s = 0.0;; s = std::min(total, s + 0.001)) {
+        const double cl = checker.clearance(c.poseAt(s), 3.0);
+        worst_floor = std::min(worst_floor, cl - floor);
+        worst_demand = std::min(worst_demand, cl - demand(s));
+        if (s >= total) break;
+      }
+      double end = -1.0;
+      if (curveIsClearFrom(c, checker, rules, c0, &end)) {
+        ++clear;
+        EXPECT_GT(worst_floor, 0.0) << trial << " " << q;
+        EXPECT_GT(end, demand(total)) << trial << " " << q;
+        EXPECT_LE(end, checker.clearance(c.poseAt(total), 3.0) + 1e-9) << trial << " " << q;
+      } else {
+        ++blocked;
+        EXPECT_LE(worst_demand, 0.0005 * speed + 1e-9) << trial << " " << q;
+      }
+    }
+  }
+  EXPECT_GT(clear, 100);
+  EXPECT_GT(blocked, 100);
 }
 
 TEST(CurveShortcut, ConnectionPrefersForwardAndRespectsTheCostBound) {

@@ -1,8 +1,10 @@
 // Footprint clearance against the original map, checked against a brute force.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
+#include <stdexcept>
 
 #include "sitenav/trajectory/footprint_checker.hpp"
 #include "sitenav/trajectory/local_interpolation.hpp"
@@ -80,6 +82,90 @@ TEST(FootprintChecker, ClearanceMatchesBruteForce) {
       EXPECT_LE(fc.clearanceLowerBound(p), std::max(bf, 0.0) + 1e-9);
     }
   }
+}
+
+// The swept test (issue 12): the hull of one footprint is the footprint (the exact clearance);
+// a straight motion's swept area is the hull of its end footprints (its clearance is the
+// minimum over the motion's poses); an arc's footprints stay within the sagitta of the hull of
+// its end and middle footprints. squareDistance is the brute force's distance to one square.
+TEST(FootprintChecker, SweptClearanceIsTheHullsExactClearance) {
+  std::mt19937 rng(11);
+  VehicleParams v;
+  int straight_close = 0, straight_touch = 0;
+  for (int trial = 0; trial < 12; ++trial) {
+    const double res = trial % 3 == 0 ? 0.5 : 0.25;
+    GridMap m(120, 100, res, Vec2(-3.0, 2.0));
+    std::bernoulli_distribution occ(0.003);
+    for (int j = 0; j < m.height(); ++j)
+      for (int i = 0; i < m.width(); ++i) m.set(i, j, occ(rng));
+    const FootprintChecker fc(m, v);
+    const Vec2 o = m.origin();
+    std::uniform_real_distribution<double> ux(o.x() + 8, o.x() + m.width() * res - 8);
+    std::uniform_real_distribution<double> uy(o.y() + 8, o.y() + m.height() * res - 8);
+    std::uniform_real_distribution<double> uyaw(-kPi, kPi), ulen(0.05, 2.0);
+    for (int q = 0; q < 40; ++q) {
+      const Pose2 p{ux(rng), uy(rng), uyaw(rng)};
+      const double exact = fc.clearance(p, 3.0);
+      const Pose2 one[1] = {p};
+      const double swept1 = fc.sweptClearance(one, 3.0);
+      if (exact >= 3.0) {
+        EXPECT_GE(swept1, 3.0 - 1e-9) << trial << " " << q;  // both only bounds at the cap
+      } else if (exact > 0.0) {
+        EXPECT_NEAR(swept1, exact, 1e-9) << trial << " " << q;
+      } else {
+        EXPECT_LT(swept1, 0.0) << trial << " " << q;
+      }
+      // A straight of length d: the dense minimum over its poses (2 mm apart) is within 1 mm of it.
+      const double d = ulen(rng);
+      const Pose2 e{p.x + d * std::cos(p.yaw), p.y + d * std::sin(p.yaw), p.yaw};
+      double dense = 1e9;
+      for (double t = 0.0; t <= d; t += 0.002) {
+        const Pose2 pt{p.x + t * std::cos(p.yaw), p.y + t * std::sin(p.yaw), p.yaw};
+        dense = std::min(dense, fc.clearance(pt, 3.0));
+      }
+      dense = std::min(dense, fc.clearance(e, 3.0));
+      const Pose2 two[2] = {e, p};  // either order
+      const double swept2 = fc.sweptClearance(two, 3.0);
+      if (dense > 0.0 && dense < 3.0) {
+        ++straight_close;
+        EXPECT_LE(swept2, dense + 1e-9) << trial << " " << q;
+        EXPECT_GE(swept2, dense - 0.001 - 1e-9) << trial << " " << q;
+      } else if (dense <= 0.0) {
+        ++straight_touch;
+        EXPECT_LT(swept2, 0.0 + 0.001) << trial << " " << q;
+      }
+      // A left arc of radius R and length d, hull of its ends and middle, less the sagitta.
+      const double r = v.minTurningRadius(), dyaw = d / r;
+      const auto arc = [&](double t) {
+        const double a = t / r;
+        const Vec2 c = p.position() + r * Vec2(-std::sin(p.yaw), std::cos(p.yaw));
+        const Vec2 q0 = p.position() - c;
+        return Pose2{c.x() + std::cos(a) * q0.x() - std::sin(a) * q0.y(),
+                     c.y() + std::sin(a) * q0.x() + std::cos(a) * q0.y(), p.yaw + a};
+      };
+      double dense_arc = 1e9;
+      for (double t = 0.0; t <= d; t += 0.002) dense_arc = std::min(dense_arc, fc.clearance(arc(t), 3.0));
+      const Pose2 three[3] = {p, arc(0.5 * d), arc(d)};
+      const double rho = std::hypot(v.length_front, r + 0.5 * v.width);
+      const double sag = rho * (1.0 - std::cos(0.25 * dyaw));
+      EXPECT_LE(fc.sweptClearance(three, 3.0) - sag, std::max(dense_arc, -0.0) + 1e-9) << trial << " " << q;
+      // One obstacle square: squareDistance against the brute force on a map holding only it.
+      GridMap lone(m.width(), m.height(), res, o);
+      const Cell k = m.worldToCell(p.position() + Vec2(3.0, 1.5));
+      lone.set(k, true);
+      const double bf = bruteClearance(lone, v, p);
+      const double sd = fc.squareDistance(p, lone.cellCenter(k.i, k.j));
+      if (bf >= 0.0) {
+        EXPECT_NEAR(sd, bf, 1e-9) << trial << " " << q;
+      } else {
+        EXPECT_LE(sd, 0.0) << trial << " " << q;
+      }
+    }
+  }
+  EXPECT_GT(straight_close, 100);
+  EXPECT_GT(straight_touch, 20);
+  const Pose2 five[5] = {};
+  EXPECT_THROW(FootprintChecker(GridMap(10, 10, 1.0), v).sweptClearance(five, 1.0), std::invalid_argument);
 }
 
 TEST(FootprintChecker, TrajectoryMinimumAndContacts) {

@@ -3,7 +3,9 @@
 /// footprint rectangle (docs/FORMATS.md, "Vehicle") against the ORIGINAL (ungrown) map, and |curvature| against
 /// tan(max steering) / wheelbase.
 #include <cstddef>
+#include <cstdint>
 #include <limits>
+#include <span>
 #include <vector>
 
 #include "sitenav/core/pose.hpp"
@@ -112,6 +114,24 @@ class FootprintChecker {
   /// that only need to know the clearance exceeds a threshold (one bound, not two).
   double clearanceAbove(const Pose2& pose, double accept, double cap) const;
 
+  static constexpr std::size_t kMaxSweptPoses = 4;
+  /// Exact distance [m] between the obstacle squares and the convex hull of the footprint
+  /// rectangles at `poses` (1 to kMaxSweptPoses of them): a lower bound of clearance() at every
+  /// pose in that hull, e.g. every pose of a straight motion between two of them (its swept area
+  /// is that hull). Values >= cap are returned as a lower bound >= cap; negative = the hull
+  /// overlaps an obstacle (not its depth). One scan of the squares near the hull; it ends as soon
+  /// as a square nearer than `stop_below` is found (then some value below it is returned).
+  /// `nearest`, when given: the centre of the obstacle square at the returned distance (NaN when
+  /// none is below cap), e.g. to test it against one of the footprints with squareDistance().
+  /// \throws std::invalid_argument for more than kMaxSweptPoses poses.
+  double sweptClearance(std::span<const Pose2> poses, double cap, double stop_below = 0.0,
+                        Vec2* nearest = nullptr) const;
+  /// Signed distance [m] between the footprint at `pose` and the obstacle square (of the map's
+  /// resolution) centred at `square`: an upper bound of clearance(pose) when that is an
+  /// obstacle cell. Distances >= cut may be returned as a lower bound >= cut.
+  double squareDistance(const Pose2& pose, const Vec2& square,
+                        double cut = std::numeric_limits<double>::infinity()) const;
+
   /// Checks a whole trajectory at `options.spacing` (the poses of trajectoryCheckPoses):
   /// contacts, the minimum clearance below required + exact_below_m and every curvature are
   /// exact at those poses; no allocation beyond the result's vectors.
@@ -133,6 +153,32 @@ class FootprintChecker {
   double reach() const { return r_far_; }
 
  private:
+  // One bit per padded cell, rows of whole 64-bit words (set bits are found a word at a time).
+  struct BitRows {
+    int words = 0;  // per row
+    std::vector<std::uint64_t> bits;
+    void reset(int w, int h) {
+      words = (w + 63) / 64;
+      bits.assign(static_cast<std::size_t>(words) * static_cast<std::size_t>(h), 0);
+    }
+    const std::uint64_t* row(int j) const { return &bits[static_cast<std::size_t>(j) * words]; }
+    bool test(int i, int j) const { return (row(j)[i >> 6] >> (i & 63)) & 1u; }
+    void set(int i, int j, bool v) {
+      std::uint64_t& w = bits[static_cast<std::size_t>(j) * words + (i >> 6)];
+      const std::uint64_t m = std::uint64_t{1} << (i & 63);
+      w = v ? (w | m) : (w & ~m);
+    }
+  };
+  // Padded cell index of coordinate v (origin org, n cells), clamped.
+  int paddedCell(double v, double org, int n) const;
+  // How far the box [lo, hi] reaches beyond the one-cell frame (>= 0: it does).
+  double beyondFrame(const Vec2& lo, const Vec2& hi) const;
+  bool freeAt(const Vec2& x) const;  // x (inside the padded map) lies in a free cell
+  // The smallest dist(square centre, best so far) over the squares `cells` marks near the box
+  // [lo, hi] grown by cap, from cap; returns once it is below stop_below.
+  template <class Dist>
+  double scanSquares(const BitRows& cells, const Vec2& lo, const Vec2& hi, double cap,
+                     double stop_below, Dist&& dist, Vec2* nearest = nullptr) const;
   // Position p of the rear axle, unit heading f.
   double exactClearance(const Vec2& p, const Vec2& f, double cap) const;
   // Lower bound; stops early (returning a value <= stop_below) once one disc is that close.
@@ -147,10 +193,10 @@ class FootprintChecker {
   VehicleParams vehicle_;
   double field_cap_m_ = std::numeric_limits<double>::infinity();
   int pw_ = 0, ph_ = 0;         // padded size (map + one cell frame)
-  std::vector<unsigned char> occ_;  // padded occupancy, row-major
+  BitRows occ_;  // padded occupancy
   // Occupied padded cells with a free 4-neighbour (the obstacles' boundary): the nearest point
   // of the obstacles to a footprint that touches none of them lies on one of these.
-  std::vector<unsigned char> boundary_;
+  BitRows boundary_;
 
   std::vector<float> vdist_;    // (pw_+1) x (ph_+1) cell corners: exact distance to the nearest
                                 // obstacle square [cells]
