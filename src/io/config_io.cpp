@@ -90,7 +90,7 @@ void readTrajectoryConfig(const YAML::Node& node, const std::string& source, Tra
   if (r.has("hybrid")) {
     const Fields h(r.child("hybrid"), source, r.name("hybrid"));
     h.onlyKeys({"cell_m", "headings", "step_m", "max_expansions", "max_time_s", "refinements",
-                "refinement_factor", "heuristic_weight"});
+                "refinement_factor", "heuristic_weight", "approach_max_m"});
     HybridSearchConfig& hc = out.hybrid;
     h.range("cell_m", hc.cell_m, 0.01, 100.0);
     h.integer("headings", hc.headings, 8, 1440);
@@ -100,6 +100,7 @@ void readTrajectoryConfig(const YAML::Node& node, const std::string& source, Tra
     h.integer("refinements", hc.refinements, 0, 10);
     h.range("refinement_factor", hc.refinement_factor, 0.0, 0.999, true);
     h.range("heuristic_weight", hc.heuristic_weight, 1.0, 10.0);
+    h.range("approach_max_m", hc.approach_max_m, 0.0, 1000.0);
   }
   t = out;
 }

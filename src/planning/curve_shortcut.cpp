@@ -88,23 +88,23 @@ class CurveWalk {
   double measure(double s) const {
     return checker_.clearanceAbove(path_.poseAt(s), rules_.clearance_m, rules_.clearance_m + kLook);
   }
-  // Poses along one piece from its pose at arc length s0, by rotation about the turning centre
-  // (one sine and cosine per pose; yaw not normalised).
+  // Poses along one piece from its pose at arc length s0: a translation on a straight, a
+  // rotation about the turning centre on an arc (one sine and cosine per pose).
   struct PieceMotion {
-    Pose2 from;
-    Vec2 f = Vec2::UnitX();  // from's heading
+    AxlePose from;
     double s0 = 0.0, steer = 0.0, gear = 1.0, radius = 1.0;
-    Pose2 at(double s) const {
+    AxlePose at(double s) const {
       const double ds = gear * (s - s0);
-      if (steer == 0.0) return {from.x + ds * f.x(), from.y + ds * f.y(), from.yaw};
+      if (steer == 0.0) return {from.position + ds * from.heading, from.heading};
       const double dyaw = steer * ds / radius;
+      const Vec2& f = from.heading;
       const Vec2 q = -steer * radius * Vec2(-f.y(), f.x());  // from the turning centre
-      const Vec2 c = from.position() - q;
       const double cs = std::cos(dyaw), sn = std::sin(dyaw);
-      return {c.x() + cs * q.x() - sn * q.y(), c.y() + sn * q.x() + cs * q.y(), from.yaw + dyaw};
+      const auto rot = [&](const Vec2& v) { return Vec2(cs * v.x() - sn * v.y(), sn * v.x() + cs * v.y()); };
+      return {from.position - q + rot(q), rot(f)};
     }
   };
-  Prefix provePrefix(const PieceMotion& mo, double a, const Pose2& pa, double b, const Pose2& pb,
+  Prefix provePrefix(const PieceMotion& mo, double a, const AxlePose& pa, double b, const AxlePose& pb,
                      int depth) const;
 
   const CurvePath& path_;
@@ -118,11 +118,11 @@ class CurveWalk {
 // hull of the footprints at the ends and the middle keeps every footprint point within `bulge`
 // of it (the sagitta of a quarter of the turn at the farthest corner's radius about the
 // turning centre). A hull farther than the largest demand on [a, b] proves every pose of it.
-CurveWalk::Prefix CurveWalk::provePrefix(const PieceMotion& mo, double a, const Pose2& pa, double b,
-                                         const Pose2& pb, int depth) const {
+CurveWalk::Prefix CurveWalk::provePrefix(const PieceMotion& mo, double a, const AxlePose& pa, double b,
+                                         const AxlePose& pb, int depth) const {
   const double m = 0.5 * (a + b);
-  const Pose2 pm = mo.at(m);
-  std::array<Pose2, 3> poses{pa, pb, Pose2{}};
+  const AxlePose pm = mo.at(m);
+  std::array<AxlePose, 3> poses{pa, pb, AxlePose{}};
   std::size_t n = 2;
   double bulge = 0.0;
   if (mo.steer != 0.0) {
@@ -135,7 +135,7 @@ CurveWalk::Prefix CurveWalk::provePrefix(const PieceMotion& mo, double a, const 
   }
   const double need = demand(std::clamp(0.5 * total_, a, b)) + bulge;  // demand peaks mid-curve
   Vec2 nearest;
-  const double swept = checker_.sweptClearance(std::span<const Pose2>(poses.data(), n), need + kSweptSlack, need, &nearest);
+  const double swept = checker_.sweptClearance(std::span<const AxlePose>(poses.data(), n), need + kSweptSlack, need, &nearest);
   if (swept > need) return {b, swept, false, b};  // the end footprint lies in the hull
   // The square that failed the hull often blocks the interval's end pose (a real violation).
   if (std::isfinite(nearest.x()) && checker_.squareDistance(pb, nearest, demand(b)) <= demand(b))
@@ -177,9 +177,9 @@ bool CurveWalk::run(double start_clearance, double* end_clearance) const {
       }
       const double e = std::min({total_, piece_end, s + kSweepLength});
       if (piece && e > next) {
-        const Pose2 ps = path_.poseAt(s);
-        const PieceMotion mo{ps, ps.heading(), s, static_cast<double>(piece->steer), static_cast<double>(sign(piece->gear)), path_.radius};
-        const Prefix p = provePrefix(mo, s, ps, e, mo.at(e), kSweepSplits);
+        const PieceMotion mo{AxlePose::of(path_.poseAt(s)), s, static_cast<double>(piece->steer),
+                             static_cast<double>(sign(piece->gear)), path_.radius};
+        const Prefix p = provePrefix(mo, s, mo.from, e, mo.at(e), kSweepSplits);
         if (p.blocked) return false;
         sweep_from = p.failed_to;
         if (p.end > s) {

@@ -18,6 +18,8 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 constexpr double kInf = std::numeric_limits<double>::infinity();
+// [m] the approach line (buildApproaches) is checked in pieces of this length; room to turn.
+constexpr double kApproachPiece = 4.0, kApproachRoom = 1.0;
 
 struct Node {
   Pose2 pose;
@@ -27,12 +29,19 @@ struct Node {
   int parent = -1;
   std::int8_t prim = -1;  // index into the primitive table
   bool closed = false;
+  // g + weight x the whole heuristic, computed when the node first reaches the top of the open
+  // queue (until then it is queued by the 2-D route part alone, a lower bound); NaN before.
+  double f_full = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct Primitive {
   Steer steer;
   Gear gear;
+  Pose2 end;  // where it ends from the origin heading +x (poseAt of its curve)
 };
+
+// Wraps a sum of two angles in (-pi, pi] into (-pi, pi].
+double wrapAngle(double a) { return a > kPi ? a - 2.0 * kPi : a <= -kPi ? a + 2.0 * kPi : a; }
 
 // The 2-D part of the heuristic: route length [m] from every cell of the checker's map to the
 // goal cell, on the map grown by the largest disc (about the rear axle) inside the footprint.
@@ -118,7 +127,11 @@ class SearchOnce {
     // Primitives: forward (and backward) x left / straight / right.
     for (Gear gr : {Gear::Forward, Gear::Backward}) {
       if (gr == Gear::Backward && !rules.allow_backward) continue;
-      for (Steer st : {Steer::Left, Steer::Straight, Steer::Right}) prims_.push_back({st, gr});
+      for (Steer st : {Steer::Left, Steer::Straight, Steer::Right}) {
+        Primitive pr{st, gr, Pose2{}};
+        pr.end = primitive(Pose2{}, pr).poseAt(step_);
+        prims_.push_back(pr);
+      }
     }
   }
 
@@ -136,9 +149,11 @@ class SearchOnce {
     if (!std::isfinite(route_->at(start_.position())))
       return fail(PlanStatus::NoPath, "hybrid search: no route for the rear axle from the start to "
                                       "the goal on the map grown by the footprint's inner disc");
-    nodes_.push_back({start_, 0.0, std::numeric_limits<double>::quiet_NaN(), 0, -1, -1, false});
-    index_[keyOf(start_, 0)] = 0;
+    const Pose2 root{start_.x, start_.y, normalizeAngle(start_.yaw)};  // yaws stay in (-pi, pi]
+    nodes_.push_back({root, 0.0, std::numeric_limits<double>::quiet_NaN(), 0, -1, -1, false});
+    index_[keyOf(root, 0)] = 0;
     open_.push({config_.heuristic_weight * heuristic(start_), 0});
+    buildApproaches();
     const double shot_radius = config_.shot_radius_steps * step_;
     while (!open_.empty()) {
       const auto [f, ni] = open_.top();
@@ -146,13 +161,14 @@ class SearchOnce {
                               res_.expansions >= first_found_ + config_.improve_expansions))
         return finish(best_node_, std::move(best_shot_));
       open_.pop();
-      if (nodes_[ni].closed) continue;
+      if (nodes_[ni].closed || !settle(ni, f)) continue;
       nodes_[ni].closed = true;
       ++res_.expansions;
       if (std::optional<HybridSearchResult> stop = budgetStop()) return std::move(*stop);
       const double h = (f - nodes_[ni].g) / config_.heuristic_weight;
       // The analytic shot (connectPoses: Dubins in either gear and the shortest Reeds-Shepp words).
-      if (h <= shot_radius || res_.expansions % static_cast<std::size_t>(config_.shot_interval) == 1) tryShot(ni);
+      const bool periodic = res_.expansions % static_cast<std::size_t>(config_.shot_interval) == 1;
+      if (h <= shot_radius || periodic) tryShot(ni, periodic);
       expand(ni);
     }
     if (best_node_ >= 0) return finish(best_node_, std::move(best_shot_));
@@ -185,6 +201,23 @@ class SearchOnce {
     return std::nullopt;
   }
 
+  // Lazy heuristic: a node queued by its 2-D route part gets its whole heuristic (the curve
+  // length without obstacles too) when it first comes to the top, and is queued again if that
+  // raises its f; entries below a node's whole f are stale. The expansion order is that of
+  // the whole heuristic, but most generated nodes never need their curve length.
+  bool settle(int ni, double f) {
+    Node& n = nodes_[ni];
+    if (std::isnan(n.f_full)) {
+      n.f_full = n.g + config_.heuristic_weight * heuristic(n.pose);
+      if (n.f_full > f) {
+        open_.push({n.f_full, ni});
+        return false;
+      }
+      return true;
+    }
+    return f >= n.f_full;  // else a stale entry: the node is queued at its whole f
+  }
+
   double heuristic(const Pose2& p) const {
     double h = route_->at(p.position());
     if (!std::isfinite(h)) return kInf;
@@ -199,7 +232,7 @@ class SearchOnce {
     const int H = config_.headings;
     const auto ix = static_cast<std::int64_t>(std::floor((p.x - origin.x()) / cell_)) + (1 << 20);
     const auto iy = static_cast<std::int64_t>(std::floor((p.y - origin.y()) / cell_)) + (1 << 20);
-    int ih = static_cast<int>(std::lround(normalizeAngle(p.yaw) / (2.0 * kPi) * H)) % H;
+    int ih = static_cast<int>(std::lround(p.yaw / (2.0 * kPi) * H)) % H;  // yaw in (-pi, pi]
     if (ih < 0) ih += H;
     return (static_cast<std::uint64_t>(ix) << 36) ^ (static_cast<std::uint64_t>(iy) << 14) ^
            (static_cast<std::uint64_t>(ih) << 1) ^ static_cast<std::uint64_t>(gear < 0 ? 1 : 0);
@@ -213,27 +246,72 @@ class SearchOnce {
     return c;
   }
 
-  // Only shots cheaper than the best solution so far are worth checking.
-  void tryShot(int ni) {
-    const Node& cur = nodes_[ni];
-    auto shot = connectPoses(cur.pose, cur.gear, goal_, best_cost_ - cur.g, checker_, rules_);
-    if (!shot) return;
-    const int arrive = shot->pieces.empty() ? cur.gear : sign(shot->pieces.back().gear);
-    const double total = cur.g + curveCost(*shot, cur.gear, rules_);
-    if ((!config_.arrival || arrive == sign(*config_.arrival)) && total < best_cost_) {
-      if (best_node_ < 0) first_found_ = res_.expansions;
-      best_cost_ = total;
-      best_node_ = ni;
-      best_shot_ = std::move(*shot);
+  // A goal tight beside an obstacle is often reached only by driving straight onto it, which
+  // few shots from the search's states do: the first pose behind the goal (forward arrival) or
+  // ahead of it (backward) on its line, at most approach_max_m away, whose footprint has room to
+  // turn (clearance kApproachRoom beyond the demand) and whose straight to the goal is clear,
+  // is an extra shot target, each shot then followed by that straight.
+  void buildApproaches() {
+    const Vec2 f = goal_.heading();
+    CurveRules inner = rules_;  // no end relief between the line's pieces
+    inner.end_relief_m = 0.0;
+    for (Gear gr : {Gear::Forward, Gear::Backward}) {
+      if ((gr == Gear::Backward && !rules_.allow_backward) || (config_.arrival && *config_.arrival != gr)) continue;
+      for (double d = kApproachPiece; d <= config_.approach_max_m; d += kApproachPiece) {
+        const Vec2 p = goal_.position() - sign(gr) * d * f;
+        CurvePath piece;  // from the pose at d to the one at d - kApproachPiece
+        piece.start = Pose2{p.x(), p.y(), goal_.yaw};
+        piece.radius = rules_.radius;
+        piece.pieces = {{Steer::Straight, gr, kApproachPiece}};
+        if (!curveIsClear(piece, checker_, d == kApproachPiece ? rules_ : inner)) break;
+        if (checker_.clearance(piece.start, rules_.clearance_m + kApproachRoom) < rules_.clearance_m + kApproachRoom)
+          continue;
+        if (d > kApproachPiece) {  // (a goal with room is reached by the ordinary shots)
+          piece.pieces.front().length = d;
+          approaches_.push_back(std::move(piece));
+        }
+        break;
+      }
     }
+  }
+
+  // Only shots cheaper than the best solution so far are worth checking: at the goal, and (on
+  // the periodic shots) at the approach poses.
+  void tryShot(int ni, bool periodic) {
+    const Node& cur = nodes_[ni];
+    if (auto shot = connectPoses(cur.pose, cur.gear, goal_, best_cost_ - cur.g, checker_, rules_)) {
+      const int arrive = shot->pieces.empty() ? cur.gear : sign(shot->pieces.back().gear);
+      if (!config_.arrival || arrive == sign(*config_.arrival))
+        keepShot(ni, cur.g + curveCost(*shot, cur.gear, rules_), std::move(*shot), -1);
+    }
+    if (!periodic) return;
+    for (std::size_t k = 0; k < approaches_.size(); ++k) {
+      const CurvePath& line = approaches_[k];
+      const int gear = sign(line.pieces.front().gear);
+      const double rest = curveCost(line, gear, rules_);
+      auto shot = connectPoses(cur.pose, cur.gear, line.start, best_cost_ - cur.g - rest, checker_, rules_, gear);
+      if (shot) keepShot(ni, cur.g + curveCost(*shot, cur.gear, rules_) + rest, std::move(*shot), static_cast<int>(k));
+    }
+  }
+
+  // `approach`: the index of the approach line the shot leads to, -1 for a shot at the goal.
+  void keepShot(int ni, double total, CurvePath shot, int approach) {
+    if (!(total < best_cost_)) return;
+    if (best_node_ < 0) first_found_ = res_.expansions;
+    best_cost_ = total;
+    best_node_ = ni;
+    best_shot_ = std::move(shot);
+    best_approach_ = approach;
   }
 
   void expand(int ni) {
     const Node cur = nodes_[ni];
+    const Vec2 f = cur.pose.heading();
     for (std::size_t pi = 0; pi < prims_.size(); ++pi) {
       const CurvePath c = primitive(cur.pose, prims_[pi]);
-      Pose2 end = c.poseAt(step_);
-      end.yaw = normalizeAngle(end.yaw);
+      const Pose2& d = prims_[pi].end;  // rotated into the node's frame
+      const Pose2 end{cur.pose.x + f.x() * d.x - f.y() * d.y, cur.pose.y + f.y() * d.x + f.x() * d.y,
+                      wrapAngle(cur.pose.yaw + d.yaw)};
       const int gear = sign(prims_[pi].gear);
       const std::uint64_t key = keyOf(end, gear);
       const double g = cur.g + curveCost(c, cur.gear, rules_);
@@ -241,7 +319,7 @@ class SearchOnce {
       if (it != index_.end() && (nodes_[it->second].closed || nodes_[it->second].g <= g + 1e-9)) continue;
       double c_end = 0.0;
       if (!curveIsClearFrom(c, checker_, rules_, cur.clearance, &c_end)) continue;
-      const double hn = heuristic(end);
+      const double hn = route_->at(end.position());  // the rest of the heuristic when it is popped
       if (!std::isfinite(hn)) continue;
       const Node node{end, g, c_end, gear, ni, static_cast<std::int8_t>(pi), false};
       if (it != index_.end()) {
@@ -268,8 +346,15 @@ class SearchOnce {
     }
     const Node& n = nodes_[last];
     res_.cost = n.g + curveCost(shot, n.gear, rules_);
-    const int arrive = shot.pieces.empty() ? n.gear : sign(shot.pieces.back().gear);
+    int arrive = shot.pieces.empty() ? n.gear : sign(shot.pieces.back().gear);
     if (!shot.pieces.empty()) res_.curves.push_back(std::move(shot));
+    if (best_approach_ >= 0) {  // the approach pose, then the straight onto the goal
+      const CurvePath& line = approaches_[static_cast<std::size_t>(best_approach_)];
+      res_.anchors.push_back({line.start, arrive, res_.cost});
+      res_.cost += curveCost(line, arrive, rules_);
+      arrive = sign(line.pieces.front().gear);
+      res_.curves.push_back(line);
+    }
     res_.anchors.push_back({goal_, arrive, res_.cost});
     res_.status = PlanStatus::Ok;
     res_.message = "hybrid search: " + std::to_string(res_.expansions) + " expansions, " +
@@ -295,6 +380,8 @@ class SearchOnce {
   double best_cost_ = kInf;
   int best_node_ = -1;
   CurvePath best_shot_;
+  int best_approach_ = -1;
+  std::vector<CurvePath> approaches_;  // clear straights onto the goal (buildApproaches)
   std::size_t first_found_ = 0;  // expansions when the first solution was found
 };
 

@@ -97,20 +97,22 @@ struct Hull {
 // The convex hull of the footprint rectangles at `poses` (Andrew's monotone chain; two poses
 // of one heading, a straight motion, give the rectangle from the rear one's back to the front
 // one's front directly).
-Hull footprintHull(const VehicleParams& vehicle, std::span<const Pose2> poses) {
+Hull footprintHull(const VehicleParams& vehicle, std::span<const AxlePose> poses) {
   std::array<Vec2, 2 * Hull::kMax> chain;  // counter-clockwise, the first point repeated last
   int k = 0;
-  if (poses.size() == 2 && poses[0].yaw == poses[1].yaw) {
-    const bool ahead = (poses[1].position() - poses[0].position()).dot(poses[0].heading()) >= 0.0;
-    const std::array<Vec2, 4> back = vehicle.footprint(poses[ahead ? 0 : 1]);
-    const std::array<Vec2, 4> front = vehicle.footprint(poses[ahead ? 1 : 0]);
+  if (poses.size() == 2 && poses[0].heading == poses[1].heading) {
+    const bool ahead = (poses[1].position - poses[0].position).dot(poses[0].heading) >= 0.0;
+    const AxlePose& b = poses[ahead ? 0 : 1];
+    const AxlePose& f = poses[ahead ? 1 : 0];
+    const std::array<Vec2, 4> back = vehicle.footprint(b.position, b.heading);
+    const std::array<Vec2, 4> front = vehicle.footprint(f.position, f.heading);
     chain = {back[0], front[1], front[2], back[3], back[0]};  // rear-right, front-right, ...
     k = 5;
   } else {
     std::array<Vec2, Hull::kMax> pts;
     int np = 0;
-    for (const Pose2& p : poses)
-      for (const Vec2& c : vehicle.footprint(p)) pts[np++] = c;
+    for (const AxlePose& p : poses)
+      for (const Vec2& c : vehicle.footprint(p.position, p.heading)) pts[np++] = c;
     for (int i = 1; i < np; ++i) {  // insertion sort by (x, y): a dozen points
       const Vec2 p = pts[i];
       int j = i;
@@ -456,9 +458,10 @@ double FootprintChecker::clearanceLowerBound(const Pose2& pose) const {
   return lowerBound(pose.position(), pose.heading(), -std::numeric_limits<double>::infinity());
 }
 
-double FootprintChecker::clearanceAbove(const Pose2& pose, double accept, double cap) const {
+double FootprintChecker::clearanceAbove(const AxlePose& pose, double accept, double cap) const {
   if (vdist_.empty()) return -std::numeric_limits<double>::infinity();
-  const Vec2 p = pose.position(), f = pose.heading();
+  const Vec2& p = pose.position;
+  const Vec2& f = pose.heading;
   const double lb = lowerBound(p, f, accept);  // stops as soon as it is no more than `accept`
   if (lb > accept) return lb;
   return exactClearance(p, f, cap);
@@ -550,7 +553,7 @@ double FootprintChecker::exactClearance(const Vec2& p, const Vec2& f, double cap
   return scanSquares(occ_, lo, hi, cap, kNoStop, dist);  // an overlap: its depth over every square
 }
 
-double FootprintChecker::sweptClearance(std::span<const Pose2> poses, double cap, double stop_below,
+double FootprintChecker::sweptClearance(std::span<const AxlePose> poses, double cap, double stop_below,
                                         Vec2* nearest) const {
   const double res = map_.resolution(), h = 0.5 * res;
   if (vdist_.empty() || poses.empty()) return -std::numeric_limits<double>::infinity();
@@ -563,13 +566,13 @@ double FootprintChecker::sweptClearance(std::span<const Pose2> poses, double cap
   if (nearest) *nearest = Vec2::Constant(std::numeric_limits<double>::quiet_NaN());
   const double on_boundary =
       scanSquares(boundary_, hull.lo, hull.hi, cap, std::max(stop_below, 0.0), dist, nearest);
-  const Pose2& p = poses.front();
-  const Vec2 centre = p.position() + 0.5 * (vehicle_.length_front - vehicle_.length_rear) * p.heading();
+  const AxlePose& p = poses.front();
+  const Vec2 centre = p.position + 0.5 * (vehicle_.length_front - vehicle_.length_rear) * p.heading;
   return on_boundary >= 0.0 && freeAt(centre) ? on_boundary : -res;
 }
 
-double FootprintChecker::squareDistance(const Pose2& pose, const Vec2& square, double cut) const {
-  return rectSquareDistance(rectOf(vehicle_, pose.position(), pose.heading()), square, 0.5 * map_.resolution(), cut);
+double FootprintChecker::squareDistance(const AxlePose& pose, const Vec2& square, double cut) const {
+  return rectSquareDistance(rectOf(vehicle_, pose.position, pose.heading), square, 0.5 * map_.resolution(), cut);
 }
 
 double FootprintChecker::clearance(const Pose2& pose, double cap) const {

@@ -107,7 +107,8 @@ TEST(ConfigIo, OverridesOnlyPresentKeys) {
   EXPECT_EQ(t.fallback_block_divisors[0], 3);
   readPlannerConfig(YAML::Load("trajectory: {hybrid_fallback: false, hybrid: {cell_m: 0.25, "
                                "headings: 36, step_m: 0.7, max_expansions: 1000, max_time_s: 0.5, "
-                               "refinements: 1, refinement_factor: 0.5, heuristic_weight: 1.5}}"),
+                               "refinements: 1, refinement_factor: 0.5, heuristic_weight: 1.5, "
+                               "approach_max_m: 20}}"),
                     "inline", c, &t);
   EXPECT_FALSE(t.hybrid_fallback);
   EXPECT_DOUBLE_EQ(t.hybrid.cell_m.value(), 0.25);
@@ -118,6 +119,7 @@ TEST(ConfigIo, OverridesOnlyPresentKeys) {
   EXPECT_EQ(t.hybrid.refinements, 1);
   EXPECT_DOUBLE_EQ(t.hybrid.refinement_factor, 0.5);
   EXPECT_DOUBLE_EQ(t.hybrid.heuristic_weight, 1.5);
+  EXPECT_DOUBLE_EQ(t.hybrid.approach_max_m, 20.0);
   // An empty file overrides nothing.
   const auto empty = writeTemp("empty.yaml", "");
   EXPECT_EQ(loadPlannerConfigFile(empty).max_expansions, PlannerConfig{}.max_expansions);
@@ -157,7 +159,8 @@ TEST(ConfigIo, BadValuesNameFileAndKey) {
                            "trajectory: {curve_final_straight_worth: 2}\n", "trajectory: {hybrid: {headings: 2}}\n",
                            "trajectory: {hybrid: {cell_m: 0}}\n", "trajectory: {hybrid: {step: 1}}\n",
                            "trajectory: {hybrid: {max_time_s: -1}}\n", "trajectory: {hybrid: {refinement_factor: 1}}\n",
-                           "trajectory: {hybrid: {heuristic_weight: 0.5}}\n"}) {
+                           "trajectory: {hybrid: {heuristic_weight: 0.5}}\n",
+                           "trajectory: {hybrid: {approach_max_m: -1}}\n"}) {
     // The error names the full key path, e.g. trajectory.hybrid.headings.
     std::string path, word;
     for (const char* ch = text; *ch; ++ch) {

@@ -175,6 +175,36 @@ TEST_F(DeadEndCorridor, WeightedSearchExpandsFewerStates) {
   EXPECT_LT(w.expansions, a.expansions);
 }
 
+// Approach shots (approach_max_m): the bays between containers (tuning seeds 1-10) are reached
+// straight along the goal's line; with them the search expands fewer states in all, every
+// chain stays valid, and some plans end on such a straight from a pose with room to turn.
+TEST(HybridSearch, ApproachShotsReachBaysWithFewerExpansions) {
+  const VehicleParams v;
+  const CurveRules rules = thorRules(v);
+  HybridSearchConfig off;
+  off.approach_max_m = 0.0;
+  std::size_t with = 0, without = 0;
+  int along = 0;
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    const Manoeuvre m = generateManoeuvre(ManoeuvreFamily::Bay, seed);
+    const FootprintChecker checker(m.map, v);
+    const HybridSearchResult a = hybridSearch(checker, rules, m.start, m.goal);
+    const HybridSearchResult b = hybridSearch(checker, rules, m.start, m.goal, off);
+    expectValidChain(a, checker, rules, m.start, m.goal);
+    expectValidChain(b, checker, rules, m.start, m.goal);
+    with += a.expansions;
+    without += b.expansions;
+    const CurvePath& last = a.curves.back();
+    const double d = last.length();
+    if (last.pieces.size() == 1 && last.pieces[0].steer == Steer::Straight && d >= 4.0) {
+      ++along;
+      EXPECT_GE(checker.clearance(last.start, 2.0), rules.clearance_m + 1.0) << seed;  // room to turn
+    }
+  }
+  EXPECT_LT(2 * with, without);
+  EXPECT_GE(along, 3);
+}
+
 TEST_F(DeadEndCorridor, HybridSearchBudgetsAndCancelStopIt) {
   HybridSearchConfig cfg;
   cfg.max_expansions = 20;

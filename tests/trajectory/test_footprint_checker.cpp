@@ -106,7 +106,7 @@ TEST(FootprintChecker, SweptClearanceIsTheHullsExactClearance) {
     for (int q = 0; q < 40; ++q) {
       const Pose2 p{ux(rng), uy(rng), uyaw(rng)};
       const double exact = fc.clearance(p, 3.0);
-      const Pose2 one[1] = {p};
+      const AxlePose one[1] = {AxlePose::of(p)};
       const double swept1 = fc.sweptClearance(one, 3.0);
       if (exact >= 3.0) {
         EXPECT_GE(swept1, 3.0 - 1e-9) << trial << " " << q;  // both only bounds at the cap
@@ -124,7 +124,7 @@ TEST(FootprintChecker, SweptClearanceIsTheHullsExactClearance) {
         dense = std::min(dense, fc.clearance(pt, 3.0));
       }
       dense = std::min(dense, fc.clearance(e, 3.0));
-      const Pose2 two[2] = {e, p};  // either order
+      const AxlePose two[2] = {AxlePose::of(e), AxlePose::of(p)};  // either order
       const double swept2 = fc.sweptClearance(two, 3.0);
       if (dense > 0.0 && dense < 3.0) {
         ++straight_close;
@@ -145,7 +145,7 @@ TEST(FootprintChecker, SweptClearanceIsTheHullsExactClearance) {
       };
       double dense_arc = 1e9;
       for (double t = 0.0; t <= d; t += 0.002) dense_arc = std::min(dense_arc, fc.clearance(arc(t), 3.0));
-      const Pose2 three[3] = {p, arc(0.5 * d), arc(d)};
+      const AxlePose three[3] = {AxlePose::of(p), AxlePose::of(arc(0.5 * d)), AxlePose::of(arc(d))};
       const double rho = std::hypot(v.length_front, r + 0.5 * v.width);
       const double sag = rho * (1.0 - std::cos(0.25 * dyaw));
       EXPECT_LE(fc.sweptClearance(three, 3.0) - sag, std::max(dense_arc, -0.0) + 1e-9) << trial << " " << q;
@@ -154,7 +154,7 @@ TEST(FootprintChecker, SweptClearanceIsTheHullsExactClearance) {
       const Cell k = m.worldToCell(p.position() + Vec2(3.0, 1.5));
       lone.set(k, true);
       const double bf = bruteClearance(lone, v, p);
-      const double sd = fc.squareDistance(p, lone.cellCenter(k.i, k.j));
+      const double sd = fc.squareDistance(AxlePose::of(p), lone.cellCenter(k.i, k.j));
       if (bf >= 0.0) {
         EXPECT_NEAR(sd, bf, 1e-9) << trial << " " << q;
       } else {
@@ -164,7 +164,7 @@ TEST(FootprintChecker, SweptClearanceIsTheHullsExactClearance) {
   }
   EXPECT_GT(straight_close, 100);
   EXPECT_GT(straight_touch, 20);
-  const Pose2 five[5] = {};
+  const AxlePose five[5] = {};
   EXPECT_THROW(FootprintChecker(GridMap(10, 10, 1.0), v).sweptClearance(five, 1.0), std::invalid_argument);
 }
 

@@ -47,10 +47,10 @@ struct VehicleParams {
   /// 0.01 m: what a vehicle file that does not give `arrival_tolerance_m` gets.
   double defaultArrivalTolerance() const { return std::max(0.01, 0.05 * length() / 9.0); }
   /// Footprint corners in the world for a pose: rear-right, front-right, front-left, rear-left.
-  std::array<Vec2, 4> footprint(const Pose2& p) const {
-    const Vec2 f = p.heading();
+  std::array<Vec2, 4> footprint(const Pose2& p) const { return footprint(p.position(), p.heading()); }
+  /// The same for the rear axle at `o` with unit heading `f` (cos yaw, sin yaw).
+  std::array<Vec2, 4> footprint(const Vec2& o, const Vec2& f) const {
     const Vec2 l(-f.y(), f.x());
-    const Vec2 o = p.position();
     const double hw = width / 2.0;
     return {o - length_rear * f - hw * l, o + length_front * f - hw * l,
             o + length_front * f + hw * l, o - length_rear * f + hw * l};

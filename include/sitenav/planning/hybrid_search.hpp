@@ -58,6 +58,11 @@ struct HybridSearchConfig {
   /// shortened by the curve shortcut. 2.5 was chosen on the tuning manoeuvres (seeds 1-30) and
   /// TPCAP (docs/BENCHMARKS.md).
   double heuristic_weight = 2.5;
+  /// [m] approach shots: the first pose on the goal's line (behind it for a forward arrival,
+  /// ahead of it for a backward one) within this distance that has 1 m of room to turn and a
+  /// clear straight onto the goal is an extra shot target (the shot then drives that straight).
+  /// A goal tight beside an obstacle is reached by few shots otherwise. 0: off.
+  double approach_max_m = 64.0;
   /// Force the arrival gear (nullopt: either).
   std::optional<Gear> arrival;
 };

@@ -15,6 +15,14 @@
 
 namespace sitenav {
 
+/// A pose as the checker takes it in its inner loops: the rear axle and the unit heading
+/// (cos yaw, sin yaw), for callers that have the heading already (no trigonometry per test).
+struct AxlePose {
+  Vec2 position = Vec2::Zero();
+  Vec2 heading = Vec2::UnitX();
+  static AxlePose of(const Pose2& p) { return {p.position(), p.heading()}; }
+};
+
 /// Settings of a whole-trajectory check.
 struct TrajectoryCheckOptions {
   double spacing = 0.1;               ///< [m] pose spacing along the curve (at most)
@@ -112,7 +120,10 @@ class FootprintChecker {
   double clearanceLowerBound(const Pose2& pose) const;
   /// The cheap lower bound when it is above `accept`, otherwise clearance(pose, cap): for walks
   /// that only need to know the clearance exceeds a threshold (one bound, not two).
-  double clearanceAbove(const Pose2& pose, double accept, double cap) const;
+  double clearanceAbove(const Pose2& pose, double accept, double cap) const {
+    return clearanceAbove(AxlePose::of(pose), accept, cap);
+  }
+  double clearanceAbove(const AxlePose& pose, double accept, double cap) const;
 
   static constexpr std::size_t kMaxSweptPoses = 4;
   /// Exact distance [m] between the obstacle squares and the convex hull of the footprint
@@ -124,12 +135,12 @@ class FootprintChecker {
   /// `nearest`, when given: the centre of the obstacle square at the returned distance (NaN when
   /// none is below cap), e.g. to test it against one of the footprints with squareDistance().
   /// \throws std::invalid_argument for more than kMaxSweptPoses poses.
-  double sweptClearance(std::span<const Pose2> poses, double cap, double stop_below = 0.0,
+  double sweptClearance(std::span<const AxlePose> poses, double cap, double stop_below = 0.0,
                         Vec2* nearest = nullptr) const;
   /// Signed distance [m] between the footprint at `pose` and the obstacle square (of the map's
   /// resolution) centred at `square`: an upper bound of clearance(pose) when that is an
   /// obstacle cell. Distances >= cut may be returned as a lower bound >= cut.
-  double squareDistance(const Pose2& pose, const Vec2& square,
+  double squareDistance(const AxlePose& pose, const Vec2& square,
                         double cut = std::numeric_limits<double>::infinity()) const;
 
   /// Checks a whole trajectory at `options.spacing` (the poses of trajectoryCheckPoses):
