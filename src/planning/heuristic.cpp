@@ -8,19 +8,6 @@
 
 namespace sitenav {
 
-void PaddedMask::assign(const GridMap& map) {
-  width = map.width();
-  height = map.height();
-  stride = width + 2;
-  free.assign(static_cast<std::size_t>(stride) * static_cast<std::size_t>(height + 2), 0);
-  const auto& cells = map.data();
-  for (int j = 0; j < height; ++j) {
-    const std::uint8_t* src = &cells[map.index(0, j)];
-    std::uint8_t* dst = &free[index(0, j)];
-    for (int i = 0; i < width; ++i) dst[i] = src[i] == 0 ? 1 : 0;
-  }
-}
-
 std::size_t TwoQueueDistanceField::compute(const PaddedMask& mask, std::size_t source,
                                            std::vector<float>& out, float max_key, std::size_t until,
                                            float until_scale, float until_extra) {

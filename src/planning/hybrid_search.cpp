@@ -44,38 +44,26 @@ struct Primitive {
 double wrapAngle(double a) { return a > kPi ? a - 2.0 * kPi : a <= -kPi ? a + 2.0 * kPi : a; }
 
 // The 2-D part of the heuristic: route length [m] from every cell of the checker's map to the
-// goal cell, on the map grown by the largest disc (about the rear axle) inside the footprint.
-// A pose whose footprint is clear has its axle farther than r_in from every obstacle square, so
-// its cell centre is farther than r_in - (sqrt 2 / 2 - 1 / 2) res from every obstacle centre:
-// disc growth by g cells with g res below that never blocks a cell a valid pose can occupy.
+// goal cell, through the checker's axle cells (FootprintChecker::axleCells: where the rear axle
+// of a pose whose footprint is clear may lie), so no route proves that no valid path exists.
 //
-// On a large map the field is computed on cells of k x k map cells (k >= 1, at most
-// kMaxRouteCells of them): a coarse cell is free when any of its map cells is. A route of the
-// axle through free map cells passes through free coarse cells (a diagonal step with both
-// orthogonal neighbours free stays so), so an unreachable coarse cell is still proof; the
-// length is then a guide with two coarse cells of slack (the search's heuristic is weighted).
+// The proof runs on a field of k x k map cells (k >= 1, at most kMaxRouteCells of them), which
+// costs the same on any map: a coarse cell is free when any of its map cells is, so a route of
+// the axle through free map cells passes through free coarse cells (a diagonal step with both
+// orthogonal neighbours free stays so) and an unreachable coarse cell is still a proof. As a
+// guide it is poor, though: a wall thinner than a coarse cell vanishes in it, and the search
+// then floods the wrong side of the wall. With k > 1 the guide near the goal, where the search
+// spends most of its states, is therefore the route on the map's own cells, swept from the goal
+// up to kFineRadius (TwoQueueDistanceField's max_key: farther cells keep that bound, a lower
+// bound, and then the larger of it and the coarse length guides).
 class RouteField {
  public:
   static constexpr long kMaxRouteCells = 1L << 16;
 
-  RouteField(const FootprintChecker& checker, const Pose2& goal) {
+  RouteField(const FootprintChecker& checker, const Pose2& start, const Pose2& goal)
+      : map_(&checker.map()), axle_(&checker.axleCells()) {
     const GridMap& map = checker.map();
-    const VehicleParams& v = checker.vehicle();
-    const double r_in = std::max(0.0, std::min({0.5 * v.width, v.length_rear, v.length_front}));
     const double res = map.resolution();
-    const int grow = std::max(0, static_cast<int>(std::ceil((r_in - 0.2072 * res) / res)) - 1);
-    // The disc growth (as regionGrowing's Disc: half-width floor(sqrt(g^2 - dy^2)) per row
-    // offset dy), tested per map cell on the way: a field cell is free at its first map cell
-    // outside the grown obstacles, so open ground costs one test per field cell.
-    std::vector<std::pair<int, int>> disc;  // (dy, half-width)
-    for (int dy = -grow; dy <= grow; ++dy)
-      disc.push_back({dy, static_cast<int>(std::floor(std::sqrt(double(grow * grow - dy * dy))))});
-    const auto axle_free = [&](int i, int j) {
-      for (const auto& [dy, hw] : disc)
-        for (int dx = -hw; dx <= hw; ++dx)
-          if (map.occupied(i + dx, j + dy)) return false;
-      return true;
-    };
     const long cells = static_cast<long>(map.width()) * map.height();
     k_ = std::max(1, static_cast<int>(std::ceil(std::sqrt(static_cast<double>(cells) / kMaxRouteCells))));
     GridMap coarse((map.width() + k_ - 1) / k_, (map.height() + k_ - 1) / k_, res * k_, map.origin(), true);
@@ -83,35 +71,53 @@ class RouteField {
       for (int ci = 0; ci < coarse.width(); ++ci) {
         bool found = false;
         for (int j = cj * k_; j < std::min(map.height(), (cj + 1) * k_) && !found; ++j)
-          for (int i = ci * k_; i < std::min(map.width(), (ci + 1) * k_) && !found; ++i) found = axle_free(i, j);
+          for (int i = ci * k_; i < std::min(map.width(), (ci + 1) * k_) && !found; ++i)
+            found = axle_->free[axle_->index(i, j)];
         if (found) coarse.set(ci, cj, false);
       }
     mask_.assign(coarse);
-    map_ = &map;
     res_ = res * k_;
     const Cell gc = map.worldToCell(goal.position());
     if (!map.inside(gc) || !mask_.free[mask_.index(gc.i / k_, gc.j / k_)]) return;  // no 2-D information
     TwoQueueDistanceField solver;
     solver.compute(mask_, mask_.index(gc.i / k_, gc.j / k_), dist_);
+    if (k_ == 1 || !axle_->free[axle_->index(gc.i, gc.j)] || blocked(start.position())) return;
+    fine_bound_ = static_cast<float>(kFineRadius / res);
+    solver.compute(*axle_, axle_->index(gc.i, gc.j), fine_dist_, fine_bound_);
   }
-  /// Lower-bound-like route length [m] from the cell of p; kInf where the 2-D route is blocked;
-  /// 0 without information.
+  /// Route length [m] from the cell of p less two cells of slack (the exact axle positions lie
+  /// anywhere in their cells); kInf where the 2-D route is blocked; 0 without information.
   double at(const Vec2& p) const {
     if (dist_.empty()) return 0.0;
     const Cell c = map_->worldToCell(p);
     if (!map_->inside(c)) return kInf;
     const float d = dist_[mask_.index(c.i / k_, c.j / k_)];
     if (!std::isfinite(d)) return kInf;
-    // Two cells of slack: the exact axle positions lie anywhere in their cells.
-    return std::max(0.0, (static_cast<double>(d) - 2.0) * res_);
+    const double coarse = std::max(0.0, (static_cast<double>(d) - 2.0) * res_);
+    if (fine_dist_.empty()) return coarse;
+    const float f = fine_dist_[axle_->index(c.i, c.j)];
+    if (!std::isfinite(f)) return coarse;  // (an axle cell blocked at the map's resolution)
+    const double fine = std::max(0.0, (static_cast<double>(f) - 2.0) * map_->resolution());
+    return f < fine_bound_ ? fine : std::max(fine, coarse);  // beyond the bound, both are bounds
+  }
+  /// Proof that no route for the rear axle leaves p's cell for the goal's (the coarse field).
+  bool blocked(const Vec2& p) const {
+    if (dist_.empty()) return false;
+    const Cell c = map_->worldToCell(p);
+    return !map_->inside(c) || !std::isfinite(dist_[mask_.index(c.i / k_, c.j / k_)]);
   }
 
  private:
+  static constexpr double kFineRadius = 64.0;  // [m] of route from the goal on the map's cells
+
   const GridMap* map_ = nullptr;
-  double res_ = 1.0;  // [m] of a field cell
-  int k_ = 1;         // map cells per field cell and axis
+  const PaddedMask* axle_ = nullptr;
+  double res_ = 1.0;  // [m] of a coarse cell
+  int k_ = 1;         // map cells per coarse cell and axis
   PaddedMask mask_;
   std::vector<float> dist_;
+  std::vector<float> fine_dist_;  // on the map's cells (k > 1), unreached cells at the bound
+  float fine_bound_ = 0.0f;       // [cells] that bound
 };
 
 // One search at the configured resolution (config.cell_m and step_m set).
@@ -145,8 +151,8 @@ class SearchOnce {
       return fail(PlanStatus::InvalidInput, "hybrid search: invalid configuration");
     // No 2-D route from the start cell to the goal cell on the conservatively grown map proves
     // that no valid pose path exists either (the axle would have to cross a blocked cell).
-    if (!route_) route_.emplace(checker_, goal_);
-    if (!std::isfinite(route_->at(start_.position())))
+    if (!route_) route_.emplace(checker_, start_, goal_);
+    if (route_->blocked(start_.position()))
       return fail(PlanStatus::NoPath, "hybrid search: no route for the rear axle from the start to "
                                       "the goal on the map grown by the footprint's inner disc");
     const Pose2 root{start_.x, start_.y, normalizeAngle(start_.yaw)};  // yaws stay in (-pi, pi]

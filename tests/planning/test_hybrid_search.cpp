@@ -205,6 +205,23 @@ TEST(HybridSearch, ApproachShotsReachBaysWithFewerExpansions) {
   EXPECT_GE(along, 3);
 }
 
+// A wall one cell thick on a large map (coarse route field of 3 x 3 cells, in which the wall
+// vanishes): the goal lies just above it, the start below. The route on the map's own cells
+// near the goal leads the search round the wall's end instead of flooding the wrong side of it
+// (89 expansions; 20 377 with the coarse field alone, 2026-12-20).
+TEST(HybridSearch, FineRouteFieldLeadsRoundAThinWall) {
+  const VehicleParams v;
+  GridMap m(600, 600, 1.0);
+  fillRect(m, 100.0, 300.0, 160.0, 300.5);  // the thin wall, y in [300, 301)
+  fillRect(m, 100.0, 308.0, 160.0, 310.0);  // the corridor's far side
+  const FootprintChecker checker(m, v);
+  const CurveRules rules = thorRules(v);
+  const Pose2 s{140.0, 290.0, kPi}, g{120.0, 304.5, kPi};
+  const HybridSearchResult r = hybridSearch(checker, rules, s, g);
+  expectValidChain(r, checker, rules, s, g);
+  EXPECT_LT(r.expansions, 2000u) << r.message;
+}
+
 TEST_F(DeadEndCorridor, HybridSearchBudgetsAndCancelStopIt) {
   HybridSearchConfig cfg;
   cfg.max_expansions = 20;

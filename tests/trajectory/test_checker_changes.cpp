@@ -53,6 +53,7 @@ TEST(CheckerChanges, LocalUpdateEqualsFromScratch) {
       inc = inc.withChanges(m, changed);
       const FootprintChecker scratch(m, v, cap);
       ASSERT_EQ(inc.map(), m);
+      ASSERT_EQ(inc.axleCells().free, scratch.axleCells().free) << "cap " << cap << " change " << n;
       for (const Pose2& p : randomPoses(rng, 300)) {
         ASSERT_EQ(inc.clearanceLowerBound(p), scratch.clearanceLowerBound(p)) << "cap " << cap << " change " << n;
         ASSERT_EQ(inc.clearance(p, 4.0), scratch.clearance(p, 4.0));

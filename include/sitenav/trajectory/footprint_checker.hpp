@@ -6,11 +6,13 @@
 #include <cstdint>
 #include <limits>
 #include <span>
+#include <utility>
 #include <vector>
 
 #include "sitenav/core/pose.hpp"
 #include "sitenav/core/vehicle.hpp"
 #include "sitenav/grid/grid_map.hpp"
+#include "sitenav/grid/padded_mask.hpp"
 #include "sitenav/trajectory/trajectory.hpp"
 
 namespace sitenav {
@@ -159,6 +161,13 @@ class FootprintChecker {
 
   const VehicleParams& vehicle() const { return vehicle_; }
   const GridMap& map() const { return map_; }
+  /// The map cells where the rear axle of a pose whose footprint touches no obstacle may lie:
+  /// the map grown by the largest disc about the axle inside the footprint, as discs of g
+  /// cells with g res < r_in - (sqrt 2 - 1) res / 2 (a valid pose's axle is farther than r_in
+  /// from every obstacle square, its cell centre farther than that from every obstacle centre).
+  /// A 2-D route through these cells is necessary for any valid motion (the hybrid search's
+  /// heuristic and proof). Prepared with the checker, updated by withChanges().
+  const PaddedMask& axleCells() const { return axle_; }
   /// [m] distance from the rear axle to the farthest footprint point: turning by dpsi moves no
   /// footprint point further than reach() * dpsi.
   double reach() const { return r_far_; }
@@ -197,6 +206,8 @@ class FootprintChecker {
   double pointDistance(const Vec2& x) const;  // lower bound of distance x -> obstacle squares [m]
   // occ_ in the padded-cell rectangle and boundary_ one cell around it, from map_.
   void updateCells(const CellRect& padded);
+  // axle_ in the padded-cell rectangle (its frame stays blocked), from occ_.
+  void updateAxle(const CellRect& padded);
   // The distance field at the corners `write`, from the sites at the corners `from`.
   void updateField(const CellRect& from, const CellRect& write);
 
@@ -214,6 +225,8 @@ class FootprintChecker {
   std::vector<double> disc_x_;  // disc centres on the centre line, forward of the rear axle [m]
   double disc_radius_ = 0.0;    // [m]
   double r_far_ = 0.0;          // [m] farthest footprint point from the rear axle
+  PaddedMask axle_;             // axleCells()
+  std::vector<std::pair<int, int>> axle_disc_;  // (row offset, half-width) of its disc growth
 };
 
 }  // namespace sitenav
