@@ -134,7 +134,7 @@ CurveWalk::Prefix CurveWalk::provePrefix(const PieceMotion& mo, double a, const 
     bulge = rho * (1.0 - std::cos(0.25 * (b - a) / std::max(path_.radius, 1e-9)));
   }
   const double need = demand(std::clamp(0.5 * total_, a, b)) + bulge;  // demand peaks mid-curve
-  Vec2 nearest;
+  Vec2 nearest = Vec2::Constant(std::numeric_limits<double>::quiet_NaN());
   const double swept = checker_.sweptClearance(std::span<const AxlePose>(poses.data(), n), need + kSweptSlack, need, &nearest);
   if (swept > need) return {b, swept, false, b};  // the end footprint lies in the hull
   // The square that failed the hull often blocks the interval's end pose (a real violation).

@@ -140,9 +140,12 @@ std::vector<float> FreeSpaceTable::compute(const SearchConfig& config, double bl
     }
     std::vector<std::uint32_t>().swap(buckets[k]);  // done: free it
   }
+  return cropped(d, R);
+}
+
+std::vector<float> FreeSpaceTable::cropped(const std::vector<double>& d, int R) {
   const int r = kRadius;
-  std::vector<float> cost_;
-  cost_.assign(static_cast<std::size_t>(2 * r + 1) * static_cast<std::size_t>(2 * r + 1) * 16u, 0.0f);
+  std::vector<float> cost(static_cast<std::size_t>(2 * r + 1) * static_cast<std::size_t>(2 * r + 1) * 16u, 0.0f);
   for (int dy = -r; dy <= r; ++dy)
     for (int dx = -r; dx <= r; ++dx)
       for (int h = 0; h < 8; ++h)
@@ -150,10 +153,9 @@ std::vector<float> FreeSpaceTable::compute(const SearchConfig& config, double bl
           const double v = d[idx(dx, dy, h, gi, R)];
           // Unreachable inside the window (e.g. backward states when backward is not allowed):
           // no information rather than +inf, so the table never prunes.
-          cost_[idx(dx, dy, h, gi, r)] =
-              std::isfinite(v) ? static_cast<float>(v * (1.0 - 1e-5)) : 0.0f;
+          cost[idx(dx, dy, h, gi, r)] = std::isfinite(v) ? static_cast<float>(v * (1.0 - 1e-5)) : 0.0f;
         }
-  return cost_;
+  return cost;
 }
 
 std::shared_ptr<const FreeSpaceTable> FreeSpaceTable::get(const SearchConfig& config,

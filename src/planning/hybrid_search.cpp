@@ -95,8 +95,8 @@ class RouteField {
     if (!std::isfinite(d)) return kInf;
     const double coarse = std::max(0.0, (static_cast<double>(d) - 2.0) * res_);
     if (fine_dist_.empty()) return coarse;
+    // (Every cell farther than the bound holds it, blocked ones too: no infinity here.)
     const float f = fine_dist_[axle_->index(c.i, c.j)];
-    if (!std::isfinite(f)) return coarse;  // (an axle cell blocked at the map's resolution)
     const double fine = std::max(0.0, (static_cast<double>(f) - 2.0) * map_->resolution());
     return f < fine_bound_ ? fine : std::max(fine, coarse);  // beyond the bound, both are bounds
   }
@@ -272,10 +272,10 @@ class SearchOnce {
         if (!curveIsClear(piece, checker_, d == kApproachPiece ? rules_ : inner)) break;
         if (checker_.clearance(piece.start, rules_.clearance_m + kApproachRoom) < rules_.clearance_m + kApproachRoom)
           continue;
-        if (d > kApproachPiece) {  // (a goal with room is reached by the ordinary shots)
-          piece.pieces.front().length = d;
-          approaches_.push_back(std::move(piece));
-        }
+        piece.pieces.front().length = d;
+        // (A goal with room is reached by the ordinary shots.) The whole line once more as the
+        // curve it will be: the relief of its demand is at its two ends only.
+        if (d > kApproachPiece && curveIsClear(piece, checker_, rules_)) approaches_.push_back(std::move(piece));
         break;
       }
     }
@@ -296,7 +296,10 @@ class SearchOnce {
       const int gear = sign(line.pieces.front().gear);
       const double rest = curveCost(line, gear, rules_);
       auto shot = connectPoses(cur.pose, cur.gear, line.start, best_cost_ - cur.g - rest, checker_, rules_, gear);
-      if (shot) keepShot(ni, cur.g + curveCost(*shot, cur.gear, rules_) + rest, std::move(*shot), static_cast<int>(k));
+      if (!shot) continue;
+      const int arrive = shot->pieces.empty() ? cur.gear : gear;  // (empty: the node is the approach pose)
+      const double total = cur.g + curveCost(*shot, cur.gear, rules_) + curveCost(line, arrive, rules_);
+      keepShot(ni, total, std::move(*shot), static_cast<int>(k));
     }
   }
 
@@ -351,17 +354,26 @@ class SearchOnce {
       res_.anchors.push_back({n.pose, n.gear, n.g});
     }
     const Node& n = nodes_[last];
-    res_.cost = n.g + curveCost(shot, n.gear, rules_);
-    int arrive = shot.pieces.empty() ? n.gear : sign(shot.pieces.back().gear);
-    if (!shot.pieces.empty()) res_.curves.push_back(std::move(shot));
+    res_.cost = n.g;
+    int arrive = n.gear;
+    // One more curve to `end` (an empty one: the last anchor is there already, exactly).
+    const auto reach = [&](CurvePath c, const Pose2& end) {
+      if (c.pieces.empty()) {
+        res_.anchors.back().pose = end;
+        return;
+      }
+      res_.cost += curveCost(c, arrive, rules_);
+      arrive = sign(c.pieces.back().gear);
+      res_.curves.push_back(std::move(c));
+      res_.anchors.push_back({end, arrive, res_.cost});
+    };
     if (best_approach_ >= 0) {  // the approach pose, then the straight onto the goal
       const CurvePath& line = approaches_[static_cast<std::size_t>(best_approach_)];
-      res_.anchors.push_back({line.start, arrive, res_.cost});
-      res_.cost += curveCost(line, arrive, rules_);
-      arrive = sign(line.pieces.front().gear);
-      res_.curves.push_back(line);
+      reach(std::move(shot), line.start);
+      reach(line, goal_);
+    } else {
+      reach(std::move(shot), goal_);
     }
-    res_.anchors.push_back({goal_, arrive, res_.cost});
     res_.status = PlanStatus::Ok;
     res_.message = "hybrid search: " + std::to_string(res_.expansions) + " expansions, " +
                    std::to_string(res_.curves.size()) + " curves";

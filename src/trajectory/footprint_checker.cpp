@@ -95,12 +95,14 @@ struct Hull {
 };
 
 // The convex hull of the footprint rectangles at `poses` (Andrew's monotone chain; two poses
-// of one heading, a straight motion, give the rectangle from the rear one's back to the front
-// one's front directly).
+// of one heading on one line along it, a straight motion, give the rectangle from the rear
+// one's back to the front one's front directly).
 Hull footprintHull(const VehicleParams& vehicle, std::span<const AxlePose> poses) {
   std::array<Vec2, 2 * Hull::kMax> chain;  // counter-clockwise, the first point repeated last
   int k = 0;
-  if (poses.size() == 2 && poses[0].heading == poses[1].heading) {
+  const Vec2 step = poses.size() == 2 ? Vec2(poses[1].position - poses[0].position) : Vec2::Zero();
+  if (poses.size() == 2 && poses[0].heading == poses[1].heading &&
+      std::abs(cross(step, poses[0].heading)) <= 1e-12 * (1.0 + step.norm())) {
     const bool ahead = (poses[1].position - poses[0].position).dot(poses[0].heading) >= 0.0;
     const AxlePose& b = poses[ahead ? 0 : 1];
     const AxlePose& f = poses[ahead ? 1 : 0];
@@ -603,6 +605,7 @@ double FootprintChecker::exactClearance(const Vec2& p, const Vec2& f, double cap
 double FootprintChecker::sweptClearance(std::span<const AxlePose> poses, double cap, double stop_below,
                                         Vec2* nearest) const {
   const double res = map_.resolution(), h = 0.5 * res;
+  if (nearest) *nearest = Vec2::Constant(std::numeric_limits<double>::quiet_NaN());
   if (vdist_.empty() || poses.empty()) return -std::numeric_limits<double>::infinity();
   if (poses.size() > kMaxSweptPoses) throw std::invalid_argument("FootprintChecker::sweptClearance: more than 4 poses");
   const Hull hull = footprintHull(vehicle_, poses);
@@ -610,7 +613,6 @@ double FootprintChecker::sweptClearance(std::span<const AxlePose> poses, double 
   const auto dist = [&](const Vec2& cs, double best) { return hullSquareDistance(hull, cs, h, best); };
   // As in exactClearance: the boundary squares alone decide, given one free point inside (the
   // first footprint's centre); a value below max(stop_below, 0) ends the scan.
-  if (nearest) *nearest = Vec2::Constant(std::numeric_limits<double>::quiet_NaN());
   const double on_boundary =
       scanSquares(boundary_, hull.lo, hull.hi, cap, std::max(stop_below, 0.0), dist, nearest);
   const AxlePose& p = poses.front();

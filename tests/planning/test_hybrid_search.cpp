@@ -180,7 +180,9 @@ TEST_F(DeadEndCorridor, WeightedSearchExpandsFewerStates) {
 // chain stays valid, and some plans end on such a straight from a pose with room to turn.
 TEST(HybridSearch, ApproachShotsReachBaysWithFewerExpansions) {
   const VehicleParams v;
-  const CurveRules rules = thorRules(v);
+  CurveRules rules = thorRules(v);
+  rules.end_relief_m = 0.05;  // as the planner's curves: each curve's demand relieved at its ends
+  rules.end_taper_m = 1.0;
   HybridSearchConfig off;
   off.approach_max_m = 0.0;
   std::size_t with = 0, without = 0;

@@ -162,6 +162,14 @@ TEST(FootprintChecker, SweptClearanceIsTheHullsExactClearance) {
       }
     }
   }
+  // Two poses of one heading side by side are no straight motion: their hull holds both.
+  GridMap lone(60, 60, 0.5);
+  lone.set(lone.worldToCell(Vec2(16.2, 8.8)), true);  // just beyond pose a's front-right corner
+  const FootprintChecker fl(lone, v);
+  const Pose2 a{10.0, 10.0, 0.0}, b{10.0, 13.0, 0.0};
+  const AxlePose side[2] = {AxlePose::of(a), AxlePose::of(b)};
+  EXPECT_LE(fl.sweptClearance(side, 3.0), fl.clearance(a, 3.0) + 1e-9);
+  EXPECT_LE(fl.sweptClearance(side, 3.0), fl.clearance(b, 3.0) + 1e-9);
   EXPECT_GT(straight_close, 100);
   EXPECT_GT(straight_touch, 20);
   const AxlePose five[5] = {};

@@ -103,6 +103,8 @@ class FreeSpaceTable {
       : cost_(std::move(cost)), rot_(rot) {}
   static std::vector<float> compute(const SearchConfig& config, double block_length,
                                     int goal_heading, int arrival_gear, int margin);
+  // The window of radius kRadius of a table `d` computed on radius R (kRadius + margin).
+  static std::vector<float> cropped(const std::vector<double>& d, int R);
   static std::size_t idx(int dx, int dy, int h, int gi, int r) {
     const int side = 2 * r + 1;
     return ((static_cast<std::size_t>(dy + r) * static_cast<std::size_t>(side) +
