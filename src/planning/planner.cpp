@@ -190,6 +190,10 @@ bool Planner::planCurves(const std::vector<PathAnchor>& anchors, double slack,
   return false;
 }
 
+double Planner::fineMargin() const {
+  return 0.5 * (1.0 + checker_->reach() * checker_->vehicle().maxCurvature()) * kFineSpacing;
+}
+
 TrajectoryCheck Planner::verify(const Trajectory& traj) const {
   const TrajectoryConfig& tc = traj_config_;
   TrajectoryCheckOptions opt;  // max_curvature 0: the machine's limit
@@ -203,14 +207,13 @@ TrajectoryCheck Planner::verify(const Trajectory& traj) const {
   // Where the poses cannot prove it, the check is repeated at kFineSpacing with that margin for
   // the finer spacing (2.3 mm for the TPCAP car, 2.9 mm for Thor) added to the requirement, so
   // the whole trajectory is proven clear.
-  constexpr double kFineSpacing = 0.002;  // [m]
   const double lipschitz = 1.0 + checker_->reach() * checker_->vehicle().maxCurvature();
   if (check.min_clearance_m > opt.required_clearance_m + 0.5 * lipschitz * opt.spacing ||
       opt.spacing <= kFineSpacing)
     return check;
   TrajectoryCheckOptions fine = opt;
   fine.spacing = kFineSpacing;
-  fine.required_clearance_m = opt.required_clearance_m + 0.5 * lipschitz * kFineSpacing;
+  fine.required_clearance_m = opt.required_clearance_m + fineMargin();
   fine.stop_at_first_contact = true;
   fine.exact_below_m = 0.0;  // only contacts matter here: poses the bound proves are skipped
   TrajectoryCheck f = checker_->check(traj, fine);
@@ -264,16 +267,18 @@ std::optional<PlanResult> Planner::checkEnds(const Pose2& start, const Pose2& go
     return decided(PlanStatus::StartOccupied, PlanReason::StartCellOccupied, "the start position lies in an obstacle");
   if (m.occupiedAt(goal.position()))
     return decided(PlanStatus::GoalOccupied, PlanReason::GoalCellOccupied, "the target position lies in an obstacle");
-  // The end poses are fixed: if their footprints are too close, no search can help.
+  // The end poses are fixed: if their footprints are too close, no search can help. Every
+  // trajectory passes through them, and its proof (verify) needs its finest margin there too.
   const double required = traj_config_.required_clearance_m;
+  const double end_required = required + fineMargin();
+  const std::string need = " m from an obstacle (required > " + fmt(required) + " m, and " +
+                           fmt(1000.0 * fineMargin(), 1) + " mm more to prove the trajectory clear)";
   const double cs = checker_->clearance(start, required + 1.0);
-  if (cs <= required)
-    return decided(PlanStatus::StartOccupied, PlanReason::StartFootprintTooClose, "the start footprint is " + fmt(cs) +
-                                                  " m from an obstacle (required > " + fmt(required) + " m)");
+  if (cs <= end_required)
+    return decided(PlanStatus::StartOccupied, PlanReason::StartFootprintTooClose, "the start footprint is " + fmt(cs, 4) + need);
   const double cg = checker_->clearance(goal, required + 1.0);
-  if (cg <= required)
-    return decided(PlanStatus::GoalOccupied, PlanReason::GoalFootprintBlocked, "the target footprint is " + fmt(cg) +
-                                                 " m from an obstacle (required > " + fmt(required) + " m)");
+  if (cg <= end_required)
+    return decided(PlanStatus::GoalOccupied, PlanReason::GoalFootprintBlocked, "the target footprint is " + fmt(cg, 4) + need);
   // Already there (to rounding): nothing to drive.
   constexpr double kSamePosition = 1e-6;  // [m]
   constexpr double kSameYaw = 1e-6;       // [rad]

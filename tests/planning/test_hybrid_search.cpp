@@ -300,6 +300,34 @@ TEST(HybridSearch, PlannerFallsBackToItAndVerifies) {
   }
 }
 
+// A target footprint that clears the requirement by less than the trajectory proof's finest
+// margin (Planner::fineMargin, about 2 mm for Thor) cannot be proven reachable: it is decided as
+// blocked at once, not after a search as no_drivable_trajectory (held-out yard 16033, query 1:
+// 0.2520 m against 0.25 m, 61 ms, then infeasible). A millimetre more than the margin plans.
+TEST(PlannerEnds, TargetWithinTheProofsMarginIsBlocked) {
+  GridMap m(80, 60, 0.5);
+  fillRect(m, 18.0, 20.0, 20.0, 22.0);  // a pile whose lower edge is at y = 20
+  auto pm = std::make_shared<const PlanningMap>(std::move(m), VehicleParams{});
+  const Planner planner(pm);
+  const double margin = planner.fineMargin();
+  ASSERT_GT(margin, 0.0005);
+  ASSERT_LT(margin, 0.005);
+  const double hw = 0.5 * VehicleParams{}.width, required = planner.trajectoryConfig().required_clearance_m;
+  const Pose2 start{8.0, 8.0, 0.0};
+  const Pose2 tight{17.0, 20.0 - hw - required - 0.5 * margin, 0.0};  // the pile beside its left side
+  ASSERT_NEAR(planner.checker().clearance(tight), required + 0.5 * margin, 1e-9);
+  const PlanResult r = planner.plan(start, tight);
+  EXPECT_EQ(r.status, PlanStatus::GoalOccupied) << r.message;
+  EXPECT_EQ(r.reason, PlanReason::GoalFootprintBlocked);
+  EXPECT_EQ(r.stats.expansions, 0u);
+  EXPECT_NE(r.message.find("to prove the trajectory clear"), std::string::npos) << r.message;
+  const PlanResult back = planner.plan(tight, start);
+  EXPECT_EQ(back.reason, PlanReason::StartFootprintTooClose) << back.message;
+  const Pose2 roomy{17.0, 20.0 - hw - required - margin - 0.001, 0.0};
+  const PlanResult ok = planner.plan(start, roomy);
+  EXPECT_TRUE(ok) << ok.message;
+}
+
 // The checks before any search decide a query at once, with a typed reason.
 TEST(PlannerEnds, DecidedBeforeAnySearch) {
   GridMap m(80, 40, 0.5);

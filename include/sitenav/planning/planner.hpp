@@ -143,9 +143,13 @@ class Planner {
   const FootprintChecker& checker() const { return *checker_; }
   const std::shared_ptr<const FootprintChecker>& checkerPtr() const { return checker_; }
   /// The full check of a trajectory, proven between its poses: contacts = poses within the
-  /// required clearance (or within it plus the inter-pose margin of a 0.01 m re-check, where
-  /// the poses at check_spacing_m leave less than that margin).
+  /// required clearance (or within it plus fineMargin(), the inter-pose margin of a
+  /// kFineSpacing re-check, where the poses at check_spacing_m leave less than their margin).
   TrajectoryCheck verify(const Trajectory& traj) const;
+  // [m] verify's finest step (where the 0.1 m poses cannot prove a trajectory clear) and the
+  // clearance beyond the requirement it needs at every pose, the end poses included.
+  static constexpr double kFineSpacing = 0.002;
+  double fineMargin() const;
 
 
  private:
