@@ -66,7 +66,10 @@ class CurveWalk {
       : path_(path), checker_(checker), rules_(rules),
         lipschitz_(footprintSpeed(path, checker.vehicle())),  // per metre, no point moves further
         total_(path.length()),
-        floor_(rules.clearance_m - rules.end_relief_m) {}
+        floor_(rules.clearance_m - rules.end_relief_m),
+        // The farthest footprint point from the turning centre, for either turning direction.
+        rho_(std::hypot(std::max(std::abs(checker.vehicle().length_front), std::abs(checker.vehicle().length_rear)),
+                        path.radius + 0.5 * checker.vehicle().width)) {}
 
   bool run(double start_clearance, double* end_clearance) const;
 
@@ -85,8 +88,8 @@ class CurveWalk {
     const double near_end = std::min(s, total_ - s);
     return rules_.clearance_m - rules_.end_relief_m * std::max(0.0, 1.0 - near_end / std::max(rules_.end_taper_m, 1e-9));
   }
-  double measure(double s) const {
-    return checker_.clearanceAbove(path_.poseAt(s), rules_.clearance_m, rules_.clearance_m + kLook);
+  double measure(const AxlePose& p) const {
+    return checker_.clearanceAbove(p, rules_.clearance_m, rules_.clearance_m + kLook);
   }
   // Poses along one piece from its pose at arc length s0: a translation on a straight, a
   // rotation about the turning centre on an arc (one sine and cosine per pose).
@@ -110,7 +113,7 @@ class CurveWalk {
   const CurvePath& path_;
   const FootprintChecker& checker_;
   const CurveRules& rules_;
-  double lipschitz_, total_, floor_;
+  double lipschitz_, total_, floor_, rho_;
 };
 
 // One swept test of [a, b] (within one piece), halved up to `depth` times where it fails. The
@@ -128,10 +131,7 @@ CurveWalk::Prefix CurveWalk::provePrefix(const PieceMotion& mo, double a, const 
   if (mo.steer != 0.0) {
     poses = {pa, pm, pb};
     n = 3;
-    const VehicleParams& v = checker_.vehicle();
-    const double rho = std::hypot(std::max(std::abs(v.length_front), std::abs(v.length_rear)),
-                                  path_.radius + 0.5 * v.width);
-    bulge = rho * (1.0 - std::cos(0.25 * (b - a) / std::max(path_.radius, 1e-9)));
+    bulge = rho_ * (1.0 - std::cos(0.25 * (b - a) / std::max(path_.radius, 1e-9)));
   }
   const double need = demand(std::clamp(0.5 * total_, a, b)) + bulge;  // demand peaks mid-curve
   Vec2 nearest = Vec2::Constant(std::numeric_limits<double>::quiet_NaN());
@@ -142,8 +142,7 @@ CurveWalk::Prefix CurveWalk::provePrefix(const PieceMotion& mo, double a, const 
     return {a, 0.0, true, b};
   if (depth == 0) return {a, 0.0, false, b};
   // Else it is measured (once, before the halves: they share that end).
-  if (depth == kSweepSplits &&
-      checker_.clearanceAbove(pb, rules_.clearance_m, rules_.clearance_m + kLook) <= demand(b))
+  if (depth == kSweepSplits && measure(pb) <= demand(b))
     return {a, 0.0, true, b};
   const Prefix left = provePrefix(mo, a, pa, m, pm, depth - 1);
   if (left.blocked || left.end < m) return left;
@@ -156,7 +155,7 @@ bool CurveWalk::run(double start_clearance, double* end_clearance) const {
   double s = 0.0, c = start_clearance;
   double sweep_from = 0.0;  // no swept test starts before this (one failed up to there)
   for (;;) {
-    if (std::isnan(c)) c = measure(s);
+    if (std::isnan(c)) c = measure(AxlePose::of(path_.poseAt(s)));
     if (c <= demand(s)) return false;
     if (s >= total_) {
       if (end_clearance) *end_clearance = c;

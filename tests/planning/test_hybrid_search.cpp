@@ -19,6 +19,16 @@ void fillRect(GridMap& m, double x0, double y0, double x1, double y1) {
     for (int i = std::min(a.i, b.i); i <= std::max(a.i, b.i); ++i) m.set(i, j, true);
 }
 
+// A square pen with walls `wall` thick from (x0, x0) to (x1, x1), open on its east side for y
+// in (gap_lo, gap_hi).
+void pen(GridMap& m, double x0, double x1, double wall, double gap_lo, double gap_hi) {
+  fillRect(m, x0, x0, x1, x0 + wall);
+  fillRect(m, x0, x1 - wall, x1, x1);
+  fillRect(m, x0, x0, x0 + wall, x1);
+  fillRect(m, x1 - wall, x0, x1, gap_lo);
+  fillRect(m, x1 - wall, gap_hi, x1, x1);
+}
+
 CurveRules thorRules(const VehicleParams& v) {
   CurveRules r;
   r.radius = 1.1 * v.minTurningRadius();
@@ -129,11 +139,7 @@ TEST(HybridSearch, ForcedArrivalGearIsKept) {
 TEST(HybridSearch, GoalBehindANarrowGapIsNoPath) {
   const VehicleParams v;
   GridMap m(80, 80, 0.5);
-  fillRect(m, 20.0, 20.0, 34.0, 20.49);
-  fillRect(m, 20.0, 33.5, 34.0, 34.0);
-  fillRect(m, 20.0, 20.0, 20.49, 34.0);
-  fillRect(m, 33.5, 20.0, 34.0, 26.0);
-  fillRect(m, 33.5, 27.5, 34.0, 34.0);  // the gap: y in (26.5, 27.5)
+  pen(m, 20.0, 34.0, 0.49, 26.0, 27.5);  // walls of one cell; the gap: y in (26.5, 27.5)
   const FootprintChecker checker(m, v);
   const Pose2 s{8.0, 8.0, 0.0}, g{27.0, 27.0, 0.0};
   const HybridSearchResult r = hybridSearch(checker, thorRules(v), s, g);
@@ -148,11 +154,7 @@ TEST(HybridSearch, GoalBehindANarrowGapIsNoPath) {
 TEST(HybridSearch, CoarseRouteFieldStillProvesAClosedPen) {
   const VehicleParams v;
   GridMap m(1400, 1400, 0.5);
-  fillRect(m, 300.0, 300.0, 340.0, 305.0);
-  fillRect(m, 300.0, 335.0, 340.0, 340.0);
-  fillRect(m, 300.0, 300.0, 305.0, 340.0);
-  fillRect(m, 335.0, 300.0, 340.0, 319.0);
-  fillRect(m, 335.0, 320.5, 340.0, 340.0);  // the gap: y in (319.5, 320.5), 1 m
+  pen(m, 300.0, 340.0, 5.0, 319.0, 320.5);  // the gap: y in (319.5, 320.5), 1 m
   const FootprintChecker checker(m, v);
   const CurveRules rules = thorRules(v);
   const HybridSearchResult r = hybridSearch(checker, rules, {100.0, 100.0, 0.0}, {320.0, 320.0, 0.0});
