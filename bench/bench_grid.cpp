@@ -48,7 +48,11 @@ void BM_RegionGrowing(benchmark::State& state) {
   state.counters["Mcells/s"] = benchmark::Counter(static_cast<double>(m.cellCount()) * 1e-6,
                                                   benchmark::Counter::kIsIterationInvariantRate);
 }
-BENCHMARK(BM_RegionGrowing)->Args({4000, 3})->Args({4000, 10})->Args({1000, 3})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RegionGrowing)
+    ->Args({4000, 3})
+    ->Args({4000, 10})
+    ->Args({1000, 3})
+    ->Unit(benchmark::kMillisecond);
 
 /// One iteration = every query of a MovingAI scenario file; counters give the mean per query.
 void BM_RouteMovingAi(benchmark::State& state, const std::string& name) {
@@ -66,23 +70,29 @@ void BM_RouteMovingAi(benchmark::State& state, const std::string& name) {
   for (auto _ : state) {
     for (const auto& s : scen) {
       const auto t0 = std::chrono::steady_clock::now();
-      const RouteResult r = rs.findPath(movingAiCell(m, s.start_x, s.start_y), movingAiCell(m, s.goal_x, s.goal_y));
-      max_us = std::max(max_us, std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
+      const RouteResult r =
+          rs.findPath(movingAiCell(m, s.start_x, s.start_y), movingAiCell(m, s.goal_x, s.goal_y));
+      max_us = std::max(
+          max_us,
+          std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
       expansions += r.expansions;
-      if (!r || std::abs(r.length - s.optimal_length) > 1e-4 * std::max(1.0, s.optimal_length)) ++mismatches;
+      if (!r || std::abs(r.length - s.optimal_length) > 1e-4 * std::max(1.0, s.optimal_length))
+        ++mismatches;
     }
   }
   const double queries = static_cast<double>(scen.size());
   state.counters["queries"] = queries;
-  state.counters["us_per_query"] =
-      benchmark::Counter(queries * 1e-6, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.counters["us_per_query"] = benchmark::Counter(
+      queries * 1e-6, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
   state.counters["max_us"] = max_us;
   state.counters["expansions_per_query"] =
       static_cast<double>(expansions) / (queries * static_cast<double>(state.iterations()));
   state.counters["mismatches"] = static_cast<double>(mismatches);
 }
-BENCHMARK_CAPTURE(BM_RouteMovingAi, Boston_1_1024, std::string("Boston_1_1024.map"))->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_RouteMovingAi, AcrosstheCape, std::string("AcrosstheCape.map"))->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_RouteMovingAi, Boston_1_1024, std::string("Boston_1_1024.map"))
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_RouteMovingAi, AcrosstheCape, std::string("AcrosstheCape.map"))
+    ->Unit(benchmark::kMillisecond);
 
 /// The lattice planner's heuristic: a full distance field on a block map of about 250 x 250.
 void BM_DistanceField(benchmark::State& state) {

@@ -113,7 +113,12 @@ void BM_MonteCarloLongDrive100(benchmark::State& state) {
   }
   state.SetLabel(name);
 }
-BENCHMARK(BM_MonteCarloLongDrive100)->Arg(0)->Arg(1)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
+BENCHMARK(BM_MonteCarloLongDrive100)
+    ->Arg(0)
+    ->Arg(1)
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond)
+    ->UseRealTime();
 
 }  // namespace
 }  // namespace sitenav

@@ -2,7 +2,8 @@
 // re-preparation"): a pile is dropped on the route ahead of the machine, which stands some way
 // before it; the change is absorbed and a new verified plan made from where the machine stands.
 //
-//   BM_ReplanNavigator/route_clearance_cm:C   the Navigator (C: its wide route, 0 = none): the change absorbed (Planner::withChanges: region
+//   BM_ReplanNavigator/route_clearance_cm:C   the Navigator (C: its wide route, 0 = none): the
+//   change absorbed (Planner::withChanges: region
 //                         growing, blocks, distance field redone only where the pile reaches),
 //                         a detour planned back onto the old plan past the pile, the rest of the
 //                         old plan verified again (its ReplanRecord::planning_time_ms)
@@ -42,12 +43,12 @@ namespace {
 constexpr double kFieldCap = 30.0;  // NavigatorConfig::field_cap_m's default
 
 struct Scenario {
-  GridMap map;                         // the site with the pile
+  GridMap map;  // the site with the pile
   SiteBox pile;
-  Pose2 start;                         // the query's start (the first plan's)
-  CellRect changed;                    // the pile's cells
+  Pose2 start;                            // the query's start (the first plan's)
+  CellRect changed;                       // the pile's cells
   std::shared_ptr<const Planner> before;  // prepared before the pile (as the Navigator holds it)
-  Pose2 stand, goal;                   // the machine stands here when it learns of the pile
+  Pose2 stand, goal;                      // the machine stands here when it learns of the pile
 };
 
 std::pair<std::uint64_t, std::uint64_t> seedRange() {
@@ -60,7 +61,8 @@ std::pair<std::uint64_t, std::uint64_t> seedRange() {
 }
 
 Planner scratchPlanner(const GridMap& map, const PlannerConfig& pc) {
-  return Planner(std::make_shared<const PlanningMap>(map, VehicleParams{}, pc), pc, TrajectoryConfig{},
+  return Planner(std::make_shared<const PlanningMap>(map, VehicleParams{}, pc), pc,
+                 TrajectoryConfig{},
                  std::make_shared<const FootprintChecker>(map, VehicleParams{}, kFieldCap));
 }
 
@@ -77,12 +79,14 @@ std::optional<Scenario> makeScenario(std::uint64_t seed) {
   const PlanResult first = s.before->plan(q[0].first, q[0].second);
   if (!first || first.trajectory.empty()) return std::nullopt;
   std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> at(0.3, 0.6), len(8.0, 25.0), wid(6.0, 20.0), turn(-0.5, 0.5);
+  std::uniform_real_distribution<double> at(0.3, 0.6), len(8.0, 25.0), wid(6.0, 20.0),
+      turn(-0.5, 0.5);
   // The pile on the route, somewhere along its first segment long enough to hold the approach.
   const double total = first.trajectory.length();
   double s_pile = at(rng) * total;
   const SiteBox pile{0, 0, 0, len(rng), wid(rng)};
-  const double approach = 0.5 * std::hypot(pile.length, pile.width) + VehicleParams{}.footprintRadius() + 15.0;
+  const double approach =
+      0.5 * std::hypot(pile.length, pile.width) + VehicleParams{}.footprintRadius() + 15.0;
   for (const TrajectorySegment& seg : first.trajectory.segments()) {
     const double L = seg.curve.length();
     if (s_pile > L) {
@@ -168,8 +172,8 @@ void BM_ReplanNavigator(benchmark::State& state) {
     ok = rejoined = 0.0;
     for (const Scenario& s : all) {
       state.PauseTiming();
-      Navigator nav(s.before->map().original(), VehicleParams{}, PlannerConfig{}, TrajectoryConfig{},
-                    ControllerConfig{}, nc);
+      Navigator nav(s.before->map().original(), VehicleParams{}, PlannerConfig{},
+                    TrajectoryConfig{}, ControllerConfig{}, nc);
       nav.setGoal(s.goal, s.start, 0.0);
       NavigatorInput in;
       in.t = 1.0;
@@ -202,7 +206,12 @@ void BM_AbsorbFromScratch(benchmark::State& state) { runReplans(state, kFromScra
 
 BENCHMARK(BM_AbsorbIncremental)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_AbsorbFromScratch)->Unit(benchmark::kMillisecond)->Iterations(1);
-BENCHMARK(BM_ReplanNavigator)->ArgName("route_clearance_cm")->Arg(0)->Arg(300)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_ReplanNavigator)
+    ->ArgName("route_clearance_cm")
+    ->Arg(0)
+    ->Arg(300)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
 BENCHMARK(BM_ReplanIncremental)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_ReplanFromScratch)->Unit(benchmark::kMillisecond)->Iterations(1);
 

@@ -7,23 +7,22 @@
 //   cmake --build build/bench --target bench_planning -j2
 //   build/bench/bin/bench_planning
 #include <benchmark/benchmark.h>
-
 #include <time.h>
 
 #include <algorithm>
 #include <chrono>
-#include <random>
 #include <map>
 #include <memory>
+#include <random>
 #include <vector>
 
 #include "sitenav/core/vehicle.hpp"
 #include "sitenav/planning/curve_shortcut.hpp"
-#include "sitenav/planning/site_generator.hpp"
 #include "sitenav/planning/heuristic.hpp"
 #include "sitenav/planning/lattice_planner.hpp"
 #include "sitenav/planning/planner.hpp"
 #include "sitenav/planning/planning_map.hpp"
+#include "sitenav/planning/site_generator.hpp"
 
 namespace sitenav {
 namespace {
@@ -140,7 +139,8 @@ void BM_ProvenNoPath(benchmark::State& state) {
     r = planner.plan(q[0].first, q[0].second);
     benchmark::DoNotOptimize(r.status);
   }
-  state.counters["no_path"] = r.status == PlanStatus::NoPath && r.reason == PlanReason::Unreachable ? 1.0 : 0.0;
+  state.counters["no_path"] =
+      r.status == PlanStatus::NoPath && r.reason == PlanReason::Unreachable ? 1.0 : 0.0;
   state.counters["planning_ms"] = r.stats.planning_time_ms;
 }
 
@@ -175,13 +175,16 @@ const std::vector<PrimitiveCase>& primitiveCases() {
         pc.checker = std::make_shared<const FootprintChecker>(m.map, v);
         std::mt19937 rng(static_cast<unsigned>(seed));
         const Vec2 o = m.map.origin();
-        std::uniform_real_distribution<double> ux(o.x(), o.x() + m.map.width() * m.map.resolution());
-        std::uniform_real_distribution<double> uy(o.y(), o.y() + m.map.height() * m.map.resolution());
+        std::uniform_real_distribution<double> ux(o.x(),
+                                                  o.x() + m.map.width() * m.map.resolution());
+        std::uniform_real_distribution<double> uy(o.y(),
+                                                  o.y() + m.map.height() * m.map.resolution());
         std::uniform_real_distribution<double> uyaw(-kPi, kPi);
         const double step = 1.5 * std::sqrt(2.0) * 0.5;
         for (int n = 0, tries = 0; n < 200 && tries < 200000; ++tries) {
           const Pose2 p{ux(rng), uy(rng), uyaw(rng)};
-          if (pc.checker->clearanceLowerBound(p) >= 1.0 || pc.checker->clearance(p, 1.0) <= 0.3) continue;
+          if (pc.checker->clearanceLowerBound(p) >= 1.0 || pc.checker->clearance(p, 1.0) <= 0.3)
+            continue;
           ++n;
           for (Gear g : {Gear::Forward, Gear::Backward})
             for (Steer st : {Steer::Left, Steer::Straight, Steer::Right}) {
@@ -212,7 +215,8 @@ void BM_HybridPrimitiveCheck(benchmark::State& state) {
     for (const PrimitiveCase& pc : primitiveCases())
       for (std::size_t k = 0; k < pc.prims.size(); ++k) {
         double end = 0.0;
-        const bool ok = curveIsClearFrom(pc.prims[k], *pc.checker, rules, pc.start_clearance[k], &end);
+        const bool ok =
+            curveIsClearFrom(pc.prims[k], *pc.checker, rules, pc.start_clearance[k], &end);
         clear += ok ? 1 : 0;
         ++n;
         benchmark::DoNotOptimize(end);
@@ -240,7 +244,13 @@ BENCHMARK(BM_ExactClearanceNearObstacles)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_FreeSpaceTable)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ProvenNoPath)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Prepare)->Arg(250)->Arg(500)->Arg(1000)->Arg(2000)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_Plan)->Arg(250)->Arg(500)->Arg(1000)->Arg(2000)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_Plan)
+    ->Arg(250)
+    ->Arg(500)
+    ->Arg(1000)
+    ->Arg(2000)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
 
 }  // namespace
 }  // namespace sitenav

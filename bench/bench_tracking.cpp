@@ -35,11 +35,24 @@ struct Course {
   Pose2 start{20.0, 20.0, 0.0};
   Pose2 goal;
   Course() {
-    for (int i = 0; i < 200; ++i) { map.set(i, 0, true); map.set(i, 139, true); }
-    for (int j = 0; j < 140; ++j) { map.set(0, j, true); map.set(199, j, true); }
+    for (int i = 0; i < 200; ++i) {
+      map.set(i, 0, true);
+      map.set(i, 139, true);
+    }
+    for (int j = 0; j < 140; ++j) {
+      map.set(0, j, true);
+      map.set(199, j, true);
+    }
     std::vector<Pose2> w{start};
-    line(w, 75); arc(w, 10, kPi / 2, 6); line(w, 50); arc(w, 10, kPi / 2, 6); line(w, 50);
-    arc(w, 10, -kPi / 2, 6); line(w, 20); arc(w, 10, -kPi / 2, 6); line(w, 40);
+    line(w, 75);
+    arc(w, 10, kPi / 2, 6);
+    line(w, 50);
+    arc(w, 10, kPi / 2, 6);
+    line(w, 50);
+    arc(w, 10, -kPi / 2, 6);
+    line(w, 20);
+    arc(w, 10, -kPi / 2, 6);
+    line(w, 40);
     goal = w.back();
     trajectory = interpolatePath({PathSegment{Gear::Forward, w}});
   }
@@ -93,8 +106,8 @@ void BM_ClosedLoop300m(benchmark::State& state) {
   }
   state.counters["sim_s"] = r.duration_s;
   state.counters["drive_m"] = r.distance_m;
-  state.counters["realtime_x"] = benchmark::Counter(r.duration_s * static_cast<double>(state.iterations()),
-                                                    benchmark::Counter::kIsRate);
+  state.counters["realtime_x"] = benchmark::Counter(
+      r.duration_s * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
   state.SetLabel(toString(r.status));
 }
 BENCHMARK(BM_ClosedLoop300m)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond);

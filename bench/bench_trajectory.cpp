@@ -5,8 +5,8 @@
 #include <memory>
 #include <random>
 
-#include "sitenav/planning/site_generator.hpp"
 #include "sitenav/planning/planner.hpp"
+#include "sitenav/planning/site_generator.hpp"
 #include "sitenav/trajectory/footprint_checker.hpp"
 #include "sitenav/trajectory/local_interpolation.hpp"
 
@@ -24,7 +24,8 @@ struct Fixture {
   Fixture() : map(1100, 300, 1.0) {
     auto yOf = [](double x) { return 150.0 + 20.0 * std::sin(x / 60.0); };
     for (int i = 0; i < map.width(); i += 3) {
-      const int yl = static_cast<int>(yOf(i + 0.5) + 7.0), yr = static_cast<int>(yOf(i + 0.5) - 8.0);
+      const int yl = static_cast<int>(yOf(i + 0.5) + 7.0),
+                yr = static_cast<int>(yOf(i + 0.5) - 8.0);
       map.set(i, yl, true);
       map.set(i, yr, true);
     }
@@ -50,8 +51,11 @@ struct Counts {
   double min_clearance = 0.0, poses = 0.0, bounded = 0.0, measured = 0.0, ok = 0.0;
   Counts() = default;
   explicit Counts(const TrajectoryCheck& c)
-      : min_clearance(c.min_clearance_m), poses(double(c.poses_checked)),
-        bounded(double(c.poses_bounded)), measured(double(c.poses_measured)), ok(c.ok() ? 1.0 : 0.0) {}
+      : min_clearance(c.min_clearance_m),
+        poses(double(c.poses_checked)),
+        bounded(double(c.poses_bounded)),
+        measured(double(c.poses_measured)),
+        ok(c.ok() ? 1.0 : 0.0) {}
   void report(benchmark::State& state) const {
     state.counters["min_clearance_m"] = min_clearance;
     state.counters["poses"] = poses;
@@ -137,7 +141,11 @@ void BM_VerifyPiece30m(benchmark::State& state) {
   }
   n.report(state);
 }
-BENCHMARK(BM_VerifyPiece30m)->ArgNames({"blocked", "stop"})->Args({0, 0})->Args({1, 0})->Args({1, 1});
+BENCHMARK(BM_VerifyPiece30m)
+    ->ArgNames({"blocked", "stop"})
+    ->Args({0, 0})
+    ->Args({1, 0})
+    ->Args({1, 1});
 
 void BM_ClosestPointWarm(benchmark::State& state) {
   const CubicBSpline c = interpolateWaypoints(fixture().seg.waypoints, Gear::Forward);

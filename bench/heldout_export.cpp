@@ -19,8 +19,8 @@ namespace {
 
 void writeQuery(std::ofstream& csv, const Pose2& s, const Pose2& g) {
   char line[256];
-  std::snprintf(line, sizeof line, "%.4f,%.4f,%.4f,%.4f,%.4f,%.4f\n", s.x, s.y, rad2deg(s.yaw), g.x, g.y,
-                rad2deg(g.yaw));
+  std::snprintf(line, sizeof line, "%.4f,%.4f,%.4f,%.4f,%.4f,%.4f\n", s.x, s.y, rad2deg(s.yaw), g.x,
+                g.y, rad2deg(g.yaw));
   csv << line;
 }
 
@@ -32,13 +32,14 @@ int main(int argc, char** argv) {
     return 2;
   }
   const std::filesystem::path out = argv[1];
-  const std::uint64_t first = std::strtoull(argv[2], nullptr, 10), last = std::strtoull(argv[3], nullptr, 10);
+  const std::uint64_t first = std::strtoull(argv[2], nullptr, 10),
+                      last = std::strtoull(argv[3], nullptr, 10);
   const std::size_t per_yard = argc > 4 ? std::strtoul(argv[4], nullptr, 10) : 10;
   std::filesystem::create_directories(out);
   std::ofstream manifest(out / "manifest.csv");
   manifest << "family,seed,map,queries\n";
-  for (ManoeuvreFamily f : {ManoeuvreFamily::ParallelMove, ManoeuvreFamily::Bay, ManoeuvreFamily::DeadEnd,
-                            ManoeuvreFamily::Yard}) {
+  for (ManoeuvreFamily f : {ManoeuvreFamily::ParallelMove, ManoeuvreFamily::Bay,
+                            ManoeuvreFamily::DeadEnd, ManoeuvreFamily::Yard}) {
     for (std::uint64_t seed = first; seed <= last; ++seed) {
       const Manoeuvre m = generateManoeuvre(f, seed);
       const std::string stem = std::string(toString(f)) + "_" + std::to_string(seed);

@@ -13,8 +13,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     sitenav::TrajectoryConfig t;
     sitenav::parsePlannerSettings(text, "fuzz.yaml", c, t);
     if (!(c.max_time_s > 0.0 && c.max_time_s <= 3600.0 && c.max_expansions <= 100'000'000 &&
-          t.curvature_margin > 0.0 && t.curvature_margin <= 1.0 && !t.curve_radius_factors.empty() &&
-          t.check_spacing_m >= 0.001))
+          t.curvature_margin > 0.0 && t.curvature_margin <= 1.0 &&
+          !t.curve_radius_factors.empty() && t.check_spacing_m >= 0.001))
       __builtin_trap();
   } catch (const sitenav::InputError&) {
   }

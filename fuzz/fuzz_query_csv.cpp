@@ -11,7 +11,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::string text(reinterpret_cast<const char*>(data), size);
   try {
     for (const auto& q : sitenav::io::parseQueryCsv(text, "fuzz.csv"))
-      if (!(std::abs(q.start.x) <= 1e7 && std::abs(q.goal.y) <= 1e7 && std::isfinite(q.goal.yaw) && q.line >= 2))
+      if (!(std::abs(q.start.x) <= 1e7 && std::abs(q.goal.y) <= 1e7 && std::isfinite(q.goal.yaw) &&
+            q.line >= 2))
         __builtin_trap();
   } catch (const sitenav::InputError&) {
   }

@@ -12,12 +12,16 @@
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
   try {
-    const sitenav::io::Scenario sc = sitenav::io::parseScenario(text, "fuzz.yaml", "/nonexistent-sitenav-fuzz");
+    const sitenav::io::Scenario sc =
+        sitenav::io::parseScenario(text, "fuzz.yaml", "/nonexistent-sitenav-fuzz");
     // What the loader accepts lies in the documented ranges.
-    if (!(std::abs(sc.start.x) <= 1e7 && std::abs(sc.goal.y) <= 1e7 && std::isfinite(sc.start.yaw))) __builtin_trap();
-    if (!(sc.simulation.dt >= 1e-4 && sc.simulation.dt <= 0.1 && sc.simulation.max_time / sc.simulation.dt <= 1e7))
+    if (!(std::abs(sc.start.x) <= 1e7 && std::abs(sc.goal.y) <= 1e7 && std::isfinite(sc.start.yaw)))
       __builtin_trap();
-    if (!(sc.trajectory.check_spacing_m >= 0.001 && sc.trajectory.curve_waypoint_spacing_m >= 0.05)) __builtin_trap();
+    if (!(sc.simulation.dt >= 1e-4 && sc.simulation.dt <= 0.1 &&
+          sc.simulation.max_time / sc.simulation.dt <= 1e7))
+      __builtin_trap();
+    if (!(sc.trajectory.check_spacing_m >= 0.001 && sc.trajectory.curve_waypoint_spacing_m >= 0.05))
+      __builtin_trap();
   } catch (const sitenav::InputError&) {
   }
   return 0;

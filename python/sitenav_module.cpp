@@ -32,12 +32,15 @@ using namespace sitenav;
 namespace {
 
 /// nlohmann JSON -> Python objects, through the json module (exact, and no second converter).
-py::object toPython(const nlohmann::json& j) { return py::module_::import("json").attr("loads")(j.dump()); }
+py::object toPython(const nlohmann::json& j) {
+  return py::module_::import("json").attr("loads")(j.dump());
+}
 
 /// A str or os.PathLike (pathlib.Path) as a file name; nullopt for anything else.
 std::optional<std::string> pathOf(const py::object& o) {
   if (py::isinstance<py::str>(o)) return o.cast<std::string>();
-  if (py::hasattr(o, "__fspath__")) return py::module_::import("os").attr("fspath")(o).cast<std::string>();
+  if (py::hasattr(o, "__fspath__"))
+    return py::module_::import("os").attr("fspath")(o).cast<std::string>();
   return std::nullopt;
 }
 
@@ -48,7 +51,9 @@ std::string pathArg(const char* what, const py::object& o) {
 }
 
 /// A dict of file keys as the text the file parsers read (JSON is YAML).
-std::string dictText(const py::dict& d) { return py::module_::import("json").attr("dumps")(d).cast<std::string>(); }
+std::string dictText(const py::dict& d) {
+  return py::module_::import("json").attr("dumps")(d).cast<std::string>();
+}
 
 /// A float array of `rows` x `cols`, filled row-major by `fill(row, col)`.
 template <class F>
@@ -60,21 +65,27 @@ py::array_t<double> table(std::size_t rows, std::size_t cols, F&& fill) {
   return a;
 }
 
-GridMap gridFromArray(const py::array& occupied, double resolution, std::pair<double, double> origin) {
+GridMap gridFromArray(const py::array& occupied, double resolution,
+                      std::pair<double, double> origin) {
   const py::array_t<bool, py::array::c_style | py::array::forcecast> a(occupied);
-  if (a.ndim() != 2) throw InputError("GridMap.from_array", "occupied must be a 2-D array [row, col]");
+  if (a.ndim() != 2)
+    throw InputError("GridMap.from_array", "occupied must be a 2-D array [row, col]");
   const MapLoadOptions limits;
-  const auto rows = static_cast<std::size_t>(a.shape(0)), cols = static_cast<std::size_t>(a.shape(1));
+  const auto rows = static_cast<std::size_t>(a.shape(0)),
+             cols = static_cast<std::size_t>(a.shape(1));
   if (rows == 0 || cols == 0) throw InputError("GridMap.from_array", "occupied is empty");
   if (rows > limits.max_side || cols > limits.max_side || rows * cols > limits.max_cells)
-    throw InputError("GridMap.from_array", "the map is too large (at most " + std::to_string(limits.max_side) +
-                                               " cells a side and " + std::to_string(limits.max_cells) + " cells)");
+    throw InputError("GridMap.from_array",
+                     "the map is too large (at most " + std::to_string(limits.max_side) +
+                         " cells a side and " + std::to_string(limits.max_cells) + " cells)");
   if (!(resolution >= map_limits::kMinResolution && resolution <= map_limits::kMaxResolution))
-    throw InputError("GridMap.from_array", "resolution must be in [0.001, 100] m, got " + std::to_string(resolution));
+    throw InputError("GridMap.from_array",
+                     "resolution must be in [0.001, 100] m, got " + std::to_string(resolution));
   for (double o : {origin.first, origin.second})
     if (!(std::abs(o) <= map_limits::kMaxOriginAbs))
       throw InputError("GridMap.from_array", "origin must be finite with |x|, |y| <= 1e7 m");
-  GridMap m(static_cast<int>(cols), static_cast<int>(rows), resolution, Vec2(origin.first, origin.second));
+  GridMap m(static_cast<int>(cols), static_cast<int>(rows), resolution,
+            Vec2(origin.first, origin.second));
   auto v = a.unchecked<2>();
   for (std::size_t r = 0; r < rows; ++r)  // row 0 = bottom, as the grid's own rows
     for (std::size_t c = 0; c < cols; ++c) m.set(static_cast<int>(c), static_cast<int>(r), v(r, c));
@@ -93,7 +104,8 @@ Pose2 poseArg(const char* name, const std::vector<double>& p) {
   if (p.size() != 3) throw InputError(name, "expected (x, y, yaw_rad)");
   for (std::size_t i = 0; i < 2; ++i)
     if (!(std::abs(p[i]) <= pose_limits::kMaxCoordinate))
-      throw InputError(name, std::string(i == 0 ? "x" : "y") + " must be finite with |value| <= 1e7 m");
+      throw InputError(name,
+                       std::string(i == 0 ? "x" : "y") + " must be finite with |value| <= 1e7 m");
   if (!(std::abs(p[2]) <= deg2rad(pose_limits::kMaxYawDeg)))
     throw InputError(name, "yaw must be finite radians in [-2 pi, 2 pi]");
   return {p[0], p[1], normalizeAngle(p[2])};
@@ -103,13 +115,20 @@ Pose2 poseArg(const char* name, const std::vector<double>& p) {
 class PyPlanner {
  public:
   PyPlanner(const GridMap& map, const py::object& vehicle, const py::object& config) {
-    if (auto path = pathOf(vehicle)) vehicle_ = loadVehicleFile(*path);
-    else if (py::isinstance<py::dict>(vehicle)) vehicle_ = parseVehicleFile(dictText(vehicle), "vehicle");
-    else if (!vehicle.is_none()) throw InputError("vehicle", "must be None, a YAML file path or a dict");
-    applyVehicleMargins(vehicle_, config_, trajectory_);  // the machine's margin; `config` may override
-    if (auto path = pathOf(config)) loadPlannerSettingsFile(*path, config_, trajectory_);
-    else if (py::isinstance<py::dict>(config)) parsePlannerSettings(dictText(config), "config", config_, trajectory_);
-    else if (!config.is_none()) throw InputError("config", "must be None, a YAML file path or a dict");
+    if (auto path = pathOf(vehicle))
+      vehicle_ = loadVehicleFile(*path);
+    else if (py::isinstance<py::dict>(vehicle))
+      vehicle_ = parseVehicleFile(dictText(vehicle), "vehicle");
+    else if (!vehicle.is_none())
+      throw InputError("vehicle", "must be None, a YAML file path or a dict");
+    applyVehicleMargins(vehicle_, config_,
+                        trajectory_);  // the machine's margin; `config` may override
+    if (auto path = pathOf(config))
+      loadPlannerSettingsFile(*path, config_, trajectory_);
+    else if (py::isinstance<py::dict>(config))
+      parsePlannerSettings(dictText(config), "config", config_, trajectory_);
+    else if (!config.is_none())
+      throw InputError("config", "must be None, a YAML file path or a dict");
     try {
       map_ = std::make_shared<const PlanningMap>(map, vehicle_, config_);
     } catch (const std::invalid_argument& e) {
@@ -152,10 +171,16 @@ class PyPlanner {
 };
 
 py::array_t<double> samplesArray(const PlanResult& r) {
-  const std::vector<TrajectorySample> s = r ? r.trajectory.sample(0.25) : std::vector<TrajectorySample>{};
+  const std::vector<TrajectorySample> s =
+      r ? r.trajectory.sample(0.25) : std::vector<TrajectorySample>{};
   return table(s.size(), 7, [&](std::size_t i, std::size_t c) {
     const TrajectorySample& p = s[i];
-    const double row[7] = {p.s, p.pose.x, p.pose.y, p.pose.yaw, p.curvature, double(sign(p.direction)),
+    const double row[7] = {p.s,
+                           p.pose.x,
+                           p.pose.y,
+                           p.pose.yaw,
+                           p.curvature,
+                           double(sign(p.direction)),
                            double(p.segment)};
     return row[c];
   });
@@ -168,7 +193,8 @@ py::list segmentsList(const PlanResult& r) {
     const auto& w = seg.at("waypoints");
     py::dict d;
     d["direction"] = seg.at("direction").get<std::string>();
-    d["waypoints"] = table(w.size(), 3, [&](std::size_t i, std::size_t c) { return w[i][c].get<double>(); });
+    d["waypoints"] =
+        table(w.size(), 3, [&](std::size_t i, std::size_t c) { return w[i][c].get<double>(); });
     d["length_m"] = seg.at("length_m").get<double>();
     out.append(d);
   }
@@ -180,7 +206,8 @@ py::dict simulateScenario(const py::object& scenario, long long runs, std::optio
   const std::string path = pathArg("scenario", scenario);
   if (runs < 1 || runs > 100'000) throw InputError("runs", "must be an integer in [1, 100000]");
   if (seed && *seed < 0) throw InputError("seed", "must be an integer >= 0");
-  if (threads && (*threads < 0 || *threads > 256)) throw InputError("threads", "must be an integer in [0, 256]");
+  if (threads && (*threads < 0 || *threads > 256))
+    throw InputError("threads", "must be an integer in [0, 256]");
   nlohmann::json j;
   SimResult one;
   {
@@ -229,56 +256,77 @@ PYBIND11_MODULE(sitenav, m) {
     }
   });
 
-  py::class_<GridMap>(m, "GridMap", "A binary occupancy grid (occupied = True); cell (i, j) = (column, row from the bottom)")
-      .def_static("from_array", &gridFromArray, py::arg("occupied"), py::arg("resolution") = 1.0,
-                  py::arg("origin") = std::make_pair(0.0, 0.0),
-                  "A map from a bool array [row, col], row 0 = the bottom (south) row; resolution in "
-                  "metres per cell; origin = world position of the lower-left corner of cell (0, 0)")
+  py::class_<GridMap>(
+      m, "GridMap",
+      "A binary occupancy grid (occupied = True); cell (i, j) = (column, row from the bottom)")
+      .def_static(
+          "from_array", &gridFromArray, py::arg("occupied"), py::arg("resolution") = 1.0,
+          py::arg("origin") = std::make_pair(0.0, 0.0),
+          "A map from a bool array [row, col], row 0 = the bottom (south) row; resolution in "
+          "metres per cell; origin = world position of the lower-left corner of cell (0, 0)")
       .def_property_readonly("width", &GridMap::width, "columns")
       .def_property_readonly("height", &GridMap::height, "rows")
       .def_property_readonly("resolution", &GridMap::resolution, "metres per cell")
-      .def_property_readonly("origin", [](const GridMap& g) { return std::make_pair(g.origin().x(), g.origin().y()); },
-                             "world position [m] of the lower-left corner of cell (0, 0)")
+      .def_property_readonly(
+          "origin", [](const GridMap& g) { return std::make_pair(g.origin().x(), g.origin().y()); },
+          "world position [m] of the lower-left corner of cell (0, 0)")
       .def("to_array", &gridToArray, "The occupancy as a bool array [row, col], row 0 = bottom")
       .def("__repr__", [](const GridMap& g) {
-        return "<sitenav.GridMap " + std::to_string(g.width()) + " x " + std::to_string(g.height()) + " cells of " +
-               std::to_string(g.resolution()) + " m>";
+        return "<sitenav.GridMap " + std::to_string(g.width()) + " x " +
+               std::to_string(g.height()) + " cells of " + std::to_string(g.resolution()) + " m>";
       });
 
-  m.def("load_map", [](const py::object& path) { return loadMap(pathArg("path", path)); }, py::arg("path"),
-        "Loads a ROS map_server .yaml, a MovingAI .map or an ASCII .grid, as the CLI does");
+  m.def(
+      "load_map", [](const py::object& path) { return loadMap(pathArg("path", path)); },
+      py::arg("path"),
+      "Loads a ROS map_server .yaml, a MovingAI .map or an ASCII .grid, as the CLI does");
 
   py::class_<PlanResult>(m, "PlanResult", "The outcome of Planner.plan (the words of plan.json)")
-      .def_property_readonly("status", [](const PlanResult& r) { return std::string(toString(r.status)); })
-      .def_property_readonly("reason", [](const PlanResult& r) { return std::string(toString(r.reason)); })
+      .def_property_readonly("status",
+                             [](const PlanResult& r) { return std::string(toString(r.status)); })
+      .def_property_readonly("reason",
+                             [](const PlanResult& r) { return std::string(toString(r.reason)); })
       .def_property_readonly("message", [](const PlanResult& r) { return r.message; })
       .def_property_readonly("ok", [](const PlanResult& r) { return static_cast<bool>(r); })
       .def("__bool__", [](const PlanResult& r) { return static_cast<bool>(r); })
-      .def_property_readonly("stats", [](const PlanResult& r) { return toPython(planToJson(r).at("stats")); },
-                             "plan.json's stats as a dict")
-      .def_property_readonly("samples", &samplesArray,
-                             "numpy (N, 7): s [m], x [m], y [m], yaw [rad], curvature [1/m], direction "
-                             "(+1 forward, -1 backward), segment index; every <= 0.25 m")
-      .def_property_readonly("segments", &segmentsList,
-                             "per gear segment: {'direction', 'waypoints' numpy (K, 3) x, y, yaw_rad, 'length_m'}")
-      .def("to_json", [](const PlanResult& r) { return planJsonText(r); }, "The plan.json text, as sitenav plan -o writes it")
+      .def_property_readonly(
+          "stats", [](const PlanResult& r) { return toPython(planToJson(r).at("stats")); },
+          "plan.json's stats as a dict")
+      .def_property_readonly(
+          "samples", &samplesArray,
+          "numpy (N, 7): s [m], x [m], y [m], yaw [rad], curvature [1/m], direction "
+          "(+1 forward, -1 backward), segment index; every <= 0.25 m")
+      .def_property_readonly(
+          "segments", &segmentsList,
+          "per gear segment: {'direction', 'waypoints' numpy (K, 3) x, y, yaw_rad, 'length_m'}")
+      .def(
+          "to_json", [](const PlanResult& r) { return planJsonText(r); },
+          "The plan.json text, as sitenav plan -o writes it")
       .def("__repr__", [](const PlanResult& r) {
-        return "<sitenav.PlanResult " + std::string(toString(r.status)) + ", " + std::to_string(r.stats.length_m) + " m>";
+        return "<sitenav.PlanResult " + std::string(toString(r.status)) + ", " +
+               std::to_string(r.stats.length_m) + " m>";
       });
 
-  py::class_<PyPlanner>(m, "Planner", "The planner on one site: map, grown and block maps prepared once")
+  py::class_<PyPlanner>(m, "Planner",
+                        "The planner on one site: map, grown and block maps prepared once")
       .def(py::init<const GridMap&, const py::object&, const py::object&>(), py::arg("map"),
            py::arg("vehicle") = py::none(), py::arg("config") = py::none(),
-           "vehicle: None (Thor), a vehicle YAML path or a dict of its keys; config: None (defaults), "
+           "vehicle: None (Thor), a vehicle YAML path or a dict of its keys; config: None "
+           "(defaults), "
            "a planner YAML path or a dict of its keys (with an optional 'trajectory' dict)")
-      .def("plan", &PyPlanner::plan, py::arg("start"), py::arg("goal"), py::arg("time_budget_s") = py::none(),
-           "Plans from start to goal, each (x [m], y [m], yaw [rad]); time_budget_s: one deadline for the "
+      .def("plan", &PyPlanner::plan, py::arg("start"), py::arg("goal"),
+           py::arg("time_budget_s") = py::none(),
+           "Plans from start to goal, each (x [m], y [m], yaw [rad]); time_budget_s: one deadline "
+           "for the "
            "query (None: the config's, default 1 s)")
       .def_property_readonly("map", &PyPlanner::map, py::return_value_policy::copy);
 
-  m.def("simulate", &simulateScenario, py::arg("scenario"), py::arg("runs") = 1, py::arg("seed") = py::none(),
-        py::arg("threads") = py::none(),
-        "Plans and drives a scenario YAML as `sitenav simulate` does. Returns result.json as a dict; with "
-        "runs == 1 its 'trace' is numpy (N, 6) t, x, y, yaw, v, steer and 'estimates' numpy (N, 3); with "
-        "runs > 1 the dict holds 'runs' and 'summary' (a failed plan gives the single no_path result)");
+  m.def("simulate", &simulateScenario, py::arg("scenario"), py::arg("runs") = 1,
+        py::arg("seed") = py::none(), py::arg("threads") = py::none(),
+        "Plans and drives a scenario YAML as `sitenav simulate` does. Returns result.json as a "
+        "dict; with "
+        "runs == 1 its 'trace' is numpy (N, 6) t, x, y, yaw, v, steer and 'estimates' numpy (N, "
+        "3); with "
+        "runs > 1 the dict holds 'runs' and 'summary' (a failed plan gives the single no_path "
+        "result)");
 }

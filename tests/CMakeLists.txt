@@ -63,3 +63,7 @@ endforeach()
 # The pipeline's stages include only themselves and earlier stages (docs/ARCHITECTURE.md).
 add_test(NAME StageOrder COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check-stage-order.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(StageOrder PROPERTIES LABELS "structure")
+
+# Every C++ file is formatted with the repository's .clang-format (scripts/check-format.sh).
+add_test(NAME Format COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check-format.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(Format PROPERTIES LABELS "structure")

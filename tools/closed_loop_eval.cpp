@@ -15,14 +15,14 @@
 #include <string>
 #include <vector>
 
+#include "scenario_yaml.hpp"
 #include "sitenav/io/error.hpp"
 #include "sitenav/io/map_io.hpp"
 #include "sitenav/io/scenario_io.hpp"
 #include "sitenav/planning/planning_map.hpp"
 #include "sitenav/planning/site_generator.hpp"
-#include "sitenav/simulation/sensor_sim.hpp"
 #include "sitenav/simulation/monte_carlo.hpp"
-#include "scenario_yaml.hpp"
+#include "sitenav/simulation/sensor_sim.hpp"
 
 using namespace sitenav;
 
@@ -46,7 +46,8 @@ Manoeuvre longDrive(std::uint64_t seed, double end_clearance) {
   const PlanningMap pm(m.map, VehicleParams{});
   const FootprintChecker checker(m.map, VehicleParams{});
   for (const auto& [s, g] : generateQueries(pm, 200, 100.0, 1000.0, mixSeed(seed, 77))) {
-    if (checker.clearance(s, 10.0) < end_clearance || checker.clearance(g, 10.0) < end_clearance) continue;
+    if (checker.clearance(s, 10.0) < end_clearance || checker.clearance(g, 10.0) < end_clearance)
+      continue;
     m.start = s;
     m.goal = g;
     return m;
@@ -65,17 +66,20 @@ io::Scenario scenarioFor(const YAML::Node& tmpl, const std::string& source, cons
                            std::filesystem::path(source).parent_path().string());
 }
 
-void dumpScenario(const std::string& dir, const std::string& stem, const YAML::Node& tmpl, const Manoeuvre& m) {
+void dumpScenario(const std::string& dir, const std::string& stem, const YAML::Node& tmpl,
+                  const Manoeuvre& m) {
   std::filesystem::create_directories(dir);
   std::ofstream(std::filesystem::path(dir) / (stem + ".grid")) << toAsciiGrid(m.map);
-  std::ofstream(std::filesystem::path(dir) / (stem + ".yaml")) << scenarioText(tmpl, m, stem + ".grid") << '\n';
+  std::ofstream(std::filesystem::path(dir) / (stem + ".yaml"))
+      << scenarioText(tmpl, m, stem + ".grid") << '\n';
 }
 
 /// Everything the family summary needs of the runs of all its manoeuvres.
 struct Tally {
   int manoeuvres = 0, no_plan = 0;
   std::vector<SimResult> runs;
-  int open_runs = 0, open_reached = 0;  ///< runs on routes whose planned clearance >= --open-clearance
+  int open_runs = 0,
+      open_reached = 0;  ///< runs on routes whose planned clearance >= --open-clearance
 };
 
 double share(int n, int d) { return d > 0 ? 100.0 * n / d : 0.0; }
@@ -92,12 +96,16 @@ void printSummary(const std::string& name, const Tally& t, double tol_m, double 
   }
   std::printf("| %s | %d (%d not planned) | %d | ", name.c_str(), t.manoeuvres, t.no_plan, s.runs);
   for (std::size_t i = 0; i < s.status_counts.size(); ++i)
-    if (s.status_counts[i] > 0) std::printf("%s %d ", toString(static_cast<SimStatus>(i)), s.status_counts[i]);
-  std::printf("| %d | %d / %d | %.1f %% | %.1f %% | %.3f / %.3f / %.3f | %.2f / %.2f | %.3f / %.3f | %.2f | %.1f %% |\n",
-              s.contacts, t.open_reached, t.open_runs, share(within, s.runs), share(good, s.runs), s.final_position_error_m.p50,
-              s.final_position_error_m.p95, s.final_position_error_m.max, s.final_heading_error_deg.p95,
-              s.final_heading_error_deg.max, s.rms_lateral_error_m.p50, s.rms_lateral_error_m.max,
-              s.min_clearance_m, samples > 0 ? 100.0 * static_cast<double>(inside) / static_cast<double>(samples) : 0.0);
+    if (s.status_counts[i] > 0)
+      std::printf("%s %d ", toString(static_cast<SimStatus>(i)), s.status_counts[i]);
+  std::printf(
+      "| %d | %d / %d | %.1f %% | %.1f %% | %.3f / %.3f / %.3f | %.2f / %.2f | %.3f / %.3f | %.2f "
+      "| %.1f %% |\n",
+      s.contacts, t.open_reached, t.open_runs, share(within, s.runs), share(good, s.runs),
+      s.final_position_error_m.p50, s.final_position_error_m.p95, s.final_position_error_m.max,
+      s.final_heading_error_deg.p95, s.final_heading_error_deg.max, s.rms_lateral_error_m.p50,
+      s.rms_lateral_error_m.max, s.min_clearance_m,
+      samples > 0 ? 100.0 * static_cast<double>(inside) / static_cast<double>(samples) : 0.0);
 }
 
 }  // namespace
@@ -119,16 +127,20 @@ int main(int argc, char** argv) {
   app.add_option("--tolerance-deg", tol_deg, "the 'within' column's heading bound [deg]");
   std::string dump_dir, runs_csv_path;
   double time_budget = 0.0;
-  app.add_option("--time-budget", time_budget,
-                 "planning deadline per manoeuvre [s] (default: the template's, 1 s): a large one makes "
-                 "the plans, and so the figures, independent of the machine's load")
+  app.add_option(
+         "--time-budget", time_budget,
+         "planning deadline per manoeuvre [s] (default: the template's, 1 s): a large one makes "
+         "the plans, and so the figures, independent of the machine's load")
       ->check(CLI::Range(0.0, 3600.0));
-  app.add_option("--runs-csv", runs_csv_path,
-                 "one row per run (its seed reproduces it: simulation.seed in the dumped scenario)");
+  app.add_option(
+      "--runs-csv", runs_csv_path,
+      "one row per run (its seed reproduces it: simulation.seed in the dumped scenario)");
   app.add_option("--dump-dir", dump_dir,
-                 "write each manoeuvre as DIR/<family>_<seed>.grid + .yaml, a scenario for `sitenav simulate`");
+                 "write each manoeuvre as DIR/<family>_<seed>.grid + .yaml, a scenario for "
+                 "`sitenav simulate`");
   app.add_option("--open-clearance-m", open_clearance,
-                 "routes whose planned footprint clearance (start and goal included) is at least this count as open");
+                 "routes whose planned footprint clearance (start and goal included) is at least "
+                 "this count as open");
   CLI11_PARSE(app, argc, argv);
   try {
     const YAML::Node tmpl = YAML::LoadFile(tmpl_path);
@@ -136,13 +148,15 @@ int main(int argc, char** argv) {
     if (!csv_path.empty()) {
       csv.open(csv_path);
       csv << "family,seed,plan_status,runs,reached,stopped_uncertain,stopped_short,collision,other,"
-             "final_error_p50_m,final_error_max_m,heading_error_max_deg,rms_lateral_max_m,min_clearance_m\n";
+             "final_error_p50_m,final_error_max_m,heading_error_max_deg,rms_lateral_max_m,min_"
+             "clearance_m\n";
     }
     std::ofstream runs_csv;
     if (!runs_csv_path.empty()) {
       runs_csv.open(runs_csv_path);
       runs_csv << "family,seed,run,run_seed,status,abort_reason,final_error_m,heading_error_deg,"
-                  "min_clearance_m,uncertain_wait_s,corrections,duration_s,estimate_error_m,localization_error_m\n";
+                  "min_clearance_m,uncertain_wait_s,corrections,duration_s,estimate_error_m,"
+                  "localization_error_m\n";
     }
     std::map<std::string, Tally> tallies;
     std::vector<std::string> order;
@@ -167,7 +181,8 @@ int main(int argc, char** argv) {
         ++t.manoeuvres;
         if (!p.plan) {
           ++t.no_plan;
-          if (csv) csv << name << ',' << seed << ',' << toString(p.plan.status) << ",0,0,0,0,0,0,,,,,\n";
+          if (csv)
+            csv << name << ',' << seed << ',' << toString(p.plan.status) << ",0,0,0,0,0,0,,,,,\n";
           continue;
         }
         MonteCarloConfig mc;
@@ -184,16 +199,17 @@ int main(int argc, char** argv) {
         if (csv)
           csv << name << ',' << seed << ",ok," << s.runs << ',' << count(SimStatus::Reached) << ','
               << count(SimStatus::StoppedUncertain) << ',' << count(SimStatus::StoppedShort) << ','
-              << count(SimStatus::Collision) << ',' << other << ',' << s.final_position_error_m.p50 << ','
-              << s.final_position_error_m.max << ',' << s.final_heading_error_deg.max << ','
+              << count(SimStatus::Collision) << ',' << other << ',' << s.final_position_error_m.p50
+              << ',' << s.final_position_error_m.max << ',' << s.final_heading_error_deg.max << ','
               << s.rms_lateral_error_m.max << ',' << s.min_clearance_m << '\n';
         if (runs_csv)
           for (std::size_t i = 0; i < r.runs.size(); ++i) {
             const SimResult& x = r.runs[i];
-            runs_csv << name << ',' << seed << ',' << i << ',' << r.seeds[i] << ',' << toString(x.status) << ','
-                     << toString(x.abort_reason) << ',' << x.final_position_error_m << ','
-                     << x.final_heading_error_deg << ',' << x.min_clearance_m << ',' << x.uncertain_wait_s << ','
-                     << x.corrections << ',' << x.duration_s << ','
+            runs_csv << name << ',' << seed << ',' << i << ',' << r.seeds[i] << ','
+                     << toString(x.status) << ',' << toString(x.abort_reason) << ','
+                     << x.final_position_error_m << ',' << x.final_heading_error_deg << ','
+                     << x.min_clearance_m << ',' << x.uncertain_wait_s << ',' << x.corrections
+                     << ',' << x.duration_s << ','
                      << (x.final_estimate.position() - m.goal.position()).norm() << ','
                      << (x.final_estimate.position() - x.final_pose.position()).norm() << '\n';
           }
@@ -204,10 +220,13 @@ int main(int argc, char** argv) {
         }
       }
     }
-    std::printf("| family | manoeuvres | runs | statuses | contacts | reached on open routes | within %.2f m / %.1f deg | within 1 m / 5 deg | "
-                "final error p50 / p95 / max [m] | heading p95 / max [deg] | RMS lateral p50 / max [m] | "
-                "min clearance [m] | true error within 2 sigma |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
-                tol_m, tol_deg);
+    std::printf(
+        "| family | manoeuvres | runs | statuses | contacts | reached on open routes | within %.2f "
+        "m / %.1f deg | within 1 m / 5 deg | "
+        "final error p50 / p95 / max [m] | heading p95 / max [deg] | RMS lateral p50 / max [m] | "
+        "min clearance [m] | true error within 2 sigma "
+        "|\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
+        tol_m, tol_deg);
     Tally all;
     for (const std::string& name : order) {
       const Tally& t = tallies[name];

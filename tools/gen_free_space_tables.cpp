@@ -26,23 +26,28 @@ int main(int argc, char** argv) {
     return 2;
   }
   std::fprintf(f, "// Generated at build time by tools/gen_free_space_tables.cpp: do not edit.\n");
-  std::fprintf(f, "#include \"planning/free_space_defaults.hpp\"\n\nnamespace sitenav::detail {\nnamespace {\n");
+  std::fprintf(f,
+               "#include \"planning/free_space_defaults.hpp\"\n\nnamespace sitenav::detail "
+               "{\nnamespace {\n");
   const SearchConfig defaults;
   for (int parity : {0, 1})
     for (int gear : {1, -1}) {
-      const FreeSpaceTable t(defaults, detail::kPrecomputedBlockLength, parity, gear, FreeSpaceTable::kMargin);
+      const FreeSpaceTable t(defaults, detail::kPrecomputedBlockLength, parity, gear,
+                             FreeSpaceTable::kMargin);
       std::fprintf(f, "const std::vector<float> kTable%d%c = {", parity, gear > 0 ? 'F' : 'B');
       for (std::size_t i = 0; i < t.values().size(); ++i)
         // Hexadecimal floats: exact, and valid C++17 literals with the f suffix.
         std::fprintf(f, "%s%af,", i % 8 == 0 ? "\n    " : " ", static_cast<double>(t.values()[i]));
       std::fprintf(f, "};\n");
     }
-  std::fprintf(f, "}  // namespace\n\n"
-                  "const std::vector<float>* precomputedFreeSpaceTable(int parity, int arrival_gear) {\n"
-                  "  if (parity == 0) return arrival_gear > 0 ? &kTable0F : &kTable0B;\n"
-                  "  if (parity == 1) return arrival_gear > 0 ? &kTable1F : &kTable1B;\n"
-                  "  return nullptr;\n"
-                  "}\n\n}  // namespace sitenav::detail\n");
+  std::fprintf(
+      f,
+      "}  // namespace\n\n"
+      "const std::vector<float>* precomputedFreeSpaceTable(int parity, int arrival_gear) {\n"
+      "  if (parity == 0) return arrival_gear > 0 ? &kTable0F : &kTable0B;\n"
+      "  if (parity == 1) return arrival_gear > 0 ? &kTable1F : &kTable1B;\n"
+      "  return nullptr;\n"
+      "}\n\n}  // namespace sitenav::detail\n");
   if (std::fclose(f) != 0 || std::rename(tmp.c_str(), argv[1]) != 0) {
     std::fprintf(stderr, "gen_free_space_tables: %s: cannot write\n", argv[1]);
     return 2;

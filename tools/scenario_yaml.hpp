@@ -18,7 +18,8 @@ inline YAML::Node poseNode(const Pose2& p) {
 }
 
 /// A copy of `tmpl` with `map`, `start` and `goal` set.
-inline YAML::Node withPoses(const YAML::Node& tmpl, const std::string& map, const Pose2& start, const Pose2& goal) {
+inline YAML::Node withPoses(const YAML::Node& tmpl, const std::string& map, const Pose2& start,
+                            const Pose2& goal) {
   YAML::Node n = YAML::Clone(tmpl);
   n["map"] = map;
   n["start"] = poseNode(start);

@@ -33,11 +33,13 @@ double msSince(Clock::time_point t0) {
 /// drawSite draws the cell grid where a cell is at least this wide [px].
 constexpr double kCellGridPx = 10.0;
 
-/// Draws the legend (with the cell grid's entry when it is drawn), the caption and the scale bar in the bands of the picture's frame
-/// (render::Frame::standard), so none of them hides part of the site.
+/// Draws the legend (with the cell grid's entry when it is drawn), the caption and the scale bar in
+/// the bands of the picture's frame (render::Frame::standard), so none of them hides part of the
+/// site.
 void decorate(render::Canvas& c, const GridMap& site, std::vector<render::LegendEntry> legend,
               const std::vector<std::string>& caption) {
-  if (c.pixelsPerMetre() * site.resolution() >= kCellGridPx) legend.push_back({"cell grid", render::colors::kCellGrid});
+  if (c.pixelsPerMetre() * site.resolution() >= kCellGridPx)
+    legend.push_back({"cell grid", render::colors::kCellGrid});
   c.drawLegend(legend);
   c.drawCaption(caption);
   c.drawScaleBar();
@@ -299,17 +301,17 @@ int runDemo(const std::string& out_dir) {
   }
   std::printf("\n  pictures:\n");
   for (const std::string& p : pictures) std::printf("    %s\n", p.c_str());
-  std::printf("\n  %s\n", all_reached ? "every task reached its target"
-                                      : "NOT every task reached its target");
+  std::printf("\n  %s\n",
+              all_reached ? "every task reached its target" : "NOT every task reached its target");
   return all_reached ? 0 : 1;
 }
 
 }  // namespace
 
 void addDemoCommand(CLI::App& app, Runner& run) {
-  auto* sub = app.add_subcommand(
-      "demo",
-      "The embedded default: a built-in construction site, planned, driven in simulation and drawn");
+  auto* sub = app.add_subcommand("demo",
+                                 "The embedded default: a built-in construction site, planned, "
+                                 "driven in simulation and drawn");
   auto out_dir = std::make_shared<std::string>("out");
   sub->add_option("--out-dir", *out_dir, "Folder for the pictures (created if missing)")
       ->capture_default_str();

@@ -1,4 +1,6 @@
 // `sitenav plan`: lattice plan + verified B-spline trajectory (paper section II, issue 4).
+#include <unistd.h>
+
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -6,8 +8,6 @@
 #include <iostream>
 #include <memory>
 #include <stdexcept>
-
-#include <unistd.h>
 
 #include "commands.hpp"
 #include "sitenav/io/config_io.hpp"
@@ -72,7 +72,8 @@ void drawPlan(const std::string& path, const PlanningMap& pm, const PlanResult& 
   bool any_forward = false, any_backward = false;
   for (const auto& seg : r.segments) {
     (seg.direction == Gear::Forward ? any_forward : any_backward) = true;
-    for (const auto& w : seg.waypoints) canvas.drawPose(w, v, seg.direction == Gear::Forward ? fwd_print : back_print, 1.0);
+    for (const auto& w : seg.waypoints)
+      canvas.drawPose(w, v, seg.direction == Gear::Forward ? fwd_print : back_print, 1.0);
   }
   if (!samples.empty()) canvas.drawSamples(samples, 3.0);
   canvas.drawWaypoints(r.segments, 3.0);
@@ -108,12 +109,14 @@ Site prepareSite(const PlanOptions& o) {
   if (!o.vehicle.empty()) site.vehicle = loadVehicleFile(o.vehicle);
   PlannerConfig config;
   TrajectoryConfig tconfig;
-  applyVehicleMargins(site.vehicle, config, tconfig);  // the machine's margin; --config may override
+  applyVehicleMargins(site.vehicle, config,
+                      tconfig);  // the machine's margin; --config may override
   if (!o.config.empty()) loadPlannerSettingsFile(o.config, config, tconfig);
   if (!o.time_budget.empty()) {
     double s = 0.0;
     if (!parseDecimal(o.time_budget, s) || !(s > 0.0 && s <= 3600.0))
-      throw InputError("--time-budget", "must be a number of seconds in (0, 3600], got '" + o.time_budget + "'");
+      throw InputError("--time-budget",
+                       "must be a number of seconds in (0, 3600], got '" + o.time_budget + "'");
     config.time_budget_s = s;
   }
   GridMap map = loadMap(o.map);
@@ -177,19 +180,21 @@ int runPlan(const PlanOptions& o) {
   const PlanResult r = site.planner->plan(start, goal);
   if (!o.output.empty()) writePlanJson(o.output, r);
   if (!o.image.empty()) drawPlan(o.image, *site.map, r, start, goal);
-  std::printf("status %s\nreason %s\n%s\n", toString(r.status), toString(r.reason), r.message.c_str());
+  std::printf("status %s\nreason %s\n%s\n", toString(r.status), toString(r.reason),
+              r.message.c_str());
   if (r) {
     std::printf("segments %zu (", r.trajectory.segments().size());
     for (std::size_t i = 0; i < r.trajectory.segments().size(); ++i)
       std::printf("%s%s", i ? " " : "", toString(r.trajectory.segments()[i].direction));
-    std::printf(")\nlength %.2f m\ndirection changes %d\nmax |curvature| %.4f 1/m (limit %.4f)\n"
-                "min clearance %.2f m\n",
-                r.stats.length_m, r.stats.direction_changes, r.stats.max_abs_curvature,
-                vehicle.maxCurvature(), r.stats.min_clearance_m);
+    std::printf(
+        ")\nlength %.2f m\ndirection changes %d\nmax |curvature| %.4f 1/m (limit %.4f)\n"
+        "min clearance %.2f m\n",
+        r.stats.length_m, r.stats.direction_changes, r.stats.max_abs_curvature,
+        vehicle.maxCurvature(), r.stats.min_clearance_m);
   }
   std::printf("strategy %s\nexpansions %zu\nrepairs %d\ntrivial %s\nplanning time %.2f ms\n",
-              toString(r.strategy), r.stats.expansions, r.stats.repairs, r.stats.trivial ? "yes" : "no",
-              r.stats.planning_time_ms);
+              toString(r.strategy), r.stats.expansions, r.stats.repairs,
+              r.stats.trivial ? "yes" : "no", r.stats.planning_time_ms);
   if (!r) {
     std::cerr << "sitenav plan: " << toString(r.status) << ": " << r.message << '\n';
     return r.status == PlanStatus::InvalidInput ? 2 : 1;
@@ -203,20 +208,27 @@ void addPlanCommand(CLI::App& app, Runner& run) {
   auto opts = std::make_shared<PlanOptions>();
   auto* sub = app.add_subcommand(
       "plan", "Plan a drivable, verified B-spline trajectory from a start to a target pose");
-  sub->add_option("--map", opts->map, "Site map: ROS map_server .yaml, MovingAI .map or .grid (required)");
-  sub->add_option("--start", opts->start, "Start pose x,y,yaw_deg (rear axle, world metres; required)");
+  sub->add_option("--map", opts->map,
+                  "Site map: ROS map_server .yaml, MovingAI .map or .grid (required)");
+  sub->add_option("--start", opts->start,
+                  "Start pose x,y,yaw_deg (rear axle, world metres; required)");
   sub->add_option("--goal", opts->goal, "Target pose x,y,yaw_deg (required)");
-  sub->add_option("--vehicle", opts->vehicle, "Vehicle YAML (default: built-in Thor, vehicles/thor.yaml)");
-  sub->add_option("--config", opts->config, "Planner YAML (PlannerConfig keys, optional trajectory: {...})");
-  sub->add_flag("--cells", opts->cells,
-                "--start/--goal x,y are map cells: column, row from the top (MovingAI), the cell centre");
+  sub->add_option("--vehicle", opts->vehicle,
+                  "Vehicle YAML (default: built-in Thor, vehicles/thor.yaml)");
+  sub->add_option("--config", opts->config,
+                  "Planner YAML (PlannerConfig keys, optional trajectory: {...})");
+  sub->add_flag(
+      "--cells", opts->cells,
+      "--start/--goal x,y are map cells: column, row from the top (MovingAI), the cell centre");
   sub->add_option("-o,--output", opts->output, "Write plan.json (docs/FORMATS.md)");
   sub->add_option("--image", opts->image, "Draw the plan (.png or .svg)");
   sub->add_option("--time-budget", opts->time_budget,
                   "One deadline for each query [s] (default 1, config key time_budget_s)");
-  sub->add_option("--queries", opts->queries,
-                  "Batch: query CSV (header sx,sy,syaw_deg,gx,gy,gyaw_deg), the site prepared once");
-  sub->add_option("--csv", opts->csv, "Batch: result CSV (index,status,reason,length_m,planning_time_ms,strategy,...)");
+  sub->add_option(
+      "--queries", opts->queries,
+      "Batch: query CSV (header sx,sy,syaw_deg,gx,gy,gyaw_deg), the site prepared once");
+  sub->add_option("--csv", opts->csv,
+                  "Batch: result CSV (index,status,reason,length_m,planning_time_ms,strategy,...)");
   sub->callback([opts, &run] { run = [opts] { return runPlan(*opts); }; });
 }
 

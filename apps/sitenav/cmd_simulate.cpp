@@ -1,7 +1,9 @@
 // `sitenav simulate SCENARIO.yaml`: plans the scenario's drive, then drives it in closed loop
-// (paper section IV) and writes result.json (docs/FORMATS.md) and optionally a picture like the paper's
-// Figs. 11-14: planned path (blue forward, red backward), driven rear-axle path (pink),
+// (paper section IV) and writes result.json (docs/FORMATS.md) and optionally a picture like the
+// paper's Figs. 11-14: planned path (blue forward, red backward), driven rear-axle path (pink),
 // footprints at start, target and final pose. `--runs N > 1` runs the seeded Monte Carlo.
+#include <unistd.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -13,8 +15,6 @@
 #include <stdexcept>
 #include <string>
 #include <vector>
-
-#include <unistd.h>
 
 #include "commands.hpp"
 #include "progress.hpp"
@@ -89,17 +89,21 @@ void drawRuns(const std::string& path, const PlanningMap& pm, const PlanResult& 
     if (!e.add) continue;
     const OrientedBox b = toOrientedBox(e.box);
     const Vec2 u(std::cos(b.yaw), std::sin(b.yaw)), w(-u.y(), u.x());
-    c.drawPolygon({b.centre + b.half_length * u + b.half_width * w, b.centre - b.half_length * u + b.half_width * w,
-                   b.centre - b.half_length * u - b.half_width * w, b.centre + b.half_length * u - b.half_width * w},
+    c.drawPolygon({b.centre + b.half_length * u + b.half_width * w,
+                   b.centre - b.half_length * u + b.half_width * w,
+                   b.centre - b.half_length * u - b.half_width * w,
+                   b.centre + b.half_length * u - b.half_width * w},
                   render::colors::kSiteBox, render::colors::kSiteBoxFill, 2.0);
     std::string label = "t " + std::to_string(static_cast<int>(std::lround(e.t))) + " s";
     for (const SiteEvent& r : dyn.events)
-      if (!r.add && r.box_id == e.box_id) label += " - " + std::to_string(static_cast<int>(std::lround(r.t))) + " s";
+      if (!r.add && r.box_id == e.box_id)
+        label += " - " + std::to_string(static_cast<int>(std::lround(r.t))) + " s";
     c.drawText(b.centre, label, render::colors::kSiteBox, 13);
   }
   for (const Mover& m : dyn.movers) c.drawPolyline(m.path, render::colors::kMover, 2.0);
   // Earlier plans thinner: the last one is what the machine drove to the end.
-  for (std::size_t i = 0; i < plans.size(); ++i) c.drawSamples(plans[i], i + 1 == plans.size() ? 4.0 : 2.0);
+  for (std::size_t i = 0; i < plans.size(); ++i)
+    c.drawSamples(plans[i], i + 1 == plans.size() ? 4.0 : 2.0);
   render::Color path_color = render::colors::kDriven;
   if (!single) path_color.a = 0.5;
   for (const auto& d : driven) c.drawPolyline(d, path_color, single ? 2.0 : 1.0);
@@ -110,15 +114,15 @@ void drawRuns(const std::string& path, const PlanningMap& pm, const PlanResult& 
   if (!single) c.drawPoints(finals, render::colors::kFinal, 2.0);
   using render::Swatch;
   std::vector<render::LegendEntry> legend = render::mapLegend(true, true, pm.blockSize());
-  if (c.shadedOutside()) legend.push_back({"outside the map", render::colors::kOutside, Swatch::Area});
-  legend.insert(legend.end(),
-                {{"planned forward", render::colors::kForward},
-                 {"planned backward", render::colors::kBackward},
-                 {single ? "driven (rear axle)" : "driven, every run", path_color},
-                 {"start pose", render::colors::kStart, Swatch::Pose},
-                 {"target pose", render::colors::kTarget, Swatch::Pose},
-                 {single ? "final pose" : "final positions", render::colors::kFinal,
-                  single ? Swatch::Pose : Swatch::Dot}});
+  if (c.shadedOutside())
+    legend.push_back({"outside the map", render::colors::kOutside, Swatch::Area});
+  legend.insert(legend.end(), {{"planned forward", render::colors::kForward},
+                               {"planned backward", render::colors::kBackward},
+                               {single ? "driven (rear axle)" : "driven, every run", path_color},
+                               {"start pose", render::colors::kStart, Swatch::Pose},
+                               {"target pose", render::colors::kTarget, Swatch::Pose},
+                               {single ? "final pose" : "final positions", render::colors::kFinal,
+                                single ? Swatch::Pose : Swatch::Dot}});
   if (std::any_of(dyn.events.begin(), dyn.events.end(), [](const SiteEvent& e) { return e.add; }))
     legend.push_back({"box (appears at t, goes at t)", render::colors::kSiteBox, Swatch::Area});
   if (!dyn.movers.empty()) legend.push_back({"mover's path", render::colors::kMover});
@@ -127,7 +131,8 @@ void drawRuns(const std::string& path, const PlanningMap& pm, const PlanResult& 
     legend.push_back({"estimated (localization)", render::colors::kEstimate});
     legend.push_back({"GPS fixes", render::colors::kGps, Swatch::Dot});
   }
-  if (c.pixelsPerMetre() * pm.original().resolution() >= 10.0) legend.push_back({"cell grid", render::colors::kCellGrid});
+  if (c.pixelsPerMetre() * pm.original().resolution() >= 10.0)
+    legend.push_back({"cell grid", render::colors::kCellGrid});
   c.drawLegend(legend);
   c.drawCaption({sc.source, caption});
   c.drawScaleBar();
@@ -136,7 +141,8 @@ void drawRuns(const std::string& path, const PlanningMap& pm, const PlanResult& 
 
 std::string runCaption(const io::Scenario& sc, const SimResult& r) {
   char line[256];
-  std::snprintf(line, sizeof line, "%s (%s): final %.3f m, %.2f deg; lateral RMS %.3f m, max %.3f m",
+  std::snprintf(line, sizeof line,
+                "%s (%s): final %.3f m, %.2f deg; lateral RMS %.3f m, max %.3f m",
                 toString(r.status), toString(sc.simulation.localization), r.final_position_error_m,
                 r.final_heading_error_deg, r.rms_lateral_error_m, r.max_lateral_error_m);
   return line;
@@ -151,8 +157,8 @@ int runSimulate(const SimulateOptions& opt) {
     if (ext != ".png" && ext != ".svg")
       throw InputError("--image", "'" + opt.image + "': the picture must be a .png or .svg file");
     if (opt.runs > kMaxDrawnRuns)
-      throw InputError("--image", "draws at most " + std::to_string(kMaxDrawnRuns) + " runs, --runs is " +
-                                      std::to_string(opt.runs));
+      throw InputError("--image", "draws at most " + std::to_string(kMaxDrawnRuns) +
+                                      " runs, --runs is " + std::to_string(opt.runs));
   }
   io::Scenario sc = io::loadScenario(opt.scenario);
   if (opt.seed_given) sc.simulation.seed = opt.seed;
@@ -161,7 +167,8 @@ int runSimulate(const SimulateOptions& opt) {
 
   if (opt.runs > 1) {
     if (!plan) {
-      std::cerr << "sitenav simulate: planning failed: " << toString(plan.status) << ": " << plan.message << '\n';
+      std::cerr << "sitenav simulate: planning failed: " << toString(plan.status) << ": "
+                << plan.message << '\n';
       return 1;
     }
     MonteCarloConfig mc;
@@ -170,7 +177,8 @@ int runSimulate(const SimulateOptions& opt) {
     mc.threads = opt.threads;
     if (!opt.image.empty()) mc.trace_spacing_m = 0.25;
     // A person at a terminal sees one line rewritten in place; a log gets a line every tenth.
-    auto progress = std::make_shared<ProgressReporter>(stderr, isatty(2) == 1, "sitenav simulate", "runs");
+    auto progress =
+        std::make_shared<ProgressReporter>(stderr, isatty(2) == 1, "sitenav simulate", "runs");
     mc.progress = [progress](int done, int total) { progress->update(done, total); };
     const MonteCarloResult res = io::driveScenarioRuns(sc, prepared, mc);
     if (!opt.output.empty()) io::writeMonteCarloJson(opt.output, res, mc.seed);
@@ -179,27 +187,32 @@ int runSimulate(const SimulateOptions& opt) {
       std::vector<const SimResult*> runs;
       for (const SimResult& r : res.runs) runs.push_back(&r);
       char line[256];
-      std::snprintf(line, sizeof line, "%d runs (%s): %d reached, final error p50 %.3f m p95 %.3f m, contacts %d",
-                    s.runs, toString(sc.simulation.localization), s.reached, s.final_position_error_m.p50,
-                    s.final_position_error_m.p95, s.contacts);
+      std::snprintf(line, sizeof line,
+                    "%d runs (%s): %d reached, final error p50 %.3f m p95 %.3f m, contacts %d",
+                    s.runs, toString(sc.simulation.localization), s.reached,
+                    s.final_position_error_m.p50, s.final_position_error_m.p95, s.contacts);
       drawRuns(opt.image, *prepared.planning_map, plan, sc, runs, line);
     }
-    std::printf("%d runs: success %.1f %%, final error p50 %.3f m p95 %.3f m, heading p95 %.2f deg, "
-                "contacts %d\n",
-                s.runs, 100.0 * s.success_rate, s.final_position_error_m.p50,
-                s.final_position_error_m.p95, s.final_heading_error_deg.p95, s.contacts);
+    std::printf(
+        "%d runs: success %.1f %%, final error p50 %.3f m p95 %.3f m, heading p95 %.2f deg, "
+        "contacts %d\n",
+        s.runs, 100.0 * s.success_rate, s.final_position_error_m.p50, s.final_position_error_m.p95,
+        s.final_heading_error_deg.p95, s.contacts);
     return s.reached == s.runs ? 0 : 1;
   }
 
   const SimResult r = io::driveScenario(sc, prepared, !opt.image.empty());
   if (!opt.output.empty()) io::writeResultJson(opt.output, r, true);
-  if (!opt.image.empty()) drawRuns(opt.image, *prepared.planning_map, plan, sc, {&r}, runCaption(sc, r));
-  std::printf("%s: final error %.3f m, %.2f deg; lateral RMS %.3f m, max %.3f m; clearance %.2f m; "
-              "%.1f s, %.1f m; planning %.1f ms\n",
-              toString(r.status), r.final_position_error_m, r.final_heading_error_deg,
-              r.rms_lateral_error_m, r.max_lateral_error_m, r.min_clearance_m, r.duration_s,
-              r.distance_m, r.planning_time_ms);
-  if (r.status != SimStatus::Reached && !r.message.empty()) std::cerr << "sitenav simulate: " << r.message << '\n';
+  if (!opt.image.empty())
+    drawRuns(opt.image, *prepared.planning_map, plan, sc, {&r}, runCaption(sc, r));
+  std::printf(
+      "%s: final error %.3f m, %.2f deg; lateral RMS %.3f m, max %.3f m; clearance %.2f m; "
+      "%.1f s, %.1f m; planning %.1f ms\n",
+      toString(r.status), r.final_position_error_m, r.final_heading_error_deg,
+      r.rms_lateral_error_m, r.max_lateral_error_m, r.min_clearance_m, r.duration_s, r.distance_m,
+      r.planning_time_ms);
+  if (r.status != SimStatus::Reached && !r.message.empty())
+    std::cerr << "sitenav simulate: " << r.message << '\n';
   return r.status == SimStatus::Reached ? 0 : 1;
 }
 
@@ -212,14 +225,16 @@ void addSimulateCommand(CLI::App& app, Runner& run) {
   sub->add_option("scenario", opt->scenario, "Scenario YAML (docs/FORMATS.md; required)");
   sub->add_option("--runs", opt->runs_text, "Number of seeded runs, 1..100000 (> 1: Monte Carlo)");
   sub->add_option("--seed", opt->seed_text, "Base seed, 0..2^64-1 (overrides simulation.seed)");
-  sub->add_option("--threads", opt->threads_text, "Worker threads for --runs, 0..256 (0 = all cores)");
+  sub->add_option("--threads", opt->threads_text,
+                  "Worker threads for --runs, 0..256 (0 = all cores)");
   sub->add_option("-o,--output", opt->output, "result.json to write");
   sub->add_option("--image", opt->image, "Picture of the run (.png or .svg)");
   sub->callback([&run, opt] {
     run = [opt] {
       SimulateOptions& o = *opt;
       requireOption("scenario", o.scenario);
-      if (!o.runs_text.empty()) o.runs = static_cast<int>(parseIntegerOption("--runs", o.runs_text, 1, 100'000));
+      if (!o.runs_text.empty())
+        o.runs = static_cast<int>(parseIntegerOption("--runs", o.runs_text, 1, 100'000));
       if (!o.threads_text.empty())
         o.threads = static_cast<int>(parseIntegerOption("--threads", o.threads_text, 0, 256));
       o.seed_given = !o.seed_text.empty();

@@ -28,7 +28,8 @@ Pose2 parsePose(const std::string& option, const std::string& text);
 /// map and the text rows of a .grid), both whole numbers; the result is that cell's centre in
 /// world metres. `cell` is the parsed x,y of `text`. \throws InputError naming `option` for a
 /// fraction or a cell outside the map.
-Vec2 cellToWorld(const std::string& option, const std::string& text, const Vec2& cell, const GridMap& map);
+Vec2 cellToWorld(const std::string& option, const std::string& text, const Vec2& cell,
+                 const GridMap& map);
 /// Splits on commas and parses plain decimals (sitenav/io/numbers.hpp). \throws InputError
 std::vector<double> parseNumbers(const std::string& option, const std::string& text);
 /// A decimal integer option in [lo, hi]. \throws InputError naming `option`.

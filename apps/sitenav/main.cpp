@@ -50,11 +50,14 @@ int main(int argc, char** argv) {
     std::string what = e.what();
     if (dynamic_cast<const CLI::ExtrasError*>(&e) != nullptr) {
       // "The following arguments were not expected: 1 --star": name the unknown option.
-      std::istringstream words(what.substr(what.find(':') == std::string::npos ? 0 : what.find(':') + 1));
+      std::istringstream words(
+          what.substr(what.find(':') == std::string::npos ? 0 : what.find(':') + 1));
       std::string w, option, other;
       while (words >> w) {
-        if (w.size() > 1 && w[0] == '-' && option.empty()) option = w;
-        else if (other.empty()) other = w;
+        if (w.size() > 1 && w[0] == '-' && option.empty())
+          option = w;
+        else if (other.empty())
+          other = w;
       }
       what = !option.empty() ? "unknown option '" + option.substr(0, option.find('=')) + "'"
                              : "unexpected argument '" + other + "'";

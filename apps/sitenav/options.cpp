@@ -23,16 +23,19 @@ std::vector<double> parseNumbers(const std::string& option, const std::string& t
     while (b < e && (item[b] == ' ' || item[b] == '\t')) ++b;
     while (e > b && (item[e - 1] == ' ' || item[e - 1] == '\t')) --e;
     if (!parseDecimal(std::string_view(item).substr(b, e - b), v))
-      throw InputError(option, "'" + item + "' is not a plain decimal number (e.g. 12.5, -3, 1e2) in '" +
-                                   text + "'");
+      throw InputError(
+          option,
+          "'" + item + "' is not a plain decimal number (e.g. 12.5, -3, 1e2) in '" + text + "'");
     out.push_back(v);
   }
-  if (!text.empty() && text.back() == ',') throw InputError(option, "trailing comma in '" + text + "'");
+  if (!text.empty() && text.back() == ',')
+    throw InputError(option, "trailing comma in '" + text + "'");
   return out;
 }
 
 namespace {
-void checkCoordinates(const std::string& option, const std::vector<double>& v, const std::string& text) {
+void checkCoordinates(const std::string& option, const std::vector<double>& v,
+                      const std::string& text) {
   for (std::size_t i = 0; i < 2 && i < v.size(); ++i)
     if (std::abs(v[i]) > kMaxCoordinate)
       throw InputError(option, std::string(i == 0 ? "x" : "y") + " out of range in '" + text +
@@ -56,15 +59,18 @@ Pose2 parsePose(const std::string& option, const std::string& text) {
   return {v[0], v[1], normalizeAngle(deg2rad(v[2]))};
 }
 
-Vec2 cellToWorld(const std::string& option, const std::string& text, const Vec2& cell, const GridMap& map) {
+Vec2 cellToWorld(const std::string& option, const std::string& text, const Vec2& cell,
+                 const GridMap& map) {
   if (cell.x() != std::floor(cell.x()) || cell.y() != std::floor(cell.y()))
-    throw InputError(option, "with --cells x and y are whole cell numbers (column, row from the top), got '" +
-                                 text + "'");
+    throw InputError(
+        option, "with --cells x and y are whole cell numbers (column, row from the top), got '" +
+                    text + "'");
   const auto col = static_cast<long long>(cell.x()), row = static_cast<long long>(cell.y());
   if (col < 0 || row < 0 || col >= map.width() || row >= map.height())
     throw InputError(option, "cell " + std::to_string(col) + "," + std::to_string(row) +
-                                 " lies outside the map (columns 0.." + std::to_string(map.width() - 1) +
-                                 ", rows 0.." + std::to_string(map.height() - 1) + " from the top)");
+                                 " lies outside the map (columns 0.." +
+                                 std::to_string(map.width() - 1) + ", rows 0.." +
+                                 std::to_string(map.height() - 1) + " from the top)");
   // Row r from the top is grid row height-1-r from the bottom (docs/FORMATS.md, "Conventions").
   return map.cellCenter(static_cast<int>(col), map.height() - 1 - static_cast<int>(row));
 }
@@ -73,8 +79,8 @@ std::int64_t parseIntegerOption(const std::string& option, const std::string& te
                                 std::int64_t hi) {
   std::int64_t v = 0;
   if (!parseInteger(text, lo, hi, v))
-    throw InputError(option, "must be an integer >= " + std::to_string(lo) + " (at most " + std::to_string(hi) +
-                                 "), got '" + text + "'");
+    throw InputError(option, "must be an integer >= " + std::to_string(lo) + " (at most " +
+                                 std::to_string(hi) + "), got '" + text + "'");
   return v;
 }
 

@@ -10,9 +10,12 @@ std::string duration(double s) {
   char buf[32];
   if (!std::isfinite(s)) return "?";
   const long total = std::lround(s);
-  if (total < 60) std::snprintf(buf, sizeof buf, "%ld s", total);
-  else if (total < 3600) std::snprintf(buf, sizeof buf, "%ld min %02ld s", total / 60, total % 60);
-  else std::snprintf(buf, sizeof buf, "%ld h %02ld min", total / 3600, (total % 3600) / 60);
+  if (total < 60)
+    std::snprintf(buf, sizeof buf, "%ld s", total);
+  else if (total < 3600)
+    std::snprintf(buf, sizeof buf, "%ld min %02ld s", total / 60, total % 60);
+  else
+    std::snprintf(buf, sizeof buf, "%ld h %02ld min", total / 3600, (total % 3600) / 60);
   return buf;
 }
 }  // namespace

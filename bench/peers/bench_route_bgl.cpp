@@ -65,8 +65,10 @@ double bglLength(const Graph& g, const GridMap& m, Cell a, Cell b, std::vector<V
   try {
     boost::astar_search(g, s, Octile(m, b),
                         boost::visitor(GoalVisitor(t))
-                            .predecessor_map(boost::make_iterator_property_map(pred.begin(), get(boost::vertex_index, g)))
-                            .distance_map(boost::make_iterator_property_map(dist.begin(), get(boost::vertex_index, g)))
+                            .predecessor_map(boost::make_iterator_property_map(
+                                pred.begin(), get(boost::vertex_index, g)))
+                            .distance_map(boost::make_iterator_property_map(
+                                dist.begin(), get(boost::vertex_index, g)))
                             .weight_map(get(&EdgeProps::weight, g)));
   } catch (const FoundGoal&) {
     return dist[t];
@@ -79,7 +81,8 @@ double bglLength(const Graph& g, const GridMap& m, Cell a, Cell b, std::vector<V
 void BM_RouteVsBgl(benchmark::State& state, const std::string& name) {
   const int step = static_cast<int>(state.range(0));
   const auto dir = [] {
-    if (const char* env = std::getenv("SITENAV_DATA"); env && *env) return std::filesystem::path(env);
+    if (const char* env = std::getenv("SITENAV_DATA"); env && *env)
+      return std::filesystem::path(env);
     return std::filesystem::path(SITENAV_SOURCE_DIR) / ".." / "shared" / "data";
   }() / "movingai";
   const std::string map_path = (dir / name).string();
@@ -96,7 +99,9 @@ void BM_RouteVsBgl(benchmark::State& state, const std::string& name) {
   using Clock = std::chrono::steady_clock;
   double bgl_us = 0, ours_us = 0;
   std::size_t queries = 0, bgl_wrong = 0, ours_wrong = 0;
-  auto wrong = [](double len, double opt) { return !(len >= 0) || std::abs(len - opt) > 1e-4 * std::max(1.0, opt); };
+  auto wrong = [](double len, double opt) {
+    return !(len >= 0) || std::abs(len - opt) > 1e-4 * std::max(1.0, opt);
+  };
   for (auto _ : state) {
     for (std::size_t k = 0; k < scen.size(); k += static_cast<std::size_t>(step)) {
       const auto& s = scen[k];

@@ -85,7 +85,8 @@ class FootprintGrid {
       const int j0 = static_cast<int>(std::floor((ylo - org.y()) / res));
       const int j1 = static_cast<int>(std::floor((yhi - org.y()) / res));
       if (j0 < 0 || j1 >= h) return true;
-      const std::uint32_t* col = &prefix_[static_cast<std::size_t>(i) * static_cast<std::size_t>(h + 1)];
+      const std::uint32_t* col =
+          &prefix_[static_cast<std::size_t>(i) * static_cast<std::size_t>(h + 1)];
       if (col[j1 + 1] != col[j0]) return true;
     }
     return false;

@@ -5,12 +5,6 @@
 /// the planners a user would pick (RRT*, BIT*, RRTConnect), each followed by OMPL's
 /// PathSimplifier. The simplified path is sampled densely along its Reeds-Shepp pieces, cusps
 /// included, so that the project's own checks can judge it exactly like sitenav's trajectories.
-#include <chrono>
-#include <cmath>
-#include <memory>
-#include <string>
-#include <vector>
-
 #include <ompl/base/ScopedState.h>
 #include <ompl/base/spaces/ReedsSheppStateSpace.h>
 #include <ompl/geometric/PathGeometric.h>
@@ -18,6 +12,12 @@
 #include <ompl/geometric/planners/informedtrees/BITstar.h>
 #include <ompl/geometric/planners/rrt/RRTConnect.h>
 #include <ompl/geometric/planners/rrt/RRTstar.h>
+
+#include <chrono>
+#include <cmath>
+#include <memory>
+#include <string>
+#include <vector>
 
 #include "footprint_grid.hpp"
 #include "path_metrics.hpp"
@@ -30,20 +30,23 @@ enum class OmplPlanner { RRTstar, BITstar, RRTConnect };
 
 inline const char* toString(OmplPlanner p) {
   switch (p) {
-    case OmplPlanner::RRTstar: return "ompl_rrtstar";
-    case OmplPlanner::BITstar: return "ompl_bitstar";
-    case OmplPlanner::RRTConnect: return "ompl_rrtconnect";
+    case OmplPlanner::RRTstar:
+      return "ompl_rrtstar";
+    case OmplPlanner::BITstar:
+      return "ompl_bitstar";
+    case OmplPlanner::RRTConnect:
+      return "ompl_rrtconnect";
   }
   return "?";
 }
 
 /// Outcome of one OMPL run.
 struct OmplRun {
-  bool exact = false;                ///< OMPL reported an exact solution
-  double time_ms = 0.0;              ///< [ms] wall time: solve + simplify
-  double solve_ms = 0.0;             ///< [ms] wall time of solve() alone
-  std::string status;                ///< OMPL's PlannerStatus as text
-  std::vector<PathSample> samples;   ///< dense samples of the simplified path (empty if none)
+  bool exact = false;               ///< OMPL reported an exact solution
+  double time_ms = 0.0;             ///< [ms] wall time: solve + simplify
+  double solve_ms = 0.0;            ///< [ms] wall time of solve() alone
+  std::string status;               ///< OMPL's PlannerStatus as text
+  std::vector<PathSample> samples;  ///< dense samples of the simplified path (empty if none)
 };
 
 class OmplHarness {
@@ -90,9 +93,15 @@ class OmplHarness {
     ss.setStartAndGoalStates(a, b);
     const auto si = ss.getSpaceInformation();
     switch (which) {
-      case OmplPlanner::RRTstar: ss.setPlanner(std::make_shared<og::RRTstar>(si)); break;
-      case OmplPlanner::BITstar: ss.setPlanner(std::make_shared<og::BITstar>(si)); break;
-      case OmplPlanner::RRTConnect: ss.setPlanner(std::make_shared<og::RRTConnect>(si)); break;
+      case OmplPlanner::RRTstar:
+        ss.setPlanner(std::make_shared<og::RRTstar>(si));
+        break;
+      case OmplPlanner::BITstar:
+        ss.setPlanner(std::make_shared<og::BITstar>(si));
+        break;
+      case OmplPlanner::RRTConnect:
+        ss.setPlanner(std::make_shared<og::RRTConnect>(si));
+        break;
     }
     ss.setup();
     OmplRun out;
@@ -136,7 +145,8 @@ class OmplHarness {
           const double t = (done + std::abs(len) * q / n) / total;
           rs->interpolate(s0, s1, std::min(1.0, t), first_time, cached, tmp);
           const auto* se2 = tmp->as<ob::SE2StateSpace::StateType>();
-          out.push_back({Pose2{se2->getX(), se2->getY(), normalizeAngle(se2->getYaw())}, gear, piece});
+          out.push_back(
+              {Pose2{se2->getX(), se2->getY(), normalizeAngle(se2->getYaw())}, gear, piece});
         }
         done += std::abs(len);
         ++piece;

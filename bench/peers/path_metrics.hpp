@@ -20,18 +20,20 @@ struct PathSample {
 };
 
 struct PathMetrics {
-  double length_m = 0.0;          ///< [m] sum of sample-to-sample distances
-  int direction_changes = 0;      ///< gear flips along the path
-  double max_curvature = 0.0;     ///< [1/m] largest |d yaw / d s| between neighbouring samples
-  double min_clearance_m = std::numeric_limits<double>::infinity();  ///< [m] footprint vs original map
-  double end_position_error_m = 0.0;  ///< [m] last sample to the goal
-  double end_yaw_error_rad = 0.0;     ///< [rad] last sample to the goal
+  double length_m = 0.0;       ///< [m] sum of sample-to-sample distances
+  int direction_changes = 0;   ///< gear flips along the path
+  double max_curvature = 0.0;  ///< [1/m] largest |d yaw / d s| between neighbouring samples
+  double min_clearance_m =
+      std::numeric_limits<double>::infinity();  ///< [m] footprint vs original map
+  double end_position_error_m = 0.0;            ///< [m] last sample to the goal
+  double end_yaw_error_rad = 0.0;               ///< [rad] last sample to the goal
 };
 
 /// Measures a sampled path. `clearance(pose)` is the project's footprint-vs-original-map
 /// clearance [m] (<= 0 = contact); it is evaluated at every sample.
 template <class ClearanceFn>
-PathMetrics measurePath(const std::vector<PathSample>& s, const Pose2& goal, ClearanceFn&& clearance) {
+PathMetrics measurePath(const std::vector<PathSample>& s, const Pose2& goal,
+                        ClearanceFn&& clearance) {
   PathMetrics m;
   if (s.empty()) return m;
   int last_gear = 0;

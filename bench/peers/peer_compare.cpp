@@ -12,9 +12,13 @@
 ///
 /// Usage: peer_compare --out runs.csv [--sets sites,parallel,tpcap] [--budgets 0.1,1,5]
 ///   [--budget-queries 1=50,5=10] [--site-queries 100] [--parallel-variants 5]
-///   [--tpcap-dir DIR] [--tpcap-vehicle vehicles/tpcap_car.yaml] [--tpcap-res 0.1] [--tpcap-block 12] [--tpcap-growth 3] [--tpcap-sweep]
+///   [--tpcap-dir DIR] [--tpcap-vehicle vehicles/tpcap_car.yaml] [--tpcap-res 0.1] [--tpcap-block
+///   12] [--tpcap-growth 3] [--tpcap-sweep]
 ///   [--seed 1] [--planners sitenav,rrtstar,bitstar,rrtconnect] [--sitenav-config planner.yaml]
 ///   [--self-check]
+#include <ompl/util/Console.h>
+#include <ompl/util/RandomNumbers.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -28,9 +32,6 @@
 #include <sstream>
 #include <string>
 #include <vector>
-
-#include <ompl/util/Console.h>
-#include <ompl/util/RandomNumbers.h>
 
 #include "footprint_grid.hpp"
 #include "ompl_harness.hpp"
@@ -63,8 +64,8 @@ struct Options {
   std::string tpcap_dir = std::string(SITENAV_SOURCE_DIR) + "/../shared/data/tpcap";
   double tpcap_res = 0.1;
   std::string tpcap_vehicle = std::string(SITENAV_SOURCE_DIR) + "/vehicles/tpcap_car.yaml";
-  int tpcap_block = 0;    ///< sitenav block size on TPCAP [cells]; 0 = planner default
-  int tpcap_growth = -1;  ///< sitenav region growing on TPCAP [cells]; -1 = planner default
+  int tpcap_block = 0;       ///< sitenav block size on TPCAP [cells]; 0 = planner default
+  int tpcap_growth = -1;     ///< sitenav region growing on TPCAP [cells]; -1 = planner default
   bool tpcap_sweep = false;  ///< also log sitenav with 12 block/growth combinations on TPCAP
   /// Planner settings file (docs/FORMATS.md) applied on top of each set's sitenav settings.
   std::string sitenav_config;
@@ -106,7 +107,8 @@ Options parseOptions(int argc, char** argv) {
       if (k + 1 >= argc) throw InputError(a, "needs a value");
       return argv[++k];
     };
-    if (a == "--out") o.out = value();
+    if (a == "--out")
+      o.out = value();
     else if (a == "--sets") {
       const auto l = splitList(value());
       o.sets = {l.begin(), l.end()};
@@ -135,24 +137,35 @@ Options parseOptions(int argc, char** argv) {
         o.budget_queries[parseDouble("--budget-queries", item.substr(0, eq))] =
             parseCount("--budget-queries", item.substr(eq + 1));
       }
-    } else if (a == "--site-queries") o.site_queries = parseCount(a, value());
-    else if (a == "--parallel-variants") o.parallel_variants = parseCount(a, value());
-    else if (a == "--tpcap-dir") o.tpcap_dir = value();
+    } else if (a == "--site-queries")
+      o.site_queries = parseCount(a, value());
+    else if (a == "--parallel-variants")
+      o.parallel_variants = parseCount(a, value());
+    else if (a == "--tpcap-dir")
+      o.tpcap_dir = value();
     else if (a == "--tpcap-res") {
       o.tpcap_res = parseDouble(a, value());
       if (!(o.tpcap_res > 0.0)) throw InputError(a, "resolution must be > 0");
-    } else if (a == "--tpcap-vehicle") o.tpcap_vehicle = value();
-    else if (a == "--tpcap-block") o.tpcap_block = parseCount(a, value());
-    else if (a == "--tpcap-growth") o.tpcap_growth = parseCount(a, value());
-    else if (a == "--seed") o.seed = static_cast<unsigned>(parseCount(a, value()));
-    else if (a == "--tpcap-sweep") o.tpcap_sweep = true;
-    else if (a == "--sitenav-config") o.sitenav_config = value();
-    else if (a == "--self-check") o.self_check = true;
+    } else if (a == "--tpcap-vehicle")
+      o.tpcap_vehicle = value();
+    else if (a == "--tpcap-block")
+      o.tpcap_block = parseCount(a, value());
+    else if (a == "--tpcap-growth")
+      o.tpcap_growth = parseCount(a, value());
+    else if (a == "--seed")
+      o.seed = static_cast<unsigned>(parseCount(a, value()));
+    else if (a == "--tpcap-sweep")
+      o.tpcap_sweep = true;
+    else if (a == "--sitenav-config")
+      o.sitenav_config = value();
+    else if (a == "--self-check")
+      o.self_check = true;
     else if (a == "--help" || a == "-h") {
       std::cout << "usage: peer_compare --out runs.csv [--sets sites,parallel,tpcap] [--budgets "
                    "0.1,1,5] [--budget-queries 1=50,5=10] [--site-queries 100] "
                    "[--parallel-variants 5] [--tpcap-dir DIR] [--tpcap-res 0.1] [--seed 1] "
-                   "[--tpcap-vehicle YAML] [--tpcap-block CELLS] [--tpcap-growth CELLS] [--tpcap-sweep] [--sitenav-config YAML] "
+                   "[--tpcap-vehicle YAML] [--tpcap-block CELLS] [--tpcap-growth CELLS] "
+                   "[--tpcap-sweep] [--sitenav-config YAML] "
                    "[--planners sitenav,rrtstar,bitstar,rrtconnect] [--self-check]\n";
       std::exit(0);
     } else
@@ -220,8 +233,7 @@ sp::ProblemSet sitesSet(const Options& opt) {
   addLengthVariant(set);
   const int n_sites = std::max(1, std::min(10, opt.site_queries));
   const int per_site = (opt.site_queries + n_sites - 1) / n_sites;
-  set.maps = sp::constructionSites(n_sites, per_site, opt.seed, set.vehicle,
-                                   set.sitenav_config);
+  set.maps = sp::constructionSites(n_sites, per_site, opt.seed, set.vehicle, set.sitenav_config);
   return set;
 }
 
@@ -260,7 +272,8 @@ sp::ProblemSet tpcapSet(const Options& opt) {
         sp::ProblemSet::SitenavVariant v{"", set.sitenav_config, set.sitenav_traj};
         v.config.block_size_cells = b;
         v.config.growth_cells = g < 0 ? std::nullopt : std::optional<int>(g);
-        v.name = "sitenav_b" + std::to_string(b) + "_g" + (g < 0 ? std::string("def") : std::to_string(g));
+        v.name = "sitenav_b" + std::to_string(b) + "_g" +
+                 (g < 0 ? std::string("def") : std::to_string(g));
         set.sitenav_variants.push_back(v);
       }
     }
@@ -307,8 +320,8 @@ bool selfCheck(const Options& opt) {
   // squares: the boundary cells on either side touch it), 11 x 11 = 121 cells.
   GridMap g(40, 40, 0.1);
   sp::rasterizePolygons(g, {{{1.0, 1.0}, {2.0, 1.0}, {2.0, 2.0}, {1.0, 2.0}}});
-  expect(g.occupiedCount() == 121, "square rasterises to 121 cells, got " +
-                                       std::to_string(g.occupiedCount()));
+  expect(g.occupiedCount() == 121,
+         "square rasterises to 121 cells, got " + std::to_string(g.occupiedCount()));
   // A thin sliver inside one cell still occupies it.
   GridMap g2(10, 10, 1.0);
   sp::rasterizePolygons(g2, {{{3.2, 3.2}, {3.4, 3.25}, {3.3, 3.3}}});
@@ -380,9 +393,12 @@ struct Row {
 std::string csvText(const std::string& t) {
   std::string out = "\"";
   for (char ch : t) {
-    if (ch == '"') out += "\"\"";
-    else if (ch == '\n' || ch == '\r') out += ' ';
-    else out += ch;
+    if (ch == '"')
+      out += "\"\"";
+    else if (ch == '\n' || ch == '\r')
+      out += ' ';
+    else
+      out += ch;
   }
   return out + "\"";
 }
@@ -406,8 +422,9 @@ class CsvLog {
     std::snprintf(buf, sizeof buf, "%s,%s,%s,%.3g,%d,%s,%.4f,%.4f,%.4f,", r.set.c_str(),
                   r.problem.c_str(), r.planner.c_str(), r.budget_s, r.success ? 1 : 0,
                   r.status.c_str(), r.time_ms, r.solve_ms, r.prep_ms);
-    out_ << buf << num(r.m.length_m) << ',' << (has_path ? std::to_string(r.m.direction_changes) : "")
-         << ',' << num(r.m.min_clearance_m) << ',' << num(r.m.max_curvature) << ','
+    out_ << buf << num(r.m.length_m) << ','
+         << (has_path ? std::to_string(r.m.direction_changes) : "") << ','
+         << num(r.m.min_clearance_m) << ',' << num(r.m.max_curvature) << ','
          << num(r.m.end_position_error_m) << ',' << num(sitenav::rad2deg(r.m.end_yaw_error_rad))
          << ',' << csvText(r.note) << '\n';
     out_.flush();
@@ -423,7 +440,8 @@ std::string verdict(const sp::PathMetrics& m, const VehicleParams& v) {
   // 1e-3 relative: the finite-difference estimate of an exact 1/R arc is within 1e-5 of it.
   if (m.max_curvature > v.maxCurvature() * (1.0 + 1e-3)) return "curvature";
   if (!(m.min_clearance_m > 0.0)) return "collision";
-  if (m.end_position_error_m > 0.05 || m.end_yaw_error_rad > sitenav::deg2rad(1.0)) return "goal_miss";
+  if (m.end_position_error_m > 0.05 || m.end_yaw_error_rad > sitenav::deg2rad(1.0))
+    return "goal_miss";
   return "ok";
 }
 
@@ -432,7 +450,8 @@ double msSince(std::chrono::steady_clock::time_point t0) {
 }
 
 void runSet(const sp::ProblemSet& set, const Options& opt, CsvLog& log) {
-  const double spacing = std::min(0.05, set.maps.empty() ? 0.05 : set.maps[0].map->resolution() / 2);
+  const double spacing =
+      std::min(0.05, set.maps.empty() ? 0.05 : set.maps[0].map->resolution() / 2);
   std::size_t done = 0;
   const std::size_t total = set.queryCount();
   for (const sp::MapCase& mc : set.maps) {
@@ -542,7 +561,8 @@ int main(int argc, char** argv) {
     if (opt.sets.count("sites")) runSet(sitesSet(opt), opt, log);
     if (opt.sets.count("parallel")) runSet(parallelSet(opt), opt, log);
     if (opt.sets.count("tpcap")) runSet(tpcapSet(opt), opt, log);
-    std::fprintf(stderr, "peer_compare: done in %.1f s -> %s\n", msSince(t0) / 1000.0, opt.out.c_str());
+    std::fprintf(stderr, "peer_compare: done in %.1f s -> %s\n", msSince(t0) / 1000.0,
+                 opt.out.c_str());
   } catch (const InputError& e) {
     std::cerr << "peer_compare: " << e.what() << "\n";
     return 2;

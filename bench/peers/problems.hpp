@@ -10,10 +10,10 @@
 
 #include "sitenav/core/vehicle.hpp"
 #include "sitenav/grid/grid_map.hpp"
-#include "sitenav/planning/site_generator.hpp"
 #include "sitenav/planning/planner.hpp"
 #include "sitenav/planning/planner_config.hpp"
 #include "sitenav/planning/planning_map.hpp"
+#include "sitenav/planning/site_generator.hpp"
 #include "tpcap.hpp"
 
 namespace sitenav::peers {
@@ -36,10 +36,10 @@ struct MapCase {
 };
 
 struct ProblemSet {
-  std::string name;             ///< "sites", "parallel", "tpcap"
+  std::string name;  ///< "sites", "parallel", "tpcap"
   VehicleParams vehicle;
-  PlannerConfig sitenav_config;      ///< sitenav's lattice configuration for this set
-  TrajectoryConfig sitenav_traj;     ///< sitenav's trajectory configuration for this set
+  PlannerConfig sitenav_config;   ///< sitenav's lattice configuration for this set
+  TrajectoryConfig sitenav_traj;  ///< sitenav's trajectory configuration for this set
   /// Extra sitenav configurations logged under their own planner name (a tuning sweep shown
   /// beside the chosen configuration, so that "we tried" is measured, not claimed).
   struct SitenavVariant {
@@ -48,7 +48,7 @@ struct ProblemSet {
     TrajectoryConfig traj;
   };
   std::vector<SitenavVariant> sitenav_variants;
-  double ompl_check_step = 0.1;      ///< [m] OMPL motion-check spacing
+  double ompl_check_step = 0.1;  ///< [m] OMPL motion-check spacing
   std::vector<MapCase> maps;
   std::size_t queryCount() const {
     std::size_t n = 0;
@@ -90,7 +90,8 @@ inline std::vector<MapCase> parallelMoves(int variants, std::uint32_t seed) {
     // The pile starts `g` metres in front of the footprint and covers the lateral band of both
     // poses plus a few metres either side, so that driving straight on is not an option.
     const double px = start.x + thor.length_front + g;
-    fillBox(*map, px, start.y - thor.width / 2 - e_lo, px + d, start.y + 5.0 + thor.width / 2 + e_hi);
+    fillBox(*map, px, start.y - thor.width / 2 - e_lo, px + d,
+            start.y + 5.0 + thor.width / 2 + e_hi);
     MapCase mc;
     mc.id = "parallel_v" + std::to_string(v);
     mc.map = map;
@@ -106,8 +107,8 @@ inline std::vector<MapCase> parallelMoves(int variants, std::uint32_t seed) {
 /// Generated construction sites (the planner benchmark's generator): `n_sites` seeded sites
 /// whose side cycles through 300, 500 and 1000 m, 1 m cells, `per_site` start/goal pairs each
 /// 20-90 % of the side apart.
-inline std::vector<MapCase> constructionSites(int n_sites, int per_site,
-                                              std::uint64_t seed, const VehicleParams& vehicle,
+inline std::vector<MapCase> constructionSites(int n_sites, int per_site, std::uint64_t seed,
+                                              const VehicleParams& vehicle,
                                               const PlannerConfig& config) {
   static constexpr double kSizes[] = {300.0, 500.0, 1000.0};
   std::vector<MapCase> out;

@@ -22,11 +22,11 @@ namespace sitenav::peers {
 
 /// One parking problem in a local frame.
 struct TpcapCase {
-  std::string name;                        ///< e.g. "Case7"
-  Pose2 start;                             ///< [m, rad] local frame
-  Pose2 goal;                              ///< [m, rad] local frame
-  std::vector<std::vector<Vec2>> polygons; ///< obstacle polygons [m], local frame
-  Vec2 shift = Vec2::Zero();               ///< [m] subtracted from the file's coordinates
+  std::string name;                         ///< e.g. "Case7"
+  Pose2 start;                              ///< [m, rad] local frame
+  Pose2 goal;                               ///< [m, rad] local frame
+  std::vector<std::vector<Vec2>> polygons;  ///< obstacle polygons [m], local frame
+  Vec2 shift = Vec2::Zero();                ///< [m] subtracted from the file's coordinates
 };
 
 /// Parses one TPCAP row. \throws InputError naming `source` for anything malformed
@@ -45,8 +45,8 @@ inline TpcapCase parseTpcap(const std::string& text, const std::string& source) 
       try {
         d = std::stod(item.substr(first), &used);
       } catch (const std::exception&) {
-        throw InputError(source, "field " + std::to_string(v.size() + 1) + " is not a number: '" +
-                                     item + "'");
+        throw InputError(
+            source, "field " + std::to_string(v.size() + 1) + " is not a number: '" + item + "'");
       }
       if (item.substr(first + used).find_first_not_of(" \t\r\n") != std::string::npos)
         throw InputError(source, "field " + std::to_string(v.size() + 1) +
@@ -67,8 +67,8 @@ inline TpcapCase parseTpcap(const std::string& text, const std::string& source) 
   for (std::size_t k = 0; k < n; ++k) {
     const double c = v[7 + k];
     if (c < 3 || c != std::floor(c) || c > 100000)
-      throw InputError(source, "vertex count of obstacle " + std::to_string(k + 1) +
-                                   " must be an integer >= 3");
+      throw InputError(
+          source, "vertex count of obstacle " + std::to_string(k + 1) + " must be an integer >= 3");
     counts.push_back(static_cast<std::size_t>(c));
     total += counts.back();
   }

@@ -3,7 +3,6 @@
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
-
 #include <sitenav/io/error.hpp>
 #include <sitenav/io/map_io.hpp>
 #include <sitenav/planning/planner.hpp>
@@ -14,7 +13,8 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    auto map = std::make_shared<const sitenav::PlanningMap>(sitenav::loadMap(argv[1]), sitenav::VehicleParams{});
+    auto map = std::make_shared<const sitenav::PlanningMap>(sitenav::loadMap(argv[1]),
+                                                            sitenav::VehicleParams{});
     const sitenav::Planner planner(map);
     const auto num = [&](int i) { return std::strtod(argv[i], nullptr); };
     const sitenav::Pose2 start{num(2), num(3), sitenav::deg2rad(num(4))};

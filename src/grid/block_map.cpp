@@ -15,7 +15,8 @@ GridMap makeBlockMap(const GridMap& grid, int k) {
     const std::size_t row = grid.index(0, j);
     const std::size_t brow = blocks.index(0, j / k);
     for (int i = 0; i < grid.width(); ++i)
-      if (in[row + static_cast<std::size_t>(i)] != 0) out[brow + static_cast<std::size_t>(i / k)] = 1;
+      if (in[row + static_cast<std::size_t>(i)] != 0)
+        out[brow + static_cast<std::size_t>(i / k)] = 1;
   }
   // Blocks that reach beyond the map edge hold outside (occupied) cells.
   if (grid.width() % k != 0)
@@ -27,7 +28,8 @@ GridMap makeBlockMap(const GridMap& grid, int k) {
 
 void updateBlockMap(const GridMap& grid, int k, const CellRect& cells, GridMap& blocks) {
   if (k < 1) throw std::invalid_argument("updateBlockMap: block size must be >= 1");
-  if (blocks.width() != (grid.width() + k - 1) / k || blocks.height() != (grid.height() + k - 1) / k)
+  if (blocks.width() != (grid.width() + k - 1) / k ||
+      blocks.height() != (grid.height() + k - 1) / k)
     throw std::invalid_argument("updateBlockMap: the block map does not fit the grid");
   const CellRect c = cells.clipped(grid.width(), grid.height());
   if (c.empty()) return;

@@ -105,8 +105,9 @@ GridMap demoSite() {
   fillRect(m, 138, 110, 152, 113);
   fillRect(m, 156, 111, 172, 114);
   // The open excavation pit (an octagon, 38 m x 30 m) and its spoil heap.
-  fillPolygon(m, {{148, 72}, {176, 72}, {182, 78}, {182, 96}, {176, 102}, {150, 102}, {144, 96},
-                  {144, 78}});
+  fillPolygon(
+      m,
+      {{148, 72}, {176, 72}, {182, 78}, {182, 96}, {176, 102}, {150, 102}, {144, 96}, {144, 78}});
   fillDisc(m, 191, 88, 5.0);
   // Storage yard south of the passage: formwork stacks; material containers further east.
   fillRect(m, 96, 18, 112, 24);

@@ -111,11 +111,12 @@ CellRect regrowRegion(const GridMap& original, int growth, const CellRect& chang
   const CellRect src = out.grown(g).clipped(w, h);
   GridMap sub(src.i1 - src.i0 + 1, src.j1 - src.j0 + 1, original.resolution());
   for (int j = src.j0; j <= src.j1; ++j)
-    std::copy_n(&original.data()[original.index(src.i0, j)], sub.width(), &sub.mutableData()[sub.index(0, j - src.j0)]);
+    std::copy_n(&original.data()[original.index(src.i0, j)], sub.width(),
+                &sub.mutableData()[sub.index(0, j - src.j0)]);
   const GridMap sub_grown = regionGrowing(sub, g, shape);
   for (int j = out.j0; j <= out.j1; ++j)
-    std::copy_n(&sub_grown.data()[sub_grown.index(out.i0 - src.i0, j - src.j0)], out.i1 - out.i0 + 1,
-                &grown.mutableData()[grown.index(out.i0, j)]);
+    std::copy_n(&sub_grown.data()[sub_grown.index(out.i0 - src.i0, j - src.j0)],
+                out.i1 - out.i0 + 1, &grown.mutableData()[grown.index(out.i0, j)]);
   return out;
 }
 

@@ -10,10 +10,14 @@ namespace sitenav {
 
 const char* toString(RouteStatus s) {
   switch (s) {
-    case RouteStatus::Ok: return "ok";
-    case RouteStatus::StartOccupied: return "start_occupied";
-    case RouteStatus::GoalOccupied: return "goal_occupied";
-    case RouteStatus::Unreachable: return "unreachable";
+    case RouteStatus::Ok:
+      return "ok";
+    case RouteStatus::StartOccupied:
+      return "start_occupied";
+    case RouteStatus::GoalOccupied:
+      return "goal_occupied";
+    case RouteStatus::Unreachable:
+      return "unreachable";
   }
   return "unknown";
 }
@@ -28,8 +32,12 @@ double octile(int dx, int dy) {
   return dx > dy ? dx + (kSqrt2 - 1.0) * dy : dy + (kSqrt2 - 1.0) * dx;
 }
 
-inline bool testBit(const std::uint64_t* words, int bit) { return (words[bit >> 6] >> (bit & 63)) & 1u; }
-inline void setBit(std::uint64_t* words, int bit) { words[bit >> 6] |= std::uint64_t{1} << (bit & 63); }
+inline bool testBit(const std::uint64_t* words, int bit) {
+  return (words[bit >> 6] >> (bit & 63)) & 1u;
+}
+inline void setBit(std::uint64_t* words, int bit) {
+  words[bit >> 6] |= std::uint64_t{1} << (bit & 63);
+}
 
 /// Scans a line of free bits `c` from bit `s` towards higher bits for the first bit t > s that
 /// is blocked or has a forced neighbour: a side line (`a` or `b`) free at t but blocked at t-1.
@@ -49,7 +57,8 @@ inline int scanUp(const std::uint64_t* c, const std::uint64_t* a, const std::uin
 
 /// The mirror of scanUp: the first bit t < s (towards lower bits) blocked or with a side line
 /// free at t but blocked at t+1. `words` = words per line.
-inline int scanDown(const std::uint64_t* c, const std::uint64_t* a, const std::uint64_t* b, int s, int words) {
+inline int scanDown(const std::uint64_t* c, const std::uint64_t* a, const std::uint64_t* b, int s,
+                    int words) {
   int k = (s - 1) >> 6;
   std::uint64_t mask = ~std::uint64_t{0} >> (63 - ((s - 1) & 63));
   for (;; --k, mask = ~std::uint64_t{0}) {
@@ -80,7 +89,8 @@ std::size_t RouteSearch::distanceField(Cell source, std::vector<float>& out) {
   const auto& cells = m.data();
   for (int j = 0; j < h; ++j) {
     const std::uint8_t* src = &cells[static_cast<std::size_t>(j) * static_cast<std::size_t>(w)];
-    std::uint8_t* dst = &padded_flags_[static_cast<std::size_t>(j + 1) * static_cast<std::size_t>(pw) + 1];
+    std::uint8_t* dst =
+        &padded_flags_[static_cast<std::size_t>(j + 1) * static_cast<std::size_t>(pw) + 1];
     for (int i = 0; i < w; ++i) dst[i] = src[i] == 0 ? kFree : 0;
   }
   std::uint8_t* fl = padded_flags_.data();
@@ -154,7 +164,8 @@ void RouteSearch::prepareJumpPoints() {
   rows_.assign(static_cast<std::size_t>(row_words_) * static_cast<std::size_t>(h + 2), 0);
   cols_.assign(static_cast<std::size_t>(col_words_) * static_cast<std::size_t>(w + 2), 0);
   for (int y = 0; y < h; ++y) {
-    std::uint64_t* row = &rows_[static_cast<std::size_t>(y + 1) * static_cast<std::size_t>(row_words_)];
+    std::uint64_t* row =
+        &rows_[static_cast<std::size_t>(y + 1) * static_cast<std::size_t>(row_words_)];
     const std::uint8_t* src = &snapshot_[static_cast<std::size_t>(y) * static_cast<std::size_t>(w)];
     for (int x = 0; x < w; ++x) {
       if (src[x]) continue;
@@ -173,7 +184,8 @@ void RouteSearch::prepareJumpPoints() {
 
 bool RouteSearch::freeCell(int x, int y) const {
   // Rows cover x, y in [-1, width] x [-1, height]; callers stay within one step of the map.
-  return testBit(&rows_[static_cast<std::size_t>(y + 1) * static_cast<std::size_t>(row_words_)], x + 1);
+  return testBit(&rows_[static_cast<std::size_t>(y + 1) * static_cast<std::size_t>(row_words_)],
+                 x + 1);
 }
 
 RouteSearch::Jump RouteSearch::jumpStraight(int x, int y, int dx, int dy, Cell goal) const {
@@ -186,11 +198,13 @@ RouteSearch::Jump RouteSearch::jumpStraight(int x, int y, int dx, int dy, Cell g
     const int s = x + 1;
     if (dx > 0) {
       const int t = scanUp(c, a, b, s);
-      if (goal.j == y && goal.i + 1 > s && goal.i + 1 <= t) return {true, goal.i, y, goal.i + 1 - s};
+      if (goal.j == y && goal.i + 1 > s && goal.i + 1 <= t)
+        return {true, goal.i, y, goal.i + 1 - s};
       if (testBit(c, t)) return {true, t - 1, y, t - s};
     } else {
       const int t = scanDown(c, a, b, s, row_words_);
-      if (goal.j == y && goal.i + 1 < s && goal.i + 1 >= t) return {true, goal.i, y, s - goal.i - 1};
+      if (goal.j == y && goal.i + 1 < s && goal.i + 1 >= t)
+        return {true, goal.i, y, s - goal.i - 1};
       if (testBit(c, t)) return {true, t - 1, y, s - t};
     }
   } else {
@@ -201,11 +215,13 @@ RouteSearch::Jump RouteSearch::jumpStraight(int x, int y, int dx, int dy, Cell g
     const int s = y + 1;
     if (dy > 0) {
       const int t = scanUp(c, a, b, s);
-      if (goal.i == x && goal.j + 1 > s && goal.j + 1 <= t) return {true, x, goal.j, goal.j + 1 - s};
+      if (goal.i == x && goal.j + 1 > s && goal.j + 1 <= t)
+        return {true, x, goal.j, goal.j + 1 - s};
       if (testBit(c, t)) return {true, x, t - 1, t - s};
     } else {
       const int t = scanDown(c, a, b, s, col_words_);
-      if (goal.i == x && goal.j + 1 < s && goal.j + 1 >= t) return {true, x, goal.j, s - goal.j - 1};
+      if (goal.i == x && goal.j + 1 < s && goal.j + 1 >= t)
+        return {true, x, goal.j, s - goal.j - 1};
       if (testBit(c, t)) return {true, x, t - 1, s - t};
     }
   }
@@ -230,18 +246,29 @@ RouteSearch::Jump RouteSearch::jumpDiagonal(int x, int y, int dx, int dy, Cell g
 RouteResult RouteSearch::findPath(Cell start, Cell goal) {
   RouteResult res;
   const GridMap& m = *map_;
-  if (m.occupied(start)) { res.status = RouteStatus::StartOccupied; return res; }
-  if (m.occupied(goal)) { res.status = RouteStatus::GoalOccupied; return res; }
+  if (m.occupied(start)) {
+    res.status = RouteStatus::StartOccupied;
+    return res;
+  }
+  if (m.occupied(goal)) {
+    res.status = RouteStatus::GoalOccupied;
+    return res;
+  }
   prepareJumpPoints();
   if (++current_stamp_ == 0) {
     std::fill(stamp_.begin(), stamp_.end(), 0u);
     current_stamp_ = 1;
   }
   const int w = m.width();
-  auto idx = [w](int x, int y) { return static_cast<std::uint32_t>(y) * static_cast<std::uint32_t>(w) + static_cast<std::uint32_t>(x); };
+  auto idx = [w](int x, int y) {
+    return static_cast<std::uint32_t>(y) * static_cast<std::uint32_t>(w) +
+           static_cast<std::uint32_t>(x);
+  };
   const std::uint32_t s = idx(start.i, start.j), t = idx(goal.i, goal.j);
   // Ties on f go to the larger g (deeper node), which reaches the goal with fewer expansions.
-  auto worse = [](const OpenEntry& a, const OpenEntry& b) { return a.f > b.f || (a.f == b.f && a.g < b.g); };
+  auto worse = [](const OpenEntry& a, const OpenEntry& b) {
+    return a.f > b.f || (a.f == b.f && a.g < b.g);
+  };
   open_.clear();
   g_[s] = 0.0;
   parent_[s] = s;
@@ -259,14 +286,20 @@ RouteResult RouteSearch::findPath(Cell start, Cell goal) {
       reached = true;
       break;
     }
-    const int ux = static_cast<int>(u % static_cast<std::uint32_t>(w)), uy = static_cast<int>(u / static_cast<std::uint32_t>(w));
+    const int ux = static_cast<int>(u % static_cast<std::uint32_t>(w)),
+              uy = static_cast<int>(u / static_cast<std::uint32_t>(w));
     const std::uint32_t p = parent_[u];
     // Directions worth searching from u given the direction it was reached in (pruning rules
     // of jump point search without corner cutting): never straight back.
     int dirs[8][2];
     int nd = 0;
-    auto add = [&](int dx, int dy) { dirs[nd][0] = dx; dirs[nd][1] = dy; ++nd; };
-    const bool e = freeCell(ux + 1, uy), wv = freeCell(ux - 1, uy), n = freeCell(ux, uy + 1), so = freeCell(ux, uy - 1);
+    auto add = [&](int dx, int dy) {
+      dirs[nd][0] = dx;
+      dirs[nd][1] = dy;
+      ++nd;
+    };
+    const bool e = freeCell(ux + 1, uy), wv = freeCell(ux - 1, uy), n = freeCell(ux, uy + 1),
+               so = freeCell(ux, uy - 1);
     auto diagOk = [&](int dx, int dy) {
       return (dx > 0 ? e : wv) && (dy > 0 ? n : so) && freeCell(ux + dx, uy + dy);
     };
@@ -279,7 +312,8 @@ RouteResult RouteSearch::findPath(Cell start, Cell goal) {
         for (int dy : {1, -1})
           if (diagOk(dx, dy)) add(dx, dy);
     } else {
-      const int px = static_cast<int>(p % static_cast<std::uint32_t>(w)), py = static_cast<int>(p / static_cast<std::uint32_t>(w));
+      const int px = static_cast<int>(p % static_cast<std::uint32_t>(w)),
+                py = static_cast<int>(p / static_cast<std::uint32_t>(w));
       const int dx = (ux > px) - (ux < px), dy = (uy > py) - (uy < py);
       if (dx != 0 && dy != 0) {
         if (dx > 0 ? e : wv) add(dx, 0);
@@ -301,7 +335,8 @@ RouteResult RouteSearch::findPath(Cell start, Cell goal) {
     }
     for (int k = 0; k < nd; ++k) {
       const int dx = dirs[k][0], dy = dirs[k][1];
-      const Jump j = (dx != 0 && dy != 0) ? jumpDiagonal(ux, uy, dx, dy, goal) : jumpStraight(ux, uy, dx, dy, goal);
+      const Jump j = (dx != 0 && dy != 0) ? jumpDiagonal(ux, uy, dx, dy, goal)
+                                          : jumpStraight(ux, uy, dx, dy, goal);
       if (!j.found) continue;
       const std::uint32_t v = idx(j.x, j.y);
       const double ng = cur.g + j.steps * ((dx != 0 && dy != 0) ? kSqrt2 : 1.0);
@@ -323,8 +358,10 @@ RouteResult RouteSearch::findPath(Cell start, Cell goal) {
   // Jump points joined by straight or diagonal runs: unroll every cell.
   for (std::uint32_t v = t;;) {
     const std::uint32_t p = parent_[v];
-    int x = static_cast<int>(v % static_cast<std::uint32_t>(w)), y = static_cast<int>(v / static_cast<std::uint32_t>(w));
-    const int px = static_cast<int>(p % static_cast<std::uint32_t>(w)), py = static_cast<int>(p / static_cast<std::uint32_t>(w));
+    int x = static_cast<int>(v % static_cast<std::uint32_t>(w)),
+        y = static_cast<int>(v / static_cast<std::uint32_t>(w));
+    const int px = static_cast<int>(p % static_cast<std::uint32_t>(w)),
+              py = static_cast<int>(p / static_cast<std::uint32_t>(w));
     const int dx = (px > x) - (px < x), dy = (py > y) - (py < y);
     while (x != px || y != py) {
       res.cells.push_back({x, y});

@@ -26,7 +26,8 @@ void readVehicle(const YAML::Node& node, const std::string& source, VehicleParam
   r.onlyKeys({"defaults", "wheelbase", "max_steering_deg", "length_front", "length_rear", "width",
               "max_speed_forward", "max_speed_backward", "max_acceleration",
               "max_steering_rate_deg", "steering_dead_time", "steering_time_constant",
-              "speed_time_constant", "arrival_tolerance_m", "arrival_tolerance_deg", "safety_margin_m"});
+              "speed_time_constant", "arrival_tolerance_m", "arrival_tolerance_deg",
+              "safety_margin_m"});
   VehicleParams out = v;
   r.range("wheelbase", out.wheelbase, 0.0, 20.0, true);
   r.angleDeg("max_steering_deg", out.max_steering, 0.0, 89.0, true);
@@ -41,7 +42,8 @@ void readVehicle(const YAML::Node& node, const std::string& source, VehicleParam
   r.range("steering_time_constant", out.steering_time_constant, 0.0, 10.0);
   r.range("speed_time_constant", out.speed_time_constant, 0.0, 10.0);
   if (!(out.length() > 0.0))
-    r.fail("length_front", "the footprint needs a positive length (length_front + length_rear > 0)");
+    r.fail("length_front",
+           "the footprint needs a positive length (length_front + length_rear > 0)");
   // Optional: the arrival tolerances default to Thor's, scaled to the machine's length.
   if (!r.has("arrival_tolerance_m")) out.arrival_tolerance_m = out.defaultArrivalTolerance();
   r.range("arrival_tolerance_m", out.arrival_tolerance_m, 0.0, 10.0, true);
@@ -53,13 +55,28 @@ void readVehicle(const YAML::Node& node, const std::string& source, VehicleParam
 void readTrajectoryConfig(const YAML::Node& node, const std::string& source, TrajectoryConfig& t,
                           const std::string& prefix) {
   const Fields r(node, source, prefix);
-  r.onlyKeys({"required_clearance_m", "curvature_margin", "check_spacing_m", "resample_spacing_m",
-              "waypoint_spacing_m", "smoothing_lengths_m", "try_paper_waypoints",
-              "max_local_repairs", "reweight_factor", "max_replans", "fallback_block_increments",
+  r.onlyKeys({"required_clearance_m",
+              "curvature_margin",
+              "check_spacing_m",
+              "resample_spacing_m",
+              "waypoint_spacing_m",
+              "smoothing_lengths_m",
+              "try_paper_waypoints",
+              "max_local_repairs",
+              "reweight_factor",
+              "max_replans",
+              "fallback_block_increments",
               "fallback_block_divisors",
-              "curve_shortcut", "curve_radius_factors", "curve_waypoint_spacing_m", "curve_exact_tangents",
-              "curve_final_straight_m", "curve_final_straight_worth",
-              "curve_cost_slack_m", "curve_clearance_margin_m", "hybrid_fallback", "hybrid"});
+              "curve_shortcut",
+              "curve_radius_factors",
+              "curve_waypoint_spacing_m",
+              "curve_exact_tangents",
+              "curve_final_straight_m",
+              "curve_final_straight_worth",
+              "curve_cost_slack_m",
+              "curve_clearance_margin_m",
+              "hybrid_fallback",
+              "hybrid"});
   TrajectoryConfig out = t;
   r.range("required_clearance_m", out.required_clearance_m, 0.0, 5.0);
   r.range("curvature_margin", out.curvature_margin, 0.0, 1.0, true);
@@ -109,9 +126,9 @@ void readPlannerConfig(const YAML::Node& node, const std::string& source, Planne
                        TrajectoryConfig* trajectory, const std::string& prefix) {
   const Fields r(node, source, prefix);
   r.onlyKeys({"block_size_cells", "growth_cells", "safety_margin", "backward_factor", "turn_cost",
-              "gear_change_cost", "approach_distance", "allow_backward", "trivial_opening_angle_deg",
-              "max_expansions", "max_time_s", "budget_check_interval", "time_budget_s", "strategies",
-              "trajectory"});
+              "gear_change_cost", "approach_distance", "allow_backward",
+              "trivial_opening_angle_deg", "max_expansions", "max_time_s", "budget_check_interval",
+              "time_budget_s", "strategies", "trajectory"});
   PlannerConfig out = c;
   r.integer("block_size_cells", out.block_size_cells, 1, 1000);
   r.integer("growth_cells", out.growth_cells, 0, 1000);
@@ -129,14 +146,17 @@ void readPlannerConfig(const YAML::Node& node, const std::string& source, Planne
   if (r.has("strategies")) {
     const YAML::Node list = r.child("strategies");
     const std::string expected =
-        "expected a list of strategies, each at most once, from: lattice, hybrid_search, finer_blocks, "
+        "expected a list of strategies, each at most once, from: lattice, hybrid_search, "
+        "finer_blocks, "
         "coarser_blocks, analytic_shot, rotated_heading";
     if (!list.IsSequence() || list.size() == 0) r.fail("strategies", expected);
     out.strategies.clear();
     for (const auto& e : list) {
       const auto kind = e.IsScalar() ? strategyKindFromString(e.Scalar()) : std::nullopt;
-      if (!kind || std::find(out.strategies.begin(), out.strategies.end(), *kind) != out.strategies.end())
-        r.fail("strategies", expected + (e.IsScalar() ? ", got " + detail::quote(e.Scalar()) : std::string()));
+      if (!kind ||
+          std::find(out.strategies.begin(), out.strategies.end(), *kind) != out.strategies.end())
+        r.fail("strategies",
+               expected + (e.IsScalar() ? ", got " + detail::quote(e.Scalar()) : std::string()));
       out.strategies.push_back(*kind);
     }
   }
@@ -148,10 +168,18 @@ void readPlannerConfig(const YAML::Node& node, const std::string& source, Planne
 }
 
 /// The keys a vehicle file must give unless it says `defaults: thor`.
-constexpr const char* kVehicleKeys[] = {
-    "wheelbase", "max_steering_deg", "length_front", "length_rear", "width", "max_speed_forward",
-    "max_speed_backward", "max_acceleration", "max_steering_rate_deg", "steering_dead_time",
-    "steering_time_constant", "speed_time_constant"};
+constexpr const char* kVehicleKeys[] = {"wheelbase",
+                                        "max_steering_deg",
+                                        "length_front",
+                                        "length_rear",
+                                        "width",
+                                        "max_speed_forward",
+                                        "max_speed_backward",
+                                        "max_acceleration",
+                                        "max_steering_rate_deg",
+                                        "steering_dead_time",
+                                        "steering_time_constant",
+                                        "speed_time_constant"};
 
 VehicleParams loadVehicleFile(const std::string& path) {
   return parseVehicleFile(readFileBytes(path, file_limits::kSettings), path);
@@ -172,8 +200,9 @@ VehicleParams parseVehicleFile(const std::string& text, const std::string& path)
   for (const char* k : kVehicleKeys)
     if (!f.has(k)) missing += (missing.empty() ? "" : ", ") + std::string(k);
   if (!missing.empty())
-    throw InputError(path, "missing required key(s) " + missing +
-                               " (give every key, or 'defaults: thor' to take Thor's values for the rest)");
+    throw InputError(
+        path, "missing required key(s) " + missing +
+                  " (give every key, or 'defaults: thor' to take Thor's values for the rest)");
   return v;
 }
 

@@ -4,8 +4,8 @@
 #include <algorithm>
 #include <array>
 #include <cctype>
-#include <cmath>
 #include <charconv>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
@@ -19,22 +19,27 @@ using detail::quote;
 
 namespace detail {
 
-void checkMapGeometry(double resolution, double origin_x, double origin_y, const std::string& source,
-                      const std::string& resolution_key, const std::string& origin_key) {
+void checkMapGeometry(double resolution, double origin_x, double origin_y,
+                      const std::string& source, const std::string& resolution_key,
+                      const std::string& origin_key) {
   const auto num = shortestDecimal;
   if (!(resolution >= map_limits::kMinResolution && resolution <= map_limits::kMaxResolution))
-    throw InputError(source, resolution_key + ": must be in [" + num(map_limits::kMinResolution) + ", " +
-                                 num(map_limits::kMaxResolution) + "] m per cell, got " + num(resolution));
-  if (!(std::abs(origin_x) <= map_limits::kMaxOriginAbs && std::abs(origin_y) <= map_limits::kMaxOriginAbs))
-    throw InputError(source, origin_key + ": x and y must lie within +-" + num(map_limits::kMaxOriginAbs) +
-                                 " m, got " + num(origin_x) + ", " + num(origin_y));
+    throw InputError(source, resolution_key + ": must be in [" + num(map_limits::kMinResolution) +
+                                 ", " + num(map_limits::kMaxResolution) + "] m per cell, got " +
+                                 num(resolution));
+  if (!(std::abs(origin_x) <= map_limits::kMaxOriginAbs &&
+        std::abs(origin_y) <= map_limits::kMaxOriginAbs))
+    throw InputError(source, origin_key + ": x and y must lie within +-" +
+                                 num(map_limits::kMaxOriginAbs) + " m, got " + num(origin_x) +
+                                 ", " + num(origin_y));
 }
 
 std::vector<std::string_view> splitLinesAtMost(std::string_view text, std::size_t max_lines,
                                                const std::string& source) {
   std::vector<std::string_view> lines = splitLines(text, max_lines);
   if (lines.size() > max_lines)
-    throw InputError(source, "more than " + std::to_string(max_lines) + " lines (the limit of this format)");
+    throw InputError(
+        source, "more than " + std::to_string(max_lines) + " lines (the limit of this format)");
   return lines;
 }
 
@@ -59,8 +64,9 @@ GridMap loadMap(const std::string& path, const MapLoadOptions& options) {
   const std::size_t limit = file_limits::textMap(options.max_cells);
   if (ext == ".map") return parseMovingAiMap(readFileBytes(path, limit), path, options);
   if (ext == ".grid") return parseAsciiGrid(readFileBytes(path, limit), path, options);
-  throw InputError(path, "unknown map format '" + ext +
-                             "' (expected .yaml/.yml ROS map_server, .map MovingAI or .grid ASCII)");
+  throw InputError(path,
+                   "unknown map format '" + ext +
+                       "' (expected .yaml/.yml ROS map_server, .map MovingAI or .grid ASCII)");
 }
 
 // --- ASCII `.grid` ----------------------------------------------------------------------------
@@ -128,10 +134,14 @@ GridMap parseAsciiGrid(const std::string& text, const std::string& source_name,
     for (std::size_t i = 0; i < width; ++i) {
       const char c = row[i];
       std::uint8_t v = 0;
-      if (c == '.') v = 0;
-      else if (c == '#' || c == '@') v = 1;
-      else throw fail(first + r, "column " + std::to_string(i + 1) + ": unexpected character " +
-                                     quote(std::string_view(&row[i], 1)) + " (expected '.', '#' or '@')");
+      if (c == '.')
+        v = 0;
+      else if (c == '#' || c == '@')
+        v = 1;
+      else
+        throw fail(first + r, "column " + std::to_string(i + 1) + ": unexpected character " +
+                                  quote(std::string_view(&row[i], 1)) +
+                                  " (expected '.', '#' or '@')");
       cells[j * width + i] = v;
     }
   }
@@ -142,7 +152,8 @@ using detail::shortestDecimal;
 
 std::string toAsciiGrid(const GridMap& map) {
   std::string out = "sitenav-grid\nresolution " + shortestDecimal(map.resolution()) + "\norigin " +
-                    shortestDecimal(map.origin().x()) + " " + shortestDecimal(map.origin().y()) + "\nmap\n";
+                    shortestDecimal(map.origin().x()) + " " + shortestDecimal(map.origin().y()) +
+                    "\nmap\n";
   out.reserve(out.size() + map.cellCount() + static_cast<std::size_t>(map.height()));
   for (int j = map.height() - 1; j >= 0; --j) {
     for (int i = 0; i < map.width(); ++i) out += map.occupied(i, j) ? '#' : '.';
@@ -180,8 +191,8 @@ void saveRosMap(const GridMap& map, const std::string& yaml_path) {
   out << "image: \"" << image_name << "\"\n"
       << "mode: trinary\n"
       << "resolution: " << shortestDecimal(map.resolution()) << "\n"
-      << "origin: [" << shortestDecimal(map.origin().x()) << ", " << shortestDecimal(map.origin().y())
-      << ", 0]\n"
+      << "origin: [" << shortestDecimal(map.origin().x()) << ", "
+      << shortestDecimal(map.origin().y()) << ", 0]\n"
       << "negate: 0\n"
       << "occupied_thresh: 0.65\n"
       << "free_thresh: 0.196\n";

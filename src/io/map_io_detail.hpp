@@ -94,8 +94,9 @@ inline std::string shortestDecimal(double v) {
 }
 
 /// Refuses a map resolution or origin outside map_limits, naming `source` and the key.
-void checkMapGeometry(double resolution, double origin_x, double origin_y, const std::string& source,
-                      const std::string& resolution_key, const std::string& origin_key);
+void checkMapGeometry(double resolution, double origin_x, double origin_y,
+                      const std::string& source, const std::string& resolution_key,
+                      const std::string& origin_key);
 
 /// Refuses a map of `w` x `h` cells over the options' limits, naming `source`.
 void checkMapSize(std::size_t w, std::size_t h, std::size_t max_cells, std::size_t max_side,

@@ -8,9 +8,9 @@
 #include <limits>
 
 #include "map_io_detail.hpp"
-#include "yaml_util.hpp"
 #include "sitenav/io/error.hpp"
 #include "sitenav/io/map_io.hpp"
+#include "yaml_util.hpp"
 
 namespace sitenav {
 
@@ -18,9 +18,12 @@ using detail::quote;
 
 const char* toString(RosMapMode m) {
   switch (m) {
-    case RosMapMode::Trinary: return "trinary";
-    case RosMapMode::Scale: return "scale";
-    case RosMapMode::Raw: return "raw";
+    case RosMapMode::Trinary:
+      return "trinary";
+    case RosMapMode::Scale:
+      return "scale";
+    case RosMapMode::Raw:
+      return "raw";
   }
   return "unknown";
 }
@@ -46,7 +49,8 @@ double numberOf(const YAML::Node& n, const std::string& what, const std::string&
 double threshold(const YAML::Node& doc, const char* key, const std::string& src) {
   const double v = numberOf(requiredKey(doc, key, src), std::string("key '") + key + "'", src);
   if (v < 0.0 || v > 1.0)
-    throw InputError(src, std::string("key '") + key + "' must lie in [0, 1], got " + std::to_string(v));
+    throw InputError(src,
+                     std::string("key '") + key + "' must lie in [0, 1], got " + std::to_string(v));
   return v;
 }
 
@@ -71,32 +75,43 @@ RosMapMetadata parseRosMapYaml(const std::string& yaml_text, const std::string& 
     const double oy = numberOf(origin[1], "origin y", src);
     const double yaw = numberOf(origin[2], "origin yaw", src);
     if (std::abs(yaw) > 1e-12)
-      throw InputError(src, "origin yaw " + std::to_string(yaw) +
-                                " rad is not supported: only maps with yaw 0 (axis-aligned) can be loaded");
+      throw InputError(
+          src, "origin yaw " + std::to_string(yaw) +
+                   " rad is not supported: only maps with yaw 0 (axis-aligned) can be loaded");
     detail::checkMapGeometry(m.resolution, ox, oy, src, "key 'resolution'", "key 'origin'");
     m.origin = Vec2(ox, oy);
     m.origin_yaw = 0.0;
 
     const YAML::Node negate = requiredKey(doc, "negate", src);
-    const std::string nv = negate.IsScalar() ? std::string(detail::trim(negate.Scalar())) : std::string();
-    if (nv == "0" || nv == "false" || nv == "False" || nv == "FALSE") m.negate = false;
-    else if (nv == "1" || nv == "true" || nv == "True" || nv == "TRUE") m.negate = true;
-    else throw InputError(src, "key 'negate' must be 0 or 1" + (negate.IsScalar() ? ", got " + quote(nv) : std::string()));
+    const std::string nv =
+        negate.IsScalar() ? std::string(detail::trim(negate.Scalar())) : std::string();
+    if (nv == "0" || nv == "false" || nv == "False" || nv == "FALSE")
+      m.negate = false;
+    else if (nv == "1" || nv == "true" || nv == "True" || nv == "TRUE")
+      m.negate = true;
+    else
+      throw InputError(src, "key 'negate' must be 0 or 1" +
+                                (negate.IsScalar() ? ", got " + quote(nv) : std::string()));
 
     m.occupied_thresh = threshold(doc, "occupied_thresh", src);
     m.free_thresh = threshold(doc, "free_thresh", src);
     if (m.free_thresh > m.occupied_thresh)
-      throw InputError(src, "free_thresh " + std::to_string(m.free_thresh) + " is above occupied_thresh " +
-                                std::to_string(m.occupied_thresh));
+      throw InputError(src, "free_thresh " + std::to_string(m.free_thresh) +
+                                " is above occupied_thresh " + std::to_string(m.occupied_thresh));
 
     const YAML::Node mode = doc["mode"];
     if (mode.IsDefined() && !mode.IsNull()) {
-      const std::string mv = mode.IsScalar() ? std::string(detail::trim(mode.Scalar())) : std::string();
-      if (mv == "trinary") m.mode = RosMapMode::Trinary;
-      else if (mv == "scale") m.mode = RosMapMode::Scale;
-      else if (mv == "raw") m.mode = RosMapMode::Raw;
-      else throw InputError(src, "key 'mode' must be trinary, scale or raw" +
-                                     (mode.IsScalar() ? ", got " + quote(mv) : std::string()));
+      const std::string mv =
+          mode.IsScalar() ? std::string(detail::trim(mode.Scalar())) : std::string();
+      if (mv == "trinary")
+        m.mode = RosMapMode::Trinary;
+      else if (mv == "scale")
+        m.mode = RosMapMode::Scale;
+      else if (mv == "raw")
+        m.mode = RosMapMode::Raw;
+      else
+        throw InputError(src, "key 'mode' must be trinary, scale or raw" +
+                                  (mode.IsScalar() ? ", got " + quote(mv) : std::string()));
     }
   } catch (const YAML::Exception& e) {
     throw InputError(src, "invalid map_server YAML: " + e.msg);
@@ -133,13 +148,15 @@ class PgmScanner {
     skipSpaceAndComments();
     if (pos >= b_.size()) throw InputError(src_, std::string("truncated PGM: missing ") + what);
     if (b_[pos] < '0' || b_[pos] > '9')
-      throw InputError(src_, std::string("PGM: bad ") + what + " " + quote(detail::tokenAt(b_, pos)) +
+      throw InputError(src_, std::string("PGM: bad ") + what + " " +
+                                 quote(detail::tokenAt(b_, pos)) +
                                  " (expected a non-negative integer)");
     std::uint64_t v = 0;
     while (pos < b_.size() && b_[pos] >= '0' && b_[pos] <= '9') {
       v = v * 10 + static_cast<std::uint64_t>(b_[pos] - '0');
       if (v > limit)
-        throw InputError(src_, std::string("PGM: ") + what + " is larger than " + std::to_string(limit));
+        throw InputError(src_,
+                         std::string("PGM: ") + what + " is larger than " + std::to_string(limit));
       ++pos;
     }
     return v;
@@ -172,7 +189,8 @@ PgmHeader parsePgmHeader(const std::string& bytes, const std::string& src, std::
   hd.height = static_cast<std::size_t>(sc.number("height", defaults.max_side));
   hd.maxval = static_cast<int>(sc.number("maxval", 65535));
   if (hd.width == 0 || hd.height == 0)
-    throw InputError(src, "PGM has no pixels (" + std::to_string(hd.width) + " x " + std::to_string(hd.height) + ")");
+    throw InputError(src, "PGM has no pixels (" + std::to_string(hd.width) + " x " +
+                              std::to_string(hd.height) + ")");
   if (hd.maxval == 0) throw InputError(src, "PGM maxval must be 1..65535, got 0");
   detail::checkMapSize(hd.width, hd.height, max_cells, defaults.max_side, src, "image");
   if (sc.pos >= bytes.size()) throw InputError(src, "truncated PGM: no pixel data");
@@ -204,9 +222,9 @@ RasterImage decodePgm(const std::string& bytes, const std::string& src, std::siz
     const std::size_t bps = maxval < 256 ? 1 : 2;
     const std::size_t have = bytes.size() - sc.pos;
     if (have / bps < n)
-      throw InputError(src, "truncated pixel data: expected " + std::to_string(n * bps) + " bytes for " +
-                                std::to_string(w) + " x " + std::to_string(h) + " pixels, got " +
-                                std::to_string(have));
+      throw InputError(src, "truncated pixel data: expected " + std::to_string(n * bps) +
+                                " bytes for " + std::to_string(w) + " x " + std::to_string(h) +
+                                " pixels, got " + std::to_string(have));
     img.samples.resize(n);
     const auto* p = reinterpret_cast<const unsigned char*>(bytes.data() + sc.pos);
     for (std::size_t k = 0; k < n; ++k) {
@@ -221,8 +239,8 @@ RasterImage decodePgm(const std::string& bytes, const std::string& src, std::siz
     for (std::size_t k = 0; k < n; ++k) {
       sc.skipSpaceAndComments();
       if (sc.pos >= bytes.size())
-        throw InputError(src, "truncated pixel data: " + std::to_string(k) + " of " + std::to_string(n) +
-                                  " samples in the P2 image");
+        throw InputError(src, "truncated pixel data: " + std::to_string(k) + " of " +
+                                  std::to_string(n) + " samples in the P2 image");
       const auto v = static_cast<int>(sc.number("sample", 65535));
       if (v > maxval)
         throw InputError(src, "PGM sample " + std::to_string(k) + " value " + std::to_string(v) +
@@ -283,7 +301,9 @@ png_image newPng() {
 
 constexpr unsigned char kPngMagic[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
 
-bool isPng(const std::string& bytes) { return bytes.size() >= 8 && std::memcmp(bytes.data(), kPngMagic, 8) == 0; }
+bool isPng(const std::string& bytes) {
+  return bytes.size() >= 8 && std::memcmp(bytes.data(), kPngMagic, 8) == 0;
+}
 bool isPgm(const std::string& bytes) {
   return bytes.size() >= 2 && bytes[0] == 'P' && (bytes[1] == '5' || bytes[1] == '2');
 }
@@ -314,7 +334,8 @@ RasterImage readImageFile(const std::string& path, std::size_t max_cells) {
     const bool begun = png_image_begin_read_from_stdio(&png, file.stream()) != 0;
     return finishPng(png, begun, path, max_cells);
   }
-  if (!isPgm(bytes)) throw InputError(path, "unsupported image format (expected a PGM P5/P2 or a PNG)");
+  if (!isPgm(bytes))
+    throw InputError(path, "unsupported image format (expected a PGM P5/P2 or a PNG)");
   PgmHeader hd;
   try {
     hd = parsePgmHeader(bytes, path, max_cells);
@@ -328,8 +349,10 @@ RasterImage readImageFile(const std::string& path, std::size_t max_cells) {
   const std::size_t n = hd.width * hd.height;
   const std::size_t declared = hd.binary ? 1 + n * (hd.maxval < 256 ? 1 : 2) : 8 * n + kHeadBytes;
   const std::size_t total = hd.data_offset + declared;
-  if (total > bytes.size()) bytes += file.read(total - bytes.size());
-  else bytes.resize(total);
+  if (total > bytes.size())
+    bytes += file.read(total - bytes.size());
+  else
+    bytes.resize(total);
   return decodePgm(bytes, path, max_cells);
 }
 
@@ -370,7 +393,8 @@ GridMap rosImageToGrid(const RosMapMetadata& meta, const RasterImage& image, con
     }
     for (std::size_t r = 0; r < h; ++r) {
       const std::uint16_t* src_row = &image.samples[r * w];
-      std::uint8_t* dst = &cells[(h - 1 - r) * w];  // image row 0 is the top (docs/FORMATS.md, "Conventions")
+      std::uint8_t* dst =
+          &cells[(h - 1 - r) * w];  // image row 0 is the top (docs/FORMATS.md, "Conventions")
       for (std::size_t i = 0; i < w; ++i)
         dst[i] = src_row[i] <= image.max_value ? table[src_row[i]] : unknown;
     }
@@ -405,9 +429,11 @@ GridMap rosImageToGrid(const RosMapMetadata& meta, const RasterImage& image, con
 }
 
 GridMap loadRosMap(const std::string& yaml_path, const MapLoadOptions& options) {
-  const RosMapMetadata meta = parseRosMapYaml(readFileBytes(yaml_path, file_limits::kSettings), yaml_path);
+  const RosMapMetadata meta =
+      parseRosMapYaml(readFileBytes(yaml_path, file_limits::kSettings), yaml_path);
   std::filesystem::path image_path(meta.image);
-  if (image_path.is_relative()) image_path = std::filesystem::path(yaml_path).parent_path() / image_path;
+  if (image_path.is_relative())
+    image_path = std::filesystem::path(yaml_path).parent_path() / image_path;
   const std::string ip = image_path.string();
   RasterImage image;
   try {

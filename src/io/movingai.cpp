@@ -10,7 +10,8 @@ namespace sitenav {
 
 using detail::quote;
 
-GridMap parseMovingAiMap(const std::string& text, const std::string& src, const MapLoadOptions& options) {
+GridMap parseMovingAiMap(const std::string& text, const std::string& src,
+                         const MapLoadOptions& options) {
   const auto lines = detail::splitLinesAtMost(text, options.max_side + 1024, src);
   auto fail = [&](std::size_t k, const std::string& what) {
     return InputError(src, "line " + std::to_string(k + 1) + ": " + what);
@@ -19,7 +20,8 @@ GridMap parseMovingAiMap(const std::string& text, const std::string& src, const 
   bool have_type = false;
   std::size_t k = 0;
   for (;; ++k) {
-    if (k >= lines.size()) throw InputError(src, "missing the 'map' line (MovingAI header: type, height, width, map)");
+    if (k >= lines.size())
+      throw InputError(src, "missing the 'map' line (MovingAI header: type, height, width, map)");
     const auto w = detail::words(lines[k]);
     if (w.empty()) continue;
     if (w[0] == "map" && w.size() == 1) break;
@@ -55,14 +57,23 @@ GridMap parseMovingAiMap(const std::string& text, const std::string& src, const 
   for (std::size_t r = 0; r < uh; ++r) {
     const std::string_view row = lines[first + r];
     if (row.size() != uw)
-      throw fail(first + r, "row has " + std::to_string(row.size()) + " characters, header says width " +
-                                std::to_string(width));
+      throw fail(first + r, "row has " + std::to_string(row.size()) +
+                                " characters, header says width " + std::to_string(width));
     const std::size_t j = uh - 1 - r;  // file row 0 is the top
     for (std::size_t i = 0; i < uw; ++i) {
       std::uint8_t v = 0;
       switch (row[i]) {
-        case '.': case 'G': case 'S': v = 0; break;
-        case '@': case 'O': case 'T': case 'W': v = 1; break;
+        case '.':
+        case 'G':
+        case 'S':
+          v = 0;
+          break;
+        case '@':
+        case 'O':
+        case 'T':
+        case 'W':
+          v = 1;
+          break;
         default:
           throw fail(first + r, "column " + std::to_string(i + 1) + ": unknown terrain " +
                                     quote(std::string_view(&row[i], 1)));
@@ -93,7 +104,8 @@ std::vector<ScenarioLine> parseScen(const std::string& text, const std::string& 
     const auto w = detail::words(lines[k]);
     double version = 0;
     if (w.size() != 2 || w[0] != "version" || !detail::parseDouble(w[1], version))
-      throw InputError(src, "line " + std::to_string(k + 1) + ": expected 'version 1', got " + quote(lines[k]));
+      throw InputError(
+          src, "line " + std::to_string(k + 1) + ": expected 'version 1', got " + quote(lines[k]));
   }
   for (++k; k < lines.size(); ++k) {
     if (detail::trim(lines[k]).empty()) continue;
@@ -102,13 +114,15 @@ std::vector<ScenarioLine> parseScen(const std::string& text, const std::string& 
     };
     const auto f = scenFields(lines[k]);
     if (f.size() != 9)
-      throw fail("expected 9 fields (bucket map width height startx starty goalx goaly optimal), got " +
-                 std::to_string(f.size()));
+      throw fail(
+          "expected 9 fields (bucket map width height startx starty goalx goaly optimal), got " +
+          std::to_string(f.size()));
     ScenarioLine s;
     s.line = k + 1;
     s.map = std::string(f[1]);
     const char* names[] = {"bucket", "", "width", "height", "startx", "starty", "goalx", "goaly"};
-    int* ints[] = {&s.bucket, nullptr, &s.map_width, &s.map_height, &s.start_x, &s.start_y, &s.goal_x, &s.goal_y};
+    int* ints[] = {&s.bucket,  nullptr,    &s.map_width, &s.map_height,
+                   &s.start_x, &s.start_y, &s.goal_x,    &s.goal_y};
     for (int q = 0; q < 8; ++q) {
       if (!ints[q]) continue;
       if (!detail::parseInt(f[static_cast<std::size_t>(q)], *ints[q]) || *ints[q] < 0)
@@ -126,6 +140,8 @@ std::vector<ScenarioLine> parseScen(const std::string& text, const std::string& 
   return out;
 }
 
-std::vector<ScenarioLine> loadScen(const std::string& path) { return parseScen(readFileBytes(path, file_limits::kTable), path); }
+std::vector<ScenarioLine> loadScen(const std::string& path) {
+  return parseScen(readFileBytes(path, file_limits::kTable), path);
+}
 
 }  // namespace sitenav

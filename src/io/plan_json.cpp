@@ -8,7 +8,9 @@
 namespace sitenav {
 namespace {
 
-nlohmann::json num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+nlohmann::json num(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+}
 
 nlohmann::json poses(const std::vector<Pose2>& ps) {
   nlohmann::json a = nlohmann::json::array();
@@ -39,9 +41,8 @@ nlohmann::json planToJson(const PlanResult& r, double spacing) {
       s["waypoints"] = poses(lat.size() == ts.size() ? lat[i]->waypoints : t.waypoints);
       nlohmann::json cps = nlohmann::json::array();
       for (const Vec2& c : t.curve.controlPoints()) cps.push_back({c.x(), c.y()});
-      s["bspline"] = {{"degree", CubicBSpline::degree()},
-                      {"knots", t.curve.knots()},
-                      {"control_points", cps}};
+      s["bspline"] = {
+          {"degree", CubicBSpline::degree()}, {"knots", t.curve.knots()}, {"control_points", cps}};
       s["spline_waypoints"] = poses(t.waypoints);
       s["length_m"] = t.curve.length();
       segs.push_back(std::move(s));
@@ -87,7 +88,9 @@ nlohmann::json planToJson(const PlanResult& r, double spacing) {
   return j;
 }
 
-std::string planJsonText(const PlanResult& r, double spacing) { return planToJson(r, spacing).dump(1) + '\n'; }
+std::string planJsonText(const PlanResult& r, double spacing) {
+  return planToJson(r, spacing).dump(1) + '\n';
+}
 
 void writePlanJson(const std::string& path, const PlanResult& r, double spacing) {
   std::ofstream out(path);

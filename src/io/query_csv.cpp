@@ -10,12 +10,12 @@
 
 namespace sitenav::io {
 
-
 std::vector<PlanQuery> parseQueryCsv(const std::string& text, const std::string& source) {
   const auto lines = detail::splitLinesAtMost(text, kMaxQueries + 1, source);
   std::size_t k = 0;
   if (lines.empty() || detail::trim(lines[0]) != kQueryCsvHeader)
-    throw InputError(source, "line 1: expected the header '" + std::string(kQueryCsvHeader) + "', got " +
+    throw InputError(source, "line 1: expected the header '" + std::string(kQueryCsvHeader) +
+                                 "', got " +
                                  detail::quote(lines.empty() ? std::string_view() : lines[0], 60));
   static constexpr const char* kNames[] = {"sx", "sy", "syaw_deg", "gx", "gy", "gyaw_deg"};
   std::vector<PlanQuery> out;
@@ -25,7 +25,9 @@ std::vector<PlanQuery> parseQueryCsv(const std::string& text, const std::string&
       return InputError(source, "line " + std::to_string(k + 1) + ": " + what);
     };
     const auto f = detail::splitFields(lines[k], ',');
-    if (f.size() != 6) throw fail("expected 6 fields (sx,sy,syaw_deg,gx,gy,gyaw_deg), got " + std::to_string(f.size()));
+    if (f.size() != 6)
+      throw fail("expected 6 fields (sx,sy,syaw_deg,gx,gy,gyaw_deg), got " +
+                 std::to_string(f.size()));
     double v[6];
     for (int i = 0; i < 6; ++i) {
       if (!parseDecimal(f[static_cast<std::size_t>(i)], v[i]))
@@ -58,8 +60,9 @@ std::string planCsvHeader() {
 std::string planCsvRow(std::size_t index, const PlanResult& r) {
   char buf[320];
   std::snprintf(buf, sizeof buf, "%zu,%s,%s,%.3f,%.3f,%s,%zu,%d,%.3f", index, toString(r.status),
-                toString(r.reason), r.stats.length_m, r.stats.planning_time_ms, toString(r.strategy),
-                r.stats.expansions, r.stats.direction_changes, r ? r.stats.min_clearance_m : 0.0);
+                toString(r.reason), r.stats.length_m, r.stats.planning_time_ms,
+                toString(r.strategy), r.stats.expansions, r.stats.direction_changes,
+                r ? r.stats.min_clearance_m : 0.0);
   return buf;
 }
 

@@ -39,7 +39,8 @@ InputFile::InputFile(const std::string& path) : path_(path) {
     throw InputError(path, std::string("is ") + kindOf(st.st_mode) +
                                ", not a regular file (only regular files are read)");
   file_.reset(std::fopen(path.c_str(), "rb"));
-  if (!file_) throw InputError(path, std::string("cannot open file (") + std::strerror(errno) + ")");
+  if (!file_)
+    throw InputError(path, std::string("cannot open file (") + std::strerror(errno) + ")");
   size_ = static_cast<std::size_t>(st.st_size);
 }
 
@@ -70,7 +71,8 @@ std::string readFileBytes(const std::string& path, std::size_t max_bytes) {
   // One byte more than the limit tells a file that grew since stat() from one that did not.
   std::string bytes = f.read(max_bytes + 1);
   if (bytes.size() > max_bytes)
-    throw InputError(path, "file exceeds the limit of " + byteCount(max_bytes) + " for this kind of file");
+    throw InputError(
+        path, "file exceeds the limit of " + byteCount(max_bytes) + " for this kind of file");
   return bytes;
 }
 

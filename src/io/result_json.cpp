@@ -9,12 +9,15 @@ namespace sitenav::io {
 
 namespace {
 /// JSON has no NaN/inf: write null rather than an invalid file.
-nlohmann::json num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+nlohmann::json num(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+}
 }  // namespace
 
 nlohmann::json consistencyJson(const SimResult& r) {
   if (r.consistency_samples <= 0) return nlohmann::json(nullptr);
-  return num(static_cast<double>(r.consistency_inside) / static_cast<double>(r.consistency_samples));
+  return num(static_cast<double>(r.consistency_inside) /
+             static_cast<double>(r.consistency_samples));
 }
 
 nlohmann::json runFieldsJson(const SimResult& r) {
@@ -40,10 +43,15 @@ nlohmann::json runFieldsJson(const SimResult& r) {
   j["mover_contacts"] = r.mover_contacts;
   nlohmann::json recs = nlohmann::json::array();
   for (const ReplanRecord& x : r.replan_records)
-    recs.push_back({{"t", num(x.t)}, {"reason", x.reason}, {"planning_time_ms", num(x.planning_time_ms)}, {"ok", x.ok}, {"rejoined", x.rejoined}});
+    recs.push_back({{"t", num(x.t)},
+                    {"reason", x.reason},
+                    {"planning_time_ms", num(x.planning_time_ms)},
+                    {"ok", x.ok},
+                    {"rejoined", x.rejoined}});
   j["replan_records"] = std::move(recs);
   j["final_pose"] = {num(r.final_pose.x), num(r.final_pose.y), num(r.final_pose.yaw)};
-  j["final_estimate"] = {num(r.final_estimate.x), num(r.final_estimate.y), num(r.final_estimate.yaw)};
+  j["final_estimate"] = {num(r.final_estimate.x), num(r.final_estimate.y),
+                         num(r.final_estimate.yaw)};
   return j;
 }
 

@@ -5,13 +5,13 @@
 #include <memory>
 #include <stdexcept>
 
+#include "map_io_detail.hpp"
 #include "sitenav/io/config_io.hpp"
 #include "sitenav/io/error.hpp"
 #include "sitenav/io/map_io.hpp"
 #include "sitenav/io/numbers.hpp"
 #include "sitenav/planning/planning_map.hpp"
 #include "sitenav/trajectory/footprint_checker.hpp"
-#include "map_io_detail.hpp"
 #include "yaml_fields.hpp"
 #include "yaml_util.hpp"
 
@@ -42,8 +42,8 @@ GnssQuality readQuality(const Fields& f, const char* key, bool allow_none) {
   const std::string q = f.text(key);
   const auto quality = gnssQualityFromString(q);
   if (!quality || (!allow_none && *quality == GnssQuality::None))
-    f.fail(key, std::string("expected rtk_fixed, rtk_float, single") + (allow_none ? " or none" : "") +
-                    ", got " + detail::quote(q));
+    f.fail(key, std::string("expected rtk_fixed, rtk_float, single") +
+                    (allow_none ? " or none" : "") + ", got " + detail::quote(q));
   return *quality;
 }
 
@@ -136,7 +136,7 @@ void readEvents(const YAML::Node& list, const std::string& source, SiteDynamics&
   const Fields top(YAML::Node(YAML::NodeType::Map), source, "", false);
   if (!list.IsSequence()) top.fail("events", "expected a list of { t, add_box | remove_box }");
   if (list.size() > 10000) top.fail("events", "at most 10000 events");
-  std::vector<int> add_events;   // event index of add_box k
+  std::vector<int> add_events;  // event index of add_box k
   std::vector<bool> removed;
   double last_t = 0.0;
   for (std::size_t i = 0; i < list.size(); ++i) {
@@ -145,12 +145,15 @@ void readEvents(const YAML::Node& list, const std::string& source, SiteDynamics&
     if (!e.has("t")) e.fail("t", "missing");
     SiteEvent ev;
     e.range("t", ev.t, 0.0, 1e7);
-    if (ev.t < last_t) e.fail("t", "events must be in time order (" + detail::shortestDecimal(ev.t) + " after " +
-                                       detail::shortestDecimal(last_t) + ")");
+    if (ev.t < last_t)
+      e.fail("t", "events must be in time order (" + detail::shortestDecimal(ev.t) + " after " +
+                      detail::shortestDecimal(last_t) + ")");
     last_t = ev.t;
-    if (e.has("add_box") == e.has("remove_box")) e.fail("add_box", "give exactly one of add_box and remove_box");
+    if (e.has("add_box") == e.has("remove_box"))
+      e.fail("add_box", "give exactly one of add_box and remove_box");
     if (e.has("add_box")) {
-      const Fields b(e.child("add_box"), source, "events[" + std::to_string(i) + "].add_box", false);
+      const Fields b(e.child("add_box"), source, "events[" + std::to_string(i) + "].add_box",
+                     false);
       b.onlyKeys({"x", "y", "yaw_deg", "length", "width"});
       b.requireKeys({"x", "y", "length", "width"});
       b.range("x", ev.box.x, -kMaxCoordinate, kMaxCoordinate);
@@ -168,7 +171,8 @@ void readEvents(const YAML::Node& list, const std::string& source, SiteDynamics&
       if (k >= static_cast<int>(add_events.size()))
         e.fail("remove_box", "no add_box " + std::to_string(k) + " before this event (" +
                                  std::to_string(add_events.size()) + " so far)");
-      if (removed[static_cast<std::size_t>(k)]) e.fail("remove_box", "box " + std::to_string(k) + " is removed already");
+      if (removed[static_cast<std::size_t>(k)])
+        e.fail("remove_box", "box " + std::to_string(k) + " is removed already");
       removed[static_cast<std::size_t>(k)] = true;
       ev.add = false;
       ev.box_id = k;
@@ -181,7 +185,8 @@ void readEvents(const YAML::Node& list, const std::string& source, SiteDynamics&
 /// `movers`: machines driving polylines.
 void readMovers(const YAML::Node& list, const std::string& source, SiteDynamics& d) {
   const Fields top(YAML::Node(YAML::NodeType::Map), source, "", false);
-  if (!list.IsSequence()) top.fail("movers", "expected a list of { length, width, speed, start_t, loop, path }");
+  if (!list.IsSequence())
+    top.fail("movers", "expected a list of { length, width, speed, start_t, loop, path }");
   if (list.size() > 1000) top.fail("movers", "at most 1000 movers");
   for (std::size_t i = 0; i < list.size(); ++i) {
     const std::string name = "movers[" + std::to_string(i) + "]";
@@ -201,7 +206,8 @@ void readMovers(const YAML::Node& list, const std::string& source, SiteDynamics&
     for (const auto& pt : path) {
       double x = 0.0, y = 0.0;
       const bool ok = pt.IsSequence() && pt.size() == 2 && pt[0].IsScalar() && pt[1].IsScalar() &&
-                      parseDecimal(detail::trim(pt[0].Scalar()), x) && parseDecimal(detail::trim(pt[1].Scalar()), y) &&
+                      parseDecimal(detail::trim(pt[0].Scalar()), x) &&
+                      parseDecimal(detail::trim(pt[1].Scalar()), y) &&
                       std::abs(x) <= kMaxCoordinate && std::abs(y) <= kMaxCoordinate;
       if (!ok) f.fail("path", what);
       m.path.emplace_back(x, y);
@@ -239,56 +245,57 @@ ControllerConfig readControllerConfig(const YAML::Node& node, const std::string&
                                       ControllerConfig c) {
   // Every key once: name, member, range (docs/FORMATS.md "controller").
   static const std::vector<detail::KeySpec<ControllerConfig>> kKeys{
-    {"look_ahead_base", &ControllerConfig::look_ahead_base, 0.0, 100.0},
-    {"look_ahead_speed", &ControllerConfig::look_ahead_speed, 0.0, 100.0},
-    {"kp1", &ControllerConfig::kp1, 0.0, 100.0},
-    {"kp2", &ControllerConfig::kp2, 0.0, 100.0},
-    {"ki", &ControllerConfig::ki, 0.0, 100.0},
-    {"kd", &ControllerConfig::kd, 0.0, 100.0},
-    {"integral_window", &ControllerConfig::integral_window, 0.0, 100.0},
-    {"min_speed", &ControllerConfig::min_speed, 0.0, 10.0, true},
-    {"curvature_feedforward", &ControllerConfig::curvature_feedforward, 0.0, 10.0},
-    {"feedforward_preview_time", &ControllerConfig::feedforward_preview_time, 0.0, 10.0},
-    {"curvature_compensation", &ControllerConfig::curvature_compensation},
-    {"error_filter_samples", &ControllerConfig::error_filter_samples, 1, 1000},
-    {"steering_filter_samples", &ControllerConfig::steering_filter_samples, 1, 1000},
-    {"rate_hz", &ControllerConfig::rate_hz, 1.0, 1000.0},
-    {"closest_point_window", &ControllerConfig::closest_point_window, 0.0, 1000.0, true},
-    {"cruise_speed_forward", &ControllerConfig::cruise_speed_forward, 0.0, 30.0, true},
-    {"cruise_speed_backward", &ControllerConfig::cruise_speed_backward, 0.0, 30.0, true},
-    {"acceleration", &ControllerConfig::acceleration, 0.0, 20.0, true},
-    {"deceleration", &ControllerConfig::deceleration, 0.0, 20.0, true},
-    {"max_lateral_acceleration", &ControllerConfig::max_lateral_acceleration, 0.0, 20.0, true},
-    {"curvature_preview", &ControllerConfig::curvature_preview, 0.0, 100.0},
-    {"steering_rate_share", &ControllerConfig::steering_rate_share, 0.0, 1.0},
-    {"profile_spacing", &ControllerConfig::profile_spacing, 0.01, 10.0},
-    {"creep_speed", &ControllerConfig::creep_speed, 0.0, 10.0, true},
-    {"creep_distance", &ControllerConfig::creep_distance, 0.0, 100.0},
-    {"standstill_speed", &ControllerConfig::standstill_speed, 0.0, 1.0, true},
-    {"stop_margin", &ControllerConfig::stop_margin, 0.0, 100.0},
-    {"segment_start_hold", &ControllerConfig::segment_start_hold, 0.0, 60.0},
-    {"goal_position_tolerance", &ControllerConfig::goal_position_tolerance, 0.0, 100.0, true},
-    {"goal_heading_tolerance_deg", &ControllerConfig::goal_heading_tolerance_deg, 0.0, 180.0, true},
-    {"max_corrections", &ControllerConfig::max_corrections, 0, 100},
-    {"correction_distance", &ControllerConfig::correction_distance, 0.0, 1000.0},
-    {"correction_max_sigma_share", &ControllerConfig::correction_max_sigma_share, 0.0, 100.0},
-    {"uncertainty_k", &ControllerConfig::uncertainty_k, 0.0, 100.0},
-    {"uncertainty_clearance_m", &ControllerConfig::uncertainty_clearance_m, 0.0, 100.0},
-    {"uncertainty_wait_max_s", &ControllerConfig::uncertainty_wait_max_s, 0.0, 86400.0},
-    {"uncertainty_horizon", &ControllerConfig::uncertainty_horizon, 0.0, 1000.0},
-    {"uncertainty_start_hold_s", &ControllerConfig::uncertainty_start_hold_s, 0.0, 86400.0},
-    {"settle", &ControllerConfig::settle},
-    {"settle_distance", &ControllerConfig::settle_distance, 0.0, 1000.0},
-    {"settle_sigma", &ControllerConfig::settle_sigma, 0.0, 100.0, true},
-    {"settle_max_sigma", &ControllerConfig::settle_max_sigma, 0.0, 1000.0, true},
-    {"settle_max_time", &ControllerConfig::settle_max_time, 0.0, 3600.0},
-    {"settle_check_time", &ControllerConfig::settle_check_time, 0.0, 3600.0, true},
-    {"settle_approach_speed", &ControllerConfig::settle_approach_speed, 0.0, 10.0, true},
-    {"speed_filter_samples", &ControllerConfig::speed_filter_samples, 1, 1000},
-    {"max_lateral_error", &ControllerConfig::max_lateral_error, 0.0, 1000.0, true},
-    {"lateral_abort_sigmas", &ControllerConfig::lateral_abort_sigmas, 0.0, 100.0},
-    {"no_progress_time", &ControllerConfig::no_progress_time, 0.0, 3600.0, true},
-    {"localization_timeout", &ControllerConfig::localization_timeout, 0.0, 3600.0, true},
+      {"look_ahead_base", &ControllerConfig::look_ahead_base, 0.0, 100.0},
+      {"look_ahead_speed", &ControllerConfig::look_ahead_speed, 0.0, 100.0},
+      {"kp1", &ControllerConfig::kp1, 0.0, 100.0},
+      {"kp2", &ControllerConfig::kp2, 0.0, 100.0},
+      {"ki", &ControllerConfig::ki, 0.0, 100.0},
+      {"kd", &ControllerConfig::kd, 0.0, 100.0},
+      {"integral_window", &ControllerConfig::integral_window, 0.0, 100.0},
+      {"min_speed", &ControllerConfig::min_speed, 0.0, 10.0, true},
+      {"curvature_feedforward", &ControllerConfig::curvature_feedforward, 0.0, 10.0},
+      {"feedforward_preview_time", &ControllerConfig::feedforward_preview_time, 0.0, 10.0},
+      {"curvature_compensation", &ControllerConfig::curvature_compensation},
+      {"error_filter_samples", &ControllerConfig::error_filter_samples, 1, 1000},
+      {"steering_filter_samples", &ControllerConfig::steering_filter_samples, 1, 1000},
+      {"rate_hz", &ControllerConfig::rate_hz, 1.0, 1000.0},
+      {"closest_point_window", &ControllerConfig::closest_point_window, 0.0, 1000.0, true},
+      {"cruise_speed_forward", &ControllerConfig::cruise_speed_forward, 0.0, 30.0, true},
+      {"cruise_speed_backward", &ControllerConfig::cruise_speed_backward, 0.0, 30.0, true},
+      {"acceleration", &ControllerConfig::acceleration, 0.0, 20.0, true},
+      {"deceleration", &ControllerConfig::deceleration, 0.0, 20.0, true},
+      {"max_lateral_acceleration", &ControllerConfig::max_lateral_acceleration, 0.0, 20.0, true},
+      {"curvature_preview", &ControllerConfig::curvature_preview, 0.0, 100.0},
+      {"steering_rate_share", &ControllerConfig::steering_rate_share, 0.0, 1.0},
+      {"profile_spacing", &ControllerConfig::profile_spacing, 0.01, 10.0},
+      {"creep_speed", &ControllerConfig::creep_speed, 0.0, 10.0, true},
+      {"creep_distance", &ControllerConfig::creep_distance, 0.0, 100.0},
+      {"standstill_speed", &ControllerConfig::standstill_speed, 0.0, 1.0, true},
+      {"stop_margin", &ControllerConfig::stop_margin, 0.0, 100.0},
+      {"segment_start_hold", &ControllerConfig::segment_start_hold, 0.0, 60.0},
+      {"goal_position_tolerance", &ControllerConfig::goal_position_tolerance, 0.0, 100.0, true},
+      {"goal_heading_tolerance_deg", &ControllerConfig::goal_heading_tolerance_deg, 0.0, 180.0,
+       true},
+      {"max_corrections", &ControllerConfig::max_corrections, 0, 100},
+      {"correction_distance", &ControllerConfig::correction_distance, 0.0, 1000.0},
+      {"correction_max_sigma_share", &ControllerConfig::correction_max_sigma_share, 0.0, 100.0},
+      {"uncertainty_k", &ControllerConfig::uncertainty_k, 0.0, 100.0},
+      {"uncertainty_clearance_m", &ControllerConfig::uncertainty_clearance_m, 0.0, 100.0},
+      {"uncertainty_wait_max_s", &ControllerConfig::uncertainty_wait_max_s, 0.0, 86400.0},
+      {"uncertainty_horizon", &ControllerConfig::uncertainty_horizon, 0.0, 1000.0},
+      {"uncertainty_start_hold_s", &ControllerConfig::uncertainty_start_hold_s, 0.0, 86400.0},
+      {"settle", &ControllerConfig::settle},
+      {"settle_distance", &ControllerConfig::settle_distance, 0.0, 1000.0},
+      {"settle_sigma", &ControllerConfig::settle_sigma, 0.0, 100.0, true},
+      {"settle_max_sigma", &ControllerConfig::settle_max_sigma, 0.0, 1000.0, true},
+      {"settle_max_time", &ControllerConfig::settle_max_time, 0.0, 3600.0},
+      {"settle_check_time", &ControllerConfig::settle_check_time, 0.0, 3600.0, true},
+      {"settle_approach_speed", &ControllerConfig::settle_approach_speed, 0.0, 10.0, true},
+      {"speed_filter_samples", &ControllerConfig::speed_filter_samples, 1, 1000},
+      {"max_lateral_error", &ControllerConfig::max_lateral_error, 0.0, 1000.0, true},
+      {"lateral_abort_sigmas", &ControllerConfig::lateral_abort_sigmas, 0.0, 100.0},
+      {"no_progress_time", &ControllerConfig::no_progress_time, 0.0, 3600.0, true},
+      {"localization_timeout", &ControllerConfig::localization_timeout, 0.0, 3600.0, true},
   };
   detail::readKeys(Fields(node, source, "controller", false), kKeys, c);
   return c;
@@ -303,7 +310,8 @@ Scenario parseScenario(const std::string& yaml_text, const std::string& source,
   try {
     const Fields top(root, source, "", false);
     top.onlyKeys({"map", "start", "goal", "vehicle", "planner", "controller", "localization",
-                  "simulation", "name", "description", "events", "movers", "perception", "navigation"});
+                  "simulation", "name", "description", "events", "movers", "perception",
+                  "navigation"});
     if (!top.has("map"))
       top.fail("map", "missing (path of the site map, relative to the scenario)");
     sc.map_path = resolve(base_dir, top.text("map"));
@@ -341,7 +349,8 @@ Scenario parseScenario(const std::string& yaml_text, const std::string& source,
           {"parked_mover_after_s", &NavigatorConfig::parked_mover_after_s, 0.0, 86400.0},
           {"wide_replan_budget_s", &NavigatorConfig::wide_replan_budget_s, 0.0, 3600.0},
       };
-      detail::readKeys(Fields(top.child("navigation"), source, "navigation", false), kNavKeys, sc.navigation);
+      detail::readKeys(Fields(top.child("navigation"), source, "navigation", false), kNavKeys,
+                       sc.navigation);
     }
   } catch (const YAML::Exception& e) {
     throw InputError(source, std::string("malformed scenario: ") + e.what());
@@ -397,7 +406,8 @@ PreparedScenario prepareScenario(const Scenario& sc, GridMap map) {
     TrajectoryConfig tc = sc.trajectory;
     tc.required_clearance_m = wide;
     try {
-      auto wide_map = std::make_shared<const PlanningMap>(out.planning_map->original(), sc.vehicle, pc);
+      auto wide_map =
+          std::make_shared<const PlanningMap>(out.planning_map->original(), sc.vehicle, pc);
       PlanResult r = Planner(wide_map, pc, tc).plan(sc.start, sc.goal);
       if (r) out.plan = std::move(r);
     } catch (const std::invalid_argument&) {
@@ -405,7 +415,8 @@ PreparedScenario prepareScenario(const Scenario& sc, GridMap map) {
     }
     out.uncertainty_clearance_m = wide;
   }
-  if (!out.plan) out.plan = Planner(out.planning_map, sc.planner, sc.trajectory).plan(sc.start, sc.goal);
+  if (!out.plan)
+    out.plan = Planner(out.planning_map, sc.planner, sc.trajectory).plan(sc.start, sc.goal);
   SimulationProblem& p = out.problem;
   p.checker = std::make_shared<const FootprintChecker>(out.planning_map->original(), sc.vehicle);
   p.trajectory = out.plan.trajectory;

@@ -83,7 +83,8 @@ void Fields::range(const char* key, double& out, double lo, double hi, bool lo_o
   out = d;
 }
 
-void Fields::range(const char* key, std::optional<double>& out, double lo, double hi, bool lo_open) const {
+void Fields::range(const char* key, std::optional<double>& out, double lo, double hi,
+                   bool lo_open) const {
   if (!has(key)) return;
   double d = 0.0;
   range(key, d, lo, hi, lo_open);
@@ -114,7 +115,8 @@ void Fields::integer(const char* key, std::size_t& out, std::int64_t lo, std::in
   if (has(key)) out = static_cast<std::size_t>(integerValue(key, lo, hi));
 }
 
-void Fields::integer(const char* key, std::optional<int>& out, std::int64_t lo, std::int64_t hi) const {
+void Fields::integer(const char* key, std::optional<int>& out, std::int64_t lo,
+                     std::int64_t hi) const {
   if (has(key)) out = static_cast<int>(integerValue(key, lo, hi));
 }
 
@@ -142,8 +144,8 @@ std::string Fields::text(const char* key) const {
   return v.Scalar();
 }
 
-void Fields::numberList(const char* key, std::vector<double>& out, double lo, double hi, bool lo_open,
-                        std::size_t max_items, bool non_empty) const {
+void Fields::numberList(const char* key, std::vector<double>& out, double lo, double hi,
+                        bool lo_open, std::size_t max_items, bool non_empty) const {
   if (!has(key)) return;
   const YAML::Node s = node_[key];
   const std::string what = "expected a list of at most " + std::to_string(max_items) + " numbers " +
@@ -152,18 +154,20 @@ void Fields::numberList(const char* key, std::vector<double>& out, double lo, do
   std::vector<double> list;
   for (const auto& e : s) {
     double d = 0.0;
-    if (!e.IsScalar() || !parseDecimal(trim(e.Scalar()), d) || (lo_open ? d <= lo : d < lo) || d > hi)
+    if (!e.IsScalar() || !parseDecimal(trim(e.Scalar()), d) || (lo_open ? d <= lo : d < lo) ||
+        d > hi)
       fail(key, what + (e.IsScalar() ? ", got " + quote(e.Scalar()) : std::string()));
     list.push_back(d);
   }
   out = std::move(list);
 }
 
-void Fields::integerList(const char* key, std::vector<int>& out, int lo, int hi, std::size_t max_items) const {
+void Fields::integerList(const char* key, std::vector<int>& out, int lo, int hi,
+                         std::size_t max_items) const {
   if (!has(key)) return;
   const YAML::Node s = node_[key];
-  const std::string what = "expected a list of at most " + std::to_string(max_items) + " integers in [" +
-                           std::to_string(lo) + ", " + std::to_string(hi) + "]";
+  const std::string what = "expected a list of at most " + std::to_string(max_items) +
+                           " integers in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
   if (!s.IsSequence() || s.size() > max_items) fail(key, what);
   std::vector<int> list;
   for (const auto& e : s) {

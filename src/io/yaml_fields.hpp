@@ -35,7 +35,8 @@ class Fields {
   double number(const char* key) const;
   /// Optional number in [lo, hi] (or (lo, hi] when `lo_open`); `out` is left alone when absent.
   void range(const char* key, double& out, double lo, double hi, bool lo_open = false) const;
-  void range(const char* key, std::optional<double>& out, double lo, double hi, bool lo_open = false) const;
+  void range(const char* key, std::optional<double>& out, double lo, double hi,
+             bool lo_open = false) const;
   /// Optional angle given in degrees (key `*_deg`) in [lo, hi] / (lo, hi]; `rad` holds radians.
   void angleDeg(const char* key, double& rad, double lo, double hi, bool lo_open = false) const;
   /// Optional integer in [lo, hi].
@@ -51,7 +52,8 @@ class Fields {
   void numberList(const char* key, std::vector<double>& out, double lo, double hi, bool lo_open,
                   std::size_t max_items, bool non_empty) const;
   /// An optional list of integers, each in [lo, hi], at most `max_items`.
-  void integerList(const char* key, std::vector<int>& out, int lo, int hi, std::size_t max_items) const;
+  void integerList(const char* key, std::vector<int>& out, int lo, int hi,
+                   std::size_t max_items) const;
 
  private:
   std::int64_t integerValue(const char* key, std::int64_t lo, std::int64_t hi) const;
@@ -79,10 +81,12 @@ void readKeys(const Fields& f, const std::vector<KeySpec<T>>& table, T& out,
   for (const KeySpec<T>& k : table) allowed.push_back(k.key);
   f.onlyKeys(allowed);
   for (const KeySpec<T>& k : table) {
-    if (auto* d = std::get_if<double T::*>(&k.member)) f.range(k.key, out.**d, k.lo, k.hi, k.lo_open);
+    if (auto* d = std::get_if<double T::*>(&k.member))
+      f.range(k.key, out.**d, k.lo, k.hi, k.lo_open);
     else if (auto* i = std::get_if<int T::*>(&k.member))
       f.integer(k.key, out.**i, static_cast<std::int64_t>(k.lo), static_cast<std::int64_t>(k.hi));
-    else f.boolean(k.key, out.*std::get<bool T::*>(k.member));
+    else
+      f.boolean(k.key, out.*std::get<bool T::*>(k.member));
   }
 }
 

@@ -16,8 +16,8 @@ EkfLocalizer::EkfLocalizer(const EkfNoise& noise, const EkfConfig& config)
 }
 
 void EkfLocalizer::reset(double t, const Pose2& initial) {
-  const double sp = config_.initial_position_sigma_m >= 0.0 ? config_.initial_position_sigma_m
-                                                            : noise_.gps_sigma;
+  const double sp =
+      config_.initial_position_sigma_m >= 0.0 ? config_.initial_position_sigma_m : noise_.gps_sigma;
   const double sy = config_.initial_yaw_sigma >= 0.0 ? config_.initial_yaw_sigma : noise_.yaw_sigma;
   Eigen::Matrix3d P0 = Eigen::Matrix3d::Zero();
   P0(0, 0) = P0(1, 1) = sp * sp;
@@ -113,8 +113,9 @@ void EkfLocalizer::propagate(State& x, Covariance& P, double v, double w_meas, d
   x(kYaw) = normalizeAngle(x(kYaw) + w * dt);
 
   Covariance Q = G * Eigen::Vector2d(sv2, sw2).asDiagonal() * G.transpose();
-  const double q_pos = cfg.position_random_walk * cfg.position_random_walk * dt +
-                       cfg.position_random_walk_per_m * cfg.position_random_walk_per_m * std::abs(v) * dt;
+  const double q_pos =
+      cfg.position_random_walk * cfg.position_random_walk * dt +
+      cfg.position_random_walk_per_m * cfg.position_random_walk_per_m * std::abs(v) * dt;
   Q(kX, kX) += q_pos;
   Q(kY, kY) += q_pos;
   Q(kYaw, kYaw) += cfg.yaw_random_walk * cfg.yaw_random_walk * dt +
@@ -151,8 +152,10 @@ void EkfLocalizer::onOdometry(double t, double speed, double yaw_rate) {
   if (n > 0 && std::isfinite(speed)) {
     // Running mean of the last n speeds (ring buffer): a standing machine averages to ~0,
     // a machine creeping at 0.12 m/s never does.
-    if (hist_count_ == n) hist_sum_ -= speed_hist_[static_cast<std::size_t>(hist_head_)];
-    else ++hist_count_;
+    if (hist_count_ == n)
+      hist_sum_ -= speed_hist_[static_cast<std::size_t>(hist_head_)];
+    else
+      ++hist_count_;
     speed_hist_[static_cast<std::size_t>(hist_head_)] = speed;
     hist_sum_ += speed;
     hist_head_ = (hist_head_ + 1) % n;
@@ -206,7 +209,8 @@ void EkfLocalizer::onGnss(double t, const GnssFix& fix) {
   last_gps_d2_ = d2;
   if (!(d2 <= config_.gate_chi2)) {
     ++consecutive_rejections_;
-    if (config_.gate_recovery_count <= 0 || consecutive_rejections_ <= config_.gate_recovery_count) {
+    if (config_.gate_recovery_count <= 0 ||
+        consecutive_rejections_ <= config_.gate_recovery_count) {
       ++stats_.gps_rejected;
       return;
     }

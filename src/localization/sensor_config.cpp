@@ -18,16 +18,21 @@ bool fail(std::string* error, const char* key, double value, const char* rule) {
 
 const char* toString(GnssQuality q) {
   switch (q) {
-    case GnssQuality::RtkFixed: return "rtk_fixed";
-    case GnssQuality::RtkFloat: return "rtk_float";
-    case GnssQuality::Single: return "single";
-    case GnssQuality::None: return "none";
+    case GnssQuality::RtkFixed:
+      return "rtk_fixed";
+    case GnssQuality::RtkFloat:
+      return "rtk_float";
+    case GnssQuality::Single:
+      return "single";
+    case GnssQuality::None:
+      return "none";
   }
   return "unknown";
 }
 
 std::optional<GnssQuality> gnssQualityFromString(const std::string& s) {
-  for (GnssQuality q : {GnssQuality::RtkFixed, GnssQuality::RtkFloat, GnssQuality::Single, GnssQuality::None})
+  for (GnssQuality q :
+       {GnssQuality::RtkFixed, GnssQuality::RtkFloat, GnssQuality::Single, GnssQuality::None})
     if (s == toString(q)) return q;
   return std::nullopt;
 }

@@ -27,7 +27,9 @@ constexpr std::array<std::pair<LiveFamily, const char*>, 6> kNames{{
 class Draw {
  public:
   explicit Draw(std::uint64_t seed) : rng_(seed * 0x9E3779B97F4A7C15ULL + 16) {}
-  double operator()(double a, double b) { return a + (b - a) * static_cast<double>(rng_() >> 11) * 0x1.0p-53; }
+  double operator()(double a, double b) {
+    return a + (b - a) * static_cast<double>(rng_() >> 11) * 0x1.0p-53;
+  }
 
  private:
   std::mt19937_64 rng_;
@@ -102,9 +104,10 @@ LiveScenario generateLiveScenario(LiveFamily family, std::uint64_t seed) {
   sc.start = Pose2{draw(18.0, 28.0), draw(0.3, 0.7) * H, draw(-0.5, 0.5)};
   sc.goal = Pose2{W - draw(22.0, 32.0), draw(0.3, 0.7) * H, draw(-0.5, 0.5)};
   for (int n = static_cast<int>(draw(2.0, 6.0)); n > 0; --n) {
-    const double cx = draw(10.0, W - 10.0), cy = draw(8.0, H - 8.0), hw = draw(2.0, 5.0), hh = draw(2.0, 5.0);
-    bool clear = (Vec2(cx, cy) - sc.start.position()).norm() > 22.0 && (Vec2(cx, cy) - sc.goal.position()).norm() > 22.0 &&
-                 std::abs(cx - xw) > 14.0;
+    const double cx = draw(10.0, W - 10.0), cy = draw(8.0, H - 8.0), hw = draw(2.0, 5.0),
+                 hh = draw(2.0, 5.0);
+    bool clear = (Vec2(cx, cy) - sc.start.position()).norm() > 22.0 &&
+                 (Vec2(cx, cy) - sc.goal.position()).norm() > 22.0 && std::abs(cx - xw) > 14.0;
     if (clear) fill(sc.map, cx - hw, cy - hh, cx + hw, cy + hh);
   }
   const Trajectory route = plannedRoute(sc);
@@ -138,7 +141,8 @@ LiveScenario generateLiveScenario(LiveFamily family, std::uint64_t seed) {
       const double s = std::clamp(draw(1.4 * t + 20.0, 1.4 * t + 45.0), 0.0, length - 25.0);
       const Pose2 p = poseAlong(route, s);
       if (std::abs(p.x - xw) < 12.0) break;  // too near the wall: a quiet site instead
-      d.events.push_back(event(t, SiteBox{p.x, p.y, p.yaw, draw(6.0, 12.0), draw(8.0, 14.0)}, 0, true));
+      d.events.push_back(
+          event(t, SiteBox{p.x, p.y, p.yaw, draw(6.0, 12.0), draw(8.0, 14.0)}, 0, true));
       break;
     }
     case LiveFamily::ClosedDetour:
@@ -148,7 +152,8 @@ LiveScenario generateLiveScenario(LiveFamily family, std::uint64_t seed) {
       const double reach_t = std::max(0.0, (xw - sc.start.x - 15.0) / 1.4);
       const double t = std::min(draw(3.0, 15.0), 0.5 * reach_t);
       d.events.push_back(event(t, fence, 0, true));
-      if (family == LiveFamily::ClosedReopened) d.events.push_back(event(t + draw(40.0, 100.0), fence, 0, false));
+      if (family == LiveFamily::ClosedReopened)
+        d.events.push_back(event(t + draw(40.0, 100.0), fence, 0, false));
       sc.path_exists = family != LiveFamily::ClosedNoDetour;
       break;
     }
@@ -170,7 +175,8 @@ LiveScenario generateLiveScenario(LiveFamily family, std::uint64_t seed) {
       for (double s = s0; s <= s0 + run; s += 5.0) m.path.push_back(poseAlong(route, s).position());
       const Pose2 last = poseAlong(route, s0 + run);
       const double side = draw(0.0, 1.0) < 0.5 ? 1.0 : -1.0;  // turns off to a side and parks
-      m.path.push_back(last.position() + 18.0 * side * Vec2(-std::sin(last.yaw), std::cos(last.yaw)));
+      m.path.push_back(last.position() +
+                       18.0 * side * Vec2(-std::sin(last.yaw), std::cos(last.yaw)));
       if (m.path.size() >= 2) d.movers.push_back(m);
       break;
     }

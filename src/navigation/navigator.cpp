@@ -5,18 +5,24 @@
 #include <cmath>
 #include <limits>
 
-
 namespace sitenav {
 
 const char* toString(NavState s) {
   switch (s) {
-    case NavState::Planning: return "planning";
-    case NavState::Driving: return "driving";
-    case NavState::Yielding: return "yielding";
-    case NavState::Waiting: return "waiting";
-    case NavState::Reached: return "reached";
-    case NavState::Blocked: return "blocked";
-    case NavState::Stopped: return "stopped";
+    case NavState::Planning:
+      return "planning";
+    case NavState::Driving:
+      return "driving";
+    case NavState::Yielding:
+      return "yielding";
+    case NavState::Waiting:
+      return "waiting";
+    case NavState::Reached:
+      return "reached";
+    case NavState::Blocked:
+      return "blocked";
+    case NavState::Stopped:
+      return "stopped";
   }
   return "unknown";
 }
@@ -31,12 +37,14 @@ double msSince(Clock::time_point t0) {
 /// `spacing` apart, from its present progress on, at most `reach` metres; stops when f returns
 /// true (and returns true).
 template <class F>
-bool forRemaining(const PathFollower& f, int segment, double remaining, double spacing, double reach, F&& fn) {
+bool forRemaining(const PathFollower& f, int segment, double remaining, double spacing,
+                  double reach, F&& fn) {
   const auto& segs = f.trajectory().segments();
   double walked = 0.0;
   for (std::size_t i = static_cast<std::size_t>(std::max(0, segment)); i < segs.size(); ++i) {
     const double length = segs[i].curve.length();
-    double s = i == static_cast<std::size_t>(segment) ? std::clamp(length - remaining, 0.0, length) : 0.0;
+    double s =
+        i == static_cast<std::size_t>(segment) ? std::clamp(length - remaining, 0.0, length) : 0.0;
     for (;; s += spacing) {
       const double at = std::min(s, length);
       if (fn(segs[i].poseAt(at), static_cast<int>(i), at)) return true;
@@ -49,9 +57,9 @@ bool forRemaining(const PathFollower& f, int segment, double remaining, double s
 }
 }  // namespace
 
-Navigator::Navigator(const GridMap& site, const VehicleParams& vehicle, const PlannerConfig& planner,
-                     const TrajectoryConfig& trajectory, const ControllerConfig& controller,
-                     const NavigatorConfig& config)
+Navigator::Navigator(const GridMap& site, const VehicleParams& vehicle,
+                     const PlannerConfig& planner, const TrajectoryConfig& trajectory,
+                     const ControllerConfig& controller, const NavigatorConfig& config)
     : original_(site),
       map_(site),
       vehicle_(vehicle),
@@ -62,15 +70,16 @@ Navigator::Navigator(const GridMap& site, const VehicleParams& vehicle, const Pl
   // Region growing, blocks and distance fields of the site as known at the start, once; every
   // change later redoes them only where it reaches.
   auto checker = std::make_shared<const FootprintChecker>(map_, vehicle_, config_.field_cap_m);
-  planner_.emplace(std::make_shared<const PlanningMap>(map_, vehicle_, planner_config_), planner_config_,
-                   trajectory_config_, checker);
+  planner_.emplace(std::make_shared<const PlanningMap>(map_, vehicle_, planner_config_),
+                   planner_config_, trajectory_config_, checker);
   if (config_.route_clearance_m > trajectory_config_.required_clearance_m) {
     PlannerConfig wide = planner_config_;
     TrajectoryConfig wide_trajectory = trajectory_config_;
     wide.safety_margin = std::max(wide.safety_margin, config_.route_clearance_m);
     wide_trajectory.required_clearance_m = config_.route_clearance_m;
     try {
-      wide_planner_.emplace(std::make_shared<const PlanningMap>(map_, vehicle_, wide), wide, wide_trajectory, checker);
+      wide_planner_.emplace(std::make_shared<const PlanningMap>(map_, vehicle_, wide), wide,
+                            wide_trajectory, checker);
     } catch (const std::invalid_argument&) {
       // A growth the planner refuses (too large for the map): ordinary routes only.
     }
@@ -98,7 +107,8 @@ void Navigator::applyChanges(const std::vector<MapChange>& changes, bool site) {
       added.push_back(c.box);
       continue;
     }
-    const auto it = std::find_if(boxes_.begin(), boxes_.end(), [&](const auto& b) { return b.first == c.id; });
+    const auto it =
+        std::find_if(boxes_.begin(), boxes_.end(), [&](const auto& b) { return b.first == c.id; });
     if (it == boxes_.end()) continue;
     const SiteBox gone = it->second;
     boxes_.erase(it);
@@ -112,21 +122,23 @@ void Navigator::applyChanges(const std::vector<MapChange>& changes, bool site) {
   // change reaches.
   if (!changed.empty()) {
     // One checker for both planners, updated once.
-    auto checker = std::make_shared<const FootprintChecker>(planner_->checker().withChanges(map_, changed));
+    auto checker =
+        std::make_shared<const FootprintChecker>(planner_->checker().withChanges(map_, changed));
     planner_ = planner_->withChanges(map_, changed, checker);
     if (wide_planner_) wide_planner_ = wide_planner_->withChanges(map_, changed, checker);
   }
   const double ms = msSince(t0);
   map_update_ms_ += ms;
   map_update_total_ms_ += ms;
-  if ((state_ == NavState::Driving || state_ == NavState::Yielding) && follower_ && routeBlocked(added)) {
+  if ((state_ == NavState::Driving || state_ == NavState::Yielding) && follower_ &&
+      routeBlocked(added)) {
     state_ = NavState::Planning;
     plan_reason_ = "blocked";
   }
 }
 
 namespace {
-constexpr double kParkedSpeed = 0.1;  // [m/s] a mover slower than this stands
+constexpr double kParkedSpeed = 0.1;                     // [m/s] a mover slower than this stands
 int parkedBoxId(int mover_id) { return -2 - mover_id; }  // apart from the site's boxes (>= 0)
 }  // namespace
 
@@ -147,7 +159,8 @@ std::vector<MoverState> Navigator::unparkMovers(const std::vector<MoverState>& m
   return out;
 }
 
-bool Navigator::parkMovers(const std::vector<MoverState>& movers, const Estimate& estimate, double speed) {
+bool Navigator::parkMovers(const std::vector<MoverState>& movers, const Estimate& estimate,
+                           double speed) {
   std::vector<MapChange> park;
   const OrientedBox machine = footprintBox(estimate.pose, vehicle_);
   for (const MoverState& m : movers) {
@@ -156,8 +169,8 @@ bool Navigator::parkMovers(const std::vector<MoverState>& movers, const Estimate
     // Grown by the margin the machine keeps from movers (the plan's clearance adds k sigma),
     // but not over the machine: it must be able to plan from where it stands.
     const double grow = std::clamp(distance(machine, m.box) - 0.2, 0.0, config_.mover_margin_m);
-    const SiteBox box{m.box.centre.x(), m.box.centre.y(), m.box.yaw, 2.0 * (m.box.half_length + grow),
-                      2.0 * (m.box.half_width + grow)};
+    const SiteBox box{m.box.centre.x(), m.box.centre.y(), m.box.yaw,
+                      2.0 * (m.box.half_length + grow), 2.0 * (m.box.half_width + grow)};
     park.push_back(MapChange{parkedBoxId(m.id), box, true});
     parked_.push_back(m.id);
   }
@@ -175,7 +188,8 @@ bool Navigator::routeBlocked(const std::vector<SiteBox>& added) {
   // Only where the map changed: poses whose footprint can reach an added box.
   const double r_fp = vehicle_.footprintRadius() + config_.blocked_clearance_m;
   std::vector<std::pair<Vec2, double>> zones;
-  for (const SiteBox& b : added) zones.emplace_back(Vec2(b.x, b.y), 0.5 * std::hypot(b.length, b.width) + r_fp);
+  for (const SiteBox& b : added)
+    zones.emplace_back(Vec2(b.x, b.y), 0.5 * std::hypot(b.length, b.width) + r_fp);
   const double need = config_.blocked_clearance_m;
   // Every blocked pose of the remaining plan: the last one tells where a detour may rejoin it.
   forRemaining(*follower_, follower_->segment(), remaining_, config_.monitor_spacing_m, 1e9,
@@ -211,11 +225,13 @@ std::vector<Trajectory> Navigator::rejoinTails() const {
     if (s >= length - kMinTail) break;
     out.push_back(rest({segs[b].tailFrom(s)}));
   }
-  if (out.size() < static_cast<std::size_t>(kCandidates) && b + 1 < segs.size()) out.push_back(rest({}));
+  if (out.size() < static_cast<std::size_t>(kCandidates) && b + 1 < segs.size())
+    out.push_back(rest({}));
   return out;
 }
 
-bool Navigator::rejoin(const Planner& planner, const Pose2& pose, const std::vector<Trajectory>& tails) {
+bool Navigator::rejoin(const Planner& planner, const Pose2& pose,
+                       const std::vector<Trajectory>& tails) {
   // The lattice alone tries each rejoin pose (quick; the next pose when one is a lattice dead
   // end). The slower strategies are left to the plan to the goal, which needs no rejoin pose.
   QueryOptions quick;
@@ -240,7 +256,8 @@ double Navigator::meetsMover(const std::vector<MoverState>& movers, double v0, b
   // The machine on its current segment (it stops at the segment's end anyway), driving on
   // (accelerating to cruise) or braking now, against each mover at constant velocity. Returns
   // the first time [s] they come within mover_margin_m, infinity when not within the horizon.
-  const auto& seg = follower_->trajectory().segments()[static_cast<std::size_t>(follower_->segment())];
+  const auto& seg =
+      follower_->trajectory().segments()[static_cast<std::size_t>(follower_->segment())];
   const double length = seg.curve.length();
   constexpr double kTimeStep = 0.5;
   double s = std::clamp(length - remaining_, 0.0, length), v = std::abs(v0);
@@ -252,9 +269,13 @@ double Navigator::meetsMover(const std::vector<MoverState>& movers, double v0, b
       if (overlap(machine, b, margin_)) return tau;
     }
     // The drive follows its set-point with a lag before it brakes.
-    if (stop) v = tau < vehicle_.speed_time_constant ? v : std::max(0.0, v - controller_.deceleration * kTimeStep);
-    else v = std::min(follower_->speedProfile().speedAt(follower_->segment(), std::min(s, length)),
-                      v + controller_.acceleration * kTimeStep);
+    if (stop)
+      v = tau < vehicle_.speed_time_constant
+              ? v
+              : std::max(0.0, v - controller_.deceleration * kTimeStep);
+    else
+      v = std::min(follower_->speedProfile().speedAt(follower_->segment(), std::min(s, length)),
+                   v + controller_.acceleration * kTimeStep);
     s += v * kTimeStep;
   }
   return std::numeric_limits<double>::infinity();
@@ -264,10 +285,12 @@ Navigator::MoverAction Navigator::moverAction(const std::vector<MoverState>& mov
                                               const Vec2& here) const {
   if (movers.empty() || !follower_ || follower_->trajectory().empty()) return MoverAction::Go;
   // Movers that cannot come near within the horizon, whatever either does, need no closer look.
-  const double cruise = std::max(controller_.cruise_speed_forward, controller_.cruise_speed_backward);
+  const double cruise =
+      std::max(controller_.cruise_speed_forward, controller_.cruise_speed_backward);
   bool any = false;
   for (const MoverState& m : movers) {
-    const double reach = (cruise + m.velocity.norm()) * config_.mover_horizon_s + vehicle_.footprintRadius() +
+    const double reach = (cruise + m.velocity.norm()) * config_.mover_horizon_s +
+                         vehicle_.footprintRadius() +
                          std::hypot(m.box.half_length, m.box.half_width) + 2.0 * margin_;
     any = any || (m.box.centre - here).norm() <= reach;
   }
@@ -318,8 +341,9 @@ bool Navigator::tryPlan(const Pose2& pose, double t, const std::string& reason) 
     // route is taken.
     QueryOptions options;
     if (p == wide && reason != "initial" && config_.wide_replan_budget_s > 0.0) {
-      const auto until = Clock::now() + std::chrono::duration_cast<Clock::duration>(
-                                            std::chrono::duration<double>(config_.wide_replan_budget_s));
+      const auto until =
+          Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                             std::chrono::duration<double>(config_.wide_replan_budget_s));
       options.cancel = [until] { return Clock::now() >= until; };
     }
     last_plan_ = p->plan(pose, goal_, options);
@@ -345,10 +369,12 @@ bool Navigator::tryPlan(const Pose2& pose, double t, const std::string& reason) 
     corrections_ += follower_->corrections();
     uncertain_wait_s_ += follower_->uncertainWaitTime();
   }
-  follower_ = std::make_unique<PathFollower>(last_plan_.trajectory, vehicle_, controller_, planner_->checkerPtr());
+  follower_ = std::make_unique<PathFollower>(last_plan_.trajectory, vehicle_, controller_,
+                                             planner_->checkerPtr());
   plans_.push_back(last_plan_.trajectory);
   no_path_since_ = -1.0;
-  remaining_ = last_plan_.trajectory.empty() ? 0.0 : last_plan_.trajectory.segments().front().curve.length();
+  remaining_ =
+      last_plan_.trajectory.empty() ? 0.0 : last_plan_.trajectory.segments().front().curve.length();
   state_ = NavState::Driving;
   return true;
 }
@@ -378,10 +404,12 @@ NavigatorOutput Navigator::step(const NavigatorInput& in) {
   if (state_ == NavState::Yielding && follower_ && !follower_->trajectory().empty()) {
     // The follower is not stepped while the navigator brakes: the machine's progress along the
     // segment (what the mover look predicts from) comes from the estimate meanwhile.
-    const auto& seg = follower_->trajectory().segments()[static_cast<std::size_t>(follower_->segment())];
+    const auto& seg =
+        follower_->trajectory().segments()[static_cast<std::size_t>(follower_->segment())];
     const double length = seg.curve.length();
     const double u0 = seg.curve.paramAtArcLength(std::clamp(length - remaining_, 0.0, length));
-    const double s = seg.curve.arcLengthAt(seg.curve.closestPointNear(in.estimate.pose.position(), u0, 5.0).u);
+    const double s =
+        seg.curve.arcLengthAt(seg.curve.closestPointNear(in.estimate.pose.position(), u0, 5.0).u);
     remaining_ = std::min(remaining_, std::max(0.0, length - s));
   }
   if (state_ == NavState::Driving || state_ == NavState::Yielding) {
@@ -392,7 +420,8 @@ NavigatorOutput Navigator::step(const NavigatorInput& in) {
       // k sigma_fp (ControllerConfig::uncertainty_k; sigma_fp = sigma_pos + r sigma_yaw).
       // Each rectangle grows by half of what they keep apart.
       margin_ = 0.5 * (config_.mover_margin_m +
-                       controller_.uncertainty_k * in.estimate.footprintSigma(vehicle_.footprintRadius()));
+                       controller_.uncertainty_k *
+                           in.estimate.footprintSigma(vehicle_.footprintRadius()));
       mover_action_ = moverAction(movers_, in.measured_speed, in.estimate.pose.position());
     }
     if (mover_action_ == MoverAction::Yield) {
@@ -401,7 +430,8 @@ NavigatorOutput Navigator::step(const NavigatorInput& in) {
       wait_s_ += dt;
       // Movers that stand in the way are taken into the map and planned around; one that stays
       // in the way otherwise blocks like an obstacle.
-      if (config_.parked_mover_after_s > 0.0 && in.t - yield_since_ >= config_.parked_mover_after_s &&
+      if (config_.parked_mover_after_s > 0.0 &&
+          in.t - yield_since_ >= config_.parked_mover_after_s &&
           parkMovers(movers_, in.estimate, in.measured_speed)) {
         mover_action_ = MoverAction::Go;
       } else if (in.t - yield_since_ >= config_.blocked_after_s) {
@@ -436,7 +466,8 @@ NavigatorOutput Navigator::step(const NavigatorInput& in) {
   remaining_ = c.remaining;
   last_steering_ = c.steering;
   last_gear_ = c.gear;
-  if (isFinal(c.status)) state_ = c.status == FollowerStatus::Reached ? NavState::Reached : NavState::Stopped;
+  if (isFinal(c.status))
+    state_ = c.status == FollowerStatus::Reached ? NavState::Reached : NavState::Stopped;
   out.command = c;
   out.state = state_;
   return out;

@@ -13,8 +13,8 @@ OrientedBox toOrientedBox(const SiteBox& b) {
 
 OrientedBox footprintBox(const Pose2& p, const VehicleParams& v) {
   const double shift = 0.5 * (v.length_front - v.length_rear);  // rear axle -> rectangle centre
-  return OrientedBox{p.position() + shift * p.heading(), p.yaw, 0.5 * (v.length_front + v.length_rear),
-                     0.5 * v.width};
+  return OrientedBox{p.position() + shift * p.heading(), p.yaw,
+                     0.5 * (v.length_front + v.length_rear), 0.5 * v.width};
 }
 
 namespace {
@@ -71,7 +71,8 @@ std::vector<Cell> cellsInside(const GridMap& map, const SiteBox& box) {
   for (int j = std::max(0, lo.j); j <= std::min(map.height() - 1, hi.j); ++j)
     for (int i = std::max(0, lo.i); i <= std::min(map.width() - 1, hi.i); ++i) {
       const Vec2 d = map.cellCenter(i, j) - b.centre;
-      if (std::abs(d.dot(u)) <= b.half_length && std::abs(d.x() * -u.y() + d.y() * u.x()) <= b.half_width)
+      if (std::abs(d.dot(u)) <= b.half_length &&
+          std::abs(d.x() * -u.y() + d.y() * u.x()) <= b.half_width)
         out.push_back(Cell{i, j});
     }
   return out;
@@ -98,7 +99,8 @@ MoverState moverAt(const Mover& m, double t) {
   s.box.centre = m.path.front();
   if (m.path.size() < 2) return s;
   std::vector<double> acc{0.0};  // arc length at each point
-  for (std::size_t i = 1; i < m.path.size(); ++i) acc.push_back(acc.back() + (m.path[i] - m.path[i - 1]).norm());
+  for (std::size_t i = 1; i < m.path.size(); ++i)
+    acc.push_back(acc.back() + (m.path[i] - m.path[i - 1]).norm());
   const double total = acc.back();
   auto headingOf = [&](std::size_t i) {  // of piece i -> i + 1
     const Vec2 d = m.path[i + 1] - m.path[i];

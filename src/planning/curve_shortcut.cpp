@@ -11,7 +11,7 @@
 namespace sitenav {
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr double kDense = 0.05;  // [m] sampling of the curves before even re-spacing
+constexpr double kDense = 0.05;              // [m] sampling of the curves before even re-spacing
 constexpr std::size_t kReedsSheppWords = 4;  // Reeds-Shepp words tried per connection
 // [m] how far beyond the demanded clearance a pose near an obstacle is measured: farther lets the
 // walk skip further, but the measurement scans more cells (0.5 was fastest on both the sites and
@@ -63,12 +63,15 @@ double footprintSpeed(const CurvePath& path, const VehicleParams& v) {
 class CurveWalk {
  public:
   CurveWalk(const CurvePath& path, const FootprintChecker& checker, const CurveRules& rules)
-      : path_(path), checker_(checker), rules_(rules),
+      : path_(path),
+        checker_(checker),
+        rules_(rules),
         lipschitz_(footprintSpeed(path, checker.vehicle())),  // per metre, no point moves further
         total_(path.length()),
         floor_(rules.clearance_m - rules.end_relief_m),
         // The farthest footprint point from the turning centre, for either turning direction.
-        rho_(std::hypot(std::max(std::abs(checker.vehicle().length_front), std::abs(checker.vehicle().length_rear)),
+        rho_(std::hypot(std::max(std::abs(checker.vehicle().length_front),
+                                 std::abs(checker.vehicle().length_rear)),
                         path.radius + 0.5 * checker.vehicle().width)) {}
 
   bool run(double start_clearance, double* end_clearance) const;
@@ -86,7 +89,8 @@ class CurveWalk {
   // Demanded clearance at arc length s: clearance_m, relieved near the ends down to floor_.
   double demand(double s) const {
     const double near_end = std::min(s, total_ - s);
-    return rules_.clearance_m - rules_.end_relief_m * std::max(0.0, 1.0 - near_end / std::max(rules_.end_taper_m, 1e-9));
+    return rules_.clearance_m -
+           rules_.end_relief_m * std::max(0.0, 1.0 - near_end / std::max(rules_.end_taper_m, 1e-9));
   }
   double measure(const AxlePose& p) const {
     return checker_.clearanceAbove(p, rules_.clearance_m, rules_.clearance_m + kLook);
@@ -103,12 +107,14 @@ class CurveWalk {
       const Vec2& f = from.heading;
       const Vec2 q = -steer * radius * Vec2(-f.y(), f.x());  // from the turning centre
       const double cs = std::cos(dyaw), sn = std::sin(dyaw);
-      const auto rot = [&](const Vec2& v) { return Vec2(cs * v.x() - sn * v.y(), sn * v.x() + cs * v.y()); };
+      const auto rot = [&](const Vec2& v) {
+        return Vec2(cs * v.x() - sn * v.y(), sn * v.x() + cs * v.y());
+      };
       return {from.position - q + rot(q), rot(f)};
     }
   };
-  Prefix provePrefix(const PieceMotion& mo, double a, const AxlePose& pa, double b, const AxlePose& pb,
-                     int depth) const;
+  Prefix provePrefix(const PieceMotion& mo, double a, const AxlePose& pa, double b,
+                     const AxlePose& pb, int depth) const;
 
   const CurvePath& path_;
   const FootprintChecker& checker_;
@@ -121,8 +127,8 @@ class CurveWalk {
 // hull of the footprints at the ends and the middle keeps every footprint point within `bulge`
 // of it (the sagitta of a quarter of the turn at the farthest corner's radius about the
 // turning centre). A hull farther than the largest demand on [a, b] proves every pose of it.
-CurveWalk::Prefix CurveWalk::provePrefix(const PieceMotion& mo, double a, const AxlePose& pa, double b,
-                                         const AxlePose& pb, int depth) const {
+CurveWalk::Prefix CurveWalk::provePrefix(const PieceMotion& mo, double a, const AxlePose& pa,
+                                         double b, const AxlePose& pb, int depth) const {
   const double m = 0.5 * (a + b);
   const AxlePose pm = mo.at(m);
   std::array<AxlePose, 3> poses{pa, pb, AxlePose{}};
@@ -135,15 +141,15 @@ CurveWalk::Prefix CurveWalk::provePrefix(const PieceMotion& mo, double a, const 
   }
   const double need = demand(std::clamp(0.5 * total_, a, b)) + bulge;  // demand peaks mid-curve
   Vec2 nearest = Vec2::Constant(std::numeric_limits<double>::quiet_NaN());
-  const double swept = checker_.sweptClearance(std::span<const AxlePose>(poses.data(), n), need + kSweptSlack, need, &nearest);
+  const double swept = checker_.sweptClearance(std::span<const AxlePose>(poses.data(), n),
+                                               need + kSweptSlack, need, &nearest);
   if (swept > need) return {b, swept, false, b};  // the end footprint lies in the hull
   // The square that failed the hull often blocks the interval's end pose (a real violation).
   if (std::isfinite(nearest.x()) && checker_.squareDistance(pb, nearest, demand(b)) <= demand(b))
     return {a, 0.0, true, b};
   if (depth == 0) return {a, 0.0, false, b};
   // Else it is measured (once, before the halves: they share that end).
-  if (depth == kSweepSplits && measure(pb) <= demand(b))
-    return {a, 0.0, true, b};
+  if (depth == kSweepSplits && measure(pb) <= demand(b)) return {a, 0.0, true, b};
   const Prefix left = provePrefix(mo, a, pa, m, pm, depth - 1);
   if (left.blocked || left.end < m) return left;
   const Prefix right = provePrefix(mo, m, pm, b, pb, depth - 1);
@@ -261,9 +267,9 @@ std::vector<PathAnchor> latticeAnchors(const LatticePlanResult& lat, const Plann
 namespace {
 
 std::optional<std::vector<CurvePath>> shortcutGreedy(const std::vector<PathAnchor>& anchors,
-                                                    const FootprintChecker& checker,
-                                                    const CurveRules& rules, double slack,
-                                                    bool keep_gears) {
+                                                     const FootprintChecker& checker,
+                                                     const CurveRules& rules, double slack,
+                                                     bool keep_gears) {
   std::vector<CurvePath> out;
   if (anchors.size() < 2) return out;
   const std::size_t last = anchors.size() - 1;
@@ -378,7 +384,8 @@ Trajectory curveTrajectory(const std::vector<CurvePath>& curves, double spacing,
       for (int m = 1; m < n; ++m) {
         const double target = cum.back() * m / n;
         while (k + 1 < d.size() && cum[k + 1] <= target) ++k;
-        const std::size_t pick = k + 1 < d.size() && cum[k + 1] - target < target - cum[k] ? k + 1 : k;
+        const std::size_t pick =
+            k + 1 < d.size() && cum[k + 1] - target < target - cum[k] ? k + 1 : k;
         if (pick > 0 && pick + 1 < d.size()) w.push_back(d[pick]);
       }
       w.push_back(d.back());

@@ -9,8 +9,9 @@
 namespace sitenav {
 
 std::size_t TwoQueueDistanceField::compute(const PaddedMask& mask, std::size_t source,
-                                           std::vector<float>& out, float max_key, std::size_t until,
-                                           float until_scale, float until_extra) {
+                                           std::vector<float>& out, float max_key,
+                                           std::size_t until, float until_scale,
+                                           float until_extra) {
   out.assign(mask.size(), kUnreachable);
   if (source >= mask.size() || mask.free[source] == 0) return 0;
   const std::ptrdiff_t pw = mask.stride;
@@ -25,8 +26,10 @@ std::size_t TwoQueueDistanceField::compute(const PaddedMask& mask, std::size_t s
   std::size_t settled = 0;
   while (ho < orth_.size() || hd < diag_.size()) {
     Entry e;
-    if (hd >= diag_.size() || (ho < orth_.size() && orth_[ho].key <= diag_[hd].key)) e = orth_[ho++];
-    else e = diag_[hd++];
+    if (hd >= diag_.size() || (ho < orth_.size() && orth_[ho].key <= diag_[hd].key))
+      e = orth_[ho++];
+    else
+      e = diag_[hd++];
     if (e.key > dist[e.cell]) continue;  // stale: improved after this push
     if (e.key > max_key) break;          // everything closer than max_key is settled
     ++settled;
@@ -61,8 +64,8 @@ std::size_t TwoQueueDistanceField::compute(const PaddedMask& mask, std::size_t s
 #include <mutex>
 #include <tuple>
 
-#include "sitenav/planning/lattice.hpp"
 #include "free_space_defaults.hpp"
+#include "sitenav/planning/lattice.hpp"
 
 namespace sitenav {
 
@@ -87,8 +90,10 @@ std::vector<float> FreeSpaceTable::compute(const SearchConfig& config, double bl
     for (int gi = 0; gi < 2; ++gi)
       for (int turn = -1; turn <= 1; ++turn)
         for (int pgi = 0; pgi < 2; ++pgi) {
-          const lattice::Motion m{static_cast<std::int8_t>(gi == 0 ? 1 : -1), static_cast<std::int8_t>(turn)};
-          motion_cost[h][gi][turn + 1][pgi] = costs.motion(pgi == 0 ? 1 : -1, m, lattice::turnHeading(h, -turn));
+          const lattice::Motion m{static_cast<std::int8_t>(gi == 0 ? 1 : -1),
+                                  static_cast<std::int8_t>(turn)};
+          motion_cost[h][gi][turn + 1][pgi] =
+              costs.motion(pgi == 0 ? 1 : -1, m, lattice::turnHeading(h, -turn));
         }
   // Backward Dijkstra with a bucket queue (Dial): every motion costs at least `width`, so a
   // state in bucket k can only improve states in later buckets, and a bucket's states are final
@@ -103,11 +108,15 @@ std::vector<float> FreeSpaceTable::compute(const SearchConfig& config, double bl
     buckets[k].push_back(static_cast<std::uint32_t>(v));
   };
   // Block offsets of each cell of the window (no division per relaxation).
-  std::vector<std::int16_t> cell_dx(static_cast<std::size_t>(side) * static_cast<std::size_t>(side)), cell_dy(cell_dx.size());
+  std::vector<std::int16_t> cell_dx(static_cast<std::size_t>(side) *
+                                    static_cast<std::size_t>(side)),
+      cell_dy(cell_dx.size());
   for (int y = 0; y < side; ++y)
     for (int x = 0; x < side; ++x) {
-      cell_dx[static_cast<std::size_t>(y) * static_cast<std::size_t>(side) + static_cast<std::size_t>(x)] = static_cast<std::int16_t>(x - R);
-      cell_dy[static_cast<std::size_t>(y) * static_cast<std::size_t>(side) + static_cast<std::size_t>(x)] = static_cast<std::int16_t>(y - R);
+      cell_dx[static_cast<std::size_t>(y) * static_cast<std::size_t>(side) +
+              static_cast<std::size_t>(x)] = static_cast<std::int16_t>(x - R);
+      cell_dy[static_cast<std::size_t>(y) * static_cast<std::size_t>(side) +
+              static_cast<std::size_t>(x)] = static_cast<std::int16_t>(y - R);
     }
   const std::size_t g0 = idx(0, 0, goal_heading, arrival_gear > 0 ? 0 : 1, R);
   d[g0] = 0.0;
@@ -116,7 +125,8 @@ std::vector<float> FreeSpaceTable::compute(const SearchConfig& config, double bl
     for (std::size_t q = 0; q < buckets[k].size(); ++q) {
       const std::size_t v = buckets[k][q];
       const double dv = d[v];
-      if (static_cast<std::size_t>(dv * inv_width) != k) continue;  // stale: improved into an earlier bucket
+      if (static_cast<std::size_t>(dv * inv_width) != k)
+        continue;  // stale: improved into an earlier bucket
       const int gi = static_cast<int>(v & 1u), h = static_cast<int>((v >> 1) & 7u);
       if (gi == 1 && !config.allow_backward) continue;
       const std::size_t cell = v >> 4;
@@ -145,7 +155,8 @@ std::vector<float> FreeSpaceTable::compute(const SearchConfig& config, double bl
 
 std::vector<float> FreeSpaceTable::cropped(const std::vector<double>& d, int R) {
   const int r = kRadius;
-  std::vector<float> cost(static_cast<std::size_t>(2 * r + 1) * static_cast<std::size_t>(2 * r + 1) * 16u, 0.0f);
+  std::vector<float> cost(
+      static_cast<std::size_t>(2 * r + 1) * static_cast<std::size_t>(2 * r + 1) * 16u, 0.0f);
   for (int dy = -r; dy <= r; ++dy)
     for (int dx = -r; dx <= r; ++dx)
       for (int h = 0; h < 8; ++h)
@@ -153,7 +164,8 @@ std::vector<float> FreeSpaceTable::cropped(const std::vector<double>& d, int R) 
           const double v = d[idx(dx, dy, h, gi, R)];
           // Unreachable inside the window (e.g. backward states when backward is not allowed):
           // no information rather than +inf, so the table never prunes.
-          cost[idx(dx, dy, h, gi, r)] = std::isfinite(v) ? static_cast<float>(v * (1.0 - 1e-5)) : 0.0f;
+          cost[idx(dx, dy, h, gi, r)] =
+              std::isfinite(v) ? static_cast<float>(v * (1.0 - 1e-5)) : 0.0f;
         }
   return cost;
 }
@@ -166,7 +178,8 @@ std::shared_ptr<const FreeSpaceTable> FreeSpaceTable::get(const SearchConfig& co
   static std::map<Key, std::shared_ptr<const std::vector<float>>> cache;
   const int parity = goal_heading & 1;
   const auto keyOf = [&](const SearchConfig& c, double length) {
-    return Key{length, c.backward_factor, c.turn_cost, c.gear_change_cost, c.allow_backward, parity, arrival_gear};
+    return Key{length, c.backward_factor, c.turn_cost, c.gear_change_cost, c.allow_backward,
+               parity, arrival_gear};
   };
   const Key key = keyOf(config, block_length);
   // The default costs' tables were computed at build time (free_space_defaults.hpp).
@@ -177,15 +190,19 @@ std::shared_ptr<const FreeSpaceTable> FreeSpaceTable::get(const SearchConfig& co
     if (cache.size() > 512) cache.clear();  // many cost sets (tests sweeping them): bounded memory
     auto& slot = cache[key];
     if (!slot) {
-      const std::vector<float>* pre = precomputed ? detail::precomputedFreeSpaceTable(parity, arrival_gear) : nullptr;
+      const std::vector<float>* pre =
+          precomputed ? detail::precomputedFreeSpaceTable(parity, arrival_gear) : nullptr;
       if (pre)
-        slot = std::shared_ptr<const std::vector<float>>(std::shared_ptr<void>(), pre);  // static: not owned
+        slot = std::shared_ptr<const std::vector<float>>(std::shared_ptr<void>(),
+                                                         pre);  // static: not owned
       else
-        slot = std::make_shared<const std::vector<float>>(compute(config, block_length, parity, arrival_gear, kMargin));
+        slot = std::make_shared<const std::vector<float>>(
+            compute(config, block_length, parity, arrival_gear, kMargin));
     }
     data = slot;
   }
-  return std::shared_ptr<const FreeSpaceTable>(new FreeSpaceTable(std::move(data), goal_heading / 2));
+  return std::shared_ptr<const FreeSpaceTable>(
+      new FreeSpaceTable(std::move(data), goal_heading / 2));
 }
 
 }  // namespace sitenav

@@ -1,10 +1,10 @@
 #include "sitenav/planning/hybrid_search.hpp"
 
 #include <algorithm>
-#include <cstdio>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <functional>
 #include <limits>
 #include <optional>
@@ -25,7 +25,7 @@ struct Node {
   Pose2 pose;
   double g = 0.0;
   double clearance = std::numeric_limits<double>::quiet_NaN();  // as curveIsClearFrom measured it
-  int gear = 0;         // gear of the motion that reached it (0: the start)
+  int gear = 0;  // gear of the motion that reached it (0: the start)
   int parent = -1;
   std::int8_t prim = -1;  // index into the primitive table
   bool closed = false;
@@ -65,8 +65,10 @@ class RouteField {
     const GridMap& map = checker.map();
     const double res = map.resolution();
     const long cells = static_cast<long>(map.width()) * map.height();
-    k_ = std::max(1, static_cast<int>(std::ceil(std::sqrt(static_cast<double>(cells) / kMaxRouteCells))));
-    GridMap coarse((map.width() + k_ - 1) / k_, (map.height() + k_ - 1) / k_, res * k_, map.origin(), true);
+    k_ = std::max(
+        1, static_cast<int>(std::ceil(std::sqrt(static_cast<double>(cells) / kMaxRouteCells))));
+    GridMap coarse((map.width() + k_ - 1) / k_, (map.height() + k_ - 1) / k_, res * k_,
+                   map.origin(), true);
     for (int cj = 0; cj < coarse.height(); ++cj)
       for (int ci = 0; ci < coarse.width(); ++ci) {
         bool found = false;
@@ -78,7 +80,8 @@ class RouteField {
     mask_.assign(coarse);
     res_ = res * k_;
     const Cell gc = map.worldToCell(goal.position());
-    if (!map.inside(gc) || !mask_.free[mask_.index(gc.i / k_, gc.j / k_)]) return;  // no 2-D information
+    if (!map.inside(gc) || !mask_.free[mask_.index(gc.i / k_, gc.j / k_)])
+      return;  // no 2-D information
     TwoQueueDistanceField solver;
     solver.compute(mask_, mask_.index(gc.i / k_, gc.j / k_), dist_);
     if (k_ == 1 || !axle_->free[axle_->index(gc.i, gc.j)] || blocked(start.position())) return;
@@ -125,11 +128,18 @@ class SearchOnce {
  public:
   // `route`: the 2-D route field, built by the first search that needs it and kept by the
   // caller for the refined searches (it does not depend on the resolution).
-  SearchOnce(const FootprintChecker& checker, const CurveRules& rules, const Pose2& start, const Pose2& goal,
-             const HybridSearchConfig& config, const std::function<bool()>& cancel,
-             std::optional<RouteField>& route)
-      : checker_(checker), rules_(rules), start_(start), goal_(goal), config_(config), cancel_(cancel),
-        cell_(*config.cell_m), step_(*config.step_m), route_(route) {
+  SearchOnce(const FootprintChecker& checker, const CurveRules& rules, const Pose2& start,
+             const Pose2& goal, const HybridSearchConfig& config,
+             const std::function<bool()>& cancel, std::optional<RouteField>& route)
+      : checker_(checker),
+        rules_(rules),
+        start_(start),
+        goal_(goal),
+        config_(config),
+        cancel_(cancel),
+        cell_(*config.cell_m),
+        step_(*config.step_m),
+        route_(route) {
     // Primitives: forward (and backward) x left / straight / right.
     for (Gear gr : {Gear::Forward, Gear::Backward}) {
       if (gr == Gear::Backward && !rules.allow_backward) continue;
@@ -143,18 +153,21 @@ class SearchOnce {
 
   HybridSearchResult run() {
     const GridMap& map = checker_.map();
-    const bool finite = std::isfinite(start_.x) && std::isfinite(start_.y) && std::isfinite(start_.yaw) &&
-                        std::isfinite(goal_.x) && std::isfinite(goal_.y) && std::isfinite(goal_.yaw);
+    const bool finite = std::isfinite(start_.x) && std::isfinite(start_.y) &&
+                        std::isfinite(start_.yaw) && std::isfinite(goal_.x) &&
+                        std::isfinite(goal_.y) && std::isfinite(goal_.yaw);
     if (!finite) return fail(PlanStatus::InvalidInput, "hybrid search: non-finite start or goal");
-    if (map.empty() || !(cell_ > 0.0) || !(step_ > 0.0) || config_.headings < 4 || config_.headings > 4096 ||
-        !(rules_.radius > 0.0) || !std::isfinite(rules_.radius) || config_.shot_interval < 1)
+    if (map.empty() || !(cell_ > 0.0) || !(step_ > 0.0) || config_.headings < 4 ||
+        config_.headings > 4096 || !(rules_.radius > 0.0) || !std::isfinite(rules_.radius) ||
+        config_.shot_interval < 1)
       return fail(PlanStatus::InvalidInput, "hybrid search: invalid configuration");
     // No 2-D route from the start cell to the goal cell on the conservatively grown map proves
     // that no valid pose path exists either (the axle would have to cross a blocked cell).
     if (!route_) route_.emplace(checker_, start_, goal_);
     if (route_->blocked(start_.position()))
-      return fail(PlanStatus::NoPath, "hybrid search: no route for the rear axle from the start to "
-                                      "the goal on the map grown by the footprint's inner disc");
+      return fail(PlanStatus::NoPath,
+                  "hybrid search: no route for the rear axle from the start to "
+                  "the goal on the map grown by the footprint's inner disc");
     const Pose2 root{start_.x, start_.y, normalizeAngle(start_.yaw)};  // yaws stay in (-pi, pi]
     nodes_.push_back({root, 0.0, std::numeric_limits<double>::quiet_NaN(), 0, -1, -1, false});
     index_[keyOf(root, 0)] = 0;
@@ -178,7 +191,8 @@ class SearchOnce {
       expand(ni);
     }
     if (best_node_ >= 0) return finish(best_node_, std::move(best_shot_));
-    return fail(PlanStatus::NoPath, "hybrid search: no path after " + std::to_string(res_.expansions) + " expansions");
+    return fail(PlanStatus::NoPath,
+                "hybrid search: no path after " + std::to_string(res_.expansions) + " expansions");
   }
 
  private:
@@ -192,12 +206,14 @@ class SearchOnce {
   // solution so far, or budget_exhausted.
   std::optional<HybridSearchResult> budgetStop() {
     if (res_.expansions % 64 == 0) {
-      if (cancel_ && cancel_()) return fail(PlanStatus::BudgetExhausted, "hybrid search: cancelled");
+      if (cancel_ && cancel_())
+        return fail(PlanStatus::BudgetExhausted, "hybrid search: cancelled");
       const double el = std::chrono::duration<double>(Clock::now() - t0_).count();
       if (el > config_.max_time_s) {
         if (best_node_ >= 0) return finish(best_node_, std::move(best_shot_));
         return fail(PlanStatus::BudgetExhausted, "hybrid search: time budget used up after " +
-                                                     std::to_string(res_.expansions) + " expansions");
+                                                     std::to_string(res_.expansions) +
+                                                     " expansions");
       }
     }
     if (res_.expansions > config_.max_expansions) {
@@ -227,8 +243,9 @@ class SearchOnce {
   double heuristic(const Pose2& p) const {
     double h = route_->at(p.position());
     if (!std::isfinite(h)) return kInf;
-    const std::optional<CurvePath> free = rules_.allow_backward ? shortestReedsShepp(p, goal_, rules_.radius)
-                                                                : shortestDubins(p, goal_, rules_.radius);
+    const std::optional<CurvePath> free = rules_.allow_backward
+                                              ? shortestReedsShepp(p, goal_, rules_.radius)
+                                              : shortestDubins(p, goal_, rules_.radius);
     if (free) h = std::max(h, free->length());
     return h;
   }
@@ -262,7 +279,9 @@ class SearchOnce {
     CurveRules inner = rules_;  // no end relief between the line's pieces
     inner.end_relief_m = 0.0;
     for (Gear gr : {Gear::Forward, Gear::Backward}) {
-      if ((gr == Gear::Backward && !rules_.allow_backward) || (config_.arrival && *config_.arrival != gr)) continue;
+      if ((gr == Gear::Backward && !rules_.allow_backward) ||
+          (config_.arrival && *config_.arrival != gr))
+        continue;
       for (double d = kApproachPiece; d <= config_.approach_max_m; d += kApproachPiece) {
         const Vec2 p = goal_.position() - sign(gr) * d * f;
         CurvePath piece;  // from the pose at d to the one at d - kApproachPiece
@@ -270,12 +289,14 @@ class SearchOnce {
         piece.radius = rules_.radius;
         piece.pieces = {{Steer::Straight, gr, kApproachPiece}};
         if (!curveIsClear(piece, checker_, d == kApproachPiece ? rules_ : inner)) break;
-        if (checker_.clearance(piece.start, rules_.clearance_m + kApproachRoom) < rules_.clearance_m + kApproachRoom)
+        if (checker_.clearance(piece.start, rules_.clearance_m + kApproachRoom) <
+            rules_.clearance_m + kApproachRoom)
           continue;
         piece.pieces.front().length = d;
         // (A goal with room is reached by the ordinary shots.) The whole line once more as the
         // curve it will be: the relief of its demand is at its two ends only.
-        if (d > kApproachPiece && curveIsClear(piece, checker_, rules_)) approaches_.push_back(std::move(piece));
+        if (d > kApproachPiece && curveIsClear(piece, checker_, rules_))
+          approaches_.push_back(std::move(piece));
         break;
       }
     }
@@ -295,10 +316,13 @@ class SearchOnce {
       const CurvePath& line = approaches_[k];
       const int gear = sign(line.pieces.front().gear);
       const double rest = curveCost(line, gear, rules_);
-      auto shot = connectPoses(cur.pose, cur.gear, line.start, best_cost_ - cur.g - rest, checker_, rules_, gear);
+      auto shot = connectPoses(cur.pose, cur.gear, line.start, best_cost_ - cur.g - rest, checker_,
+                               rules_, gear);
       if (!shot) continue;
-      const int arrive = shot->pieces.empty() ? cur.gear : gear;  // (empty: the node is the approach pose)
-      const double total = cur.g + curveCost(*shot, cur.gear, rules_) + curveCost(line, arrive, rules_);
+      const int arrive =
+          shot->pieces.empty() ? cur.gear : gear;  // (empty: the node is the approach pose)
+      const double total =
+          cur.g + curveCost(*shot, cur.gear, rules_) + curveCost(line, arrive, rules_);
       keepShot(ni, total, std::move(*shot), static_cast<int>(k));
     }
   }
@@ -319,13 +343,14 @@ class SearchOnce {
     for (std::size_t pi = 0; pi < prims_.size(); ++pi) {
       const CurvePath c = primitive(cur.pose, prims_[pi]);
       const Pose2& d = prims_[pi].end;  // rotated into the node's frame
-      const Pose2 end{cur.pose.x + f.x() * d.x - f.y() * d.y, cur.pose.y + f.y() * d.x + f.x() * d.y,
-                      wrapAngle(cur.pose.yaw + d.yaw)};
+      const Pose2 end{cur.pose.x + f.x() * d.x - f.y() * d.y,
+                      cur.pose.y + f.y() * d.x + f.x() * d.y, wrapAngle(cur.pose.yaw + d.yaw)};
       const int gear = sign(prims_[pi].gear);
       const std::uint64_t key = keyOf(end, gear);
       const double g = cur.g + curveCost(c, cur.gear, rules_);
       const auto it = index_.find(key);
-      if (it != index_.end() && (nodes_[it->second].closed || nodes_[it->second].g <= g + 1e-9)) continue;
+      if (it != index_.end() && (nodes_[it->second].closed || nodes_[it->second].g <= g + 1e-9))
+        continue;
       double c_end = 0.0;
       if (!curveIsClearFrom(c, checker_, rules_, cur.clearance, &c_end)) continue;
       const double hn = route_->at(end.position());  // the rest of the heuristic when it is popped
@@ -400,12 +425,13 @@ class SearchOnce {
   CurvePath best_shot_;
   int best_approach_ = -1;
   std::vector<CurvePath> approaches_;  // clear straights onto the goal (buildApproaches)
-  std::size_t first_found_ = 0;  // expansions when the first solution was found
+  std::size_t first_found_ = 0;        // expansions when the first solution was found
 };
 
-HybridSearchResult searchOnce(const FootprintChecker& checker, const CurveRules& rules, const Pose2& start,
-                              const Pose2& goal, const HybridSearchConfig& config,
-                              const std::function<bool()>& cancel, std::optional<RouteField>& route) {
+HybridSearchResult searchOnce(const FootprintChecker& checker, const CurveRules& rules,
+                              const Pose2& start, const Pose2& goal,
+                              const HybridSearchConfig& config, const std::function<bool()>& cancel,
+                              std::optional<RouteField>& route) {
   return SearchOnce(checker, rules, start, goal, config, cancel, route).run();
 }
 
@@ -417,9 +443,11 @@ HybridSearchResult hybridSearch(const FootprintChecker& checker, const CurveRule
                                 const std::function<bool()>& cancel) {
   HybridSearchConfig c = config;
   const VehicleParams& v = checker.vehicle();
-  c.cell_m = config.cell_m.value_or(std::max(checker.map().resolution(), 0.1 * v.minTurningRadius()));
+  c.cell_m =
+      config.cell_m.value_or(std::max(checker.map().resolution(), 0.1 * v.minTurningRadius()));
   c.step_m = config.step_m.value_or(1.5 * std::sqrt(2.0) * *c.cell_m);
-  if (config.refinements < 0 || !(config.refinement_factor > 0.0 && config.refinement_factor < 1.0)) {
+  if (config.refinements < 0 ||
+      !(config.refinement_factor > 0.0 && config.refinement_factor < 1.0)) {
     HybridSearchResult r;
     r.status = PlanStatus::InvalidInput;
     r.message = "hybrid search: invalid configuration";

@@ -30,20 +30,20 @@ constexpr float kFieldSlackBlocks = 32.0f;
 /// route search that computes it and the A* storage. Reused by every query of the thread, so a
 /// query allocates only when it meets a larger map than any before.
 struct QueryWorkspace {
-  GridMap blocks;      ///< the query's block map (overlay applied)
-  PaddedMask mask;     ///< its free blocks with a blocked border
+  GridMap blocks;            ///< the query's block map (overlay applied)
+  PaddedMask mask;           ///< its free blocks with a blocked border
   std::vector<float> field;  ///< heuristic distance field [blocks], padded indexing
   TwoQueueDistanceField solver;
   AStarWorkspace astar;
   std::vector<std::uint32_t> path;
-  std::vector<std::uint32_t> seen;   ///< generation stamps of the reverse reachability check
+  std::vector<std::uint32_t> seen;  ///< generation stamps of the reverse reachability check
   std::uint32_t seen_stamp = 0;
   std::vector<std::uint32_t> frontier;
 
   std::size_t bytes() const {
-    return astar.bytes() + field.capacity() * sizeof(float) + blocks.cellCount() + mask.free.capacity() +
-           path.capacity() * sizeof(std::uint32_t) + seen.capacity() * sizeof(std::uint32_t) +
-           frontier.capacity() * sizeof(std::uint32_t);
+    return astar.bytes() + field.capacity() * sizeof(float) + blocks.cellCount() +
+           mask.free.capacity() + path.capacity() * sizeof(std::uint32_t) +
+           seen.capacity() * sizeof(std::uint32_t) + frontier.capacity() * sizeof(std::uint32_t);
   }
 };
 
@@ -60,16 +60,16 @@ struct LatticePolicy {
   const std::uint8_t* free = nullptr;  ///< padded free mask of the query's blocks
   std::ptrdiff_t stride = 0;           ///< padded width
   std::size_t cells = 0;               ///< padded cell count
-  const float* field = nullptr;  ///< [blocks] 8-connected route length to the goal block
-  float hscale = 1.0f;           ///< block length * min(1, backward_factor)
+  const float* field = nullptr;        ///< [blocks] 8-connected route length to the goal block
+  float hscale = 1.0f;                 ///< block length * min(1, backward_factor)
   /// Added for states whose gear differs from the arrival gear, indexed by gear bit: at least
   /// one gear change is still ahead. Consistent: [g != a] <= [g != m] + [m != a] for any motion
   /// gear m, and a motion in a gear other than the state's pays the change.
   float gear_term[2] = {0.0f, 0.0f};
   std::uint32_t goal = 0;
   const FreeSpaceTable* table = nullptr;  ///< heading/gear-aware bound near the goal (may be null)
-  int goal_x = 0;  ///< padded column of the goal block
-  int goal_y = 0;  ///< padded row of the goal block
+  int goal_x = 0;                         ///< padded column of the goal block
+  int goal_y = 0;                         ///< padded row of the goal block
   bool allow_backward = true;
   /// cost[state gear index][motion][new heading diagonal]
   float cost[2][6][2] = {};
@@ -111,7 +111,8 @@ struct LatticePolicy {
     const auto w = static_cast<std::uint32_t>(stride);
     const int dx = static_cast<int>(cell % w) - goal_x;
     const int dy = static_cast<int>(cell / w) - goal_y;
-    return std::max(base, table->at(dx, dy, static_cast<int>((s >> 1) & 7u), static_cast<int>(s & 1u)));
+    return std::max(base,
+                    table->at(dx, dy, static_cast<int>((s >> 1) & 7u), static_cast<int>(s & 1u)));
   }
   bool isGoal(std::uint32_t s) const { return s == goal; }
 
@@ -125,7 +126,8 @@ struct LatticePolicy {
       const lattice::Motion& mo = lattice::kMotions[static_cast<std::size_t>(m)];
       const int h = lattice::turnHeading(h0, mo.turn);
       if (!motionFree(cell, mo.gear, h)) continue;
-      emit(index(static_cast<std::size_t>(cell + mo.gear * step[h]), h, mo.gear), cost[gi][m][h & 1]);
+      emit(index(static_cast<std::size_t>(cell + mo.gear * step[h]), h, mo.gear),
+           cost[gi][m][h & 1]);
     }
   }
 
@@ -184,10 +186,12 @@ std::string validate(const PlanningMap& map, const SearchConfig& c, const Pose2&
     return "goal position lies outside the map";
   if (!(c.backward_factor > 0.0) || !std::isfinite(c.backward_factor))
     return "backward_factor must be finite and > 0";
-  if (!(c.turn_cost >= 0.0) || !std::isfinite(c.turn_cost)) return "turn_cost must be finite and >= 0";
+  if (!(c.turn_cost >= 0.0) || !std::isfinite(c.turn_cost))
+    return "turn_cost must be finite and >= 0";
   if (!(c.gear_change_cost >= 0.0) || !std::isfinite(c.gear_change_cost))
     return "gear_change_cost must be finite and >= 0";
-  if (c.approach_distance && (!(*c.approach_distance >= 0.0) || !std::isfinite(*c.approach_distance)))
+  if (c.approach_distance &&
+      (!(*c.approach_distance >= 0.0) || !std::isfinite(*c.approach_distance)))
     return "approach_distance must be finite and >= 0";
   if (!(c.trivial_opening_angle_deg >= 0.0 && c.trivial_opening_angle_deg <= 90.0))
     return "trivial_opening_angle_deg must lie in [0, 90]";
@@ -226,7 +230,8 @@ void prepareLatticeQueries(const PlanningMap& map, const SearchConfig& config) {
   if (ws.seen.size() < pol.stateCount()) ws.seen.resize(pol.stateCount(), 0);
   for (int parity : {0, 1})
     for (int gear : {1, -1})
-      if (gear > 0 || config.allow_backward) FreeSpaceTable::get(config, map.blockLength(), parity, gear);
+      if (gear > 0 || config.allow_backward)
+        FreeSpaceTable::get(config, map.blockLength(), parity, gear);
 }
 
 namespace {
@@ -245,7 +250,7 @@ struct LatticeQuery {
   AStarBudget budget;
   double best_total = std::numeric_limits<double>::infinity();
   std::size_t expansions = 0;
-  bool stopped = false;    // budget or cancel
+  bool stopped = false;  // budget or cancel
   bool cancelled = false;
 };
 
@@ -260,8 +265,8 @@ std::string alternateGoalFault(const GridMap& grown, const Vec2& alt, const Pose
 
 // The lattice as an A* policy for one arrival: the query's blocks, the distance field, the
 // free-space table and the motion costs.
-void initPolicy(LatticePolicy& pol, const LatticeQuery& q, std::size_t gcell, const Cell& gb, Gear arr,
-                double hscale, const FreeSpaceTable* table) {
+void initPolicy(LatticePolicy& pol, const LatticeQuery& q, std::size_t gcell, const Cell& gb,
+                Gear arr, double hscale, const FreeSpaceTable* table) {
   pol.init(q.ws.mask);
   pol.field = q.ws.field.data();
   // Admissible and consistent: every motion moves one block at >= min(1, backward_factor)
@@ -271,19 +276,22 @@ void initPolicy(LatticePolicy& pol, const LatticeQuery& q, std::size_t gcell, co
   pol.table = table;
   pol.goal_x = gb.i + 1;
   pol.goal_y = gb.j + 1;
-  pol.gear_term[arr == Gear::Forward ? 1 : 0] = static_cast<float>(q.config.gear_change_cost * (1.0 - 1e-5));
+  pol.gear_term[arr == Gear::Forward ? 1 : 0] =
+      static_cast<float>(q.config.gear_change_cost * (1.0 - 1e-5));
   pol.allow_backward = q.config.allow_backward;
   for (int gi = 0; gi < 2; ++gi)
     for (int m = 0; m < 6; ++m)
       for (int diag = 0; diag < 2; ++diag) {
         // heading chosen so that turnHeading(heading, turn) has the wanted parity
         const int h = lattice::turnHeading(diag, -lattice::kMotions[m].turn);
-        pol.cost[gi][m][diag] = static_cast<float>(q.costs.motion(gi == 0 ? 1 : -1, lattice::kMotions[m], h));
+        pol.cost[gi][m][diag] =
+            static_cast<float>(q.costs.motion(gi == 0 ? 1 : -1, lattice::kMotions[m], h));
       }
 }
 
 // The search of one arrival (Fig. 5): its alternate goal, bounds, distance field and A*.
-void searchArrival(LatticeQuery& q, Gear arr, ArrivalOutcome& out, const std::function<double()>& elapsed_s) {
+void searchArrival(LatticeQuery& q, Gear arr, ArrivalOutcome& out,
+                   const std::function<double()>& elapsed_s) {
   const SearchConfig& config = q.config;
   QueryWorkspace& ws = q.ws;
   const std::string tag = std::string(toString(arr)) + " arrival: ";
@@ -301,8 +309,9 @@ void searchArrival(LatticeQuery& q, Gear arr, ArrivalOutcome& out, const std::fu
   // A bound without obstacles first: when even the free-space lattice cost (or the octile
   // distance) plus the approach cannot beat the path in hand, skip the field and the search.
   double lb = octileBlocks(q.sb, gb) * q.block_len * std::min(1.0, config.backward_factor);
-  lb = std::max(lb, static_cast<double>(std::min(table->at(q.sb.i - gb.i, q.sb.j - gb.j, q.start_h, 0),
-                                                 table->at(q.sb.i - gb.i, q.sb.j - gb.j, q.start_h, 1))));
+  lb = std::max(
+      lb, static_cast<double>(std::min(table->at(q.sb.i - gb.i, q.sb.j - gb.j, q.start_h, 0),
+                                       table->at(q.sb.i - gb.i, q.sb.j - gb.j, q.start_h, 1))));
   if (lb + out.approach_cost >= q.best_total) {
     out.why = tag + "cannot be cheaper (free-space bound)";
     return;
@@ -314,8 +323,9 @@ void searchArrival(LatticeQuery& q, Gear arr, ArrivalOutcome& out, const std::fu
   const double hscale = q.block_len * std::min(1.0, config.backward_factor) * (1.0 - 1e-5);
   // With a path in hand, the field is only needed up to the cost bound (see compute()).
   const bool have = std::isfinite(q.best_total);
-  const float max_key = have ? static_cast<float>((q.best_total - out.approach_cost) / hscale * (1.0 + 1e-6))
-                             : TwoQueueDistanceField::kUnreachable;
+  const float max_key =
+      have ? static_cast<float>((q.best_total - out.approach_cost) / hscale * (1.0 + 1e-6))
+           : TwoQueueDistanceField::kUnreachable;
   // Without one, up to twice the start block's route length plus kFieldSlackBlocks: a path
   // costlier than that is rare, and even then the clamped field stays consistent (the search
   // stays optimal, only less guided out there). On a large site this spares the far blocks.
@@ -333,17 +343,21 @@ void searchArrival(LatticeQuery& q, Gear arr, ArrivalOutcome& out, const std::fu
   initPolicy(pol, q, gcell, gb, arr, hscale, table.get());
   // The start has no gear yet (docs/PLANNING.md): seeding both gears at g = 0 gives exactly the
   // costs of a gear-less start, since each seed's own gear pays no change.
-  std::uint32_t seeds[2] = {LatticePolicy::index(scell, q.start_h, 1), LatticePolicy::index(scell, q.start_h, -1)};
+  std::uint32_t seeds[2] = {LatticePolicy::index(scell, q.start_h, 1),
+                            LatticePolicy::index(scell, q.start_h, -1)};
   const std::size_t nseeds = config.allow_backward ? 2 : 1;
   if (seeds[0] != pol.goal && seeds[nseeds - 1] != pol.goal &&
       pol.provesUnreachable(ws, seeds[0], seeds[nseeds - 1], kReverseCheckCap)) {
     out.why = tag + "the alternate goal state is a lattice dead end";
     return;
   }
-  q.budget.max_expansions = config.max_expansions > q.expansions ? config.max_expansions - q.expansions : 0;
+  q.budget.max_expansions =
+      config.max_expansions > q.expansions ? config.max_expansions - q.expansions : 0;
   q.budget.elapsed_before_s = elapsed_s();
-  const float bound = have ? static_cast<float>(q.best_total - out.approach_cost) : std::numeric_limits<float>::infinity();
-  const AStarResult ar = ws.astar.search(pol, std::span<const std::uint32_t>(seeds, nseeds), q.budget, bound);
+  const float bound = have ? static_cast<float>(q.best_total - out.approach_cost)
+                           : std::numeric_limits<float>::infinity();
+  const AStarResult ar =
+      ws.astar.search(pol, std::span<const std::uint32_t>(seeds, nseeds), q.budget, bound);
   q.expansions += ar.expansions;
   out.outcome = ar.outcome;
   if (ar.outcome == AStarOutcome::Found) {
@@ -362,9 +376,10 @@ void searchArrival(LatticeQuery& q, Gear arr, ArrivalOutcome& out, const std::fu
 }
 
 // The paper's trivial straight path (Fig. 6) into `res` when it applies.
-bool takeTrivialPath(const GridMap& grown, const SearchConfig& config, const Pose2& start, const Pose2& goal,
-                     LatticePlanResult& res) {
-  auto seg = trivialPath(grown, start, goal, deg2rad(config.trivial_opening_angle_deg), config.allow_backward);
+bool takeTrivialPath(const GridMap& grown, const SearchConfig& config, const Pose2& start,
+                     const Pose2& goal, LatticePlanResult& res) {
+  auto seg = trivialPath(grown, start, goal, deg2rad(config.trivial_opening_angle_deg),
+                         config.allow_backward);
   if (!seg) return false;
   const double len = (goal.position() - start.position()).norm();
   res.stats.trivial = true;
@@ -380,7 +395,9 @@ LatticePlanResult planLattice(const PlanningMap& map, const SearchConfig& config
                               const Pose2& start_in, const Pose2& goal_in,
                               const QueryOptions& options) {
   const auto t0 = Clock::now();
-  const std::function<double()> elapsed_s = [&] { return std::chrono::duration<double>(Clock::now() - t0).count(); };
+  const std::function<double()> elapsed_s = [&] {
+    return std::chrono::duration<double>(Clock::now() - t0).count();
+  };
   LatticePlanResult res;
   const auto finish = [&](PlanStatus st, std::string msg) {
     res.status = st;
@@ -403,22 +420,33 @@ LatticePlanResult planLattice(const PlanningMap& map, const SearchConfig& config
     return finish(PlanStatus::Ok, std::string("trivial ") + toString(res.stats.arrival) + " path");
 
   const double block_len = map.blockLength();
-  LatticeQuery q{map, config, options, start, goal, workspace(), block_len,
-                 config.approach_distance.value_or(2.0 * block_len), lattice::Costs(config, block_len),
-                 lattice::nearestHeading(start.yaw), lattice::nearestHeading(goal.yaw),
-                 blockOfPosition(map, start.position()), {}};
+  LatticeQuery q{map,
+                 config,
+                 options,
+                 start,
+                 goal,
+                 workspace(),
+                 block_len,
+                 config.approach_distance.value_or(2.0 * block_len),
+                 lattice::Costs(config, block_len),
+                 lattice::nearestHeading(start.yaw),
+                 lattice::nearestHeading(goal.yaw),
+                 blockOfPosition(map, start.position()),
+                 {}};
   q.budget.max_time_s = config.max_time_s;
   q.budget.check_interval = config.budget_check_interval;
   q.budget.cancel = options.cancel ? &options.cancel : nullptr;
 
   const std::vector<Gear> arrivals = options.arrival ? std::vector<Gear>{*options.arrival}
-                                     : config.allow_backward ? std::vector<Gear>{Gear::Forward, Gear::Backward}
-                                                             : std::vector<Gear>{Gear::Forward};
+                                     : config.allow_backward
+                                         ? std::vector<Gear>{Gear::Forward, Gear::Backward}
+                                         : std::vector<Gear>{Gear::Forward};
   int best = -1;
   std::vector<ArrivalOutcome> outs(arrivals.size());
   for (std::size_t a = 0; a < arrivals.size() && !q.stopped; ++a) {
     searchArrival(q, arrivals[a], outs[a], elapsed_s);
-    if (outs[a].outcome == AStarOutcome::Found && outs[a].cost + outs[a].approach_cost < q.best_total) {
+    if (outs[a].outcome == AStarOutcome::Found &&
+        outs[a].cost + outs[a].approach_cost < q.best_total) {
       q.best_total = outs[a].cost + outs[a].approach_cost;
       best = static_cast<int>(a);
     }
@@ -434,7 +462,8 @@ LatticePlanResult planLattice(const PlanningMap& map, const SearchConfig& config
     if (q.stopped) return finish(PlanStatus::BudgetExhausted, msg.str());
     bool any_usable = false;
     for (const auto& o : outs) any_usable = any_usable || o.usable;
-    return finish(PlanStatus::NoPath, any_usable ? msg.str() : "no usable alternate goal: " + msg.str());
+    return finish(PlanStatus::NoPath,
+                  any_usable ? msg.str() : "no usable alternate goal: " + msg.str());
   }
   const ArrivalOutcome& win = outs[static_cast<std::size_t>(best)];
   const Gear arr = arrivals[static_cast<std::size_t>(best)];

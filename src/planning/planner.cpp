@@ -12,7 +12,6 @@
 namespace sitenav {
 namespace {
 
-
 std::string fmt(double v, int prec = 2) {
   std::ostringstream os;
   os.setf(std::ios::fixed);
@@ -21,12 +20,11 @@ std::string fmt(double v, int prec = 2) {
   return os.str();
 }
 
-
 std::string curveMessage(const PlanResult& r) {
   std::string m = r.stats.analytic_shot ? "analytic shot, " : "lattice shortcut by ";
-  m += std::to_string(r.stats.curves) + " curve(s), " + std::to_string(r.trajectory.segments().size()) +
-       " segment(s), " + fmt(r.stats.length_m, 1) + " m, min clearance " +
-       fmt(r.stats.min_clearance_m) + " m";
+  m += std::to_string(r.stats.curves) + " curve(s), " +
+       std::to_string(r.trajectory.segments().size()) + " segment(s), " + fmt(r.stats.length_m, 1) +
+       " m, min clearance " + fmt(r.stats.min_clearance_m) + " m";
   if (r.stats.repairs) m += ", " + std::to_string(r.stats.repairs) + " repair(s)";
   return m;
 }
@@ -34,15 +32,16 @@ std::string curveMessage(const PlanResult& r) {
 bool curveConfigValid(const TrajectoryConfig& tc);
 
 std::string splineMessage(const PlanResult& r) {
-  return std::to_string(r.trajectory.segments().size()) + " segment(s), " + fmt(r.stats.length_m, 1) +
-         " m, min clearance " + fmt(r.stats.min_clearance_m) + " m" +
+  return std::to_string(r.trajectory.segments().size()) + " segment(s), " +
+         fmt(r.stats.length_m, 1) + " m, min clearance " + fmt(r.stats.min_clearance_m) + " m" +
          (r.stats.repairs ? ", " + std::to_string(r.stats.repairs) + " repair(s)" : std::string());
 }
 
 bool trajectoryConfigValid(const TrajectoryConfig& tc) {
   return tc.curvature_margin > 0.0 && tc.curvature_margin <= 1.0 && tc.check_spacing_m > 0.0 &&
-         tc.resample_spacing_m > 0.0 && tc.waypoint_spacing_m > 0.0 && tc.required_clearance_m >= 0.0 &&
-         tc.max_replans >= 0 && tc.max_local_repairs.value_or(0) >= 0 && tc.reweight_factor > 1.0 && curveConfigValid(tc);
+         tc.resample_spacing_m > 0.0 && tc.waypoint_spacing_m > 0.0 &&
+         tc.required_clearance_m >= 0.0 && tc.max_replans >= 0 &&
+         tc.max_local_repairs.value_or(0) >= 0 && tc.reweight_factor > 1.0 && curveConfigValid(tc);
 }
 
 bool curveConfigValid(const TrajectoryConfig& tc) {
@@ -55,18 +54,19 @@ bool curveConfigValid(const TrajectoryConfig& tc) {
 
 }  // namespace
 
-
-
-
-
-Planner::Planner(std::shared_ptr<const PlanningMap> map, SearchConfig config, TrajectoryConfig trajectory,
-                 std::shared_ptr<const FootprintChecker> checker)
-    : map_(std::move(map)), config_(config), traj_config_(std::move(trajectory)), checker_(std::move(checker)) {
+Planner::Planner(std::shared_ptr<const PlanningMap> map, SearchConfig config,
+                 TrajectoryConfig trajectory, std::shared_ptr<const FootprintChecker> checker)
+    : map_(std::move(map)),
+      config_(config),
+      traj_config_(std::move(trajectory)),
+      checker_(std::move(checker)) {
   if (!map_) throw std::invalid_argument("Planner: null PlanningMap");
   // The spline repair's defaults depend on whether the curves come first (SplineConfig).
   traj_config_.resolveRepairDefaults(traj_config_.curve_shortcut);
-  if (!checker_) checker_ = std::make_shared<const FootprintChecker>(map_->original(), map_->vehicle());
-  if (checker_->map().width() != map_->original().width() || checker_->map().height() != map_->original().height())
+  if (!checker_)
+    checker_ = std::make_shared<const FootprintChecker>(map_->original(), map_->vehicle());
+  if (checker_->map().width() != map_->original().width() ||
+      checker_->map().height() != map_->original().height())
     throw std::invalid_argument("Planner: the checker is not of the map's size");
   prepareLatticeQueries(*map_, config_);  // the first query pays no allocation
   for (int div : traj_config_.fallback_block_divisors) {
@@ -90,10 +90,13 @@ Planner Planner::withChanges(const GridMap& original, const CellRect& changed,
                              std::shared_ptr<const FootprintChecker> checker) const {
   Planner out = *this;  // the configs, and the pointers to what the change cannot reach
   out.map_ = std::make_shared<const PlanningMap>(map_->withChanges(original, changed));
-  for (auto& f : out.fallbacks_) f = std::make_shared<const PlanningMap>(f->withChanges(original, changed));
-  out.checker_ = checker ? std::move(checker)
-                         : std::make_shared<const FootprintChecker>(checker_->withChanges(original, changed));
-  if (out.checker_->map().width() != original.width() || out.checker_->map().height() != original.height())
+  for (auto& f : out.fallbacks_)
+    f = std::make_shared<const PlanningMap>(f->withChanges(original, changed));
+  out.checker_ =
+      checker ? std::move(checker)
+              : std::make_shared<const FootprintChecker>(checker_->withChanges(original, changed));
+  if (out.checker_->map().width() != original.width() ||
+      out.checker_->map().height() != original.height())
     throw std::invalid_argument("Planner::withChanges: the checker is not of the map's size");
   prepareLatticeQueries(*out.map_, out.config_);
   return out;
@@ -101,10 +104,9 @@ Planner Planner::withChanges(const GridMap& original, const CellRect& changed,
 
 // The curve chains through `anchors` at one radius (rules.radius), each ending in an arrival
 // gear of `arrivals`, with and without the final straight, within the anchors' cost + slack.
-std::vector<Planner::CurveCandidate> Planner::curveCandidates(const std::vector<PathAnchor>& anchors,
-                                                              double slack, const std::vector<Gear>& arrivals,
-                                                              double final_straight_m,
-                                                              const CurveRules& rules) const {
+std::vector<Planner::CurveCandidate> Planner::curveCandidates(
+    const std::vector<PathAnchor>& anchors, double slack, const std::vector<Gear>& arrivals,
+    double final_straight_m, const CurveRules& rules) const {
   const TrajectoryConfig& tc = traj_config_;
   const Pose2 goal = anchors.back().pose;
   std::vector<CurveCandidate> found;
@@ -118,8 +120,9 @@ std::vector<Planner::CurveCandidate> Planner::curveCandidates(const std::vector<
   const double lower_bound = free_path ? free_path->length() : 0.0;
   for (Gear arr : arrivals) {
     double with_straight = std::numeric_limits<double>::infinity();
-    const std::vector<double> lengths =
-        final_straight_m > 0.0 ? std::vector<double>{final_straight_m, 0.0} : std::vector<double>{0.0};
+    const std::vector<double> lengths = final_straight_m > 0.0
+                                            ? std::vector<double>{final_straight_m, 0.0}
+                                            : std::vector<double>{0.0};
     for (double len : lengths) {
       if (len <= 0.0 && with_straight - worth <= lower_bound) break;  // cannot be beaten
       std::vector<PathAnchor> a = anchors;
@@ -161,13 +164,15 @@ bool Planner::planCurves(const std::vector<PathAnchor>& anchors, double slack,
     // Like the paper's alternate goal (Fig. 5): the curves end `final_straight_m` before the
     // target and a straight drive in the arrival gear finishes, so the machine arrives settled
     // on its heading. Without room for it, the curves go to the target itself.
-    std::vector<CurveCandidate> found = curveCandidates(anchors, slack, arrivals, final_straight_m, rules);
+    std::vector<CurveCandidate> found =
+        curveCandidates(anchors, slack, arrivals, final_straight_m, rules);
     std::sort(found.begin(), found.end(),
               [](const CurveCandidate& x, const CurveCandidate& y) { return x.rank < y.rank; });
     for (auto& [rank, cost, shot, curves] : found) {
       if (Clock::now() >= deadline) return false;
       std::vector<PathSegment> segs;
-      Trajectory traj = curveTrajectory(curves, curveWaypointSpacing(), tc.curve_exact_tangents, &segs);
+      Trajectory traj =
+          curveTrajectory(curves, curveWaypointSpacing(), tc.curve_exact_tangents, &segs);
       if (traj.empty()) continue;
       // One check against the machine's limit (the plan's figures); the planner's own aim is
       // the margin below it, read off the exact maximum.
@@ -238,7 +243,8 @@ CurveRules Planner::curveRules(double radius_factor) const {
 double Planner::curveWaypointSpacing() const {
   // A small machine's curves are short: a quarter of its turning radius at most, so a 0.5 m
   // robot's spline follows its arcs (Thor's 4.85 m radius keeps the configured 1 m).
-  return std::min(traj_config_.curve_waypoint_spacing_m, 0.25 * checker_->vehicle().minTurningRadius());
+  return std::min(traj_config_.curve_waypoint_spacing_m,
+                  0.25 * checker_->vehicle().minTurningRadius());
 }
 
 double Planner::finalStraight(const PlanningMap& pmap) const {
@@ -258,27 +264,33 @@ std::optional<PlanResult> Planner::checkEnds(const Pose2& start, const Pose2& go
   const GridMap& m = map_->original();
   for (const auto& [p, name] : {std::pair{&start, "start"}, std::pair{&goal, "goal"}}) {
     if (!(std::isfinite(p->x) && std::isfinite(p->y) && std::isfinite(p->yaw)))
-      return decided(PlanStatus::InvalidInput, PlanReason::InvalidPose, std::string(name) + " pose is not finite");
+      return decided(PlanStatus::InvalidInput, PlanReason::InvalidPose,
+                     std::string(name) + " pose is not finite");
     if (!m.inside(m.worldToCell(p->position())))
       return decided(PlanStatus::InvalidInput, PlanReason::OutsideMap,
                      std::string(name) + " position lies outside the map");
   }
   if (m.occupiedAt(start.position()))
-    return decided(PlanStatus::StartOccupied, PlanReason::StartCellOccupied, "the start position lies in an obstacle");
+    return decided(PlanStatus::StartOccupied, PlanReason::StartCellOccupied,
+                   "the start position lies in an obstacle");
   if (m.occupiedAt(goal.position()))
-    return decided(PlanStatus::GoalOccupied, PlanReason::GoalCellOccupied, "the target position lies in an obstacle");
+    return decided(PlanStatus::GoalOccupied, PlanReason::GoalCellOccupied,
+                   "the target position lies in an obstacle");
   // The end poses are fixed: if their footprints are too close, no search can help. Every
   // trajectory passes through them, and its proof (verify) needs its finest margin there too.
   const double required = traj_config_.required_clearance_m;
   const double end_required = required + fineMargin();
   const std::string need = " m from an obstacle (required > " + fmt(required) + " m, and " +
-                           fmt(1000.0 * fineMargin(), 1) + " mm more to prove the trajectory clear)";
+                           fmt(1000.0 * fineMargin(), 1) +
+                           " mm more to prove the trajectory clear)";
   const double cs = checker_->clearance(start, required + 1.0);
   if (cs <= end_required)
-    return decided(PlanStatus::StartOccupied, PlanReason::StartFootprintTooClose, "the start footprint is " + fmt(cs, 4) + need);
+    return decided(PlanStatus::StartOccupied, PlanReason::StartFootprintTooClose,
+                   "the start footprint is " + fmt(cs, 4) + need);
   const double cg = checker_->clearance(goal, required + 1.0);
   if (cg <= end_required)
-    return decided(PlanStatus::GoalOccupied, PlanReason::GoalFootprintBlocked, "the target footprint is " + fmt(cg, 4) + need);
+    return decided(PlanStatus::GoalOccupied, PlanReason::GoalFootprintBlocked,
+                   "the target footprint is " + fmt(cg, 4) + need);
   // Already there (to rounding): nothing to drive.
   constexpr double kSamePosition = 1e-6;  // [m]
   constexpr double kSameYaw = 1e-6;       // [rad]
@@ -297,7 +309,7 @@ struct Planner::Query {
   Pose2 start, goal;
   QueryOptions options;  ///< the caller's, with the deadline added to `cancel`
   Clock::time_point t0, deadline;
-  PlanResult lattice;    ///< the lattice strategy's result (no_path until it ran)
+  PlanResult lattice;  ///< the lattice strategy's result (no_path until it ran)
   std::size_t expansions = 0;
   int repairs = 0;
   bool out_of_budget = false;  ///< some search stopped on its budget: a failure proves nothing
@@ -305,7 +317,9 @@ struct Planner::Query {
   bool reach_checked = false;  ///< the 2-D reachability proof ran
   std::string notes;           ///< why fallbacks failed, for the message
   double leftS() const { return std::chrono::duration<double>(deadline - Clock::now()).count(); }
-  double elapsedMs() const { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
+  double elapsedMs() const {
+    return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+  }
 };
 
 PlanResult Planner::plan(const Pose2& start, const Pose2& goal, const QueryOptions& options) const {
@@ -326,7 +340,8 @@ PlanResult Planner::plan(const Pose2& start, const Pose2& goal, const QueryOptio
   // No strategy starts without a minimum of time; the ones with budgets of their own get
   // min(their budget, what is left).
   constexpr double kMinStrategyTimeS = 1e-4;
-  const std::vector<StrategyKind>& strategies = options.strategies.empty() ? config_.strategies : options.strategies;
+  const std::vector<StrategyKind>& strategies =
+      options.strategies.empty() ? config_.strategies : options.strategies;
   for (std::size_t si = 0; si < strategies.size(); ++si) {
     const StrategyKind kind = strategies[si];
     if (q.leftS() < kMinStrategyTimeS) {
@@ -341,7 +356,8 @@ PlanResult Planner::plan(const Pose2& start, const Pose2& goal, const QueryOptio
       // The first failure: before any slower strategy, the 2-D proof that none can succeed.
       if (!q.reach_checked && si + 1 < strategies.size()) {
         q.reach_checked = true;
-        if (!checker_->mayConnect(start, goal, traj_config_.required_clearance_m)) return unreachable(q);
+        if (!checker_->mayConnect(start, goal, traj_config_.required_clearance_m))
+          return unreachable(q);
       }
       continue;
     }
@@ -356,12 +372,18 @@ PlanResult Planner::plan(const Pose2& start, const Pose2& goal, const QueryOptio
 
 PlanResult Planner::runStrategy(StrategyKind kind, Query& q) const {
   switch (kind) {
-    case StrategyKind::Lattice: return runLattice(q);
-    case StrategyKind::HybridSearch: return runHybridSearch(q);
-    case StrategyKind::FinerBlocks: return runBlockMaps(q, true);
-    case StrategyKind::CoarserBlocks: return runBlockMaps(q, false);
-    case StrategyKind::AnalyticShot: return runAnalyticShot(q);
-    case StrategyKind::RotatedHeading: return runRotatedHeading(q);
+    case StrategyKind::Lattice:
+      return runLattice(q);
+    case StrategyKind::HybridSearch:
+      return runHybridSearch(q);
+    case StrategyKind::FinerBlocks:
+      return runBlockMaps(q, true);
+    case StrategyKind::CoarserBlocks:
+      return runBlockMaps(q, false);
+    case StrategyKind::AnalyticShot:
+      return runAnalyticShot(q);
+    case StrategyKind::RotatedHeading:
+      return runRotatedHeading(q);
   }
   return {};
 }
@@ -371,7 +393,9 @@ PlanResult Planner::unreachable(Query& q) const {
   r.status = PlanStatus::NoPath;
   r.reason = PlanReason::Unreachable;
   r.strategy = PlanStrategy::None;
-  r.message = "no path: the machine's footprint cannot pass between the start and the target (2-D reachability)";
+  r.message =
+      "no path: the machine's footprint cannot pass between the start and the target (2-D "
+      "reachability)";
   r.stats.expansions = q.expansions;
   r.stats.repairs = q.repairs;
   r.stats.planning_time_ms = q.elapsedMs();
@@ -382,12 +406,15 @@ PlanResult Planner::failure(Query& q) const {
   PlanResult r = std::move(q.lattice);
   r.message += q.notes;
   const bool expired = q.expired || Clock::now() >= q.deadline;
-  if (r.status != PlanStatus::InvalidInput && (expired || q.out_of_budget) && r.status != PlanStatus::BudgetExhausted) {
-    r.message = std::string(expired ? "the query's time budget ran out" : "a search ran out of its budget") +
+  if (r.status != PlanStatus::InvalidInput && (expired || q.out_of_budget) &&
+      r.status != PlanStatus::BudgetExhausted) {
+    r.message = std::string(expired ? "the query's time budget ran out"
+                                    : "a search ran out of its budget") +
                 " (the lattice gave " + toString(r.status) + ": " + r.message + ")";
     r.status = PlanStatus::BudgetExhausted;
   }
-  r.reason = r.status == PlanStatus::BudgetExhausted && expired ? PlanReason::Deadline : defaultReason(r.status);
+  r.reason = r.status == PlanStatus::BudgetExhausted && expired ? PlanReason::Deadline
+                                                                : defaultReason(r.status);
   r.strategy = PlanStrategy::None;
   r.trajectory = Trajectory();
   r.stats.expansions = q.expansions;
@@ -418,10 +445,12 @@ PlanResult Planner::runHybridSearch(Query& q) const {
   HybridSearchConfig hc = traj_config_.hybrid;
   hc.arrival = q.options.arrival;
   hc.max_time_s = std::min(hc.max_time_s, q.leftS());
-  const HybridSearchResult hs = hybridSearch(
-      *checker_, curveRules(traj_config_.curve_radius_factors.front()), q.start, q.goal, hc, q.options.cancel);
+  const HybridSearchResult hs =
+      hybridSearch(*checker_, curveRules(traj_config_.curve_radius_factors.front()), q.start,
+                   q.goal, hc, q.options.cancel);
   r.stats.expansions = hs.expansions;
-  q.notes += "; " + (hs ? std::string("hybrid search: its path failed the trajectory check") : hs.message);
+  q.notes +=
+      "; " + (hs ? std::string("hybrid search: its path failed the trajectory check") : hs.message);
   // A tiny slack: the shortcut re-derives each primitive as a Dubins path (rounding).
   if (hs && planCurves(hs.anchors, 1e-6 * (1.0 + hs.cost), {Gear(hs.anchors.back().gear)},
                        finalStraight(*map_), r, q.deadline)) {
@@ -434,7 +463,8 @@ PlanResult Planner::runHybridSearch(Query& q) const {
                 " expansions; the lattice gave " + toString(q.lattice.status) + ")";
     return r;
   }
-  r.status = hs.status == PlanStatus::BudgetExhausted ? PlanStatus::BudgetExhausted : PlanStatus::NoPath;
+  r.status =
+      hs.status == PlanStatus::BudgetExhausted ? PlanStatus::BudgetExhausted : PlanStatus::NoPath;
   return r;
 }
 
@@ -444,7 +474,8 @@ PlanResult Planner::runHybridSearch(Query& q) const {
 PlanResult Planner::runBlockMaps(Query& q, bool finer) const {
   PlanResult none;
   const PlanStatus first = q.lattice.status;
-  if (finer ? !(traj_config_.curve_shortcut && (first == PlanStatus::NoPath || first == PlanStatus::Infeasible))
+  if (finer ? !(traj_config_.curve_shortcut &&
+                (first == PlanStatus::NoPath || first == PlanStatus::Infeasible))
             : first != PlanStatus::Infeasible)
     return none;
   for (const auto& fb : fallbacks_) {
@@ -494,7 +525,8 @@ PlanResult Planner::runAnalyticShot(Query& q) const {
 PlanResult Planner::runRotatedHeading(Query& q) const {
   PlanResult r;
   const PlanStatus first = q.lattice.status;
-  if (!curvesMayHelp(q) || !(first == PlanStatus::NoPath || first == PlanStatus::Infeasible)) return r;
+  if (!curvesMayHelp(q) || !(first == PlanStatus::NoPath || first == PlanStatus::Infeasible))
+    return r;
   std::size_t expansions = 0;
   for (int k : {1, -1, 2, -2, 3, -3, 4}) {
     if (Clock::now() >= q.deadline) break;
@@ -505,15 +537,16 @@ PlanResult Planner::runRotatedHeading(Query& q) const {
     if (!lat) continue;
     std::vector<PathAnchor> anchors = latticeAnchors(lat, *map_, config_, q.start, g2);
     anchors.push_back({q.goal, anchors.back().gear, std::numeric_limits<double>::infinity()});
-    if (planCurves(anchors, traj_config_.curve_cost_slack_m.value_or(map_->blockLength()), arrivalGears(),
-                   finalStraight(*map_), r, q.deadline)) {
+    if (planCurves(anchors, traj_config_.curve_cost_slack_m.value_or(map_->blockLength()),
+                   arrivalGears(), finalStraight(*map_), r, q.deadline)) {
       r.status = PlanStatus::Ok;
       r.strategy = PlanStrategy::RotatedHeading;
       r.stats.lattice_cost = lat.stats.cost;
       r.stats.expansions = expansions;
       r.stats.repairs = 1;
-      r.message = curveMessage(r) + " (lattice to the target position at " + fmt(rad2deg(g2.yaw), 0) +
-                  " deg; with the target heading it gave " + toString(first) + ")";
+      r.message = curveMessage(r) + " (lattice to the target position at " +
+                  fmt(rad2deg(g2.yaw), 0) + " deg; with the target heading it gave " +
+                  toString(first) + ")";
       return r;
     }
   }
@@ -579,14 +612,17 @@ TrajectorySegment Planner::junctionSegment(std::vector<PathSegment>& in, std::si
 
 // The blocks under a failed check: the rear axle and the footprint centre where it touches, the
 // rear axle where the curve bends too hard.
-void Planner::addConflicts(const TrajectoryCheck& c, const PlanningMap& pmap, std::vector<Cell>& out) {
+void Planner::addConflicts(const TrajectoryCheck& c, const PlanningMap& pmap,
+                           std::vector<Cell>& out) {
   const GridMap& blocks = pmap.blocks();
   const VehicleParams& v = pmap.vehicle();
   for (const CheckViolation& x : c.contacts) {
     out.push_back(blocks.worldToCell(x.pose.position()));
-    out.push_back(blocks.worldToCell(x.pose.position() + 0.5 * (v.length_front - v.length_rear) * x.pose.heading()));
+    out.push_back(blocks.worldToCell(x.pose.position() +
+                                     0.5 * (v.length_front - v.length_rear) * x.pose.heading()));
   }
-  for (const CheckViolation& x : c.curvature_excess) out.push_back(blocks.worldToCell(x.pose.position()));
+  for (const CheckViolation& x : c.curvature_excess)
+    out.push_back(blocks.worldToCell(x.pose.position()));
 }
 
 std::string Planner::failureText(std::size_t si, const TrajectoryCheck& c) {
@@ -597,8 +633,9 @@ std::string Planner::failureText(std::size_t si, const TrajectoryCheck& c) {
   }
   if (!c.curvature_excess.empty()) {
     const auto& x = c.curvature_excess.front();
-    return "segment " + std::to_string(si) + ": curvature " + fmt(x.value, 3) + " 1/m over the limit " +
-           fmt(c.curvature_limit, 3) + " at (" + fmt(x.pose.x, 1) + ", " + fmt(x.pose.y, 1) + ")";
+    return "segment " + std::to_string(si) + ": curvature " + fmt(x.value, 3) +
+           " 1/m over the limit " + fmt(c.curvature_limit, 3) + " at (" + fmt(x.pose.x, 1) + ", " +
+           fmt(x.pose.y, 1) + ")";
   }
   return {};
 }
@@ -606,12 +643,13 @@ std::string Planner::failureText(std::size_t si, const TrajectoryCheck& c) {
 // Repair (docs/TRAJECTORY.md §5): the conflicting blocks are blocked for the next search, never
 // the start or goal block. Returns how many were added.
 std::size_t Planner::blockConflicts(const std::vector<Cell>& conflicts, const Cell& start_block,
-                                    const Cell& goal_block, const PlanningMap& pmap, QueryOptions& q,
-                                    PlanResult& res) {
+                                    const Cell& goal_block, const PlanningMap& pmap,
+                                    QueryOptions& q, PlanResult& res) {
   std::size_t added = 0;
   for (const Cell& c : conflicts) {
     if (!pmap.blocks().inside(c) || c == start_block || c == goal_block) continue;
-    if (std::find(q.blocked_blocks.begin(), q.blocked_blocks.end(), c) != q.blocked_blocks.end()) continue;
+    if (std::find(q.blocked_blocks.begin(), q.blocked_blocks.end(), c) != q.blocked_blocks.end())
+      continue;
     q.blocked_blocks.push_back(c);
     res.blocked_blocks.push_back(c);
     ++added;
@@ -620,7 +658,8 @@ std::size_t Planner::blockConflicts(const std::vector<Cell>& conflicts, const Ce
 }
 
 // The paper path's trajectory and its verified figures into `res`.
-void Planner::setTrajectory(PlanResult& res, std::vector<PathSegment> segments, Trajectory traj) const {
+void Planner::setTrajectory(PlanResult& res, std::vector<PathSegment> segments,
+                            Trajectory traj) const {
   res.segments = std::move(segments);
   res.trajectory = std::move(traj);
   res.check = verify(res.trajectory);
@@ -644,7 +683,8 @@ PlanResult Planner::planOn(const PlanningMap& pmap, const Pose2& start, const Po
     return res;
   };
   const TrajectoryConfig& tc = traj_config_;
-  if (!trajectoryConfigValid(tc)) return finish(PlanStatus::InvalidInput, "invalid trajectory configuration");
+  if (!trajectoryConfigValid(tc))
+    return finish(PlanStatus::InvalidInput, "invalid trajectory configuration");
 
   QueryOptions q = options;
   const SearchConfig& cfg = config_;

@@ -33,7 +33,8 @@ PlanningMap::PlanningMap(GridMap original, const VehicleParams& vehicle, const S
     growth_ = defaultGrowth(vehicle.width, config.safety_margin, res);
   }
   if (growth_ < 0)
-    throw std::invalid_argument("PlanningMap: growth_cells must be >= 0, got " + std::to_string(growth_));
+    throw std::invalid_argument("PlanningMap: growth_cells must be >= 0, got " +
+                                std::to_string(growth_));
   grown_ = regionGrowing(original_, growth_);  // Algorithm 1 (square, O(cells))
   blocks_ = makeBlockMap(grown_, block_size_);
 }
@@ -41,10 +42,12 @@ PlanningMap::PlanningMap(GridMap original, const VehicleParams& vehicle, const S
 PlanningMap PlanningMap::withChanges(GridMap original, const CellRect& changed) const {
   if (original.width() != original_.width() || original.height() != original_.height() ||
       original.resolution() != original_.resolution() || original.origin() != original_.origin())
-    throw std::invalid_argument("PlanningMap::withChanges: the changed map has another size or frame");
+    throw std::invalid_argument(
+        "PlanningMap::withChanges: the changed map has another size or frame");
   PlanningMap out = *this;
   out.original_ = std::move(original);
-  const CellRect grown = regrowRegion(out.original_, growth_, changed, out.grown_);  // Algorithm 1, locally
+  const CellRect grown =
+      regrowRegion(out.original_, growth_, changed, out.grown_);  // Algorithm 1, locally
   updateBlockMap(out.grown_, block_size_, grown, out.blocks_);
   return out;
 }

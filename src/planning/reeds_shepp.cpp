@@ -753,7 +753,8 @@ namespace {
 bool samePieces(const PathPiece* a, std::size_t n, const std::vector<PathPiece>& b) {
   if (n != b.size()) return false;
   for (std::size_t k = 0; k < n; ++k)
-    if (a[k].steer != b[k].steer || a[k].gear != b[k].gear || std::abs(a[k].length - b[k].length) > 1e-9)
+    if (a[k].steer != b[k].steer || a[k].gear != b[k].gear ||
+        std::abs(a[k].length - b[k].length) > 1e-9)
       return false;
   return true;
 }
@@ -779,7 +780,8 @@ std::vector<CurvePath> reedsSheppPaths(const Pose2& a, const Pose2& b, double ra
     }
     // The same path may come from two symmetric families: keep it once.
     bool dup = false;
-    for (const CurvePath& q : out) dup = dup || samePieces(q.pieces.data(), q.pieces.size(), p->pieces);
+    for (const CurvePath& q : out)
+      dup = dup || samePieces(q.pieces.data(), q.pieces.size(), p->pieces);
     if (!dup) out.push_back(std::move(*p));
   }
   return out;

@@ -18,7 +18,8 @@ int applySectorRule(const GridMap& grown, int k, const Vec2& position, GridMap& 
     for (int i = b.i * k; i < (b.i + 1) * k; ++i) {
       if (!grown.occupied(i, j)) continue;  // outside the map counts as occupied
       const Vec2 d = grown.cellCenter(i, j) - position;
-      // Sector c covers compass direction c +- 22.5 degrees (Fig. 4b: lines centred on the position).
+      // Sector c covers compass direction c +- 22.5 degrees (Fig. 4b: lines centred on the
+      // position).
       sector_occupied[lattice::nearestHeading(std::atan2(d.y(), d.x()))] = true;
     }
   int count = 0;

@@ -104,7 +104,8 @@ void building(Rng& rng, Painter& p, const Box& b, double gap) {
   const double cy = rng.uniform(b.y0 + h / 2, b.y1 - h / 2);
   p.rect(Vec2(cx, cy), w / 2, h / 2, 0.0);
   if (rng.uniform() < 0.5) {
-    const double w2 = rng.uniform(0.2, 0.4) * b.w(), h2 = std::min(b.h() - gap, h + rng.uniform(5, 25));
+    const double w2 = rng.uniform(0.2, 0.4) * b.w(),
+                 h2 = std::min(b.h() - gap, h + rng.uniform(5, 25));
     const double cx2 = rng.uniform() < 0.5 ? cx - w / 2 + w2 / 2 : cx + w / 2 - w2 / 2;
     const double cy2 = std::clamp(cy + (h2 - h) / 2 * (rng.uniform() < 0.5 ? 1 : -1), b.y0 + h2 / 2,
                                   b.y1 - h2 / 2);
@@ -124,7 +125,8 @@ void piles(Rng& rng, Painter& p, const Box& b, double gap) {
       ok = ok && std::hypot(x - q[0], y - q[1]) > r * 1.3 + q[2] * 1.3 + gap;
     if (!ok) continue;
     placed.push_back({x, y, r});
-    p.pile(Vec2(x, y), r, r * rng.uniform(0.55, 1.0), rng.uniform(0, kPi), 0.12, rng.uniform(0, 6.28));
+    p.pile(Vec2(x, y), r, r * rng.uniform(0.55, 1.0), rng.uniform(0, kPi), 0.12,
+           rng.uniform(0, 6.28));
   }
 }
 
@@ -160,8 +162,10 @@ void walledPassage(Rng& rng, Painter& p, const Box& b, double gap) {
   const double mid = rng.uniform(width / 2 + t, depth - width / 2 - t);
   auto wall = [&](double s0, double s1, double off) {
     const double cs = (s0 + s1) / 2, hl = (s1 - s0) / 2;
-    if (along_x) p.rect(Vec2(b.x0 + cs, b.y0 + off), hl, t / 2, 0.0);
-    else p.rect(Vec2(b.x0 + off, b.y0 + cs), t / 2, hl, 0.0);
+    if (along_x)
+      p.rect(Vec2(b.x0 + cs, b.y0 + off), hl, t / 2, 0.0);
+    else
+      p.rect(Vec2(b.x0 + off, b.y0 + cs), t / 2, hl, 0.0);
   };
   wall(0.0, len, mid - width / 2 - t / 2);
   wall(0.0, len, mid + width / 2 + t / 2);
@@ -170,8 +174,10 @@ void walledPassage(Rng& rng, Painter& p, const Box& b, double gap) {
   if (side > 6.0) {
     const double bl = rng.uniform(0.3, 0.7) * len, bs = rng.uniform(0.0, len - bl);
     const double bd = std::min(side - 1.0, rng.uniform(3.0, 10.0));
-    if (along_x) p.rect(Vec2(b.x0 + bs + bl / 2, b.y0 + bd / 2), bl / 2, bd / 2, 0.0);
-    else p.rect(Vec2(b.x0 + bd / 2, b.y0 + bs + bl / 2), bd / 2, bl / 2, 0.0);
+    if (along_x)
+      p.rect(Vec2(b.x0 + bs + bl / 2, b.y0 + bd / 2), bl / 2, bd / 2, 0.0);
+    else
+      p.rect(Vec2(b.x0 + bd / 2, b.y0 + bs + bl / 2), bd / 2, bl / 2, 0.0);
   }
 }
 
@@ -217,10 +223,14 @@ GridMap generateSite(const SiteGeneratorConfig& c) {
         continue;
       }
       const double v = (u - c.open_plot_share) / (1.0 - c.open_plot_share);
-      if (v < 0.3) building(rng, p, b, gap);
-      else if (v < 0.55) piles(rng, p, b, gap);
-      else if (v < 0.75) containers(rng, p, b, gap);
-      else if (v < 0.92) walledPassage(rng, p, b, gap);
+      if (v < 0.3)
+        building(rng, p, b, gap);
+      else if (v < 0.55)
+        piles(rng, p, b, gap);
+      else if (v < 0.75)
+        containers(rng, p, b, gap);
+      else if (v < 0.92)
+        walledPassage(rng, p, b, gap);
       else {
         // A mixed plot: a smaller building and piles on the other half.
         const bool split_x = b.w() > b.h();
@@ -240,8 +250,10 @@ bool footprintFree(const PlanningMap& map, const Pose2& pose) {
   const auto fp = map.vehicle().footprint(pose);
   double x0 = fp[0].x(), x1 = x0, y0 = fp[0].y(), y1 = y0;
   for (const Vec2& q : fp) {
-    x0 = std::min(x0, q.x()); x1 = std::max(x1, q.x());
-    y0 = std::min(y0, q.y()); y1 = std::max(y1, q.y());
+    x0 = std::min(x0, q.x());
+    x1 = std::max(x1, q.x());
+    y0 = std::min(y0, q.y());
+    y1 = std::max(y1, q.y());
   }
   const Cell lo = g.worldToCell(x0, y0), hi = g.worldToCell(x1, y1);
   const Vec2 f = pose.heading(), l(-f.y(), f.x());
@@ -303,8 +315,8 @@ std::vector<std::pair<Pose2, Pose2>> generateQueries(const PlanningMap& map, std
   for (std::size_t a = 0; a < max_attempts && out.size() < n; ++a) {
     const auto s = randomPose();
     if (!s) break;
-    const std::uint32_t ls = label[grown.index(grown.worldToCell(s->position()).i,
-                                               grown.worldToCell(s->position()).j)];
+    const std::uint32_t ls =
+        label[grown.index(grown.worldToCell(s->position()).i, grown.worldToCell(s->position()).j)];
     for (int t = 0; t < 50; ++t) {
       const double r = rng.uniform(min_dist, max_dist), th = rng.uniform(-kPi, kPi);
       const Pose2 g{s->x + r * std::cos(th), s->y + r * std::sin(th), rng.uniform(-kPi, kPi)};
@@ -320,10 +332,14 @@ std::vector<std::pair<Pose2, Pose2>> generateQueries(const PlanningMap& map, std
 
 const char* toString(ManoeuvreFamily f) {
   switch (f) {
-    case ManoeuvreFamily::ParallelMove: return "parallel";
-    case ManoeuvreFamily::Bay: return "bay";
-    case ManoeuvreFamily::DeadEnd: return "dead_end";
-    case ManoeuvreFamily::Yard: return "yard";
+    case ManoeuvreFamily::ParallelMove:
+      return "parallel";
+    case ManoeuvreFamily::Bay:
+      return "bay";
+    case ManoeuvreFamily::DeadEnd:
+      return "dead_end";
+    case ManoeuvreFamily::Yard:
+      return "yard";
   }
   return "unknown";
 }
@@ -334,9 +350,9 @@ namespace {
 // centre: rectangles to paint and the two poses.
 struct Scene {
   double width_m = 80.0, height_m = 60.0;
-  double yaw = 0.0;                   // of the whole scene in the world
+  double yaw = 0.0;                          // of the whole scene in the world
   std::vector<std::array<double, 4>> boxes;  // centre x, y, half x, half y (scene frame)
-  Pose2 start, goal;                  // scene frame, relative to the scene centre
+  Pose2 start, goal;                         // scene frame, relative to the scene centre
 };
 
 Manoeuvre place(const Scene& sc, ManoeuvreFamily family, std::uint64_t seed) {
@@ -347,12 +363,16 @@ Manoeuvre place(const Scene& sc, ManoeuvreFamily family, std::uint64_t seed) {
   m.map = GridMap(static_cast<int>(sc.width_m / res), static_cast<int>(sc.height_m / res), res);
   const Vec2 centre(0.5 * sc.width_m, 0.5 * sc.height_m);
   const double c = std::cos(sc.yaw), sn = std::sin(sc.yaw);
-  const auto world = [&](double x, double y) -> Vec2 { return centre + Vec2(c * x - sn * y, sn * x + c * y); };
+  const auto world = [&](double x, double y) -> Vec2 {
+    return centre + Vec2(c * x - sn * y, sn * x + c * y);
+  };
   Painter paint(m.map);
   for (const auto& b : sc.boxes) paint.rect(world(b[0], b[1]), b[2], b[3], sc.yaw);
   // The map's border is a fence.
-  for (int i = 0; i < m.map.width(); ++i) m.map.set(i, 0, true), m.map.set(i, m.map.height() - 1, true);
-  for (int j = 0; j < m.map.height(); ++j) m.map.set(0, j, true), m.map.set(m.map.width() - 1, j, true);
+  for (int i = 0; i < m.map.width(); ++i)
+    m.map.set(i, 0, true), m.map.set(i, m.map.height() - 1, true);
+  for (int j = 0; j < m.map.height(); ++j)
+    m.map.set(0, j, true), m.map.set(m.map.width() - 1, j, true);
   const auto pose = [&](const Pose2& p) {
     const Vec2 w = world(p.x, p.y);
     return Pose2{w.x(), w.y(), normalizeAngle(p.yaw + sc.yaw)};
@@ -397,7 +417,8 @@ Scene bay(Rng& rng) {
   const double start_x = rng.uniform(-25.0, -12.0);
   sc.start = {start_x, rng.uniform(-2.0, 2.0), 0.0};
   // Reversed into the bay: heading out of it (+y), the rear axle 4-6 m inside the row.
-  sc.goal = {rng.uniform(-0.1, 0.1) * (gap - 2.55), row_y + 0.5 * len - rng.uniform(4.0, 6.0), kPi / 2};
+  sc.goal = {rng.uniform(-0.1, 0.1) * (gap - 2.55), row_y + 0.5 * len - rng.uniform(4.0, 6.0),
+             kPi / 2};
   sc.yaw = rng.uniform(-kPi, kPi);
   return sc;
 }
@@ -440,8 +461,8 @@ Manoeuvre generateManoeuvre(ManoeuvreFamily family, std::uint64_t seed) {
     return m;
   }
   const Scene sc = family == ManoeuvreFamily::ParallelMove ? parallelMove(rng)
-                   : family == ManoeuvreFamily::Bay         ? bay(rng)
-                                                            : deadEnd(rng);
+                   : family == ManoeuvreFamily::Bay        ? bay(rng)
+                                                           : deadEnd(rng);
   return place(sc, family, seed);
 }
 

@@ -219,7 +219,8 @@ struct Canvas::Impl {
     const int stride = cairo_image_surface_get_stride(img);
     for (int row_k = 0; row_k < h; ++row_k) {
       const int j = r.j1 - 1 - row_k;  // image rows run top-down, grid rows bottom-up
-      auto* row = reinterpret_cast<std::uint32_t*>(data + static_cast<std::ptrdiff_t>(row_k) * stride);
+      auto* row =
+          reinterpret_cast<std::uint32_t*>(data + static_cast<std::ptrdiff_t>(row_k) * stride);
       const std::size_t base = map.index(r.i0, j);
       for (int c = 0; c < w; ++c) row[c] = pixel(base + static_cast<std::size_t>(c), r.i0 + c, j);
     }
@@ -236,8 +237,8 @@ struct Canvas::Impl {
       if (cairo_surface_status(big) != CAIRO_STATUS_SUCCESS) {
         cairo_surface_destroy(big);
         cairo_surface_destroy(img);
-        throw InputError(path, "cannot allocate a map layer of " + std::to_string(width) +
-                                   " x " + std::to_string(height) + " pixels");
+        throw InputError(path, "cannot allocate a map layer of " + std::to_string(width) + " x " +
+                                   std::to_string(height) + " pixels");
       }
       cairo_t* c = cairo_create(big);
       paintScaled(c, img, top_left, s, w, h);
@@ -309,8 +310,9 @@ std::vector<LegendEntry> mapLegend(bool grown, bool blocks, int block_size_cells
   std::vector<LegendEntry> out{{"obstacle (map)", colors::kObstacle, Swatch::Area}};
   if (grown) out.push_back({"grown (region growing)", colors::kGrown, Swatch::Area});
   if (blocks)
-    out.push_back({block_size_cells > 0 ? "occupied block (" + std::to_string(block_size_cells) + " cells)"
-                                        : "occupied block",
+    out.push_back({block_size_cells > 0
+                       ? "occupied block (" + std::to_string(block_size_cells) + " cells)"
+                       : "occupied block",
                    colors::kBlock, Swatch::Area});
   return out;
 }
@@ -341,7 +343,8 @@ Canvas::Canvas(const std::string& path, const View& view, const Frame& frame)
 
   m.view = view;
   m.ppm = clampedScale(view);
-  if (frame.top < 0 || frame.right < 0 || frame.bottom < 0 || frame.left < 0 || frame.min_height < 0)
+  if (frame.top < 0 || frame.right < 0 || frame.bottom < 0 || frame.left < 0 ||
+      frame.min_height < 0)
     throw std::invalid_argument("Canvas: negative frame band");
   m.frame = frame;
   m.map_w = std::clamp(static_cast<int>(std::ceil(size.x() * m.ppm - 1e-6)), 1, view.max_pixels);
@@ -382,12 +385,14 @@ void Canvas::drawMap(const GridMap& original, const GridMap* grown, const GridMa
   Impl& m = *impl_;
   m.checkOpen();
   if (original.empty()) return;
-  // Beyond the map edge everything counts as occupied (docs/FORMATS.md, "Conventions"): shade it light grey.
+  // Beyond the map edge everything counts as occupied (docs/FORMATS.md, "Conventions"): shade it
+  // light grey.
   const Vec2 lo = m.px(original.origin());
   const Vec2 hi = m.px(original.origin() + Vec2(original.width() * original.resolution(),
                                                 original.height() * original.resolution()));
   const double x0 = m.frame.left, y0 = m.frame.top;
-  const bool covers = lo.x() <= x0 && hi.y() <= y0 && hi.x() >= x0 + m.map_w && lo.y() >= y0 + m.map_h;
+  const bool covers =
+      lo.x() <= x0 && hi.y() <= y0 && hi.x() >= x0 + m.map_w && lo.y() >= y0 + m.map_h;
   cairo_save(m.cr);
   m.setColor(colors::kOutside);
   if (!covers) {
@@ -562,7 +567,8 @@ void Canvas::drawSamples(const std::vector<TrajectorySample>& samples, double wi
       piece.push_back(samples[b].pose.position());
       ++b;
     }
-    drawPolyline(piece, samples[a].direction == Gear::Forward ? colors::kForward : colors::kBackward,
+    drawPolyline(piece,
+                 samples[a].direction == Gear::Forward ? colors::kForward : colors::kBackward,
                  width_px);
     a = b;
   }

@@ -124,7 +124,8 @@ void thinTrace(SimResult& r, double spacing) {
 
 namespace {
 template <class Simulate>
-MonteCarloResult runSeeded(const Simulate& simulate_one, const SimulationConfig& base, const MonteCarloConfig& mc) {
+MonteCarloResult runSeeded(const Simulate& simulate_one, const SimulationConfig& base,
+                           const MonteCarloConfig& mc) {
   if (mc.runs < 1) throw std::invalid_argument("runMonteCarlo: runs must be >= 1");
   if (mc.threads < 0) throw std::invalid_argument("runMonteCarlo: threads must be >= 0");
   int threads = mc.threads;
@@ -146,8 +147,7 @@ MonteCarloResult runSeeded(const Simulate& simulate_one, const SimulationConfig&
         return r;
       },
       mc.progress);
-  out.wall_time_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  out.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   out.threads_used = std::max(1, std::min(threads, mc.runs));
   out.summary = summarize(out.runs);
   return out;
@@ -161,7 +161,8 @@ MonteCarloResult runMonteCarlo(const SimulationProblem& problem, const Simulatio
 
 MonteCarloResult runMonteCarlo(const NavigationProblem& problem, const SimulationConfig& base,
                                const MonteCarloConfig& mc) {
-  return runSeeded([&](const SimulationConfig& c) { return simulateNavigation(problem, c); }, base, mc);
+  return runSeeded([&](const SimulationConfig& c) { return simulateNavigation(problem, c); }, base,
+                   mc);
 }
 
 }  // namespace sitenav

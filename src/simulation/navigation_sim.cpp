@@ -4,8 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "sitenav/tracking/lateral_controller.hpp"
 #include "run_tally.hpp"
+#include "sitenav/tracking/lateral_controller.hpp"
 
 namespace sitenav {
 
@@ -21,7 +21,8 @@ class TrueSite {
     if (e.add) {
       boxes_.push_back(e);
     } else {
-      boxes_.erase(std::remove_if(boxes_.begin(), boxes_.end(), [&](const SiteEvent& b) { return b.box_id == e.box_id; }),
+      boxes_.erase(std::remove_if(boxes_.begin(), boxes_.end(),
+                                  [&](const SiteEvent& b) { return b.box_id == e.box_id; }),
                    boxes_.end());
     }
     std::vector<SiteBox> present;
@@ -52,20 +53,24 @@ SimStatus statusOf(const Navigator& nav) {
 
 SimResult simulateNavigation(const NavigationProblem& problem, const SimulationConfig& config) {
   if (!problem.map) throw std::invalid_argument("simulateNavigation: no map");
-  if (!(config.dt > 0.0) || !std::isfinite(config.dt)) throw std::invalid_argument("simulateNavigation: dt must be > 0");
+  if (!(config.dt > 0.0) || !std::isfinite(config.dt))
+    throw std::invalid_argument("simulateNavigation: dt must be > 0");
   const VehicleParams& veh = problem.vehicle;
   SimResult r;
   r.final_pose = r.final_estimate = problem.start;
 
-  Navigator nav(*problem.map, veh, problem.planner, problem.trajectory, problem.controller, problem.navigator);
+  Navigator nav(*problem.map, veh, problem.planner, problem.trajectory, problem.controller,
+                problem.navigator);
   const PlanResult& first = nav.setGoal(problem.goal, problem.start, 0.0);
   r.planning_time_ms = first.stats.planning_time_ms;
   TrueSite site(*problem.map, veh, problem.navigator.field_cap_m);
 
   VehicleModel model(veh, config.dt);
-  model.reset(problem.start, first && !first.trajectory.empty() ? first.trajectory.segments().front().direction
-                                                                : Gear::Forward);
-  std::unique_ptr<Localizer> localizer = makeLocalizer(config.localization, config.sensors, config.ekf);
+  model.reset(problem.start, first && !first.trajectory.empty()
+                                 ? first.trajectory.segments().front().direction
+                                 : Gear::Forward);
+  std::unique_ptr<Localizer> localizer =
+      makeLocalizer(config.localization, config.sensors, config.ekf);
   localizer->reset(0.0, problem.start);
   std::unique_ptr<SensorSimulator> sensors;
   if (config.localization != LocalizationMode::Exact) {
@@ -79,7 +84,7 @@ SimResult simulateNavigation(const NavigationProblem& problem, const SimulationC
   const long steps_per_tick = std::max(1L, std::lround(1.0 / (rate * config.dt)));
   const double tick_dt = static_cast<double>(steps_per_tick) * config.dt;
   const long max_steps = static_cast<long>(std::ceil(config.max_time / config.dt));
-  std::size_t next_event = 0;                   // the next event to happen on the true site
+  std::size_t next_event = 0;                        // the next event to happen on the true site
   std::vector<bool> told(dyn.events.size(), false);  // the navigator has learnt of event i
 
   detail::RunTally tally;
@@ -93,10 +98,12 @@ SimResult simulateNavigation(const NavigationProblem& problem, const SimulationC
   long k = 0;
   for (; k <= max_steps; ++k) {
     const double t = static_cast<double>(k) * config.dt;
-    while (next_event < dyn.events.size() && dyn.events[next_event].t <= t) site.apply(dyn.events[next_event++]);
+    while (next_event < dyn.events.size() && dyn.events[next_event].t <= t)
+      site.apply(dyn.events[next_event++]);
     const VehicleState& s = model.state();
     if (sensors) {
-      sensors->update(t, s.pose, s.speed, s.speed * std::tan(s.steering) / veh.wheelbase, *localizer);
+      sensors->update(t, s.pose, s.speed, s.speed * std::tan(s.steering) / veh.wheelbase,
+                      *localizer);
     } else {
       localizer->onTruth(t, s.pose, s.speed);
     }
@@ -112,7 +119,9 @@ SimResult simulateNavigation(const NavigationProblem& problem, const SimulationC
     in.measured_speed = in.estimate.speed;
     // What the machine learns of now: events that have happened, within its perception range.
     for (std::size_t i = 0; i < next_event; ++i) {
-      if (told[i] || !perceived(dyn.perception_range_m, s.pose.position(), toOrientedBox(dyn.events[i].box))) continue;
+      if (told[i] ||
+          !perceived(dyn.perception_range_m, s.pose.position(), toOrientedBox(dyn.events[i].box)))
+        continue;
       told[i] = true;
       in.changes.push_back(MapChange{dyn.events[i].box_id, dyn.events[i].box, dyn.events[i].add});
     }
@@ -120,7 +129,8 @@ SimResult simulateNavigation(const NavigationProblem& problem, const SimulationC
     for (const Mover& m : dyn.movers) {
       movers_now.push_back(moverAt(m, t));
       movers_now.back().id = static_cast<int>(movers_now.size()) - 1;
-      if (perceived(dyn.perception_range_m, s.pose.position(), movers_now.back().box)) in.movers.push_back(movers_now.back());
+      if (perceived(dyn.perception_range_m, s.pose.position(), movers_now.back().box))
+        in.movers.push_back(movers_now.back());
     }
     const NavigatorOutput out = nav.step(in);
     vcmd.speed = out.command.speed;
@@ -138,14 +148,17 @@ SimResult simulateNavigation(const NavigationProblem& problem, const SimulationC
         lat_segment = f->segment();
         u_true = seg.curve.closestPointNear(s.pose.position(), seg.curve.uMin(), window).u;
       }
-      const double travel_yaw = normalizeAngle(s.pose.yaw + (seg.direction == Gear::Backward ? kPi : 0.0));
-      const TrackingErrors te = trackingErrors(seg.curve, s.pose.position(), travel_yaw, u_true, window);
+      const double travel_yaw =
+          normalizeAngle(s.pose.yaw + (seg.direction == Gear::Backward ? kPi : 0.0));
+      const TrackingErrors te =
+          trackingErrors(seg.curve, s.pose.position(), travel_yaw, u_true, window);
       u_true = te.u;
       if (std::abs(s.speed) > problem.controller.standstill_speed) tally.lateral(te.lateral);
     }
     // Contacts: the site as it is now, and the movers (a mover driving into the standing
     // machine is not the machine's doing: counted apart, the run goes on).
-    tally.min_clear = std::min(tally.min_clear, site.checker().clearance(s.pose, config.clearance_cap));
+    tally.min_clear =
+        std::min(tally.min_clear, site.checker().clearance(s.pose, config.clearance_cap));
     const OrientedBox machine = footprintBox(s.pose, veh);
     for (const MoverState& m : movers_now) {
       const double d = distance(machine, m.box);
@@ -183,10 +196,12 @@ SimResult simulateNavigation(const NavigationProblem& problem, const SimulationC
   r.corrections = nav.corrections() + (nav.follower() ? nav.follower()->corrections() : 0);
   r.uncertain_wait_s = nav.uncertainWaitTime();
   r.segments_driven = 0;
-  for (const Trajectory& p : nav.plans()) r.segments_driven += static_cast<int>(p.segments().size());
+  for (const Trajectory& p : nav.plans())
+    r.segments_driven += static_cast<int>(p.segments().size());
   r.plans = nav.plans();
   r.replan_records = nav.replans();
-  if (!r.replan_records.empty()) r.replan_records.erase(r.replan_records.begin());  // the first plan
+  if (!r.replan_records.empty())
+    r.replan_records.erase(r.replan_records.begin());  // the first plan
   r.replans = static_cast<int>(r.replan_records.size());
   r.wait_s = nav.waitTime();
   r.events_seen = nav.eventsSeen();

@@ -27,18 +27,21 @@ struct RunTally {
     for (int i = 0; i < 2; ++i) {
       const double var = est.covariance(i, i);
       ++r.consistency_samples;
-      if (std::isfinite(var) && std::abs(e[i]) <= 2.0 * std::sqrt(std::max(0.0, var))) ++r.consistency_inside;
+      if (std::isfinite(var) && std::abs(e[i]) <= 2.0 * std::sqrt(std::max(0.0, var)))
+        ++r.consistency_inside;
     }
   }
   /// The final fields of `r` from the machine's last state.
-  void finish(SimResult& r, SimStatus status, const VehicleState& s, const Pose2& goal, double duration) const {
+  void finish(SimResult& r, SimStatus status, const VehicleState& s, const Pose2& goal,
+              double duration) const {
     r.status = status;
     r.final_pose = s.pose;
     r.duration_s = duration;
     r.distance_m = s.distance;
     r.final_position_error_m = (s.pose.position() - goal.position()).norm();
     r.final_heading_error_deg = rad2deg(std::abs(normalizeAngle(s.pose.yaw - goal.yaw)));
-    r.rms_lateral_error_m = lat_samples > 0 ? std::sqrt(sum_sq / static_cast<double>(lat_samples)) : 0.0;
+    r.rms_lateral_error_m =
+        lat_samples > 0 ? std::sqrt(sum_sq / static_cast<double>(lat_samples)) : 0.0;
     r.max_lateral_error_m = max_lat;
     r.min_clearance_m = min_clear;
   }
@@ -55,7 +58,8 @@ inline SimStatus simStatusOf(FollowerStatus f) {
 /// result.json `message` of a run that ended with `status`.
 inline std::string messageOf(SimStatus status, AbortReason reason) {
   if (status == SimStatus::Aborted) return std::string("aborted: ") + toString(reason);
-  if (status == SimStatus::StoppedUncertain) return "stopped: the localization uncertainty did not fit the clearance";
+  if (status == SimStatus::StoppedUncertain)
+    return "stopped: the localization uncertainty did not fit the clearance";
   if (status == SimStatus::Blocked) return "blocked: no path to the target";
   return toString(status);
 }

@@ -80,8 +80,8 @@ bool due(double t, double t0, double rate, std::int64_t& k) {
 }
 }  // namespace
 
-void SensorSimulator::update(double t, const Pose2& truth, double true_speed,
-                             double true_yaw_rate, Localizer& sink) {
+void SensorSimulator::update(double t, const Pose2& truth, double true_speed, double true_yaw_rate,
+                             Localizer& sink) {
   if (due(t, t0_, config_.odometry_rate_hz, odo_k_)) {
     const double v = true_speed * (1.0 + config_.odometry_scale_error) +
                      config_.odometry_speed_sigma * odo_noise_();
@@ -112,8 +112,10 @@ GnssQuality SensorSimulator::qualityAt(double t) {
   auto worse = [&q](GnssQuality e) { q = std::max(q, e); };  // the enum runs best to worst
   for (const GnssEpisode& e : g.episodes)
     if (t >= e.t && t < e.t + e.duration_s) worse(e.quality);
-  if (randomActive(t, g.float_rate_per_h, g.float_mean_s, float_episode_)) worse(GnssQuality::RtkFloat);
-  if (randomActive(t, g.outage_rate_per_h, g.outage_mean_s, outage_episode_)) worse(GnssQuality::None);
+  if (randomActive(t, g.float_rate_per_h, g.float_mean_s, float_episode_))
+    worse(GnssQuality::RtkFloat);
+  if (randomActive(t, g.outage_rate_per_h, g.outage_mean_s, outage_episode_))
+    worse(GnssQuality::None);
   return q;
 }
 

@@ -6,25 +6,32 @@
 #include <memory>
 #include <stdexcept>
 
-#include "sitenav/tracking/lateral_controller.hpp"
 #include "run_tally.hpp"
+#include "sitenav/tracking/lateral_controller.hpp"
 
 namespace sitenav {
 
 const char* toString(SimStatus s) {
   switch (s) {
-    case SimStatus::Reached: return "reached";
-    case SimStatus::StoppedShort: return "stopped_short";
-    case SimStatus::Aborted: return "aborted";
-    case SimStatus::Collision: return "collision";
-    case SimStatus::Timeout: return "timeout";
-    case SimStatus::NoPath: return "no_path";
-    case SimStatus::StoppedUncertain: return "stopped_uncertain";
-    case SimStatus::Blocked: return "blocked";
+    case SimStatus::Reached:
+      return "reached";
+    case SimStatus::StoppedShort:
+      return "stopped_short";
+    case SimStatus::Aborted:
+      return "aborted";
+    case SimStatus::Collision:
+      return "collision";
+    case SimStatus::Timeout:
+      return "timeout";
+    case SimStatus::NoPath:
+      return "no_path";
+    case SimStatus::StoppedUncertain:
+      return "stopped_uncertain";
+    case SimStatus::Blocked:
+      return "blocked";
   }
   return "unknown";
 }
-
 
 SimResult noPathResult(const std::string& message, double planning_time_ms) {
   SimResult r;
@@ -33,7 +40,6 @@ SimResult noPathResult(const std::string& message, double planning_time_ms) {
   r.planning_time_ms = planning_time_ms;
   return r;
 }
-
 
 SimResult simulate(const SimulationProblem& problem, const SimulationConfig& config) {
   if (!(config.dt > 0.0) || !std::isfinite(config.dt))
@@ -47,13 +53,15 @@ SimResult simulate(const SimulationProblem& problem, const SimulationConfig& con
     // Nothing to drive: reached when the machine already stands on the target (a zero-length
     // plan), otherwise there was no plan.
     r.final_position_error_m = (problem.start.position() - problem.goal.position()).norm();
-    r.final_heading_error_deg = rad2deg(std::abs(normalizeAngle(problem.start.yaw - problem.goal.yaw)));
+    r.final_heading_error_deg =
+        rad2deg(std::abs(normalizeAngle(problem.start.yaw - problem.goal.yaw)));
     const bool there = r.final_position_error_m <= problem.controller.goal_position_tolerance &&
                        r.final_heading_error_deg <= problem.controller.goal_heading_tolerance_deg;
     r.status = there ? SimStatus::Reached : SimStatus::NoPath;
     r.message = there ? "the start is the target: nothing to drive" : "empty trajectory";
-    r.min_clearance_m = problem.checker ? problem.checker->clearance(problem.start, config.clearance_cap)
-                                        : config.clearance_cap;
+    r.min_clearance_m = problem.checker
+                            ? problem.checker->clearance(problem.start, config.clearance_cap)
+                            : config.clearance_cap;
     return r;
   }
 
@@ -65,7 +73,8 @@ SimResult simulate(const SimulationProblem& problem, const SimulationConfig& con
   // The follower knows the site map (as the machine does): the uncertainty rule and the
   // arrival corrections check against it.
   PathFollower follower(traj, veh, problem.controller, checker);
-  std::unique_ptr<Localizer> localizer = makeLocalizer(config.localization, config.sensors, config.ekf);
+  std::unique_ptr<Localizer> localizer =
+      makeLocalizer(config.localization, config.sensors, config.ekf);
   localizer->reset(0.0, problem.start);
   // Sensor feeds: the exact mode reads the truth (onTruth); the noisy modes get GPS, IMU yaw,
   // odometry and gyro from the seeded sensor simulator, each a call on the Localizer.
@@ -119,17 +128,21 @@ SimResult simulate(const SimulationProblem& problem, const SimulationConfig& con
       const auto& seg = follower.trajectory().segments()[static_cast<std::size_t>(c.segment)];
       if (c.segment != seg_index) {
         seg_index = c.segment;
-        u_true = seg.curve.closestPointNear(s.pose.position(), seg.curve.uMin(),
-                                            problem.controller.closest_point_window).u;
+        u_true = seg.curve
+                     .closestPointNear(s.pose.position(), seg.curve.uMin(),
+                                       problem.controller.closest_point_window)
+                     .u;
         ++r.segments_driven;
       }
-      const double travel_yaw = normalizeAngle(s.pose.yaw + (seg.direction == Gear::Backward ? kPi : 0.0));
+      const double travel_yaw =
+          normalizeAngle(s.pose.yaw + (seg.direction == Gear::Backward ? kPi : 0.0));
       const TrackingErrors te = trackingErrors(seg.curve, s.pose.position(), travel_yaw, u_true,
                                                problem.controller.closest_point_window);
       u_true = te.u;
       if (std::abs(s.speed) > problem.controller.standstill_speed) tally.lateral(te.lateral);
       if (checker) {
-        tally.min_clear = std::min(tally.min_clear, checker->clearance(s.pose, config.clearance_cap));
+        tally.min_clear =
+            std::min(tally.min_clear, checker->clearance(s.pose, config.clearance_cap));
         if (tally.min_clear <= 0.0) {
           status = SimStatus::Collision;
           r.message = "the footprint touched an obstacle";

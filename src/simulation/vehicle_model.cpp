@@ -13,8 +13,10 @@ constexpr double kStandstill = 1e-4;
 }  // namespace
 
 VehicleModel::VehicleModel(const VehicleParams& params, double dt) : params_(params), dt_(dt) {
-  if (!(dt > 0.0) || !std::isfinite(dt)) throw std::invalid_argument("VehicleModel: dt must be > 0");
-  const auto n = static_cast<std::size_t>(std::lround(std::max(0.0, params.steering_dead_time) / dt));
+  if (!(dt > 0.0) || !std::isfinite(dt))
+    throw std::invalid_argument("VehicleModel: dt must be > 0");
+  const auto n =
+      static_cast<std::size_t>(std::lround(std::max(0.0, params.steering_dead_time) / dt));
   delay_.assign(n, 0.0);
   reset(Pose2{});
 }
@@ -42,7 +44,8 @@ void VehicleModel::step(const VehicleCommand& command) {
   double rate = p.steering_time_constant > 0.0 ? (delayed - steer0) / p.steering_time_constant
                                                : (delayed - steer0) / dt_;
   rate = std::clamp(rate, -p.max_steering_rate, p.max_steering_rate);
-  // Exact first-order step would overshoot nothing here since dt << tau; clamp to the target anyway.
+  // Exact first-order step would overshoot nothing here since dt << tau; clamp to the target
+  // anyway.
   double steer1 = steer0 + rate * dt_;
   if ((delayed - steer0) * (delayed - steer1) < 0.0) steer1 = delayed;
   steer1 = std::clamp(steer1, -p.max_steering, p.max_steering);
@@ -65,8 +68,8 @@ void VehicleModel::step(const VehicleCommand& command) {
   } else {
     target = std::clamp(target, -p.max_speed_backward, 0.0);
   }
-  double accel = p.speed_time_constant > 0.0 ? (target - v0) / p.speed_time_constant
-                                             : (target - v0) / dt_;
+  double accel =
+      p.speed_time_constant > 0.0 ? (target - v0) / p.speed_time_constant : (target - v0) / dt_;
   accel = std::clamp(accel, -p.max_acceleration, p.max_acceleration);
   double v1 = v0 + accel * dt_;
   if ((target - v0) * (target - v1) < 0.0) v1 = target;

@@ -6,7 +6,8 @@
 namespace sitenav {
 
 // --- MovingAverage ------------------------------------------------------------------------------
-MovingAverage::MovingAverage(int samples) : buf_(static_cast<std::size_t>(std::max(1, samples)), 0.0) {}
+MovingAverage::MovingAverage(int samples)
+    : buf_(static_cast<std::size_t>(std::max(1, samples)), 0.0) {}
 
 void MovingAverage::reset() {
   std::fill(buf_.begin(), buf_.end(), 0.0);
@@ -33,7 +34,8 @@ double MovingAverage::push(double x) {
 }
 
 // --- WindowIntegral -----------------------------------------------------------------------------
-WindowIntegral::WindowIntegral(double window, double nominal_period) : window_(std::max(0.0, window)) {
+WindowIntegral::WindowIntegral(double window, double nominal_period)
+    : window_(std::max(0.0, window)) {
   const double period = nominal_period > 0.0 ? nominal_period : 0.05;
   const auto n = static_cast<std::size_t>(std::ceil(window_ / period - 1e-9)) + 1;
   area_.assign(n, 0.0);

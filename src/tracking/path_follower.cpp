@@ -9,26 +9,40 @@ namespace sitenav {
 
 const char* toString(FollowerStatus s) {
   switch (s) {
-    case FollowerStatus::Driving: return "driving";
-    case FollowerStatus::ChangingDirection: return "changing_direction";
-    case FollowerStatus::Settling: return "settling";
-    case FollowerStatus::WaitingForLocalization: return "waiting_for_localization";
-    case FollowerStatus::StoppedUncertain: return "stopped_uncertain";
-    case FollowerStatus::Reached: return "reached";
-    case FollowerStatus::StoppedShort: return "stopped_short";
-    case FollowerStatus::Aborted: return "aborted";
+    case FollowerStatus::Driving:
+      return "driving";
+    case FollowerStatus::ChangingDirection:
+      return "changing_direction";
+    case FollowerStatus::Settling:
+      return "settling";
+    case FollowerStatus::WaitingForLocalization:
+      return "waiting_for_localization";
+    case FollowerStatus::StoppedUncertain:
+      return "stopped_uncertain";
+    case FollowerStatus::Reached:
+      return "reached";
+    case FollowerStatus::StoppedShort:
+      return "stopped_short";
+    case FollowerStatus::Aborted:
+      return "aborted";
   }
   return "unknown";
 }
 
 const char* toString(AbortReason r) {
   switch (r) {
-    case AbortReason::None: return "none";
-    case AbortReason::LateralErrorLimit: return "lateral_error_limit";
-    case AbortReason::NoProgress: return "no_progress";
-    case AbortReason::LocalizationInvalid: return "localization_invalid";
-    case AbortReason::EmptyTrajectory: return "empty_trajectory";
-    case AbortReason::Localization: return "localization";
+    case AbortReason::None:
+      return "none";
+    case AbortReason::LateralErrorLimit:
+      return "lateral_error_limit";
+    case AbortReason::NoProgress:
+      return "no_progress";
+    case AbortReason::LocalizationInvalid:
+      return "localization_invalid";
+    case AbortReason::EmptyTrajectory:
+      return "empty_trajectory";
+    case AbortReason::Localization:
+      return "localization";
   }
   return "unknown";
 }
@@ -76,8 +90,9 @@ void PathFollower::reset() {
   settle_s_ = hold_start_ = check_time_ = check_sigma_ = settle_time_ = 0.0;
   if (trajectory_.segments().size() > original_segments_) {
     // Drop the re-approaches of the previous run.
-    std::vector<TrajectorySegment> segs(trajectory_.segments().begin(),
-                                        trajectory_.segments().begin() + static_cast<std::ptrdiff_t>(original_segments_));
+    std::vector<TrajectorySegment> segs(
+        trajectory_.segments().begin(),
+        trajectory_.segments().begin() + static_cast<std::ptrdiff_t>(original_segments_));
     trajectory_ = Trajectory(std::move(segs));
     profile_ = SpeedProfile(trajectory_, vehicle_, config_);
   }
@@ -133,7 +148,6 @@ bool PathFollower::holdFinished(double arrival_sigma, double sigma) {
   return false;
 }
 
-
 double PathFollower::uncertaintySpeedCap(const Pose2& pose, double sigma_fp, double k, double along,
                                          double v_stop) const {
   const double need = requiredClearance(sigma_fp, k);
@@ -142,7 +156,8 @@ double PathFollower::uncertaintySpeedCap(const Pose2& pose, double sigma_fp, dou
   if (here < need) return 0.0;
   const auto& seg = trajectory_.segments()[static_cast<std::size_t>(segment_)];
   // The drive follows a speed set-point with its lag and the controller period.
-  const double lag = vehicle_.speed_time_constant + (config_.rate_hz > 0.0 ? 1.0 / config_.rate_hz : 0.05);
+  const double lag =
+      vehicle_.speed_time_constant + (config_.rate_hz > 0.0 ? 1.0 / config_.rate_hz : 0.05);
   double cap = kCap;
   if (off_plan_ && k * sigma_fp > 0.01) {
     // Off the plan (the estimate jumped back after an outage, the drive ran wide) the planned
@@ -165,8 +180,8 @@ double PathFollower::uncertaintySpeedCap(const Pose2& pose, double sigma_fp, dou
     const double kappa = std::tan(last_steering_) / vehicle_.wheelbase;
     // Not past the segment end: the machine stops there anyway (a turn that ends before a wall
     // must not be extrapolated into it).
-    const double reach = std::min(stoppingDistance(std::abs(v_stop), vehicle_) + 0.5,
-                                  seg.curve.length() - along);
+    const double reach =
+        std::min(stoppingDistance(std::abs(v_stop), vehicle_) + 0.5, seg.curve.length() - along);
     constexpr double kArcStep = 0.25;
     // Along the arc every footprint point moves at most (1 + r |kappa|) per metre and the
     // clearance is 1-Lipschitz in that motion: a pose clear by D more than needed proves the
@@ -188,7 +203,8 @@ double PathFollower::uncertaintySpeedCap(const Pose2& pose, double sigma_fp, dou
   const double cruise = std::max(config_.cruise_speed_forward, config_.cruise_speed_backward);
   const double horizon = config_.uncertainty_horizon > 0.0
                              ? config_.uncertainty_horizon
-                             : stoppingDistance(cruise, vehicle_) + cruise * cruise / (2.0 * config_.deceleration) + 2.0;
+                             : stoppingDistance(cruise, vehicle_) +
+                                   cruise * cruise / (2.0 * config_.deceleration) + 2.0;
   const double length = seg.curve.length();
   constexpr double kStep = 0.5;  // [m] the clearance is 1-Lipschitz in the motion: fine enough
   // As above along the planned curve (its curvature is within the machine's limit).
@@ -280,7 +296,8 @@ double PathFollower::segmentClearance() const {
   constexpr double kStep = 0.5, kExactBelow = 4.0;
   double least = 10.0;
   for (double s = 0.0;; s += kStep) {
-    least = std::min(least, site_->clearanceAbove(seg.poseAt(std::min(s, length)), kExactBelow, 10.0));
+    least =
+        std::min(least, site_->clearanceAbove(seg.poseAt(std::min(s, length)), kExactBelow, 10.0));
     if (s >= length) break;
   }
   return least;
@@ -444,7 +461,8 @@ Command PathFollower::step(const Estimate& estimate, double measured_speed, doub
 
   // Progress is the projection of the REAR AXLE, not of the look-ahead point: the look-ahead
   // runs past the segment end long before the machine gets there.
-  const TrackingErrors rear = trackingErrors(seg.curve, pose.position(), travel_yaw, u_rear_, window);
+  const TrackingErrors rear =
+      trackingErrors(seg.curve, pose.position(), travel_yaw, u_rear_, window);
   u_rear_ = rear.u;
   const double length = seg.curve.length();
   const double along = seg.curve.arcLengthAt(rear.u) + rear.beyond;
@@ -456,7 +474,8 @@ Command PathFollower::step(const Estimate& estimate, double measured_speed, doub
   // returning after an outage, a change of fix quality) starts that transient too.
   const bool jumped = have_last_pose_ && (pose.position() - last_pose_.position()).norm() >
                                              std::abs(v) * std::max(0.0, dt) + kOffPlanLateral;
-  if (jumped || std::abs(rear.lateral) > kOffPlanLateral || std::abs(rear.heading) > kOffPlanHeading)
+  if (jumped || std::abs(rear.lateral) > kOffPlanLateral ||
+      std::abs(rear.heading) > kOffPlanHeading)
     off_plan_until_ = time_ + kOffPlanHold;
   off_plan_ = time_ < off_plan_until_;
   last_pose_ = pose;
@@ -474,8 +493,8 @@ Command PathFollower::step(const Estimate& estimate, double measured_speed, doub
     // A machine that stands does not leave its path: an estimate that walks off it then is the
     // localization failing (a correlated error wandering during a wait), not the drive.
     // So is one that inches in and out of an uncertainty wait.
-    const bool still = (std::abs(v_avg) < config_.standstill_speed || wait_since_ >= 0.0) && site_ &&
-                       config_.uncertainty_k > 0.0;
+    const bool still = (std::abs(v_avg) < config_.standstill_speed || wait_since_ >= 0.0) &&
+                       site_ && config_.uncertainty_k > 0.0;
     status_ = still ? FollowerStatus::StoppedUncertain : FollowerStatus::Aborted;
     abort_ = still ? AbortReason::Localization : AbortReason::LateralErrorLimit;
     return finalCommand(cmd);
@@ -499,7 +518,8 @@ Command PathFollower::step(const Estimate& estimate, double measured_speed, doub
     // The errors of a perfectly placed machine: rear axle at its projection, heading along the
     // path there. Subtracting them leaves only the real deviation (see ControllerConfig).
     const double ref_yaw = normalizeAngle(travel_yaw + rear.heading);
-    const Vec2 ref_la = rear.point + (la - pose.position()).norm() * Vec2(std::cos(ref_yaw), std::sin(ref_yaw));
+    const Vec2 ref_la =
+        rear.point + (la - pose.position()).norm() * Vec2(std::cos(ref_yaw), std::sin(ref_yaw));
     const TrackingErrors ref = trackingErrors(seg.curve, ref_la, ref_yaw, u_look_, window);
     e.lateral -= ref.lateral;
     e.heading = normalizeAngle(e.heading - ref.heading);
@@ -523,13 +543,17 @@ Command PathFollower::step(const Estimate& estimate, double measured_speed, doub
   // and standing does not shrink it, so a poorer heading needs a tighter position before the
   // machine moves on. Linear propagation with J = (n_x, n_y, D), n the path normal:
   // sigma_lat'^2 = J P J^T, which keeps the correlation of lateral and heading error.
-  const double arrival_sigma = std::max(sigma, arrivalLateralSigma(estimate, path_yaw, std::max(0.0, remaining)));
+  const double arrival_sigma =
+      std::max(sigma, arrivalLateralSigma(estimate, path_yaw, std::max(0.0, remaining)));
   if (settle_ == Settle::Pending && along >= settle_s_ - 1e-9 && time_ >= hold_until_) {
     // At the settle point (a short last segment: its start) or past it: hold if it helps.
-    if (settle_worth && standing) beginHold(sigma);
-    else if (!settle_worth || along > settle_s_ + 0.5) settle_ = Settle::Done;
+    if (settle_worth && standing)
+      beginHold(sigma);
+    else if (!settle_worth || along > settle_s_ + 0.5)
+      settle_ = Settle::Done;
   }
-  if (settle_ == Settle::Pending && along < settle_s_ && settle_worth) settle_ = Settle::Approaching;
+  if (settle_ == Settle::Pending && along < settle_s_ && settle_worth)
+    settle_ = Settle::Approaching;
   if (time_ < hold_until_) {
     status_ = FollowerStatus::ChangingDirection;
     cmd.speed = 0.0;
@@ -570,7 +594,8 @@ Command PathFollower::step(const Estimate& estimate, double measured_speed, doub
           const double yaw_err = std::abs(normalizeAngle(pose.yaw - target_.yaw));
           const bool on_mark = pos_err <= vehicle_.arrival_tolerance_m &&
                                yaw_err <= deg2rad(vehicle_.arrival_tolerance_deg);
-          const bool knows = sigma <= config_.correction_max_sigma_share * vehicle_.arrival_tolerance_m;
+          const bool knows =
+              sigma <= config_.correction_max_sigma_share * vehicle_.arrival_tolerance_m;
           const bool accepted = pos_err <= config_.goal_position_tolerance &&
                                 yaw_err <= deg2rad(config_.goal_heading_tolerance_deg);
           // Correct towards the arrival tolerance while the estimate knows enough to, and in any
@@ -578,7 +603,8 @@ Command PathFollower::step(const Estimate& estimate, double measured_speed, doub
           const bool correct = !on_mark && (knows || !accepted);
           // While waiting for a re-approach to fit, it is tried again once per settle check.
           bool started = false;
-          if (correct && (correction_try_ < 0.0 || time_ - correction_try_ >= config_.settle_check_time)) {
+          if (correct &&
+              (correction_try_ < 0.0 || time_ - correction_try_ >= config_.settle_check_time)) {
             correction_try_ = time_;
             started = startCorrection(pose, sigma_fp);
             if (started) correction_try_ = -1.0;

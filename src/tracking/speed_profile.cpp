@@ -29,7 +29,8 @@ SpeedProfile::SpeedProfile(const Trajectory& trajectory, const VehicleParams& ve
                                    fwd ? vehicle.max_speed_forward : vehicle.max_speed_backward);
     // Curvature limit v <= sqrt(a_lat / |k|), previewed over the next curvature_preview metres
     // so the machine is already slow when the bend (and the steering rate it needs) arrives.
-    std::vector<double> kmax(static_cast<std::size_t>(n), 0.0), delta(static_cast<std::size_t>(n), 0.0);
+    std::vector<double> kmax(static_cast<std::size_t>(n), 0.0),
+        delta(static_cast<std::size_t>(n), 0.0);
     for (int i = 0; i < n; ++i) {
       const double s = std::min(len, i * spacing_);
       if (seg.curve.empty()) continue;
@@ -44,11 +45,13 @@ SpeedProfile::SpeedProfile(const Trajectory& trajectory, const VehicleParams& ve
     std::vector<double> rate_lim(static_cast<std::size_t>(n), cruise);
     if (config.steering_rate_share > 0.0 && vehicle.max_steering_rate > 0.0 && n > 1) {
       const double delay = vehicle.steering_dead_time + vehicle.steering_time_constant;
-      const int w = std::max(1, static_cast<int>(std::ceil(std::max(cruise * delay, spacing_) / spacing_)));
+      const int w =
+          std::max(1, static_cast<int>(std::ceil(std::max(cruise * delay, spacing_) / spacing_)));
       for (int i = 0; i < n; ++i) {
         const int a = std::max(0, i - w), b = std::min(n - 1, i + w);
         if (b == a) continue;
-        const double dd = std::abs(delta[static_cast<std::size_t>(b)] - delta[static_cast<std::size_t>(a)]);
+        const double dd =
+            std::abs(delta[static_cast<std::size_t>(b)] - delta[static_cast<std::size_t>(a)]);
         const double ds = (b - a) * spacing_;
         if (dd > 1e-9)
           rate_lim[static_cast<std::size_t>(i)] =
@@ -58,7 +61,8 @@ SpeedProfile::SpeedProfile(const Trajectory& trajectory, const VehicleParams& ve
     const int preview = static_cast<int>(std::ceil(config.curvature_preview / spacing_));
     for (int i = 0; i < n; ++i) {
       double k = 0.0;
-      for (int j = i; j < std::min(n, i + preview + 1); ++j) k = std::max(k, kmax[static_cast<std::size_t>(j)]);
+      for (int j = i; j < std::min(n, i + preview + 1); ++j)
+        k = std::max(k, kmax[static_cast<std::size_t>(j)]);
       double lim = cruise;
       for (int j = i; j < std::min(n, i + preview + 1); ++j)
         lim = std::min(lim, rate_lim[static_cast<std::size_t>(j)]);

@@ -92,7 +92,8 @@ CubicBSpline CubicBSpline::tailFrom(double u) const {
     const int mult = static_cast<int>(std::count(U.begin(), U.end(), u));
     if (mult >= p) break;
     // Boehm: one insertion of u in the span k with U[k] <= u < U[k+1].
-    const std::size_t k = static_cast<std::size_t>(std::upper_bound(U.begin(), U.end(), u) - U.begin()) - 1;
+    const std::size_t k =
+        static_cast<std::size_t>(std::upper_bound(U.begin(), U.end(), u) - U.begin()) - 1;
     std::vector<Vec2> Q(P.size() + 1);
     for (std::size_t i = 0; i < Q.size(); ++i) {
       if (i + p <= k) {
@@ -438,9 +439,11 @@ ClosestPoint CubicBSpline::closestPointNear(const Vec2& q, double u_prev, double
   const double ulo = approxU(s0 - w), uhi = approxU(s0 + w);
   // Pieces overlapping [ulo, uhi].
   auto lo_it = std::upper_bound(piece_u_.begin(), piece_u_.end(), ulo);
-  std::size_t first = lo_it == piece_u_.begin() ? 0 : static_cast<std::size_t>(lo_it - piece_u_.begin()) - 1;
+  std::size_t first =
+      lo_it == piece_u_.begin() ? 0 : static_cast<std::size_t>(lo_it - piece_u_.begin()) - 1;
   auto hi_it = std::lower_bound(piece_u_.begin(), piece_u_.end(), uhi);
-  std::size_t last = std::min(static_cast<std::size_t>(hi_it - piece_u_.begin()), piece_u_.size() - 1);
+  std::size_t last =
+      std::min(static_cast<std::size_t>(hi_it - piece_u_.begin()), piece_u_.size() - 1);
   if (last <= first) last = std::min(first + 1, piece_u_.size() - 1);
   scanPieces(q, first, last, ulo, uhi, best);
   return best;

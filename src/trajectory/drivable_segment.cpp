@@ -63,7 +63,8 @@ std::vector<Vec2> resamplePolyline(const PathSegment& segment, double spacing) {
     while (seg + 2 < w.size() && cum[seg + 1] < s) ++seg;
     const double len = cum[seg + 1] - cum[seg];
     const double t = len > 0.0 ? std::clamp((s - cum[seg]) / len, 0.0, 1.0) : 0.0;
-    q[static_cast<std::size_t>(i)] = w[seg].position() + t * (w[seg + 1].position() - w[seg].position());
+    q[static_cast<std::size_t>(i)] =
+        w[seg].position() + t * (w[seg + 1].position() - w[seg].position());
   }
   q.back() = w.back().position();
   return q;
@@ -104,9 +105,12 @@ std::vector<Vec2> smoothPolyline(const std::vector<Vec2>& q, const Vec2& t0, con
         const int ib = r - 1 + b;
         if (unknown(ib)) {
           const int off = ib - ia;
-          if (off == 0) d0[ja] += c[a] * c[b];
-          else if (off == 1) d1[ja] += c[a] * c[b];
-          else if (off == 2) d2[ja] += c[a] * c[b];
+          if (off == 0)
+            d0[ja] += c[a] * c[b];
+          else if (off == 1)
+            d1[ja] += c[a] * c[b];
+          else if (off == 2)
+            d2[ja] += c[a] * c[b];
         } else {
           rhs[ja] -= c[a] * c[b] * p[static_cast<std::size_t>(ib)];
         }
@@ -206,11 +210,13 @@ TrajectorySegment makeDrivableSegment(const PathSegment& segment, const Footprin
         auto scale = [&](const Vec2& at, double window, double f) {
           const std::size_t ci = nearest(at);
           const auto span = static_cast<std::size_t>(std::ceil(window / std::max(h, 1e-9)));
-          for (std::size_t i = ci > span ? ci - span : 0; i < std::min(q.size(), ci + span + 1); ++i)
+          for (std::size_t i = ci > span ? ci - span : 0; i < std::min(q.size(), ci + span + 1);
+               ++i)
             weight[i] *= f;
         };
         if (!c.clearanceOk()) {
-          for (const CheckViolation& x : c.contacts) scale(x.pose.position(), reach, cfg.reweight_factor);
+          for (const CheckViolation& x : c.contacts)
+            scale(x.pose.position(), reach, cfg.reweight_factor);
         } else {
           for (const CheckViolation& x : c.curvature_excess)
             scale(x.pose.position(), 2.0 * L, 1.0 / cfg.reweight_factor);

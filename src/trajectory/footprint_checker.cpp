@@ -118,11 +118,15 @@ Hull footprintHull(const VehicleParams& vehicle, std::span<const AxlePose> poses
     for (int i = 1; i < np; ++i) {  // insertion sort by (x, y): a dozen points
       const Vec2 p = pts[i];
       int j = i;
-      for (; j > 0 && (p.x() < pts[j - 1].x() || (p.x() == pts[j - 1].x() && p.y() < pts[j - 1].y())); --j)
+      for (;
+           j > 0 && (p.x() < pts[j - 1].x() || (p.x() == pts[j - 1].x() && p.y() < pts[j - 1].y()));
+           --j)
         pts[j] = pts[j - 1];
       pts[j] = p;
     }
-    const auto turn = [&](const Vec2& a, const Vec2& b, const Vec2& c) { return cross(b - a, c - a); };
+    const auto turn = [&](const Vec2& a, const Vec2& b, const Vec2& c) {
+      return cross(b - a, c - a);
+    };
     for (int i = 0; i < np; ++i) {  // lower chain
       while (k >= 2 && turn(chain[k - 2], chain[k - 1], pts[i]) <= 0.0) --k;
       chain[k++] = pts[i];
@@ -150,7 +154,9 @@ Hull footprintHull(const VehicleParams& vehicle, std::span<const AxlePose> poses
 // Signed distance between a convex polygon and an axis-aligned square (centre cs, half side h),
 // as rectSquareDistance: positive = gap (exact), otherwise the separating-axis overlap.
 double hullSquareDistance(const Hull& hull, const Vec2& cs, double h, double cut) {
-  double sep = std::max({hull.lo.x() - cs.x(), cs.x() - hull.hi.x(), hull.lo.y() - cs.y(), cs.y() - hull.hi.y()}) - h;
+  double sep = std::max({hull.lo.x() - cs.x(), cs.x() - hull.hi.x(), hull.lo.y() - cs.y(),
+                         cs.y() - hull.hi.y()}) -
+               h;
   for (int k = 0; k < hull.m && sep < cut; ++k) {
     const Vec2& nk = hull.n[k];
     sep = std::max(sep, nk.dot(cs - hull.v[k]) - h * (std::abs(nk.x()) + std::abs(nk.y())));
@@ -186,11 +192,11 @@ struct SpanView {
   const CubicBSpline* curve = nullptr;
   std::size_t index = 0;  // span index within the curve
   int segment = 0;
-  double gear = 1.0;      // +1 forward, -1 backward: machine heading = gear * tangent
-  Vec2 b0, c1, c2, c3;    // C(t) = b0 + c1 t + c2 t^2 + c3 t^3, t in [0, 1]
-  double vmax = 0.0;      // upper bound of |dC/dt| over the span: arc length <= vmax
-  int n = 1;              // steps of the span
-  bool last = false;      // last span of its segment: emits t = 1 as well
+  double gear = 1.0;        // +1 forward, -1 backward: machine heading = gear * tangent
+  Vec2 b0, c1, c2, c3;      // C(t) = b0 + c1 t + c2 t^2 + c3 t^3, t in [0, 1]
+  double vmax = 0.0;        // upper bound of |dC/dt| over the span: arc length <= vmax
+  int n = 1;                // steps of the span
+  bool last = false;        // last span of its segment: emits t = 1 as well
   double left_kappa = 0.0;  // curvature just before t = 0 (end of the previous span), else 0
 
   SpanView(const TrajectorySegment& seg, int si, std::size_t k, double spacing) {
@@ -268,9 +274,11 @@ std::vector<CheckPose> trajectoryCheckPoses(const Trajectory& trajectory, double
   return out;
 }
 
-FootprintChecker::FootprintChecker(const GridMap& original, const VehicleParams& vehicle, double field_cap_m)
+FootprintChecker::FootprintChecker(const GridMap& original, const VehicleParams& vehicle,
+                                   double field_cap_m)
     : map_(original), vehicle_(vehicle), field_cap_m_(field_cap_m) {
-  if (!(field_cap_m > 0.0)) throw std::invalid_argument("FootprintChecker: field_cap_m must be > 0");
+  if (!(field_cap_m > 0.0))
+    throw std::invalid_argument("FootprintChecker: field_cap_m must be > 0");
   const int w = map_.width(), h = map_.height();
   pw_ = w + 2;
   ph_ = h + 2;
@@ -289,10 +297,12 @@ FootprintChecker::FootprintChecker(const GridMap& original, const VehicleParams&
   for (int k = 0; k < nd; ++k) disc_x_.push_back(-vehicle_.length_rear + (k + 0.5) * piece);
   r_far_ = vehicle_.footprintRadius();
   const double res = map_.resolution();
-  const double r_in = std::max(0.0, std::min({0.5 * vehicle_.width, vehicle_.length_rear, vehicle_.length_front}));
+  const double r_in =
+      std::max(0.0, std::min({0.5 * vehicle_.width, vehicle_.length_rear, vehicle_.length_front}));
   const int grow = std::max(0, static_cast<int>(std::ceil((r_in - 0.2072 * res) / res)) - 1);
   for (int dy = -grow; dy <= grow; ++dy)
-    axle_disc_.push_back({dy, static_cast<int>(std::floor(std::sqrt(double(grow) * grow - double(dy) * dy)))});
+    axle_disc_.push_back(
+        {dy, static_cast<int>(std::floor(std::sqrt(double(grow) * grow - double(dy) * dy)))});
   axle_.width = w;
   axle_.height = h;
   axle_.stride = pw_;
@@ -339,8 +349,7 @@ void FootprintChecker::updateAxle(const CellRect& padded) {
 void FootprintChecker::updateCells(const CellRect& padded) {
   // Occupancy (padded cells) in the rectangle, then the boundary one cell around it.
   for (int J = padded.j0; J <= padded.j1; ++J)
-    for (int I = padded.i0; I <= padded.i1; ++I)
-      occ_.set(I, J, map_.occupied(I - 1, J - 1));
+    for (int I = padded.i0; I <= padded.i1; ++I) occ_.set(I, J, map_.occupied(I - 1, J - 1));
   const CellRect b = padded.grown(1).clipped(pw_, ph_);
   // Beyond the padded frame everything is occupied.
   const auto freeAt = [&](int a, int c) {
@@ -348,7 +357,9 @@ void FootprintChecker::updateCells(const CellRect& padded) {
   };
   for (int J = b.j0; J <= b.j1; ++J)
     for (int I = b.i0; I <= b.i1; ++I) {
-      boundary_.set(I, J, occ_.test(I, J) && (freeAt(I - 1, J) || freeAt(I + 1, J) || freeAt(I, J - 1) || freeAt(I, J + 1)));
+      boundary_.set(I, J,
+                    occ_.test(I, J) && (freeAt(I - 1, J) || freeAt(I + 1, J) || freeAt(I, J - 1) ||
+                                        freeAt(I, J + 1)));
     }
 }
 
@@ -368,8 +379,8 @@ void FootprintChecker::updateField(const CellRect& from, const CellRect& write) 
   for (int b = 0; b < fh; ++b)
     for (int a = 0; a < fw; ++a) {
       const int A = a + from.i0, B = b + from.j0;
-      const bool site = occupiedPadded(A - 1, B - 1) || occupiedPadded(A, B - 1) || occupiedPadded(A - 1, B) ||
-                        occupiedPadded(A, B);
+      const bool site = occupiedPadded(A - 1, B - 1) || occupiedPadded(A, B - 1) ||
+                        occupiedPadded(A - 1, B) || occupiedPadded(A, B);
       f[static_cast<std::size_t>(b) * fw + a] = site ? 0.0 : kInf;
     }
   // Separable EDT: columns, then rows.
@@ -395,13 +406,16 @@ void FootprintChecker::updateField(const CellRect& from, const CellRect& write) 
 }
 
 FootprintChecker FootprintChecker::withChanges(const GridMap& map, const CellRect& changed) const {
-  if (map.width() != map_.width() || map.height() != map_.height() || map.resolution() != map_.resolution() ||
-      map.origin() != map_.origin())
-    throw std::invalid_argument("FootprintChecker::withChanges: the changed map has another size or frame");
-  if (!std::isfinite(field_cap_m_) || vdist_.empty()) return FootprintChecker(map, vehicle_, field_cap_m_);
+  if (map.width() != map_.width() || map.height() != map_.height() ||
+      map.resolution() != map_.resolution() || map.origin() != map_.origin())
+    throw std::invalid_argument(
+        "FootprintChecker::withChanges: the changed map has another size or frame");
+  if (!std::isfinite(field_cap_m_) || vdist_.empty())
+    return FootprintChecker(map, vehicle_, field_cap_m_);
   FootprintChecker out = *this;
   out.map_ = map;
-  const CellRect cells = CellRect{changed.i0 + 1, changed.j0 + 1, changed.i1 + 1, changed.j1 + 1}.clipped(pw_, ph_);
+  const CellRect cells =
+      CellRect{changed.i0 + 1, changed.j0 + 1, changed.i1 + 1, changed.j1 + 1}.clipped(pw_, ph_);
   if (cells.empty()) return out;
   out.updateCells(cells);
   out.updateAxle(cells.grown(static_cast<int>(axle_disc_.size() / 2)));
@@ -418,7 +432,8 @@ FootprintChecker FootprintChecker::withChanges(const GridMap& map, const CellRec
 bool FootprintChecker::mayConnect(const Pose2& start, const Pose2& goal, double clearance) const {
   if (vdist_.empty()) return true;
   const double res = map_.resolution();
-  const double reach = 0.5 * std::min(vehicle_.length(), vehicle_.width) + std::max(clearance, 0.0);  // [m]
+  const double reach =
+      0.5 * std::min(vehicle_.length(), vehicle_.width) + std::max(clearance, 0.0);  // [m]
   // A cell may hold the centre unless every point of it is within `reach` of one obstacle
   // square: the farthest point of cell c from square o is res * |o - c| away (corner to corner,
   // |.| in cells), so an obstacle cell at offset (di, dj) with res^2 (di^2 + dj^2) <= reach^2
@@ -440,13 +455,17 @@ bool FootprintChecker::mayConnect(const Pose2& start, const Pose2& goal, double 
     return true;
   };
   const auto centreCell = [&](const Pose2& p) {
-    const Vec2 c = p.position() + 0.5 * (vehicle_.length_front - vehicle_.length_rear) * p.heading();
+    const Vec2 c =
+        p.position() + 0.5 * (vehicle_.length_front - vehicle_.length_rear) * p.heading();
     const Cell k = map_.worldToCell(c);
     return Cell{k.i + 1, k.j + 1};  // padded
   };
-  const auto inPadded = [&](const Cell& c) { return c.i >= 0 && c.j >= 0 && c.i < pw_ && c.j < ph_; };
+  const auto inPadded = [&](const Cell& c) {
+    return c.i >= 0 && c.j >= 0 && c.i < pw_ && c.j < ph_;
+  };
   const Cell a = centreCell(start), b = centreCell(goal);
-  if (!inPadded(a) || !inPadded(b) || !passable(a.i, a.j) || !passable(b.i, b.j)) return true;  // (the end checks decide)
+  if (!inPadded(a) || !inPadded(b) || !passable(a.i, a.j) || !passable(b.i, b.j))
+    return true;  // (the end checks decide)
   // Two floods, one from each end, a step each in turn: the smaller region (an enclosed target,
   // a start in a closed yard) is exhausted first, which proves the ends apart; the floods
   // meeting proves nothing.
@@ -459,7 +478,8 @@ bool FootprintChecker::mayConnect(const Pose2& start, const Pose2& goal, double 
     for (int side = 0; side < 2; ++side) {
       std::vector<Cell>& stack = stacks[side];
       if (stack.empty()) return false;  // this end's region is exhausted without the other's
-      const unsigned char mine = static_cast<unsigned char>(side + 1), theirs = static_cast<unsigned char>(2 - side);
+      const unsigned char mine = static_cast<unsigned char>(side + 1),
+                          theirs = static_cast<unsigned char>(2 - side);
       const Cell c = stack.back();
       stack.pop_back();
       for (int dj = -1; dj <= 1; ++dj)
@@ -482,14 +502,16 @@ double FootprintChecker::pointDistance(const Vec2& x) const {
   const double gx = (x.x() - map_.origin().x()) / res + 1.0;
   const double gy = (x.y() - map_.origin().y()) / res + 1.0;
   if (!(gx >= 0.0 && gy >= 0.0 && gx <= pw_ && gy <= ph_)) return 0.0;  // beyond the frame
-  const int a = std::min(static_cast<int>(gx), pw_ - 1), b = std::min(static_cast<int>(gy), ph_ - 1);
+  const int a = std::min(static_cast<int>(gx), pw_ - 1),
+            b = std::min(static_cast<int>(gy), ph_ - 1);
   const double fx = gx - a, fy = gy - b, ex = 1.0 - fx, ey = 1.0 - fy;
   const std::size_t vw = static_cast<std::size_t>(pw_) + 1;
   const float* d0 = &vdist_[static_cast<std::size_t>(b) * vw + a];
   const float* d1 = d0 + vw;
   // The distance is 1-Lipschitz: every corner of the point's cell gives a lower bound.
-  const double d = std::max(std::max(d0[0] - std::sqrt(fx * fx + fy * fy), d0[1] - std::sqrt(ex * ex + fy * fy)),
-                            std::max(d1[0] - std::sqrt(fx * fx + ey * ey), d1[1] - std::sqrt(ex * ex + ey * ey)));
+  const double d = std::max(
+      std::max(d0[0] - std::sqrt(fx * fx + fy * fy), d0[1] - std::sqrt(ex * ex + fy * fy)),
+      std::max(d1[0] - std::sqrt(fx * fx + ey * ey), d1[1] - std::sqrt(ex * ex + ey * ey)));
   return std::max(d, 0.0) * res;
 }
 
@@ -537,7 +559,8 @@ bool FootprintChecker::freeAt(const Vec2& x) const {
 
 template <class Dist>
 double FootprintChecker::scanSquares(const BitRows& cells, const Vec2& lo, const Vec2& hi,
-                                     double cap, double stop_below, Dist&& dist, Vec2* nearest) const {
+                                     double cap, double stop_below, Dist&& dist,
+                                     Vec2* nearest) const {
   const double res = map_.resolution(), h = 0.5 * res;
   const Vec2 o = map_.origin();
   // Padded cell range of the box grown by the cap (the box is inside the padded map).
@@ -602,15 +625,18 @@ double FootprintChecker::exactClearance(const Vec2& p, const Vec2& f, double cap
   return scanSquares(occ_, lo, hi, cap, kNoStop, dist);  // an overlap: its depth over every square
 }
 
-double FootprintChecker::sweptClearance(std::span<const AxlePose> poses, double cap, double stop_below,
-                                        Vec2* nearest) const {
+double FootprintChecker::sweptClearance(std::span<const AxlePose> poses, double cap,
+                                        double stop_below, Vec2* nearest) const {
   const double res = map_.resolution(), h = 0.5 * res;
   if (nearest) *nearest = Vec2::Constant(std::numeric_limits<double>::quiet_NaN());
   if (vdist_.empty() || poses.empty()) return -std::numeric_limits<double>::infinity();
-  if (poses.size() > kMaxSweptPoses) throw std::invalid_argument("FootprintChecker::sweptClearance: more than 4 poses");
+  if (poses.size() > kMaxSweptPoses)
+    throw std::invalid_argument("FootprintChecker::sweptClearance: more than 4 poses");
   const Hull hull = footprintHull(vehicle_, poses);
   if (beyondFrame(hull.lo, hull.hi) >= 0.0) return -res;
-  const auto dist = [&](const Vec2& cs, double best) { return hullSquareDistance(hull, cs, h, best); };
+  const auto dist = [&](const Vec2& cs, double best) {
+    return hullSquareDistance(hull, cs, h, best);
+  };
   // As in exactClearance: the boundary squares alone decide, given one free point inside (the
   // first footprint's centre); a value below max(stop_below, 0) ends the scan.
   const double on_boundary =
@@ -620,8 +646,10 @@ double FootprintChecker::sweptClearance(std::span<const AxlePose> poses, double 
   return on_boundary >= 0.0 && freeAt(centre) ? on_boundary : -res;
 }
 
-double FootprintChecker::squareDistance(const AxlePose& pose, const Vec2& square, double cut) const {
-  return rectSquareDistance(rectOf(vehicle_, pose.position, pose.heading), square, 0.5 * map_.resolution(), cut);
+double FootprintChecker::squareDistance(const AxlePose& pose, const Vec2& square,
+                                        double cut) const {
+  return rectSquareDistance(rectOf(vehicle_, pose.position, pose.heading), square,
+                            0.5 * map_.resolution(), cut);
 }
 
 double FootprintChecker::clearance(const Pose2& pose, double cap) const {
@@ -663,7 +691,8 @@ TrajectoryCheck FootprintChecker::check(const Trajectory& traj,
     for (const TrajectorySegment& seg : traj.segments())
       for (std::size_t k = 0; k < seg.curve.spanCount(); ++k) {
         const std::array<Vec2, 4>& b = seg.curve.spanBezier(k);
-        kappa_floor = std::max(kappa_floor, std::abs(kappaOf(3.0 * (b[1] - b[0]), 6.0 * (b[2] - 2.0 * b[1] + b[0]))));
+        kappa_floor = std::max(
+            kappa_floor, std::abs(kappaOf(3.0 * (b[1] - b[0]), 6.0 * (b[2] - 2.0 * b[1] + b[0]))));
       }
 
   double best = kInfD;  // exact minimum (when found)
@@ -676,7 +705,7 @@ TrajectoryCheck FootprintChecker::check(const Trajectory& traj,
   int run_segment = -1;
   double carried = -kInfD;  // proven clearance bound of the current pose
   bool first = true;
-  double last_step = 0.0;                             // bound of the previous span's steps
+  double last_step = 0.0;                                    // bound of the previous span's steps
   Vec2 seg_end_p = Vec2::Zero(), seg_end_f = Vec2::UnitX();  // end pose of the last segment
   // The previous evaluated pose when it is this pose's direct neighbour in the same segment: a
   // heading that turns by more than 90 degrees between two neighbours is a cusp inside one gear
@@ -691,7 +720,8 @@ TrajectoryCheck FootprintChecker::check(const Trajectory& traj,
     // pose to the next (position plus rotation at radius <= r_far), and the clearance is
     // 1-Lipschitz in that motion: a bound that exceeds what is needed by D proves the next
     // D / step poses without a look-up.
-    const double kub = std::max(sv.curve->spanCurvatureBound(sv.index) * (1.0 + 1e-9), std::abs(sv.left_kappa));
+    const double kub =
+        std::max(sv.curve->spanCurvatureBound(sv.index) * (1.0 + 1e-9), std::abs(sv.left_kappa));
     // (An infinite bound: the speed may vanish, the heading may turn at once.)
     const double step = std::isfinite(kub) ? sv.vmax / sv.n * (1.0 + r_far_ * kub) : kInfD;
     // No pose of the span can exceed the limit or raise the maximum: no curvature needed.
@@ -709,7 +739,8 @@ TrajectoryCheck FootprintChecker::check(const Trajectory& traj,
           carried -= last_step;
         } else {
           const Vec2 v = sv.d1(0.0);
-          carried -= (sv.b0 - seg_end_p).norm() + r_far_ * (sv.headingAt(v, v.norm(), 0.0) - seg_end_f).norm();
+          carried -= (sv.b0 - seg_end_p).norm() +
+                     r_far_ * (sv.headingAt(v, v.norm(), 0.0) - seg_end_f).norm();
         }
       }
       // Below T a pose matters: it may be a contact (<= req) or improve the exact minimum.
@@ -717,7 +748,8 @@ TrajectoryCheck FootprintChecker::check(const Trajectory& traj,
       if (kappa_free && carried > T) {
         // Skip every further pose the bound still covers: carried - j * step > T.
         const double room = (carried - T) / step;  // +inf for a span of no length
-        const int j = static_cast<int>(std::min(double(count - 1 - i), std::max(std::ceil(room) - 1.0, 0.0)));
+        const int j =
+            static_cast<int>(std::min(double(count - 1 - i), std::max(std::ceil(room) - 1.0, 0.0)));
         i += j;
         carried -= j * step;
         out.poses_checked += static_cast<std::size_t>(j) + 1;
@@ -805,7 +837,8 @@ TrajectoryCheck FootprintChecker::check(const Trajectory& traj,
   });
   if (out.poses_checked == 0) return out;
 
-  if (out.max_abs_curvature > 0.0) out.max_curvature_at = violation(max_kappa_at, out.max_abs_curvature);
+  if (out.max_abs_curvature > 0.0)
+    out.max_curvature_at = violation(max_kappa_at, out.max_abs_curvature);
   if (best_found) {
     out.min_clearance_m = best;
     out.min_clearance_at = violation(best_at, best);

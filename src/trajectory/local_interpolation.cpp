@@ -83,7 +83,8 @@ CubicBSpline interpolateWithTangents(const std::vector<Vec2>& Q, const std::vect
     const Vec2 p2 = Q[k + 1] - alpha / 3.0 * tk1;
     ctrl.push_back(p1);  // eq. 8 order: Q_0, P_{0,1}, P_{0,2}, P_{1,1}, ..., P_{n-1,2}, Q_n
     ctrl.push_back(p2);
-    // Eq. 7 as corrected (docs/TRAJECTORY.md, "measured tension"): u_{k+1} = u_k + 3 |P_{k,1} - P_{k,0}| (= u_k + alpha).
+    // Eq. 7 as corrected (docs/TRAJECTORY.md, "measured tension"): u_{k+1} = u_k + 3 |P_{k,1} -
+    // P_{k,0}| (= u_k + alpha).
     u[k + 1] = u[k] + 3.0 * (p1 - Q[k]).norm();
   }
   ctrl.push_back(Q[n]);
@@ -108,8 +109,8 @@ CubicBSpline interpolateWaypoints(const std::vector<Pose2>& waypoints, Gear dire
   Q.reserve(w.size());
   for (const Pose2& p : w) Q.push_back(p.position());
   // Eq. 2 with the direction of travel: -(cos yaw, sin yaw) for a backward segment.
-  const auto T = localTangents(Q, travelDirection(w.front(), direction),
-                               travelDirection(w.back(), direction));
+  const auto T =
+      localTangents(Q, travelDirection(w.front(), direction), travelDirection(w.back(), direction));
   return interpolateWithTangents(Q, T);
 }
 

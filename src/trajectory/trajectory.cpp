@@ -84,7 +84,8 @@ double Trajectory::maxAbsCurvature(double spacing) const {
     if (seg.curve.empty()) continue;
     // Uniform in u per span: the parameterisation of eq. 7 is close to arc length.
     const double per_span = seg.curve.length() / std::max<std::size_t>(1, seg.curve.spanCount());
-    const int n = std::clamp(static_cast<int>(std::ceil(per_span / std::max(spacing, 1e-3))), 4, 4096);
+    const int n =
+        std::clamp(static_cast<int>(std::ceil(per_span / std::max(spacing, 1e-3))), 4, 4096);
     m = std::max(m, seg.curve.maxAbsCurvature(n));
   }
   return m;

@@ -16,8 +16,8 @@ class CellsCli : public ::testing::Test {
     if (sitenav::test::cliPath().empty()) GTEST_SKIP() << "CLI not built";
     // 80 x 50 cells of 1 m; a wall in the text rows 5..6 from the top between columns 30 and 60.
     map_ = dir_.file("site.grid", sitenav::test::fencedGrid(80, 50, [](int c, int r) {
-      return r >= 5 && r <= 6 && c >= 30 && c < 60;
-    }));
+                       return r >= 5 && r <= 6 && c >= 30 && c < 60;
+                     }));
   }
   sitenav::test::TempDir dir_;
   std::string map_;
@@ -25,7 +25,8 @@ class CellsCli : public ::testing::Test {
 
 TEST_F(CellsCli, PlanPosesAreCellCentresCountedFromTheTop) {
   const std::string json = dir_.path("plan.json");
-  const auto r = runCli(dir_, "plan --map " + map_ + " --cells --start 10,30,0 --goal 30,30,0 -o " + json);
+  const auto r =
+      runCli(dir_, "plan --map " + map_ + " --cells --start 10,30,0 --goal 30,30,0 -o " + json);
   ASSERT_EQ(r.code, 0) << r.out << r.err;
   const auto j = nlohmann::json::parse(sitenav::test::slurp(json));
   const auto& s = j.at("samples");
@@ -57,9 +58,12 @@ TEST_F(CellsCli, BadCellsExitTwoNamingTheOption) {
     std::string args, option, words;
   };
   const Case cases[] = {
-      {"plan --map " + map_ + " --cells --start 10.5,30,0 --goal 30,30,0", "--start", "whole cell numbers"},
-      {"plan --map " + map_ + " --cells --start 10,30,0 --goal 80,30,0", "--goal", "outside the map"},
-      {"plan --map " + map_ + " --cells --start 10,-1,0 --goal 30,30,0", "--start", "outside the map"},
+      {"plan --map " + map_ + " --cells --start 10.5,30,0 --goal 30,30,0", "--start",
+       "whole cell numbers"},
+      {"plan --map " + map_ + " --cells --start 10,30,0 --goal 80,30,0", "--goal",
+       "outside the map"},
+      {"plan --map " + map_ + " --cells --start 10,-1,0 --goal 30,30,0", "--start",
+       "outside the map"},
       {"plan --map " + map_ + " --cells --start 10,30 --goal 30,30,0", "--start", "x,y,yaw_deg"},
       {"route --map " + map_ + " --cells --from 1,50 --to 3,3", "--from", "rows 0..49"},
       {"route --map " + map_ + " --cells --from 1,1 --to 3,x", "--to", "not a plain decimal"},

@@ -1,4 +1,5 @@
-// `sitenav plan` end to end: plan.json keys (docs/FORMATS.md), exit codes 0/1/2, pictures, bad input.
+// `sitenav plan` end to end: plan.json keys (docs/FORMATS.md), exit codes 0/1/2, pictures, bad
+// input.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -24,8 +25,9 @@ class PlanCli : public ::testing::Test {
  protected:
   void SetUp() override {
     if (sitenav::test::cliPath().empty()) GTEST_SKIP() << "CLI not built";
-    dir_ = fs::temp_directory_path() / ("sitenav_cli_plan_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    dir_ = fs::temp_directory_path() /
+           ("sitenav_cli_plan_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::create_directories(dir_);
     // 80 x 50 cells of 1 m: a fenced yard with a block of material at x 50..57, y 10..25.
     std::string g = "sitenav-grid\nresolution 1\norigin 0 0\nmap\n";
@@ -117,7 +119,8 @@ TEST_F(PlanCli, SvgPictureAndTrivialPlan) {
 }
 
 TEST_F(PlanCli, PlanningFailureIsExit1) {
-  const CliRun r = run("--map " + path("site.grid") + " --start 15,15,0 --goal 53,15,0 -o " + path("f.json"));
+  const CliRun r =
+      run("--map " + path("site.grid") + " --start 15,15,0 --goal 53,15,0 -o " + path("f.json"));
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.out.find("status goal_occupied"), std::string::npos);
   const auto j = nlohmann::json::parse(slurp(path("f.json")));
@@ -138,7 +141,8 @@ TEST_F(PlanCli, BadInputIsExit2WithOneLine) {
   expect2("--start 10,40,0 --goal 40,40,0", "--map");
   expect2("--map " + path("missing.grid") + " --start 10,40,0 --goal 40,40,0", "missing.grid");
   expect2(m + " --start 10,40,0 --goal 40,40,0 --bogus 1", "bogus");
-  const std::string v = write("bad_vehicle.yaml", "defaults: thor\nwheelbase: 2.8\nmax_steering_deg: -5\n");
+  const std::string v =
+      write("bad_vehicle.yaml", "defaults: thor\nwheelbase: 2.8\nmax_steering_deg: -5\n");
   expect2(m + " --start 10,40,0 --goal 40,40,0 --vehicle " + v, "max_steering_deg");
   const std::string v2 = write("unknown_vehicle.yaml", "wheel_base: 2.8\n");
   expect2(m + " --start 10,40,0 --goal 40,40,0 --vehicle " + v2, "wheel_base");
@@ -159,10 +163,11 @@ TEST_F(PlanCli, BatchQueriesCsvContract) {
   const std::string q = write("q.csv",
                               "sx,sy,syaw_deg,gx,gy,gyaw_deg\n"
                               "15,15,0,65,35,90\n"
-                              "15,15,0,53,15,0\n"   // in the pile
-                              "20,30,90,20,30,90\n"  // already there
+                              "15,15,0,53,15,0\n"     // in the pile
+                              "20,30,90,20,30,90\n"   // already there
                               "15,15,0,200,15,0\n");  // off the map
-  const CliRun r = run("--map " + path("site.grid") + " --queries " + q + " --csv " + path("out.csv"));
+  const CliRun r =
+      run("--map " + path("site.grid") + " --queries " + q + " --csv " + path("out.csv"));
   ASSERT_EQ(r.code, 0) << r.out << r.err;
   std::istringstream csv(slurp(path("out.csv")));
   std::string line;
@@ -177,19 +182,27 @@ TEST_F(PlanCli, BatchQueriesCsvContract) {
   EXPECT_NE(rows[2].find(",already_there,"), std::string::npos) << rows[2];
   EXPECT_EQ(rows[3].rfind("3,invalid_input,outside_map,", 0), 0u) << rows[3];
   // The first row's length is the single query's.
-  const CliRun one = run("--map " + path("site.grid") + " --start 15,15,0 --goal 65,35,90 -o " + path("one.json"));
+  const CliRun one =
+      run("--map " + path("site.grid") + " --start 15,15,0 --goal 65,35,90 -o " + path("one.json"));
   ASSERT_EQ(one.code, 0);
   const auto j = nlohmann::json::parse(slurp(path("one.json")));
   char len[32];
   std::snprintf(len, sizeof len, ",%.3f,", j.at("stats").at("length_m").get<double>());
-  EXPECT_NE(rows[0].find(std::string("ok,none") + len), std::string::npos) << rows[0] << " vs " << len;
+  EXPECT_NE(rows[0].find(std::string("ok,none") + len), std::string::npos)
+      << rows[0] << " vs " << len;
   EXPECT_EQ(j.at("reason"), "none");
   EXPECT_TRUE(j.at("stats").at("strategy").is_string());
   // Bad input names the file and the line; --csv without --queries, and mixing, are refused.
   const std::string bad = write("bad.csv", "sx,sy,syaw_deg,gx,gy,gyaw_deg\n1,2,3,4,5\n");
-  const CliRun b = run("--map " + path("site.grid") + " --queries " + bad + " --csv " + path("o.csv"));
+  const CliRun b =
+      run("--map " + path("site.grid") + " --queries " + bad + " --csv " + path("o.csv"));
   EXPECT_EQ(b.code, 2);
   EXPECT_NE(b.err.find("bad.csv: line 2"), std::string::npos) << b.err;
-  EXPECT_EQ(run("--map " + path("site.grid") + " --start 1,1,0 --goal 2,2,0 --csv " + path("o.csv")).code, 2);
-  EXPECT_EQ(run("--map " + path("site.grid") + " --queries " + q + " --csv " + path("o.csv") + " --start 1,1,0").code, 2);
+  EXPECT_EQ(
+      run("--map " + path("site.grid") + " --start 1,1,0 --goal 2,2,0 --csv " + path("o.csv")).code,
+      2);
+  EXPECT_EQ(run("--map " + path("site.grid") + " --queries " + q + " --csv " + path("o.csv") +
+                " --start 1,1,0")
+                .code,
+            2);
 }

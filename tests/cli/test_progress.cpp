@@ -20,9 +20,10 @@ std::vector<std::string> lines(const std::string& text) {
 TEST(ProgressCli, ALineEveryTenthWithRateAndTimeLeft) {
   if (sitenav::test::cliPath().empty()) GTEST_SKIP() << "CLI not built";
   sitenav::test::TempDir dir;
-  const std::string scenario = (sitenav::test::sourceDir() / "scenarios/paper/fig11_forward_open.yaml").string();
-  const auto r = sitenav::test::runCli(dir, "simulate " + scenario + " --runs 20 --threads 2 -o " +
-                                                dir.path("mc.json"));
+  const std::string scenario =
+      (sitenav::test::sourceDir() / "scenarios/paper/fig11_forward_open.yaml").string();
+  const auto r = sitenav::test::runCli(
+      dir, "simulate " + scenario + " --runs 20 --threads 2 -o " + dir.path("mc.json"));
   ASSERT_EQ(r.code, 0) << r.out << r.err;
   EXPECT_EQ(r.err.find('\r'), std::string::npos) << r.err;
   const std::regex line(R"(sitenav simulate: (\d+)/20 runs \((\d+) %\), [0-9.]+ runs/s, .+ left)");
@@ -42,7 +43,8 @@ TEST(ProgressCli, ALineEveryTenthWithRateAndTimeLeft) {
 TEST(ProgressCli, OneRunPrintsNoProgress) {
   if (sitenav::test::cliPath().empty()) GTEST_SKIP() << "CLI not built";
   sitenav::test::TempDir dir;
-  const std::string scenario = (sitenav::test::sourceDir() / "scenarios/paper/fig11_forward_open.yaml").string();
+  const std::string scenario =
+      (sitenav::test::sourceDir() / "scenarios/paper/fig11_forward_open.yaml").string();
   const auto r = sitenav::test::runCli(dir, "simulate " + scenario);
   ASSERT_EQ(r.code, 0) << r.out << r.err;
   EXPECT_EQ(r.err, "");
@@ -53,9 +55,11 @@ TEST(ProgressCli, OneRunPrintsNoProgress) {
 // On a terminal (a pseudo-terminal made by util-linux `script`): one line rewritten in place.
 TEST(ProgressCli, OnATerminalOneLineRewrittenInPlace) {
   if (sitenav::test::cliPath().empty()) GTEST_SKIP() << "CLI not built";
-  if (std::system("command -v script >/dev/null 2>&1") != 0) GTEST_SKIP() << "no `script` to make a terminal";
+  if (std::system("command -v script >/dev/null 2>&1") != 0)
+    GTEST_SKIP() << "no `script` to make a terminal";
   sitenav::test::TempDir dir;
-  const std::string scenario = (sitenav::test::sourceDir() / "scenarios/paper/fig11_forward_open.yaml").string();
+  const std::string scenario =
+      (sitenav::test::sourceDir() / "scenarios/paper/fig11_forward_open.yaml").string();
   std::string inner = "'";
   inner += sitenav::test::cliPath();
   inner += "' simulate '";
@@ -71,5 +75,6 @@ TEST(ProgressCli, OnATerminalOneLineRewrittenInPlace) {
   const std::string text = sitenav::test::slurp(out);
   EXPECT_NE(text.find("\r20/20 runs (100 %), "), std::string::npos) << text;
   EXPECT_NE(text.find("runs/s, 0 s left"), std::string::npos) << text;
-  EXPECT_EQ(text.find("sitenav simulate: "), std::string::npos) << "the log form on a terminal:\n" << text;
+  EXPECT_EQ(text.find("sitenav simulate: "), std::string::npos) << "the log form on a terminal:\n"
+                                                                << text;
 }

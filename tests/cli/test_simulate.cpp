@@ -60,7 +60,8 @@ TEST_F(SimulateCli, ReachesAndWritesResultAndPicture) {
 // Changing-site runs that once failed (scenarios/regression, issue 16): each reaches without
 // touching anything.
 TEST_F(SimulateCli, ChangingSiteRegressionsReach) {
-  for (const char* name : {"mover_crossing_23_white1_ekf.yaml", "mover_along_116_correlated_ekf.yaml"}) {
+  for (const char* name :
+       {"mover_crossing_23_white1_ekf.yaml", "mover_along_116_correlated_ekf.yaml"}) {
     SCOPED_TRACE(name);
     const auto scen = sitenav::test::sourceDir() / "scenarios" / "regression" / name;
     const auto out = dir_ / "result.json";
@@ -86,7 +87,8 @@ TEST_F(SimulateCli, NoPathExitsOne) {
     s << "map: walled.grid\nstart: {x: 15, y: 20, yaw_deg: 0}\ngoal: {x: 65, y: 20, yaw_deg: 0}\n";
   }
   const auto out = dir_ / "r.json";
-  EXPECT_EQ(runCli("simulate \"" + (dir_ / "s.yaml").string() + "\" -o \"" + out.string() + "\""), 1);
+  EXPECT_EQ(runCli("simulate \"" + (dir_ / "s.yaml").string() + "\" -o \"" + out.string() + "\""),
+            1);
   const auto j = nlohmann::json::parse(slurp(out));
   EXPECT_EQ(j["status"], "no_path");
 }

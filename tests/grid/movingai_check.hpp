@@ -19,7 +19,8 @@ inline void checkMovingAiLengths(std::size_t step) {
   if (dataDir().empty() || !fs::is_directory(dir)) GTEST_SKIP() << "no ../shared/data/movingai";
   std::size_t maps = 0, checked = 0;
   for (const auto& entry : fs::directory_iterator(dir)) {
-    if (entry.path().extension() != ".map" || !fs::exists(entry.path().string() + ".scen")) continue;
+    if (entry.path().extension() != ".map" || !fs::exists(entry.path().string() + ".scen"))
+      continue;
     SCOPED_TRACE(entry.path().filename().string());
     const GridMap m = loadMap(entry.path().string());
     const auto scen = loadScen(entry.path().string() + ".scen");

@@ -117,8 +117,8 @@ TEST(DemoSite, PassageIsTheOnlyWayEast) {
   const DemoTask task = demoTasks().front();
   ASSERT_STREQ(task.name, "long_drive");
   RouteSearch search(grown);
-  const RouteResult r =
-      search.findPath(grown.worldToCell(task.start.position()), grown.worldToCell(task.goal.position()));
+  const RouteResult r = search.findPath(grown.worldToCell(task.start.position()),
+                                        grown.worldToCell(task.goal.position()));
   ASSERT_TRUE(r);
   // The direct distance is about 142 m; around the gravel pile and through the passage is longer.
   EXPECT_GT(r.length, (task.goal.position() - task.start.position()).norm());
@@ -135,8 +135,9 @@ TEST(DemoSite, PassageIsTheOnlyWayEast) {
   GridMap closed = grown;
   for (int j = 50; j < 68; ++j) closed.set(100, j, true);
   RouteSearch blocked(closed);
-  EXPECT_EQ(blocked.findPath(grown.worldToCell(task.start.position()),
-                             grown.worldToCell(task.goal.position()))
+  EXPECT_EQ(blocked
+                .findPath(grown.worldToCell(task.start.position()),
+                          grown.worldToCell(task.goal.position()))
                 .status,
             RouteStatus::Unreachable);
 }
@@ -145,8 +146,9 @@ TEST(DemoSite, ParallelMoveHasAnObstacleInFront) {
   const GridMap site = demoSite();
   const VehicleParams thor;
   const auto tasks = demoTasks();
-  const auto it = std::find_if(tasks.begin(), tasks.end(),
-                               [](const DemoTask& t) { return std::string(t.name) == "parallel_move"; });
+  const auto it = std::find_if(tasks.begin(), tasks.end(), [](const DemoTask& t) {
+    return std::string(t.name) == "parallel_move";
+  });
   ASSERT_NE(it, tasks.end());
   // Same heading, 5 m to the left of the start.
   EXPECT_NEAR(it->goal.yaw, it->start.yaw, 1e-12);

@@ -59,7 +59,8 @@ TEST(IncrementalGrowing, EqualsFromScratchAfterRandomChanges) {
         const CellRect changed = changeRandomRect(rng, m);
         const CellRect window = regrowRegion(m, growth, changed, grown, shape);
         ASSERT_EQ(grown, regionGrowing(m, growth, shape)) << "growth " << growth << " change " << k;
-        if (!changed.empty()) EXPECT_EQ(window, changed.grown(growth).clipped(m.width(), m.height()));
+        if (!changed.empty())
+          EXPECT_EQ(window, changed.grown(growth).clipped(m.width(), m.height()));
       }
     }
   }

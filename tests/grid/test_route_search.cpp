@@ -125,8 +125,10 @@ TEST(RouteSearch, OptimalVersusBruteForceOnSeededRandomGrids) {
       }
     }
     for (std::size_t k = 0; k < ref.size(); ++k) {
-      if (std::isinf(ref[k])) ASSERT_EQ(field[k], RouteSearch::kUnreachable) << "cell " << k;
-      else ASSERT_NEAR(field[k], ref[k], 1e-5 * (1 + ref[k])) << "cell " << k;
+      if (std::isinf(ref[k]))
+        ASSERT_EQ(field[k], RouteSearch::kUnreachable) << "cell " << k;
+      else
+        ASSERT_NEAR(field[k], ref[k], 1e-5 * (1 + ref[k])) << "cell " << k;
     }
   }
   EXPECT_GT(compared, 1200);

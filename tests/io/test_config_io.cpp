@@ -60,17 +60,20 @@ TEST(ConfigIo, OtherVehicleFilesLoad) {
     const VehicleParams v = loadVehicleFile(p.string());
     EXPECT_GT(v.maxCurvature(), 0.0) << f;
   }
-  const VehicleParams r = loadVehicleFile((test::sourceDir() / "vehicles" / "small_robot.yaml").string());
+  const VehicleParams r =
+      loadVehicleFile((test::sourceDir() / "vehicles" / "small_robot.yaml").string());
   EXPECT_NEAR(r.length(), 0.5, 1e-12);
   EXPECT_DOUBLE_EQ(r.arrival_tolerance_m, 0.02);
 }
 
 TEST(ConfigIo, ArrivalToleranceScalesWithTheMachineWhenNotGiven) {
   // A 4.5 m machine without the key gets half of Thor's 0.05 m; a tiny one the 0.01 m floor.
-  const VehicleParams half = parseVehicleFile("defaults: thor\nlength_front: 3.0\nlength_rear: 1.5\n", "h.yaml");
+  const VehicleParams half =
+      parseVehicleFile("defaults: thor\nlength_front: 3.0\nlength_rear: 1.5\n", "h.yaml");
   EXPECT_NEAR(half.arrival_tolerance_m, 0.025, 1e-12);
   EXPECT_DOUBLE_EQ(half.arrival_tolerance_deg, 0.5);
-  const VehicleParams tiny = parseVehicleFile("defaults: thor\nlength_front: 0.2\nlength_rear: 0.1\n", "t.yaml");
+  const VehicleParams tiny =
+      parseVehicleFile("defaults: thor\nlength_front: 0.2\nlength_rear: 0.1\n", "t.yaml");
   EXPECT_DOUBLE_EQ(tiny.arrival_tolerance_m, 0.01);
   EXPECT_THROW(parseVehicleFile("defaults: thor\narrival_tolerance_m: 0\n", "z.yaml"), InputError);
 }
@@ -83,19 +86,21 @@ TEST(ConfigIo, OverridesOnlyPresentKeys) {
   EXPECT_DOUBLE_EQ(v.wheelbase, VehicleParams{}.wheelbase);
   PlannerConfig c;
   TrajectoryConfig t;
-  readPlannerConfig(YAML::Load("turn_cost: 3\nblock_size_cells: 5\ntrajectory: {required_clearance_m: 0.5, "
-                               "smoothing_lengths_m: [2, 4]}"),
-                    "inline", c, &t);
+  readPlannerConfig(
+      YAML::Load("turn_cost: 3\nblock_size_cells: 5\ntrajectory: {required_clearance_m: 0.5, "
+                 "smoothing_lengths_m: [2, 4]}"),
+      "inline", c, &t);
   EXPECT_DOUBLE_EQ(c.turn_cost, 3.0);
   EXPECT_EQ(c.block_size_cells.value(), 5);
   EXPECT_DOUBLE_EQ(c.gear_change_cost, PlannerConfig{}.gear_change_cost);
   EXPECT_DOUBLE_EQ(t.required_clearance_m, 0.5);
   ASSERT_EQ(t.smoothingLengths().size(), 2u);
-  readPlannerConfig(YAML::Load("trajectory: {curve_shortcut: false, curve_radius_factors: [2, 1.2], "
-                               "curve_final_straight_m: 3, curve_cost_slack_m: 0, "
-                               "fallback_block_divisors: [3], curve_exact_tangents: false, "
-                               "curve_final_straight_worth: 0.25}"),
-                    "inline", c, &t);
+  readPlannerConfig(
+      YAML::Load("trajectory: {curve_shortcut: false, curve_radius_factors: [2, 1.2], "
+                 "curve_final_straight_m: 3, curve_cost_slack_m: 0, "
+                 "fallback_block_divisors: [3], curve_exact_tangents: false, "
+                 "curve_final_straight_worth: 0.25}"),
+      "inline", c, &t);
   EXPECT_FALSE(t.curve_shortcut);
   EXPECT_FALSE(t.curve_exact_tangents);
   ASSERT_EQ(t.curve_radius_factors.size(), 2u);
@@ -130,37 +135,45 @@ TEST(ConfigIo, BadValuesNameFileAndKey) {
   EXPECT_NE(errorOf([&] { loadVehicleFile(bad1); }).find("wheelbase"), std::string::npos);
   EXPECT_NE(errorOf([&] { loadVehicleFile(bad1); }).find(bad1), std::string::npos);
   const auto bad2 = writeTemp("bad2.yaml", "wheel_base: 2.0\n");
-  EXPECT_NE(errorOf([&] { loadVehicleFile(bad2); }).find("wheel_base: unknown key"), std::string::npos);
+  EXPECT_NE(errorOf([&] { loadVehicleFile(bad2); }).find("wheel_base: unknown key"),
+            std::string::npos);
   const auto bad3 = writeTemp("bad3.yaml", "defaults: thor\nwidth: wide\n");
   EXPECT_NE(errorOf([&] { loadVehicleFile(bad3); }).find("width"), std::string::npos);
   const auto bad4 = writeTemp("bad4.yaml", "defaults: thor\nmax_steering_deg: 95\n");
   EXPECT_NE(errorOf([&] { loadVehicleFile(bad4); }).find("max_steering_deg"), std::string::npos);
   const auto bad5 = writeTemp("bad5.yaml", "width: [1, 2\n");
   EXPECT_NE(errorOf([&] { loadVehicleFile(bad5); }).find("not valid YAML"), std::string::npos);
-  EXPECT_NE(errorOf([&] { loadVehicleFile("/nonexistent/v.yaml"); }).find("cannot open"), std::string::npos);
+  EXPECT_NE(errorOf([&] { loadVehicleFile("/nonexistent/v.yaml"); }).find("cannot open"),
+            std::string::npos);
   const auto bad6 = writeTemp("bad6.yaml", "- 1\n- 2\n");
   EXPECT_NE(errorOf([&] { loadVehicleFile(bad6); }).find("mapping"), std::string::npos);
   const auto bad7 = writeTemp("bad7.yaml", "block_size_cells: 2.5\n");
-  EXPECT_NE(errorOf([&] { loadPlannerConfigFile(bad7); }).find("block_size_cells"), std::string::npos);
+  EXPECT_NE(errorOf([&] { loadPlannerConfigFile(bad7); }).find("block_size_cells"),
+            std::string::npos);
   const auto bad8 = writeTemp("bad8.yaml", "backward_factor: .nan\n");
-  EXPECT_NE(errorOf([&] { loadPlannerConfigFile(bad8); }).find("backward_factor"), std::string::npos);
+  EXPECT_NE(errorOf([&] { loadPlannerConfigFile(bad8); }).find("backward_factor"),
+            std::string::npos);
   const auto bad9 = writeTemp("bad9.yaml", "trajectory: {curvature_margin: 2}\n");
   EXPECT_NE(errorOf([&] { loadPlannerConfigFile(bad9); }).find("trajectory"), std::string::npos);
   PlannerConfig c;
   TrajectoryConfig t;
-  EXPECT_NE(errorOf([&] { loadPlannerSettingsFile(bad9, c, t); }).find("trajectory.curvature_margin"),
-            std::string::npos);
+  EXPECT_NE(
+      errorOf([&] { loadPlannerSettingsFile(bad9, c, t); }).find("trajectory.curvature_margin"),
+      std::string::npos);
   const auto bad10 = writeTemp("bad10.yaml", "allow_backward: maybe\n");
-  EXPECT_NE(errorOf([&] { loadPlannerConfigFile(bad10); }).find("allow_backward"), std::string::npos);
-  for (const char* text : {"trajectory: {curve_radius_factors: [0.9]}\n", "trajectory: {curve_radius_factors: []}\n",
-                           "trajectory: {curve_radius_factors: 1.5}\n", "trajectory: {curve_final_straight_m: -1}\n",
-                           "trajectory: {fallback_block_divisors: [1]}\n", "trajectory: {curve_shortcut: 2}\n",
-                           "trajectory: {curve_waypoint_spacing_m: 0}\n", "trajectory: {hybrid_fallback: 3}\n",
-                           "trajectory: {curve_final_straight_worth: 2}\n", "trajectory: {hybrid: {headings: 2}}\n",
-                           "trajectory: {hybrid: {cell_m: 0}}\n", "trajectory: {hybrid: {step: 1}}\n",
-                           "trajectory: {hybrid: {max_time_s: -1}}\n", "trajectory: {hybrid: {refinement_factor: 1}}\n",
-                           "trajectory: {hybrid: {heuristic_weight: 0.5}}\n",
-                           "trajectory: {hybrid: {approach_max_m: -1}}\n"}) {
+  EXPECT_NE(errorOf([&] { loadPlannerConfigFile(bad10); }).find("allow_backward"),
+            std::string::npos);
+  for (const char* text :
+       {"trajectory: {curve_radius_factors: [0.9]}\n", "trajectory: {curve_radius_factors: []}\n",
+        "trajectory: {curve_radius_factors: 1.5}\n", "trajectory: {curve_final_straight_m: -1}\n",
+        "trajectory: {fallback_block_divisors: [1]}\n", "trajectory: {curve_shortcut: 2}\n",
+        "trajectory: {curve_waypoint_spacing_m: 0}\n", "trajectory: {hybrid_fallback: 3}\n",
+        "trajectory: {curve_final_straight_worth: 2}\n", "trajectory: {hybrid: {headings: 2}}\n",
+        "trajectory: {hybrid: {cell_m: 0}}\n", "trajectory: {hybrid: {step: 1}}\n",
+        "trajectory: {hybrid: {max_time_s: -1}}\n",
+        "trajectory: {hybrid: {refinement_factor: 1}}\n",
+        "trajectory: {hybrid: {heuristic_weight: 0.5}}\n",
+        "trajectory: {hybrid: {approach_max_m: -1}}\n"}) {
     // The error names the full key path, e.g. trajectory.hybrid.headings.
     std::string path, word;
     for (const char* ch = text; *ch; ++ch) {

@@ -15,10 +15,8 @@ using namespace sitenav;
 
 namespace {
 
-using test::TempDir;
 using test::expectInputError;
-
-
+using test::TempDir;
 
 const char* kSmall =
     "sitenav-grid\n"
@@ -37,8 +35,8 @@ TEST(AsciiGrid, ParsesHeaderAndFlipsRows) {
   ASSERT_EQ(m.height(), 2);
   EXPECT_DOUBLE_EQ(m.resolution(), 0.5);
   EXPECT_EQ(m.origin(), Vec2(-2.0, 3.25));
-  EXPECT_TRUE(m.occupied(0, 1));   // top-left '#'
-  EXPECT_TRUE(m.occupied(2, 0));   // bottom-right '@'
+  EXPECT_TRUE(m.occupied(0, 1));  // top-left '#'
+  EXPECT_TRUE(m.occupied(2, 0));  // bottom-right '@'
   EXPECT_FALSE(m.occupied(0, 0));
   EXPECT_FALSE(m.occupied(1, 1));
   EXPECT_EQ(m.occupiedCount(), 2u);
@@ -73,19 +71,30 @@ TEST(AsciiGrid, RoundTripRandom) {
 
 TEST(AsciiGrid, BadInput) {
   expectInputError([] { parseAsciiGrid("", "e.grid"); }, {"e.grid", "sitenav-grid"});
-  expectInputError([] { parseAsciiGrid("sitenav-grid\n.#\n", "e.grid"); }, {"e.grid", "line 2", "unknown header key"});
-  expectInputError([] { parseAsciiGrid("sitenav-grid\nresolution 1\n", "e.grid"); }, {"missing the 'map'"});
-  expectInputError([] { parseAsciiGrid("sitenav-grid\nresolution -1\nmap\n.\n", "e.grid"); }, {"line 2", "resolution"});
-  expectInputError([] { parseAsciiGrid("sitenav-grid\nresolution x\nmap\n.\n", "e.grid"); }, {"resolution"});
-  expectInputError([] { parseAsciiGrid("sitenav-grid\nresolution 1\nresolution 2\nmap\n.\n", "e.grid"); }, {"duplicate"});
-  expectInputError([] { parseAsciiGrid("sitenav-grid\norigin 1\nmap\n.\n", "e.grid"); }, {"origin"});
-  expectInputError([] { parseAsciiGrid("sitenav-grid\norigin 1 nan\nmap\n.\n", "e.grid"); }, {"origin"});
-  expectInputError([] { parseAsciiGrid("sitenav-grid\nmap\n..\n.\n", "e.grid"); }, {"line 4", "expected 2"});
+  expectInputError([] { parseAsciiGrid("sitenav-grid\n.#\n", "e.grid"); },
+                   {"e.grid", "line 2", "unknown header key"});
+  expectInputError([] { parseAsciiGrid("sitenav-grid\nresolution 1\n", "e.grid"); },
+                   {"missing the 'map'"});
+  expectInputError([] { parseAsciiGrid("sitenav-grid\nresolution -1\nmap\n.\n", "e.grid"); },
+                   {"line 2", "resolution"});
+  expectInputError([] { parseAsciiGrid("sitenav-grid\nresolution x\nmap\n.\n", "e.grid"); },
+                   {"resolution"});
+  expectInputError(
+      [] { parseAsciiGrid("sitenav-grid\nresolution 1\nresolution 2\nmap\n.\n", "e.grid"); },
+      {"duplicate"});
+  expectInputError([] { parseAsciiGrid("sitenav-grid\norigin 1\nmap\n.\n", "e.grid"); },
+                   {"origin"});
+  expectInputError([] { parseAsciiGrid("sitenav-grid\norigin 1 nan\nmap\n.\n", "e.grid"); },
+                   {"origin"});
+  expectInputError([] { parseAsciiGrid("sitenav-grid\nmap\n..\n.\n", "e.grid"); },
+                   {"line 4", "expected 2"});
   expectInputError([] { parseAsciiGrid("sitenav-grid\nmap\n..\n\n..\n", "e.grid"); }, {"line 4"});
-  expectInputError([] { parseAsciiGrid("sitenav-grid\nmap\n.x\n", "e.grid"); }, {"line 3", "column 2", "'x'"});
+  expectInputError([] { parseAsciiGrid("sitenav-grid\nmap\n.x\n", "e.grid"); },
+                   {"line 3", "column 2", "'x'"});
   MapLoadOptions small;
   small.max_cells = 5;
-  expectInputError([&] { parseAsciiGrid("sitenav-grid\nmap\n...\n...\n", "e.grid", small); }, {"limit of 5"});
+  expectInputError([&] { parseAsciiGrid("sitenav-grid\nmap\n...\n...\n", "e.grid", small); },
+                   {"limit of 5"});
 }
 
 TEST(LoadMap, DispatchAndFileErrors) {

@@ -12,8 +12,8 @@ using namespace sitenav;
 
 namespace {
 
-using test::TempDir;
 using test::expectInputError;
+using test::TempDir;
 }  // namespace
 
 TEST(MovingAiMap, ParsesTerrainAndFlips) {
@@ -31,29 +31,48 @@ TEST(MovingAiMap, ParsesTerrainAndFlips) {
   EXPECT_FALSE(m.occupied(3, 0));
   EXPECT_EQ(movingAiCell(m, 3, 0), (Cell{3, 1}));
   // width before height and CRLF are fine too
-  const GridMap m2 = parseMovingAiMap("type octile\r\nwidth 1\r\nheight 1\r\nmap\r\n@\r\n", "t.map");
+  const GridMap m2 =
+      parseMovingAiMap("type octile\r\nwidth 1\r\nheight 1\r\nmap\r\n@\r\n", "t.map");
   EXPECT_TRUE(m2.occupied(0, 0));
 }
 
 TEST(MovingAiMap, BadInput) {
   expectInputError([] { parseMovingAiMap("", "b.map"); }, {"b.map", "missing the 'map'"});
-  expectInputError([] { parseMovingAiMap("height 1\nwidth 1\nmap\n.\n", "b.map"); }, {"missing 'type'"});
-  expectInputError([] { parseMovingAiMap("type octile\nwidth 1\nmap\n.\n", "b.map"); }, {"missing 'height'"});
-  expectInputError([] { parseMovingAiMap("type octile\nheight 1\nmap\n.\n", "b.map"); }, {"missing 'width'"});
-  expectInputError([] { parseMovingAiMap("type octile\nheight x\nwidth 1\nmap\n.\n", "b.map"); }, {"line 2", "height"});
-  expectInputError([] { parseMovingAiMap("type octile\nheight -3\nwidth 1\nmap\n.\n", "b.map"); }, {"line 2"});
-  expectInputError([] { parseMovingAiMap("type octile\nheight 1\nheight 1\nwidth 1\nmap\n.\n", "b.map"); }, {"duplicate"});
-  expectInputError([] { parseMovingAiMap("type octile\nsize 1\nmap\n.\n", "b.map"); }, {"unknown header key"});
-  expectInputError([] { parseMovingAiMap("type octile\nheight 3\nwidth 2\nmap\n..\n..\n", "b.map"); },
-                   {"truncated", "2 rows", "3"});
-  expectInputError([] { parseMovingAiMap("type octile\nheight 1\nwidth 2\nmap\n..\n..\n", "b.map"); }, {"line 6", "more rows"});
-  expectInputError([] { parseMovingAiMap("type octile\nheight 2\nwidth 2\nmap\n..\n...\n", "b.map"); }, {"line 6", "width 2"});
-  expectInputError([] { parseMovingAiMap("type octile\nheight 1\nwidth 2\nmap\n.?\n", "b.map"); }, {"line 5", "column 2", "terrain"});
-  expectInputError([] { parseMovingAiMap("type octile\nheight 100000\nwidth 100000\nmap\n", "b.map"); }, {"exceeds the limit"});
+  expectInputError([] { parseMovingAiMap("height 1\nwidth 1\nmap\n.\n", "b.map"); },
+                   {"missing 'type'"});
+  expectInputError([] { parseMovingAiMap("type octile\nwidth 1\nmap\n.\n", "b.map"); },
+                   {"missing 'height'"});
+  expectInputError([] { parseMovingAiMap("type octile\nheight 1\nmap\n.\n", "b.map"); },
+                   {"missing 'width'"});
+  expectInputError([] { parseMovingAiMap("type octile\nheight x\nwidth 1\nmap\n.\n", "b.map"); },
+                   {"line 2", "height"});
+  expectInputError([] { parseMovingAiMap("type octile\nheight -3\nwidth 1\nmap\n.\n", "b.map"); },
+                   {"line 2"});
+  expectInputError(
+      [] { parseMovingAiMap("type octile\nheight 1\nheight 1\nwidth 1\nmap\n.\n", "b.map"); },
+      {"duplicate"});
+  expectInputError([] { parseMovingAiMap("type octile\nsize 1\nmap\n.\n", "b.map"); },
+                   {"unknown header key"});
+  expectInputError(
+      [] { parseMovingAiMap("type octile\nheight 3\nwidth 2\nmap\n..\n..\n", "b.map"); },
+      {"truncated", "2 rows", "3"});
+  expectInputError(
+      [] { parseMovingAiMap("type octile\nheight 1\nwidth 2\nmap\n..\n..\n", "b.map"); },
+      {"line 6", "more rows"});
+  expectInputError(
+      [] { parseMovingAiMap("type octile\nheight 2\nwidth 2\nmap\n..\n...\n", "b.map"); },
+      {"line 6", "width 2"});
+  expectInputError([] { parseMovingAiMap("type octile\nheight 1\nwidth 2\nmap\n.?\n", "b.map"); },
+                   {"line 5", "column 2", "terrain"});
+  expectInputError(
+      [] { parseMovingAiMap("type octile\nheight 100000\nwidth 100000\nmap\n", "b.map"); },
+      {"exceeds the limit"});
 }
 
 TEST(Scen, Parses) {
-  const auto s = parseScen("version 1\n0\tm.map\t4\t2\t0\t1\t3\t0\t3.41421356\n\n1\tm.map\t4\t2\t1\t1\t2\t1\t1\n", "s.scen");
+  const auto s = parseScen(
+      "version 1\n0\tm.map\t4\t2\t0\t1\t3\t0\t3.41421356\n\n1\tm.map\t4\t2\t1\t1\t2\t1\t1\n",
+      "s.scen");
   ASSERT_EQ(s.size(), 2u);
   EXPECT_EQ(s[0].map, "m.map");
   EXPECT_EQ(s[0].map_width, 4);
@@ -68,19 +87,29 @@ TEST(Scen, Parses) {
 
 TEST(Scen, BadLines) {
   expectInputError([] { parseScen("", "b.scen"); }, {"b.scen", "version"});
-  expectInputError([] { parseScen("0\tm.map\t4\t2\t0\t1\t3\t0\t3\n", "b.scen"); }, {"line 1", "version 1"});
-  expectInputError([] { parseScen("version 1\n0\tm.map\t4\t2\t0\t1\t3\t0\n", "b.scen"); }, {"line 2", "9 fields"});
-  expectInputError([] { parseScen("version 1\n0\tm.map\t4\t2\t0\tx\t3\t0\t1\n", "b.scen"); }, {"line 2", "starty", "'x'"});
-  expectInputError([] { parseScen("version 1\n0\tm.map\t4\t2\t0\t1\t3\t0\t1\n0\tm.map\t4\t2\t0\t1\t3\t0\tnan\n", "b.scen"); },
-                   {"line 3", "optimal_length"});
-  expectInputError([] { parseScen("version 1\n0\tm.map\t4\t2\t0\t1\t4\t0\t1\n", "b.scen"); }, {"line 2", "outside"});
-  expectInputError([] { parseScen("version 1\n0\tm.map\t4\t2\t-1\t1\t3\t0\t1\n", "b.scen"); }, {"line 2", "startx"});
+  expectInputError([] { parseScen("0\tm.map\t4\t2\t0\t1\t3\t0\t3\n", "b.scen"); },
+                   {"line 1", "version 1"});
+  expectInputError([] { parseScen("version 1\n0\tm.map\t4\t2\t0\t1\t3\t0\n", "b.scen"); },
+                   {"line 2", "9 fields"});
+  expectInputError([] { parseScen("version 1\n0\tm.map\t4\t2\t0\tx\t3\t0\t1\n", "b.scen"); },
+                   {"line 2", "starty", "'x'"});
+  expectInputError(
+      [] {
+        parseScen("version 1\n0\tm.map\t4\t2\t0\t1\t3\t0\t1\n0\tm.map\t4\t2\t0\t1\t3\t0\tnan\n",
+                  "b.scen");
+      },
+      {"line 3", "optimal_length"});
+  expectInputError([] { parseScen("version 1\n0\tm.map\t4\t2\t0\t1\t4\t0\t1\n", "b.scen"); },
+                   {"line 2", "outside"});
+  expectInputError([] { parseScen("version 1\n0\tm.map\t4\t2\t-1\t1\t3\t0\t1\n", "b.scen"); },
+                   {"line 2", "startx"});
   expectInputError([] { loadScen("/nonexistent/x.scen"); }, {"x.scen", "cannot open"});
 }
 
 TEST(MovingAiData, AllMapsAndScenariosLoad) {
   const fs::path dir = test::dataDir() / "movingai";
-  if (test::dataDir().empty() || !fs::is_directory(dir)) GTEST_SKIP() << "no ../shared/data/movingai";
+  if (test::dataDir().empty() || !fs::is_directory(dir))
+    GTEST_SKIP() << "no ../shared/data/movingai";
   int maps = 0;
   for (const auto& entry : fs::directory_iterator(dir)) {
     if (entry.path().extension() != ".map") continue;

@@ -16,12 +16,11 @@ using namespace sitenav;
 
 namespace {
 
-using test::TempDir;
 using test::expectInputError;
+using test::TempDir;
 
-
-
-std::string pgm5(int w, int h, const std::vector<std::uint8_t>& px, const std::string& comment = "") {
+std::string pgm5(int w, int h, const std::vector<std::uint8_t>& px,
+                 const std::string& comment = "") {
   std::string s = "P5\n" + comment + std::to_string(w) + " " + std::to_string(h) + "\n255\n";
   s.append(px.begin(), px.end());
   return s;
@@ -53,7 +52,8 @@ std::string makePng(int w, int h, int color_type, const std::vector<std::uint8_t
   std::string raw;
   for (int r = 0; r < h; ++r) {
     raw += '\0';  // filter: none
-    for (int k = 0; k < w * ch; ++k) raw += static_cast<char>(samples[static_cast<std::size_t>(r * w * ch + k)]);
+    for (int k = 0; k < w * ch; ++k)
+      raw += static_cast<char>(samples[static_cast<std::size_t>(r * w * ch + k)]);
   }
   std::string z = "\x78\x01";
   for (std::size_t pos = 0; pos < raw.size() || pos == 0; pos += 65535) {
@@ -78,7 +78,8 @@ std::string makePng(int w, int h, int color_type, const std::vector<std::uint8_t
   ihdr += static_cast<char>(8);
   ihdr += static_cast<char>(color_type);
   ihdr += std::string(3, '\0');
-  return std::string("\x89PNG\r\n\x1a\n", 8) + chunk("IHDR", ihdr) + chunk("IDAT", z) + chunk("IEND", "");
+  return std::string("\x89PNG\r\n\x1a\n", 8) + chunk("IHDR", ihdr) + chunk("IDAT", z) +
+         chunk("IEND", "");
 }
 
 const char* kYaml =
@@ -110,9 +111,9 @@ TEST(RosMap, TrinaryPgmFlipAndThresholds) {
 TEST(RosMap, NegateAndAsciiPgm) {
   TempDir d;
   d.file("m.pgm", "P2\n# ascii\n2 1\n# maxval next\n15\n0 15\n");
-  const GridMap m =
-      loadMap(d.file("m.yaml", "image: m.pgm\nresolution: 1\norigin: [0, 0, 0]\nnegate: 1\n"
-                               "occupied_thresh: 0.65\nfree_thresh: 0.196\nmode: trinary\n"));
+  const GridMap m = loadMap(d.file("m.yaml",
+                                   "image: m.pgm\nresolution: 1\norigin: [0, 0, 0]\nnegate: 1\n"
+                                   "occupied_thresh: 0.65\nfree_thresh: 0.196\nmode: trinary\n"));
   EXPECT_FALSE(m.occupied(0, 0));  // black, negated -> free
   EXPECT_TRUE(m.occupied(1, 0));
 }
@@ -184,13 +185,16 @@ TEST(RosMap, WriterRoundTrip) {
     EXPECT_TRUE(fs::exists(d.path("rt" + std::to_string(t) + ".pgm")));
     EXPECT_EQ(loadMap(yaml), m) << "trial " << t;
   }
-  expectInputError([&] { saveRosMap(GridMap(2, 2, 1.0), d.path("no/such/dir/x.yaml")); }, {"x.pgm", "cannot write"});
+  expectInputError([&] { saveRosMap(GridMap(2, 2, 1.0), d.path("no/such/dir/x.yaml")); },
+                   {"x.pgm", "cannot write"});
 }
 
 TEST(RosMap, BadYaml) {
   TempDir d;
   d.file("m.pgm", pgm5(1, 1, {0}));
-  auto withYaml = [&](const std::string& yaml) { return [&d, yaml] { loadMap(d.file("b.yaml", yaml)); }; };
+  auto withYaml = [&](const std::string& yaml) {
+    return [&d, yaml] { loadMap(d.file("b.yaml", yaml)); };
+  };
   const std::string ok = kYaml;
   auto without = [&](const std::string& key) {
     std::string s;
@@ -207,7 +211,8 @@ TEST(RosMap, BadYaml) {
     return without(key) + key + ": " + value + "\n";
   };
   EXPECT_NO_THROW(withYaml(ok)());
-  for (const char* key : {"image", "resolution", "origin", "negate", "occupied_thresh", "free_thresh"})
+  for (const char* key :
+       {"image", "resolution", "origin", "negate", "occupied_thresh", "free_thresh"})
     expectInputError(withYaml(without(key)), {"b.yaml", std::string("missing key '") + key + "'"});
   expectInputError(withYaml(replaced("resolution", "abc")), {"b.yaml", "resolution", "'abc'"});
   expectInputError(withYaml(replaced("resolution", "0.1x")), {"resolution"});
@@ -224,24 +229,30 @@ TEST(RosMap, BadYaml) {
   expectInputError(withYaml("image: [unclosed\n"), {"b.yaml", "not valid YAML"});
   expectInputError(withYaml("- a\n- b\n"), {"b.yaml", "mapping"});
   expectInputError(withYaml(""), {"b.yaml"});
-  expectInputError(withYaml(replaced("image", "nothere.pgm")), {"b.yaml", "nothere.pgm", "cannot open"});
+  expectInputError(withYaml(replaced("image", "nothere.pgm")),
+                   {"b.yaml", "nothere.pgm", "cannot open"});
   d.file("t.txt", "hello");
   expectInputError(withYaml(replaced("image", "t.txt")), {"t.txt", "unsupported image format"});
 }
 
 TEST(RosMap, BadPgm) {
   expectInputError([] { decodePgm("P6\n1 1\n255\n\x01\x02\x03", "x.pgm"); }, {"x.pgm", "P5 or P2"});
-  expectInputError([] { decodePgm("P5\n2 2\n255\n\x01\x02\x03", "x.pgm"); }, {"x.pgm", "truncated pixel data", "expected 4"});
+  expectInputError([] { decodePgm("P5\n2 2\n255\n\x01\x02\x03", "x.pgm"); },
+                   {"x.pgm", "truncated pixel data", "expected 4"});
   expectInputError([] { decodePgm("P5\n2 2\n255", "x.pgm"); }, {"truncated"});
   expectInputError([] { decodePgm("P5\n2\n", "x.pgm"); }, {"truncated", "height"});
   expectInputError([] { decodePgm("P5\n2 x\n255\n", "x.pgm"); }, {"bad height"});
   expectInputError([] { decodePgm("P5\n0 2\n255\n", "x.pgm"); }, {"no pixels"});
   expectInputError([] { decodePgm("P5\n1 1\n0\n\x01", "x.pgm"); }, {"maxval"});
-  expectInputError([] { decodePgm("P5\n1 1\n70000\n\x01", "x.pgm"); }, {"maxval", "larger than 65535"});
-  expectInputError([] { decodePgm("P5\n99999999999 1\n255\n", "x.pgm"); }, {"width", "larger than"});
-  expectInputError([] { decodePgm("P5\n20000 20000\n255\n", "x.pgm"); }, {"exceeds the limit of 100000000"});
+  expectInputError([] { decodePgm("P5\n1 1\n70000\n\x01", "x.pgm"); },
+                   {"maxval", "larger than 65535"});
+  expectInputError([] { decodePgm("P5\n99999999999 1\n255\n", "x.pgm"); },
+                   {"width", "larger than"});
+  expectInputError([] { decodePgm("P5\n20000 20000\n255\n", "x.pgm"); },
+                   {"exceeds the limit of 100000000"});
   expectInputError([] { decodePgm("P5\n3 3\n255\n", "x.pgm", 8); }, {"limit of 8"});
-  expectInputError([] { decodePgm("P2\n2 1\n255\n1\n", "x.pgm"); }, {"truncated pixel data", "1 of 2"});
+  expectInputError([] { decodePgm("P2\n2 1\n255\n1\n", "x.pgm"); },
+                   {"truncated pixel data", "1 of 2"});
   expectInputError([] { decodePgm("P2\n2 1\n10\n1 11\n", "x.pgm"); }, {"exceeds maxval"});
   expectInputError([] { decodePgm("P5\n1 1\n100\n\xc8", "x.pgm"); }, {"exceeds maxval"});
   expectInputError([] { decodePgm("P5\n1 1\n255x", "x.pgm"); }, {"whitespace"});
@@ -255,13 +266,15 @@ TEST(RosMap, BadPng) {
   corrupt[good.size() - 20] ^= 0x55;  // inside IDAT: CRC mismatch
   expectInputError([&] { decodePng(corrupt, "c.png"); }, {"c.png", "PNG"});
   expectInputError([&] { decodePng("not a png at all", "n.png"); }, {"n.png", "invalid PNG"});
-  expectInputError([&] { decodePng(makePng(10, 10, 0, std::vector<std::uint8_t>(100, 0)), "big.png", 50); },
-                   {"big.png", "limit of 50"});
+  expectInputError(
+      [&] { decodePng(makePng(10, 10, 0, std::vector<std::uint8_t>(100, 0)), "big.png", 50); },
+      {"big.png", "limit of 50"});
 }
 
 TEST(RosMap, SharedMapsLoad) {
   const fs::path dir = test::dataDir() / "ros_maps";
-  if (test::dataDir().empty() || !fs::is_directory(dir)) GTEST_SKIP() << "no ../shared/data/ros_maps";
+  if (test::dataDir().empty() || !fs::is_directory(dir))
+    GTEST_SKIP() << "no ../shared/data/ros_maps";
   struct Expect {
     const char* name;
     int w, h;
@@ -287,11 +300,13 @@ TEST(RosMap, SharedMapsLoad) {
     // Some free space and some obstacles; the flip puts image row 0 at the top.
     EXPECT_GT(m.occupiedCount(), 0u);
     EXPECT_LT(m.occupiedCount(), m.cellCount());
-    const RasterImage img = decodePgm(readFileBytes((dir / (std::string(e.name) + ".pgm")).string(), file_limits::kTable), "pgm");
+    const RasterImage img = decodePgm(
+        readFileBytes((dir / (std::string(e.name) + ".pgm")).string(), file_limits::kTable), "pgm");
     const RosMapMetadata meta = parseRosMapYaml(readFileBytes(yaml, file_limits::kSettings), yaml);
     for (int r : {0, e.h / 3, e.h - 1}) {
       for (int i : {0, e.w / 2, e.w - 1}) {
-        const int v = img.samples[static_cast<std::size_t>(r) * static_cast<std::size_t>(e.w) + static_cast<std::size_t>(i)];
+        const int v = img.samples[static_cast<std::size_t>(r) * static_cast<std::size_t>(e.w) +
+                                  static_cast<std::size_t>(i)];
         const double p = meta.negate ? v / 255.0 : 1.0 - v / 255.0;
         if (p > meta.occupied_thresh) {
           EXPECT_TRUE(m.occupied(i, e.h - 1 - r));

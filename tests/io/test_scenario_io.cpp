@@ -1,5 +1,5 @@
-// The scenario file of `sitenav simulate` (docs/FORMATS.md, "Scenario"): every key understood, every bad value an
-// InputError naming the file and the key.
+// The scenario file of `sitenav simulate` (docs/FORMATS.md, "Scenario"): every key understood,
+// every bad value an InputError naming the file and the key.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -69,7 +69,8 @@ TEST(ScenarioIo, ParsesEveryKey) {
 
 TEST(ScenarioIo, MinimalScenarioTakesTheDefaults) {
   const io::Scenario sc = io::parseScenario(
-      "map: m.grid\nstart: {x: 1, y: 2, yaw_deg: 0}\ngoal: {x: 3, y: 4, yaw_deg: 180}\n", "s.yaml", "");
+      "map: m.grid\nstart: {x: 1, y: 2, yaw_deg: 0}\ngoal: {x: 3, y: 4, yaw_deg: 180}\n", "s.yaml",
+      "");
   EXPECT_EQ(sc.map_path, "m.grid");
   EXPECT_EQ(sc.simulation.localization, LocalizationMode::Exact);
   EXPECT_DOUBLE_EQ(sc.simulation.dt, SimulationConfig{}.dt);
@@ -86,10 +87,12 @@ TEST(ScenarioIo, BadValuesNameFileAndKey) {
       {replaced(g, "gps_sigma_m: 2.0", "gps_sigma_m: -1"), "localization.gps_sigma_m"},
       {replaced(g, "gps_rate_hz: 5", "gps_rate_hz: 0"), "localization.gps_rate_hz"},
       {replaced(g, "mode: ekf", "mode: kalman"), "localization.mode"},
-      {replaced(g, "imu_yaw_sigma_deg: 0.5", "imu_yaw_sigma_deg: abc"), "localization.imu_yaw_sigma_deg"},
+      {replaced(g, "imu_yaw_sigma_deg: 0.5", "imu_yaw_sigma_deg: abc"),
+       "localization.imu_yaw_sigma_deg"},
       {replaced(g, "kp2: 0.5", "kp_2: 0.5"), "controller.kp_2"},
       {replaced(g, "kp2: 0.5", "kp2: -0.5"), "controller.kp2"},
-      {replaced(g, "look_ahead_base: 2.0", "look_ahead_base: [1, 2]"), "controller.look_ahead_base"},
+      {replaced(g, "look_ahead_base: 2.0", "look_ahead_base: [1, 2]"),
+       "controller.look_ahead_base"},
       {replaced(g, "curvature_compensation: false", "curvature_compensation: maybe"),
        "controller.curvature_compensation"},
       {replaced(g, "dt_s: 0.005", "dt_s: 0"), "simulation.dt_s"},
@@ -121,7 +124,8 @@ TEST(ScenarioIo, SettleAndAbortKeys) {
                "controller: { settle: false, settle_distance: 5, settle_sigma: 0.03, "
                "settle_max_time: 40, speed_filter_samples: 4, lateral_abort_sigmas: 5, kp2: 0.5,"),
       "gps_rate_hz: 5 }",
-      "gps_rate_hz: 5, ekf: { position_random_walk_per_m: 0.002, yaw_random_walk_per_m: 0.0001 } }");
+      "gps_rate_hz: 5, ekf: { position_random_walk_per_m: 0.002, yaw_random_walk_per_m: 0.0001 } "
+      "}");
   const io::Scenario sc = io::parseScenario(g, "good.yaml", "/base");
   EXPECT_FALSE(sc.controller.settle);
   EXPECT_DOUBLE_EQ(sc.controller.settle_distance, 5.0);
@@ -134,8 +138,10 @@ TEST(ScenarioIo, SettleAndAbortKeys) {
   const std::vector<std::pair<std::string, std::string>> bad{
       {replaced(g, "settle_sigma: 0.03", "settle_sigma: 0"), "controller.settle_sigma"},
       {replaced(g, "settle_max_time: 40", "settle_max_time: -1"), "controller.settle_max_time"},
-      {replaced(g, "speed_filter_samples: 4", "speed_filter_samples: 0"), "controller.speed_filter_samples"},
-      {replaced(g, "lateral_abort_sigmas: 5", "lateral_abort_sigmas: -2"), "controller.lateral_abort_sigmas"},
+      {replaced(g, "speed_filter_samples: 4", "speed_filter_samples: 0"),
+       "controller.speed_filter_samples"},
+      {replaced(g, "lateral_abort_sigmas: 5", "lateral_abort_sigmas: -2"),
+       "controller.lateral_abort_sigmas"},
       {replaced(g, "settle: false", "settle: sometimes"), "controller.settle"},
       {replaced(g, "position_random_walk_per_m: 0.002", "position_random_walk_per_m: -0.1"),
        "localization.ekf.position_random_walk_per_m"},
@@ -153,7 +159,8 @@ TEST(ScenarioIo, FilesAndVehicle) {
   EXPECT_THROW(io::loadScenario((dir / "missing.yaml").string()), InputError);
   {
     std::ofstream v(dir / "small.yaml");
-    v << "defaults: thor\nwheelbase: 0.5\nmax_steering_deg: 40\nwidth: 0.4\nlength_front: 0.6\nlength_rear: 0.2\n";
+    v << "defaults: thor\nwheelbase: 0.5\nmax_steering_deg: 40\nwidth: 0.4\nlength_front: "
+         "0.6\nlength_rear: 0.2\n";
     std::ofstream s(dir / "s.yaml");
     s << "map: site.grid\nvehicle: small.yaml\nstart: {x: 1, y: 1, yaw_deg: 0}\n"
          "goal: {x: 2, y: 2, yaw_deg: 0}\n";
@@ -235,8 +242,8 @@ navigation: { blocked_after_s: 30, max_replans_per_min: 4 }
   EXPECT_TRUE(io::parseScenario(kGood, "static.yaml", "/base").dynamics.empty());
 
   const std::pair<std::string, std::string> bad[] = {
-      {"t: 20.0, add_box", "t: 10.0, add_box"},                      // out of time order
-      {"remove_box: 0", "remove_box: 2"},                            // no such add_box yet
+      {"t: 20.0, add_box", "t: 10.0, add_box"},  // out of time order
+      {"remove_box: 0", "remove_box: 2"},        // no such add_box yet
       {"remove_box: 0 }", "remove_box: 0, add_box: { x: 1, y: 1, length: 1, width: 1 } }"},  // both
       {"length: 2.0, width: 4.0", "length: 2.0, width: 0"},          // empty box
       {"yaw_deg: 90,", "yaw_deg: 90, height: 3,"},                   // unknown key
@@ -250,7 +257,8 @@ navigation: { blocked_after_s: 30, max_replans_per_min: 4 }
     const std::string e = errorOf(replaced(live, from, to));
     EXPECT_NE(e.find("bad.yaml"), std::string::npos) << to << ": " << e;
   }
-  EXPECT_NE(errorOf(replaced(live, "remove_box: 0", "remove_box: 2")).find("events[2].remove_box"), std::string::npos);
+  EXPECT_NE(errorOf(replaced(live, "remove_box: 0", "remove_box: 2")).find("events[2].remove_box"),
+            std::string::npos);
   const std::string twice = replaced(live, "movers:", "  - { t: 130.0, remove_box: 0 }\nmovers:");
   EXPECT_NE(errorOf(twice).find("removed already"), std::string::npos) << errorOf(twice);
 }

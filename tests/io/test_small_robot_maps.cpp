@@ -21,7 +21,8 @@ TEST_P(SmallRobotMap, PlansWithTheVehicleFileAlone) {
   const auto dir = test::dataDir();
   const auto path = dir / "ros_maps" / (std::string(GetParam()) + ".yaml");
   if (dir.empty() || !std::filesystem::exists(path)) GTEST_SKIP() << "no " << path;
-  const VehicleParams robot = loadVehicleFile((test::sourceDir() / "vehicles" / "small_robot.yaml").string());
+  const VehicleParams robot =
+      loadVehicleFile((test::sourceDir() / "vehicles" / "small_robot.yaml").string());
   PlannerConfig config;
   TrajectoryConfig trajectory;
   applyVehicleMargins(robot, config, trajectory);
@@ -40,8 +41,8 @@ TEST_P(SmallRobotMap, PlansWithTheVehicleFileAlone) {
     if (checker.clearance(s, 1.0) <= 0.06 || checker.clearance(g, 1.0) <= 0.06) continue;
     if (++tried > 5) break;
     const PlanResult r = planner.plan(s, g);
-    EXPECT_TRUE(static_cast<bool>(r)) << GetParam() << ": (" << s.x << ", " << s.y << ") -> (" << g.x
-                                      << ", " << g.y << "): " << r.message;
+    EXPECT_TRUE(static_cast<bool>(r)) << GetParam() << ": (" << s.x << ", " << s.y << ") -> ("
+                                      << g.x << ", " << g.y << "): " << r.message;
     if (r) ++planned;
   }
   EXPECT_GE(tried, 3) << GetParam() << ": too few drivable pairs";

@@ -1,11 +1,12 @@
 // Exact and Simple (the paper's) localizers, and the mode names.
-#include <cmath>
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include "sitenav/localization/exact_localizer.hpp"
 #include "sitenav/localization/localizer.hpp"
-#include "sitenav/localization/simple_localizer.hpp"
 #include "sitenav/localization/sensor_config.hpp"
+#include "sitenav/localization/simple_localizer.hpp"
 
 namespace sitenav {
 namespace {

@@ -21,8 +21,8 @@ GridMap generated(std::uint64_t seed) {
 }
 
 std::vector<Pose2> randomPoses(std::mt19937& rng, const GridMap& m, int n) {
-  std::uniform_real_distribution<double> x(0.0, m.width() * m.resolution()), y(0.0, m.height() * m.resolution()),
-      yaw(-M_PI, M_PI);
+  std::uniform_real_distribution<double> x(0.0, m.width() * m.resolution()),
+      y(0.0, m.height() * m.resolution()), yaw(-M_PI, M_PI);
   std::vector<Pose2> out;
   for (int k = 0; k < n; ++k) out.push_back({x(rng), y(rng), yaw(rng)});
   return out;
@@ -36,7 +36,9 @@ TEST(IncrementalPreparation, PlanningMapEqualsFromScratch) {
   PlannerConfig pc;
   GridMap map = original;
   PlanningMap inc(map, v, pc);
-  const SiteBox boxes[] = {{100.0, 120.0, 0.3, 30.0, 8.0}, {40.0, 200.0, -1.2, 12.0, 54.0}, {245.0, 5.0, 0.0, 20.0, 20.0}};
+  const SiteBox boxes[] = {{100.0, 120.0, 0.3, 30.0, 8.0},
+                           {40.0, 200.0, -1.2, 12.0, 54.0},
+                           {245.0, 5.0, 0.0, 20.0, 20.0}};
   for (const SiteBox& b : boxes) {
     inc = inc.withChanges(map, applyBox(map, original, b, true));
     const PlanningMap scratch(map, v, pc);
@@ -71,7 +73,8 @@ TEST(IncrementalPreparation, PlannerPlansAsFromScratch) {
     if (!before || before.trajectory.empty()) continue;
     const auto& seg = before.trajectory.segments().front();
     const Pose2 mid = seg.poseAt(0.5 * seg.curve.length());
-    inc = inc.withChanges(map, applyBox(map, original, SiteBox{mid.x, mid.y, mid.yaw, 6.0, 6.0}, true));
+    inc = inc.withChanges(map,
+                          applyBox(map, original, SiteBox{mid.x, mid.y, mid.yaw, 6.0, 6.0}, true));
     const Planner scratch = make(map);
     const PlanResult a = inc.plan(queries[q].first, queries[q].second);
     const PlanResult b = scratch.plan(queries[q].first, queries[q].second);
@@ -111,16 +114,20 @@ TEST(IncrementalPreparation, NavigatorAbsorbsChangesWithoutRebuilding) {
   ASSERT_EQ(nav.map(), expect);
   const FootprintChecker scratch(expect, v, nc.field_cap_m);
   std::mt19937 rng(1613);
-  for (const Pose2& p : randomPoses(rng, expect, 200)) ASSERT_EQ(nav.checker()->clearance(p, 5.0), scratch.clearance(p, 5.0));
+  for (const Pose2& p : randomPoses(rng, expect, 200))
+    ASSERT_EQ(nav.checker()->clearance(p, 5.0), scratch.clearance(p, 5.0));
   // The replan is a detour back onto the old plan: it starts where the machine stands, ends on
   // the goal, and is clear of the pile on the map as known now.
   ASSERT_EQ(nav.state(), NavState::Driving);
   EXPECT_TRUE(nav.replans().back().rejoined);
   const Trajectory& t = nav.lastPlan().trajectory;
-  EXPECT_LT((t.segments().front().poseAt(0.0).position() - queries[0].first.position()).norm(), 1e-6);
+  EXPECT_LT((t.segments().front().poseAt(0.0).position() - queries[0].first.position()).norm(),
+            1e-6);
   const auto& last = t.segments().back();
-  EXPECT_LT((last.poseAt(last.curve.length()).position() - queries[0].second.position()).norm(), 1e-3);
-  EXPECT_LT((last.waypoints.back().position() - queries[0].second.position()).norm(), 1e-9);  // the follower's target
+  EXPECT_LT((last.poseAt(last.curve.length()).position() - queries[0].second.position()).norm(),
+            1e-3);
+  EXPECT_LT((last.waypoints.back().position() - queries[0].second.position()).norm(),
+            1e-9);  // the follower's target
   EXPECT_TRUE(scratch.check(t).clearanceOk());
 
   // Without rejoining: a plan to the goal.

@@ -4,7 +4,6 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-
 #include <atomic>
 
 #include "sitenav/planning/planner.hpp"
@@ -55,7 +54,8 @@ TEST(Deadline, AQueryThatCannotBeDecidedInTimeStopsAtItsBudget) {
 TEST(Deadline, TheDefaultBudgetBoundsEveryQuery) {
   const PlanResult r = Planner(narrowDeadEnd()).plan(kStart, kGoal);
   // On an idle machine the hybrid search may just finish its proof within the second.
-  EXPECT_TRUE(r.status == PlanStatus::BudgetExhausted || r.status == PlanStatus::NoPath) << r.message;
+  EXPECT_TRUE(r.status == PlanStatus::BudgetExhausted || r.status == PlanStatus::NoPath)
+      << r.message;
   EXPECT_LE(r.stats.planning_time_ms, PlannerConfig{}.time_budget_s * 1100.0 + 5.0);
 }
 

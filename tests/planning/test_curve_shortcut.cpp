@@ -29,14 +29,16 @@ GridMap blobs(std::mt19937_64& rng, int size) {
 TEST(CurveShortcut, CostCountsBackwardDrivingAndGearChanges) {
   CurvePath c;
   c.radius = 5.0;
-  c.pieces = {{Steer::Straight, Gear::Forward, 3.0}, {Steer::Left, Gear::Backward, 2.0},
+  c.pieces = {{Steer::Straight, Gear::Forward, 3.0},
+              {Steer::Left, Gear::Backward, 2.0},
               {Steer::Straight, Gear::Forward, 1.0}};
   CurveRules r;
   r.backward_factor = 2.0;
   r.gear_change_cost = 20.0;
   EXPECT_DOUBLE_EQ(curveCost(c, 0, r), 3.0 + 4.0 + 1.0 + 40.0);
   EXPECT_DOUBLE_EQ(curveCost(c, 1, r), 48.0);
-  EXPECT_DOUBLE_EQ(curveCost(c, -1, r), 68.0);  // arriving backward: a change before the first piece
+  EXPECT_DOUBLE_EQ(curveCost(c, -1, r),
+                   68.0);  // arriving backward: a change before the first piece
 }
 
 // The skip-ahead check against a dense exact one: it never calls a curve clear that comes
@@ -60,7 +62,8 @@ TEST(CurveShortcut, ClearCheckAgreesWithADenseExactCheck) {
     const auto c = shortestReedsShepp(a, b, rules.radius);
     ASSERT_TRUE(c);
     double dense = 1e9;
-    for (double s = 0.0; s <= c->length(); s += 0.02) dense = std::min(dense, checker.clearance(c->poseAt(s), 3.0));
+    for (double s = 0.0; s <= c->length(); s += 0.02)
+      dense = std::min(dense, checker.clearance(c->poseAt(s), 3.0));
     dense = std::min(dense, checker.clearance(c->poseAt(c->length()), 3.0));
     const bool ok = curveIsClear(*c, checker, rules);
     if (ok) {
@@ -89,7 +92,8 @@ TEST(CurveShortcut, PrimitiveCheckNearObstaclesAgreesWithADenseExactCheck) {
   rules.end_relief_m = 0.05;
   rules.end_taper_m = 1.0;
   const double floor = rules.clearance_m - rules.end_relief_m;
-  const double speed = std::hypot(1.0 + 0.5 * v.width / rules.radius, v.length_front / rules.radius);
+  const double speed =
+      std::hypot(1.0 + 0.5 * v.width / rules.radius, v.length_front / rules.radius);
   int clear = 0, blocked = 0;
   for (int trial = 0; trial < 20; ++trial) {
     const GridMap m = blobs(rng, 100);
@@ -109,7 +113,8 @@ TEST(CurveShortcut, PrimitiveCheckNearObstaclesAgreesWithADenseExactCheck) {
       c.pieces = {{steer, q % 2 ? Gear::Backward : Gear::Forward, len(rng)}};
       const double total = c.length();
       const auto demand = [&](double s) {
-        return rules.clearance_m - rules.end_relief_m * std::max(0.0, 1.0 - std::min(s, total - s) / rules.end_taper_m);
+        return rules.clearance_m -
+               rules.end_relief_m * std::max(0.0, 1.0 - std::min(s, total - s) / rules.end_taper_m);
       };
       double worst_floor = 1e9, worst_demand = 1e9;
       for (double s = 0.0;; s = std::min(total, s + 0.001)) {
@@ -168,7 +173,8 @@ TEST(CurveShortcut, SegmentsMergeSameGearAndEndExactly) {
   EXPECT_LE((segs.front().waypoints.front().position() - a.position()).norm(), 1e-9);
   EXPECT_LE((segs.back().waypoints.back().position() - b.position()).norm(), 1e-9);
   for (std::size_t i = 1; i < segs[0].waypoints.size(); ++i)
-    EXPECT_LE((segs[0].waypoints[i].position() - segs[0].waypoints[i - 1].position()).norm(), 1.0 + 1e-9);
+    EXPECT_LE((segs[0].waypoints[i].position() - segs[0].waypoints[i - 1].position()).norm(),
+              1.0 + 1e-9);
   const Trajectory t = curveTrajectory({*c1, *c2}, 1.0);
   ASSERT_EQ(t.segments().size(), 1u);
   EXPECT_NEAR(t.length(), c1->length() + c2->length(), 0.05);

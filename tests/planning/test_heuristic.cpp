@@ -2,9 +2,8 @@
 // the free-space table is window-independent (its margin suffices) and a lower bound.
 #include <gtest/gtest.h>
 
-#include <limits>
-
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include "sitenav/grid/route_search.hpp"
@@ -75,26 +74,26 @@ TEST(Heuristic, FreeSpaceTableDoesNotDependOnTheWindow) {
   costly.turn_cost = 4.0;
   costly.backward_factor = 4.0;
   for (const PlannerConfig& c : {PlannerConfig{}, costly})
-  for (int gh : {0, 1, 3, 6}) {
-    for (int arr : {1, -1}) {
-      // Symmetric (rotated E / NE table) against a direct computation in a larger window.
-      const FreeSpaceTable small(c, 4.0, gh, arr, FreeSpaceTable::kMargin);
-      const FreeSpaceTable large(c, 4.0, gh, arr, FreeSpaceTable::kMargin + 12, false);
-      const int r = FreeSpaceTable::kRadius;
-      for (int dy = -r; dy <= r; ++dy)
-        for (int dx = -r; dx <= r; ++dx)
-          for (int h = 0; h < 8; ++h)
-            for (int gi = 0; gi < 2; ++gi)
-              ASSERT_FLOAT_EQ(small.at(dx, dy, h, gi), large.at(dx, dy, h, gi))
-                  << gh << " " << arr << " " << dx << "," << dy << " h" << h << " g" << gi;
-      // The goal state costs nothing; everything else at least the straight-line block steps.
-      EXPECT_FLOAT_EQ(small.at(0, 0, gh, arr > 0 ? 0 : 1), 0.0f);
-      EXPECT_GE(small.at(5, 0, gh, 0), 4.0f * 5.0f * 0.999f);
-      EXPECT_FLOAT_EQ(small.at(r + 1, 0, 0, 0), 0.0f) << "outside the radius: no information";
-      const auto cached = FreeSpaceTable::get(c, 4.0, gh, arr);
-      EXPECT_FLOAT_EQ(cached->at(3, -2, 5, 1), small.at(3, -2, 5, 1));
+    for (int gh : {0, 1, 3, 6}) {
+      for (int arr : {1, -1}) {
+        // Symmetric (rotated E / NE table) against a direct computation in a larger window.
+        const FreeSpaceTable small(c, 4.0, gh, arr, FreeSpaceTable::kMargin);
+        const FreeSpaceTable large(c, 4.0, gh, arr, FreeSpaceTable::kMargin + 12, false);
+        const int r = FreeSpaceTable::kRadius;
+        for (int dy = -r; dy <= r; ++dy)
+          for (int dx = -r; dx <= r; ++dx)
+            for (int h = 0; h < 8; ++h)
+              for (int gi = 0; gi < 2; ++gi)
+                ASSERT_FLOAT_EQ(small.at(dx, dy, h, gi), large.at(dx, dy, h, gi))
+                    << gh << " " << arr << " " << dx << "," << dy << " h" << h << " g" << gi;
+        // The goal state costs nothing; everything else at least the straight-line block steps.
+        EXPECT_FLOAT_EQ(small.at(0, 0, gh, arr > 0 ? 0 : 1), 0.0f);
+        EXPECT_GE(small.at(5, 0, gh, 0), 4.0f * 5.0f * 0.999f);
+        EXPECT_FLOAT_EQ(small.at(r + 1, 0, 0, 0), 0.0f) << "outside the radius: no information";
+        const auto cached = FreeSpaceTable::get(c, 4.0, gh, arr);
+        EXPECT_FLOAT_EQ(cached->at(3, -2, 5, 1), small.at(3, -2, 5, 1));
+      }
     }
-  }
   // Turning around in place costs maneuvers: the opposite heading at the goal block is
   // expensive (gear changes or a loop), which the block distance field cannot see.
   const FreeSpaceTable t(PlannerConfig{}, 4.0, 0, 1, FreeSpaceTable::kMargin);
@@ -115,12 +114,14 @@ TEST(Heuristic, PrecomputedDefaultTablesEqualTheComputedOnes) {
         for (int dx = -r; dx <= r; ++dx)
           for (int h = 0; h < 8; ++h)
             for (int gi = 0; gi < 2; ++gi)
-              ASSERT_EQ(pre->at(dx, dy, h, gi), now.at(dx, dy, h, gi)) << gh << " " << arr << " " << dx << "," << dy;
+              ASSERT_EQ(pre->at(dx, dy, h, gi), now.at(dx, dy, h, gi))
+                  << gh << " " << arr << " " << dx << "," << dy;
     }
   SearchConfig other = d;
   other.turn_cost = 2.5;
   const auto t = FreeSpaceTable::get(other, 4.0, 0, 1);
-  EXPECT_EQ(t->at(2, 3, 1, 0), FreeSpaceTable(other, 4.0, 0, 1, FreeSpaceTable::kMargin).at(2, 3, 1, 0));
+  EXPECT_EQ(t->at(2, 3, 1, 0),
+            FreeSpaceTable(other, 4.0, 0, 1, FreeSpaceTable::kMargin).at(2, 3, 1, 0));
   EXPECT_NE(t->at(2, 3, 1, 0), FreeSpaceTable::get(d, 4.0, 0, 1)->at(2, 3, 1, 0));
 }
 
@@ -146,7 +147,8 @@ TEST(Heuristic, FreeSpaceTableSatisfiesBellmansEquation) {
             for (int g : {1, -1}) {
               if (g < 0 && !backward) continue;
               for (int turn = -1; turn <= 1; ++turn) {
-                const lattice::Motion m{static_cast<std::int8_t>(g), static_cast<std::int8_t>(turn)};
+                const lattice::Motion m{static_cast<std::int8_t>(g),
+                                        static_cast<std::int8_t>(turn)};
                 const int nh = lattice::turnHeading(h, turn);
                 const int nx = dx + g * lattice::kStepX[static_cast<std::size_t>(nh)];
                 const int ny = dy + g * lattice::kStepY[static_cast<std::size_t>(nh)];

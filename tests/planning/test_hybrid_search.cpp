@@ -157,11 +157,13 @@ TEST(HybridSearch, CoarseRouteFieldStillProvesAClosedPen) {
   pen(m, 300.0, 340.0, 5.0, 319.0, 320.5);  // the gap: y in (319.5, 320.5), 1 m
   const FootprintChecker checker(m, v);
   const CurveRules rules = thorRules(v);
-  const HybridSearchResult r = hybridSearch(checker, rules, {100.0, 100.0, 0.0}, {320.0, 320.0, 0.0});
+  const HybridSearchResult r =
+      hybridSearch(checker, rules, {100.0, 100.0, 0.0}, {320.0, 320.0, 0.0});
   EXPECT_EQ(r.status, PlanStatus::NoPath) << r.message;
   EXPECT_EQ(r.expansions, 0u);
   // Outside the pen the same map plans: the coarse field guides, it does not block.
-  const HybridSearchResult ok = hybridSearch(checker, rules, {100.0, 100.0, 0.0}, {360.0, 320.0, kPi / 2});
+  const HybridSearchResult ok =
+      hybridSearch(checker, rules, {100.0, 100.0, 0.0}, {360.0, 320.0, kPi / 2});
   expectValidChain(ok, checker, rules, {100.0, 100.0, 0.0}, {360.0, 320.0, kPi / 2});
 }
 
@@ -202,7 +204,8 @@ TEST(HybridSearch, ApproachShotsReachBaysWithFewerExpansions) {
     const double d = last.length();
     if (last.pieces.size() == 1 && last.pieces[0].steer == Steer::Straight && d >= 4.0) {
       ++along;
-      EXPECT_GE(checker.clearance(last.start, 2.0), rules.clearance_m + 1.0) << seed;  // room to turn
+      EXPECT_GE(checker.clearance(last.start, 2.0), rules.clearance_m + 1.0)
+          << seed;  // room to turn
     }
   }
   EXPECT_LT(2 * with, without);
@@ -314,9 +317,11 @@ TEST(PlannerEnds, TargetWithinTheProofsMarginIsBlocked) {
   const double margin = planner.fineMargin();
   ASSERT_GT(margin, 0.0005);
   ASSERT_LT(margin, 0.005);
-  const double hw = 0.5 * VehicleParams{}.width, required = planner.trajectoryConfig().required_clearance_m;
+  const double hw = 0.5 * VehicleParams{}.width,
+               required = planner.trajectoryConfig().required_clearance_m;
   const Pose2 start{8.0, 8.0, 0.0};
-  const Pose2 tight{17.0, 20.0 - hw - required - 0.5 * margin, 0.0};  // the pile beside its left side
+  const Pose2 tight{17.0, 20.0 - hw - required - 0.5 * margin,
+                    0.0};  // the pile beside its left side
   ASSERT_NEAR(planner.checker().clearance(tight), required + 0.5 * margin, 1e-9);
   const PlanResult r = planner.plan(start, tight);
   EXPECT_EQ(r.status, PlanStatus::GoalOccupied) << r.message;
@@ -341,7 +346,8 @@ TEST(PlannerEnds, DecidedBeforeAnySearch) {
   EXPECT_EQ(in_pile.status, PlanStatus::GoalOccupied);
   EXPECT_EQ(in_pile.reason, PlanReason::GoalCellOccupied);
   EXPECT_EQ(in_pile.stats.expansions, 0u);
-  const PlanResult touching = planner.plan(free_pose, Pose2{17.0, 7.0, 0.0});  // footprint in the pile
+  const PlanResult touching =
+      planner.plan(free_pose, Pose2{17.0, 7.0, 0.0});  // footprint in the pile
   EXPECT_EQ(touching.status, PlanStatus::GoalOccupied) << touching.message;
   EXPECT_EQ(touching.reason, PlanReason::GoalFootprintBlocked);
   EXPECT_EQ(touching.stats.expansions, 0u);

@@ -18,9 +18,10 @@
 namespace sitenav {
 namespace {
 
-// ---- Fig. 3 / docs/PLANNING.md: the whole transition table, written out by hand ----------------------
-// For each heading: the six children (forward straight, left, right; backward straight, left,
-// right) as block offset and new heading. Forward moves along the new heading, backward against.
+// ---- Fig. 3 / docs/PLANNING.md: the whole transition table, written out by hand
+// ---------------------- For each heading: the six children (forward straight, left, right;
+// backward straight, left, right) as block offset and new heading. Forward moves along the new
+// heading, backward against.
 struct Child {
   int dx, dy, h;
 };
@@ -58,7 +59,8 @@ TEST(LatticeTable, AllHeadingsAndGearsMatchFig3) {
         const auto& mo = lattice::kMotions[static_cast<std::size_t>(m)];
         const LatticeState c = lattice::apply(s, mo);
         const Child& e = expect[static_cast<std::size_t>(m)];
-        SCOPED_TRACE("h=" + std::to_string(h) + " gear=" + std::to_string(gear) + " m=" + std::to_string(m));
+        SCOPED_TRACE("h=" + std::to_string(h) + " gear=" + std::to_string(gear) +
+                     " m=" + std::to_string(m));
         EXPECT_EQ(c.bx, 10 + e.dx);
         EXPECT_EQ(c.by, 20 + e.dy);
         EXPECT_EQ(c.heading, e.h);
@@ -80,7 +82,7 @@ TEST(LatticeTable, DiagonalStepNeedsBothOrthogonalNeighboursFree) {
   EXPECT_TRUE(lattice::motionFree(b, s, {1, 0}));
   b.set(3, 2, true);  // east neighbour
   EXPECT_FALSE(lattice::motionFree(b, s, {1, 0}));
-  EXPECT_TRUE(lattice::motionFree(b, s, {1, 1}));  // N step is orthogonal
+  EXPECT_TRUE(lattice::motionFree(b, s, {1, 1}));    // N step is orthogonal
   EXPECT_FALSE(lattice::motionFree(b, s, {1, -1}));  // E step into the occupied block
   b.set(3, 2, false);
   b.set(1, 2, true);  // west neighbour blocks the backward diagonal to SW
@@ -154,13 +156,15 @@ TEST(GenericAStar, FindsOptimumAndHonoursBudgetsAndCancel) {
   EXPECT_EQ(ws.search(g, std::span<const std::uint32_t>(&start, 1), AStarBudget{}, 59.0f).outcome,
             AStarOutcome::NoPath);
   const LineGraph unreachable{100, 200};
-  EXPECT_EQ(ws.search(unreachable, std::span<const std::uint32_t>(&start, 1), AStarBudget{}).outcome,
-            AStarOutcome::NoPath);
+  EXPECT_EQ(
+      ws.search(unreachable, std::span<const std::uint32_t>(&start, 1), AStarBudget{}).outcome,
+      AStarOutcome::NoPath);
 }
 
 // ---- Fig. 4: the sector rule --------------------------------------------------------------
 TEST(SectorRule, MovesPatchObstaclesToTheNeighbourBlocks) {
-  // 5x5 blocks of 5x5 cells; the position is the centre of cell (12, 12), the middle of block (2, 2).
+  // 5x5 blocks of 5x5 cells; the position is the centre of cell (12, 12), the middle of block (2,
+  // 2).
   GridMap fine(25, 25, 1.0);
   fine.set(14, 12, true);  // east of the position
   fine.set(10, 14, true);  // north-west (dx = -2, dy = +2)
@@ -260,9 +264,9 @@ TEST(PostProcess, SimplifiesSplitsAndHandsOverOrientation) {
   GridMap blocks(20, 20, 4.0);
   // start (gear 0) E, forward E x3, forward turn to NE, forward NE, then backward NE x2 (gear
   // change), backward straight, forward again x2.
-  const std::vector<LatticeState> s = {
-      {2, 2, 0, 0}, {3, 2, 0, 1}, {4, 2, 0, 1}, {5, 2, 0, 1}, {6, 3, 1, 1}, {7, 4, 1, 1},
-      {6, 3, 1, -1}, {5, 2, 1, -1}, {6, 3, 1, 1}, {7, 4, 1, 1}};
+  const std::vector<LatticeState> s = {{2, 2, 0, 0}, {3, 2, 0, 1}, {4, 2, 0, 1},  {5, 2, 0, 1},
+                                       {6, 3, 1, 1}, {7, 4, 1, 1}, {6, 3, 1, -1}, {5, 2, 1, -1},
+                                       {6, 3, 1, 1}, {7, 4, 1, 1}};
   const auto kept = simplifyStraightRuns(s);
   EXPECT_EQ(kept, (std::vector<std::size_t>{0, 3, 5, 7, 9}));
   const Pose2 start{9.0, 9.5, 0.1}, target{31.0, 20.0, 0.7};

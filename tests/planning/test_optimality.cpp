@@ -23,7 +23,8 @@
 namespace sitenav {
 namespace {
 
-constexpr int kCompass[8][2] = {{1, 0}, {1, 1}, {0, 1}, {-1, 1}, {-1, 0}, {-1, -1}, {0, -1}, {1, -1}};
+constexpr int kCompass[8][2] = {{1, 0},  {1, 1},   {0, 1},  {-1, 1},
+                                {-1, 0}, {-1, -1}, {0, -1}, {1, -1}};
 
 struct Move {
   int bx, by, h, gear;
@@ -159,7 +160,9 @@ void checkPath(const PlanningMap& pm, const PlannerConfig& c, const Pose2& s, co
 }
 
 TEST(LatticeOptimality, EqualsBruteForceDijkstraOnSeededRandomMaps) {
-  const unsigned seed = std::getenv("SITENAV_SEED") ? static_cast<unsigned>(std::atoi(std::getenv("SITENAV_SEED"))) : 20261214u;
+  const unsigned seed = std::getenv("SITENAV_SEED")
+                            ? static_cast<unsigned>(std::atoi(std::getenv("SITENAV_SEED")))
+                            : 20261214u;
   const int cases = std::getenv("SITENAV_CASES") ? std::atoi(std::getenv("SITENAV_CASES")) : 600;
   std::mt19937 rng(seed);
   auto uni = [&](double a, double b) { return std::uniform_real_distribution<double>(a, b)(rng); };
@@ -175,7 +178,8 @@ TEST(LatticeOptimality, EqualsBruteForceDijkstraOnSeededRandomMaps) {
     const int rects = pick(4);
     for (int r = 0; r < rects; ++r) {
       const int i0 = pick(m.width()), j0 = pick(m.height());
-      const int i1 = std::min(m.width() - 1, i0 + pick(6)), j1 = std::min(m.height() - 1, j0 + pick(6));
+      const int i1 = std::min(m.width() - 1, i0 + pick(6)),
+                j1 = std::min(m.height() - 1, j0 + pick(6));
       for (int j = j0; j <= j1; ++j)
         for (int i = i0; i <= i1; ++i) m.set(i, j, true);
     }
@@ -222,7 +226,8 @@ TEST(LatticeOptimality, EqualsBruteForceDijkstraOnSeededRandomMaps) {
         EXPECT_EQ(r.status, PlanStatus::NoPath) << ctx << " " << toString(arr) << " " << r.message;
       } else {
         ASSERT_EQ(r.status, PlanStatus::Ok) << ctx << " " << toString(arr) << " " << r.message;
-        EXPECT_NEAR(r.stats.cost, e.lattice, 1e-3 * (1.0 + e.lattice)) << ctx << " " << toString(arr);
+        EXPECT_NEAR(r.stats.cost, e.lattice, 1e-3 * (1.0 + e.lattice))
+            << ctx << " " << toString(arr);
         checkPath(pm, c, s, g, r, ctx + " " + toString(arr));
       }
       if (e.total < best.total) best = e;
@@ -234,7 +239,8 @@ TEST(LatticeOptimality, EqualsBruteForceDijkstraOnSeededRandomMaps) {
       ++none;
     } else {
       ASSERT_EQ(r.status, PlanStatus::Ok) << ctx << " " << r.message;
-      EXPECT_NEAR(r.stats.cost + r.stats.approach_cost, best.total, 1e-3 * (1.0 + best.total)) << ctx;
+      EXPECT_NEAR(r.stats.cost + r.stats.approach_cost, best.total, 1e-3 * (1.0 + best.total))
+          << ctx;
       checkPath(pm, c, s, g, r, ctx + " both");
       ++found;
     }

@@ -7,12 +7,11 @@
 #include <map>
 #include <memory>
 
-#include "support/test_data.hpp"
-
 #include "sitenav/grid/demo_site.hpp"
-#include "sitenav/planning/site_generator.hpp"
 #include "sitenav/io/map_io.hpp"
 #include "sitenav/planning/planner.hpp"
+#include "sitenav/planning/site_generator.hpp"
+#include "support/test_data.hpp"
 
 using namespace sitenav;
 
@@ -259,7 +258,8 @@ TEST(Planner, SeededRandomSitesKeepEveryPromise) {
         repaired += r.stats.repairs > 0;
         smoothed += r.stats.smoothed_segments > 0;
         expectValidPlan(r, p, s, g);
-        EXPECT_TRUE(p.checker().mayConnect(s, g, p.trajectoryConfig().required_clearance_m));  // sound
+        EXPECT_TRUE(
+            p.checker().mayConnect(s, g, p.trajectoryConfig().required_clearance_m));  // sound
       } else {
         std::printf("seed %llu (%.1f,%.1f,%.0f)->(%.1f,%.1f,%.0f): %s: %s\n",
                     static_cast<unsigned long long>(seed), s.x, s.y, rad2deg(s.yaw), g.x, g.y,
@@ -323,7 +323,8 @@ TEST(Planner, DISABLED_RepairAndInfeasibleRates) {
   std::printf("%s\n", paper_only ? "paper's method only" : "defaults (curves on)");
   std::map<PlanStatus, int> count;
   std::map<std::string, int> by_strategy;
-  int n = 0, ok = 0, paper = 0, smoothed_only = 0, replanned = 0, coarse = 0, shot = 0, cut = 0, hybrid = 0;
+  int n = 0, ok = 0, paper = 0, smoothed_only = 0, replanned = 0, coarse = 0, shot = 0, cut = 0,
+      hybrid = 0;
   std::vector<double> times;
   for (std::uint64_t seed = 1; seed <= 6; ++seed) {
     SiteGeneratorConfig sc;
@@ -345,23 +346,31 @@ TEST(Planner, DISABLED_RepairAndInfeasibleRates) {
       ++ok;
       ++by_strategy[toString(r.strategy)];
       expectValidPlan(r, p, s, g);
-      if (r.stats.hybrid_search) ++hybrid;
-      else if (r.stats.analytic_shot) ++shot;
-      else if (r.stats.curves > 0) ++cut;
-      else if (r.stats.block_size_cells != map->blockSize()) ++coarse;
-      else if (r.stats.repairs > 0) ++replanned;
-      else if (r.stats.smoothed_segments > 0) ++smoothed_only;
-      else ++paper;
+      if (r.stats.hybrid_search)
+        ++hybrid;
+      else if (r.stats.analytic_shot)
+        ++shot;
+      else if (r.stats.curves > 0)
+        ++cut;
+      else if (r.stats.block_size_cells != map->blockSize())
+        ++coarse;
+      else if (r.stats.repairs > 0)
+        ++replanned;
+      else if (r.stats.smoothed_segments > 0)
+        ++smoothed_only;
+      else
+        ++paper;
     }
   }
   std::sort(times.begin(), times.end());
-  std::printf("queries %d: ok %d (analytic shot %d, lattice shortcut by curves %d, hybrid search %d, "
-              "paper splines as they are %d, smoothed %d, re-planned %d, coarser blocks %d); "
-              "infeasible %d, no_path %d, budget %d, other %d\n",
-              n, ok, shot, cut, hybrid, paper, smoothed_only, replanned, coarse, count[PlanStatus::Infeasible],
-              count[PlanStatus::NoPath], count[PlanStatus::BudgetExhausted],
-              n - ok - count[PlanStatus::Infeasible] - count[PlanStatus::NoPath] -
-                  count[PlanStatus::BudgetExhausted]);
+  std::printf(
+      "queries %d: ok %d (analytic shot %d, lattice shortcut by curves %d, hybrid search %d, "
+      "paper splines as they are %d, smoothed %d, re-planned %d, coarser blocks %d); "
+      "infeasible %d, no_path %d, budget %d, other %d\n",
+      n, ok, shot, cut, hybrid, paper, smoothed_only, replanned, coarse,
+      count[PlanStatus::Infeasible], count[PlanStatus::NoPath], count[PlanStatus::BudgetExhausted],
+      n - ok - count[PlanStatus::Infeasible] - count[PlanStatus::NoPath] -
+          count[PlanStatus::BudgetExhausted]);
   std::printf("by strategy:");
   for (const auto& [name, k] : by_strategy) std::printf(" %s %d", name.c_str(), k);
   std::printf("\ntime ms: median %.1f p95 %.1f max %.1f\n", times[times.size() / 2],
@@ -403,10 +412,10 @@ TEST(Strategies, LatticeFirst) {
 // site's blocks close it; the 2 m blocks of the finer map pass it.
 TEST(Strategies, FinerBlocksPassAGapTheSiteBlocksClose) {
   GridMap m = openField(100, 90);
-  fillRect(m, 40, 1, 42, 41);  // x 40..41, y 1..40
+  fillRect(m, 40, 1, 42, 41);   // x 40..41, y 1..40
   fillRect(m, 40, 49, 42, 89);  // x 40..41, y 49..88
-  expectOnlyWith(prepare(std::move(m)), {20.0, 20.0, 0.0}, {70.0, 70.0, 0.0}, StrategyKind::FinerBlocks,
-                 PlanStrategy::FinerBlocks);
+  expectOnlyWith(prepare(std::move(m)), {20.0, 20.0, 0.0}, {70.0, 70.0, 0.0},
+                 StrategyKind::FinerBlocks, PlanStrategy::FinerBlocks);
 }
 
 // The paper's method alone (no curves): the first generated query whose lattice spline cannot be
@@ -418,7 +427,8 @@ TEST(Strategies, CoarserBlocksGiveGentlerTurns) {
     sc.size_m = 250.0;
     sc.seed = seed;
     const auto map = prepare(generateSite(sc));
-    const Planner with(map, only({StrategyKind::Lattice, StrategyKind::CoarserBlocks}), paperOnly());
+    const Planner with(map, only({StrategyKind::Lattice, StrategyKind::CoarserBlocks}),
+                       paperOnly());
     const Planner without(map, only({StrategyKind::Lattice}), paperOnly());
     for (const auto& [s, g] : generateQueries(*map, 25, 30.0, 200.0, seed * 101)) {
       const PlanResult r = with.plan(s, g);
@@ -437,8 +447,8 @@ TEST(Strategies, CoarserBlocksGiveGentlerTurns) {
 // A start 3 m from a wall: its cell is in the grown obstacles (the lattice refuses it), while the
 // real footprint keeps its clearance and one curve drives away.
 TEST(Strategies, AnalyticShotLeavesAStartInTheGrownObstacles) {
-  expectOnlyWith(prepare(openField(80, 40)), {20.0, 3.0, 0.0}, {50.0, 10.0, 0.0}, StrategyKind::AnalyticShot,
-                 PlanStrategy::AnalyticShot);
+  expectOnlyWith(prepare(openField(80, 40)), {20.0, 3.0, 0.0}, {50.0, 10.0, 0.0},
+                 StrategyKind::AnalyticShot, PlanStrategy::AnalyticShot);
 }
 
 // A target across a 14 m corridor: both alternate goals (8 m in front and behind) lie in the
@@ -448,12 +458,13 @@ TEST(Strategies, RotatedHeadingArrivesAlongTheCorridor) {
   GridMap m = openField(100, 34);
   fillRect(m, 0, 0, 100, 10);   // y 0..9
   fillRect(m, 0, 24, 100, 34);  // y 24..33
-  expectOnlyWith(prepare(std::move(m)), {15.0, 17.0, 0.0}, {60.0, 17.0, kPi / 2}, StrategyKind::RotatedHeading,
-                 PlanStrategy::RotatedHeading);
+  expectOnlyWith(prepare(std::move(m)), {15.0, 17.0, 0.0}, {60.0, 17.0, kPi / 2},
+                 StrategyKind::RotatedHeading, PlanStrategy::RotatedHeading);
 }
 
 TEST(Strategies, NamesRoundTrip) {
-  for (StrategyKind k : PlannerConfig{}.strategies) EXPECT_EQ(strategyKindFromString(toString(k)), k);
+  for (StrategyKind k : PlannerConfig{}.strategies)
+    EXPECT_EQ(strategyKindFromString(toString(k)), k);
   EXPECT_FALSE(strategyKindFromString("dijkstra"));
   EXPECT_EQ(PlannerConfig{}.strategies.front(), StrategyKind::Lattice);
 }

@@ -6,13 +6,12 @@
 #include <thread>
 #include <vector>
 
-#include "sitenav/planning/site_generator.hpp"
-#include "sitenav/planning/sector_rule.hpp"
-
 #include "sitenav/core/vehicle.hpp"
 #include "sitenav/planning/lattice.hpp"
 #include "sitenav/planning/lattice_planner.hpp"
 #include "sitenav/planning/planning_map.hpp"
+#include "sitenav/planning/sector_rule.hpp"
+#include "sitenav/planning/site_generator.hpp"
 
 namespace sitenav {
 namespace {
@@ -108,10 +107,10 @@ TEST(PlannerBehaviour, LongDriveAroundASimpleObstacleIsForwardOnly) {  // Fig. 1
   GridMap m = openSite(220, 140);
   fillRect(m, 90, 30, 130, 110);
   const PlanningMap pm(std::move(m), VehicleParams{});
-  for (const auto& [s, g] : std::vector<std::pair<Pose2, Pose2>>{
-           {{20.0, 70.0, 0.0}, {200.0, 70.0, 0.0}},
-           {{20.0, 70.0, 0.0}, {200.0, 120.0, kPi / 2}},
-           {{200.0, 20.0, kPi}, {20.0, 100.0, kPi}}}) {
+  for (const auto& [s, g] :
+       std::vector<std::pair<Pose2, Pose2>>{{{20.0, 70.0, 0.0}, {200.0, 70.0, 0.0}},
+                                            {{20.0, 70.0, 0.0}, {200.0, 120.0, kPi / 2}},
+                                            {{200.0, 20.0, kPi}, {20.0, 100.0, kPi}}}) {
     const auto r = planLattice(pm, {}, s, g);
     ASSERT_EQ(r.status, PlanStatus::Ok) << r.message;
     EXPECT_TRUE(allForward(r)) << "segments " << r.segments.size();
@@ -191,14 +190,17 @@ TEST(PlannerBehaviour, TypedFailures) {
   fillRect(m, 84, 55, 85, 85);
   const PlanningMap pm(std::move(m), VehicleParams{});
   const Pose2 free_pose{30.0, 30.0, 0.0};
-  EXPECT_EQ(planLattice(pm, {}, Pose2{11.5, 11.5, 0.0}, free_pose).status, PlanStatus::StartOccupied);
+  EXPECT_EQ(planLattice(pm, {}, Pose2{11.5, 11.5, 0.0}, free_pose).status,
+            PlanStatus::StartOccupied);
   EXPECT_EQ(planLattice(pm, {}, free_pose, Pose2{13.5, 11.5, 0.0}).status, PlanStatus::GoalOccupied)
       << "grown cell";
   EXPECT_EQ(planLattice(pm, {}, free_pose, Pose2{NAN, 1.0, 0.0}).status, PlanStatus::InvalidInput);
-  EXPECT_EQ(planLattice(pm, {}, free_pose, Pose2{500.0, 1.0, 0.0}).status, PlanStatus::InvalidInput);
+  EXPECT_EQ(planLattice(pm, {}, free_pose, Pose2{500.0, 1.0, 0.0}).status,
+            PlanStatus::InvalidInput);
   PlannerConfig bad;
   bad.backward_factor = -1.0;
-  EXPECT_EQ(planLattice(pm, bad, free_pose, Pose2{40.0, 60.0, 0.0}).status, PlanStatus::InvalidInput);
+  EXPECT_EQ(planLattice(pm, bad, free_pose, Pose2{40.0, 60.0, 0.0}).status,
+            PlanStatus::InvalidInput);
   // Enclosed goal: the heuristic's distance field proves it before any expansion.
   const auto enclosed = planLattice(pm, {}, free_pose, Pose2{70.0, 70.0, 0.0});
   EXPECT_EQ(enclosed.status, PlanStatus::NoPath) << enclosed.message;
@@ -269,8 +271,12 @@ TEST(PlannerBehaviour, ConcurrentQueriesOnOneMapGiveTheSameResults) {
   std::vector<LatticePlanResult> ref;
   for (const auto& [s, g] : q) ref.push_back(planLattice(pm, {}, s, g));
   std::vector<LatticePlanResult> a(q.size()), b(q.size());
-  std::thread t1([&] { for (std::size_t n = 0; n < q.size(); ++n) a[n] = planLattice(pm, {}, q[n].first, q[n].second); });
-  std::thread t2([&] { for (std::size_t n = q.size(); n-- > 0;) b[n] = planLattice(pm, {}, q[n].first, q[n].second); });
+  std::thread t1([&] {
+    for (std::size_t n = 0; n < q.size(); ++n) a[n] = planLattice(pm, {}, q[n].first, q[n].second);
+  });
+  std::thread t2([&] {
+    for (std::size_t n = q.size(); n-- > 0;) b[n] = planLattice(pm, {}, q[n].first, q[n].second);
+  });
   t1.join();
   t2.join();
   for (std::size_t n = 0; n < q.size(); ++n)

@@ -8,12 +8,12 @@
 
 #include "sitenav/core/vehicle.hpp"
 #include "sitenav/grid/route_search.hpp"
-#include "sitenav/planning/site_generator.hpp"
 #include "sitenav/planning/lattice_planner.hpp"
 #include "sitenav/planning/planner.hpp"
 #include "sitenav/planning/planning_map.hpp"
-#include "sitenav/trajectory/footprint_checker.hpp"
+#include "sitenav/planning/site_generator.hpp"
 #include "sitenav/render/canvas.hpp"
+#include "sitenav/trajectory/footprint_checker.hpp"
 
 namespace sitenav {
 namespace {
@@ -67,7 +67,8 @@ TEST(SiteGenerator, FreeSpaceIsConnectedForTheMachine) {
     rs.distanceField(any, field);
     std::size_t reached = 0;
     for (float f : field) reached += f < RouteSearch::kUnreachable ? 1 : 0;
-    EXPECT_GT(static_cast<double>(reached), 0.85 * static_cast<double>(free_blocks)) << "seed " << seed;
+    EXPECT_GT(static_cast<double>(reached), 0.85 * static_cast<double>(free_blocks))
+        << "seed " << seed;
   }
 }
 
@@ -124,7 +125,8 @@ TEST(SiteGenerator, FootprintCheckSeesObstaclesUnderTheMachine) {
 // The held-out manoeuvre families: deterministic, end poses clear by 0.5 m (not yards), and
 // solvable by the planner (the families are meant to be feasible).
 TEST(ManoeuvreGenerator, FamiliesAreDeterministicClearAndPlannable) {
-  for (ManoeuvreFamily f : {ManoeuvreFamily::ParallelMove, ManoeuvreFamily::Bay, ManoeuvreFamily::DeadEnd}) {
+  for (ManoeuvreFamily f :
+       {ManoeuvreFamily::ParallelMove, ManoeuvreFamily::Bay, ManoeuvreFamily::DeadEnd}) {
     int ok = 0;
     for (std::uint64_t seed = 1; seed <= 12; ++seed) {
       const Manoeuvre m = generateManoeuvre(f, seed);

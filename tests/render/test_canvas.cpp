@@ -2,13 +2,13 @@
 // right pixels, and bad paths fail with InputError.
 #include <cairo/cairo.h>
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <limits>
 #include <random>
-#include <unistd.h>
 #include <string>
 
 #include "sitenav/grid/block_map.hpp"
@@ -262,7 +262,8 @@ TEST_F(CanvasTest, PoseIsDrawnAroundItsFootprint) {
   // The outline passes through the front-left corner's edge; far outside stays white; the
   // arrow shaft runs along the heading from the rear axle.
   const Vec2 front_mid = c.toPixel(pose.position() + Vec2(thor.length_front, 0.0));
-  const Rgba edge = pixelAt(png, static_cast<int>(front_mid.x()), static_cast<int>(front_mid.y()) - 8);
+  const Rgba edge =
+      pixelAt(png, static_cast<int>(front_mid.x()), static_cast<int>(front_mid.y()) - 8);
   EXPECT_GT(edge.r, 150);
   EXPECT_LT(edge.g, 120);
   const Vec2 shaft = c.toPixel(pose.position() + Vec2(2.0, 0.0));
@@ -366,7 +367,8 @@ TEST_F(CanvasTest, CellGridShowsOnFreeGroundOnlyAndOnlyWhenCellsAreLarge) {
     const Vec2 on = c.toPixel({3.0, 2.5});
     expectColor(pixelAt(png, static_cast<int>(std::round(on.x())), static_cast<int>(on.y())), line);
     const Vec2 inside = c.toPixel({2.5, 2.5});
-    expectColor(pixelAt(png, static_cast<int>(inside.x()), static_cast<int>(inside.y())), {1, 1, 1});
+    expectColor(pixelAt(png, static_cast<int>(inside.x()), static_cast<int>(inside.y())),
+                {1, 1, 1});
     // Covered by the obstacle cell.
     const Vec2 occ = c.toPixel({5.0, 5.5});
     expectColor(pixelAt(png, static_cast<int>(std::round(occ.x())) + 2, static_cast<int>(occ.y())),
@@ -377,7 +379,8 @@ TEST_F(CanvasTest, CellGridShowsOnFreeGroundOnlyAndOnlyWhenCellsAreLarge) {
   c.drawCellGrid(m, line, 8.0);
   c.finish();
   const Vec2 on = c.toPixel({3.0, 2.5});
-  expectColor(pixelAt(png, static_cast<int>(std::round(on.x())), static_cast<int>(on.y())), {1, 1, 1});
+  expectColor(pixelAt(png, static_cast<int>(std::round(on.x())), static_cast<int>(on.y())),
+              {1, 1, 1});
 }
 
 TEST_F(CanvasTest, NonFiniteCoordinatesAreSkippedNotFatal) {
@@ -394,7 +397,8 @@ TEST_F(CanvasTest, NonFiniteCoordinatesAreSkippedNotFatal) {
   EXPECT_NO_THROW(c.finish());
   // The piece after the NaN is still drawn; the piece across it is not.
   const Vec2 right = c.toPixel({18.0, 10.0});
-  expectColor(pixelAt(png, static_cast<int>(right.x()), static_cast<int>(right.y())), colors::kForward);
+  expectColor(pixelAt(png, static_cast<int>(right.x()), static_cast<int>(right.y())),
+              colors::kForward);
   const Vec2 gap = c.toPixel({10.0, 2.0});
   expectColor(pixelAt(png, static_cast<int>(gap.x()), static_cast<int>(gap.y())), {1, 1, 1});
 }

@@ -15,7 +15,9 @@ using namespace sitenav;
 
 namespace {
 
-RasterImage readPng(const std::string& path) { return decodePng(readFileBytes(path, 1u << 28), path); }
+RasterImage readPng(const std::string& path) {
+  return decodePng(readFileBytes(path, 1u << 28), path);
+}
 
 std::array<int, 3> rgb(const RasterImage& img, int x, int y) {
   const std::size_t k = (static_cast<std::size_t>(y) * img.width + x) * img.channels;
@@ -33,7 +35,8 @@ int count(const RasterImage& img, const std::array<int, 3>& color, int x0, int y
   for (int y = std::max(y0, 0); y < std::min(y1, img.height); ++y)
     for (int x = std::max(x0, 0); x < std::min(x1, img.width); ++x) {
       const auto p = rgb(img, x, y);
-      n += std::abs(p[0] - color[0]) <= 2 && std::abs(p[1] - color[1]) <= 2 && std::abs(p[2] - color[2]) <= 2;
+      n += std::abs(p[0] - color[0]) <= 2 && std::abs(p[1] - color[1]) <= 2 &&
+           std::abs(p[2] - color[2]) <= 2;
     }
   return n;
 }
@@ -57,8 +60,9 @@ struct CornerSite {
     c.drawPose(start, vehicle, render::colors::kStart, 3.0);
     c.drawPose(goal, vehicle, render::colors::kTarget, 3.0);
     if (!decorations) return;
-    c.drawCaption({"a title that is long enough to run over the whole map area if it were drawn there",
-                   "second line"});
+    c.drawCaption(
+        {"a title that is long enough to run over the whole map area if it were drawn there",
+         "second line"});
     c.drawLegend({{"obstacle", render::colors::kObstacle, render::Swatch::Area},
                   {"start pose", render::colors::kStart, render::Swatch::Pose},
                   {"target pose", render::colors::kTarget, render::Swatch::Pose}});
@@ -113,10 +117,11 @@ TEST(Frame, PlanPictureOfACornerStartShowsEveryLegendColour) {
   test::TempDir dir;
   // 60 x 40 m, an obstacle in the middle; Thor starts in the upper-left corner of the yard.
   const std::string map = dir.file("corner.grid", test::fencedGrid(60, 40, [](int c, int r) {
-    return c >= 28 && c < 32 && r >= 12 && r < 30;
-  }));
+                                     return c >= 28 && c < 32 && r >= 12 && r < 30;
+                                   }));
   const std::string png = dir.path("plan.png");
-  const auto r = test::runCli(dir, "plan --map " + map + " --start 8,32,0 --goal 50,10,-90 --image " + png);
+  const auto r =
+      test::runCli(dir, "plan --map " + map + " --start 8,32,0 --goal 50,10,-90 --image " + png);
   ASSERT_EQ(r.code, 0) << r.out << r.err;
   const RasterImage img = readPng(png);
   const render::Frame f = render::Frame::standard(2);
@@ -127,15 +132,18 @@ TEST(Frame, PlanPictureOfACornerStartShowsEveryLegendColour) {
   // The start pose (rear axle at 8, 32; Thor reaches 6 m ahead, 3 m behind): its colour inside
   // the map area around it, which no band overlaps.
   const auto px = [&](double x, double y) {
-    return std::array<int, 2>{f.left + static_cast<int>(x * ppm), f.top + static_cast<int>((40.0 - y) * ppm)};
+    return std::array<int, 2>{f.left + static_cast<int>(x * ppm),
+                              f.top + static_cast<int>((40.0 - y) * ppm)};
   };
   const auto lo = px(4.0, 35.0), hi = px(15.0, 29.0);
   EXPECT_GT(count(img, rgb(render::colors::kStart), lo[0], lo[1], hi[0], hi[1]), 50);
   // Every colour of the legend appears in the right band (swatches), the title in the top band.
   const int band_x = img.width - f.right;
-  for (const render::Color& c : {render::colors::kObstacle, render::colors::kGrown, render::colors::kForward,
-                                 render::colors::kStart, render::colors::kTarget, render::colors::kBackward})
-    EXPECT_GT(count(img, rgb(c), band_x, f.top, img.width, img.height), 5) << c.r << " " << c.g << " " << c.b;
+  for (const render::Color& c :
+       {render::colors::kObstacle, render::colors::kGrown, render::colors::kForward,
+        render::colors::kStart, render::colors::kTarget, render::colors::kBackward})
+    EXPECT_GT(count(img, rgb(c), band_x, f.top, img.width, img.height), 5)
+        << c.r << " " << c.g << " " << c.b;
   EXPECT_GT(count(img, {0, 0, 0}, 0, 0, img.width, f.top), 100);
 }
 

@@ -16,7 +16,8 @@ using namespace sitenav;
 namespace {
 
 MonteCarloSummary longDrive(const char* scenario, bool settle) {
-  io::Scenario sc = io::loadScenario((test::sourceDir() / "scenarios" / "paper" / scenario).string());
+  io::Scenario sc =
+      io::loadScenario((test::sourceDir() / "scenarios" / "paper" / scenario).string());
   sc.controller.settle = settle;
   const io::PreparedScenario p = io::prepareScenario(sc);
   EXPECT_TRUE(static_cast<bool>(p.plan)) << scenario;
@@ -34,8 +35,9 @@ MonteCarloSummary longDrive(const char* scenario, bool settle) {
 TEST(NoisyArrival, YawNoiseOf20DegreesCostsLessThan20Percent) {
   const MonteCarloSummary a = longDrive("fig16_passages_gps1_ekf.yaml", true);
   const MonteCarloSummary b = longDrive("fig19_passages_gps1_yaw20_ekf.yaml", true);
-  std::printf("0.25 deg: p50 %.3f p95 %.3f; 20 deg: p50 %.3f p95 %.3f\n", a.final_position_error_m.p50,
-              a.final_position_error_m.p95, b.final_position_error_m.p50, b.final_position_error_m.p95);
+  std::printf("0.25 deg: p50 %.3f p95 %.3f; 20 deg: p50 %.3f p95 %.3f\n",
+              a.final_position_error_m.p50, a.final_position_error_m.p95,
+              b.final_position_error_m.p50, b.final_position_error_m.p95);
   EXPECT_EQ(a.reached, a.runs);
   EXPECT_EQ(b.reached, b.runs);
   EXPECT_EQ(a.contacts + b.contacts, 0);

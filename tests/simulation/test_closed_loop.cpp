@@ -37,21 +37,31 @@ std::vector<PathSegment> course(int which) {
   switch (which) {
     case 0:  // a bend
       s.push_back({F, {{5, 5, 0}}});
-      line(s[0].waypoints, 10, F); arc(s[0].waypoints, R, kPi / 2, 6, F); line(s[0].waypoints, 20, F);
+      line(s[0].waypoints, 10, F);
+      arc(s[0].waypoints, R, kPi / 2, 6, F);
+      line(s[0].waypoints, 20, F);
       break;
     case 1:  // parallel move: forward S out, reverse S back
       s.push_back({F, {{5, 5, 0}}});
-      line(s[0].waypoints, 3, F); arc(s[0].waypoints, R, kPi / 4, 3, F); arc(s[0].waypoints, R, -kPi / 4, 3, F);
+      line(s[0].waypoints, 3, F);
+      arc(s[0].waypoints, R, kPi / 4, 3, F);
+      arc(s[0].waypoints, R, -kPi / 4, 3, F);
       line(s[0].waypoints, 4, F);
       s.push_back({B, {s[0].waypoints.back()}});
-      line(s[1].waypoints, 4, B); arc(s[1].waypoints, R, kPi / 4, 3, B); arc(s[1].waypoints, R, -kPi / 4, 3, B);
+      line(s[1].waypoints, 4, B);
+      arc(s[1].waypoints, R, kPi / 4, 3, B);
+      arc(s[1].waypoints, R, -kPi / 4, 3, B);
       line(s[1].waypoints, 8, B);
       break;
     default:  // reverse around a bend, then forward around another
       s.push_back({B, {{40, 40, 0}}});
-      line(s[0].waypoints, 5, B); arc(s[0].waypoints, R, -kPi / 2, 6, B); line(s[0].waypoints, 5, B);
+      line(s[0].waypoints, 5, B);
+      arc(s[0].waypoints, R, -kPi / 2, 6, B);
+      line(s[0].waypoints, 5, B);
       s.push_back({F, {s[0].waypoints.back()}});
-      line(s[1].waypoints, 5, F); arc(s[1].waypoints, R, kPi / 2, 6, F); line(s[1].waypoints, 15, F);
+      line(s[1].waypoints, 5, F);
+      arc(s[1].waypoints, R, kPi / 2, 6, F);
+      line(s[1].waypoints, 15, F);
       break;
   }
   return s;
@@ -75,7 +85,8 @@ void expectGolden(const SimResult& r, const std::string& what) {
   for (std::size_t i = 0; i < r.trace.size(); ++i) {
     const TraceRow& t = r.trace[i];
     ASSERT_TRUE(std::isfinite(t.t) && std::isfinite(t.x) && std::isfinite(t.y) &&
-                std::isfinite(t.yaw) && std::isfinite(t.v) && std::isfinite(t.steer)) << what << " row " << i;
+                std::isfinite(t.yaw) && std::isfinite(t.v) && std::isfinite(t.steer))
+        << what << " row " << i;
     if (i > 0) {
       ASSERT_GT(t.t, r.trace[i - 1].t) << what << " row " << i;
     }
@@ -154,4 +165,3 @@ TEST(ClosedLoop, TimeoutAndEmptyTrajectory) {
   EXPECT_EQ(simulate(empty, SimulationConfig{}).status, SimStatus::NoPath);
   EXPECT_STREQ(toString(SimStatus::StoppedShort), "stopped_short");
 }
-

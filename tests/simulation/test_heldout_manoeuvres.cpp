@@ -24,7 +24,8 @@ io::Scenario scenarioFor(const Manoeuvre& m, const std::string& localization) {
   return io::parseScenario(text, "heldout.yaml", ".");
 }
 
-std::vector<SimResult> drive(ManoeuvreFamily f, std::uint64_t seed, const std::string& loc, int runs) {
+std::vector<SimResult> drive(ManoeuvreFamily f, std::uint64_t seed, const std::string& loc,
+                             int runs) {
   const Manoeuvre m = generateManoeuvre(f, seed);
   const io::Scenario sc = scenarioFor(m, loc);
   const io::PreparedScenario p = io::prepareScenario(sc, m.map);
@@ -42,7 +43,8 @@ std::vector<SimResult> drive(ManoeuvreFamily f, std::uint64_t seed, const std::s
 }  // namespace
 
 TEST(HeldoutManoeuvres, ExactLocalizationEndsOnTheMark) {
-  for (ManoeuvreFamily f : {ManoeuvreFamily::ParallelMove, ManoeuvreFamily::Bay, ManoeuvreFamily::DeadEnd}) {
+  for (ManoeuvreFamily f :
+       {ManoeuvreFamily::ParallelMove, ManoeuvreFamily::Bay, ManoeuvreFamily::DeadEnd}) {
     for (std::uint64_t seed = 501; seed <= 508; ++seed) {
       for (const SimResult& r : drive(f, seed, "{ mode: exact }", 1)) {
         EXPECT_EQ(r.status, SimStatus::Reached) << toString(f) << " " << seed << ": " << r.message;
@@ -58,7 +60,8 @@ static void expectNeverTouches(const std::string& mode) {
   int reached = 0, uncertain = 0, total = 0;
   long samples = 0, inside = 0;
   const std::string loc = "{ mode: " + mode + ", gps_sigma_m: 1.0, gps_correlation_time_s: 60 }";
-  for (ManoeuvreFamily f : {ManoeuvreFamily::ParallelMove, ManoeuvreFamily::Bay, ManoeuvreFamily::DeadEnd}) {
+  for (ManoeuvreFamily f :
+       {ManoeuvreFamily::ParallelMove, ManoeuvreFamily::Bay, ManoeuvreFamily::DeadEnd}) {
     for (std::uint64_t seed = 601; seed <= 603; ++seed) {
       for (const SimResult& r : drive(f, seed, loc, 6)) {
         ++total;
@@ -84,8 +87,9 @@ static void expectNeverTouches(const std::string& mode) {
   // The filter's sigma is honest over the runs (the issue's >= 90 %); a single run of a
   // correlated error may spend long stretches outside 2 sigma.
   ASSERT_GT(samples, 0);
-  std::printf("%s: %d runs: %d reached, %d stopped uncertain; true error within 2 sigma %.1f %%\n", mode.c_str(),
-              total, reached, uncertain, 100.0 * static_cast<double>(inside) / static_cast<double>(samples));
+  std::printf("%s: %d runs: %d reached, %d stopped uncertain; true error within 2 sigma %.1f %%\n",
+              mode.c_str(), total, reached, uncertain,
+              100.0 * static_cast<double>(inside) / static_cast<double>(samples));
   EXPECT_GE(static_cast<double>(inside) / static_cast<double>(samples), 0.9);
 }
 
@@ -93,4 +97,6 @@ TEST(HeldoutManoeuvres, CorrelatedGnssNeverTouches) { expectNeverTouches("ekf");
 
 // The paper's localizer (the latest fix as it is, its sigma grown by the distance driven since):
 // never stopped_short either; what it cannot resolve it reports as stopped_uncertain.
-TEST(HeldoutManoeuvres, CorrelatedGnssNeverTouchesWithTheSimpleLocalizer) { expectNeverTouches("simple"); }
+TEST(HeldoutManoeuvres, CorrelatedGnssNeverTouchesWithTheSimpleLocalizer) {
+  expectNeverTouches("simple");
+}

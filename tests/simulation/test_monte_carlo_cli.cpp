@@ -102,12 +102,13 @@ TEST_F(SimulateCli, RunsJsonIdenticalWithOneAndTwoThreads) {
     for (auto& r : (*j)["runs"]) r.erase("planning_time_ms");
   EXPECT_EQ(ja["runs"], jb["runs"]);
   EXPECT_EQ(ja["summary"], jb["summary"]);
-  for (const char* key : {"success_rate", "final_position_error_m", "final_heading_error_deg",
-                          "rms_lateral_error_m", "max_lateral_error_m", "min_clearance_m", "contacts"})
+  for (const char* key :
+       {"success_rate", "final_position_error_m", "final_heading_error_deg", "rms_lateral_error_m",
+        "max_lateral_error_m", "min_clearance_m", "contacts"})
     EXPECT_TRUE(ja["summary"].contains(key)) << key;
-  for (const char* key : {"status", "final_position_error_m", "final_heading_error_deg",
-                          "rms_lateral_error_m", "max_lateral_error_m", "min_clearance_m",
-                          "duration_s", "distance_m", "seed"})
+  for (const char* key :
+       {"status", "final_position_error_m", "final_heading_error_deg", "rms_lateral_error_m",
+        "max_lateral_error_m", "min_clearance_m", "duration_s", "distance_m", "seed"})
     EXPECT_TRUE(ja["runs"][0].contains(key)) << key;
   EXPECT_FALSE(ja["runs"][0].contains("trace"));
   EXPECT_NE(ja["runs"][0]["seed"], ja["runs"][1]["seed"]);

@@ -99,7 +99,8 @@ TEST(Navigation, AClosedPassageWithoutADetourEndsBlocked) {
   EXPECT_GT(r.min_clearance_m, 0.0);
   for (const ReplanRecord& rec : r.replan_records) EXPECT_FALSE(rec.ok);
   // No replan storm: at most one try per replan_retry_s.
-  EXPECT_LE(r.replans, static_cast<int>(p.navigator.blocked_after_s / p.navigator.replan_retry_s) + 2);
+  EXPECT_LE(r.replans,
+            static_cast<int>(p.navigator.blocked_after_s / p.navigator.replan_retry_s) + 2);
 }
 
 TEST(Navigation, APassageClosedAndReopenedIsWaitedFor) {
@@ -117,10 +118,11 @@ TEST(Navigation, APassageClosedAndReopenedIsWaitedFor) {
 
 TEST(Navigation, AMoverCrossingTheRouteIsYieldedTo) {
   NavigationProblem p = yard(false);
-  p.dynamics.movers = {truck({Vec2(45.0, 58.0), Vec2(45.0, 2.0)}, 1.5)};  // crosses x 45 at about t = 19 s
+  p.dynamics.movers = {
+      truck({Vec2(45.0, 58.0), Vec2(45.0, 2.0)}, 1.5)};  // crosses x 45 at about t = 19 s
   const SimResult r = simulateNavigation(p, config());
   EXPECT_EQ(r.status, SimStatus::Reached) << r.message;
-  EXPECT_GT(r.wait_s, 1.0);         // it stopped for the truck
+  EXPECT_GT(r.wait_s, 1.0);  // it stopped for the truck
   EXPECT_GT(r.min_clearance_m, 0.0);
   EXPECT_EQ(r.mover_contacts, 0);
 }
@@ -130,7 +132,8 @@ TEST(Navigation, AMoverParkedBesideTheRouteIsTakenIntoTheMapAndDrivenAround) {
   // along y 30 (the machine's footprint reaches y 28.7): the 1 m the machine keeps from movers
   // does not fit, but a way round it does.
   NavigationProblem p = yard(false);
-  p.dynamics.movers = {truck({Vec2(40.0, 2.0), Vec2(40.0, 24.2)}, 1.5)};  // parked: its front at y 28.2
+  p.dynamics.movers = {
+      truck({Vec2(40.0, 2.0), Vec2(40.0, 24.2)}, 1.5)};  // parked: its front at y 28.2
   const SimResult r = simulateNavigation(p, config());
   EXPECT_EQ(r.status, SimStatus::Reached) << r.message;
   ASSERT_FALSE(r.replan_records.empty());
@@ -174,7 +177,8 @@ void expectFamily(LiveFamily f, LocalizationMode mode) {
     c.localization = mode;
     c.seed = seed;
     const SimResult r = simulateNavigation(p, c);
-    const std::string what = std::string(toString(f)) + " " + std::to_string(seed) + ": " + r.message;
+    const std::string what =
+        std::string(toString(f)) + " " + std::to_string(seed) + ": " + r.message;
     EXPECT_GT(r.min_clearance_m, 0.0) << what;
     EXPECT_EQ(r.status, s.path_exists ? SimStatus::Reached : SimStatus::Blocked) << what;
     if (!s.path_exists) {
@@ -188,6 +192,7 @@ class LiveFamilies : public ::testing::TestWithParam<LiveFamily> {};
 TEST_P(LiveFamilies, ExactLocalization) { expectFamily(GetParam(), LocalizationMode::Exact); }
 TEST_P(LiveFamilies, EkfWithWhiteGnss) { expectFamily(GetParam(), LocalizationMode::Ekf); }
 INSTANTIATE_TEST_SUITE_P(Navigation, LiveFamilies,
-                         ::testing::Values(LiveFamily::PileOnRoute, LiveFamily::ClosedDetour, LiveFamily::ClosedNoDetour,
-                                           LiveFamily::ClosedReopened, LiveFamily::MoverCrossing, LiveFamily::MoverAlong),
+                         ::testing::Values(LiveFamily::PileOnRoute, LiveFamily::ClosedDetour,
+                                           LiveFamily::ClosedNoDetour, LiveFamily::ClosedReopened,
+                                           LiveFamily::MoverCrossing, LiveFamily::MoverAlong),
                          [](const auto& info) { return std::string(toString(info.param)); });

@@ -7,10 +7,10 @@
 #include <memory>
 #include <string>
 
-#include "sitenav/planning/site_generator.hpp"
 #include "sitenav/io/map_io.hpp"
 #include "sitenav/io/scenario_io.hpp"
 #include "sitenav/planning/planner.hpp"
+#include "sitenav/planning/site_generator.hpp"
 #include "sitenav/simulation/simulator.hpp"
 #include "support/test_data.hpp"
 

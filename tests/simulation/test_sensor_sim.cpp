@@ -7,8 +7,8 @@
 #include <vector>
 
 #include "sitenav/localization/localizer.hpp"
-#include "sitenav/simulation/sensor_sim.hpp"
 #include "sitenav/localization/sensor_config.hpp"
+#include "sitenav/simulation/sensor_sim.hpp"
 
 namespace sitenav {
 namespace {
@@ -100,7 +100,8 @@ TEST(SensorSimulator, RatesAndOrder) {
   EXPECT_EQ(r.gps.size(), 101u);  // t = 0, 0.1, ..., 10
   EXPECT_EQ(r.yaw.size(), 501u);
   EXPECT_EQ(r.odo.size(), 501u);
-  for (std::size_t i = 1; i < r.gps.size(); ++i) EXPECT_NEAR(r.gps[i].t - r.gps[i - 1].t, 0.1, 1e-9);
+  for (std::size_t i = 1; i < r.gps.size(); ++i)
+    EXPECT_NEAR(r.gps[i].t - r.gps[i - 1].t, 0.1, 1e-9);
   // A rate that is not a multiple of the step: 3 Hz on 0.01 s steps, each within one step.
   c.gps_rate_hz = 3.0;
   const Recorder q = drive(c, 1, 10.0, Pose2{});
@@ -155,7 +156,7 @@ TEST(SensorSimulator, ImuOdometryAndGyroNoise) {
   c.odometry_scale_error = 0.02;
   c.gyro_sigma = 0.01;
   c.gyro_bias = 0.003;
-  const Pose2 truth{0.0, 0.0, kPi - 0.1};  // near the cut: the noise must wrap
+  const Pose2 truth{0.0, 0.0, kPi - 0.1};                   // near the cut: the noise must wrap
   const Recorder r = drive(c, 5, 400.0, truth, 1.0, 0.05);  // 20001 samples each
   std::vector<double> dyaw, v, w;
   for (const auto& [t, y] : r.yaw) {

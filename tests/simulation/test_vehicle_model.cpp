@@ -44,8 +44,10 @@ TEST(VehicleModel, SteadyStateCircleRadiusIsWheelbaseOverTanDelta) {
       for (int i = 0; i < 12000; ++i) {
         m.step({v, delta});
         const Pose2& q = m.state().pose;
-        minx = std::min(minx, q.x); maxx = std::max(maxx, q.x);
-        miny = std::min(miny, q.y); maxy = std::max(maxy, q.y);
+        minx = std::min(minx, q.x);
+        maxx = std::max(maxx, q.x);
+        miny = std::min(miny, q.y);
+        maxy = std::max(maxy, q.y);
       }
       const double r = p.wheelbase / std::tan(std::abs(delta));
       EXPECT_NEAR((maxx - minx) / 2.0, r, 1e-3) << delta_deg << " " << v;

@@ -45,7 +45,9 @@ inline CliRun runCliIn(const std::string& folder, const std::string& args) {
 }
 
 /// runCliIn with the output files in a TempDir.
-inline CliRun runCli(const TempDir& dir, const std::string& args) { return runCliIn(dir.path(""), args); }
+inline CliRun runCli(const TempDir& dir, const std::string& args) {
+  return runCliIn(dir.path(""), args);
+}
 
 /// An ASCII `.grid` of `cols` x `rows` cells of 1 m, fenced; `fill(col, row_from_top)` adds more.
 template <class F>

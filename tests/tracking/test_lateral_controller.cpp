@@ -155,7 +155,9 @@ TEST(SpeedProfile, BrakesToCreepAtEverySegmentEnd) {
   // The braking ramp respects the deceleration: v^2 <= creep^2 + 2 a (s_end - s - creep_dist).
   for (double s = 0.0; s < 39.0; s += 0.1) {
     const double rem = std::max(0.0, 40.0 - c.creep_distance - s);
-    EXPECT_LE(p.speedAt(0, s), std::sqrt(c.creep_speed * c.creep_speed + 2.0 * c.deceleration * rem) + 0.02) << s;
+    EXPECT_LE(p.speedAt(0, s),
+              std::sqrt(c.creep_speed * c.creep_speed + 2.0 * c.deceleration * rem) + 0.02)
+        << s;
   }
   // The stop is called with the stopping distance ahead.
   EXPECT_FALSE(p.shouldStop(1.0, 0.12, 0.05));
@@ -163,8 +165,8 @@ TEST(SpeedProfile, BrakesToCreepAtEverySegmentEnd) {
 }
 
 TEST(SpeedProfile, SlowerOnBends) {
-  std::vector<PathSegment> segs{{Gear::Forward,
-                                 {{0, 0, 0}, {20, 0, 0}, {26, 6, kPi / 2}, {26, 30, kPi / 2}}}};
+  std::vector<PathSegment> segs{
+      {Gear::Forward, {{0, 0, 0}, {20, 0, 0}, {26, 6, kPi / 2}, {26, 30, kPi / 2}}}};
   const Trajectory t = interpolatePath(segs);
   VehicleParams v;
   ControllerConfig c;
@@ -173,7 +175,8 @@ TEST(SpeedProfile, SlowerOnBends) {
   for (double s = 0.0; s < curve.length(); s += 0.25) {
     const double k = std::abs(curve.curvature(curve.paramAtArcLength(s)));
     if (k > 1e-6) {
-      EXPECT_LE(p.speedAt(0, s), std::max(c.creep_speed, std::sqrt(c.max_lateral_acceleration / k)) + 1e-9);
+      EXPECT_LE(p.speedAt(0, s),
+                std::max(c.creep_speed, std::sqrt(c.max_lateral_acceleration / k)) + 1e-9);
     }
   }
 }

@@ -17,17 +17,18 @@ namespace {
 struct Drive {
   FollowerStatus status = FollowerStatus::Driving;
   AbortReason abort = AbortReason::None;
-  double settle_time = 0.0;       ///< [s] the follower's own count
-  double settle_along = -1.0;     ///< [m] x of the machine when it first settled (-1: never)
+  double settle_time = 0.0;    ///< [s] the follower's own count
+  double settle_along = -1.0;  ///< [m] x of the machine when it first settled (-1: never)
   double final_x = 0.0;
-  double final_sigma = 0.0;       ///< [m] sigma when the hold ended (or at the end)
+  double final_sigma = 0.0;  ///< [m] sigma when the hold ended (or at the end)
   double duration = 0.0;
 };
 
 /// A straight 30 m forward segment along x from (0, 0). `sigma(t, standing, sigma_prev)`
 /// returns the position sigma to report at each control period.
 Drive drive(const ControllerConfig& cfg, double sigma0,
-            const std::function<double(double, bool, double)>& sigma_law, double lateral_offset = 0.0) {
+            const std::function<double(double, bool, double)>& sigma_law,
+            double lateral_offset = 0.0) {
   std::vector<PathSegment> segs{{Gear::Forward, {{0, 0, 0}, {10, 0, 0}, {20, 0, 0}, {30, 0, 0}}}};
   PathFollower f(interpolatePath(segs), VehicleParams{}, cfg);
   VehicleModel m(VehicleParams{}, 0.01);
@@ -93,7 +94,8 @@ TEST(Settle, HoldIsBoundedInTime) {
   cfg.settle_max_time = 12.0;
   // Shrinking, but too slowly to reach settle_sigma within the bound (and fast enough to pass
   // the "still improving" check): the hold ends at settle_max_time.
-  const Drive d = drive(cfg, 0.3, [](double, bool standing, double s) { return standing ? s * 0.998 : s; });
+  const Drive d =
+      drive(cfg, 0.3, [](double, bool standing, double s) { return standing ? s * 0.998 : s; });
   EXPECT_EQ(d.status, FollowerStatus::Reached);
   EXPECT_NEAR(d.settle_time, 12.0, 0.2);
 }
@@ -131,12 +133,16 @@ TEST(Settle, LateralAbortScalesWithTheEstimatesSigma) {
   cfg.settle = false;
   // The estimate 5 m beside the path: with sigma 0 that is beyond the 3 m limit; with sigma 2 m
   // it is within 6 sigma = 12 m and the follower drives on (and reaches, by its estimate: no).
-  const Drive exact = drive(cfg, 0.0, [](double, bool, double s) { return s; }, 5.0);
+  const Drive exact = drive(
+      cfg, 0.0, [](double, bool, double s) { return s; }, 5.0);
   EXPECT_EQ(exact.status, FollowerStatus::Aborted);
   EXPECT_EQ(exact.abort, AbortReason::LateralErrorLimit);
-  const Drive noisy = drive(cfg, 2.0, [](double, bool, double s) { return s; }, 5.0);
+  const Drive noisy = drive(
+      cfg, 2.0, [](double, bool, double s) { return s; }, 5.0);
   EXPECT_NE(noisy.abort, AbortReason::LateralErrorLimit);
   cfg.lateral_abort_sigmas = 1.0;  // 2 m < 5 m: aborts again
-  EXPECT_EQ(drive(cfg, 2.0, [](double, bool, double s) { return s; }, 5.0).abort,
+  EXPECT_EQ(drive(
+                cfg, 2.0, [](double, bool, double s) { return s; }, 5.0)
+                .abort,
             AbortReason::LateralErrorLimit);
 }

@@ -20,17 +20,18 @@ namespace {
 struct Outcome {
   FollowerStatus status = FollowerStatus::Driving;
   AbortReason abort = AbortReason::None;
-  double t = 0.0;         ///< [s] when it ended
-  double final_x = 0.0;   ///< [m]
-  double waited = 0.0;    ///< [s] the follower's own count
+  double t = 0.0;               ///< [s] when it ended
+  double final_x = 0.0;         ///< [m]
+  double waited = 0.0;          ///< [s] the follower's own count
   double waiting_max_x = -1.0;  ///< [m] the farthest x at which it stood waiting for localization
 };
 
 /// A 30 m straight forward drive along y = 15 past a wall piece at x 20..26, y 17..18: the
 /// footprint (half width 1.275 m) keeps 0.725 m from it. `law(t)` gives (sigma, fix age).
-Outcome driveBy(const std::function<std::pair<double, double>(double, bool)>& law,
-               const ControllerConfig& cfg = {},
-               const std::function<double(double)>& lateral_offset = [](double) { return 0.0; }) {
+Outcome driveBy(
+    const std::function<std::pair<double, double>(double, bool)>& law,
+    const ControllerConfig& cfg = {},
+    const std::function<double(double)>& lateral_offset = [](double) { return 0.0; }) {
   GridMap map(60, 30, 1.0);
   for (int i = 20; i < 26; ++i) map.set(i, 17, true);
   const VehicleParams vehicle;
@@ -80,9 +81,8 @@ TEST(UncertaintyWait, FixesThatNoLongerShrinkSigmaEndTheWait) {
 
 TEST(UncertaintyWait, AnOutageIsWaitedOutUntilTheFixReturns) {
   // The same sigma in an outage of 90 s (no fix: the age grows), then RTK again (2 cm).
-  const Outcome o = driveBy([](double t, bool) {
-    return t < 90.0 ? std::make_pair(0.3, t) : std::make_pair(0.02, 0.0);
-  });
+  const Outcome o = driveBy(
+      [](double t, bool) { return t < 90.0 ? std::make_pair(0.3, t) : std::make_pair(0.02, 0.0); });
   EXPECT_EQ(o.status, FollowerStatus::Reached);
   EXPECT_GT(o.waited, 30.0);  // it stood through the outage instead of giving up after ~10 s
   EXPECT_NEAR(o.final_x, 35.0, 0.3);
@@ -113,8 +113,10 @@ TEST(UncertaintyWait, AnEstimateThatWalksOffThePathWhileTheMachineStandsIsTheLoc
   // machine stands and waits; meanwhile its estimate wanders 4 m to the side (a correlated
   // error). It did not leave its path: the run ends stopped_uncertain (localization), not as a
   // lateral-error abort of the drive.
-  const Outcome o = driveBy([](double t, bool) { return std::make_pair(0.5 * std::exp(-t / 300.0), 0.0); }, ControllerConfig{},
-                            [](double t) { return t < 20.0 ? 0.0 : std::min(4.0, 0.2 * (t - 20.0)); });
+  const Outcome o =
+      driveBy([](double t, bool) { return std::make_pair(0.5 * std::exp(-t / 300.0), 0.0); },
+              ControllerConfig{},
+              [](double t) { return t < 20.0 ? 0.0 : std::min(4.0, 0.2 * (t - 20.0)); });
   EXPECT_EQ(o.status, FollowerStatus::StoppedUncertain);
   EXPECT_EQ(o.abort, AbortReason::Localization);
   EXPECT_LT(o.final_x + 6.0, 20.0);

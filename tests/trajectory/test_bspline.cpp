@@ -42,9 +42,11 @@ TEST(BSpline, BezierSpanMatchesBernsteinForm) {
   const CubicBSpline s({0, 0, 0, 0, 2, 2, 2, 2}, c);
   for (double u = 0; u <= 2.0; u += 0.125) {
     const double t = u / 2.0, m = 1 - t;
-    const Vec2 b = m * m * m * c[0] + 3 * m * m * t * c[1] + 3 * m * t * t * c[2] + t * t * t * c[3];
+    const Vec2 b =
+        m * m * m * c[0] + 3 * m * m * t * c[1] + 3 * m * t * t * c[2] + t * t * t * c[3];
     EXPECT_NEAR((s.point(u) - b).norm(), 0.0, 1e-12);
-    const Vec2 db = 3 * (m * m * (c[1] - c[0]) + 2 * m * t * (c[2] - c[1]) + t * t * (c[3] - c[2])) / 2.0;
+    const Vec2 db =
+        3 * (m * m * (c[1] - c[0]) + 2 * m * t * (c[2] - c[1]) + t * t * (c[3] - c[2])) / 2.0;
     EXPECT_NEAR((s.derivative(u) - db).norm(), 0.0, 1e-12);
     const Vec2 ddb = 6 * (m * (c[2] - 2 * c[1] + c[0]) + t * (c[3] - 2 * c[2] + c[1])) / 4.0;
     EXPECT_NEAR((s.derivative(u, 2) - ddb).norm(), 0.0, 1e-12);
@@ -190,8 +192,8 @@ TEST(LocalInterpolation, MeasuredTensionOfTheSpec) {
   // docs/TRAJECTORY.md: the lattice 90-degree turn peaks at ~0.39 1/m for b = 4 m; without the
   // waypoint (b, 2b) 0.215 (the figures of docs/TRAJECTORY.md are reproduced with (-2b, 0) kept).
   const double b = 4.0;
-  const std::vector<Pose2> full = {{-2 * b, 0, 0}, {0, 0, 0}, {b, b, kPi / 4}, {b, 2 * b, kPi / 2},
-                                   {b, 4 * b, kPi / 2}};
+  const std::vector<Pose2> full = {
+      {-2 * b, 0, 0}, {0, 0, 0}, {b, b, kPi / 4}, {b, 2 * b, kPi / 2}, {b, 4 * b, kPi / 2}};
   const std::vector<Pose2> thin = {{-2 * b, 0, 0}, {0, 0, 0}, {b, b, kPi / 4}, {b, 4 * b, kPi / 2}};
   EXPECT_NEAR(interpolateWaypoints(full, Gear::Forward).maxAbsCurvature(400), 0.39, 0.01);
   EXPECT_NEAR(interpolateWaypoints(thin, Gear::Forward).maxAbsCurvature(400), 0.215, 0.005);
@@ -201,7 +203,8 @@ TEST(ClosestPoint, AgreesWithDenseBruteForce) {
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> off(-15, 15);
   for (int trial = 0; trial < 60; ++trial) {
-    const CubicBSpline s = interpolateWaypoints(randomWaypoints(rng, 3 + trial % 10), Gear::Forward);
+    const CubicBSpline s =
+        interpolateWaypoints(randomWaypoints(rng, 3 + trial % 10), Gear::Forward);
     // Dense brute force, then a golden-section polish of the best sample: ground truth.
     const int n = 20000;
     for (int qi = 0; qi < 10; ++qi) {
@@ -216,7 +219,10 @@ TEST(ClosestPoint, AgreesWithDenseBruteForce) {
       double lo = std::max(0.0, (bi - 1.0) / n), hi = std::min(1.0, (bi + 1.0) / n);
       for (int it = 0; it < 100; ++it) {
         const double m1 = lo + (hi - lo) / 3, m2 = hi - (hi - lo) / 3;
-        if ((s.point(m1) - q).norm() < (s.point(m2) - q).norm()) hi = m2; else lo = m1;
+        if ((s.point(m1) - q).norm() < (s.point(m2) - q).norm())
+          hi = m2;
+        else
+          lo = m1;
       }
       const double truth = std::min(bd, (s.point(0.5 * (lo + hi)) - q).norm());
       const ClosestPoint cp = s.closestPoint(q);
@@ -231,8 +237,8 @@ TEST(ClosestPoint, AgreesWithDenseBruteForce) {
 
 TEST(ClosestPoint, WindowedFollowsSelfCrossingPath) {
   // A loop that crosses itself at the origin: figure-eight-like waypoint sequence.
-  const std::vector<Pose2> w = {{-20, 0, 0},        {0, 0, 0},       {10, 10, kPi / 2},
-                                {0, 20, kPi},       {-10, 10, -kPi / 2}, {0, 0, -kPi / 4 + 0.0},
+  const std::vector<Pose2> w = {{-20, 0, 0},       {0, 0, 0},           {10, 10, kPi / 2},
+                                {0, 20, kPi},      {-10, 10, -kPi / 2}, {0, 0, -kPi / 4 + 0.0},
                                 {0, -20, -kPi / 2}};
   std::vector<Pose2> ww = w;
   ww[5].yaw = -kPi / 2;

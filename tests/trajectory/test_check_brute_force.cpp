@@ -164,7 +164,8 @@ TEST(CheckPoses, SpacingAndCurveAgreement) {
         if (i == 0 || ps[i - 1].segment != ps[i].segment) {
           EXPECT_EQ(ps[i].u, cv.uMin());
           if (i > 0) {
-            EXPECT_EQ(ps[i - 1].u, t.segments()[static_cast<std::size_t>(ps[i - 1].segment)].curve.uMax());
+            EXPECT_EQ(ps[i - 1].u,
+                      t.segments()[static_cast<std::size_t>(ps[i - 1].segment)].curve.uMax());
           }
           continue;
         }
@@ -232,7 +233,8 @@ TEST(FootprintCheck, AgreesWithBruteForceOnRandomSites) {
       ++far_minimum;
     }
     const auto& sp = t.segments()[static_cast<std::size_t>(c.min_clearance_at.segment)];
-    EXPECT_LT((c.min_clearance_at.pose.position() - sp.curve.point(c.min_clearance_at.u)).norm(), 1e-9);
+    EXPECT_LT((c.min_clearance_at.pose.position() - sp.curve.point(c.min_clearance_at.u)).norm(),
+              1e-9);
 
     // Curvature at every pose from the derivatives: the maximum and every run over the limit.
     const std::size_t kmax = static_cast<std::size_t>(
@@ -249,14 +251,17 @@ TEST(FootprintCheck, AgreesWithBruteForceOnRandomSites) {
       EXPECT_GE(q, run.first);
       EXPECT_LE(q, run.last);
       // Near a cusp both bases lose digits: relative.
-      EXPECT_NEAR(c.curvature_excess[r].value, b.kappa[run.worst], 1e-7 * (1.0 + b.kappa[run.worst]));
+      EXPECT_NEAR(c.curvature_excess[r].value, b.kappa[run.worst],
+                  1e-7 * (1.0 + b.kappa[run.worst]));
     }
     with_excess += !c.curvature_excess.empty();
     // Reported arc lengths are the curve's.
     for (const CheckViolation& x : c.contacts) {
       double s0 = 0.0;
-      for (int k = 0; k < x.segment; ++k) s0 += t.segments()[static_cast<std::size_t>(k)].curve.length();
-      EXPECT_NEAR(x.s, s0 + t.segments()[static_cast<std::size_t>(x.segment)].curve.arcLengthAt(x.u), 1e-9);
+      for (int k = 0; k < x.segment; ++k)
+        s0 += t.segments()[static_cast<std::size_t>(k)].curve.length();
+      EXPECT_NEAR(
+          x.s, s0 + t.segments()[static_cast<std::size_t>(x.segment)].curve.arcLengthAt(x.u), 1e-9);
     }
   }
   // The seeds exercise every branch.
@@ -284,13 +289,16 @@ TEST(FootprintCheck, NeverMissesAContactBetweenItsPoses) {
     const double kmax = std::max(t.maxAbsCurvature(0.01), c.max_abs_curvature);
     const double tol = 0.5 * o.spacing * (1.0 + r_far * kmax) + 1e-9;
     double brute_min = kHuge;
-    for (const TrajectorySample& smp : t.sample(0.02)) brute_min = std::min(brute_min, fc.clearance(smp.pose, kHuge));
+    for (const TrajectorySample& smp : t.sample(0.02))
+      brute_min = std::min(brute_min, fc.clearance(smp.pose, kHuge));
     if (brute_min < o.required_clearance_m - tol) {
       ++deep;
       EXPECT_FALSE(c.clearanceOk()) << trial;
     }
-    if (c.min_clearance_exact) EXPECT_NEAR(c.min_clearance_m, brute_min, tol) << trial;
-    else EXPECT_GE(brute_min, c.min_clearance_m - tol);
+    if (c.min_clearance_exact)
+      EXPECT_NEAR(c.min_clearance_m, brute_min, tol) << trial;
+    else
+      EXPECT_GE(brute_min, c.min_clearance_m - tol);
   }
   EXPECT_GT(deep, 2);
 }
@@ -336,7 +344,8 @@ TEST(FootprintCheck, SkipsMostPosesInTheOpen) {
   GridMap m(200, 60, 1.0);
   for (int i = 0; i < 200; ++i) m.set(i, 45, true);  // a wall 15 m left
   const FootprintChecker fc(m, VehicleParams{});
-  const Trajectory t = interpolatePath({{Gear::Forward, {{10, 30, 0}, {100, 30, 0}, {180, 32, 0}}}});
+  const Trajectory t =
+      interpolatePath({{Gear::Forward, {{10, 30, 0}, {100, 30, 0}, {180, 32, 0}}}});
   const TrajectoryCheck c = fc.check(t);
   EXPECT_TRUE(c.ok());
   EXPECT_GE(c.poses_checked, 1650u);
@@ -346,6 +355,8 @@ TEST(FootprintCheck, SkipsMostPosesInTheOpen) {
   EXPECT_GE(c.min_clearance_m, 2.0);
   double truth = kHuge;
   for (const CheckPose& p : trajectoryCheckPoses(t, 0.1))
-    truth = std::min(truth, fc.clearance({p.position.x(), p.position.y(), std::atan2(p.heading.y(), p.heading.x())}, kHuge));
+    truth = std::min(truth, fc.clearance({p.position.x(), p.position.y(),
+                                          std::atan2(p.heading.y(), p.heading.x())},
+                                         kHuge));
   EXPECT_LE(c.min_clearance_m, truth + 1e-9);  // a bound below the truth
 }

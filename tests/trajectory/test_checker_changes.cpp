@@ -55,7 +55,8 @@ TEST(CheckerChanges, LocalUpdateEqualsFromScratch) {
       ASSERT_EQ(inc.map(), m);
       ASSERT_EQ(inc.axleCells().free, scratch.axleCells().free) << "cap " << cap << " change " << n;
       for (const Pose2& p : randomPoses(rng, 300)) {
-        ASSERT_EQ(inc.clearanceLowerBound(p), scratch.clearanceLowerBound(p)) << "cap " << cap << " change " << n;
+        ASSERT_EQ(inc.clearanceLowerBound(p), scratch.clearanceLowerBound(p))
+            << "cap " << cap << " change " << n;
         ASSERT_EQ(inc.clearance(p, 4.0), scratch.clearance(p, 4.0));
       }
     }
@@ -75,7 +76,8 @@ TEST(CheckerChanges, CappedFieldIsALowerBoundAndChangesNoExactClearance) {
     // Exact below the cap of the call; at or above it both are lower bounds >= 6.
     EXPECT_EQ(std::min(capped.clearance(p, 6.0), 6.0), std::min(c, 6.0));
     EXPECT_LE(capped.clearanceLowerBound(p), exact.clearanceLowerBound(p));
-    EXPECT_LE(capped.clearanceLowerBound(p), std::max(c, 0.0) + 1e-9);  // (no depth bound in a contact)
+    EXPECT_LE(capped.clearanceLowerBound(p),
+              std::max(c, 0.0) + 1e-9);  // (no depth bound in a contact)
     bounded_lower += capped.clearanceLowerBound(p) < exact.clearanceLowerBound(p);
   }
   EXPECT_GT(bounded_lower, 0);  // the cap did bite somewhere

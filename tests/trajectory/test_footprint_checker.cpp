@@ -40,13 +40,15 @@ double bruteClearance(const GridMap& m, const VehicleParams& v, const Pose2& pos
     for (int i = -3; i < m.width() + 3; ++i) {
       if (!m.occupied(i, j)) continue;
       const Vec2 c = m.cellCenter(i, j);
-      const std::array<Vec2, 4> sq = {c + Vec2(-h, -h), c + Vec2(h, -h), c + Vec2(h, h), c + Vec2(-h, h)};
+      const std::array<Vec2, 4> sq = {c + Vec2(-h, -h), c + Vec2(h, -h), c + Vec2(h, h),
+                                      c + Vec2(-h, h)};
       bool overlap = inside(sq[0], r) || inside(r[0], sq);
       double d = 1e300;
       for (int a = 0; a < 4; ++a)
         for (int b = 0; b < 4; ++b) {
           if (segsCross(r[a], r[(a + 1) % 4], sq[b], sq[(b + 1) % 4])) overlap = true;
-          d = std::min({d, segDist(r[a], sq[b], sq[(b + 1) % 4]), segDist(sq[b], r[a], r[(a + 1) % 4])});
+          d = std::min(
+              {d, segDist(r[a], sq[b], sq[(b + 1) % 4]), segDist(sq[b], r[a], r[(a + 1) % 4])});
         }
       if (overlap) return -1.0;
       best = std::min(best, d);
@@ -67,8 +69,10 @@ TEST(FootprintChecker, ClearanceMatchesBruteForce) {
     for (int j = 0; j < m.height(); ++j)
       for (int i = 0; i < m.width(); ++i) m.set(i, j, occ(rng));
     const FootprintChecker fc(m, v);
-    std::uniform_real_distribution<double> ux(m.origin().x() - 2, m.origin().x() + m.width() * res + 2);
-    std::uniform_real_distribution<double> uy(m.origin().y() - 2, m.origin().y() + m.height() * res + 2);
+    std::uniform_real_distribution<double> ux(m.origin().x() - 2,
+                                              m.origin().x() + m.width() * res + 2);
+    std::uniform_real_distribution<double> uy(m.origin().y() - 2,
+                                              m.origin().y() + m.height() * res + 2);
     std::uniform_real_distribution<double> uyaw(-kPi, kPi);
     for (int q = 0; q < 60; ++q) {
       const Pose2 p{ux(rng), uy(rng), uyaw(rng)};
@@ -144,11 +148,13 @@ TEST(FootprintChecker, SweptClearanceIsTheHullsExactClearance) {
                      c.y() + std::sin(a) * q0.x() + std::cos(a) * q0.y(), p.yaw + a};
       };
       double dense_arc = 1e9;
-      for (double t = 0.0; t <= d; t += 0.002) dense_arc = std::min(dense_arc, fc.clearance(arc(t), 3.0));
+      for (double t = 0.0; t <= d; t += 0.002)
+        dense_arc = std::min(dense_arc, fc.clearance(arc(t), 3.0));
       const AxlePose three[3] = {AxlePose::of(p), AxlePose::of(arc(0.5 * d)), AxlePose::of(arc(d))};
       const double rho = std::hypot(v.length_front, r + 0.5 * v.width);
       const double sag = rho * (1.0 - std::cos(0.25 * dyaw));
-      EXPECT_LE(fc.sweptClearance(three, 3.0) - sag, std::max(dense_arc, -0.0) + 1e-9) << trial << " " << q;
+      EXPECT_LE(fc.sweptClearance(three, 3.0) - sag, std::max(dense_arc, -0.0) + 1e-9)
+          << trial << " " << q;
       // One obstacle square: squareDistance against the brute force on a map holding only it.
       GridMap lone(m.width(), m.height(), res, o);
       const Cell k = m.worldToCell(p.position() + Vec2(3.0, 1.5));
@@ -173,7 +179,8 @@ TEST(FootprintChecker, SweptClearanceIsTheHullsExactClearance) {
   EXPECT_GT(straight_close, 100);
   EXPECT_GT(straight_touch, 20);
   const AxlePose five[5] = {};
-  EXPECT_THROW(FootprintChecker(GridMap(10, 10, 1.0), v).sweptClearance(five, 1.0), std::invalid_argument);
+  EXPECT_THROW(FootprintChecker(GridMap(10, 10, 1.0), v).sweptClearance(five, 1.0),
+               std::invalid_argument);
 }
 
 // The axle cells (the hybrid search's 2-D route mask) against their definition, tested cell by
@@ -207,7 +214,8 @@ TEST(FootprintChecker, AxleCellsAreTheDiscGrowth) {
         free += clear;
       }
     EXPECT_GT(free, 0) << res;
-    std::uniform_real_distribution<double> ux(1.0, 1.0 + n * res), uy(-2.0, -2.0 + (n - 7) * res), uyaw(-kPi, kPi);
+    std::uniform_real_distribution<double> ux(1.0, 1.0 + n * res), uy(-2.0, -2.0 + (n - 7) * res),
+        uyaw(-kPi, kPi);
     for (int q = 0; q < 2000; ++q) {
       const Pose2 p{ux(rng), uy(rng), uyaw(rng)};
       if (fc.clearance(p, 0.1) <= 0.0) continue;

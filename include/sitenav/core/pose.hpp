@@ -1,5 +1,6 @@
 #pragma once
-/// \file Basic geometric value types shared by every pipeline stage (the conventions of docs/FORMATS.md).
+/// \file Basic geometric value types shared by every pipeline stage (the conventions of
+/// docs/FORMATS.md).
 #include <Eigen/Core>
 #include <cmath>
 #include <cstdint>
@@ -36,8 +37,12 @@ struct Pose2 {
 enum class Gear : std::int8_t { Forward = 1, Backward = -1 };
 
 inline constexpr int sign(Gear g) { return static_cast<int>(g); }
-inline constexpr Gear opposite(Gear g) { return g == Gear::Forward ? Gear::Backward : Gear::Forward; }
-inline constexpr const char* toString(Gear g) { return g == Gear::Forward ? "forward" : "backward"; }
+inline constexpr Gear opposite(Gear g) {
+  return g == Gear::Forward ? Gear::Backward : Gear::Forward;
+}
+inline constexpr const char* toString(Gear g) {
+  return g == Gear::Forward ? "forward" : "backward";
+}
 
 /// Direction of travel of a pose driven in gear `g` (yaw + pi while reversing).
 inline Vec2 travelDirection(const Pose2& p, Gear g) { return p.heading() * sign(g); }

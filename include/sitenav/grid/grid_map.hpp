@@ -60,7 +60,8 @@ class GridMap {
 
   /// Row-major index j * width + i (no bounds check).
   std::size_t index(int i, int j) const {
-    return static_cast<std::size_t>(j) * static_cast<std::size_t>(width_) + static_cast<std::size_t>(i);
+    return static_cast<std::size_t>(j) * static_cast<std::size_t>(width_) +
+           static_cast<std::size_t>(i);
   }
   Cell cellOfIndex(std::size_t idx) const {
     return {static_cast<int>(idx % static_cast<std::size_t>(width_)),

@@ -11,9 +11,9 @@ namespace sitenav {
 
 /// A GridMap's free cells with one occupied cell of border: index (j + 1) * (width + 2) + i + 1.
 struct PaddedMask {
-  int width = 0;   ///< unpadded width [cells]
-  int height = 0;  ///< unpadded height [cells]
-  int stride = 2;  ///< width + 2
+  int width = 0;                   ///< unpadded width [cells]
+  int height = 0;                  ///< unpadded height [cells]
+  int stride = 2;                  ///< width + 2
   std::vector<std::uint8_t> free;  ///< 1 = free
 
   void assign(const GridMap& map);

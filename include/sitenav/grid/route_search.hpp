@@ -17,9 +17,9 @@ const char* toString(RouteStatus s);
 
 struct RouteResult {
   RouteStatus status = RouteStatus::Unreachable;
-  std::vector<Cell> cells;       ///< start ... goal (empty unless Ok)
-  double length = 0.0;           ///< [cells] sum of move costs
-  std::size_t expansions = 0;    ///< nodes taken from the open list
+  std::vector<Cell> cells;     ///< start ... goal (empty unless Ok)
+  double length = 0.0;         ///< [cells] sum of move costs
+  std::size_t expansions = 0;  ///< nodes taken from the open list
   explicit operator bool() const { return status == RouteStatus::Ok; }
 };
 

@@ -4,9 +4,9 @@
 /// mapping of TrajectoryConfig keys). Only the keys present override the defaults; unknown keys
 /// and bad values throw InputError naming the file and the key
 /// (`<file>: <key>: ...`); every number has the range of docs/FORMATS.md.
-#include <string>
-
 #include <yaml-cpp/yaml.h>
+
+#include <string>
 
 #include "sitenav/core/vehicle.hpp"
 #include "sitenav/planning/planner.hpp"

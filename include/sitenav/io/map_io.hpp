@@ -22,7 +22,7 @@ struct MapLoadOptions {
 /// The valid geometry of a map file (docs/FORMATS.md): resolution and origin outside these are
 /// refused, naming the key.
 namespace map_limits {
-inline constexpr double kMinResolution = 1e-3;  ///< [m / cell]
+inline constexpr double kMinResolution = 1e-3;   ///< [m / cell]
 inline constexpr double kMaxResolution = 100.0;  ///< [m / cell]
 inline constexpr double kMaxOriginAbs = 1e7;     ///< [m] |origin x|, |origin y|
 }  // namespace map_limits
@@ -81,7 +81,8 @@ RasterImage decodeImage(const std::string& bytes, const std::string& source_name
                         std::size_t max_cells = MapLoadOptions{}.max_cells);
 /// Reads a PGM or PNG file, no more of it than the image header declares (bytes after the
 /// raster or after the PNG's end are never read). \throws InputError naming the file
-RasterImage readImageFile(const std::string& path, std::size_t max_cells = MapLoadOptions{}.max_cells);
+RasterImage readImageFile(const std::string& path,
+                          std::size_t max_cells = MapLoadOptions{}.max_cells);
 /// Applies map_server's thresholds and mode to an image; flips it so that row 0 is the bottom.
 GridMap rosImageToGrid(const RosMapMetadata& meta, const RasterImage& image,
                        const std::string& source_name, const MapLoadOptions& options = {});

@@ -13,9 +13,9 @@ namespace sitenav {
 /// One query of a `.scen` file. Coordinates as in the file: x = column, y = row from the TOP.
 struct ScenarioLine {
   int bucket = 0;
-  std::string map;              ///< map file name as written
-  int map_width = 0;            ///< [cells]
-  int map_height = 0;           ///< [cells]
+  std::string map;     ///< map file name as written
+  int map_width = 0;   ///< [cells]
+  int map_height = 0;  ///< [cells]
   int start_x = 0, start_y = 0;
   int goal_x = 0, goal_y = 0;
   double optimal_length = 0.0;  ///< [cells] 8-connected, costs 1 and sqrt(2), no corner cutting

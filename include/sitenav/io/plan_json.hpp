@@ -1,8 +1,7 @@
 #pragma once
 /// \file plan.json of `sitenav plan` (docs/FORMATS.md, schema docs/schema/plan.schema.json).
-#include <string>
-
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "sitenav/planning/planner.hpp"
 

@@ -1,8 +1,9 @@
 #pragma once
-/// \file The batch query file of `sitenav plan --queries Q.csv` and its result table (docs/FORMATS.md):
-/// Q.csv has the header `sx,sy,syaw_deg,gx,gy,gyaw_deg` and one query per line (plain decimals,
-/// metres and degrees); OUT.csv has the header `index,status,reason,length_m,planning_time_ms,strategy`
-/// followed by more columns, one row per query in input order.
+/// \file The batch query file of `sitenav plan --queries Q.csv` and its result table
+/// (docs/FORMATS.md): Q.csv has the header `sx,sy,syaw_deg,gx,gy,gyaw_deg` and one query per line
+/// (plain decimals, metres and degrees); OUT.csv has the header
+/// `index,status,reason,length_m,planning_time_ms,strategy` followed by more columns, one row per
+/// query in input order.
 #include <cstddef>
 #include <string>
 #include <vector>
@@ -18,7 +19,7 @@ inline constexpr const char* kQueryCsvHeader = "sx,sy,syaw_deg,gx,gy,gyaw_deg";
 inline constexpr std::size_t kMaxQueries = 1'000'000;
 
 struct PlanQuery {
-  Pose2 start;           ///< yaw in radians
+  Pose2 start;  ///< yaw in radians
   Pose2 goal;
   std::size_t line = 0;  ///< 1-based line in the file
 };

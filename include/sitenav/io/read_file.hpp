@@ -18,7 +18,8 @@ inline constexpr std::size_t kTable = std::size_t{64} << 20;  // 64 MiB
 /// A text map (`.grid`, MovingAI `.map`) of at most `max_cells` cells: one byte per cell plus
 /// line ends (CRLF), and 1 MiB of header and comments.
 inline constexpr std::size_t textMap(std::size_t max_cells) {
-  return max_cells > (std::size_t{1} << 40) ? std::size_t{1} << 41 : 2 * max_cells + (std::size_t{1} << 20);
+  return max_cells > (std::size_t{1} << 40) ? std::size_t{1} << 41
+                                            : 2 * max_cells + (std::size_t{1} << 20);
 }
 }  // namespace file_limits
 

@@ -8,8 +8,9 @@
 
 namespace sitenav::io {
 
-/// Every key of docs/FORMATS.md "result.json", plus message, abort_reason, segments_driven, final_pose, final_estimate;
-/// with `with_trace` the "trace" rows and the "estimates" [x, y, yaw] per row.
+/// Every key of docs/FORMATS.md "result.json", plus message, abort_reason, segments_driven,
+/// final_pose, final_estimate; with `with_trace` the "trace" rows and the "estimates" [x, y, yaw]
+/// per row.
 nlohmann::json resultJson(const SimResult& result, bool with_trace = true);
 /// The share of consistency samples with the true error within 2 sigma (null without samples,
 /// e.g. exact localization).

@@ -1,7 +1,8 @@
 #pragma once
-/// \file The scenario file of `sitenav simulate` (docs/FORMATS.md): map, start, goal, vehicle, planner,
-/// controller, localization and simulation settings. Every fault throws InputError naming the
-/// file and the key; unknown keys are refused (a typo must not silently fall back to a default).
+/// \file The scenario file of `sitenav simulate` (docs/FORMATS.md): map, start, goal, vehicle,
+/// planner, controller, localization and simulation settings. Every fault throws InputError naming
+/// the file and the key; unknown keys are refused (a typo must not silently fall back to a
+/// default).
 #include <yaml-cpp/yaml.h>
 
 #include <memory>
@@ -32,7 +33,7 @@ struct Scenario {
   SimulationConfig simulation;  ///< dt, max_time, seed, localization mode, sensors, EKF
   /// `events`, `movers`, `perception` (issue 16): a changing site; empty = the static one.
   SiteDynamics dynamics;
-  NavigatorConfig navigation;   ///< `navigation:` keys (docs/NAVIGATION.md)
+  NavigatorConfig navigation;  ///< `navigation:` keys (docs/NAVIGATION.md)
 };
 
 /// A scenario made ready to drive: its map loaded, the trajectory planned once from the start

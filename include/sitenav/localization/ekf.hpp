@@ -11,10 +11,10 @@ namespace sitenav {
 
 /// Measurement / input noise the filter assumes (normally the sensors' configured values).
 struct EkfNoise {
-  double gps_sigma = 1.0;       ///< [m] per coordinate
-  double yaw_sigma = 0.0044;    ///< [rad] absolute IMU yaw
-  double speed_sigma = 0.02;    ///< [m/s] per odometry sample
-  double gyro_sigma = 0.002;    ///< [rad/s] per gyro sample
+  double gps_sigma = 1.0;     ///< [m] per coordinate
+  double yaw_sigma = 0.0044;  ///< [rad] absolute IMU yaw
+  double speed_sigma = 0.02;  ///< [m/s] per odometry sample
+  double gyro_sigma = 0.002;  ///< [rad/s] per gyro sample
   /// Correlation time [s] of each fix quality's error (rtk_fixed, rtk_float, single), as the
   /// receiver's datasheet gives it; the sigma comes with every fix.
   std::array<double, 3> gnss_correlation_time_s{0.0, 0.0, 0.0};
@@ -79,7 +79,7 @@ class EkfLocalizer final : public Localizer {
   State x_ = State::Zero();
   Covariance P_ = Covariance::Zero();
   double t_ = 0.0;
-  double fix_t_ = 0.0;  ///< [s] time of the latest GNSS fix (the initial pose counts as one)
+  double fix_t_ = 0.0;     ///< [s] time of the latest GNSS fix (the initial pose counts as one)
   double speed_ = 0.0;     ///< [m/s] held odometry speed
   double yaw_rate_ = 0.0;  ///< [rad/s] held raw gyro reading (bias not removed)
   int consecutive_rejections_ = 0;

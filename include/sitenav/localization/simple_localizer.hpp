@@ -7,8 +7,9 @@ namespace sitenav {
 
 /// Position = latest GPS fix, yaw = latest IMU yaw, speed = latest wheel odometry; before the
 /// first fix (or yaw) the initial pose. No extrapolation: the paper's follower acted on the raw
-/// fix, so this mode keeps its lag and its jumps. Covariance = the latest fix's sigma grown by the distance driven since it
-/// (wheel odometry): the lag between fixes and an outage, where the old fix is all it has.
+/// fix, so this mode keeps its lag and its jumps. Covariance = the latest fix's sigma grown by the
+/// distance driven since it (wheel odometry): the lag between fixes and an outage, where the old
+/// fix is all it has.
 class SimpleLocalizer final : public Localizer {
  public:
   /// \param gps_sigma [m], \param yaw_sigma [rad] the sensors' configured std. deviations.

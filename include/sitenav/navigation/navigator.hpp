@@ -31,17 +31,21 @@ enum class NavState {
 };
 /// "planning" | "driving" | "yielding" | "waiting" | "reached" | "blocked" | "stopped".
 const char* toString(NavState s);
-inline bool isFinal(NavState s) { return s == NavState::Reached || s == NavState::Blocked || s == NavState::Stopped; }
+inline bool isFinal(NavState s) {
+  return s == NavState::Reached || s == NavState::Blocked || s == NavState::Stopped;
+}
 
 /// Defaults in this one place (docs/NAVIGATION.md, "Parameters").
 struct NavigatorConfig {
-  double replan_retry_s = 5.0;       ///< [s] without a path: plan again this often
-  double blocked_after_s = 120.0;    ///< [s] without a path this long: blocked
-  int max_replans_per_min = 10;      ///< replans in any 60 s window; more wait (no replan storms)
-  double mover_horizon_s = 20.0;     ///< [s] movers are predicted this far ahead (constant velocity)
-  double mover_margin_m = 1.0;       ///< [m] the machine's and a mover's footprints keep this apart (+ k sigma_fp)
-  double blocked_clearance_m = 0.05; ///< [m] a planned pose closer than this to a new obstacle blocks
-  double monitor_spacing_m = 0.5;    ///< [m] poses of the remaining trajectory checked
+  double replan_retry_s = 5.0;     ///< [s] without a path: plan again this often
+  double blocked_after_s = 120.0;  ///< [s] without a path this long: blocked
+  int max_replans_per_min = 10;    ///< replans in any 60 s window; more wait (no replan storms)
+  double mover_horizon_s = 20.0;   ///< [s] movers are predicted this far ahead (constant velocity)
+  double mover_margin_m =
+      1.0;  ///< [m] the machine's and a mover's footprints keep this apart (+ k sigma_fp)
+  double blocked_clearance_m =
+      0.05;                        ///< [m] a planned pose closer than this to a new obstacle blocks
+  double monitor_spacing_m = 0.5;  ///< [m] poses of the remaining trajectory checked
   /// [m] > the trajectory's required clearance: every plan is first made with this clearance
   /// (safety margin and required clearance), the ordinary route when there is none — what the
   /// follower's uncertainty rule will need (io::uncertaintyClearance). 0: ordinary routes only.
@@ -66,32 +70,33 @@ struct NavigatorConfig {
 
 /// A change of the site since the last cycle: a box that appeared (`add`) or went.
 struct MapChange {
-  int id = 0;        ///< the box's identity (the scenario's add_box index)
+  int id = 0;  ///< the box's identity (the scenario's add_box index)
   SiteBox box;
   bool add = true;
 };
 
 struct NavigatorInput {
-  double t = 0.0;                 ///< [s]
-  double dt = 0.0;                ///< [s] since the last cycle (0 on the first)
+  double t = 0.0;   ///< [s]
+  double dt = 0.0;  ///< [s] since the last cycle (0 on the first)
   Estimate estimate;
-  double measured_speed = 0.0;    ///< [m/s] signed
-  std::vector<MapChange> changes; ///< since the last cycle (perceived ones only)
-  std::vector<MoverState> movers; ///< perceived now
+  double measured_speed = 0.0;     ///< [m/s] signed
+  std::vector<MapChange> changes;  ///< since the last cycle (perceived ones only)
+  std::vector<MoverState> movers;  ///< perceived now
 };
 
 struct NavigatorOutput {
-  Command command;                ///< speed and steering set-points (the follower's, or a brake)
+  Command command;  ///< speed and steering set-points (the follower's, or a brake)
   NavState state = NavState::Planning;
 };
 
 /// One replan: when, why, and what it cost.
 struct ReplanRecord {
-  double t = 0.0;                  ///< [s]
-  std::string reason;              ///< "blocked" (a change blocked the route) | "parked_mover" | "retry" | "reopened"
-  double planning_time_ms = 0.0;   ///< [ms] map update (since the change) + planning, wall clock
-  bool ok = false;                 ///< a verified plan came out
-  bool rejoined = false;           ///< a detour back onto the old plan, whose rest it keeps
+  double t = 0.0;  ///< [s]
+  std::string
+      reason;  ///< "blocked" (a change blocked the route) | "parked_mover" | "retry" | "reopened"
+  double planning_time_ms = 0.0;  ///< [ms] map update (since the change) + planning, wall clock
+  bool ok = false;                ///< a verified plan came out
+  bool rejoined = false;          ///< a detour back onto the old plan, whose rest it keeps
 };
 
 class Navigator {
@@ -109,11 +114,15 @@ class Navigator {
 
   NavState state() const { return state_; }
   /// The follower's status and abort reason when the state is Stopped.
-  FollowerStatus followerStatus() const { return follower_ ? follower_->status() : FollowerStatus::Aborted; }
-  AbortReason abortReason() const { return follower_ ? follower_->abortReason() : AbortReason::None; }
+  FollowerStatus followerStatus() const {
+    return follower_ ? follower_->status() : FollowerStatus::Aborted;
+  }
+  AbortReason abortReason() const {
+    return follower_ ? follower_->abortReason() : AbortReason::None;
+  }
   const std::vector<ReplanRecord>& replans() const { return replans_; }
   const std::vector<Trajectory>& plans() const { return plans_; }  ///< every plan driven, in order
-  double waitTime() const { return wait_s_; }                      ///< [s] yielding or without a path
+  double waitTime() const { return wait_s_; }  ///< [s] yielding or without a path
   int eventsSeen() const { return events_seen_; }
   const GridMap& map() const { return map_; }
   const std::shared_ptr<const FootprintChecker>& checker() const { return planner_->checkerPtr(); }
@@ -122,10 +131,13 @@ class Navigator {
   const PathFollower* follower() const { return follower_.get(); }
   const PlanResult& lastPlan() const { return last_plan_; }
   int corrections() const { return corrections_; }
-  double uncertainWaitTime() const { return uncertain_wait_s_ + (follower_ ? follower_->uncertainWaitTime() : 0.0); }
+  double uncertainWaitTime() const {
+    return uncertain_wait_s_ + (follower_ ? follower_->uncertainWaitTime() : 0.0);
+  }
 
  private:
-  /// `site`: changes of the site (counted in events_seen), else the navigator's own (parked movers).
+  /// `site`: changes of the site (counted in events_seen), else the navigator's own (parked
+  /// movers).
   void applyChanges(const std::vector<MapChange>& changes, bool site = true);
   /// The perceived movers less the parked ones (which the map holds); parked movers that move
   /// again leave the map.
@@ -143,7 +155,8 @@ class Navigator {
   /// [s] when the machine, driving on along its segment (or braking now, `stop`), first comes
   /// within mover_margin_m of a mover (constant velocity); infinity: not within the horizon.
   double meetsMover(const std::vector<MoverState>& movers, double speed, bool stop) const;
-  MoverAction moverAction(const std::vector<MoverState>& movers, double speed, const Vec2& here) const;
+  MoverAction moverAction(const std::vector<MoverState>& movers, double speed,
+                          const Vec2& here) const;
   bool tryPlan(const Pose2& pose, double t, const std::string& reason);
   Command brake() const;
 
@@ -168,25 +181,25 @@ class Navigator {
   double map_update_ms_ = 0.0;        ///< [ms] spent absorbing changes since the last plan
   double map_update_total_ms_ = 0.0;  ///< [ms] over the run
   double no_path_since_ = -1.0, next_retry_ = 0.0;
-  bool reopened_ = false;             ///< a box went since the last failed plan: retry now
+  bool reopened_ = false;  ///< a box went since the last failed plan: retry now
   double wait_s_ = 0.0;
-  double yield_since_ = 0.0;          ///< [s] start of the current yield
+  double yield_since_ = 0.0;                         ///< [s] start of the current yield
   static constexpr double kMoverCheckPeriod = 0.25;  ///< [s]
-  double mover_check_t_ = -1e9;       ///< [s] the last mover look
+  double mover_check_t_ = -1e9;                      ///< [s] the last mover look
   MoverAction mover_action_ = MoverAction::Go;
-  std::vector<MoverState> movers_;    ///< perceived at the last mover look, less the parked ones
-  double margin_ = 0.0;               ///< [m] each footprint's growth in the mover look
+  std::vector<MoverState> movers_;  ///< perceived at the last mover look, less the parked ones
+  double margin_ = 0.0;             ///< [m] each footprint's growth in the mover look
   int events_seen_ = 0;
-  double remaining_ = 0.0;            ///< [m] the follower's distance to its segment's end
-  std::vector<int> parked_;           ///< ids of the movers the map holds as obstacles
+  double remaining_ = 0.0;               ///< [m] the follower's distance to its segment's end
+  std::vector<int> parked_;              ///< ids of the movers the map holds as obstacles
   std::string plan_reason_ = "blocked";  ///< why the Planning state plans
-  bool plan_wide_ = false;            ///< the plan driven now is a wide-route one
-  int blocked_segment_ = -1;          ///< the last blocked pose of the plan: segment (-1: none)
-  double blocked_s_ = 0.0;            ///< [m] and arc length in it
+  bool plan_wide_ = false;               ///< the plan driven now is a wide-route one
+  int blocked_segment_ = -1;             ///< the last blocked pose of the plan: segment (-1: none)
+  double blocked_s_ = 0.0;               ///< [m] and arc length in it
   double last_steering_ = 0.0;
   Gear last_gear_ = Gear::Forward;
-  int corrections_ = 0;               ///< of followers replaced by a replan
-  double uncertain_wait_s_ = 0.0;     ///< of followers replaced by a replan
+  int corrections_ = 0;            ///< of followers replaced by a replan
+  double uncertain_wait_s_ = 0.0;  ///< of followers replaced by a replan
 };
 
 }  // namespace sitenav

@@ -51,7 +51,7 @@ struct Mover {
   double speed = 2.0;                ///< [m/s] > 0
   double start_t = 0.0;              ///< [s]
   bool loop = false;
-  std::vector<Vec2> path;            ///< [m] at least two points
+  std::vector<Vec2> path;  ///< [m] at least two points
 };
 
 /// What is perceived of a mover at an instant: its rectangle and its velocity.
@@ -68,14 +68,15 @@ MoverState moverAt(const Mover& m, double t);
 struct SiteEvent {
   double t = 0.0;  ///< [s]
   bool add = true;
-  SiteBox box;     ///< add: the box; remove: filled with the removed box
-  int box_id = 0;  ///< add: its index among all add_box events (file order); remove: the one removed
+  SiteBox box;  ///< add: the box; remove: filled with the removed box
+  int box_id =
+      0;  ///< add: its index among all add_box events (file order); remove: the one removed
 };
 
 /// Everything that changes on a site while the machine drives (scenario `events`, `movers`,
 /// `perception`).
 struct SiteDynamics {
-  std::vector<SiteEvent> events;   ///< in time order
+  std::vector<SiteEvent> events;  ///< in time order
   std::vector<Mover> movers;
   /// [m] the machine learns of a change or a mover only within this distance of its rear axle;
   /// <= 0: of everything when it happens.

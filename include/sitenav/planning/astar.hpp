@@ -32,10 +32,14 @@ enum class AStarOutcome {
 
 inline const char* toString(AStarOutcome o) {
   switch (o) {
-    case AStarOutcome::Found: return "found";
-    case AStarOutcome::NoPath: return "no_path";
-    case AStarOutcome::BudgetExhausted: return "budget_exhausted";
-    case AStarOutcome::Cancelled: return "cancelled";
+    case AStarOutcome::Found:
+      return "found";
+    case AStarOutcome::NoPath:
+      return "no_path";
+    case AStarOutcome::BudgetExhausted:
+      return "budget_exhausted";
+    case AStarOutcome::Cancelled:
+      return "cancelled";
   }
   return "unknown";
 }
@@ -52,9 +56,9 @@ struct AStarBudget {
 
 struct AStarResult {
   AStarOutcome outcome = AStarOutcome::NoPath;
-  std::uint32_t goal = 0;     ///< the goal state reached (valid when Found)
-  float cost = 0.0f;          ///< g of the goal (valid when Found)
-  std::size_t expansions = 0; ///< states taken from the open list (stale entries not counted)
+  std::uint32_t goal = 0;      ///< the goal state reached (valid when Found)
+  float cost = 0.0f;           ///< g of the goal (valid when Found)
+  std::size_t expansions = 0;  ///< states taken from the open list (stale entries not counted)
 };
 
 /// Reusable search storage for one thread. 12 bytes per state plus the open list.
@@ -208,8 +212,8 @@ AStarResult AStarWorkspace::search(const Policy& policy, std::span<const std::ui
 
 /// Free-function spelling of AStarWorkspace::search.
 template <class Policy>
-AStarResult runAStar(const Policy& policy, AStarWorkspace& ws, std::span<const std::uint32_t> starts,
-                     const AStarBudget& budget,
+AStarResult runAStar(const Policy& policy, AStarWorkspace& ws,
+                     std::span<const std::uint32_t> starts, const AStarBudget& budget,
                      float cost_bound = std::numeric_limits<float>::infinity()) {
   return ws.search(policy, starts, budget, cost_bound);
 }

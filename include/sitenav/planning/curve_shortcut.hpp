@@ -2,8 +2,8 @@
 /// \file Beyond the paper: drivable-by-construction paths from Reeds-Shepp / Dubins curves.
 ///
 /// The paper interpolates the lattice's block-centre waypoints and hopes the spline is drivable;
-/// with 45-degree turns per 4 m block it often is not (docs/TRAJECTORY.md, "measured tension"). Here the
-/// lattice path is only the guide: its poses become anchors, and a greedy shortcut joins
+/// with 45-degree turns per 4 m block it often is not (docs/TRAJECTORY.md, "measured tension").
+/// Here the lattice path is only the guide: its poses become anchors, and a greedy shortcut joins
 /// anchors far apart by the cheapest curvature-bounded curve (Dubins in one gear or Reeds-Shepp)
 /// whose footprint stays clear of the ORIGINAL map. The first attempt from the start is the
 /// direct shot to the exact goal — the analytic expansion of hybrid A* planners (Smac), which
@@ -11,9 +11,9 @@
 #include <optional>
 #include <vector>
 
+#include "sitenav/core/path.hpp"
 #include "sitenav/core/pose.hpp"
 #include "sitenav/planning/lattice_planner.hpp"
-#include "sitenav/core/path.hpp"
 #include "sitenav/planning/planner_config.hpp"
 #include "sitenav/planning/planning_map.hpp"
 #include "sitenav/planning/reeds_shepp.hpp"
@@ -41,7 +41,7 @@ struct CurveRules {
   /// so the margin for the spline's deviation is not needed there. The demand rises linearly
   /// back to clearance_m within end_taper_m of arc length from each end. 0: no relief.
   double end_relief_m = 0.0;
-  double end_taper_m = 1.0;        ///< [m] > 0
+  double end_taper_m = 1.0;  ///< [m] > 0
 };
 
 /// Lattice cost of driving `path` when the machine arrives in `gear_before` (0 = standing, no
@@ -96,6 +96,7 @@ std::vector<PathSegment> curvesToSegments(const std::vector<CurvePath>& curves, 
 /// follows the arcs closely, curvature steps included; otherwise the paper's eqs. 1-9 on the
 /// waypoints, which spread each curvature step over the neighbouring spans (easier to steer).
 Trajectory curveTrajectory(const std::vector<CurvePath>& curves, double spacing,
-                           bool exact_tangents = true, std::vector<PathSegment>* segments = nullptr);
+                           bool exact_tangents = true,
+                           std::vector<PathSegment>* segments = nullptr);
 
 }  // namespace sitenav

@@ -37,8 +37,8 @@ class TwoQueueDistanceField {
   /// search from `until` whose cost stays below that never needs the rest. An unreachable
   /// `until` settles everything reachable, as without it.
   std::size_t compute(const PaddedMask& mask, std::size_t source, std::vector<float>& out,
-                      float max_key = kUnreachable, std::size_t until = kNoCell, float until_scale = 1.0f,
-                      float until_extra = 0.0f);
+                      float max_key = kUnreachable, std::size_t until = kNoCell,
+                      float until_scale = 1.0f, float until_extra = 0.0f);
   static constexpr std::size_t kNoCell = std::numeric_limits<std::size_t>::max();
 
  private:
@@ -69,7 +69,7 @@ namespace sitenav {
 class FreeSpaceTable {
  public:
   static constexpr int kRadius = 10;  ///< [blocks] half side of the square the table answers
-  static constexpr int kMargin = 6;  ///< [blocks] extra window beyond the radius
+  static constexpr int kMargin = 6;   ///< [blocks] extra window beyond the radius
 
   /// The table for this goal heading (0..7), arrival gear (+1 / -1) and the cost terms of
   /// `config` at `block_length` [m]; cached (thread-safe). The lattice is symmetric under
@@ -108,7 +108,10 @@ class FreeSpaceTable {
   static std::size_t idx(int dx, int dy, int h, int gi, int r) {
     const int side = 2 * r + 1;
     return ((static_cast<std::size_t>(dy + r) * static_cast<std::size_t>(side) +
-             static_cast<std::size_t>(dx + r)) * 8u + static_cast<std::size_t>(h)) * 2u +
+             static_cast<std::size_t>(dx + r)) *
+                8u +
+            static_cast<std::size_t>(h)) *
+               2u +
            static_cast<std::size_t>(gi);
   }
   std::shared_ptr<const std::vector<float>> cost_;  ///< inner square only, computed heading

@@ -1,7 +1,7 @@
 #pragma once
-/// \file The state lattice of paper Fig. 3 as data (docs/PLANNING.md): the 8 compass headings, their unit
-/// block steps d(h), the six motions and their cost. Shared by the search, the post-processing
-/// and the tests; contains no search logic.
+/// \file The state lattice of paper Fig. 3 as data (docs/PLANNING.md): the 8 compass headings,
+/// their unit block steps d(h), the six motions and their cost. Shared by the search, the
+/// post-processing and the tests; contains no search logic.
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -39,13 +39,14 @@ struct Motion {
 };
 
 /// The motion table: forward straight/left/right, then backward straight/left/right.
-inline constexpr std::array<Motion, 6> kMotions = {{
-    {1, 0}, {1, 1}, {1, -1}, {-1, 0}, {-1, 1}, {-1, -1}}};
+inline constexpr std::array<Motion, 6> kMotions = {
+    {{1, 0}, {1, 1}, {1, -1}, {-1, 0}, {-1, 1}, {-1, -1}}};
 
 /// The state reached by `m` from `s` (occupancy not checked).
 inline LatticeState apply(const LatticeState& s, const Motion& m) {
   const int h = turnHeading(s.heading, m.turn);
-  return {s.bx + m.gear * kStepX[h], s.by + m.gear * kStepY[h], static_cast<std::int8_t>(h), m.gear};
+  return {s.bx + m.gear * kStepX[h], s.by + m.gear * kStepY[h], static_cast<std::int8_t>(h),
+          m.gear};
 }
 
 /// Whether motion `m` from `s` is allowed on `blocks`: the target block is free and, for a
@@ -62,11 +63,11 @@ inline bool motionFree(const GridMap& blocks, const LatticeState& s, const Motio
 
 /// The cost terms of docs/PLANNING.md, resolved for one block length.
 struct Costs {
-  double straight = 1.0;       ///< [m] orthogonal step k * res
+  double straight = 1.0;             ///< [m] orthogonal step k * res
   double diagonal = std::sqrt(2.0);  ///< [m] diagonal step k * res * sqrt 2
   double backward_factor = 2.0;
-  double turn = 1.0;           ///< [m] per 45-degree heading change
-  double gear_change = 20.0;   ///< [m] when the motion's gear differs from the state's gear
+  double turn = 1.0;          ///< [m] per 45-degree heading change
+  double gear_change = 20.0;  ///< [m] when the motion's gear differs from the state's gear
 
   Costs() = default;
   Costs(const SearchConfig& c, double block_length)

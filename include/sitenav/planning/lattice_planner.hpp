@@ -42,14 +42,14 @@ struct QueryOptions {
 };
 
 struct LatticeStats {
-  std::size_t expansions = 0;   ///< over both alternate-goal searches
-  double cost = 0.0;            ///< lattice cost of the returned path (metres, docs/PLANNING.md)
-  double approach_cost = 0.0;   ///< [m] cost of the final straight approach (Fig. 5); the
-                                ///< arrival with the smaller cost + approach_cost is kept
+  std::size_t expansions = 0;  ///< over both alternate-goal searches
+  double cost = 0.0;           ///< lattice cost of the returned path (metres, docs/PLANNING.md)
+  double approach_cost = 0.0;  ///< [m] cost of the final straight approach (Fig. 5); the
+                               ///< arrival with the smaller cost + approach_cost is kept
   std::size_t workspace_bytes = 0;  ///< scratch memory held by the query's thread [bytes]
   double planning_time_ms = 0.0;
-  bool trivial = false;         ///< Fig. 6 shortcut taken
-  Gear arrival = Gear::Forward; ///< direction of the last segment
+  bool trivial = false;          ///< Fig. 6 shortcut taken
+  Gear arrival = Gear::Forward;  ///< direction of the last segment
 };
 
 struct LatticePlanResult {

@@ -25,14 +25,15 @@ enum class PlanReason {
   InvalidConfig,           ///< "invalid_config": the planner or trajectory settings are invalid
   StartCellOccupied,       ///< "start_cell_occupied": the start position lies in an obstacle
   StartFootprintTooClose,  ///< "start_footprint_too_close": closer than the required clearance
-  StartInGrownObstacle,    ///< "start_in_grown_obstacle": only the grown map holds it, and no fallback left it
+  StartInGrownObstacle,    ///< "start_in_grown_obstacle": only the grown map holds it, and no
+                           ///< fallback left it
   GoalCellOccupied,        ///< "goal_cell_occupied": the target position lies in an obstacle
   GoalFootprintBlocked,    ///< "goal_footprint_blocked": the footprint at the target does not fit
   GoalInGrownObstacle,     ///< "goal_in_grown_obstacle": as for the start
   Unreachable,             ///< "unreachable": the searches found no path
   NoDrivableTrajectory,    ///< "no_drivable_trajectory": paths, but none drivable and clear
-  Budget,                  ///< "budget": a search stopped on its expansion or time budget, or was cancelled
-  Deadline,                ///< "deadline": the query's time_budget_s ran out before a plan was found
+  Budget,    ///< "budget": a search stopped on its expansion or time budget, or was cancelled
+  Deadline,  ///< "deadline": the query's time_budget_s ran out before a plan was found
 };
 const char* toString(PlanReason r);
 
@@ -47,7 +48,8 @@ enum class PlanStrategy {
   FinerBlocks,     ///< "finer_blocks": the lattice on a finer block map
   CoarserBlocks,   ///< "coarser_blocks": the lattice on a coarser block map
   AnalyticShot,    ///< "analytic_shot": one curve from the start to the target, at any cost
-  RotatedHeading,  ///< "rotated_heading": a lattice path to the target with another heading, curves onto it
+  RotatedHeading,  ///< "rotated_heading": a lattice path to the target with another heading, curves
+                   ///< onto it
 };
 const char* toString(PlanStrategy s);
 

@@ -9,10 +9,10 @@
 #include <string>
 #include <vector>
 
+#include "sitenav/core/path.hpp"
 #include "sitenav/planning/curve_shortcut.hpp"
 #include "sitenav/planning/hybrid_search.hpp"
 #include "sitenav/planning/lattice_planner.hpp"
-#include "sitenav/core/path.hpp"
 #include "sitenav/planning/plan_status.hpp"
 #include "sitenav/planning/planner_config.hpp"
 #include "sitenav/planning/planning_map.hpp"
@@ -25,8 +25,9 @@ namespace sitenav {
 /// How the planner makes a lattice path drivable and what it requires (defaults in one place):
 /// the spline settings of the trajectory stage (SplineConfig) and the planner's own.
 struct TrajectoryConfig : SplineConfig {
-  TrajectoryConfig() = default;  // not an aggregate: `{}` is the default construction (GCC 12 warns otherwise)
-  int max_replans = 4;               ///< repair re-plans with conflicting blocks blocked
+  TrajectoryConfig() =
+      default;  // not an aggregate: `{}` is the default construction (GCC 12 warns otherwise)
+  int max_replans = 4;  ///< repair re-plans with conflicting blocks blocked
   /// Fallback block sizes tried when no trajectory on the site's block map passes: the site's
   /// block size plus each of these (coarser blocks = gentler 45-degree turns), prepared once.
   std::vector<int> fallback_block_increments = {1, 2};
@@ -44,7 +45,8 @@ struct TrajectoryConfig : SplineConfig {
   /// Tight radii first (shorter paths); the speed profile slows the machine where a curvature
   /// step needs steering time (ControllerConfig::steering_rate_share), so they track well.
   std::vector<double> curve_radius_factors = {1.1, 1.3, 1.7};
-  double curve_waypoint_spacing_m = 1.0;  ///< [m] spline waypoints along the curves (at most R_min / 4)
+  double curve_waypoint_spacing_m =
+      1.0;  ///< [m] spline waypoints along the curves (at most R_min / 4)
   /// true: the splines take the curves' own tangents at the waypoints (close to the arcs);
   /// false: eqs. 1-9 on the waypoints (curvature steps spread over the spans).
   bool curve_exact_tangents = true;
@@ -81,22 +83,22 @@ inline void applyVehicleMargins(const VehicleParams& vehicle, PlannerConfig& con
 
 /// Figures of one planning query (docs/FORMATS.md plan.json "stats").
 struct PlanStats {
-  double planning_time_ms = 0.0;  ///< [ms] everything: search, trajectory, verification, repair
-  std::size_t expansions = 0;     ///< lattice expansions over every (re-)plan
-  double length_m = 0.0;          ///< [m] trajectory length
-  int direction_changes = 0;      ///< gear changes (segments - 1)
-  double max_abs_curvature = 0.0; ///< [1/m] of the verified trajectory
-  double min_clearance_m = 0.0;   ///< [m] footprint vs original map (<= 0: contact)
-  bool trivial = false;           ///< Fig. 6 straight shortcut
-  int repairs = 0;                ///< re-plans needed (conflicting blocks blocked, trivial off)
-  int smoothed_segments = 0;      ///< segments whose spline needed smoothing beyond the paper's
-  int local_repairs = 0;          ///< local reweightings of the smoothing over all segments
-  double lattice_cost = 0.0;      ///< [m] lattice cost of the final search
-  int block_size_cells = 0;       ///< block size of the lattice that gave the plan
-  int curves = 0;                 ///< Dubins / Reeds-Shepp curves of the trajectory (0: spline of
-                                  ///< the lattice waypoints, the paper's method)
-  bool analytic_shot = false;     ///< one curve from the start to the exact goal
-  bool hybrid_search = false;     ///< the plan came from the hybrid search fallback
+  double planning_time_ms = 0.0;   ///< [ms] everything: search, trajectory, verification, repair
+  std::size_t expansions = 0;      ///< lattice expansions over every (re-)plan
+  double length_m = 0.0;           ///< [m] trajectory length
+  int direction_changes = 0;       ///< gear changes (segments - 1)
+  double max_abs_curvature = 0.0;  ///< [1/m] of the verified trajectory
+  double min_clearance_m = 0.0;    ///< [m] footprint vs original map (<= 0: contact)
+  bool trivial = false;            ///< Fig. 6 straight shortcut
+  int repairs = 0;                 ///< re-plans needed (conflicting blocks blocked, trivial off)
+  int smoothed_segments = 0;       ///< segments whose spline needed smoothing beyond the paper's
+  int local_repairs = 0;           ///< local reweightings of the smoothing over all segments
+  double lattice_cost = 0.0;       ///< [m] lattice cost of the final search
+  int block_size_cells = 0;        ///< block size of the lattice that gave the plan
+  int curves = 0;                  ///< Dubins / Reeds-Shepp curves of the trajectory (0: spline of
+                                   ///< the lattice waypoints, the paper's method)
+  bool analytic_shot = false;      ///< one curve from the start to the exact goal
+  bool hybrid_search = false;      ///< the plan came from the hybrid search fallback
   /// [m] cost of the returned path in the lattice's cost model: length x (1 | backward_factor)
   /// + gear_change_cost per change (+ turn_cost per 45-degree step for lattice splines).
   double path_cost = 0.0;
@@ -104,14 +106,14 @@ struct PlanStats {
 
 struct PlanResult {
   PlanStatus status = PlanStatus::NoPath;
-  PlanReason reason = PlanReason::None;      ///< why it failed (None when ok)
+  PlanReason reason = PlanReason::None;        ///< why it failed (None when ok)
   PlanStrategy strategy = PlanStrategy::None;  ///< what produced it (None when it failed)
   std::string message;
   std::vector<PathSegment> segments;  ///< the lattice path (post-processed poses)
   Trajectory trajectory;              ///< verified B-spline per segment (empty unless ok)
   PlanStats stats;
-  TrajectoryCheck check;              ///< verification of `trajectory` (or of the last attempt)
-  std::vector<Cell> blocked_blocks;   ///< blocks added by repair (block-map cells)
+  TrajectoryCheck check;             ///< verification of `trajectory` (or of the last attempt)
+  std::vector<Cell> blocked_blocks;  ///< blocks added by repair (block-map cells)
   explicit operator bool() const { return status == PlanStatus::Ok; }
 };
 
@@ -122,7 +124,8 @@ class Planner {
   /// for withChanges); null: one is built. \throws std::invalid_argument for a null map or a
   /// checker of another size.
   explicit Planner(std::shared_ptr<const PlanningMap> map, SearchConfig config = {},
-                   TrajectoryConfig trajectory = {}, std::shared_ptr<const FootprintChecker> checker = nullptr);
+                   TrajectoryConfig trajectory = {},
+                   std::shared_ptr<const FootprintChecker> checker = nullptr);
 
   /// The planner of the same site after its original map changed inside `changed` (cells):
   /// the block maps (this planner's and its fallbacks') and the checker are redone only as far
@@ -151,7 +154,6 @@ class Planner {
   static constexpr double kFineSpacing = 0.002;
   double fineMargin() const;
 
-
  private:
   using Clock = std::chrono::steady_clock;
   struct Query;  // one query on its way through the strategies (planner.cpp)
@@ -176,14 +178,16 @@ class Planner {
   bool splineSegments(const LatticePlanResult& lat, const PlanningMap& pmap, PlanResult& res,
                       std::vector<PathSegment>& in, std::vector<TrajectorySegment>& segs,
                       std::vector<Cell>& conflicts, std::string& last_failure) const;
-  TrajectorySegment junctionSegment(std::vector<PathSegment>& in, std::size_t si, TrajectoryCheck& check,
-                                    double& smoothing, int& local_repairs) const;
+  TrajectorySegment junctionSegment(std::vector<PathSegment>& in, std::size_t si,
+                                    TrajectoryCheck& check, double& smoothing,
+                                    int& local_repairs) const;
   void setTrajectory(PlanResult& res, std::vector<PathSegment> segments, Trajectory traj) const;
-  static void addConflicts(const TrajectoryCheck& c, const PlanningMap& pmap, std::vector<Cell>& out);
+  static void addConflicts(const TrajectoryCheck& c, const PlanningMap& pmap,
+                           std::vector<Cell>& out);
   static std::string failureText(std::size_t si, const TrajectoryCheck& c);
   static std::size_t blockConflicts(const std::vector<Cell>& conflicts, const Cell& start_block,
-                                    const Cell& goal_block, const PlanningMap& pmap, QueryOptions& q,
-                                    PlanResult& res);
+                                    const Cell& goal_block, const PlanningMap& pmap,
+                                    QueryOptions& q, PlanResult& res);
   /// The checks of the end poses before any search: finite and on the map, their cells free in
   /// the original map, their footprints with the required clearance; and a start equal to the
   /// target (a zero-length plan). A result when the query is decided by them.
@@ -202,7 +206,8 @@ class Planner {
     std::vector<CurvePath> curves;
   };
   std::vector<CurveCandidate> curveCandidates(const std::vector<PathAnchor>& anchors, double slack,
-                                              const std::vector<Gear>& arrivals, double final_straight_m,
+                                              const std::vector<Gear>& arrivals,
+                                              double final_straight_m,
                                               const CurveRules& rules) const;
   double finalStraight(const PlanningMap& map) const;
   /// [m] curve_waypoint_spacing_m, at most a quarter of the machine's minimum turning radius.

@@ -1,5 +1,6 @@
 #pragma once
-/// \file Every tunable of the lattice planner, defaults in exactly this one place (docs/PLANNING.md).
+/// \file Every tunable of the lattice planner, defaults in exactly this one place
+/// (docs/PLANNING.md).
 #include <cstddef>
 #include <optional>
 #include <string_view>
@@ -15,7 +16,8 @@ enum class StrategyKind {
   FinerBlocks,     ///< "finer_blocks": the lattice on finer block maps (curves only)
   CoarserBlocks,   ///< "coarser_blocks": the lattice on coarser block maps (gentler turns)
   AnalyticShot,    ///< "analytic_shot": one curve from the start to the target, at any cost
-  RotatedHeading,  ///< "rotated_heading": the lattice to the target with another heading, curves onto it
+  RotatedHeading,  ///< "rotated_heading": the lattice to the target with another heading, curves
+                   ///< onto it
 };
 const char* toString(StrategyKind k);
 /// The kind named `name` (as toString spells it); nullopt when there is none.
@@ -28,29 +30,30 @@ struct SiteConfig {
   std::optional<int> block_size_cells;
   /// Region growing in cells. Default (nullopt): ceil((width / 2 + safety_margin) / resolution).
   std::optional<int> growth_cells;
-  double safety_margin = 0.25;          ///< [m] added to half the machine width for the default growth
+  double safety_margin = 0.25;  ///< [m] added to half the machine width for the default growth
 };
 
 /// The planner's search on a prepared site: costs, budgets, the deadline, the strategies.
 struct SearchConfig {
-  double backward_factor = 2.0;         ///< cost multiplier of a backward step (>= 1 keeps forward preferred)
-  double turn_cost = 1.0;               ///< [m] added when the heading changes by 45 degrees
-  double gear_change_cost = 20.0;       ///< [m] added when the gear differs from the state's gear
+  double backward_factor =
+      2.0;                 ///< cost multiplier of a backward step (>= 1 keeps forward preferred)
+  double turn_cost = 1.0;  ///< [m] added when the heading changes by 45 degrees
+  double gear_change_cost = 20.0;  ///< [m] added when the gear differs from the state's gear
   /// [m] distance of the alternate goal pose behind (forward arrival) or in front of (backward
   /// arrival) the target (Fig. 5). Default (nullopt): two blocks.
   std::optional<double> approach_distance;
-  bool allow_backward = true;           ///< false: forward motions only (and forward arrival only)
-  double trivial_opening_angle_deg = 10.0;  ///< Fig. 6: opening angle of trivial path planning
-  std::size_t max_expansions = 5'000'000;   ///< search budget (states taken from the open list)
-  double max_time_s = 5.0;                  ///< [s] search time budget
-  std::size_t budget_check_interval = 1024; ///< check time / cancel every N expansions
+  bool allow_backward = true;  ///< false: forward motions only (and forward arrival only)
+  double trivial_opening_angle_deg = 10.0;   ///< Fig. 6: opening angle of trivial path planning
+  std::size_t max_expansions = 5'000'000;    ///< search budget (states taken from the open list)
+  double max_time_s = 5.0;                   ///< [s] search time budget
+  std::size_t budget_check_interval = 1024;  ///< check time / cancel every N expansions
   /// [s] one deadline for the whole Planner::plan call: every strategy gets what is left, none
   /// starts without time for it; the call returns within about this (docs/PLANNING.md).
   double time_budget_s = 1.0;
   /// The strategies in the order they are tried (docs/PLANNING.md, "The strategies").
-  std::vector<StrategyKind> strategies = {StrategyKind::Lattice,       StrategyKind::HybridSearch,
-                                          StrategyKind::FinerBlocks,   StrategyKind::CoarserBlocks,
-                                          StrategyKind::AnalyticShot,  StrategyKind::RotatedHeading};
+  std::vector<StrategyKind> strategies = {StrategyKind::Lattice,      StrategyKind::HybridSearch,
+                                          StrategyKind::FinerBlocks,  StrategyKind::CoarserBlocks,
+                                          StrategyKind::AnalyticShot, StrategyKind::RotatedHeading};
 };
 
 /// A planner settings file (`--config`, scenario `planner:`) holds both, as flat keys:

@@ -2,10 +2,10 @@
 /// \file Post-processing of the lattice path (paper Fig. 7).
 #include <vector>
 
+#include "sitenav/core/path.hpp"
 #include "sitenav/core/pose.hpp"
 #include "sitenav/grid/grid_map.hpp"
 #include "sitenav/planning/lattice_planner.hpp"
-#include "sitenav/core/path.hpp"
 
 namespace sitenav {
 

@@ -10,8 +10,8 @@
 #include <optional>
 #include <vector>
 
-#include "sitenav/core/pose.hpp"
 #include "sitenav/core/path.hpp"
+#include "sitenav/core/pose.hpp"
 
 namespace sitenav {
 

@@ -17,16 +17,16 @@ namespace sitenav {
 class PlanningMap;
 
 struct SiteGeneratorConfig {
-  double size_m = 500.0;          ///< [m] side of the square site (the map is size_m x size_m)
-  double resolution = 1.0;        ///< [m] cell side
-  std::uint64_t seed = 1;         ///< every random choice follows from this
-  double fence_thickness_m = 1.0; ///< [m] the perimeter fence
-  double min_passage_m = 12.0;    ///< [m] narrowest free gap the generator leaves between objects
-  double plot_min_m = 45.0;       ///< [m] smallest plot side between roads
-  double plot_max_m = 90.0;       ///< [m] largest plot side between roads
-  double road_min_m = 14.0;       ///< [m] narrowest road between plots (>= min_passage_m)
-  double road_max_m = 22.0;       ///< [m] widest road between plots
-  double open_plot_share = 0.15;  ///< share of plots left empty (storage/parking areas)
+  double size_m = 500.0;           ///< [m] side of the square site (the map is size_m x size_m)
+  double resolution = 1.0;         ///< [m] cell side
+  std::uint64_t seed = 1;          ///< every random choice follows from this
+  double fence_thickness_m = 1.0;  ///< [m] the perimeter fence
+  double min_passage_m = 12.0;     ///< [m] narrowest free gap the generator leaves between objects
+  double plot_min_m = 45.0;        ///< [m] smallest plot side between roads
+  double plot_max_m = 90.0;        ///< [m] largest plot side between roads
+  double road_min_m = 14.0;        ///< [m] narrowest road between plots (>= min_passage_m)
+  double road_max_m = 22.0;        ///< [m] widest road between plots
+  double open_plot_share = 0.15;   ///< share of plots left empty (storage/parking areas)
 };
 
 /// Generates a site. \throws std::invalid_argument for a non-positive size or resolution, or a
@@ -48,10 +48,11 @@ bool footprintFree(const PlanningMap& map, const Pose2& pose);
 /// The families of generated manoeuvres (held-out evaluation, docs/BENCHMARKS.md), each sized
 /// for Thor (9 m x 2.55 m, R_min 4.85 m):
 enum class ManoeuvreFamily {
-  ParallelMove,  ///< "parallel": 4-8 m to the side, -6..6 m along, an obstacle 3-8 m ahead; target heading kept or turned 180 degrees; the scene at a random yaw
+  ParallelMove,  ///< "parallel": 4-8 m to the side, -6..6 m along, an obstacle 3-8 m ahead; target
+                 ///< heading kept or turned 180 degrees; the scene at a random yaw
   Bay,           ///< "bay": from the aisle, reversing into a bay 4.8-6.5 m wide between containers
   DeadEnd,       ///< "dead_end": turning round in a closed corridor 13-17 m wide
-  Yard,          ///< "yard": a generated site 250-1000 m across, a query 30 m to the site's size apart
+  Yard,  ///< "yard": a generated site 250-1000 m across, a query 30 m to the site's size apart
 };
 const char* toString(ManoeuvreFamily f);
 

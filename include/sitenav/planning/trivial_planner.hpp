@@ -1,10 +1,11 @@
 #pragma once
-/// \file Trivial path planning of paper Fig. 6 (docs/PLANNING.md) and the straight-line check it uses.
+/// \file Trivial path planning of paper Fig. 6 (docs/PLANNING.md) and the straight-line check it
+/// uses.
 #include <optional>
 
+#include "sitenav/core/path.hpp"
 #include "sitenav/core/pose.hpp"
 #include "sitenav/grid/grid_map.hpp"
-#include "sitenav/core/path.hpp"
 
 namespace sitenav {
 

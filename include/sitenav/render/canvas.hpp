@@ -7,10 +7,10 @@
 #include <string>
 #include <vector>
 
+#include "sitenav/core/path.hpp"
 #include "sitenav/core/pose.hpp"
 #include "sitenav/core/vehicle.hpp"
 #include "sitenav/grid/grid_map.hpp"
-#include "sitenav/core/path.hpp"
 #include "sitenav/trajectory/trajectory.hpp"
 
 namespace sitenav::render {
@@ -27,22 +27,22 @@ inline constexpr Color kBackward{0.9, 0.1, 0.1};
 inline constexpr Color kDriven{1.0, 0.3, 0.75};
 inline constexpr Color kStart{0.2, 0.2, 0.2};
 inline constexpr Color kTarget{0.65, 0.0, 0.85};  ///< violet: apart from the backward red
-inline constexpr Color kFinal{0.0, 0.6, 0.2};    ///< green: apart from the planned blue
+inline constexpr Color kFinal{0.0, 0.6, 0.2};     ///< green: apart from the planned blue
 inline constexpr Color kEstimate{0.0, 0.75, 0.85};
 inline constexpr Color kGps{0.5, 0.5, 0.5, 0.5};
 inline constexpr Color kOutside{0.9, 0.9, 0.9};  ///< beyond the map edge (occupied)
 inline constexpr Color kCellGrid{0.86, 0.86, 0.86};
-inline constexpr Color kSiteBox{0.45, 0.25, 0.05};        ///< a box that appears on a changing site
+inline constexpr Color kSiteBox{0.45, 0.25, 0.05};  ///< a box that appears on a changing site
 inline constexpr Color kSiteBoxFill{0.45, 0.25, 0.05, 0.25};
-inline constexpr Color kMover{0.95, 0.6, 0.0};            ///< a mover's path and rectangle
+inline constexpr Color kMover{0.95, 0.6, 0.0};  ///< a mover's path and rectangle
 }  // namespace colors
 
 /// What part of the world to draw and how large.
 struct View {
-  Vec2 min = Vec2::Zero();           ///< [m] lower-left corner of the drawn area
-  Vec2 max = Vec2(100.0, 100.0);     ///< [m] upper-right corner
-  double pixels_per_metre = 8.0;     ///< scale; the image is clamped to at most max_pixels a side
-  int max_pixels = 4000;              ///< [px] largest image side
+  Vec2 min = Vec2::Zero();        ///< [m] lower-left corner of the drawn area
+  Vec2 max = Vec2(100.0, 100.0);  ///< [m] upper-right corner
+  double pixels_per_metre = 8.0;  ///< scale; the image is clamped to at most max_pixels a side
+  int max_pixels = 4000;          ///< [px] largest image side
   /// The whole map. With pixels_per_metre <= 0 a scale is chosen: about 1600 px on the longer
   /// side, at least 2 px per cell where that fits in max_pixels, an integer number of pixels per
   /// cell when a cell is at least one pixel (crisp cell edges), never more than max_pixels a side.
@@ -103,7 +103,8 @@ class Canvas {
   /// The machine's footprint rectangle at a pose with an arrow to the front.
   void drawPose(const Pose2& pose, const VehicleParams& vehicle, const Color& color,
                 double width_px = 2.0);
-  void drawText(const Vec2& at, const std::string& text, const Color& color = {}, double size_px = 14);
+  void drawText(const Vec2& at, const std::string& text, const Color& color = {},
+                double size_px = 14);
   /// A scale bar in metres in the lower-left corner (framed: in the bottom band).
   void drawScaleBar();
   /// A closed polygon in world coordinates, stroked with `stroke` and filled with `fill`
@@ -126,9 +127,9 @@ class Canvas {
   /// Writes the file (also done by the destructor if not called). \throws InputError
   void finish();
 
-  int widthPx() const;              ///< [px] image width
-  int heightPx() const;             ///< [px] image height
-  double pixelsPerMetre() const;    ///< [px/m] the scale actually used (after clamping)
+  int widthPx() const;            ///< [px] image width
+  int heightPx() const;           ///< [px] image height
+  double pixelsPerMetre() const;  ///< [px/m] the scale actually used (after clamping)
   /// The map area [px]: x, y of its upper-left corner, width, height (the whole image unframed).
   std::array<int, 4> mapAreaPx() const;
   /// True once drawMap has shaded ground beyond the map's edge (kOutside) in the picture.

@@ -1,6 +1,6 @@
 #pragma once
-/// \file Monte Carlo over seeded closed-loop runs (`sitenav simulate --runs N`): run i uses the seed
-/// mixSeed(base seed, i), runs are spread over T threads through a work queue and collected by
+/// \file Monte Carlo over seeded closed-loop runs (`sitenav simulate --runs N`): run i uses the
+/// seed mixSeed(base seed, i), runs are spread over T threads through a work queue and collected by
 /// index, so the result is identical whatever T.
 #include <array>
 #include <cstdint>
@@ -17,10 +17,10 @@ namespace sitenav {
 using MonteCarloProgress = std::function<void(int done, int total)>;
 
 struct MonteCarloConfig {
-  int runs = 100;                   ///< number of seeded runs (>= 1)
-  std::uint64_t seed = 1;           ///< base seed; run i uses mixSeed(seed, i)
-  int threads = 0;                  ///< worker threads; 0 = std::thread::hardware_concurrency()
-  MonteCarloProgress progress;      ///< optional
+  int runs = 100;               ///< number of seeded runs (>= 1)
+  std::uint64_t seed = 1;       ///< base seed; run i uses mixSeed(seed, i)
+  int threads = 0;              ///< worker threads; 0 = std::thread::hardware_concurrency()
+  MonteCarloProgress progress;  ///< optional
   /// > 0: keep each run's trace, thinned to rows at least this far apart [m] (and the last row),
   /// e.g. to draw every driven path; 0: no traces (a long drive's full traces are MBs per run).
   double trace_spacing_m = 0.0;
@@ -36,26 +36,26 @@ struct Percentiles {
 
 struct MonteCarloSummary {
   int runs = 0;
-  int reached = 0;                    ///< runs with status reached
-  double success_rate = 0.0;          ///< reached / runs
-  Percentiles final_position_error_m; ///< [m] true rear axle to the goal
-  Percentiles final_heading_error_deg;///< [deg]
-  Percentiles rms_lateral_error_m;    ///< [m] per-run RMS lateral error over the runs
-  Percentiles max_lateral_error_m;    ///< [m] per-run maximum over the runs
-  double min_clearance_m = 0.0;       ///< [m] smallest clearance of any run
-  double min_clearance_p05_m = 0.0;   ///< [m] 5th percentile of the per-run minimum clearance
-  int contacts = 0;                   ///< runs whose clearance fell to <= 0 (contact)
-  long consistency_samples = 0;       ///< SimResult::consistency_* summed over the runs
+  int reached = 0;                      ///< runs with status reached
+  double success_rate = 0.0;            ///< reached / runs
+  Percentiles final_position_error_m;   ///< [m] true rear axle to the goal
+  Percentiles final_heading_error_deg;  ///< [deg]
+  Percentiles rms_lateral_error_m;      ///< [m] per-run RMS lateral error over the runs
+  Percentiles max_lateral_error_m;      ///< [m] per-run maximum over the runs
+  double min_clearance_m = 0.0;         ///< [m] smallest clearance of any run
+  double min_clearance_p05_m = 0.0;     ///< [m] 5th percentile of the per-run minimum clearance
+  int contacts = 0;                     ///< runs whose clearance fell to <= 0 (contact)
+  long consistency_samples = 0;         ///< SimResult::consistency_* summed over the runs
   long consistency_inside = 0;
-  std::array<int, 8> status_counts{}; ///< indexed by SimStatus
-  double mean_duration_s = 0.0;       ///< [s] simulated time per run
+  std::array<int, 8> status_counts{};  ///< indexed by SimStatus
+  double mean_duration_s = 0.0;        ///< [s] simulated time per run
 };
 
 struct MonteCarloResult {
   std::vector<std::uint64_t> seeds;  ///< seed of run i
   std::vector<SimResult> runs;       ///< by run index (traces as configured, normally off)
   MonteCarloSummary summary;
-  double wall_time_s = 0.0;          ///< [s] elapsed, all threads
+  double wall_time_s = 0.0;  ///< [s] elapsed, all threads
   int threads_used = 0;
 };
 

@@ -11,9 +11,9 @@
 #include "sitenav/core/vehicle.hpp"
 #include "sitenav/grid/grid_map.hpp"
 #include "sitenav/localization/localizer.hpp"
-#include "sitenav/simulation/sensor_sim.hpp"
 #include "sitenav/localization/sensor_config.hpp"
 #include "sitenav/navigation/navigator.hpp"
+#include "sitenav/simulation/sensor_sim.hpp"
 #include "sitenav/simulation/vehicle_model.hpp"
 #include "sitenav/tracking/controller_config.hpp"
 #include "sitenav/tracking/path_follower.hpp"
@@ -41,15 +41,15 @@ enum class SimStatus {
 const char* toString(SimStatus s);
 
 struct SimulationConfig {
-  double dt = 0.01;              ///< [s] vehicle integration step
-  double max_time = 600.0;       ///< [s] simulated time limit
-  std::uint64_t seed = 1;        ///< seeds every noise source of the run
+  double dt = 0.01;         ///< [s] vehicle integration step
+  double max_time = 600.0;  ///< [s] simulated time limit
+  std::uint64_t seed = 1;   ///< seeds every noise source of the run
   LocalizationMode localization = LocalizationMode::Exact;
-  SensorConfig sensors;          ///< noisy modes only
-  EkfConfig ekf;                 ///< mode ekf only
-  bool record_trace = true;      ///< fill SimResult::trace / estimates (off for Monte Carlo)
-  bool record_gps = false;       ///< keep the GPS fixes (pictures)
-  double clearance_cap = 10.0;   ///< [m] clearances are searched up to this distance
+  SensorConfig sensors;         ///< noisy modes only
+  EkfConfig ekf;                ///< mode ekf only
+  bool record_trace = true;     ///< fill SimResult::trace / estimates (off for Monte Carlo)
+  bool record_gps = false;      ///< keep the GPS fixes (pictures)
+  double clearance_cap = 10.0;  ///< [m] clearances are searched up to this distance
 };
 
 /// What to drive: the trajectory planned from `start` to `goal` on `map`.
@@ -57,13 +57,14 @@ struct SimulationProblem {
   /// Clearance of the TRUE footprint against the ORIGINAL (not grown) map; prepared once per
   /// site and shared by any number of runs. Null: a checker is built from `map` (if set).
   std::shared_ptr<const FootprintChecker> checker;
-  const GridMap* map = nullptr;  ///< ORIGINAL site map when no checker is given; both null = no check
-  Trajectory trajectory;         ///< the planner's trajectory
-  Pose2 start;                   ///< where the machine stands at t = 0
-  Pose2 goal;                    ///< the target pose (final errors are measured against it)
+  const GridMap* map =
+      nullptr;            ///< ORIGINAL site map when no checker is given; both null = no check
+  Trajectory trajectory;  ///< the planner's trajectory
+  Pose2 start;            ///< where the machine stands at t = 0
+  Pose2 goal;             ///< the target pose (final errors are measured against it)
   VehicleParams vehicle;
   ControllerConfig controller;
-  double planning_time_ms = 0.0; ///< reported in the result
+  double planning_time_ms = 0.0;  ///< reported in the result
 };
 
 /// One trace row [t, x, y, yaw, v, steer] of the TRUE state (result.json "trace").
@@ -84,29 +85,29 @@ struct SimResult {
   double final_heading_error_deg = 0.0;  ///< |true yaw - goal yaw|
   double rms_lateral_error_m = 0.0;      ///< true rear axle to the current segment, while moving
   double max_lateral_error_m = 0.0;
-  double min_clearance_m = 0.0;          ///< true footprint vs original obstacles (<= 0 contact)
-  double duration_s = 0.0;               ///< simulated time until the end of the run
-  double distance_m = 0.0;               ///< driven distance
+  double min_clearance_m = 0.0;  ///< true footprint vs original obstacles (<= 0 contact)
+  double duration_s = 0.0;       ///< simulated time until the end of the run
+  double distance_m = 0.0;       ///< driven distance
   double planning_time_ms = 0.0;
-  int segments_driven = 0;               ///< segments started (direction changes + 1)
-  Pose2 final_pose;                      ///< true pose at the end
-  Pose2 final_estimate;                  ///< the localizer's pose at the end
-  int corrections = 0;                   ///< re-approaches driven to get on the mark
-  double uncertain_wait_s = 0.0;         ///< [s] stood waiting for the uncertainty to fit
+  int segments_driven = 0;        ///< segments started (direction changes + 1)
+  Pose2 final_pose;               ///< true pose at the end
+  Pose2 final_estimate;           ///< the localizer's pose at the end
+  int corrections = 0;            ///< re-approaches driven to get on the mark
+  double uncertain_wait_s = 0.0;  ///< [s] stood waiting for the uncertainty to fit
   /// Filter consistency (noisy modes): per controller tick and position axis (x, y), how often
   /// the true error was within twice the estimate's own standard deviation on that axis.
   long consistency_samples = 0;
   long consistency_inside = 0;
   // A changing site (issue 16; zero / empty on a static one).
-  int replans = 0;                       ///< plans made after the first
-  double wait_s = 0.0;                   ///< [s] yielding to movers or standing without a path
-  int events_seen = 0;                   ///< site changes the machine learnt of
-  int mover_contacts = 0;                ///< ticks a mover touched the standing machine (not its fault)
+  int replans = 0;         ///< plans made after the first
+  double wait_s = 0.0;     ///< [s] yielding to movers or standing without a path
+  int events_seen = 0;     ///< site changes the machine learnt of
+  int mover_contacts = 0;  ///< ticks a mover touched the standing machine (not its fault)
   std::vector<ReplanRecord> replan_records;  ///< every plan after the first
-  std::vector<Trajectory> plans;         ///< every plan driven (pictures), the first included
-  std::vector<TraceRow> trace;           ///< at the controller rate
-  std::vector<Pose2> estimates;          ///< the estimated pose for every trace row
-  std::vector<GpsFix> gps_fixes;         ///< when record_gps
+  std::vector<Trajectory> plans;             ///< every plan driven (pictures), the first included
+  std::vector<TraceRow> trace;               ///< at the controller rate
+  std::vector<Pose2> estimates;              ///< the estimated pose for every trace row
+  std::vector<GpsFix> gps_fixes;             ///< when record_gps
 };
 
 /// Runs one closed-loop drive. Deterministic: the same problem and config give the same result,

@@ -18,11 +18,11 @@ struct VehicleCommand {
 
 /// The true state of the simulated machine.
 struct VehicleState {
-  Pose2 pose;                  ///< rear-axle pose
-  double speed = 0.0;          ///< [m/s] signed (negative = reversing)
-  double steering = 0.0;       ///< [rad] actual steering angle, left positive
-  Gear gear = Gear::Forward;   ///< engaged gear
-  double distance = 0.0;       ///< [m] driven distance (odometer, always increasing)
+  Pose2 pose;                 ///< rear-axle pose
+  double speed = 0.0;         ///< [m/s] signed (negative = reversing)
+  double steering = 0.0;      ///< [rad] actual steering angle, left positive
+  Gear gear = Gear::Forward;  ///< engaged gear
+  double distance = 0.0;      ///< [m] driven distance (odometer, always increasing)
 };
 
 /// Kinematic bicycle model: x' = v cos(yaw), y' = v sin(yaw), yaw' = v tan(delta) / L.

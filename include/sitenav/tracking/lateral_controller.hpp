@@ -56,13 +56,13 @@ Vec2 lookAheadPoint(const Pose2& pose, double speed, Gear gear, const Controller
 
 /// The errors the controller minimises, measured at a query point against one segment's curve.
 struct TrackingErrors {
-  double lateral = 0.0;   ///< d_e [m] signed distance p -> query, left of the path positive
-  double heading = 0.0;   ///< theta_e [rad] from the direction of travel to the path tangent at p
-  double curvature = 0.0; ///< [1/m] curvature of the travelled path at p (left turn positive)
-  double u = 0.0;         ///< curve parameter of p
-  double beyond = 0.0;    ///< [m] how far the query lies past the curve's end along its end
-                          ///< tangent (0 when its projection falls on the curve)
-  Vec2 point = Vec2::Zero(); ///< p
+  double lateral = 0.0;    ///< d_e [m] signed distance p -> query, left of the path positive
+  double heading = 0.0;    ///< theta_e [rad] from the direction of travel to the path tangent at p
+  double curvature = 0.0;  ///< [1/m] curvature of the travelled path at p (left turn positive)
+  double u = 0.0;          ///< curve parameter of p
+  double beyond = 0.0;     ///< [m] how far the query lies past the curve's end along its end
+                           ///< tangent (0 when its projection falls on the curve)
+  Vec2 point = Vec2::Zero();  ///< p
 };
 
 /// Closest point (windowed around u_prev, see CubicBSpline::closestPointNear) and the errors.
@@ -90,9 +90,9 @@ class LateralController {
   /// \returns the steering set-point [rad], saturated.
   double update(const TrackingErrors& errors, double speed, Gear gear, double dt);
 
-  double filteredLateral() const { return lateral_.value(); }   ///< [m]
-  double filteredHeading() const { return heading_.value(); }   ///< [rad]
-  double integral() const { return integral_.value(); }         ///< [m s]
+  double filteredLateral() const { return lateral_.value(); }  ///< [m]
+  double filteredHeading() const { return heading_.value(); }  ///< [rad]
+  double integral() const { return integral_.value(); }        ///< [m s]
 
  private:
   VehicleParams vehicle_;

@@ -20,19 +20,20 @@ enum class FollowerStatus {
   Driving,            ///< following a segment
   ChangingDirection,  ///< standing at a segment end / start: braking, gear change, pre-steering
   Settling,           ///< standing before the target until the estimate has settled
-  WaitingForLocalization, ///< standing: the uncertainty-grown footprint does not fit here or ahead
-  Reached,            ///< standing at the target within the goal tolerances (by the estimate)
-  StoppedShort,       ///< standing at the end of the last segment but outside the tolerances
-  Aborted,            ///< gave up, see AbortReason
-  StoppedUncertain,   ///< stopped for good: the uncertainty did not fit in time (AbortReason::Localization)
+  WaitingForLocalization,  ///< standing: the uncertainty-grown footprint does not fit here or ahead
+  Reached,                 ///< standing at the target within the goal tolerances (by the estimate)
+  StoppedShort,            ///< standing at the end of the last segment but outside the tolerances
+  Aborted,                 ///< gave up, see AbortReason
+  StoppedUncertain,        ///< stopped for good: the uncertainty did not fit in time
+                           ///< (AbortReason::Localization)
 };
 enum class AbortReason {
   None,
-  LateralErrorLimit,     ///< the rear axle left the path by more than max_lateral_error
-  NoProgress,            ///< no progress along the segment for no_progress_time
-  LocalizationInvalid,   ///< invalid estimates for longer than localization_timeout
-  EmptyTrajectory,       ///< nothing to follow
-  Localization,          ///< the estimate was too uncertain for the clearance (stopped_uncertain)
+  LateralErrorLimit,    ///< the rear axle left the path by more than max_lateral_error
+  NoProgress,           ///< no progress along the segment for no_progress_time
+  LocalizationInvalid,  ///< invalid estimates for longer than localization_timeout
+  EmptyTrajectory,      ///< nothing to follow
+  Localization,         ///< the estimate was too uncertain for the clearance (stopped_uncertain)
 };
 /// "driving" | "changing_direction" | "settling" | "waiting_for_localization" | "reached" |
 /// "stopped_short" | "aborted" | "stopped_uncertain".
@@ -48,21 +49,21 @@ inline bool isFinal(FollowerStatus s) {
 
 /// The follower's output for one control period.
 struct Command {
-  double speed = 0.0;       ///< [m/s] signed speed set-point (sign = gear; 0 = stop)
-  double steering = 0.0;    ///< [rad] steering set-point, left positive
-  Gear gear = Gear::Forward;///< the segment's driving direction
+  double speed = 0.0;         ///< [m/s] signed speed set-point (sign = gear; 0 = stop)
+  double steering = 0.0;      ///< [rad] steering set-point, left positive
+  Gear gear = Gear::Forward;  ///< the segment's driving direction
   FollowerStatus status = FollowerStatus::ChangingDirection;
   AbortReason abort_reason = AbortReason::None;
-  int segment = 0;          ///< index of the segment being driven
+  int segment = 0;  ///< index of the segment being driven
   // Diagnostics of this step
-  double lateral_error = 0.0;   ///< [m] d_e at the look-ahead point (left positive)
-  double heading_error = 0.0;   ///< [rad] theta_e at the look-ahead point
-  double rear_lateral_error = 0.0; ///< [m] signed distance of the rear axle from the segment
-  double remaining = 0.0;       ///< [m] rear-axle distance to the segment end along the path
-  double position_sigma = 0.0;  ///< [m] the estimate's position std. dev. (largest axis)
-  double footprint_sigma = 0.0; ///< [m] sigma_fp of the uncertainty rule (ControllerConfig)
-  double lateral_limit = 0.0;   ///< [m] the lateral-error abort limit used this step
-  Vec2 look_ahead = Vec2::Zero();  ///< [m] world position of the look-ahead point
+  double lateral_error = 0.0;       ///< [m] d_e at the look-ahead point (left positive)
+  double heading_error = 0.0;       ///< [rad] theta_e at the look-ahead point
+  double rear_lateral_error = 0.0;  ///< [m] signed distance of the rear axle from the segment
+  double remaining = 0.0;           ///< [m] rear-axle distance to the segment end along the path
+  double position_sigma = 0.0;      ///< [m] the estimate's position std. dev. (largest axis)
+  double footprint_sigma = 0.0;     ///< [m] sigma_fp of the uncertainty rule (ControllerConfig)
+  double lateral_limit = 0.0;       ///< [m] the lateral-error abort limit used this step
+  Vec2 look_ahead = Vec2::Zero();   ///< [m] world position of the look-ahead point
 };
 
 class PathFollower {
@@ -135,7 +136,9 @@ class PathFollower {
   double requiredClearance(double sigma_fp, double k) const {
     return k * sigma_fp + config_.uncertainty_clearance_m;
   }
-  double requiredClearance(double sigma_fp) const { return requiredClearance(sigma_fp, config_.uncertainty_k); }
+  double requiredClearance(double sigma_fp) const {
+    return requiredClearance(sigma_fp, config_.uncertainty_k);
+  }
 
   Trajectory trajectory_;
   VehicleParams vehicle_;
@@ -148,44 +151,47 @@ class PathFollower {
   int segment_ = 0;
   bool segment_started_ = false;
   bool stopping_ = false;
-  double time_ = 0.0;            ///< [s] follower clock
-  double hold_until_ = 0.0;      ///< [s] standstill hold (gear change, pre-steering) ends
+  double time_ = 0.0;        ///< [s] follower clock
+  double hold_until_ = 0.0;  ///< [s] standstill hold (gear change, pre-steering) ends
   double u_rear_ = 0.0;
   double u_look_ = 0.0;
   double best_progress_ = 0.0;   ///< [m] along the current segment
   double progress_time_ = 0.0;   ///< [s] when best_progress_ last grew by 0.1 m
   double invalid_since_ = -1.0;  ///< [s] start of the current run of invalid estimates
   double last_steering_ = 0.0;
-  MovingAverage speed_filter_;   ///< measured speed
+  MovingAverage speed_filter_;  ///< measured speed
   Settle settle_ = Settle::None;
-  double settle_s_ = 0.0;        ///< [m] arc length of the settle stop on the last segment
-  double hold_start_ = 0.0;      ///< [s] start of the current settle hold
-  double check_time_ = 0.0;      ///< [s] last "is it still improving" check
-  double check_sigma_ = 0.0;     ///< [m] sigma at that check
-  double settle_time_ = 0.0;     ///< [s] accumulated settle hold
+  double settle_s_ = 0.0;     ///< [m] arc length of the settle stop on the last segment
+  double hold_start_ = 0.0;   ///< [s] start of the current settle hold
+  double check_time_ = 0.0;   ///< [s] last "is it still improving" check
+  double check_sigma_ = 0.0;  ///< [m] sigma at that check
+  double settle_time_ = 0.0;  ///< [s] accumulated settle hold
   std::shared_ptr<const FootprintChecker> site_;
-  double footprint_radius_ = 0.0;///< [m] farthest footprint corner from the rear axle
+  double footprint_radius_ = 0.0;      ///< [m] farthest footprint corner from the rear axle
   std::size_t original_segments_ = 0;  ///< the planned segments (corrections come after them)
   int corrections_ = 0;
-  double wait_since_ = -1.0;     ///< [s] start of the current uncertainty wait (< 0: none)
-  double wait_time_ = 0.0;       ///< [s] accumulated uncertainty waits
-  double wait_check_time_ = 0.0; ///< [s] last "does waiting still help" check
-  Vec2 wait_position_ = Vec2::Zero(); ///< [m] the estimate where the current wait began
-  double wait_check_sigma_ = 0.0;///< [m] sigma_fp at that check
-  bool wait_stalled_ = false;    ///< waiting stopped shrinking sigma_fp once (no hysteresis then)
-  double fix_age_ = 0.0;         ///< [s] the estimate's fix age (an outage: waiting for the fix helps)
+  double wait_since_ = -1.0;           ///< [s] start of the current uncertainty wait (< 0: none)
+  double wait_time_ = 0.0;             ///< [s] accumulated uncertainty waits
+  double wait_check_time_ = 0.0;       ///< [s] last "does waiting still help" check
+  Vec2 wait_position_ = Vec2::Zero();  ///< [m] the estimate where the current wait began
+  double wait_check_sigma_ = 0.0;      ///< [m] sigma_fp at that check
+  bool wait_stalled_ = false;  ///< waiting stopped shrinking sigma_fp once (no hysteresis then)
+  double fix_age_ = 0.0;  ///< [s] the estimate's fix age (an outage: waiting for the fix helps)
   double correction_try_ = -1.0;
-  bool off_plan_ = false;        ///< off its segment (kOffPlanLateral / kOffPlanHeading), or was within kOffPlanHold
-  double off_plan_until_ = -1.0; ///< [s]
-  Pose2 last_pose_;              ///< the previous tick's estimate (jump detection)
+  bool off_plan_ =
+      false;  ///< off its segment (kOffPlanLateral / kOffPlanHeading), or was within kOffPlanHold
+  double off_plan_until_ = -1.0;  ///< [s]
+  Pose2 last_pose_;               ///< the previous tick's estimate (jump detection)
   bool have_last_pose_ = false;
   static constexpr double kOffPlanHold = 3.0;        ///< [s]
   static constexpr double kOffPlanLateral = 0.3;     ///< [m] (exact runs stay within ~0.15 m RMS)
   static constexpr double kOffPlanHeading = 0.1745;  ///< [rad] 10 deg
-  double segment_clearance_ = 0.0;///< [m] segmentClearance() of the current segment
-  bool start_hold_done_ = false; ///< the segment-start hold of this segment is over
+  double segment_clearance_ = 0.0;  ///< [m] segmentClearance() of the current segment
+  bool start_hold_done_ = false;    ///< the segment-start hold of this segment is over
   double start_hold_since_ = -1.0;
-  double start_check_time_ = 0.0, start_check_sigma_ = 0.0; ///< [s] last re-approach attempt while waiting at the stop (< 0: none)
+  double start_check_time_ = 0.0,
+         start_check_sigma_ =
+             0.0;  ///< [s] last re-approach attempt while waiting at the stop (< 0: none)
 };
 
 }  // namespace sitenav

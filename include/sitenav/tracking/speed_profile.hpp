@@ -33,7 +33,9 @@ class SpeedProfile {
   int segmentCount() const { return static_cast<int>(limits_.size()); }
   double spacing() const { return spacing_; }
   /// The raw grid of one segment (for tests and plots) [m/s].
-  const std::vector<double>& grid(int segment) const { return limits_[static_cast<std::size_t>(segment)]; }
+  const std::vector<double>& grid(int segment) const {
+    return limits_[static_cast<std::size_t>(segment)];
+  }
 
  private:
   VehicleParams vehicle_;

@@ -10,9 +10,9 @@ namespace sitenav {
 
 /// Result of a closest-point query.
 struct ClosestPoint {
-  double u = 0.0;        ///< curve parameter of the closest point
+  double u = 0.0;  ///< curve parameter of the closest point
   Vec2 point = Vec2::Zero();
-  double distance = 0.0; ///< [m]
+  double distance = 0.0;  ///< [m]
 };
 
 /// A clamped cubic B-spline in the plane: knots U (size = control points + 4), control points.
@@ -36,8 +36,8 @@ class CubicBSpline {
   double uMin() const;
   double uMax() const;
 
-  Vec2 point(double u) const;                       ///< C(u)
-  Vec2 derivative(double u, int order = 1) const;   ///< C'(u) (order 1) or C''(u) (order 2)
+  Vec2 point(double u) const;                      ///< C(u)
+  Vec2 derivative(double u, int order = 1) const;  ///< C'(u) (order 1) or C''(u) (order 2)
   /// C(u), C'(u) and C''(u) in one de Boor pass (u clamped to the parameter range).
   void evaluate(double u, Vec2& p, Vec2& d1, Vec2& d2) const;
   /// Signed curvature in the curve's own parameter direction (left turn positive) [1/m].
@@ -45,9 +45,9 @@ class CubicBSpline {
   /// Unit tangent in the parameter direction.
   Vec2 tangent(double u) const;
 
-  double length() const;                  ///< [m] total arc length
-  double arcLengthAt(double u) const;     ///< [m] arc length from uMin to u
-  double paramAtArcLength(double s) const;///< inverse of arcLengthAt, s clamped to [0, length]
+  double length() const;                    ///< [m] total arc length
+  double arcLengthAt(double u) const;       ///< [m] arc length from uMin to u
+  double paramAtArcLength(double s) const;  ///< inverse of arcLengthAt, s clamped to [0, length]
 
   /// Global closest point: de Casteljau subdivision into short linear pieces, then Newton.
   ClosestPoint closestPoint(const Vec2& q) const;

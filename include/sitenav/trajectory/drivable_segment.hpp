@@ -23,14 +23,14 @@ struct SplineConfig {
   /// The planner aims for |curvature| <= curvature_margin * tan(max steering) / wheelbase, so
   /// checks at other sample spacings and the actuator lag leave some room. In (0, 1].
   double curvature_margin = 0.95;
-  double check_spacing_m = 0.1;      ///< [m] pose spacing of the verification
-  double resample_spacing_m = 0.5;   ///< [m] polyline resampling before smoothing
-  double waypoint_spacing_m = 2.0;   ///< [m] spline waypoints taken from the smoothed polyline
+  double check_spacing_m = 0.1;     ///< [m] pose spacing of the verification
+  double resample_spacing_m = 0.5;  ///< [m] polyline resampling before smoothing
+  double waypoint_spacing_m = 2.0;  ///< [m] spline waypoints taken from the smoothed polyline
   /// [m] smoothing lengths tried in order after the paper's own waypoints fail (larger = rounder,
   /// cuts corners more). Default (nullopt): kPaperSmoothingLengths, except in a Planner with
   /// curves (curve_shortcut), where it is kCurveModeSmoothingLengths (see below).
   std::optional<std::vector<double>> smoothing_lengths_m;
-  bool try_paper_waypoints = true;   ///< first try eqs. 1-9 on the lattice waypoints as they are
+  bool try_paper_waypoints = true;  ///< first try eqs. 1-9 on the lattice waypoints as they are
   /// Local repairs per smoothing length: where the footprint touches, the smoothed curve is
   /// pulled back towards the lattice path (data weight x reweight_factor within one machine
   /// length); where it bends too hard, it is smoothed more (weight / reweight_factor).
@@ -50,10 +50,12 @@ struct SplineConfig {
   /// Sets the unset repair knobs to their defaults: kCurveMode* when curves come first
   /// (`curves_first`, the Planner with curve_shortcut), else kPaper*.
   void resolveRepairDefaults(bool curves_first) {
-    if (!max_local_repairs) max_local_repairs = curves_first ? kCurveModeLocalRepairs : kPaperLocalRepairs;
+    if (!max_local_repairs)
+      max_local_repairs = curves_first ? kCurveModeLocalRepairs : kPaperLocalRepairs;
     if (!smoothing_lengths_m) {
       if (curves_first)
-        smoothing_lengths_m.emplace(kCurveModeSmoothingLengths.begin(), kCurveModeSmoothingLengths.end());
+        smoothing_lengths_m.emplace(kCurveModeSmoothingLengths.begin(),
+                                    kCurveModeSmoothingLengths.end());
       else
         smoothing_lengths_m.emplace(kPaperSmoothingLengths.begin(), kPaperSmoothingLengths.end());
     }

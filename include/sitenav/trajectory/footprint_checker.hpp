@@ -1,7 +1,7 @@
 #pragma once
-/// \file Verification of a trajectory (beyond the paper, docs/TRAJECTORY.md / issue 4): the machine's
-/// footprint rectangle (docs/FORMATS.md, "Vehicle") against the ORIGINAL (ungrown) map, and |curvature| against
-/// tan(max steering) / wheelbase.
+/// \file Verification of a trajectory (beyond the paper, docs/TRAJECTORY.md / issue 4): the
+/// machine's footprint rectangle (docs/FORMATS.md, "Vehicle") against the ORIGINAL (ungrown) map,
+/// and |curvature| against tan(max steering) / wheelbase.
 #include <cstddef>
 #include <cstdint>
 #include <limits>
@@ -45,11 +45,11 @@ struct TrajectoryCheckOptions {
 /// parameter, n = ceil(max speed / spacing) steps, the max speed bounded by the span's Bézier
 /// derivative polygon: consecutive poses are at most `spacing` apart in arc length.
 struct CheckPose {
-  int segment = 0;          ///< trajectory segment index
-  double u = 0.0;           ///< curve parameter within the segment
+  int segment = 0;               ///< trajectory segment index
+  double u = 0.0;                ///< curve parameter within the segment
   Vec2 position = Vec2::Zero();  ///< [m] rear axle
   Vec2 heading = Vec2::UnitX();  ///< unit machine heading (opposite the tangent when reversing)
-  double curvature = 0.0;   ///< [1/m] signed curvature of the travelled curve
+  double curvature = 0.0;        ///< [1/m] signed curvature of the travelled curve
 };
 
 /// The poses check() examines at `spacing` [m] (<= 0: 0.1), in order (for tests and tools).
@@ -67,13 +67,13 @@ struct CheckViolation {
 /// Outcome of checking a trajectory.
 struct TrajectoryCheck {
   double min_clearance_m = std::numeric_limits<double>::infinity();  ///< [m] <= 0 = contact
-  CheckViolation min_clearance_at;   ///< where the clearance is smallest
-  double max_abs_curvature = 0.0;    ///< [1/m]
-  CheckViolation max_curvature_at;   ///< where |curvature| is largest
-  double curvature_limit = 0.0;      ///< [1/m] the limit used
-  double required_clearance_m = 0.0; ///< [m] the requirement used
-  bool min_clearance_exact = true;   ///< false: min_clearance_m is a lower bound (it is large)
-  std::vector<CheckViolation> contacts;          ///< runs with clearance <= required
+  CheckViolation min_clearance_at;       ///< where the clearance is smallest
+  double max_abs_curvature = 0.0;        ///< [1/m]
+  CheckViolation max_curvature_at;       ///< where |curvature| is largest
+  double curvature_limit = 0.0;          ///< [1/m] the limit used
+  double required_clearance_m = 0.0;     ///< [m] the requirement used
+  bool min_clearance_exact = true;       ///< false: min_clearance_m is a lower bound (it is large)
+  std::vector<CheckViolation> contacts;  ///< runs with clearance <= required
   std::vector<CheckViolation> curvature_excess;  ///< runs with |curvature| > limit
   /// Poses covered (those of trajectoryCheckPoses, up to a stop): the curvature of each is
   /// evaluated or bounded analytically (its span's bound is within the limit and below the
@@ -148,7 +148,8 @@ class FootprintChecker {
   /// Checks a whole trajectory at `options.spacing` (the poses of trajectoryCheckPoses):
   /// contacts, the minimum clearance below required + exact_below_m and every curvature are
   /// exact at those poses; no allocation beyond the result's vectors.
-  TrajectoryCheck check(const Trajectory& trajectory, const TrajectoryCheckOptions& options = {}) const;
+  TrajectoryCheck check(const Trajectory& trajectory,
+                        const TrajectoryCheckOptions& options = {}) const;
 
   /// A 2-D reachability proof: false only when no motion of the machine from `start` to `goal`
   /// (any curvature, any gear) can keep the footprint's clearance above `clearance` [m] all the
@@ -214,8 +215,8 @@ class FootprintChecker {
   GridMap map_;
   VehicleParams vehicle_;
   double field_cap_m_ = std::numeric_limits<double>::infinity();
-  int pw_ = 0, ph_ = 0;         // padded size (map + one cell frame)
-  BitRows occ_;  // padded occupancy
+  int pw_ = 0, ph_ = 0;  // padded size (map + one cell frame)
+  BitRows occ_;          // padded occupancy
   // Occupied padded cells with a free 4-neighbour (the obstacles' boundary): the nearest point
   // of the obstacles to a footprint that touches none of them lies on one of these.
   BitRows boundary_;

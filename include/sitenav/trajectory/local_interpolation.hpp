@@ -1,11 +1,11 @@
 #pragma once
 /// \file Local cubic B-spline interpolation of waypoints, paper equations 1-9 (Piegl & Tiller,
-/// The NURBS Book §9.3.4) with the corrections of docs/TRAJECTORY.md: end tangents in the direction of
-/// travel and the parameter step u_{k+1} = u_k + 3 |P_{k,1} - P_{k,0}| (eq. 7 as corrected).
+/// The NURBS Book §9.3.4) with the corrections of docs/TRAJECTORY.md: end tangents in the direction
+/// of travel and the parameter step u_{k+1} = u_k + 3 |P_{k,1} - P_{k,0}| (eq. 7 as corrected).
 #include <vector>
 
-#include "sitenav/core/pose.hpp"
 #include "sitenav/core/path.hpp"
+#include "sitenav/core/pose.hpp"
 #include "sitenav/trajectory/bspline.hpp"
 #include "sitenav/trajectory/trajectory.hpp"
 

@@ -23,10 +23,11 @@ struct TrajectorySegment {
 
 /// A sample along the trajectory.
 struct TrajectorySample {
-  double s = 0.0;         ///< [m] arc length from the trajectory start (over all segments)
-  Pose2 pose;             ///< yaw = machine heading
-  double curvature = 0.0; ///< [1/m] signed curvature of the travelled curve (left turn of the
-                          ///< direction of travel positive); steering: tan(delta) = L * k * sgn(gear)
+  double s = 0.0;  ///< [m] arc length from the trajectory start (over all segments)
+  Pose2 pose;      ///< yaw = machine heading
+  double curvature =
+      0.0;  ///< [1/m] signed curvature of the travelled curve (left turn of the
+            ///< direction of travel positive); steering: tan(delta) = L * k * sgn(gear)
   Gear direction = Gear::Forward;
   int segment = 0;
 };
