@@ -16,6 +16,7 @@
 #include "sitenav/planning/plan_status.hpp"
 #include "sitenav/planning/planner_config.hpp"
 #include "sitenav/planning/planning_map.hpp"
+#include "sitenav/planning/reapproach.hpp"
 #include "sitenav/trajectory/drivable_segment.hpp"
 #include "sitenav/trajectory/footprint_checker.hpp"
 #include "sitenav/trajectory/trajectory.hpp"
@@ -153,6 +154,10 @@ class Planner {
   // clearance beyond the requirement it needs at every pose, the end poses included.
   static constexpr double kFineSpacing = 0.002;
   double fineMargin() const;
+  /// A re-approach to the target (planning/reapproach.hpp), verified on this planner's site.
+  std::optional<Reapproach> planReapproach(const ReapproachRequest& request) const {
+    return sitenav::planReapproach(request, *checker_);
+  }
 
  private:
   using Clock = std::chrono::steady_clock;

@@ -4,6 +4,7 @@
 /// standstill and arrives on the target. Call shape after ruckig: construct once, then
 /// `step(estimate, measured_speed, dt)` in the control loop; nothing allocates in step().
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "sitenav/core/vehicle.hpp"
@@ -98,7 +99,39 @@ class PathFollower {
   double uncertainWaitTime() const { return wait_time_; }
 
  private:
+  /// What the follower does this control period; each phase is one function from the tick's
+  /// input to the command and the next phase (docs/TRACKING.md, "Phases"):
+  /// GearChange -> StartHold -> Drive, which turns into SettleApproach -> SettleHold -> Drive on
+  /// the last segment when the estimate should settle, and into SegmentStop near a segment's end,
+  /// which starts the next segment (GearChange) or decides the arrival: Final, or a re-approach
+  /// (its two segments, GearChange again), or a wait for the uncertainty to allow one.
+  enum class Phase { GearChange, StartHold, Drive, SettleApproach, SettleHold, SegmentStop };
+  /// The input of one control period, read off the estimate and the current segment.
+  struct Tick;
+  /// The phase's verdict on a tick: continue with another phase in the same tick, end the tick
+  /// with the command built so far (the uncertainty rule still applies), or return a command
+  /// as it is.
+  enum class Next { Continue, Done, Return };
+
   void startSegment(int index, const Pose2& pose);
+  /// The tick's input (progress, errors, sigmas), with the off-plan and standstill state.
+  Tick observe(const Estimate& estimate, double measured_speed, double dt, Command& cmd);
+  /// The aborts that end a run wherever it is (lateral error, no progress); true when one did.
+  bool checkAborts(const Tick& in, Command& cmd);
+  /// Equations 10-11 at the look-ahead point (with the compensation and feed-forward).
+  void steer(const Tick& in, Command& cmd);
+  /// The settle stop of the last segment: whether it is ahead, reached or not worth it.
+  void updateSettlePlan(const Tick& in);
+  Next gearChange(Command& cmd);
+  Next startHold(const Tick& in, Command& cmd);
+  Next drive(const Tick& in, Command& cmd);
+  Next settleApproach(const Tick& in, Command& cmd);
+  Next settleHold(const Tick& in, Command& cmd);
+  Next segmentStop(const Tick& in, Command& cmd);
+  /// Standing at the end of the last segment: reached, a re-approach, a wait, or a final stop.
+  Next arrive(const Tick& in, Command& cmd);
+  /// Standing without a usable estimate; aborts after localization_timeout.
+  Command standInvalid(Command cmd);
   /// True while the machine should stand at the segment start for its uncertainty to fit the
   /// segment's narrowest place (ControllerConfig::uncertainty_start_hold_s).
   bool holdForSegment(double sigma_fp, double dt);
@@ -118,19 +151,18 @@ class PathFollower {
   /// then the segment ahead) whose footprint grown by k sigma_fp does not fit; 0 = stand.
   double uncertaintySpeedCap(const Pose2& pose, double sigma_fp, double k, double along,
                              double v_stop) const;
+  /// Whether the arc of the present steering over the stopping distance keeps `need` [m].
+  bool arcFits(const Pose2& pose, double need, double along, double v_stop) const;
   /// The uncertainty rule on a commanded speed; waits, or ends the run when waiting is over.
-  void applyUncertainty(Command& cmd, const Pose2& pose, double sigma_fp, double along,
-                        double v_stop, bool standing, double dt);
+  void applyUncertainty(Command& cmd, const Tick& in);
   /// Stands and counts the wait; the run ends stopped_uncertain after uncertainty_wait_max_s,
   /// or as soon as sigma_fp stops shrinking (by 0.5 % per settle_check_time).
   void applyUncertaintyWait(Command& cmd, double sigma_fp, bool standing, double dt);
   /// A standing command that keeps the current (non-final) status.
   Command finalCommandKeep(Command c) const;
-  /// Appends a re-approach to the target from `pose` and starts it; false when none fits.
+  /// Asks the planning stage for a re-approach to the target from `pose` (planReapproach) and
+  /// starts it; false when none fits.
   bool startCorrection(const Pose2& pose, double sigma_fp);
-  /// True when every pose of `seg` (0.1 m apart) keeps the grown footprint clear and the
-  /// curvature within the steering limit.
-  bool correctionFits(const TrajectorySegment& seg, double sigma_fp) const;
   /// [m] what the footprint must keep with footprint sigma `sigma_fp` and `k` sigmas (default:
   /// uncertainty_k): k sigma_fp + uncertainty_clearance_m.
   double requiredClearance(double sigma_fp, double k) const {
@@ -140,24 +172,33 @@ class PathFollower {
     return requiredClearance(sigma_fp, config_.uncertainty_k);
   }
 
+  /// A standing wait for the uncertainty to fit (the rule's wait, or at the segment start).
+  struct Wait {
+    double since = 0.0;            ///< [s] start
+    double check_time = 0.0;       ///< [s] last "does waiting still help" check
+    double check_sigma = 0.0;      ///< [m] sigma_fp at that check
+    Vec2 position = Vec2::Zero();  ///< [m] the estimate where it began
+    bool stalled = false;          ///< waiting stopped shrinking sigma_fp once (no hysteresis then)
+  };
+
   Trajectory trajectory_;
   VehicleParams vehicle_;
   ControllerConfig config_;
   SpeedProfile profile_;
   LateralController controller_;
   Pose2 target_;
+  Phase phase_ = Phase::GearChange;
   FollowerStatus status_ = FollowerStatus::ChangingDirection;
   AbortReason abort_ = AbortReason::None;
   int segment_ = 0;
   bool segment_started_ = false;
-  bool stopping_ = false;
   double time_ = 0.0;        ///< [s] follower clock
   double hold_until_ = 0.0;  ///< [s] standstill hold (gear change, pre-steering) ends
   double u_rear_ = 0.0;
   double u_look_ = 0.0;
-  double best_progress_ = 0.0;   ///< [m] along the current segment
-  double progress_time_ = 0.0;   ///< [s] when best_progress_ last grew by 0.1 m
-  double invalid_since_ = -1.0;  ///< [s] start of the current run of invalid estimates
+  double best_progress_ = 0.0;           ///< [m] along the current segment
+  double progress_time_ = 0.0;           ///< [s] when best_progress_ last grew by 0.1 m
+  std::optional<double> invalid_since_;  ///< [s] start of the current run of invalid estimates
   double last_steering_ = 0.0;
   MovingAverage speed_filter_;  ///< measured speed
   Settle settle_ = Settle::None;
@@ -170,28 +211,21 @@ class PathFollower {
   double footprint_radius_ = 0.0;      ///< [m] farthest footprint corner from the rear axle
   std::size_t original_segments_ = 0;  ///< the planned segments (corrections come after them)
   int corrections_ = 0;
-  double wait_since_ = -1.0;           ///< [s] start of the current uncertainty wait (< 0: none)
-  double wait_time_ = 0.0;             ///< [s] accumulated uncertainty waits
-  double wait_check_time_ = 0.0;       ///< [s] last "does waiting still help" check
-  Vec2 wait_position_ = Vec2::Zero();  ///< [m] the estimate where the current wait began
-  double wait_check_sigma_ = 0.0;      ///< [m] sigma_fp at that check
-  bool wait_stalled_ = false;  ///< waiting stopped shrinking sigma_fp once (no hysteresis then)
-  double fix_age_ = 0.0;  ///< [s] the estimate's fix age (an outage: waiting for the fix helps)
-  double correction_try_ = -1.0;
-  bool off_plan_ =
-      false;  ///< off its segment (kOffPlanLateral / kOffPlanHeading), or was within kOffPlanHold
-  double off_plan_until_ = -1.0;  ///< [s]
-  Pose2 last_pose_;               ///< the previous tick's estimate (jump detection)
-  bool have_last_pose_ = false;
-  static constexpr double kOffPlanHold = 3.0;        ///< [s]
-  static constexpr double kOffPlanLateral = 0.3;     ///< [m] (exact runs stay within ~0.15 m RMS)
+  std::optional<Wait> wait_;  ///< the uncertainty rule's current wait
+  double wait_time_ = 0.0;    ///< [s] accumulated uncertainty waits
+  double fix_age_ = 0.0;      ///< [s] the estimate's fix age (an outage: waiting for the fix helps)
+  std::optional<double>
+      correction_try_;  ///< [s] last re-approach attempt while standing off the mark
+  /// Off its segment (kOffPlanLateral / kOffPlanHeading), or was within kOffPlanHold.
+  bool off_plan_ = false;
+  std::optional<double> off_plan_until_;          ///< [s]
+  std::optional<Pose2> last_pose_;                ///< the previous tick's estimate (jump detection)
+  static constexpr double kOffPlanHold = 3.0;     ///< [s]
+  static constexpr double kOffPlanLateral = 0.3;  ///< [m] (exact runs stay within ~0.15 m RMS)
   static constexpr double kOffPlanHeading = 0.1745;  ///< [rad] 10 deg
   double segment_clearance_ = 0.0;  ///< [m] segmentClearance() of the current segment
   bool start_hold_done_ = false;    ///< the segment-start hold of this segment is over
-  double start_hold_since_ = -1.0;
-  double start_check_time_ = 0.0,
-         start_check_sigma_ =
-             0.0;  ///< [s] last re-approach attempt while waiting at the stop (< 0: none)
+  std::optional<Wait> start_hold_;  ///< the segment-start hold (its clock and sigma check)
 };
 
 }  // namespace sitenav
