@@ -129,14 +129,14 @@ class SearchOnce {
   // `route`: the 2-D route field, built by the first search that needs it and kept by the
   // caller for the refined searches (it does not depend on the resolution).
   SearchOnce(const FootprintChecker& checker, const CurveRules& rules, const Pose2& start,
-             const Pose2& goal, const HybridSearchConfig& config,
-             const std::function<bool()>& cancel, std::optional<RouteField>& route)
+             const Pose2& goal, const HybridSearchConfig& config, const StopCondition& stop,
+             std::optional<RouteField>& route)
       : checker_(checker),
         rules_(rules),
         start_(start),
         goal_(goal),
         config_(config),
-        cancel_(cancel),
+        stop_(stop),
         cell_(*config.cell_m),
         step_(*config.step_m),
         route_(route) {
@@ -202,12 +202,11 @@ class SearchOnce {
     return res_;
   }
 
-  // The search's budgets (time every 64 expansions, the caller's cancel, expansions): the best
-  // solution so far, or budget_exhausted.
+  // The query's stop condition and the search's budgets (time every 64 expansions, expansions):
+  // the best solution so far, or budget_exhausted.
   std::optional<HybridSearchResult> budgetStop() {
     if (res_.expansions % 64 == 0) {
-      if (cancel_ && cancel_())
-        return fail(PlanStatus::BudgetExhausted, "hybrid search: cancelled");
+      if (stop_()) return fail(PlanStatus::BudgetExhausted, "hybrid search: cancelled");
       const double el = std::chrono::duration<double>(Clock::now() - t0_).count();
       if (el > config_.max_time_s) {
         if (best_node_ >= 0) return finish(best_node_, std::move(best_shot_));
@@ -409,7 +408,7 @@ class SearchOnce {
   const CurveRules& rules_;
   const Pose2 start_, goal_;
   const HybridSearchConfig& config_;
-  const std::function<bool()>& cancel_;
+  const StopCondition& stop_;
   const double cell_, step_;
   const Clock::time_point t0_ = Clock::now();
   std::vector<Primitive> prims_;
@@ -430,9 +429,9 @@ class SearchOnce {
 
 HybridSearchResult searchOnce(const FootprintChecker& checker, const CurveRules& rules,
                               const Pose2& start, const Pose2& goal,
-                              const HybridSearchConfig& config, const std::function<bool()>& cancel,
+                              const HybridSearchConfig& config, const StopCondition& stop,
                               std::optional<RouteField>& route) {
-  return SearchOnce(checker, rules, start, goal, config, cancel, route).run();
+  return SearchOnce(checker, rules, start, goal, config, stop, route).run();
 }
 
 }  // namespace
@@ -441,6 +440,12 @@ HybridSearchResult hybridSearch(const FootprintChecker& checker, const CurveRule
                                 const Pose2& start, const Pose2& goal,
                                 const HybridSearchConfig& config,
                                 const std::function<bool()>& cancel) {
+  return hybridSearch(checker, rules, start, goal, config, StopCondition(cancel));
+}
+
+HybridSearchResult hybridSearch(const FootprintChecker& checker, const CurveRules& rules,
+                                const Pose2& start, const Pose2& goal,
+                                const HybridSearchConfig& config, const StopCondition& stop) {
   HybridSearchConfig c = config;
   const VehicleParams& v = checker.vehicle();
   c.cell_m =
@@ -456,7 +461,7 @@ HybridSearchResult hybridSearch(const FootprintChecker& checker, const CurveRule
   std::size_t expansions = 0;
   std::optional<RouteField> route;
   for (int level = 0;; ++level) {
-    HybridSearchResult r = searchOnce(checker, rules, start, goal, c, cancel, route);
+    HybridSearchResult r = searchOnce(checker, rules, start, goal, c, stop, route);
     expansions += r.expansions;
     // Only a search that exhausted its space at this resolution is worth repeating finer (not
     // the 2-D proof, which holds at every resolution, and not a budget stop).

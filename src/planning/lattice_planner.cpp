@@ -392,8 +392,13 @@ bool takeTrivialPath(const GridMap& grown, const SearchConfig& config, const Pos
 }  // namespace
 
 LatticePlanResult planLattice(const PlanningMap& map, const SearchConfig& config,
+                              const Pose2& start, const Pose2& goal, const QueryOptions& options) {
+  return planLattice(map, config, start, goal, options, StopCondition(options.cancel));
+}
+
+LatticePlanResult planLattice(const PlanningMap& map, const SearchConfig& config,
                               const Pose2& start_in, const Pose2& goal_in,
-                              const QueryOptions& options) {
+                              const QueryOptions& options, const StopCondition& stop) {
   const auto t0 = Clock::now();
   const std::function<double()> elapsed_s = [&] {
     return std::chrono::duration<double>(Clock::now() - t0).count();
@@ -435,7 +440,7 @@ LatticePlanResult planLattice(const PlanningMap& map, const SearchConfig& config
                  {}};
   q.budget.max_time_s = config.max_time_s;
   q.budget.check_interval = config.budget_check_interval;
-  q.budget.cancel = options.cancel ? &options.cancel : nullptr;
+  q.budget.stop = &stop;
 
   const std::vector<Gear> arrivals = options.arrival ? std::vector<Gear>{*options.arrival}
                                      : config.allow_backward

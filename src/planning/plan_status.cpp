@@ -84,24 +84,6 @@ const char* toString(PlanStrategy s) {
   return "unknown";
 }
 
-const char* toString(StrategyKind k) {
-  switch (k) {
-    case StrategyKind::Lattice:
-      return "lattice";
-    case StrategyKind::HybridSearch:
-      return "hybrid_search";
-    case StrategyKind::FinerBlocks:
-      return "finer_blocks";
-    case StrategyKind::CoarserBlocks:
-      return "coarser_blocks";
-    case StrategyKind::AnalyticShot:
-      return "analytic_shot";
-    case StrategyKind::RotatedHeading:
-      return "rotated_heading";
-  }
-  return "unknown";
-}
-
 std::optional<StrategyKind> strategyKindFromString(std::string_view name) {
   for (StrategyKind k :
        {StrategyKind::Lattice, StrategyKind::HybridSearch, StrategyKind::FinerBlocks,

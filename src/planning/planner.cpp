@@ -7,12 +7,13 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "planner_text.hpp"
 #include "sitenav/trajectory/local_interpolation.hpp"
 
 namespace sitenav {
-namespace {
+namespace detail {
 
-std::string fmt(double v, int prec = 2) {
+std::string fmt(double v, int prec) {
   std::ostringstream os;
   os.setf(std::ios::fixed);
   os.precision(prec);
@@ -28,6 +29,11 @@ std::string curveMessage(const PlanResult& r) {
   if (r.stats.repairs) m += ", " + std::to_string(r.stats.repairs) + " repair(s)";
   return m;
 }
+
+}  // namespace detail
+namespace {
+using detail::curveMessage;
+using detail::fmt;
 
 bool curveConfigValid(const TrajectoryConfig& tc);
 
@@ -68,6 +74,8 @@ Planner::Planner(std::shared_ptr<const PlanningMap> map, SearchConfig config,
   if (checker_->map().width() != map_->original().width() ||
       checker_->map().height() != map_->original().height())
     throw std::invalid_argument("Planner: the checker is not of the map's size");
+  if (!trajectoryConfigValid(traj_config_)) config_error_ = "invalid trajectory configuration";
+  buildStrategies();
   prepareLatticeQueries(*map_, config_);  // the first query pays no allocation
   for (int div : traj_config_.fallback_block_divisors) {
     const int k = map_->blockSize() / std::max(div, 1);
@@ -153,13 +161,13 @@ std::vector<Planner::CurveCandidate> Planner::curveCandidates(
 
 bool Planner::planCurves(const std::vector<PathAnchor>& anchors, double slack,
                          const std::vector<Gear>& arrivals, double final_straight_m,
-                         PlanResult& res, Clock::time_point deadline) const {
+                         PlanResult& res, const StopCondition& stop) const {
   const TrajectoryConfig& tc = traj_config_;
   if (anchors.size() < 2) return false;
   CurveRules rules = curveRules(1.0);  // the radius is set per factor below
   const double aim_curvature = tc.curvature_margin * checker_->vehicle().maxCurvature();
   for (double f : tc.curve_radius_factors) {
-    if (Clock::now() >= deadline) return false;
+    if (stop.expired()) return false;
     rules.radius = f * checker_->vehicle().minTurningRadius();
     // Like the paper's alternate goal (Fig. 5): the curves end `final_straight_m` before the
     // target and a straight drive in the arrival gear finishes, so the machine arrives settled
@@ -169,7 +177,7 @@ bool Planner::planCurves(const std::vector<PathAnchor>& anchors, double slack,
     std::sort(found.begin(), found.end(),
               [](const CurveCandidate& x, const CurveCandidate& y) { return x.rank < y.rank; });
     for (auto& [rank, cost, shot, curves] : found) {
-      if (Clock::now() >= deadline) return false;
+      if (stop.expired()) return false;
       std::vector<PathSegment> segs;
       Trajectory traj =
           curveTrajectory(curves, curveWaypointSpacing(), tc.curve_exact_tangents, &segs);
@@ -303,255 +311,10 @@ std::optional<PlanResult> Planner::checkEnds(const Pose2& start, const Pose2& go
   return std::nullopt;
 }
 
-// One query on its way through the strategies: the problem, the deadline, what the strategies
-// before have found out.
-struct Planner::Query {
-  Pose2 start, goal;
-  QueryOptions options;  ///< the caller's, with the deadline added to `cancel`
-  Clock::time_point t0, deadline;
-  PlanResult lattice;  ///< the lattice strategy's result (no_path until it ran)
-  std::size_t expansions = 0;
-  int repairs = 0;
-  bool out_of_budget = false;  ///< some search stopped on its budget: a failure proves nothing
-  bool expired = false;        ///< the deadline ended the pipeline
-  bool reach_checked = false;  ///< the 2-D reachability proof ran
-  std::string notes;           ///< why fallbacks failed, for the message
-  double leftS() const { return std::chrono::duration<double>(deadline - Clock::now()).count(); }
-  double elapsedMs() const {
-    return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-  }
-};
-
-PlanResult Planner::plan(const Pose2& start, const Pose2& goal, const QueryOptions& options) const {
-  Query q;
-  q.t0 = Clock::now();
-  q.deadline = q.t0 + std::chrono::duration_cast<Clock::duration>(
-                          std::chrono::duration<double>(std::max(config_.time_budget_s, 0.0)));
-  q.start = start;
-  q.goal = goal;
-  q.options = options;
-  q.options.cancel = [user = options.cancel, deadline = q.deadline] {
-    return Clock::now() >= deadline || (user && user());
-  };
-  if (std::optional<PlanResult> ends = checkEnds(start, goal)) {
-    ends->stats.planning_time_ms = q.elapsedMs();
-    return std::move(*ends);
-  }
-  // No strategy starts without a minimum of time; the ones with budgets of their own get
-  // min(their budget, what is left).
-  constexpr double kMinStrategyTimeS = 1e-4;
-  const std::vector<StrategyKind>& strategies =
-      options.strategies.empty() ? config_.strategies : options.strategies;
-  for (std::size_t si = 0; si < strategies.size(); ++si) {
-    const StrategyKind kind = strategies[si];
-    if (q.leftS() < kMinStrategyTimeS) {
-      q.expired = true;
-      break;
-    }
-    PlanResult r = runStrategy(kind, q);
-    q.expansions += r.stats.expansions;
-    q.repairs += r.stats.repairs;
-    q.out_of_budget = q.out_of_budget || r.status == PlanStatus::BudgetExhausted;
-    if (!r) {
-      // The first failure: before any slower strategy, the 2-D proof that none can succeed.
-      if (!q.reach_checked && si + 1 < strategies.size()) {
-        q.reach_checked = true;
-        if (!checker_->mayConnect(start, goal, traj_config_.required_clearance_m))
-          return unreachable(q);
-      }
-      continue;
-    }
-    r.reason = PlanReason::None;
-    r.stats.expansions = q.expansions;
-    r.stats.repairs = q.repairs;
-    r.stats.planning_time_ms = q.elapsedMs();
-    return r;
-  }
-  return failure(q);
-}
-
-PlanResult Planner::runStrategy(StrategyKind kind, Query& q) const {
-  switch (kind) {
-    case StrategyKind::Lattice:
-      return runLattice(q);
-    case StrategyKind::HybridSearch:
-      return runHybridSearch(q);
-    case StrategyKind::FinerBlocks:
-      return runBlockMaps(q, true);
-    case StrategyKind::CoarserBlocks:
-      return runBlockMaps(q, false);
-    case StrategyKind::AnalyticShot:
-      return runAnalyticShot(q);
-    case StrategyKind::RotatedHeading:
-      return runRotatedHeading(q);
-  }
-  return {};
-}
-
-PlanResult Planner::unreachable(Query& q) const {
-  PlanResult r;
-  r.status = PlanStatus::NoPath;
-  r.reason = PlanReason::Unreachable;
-  r.strategy = PlanStrategy::None;
-  r.message =
-      "no path: the machine's footprint cannot pass between the start and the target (2-D "
-      "reachability)";
-  r.stats.expansions = q.expansions;
-  r.stats.repairs = q.repairs;
-  r.stats.planning_time_ms = q.elapsedMs();
-  return r;
-}
-
-PlanResult Planner::failure(Query& q) const {
-  PlanResult r = std::move(q.lattice);
-  r.message += q.notes;
-  const bool expired = q.expired || Clock::now() >= q.deadline;
-  if (r.status != PlanStatus::InvalidInput && (expired || q.out_of_budget) &&
-      r.status != PlanStatus::BudgetExhausted) {
-    r.message = std::string(expired ? "the query's time budget ran out"
-                                    : "a search ran out of its budget") +
-                " (the lattice gave " + toString(r.status) + ": " + r.message + ")";
-    r.status = PlanStatus::BudgetExhausted;
-  }
-  r.reason = r.status == PlanStatus::BudgetExhausted && expired ? PlanReason::Deadline
-                                                                : defaultReason(r.status);
-  r.strategy = PlanStrategy::None;
-  r.trajectory = Trajectory();
-  r.stats.expansions = q.expansions;
-  r.stats.repairs = q.repairs;
-  r.stats.planning_time_ms = q.elapsedMs();
-  return r;
-}
-
-// --- the strategies ------------------------------------------------------------------------
-
-PlanResult Planner::runLattice(Query& q) const {
-  PlanResult r = planOn(*map_, q.start, q.goal, q.options, q.deadline);
-  if (!r) q.lattice = r;  // the later strategies read the failure; a plan is returned as it is
-  return r;
-}
-
-bool Planner::curvesMayHelp(const Query& q) const {
-  return traj_config_.curve_shortcut && q.lattice.status != PlanStatus::InvalidInput &&
-         !traj_config_.curve_radius_factors.empty();
-}
-
-// The lattice cannot represent the manoeuvre (a slot barely longer than the machine, a turn
-// across a corridor, blocked alternate goals) or found nothing drivable: hybrid A* over curve
-// primitives with the analytic shot, then the curve shortcut over its poses.
-PlanResult Planner::runHybridSearch(Query& q) const {
-  PlanResult r;
-  if (!curvesMayHelp(q) || !traj_config_.hybrid_fallback) return r;
-  HybridSearchConfig hc = traj_config_.hybrid;
-  hc.arrival = q.options.arrival;
-  hc.max_time_s = std::min(hc.max_time_s, q.leftS());
-  const HybridSearchResult hs =
-      hybridSearch(*checker_, curveRules(traj_config_.curve_radius_factors.front()), q.start,
-                   q.goal, hc, q.options.cancel);
-  r.stats.expansions = hs.expansions;
-  q.notes +=
-      "; " + (hs ? std::string("hybrid search: its path failed the trajectory check") : hs.message);
-  // A tiny slack: the shortcut re-derives each primitive as a Dubins path (rounding).
-  if (hs && planCurves(hs.anchors, 1e-6 * (1.0 + hs.cost), {Gear(hs.anchors.back().gear)},
-                       finalStraight(*map_), r, q.deadline)) {
-    r.status = PlanStatus::Ok;
-    r.strategy = PlanStrategy::HybridSearch;
-    r.stats.hybrid_search = true;
-    r.stats.expansions = hs.expansions;
-    r.stats.repairs = 1;
-    r.message = curveMessage(r) + " (hybrid search, " + std::to_string(hs.expansions) +
-                " expansions; the lattice gave " + toString(q.lattice.status) + ")";
-    return r;
-  }
-  r.status =
-      hs.status == PlanStatus::BudgetExhausted ? PlanStatus::BudgetExhausted : PlanStatus::NoPath;
-  return r;
-}
-
-// Fallback block maps. Finer blocks (only with curves: the lattice is then just the guide, its
-// sharp turns are not driven) pass gaps the site's blocks close: after no_path or infeasible.
-// Coarser blocks give gentler lattice turns: after infeasible.
-PlanResult Planner::runBlockMaps(Query& q, bool finer) const {
-  PlanResult none;
-  const PlanStatus first = q.lattice.status;
-  if (finer ? !(traj_config_.curve_shortcut &&
-                (first == PlanStatus::NoPath || first == PlanStatus::Infeasible))
-            : first != PlanStatus::Infeasible)
-    return none;
-  for (const auto& fb : fallbacks_) {
-    if ((fb->blockSize() < map_->blockSize()) != finer) continue;
-    if (Clock::now() >= q.deadline) break;
-    PlanResult r = planOn(*fb, q.start, q.goal, q.options, q.deadline);
-    r.stats.repairs += 1;
-    if (r) {
-      r.strategy = finer ? PlanStrategy::FinerBlocks : PlanStrategy::CoarserBlocks;
-      r.message += " (block size " + std::to_string(fb->blockSize()) + " cells)";
-      r.stats.expansions += none.stats.expansions;
-      r.stats.repairs += none.stats.repairs;
-      return r;
-    }
-    none.stats.expansions += r.stats.expansions;
-    none.stats.repairs += r.stats.repairs;
-    if (r.status == PlanStatus::BudgetExhausted) none.status = PlanStatus::BudgetExhausted;
-  }
-  return none;
-}
-
 std::vector<Gear> Planner::arrivalGears() const {
   std::vector<Gear> arrivals = {Gear::Forward};
   if (config_.allow_backward) arrivals.push_back(Gear::Backward);
   return arrivals;
-}
-
-// The analytic shot alone, at any cost (e.g. a start inside the grown obstacles that the real
-// footprint clears, when the hybrid search is off or ran out of budget).
-PlanResult Planner::runAnalyticShot(Query& q) const {
-  PlanResult r;
-  if (!curvesMayHelp(q) || q.lattice) return r;
-  if (planCurves({{q.start, 0, 0.0}, {q.goal, 0, 0.0}}, std::numeric_limits<double>::infinity(),
-                 arrivalGears(), finalStraight(*map_), r, q.deadline)) {
-    r.status = PlanStatus::Ok;
-    r.strategy = PlanStrategy::AnalyticShot;
-    r.message = curveMessage(r) + " (the lattice gave " + toString(q.lattice.status) + ")";
-    return r;
-  }
-  r.status = PlanStatus::NoPath;
-  return r;
-}
-
-// The lattice cannot arrive with the target's heading (both alternate goals blocked or dead
-// ends): a lattice path to the target position with another heading, and curves turn the
-// machine onto the exact target (at any cost: this is the last resort).
-PlanResult Planner::runRotatedHeading(Query& q) const {
-  PlanResult r;
-  const PlanStatus first = q.lattice.status;
-  if (!curvesMayHelp(q) || !(first == PlanStatus::NoPath || first == PlanStatus::Infeasible))
-    return r;
-  std::size_t expansions = 0;
-  for (int k : {1, -1, 2, -2, 3, -3, 4}) {
-    if (Clock::now() >= q.deadline) break;
-    const Pose2 g2{q.goal.x, q.goal.y, normalizeAngle(q.goal.yaw + k * kPi / 4)};
-    const LatticePlanResult lat = planLattice(*map_, config_, q.start, g2, q.options);
-    expansions += lat.stats.expansions;
-    if (lat.status == PlanStatus::BudgetExhausted) r.status = PlanStatus::BudgetExhausted;
-    if (!lat) continue;
-    std::vector<PathAnchor> anchors = latticeAnchors(lat, *map_, config_, q.start, g2);
-    anchors.push_back({q.goal, anchors.back().gear, std::numeric_limits<double>::infinity()});
-    if (planCurves(anchors, traj_config_.curve_cost_slack_m.value_or(map_->blockLength()),
-                   arrivalGears(), finalStraight(*map_), r, q.deadline)) {
-      r.status = PlanStatus::Ok;
-      r.strategy = PlanStrategy::RotatedHeading;
-      r.stats.lattice_cost = lat.stats.cost;
-      r.stats.expansions = expansions;
-      r.stats.repairs = 1;
-      r.message = curveMessage(r) + " (lattice to the target position at " +
-                  fmt(rad2deg(g2.yaw), 0) + " deg; with the target heading it gave " +
-                  toString(first) + ")";
-      return r;
-    }
-  }
-  r.stats.expansions = expansions;
-  return r;
 }
 
 // Splines for the lattice path's gear segments (the paper's, then smoothed and repaired): every
@@ -671,7 +434,7 @@ void Planner::setTrajectory(PlanResult& res, std::vector<PathSegment> segments,
 }
 
 PlanResult Planner::planOn(const PlanningMap& pmap, const Pose2& start, const Pose2& goal,
-                           const QueryOptions& options, Clock::time_point deadline) const {
+                           const QueryOptions& options, const StopCondition& stop) const {
   const auto t0 = Clock::now();
   PlanResult res;
   auto finish = [&](PlanStatus st, std::string msg) {
@@ -683,20 +446,17 @@ PlanResult Planner::planOn(const PlanningMap& pmap, const Pose2& start, const Po
     return res;
   };
   const TrajectoryConfig& tc = traj_config_;
-  if (!trajectoryConfigValid(tc))
-    return finish(PlanStatus::InvalidInput, "invalid trajectory configuration");
-
   QueryOptions q = options;
   const SearchConfig& cfg = config_;
   res.stats.block_size_cells = pmap.blockSize();
   const GridMap& blocks = pmap.blocks();
   std::string last_failure;
   for (int attempt = 0; attempt <= tc.max_replans; ++attempt) {
-    if (attempt > 0 && Clock::now() >= deadline) {
+    if (attempt > 0 && stop.expired()) {
       last_failure += "; the query's time budget ran out";
       return finish(PlanStatus::BudgetExhausted, "no drivable trajectory yet: " + last_failure);
     }
-    LatticePlanResult lat = planLattice(pmap, cfg, start, goal, q);
+    LatticePlanResult lat = planLattice(pmap, cfg, start, goal, q, stop);
     res.stats.expansions += lat.stats.expansions;
     res.stats.trivial = lat.stats.trivial;
     res.stats.lattice_cost = lat.stats.cost;
@@ -712,7 +472,7 @@ PlanResult Planner::planOn(const PlanningMap& pmap, const Pose2& start, const Po
     if (tc.curve_shortcut && !lat.stats.trivial &&
         planCurves(latticeAnchors(lat, pmap, cfg, start, goal),
                    tc.curve_cost_slack_m.value_or(pmap.blockLength()), {lat.stats.arrival},
-                   finalStraight(pmap), res, deadline)) {
+                   finalStraight(pmap), res, stop)) {
       res.stats.trivial = false;
       res.strategy = PlanStrategy::LatticeCurves;
       return finish(PlanStatus::Ok, curveMessage(res));

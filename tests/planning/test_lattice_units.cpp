@@ -140,8 +140,8 @@ TEST(GenericAStar, FindsOptimumAndHonoursBudgetsAndCancel) {
             AStarOutcome::BudgetExhausted);
   b = {};
   int calls = 0;
-  const std::function<bool()> cancel = [&] { return ++calls >= 2; };
-  b.cancel = &cancel;
+  const StopCondition cancel([&] { return ++calls >= 2; });
+  b.stop = &cancel;
   b.check_interval = 4;
   r = ws.search(g, std::span<const std::uint32_t>(&start, 1), b);
   EXPECT_EQ(r.outcome, AStarOutcome::Cancelled);

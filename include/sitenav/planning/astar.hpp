@@ -21,6 +21,8 @@
 #include <utility>
 #include <vector>
 
+#include "sitenav/planning/stop_condition.hpp"
+
 namespace sitenav {
 
 enum class AStarOutcome {
@@ -44,12 +46,12 @@ inline const char* toString(AStarOutcome o) {
   return "unknown";
 }
 
-/// Limits of one search. The time and cancel checks run every `check_interval` expansions.
+/// Limits of one search. The time and stop checks run every `check_interval` expansions.
 struct AStarBudget {
   std::size_t max_expansions = std::numeric_limits<std::size_t>::max();
-  double max_time_s = std::numeric_limits<double>::infinity();  ///< [s]
+  double max_time_s = std::numeric_limits<double>::infinity();  ///< [s] the search's own budget
   std::size_t check_interval = 1024;
-  const std::function<bool()>* cancel = nullptr;  ///< optional; true = stop
+  const StopCondition* stop = nullptr;  ///< optional: the query's; true = stop (Cancelled)
   /// Time already spent elsewhere in the same query [s] (counts against max_time_s).
   double elapsed_before_s = 0.0;
 };
@@ -186,7 +188,7 @@ AStarResult AStarWorkspace::search(const Policy& policy, std::span<const std::ui
     ++res.expansions;
     if (--until_check == 0) {
       until_check = interval;
-      if (budget.cancel && *budget.cancel && (*budget.cancel)()) {
+      if (budget.stop && (*budget.stop)()) {
         res.outcome = AStarOutcome::Cancelled;
         return res;
       }

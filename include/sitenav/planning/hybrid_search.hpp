@@ -25,6 +25,7 @@
 #include "sitenav/planning/curve_shortcut.hpp"
 #include "sitenav/planning/plan_status.hpp"
 #include "sitenav/planning/reeds_shepp.hpp"
+#include "sitenav/planning/stop_condition.hpp"
 #include "sitenav/trajectory/footprint_checker.hpp"
 
 namespace sitenav {
@@ -88,5 +89,10 @@ HybridSearchResult hybridSearch(const FootprintChecker& checker, const CurveRule
                                 const Pose2& start, const Pose2& goal,
                                 const HybridSearchConfig& config = {},
                                 const std::function<bool()>& cancel = {});
+/// The same with the query's stop condition (its deadline and cancel hook), which the search
+/// polls with its own time budget every 64 expansions (a stop: budget_exhausted "cancelled").
+HybridSearchResult hybridSearch(const FootprintChecker& checker, const CurveRules& rules,
+                                const Pose2& start, const Pose2& goal,
+                                const HybridSearchConfig& config, const StopCondition& stop);
 
 }  // namespace sitenav

@@ -13,6 +13,7 @@
 #include "sitenav/planning/plan_status.hpp"
 #include "sitenav/planning/planner_config.hpp"
 #include "sitenav/planning/planning_map.hpp"
+#include "sitenav/planning/stop_condition.hpp"
 
 namespace sitenav {
 
@@ -72,5 +73,10 @@ void prepareLatticeQueries(const PlanningMap& map, const SearchConfig& config);
 LatticePlanResult planLattice(const PlanningMap& map, const SearchConfig& config,
                               const Pose2& start, const Pose2& goal,
                               const QueryOptions& options = {});
+/// The same with the query's stop condition (polled every budget_check_interval expansions, a
+/// stop reported as budget_exhausted "cancelled"), which replaces options.cancel.
+LatticePlanResult planLattice(const PlanningMap& map, const SearchConfig& config,
+                              const Pose2& start, const Pose2& goal, const QueryOptions& options,
+                              const StopCondition& stop);
 
 }  // namespace sitenav

@@ -17,6 +17,7 @@
 #include "sitenav/planning/planner_config.hpp"
 #include "sitenav/planning/planning_map.hpp"
 #include "sitenav/planning/reapproach.hpp"
+#include "sitenav/planning/stop_condition.hpp"
 #include "sitenav/trajectory/drivable_segment.hpp"
 #include "sitenav/trajectory/footprint_checker.hpp"
 #include "sitenav/trajectory/trajectory.hpp"
@@ -161,23 +162,29 @@ class Planner {
 
  private:
   using Clock = std::chrono::steady_clock;
-  struct Query;  // one query on its way through the strategies (planner.cpp)
-  PlanResult runStrategy(StrategyKind kind, Query& q) const;
-  PlanResult unreachable(Query& q) const;  // the 2-D proof: no strategy can succeed
-  // The strategies: each takes the query (problem, deadline, what earlier strategies found) and
-  // returns a verified plan or a typed failure (no_path when it does not apply).
-  PlanResult runLattice(Query& q) const;
-  PlanResult runHybridSearch(Query& q) const;
-  PlanResult runBlockMaps(Query& q, bool finer) const;
-  PlanResult runAnalyticShot(Query& q) const;
-  PlanResult runRotatedHeading(Query& q) const;
+  // The strategies (planner_strategies.cpp): each an object built once with the planner from
+  // its part of the configuration, with applies(findings) and run(problem, findings, stop).
+  struct Problem;   // one query whose ends passed checkEnds
+  struct Findings;  // typed facts the strategies before found out
+  class Strategy;
+  class LatticeStrategy;
+  class HybridSearchStrategy;
+  class BlockMapStrategy;
+  class AnalyticShotStrategy;
+  class RotatedHeadingStrategy;
+  /// The strategy object of `kind` (one of the six listable kinds).
+  const Strategy& strategy(PlanStrategy kind) const;
+  /// `list` less the strategies the trajectory settings leave out (curve_shortcut false: the
+  /// curve strategies; hybrid_fallback false: hybrid_search): the list alone decides what runs.
+  std::vector<PlanStrategy> runnable(const std::vector<PlanStrategy>& list) const;
+  PlanResult unreachable(const Findings& f, double elapsed_ms) const;
   /// The failure of a query no strategy solved: the lattice's status, or budget_exhausted when
-  /// a search stopped on its budget or the deadline ended the pipeline.
-  PlanResult failure(Query& q) const;
-  bool curvesMayHelp(const Query& q) const;
+  /// a search stopped on its budget or the deadline (`expired`) ended the pipeline.
+  PlanResult failure(Findings& f, bool expired, double elapsed_ms) const;
+  void buildStrategies();  // strategies_ and list_, once per planner
   std::vector<Gear> arrivalGears() const;
   PlanResult planOn(const PlanningMap& map, const Pose2& start, const Pose2& goal,
-                    const QueryOptions& options, Clock::time_point deadline) const;
+                    const QueryOptions& options, const StopCondition& stop) const;
   // The pieces of planOn's paper path: splines per gear segment, their junction headings, the
   // conflicts of a failed check and the repair's blocked blocks.
   bool splineSegments(const LatticePlanResult& lat, const PlanningMap& pmap, PlanResult& res,
@@ -203,7 +210,7 @@ class Planner {
   /// `final_straight_m` before the target, a straight drive in the arrival gear finishes.
   bool planCurves(const std::vector<PathAnchor>& anchors, double slack,
                   const std::vector<Gear>& arrivals, double final_straight_m, PlanResult& res,
-                  Clock::time_point deadline) const;
+                  const StopCondition& stop) const;
   struct CurveCandidate {
     double rank;  // cost, less the straight's worth when the plan ends with the final straight
     double cost;
@@ -225,6 +232,10 @@ class Planner {
   SearchConfig config_;
   TrajectoryConfig traj_config_;
   std::shared_ptr<const FootprintChecker> checker_;
+  /// Why the trajectory settings are invalid (validated once, here); empty when they are valid.
+  std::string config_error_;
+  std::vector<PlanStrategy> list_;                           ///< runnable(config_.strategies)
+  std::vector<std::shared_ptr<const Strategy>> strategies_;  ///< by kind, shared by copies
 };
 
 }  // namespace sitenav

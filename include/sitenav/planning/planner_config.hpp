@@ -6,21 +6,16 @@
 #include <string_view>
 #include <vector>
 
+#include "sitenav/planning/plan_status.hpp"
+
 namespace sitenav {
 
 /// The strategies of Planner::plan, tried in the order of PlannerConfig::strategies until one
-/// gives a verified plan (docs/PLANNING.md, "The strategies").
-enum class StrategyKind {
-  Lattice,         ///< "lattice": the paper's extended A* on the site's block map, curves, repairs
-  HybridSearch,    ///< "hybrid_search": hybrid A* over curve primitives with the analytic shot
-  FinerBlocks,     ///< "finer_blocks": the lattice on finer block maps (curves only)
-  CoarserBlocks,   ///< "coarser_blocks": the lattice on coarser block maps (gentler turns)
-  AnalyticShot,    ///< "analytic_shot": one curve from the start to the target, at any cost
-  RotatedHeading,  ///< "rotated_heading": the lattice to the target with another heading, curves
-                   ///< onto it
-};
-const char* toString(StrategyKind k);
-/// The kind named `name` (as toString spells it); nullopt when there is none.
+/// gives a verified plan (docs/PLANNING.md, "The strategies"): the listable values of the one
+/// strategy enum, PlanStrategy (plan_status.hpp) — Lattice, HybridSearch, FinerBlocks,
+/// CoarserBlocks, AnalyticShot, RotatedHeading — which also names what gave a plan.
+using StrategyKind = PlanStrategy;
+/// The listable strategy named `name` (as toString spells it); nullopt when there is none.
 std::optional<StrategyKind> strategyKindFromString(std::string_view name);
 
 /// The site's preparation, fixed once by PlanningMap: region growing and block size.
