@@ -67,3 +67,13 @@ set_tests_properties(StageOrder PROPERTIES LABELS "structure")
 # Every C++ file is formatted with the repository's .clang-format (scripts/check-format.sh).
 add_test(NAME Format COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check-format.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(Format PROPERTIES LABELS "structure")
+
+# No function over 80 lines in src/ or include/ (scripts/check-function-length.py names each).
+# The three functions below belong to files issue 24 rewrites (the navigator's movers, the
+# changing site's closed loop); they are split when it lands (issue 25, points 4 and 5).
+add_test(NAME FunctionLength COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/check-function-length.py
+         --allow src/navigation/navigator.cpp:Navigator::step
+         --allow src/navigation/live_scenarios.cpp:generateLiveScenario
+         --allow src/simulation/navigation_sim.cpp:simulateNavigation
+         ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/include)
+set_tests_properties(FunctionLength PROPERTIES LABELS "structure")

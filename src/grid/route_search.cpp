@@ -243,6 +243,81 @@ RouteSearch::Jump RouteSearch::jumpDiagonal(int x, int y, int dx, int dy, Cell g
   return {};
 }
 
+// The directions worth searching from (ux, uy), reached from parent cell p (p itself: the
+// start), by the pruning rules of jump point search without corner cutting: never straight
+// back. Writes them to `dirs`; returns how many.
+int RouteSearch::searchDirections(int ux, int uy, std::uint32_t p, int (&dirs)[8][2]) const {
+  int nd = 0;
+  const int w = map_->width();
+  const std::uint32_t u = static_cast<std::uint32_t>(uy) * static_cast<std::uint32_t>(w) +
+                          static_cast<std::uint32_t>(ux);
+  auto add = [&](int dx, int dy) {
+    dirs[nd][0] = dx;
+    dirs[nd][1] = dy;
+    ++nd;
+  };
+  const bool e = freeCell(ux + 1, uy), wv = freeCell(ux - 1, uy), n = freeCell(ux, uy + 1),
+             so = freeCell(ux, uy - 1);
+  auto diagOk = [&](int dx, int dy) {
+    return (dx > 0 ? e : wv) && (dy > 0 ? n : so) && freeCell(ux + dx, uy + dy);
+  };
+  if (p == u) {
+    if (e) add(1, 0);
+    if (wv) add(-1, 0);
+    if (n) add(0, 1);
+    if (so) add(0, -1);
+    for (int dx : {1, -1})
+      for (int dy : {1, -1})
+        if (diagOk(dx, dy)) add(dx, dy);
+  } else {
+    const int px = static_cast<int>(p % static_cast<std::uint32_t>(w)),
+              py = static_cast<int>(p / static_cast<std::uint32_t>(w));
+    const int dx = (ux > px) - (ux < px), dy = (uy > py) - (uy < py);
+    if (dx != 0 && dy != 0) {
+      if (dx > 0 ? e : wv) add(dx, 0);
+      if (dy > 0 ? n : so) add(0, dy);
+      if (diagOk(dx, dy)) add(dx, dy);
+    } else if (dx != 0) {
+      if (dx > 0 ? e : wv) add(dx, 0);
+      if (n) add(0, 1);
+      if (so) add(0, -1);
+      if (diagOk(dx, 1)) add(dx, 1);
+      if (diagOk(dx, -1)) add(dx, -1);
+    } else {
+      if (dy > 0 ? n : so) add(0, dy);
+      if (e) add(1, 0);
+      if (wv) add(-1, 0);
+      if (diagOk(1, dy)) add(1, dy);
+      if (diagOk(-1, dy)) add(-1, dy);
+    }
+  }
+  return nd;
+}
+
+// The cells from the start to `t`: jump points joined by straight or diagonal runs, each cell.
+void RouteSearch::unrollPath(std::uint32_t t, std::vector<Cell>& cells) const {
+  const int w = map_->width();
+  for (std::uint32_t v = t;;) {
+    const std::uint32_t p = parent_[v];
+    int x = static_cast<int>(v % static_cast<std::uint32_t>(w)),
+        y = static_cast<int>(v / static_cast<std::uint32_t>(w));
+    const int px = static_cast<int>(p % static_cast<std::uint32_t>(w)),
+              py = static_cast<int>(p / static_cast<std::uint32_t>(w));
+    const int dx = (px > x) - (px < x), dy = (py > y) - (py < y);
+    while (x != px || y != py) {
+      cells.push_back({x, y});
+      x += dx;
+      y += dy;
+    }
+    if (p == v) {
+      cells.push_back({x, y});
+      break;
+    }
+    v = p;
+  }
+  std::reverse(cells.begin(), cells.end());
+}
+
 RouteResult RouteSearch::findPath(Cell start, Cell goal) {
   RouteResult res;
   const GridMap& m = *map_;
@@ -288,51 +363,8 @@ RouteResult RouteSearch::findPath(Cell start, Cell goal) {
     }
     const int ux = static_cast<int>(u % static_cast<std::uint32_t>(w)),
               uy = static_cast<int>(u / static_cast<std::uint32_t>(w));
-    const std::uint32_t p = parent_[u];
-    // Directions worth searching from u given the direction it was reached in (pruning rules
-    // of jump point search without corner cutting): never straight back.
     int dirs[8][2];
-    int nd = 0;
-    auto add = [&](int dx, int dy) {
-      dirs[nd][0] = dx;
-      dirs[nd][1] = dy;
-      ++nd;
-    };
-    const bool e = freeCell(ux + 1, uy), wv = freeCell(ux - 1, uy), n = freeCell(ux, uy + 1),
-               so = freeCell(ux, uy - 1);
-    auto diagOk = [&](int dx, int dy) {
-      return (dx > 0 ? e : wv) && (dy > 0 ? n : so) && freeCell(ux + dx, uy + dy);
-    };
-    if (p == u) {
-      if (e) add(1, 0);
-      if (wv) add(-1, 0);
-      if (n) add(0, 1);
-      if (so) add(0, -1);
-      for (int dx : {1, -1})
-        for (int dy : {1, -1})
-          if (diagOk(dx, dy)) add(dx, dy);
-    } else {
-      const int px = static_cast<int>(p % static_cast<std::uint32_t>(w)),
-                py = static_cast<int>(p / static_cast<std::uint32_t>(w));
-      const int dx = (ux > px) - (ux < px), dy = (uy > py) - (uy < py);
-      if (dx != 0 && dy != 0) {
-        if (dx > 0 ? e : wv) add(dx, 0);
-        if (dy > 0 ? n : so) add(0, dy);
-        if (diagOk(dx, dy)) add(dx, dy);
-      } else if (dx != 0) {
-        if (dx > 0 ? e : wv) add(dx, 0);
-        if (n) add(0, 1);
-        if (so) add(0, -1);
-        if (diagOk(dx, 1)) add(dx, 1);
-        if (diagOk(dx, -1)) add(dx, -1);
-      } else {
-        if (dy > 0 ? n : so) add(0, dy);
-        if (e) add(1, 0);
-        if (wv) add(-1, 0);
-        if (diagOk(1, dy)) add(1, dy);
-        if (diagOk(-1, dy)) add(-1, dy);
-      }
-    }
+    const int nd = searchDirections(ux, uy, parent_[u], dirs);
     for (int k = 0; k < nd; ++k) {
       const int dx = dirs[k][0], dy = dirs[k][1];
       const Jump j = (dx != 0 && dy != 0) ? jumpDiagonal(ux, uy, dx, dy, goal)
@@ -355,26 +387,7 @@ RouteResult RouteSearch::findPath(Cell start, Cell goal) {
   }
   res.status = RouteStatus::Ok;
   res.length = g_[t];
-  // Jump points joined by straight or diagonal runs: unroll every cell.
-  for (std::uint32_t v = t;;) {
-    const std::uint32_t p = parent_[v];
-    int x = static_cast<int>(v % static_cast<std::uint32_t>(w)),
-        y = static_cast<int>(v / static_cast<std::uint32_t>(w));
-    const int px = static_cast<int>(p % static_cast<std::uint32_t>(w)),
-              py = static_cast<int>(p / static_cast<std::uint32_t>(w));
-    const int dx = (px > x) - (px < x), dy = (py > y) - (py < y);
-    while (x != px || y != py) {
-      res.cells.push_back({x, y});
-      x += dx;
-      y += dy;
-    }
-    if (p == v) {
-      res.cells.push_back({x, y});
-      break;
-    }
-    v = p;
-  }
-  std::reverse(res.cells.begin(), res.cells.end());
+  unrollPath(t, res.cells);
   return res;
 }
 

@@ -289,6 +289,31 @@ void initPolicy(LatticePolicy& pol, const LatticeQuery& q, std::size_t gcell, co
       }
 }
 
+// The A* of one arrival from `seeds` (the start in both gears) under the query's budget.
+void runArrival(LatticeQuery& q, const LatticePolicy& pol, std::span<const std::uint32_t> seeds,
+                float bound, const std::string& tag, ArrivalOutcome& out,
+                const std::function<double()>& elapsed_s) {
+  q.budget.max_expansions =
+      q.config.max_expansions > q.expansions ? q.config.max_expansions - q.expansions : 0;
+  q.budget.elapsed_before_s = elapsed_s();
+  const AStarResult ar = q.ws.astar.search(pol, seeds, q.budget, bound);
+  q.expansions += ar.expansions;
+  out.outcome = ar.outcome;
+  if (ar.outcome == AStarOutcome::Found) {
+    q.ws.astar.extractPath(ar.goal, q.ws.path);
+    out.states.clear();
+    for (std::uint32_t st : q.ws.path) out.states.push_back(pol.decode(st));
+    out.states.front().gear = 0;  // the start state has no gear yet
+    out.cost = ar.cost;
+  } else if (ar.outcome == AStarOutcome::NoPath) {
+    out.why = tag + (std::isfinite(bound) ? "no cheaper path" : "no path");
+  } else {
+    q.stopped = true;
+    q.cancelled = ar.outcome == AStarOutcome::Cancelled;
+    out.why = tag + toString(ar.outcome);
+  }
+}
+
 // The search of one arrival (Fig. 5): its alternate goal, bounds, distance field and A*.
 void searchArrival(LatticeQuery& q, Gear arr, ArrivalOutcome& out,
                    const std::function<double()>& elapsed_s) {
@@ -351,28 +376,25 @@ void searchArrival(LatticeQuery& q, Gear arr, ArrivalOutcome& out,
     out.why = tag + "the alternate goal state is a lattice dead end";
     return;
   }
-  q.budget.max_expansions =
-      config.max_expansions > q.expansions ? config.max_expansions - q.expansions : 0;
-  q.budget.elapsed_before_s = elapsed_s();
   const float bound = have ? static_cast<float>(q.best_total - out.approach_cost)
                            : std::numeric_limits<float>::infinity();
-  const AStarResult ar =
-      ws.astar.search(pol, std::span<const std::uint32_t>(seeds, nseeds), q.budget, bound);
-  q.expansions += ar.expansions;
-  out.outcome = ar.outcome;
-  if (ar.outcome == AStarOutcome::Found) {
-    ws.astar.extractPath(ar.goal, ws.path);
-    out.states.clear();
-    for (std::uint32_t st : ws.path) out.states.push_back(pol.decode(st));
-    out.states.front().gear = 0;  // the start state has no gear yet
-    out.cost = ar.cost;
-  } else if (ar.outcome == AStarOutcome::NoPath) {
-    out.why = tag + (std::isfinite(bound) ? "no cheaper path" : "no path");
-  } else {
-    q.stopped = true;
-    q.cancelled = ar.outcome == AStarOutcome::Cancelled;
-    out.why = tag + toString(ar.outcome);
+  runArrival(q, pol, {seeds, nseeds}, bound, tag, out, elapsed_s);
+}
+
+// Both arrivals (or the forced one), the second with the first one's total as its bound: the
+// index of the cheaper complete path, -1 when none.
+int searchArrivals(LatticeQuery& q, const std::vector<Gear>& arrivals,
+                   std::vector<ArrivalOutcome>& outs, const std::function<double()>& elapsed_s) {
+  int best = -1;
+  for (std::size_t a = 0; a < arrivals.size() && !q.stopped; ++a) {
+    searchArrival(q, arrivals[a], outs[a], elapsed_s);
+    if (outs[a].outcome == AStarOutcome::Found &&
+        outs[a].cost + outs[a].approach_cost < q.best_total) {
+      q.best_total = outs[a].cost + outs[a].approach_cost;
+      best = static_cast<int>(a);
+    }
   }
+  return best;
 }
 
 // The paper's trivial straight path (Fig. 6) into `res` when it applies.
@@ -446,16 +468,8 @@ LatticePlanResult planLattice(const PlanningMap& map, const SearchConfig& config
                                      : config.allow_backward
                                          ? std::vector<Gear>{Gear::Forward, Gear::Backward}
                                          : std::vector<Gear>{Gear::Forward};
-  int best = -1;
   std::vector<ArrivalOutcome> outs(arrivals.size());
-  for (std::size_t a = 0; a < arrivals.size() && !q.stopped; ++a) {
-    searchArrival(q, arrivals[a], outs[a], elapsed_s);
-    if (outs[a].outcome == AStarOutcome::Found &&
-        outs[a].cost + outs[a].approach_cost < q.best_total) {
-      q.best_total = outs[a].cost + outs[a].approach_cost;
-      best = static_cast<int>(a);
-    }
-  }
+  const int best = searchArrivals(q, arrivals, outs, elapsed_s);
   res.stats.expansions = q.expansions;
   res.stats.workspace_bytes = q.ws.bytes();
 

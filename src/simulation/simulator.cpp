@@ -41,29 +41,104 @@ SimResult noPathResult(const std::string& message, double planning_time_ms) {
   return r;
 }
 
-SimResult simulate(const SimulationProblem& problem, const SimulationConfig& config) {
-  if (!(config.dt > 0.0) || !std::isfinite(config.dt))
-    throw std::invalid_argument("simulate: dt must be > 0");
+namespace {
+
+// Nothing to drive: reached when the machine already stands on the target (a zero-length
+// plan), otherwise there was no plan.
+SimResult nothingToDrive(const SimulationProblem& problem, const SimulationConfig& config,
+                         SimResult r) {
+  r.final_position_error_m = (problem.start.position() - problem.goal.position()).norm();
+  r.final_heading_error_deg =
+      rad2deg(std::abs(normalizeAngle(problem.start.yaw - problem.goal.yaw)));
+  const bool there = r.final_position_error_m <= problem.controller.goal_position_tolerance &&
+                     r.final_heading_error_deg <= problem.controller.goal_heading_tolerance_deg;
+  r.status = there ? SimStatus::Reached : SimStatus::NoPath;
+  r.message = there ? "the start is the target: nothing to drive" : "empty trajectory";
+  r.min_clearance_m = problem.checker
+                          ? problem.checker->clearance(problem.start, config.clearance_cap)
+                          : config.clearance_cap;
+  return r;
+}
+
+// The lateral error of the TRUE rear axle against the segment the follower drives (its
+// trajectory: the plan and any re-approach it appended), into the tally while the machine moves.
+struct TrueTracking {
+  int seg_index = -1;
+  double u_true = 0.0;
+  void update(const PathFollower& follower, int segment, const VehicleState& s,
+              const ControllerConfig& controller, detail::RunTally& tally, SimResult& r) {
+    const auto& seg = follower.trajectory().segments()[static_cast<std::size_t>(segment)];
+    if (segment != seg_index) {
+      seg_index = segment;
+      u_true = seg.curve
+                   .closestPointNear(s.pose.position(), seg.curve.uMin(),
+                                     controller.closest_point_window)
+                   .u;
+      ++r.segments_driven;
+    }
+    const double travel_yaw =
+        normalizeAngle(s.pose.yaw + (seg.direction == Gear::Backward ? kPi : 0.0));
+    const TrackingErrors te = trackingErrors(seg.curve, s.pose.position(), travel_yaw, u_true,
+                                             controller.closest_point_window);
+    u_true = te.u;
+    if (std::abs(s.speed) > controller.standstill_speed) tally.lateral(te.lateral);
+  }
+};
+
+// Sensor feeds: the exact mode reads the truth (onTruth); the noisy modes get GPS, IMU yaw,
+// odometry and gyro from the seeded sensor simulator, each a call on the Localizer.
+std::unique_ptr<SensorSimulator> makeSensors(const SimulationConfig& config) {
+  if (config.localization == LocalizationMode::Exact) return nullptr;
+  auto sensors = std::make_unique<SensorSimulator>(config.sensors, config.seed);
+  sensors->reset(0.0);
+  sensors->setRecording(config.record_gps);
+  return sensors;
+}
+
+// The true footprint's clearance into the tally; true (a collision) once it touches.
+bool touched(const FootprintChecker* checker, const Pose2& pose, double cap,
+             detail::RunTally& tally, SimStatus& status, SimResult& r) {
+  if (!checker) return false;
+  tally.min_clear = std::min(tally.min_clear, checker->clearance(pose, cap));
+  if (tally.min_clear > 0.0) return false;
+  status = SimStatus::Collision;
+  r.message = "the footprint touched an obstacle";
+  return true;
+}
+
+// One simulation step's sensing: the truth (exact mode) or the simulated sensors' feeds.
+void sense(double t, const VehicleState& s, double wheelbase, SensorSimulator* sensors,
+           Localizer& localizer) {
+  if (sensors) {
+    const double yaw_rate = s.speed * std::tan(s.steering) / wheelbase;
+    sensors->update(t, s.pose, s.speed, yaw_rate, localizer);
+  } else {
+    localizer.onTruth(t, s.pose, s.speed);
+  }
+}
+
+void reserveTrace(SimResult& r, std::size_t rows) {
+  r.trace.reserve(std::min<std::size_t>(rows, 1'000'000));
+  r.estimates.reserve(std::min<std::size_t>(rows, 1'000'000));
+}
+
+// A run's result before it starts: the planning time, the machine at the start.
+SimResult startResult(const SimulationProblem& problem) {
   SimResult r;
   r.planning_time_ms = problem.planning_time_ms;
   r.final_pose = problem.start;
   r.final_estimate = problem.start;
+  return r;
+}
+
+}  // namespace
+
+SimResult simulate(const SimulationProblem& problem, const SimulationConfig& config) {
+  if (!(config.dt > 0.0) || !std::isfinite(config.dt))
+    throw std::invalid_argument("simulate: dt must be > 0");
+  SimResult r = startResult(problem);
   const Trajectory& traj = problem.trajectory;
-  if (traj.empty()) {
-    // Nothing to drive: reached when the machine already stands on the target (a zero-length
-    // plan), otherwise there was no plan.
-    r.final_position_error_m = (problem.start.position() - problem.goal.position()).norm();
-    r.final_heading_error_deg =
-        rad2deg(std::abs(normalizeAngle(problem.start.yaw - problem.goal.yaw)));
-    const bool there = r.final_position_error_m <= problem.controller.goal_position_tolerance &&
-                       r.final_heading_error_deg <= problem.controller.goal_heading_tolerance_deg;
-    r.status = there ? SimStatus::Reached : SimStatus::NoPath;
-    r.message = there ? "the start is the target: nothing to drive" : "empty trajectory";
-    r.min_clearance_m = problem.checker
-                            ? problem.checker->clearance(problem.start, config.clearance_cap)
-                            : config.clearance_cap;
-    return r;
-  }
+  if (traj.empty()) return nothingToDrive(problem, config, std::move(r));
 
   const VehicleParams& veh = problem.vehicle;
   VehicleModel model(veh, config.dt);
@@ -76,29 +151,18 @@ SimResult simulate(const SimulationProblem& problem, const SimulationConfig& con
   std::unique_ptr<Localizer> localizer =
       makeLocalizer(config.localization, config.sensors, config.ekf);
   localizer->reset(0.0, problem.start);
-  // Sensor feeds: the exact mode reads the truth (onTruth); the noisy modes get GPS, IMU yaw,
-  // odometry and gyro from the seeded sensor simulator, each a call on the Localizer.
-  std::unique_ptr<SensorSimulator> sensors;
-  if (config.localization != LocalizationMode::Exact) {
-    sensors = std::make_unique<SensorSimulator>(config.sensors, config.seed);
-    sensors->reset(0.0);
-    sensors->setRecording(config.record_gps);
-  }
+  std::unique_ptr<SensorSimulator> sensors = makeSensors(config);
 
   const double rate = problem.controller.rate_hz > 0.0 ? problem.controller.rate_hz : 20.0;
   const long steps_per_tick = std::max(1L, std::lround(1.0 / (rate * config.dt)));
   const double tick_dt = static_cast<double>(steps_per_tick) * config.dt;
   const long max_steps = static_cast<long>(std::ceil(config.max_time / config.dt));
-  if (config.record_trace) {
-    const auto rows = static_cast<std::size_t>(max_steps / steps_per_tick + 2);
-    r.trace.reserve(std::min<std::size_t>(rows, 1'000'000));
-    r.estimates.reserve(std::min<std::size_t>(rows, 1'000'000));
-  }
+  if (config.record_trace)
+    reserveTrace(r, static_cast<std::size_t>(max_steps / steps_per_tick + 2));
 
   detail::RunTally tally;
   tally.min_clear = config.clearance_cap;
-  int seg_index = -1;
-  double u_true = 0.0;
+  TrueTracking truth;
   VehicleCommand vcmd;
   SimStatus status = SimStatus::Timeout;
   bool done = false;
@@ -106,12 +170,7 @@ SimResult simulate(const SimulationProblem& problem, const SimulationConfig& con
   for (; k <= max_steps; ++k) {
     const double t = static_cast<double>(k) * config.dt;
     const VehicleState& s = model.state();
-    if (sensors) {
-      const double yaw_rate = s.speed * std::tan(s.steering) / veh.wheelbase;
-      sensors->update(t, s.pose, s.speed, yaw_rate, *localizer);
-    } else {
-      localizer->onTruth(t, s.pose, s.speed);
-    }
+    sense(t, s, veh.wheelbase, sensors.get(), *localizer);
     if (k % steps_per_tick == 0) {
       const Estimate est = localizer->estimate(t);
       // The speed the follower reads is the localizer's: the measured wheel odometry (with its
@@ -123,32 +182,8 @@ SimResult simulate(const SimulationProblem& problem, const SimulationConfig& con
         r.trace.push_back({t, s.pose.x, s.pose.y, s.pose.yaw, s.speed, s.steering});
         r.estimates.push_back(est.pose);
       }
-      // Lateral error of the TRUE rear axle against the segment the follower drives.
-      // The follower's trajectory: the plan and any re-approach it appended.
-      const auto& seg = follower.trajectory().segments()[static_cast<std::size_t>(c.segment)];
-      if (c.segment != seg_index) {
-        seg_index = c.segment;
-        u_true = seg.curve
-                     .closestPointNear(s.pose.position(), seg.curve.uMin(),
-                                       problem.controller.closest_point_window)
-                     .u;
-        ++r.segments_driven;
-      }
-      const double travel_yaw =
-          normalizeAngle(s.pose.yaw + (seg.direction == Gear::Backward ? kPi : 0.0));
-      const TrackingErrors te = trackingErrors(seg.curve, s.pose.position(), travel_yaw, u_true,
-                                               problem.controller.closest_point_window);
-      u_true = te.u;
-      if (std::abs(s.speed) > problem.controller.standstill_speed) tally.lateral(te.lateral);
-      if (checker) {
-        tally.min_clear =
-            std::min(tally.min_clear, checker->clearance(s.pose, config.clearance_cap));
-        if (tally.min_clear <= 0.0) {
-          status = SimStatus::Collision;
-          r.message = "the footprint touched an obstacle";
-          done = true;
-        }
-      }
+      truth.update(follower, c.segment, s, problem.controller, tally, r);
+      done = touched(checker.get(), s.pose, config.clearance_cap, tally, status, r);
       if (sensors) detail::RunTally::consistency(est, s.pose, r);
       if (!done && isFinal(c.status)) {
         status = detail::simStatusOf(c.status);

@@ -660,42 +660,22 @@ double FootprintChecker::clearance(const Pose2& pose, double cap) const {
   return exactClearance(p, f, cap);
 }
 
-TrajectoryCheck FootprintChecker::check(const Trajectory& traj,
-                                        const TrajectoryCheckOptions& opt) const {
-  TrajectoryCheck out;
-  out.curvature_limit = opt.max_curvature > 0.0 ? opt.max_curvature : vehicle_.maxCurvature();
-  out.required_clearance_m = opt.required_clearance_m;
-  const double req = opt.required_clearance_m;
-  const double limit = req + std::max(opt.exact_below_m, 0.0);
-  const double klimit = out.curvature_limit;
-  const bool have_map = !vdist_.empty();
-  constexpr double kInfD = std::numeric_limits<double>::infinity();
+// One whole-trajectory check (check()): the walk over the poses of every span with the state
+// it carries from pose to pose (the proven clearance bound, the runs of violations, the
+// minimum so far), then the report.
+struct FootprintChecker::CheckWalk {
+  static constexpr double kInfD = std::numeric_limits<double>::infinity();
   // A measurement reaches this far beyond what is needed, so that its value proves the next
   // poses clear for a while (a wider look costs more cells per measurement).
-  constexpr double kMeasureBeyond = 1.0;
+  static constexpr double kMeasureBeyond = 1.0;
 
-  auto violation = [](const CheckPose& cp, double value) {
-    CheckViolation v;
-    v.segment = cp.segment;
-    v.u = cp.u;
-    v.pose = {cp.position.x(), cp.position.y(), std::atan2(cp.heading.y(), cp.heading.x())};
-    v.value = value;
-    return v;  // s is filled in at the end (arc length only for the reported poses)
-  };
-
-  // A curvature the maximum will reach (that of real poses: the spans' first), so that poses
-  // of spans whose analytic bound stays below it need no curvature evaluated. Not when
-  // stopping early: the figures then describe the poses before the stop.
-  double kappa_floor = 0.0;
-  if (!opt.stop_at_first_contact)
-    for (const TrajectorySegment& seg : traj.segments())
-      for (std::size_t k = 0; k < seg.curve.spanCount(); ++k) {
-        const std::array<Vec2, 4>& b = seg.curve.spanBezier(k);
-        kappa_floor = std::max(
-            kappa_floor, std::abs(kappaOf(3.0 * (b[1] - b[0]), 6.0 * (b[2] - 2.0 * b[1] + b[0]))));
-      }
-
-  double best = kInfD;  // exact minimum (when found)
+  const FootprintChecker& fc;
+  const TrajectoryCheckOptions& opt;
+  TrajectoryCheck& out;
+  double req = 0.0, limit = 0.0, klimit = 0.0;
+  bool have_map = false;
+  double kappa_floor = 0.0;  // a curvature the maximum will reach (see kappaFloor)
+  double best = kInfD;       // exact minimum (when found)
   bool best_found = false;
   CheckPose best_at;
   double min_known = kInfD;  // smallest proven bound (over the poses not measured below limit)
@@ -715,7 +695,126 @@ TrajectoryCheck FootprintChecker::check(const Trajectory& traj,
   bool have_prev = false;
   Vec2 prev_p = Vec2::Zero(), prev_f = Vec2::UnitX();
 
-  forEachSpan(traj, opt.spacing, [&](const SpanView& sv) {
+  CheckWalk(const FootprintChecker& checker, const TrajectoryCheckOptions& options,
+            TrajectoryCheck& result)
+      : fc(checker), opt(options), out(result) {
+    out.curvature_limit = opt.max_curvature > 0.0 ? opt.max_curvature : fc.vehicle_.maxCurvature();
+    out.required_clearance_m = opt.required_clearance_m;
+    req = opt.required_clearance_m;
+    limit = req + std::max(opt.exact_below_m, 0.0);
+    klimit = out.curvature_limit;
+    have_map = !fc.vdist_.empty();
+  }
+
+  static CheckViolation violation(const CheckPose& cp, double value) {
+    CheckViolation v;
+    v.segment = cp.segment;
+    v.u = cp.u;
+    v.pose = {cp.position.x(), cp.position.y(), std::atan2(cp.heading.y(), cp.heading.x())};
+    v.value = value;
+    return v;  // s is filled in at the end (arc length only for the reported poses)
+  }
+
+  // A curvature the maximum will reach (that of real poses: the spans' first), so that poses
+  // of spans whose analytic bound stays below it need no curvature evaluated. Not when
+  // stopping early: the figures then describe the poses before the stop.
+  void kappaFloor(const Trajectory& traj) {
+    if (opt.stop_at_first_contact) return;
+    for (const TrajectorySegment& seg : traj.segments())
+      for (std::size_t k = 0; k < seg.curve.spanCount(); ++k) {
+        const std::array<Vec2, 4>& b = seg.curve.spanBezier(k);
+        kappa_floor = std::max(
+            kappa_floor, std::abs(kappaOf(3.0 * (b[1] - b[0]), 6.0 * (b[2] - 2.0 * b[1] + b[0]))));
+      }
+  }
+
+  // Curvature: the worst pose of every run over the limit.
+  void curvature(const CheckPose& cp) {
+    double ak = std::abs(cp.curvature);
+    if (have_prev && prev_f.dot(cp.heading) < 0.0) {
+      const double turn = std::acos(std::clamp(prev_f.dot(cp.heading), -1.0, 1.0));
+      ak = std::max(ak, turn / std::max((cp.position - prev_p).norm(), 1e-9));
+    }
+    have_prev = true;
+    prev_p = cp.position;
+    prev_f = cp.heading;
+    if (ak > out.max_abs_curvature) {
+      out.max_abs_curvature = ak;
+      max_kappa_at = cp;
+    }
+    if (ak > klimit) {
+      if (!in_excess) {
+        out.curvature_excess.push_back(violation(cp, ak));
+      } else if (ak > out.curvature_excess.back().value) {
+        out.curvature_excess.back() = violation(cp, ak);
+      }
+    }
+    in_excess = ak > klimit;
+  }
+
+  // Clearance below T: the carried bound, else the distance-field bound, else measured. True
+  // when the pose is a contact.
+  bool clearance(const CheckPose& cp, double T) {
+    double known = carried;
+    bool contact = false;
+    if (!(carried > T)) {
+      double lb = -kInfD;
+      if (have_map) {
+        ++out.poses_bounded;
+        lb = fc.lowerBound(cp.position, cp.heading, T);
+      }
+      if (lb > T) {
+        known = carried = lb;
+      } else {
+        double e = -kInfD;
+        if (have_map) {
+          ++out.poses_measured;
+          e = fc.exactClearance(cp.position, cp.heading, T + kMeasureBeyond);
+        }
+        known = carried = e;
+        // Exact when below the cap T + kMeasureBeyond, which is above both limits used here.
+        if (e < best && (e < limit || e <= req)) {
+          best = e;
+          best_found = true;
+          best_at = cp;
+        }
+        contact = e <= req;
+      }
+    }
+    if (known < min_known) {
+      min_known = known;
+      min_known_at = cp;
+    }
+    if (contact) {
+      if (!in_contact) {
+        out.contacts.push_back(violation(cp, known));
+      } else if (known < out.contacts.back().value) {
+        out.contacts.back() = violation(cp, known);
+      }
+    }
+    in_contact = contact;
+    return contact;
+  }
+
+  // The motion from the previous pose to pose i of `sv`: a step of this span, of the previous
+  // span (its last step ends at this span's t = 0), or the jump from the end of the previous
+  // segment.
+  void move(const SpanView& sv, int i, double step) {
+    if (first) return;
+    if (i > 0) {
+      carried -= step;
+    } else if (sv.index > 0) {
+      carried -= last_step;
+    } else {
+      const Vec2 v = sv.d1(0.0);
+      carried -= (sv.b0 - seg_end_p).norm() +
+                 r_far() * (sv.headingAt(v, v.norm(), 0.0) - seg_end_f).norm();
+    }
+  }
+  double r_far() const { return fc.r_far_; }
+
+  // Every pose of one span; false to stop (the first contact, when asked to).
+  bool span(const SpanView& sv) {
     // Every footprint point moves at most (arc length) * (1 + r_far * |curvature|) from one
     // pose to the next (position plus rotation at radius <= r_far), and the clearance is
     // 1-Lipschitz in that motion: a bound that exceeds what is needed by D proves the next
@@ -723,26 +822,14 @@ TrajectoryCheck FootprintChecker::check(const Trajectory& traj,
     const double kub =
         std::max(sv.curve->spanCurvatureBound(sv.index) * (1.0 + 1e-9), std::abs(sv.left_kappa));
     // (An infinite bound: the speed may vanish, the heading may turn at once.)
-    const double step = std::isfinite(kub) ? sv.vmax / sv.n * (1.0 + r_far_ * kub) : kInfD;
+    const double step = std::isfinite(kub) ? sv.vmax / sv.n * (1.0 + r_far() * kub) : kInfD;
     // No pose of the span can exceed the limit or raise the maximum: no curvature needed.
     const bool kappa_free = kub <= klimit && kub < std::max(kappa_floor, out.max_abs_curvature);
     if (sv.segment != run_segment) in_contact = in_excess = have_prev = false;
     run_segment = sv.segment;
     const int count = sv.poseCount();
     for (int i = 0; i < count; ++i) {
-      // The motion from the previous pose: a step of this span, of the previous span (its last
-      // step ends at this span's t = 0), or the jump from the end of the previous segment.
-      if (!first) {
-        if (i > 0) {
-          carried -= step;
-        } else if (sv.index > 0) {
-          carried -= last_step;
-        } else {
-          const Vec2 v = sv.d1(0.0);
-          carried -= (sv.b0 - seg_end_p).norm() +
-                     r_far_ * (sv.headingAt(v, v.norm(), 0.0) - seg_end_f).norm();
-        }
-      }
+      move(sv, i, step);
       // Below T a pose matters: it may be a contact (<= req) or improve the exact minimum.
       const double T = std::max({std::min(best, limit), req, 0.0});
       if (kappa_free && carried > T) {
@@ -763,69 +850,8 @@ TrajectoryCheck FootprintChecker::check(const Trajectory& traj,
       const CheckPose cp = sv.pose(i);
       ++out.poses_checked;
       first = false;
-
-      // Curvature: the worst pose of every run over the limit.
-      double ak = std::abs(cp.curvature);
-      if (have_prev && prev_f.dot(cp.heading) < 0.0) {
-        const double turn = std::acos(std::clamp(prev_f.dot(cp.heading), -1.0, 1.0));
-        ak = std::max(ak, turn / std::max((cp.position - prev_p).norm(), 1e-9));
-      }
-      have_prev = true;
-      prev_p = cp.position;
-      prev_f = cp.heading;
-      if (ak > out.max_abs_curvature) {
-        out.max_abs_curvature = ak;
-        max_kappa_at = cp;
-      }
-      if (ak > klimit) {
-        if (!in_excess) {
-          out.curvature_excess.push_back(violation(cp, ak));
-        } else if (ak > out.curvature_excess.back().value) {
-          out.curvature_excess.back() = violation(cp, ak);
-        }
-      }
-      in_excess = ak > klimit;
-
-      // Clearance: carried bound, else the distance-field bound, else measured.
-      double known = carried;
-      bool contact = false;
-      if (!(carried > T)) {
-        double lb = -kInfD;
-        if (have_map) {
-          ++out.poses_bounded;
-          lb = lowerBound(cp.position, cp.heading, T);
-        }
-        if (lb > T) {
-          known = carried = lb;
-        } else {
-          double e = -kInfD;
-          if (have_map) {
-            ++out.poses_measured;
-            e = exactClearance(cp.position, cp.heading, T + kMeasureBeyond);
-          }
-          known = carried = e;
-          // Exact when below the cap T + kMeasureBeyond, which is above both limits used here.
-          if (e < best && (e < limit || e <= req)) {
-            best = e;
-            best_found = true;
-            best_at = cp;
-          }
-          contact = e <= req;
-        }
-      }
-      if (known < min_known) {
-        min_known = known;
-        min_known_at = cp;
-      }
-      if (contact) {
-        if (!in_contact) {
-          out.contacts.push_back(violation(cp, known));
-        } else if (known < out.contacts.back().value) {
-          out.contacts.back() = violation(cp, known);
-        }
-      }
-      in_contact = contact;
-      if (contact && opt.stop_at_first_contact) return false;
+      curvature(cp);
+      if (clearance(cp, T) && opt.stop_at_first_contact) return false;
     }
     last_step = step;
     if (sv.last) {
@@ -834,31 +860,42 @@ TrajectoryCheck FootprintChecker::check(const Trajectory& traj,
       seg_end_f = sv.headingAt(v, v.norm(), 1.0);
     }
     return true;
-  });
-  if (out.poses_checked == 0) return out;
-
-  if (out.max_abs_curvature > 0.0)
-    out.max_curvature_at = violation(max_kappa_at, out.max_abs_curvature);
-  if (best_found) {
-    out.min_clearance_m = best;
-    out.min_clearance_at = violation(best_at, best);
-  } else {
-    // Everything is farther than `limit`: report the smallest proven bound (>= limit).
-    out.min_clearance_exact = false;
-    out.min_clearance_m = min_known;
-    out.min_clearance_at = violation(min_known_at, min_known);
   }
-  // Arc length of the reported poses from the trajectory start.
-  auto fill = [&](CheckViolation& v) {
-    const std::size_t seg = static_cast<std::size_t>(v.segment);
-    double s = traj.segments()[seg].curve.arcLengthAt(v.u);
-    for (std::size_t i = 0; i < seg; ++i) s += traj.segments()[i].curve.length();
-    v.s = s;
-  };
-  fill(out.min_clearance_at);
-  fill(out.max_curvature_at);
-  for (CheckViolation& v : out.contacts) fill(v);
-  for (CheckViolation& v : out.curvature_excess) fill(v);
+
+  // The figures of the walk into `out`, with the arc length of the reported poses.
+  void report(const Trajectory& traj) {
+    if (out.max_abs_curvature > 0.0)
+      out.max_curvature_at = violation(max_kappa_at, out.max_abs_curvature);
+    if (best_found) {
+      out.min_clearance_m = best;
+      out.min_clearance_at = violation(best_at, best);
+    } else {
+      // Everything is farther than `limit`: report the smallest proven bound (>= limit).
+      out.min_clearance_exact = false;
+      out.min_clearance_m = min_known;
+      out.min_clearance_at = violation(min_known_at, min_known);
+    }
+    auto fill = [&](CheckViolation& v) {
+      const std::size_t seg = static_cast<std::size_t>(v.segment);
+      double s = traj.segments()[seg].curve.arcLengthAt(v.u);
+      for (std::size_t i = 0; i < seg; ++i) s += traj.segments()[i].curve.length();
+      v.s = s;
+    };
+    fill(out.min_clearance_at);
+    fill(out.max_curvature_at);
+    for (CheckViolation& v : out.contacts) fill(v);
+    for (CheckViolation& v : out.curvature_excess) fill(v);
+  }
+};
+
+TrajectoryCheck FootprintChecker::check(const Trajectory& traj,
+                                        const TrajectoryCheckOptions& opt) const {
+  TrajectoryCheck out;
+  CheckWalk walk(*this, opt, out);
+  walk.kappaFloor(traj);
+  forEachSpan(traj, opt.spacing, [&walk](const SpanView& sv) { return walk.span(sv); });
+  if (out.poses_checked == 0) return out;
+  walk.report(traj);
   return out;
 }
 

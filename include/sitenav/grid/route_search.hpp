@@ -60,6 +60,8 @@ class RouteSearch {
   bool freeCell(int x, int y) const;
   Jump jumpStraight(int x, int y, int dx, int dy, Cell goal) const;
   Jump jumpDiagonal(int x, int y, int dx, int dy, Cell goal) const;
+  int searchDirections(int ux, int uy, std::uint32_t parent, int (&dirs)[8][2]) const;
+  void unrollPath(std::uint32_t goal, std::vector<Cell>& cells) const;
 
   const GridMap* map_;
   // Jump point search (findPath): free cells as bits, rows (bit x+1) and columns (bit y+1),

@@ -174,6 +174,7 @@ class FootprintChecker {
   double reach() const { return r_far_; }
 
  private:
+  struct CheckWalk;  // one run of check() (footprint_checker.cpp)
   // One bit per padded cell, rows of whole 64-bit words (set bits are found a word at a time).
   struct BitRows {
     int words = 0;  // per row
