@@ -38,7 +38,8 @@ file(GLOB_RECURSE SITENAV_CORE_SOURCES CONFIGURE_DEPENDS
 # The free-space heuristic tables of the default costs, computed at build time by the library's
 # own code (src/planning/free_space_defaults.hpp).
 add_executable(gen_free_space_tables tools/gen_free_space_tables.cpp src/planning/heuristic.cpp)
-target_include_directories(gen_free_space_tables PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(gen_free_space_tables PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include
+                           ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(gen_free_space_tables PRIVATE Eigen3::Eigen)
 set(SITENAV_FREE_SPACE_DEFAULTS ${CMAKE_CURRENT_BINARY_DIR}/generated/free_space_defaults.cpp)
 add_custom_command(OUTPUT ${SITENAV_FREE_SPACE_DEFAULTS}

@@ -16,9 +16,9 @@
 #include <random>
 #include <vector>
 
+#include "planning/heuristic.hpp"
 #include "sitenav/core/vehicle.hpp"
 #include "sitenav/planning/curve_shortcut.hpp"
-#include "sitenav/planning/heuristic.hpp"
 #include "sitenav/planning/lattice_planner.hpp"
 #include "sitenav/planning/planner.hpp"
 #include "sitenav/planning/planning_map.hpp"
@@ -77,12 +77,13 @@ void BM_Plan(benchmark::State& state) {
   std::vector<double> times_ms, cpu_times_ms;
   double expansions = 0.0, ok = 0.0, trivial = 0.0, peak_mb = 0.0;
   std::size_t runs = 0;
-  planLattice(pm, {}, queries.front().first, queries.front().second);  // size the scratch once
+  LatticeWorkspace ws;
+  ws.prepare(pm, {});  // size the scratch once
   for (auto _ : state) {
     for (const auto& [s, g] : queries) {
       const double c0 = cpu_ms();
       const auto t0 = std::chrono::steady_clock::now();
-      const auto r = planLattice(pm, {}, s, g);
+      const auto r = planLattice(pm, {}, s, g, {}, StopCondition{}, ws);
       const auto t1 = std::chrono::steady_clock::now();
       cpu_times_ms.push_back(cpu_ms() - c0);
       benchmark::DoNotOptimize(r.segments.data());

@@ -4,7 +4,9 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 add_library(sitenav_testsupport INTERFACE)
-target_include_directories(sitenav_testsupport INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+# Tests may include the library's internal headers (src/<stage>/, e.g. planning/astar.hpp).
+target_include_directories(sitenav_testsupport INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}
+                           ${PROJECT_SOURCE_DIR}/src)
 if(TARGET sitenav_cli)
   set(SITENAV_CLI_FILE "$<TARGET_FILE:sitenav_cli>")
 else()

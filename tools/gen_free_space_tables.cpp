@@ -6,7 +6,7 @@
 #include <string>
 
 #include "../src/planning/free_space_defaults.hpp"
-#include "sitenav/planning/heuristic.hpp"
+#include "planning/heuristic.hpp"
 
 namespace sitenav::detail {
 // The generator itself computes every table (heuristic.cpp asks this first).

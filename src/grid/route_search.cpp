@@ -24,7 +24,6 @@ const char* toString(RouteStatus s) {
 
 namespace {
 constexpr double kSqrt2 = 1.41421356237309504880;
-constexpr float kSqrt2f = 1.41421356f;
 
 double octile(int dx, int dy) {
   dx = std::abs(dx);
@@ -74,72 +73,19 @@ double octileDistance(Cell a, Cell b) { return octile(a.i - b.i, a.j - b.j); }
 
 RouteSearch::RouteSearch(const GridMap& map) : map_(&map) {}
 
-// --- Dijkstra distance field --------------------------------------------------------------------
+// --- the distance field (the one solver, grid/distance_field.hpp) ----------------------------
 
 std::size_t RouteSearch::distanceField(Cell source, std::vector<float>& out) {
   const GridMap& m = *map_;
   out.assign(m.cellCount(), kUnreachable);
   if (m.occupied(source)) return 0;
-  const int w = m.width(), h = m.height();
-  const int pw = w + 2;  // one blocked cell of border on every side: no bounds checks below
-  const std::size_t pn = static_cast<std::size_t>(pw) * static_cast<std::size_t>(h + 2);
-  constexpr std::uint8_t kFree = 1, kDone = 2;
-  padded_flags_.assign(pn, 0);
-  padded_dist_.assign(pn, kUnreachable);
-  const auto& cells = m.data();
-  for (int j = 0; j < h; ++j) {
-    const std::uint8_t* src = &cells[static_cast<std::size_t>(j) * static_cast<std::size_t>(w)];
-    std::uint8_t* dst =
-        &padded_flags_[static_cast<std::size_t>(j + 1) * static_cast<std::size_t>(pw) + 1];
-    for (int i = 0; i < w; ++i) dst[i] = src[i] == 0 ? kFree : 0;
-  }
-  std::uint8_t* fl = padded_flags_.data();
-  float* dist = padded_dist_.data();
-  // Dial's algorithm with buckets of width 1: a move costs 1 or sqrt 2, so a cell relaxed from
-  // bucket k lands in bucket k + 1 or k + 2, never in k itself; every tentative distance in
-  // bucket k is therefore final and the bucket can be drained in any order. Three circular
-  // buckets suffice; a cell relaxed again (smaller distance) leaves a stale entry, skipped.
-  for (auto& b : buckets_) b.clear();
-  const auto s = static_cast<std::uint32_t>((source.j + 1) * pw + source.i + 1);
-  dist[s] = 0.0f;
-  buckets_[0].push_back(s);
-  std::size_t expansions = 0, pending = 1;
-  for (std::size_t k = 0; pending > 0; ++k) {
-    auto& bucket = buckets_[k % 3];
-    // New entries never go into the bucket being drained, so indices stay valid.
-    for (std::size_t q = 0; q < bucket.size(); ++q) {
-      const std::ptrdiff_t u = bucket[q];
-      --pending;
-      if (fl[u] & kDone) continue;
-      const float du = dist[u];
-      if (static_cast<std::size_t>(du) != k) continue;  // stale: moved to an earlier bucket
-      fl[u] |= kDone;
-      ++expansions;
-      auto relax = [&](std::ptrdiff_t v, float nd) {
-        if (!(fl[v] & kDone) && nd < dist[v]) {
-          dist[v] = nd;
-          buckets_[static_cast<std::size_t>(nd) % 3].push_back(static_cast<std::uint32_t>(v));
-          ++pending;
-        }
-      };
-      const bool e = fl[u + 1], wv = fl[u - 1], n = fl[u + pw], so = fl[u - pw];
-      if (e) relax(u + 1, du + 1.0f);
-      if (wv) relax(u - 1, du + 1.0f);
-      if (n) relax(u + pw, du + 1.0f);
-      if (so) relax(u - pw, du + 1.0f);
-      // A diagonal move needs both orthogonal neighbours free (no corner cutting).
-      if (n && e && fl[u + pw + 1]) relax(u + pw + 1, du + kSqrt2f);
-      if (n && wv && fl[u + pw - 1]) relax(u + pw - 1, du + kSqrt2f);
-      if (so && e && fl[u - pw + 1]) relax(u - pw + 1, du + kSqrt2f);
-      if (so && wv && fl[u - pw - 1]) relax(u - pw - 1, du + kSqrt2f);
-    }
-    bucket.clear();
-  }
-  for (int j = 0; j < h; ++j)
+  mask_.assign(m);
+  const std::size_t settled = solver_.compute(mask_, mask_.index(source.i, source.j), padded_dist_);
+  const int w = m.width();
+  for (int j = 0; j < m.height(); ++j)
     std::memcpy(&out[static_cast<std::size_t>(j) * static_cast<std::size_t>(w)],
-                &padded_dist_[static_cast<std::size_t>(j + 1) * static_cast<std::size_t>(pw) + 1],
-                static_cast<std::size_t>(w) * sizeof(float));
-  return expansions;
+                &padded_dist_[mask_.index(0, j)], static_cast<std::size_t>(w) * sizeof(float));
+  return settled;
 }
 
 // --- jump point search --------------------------------------------------------------------------

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <limits>
 
-#include "sitenav/planning/lattice.hpp"
+#include "planning/lattice.hpp"
 #include "sitenav/trajectory/local_interpolation.hpp"
 
 namespace sitenav {

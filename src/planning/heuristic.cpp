@@ -1,4 +1,4 @@
-#include "sitenav/planning/heuristic.hpp"
+#include "planning/heuristic.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,66 +6,8 @@
 #include <limits>
 #include <vector>
 
-namespace sitenav {
-
-std::size_t TwoQueueDistanceField::compute(const PaddedMask& mask, std::size_t source,
-                                           std::vector<float>& out, float max_key,
-                                           std::size_t until, float until_scale,
-                                           float until_extra) {
-  out.assign(mask.size(), kUnreachable);
-  if (source >= mask.size() || mask.free[source] == 0) return 0;
-  const std::ptrdiff_t pw = mask.stride;
-  const std::uint8_t* fr = mask.free.data();
-  float* dist = out.data();
-  orth_.clear();
-  diag_.clear();
-  std::size_t ho = 0, hd = 0;  // queue heads (the vectors keep their capacity between calls)
-  constexpr float kDiag = 1.41421356237f;
-  dist[source] = 0.0f;
-  orth_.push_back({0.0f, static_cast<std::uint32_t>(source)});
-  std::size_t settled = 0;
-  while (ho < orth_.size() || hd < diag_.size()) {
-    Entry e;
-    if (hd >= diag_.size() || (ho < orth_.size() && orth_[ho].key <= diag_[hd].key))
-      e = orth_[ho++];
-    else
-      e = diag_[hd++];
-    if (e.key > dist[e.cell]) continue;  // stale: improved after this push
-    if (e.key > max_key) break;          // everything closer than max_key is settled
-    ++settled;
-    if (e.cell == until) max_key = std::min(max_key, until_scale * e.key + until_extra);
-    const std::ptrdiff_t u = e.cell;
-    const float dn = e.key + 1.0f, dd = e.key + kDiag;
-    const bool E = fr[u + 1] != 0, W = fr[u - 1] != 0, N = fr[u + pw] != 0, S = fr[u - pw] != 0;
-    auto relax = [&](std::ptrdiff_t v, float nd, std::vector<Entry>& q) {
-      if (nd < dist[v]) {
-        dist[v] = nd;
-        q.push_back({nd, static_cast<std::uint32_t>(v)});
-      }
-    };
-    if (E) relax(u + 1, dn, orth_);
-    if (W) relax(u - 1, dn, orth_);
-    if (N) relax(u + pw, dn, orth_);
-    if (S) relax(u - pw, dn, orth_);
-    // A diagonal move needs both orthogonal neighbours free (no corner cutting).
-    if (E && N && fr[u + pw + 1]) relax(u + pw + 1, dd, diag_);
-    if (W && N && fr[u + pw - 1]) relax(u + pw - 1, dd, diag_);
-    if (E && S && fr[u - pw + 1]) relax(u - pw + 1, dd, diag_);
-    if (W && S && fr[u - pw - 1]) relax(u - pw - 1, dd, diag_);
-  }
-  if (max_key < kUnreachable)
-    for (float& d : out) d = d > max_key ? max_key : d;  // unsettled: >= max_key is all we know
-  return settled;
-}
-
-}  // namespace sitenav
-
-#include <map>
-#include <mutex>
-#include <tuple>
-
 #include "free_space_defaults.hpp"
-#include "sitenav/planning/lattice.hpp"
+#include "planning/lattice.hpp"
 
 namespace sitenav {
 
@@ -173,9 +115,12 @@ std::vector<float> FreeSpaceTable::cropped(const std::vector<double>& d, int R) 
 std::shared_ptr<const FreeSpaceTable> FreeSpaceTable::get(const SearchConfig& config,
                                                           double block_length, int goal_heading,
                                                           int arrival_gear) {
-  using Key = std::tuple<double, double, double, double, bool, int, int>;
-  static std::mutex mutex;
-  static std::map<Key, std::shared_ptr<const std::vector<float>>> cache;
+  return FreeSpaceTables().get(config, block_length, goal_heading, arrival_gear);
+}
+
+std::shared_ptr<const FreeSpaceTable> FreeSpaceTables::get(const SearchConfig& config,
+                                                           double block_length, int goal_heading,
+                                                           int arrival_gear) {
   const int parity = goal_heading & 1;
   const auto keyOf = [&](const SearchConfig& c, double length) {
     return Key{length, c.backward_factor, c.turn_cost, c.gear_change_cost, c.allow_backward,
@@ -184,25 +129,19 @@ std::shared_ptr<const FreeSpaceTable> FreeSpaceTable::get(const SearchConfig& co
   const Key key = keyOf(config, block_length);
   // The default costs' tables were computed at build time (free_space_defaults.hpp).
   const bool precomputed = key == keyOf(SearchConfig{}, detail::kPrecomputedBlockLength);
-  std::shared_ptr<const std::vector<float>> data;
-  {
-    std::lock_guard<std::mutex> lock(mutex);
-    if (cache.size() > 512) cache.clear();  // many cost sets (tests sweeping them): bounded memory
-    auto& slot = cache[key];
-    if (!slot) {
-      const std::vector<float>* pre =
-          precomputed ? detail::precomputedFreeSpaceTable(parity, arrival_gear) : nullptr;
-      if (pre)
-        slot = std::shared_ptr<const std::vector<float>>(std::shared_ptr<void>(),
-                                                         pre);  // static: not owned
-      else
-        slot = std::make_shared<const std::vector<float>>(
-            compute(config, block_length, parity, arrival_gear, kMargin));
-    }
-    data = slot;
+  if (tables_.size() > 512) tables_.clear();  // many cost sets (tests sweeping them): bounded
+  auto& slot = tables_[key];
+  if (!slot) {
+    const std::vector<float>* pre =
+        precomputed ? detail::precomputedFreeSpaceTable(parity, arrival_gear) : nullptr;
+    if (pre)
+      slot = std::shared_ptr<const std::vector<float>>(std::shared_ptr<void>(),
+                                                       pre);  // static: not owned
+    else
+      slot = std::make_shared<const std::vector<float>>(FreeSpaceTable::compute(
+          config, block_length, parity, arrival_gear, FreeSpaceTable::kMargin));
   }
-  return std::shared_ptr<const FreeSpaceTable>(
-      new FreeSpaceTable(std::move(data), goal_heading / 2));
+  return std::shared_ptr<const FreeSpaceTable>(new FreeSpaceTable(slot, goal_heading / 2));
 }
 
 }  // namespace sitenav

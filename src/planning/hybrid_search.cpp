@@ -11,7 +11,7 @@
 #include <queue>
 #include <unordered_map>
 
-#include "sitenav/planning/heuristic.hpp"
+#include "planning/heuristic.hpp"
 
 namespace sitenav {
 namespace {

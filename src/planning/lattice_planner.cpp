@@ -8,28 +8,18 @@
 #include <memory>
 #include <sstream>
 
-#include "sitenav/planning/astar.hpp"
-#include "sitenav/planning/heuristic.hpp"
-#include "sitenav/planning/lattice.hpp"
-#include "sitenav/planning/post_process.hpp"
-#include "sitenav/planning/sector_rule.hpp"
-#include "sitenav/planning/trivial_planner.hpp"
+#include "planning/astar.hpp"
+#include "planning/heuristic.hpp"
+#include "planning/lattice.hpp"
+#include "planning/post_process.hpp"
+#include "planning/sector_rule.hpp"
+#include "planning/trivial_planner.hpp"
 
 namespace sitenav {
-namespace {
 
-using Clock = std::chrono::steady_clock;
-
-/// States the reverse reachability check may visit before it gives up (a lattice dead end is
-/// small; a goal that is reachable is found by A* anyway).
-constexpr std::size_t kReverseCheckCap = 8192;
-// [blocks] slack of the heuristic field beyond twice the start's route length (searchArrival).
-constexpr float kFieldSlackBlocks = 32.0f;
-
-/// Per-thread scratch of one query: the overlay block map, the heuristic's distance field, the
-/// route search that computes it and the A* storage. Reused by every query of the thread, so a
-/// query allocates only when it meets a larger map than any before.
-struct QueryWorkspace {
+/// The scratch of one query: the overlay block map, the heuristic's distance field, the solver
+/// that computes it, the A* storage and the free-space tables (LatticeWorkspace).
+struct detail::LatticeScratch {
   GridMap blocks;            ///< the query's block map (overlay applied)
   PaddedMask mask;           ///< its free blocks with a blocked border
   std::vector<float> field;  ///< heuristic distance field [blocks], padded indexing
@@ -39,6 +29,7 @@ struct QueryWorkspace {
   std::vector<std::uint32_t> seen;  ///< generation stamps of the reverse reachability check
   std::uint32_t seen_stamp = 0;
   std::vector<std::uint32_t> frontier;
+  FreeSpaceTables tables;
 
   std::size_t bytes() const {
     return astar.bytes() + field.capacity() * sizeof(float) + blocks.cellCount() +
@@ -47,10 +38,21 @@ struct QueryWorkspace {
   }
 };
 
-QueryWorkspace& workspace() {
-  thread_local QueryWorkspace ws;
-  return ws;
-}
+LatticeWorkspace::LatticeWorkspace() : impl_(std::make_unique<detail::LatticeScratch>()) {}
+LatticeWorkspace::~LatticeWorkspace() = default;
+LatticeWorkspace::LatticeWorkspace(LatticeWorkspace&&) noexcept = default;
+LatticeWorkspace& LatticeWorkspace::operator=(LatticeWorkspace&&) noexcept = default;
+std::size_t LatticeWorkspace::bytes() const { return impl_->bytes(); }
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+/// States the reverse reachability check may visit before it gives up (a lattice dead end is
+/// small; a goal that is reachable is found by A* anyway).
+constexpr std::size_t kReverseCheckCap = 8192;
+// [blocks] slack of the heuristic field beyond twice the start's route length (searchArrival).
+constexpr float kFieldSlackBlocks = 32.0f;
 
 /// The lattice of Fig. 3 on one query's block map as an A* node policy. Dense state index over
 /// the padded block grid: (cell * 8 + heading) * 2 + (gear backward ? 1 : 0), cell = the padded
@@ -136,7 +138,7 @@ struct LatticePolicy {
   /// set is exhausted without meeting a seed): a dead end the block distance field cannot see,
   /// e.g. a pocket that can only be left in the wrong heading. Cheap, and it spares A* the
   /// exploration of every state reachable from the start.
-  bool provesUnreachable(QueryWorkspace& ws, std::uint32_t seed_f, std::uint32_t seed_b,
+  bool provesUnreachable(detail::LatticeScratch& ws, std::uint32_t seed_f, std::uint32_t seed_b,
                          std::size_t cap) const {
     if (ws.seen.size() < stateCount()) ws.seen.resize(stateCount(), 0);
     if (++ws.seen_stamp == 0) {
@@ -219,8 +221,8 @@ struct ArrivalOutcome {
 
 }  // namespace
 
-void prepareLatticeQueries(const PlanningMap& map, const SearchConfig& config) {
-  QueryWorkspace& ws = workspace();
+void LatticeWorkspace::prepare(const PlanningMap& map, const SearchConfig& config) {
+  detail::LatticeScratch& ws = *impl_;
   ws.blocks = map.blocks();
   ws.mask.assign(ws.blocks);
   ws.field.assign(ws.mask.size(), 0.0f);
@@ -230,8 +232,7 @@ void prepareLatticeQueries(const PlanningMap& map, const SearchConfig& config) {
   if (ws.seen.size() < pol.stateCount()) ws.seen.resize(pol.stateCount(), 0);
   for (int parity : {0, 1})
     for (int gear : {1, -1})
-      if (gear > 0 || config.allow_backward)
-        FreeSpaceTable::get(config, map.blockLength(), parity, gear);
+      if (gear > 0 || config.allow_backward) ws.tables.get(config, map.blockLength(), parity, gear);
 }
 
 namespace {
@@ -242,7 +243,7 @@ struct LatticeQuery {
   const SearchConfig& config;
   const QueryOptions& options;
   Pose2 start, goal;
-  QueryWorkspace& ws;
+  detail::LatticeScratch& ws;
   double block_len = 0.0, approach = 0.0;
   lattice::Costs costs;
   int start_h = 0, goal_h = 0;
@@ -318,7 +319,7 @@ void runArrival(LatticeQuery& q, const LatticePolicy& pol, std::span<const std::
 void searchArrival(LatticeQuery& q, Gear arr, ArrivalOutcome& out,
                    const std::function<double()>& elapsed_s) {
   const SearchConfig& config = q.config;
-  QueryWorkspace& ws = q.ws;
+  detail::LatticeScratch& ws = q.ws;
   const std::string tag = std::string(toString(arr)) + " arrival: ";
   // The alternate goal lies `approach` behind the target (forward arrival) or in front of it
   // (backward arrival); the search ends there in the arrival gear.
@@ -330,7 +331,7 @@ void searchArrival(LatticeQuery& q, Gear arr, ArrivalOutcome& out,
   out.usable = true;
   out.approach_cost = q.approach * (arr == Gear::Forward ? 1.0 : config.backward_factor);
   const Cell gb = blockOfPosition(q.map, alt);
-  const auto table = FreeSpaceTable::get(config, q.block_len, q.goal_h, sign(arr));
+  const auto table = ws.tables.get(config, q.block_len, q.goal_h, sign(arr));
   // A bound without obstacles first: when even the free-space lattice cost (or the octile
   // distance) plus the approach cannot beat the path in hand, skip the field and the search.
   double lb = octileBlocks(q.sb, gb) * q.block_len * std::min(1.0, config.backward_factor);
@@ -415,12 +416,14 @@ bool takeTrivialPath(const GridMap& grown, const SearchConfig& config, const Pos
 
 LatticePlanResult planLattice(const PlanningMap& map, const SearchConfig& config,
                               const Pose2& start, const Pose2& goal, const QueryOptions& options) {
-  return planLattice(map, config, start, goal, options, StopCondition(options.cancel));
+  LatticeWorkspace ws;
+  return planLattice(map, config, start, goal, options, StopCondition(options.cancel), ws);
 }
 
 LatticePlanResult planLattice(const PlanningMap& map, const SearchConfig& config,
                               const Pose2& start_in, const Pose2& goal_in,
-                              const QueryOptions& options, const StopCondition& stop) {
+                              const QueryOptions& options, const StopCondition& stop,
+                              LatticeWorkspace& workspace) {
   const auto t0 = Clock::now();
   const std::function<double()> elapsed_s = [&] {
     return std::chrono::duration<double>(Clock::now() - t0).count();
@@ -452,7 +455,7 @@ LatticePlanResult planLattice(const PlanningMap& map, const SearchConfig& config
                  options,
                  start,
                  goal,
-                 workspace(),
+                 workspace.scratch(),
                  block_len,
                  config.approach_distance.value_or(2.0 * block_len),
                  lattice::Costs(config, block_len),

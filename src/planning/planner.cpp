@@ -4,10 +4,11 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <mutex>
 #include <sstream>
 #include <stdexcept>
 
-#include "planner_text.hpp"
+#include "planner_internal.hpp"
 #include "sitenav/trajectory/local_interpolation.hpp"
 
 namespace sitenav {
@@ -76,7 +77,8 @@ Planner::Planner(std::shared_ptr<const PlanningMap> map, SearchConfig config,
     throw std::invalid_argument("Planner: the checker is not of the map's size");
   if (!trajectoryConfigValid(traj_config_)) config_error_ = "invalid trajectory configuration";
   buildStrategies();
-  prepareLatticeQueries(*map_, config_);  // the first query pays no allocation
+  workspaces_ = std::make_shared<WorkspacePool>();
+  workspaces_->prepared(*map_, config_);  // the first query pays no allocation
   for (int div : traj_config_.fallback_block_divisors) {
     const int k = map_->blockSize() / std::max(div, 1);
     if (div <= 1 || k < 1 || k == map_->blockSize()) continue;
@@ -106,8 +108,7 @@ Planner Planner::withChanges(const GridMap& original, const CellRect& changed,
   if (out.checker_->map().width() != original.width() ||
       out.checker_->map().height() != original.height())
     throw std::invalid_argument("Planner::withChanges: the checker is not of the map's size");
-  prepareLatticeQueries(*out.map_, out.config_);
-  return out;
+  return out;  // the workspaces are shared: the maps keep their sizes
 }
 
 // The curve chains through `anchors` at one radius (rules.radius), each ending in an arrival
@@ -434,7 +435,8 @@ void Planner::setTrajectory(PlanResult& res, std::vector<PathSegment> segments,
 }
 
 PlanResult Planner::planOn(const PlanningMap& pmap, const Pose2& start, const Pose2& goal,
-                           const QueryOptions& options, const StopCondition& stop) const {
+                           const QueryOptions& options, const StopCondition& stop,
+                           LatticeWorkspace& ws) const {
   const auto t0 = Clock::now();
   PlanResult res;
   auto finish = [&](PlanStatus st, std::string msg) {
@@ -456,7 +458,7 @@ PlanResult Planner::planOn(const PlanningMap& pmap, const Pose2& start, const Po
       last_failure += "; the query's time budget ran out";
       return finish(PlanStatus::BudgetExhausted, "no drivable trajectory yet: " + last_failure);
     }
-    LatticePlanResult lat = planLattice(pmap, cfg, start, goal, q, stop);
+    LatticePlanResult lat = planLattice(pmap, cfg, start, goal, q, stop, ws);
     res.stats.expansions += lat.stats.expansions;
     res.stats.trivial = lat.stats.trivial;
     res.stats.lattice_cost = lat.stats.cost;

@@ -8,7 +8,7 @@
 #include <limits>
 #include <stdexcept>
 
-#include "planner_text.hpp"
+#include "planner_internal.hpp"
 #include "sitenav/planning/planner.hpp"
 
 namespace sitenav {
@@ -21,6 +21,7 @@ struct Planner::Problem {
   Pose2 start, goal;
   QueryOptions options;
   StopCondition::Clock::time_point t0;
+  LatticeWorkspace& ws;  ///< the lattice's working memory for this query
   double elapsedMs() const {
     return std::chrono::duration<double, std::milli>(StopCondition::Clock::now() - t0).count();
   }
@@ -65,7 +66,7 @@ class Planner::LatticeStrategy final : public Planner::Strategy {
   bool applies(const Planner&, const Findings&) const override { return true; }
   PlanResult run(const Planner& site, const Problem& q, Findings& f,
                  const StopCondition& stop) const override {
-    PlanResult r = site.planOn(*site.map_, q.start, q.goal, q.options, stop);
+    PlanResult r = site.planOn(*site.map_, q.start, q.goal, q.options, stop, q.ws);
     if (r) return r;  // a plan is returned as it is
     f.lattice_no_path = r.status == PlanStatus::NoPath;
     f.lattice_not_drivable = r.status == PlanStatus::Infeasible;
@@ -132,7 +133,7 @@ class Planner::BlockMapStrategy final : public Planner::Strategy {
     for (const auto& fb : site.fallbacks_) {
       if ((fb->blockSize() < site.map_->blockSize()) != finer_) continue;
       if (stop.expired()) break;
-      PlanResult r = site.planOn(*fb, q.start, q.goal, q.options, stop);
+      PlanResult r = site.planOn(*fb, q.start, q.goal, q.options, stop, q.ws);
       r.stats.repairs += 1;
       if (r) {
         r.strategy = finer_ ? PlanStrategy::FinerBlocks : PlanStrategy::CoarserBlocks;
@@ -191,7 +192,8 @@ class Planner::RotatedHeadingStrategy final : public Planner::Strategy {
     for (int k : {1, -1, 2, -2, 3, -3, 4}) {
       if (stop.expired()) break;
       const Pose2 g2{q.goal.x, q.goal.y, normalizeAngle(q.goal.yaw + k * kPi / 4)};
-      const LatticePlanResult lat = planLattice(map, site.config_, q.start, g2, q.options, stop);
+      const LatticePlanResult lat =
+          planLattice(map, site.config_, q.start, g2, q.options, stop, q.ws);
       expansions += lat.stats.expansions;
       if (lat.status == PlanStatus::BudgetExhausted) r.status = PlanStatus::BudgetExhausted;
       if (!lat) continue;
@@ -250,7 +252,15 @@ std::vector<PlanStrategy> Planner::runnable(const std::vector<PlanStrategy>& lis
 }
 
 PlanResult Planner::plan(const Pose2& start, const Pose2& goal, const QueryOptions& options) const {
-  Problem q{start, goal, options, Clock::now()};
+  std::unique_ptr<LatticeWorkspace> ws = workspaces_->take();
+  PlanResult r = plan(start, goal, options, *ws);
+  workspaces_->give(std::move(ws));
+  return r;
+}
+
+PlanResult Planner::plan(const Pose2& start, const Pose2& goal, const QueryOptions& options,
+                         LatticeWorkspace& workspace) const {
+  Problem q{start, goal, options, Clock::now(), workspace};
   const StopCondition stop(
       q.t0 + std::chrono::duration_cast<Clock::duration>(
                  std::chrono::duration<double>(std::max(config_.time_budget_s, 0.0))),

@@ -1,6 +1,6 @@
-#include "sitenav/planning/post_process.hpp"
+#include "planning/post_process.hpp"
 
-#include "sitenav/planning/lattice.hpp"
+#include "planning/lattice.hpp"
 
 namespace sitenav {
 

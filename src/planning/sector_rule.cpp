@@ -1,9 +1,9 @@
-#include "sitenav/planning/sector_rule.hpp"
+#include "planning/sector_rule.hpp"
 
 #include <cmath>
 
+#include "planning/lattice.hpp"
 #include "sitenav/grid/block_map.hpp"
-#include "sitenav/planning/lattice.hpp"
 
 namespace sitenav {
 

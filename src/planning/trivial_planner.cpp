@@ -1,4 +1,4 @@
-#include "sitenav/planning/trivial_planner.hpp"
+#include "planning/trivial_planner.hpp"
 
 #include <algorithm>
 #include <cmath>

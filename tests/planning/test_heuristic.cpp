@@ -1,23 +1,59 @@
-// The heuristic's pieces: the two-queue distance field equals RouteSearch::distanceField, and
-// the free-space table is window-independent (its margin suffices) and a lower bound.
+// The heuristic's pieces: the two-queue distance field (grid/distance_field.hpp, the one solver
+// of the grid searches) equals a plain heap Dijkstra written here, and the free-space table is
+// window-independent (its margin suffices) and a lower bound.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 #include <limits>
+#include <queue>
 #include <random>
 
+#include "planning/heuristic.hpp"
+#include "planning/lattice.hpp"
 #include "sitenav/grid/route_search.hpp"
-#include "sitenav/planning/heuristic.hpp"
-#include "sitenav/planning/lattice.hpp"
 
 namespace sitenav {
 namespace {
 
-TEST(Heuristic, TwoQueueFieldEqualsRouteSearchField) {
+// 8-connected Dijkstra with a binary heap, no corner cutting: the reference.
+std::vector<double> heapDijkstra(const GridMap& m, Cell src) {
+  const int w = m.width(), h = m.height();
+  std::vector<double> d(m.cellCount(), std::numeric_limits<double>::infinity());
+  if (m.occupied(src)) return d;
+  using E = std::pair<double, int>;
+  std::priority_queue<E, std::vector<E>, std::greater<>> open;
+  d[m.index(src.i, src.j)] = 0.0;
+  open.push({0.0, static_cast<int>(m.index(src.i, src.j))});
+  const auto free = [&](int i, int j) {
+    return i >= 0 && j >= 0 && i < w && j < h && !m.occupied({i, j});
+  };
+  while (!open.empty()) {
+    const auto [du, u] = open.top();
+    open.pop();
+    if (du > d[static_cast<std::size_t>(u)]) continue;
+    const int ui = u % w, uj = u / w;
+    for (int dj = -1; dj <= 1; ++dj)
+      for (int di = -1; di <= 1; ++di) {
+        if ((di == 0 && dj == 0) || !free(ui + di, uj + dj)) continue;
+        if (di != 0 && dj != 0 && (!free(ui + di, uj) || !free(ui, uj + dj))) continue;
+        const double nd = du + ((di != 0 && dj != 0) ? std::sqrt(2.0) : 1.0);
+        const std::size_t v = m.index(ui + di, uj + dj);
+        if (nd < d[v]) {
+          d[v] = nd;
+          open.push({nd, static_cast<int>(v)});
+        }
+      }
+  }
+  return d;
+}
+
+TEST(Heuristic, TwoQueueFieldEqualsAHeapDijkstraAndRouteSearchUsesIt) {
   std::mt19937 rng(77);
   TwoQueueDistanceField tq;
   PaddedMask mask;
   std::vector<float> a, b;
+  std::size_t reachable_total = 0;
   for (int t = 0; t < 300; ++t) {
     const int w = 1 + static_cast<int>(rng() % 60), h = 1 + static_cast<int>(rng() % 60);
     GridMap m(w, h, 1.0);
@@ -28,19 +64,27 @@ TEST(Heuristic, TwoQueueFieldEqualsRouteSearchField) {
     const Cell src{static_cast<int>(rng() % static_cast<unsigned>(w)),
                    static_cast<int>(rng() % static_cast<unsigned>(h))};
     RouteSearch rs(m);
-    rs.distanceField(src, a);
+    const std::size_t settled = rs.distanceField(src, a);
     mask.assign(m);
     tq.compute(mask, mask.index(src.i, src.j), b);
+    const std::vector<double> ref = heapDijkstra(m, src);
+    std::size_t reachable = 0;
     for (int j = 0; j < h; ++j)
       for (int i = 0; i < w; ++i) {
-        const float x = a[m.index(i, j)], y = b[mask.index(i, j)];
+        const double x = ref[m.index(i, j)];
+        const float y = b[mask.index(i, j)];
+        ASSERT_EQ(a[m.index(i, j)], y) << t << " " << i << "," << j;  // the same solver
         if (std::isinf(x)) {
           ASSERT_TRUE(std::isinf(y)) << t << " " << i << "," << j;
         } else {
           ASSERT_NEAR(x, y, 1e-4 * (1.0 + x)) << t << " " << i << "," << j;
+          ++reachable;
         }
       }
+    ASSERT_EQ(settled, reachable) << t;
+    reachable_total += reachable;
   }
+  EXPECT_GT(reachable_total, 100000u);
 }
 
 TEST(Heuristic, BoundedFieldIsExactBelowTheBoundAndClampedAbove) {

@@ -7,13 +7,13 @@
 #include <string>
 #include <vector>
 
+#include "planning/astar.hpp"
+#include "planning/lattice.hpp"
+#include "planning/post_process.hpp"
+#include "planning/sector_rule.hpp"
+#include "planning/trivial_planner.hpp"
 #include "sitenav/core/vehicle.hpp"
-#include "sitenav/planning/astar.hpp"
-#include "sitenav/planning/lattice.hpp"
 #include "sitenav/planning/planning_map.hpp"
-#include "sitenav/planning/post_process.hpp"
-#include "sitenav/planning/sector_rule.hpp"
-#include "sitenav/planning/trivial_planner.hpp"
 
 namespace sitenav {
 namespace {

@@ -13,12 +13,12 @@
 #include <string>
 #include <vector>
 
+#include "planning/sector_rule.hpp"
+#include "planning/trivial_planner.hpp"
 #include "sitenav/core/vehicle.hpp"
 #include "sitenav/grid/block_map.hpp"
 #include "sitenav/planning/lattice_planner.hpp"
 #include "sitenav/planning/planning_map.hpp"
-#include "sitenav/planning/sector_rule.hpp"
-#include "sitenav/planning/trivial_planner.hpp"
 
 namespace sitenav {
 namespace {

@@ -6,11 +6,11 @@
 #include <thread>
 #include <vector>
 
+#include "planning/lattice.hpp"
+#include "planning/sector_rule.hpp"
 #include "sitenav/core/vehicle.hpp"
-#include "sitenav/planning/lattice.hpp"
 #include "sitenav/planning/lattice_planner.hpp"
 #include "sitenav/planning/planning_map.hpp"
-#include "sitenav/planning/sector_rule.hpp"
 #include "sitenav/planning/site_generator.hpp"
 
 namespace sitenav {

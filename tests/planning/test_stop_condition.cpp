@@ -38,8 +38,9 @@ TEST(StopCondition, TheLatticeSearchStopsOnItAndSaysSo) {
   const StopCondition stop([&] { return ++calls >= 2; });
   SearchConfig c;
   c.budget_check_interval = 4;
+  LatticeWorkspace ws;
   const LatticePlanResult r =
-      planLattice(pm, c, Pose2{20, 20, 0}, Pose2{180, 20, 0}, QueryOptions{}, stop);
+      planLattice(pm, c, Pose2{20, 20, 0}, Pose2{180, 20, 0}, QueryOptions{}, stop, ws);
   EXPECT_EQ(r.status, PlanStatus::BudgetExhausted);
   EXPECT_EQ(r.message, "cancelled");
   EXPECT_EQ(calls.load(), 2);

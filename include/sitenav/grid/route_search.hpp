@@ -8,7 +8,9 @@
 #include <utility>
 #include <vector>
 
+#include "sitenav/grid/distance_field.hpp"
 #include "sitenav/grid/grid_map.hpp"
+#include "sitenav/grid/padded_mask.hpp"
 
 namespace sitenav {
 
@@ -39,9 +41,9 @@ class RouteSearch {
   RouteResult findPath(Cell start, Cell goal);
 
   /// Dijkstra from `source`: `out[map.index(i, j)]` = route length in cells to every cell,
-  /// kUnreachable where no route exists (and on occupied cells). Returns the expansions.
-  /// Exact up to float rounding of the sums: Dial's buckets of width 1 = the smallest move cost,
-  /// so every distance in the current bucket is final (no approximation).
+  /// kUnreachable where no route exists (and on occupied cells). Returns the cells settled.
+  /// The one exact solver of the grid searches (TwoQueueDistanceField, grid/distance_field.hpp),
+  /// exact up to float rounding of the sums.
   std::size_t distanceField(Cell source, std::vector<float>& out);
 
   const GridMap& map() const { return *map_; }
@@ -75,10 +77,10 @@ class RouteSearch {
   std::vector<std::uint32_t> stamp_;
   std::uint32_t current_stamp_ = 0;
   std::vector<OpenEntry> open_;
-  // Dijkstra (distanceField): padded cell flags (border blocked), distances and Dial's buckets.
-  std::vector<std::uint8_t> padded_flags_;
+  // distanceField: the padded free mask, its distances and the solver.
+  PaddedMask mask_;
   std::vector<float> padded_dist_;
-  std::vector<std::uint32_t> buckets_[3];
+  TwoQueueDistanceField solver_;
 };
 
 /// Octile distance between two cells (the admissible heuristic of the 8-connected grid).

@@ -5,6 +5,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -47,7 +48,7 @@ struct LatticeStats {
   double cost = 0.0;           ///< lattice cost of the returned path (metres, docs/PLANNING.md)
   double approach_cost = 0.0;  ///< [m] cost of the final straight approach (Fig. 5); the
                                ///< arrival with the smaller cost + approach_cost is kept
-  std::size_t workspace_bytes = 0;  ///< scratch memory held by the query's thread [bytes]
+  std::size_t workspace_bytes = 0;  ///< scratch memory held by the query's workspace [bytes]
   double planning_time_ms = 0.0;
   bool trivial = false;          ///< Fig. 6 shortcut taken
   Gear arrival = Gear::Forward;  ///< direction of the last segment
@@ -62,21 +63,42 @@ struct LatticePlanResult {
   explicit operator bool() const { return status == PlanStatus::Ok; }
 };
 
-/// Prepares the calling thread's query scratch for `map` (the A* storage, the block mask and the
-/// heuristic field) and the free-space tables of `config`'s costs, so that the first query on a
-/// site pays no allocation: part of preparing a site (Planner's constructor calls it).
-void prepareLatticeQueries(const PlanningMap& map, const SearchConfig& config);
+namespace detail {
+struct LatticeScratch;  // lattice_planner.cpp
+}
+
+/// The lattice's working memory for one query at a time: the query's block map, the heuristic's
+/// distance field, the A* storage and the free-space tables of the costs it met. Owned by the
+/// caller (the Planner keeps one per concurrent query; nothing is thread_local or global): one
+/// workspace must not serve two queries at once. Reused, a query allocates only when it meets
+/// a larger map than any before.
+class LatticeWorkspace {
+ public:
+  LatticeWorkspace();
+  ~LatticeWorkspace();
+  LatticeWorkspace(LatticeWorkspace&&) noexcept;
+  LatticeWorkspace& operator=(LatticeWorkspace&&) noexcept;
+  /// Sizes the storage for `map` and computes the free-space tables of `config`'s costs, so
+  /// that the first query on a site pays no allocation: part of preparing a site.
+  void prepare(const PlanningMap& map, const SearchConfig& config);
+  std::size_t bytes() const;  ///< [bytes] held
+  detail::LatticeScratch& scratch() { return *impl_; }
+
+ private:
+  std::unique_ptr<detail::LatticeScratch> impl_;
+};
 
 /// Plans from `start` to `goal` (exact poses; the goal heading is rounded to the nearest of the
-/// 8 lattice headings for the search and restored exactly in the output). Never throws on
-/// ordinary failure. Thread-safe for concurrent calls on one PlanningMap.
+/// 8 lattice headings for the search and restored exactly in the output) with the caller's
+/// workspace and the query's stop condition (polled every budget_check_interval expansions, a
+/// stop reported as budget_exhausted "cancelled"; it replaces options.cancel). Never throws on
+/// ordinary failure. Concurrent calls on one PlanningMap are safe, each with its own workspace.
+LatticePlanResult planLattice(const PlanningMap& map, const SearchConfig& config,
+                              const Pose2& start, const Pose2& goal, const QueryOptions& options,
+                              const StopCondition& stop, LatticeWorkspace& workspace);
+/// The same with a workspace of its own (allocated for this call) and options.cancel as the stop.
 LatticePlanResult planLattice(const PlanningMap& map, const SearchConfig& config,
                               const Pose2& start, const Pose2& goal,
                               const QueryOptions& options = {});
-/// The same with the query's stop condition (polled every budget_check_interval expansions, a
-/// stop reported as budget_exhausted "cancelled"), which replaces options.cancel.
-LatticePlanResult planLattice(const PlanningMap& map, const SearchConfig& config,
-                              const Pose2& start, const Pose2& goal, const QueryOptions& options,
-                              const StopCondition& stop);
 
 }  // namespace sitenav

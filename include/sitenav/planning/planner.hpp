@@ -138,8 +138,12 @@ class Planner {
   Planner withChanges(const GridMap& original, const CellRect& changed,
                       std::shared_ptr<const FootprintChecker> checker = nullptr) const;
 
-  /// Never throws on ordinary failure: the status says what happened.
+  /// Never throws on ordinary failure: the status says what happened. The lattice's working
+  /// memory comes from the planner's own workspaces (one per concurrent call).
   PlanResult plan(const Pose2& start, const Pose2& goal, const QueryOptions& options = {}) const;
+  /// The same with the caller's workspace (e.g. one per worker thread of a batch).
+  PlanResult plan(const Pose2& start, const Pose2& goal, const QueryOptions& options,
+                  LatticeWorkspace& workspace) const;
 
   const PlanningMap& map() const { return *map_; }
   const std::shared_ptr<const PlanningMap>& mapPtr() const { return map_; }
@@ -184,7 +188,8 @@ class Planner {
   void buildStrategies();  // strategies_ and list_, once per planner
   std::vector<Gear> arrivalGears() const;
   PlanResult planOn(const PlanningMap& map, const Pose2& start, const Pose2& goal,
-                    const QueryOptions& options, const StopCondition& stop) const;
+                    const QueryOptions& options, const StopCondition& stop,
+                    LatticeWorkspace& ws) const;
   // The pieces of planOn's paper path: splines per gear segment, their junction headings, the
   // conflicts of a failed check and the repair's blocked blocks.
   bool splineSegments(const LatticePlanResult& lat, const PlanningMap& pmap, PlanResult& res,
@@ -236,6 +241,8 @@ class Planner {
   std::string config_error_;
   std::vector<PlanStrategy> list_;                           ///< runnable(config_.strategies)
   std::vector<std::shared_ptr<const Strategy>> strategies_;  ///< by kind, shared by copies
+  class WorkspacePool;  // the lattice workspaces of concurrent plan() calls (planner.cpp)
+  std::shared_ptr<WorkspacePool> workspaces_;  ///< shared by copies (withChanges)
 };
 
 }  // namespace sitenav

@@ -1,59 +1,12 @@
 #pragma once
-/// \file The lattice planner's obstacle-aware heuristic: the exact 8-connected route length
-/// (moves 1 and sqrt 2, no corner cutting) from the goal block to every block, on a padded
-/// free mask (one blocked block of border on every side, so no bounds checks).
-///
-/// Same field as RouteSearch::distanceField (a test keeps them equal), computed differently:
-/// with only two edge weights, Dijkstra needs no heap. Popped keys never decrease, so the keys
-/// pushed along orthogonal moves (key + 1) and along diagonal moves (key + sqrt 2) each arrive in
-/// non-decreasing order: two FIFO queues replace the priority queue, O(1) per operation.
-#include <cstddef>
-#include <cstdint>
-#include <limits>
+/// \file The lattice planner's heading- and gear-aware heuristic table (the block distance
+/// field it is combined with is grid/distance_field.hpp).
+#include <map>
+#include <memory>
+#include <tuple>
 #include <vector>
 
-#include "sitenav/grid/grid_map.hpp"
-#include "sitenav/grid/padded_mask.hpp"
-
-namespace sitenav {
-
-/// Reusable exact distance-field solver (two-queue Dijkstra). Not thread-safe: one per thread.
-class TwoQueueDistanceField {
- public:
-  static constexpr float kUnreachable = std::numeric_limits<float>::infinity();
-
-  /// Distances [cells] from `source` (padded index) to every padded cell of `mask`, into `out`
-  /// (resized to mask.size(); kUnreachable where no route exists and on occupied cells).
-  /// Returns the number of cells settled.
-  ///
-  /// With a finite `max_key` the sweep stops once every cell closer than max_key is settled and
-  /// every other cell (unreached, farther, or unreachable) is set to max_key: still a lower bound
-  /// of its distance and still consistent, and a search with a cost bound below max_key * scale
-  /// prunes those cells anyway. Used for the second alternate goal, whose search has the first
-  /// path's cost as a bound.
-  ///
-  /// With `until` (a padded index), once that cell is settled at distance d the sweep goes on
-  /// only to max_key = min(max_key, until_scale * d + until_extra), the same bound as above: a
-  /// search from `until` whose cost stays below that never needs the rest. An unreachable
-  /// `until` settles everything reachable, as without it.
-  std::size_t compute(const PaddedMask& mask, std::size_t source, std::vector<float>& out,
-                      float max_key = kUnreachable, std::size_t until = kNoCell,
-                      float until_scale = 1.0f, float until_extra = 0.0f);
-  static constexpr std::size_t kNoCell = std::numeric_limits<std::size_t>::max();
-
- private:
-  struct Entry {
-    float key;
-    std::uint32_t cell;
-  };
-  std::vector<Entry> orth_;
-  std::vector<Entry> diag_;
-};
-
-}  // namespace sitenav
-
-#include <memory>
-
+#include "sitenav/grid/distance_field.hpp"
 #include "sitenav/planning/planner_config.hpp"
 
 namespace sitenav {
@@ -72,8 +25,9 @@ class FreeSpaceTable {
   static constexpr int kMargin = 6;   ///< [blocks] extra window beyond the radius
 
   /// The table for this goal heading (0..7), arrival gear (+1 / -1) and the cost terms of
-  /// `config` at `block_length` [m]; cached (thread-safe). The lattice is symmetric under
-  /// 90-degree rotations, so only the E and NE goal headings are computed; the others rotate.
+  /// `config` at `block_length` [m], computed now (or the build-time one of the default costs;
+  /// FreeSpaceTables keeps them for a caller). The lattice is symmetric under 90-degree
+  /// rotations, so only the E and NE goal headings are computed; the others rotate.
   static std::shared_ptr<const FreeSpaceTable> get(const SearchConfig& config, double block_length,
                                                    int goal_heading, int arrival_gear);
 
@@ -99,6 +53,7 @@ class FreeSpaceTable {
   }
 
  private:
+  friend class FreeSpaceTables;
   FreeSpaceTable(std::shared_ptr<const std::vector<float>> cost, int rot)
       : cost_(std::move(cost)), rot_(rot) {}
   static std::vector<float> compute(const SearchConfig& config, double block_length,
@@ -116,6 +71,20 @@ class FreeSpaceTable {
   }
   std::shared_ptr<const std::vector<float>> cost_;  ///< inner square only, computed heading
   int rot_ = 0;  ///< quarter turns from the computed heading to the goal heading
+};
+
+/// The free-space tables of one caller (a lattice workspace): each computed when first asked
+/// for and kept for the next queries (the default costs' are the build-time tables). Owned by
+/// its caller: no process-wide cache. Not thread-safe.
+class FreeSpaceTables {
+ public:
+  /// As FreeSpaceTable::get, kept.
+  std::shared_ptr<const FreeSpaceTable> get(const SearchConfig& config, double block_length,
+                                            int goal_heading, int arrival_gear);
+
+ private:
+  using Key = std::tuple<double, double, double, double, bool, int, int>;
+  std::map<Key, std::shared_ptr<const std::vector<float>>> tables_;
 };
 
 }  // namespace sitenav
