@@ -117,7 +117,7 @@ void BM_Plan(benchmark::State& state) {
 
 // Issue 12, "fail fast": a target fenced in on the 1 km site (a closed ring of wall 30 m across
 // around a free spot): the whole Planner (default strategies) until it reports no_path. The 2-D
-// proof (FootprintChecker::mayConnect) ends it after the lattice's failure.
+// proof (ConfigurationSpace::mayConnect) ends it after the lattice's failure.
 void BM_ProvenNoPath(benchmark::State& state) {
   GridMap m = site(1000);
   const PlanningMap free_map(m, VehicleParams{});

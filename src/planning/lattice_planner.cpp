@@ -290,10 +290,13 @@ void initPolicy(LatticePolicy& pol, const LatticeQuery& q, std::size_t gcell, co
       }
 }
 
-// The A* of one arrival from `seeds` (the start in both gears) under the query's budget.
-void runArrival(LatticeQuery& q, const LatticePolicy& pol, std::span<const std::uint32_t> seeds,
-                float bound, const std::string& tag, ArrivalOutcome& out,
-                const std::function<double()>& elapsed_s) {
+// The A* of one arrival from `seeds` (the start in both gears) under the query's budget. Inlined
+// into searchArrival as the code was before it was split (issue 25): out of line, the yard
+// queries took 1.8 % more instructions (callgrind, held-out yard 17001).
+[[gnu::always_inline]] inline void runArrival(LatticeQuery& q, const LatticePolicy& pol,
+                                              std::span<const std::uint32_t> seeds, float bound,
+                                              const std::string& tag, ArrivalOutcome& out,
+                                              const std::function<double()>& elapsed_s) {
   q.budget.max_expansions =
       q.config.max_expansions > q.expansions ? q.config.max_expansions - q.expansions : 0;
   q.budget.elapsed_before_s = elapsed_s();

@@ -63,51 +63,23 @@ bool curveConfigValid(const TrajectoryConfig& tc) {
 
 Planner::Planner(std::shared_ptr<const PlanningMap> map, SearchConfig config,
                  TrajectoryConfig trajectory, std::shared_ptr<const FootprintChecker> checker)
-    : map_(std::move(map)),
-      config_(config),
-      traj_config_(std::move(trajectory)),
-      checker_(std::move(checker)) {
-  if (!map_) throw std::invalid_argument("Planner: null PlanningMap");
+    : config_(config), traj_config_(std::move(trajectory)) {
   // The spline repair's defaults depend on whether the curves come first (SplineConfig).
   traj_config_.resolveRepairDefaults(traj_config_.curve_shortcut);
-  if (!checker_)
-    checker_ = std::make_shared<const FootprintChecker>(map_->original(), map_->vehicle());
-  if (checker_->map().width() != map_->original().width() ||
-      checker_->map().height() != map_->original().height())
-    throw std::invalid_argument("Planner: the checker is not of the map's size");
+  space_ = std::make_shared<const ConfigurationSpace>(
+      std::move(map), traj_config_.fallback_block_divisors, traj_config_.fallback_block_increments,
+      std::move(checker));
   if (!trajectoryConfigValid(traj_config_)) config_error_ = "invalid trajectory configuration";
   buildStrategies();
   workspaces_ = std::make_shared<WorkspacePool>();
-  workspaces_->prepared(*map_, config_);  // the first query pays no allocation
-  for (int div : traj_config_.fallback_block_divisors) {
-    const int k = map_->blockSize() / std::max(div, 1);
-    if (div <= 1 || k < 1 || k == map_->blockSize()) continue;
-    SiteConfig c;
-    c.block_size_cells = k;
-    c.growth_cells = map_->growth();
-    fallbacks_.push_back(std::make_shared<const PlanningMap>(map_->original(), map_->vehicle(), c));
-  }
-  for (int inc : traj_config_.fallback_block_increments) {
-    if (inc <= 0) continue;
-    SiteConfig c;
-    c.block_size_cells = map_->blockSize() + inc;
-    c.growth_cells = map_->growth();
-    fallbacks_.push_back(std::make_shared<const PlanningMap>(map_->original(), map_->vehicle(), c));
-  }
+  workspaces_->prepared(space_->map(), config_);  // the first query pays no allocation
 }
 
 Planner Planner::withChanges(const GridMap& original, const CellRect& changed,
                              std::shared_ptr<const FootprintChecker> checker) const {
-  Planner out = *this;  // the configs, and the pointers to what the change cannot reach
-  out.map_ = std::make_shared<const PlanningMap>(map_->withChanges(original, changed));
-  for (auto& f : out.fallbacks_)
-    f = std::make_shared<const PlanningMap>(f->withChanges(original, changed));
-  out.checker_ =
-      checker ? std::move(checker)
-              : std::make_shared<const FootprintChecker>(checker_->withChanges(original, changed));
-  if (out.checker_->map().width() != original.width() ||
-      out.checker_->map().height() != original.height())
-    throw std::invalid_argument("Planner::withChanges: the checker is not of the map's size");
+  Planner out = *this;  // the configs and the strategies
+  out.space_ =
+      std::make_shared<const ConfigurationSpace>(space_->withChanges(original, changed, checker));
   return out;  // the workspaces are shared: the maps keep their sizes
 }
 
@@ -142,11 +114,11 @@ std::vector<Planner::CurveCandidate> Planner::curveCandidates(
         straight.start = a.back().pose;
         straight.radius = rules.radius;
         straight.pieces = {{Steer::Straight, arr, len}};
-        if (!curveIsClear(straight, *checker_, rules)) continue;
+        if (!curveIsClear(straight, space_->checker(), rules)) continue;
         // The straight's cost is part of the bound on the curves to it.
         a.back().cost -= curveCost(straight, 0, rules);
       }
-      auto curves = shortcutAnchors(a, *checker_, rules, slack);
+      auto curves = shortcutAnchors(a, space_->checker(), rules, slack);
       if (!curves || (curves->empty() && len <= 0.0)) continue;
       const bool shot = curves->size() == 1;  // one curve from the start to the approach
       if (len > 0.0) curves->push_back(std::move(straight));
@@ -166,10 +138,10 @@ bool Planner::planCurves(const std::vector<PathAnchor>& anchors, double slack,
   const TrajectoryConfig& tc = traj_config_;
   if (anchors.size() < 2) return false;
   CurveRules rules = curveRules(1.0);  // the radius is set per factor below
-  const double aim_curvature = tc.curvature_margin * checker_->vehicle().maxCurvature();
+  const double aim_curvature = tc.curvature_margin * space_->checker().vehicle().maxCurvature();
   for (double f : tc.curve_radius_factors) {
     if (stop.expired()) return false;
-    rules.radius = f * checker_->vehicle().minTurningRadius();
+    rules.radius = f * space_->checker().vehicle().minTurningRadius();
     // Like the paper's alternate goal (Fig. 5): the curves end `final_straight_m` before the
     // target and a straight drive in the arrival gear finishes, so the machine arrives settled
     // on its heading. Without room for it, the curves go to the target itself.
@@ -205,7 +177,8 @@ bool Planner::planCurves(const std::vector<PathAnchor>& anchors, double slack,
 }
 
 double Planner::fineMargin() const {
-  return 0.5 * (1.0 + checker_->reach() * checker_->vehicle().maxCurvature()) * kFineSpacing;
+  return 0.5 * (1.0 + space_->checker().reach() * space_->checker().vehicle().maxCurvature()) *
+         kFineSpacing;
 }
 
 TrajectoryCheck Planner::verify(const Trajectory& traj) const {
@@ -213,7 +186,7 @@ TrajectoryCheck Planner::verify(const Trajectory& traj) const {
   TrajectoryCheckOptions opt;  // max_curvature 0: the machine's limit
   opt.spacing = tc.check_spacing_m;
   opt.required_clearance_m = tc.required_clearance_m;
-  TrajectoryCheck check = checker_->check(traj, opt);
+  TrajectoryCheck check = space_->checker().check(traj, opt);
   if (!check.clearanceOk()) return check;
   // Between two checked poses (at most `spacing` apart) every footprint point moves at most
   // L = 1 + reach * max curvature per metre, and the clearance is 1-Lipschitz in that motion: a
@@ -221,7 +194,8 @@ TrajectoryCheck Planner::verify(const Trajectory& traj) const {
   // Where the poses cannot prove it, the check is repeated at kFineSpacing with that margin for
   // the finer spacing (2.3 mm for the TPCAP car, 2.9 mm for Thor) added to the requirement, so
   // the whole trajectory is proven clear.
-  const double lipschitz = 1.0 + checker_->reach() * checker_->vehicle().maxCurvature();
+  const double lipschitz =
+      1.0 + space_->checker().reach() * space_->checker().vehicle().maxCurvature();
   if (check.min_clearance_m > opt.required_clearance_m + 0.5 * lipschitz * opt.spacing ||
       opt.spacing <= kFineSpacing)
     return check;
@@ -230,7 +204,7 @@ TrajectoryCheck Planner::verify(const Trajectory& traj) const {
   fine.required_clearance_m = opt.required_clearance_m + fineMargin();
   fine.stop_at_first_contact = true;
   fine.exact_below_m = 0.0;  // only contacts matter here: poses the bound proves are skipped
-  TrajectoryCheck f = checker_->check(traj, fine);
+  TrajectoryCheck f = space_->checker().check(traj, fine);
   if (!f.clearanceOk()) check.contacts = std::move(f.contacts);
   return check;
 }
@@ -238,7 +212,7 @@ TrajectoryCheck Planner::verify(const Trajectory& traj) const {
 CurveRules Planner::curveRules(double radius_factor) const {
   const TrajectoryConfig& tc = traj_config_;
   CurveRules rules;
-  rules.radius = radius_factor * checker_->vehicle().minTurningRadius();
+  rules.radius = radius_factor * space_->checker().vehicle().minTurningRadius();
   rules.clearance_m = tc.required_clearance_m + tc.curve_clearance_margin_m;
   // The trajectory passes exactly through the curves' end poses: no spline margin there.
   rules.end_relief_m = tc.curve_clearance_margin_m;
@@ -253,7 +227,7 @@ double Planner::curveWaypointSpacing() const {
   // A small machine's curves are short: a quarter of its turning radius at most, so a 0.5 m
   // robot's spline follows its arcs (Thor's 4.85 m radius keeps the configured 1 m).
   return std::min(traj_config_.curve_waypoint_spacing_m,
-                  0.25 * checker_->vehicle().minTurningRadius());
+                  0.25 * space_->checker().vehicle().minTurningRadius());
 }
 
 double Planner::finalStraight(const PlanningMap& pmap) const {
@@ -270,7 +244,7 @@ std::optional<PlanResult> Planner::checkEnds(const Pose2& start, const Pose2& go
     r.message = std::move(msg);
     return std::optional<PlanResult>(std::move(r));
   };
-  const GridMap& m = map_->original();
+  const GridMap& m = space_->map().original();
   for (const auto& [p, name] : {std::pair{&start, "start"}, std::pair{&goal, "goal"}}) {
     if (!(std::isfinite(p->x) && std::isfinite(p->y) && std::isfinite(p->yaw)))
       return decided(PlanStatus::InvalidInput, PlanReason::InvalidPose,
@@ -292,11 +266,11 @@ std::optional<PlanResult> Planner::checkEnds(const Pose2& start, const Pose2& go
   const std::string need = " m from an obstacle (required > " + fmt(required) + " m, and " +
                            fmt(1000.0 * fineMargin(), 1) +
                            " mm more to prove the trajectory clear)";
-  const double cs = checker_->clearance(start, required + 1.0);
+  const double cs = space_->checker().clearance(start, required + 1.0);
   if (cs <= end_required)
     return decided(PlanStatus::StartOccupied, PlanReason::StartFootprintTooClose,
                    "the start footprint is " + fmt(cs, 4) + need);
-  const double cg = checker_->clearance(goal, required + 1.0);
+  const double cg = space_->checker().clearance(goal, required + 1.0);
   if (cg <= end_required)
     return decided(PlanStatus::GoalOccupied, PlanReason::GoalFootprintBlocked,
                    "the target footprint is " + fmt(cg, 4) + need);
@@ -306,7 +280,7 @@ std::optional<PlanResult> Planner::checkEnds(const Pose2& start, const Pose2& go
   if ((start.position() - goal.position()).norm() <= kSamePosition &&
       std::abs(normalizeAngle(start.yaw - goal.yaw)) <= kSameYaw) {
     r.stats.min_clearance_m = cs;
-    r.stats.block_size_cells = map_->blockSize();
+    r.stats.block_size_cells = space_->map().blockSize();
     return decided(PlanStatus::Ok, PlanReason::None, "the start is the target: nothing to drive");
   }
   return std::nullopt;
@@ -361,7 +335,8 @@ TrajectorySegment Planner::junctionSegment(std::vector<PathSegment>& in, std::si
     if (junction) cand.waypoints.back().yaw = normalizeAngle(base + kOffsets[oi]);
     TrajectoryCheck c;
     double L = 0.0;
-    TrajectorySegment ts = makeDrivableSegment(cand, *checker_, traj_config_, c, L, local_repairs);
+    TrajectorySegment ts =
+        makeDrivableSegment(cand, space_->checker(), traj_config_, c, L, local_repairs);
     if (c.ok() || oi == 0) {
       kept = std::move(ts);
       check = std::move(c);

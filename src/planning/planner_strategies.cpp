@@ -66,7 +66,7 @@ class Planner::LatticeStrategy final : public Planner::Strategy {
   bool applies(const Planner&, const Findings&) const override { return true; }
   PlanResult run(const Planner& site, const Problem& q, Findings& f,
                  const StopCondition& stop) const override {
-    PlanResult r = site.planOn(*site.map_, q.start, q.goal, q.options, stop, q.ws);
+    PlanResult r = site.planOn(site.space_->map(), q.start, q.goal, q.options, stop, q.ws);
     if (r) return r;  // a plan is returned as it is
     f.lattice_no_path = r.status == PlanStatus::NoPath;
     f.lattice_not_drivable = r.status == PlanStatus::Infeasible;
@@ -92,14 +92,14 @@ class Planner::HybridSearchStrategy final : public Planner::Strategy {
     HybridSearchConfig hc = config_;
     hc.arrival = q.options.arrival;
     const HybridSearchResult hs =
-        hybridSearch(*site.checker_, site.curveRules(tc.curve_radius_factors.front()), q.start,
-                     q.goal, hc, stop);
+        hybridSearch(site.space_->checker(), site.curveRules(tc.curve_radius_factors.front()),
+                     q.start, q.goal, hc, stop);
     r.stats.expansions = hs.expansions;
     f.notes += "; " + (hs ? std::string("hybrid search: its path failed the trajectory check")
                           : hs.message);
     // A tiny slack: the shortcut re-derives each primitive as a Dubins path (rounding).
     if (hs && site.planCurves(hs.anchors, 1e-6 * (1.0 + hs.cost), {Gear(hs.anchors.back().gear)},
-                              site.finalStraight(*site.map_), r, stop)) {
+                              site.finalStraight(site.space_->map()), r, stop)) {
       r.status = PlanStatus::Ok;
       r.strategy = PlanStrategy::HybridSearch;
       r.stats.hybrid_search = true;
@@ -130,8 +130,8 @@ class Planner::BlockMapStrategy final : public Planner::Strategy {
   PlanResult run(const Planner& site, const Problem& q, Findings&,
                  const StopCondition& stop) const override {
     PlanResult none;
-    for (const auto& fb : site.fallbacks_) {
-      if ((fb->blockSize() < site.map_->blockSize()) != finer_) continue;
+    for (const auto& fb : site.space_->fallbacks()) {
+      if ((fb->blockSize() < site.space_->map().blockSize()) != finer_) continue;
       if (stop.expired()) break;
       PlanResult r = site.planOn(*fb, q.start, q.goal, q.options, stop, q.ws);
       r.stats.repairs += 1;
@@ -165,7 +165,7 @@ class Planner::AnalyticShotStrategy final : public Planner::Strategy {
     PlanResult r;
     if (site.planCurves({{q.start, 0, 0.0}, {q.goal, 0, 0.0}},
                         std::numeric_limits<double>::infinity(), site.arrivalGears(),
-                        site.finalStraight(*site.map_), r, stop)) {
+                        site.finalStraight(site.space_->map()), r, stop)) {
       r.status = PlanStatus::Ok;
       r.strategy = PlanStrategy::AnalyticShot;
       r.message = curveMessage(r) + " (the lattice gave " + toString(f.failure.status) + ")";
@@ -188,7 +188,7 @@ class Planner::RotatedHeadingStrategy final : public Planner::Strategy {
                  const StopCondition& stop) const override {
     PlanResult r;
     std::size_t expansions = 0;
-    const PlanningMap& map = *site.map_;
+    const PlanningMap& map = site.space_->map();
     for (int k : {1, -1, 2, -2, 3, -3, 4}) {
       if (stop.expired()) break;
       const Pose2 g2{q.goal.x, q.goal.y, normalizeAngle(q.goal.yaw + k * kPi / 4)};
@@ -300,7 +300,7 @@ PlanResult Planner::plan(const Pose2& start, const Pose2& goal, const QueryOptio
       // The first failure: before any slower strategy, the 2-D proof that none can succeed.
       if (!reach_checked && si + 1 < list.size()) {
         reach_checked = true;
-        if (!checker_->mayConnect(start, goal, traj_config_.required_clearance_m)) {
+        if (!space_->mayConnect(start, goal, traj_config_.required_clearance_m)) {
           PlanResult u = unreachable(f, q.elapsedMs());
           u.stats.expansions = expansions;
           u.stats.repairs = repairs;

@@ -229,14 +229,14 @@ TEST(Planner, AClosedWallIsProvenUnreachableBeforeTheSlowStrategies) {
   EXPECT_EQ(r.status, PlanStatus::NoPath);
   EXPECT_EQ(r.reason, PlanReason::Unreachable);
   EXPECT_NE(r.message.find("2-D reachability"), std::string::npos) << r.message;
-  EXPECT_FALSE(p.checker().mayConnect({20, 30, 0}, {80, 30, 0}, 0.0));
+  EXPECT_FALSE(p.space().mayConnect({20, 30, 0}, {80, 30, 0}, 0.0));
   // A gap of 4 m is not disproved (whether the machine can turn through it is the searches' job).
   GridMap wide = openField(100, 60);
   fillRect(wide, 50, 0, 52, 28);
   fillRect(wide, 50, 32, 52, 60);  // rows 28..31
-  EXPECT_TRUE(Planner(prepare(wide)).checker().mayConnect({20, 30, 0}, {80, 30, 0}, 0.0));
+  EXPECT_TRUE(Planner(prepare(wide)).space().mayConnect({20, 30, 0}, {80, 30, 0}, 0.0));
   // Clearance counts: 4 m less the machine's width leaves 0.72 m each side.
-  EXPECT_FALSE(Planner(prepare(wide)).checker().mayConnect({20, 30, 0}, {80, 30, 0}, 1.5));
+  EXPECT_FALSE(Planner(prepare(wide)).space().mayConnect({20, 30, 0}, {80, 30, 0}, 1.5));
 }
 
 TEST(Planner, SeededRandomSitesKeepEveryPromise) {
@@ -259,7 +259,7 @@ TEST(Planner, SeededRandomSitesKeepEveryPromise) {
         smoothed += r.stats.smoothed_segments > 0;
         expectValidPlan(r, p, s, g);
         EXPECT_TRUE(
-            p.checker().mayConnect(s, g, p.trajectoryConfig().required_clearance_m));  // sound
+            p.space().mayConnect(s, g, p.trajectoryConfig().required_clearance_m));  // sound
       } else {
         std::printf("seed %llu (%.1f,%.1f,%.0f)->(%.1f,%.1f,%.0f): %s: %s\n",
                     static_cast<unsigned long long>(seed), s.x, s.y, rad2deg(s.yaw), g.x, g.y,

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "sitenav/core/path.hpp"
+#include "sitenav/planning/configuration_space.hpp"
 #include "sitenav/planning/curve_shortcut.hpp"
 #include "sitenav/planning/hybrid_search.hpp"
 #include "sitenav/planning/lattice_planner.hpp"
@@ -145,12 +146,14 @@ class Planner {
   PlanResult plan(const Pose2& start, const Pose2& goal, const QueryOptions& options,
                   LatticeWorkspace& workspace) const;
 
-  const PlanningMap& map() const { return *map_; }
-  const std::shared_ptr<const PlanningMap>& mapPtr() const { return map_; }
+  /// The prepared site: grown and block maps, fallback block maps, checker, reachability proof.
+  const ConfigurationSpace& space() const { return *space_; }
+  const PlanningMap& map() const { return space_->map(); }
+  const std::shared_ptr<const PlanningMap>& mapPtr() const { return space_->mapPtr(); }
   const SearchConfig& config() const { return config_; }
   const TrajectoryConfig& trajectoryConfig() const { return traj_config_; }
-  const FootprintChecker& checker() const { return *checker_; }
-  const std::shared_ptr<const FootprintChecker>& checkerPtr() const { return checker_; }
+  const FootprintChecker& checker() const { return space_->checker(); }
+  const std::shared_ptr<const FootprintChecker>& checkerPtr() const { return space_->checkerPtr(); }
   /// The full check of a trajectory, proven between its poses: contacts = poses within the
   /// required clearance (or within it plus fineMargin(), the inter-pose margin of a
   /// kFineSpacing re-check, where the poses at check_spacing_m leave less than their margin).
@@ -161,7 +164,7 @@ class Planner {
   double fineMargin() const;
   /// A re-approach to the target (planning/reapproach.hpp), verified on this planner's site.
   std::optional<Reapproach> planReapproach(const ReapproachRequest& request) const {
-    return sitenav::planReapproach(request, *checker_);
+    return sitenav::planReapproach(request, space_->checker());
   }
 
  private:
@@ -232,11 +235,9 @@ class Planner {
   /// The curve rules of this planner at radius_factor x R_min.
   CurveRules curveRules(double radius_factor) const;
 
-  std::shared_ptr<const PlanningMap> map_;
-  std::vector<std::shared_ptr<const PlanningMap>> fallbacks_;  // coarser block maps
+  std::shared_ptr<const ConfigurationSpace> space_;  // the prepared site, shared by copies
   SearchConfig config_;
   TrajectoryConfig traj_config_;
-  std::shared_ptr<const FootprintChecker> checker_;
   /// Why the trajectory settings are invalid (validated once, here); empty when they are valid.
   std::string config_error_;
   std::vector<PlanStrategy> list_;                           ///< runnable(config_.strategies)

@@ -151,15 +151,16 @@ class FootprintChecker {
   TrajectoryCheck check(const Trajectory& trajectory,
                         const TrajectoryCheckOptions& options = {}) const;
 
-  /// A 2-D reachability proof: false only when no motion of the machine from `start` to `goal`
-  /// (any curvature, any gear) can keep the footprint's clearance above `clearance` [m] all the
-  /// way. Along such a motion the footprint's centre keeps more than min(length, width) / 2 +
-  /// clearance from every obstacle, so it stays in one 8-connected set of cells where that may
-  /// hold (a cell is ruled out when all its points are that close to one obstacle cell): flood
-  /// fills from both ends, a step each in turn, one exhausted without meeting the other, prove
-  /// there is no path. True = not disproved.
-  bool mayConnect(const Pose2& start, const Pose2& goal, double clearance) const;
-
+  /// [cells] the exact distance of the padded cell corner (I, J), I in [0, width + 2], J in
+  /// [0, height + 2] (the map's cell (i, j) has corners (i + 1, j + 1) .. (i + 2, j + 2)), to the
+  /// nearest obstacle square, at most the field cap: the field the lower bounds read (and the
+  /// configuration space's reachability proof).
+  float cornerDistance(int I, int J) const {
+    return vdist_[static_cast<std::size_t>(J) * (static_cast<std::size_t>(pw_) + 1) +
+                  static_cast<std::size_t>(I)];
+  }
+  /// False for a default-constructed checker (no map: every clearance is -inf).
+  bool prepared() const { return !vdist_.empty(); }
   const VehicleParams& vehicle() const { return vehicle_; }
   const GridMap& map() const { return map_; }
   /// The map cells where the rear axle of a pose whose footprint touches no obstacle may lie:
