@@ -27,6 +27,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(PNG REQUIRED)
+find_package(ZLIB REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 find_package(Threads REQUIRED)
@@ -52,12 +53,15 @@ target_include_directories(sitenav PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_include_directories(sitenav PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(sitenav PUBLIC Eigen3::Eigen Threads::Threads)
+# Users of the installed package compile the headers as C++20 too (std::span, std::numbers).
+target_compile_features(sitenav PUBLIC cxx_std_20)
 
 # --- io: map loaders, YAML/JSON files ---------------------------------------------------------
 file(GLOB_RECURSE SITENAV_IO_SOURCES CONFIGURE_DEPENDS src/io/*.cpp)
 if(SITENAV_IO_SOURCES)
   add_library(sitenav_io ${SITENAV_IO_SOURCES})
-  target_link_libraries(sitenav_io PUBLIC sitenav yaml-cpp nlohmann_json::nlohmann_json PRIVATE PNG::PNG)
+  target_link_libraries(sitenav_io PUBLIC sitenav yaml-cpp nlohmann_json::nlohmann_json
+                        PRIVATE PNG::PNG ZLIB::ZLIB)
 else()
   add_library(sitenav_io INTERFACE)
   target_link_libraries(sitenav_io INTERFACE sitenav)
@@ -96,17 +100,27 @@ if(SITENAV_BUILD_APPS AND NOT SITENAV_FUZZ AND NOT SITENAV_SANITIZE)
   target_link_libraries(live_eval PRIVATE sitenav sitenav_io CLI11::CLI11 yaml-cpp)
 endif()
 
-# --- install: headers, libraries, the CLI and the CMake package sitenav::{sitenav,io,render} --
+# --- install: headers, libraries, the CLI and the CMake package with the components core
+# (sitenav::sitenav, Eigen only), io (sitenav::io) and render (sitenav::render), each its own
+# export set so that find_package(sitenav COMPONENTS core) looks for Eigen alone -----------------
 if(NOT SITENAV_FUZZ AND NOT SITENAV_SANITIZE)
   include(GNUInstallDirs)
   include(CMakePackageConfigHelpers)
   install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-  install(TARGETS sitenav sitenav_io sitenav_render EXPORT sitenavTargets
-          ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  foreach(component core io render)
+    if(component STREQUAL "core")
+      set(component_target sitenav)
+    else()
+      set(component_target sitenav_${component})
+    endif()
+    install(TARGETS ${component_target} EXPORT sitenav-${component}-targets
+            ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+    install(EXPORT sitenav-${component}-targets NAMESPACE sitenav::
+            DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/sitenav)
+  endforeach()
   if(TARGET sitenav_cli)
     install(TARGETS sitenav_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
   endif()
-  install(EXPORT sitenavTargets NAMESPACE sitenav:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/sitenav)
   configure_package_config_file(cmake/sitenavConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/sitenavConfig.cmake
                                 INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/sitenav)
   write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/sitenavConfigVersion.cmake

@@ -36,13 +36,14 @@ test-release: build
 	ctest --test-dir build/release --output-on-failure -j $(JOBS) --timeout 900
 
 # examples/embed built against a temporary install prefix (find_package(sitenav)); its plan must
-# be the CLI's, to the millimetre.
+# be the CLI's, to the millimetre; examples/embed_core finds the core alone (Eigen only).
 test-embed: build
-	rm -rf build/embed-prefix build/embed
+	rm -rf build/embed-prefix build/embed build/embed-core
 	cmake --install build/release --prefix build/embed-prefix > /dev/null
 	cmake -S examples/embed -B build/embed -DCMAKE_PREFIX_PATH=$(CURDIR)/build/embed-prefix > /dev/null
 	cmake --build build/embed -- --no-print-directory > /dev/null
 	@bash scripts/check-embed.sh build/embed/plan_once build/embed-prefix/bin/sitenav
+	@bash scripts/check-embed-core.sh build/embed-prefix build/embed-core
 	PYTHONPATH=build/embed-prefix/lib/python3/dist-packages /usr/bin/python3 -c \
 	  'import sitenav; print("embed: python module", sitenav.__version__, "from the prefix")'
 

@@ -121,20 +121,19 @@ class PyPlanner {
       vehicle_ = parseVehicleFile(dictText(vehicle), "vehicle");
     else if (!vehicle.is_none())
       throw InputError("vehicle", "must be None, a YAML file path or a dict");
-    applyVehicleMargins(vehicle_, config_,
-                        trajectory_);  // the machine's margin; `config` may override
+    // Unset margins are the machine's (PlannerConfig, TrajectoryConfig); `config` may set them.
     if (auto path = pathOf(config))
       loadPlannerSettingsFile(*path, config_, trajectory_);
     else if (py::isinstance<py::dict>(config))
       parsePlannerSettings(dictText(config), "config", config_, trajectory_);
     else if (!config.is_none())
       throw InputError("config", "must be None, a YAML file path or a dict");
-    try {
-      map_ = std::make_shared<const PlanningMap>(map, vehicle_, config_);
+    try {  // the library's one way in, as `sitenav plan`
+      planner_ = std::make_shared<const Planner>(map, vehicle_, config_, trajectory_);
     } catch (const std::invalid_argument& e) {
       throw InputError("config", e.what());
     }
-    planner_ = std::make_shared<const Planner>(map_, config_, trajectory_);
+    map_ = planner_->mapPtr();
   }
 
   PlanResult plan(const std::vector<double>& start, const std::vector<double>& goal,

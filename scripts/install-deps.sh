@@ -3,7 +3,7 @@
 # Usage: scripts/install-deps.sh [--bench]   (--bench adds the peer libraries OMPL and Boost Graph)
 set -euo pipefail
 pkgs=(cmake make g++ clang clang-format lld pkg-config libeigen3-dev libyaml-cpp-dev nlohmann-json3-dev
-      libcli11-dev libcairo2-dev fonts-dejavu-core libpng-dev libgtest-dev libgmock-dev libbenchmark-dev
+      libcli11-dev libcairo2-dev fonts-dejavu-core libpng-dev zlib1g-dev libgtest-dev libgmock-dev libbenchmark-dev
       python3 python3-dev pybind11-dev python3-numpy python3-pytest python3-jsonschema)
 if [[ "${1:-}" == "--bench" ]]; then
   pkgs+=(libompl-dev libboost-graph-dev)

@@ -108,7 +108,7 @@ int runDemo(const std::string& out_dir) {
               site.width(), site.height(), site.resolution(), site.width() * site.resolution(),
               site.height() * site.resolution(), site.occupiedCount());
   std::printf("  growth     %d cells (width %.2f m / 2 + margin %.2f m): %zu grown cells\n",
-              pm.growth(), thor.width, config.safety_margin,
+              pm.growth(), thor.width, config.safetyMargin(thor),
               grown.occupiedCount() - site.occupiedCount());
   std::printf("  block map  %d x %d blocks of %d cells, %zu occupied\n", pm.blocks().width(),
               pm.blocks().height(), pm.blockSize(), pm.blocks().occupiedCount());

@@ -107,10 +107,8 @@ struct Site {
 Site prepareSite(const PlanOptions& o) {
   Site site;
   if (!o.vehicle.empty()) site.vehicle = loadVehicleFile(o.vehicle);
-  PlannerConfig config;
+  PlannerConfig config;  // unset margins are the machine's (PlannerConfig, TrajectoryConfig)
   TrajectoryConfig tconfig;
-  applyVehicleMargins(site.vehicle, config,
-                      tconfig);  // the machine's margin; --config may override
   if (!o.config.empty()) loadPlannerSettingsFile(o.config, config, tconfig);
   if (!o.time_budget.empty()) {
     double s = 0.0;
@@ -120,12 +118,12 @@ Site prepareSite(const PlanOptions& o) {
     config.time_budget_s = s;
   }
   GridMap map = loadMap(o.map);
-  try {
-    site.map = std::make_shared<const PlanningMap>(std::move(map), site.vehicle, config);
+  try {  // the library's one way in (the README's Embedding example does the same)
+    site.planner = std::make_unique<Planner>(std::move(map), site.vehicle, config, tconfig);
   } catch (const std::invalid_argument& e) {
     throw InputError(o.config.empty() ? o.map : o.config, e.what());
   }
-  site.planner = std::make_unique<Planner>(site.map, config, tconfig);
+  site.map = site.planner->mapPtr();
   return site;
 }
 

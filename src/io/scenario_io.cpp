@@ -321,7 +321,8 @@ Scenario parseScenario(const std::string& yaml_text, const std::string& source,
       sc.vehicle_path = resolve(base_dir, top.text("vehicle"));
       sc.vehicle = loadVehicleFile(sc.vehicle_path);  // io/config_io.hpp (one reader, no drift)
     }
-    applyVehicleMargins(sc.vehicle, sc.planner, sc.trajectory);  // `planner:` may override
+    // The machine's margins are the planner's unless `planner:` sets them (unset = the
+    // vehicle's, PlannerConfig / TrajectoryConfig).
     if (top.has("planner"))
       readPlannerConfig(top.child("planner"), source, sc.planner, &sc.trajectory, "planner");
     if (top.has("controller"))
@@ -396,13 +397,13 @@ PreparedScenario prepareScenario(const Scenario& sc, GridMap map) {
     throw InputError(sc.source, std::string("planner: ") + e.what());
   }
   const double wide = uncertaintyClearance(sc);
-  if (wide > sc.trajectory.required_clearance_m) {
+  if (wide > sc.trajectory.requiredClearance(sc.vehicle)) {
     // The planner uses the uncertainty too: first a route whose footprint keeps the clearance
     // the follower will need (k sigma of a correlated receiver error does not average away), on
     // a map grown by it; the ordinary route when there is none (the follower then waits where
     // it does not fit, or stops uncertain).
     PlannerConfig pc = sc.planner;
-    pc.safety_margin = std::max(pc.safety_margin, wide);
+    pc.safety_margin = std::max(pc.safetyMargin(sc.vehicle), wide);
     TrajectoryConfig tc = sc.trajectory;
     tc.required_clearance_m = wide;
     try {

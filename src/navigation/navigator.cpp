@@ -72,10 +72,10 @@ Navigator::Navigator(const GridMap& site, const VehicleParams& vehicle,
   auto checker = std::make_shared<const FootprintChecker>(map_, vehicle_, config_.field_cap_m);
   planner_.emplace(std::make_shared<const PlanningMap>(map_, vehicle_, planner_config_),
                    planner_config_, trajectory_config_, checker);
-  if (config_.route_clearance_m > trajectory_config_.required_clearance_m) {
+  if (config_.route_clearance_m > planner_->requiredClearance()) {
     PlannerConfig wide = planner_config_;
     TrajectoryConfig wide_trajectory = trajectory_config_;
-    wide.safety_margin = std::max(wide.safety_margin, config_.route_clearance_m);
+    wide.safety_margin = std::max(wide.safetyMargin(vehicle_), config_.route_clearance_m);
     wide_trajectory.required_clearance_m = config_.route_clearance_m;
     try {
       wide_planner_.emplace(std::make_shared<const PlanningMap>(map_, vehicle_, wide), wide,

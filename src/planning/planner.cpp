@@ -40,7 +40,7 @@ std::string splineMessage(const PlanResult& r) {
 bool trajectoryConfigValid(const TrajectoryConfig& tc) {
   return tc.curvature_margin > 0.0 && tc.curvature_margin <= 1.0 && tc.check_spacing_m > 0.0 &&
          tc.resample_spacing_m > 0.0 && tc.waypoint_spacing_m > 0.0 &&
-         tc.required_clearance_m >= 0.0 && tc.max_replans >= 0 &&
+         tc.required_clearance_m.value_or(0.0) >= 0.0 && tc.max_replans >= 0 &&
          tc.max_local_repairs.value_or(0) >= 0 && tc.reweight_factor > 1.0 && curveConfigValid(tc);
 }
 
@@ -54,6 +54,11 @@ bool curveConfigValid(const TrajectoryConfig& tc) {
 
 }  // namespace
 
+Planner::Planner(GridMap map, const VehicleParams& vehicle, const PlannerConfig& config,
+                 TrajectoryConfig trajectory)
+    : Planner(std::make_shared<const PlanningMap>(std::move(map), vehicle, config), config,
+              std::move(trajectory)) {}
+
 Planner::Planner(std::shared_ptr<const PlanningMap> map, SearchConfig config,
                  TrajectoryConfig trajectory, std::shared_ptr<const FootprintChecker> checker)
     : map_(std::move(map)),
@@ -61,8 +66,10 @@ Planner::Planner(std::shared_ptr<const PlanningMap> map, SearchConfig config,
       traj_config_(std::move(trajectory)),
       checker_(std::move(checker)) {
   if (!map_) throw std::invalid_argument("Planner: null PlanningMap");
-  // The spline repair's defaults depend on whether the curves come first (SplineConfig).
+  // The spline repair's defaults depend on whether the curves come first (SplineConfig); the
+  // required clearance, unset, is the machine's margin.
   traj_config_.resolveRepairDefaults(traj_config_.curve_shortcut);
+  traj_config_.required_clearance_m = traj_config_.requiredClearance(map_->vehicle());
   if (!checker_)
     checker_ = std::make_shared<const FootprintChecker>(map_->original(), map_->vehicle());
   if (checker_->map().width() != map_->original().width() ||
@@ -203,7 +210,7 @@ TrajectoryCheck Planner::verify(const Trajectory& traj) const {
   const TrajectoryConfig& tc = traj_config_;
   TrajectoryCheckOptions opt;  // max_curvature 0: the machine's limit
   opt.spacing = tc.check_spacing_m;
-  opt.required_clearance_m = tc.required_clearance_m;
+  opt.required_clearance_m = requiredClearance();
   TrajectoryCheck check = checker_->check(traj, opt);
   if (!check.clearanceOk()) return check;
   // Between two checked poses (at most `spacing` apart) every footprint point moves at most
@@ -230,7 +237,7 @@ CurveRules Planner::curveRules(double radius_factor) const {
   const TrajectoryConfig& tc = traj_config_;
   CurveRules rules;
   rules.radius = radius_factor * checker_->vehicle().minTurningRadius();
-  rules.clearance_m = tc.required_clearance_m + tc.curve_clearance_margin_m;
+  rules.clearance_m = requiredClearance() + tc.curve_clearance_margin_m;
   // The trajectory passes exactly through the curves' end poses: no spline margin there.
   rules.end_relief_m = tc.curve_clearance_margin_m;
   rules.end_taper_m = curveWaypointSpacing();
@@ -278,7 +285,7 @@ std::optional<PlanResult> Planner::checkEnds(const Pose2& start, const Pose2& go
                    "the target position lies in an obstacle");
   // The end poses are fixed: if their footprints are too close, no search can help. Every
   // trajectory passes through them, and its proof (verify) needs its finest margin there too.
-  const double required = traj_config_.required_clearance_m;
+  const double required = requiredClearance();
   const double end_required = required + fineMargin();
   const std::string need = " m from an obstacle (required > " + fmt(required) + " m, and " +
                            fmt(1000.0 * fineMargin(), 1) +
@@ -356,8 +363,7 @@ PlanResult Planner::plan(const Pose2& start, const Pose2& goal, const QueryOptio
       // The first failure: before any slower strategy, the 2-D proof that none can succeed.
       if (!q.reach_checked && si + 1 < strategies.size()) {
         q.reach_checked = true;
-        if (!checker_->mayConnect(start, goal, traj_config_.required_clearance_m))
-          return unreachable(q);
+        if (!checker_->mayConnect(start, goal, requiredClearance())) return unreachable(q);
       }
       continue;
     }

@@ -28,9 +28,10 @@ PlanningMap::PlanningMap(GridMap original, const VehicleParams& vehicle, const S
   if (config.growth_cells) {
     growth_ = *config.growth_cells;
   } else {
-    if (!(config.safety_margin >= 0.0) || !std::isfinite(config.safety_margin))
+    const double margin = config.safetyMargin(vehicle);
+    if (!(margin >= 0.0) || !std::isfinite(margin))
       throw std::invalid_argument("PlanningMap: safety_margin must be finite and >= 0");
-    growth_ = defaultGrowth(vehicle.width, config.safety_margin, res);
+    growth_ = defaultGrowth(vehicle.width, margin, res);
   }
   if (growth_ < 0)
     throw std::invalid_argument("PlanningMap: growth_cells must be >= 0, got " +

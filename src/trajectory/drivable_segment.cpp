@@ -160,7 +160,7 @@ TrajectorySegment makeDrivableSegment(const PathSegment& segment, const Footprin
                                       double& smoothing_length_m, int& local_repairs) {
   TrajectoryCheckOptions opt;
   opt.spacing = cfg.check_spacing_m;
-  opt.required_clearance_m = cfg.required_clearance_m;
+  opt.required_clearance_m = cfg.requiredClearance(checker.vehicle());
   opt.max_curvature = cfg.curvature_margin * checker.vehicle().maxCurvature();
   TrajectorySegment best;
   bool have = false;

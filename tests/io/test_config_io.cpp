@@ -93,7 +93,7 @@ TEST(ConfigIo, OverridesOnlyPresentKeys) {
   EXPECT_DOUBLE_EQ(c.turn_cost, 3.0);
   EXPECT_EQ(c.block_size_cells.value(), 5);
   EXPECT_DOUBLE_EQ(c.gear_change_cost, PlannerConfig{}.gear_change_cost);
-  EXPECT_DOUBLE_EQ(t.required_clearance_m, 0.5);
+  EXPECT_DOUBLE_EQ(t.required_clearance_m.value(), 0.5);
   ASSERT_EQ(t.smoothingLengths().size(), 2u);
   readPlannerConfig(
       YAML::Load("trajectory: {curve_shortcut: false, curve_radius_factors: [2, 1.2], "

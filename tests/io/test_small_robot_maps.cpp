@@ -23,15 +23,13 @@ TEST_P(SmallRobotMap, PlansWithTheVehicleFileAlone) {
   if (dir.empty() || !std::filesystem::exists(path)) GTEST_SKIP() << "no " << path;
   const VehicleParams robot =
       loadVehicleFile((test::sourceDir() / "vehicles" / "small_robot.yaml").string());
-  PlannerConfig config;
-  TrajectoryConfig trajectory;
-  applyVehicleMargins(robot, config, trajectory);
-  EXPECT_DOUBLE_EQ(trajectory.required_clearance_m, 0.05);
   // Planning, not the deadline, is tested: a sanitizer build is 5-10x slower than the 1 s
   // default was made for.
+  PlannerConfig config;
   config.time_budget_s = 30.0;
-  auto map = std::make_shared<const PlanningMap>(loadMap(path.string()), robot, config);
-  const Planner planner(map, config, trajectory);
+  const Planner planner(loadMap(path.string()), robot, config);  // the robot's margins apply
+  EXPECT_DOUBLE_EQ(planner.requiredClearance(), 0.05);
+  const PlanningMap* map = &planner.map();
   // Pairs 1-8 m apart whose footprints are free and in one region of the grown map (what the
   // robot can drive); start and goal away from walls by the robot's margin are the caller's
   // promise, so only pairs whose ends keep it count.

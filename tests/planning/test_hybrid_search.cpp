@@ -290,7 +290,7 @@ TEST(HybridSearch, PlannerFallsBackToItAndVerifies) {
   const PlanResult r = planner.plan(start, goal);
   ASSERT_TRUE(r) << r.message;
   EXPECT_TRUE(r.check.ok());
-  EXPECT_GT(r.stats.min_clearance_m, planner.trajectoryConfig().required_clearance_m);
+  EXPECT_GT(r.stats.min_clearance_m, planner.requiredClearance());
   EXPECT_GE(r.stats.direction_changes, 1);
   const std::vector<TrajectorySample> samples = r.trajectory.sample(0.1);
   ASSERT_FALSE(samples.empty());
@@ -317,8 +317,7 @@ TEST(PlannerEnds, TargetWithinTheProofsMarginIsBlocked) {
   const double margin = planner.fineMargin();
   ASSERT_GT(margin, 0.0005);
   ASSERT_LT(margin, 0.005);
-  const double hw = 0.5 * VehicleParams{}.width,
-               required = planner.trajectoryConfig().required_clearance_m;
+  const double hw = 0.5 * VehicleParams{}.width, required = planner.requiredClearance();
   const Pose2 start{8.0, 8.0, 0.0};
   const Pose2 tight{17.0, 20.0 - hw - required - 0.5 * margin,
                     0.0};  // the pile beside its left side

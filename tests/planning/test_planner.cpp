@@ -56,7 +56,7 @@ void expectValidPlan(const PlanResult& r, const Planner& p, const Pose2& start, 
   const TrajectoryCheck c = p.checker().check(r.trajectory, o);
   EXPECT_GT(c.min_clearance_m, 0.0);
   EXPECT_LE(c.max_abs_curvature, kmax);
-  EXPECT_GT(r.stats.min_clearance_m, p.trajectoryConfig().required_clearance_m);
+  EXPECT_GT(r.stats.min_clearance_m, p.requiredClearance());
   EXPECT_NEAR(r.stats.length_m, r.trajectory.length(), 1e-9);
   EXPECT_EQ(r.stats.direction_changes, static_cast<int>(segs.size()) - 1);
 }
@@ -258,8 +258,7 @@ TEST(Planner, SeededRandomSitesKeepEveryPromise) {
         repaired += r.stats.repairs > 0;
         smoothed += r.stats.smoothed_segments > 0;
         expectValidPlan(r, p, s, g);
-        EXPECT_TRUE(
-            p.checker().mayConnect(s, g, p.trajectoryConfig().required_clearance_m));  // sound
+        EXPECT_TRUE(p.checker().mayConnect(s, g, p.requiredClearance()));  // sound
       } else {
         std::printf("seed %llu (%.1f,%.1f,%.0f)->(%.1f,%.1f,%.0f): %s: %s\n",
                     static_cast<unsigned long long>(seed), s.x, s.y, rad2deg(s.yaw), g.x, g.y,

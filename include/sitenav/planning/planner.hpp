@@ -72,9 +72,10 @@ struct TrajectoryConfig : SplineConfig {
   HybridSearchConfig hybrid;  ///< its tunables (cell size, headings, step, budgets)
 };
 
-/// The machine's safety margin (VehicleParams::safety_margin_m) as the planner's: the region
-/// growing margin and the trajectory's required clearance. Call it before reading a planner
-/// config, so that the config may override either.
+/// Writes the machine's safety margin (VehicleParams::safety_margin_m) into both configs: the
+/// region growing margin and the trajectory's required clearance. Not needed to get them: an
+/// unset margin (the default) is the machine's wherever a vehicle is given (PlanningMap,
+/// Planner); this only spells it out, before a planner config that may override either.
 inline void applyVehicleMargins(const VehicleParams& vehicle, PlannerConfig& config,
                                 TrajectoryConfig& trajectory) {
   config.safety_margin = vehicle.safety_margin_m;
@@ -120,9 +121,19 @@ struct PlanResult {
 /// Plans on one prepared site; any number of threads may call plan() at once.
 class Planner {
  public:
-  /// `checker`: the verification checker of map->original() (e.g. one with a finite field cap,
-  /// for withChanges); null: one is built. \throws std::invalid_argument for a null map or a
-  /// checker of another size.
+  /// The planner of `vehicle` on `map`, prepared once (region growing and block maps,
+  /// PlanningMap): the one way to build a planner from a map, a machine and, optionally, a
+  /// planner settings file's configs (io: loadPlannerSettingsFile). The margins a config leaves
+  /// unset (safety_margin, required_clearance_m; the defaults) are the machine's
+  /// safety_margin_m, as in `sitenav plan`. \throws std::invalid_argument for an empty map or
+  /// settings the site preparation refuses.
+  Planner(GridMap map, const VehicleParams& vehicle, const PlannerConfig& config = {},
+          TrajectoryConfig trajectory = {});
+  /// A planner on a site prepared by the caller (e.g. shared by several planners): the search
+  /// settings `config`, the trajectory settings `trajectory` (an unset required_clearance_m is
+  /// the map's vehicle's safety_margin_m). `checker`: the verification checker of
+  /// map->original() (e.g. one with a finite field cap, for withChanges); null: one is built.
+  /// \throws std::invalid_argument for a null map or a checker of another size.
   explicit Planner(std::shared_ptr<const PlanningMap> map, SearchConfig config = {},
                    TrajectoryConfig trajectory = {},
                    std::shared_ptr<const FootprintChecker> checker = nullptr);
@@ -143,6 +154,8 @@ class Planner {
   const std::shared_ptr<const PlanningMap>& mapPtr() const { return map_; }
   const SearchConfig& config() const { return config_; }
   const TrajectoryConfig& trajectoryConfig() const { return traj_config_; }
+  /// [m] the clearance every ok plan keeps (trajectoryConfig().required_clearance_m, resolved).
+  double requiredClearance() const { return *traj_config_.required_clearance_m; }
   const FootprintChecker& checker() const { return *checker_; }
   const std::shared_ptr<const FootprintChecker>& checkerPtr() const { return checker_; }
   /// The full check of a trajectory, proven between its poses: contacts = poses within the

@@ -6,6 +6,8 @@
 #include <string_view>
 #include <vector>
 
+#include "sitenav/core/vehicle.hpp"
+
 namespace sitenav {
 
 /// The strategies of Planner::plan, tried in the order of PlannerConfig::strategies until one
@@ -30,7 +32,14 @@ struct SiteConfig {
   std::optional<int> block_size_cells;
   /// Region growing in cells. Default (nullopt): ceil((width / 2 + safety_margin) / resolution).
   std::optional<int> growth_cells;
-  double safety_margin = 0.25;  ///< [m] added to half the machine width for the default growth
+  /// [m] added to half the machine width for the default growth. Default (nullopt): the
+  /// machine's own margin, VehicleParams::safety_margin_m (wherever a vehicle is given, its
+  /// margin applies unless a config sets this).
+  std::optional<double> safety_margin;
+  /// The margin used for `vehicle`: safety_margin, or the machine's own when unset.
+  double safetyMargin(const VehicleParams& vehicle) const {
+    return safety_margin.value_or(vehicle.safety_margin_m);
+  }
 };
 
 /// The planner's search on a prepared site: costs, budgets, the deadline, the strategies.

@@ -19,7 +19,13 @@ namespace sitenav {
 struct SplineConfig {
   /// [m] an `ok` trajectory keeps the footprint more than this from every original obstacle
   /// (0 = no contact only). The start and target poses themselves must satisfy it too.
-  double required_clearance_m = 0.25;
+  /// Default (nullopt): the machine's own margin, VehicleParams::safety_margin_m (the Planner
+  /// sets it from its map's vehicle).
+  std::optional<double> required_clearance_m;
+  /// The clearance required of `vehicle`: required_clearance_m, or its own margin when unset.
+  double requiredClearance(const VehicleParams& vehicle) const {
+    return required_clearance_m.value_or(vehicle.safety_margin_m);
+  }
   /// The planner aims for |curvature| <= curvature_margin * tan(max steering) / wheelbase, so
   /// checks at other sample spacings and the actuator lag leave some room. In (0, 1].
   double curvature_margin = 0.95;
