@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
 namespace sitenav {
@@ -24,6 +25,14 @@ Cell GridMap::worldToCell(double x, double y) const {
     return static_cast<int>(std::clamp(v, -1.0, static_cast<double>(n)));
   };
   return {clampToInt(fx, width_), clampToInt(fy, height_)};
+}
+
+std::string GridMap::extentText() const {
+  char buf[160];
+  std::snprintf(buf, sizeof buf, "x in [%g, %g] m, y in [%g, %g] m", origin_.x(),
+                origin_.x() + width_ * resolution_, origin_.y(),
+                origin_.y() + height_ * resolution_);
+  return buf;
 }
 
 void CellRect::include(Cell c) {

@@ -54,16 +54,31 @@ std::vector<PlanQuery> loadQueryCsv(const std::string& path) {
 
 std::string planCsvHeader() {
   return "index,status,reason,length_m,planning_time_ms,strategy,expansions,direction_changes,"
-         "min_clearance_m";
+         "min_clearance_m,message";
+}
+
+std::string csvField(std::string_view text) {
+  std::string out = "\"";
+  for (char c : text) {
+    if (c == '"') out += '"';  // RFC 4180: a quote inside a quoted field is doubled
+    out += (c == '\n' || c == '\r') ? ' ' : c;  // one row per query
+  }
+  return out + '"';
 }
 
 std::string planCsvRow(std::size_t index, const PlanResult& r) {
+  // A failed query has no length and no clearance: those fields are empty, not 0 (which would
+  // read as a zero-length plan in contact).
+  char length[32] = "", clearance[32] = "";
+  if (r) {
+    std::snprintf(length, sizeof length, "%.3f", r.stats.length_m);
+    std::snprintf(clearance, sizeof clearance, "%.3f", r.stats.min_clearance_m);
+  }
   char buf[320];
-  std::snprintf(buf, sizeof buf, "%zu,%s,%s,%.3f,%.3f,%s,%zu,%d,%.3f", index, toString(r.status),
-                toString(r.reason), r.stats.length_m, r.stats.planning_time_ms,
-                toString(r.strategy), r.stats.expansions, r.stats.direction_changes,
-                r ? r.stats.min_clearance_m : 0.0);
-  return buf;
+  std::snprintf(buf, sizeof buf, "%zu,%s,%s,%s,%.3f,%s,%zu,%d,%s,", index, toString(r.status),
+                toString(r.reason), length, r.stats.planning_time_ms, toString(r.strategy),
+                r.stats.expansions, r.stats.direction_changes, clearance);
+  return buf + csvField(r.message);
 }
 
 }  // namespace sitenav::io

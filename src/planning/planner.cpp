@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
@@ -30,6 +31,54 @@ std::string curveMessage(const PlanResult& r) {
 }
 
 bool curveConfigValid(const TrajectoryConfig& tc);
+
+// A length for messages: three decimals, or %g where that would print hundreds of digits.
+std::string metres(double v, int prec = 3) {
+  if (std::abs(v) < 1e6) return fmt(v, prec);
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
+
+std::string place(const Vec2& p) { return "(" + fmt(p.x()) + ", " + fmt(p.y()) + ")"; }
+std::string place(const Pose2& p) { return place(p.position()); }
+
+// Where the footprint at `p` comes nearest to, or goes deepest into, an obstacle: the centre of
+// that obstacle cell (one outside the map when `outside`), searched `reach` [m] around it.
+struct ObstaclePlace {
+  Vec2 at = Vec2::Zero();
+  bool outside = false;
+};
+ObstaclePlace nearestObstacle(const FootprintChecker& checker, const Pose2& p, double reach) {
+  const GridMap& m = checker.map();
+  Vec2 lo = Vec2::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+  for (const Vec2& c : checker.vehicle().footprint(p)) lo = lo.cwiseMin(c), hi = hi.cwiseMax(c);
+  const Vec2 pad = Vec2::Constant(std::min(reach, 1e3) + m.resolution());
+  const Cell a = m.worldToCell(lo - pad), b = m.worldToCell(hi + pad);  // clamped to [-1, n]
+  const AxlePose axle = AxlePose::of(p);
+  ObstaclePlace out;
+  double best = std::numeric_limits<double>::infinity();
+  for (int j = a.j; j <= b.j; ++j)
+    for (int i = a.i; i <= b.i; ++i) {
+      if (!m.occupied(i, j)) continue;  // outside the map counts as occupied
+      const double d = checker.squareDistance(axle, m.cellCenter(i, j));
+      if (d < best) best = d, out = {m.cellCenter(i, j), !m.inside(i, j)};
+    }
+  return out;
+}
+
+// An end pose's footprint that keeps only `c` [m] (negative: an overlap), at `at`.
+std::string footprintText(const char* name, double c, const ObstaclePlace& at) {
+  const std::string what = at.outside ? "the map's edge" : "an obstacle";
+  std::string s = std::string("the ") + name + " footprint ";
+  if (c < -5e-4)
+    s += "overlaps " + what + " by " + metres(-c) + " m at " + place(at.at);
+  else if (c <= 5e-4)
+    s += "touches " + what + " at " + place(at.at);
+  else
+    s += "is only " + metres(c, 4) + " m from " + what + " at " + place(at.at);
+  return s;
+}
 
 std::string splineMessage(const PlanResult& r) {
   return std::to_string(r.trajectory.segments().size()) + " segment(s), " +
@@ -268,36 +317,47 @@ std::optional<PlanResult> Planner::checkEnds(const Pose2& start, const Pose2& go
     r.message = std::move(msg);
     return std::optional<PlanResult>(std::move(r));
   };
+  // Both ends are examined and every problem is reported; the first decides the status.
+  std::optional<PlanReason> first;
+  std::string msg;
+  const auto note = [&](PlanReason why, const std::string& text) {
+    if (!first) first = why;
+    msg += (msg.empty() ? "" : "; ") + text;
+  };
   const GridMap& m = map_->original();
-  for (const auto& [p, name] : {std::pair{&start, "start"}, std::pair{&goal, "goal"}}) {
+  for (const auto& [p, name] : {std::pair{&start, "start"}, std::pair{&goal, "target"}}) {
     if (!(std::isfinite(p->x) && std::isfinite(p->y) && std::isfinite(p->yaw)))
-      return decided(PlanStatus::InvalidInput, PlanReason::InvalidPose,
-                     std::string(name) + " pose is not finite");
-    if (!m.inside(m.worldToCell(p->position())))
-      return decided(PlanStatus::InvalidInput, PlanReason::OutsideMap,
-                     std::string(name) + " position lies outside the map");
+      note(PlanReason::InvalidPose, std::string("the ") + name + " pose is not finite");
+    else if (!m.inside(m.worldToCell(p->position())))
+      note(PlanReason::OutsideMap, std::string("the ") + name + " position " + place(*p) +
+                                       " lies outside the map (" + m.extentText() + ")");
   }
-  if (m.occupiedAt(start.position()))
-    return decided(PlanStatus::StartOccupied, PlanReason::StartCellOccupied,
-                   "the start position lies in an obstacle");
-  if (m.occupiedAt(goal.position()))
-    return decided(PlanStatus::GoalOccupied, PlanReason::GoalCellOccupied,
-                   "the target position lies in an obstacle");
+  if (first) return decided(PlanStatus::InvalidInput, *first, msg);
   // The end poses are fixed: if their footprints are too close, no search can help. Every
   // trajectory passes through them, and its proof (verify) needs its finest margin there too.
   const double required = requiredClearance();
-  const double end_required = required + fineMargin();
-  const std::string need = " m from an obstacle (required > " + fmt(required) + " m, and " +
-                           fmt(1000.0 * fineMargin(), 1) +
-                           " mm more to prove the trajectory clear)";
-  const double cs = checker_->clearance(start, required + 1.0);
-  if (cs <= end_required)
-    return decided(PlanStatus::StartOccupied, PlanReason::StartFootprintTooClose,
-                   "the start footprint is " + fmt(cs, 4) + need);
-  const double cg = checker_->clearance(goal, required + 1.0);
-  if (cg <= end_required)
-    return decided(PlanStatus::GoalOccupied, PlanReason::GoalFootprintBlocked,
-                   "the target footprint is " + fmt(cg, 4) + need);
+  double cs = 0.0;
+  for (const auto& [p, is_start] : {std::pair{&start, true}, std::pair{&goal, false}}) {
+    const char* name = is_start ? "start" : "target";
+    if (m.occupiedAt(p->position())) {
+      note(is_start ? PlanReason::StartCellOccupied : PlanReason::GoalCellOccupied,
+           std::string("the ") + name + " position " + place(*p) + " lies in an obstacle");
+      continue;
+    }
+    const double c = checker_->clearance(*p, required + 1.0);
+    if (is_start) cs = c;
+    if (c <= required + fineMargin())
+      note(is_start ? PlanReason::StartFootprintTooClose : PlanReason::GoalFootprintBlocked,
+           footprintText(name, c, nearestObstacle(*checker_, *p, std::max(c, 0.0))));
+  }
+  if (msg.find(" footprint ") != std::string::npos)  // the requirement, once
+    msg += " (a plan keeps more than " + metres(required) + " m, and " +
+           metres(1e3 * fineMargin(), 1) + " mm more to prove it clear)";
+  if (first) {
+    const bool start_fails =
+        *first == PlanReason::StartCellOccupied || *first == PlanReason::StartFootprintTooClose;
+    return decided(start_fails ? PlanStatus::StartOccupied : PlanStatus::GoalOccupied, *first, msg);
+  }
   // Already there (to rounding): nothing to drive.
   constexpr double kSamePosition = 1e-6;  // [m]
   constexpr double kSameYaw = 1e-6;       // [rad]
@@ -322,6 +382,7 @@ struct Planner::Query {
   bool out_of_budget = false;  ///< some search stopped on its budget: a failure proves nothing
   bool expired = false;        ///< the deadline ended the pipeline
   bool reach_checked = false;  ///< the 2-D reachability proof ran
+  bool found_path = false;     ///< some strategy found a path whose trajectory failed the check
   std::string notes;           ///< why fallbacks failed, for the message
   double leftS() const { return std::chrono::duration<double>(deadline - Clock::now()).count(); }
   double elapsedMs() const {
@@ -410,17 +471,45 @@ PlanResult Planner::unreachable(Query& q) const {
 
 PlanResult Planner::failure(Query& q) const {
   PlanResult r = std::move(q.lattice);
-  r.message += q.notes;
   const bool expired = q.expired || Clock::now() >= q.deadline;
-  if (r.status != PlanStatus::InvalidInput && (expired || q.out_of_budget) &&
-      r.status != PlanStatus::BudgetExhausted) {
-    r.message = std::string(expired ? "the query's time budget ran out"
-                                    : "a search ran out of its budget") +
-                " (the lattice gave " + toString(r.status) + ": " + r.message + ")";
-    r.status = PlanStatus::BudgetExhausted;
+  if (r.status != PlanStatus::InvalidInput) {
+    // One status for what the strategies together found, and a message that leads with it.
+    std::string details = r.message.empty() ? std::string() : "lattice: " + r.message;
+    details += details.empty() && q.notes.size() > 2 ? q.notes.substr(2) : q.notes;
+    const bool grown_end =
+        r.status == PlanStatus::StartOccupied || r.status == PlanStatus::GoalOccupied;
+    std::string lead;
+    if (expired) {
+      r.status = PlanStatus::BudgetExhausted;
+      r.reason = PlanReason::Deadline;
+      char budget[32];
+      std::snprintf(budget, sizeof budget, "%g", config_.time_budget_s);
+      lead = std::string("the query's time budget of ") + budget +
+             " s ran out before a plan was found";
+      if (details.empty()) details = "no strategy had time to run";
+    } else if (q.out_of_budget || r.status == PlanStatus::BudgetExhausted) {
+      r.status = PlanStatus::BudgetExhausted;
+      r.reason = PlanReason::Budget;
+      lead = "a search ran out of its budget before a plan was found";
+    } else if (q.found_path) {
+      r.status = PlanStatus::Infeasible;
+      r.reason = PlanReason::NoDrivableTrajectory;
+      lead =
+          "no drivable trajectory: paths were found, but none keeps the clearance and the "
+          "steering limit";
+    } else if (grown_end) {
+      r.reason = defaultReason(r.status);
+      lead = std::string("the ") + (r.status == PlanStatus::StartOccupied ? "start" : "target") +
+             " lies in the grown obstacles and no other strategy found a plan";
+    } else {
+      r.status = PlanStatus::NoPath;
+      r.reason = PlanReason::Unreachable;
+      lead = "no path: no strategy found a path";
+    }
+    r.message = lead + (details.empty() ? "" : " (" + details + ")");
+  } else {
+    r.reason = defaultReason(r.status);
   }
-  r.reason = r.status == PlanStatus::BudgetExhausted && expired ? PlanReason::Deadline
-                                                                : defaultReason(r.status);
   r.strategy = PlanStrategy::None;
   r.trajectory = Trajectory();
   r.stats.expansions = q.expansions;
@@ -434,6 +523,7 @@ PlanResult Planner::failure(Query& q) const {
 PlanResult Planner::runLattice(Query& q) const {
   PlanResult r = planOn(*map_, q.start, q.goal, q.options, q.deadline);
   if (!r) q.lattice = r;  // the later strategies read the failure; a plan is returned as it is
+  q.found_path = q.found_path || r.status == PlanStatus::Infeasible;
   return r;
 }
 
@@ -455,6 +545,7 @@ PlanResult Planner::runHybridSearch(Query& q) const {
       hybridSearch(*checker_, curveRules(traj_config_.curve_radius_factors.front()), q.start,
                    q.goal, hc, q.options.cancel);
   r.stats.expansions = hs.expansions;
+  q.found_path = q.found_path || static_cast<bool>(hs);
   q.notes +=
       "; " + (hs ? std::string("hybrid search: its path failed the trajectory check") : hs.message);
   // A tiny slack: the shortcut re-derives each primitive as a Dubins path (rounding).
@@ -498,6 +589,7 @@ PlanResult Planner::runBlockMaps(Query& q, bool finer) const {
     }
     none.stats.expansions += r.stats.expansions;
     none.stats.repairs += r.stats.repairs;
+    q.found_path = q.found_path || r.status == PlanStatus::Infeasible;
     if (r.status == PlanStatus::BudgetExhausted) none.status = PlanStatus::BudgetExhausted;
   }
   return none;

@@ -168,8 +168,12 @@ TEST(QueryCsv, ParsesTheContractAndNamesTheLine) {
   PlanResult r;
   r.status = PlanStatus::GoalOccupied;
   r.reason = PlanReason::GoalFootprintBlocked;
-  EXPECT_EQ(io::planCsvRow(3, r).rfind("3,goal_occupied,goal_footprint_blocked,0.000,", 0), 0u)
-      << io::planCsvRow(3, r);
+  r.message = "the target footprint overlaps an obstacle by 1.275 m at (4.50, 2.50)";
+  // No length and no clearance for a failure; the message quoted, a quote in it doubled.
+  EXPECT_EQ(io::planCsvRow(3, r),
+            "3,goal_occupied,goal_footprint_blocked,,0.000,none,0,0,,\"the target footprint "
+            "overlaps an obstacle by 1.275 m at (4.50, 2.50)\"");
+  EXPECT_EQ(io::csvField("say \"hi\", twice\n"), "\"say \"\"hi\"\", twice \"");
 }
 
 TEST(BoundedInput, DeadlineAndStrategyKeys) {

@@ -326,7 +326,7 @@ TEST(PlannerEnds, TargetWithinTheProofsMarginIsBlocked) {
   EXPECT_EQ(r.status, PlanStatus::GoalOccupied) << r.message;
   EXPECT_EQ(r.reason, PlanReason::GoalFootprintBlocked);
   EXPECT_EQ(r.stats.expansions, 0u);
-  EXPECT_NE(r.message.find("to prove the trajectory clear"), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("to prove it clear"), std::string::npos) << r.message;
   const PlanResult back = planner.plan(tight, start);
   EXPECT_EQ(back.reason, PlanReason::StartFootprintTooClose) << back.message;
   const Pose2 roomy{17.0, 20.0 - hw - required - margin - 0.001, 0.0};

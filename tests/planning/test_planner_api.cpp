@@ -74,3 +74,70 @@ TEST(PlannerApi, TheObviousCodePlansWithTheMachinesMargins) {
 }
 
 }  // namespace
+
+// Messages that say what to fix (issue 27): an overlap as a depth and a place, both ends, no
+// "-0.0000 m", the deadline without an empty "lattice gave".
+GridMap yardWithWall() {  // 60 m x 40 m, 1 m cells, fenced, a wall filling x >= 40 m
+  GridMap m(60, 40, 1.0);
+  for (int i = 0; i < 60; ++i) m.set(i, 0, true), m.set(i, 39, true);
+  for (int j = 0; j < 40; ++j)
+    for (int i = 0; i < 60; ++i)
+      if (i == 0 || i >= 40) m.set(i, j, true);
+  return m;
+}
+
+TEST(PlannerMessages, AnOverlapIsADepthAndAPlace) {
+  const Planner p(yardWithWall(), VehicleParams{});
+  // Thor's front reaches 6 m ahead: at x = 35.275 its front edge is 1.275 m inside the wall.
+  const PlanResult r = p.plan({35.275, 20.0, 0.0}, {15.0, 20.0, 0.0});
+  EXPECT_EQ(r.status, PlanStatus::StartOccupied);
+  EXPECT_EQ(r.reason, PlanReason::StartFootprintTooClose);
+  EXPECT_NE(r.message.find("the start footprint overlaps an obstacle by 1.275 m at (40.50, "),
+            std::string::npos)
+      << r.message;
+  EXPECT_NE(r.message.find("a plan keeps more than 0.250 m"), std::string::npos) << r.message;
+  EXPECT_EQ(r.message.find("-"), std::string::npos) << r.message;  // no negative clearance
+  // Exactly touching: no "-0.0000 m", the word says it.
+  const PlanResult t = p.plan({34.0, 20.0, 0.0}, {15.0, 20.0, 0.0});
+  EXPECT_NE(t.message.find("the start footprint touches an obstacle at (40.50, "),
+            std::string::npos)
+      << t.message;
+  EXPECT_EQ(t.message.find("0.0000"), std::string::npos) << t.message;
+  // Near but clear of it: the distance, with the place.
+  const PlanResult n = p.plan({15.0, 20.0, 0.0}, {33.9, 20.0, 0.0});
+  EXPECT_EQ(n.reason, PlanReason::GoalFootprintBlocked);
+  EXPECT_NE(n.message.find("the target footprint is only 0.1000 m from an obstacle at (40.50, "),
+            std::string::npos)
+      << n.message;
+}
+
+TEST(PlannerMessages, BothEndsAreReported) {
+  const Planner p(yardWithWall(), VehicleParams{});
+  const PlanResult r = p.plan({35.275, 20.0, 0.0}, {45.0, 20.0, 0.0});  // target in the wall
+  EXPECT_EQ(r.status, PlanStatus::StartOccupied);
+  EXPECT_NE(r.message.find("the start footprint overlaps"), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("the target position (45.00, 20.00) lies in an obstacle"),
+            std::string::npos)
+      << r.message;
+  const PlanResult o = p.plan({70.0, 20.0, 0.0}, {15.0, -3.0, 0.0});
+  EXPECT_EQ(o.status, PlanStatus::InvalidInput);
+  EXPECT_EQ(o.reason, PlanReason::OutsideMap);
+  EXPECT_NE(o.message.find("the start position (70.00, 20.00) lies outside the map (x in [0, 60] "
+                           "m, y in [0, 40] m)"),
+            std::string::npos)
+      << o.message;
+  EXPECT_NE(o.message.find("the target position (15.00, -3.00) lies outside"), std::string::npos)
+      << o.message;
+}
+
+TEST(PlannerMessages, AnExpiredBudgetSaysSo) {
+  PlannerConfig c;
+  c.time_budget_s = 1e-9;
+  const Planner p(yardWithWall(), VehicleParams{}, c);
+  const PlanResult r = p.plan({10.0, 10.0, 0.0}, {25.0, 30.0, 90.0 * kPi / 180.0});
+  EXPECT_EQ(r.status, PlanStatus::BudgetExhausted);
+  EXPECT_EQ(r.reason, PlanReason::Deadline);
+  EXPECT_EQ(r.message,
+            "the query's time budget of 1e-09 s ran out before a plan was found (no strategy had "
+            "time to run)");
+}

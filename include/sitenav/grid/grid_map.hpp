@@ -2,6 +2,7 @@
 /// \file Binary occupancy grid (paper section II: "a binary grid map", occupied = true).
 #include <cstddef>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "sitenav/core/pose.hpp"
@@ -82,6 +83,8 @@ class GridMap {
   const std::vector<std::uint8_t>& data() const { return cells_; }
   std::vector<std::uint8_t>& mutableData() { return cells_; }
   std::size_t occupiedCount() const;
+  /// The map's extent in world metres for messages: "x in [0, 50] m, y in [0, 40] m".
+  std::string extentText() const;
 
   friend bool operator==(const GridMap& a, const GridMap& b) {
     return a.width_ == b.width_ && a.height_ == b.height_ && a.resolution_ == b.resolution_ &&

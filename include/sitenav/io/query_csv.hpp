@@ -2,10 +2,11 @@
 /// \file The batch query file of `sitenav plan --queries Q.csv` and its result table
 /// (docs/FORMATS.md): Q.csv has the header `sx,sy,syaw_deg,gx,gy,gyaw_deg` and one query per line
 /// (plain decimals, metres and degrees); OUT.csv has the header
-/// `index,status,reason,length_m,planning_time_ms,strategy` followed by more columns, one row per
-/// query in input order.
+/// `index,status,reason,length_m,planning_time_ms,strategy` followed by more columns (the last is
+/// `message`), one row per query in input order.
 #include <cstddef>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "sitenav/core/pose.hpp"
@@ -29,9 +30,13 @@ std::vector<PlanQuery> parseQueryCsv(const std::string& text, const std::string&
 /// Reads a query file (bounded, see file_limits::kTable). \throws InputError
 std::vector<PlanQuery> loadQueryCsv(const std::string& path);
 
-/// The header of the result table.
+/// The header of the result table: index,status,reason,length_m,planning_time_ms,strategy,
+/// expansions,direction_changes,min_clearance_m,message.
 std::string planCsvHeader();
-/// One row of the result table for query `index`.
+/// One row of the result table for query `index`: length_m and min_clearance_m are empty when
+/// the query failed; the message is the last field, always quoted (RFC 4180).
 std::string planCsvRow(std::size_t index, const PlanResult& result);
+/// `text` as one quoted CSV field (inner quotes doubled, line breaks as spaces).
+std::string csvField(std::string_view text);
 
 }  // namespace sitenav::io
