@@ -53,18 +53,24 @@ void drawPlan(const std::string& path, const PlanningMap& pm, const PlanResult& 
   view.pixels_per_metre = std::clamp(1400.0 / span, 1.0, 400.0);
   char line[256];
   std::vector<std::string> cap;
-  std::snprintf(line, sizeof line, "plan: %s  %.1f m  %d gear change(s)  (%s)", toString(r.status),
-                r.stats.length_m, r.stats.direction_changes, toString(r.strategy));
+  if (r)
+    std::snprintf(line, sizeof line, "plan: %s  %.1f m  %d gear change(s)  (%s)",
+                  toString(r.status), r.stats.length_m, r.stats.direction_changes,
+                  toString(r.strategy));
+  else  // no length to show: the status and the reason, the message below
+    std::snprintf(line, sizeof line, "plan: %s (%s)", toString(r.status), toString(r.reason));
   cap.emplace_back(line);
   if (r) {
     std::snprintf(line, sizeof line, "max |k| %.3f 1/m (limit %.3f)  min clearance %.2f m",
                   r.stats.max_abs_curvature, v.maxCurvature(), r.stats.min_clearance_m);
     cap.emplace_back(line);
   } else {
-    cap.push_back(r.message.substr(0, 110));
+    cap.push_back(r.message);
   }
-  // Title, legend and scale bar in bands around the map: none of them hides the start or target.
-  render::Canvas canvas(path, view, render::Frame::standard(static_cast<int>(cap.size())));
+  // Title, legend and scale bar in bands around the map: none of them hides the start or target;
+  // the caption wrapped to the picture's width, whole.
+  const render::FittedCaption fitted = render::fitCaption(view, cap);
+  render::Canvas canvas(path, view, fitted.frame);
   canvas.drawCellGrid(m);
   canvas.drawMap(m, &pm.grown(), &pm.blocks());
   // The footprint at each lattice waypoint (as in the paper's Figs. 12-14), light.
@@ -79,7 +85,7 @@ void drawPlan(const std::string& path, const PlanningMap& pm, const PlanResult& 
   canvas.drawWaypoints(r.segments, 3.0);
   canvas.drawPose(start, v, render::colors::kStart, 2.5);
   canvas.drawPose(goal, v, render::colors::kTarget, 2.5);
-  canvas.drawCaption(cap);
+  canvas.drawCaption(fitted.lines);
   using render::Swatch;
   std::vector<render::LegendEntry> legend = render::mapLegend(true, true, pm.blockSize());
   legend.insert(legend.end(), {{"forward (spline, waypoints)", render::colors::kForward},
@@ -174,6 +180,8 @@ int runPlan(const PlanOptions& o) {
     start = {s.x(), s.y(), start.yaw};
     goal = {g.x(), g.y(), goal.yaw};
   }
+  requireOnMap(site.map->original(), start.position(), "--start", o.map);
+  requireOnMap(site.map->original(), goal.position(), "--goal", o.map);
   const VehicleParams& vehicle = site.vehicle;
   const PlanResult r = site.planner->plan(start, goal);
   if (!o.output.empty()) writePlanJson(o.output, r);

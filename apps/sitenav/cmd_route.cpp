@@ -48,7 +48,9 @@ void drawRoute(const RouteOptions& o, const GridMap& original, const GridMap& gr
     std::snprintf(line, sizeof line, "route: none (%s)", toString(r.status));
   const std::vector<std::string> caption{
       line, o.map + (o.growth > 0 ? ", growth " + std::to_string(o.growth) : "")};
-  render::Canvas canvas(o.image, render::View::of(original), render::Frame::standard(2));
+  const render::View view = render::View::of(original);
+  const render::FittedCaption fitted = render::fitCaption(view, caption);
+  render::Canvas canvas(o.image, view, fitted.frame);
   canvas.drawMap(original, o.growth > 0 ? &grid : nullptr);
   if (r) {
     std::vector<Vec2> pts;
@@ -63,7 +65,7 @@ void drawRoute(const RouteOptions& o, const GridMap& original, const GridMap& gr
                                {"from", render::colors::kStart, render::Swatch::Dot},
                                {"to", render::colors::kTarget, render::Swatch::Dot}});
   canvas.drawLegend(legend);
-  canvas.drawCaption(caption);
+  canvas.drawCaption(fitted.lines);
   canvas.drawScaleBar();
   canvas.finish();
 }
@@ -77,9 +79,9 @@ int runSingle(const RouteOptions& o, const GridMap& original, const GridMap& gri
     from = cellToWorld("--from", o.from, from, original);
     to = cellToWorld("--to", o.to, to, original);
   }
+  requireOnMap(grid, from, "--from", o.map);
+  requireOnMap(grid, to, "--to", o.map);
   const Cell a = grid.worldToCell(from), b = grid.worldToCell(to);
-  if (!grid.inside(a)) throw InputError("--from", "point " + o.from + " lies outside the map");
-  if (!grid.inside(b)) throw InputError("--to", "point " + o.to + " lies outside the map");
   RouteSearch search(grid);
   const RouteResult r = search.findPath(a, b);
   if (!o.image.empty()) drawRoute(o, original, grid, r, from, to);

@@ -72,7 +72,8 @@ void drawRuns(const std::string& path, const PlanningMap& pm, const PlanResult& 
   // About 1000 px across the drive; the caption, legend and scale bar go in bands around it.
   const Vec2 extent = view.max - view.min;
   view.pixels_per_metre = std::clamp(1000.0 / std::max(extent.x(), extent.y()), 3.0, 24.0);
-  render::Canvas c(path, view, render::Frame::standard(2));
+  const render::FittedCaption fitted = render::fitCaption(view, {sc.source, caption});
+  render::Canvas c(path, view, fitted.frame);
   c.drawCellGrid(pm.original(), render::colors::kCellGrid, 10.0);
   c.drawMap(pm.original(), &pm.grown(), &pm.blocks());
   const bool noisy = sc.simulation.localization != LocalizationMode::Exact;
@@ -134,7 +135,7 @@ void drawRuns(const std::string& path, const PlanningMap& pm, const PlanResult& 
   if (c.pixelsPerMetre() * pm.original().resolution() >= 10.0)
     legend.push_back({"cell grid", render::colors::kCellGrid});
   c.drawLegend(legend);
-  c.drawCaption({sc.source, caption});
+  c.drawCaption(fitted.lines);
   c.drawScaleBar();
   c.finish();
 }

@@ -29,25 +29,26 @@ void readVehicle(const YAML::Node& node, const std::string& source, VehicleParam
               "speed_time_constant", "arrival_tolerance_m", "arrival_tolerance_deg",
               "safety_margin_m"});
   VehicleParams out = v;
-  r.range("wheelbase", out.wheelbase, 0.0, 20.0, true);
-  r.angleDeg("max_steering_deg", out.max_steering, 0.0, 89.0, true);
+  // Physical ranges (docs/FORMATS.md): from a 5 cm toy robot to a 20 m truck; a positive but
+  // absurd figure (a wheelbase of 1e-300 m) is refused, not planned with.
+  r.range("wheelbase", out.wheelbase, 0.05, 20.0);
+  r.angleDeg("max_steering_deg", out.max_steering, 1.0, 89.0);
   r.range("length_front", out.length_front, 0.0, 50.0);
   r.range("length_rear", out.length_rear, 0.0, 50.0);
-  r.range("width", out.width, 0.0, 20.0, true);
-  r.range("max_speed_forward", out.max_speed_forward, 0.0, 30.0, true);
-  r.range("max_speed_backward", out.max_speed_backward, 0.0, 30.0, true);
-  r.range("max_acceleration", out.max_acceleration, 0.0, 20.0, true);
-  r.angleDeg("max_steering_rate_deg", out.max_steering_rate, 0.0, 3600.0, true);
+  r.range("width", out.width, 0.05, 20.0);
+  r.range("max_speed_forward", out.max_speed_forward, 0.01, 30.0);
+  r.range("max_speed_backward", out.max_speed_backward, 0.01, 30.0);
+  r.range("max_acceleration", out.max_acceleration, 0.01, 20.0);
+  r.angleDeg("max_steering_rate_deg", out.max_steering_rate, 1.0, 3600.0);
   r.range("steering_dead_time", out.steering_dead_time, 0.0, 5.0);
   r.range("steering_time_constant", out.steering_time_constant, 0.0, 10.0);
   r.range("speed_time_constant", out.speed_time_constant, 0.0, 10.0);
-  if (!(out.length() > 0.0))
-    r.fail("length_front",
-           "the footprint needs a positive length (length_front + length_rear > 0)");
+  if (!(out.length() >= 0.05))
+    r.fail("length_front", "the footprint needs a length (length_front + length_rear >= 0.05 m)");
   // Optional: the arrival tolerances default to Thor's, scaled to the machine's length.
   if (!r.has("arrival_tolerance_m")) out.arrival_tolerance_m = out.defaultArrivalTolerance();
-  r.range("arrival_tolerance_m", out.arrival_tolerance_m, 0.0, 10.0, true);
-  r.range("arrival_tolerance_deg", out.arrival_tolerance_deg, 0.0, 45.0, true);
+  r.range("arrival_tolerance_m", out.arrival_tolerance_m, 0.001, 10.0);
+  r.range("arrival_tolerance_deg", out.arrival_tolerance_deg, 0.01, 45.0);
   r.range("safety_margin_m", out.safety_margin_m, 0.0, 10.0);
   v = out;
 }

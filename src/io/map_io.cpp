@@ -36,7 +36,7 @@ void checkMapGeometry(double resolution, double origin_x, double origin_y,
 
 std::vector<std::string_view> splitLinesAtMost(std::string_view text, std::size_t max_lines,
                                                const std::string& source) {
-  std::vector<std::string_view> lines = splitLines(text, max_lines);
+  std::vector<std::string_view> lines = splitLines(withoutBom(text), max_lines);
   if (lines.size() > max_lines)
     throw InputError(
         source, "more than " + std::to_string(max_lines) + " lines (the limit of this format)");
@@ -55,6 +55,16 @@ void checkMapSize(std::size_t w, std::size_t h, std::size_t max_cells, std::size
 }
 
 }  // namespace detail
+
+void requireOnMap(const GridMap& map, const Vec2& p, const std::string& what,
+                  const std::string& map_name) {
+  if (map.inside(map.worldToCell(p))) return;
+  char at[96];
+  std::snprintf(at, sizeof at, "(%g, %g)", p.x(), p.y());
+  throw InputError(what, std::string(at) + " lies outside the map" +
+                             (map_name.empty() ? "" : " " + map_name) + " (" + map.extentText() +
+                             ")");
+}
 
 GridMap loadMap(const std::string& path, const MapLoadOptions& options) {
   std::string ext = std::filesystem::path(path).extension().string();

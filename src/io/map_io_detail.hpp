@@ -82,7 +82,14 @@ inline std::string_view tokenAt(std::string_view s, std::size_t pos) {
   return s.substr(pos, e - pos);
 }
 
-/// The line list of a text file of at most `max_lines` lines. \throws InputError naming `source`
+/// `text` without a leading UTF-8 byte order mark (EF BB BF, as an Excel or Notepad export
+/// writes it): every text format accepts one (docs/FORMATS.md, "Limits and ranges").
+inline std::string_view withoutBom(std::string_view text) {
+  return text.substr(0, 3) == "\xEF\xBB\xBF" ? text.substr(3) : text;
+}
+
+/// The line list of a text file of at most `max_lines` lines (a leading byte order mark
+/// dropped). \throws InputError naming `source`
 std::vector<std::string_view> splitLinesAtMost(std::string_view text, std::size_t max_lines,
                                                const std::string& source);
 

@@ -391,6 +391,8 @@ PreparedScenario prepareScenario(const Scenario& sc) {
 
 PreparedScenario prepareScenario(const Scenario& sc, GridMap map) {
   PreparedScenario out;
+  requireOnMap(map, sc.start.position(), sc.source + ": start", sc.map_path);
+  requireOnMap(map, sc.goal.position(), sc.source + ": goal", sc.map_path);
   try {
     out.planning_map = std::make_shared<const PlanningMap>(std::move(map), sc.vehicle, sc.planner);
   } catch (const std::invalid_argument& e) {

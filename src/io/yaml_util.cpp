@@ -47,7 +47,7 @@ void checkNode(const YAML::Node& node, const std::string& source, const std::str
 YAML::Node loadYaml(const std::string& text, const std::string& source) {
   YAML::Node root;
   try {
-    root = YAML::Load(text);
+    root = YAML::Load(std::string(withoutBom(text)));  // yaml-cpp takes one too: the same rule
   } catch (const YAML::Exception& e) {
     throw InputError(source,
                      "not valid YAML at line " + std::to_string(e.mark.line + 1) + ": " + e.msg);

@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <numbers>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
@@ -304,6 +305,59 @@ Frame Frame::standard(int caption_lines) {
   f.left = 12;
   f.min_height = 340;
   return f;
+}
+
+double captionTextWidth(const std::string& text, bool title) {
+  cairo_surface_t* s = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, 1, 1);
+  cairo_t* cr = cairo_create(s);
+  cairo_select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL,
+                         title ? CAIRO_FONT_WEIGHT_BOLD : CAIRO_FONT_WEIGHT_NORMAL);
+  cairo_set_font_size(cr, title ? 15.0 : 14.0);  // drawCaption's fonts
+  cairo_text_extents_t te;
+  cairo_text_extents(cr, text.c_str(), &te);
+  cairo_destroy(cr);
+  cairo_surface_destroy(s);
+  return te.x_advance;
+}
+
+double captionRoom(const View& view) {
+  const Frame f = Frame::standard();
+  const double map_w =
+      std::clamp(std::ceil((view.max.x() - view.min.x()) * clampedScale(view) - 1e-6), 1.0,
+                 static_cast<double>(view.max_pixels));
+  return f.left + map_w + f.right - 2.0 * f.left;  // the band from the left margin to the right
+}
+
+namespace {
+// `line` broken at spaces into pieces of at most `room` px (a longer word cut where it fits).
+void wrapLine(const std::string& line, bool title, double room, std::vector<std::string>& out) {
+  const auto fits = [&](const std::string& s) { return captionTextWidth(s, title) <= room; };
+  std::istringstream words(line);
+  std::string word, cur;
+  while (words >> word) {
+    if (!cur.empty() && fits(cur + " " + word)) {
+      cur += " " + word;
+      continue;
+    }
+    if (!cur.empty()) out.push_back(cur);
+    cur = word;
+    while (!fits(cur) && cur.size() > 1) {  // a word wider than the room: cut it
+      std::size_t n = cur.size() - 1;
+      while (n > 1 && !fits(cur.substr(0, n))) --n;
+      out.push_back(cur.substr(0, n));
+      cur = cur.substr(n);
+    }
+  }
+  out.push_back(cur);
+}
+}  // namespace
+
+FittedCaption fitCaption(const View& view, const std::vector<std::string>& lines) {
+  FittedCaption c;
+  const double room = captionRoom(view);
+  for (std::size_t k = 0; k < lines.size(); ++k) wrapLine(lines[k], k == 0, room, c.lines);
+  c.frame = Frame::standard(static_cast<int>(c.lines.size()));
+  return c;
 }
 
 std::vector<LegendEntry> mapLegend(bool grown, bool blocks, int block_size_cells) {

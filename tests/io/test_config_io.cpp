@@ -130,6 +130,29 @@ TEST(ConfigIo, OverridesOnlyPresentKeys) {
   EXPECT_EQ(loadPlannerConfigFile(empty).max_expansions, PlannerConfig{}.max_expansions);
 }
 
+// Physical ranges (issue 27): positive but absurd figures are refused, naming the key and range.
+TEST(ConfigIo, VehicleKeysHavePhysicalRanges) {
+  const std::pair<const char*, const char*> cases[] = {
+      {"wheelbase: 1e-300", "wheelbase: must be in [0.05, 20], got '1e-300'"},
+      {"width: 0.001", "width: must be in [0.05, 20]"},
+      {"max_steering_deg: 0.01", "max_steering_deg: must be in [1, 89]"},
+      {"max_speed_forward: 1e-9", "max_speed_forward: must be in [0.01, 30]"},
+      {"max_acceleration: 1e-12", "max_acceleration: must be in [0.01, 20]"},
+      {"max_steering_rate_deg: 0.001", "max_steering_rate_deg: must be in [1, 3600]"},
+      {"arrival_tolerance_m: 1e-9", "arrival_tolerance_m: must be in [0.001, 10]"},
+      {"length_front: 0.01\nlength_rear: 0.01", "length_front + length_rear >= 0.05 m"}};
+  for (const auto& [key, message] : cases) {
+    const auto path = writeTemp("phys.yaml", std::string("defaults: thor\n") + key + "\n");
+    EXPECT_NE(errorOf([&] { loadVehicleFile(path); }).find(message), std::string::npos)
+        << key << ": " << errorOf([&] { loadVehicleFile(path); });
+  }
+  // The smallest machines of the ranges still load (a 5 cm robot).
+  const auto tiny = writeTemp("tiny.yaml",
+                              "defaults: thor\nwheelbase: 0.05\nwidth: 0.05\nlength_front: 0.04\n"
+                              "length_rear: 0.01\nmax_steering_deg: 1\n");
+  EXPECT_DOUBLE_EQ(loadVehicleFile(tiny).wheelbase, 0.05);
+}
+
 TEST(ConfigIo, BadValuesNameFileAndKey) {
   const auto bad1 = writeTemp("bad1.yaml", "defaults: thor\nwheelbase: -1\n");
   EXPECT_NE(errorOf([&] { loadVehicleFile(bad1); }).find("wheelbase"), std::string::npos);

@@ -18,7 +18,6 @@ def schema(name):
     ("25,20,0", "25,25,180", "ok"),
     ("25,20,0", "25,20,0", "ok"),            # already there: no segments
     ("25,20,0", "0.5,0.5,0", "goal_occupied"),
-    ("25,20,0", "500,20,0", "invalid_input"),
 ])
 def test_plan_json_validates(cli, tmp_path, start, goal, status):
     out = tmp_path / "plan.json"
@@ -26,6 +25,14 @@ def test_plan_json_validates(cli, tmp_path, start, goal, status):
     doc = json.loads(out.read_text())
     assert doc["status"] == status
     schema("plan.schema.json").validate(doc)
+
+
+def test_an_off_map_goal_is_bad_input_and_writes_nothing(cli, tmp_path):
+    out = tmp_path / "plan.json"
+    r = run_cli(cli, "plan", "--map", FIG14_MAP, "--start", "25,20,0", "--goal", "500,20,0", "-o", out)
+    assert r.returncode == 2
+    assert "--goal: (500, 20) lies outside the map" in r.stderr and "x in [0, 90] m" in r.stderr
+    assert not out.exists()
 
 
 def test_plan_json_of_a_backward_plan_and_of_the_paper_method_validate(cli, tmp_path):

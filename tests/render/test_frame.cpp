@@ -148,3 +148,35 @@ TEST(Frame, PlanPictureOfACornerStartShowsEveryLegendColour) {
 }
 
 }  // namespace
+
+namespace {
+
+// Titles that fit (issue 27): a long failure message is wrapped at spaces into as many caption
+// lines as it needs, each within the picture's width, every word kept; the band grows with it.
+TEST(Frame, CaptionsAreWrappedToThePicturesWidth) {
+  const GridMap map(40, 25, 1.0);
+  const render::View view = render::View::of(map, 8.0);  // a narrow picture: 320 px of map
+  const std::string message =
+      "the start footprint overlaps an obstacle by 1.275 m at (40.50, 20.50); the target "
+      "position (45.00, 20.00) lies in an obstacle (a plan keeps more than 0.250 m, and 2.3 mm "
+      "more to prove it clear) " +
+      std::string(90, 'x');  // a word wider than the picture, cut
+  const render::FittedCaption c = render::fitCaption(view, {"plan: start_occupied", message});
+  ASSERT_GE(c.lines.size(), 4u);
+  EXPECT_EQ(c.lines.front(), "plan: start_occupied");
+  const double room = render::captionRoom(view);
+  EXPECT_GT(room, 300.0);
+  std::string joined;
+  for (std::size_t k = 0; k < c.lines.size(); ++k) {
+    EXPECT_LE(render::captionTextWidth(c.lines[k], k == 0), room) << c.lines[k];
+    if (k > 0) joined += c.lines[k] + (c.lines[k].find('x') == 0 ? "" : " ");
+  }
+  EXPECT_NE(joined.find("lies in an obstacle (a plan keeps more than 0.250 m,"), std::string::npos)
+      << joined;
+  EXPECT_NE(joined.find(std::string(90, 'x')), std::string::npos) << joined;
+  EXPECT_EQ(c.frame.top, render::Frame::standard(static_cast<int>(c.lines.size())).top);
+  // A short caption stays as it is.
+  EXPECT_EQ(render::fitCaption(view, {"title", "line"}).lines.size(), 2u);
+}
+
+}  // namespace

@@ -27,6 +27,11 @@ inline constexpr double kMaxResolution = 100.0;  ///< [m / cell]
 inline constexpr double kMaxOriginAbs = 1e7;     ///< [m] |origin x|, |origin y|
 }  // namespace map_limits
 
+/// A position given for `map`: \throws InputError "<what>: (x, y) lies outside the map[ <name>]
+/// (x in [..] m, y in [..] m)" when it is not on it (e.g. what = "--start", "s.yaml: start").
+void requireOnMap(const GridMap& map, const Vec2& position, const std::string& what,
+                  const std::string& map_name = "");
+
 /// Loads any supported map, chosen by the extension: `.yaml`/`.yml` (ROS map_server), `.map`
 /// (MovingAI), `.grid` (ASCII). \throws InputError on any fault.
 GridMap loadMap(const std::string& path, const MapLoadOptions& options = {});

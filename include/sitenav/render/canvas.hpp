@@ -65,6 +65,19 @@ struct Frame {
   bool empty() const { return top == 0 && right == 0 && bottom == 0 && left == 0; }
 };
 
+/// A caption made to fit a picture: its lines wrapped at spaces (a word longer than the width is
+/// cut) so that each fits the top band of a Canvas of that view (the title bold, as drawCaption
+/// draws it), and the standard frame with a band for all of them.
+struct FittedCaption {
+  std::vector<std::string> lines;
+  Frame frame;
+};
+FittedCaption fitCaption(const View& view, const std::vector<std::string>& lines);
+/// [px] the width of `text` in the caption's font (bold 15 px for the title, else 14 px).
+double captionTextWidth(const std::string& text, bool title);
+/// [px] the width of the caption's room in a Canvas of `view` with the standard frame.
+double captionRoom(const View& view);
+
 /// How a legend entry shows its colour: a line (paths), a filled square (map layers), a dot
 /// (points) or a small outlined rectangle (poses).
 enum class Swatch { Line, Area, Dot, Pose };
