@@ -144,6 +144,18 @@ if(SITENAV_BUILD_PYTHON AND NOT SITENAV_FUZZ AND NOT SITENAV_SANITIZE)
   add_subdirectory(python)
 endif()
 
+# MCAP logs read back by Foxglove's own reader and schemas (npm, installed into the build tree).
+if(SITENAV_BUILD_TESTS AND TARGET sitenav_cli)
+  if(TARGET sitenav_python)
+    set(SITENAV_MCAP_PYTHONPATH $<TARGET_FILE_DIR:sitenav_python>)
+  else()
+    set(SITENAV_MCAP_PYTHONPATH "")
+  endif()
+  add_test(NAME McapFoxglove COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check-mcap.sh
+           $<TARGET_FILE:sitenav_cli> ${CMAKE_BINARY_DIR}/node ${SITENAV_MCAP_PYTHONPATH})
+  set_tests_properties(McapFoxglove PROPERTIES LABELS "mcap" TIMEOUT 900 SKIP_RETURN_CODE 77)
+endif()
+
 if(SITENAV_FUZZ)
   add_subdirectory(fuzz)
 endif()

@@ -2,12 +2,17 @@
 // layer. Files and dicts are read by the same parsers as the CLI's (a dict is handed over as
 // JSON text, which is YAML), results are written by the same writers (plan.json, result.json),
 // so the module and the CLI cannot drift apart. Bad input raises ValueError with the CLI's
-// message; the GIL is released while planning and simulating.
+// message; arguments of the wrong type raise TypeError naming them (py_args.hpp); the GIL is
+// released while planning and simulating.
+#include <pybind11/eval.h>
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <cctype>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -15,8 +20,10 @@
 #include <utility>
 #include <vector>
 
+#include "py_args.hpp"
 #include "sitenav/io/config_io.hpp"
 #include "sitenav/io/error.hpp"
+#include "sitenav/io/foxglove_log.hpp"
 #include "sitenav/io/map_io.hpp"
 #include "sitenav/io/monte_carlo_json.hpp"
 #include "sitenav/io/numbers.hpp"
@@ -28,6 +35,11 @@
 
 namespace py = pybind11;
 using namespace sitenav;
+using py_args::integerArg;
+using py_args::numberArg;
+using py_args::pathArg;
+using py_args::pathOf;
+using py_args::poseArg;
 
 namespace {
 
@@ -36,23 +48,18 @@ py::object toPython(const nlohmann::json& j) {
   return py::module_::import("json").attr("loads")(j.dump());
 }
 
-/// A str or os.PathLike (pathlib.Path) as a file name; nullopt for anything else.
-std::optional<std::string> pathOf(const py::object& o) {
-  if (py::isinstance<py::str>(o)) return o.cast<std::string>();
-  if (py::hasattr(o, "__fspath__"))
-    return py::module_::import("os").attr("fspath")(o).cast<std::string>();
-  return std::nullopt;
-}
-
-/// A file name argument. \throws InputError naming `what` when `o` is no str or path.
-std::string pathArg(const char* what, const py::object& o) {
-  if (auto p = pathOf(o)) return *p;
-  throw InputError(what, "must be a file name (str or os.PathLike)");
-}
-
-/// A dict of file keys as the text the file parsers read (JSON is YAML).
-std::string dictText(const py::dict& d) {
-  return py::module_::import("json").attr("dumps")(d).cast<std::string>();
+/// A dict (or list) of file keys as the text the file parsers read (JSON is YAML): numbers stay
+/// plain, strings quoted (so '2.0' is no number). \throws InputError naming `what` for NaN or an
+/// infinity, py::type_error for a value JSON cannot hold.
+std::string dictText(const py::handle& d, const std::string& what = "settings") {
+  try {
+    return py::module_::import("json")
+        .attr("dumps")(d, py::arg("allow_nan") = false)
+        .cast<std::string>();
+  } catch (py::error_already_set& e) {
+    if (e.matches(PyExc_ValueError)) throw InputError(what, "holds NaN or an infinite number");
+    throw py::type_error(what + ": " + std::string(py::str(e.value())));
+  }
 }
 
 /// A float array of `rows` x `cols`, filled row-major by `fill(row, col)`.
@@ -65,33 +72,6 @@ py::array_t<double> table(std::size_t rows, std::size_t cols, F&& fill) {
   return a;
 }
 
-GridMap gridFromArray(const py::array& occupied, double resolution,
-                      std::pair<double, double> origin) {
-  const py::array_t<bool, py::array::c_style | py::array::forcecast> a(occupied);
-  if (a.ndim() != 2)
-    throw InputError("GridMap.from_array", "occupied must be a 2-D array [row, col]");
-  const MapLoadOptions limits;
-  const auto rows = static_cast<std::size_t>(a.shape(0)),
-             cols = static_cast<std::size_t>(a.shape(1));
-  if (rows == 0 || cols == 0) throw InputError("GridMap.from_array", "occupied is empty");
-  if (rows > limits.max_side || cols > limits.max_side || rows * cols > limits.max_cells)
-    throw InputError("GridMap.from_array",
-                     "the map is too large (at most " + std::to_string(limits.max_side) +
-                         " cells a side and " + std::to_string(limits.max_cells) + " cells)");
-  if (!(resolution >= map_limits::kMinResolution && resolution <= map_limits::kMaxResolution))
-    throw InputError("GridMap.from_array",
-                     "resolution must be in [0.001, 100] m, got " + std::to_string(resolution));
-  for (double o : {origin.first, origin.second})
-    if (!(std::abs(o) <= map_limits::kMaxOriginAbs))
-      throw InputError("GridMap.from_array", "origin must be finite with |x|, |y| <= 1e7 m");
-  GridMap m(static_cast<int>(cols), static_cast<int>(rows), resolution,
-            Vec2(origin.first, origin.second));
-  auto v = a.unchecked<2>();
-  for (std::size_t r = 0; r < rows; ++r)  // row 0 = bottom, as the grid's own rows
-    for (std::size_t c = 0; c < cols; ++c) m.set(static_cast<int>(c), static_cast<int>(r), v(r, c));
-  return m;
-}
-
 py::array_t<bool> gridToArray(const GridMap& m) {
   py::array_t<bool> a({static_cast<std::size_t>(m.height()), static_cast<std::size_t>(m.width())});
   auto v = a.mutable_unchecked<2>();
@@ -100,32 +80,44 @@ py::array_t<bool> gridToArray(const GridMap& m) {
   return a;
 }
 
-Pose2 poseArg(const char* name, const std::vector<double>& p) {
-  if (p.size() != 3) throw InputError(name, "expected (x, y, yaw_rad)");
-  for (std::size_t i = 0; i < 2; ++i)
-    if (!(std::abs(p[i]) <= pose_limits::kMaxCoordinate))
-      throw InputError(name,
-                       std::string(i == 0 ? "x" : "y") + " must be finite with |value| <= 1e7 m");
-  if (!(std::abs(p[2]) <= deg2rad(pose_limits::kMaxYawDeg)))
-    throw InputError(name, "yaw must be finite radians in [-2 pi, 2 pi]");
-  return {p[0], p[1], normalizeAngle(p[2])};
+/// GridMap.save: ROS map_server YAML + PGM (.yaml, .yml) or the ASCII .grid.
+void saveGridMap(const GridMap& map, const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (ext == ".yaml" || ext == ".yml") return saveRosMap(map, path);
+  if (ext != ".grid")
+    throw InputError(path, "GridMap.save writes a .yaml (ROS map_server, with a .pgm) or a .grid");
+  std::ofstream out(path, std::ios::binary);
+  out << toAsciiGrid(map);
+  out.close();
+  if (!out) throw InputError(path, "cannot write file");
 }
+
+/// The machine of a `vehicle` argument: None (Thor), a vehicle YAML path or a dict of its keys.
+VehicleParams vehicleArg(const py::object& vehicle) {
+  if (auto path = pathOf(vehicle)) return loadVehicleFile(*path);
+  if (py::isinstance<py::dict>(vehicle))
+    return parseVehicleFile(dictText(vehicle, "vehicle"), "vehicle");
+  if (!vehicle.is_none()) throw InputError("vehicle", "must be None, a YAML file path or a dict");
+  return {};
+}
+
+/// A plan with what its log needs: the site, the start and the target (PlanResult.to_mcap).
+struct PyPlan : PlanResult {
+  std::shared_ptr<const PlanningMap> site;
+  Pose2 start, goal;
+};
 
 /// A planner on one site, set up as `sitenav plan` sets it up.
 class PyPlanner {
  public:
   PyPlanner(const GridMap& map, const py::object& vehicle, const py::object& config) {
-    if (auto path = pathOf(vehicle))
-      vehicle_ = loadVehicleFile(*path);
-    else if (py::isinstance<py::dict>(vehicle))
-      vehicle_ = parseVehicleFile(dictText(vehicle), "vehicle");
-    else if (!vehicle.is_none())
-      throw InputError("vehicle", "must be None, a YAML file path or a dict");
+    vehicle_ = vehicleArg(vehicle);
     // Unset margins are the machine's (PlannerConfig, TrajectoryConfig); `config` may set them.
     if (auto path = pathOf(config))
       loadPlannerSettingsFile(*path, config_, trajectory_);
     else if (py::isinstance<py::dict>(config))
-      parsePlannerSettings(dictText(config), "config", config_, trajectory_);
+      parsePlannerSettings(dictText(config, "config"), "config", config_, trajectory_);
     else if (!config.is_none())
       throw InputError("config", "must be None, a YAML file path or a dict");
     try {  // the library's one way in, as `sitenav plan`
@@ -136,25 +128,30 @@ class PyPlanner {
     map_ = planner_->mapPtr();
   }
 
-  PlanResult plan(const std::vector<double>& start, const std::vector<double>& goal,
-                  std::optional<double> time_budget_s) {
+  PyPlan plan(const py::object& start, const py::object& goal, const py::object& time_budget_s) {
     const Pose2 s = poseArg("start", start), g = poseArg("goal", goal);
+    requireOnMap(map(), s.position(), "start");
+    requireOnMap(map(), g.position(), "goal");
     std::shared_ptr<const Planner> planner = planner_;
-    if (time_budget_s) {
-      if (!(*time_budget_s > 0.0 && *time_budget_s <= 3600.0))
+    if (!time_budget_s.is_none()) {
+      const double budget = numberArg("time_budget_s", time_budget_s);
+      if (!(budget > 0.0 && budget <= 3600.0))
         throw InputError("time_budget_s", "must be a number of seconds in (0, 3600]");
-      if (*time_budget_s != planner->config().time_budget_s) {
+      if (budget != planner->config().time_budget_s) {
         PlannerConfig c = config_;
-        c.time_budget_s = *time_budget_s;
+        c.time_budget_s = budget;
         planner = std::make_shared<const Planner>(map_, c, trajectory_);
       }
     }
-    PlanResult r;
+    PyPlan r;
     {
       py::gil_scoped_release release;
-      r = planner->plan(s, g);
+      static_cast<PlanResult&>(r) = planner->plan(s, g);
     }
     if (r.status == PlanStatus::InvalidInput) throw InputError(toString(r.status), r.message);
+    r.site = map_;
+    r.start = s;
+    r.goal = g;
     return r;
   }
 
@@ -200,33 +197,53 @@ py::list segmentsList(const PlanResult& r) {
   return out;
 }
 
-py::dict simulateScenario(const py::object& scenario, long long runs, std::optional<long long> seed,
-                          std::optional<long long> threads) {
-  const std::string path = pathArg("scenario", scenario);
-  if (runs < 1 || runs > 100'000) throw InputError("runs", "must be an integer in [1, 100000]");
-  if (seed && *seed < 0) throw InputError("seed", "must be an integer >= 0");
-  if (threads && (*threads < 0 || *threads > 256))
-    throw InputError("threads", "must be an integer in [0, 256]");
-  nlohmann::json j;
-  SimResult one;
-  {
-    py::gil_scoped_release release;
-    io::Scenario sc = io::loadScenario(path);
-    if (seed) sc.simulation.seed = static_cast<std::uint64_t>(*seed);
-    const io::PreparedScenario prepared = io::prepareScenario(sc);
-    if (runs > 1 && prepared.plan) {
-      MonteCarloConfig mc;
-      mc.runs = static_cast<int>(runs);
-      mc.seed = sc.simulation.seed;
-      mc.threads = static_cast<int>(threads.value_or(0));
-      j = io::monteCarloJson(io::driveScenarioRuns(sc, prepared, mc), mc.seed);
-    } else {
-      one = io::driveScenario(sc, prepared);
-      j = io::resultJson(one, false);
-    }
+/// simulate()'s settings in parts: the scenario keys as Python objects (None: absent).
+struct SimulateParts {
+  py::object vehicle, planner, controller, localization, simulation, events, movers, perception,
+      navigation;
+};
+
+/// The scenario of simulate(map, start, goal, ...): each part a dict (events, movers: lists) of
+/// the scenario file's keys, read by the scenario file's reader (errors name the part and key).
+io::Scenario scenarioOf(const Pose2& start, const Pose2& goal, const SimulateParts& parts) {
+  py::dict doc;
+  const std::pair<const char*, const py::object*> named[] = {{"planner", &parts.planner},
+                                                             {"controller", &parts.controller},
+                                                             {"localization", &parts.localization},
+                                                             {"simulation", &parts.simulation},
+                                                             {"events", &parts.events},
+                                                             {"movers", &parts.movers},
+                                                             {"perception", &parts.perception},
+                                                             {"navigation", &parts.navigation}};
+  for (const auto& [key, value] : named) {
+    if (value->is_none()) continue;
+    dictText(*value, key);  // NaN or a value JSON cannot hold: named by its part
+    const bool list = std::string(key) == "events" || std::string(key) == "movers";
+    if (list ? !py::isinstance<py::list>(*value) && !py::isinstance<py::tuple>(*value)
+             : !py::isinstance<py::dict>(*value))
+      throw py::type_error(std::string(key) + " must be " + (list ? "a list of dicts" : "a dict") +
+                           " of the scenario's `" + key + ":` keys (docs/FORMATS.md), or None");
+    doc[key] = *value;
   }
+  io::Scenario sc =
+      io::parseScenarioSettings(dictText(doc, "simulate"), "simulate", ".", start, goal);
+  sc.vehicle = vehicleArg(parts.vehicle);
+  return sc;
+}
+
+/// What a single run's log needs (SimulationResult.to_mcap).
+struct RunLog {
+  io::Scenario scenario;
+  io::PreparedScenario prepared;
+  SimResult run;
+};
+
+/// result.json as a SimulationResult (a dict with to_mcap), the run's log attached when there
+/// is one run.
+py::object simulationResult(const nlohmann::json& j, std::shared_ptr<RunLog> log) {
   py::dict d = toPython(j).cast<py::dict>();
-  if (!j.contains("runs")) {
+  if (log) {
+    const SimResult& one = log->run;
     d["trace"] = table(one.trace.size(), 6, [&](std::size_t i, std::size_t c) {
       const TraceRow& t = one.trace[i];
       const double row[6] = {t.t, t.x, t.y, t.yaw, t.v, t.steer};
@@ -237,32 +254,110 @@ py::dict simulateScenario(const py::object& scenario, long long runs, std::optio
       return c == 0 ? p.x : c == 1 ? p.y : p.yaw;
     });
   }
-  return d;
+  py::object result = py::module_::import("sitenav").attr("SimulationResult")(d);
+  result.attr("_log") = log ? py::cast(std::move(log)) : py::none();
+  return result;
+}
+
+/// Plans and drives `sc` (on `map` when given, else its map file), the GIL released: one run
+/// with its trace as numpy arrays, or `runs` seeded runs and their summary.
+py::object driveToPython(io::Scenario sc, std::optional<GridMap> map, long long runs,
+                         std::optional<std::uint64_t> seed, int threads) {
+  nlohmann::json j;
+  std::shared_ptr<RunLog> log;
+  {
+    py::gil_scoped_release release;
+    if (seed) sc.simulation.seed = *seed;
+    io::PreparedScenario prepared =
+        map ? io::prepareScenario(sc, std::move(*map)) : io::prepareScenario(sc);
+    if (runs > 1 && prepared.plan) {
+      MonteCarloConfig mc;
+      mc.runs = static_cast<int>(runs);
+      mc.seed = sc.simulation.seed;
+      mc.threads = threads;
+      j = io::monteCarloJson(io::driveScenarioRuns(sc, prepared, mc), mc.seed);
+    } else {
+      SimResult one = io::driveScenario(sc, prepared);
+      j = io::resultJson(one, false);
+      log = std::make_shared<RunLog>(RunLog{std::move(sc), std::move(prepared), std::move(one)});
+    }
+  }
+  return simulationResult(j, std::move(log));
+}
+
+/// sitenav.simulate: a scenario file, or (map, start, goal, ...) from objects.
+py::object simulateAny(const py::object& what, const py::object& start, const py::object& goal,
+                       const SimulateParts& parts, const py::object& runs_arg,
+                       const py::object& seed_arg, const py::object& threads_arg) {
+  const long long runs = integerArg("runs", runs_arg, 1, 100'000);
+  std::optional<std::uint64_t> seed;
+  if (!seed_arg.is_none())
+    seed = static_cast<std::uint64_t>(integerArg("seed", seed_arg, 0, INT64_MAX));
+  const int threads =
+      threads_arg.is_none() ? 0 : static_cast<int>(integerArg("threads", threads_arg, 0, 256));
+  if (py::isinstance<GridMap>(what)) {
+    if (start.is_none() || goal.is_none())
+      throw py::type_error("simulate(map, start, goal, ...): start and goal are required");
+    const Pose2 s = poseArg("start", start), g = poseArg("goal", goal);
+    io::Scenario sc = scenarioOf(s, g, parts);
+    return driveToPython(std::move(sc), what.cast<GridMap>(), runs, seed, threads);
+  }
+  if (!pathOf(what))
+    throw py::type_error(
+        "simulate: the first argument must be a sitenav.GridMap or a scenario "
+        "file name (str or os.PathLike)");
+  const py::object given[] = {start,
+                              goal,
+                              parts.vehicle,
+                              parts.planner,
+                              parts.controller,
+                              parts.localization,
+                              parts.simulation,
+                              parts.events,
+                              parts.movers,
+                              parts.perception,
+                              parts.navigation};
+  for (const py::object& o : given)
+    if (!o.is_none())
+      throw py::type_error(
+          "simulate(scenario_file): the settings are the file's; give a GridMap "
+          "first to pass start, goal, vehicle, ... as objects");
+  const std::string path = pathArg("scenario", what);  // Python: with the GIL
+  io::Scenario sc;
+  {
+    py::gil_scoped_release release;
+    sc = io::loadScenario(path);
+  }
+  return driveToPython(std::move(sc), std::nullopt, runs, seed, threads);
 }
 
 }  // namespace
 
-PYBIND11_MODULE(sitenav, m) {
-  m.doc() = "sitenav: pose-to-pose planning and closed-loop simulation for a construction machine";
-  m.attr("__version__") = SITENAV_VERSION;
-  py::register_exception_translator([](std::exception_ptr p) {
-    try {
-      if (p) std::rethrow_exception(p);
-    } catch (const InputError& e) {
-      PyErr_SetString(PyExc_ValueError, e.what());
-    } catch (const std::invalid_argument& e) {
-      PyErr_SetString(PyExc_ValueError, e.what());
-    }
-  });
+namespace {
 
+void bindMaps(py::module_& m) {
   py::class_<GridMap>(
       m, "GridMap",
       "A binary occupancy grid (occupied = True); cell (i, j) = (column, row from the bottom)")
       .def_static(
-          "from_array", &gridFromArray, py::arg("occupied"), py::arg("resolution") = 1.0,
-          py::arg("origin") = std::make_pair(0.0, 0.0),
-          "A map from a bool array [row, col], row 0 = the bottom (south) row; resolution in "
-          "metres per cell; origin = world position of the lower-left corner of cell (0, 0)")
+          "from_array", &py_args::gridFromArray, py::arg("occupied"), py::arg("resolution") = 1.0,
+          py::arg("origin") = py::make_tuple(0.0, 0.0), py::kw_only(),
+          py::arg("threshold") = py::none(),
+          "A map from an array [row, col], row 0 = the bottom (south) row: bool (True = "
+          "occupied) or uint8 of 0 and 1; any other real array (a float image) only with "
+          "threshold=, occupied where value >= threshold (NaN refused). resolution in metres per "
+          "cell; origin = world position of the lower-left corner of cell (0, 0). The array's "
+          "size is checked before a cell is read (at most 200000 a side, 1e8 cells).")
+      .def_static(
+          "load", [](const py::object& path) { return loadMap(pathArg("path", path)); },
+          py::arg("path"),
+          "Loads a ROS map_server .yaml, a MovingAI .map or an ASCII .grid (as load_map)")
+      .def(
+          "save",
+          [](const GridMap& g, const py::object& path) { saveGridMap(g, pathArg("path", path)); },
+          py::arg("path"),
+          "Writes the map: a .yaml / .yml path as a ROS map_server YAML and a PGM beside it "
+          "(same stem), a .grid path as the ASCII grid; GridMap.load of it returns this map")
       .def_property_readonly("width", &GridMap::width, "columns")
       .def_property_readonly("height", &GridMap::height, "rows")
       .def_property_readonly("resolution", &GridMap::resolution, "metres per cell")
@@ -279,29 +374,40 @@ PYBIND11_MODULE(sitenav, m) {
       "load_map", [](const py::object& path) { return loadMap(pathArg("path", path)); },
       py::arg("path"),
       "Loads a ROS map_server .yaml, a MovingAI .map or an ASCII .grid, as the CLI does");
+}
 
-  py::class_<PlanResult>(m, "PlanResult", "The outcome of Planner.plan (the words of plan.json)")
+void bindPlanning(py::module_& m) {
+  py::class_<PyPlan>(m, "PlanResult", "The outcome of Planner.plan (the words of plan.json)")
       .def_property_readonly("status",
-                             [](const PlanResult& r) { return std::string(toString(r.status)); })
+                             [](const PyPlan& r) { return std::string(toString(r.status)); })
       .def_property_readonly("reason",
-                             [](const PlanResult& r) { return std::string(toString(r.reason)); })
-      .def_property_readonly("message", [](const PlanResult& r) { return r.message; })
-      .def_property_readonly("ok", [](const PlanResult& r) { return static_cast<bool>(r); })
-      .def("__bool__", [](const PlanResult& r) { return static_cast<bool>(r); })
+                             [](const PyPlan& r) { return std::string(toString(r.reason)); })
+      .def_property_readonly("message", [](const PyPlan& r) { return r.message; })
+      .def_property_readonly("ok", [](const PyPlan& r) { return static_cast<bool>(r); })
+      .def("__bool__", [](const PyPlan& r) { return static_cast<bool>(r); })
       .def_property_readonly(
-          "stats", [](const PlanResult& r) { return toPython(planToJson(r).at("stats")); },
+          "stats", [](const PyPlan& r) { return toPython(planToJson(r).at("stats")); },
           "plan.json's stats as a dict")
       .def_property_readonly(
-          "samples", &samplesArray,
+          "samples", [](const PyPlan& r) { return samplesArray(r); },
           "numpy (N, 7): s [m], x [m], y [m], yaw [rad], curvature [1/m], direction "
           "(+1 forward, -1 backward), segment index; every <= 0.25 m")
       .def_property_readonly(
-          "segments", &segmentsList,
+          "segments", [](const PyPlan& r) { return segmentsList(r); },
           "per gear segment: {'direction', 'waypoints' numpy (K, 3) x, y, yaw_rad, 'length_m'}")
       .def(
-          "to_json", [](const PlanResult& r) { return planJsonText(r); },
+          "to_json", [](const PyPlan& r) { return planJsonText(r); },
           "The plan.json text, as sitenav plan -o writes it")
-      .def("__repr__", [](const PlanResult& r) {
+      .def(
+          "to_mcap",
+          [](const PyPlan& r, const py::object& path) {
+            const std::string file = pathArg("path", path);
+            py::gil_scoped_release release;
+            io::writePlanMcap(file, *r.site, r, r.start, r.goal);
+          },
+          py::arg("path"),
+          "Writes the plan as a Foxglove MCAP log, as sitenav plan --mcap (docs/FORMATS.md)")
+      .def("__repr__", [](const PyPlan& r) {
         return "<sitenav.PlanResult " + std::string(toString(r.status)) + ", " +
                std::to_string(r.stats.length_m) + " m>";
       });
@@ -319,13 +425,76 @@ PYBIND11_MODULE(sitenav, m) {
            "for the "
            "query (None: the config's, default 1 s)")
       .def_property_readonly("map", &PyPlanner::map, py::return_value_policy::copy);
+}
 
-  m.def("simulate", &simulateScenario, py::arg("scenario"), py::arg("runs") = 1,
-        py::arg("seed") = py::none(), py::arg("threads") = py::none(),
-        "Plans and drives a scenario YAML as `sitenav simulate` does. Returns result.json as a "
-        "dict; with "
-        "runs == 1 its 'trace' is numpy (N, 6) t, x, y, yaw, v, steer and 'estimates' numpy (N, "
-        "3); with "
-        "runs > 1 the dict holds 'runs' and 'summary' (a failed plan gives the single no_path "
-        "result)");
+void bindSimulation(py::module_& m) {
+  py::class_<RunLog, std::shared_ptr<RunLog>>(m, "_RunLog", "A simulated run kept for its log")
+      .def(
+          "write",
+          [](const RunLog& r, const py::object& path) {
+            const std::string file = pathArg("path", path);
+            py::gil_scoped_release release;
+            io::writeRunMcap(file, r.scenario, r.prepared, r.run);
+          },
+          py::arg("path"));
+  // result.json as a dict, with to_mcap(path) for a single run.
+  py::dict scope;
+  scope["__name__"] = "sitenav";
+  py::exec(R"(
+class SimulationResult(dict):
+    """result.json as a dict ('trace' numpy (N, 6) t, x, y, yaw, v, steer; 'estimates' numpy
+    (N, 3)); to_mcap(path) writes the run as a Foxglove MCAP log, as sitenav simulate --mcap."""
+
+    def to_mcap(self, path):
+        log = getattr(self, "_log", None)
+        if log is None:
+            raise ValueError("to_mcap: only a single run (runs == 1) has a log")
+        log.write(path)
+)",
+           scope);
+  m.attr("SimulationResult") = scope["SimulationResult"];
+  m.def(
+      "simulate",
+      [](const py::object& what, const py::object& start, const py::object& goal,
+         const py::object& vehicle, const py::object& planner, const py::object& controller,
+         const py::object& localization, const py::object& simulation, const py::object& events,
+         const py::object& movers, const py::object& perception, const py::object& navigation,
+         const py::object& runs, const py::object& seed, const py::object& threads) {
+        const SimulateParts parts{vehicle, planner, controller, localization, simulation,
+                                  events,  movers,  perception, navigation};
+        return simulateAny(what, start, goal, parts, runs, seed, threads);
+      },
+      py::arg("scenario_or_map"), py::arg("start") = py::none(), py::arg("goal") = py::none(),
+      py::kw_only(), py::arg("vehicle") = py::none(), py::arg("planner") = py::none(),
+      py::arg("controller") = py::none(), py::arg("localization") = py::none(),
+      py::arg("simulation") = py::none(), py::arg("events") = py::none(),
+      py::arg("movers") = py::none(), py::arg("perception") = py::none(),
+      py::arg("navigation") = py::none(), py::arg("runs") = 1, py::arg("seed") = py::none(),
+      py::arg("threads") = py::none(),
+      "Plans and drives as `sitenav simulate` does: simulate('S.yaml') drives a scenario file; "
+      "simulate(map, start, goal, vehicle=..., localization={...}, events=[...], movers=[...], "
+      "seed=...) drives a GridMap from objects (poses (x, y, yaw_rad); each keyword the "
+      "scenario file's key of that name, as a dict or list). Returns result.json as a dict; "
+      "with runs == 1 its 'trace' is numpy (N, 6) t, x, y, yaw, v, steer and 'estimates' "
+      "numpy (N, 3); with runs > 1 it holds 'runs' and 'summary'.");
+}
+
+}  // namespace
+
+PYBIND11_MODULE(sitenav, m) {
+  m.doc() = "sitenav: pose-to-pose planning and closed-loop simulation for a construction machine";
+  m.attr("__version__") = SITENAV_VERSION;
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const InputError& e) {
+      PyErr_SetString(PyExc_ValueError, e.what());
+    } catch (const std::invalid_argument& e) {
+      PyErr_SetString(PyExc_ValueError, e.what());
+    }
+  });
+
+  bindMaps(m);
+  bindPlanning(m);
+  bindSimulation(m);
 }

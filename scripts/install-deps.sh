@@ -5,6 +5,10 @@ set -euo pipefail
 pkgs=(cmake make g++ clang clang-format lld pkg-config libeigen3-dev libyaml-cpp-dev nlohmann-json3-dev
       libcli11-dev libcairo2-dev fonts-dejavu-core libpng-dev zlib1g-dev libgtest-dev libgmock-dev libbenchmark-dev
       python3 python3-dev pybind11-dev python3-numpy python3-pytest python3-jsonschema)
+# Node and npm for the MCAP read-back test (an independent reader from npm): Debian's packages
+# unless a node is installed already (e.g. NodeSource's, which carries its own npm).
+command -v node > /dev/null || pkgs+=(nodejs)
+command -v npm > /dev/null || pkgs+=(npm)
 if [[ "${1:-}" == "--bench" ]]; then
   pkgs+=(libompl-dev libboost-graph-dev)
 fi

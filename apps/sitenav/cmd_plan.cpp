@@ -12,6 +12,7 @@
 #include "commands.hpp"
 #include "sitenav/io/config_io.hpp"
 #include "sitenav/io/error.hpp"
+#include "sitenav/io/foxglove_log.hpp"
 #include "sitenav/io/map_io.hpp"
 #include "sitenav/io/numbers.hpp"
 #include "sitenav/io/plan_json.hpp"
@@ -24,7 +25,7 @@ namespace sitenav::cli {
 namespace {
 
 struct PlanOptions {
-  std::string map, start, goal, vehicle, config, output, image, queries, csv, time_budget;
+  std::string map, start, goal, vehicle, config, output, image, queries, csv, time_budget, mcap;
   bool cells = false;  ///< --start / --goal in map cells (column, row from the top)
 };
 
@@ -136,8 +137,9 @@ Site prepareSite(const PlanOptions& o) {
 // `--queries Q.csv --csv OUT.csv`: every query on the site prepared once, a row each.
 int runBatch(const PlanOptions& o) {
   requireOption("--csv", o.csv);
-  if (!o.start.empty() || !o.goal.empty() || !o.output.empty() || !o.image.empty())
-    throw InputError("--queries", "cannot be combined with --start, --goal, -o or --image");
+  if (!o.start.empty() || !o.goal.empty() || !o.output.empty() || !o.image.empty() ||
+      !o.mcap.empty())
+    throw InputError("--queries", "cannot be combined with --start, --goal, -o, --image or --mcap");
   if (o.cells) throw InputError("--cells", "goes with --start and --goal, not with --queries");
   const std::vector<io::PlanQuery> queries = io::loadQueryCsv(o.queries);
   const Site site = prepareSite(o);
@@ -186,6 +188,7 @@ int runPlan(const PlanOptions& o) {
   const PlanResult r = site.planner->plan(start, goal);
   if (!o.output.empty()) writePlanJson(o.output, r);
   if (!o.image.empty()) drawPlan(o.image, *site.map, r, start, goal);
+  if (!o.mcap.empty()) io::writePlanMcap(o.mcap, *site.map, r, start, goal);
   std::printf("status %s\nreason %s\n%s\n", toString(r.status), toString(r.reason),
               r.message.c_str());
   if (r) {
@@ -228,6 +231,8 @@ void addPlanCommand(CLI::App& app, Runner& run) {
       "--start/--goal x,y are map cells: column, row from the top (MovingAI), the cell centre");
   sub->add_option("-o,--output", opts->output, "Write plan.json (docs/FORMATS.md)");
   sub->add_option("--image", opts->image, "Draw the plan (.png or .svg)");
+  sub->add_option("--mcap", opts->mcap,
+                  "Foxglove log of the plan (MCAP, JSON; /map /plan /tf /machine /events ...)");
   sub->add_option("--time-budget", opts->time_budget,
                   "One deadline for each query [s] (default 1, config key time_budget_s)");
   sub->add_option(

@@ -19,6 +19,7 @@
 #include "commands.hpp"
 #include "progress.hpp"
 #include "sitenav/io/error.hpp"
+#include "sitenav/io/foxglove_log.hpp"
 #include "sitenav/io/map_io.hpp"
 #include "sitenav/io/monte_carlo_json.hpp"
 #include "sitenav/io/result_json.hpp"
@@ -42,6 +43,7 @@ struct SimulateOptions {
   int threads = 0;
   std::string output;
   std::string image;
+  std::string mcap;
 };
 
 // One run (with its estimate and GPS fixes when localization is noisy) or, with several runs,
@@ -161,6 +163,8 @@ int runSimulate(const SimulateOptions& opt) {
       throw InputError("--image", "draws at most " + std::to_string(kMaxDrawnRuns) +
                                       " runs, --runs is " + std::to_string(opt.runs));
   }
+  if (!opt.mcap.empty() && opt.runs > 1)
+    throw InputError("--mcap", "logs one run: give --runs 1 (or leave --runs out)");
   io::Scenario sc = io::loadScenario(opt.scenario);
   if (opt.seed_given) sc.simulation.seed = opt.seed;
   io::PreparedScenario prepared = io::prepareScenario(sc);
@@ -204,6 +208,7 @@ int runSimulate(const SimulateOptions& opt) {
 
   const SimResult r = io::driveScenario(sc, prepared, !opt.image.empty());
   if (!opt.output.empty()) io::writeResultJson(opt.output, r, true);
+  if (!opt.mcap.empty()) io::writeRunMcap(opt.mcap, sc, prepared, r);
   if (!opt.image.empty())
     drawRuns(opt.image, *prepared.planning_map, plan, sc, {&r}, runCaption(sc, r));
   std::printf(
@@ -230,6 +235,9 @@ void addSimulateCommand(CLI::App& app, Runner& run) {
                   "Worker threads for --runs, 0..256 (0 = all cores)");
   sub->add_option("-o,--output", opt->output, "result.json to write");
   sub->add_option("--image", opt->image, "Picture of the run (.png or .svg)");
+  sub->add_option("--mcap", opt->mcap,
+                  "Foxglove log of the run (MCAP: /map /plan /tf /machine /estimate /movers "
+                  "/boxes /events; one run)");
   sub->callback([&run, opt] {
     run = [opt] {
       SimulateOptions& o = *opt;

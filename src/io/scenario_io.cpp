@@ -205,7 +205,8 @@ void readMovers(const YAML::Node& list, const std::string& source, SiteDynamics&
     if (!path.IsSequence() || path.size() < 2 || path.size() > 10000) f.fail("path", what);
     for (const auto& pt : path) {
       double x = 0.0, y = 0.0;
-      const bool ok = pt.IsSequence() && pt.size() == 2 && pt[0].IsScalar() && pt[1].IsScalar() &&
+      const bool ok = pt.IsSequence() && pt.size() == 2 && detail::isPlainScalar(pt[0]) &&
+                      detail::isPlainScalar(pt[1]) &&
                       parseDecimal(detail::trim(pt[0].Scalar()), x) &&
                       parseDecimal(detail::trim(pt[1].Scalar()), y) &&
                       std::abs(x) <= kMaxCoordinate && std::abs(y) <= kMaxCoordinate;
@@ -301,6 +302,54 @@ ControllerConfig readControllerConfig(const YAML::Node& node, const std::string&
   return c;
 }
 
+namespace {
+
+// Every scenario key but map, start and goal, from `top` into `sc`.
+void readScenarioSettings(const Fields& top, const std::string& source, const std::string& base_dir,
+                          Scenario& sc) {
+  if (top.has("vehicle")) {
+    sc.vehicle_path = resolve(base_dir, top.text("vehicle"));
+    sc.vehicle = loadVehicleFile(sc.vehicle_path);  // io/config_io.hpp (one reader, no drift)
+  }
+  // The machine's margins are the planner's unless `planner:` sets them (unset = the vehicle's,
+  // PlannerConfig / TrajectoryConfig).
+  if (top.has("planner"))
+    readPlannerConfig(top.child("planner"), source, sc.planner, &sc.trajectory, "planner");
+  if (top.has("controller")) sc.controller = readControllerConfig(top.child("controller"), source);
+  if (top.has("localization")) readLocalization(top.child("localization"), source, sc.simulation);
+  if (top.has("simulation")) readSimulation(top.child("simulation"), source, sc.simulation);
+  if (top.has("events")) readEvents(top.child("events"), source, sc.dynamics);
+  if (top.has("movers")) readMovers(top.child("movers"), source, sc.dynamics);
+  if (top.has("perception")) {
+    const Fields f(top.child("perception"), source, "perception", false);
+    f.onlyKeys({"range_m"});
+    f.range("range_m", sc.dynamics.perception_range_m, 0.0, 1e6, true);
+  }
+  if (top.has("navigation")) {
+    static const std::vector<detail::KeySpec<NavigatorConfig>> kNavKeys{
+        {"replan_retry_s", &NavigatorConfig::replan_retry_s, 0.0, 3600.0, true},
+        {"blocked_after_s", &NavigatorConfig::blocked_after_s, 0.0, 86400.0},
+        {"max_replans_per_min", &NavigatorConfig::max_replans_per_min, 0, 10000},
+        {"mover_horizon_s", &NavigatorConfig::mover_horizon_s, 0.0, 600.0},
+        {"mover_margin_m", &NavigatorConfig::mover_margin_m, 0.0, 100.0},
+        {"blocked_clearance_m", &NavigatorConfig::blocked_clearance_m, 0.0, 100.0},
+        {"monitor_spacing_m", &NavigatorConfig::monitor_spacing_m, 0.01, 100.0},
+        {"field_cap_m", &NavigatorConfig::field_cap_m, 1.0, 1000.0},
+        {"rejoin_after_m", &NavigatorConfig::rejoin_after_m, 0.0, 10000.0},
+        {"parked_mover_after_s", &NavigatorConfig::parked_mover_after_s, 0.0, 86400.0},
+        {"wide_replan_budget_s", &NavigatorConfig::wide_replan_budget_s, 0.0, 3600.0},
+    };
+    detail::readKeys(Fields(top.child("navigation"), source, "navigation", false), kNavKeys,
+                     sc.navigation);
+  }
+}
+
+constexpr std::initializer_list<const char*> kSettingsKeys = {
+    "vehicle",     "planner", "controller", "localization", "simulation", "name",
+    "description", "events",  "movers",     "perception",   "navigation"};
+
+}  // namespace
+
 Scenario parseScenario(const std::string& yaml_text, const std::string& source,
                        const std::string& base_dir) {
   const YAML::Node root = detail::loadYaml(yaml_text, source);
@@ -309,52 +358,34 @@ Scenario parseScenario(const std::string& yaml_text, const std::string& source,
   sc.source = source;
   try {
     const Fields top(root, source, "", false);
-    top.onlyKeys({"map", "start", "goal", "vehicle", "planner", "controller", "localization",
-                  "simulation", "name", "description", "events", "movers", "perception",
-                  "navigation"});
+    std::vector<const char*> keys = {"map", "start", "goal"};
+    keys.insert(keys.end(), kSettingsKeys.begin(), kSettingsKeys.end());
+    top.onlyKeys(keys);
     if (!top.has("map"))
       top.fail("map", "missing (path of the site map, relative to the scenario)");
     sc.map_path = resolve(base_dir, top.text("map"));
     sc.start = readPose(top, "start", source);
     sc.goal = readPose(top, "goal", source);
-    if (top.has("vehicle")) {
-      sc.vehicle_path = resolve(base_dir, top.text("vehicle"));
-      sc.vehicle = loadVehicleFile(sc.vehicle_path);  // io/config_io.hpp (one reader, no drift)
-    }
-    // The machine's margins are the planner's unless `planner:` sets them (unset = the
-    // vehicle's, PlannerConfig / TrajectoryConfig).
-    if (top.has("planner"))
-      readPlannerConfig(top.child("planner"), source, sc.planner, &sc.trajectory, "planner");
-    if (top.has("controller"))
-      sc.controller = readControllerConfig(top.child("controller"), source);
-    if (top.has("localization")) readLocalization(top.child("localization"), source, sc.simulation);
-    if (top.has("simulation")) readSimulation(top.child("simulation"), source, sc.simulation);
-    if (top.has("events")) readEvents(top.child("events"), source, sc.dynamics);
-    if (top.has("movers")) readMovers(top.child("movers"), source, sc.dynamics);
-    if (top.has("perception")) {
-      const Fields f(top.child("perception"), source, "perception", false);
-      f.onlyKeys({"range_m"});
-      f.range("range_m", sc.dynamics.perception_range_m, 0.0, 1e6, true);
-    }
-    if (top.has("navigation")) {
-      static const std::vector<detail::KeySpec<NavigatorConfig>> kNavKeys{
-          {"replan_retry_s", &NavigatorConfig::replan_retry_s, 0.0, 3600.0, true},
-          {"blocked_after_s", &NavigatorConfig::blocked_after_s, 0.0, 86400.0},
-          {"max_replans_per_min", &NavigatorConfig::max_replans_per_min, 0, 10000},
-          {"mover_horizon_s", &NavigatorConfig::mover_horizon_s, 0.0, 600.0},
-          {"mover_margin_m", &NavigatorConfig::mover_margin_m, 0.0, 100.0},
-          {"blocked_clearance_m", &NavigatorConfig::blocked_clearance_m, 0.0, 100.0},
-          {"monitor_spacing_m", &NavigatorConfig::monitor_spacing_m, 0.01, 100.0},
-          {"field_cap_m", &NavigatorConfig::field_cap_m, 1.0, 1000.0},
-          {"rejoin_after_m", &NavigatorConfig::rejoin_after_m, 0.0, 10000.0},
-          {"parked_mover_after_s", &NavigatorConfig::parked_mover_after_s, 0.0, 86400.0},
-          {"wide_replan_budget_s", &NavigatorConfig::wide_replan_budget_s, 0.0, 3600.0},
-      };
-      detail::readKeys(Fields(top.child("navigation"), source, "navigation", false), kNavKeys,
-                       sc.navigation);
-    }
+    readScenarioSettings(top, source, base_dir, sc);
   } catch (const YAML::Exception& e) {
     throw InputError(source, std::string("malformed scenario: ") + e.what());
+  }
+  return sc;
+}
+
+Scenario parseScenarioSettings(const std::string& yaml_text, const std::string& source,
+                               const std::string& base_dir, const Pose2& start, const Pose2& goal) {
+  const YAML::Node root = detail::loadYaml(yaml_text, source);
+  Scenario sc;
+  sc.source = source;
+  sc.start = start;
+  sc.goal = goal;
+  try {
+    const Fields top(root, source, "", true);  // no settings: every default
+    top.onlyKeys(std::vector<const char*>(kSettingsKeys));
+    readScenarioSettings(top, source, base_dir, sc);
+  } catch (const YAML::Exception& e) {
+    throw InputError(source, std::string("malformed settings: ") + e.what());
   }
   return sc;
 }

@@ -9,6 +9,7 @@
 #include "sitenav/core/pose.hpp"
 #include "sitenav/io/error.hpp"
 #include "sitenav/io/numbers.hpp"
+#include "yaml_util.hpp"
 
 namespace sitenav::detail {
 
@@ -69,6 +70,7 @@ YAML::Node Fields::child(const char* key) const { return node_[key]; }
 double Fields::number(const char* key) const {
   const YAML::Node v = node_[key];
   if (!v.IsScalar()) fail(key, "expected a number");
+  if (!isPlainScalar(v)) fail(key, "expected a number, got the string " + quote(v.Scalar()));
   double d = 0.0;
   if (!parseDecimal(trim(v.Scalar()), d))
     fail(key, "expected a finite decimal number, got " + quote(v.Scalar()));
@@ -101,7 +103,7 @@ void Fields::angleDeg(const char* key, double& rad, double lo, double hi, bool l
 std::int64_t Fields::integerValue(const char* key, std::int64_t lo, std::int64_t hi) const {
   const YAML::Node v = node_[key];
   std::int64_t k = 0;
-  if (!v.IsScalar() || !parseInteger(trim(v.Scalar()), lo, hi, k))
+  if (!isPlainScalar(v) || !parseInteger(trim(v.Scalar()), lo, hi, k))
     fail(key, "must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]" +
                   (v.IsScalar() ? ", got " + quote(v.Scalar()) : std::string()));
   return k;
@@ -124,7 +126,7 @@ void Fields::unsignedInteger(const char* key, std::uint64_t& out) const {
   if (!has(key)) return;
   const YAML::Node v = node_[key];
   std::uint64_t u = 0;
-  if (!v.IsScalar() || !parseUnsigned(trim(v.Scalar()), UINT64_MAX, u))
+  if (!isPlainScalar(v) || !parseUnsigned(trim(v.Scalar()), UINT64_MAX, u))
     fail(key, "must be an integer in [0, 18446744073709551615]" +
                   (v.IsScalar() ? ", got " + quote(v.Scalar()) : std::string()));
   out = u;
@@ -154,7 +156,7 @@ void Fields::numberList(const char* key, std::vector<double>& out, double lo, do
   std::vector<double> list;
   for (const auto& e : s) {
     double d = 0.0;
-    if (!e.IsScalar() || !parseDecimal(trim(e.Scalar()), d) || (lo_open ? d <= lo : d < lo) ||
+    if (!isPlainScalar(e) || !parseDecimal(trim(e.Scalar()), d) || (lo_open ? d <= lo : d < lo) ||
         d > hi)
       fail(key, what + (e.IsScalar() ? ", got " + quote(e.Scalar()) : std::string()));
     list.push_back(d);
@@ -172,7 +174,7 @@ void Fields::integerList(const char* key, std::vector<int>& out, int lo, int hi,
   std::vector<int> list;
   for (const auto& e : s) {
     std::int64_t k = 0;
-    if (!e.IsScalar() || !parseInteger(trim(e.Scalar()), lo, hi, k))
+    if (!isPlainScalar(e) || !parseInteger(trim(e.Scalar()), lo, hi, k))
       fail(key, what + (e.IsScalar() ? ", got " + quote(e.Scalar()) : std::string()));
     list.push_back(static_cast<int>(k));
   }

@@ -11,4 +11,8 @@ namespace sitenav::detail {
 /// than 64 levels, or a key given twice in one mapping (yaml-cpp would keep the first silently).
 YAML::Node loadYaml(const std::string& text, const std::string& source);
 
+/// A scalar written plain (`2.0`), not quoted (`"2.0"`, `'2.0'`): numbers must be numbers, a
+/// quoted one is a string (yaml-cpp tags quoted scalars "!").
+inline bool isPlainScalar(const YAML::Node& node) { return node.IsScalar() && node.Tag() != "!"; }
+
 }  // namespace sitenav::detail

@@ -108,6 +108,8 @@ namespace {
 void thinTrace(SimResult& r, double spacing) {
   r.estimates.clear();
   r.estimates.shrink_to_fit();
+  r.estimate_covariances.clear();
+  r.estimate_covariances.shrink_to_fit();
   if (r.trace.size() < 3) return;
   std::vector<TraceRow> kept{r.trace.front()};
   const double s2 = spacing * spacing;

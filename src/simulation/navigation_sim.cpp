@@ -138,6 +138,9 @@ SimResult simulateNavigation(const NavigationProblem& problem, const SimulationC
     if (config.record_trace) {
       r.trace.push_back({t, s.pose.x, s.pose.y, s.pose.yaw, s.speed, s.steering});
       r.estimates.push_back(in.estimate.pose);
+      r.estimate_covariances.push_back(in.estimate.covariance);
+      if (r.nav_states.empty() || r.nav_states.back().second != toString(out.state))
+        r.nav_states.emplace_back(t, toString(out.state));
     }
     if (const PathFollower* f = nav.follower(); f && !f->trajectory().empty()) {
       // Lateral error of the TRUE rear axle against the segment the follower drives.

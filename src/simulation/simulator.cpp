@@ -122,6 +122,7 @@ SimResult simulate(const SimulationProblem& problem, const SimulationConfig& con
       if (config.record_trace) {
         r.trace.push_back({t, s.pose.x, s.pose.y, s.pose.yaw, s.speed, s.steering});
         r.estimates.push_back(est.pose);
+        r.estimate_covariances.push_back(est.covariance);
       }
       // Lateral error of the TRUE rear axle against the segment the follower drives.
       // The follower's trajectory: the plan and any re-approach it appended.

@@ -1,6 +1,8 @@
 """The Python module sitenav: maps, planner, results, simulation, errors, the GIL."""
 import json
 import math
+import pathlib
+import resource
 import re
 import threading
 import time
@@ -116,7 +118,7 @@ def test_bad_inputs_raise_value_error():
         p.plan(start=(20, 20, 0), goal=(30, 20, 0), time_budget_s=-1)
     with pytest.raises(ValueError, match="start"):
         p.plan(start=(math.nan, 20, 0), goal=(30, 20, 0))
-    with pytest.raises(ValueError, match="invalid_input"):
+    with pytest.raises(ValueError, match=r"start: \(500, 20\) lies outside the map \(x in \[0, 60\] m"):
         p.plan(start=(500, 20, 0), goal=(30, 20, 0))
     with pytest.raises(ValueError, match="runs"):
         sitenav.simulate(str(FIG13), runs=0)
@@ -212,3 +214,169 @@ def test_paths_may_be_pathlib_paths():
     assert sitenav.simulate(pathlib.Path(FIG13))["status"] == "reached"
     with pytest.raises(ValueError, match="path"):
         sitenav.load_map(3)
+
+
+# --- issue 27: a complete module ---------------------------------------------------------------
+
+def test_simulate_from_objects_is_the_scenario_file(cli, tmp_path):
+    # fig13_parallel.yaml given as objects: the same run, row for row.
+    m = sitenav.load_map(str(ROOT / "scenarios/paper/maps/fig13_parallel.grid"))
+    res = sitenav.simulate(m, (25.0, 20.0, 0.0), (25.0, 25.0, 0.0),
+                           planner={"trajectory": {"curve_shortcut": False}},
+                           localization={"mode": "exact"},
+                           simulation={"dt_s": 0.01, "max_time_s": 300, "seed": 1})
+    out = tmp_path / "result.json"
+    run_cli(cli, "simulate", FIG13, "-o", out)
+    want = json.loads(out.read_text())
+    assert isinstance(res, dict) and isinstance(res, sitenav.SimulationResult)
+    assert set(want) == set(res)  # the same fields as result.json
+    for key in want:
+        if key not in ("trace", "estimates", "planning_time_ms"):
+            assert res[key] == want[key], key
+    assert np.array_equal(res["trace"], np.array(want["trace"], dtype=float))
+
+
+def test_simulate_from_objects_with_a_vehicle_events_and_movers():
+    m = sitenav.load_map(str(ROOT / "scenarios/paper/maps/fig12b_passages.grid"))
+    res = sitenav.simulate(
+        m, (15.0, 40.0, 0.0), (125.0, 40.0, 0.0), vehicle=str(ROOT / "vehicles/thor.yaml"),
+        localization={"mode": "ekf", "gps_sigma_m": 0.5}, seed=2,
+        events=[{"t": 5.0, "add_box": {"x": 60.0, "y": 40.0, "yaw_deg": 0, "length": 6.0, "width": 10.0}},
+                {"t": 200.0, "remove_box": 0}],
+        movers=[{"length": 8.0, "width": 3.0, "speed": 2.0, "start_t": 5.0, "loop": True,
+                 "path": [[100.0, 5.0], [100.0, 75.0]]}])
+    assert res["status"] == "reached" and res["replans"] >= 1 and res["events_seen"] >= 1
+    assert res["replan_records"][0]["reason"] == "blocked"
+    assert res["trace"].shape[1] == 6 and res["trace"].shape[0] > 100
+
+
+@pytest.mark.parametrize("kwargs, error, words", [
+    ({"localization": {"mode": "ekf", "gps_sigma_m": "1.0"}}, ValueError, ["localization.gps_sigma_m", "string"]),
+    ({"localization": {"mode": "ekf", "gps_sigma_m": math.nan}}, ValueError, ["localization", "NaN"]),
+    ({"localization": "ekf"}, TypeError, ["localization must be a dict"]),
+    ({"events": {"t": 1}}, TypeError, ["events must be a list"]),
+    ({"simulation": {"dt_s": 0.01, "max_time": 5}}, ValueError, ["simulation.max_time", "unknown key"]),
+    ({"seed": True}, TypeError, ["seed must be an integer"]),
+    ({"seed": 1.5}, TypeError, ["seed must be an integer"]),
+    ({"seed": -1}, ValueError, ["seed"]),
+    ({"runs": "3"}, TypeError, ["runs must be an integer"]),
+    ({"vehicle": {"defaults": "thor", "wheelbase": 1e-300}}, ValueError, ["vehicle", "wheelbase", "[0.05, 20]"]),
+])
+def test_simulate_from_objects_refuses_bad_settings_naming_them(kwargs, error, words):
+    m = sitenav.GridMap.from_array(yard())
+    with pytest.raises(error) as e:
+        sitenav.simulate(m, (15, 20, 0), (40, 20, 0), **kwargs)
+    for w in words:
+        assert w in str(e.value)
+
+
+def test_simulate_poses_are_checked():
+    m = sitenav.GridMap.from_array(yard())
+    with pytest.raises(ValueError, match=r"goal: \(500, 20\) lies outside the map"):
+        sitenav.simulate(m, (15, 20, 0), (500, 20, 0))
+    with pytest.raises(TypeError, match=r"start\[0\] must be a number"):
+        sitenav.simulate(m, ("15", 20, 0), (40, 20, 0))
+    with pytest.raises(TypeError, match="start and goal are required"):
+        sitenav.simulate(m)
+    with pytest.raises(TypeError, match="the settings are the file's"):
+        sitenav.simulate(str(FIG13), localization={"mode": "ekf"})
+
+
+def test_grid_map_save_and_load_round_trip(tmp_path):
+    occ = yard()
+    occ[10:14, 20:25] = True
+    m = sitenav.GridMap.from_array(occ, resolution=0.25, origin=(-3.5, 12.0))
+    for name in ("site.yaml", "site.grid"):
+        m.save(tmp_path / name)
+        back = sitenav.GridMap.load(str(tmp_path / name))
+        assert np.array_equal(back.to_array(), occ), name
+        assert (back.resolution, back.origin) == (0.25, (-3.5, 12.0)), name
+    assert (tmp_path / "site.pgm").exists()  # the ROS map's image beside its YAML
+    # The CLI reads what save wrote.
+    p = sitenav.Planner(sitenav.load_map(tmp_path / "site.yaml"))
+    assert p.map.width == 60
+    with pytest.raises(ValueError, match="writes a .yaml"):
+        m.save(tmp_path / "site.png")
+
+
+def test_from_array_takes_bool_or_uint8_zero_one_only():
+    ok = sitenav.GridMap.from_array(np.array([[0, 1], [1, 0]], dtype=np.uint8)).to_array()
+    assert ok.tolist() == [[False, True], [True, False]]
+    assert sitenav.GridMap.from_array([[True, False]]).to_array().tolist() == [[True, False]]
+    with pytest.raises(TypeError, match="occupied must be a bool array, or uint8 of 0 and 1.*threshold="):
+        sitenav.GridMap.from_array(np.array([[0.3, 0.0]]))
+    with pytest.raises(TypeError, match="got dtype int64"):
+        sitenav.GridMap.from_array(np.array([[0, 1]], dtype=np.int64))
+    with pytest.raises(ValueError, match=r"occupied: uint8 values must be 0 or 1, got 2 at \[0, 1\]"):
+        sitenav.GridMap.from_array(np.array([[0, 2]], dtype=np.uint8))
+    # A float image with the documented threshold= (occupied where value >= threshold).
+    img = np.array([[0.2, 0.7], [0.5, 0.49]])
+    assert sitenav.GridMap.from_array(img, threshold=0.5).to_array().tolist() == [[False, True], [True, False]]
+    with pytest.raises(ValueError, match=r"occupied: NaN or infinite value at \[0, 1\]"):
+        sitenav.GridMap.from_array(np.array([[0.3, math.nan]]), threshold=0.5)
+    with pytest.raises(TypeError, match="threshold must be a number"):
+        sitenav.GridMap.from_array(img, threshold="0.5")
+    # A view with strides (every other column, flipped rows) is read as it is, not as its buffer.
+    base = np.zeros((4, 6), dtype=bool)
+    base[0, 0] = True
+    assert sitenav.GridMap.from_array(base[::-1, ::2]).to_array()[3, 0]
+
+
+def test_from_array_refuses_a_huge_array_before_copying_it():
+    huge = np.broadcast_to(np.bool_(False), (100_000, 100_000))  # 10^10 cells, no memory
+    before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss  # [KiB]
+    with pytest.raises(ValueError, match="occupied: of 100000 x 100000 cells is too large"):
+        sitenav.GridMap.from_array(huge)
+    grown = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss - before
+    assert grown < 100_000, f"{grown} KiB more: the array was copied"
+
+
+@pytest.mark.parametrize("call, error, words", [
+    (lambda m: sitenav.GridMap.from_array(yard(), resolution="2.0"), TypeError, ["resolution must be a number", "str"]),
+    (lambda m: sitenav.GridMap.from_array(yard(), resolution=True), TypeError, ["resolution must be a number", "bool"]),
+    (lambda m: sitenav.GridMap.from_array(yard(), origin=(0, "1")), TypeError, ["origin[1] must be a number"]),
+    (lambda m: sitenav.Planner(m, config={"gear_change_cost": "2.0"}), ValueError,
+     ["config: gear_change_cost: expected a number, got the string '2.0'"]),
+    (lambda m: sitenav.Planner(m, vehicle={"defaults": "thor", "width": "2.5"}), ValueError, ["vehicle: width"]),
+    (lambda m: sitenav.Planner(m).plan(("25", 20, 0), (30, 20, 0)), TypeError, ["start[0] must be a number"]),
+    (lambda m: sitenav.Planner(m).plan((25, 20, 0), (30, 20, 0), time_budget_s="1"), TypeError,
+     ["time_budget_s must be a number"]),
+    (lambda m: sitenav.Planner(m).plan((25, 20, 0), (30, 20, 0), time_budget_s=True), TypeError,
+     ["time_budget_s must be a number"]),
+    (lambda m: sitenav.Planner(m).plan("25,20,0", (30, 20, 0)), TypeError, ["start must be (x [m], y [m], yaw [rad])"]),
+])
+def test_numbers_must_be_numbers(call, error, words):
+    with pytest.raises(error) as e:
+        call(sitenav.GridMap.from_array(yard()))
+    for w in words:
+        assert w in str(e.value), str(e.value)
+
+
+def test_type_stubs_are_installed_beside_the_module_and_complete():
+    import ast
+    stub = pathlib.Path(sitenav.__file__).with_name("sitenav.pyi")
+    assert stub.exists(), stub
+    tree = ast.parse(stub.read_text())
+    declared = {n.name for n in tree.body if isinstance(n, (ast.ClassDef, ast.FunctionDef))}
+    declared |= {t.id for n in tree.body if isinstance(n, ast.AnnAssign) for t in [n.target]}
+    public = {n for n in dir(sitenav) if not n.startswith("_")}
+    assert public <= declared | {"annotations"}, public - declared
+    classes = {n.name: n for n in tree.body if isinstance(n, ast.ClassDef)}
+    for cls in ("GridMap", "PlanResult", "Planner", "SimulationResult"):
+        members = {f.name for f in classes[cls].body if isinstance(f, ast.FunctionDef)}
+        real = {n for n in dir(getattr(sitenav, cls)) if not n.startswith("_")}
+        assert real - {"clear", "copy", "fromkeys", "get", "items", "keys", "pop", "popitem",
+                       "setdefault", "update", "values"} <= members, (cls, real - members)
+
+
+def test_to_mcap_writes_logs(tmp_path):
+    m = sitenav.load_map(str(FIG14_MAP))
+    r = sitenav.Planner(m).plan((25, 20, 0), (25, 25, math.pi))
+    r.to_mcap(tmp_path / "plan.mcap")
+    data = (tmp_path / "plan.mcap").read_bytes()
+    assert data[:8] == b"\x89MCAP0\r\n" and data[-8:] == b"\x89MCAP0\r\n"
+    run = sitenav.simulate(str(FIG13))
+    run.to_mcap(str(tmp_path / "run.mcap"))
+    assert (tmp_path / "run.mcap").stat().st_size > 100_000
+    with pytest.raises(ValueError, match="only a single run"):
+        sitenav.simulate(str(FIG13), runs=2).to_mcap(tmp_path / "mc.mcap")

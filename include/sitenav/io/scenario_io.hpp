@@ -69,6 +69,14 @@ Scenario loadScenario(const std::string& path);
 Scenario parseScenario(const std::string& yaml_text, const std::string& source,
                        const std::string& base_dir);
 
+/// A scenario given in parts (the Python module's simulate(map, start, goal, ...)): the exact
+/// poses and the text of a mapping with the other scenario keys (vehicle, planner, controller,
+/// localization, simulation, events, movers, perception, navigation; none required), read as a
+/// scenario file's. The map is given to prepareScenario(scenario, map). \throws InputError
+/// naming `source` and the key.
+Scenario parseScenarioSettings(const std::string& yaml_text, const std::string& source,
+                               const std::string& base_dir, const Pose2& start, const Pose2& goal);
+
 /// The `controller:` mapping: keys are ControllerConfig's member names; unknown keys, wrong
 /// types and out-of-range values throw InputError naming `source` and `controller.<key>`.
 ControllerConfig readControllerConfig(const YAML::Node& node, const std::string& source,

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "sitenav/core/vehicle.hpp"
@@ -107,7 +108,12 @@ struct SimResult {
   std::vector<Trajectory> plans;             ///< every plan driven (pictures), the first included
   std::vector<TraceRow> trace;               ///< at the controller rate
   std::vector<Pose2> estimates;              ///< the estimated pose for every trace row
-  std::vector<GpsFix> gps_fixes;             ///< when record_gps
+  /// The estimate's covariance (x, y, yaw) for every trace row (logs: io/foxglove_log.hpp).
+  std::vector<Eigen::Matrix3d> estimate_covariances;
+  /// A changing site, with the trace: the Navigator's state (navigation/navigator.hpp toString)
+  /// from each time it changed, e.g. {12.5, "yielding"} (logs).
+  std::vector<std::pair<double, std::string>> nav_states;
+  std::vector<GpsFix> gps_fixes;  ///< when record_gps
 };
 
 /// Runs one closed-loop drive. Deterministic: the same problem and config give the same result,
