@@ -380,3 +380,20 @@ def test_to_mcap_writes_logs(tmp_path):
     assert (tmp_path / "run.mcap").stat().st_size > 100_000
     with pytest.raises(ValueError, match="only a single run"):
         sitenav.simulate(str(FIG13), runs=2).to_mcap(tmp_path / "mc.mcap")
+
+
+def test_the_readme_python_example_runs(tmp_path):
+    # The README's Python block, as written, in a folder with the repository's scenarios.
+    text = (ROOT / "README.md").read_text()
+    start = text.index("```python\nimport math, numpy")
+    block = text[start + len("```python\n"):text.index("```", start + 10)]
+    (tmp_path / "scenarios").symlink_to(ROOT / "scenarios")
+    import os
+    cwd = os.getcwd()
+    os.chdir(tmp_path)
+    try:
+        exec(compile(block, "README.md", "exec"), {})
+    finally:
+        os.chdir(cwd)
+    assert (tmp_path / "site.yaml").exists() and (tmp_path / "site.pgm").exists()
+    assert (tmp_path / "plan.mcap").stat().st_size > 1000 and (tmp_path / "run.mcap").stat().st_size > 1000
