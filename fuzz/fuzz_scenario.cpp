@@ -1,6 +1,7 @@
 // libFuzzer: scenario YAML (every section: map, poses, vehicle path, planner, controller,
-// localization, simulation). Relative paths resolve into a folder that does not exist, so a
-// `vehicle:` key is read (and refused) through the bounded reader like any other file.
+// localization, simulation), and as the settings of simulate(map, start, goal, ...). Relative paths
+// resolve into a folder that does not exist, so a `vehicle:` key is read (and refused) through the
+// bounded reader like any other file.
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -21,6 +22,15 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
           sc.simulation.max_time / sc.simulation.dt <= 1e7))
       __builtin_trap();
     if (!(sc.trajectory.check_spacing_m >= 0.001 && sc.trajectory.curve_waypoint_spacing_m >= 0.05))
+      __builtin_trap();
+  } catch (const sitenav::InputError&) {
+  }
+  // The same text as the settings of simulate(map, start, goal, ...) (the Python module).
+  try {
+    const sitenav::io::Scenario sc =
+        sitenav::io::parseScenarioSettings(text, "fuzz", "/nonexistent-sitenav-fuzz",
+                                           sitenav::Pose2{1, 2, 0}, sitenav::Pose2{3, 4, 0});
+    if (!(sc.start.x == 1 && sc.goal.y == 4 && sc.simulation.dt >= 1e-4 && sc.simulation.dt <= 0.1))
       __builtin_trap();
   } catch (const sitenav::InputError&) {
   }
