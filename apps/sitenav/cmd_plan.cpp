@@ -12,6 +12,7 @@
 #include "commands.hpp"
 #include "sitenav/io/config_io.hpp"
 #include "sitenav/io/error.hpp"
+#include "sitenav/io/foxglove_log.hpp"
 #include "sitenav/io/map_io.hpp"
 #include "sitenav/io/numbers.hpp"
 #include "sitenav/io/plan_json.hpp"
@@ -24,7 +25,7 @@ namespace sitenav::cli {
 namespace {
 
 struct PlanOptions {
-  std::string map, start, goal, vehicle, config, output, image, queries, csv, time_budget;
+  std::string map, start, goal, vehicle, config, output, image, queries, csv, time_budget, mcap;
   bool cells = false;  ///< --start / --goal in map cells (column, row from the top)
 };
 
@@ -53,18 +54,24 @@ void drawPlan(const std::string& path, const PlanningMap& pm, const PlanResult& 
   view.pixels_per_metre = std::clamp(1400.0 / span, 1.0, 400.0);
   char line[256];
   std::vector<std::string> cap;
-  std::snprintf(line, sizeof line, "plan: %s  %.1f m  %d gear change(s)  (%s)", toString(r.status),
-                r.stats.length_m, r.stats.direction_changes, toString(r.strategy));
+  if (r)
+    std::snprintf(line, sizeof line, "plan: %s  %.1f m  %d gear change(s)  (%s)",
+                  toString(r.status), r.stats.length_m, r.stats.direction_changes,
+                  toString(r.strategy));
+  else  // no length to show: the status and the reason, the message below
+    std::snprintf(line, sizeof line, "plan: %s (%s)", toString(r.status), toString(r.reason));
   cap.emplace_back(line);
   if (r) {
     std::snprintf(line, sizeof line, "max |k| %.3f 1/m (limit %.3f)  min clearance %.2f m",
                   r.stats.max_abs_curvature, v.maxCurvature(), r.stats.min_clearance_m);
     cap.emplace_back(line);
   } else {
-    cap.push_back(r.message.substr(0, 110));
+    cap.push_back(r.message);
   }
-  // Title, legend and scale bar in bands around the map: none of them hides the start or target.
-  render::Canvas canvas(path, view, render::Frame::standard(static_cast<int>(cap.size())));
+  // Title, legend and scale bar in bands around the map: none of them hides the start or target;
+  // the caption wrapped to the picture's width, whole.
+  const render::FittedCaption fitted = render::fitCaption(view, cap);
+  render::Canvas canvas(path, view, fitted.frame);
   canvas.drawCellGrid(m);
   canvas.drawMap(m, &pm.grown(), &pm.blocks());
   // The footprint at each lattice waypoint (as in the paper's Figs. 12-14), light.
@@ -79,7 +86,7 @@ void drawPlan(const std::string& path, const PlanningMap& pm, const PlanResult& 
   canvas.drawWaypoints(r.segments, 3.0);
   canvas.drawPose(start, v, render::colors::kStart, 2.5);
   canvas.drawPose(goal, v, render::colors::kTarget, 2.5);
-  canvas.drawCaption(cap);
+  canvas.drawCaption(fitted.lines);
   using render::Swatch;
   std::vector<render::LegendEntry> legend = render::mapLegend(true, true, pm.blockSize());
   legend.insert(legend.end(), {{"forward (spline, waypoints)", render::colors::kForward},
@@ -107,10 +114,8 @@ struct Site {
 Site prepareSite(const PlanOptions& o) {
   Site site;
   if (!o.vehicle.empty()) site.vehicle = loadVehicleFile(o.vehicle);
-  PlannerConfig config;
+  PlannerConfig config;  // unset margins are the machine's (PlannerConfig, TrajectoryConfig)
   TrajectoryConfig tconfig;
-  applyVehicleMargins(site.vehicle, config,
-                      tconfig);  // the machine's margin; --config may override
   if (!o.config.empty()) loadPlannerSettingsFile(o.config, config, tconfig);
   if (!o.time_budget.empty()) {
     double s = 0.0;
@@ -120,20 +125,21 @@ Site prepareSite(const PlanOptions& o) {
     config.time_budget_s = s;
   }
   GridMap map = loadMap(o.map);
-  try {
-    site.map = std::make_shared<const PlanningMap>(std::move(map), site.vehicle, config);
+  try {  // the library's one way in (the README's Embedding example does the same)
+    site.planner = std::make_unique<Planner>(std::move(map), site.vehicle, config, tconfig);
   } catch (const std::invalid_argument& e) {
     throw InputError(o.config.empty() ? o.map : o.config, e.what());
   }
-  site.planner = std::make_unique<Planner>(site.map, config, tconfig);
+  site.map = site.planner->mapPtr();
   return site;
 }
 
 // `--queries Q.csv --csv OUT.csv`: every query on the site prepared once, a row each.
 int runBatch(const PlanOptions& o) {
   requireOption("--csv", o.csv);
-  if (!o.start.empty() || !o.goal.empty() || !o.output.empty() || !o.image.empty())
-    throw InputError("--queries", "cannot be combined with --start, --goal, -o or --image");
+  if (!o.start.empty() || !o.goal.empty() || !o.output.empty() || !o.image.empty() ||
+      !o.mcap.empty())
+    throw InputError("--queries", "cannot be combined with --start, --goal, -o, --image or --mcap");
   if (o.cells) throw InputError("--cells", "goes with --start and --goal, not with --queries");
   const std::vector<io::PlanQuery> queries = io::loadQueryCsv(o.queries);
   const Site site = prepareSite(o);
@@ -176,10 +182,13 @@ int runPlan(const PlanOptions& o) {
     start = {s.x(), s.y(), start.yaw};
     goal = {g.x(), g.y(), goal.yaw};
   }
+  requireOnMap(site.map->original(), start.position(), "--start", o.map);
+  requireOnMap(site.map->original(), goal.position(), "--goal", o.map);
   const VehicleParams& vehicle = site.vehicle;
   const PlanResult r = site.planner->plan(start, goal);
   if (!o.output.empty()) writePlanJson(o.output, r);
   if (!o.image.empty()) drawPlan(o.image, *site.map, r, start, goal);
+  if (!o.mcap.empty()) io::writePlanMcap(o.mcap, *site.map, r, start, goal);
   std::printf("status %s\nreason %s\n%s\n", toString(r.status), toString(r.reason),
               r.message.c_str());
   if (r) {
@@ -222,6 +231,8 @@ void addPlanCommand(CLI::App& app, Runner& run) {
       "--start/--goal x,y are map cells: column, row from the top (MovingAI), the cell centre");
   sub->add_option("-o,--output", opts->output, "Write plan.json (docs/FORMATS.md)");
   sub->add_option("--image", opts->image, "Draw the plan (.png or .svg)");
+  sub->add_option("--mcap", opts->mcap,
+                  "Foxglove log of the plan (MCAP, JSON; /map /plan /tf /machine /events ...)");
   sub->add_option("--time-budget", opts->time_budget,
                   "One deadline for each query [s] (default 1, config key time_budget_s)");
   sub->add_option(

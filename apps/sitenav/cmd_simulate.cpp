@@ -19,6 +19,7 @@
 #include "commands.hpp"
 #include "progress.hpp"
 #include "sitenav/io/error.hpp"
+#include "sitenav/io/foxglove_log.hpp"
 #include "sitenav/io/map_io.hpp"
 #include "sitenav/io/monte_carlo_json.hpp"
 #include "sitenav/io/result_json.hpp"
@@ -42,6 +43,7 @@ struct SimulateOptions {
   int threads = 0;
   std::string output;
   std::string image;
+  std::string mcap;
 };
 
 // One run (with its estimate and GPS fixes when localization is noisy) or, with several runs,
@@ -72,7 +74,8 @@ void drawRuns(const std::string& path, const PlanningMap& pm, const PlanResult& 
   // About 1000 px across the drive; the caption, legend and scale bar go in bands around it.
   const Vec2 extent = view.max - view.min;
   view.pixels_per_metre = std::clamp(1000.0 / std::max(extent.x(), extent.y()), 3.0, 24.0);
-  render::Canvas c(path, view, render::Frame::standard(2));
+  const render::FittedCaption fitted = render::fitCaption(view, {sc.source, caption});
+  render::Canvas c(path, view, fitted.frame);
   c.drawCellGrid(pm.original(), render::colors::kCellGrid, 10.0);
   c.drawMap(pm.original(), &pm.grown(), &pm.blocks());
   const bool noisy = sc.simulation.localization != LocalizationMode::Exact;
@@ -134,7 +137,7 @@ void drawRuns(const std::string& path, const PlanningMap& pm, const PlanResult& 
   if (c.pixelsPerMetre() * pm.original().resolution() >= 10.0)
     legend.push_back({"cell grid", render::colors::kCellGrid});
   c.drawLegend(legend);
-  c.drawCaption({sc.source, caption});
+  c.drawCaption(fitted.lines);
   c.drawScaleBar();
   c.finish();
 }
@@ -160,6 +163,8 @@ int runSimulate(const SimulateOptions& opt) {
       throw InputError("--image", "draws at most " + std::to_string(kMaxDrawnRuns) +
                                       " runs, --runs is " + std::to_string(opt.runs));
   }
+  if (!opt.mcap.empty() && opt.runs > 1)
+    throw InputError("--mcap", "logs one run: give --runs 1 (or leave --runs out)");
   io::Scenario sc = io::loadScenario(opt.scenario);
   if (opt.seed_given) sc.simulation.seed = opt.seed;
   io::PreparedScenario prepared = io::prepareScenario(sc);
@@ -203,6 +208,7 @@ int runSimulate(const SimulateOptions& opt) {
 
   const SimResult r = io::driveScenario(sc, prepared, !opt.image.empty());
   if (!opt.output.empty()) io::writeResultJson(opt.output, r, true);
+  if (!opt.mcap.empty()) io::writeRunMcap(opt.mcap, sc, prepared, r);
   if (!opt.image.empty())
     drawRuns(opt.image, *prepared.planning_map, plan, sc, {&r}, runCaption(sc, r));
   std::printf(
@@ -229,6 +235,9 @@ void addSimulateCommand(CLI::App& app, Runner& run) {
                   "Worker threads for --runs, 0..256 (0 = all cores)");
   sub->add_option("-o,--output", opt->output, "result.json to write");
   sub->add_option("--image", opt->image, "Picture of the run (.png or .svg)");
+  sub->add_option("--mcap", opt->mcap,
+                  "Foxglove log of the run (MCAP: /map /plan /tf /machine /estimate /movers "
+                  "/boxes /events; one run)");
   sub->callback([&run, opt] {
     run = [opt] {
       SimulateOptions& o = *opt;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <mutex>
 #include <sstream>
@@ -38,6 +39,54 @@ using detail::fmt;
 
 bool curveConfigValid(const TrajectoryConfig& tc);
 
+// A length for messages: three decimals, or %g where that would print hundreds of digits.
+std::string metres(double v, int prec = 3) {
+  if (std::abs(v) < 1e6) return fmt(v, prec);
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
+
+std::string place(const Vec2& p) { return "(" + fmt(p.x()) + ", " + fmt(p.y()) + ")"; }
+std::string place(const Pose2& p) { return place(p.position()); }
+
+// Where the footprint at `p` comes nearest to, or goes deepest into, an obstacle: the centre of
+// that obstacle cell (one outside the map when `outside`), searched `reach` [m] around it.
+struct ObstaclePlace {
+  Vec2 at = Vec2::Zero();
+  bool outside = false;
+};
+ObstaclePlace nearestObstacle(const FootprintChecker& checker, const Pose2& p, double reach) {
+  const GridMap& m = checker.map();
+  Vec2 lo = Vec2::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+  for (const Vec2& c : checker.vehicle().footprint(p)) lo = lo.cwiseMin(c), hi = hi.cwiseMax(c);
+  const Vec2 pad = Vec2::Constant(std::min(reach, 1e3) + m.resolution());
+  const Cell a = m.worldToCell(lo - pad), b = m.worldToCell(hi + pad);  // clamped to [-1, n]
+  const AxlePose axle = AxlePose::of(p);
+  ObstaclePlace out;
+  double best = std::numeric_limits<double>::infinity();
+  for (int j = a.j; j <= b.j; ++j)
+    for (int i = a.i; i <= b.i; ++i) {
+      if (!m.occupied(i, j)) continue;  // outside the map counts as occupied
+      const double d = checker.squareDistance(axle, m.cellCenter(i, j));
+      if (d < best) best = d, out = {m.cellCenter(i, j), !m.inside(i, j)};
+    }
+  return out;
+}
+
+// An end pose's footprint that keeps only `c` [m] (negative: an overlap), at `at`.
+std::string footprintText(const char* name, double c, const ObstaclePlace& at) {
+  const std::string what = at.outside ? "the map's edge" : "an obstacle";
+  std::string s = std::string("the ") + name + " footprint ";
+  if (c < -5e-4)
+    s += "overlaps " + what + " by " + metres(-c) + " m at " + place(at.at);
+  else if (c <= 5e-4)
+    s += "touches " + what + " at " + place(at.at);
+  else
+    s += "is only " + metres(c, 4) + " m from " + what + " at " + place(at.at);
+  return s;
+}
+
 std::string splineMessage(const PlanResult& r) {
   return std::to_string(r.trajectory.segments().size()) + " segment(s), " +
          fmt(r.stats.length_m, 1) + " m, min clearance " + fmt(r.stats.min_clearance_m) + " m" +
@@ -47,7 +96,7 @@ std::string splineMessage(const PlanResult& r) {
 bool trajectoryConfigValid(const TrajectoryConfig& tc) {
   return tc.curvature_margin > 0.0 && tc.curvature_margin <= 1.0 && tc.check_spacing_m > 0.0 &&
          tc.resample_spacing_m > 0.0 && tc.waypoint_spacing_m > 0.0 &&
-         tc.required_clearance_m >= 0.0 && tc.max_replans >= 0 &&
+         tc.required_clearance_m.value_or(0.0) >= 0.0 && tc.max_replans >= 0 &&
          tc.max_local_repairs.value_or(0) >= 0 && tc.reweight_factor > 1.0 && curveConfigValid(tc);
 }
 
@@ -61,14 +110,21 @@ bool curveConfigValid(const TrajectoryConfig& tc) {
 
 }  // namespace
 
+Planner::Planner(GridMap map, const VehicleParams& vehicle, const PlannerConfig& config,
+                 TrajectoryConfig trajectory)
+    : Planner(std::make_shared<const PlanningMap>(std::move(map), vehicle, config), config,
+              std::move(trajectory)) {}
+
 Planner::Planner(std::shared_ptr<const PlanningMap> map, SearchConfig config,
                  TrajectoryConfig trajectory, std::shared_ptr<const FootprintChecker> checker)
     : config_(config), traj_config_(std::move(trajectory)) {
-  // The spline repair's defaults depend on whether the curves come first (SplineConfig).
+  // The spline repair's defaults depend on whether the curves come first (SplineConfig); the
+  // required clearance, unset, is the machine's margin.
   traj_config_.resolveRepairDefaults(traj_config_.curve_shortcut);
   space_ = std::make_shared<const ConfigurationSpace>(
       std::move(map), traj_config_.fallback_block_divisors, traj_config_.fallback_block_increments,
       std::move(checker));
+  traj_config_.required_clearance_m = traj_config_.requiredClearance(space_->map().vehicle());
   if (!trajectoryConfigValid(traj_config_)) config_error_ = "invalid trajectory configuration";
   buildStrategies();
   workspaces_ = std::make_shared<WorkspacePool>();
@@ -185,7 +241,7 @@ TrajectoryCheck Planner::verify(const Trajectory& traj) const {
   const TrajectoryConfig& tc = traj_config_;
   TrajectoryCheckOptions opt;  // max_curvature 0: the machine's limit
   opt.spacing = tc.check_spacing_m;
-  opt.required_clearance_m = tc.required_clearance_m;
+  opt.required_clearance_m = requiredClearance();
   TrajectoryCheck check = space_->checker().check(traj, opt);
   if (!check.clearanceOk()) return check;
   // Between two checked poses (at most `spacing` apart) every footprint point moves at most
@@ -213,7 +269,7 @@ CurveRules Planner::curveRules(double radius_factor) const {
   const TrajectoryConfig& tc = traj_config_;
   CurveRules rules;
   rules.radius = radius_factor * space_->checker().vehicle().minTurningRadius();
-  rules.clearance_m = tc.required_clearance_m + tc.curve_clearance_margin_m;
+  rules.clearance_m = requiredClearance() + tc.curve_clearance_margin_m;
   // The trajectory passes exactly through the curves' end poses: no spline margin there.
   rules.end_relief_m = tc.curve_clearance_margin_m;
   rules.end_taper_m = curveWaypointSpacing();
@@ -244,36 +300,47 @@ std::optional<PlanResult> Planner::checkEnds(const Pose2& start, const Pose2& go
     r.message = std::move(msg);
     return std::optional<PlanResult>(std::move(r));
   };
+  // Both ends are examined and every problem is reported; the first decides the status.
+  std::optional<PlanReason> first;
+  std::string msg;
+  const auto note = [&](PlanReason why, const std::string& text) {
+    if (!first) first = why;
+    msg += (msg.empty() ? "" : "; ") + text;
+  };
   const GridMap& m = space_->map().original();
-  for (const auto& [p, name] : {std::pair{&start, "start"}, std::pair{&goal, "goal"}}) {
+  for (const auto& [p, name] : {std::pair{&start, "start"}, std::pair{&goal, "target"}}) {
     if (!(std::isfinite(p->x) && std::isfinite(p->y) && std::isfinite(p->yaw)))
-      return decided(PlanStatus::InvalidInput, PlanReason::InvalidPose,
-                     std::string(name) + " pose is not finite");
-    if (!m.inside(m.worldToCell(p->position())))
-      return decided(PlanStatus::InvalidInput, PlanReason::OutsideMap,
-                     std::string(name) + " position lies outside the map");
+      note(PlanReason::InvalidPose, std::string("the ") + name + " pose is not finite");
+    else if (!m.inside(m.worldToCell(p->position())))
+      note(PlanReason::OutsideMap, std::string("the ") + name + " position " + place(*p) +
+                                       " lies outside the map (" + m.extentText() + ")");
   }
-  if (m.occupiedAt(start.position()))
-    return decided(PlanStatus::StartOccupied, PlanReason::StartCellOccupied,
-                   "the start position lies in an obstacle");
-  if (m.occupiedAt(goal.position()))
-    return decided(PlanStatus::GoalOccupied, PlanReason::GoalCellOccupied,
-                   "the target position lies in an obstacle");
+  if (first) return decided(PlanStatus::InvalidInput, *first, msg);
   // The end poses are fixed: if their footprints are too close, no search can help. Every
   // trajectory passes through them, and its proof (verify) needs its finest margin there too.
-  const double required = traj_config_.required_clearance_m;
-  const double end_required = required + fineMargin();
-  const std::string need = " m from an obstacle (required > " + fmt(required) + " m, and " +
-                           fmt(1000.0 * fineMargin(), 1) +
-                           " mm more to prove the trajectory clear)";
-  const double cs = space_->checker().clearance(start, required + 1.0);
-  if (cs <= end_required)
-    return decided(PlanStatus::StartOccupied, PlanReason::StartFootprintTooClose,
-                   "the start footprint is " + fmt(cs, 4) + need);
-  const double cg = space_->checker().clearance(goal, required + 1.0);
-  if (cg <= end_required)
-    return decided(PlanStatus::GoalOccupied, PlanReason::GoalFootprintBlocked,
-                   "the target footprint is " + fmt(cg, 4) + need);
+  const double required = requiredClearance();
+  double cs = 0.0;
+  for (const auto& [p, is_start] : {std::pair{&start, true}, std::pair{&goal, false}}) {
+    const char* name = is_start ? "start" : "target";
+    if (m.occupiedAt(p->position())) {
+      note(is_start ? PlanReason::StartCellOccupied : PlanReason::GoalCellOccupied,
+           std::string("the ") + name + " position " + place(*p) + " lies in an obstacle");
+      continue;
+    }
+    const double c = space_->checker().clearance(*p, required + 1.0);
+    if (is_start) cs = c;
+    if (c <= required + fineMargin())
+      note(is_start ? PlanReason::StartFootprintTooClose : PlanReason::GoalFootprintBlocked,
+           footprintText(name, c, nearestObstacle(space_->checker(), *p, std::max(c, 0.0))));
+  }
+  if (msg.find(" footprint ") != std::string::npos)  // the requirement, once
+    msg += " (a plan keeps more than " + metres(required) + " m, and " +
+           metres(1e3 * fineMargin(), 1) + " mm more to prove it clear)";
+  if (first) {
+    const bool start_fails =
+        *first == PlanReason::StartCellOccupied || *first == PlanReason::StartFootprintTooClose;
+    return decided(start_fails ? PlanStatus::StartOccupied : PlanStatus::GoalOccupied, *first, msg);
+  }
   // Already there (to rounding): nothing to drive.
   constexpr double kSamePosition = 1e-6;  // [m]
   constexpr double kSameYaw = 1e-6;       // [rad]

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <stdexcept>
 
@@ -39,6 +40,7 @@ struct Planner::Findings {
   /// The failure reported when no strategy succeeds: the lattice's (no_path until it ran).
   PlanResult failure;
   bool out_of_budget = false;  ///< some search stopped on its budget: a failure proves nothing
+  bool found_path = false;     ///< some strategy found a path whose trajectory failed the check
   std::string notes;           ///< why fallbacks failed, for the message
 };
 
@@ -71,6 +73,7 @@ class Planner::LatticeStrategy final : public Planner::Strategy {
     f.lattice_no_path = r.status == PlanStatus::NoPath;
     f.lattice_not_drivable = r.status == PlanStatus::Infeasible;
     f.invalid_input = r.status == PlanStatus::InvalidInput;
+    f.found_path = f.found_path || f.lattice_not_drivable;
     f.failure = r;
     return r;
   }
@@ -95,6 +98,7 @@ class Planner::HybridSearchStrategy final : public Planner::Strategy {
         hybridSearch(site.space_->checker(), site.curveRules(tc.curve_radius_factors.front()),
                      q.start, q.goal, hc, stop);
     r.stats.expansions = hs.expansions;
+    f.found_path = f.found_path || static_cast<bool>(hs);
     f.notes += "; " + (hs ? std::string("hybrid search: its path failed the trajectory check")
                           : hs.message);
     // A tiny slack: the shortcut re-derives each primitive as a Dubins path (rounding).
@@ -127,7 +131,7 @@ class Planner::BlockMapStrategy final : public Planner::Strategy {
   bool applies(const Planner&, const Findings& f) const override {
     return finer_ ? f.lattice_no_path || f.lattice_not_drivable : f.lattice_not_drivable;
   }
-  PlanResult run(const Planner& site, const Problem& q, Findings&,
+  PlanResult run(const Planner& site, const Problem& q, Findings& f,
                  const StopCondition& stop) const override {
     PlanResult none;
     for (const auto& fb : site.space_->fallbacks()) {
@@ -144,6 +148,7 @@ class Planner::BlockMapStrategy final : public Planner::Strategy {
       }
       none.stats.expansions += r.stats.expansions;
       none.stats.repairs += r.stats.repairs;
+      f.found_path = f.found_path || r.status == PlanStatus::Infeasible;
       if (r.status == PlanStatus::BudgetExhausted) none.status = PlanStatus::BudgetExhausted;
     }
     return none;
@@ -300,7 +305,7 @@ PlanResult Planner::plan(const Pose2& start, const Pose2& goal, const QueryOptio
       // The first failure: before any slower strategy, the 2-D proof that none can succeed.
       if (!reach_checked && si + 1 < list.size()) {
         reach_checked = true;
-        if (!space_->mayConnect(start, goal, traj_config_.required_clearance_m)) {
+        if (!space_->mayConnect(start, goal, requiredClearance())) {
           PlanResult u = unreachable(f, q.elapsedMs());
           u.stats.expansions = expansions;
           u.stats.repairs = repairs;
@@ -335,16 +340,44 @@ PlanResult Planner::unreachable(const Findings&, double elapsed_ms) const {
 
 PlanResult Planner::failure(Findings& f, bool expired, double elapsed_ms) const {
   PlanResult r = std::move(f.failure);
-  r.message += f.notes;
-  if (r.status != PlanStatus::InvalidInput && (expired || f.out_of_budget) &&
-      r.status != PlanStatus::BudgetExhausted) {
-    r.message = std::string(expired ? "the query's time budget ran out"
-                                    : "a search ran out of its budget") +
-                " (the lattice gave " + toString(r.status) + ": " + r.message + ")";
-    r.status = PlanStatus::BudgetExhausted;
+  if (r.status != PlanStatus::InvalidInput) {
+    // One status for what the strategies together found, and a message that leads with it.
+    std::string details = r.message.empty() ? std::string() : "lattice: " + r.message;
+    details += details.empty() && f.notes.size() > 2 ? f.notes.substr(2) : f.notes;
+    const bool grown_end =
+        r.status == PlanStatus::StartOccupied || r.status == PlanStatus::GoalOccupied;
+    std::string lead;
+    if (expired) {
+      r.status = PlanStatus::BudgetExhausted;
+      r.reason = PlanReason::Deadline;
+      char budget[32];
+      std::snprintf(budget, sizeof budget, "%g", config_.time_budget_s);
+      lead = std::string("the query's time budget of ") + budget +
+             " s ran out before a plan was found";
+      if (details.empty()) details = "no strategy had time to run";
+    } else if (f.out_of_budget || r.status == PlanStatus::BudgetExhausted) {
+      r.status = PlanStatus::BudgetExhausted;
+      r.reason = PlanReason::Budget;
+      lead = "a search ran out of its budget before a plan was found";
+    } else if (f.found_path) {
+      r.status = PlanStatus::Infeasible;
+      r.reason = PlanReason::NoDrivableTrajectory;
+      lead =
+          "no drivable trajectory: paths were found, but none keeps the clearance and the "
+          "steering limit";
+    } else if (grown_end) {
+      r.reason = defaultReason(r.status);
+      lead = std::string("the ") + (r.status == PlanStatus::StartOccupied ? "start" : "target") +
+             " lies in the grown obstacles and no other strategy found a plan";
+    } else {
+      r.status = PlanStatus::NoPath;
+      r.reason = PlanReason::Unreachable;
+      lead = "no path: no strategy found a path";
+    }
+    r.message = lead + (details.empty() ? "" : " (" + details + ")");
+  } else {
+    r.reason = defaultReason(r.status);
   }
-  r.reason = r.status == PlanStatus::BudgetExhausted && expired ? PlanReason::Deadline
-                                                                : defaultReason(r.status);
   r.strategy = PlanStrategy::None;
   r.trajectory = Trajectory();
   r.stats.planning_time_ms = elapsed_ms;

@@ -181,6 +181,7 @@ SimResult simulate(const SimulationProblem& problem, const SimulationConfig& con
       if (config.record_trace) {
         r.trace.push_back({t, s.pose.x, s.pose.y, s.pose.yaw, s.speed, s.steering});
         r.estimates.push_back(est.pose);
+        r.estimate_covariances.push_back(est.covariance);
       }
       truth.update(follower, c.segment, s, problem.controller, tally, r);
       done = touched(checker.get(), s.pose, config.clearance_cap, tally, status, r);

@@ -75,9 +75,10 @@ struct TrajectoryConfig : SplineConfig {
   HybridSearchConfig hybrid;  ///< its tunables (cell size, headings, step, budgets)
 };
 
-/// The machine's safety margin (VehicleParams::safety_margin_m) as the planner's: the region
-/// growing margin and the trajectory's required clearance. Call it before reading a planner
-/// config, so that the config may override either.
+/// Writes the machine's safety margin (VehicleParams::safety_margin_m) into both configs: the
+/// region growing margin and the trajectory's required clearance. Not needed to get them: an
+/// unset margin (the default) is the machine's wherever a vehicle is given (PlanningMap,
+/// Planner); this only spells it out, before a planner config that may override either.
 inline void applyVehicleMargins(const VehicleParams& vehicle, PlannerConfig& config,
                                 TrajectoryConfig& trajectory) {
   config.safety_margin = vehicle.safety_margin_m;
@@ -123,9 +124,19 @@ struct PlanResult {
 /// Plans on one prepared site; any number of threads may call plan() at once.
 class Planner {
  public:
-  /// `checker`: the verification checker of map->original() (e.g. one with a finite field cap,
-  /// for withChanges); null: one is built. \throws std::invalid_argument for a null map or a
-  /// checker of another size.
+  /// The planner of `vehicle` on `map`, prepared once (region growing and block maps,
+  /// PlanningMap): the one way to build a planner from a map, a machine and, optionally, a
+  /// planner settings file's configs (io: loadPlannerSettingsFile). The margins a config leaves
+  /// unset (safety_margin, required_clearance_m; the defaults) are the machine's
+  /// safety_margin_m, as in `sitenav plan`. \throws std::invalid_argument for an empty map or
+  /// settings the site preparation refuses.
+  Planner(GridMap map, const VehicleParams& vehicle, const PlannerConfig& config = {},
+          TrajectoryConfig trajectory = {});
+  /// A planner on a site prepared by the caller (e.g. shared by several planners): the search
+  /// settings `config`, the trajectory settings `trajectory` (an unset required_clearance_m is
+  /// the map's vehicle's safety_margin_m). `checker`: the verification checker of
+  /// map->original() (e.g. one with a finite field cap, for withChanges); null: one is built.
+  /// \throws std::invalid_argument for a null map or a checker of another size.
   explicit Planner(std::shared_ptr<const PlanningMap> map, SearchConfig config = {},
                    TrajectoryConfig trajectory = {},
                    std::shared_ptr<const FootprintChecker> checker = nullptr);
@@ -152,6 +163,8 @@ class Planner {
   const std::shared_ptr<const PlanningMap>& mapPtr() const { return space_->mapPtr(); }
   const SearchConfig& config() const { return config_; }
   const TrajectoryConfig& trajectoryConfig() const { return traj_config_; }
+  /// [m] the clearance every ok plan keeps (trajectoryConfig().required_clearance_m, resolved).
+  double requiredClearance() const { return *traj_config_.required_clearance_m; }
   const FootprintChecker& checker() const { return space_->checker(); }
   const std::shared_ptr<const FootprintChecker>& checkerPtr() const { return space_->checkerPtr(); }
   /// The full check of a trajectory, proven between its poses: contacts = poses within the
@@ -185,8 +198,10 @@ class Planner {
   /// curve strategies; hybrid_fallback false: hybrid_search): the list alone decides what runs.
   std::vector<PlanStrategy> runnable(const std::vector<PlanStrategy>& list) const;
   PlanResult unreachable(const Findings& f, double elapsed_ms) const;
-  /// The failure of a query no strategy solved: the lattice's status, or budget_exhausted when
-  /// a search stopped on its budget or the deadline (`expired`) ended the pipeline.
+  /// The failure of a query no strategy solved, one status for what they found together:
+  /// budget_exhausted when the deadline (`expired`) ended the pipeline or a search stopped on
+  /// its budget; infeasible when some strategy found a path whose trajectory failed the check
+  /// (Findings::found_path); the lattice's start / goal_occupied (grown ends); else no_path.
   PlanResult failure(Findings& f, bool expired, double elapsed_ms) const;
   void buildStrategies();  // strategies_ and list_, once per planner
   std::vector<Gear> arrivalGears() const;
