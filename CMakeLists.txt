@@ -94,6 +94,8 @@ if(SITENAV_BUILD_APPS AND NOT SITENAV_FUZZ AND NOT SITENAV_SANITIZE)
   target_link_libraries(closed_loop_eval PRIVATE sitenav sitenav_io CLI11::CLI11 yaml-cpp)
   add_executable(live_eval tools/live_eval.cpp)
   target_link_libraries(live_eval PRIVATE sitenav sitenav_io CLI11::CLI11 yaml-cpp)
+  add_executable(crossing_eval tools/crossing_eval.cpp)
+  target_link_libraries(crossing_eval PRIVATE sitenav sitenav_io CLI11::CLI11 yaml-cpp Threads::Threads)
 endif()
 
 # --- install: headers, libraries, the CLI and the CMake package sitenav::{sitenav,io,render} --

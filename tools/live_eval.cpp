@@ -27,50 +27,6 @@ using namespace sitenav;
 
 namespace {
 
-/// The template with the site's poses, map path and dynamics put in, as YAML text (a scenario
-/// `sitenav simulate` runs).
-std::string scenarioText(const YAML::Node& tmpl, const LiveScenario& s, const std::string& map) {
-  YAML::Node n = tools::withPoses(tmpl, map, s.start, s.goal);
-  YAML::Node events(YAML::NodeType::Sequence);
-  for (const SiteEvent& e : s.dynamics.events) {
-    YAML::Node ev;
-    ev["t"] = e.t;
-    if (e.add) {
-      YAML::Node b;
-      b["x"] = e.box.x;
-      b["y"] = e.box.y;
-      b["yaw_deg"] = rad2deg(e.box.yaw);
-      b["length"] = e.box.length;
-      b["width"] = e.box.width;
-      ev["add_box"] = b;
-    } else {
-      ev["remove_box"] = e.box_id;
-    }
-    events.push_back(ev);
-  }
-  if (events.size() > 0) n["events"] = events;
-  YAML::Node movers(YAML::NodeType::Sequence);
-  for (const Mover& m : s.dynamics.movers) {
-    YAML::Node y;
-    y["length"] = m.length;
-    y["width"] = m.width;
-    y["speed"] = m.speed;
-    y["start_t"] = m.start_t;
-    y["loop"] = m.loop;
-    YAML::Node path(YAML::NodeType::Sequence);
-    for (const Vec2& p : m.path) {
-      YAML::Node pt(YAML::NodeType::Sequence);
-      pt.push_back(p.x());
-      pt.push_back(p.y());
-      path.push_back(pt);
-    }
-    y["path"] = path;
-    movers.push_back(y);
-  }
-  if (movers.size() > 0) n["movers"] = movers;
-  return tools::emit(n);
-}
-
 double percentile(std::vector<double> v, double q) {
   if (v.empty()) return 0.0;
   std::sort(v.begin(), v.end());
@@ -178,10 +134,10 @@ int main(int argc, char** argv) {
           std::ofstream(std::filesystem::path(dump_dir) / (stem + ".grid"))
               << toAsciiGrid(site.map);
           std::ofstream(std::filesystem::path(dump_dir) / (stem + ".yaml"))
-              << scenarioText(tmpl, site, stem + ".grid") << '\n';
+              << tools::liveScenarioText(tmpl, site, stem + ".grid") << '\n';
         }
         io::Scenario sc =
-            io::parseScenario(scenarioText(tmpl, site, "generated.grid"), tmpl_path, ".");
+            io::parseScenario(tools::liveScenarioText(tmpl, site, "generated.grid"), tmpl_path, ".");
         sc.planner.time_budget_s = std::max(sc.planner.time_budget_s, 1.0);
         NavigationProblem p;
         p.map = std::make_shared<const GridMap>(site.map);

@@ -49,6 +49,30 @@ nlohmann::json runFieldsJson(const SimResult& r) {
                     {"ok", x.ok},
                     {"rejoined", x.rejoined}});
   j["replan_records"] = std::move(recs);
+  j["collision"] = nullptr;
+  if (r.collision) {
+    const CollisionRecord& c = *r.collision;
+    j["collision"] = {{"t", num(c.t)},       {"x", num(c.pose.x)},      {"y", num(c.pose.y)},
+                      {"yaw", num(c.pose.yaw)}, {"with", toString(c.with)}, {"index", c.index}};
+  }
+  nlohmann::json yields = nlohmann::json::array();
+  for (const YieldRecord& y : r.yield_records) {
+    nlohmann::json hold = nullptr;
+    if (y.hold_pose) hold = {num(y.hold_pose->x), num(y.hold_pose->y), num(y.hold_pose->yaw)};
+    yields.push_back({{"t_start", num(y.t_start)},
+                      {"t_end", num(y.t_end)},
+                      {"mover", y.mover},
+                      {"hold_pose", std::move(hold)},
+                      {"reason", toString(y.reason)}});
+  }
+  j["yield_records"] = std::move(yields);
+  j["closest_mover_approach"] = nullptr;
+  if (r.closest_mover_approach.mover >= 0)
+    j["closest_mover_approach"] = {{"t", num(r.closest_mover_approach.t)},
+                                   {"distance_m", num(r.closest_mover_approach.distance_m)},
+                                   {"mover", r.closest_mover_approach.mover}};
+  j["blocked_by_mover"] = r.blocked_by_mover >= 0 ? nlohmann::json(r.blocked_by_mover)
+                                                  : nlohmann::json(nullptr);
   j["final_pose"] = {num(r.final_pose.x), num(r.final_pose.y), num(r.final_pose.yaw)};
   j["final_estimate"] = {num(r.final_estimate.x), num(r.final_estimate.y),
                          num(r.final_estimate.yaw)};

@@ -186,12 +186,12 @@ void readEvents(const YAML::Node& list, const std::string& source, SiteDynamics&
 void readMovers(const YAML::Node& list, const std::string& source, SiteDynamics& d) {
   const Fields top(YAML::Node(YAML::NodeType::Map), source, "", false);
   if (!list.IsSequence())
-    top.fail("movers", "expected a list of { length, width, speed, start_t, loop, path }");
+    top.fail("movers", "expected a list of { length, width, speed, start_t, loop, path, max_speed, plan_known }");
   if (list.size() > 1000) top.fail("movers", "at most 1000 movers");
   for (std::size_t i = 0; i < list.size(); ++i) {
     const std::string name = "movers[" + std::to_string(i) + "]";
     const Fields f(list[i], source, name, false);
-    f.onlyKeys({"length", "width", "speed", "start_t", "loop", "path"});
+    f.onlyKeys({"length", "width", "speed", "start_t", "loop", "path", "max_speed", "plan_known"});
     f.requireKeys({"length", "width", "speed", "path"});
     Mover m;
     f.range("length", m.length, 0.0, 1e4, true);
@@ -199,6 +199,12 @@ void readMovers(const YAML::Node& list, const std::string& source, SiteDynamics&
     f.range("speed", m.speed, 0.0, 100.0, true);
     f.range("start_t", m.start_t, 0.0, 1e7);
     f.boolean("loop", m.loop);
+    f.range("max_speed", m.max_speed, 0.0, 100.0, true);
+    if (f.has("max_speed") && m.max_speed < m.speed)
+      f.fail("max_speed", "must be at least the mover's speed (" +
+                              detail::shortestDecimal(m.speed) + " m/s), got " +
+                              detail::shortestDecimal(m.max_speed));
+    f.boolean("plan_known", m.plan_known);
     const YAML::Node path = f.child("path");
     const std::string what = "expected a list of 2 to 10000 points [x, y] (numbers within +-" +
                              detail::shortestDecimal(kMaxCoordinate) + " m)";

@@ -4,10 +4,10 @@
 #include <array>
 #include <cmath>
 #include <memory>
-#include <random>
 
 #include "sitenav/planning/planner.hpp"
 #include "sitenav/planning/planning_map.hpp"
+#include "generator_util.hpp"
 
 namespace sitenav {
 
@@ -22,40 +22,12 @@ constexpr std::array<std::pair<LiveFamily, const char*>, 6> kNames{{
     {LiveFamily::MoverAlong, "mover_along"},
 }};
 
-/// Uniform numbers from a 64-bit Mersenne Twister, computed here so a seed means the same site
-/// with every standard library.
-class Draw {
- public:
-  explicit Draw(std::uint64_t seed) : rng_(seed * 0x9E3779B97F4A7C15ULL + 16) {}
-  double operator()(double a, double b) {
-    return a + (b - a) * static_cast<double>(rng_() >> 11) * 0x1.0p-53;
-  }
-
- private:
-  std::mt19937_64 rng_;
-};
+using detail::Draw;
+using detail::fill;
 
 struct Passage {
   double y = 0.0, width = 0.0;  ///< [m] centre and width
 };
-
-void fill(GridMap& map, double x0, double y0, double x1, double y1) {
-  const Cell a = map.worldToCell(x0, y0), b = map.worldToCell(x1, y1);
-  for (int j = std::max(0, a.j); j <= std::min(map.height() - 1, b.j); ++j)
-    for (int i = std::max(0, a.i); i <= std::min(map.width() - 1, b.i); ++i) map.set(i, j, true);
-}
-
-/// The route the machine would take on the static site (the default planner).
-Trajectory plannedRoute(const LiveScenario& s) {
-  const VehicleParams thor;
-  PlannerConfig pc;
-  TrajectoryConfig tc;
-  applyVehicleMargins(thor, pc, tc);
-  pc.time_budget_s = 30.0;  // the generator must not depend on the machine's load
-  auto pm = std::make_shared<const PlanningMap>(s.map, thor, pc);
-  const PlanResult r = Planner(pm, pc, tc).plan(s.start, s.goal);
-  return r ? r.trajectory : Trajectory{};
-}
 
 /// The pose at arc length `s` along the whole trajectory.
 Pose2 poseAlong(const Trajectory& t, double s) {
@@ -67,6 +39,21 @@ Pose2 poseAlong(const Trajectory& t, double s) {
 }
 
 }  // namespace
+
+namespace detail {
+/// The route the machine would take on the static site (the default planner).
+Trajectory plannedRoute(const GridMap& map, const Pose2& start, const Pose2& goal) {
+  const VehicleParams thor;
+  PlannerConfig pc;
+  TrajectoryConfig tc;
+  applyVehicleMargins(thor, pc, tc);
+  pc.time_budget_s = 30.0;  // the generator must not depend on the machine's load
+  auto pm = std::make_shared<const PlanningMap>(map, thor, pc);
+  const PlanResult r = Planner(pm, pc, tc).plan(start, goal);
+  return r ? r.trajectory : Trajectory{};
+}
+
+}  // namespace detail
 
 const char* toString(LiveFamily f) {
   for (const auto& [k, n] : kNames)
@@ -110,7 +97,7 @@ LiveScenario generateLiveScenario(LiveFamily family, std::uint64_t seed) {
                  (Vec2(cx, cy) - sc.goal.position()).norm() > 22.0 && std::abs(cx - xw) > 14.0;
     if (clear) fill(sc.map, cx - hw, cy - hh, cx + hw, cy + hh);
   }
-  const Trajectory route = plannedRoute(sc);
+  const Trajectory route = detail::plannedRoute(sc.map, sc.start, sc.goal);
   if (route.empty()) return sc;  // no route on the static site: the generator's caller counts it
   const double length = route.length();
   SiteDynamics& d = sc.dynamics;

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <limits>
 
 namespace sitenav {
@@ -29,6 +31,15 @@ const char* toString(NavState s) {
 
 namespace {
 using Clock = std::chrono::steady_clock;
+
+MoverGuardConfig guardConfig(const NavigatorConfig& c) {
+  MoverGuardConfig g;
+  g.horizon_s = c.mover_horizon_s;
+  g.margin_m = c.mover_margin_m;
+  g.plan_tolerance_m = c.mover_plan_tolerance_m;
+  g.default_max_speed = c.mover_default_max_speed;
+  return g;
+}
 double msSince(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
@@ -66,7 +77,8 @@ Navigator::Navigator(const GridMap& site, const VehicleParams& vehicle,
       planner_config_(planner),
       trajectory_config_(trajectory),
       controller_(controller),
-      config_(config) {
+      config_(config),
+      guard_(vehicle, controller, guardConfig(config)) {
   // Region growing, blocks and distance fields of the site as known at the start, once; every
   // change later redoes them only where it reaches.
   auto checker = std::make_shared<const FootprintChecker>(map_, vehicle_, config_.field_cap_m);
@@ -160,12 +172,12 @@ std::vector<MoverState> Navigator::unparkMovers(const std::vector<MoverState>& m
 }
 
 bool Navigator::parkMovers(const std::vector<MoverState>& movers, const Estimate& estimate,
-                           double speed) {
+                           int mover_id) {
   std::vector<MapChange> park;
   const OrientedBox machine = footprintBox(estimate.pose, vehicle_);
   for (const MoverState& m : movers) {
-    if (m.id < 0 || m.velocity.norm() >= kParkedSpeed) continue;
-    if (!std::isfinite(meetsMover({m}, speed, false))) continue;  // not one the machine yields to
+    // Only the one standing in the way: planning around it may open a way.
+    if (m.id < 0 || m.id != mover_id || m.velocity.norm() >= kParkedSpeed) continue;
     // Grown by the margin the machine keeps from movers (the plan's clearance adds k sigma),
     // but not over the machine: it must be able to plan from where it stands.
     const double grow = std::clamp(distance(machine, m.box) - 0.2, 0.0, config_.mover_margin_m);
@@ -252,57 +264,44 @@ bool Navigator::rejoin(const Planner& planner, const Pose2& pose,
   return false;
 }
 
-double Navigator::meetsMover(const std::vector<MoverState>& movers, double v0, bool stop) const {
-  // The machine on its current segment (it stops at the segment's end anyway), driving on
-  // (accelerating to cruise) or braking now, against each mover at constant velocity. Returns
-  // the first time [s] they come within mover_margin_m, infinity when not within the horizon.
-  const auto& seg =
-      follower_->trajectory().segments()[static_cast<std::size_t>(follower_->segment())];
-  const double length = seg.curve.length();
-  constexpr double kTimeStep = 0.5;
-  double s = std::clamp(length - remaining_, 0.0, length), v = std::abs(v0);
-  for (double tau = 0.0; tau <= config_.mover_horizon_s + 1e-9; tau += kTimeStep) {
-    const OrientedBox machine = footprintBox(seg.poseAt(std::min(s, length)), vehicle_);
-    for (const MoverState& m : movers) {
-      OrientedBox b = m.box;
-      b.centre += tau * m.velocity;
-      if (overlap(machine, b, margin_)) return tau;
-    }
-    // The drive follows its set-point with a lag before it brakes.
-    if (stop)
-      v = tau < vehicle_.speed_time_constant
-              ? v
-              : std::max(0.0, v - controller_.deceleration * kTimeStep);
-    else
-      v = std::min(follower_->speedProfile().speedAt(follower_->segment(), std::min(s, length)),
-                   v + controller_.acceleration * kTimeStep);
-    s += v * kTimeStep;
-  }
-  return std::numeric_limits<double>::infinity();
+MachineOnPlan Navigator::machineOnPlan(const NavigatorInput& in) const {
+  MachineOnPlan m;
+  m.segment = follower_->segment();
+  const auto& seg = follower_->trajectory().segments()[static_cast<std::size_t>(m.segment)];
+  m.s = std::clamp(seg.curve.length() - remaining_, 0.0, seg.curve.length());
+  m.speed = in.measured_speed;
+  // The footprint the machine may really occupy: k sigma_fp, as the follower's uncertainty rule
+  // (ControllerConfig::uncertainty_k; sigma_fp = sigma_pos + r sigma_yaw).
+  m.sigma_m = controller_.uncertainty_k * in.estimate.footprintSigma(vehicle_.footprintRadius());
+  m.position = in.estimate.pose.position();
+  m.yaw = in.estimate.pose.yaw;
+  return m;
 }
 
-Navigator::MoverAction Navigator::moverAction(const std::vector<MoverState>& movers, double speed,
-                                              const Vec2& here) const {
-  if (movers.empty() || !follower_ || follower_->trajectory().empty()) return MoverAction::Go;
-  // Movers that cannot come near within the horizon, whatever either does, need no closer look.
-  const double cruise =
-      std::max(controller_.cruise_speed_forward, controller_.cruise_speed_backward);
-  bool any = false;
-  for (const MoverState& m : movers) {
-    const double reach = (cruise + m.velocity.norm()) * config_.mover_horizon_s +
-                         vehicle_.footprintRadius() +
-                         std::hypot(m.box.half_length, m.box.half_width) + 2.0 * margin_;
-    any = any || (m.box.centre - here).norm() <= reach;
+void Navigator::lookAtMovers(const NavigatorInput& in) {
+  if (!guard_.samples(follower_->trajectory()))
+    guard_.setPlan(follower_->trajectory(), follower_->speedProfile());
+  const MachineOnPlan machine = machineOnPlan(in);
+  const bool holding = state_ == NavState::Yielding;
+  decision_ = guard_.decide(in.t, machine, holding);
+  if (std::getenv("SITENAV_DEBUG_GUARD"))
+    std::fprintf(stderr, "t %.2f seg %d s %.2f v %.2f sig %.2f -> %s mover %d hold %d\n", in.t,
+                 machine.segment, machine.s, machine.speed, machine.sigma_m,
+                 toString(decision_.action), decision_.mover, decision_.can_hold);
+  const bool standing = std::abs(in.measured_speed) < std::max(controller_.standstill_speed, 0.02);
+  if (!decision_.drives()) {
+    if (!holding) {
+      YieldRecord rec;
+      rec.t_start = in.t;
+      rec.mover = decision_.mover;
+      rec.reason = guard_.classify(in.t, machine, decision_);
+      yields_.push_back(rec);
+    }
+    yields_.back().t_end = in.t;
+    if (standing && !yields_.back().hold_pose) yields_.back().hold_pose = in.estimate.pose;
+  } else if (holding && !yields_.empty()) {
+    yields_.back().t_end = in.t;
   }
-  if (!any) return MoverAction::Go;
-  // Driving on meets a mover: stop and wait until it does not. But a machine already in a
-  // mover's way (on a crossing) that would be met standing too drives on when that meets it
-  // later, or not at all: it clears the way. A mover that drives into the standing machine is
-  // reported apart.
-  const double go = meetsMover(movers, speed, false);
-  if (!std::isfinite(go)) return MoverAction::Go;
-  const double stand = meetsMover(movers, speed, true);
-  return std::isfinite(stand) && go > stand ? MoverAction::Go : MoverAction::Yield;
 }
 
 bool Navigator::tryPlan(const Pose2& pose, double t, const std::string& reason) {
@@ -371,6 +370,7 @@ bool Navigator::tryPlan(const Pose2& pose, double t, const std::string& reason) 
   }
   follower_ = std::make_unique<PathFollower>(last_plan_.trajectory, vehicle_, controller_,
                                              planner_->checkerPtr());
+  guard_.setPlan(follower_->trajectory(), follower_->speedProfile());
   plans_.push_back(last_plan_.trajectory);
   no_path_since_ = -1.0;
   remaining_ =
@@ -412,30 +412,26 @@ NavigatorOutput Navigator::step(const NavigatorInput& in) {
         seg.curve.arcLengthAt(seg.curve.closestPointNear(in.estimate.pose.position(), u0, 5.0).u);
     remaining_ = std::min(remaining_, std::max(0.0, length - s));
   }
+  guard_.observe(in.t, movers_);
   if (state_ == NavState::Driving || state_ == NavState::Yielding) {
-    // The prediction looks 20 s ahead: a new look every kMoverCheckPeriod is enough.
-    if (in.t - mover_check_t_ >= kMoverCheckPeriod - 1e-9 || in.movers.empty()) {
+    if (in.t - mover_check_t_ >= guard_.config().look_period_s - 1e-9) {
       mover_check_t_ = in.t;
-      // The margin grows with the estimate's uncertainty as the follower's clearance does:
-      // k sigma_fp (ControllerConfig::uncertainty_k; sigma_fp = sigma_pos + r sigma_yaw).
-      // Each rectangle grows by half of what they keep apart.
-      margin_ = 0.5 * (config_.mover_margin_m +
-                       controller_.uncertainty_k *
-                           in.estimate.footprintSigma(vehicle_.footprintRadius()));
-      mover_action_ = moverAction(movers_, in.measured_speed, in.estimate.pose.position());
+      lookAtMovers(in);
     }
-    if (mover_action_ == MoverAction::Yield) {
+    if (!decision_.drives()) {
       if (state_ != NavState::Yielding) yield_since_ = in.t;
       state_ = NavState::Yielding;
       wait_s_ += dt;
-      // Movers that stand in the way are taken into the map and planned around; one that stays
-      // in the way otherwise blocks like an obstacle.
+      // A mover that stands in the way is taken into the map and planned around; one that
+      // leaves no gap that long blocks like a closed passage (naming it).
+      const YieldRecord& rec = yields_.back();
       if (config_.parked_mover_after_s > 0.0 &&
-          in.t - yield_since_ >= config_.parked_mover_after_s &&
-          parkMovers(movers_, in.estimate, in.measured_speed)) {
-        mover_action_ = MoverAction::Go;
+          in.t - yield_since_ >= config_.parked_mover_after_s && rec.reason == YieldReason::InWay &&
+          parkMovers(movers_, in.estimate, rec.mover)) {
+        decision_ = GuardDecision{};
       } else if (in.t - yield_since_ >= config_.blocked_after_s) {
         state_ = NavState::Blocked;
+        blocked_mover_ = rec.mover;
       }
       out.command = brake();
       out.state = state_;

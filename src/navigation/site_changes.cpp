@@ -11,6 +11,13 @@ OrientedBox toOrientedBox(const SiteBox& b) {
   return OrientedBox{Vec2(b.x, b.y), b.yaw, 0.5 * b.length, 0.5 * b.width};
 }
 
+OrientedBox sweptAlong(const Vec2& p0, const Vec2& p1, double half_length, double half_width) {
+  const Vec2 d = p1 - p0;
+  const double len = d.norm();
+  const double yaw = len > 1e-12 ? std::atan2(d.y(), d.x()) : 0.0;
+  return OrientedBox{0.5 * (p0 + p1), yaw, 0.5 * len + half_length, half_width};
+}
+
 OrientedBox footprintBox(const Pose2& p, const VehicleParams& v) {
   const double shift = 0.5 * (v.length_front - v.length_rear);  // rear axle -> rectangle centre
   return OrientedBox{p.position() + shift * p.heading(), p.yaw,
@@ -61,6 +68,21 @@ double distance(const OrientedBox& a, const OrientedBox& b) {
   return d;
 }
 
+std::optional<Cell> touchedCell(const GridMap& map, const OrientedBox& box) {
+  const double r = std::hypot(box.half_length, box.half_width);
+  const Cell lo = map.worldToCell(box.centre.x() - r, box.centre.y() - r);
+  const Cell hi = map.worldToCell(box.centre.x() + r, box.centre.y() + r);
+  const double half = 0.5 * map.resolution();
+  for (int j = lo.j; j <= hi.j; ++j)
+    for (int i = lo.i; i <= hi.i; ++i) {
+      if (!map.occupied(i, j)) continue;
+      const OrientedBox square{map.cellCenter(i, j), 0.0, half, half};
+      if (overlap(square, box))
+        return Cell{std::clamp(i, 0, map.width() - 1), std::clamp(j, 0, map.height() - 1)};
+    }
+  return std::nullopt;
+}
+
 std::vector<Cell> cellsInside(const GridMap& map, const SiteBox& box) {
   std::vector<Cell> out;
   const OrientedBox b = toOrientedBox(box);
@@ -91,46 +113,65 @@ CellRect applyBox(GridMap& map, const GridMap& original, const SiteBox& box, boo
   return changed;
 }
 
-MoverState moverAt(const Mover& m, double t) {
+MoverPath::MoverPath(Mover m) : m_(std::move(m)) {
+  if (m_.path.empty()) return;
+  acc_.push_back(0.0);
+  for (std::size_t i = 1; i < m_.path.size(); ++i)
+    acc_.push_back(acc_.back() + (m_.path[i] - m_.path[i - 1]).norm());
+}
+
+MoverPath::Where MoverPath::where(double t) const {
+  Where w;
+  const double total = length();
+  if (m_.path.size() < 2 || !(total > 0.0) || !(m_.speed > 0.0) || t <= m_.start_t) return w;
+  w.s = m_.speed * (t - m_.start_t);
+  w.standing = false;
+  if (m_.loop) {
+    const double period = 2.0 * total;
+    w.s = std::fmod(w.s, period);
+    if (w.s > total) {
+      w.s = period - w.s;
+      w.back = true;
+    }
+  } else if (w.s >= total) {
+    w.s = total;
+    w.standing = true;  // arrived: stands
+  }
+  return w;
+}
+
+MoverState MoverPath::at(double t) const {
   MoverState s;
-  s.box.half_length = 0.5 * m.length;
-  s.box.half_width = 0.5 * m.width;
-  if (m.path.empty()) return s;
-  s.box.centre = m.path.front();
-  if (m.path.size() < 2) return s;
-  std::vector<double> acc{0.0};  // arc length at each point
-  for (std::size_t i = 1; i < m.path.size(); ++i)
-    acc.push_back(acc.back() + (m.path[i] - m.path[i - 1]).norm());
-  const double total = acc.back();
+  s.box.half_length = 0.5 * m_.length;
+  s.box.half_width = 0.5 * m_.width;
+  s.max_speed = m_.maxSpeed();
+  if (m_.path.empty()) return s;
+  s.box.centre = m_.path.front();
+  if (m_.path.size() < 2) return s;
   auto headingOf = [&](std::size_t i) {  // of piece i -> i + 1
-    const Vec2 d = m.path[i + 1] - m.path[i];
+    const Vec2 d = m_.path[i + 1] - m_.path[i];
     return std::atan2(d.y(), d.x());
   };
   s.box.yaw = headingOf(0);
-  if (!(total > 0.0) || !(m.speed > 0.0) || t <= m.start_t) return s;
-  double s_along = m.speed * (t - m.start_t);
-  bool back = false;
-  if (m.loop) {
-    const double period = 2.0 * total;
-    s_along = std::fmod(s_along, period);
-    if (s_along > total) {
-      s_along = period - s_along;
-      back = true;
-    }
-  } else if (s_along >= total) {
-    s.box.centre = m.path.back();
-    s.box.yaw = headingOf(m.path.size() - 2);
-    return s;  // arrived: stands
+  const Where w = where(t);
+  if (w.standing && w.s <= 0.0) return s;
+  if (w.standing) {
+    s.box.centre = m_.path.back();
+    s.box.yaw = headingOf(m_.path.size() - 2);
+    return s;
   }
-  std::size_t i = 0;
-  while (i + 2 < m.path.size() && acc[i + 1] < s_along) ++i;
-  const double piece = acc[i + 1] - acc[i];
-  const double f = piece > 0.0 ? (s_along - acc[i]) / piece : 0.0;
-  s.box.centre = m.path[i] + f * (m.path[i + 1] - m.path[i]);
-  const Vec2 dir = piece > 0.0 ? Vec2((m.path[i + 1] - m.path[i]) / piece) : Vec2(1.0, 0.0);
-  s.box.yaw = normalizeAngle(headingOf(i) + (back ? kPi : 0.0));
-  s.velocity = (back ? -1.0 : 1.0) * m.speed * dir;
+  // The piece holding w.s: the first whose end lies at or beyond it (the last one at most).
+  const auto it = std::lower_bound(acc_.begin() + 1, acc_.end() - 1, w.s);
+  const auto i = static_cast<std::size_t>(it - acc_.begin()) - 1;
+  const double piece = acc_[i + 1] - acc_[i];
+  const double f = piece > 0.0 ? (w.s - acc_[i]) / piece : 0.0;
+  s.box.centre = m_.path[i] + f * (m_.path[i + 1] - m_.path[i]);
+  const Vec2 dir = piece > 0.0 ? Vec2((m_.path[i + 1] - m_.path[i]) / piece) : Vec2(1.0, 0.0);
+  s.box.yaw = normalizeAngle(headingOf(i) + (w.back ? kPi : 0.0));
+  s.velocity = (w.back ? -1.0 : 1.0) * m_.speed * dir;
   return s;
 }
+
+MoverState moverAt(const Mover& m, double t) { return MoverPath(m).at(t); }
 
 }  // namespace sitenav

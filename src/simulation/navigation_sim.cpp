@@ -31,6 +31,22 @@ class TrueSite {
     if (!changed.empty()) checker_ = checker_.withChanges(map_, changed);
   }
   const FootprintChecker& checker() const { return checker_; }
+  /// The contact of the footprint at `pose`: an obstacle of the original map or a box present.
+  CollisionRecord contact(double t, const Pose2& pose, const VehicleParams& v) const {
+    CollisionRecord c = detail::obstacleContact(t, pose, v, map_);
+    if (c.index < 0) return c;
+    const Cell cell{c.index % map_.width(), c.index / map_.width()};
+    if (original_.occupied(cell)) return c;
+    for (const SiteEvent& b : boxes_) {
+      const auto cells = cellsInside(map_, b.box);
+      if (std::find(cells.begin(), cells.end(), cell) != cells.end()) {
+        c.with = ContactWith::Box;
+        c.index = b.box_id;
+        break;
+      }
+    }
+    return c;
+  }
 
  private:
   const GridMap& original_;
@@ -41,6 +57,29 @@ class TrueSite {
 
 bool perceived(double range, const Vec2& rear_axle, const OrientedBox& b) {
   return !(range > 0.0) || distance(rear_axle, b) <= range;
+}
+
+/// Updates the closest approach to a mover; true when the footprint overlaps one now.
+bool moverContact(const std::vector<MoverPath>& paths, double t, const Pose2& pose,
+                  const VehicleParams& v, SimResult& r) {
+  if (paths.empty()) return false;
+  const OrientedBox machine = footprintBox(pose, v);
+  bool touching = false;
+  for (std::size_t i = 0; i < paths.size(); ++i) {
+    const OrientedBox b = paths[i].at(t).box;
+    const double reach = std::hypot(machine.half_length, machine.half_width) +
+                         std::hypot(b.half_length, b.half_width);
+    const double far = (machine.centre - b.centre).norm() - reach;
+    if (far > r.closest_mover_approach.distance_m && r.closest_mover_approach.mover >= 0) continue;
+    const double d = distance(machine, b);
+    if (r.closest_mover_approach.mover < 0 || d < r.closest_mover_approach.distance_m)
+      r.closest_mover_approach = MoverApproach{t, d, static_cast<int>(i)};
+    if (d <= 0.0 && !touching) {
+      touching = true;
+      r.closest_mover_approach = MoverApproach{t, 0.0, static_cast<int>(i)};
+    }
+  }
+  return touching;
 }
 
 SimStatus statusOf(const Navigator& nav) {
@@ -80,6 +119,8 @@ SimResult simulateNavigation(const NavigationProblem& problem, const SimulationC
   }
 
   const SiteDynamics& dyn = problem.dynamics;
+  std::vector<MoverPath> paths;
+  for (const Mover& m : dyn.movers) paths.emplace_back(m);
   const double rate = problem.controller.rate_hz > 0.0 ? problem.controller.rate_hz : 20.0;
   const long steps_per_tick = std::max(1L, std::lround(1.0 / (rate * config.dt)));
   const double tick_dt = static_cast<double>(steps_per_tick) * config.dt;
@@ -107,6 +148,20 @@ SimResult simulateNavigation(const NavigationProblem& problem, const SimulationC
     } else {
       localizer->onTruth(t, s.pose, s.speed);
     }
+    // Any overlap with a mover, standing or driving, is a contact (checked every step).
+    const bool touching = moverContact(paths, t, s.pose, veh, r);
+    if (touching && !r.collision) {
+      r.collision = CollisionRecord{t, s.pose, ContactWith::Mover, r.closest_mover_approach.mover};
+      tally.min_clear = 0.0;
+      if (k % steps_per_tick != 0) {  // between controller ticks: the run ends here
+        ++r.mover_contacts;
+        status = SimStatus::Collision;
+        r.message = detail::collisionMessage(*r.collision);
+        r.final_estimate = localizer->estimate(t).pose;
+        done = true;
+        break;
+      }
+    }
     if (k % steps_per_tick != 0) {
       if (k == max_steps) break;
       model.step(vcmd);
@@ -125,12 +180,12 @@ SimResult simulateNavigation(const NavigationProblem& problem, const SimulationC
       told[i] = true;
       in.changes.push_back(MapChange{dyn.events[i].box_id, dyn.events[i].box, dyn.events[i].add});
     }
-    std::vector<MoverState> movers_now;
-    for (const Mover& m : dyn.movers) {
-      movers_now.push_back(moverAt(m, t));
-      movers_now.back().id = static_cast<int>(movers_now.size()) - 1;
-      if (perceived(dyn.perception_range_m, s.pose.position(), movers_now.back().box))
-        in.movers.push_back(movers_now.back());
+    for (std::size_t i = 0; i < paths.size(); ++i) {
+      MoverState m = paths[i].at(t);
+      m.id = static_cast<int>(i);
+      if (paths[i].mover().plan_known) m.plan = paths[i].mover();
+      if (perceived(dyn.perception_range_m, s.pose.position(), m.box))
+        in.movers.push_back(std::move(m));
     }
     const NavigatorOutput out = nav.step(in);
     vcmd.speed = out.command.speed;
@@ -155,25 +210,15 @@ SimResult simulateNavigation(const NavigationProblem& problem, const SimulationC
       u_true = te.u;
       if (std::abs(s.speed) > problem.controller.standstill_speed) tally.lateral(te.lateral);
     }
-    // Contacts: the site as it is now, and the movers (a mover driving into the standing
-    // machine is not the machine's doing: counted apart, the run goes on).
+    // Contacts with the site as it is now (the movers are looked at every step, above).
     tally.min_clear =
         std::min(tally.min_clear, site.checker().clearance(s.pose, config.clearance_cap));
-    const OrientedBox machine = footprintBox(s.pose, veh);
-    for (const MoverState& m : movers_now) {
-      const double d = distance(machine, m.box);
-      if (d > 0.0) {
-        tally.min_clear = std::min(tally.min_clear, d);
-      } else if (std::abs(s.speed) > problem.controller.standstill_speed) {
-        tally.min_clear = std::min(tally.min_clear, 0.0);
-      } else {
-        ++r.mover_contacts;
-      }
-    }
+    if (tally.min_clear <= 0.0 && !r.collision) r.collision = site.contact(t, s.pose, veh);
+    if (touching) ++r.mover_contacts;
     if (sensors) detail::RunTally::consistency(in.estimate, s.pose, r);
-    if (tally.min_clear <= 0.0) {
+    if (r.collision) {
       status = SimStatus::Collision;
-      r.message = "the footprint touched an obstacle";
+      r.message = detail::collisionMessage(*r.collision);
       done = true;
     } else if (isFinal(out.state)) {
       status = statusOf(nav);
@@ -204,6 +249,11 @@ SimResult simulateNavigation(const NavigationProblem& problem, const SimulationC
     r.replan_records.erase(r.replan_records.begin());  // the first plan
   r.replans = static_cast<int>(r.replan_records.size());
   r.wait_s = nav.waitTime();
+  r.yield_records = nav.yields();
+  r.blocked_by_mover = status == SimStatus::Blocked ? nav.blockedBy() : -1;
+  if (r.blocked_by_mover >= 0)
+    r.message = "blocked: mover " + std::to_string(r.blocked_by_mover) + " left no safe gap for " +
+                detail::seconds(problem.navigator.blocked_after_s);
   r.events_seen = nav.eventsSeen();
   if (sensors && config.record_gps) r.gps_fixes = sensors->gpsFixes();
   if (nav.plans().empty() && status != SimStatus::Collision && status != SimStatus::Blocked) {

@@ -3,9 +3,11 @@
 // the result's final fields: one definition of each figure of result.json (internal header).
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include "sitenav/localization/estimate.hpp"
+#include "sitenav/navigation/site_changes.hpp"
 #include "sitenav/simulation/simulator.hpp"
 
 namespace sitenav::detail {
@@ -46,6 +48,35 @@ struct RunTally {
     r.min_clearance_m = min_clear;
   }
 };
+
+/// The contact of the footprint at `pose` with an obstacle of `map` (the touched cell's index).
+inline CollisionRecord obstacleContact(double t, const Pose2& pose, const VehicleParams& v,
+                                       const GridMap& map) {
+  CollisionRecord c;
+  c.t = t;
+  c.pose = pose;
+  c.with = ContactWith::Obstacle;
+  if (const auto cell = touchedCell(map, footprintBox(pose, v)))
+    c.index = cell->j * map.width() + cell->i;
+  return c;
+}
+
+/// "120 s" (at most one decimal).
+inline std::string seconds(double s) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.4g s", s);
+  return buf;
+}
+
+/// result.json `message` of a run that ended in this contact.
+inline std::string collisionMessage(const CollisionRecord& c) {
+  const std::string what = c.with == ContactWith::Mover ? "mover " + std::to_string(c.index)
+                           : c.with == ContactWith::Box ? "box " + std::to_string(c.index)
+                                                        : std::string("an obstacle");
+  char buf[96];
+  std::snprintf(buf, sizeof buf, " at t = %.2f s, (%.2f, %.2f)", c.t, c.pose.x, c.pose.y);
+  return "the footprint touched " + what + buf;
+}
 
 /// The run's status when the follower ended with `f`.
 inline SimStatus simStatusOf(FollowerStatus f) {

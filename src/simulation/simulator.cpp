@@ -11,6 +11,15 @@
 
 namespace sitenav {
 
+const char* toString(ContactWith w) {
+  switch (w) {
+    case ContactWith::Obstacle: return "obstacle";
+    case ContactWith::Box: return "box";
+    case ContactWith::Mover: return "mover";
+  }
+  return "unknown";
+}
+
 const char* toString(SimStatus s) {
   switch (s) {
     case SimStatus::Reached:
@@ -145,7 +154,8 @@ SimResult simulate(const SimulationProblem& problem, const SimulationConfig& con
             std::min(tally.min_clear, checker->clearance(s.pose, config.clearance_cap));
         if (tally.min_clear <= 0.0) {
           status = SimStatus::Collision;
-          r.message = "the footprint touched an obstacle";
+          r.collision = detail::obstacleContact(t, s.pose, veh, checker->map());
+          r.message = detail::collisionMessage(*r.collision);
           done = true;
         }
       }

@@ -11,6 +11,7 @@
 
 #include "sitenav/grid/grid_map.hpp"
 #include "sitenav/localization/estimate.hpp"
+#include "sitenav/navigation/mover_guard.hpp"
 #include "sitenav/navigation/site_changes.hpp"
 #include "sitenav/planning/planner.hpp"
 #include "sitenav/planning/planning_map.hpp"
@@ -40,9 +41,16 @@ struct NavigatorConfig {
   double replan_retry_s = 5.0;     ///< [s] without a path: plan again this often
   double blocked_after_s = 120.0;  ///< [s] without a path this long: blocked
   int max_replans_per_min = 10;    ///< replans in any 60 s window; more wait (no replan storms)
-  double mover_horizon_s = 20.0;   ///< [s] movers are predicted this far ahead (constant velocity)
+  /// [s] an unknown mover's corridor (where the machine may not wait) reaches as far as it may
+  /// drive in this time (docs/NAVIGATION.md, "Moving machines")
+  double mover_horizon_s = 20.0;
   double mover_margin_m =
       1.0;  ///< [m] the machine's and a mover's footprints keep this apart (+ k sigma_fp)
+  /// [m] a mover with a published plan perceived farther than this off it (or 20 deg off its
+  /// heading) is predicted as an unknown one from then on; its predictions grow by it
+  double mover_plan_tolerance_m = 1.0;
+  /// [m/s] the speed limit assumed of a mover that reports none (MoverState::max_speed <= 0)
+  double mover_default_max_speed = 5.0;
   double blocked_clearance_m =
       0.05;                        ///< [m] a planned pose closer than this to a new obstacle blocks
   double monitor_spacing_m = 0.5;  ///< [m] poses of the remaining trajectory checked
@@ -84,6 +92,15 @@ struct NavigatorInput {
   std::vector<MoverState> movers;  ///< perceived now
 };
 
+/// One hold for movers (result.json yield_records[]): when, for whom, where, why.
+struct YieldRecord {
+  double t_start = 0.0;         ///< [s]
+  double t_end = 0.0;           ///< [s] (the run's end when it never drove on)
+  int mover = -1;               ///< MoverState::id of the mover that denied driving on
+  std::optional<Pose2> hold_pose;  ///< where the machine stood (none: it drove on before)
+  YieldReason reason = YieldReason::Gap;
+};
+
 struct NavigatorOutput {
   Command command;  ///< speed and steering set-points (the follower's, or a brake)
   NavState state = NavState::Planning;
@@ -121,6 +138,10 @@ class Navigator {
     return follower_ ? follower_->abortReason() : AbortReason::None;
   }
   const std::vector<ReplanRecord>& replans() const { return replans_; }
+  /// Every hold for movers so far (the last one still open while the state is Yielding).
+  const std::vector<YieldRecord>& yields() const { return yields_; }
+  /// The mover whose gap never came when the state is Blocked by a mover (-1: no path).
+  int blockedBy() const { return blocked_mover_; }
   const std::vector<Trajectory>& plans() const { return plans_; }  ///< every plan driven, in order
   double waitTime() const { return wait_s_; }  ///< [s] yielding or without a path
   int eventsSeen() const { return events_seen_; }
@@ -143,7 +164,7 @@ class Navigator {
   /// again leave the map.
   std::vector<MoverState> unparkMovers(const std::vector<MoverState>& movers);
   /// Takes the standing movers the machine yields to into the map; true when it took any.
-  bool parkMovers(const std::vector<MoverState>& movers, const Estimate& estimate, double speed);
+  bool parkMovers(const std::vector<MoverState>& movers, const Estimate& estimate, int mover_id);
   /// True when an added box blocks the remaining trajectory; records the last blocked pose.
   bool routeBlocked(const std::vector<SiteBox>& added);
   /// The old plan past the blocked part, from each candidate rejoin pose on, in order (empty:
@@ -151,12 +172,10 @@ class Navigator {
   std::vector<Trajectory> rejoinTails() const;
   /// A detour with `planner` from `pose` onto one of the tails, the tail appended, as last_plan_.
   bool rejoin(const Planner& planner, const Pose2& pose, const std::vector<Trajectory>& tails);
-  enum class MoverAction { Go, Yield };
-  /// [s] when the machine, driving on along its segment (or braking now, `stop`), first comes
-  /// within mover_margin_m of a mover (constant velocity); infinity: not within the horizon.
-  double meetsMover(const std::vector<MoverState>& movers, double speed, bool stop) const;
-  MoverAction moverAction(const std::vector<MoverState>& movers, double speed,
-                          const Vec2& here) const;
+  /// Where the machine stands on its plan, as the mover guard needs it.
+  MachineOnPlan machineOnPlan(const NavigatorInput& in) const;
+  /// The guard's look: drive on or hold; opens and closes yield records.
+  void lookAtMovers(const NavigatorInput& in);
   bool tryPlan(const Pose2& pose, double t, const std::string& reason);
   Command brake() const;
 
@@ -183,12 +202,13 @@ class Navigator {
   double no_path_since_ = -1.0, next_retry_ = 0.0;
   bool reopened_ = false;  ///< a box went since the last failed plan: retry now
   double wait_s_ = 0.0;
-  double yield_since_ = 0.0;                         ///< [s] start of the current yield
-  static constexpr double kMoverCheckPeriod = 0.25;  ///< [s]
-  double mover_check_t_ = -1e9;                      ///< [s] the last mover look
-  MoverAction mover_action_ = MoverAction::Go;
-  std::vector<MoverState> movers_;  ///< perceived at the last mover look, less the parked ones
-  double margin_ = 0.0;             ///< [m] each footprint's growth in the mover look
+  double yield_since_ = 0.0;     ///< [s] start of the current yield
+  double mover_check_t_ = -1e9;  ///< [s] the last mover look
+  MoverGuard guard_;
+  GuardDecision decision_;  ///< the guard's last look
+  std::vector<YieldRecord> yields_;
+  int blocked_mover_ = -1;
+  std::vector<MoverState> movers_;  ///< perceived now, less the parked ones
   int events_seen_ = 0;
   double remaining_ = 0.0;               ///< [m] the follower's distance to its segment's end
   std::vector<int> parked_;              ///< ids of the movers the map holds as obstacles

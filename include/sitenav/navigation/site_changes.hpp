@@ -2,6 +2,7 @@
 /// \file What changes on a live site (issue 16, docs/NAVIGATION.md): boxes that appear and go
 /// (a pile dumped on the haul road, a fence), and machines that move (dumpers, trucks). Value
 /// types and geometry only; the Navigator and the simulator use them.
+#include <optional>
 #include <vector>
 
 #include "sitenav/core/pose.hpp"
@@ -26,6 +27,9 @@ struct OrientedBox {
 };
 
 OrientedBox toOrientedBox(const SiteBox& b);
+/// The area a rectangle of these half extents sweeps when its centre drives from p0 to p1 along
+/// the line between them.
+OrientedBox sweptAlong(const Vec2& p0, const Vec2& p1, double half_length, double half_width);
 /// The machine's footprint at a rear-axle pose.
 OrientedBox footprintBox(const Pose2& rear_axle, const VehicleParams& vehicle);
 /// True when the rectangles, each grown by `margin` [m] on every side, overlap (separating axes).
@@ -34,6 +38,11 @@ bool overlap(const OrientedBox& a, const OrientedBox& b, double margin = 0.0);
 double distance(const Vec2& p, const OrientedBox& b);
 /// [m] distance between two rectangles (0 when they overlap).
 double distance(const OrientedBox& a, const OrientedBox& b);
+
+/// An occupied cell of `map` whose square the rectangle overlaps (the lowest row first, then the
+/// leftmost column; a cell outside the map counts as occupied and is reported clamped to the
+/// border); none when the rectangle touches no occupied cell.
+std::optional<Cell> touchedCell(const GridMap& map, const OrientedBox& box);
 
 /// The cells of `map` whose centres lie inside the box (scenario semantics).
 std::vector<Cell> cellsInside(const GridMap& map, const SiteBox& box);
@@ -52,13 +61,47 @@ struct Mover {
   double start_t = 0.0;              ///< [s]
   bool loop = false;
   std::vector<Vec2> path;  ///< [m] at least two points
+  /// [m/s] the fastest it may drive (the site's rule for it); <= 0: `speed`. What the navigator
+  /// assumes of a mover whose plan it does not know (docs/NAVIGATION.md, "Moving machines").
+  double max_speed = 0.0;
+  /// The site publishes this plan (path, speed, start_t, loop): the navigator may predict the
+  /// mover exactly, as long as it keeps to it.
+  bool plan_known = false;
+  double maxSpeed() const { return max_speed > 0.0 ? max_speed : speed; }
 };
 
-/// What is perceived of a mover at an instant: its rectangle and its velocity.
+/// What is perceived of a mover at an instant: its rectangle and its velocity, and what the
+/// prediction needs besides (the speed limit, the plan when the site publishes it).
 struct MoverState {
   OrientedBox box;
   Vec2 velocity = Vec2::Zero();  ///< [m/s]
-  int id = -1;                   ///< the same mover keeps its id from cycle to cycle (-1: unknown)
+  int id = -1;  ///< the same mover keeps its id from cycle to cycle (-1: unknown)
+  /// [m/s] the fastest the mover may drive; <= 0: unknown (the navigator's default is taken).
+  double max_speed = 0.0;
+  /// The mover's published plan (Mover::plan_known), to be compared with what is perceived.
+  std::optional<Mover> plan;
+};
+
+/// A mover's polyline prepared for many look-ups (the arc length at each point): at(t) is
+/// moverAt(m, t) without allocating.
+class MoverPath {
+ public:
+  explicit MoverPath(Mover m);
+  MoverState at(double t) const;
+  const Mover& mover() const { return m_; }
+  double length() const { return acc_.empty() ? 0.0 : acc_.back(); }
+  /// [m] the arc length of the centre along the polyline at time t (on a loop: within one pass,
+  /// forward or back) and whether it drives back; the piece it is on.
+  struct Where {
+    double s = 0.0;
+    bool back = false;
+    bool standing = true;
+  };
+  Where where(double t) const;
+
+ private:
+  Mover m_;
+  std::vector<double> acc_;  ///< arc length at each point
 };
 
 /// The mover at time t.

@@ -5,6 +5,7 @@
 /// Carlo runner can call it from any thread.
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -77,6 +78,28 @@ struct TraceRow {
   double steer = 0.0;  ///< [rad] actual steering angle
 };
 
+/// What the machine's footprint touched (result.json `collision.with`).
+enum class ContactWith { Obstacle, Box, Mover };
+const char* toString(ContactWith w);  ///< "obstacle" | "box" | "mover"
+
+/// The first contact of a run (result.json `collision`): any overlap of the true footprint with
+/// an obstacle of the map, a box of the site or a mover, standing or driving.
+struct CollisionRecord {
+  double t = 0.0;  ///< [s]
+  Pose2 pose;      ///< the machine's true pose
+  ContactWith with = ContactWith::Obstacle;
+  /// obstacle: the touched cell, row * width + column (rows from the bottom); box: its add_box
+  /// index; mover: its index in the scenario's movers
+  int index = -1;
+};
+
+/// The closest the true footprint came to a mover's (result.json `closest_mover_approach`).
+struct MoverApproach {
+  double t = 0.0;           ///< [s]
+  double distance_m = 0.0;  ///< [m] 0 = contact
+  int mover = -1;           ///< its index in the scenario's movers (-1: no mover)
+};
+
 struct SimResult {
   SimStatus status = SimStatus::NoPath;
   AbortReason abort_reason = AbortReason::None;
@@ -102,7 +125,11 @@ struct SimResult {
   int replans = 0;         ///< plans made after the first
   double wait_s = 0.0;     ///< [s] yielding to movers or standing without a path
   int events_seen = 0;     ///< site changes the machine learnt of
-  int mover_contacts = 0;  ///< ticks a mover touched the standing machine (not its fault)
+  int mover_contacts = 0;  ///< controller ticks with the footprint overlapping a mover's
+  std::optional<CollisionRecord> collision;  ///< the contact that ended the run (status collision)
+  std::vector<YieldRecord> yield_records;    ///< every hold for movers
+  MoverApproach closest_mover_approach;      ///< over the run (mover -1 without movers)
+  int blocked_by_mover = -1;  ///< status blocked: the mover whose gap never came (-1: no path)
   std::vector<ReplanRecord> replan_records;  ///< every plan after the first
   std::vector<Trajectory> plans;             ///< every plan driven (pictures), the first included
   std::vector<TraceRow> trace;               ///< at the controller rate

@@ -1,0 +1,201 @@
+#pragma once
+/// \file Safe crossing among moving machines (issue 24, docs/NAVIGATION.md "Moving machines").
+/// The MoverGuard decides, at every look, whether the machine may drive on along its plan or must
+/// hold: it predicts what each perceived mover CAN do, not only what it does now, and keeps the
+/// machine out of every region a mover may reach unless it can leave it before the mover gets
+/// there. Geometry and timing only, no I/O; the Navigator owns one.
+///
+/// Two models of a mover:
+/// - **unknown plan** (the default): over the horizon it may stop, turn or reverse at any moment.
+///   At tau seconds after it was seen it may be anywhere its footprint reaches grown by
+///   max_speed * tau, plus a turning allowance (half its diagonal less half its width: a
+///   rectangle turning about any point it drives to stays inside). Where it may WAIT, the
+///   machine keeps out of its corridor: its footprint swept along its heading line both ways
+///   (it may stop and reverse) max_speed * horizon far, turning on the spot, and the track it was
+///   seen to drive.
+/// - **known plan** (the site publishes it, MoverState::plan): it is predicted exactly, its
+///   predicted footprint grown by plan_tolerance_m; its corridor is its path swept by its
+///   footprint. A perceived position or heading off the plan by more than the tolerance sends the
+///   mover to the unknown model for good.
+///
+/// The decision (MoverGuard::decide): the machine drives on when, along its plan at the planned
+/// speeds (stops and gear changes included), its footprint grown by the margin stays out of every
+/// mover's reach until a point from which braking (reaction, lag, deceleration) ends at a pose
+/// outside every corridor, at least one look and the reaction time ahead. Otherwise it holds: it
+/// brakes now when that stop lies outside every corridor (a hold pose before the region, its
+/// stopping distance included) or stays where it stands. Committed to a crossing (no stop
+/// outside a corridor is left before it), it completes it; when even that is no longer safe (the
+/// machine slower than planned), it drives on unless driving on meets a mover at its present
+/// velocity while stopping does not: an emergency stop only where contact is otherwise certain.
+#include <limits>
+#include <map>
+#include <optional>
+#include <vector>
+
+#include "sitenav/core/pose.hpp"
+#include "sitenav/core/vehicle.hpp"
+#include "sitenav/navigation/site_changes.hpp"
+#include "sitenav/tracking/controller_config.hpp"
+#include "sitenav/tracking/speed_profile.hpp"
+#include "sitenav/trajectory/trajectory.hpp"
+
+namespace sitenav {
+
+/// Defaults in this one place; the Navigator fills them from NavigatorConfig.
+struct MoverGuardConfig {
+  double horizon_s = 20.0;  ///< [s] how far an unknown mover's corridor reaches (max_speed x it)
+  double margin_m = 1.0;    ///< [m] the machine's footprint and a mover's keep this apart
+  double plan_tolerance_m = 1.0;           ///< [m] a known plan's allowed position deviation
+  double plan_heading_tolerance_deg = 20;  ///< [deg] and heading deviation (mod 180 deg)
+  /// [m/s] the speed limit of a mover that reports none (MoverState::max_speed <= 0): the larger
+  /// of it and the mover's perceived speed.
+  double default_max_speed = 5.0;
+  double reaction_s = 0.25;  ///< [s] from a look to the brake taking effect (beyond the lag)
+  double look_period_s = 0.1;  ///< [s] the guard looks again this often
+  double time_step_s = 0.25;   ///< [s] of the predictions
+  double max_commit_s = 180.0;  ///< [s] the drive on along the plan is examined this far at most
+  /// [s] standing at the target after arrival is examined this long (the target itself may lie
+  /// within a mover's corridor; the run or the job ends there).
+  double arrival_hold_s = 10.0;
+  /// [s] an unknown mover's reach is taken this much later than the machine's predicted time:
+  /// what the machine may lose against its planned speeds (lag, steering, the uncertainty rule).
+  double time_margin_s = 1.0;
+  /// [m] holding, the machine drives off only when it may stop again at least this far on.
+  double resume_advance_m = 2.0;
+};
+
+/// What the guard asks of the machine.
+enum class GuardAction {
+  Go,             ///< drive on along the plan
+  Hold,           ///< brake (or keep standing): a stop outside every corridor
+  EmergencyGo,    ///< no safe choice left: driving on meets no mover sooner than stopping
+  EmergencyStop,  ///< no safe choice left: driving on meets a mover at its present velocity
+};
+const char* toString(GuardAction a);  ///< "go" | "hold" | "emergency_go" | "emergency_stop"
+
+/// Why the machine holds (result.json yield_records[].reason).
+enum class YieldReason {
+  Gap,        ///< waiting for a gap: a mover may reach the way ahead before the machine leaves it
+  InWay,      ///< a mover stands or drives on the plan ahead now
+  Clearance,  ///< the gap would do with an exact estimate: the estimate's uncertainty is too wide
+};
+const char* toString(YieldReason r);  ///< "gap" | "in_way" | "clearance"
+
+struct GuardDecision {
+  GuardAction action = GuardAction::Go;
+  int mover = -1;  ///< the mover (MoverState::id) that denies driving on (-1: none)
+  YieldReason reason = YieldReason::Gap;
+  /// A stop on the plan outside every corridor is still possible (false: committed).
+  bool can_hold = true;
+  bool drives() const { return action == GuardAction::Go || action == GuardAction::EmergencyGo; }
+};
+
+/// Where the machine is on its plan when the guard looks.
+struct MachineOnPlan {
+  int segment = 0;         ///< the segment it drives (or stands at the end of)
+  double s = 0.0;          ///< [m] its arc length along that segment
+  double speed = 0.0;      ///< [m/s] measured, signed
+  double sigma_m = 0.0;    ///< [m] k sigma_fp: the estimate's footprint uncertainty, k included
+  Vec2 position = Vec2::Zero();  ///< [m] the estimated rear axle
+  double yaw = 0.0;              ///< [rad] the estimated heading
+};
+
+class MoverGuard {
+ public:
+  MoverGuard(const VehicleParams& vehicle, const ControllerConfig& controller,
+             const MoverGuardConfig& config = {});
+
+  /// The plan the machine follows, with its speed profile; the guard samples it once (again when
+  /// the trajectory grows, e.g. by an arrival correction). Both must outlive the next decide().
+  void setPlan(const Trajectory& trajectory, const SpeedProfile& profile);
+  /// Takes the movers perceived at time t (tracks by MoverState::id; a mover not perceived
+  /// now is still predicted from where it was last seen, for the horizon).
+  void observe(double t, const std::vector<MoverState>& movers);
+  /// The decision at time t (after observe()). Its `reason` is left at Gap: classify() tells.
+  /// `holding`: the machine holds now; it drives off again only for a stop at least
+  /// resume_advance_m further on (or the target), not to creep.
+  GuardDecision decide(double t, const MachineOnPlan& machine, bool holding = false) const;
+  /// Why driving on is denied by `d` (a decision of decide() that does not drive).
+  YieldReason classify(double t, const MachineOnPlan& machine, const GuardDecision& d) const;
+  /// True when the guard samples this trajectory (as it is now: corrections append segments).
+  bool samples(const Trajectory& trajectory) const {
+    return trajectory_ == &trajectory && fp_.size() == trajectory.segments().size();
+  }
+
+  /// [m] the smallest distance from the machine's footprint at `pose` to the mover's corridor
+  /// (where it may wait), less nothing: > margin means the machine may stand there.
+  double corridorDistance(const Pose2& pose, int mover_id, double t) const;
+  /// True when the mover of this id is predicted by its published plan (not deviated).
+  bool planFollowed(int mover_id) const;
+  int tracks() const { return static_cast<int>(tracks_.size()); }
+  const MoverGuardConfig& config() const { return config_; }
+
+  /// One predicted pose of the machine: time after the look, where on the plan, speed.
+  struct Sample {
+    double tau = 0.0;
+    int segment = 0;
+    double s = 0.0;
+    double v = 0.0;  ///< [m/s] magnitude
+    OrientedBox box;
+    bool end = false;  ///< standing at a segment's end (a stop the plan makes anyway)
+  };
+
+ private:
+  /// A known plan's corridor: its pieces swept by its footprint, and discs where it turns.
+  struct PlanCorridor {
+    std::vector<OrientedBox> pieces;
+    std::vector<Vec2> turns;
+  };
+  struct Track {
+    MoverState last;
+    double t_seen = 0.0;
+    double v_max = 0.0;
+    double rot = 0.0;  ///< [m] turning allowance
+    std::optional<MoverPath> plan;
+    PlanCorridor corridor;
+    bool deviated = false;
+    /// The track seen (history): straight runs, each an origin, a direction and an interval along
+    /// it, swept by the footprint; discs where it turned.
+    struct Run {
+      Vec2 origin = Vec2::Zero(), dir = Vec2::UnitX();
+      double lo = 0.0, hi = 0.0;
+    };
+    std::vector<Run> runs;
+    Vec2 anchor = Vec2::Zero();  ///< the history's last recorded centre
+    bool anchored = false;
+  };
+  void recordHistory(Track& tr, const MoverState& m) const;
+  /// The machine's footprint at arc length s of segment i, from the sampled plan.
+  OrientedBox footprintAt(int segment, double s) const;
+  /// Fills `out` with the plan driven on from `machine` (at most max_commit_s).
+  void driveOn(const MachineOnPlan& machine, std::vector<Sample>& out) const;
+  /// Braking from sample `from`: the samples until standing (the last one standing).
+  void brakeFrom(const Sample& from, double tau_extra, std::vector<Sample>& out) const;
+  /// True when sample x at time t + x.tau keeps out of every mover's reach (mover that does not:
+  /// `who`). `sweep`: the machine's travel since the last sample (its footprint grows by half).
+  bool clearOfReach(const Sample& x, double t, double margin, double sweep, int* who) const;
+  /// True when the machine may stand at this footprint (outside every corridor).
+  bool standable(const OrientedBox& fp, double t, double margin, int* who) const;
+  double corridorDistance(const OrientedBox& fp, const Track& tr, double t) const;
+  /// The first time [s] driving on (stop = false) or braking now meets a mover at its present
+  /// velocity; infinity when not within the horizon.
+  double meetsAtPresentVelocity(const MachineOnPlan& machine, bool stop, double t,
+                                double margin) const;
+  GuardDecision decideWith(double t, const MachineOnPlan& machine, double margin,
+                           double min_advance) const;
+  bool inWay(int mover_id, const std::vector<Sample>& ahead, double margin) const;
+
+  VehicleParams vehicle_;
+  ControllerConfig controller_;
+  MoverGuardConfig config_;
+  const Trajectory* trajectory_ = nullptr;
+  const SpeedProfile* profile_ = nullptr;
+  double spacing_ = 0.25;                      ///< [m] of the sampled plan
+  std::vector<std::vector<OrientedBox>> fp_;   ///< per segment, footprints every spacing_
+  std::vector<double> lengths_;                ///< per segment
+  std::map<int, Track> tracks_;
+  int next_anonymous_ = -1000000;  ///< ids for movers perceived without one
+  mutable std::vector<Sample> drive_, brake_;  ///< working memory of decide()
+};
+
+}  // namespace sitenav

@@ -1,0 +1,420 @@
+#include "sitenav/navigation/mover_guard.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+
+namespace sitenav {
+
+const char* toString(GuardAction a) {
+  switch (a) {
+    case GuardAction::Go: return "go";
+    case GuardAction::Hold: return "hold";
+    case GuardAction::EmergencyGo: return "emergency_go";
+    case GuardAction::EmergencyStop: return "emergency_stop";
+  }
+  return "unknown";
+}
+
+const char* toString(YieldReason r) {
+  switch (r) {
+    case YieldReason::Gap: return "gap";
+    case YieldReason::InWay: return "in_way";
+    case YieldReason::Clearance: return "clearance";
+  }
+  return "unknown";
+}
+
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kStanding = 0.02;  ///< [m/s] below it the machine stands
+constexpr double kIntegration = 0.05;  ///< [s] step of the machine's predicted motion
+constexpr int kFirstAnonymous = -1000000;  ///< ids of movers perceived without one count down
+
+double halfDiagonal(const OrientedBox& b) { return std::hypot(b.half_length, b.half_width); }
+
+/// A lower bound of the distance between two rectangles from their centres (cheap rejection).
+double centreBound(const OrientedBox& a, const OrientedBox& b) {
+  return (a.centre - b.centre).norm() - halfDiagonal(a) - halfDiagonal(b);
+}
+
+/// [m] distance between the rectangle and a disc (0 when they meet).
+double discDistance(const OrientedBox& fp, const Vec2& c, double r) {
+  return std::max(0.0, distance(c, fp) - r);
+}
+
+/// Heading difference modulo pi (a rectangle turned round is the same rectangle) [rad].
+double axisDifference(double a, double b) {
+  const double d = std::abs(normalizeAngle(a - b));
+  return std::min(d, kPi - d);
+}
+
+OrientedBox sweptAlong(const Vec2& p0, const Vec2& p1, const OrientedBox& shape) {
+  return sitenav::sweptAlong(p0, p1, shape.half_length, shape.half_width);
+}
+}  // namespace
+
+MoverGuard::MoverGuard(const VehicleParams& vehicle, const ControllerConfig& controller,
+                       const MoverGuardConfig& config)
+    : vehicle_(vehicle), controller_(controller), config_(config) {}
+
+void MoverGuard::setPlan(const Trajectory& trajectory, const SpeedProfile& profile) {
+  trajectory_ = &trajectory;
+  profile_ = &profile;
+  fp_.clear();
+  lengths_.clear();
+  for (const TrajectorySegment& seg : trajectory.segments()) {
+    const double length = seg.curve.length();
+    std::vector<OrientedBox> boxes;
+    const int n = static_cast<int>(std::ceil(length / spacing_));
+    boxes.reserve(static_cast<std::size_t>(n) + 1);
+    for (int k = 0; k <= n; ++k)
+      boxes.push_back(footprintBox(seg.poseAt(std::min(length, k * spacing_)), vehicle_));
+    fp_.push_back(std::move(boxes));
+    lengths_.push_back(length);
+  }
+}
+
+OrientedBox MoverGuard::footprintAt(int segment, double s) const {
+  const auto& boxes = fp_[static_cast<std::size_t>(segment)];
+  const auto k = static_cast<std::size_t>(std::clamp(std::lround(s / spacing_), 0L,
+                                                     static_cast<long>(boxes.size()) - 1));
+  return boxes[k];
+}
+
+// ----------------------------------------------------------------------------------------------
+// Tracks
+
+void MoverGuard::recordHistory(Track& tr, const MoverState& m) const {
+  constexpr double kRecordStep = 1.0;  // [m] the history records the centre this often
+  constexpr double kOffLine = 0.3;     // [m] a centre this far off the run's line starts a new one
+  constexpr std::size_t kMaxRuns = 256;
+  const Vec2 c = m.box.centre;
+  if (!tr.anchored) {
+    tr.anchor = c;
+    tr.anchored = true;
+    tr.runs.push_back(Track::Run{c, Vec2(std::cos(m.box.yaw), std::sin(m.box.yaw)), 0.0, 0.0});
+    return;
+  }
+  if ((c - tr.anchor).norm() < kRecordStep) return;
+  Track::Run& run = tr.runs.back();
+  const Vec2 d = c - run.origin;
+  const double across = std::abs(run.dir.x() * d.y() - run.dir.y() * d.x());
+  if (across <= kOffLine) {
+    const double along = run.dir.dot(d);
+    run.lo = std::min(run.lo, along);
+    run.hi = std::max(run.hi, along);
+  } else {
+    const Vec2 step = c - tr.anchor;
+    tr.runs.push_back(Track::Run{tr.anchor, step / step.norm(), 0.0, step.norm()});
+    if (tr.runs.size() > kMaxRuns) tr.runs.erase(tr.runs.begin());
+  }
+  tr.anchor = c;
+}
+
+void MoverGuard::observe(double t, const std::vector<MoverState>& movers) {
+  // Movers perceived without an id cannot be told apart from cycle to cycle: each look is new.
+  for (auto it = tracks_.begin(); it != tracks_.end();) {
+    const bool anonymous = it->first <= kFirstAnonymous;
+    it = anonymous || t - it->second.t_seen > config_.horizon_s ? tracks_.erase(it) : ++it;
+  }
+  next_anonymous_ = kFirstAnonymous;
+  const double tol_yaw = deg2rad(config_.plan_heading_tolerance_deg);
+  for (const MoverState& m : movers) {
+    const int id = m.id >= 0 ? m.id : next_anonymous_--;
+    Track& tr = tracks_[id];
+    tr.last = m;
+    tr.t_seen = t;
+    const double speed = m.velocity.norm();
+    tr.v_max = std::max(speed, m.max_speed > 0.0 ? m.max_speed : config_.default_max_speed);
+    tr.rot = halfDiagonal(m.box) - m.box.half_width;
+    if (m.plan && !tr.plan && !tr.deviated) {
+      tr.plan.emplace(*m.plan);
+      const Mover& p = tr.plan->mover();
+      const OrientedBox shape{Vec2::Zero(), 0.0, 0.5 * p.length, 0.5 * p.width};
+      for (std::size_t i = 1; i < p.path.size(); ++i)
+        tr.corridor.pieces.push_back(sweptAlong(p.path[i - 1], p.path[i], shape));
+      for (std::size_t i = 1; i + 1 < p.path.size(); ++i) tr.corridor.turns.push_back(p.path[i]);
+    }
+    if (tr.plan && !tr.deviated) {
+      const MoverState want = tr.plan->at(t);
+      if ((want.box.centre - m.box.centre).norm() > config_.plan_tolerance_m ||
+          axisDifference(want.box.yaw, m.box.yaw) > tol_yaw)
+        tr.deviated = true;  // for good: the published plan no longer tells what it does
+    }
+    if (m.id >= 0) recordHistory(tr, m);
+  }
+}
+
+bool MoverGuard::planFollowed(int mover_id) const {
+  const auto it = tracks_.find(mover_id);
+  return it != tracks_.end() && it->second.plan && !it->second.deviated;
+}
+
+// ----------------------------------------------------------------------------------------------
+// Where a mover may be
+
+double MoverGuard::corridorDistance(const OrientedBox& fp, const Track& tr, double t) const {
+  const OrientedBox& b = tr.last.box;
+  double d = kInf;
+  if (tr.plan && !tr.deviated) {
+    // Its path from where it is now on (a loop: all of it), swept by its footprint.
+    const Mover& p = tr.plan->mover();
+    const MoverPath::Where w = tr.plan->where(t);
+    double acc = 0.0;
+    for (std::size_t i = 0; i < tr.corridor.pieces.size(); ++i) {
+      const double next = acc + (p.path[i + 1] - p.path[i]).norm();
+      if (p.loop || next >= w.s - 1e-9) d = std::min(d, distance(fp, tr.corridor.pieces[i]));
+      if (i < tr.corridor.turns.size() && (p.loop || next >= w.s - 1e-9))
+        d = std::min(d, discDistance(fp, tr.corridor.turns[i], halfDiagonal(b)));
+      acc = next;
+    }
+    return d;
+  }
+  // Unknown: its heading line both ways (it may stop and reverse) and the track it was seen to
+  // drive, as wide as it may be while it turns anywhere on them (half its diagonal).
+  OrientedBox wide = b;
+  wide.half_width = halfDiagonal(b);
+  OrientedBox line = wide;
+  line.half_length += tr.v_max * config_.horizon_s;
+  d = distance(fp, line);
+  for (const Track::Run& r : tr.runs) {
+    if (!(r.hi > r.lo)) continue;
+    d = std::min(d,
+                 distance(fp, sweptAlong(r.origin + r.lo * r.dir, r.origin + r.hi * r.dir, wide)));
+  }
+  return d;
+}
+
+double MoverGuard::corridorDistance(const Pose2& pose, int mover_id, double t) const {
+  const auto it = tracks_.find(mover_id);
+  return it == tracks_.end() ? kInf : corridorDistance(footprintBox(pose, vehicle_), it->second, t);
+}
+
+bool MoverGuard::standable(const OrientedBox& fp, double t, double margin, int* who) const {
+  for (const auto& [id, tr] : tracks_) {
+    const double need = margin + (tr.plan && !tr.deviated ? config_.plan_tolerance_m : 0.0);
+    if (corridorDistance(fp, tr, t) <= need) {
+      if (who) *who = id;
+      return false;
+    }
+  }
+  return true;
+}
+
+bool MoverGuard::clearOfReach(const Sample& x, double t, double margin, double sweep,
+                              int* who) const {
+  const double at = t + x.tau;
+  const double half_step = 0.5 * config_.time_step_s;
+  for (const auto& [id, tr] : tracks_) {
+    double gap = 0.0;
+    OrientedBox b = tr.last.box;
+    if (tr.plan && !tr.deviated) {
+      b = tr.plan->at(at).box;
+      gap = margin + config_.plan_tolerance_m + tr.plan->mover().speed * half_step;
+    } else {
+      // The footprint grown at max_speed for the time since it was seen, and the turning allowance.
+      const double elapsed = std::max(0.0, at - tr.t_seen) + config_.time_margin_s + half_step;
+      gap = margin + tr.v_max * elapsed + tr.rot;
+    }
+    gap += 0.5 * sweep;
+    if (centreBound(x.box, b) > gap) continue;
+    if (distance(x.box, b) <= gap) {
+      if (who) *who = id;
+      return false;
+    }
+  }
+  return true;
+}
+
+// ----------------------------------------------------------------------------------------------
+// The machine's predicted motion
+
+void MoverGuard::driveOn(const MachineOnPlan& machine, std::vector<Sample>& out) const {
+  out.clear();
+  const int segments = static_cast<int>(lengths_.size());
+  int seg = std::clamp(machine.segment, 0, segments - 1);
+  double s = std::clamp(machine.s, 0.0, lengths_[static_cast<std::size_t>(seg)]);
+  double v = std::abs(machine.speed), tau = 0.0, next_out = 0.0;
+  const double a = vehicle_.max_acceleration > 0.0 ? vehicle_.max_acceleration : 1e9;
+  const double lag = std::max(kIntegration, vehicle_.speed_time_constant);
+  auto emit = [&](bool end) {
+    out.push_back(Sample{tau, seg, s, v, footprintAt(seg, s), end});
+    next_out = tau + config_.time_step_s;
+  };
+  auto dwell = [&](double seconds) {  // standing at the segment's end (or start)
+    const double until = tau + seconds;
+    while (tau < until && tau <= config_.max_commit_s) {
+      emit(true);
+      tau = std::min(until, tau + config_.time_step_s);
+    }
+  };
+  // Standing at a segment's start: the follower holds before it drives off.
+  if (s < 0.05 && v < kStanding) dwell(controller_.segment_start_hold);
+  while (tau <= config_.max_commit_s) {
+    const double length = lengths_[static_cast<std::size_t>(seg)];
+    if (length - s <= 0.01) {
+      s = length;
+      v = 0.0;
+      emit(true);
+      if (seg + 1 >= segments) return;  // the target
+      // Braked onto the end; the gear change and the start hold of the next segment.
+      dwell(controller_.segment_start_hold + 0.5);
+      ++seg;
+      s = 0.0;
+      continue;
+    }
+    if (tau >= next_out - 1e-9) emit(false);
+    const double want = profile_->speedAt(seg, s);
+    v = std::max(0.0, v + std::clamp((want - v) / lag, -a, a) * kIntegration);
+    // The creep onto the end: never slower than needed to arrive.
+    s = std::min(length, s + std::max(v, 0.5 * controller_.creep_speed) * kIntegration);
+    tau += kIntegration;
+  }
+}
+
+void MoverGuard::brakeFrom(const Sample& from, double tau_extra, std::vector<Sample>& out) const {
+  out.clear();
+  Sample x = from;
+  const double length = lengths_[static_cast<std::size_t>(x.segment)];
+  const double a = vehicle_.max_acceleration > 0.0 ? vehicle_.max_acceleration : 1e9;
+  const double lag = std::max(kIntegration, vehicle_.speed_time_constant);
+  double next_out = x.tau, react_until = x.tau + tau_extra;
+  while (true) {
+    if (x.tau >= next_out - 1e-9 || x.v < kStanding) {
+      x.box = footprintAt(x.segment, x.s);
+      out.push_back(x);
+      next_out = x.tau + config_.time_step_s;
+    }
+    if (x.v < kStanding || x.s >= length) break;
+    if (x.tau >= react_until) x.v = std::max(0.0, x.v - std::min(x.v / lag, a) * kIntegration);
+    x.s = std::min(length, x.s + x.v * kIntegration);
+    x.tau += kIntegration;
+  }
+  out.back().v = 0.0;
+}
+
+double MoverGuard::meetsAtPresentVelocity(const MachineOnPlan& machine, bool stop, double t,
+                                          double margin) const {
+  std::vector<Sample>& path = drive_;
+  driveOn(machine, path);
+  if (stop) {
+    std::vector<Sample> braking;
+    brakeFrom(path.front(), config_.reaction_s, braking);
+    path = braking;
+  }
+  const double horizon = config_.horizon_s;
+  for (double tau = 0.0; tau <= horizon + 1e-9; tau += config_.time_step_s) {
+    // The machine at tau (standing where its samples end).
+    const auto it = std::lower_bound(path.begin(), path.end(), tau,
+                                     [](const Sample& x, double v) { return x.tau < v; });
+    const OrientedBox& fp = (it == path.end() ? path.back() : *it).box;
+    for (const auto& [id, tr] : tracks_) {
+      OrientedBox b = tr.last.box;
+      b.centre += (t + tau - tr.t_seen) * tr.last.velocity;
+      if (centreBound(fp, b) <= margin && distance(fp, b) <= margin) return tau;
+    }
+  }
+  return kInf;
+}
+
+// ----------------------------------------------------------------------------------------------
+// The decision
+
+GuardDecision MoverGuard::decideWith(double t, const MachineOnPlan& machine, double margin,
+                                     double min_advance) const {
+  GuardDecision d;
+  if (!trajectory_ || fp_.empty() || tracks_.empty()) return d;
+  driveOn(machine, drive_);
+  const double first_fallback = config_.look_period_s + config_.reaction_s;
+  const int last = static_cast<int>(lengths_.size()) - 1;
+  int who = -1;
+  for (std::size_t j = 0; j < drive_.size(); ++j) {
+    const Sample& x = drive_[j];
+    const double sweep = j > 0 && drive_[j - 1].segment == x.segment
+                             ? std::abs(x.s - drive_[j - 1].s) + spacing_
+                             : spacing_;
+    if (!clearOfReach(x, t, margin, sweep, &who)) {
+      if (std::getenv("SITENAV_DEBUG_GUARD2"))
+        std::fprintf(stderr, "  conflict at j %zu tau %.2f seg %d s %.2f v %.2f end %d (of %zu)\n", j,
+                     x.tau, x.segment, x.s, x.v, x.end, drive_.size());
+      break;
+    }
+    // A stop the plan makes anyway (a segment's end) needs no reaction; braking does.
+    if (x.tau < first_fallback && !x.end) continue;
+    if (x.end && x.segment == last) {
+      // The target: standing there until the job (the run) is done.
+      bool clear = true;
+      Sample stand = x;
+      for (double h = 0.0; clear && h <= config_.arrival_hold_s; h += config_.time_step_s) {
+        stand.tau = x.tau + h;
+        clear = clearOfReach(stand, t, margin, 0.0, &who);
+      }
+      if (clear) return d;
+      break;
+    }
+    // A fallback: braking from here ends outside every corridor, clear of every reach on the way.
+    brakeFrom(x, config_.reaction_s, brake_);
+    const Sample& stop = brake_.back();
+    if (stop.segment == machine.segment && stop.s - machine.s < min_advance) continue;
+    if (!standable(stop.box, t, margin, nullptr)) continue;
+    bool clear = true;
+    for (std::size_t k = 1; clear && k < brake_.size(); ++k)
+      clear = clearOfReach(brake_[k], t, margin, std::abs(brake_[k].s - brake_[k - 1].s), nullptr);
+    if (clear) return d;
+  }
+  // Driving on is denied: hold where a stop outside every corridor is left, else choose.
+  d.mover = who;
+  const bool standing = std::abs(machine.speed) < kStanding;
+  if (standing) {
+    d.can_hold = standable(drive_.front().box, t, margin, nullptr);
+  } else {
+    brakeFrom(drive_.front(), config_.reaction_s, brake_);
+    d.can_hold = standable(brake_.back().box, t, margin, nullptr);
+    for (std::size_t k = 1; d.can_hold && k < brake_.size(); ++k)
+      d.can_hold = clearOfReach(brake_[k], t, margin, std::abs(brake_[k].s - brake_[k - 1].s),
+                                nullptr);
+  }
+  if (d.can_hold) {
+    d.action = GuardAction::Hold;
+    return d;
+  }
+  // No safe choice left: only a contact that is certain (the movers at their present velocity)
+  // changes what the machine does. Standing, it stays unless standing is met sooner than driving
+  // on; moving (committed), it drives on unless driving on is met sooner than stopping.
+  const double go = meetsAtPresentVelocity(machine, false, t, margin);
+  const double stop = meetsAtPresentVelocity(machine, true, t, margin);
+  if (standing)
+    d.action = std::isfinite(stop) && go > stop ? GuardAction::EmergencyGo : GuardAction::Hold;
+  else
+    d.action = std::isfinite(go) && go < stop ? GuardAction::EmergencyStop : GuardAction::EmergencyGo;
+  return d;
+}
+
+GuardDecision MoverGuard::decide(double t, const MachineOnPlan& machine, bool holding) const {
+  return decideWith(t, machine, config_.margin_m + machine.sigma_m,
+                    holding ? config_.resume_advance_m : 0.0);
+}
+
+bool MoverGuard::inWay(int mover_id, const std::vector<Sample>& ahead, double margin) const {
+  const auto it = tracks_.find(mover_id);
+  if (it == tracks_.end()) return false;
+  const OrientedBox& b = it->second.last.box;
+  for (const Sample& x : ahead)
+    if (centreBound(x.box, b) <= margin && distance(x.box, b) <= margin) return true;
+  return false;
+}
+
+YieldReason MoverGuard::classify(double t, const MachineOnPlan& machine,
+                                 const GuardDecision& d) const {
+  const double margin = config_.margin_m + machine.sigma_m;
+  if (!trajectory_ || fp_.empty()) return YieldReason::Gap;
+  driveOn(machine, drive_);
+  if (inWay(d.mover, drive_, margin)) return YieldReason::InWay;
+  if (machine.sigma_m > 0.01 && decideWith(t, machine, config_.margin_m, 0.0).drives())
+    return YieldReason::Clearance;
+  return YieldReason::Gap;
+}
+
+}  // namespace sitenav
