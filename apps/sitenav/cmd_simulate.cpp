@@ -44,6 +44,79 @@ struct SimulateOptions {
   std::string image;
 };
 
+std::string secondsText(double t) { return std::to_string(static_cast<int>(std::lround(t))) + " s"; }
+
+// A changing site: the boxes (with the time they appear, and go), the movers' paths and, of one
+// run, the lane stretches the route kept off, where the machine held for movers, the closest
+// approach to one and what the machine hit.
+void drawChanges(render::Canvas& c, const io::Scenario& sc, const SimResult* run) {
+  const SiteDynamics& dyn = sc.dynamics;
+  namespace col = render::colors;
+  for (const SiteEvent& e : dyn.events) {
+    if (!e.add) continue;
+    const OrientedBox b = toOrientedBox(e.box);
+    c.drawBox(b, col::kSiteBox, col::kSiteBoxFill, 2.0);
+    std::string label = "t " + secondsText(e.t);
+    for (const SiteEvent& r : dyn.events)
+      if (!r.add && r.box_id == e.box_id) label += " - " + secondsText(r.t);
+    c.drawText(b.centre, label, col::kSiteBox, 13);
+  }
+  if (run)
+    for (const SiteBox& b : run->avoided_stretches)
+      c.drawBox(toOrientedBox(b), col::kNoCrossing, col::kNoCrossing, 1.0);
+  for (std::size_t i = 0; i < dyn.movers.size(); ++i) {
+    const Mover& m = dyn.movers[i];
+    c.drawPolyline(m.path, col::kMover, 2.0);
+    c.drawText(m.path.front(), "mover " + std::to_string(i), col::kMover, 12);
+  }
+  if (!run) return;
+  for (const YieldRecord& y : run->yield_records) {
+    if (!y.hold_pose) continue;
+    c.drawPose(*y.hold_pose, sc.vehicle, col::kHold, 1.5);
+    c.drawText(y.hold_pose->position(),
+               "hold " + secondsText(y.t_start) + " - " + secondsText(y.t_end) + " (" +
+                   toString(y.reason) + ")",
+               col::kHold, 12);
+  }
+  const auto moverBox = [&](int i, double t) {
+    return moverAt(dyn.movers[static_cast<std::size_t>(i)], t).box;
+  };
+  const MoverApproach& a = run->closest_mover_approach;
+  if (a.mover >= 0 && !run->collision) {
+    c.drawBox(moverBox(a.mover, a.t), col::kContact, col::kMoverFill, 1.5);
+    char text[96];
+    std::snprintf(text, sizeof text, "closest: %.2f m to mover %d at t %.1f s", a.distance_m,
+                  a.mover, a.t);
+    c.drawText(moverBox(a.mover, a.t).centre, text, col::kContact, 12);
+  }
+  if (run->collision) {
+    const CollisionRecord& k = *run->collision;
+    if (k.with == ContactWith::Mover) c.drawBox(moverBox(k.index, k.t), col::kContact, col::kMoverFill, 3.0);
+    c.drawPose(k.pose, sc.vehicle, col::kContact, 3.0);
+    char text[96];
+    std::snprintf(text, sizeof text, "hit %s %d at t %.1f s", toString(k.with), k.index, k.t);
+    c.drawText(k.pose.position(), text, col::kContact, 14);
+  }
+}
+
+void changesLegend(std::vector<render::LegendEntry>& legend, const SiteDynamics& dyn,
+                   const SimResult* run) {
+  using render::Swatch;
+  namespace col = render::colors;
+  if (std::any_of(dyn.events.begin(), dyn.events.end(), [](const SiteEvent& e) { return e.add; }))
+    legend.push_back({"box (appears at t, goes at t)", col::kSiteBox, Swatch::Area});
+  if (!dyn.movers.empty()) legend.push_back({"mover's path", col::kMover});
+  if (!run) return;
+  if (!run->avoided_stretches.empty())
+    legend.push_back({"lane stretch not crossed (short gaps)", col::kNoCrossing, Swatch::Area});
+  if (std::any_of(run->yield_records.begin(), run->yield_records.end(),
+                  [](const YieldRecord& y) { return y.hold_pose.has_value(); }))
+    legend.push_back({"held for a mover", col::kHold, Swatch::Pose});
+  if (run->collision) legend.push_back({"contact (what was hit)", col::kContact, Swatch::Pose});
+  else if (run->closest_mover_approach.mover >= 0)
+    legend.push_back({"mover at the closest approach", col::kContact, Swatch::Area});
+}
+
 // One run (with its estimate and GPS fixes when localization is noisy) or, with several runs,
 // every driven path overlaid as in the paper's Figs. 15-19, with each run's final position.
 void drawRuns(const std::string& path, const PlanningMap& pm, const PlanResult& plan,
@@ -51,6 +124,7 @@ void drawRuns(const std::string& path, const PlanningMap& pm, const PlanResult& 
               const std::string& caption) {
   const bool single = runs.size() == 1;
   std::vector<Vec2> box{sc.start.position(), sc.goal.position()};
+  for (const Mover& m : sc.dynamics.movers) box.insert(box.end(), m.path.begin(), m.path.end());
   // Every plan driven (a changing site), else the one plan.
   std::vector<std::vector<TrajectorySample>> plans;
   if (single && !runs.front()->plans.empty()) {
@@ -83,24 +157,7 @@ void drawRuns(const std::string& path, const PlanningMap& pm, const PlanResult& 
     c.drawPoints(fixes, render::colors::kGps, 1.5);
     c.drawPolyline(estimated, render::colors::kEstimate, 1.0);
   }
-  // A changing site: the boxes (with the time they appear, and go) and the movers' paths.
-  const SiteDynamics& dyn = sc.dynamics;
-  for (const SiteEvent& e : dyn.events) {
-    if (!e.add) continue;
-    const OrientedBox b = toOrientedBox(e.box);
-    const Vec2 u(std::cos(b.yaw), std::sin(b.yaw)), w(-u.y(), u.x());
-    c.drawPolygon({b.centre + b.half_length * u + b.half_width * w,
-                   b.centre - b.half_length * u + b.half_width * w,
-                   b.centre - b.half_length * u - b.half_width * w,
-                   b.centre + b.half_length * u - b.half_width * w},
-                  render::colors::kSiteBox, render::colors::kSiteBoxFill, 2.0);
-    std::string label = "t " + std::to_string(static_cast<int>(std::lround(e.t))) + " s";
-    for (const SiteEvent& r : dyn.events)
-      if (!r.add && r.box_id == e.box_id)
-        label += " - " + std::to_string(static_cast<int>(std::lround(r.t))) + " s";
-    c.drawText(b.centre, label, render::colors::kSiteBox, 13);
-  }
-  for (const Mover& m : dyn.movers) c.drawPolyline(m.path, render::colors::kMover, 2.0);
+  drawChanges(c, sc, single ? runs.front() : nullptr);
   // Earlier plans thinner: the last one is what the machine drove to the end.
   for (std::size_t i = 0; i < plans.size(); ++i)
     c.drawSamples(plans[i], i + 1 == plans.size() ? 4.0 : 2.0);
@@ -123,9 +180,7 @@ void drawRuns(const std::string& path, const PlanningMap& pm, const PlanResult& 
                                {"target pose", render::colors::kTarget, Swatch::Pose},
                                {single ? "final pose" : "final positions", render::colors::kFinal,
                                 single ? Swatch::Pose : Swatch::Dot}});
-  if (std::any_of(dyn.events.begin(), dyn.events.end(), [](const SiteEvent& e) { return e.add; }))
-    legend.push_back({"box (appears at t, goes at t)", render::colors::kSiteBox, Swatch::Area});
-  if (!dyn.movers.empty()) legend.push_back({"mover's path", render::colors::kMover});
+  changesLegend(legend, sc.dynamics, single ? runs.front() : nullptr);
   if (plans.size() > 1) legend.push_back({"earlier plans (thin)", render::colors::kForward});
   if (single && noisy) {
     legend.push_back({"estimated (localization)", render::colors::kEstimate});

@@ -120,7 +120,10 @@ std::optional<CrossingFamily> crossingFamilyFromString(const std::string& s) {
 
 LiveScenario generateCrossingScenario(CrossingFamily family, std::uint64_t seed) {
   Draw draw(seed * 16 + 7 + static_cast<std::uint64_t>(family));
-  const double W = std::round(draw(60.0, 110.0)), H = std::round(draw(40.0, 70.0));
+  // Fast trucks drive long haul roads: their lanes are longer.
+  const bool fast = family == CrossingFamily::Fast;
+  const double W = std::round(draw(60.0, 110.0)),
+               H = std::round(fast ? draw(90.0, 150.0) : draw(40.0, 70.0));
   LiveScenario sc{GridMap(static_cast<int>(W), static_cast<int>(H), 1.0), {}, {}, {}, true};
   detail::fill(sc.map, 0, 0, W, 0.5);  // the fence
   detail::fill(sc.map, 0, H - 0.5, W, H);
@@ -166,7 +169,6 @@ LiveScenario generateCrossingScenario(CrossingFamily family, std::uint64_t seed)
   sc.goal = *goal;
   addPiles(sc, lanes, draw);
   SiteDynamics& d = sc.dynamics;
-  const bool fast = family == CrossingFamily::Fast;
   for (const Lane& l : lanes) d.movers.push_back(truckOn(l, fast ? draw(4.0, 5.0) : draw(1.5, 3.0), draw));
   if (family == CrossingFamily::Pair) {
     Mover second = truckOn(lanes.front(), draw(1.5, 3.0), draw);

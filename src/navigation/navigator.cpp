@@ -150,8 +150,17 @@ void Navigator::applyChanges(const std::vector<MapChange>& changes, bool site) {
 }
 
 namespace {
-constexpr double kParkedSpeed = 0.1;                     // [m/s] a mover slower than this stands
+constexpr double kParkedSpeed = 0.1;  // [m/s] a mover slower than this stands
+constexpr int kCrossingBoxIds = -1000000;  // ids of the lanes' short-gap stretches count down
 int parkedBoxId(int mover_id) { return -2 - mover_id; }  // apart from the site's boxes (>= 0)
+constexpr double kParkedFor = 60.0;  // [s] a published plan that stands this long is parked
+/// True when the published plan keeps its mover standing from t for at least `seconds`.
+bool standsFor(const Mover& plan, double t, double seconds) {
+  const MoverPath path(plan);
+  for (double h = 0.0; h <= seconds; h += 1.0)
+    if (!path.where(t + h).standing) return false;
+  return true;
+}
 }  // namespace
 
 std::vector<MoverState> Navigator::unparkMovers(const std::vector<MoverState>& movers) {
@@ -172,12 +181,14 @@ std::vector<MoverState> Navigator::unparkMovers(const std::vector<MoverState>& m
 }
 
 bool Navigator::parkMovers(const std::vector<MoverState>& movers, const Estimate& estimate,
-                           int mover_id) {
+                           int mover_id, double t) {
   std::vector<MapChange> park;
   const OrientedBox machine = footprintBox(estimate.pose, vehicle_);
   for (const MoverState& m : movers) {
-    // Only the one standing in the way: planning around it may open a way.
+    // Only the one standing in the way: planning around it may open a way. One whose published
+    // plan drives off soon is waited for instead.
     if (m.id < 0 || m.id != mover_id || m.velocity.norm() >= kParkedSpeed) continue;
+    if (m.plan && guard_.planFollowed(m.id) && !standsFor(*m.plan, t, kParkedFor)) continue;
     // Grown by the margin the machine keeps from movers (the plan's clearance adds k sigma),
     // but not over the machine: it must be able to plan from where it stands.
     const double grow = std::clamp(distance(machine, m.box) - 0.2, 0.0, config_.mover_margin_m);
@@ -192,6 +203,55 @@ bool Navigator::parkMovers(const std::vector<MoverState>& movers, const Estimate
   state_ = NavState::Planning;
   plan_reason_ = "parked_mover";
   return true;
+}
+
+void Navigator::chooseCrossings(double t, const Pose2& machine) {
+  std::vector<MapChange> changes;
+  // A mover that left its plan: its stretches no longer tell anything.
+  for (auto it = crossing_boxes_.begin(); it != crossing_boxes_.end();) {
+    if (guard_.planFollowed(it->second)) {
+      ++it;
+      continue;
+    }
+    changes.push_back(MapChange{it->first, SiteBox{}, false});
+    it = crossing_boxes_.erase(it);
+  }
+  // The movers that keep to a published plan, and those among them not looked at yet.
+  std::vector<MoverPath> known;
+  std::vector<const MoverState*> fresh;
+  for (const MoverState& m : movers_) {
+    if (!m.plan || m.id < 0 || !guard_.planFollowed(m.id)) continue;
+    known.emplace_back(*m.plan);
+    if (std::find(crossing_checked_.begin(), crossing_checked_.end(), m.id) ==
+        crossing_checked_.end())
+      fresh.push_back(&m);
+  }
+  if (config_.choose_crossings && !fresh.empty()) {
+    // The machine's crossing: the lane's width and what both keep apart, its own length, at the
+    // cruise speed, with its start from a hold.
+    const double keep = config_.mover_margin_m + config_.mover_plan_tolerance_m;
+    GapStretchConfig gap;
+    gap.clearance_m = keep + 0.5 * vehicle_.width + 0.5;
+    gap.machine = machine.position();
+    gap.machine_speed = controller_.cruise_speed_forward;
+    gap.extend_m = 0.5 * (vehicle_.length_front + vehicle_.length_rear);
+    for (const MoverState* m : fresh) {
+      crossing_checked_.push_back(m->id);
+      gap.need_s = (m->plan->width + 2.0 * keep + vehicle_.length_front + vehicle_.length_rear +
+                    vehicle_.width) /
+                       std::max(0.1, controller_.cruise_speed_forward) +
+                   6.0;
+      for (const SiteBox& b : shortGapStretches(MoverPath(*m->plan), t, gap, known)) {
+        const int id = kCrossingBoxIds - static_cast<int>(avoided_.size());
+        changes.push_back(MapChange{id, b, true});
+        crossing_boxes_.emplace_back(id, m->id);
+        avoided_.push_back(b);
+      }
+    }
+  }
+  if (changes.empty()) return;
+  applyChanges(changes, false);
+  if (state_ == NavState::Planning) plan_reason_ = "crossing";
 }
 
 bool Navigator::routeBlocked(const std::vector<SiteBox>& added) {
@@ -324,10 +384,12 @@ bool Navigator::tryPlan(const Pose2& pose, double t, const std::string& reason) 
   // with each, around a change, first a detour back onto the old plan past it, the rest of the
   // old plan kept, else a plan to the goal.
   const std::vector<Trajectory> tails =
-      reason == "blocked" || reason == "parked_mover" ? rejoinTails() : std::vector<Trajectory>{};
+      reason == "blocked" || reason == "parked_mover" || reason == "crossing"
+          ? rejoinTails()
+          : std::vector<Trajectory>{};
   // An obstacle that appeared cannot open a wide route the last plan could not have: after an
   // ordinary plan, a blocked route is replanned with the ordinary planner only.
-  const bool narrowed = reason == "blocked" || reason == "parked_mover";
+  const bool narrowed = reason == "blocked" || reason == "parked_mover" || reason == "crossing";
   const Planner* wide = wide_planner_ && (plan_wide_ || !narrowed) ? &*wide_planner_ : nullptr;
   for (const Planner* p : {wide, static_cast<const Planner*>(&*planner_)}) {
     if (!p) continue;
@@ -362,6 +424,14 @@ bool Navigator::tryPlan(const Pose2& pose, double t, const std::string& reason) 
     state_ = NavState::Waiting;
     if (no_path_since_ < 0.0) no_path_since_ = t;
     next_retry_ = t + config_.replan_retry_s;
+    // No way round the lanes' short-gap stretches: take them out and cross where the route does
+    // (the guard still waits for a gap there); the retry comes at once (a box went).
+    if (!crossing_boxes_.empty()) {
+      std::vector<MapChange> gone;
+      for (const auto& [id, mover] : crossing_boxes_) gone.push_back(MapChange{id, SiteBox{}, false});
+      crossing_boxes_.clear();
+      applyChanges(gone, false);
+    }
     return false;
   }
   if (follower_) {
@@ -413,6 +483,7 @@ NavigatorOutput Navigator::step(const NavigatorInput& in) {
     remaining_ = std::min(remaining_, std::max(0.0, length - s));
   }
   guard_.observe(in.t, movers_);
+  chooseCrossings(in.t, in.estimate.pose);
   if (state_ == NavState::Driving || state_ == NavState::Yielding) {
     if (in.t - mover_check_t_ >= guard_.config().look_period_s - 1e-9) {
       mover_check_t_ = in.t;
@@ -427,7 +498,7 @@ NavigatorOutput Navigator::step(const NavigatorInput& in) {
       const YieldRecord& rec = yields_.back();
       if (config_.parked_mover_after_s > 0.0 &&
           in.t - yield_since_ >= config_.parked_mover_after_s && rec.reason == YieldReason::InWay &&
-          parkMovers(movers_, in.estimate, rec.mover)) {
+          parkMovers(movers_, in.estimate, rec.mover, in.t)) {
         decision_ = GuardDecision{};
       } else if (in.t - yield_since_ >= config_.blocked_after_s) {
         state_ = NavState::Blocked;

@@ -475,6 +475,16 @@ void Canvas::drawPoints(const std::vector<Vec2>& points, const Color& color, dou
   cairo_restore(m.cr);
 }
 
+void Canvas::drawBox(const OrientedBox& b, const Color& stroke, const Color& fill,
+                     double width_px) {
+  const Vec2 u(std::cos(b.yaw), std::sin(b.yaw)), w(-u.y(), u.x());
+  drawPolygon({b.centre + b.half_length * u + b.half_width * w,
+               b.centre - b.half_length * u + b.half_width * w,
+               b.centre - b.half_length * u - b.half_width * w,
+               b.centre + b.half_length * u - b.half_width * w},
+              stroke, fill, width_px);
+}
+
 void Canvas::drawPolygon(const std::vector<Vec2>& points, const Color& stroke, const Color& fill,
                          double width_px) {
   Impl& m = *impl_;

@@ -250,6 +250,7 @@ SimResult simulateNavigation(const NavigationProblem& problem, const SimulationC
   r.replans = static_cast<int>(r.replan_records.size());
   r.wait_s = nav.waitTime();
   r.yield_records = nav.yields();
+  r.avoided_stretches = nav.avoidedStretches();
   r.blocked_by_mover = status == SimStatus::Blocked ? nav.blockedBy() : -1;
   if (r.blocked_by_mover >= 0)
     r.message = "blocked: mover " + std::to_string(r.blocked_by_mover) + " left no safe gap for " +

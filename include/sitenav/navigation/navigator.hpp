@@ -11,6 +11,7 @@
 
 #include "sitenav/grid/grid_map.hpp"
 #include "sitenav/localization/estimate.hpp"
+#include "sitenav/navigation/crossing_choice.hpp"
 #include "sitenav/navigation/mover_guard.hpp"
 #include "sitenav/navigation/site_changes.hpp"
 #include "sitenav/planning/planner.hpp"
@@ -51,6 +52,10 @@ struct NavigatorConfig {
   double mover_plan_tolerance_m = 1.0;
   /// [m/s] the speed limit assumed of a mover that reports none (MoverState::max_speed <= 0)
   double mover_default_max_speed = 5.0;
+  /// Where a mover's published plan leaves no gap long enough for the machine to cross its lane,
+  /// the lane is taken into the map there (not the ends), so that the route crosses where a gap
+  /// comes (docs/NAVIGATION.md, "Choosing the crossing"). false: cross where the route does.
+  bool choose_crossings = true;
   double blocked_clearance_m =
       0.05;                        ///< [m] a planned pose closer than this to a new obstacle blocks
   double monitor_spacing_m = 0.5;  ///< [m] poses of the remaining trajectory checked
@@ -140,6 +145,8 @@ class Navigator {
   const std::vector<ReplanRecord>& replans() const { return replans_; }
   /// Every hold for movers so far (the last one still open while the state is Yielding).
   const std::vector<YieldRecord>& yields() const { return yields_; }
+  /// Every lane stretch taken into the map so that the route crosses elsewhere (chooseCrossings).
+  const std::vector<SiteBox>& avoidedStretches() const { return avoided_; }
   /// The mover whose gap never came when the state is Blocked by a mover (-1: no path).
   int blockedBy() const { return blocked_mover_; }
   const std::vector<Trajectory>& plans() const { return plans_; }  ///< every plan driven, in order
@@ -164,7 +171,8 @@ class Navigator {
   /// again leave the map.
   std::vector<MoverState> unparkMovers(const std::vector<MoverState>& movers);
   /// Takes the standing movers the machine yields to into the map; true when it took any.
-  bool parkMovers(const std::vector<MoverState>& movers, const Estimate& estimate, int mover_id);
+  bool parkMovers(const std::vector<MoverState>& movers, const Estimate& estimate, int mover_id,
+                  double t);
   /// True when an added box blocks the remaining trajectory; records the last blocked pose.
   bool routeBlocked(const std::vector<SiteBox>& added);
   /// The old plan past the blocked part, from each candidate rejoin pose on, in order (empty:
@@ -172,6 +180,9 @@ class Navigator {
   std::vector<Trajectory> rejoinTails() const;
   /// A detour with `planner` from `pose` onto one of the tails, the tail appended, as last_plan_.
   bool rejoin(const Planner& planner, const Pose2& pose, const std::vector<Trajectory>& tails);
+  /// Takes the lanes' short-gap stretches of newly seen movers with a published plan into the map
+  /// (and out again for a mover that left its plan).
+  void chooseCrossings(double t, const Pose2& machine);
   /// Where the machine stands on its plan, as the mover guard needs it.
   MachineOnPlan machineOnPlan(const NavigatorInput& in) const;
   /// The guard's look: drive on or hold; opens and closes yield records.
@@ -209,6 +220,9 @@ class Navigator {
   std::vector<YieldRecord> yields_;
   int blocked_mover_ = -1;
   std::vector<MoverState> movers_;  ///< perceived now, less the parked ones
+  std::vector<int> crossing_checked_;  ///< movers whose lane was looked at (chooseCrossings)
+  std::vector<std::pair<int, int>> crossing_boxes_;  ///< (box id, mover id) in the map
+  std::vector<SiteBox> avoided_;                     ///< every stretch taken in (pictures)
   int events_seen_ = 0;
   double remaining_ = 0.0;               ///< [m] the follower's distance to its segment's end
   std::vector<int> parked_;              ///< ids of the movers the map holds as obstacles

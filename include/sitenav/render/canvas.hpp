@@ -11,6 +11,7 @@
 #include "sitenav/core/pose.hpp"
 #include "sitenav/core/vehicle.hpp"
 #include "sitenav/grid/grid_map.hpp"
+#include "sitenav/navigation/site_changes.hpp"
 #include "sitenav/trajectory/trajectory.hpp"
 
 namespace sitenav::render {
@@ -35,6 +36,10 @@ inline constexpr Color kCellGrid{0.86, 0.86, 0.86};
 inline constexpr Color kSiteBox{0.45, 0.25, 0.05};  ///< a box that appears on a changing site
 inline constexpr Color kSiteBoxFill{0.45, 0.25, 0.05, 0.25};
 inline constexpr Color kMover{0.95, 0.6, 0.0};  ///< a mover's path and rectangle
+inline constexpr Color kMoverFill{0.95, 0.6, 0.0, 0.25};
+inline constexpr Color kHold{0.0, 0.55, 0.55};  ///< where the machine held for a mover
+inline constexpr Color kContact{0.85, 0.0, 0.0};  ///< what was hit; the closest approach
+inline constexpr Color kNoCrossing{0.45, 0.45, 0.45, 0.35};  ///< a lane stretch not to cross
 }  // namespace colors
 
 /// What part of the world to draw and how large.
@@ -109,6 +114,9 @@ class Canvas {
   void drawScaleBar();
   /// A closed polygon in world coordinates, stroked with `stroke` and filled with `fill`
   /// (use alpha 0 for no fill).
+  /// A rectangle (a site box, a mover, a footprint) outlined and filled.
+  void drawBox(const OrientedBox& box, const Color& stroke, const Color& fill,
+               double width_px = 2.0);
   void drawPolygon(const std::vector<Vec2>& points, const Color& stroke, const Color& fill,
                    double width_px = 1.5);
   /// An arrow from `from` to `to` (world), head size in pixels.

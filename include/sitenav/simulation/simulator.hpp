@@ -130,6 +130,8 @@ struct SimResult {
   std::vector<YieldRecord> yield_records;    ///< every hold for movers
   MoverApproach closest_mover_approach;      ///< over the run (mover -1 without movers)
   int blocked_by_mover = -1;  ///< status blocked: the mover whose gap never came (-1: no path)
+  /// Lane stretches the navigator kept the route off (short gaps between a mover's passes).
+  std::vector<SiteBox> avoided_stretches;
   std::vector<ReplanRecord> replan_records;  ///< every plan after the first
   std::vector<Trajectory> plans;             ///< every plan driven (pictures), the first included
   std::vector<TraceRow> trace;               ///< at the controller rate
