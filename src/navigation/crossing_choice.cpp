@@ -73,4 +73,21 @@ std::vector<SiteBox> shortGapStretches(const MoverPath& plan, double t,
   return out;
 }
 
+std::vector<SiteBox> laneStretch(const Mover& m, double s0, double s1) {
+  std::vector<SiteBox> out;
+  double acc = 0.0;
+  for (std::size_t i = 1; i < m.path.size(); ++i) {
+    const Vec2 a = m.path[i - 1], b = m.path[i];
+    const double len = (b - a).norm();
+    const double lo = std::max(s0, acc), hi = std::min(s1, acc + len);
+    if (len > 0.0 && hi > lo) {
+      const Vec2 u = (b - a) / len;
+      const OrientedBox r = sweptAlong(a + (lo - acc) * u, a + (hi - acc) * u, 0.0, 0.5 * m.width);
+      out.push_back(SiteBox{r.centre.x(), r.centre.y(), r.yaw, 2.0 * r.half_length, m.width});
+    }
+    acc += len;
+  }
+  return out;
+}
+
 }  // namespace sitenav

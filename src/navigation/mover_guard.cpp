@@ -29,6 +29,7 @@ const char* toString(YieldReason r) {
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kStanding = 0.02;  ///< [m/s] below it the machine stands
+constexpr double kCreeping = 0.3;   ///< [m/s] below it the machine stops at once
 constexpr double kIntegration = 0.05;  ///< [s] step of the machine's predicted motion
 constexpr int kFirstAnonymous = -1000000;  ///< ids of movers perceived without one count down
 
@@ -322,6 +323,20 @@ double MoverGuard::meetsAtPresentVelocity(const MachineOnPlan& machine, bool sto
 // ----------------------------------------------------------------------------------------------
 // The decision
 
+bool MoverGuard::safe(const Sample& x, double t, double margin, double sweep, int* who) const {
+  // Outside every corridor the machine may be whatever a mover does there (it may stand there);
+  // inside one, only out of every mover's reach.
+  return clearOfReach(x, t, margin, sweep, who) || standable(x.box, t, margin, nullptr);
+}
+
+bool MoverGuard::brakeIsSafe(double t, double margin) const {
+  if (!standable(brake_.back().box, t, margin, nullptr)) return false;
+  for (std::size_t k = 1; k < brake_.size(); ++k)
+    if (!safe(brake_[k], t, margin, std::abs(brake_[k].s - brake_[k - 1].s) + spacing_, nullptr))
+      return false;
+  return true;
+}
+
 GuardDecision MoverGuard::decideWith(double t, const MachineOnPlan& machine, double margin,
                                      double min_advance) const {
   GuardDecision d;
@@ -335,12 +350,7 @@ GuardDecision MoverGuard::decideWith(double t, const MachineOnPlan& machine, dou
     const double sweep = j > 0 && drive_[j - 1].segment == x.segment
                              ? std::abs(x.s - drive_[j - 1].s) + spacing_
                              : spacing_;
-    if (!clearOfReach(x, t, margin, sweep, &who)) {
-      if (std::getenv("SITENAV_DEBUG_GUARD2"))
-        std::fprintf(stderr, "  conflict at j %zu tau %.2f seg %d s %.2f v %.2f end %d (of %zu)\n", j,
-                     x.tau, x.segment, x.s, x.v, x.end, drive_.size());
-      break;
-    }
+    if (!safe(x, t, margin, sweep, &who)) break;
     // A stop the plan makes anyway (a segment's end) needs no reaction; braking does.
     if (x.tau < first_fallback && !x.end) continue;
     if (x.end && x.segment == last) {
@@ -349,43 +359,43 @@ GuardDecision MoverGuard::decideWith(double t, const MachineOnPlan& machine, dou
       Sample stand = x;
       for (double h = 0.0; clear && h <= config_.arrival_hold_s; h += config_.time_step_s) {
         stand.tau = x.tau + h;
-        clear = clearOfReach(stand, t, margin, 0.0, &who);
+        clear = safe(stand, t, margin, 0.0, &who);
       }
       if (clear) return d;
       break;
     }
-    // A fallback: braking from here ends outside every corridor, clear of every reach on the way.
+    // A fallback: braking from here ends outside every corridor, safe on the way.
     brakeFrom(x, config_.reaction_s, brake_);
     const Sample& stop = brake_.back();
     if (stop.segment == machine.segment && stop.s - machine.s < min_advance) continue;
-    if (!standable(stop.box, t, margin, nullptr)) continue;
-    bool clear = true;
-    for (std::size_t k = 1; clear && k < brake_.size(); ++k)
-      clear = clearOfReach(brake_[k], t, margin, std::abs(brake_[k].s - brake_[k - 1].s), nullptr);
-    if (clear) return d;
+    if (brakeIsSafe(t, margin)) return d;
   }
-  // Driving on is denied: hold where a stop outside every corridor is left, else choose.
   d.mover = who;
-  const bool standing = std::abs(machine.speed) < kStanding;
-  if (standing) {
+  return chooseWhenDenied(t, machine, margin, d);
+}
+
+GuardDecision MoverGuard::chooseWhenDenied(double t, const MachineOnPlan& machine, double margin,
+                                           GuardDecision d) const {
+  // Driving on is denied: hold where a stop outside every corridor is left, else choose. A
+  // machine this slow stops where it is.
+  const double v = std::abs(machine.speed);
+  if (v < kStanding) {
     d.can_hold = standable(drive_.front().box, t, margin, nullptr);
   } else {
     brakeFrom(drive_.front(), config_.reaction_s, brake_);
-    d.can_hold = standable(brake_.back().box, t, margin, nullptr);
-    for (std::size_t k = 1; d.can_hold && k < brake_.size(); ++k)
-      d.can_hold = clearOfReach(brake_[k], t, margin, std::abs(brake_[k].s - brake_[k - 1].s),
-                                nullptr);
+    d.can_hold = brakeIsSafe(t, margin);
   }
   if (d.can_hold) {
     d.action = GuardAction::Hold;
     return d;
   }
   // No safe choice left: only a contact that is certain (the movers at their present velocity)
-  // changes what the machine does. Standing, it stays unless standing is met sooner than driving
-  // on; moving (committed), it drives on unless driving on is met sooner than stopping.
+  // changes what the machine does. (Almost) standing, it stays unless standing is met sooner
+  // than driving on; moving (committed), it drives on unless driving on is met sooner than
+  // stopping.
   const double go = meetsAtPresentVelocity(machine, false, t, margin);
   const double stop = meetsAtPresentVelocity(machine, true, t, margin);
-  if (standing)
+  if (v < kCreeping)
     d.action = std::isfinite(stop) && go > stop ? GuardAction::EmergencyGo : GuardAction::Hold;
   else
     d.action = std::isfinite(go) && go < stop ? GuardAction::EmergencyStop : GuardAction::EmergencyGo;
@@ -395,6 +405,43 @@ GuardDecision MoverGuard::decideWith(double t, const MachineOnPlan& machine, dou
 GuardDecision MoverGuard::decide(double t, const MachineOnPlan& machine, bool holding) const {
   return decideWith(t, machine, config_.margin_m + machine.sigma_m,
                     holding ? config_.resume_advance_m : 0.0);
+}
+
+std::optional<double> MoverGuard::firstGo(double t, const MachineOnPlan& machine,
+                                          double until) const {
+  for (const auto& [id, tr] : tracks_)
+    if (!tr.plan || tr.deviated) return std::nullopt;
+  MachineOnPlan standing = machine;
+  standing.speed = 0.0;
+  const double step = 5.0 * config_.look_period_s;
+  for (double at = t; at <= until; at += step)
+    if (decide(at, standing, true).drives()) return at;
+  return std::nullopt;
+}
+
+std::optional<double> MoverGuard::crossingOnLane(const MachineOnPlan& machine, int mover_id,
+                                                 double margin) const {
+  const auto it = tracks_.find(mover_id);
+  if (it == tracks_.end() || !it->second.plan || !trajectory_ || fp_.empty()) return std::nullopt;
+  const Track& tr = it->second;
+  const Mover& p = tr.plan->mover();
+  for (std::size_t seg = static_cast<std::size_t>(std::max(0, machine.segment)); seg < fp_.size();
+       ++seg)
+    for (std::size_t k = 0; k < fp_[seg].size(); ++k) {
+      if (seg == static_cast<std::size_t>(machine.segment) &&
+          static_cast<double>(k) * spacing_ < machine.s)
+        continue;
+      const OrientedBox& fp = fp_[seg][k];
+      double acc = 0.0;
+      for (std::size_t i = 0; i < tr.corridor.pieces.size(); ++i) {
+        const Vec2 a = p.path[i], b = p.path[i + 1];
+        const double len = (b - a).norm();
+        if (distance(fp, tr.corridor.pieces[i]) <= margin && len > 0.0)
+          return acc + std::clamp((fp.centre - a).dot(b - a) / len, 0.0, len);
+        acc += len;
+      }
+    }
+  return std::nullopt;
 }
 
 bool MoverGuard::inWay(int mover_id, const std::vector<Sample>& ahead, double margin) const {

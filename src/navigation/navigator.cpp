@@ -216,42 +216,88 @@ void Navigator::chooseCrossings(double t, const Pose2& machine) {
     changes.push_back(MapChange{it->first, SiteBox{}, false});
     it = crossing_boxes_.erase(it);
   }
-  // The movers that keep to a published plan, and those among them not looked at yet.
-  std::vector<MoverPath> known;
   std::vector<const MoverState*> fresh;
-  for (const MoverState& m : movers_) {
-    if (!m.plan || m.id < 0 || !guard_.planFollowed(m.id)) continue;
-    known.emplace_back(*m.plan);
-    if (std::find(crossing_checked_.begin(), crossing_checked_.end(), m.id) ==
-        crossing_checked_.end())
+  for (const MoverState& m : movers_)
+    if (m.plan && m.id >= 0 && guard_.planFollowed(m.id) &&
+        std::find(crossing_checked_.begin(), crossing_checked_.end(), m.id) ==
+            crossing_checked_.end())
       fresh.push_back(&m);
-  }
-  if (config_.choose_crossings && !fresh.empty()) {
-    // The machine's crossing: the lane's width and what both keep apart, its own length, at the
-    // cruise speed, with its start from a hold.
-    const double keep = config_.mover_margin_m + config_.mover_plan_tolerance_m;
-    GapStretchConfig gap;
-    gap.clearance_m = keep + 0.5 * vehicle_.width + 0.5;
-    gap.machine = machine.position();
-    gap.machine_speed = controller_.cruise_speed_forward;
-    gap.extend_m = 0.5 * (vehicle_.length_front + vehicle_.length_rear);
-    for (const MoverState* m : fresh) {
-      crossing_checked_.push_back(m->id);
-      gap.need_s = (m->plan->width + 2.0 * keep + vehicle_.length_front + vehicle_.length_rear +
-                    vehicle_.width) /
-                       std::max(0.1, controller_.cruise_speed_forward) +
-                   6.0;
-      for (const SiteBox& b : shortGapStretches(MoverPath(*m->plan), t, gap, known)) {
-        const int id = kCrossingBoxIds - static_cast<int>(avoided_.size());
-        changes.push_back(MapChange{id, b, true});
-        crossing_boxes_.emplace_back(id, m->id);
-        avoided_.push_back(b);
-      }
-    }
+  for (const MoverState* m : fresh) {
+    crossing_checked_.push_back(m->id);
+    if (config_.choose_crossings) addStretches(*m, t, machine, changes);
   }
   if (changes.empty()) return;
   applyChanges(changes, false);
   if (state_ == NavState::Planning) plan_reason_ = "crossing";
+}
+
+void Navigator::addStretches(const MoverState& m, double t, const Pose2& machine,
+                             std::vector<MapChange>& changes) {
+  if (!(crossing_relax_ > 0.0)) return;
+  // Every mover that keeps to a published plan occupies the lanes (two trucks on one lane).
+  std::vector<MoverPath> known;
+  for (const MoverState& k : movers_)
+    if (k.plan && k.id >= 0 && guard_.planFollowed(k.id)) known.emplace_back(*k.plan);
+  // The machine's crossing: the lane's width and what both keep apart, its own length, at the
+  // cruise speed, and its start from a hold.
+  const double keep = config_.mover_margin_m + config_.mover_plan_tolerance_m;
+  const double cruise = std::max(0.1, controller_.cruise_speed_forward);
+  GapStretchConfig gap;
+  gap.clearance_m = keep + 0.5 * vehicle_.width + 0.5;
+  gap.machine = machine.position();
+  gap.machine_speed = cruise;
+  gap.extend_m = 0.5 * (vehicle_.length_front + vehicle_.length_rear);
+  gap.need_s = crossing_relax_ *
+               ((m.plan->width + 2.0 * keep + vehicle_.length_front + vehicle_.length_rear) / cruise +
+                3.0);
+  for (const SiteBox& b : shortGapStretches(MoverPath(*m.plan), t, gap, known)) {
+    const int id = kCrossingBoxIds - static_cast<int>(avoided_.size());
+    changes.push_back(MapChange{id, b, true});
+    crossing_boxes_.emplace_back(id, m.id);
+    avoided_.push_back(b);
+  }
+}
+
+void Navigator::avoidCrossing(const NavigatorInput& in, const MachineOnPlan& machine) {
+  constexpr int kMaxAvoided = 4;  // crossings given up per run: then the machine waits
+  const int mover = decision_.mover;
+  if (crossings_avoided_ >= kMaxAvoided || !(crossing_relax_ > 0.0)) return;
+  const auto m = std::find_if(movers_.begin(), movers_.end(),
+                              [&](const MoverState& x) { return x.id == mover && x.plan; });
+  if (m == movers_.end()) return;
+  // Two lane periods, at least a minute: a gap of a shuttling truck comes by then or never.
+  const MoverPath path(*m->plan);
+  const double window = std::max(60.0, 4.0 * path.length() / std::max(0.1, m->plan->speed));
+  if (guard_.firstGo(in.t, machine, in.t + window)) return;
+  const double keep = config_.mover_margin_m + config_.mover_plan_tolerance_m;
+  const auto at = guard_.crossingOnLane(machine, mover, keep + 0.5 * vehicle_.width);
+  if (!at) return;
+  ++crossings_avoided_;
+  const double reach = vehicle_.length_front + vehicle_.length_rear + keep;
+  std::vector<MapChange> changes;
+  for (const SiteBox& b : laneStretch(*m->plan, *at - reach, *at + reach)) {
+    const int id = kCrossingBoxIds - static_cast<int>(avoided_.size());
+    changes.push_back(MapChange{id, b, true});
+    crossing_boxes_.emplace_back(id, mover);
+    avoided_.push_back(b);
+  }
+  applyChanges(changes, false);
+  state_ = NavState::Planning;
+  plan_reason_ = "crossing";
+  decision_ = GuardDecision{};  // the plan is made standing; the guard looks at the new one
+}
+
+void Navigator::relaxCrossings(double t, const Pose2& machine) {
+  if (crossing_boxes_.empty()) return;
+  std::vector<MapChange> changes;
+  for (const auto& [id, mover] : crossing_boxes_) changes.push_back(MapChange{id, SiteBox{}, false});
+  crossing_boxes_.clear();
+  // First a shorter crossing time (the estimate is a cautious one), then none: the route
+  // crosses where it does and the guard waits for a gap there.
+  crossing_relax_ = crossing_relax_ > 0.75 ? 0.7 : 0.0;
+  for (const MoverState& m : movers_)
+    if (m.plan && m.id >= 0 && guard_.planFollowed(m.id)) addStretches(m, t, machine, changes);
+  applyChanges(changes, false);  // a box went: the retry comes at once
 }
 
 bool Navigator::routeBlocked(const std::vector<SiteBox>& added) {
@@ -324,6 +370,10 @@ bool Navigator::rejoin(const Planner& planner, const Pose2& pose,
   return false;
 }
 
+double Navigator::yieldLimit(int mover) const {
+  return guard_.planFollowed(mover) ? config_.known_plan_wait_s : config_.blocked_after_s;
+}
+
 MachineOnPlan Navigator::machineOnPlan(const NavigatorInput& in) const {
   MachineOnPlan m;
   m.segment = follower_->segment();
@@ -358,7 +408,12 @@ void Navigator::lookAtMovers(const NavigatorInput& in) {
       yields_.push_back(rec);
     }
     yields_.back().t_end = in.t;
-    if (standing && !yields_.back().hold_pose) yields_.back().hold_pose = in.estimate.pose;
+    if (standing && !yields_.back().hold_pose) {
+      yields_.back().hold_pose = in.estimate.pose;
+      // Standing at the hold: when the published plans leave no gap for this crossing, cross
+      // elsewhere.
+      if (config_.choose_crossings && guard_.planFollowed(decision_.mover)) avoidCrossing(in, machine);
+    }
   } else if (holding && !yields_.empty()) {
     yields_.back().t_end = in.t;
   }
@@ -384,9 +439,7 @@ bool Navigator::tryPlan(const Pose2& pose, double t, const std::string& reason) 
   // with each, around a change, first a detour back onto the old plan past it, the rest of the
   // old plan kept, else a plan to the goal.
   const std::vector<Trajectory> tails =
-      reason == "blocked" || reason == "parked_mover" || reason == "crossing"
-          ? rejoinTails()
-          : std::vector<Trajectory>{};
+      reason == "blocked" || reason == "parked_mover" ? rejoinTails() : std::vector<Trajectory>{};
   // An obstacle that appeared cannot open a wide route the last plan could not have: after an
   // ordinary plan, a blocked route is replanned with the ordinary planner only.
   const bool narrowed = reason == "blocked" || reason == "parked_mover" || reason == "crossing";
@@ -424,14 +477,8 @@ bool Navigator::tryPlan(const Pose2& pose, double t, const std::string& reason) 
     state_ = NavState::Waiting;
     if (no_path_since_ < 0.0) no_path_since_ = t;
     next_retry_ = t + config_.replan_retry_s;
-    // No way round the lanes' short-gap stretches: take them out and cross where the route does
-    // (the guard still waits for a gap there); the retry comes at once (a box went).
-    if (!crossing_boxes_.empty()) {
-      std::vector<MapChange> gone;
-      for (const auto& [id, mover] : crossing_boxes_) gone.push_back(MapChange{id, SiteBox{}, false});
-      crossing_boxes_.clear();
-      applyChanges(gone, false);
-    }
+    // No way round the lanes' short-gap stretches: fewer of them, then none.
+    relaxCrossings(t, pose);
     return false;
   }
   if (follower_) {
@@ -500,9 +547,10 @@ NavigatorOutput Navigator::step(const NavigatorInput& in) {
           in.t - yield_since_ >= config_.parked_mover_after_s && rec.reason == YieldReason::InWay &&
           parkMovers(movers_, in.estimate, rec.mover, in.t)) {
         decision_ = GuardDecision{};
-      } else if (in.t - yield_since_ >= config_.blocked_after_s) {
+      } else if (in.t - yield_since_ >= yieldLimit(rec.mover)) {
         state_ = NavState::Blocked;
         blocked_mover_ = rec.mover;
+        blocked_wait_s_ = in.t - yield_since_;
       }
       out.command = brake();
       out.state = state_;

@@ -254,7 +254,7 @@ SimResult simulateNavigation(const NavigationProblem& problem, const SimulationC
   r.blocked_by_mover = status == SimStatus::Blocked ? nav.blockedBy() : -1;
   if (r.blocked_by_mover >= 0)
     r.message = "blocked: mover " + std::to_string(r.blocked_by_mover) + " left no safe gap for " +
-                detail::seconds(problem.navigator.blocked_after_s);
+                detail::seconds(nav.blockedWait());
   r.events_seen = nav.eventsSeen();
   if (sensors && config.record_gps) r.gps_fixes = sensors->gpsFixes();
   if (nav.plans().empty() && status != SimStatus::Collision && status != SimStatus::Blocked) {

@@ -34,4 +34,8 @@ std::vector<SiteBox> shortGapStretches(const MoverPath& plan, double t,
                                        const GapStretchConfig& config = {},
                                        const std::vector<MoverPath>& occupants = {});
 
+/// The stretch of the polyline of `mover` from arc length s0 to s1 (clamped to it), as boxes
+/// as wide as the mover, one per piece it touches.
+std::vector<SiteBox> laneStretch(const Mover& mover, double s0, double s1);
+
 }  // namespace sitenav

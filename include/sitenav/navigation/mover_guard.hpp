@@ -115,6 +115,15 @@ class MoverGuard {
   /// `holding`: the machine holds now; it drives off again only for a stop at least
   /// resume_advance_m further on (or the target), not to creep.
   GuardDecision decide(double t, const MachineOnPlan& machine, bool holding = false) const;
+  /// When every mover is predicted by its published plan: the first time in [t, until] at which
+  /// the machine, standing where it is now, may drive off (steps of look_period x 5); none when
+  /// no gap comes by then or a mover's plan is unknown (its future is not predicted).
+  std::optional<double> firstGo(double t, const MachineOnPlan& machine, double until) const;
+  /// Where the machine's plan, from where it is on, first comes within `margin` of the mover's
+  /// corridor: the arc length along the mover's published polyline (none: it does not, or the
+  /// plan is not known).
+  std::optional<double> crossingOnLane(const MachineOnPlan& machine, int mover_id,
+                                       double margin) const;
   /// Why driving on is denied by `d` (a decision of decide() that does not drive).
   YieldReason classify(double t, const MachineOnPlan& machine, const GuardDecision& d) const;
   /// True when the guard samples this trajectory (as it is now: corrections append segments).
@@ -174,6 +183,13 @@ class MoverGuard {
   /// True when sample x at time t + x.tau keeps out of every mover's reach (mover that does not:
   /// `who`). `sweep`: the machine's travel since the last sample (its footprint grows by half).
   bool clearOfReach(const Sample& x, double t, double margin, double sweep, int* who) const;
+  /// clearOfReach or standable: outside every corridor the machine is safe whatever the movers
+  /// do there; inside one, only out of every reach.
+  bool safe(const Sample& x, double t, double margin, double sweep, int* who) const;
+  /// The braking in brake_ ends standable and is safe on the way.
+  bool brakeIsSafe(double t, double margin) const;
+  GuardDecision chooseWhenDenied(double t, const MachineOnPlan& machine, double margin,
+                                 GuardDecision d) const;
   /// True when the machine may stand at this footprint (outside every corridor).
   bool standable(const OrientedBox& fp, double t, double margin, int* who) const;
   double corridorDistance(const OrientedBox& fp, const Track& tr, double t) const;

@@ -49,13 +49,16 @@ struct NavigatorConfig {
       1.0;  ///< [m] the machine's and a mover's footprints keep this apart (+ k sigma_fp)
   /// [m] a mover with a published plan perceived farther than this off it (or 20 deg off its
   /// heading) is predicted as an unknown one from then on; its predictions grow by it
-  double mover_plan_tolerance_m = 1.0;
+  double mover_plan_tolerance_m = 0.5;
   /// [m/s] the speed limit assumed of a mover that reports none (MoverState::max_speed <= 0)
   double mover_default_max_speed = 5.0;
   /// Where a mover's published plan leaves no gap long enough for the machine to cross its lane,
   /// the lane is taken into the map there (not the ends), so that the route crosses where a gap
   /// comes (docs/NAVIGATION.md, "Choosing the crossing"). false: cross where the route does.
   bool choose_crossings = true;
+  /// [s] holding this long for a mover with a published plan ends blocked (its plan leaves gaps
+  /// that come; blocked_after_s is for movers whose plan is unknown)
+  double known_plan_wait_s = 600.0;
   double blocked_clearance_m =
       0.05;                        ///< [m] a planned pose closer than this to a new obstacle blocks
   double monitor_spacing_m = 0.5;  ///< [m] poses of the remaining trajectory checked
@@ -149,6 +152,8 @@ class Navigator {
   const std::vector<SiteBox>& avoidedStretches() const { return avoided_; }
   /// The mover whose gap never came when the state is Blocked by a mover (-1: no path).
   int blockedBy() const { return blocked_mover_; }
+  /// [s] how long the machine held for that mover before it gave up.
+  double blockedWait() const { return blocked_wait_s_; }
   const std::vector<Trajectory>& plans() const { return plans_; }  ///< every plan driven, in order
   double waitTime() const { return wait_s_; }  ///< [s] yielding or without a path
   int eventsSeen() const { return events_seen_; }
@@ -183,6 +188,17 @@ class Navigator {
   /// Takes the lanes' short-gap stretches of newly seen movers with a published plan into the map
   /// (and out again for a mover that left its plan).
   void chooseCrossings(double t, const Pose2& machine);
+  /// The short-gap stretches of m's lane (at the present crossing_relax_) into `changes`.
+  void addStretches(const MoverState& m, double t, const Pose2& machine,
+                    std::vector<MapChange>& changes);
+  /// Standing at a hold for a mover whose plan leaves no gap for this crossing within two of its
+  /// lane periods: the stretch of its lane the route crosses goes into the map, and a plan
+  /// crosses elsewhere.
+  void avoidCrossing(const NavigatorInput& in, const MachineOnPlan& machine);
+  /// No route round the stretches: fewer of them (a shorter crossing time), then none.
+  void relaxCrossings(double t, const Pose2& machine);
+  /// [s] holding for this mover this long ends blocked (known_plan_wait_s or blocked_after_s).
+  double yieldLimit(int mover) const;
   /// Where the machine stands on its plan, as the mover guard needs it.
   MachineOnPlan machineOnPlan(const NavigatorInput& in) const;
   /// The guard's look: drive on or hold; opens and closes yield records.
@@ -219,10 +235,13 @@ class Navigator {
   GuardDecision decision_;  ///< the guard's last look
   std::vector<YieldRecord> yields_;
   int blocked_mover_ = -1;
+  double blocked_wait_s_ = 0.0;
   std::vector<MoverState> movers_;  ///< perceived now, less the parked ones
   std::vector<int> crossing_checked_;  ///< movers whose lane was looked at (chooseCrossings)
   std::vector<std::pair<int, int>> crossing_boxes_;  ///< (box id, mover id) in the map
   std::vector<SiteBox> avoided_;                     ///< every stretch taken in (pictures)
+  double crossing_relax_ = 1.0;  ///< share of the crossing time the stretches are made for
+  int crossings_avoided_ = 0;    ///< crossings given up at a hold (avoidCrossing)
   int events_seen_ = 0;
   double remaining_ = 0.0;               ///< [m] the follower's distance to its segment's end
   std::vector<int> parked_;              ///< ids of the movers the map holds as obstacles
