@@ -8,82 +8,137 @@ namespace sitenav {
 
 namespace {
 
-/// The longest run of true in `free` (seconds at `step` a sample); with `open_end` (the mover
-/// stands for good at the window's end) a run that reaches the end lasts for ever.
-double longestFree(const std::vector<bool>& free, double step, bool open_end,
-                   std::size_t from) {
-  double best = 0.0, run = 0.0;
+struct Free {
+  double longest = 0.0;  ///< [s]
+  double first = std::numeric_limits<double>::infinity();  ///< [s] start of the first long one
+};
+
+/// The runs of true in `free` (seconds at `step` a sample) from sample `from` on: the longest and
+/// the start of the first at least `need` long; with `open_end` (the movers stand for good at the
+/// window's end) a run that reaches it lasts for ever.
+Free freeRuns(const std::vector<bool>& free, double step, bool open_end, std::size_t from,
+              double need) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  Free out;
+  double run = 0.0;
   for (std::size_t k = 0; k < free.size(); ++k) {
     run = free[k] ? run + step : 0.0;
-    if (k >= from) best = std::max(best, std::min(run, static_cast<double>(k - from + 1) * step));
-  }
-  return open_end && !free.empty() && free.back() ? std::numeric_limits<double>::infinity() : best;
-}
-
-}  // namespace
-
-std::vector<SiteBox> shortGapStretches(const MoverPath& plan, double t,
-                                       const GapStretchConfig& config,
-                                       const std::vector<MoverPath>& occupants) {
-  const Mover& m = plan.mover();
-  std::vector<SiteBox> out;
-  if (m.path.size() < 2 || !(config.time_step_s > 0.0) || !(config.spacing_m > 0.0)) return out;
-  const auto steps = static_cast<std::size_t>(std::ceil(config.window_s / config.time_step_s));
-  // Every mover's rectangle at every step: the lane's point is free when all keep away.
-  const std::vector<MoverPath> alone{plan};
-  const std::vector<MoverPath>& movers = occupants.empty() ? alone : occupants;
-  std::vector<std::vector<OrientedBox>> boxes(movers.size());
-  for (std::size_t k = 0; k <= steps; ++k) {
-    const double at = t + static_cast<double>(k) * config.time_step_s;
-    for (std::size_t i = 0; i < movers.size(); ++i) boxes[i].push_back(movers[i].at(at).box);
-  }
-  std::vector<bool> free(steps + 1);
-  const double t_end = t + static_cast<double>(steps) * config.time_step_s;
-  const bool open_end = !m.loop && t_end > m.start_t && plan.where(t_end).standing;
-  for (std::size_t i = 1; i < m.path.size(); ++i) {
-    const Vec2 a = m.path[i - 1], b = m.path[i];
-    const double len = (b - a).norm();
-    if (!(len > 0.0)) continue;
-    const Vec2 u = (b - a) / len;
-    // Runs of short points along this piece, as [s0, s1] of arc length.
-    double run_start = -1.0, last_short = -1.0;
-    auto close = [&](double s1) {
-      const Vec2 p0 = a + std::max(0.0, run_start - config.extend_m) * u,
-                 p1 = a + std::min(len, s1 + config.extend_m) * u;
-      const OrientedBox r = sweptAlong(p0, p1, 0.5 * config.spacing_m, 0.5 * m.width);
-      out.push_back(SiteBox{r.centre.x(), r.centre.y(), r.yaw, 2.0 * r.half_length, m.width});
-      run_start = -1.0;
-    };
-    for (double s = 0.0; s <= len + 1e-9; s += config.spacing_m) {
-      const Vec2 p = a + s * u;
-      for (std::size_t k = 0; k <= steps; ++k) {
-        free[k] = true;
-        for (const auto& mover : boxes) free[k] = free[k] && distance(p, mover[k]) > config.clearance_m;
-      }
-      const double arrive = (p - config.machine).norm() / std::max(1e-9, config.machine_speed);
-      const auto from = static_cast<std::size_t>(arrive / config.time_step_s);
-      const bool short_gap =
-          longestFree(free, config.time_step_s, open_end, from) < config.need_s;
-      if (short_gap && run_start < 0.0) run_start = s;
-      if (short_gap) last_short = s;
-      if (!short_gap && run_start >= 0.0) close(last_short);
-    }
-    if (run_start >= 0.0) close(last_short);
+    if (k < from) continue;
+    const double usable = std::min(run, static_cast<double>(k - from + 1) * step);
+    const bool last = k + 1 == free.size();
+    const double length = last && open_end && free[k] ? kInf : usable;
+    out.longest = std::max(out.longest, length);
+    if (length >= need && !std::isfinite(out.first))
+      out.first = static_cast<double>(k + 1) * step - std::min(usable, need);
   }
   return out;
 }
 
-std::vector<SiteBox> laneStretch(const Mover& m, double s0, double s1) {
+}  // namespace
+
+LaneGaps laneGaps(const MoverPath& lane, double t, const GapConfig& config,
+                  const std::vector<MoverPath>& occupants) {
+  LaneGaps out;
+  const Mover& m = lane.mover();
+  if (m.path.size() < 2 || !(config.time_step_s > 0.0) || !(config.spacing_m > 0.0)) return out;
+  const std::vector<MoverPath> alone{lane};
+  const std::vector<MoverPath>& movers = occupants.empty() ? alone : occupants;
+  const auto steps = static_cast<std::size_t>(std::ceil(config.window_s / config.time_step_s));
+  // Every mover's rectangle at every step: a point is free when all keep away.
+  std::vector<std::vector<OrientedBox>> boxes(movers.size());
+  bool open_end = true;
+  const double t_end = t + static_cast<double>(steps) * config.time_step_s;
+  for (std::size_t i = 0; i < movers.size(); ++i) {
+    for (std::size_t k = 0; k <= steps; ++k)
+      boxes[i].push_back(movers[i].at(t + static_cast<double>(k) * config.time_step_s).box);
+    const Mover& o = movers[i].mover();
+    open_end = open_end && !o.loop && t_end > o.start_t && movers[i].where(t_end).standing;
+  }
+  std::vector<bool> free(steps + 1);
+  double acc = 0.0;
+  for (std::size_t i = 1; i < m.path.size(); ++i) {
+    const Vec2 a = m.path[i - 1], b = m.path[i];
+    const double len = (b - a).norm();
+    for (double s = 0.0; len > 0.0 && s < len; s += config.spacing_m) {
+      const Vec2 p = a + s * (b - a) / len;
+      for (std::size_t k = 0; k <= steps; ++k) {
+        free[k] = true;
+        for (const auto& mover : boxes)
+          free[k] = free[k] && distance(p, mover[k]) > config.clearance_m;
+      }
+      const double speed = std::max(1e-9, config.machine_speed);
+      const double arrive = (p - config.machine).norm() / speed;
+      const Free f = freeRuns(free, config.time_step_s, open_end,
+                              static_cast<std::size_t>(arrive / config.time_step_s), config.need_s);
+      out.s.push_back(acc + s);
+      out.longest.push_back(f.longest);
+      out.arrival.push_back(f.first + (config.goal - p).norm() / speed);
+    }
+    acc += len;
+  }
+  out.length = acc;
+  return out;
+}
+
+std::optional<double> bestCrossing(const LaneGaps& gaps, double end_margin,
+                                   const std::vector<double>& tried, double spacing) {
+  std::optional<double> soonest, longest;
+  double arrival = std::numeric_limits<double>::infinity(), gap = -1.0;
+  for (std::size_t k = 0; k < gaps.s.size(); ++k) {
+    const double s = gaps.s[k];
+    if (s < end_margin || s > gaps.length - end_margin) continue;
+    if (!std::all_of(tried.begin(), tried.end(),
+                     [&](double x) { return std::abs(x - s) > spacing; }))
+      continue;
+    if (gaps.arrival[k] < arrival) {
+      arrival = gaps.arrival[k];
+      soonest = s;
+    }
+    // Ties (two points free for good) go to the one nearer the lane's middle.
+    const double g = std::min(gaps.longest[k], 1e6) - 1e-6 * std::abs(s - 0.5 * gaps.length);
+    if (g > gap) {
+      gap = g;
+      longest = s;
+    }
+  }
+  return soonest ? soonest : longest;
+}
+
+std::vector<SiteBox> laneStretch(const Mover& m, double s0, double s1, double width) {
   std::vector<SiteBox> out;
   double acc = 0.0;
   for (std::size_t i = 1; i < m.path.size(); ++i) {
     const Vec2 a = m.path[i - 1], b = m.path[i];
     const double len = (b - a).norm();
-    const double lo = std::max(s0, acc), hi = std::min(s1, acc + len);
+    // The first and the last piece reach on beyond the polyline's ends (before 0, after its
+    // length): the mover's rectangle does at its turning points.
+    const double lo = i == 1 ? s0 : std::max(s0, acc);
+    const double hi = i + 1 == m.path.size() ? s1 : std::min(s1, acc + len);
     if (len > 0.0 && hi > lo) {
       const Vec2 u = (b - a) / len;
-      const OrientedBox r = sweptAlong(a + (lo - acc) * u, a + (hi - acc) * u, 0.0, 0.5 * m.width);
-      out.push_back(SiteBox{r.centre.x(), r.centre.y(), r.yaw, 2.0 * r.half_length, m.width});
+      const OrientedBox r = sweptAlong(a + (lo - acc) * u, a + (hi - acc) * u, 0.0, 0.5 * width);
+      out.push_back(SiteBox{r.centre.x(), r.centre.y(), r.yaw, 2.0 * r.half_length, width});
+    }
+    acc += len;
+  }
+  return out;
+}
+
+std::vector<SiteBox> crossingGate(const Mover& m, double s, double half_width, double band,
+                                  double length) {
+  std::vector<SiteBox> out;
+  double acc = 0.0;
+  for (std::size_t i = 1; i < m.path.size(); ++i) {
+    const Vec2 a = m.path[i - 1], b = m.path[i];
+    const double len = (b - a).norm();
+    if (len > 0.0 && (s <= acc + len || i + 1 == m.path.size())) {
+      const Vec2 u = (b - a) / len, n(-u.y(), u.x());
+      for (const double edge : {s - half_width, s + half_width})
+        for (const double side : {-1.0, 1.0}) {
+          const Vec2 c = a + (edge - acc) * u + side * (band + 0.5 * length) * n;
+          out.push_back(SiteBox{c.x(), c.y(), std::atan2(n.y(), n.x()), length, 1.0});
+        }
+      return out;
     }
     acc += len;
   }

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "generator_util.hpp"
+#include "sitenav/navigation/crossing_choice.hpp"
 
 namespace sitenav {
 
@@ -104,6 +105,47 @@ void addPiles(LiveScenario& sc, const std::vector<Lane>& lanes, Draw& draw) {
   }
 }
 
+/// The trucks of the family on its lanes.
+std::vector<Mover> drawTrucks(CrossingFamily family, const std::vector<Lane>& lanes, Draw& draw) {
+  std::vector<Mover> movers;
+  const bool fast = family == CrossingFamily::Fast;
+  for (const Lane& l : lanes) movers.push_back(truckOn(l, fast ? draw(4.0, 5.0) : draw(1.5, 2.5), draw));
+  if (family == CrossingFamily::Pair) movers.push_back(truckOn(lanes.front(), draw(1.5, 2.5), draw));
+  if (family == CrossingFamily::ParkedStart) {
+    // Parked somewhere on the lane, it starts after a while: to shuttle, or to park at an end.
+    Mover& m = movers.front();
+    const Lane& l = lanes.front();
+    const Vec2 park = l.path[0] + draw(0.15, 0.85) * (l.path[1] - l.path[0]);
+    const bool up = draw(0.0, 1.0) < 0.5;
+    m.path = {park, up ? l.path[1] : l.path[0], up ? l.path[0] : l.path[1]};
+    m.loop = draw(0.0, 1.0) < 0.6;
+    if (!m.loop) m.path.pop_back();
+    m.start_t = draw(15.0, 60.0);
+  }
+  return movers;
+}
+
+/// Lane i leaves a gap: somewhere at least 10 m from its ends, its trucks keep 4 m away for 30 s
+/// in the first 300 s (a 9 m machine at 1 m/s crosses a 3 m lane with margins in about 15 s).
+bool leavesGap(const std::vector<Lane>& lanes, std::size_t i, const std::vector<Mover>& movers) {
+  Mover lane;
+  lane.path = lanes[i].path;
+  lane.width = 2.0 * lanes[i].half_width;
+  lane.length = 2.0 * lanes[i].half_length;
+  std::vector<MoverPath> on_it;
+  // The first lane carries the pair's or the parked truck's movers besides its own.
+  for (std::size_t k = 0; k < movers.size(); ++k)
+    if (k == i || (i == 0 && k >= lanes.size())) on_it.emplace_back(movers[k]);
+  GapConfig gap;
+  gap.clearance_m = 4.0;
+  gap.window_s = 300.0;
+  gap.need_s = 30.0;
+  const LaneGaps g = laneGaps(MoverPath(lane), 0.0, gap, on_it);
+  for (std::size_t k = 0; k < g.s.size(); ++k)
+    if (g.s[k] >= 10.0 && g.s[k] <= g.length - 10.0 && g.longest[k] >= 30.0) return true;
+  return false;
+}
+
 }  // namespace
 
 const char* toString(CrossingFamily f) {
@@ -123,7 +165,7 @@ LiveScenario generateCrossingScenario(CrossingFamily family, std::uint64_t seed)
   // Fast trucks drive long haul roads: their lanes are longer.
   const bool fast = family == CrossingFamily::Fast;
   const double W = std::round(draw(60.0, 110.0)),
-               H = std::round(fast ? draw(90.0, 150.0) : draw(40.0, 70.0));
+               H = std::round(fast ? draw(90.0, 150.0) : draw(50.0, 90.0));
   LiveScenario sc{GridMap(static_cast<int>(W), static_cast<int>(H), 1.0), {}, {}, {}, true};
   detail::fill(sc.map, 0, 0, W, 0.5);  // the fence
   detail::fill(sc.map, 0, H - 0.5, W, H);
@@ -168,23 +210,15 @@ LiveScenario generateCrossingScenario(CrossingFamily family, std::uint64_t seed)
   sc.start = *start;
   sc.goal = *goal;
   addPiles(sc, lanes, draw);
-  SiteDynamics& d = sc.dynamics;
-  for (const Lane& l : lanes) d.movers.push_back(truckOn(l, fast ? draw(4.0, 5.0) : draw(1.5, 3.0), draw));
-  if (family == CrossingFamily::Pair) {
-    Mover second = truckOn(lanes.front(), draw(1.5, 3.0), draw);
-    d.movers.push_back(second);
+  // Trucks drawn until every lane leaves a gap (the machine must be able to cross somewhere).
+  for (int tries = 0; tries < 20; ++tries) {
+    sc.dynamics.movers = drawTrucks(family, lanes, draw);
+    bool gaps = true;
+    for (std::size_t i = 0; i < lanes.size(); ++i) gaps = gaps && leavesGap(lanes, i, sc.dynamics.movers);
+    if (gaps) break;
+    if (tries == 19) sc.path_exists = false;
   }
-  if (family == CrossingFamily::ParkedStart) {
-    // Parked somewhere on the lane, it starts after a while: to shuttle, or to park at an end.
-    Mover& m = d.movers.front();
-    const Lane& l = lanes.front();
-    const Vec2 park = l.path[0] + draw(0.15, 0.85) * (l.path[1] - l.path[0]);
-    const bool up = draw(0.0, 1.0) < 0.5;
-    m.path = {park, up ? l.path[1] : l.path[0], up ? l.path[0] : l.path[1]};
-    m.loop = draw(0.0, 1.0) < 0.6;
-    if (!m.loop) m.path.pop_back();
-    m.start_t = draw(15.0, 60.0);
-  }
+  if (!sc.path_exists) return sc;
   sc.path_exists = !detail::plannedRoute(sc.map, sc.start, sc.goal).empty();
   return sc;
 }

@@ -350,7 +350,12 @@ GuardDecision MoverGuard::decideWith(double t, const MachineOnPlan& machine, dou
     const double sweep = j > 0 && drive_[j - 1].segment == x.segment
                              ? std::abs(x.s - drive_[j - 1].s) + spacing_
                              : spacing_;
-    if (!safe(x, t, margin, sweep, &who)) break;
+    if (!safe(x, t, margin, sweep, &who)) {
+      if (std::getenv("SITENAV_DEBUG_GUARD2"))
+        std::fprintf(stderr, "  t %.2f conflict j %zu tau %.2f seg %d s %.2f v %.2f (of %zu)\n", t, j,
+                     x.tau, x.segment, x.s, x.v, drive_.size());
+      break;
+    }
     // A stop the plan makes anyway (a segment's end) needs no reaction; braking does.
     if (x.tau < first_fallback && !x.end) continue;
     if (x.end && x.segment == last) {
@@ -442,6 +447,28 @@ std::optional<double> MoverGuard::crossingOnLane(const MachineOnPlan& machine, i
       }
     }
   return std::nullopt;
+}
+
+std::optional<double> MoverGuard::exposure(const MachineOnPlan& machine, int mover_id,
+                                           double margin) const {
+  const auto it = tracks_.find(mover_id);
+  if (it == tracks_.end() || !trajectory_ || fp_.empty()) return std::nullopt;
+  driveOn(machine, drive_);
+  std::optional<double> entry;
+  double speed_at_entry = 0.0;
+  for (const Sample& x : drive_) {
+    const bool inside = corridorDistance(x.box, it->second, 0.0) <= margin;
+    if (inside && !entry) {
+      entry = x.tau;
+      speed_at_entry = x.v;
+    }
+    if (!inside && entry) {
+      // Starting from standing at the entry costs the time to reach the speed it had there.
+      const double a = std::max(0.1, vehicle_.max_acceleration);
+      return x.tau - *entry + speed_at_entry / a + vehicle_.speed_time_constant;
+    }
+  }
+  return entry ? std::optional<double>(drive_.back().tau - *entry) : std::optional<double>(0.0);
 }
 
 bool MoverGuard::inWay(int mover_id, const std::vector<Sample>& ahead, double margin) const {

@@ -100,6 +100,7 @@ Navigator::Navigator(const GridMap& site, const VehicleParams& vehicle,
 
 const PlanResult& Navigator::setGoal(const Pose2& goal, const Pose2& pose, double t) {
   goal_ = goal;
+  pose_ = pose;
   follower_.reset();
   no_path_since_ = -1.0;
   tryPlan(pose, t, "initial");
@@ -207,97 +208,162 @@ bool Navigator::parkMovers(const std::vector<MoverState>& movers, const Estimate
 
 void Navigator::chooseCrossings(double t, const Pose2& machine) {
   std::vector<MapChange> changes;
-  // A mover that left its plan: its stretches no longer tell anything.
-  for (auto it = crossing_boxes_.begin(); it != crossing_boxes_.end();) {
-    if (guard_.planFollowed(it->second)) {
+  // A mover that left its plan: its lane's choice no longer tells anything.
+  for (auto it = lanes_.begin(); it != lanes_.end();) {
+    if (guard_.planFollowed(it->mover)) {
       ++it;
       continue;
     }
-    changes.push_back(MapChange{it->first, SiteBox{}, false});
-    it = crossing_boxes_.erase(it);
+    dropLaneBoxes(*it, changes);
+    it = lanes_.erase(it);
   }
-  std::vector<const MoverState*> fresh;
+  std::vector<MoverPath> known;  // every mover on its plan drives the lanes (a pair on one)
   for (const MoverState& m : movers_)
-    if (m.plan && m.id >= 0 && guard_.planFollowed(m.id) &&
-        std::find(crossing_checked_.begin(), crossing_checked_.end(), m.id) ==
+    if (m.plan && m.id >= 0 && guard_.planFollowed(m.id)) known.emplace_back(*m.plan);
+  for (const MoverState& m : movers_) {
+    if (!config_.choose_crossings || !m.plan || m.id < 0 || !guard_.planFollowed(m.id) ||
+        std::find(crossing_checked_.begin(), crossing_checked_.end(), m.id) !=
             crossing_checked_.end())
-      fresh.push_back(&m);
-  for (const MoverState* m : fresh) {
-    crossing_checked_.push_back(m->id);
-    if (config_.choose_crossings) addStretches(*m, t, machine, changes);
+      continue;
+    crossing_checked_.push_back(m.id);
+    LaneChoice lane;
+    lane.mover = m.id;
+    lane.plan = *m.plan;
+    // The machine's crossing: the lane's width and what both keep apart, its own length, at the
+    // slower cruise speed (the route may reverse), its start from a hold; a fifth spare. The
+    // plan through the crossing tells better (checkExposure).
+    const double cruise =
+        std::min(controller_.cruise_speed_forward, controller_.cruise_speed_backward);
+    lane.need_s = 1.2 * ((m.plan->width + 2.0 * crossingKeep() + vehicle_.length_front +
+                          vehicle_.length_rear) /
+                             std::max(0.1, cruise) +
+                         4.0);
+    lane.gaps = gapsOf(lane, t, machine.position(), known);
+    lanes_.push_back(std::move(lane));
+    openCrossing(lanes_.back(), changes);
   }
   if (changes.empty()) return;
   applyChanges(changes, false);
   if (state_ == NavState::Planning) plan_reason_ = "crossing";
 }
 
-void Navigator::addStretches(const MoverState& m, double t, const Pose2& machine,
-                             std::vector<MapChange>& changes) {
-  if (!(crossing_relax_ > 0.0)) return;
-  // Every mover that keeps to a published plan occupies the lanes (two trucks on one lane).
-  std::vector<MoverPath> known;
-  for (const MoverState& k : movers_)
-    if (k.plan && k.id >= 0 && guard_.planFollowed(k.id)) known.emplace_back(*k.plan);
-  // The machine's crossing: the lane's width and what both keep apart, its own length, at the
-  // cruise speed, and its start from a hold.
-  const double keep = config_.mover_margin_m + config_.mover_plan_tolerance_m;
-  const double cruise = std::max(0.1, controller_.cruise_speed_forward);
-  GapStretchConfig gap;
-  gap.clearance_m = keep + 0.5 * vehicle_.width + 0.5;
-  gap.machine = machine.position();
-  gap.machine_speed = cruise;
-  gap.extend_m = 0.5 * (vehicle_.length_front + vehicle_.length_rear);
-  gap.need_s = crossing_relax_ *
-               ((m.plan->width + 2.0 * keep + vehicle_.length_front + vehicle_.length_rear) / cruise +
-                3.0);
-  for (const SiteBox& b : shortGapStretches(MoverPath(*m.plan), t, gap, known)) {
-    const int id = kCrossingBoxIds - static_cast<int>(avoided_.size());
-    changes.push_back(MapChange{id, b, true});
-    crossing_boxes_.emplace_back(id, m.id);
-    avoided_.push_back(b);
-  }
+LaneGaps Navigator::gapsOf(const LaneChoice& lane, double t, const Vec2& machine,
+                            const std::vector<MoverPath>& known) const {
+  GapConfig gap;
+  gap.clearance_m = crossingKeep() + 0.5 * vehicle_.width + 0.5;
+  gap.machine = machine;
+  gap.machine_speed = controller_.cruise_speed_forward;
+  gap.goal = goal_.position();
+  gap.need_s = lane.need_s;
+  return laneGaps(MoverPath(lane.plan), t, gap, known);
 }
 
-void Navigator::avoidCrossing(const NavigatorInput& in, const MachineOnPlan& machine) {
-  constexpr int kMaxAvoided = 4;  // crossings given up per run: then the machine waits
-  const int mover = decision_.mover;
-  if (crossings_avoided_ >= kMaxAvoided || !(crossing_relax_ > 0.0)) return;
-  const auto m = std::find_if(movers_.begin(), movers_.end(),
-                              [&](const MoverState& x) { return x.id == mover && x.plan; });
-  if (m == movers_.end()) return;
-  // Two lane periods, at least a minute: a gap of a shuttling truck comes by then or never.
-  const MoverPath path(*m->plan);
-  const double window = std::max(60.0, 4.0 * path.length() / std::max(0.1, m->plan->speed));
-  if (guard_.firstGo(in.t, machine, in.t + window)) return;
-  const double keep = config_.mover_margin_m + config_.mover_plan_tolerance_m;
-  const auto at = guard_.crossingOnLane(machine, mover, keep + 0.5 * vehicle_.width);
-  if (!at) return;
-  ++crossings_avoided_;
-  const double reach = vehicle_.length_front + vehicle_.length_rear + keep;
+void Navigator::checkExposure(double t) {
+  constexpr int kMaxRechecks = 2;
+  std::vector<MoverPath> known;
+  for (const LaneChoice& l : lanes_) known.emplace_back(l.plan);
   std::vector<MapChange> changes;
-  for (const SiteBox& b : laneStretch(*m->plan, *at - reach, *at + reach)) {
-    const int id = kCrossingBoxIds - static_cast<int>(avoided_.size());
-    changes.push_back(MapChange{id, b, true});
-    crossing_boxes_.emplace_back(id, mover);
-    avoided_.push_back(b);
+  for (LaneChoice& lane : lanes_) {
+    if (!lane.at || lane.rechecks >= kMaxRechecks) continue;
+    MachineOnPlan start;
+    const auto e = guard_.exposure(start, lane.mover, crossingKeep());
+    if (std::getenv("SITENAV_DEBUG_GUARD")) {
+      double g = -1;
+      for (std::size_t k = 0; k < lane.gaps.s.size(); ++k)
+        if (std::abs(lane.gaps.s[k] - *lane.at) < 0.5) g = lane.gaps.longest[k];
+      std::fprintf(stderr, "exposure at %.1f: %.2f s (need %.2f, gap there %.1f s)\n", t, e ? *e : -1.0,
+                   lane.need_s, g);
+    }
+    if (!e || 1.15 * *e <= lane.need_s) continue;
+    // The plan crosses slower than the gaps were chosen for: choose again for what it needs.
+    ++lane.rechecks;
+    lane.need_s = 1.15 * *e;
+    lane.gaps = gapsOf(lane, t, pose_.position(), known);
+    const double was = *lane.at;
+    const double half = 0.5 * vehicle_.width + crossingKeep() + 2.5;
+    const auto next = bestCrossing(lane.gaps, 0.5 * (vehicle_.length_front + vehicle_.length_rear) +
+                                                  crossingKeep() + 2.0,
+                                   lane.tried, 2.0 * half);
+    if (!next || std::abs(*next - was) <= half) continue;
+    lane.at.reset();  // not tried: chosen for a shorter crossing
+    openCrossing(lane, changes, next);
   }
+  if (changes.empty()) return;
   applyChanges(changes, false);
   state_ = NavState::Planning;
   plan_reason_ = "crossing";
-  decision_ = GuardDecision{};  // the plan is made standing; the guard looks at the new one
 }
 
-void Navigator::relaxCrossings(double t, const Pose2& machine) {
-  if (crossing_boxes_.empty()) return;
+double Navigator::crossingKeep() const {
+  return config_.mover_margin_m + config_.mover_plan_tolerance_m;
+}
+
+void Navigator::dropLaneBoxes(LaneChoice& lane, std::vector<MapChange>& changes) {
+  for (const int id : lane.box_ids) changes.push_back(MapChange{id, SiteBox{}, false});
+  lane.box_ids.clear();
+}
+
+void Navigator::openCrossing(LaneChoice& lane, std::vector<MapChange>& changes,
+                             std::optional<double> choice) {
+  constexpr int kMaxTries = 4;  // crossings tried per lane: then the route crosses where it does
+  dropLaneBoxes(lane, changes);
+  if (lane.at) lane.tried.push_back(*lane.at);
+  lane.at.reset();
+  if (static_cast<int>(lane.tried.size()) >= kMaxTries) return;
+  // The opening: the machine square to the lane with what both keep apart and room to steer,
+  // clear of the lane's ends. The rest of the lane goes into the map as wide as the mover and
+  // what the machine keeps from it, so that the route keeps off the lane but where it crosses.
+  const double length = vehicle_.length_front + vehicle_.length_rear;
+  const double half = 0.5 * vehicle_.width + crossingKeep() + 2.5;
+  lane.at = choice ? choice
+                   : bestCrossing(lane.gaps, 0.5 * length + crossingKeep() + 2.0, lane.tried,
+                                  2.0 * half);
+  if (!lane.at) return;
+  const double beyond = 0.5 * lane.plan.length + crossingKeep();
+  const double width = lane.plan.width + 2.0 * crossingKeep();
+  std::vector<SiteBox> boxes = laneStretch(lane.plan, -beyond, *lane.at - half, width);
+  for (const SiteBox& b : laneStretch(lane.plan, *lane.at + half, lane.gaps.length + beyond, width))
+    boxes.push_back(b);
+  // A gate on both sides: the route crosses square, on a straight, at cruise speed.
+  for (const SiteBox& b : crossingGate(lane.plan, *lane.at, half, 0.5 * width, 0.5 * length))
+    boxes.push_back(b);
+  // Nothing where the machine stands or where it goes: the plan starts and ends there, and the
+  // follower keeps its clearance to the map.
+  const OrientedBox here = footprintBox(pose_, vehicle_), there = footprintBox(goal_, vehicle_);
+  const double clear = crossingKeep() + 1.0;
+  for (const SiteBox& b : boxes) {
+    const OrientedBox ob = toOrientedBox(b);
+    if (distance(ob, here) < clear || distance(ob, there) < clear) continue;
+    const int id = kCrossingBoxIds - static_cast<int>(avoided_.size());
+    changes.push_back(MapChange{id, b, true});
+    lane.box_ids.push_back(id);
+    avoided_.push_back(b);
+  }
+}
+
+void Navigator::nextCrossings(int mover) {
   std::vector<MapChange> changes;
-  for (const auto& [id, mover] : crossing_boxes_) changes.push_back(MapChange{id, SiteBox{}, false});
-  crossing_boxes_.clear();
-  // First a shorter crossing time (the estimate is a cautious one), then none: the route
-  // crosses where it does and the guard waits for a gap there.
-  crossing_relax_ = crossing_relax_ > 0.75 ? 0.7 : 0.0;
-  for (const MoverState& m : movers_)
-    if (m.plan && m.id >= 0 && guard_.planFollowed(m.id)) addStretches(m, t, machine, changes);
-  applyChanges(changes, false);  // a box went: the retry comes at once
+  for (LaneChoice& lane : lanes_)
+    if ((mover < 0 && !lane.box_ids.empty()) || lane.mover == mover) openCrossing(lane, changes);
+  if (!changes.empty()) applyChanges(changes, false);  // a box went: a retry comes at once
+}
+
+void Navigator::avoidCrossing(const NavigatorInput& in, const MachineOnPlan& machine) {
+  const int mover = decision_.mover;
+  const auto lane = std::find_if(lanes_.begin(), lanes_.end(),
+                                 [&](const LaneChoice& l) { return l.mover == mover; });
+  if (lane == lanes_.end() || !lane->at) return;
+  // Two lane periods, at least a minute: a gap of a shuttling truck comes by then or never.
+  const MoverPath path(lane->plan);
+  const double window = std::max(60.0, 4.0 * path.length() / std::max(0.1, lane->plan.speed));
+  const auto go = guard_.firstGo(in.t, machine, in.t + window);
+  if (std::getenv("SITENAV_DEBUG_GUARD"))
+    std::fprintf(stderr, "avoidCrossing at %.2f: first go %.2f (window %.1f)\n", in.t, go ? *go : -1.0, window);
+  if (go) return;
+  nextCrossings(mover);
+  state_ = NavState::Planning;
+  plan_reason_ = "crossing";
+  decision_ = GuardDecision{};  // the plan is made standing; the guard looks at the new one
 }
 
 bool Navigator::routeBlocked(const std::vector<SiteBox>& added) {
@@ -477,8 +543,8 @@ bool Navigator::tryPlan(const Pose2& pose, double t, const std::string& reason) 
     state_ = NavState::Waiting;
     if (no_path_since_ < 0.0) no_path_since_ = t;
     next_retry_ = t + config_.replan_retry_s;
-    // No way round the lanes' short-gap stretches: fewer of them, then none.
-    relaxCrossings(t, pose);
+    // No way through the lanes' openings: the next crossings (then none).
+    nextCrossings(-1);
     return false;
   }
   if (follower_) {
@@ -489,6 +555,7 @@ bool Navigator::tryPlan(const Pose2& pose, double t, const std::string& reason) 
                                              planner_->checkerPtr());
   guard_.setPlan(follower_->trajectory(), follower_->speedProfile());
   plans_.push_back(last_plan_.trajectory);
+  if (!lanes_.empty()) checkExposure(t);
   no_path_since_ = -1.0;
   remaining_ =
       last_plan_.trajectory.empty() ? 0.0 : last_plan_.trajectory.segments().front().curve.length();
@@ -514,6 +581,7 @@ NavigatorOutput Navigator::step(const NavigatorInput& in) {
     out.state = state_;
     return out;
   }
+  pose_ = in.estimate.pose;
   applyChanges(in.changes);
   movers_ = unparkMovers(in.movers);
   const bool standing = std::abs(in.measured_speed) < std::max(controller_.standstill_speed, 0.02);
@@ -536,6 +604,9 @@ NavigatorOutput Navigator::step(const NavigatorInput& in) {
       mover_check_t_ = in.t;
       lookAtMovers(in);
     }
+  }
+  // (A look may have given up the crossing: then the machine brakes and plans.)
+  if (state_ == NavState::Driving || state_ == NavState::Yielding) {
     if (!decision_.drives()) {
       if (state_ != NavState::Yielding) yield_since_ = in.t;
       state_ = NavState::Yielding;

@@ -124,6 +124,11 @@ class MoverGuard {
   /// plan is not known).
   std::optional<double> crossingOnLane(const MachineOnPlan& machine, int mover_id,
                                        double margin) const;
+  /// [s] how long the machine, from `machine` along its plan at the planned speeds, is within
+  /// `margin` of the mover's corridor the first time it enters it (entry to leaving, a start
+  /// from standing at the entry included); 0 when it does not enter it, nullopt for a mover
+  /// without a track.
+  std::optional<double> exposure(const MachineOnPlan& machine, int mover_id, double margin) const;
   /// Why driving on is denied by `d` (a decision of decide() that does not drive).
   YieldReason classify(double t, const MachineOnPlan& machine, const GuardDecision& d) const;
   /// True when the guard samples this trajectory (as it is now: corrections append segments).

@@ -185,18 +185,38 @@ class Navigator {
   std::vector<Trajectory> rejoinTails() const;
   /// A detour with `planner` from `pose` onto one of the tails, the tail appended, as last_plan_.
   bool rejoin(const Planner& planner, const Pose2& pose, const std::vector<Trajectory>& tails);
-  /// Takes the lanes' short-gap stretches of newly seen movers with a published plan into the map
-  /// (and out again for a mover that left its plan).
+  /// The lane of a mover with a published plan: its gaps, the crossing kept open (the rest of the
+  /// lane is in the map) and the crossings given up.
+  struct LaneChoice {
+    int mover = -1;
+    Mover plan;
+    LaneGaps gaps;
+    std::vector<double> tried;  ///< [m] along the lane
+    std::optional<double> at;   ///< [m] along the lane; none: the whole lane is open
+    std::vector<int> box_ids;
+    double need_s = 0.0;  ///< [s] the crossing time the gaps were chosen for
+    int rechecks = 0;     ///< choices made again for a slower crossing
+  };
+  LaneGaps gapsOf(const LaneChoice& lane, double t, const Vec2& machine,
+                  const std::vector<MoverPath>& known) const;
+  /// After a plan: a lane crossed slower than its gaps were chosen for is chosen again for the
+  /// plan's own crossing time (and planned again) when that moves the crossing.
+  void checkExposure(double t);
+  /// Chooses the crossing of every lane of a newly seen mover with a published plan (and drops
+  /// the choice of a mover that left its plan).
   void chooseCrossings(double t, const Pose2& machine);
-  /// The short-gap stretches of m's lane (at the present crossing_relax_) into `changes`.
-  void addStretches(const MoverState& m, double t, const Pose2& machine,
-                    std::vector<MapChange>& changes);
+  /// [m] what the machine keeps from a mover with a published plan (margin and tolerance).
+  double crossingKeep() const;
+  void dropLaneBoxes(LaneChoice& lane, std::vector<MapChange>& changes);
+  /// The next best crossing of the lane (the present one given up), the rest of the lane into
+  /// the map; after a few, none (the whole lane open).
+  void openCrossing(LaneChoice& lane, std::vector<MapChange>& changes,
+                    std::optional<double> choice = std::nullopt);
+  /// The next crossing of the mover's lane (mover < 0: of every lane with an opening).
+  void nextCrossings(int mover);
   /// Standing at a hold for a mover whose plan leaves no gap for this crossing within two of its
-  /// lane periods: the stretch of its lane the route crosses goes into the map, and a plan
-  /// crosses elsewhere.
+  /// lane periods: the next crossing, and a plan through it.
   void avoidCrossing(const NavigatorInput& in, const MachineOnPlan& machine);
-  /// No route round the stretches: fewer of them (a shorter crossing time), then none.
-  void relaxCrossings(double t, const Pose2& machine);
   /// [s] holding for this mover this long ends blocked (known_plan_wait_s or blocked_after_s).
   double yieldLimit(int mover) const;
   /// Where the machine stands on its plan, as the mover guard needs it.
@@ -219,6 +239,7 @@ class Navigator {
   std::vector<std::pair<int, SiteBox>> boxes_;  ///< active added boxes
   std::unique_ptr<PathFollower> follower_;
   Pose2 goal_;
+  Pose2 pose_;  ///< the estimate of the present cycle
   NavState state_ = NavState::Planning;
   PlanResult last_plan_;
   std::vector<ReplanRecord> replans_;
@@ -238,10 +259,8 @@ class Navigator {
   double blocked_wait_s_ = 0.0;
   std::vector<MoverState> movers_;  ///< perceived now, less the parked ones
   std::vector<int> crossing_checked_;  ///< movers whose lane was looked at (chooseCrossings)
-  std::vector<std::pair<int, int>> crossing_boxes_;  ///< (box id, mover id) in the map
-  std::vector<SiteBox> avoided_;                     ///< every stretch taken in (pictures)
-  double crossing_relax_ = 1.0;  ///< share of the crossing time the stretches are made for
-  int crossings_avoided_ = 0;    ///< crossings given up at a hold (avoidCrossing)
+  std::vector<LaneChoice> lanes_;
+  std::vector<SiteBox> avoided_;  ///< every stretch taken in (pictures)
   int events_seen_ = 0;
   double remaining_ = 0.0;               ///< [m] the follower's distance to its segment's end
   std::vector<int> parked_;              ///< ids of the movers the map holds as obstacles
