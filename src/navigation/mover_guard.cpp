@@ -32,6 +32,7 @@ constexpr double kStanding = 0.02;  ///< [m/s] below it the machine stands
 constexpr double kCreeping = 0.3;   ///< [m/s] below it the machine stops at once
 constexpr double kIntegration = 0.05;  ///< [s] step of the machine's predicted motion
 constexpr int kFirstAnonymous = -1000000;  ///< ids of movers perceived without one count down
+constexpr double kLineReach = 1e4;  ///< [m] an unknown mover's heading line reaches this far
 
 double halfDiagonal(const OrientedBox& b) { return std::hypot(b.half_length, b.half_width); }
 
@@ -173,12 +174,14 @@ double MoverGuard::corridorDistance(const OrientedBox& fp, const Track& tr, doub
     }
     return d;
   }
-  // Unknown: its heading line both ways (it may stop and reverse) and the track it was seen to
-  // drive, as wide as it may be while it turns anywhere on them (half its diagonal).
+  // Unknown: its heading line both ways, as far as it goes (it may stop and reverse; the machine
+  // may stand for long), and the track it was seen to drive; as wide as the mover is long (it may
+  // turn anywhere on them: a rectangle that turns about a point of its track reaches half its
+  // length to the side).
   OrientedBox wide = b;
-  wide.half_width = halfDiagonal(b);
+  wide.half_width = std::max(b.half_width, b.half_length);
   OrientedBox line = wide;
-  line.half_length += tr.v_max * config_.horizon_s;
+  line.half_length += kLineReach;
   d = distance(fp, line);
   for (const Track::Run& r : tr.runs) {
     if (!(r.hi > r.lo)) continue;
@@ -204,29 +207,22 @@ bool MoverGuard::standable(const OrientedBox& fp, double t, double margin, int* 
   return true;
 }
 
-bool MoverGuard::clearOfReach(const Sample& x, double t, double margin, double sweep,
-                              int* who) const {
+bool MoverGuard::reachClear(const Sample& x, const Track& tr, double t, double margin,
+                            double sweep) const {
   const double at = t + x.tau;
   const double half_step = 0.5 * config_.time_step_s;
-  for (const auto& [id, tr] : tracks_) {
-    double gap = 0.0;
-    OrientedBox b = tr.last.box;
-    if (tr.plan && !tr.deviated) {
-      b = tr.plan->at(at).box;
-      gap = margin + config_.plan_tolerance_m + tr.plan->mover().speed * half_step;
-    } else {
-      // The footprint grown at max_speed for the time since it was seen, and the turning allowance.
-      const double elapsed = std::max(0.0, at - tr.t_seen) + config_.time_margin_s + half_step;
-      gap = margin + tr.v_max * elapsed + tr.rot;
-    }
-    gap += 0.5 * sweep;
-    if (centreBound(x.box, b) > gap) continue;
-    if (distance(x.box, b) <= gap) {
-      if (who) *who = id;
-      return false;
-    }
+  double gap = 0.0;
+  OrientedBox b = tr.last.box;
+  if (tr.plan && !tr.deviated) {
+    b = tr.plan->at(at).box;
+    gap = margin + config_.plan_tolerance_m + tr.plan->mover().speed * half_step;
+  } else {
+    // The footprint grown at max_speed for the time since it was seen, and the turning allowance.
+    const double elapsed = std::max(0.0, at - tr.t_seen) + config_.time_margin_s + half_step;
+    gap = margin + tr.v_max * elapsed + tr.rot;
   }
-  return true;
+  gap += 0.5 * sweep;
+  return centreBound(x.box, b) > gap || distance(x.box, b) > gap;
 }
 
 // ----------------------------------------------------------------------------------------------
@@ -296,26 +292,14 @@ void MoverGuard::brakeFrom(const Sample& from, double tau_extra, std::vector<Sam
   out.back().v = 0.0;
 }
 
-double MoverGuard::meetsAtPresentVelocity(const MachineOnPlan& machine, bool stop, double t,
-                                          double margin) const {
-  std::vector<Sample>& path = drive_;
-  driveOn(machine, path);
-  if (stop) {
-    std::vector<Sample> braking;
-    brakeFrom(path.front(), config_.reaction_s, braking);
-    path = braking;
-  }
-  const double horizon = config_.horizon_s;
-  for (double tau = 0.0; tau <= horizon + 1e-9; tau += config_.time_step_s) {
-    // The machine at tau (standing where its samples end).
+double MoverGuard::firstUnsafe(const std::vector<Sample>& path, double t, double margin) const {
+  // The machine along `path`, then standing where it ends, until the horizon.
+  for (double tau = 0.0; tau <= config_.horizon_s + 1e-9; tau += config_.time_step_s) {
     const auto it = std::lower_bound(path.begin(), path.end(), tau,
                                      [](const Sample& x, double v) { return x.tau < v; });
-    const OrientedBox& fp = (it == path.end() ? path.back() : *it).box;
-    for (const auto& [id, tr] : tracks_) {
-      OrientedBox b = tr.last.box;
-      b.centre += (t + tau - tr.t_seen) * tr.last.velocity;
-      if (centreBound(fp, b) <= margin && distance(fp, b) <= margin) return tau;
-    }
+    Sample x = it == path.end() ? path.back() : *it;
+    x.tau = tau;
+    if (!safe(x, t, margin, spacing_, nullptr)) return tau;
   }
   return kInf;
 }
@@ -324,9 +308,16 @@ double MoverGuard::meetsAtPresentVelocity(const MachineOnPlan& machine, bool sto
 // The decision
 
 bool MoverGuard::safe(const Sample& x, double t, double margin, double sweep, int* who) const {
-  // Outside every corridor the machine may be whatever a mover does there (it may stand there);
-  // inside one, only out of every mover's reach.
-  return clearOfReach(x, t, margin, sweep, who) || standable(x.box, t, margin, nullptr);
+  // Each mover by its own model: outside its corridor the machine may be whatever the mover does
+  // there (it may stand there); inside it, only out of the mover's reach.
+  for (const auto& [id, tr] : tracks_) {
+    if (reachClear(x, tr, t, margin, sweep)) continue;
+    const double need = margin + (tr.plan && !tr.deviated ? config_.plan_tolerance_m : 0.0);
+    if (corridorDistance(x.box, tr, t) > need) continue;
+    if (who) *who = id;
+    return false;
+  }
+  return true;
 }
 
 bool MoverGuard::brakeIsSafe(double t, double margin) const {
@@ -373,7 +364,11 @@ GuardDecision MoverGuard::decideWith(double t, const MachineOnPlan& machine, dou
     brakeFrom(x, config_.reaction_s, brake_);
     const Sample& stop = brake_.back();
     if (stop.segment == machine.segment && stop.s - machine.s < min_advance) continue;
-    if (brakeIsSafe(t, margin)) return d;
+    if (brakeIsSafe(t, margin)) {
+      if (std::getenv("SITENAV_DEBUG_GUARD2"))
+        std::fprintf(stderr, "  t %.2f fallback j %zu tau %.2f s %.2f -> stop s %.2f\n", t, j, x.tau, x.s, stop.s);
+      return d;
+    }
   }
   d.mover = who;
   return chooseWhenDenied(t, machine, margin, d);
@@ -394,16 +389,18 @@ GuardDecision MoverGuard::chooseWhenDenied(double t, const MachineOnPlan& machin
     d.action = GuardAction::Hold;
     return d;
   }
-  // No safe choice left: only a contact that is certain (the movers at their present velocity)
-  // changes what the machine does. (Almost) standing, it stays unless standing is met sooner
-  // than driving on; moving (committed), it drives on unless driving on is met sooner than
-  // stopping.
-  const double go = meetsAtPresentVelocity(machine, false, t, margin);
-  const double stop = meetsAtPresentVelocity(machine, true, t, margin);
-  if (v < kCreeping)
-    d.action = std::isfinite(stop) && go > stop ? GuardAction::EmergencyGo : GuardAction::Hold;
-  else
-    d.action = std::isfinite(go) && go < stop ? GuardAction::EmergencyStop : GuardAction::EmergencyGo;
+  // No safe choice left. (Almost) standing, the machine stays: driving off would take it
+  // towards what may come. Moving (committed), it drives on unless stopping stays safe clearly
+  // longer (movers as the models say).
+  if (v < kCreeping) {
+    d.action = GuardAction::Hold;
+    return d;
+  }
+  constexpr double kClearly = 1.0;  // [s]
+  const double go = firstUnsafe(drive_, t, margin);
+  brakeFrom(drive_.front(), config_.reaction_s, brake_);
+  const double stay = firstUnsafe(brake_, t, margin);
+  d.action = stay > go + kClearly ? GuardAction::EmergencyStop : GuardAction::EmergencyGo;
   return d;
 }
 

@@ -597,7 +597,7 @@ NavigatorOutput Navigator::step(const NavigatorInput& in) {
         seg.curve.arcLengthAt(seg.curve.closestPointNear(in.estimate.pose.position(), u0, 5.0).u);
     remaining_ = std::min(remaining_, std::max(0.0, length - s));
   }
-  guard_.observe(in.t, movers_);
+  guard_.observe(in.t, in.movers);  // parked ones too: they may start at any moment
   chooseCrossings(in.t, in.estimate.pose);
   if (state_ == NavState::Driving || state_ == NavState::Yielding) {
     if (in.t - mover_check_t_ >= guard_.config().look_period_s - 1e-9) {

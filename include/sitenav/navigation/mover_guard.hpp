@@ -68,8 +68,8 @@ struct MoverGuardConfig {
 enum class GuardAction {
   Go,             ///< drive on along the plan
   Hold,           ///< brake (or keep standing): a stop outside every corridor
-  EmergencyGo,    ///< no safe choice left: driving on meets no mover sooner than stopping
-  EmergencyStop,  ///< no safe choice left: driving on meets a mover at its present velocity
+  EmergencyGo,    ///< no safe choice left: driving on stays safe longer than stopping
+  EmergencyStop,  ///< no safe choice left: stopping stays safe clearly longer than driving on
 };
 const char* toString(GuardAction a);  ///< "go" | "hold" | "emergency_go" | "emergency_stop"
 
@@ -185,11 +185,10 @@ class MoverGuard {
   void driveOn(const MachineOnPlan& machine, std::vector<Sample>& out) const;
   /// Braking from sample `from`: the samples until standing (the last one standing).
   void brakeFrom(const Sample& from, double tau_extra, std::vector<Sample>& out) const;
-  /// True when sample x at time t + x.tau keeps out of every mover's reach (mover that does not:
-  /// `who`). `sweep`: the machine's travel since the last sample (its footprint grows by half).
-  bool clearOfReach(const Sample& x, double t, double margin, double sweep, int* who) const;
-  /// clearOfReach or standable: outside every corridor the machine is safe whatever the movers
-  /// do there; inside one, only out of every reach.
+  /// True when sample x at time t + x.tau keeps out of the mover's reach. `sweep`: the machine's
+  /// travel since the last sample (its footprint grows by half).
+  bool reachClear(const Sample& x, const Track& tr, double t, double margin, double sweep) const;
+  /// Per mover, out of its reach or outside its corridor (the mover that denies it: `who`).
   bool safe(const Sample& x, double t, double margin, double sweep, int* who) const;
   /// The braking in brake_ ends standable and is safe on the way.
   bool brakeIsSafe(double t, double margin) const;
@@ -198,10 +197,9 @@ class MoverGuard {
   /// True when the machine may stand at this footprint (outside every corridor).
   bool standable(const OrientedBox& fp, double t, double margin, int* who) const;
   double corridorDistance(const OrientedBox& fp, const Track& tr, double t) const;
-  /// The first time [s] driving on (stop = false) or braking now meets a mover at its present
-  /// velocity; infinity when not within the horizon.
-  double meetsAtPresentVelocity(const MachineOnPlan& machine, bool stop, double t,
-                                double margin) const;
+  /// [s] the first time the machine along `path` (then standing at its end) is unsafe;
+  /// infinity when not within the horizon.
+  double firstUnsafe(const std::vector<Sample>& path, double t, double margin) const;
   GuardDecision decideWith(double t, const MachineOnPlan& machine, double margin,
                            double min_advance) const;
   bool inWay(int mover_id, const std::vector<Sample>& ahead, double margin) const;
