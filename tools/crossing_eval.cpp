@@ -121,8 +121,8 @@ void printRow(const std::string& name, const Tally& t) {
       "| %s | %d | %d (%.1f %%) | %d | %d | %d | %d | %.2f | %.1f / %.1f | %.2f / %.2f | %.0fx |\n",
       name.c_str(), t.runs, t.reached, pct(t.reached, t.runs), t.blocked, t.collisions, t.other,
       t.with_contact, std::isfinite(t.closest) ? t.closest : -1.0, percentile(t.lost_s, 0.5),
-      percentile(t.lost_s, 0.95), percentile(t.lost_periods, 0.5),
-      percentile(t.lost_periods, 0.95), t.wall_s > 0.0 ? t.sim_s / t.wall_s : 0.0);
+      percentile(t.lost_s, 0.95), percentile(t.lost_periods, 0.5), percentile(t.lost_periods, 0.95),
+      t.wall_s > 0.0 ? t.sim_s / t.wall_s : 0.0);
 }
 
 std::vector<std::string> split(const std::string& s) {
@@ -177,12 +177,18 @@ int main(int argc, char** argv) {
       std::filesystem::create_directories(dump_dir);
       for (const Job& j : jobs) {
         const std::string stem = j.family + "_" + std::to_string(j.seed);
-        std::ofstream(std::filesystem::path(dump_dir) / (stem + ".grid")) << toAsciiGrid(j.site.map);
+        std::ofstream(std::filesystem::path(dump_dir) / (stem + ".grid"))
+            << toAsciiGrid(j.site.map);
         LiveScenario s = j.site;
         for (Mover& m : s.dynamics.movers) m.plan_known = j.known;
+        // The run's own seed, so that `sitenav simulate` drives the same run.
+        YAML::Node tmpl = YAML::Clone(*j.tmpl);
+        const std::uint64_t base =
+            tmpl["simulation"]["seed"] ? tmpl["simulation"]["seed"].as<std::uint64_t>() : 1;
+        tmpl["simulation"]["seed"] = mixSeed(base, j.seed);
         std::ofstream(std::filesystem::path(dump_dir) /
                       (stem + "_" + j.localization + (j.known ? "_known" : "_unknown") + ".yaml"))
-            << tools::liveScenarioText(*j.tmpl, s, stem + ".grid") << '\n';
+            << tools::liveScenarioText(tmpl, s, stem + ".grid") << '\n';
       }
     }
     std::vector<Outcome> outcomes(jobs.size());
@@ -190,7 +196,8 @@ int main(int argc, char** argv) {
     std::vector<std::thread> pool;
     for (int i = 0; i < threads; ++i)
       pool.emplace_back([&] {
-        for (std::size_t j; (j = next++) < jobs.size();) outcomes[j] = runJob(jobs[j], jobs[j].known);
+        for (std::size_t j; (j = next++) < jobs.size();)
+          outcomes[j] = runJob(jobs[j], jobs[j].known);
       });
     for (std::thread& t : pool) t.join();
     std::ofstream csv;

@@ -136,8 +136,8 @@ int main(int argc, char** argv) {
           std::ofstream(std::filesystem::path(dump_dir) / (stem + ".yaml"))
               << tools::liveScenarioText(tmpl, site, stem + ".grid") << '\n';
         }
-        io::Scenario sc =
-            io::parseScenario(tools::liveScenarioText(tmpl, site, "generated.grid"), tmpl_path, ".");
+        io::Scenario sc = io::parseScenario(tools::liveScenarioText(tmpl, site, "generated.grid"),
+                                            tmpl_path, ".");
         sc.planner.time_budget_s = std::max(sc.planner.time_budget_s, 1.0);
         NavigationProblem p;
         p.map = std::make_shared<const GridMap>(site.map);

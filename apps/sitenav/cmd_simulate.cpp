@@ -44,7 +44,9 @@ struct SimulateOptions {
   std::string image;
 };
 
-std::string secondsText(double t) { return std::to_string(static_cast<int>(std::lround(t))) + " s"; }
+std::string secondsText(double t) {
+  return std::to_string(static_cast<int>(std::lround(t))) + " s";
+}
 
 // A changing site: the boxes (with the time they appear, and go), the movers' paths and, of one
 // run, the lane stretches the route kept off, where the machine held for movers, the closest
@@ -91,7 +93,8 @@ void drawChanges(render::Canvas& c, const io::Scenario& sc, const SimResult* run
   }
   if (run->collision) {
     const CollisionRecord& k = *run->collision;
-    if (k.with == ContactWith::Mover) c.drawBox(moverBox(k.index, k.t), col::kContact, col::kMoverFill, 3.0);
+    if (k.with == ContactWith::Mover)
+      c.drawBox(moverBox(k.index, k.t), col::kContact, col::kMoverFill, 3.0);
     c.drawPose(k.pose, sc.vehicle, col::kContact, 3.0);
     char text[96];
     std::snprintf(text, sizeof text, "hit %s %d at t %.1f s", toString(k.with), k.index, k.t);
@@ -112,7 +115,8 @@ void changesLegend(std::vector<render::LegendEntry>& legend, const SiteDynamics&
   if (std::any_of(run->yield_records.begin(), run->yield_records.end(),
                   [](const YieldRecord& y) { return y.hold_pose.has_value(); }))
     legend.push_back({"held for a mover", col::kHold, Swatch::Pose});
-  if (run->collision) legend.push_back({"contact (what was hit)", col::kContact, Swatch::Pose});
+  if (run->collision)
+    legend.push_back({"contact (what was hit)", col::kContact, Swatch::Pose});
   else if (run->closest_mover_approach.mover >= 0)
     legend.push_back({"mover at the closest approach", col::kContact, Swatch::Area});
 }

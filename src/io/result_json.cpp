@@ -52,7 +52,7 @@ nlohmann::json runFieldsJson(const SimResult& r) {
   j["collision"] = nullptr;
   if (r.collision) {
     const CollisionRecord& c = *r.collision;
-    j["collision"] = {{"t", num(c.t)},       {"x", num(c.pose.x)},      {"y", num(c.pose.y)},
+    j["collision"] = {{"t", num(c.t)},          {"x", num(c.pose.x)},       {"y", num(c.pose.y)},
                       {"yaw", num(c.pose.yaw)}, {"with", toString(c.with)}, {"index", c.index}};
   }
   nlohmann::json yields = nlohmann::json::array();
@@ -71,8 +71,8 @@ nlohmann::json runFieldsJson(const SimResult& r) {
     j["closest_mover_approach"] = {{"t", num(r.closest_mover_approach.t)},
                                    {"distance_m", num(r.closest_mover_approach.distance_m)},
                                    {"mover", r.closest_mover_approach.mover}};
-  j["blocked_by_mover"] = r.blocked_by_mover >= 0 ? nlohmann::json(r.blocked_by_mover)
-                                                  : nlohmann::json(nullptr);
+  j["blocked_by_mover"] =
+      r.blocked_by_mover >= 0 ? nlohmann::json(r.blocked_by_mover) : nlohmann::json(nullptr);
   j["final_pose"] = {num(r.final_pose.x), num(r.final_pose.y), num(r.final_pose.yaw)};
   j["final_estimate"] = {num(r.final_estimate.x), num(r.final_estimate.y),
                          num(r.final_estimate.yaw)};

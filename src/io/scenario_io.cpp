@@ -186,7 +186,9 @@ void readEvents(const YAML::Node& list, const std::string& source, SiteDynamics&
 void readMovers(const YAML::Node& list, const std::string& source, SiteDynamics& d) {
   const Fields top(YAML::Node(YAML::NodeType::Map), source, "", false);
   if (!list.IsSequence())
-    top.fail("movers", "expected a list of { length, width, speed, start_t, loop, path, max_speed, plan_known }");
+    top.fail(
+        "movers",
+        "expected a list of { length, width, speed, start_t, loop, path, max_speed, plan_known }");
   if (list.size() > 1000) top.fail("movers", "at most 1000 movers");
   for (std::size_t i = 0; i < list.size(); ++i) {
     const std::string name = "movers[" + std::to_string(i) + "]";
@@ -354,6 +356,10 @@ Scenario parseScenario(const std::string& yaml_text, const std::string& source,
           {"rejoin_after_m", &NavigatorConfig::rejoin_after_m, 0.0, 10000.0},
           {"parked_mover_after_s", &NavigatorConfig::parked_mover_after_s, 0.0, 86400.0},
           {"wide_replan_budget_s", &NavigatorConfig::wide_replan_budget_s, 0.0, 3600.0},
+          {"mover_plan_tolerance_m", &NavigatorConfig::mover_plan_tolerance_m, 0.0, 100.0},
+          {"mover_default_max_speed", &NavigatorConfig::mover_default_max_speed, 0.0, 100.0, true},
+          {"choose_crossings", &NavigatorConfig::choose_crossings},
+          {"known_plan_wait_s", &NavigatorConfig::known_plan_wait_s, 0.0, 86400.0},
       };
       detail::readKeys(Fields(top.child("navigation"), source, "navigation", false), kNavKeys,
                        sc.navigation);

@@ -9,7 +9,7 @@ namespace sitenav {
 namespace {
 
 struct Free {
-  double longest = 0.0;  ///< [s]
+  double longest = 0.0;                                    ///< [s]
   double first = std::numeric_limits<double>::infinity();  ///< [s] start of the first long one
 };
 
@@ -45,12 +45,12 @@ LaneGaps laneGaps(const MoverPath& lane, double t, const GapConfig& config,
   const std::vector<MoverPath>& movers = occupants.empty() ? alone : occupants;
   const auto steps = static_cast<std::size_t>(std::ceil(config.window_s / config.time_step_s));
   // Every mover's rectangle at every step: a point is free when all keep away.
-  std::vector<std::vector<OrientedBox>> boxes(movers.size());
+  std::vector<std::vector<BoxAxes>> boxes(movers.size());
   bool open_end = true;
   const double t_end = t + static_cast<double>(steps) * config.time_step_s;
   for (std::size_t i = 0; i < movers.size(); ++i) {
     for (std::size_t k = 0; k <= steps; ++k)
-      boxes[i].push_back(movers[i].at(t + static_cast<double>(k) * config.time_step_s).box);
+      boxes[i].push_back(movers[i].axesAt(t + static_cast<double>(k) * config.time_step_s));
     const Mover& o = movers[i].mover();
     open_end = open_end && !o.loop && t_end > o.start_t && movers[i].where(t_end).standing;
   }

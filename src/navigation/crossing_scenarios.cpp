@@ -79,8 +79,8 @@ std::optional<Pose2> poseOutside(double x0, double x1, double y0, double y1,
     bool ok = true;
     for (const Lane& l : lanes) ok = ok && laneDistance(p, l, thor) >= 4.0;
     const OrientedBox fp = footprintBox(p, thor);
-    ok = ok && !touchedCell(map, OrientedBox{fp.centre, fp.yaw, fp.half_length + 1.5,
-                                             fp.half_width + 1.5});
+    ok = ok && !touchedCell(
+                   map, OrientedBox{fp.centre, fp.yaw, fp.half_length + 1.5, fp.half_width + 1.5});
     if (ok) return p;
   }
   return std::nullopt;
@@ -97,9 +97,8 @@ void addPiles(LiveScenario& sc, const std::vector<Lane>& lanes, Draw& draw) {
                  distance(ob, footprintBox(sc.goal, VehicleParams{})) > 15.0;
     for (const Lane& l : lanes)
       for (std::size_t i = 1; i < l.path.size(); ++i)
-        clear = clear &&
-                distance(ob, sweptAlong(l.path[i - 1], l.path[i], l.half_length, l.half_width)) >
-                    3.0;
+        clear = clear && distance(ob, sweptAlong(l.path[i - 1], l.path[i], l.half_length,
+                                                 l.half_width)) > 3.0;
     if (clear)
       for (const Cell& c : cellsInside(sc.map, b)) sc.map.set(c, true);
   }
@@ -109,8 +108,10 @@ void addPiles(LiveScenario& sc, const std::vector<Lane>& lanes, Draw& draw) {
 std::vector<Mover> drawTrucks(CrossingFamily family, const std::vector<Lane>& lanes, Draw& draw) {
   std::vector<Mover> movers;
   const bool fast = family == CrossingFamily::Fast;
-  for (const Lane& l : lanes) movers.push_back(truckOn(l, fast ? draw(4.0, 5.0) : draw(1.5, 2.5), draw));
-  if (family == CrossingFamily::Pair) movers.push_back(truckOn(lanes.front(), draw(1.5, 2.5), draw));
+  for (const Lane& l : lanes)
+    movers.push_back(truckOn(l, fast ? draw(4.0, 5.0) : draw(1.5, 2.5), draw));
+  if (family == CrossingFamily::Pair)
+    movers.push_back(truckOn(lanes.front(), draw(1.5, 2.5), draw));
   if (family == CrossingFamily::ParkedStart) {
     // Parked somewhere on the lane, it starts after a while: to shuttle, or to park at an end.
     Mover& m = movers.front();
@@ -214,7 +215,8 @@ LiveScenario generateCrossingScenario(CrossingFamily family, std::uint64_t seed)
   for (int tries = 0; tries < 20; ++tries) {
     sc.dynamics.movers = drawTrucks(family, lanes, draw);
     bool gaps = true;
-    for (std::size_t i = 0; i < lanes.size(); ++i) gaps = gaps && leavesGap(lanes, i, sc.dynamics.movers);
+    for (std::size_t i = 0; i < lanes.size(); ++i)
+      gaps = gaps && leavesGap(lanes, i, sc.dynamics.movers);
     if (gaps) break;
     if (tries == 19) sc.path_exists = false;
   }

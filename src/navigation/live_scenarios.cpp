@@ -5,9 +5,9 @@
 #include <cmath>
 #include <memory>
 
+#include "generator_util.hpp"
 #include "sitenav/planning/planner.hpp"
 #include "sitenav/planning/planning_map.hpp"
-#include "generator_util.hpp"
 
 namespace sitenav {
 

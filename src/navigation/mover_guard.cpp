@@ -2,47 +2,54 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 
 namespace sitenav {
 
 const char* toString(GuardAction a) {
   switch (a) {
-    case GuardAction::Go: return "go";
-    case GuardAction::Hold: return "hold";
-    case GuardAction::EmergencyGo: return "emergency_go";
-    case GuardAction::EmergencyStop: return "emergency_stop";
+    case GuardAction::Go:
+      return "go";
+    case GuardAction::Hold:
+      return "hold";
+    case GuardAction::EmergencyGo:
+      return "emergency_go";
+    case GuardAction::EmergencyStop:
+      return "emergency_stop";
   }
   return "unknown";
 }
 
 const char* toString(YieldReason r) {
   switch (r) {
-    case YieldReason::Gap: return "gap";
-    case YieldReason::InWay: return "in_way";
-    case YieldReason::Clearance: return "clearance";
+    case YieldReason::Gap:
+      return "gap";
+    case YieldReason::InWay:
+      return "in_way";
+    case YieldReason::Clearance:
+      return "clearance";
   }
   return "unknown";
 }
 
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr double kStanding = 0.02;  ///< [m/s] below it the machine stands
-constexpr double kCreeping = 0.3;   ///< [m/s] below it the machine stops at once
-constexpr double kIntegration = 0.05;  ///< [s] step of the machine's predicted motion
+constexpr double kStanding = 0.02;         ///< [m/s] below it the machine stands
+constexpr double kCreeping = 0.3;          ///< [m/s] below it the machine stops at once
+constexpr double kIntegration = 0.125;     ///< [s] step of the machine's predicted motion
 constexpr int kFirstAnonymous = -1000000;  ///< ids of movers perceived without one count down
-constexpr double kLineReach = 1e4;  ///< [m] an unknown mover's heading line reaches this far
+constexpr double kLineReach = 1e4;         ///< [m] an unknown mover's heading line reaches this far
+constexpr double kFirstLook = 2.0;         ///< [s] the drive on is predicted this far first
 
 double halfDiagonal(const OrientedBox& b) { return std::hypot(b.half_length, b.half_width); }
+double halfDiagonal(const BoxAxes& b) { return b.halfDiagonal(); }
 
 /// A lower bound of the distance between two rectangles from their centres (cheap rejection).
-double centreBound(const OrientedBox& a, const OrientedBox& b) {
-  return (a.centre - b.centre).norm() - halfDiagonal(a) - halfDiagonal(b);
+double centreBound(const BoxAxes& a, const BoxAxes& b) {
+  return (a.c - b.c).norm() - halfDiagonal(a) - halfDiagonal(b);
 }
 
 /// [m] distance between the rectangle and a disc (0 when they meet).
-double discDistance(const OrientedBox& fp, const Vec2& c, double r) {
+double discDistance(const BoxAxes& fp, const Vec2& c, double r) {
   return std::max(0.0, distance(c, fp) - r);
 }
 
@@ -61,28 +68,44 @@ MoverGuard::MoverGuard(const VehicleParams& vehicle, const ControllerConfig& con
                        const MoverGuardConfig& config)
     : vehicle_(vehicle), controller_(controller), config_(config) {}
 
-void MoverGuard::setPlan(const Trajectory& trajectory, const SpeedProfile& profile) {
+void MoverGuard::setPlan(const Trajectory& trajectory, const SpeedProfile& profile,
+                         const FootprintChecker* site) {
+  constexpr double kClearCap = 5.0;  // [m] more than any k sigma the follower waits for
   trajectory_ = &trajectory;
   profile_ = &profile;
   fp_.clear();
+  clear_.clear();
   lengths_.clear();
   for (const TrajectorySegment& seg : trajectory.segments()) {
     const double length = seg.curve.length();
-    std::vector<OrientedBox> boxes;
+    std::vector<BoxAxes> boxes;
+    std::vector<float> clear;
     const int n = static_cast<int>(std::ceil(length / spacing_));
     boxes.reserve(static_cast<std::size_t>(n) + 1);
-    for (int k = 0; k <= n; ++k)
-      boxes.push_back(footprintBox(seg.poseAt(std::min(length, k * spacing_)), vehicle_));
+    for (int k = 0; k <= n; ++k) {
+      const Pose2 p = seg.poseAt(std::min(length, k * spacing_));
+      boxes.emplace_back(footprintBox(p, vehicle_));
+      clear.push_back(site ? static_cast<float>(site->clearance(p, kClearCap))
+                           : static_cast<float>(kClearCap));
+    }
     fp_.push_back(std::move(boxes));
+    clear_.push_back(std::move(clear));
     lengths_.push_back(length);
   }
 }
 
-OrientedBox MoverGuard::footprintAt(int segment, double s) const {
+const BoxAxes& MoverGuard::footprintAt(int segment, double s) const {
   const auto& boxes = fp_[static_cast<std::size_t>(segment)];
-  const auto k = static_cast<std::size_t>(std::clamp(std::lround(s / spacing_), 0L,
-                                                     static_cast<long>(boxes.size()) - 1));
+  const auto k = static_cast<std::size_t>(
+      std::clamp(std::lround(s / spacing_), 0L, static_cast<long>(boxes.size()) - 1));
   return boxes[k];
+}
+
+double MoverGuard::clearanceAt(int segment, double s) const {
+  const auto& c = clear_[static_cast<std::size_t>(segment)];
+  const auto k = static_cast<std::size_t>(
+      std::clamp(std::lround(s / spacing_), 0L, static_cast<long>(c.size()) - 1));
+  return c[k];
 }
 
 // ----------------------------------------------------------------------------------------------
@@ -136,7 +159,7 @@ void MoverGuard::observe(double t, const std::vector<MoverState>& movers) {
       const Mover& p = tr.plan->mover();
       const OrientedBox shape{Vec2::Zero(), 0.0, 0.5 * p.length, 0.5 * p.width};
       for (std::size_t i = 1; i < p.path.size(); ++i)
-        tr.corridor.pieces.push_back(sweptAlong(p.path[i - 1], p.path[i], shape));
+        tr.corridor.pieces.emplace_back(sweptAlong(p.path[i - 1], p.path[i], shape));
       for (std::size_t i = 1; i + 1 < p.path.size(); ++i) tr.corridor.turns.push_back(p.path[i]);
     }
     if (tr.plan && !tr.deviated) {
@@ -146,6 +169,23 @@ void MoverGuard::observe(double t, const std::vector<MoverState>& movers) {
         tr.deviated = true;  // for good: the published plan no longer tells what it does
     }
     if (m.id >= 0) recordHistory(tr, m);
+    tr.box = BoxAxes(m.box);
+    if (!tr.plan || tr.deviated) {
+      // Unknown: its heading line both ways, as far as it goes (it may stop and reverse; the
+      // machine may stand for long), and the track it was seen to drive; as wide as the mover
+      // is long (it may turn anywhere on them: a rectangle that turns about a point of its track
+      // reaches half its length to the side).
+      OrientedBox wide = m.box;
+      wide.half_width = std::max(m.box.half_width, m.box.half_length);
+      OrientedBox line = wide;
+      line.half_length += kLineReach;
+      tr.line = BoxAxes(line);
+      tr.run_boxes.clear();
+      for (const Track::Run& r : tr.runs)
+        if (r.hi > r.lo)
+          tr.run_boxes.emplace_back(
+              sweptAlong(r.origin + r.lo * r.dir, r.origin + r.hi * r.dir, wide));
+    }
   }
 }
 
@@ -157,8 +197,8 @@ bool MoverGuard::planFollowed(int mover_id) const {
 // ----------------------------------------------------------------------------------------------
 // Where a mover may be
 
-double MoverGuard::corridorDistance(const OrientedBox& fp, const Track& tr, double t) const {
-  const OrientedBox& b = tr.last.box;
+double MoverGuard::corridorDistance(const BoxAxes& fp, const Track& tr, double t) const {
+  const BoxAxes& b = tr.box;
   double d = kInf;
   if (tr.plan && !tr.deviated) {
     // Its path from where it is now on (a loop: all of it), swept by its footprint.
@@ -174,29 +214,20 @@ double MoverGuard::corridorDistance(const OrientedBox& fp, const Track& tr, doub
     }
     return d;
   }
-  // Unknown: its heading line both ways, as far as it goes (it may stop and reverse; the machine
-  // may stand for long), and the track it was seen to drive; as wide as the mover is long (it may
-  // turn anywhere on them: a rectangle that turns about a point of its track reaches half its
-  // length to the side).
-  OrientedBox wide = b;
-  wide.half_width = std::max(b.half_width, b.half_length);
-  OrientedBox line = wide;
-  line.half_length += kLineReach;
-  d = distance(fp, line);
-  for (const Track::Run& r : tr.runs) {
-    if (!(r.hi > r.lo)) continue;
-    d = std::min(d,
-                 distance(fp, sweptAlong(r.origin + r.lo * r.dir, r.origin + r.hi * r.dir, wide)));
-  }
+  // Unknown: its heading line both ways and the track it was seen to drive (observe()).
+  d = distance(fp, tr.line);
+  for (const BoxAxes& r : tr.run_boxes) d = std::min(d, distance(fp, r));
   return d;
 }
 
 double MoverGuard::corridorDistance(const Pose2& pose, int mover_id, double t) const {
   const auto it = tracks_.find(mover_id);
-  return it == tracks_.end() ? kInf : corridorDistance(footprintBox(pose, vehicle_), it->second, t);
+  return it == tracks_.end()
+             ? kInf
+             : corridorDistance(BoxAxes(footprintBox(pose, vehicle_)), it->second, t);
 }
 
-bool MoverGuard::standable(const OrientedBox& fp, double t, double margin, int* who) const {
+bool MoverGuard::standable(const BoxAxes& fp, double t, double margin, int* who) const {
   for (const auto& [id, tr] : tracks_) {
     const double need = margin + (tr.plan && !tr.deviated ? config_.plan_tolerance_m : 0.0);
     if (corridorDistance(fp, tr, t) <= need) {
@@ -212,9 +243,9 @@ bool MoverGuard::reachClear(const Sample& x, const Track& tr, double t, double m
   const double at = t + x.tau;
   const double half_step = 0.5 * config_.time_step_s;
   double gap = 0.0;
-  OrientedBox b = tr.last.box;
+  const BoxAxes* b = &tr.box;
   if (tr.plan && !tr.deviated) {
-    b = tr.plan->at(at).box;
+    b = &planBox(tr, t, x.tau);
     gap = margin + config_.plan_tolerance_m + tr.plan->mover().speed * half_step;
   } else {
     // The footprint grown at max_speed for the time since it was seen, and the turning allowance.
@@ -222,13 +253,39 @@ bool MoverGuard::reachClear(const Sample& x, const Track& tr, double t, double m
     gap = margin + tr.v_max * elapsed + tr.rot;
   }
   gap += 0.5 * sweep;
-  return centreBound(x.box, b) > gap || distance(x.box, b) > gap;
+  return centreBound(x.box, *b) > gap || distance(x.box, *b) > gap;
+}
+
+const BoxAxes& MoverGuard::planBox(const Track& tr, double t, double tau) const {
+  constexpr double kPlanStep = 0.125;  // [s] the walk's times are multiples of it
+  if (tr.cache_t != t) {
+    tr.cache_t = t;
+    std::fill(tr.cached.begin(), tr.cached.end(), 0);
+  }
+  const double k_real = tau / kPlanStep;
+  const long k = std::lround(k_real);
+  if (k < 0 || std::abs(k_real - static_cast<double>(k)) > 1e-6) {
+    tr.off_grid = tr.plan->axesAt(t + tau);  // not kept
+    return tr.off_grid;
+  }
+  const auto i = static_cast<std::size_t>(k);
+  if (i >= tr.cached.size()) {
+    tr.cached.resize(i + 1, 0);
+    tr.cache.resize(i + 1);
+  }
+  if (!tr.cached[i]) {
+    tr.cache[i] = tr.plan->axesAt(t + static_cast<double>(k) * kPlanStep);
+    tr.cached[i] = 1;
+  }
+  return tr.cache[i];
 }
 
 // ----------------------------------------------------------------------------------------------
 // The machine's predicted motion
 
-void MoverGuard::driveOn(const MachineOnPlan& machine, std::vector<Sample>& out) const {
+void MoverGuard::driveOn(const MachineOnPlan& machine, std::vector<Sample>& out,
+                         double until) const {
+  until = std::min(until, config_.max_commit_s);
   out.clear();
   const int segments = static_cast<int>(lengths_.size());
   int seg = std::clamp(machine.segment, 0, segments - 1);
@@ -241,23 +298,27 @@ void MoverGuard::driveOn(const MachineOnPlan& machine, std::vector<Sample>& out)
     next_out = tau + config_.time_step_s;
   };
   auto dwell = [&](double seconds) {  // standing at the segment's end (or start)
-    const double until = tau + seconds;
-    while (tau < until && tau <= config_.max_commit_s) {
+    const double stop = std::min(until, tau + seconds);
+    while (tau < stop) {
       emit(true);
-      tau = std::min(until, tau + config_.time_step_s);
+      tau = std::min(stop, tau + config_.time_step_s);
     }
   };
   // Standing at a segment's start: the follower holds before it drives off.
   if (s < 0.05 && v < kStanding) dwell(controller_.segment_start_hold);
-  while (tau <= config_.max_commit_s) {
+  while (tau <= until) {
     const double length = lengths_[static_cast<std::size_t>(seg)];
     if (length - s <= 0.01) {
       s = length;
       v = 0.0;
       emit(true);
       if (seg + 1 >= segments) return;  // the target
-      // Braked onto the end; the gear change and the start hold of the next segment.
-      dwell(controller_.segment_start_hold + 0.5);
+      // Braked onto the end; the gear change, the steering set for the next segment (at most
+      // lock to lock) and its start hold.
+      const double steer = vehicle_.max_steering_rate > 0.0
+                               ? 2.0 * vehicle_.max_steering / vehicle_.max_steering_rate
+                               : 0.0;
+      dwell(controller_.segment_start_hold + steer + 1.0);
       ++seg;
       s = 0.0;
       continue;
@@ -332,19 +393,37 @@ GuardDecision MoverGuard::decideWith(double t, const MachineOnPlan& machine, dou
                                      double min_advance) const {
   GuardDecision d;
   if (!trajectory_ || fp_.empty() || tracks_.empty()) return d;
-  driveOn(machine, drive_);
+  // The drive on is predicted a few seconds ahead first, farther when the walk needs it.
+  double until = kFirstLook;
+  driveOn(machine, drive_, until);
+  const auto more = [&](std::size_t j) {
+    while (j >= drive_.size() && until < config_.max_commit_s &&
+           !(drive_.back().end && drive_.back().segment + 1 == static_cast<int>(lengths_.size()))) {
+      until *= 4.0;
+      driveOn(machine, drive_, until);
+    }
+    return j < drive_.size();
+  };
   const double first_fallback = config_.look_period_s + config_.reaction_s;
   const int last = static_cast<int>(lengths_.size()) - 1;
+  const bool waits = machine.sigma_m > config_.long_wait_sigma_m;
   int who = -1;
-  for (std::size_t j = 0; j < drive_.size(); ++j) {
+  for (std::size_t j = 0; more(j); ++j) {
     const Sample& x = drive_[j];
     const double sweep = j > 0 && drive_[j - 1].segment == x.segment
                              ? std::abs(x.s - drive_[j - 1].s) + spacing_
                              : spacing_;
-    if (!safe(x, t, margin, sweep, &who)) {
-      if (std::getenv("SITENAV_DEBUG_GUARD2"))
-        std::fprintf(stderr, "  t %.2f conflict j %zu tau %.2f seg %d s %.2f v %.2f (of %zu)\n", t, j,
-                     x.tau, x.segment, x.s, x.v, drive_.size());
+    // With an uncertain estimate the follower may stand long where the plan stops (a gear
+    // change: it waits for the uncertainty to fit the next segment; the settle stop before the
+    // target): such a stop must be one the machine may stand at.
+    // And where the grown footprint does not fit the site, it waits for the estimate to settle.
+    const bool may_wait =
+        waits &&
+        ((x.end && x.segment != last) ||
+         (x.segment == last && controller_.settle &&
+          std::abs(x.s - (lengths_.back() - controller_.settle_distance)) <= 0.5) ||
+         clearanceAt(x.segment, x.s) < machine.sigma_m + controller_.uncertainty_clearance_m + 0.1);
+    if (!safe(x, t, margin, sweep, &who) || (may_wait && !standable(x.box, t, margin, &who))) {
       break;
     }
     // A stop the plan makes anyway (a segment's end) needs no reaction; braking does.
@@ -360,15 +439,15 @@ GuardDecision MoverGuard::decideWith(double t, const MachineOnPlan& machine, dou
       if (clear) return d;
       break;
     }
-    // A fallback: braking from here ends outside every corridor, safe on the way.
+    // A fallback: braking from here ends outside every corridor, safe on the way (where the
+    // machine would stop is looked at first: most candidates fail there).
+    const double length = lengths_[static_cast<std::size_t>(x.segment)];
+    const double stop_s =
+        std::min(length, x.s + x.v * config_.reaction_s + stoppingDistance(x.v, vehicle_));
+    if (x.segment == machine.segment && stop_s - machine.s < min_advance) continue;
+    if (!standable(footprintAt(x.segment, stop_s), t, margin, nullptr)) continue;
     brakeFrom(x, config_.reaction_s, brake_);
-    const Sample& stop = brake_.back();
-    if (stop.segment == machine.segment && stop.s - machine.s < min_advance) continue;
-    if (brakeIsSafe(t, margin)) {
-      if (std::getenv("SITENAV_DEBUG_GUARD2"))
-        std::fprintf(stderr, "  t %.2f fallback j %zu tau %.2f s %.2f -> stop s %.2f\n", t, j, x.tau, x.s, stop.s);
-      return d;
-    }
+    if (brakeIsSafe(t, margin)) return d;
   }
   d.mover = who;
   return chooseWhenDenied(t, machine, margin, d);
@@ -389,18 +468,19 @@ GuardDecision MoverGuard::chooseWhenDenied(double t, const MachineOnPlan& machin
     d.action = GuardAction::Hold;
     return d;
   }
-  // No safe choice left. (Almost) standing, the machine stays: driving off would take it
-  // towards what may come. Moving (committed), it drives on unless stopping stays safe clearly
-  // longer (movers as the models say).
-  if (v < kCreeping) {
-    d.action = GuardAction::Hold;
-    return d;
-  }
+  // No safe choice left: the choice that stays safe the longer (movers as the models say).
+  // (Almost) standing, the machine drives off only when that is clearly the better (it stands in
+  // a lane, and leaving it is safe longer than standing in it); moving (committed), it stops only
+  // then.
   constexpr double kClearly = 1.0;  // [s]
   const double go = firstUnsafe(drive_, t, margin);
-  brakeFrom(drive_.front(), config_.reaction_s, brake_);
-  const double stay = firstUnsafe(brake_, t, margin);
-  d.action = stay > go + kClearly ? GuardAction::EmergencyStop : GuardAction::EmergencyGo;
+  if (v >= kCreeping) brakeFrom(drive_.front(), config_.reaction_s, brake_);
+  const double stay = v < kCreeping ? firstUnsafe({drive_.front()}, t, margin)
+                                    : firstUnsafe(brake_, t, margin);
+  if (v < kCreeping)
+    d.action = go > stay + kClearly ? GuardAction::EmergencyGo : GuardAction::Hold;
+  else
+    d.action = stay > go + kClearly ? GuardAction::EmergencyStop : GuardAction::EmergencyGo;
   return d;
 }
 
@@ -433,13 +513,13 @@ std::optional<double> MoverGuard::crossingOnLane(const MachineOnPlan& machine, i
       if (seg == static_cast<std::size_t>(machine.segment) &&
           static_cast<double>(k) * spacing_ < machine.s)
         continue;
-      const OrientedBox& fp = fp_[seg][k];
+      const BoxAxes& fp = fp_[seg][k];
       double acc = 0.0;
       for (std::size_t i = 0; i < tr.corridor.pieces.size(); ++i) {
         const Vec2 a = p.path[i], b = p.path[i + 1];
         const double len = (b - a).norm();
         if (distance(fp, tr.corridor.pieces[i]) <= margin && len > 0.0)
-          return acc + std::clamp((fp.centre - a).dot(b - a) / len, 0.0, len);
+          return acc + std::clamp((fp.c - a).dot(b - a) / len, 0.0, len);
         acc += len;
       }
     }
@@ -471,7 +551,7 @@ std::optional<double> MoverGuard::exposure(const MachineOnPlan& machine, int mov
 bool MoverGuard::inWay(int mover_id, const std::vector<Sample>& ahead, double margin) const {
   const auto it = tracks_.find(mover_id);
   if (it == tracks_.end()) return false;
-  const OrientedBox& b = it->second.last.box;
+  const BoxAxes& b = it->second.box;
   for (const Sample& x : ahead)
     if (centreBound(x.box, b) <= margin && distance(x.box, b) <= margin) return true;
   return false;

@@ -3,8 +3,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <limits>
 
 namespace sitenav {
@@ -31,6 +29,10 @@ const char* toString(NavState s) {
 
 namespace {
 using Clock = std::chrono::steady_clock;
+
+constexpr int kCrossingBoxIds = -1000000;  // ids of the lanes' crossing boxes count down
+/// A box of the navigator's own crossing choice: the planner keeps off it, the site has none.
+bool isCrossingBox(int id) { return id <= kCrossingBoxIds; }
 
 MoverGuardConfig guardConfig(const NavigatorConfig& c) {
   MoverGuardConfig g;
@@ -73,6 +75,7 @@ Navigator::Navigator(const GridMap& site, const VehicleParams& vehicle,
                      const ControllerConfig& controller, const NavigatorConfig& config)
     : original_(site),
       map_(site),
+      site_map_(site),
       vehicle_(vehicle),
       planner_config_(planner),
       trajectory_config_(trajectory),
@@ -82,6 +85,7 @@ Navigator::Navigator(const GridMap& site, const VehicleParams& vehicle,
   // Region growing, blocks and distance fields of the site as known at the start, once; every
   // change later redoes them only where it reaches.
   auto checker = std::make_shared<const FootprintChecker>(map_, vehicle_, config_.field_cap_m);
+  site_checker_ = checker;
   planner_.emplace(std::make_shared<const PlanningMap>(map_, vehicle_, planner_config_),
                    planner_config_, trajectory_config_, checker);
   if (config_.route_clearance_m > trajectory_config_.required_clearance_m) {
@@ -111,12 +115,14 @@ void Navigator::applyChanges(const std::vector<MapChange>& changes, bool site) {
   if (changes.empty()) return;
   const auto t0 = Clock::now();
   std::vector<SiteBox> added;
-  CellRect changed;  // the cells that changed
+  CellRect changed, site_changed;  // the cells that changed (for the planners; on the site)
   for (const MapChange& c : changes) {
     if (site) ++events_seen_;
+    const bool crossing = isCrossingBox(c.id);
     if (c.add) {
       boxes_.emplace_back(c.id, c.box);
       changed.unite(applyBox(map_, original_, c.box, true));
+      if (!crossing) site_changed.unite(applyBox(site_map_, original_, c.box, true));
       added.push_back(c.box);
       continue;
     }
@@ -126,9 +132,13 @@ void Navigator::applyChanges(const std::vector<MapChange>& changes, bool site) {
     const SiteBox gone = it->second;
     boxes_.erase(it);
     // Free again unless occupied in the original map or by another box still there.
-    std::vector<SiteBox> kept;
-    for (const auto& b : boxes_) kept.push_back(b.second);
+    std::vector<SiteBox> kept, kept_on_site;
+    for (const auto& [id, b] : boxes_) {
+      kept.push_back(b);
+      if (!isCrossingBox(id)) kept_on_site.push_back(b);
+    }
     changed.unite(applyBox(map_, original_, gone, false, kept));
+    if (!crossing) site_changed.unite(applyBox(site_map_, original_, gone, false, kept_on_site));
     reopened_ = true;
   }
   // Incremental re-preparation: region growing, blocks and the distance field only where the
@@ -140,6 +150,10 @@ void Navigator::applyChanges(const std::vector<MapChange>& changes, bool site) {
     planner_ = planner_->withChanges(map_, changed, checker);
     if (wide_planner_) wide_planner_ = wide_planner_->withChanges(map_, changed, checker);
   }
+  // The follower keeps its clearance to the site, not to the navigator's crossing boxes.
+  if (!site_changed.empty())
+    site_checker_ = std::make_shared<const FootprintChecker>(
+        site_checker_->withChanges(site_map_, site_changed));
   const double ms = msSince(t0);
   map_update_ms_ += ms;
   map_update_total_ms_ += ms;
@@ -151,8 +165,7 @@ void Navigator::applyChanges(const std::vector<MapChange>& changes, bool site) {
 }
 
 namespace {
-constexpr double kParkedSpeed = 0.1;  // [m/s] a mover slower than this stands
-constexpr int kCrossingBoxIds = -1000000;  // ids of the lanes' short-gap stretches count down
+constexpr double kParkedSpeed = 0.1;                     // [m/s] a mover slower than this stands
 int parkedBoxId(int mover_id) { return -2 - mover_id; }  // apart from the site's boxes (>= 0)
 constexpr double kParkedFor = 60.0;  // [s] a published plan that stands this long is parked
 /// True when the published plan keeps its mover standing from t for at least `seconds`.
@@ -234,10 +247,11 @@ void Navigator::chooseCrossings(double t, const Pose2& machine) {
     // plan through the crossing tells better (checkExposure).
     const double cruise =
         std::min(controller_.cruise_speed_forward, controller_.cruise_speed_backward);
-    lane.need_s = 1.2 * ((m.plan->width + 2.0 * crossingKeep() + vehicle_.length_front +
-                          vehicle_.length_rear) /
-                             std::max(0.1, cruise) +
-                         4.0);
+    lane.need_s =
+        1.2 *
+        ((m.plan->width + 2.0 * crossingKeep() + vehicle_.length_front + vehicle_.length_rear) /
+             std::max(0.1, cruise) +
+         4.0);
     lane.gaps = gapsOf(lane, t, machine.position(), known);
     lanes_.push_back(std::move(lane));
     openCrossing(lanes_.back(), changes);
@@ -248,7 +262,7 @@ void Navigator::chooseCrossings(double t, const Pose2& machine) {
 }
 
 LaneGaps Navigator::gapsOf(const LaneChoice& lane, double t, const Vec2& machine,
-                            const std::vector<MoverPath>& known) const {
+                           const std::vector<MoverPath>& known) const {
   GapConfig gap;
   gap.clearance_m = crossingKeep() + 0.5 * vehicle_.width + 0.5;
   gap.machine = machine;
@@ -267,23 +281,16 @@ void Navigator::checkExposure(double t) {
     if (!lane.at || lane.rechecks >= kMaxRechecks) continue;
     MachineOnPlan start;
     const auto e = guard_.exposure(start, lane.mover, crossingKeep());
-    if (std::getenv("SITENAV_DEBUG_GUARD")) {
-      double g = -1;
-      for (std::size_t k = 0; k < lane.gaps.s.size(); ++k)
-        if (std::abs(lane.gaps.s[k] - *lane.at) < 0.5) g = lane.gaps.longest[k];
-      std::fprintf(stderr, "exposure at %.1f: %.2f s (need %.2f, gap there %.1f s)\n", t, e ? *e : -1.0,
-                   lane.need_s, g);
-    }
     if (!e || 1.15 * *e <= lane.need_s) continue;
     // The plan crosses slower than the gaps were chosen for: choose again for what it needs.
     ++lane.rechecks;
     lane.need_s = 1.15 * *e;
     lane.gaps = gapsOf(lane, t, pose_.position(), known);
     const double was = *lane.at;
-    const double half = 0.5 * vehicle_.width + crossingKeep() + 2.5;
-    const auto next = bestCrossing(lane.gaps, 0.5 * (vehicle_.length_front + vehicle_.length_rear) +
-                                                  crossingKeep() + 2.0,
-                                   lane.tried, 2.0 * half);
+    const double half = openingHalfWidth();
+    const auto next = bestCrossing(
+        lane.gaps, 0.5 * (vehicle_.length_front + vehicle_.length_rear) + crossingKeep() + 2.0,
+        lane.tried, 2.0 * half);
     if (!next || std::abs(*next - was) <= half) continue;
     lane.at.reset();  // not tried: chosen for a shorter crossing
     openCrossing(lane, changes, next);
@@ -292,6 +299,12 @@ void Navigator::checkExposure(double t) {
   applyChanges(changes, false);
   state_ = NavState::Planning;
   plan_reason_ = "crossing";
+}
+
+double Navigator::openingHalfWidth() const {
+  // The machine square to the lane, what it keeps from the mover, room to steer, and the wider
+  // route's clearance (the uncertainty rule's): a wide route passes the opening too.
+  return 0.5 * vehicle_.width + crossingKeep() + std::max(0.0, config_.route_clearance_m) + 4.0;
 }
 
 double Navigator::crossingKeep() const {
@@ -314,10 +327,10 @@ void Navigator::openCrossing(LaneChoice& lane, std::vector<MapChange>& changes,
   // clear of the lane's ends. The rest of the lane goes into the map as wide as the mover and
   // what the machine keeps from it, so that the route keeps off the lane but where it crosses.
   const double length = vehicle_.length_front + vehicle_.length_rear;
-  const double half = 0.5 * vehicle_.width + crossingKeep() + 2.5;
-  lane.at = choice ? choice
-                   : bestCrossing(lane.gaps, 0.5 * length + crossingKeep() + 2.0, lane.tried,
-                                  2.0 * half);
+  const double half = openingHalfWidth();
+  lane.at =
+      choice ? choice
+             : bestCrossing(lane.gaps, 0.5 * length + crossingKeep() + 2.0, lane.tried, 2.0 * half);
   if (!lane.at) return;
   const double beyond = 0.5 * lane.plan.length + crossingKeep();
   const double width = lane.plan.width + 2.0 * crossingKeep();
@@ -357,8 +370,6 @@ void Navigator::avoidCrossing(const NavigatorInput& in, const MachineOnPlan& mac
   const MoverPath path(lane->plan);
   const double window = std::max(60.0, 4.0 * path.length() / std::max(0.1, lane->plan.speed));
   const auto go = guard_.firstGo(in.t, machine, in.t + window);
-  if (std::getenv("SITENAV_DEBUG_GUARD"))
-    std::fprintf(stderr, "avoidCrossing at %.2f: first go %.2f (window %.1f)\n", in.t, go ? *go : -1.0, window);
   if (go) return;
   nextCrossings(mover);
   state_ = NavState::Planning;
@@ -456,14 +467,10 @@ MachineOnPlan Navigator::machineOnPlan(const NavigatorInput& in) const {
 
 void Navigator::lookAtMovers(const NavigatorInput& in) {
   if (!guard_.samples(follower_->trajectory()))
-    guard_.setPlan(follower_->trajectory(), follower_->speedProfile());
+    guard_.setPlan(follower_->trajectory(), follower_->speedProfile(), site_checker_.get());
   const MachineOnPlan machine = machineOnPlan(in);
   const bool holding = state_ == NavState::Yielding;
   decision_ = guard_.decide(in.t, machine, holding);
-  if (std::getenv("SITENAV_DEBUG_GUARD"))
-    std::fprintf(stderr, "t %.2f seg %d s %.2f v %.2f sig %.2f -> %s mover %d hold %d\n", in.t,
-                 machine.segment, machine.s, machine.speed, machine.sigma_m,
-                 toString(decision_.action), decision_.mover, decision_.can_hold);
   const bool standing = std::abs(in.measured_speed) < std::max(controller_.standstill_speed, 0.02);
   if (!decision_.drives()) {
     if (!holding) {
@@ -478,7 +485,8 @@ void Navigator::lookAtMovers(const NavigatorInput& in) {
       yields_.back().hold_pose = in.estimate.pose;
       // Standing at the hold: when the published plans leave no gap for this crossing, cross
       // elsewhere.
-      if (config_.choose_crossings && guard_.planFollowed(decision_.mover)) avoidCrossing(in, machine);
+      if (config_.choose_crossings && guard_.planFollowed(decision_.mover))
+        avoidCrossing(in, machine);
     }
   } else if (holding && !yields_.empty()) {
     yields_.back().t_end = in.t;
@@ -508,7 +516,7 @@ bool Navigator::tryPlan(const Pose2& pose, double t, const std::string& reason) 
       reason == "blocked" || reason == "parked_mover" ? rejoinTails() : std::vector<Trajectory>{};
   // An obstacle that appeared cannot open a wide route the last plan could not have: after an
   // ordinary plan, a blocked route is replanned with the ordinary planner only.
-  const bool narrowed = reason == "blocked" || reason == "parked_mover" || reason == "crossing";
+  const bool narrowed = reason == "blocked" || reason == "parked_mover";
   const Planner* wide = wide_planner_ && (plan_wide_ || !narrowed) ? &*wide_planner_ : nullptr;
   for (const Planner* p : {wide, static_cast<const Planner*>(&*planner_)}) {
     if (!p) continue;
@@ -520,7 +528,9 @@ bool Navigator::tryPlan(const Pose2& pose, double t, const std::string& reason) 
     // The wide route is a preference: on a replan, not found within its budget, the ordinary
     // route is taken.
     QueryOptions options;
-    if (p == wide && reason != "initial" && config_.wide_replan_budget_s > 0.0) {
+    // (A crossing is chosen standing, before the machine drives on: the whole budget.)
+    if (p == wide && reason != "initial" && reason != "crossing" &&
+        config_.wide_replan_budget_s > 0.0) {
       const auto until =
           Clock::now() + std::chrono::duration_cast<Clock::duration>(
                              std::chrono::duration<double>(config_.wide_replan_budget_s));
@@ -551,9 +561,9 @@ bool Navigator::tryPlan(const Pose2& pose, double t, const std::string& reason) 
     corrections_ += follower_->corrections();
     uncertain_wait_s_ += follower_->uncertainWaitTime();
   }
-  follower_ = std::make_unique<PathFollower>(last_plan_.trajectory, vehicle_, controller_,
-                                             planner_->checkerPtr());
-  guard_.setPlan(follower_->trajectory(), follower_->speedProfile());
+  follower_ =
+      std::make_unique<PathFollower>(last_plan_.trajectory, vehicle_, controller_, site_checker_);
+  guard_.setPlan(follower_->trajectory(), follower_->speedProfile(), site_checker_.get());
   plans_.push_back(last_plan_.trajectory);
   if (!lanes_.empty()) checkExposure(t);
   no_path_since_ = -1.0;

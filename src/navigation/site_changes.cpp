@@ -24,48 +24,58 @@ OrientedBox footprintBox(const Pose2& p, const VehicleParams& v) {
                      0.5 * (v.length_front + v.length_rear), 0.5 * v.width};
 }
 
+BoxAxes::BoxAxes(const OrientedBox& b)
+    : c(b.centre),
+      u(std::cos(b.yaw), std::sin(b.yaw)),
+      w(-u.y(), u.x()),
+      hl(b.half_length),
+      hw(b.half_width) {}
+
+double BoxAxes::halfDiagonal() const { return std::hypot(hl, hw); }
+
 namespace {
 /// Half the extent of `b` projected on the unit axis `n`.
-double radius(const OrientedBox& b, const Vec2& n) {
-  const Vec2 u(std::cos(b.yaw), std::sin(b.yaw));
-  const Vec2 w(-u.y(), u.x());
-  return b.half_length * std::abs(u.dot(n)) + b.half_width * std::abs(w.dot(n));
+double radius(const BoxAxes& b, const Vec2& n) {
+  return b.hl * std::abs(b.u.dot(n)) + b.hw * std::abs(b.w.dot(n));
+}
+std::array<Vec2, 4> corners(const BoxAxes& b) {
+  return {b.c + b.hl * b.u + b.hw * b.w, b.c + b.hl * b.u - b.hw * b.w,
+          b.c - b.hl * b.u + b.hw * b.w, b.c - b.hl * b.u - b.hw * b.w};
 }
 }  // namespace
 
-bool overlap(const OrientedBox& a, const OrientedBox& b, double margin) {
-  const Vec2 d = b.centre - a.centre;
-  for (const double yaw : {a.yaw, b.yaw}) {
-    const Vec2 u(std::cos(yaw), std::sin(yaw));
-    for (const Vec2& n : {u, Vec2(-u.y(), u.x())})
-      if (std::abs(d.dot(n)) > radius(a, n) + radius(b, n) + 2.0 * margin) return false;
-  }
+bool overlap(const BoxAxes& a, const BoxAxes& b, double margin) {
+  // Separating axes: the rectangles, each grown by `margin`, overlap.
+  const Vec2 d = b.c - a.c;
+  for (const Vec2& n : {a.u, a.w, b.u, b.w})
+    if (std::abs(d.dot(n)) > radius(a, n) + radius(b, n) + 2.0 * margin) return false;
   return true;
 }
 
-double distance(const Vec2& p, const OrientedBox& b) {
-  const Vec2 u(std::cos(b.yaw), std::sin(b.yaw));
-  const Vec2 d = p - b.centre;
-  const double along = std::max(0.0, std::abs(d.dot(u)) - b.half_length);
-  const double across = std::max(0.0, std::abs(d.x() * -u.y() + d.y() * u.x()) - b.half_width);
+double distance(const Vec2& p, const BoxAxes& b) {
+  const Vec2 d = p - b.c;
+  const double along = std::max(0.0, std::abs(d.dot(b.u)) - b.hl);
+  const double across = std::max(0.0, std::abs(d.dot(b.w)) - b.hw);
   return std::hypot(along, across);
 }
 
-double distance(const OrientedBox& a, const OrientedBox& b) {
+double distance(const BoxAxes& a, const BoxAxes& b) {
   if (overlap(a, b)) return 0.0;
   // Two convex polygons apart: the nearest points include a corner of one of them.
-  auto corners = [](const OrientedBox& r) {
-    const Vec2 u(std::cos(r.yaw), std::sin(r.yaw));
-    const Vec2 w(-u.y(), u.x());
-    return std::array<Vec2, 4>{r.centre + r.half_length * u + r.half_width * w,
-                               r.centre + r.half_length * u - r.half_width * w,
-                               r.centre - r.half_length * u + r.half_width * w,
-                               r.centre - r.half_length * u - r.half_width * w};
-  };
   double d = std::numeric_limits<double>::infinity();
   for (const Vec2& c : corners(a)) d = std::min(d, distance(c, b));
   for (const Vec2& c : corners(b)) d = std::min(d, distance(c, a));
   return d;
+}
+
+bool overlap(const OrientedBox& a, const OrientedBox& b, double margin) {
+  return overlap(BoxAxes(a), BoxAxes(b), margin);
+}
+
+double distance(const Vec2& p, const OrientedBox& b) { return distance(p, BoxAxes(b)); }
+
+double distance(const OrientedBox& a, const OrientedBox& b) {
+  return distance(BoxAxes(a), BoxAxes(b));
 }
 
 std::optional<Cell> touchedCell(const GridMap& map, const OrientedBox& box) {
@@ -116,8 +126,36 @@ CellRect applyBox(GridMap& map, const GridMap& original, const SiteBox& box, boo
 MoverPath::MoverPath(Mover m) : m_(std::move(m)) {
   if (m_.path.empty()) return;
   acc_.push_back(0.0);
-  for (std::size_t i = 1; i < m_.path.size(); ++i)
-    acc_.push_back(acc_.back() + (m_.path[i] - m_.path[i - 1]).norm());
+  for (std::size_t i = 1; i < m_.path.size(); ++i) {
+    const Vec2 d = m_.path[i] - m_.path[i - 1];
+    acc_.push_back(acc_.back() + d.norm());
+    // The direction of a piece as at() heads it (atan2 of the piece, also for a zero piece).
+    const double yaw = std::atan2(d.y(), d.x());
+    dir_.emplace_back(std::cos(yaw), std::sin(yaw));
+  }
+}
+
+BoxAxes MoverPath::axesAt(double t) const {
+  if (m_.path.size() < 2) return BoxAxes(at(t).box);
+  BoxAxes b;
+  b.hl = 0.5 * m_.length;
+  b.hw = 0.5 * m_.width;
+  const Where w = where(t);
+  std::size_t i = 0;
+  if (w.standing) {
+    i = w.s <= 0.0 ? 0 : m_.path.size() - 2;
+    b.c = w.s <= 0.0 ? m_.path.front() : m_.path.back();
+  } else {
+    const auto it = std::lower_bound(acc_.begin() + 1, acc_.end() - 1, w.s);
+    i = static_cast<std::size_t>(it - acc_.begin()) - 1;
+    const double piece = acc_[i + 1] - acc_[i];
+    const double f = piece > 0.0 ? (w.s - acc_[i]) / piece : 0.0;
+    b.c = m_.path[i] + f * (m_.path[i + 1] - m_.path[i]);
+  }
+  // A rectangle turned round is the same rectangle: the driving direction does not matter.
+  b.u = dir_[i];
+  b.w = Vec2(-b.u.y(), b.u.x());
+  return b;
 }
 
 MoverPath::Where MoverPath::where(double t) const {

@@ -13,9 +13,12 @@ namespace sitenav {
 
 const char* toString(ContactWith w) {
   switch (w) {
-    case ContactWith::Obstacle: return "obstacle";
-    case ContactWith::Box: return "box";
-    case ContactWith::Mover: return "mover";
+    case ContactWith::Obstacle:
+      return "obstacle";
+    case ContactWith::Box:
+      return "box";
+    case ContactWith::Mover:
+      return "mover";
   }
   return "unknown";
 }

@@ -116,35 +116,68 @@ TEST(Navigation, APassageClosedAndReopenedIsWaitedFor) {
   EXPECT_TRUE(r.replan_records.back().ok);
 }
 
-TEST(Navigation, AMoverCrossingTheRouteIsYieldedTo) {
+/// Whatever a run did, it never touched anything: no collision record, no tick of overlap with a
+/// mover, standing or driving (issue 24: a contact is a contact).
+static void expectNoContact(const SimResult& r) {
+  EXPECT_FALSE(r.collision.has_value()) << r.message;
+  EXPECT_EQ(r.mover_contacts, 0) << r.message;
+  EXPECT_GT(r.min_clearance_m, 0.0) << r.message;
+  if (r.closest_mover_approach.mover >= 0) EXPECT_GT(r.closest_mover_approach.distance_m, 0.0);
+}
+
+TEST(Navigation, AMoverWithAPublishedPlanCrossingTheRouteIsYieldedTo) {
   NavigationProblem p = yard(false);
   p.dynamics.movers = {
       truck({Vec2(45.0, 58.0), Vec2(45.0, 2.0)}, 1.5)};  // crosses x 45 at about t = 19 s
+  p.dynamics.movers[0].plan_known = true;
   const SimResult r = simulateNavigation(p, config());
   EXPECT_EQ(r.status, SimStatus::Reached) << r.message;
-  EXPECT_GT(r.wait_s, 1.0);  // it stopped for the truck
-  EXPECT_GT(r.min_clearance_m, 0.0);
-  EXPECT_EQ(r.mover_contacts, 0);
+  // Predicted exactly, the truck never came within the margin the machine keeps (it held for
+  // the truck, or crossed where and when the truck was not).
+  EXPECT_GT(r.closest_mover_approach.distance_m, p.navigator.mover_margin_m - 0.1);
+  for (const YieldRecord& y : r.yield_records) EXPECT_EQ(y.mover, 0);
+  expectNoContact(r);
+}
+
+TEST(Navigation, AMoverWhosePlanIsUnknownIsNeverTouched) {
+  // The same truck, its plan unknown: it may turn round or stop at any moment, so the machine
+  // crosses only where it can leave the lane before the truck could be there, or ends blocked
+  // (naming the truck) after blocked_after_s.
+  NavigationProblem p = yard(false);
+  p.dynamics.movers = {truck({Vec2(45.0, 58.0), Vec2(45.0, 2.0)}, 1.5)};
+  const SimResult r = simulateNavigation(p, config());
+  EXPECT_TRUE(r.status == SimStatus::Reached || r.status == SimStatus::Blocked) << r.message;
+  if (r.status == SimStatus::Blocked) {
+    EXPECT_EQ(r.blocked_by_mover, 0);
+    EXPECT_NE(r.message.find("mover 0"), std::string::npos) << r.message;
+  }
+  expectNoContact(r);
 }
 
 TEST(Navigation, AMoverParkedBesideTheRouteIsTakenIntoTheMapAndDrivenAround) {
-  // A truck drives up to the route and parks with its front 0.5 m short of the straight route
-  // along y 30 (the machine's footprint reaches y 28.7): the 1 m the machine keeps from movers
-  // does not fit, but a way round it does.
+  // A truck drives up to the route and parks for good with its front 0.5 m short of the straight
+  // route along y 30 (the machine's footprint reaches y 28.7): the 1 m the machine keeps from
+  // movers does not fit, but a way round it does. Its plan is published: it stays parked.
   NavigationProblem p = yard(false);
   p.dynamics.movers = {
       truck({Vec2(40.0, 2.0), Vec2(40.0, 24.2)}, 1.5)};  // parked: its front at y 28.2
+  p.dynamics.movers[0].plan_known = true;
   const SimResult r = simulateNavigation(p, config());
   EXPECT_EQ(r.status, SimStatus::Reached) << r.message;
   ASSERT_FALSE(r.replan_records.empty());
-  EXPECT_EQ(r.replan_records.front().reason, "parked_mover");
-  EXPECT_GT(r.min_clearance_m, 0.0);
-  EXPECT_EQ(r.mover_contacts, 0);
+  // Planned around: as a parked truck, or as a lane whose crossing is chosen.
+  const std::string why = r.replan_records.front().reason;
+  EXPECT_TRUE(why == "parked_mover" || why == "crossing") << why;
+  expectNoContact(r);
 
-  // Without parking the truck stays in the way: blocked after blocked_after_s.
+  // Neither: the truck stays in the way, blocked after known_plan_wait_s.
   p.navigator.parked_mover_after_s = 0.0;
+  p.navigator.choose_crossings = false;
+  p.navigator.known_plan_wait_s = 60.0;
   const SimResult b = simulateNavigation(p, config());
   EXPECT_EQ(b.status, SimStatus::Blocked) << b.message;
+  EXPECT_EQ(b.blocked_by_mover, 0);
+  expectNoContact(b);
 }
 
 TEST(Navigation, ChangesBeyondThePerceptionRangeAreLearntLate) {
@@ -160,31 +193,39 @@ TEST(Navigation, ChangesBeyondThePerceptionRangeAreLearntLate) {
 }
 
 // One test per generated family (navigation/live_scenarios.hpp) on seeds of their own, with
-// exact localization and with the EKF under white 1 m GNSS: never a contact the machine caused;
-// reached where a path exists, blocked where none does.
+// exact localization and with the EKF under white 1 m GNSS: never a contact, standing or driving;
+// with the movers' plans published, reached where a path exists, blocked where none does; with
+// their plans unknown, reached or blocked.
 namespace {
 void expectFamily(LiveFamily f, LocalizationMode mode) {
-  for (std::uint64_t seed = 901; seed <= 903; ++seed) {
-    const LiveScenario s = generateLiveScenario(f, seed);
-    NavigationProblem p;
-    p.map = std::make_shared<const GridMap>(s.map);
-    p.start = s.start;
-    p.goal = s.goal;
-    applyVehicleMargins(p.vehicle, p.planner, p.trajectory);
-    p.planner.time_budget_s = 30.0;  // planning is tested, not the deadline
-    p.dynamics = s.dynamics;
-    SimulationConfig c = config(900.0);
-    c.localization = mode;
-    c.seed = seed;
-    const SimResult r = simulateNavigation(p, c);
-    const std::string what =
-        std::string(toString(f)) + " " + std::to_string(seed) + ": " + r.message;
-    EXPECT_GT(r.min_clearance_m, 0.0) << what;
-    EXPECT_EQ(r.status, s.path_exists ? SimStatus::Reached : SimStatus::Blocked) << what;
-    if (!s.path_exists) {
-      EXPECT_LE(r.wait_s, p.navigator.blocked_after_s + 1.0) << what;
+  for (std::uint64_t seed = 901; seed <= 903; ++seed)
+    for (const bool known : {true, false}) {
+      const LiveScenario s = generateLiveScenario(f, seed);
+      if (!known && s.dynamics.movers.empty()) continue;
+      NavigationProblem p;
+      p.map = std::make_shared<const GridMap>(s.map);
+      p.start = s.start;
+      p.goal = s.goal;
+      applyVehicleMargins(p.vehicle, p.planner, p.trajectory);
+      p.planner.time_budget_s = 30.0;  // planning is tested, not the deadline
+      p.dynamics = s.dynamics;
+      for (Mover& m : p.dynamics.movers) m.plan_known = known;
+      SimulationConfig c = config(900.0);
+      c.localization = mode;
+      c.seed = seed;
+      const SimResult r = simulateNavigation(p, c);
+      const std::string what = std::string(toString(f)) + " " + std::to_string(seed) +
+                               (known ? " known: " : " unknown: ") + r.message;
+      expectNoContact(r);
+      if (known) {
+        EXPECT_EQ(r.status, s.path_exists ? SimStatus::Reached : SimStatus::Blocked) << what;
+      } else {
+        EXPECT_TRUE(r.status == SimStatus::Reached || r.status == SimStatus::Blocked) << what;
+      }
+      if (!s.path_exists) {
+        EXPECT_LE(r.wait_s, p.navigator.blocked_after_s + 1.0) << what;
+      }
     }
-  }
 }
 }  // namespace
 

@@ -52,9 +52,9 @@ std::optional<double> bestCrossing(const LaneGaps& gaps, double end_margin,
 /// piece it touches; before 0 and beyond the polyline's length it goes on straight.
 std::vector<SiteBox> laneStretch(const Mover& mover, double s0, double s1, double width);
 
-/// The gate of a crossing at arc length s of `mover`'s polyline: two walls on each side of the lane,
-/// square to it at s -+ half_width, from `band` off the lane's axis `length` outwards, 1 m thick.
-/// A route through the gate crosses the lane square, on a straight.
+/// The gate of a crossing at arc length s of `mover`'s polyline: two walls on each side of the
+/// lane, square to it at s -+ half_width, from `band` off the lane's axis `length` outwards, 1 m
+/// thick. A route through the gate crosses the lane square, on a straight.
 std::vector<SiteBox> crossingGate(const Mover& mover, double s, double half_width, double band,
                                   double length);
 

@@ -37,6 +37,7 @@
 #include "sitenav/navigation/site_changes.hpp"
 #include "sitenav/tracking/controller_config.hpp"
 #include "sitenav/tracking/speed_profile.hpp"
+#include "sitenav/trajectory/footprint_checker.hpp"
 #include "sitenav/trajectory/trajectory.hpp"
 
 namespace sitenav {
@@ -50,9 +51,9 @@ struct MoverGuardConfig {
   /// [m/s] the speed limit of a mover that reports none (MoverState::max_speed <= 0): the larger
   /// of it and the mover's perceived speed.
   double default_max_speed = 5.0;
-  double reaction_s = 0.25;  ///< [s] from a look to the brake taking effect (beyond the lag)
-  double look_period_s = 0.1;  ///< [s] the guard looks again this often
-  double time_step_s = 0.25;   ///< [s] of the predictions
+  double reaction_s = 0.25;     ///< [s] from a look to the brake taking effect (beyond the lag)
+  double look_period_s = 0.1;   ///< [s] the guard looks again this often
+  double time_step_s = 0.25;    ///< [s] of the predictions
   double max_commit_s = 180.0;  ///< [s] the drive on along the plan is examined this far at most
   /// [s] standing at the target after arrival is examined this long (the target itself may lie
   /// within a mover's corridor; the run or the job ends there).
@@ -62,6 +63,9 @@ struct MoverGuardConfig {
   double time_margin_s = 1.0;
   /// [m] holding, the machine drives off only when it may stop again at least this far on.
   double resume_advance_m = 2.0;
+  /// [m] above this k sigma_fp the follower may stand long at a gear change or its settle stop
+  /// (it waits for the uncertainty to fit): those stops must lie outside every corridor.
+  double long_wait_sigma_m = 0.15;
 };
 
 /// What the guard asks of the machine.
@@ -92,10 +96,10 @@ struct GuardDecision {
 
 /// Where the machine is on its plan when the guard looks.
 struct MachineOnPlan {
-  int segment = 0;         ///< the segment it drives (or stands at the end of)
-  double s = 0.0;          ///< [m] its arc length along that segment
-  double speed = 0.0;      ///< [m/s] measured, signed
-  double sigma_m = 0.0;    ///< [m] k sigma_fp: the estimate's footprint uncertainty, k included
+  int segment = 0;       ///< the segment it drives (or stands at the end of)
+  double s = 0.0;        ///< [m] its arc length along that segment
+  double speed = 0.0;    ///< [m/s] measured, signed
+  double sigma_m = 0.0;  ///< [m] k sigma_fp: the estimate's footprint uncertainty, k included
   Vec2 position = Vec2::Zero();  ///< [m] the estimated rear axle
   double yaw = 0.0;              ///< [rad] the estimated heading
 };
@@ -107,7 +111,10 @@ class MoverGuard {
 
   /// The plan the machine follows, with its speed profile; the guard samples it once (again when
   /// the trajectory grows, e.g. by an arrival correction). Both must outlive the next decide().
-  void setPlan(const Trajectory& trajectory, const SpeedProfile& profile);
+  /// `site`: the clearance of the site (the follower's), to tell where the follower will wait for
+  /// its uncertainty to fit (null: nowhere).
+  void setPlan(const Trajectory& trajectory, const SpeedProfile& profile,
+               const FootprintChecker* site = nullptr);
   /// Takes the movers perceived at time t (tracks by MoverState::id; a mover not perceived
   /// now is still predicted from where it was last seen, for the horizon).
   void observe(double t, const std::vector<MoverState>& movers);
@@ -150,23 +157,31 @@ class MoverGuard {
     int segment = 0;
     double s = 0.0;
     double v = 0.0;  ///< [m/s] magnitude
-    OrientedBox box;
+    BoxAxes box;
     bool end = false;  ///< standing at a segment's end (a stop the plan makes anyway)
   };
 
  private:
   /// A known plan's corridor: its pieces swept by its footprint, and discs where it turns.
   struct PlanCorridor {
-    std::vector<OrientedBox> pieces;
+    std::vector<BoxAxes> pieces;
     std::vector<Vec2> turns;
   };
   struct Track {
     MoverState last;
+    BoxAxes box;   ///< of last
+    BoxAxes line;  ///< unknown plan: its heading line, as wide as it is long (the corridor)
+    std::vector<BoxAxes> run_boxes;  ///< unknown plan: the track seen, swept as wide
     double t_seen = 0.0;
     double v_max = 0.0;
     double rot = 0.0;  ///< [m] turning allowance
     std::optional<MoverPath> plan;
     PlanCorridor corridor;
+    /// The plan's rectangle at the times one decide() asks for (steps of kPlanStep from cache_t).
+    mutable double cache_t = -1e300;
+    mutable std::vector<BoxAxes> cache;
+    mutable std::vector<char> cached;
+    mutable BoxAxes off_grid;
     bool deviated = false;
     /// The track seen (history): straight runs, each an origin, a direction and an interval along
     /// it, swept by the footprint; discs where it turned.
@@ -179,15 +194,20 @@ class MoverGuard {
     bool anchored = false;
   };
   void recordHistory(Track& tr, const MoverState& m) const;
+  /// [m] the site clearance of the footprint at arc length s of segment i (capped at 5 m).
+  double clearanceAt(int segment, double s) const;
   /// The machine's footprint at arc length s of segment i, from the sampled plan.
-  OrientedBox footprintAt(int segment, double s) const;
+  const BoxAxes& footprintAt(int segment, double s) const;
   /// Fills `out` with the plan driven on from `machine` (at most max_commit_s).
-  void driveOn(const MachineOnPlan& machine, std::vector<Sample>& out) const;
+  void driveOn(const MachineOnPlan& machine, std::vector<Sample>& out,
+               double until = std::numeric_limits<double>::infinity()) const;
   /// Braking from sample `from`: the samples until standing (the last one standing).
   void brakeFrom(const Sample& from, double tau_extra, std::vector<Sample>& out) const;
   /// True when sample x at time t + x.tau keeps out of the mover's reach. `sweep`: the machine's
   /// travel since the last sample (its footprint grows by half).
   bool reachClear(const Sample& x, const Track& tr, double t, double margin, double sweep) const;
+  /// The published plan's rectangle at time t + tau (cached per decide time t).
+  const BoxAxes& planBox(const Track& tr, double t, double tau) const;
   /// Per mover, out of its reach or outside its corridor (the mover that denies it: `who`).
   bool safe(const Sample& x, double t, double margin, double sweep, int* who) const;
   /// The braking in brake_ ends standable and is safe on the way.
@@ -195,8 +215,8 @@ class MoverGuard {
   GuardDecision chooseWhenDenied(double t, const MachineOnPlan& machine, double margin,
                                  GuardDecision d) const;
   /// True when the machine may stand at this footprint (outside every corridor).
-  bool standable(const OrientedBox& fp, double t, double margin, int* who) const;
-  double corridorDistance(const OrientedBox& fp, const Track& tr, double t) const;
+  bool standable(const BoxAxes& fp, double t, double margin, int* who) const;
+  double corridorDistance(const BoxAxes& fp, const Track& tr, double t) const;
   /// [s] the first time the machine along `path` (then standing at its end) is unsafe;
   /// infinity when not within the horizon.
   double firstUnsafe(const std::vector<Sample>& path, double t, double margin) const;
@@ -209,11 +229,12 @@ class MoverGuard {
   MoverGuardConfig config_;
   const Trajectory* trajectory_ = nullptr;
   const SpeedProfile* profile_ = nullptr;
-  double spacing_ = 0.25;                      ///< [m] of the sampled plan
-  std::vector<std::vector<OrientedBox>> fp_;   ///< per segment, footprints every spacing_
-  std::vector<double> lengths_;                ///< per segment
+  double spacing_ = 0.25;                  ///< [m] of the sampled plan
+  std::vector<std::vector<BoxAxes>> fp_;   ///< per segment, footprints every spacing_
+  std::vector<std::vector<float>> clear_;  ///< [m] their clearance to the site (capped)
+  std::vector<double> lengths_;            ///< per segment
   std::map<int, Track> tracks_;
-  int next_anonymous_ = -1000000;  ///< ids for movers perceived without one
+  int next_anonymous_ = -1000000;              ///< ids for movers perceived without one
   mutable std::vector<Sample> drive_, brake_;  ///< working memory of decide()
 };
 

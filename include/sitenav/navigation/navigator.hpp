@@ -102,9 +102,9 @@ struct NavigatorInput {
 
 /// One hold for movers (result.json yield_records[]): when, for whom, where, why.
 struct YieldRecord {
-  double t_start = 0.0;         ///< [s]
-  double t_end = 0.0;           ///< [s] (the run's end when it never drove on)
-  int mover = -1;               ///< MoverState::id of the mover that denied driving on
+  double t_start = 0.0;            ///< [s]
+  double t_end = 0.0;              ///< [s] (the run's end when it never drove on)
+  int mover = -1;                  ///< MoverState::id of the mover that denied driving on
   std::optional<Pose2> hold_pose;  ///< where the machine stood (none: it drove on before)
   YieldReason reason = YieldReason::Gap;
 };
@@ -158,7 +158,8 @@ class Navigator {
   double waitTime() const { return wait_s_; }  ///< [s] yielding or without a path
   int eventsSeen() const { return events_seen_; }
   const GridMap& map() const { return map_; }
-  const std::shared_ptr<const FootprintChecker>& checker() const { return planner_->checkerPtr(); }
+  /// The clearance checker of the site as known now (without the navigator's crossing boxes).
+  const std::shared_ptr<const FootprintChecker>& checker() const { return site_checker_; }
   /// [ms] spent absorbing map changes (map, region growing, blocks, checker), over the run.
   double mapUpdateTime() const { return map_update_total_ms_; }
   const PathFollower* follower() const { return follower_.get(); }
@@ -207,6 +208,8 @@ class Navigator {
   void chooseCrossings(double t, const Pose2& machine);
   /// [m] what the machine keeps from a mover with a published plan (margin and tolerance).
   double crossingKeep() const;
+  /// [m] half the width of a lane's opening.
+  double openingHalfWidth() const;
   void dropLaneBoxes(LaneChoice& lane, std::vector<MapChange>& changes);
   /// The next best crossing of the lane (the present one given up), the rest of the lane into
   /// the map; after a few, none (the whole lane open).
@@ -227,6 +230,10 @@ class Navigator {
   Command brake() const;
 
   GridMap original_, map_;
+  /// The site as known (original map, boxes, parked movers) without the navigator's crossing
+  /// boxes, and its checker: the follower's clearance.
+  GridMap site_map_;
+  std::shared_ptr<const FootprintChecker> site_checker_;
   VehicleParams vehicle_;
   PlannerConfig planner_config_;
   TrajectoryConfig trajectory_config_;
@@ -257,7 +264,7 @@ class Navigator {
   std::vector<YieldRecord> yields_;
   int blocked_mover_ = -1;
   double blocked_wait_s_ = 0.0;
-  std::vector<MoverState> movers_;  ///< perceived now, less the parked ones
+  std::vector<MoverState> movers_;     ///< perceived now, less the parked ones
   std::vector<int> crossing_checked_;  ///< movers whose lane was looked at (chooseCrossings)
   std::vector<LaneChoice> lanes_;
   std::vector<SiteBox> avoided_;  ///< every stretch taken in (pictures)

@@ -27,6 +27,18 @@ struct OrientedBox {
 };
 
 OrientedBox toOrientedBox(const SiteBox& b);
+
+/// A rectangle with its axes computed once: for geometry that tests one rectangle many times.
+struct BoxAxes {
+  Vec2 c = Vec2::Zero(), u = Vec2::UnitX(), w = Vec2::UnitY();  ///< centre, heading, left
+  double hl = 0.5, hw = 0.5;                                    ///< [m] half extents
+  BoxAxes() = default;
+  explicit BoxAxes(const OrientedBox& b);
+  double halfDiagonal() const;
+};
+bool overlap(const BoxAxes& a, const BoxAxes& b, double margin = 0.0);
+double distance(const Vec2& p, const BoxAxes& b);
+double distance(const BoxAxes& a, const BoxAxes& b);
 /// The area a rectangle of these half extents sweeps when its centre drives from p0 to p1 along
 /// the line between them.
 OrientedBox sweptAlong(const Vec2& p0, const Vec2& p1, double half_length, double half_width);
@@ -75,7 +87,7 @@ struct Mover {
 struct MoverState {
   OrientedBox box;
   Vec2 velocity = Vec2::Zero();  ///< [m/s]
-  int id = -1;  ///< the same mover keeps its id from cycle to cycle (-1: unknown)
+  int id = -1;                   ///< the same mover keeps its id from cycle to cycle (-1: unknown)
   /// [m/s] the fastest the mover may drive; <= 0: unknown (the navigator's default is taken).
   double max_speed = 0.0;
   /// The mover's published plan (Mover::plan_known), to be compared with what is perceived.
@@ -88,6 +100,8 @@ class MoverPath {
  public:
   explicit MoverPath(Mover m);
   MoverState at(double t) const;
+  /// The rectangle at time t (as at(t).box), without trigonometry.
+  BoxAxes axesAt(double t) const;
   const Mover& mover() const { return m_; }
   double length() const { return acc_.empty() ? 0.0 : acc_.back(); }
   /// [m] the arc length of the centre along the polyline at time t (on a loop: within one pass,
@@ -102,6 +116,7 @@ class MoverPath {
  private:
   Mover m_;
   std::vector<double> acc_;  ///< arc length at each point
+  std::vector<Vec2> dir_;    ///< unit direction of each piece
 };
 
 /// The mover at time t.

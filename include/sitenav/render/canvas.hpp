@@ -37,8 +37,8 @@ inline constexpr Color kSiteBox{0.45, 0.25, 0.05};  ///< a box that appears on a
 inline constexpr Color kSiteBoxFill{0.45, 0.25, 0.05, 0.25};
 inline constexpr Color kMover{0.95, 0.6, 0.0};  ///< a mover's path and rectangle
 inline constexpr Color kMoverFill{0.95, 0.6, 0.0, 0.25};
-inline constexpr Color kHold{0.0, 0.55, 0.55};  ///< where the machine held for a mover
-inline constexpr Color kContact{0.85, 0.0, 0.0};  ///< what was hit; the closest approach
+inline constexpr Color kHold{0.0, 0.55, 0.55};               ///< where the machine held for a mover
+inline constexpr Color kContact{0.85, 0.0, 0.0};             ///< what was hit; the closest approach
 inline constexpr Color kNoCrossing{0.45, 0.45, 0.45, 0.35};  ///< a lane stretch not to cross
 }  // namespace colors
 
