@@ -180,6 +180,9 @@ void MoverGuard::observe(double t, const std::vector<MoverState>& movers) {
       OrientedBox line = wide;
       line.half_length += kLineReach;
       tr.line = BoxAxes(line);
+      OrientedBox lane = m.box;
+      lane.half_length += kLineReach;
+      tr.lane = BoxAxes(lane);
       tr.run_boxes.clear();
       for (const Track::Run& r : tr.runs)
         if (r.hi > r.lo)
@@ -478,7 +481,10 @@ GuardDecision MoverGuard::chooseWhenDenied(double t, const MachineOnPlan& machin
   const double stay = v < kCreeping ? firstUnsafe({drive_.front()}, t, margin)
                                     : firstUnsafe(brake_, t, margin);
   if (v < kCreeping)
-    d.action = go > stay + kClearly ? GuardAction::EmergencyGo : GuardAction::Hold;
+    // Standing beside a lane, the machine stays (the models are cautious there; driving off
+    // into the lane would not be); standing in one, it leaves when that is clearly safer.
+    d.action = go > stay + kClearly && inLane(drive_.front().box, margin) ? GuardAction::EmergencyGo
+                                                                          : GuardAction::Hold;
   else
     d.action = stay > go + kClearly ? GuardAction::EmergencyStop : GuardAction::EmergencyGo;
   return d;
@@ -546,6 +552,18 @@ std::optional<double> MoverGuard::exposure(const MachineOnPlan& machine, int mov
     }
   }
   return entry ? std::optional<double>(drive_.back().tau - *entry) : std::optional<double>(0.0);
+}
+
+bool MoverGuard::inLane(const BoxAxes& fp, double margin) const {
+  for (const auto& [id, tr] : tracks_) {
+    if (tr.plan && !tr.deviated) {
+      for (const BoxAxes& piece : tr.corridor.pieces)
+        if (distance(fp, piece) <= margin) return true;
+    } else if (distance(fp, tr.lane) <= margin) {
+      return true;
+    }
+  }
+  return false;
 }
 
 bool MoverGuard::inWay(int mover_id, const std::vector<Sample>& ahead, double margin) const {

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <limits>
 
 namespace sitenav {
@@ -471,6 +473,7 @@ void Navigator::lookAtMovers(const NavigatorInput& in) {
   const MachineOnPlan machine = machineOnPlan(in);
   const bool holding = state_ == NavState::Yielding;
   decision_ = guard_.decide(in.t, machine, holding);
+  if (std::getenv("SNDBG")) std::fprintf(stderr, "t %.2f seg %d s %.2f v %.2f sig %.2f -> %s mover %d hold %d\n", in.t, machine.segment, machine.s, machine.speed, machine.sigma_m, toString(decision_.action), decision_.mover, decision_.can_hold);
   const bool standing = std::abs(in.measured_speed) < std::max(controller_.standstill_speed, 0.02);
   if (!decision_.drives()) {
     if (!holding) {
@@ -657,7 +660,14 @@ NavigatorOutput Navigator::step(const NavigatorInput& in) {
     out.state = state_;
     return out;
   }
-  // Driving.
+  // Driving. The follower's own holds (settling, waiting for the uncertainty at a segment's
+  // start) only where the machine may stand.
+  if (guard_.tracks() > 0)
+    follower_->allowWaits(guard_.mayStandAt(
+        in.estimate.pose, in.t,
+        controller_.uncertainty_k * in.estimate.footprintSigma(vehicle_.footprintRadius())));
+  else
+    follower_->allowWaits(true);
   Command c = follower_->step(in.estimate, in.measured_speed, in.dt);
   remaining_ = c.remaining;
   last_steering_ = c.steering;

@@ -305,6 +305,10 @@ double PathFollower::segmentClearance() const {
 
 bool PathFollower::holdForSegment(double sigma_fp, double dt) {
   if (start_hold_done_) return false;
+  if (!waits_allowed_) {  // not here: the rule stops the machine where it must
+    start_hold_done_ = true;
+    return false;
+  }
   const double k = config_.uncertainty_k;
   if (!site_ || !(k > 0.0) || !(config_.uncertainty_start_hold_s > 0.0) || !(k * sigma_fp > 0.01) ||
       !segment_started_) {
@@ -537,7 +541,8 @@ Command PathFollower::step(const Estimate& estimate, double measured_speed, doub
 
   // Speed: hold at the segment start, follow the profile, stop on the projected remaining distance.
   const bool standing = std::abs(v_avg) < config_.standstill_speed;
-  const bool settle_worth = sigma > config_.settle_sigma && sigma <= config_.settle_max_sigma;
+  const bool settle_worth =
+      waits_allowed_ && sigma > config_.settle_sigma && sigma <= config_.settle_max_sigma;
   // What counts for the hold is the uncertainty on ARRIVAL: a heading error carries the position
   // sideways over the distance still to drive, lateral' = lateral + D psi_err (D = remaining),
   // and standing does not shrink it, so a poorer heading needs a tighter position before the
@@ -554,6 +559,7 @@ Command PathFollower::step(const Estimate& estimate, double measured_speed, doub
   }
   if (settle_ == Settle::Pending && along < settle_s_ && settle_worth)
     settle_ = Settle::Approaching;
+  if (!waits_allowed_ && settle_ == Settle::Approaching) settle_ = Settle::Pending;
   if (time_ < hold_until_) {
     status_ = FollowerStatus::ChangingDirection;
     cmd.speed = 0.0;
@@ -565,7 +571,7 @@ Command PathFollower::step(const Estimate& estimate, double measured_speed, doub
     cmd.speed = 0.0;
     status_ = FollowerStatus::Settling;
     settle_time_ += std::max(0.0, dt);
-    if (holdFinished(arrival_sigma, sigma)) {
+    if (!waits_allowed_ || holdFinished(arrival_sigma, sigma)) {
       settle_ = Settle::DoneAfterHold;
       // Restart: the drive accelerates from rest and the profile resumes.
       progress_time_ = time_;

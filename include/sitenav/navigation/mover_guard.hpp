@@ -146,6 +146,11 @@ class MoverGuard {
   /// [m] the smallest distance from the machine's footprint at `pose` to the mover's corridor
   /// (where it may wait), less nothing: > margin means the machine may stand there.
   double corridorDistance(const Pose2& pose, int mover_id, double t) const;
+  /// True when the machine may stand at `pose` now (outside every mover's corridor, `margin` on
+  /// top of the guard's own).
+  bool mayStandAt(const Pose2& pose, double t, double margin) const {
+    return standable(BoxAxes(footprintBox(pose, vehicle_)), t, config_.margin_m + margin, nullptr);
+  }
   /// True when the mover of this id is predicted by its published plan (not deviated).
   bool planFollowed(int mover_id) const;
   int tracks() const { return static_cast<int>(tracks_.size()); }
@@ -171,6 +176,7 @@ class MoverGuard {
     MoverState last;
     BoxAxes box;   ///< of last
     BoxAxes line;  ///< unknown plan: its heading line, as wide as it is long (the corridor)
+    BoxAxes lane;  ///< unknown plan: its heading line, as wide as it is (its lane)
     std::vector<BoxAxes> run_boxes;  ///< unknown plan: the track seen, swept as wide
     double t_seen = 0.0;
     double v_max = 0.0;
@@ -223,6 +229,9 @@ class MoverGuard {
   GuardDecision decideWith(double t, const MachineOnPlan& machine, double margin,
                            double min_advance) const;
   bool inWay(int mover_id, const std::vector<Sample>& ahead, double margin) const;
+  /// The footprint is within `margin` of a mover's lane proper (its own width along its line or
+  /// its published path).
+  bool inLane(const BoxAxes& fp, double margin) const;
 
   VehicleParams vehicle_;
   ControllerConfig controller_;

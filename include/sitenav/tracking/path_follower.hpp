@@ -94,6 +94,11 @@ class PathFollower {
   double settleTime() const { return settle_time_; }
   /// Re-approaches driven so far (their segments are appended to trajectory()).
   int corrections() const { return corrections_; }
+  /// Whether the follower may stand for its own reasons where it is now: its settle hold and the
+  /// hold at a segment's start for the uncertainty to fit (the navigator forbids them where the
+  /// machine must not stand, in a mover's lane). The uncertainty rule itself (never drive where the
+  /// uncertainty-grown footprint does not fit the site) stays.
+  void allowWaits(bool allowed) { waits_allowed_ = allowed; }
   /// [s] time stood waiting for the uncertainty to fit.
   double uncertainWaitTime() const { return wait_time_; }
 
@@ -140,6 +145,7 @@ class PathFollower {
     return requiredClearance(sigma_fp, config_.uncertainty_k);
   }
 
+  bool waits_allowed_ = true;
   Trajectory trajectory_;
   VehicleParams vehicle_;
   ControllerConfig config_;
