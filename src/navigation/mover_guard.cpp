@@ -34,7 +34,7 @@ const char* toString(YieldReason r) {
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kStanding = 0.02;         ///< [m/s] below it the machine stands
-constexpr double kCreeping = 0.3;          ///< [m/s] below it the machine stops at once
+constexpr double kCreeping = 0.1;          ///< [m/s] below it the machine stops at once
 constexpr double kIntegration = 0.125;     ///< [s] step of the machine's predicted motion
 constexpr int kFirstAnonymous = -1000000;  ///< ids of movers perceived without one count down
 constexpr double kLineReach = 1e4;         ///< [m] an unknown mover's heading line reaches this far
@@ -249,7 +249,9 @@ bool MoverGuard::reachClear(const Sample& x, const Track& tr, double t, double m
   const BoxAxes* b = &tr.box;
   if (tr.plan && !tr.deviated) {
     b = &planBox(tr, t, x.tau);
-    gap = margin + config_.plan_tolerance_m + tr.plan->mover().speed * half_step;
+    // Exactly predicted, but the machine may run late.
+    gap = margin + config_.plan_tolerance_m +
+          tr.plan->mover().speed * (half_step + config_.known_time_margin_s);
   } else {
     // The footprint grown at max_speed for the time since it was seen, and the turning allowance.
     const double elapsed = std::max(0.0, at - tr.t_seen) + config_.time_margin_s + half_step;
@@ -373,11 +375,16 @@ double MoverGuard::firstUnsafe(const std::vector<Sample>& path, double t, double
 
 bool MoverGuard::safe(const Sample& x, double t, double margin, double sweep, int* who) const {
   // Each mover by its own model: outside its corridor the machine may be whatever the mover does
-  // there (it may stand there); inside it, only out of the mover's reach.
+  // there (it may stand there); inside it, only out of the mover's reach. Near a mover whose plan
+  // is unknown, its reach counts everywhere: it may turn off its line just here.
   for (const auto& [id, tr] : tracks_) {
     if (reachClear(x, tr, t, margin, sweep)) continue;
-    const double need = margin + (tr.plan && !tr.deviated ? config_.plan_tolerance_m : 0.0);
-    if (corridorDistance(x.box, tr, t) > need) continue;
+    const bool known = tr.plan && !tr.deviated;
+    const double need = margin + (known ? config_.plan_tolerance_m : 0.0);
+    const bool near =
+        !known && (x.box.c - tr.box.c).norm() - x.box.halfDiagonal() <=
+                      tr.box.halfDiagonal() + tr.v_max * (config_.near_time_s + x.tau);
+    if (!near && corridorDistance(x.box, tr, t) > need) continue;
     if (who) *who = id;
     return false;
   }
@@ -478,8 +485,8 @@ GuardDecision MoverGuard::chooseWhenDenied(double t, const MachineOnPlan& machin
   constexpr double kClearly = 1.0;  // [s]
   const double go = firstUnsafe(drive_, t, margin);
   if (v >= kCreeping) brakeFrom(drive_.front(), config_.reaction_s, brake_);
-  const double stay = v < kCreeping ? firstUnsafe({drive_.front()}, t, margin)
-                                    : firstUnsafe(brake_, t, margin);
+  const double stay =
+      v < kCreeping ? firstUnsafe({drive_.front()}, t, margin) : firstUnsafe(brake_, t, margin);
   if (v < kCreeping)
     // Standing beside a lane, the machine stays (the models are cautious there; driving off
     // into the lane would not be); standing in one, it leaves when that is clearly safer.

@@ -3,8 +3,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <limits>
 
 namespace sitenav {
@@ -473,7 +471,6 @@ void Navigator::lookAtMovers(const NavigatorInput& in) {
   const MachineOnPlan machine = machineOnPlan(in);
   const bool holding = state_ == NavState::Yielding;
   decision_ = guard_.decide(in.t, machine, holding);
-  if (std::getenv("SNDBG")) std::fprintf(stderr, "t %.2f seg %d s %.2f v %.2f sig %.2f -> %s mover %d hold %d\n", in.t, machine.segment, machine.s, machine.speed, machine.sigma_m, toString(decision_.action), decision_.mover, decision_.can_hold);
   const bool standing = std::abs(in.measured_speed) < std::max(controller_.standstill_speed, 0.02);
   if (!decision_.drives()) {
     if (!holding) {

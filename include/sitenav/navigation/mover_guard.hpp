@@ -61,11 +61,16 @@ struct MoverGuardConfig {
   /// [s] an unknown mover's reach is taken this much later than the machine's predicted time:
   /// what the machine may lose against its planned speeds (lag, steering, the uncertainty rule).
   double time_margin_s = 1.0;
+  /// [s] the same for a mover predicted by its published plan
+  double known_time_margin_s = 0.5;
   /// [m] holding, the machine drives off only when it may stop again at least this far on.
   double resume_advance_m = 2.0;
   /// [m] above this k sigma_fp the follower may stand long at a gear change or its settle stop
   /// (it waits for the uncertainty to fit): those stops must lie outside every corridor.
   double long_wait_sigma_m = 0.15;
+  /// [s] a mover whose plan is unknown may turn off its line anywhere: where it can be within this
+  /// time (beyond the prediction's own), the machine keeps out of its reach, corridor or not.
+  double near_time_s = 5.0;
 };
 
 /// What the guard asks of the machine.
