@@ -288,9 +288,7 @@ void Navigator::checkExposure(double t) {
     lane.gaps = gapsOf(lane, t, pose_.position(), known);
     const double was = *lane.at;
     const double half = openingHalfWidth();
-    const auto next = bestCrossing(
-        lane.gaps, 0.5 * (vehicle_.length_front + vehicle_.length_rear) + crossingKeep() + 2.0,
-        lane.tried, 2.0 * half);
+    const auto next = bestCrossing(lane.gaps, crossingEndMargin(), lane.tried, half);
     if (!next || std::abs(*next - was) <= half) continue;
     lane.at.reset();  // not tried: chosen for a shorter crossing
     openCrossing(lane, changes, next);
@@ -299,6 +297,11 @@ void Navigator::checkExposure(double t) {
   applyChanges(changes, false);
   state_ = NavState::Planning;
   plan_reason_ = "crossing";
+}
+
+double Navigator::crossingEndMargin() const {
+  // Not right at a lane's end: the opening needs room beside the fence.
+  return crossingKeep() + 1.0;
 }
 
 double Navigator::openingHalfWidth() const {
@@ -328,9 +331,7 @@ void Navigator::openCrossing(LaneChoice& lane, std::vector<MapChange>& changes,
   // what the machine keeps from it, so that the route keeps off the lane but where it crosses.
   const double length = vehicle_.length_front + vehicle_.length_rear;
   const double half = openingHalfWidth();
-  lane.at =
-      choice ? choice
-             : bestCrossing(lane.gaps, 0.5 * length + crossingKeep() + 2.0, lane.tried, 2.0 * half);
+  lane.at = choice ? choice : bestCrossing(lane.gaps, crossingEndMargin(), lane.tried, half);
   if (!lane.at) return;
   const double beyond = 0.5 * lane.plan.length + crossingKeep();
   const double width = lane.plan.width + 2.0 * crossingKeep();

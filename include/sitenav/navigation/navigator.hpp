@@ -210,6 +210,8 @@ class Navigator {
   double crossingKeep() const;
   /// [m] half the width of a lane's opening.
   double openingHalfWidth() const;
+  /// [m] an opening lies at least this far from a lane's ends.
+  double crossingEndMargin() const;
   void dropLaneBoxes(LaneChoice& lane, std::vector<MapChange>& changes);
   /// The next best crossing of the lane (the present one given up), the rest of the lane into
   /// the map; after a few, none (the whole lane open).

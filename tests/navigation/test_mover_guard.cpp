@@ -1,0 +1,259 @@
+// The mover guard (issue 24): what a mover CAN do decides where the machine may drive on or hold.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <random>
+
+#include "sitenav/navigation/crossing_choice.hpp"
+#include "sitenav/navigation/mover_guard.hpp"
+#include "sitenav/trajectory/local_interpolation.hpp"
+
+using namespace sitenav;
+
+namespace {
+
+/// A straight plan along y = 0 from x = 0 to x = 60 (forward), and its speed profile.
+struct StraightPlan {
+  Trajectory trajectory;
+  SpeedProfile profile;
+  StraightPlan() {
+    std::vector<Pose2> poses;
+    for (double x = 0.0; x <= 60.0; x += 10.0) poses.push_back(Pose2{x, 0.0, 0.0});
+    TrajectorySegment seg;
+    seg.direction = Gear::Forward;
+    seg.curve = interpolateWaypoints(poses, Gear::Forward);
+    seg.waypoints = poses;
+    trajectory = Trajectory({seg});
+    profile = SpeedProfile(trajectory, VehicleParams{}, ControllerConfig{});
+  }
+};
+
+/// A truck 8 x 3 m on the lane x = 30 (north-south), at y with heading north, speed v.
+MoverState truckAt(double y, double v, int id = 0) {
+  MoverState m;
+  m.box = OrientedBox{Vec2(30.0, y), kPi / 2, 4.0, 1.5};
+  m.velocity = Vec2(0.0, v);
+  m.id = id;
+  m.max_speed = 2.0;
+  return m;
+}
+
+MachineOnPlan at(double s, double speed) {
+  MachineOnPlan m;
+  m.s = s;
+  m.speed = speed;
+  m.position = Vec2(s, 0.0);
+  return m;
+}
+
+/// The rear axle's arc length where the footprint (6 m ahead of it) keeps `gap` from the corridor
+/// of the truck on x = 30 whose plan is unknown: its line, as wide as it is long (4 m).
+double beforeLane(double gap) { return 30.0 - 4.0 - gap - 6.0; }
+
+}  // namespace
+
+TEST(MoverGuard, WithoutMoversTheMachineDrivesOn) {
+  StraightPlan plan;
+  MoverGuard guard(VehicleParams{}, ControllerConfig{});
+  guard.setPlan(plan.trajectory, plan.profile);
+  guard.observe(0.0, {});
+  EXPECT_EQ(guard.decide(0.0, at(5.0, 1.0)).action, GuardAction::Go);
+}
+
+TEST(MoverGuard, ATruckNearTheCrossingMakesTheMachineHoldBeforeTheLane) {
+  StraightPlan plan;
+  MoverGuard guard(VehicleParams{}, ControllerConfig{});
+  guard.setPlan(plan.trajectory, plan.profile);
+  // The truck 12 m from the crossing, its plan unknown: it may be anywhere 2 m/s takes it.
+  guard.observe(0.0, {truckAt(12.0, 2.0)});
+  // Far before the lane the machine drives on (it can still stop before the lane) ...
+  EXPECT_EQ(guard.decide(0.0, at(2.0, 1.4)).action, GuardAction::Go);
+  // ... standing just before it, it holds: the truck could reach the crossing before it leaves.
+  const GuardDecision d = guard.decide(0.0, at(beforeLane(1.2), 0.0));
+  EXPECT_EQ(d.action, GuardAction::Hold);
+  EXPECT_EQ(d.mover, 0);
+  EXPECT_TRUE(d.can_hold);
+  EXPECT_EQ(guard.classify(0.0, at(beforeLane(1.2), 0.0), d), YieldReason::Gap);
+}
+
+TEST(MoverGuard, AFarTruckLeavesAGapThatIsTaken) {
+  StraightPlan plan;
+  MoverGuard guard(VehicleParams{}, ControllerConfig{});
+  guard.setPlan(plan.trajectory, plan.profile);
+  // 200 m away: even at 2 m/s in any direction it cannot be at the crossing before the machine
+  // has left it.
+  guard.observe(0.0, {truckAt(200.0, -2.0)});
+  EXPECT_EQ(guard.decide(0.0, at(beforeLane(1.5), 0.0)).action, GuardAction::Go);
+}
+
+TEST(MoverGuard, NeverStopsInsideTheLane) {
+  // Driving at cruise towards the lane with the truck coming: it must brake before the lane, not
+  // in it (the stop, its stopping distance included, lies outside every corridor).
+  StraightPlan plan;
+  const VehicleParams thor;
+  MoverGuard guard(thor, ControllerConfig{});
+  guard.setPlan(plan.trajectory, plan.profile);
+  guard.observe(0.0, {truckAt(10.0, 2.0)});
+  for (double s = 0.0; s < 40.0; s += 0.25) {
+    const GuardDecision d = guard.decide(0.0, at(s, 1.4));
+    if (d.drives()) continue;
+    ASSERT_EQ(d.action, GuardAction::Hold) << "s " << s;
+    // Where braking from here ends: outside the truck's corridor, with the margin.
+    const double stop = s + 1.4 * guard.config().reaction_s + stoppingDistance(1.4, thor);
+    EXPECT_GT(guard.corridorDistance(Pose2{stop, 0.0, 0.0}, 0, 0.0), guard.config().margin_m)
+        << "first hold at s " << s;
+    return;
+  }
+  FAIL() << "never held";
+}
+
+TEST(MoverGuard, APublishedPlanIsPredictedUntilTheMoverLeavesIt) {
+  StraightPlan plan;
+  MoverGuard guard(VehicleParams{}, ControllerConfig{});
+  guard.setPlan(plan.trajectory, plan.profile);
+  Mover m;
+  m.length = 8.0;
+  m.width = 3.0;
+  m.speed = 2.0;
+  m.path = {Vec2(30.0, 12.0), Vec2(30.0, 200.0)};  // drives away north, then stands
+  m.plan_known = true;
+  MoverState s = moverAt(m, 0.0);
+  s.id = 0;
+  s.plan = m;
+  guard.observe(0.0, {s});
+  EXPECT_TRUE(guard.planFollowed(0));
+  // Known to drive away: the machine at the lane's edge may cross now (unknown, it may not).
+  EXPECT_EQ(guard.decide(0.0, at(beforeLane(1.5), 0.0)).action, GuardAction::Go);
+  MoverGuard unknown(VehicleParams{}, ControllerConfig{});
+  unknown.setPlan(plan.trajectory, plan.profile);
+  MoverState u = s;
+  u.plan.reset();
+  unknown.observe(0.0, {u});
+  EXPECT_EQ(unknown.decide(0.0, at(beforeLane(1.5), 0.0)).action, GuardAction::Hold);
+  // Perceived 2 m off its plan: from then on it is an unknown mover.
+  MoverState off = moverAt(m, 1.0);
+  off.id = 0;
+  off.plan = m;
+  off.box.centre.x() += 2.0;
+  guard.observe(1.0, {off});
+  EXPECT_FALSE(guard.planFollowed(0));
+}
+
+TEST(MoverGuard, StandingBesideALaneIsAllowedStandingInItIsNot) {
+  StraightPlan plan;
+  MoverGuard guard(VehicleParams{}, ControllerConfig{});
+  guard.setPlan(plan.trajectory, plan.profile);
+  guard.observe(0.0, {truckAt(40.0, 2.0)});
+  // The corridor of a mover whose plan is unknown: its line, as wide as it is long (4 m).
+  EXPECT_TRUE(guard.mayStandAt(Pose2{30.0 - 4.0 - 1.5 - 6.0, 0.0, 0.0}, 0.0, 0.0));
+  EXPECT_FALSE(guard.mayStandAt(Pose2{27.0, 0.0, 0.0}, 0.0, 0.0));
+  // Far along the line (the machine may stand long; the truck may come): still not.
+  EXPECT_FALSE(guard.mayStandAt(Pose2{27.0, -500.0, 0.0}, 0.0, 0.0));
+}
+
+TEST(MoverGuard, RandomTrucksNeverLetTheMachineStopInTheirLane) {
+  // Seeded invariant: whatever the truck and the machine's state, a Hold that the guard grants
+  // (can_hold) ends outside the truck's lane proper (its width along its line).
+  std::mt19937_64 rng(24);
+  std::uniform_real_distribution<double> y(-60.0, 60.0), v(-2.5, 2.5), s(0.0, 50.0),
+      speed(0.0, 1.4);
+  StraightPlan plan;
+  const VehicleParams thor;
+  MoverGuard guard(thor, ControllerConfig{});
+  guard.setPlan(plan.trajectory, plan.profile);
+  int holds = 0;
+  for (int k = 0; k < 2000; ++k) {
+    guard.observe(static_cast<double>(k), {truckAt(y(rng), v(rng))});
+    const MachineOnPlan m = at(s(rng), speed(rng));
+    const GuardDecision d = guard.decide(static_cast<double>(k), m);
+    if (d.action != GuardAction::Hold || !d.can_hold) continue;
+    ++holds;
+    const double stop = m.s + m.speed * guard.config().reaction_s + stoppingDistance(m.speed, thor);
+    // The footprint's front (6 m ahead of the rear axle) stays before the lane's edge (x 28.5).
+    if (m.s + 6.0 < 28.5) EXPECT_LT(stop + 6.0, 28.5 + 1e-6) << "k " << k;
+  }
+  EXPECT_GT(holds, 30);
+}
+
+TEST(CrossingChoice, AShuttleLeavesItsLongestGapsNearTheEnds) {
+  Mover m;
+  m.length = 8.0;
+  m.width = 3.0;
+  m.speed = 2.0;
+  m.loop = true;
+  m.path = {Vec2(0.0, 0.0), Vec2(0.0, 80.0)};
+  const LaneGaps g = laneGaps(MoverPath(m), 0.0);
+  ASSERT_FALSE(g.s.empty());
+  EXPECT_NEAR(g.length, 80.0, 1e-9);
+  auto gapAt = [&](double s) {
+    for (std::size_t k = 0; k < g.s.size(); ++k)
+      if (std::abs(g.s[k] - s) < 0.5) return g.longest[k];
+    return -1.0;
+  };
+  // The truck passes the middle twice per period (80 s), a point 10 m from an end once.
+  EXPECT_GT(gapAt(10.0), gapAt(40.0) + 20.0);
+  EXPECT_GT(gapAt(70.0), gapAt(40.0) + 20.0);
+  // The best crossing (clear of 8 m at the ends): where the machine, from 100 m west at 1.4 m/s,
+  // gets to the goal 100 m east soonest through a gap of 15 s.
+  GapConfig c;
+  c.machine = Vec2(-100.0, 40.0);
+  c.machine_speed = 1.4;
+  c.goal = Vec2(100.0, 40.0);
+  c.need_s = 15.0;
+  const LaneGaps h = laneGaps(MoverPath(m), 0.0, c);
+  const auto best = bestCrossing(h, 8.0, {}, 10.0);
+  ASSERT_TRUE(best.has_value());
+  double soonest = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < h.s.size(); ++k)
+    if (h.s[k] >= 8.0 && h.s[k] <= 72.0) soonest = std::min(soonest, h.arrival[k]);
+  ASSERT_TRUE(std::isfinite(soonest));
+  for (std::size_t k = 0; k < h.s.size(); ++k)
+    if (std::abs(h.s[k] - *best) < 0.5) EXPECT_EQ(h.arrival[k], soonest);
+  // Tried there already: another one, away from it.
+  const auto next = bestCrossing(h, 8.0, {*best}, 10.0);
+  ASSERT_TRUE(next.has_value());
+  EXPECT_GT(std::abs(*next - *best), 10.0);
+}
+
+TEST(CrossingChoice, LaneStretchesCoverTheLaneAndReachBeyondItsEnds) {
+  Mover m;
+  m.width = 3.0;
+  m.path = {Vec2(0.0, 0.0), Vec2(0.0, 20.0), Vec2(20.0, 20.0)};
+  const std::vector<SiteBox> all = laneStretch(m, -4.0, 44.0, 3.0);
+  ASSERT_EQ(all.size(), 2u);
+  // The first piece reaches 4 m below its start, the last 4 m beyond its end.
+  EXPECT_NEAR(all[0].length, 24.0, 1e-9);
+  EXPECT_NEAR(all[0].y, 8.0, 1e-9);
+  EXPECT_NEAR(all[1].length, 24.0, 1e-9);
+  EXPECT_NEAR(all[1].x, 12.0, 1e-9);
+  // A stretch inside the first piece only.
+  const std::vector<SiteBox> part = laneStretch(m, 5.0, 15.0, 5.0);
+  ASSERT_EQ(part.size(), 1u);
+  EXPECT_NEAR(part[0].y, 10.0, 1e-9);
+  EXPECT_NEAR(part[0].length, 10.0, 1e-9);
+  EXPECT_NEAR(part[0].width, 5.0, 1e-9);
+}
+
+TEST(MoverPath, AxesAreTheRectangleAtTheSameTime) {
+  // axesAt() is at().box without trigonometry: the same rectangle at every time (shuttling,
+  // turning a corner, standing before its start and after its end).
+  Mover m;
+  m.length = 9.0;
+  m.width = 2.5;
+  m.speed = 3.0;
+  m.start_t = 5.0;
+  m.path = {Vec2(1.0, 2.0), Vec2(40.0, 7.0), Vec2(40.0, 60.0), Vec2(-5.0, 61.0)};
+  for (const bool loop : {true, false}) {
+    m.loop = loop;
+    const MoverPath path(m);
+    for (double t = 0.0; t < 200.0; t += 0.37) {
+      const OrientedBox b = path.at(t).box;
+      const BoxAxes a = path.axesAt(t);
+      EXPECT_NEAR((a.c - b.centre).norm(), 0.0, 1e-9) << t;
+      // The same set: corners equal up to the order (the axes may point the other way).
+      const OrientedBox probe{Vec2(20.0, 30.0), 0.3, 1.0, 1.0};
+      EXPECT_NEAR(distance(BoxAxes(probe), a), distance(probe, b), 1e-9) << t;
+    }
+  }
+}

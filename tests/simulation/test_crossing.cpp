@@ -1,0 +1,155 @@
+// Crossing truck lanes (issue 24): one test per generated family, each asserting, independently
+// of the simulator's own contact check, that the machine's footprint never overlaps a truck's at
+// any controller tick, standing or driving; and what every contact ends in.
+#include <gtest/gtest.h>
+
+#include <memory>
+
+#include "sitenav/navigation/crossing_scenarios.hpp"
+#include "sitenav/simulation/navigation_sim.hpp"
+
+using namespace sitenav;
+
+namespace {
+
+NavigationProblem problemOf(const LiveScenario& s, bool known) {
+  NavigationProblem p;
+  p.map = std::make_shared<const GridMap>(s.map);
+  p.start = s.start;
+  p.goal = s.goal;
+  applyVehicleMargins(p.vehicle, p.planner, p.trajectory);
+  p.planner.time_budget_s = 30.0;  // planning is tested, not the deadline
+  p.dynamics = s.dynamics;
+  for (Mover& m : p.dynamics.movers) m.plan_known = known;
+  return p;
+}
+
+/// [m] the smallest distance between the true footprint of the trace and a truck, recomputed from
+/// the trucks' own paths at every trace row (every controller tick).
+double closestOverTrace(const SimResult& r, const NavigationProblem& p) {
+  double closest = std::numeric_limits<double>::infinity();
+  for (const TraceRow& row : r.trace) {
+    const OrientedBox machine = footprintBox(Pose2{row.x, row.y, row.yaw}, p.vehicle);
+    for (const Mover& m : p.dynamics.movers)
+      closest = std::min(closest, distance(machine, moverAt(m, row.t).box));
+  }
+  return closest;
+}
+
+void expectFamily(CrossingFamily family) {
+  int ran = 0, reached_known = 0;
+  for (std::uint64_t seed = 9001; seed <= 9006 && ran < 3; ++seed) {
+    const LiveScenario s = generateCrossingScenario(family, seed);
+    if (!s.path_exists) continue;
+    ++ran;
+    for (const bool known : {true, false}) {
+      const NavigationProblem p = problemOf(s, known);
+      SimulationConfig c;
+      c.max_time = 900.0;
+      c.seed = seed;
+      const SimResult r = simulateNavigation(p, c);
+      const std::string what = std::string(toString(family)) + " " + std::to_string(seed) +
+                               (known ? " known: " : " unknown: ") + r.message;
+      EXPECT_GT(closestOverTrace(r, p), 0.0) << what;
+      EXPECT_FALSE(r.collision.has_value()) << what;
+      EXPECT_EQ(r.mover_contacts, 0) << what;
+      EXPECT_GT(r.min_clearance_m, 0.0) << what;
+      EXPECT_TRUE(r.status == SimStatus::Reached || r.status == SimStatus::Blocked) << what;
+      if (known && r.status == SimStatus::Reached) ++reached_known;
+      if (r.status == SimStatus::Blocked) EXPECT_GE(r.blocked_by_mover, 0) << what;
+    }
+  }
+  EXPECT_EQ(ran, 3) << "too few sites with a route";
+  // Published plans leave gaps the machine takes (the held-out figure: docs/NAVIGATION.md).
+  EXPECT_GE(reached_known, 2) << toString(family);
+}
+
+}  // namespace
+
+class CrossingFamilies : public ::testing::TestWithParam<CrossingFamily> {};
+TEST_P(CrossingFamilies, NeverTouchesATruck) { expectFamily(GetParam()); }
+INSTANTIATE_TEST_SUITE_P(Navigation, CrossingFamilies,
+                         ::testing::Values(CrossingFamily::Shuttle, CrossingFamily::Pair,
+                                           CrossingFamily::Corner, CrossingFamily::ParkedStart,
+                                           CrossingFamily::TwoLanes, CrossingFamily::Fast),
+                         [](const auto& info) { return std::string(toString(info.param)); });
+
+TEST(CrossingScenarios, LanesRunFromWallToWallAndEndsStayOutside) {
+  for (const CrossingFamily f : {CrossingFamily::Shuttle, CrossingFamily::Corner,
+                                 CrossingFamily::TwoLanes, CrossingFamily::Fast}) {
+    for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+      const LiveScenario s = generateCrossingScenario(f, seed);
+      if (!s.path_exists) continue;
+      const VehicleParams thor;
+      for (const Mover& m : s.dynamics.movers) {
+        // The truck's rectangle at its turning points reaches the fence (no way round).
+        Mover standing = m;
+        standing.start_t = 1e9;  // at its first point
+        const OrientedBox first = moverAt(standing, 0.0).box;
+        EXPECT_TRUE(touchedCell(
+            s.map, OrientedBox{first.centre, first.yaw, first.half_length + 1.0, first.half_width}))
+            << toString(f) << " " << seed;
+        // Start and target at least 4 m outside every lane.
+        for (std::size_t i = 1; i < m.path.size(); ++i) {
+          const OrientedBox lane =
+              sweptAlong(m.path[i - 1], m.path[i], 0.5 * m.length, 0.5 * m.width);
+          EXPECT_GE(distance(footprintBox(s.start, thor), lane), 4.0 - 1e-9);
+          EXPECT_GE(distance(footprintBox(s.goal, thor), lane), 4.0 - 1e-9);
+        }
+      }
+      // The same family and seed give the same site.
+      const LiveScenario again = generateCrossingScenario(f, seed);
+      EXPECT_EQ(again.map, s.map);
+      EXPECT_EQ(again.dynamics.movers.size(), s.dynamics.movers.size());
+    }
+  }
+}
+
+TEST(Contacts, AMoverDrivingIntoTheStandingMachineIsACollision) {
+  // The machine starts across a lane; a truck 5 m away comes at 4 m/s: no way to leave in time.
+  // It is hit standing (or just starting): that is a contact, and a collision.
+  auto map = std::make_shared<GridMap>(60, 40, 1.0);
+  NavigationProblem p;
+  p.map = map;
+  p.start = Pose2{20.0, 20.0, 0.0};  // footprint x 17..26, y 18.7..21.3
+  p.goal = Pose2{50.0, 20.0, 0.0};
+  Mover m;
+  m.length = 8.0;
+  m.width = 3.0;
+  m.speed = 4.0;
+  m.path = {Vec2(21.0, 30.3), Vec2(21.0, 2.0)};  // its front 5 m from the machine
+  p.dynamics.movers = {m};
+  SimulationConfig c;
+  c.max_time = 60.0;
+  const SimResult r = simulateNavigation(p, c);
+  ASSERT_EQ(r.status, SimStatus::Collision) << r.message;
+  ASSERT_TRUE(r.collision.has_value());
+  EXPECT_EQ(r.collision->with, ContactWith::Mover);
+  EXPECT_EQ(r.collision->index, 0);
+  EXPECT_LT(r.collision->t, 3.0);
+  EXPECT_EQ(r.closest_mover_approach.distance_m, 0.0);
+  EXPECT_GE(r.mover_contacts, 1);
+  EXPECT_NE(r.message.find("mover 0"), std::string::npos) << r.message;
+}
+
+TEST(Contacts, ABoxDroppedOnTheMachineIsACollisionWithThatBox) {
+  auto map = std::make_shared<GridMap>(60, 40, 1.0);
+  NavigationProblem p;
+  p.map = map;
+  p.start = Pose2{10.0, 20.0, 0.0};
+  p.goal = Pose2{50.0, 20.0, 0.0};
+  SiteEvent e;
+  e.t = 2.0;
+  e.add = true;
+  e.box = SiteBox{13.0, 20.0, 0.0, 2.0, 2.0};  // on the machine's footprint
+  e.box_id = 0;
+  p.dynamics.events = {e};
+  SimulationConfig c;
+  c.max_time = 60.0;
+  const SimResult r = simulateNavigation(p, c);
+  ASSERT_EQ(r.status, SimStatus::Collision) << r.message;
+  ASSERT_TRUE(r.collision.has_value());
+  EXPECT_EQ(r.collision->with, ContactWith::Box);
+  EXPECT_EQ(r.collision->index, 0);
+  EXPECT_NEAR(r.collision->t, 2.0, 0.06);
+}
