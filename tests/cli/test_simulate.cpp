@@ -1,5 +1,6 @@
 // `sitenav simulate` end to end: exit codes, result.json keys, picture, bad input.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -57,18 +58,74 @@ TEST_F(SimulateCli, ReachesAndWritesResultAndPicture) {
   EXPECT_GT(fs::file_size(png), 1000u);
 }
 
-// Changing-site runs that once failed (scenarios/regression, issue 16): each reaches without
-// touching anything.
-TEST_F(SimulateCli, ChangingSiteRegressionsReach) {
-  for (const char* name :
-       {"mover_crossing_23_white1_ekf.yaml", "mover_along_116_correlated_ekf.yaml"}) {
-    SCOPED_TRACE(name);
-    const auto scen = sitenav::test::sourceDir() / "scenarios" / "regression" / name;
-    const auto out = dir_ / "result.json";
-    EXPECT_EQ(runCli("simulate \"" + scen.string() + "\" -o \"" + out.string() + "\""), 0);
-    const auto j = nlohmann::json::parse(slurp(out));
-    EXPECT_EQ(j["status"], "reached");
-    EXPECT_GT(j["min_clearance_m"].get<double>(), 0.0);
+// Changing-site runs that once failed (scenarios/regression, issues 16 and 24), with the movers'
+// plans unknown (as the files say) and published: never a contact of any kind, standing or
+// driving; reached where the plans are published, reached or blocked (naming the mover) where
+// they are not. The issue-24 yards are driven for every start_t of the truck, 3 to 36 s.
+namespace {
+std::string withPlanKnown(std::string text) {
+  // Every mover's `loop:` key (block or flow style) gets `plan_known: true` beside it.
+  for (const char* value : {"true", "false"})
+    for (const bool flow : {true, false}) {
+      const std::string loop = std::string("loop: ") + value + (flow ? "," : "\n");
+      const std::string known =
+          flow ? loop + " plan_known: true," : loop + "    plan_known: true\n";
+      for (std::size_t at = text.find(loop); at != std::string::npos;
+           at = text.find(loop, at + known.size()))
+        text.replace(at, loop.size(), known);
+    }
+  return text;
+}
+}  // namespace
+
+TEST_F(SimulateCli, ChangingSiteRegressionsNeverTouchAnything) {
+  struct Case {
+    const char* file;
+    std::vector<int> start_t;  ///< truck start times to drive (empty: the file's own)
+    bool known_reaches;        ///< with published plans the run must reach
+  };
+  std::vector<int> every3;
+  for (int t = 3; t <= 36; t += 3) every3.push_back(t);
+  const Case cases[] = {{"mover_crossing_23_white1_ekf.yaml", {}, true},
+                        {"mover_along_116_correlated_ekf.yaml", {}, true},
+                        {"why24_full_lane.yaml", every3, true},
+                        {"why24_short_lane.yaml", every3, false}};
+  const auto dir = sitenav::test::sourceDir() / "scenarios" / "regression";
+  for (const Case& c : cases) {
+    const std::string text = slurp(dir / c.file);
+    std::vector<int> times = c.start_t.empty() ? std::vector<int>{-1} : c.start_t;
+    for (const int st : times)
+      for (const bool known : {false, true}) {
+        std::string scen = text;
+        if (st >= 0) {
+          const std::string from = "start_t: 3,";
+          scen.replace(scen.find(from), from.size(), "start_t: " + std::to_string(st) + ",");
+        }
+        if (known) scen = withPlanKnown(scen);
+        // Beside the original: the map path is relative to the scenario.
+        const auto file = dir / ("tmp_" + std::to_string(::getpid()) + "_" + c.file);
+        std::ofstream(file) << scen;
+        const auto out = dir_ / "result.json";
+        const int code = runCli("simulate \"" + file.string() + "\" -o \"" + out.string() + "\"");
+        fs::remove(file);
+        const auto j = nlohmann::json::parse(slurp(out));
+        const std::string what = std::string(c.file) + " start_t " + std::to_string(st) +
+                                 (known ? " known: " : " unknown: ") +
+                                 j["message"].get<std::string>();
+        EXPECT_TRUE(j["collision"].is_null()) << what;
+        EXPECT_EQ(j["mover_contacts"], 0) << what;
+        EXPECT_GT(j["min_clearance_m"].get<double>(), 0.0) << what;
+        if (!j["closest_mover_approach"].is_null())
+          EXPECT_GT(j["closest_mover_approach"]["distance_m"].get<double>(), 0.0) << what;
+        const std::string status = j["status"];
+        if (known && c.known_reaches) {
+          EXPECT_EQ(status, "reached") << what;
+          EXPECT_EQ(code, 0) << what;
+        } else {
+          EXPECT_TRUE(status == "reached" || status == "blocked") << what;
+          if (status == "blocked") EXPECT_TRUE(j["blocked_by_mover"].is_number()) << what;
+        }
+      }
   }
 }
 

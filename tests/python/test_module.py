@@ -244,9 +244,10 @@ def test_simulate_from_objects_with_a_vehicle_events_and_movers():
         events=[{"t": 5.0, "add_box": {"x": 60.0, "y": 40.0, "yaw_deg": 0, "length": 6.0, "width": 10.0}},
                 {"t": 200.0, "remove_box": 0}],
         movers=[{"length": 8.0, "width": 3.0, "speed": 2.0, "start_t": 5.0, "loop": True,
-                 "path": [[100.0, 5.0], [100.0, 75.0]]}])
+                 "plan_known": True, "path": [[100.0, 5.0], [100.0, 75.0]]}])
     assert res["status"] == "reached" and res["replans"] >= 1 and res["events_seen"] >= 1
-    assert res["replan_records"][0]["reason"] == "blocked"
+    assert res["collision"] is None and res["mover_contacts"] == 0
+    assert "blocked" in [r["reason"] for r in res["replan_records"]]  # the box on the route
     assert res["trace"].shape[1] == 6 and res["trace"].shape[0] > 100
 
 
