@@ -62,6 +62,14 @@ double axisDifference(double a, double b) {
 OrientedBox sweptAlong(const Vec2& p0, const Vec2& p1, const OrientedBox& shape) {
   return sitenav::sweptAlong(p0, p1, shape.half_length, shape.half_width);
 }
+/// [m] a corridor farther than this (a bound) is not measured exactly: every margin is smaller
+constexpr double kCorridorNear = 20.0;
+
+/// [m] a lower bound of the distance from the rectangle to the axis-aligned box [lo, hi].
+double boxDistance(const BoxAxes& fp, const Vec2& lo, const Vec2& hi) {
+  const Vec2 out = (lo - fp.c).cwiseMax(fp.c - hi);
+  return std::hypot(std::max(0.0, out.x()), std::max(0.0, out.y())) - fp.halfDiagonal();
+}
 }  // namespace
 
 MoverGuard::MoverGuard(const VehicleParams& vehicle, const ControllerConfig& controller,
@@ -161,6 +169,14 @@ void MoverGuard::observe(double t, const std::vector<MoverState>& movers) {
       for (std::size_t i = 1; i < p.path.size(); ++i)
         tr.corridor.pieces.emplace_back(sweptAlong(p.path[i - 1], p.path[i], shape));
       for (std::size_t i = 1; i + 1 < p.path.size(); ++i) tr.corridor.turns.push_back(p.path[i]);
+      const double r = std::hypot(0.5 * p.length, 0.5 * p.width);
+      tr.corridor.lo = tr.corridor.hi = p.path.front();
+      for (const Vec2& q : p.path) {
+        tr.corridor.lo = tr.corridor.lo.cwiseMin(q);
+        tr.corridor.hi = tr.corridor.hi.cwiseMax(q);
+      }
+      tr.corridor.lo.array() -= r;
+      tr.corridor.hi.array() += r;
     }
     if (tr.plan && !tr.deviated) {
       const MoverState want = tr.plan->at(t);
@@ -204,6 +220,9 @@ double MoverGuard::corridorDistance(const BoxAxes& fp, const Track& tr, double t
   const BoxAxes& b = tr.box;
   double d = kInf;
   if (tr.plan && !tr.deviated) {
+    // Beyond the bounding box of all of it: at least that far (no piece looked at).
+    const double out = boxDistance(fp, tr.corridor.lo, tr.corridor.hi);
+    if (out > kCorridorNear) return out;
     // Its path from where it is now on (a loop: all of it), swept by its footprint.
     const Mover& p = tr.plan->mover();
     const MoverPath::Where w = tr.plan->where(t);
@@ -218,7 +237,10 @@ double MoverGuard::corridorDistance(const BoxAxes& fp, const Track& tr, double t
     return d;
   }
   // Unknown: its heading line both ways and the track it was seen to drive (observe()).
-  d = distance(fp, tr.line);
+  // Across the line, farther than its half width: at least that far from it.
+  const double across =
+      std::abs((fp.c - tr.line.c).dot(tr.line.w)) - fp.halfDiagonal() - tr.line.hw;
+  d = across > kCorridorNear ? across : distance(fp, tr.line);
   for (const BoxAxes& r : tr.run_boxes) d = std::min(d, distance(fp, r));
   return d;
 }
@@ -248,10 +270,13 @@ bool MoverGuard::reachClear(const Sample& x, const Track& tr, double t, double m
   double gap = 0.0;
   const BoxAxes* b = &tr.box;
   if (tr.plan && !tr.deviated) {
-    b = &planBox(tr, t, x.tau);
     // Exactly predicted, but the machine may run late.
     gap = margin + config_.plan_tolerance_m +
-          tr.plan->mover().speed * (half_step + config_.known_time_margin_s);
+          tr.plan->mover().speed * (half_step + config_.known_time_margin_s) + 0.5 * sweep;
+    // Far from everywhere its plan takes it: clear without predicting where it is.
+    if (boxDistance(x.box, tr.corridor.lo, tr.corridor.hi) > gap) return true;
+    b = &planBox(tr, t, x.tau);
+    gap -= 0.5 * sweep;
   } else {
     // The footprint grown at max_speed for the time since it was seen, and the turning allowance.
     const double elapsed = std::max(0.0, at - tr.t_seen) + config_.time_margin_s + half_step;
@@ -508,7 +533,8 @@ std::optional<double> MoverGuard::firstGo(double t, const MachineOnPlan& machine
     if (!tr.plan || tr.deviated) return std::nullopt;
   MachineOnPlan standing = machine;
   standing.speed = 0.0;
-  const double step = 5.0 * config_.look_period_s;
+  // A gap the machine can use lasts many seconds: one look a second finds it.
+  constexpr double step = 1.0;
   for (double at = t; at <= until; at += step)
     if (decide(at, standing, true).drives()) return at;
   return std::nullopt;

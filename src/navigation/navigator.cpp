@@ -230,14 +230,24 @@ void Navigator::chooseCrossings(double t, const Pose2& machine) {
     dropLaneBoxes(*it, changes);
     it = lanes_.erase(it);
   }
-  std::vector<MoverPath> known;  // every mover on its plan drives the lanes (a pair on one)
-  for (const MoverState& m : movers_)
-    if (m.plan && m.id >= 0 && guard_.planFollowed(m.id)) known.emplace_back(*m.plan);
+  // A new plan may cross lanes the last one did not.
+  if (plans_.size() != crossing_plans_) {
+    crossing_plans_ = plans_.size();
+    crossing_skipped_.clear();
+  }
+  const auto listed = [](const std::vector<int>& ids, int id) {
+    return std::find(ids.begin(), ids.end(), id) != ids.end();
+  };
   for (const MoverState& m : movers_) {
-    if (!config_.choose_crossings || !m.plan || m.id < 0 || !guard_.planFollowed(m.id) ||
-        std::find(crossing_checked_.begin(), crossing_checked_.end(), m.id) !=
-            crossing_checked_.end())
+    if (!config_.choose_crossings || !follower_ || !m.plan || m.id < 0 ||
+        !guard_.planFollowed(m.id) || listed(crossing_checked_, m.id) ||
+        listed(crossing_skipped_, m.id))
       continue;
+    // Only a lane the plan crosses.
+    if (!guard_.crossingOnLane(MachineOnPlan{}, m.id, crossingKeep() + 0.5 * vehicle_.width)) {
+      crossing_skipped_.push_back(m.id);
+      continue;
+    }
     crossing_checked_.push_back(m.id);
     LaneChoice lane;
     lane.mover = m.id;
@@ -252,13 +262,33 @@ void Navigator::chooseCrossings(double t, const Pose2& machine) {
         ((m.plan->width + 2.0 * crossingKeep() + vehicle_.length_front + vehicle_.length_rear) /
              std::max(0.1, cruise) +
          4.0);
-    lane.gaps = gapsOf(lane, t, machine.position(), known);
+    lane.gaps = gapsOf(lane, t, machine.position(), occupantsOf(*m.plan));
     lanes_.push_back(std::move(lane));
     openCrossing(lanes_.back(), changes);
   }
   if (changes.empty()) return;
   applyChanges(changes, false);
   if (state_ == NavState::Planning) plan_reason_ = "crossing";
+}
+
+std::vector<MoverPath> Navigator::occupantsOf(const Mover& lane) const {
+  // Every mover on its plan whose path comes near the lane's (a pair on one lane, lanes that
+  // cross): bounding boxes of the paths, grown by the rectangles and the clearance.
+  const auto box = [](const Mover& m, double grow) {
+    Vec2 lo = m.path.front(), hi = m.path.front();
+    for (const Vec2& p : m.path) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+    const double r = std::hypot(0.5 * m.length, 0.5 * m.width) + grow;
+    return std::pair{Vec2(lo.array() - r), Vec2(hi.array() + r)};
+  };
+  const auto [lo, hi] = box(lane, crossingKeep() + vehicle_.width);
+  std::vector<MoverPath> out;
+  for (const MoverState& k : movers_) {
+    if (!k.plan || k.id < 0 || !guard_.planFollowed(k.id)) continue;
+    const auto [klo, khi] = box(*k.plan, 0.0);
+    if ((klo.array() <= hi.array()).all() && (lo.array() <= khi.array()).all())
+      out.emplace_back(*k.plan);
+  }
+  return out;
 }
 
 LaneGaps Navigator::gapsOf(const LaneChoice& lane, double t, const Vec2& machine,
@@ -274,8 +304,6 @@ LaneGaps Navigator::gapsOf(const LaneChoice& lane, double t, const Vec2& machine
 
 void Navigator::checkExposure(double t) {
   constexpr int kMaxRechecks = 2;
-  std::vector<MoverPath> known;
-  for (const LaneChoice& l : lanes_) known.emplace_back(l.plan);
   std::vector<MapChange> changes;
   for (LaneChoice& lane : lanes_) {
     if (!lane.at || lane.rechecks >= kMaxRechecks) continue;
@@ -285,7 +313,7 @@ void Navigator::checkExposure(double t) {
     // The plan crosses slower than the gaps were chosen for: choose again for what it needs.
     ++lane.rechecks;
     lane.need_s = 1.15 * *e;
-    lane.gaps = gapsOf(lane, t, pose_.position(), known);
+    lane.gaps = gapsOf(lane, t, pose_.position(), occupantsOf(lane.plan));
     const double was = *lane.at;
     const double half = openingHalfWidth();
     const auto next = bestCrossing(lane.gaps, crossingEndMargin(), lane.tried, half);
@@ -369,7 +397,8 @@ void Navigator::avoidCrossing(const NavigatorInput& in, const MachineOnPlan& mac
   if (lane == lanes_.end() || !lane->at) return;
   // Two lane periods, at least a minute: a gap of a shuttling truck comes by then or never.
   const MoverPath path(lane->plan);
-  const double window = std::max(60.0, 4.0 * path.length() / std::max(0.1, lane->plan.speed));
+  const double window =
+      std::clamp(4.0 * path.length() / std::max(0.1, lane->plan.speed), 60.0, 180.0);
   const auto go = guard_.firstGo(in.t, machine, in.t + window);
   if (go) return;
   nextCrossings(mover);

@@ -52,20 +52,25 @@ bool overlap(const BoxAxes& a, const BoxAxes& b, double margin) {
   return true;
 }
 
-double distance(const Vec2& p, const BoxAxes& b) {
+namespace {
+/// The squared distance from a point to the rectangle (0 inside).
+double squaredDistance(const Vec2& p, const BoxAxes& b) {
   const Vec2 d = p - b.c;
   const double along = std::max(0.0, std::abs(d.dot(b.u)) - b.hl);
   const double across = std::max(0.0, std::abs(d.dot(b.w)) - b.hw);
-  return std::hypot(along, across);
+  return along * along + across * across;
 }
+}  // namespace
+
+double distance(const Vec2& p, const BoxAxes& b) { return std::sqrt(squaredDistance(p, b)); }
 
 double distance(const BoxAxes& a, const BoxAxes& b) {
   if (overlap(a, b)) return 0.0;
   // Two convex polygons apart: the nearest points include a corner of one of them.
-  double d = std::numeric_limits<double>::infinity();
-  for (const Vec2& c : corners(a)) d = std::min(d, distance(c, b));
-  for (const Vec2& c : corners(b)) d = std::min(d, distance(c, a));
-  return d;
+  double d2 = std::numeric_limits<double>::infinity();
+  for (const Vec2& c : corners(a)) d2 = std::min(d2, squaredDistance(c, b));
+  for (const Vec2& c : corners(b)) d2 = std::min(d2, squaredDistance(c, a));
+  return std::sqrt(d2);
 }
 
 bool overlap(const OrientedBox& a, const OrientedBox& b, double margin) {

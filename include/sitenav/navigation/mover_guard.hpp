@@ -176,6 +176,7 @@ class MoverGuard {
   struct PlanCorridor {
     std::vector<BoxAxes> pieces;
     std::vector<Vec2> turns;
+    Vec2 lo = Vec2::Zero(), hi = Vec2::Zero();  ///< [m] its bounding box (the mover turning in it)
   };
   struct Track {
     MoverState last;

@@ -200,6 +200,8 @@ class Navigator {
   };
   LaneGaps gapsOf(const LaneChoice& lane, double t, const Vec2& machine,
                   const std::vector<MoverPath>& known) const;
+  /// The movers on their published plans whose paths come near `lane`'s.
+  std::vector<MoverPath> occupantsOf(const Mover& lane) const;
   /// After a plan: a lane crossed slower than its gaps were chosen for is chosen again for the
   /// plan's own crossing time (and planned again) when that moves the crossing.
   void checkExposure(double t);
@@ -268,6 +270,8 @@ class Navigator {
   double blocked_wait_s_ = 0.0;
   std::vector<MoverState> movers_;     ///< perceived now, less the parked ones
   std::vector<int> crossing_checked_;  ///< movers whose lane was looked at (chooseCrossings)
+  std::vector<int> crossing_skipped_;  ///< movers whose lane the plan does not cross
+  std::size_t crossing_plans_ = 0;     ///< plans_.size() when crossing_skipped_ was made
   std::vector<LaneChoice> lanes_;
   std::vector<SiteBox> avoided_;  ///< every stretch taken in (pictures)
   int events_seen_ = 0;
