@@ -196,9 +196,15 @@ void MoverGuard::observe(double t, const std::vector<MoverState>& movers) {
       OrientedBox line = wide;
       line.half_length += kLineReach;
       tr.line = BoxAxes(line);
+      // Its lane proper: where it drove and where it will be soon on its line, as wide as it is.
       OrientedBox lane = m.box;
-      lane.half_length += kLineReach;
+      lane.half_length += tr.v_max * config_.near_time_s;
       tr.lane = BoxAxes(lane);
+      tr.lane_runs.clear();
+      for (const Track::Run& r : tr.runs)
+        if (r.hi > r.lo)
+          tr.lane_runs.emplace_back(sweptAlong(r.origin + r.lo * r.dir, r.origin + r.hi * r.dir,
+                                               m.box.half_length, m.box.half_width));
       tr.run_boxes.clear();
       for (const Track::Run& r : tr.runs)
         if (r.hi > r.lo)
@@ -503,23 +509,53 @@ GuardDecision MoverGuard::chooseWhenDenied(double t, const MachineOnPlan& machin
     d.action = GuardAction::Hold;
     return d;
   }
-  // No safe choice left: the choice that stays safe the longer (movers as the models say).
-  // (Almost) standing, the machine drives off only when that is clearly the better (it stands in
-  // a lane, and leaving it is safe longer than standing in it); moving (committed), it stops only
-  // then.
+  // No safe choice left: the choice that stays safe the longer (movers as the models say), with
+  // the plain margin (a wider uncertainty makes both worse, not one better). In a lane proper the
+  // machine drives on (it leaves the lane) unless stopping stays clearly safer; beside one it
+  // stops (driving on would take it into the lane) unless driving on stays clearly safer.
+  // Standing, it drives off only where a contact is otherwise certain: where what the movers are
+  // likely to do (their plans, else their present velocities) brings one to it, and driving off
+  // avoids that contact or delays it clearly.
   constexpr double kClearly = 1.0;  // [s]
-  const double go = firstUnsafe(drive_, t, margin);
-  if (v >= kCreeping) brakeFrom(drive_.front(), config_.reaction_s, brake_);
-  const double stay =
-      v < kCreeping ? firstUnsafe({drive_.front()}, t, margin) : firstUnsafe(brake_, t, margin);
-  if (v < kCreeping)
-    // Standing beside a lane, the machine stays (the models are cautious there; driving off
-    // into the lane would not be); standing in one, it leaves when that is clearly safer.
-    d.action = go > stay + kClearly && inLane(drive_.front().box, margin) ? GuardAction::EmergencyGo
-                                                                          : GuardAction::Hold;
-  else
-    d.action = stay > go + kClearly ? GuardAction::EmergencyStop : GuardAction::EmergencyGo;
+  const double plain = config_.margin_m;
+  const bool standing = v < kCreeping;
+  if (!standing) brakeFrom(drive_.front(), config_.reaction_s, brake_);
+  const std::vector<Sample> here{drive_.front()};
+  const std::vector<Sample>& stopping = standing ? here : brake_;
+  const double go = firstUnsafe(drive_, t, plain);
+  const double stay = firstUnsafe(stopping, t, plain);
+  const bool leave =
+      inLane(drive_.front().box, plain) ? stay <= go + kClearly : go > stay + kClearly;
+  if (!standing) {
+    d.action = leave ? GuardAction::EmergencyGo : GuardAction::EmergencyStop;
+    return d;
+  }
+  d.action = GuardAction::Hold;
+  if (leave) {
+    const double stay_hit = firstLikelyContact(here, t, plain);
+    if (stay_hit < kInf && firstLikelyContact(drive_, t, plain) > stay_hit + kClearly)
+      d.action = GuardAction::EmergencyGo;
+  }
   return d;
+}
+
+double MoverGuard::firstLikelyContact(const std::vector<Sample>& path, double t,
+                                      double margin) const {
+  for (double tau = 0.0; tau <= config_.horizon_s + 1e-9; tau += config_.time_step_s) {
+    const auto it = std::lower_bound(path.begin(), path.end(), tau,
+                                     [](const Sample& x, double v) { return x.tau < v; });
+    const BoxAxes& fp = it == path.end() ? path.back().box : it->box;
+    for (const auto& [id, tr] : tracks_) {
+      if (tr.plan && !tr.deviated) {
+        if (distance(fp, planBox(tr, t, tau)) <= margin + config_.plan_tolerance_m) return tau;
+        continue;
+      }
+      OrientedBox moved = tr.last.box;
+      moved.centre += tr.last.velocity * std::max(0.0, t + tau - tr.t_seen);
+      if (distance(fp, BoxAxes(moved)) <= margin) return tau;
+    }
+  }
+  return kInf;
 }
 
 GuardDecision MoverGuard::decide(double t, const MachineOnPlan& machine, bool holding) const {
@@ -592,8 +628,10 @@ bool MoverGuard::inLane(const BoxAxes& fp, double margin) const {
     if (tr.plan && !tr.deviated) {
       for (const BoxAxes& piece : tr.corridor.pieces)
         if (distance(fp, piece) <= margin) return true;
-    } else if (distance(fp, tr.lane) <= margin) {
-      return true;
+    } else {
+      if (distance(fp, tr.lane) <= margin) return true;
+      for (const BoxAxes& r : tr.lane_runs)
+        if (distance(fp, r) <= margin) return true;
     }
   }
   return false;

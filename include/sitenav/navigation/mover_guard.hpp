@@ -182,7 +182,9 @@ class MoverGuard {
     MoverState last;
     BoxAxes box;   ///< of last
     BoxAxes line;  ///< unknown plan: its heading line, as wide as it is long (the corridor)
-    BoxAxes lane;  ///< unknown plan: its heading line, as wide as it is (its lane)
+    BoxAxes
+        lane;  ///< unknown plan: its line as far as it gets within near_time_s, as wide as it is
+    std::vector<BoxAxes> lane_runs;  ///< unknown plan: the track seen, as wide as it is
     std::vector<BoxAxes> run_boxes;  ///< unknown plan: the track seen, swept as wide
     double t_seen = 0.0;
     double v_max = 0.0;
@@ -232,6 +234,10 @@ class MoverGuard {
   /// [s] the first time the machine along `path` (then standing at its end) is unsafe;
   /// infinity when not within the horizon.
   double firstUnsafe(const std::vector<Sample>& path, double t, double margin) const;
+  /// [s] the first time the machine along `path` (then standing at its end) touches a mover as
+  /// it is likely to move (its published plan, else on at its present velocity); infinity when
+  /// not within the horizon: what makes a contact certain for the emergency choice.
+  double firstLikelyContact(const std::vector<Sample>& path, double t, double margin) const;
   GuardDecision decideWith(double t, const MachineOnPlan& machine, double margin,
                            double min_advance) const;
   bool inWay(int mover_id, const std::vector<Sample>& ahead, double margin) const;
