@@ -430,9 +430,10 @@ bool MoverGuard::brakeIsSafe(double t, double margin) const {
   return true;
 }
 
-GuardDecision MoverGuard::decideWith(double t, const MachineOnPlan& machine, double margin,
-                                     double min_advance) const {
+GuardDecision MoverGuard::decideWith(double t, const MachineOnPlan& machine, double hold_margin,
+                                     double extra, double min_advance) const {
   GuardDecision d;
+  const double margin = hold_margin + extra;
   if (!trajectory_ || fp_.empty() || tracks_.empty()) return d;
   // The drive on is predicted a few seconds ahead first, farther when the walk needs it.
   double until = kFirstLook;
@@ -491,7 +492,7 @@ GuardDecision MoverGuard::decideWith(double t, const MachineOnPlan& machine, dou
     if (brakeIsSafe(t, margin)) return d;
   }
   d.mover = who;
-  return chooseWhenDenied(t, machine, margin, d);
+  return chooseWhenDenied(t, machine, hold_margin, d);
 }
 
 GuardDecision MoverGuard::chooseWhenDenied(double t, const MachineOnPlan& machine, double margin,
@@ -513,9 +514,9 @@ GuardDecision MoverGuard::chooseWhenDenied(double t, const MachineOnPlan& machin
   // the plain margin (a wider uncertainty makes both worse, not one better). In a lane proper the
   // machine drives on (it leaves the lane) unless stopping stays clearly safer; beside one it
   // stops (driving on would take it into the lane) unless driving on stays clearly safer.
-  // Standing, it drives off only where a contact is otherwise certain: where what the movers are
-  // likely to do (their plans, else their present velocities) brings one to it, and driving off
-  // avoids that contact or delays it clearly.
+  // Standing, it drives off only where a contact is otherwise certain and driving off avoids it:
+  // where what the movers are likely to do (their plans, else their present velocities) makes
+  // their footprints overlap the machine's standing, and not driving on.
   constexpr double kClearly = 1.0;  // [s]
   const double plain = config_.margin_m;
   const bool standing = v < kCreeping;
@@ -531,28 +532,24 @@ GuardDecision MoverGuard::chooseWhenDenied(double t, const MachineOnPlan& machin
     return d;
   }
   d.action = GuardAction::Hold;
-  if (leave) {
-    const double stay_hit = firstLikelyContact(here, t, plain);
-    if (stay_hit < kInf && firstLikelyContact(drive_, t, plain) > stay_hit + kClearly)
-      d.action = GuardAction::EmergencyGo;
-  }
+  if (leave && firstLikelyContact(here, t) < kInf && firstLikelyContact(drive_, t) == kInf)
+    d.action = GuardAction::EmergencyGo;
   return d;
 }
 
-double MoverGuard::firstLikelyContact(const std::vector<Sample>& path, double t,
-                                      double margin) const {
+double MoverGuard::firstLikelyContact(const std::vector<Sample>& path, double t) const {
   for (double tau = 0.0; tau <= config_.horizon_s + 1e-9; tau += config_.time_step_s) {
     const auto it = std::lower_bound(path.begin(), path.end(), tau,
                                      [](const Sample& x, double v) { return x.tau < v; });
     const BoxAxes& fp = it == path.end() ? path.back().box : it->box;
     for (const auto& [id, tr] : tracks_) {
       if (tr.plan && !tr.deviated) {
-        if (distance(fp, planBox(tr, t, tau)) <= margin + config_.plan_tolerance_m) return tau;
+        if (overlap(fp, planBox(tr, t, tau))) return tau;
         continue;
       }
       OrientedBox moved = tr.last.box;
       moved.centre += tr.last.velocity * std::max(0.0, t + tau - tr.t_seen);
-      if (distance(fp, BoxAxes(moved)) <= margin) return tau;
+      if (overlap(fp, BoxAxes(moved))) return tau;
     }
   }
   return kInf;
@@ -560,6 +557,7 @@ double MoverGuard::firstLikelyContact(const std::vector<Sample>& path, double t,
 
 GuardDecision MoverGuard::decide(double t, const MachineOnPlan& machine, bool holding) const {
   return decideWith(t, machine, config_.margin_m + machine.sigma_m,
+                    holding ? config_.resume_margin_m : 0.0,
                     holding ? config_.resume_advance_m : 0.0);
 }
 
@@ -652,7 +650,7 @@ YieldReason MoverGuard::classify(double t, const MachineOnPlan& machine,
   if (!trajectory_ || fp_.empty()) return YieldReason::Gap;
   driveOn(machine, drive_);
   if (inWay(d.mover, drive_, margin)) return YieldReason::InWay;
-  if (machine.sigma_m > 0.01 && decideWith(t, machine, config_.margin_m, 0.0).drives())
+  if (machine.sigma_m > 0.01 && decideWith(t, machine, config_.margin_m, 0.0, 0.0).drives())
     return YieldReason::Clearance;
   return YieldReason::Gap;
 }

@@ -65,6 +65,10 @@ struct MoverGuardConfig {
   double known_time_margin_s = 0.5;
   /// [m] holding, the machine drives off only when it may stop again at least this far on.
   double resume_advance_m = 2.0;
+  /// [m] holding, the machine drives off only when the drive on is safe with this much more
+  /// margin: the estimate's noise must not turn the decision back a moment later, once the machine
+  /// has left its hold pose.
+  double resume_margin_m = 0.5;
   /// [m] above this k sigma_fp the follower may stand long at a gear change or its settle stop
   /// (it waits for the uncertainty to fit): those stops must lie outside every corridor.
   double long_wait_sigma_m = 0.15;
@@ -234,11 +238,12 @@ class MoverGuard {
   /// [s] the first time the machine along `path` (then standing at its end) is unsafe;
   /// infinity when not within the horizon.
   double firstUnsafe(const std::vector<Sample>& path, double t, double margin) const;
-  /// [s] the first time the machine along `path` (then standing at its end) touches a mover as
+  /// [s] the first time the machine along `path` (then standing at its end) overlaps a mover as
   /// it is likely to move (its published plan, else on at its present velocity); infinity when
   /// not within the horizon: what makes a contact certain for the emergency choice.
-  double firstLikelyContact(const std::vector<Sample>& path, double t, double margin) const;
-  GuardDecision decideWith(double t, const MachineOnPlan& machine, double margin,
+  double firstLikelyContact(const std::vector<Sample>& path, double t) const;
+  /// Driving on must be safe with `margin` + `extra`; a hold, with `margin`.
+  GuardDecision decideWith(double t, const MachineOnPlan& machine, double margin, double extra,
                            double min_advance) const;
   bool inWay(int mover_id, const std::vector<Sample>& ahead, double margin) const;
   /// The footprint is within `margin` of a mover's lane proper (its own width along its line or
