@@ -111,7 +111,7 @@ int main(int argc, char** argv) {
              "mover_contacts,max_replan_ms,duration_s\n";
     }
     std::printf(
-        "| family | sites | runs | statuses | contacts | movers into the standing machine | "
+        "| family | sites | runs | statuses | contacts | of them with a mover | "
         "reached where a path exists | "
         "blocked where none | replans p50 / max | replan latency p50 / p95 / max [ms] | wait p50 "
         "[s] | "

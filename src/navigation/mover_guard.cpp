@@ -514,9 +514,11 @@ GuardDecision MoverGuard::chooseWhenDenied(double t, const MachineOnPlan& machin
   // the plain margin (a wider uncertainty makes both worse, not one better). In a lane proper the
   // machine drives on (it leaves the lane) unless stopping stays clearly safer; beside one it
   // stops (driving on would take it into the lane) unless driving on stays clearly safer.
-  // Standing, it drives off only where a contact is otherwise certain and driving off avoids it:
-  // where what the movers are likely to do (their plans, else their present velocities) makes
-  // their footprints overlap the machine's standing, and not driving on.
+  // A contact with a mover on its published plan is certain where that plan makes the footprints
+  // overlap: the choice that delays it clearly is taken. Standing, the machine drives off
+  // otherwise only where a contact is certain and driving off avoids it: what the movers are
+  // likely to do (their plans, else their present velocities) makes their footprints overlap the
+  // machine's where it stands, and not along its drive on.
   constexpr double kClearly = 1.0;  // [s]
   const double plain = config_.margin_m;
   const bool standing = v < kCreeping;
@@ -527,17 +529,23 @@ GuardDecision MoverGuard::chooseWhenDenied(double t, const MachineOnPlan& machin
   const double stay = firstUnsafe(stopping, t, plain);
   const bool leave =
       inLane(drive_.front().box, plain) ? stay <= go + kClearly : go > stay + kClearly;
-  if (!standing) {
-    d.action = leave ? GuardAction::EmergencyGo : GuardAction::EmergencyStop;
-    return d;
-  }
-  d.action = GuardAction::Hold;
-  if (leave && firstLikelyContact(here, t) < kInf && firstLikelyContact(drive_, t) == kInf)
+  const GuardAction stop = standing ? GuardAction::Hold : GuardAction::EmergencyStop;
+  d.action = leave && !standing ? GuardAction::EmergencyGo : stop;
+  // (the drive on as far as the walk looked)
+  if (standing && leave && firstLikelyContact(here, t, false) < kInf &&
+      firstLikelyContact(drive_, t, false) == kInf)
     d.action = GuardAction::EmergencyGo;
+  // The published plans over the whole horizon.
+  if (drive_.back().tau < config_.horizon_s) driveOn(machine, drive_, config_.horizon_s);
+  const double go_hit = firstLikelyContact(drive_, t, true);
+  const double stay_hit = firstLikelyContact(stopping, t, true);
+  if (go_hit > stay_hit + kClearly) d.action = GuardAction::EmergencyGo;
+  if (stay_hit > go_hit + kClearly) d.action = stop;
   return d;
 }
 
-double MoverGuard::firstLikelyContact(const std::vector<Sample>& path, double t) const {
+double MoverGuard::firstLikelyContact(const std::vector<Sample>& path, double t,
+                                      bool published_only) const {
   for (double tau = 0.0; tau <= config_.horizon_s + 1e-9; tau += config_.time_step_s) {
     const auto it = std::lower_bound(path.begin(), path.end(), tau,
                                      [](const Sample& x, double v) { return x.tau < v; });
@@ -547,6 +555,7 @@ double MoverGuard::firstLikelyContact(const std::vector<Sample>& path, double t)
         if (overlap(fp, planBox(tr, t, tau))) return tau;
         continue;
       }
+      if (published_only) continue;
       OrientedBox moved = tr.last.box;
       moved.centre += tr.last.velocity * std::max(0.0, t + tau - tr.t_seen);
       if (overlap(fp, BoxAxes(moved))) return tau;

@@ -241,7 +241,8 @@ class MoverGuard {
   /// [s] the first time the machine along `path` (then standing at its end) overlaps a mover as
   /// it is likely to move (its published plan, else on at its present velocity); infinity when
   /// not within the horizon: what makes a contact certain for the emergency choice.
-  double firstLikelyContact(const std::vector<Sample>& path, double t) const;
+  /// `published_only`: only the movers on their published plans.
+  double firstLikelyContact(const std::vector<Sample>& path, double t, bool published_only) const;
   /// Driving on must be safe with `margin` + `extra`; a hold, with `margin`.
   GuardDecision decideWith(double t, const MachineOnPlan& machine, double margin, double extra,
                            double min_advance) const;
