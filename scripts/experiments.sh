@@ -108,14 +108,14 @@ if m:
     if made:
         L.append("Command: " + made.group(1) + "; seeds, families and every column: "
                  "[benchmarks/closed_loop.md](benchmarks/closed_loop.md).\n")
-# Changing sites (issue 16), as docs/benchmarks/live.md states them (made by live-eval.sh).
+# Changing sites (issues 16 and 24), as docs/benchmarks/live.md states them (made by live-eval.sh).
 lv = pathlib.Path("docs/benchmarks/live.md")
 if lv.exists():
     lt = lv.read_text()
-    m = re.search(r"^## Targets \(issue 16\)(.*?)^## Tables", lt, re.S | re.M)
+    m = re.search(r"^## Targets on the held-out seeds(.*?)^## Tables", lt, re.S | re.M)
     made = re.search(r"^Made by (`[^`]*`)", lt, re.M)
     if m:
-        L.append("## Changing sites: targets of issue 16" + m.group(1).rstrip() + "\n")
+        L.append("## Changing sites: targets on the held-out seeds" + m.group(1).rstrip() + "\n")
         if made:
             L.append("Command: " + made.group(1) + "; families, seeds and every column: "
                      "[benchmarks/live.md](benchmarks/live.md); how the Navigator works: "

@@ -87,6 +87,7 @@ int main(int argc, char** argv) {
   std::uint64_t first = 1, last = 10;
   int runs = 10, threads = 2;
   double perception = 0.0;
+  bool plans_known = false;
   app.add_option("--template", tmpl_path, "scenario file without map/start/goal/events/movers")
       ->required();
   app.add_option("--families", families, "comma-separated LiveFamily names");
@@ -97,6 +98,8 @@ int main(int argc, char** argv) {
   app.add_option("--perception-range-m", perception,
                  "perception.range_m of every site (0: everything known)")
       ->check(CLI::Range(0.0, 1e6));
+  app.add_flag("--plans-known", plans_known,
+               "the site publishes every mover's plan (movers[i].plan_known: true)");
   app.add_option("--runs-csv", runs_csv_path, "one row per run");
   app.add_option("--dump-dir", dump_dir,
                  "write each site as DIR/<family>_<seed>.grid + .yaml for `sitenav simulate`");
@@ -128,6 +131,7 @@ int main(int argc, char** argv) {
       for (std::uint64_t seed = first; seed <= last; ++seed) {
         LiveScenario site = generateLiveScenario(*fam, seed);
         if (perception > 0.0) site.dynamics.perception_range_m = perception;
+        for (Mover& m : site.dynamics.movers) m.plan_known = plans_known;
         const std::string stem = name + "_" + std::to_string(seed);
         if (!dump_dir.empty()) {
           std::filesystem::create_directories(dump_dir);
