@@ -27,50 +27,6 @@ using namespace sitenav;
 
 namespace {
 
-/// The template with the site's poses, map path and dynamics put in, as YAML text (a scenario
-/// `sitenav simulate` runs).
-std::string scenarioText(const YAML::Node& tmpl, const LiveScenario& s, const std::string& map) {
-  YAML::Node n = tools::withPoses(tmpl, map, s.start, s.goal);
-  YAML::Node events(YAML::NodeType::Sequence);
-  for (const SiteEvent& e : s.dynamics.events) {
-    YAML::Node ev;
-    ev["t"] = e.t;
-    if (e.add) {
-      YAML::Node b;
-      b["x"] = e.box.x;
-      b["y"] = e.box.y;
-      b["yaw_deg"] = rad2deg(e.box.yaw);
-      b["length"] = e.box.length;
-      b["width"] = e.box.width;
-      ev["add_box"] = b;
-    } else {
-      ev["remove_box"] = e.box_id;
-    }
-    events.push_back(ev);
-  }
-  if (events.size() > 0) n["events"] = events;
-  YAML::Node movers(YAML::NodeType::Sequence);
-  for (const Mover& m : s.dynamics.movers) {
-    YAML::Node y;
-    y["length"] = m.length;
-    y["width"] = m.width;
-    y["speed"] = m.speed;
-    y["start_t"] = m.start_t;
-    y["loop"] = m.loop;
-    YAML::Node path(YAML::NodeType::Sequence);
-    for (const Vec2& p : m.path) {
-      YAML::Node pt(YAML::NodeType::Sequence);
-      pt.push_back(p.x());
-      pt.push_back(p.y());
-      path.push_back(pt);
-    }
-    y["path"] = path;
-    movers.push_back(y);
-  }
-  if (movers.size() > 0) n["movers"] = movers;
-  return tools::emit(n);
-}
-
 double percentile(std::vector<double> v, double q) {
   if (v.empty()) return 0.0;
   std::sort(v.begin(), v.end());
@@ -131,6 +87,7 @@ int main(int argc, char** argv) {
   std::uint64_t first = 1, last = 10;
   int runs = 10, threads = 2;
   double perception = 0.0;
+  bool plans_known = false;
   app.add_option("--template", tmpl_path, "scenario file without map/start/goal/events/movers")
       ->required();
   app.add_option("--families", families, "comma-separated LiveFamily names");
@@ -141,6 +98,8 @@ int main(int argc, char** argv) {
   app.add_option("--perception-range-m", perception,
                  "perception.range_m of every site (0: everything known)")
       ->check(CLI::Range(0.0, 1e6));
+  app.add_flag("--plans-known", plans_known,
+               "the site publishes every mover's plan (movers[i].plan_known: true)");
   app.add_option("--runs-csv", runs_csv_path, "one row per run");
   app.add_option("--dump-dir", dump_dir,
                  "write each site as DIR/<family>_<seed>.grid + .yaml for `sitenav simulate`");
@@ -155,7 +114,7 @@ int main(int argc, char** argv) {
              "mover_contacts,max_replan_ms,duration_s\n";
     }
     std::printf(
-        "| family | sites | runs | statuses | contacts | movers into the standing machine | "
+        "| family | sites | runs | statuses | contacts | of them with a mover | "
         "reached where a path exists | "
         "blocked where none | replans p50 / max | replan latency p50 / p95 / max [ms] | wait p50 "
         "[s] | "
@@ -172,16 +131,17 @@ int main(int argc, char** argv) {
       for (std::uint64_t seed = first; seed <= last; ++seed) {
         LiveScenario site = generateLiveScenario(*fam, seed);
         if (perception > 0.0) site.dynamics.perception_range_m = perception;
+        for (Mover& m : site.dynamics.movers) m.plan_known = plans_known;
         const std::string stem = name + "_" + std::to_string(seed);
         if (!dump_dir.empty()) {
           std::filesystem::create_directories(dump_dir);
           std::ofstream(std::filesystem::path(dump_dir) / (stem + ".grid"))
               << toAsciiGrid(site.map);
           std::ofstream(std::filesystem::path(dump_dir) / (stem + ".yaml"))
-              << scenarioText(tmpl, site, stem + ".grid") << '\n';
+              << tools::liveScenarioText(tmpl, site, stem + ".grid") << '\n';
         }
-        io::Scenario sc =
-            io::parseScenario(scenarioText(tmpl, site, "generated.grid"), tmpl_path, ".");
+        io::Scenario sc = io::parseScenario(tools::liveScenarioText(tmpl, site, "generated.grid"),
+                                            tmpl_path, ".");
         sc.planner.time_budget_s = std::max(sc.planner.time_budget_s, 1.0);
         NavigationProblem p;
         p.map = std::make_shared<const GridMap>(site.map);
