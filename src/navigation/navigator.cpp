@@ -29,6 +29,19 @@ const char* toString(NavState s) {
 
 namespace {
 using Clock = std::chrono::steady_clock;
+
+constexpr int kCrossingBoxIds = -1000000;  // ids of the lanes' crossing boxes count down
+/// A box of the navigator's own crossing choice: the planner keeps off it, the site has none.
+bool isCrossingBox(int id) { return id <= kCrossingBoxIds; }
+
+MoverGuardConfig guardConfig(const NavigatorConfig& c) {
+  MoverGuardConfig g;
+  g.horizon_s = c.mover_horizon_s;
+  g.margin_m = c.mover_margin_m;
+  g.plan_tolerance_m = c.mover_plan_tolerance_m;
+  g.default_max_speed = c.mover_default_max_speed;
+  return g;
+}
 double msSince(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
@@ -62,14 +75,17 @@ Navigator::Navigator(const GridMap& site, const VehicleParams& vehicle,
                      const ControllerConfig& controller, const NavigatorConfig& config)
     : original_(site),
       map_(site),
+      site_map_(site),
       vehicle_(vehicle),
       planner_config_(planner),
       trajectory_config_(trajectory),
       controller_(controller),
-      config_(config) {
+      config_(config),
+      guard_(vehicle, controller, guardConfig(config)) {
   // Region growing, blocks and distance fields of the site as known at the start, once; every
   // change later redoes them only where it reaches.
   auto checker = std::make_shared<const FootprintChecker>(map_, vehicle_, config_.field_cap_m);
+  site_checker_ = checker;
   planner_.emplace(std::make_shared<const PlanningMap>(map_, vehicle_, planner_config_),
                    planner_config_, trajectory_config_, checker);
   if (config_.route_clearance_m > planner_->requiredClearance()) {
@@ -88,6 +104,7 @@ Navigator::Navigator(const GridMap& site, const VehicleParams& vehicle,
 
 const PlanResult& Navigator::setGoal(const Pose2& goal, const Pose2& pose, double t) {
   goal_ = goal;
+  pose_ = pose;
   follower_.reset();
   no_path_since_ = -1.0;
   tryPlan(pose, t, "initial");
@@ -98,12 +115,14 @@ void Navigator::applyChanges(const std::vector<MapChange>& changes, bool site) {
   if (changes.empty()) return;
   const auto t0 = Clock::now();
   std::vector<SiteBox> added;
-  CellRect changed;  // the cells that changed
+  CellRect changed, site_changed;  // the cells that changed (for the planners; on the site)
   for (const MapChange& c : changes) {
     if (site) ++events_seen_;
+    const bool crossing = isCrossingBox(c.id);
     if (c.add) {
       boxes_.emplace_back(c.id, c.box);
       changed.unite(applyBox(map_, original_, c.box, true));
+      if (!crossing) site_changed.unite(applyBox(site_map_, original_, c.box, true));
       added.push_back(c.box);
       continue;
     }
@@ -113,9 +132,13 @@ void Navigator::applyChanges(const std::vector<MapChange>& changes, bool site) {
     const SiteBox gone = it->second;
     boxes_.erase(it);
     // Free again unless occupied in the original map or by another box still there.
-    std::vector<SiteBox> kept;
-    for (const auto& b : boxes_) kept.push_back(b.second);
+    std::vector<SiteBox> kept, kept_on_site;
+    for (const auto& [id, b] : boxes_) {
+      kept.push_back(b);
+      if (!isCrossingBox(id)) kept_on_site.push_back(b);
+    }
     changed.unite(applyBox(map_, original_, gone, false, kept));
+    if (!crossing) site_changed.unite(applyBox(site_map_, original_, gone, false, kept_on_site));
     reopened_ = true;
   }
   // Incremental re-preparation: region growing, blocks and the distance field only where the
@@ -127,6 +150,10 @@ void Navigator::applyChanges(const std::vector<MapChange>& changes, bool site) {
     planner_ = planner_->withChanges(map_, changed, checker);
     if (wide_planner_) wide_planner_ = wide_planner_->withChanges(map_, changed, checker);
   }
+  // The follower keeps its clearance to the site, not to the navigator's crossing boxes.
+  if (!site_changed.empty())
+    site_checker_ = std::make_shared<const FootprintChecker>(
+        site_checker_->withChanges(site_map_, site_changed));
   const double ms = msSince(t0);
   map_update_ms_ += ms;
   map_update_total_ms_ += ms;
@@ -140,6 +167,14 @@ void Navigator::applyChanges(const std::vector<MapChange>& changes, bool site) {
 namespace {
 constexpr double kParkedSpeed = 0.1;                     // [m/s] a mover slower than this stands
 int parkedBoxId(int mover_id) { return -2 - mover_id; }  // apart from the site's boxes (>= 0)
+constexpr double kParkedFor = 60.0;  // [s] a published plan that stands this long is parked
+/// True when the published plan keeps its mover standing from t for at least `seconds`.
+bool standsFor(const Mover& plan, double t, double seconds) {
+  const MoverPath path(plan);
+  for (double h = 0.0; h <= seconds; h += 1.0)
+    if (!path.where(t + h).standing) return false;
+  return true;
+}
 }  // namespace
 
 std::vector<MoverState> Navigator::unparkMovers(const std::vector<MoverState>& movers) {
@@ -160,12 +195,14 @@ std::vector<MoverState> Navigator::unparkMovers(const std::vector<MoverState>& m
 }
 
 bool Navigator::parkMovers(const std::vector<MoverState>& movers, const Estimate& estimate,
-                           double speed) {
+                           int mover_id, double t) {
   std::vector<MapChange> park;
   const OrientedBox machine = footprintBox(estimate.pose, vehicle_);
   for (const MoverState& m : movers) {
-    if (m.id < 0 || m.velocity.norm() >= kParkedSpeed) continue;
-    if (!std::isfinite(meetsMover({m}, speed, false))) continue;  // not one the machine yields to
+    // Only the one standing in the way: planning around it may open a way. One whose published
+    // plan drives off soon is waited for instead.
+    if (m.id < 0 || m.id != mover_id || m.velocity.norm() >= kParkedSpeed) continue;
+    if (m.plan && guard_.planFollowed(m.id) && !standsFor(*m.plan, t, kParkedFor)) continue;
     // Grown by the margin the machine keeps from movers (the plan's clearance adds k sigma),
     // but not over the machine: it must be able to plan from where it stands.
     const double grow = std::clamp(distance(machine, m.box) - 0.2, 0.0, config_.mover_margin_m);
@@ -180,6 +217,194 @@ bool Navigator::parkMovers(const std::vector<MoverState>& movers, const Estimate
   state_ = NavState::Planning;
   plan_reason_ = "parked_mover";
   return true;
+}
+
+void Navigator::chooseCrossings(double t, const Pose2& machine) {
+  std::vector<MapChange> changes;
+  // A mover that left its plan: its lane's choice no longer tells anything.
+  for (auto it = lanes_.begin(); it != lanes_.end();) {
+    if (guard_.planFollowed(it->mover)) {
+      ++it;
+      continue;
+    }
+    dropLaneBoxes(*it, changes);
+    it = lanes_.erase(it);
+  }
+  // A new plan may cross lanes the last one did not.
+  if (plans_.size() != crossing_plans_) {
+    crossing_plans_ = plans_.size();
+    crossing_skipped_.clear();
+  }
+  const auto listed = [](const std::vector<int>& ids, int id) {
+    return std::find(ids.begin(), ids.end(), id) != ids.end();
+  };
+  for (const MoverState& m : movers_) {
+    if (!config_.choose_crossings || !follower_ || !m.plan || m.id < 0 ||
+        !guard_.planFollowed(m.id) || listed(crossing_checked_, m.id) ||
+        listed(crossing_skipped_, m.id))
+      continue;
+    // Only a lane the plan crosses.
+    if (!guard_.crossingOnLane(MachineOnPlan{}, m.id, crossingKeep() + 0.5 * vehicle_.width)) {
+      crossing_skipped_.push_back(m.id);
+      continue;
+    }
+    crossing_checked_.push_back(m.id);
+    LaneChoice lane;
+    lane.mover = m.id;
+    lane.plan = *m.plan;
+    // The machine's crossing: the lane's width and what both keep apart, its own length, at the
+    // slower cruise speed (the route may reverse), its start from a hold; a fifth spare. The
+    // plan through the crossing tells better (checkExposure).
+    const double cruise =
+        std::min(controller_.cruise_speed_forward, controller_.cruise_speed_backward);
+    lane.need_s =
+        1.2 *
+        ((m.plan->width + 2.0 * crossingKeep() + vehicle_.length_front + vehicle_.length_rear) /
+             std::max(0.1, cruise) +
+         4.0);
+    lane.gaps = gapsOf(lane, t, machine.position(), occupantsOf(*m.plan));
+    lanes_.push_back(std::move(lane));
+    openCrossing(lanes_.back(), changes);
+  }
+  if (changes.empty()) return;
+  applyChanges(changes, false);
+  if (state_ == NavState::Planning) plan_reason_ = "crossing";
+}
+
+std::vector<MoverPath> Navigator::occupantsOf(const Mover& lane) const {
+  // Every mover on its plan whose path comes near the lane's (a pair on one lane, lanes that
+  // cross): bounding boxes of the paths, grown by the rectangles and the clearance.
+  const auto box = [](const Mover& m, double grow) {
+    Vec2 lo = m.path.front(), hi = m.path.front();
+    for (const Vec2& p : m.path) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+    const double r = std::hypot(0.5 * m.length, 0.5 * m.width) + grow;
+    return std::pair{Vec2(lo.array() - r), Vec2(hi.array() + r)};
+  };
+  const auto [lo, hi] = box(lane, crossingKeep() + vehicle_.width);
+  std::vector<MoverPath> out;
+  for (const MoverState& k : movers_) {
+    if (!k.plan || k.id < 0 || !guard_.planFollowed(k.id)) continue;
+    const auto [klo, khi] = box(*k.plan, 0.0);
+    if ((klo.array() <= hi.array()).all() && (lo.array() <= khi.array()).all())
+      out.emplace_back(*k.plan);
+  }
+  return out;
+}
+
+LaneGaps Navigator::gapsOf(const LaneChoice& lane, double t, const Vec2& machine,
+                           const std::vector<MoverPath>& known) const {
+  GapConfig gap;
+  gap.clearance_m = crossingKeep() + 0.5 * vehicle_.width + 0.5;
+  gap.machine = machine;
+  gap.machine_speed = controller_.cruise_speed_forward;
+  gap.goal = goal_.position();
+  gap.need_s = lane.need_s;
+  return laneGaps(MoverPath(lane.plan), t, gap, known);
+}
+
+void Navigator::checkExposure(double t) {
+  constexpr int kMaxRechecks = 2;
+  std::vector<MapChange> changes;
+  for (LaneChoice& lane : lanes_) {
+    if (!lane.at || lane.rechecks >= kMaxRechecks) continue;
+    MachineOnPlan start;
+    const auto e = guard_.exposure(start, lane.mover, crossingKeep());
+    if (!e || 1.15 * *e <= lane.need_s) continue;
+    // The plan crosses slower than the gaps were chosen for: choose again for what it needs.
+    ++lane.rechecks;
+    lane.need_s = 1.15 * *e;
+    lane.gaps = gapsOf(lane, t, pose_.position(), occupantsOf(lane.plan));
+    const double was = *lane.at;
+    const double half = openingHalfWidth();
+    const auto next = bestCrossing(lane.gaps, crossingEndMargin(), lane.tried, half);
+    if (!next || std::abs(*next - was) <= half) continue;
+    lane.at.reset();  // not tried: chosen for a shorter crossing
+    openCrossing(lane, changes, next);
+  }
+  if (changes.empty()) return;
+  applyChanges(changes, false);
+  state_ = NavState::Planning;
+  plan_reason_ = "crossing";
+}
+
+double Navigator::crossingEndMargin() const {
+  // Not right at a lane's end: the opening needs room beside the fence.
+  return crossingKeep() + 1.0;
+}
+
+double Navigator::openingHalfWidth() const {
+  // The machine square to the lane, what it keeps from the mover, room to steer, and the wider
+  // route's clearance (the uncertainty rule's): a wide route passes the opening too.
+  return 0.5 * vehicle_.width + crossingKeep() + std::max(0.0, config_.route_clearance_m) + 4.0;
+}
+
+double Navigator::crossingKeep() const {
+  return config_.mover_margin_m + config_.mover_plan_tolerance_m;
+}
+
+void Navigator::dropLaneBoxes(LaneChoice& lane, std::vector<MapChange>& changes) {
+  for (const int id : lane.box_ids) changes.push_back(MapChange{id, SiteBox{}, false});
+  lane.box_ids.clear();
+}
+
+void Navigator::openCrossing(LaneChoice& lane, std::vector<MapChange>& changes,
+                             std::optional<double> choice) {
+  constexpr int kMaxTries = 4;  // crossings tried per lane: then the route crosses where it does
+  dropLaneBoxes(lane, changes);
+  if (lane.at) lane.tried.push_back(*lane.at);
+  lane.at.reset();
+  if (static_cast<int>(lane.tried.size()) >= kMaxTries) return;
+  // The opening: the machine square to the lane with what both keep apart and room to steer,
+  // clear of the lane's ends. The rest of the lane goes into the map as wide as the mover and
+  // what the machine keeps from it, so that the route keeps off the lane but where it crosses.
+  const double length = vehicle_.length_front + vehicle_.length_rear;
+  const double half = openingHalfWidth();
+  lane.at = choice ? choice : bestCrossing(lane.gaps, crossingEndMargin(), lane.tried, half);
+  if (!lane.at) return;
+  const double beyond = 0.5 * lane.plan.length + crossingKeep();
+  const double width = lane.plan.width + 2.0 * crossingKeep();
+  std::vector<SiteBox> boxes = laneStretch(lane.plan, -beyond, *lane.at - half, width);
+  for (const SiteBox& b : laneStretch(lane.plan, *lane.at + half, lane.gaps.length + beyond, width))
+    boxes.push_back(b);
+  // A gate on both sides: the route crosses square, on a straight, at cruise speed.
+  for (const SiteBox& b : crossingGate(lane.plan, *lane.at, half, 0.5 * width, 0.5 * length))
+    boxes.push_back(b);
+  // Nothing where the machine stands or where it goes: the plan starts and ends there, and the
+  // follower keeps its clearance to the map.
+  const OrientedBox here = footprintBox(pose_, vehicle_), there = footprintBox(goal_, vehicle_);
+  const double clear = crossingKeep() + 1.0;
+  for (const SiteBox& b : boxes) {
+    const OrientedBox ob = toOrientedBox(b);
+    if (distance(ob, here) < clear || distance(ob, there) < clear) continue;
+    const int id = kCrossingBoxIds - static_cast<int>(avoided_.size());
+    changes.push_back(MapChange{id, b, true});
+    lane.box_ids.push_back(id);
+    avoided_.push_back(b);
+  }
+}
+
+void Navigator::nextCrossings(int mover) {
+  std::vector<MapChange> changes;
+  for (LaneChoice& lane : lanes_)
+    if ((mover < 0 && !lane.box_ids.empty()) || lane.mover == mover) openCrossing(lane, changes);
+  if (!changes.empty()) applyChanges(changes, false);  // a box went: a retry comes at once
+}
+
+void Navigator::avoidCrossing(const NavigatorInput& in, const MachineOnPlan& machine) {
+  const int mover = decision_.mover;
+  const auto lane = std::find_if(lanes_.begin(), lanes_.end(),
+                                 [&](const LaneChoice& l) { return l.mover == mover; });
+  if (lane == lanes_.end() || !lane->at) return;
+  // Two lane periods, at least a minute: a gap of a shuttling truck comes by then or never.
+  const MoverPath path(lane->plan);
+  const double window =
+      std::clamp(4.0 * path.length() / std::max(0.1, lane->plan.speed), 60.0, 180.0);
+  const auto go = guard_.firstGo(in.t, machine, in.t + window);
+  if (go) return;
+  nextCrossings(mover);
+  state_ = NavState::Planning;
+  plan_reason_ = "crossing";
+  decision_ = GuardDecision{};  // the plan is made standing; the guard looks at the new one
 }
 
 bool Navigator::routeBlocked(const std::vector<SiteBox>& added) {
@@ -252,57 +477,50 @@ bool Navigator::rejoin(const Planner& planner, const Pose2& pose,
   return false;
 }
 
-double Navigator::meetsMover(const std::vector<MoverState>& movers, double v0, bool stop) const {
-  // The machine on its current segment (it stops at the segment's end anyway), driving on
-  // (accelerating to cruise) or braking now, against each mover at constant velocity. Returns
-  // the first time [s] they come within mover_margin_m, infinity when not within the horizon.
-  const auto& seg =
-      follower_->trajectory().segments()[static_cast<std::size_t>(follower_->segment())];
-  const double length = seg.curve.length();
-  constexpr double kTimeStep = 0.5;
-  double s = std::clamp(length - remaining_, 0.0, length), v = std::abs(v0);
-  for (double tau = 0.0; tau <= config_.mover_horizon_s + 1e-9; tau += kTimeStep) {
-    const OrientedBox machine = footprintBox(seg.poseAt(std::min(s, length)), vehicle_);
-    for (const MoverState& m : movers) {
-      OrientedBox b = m.box;
-      b.centre += tau * m.velocity;
-      if (overlap(machine, b, margin_)) return tau;
-    }
-    // The drive follows its set-point with a lag before it brakes.
-    if (stop)
-      v = tau < vehicle_.speed_time_constant
-              ? v
-              : std::max(0.0, v - controller_.deceleration * kTimeStep);
-    else
-      v = std::min(follower_->speedProfile().speedAt(follower_->segment(), std::min(s, length)),
-                   v + controller_.acceleration * kTimeStep);
-    s += v * kTimeStep;
-  }
-  return std::numeric_limits<double>::infinity();
+double Navigator::yieldLimit(int mover) const {
+  return guard_.planFollowed(mover) ? config_.known_plan_wait_s : config_.blocked_after_s;
 }
 
-Navigator::MoverAction Navigator::moverAction(const std::vector<MoverState>& movers, double speed,
-                                              const Vec2& here) const {
-  if (movers.empty() || !follower_ || follower_->trajectory().empty()) return MoverAction::Go;
-  // Movers that cannot come near within the horizon, whatever either does, need no closer look.
-  const double cruise =
-      std::max(controller_.cruise_speed_forward, controller_.cruise_speed_backward);
-  bool any = false;
-  for (const MoverState& m : movers) {
-    const double reach = (cruise + m.velocity.norm()) * config_.mover_horizon_s +
-                         vehicle_.footprintRadius() +
-                         std::hypot(m.box.half_length, m.box.half_width) + 2.0 * margin_;
-    any = any || (m.box.centre - here).norm() <= reach;
+MachineOnPlan Navigator::machineOnPlan(const NavigatorInput& in) const {
+  MachineOnPlan m;
+  m.segment = follower_->segment();
+  const auto& seg = follower_->trajectory().segments()[static_cast<std::size_t>(m.segment)];
+  m.s = std::clamp(seg.curve.length() - remaining_, 0.0, seg.curve.length());
+  m.speed = in.measured_speed;
+  // The footprint the machine may really occupy: k sigma_fp, as the follower's uncertainty rule
+  // (ControllerConfig::uncertainty_k; sigma_fp = sigma_pos + r sigma_yaw).
+  m.sigma_m = controller_.uncertainty_k * in.estimate.footprintSigma(vehicle_.footprintRadius());
+  m.position = in.estimate.pose.position();
+  m.yaw = in.estimate.pose.yaw;
+  return m;
+}
+
+void Navigator::lookAtMovers(const NavigatorInput& in) {
+  if (!guard_.samples(follower_->trajectory()))
+    guard_.setPlan(follower_->trajectory(), follower_->speedProfile(), site_checker_.get());
+  const MachineOnPlan machine = machineOnPlan(in);
+  const bool holding = state_ == NavState::Yielding;
+  decision_ = guard_.decide(in.t, machine, holding);
+  const bool standing = std::abs(in.measured_speed) < std::max(controller_.standstill_speed, 0.02);
+  if (!decision_.drives()) {
+    if (!holding) {
+      YieldRecord rec;
+      rec.t_start = in.t;
+      rec.mover = decision_.mover;
+      rec.reason = guard_.classify(in.t, machine, decision_);
+      yields_.push_back(rec);
+    }
+    yields_.back().t_end = in.t;
+    if (standing && !yields_.back().hold_pose) {
+      yields_.back().hold_pose = in.estimate.pose;
+      // Standing at the hold: when the published plans leave no gap for this crossing, cross
+      // elsewhere.
+      if (config_.choose_crossings && guard_.planFollowed(decision_.mover))
+        avoidCrossing(in, machine);
+    }
+  } else if (holding && !yields_.empty()) {
+    yields_.back().t_end = in.t;
   }
-  if (!any) return MoverAction::Go;
-  // Driving on meets a mover: stop and wait until it does not. But a machine already in a
-  // mover's way (on a crossing) that would be met standing too drives on when that meets it
-  // later, or not at all: it clears the way. A mover that drives into the standing machine is
-  // reported apart.
-  const double go = meetsMover(movers, speed, false);
-  if (!std::isfinite(go)) return MoverAction::Go;
-  const double stand = meetsMover(movers, speed, true);
-  return std::isfinite(stand) && go > stand ? MoverAction::Go : MoverAction::Yield;
 }
 
 bool Navigator::tryPlan(const Pose2& pose, double t, const std::string& reason) {
@@ -340,7 +558,9 @@ bool Navigator::tryPlan(const Pose2& pose, double t, const std::string& reason) 
     // The wide route is a preference: on a replan, not found within its budget, the ordinary
     // route is taken.
     QueryOptions options;
-    if (p == wide && reason != "initial" && config_.wide_replan_budget_s > 0.0) {
+    // (A crossing is chosen standing, before the machine drives on: the whole budget.)
+    if (p == wide && reason != "initial" && reason != "crossing" &&
+        config_.wide_replan_budget_s > 0.0) {
       const auto until =
           Clock::now() + std::chrono::duration_cast<Clock::duration>(
                              std::chrono::duration<double>(config_.wide_replan_budget_s));
@@ -363,15 +583,19 @@ bool Navigator::tryPlan(const Pose2& pose, double t, const std::string& reason) 
     state_ = NavState::Waiting;
     if (no_path_since_ < 0.0) no_path_since_ = t;
     next_retry_ = t + config_.replan_retry_s;
+    // No way through the lanes' openings: the next crossings (then none).
+    nextCrossings(-1);
     return false;
   }
   if (follower_) {
     corrections_ += follower_->corrections();
     uncertain_wait_s_ += follower_->uncertainWaitTime();
   }
-  follower_ = std::make_unique<PathFollower>(last_plan_.trajectory, vehicle_, controller_,
-                                             planner_->checkerPtr());
+  follower_ =
+      std::make_unique<PathFollower>(last_plan_.trajectory, vehicle_, controller_, site_checker_);
+  guard_.setPlan(follower_->trajectory(), follower_->speedProfile(), site_checker_.get());
   plans_.push_back(last_plan_.trajectory);
+  if (!lanes_.empty()) checkExposure(t);
   no_path_since_ = -1.0;
   remaining_ =
       last_plan_.trajectory.empty() ? 0.0 : last_plan_.trajectory.segments().front().curve.length();
@@ -389,6 +613,82 @@ Command Navigator::brake() const {
   return c;
 }
 
+void Navigator::trackWhileYielding(const Estimate& estimate) {
+  if (state_ != NavState::Yielding || !follower_ || follower_->trajectory().empty()) return;
+  // The follower is not stepped while the navigator brakes: the machine's progress along the
+  // segment (what the mover look predicts from) comes from the estimate meanwhile.
+  const auto& seg =
+      follower_->trajectory().segments()[static_cast<std::size_t>(follower_->segment())];
+  const double length = seg.curve.length();
+  const double u0 = seg.curve.paramAtArcLength(std::clamp(length - remaining_, 0.0, length));
+  const double s =
+      seg.curve.arcLengthAt(seg.curve.closestPointNear(estimate.pose.position(), u0, 5.0).u);
+  remaining_ = std::min(remaining_, std::max(0.0, length - s));
+}
+
+bool Navigator::yieldToMovers(const NavigatorInput& in, double dt) {
+  if (state_ == NavState::Driving || state_ == NavState::Yielding) {
+    if (in.t - mover_check_t_ >= guard_.config().look_period_s - 1e-9) {
+      mover_check_t_ = in.t;
+      lookAtMovers(in);
+    }
+  }
+  // (A look may have given up the crossing: then the machine brakes and plans.)
+  if (state_ != NavState::Driving && state_ != NavState::Yielding) return false;
+  if (decision_.drives()) {
+    state_ = NavState::Driving;
+    return false;
+  }
+  if (state_ != NavState::Yielding) yield_since_ = in.t;
+  state_ = NavState::Yielding;
+  wait_s_ += dt;
+  // A mover that stands in the way is taken into the map and planned around; one that leaves no
+  // gap that long blocks like a closed passage (naming it).
+  const YieldRecord& rec = yields_.back();
+  if (config_.parked_mover_after_s > 0.0 && in.t - yield_since_ >= config_.parked_mover_after_s &&
+      rec.reason == YieldReason::InWay && parkMovers(movers_, in.estimate, rec.mover, in.t)) {
+    decision_ = GuardDecision{};
+  } else if (in.t - yield_since_ >= yieldLimit(rec.mover)) {
+    state_ = NavState::Blocked;
+    blocked_mover_ = rec.mover;
+    blocked_wait_s_ = in.t - yield_since_;
+  }
+  return true;
+}
+
+void Navigator::standStep(const NavigatorInput& in, bool standing, double dt) {
+  if (state_ == NavState::Planning) {
+    // Brake to a stop, then plan from where the machine stands (it stops before any gear change).
+    if (standing) tryPlan(in.estimate.pose, in.t, plan_reason_);
+    return;
+  }
+  // Waiting for a plan.
+  wait_s_ += dt;
+  if (no_path_since_ >= 0.0 && in.t - no_path_since_ >= config_.blocked_after_s) {
+    state_ = NavState::Blocked;
+  } else if (standing && (in.t >= next_retry_ || reopened_)) {
+    tryPlan(in.estimate.pose, in.t, reopened_ ? "reopened" : "retry");
+  }
+}
+
+Command Navigator::driveStep(const NavigatorInput& in) {
+  // The follower's own holds (settling, waiting for the uncertainty at a segment's start) only
+  // where the machine may stand.
+  if (guard_.tracks() > 0)
+    follower_->allowWaits(guard_.mayStandAt(
+        in.estimate.pose, in.t,
+        controller_.uncertainty_k * in.estimate.footprintSigma(vehicle_.footprintRadius())));
+  else
+    follower_->allowWaits(true);
+  Command c = follower_->step(in.estimate, in.measured_speed, in.dt);
+  remaining_ = c.remaining;
+  last_steering_ = c.steering;
+  last_gear_ = c.gear;
+  if (isFinal(c.status))
+    state_ = c.status == FollowerStatus::Reached ? NavState::Reached : NavState::Stopped;
+  return c;
+}
+
 NavigatorOutput Navigator::step(const NavigatorInput& in) {
   NavigatorOutput out;
   if (isFinal(state_)) {
@@ -397,78 +697,22 @@ NavigatorOutput Navigator::step(const NavigatorInput& in) {
     out.state = state_;
     return out;
   }
+  pose_ = in.estimate.pose;
   applyChanges(in.changes);
   movers_ = unparkMovers(in.movers);
   const bool standing = std::abs(in.measured_speed) < std::max(controller_.standstill_speed, 0.02);
   const double dt = std::max(0.0, in.dt);
-  if (state_ == NavState::Yielding && follower_ && !follower_->trajectory().empty()) {
-    // The follower is not stepped while the navigator brakes: the machine's progress along the
-    // segment (what the mover look predicts from) comes from the estimate meanwhile.
-    const auto& seg =
-        follower_->trajectory().segments()[static_cast<std::size_t>(follower_->segment())];
-    const double length = seg.curve.length();
-    const double u0 = seg.curve.paramAtArcLength(std::clamp(length - remaining_, 0.0, length));
-    const double s =
-        seg.curve.arcLengthAt(seg.curve.closestPointNear(in.estimate.pose.position(), u0, 5.0).u);
-    remaining_ = std::min(remaining_, std::max(0.0, length - s));
-  }
-  if (state_ == NavState::Driving || state_ == NavState::Yielding) {
-    // The prediction looks 20 s ahead: a new look every kMoverCheckPeriod is enough.
-    if (in.t - mover_check_t_ >= kMoverCheckPeriod - 1e-9 || in.movers.empty()) {
-      mover_check_t_ = in.t;
-      // The margin grows with the estimate's uncertainty as the follower's clearance does:
-      // k sigma_fp (ControllerConfig::uncertainty_k; sigma_fp = sigma_pos + r sigma_yaw).
-      // Each rectangle grows by half of what they keep apart.
-      margin_ = 0.5 * (config_.mover_margin_m +
-                       controller_.uncertainty_k *
-                           in.estimate.footprintSigma(vehicle_.footprintRadius()));
-      mover_action_ = moverAction(movers_, in.measured_speed, in.estimate.pose.position());
-    }
-    if (mover_action_ == MoverAction::Yield) {
-      if (state_ != NavState::Yielding) yield_since_ = in.t;
-      state_ = NavState::Yielding;
-      wait_s_ += dt;
-      // Movers that stand in the way are taken into the map and planned around; one that stays
-      // in the way otherwise blocks like an obstacle.
-      if (config_.parked_mover_after_s > 0.0 &&
-          in.t - yield_since_ >= config_.parked_mover_after_s &&
-          parkMovers(movers_, in.estimate, in.measured_speed)) {
-        mover_action_ = MoverAction::Go;
-      } else if (in.t - yield_since_ >= config_.blocked_after_s) {
-        state_ = NavState::Blocked;
-      }
-      out.command = brake();
-      out.state = state_;
-      return out;
-    }
-    state_ = NavState::Driving;
-  }
-  if (state_ == NavState::Planning) {
-    // Brake to a stop, then plan from where the machine stands (it stops before any gear change).
+  trackWhileYielding(in.estimate);
+  guard_.observe(in.t, in.movers);  // parked ones too: they may start at any moment
+  chooseCrossings(in.t, in.estimate.pose);
+  if (yieldToMovers(in, dt)) {
     out.command = brake();
-    if (standing) tryPlan(in.estimate.pose, in.t, plan_reason_);
-    out.state = state_;
-    return out;
-  }
-  if (state_ == NavState::Waiting) {
-    wait_s_ += dt;
+  } else if (state_ == NavState::Planning || state_ == NavState::Waiting) {
     out.command = brake();
-    if (no_path_since_ >= 0.0 && in.t - no_path_since_ >= config_.blocked_after_s) {
-      state_ = NavState::Blocked;
-    } else if (standing && (in.t >= next_retry_ || reopened_)) {
-      tryPlan(in.estimate.pose, in.t, reopened_ ? "reopened" : "retry");
-    }
-    out.state = state_;
-    return out;
+    standStep(in, standing, dt);
+  } else {
+    out.command = driveStep(in);
   }
-  // Driving.
-  Command c = follower_->step(in.estimate, in.measured_speed, in.dt);
-  remaining_ = c.remaining;
-  last_steering_ = c.steering;
-  last_gear_ = c.gear;
-  if (isFinal(c.status))
-    state_ = c.status == FollowerStatus::Reached ? NavState::Reached : NavState::Stopped;
-  out.command = c;
   out.state = state_;
   return out;
 }

@@ -1,11 +1,15 @@
 #pragma once
 // What both closed loops (simulate, simulateNavigation) tally while they run and how they fill
-// the result's final fields: one definition of each figure of result.json (internal header).
+// the result's final fields: one definition of each figure of result.json; and how both sense
+// (internal header).
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <memory>
 #include <string>
 
 #include "sitenav/localization/estimate.hpp"
+#include "sitenav/navigation/site_changes.hpp"
 #include "sitenav/simulation/simulator.hpp"
 
 namespace sitenav::detail {
@@ -46,6 +50,56 @@ struct RunTally {
     r.min_clearance_m = min_clear;
   }
 };
+
+/// Sensor feeds: the exact mode reads the truth (onTruth); the noisy modes get GPS, IMU yaw,
+/// odometry and gyro from the seeded sensor simulator, each a call on the Localizer.
+inline std::unique_ptr<SensorSimulator> makeSensors(const SimulationConfig& config) {
+  if (config.localization == LocalizationMode::Exact) return nullptr;
+  auto sensors = std::make_unique<SensorSimulator>(config.sensors, config.seed);
+  sensors->reset(0.0);
+  sensors->setRecording(config.record_gps);
+  return sensors;
+}
+
+/// One simulation step's sensing: the truth (exact mode) or the simulated sensors' feeds.
+inline void sense(double t, const VehicleState& s, double wheelbase, SensorSimulator* sensors,
+                  Localizer& localizer) {
+  if (sensors) {
+    const double yaw_rate = s.speed * std::tan(s.steering) / wheelbase;
+    sensors->update(t, s.pose, s.speed, yaw_rate, localizer);
+  } else {
+    localizer.onTruth(t, s.pose, s.speed);
+  }
+}
+
+/// The contact of the footprint at `pose` with an obstacle of `map` (the touched cell's index).
+inline CollisionRecord obstacleContact(double t, const Pose2& pose, const VehicleParams& v,
+                                       const GridMap& map) {
+  CollisionRecord c;
+  c.t = t;
+  c.pose = pose;
+  c.with = ContactWith::Obstacle;
+  if (const auto cell = touchedCell(map, footprintBox(pose, v)))
+    c.index = cell->j * map.width() + cell->i;
+  return c;
+}
+
+/// "120 s" (at most one decimal).
+inline std::string seconds(double s) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.4g s", s);
+  return buf;
+}
+
+/// result.json `message` of a run that ended in this contact.
+inline std::string collisionMessage(const CollisionRecord& c) {
+  const std::string what = c.with == ContactWith::Mover ? "mover " + std::to_string(c.index)
+                           : c.with == ContactWith::Box ? "box " + std::to_string(c.index)
+                                                        : std::string("an obstacle");
+  char buf[96];
+  std::snprintf(buf, sizeof buf, " at t = %.2f s, (%.2f, %.2f)", c.t, c.pose.x, c.pose.y);
+  return "the footprint touched " + what + buf;
+}
 
 /// The run's status when the follower ended with `f`.
 inline SimStatus simStatusOf(FollowerStatus f) {

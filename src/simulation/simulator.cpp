@@ -11,6 +11,18 @@
 
 namespace sitenav {
 
+const char* toString(ContactWith w) {
+  switch (w) {
+    case ContactWith::Obstacle:
+      return "obstacle";
+    case ContactWith::Box:
+      return "box";
+    case ContactWith::Mover:
+      return "mover";
+  }
+  return "unknown";
+}
+
 const char* toString(SimStatus s) {
   switch (s) {
     case SimStatus::Reached:
@@ -85,36 +97,16 @@ struct TrueTracking {
   }
 };
 
-// Sensor feeds: the exact mode reads the truth (onTruth); the noisy modes get GPS, IMU yaw,
-// odometry and gyro from the seeded sensor simulator, each a call on the Localizer.
-std::unique_ptr<SensorSimulator> makeSensors(const SimulationConfig& config) {
-  if (config.localization == LocalizationMode::Exact) return nullptr;
-  auto sensors = std::make_unique<SensorSimulator>(config.sensors, config.seed);
-  sensors->reset(0.0);
-  sensors->setRecording(config.record_gps);
-  return sensors;
-}
-
 // The true footprint's clearance into the tally; true (a collision) once it touches.
-bool touched(const FootprintChecker* checker, const Pose2& pose, double cap,
-             detail::RunTally& tally, SimStatus& status, SimResult& r) {
+bool touched(const FootprintChecker* checker, double t, const Pose2& pose, const VehicleParams& veh,
+             double cap, detail::RunTally& tally, SimStatus& status, SimResult& r) {
   if (!checker) return false;
   tally.min_clear = std::min(tally.min_clear, checker->clearance(pose, cap));
   if (tally.min_clear > 0.0) return false;
   status = SimStatus::Collision;
-  r.message = "the footprint touched an obstacle";
+  r.collision = detail::obstacleContact(t, pose, veh, checker->map());
+  r.message = detail::collisionMessage(*r.collision);
   return true;
-}
-
-// One simulation step's sensing: the truth (exact mode) or the simulated sensors' feeds.
-void sense(double t, const VehicleState& s, double wheelbase, SensorSimulator* sensors,
-           Localizer& localizer) {
-  if (sensors) {
-    const double yaw_rate = s.speed * std::tan(s.steering) / wheelbase;
-    sensors->update(t, s.pose, s.speed, yaw_rate, localizer);
-  } else {
-    localizer.onTruth(t, s.pose, s.speed);
-  }
 }
 
 void reserveTrace(SimResult& r, std::size_t rows) {
@@ -151,7 +143,7 @@ SimResult simulate(const SimulationProblem& problem, const SimulationConfig& con
   std::unique_ptr<Localizer> localizer =
       makeLocalizer(config.localization, config.sensors, config.ekf);
   localizer->reset(0.0, problem.start);
-  std::unique_ptr<SensorSimulator> sensors = makeSensors(config);
+  std::unique_ptr<SensorSimulator> sensors = detail::makeSensors(config);
 
   const double rate = problem.controller.rate_hz > 0.0 ? problem.controller.rate_hz : 20.0;
   const long steps_per_tick = std::max(1L, std::lround(1.0 / (rate * config.dt)));
@@ -170,7 +162,7 @@ SimResult simulate(const SimulationProblem& problem, const SimulationConfig& con
   for (; k <= max_steps; ++k) {
     const double t = static_cast<double>(k) * config.dt;
     const VehicleState& s = model.state();
-    sense(t, s, veh.wheelbase, sensors.get(), *localizer);
+    detail::sense(t, s, veh.wheelbase, sensors.get(), *localizer);
     if (k % steps_per_tick == 0) {
       const Estimate est = localizer->estimate(t);
       // The speed the follower reads is the localizer's: the measured wheel odometry (with its
@@ -184,7 +176,7 @@ SimResult simulate(const SimulationProblem& problem, const SimulationConfig& con
         r.estimate_covariances.push_back(est.covariance);
       }
       truth.update(follower, c.segment, s, problem.controller, tally, r);
-      done = touched(checker.get(), s.pose, config.clearance_cap, tally, status, r);
+      done = touched(checker.get(), t, s.pose, veh, config.clearance_cap, tally, status, r);
       if (sensors) detail::RunTally::consistency(est, s.pose, r);
       if (!done && isFinal(c.status)) {
         status = detail::simStatusOf(c.status);

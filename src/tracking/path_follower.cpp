@@ -323,6 +323,10 @@ double PathFollower::segmentClearance() const {
 
 bool PathFollower::holdForSegment(double sigma_fp, double dt) {
   if (start_hold_done_) return false;
+  if (!waits_allowed_) {  // not here: the rule stops the machine where it must
+    start_hold_done_ = true;
+    return false;
+  }
   const double k = config_.uncertainty_k;
   if (!site_ || !(k > 0.0) || !(config_.uncertainty_start_hold_s > 0.0) || !(k * sigma_fp > 0.01) ||
       !segment_started_) {
@@ -474,7 +478,8 @@ PathFollower::Tick PathFollower::observe(const Estimate& estimate, double measur
   cmd.segment = segment_;
   in.path_yaw = normalizeAngle(in.travel_yaw + in.rear.heading);
   in.standing = std::abs(in.v_avg) < config_.standstill_speed;
-  in.settle_worth = in.sigma > config_.settle_sigma && in.sigma <= config_.settle_max_sigma;
+  in.settle_worth =
+      waits_allowed_ && in.sigma > config_.settle_sigma && in.sigma <= config_.settle_max_sigma;
   // What counts for the hold is the uncertainty on ARRIVAL: a heading error carries the position
   // sideways over the distance still to drive, lateral' = lateral + D psi_err (D = remaining),
   // and standing does not shrink it, so a poorer heading needs a tighter position before the
@@ -543,8 +548,7 @@ void PathFollower::steer(const Tick& in, Command& cmd) {
 }
 
 void PathFollower::updateSettlePlan(const Tick& in) {
-  if (settle_ != Settle::Pending) return;
-  if (in.along >= settle_s_ - 1e-9 && time_ >= hold_until_) {
+  if (settle_ == Settle::Pending && in.along >= settle_s_ - 1e-9 && time_ >= hold_until_) {
     // At the settle point (a short last segment: its start) or past it: hold if it helps.
     if (in.settle_worth && in.standing)
       beginHold(in.sigma);
@@ -553,6 +557,12 @@ void PathFollower::updateSettlePlan(const Tick& in) {
   }
   if (settle_ == Settle::Pending && in.along < settle_s_ && in.settle_worth)
     settle_ = Settle::Approaching;
+  // Where waits are not allowed (allowWaits), an approach to the settle stop is given up for now:
+  // the drive goes on, and the approach may start again where waits are allowed.
+  if (!waits_allowed_ && settle_ == Settle::Approaching) {
+    settle_ = Settle::Pending;
+    if (phase_ == Phase::SettleApproach) phase_ = Phase::Drive;
+  }
 }
 
 // --- the phases --------------------------------------------------------------------------
@@ -617,7 +627,7 @@ PathFollower::Next PathFollower::settleHold(const Tick& in, Command& cmd) {
   cmd.speed = 0.0;
   status_ = FollowerStatus::Settling;
   settle_time_ += std::max(0.0, in.dt);
-  if (holdFinished(in.arrival_sigma, in.sigma)) {
+  if (!waits_allowed_ || holdFinished(in.arrival_sigma, in.sigma)) {
     settle_ = Settle::DoneAfterHold;
     // Restart: the drive accelerates from rest and the profile resumes.
     progress_time_ = time_;

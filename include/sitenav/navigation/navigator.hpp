@@ -11,6 +11,8 @@
 
 #include "sitenav/grid/grid_map.hpp"
 #include "sitenav/localization/estimate.hpp"
+#include "sitenav/navigation/crossing_choice.hpp"
+#include "sitenav/navigation/mover_guard.hpp"
 #include "sitenav/navigation/site_changes.hpp"
 #include "sitenav/planning/planner.hpp"
 #include "sitenav/planning/planning_map.hpp"
@@ -40,9 +42,23 @@ struct NavigatorConfig {
   double replan_retry_s = 5.0;     ///< [s] without a path: plan again this often
   double blocked_after_s = 120.0;  ///< [s] without a path this long: blocked
   int max_replans_per_min = 10;    ///< replans in any 60 s window; more wait (no replan storms)
-  double mover_horizon_s = 20.0;   ///< [s] movers are predicted this far ahead (constant velocity)
+  /// [s] an unknown mover's corridor (where the machine may not wait) reaches as far as it may
+  /// drive in this time (docs/NAVIGATION.md, "Moving machines")
+  double mover_horizon_s = 20.0;
   double mover_margin_m =
       1.0;  ///< [m] the machine's and a mover's footprints keep this apart (+ k sigma_fp)
+  /// [m] a mover with a published plan perceived farther than this off it (or 20 deg off its
+  /// heading) is predicted as an unknown one from then on; its predictions grow by it
+  double mover_plan_tolerance_m = 0.5;
+  /// [m/s] the speed limit assumed of a mover that reports none (MoverState::max_speed <= 0)
+  double mover_default_max_speed = 5.0;
+  /// Where a mover's published plan leaves no gap long enough for the machine to cross its lane,
+  /// the lane is taken into the map there (not the ends), so that the route crosses where a gap
+  /// comes (docs/NAVIGATION.md, "Choosing the crossing"). false: cross where the route does.
+  bool choose_crossings = true;
+  /// [s] holding this long for a mover with a published plan ends blocked (its plan leaves gaps
+  /// that come; blocked_after_s is for movers whose plan is unknown)
+  double known_plan_wait_s = 600.0;
   double blocked_clearance_m =
       0.05;                        ///< [m] a planned pose closer than this to a new obstacle blocks
   double monitor_spacing_m = 0.5;  ///< [m] poses of the remaining trajectory checked
@@ -84,6 +100,15 @@ struct NavigatorInput {
   std::vector<MoverState> movers;  ///< perceived now
 };
 
+/// One hold for movers (result.json yield_records[]): when, for whom, where, why.
+struct YieldRecord {
+  double t_start = 0.0;            ///< [s]
+  double t_end = 0.0;              ///< [s] (the run's end when it never drove on)
+  int mover = -1;                  ///< MoverState::id of the mover that denied driving on
+  std::optional<Pose2> hold_pose;  ///< where the machine stood (none: it drove on before)
+  YieldReason reason = YieldReason::Gap;
+};
+
 struct NavigatorOutput {
   Command command;  ///< speed and steering set-points (the follower's, or a brake)
   NavState state = NavState::Planning;
@@ -121,11 +146,20 @@ class Navigator {
     return follower_ ? follower_->abortReason() : AbortReason::None;
   }
   const std::vector<ReplanRecord>& replans() const { return replans_; }
+  /// Every hold for movers so far (the last one still open while the state is Yielding).
+  const std::vector<YieldRecord>& yields() const { return yields_; }
+  /// Every lane stretch taken into the map so that the route crosses elsewhere (chooseCrossings).
+  const std::vector<SiteBox>& avoidedStretches() const { return avoided_; }
+  /// The mover whose gap never came when the state is Blocked by a mover (-1: no path).
+  int blockedBy() const { return blocked_mover_; }
+  /// [s] how long the machine held for that mover before it gave up.
+  double blockedWait() const { return blocked_wait_s_; }
   const std::vector<Trajectory>& plans() const { return plans_; }  ///< every plan driven, in order
   double waitTime() const { return wait_s_; }  ///< [s] yielding or without a path
   int eventsSeen() const { return events_seen_; }
   const GridMap& map() const { return map_; }
-  const std::shared_ptr<const FootprintChecker>& checker() const { return planner_->checkerPtr(); }
+  /// The clearance checker of the site as known now (without the navigator's crossing boxes).
+  const std::shared_ptr<const FootprintChecker>& checker() const { return site_checker_; }
   /// [ms] spent absorbing map changes (map, region growing, blocks, checker), over the run.
   double mapUpdateTime() const { return map_update_total_ms_; }
   const PathFollower* follower() const { return follower_.get(); }
@@ -143,7 +177,8 @@ class Navigator {
   /// again leave the map.
   std::vector<MoverState> unparkMovers(const std::vector<MoverState>& movers);
   /// Takes the standing movers the machine yields to into the map; true when it took any.
-  bool parkMovers(const std::vector<MoverState>& movers, const Estimate& estimate, double speed);
+  bool parkMovers(const std::vector<MoverState>& movers, const Estimate& estimate, int mover_id,
+                  double t);
   /// True when an added box blocks the remaining trajectory; records the last blocked pose.
   bool routeBlocked(const std::vector<SiteBox>& added);
   /// The old plan past the blocked part, from each candidate rejoin pose on, in order (empty:
@@ -151,16 +186,67 @@ class Navigator {
   std::vector<Trajectory> rejoinTails() const;
   /// A detour with `planner` from `pose` onto one of the tails, the tail appended, as last_plan_.
   bool rejoin(const Planner& planner, const Pose2& pose, const std::vector<Trajectory>& tails);
-  enum class MoverAction { Go, Yield };
-  /// [s] when the machine, driving on along its segment (or braking now, `stop`), first comes
-  /// within mover_margin_m of a mover (constant velocity); infinity: not within the horizon.
-  double meetsMover(const std::vector<MoverState>& movers, double speed, bool stop) const;
-  MoverAction moverAction(const std::vector<MoverState>& movers, double speed,
-                          const Vec2& here) const;
+  /// The lane of a mover with a published plan: its gaps, the crossing kept open (the rest of the
+  /// lane is in the map) and the crossings given up.
+  struct LaneChoice {
+    int mover = -1;
+    Mover plan;
+    LaneGaps gaps;
+    std::vector<double> tried;  ///< [m] along the lane
+    std::optional<double> at;   ///< [m] along the lane; none: the whole lane is open
+    std::vector<int> box_ids;
+    double need_s = 0.0;  ///< [s] the crossing time the gaps were chosen for
+    int rechecks = 0;     ///< choices made again for a slower crossing
+  };
+  LaneGaps gapsOf(const LaneChoice& lane, double t, const Vec2& machine,
+                  const std::vector<MoverPath>& known) const;
+  /// The movers on their published plans whose paths come near `lane`'s.
+  std::vector<MoverPath> occupantsOf(const Mover& lane) const;
+  /// After a plan: a lane crossed slower than its gaps were chosen for is chosen again for the
+  /// plan's own crossing time (and planned again) when that moves the crossing.
+  void checkExposure(double t);
+  /// Chooses the crossing of every lane of a newly seen mover with a published plan (and drops
+  /// the choice of a mover that left its plan).
+  void chooseCrossings(double t, const Pose2& machine);
+  /// [m] what the machine keeps from a mover with a published plan (margin and tolerance).
+  double crossingKeep() const;
+  /// [m] half the width of a lane's opening.
+  double openingHalfWidth() const;
+  /// [m] an opening lies at least this far from a lane's ends.
+  double crossingEndMargin() const;
+  void dropLaneBoxes(LaneChoice& lane, std::vector<MapChange>& changes);
+  /// The next best crossing of the lane (the present one given up), the rest of the lane into
+  /// the map; after a few, none (the whole lane open).
+  void openCrossing(LaneChoice& lane, std::vector<MapChange>& changes,
+                    std::optional<double> choice = std::nullopt);
+  /// The next crossing of the mover's lane (mover < 0: of every lane with an opening).
+  void nextCrossings(int mover);
+  /// Standing at a hold for a mover whose plan leaves no gap for this crossing within two of its
+  /// lane periods: the next crossing, and a plan through it.
+  void avoidCrossing(const NavigatorInput& in, const MachineOnPlan& machine);
+  /// [s] holding for this mover this long ends blocked (known_plan_wait_s or blocked_after_s).
+  double yieldLimit(int mover) const;
+  /// Where the machine stands on its plan, as the mover guard needs it.
+  MachineOnPlan machineOnPlan(const NavigatorInput& in) const;
+  /// The guard's look: drive on or hold; opens and closes yield records.
+  void lookAtMovers(const NavigatorInput& in);
   bool tryPlan(const Pose2& pose, double t, const std::string& reason);
   Command brake() const;
+  /// Yielding (the follower not stepped): the progress along the segment from the estimate.
+  void trackWhileYielding(const Estimate& estimate);
+  /// Driving or yielding: the guard's look when due, then the hold (which may end blocked or park
+  /// the mover in the way); true when the machine holds this cycle.
+  bool yieldToMovers(const NavigatorInput& in, double dt);
+  /// Planning or waiting for a plan: plans (or retries) once the machine stands.
+  void standStep(const NavigatorInput& in, bool standing, double dt);
+  /// Driving: the follower's cycle (its own waits only where the machine may stand).
+  Command driveStep(const NavigatorInput& in);
 
   GridMap original_, map_;
+  /// The site as known (original map, boxes, parked movers) without the navigator's crossing
+  /// boxes, and its checker: the follower's clearance.
+  GridMap site_map_;
+  std::shared_ptr<const FootprintChecker> site_checker_;
   VehicleParams vehicle_;
   PlannerConfig planner_config_;
   TrajectoryConfig trajectory_config_;
@@ -173,6 +259,7 @@ class Navigator {
   std::vector<std::pair<int, SiteBox>> boxes_;  ///< active added boxes
   std::unique_ptr<PathFollower> follower_;
   Pose2 goal_;
+  Pose2 pose_;  ///< the estimate of the present cycle
   NavState state_ = NavState::Planning;
   PlanResult last_plan_;
   std::vector<ReplanRecord> replans_;
@@ -183,12 +270,19 @@ class Navigator {
   double no_path_since_ = -1.0, next_retry_ = 0.0;
   bool reopened_ = false;  ///< a box went since the last failed plan: retry now
   double wait_s_ = 0.0;
-  double yield_since_ = 0.0;                         ///< [s] start of the current yield
-  static constexpr double kMoverCheckPeriod = 0.25;  ///< [s]
-  double mover_check_t_ = -1e9;                      ///< [s] the last mover look
-  MoverAction mover_action_ = MoverAction::Go;
-  std::vector<MoverState> movers_;  ///< perceived at the last mover look, less the parked ones
-  double margin_ = 0.0;             ///< [m] each footprint's growth in the mover look
+  double yield_since_ = 0.0;     ///< [s] start of the current yield
+  double mover_check_t_ = -1e9;  ///< [s] the last mover look
+  MoverGuard guard_;
+  GuardDecision decision_;  ///< the guard's last look
+  std::vector<YieldRecord> yields_;
+  int blocked_mover_ = -1;
+  double blocked_wait_s_ = 0.0;
+  std::vector<MoverState> movers_;     ///< perceived now, less the parked ones
+  std::vector<int> crossing_checked_;  ///< movers whose lane was looked at (chooseCrossings)
+  std::vector<int> crossing_skipped_;  ///< movers whose lane the plan does not cross
+  std::size_t crossing_plans_ = 0;     ///< plans_.size() when crossing_skipped_ was made
+  std::vector<LaneChoice> lanes_;
+  std::vector<SiteBox> avoided_;  ///< every stretch taken in (pictures)
   int events_seen_ = 0;
   double remaining_ = 0.0;               ///< [m] the follower's distance to its segment's end
   std::vector<int> parked_;              ///< ids of the movers the map holds as obstacles

@@ -95,6 +95,11 @@ class PathFollower {
   double settleTime() const { return settle_time_; }
   /// Re-approaches driven so far (their segments are appended to trajectory()).
   int corrections() const { return corrections_; }
+  /// Whether the follower may stand for its own reasons where it is now: its settle hold and the
+  /// hold at a segment's start for the uncertainty to fit (the navigator forbids them where the
+  /// machine must not stand, in a mover's lane). The uncertainty rule itself (never drive where the
+  /// uncertainty-grown footprint does not fit the site) stays.
+  void allowWaits(bool allowed) { waits_allowed_ = allowed; }
   /// [s] time stood waiting for the uncertainty to fit.
   double uncertainWaitTime() const { return wait_time_; }
 
@@ -181,6 +186,7 @@ class PathFollower {
     bool stalled = false;          ///< waiting stopped shrinking sigma_fp once (no hysteresis then)
   };
 
+  bool waits_allowed_ = true;  ///< allowWaits()
   Trajectory trajectory_;
   VehicleParams vehicle_;
   ControllerConfig config_;
