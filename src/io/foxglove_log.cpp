@@ -208,7 +208,7 @@ std::string planText(const PlanResult& r) {
 void runEvents(FoxgloveLog& log, const SimResult& run, double t_end) {
   for (const ReplanRecord& rr : run.replan_records)
     log.event(rr.t, rr.ok ? kInfo : kWarning,
-              "replan (" + rr.reason + "): " + (rr.ok ? "ok" : "no plan") +
+              "replan (" + std::string(toString(rr.cause)) + "): " + (rr.ok ? "ok" : "no plan") +
                   fmt(" in %.1f ms", rr.planning_time_ms) +
                   (rr.rejoined ? ", rejoins the plan" : ""));
   for (std::size_t i = 1; i < run.nav_states.size(); ++i) {  // each change of the Navigator's

@@ -44,7 +44,7 @@ nlohmann::json runFieldsJson(const SimResult& r) {
   nlohmann::json recs = nlohmann::json::array();
   for (const ReplanRecord& x : r.replan_records)
     recs.push_back({{"t", num(x.t)},
-                    {"reason", x.reason},
+                    {"reason", toString(x.cause)},
                     {"planning_time_ms", num(x.planning_time_ms)},
                     {"ok", x.ok},
                     {"rejoined", x.rejoined}});

@@ -27,6 +27,24 @@ const char* toString(NavState s) {
   return "unknown";
 }
 
+const char* toString(ReplanCause c) {
+  switch (c) {
+    case ReplanCause::Initial:
+      return "initial";
+    case ReplanCause::Blocked:
+      return "blocked";
+    case ReplanCause::ParkedMover:
+      return "parked_mover";
+    case ReplanCause::Crossing:
+      return "crossing";
+    case ReplanCause::Retry:
+      return "retry";
+    case ReplanCause::Reopened:
+      return "reopened";
+  }
+  return "unknown";
+}
+
 namespace {
 using Clock = std::chrono::steady_clock;
 
@@ -107,7 +125,7 @@ const PlanResult& Navigator::setGoal(const Pose2& goal, const Pose2& pose, doubl
   pose_ = pose;
   follower_.reset();
   no_path_since_ = -1.0;
-  tryPlan(pose, t, "initial");
+  tryPlan(pose, t, ReplanCause::Initial);
   return last_plan_;
 }
 
@@ -160,7 +178,7 @@ void Navigator::applyChanges(const std::vector<MapChange>& changes, bool site) {
   if ((state_ == NavState::Driving || state_ == NavState::Yielding) && follower_ &&
       routeBlocked(added)) {
     state_ = NavState::Planning;
-    plan_reason_ = "blocked";
+    plan_cause_ = ReplanCause::Blocked;
   }
 }
 
@@ -215,7 +233,7 @@ bool Navigator::parkMovers(const std::vector<MoverState>& movers, const Estimate
   applyChanges(park, false);
   // Whether or not the box blocks the route: the plan and its follower must know of it.
   state_ = NavState::Planning;
-  plan_reason_ = "parked_mover";
+  plan_cause_ = ReplanCause::ParkedMover;
   return true;
 }
 
@@ -268,7 +286,7 @@ void Navigator::chooseCrossings(double t, const Pose2& machine) {
   }
   if (changes.empty()) return;
   applyChanges(changes, false);
-  if (state_ == NavState::Planning) plan_reason_ = "crossing";
+  if (state_ == NavState::Planning) plan_cause_ = ReplanCause::Crossing;
 }
 
 std::vector<MoverPath> Navigator::occupantsOf(const Mover& lane) const {
@@ -324,7 +342,7 @@ void Navigator::checkExposure(double t) {
   if (changes.empty()) return;
   applyChanges(changes, false);
   state_ = NavState::Planning;
-  plan_reason_ = "crossing";
+  plan_cause_ = ReplanCause::Crossing;
 }
 
 double Navigator::crossingEndMargin() const {
@@ -403,7 +421,7 @@ void Navigator::avoidCrossing(const NavigatorInput& in, const MachineOnPlan& mac
   if (go) return;
   nextCrossings(mover);
   state_ = NavState::Planning;
-  plan_reason_ = "crossing";
+  plan_cause_ = ReplanCause::Crossing;
   decision_ = GuardDecision{};  // the plan is made standing; the guard looks at the new one
 }
 
@@ -523,12 +541,12 @@ void Navigator::lookAtMovers(const NavigatorInput& in) {
   }
 }
 
-bool Navigator::tryPlan(const Pose2& pose, double t, const std::string& reason) {
+bool Navigator::tryPlan(const Pose2& pose, double t, ReplanCause cause) {
   // No replan storms: at most max_replans_per_min in any 60 s.
   replan_times_.erase(std::remove_if(replan_times_.begin(), replan_times_.end(),
                                      [&](double x) { return x <= t - 60.0; }),
                       replan_times_.end());
-  if (reason != "initial" && config_.max_replans_per_min > 0 &&
+  if (cause != ReplanCause::Initial && config_.max_replans_per_min > 0 &&
       static_cast<int>(replan_times_.size()) >= config_.max_replans_per_min) {
     state_ = NavState::Waiting;
     next_retry_ = replan_times_.front() + 60.0;
@@ -542,11 +560,10 @@ bool Navigator::tryPlan(const Pose2& pose, double t, const std::string& reason) 
   // The wide route first (the clearance the uncertainty rule will need), then the ordinary one;
   // with each, around a change, first a detour back onto the old plan past it, the rest of the
   // old plan kept, else a plan to the goal.
-  const std::vector<Trajectory> tails =
-      reason == "blocked" || reason == "parked_mover" ? rejoinTails() : std::vector<Trajectory>{};
+  const bool narrowed = cause == ReplanCause::Blocked || cause == ReplanCause::ParkedMover;
+  const std::vector<Trajectory> tails = narrowed ? rejoinTails() : std::vector<Trajectory>{};
   // An obstacle that appeared cannot open a wide route the last plan could not have: after an
   // ordinary plan, a blocked route is replanned with the ordinary planner only.
-  const bool narrowed = reason == "blocked" || reason == "parked_mover";
   const Planner* wide = wide_planner_ && (plan_wide_ || !narrowed) ? &*wide_planner_ : nullptr;
   for (const Planner* p : {wide, static_cast<const Planner*>(&*planner_)}) {
     if (!p) continue;
@@ -559,7 +576,7 @@ bool Navigator::tryPlan(const Pose2& pose, double t, const std::string& reason) 
     // route is taken.
     QueryOptions options;
     // (A crossing is chosen standing, before the machine drives on: the whole budget.)
-    if (p == wide && reason != "initial" && reason != "crossing" &&
+    if (p == wide && cause != ReplanCause::Initial && cause != ReplanCause::Crossing &&
         config_.wide_replan_budget_s > 0.0) {
       const auto until =
           Clock::now() + std::chrono::duration_cast<Clock::duration>(
@@ -572,7 +589,7 @@ bool Navigator::tryPlan(const Pose2& pose, double t, const std::string& reason) 
   blocked_segment_ = -1;  // used up
   ReplanRecord rec;
   rec.t = t;
-  rec.reason = reason;
+  rec.cause = cause;
   rec.planning_time_ms = map_update_ms_ + msSince(t0);
   rec.ok = static_cast<bool>(last_plan_);
   rec.rejoined = rejoined;
@@ -659,7 +676,7 @@ bool Navigator::yieldToMovers(const NavigatorInput& in, double dt) {
 void Navigator::standStep(const NavigatorInput& in, bool standing, double dt) {
   if (state_ == NavState::Planning) {
     // Brake to a stop, then plan from where the machine stands (it stops before any gear change).
-    if (standing) tryPlan(in.estimate.pose, in.t, plan_reason_);
+    if (standing) tryPlan(in.estimate.pose, in.t, plan_cause_);
     return;
   }
   // Waiting for a plan.
@@ -667,7 +684,7 @@ void Navigator::standStep(const NavigatorInput& in, bool standing, double dt) {
   if (no_path_since_ >= 0.0 && in.t - no_path_since_ >= config_.blocked_after_s) {
     state_ = NavState::Blocked;
   } else if (standing && (in.t >= next_retry_ || reopened_)) {
-    tryPlan(in.estimate.pose, in.t, reopened_ ? "reopened" : "retry");
+    tryPlan(in.estimate.pose, in.t, reopened_ ? ReplanCause::Reopened : ReplanCause::Retry);
   }
 }
 

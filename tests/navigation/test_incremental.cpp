@@ -106,7 +106,7 @@ TEST(IncrementalPreparation, NavigatorAbsorbsChangesWithoutRebuilding) {
   in.changes.push_back(MapChange{0, SiteBox{ahead.x, ahead.y, ahead.yaw, 8.0, 8.0}, true});
   nav.step(in);  // standing: the blocked route is replanned at once
   ASSERT_EQ(nav.replans().size(), 2u);
-  EXPECT_EQ(nav.replans().back().reason, "blocked");
+  EXPECT_EQ(nav.replans().back().cause, ReplanCause::Blocked);
   EXPECT_GT(nav.mapUpdateTime(), 0.0);
   // The navigator's checker is the one of the map as known now.
   GridMap expect = original;

@@ -82,7 +82,7 @@ TEST(Navigation, APileDroppedOnTheRouteIsDrivenAround) {
   EXPECT_GE(r.replans, 1);
   EXPECT_EQ(r.events_seen, 1);
   ASSERT_FALSE(r.replan_records.empty());
-  EXPECT_EQ(r.replan_records.front().reason, "blocked");
+  EXPECT_EQ(r.replan_records.front().cause, ReplanCause::Blocked);
   EXPECT_TRUE(r.replan_records.back().ok);
   EXPECT_GT(r.min_clearance_m, 0.0);  // against the pile too
   EXPECT_GE(r.plans.size(), 2u);
@@ -112,8 +112,18 @@ TEST(Navigation, APassageClosedAndReopenedIsWaitedFor) {
   EXPECT_EQ(r.events_seen, 2);
   EXPECT_GT(r.wait_s, 10.0);
   ASSERT_FALSE(r.replan_records.empty());
-  EXPECT_EQ(r.replan_records.back().reason, "reopened");
+  EXPECT_EQ(r.replan_records.back().cause, ReplanCause::Reopened);
   EXPECT_TRUE(r.replan_records.back().ok);
+}
+
+/// The causes as result.json's replan_records[].reason and the MCAP /events spell them.
+TEST(Navigation, ReplanCausesKeepTheirResultNames) {
+  EXPECT_STREQ(toString(ReplanCause::Initial), "initial");
+  EXPECT_STREQ(toString(ReplanCause::Blocked), "blocked");
+  EXPECT_STREQ(toString(ReplanCause::ParkedMover), "parked_mover");
+  EXPECT_STREQ(toString(ReplanCause::Crossing), "crossing");
+  EXPECT_STREQ(toString(ReplanCause::Retry), "retry");
+  EXPECT_STREQ(toString(ReplanCause::Reopened), "reopened");
 }
 
 /// Whatever a run did, it never touched anything: no collision record, no tick of overlap with a
@@ -166,8 +176,8 @@ TEST(Navigation, AMoverParkedBesideTheRouteIsTakenIntoTheMapAndDrivenAround) {
   EXPECT_EQ(r.status, SimStatus::Reached) << r.message;
   ASSERT_FALSE(r.replan_records.empty());
   // Planned around: as a parked truck, or as a lane whose crossing is chosen.
-  const std::string why = r.replan_records.front().reason;
-  EXPECT_TRUE(why == "parked_mover" || why == "crossing") << why;
+  const ReplanCause why = r.replan_records.front().cause;
+  EXPECT_TRUE(why == ReplanCause::ParkedMover || why == ReplanCause::Crossing) << toString(why);
   expectNoContact(r);
 
   // Neither: the truck stays in the way, blocked after known_plan_wait_s.

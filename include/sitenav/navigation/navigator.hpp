@@ -37,6 +37,18 @@ inline bool isFinal(NavState s) {
   return s == NavState::Reached || s == NavState::Blocked || s == NavState::Stopped;
 }
 
+/// Why the Navigator plans (result.json replan_records[].reason, as toString gives it).
+enum class ReplanCause {
+  Initial,      ///< the first plan, to the goal just set
+  Blocked,      ///< a change blocked the route
+  ParkedMover,  ///< movers standing in the way were taken into the map
+  Crossing,     ///< a lane's crossing was chosen or given up
+  Retry,        ///< no path before: tried again after replan_retry_s
+  Reopened,     ///< a box went while there was no path
+};
+/// "initial" | "blocked" | "parked_mover" | "crossing" | "retry" | "reopened".
+const char* toString(ReplanCause c);
+
 /// Defaults in this one place (docs/NAVIGATION.md, "Parameters").
 struct NavigatorConfig {
   double replan_retry_s = 5.0;     ///< [s] without a path: plan again this often
@@ -116,9 +128,8 @@ struct NavigatorOutput {
 
 /// One replan: when, why, and what it cost.
 struct ReplanRecord {
-  double t = 0.0;  ///< [s]
-  std::string
-      reason;  ///< "blocked" (a change blocked the route) | "parked_mover" | "retry" | "reopened"
+  double t = 0.0;                            ///< [s]
+  ReplanCause cause = ReplanCause::Initial;  ///< why (result.json `reason`: toString(cause))
   double planning_time_ms = 0.0;  ///< [ms] map update (since the change) + planning, wall clock
   bool ok = false;                ///< a verified plan came out
   bool rejoined = false;          ///< a detour back onto the old plan, whose rest it keeps
@@ -230,7 +241,7 @@ class Navigator {
   MachineOnPlan machineOnPlan(const NavigatorInput& in) const;
   /// The guard's look: drive on or hold; opens and closes yield records.
   void lookAtMovers(const NavigatorInput& in);
-  bool tryPlan(const Pose2& pose, double t, const std::string& reason);
+  bool tryPlan(const Pose2& pose, double t, ReplanCause cause);
   Command brake() const;
   /// Yielding (the follower not stepped): the progress along the segment from the estimate.
   void trackWhileYielding(const Estimate& estimate);
@@ -284,12 +295,12 @@ class Navigator {
   std::vector<LaneChoice> lanes_;
   std::vector<SiteBox> avoided_;  ///< every stretch taken in (pictures)
   int events_seen_ = 0;
-  double remaining_ = 0.0;               ///< [m] the follower's distance to its segment's end
-  std::vector<int> parked_;              ///< ids of the movers the map holds as obstacles
-  std::string plan_reason_ = "blocked";  ///< why the Planning state plans
-  bool plan_wide_ = false;               ///< the plan driven now is a wide-route one
-  int blocked_segment_ = -1;             ///< the last blocked pose of the plan: segment (-1: none)
-  double blocked_s_ = 0.0;               ///< [m] and arc length in it
+  double remaining_ = 0.0;   ///< [m] the follower's distance to its segment's end
+  std::vector<int> parked_;  ///< ids of the movers the map holds as obstacles
+  ReplanCause plan_cause_ = ReplanCause::Blocked;  ///< why the Planning state plans
+  bool plan_wide_ = false;                         ///< the plan driven now is a wide-route one
+  int blocked_segment_ = -1;  ///< the last blocked pose of the plan: segment (-1: none)
+  double blocked_s_ = 0.0;    ///< [m] and arc length in it
   double last_steering_ = 0.0;
   Gear last_gear_ = Gear::Forward;
   int corrections_ = 0;            ///< of followers replaced by a replan
