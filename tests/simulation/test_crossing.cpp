@@ -5,6 +5,7 @@
 
 #include <memory>
 
+#include "live_problem.hpp"
 #include "sitenav/navigation/crossing_scenarios.hpp"
 #include "sitenav/simulation/navigation_sim.hpp"
 
@@ -12,17 +13,7 @@ using namespace sitenav;
 
 namespace {
 
-NavigationProblem problemOf(const LiveScenario& s, bool known) {
-  NavigationProblem p;
-  p.map = std::make_shared<const GridMap>(s.map);
-  p.start = s.start;
-  p.goal = s.goal;
-  applyVehicleMargins(p.vehicle, p.planner, p.trajectory);
-  p.planner.time_budget_s = 30.0;  // planning is tested, not the deadline
-  p.dynamics = s.dynamics;
-  for (Mover& m : p.dynamics.movers) m.plan_known = known;
-  return p;
-}
+using testing_support::problemOf;
 
 /// [m] the smallest distance between the true footprint of the trace and a truck, recomputed from
 /// the trucks' own paths at every trace row (every controller tick).

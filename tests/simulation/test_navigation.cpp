@@ -4,6 +4,7 @@
 
 #include <memory>
 
+#include "live_problem.hpp"
 #include "sitenav/navigation/live_scenarios.hpp"
 #include "sitenav/simulation/navigation_sim.hpp"
 
@@ -212,14 +213,7 @@ void expectFamily(LiveFamily f, LocalizationMode mode) {
     for (const bool known : {true, false}) {
       const LiveScenario s = generateLiveScenario(f, seed);
       if (!known && s.dynamics.movers.empty()) continue;
-      NavigationProblem p;
-      p.map = std::make_shared<const GridMap>(s.map);
-      p.start = s.start;
-      p.goal = s.goal;
-      applyVehicleMargins(p.vehicle, p.planner, p.trajectory);
-      p.planner.time_budget_s = 30.0;  // planning is tested, not the deadline
-      p.dynamics = s.dynamics;
-      for (Mover& m : p.dynamics.movers) m.plan_known = known;
+      NavigationProblem p = testing_support::problemOf(s, known);
       SimulationConfig c = config(900.0);
       c.localization = mode;
       c.seed = seed;
