@@ -98,7 +98,7 @@ void BM_MonteCarloLongDrive100(benchmark::State& state) {
   const std::string name = state.range(0) == 0 ? "fig18_passages_gps5_ekf" : "fig18_passages_gps5";
   const io::Scenario sc =
       io::loadScenario(std::string(SITENAV_SOURCE_DIR) + "/scenarios/paper/" + name + ".yaml");
-  const io::PreparedScenario prepared = io::prepareScenario(sc);
+  const PreparedRun prepared = io::prepareScenario(sc);
   if (!prepared.plan) {
     state.SkipWithError("planning failed");
     return;

@@ -30,8 +30,8 @@
 #include "sitenav/io/plan_json.hpp"
 #include "sitenav/io/result_json.hpp"
 #include "sitenav/io/scenario_io.hpp"
-#include "sitenav/io/scenario_run.hpp"
 #include "sitenav/planning/planner.hpp"
+#include "sitenav/simulation/run_setup.hpp"
 
 namespace py = pybind11;
 using namespace sitenav;
@@ -234,7 +234,7 @@ io::Scenario scenarioOf(const Pose2& start, const Pose2& goal, const SimulatePar
 /// What a single run's log needs (SimulationResult.to_mcap).
 struct RunLog {
   io::Scenario scenario;
-  io::PreparedScenario prepared;
+  PreparedRun prepared;
   SimResult run;
 };
 
@@ -268,16 +268,15 @@ py::object driveToPython(io::Scenario sc, std::optional<GridMap> map, long long 
   {
     py::gil_scoped_release release;
     if (seed) sc.simulation.seed = *seed;
-    io::PreparedScenario prepared =
-        map ? io::prepareScenario(sc, std::move(*map)) : io::prepareScenario(sc);
+    PreparedRun prepared = map ? io::prepareScenario(sc, std::move(*map)) : io::prepareScenario(sc);
     if (runs > 1 && prepared.plan) {
       MonteCarloConfig mc;
       mc.runs = static_cast<int>(runs);
       mc.seed = sc.simulation.seed;
       mc.threads = threads;
-      j = io::monteCarloJson(io::driveScenarioRuns(sc, prepared, mc), mc.seed);
+      j = io::monteCarloJson(driveRuns(sc, prepared, mc), mc.seed);
     } else {
-      SimResult one = io::driveScenario(sc, prepared);
+      SimResult one = driveRun(sc, prepared);
       j = io::resultJson(one, false);
       log = std::make_shared<RunLog>(RunLog{std::move(sc), std::move(prepared), std::move(one)});
     }

@@ -177,7 +177,7 @@ int main(int argc, char** argv) {
         io::Scenario sc = scenarioFor(tmpl, tmpl_path, m);
         if (time_budget > 0.0) sc.planner.time_budget_s = time_budget;
         if (!dump_dir.empty()) dumpScenario(dump_dir, name + "_" + std::to_string(seed), tmpl, m);
-        const io::PreparedScenario p = io::prepareScenario(sc, m.map);
+        const PreparedRun p = io::prepareScenario(sc, m.map);
         ++t.manoeuvres;
         if (!p.plan) {
           ++t.no_plan;

@@ -64,7 +64,7 @@ Outcome runJob(const Job& job, bool baseline) {
   io::Scenario sc = io::parseScenario(tools::liveScenarioText(*job.tmpl, site, "generated.grid"),
                                       job.tmpl_path, ".");
   sc.planner.time_budget_s = std::max(sc.planner.time_budget_s, 1.0);
-  const io::PreparedScenario prep = io::prepareScenario(sc, site.map);
+  const PreparedRun prep = io::prepareScenario(sc, site.map);
   SimulationConfig cfg = sc.simulation;
   cfg.seed = mixSeed(sc.simulation.seed, job.seed);
   cfg.record_trace = false;

@@ -152,7 +152,7 @@ int main(int argc, char** argv) {
         p.trajectory = sc.trajectory;
         p.controller = sc.controller;
         p.navigator = sc.navigation;
-        p.navigator.route_clearance_m = io::uncertaintyClearance(sc);
+        p.navigator.route_clearance_m = routeClearance(sc);
         p.dynamics = sc.dynamics;
         MonteCarloConfig mc;
         mc.runs = runs;

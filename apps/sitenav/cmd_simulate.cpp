@@ -24,11 +24,11 @@
 #include "sitenav/io/monte_carlo_json.hpp"
 #include "sitenav/io/result_json.hpp"
 #include "sitenav/io/scenario_io.hpp"
-#include "sitenav/io/scenario_run.hpp"
 #include "sitenav/planning/planner.hpp"
 #include "sitenav/planning/planning_map.hpp"
 #include "sitenav/render/canvas.hpp"
 #include "sitenav/simulation/monte_carlo.hpp"
+#include "sitenav/simulation/run_setup.hpp"
 #include "sitenav/simulation/simulator.hpp"
 
 namespace sitenav::cli {
@@ -226,7 +226,7 @@ int runSimulate(const SimulateOptions& opt) {
     throw InputError("--mcap", "logs one run: give --runs 1 (or leave --runs out)");
   io::Scenario sc = io::loadScenario(opt.scenario);
   if (opt.seed_given) sc.simulation.seed = opt.seed;
-  io::PreparedScenario prepared = io::prepareScenario(sc);
+  PreparedRun prepared = io::prepareScenario(sc);
   const PlanResult& plan = prepared.plan;
 
   if (opt.runs > 1) {
@@ -244,7 +244,7 @@ int runSimulate(const SimulateOptions& opt) {
     auto progress =
         std::make_shared<ProgressReporter>(stderr, isatty(2) == 1, "sitenav simulate", "runs");
     mc.progress = [progress](int done, int total) { progress->update(done, total); };
-    const MonteCarloResult res = io::driveScenarioRuns(sc, prepared, mc);
+    const MonteCarloResult res = driveRuns(sc, prepared, mc);
     if (!opt.output.empty()) io::writeMonteCarloJson(opt.output, res, mc.seed);
     const MonteCarloSummary& s = res.summary;
     if (!opt.image.empty()) {
@@ -265,7 +265,7 @@ int runSimulate(const SimulateOptions& opt) {
     return s.reached == s.runs ? 0 : 1;
   }
 
-  const SimResult r = io::driveScenario(sc, prepared, !opt.image.empty());
+  const SimResult r = driveRun(sc, prepared, !opt.image.empty());
   if (!opt.output.empty()) io::writeResultJson(opt.output, r, true);
   if (!opt.mcap.empty()) io::writeRunMcap(opt.mcap, sc, prepared, r);
   if (!opt.image.empty())

@@ -235,7 +235,7 @@ void writePlanMcap(const std::string& path, const PlanningMap& site, const PlanR
   log.finish();
 }
 
-void writeRunMcap(const std::string& path, const Scenario& sc, const PreparedScenario& prepared,
+void writeRunMcap(const std::string& path, const Scenario& sc, const PreparedRun& prepared,
                   const SimResult& run) {
   if (run.trace.empty() && run.status != SimStatus::NoPath)
     throw InputError(path, "the run has no trace to log (one run with its trace only)");

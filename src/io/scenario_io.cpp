@@ -408,20 +408,7 @@ Scenario loadScenario(const std::string& path) {
   return parseScenario(text, path, parent.empty() ? std::string(".") : parent.string());
 }
 
-double uncertaintyClearance(const Scenario& sc) {
-  const ControllerConfig& c = sc.controller;
-  if (sc.simulation.localization == LocalizationMode::Exact || !(c.uncertainty_k > 0.0)) return 0.0;
-  const SensorConfig& s = sc.simulation.sensors;
-  const GnssQualityNoise n = s.gnssNoise(s.gnss.enabled ? s.gnss.nominal : GnssQuality::Single);
-  // A correlated error does not average away; white fixes do, over the hold at the segment
-  // start (ControllerConfig::uncertainty_start_hold_s): sigma / sqrt(the fixes of that hold).
-  const double fixes = std::max(1.0, s.gps_rate_hz * c.uncertainty_start_hold_s);
-  const double sigma = n.correlation_time_s > 0.0 ? n.sigma_m : n.sigma_m / std::sqrt(fixes);
-  const double r = sc.vehicle.footprintRadius();
-  return c.uncertainty_k * (sigma + r * deg2rad(s.imu_yaw_sigma_deg)) + c.uncertainty_clearance_m;
-}
-
-PreparedScenario prepareScenario(const Scenario& sc) {
+PreparedRun prepareScenario(const Scenario& sc) {
   GridMap map;
   try {
     map = loadMap(sc.map_path);
@@ -432,60 +419,14 @@ PreparedScenario prepareScenario(const Scenario& sc) {
   return prepareScenario(sc, std::move(map));
 }
 
-PreparedScenario prepareScenario(const Scenario& sc, GridMap map) {
-  PreparedScenario out;
+PreparedRun prepareScenario(const Scenario& sc, GridMap map) {
   requireOnMap(map, sc.start.position(), sc.source + ": start", sc.map_path);
   requireOnMap(map, sc.goal.position(), sc.source + ": goal", sc.map_path);
   try {
-    out.planning_map = std::make_shared<const PlanningMap>(std::move(map), sc.vehicle, sc.planner);
+    return prepareRun(sc, std::move(map));
   } catch (const std::invalid_argument& e) {
     throw InputError(sc.source, std::string("planner: ") + e.what());
   }
-  const double wide = uncertaintyClearance(sc);
-  if (wide > sc.trajectory.requiredClearance(sc.vehicle)) {
-    // The planner uses the uncertainty too: first a route whose footprint keeps the clearance
-    // the follower will need (k sigma of a correlated receiver error does not average away), on
-    // a map grown by it; the ordinary route when there is none (the follower then waits where
-    // it does not fit, or stops uncertain).
-    PlannerConfig pc = sc.planner;
-    pc.safety_margin = std::max(pc.safetyMargin(sc.vehicle), wide);
-    TrajectoryConfig tc = sc.trajectory;
-    tc.required_clearance_m = wide;
-    try {
-      auto wide_map =
-          std::make_shared<const PlanningMap>(out.planning_map->original(), sc.vehicle, pc);
-      PlanResult r = Planner(wide_map, pc, tc).plan(sc.start, sc.goal);
-      if (r) out.plan = std::move(r);
-    } catch (const std::invalid_argument&) {
-      // A growth the planner refuses (too large for the map): keep the ordinary route.
-    }
-    out.uncertainty_clearance_m = wide;
-  }
-  if (!out.plan)
-    out.plan = Planner(out.planning_map, sc.planner, sc.trajectory).plan(sc.start, sc.goal);
-  SimulationProblem& p = out.problem;
-  p.checker = std::make_shared<const FootprintChecker>(out.planning_map->original(), sc.vehicle);
-  p.trajectory = out.plan.trajectory;
-  p.start = sc.start;
-  p.goal = sc.goal;
-  p.vehicle = sc.vehicle;
-  p.controller = sc.controller;
-  p.planning_time_ms = out.plan.stats.planning_time_ms;
-  if (!sc.dynamics.empty()) {
-    auto nav = std::make_shared<NavigationProblem>();
-    nav->map = std::make_shared<const GridMap>(out.planning_map->original());
-    nav->start = sc.start;
-    nav->goal = sc.goal;
-    nav->vehicle = sc.vehicle;
-    nav->planner = sc.planner;
-    nav->trajectory = sc.trajectory;
-    nav->controller = sc.controller;
-    nav->navigator = sc.navigation;
-    nav->navigator.route_clearance_m = std::max(nav->navigator.route_clearance_m, wide);
-    nav->dynamics = sc.dynamics;
-    out.navigation = std::move(nav);
-  }
-  return out;
 }
 
 }  // namespace sitenav::io

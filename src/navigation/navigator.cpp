@@ -104,20 +104,8 @@ Navigator::Navigator(const GridMap& site, const VehicleParams& vehicle,
   // change later redoes them only where it reaches.
   auto checker = std::make_shared<const FootprintChecker>(map_, vehicle_, config_.field_cap_m);
   site_checker_ = checker;
-  planner_.emplace(std::make_shared<const PlanningMap>(map_, vehicle_, planner_config_),
-                   planner_config_, trajectory_config_, checker);
-  if (config_.route_clearance_m > planner_->requiredClearance()) {
-    PlannerConfig wide = planner_config_;
-    TrajectoryConfig wide_trajectory = trajectory_config_;
-    wide.safety_margin = std::max(wide.safetyMargin(vehicle_), config_.route_clearance_m);
-    wide_trajectory.required_clearance_m = config_.route_clearance_m;
-    try {
-      wide_planner_.emplace(std::make_shared<const PlanningMap>(map_, vehicle_, wide), wide,
-                            wide_trajectory, checker);
-    } catch (const std::invalid_argument&) {
-      // A growth the planner refuses (too large for the map): ordinary routes only.
-    }
-  }
+  route_.emplace(std::make_shared<const PlanningMap>(map_, vehicle_, planner_config_),
+                 planner_config_, trajectory_config_, config_.route_clearance_m, checker);
 }
 
 const PlanResult& Navigator::setGoal(const Pose2& goal, const Pose2& pose, double t) {
@@ -163,10 +151,7 @@ void Navigator::applyChanges(const std::vector<MapChange>& changes, bool site) {
   // change reaches.
   if (!changed.empty()) {
     // One checker for both planners, updated once.
-    auto checker =
-        std::make_shared<const FootprintChecker>(planner_->checker().withChanges(map_, changed));
-    planner_ = planner_->withChanges(map_, changed, checker);
-    if (wide_planner_) wide_planner_ = wide_planner_->withChanges(map_, changed, checker);
+    route_ = route_->withChanges(map_, changed);
   }
   // The follower keeps its clearance to the site, not to the navigator's crossing boxes.
   if (!site_changed.empty())
@@ -439,7 +424,7 @@ bool Navigator::routeBlocked(const std::vector<SiteBox>& added) {
                [&](const Pose2& p, int seg, double s) {
                  bool near = false;
                  for (const auto& [c, r] : zones) near = near || (p.position() - c).norm() <= r;
-                 if (near && planner_->checker().clearanceAbove(p, need, 10.0) < need) {
+                 if (near && route_->ordinary().checker().clearanceAbove(p, need, 10.0) < need) {
                    blocked_segment_ = seg;
                    blocked_s_ = s;
                  }
@@ -473,8 +458,8 @@ std::vector<Trajectory> Navigator::rejoinTails() const {
   return out;
 }
 
-bool Navigator::rejoin(const Planner& planner, const Pose2& pose,
-                       const std::vector<Trajectory>& tails) {
+std::optional<PlanResult> Navigator::rejoin(const Planner& planner, const Pose2& pose,
+                                            const std::vector<Trajectory>& tails) const {
   // The lattice alone tries each rejoin pose (quick; the next pose when one is a lattice dead
   // end). The slower strategies are left to the plan to the goal, which needs no rejoin pose.
   QueryOptions quick;
@@ -488,11 +473,10 @@ bool Navigator::rejoin(const Planner& planner, const Pose2& pose,
       std::vector<TrajectorySegment> segs = part.trajectory.segments();
       segs.insert(segs.end(), tail.segments().begin(), tail.segments().end());
       part.trajectory = Trajectory(std::move(segs));
-      last_plan_ = std::move(part);
-      return true;
+      return part;
     }
   }
-  return false;
+  return std::nullopt;
 }
 
 double Navigator::yieldLimit(int mover) const {
@@ -556,36 +540,25 @@ bool Navigator::tryPlan(const Pose2& pose, double t, ReplanCause cause) {
   replan_times_.push_back(t);
   const auto t0 = Clock::now();
   last_plan_ = PlanResult{};
-  bool rejoined = false;
   // The wide route first (the clearance the uncertainty rule will need), then the ordinary one;
   // with each, around a change, first a detour back onto the old plan past it, the rest of the
   // old plan kept, else a plan to the goal.
   const bool narrowed = cause == ReplanCause::Blocked || cause == ReplanCause::ParkedMover;
   const std::vector<Trajectory> tails = narrowed ? rejoinTails() : std::vector<Trajectory>{};
+  RouteOptions options;
   // An obstacle that appeared cannot open a wide route the last plan could not have: after an
   // ordinary plan, a blocked route is replanned with the ordinary planner only.
-  const Planner* wide = wide_planner_ && (plan_wide_ || !narrowed) ? &*wide_planner_ : nullptr;
-  for (const Planner* p : {wide, static_cast<const Planner*>(&*planner_)}) {
-    if (!p) continue;
-    plan_wide_ = p == wide;
-    if (rejoin(*p, pose, tails)) {
-      rejoined = true;
-      break;
-    }
-    // The wide route is a preference: on a replan, not found within its budget, the ordinary
-    // route is taken.
-    QueryOptions options;
-    // (A crossing is chosen standing, before the machine drives on: the whole budget.)
-    if (p == wide && cause != ReplanCause::Initial && cause != ReplanCause::Crossing &&
-        config_.wide_replan_budget_s > 0.0) {
-      const auto until =
-          Clock::now() + std::chrono::duration_cast<Clock::duration>(
-                             std::chrono::duration<double>(config_.wide_replan_budget_s));
-      options.cancel = [until] { return Clock::now() >= until; };
-    }
-    last_plan_ = p->plan(pose, goal_, options);
-    if (last_plan_) break;
-  }
+  options.wide = plan_wide_ || !narrowed;
+  // The wide route is a preference: on a replan, not found within its budget, the ordinary
+  // route is taken. (A crossing is chosen standing, before the machine drives on: the whole
+  // budget.)
+  if (cause != ReplanCause::Initial && cause != ReplanCause::Crossing)
+    options.wide_budget_s = config_.wide_replan_budget_s;
+  if (!tails.empty()) options.before = [&](const Planner& p) { return rejoin(p, pose, tails); };
+  RoutePlan route = route_->plan(pose, goal_, options);
+  plan_wide_ = route.wide;
+  last_plan_ = std::move(route.result);
+  const bool rejoined = route.from_before;
   blocked_segment_ = -1;  // used up
   ReplanRecord rec;
   rec.t = t;

@@ -19,7 +19,7 @@ MonteCarloSummary longDrive(const char* scenario, bool settle) {
   io::Scenario sc =
       io::loadScenario((test::sourceDir() / "scenarios" / "paper" / scenario).string());
   sc.controller.settle = settle;
-  const io::PreparedScenario p = io::prepareScenario(sc);
+  const PreparedRun p = io::prepareScenario(sc);
   EXPECT_TRUE(static_cast<bool>(p.plan)) << scenario;
   MonteCarloConfig mc;
   mc.runs = 60;

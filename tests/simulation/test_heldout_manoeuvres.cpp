@@ -28,7 +28,7 @@ std::vector<SimResult> drive(ManoeuvreFamily f, std::uint64_t seed, const std::s
                              int runs) {
   const Manoeuvre m = generateManoeuvre(f, seed);
   const io::Scenario sc = scenarioFor(m, loc);
-  const io::PreparedScenario p = io::prepareScenario(sc, m.map);
+  const PreparedRun p = io::prepareScenario(sc, m.map);
   EXPECT_TRUE(static_cast<bool>(p.plan)) << toString(f) << " " << seed << ": " << p.plan.message;
   if (!p.plan) return {};
   MonteCarloConfig mc;

@@ -53,7 +53,7 @@ TEST_P(PaperScenario, ReachesTheTargetOnTheMark) {
   const auto path = (test::sourceDir() / "scenarios" / "paper" / GetParam().file).string();
   const io::Scenario sc = io::loadScenario(path);
   ASSERT_EQ(sc.simulation.localization, LocalizationMode::Exact);
-  const io::PreparedScenario prepared = io::prepareScenario(sc);
+  const PreparedRun prepared = io::prepareScenario(sc);
   const PlanResult& plan = prepared.plan;
   ASSERT_TRUE(plan) << toString(plan.status) << ": " << plan.message;
   const SimulationProblem& p = prepared.problem;

@@ -32,8 +32,8 @@ void writePlanMcap(const std::string& path, const PlanningMap& site, const PlanR
 /// One simulated run of a prepared scenario (with its trace, estimates and covariances): every
 /// topic. \throws InputError naming `path` when it cannot be written, or when the run has no
 /// trace (a Monte Carlo run).
-void writeRunMcap(const std::string& path, const Scenario& scenario,
-                  const PreparedScenario& prepared, const SimResult& run);
+void writeRunMcap(const std::string& path, const Scenario& scenario, const PreparedRun& prepared,
+                  const SimResult& run);
 
 /// The Foxglove schema name and JSON Schema text of each topic (for tests and tools).
 struct FoxgloveTopic {

@@ -16,6 +16,7 @@
 #include "sitenav/navigation/site_changes.hpp"
 #include "sitenav/planning/planner.hpp"
 #include "sitenav/planning/planning_map.hpp"
+#include "sitenav/planning/route_planner.hpp"
 #include "sitenav/tracking/path_follower.hpp"
 #include "sitenav/trajectory/footprint_checker.hpp"
 
@@ -76,7 +77,7 @@ struct NavigatorConfig {
   double monitor_spacing_m = 0.5;  ///< [m] poses of the remaining trajectory checked
   /// [m] > the trajectory's required clearance: every plan is first made with this clearance
   /// (safety margin and required clearance), the ordinary route when there is none — what the
-  /// follower's uncertainty rule will need (io::uncertaintyClearance). 0: ordinary routes only.
+  /// follower's uncertainty rule will need (routeClearance). 0: ordinary routes only.
   double route_clearance_m = 0.0;
   /// [s] a replan's wide route (route_clearance_m) gets at most this of the planner's
   /// time_budget_s; the ordinary route follows when it finds none in time (the first plan gets
@@ -195,8 +196,9 @@ class Navigator {
   /// The old plan past the blocked part, from each candidate rejoin pose on, in order (empty:
   /// none; not yet verified on the map as known now).
   std::vector<Trajectory> rejoinTails() const;
-  /// A detour with `planner` from `pose` onto one of the tails, the tail appended, as last_plan_.
-  bool rejoin(const Planner& planner, const Pose2& pose, const std::vector<Trajectory>& tails);
+  /// A detour with `planner` from `pose` onto one of the tails, the tail appended.
+  std::optional<PlanResult> rejoin(const Planner& planner, const Pose2& pose,
+                                   const std::vector<Trajectory>& tails) const;
   /// The lane of a mover with a published plan: its gaps, the crossing kept open (the rest of the
   /// lane is in the map) and the crossings given up.
   struct LaneChoice {
@@ -265,8 +267,8 @@ class Navigator {
   NavigatorConfig config_;
   // The site prepared as known now: the ordinary planner and the wide-route one (grown by
   // route_clearance_m; none when not wanted or refused), sharing one checker; updated in place of
-  // a rebuild on every change (Planner::withChanges).
-  std::optional<Planner> planner_, wide_planner_;
+  // a rebuild on every change (RoutePlanner::withChanges).
+  std::optional<RoutePlanner> route_;
   std::vector<std::pair<int, SiteBox>> boxes_;  ///< active added boxes
   std::unique_ptr<PathFollower> follower_;
   Pose2 goal_;
