@@ -1,7 +1,7 @@
 #pragma once
-// What both closed loops (simulate, simulateNavigation) tally while they run and how they fill
-// the result's final fields: one definition of each figure of result.json; and how both sense
-// (internal header).
+// What the closed loop (runClosedLoop: simulate, simulateNavigation) tallies while it runs and
+// how it fills the result's final fields: one definition of each figure of result.json; and how
+// it senses (internal header).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
