@@ -1,14 +1,12 @@
 #include "sitenav/simulation/monte_carlo.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
-#include <exception>
 #include <mutex>
 #include <stdexcept>
-#include <thread>
 
+#include "sitenav/core/parallel.hpp"
 #include "sitenav/simulation/sensor_sim.hpp"
 
 namespace sitenav {
@@ -17,38 +15,15 @@ std::vector<SimResult> runParallel(int n, int threads, const std::function<SimRe
                                    const MonteCarloProgress& progress) {
   if (n < 0) throw std::invalid_argument("runParallel: negative run count");
   std::vector<SimResult> results(static_cast<std::size_t>(n));
-  std::vector<std::exception_ptr> errors(static_cast<std::size_t>(n));
-  const int workers = std::max(1, std::min(threads, n));
-  std::atomic<int> next{0};
-  std::atomic<bool> failed{false};
   std::mutex progress_mutex;
   int done = 0;
-  auto work = [&] {
-    for (;;) {
-      const int i = next.fetch_add(1);
-      if (i >= n || failed.load()) return;
-      try {
-        results[static_cast<std::size_t>(i)] = run(i);
-      } catch (...) {
-        errors[static_cast<std::size_t>(i)] = std::current_exception();
-        failed.store(true);
-      }
-      if (progress) {
-        std::lock_guard<std::mutex> lock(progress_mutex);
-        progress(++done, n);
-      }
+  parallelFor(n, threads, [&](int i) {
+    results[static_cast<std::size_t>(i)] = run(i);
+    if (progress) {
+      std::lock_guard<std::mutex> lock(progress_mutex);
+      progress(++done, n);
     }
-  };
-  if (workers == 1) {
-    work();  // no thread for the common single-core / N = 1 case
-  } else {
-    std::vector<std::thread> pool;
-    pool.reserve(static_cast<std::size_t>(workers));
-    for (int w = 0; w < workers; ++w) pool.emplace_back(work);
-    for (auto& t : pool) t.join();
-  }
-  for (auto& e : errors)
-    if (e) std::rethrow_exception(e);
+  });
   return results;
 }
 
@@ -130,8 +105,7 @@ MonteCarloResult runSeeded(const Simulate& simulate_one, const SimulationConfig&
                            const MonteCarloConfig& mc) {
   if (mc.runs < 1) throw std::invalid_argument("runMonteCarlo: runs must be >= 1");
   if (mc.threads < 0) throw std::invalid_argument("runMonteCarlo: threads must be >= 0");
-  int threads = mc.threads;
-  if (threads == 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int threads = workerThreads(mc.threads);
   MonteCarloResult out;
   out.seeds.resize(static_cast<std::size_t>(mc.runs));
   for (int i = 0; i < mc.runs; ++i)
