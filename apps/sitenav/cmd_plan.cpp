@@ -7,9 +7,12 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <mutex>
+#include <optional>
 #include <stdexcept>
 
 #include "commands.hpp"
+#include "sitenav/core/parallel.hpp"
 #include "sitenav/io/config_io.hpp"
 #include "sitenav/io/error.hpp"
 #include "sitenav/io/foxglove_log.hpp"
@@ -26,7 +29,8 @@ namespace {
 
 struct PlanOptions {
   std::string map, start, goal, vehicle, config, output, image, queries, csv, time_budget, mcap;
-  bool cells = false;  ///< --start / --goal in map cells (column, row from the top)
+  std::optional<std::string> threads;  ///< --threads: batch workers (unset: every core)
+  bool cells = false;                  ///< --start / --goal in map cells (column, row from the top)
 };
 
 void drawPlan(const std::string& path, const PlanningMap& pm, const PlanResult& r,
@@ -134,6 +138,41 @@ Site prepareSite(const PlanOptions& o) {
   return site;
 }
 
+// Plans every query on `threads` workers sharing one planner (plan() is safe to call at once;
+// each call's planning time is its own wall time). A row is written as soon as it and every row
+// before it are done: the file is in query order, as one thread writes it. Returns the ok count.
+std::size_t planRows(const Planner& planner, const std::vector<io::PlanQuery>& queries, int threads,
+                     std::ostream& out) {
+  const bool progress = ::isatty(STDERR_FILENO) == 1;
+  const std::size_t n = queries.size();
+  std::vector<std::string> rows(n);
+  std::vector<char> done(n, 0);
+  std::size_t written = 0, ok = 0;
+  std::mutex mutex;  // rows, done, written, ok, `out` and stderr
+  parallelFor(static_cast<int>(n), threads, [&](int k) {
+    const auto i = static_cast<std::size_t>(k);
+    const PlanResult r = planner.plan(queries[i].start, queries[i].goal);
+    std::string row = io::planCsvRow(i, r);
+    const std::lock_guard<std::mutex> lock(mutex);
+    ok += r ? 1 : 0;
+    rows[i] = std::move(row);
+    done[i] = 1;
+    for (; written < n && done[written]; ++written) {
+      out << rows[written] << '\n';
+      std::string().swap(rows[written]);
+      if (progress) std::fprintf(stderr, "\r%zu/%zu queries", written + 1, n);
+    }
+  });
+  if (progress) std::fputc('\n', stderr);
+  return ok;
+}
+
+// `--threads N`: 1..256 workers; unset, every core.
+int batchThreads(const std::optional<std::string>& text) {
+  if (!text) return workerThreads(0);
+  return static_cast<int>(parseIntegerOption("--threads", *text, 1, 256));
+}
+
 // `--queries Q.csv --csv OUT.csv`: every query on the site prepared once, a row each.
 int runBatch(const PlanOptions& o) {
   requireOption("--csv", o.csv);
@@ -141,20 +180,13 @@ int runBatch(const PlanOptions& o) {
       !o.mcap.empty())
     throw InputError("--queries", "cannot be combined with --start, --goal, -o, --image or --mcap");
   if (o.cells) throw InputError("--cells", "goes with --start and --goal, not with --queries");
+  const int threads = batchThreads(o.threads);
   const std::vector<io::PlanQuery> queries = io::loadQueryCsv(o.queries);
   const Site site = prepareSite(o);
   std::ofstream out(o.csv);
   if (!out) throw InputError(o.csv, "cannot write file");
   out << io::planCsvHeader() << '\n';
-  const bool progress = ::isatty(STDERR_FILENO) == 1;
-  std::size_t ok = 0;
-  for (std::size_t i = 0; i < queries.size(); ++i) {
-    const PlanResult r = site.planner->plan(queries[i].start, queries[i].goal);
-    ok += r ? 1 : 0;
-    out << io::planCsvRow(i, r) << '\n';
-    if (progress) std::fprintf(stderr, "\r%zu/%zu queries", i + 1, queries.size());
-  }
-  if (progress) std::fputc('\n', stderr);
+  const std::size_t ok = planRows(*site.planner, queries, threads, out);
   out.close();
   if (!out) throw InputError(o.csv, "write error");
   std::printf("%zu queries: %zu ok, %zu failed\n", queries.size(), ok, queries.size() - ok);
@@ -165,6 +197,7 @@ int runPlan(const PlanOptions& o) {
   requireOption("--map", o.map);
   if (!o.queries.empty()) return runBatch(o);
   if (!o.csv.empty()) throw InputError("--csv", "needs --queries");
+  if (o.threads) throw InputError("--threads", "needs --queries");
   requireOption("--start", o.start);
   requireOption("--goal", o.goal);
   if (!o.image.empty()) {
@@ -240,6 +273,9 @@ void addPlanCommand(CLI::App& app, Runner& run) {
       "Batch: query CSV (header sx,sy,syaw_deg,gx,gy,gyaw_deg), the site prepared once");
   sub->add_option("--csv", opts->csv,
                   "Batch: result CSV (index,status,reason,length_m,planning_time_ms,strategy,...)");
+  sub->add_option("--threads", opts->threads,
+                  "Batch: worker threads sharing the prepared site, 1..256 (default: all cores); "
+                  "the rows are those of one thread");
   sub->callback([opts, &run] { run = [opts] { return runPlan(*opts); }; });
 }
 

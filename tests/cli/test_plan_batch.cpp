@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "sitenav/io/map_io.hpp"
+#include "sitenav/planning/planner.hpp"
 #include "sitenav/planning/site_generator.hpp"
 #include "support/cli_run.hpp"
 
@@ -149,6 +150,64 @@ TEST_F(PlanBatch, EveryFailureSaysTheSameThingThreeTimes) {
                              "goal_cell_occupied", "goal_footprint_blocked", "unreachable",
                              "no_drivable_trajectory", "budget", "deadline", "outside_map"})
     EXPECT_GT(seen[reason], 0) << "no '" << reason << "' failure in the family";
+}
+
+// `--threads N` (issue 28): the rows of three workers sharing the site are those of one, in
+// query order, but for the planning time.
+TEST_F(PlanBatch, ThreadsGiveTheRowsOfOneThread) {
+  SiteGeneratorConfig c;
+  c.size_m = 120.0;
+  c.seed = 4;
+  const GridMap site_map = generateSite(c);
+  const std::string map = dir.file("site4.grid", toAsciiGrid(site_map));
+  const Planner planner(site_map, VehicleParams{});
+  std::ostringstream q;  // feasible queries of the generator, then uniform random ones
+  q << slurp(queries(4, 10));
+  q.precision(17);
+  for (const auto& [a, b] : generateQueries(planner.map(), 20, 10.0, 100.0, 4))
+    q << a.x << ',' << a.y << ',' << a.yaw * 180.0 / M_PI << ',' << b.x << ',' << b.y << ','
+      << b.yaw * 180.0 / M_PI << '\n';
+  const std::string qfile = dir.file("q4_mixed.csv", q.str());
+  // A deadline no query reaches, loaded or not: the plans depend on nothing but the query.
+  const auto rows = [&](const std::string& threads) {
+    const std::string out = dir.path("out" + threads + ".csv");
+    const CliRun r = runCli(dir, "plan --map " + map + " --queries " + qfile + " --csv " + out +
+                                     " --time-budget 120 --threads " + threads);
+    EXPECT_EQ(r.code, 0) << r.err;
+    std::vector<std::vector<std::string>> v;
+    std::istringstream csv(slurp(out));
+    for (std::string line; std::getline(csv, line);) {
+      v.push_back(csvFields(line));
+      if (v.size() > 1) v.back().at(4) = "<time>";  // planning_time_ms
+    }
+    return v;
+  };
+  const auto one = rows("1"), three = rows("3");
+  ASSERT_EQ(one.size(), 1u + 10u + 20u);
+  int ok = 0;
+  for (std::size_t i = 1; i < one.size(); ++i) {
+    EXPECT_EQ(one[i].at(0), std::to_string(i - 1));
+    ok += one[i].at(1) == "ok" ? 1 : 0;
+  }
+  EXPECT_GE(ok, 15) << "the generator's queries are feasible";
+  EXPECT_LT(ok, 30) << "and the random ones mostly not";
+  EXPECT_EQ(one, three);
+}
+
+TEST_F(PlanBatch, BadThreadCountsAreRefusedNamingTheOption) {
+  const std::string map = site(1), q = queries(1, 3);
+  const std::string batch = "plan --map " + map + " --queries " + q + " --csv " + dir.path("o.csv");
+  for (const char* bad :
+       {"0", "-1", "-4", "257", "100000", "99999999999999999999", "two", "2.5", "''", "3x"}) {
+    const CliRun r = runCli(dir, batch + " --threads " + bad);
+    EXPECT_EQ(r.code, 2) << bad << ": " << r.err;
+    EXPECT_NE(r.err.find("--threads"), std::string::npos) << bad << ": " << r.err;
+  }
+  const CliRun single =
+      runCli(dir, "plan --map " + map + " --start 10,10,0 --goal 20,10,0" + " --threads 2");
+  EXPECT_EQ(single.code, 2) << single.err;
+  EXPECT_NE(single.err.find("--threads"), std::string::npos) << single.err;
+  EXPECT_EQ(runCli(dir, batch + " --threads 256").code, 0);
 }
 
 }  // namespace
