@@ -120,7 +120,8 @@ class PyPlanner {
       parsePlannerSettings(dictText(config, "config"), "config", config_, trajectory_);
     else if (!config.is_none())
       throw InputError("config", "must be None, a YAML file path or a dict");
-    try {  // the library's one way in, as `sitenav plan`
+    try {  // the library's one way in, as `sitenav plan`; the site prepared without the GIL
+      py::gil_scoped_release release;
       planner_ = std::make_shared<const Planner>(map, vehicle_, config_, trajectory_);
     } catch (const std::invalid_argument& e) {
       throw InputError("config", e.what());
@@ -140,12 +141,13 @@ class PyPlanner {
       if (budget != planner->config().time_budget_s) {
         PlannerConfig c = config_;
         c.time_budget_s = budget;
+        py::gil_scoped_release release;
         planner = std::make_shared<const Planner>(map_, c, trajectory_);
       }
     }
     PyPlan r;
     {
-      py::gil_scoped_release release;
+      py::gil_scoped_release release;  // the planner is shared: plans from several threads at once
       static_cast<PlanResult&>(r) = planner->plan(s, g);
     }
     if (r.status == PlanStatus::InvalidInput) throw InputError(toString(r.status), r.message);
@@ -335,6 +337,12 @@ py::object simulateAny(const py::object& what, const py::object& start, const py
 
 namespace {
 
+/// loadMap with the GIL released (reading and decoding a large map takes a while).
+GridMap loadMapNoGil(const std::string& path) {
+  py::gil_scoped_release release;
+  return loadMap(path);
+}
+
 void bindMaps(py::module_& m) {
   py::class_<GridMap>(
       m, "GridMap",
@@ -349,12 +357,16 @@ void bindMaps(py::module_& m) {
           "cell; origin = world position of the lower-left corner of cell (0, 0). The array's "
           "size is checked before a cell is read (at most 200000 a side, 1e8 cells).")
       .def_static(
-          "load", [](const py::object& path) { return loadMap(pathArg("path", path)); },
+          "load", [](const py::object& path) { return loadMapNoGil(pathArg("path", path)); },
           py::arg("path"),
           "Loads a ROS map_server .yaml, a MovingAI .map or an ASCII .grid (as load_map)")
       .def(
           "save",
-          [](const GridMap& g, const py::object& path) { saveGridMap(g, pathArg("path", path)); },
+          [](const GridMap& g, const py::object& path) {
+            const std::string file = pathArg("path", path);
+            py::gil_scoped_release release;
+            saveGridMap(g, file);
+          },
           py::arg("path"),
           "Writes the map: a .yaml / .yml path as a ROS map_server YAML and a PGM beside it "
           "(same stem), a .grid path as the ASCII grid; GridMap.load of it returns this map")
@@ -371,7 +383,7 @@ void bindMaps(py::module_& m) {
       });
 
   m.def(
-      "load_map", [](const py::object& path) { return loadMap(pathArg("path", path)); },
+      "load_map", [](const py::object& path) { return loadMapNoGil(pathArg("path", path)); },
       py::arg("path"),
       "Loads a ROS map_server .yaml, a MovingAI .map or an ASCII .grid, as the CLI does");
 }

@@ -153,15 +153,16 @@ def test_simulate_runs_gives_runs_and_summary():
     assert [r["final_position_error_m"] for r in res["runs"]] == [r["final_position_error_m"] for r in again["runs"]]
 
 
-def test_the_gil_is_released_while_simulating():
+def ticks_while(work):
+    """Runs work() in a thread; returns (its result, the main thread's 1 ms ticks meanwhile, s)."""
     done = threading.Event()
     result = {}
 
-    def drive():
-        result["r"] = sitenav.simulate(str(ROOT / "scenarios/paper/fig12b_passages.yaml"), runs=30, threads=1)
+    def run():
+        result["r"] = work()
         done.set()
 
-    t = threading.Thread(target=drive)
+    t = threading.Thread(target=run)
     ticks = 0
     t0 = time.monotonic()
     t.start()
@@ -169,9 +170,31 @@ def test_the_gil_is_released_while_simulating():
         ticks += 1
         time.sleep(0.001)
     t.join()
-    elapsed = time.monotonic() - t0
-    assert result["r"]["summary"]["success_rate"] == 1.0
+    return result["r"], ticks, time.monotonic() - t0
+
+
+def test_the_gil_is_released_while_simulating():
+    result, ticks, elapsed = ticks_while(
+        lambda: sitenav.simulate(str(ROOT / "scenarios/paper/fig12b_passages.yaml"), runs=30, threads=1))
+    assert result["summary"]["success_rate"] == 1.0
     # Held GIL: the loop would not run at all until the drive ends.
+    assert elapsed > 0.1 and ticks >= 0.3 * elapsed / 0.0015, (ticks, elapsed)
+
+
+def test_the_gil_is_released_while_preparing_and_planning():
+    # A 1500 x 1500 cell map of 0.1 m: preparing the site takes a good part of a second.
+    occ = yard(1500, 1500)
+    occ[600:650, 200:1300] = True
+    m = sitenav.GridMap.from_array(occ, resolution=0.1)
+    queries = [((10, 10, 0), (140, 140, math.pi / 2)), ((20, 100, 0), (120, 30, math.pi))] * 3
+
+    def prepare_and_plan():
+        p = sitenav.Planner(m, config={"time_budget_s": 30})
+        return [p.plan(start=a, goal=b).status for a, b in queries]
+
+    statuses, ticks, elapsed = ticks_while(prepare_and_plan)
+    assert statuses == ["ok"] * len(queries)
+    # Held GIL: the loop would not run while the site is prepared and the queries planned.
     assert elapsed > 0.1 and ticks >= 0.3 * elapsed / 0.0015, (ticks, elapsed)
 
 
