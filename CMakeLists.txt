@@ -5,6 +5,7 @@ option(SITENAV_BUILD_APPS "Build the sitenav CLI" ON)
 option(SITENAV_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(SITENAV_BUILD_BENCH "Build the Google Benchmark suites and the peers (OMPL, BGL)" OFF)
 option(SITENAV_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+option(SITENAV_TSAN "Build with ThreadSanitizer (the threaded tests, make test-tsan)" OFF)
 option(SITENAV_FUZZ "Build the libFuzzer targets (clang)" OFF)
 option(SITENAV_BUILD_PYTHON "Build the Python module sitenav (pybind11, numpy)" ON)
 
@@ -21,6 +22,13 @@ add_compile_options(-Wall -Wextra -Wpedantic)
 if(SITENAV_SANITIZE OR SITENAV_FUZZ)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+endif()
+if(SITENAV_TSAN)
+  if(SITENAV_SANITIZE OR SITENAV_FUZZ)
+    message(FATAL_ERROR "SITENAV_TSAN cannot be combined with SITENAV_SANITIZE or SITENAV_FUZZ")
+  endif()
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
 endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -94,7 +102,7 @@ if(SITENAV_BUILD_APPS AND NOT SITENAV_FUZZ)
 endif()
 
 # Development tools (not installed): tools/closed_loop_eval drives generated manoeuvres.
-if(SITENAV_BUILD_APPS AND NOT SITENAV_FUZZ AND NOT SITENAV_SANITIZE)
+if(SITENAV_BUILD_APPS AND NOT SITENAV_FUZZ AND NOT SITENAV_SANITIZE AND NOT SITENAV_TSAN)
   add_executable(closed_loop_eval tools/closed_loop_eval.cpp)
   target_link_libraries(closed_loop_eval PRIVATE sitenav sitenav_io CLI11::CLI11 yaml-cpp)
   add_executable(live_eval tools/live_eval.cpp)
@@ -106,7 +114,7 @@ endif()
 # --- install: headers, libraries, the CLI and the CMake package with the components core
 # (sitenav::sitenav, Eigen only), io (sitenav::io) and render (sitenav::render), each its own
 # export set so that find_package(sitenav COMPONENTS core) looks for Eigen alone -----------------
-if(NOT SITENAV_FUZZ AND NOT SITENAV_SANITIZE)
+if(NOT SITENAV_FUZZ AND NOT SITENAV_SANITIZE AND NOT SITENAV_TSAN)
   include(GNUInstallDirs)
   include(CMakePackageConfigHelpers)
   install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
@@ -138,7 +146,7 @@ if(SITENAV_BUILD_TESTS AND NOT SITENAV_FUZZ)
 endif()
 
 # --- the Python module (not in the sanitizer and fuzzing builds: Python is not instrumented) ---
-if(SITENAV_BUILD_PYTHON AND NOT SITENAV_FUZZ AND NOT SITENAV_SANITIZE)
+if(SITENAV_BUILD_PYTHON AND NOT SITENAV_FUZZ AND NOT SITENAV_SANITIZE AND NOT SITENAV_TSAN)
   # The system interpreter, whose packages scripts/install-deps.sh installs, unless one is named
   # (a pyenv or venv python first on PATH has no Debian numpy).
   if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)

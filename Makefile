@@ -5,7 +5,7 @@ CMAKE_COMMON := -DCMAKE_EXPORT_COMPILE_COMMANDS=ON
 
 PREFIX ?= /usr/local
 
-.PHONY: all deps build demo readme-images install test test-release test-embed test-asan test-fuzz bench bench-deps clean
+.PHONY: all deps build demo readme-images install test test-release test-embed test-asan test-tsan test-fuzz bench bench-deps clean
 
 all: build
 
@@ -30,7 +30,7 @@ readme-images: build
 install: build
 	cmake --install build/release --prefix $(PREFIX)
 
-test: test-release test-embed test-asan test-fuzz
+test: test-release test-embed test-asan test-tsan test-fuzz
 
 test-release: build
 	ctest --test-dir build/release --output-on-failure -j $(JOBS) --timeout 900
@@ -53,6 +53,17 @@ test-asan: deps
 	cmake --build build/asan -j $(JOBS)
 	ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp \
 	  ctest --test-dir build/asan --output-on-failure -j $(JOBS) -LE slow --timeout 900
+
+# The tests of code called from several threads at once (tests/<stage>/threads_*.cpp, label
+# `threads`: one planner shared by threads, the batch's work queue) under ThreadSanitizer; only
+# those tests and the core library are built (at -O1: half the compile time of -O2). The
+# script scripts/run-tsan.sh turns address-space randomisation off where the kernel's is too
+# wide for the sanitizer.
+test-tsan: deps
+	cmake -S . -B build/tsan -DCMAKE_BUILD_TYPE=None "-DCMAKE_CXX_FLAGS=-O1 -g1" -DSITENAV_TSAN=ON -DSITENAV_BUILD_APPS=OFF -DSITENAV_BUILD_PYTHON=OFF $(CMAKE_COMMON) > /dev/null
+	bash scripts/run-tsan.sh cmake --build build/tsan -j $(JOBS) --target threaded_tests
+	TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1 bash scripts/run-tsan.sh \
+	  ctest --test-dir build/tsan --output-on-failure -j $(JOBS) -L threads --timeout 900
 
 # libFuzzer targets for every parser, a few seconds each from the seed corpus in fuzz/corpus.
 test-fuzz: deps
