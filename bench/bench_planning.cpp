@@ -1,7 +1,8 @@
-// Lattice planner benchmarks (issue 3 "Speed"): preparing a site (region growing + block map)
-// and planning on seeded generated construction sites of 250 m, 500 m, 1 km and 2 km at 1 m
-// cells, start/goal 100-1000 m apart (clamped to the site). Per-query figures are reported as
-// counters: median / p95 / max time [ms], mean expansions, success share, scratch memory [MB].
+// Lattice planner benchmarks (issue 3 "Speed"): preparing a site (region growing + block map;
+// the configuration space: checker and axle cells) and planning on seeded generated construction
+// sites of 250 m, 500 m, 1 km and 2 km at 1 m cells, start/goal 100-1000 m apart (clamped to the
+// site). Per-query figures are reported as counters: median / p95 / max time [ms], mean expansions,
+// success share, scratch memory [MB].
 //
 //   cmake -S . -B build/bench -DCMAKE_BUILD_TYPE=Release -DSITENAV_BUILD_BENCH=ON
 //   cmake --build build/bench --target bench_planning -j2
@@ -18,6 +19,7 @@
 
 #include "planning/heuristic.hpp"
 #include "sitenav/core/vehicle.hpp"
+#include "sitenav/planning/configuration_space.hpp"
 #include "sitenav/planning/curve_shortcut.hpp"
 #include "sitenav/planning/lattice_planner.hpp"
 #include "sitenav/planning/planner.hpp"
@@ -60,6 +62,19 @@ void BM_Prepare(benchmark::State& state) {
     benchmark::DoNotOptimize(pm.blocks().data().data());
   }
   state.counters["cells"] = static_cast<double>(m.cellCount());
+}
+
+// The rest of a site's preparation (issue 25): the configuration space of a prepared
+// PlanningMap without fallback block maps, i.e. the footprint checker of the original map (its
+// obstacle masks and distance field) and the hybrid search's axle cells.
+void BM_PrepareSpace(benchmark::State& state) {
+  const auto pm =
+      std::make_shared<const PlanningMap>(planningMap(static_cast<int>(state.range(0))));
+  for (auto _ : state) {
+    ConfigurationSpace space(pm, {}, {});
+    benchmark::DoNotOptimize(&space.checker());
+  }
+  state.counters["cells"] = static_cast<double>(pm->original().cellCount());
 }
 
 void BM_Plan(benchmark::State& state) {
@@ -245,6 +260,7 @@ BENCHMARK(BM_ExactClearanceNearObstacles)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_FreeSpaceTable)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ProvenNoPath)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Prepare)->Arg(250)->Arg(500)->Arg(1000)->Arg(2000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PrepareSpace)->Arg(250)->Arg(1000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Plan)
     ->Arg(250)
     ->Arg(500)

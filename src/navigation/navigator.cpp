@@ -113,7 +113,7 @@ Navigator::Navigator(const GridMap& site, const VehicleParams& vehicle,
     wide_trajectory.required_clearance_m = config_.route_clearance_m;
     try {
       wide_planner_.emplace(std::make_shared<const PlanningMap>(map_, vehicle_, wide), wide,
-                            wide_trajectory, checker);
+                            wide_trajectory, checker, planner_->space().axleCellsPtr());
     } catch (const std::invalid_argument&) {
       // A growth the planner refuses (too large for the map): ordinary routes only.
     }
@@ -162,11 +162,13 @@ void Navigator::applyChanges(const std::vector<MapChange>& changes, bool site) {
   // Incremental re-preparation: region growing, blocks and the distance field only where the
   // change reaches.
   if (!changed.empty()) {
-    // One checker for both planners, updated once.
+    // One checker and one set of axle cells for both planners, updated once.
     auto checker =
         std::make_shared<const FootprintChecker>(planner_->checker().withChanges(map_, changed));
     planner_ = planner_->withChanges(map_, changed, checker);
-    if (wide_planner_) wide_planner_ = wide_planner_->withChanges(map_, changed, checker);
+    if (wide_planner_)
+      wide_planner_ =
+          wide_planner_->withChanges(map_, changed, checker, planner_->space().axleCellsPtr());
   }
   // The follower keeps its clearance to the site, not to the navigator's crossing boxes.
   if (!site_changed.empty())

@@ -3,22 +3,35 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 #include <utility>
 #include <vector>
 
 namespace sitenav {
 
+namespace {
+
+void checkAxleSize(const AxleCells& axle, const GridMap& map, const char* who) {
+  if (axle.mask().width != map.width() || axle.mask().height != map.height())
+    throw std::invalid_argument(std::string(who) + ": the axle cells are not of the map's size");
+}
+
+}  // namespace
+
 ConfigurationSpace::ConfigurationSpace(std::shared_ptr<const PlanningMap> map,
                                        const std::vector<int>& finer_divisors,
                                        const std::vector<int>& coarser_increments,
-                                       std::shared_ptr<const FootprintChecker> checker)
-    : map_(std::move(map)), checker_(std::move(checker)) {
+                                       std::shared_ptr<const FootprintChecker> checker,
+                                       std::shared_ptr<const AxleCells> axle)
+    : map_(std::move(map)), checker_(std::move(checker)), axle_(std::move(axle)) {
   if (!map_) throw std::invalid_argument("Planner: null PlanningMap");
   if (!checker_)
     checker_ = std::make_shared<const FootprintChecker>(map_->original(), map_->vehicle());
   if (checker_->map().width() != map_->original().width() ||
       checker_->map().height() != map_->original().height())
     throw std::invalid_argument("Planner: the checker is not of the map's size");
+  if (!axle_) axle_ = std::make_shared<const AxleCells>(*checker_);
+  checkAxleSize(*axle_, map_->original(), "Planner");
   const auto add = [this](int k) {
     SiteConfig c;
     c.block_size_cells = k;
@@ -34,9 +47,9 @@ ConfigurationSpace::ConfigurationSpace(std::shared_ptr<const PlanningMap> map,
     if (inc > 0) add(map_->blockSize() + inc);
 }
 
-ConfigurationSpace ConfigurationSpace::withChanges(
-    const GridMap& original, const CellRect& changed,
-    std::shared_ptr<const FootprintChecker> checker) const {
+ConfigurationSpace ConfigurationSpace::withChanges(const GridMap& original, const CellRect& changed,
+                                                   std::shared_ptr<const FootprintChecker> checker,
+                                                   std::shared_ptr<const AxleCells> axle) const {
   ConfigurationSpace out = *this;
   out.map_ = std::make_shared<const PlanningMap>(map_->withChanges(original, changed));
   for (auto& f : out.fallbacks_)
@@ -47,6 +60,9 @@ ConfigurationSpace ConfigurationSpace::withChanges(
   if (out.checker_->map().width() != original.width() ||
       out.checker_->map().height() != original.height())
     throw std::invalid_argument("Planner::withChanges: the checker is not of the map's size");
+  out.axle_ = axle ? std::move(axle)
+                   : std::make_shared<const AxleCells>(axle_->withChanges(*out.checker_, changed));
+  checkAxleSize(*out.axle_, original, "Planner::withChanges");
   return out;
 }
 

@@ -43,9 +43,9 @@ struct Primitive {
 // Wraps a sum of two angles in (-pi, pi] into (-pi, pi].
 double wrapAngle(double a) { return a > kPi ? a - 2.0 * kPi : a <= -kPi ? a + 2.0 * kPi : a; }
 
-// The 2-D part of the heuristic: route length [m] from every cell of the checker's map to the
-// goal cell, through the checker's axle cells (FootprintChecker::axleCells: where the rear axle
-// of a pose whose footprint is clear may lie), so no route proves that no valid path exists.
+// The 2-D part of the heuristic: route length [m] from every cell of the map to the goal cell,
+// through the configuration space's axle cells (AxleCells: where the rear axle of a pose whose
+// footprint is clear may lie), so no route proves that no valid path exists.
 //
 // The proof runs on a field of k x k map cells (k >= 1, at most kMaxRouteCells of them), which
 // costs the same on any map: a coarse cell is free when any of its map cells is, so a route of
@@ -60,9 +60,8 @@ class RouteField {
  public:
   static constexpr long kMaxRouteCells = 1L << 16;
 
-  RouteField(const FootprintChecker& checker, const Pose2& start, const Pose2& goal)
-      : map_(&checker.map()), axle_(&checker.axleCells()) {
-    const GridMap& map = checker.map();
+  RouteField(const GridMap& map, const AxleCells& axle, const Pose2& start, const Pose2& goal)
+      : map_(&map), axle_(&axle.mask()) {
     const double res = map.resolution();
     const long cells = static_cast<long>(map.width()) * map.height();
     k_ = std::max(
@@ -128,10 +127,11 @@ class SearchOnce {
  public:
   // `route`: the 2-D route field, built by the first search that needs it and kept by the
   // caller for the refined searches (it does not depend on the resolution).
-  SearchOnce(const FootprintChecker& checker, const CurveRules& rules, const Pose2& start,
-             const Pose2& goal, const HybridSearchConfig& config, const StopCondition& stop,
-             std::optional<RouteField>& route)
+  SearchOnce(const FootprintChecker& checker, const AxleCells& axle, const CurveRules& rules,
+             const Pose2& start, const Pose2& goal, const HybridSearchConfig& config,
+             const StopCondition& stop, std::optional<RouteField>& route)
       : checker_(checker),
+        axle_(axle),
         rules_(rules),
         start_(start),
         goal_(goal),
@@ -163,7 +163,7 @@ class SearchOnce {
       return fail(PlanStatus::InvalidInput, "hybrid search: invalid configuration");
     // No 2-D route from the start cell to the goal cell on the conservatively grown map proves
     // that no valid pose path exists either (the axle would have to cross a blocked cell).
-    if (!route_) route_.emplace(checker_, start_, goal_);
+    if (!route_) route_.emplace(checker_.map(), axle_, start_, goal_);
     if (route_->blocked(start_.position()))
       return fail(PlanStatus::NoPath,
                   "hybrid search: no route for the rear axle from the start to "
@@ -405,6 +405,7 @@ class SearchOnce {
   }
 
   const FootprintChecker& checker_;
+  const AxleCells& axle_;
   const CurveRules& rules_;
   const Pose2 start_, goal_;
   const HybridSearchConfig& config_;
@@ -427,24 +428,24 @@ class SearchOnce {
   std::size_t first_found_ = 0;        // expansions when the first solution was found
 };
 
-HybridSearchResult searchOnce(const FootprintChecker& checker, const CurveRules& rules,
-                              const Pose2& start, const Pose2& goal,
+HybridSearchResult searchOnce(const FootprintChecker& checker, const AxleCells& axle,
+                              const CurveRules& rules, const Pose2& start, const Pose2& goal,
                               const HybridSearchConfig& config, const StopCondition& stop,
                               std::optional<RouteField>& route) {
-  return SearchOnce(checker, rules, start, goal, config, stop, route).run();
+  return SearchOnce(checker, axle, rules, start, goal, config, stop, route).run();
 }
 
 }  // namespace
 
-HybridSearchResult hybridSearch(const FootprintChecker& checker, const CurveRules& rules,
-                                const Pose2& start, const Pose2& goal,
+HybridSearchResult hybridSearch(const FootprintChecker& checker, const AxleCells& axle,
+                                const CurveRules& rules, const Pose2& start, const Pose2& goal,
                                 const HybridSearchConfig& config,
                                 const std::function<bool()>& cancel) {
-  return hybridSearch(checker, rules, start, goal, config, StopCondition(cancel));
+  return hybridSearch(checker, axle, rules, start, goal, config, StopCondition(cancel));
 }
 
-HybridSearchResult hybridSearch(const FootprintChecker& checker, const CurveRules& rules,
-                                const Pose2& start, const Pose2& goal,
+HybridSearchResult hybridSearch(const FootprintChecker& checker, const AxleCells& axle,
+                                const CurveRules& rules, const Pose2& start, const Pose2& goal,
                                 const HybridSearchConfig& config, const StopCondition& stop) {
   HybridSearchConfig c = config;
   const VehicleParams& v = checker.vehicle();
@@ -461,7 +462,7 @@ HybridSearchResult hybridSearch(const FootprintChecker& checker, const CurveRule
   std::size_t expansions = 0;
   std::optional<RouteField> route;
   for (int level = 0;; ++level) {
-    HybridSearchResult r = searchOnce(checker, rules, start, goal, c, stop, route);
+    HybridSearchResult r = searchOnce(checker, axle, rules, start, goal, c, stop, route);
     expansions += r.expansions;
     // Only a search that exhausted its space at this resolution is worth repeating finer (not
     // the 2-D proof, which holds at every resolution, and not a budget stop).

@@ -116,14 +116,15 @@ Planner::Planner(GridMap map, const VehicleParams& vehicle, const PlannerConfig&
               std::move(trajectory)) {}
 
 Planner::Planner(std::shared_ptr<const PlanningMap> map, SearchConfig config,
-                 TrajectoryConfig trajectory, std::shared_ptr<const FootprintChecker> checker)
+                 TrajectoryConfig trajectory, std::shared_ptr<const FootprintChecker> checker,
+                 std::shared_ptr<const AxleCells> axle)
     : config_(config), traj_config_(std::move(trajectory)) {
   // The spline repair's defaults depend on whether the curves come first (SplineConfig); the
   // required clearance, unset, is the machine's margin.
   traj_config_.resolveRepairDefaults(traj_config_.curve_shortcut);
   space_ = std::make_shared<const ConfigurationSpace>(
       std::move(map), traj_config_.fallback_block_divisors, traj_config_.fallback_block_increments,
-      std::move(checker));
+      std::move(checker), std::move(axle));
   traj_config_.required_clearance_m = traj_config_.requiredClearance(space_->map().vehicle());
   if (!trajectoryConfigValid(traj_config_)) config_error_ = "invalid trajectory configuration";
   buildStrategies();
@@ -132,10 +133,11 @@ Planner::Planner(std::shared_ptr<const PlanningMap> map, SearchConfig config,
 }
 
 Planner Planner::withChanges(const GridMap& original, const CellRect& changed,
-                             std::shared_ptr<const FootprintChecker> checker) const {
+                             std::shared_ptr<const FootprintChecker> checker,
+                             std::shared_ptr<const AxleCells> axle) const {
   Planner out = *this;  // the configs and the strategies
-  out.space_ =
-      std::make_shared<const ConfigurationSpace>(space_->withChanges(original, changed, checker));
+  out.space_ = std::make_shared<const ConfigurationSpace>(
+      space_->withChanges(original, changed, std::move(checker), std::move(axle)));
   return out;  // the workspaces are shared: the maps keep their sizes
 }
 

@@ -95,8 +95,8 @@ class Planner::HybridSearchStrategy final : public Planner::Strategy {
     HybridSearchConfig hc = config_;
     hc.arrival = q.options.arrival;
     const HybridSearchResult hs =
-        hybridSearch(site.space_->checker(), site.curveRules(tc.curve_radius_factors.front()),
-                     q.start, q.goal, hc, stop);
+        hybridSearch(site.space_->checker(), site.space_->axleCells(),
+                     site.curveRules(tc.curve_radius_factors.front()), q.start, q.goal, hc, stop);
     r.stats.expansions = hs.expansions;
     f.found_path = f.found_path || static_cast<bool>(hs);
     f.notes += "; " + (hs ? std::string("hybrid search: its path failed the trajectory check")

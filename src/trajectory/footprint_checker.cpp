@@ -296,54 +296,6 @@ FootprintChecker::FootprintChecker(const GridMap& original, const VehicleParams&
   disc_radius_ = std::hypot(0.5 * piece, 0.5 * vehicle_.width);
   for (int k = 0; k < nd; ++k) disc_x_.push_back(-vehicle_.length_rear + (k + 0.5) * piece);
   r_far_ = vehicle_.footprintRadius();
-  const double res = map_.resolution();
-  const double r_in =
-      std::max(0.0, std::min({0.5 * vehicle_.width, vehicle_.length_rear, vehicle_.length_front}));
-  const int grow = std::max(0, static_cast<int>(std::ceil((r_in - 0.2072 * res) / res)) - 1);
-  for (int dy = -grow; dy <= grow; ++dy)
-    axle_disc_.push_back(
-        {dy, static_cast<int>(std::floor(std::sqrt(double(grow) * grow - double(dy) * dy)))});
-  axle_.width = w;
-  axle_.height = h;
-  axle_.stride = pw_;
-  axle_.free.assign(static_cast<std::size_t>(pw_) * static_cast<std::size_t>(ph_), 0);
-  updateAxle(all);
-}
-
-void FootprintChecker::updateAxle(const CellRect& padded) {
-  // A cell is blocked when an occupied padded cell lies in its disc: per row, the occupancy of
-  // the disc's rows dilated by their half-widths, a 64-bit word at a time. Rows beyond the
-  // frame need no test (the frame row is nearer and at least as wide in the disc).
-  const CellRect r = padded.clipped(pw_, ph_);
-  const int words = occ_.words;
-  const auto shifted = [&](const std::uint64_t* row, int w, int s) {  // columns I - s and I + s
-    if (s >= 64) {  // a very fine map: whole words (rarely)
-      const int q = s / 64, b = s % 64;
-      const auto at = [&](int k) { return k >= 0 && k < words ? row[k] : std::uint64_t{0}; };
-      const std::uint64_t left = b ? (at(w - q) << b) | (at(w - q - 1) >> (64 - b)) : at(w - q);
-      const std::uint64_t right = b ? (at(w + q) >> b) | (at(w + q + 1) << (64 - b)) : at(w + q);
-      return left | right;
-    }
-    const std::uint64_t left = (row[w] << s) | (w > 0 ? row[w - 1] >> (64 - s) : 0);
-    const std::uint64_t right = (row[w] >> s) | (w + 1 < words ? row[w + 1] << (64 - s) : 0);
-    return left | right;
-  };
-  for (int J = std::max(r.j0, 1); J <= std::min(r.j1, ph_ - 2); ++J) {
-    for (int w = std::max(r.i0, 1) >> 6; w <= std::min(r.i1, pw_ - 2) >> 6; ++w) {
-      std::uint64_t blocked = 0;
-      for (const auto& [dy, hw] : axle_disc_) {
-        const int row = J + dy;
-        if (row < 0 || row >= ph_) continue;
-        const std::uint64_t* bits = occ_.row(row);
-        std::uint64_t d = bits[w];
-        for (int sft = 1; sft <= hw; ++sft) d |= shifted(bits, w, sft);
-        blocked |= d;
-      }
-      const int lo = std::max({r.i0, 1, w * 64}), hi = std::min({r.i1, pw_ - 2, w * 64 + 63});
-      std::uint8_t* out = &axle_.free[static_cast<std::size_t>(J) * pw_];
-      for (int I = lo; I <= hi; ++I) out[I] = ((blocked >> (I & 63)) & 1u) ? 0 : 1;
-    }
-  }
 }
 
 void FootprintChecker::updateCells(const CellRect& padded) {
@@ -418,7 +370,6 @@ FootprintChecker FootprintChecker::withChanges(const GridMap& map, const CellRec
       CellRect{changed.i0 + 1, changed.j0 + 1, changed.i1 + 1, changed.j1 + 1}.clipped(pw_, ph_);
   if (cells.empty()) return out;
   out.updateCells(cells);
-  out.updateAxle(cells.grown(static_cast<int>(axle_disc_.size() / 2)));
   // A changed cell changes the sites at its four corners; a corner's capped distance depends
   // only on the sites within the cap, so the corners within the cap of those sites are
   // rewritten from the sites within the cap of them.
@@ -491,7 +442,7 @@ bool FootprintChecker::freeAt(const Vec2& x) const {
 }
 
 template <class Dist>
-double FootprintChecker::scanSquares(const BitRows& cells, const Vec2& lo, const Vec2& hi,
+double FootprintChecker::scanSquares(const PaddedBits& cells, const Vec2& lo, const Vec2& hi,
                                      double cap, double stop_below, Dist&& dist,
                                      Vec2* nearest) const {
   const double res = map_.resolution(), h = 0.5 * res;

@@ -80,12 +80,13 @@ class DeadEndCorridor : public ::testing::Test {
   const VehicleParams v;
   const GridMap m = deadEndCorridor();
   const FootprintChecker checker{m, v};
+  const AxleCells axle{checker};
   const CurveRules rules = thorRules(v);
   const Pose2 start{12.0, 13.5, kPi}, goal{12.0, 13.5, 0.0};  // same place, facing the other way
 };
 
 TEST_F(DeadEndCorridor, HybridSearchTurnsRound) {
-  const HybridSearchResult r = hybridSearch(checker, rules, start, goal);
+  const HybridSearchResult r = hybridSearch(checker, axle, rules, start, goal);
   expectValidChain(r, checker, rules, start, goal);
   EXPECT_GT(r.expansions, 0u);
 }
@@ -103,12 +104,13 @@ TEST(HybridSearch, RandomQueriesGiveValidChains) {
       fillRect(m, x, y, x + ext(rng), y + ext(rng));
     }
     const FootprintChecker checker(m, v);
+    const AxleCells axle(checker);
     Pose2 s{p(rng), p(rng), yaw(rng)}, g{p(rng), p(rng), yaw(rng)};
     if (checker.clearance(s) <= rules.clearance_m || checker.clearance(g) <= rules.clearance_m)
       continue;
     HybridSearchConfig cfg;
     cfg.max_time_s = 20.0;  // sanitizer builds are slow; the expansion budget still bounds it
-    const HybridSearchResult r = hybridSearch(checker, rules, s, g, cfg);
+    const HybridSearchResult r = hybridSearch(checker, axle, rules, s, g, cfg);
     if (r.status == PlanStatus::NoPath) continue;  // a random scene may enclose a pose
     expectValidChain(r, checker, rules, s, g);
     ++solved;
@@ -120,15 +122,16 @@ TEST(HybridSearch, ForcedArrivalGearIsKept) {
   const VehicleParams v;
   const GridMap m(100, 100, 0.5);
   const FootprintChecker checker(m, v);
+  const AxleCells axle(checker);
   const CurveRules rules = thorRules(v);
   const Pose2 s{15.0, 25.0, 0.0}, g{35.0, 25.0, 0.0};  // straight ahead: forward unless forced
   HybridSearchConfig cfg;
   cfg.arrival = Gear::Backward;
-  const HybridSearchResult r = hybridSearch(checker, rules, s, g, cfg);
+  const HybridSearchResult r = hybridSearch(checker, axle, rules, s, g, cfg);
   expectValidChain(r, checker, rules, s, g);
   EXPECT_EQ(r.anchors.back().gear, -1);
   cfg.arrival = Gear::Forward;
-  const HybridSearchResult f = hybridSearch(checker, rules, s, g, cfg);
+  const HybridSearchResult f = hybridSearch(checker, axle, rules, s, g, cfg);
   expectValidChain(f, checker, rules, s, g);
   EXPECT_EQ(f.anchors.back().gear, 1);
   EXPECT_LT(f.cost, r.cost);
@@ -141,8 +144,9 @@ TEST(HybridSearch, GoalBehindANarrowGapIsNoPath) {
   GridMap m(80, 80, 0.5);
   pen(m, 20.0, 34.0, 0.49, 26.0, 27.5);  // walls of one cell; the gap: y in (26.5, 27.5)
   const FootprintChecker checker(m, v);
+  const AxleCells axle(checker);
   const Pose2 s{8.0, 8.0, 0.0}, g{27.0, 27.0, 0.0};
-  const HybridSearchResult r = hybridSearch(checker, thorRules(v), s, g);
+  const HybridSearchResult r = hybridSearch(checker, axle, thorRules(v), s, g);
   EXPECT_EQ(r.status, PlanStatus::NoPath) << r.message;
   EXPECT_TRUE(r.anchors.empty());
   EXPECT_EQ(r.expansions, 0u);
@@ -156,14 +160,15 @@ TEST(HybridSearch, CoarseRouteFieldStillProvesAClosedPen) {
   GridMap m(1400, 1400, 0.5);
   pen(m, 300.0, 340.0, 5.0, 319.0, 320.5);  // the gap: y in (319.5, 320.5), 1 m
   const FootprintChecker checker(m, v);
+  const AxleCells axle(checker);
   const CurveRules rules = thorRules(v);
   const HybridSearchResult r =
-      hybridSearch(checker, rules, {100.0, 100.0, 0.0}, {320.0, 320.0, 0.0});
+      hybridSearch(checker, axle, rules, {100.0, 100.0, 0.0}, {320.0, 320.0, 0.0});
   EXPECT_EQ(r.status, PlanStatus::NoPath) << r.message;
   EXPECT_EQ(r.expansions, 0u);
   // Outside the pen the same map plans: the coarse field guides, it does not block.
   const HybridSearchResult ok =
-      hybridSearch(checker, rules, {100.0, 100.0, 0.0}, {360.0, 320.0, kPi / 2});
+      hybridSearch(checker, axle, rules, {100.0, 100.0, 0.0}, {360.0, 320.0, kPi / 2});
   expectValidChain(ok, checker, rules, {100.0, 100.0, 0.0}, {360.0, 320.0, kPi / 2});
 }
 
@@ -172,8 +177,8 @@ TEST(HybridSearch, CoarseRouteFieldStillProvesAClosedPen) {
 TEST_F(DeadEndCorridor, WeightedSearchExpandsFewerStates) {
   HybridSearchConfig admissible;
   admissible.heuristic_weight = 1.0;
-  const HybridSearchResult a = hybridSearch(checker, rules, start, goal, admissible);
-  const HybridSearchResult w = hybridSearch(checker, rules, start, goal);
+  const HybridSearchResult a = hybridSearch(checker, axle, rules, start, goal, admissible);
+  const HybridSearchResult w = hybridSearch(checker, axle, rules, start, goal);
   expectValidChain(a, checker, rules, start, goal);
   expectValidChain(w, checker, rules, start, goal);
   EXPECT_LT(w.expansions, a.expansions);
@@ -194,8 +199,9 @@ TEST(HybridSearch, ApproachShotsReachBaysWithFewerExpansions) {
   for (std::uint64_t seed = 1; seed <= 10; ++seed) {
     const Manoeuvre m = generateManoeuvre(ManoeuvreFamily::Bay, seed);
     const FootprintChecker checker(m.map, v);
-    const HybridSearchResult a = hybridSearch(checker, rules, m.start, m.goal);
-    const HybridSearchResult b = hybridSearch(checker, rules, m.start, m.goal, off);
+    const AxleCells axle(checker);
+    const HybridSearchResult a = hybridSearch(checker, axle, rules, m.start, m.goal);
+    const HybridSearchResult b = hybridSearch(checker, axle, rules, m.start, m.goal, off);
     expectValidChain(a, checker, rules, m.start, m.goal);
     expectValidChain(b, checker, rules, m.start, m.goal);
     with += a.expansions;
@@ -222,9 +228,10 @@ TEST(HybridSearch, FineRouteFieldLeadsRoundAThinWall) {
   fillRect(m, 100.0, 300.0, 160.0, 300.5);  // the thin wall, y in [300, 301)
   fillRect(m, 100.0, 308.0, 160.0, 310.0);  // the corridor's far side
   const FootprintChecker checker(m, v);
+  const AxleCells axle(checker);
   const CurveRules rules = thorRules(v);
   const Pose2 s{140.0, 290.0, kPi}, g{120.0, 304.5, kPi};
-  const HybridSearchResult r = hybridSearch(checker, rules, s, g);
+  const HybridSearchResult r = hybridSearch(checker, axle, rules, s, g);
   expectValidChain(r, checker, rules, s, g);
   EXPECT_LT(r.expansions, 2000u) << r.message;
 }
@@ -232,11 +239,11 @@ TEST(HybridSearch, FineRouteFieldLeadsRoundAThinWall) {
 TEST_F(DeadEndCorridor, HybridSearchBudgetsAndCancelStopIt) {
   HybridSearchConfig cfg;
   cfg.max_expansions = 20;
-  const HybridSearchResult b = hybridSearch(checker, rules, start, goal, cfg);
+  const HybridSearchResult b = hybridSearch(checker, axle, rules, start, goal, cfg);
   EXPECT_EQ(b.status, PlanStatus::BudgetExhausted) << b.message;
   int calls = 0;
   const HybridSearchResult c =
-      hybridSearch(checker, rules, start, goal, {}, [&calls] { return ++calls > 0; });
+      hybridSearch(checker, axle, rules, start, goal, {}, [&calls] { return ++calls > 0; });
   EXPECT_EQ(c.status, PlanStatus::BudgetExhausted) << c.message;
   EXPECT_EQ(calls, 1);
 }
@@ -248,11 +255,11 @@ TEST_F(DeadEndCorridor, HybridSearchRefinesWhenTheCoarseSearchRunsOutOfStates) {
   coarse.cell_m = 3.0;
   coarse.step_m = 6.0;
   coarse.refinements = 0;
-  const HybridSearchResult once = hybridSearch(checker, rules, start, goal, coarse);
+  const HybridSearchResult once = hybridSearch(checker, axle, rules, start, goal, coarse);
   ASSERT_EQ(once.status, PlanStatus::NoPath) << once.message;
   EXPECT_GT(once.expansions, 0u);
   coarse.refinements = 3;
-  const HybridSearchResult refined = hybridSearch(checker, rules, start, goal, coarse);
+  const HybridSearchResult refined = hybridSearch(checker, axle, rules, start, goal, coarse);
   expectValidChain(refined, checker, rules, start, goal);
   EXPECT_NE(refined.message.find("refined"), std::string::npos) << refined.message;
   EXPECT_GT(refined.expansions, once.expansions);
@@ -262,18 +269,20 @@ TEST(HybridSearch, RejectsBadInput) {
   const VehicleParams v;
   const GridMap m(40, 40, 0.5);
   const FootprintChecker checker(m, v);
+  const AxleCells axle(checker);
   const CurveRules rules = thorRules(v);
   const Pose2 ok{10.0, 10.0, 0.0};
-  EXPECT_EQ(hybridSearch(checker, rules, {NAN, 1.0, 0.0}, ok).status, PlanStatus::InvalidInput);
+  EXPECT_EQ(hybridSearch(checker, axle, rules, {NAN, 1.0, 0.0}, ok).status,
+            PlanStatus::InvalidInput);
   HybridSearchConfig bad;
   bad.headings = 2;
-  EXPECT_EQ(hybridSearch(checker, rules, ok, ok, bad).status, PlanStatus::InvalidInput);
+  EXPECT_EQ(hybridSearch(checker, axle, rules, ok, ok, bad).status, PlanStatus::InvalidInput);
   bad = {};
   bad.cell_m = -1.0;
-  EXPECT_EQ(hybridSearch(checker, rules, ok, ok, bad).status, PlanStatus::InvalidInput);
+  EXPECT_EQ(hybridSearch(checker, axle, rules, ok, ok, bad).status, PlanStatus::InvalidInput);
   bad = {};
   bad.refinement_factor = 1.0;
-  EXPECT_EQ(hybridSearch(checker, rules, ok, ok, bad).status, PlanStatus::InvalidInput);
+  EXPECT_EQ(hybridSearch(checker, axle, rules, ok, ok, bad).status, PlanStatus::InvalidInput);
 }
 
 // The Planner falls back to the hybrid search where the lattice has no way: turning round in a
@@ -398,10 +407,11 @@ TEST(HybridSearch, ShortcutOverItsAnchorsAlwaysExists) {
   for (std::uint64_t seed : {1027ull, 1ull, 2ull, 3ull, 4ull, 5ull}) {
     const Manoeuvre m = generateManoeuvre(ManoeuvreFamily::DeadEnd, seed);
     const FootprintChecker checker(m.map, v);
+    const AxleCells axle(checker);
     CurveRules rules = thorRules(v);
     rules.end_relief_m = 0.05;
     rules.end_taper_m = 1.0;
-    const HybridSearchResult hs = hybridSearch(checker, rules, m.start, m.goal);
+    const HybridSearchResult hs = hybridSearch(checker, axle, rules, m.start, m.goal);
     if (!hs) continue;
     ++searched;
     const auto chain = shortcutAnchors(hs.anchors, checker, rules, 1e-6 * (1.0 + hs.cost));

@@ -1,6 +1,6 @@
 #pragma once
 /// \file A free-cell mask with a blocked border, the input of the exact distance fields
-/// (planning/heuristic.hpp) and of the footprint checker's axle cells.
+/// (planning/heuristic.hpp) and of the planner's axle cells (planning/axle_cells.hpp).
 #include <cstddef>
 #include <cstdint>
 #include <vector>

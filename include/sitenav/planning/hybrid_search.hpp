@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "sitenav/core/pose.hpp"
+#include "sitenav/planning/axle_cells.hpp"
 #include "sitenav/planning/curve_shortcut.hpp"
 #include "sitenav/planning/plan_status.hpp"
 #include "sitenav/planning/reeds_shepp.hpp"
@@ -82,17 +83,18 @@ struct HybridSearchResult {
 };
 
 /// Searches from `start` to `goal` on the checker's map with `rules` (radius, clearance, costs,
-/// backward allowed). Never throws on ordinary failure: NoPath when the reachable space is
+/// backward allowed); `axle`: the axle cells of that map (ConfigurationSpace::axleCells), the
+/// 2-D route field's mask. Never throws on ordinary failure: NoPath when the reachable space is
 /// exhausted, BudgetExhausted on the expansion / time budget or when `cancel` returns true,
 /// InvalidInput for a non-finite pose or a bad configuration.
-HybridSearchResult hybridSearch(const FootprintChecker& checker, const CurveRules& rules,
-                                const Pose2& start, const Pose2& goal,
+HybridSearchResult hybridSearch(const FootprintChecker& checker, const AxleCells& axle,
+                                const CurveRules& rules, const Pose2& start, const Pose2& goal,
                                 const HybridSearchConfig& config = {},
                                 const std::function<bool()>& cancel = {});
 /// The same with the query's stop condition (its deadline and cancel hook), which the search
 /// polls with its own time budget every 64 expansions (a stop: budget_exhausted "cancelled").
-HybridSearchResult hybridSearch(const FootprintChecker& checker, const CurveRules& rules,
-                                const Pose2& start, const Pose2& goal,
+HybridSearchResult hybridSearch(const FootprintChecker& checker, const AxleCells& axle,
+                                const CurveRules& rules, const Pose2& start, const Pose2& goal,
                                 const HybridSearchConfig& config, const StopCondition& stop);
 
 }  // namespace sitenav

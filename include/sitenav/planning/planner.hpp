@@ -136,19 +136,23 @@ class Planner {
   /// settings `config`, the trajectory settings `trajectory` (an unset required_clearance_m is
   /// the map's vehicle's safety_margin_m). `checker`: the verification checker of
   /// map->original() (e.g. one with a finite field cap, for withChanges); null: one is built.
-  /// \throws std::invalid_argument for a null map or a checker of another size.
+  /// `axle`: the axle cells of that map (another planner's space().axleCellsPtr()); null: built.
+  /// \throws std::invalid_argument for a null map, a checker or axle cells of another size.
   explicit Planner(std::shared_ptr<const PlanningMap> map, SearchConfig config = {},
                    TrajectoryConfig trajectory = {},
-                   std::shared_ptr<const FootprintChecker> checker = nullptr);
+                   std::shared_ptr<const FootprintChecker> checker = nullptr,
+                   std::shared_ptr<const AxleCells> axle = nullptr);
 
   /// The planner of the same site after its original map changed inside `changed` (cells):
   /// the block maps (this planner's and its fallbacks') and the checker are redone only as far
   /// as the change reaches (docs/NAVIGATION.md, "Incremental re-preparation"). It plans as a
   /// planner built from scratch on `original` would (with a checker of the same field cap).
-  /// `checker`: the checker of `original`, already updated (planners that share one; null: this
-  /// planner's is updated). \throws std::invalid_argument for a map of another size or frame.
+  /// `checker`, `axle`: the checker and the axle cells of `original`, already updated (planners
+  /// that share them; null: this planner's are updated). \throws std::invalid_argument for a
+  /// map of another size or frame.
   Planner withChanges(const GridMap& original, const CellRect& changed,
-                      std::shared_ptr<const FootprintChecker> checker = nullptr) const;
+                      std::shared_ptr<const FootprintChecker> checker = nullptr,
+                      std::shared_ptr<const AxleCells> axle = nullptr) const;
 
   /// Never throws on ordinary failure: the status says what happened. The lattice's working
   /// memory comes from the planner's own workspaces (one per concurrent call).
@@ -157,7 +161,8 @@ class Planner {
   PlanResult plan(const Pose2& start, const Pose2& goal, const QueryOptions& options,
                   LatticeWorkspace& workspace) const;
 
-  /// The prepared site: grown and block maps, fallback block maps, checker, reachability proof.
+  /// The prepared site: grown and block maps, fallback block maps, checker, axle cells,
+  /// reachability proof.
   const ConfigurationSpace& space() const { return *space_; }
   const PlanningMap& map() const { return space_->map(); }
   const std::shared_ptr<const PlanningMap>& mapPtr() const { return space_->mapPtr(); }

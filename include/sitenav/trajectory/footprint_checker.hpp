@@ -6,13 +6,12 @@
 #include <cstdint>
 #include <limits>
 #include <span>
-#include <utility>
 #include <vector>
 
 #include "sitenav/core/pose.hpp"
 #include "sitenav/core/vehicle.hpp"
 #include "sitenav/grid/grid_map.hpp"
-#include "sitenav/grid/padded_mask.hpp"
+#include "sitenav/grid/padded_bits.hpp"
 #include "sitenav/trajectory/trajectory.hpp"
 
 namespace sitenav {
@@ -163,35 +162,15 @@ class FootprintChecker {
   bool prepared() const { return !vdist_.empty(); }
   const VehicleParams& vehicle() const { return vehicle_; }
   const GridMap& map() const { return map_; }
-  /// The map cells where the rear axle of a pose whose footprint touches no obstacle may lie:
-  /// the map grown by the largest disc about the axle inside the footprint, as discs of g
-  /// cells with g res < r_in - (sqrt 2 - 1) res / 2 (a valid pose's axle is farther than r_in
-  /// from every obstacle square, its cell centre farther than that from every obstacle centre).
-  /// A 2-D route through these cells is necessary for any valid motion (the hybrid search's
-  /// heuristic and proof). Prepared with the checker, updated by withChanges().
-  const PaddedMask& axleCells() const { return axle_; }
+  /// The padded occupancy: bit (I, J) is the map's cell (I - 1, J - 1), the one-cell frame is
+  /// occupied (e.g. for the planner's AxleCells). Updated by withChanges().
+  const PaddedBits& occupancy() const { return occ_; }
   /// [m] distance from the rear axle to the farthest footprint point: turning by dpsi moves no
   /// footprint point further than reach() * dpsi.
   double reach() const { return r_far_; }
 
  private:
   struct CheckWalk;  // one run of check() (footprint_checker.cpp)
-  // One bit per padded cell, rows of whole 64-bit words (set bits are found a word at a time).
-  struct BitRows {
-    int words = 0;  // per row
-    std::vector<std::uint64_t> bits;
-    void reset(int w, int h) {
-      words = (w + 63) / 64;
-      bits.assign(static_cast<std::size_t>(words) * static_cast<std::size_t>(h), 0);
-    }
-    const std::uint64_t* row(int j) const { return &bits[static_cast<std::size_t>(j) * words]; }
-    bool test(int i, int j) const { return (row(j)[i >> 6] >> (i & 63)) & 1u; }
-    void set(int i, int j, bool v) {
-      std::uint64_t& w = bits[static_cast<std::size_t>(j) * words + (i >> 6)];
-      const std::uint64_t m = std::uint64_t{1} << (i & 63);
-      w = v ? (w | m) : (w & ~m);
-    }
-  };
   // Padded cell index of coordinate v (origin org, n cells), clamped.
   int paddedCell(double v, double org, int n) const;
   // How far the box [lo, hi] reaches beyond the one-cell frame (>= 0: it does).
@@ -200,7 +179,7 @@ class FootprintChecker {
   // The smallest dist(square centre, best so far) over the squares `cells` marks near the box
   // [lo, hi] grown by cap, from cap; returns once it is below stop_below.
   template <class Dist>
-  double scanSquares(const BitRows& cells, const Vec2& lo, const Vec2& hi, double cap,
+  double scanSquares(const PaddedBits& cells, const Vec2& lo, const Vec2& hi, double cap,
                      double stop_below, Dist&& dist, Vec2* nearest = nullptr) const;
   // Position p of the rear axle, unit heading f.
   double exactClearance(const Vec2& p, const Vec2& f, double cap) const;
@@ -209,8 +188,6 @@ class FootprintChecker {
   double pointDistance(const Vec2& x) const;  // lower bound of distance x -> obstacle squares [m]
   // occ_ in the padded-cell rectangle and boundary_ one cell around it, from map_.
   void updateCells(const CellRect& padded);
-  // axle_ in the padded-cell rectangle (its frame stays blocked), from occ_.
-  void updateAxle(const CellRect& padded);
   // The distance field at the corners `write`, from the sites at the corners `from`.
   void updateField(const CellRect& from, const CellRect& write);
 
@@ -218,18 +195,16 @@ class FootprintChecker {
   VehicleParams vehicle_;
   double field_cap_m_ = std::numeric_limits<double>::infinity();
   int pw_ = 0, ph_ = 0;  // padded size (map + one cell frame)
-  BitRows occ_;          // padded occupancy
+  PaddedBits occ_;       // padded occupancy
   // Occupied padded cells with a free 4-neighbour (the obstacles' boundary): the nearest point
   // of the obstacles to a footprint that touches none of them lies on one of these.
-  BitRows boundary_;
+  PaddedBits boundary_;
 
   std::vector<float> vdist_;    // (pw_+1) x (ph_+1) cell corners: exact distance to the nearest
                                 // obstacle square [cells]
   std::vector<double> disc_x_;  // disc centres on the centre line, forward of the rear axle [m]
   double disc_radius_ = 0.0;    // [m]
   double r_far_ = 0.0;          // [m] farthest footprint point from the rear axle
-  PaddedMask axle_;             // axleCells()
-  std::vector<std::pair<int, int>> axle_disc_;  // (row offset, half-width) of its disc growth
 };
 
 }  // namespace sitenav
