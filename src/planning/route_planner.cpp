@@ -20,7 +20,7 @@ std::optional<Planner> widePlanner(const Planner& ordinary, const PlannerConfig&
   wide_trajectory.required_clearance_m = clearance;
   try {
     return Planner(std::make_shared<const PlanningMap>(map.original(), map.vehicle(), wide), wide,
-                   wide_trajectory, ordinary.checkerPtr());
+                   wide_trajectory, ordinary.checkerPtr(), ordinary.space().axleCellsPtr());
   } catch (const std::invalid_argument&) {
     return std::nullopt;  // a growth the site preparation refuses: ordinary routes only
   }
@@ -45,10 +45,10 @@ RoutePlanner RoutePlanner::withChanges(const GridMap& original, const CellRect& 
   if (!checker)
     checker = std::make_shared<const FootprintChecker>(
         ordinary_.checker().withChanges(original, changed));
+  Planner ordinary = ordinary_.withChanges(original, changed, checker);
   std::optional<Planner> wide;
-  if (wide_) wide = wide_->withChanges(original, changed, checker);
-  return RoutePlanner(ordinary_.withChanges(original, changed, checker), std::move(wide),
-                      route_clearance_m_);
+  if (wide_) wide = wide_->withChanges(original, changed, checker, ordinary.space().axleCellsPtr());
+  return RoutePlanner(std::move(ordinary), std::move(wide), route_clearance_m_);
 }
 
 RoutePlan RoutePlanner::plan(const Pose2& start, const Pose2& goal,

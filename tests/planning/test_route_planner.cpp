@@ -104,5 +104,7 @@ TEST(RoutePlanner, WithChangesPlansAsAFreshRoutePlanner) {
   ASSERT_EQ(u.result.status, f.result.status);
   EXPECT_EQ(u.wide, f.wide);
   EXPECT_DOUBLE_EQ(u.result.stats.length_m, f.result.stats.length_m);
-  EXPECT_EQ(&updated.wide()->checker(), &updated.ordinary().checker());  // one checker, shared
+  // One checker and one set of axle cells, shared.
+  EXPECT_EQ(&updated.wide()->checker(), &updated.ordinary().checker());
+  EXPECT_EQ(&updated.wide()->space().axleCells(), &updated.ordinary().space().axleCells());
 }

@@ -40,14 +40,15 @@ class RoutePlanner {
   /// wide one: safety margin and required clearance both at least `route_clearance_m`, on the
   /// original map grown by it. A growth the site preparation refuses (too large for the map)
   /// leaves ordinary routes only. Both share `checker` (the checker of map->original(); null:
-  /// one is built). \throws std::invalid_argument as Planner does for the ordinary planner.
+  /// one is built) and the axle cells. \throws std::invalid_argument as Planner does for the
+  /// ordinary planner.
   RoutePlanner(std::shared_ptr<const PlanningMap> map, const PlannerConfig& config,
                const TrajectoryConfig& trajectory, double route_clearance_m,
                std::shared_ptr<const FootprintChecker> checker = nullptr);
 
   /// Both planners after the original map changed inside `changed` (Planner::withChanges),
-  /// sharing one updated checker (`checker`, already updated; null: the ordinary planner's is
-  /// updated once).
+  /// sharing one updated checker and one set of axle cells (`checker`, already updated; null: the
+  /// ordinary planner's is updated once).
   RoutePlanner withChanges(const GridMap& original, const CellRect& changed,
                            std::shared_ptr<const FootprintChecker> checker = nullptr) const;
 
