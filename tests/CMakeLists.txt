@@ -6,7 +6,7 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 add_library(sitenav_testsupport INTERFACE)
-# Tests may include the library's internal headers (src/<stage>/, e.g. planning/astar.hpp).
+# Tests may include the library's internal headers (src/<stage>/, e.g. grid/astar.hpp).
 target_include_directories(sitenav_testsupport INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}
                            ${PROJECT_SOURCE_DIR}/src)
 if(TARGET sitenav_cli)

@@ -5,6 +5,9 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <span>
+
+#include "grid/astar.hpp"
 
 namespace sitenav {
 
@@ -71,7 +74,23 @@ inline int scanDown(const std::uint64_t* c, const std::uint64_t* a, const std::u
 
 double octileDistance(Cell a, Cell b) { return octile(a.i - b.i, a.j - b.j); }
 
-RouteSearch::RouteSearch(const GridMap& map) : map_(&map) {}
+namespace {
+// Double costs and std::push_heap / std::pop_heap, as the route search had them before it ran on
+// the generic A* (same lengths, cells and expansions).
+using JumpAStar = BasicAStarWorkspace<double, OpenList::StdHeap>;
+}  // namespace
+
+/// The generic A*'s workspace and the jump points of the last route.
+struct detail::RouteScratch {
+  JumpAStar astar;
+  std::vector<std::uint32_t> jump_points;  ///< start ... goal
+};
+
+RouteSearch::RouteSearch(const GridMap& map)
+    : map_(&map), scratch_(std::make_unique<detail::RouteScratch>()) {}
+RouteSearch::~RouteSearch() = default;
+RouteSearch::RouteSearch(RouteSearch&&) noexcept = default;
+RouteSearch& RouteSearch::operator=(RouteSearch&&) noexcept = default;
 
 // --- the distance field (the one solver, grid/distance_field.hpp) ----------------------------
 
@@ -118,13 +137,6 @@ void RouteSearch::prepareJumpPoints() {
       setBit(row, x + 1);
       setBit(&cols_[static_cast<std::size_t>(x + 1) * static_cast<std::size_t>(col_words_)], y + 1);
     }
-  }
-  const std::size_t n = m.cellCount();
-  if (g_.size() != n) {
-    g_.assign(n, 0.0);
-    parent_.assign(n, 0);
-    stamp_.assign(n, 0);
-    current_stamp_ = 0;
   }
 }
 
@@ -240,28 +252,55 @@ int RouteSearch::searchDirections(int ux, int uy, std::uint32_t p, int (&dirs)[8
   return nd;
 }
 
+// Jump point search as a node policy of the generic A*: the states are the cells (row-major),
+// the successors of a cell its jump points in the directions the pruning rules keep (from the
+// parent the A* recorded), each at its octile cost.
+struct RouteSearch::JumpPolicy {
+  const RouteSearch& rs;
+  const JumpAStar& ws;
+  Cell goal;
+  std::uint32_t target;
+  std::uint32_t width;
+
+  std::size_t stateCount() const { return rs.map_->cellCount(); }
+  double heuristic(std::uint32_t s) const {
+    return octile(static_cast<int>(s % width) - goal.i, static_cast<int>(s / width) - goal.j);
+  }
+  bool isGoal(std::uint32_t s) const { return s == target; }
+  template <class Emit>
+  void expand(std::uint32_t u, Emit&& emit) const {
+    const int ux = static_cast<int>(u % width), uy = static_cast<int>(u / width);
+    const std::uint32_t p = ws.parent(u);
+    int dirs[8][2];
+    const int nd = rs.searchDirections(ux, uy, p == ws.kNone ? u : p, dirs);
+    for (int k = 0; k < nd; ++k) {
+      const int dx = dirs[k][0], dy = dirs[k][1];
+      const bool diagonal = dx != 0 && dy != 0;
+      const Jump j =
+          diagonal ? rs.jumpDiagonal(ux, uy, dx, dy, goal) : rs.jumpStraight(ux, uy, dx, dy, goal);
+      if (!j.found) continue;
+      emit(static_cast<std::uint32_t>(j.y) * width + static_cast<std::uint32_t>(j.x),
+           j.steps * (diagonal ? kSqrt2 : 1.0), octile(j.x - goal.i, j.y - goal.j));
+    }
+  }
+};
+
 // The cells from the start to `t`: jump points joined by straight or diagonal runs, each cell.
-void RouteSearch::unrollPath(std::uint32_t t, std::vector<Cell>& cells) const {
-  const int w = map_->width();
-  for (std::uint32_t v = t;;) {
-    const std::uint32_t p = parent_[v];
-    int x = static_cast<int>(v % static_cast<std::uint32_t>(w)),
-        y = static_cast<int>(v / static_cast<std::uint32_t>(w));
-    const int px = static_cast<int>(p % static_cast<std::uint32_t>(w)),
-              py = static_cast<int>(p / static_cast<std::uint32_t>(w));
-    const int dx = (px > x) - (px < x), dy = (py > y) - (py < y);
-    while (x != px || y != py) {
-      cells.push_back({x, y});
+void RouteSearch::unrollPath(std::uint32_t t, std::vector<Cell>& cells) {
+  std::vector<std::uint32_t>& jumps = scratch_->jump_points;
+  scratch_->astar.extractPath(t, jumps);
+  const auto w = static_cast<std::uint32_t>(map_->width());
+  int x = static_cast<int>(jumps.front() % w), y = static_cast<int>(jumps.front() / w);
+  cells.push_back({x, y});
+  for (std::size_t k = 1; k < jumps.size(); ++k) {
+    const int nx = static_cast<int>(jumps[k] % w), ny = static_cast<int>(jumps[k] / w);
+    const int dx = (nx > x) - (nx < x), dy = (ny > y) - (ny < y);
+    while (x != nx || y != ny) {
       x += dx;
       y += dy;
-    }
-    if (p == v) {
       cells.push_back({x, y});
-      break;
     }
-    v = p;
   }
-  std::reverse(cells.begin(), cells.end());
 }
 
 RouteResult RouteSearch::findPath(Cell start, Cell goal) {
@@ -276,63 +315,22 @@ RouteResult RouteSearch::findPath(Cell start, Cell goal) {
     return res;
   }
   prepareJumpPoints();
-  if (++current_stamp_ == 0) {
-    std::fill(stamp_.begin(), stamp_.end(), 0u);
-    current_stamp_ = 1;
-  }
-  const int w = m.width();
-  auto idx = [w](int x, int y) {
-    return static_cast<std::uint32_t>(y) * static_cast<std::uint32_t>(w) +
-           static_cast<std::uint32_t>(x);
-  };
-  const std::uint32_t s = idx(start.i, start.j), t = idx(goal.i, goal.j);
-  // Ties on f go to the larger g (deeper node), which reaches the goal with fewer expansions.
-  auto worse = [](const OpenEntry& a, const OpenEntry& b) {
-    return a.f > b.f || (a.f == b.f && a.g < b.g);
-  };
-  open_.clear();
-  g_[s] = 0.0;
-  parent_[s] = s;
-  stamp_[s] = current_stamp_;
-  open_.push_back({octile(start.i - goal.i, start.j - goal.j), 0.0, s});
-  bool reached = false;
-  while (!open_.empty()) {
-    std::pop_heap(open_.begin(), open_.end(), worse);
-    const OpenEntry cur = open_.back();
-    open_.pop_back();
-    const std::uint32_t u = cur.cell;
-    if (cur.g > g_[u]) continue;  // stale entry
-    ++res.expansions;
-    if (u == t) {
-      reached = true;
-      break;
-    }
-    const int ux = static_cast<int>(u % static_cast<std::uint32_t>(w)),
-              uy = static_cast<int>(u / static_cast<std::uint32_t>(w));
-    int dirs[8][2];
-    const int nd = searchDirections(ux, uy, parent_[u], dirs);
-    for (int k = 0; k < nd; ++k) {
-      const int dx = dirs[k][0], dy = dirs[k][1];
-      const Jump j = (dx != 0 && dy != 0) ? jumpDiagonal(ux, uy, dx, dy, goal)
-                                          : jumpStraight(ux, uy, dx, dy, goal);
-      if (!j.found) continue;
-      const std::uint32_t v = idx(j.x, j.y);
-      const double ng = cur.g + j.steps * ((dx != 0 && dy != 0) ? kSqrt2 : 1.0);
-      if (stamp_[v] != current_stamp_ || ng < g_[v]) {
-        stamp_[v] = current_stamp_;
-        g_[v] = ng;
-        parent_[v] = u;
-        open_.push_back({ng + octile(j.x - goal.i, j.y - goal.j), ng, v});
-        std::push_heap(open_.begin(), open_.end(), worse);
-      }
-    }
-  }
-  if (!reached) {
+  const auto w = static_cast<std::uint32_t>(m.width());
+  const std::uint32_t s =
+      static_cast<std::uint32_t>(start.j) * w + static_cast<std::uint32_t>(start.i);
+  const std::uint32_t t =
+      static_cast<std::uint32_t>(goal.j) * w + static_cast<std::uint32_t>(goal.i);
+  JumpAStar& astar = scratch_->astar;
+  const JumpPolicy policy{*this, astar, goal, t, w};
+  const auto ar = astar.search(policy, std::span<const std::uint32_t>(&s, 1), AStarBudget{});
+  res.expansions = ar.expansions;
+  if (ar.outcome != AStarOutcome::Found) {
     res.status = RouteStatus::Unreachable;
     return res;
   }
+  ++res.expansions;  // the goal, taken from the open list too
   res.status = RouteStatus::Ok;
-  res.length = g_[t];
+  res.length = ar.cost;
   unrollPath(t, res.cells);
   return res;
 }

@@ -8,7 +8,7 @@
 #include <memory>
 #include <sstream>
 
-#include "planning/astar.hpp"
+#include "grid/astar.hpp"
 #include "planning/heuristic.hpp"
 #include "planning/lattice.hpp"
 #include "planning/post_process.hpp"
@@ -468,7 +468,7 @@ LatticePlanResult planLattice(const PlanningMap& map, const SearchConfig& config
                  {}};
   q.budget.max_time_s = config.max_time_s;
   q.budget.check_interval = config.budget_check_interval;
-  q.budget.stop = &stop;
+  q.budget.stop = std::cref(stop);  // the query's stop condition, polled by the A*
 
   const std::vector<Gear> arrivals = options.arrival ? std::vector<Gear>{*options.arrival}
                                      : config.allow_backward

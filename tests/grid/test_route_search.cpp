@@ -3,6 +3,7 @@
 #include <cmath>
 #include <queue>
 #include <random>
+#include <utility>
 
 #include "sitenav/grid/route_search.hpp"
 
@@ -211,6 +212,20 @@ TEST(RouteSearch, PicksUpMapChangesBetweenQueries) {
   const RouteResult r = rs.findPath({0, 2}, {199, 2});
   ASSERT_TRUE(r);
   EXPECT_NEAR(r.length, 195.0 + 4 * kSqrt2, 1e-9);
+}
+
+TEST(RouteSearch, MovedSearchKeepsWorking) {
+  GridMap m(40, 30, 1.0);
+  for (int j = 0; j < 25; ++j) m.set(20, j, true);
+  RouteSearch a(m);
+  const RouteResult first = a.findPath({2, 2}, {38, 2});
+  ASSERT_TRUE(first);
+  RouteSearch b(std::move(a));
+  const RouteResult again = b.findPath({2, 2}, {38, 2});
+  EXPECT_EQ(again.length, first.length);
+  EXPECT_EQ(again.cells, first.cells);
+  EXPECT_EQ(again.expansions, first.expansions);
+  EXPECT_EQ(b.findPath({5, 5}, {5, 5}).expansions, 1u);  // the goal counts as expanded
 }
 
 TEST(RouteSearch, OpenFieldIsOctile) {

@@ -3,17 +3,19 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
 
-#include "planning/astar.hpp"
+#include "grid/astar.hpp"
 #include "planning/lattice.hpp"
 #include "planning/post_process.hpp"
 #include "planning/sector_rule.hpp"
 #include "planning/trivial_planner.hpp"
 #include "sitenav/core/vehicle.hpp"
 #include "sitenav/planning/planning_map.hpp"
+#include "sitenav/planning/stop_condition.hpp"
 
 namespace sitenav {
 namespace {
@@ -141,7 +143,7 @@ TEST(GenericAStar, FindsOptimumAndHonoursBudgetsAndCancel) {
   b = {};
   int calls = 0;
   const StopCondition cancel([&] { return ++calls >= 2; });
-  b.stop = &cancel;
+  b.stop = std::cref(cancel);
   b.check_interval = 4;
   r = ws.search(g, std::span<const std::uint32_t>(&start, 1), b);
   EXPECT_EQ(r.outcome, AStarOutcome::Cancelled);

@@ -5,6 +5,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <utility>
 #include <vector>
 
@@ -25,18 +26,26 @@ struct RouteResult {
   explicit operator bool() const { return status == RouteStatus::Ok; }
 };
 
+namespace detail {
+struct RouteScratch;  // route_search.cpp: the generic A*'s workspace and the jump points
+}
+
 /// Reusable search over one grid. Holds a pointer to the map (which must outlive it) and
 /// scratch buffers sized once, so repeated queries do not allocate. Not thread-safe: use one
-/// RouteSearch per thread.
+/// RouteSearch per thread. Movable, not copyable.
 class RouteSearch {
  public:
   static constexpr float kUnreachable = std::numeric_limits<float>::infinity();
 
   explicit RouteSearch(const GridMap& map);
+  ~RouteSearch();
+  RouteSearch(RouteSearch&&) noexcept;
+  RouteSearch& operator=(RouteSearch&&) noexcept;
 
   /// Optimal point-to-point route: A* with the octile heuristic over jump points (Harabor &
   /// Grastien's jump point search, in its no-corner-cutting form, with bit-parallel straight
-  /// jumps). `expansions` counts expanded jump points; `cells` lists every cell of the route.
+  /// jumps), run as a node policy on the generic A* (grid/astar.hpp). `expansions` counts
+  /// expanded jump points, the goal included; `cells` lists every cell of the route.
   /// Reads the map's current cells (a changed map is picked up at the next call).
   RouteResult findPath(Cell start, Cell goal);
 
@@ -49,12 +58,8 @@ class RouteSearch {
   const GridMap& map() const { return *map_; }
 
  private:
-  struct OpenEntry {
-    double f;            ///< g + h [cells]
-    double g;            ///< [cells]
-    std::uint32_t cell;  ///< row-major index
-  };
   struct Jump;
+  struct JumpPolicy;
 
   /// (Re)builds the jump-point bit rows/columns when the map's cells changed since the last call
   /// (the lattice planner reuses one RouteSearch over an overlay map it edits between queries).
@@ -63,7 +68,7 @@ class RouteSearch {
   Jump jumpStraight(int x, int y, int dx, int dy, Cell goal) const;
   Jump jumpDiagonal(int x, int y, int dx, int dy, Cell goal) const;
   int searchDirections(int ux, int uy, std::uint32_t parent, int (&dirs)[8][2]) const;
-  void unrollPath(std::uint32_t goal, std::vector<Cell>& cells) const;
+  void unrollPath(std::uint32_t goal, std::vector<Cell>& cells);
 
   const GridMap* map_;
   // Jump point search (findPath): free cells as bits, rows (bit x+1) and columns (bit y+1),
@@ -72,11 +77,7 @@ class RouteSearch {
   std::vector<std::uint8_t> snapshot_;  ///< the cells the bit sets were built from
   std::vector<std::uint64_t> rows_, cols_;
   int row_words_ = 0, col_words_ = 0;
-  std::vector<double> g_;
-  std::vector<std::uint32_t> parent_;
-  std::vector<std::uint32_t> stamp_;
-  std::uint32_t current_stamp_ = 0;
-  std::vector<OpenEntry> open_;
+  std::unique_ptr<detail::RouteScratch> scratch_;
   // distanceField: the padded free mask, its distances and the solver.
   PaddedMask mask_;
   std::vector<float> padded_dist_;

@@ -1,17 +1,26 @@
 #pragma once
-/// \file A generic A* over a dense state index, templated on a node policy (the idea of
-/// nav2_smac_planner: search apart from the problem). The policy supplies neighbours with edge
-/// costs, the heuristic and the goal test; this file supplies the open list, the g-values and
-/// parents, the budgets (expansions, time, checked every N expansions, a cancel hook) and path
-/// extraction. Storage lives in a reusable AStarWorkspace: after the first query on a given
-/// state count nothing is allocated per query or per expansion (generation stamps replace
-/// clearing).
+/// \file The one generic A* of the grid searches, over a dense state index and templated on a
+/// node policy (the idea of nav2_smac_planner: search apart from the problem). The policy
+/// supplies neighbours with edge costs, the heuristic and the goal test; this file supplies the
+/// open list (f, then the larger g first; two heap kinds, see OpenList), the g-values and parents,
+/// the budgets (expansions, time and a stop predicate, checked every N expansions) and path
+/// extraction. Storage lives in a reusable workspace owned by the caller (no thread_local, no
+/// global cache): after the first query on a given state count nothing is allocated per query or
+/// per expansion (generation stamps replace clearing). Users: the route search's jump points
+/// (grid/route_search.cpp, cost type double) and the lattice planner (planning/lattice_planner.cpp,
+/// float), which passes its query's StopCondition as the stop predicate.
 ///
-/// Policy requirements (all const):
+/// Policy requirements (all const), with Cost the workspace's cost type:
 ///   std::size_t stateCount();                         // dense index range [0, n)
-///   float heuristic(std::uint32_t s);                 // admissible; +inf = goal unreachable
+///   Cost heuristic(std::uint32_t s);                  // admissible; +inf = goal unreachable
 ///   bool isGoal(std::uint32_t s);
 ///   template <class Emit> void expand(std::uint32_t s, Emit&& emit);  // emit(succ, cost >= 0)
+/// A policy that has a successor's heuristic at hand may pass it, emit(succ, cost, h), h equal
+/// to heuristic(succ) (the jump point search does: its jumps end at known coordinates, which
+/// spares a division per successor).
+/// A policy may read the workspace it runs on (e.g. parent(s) of the state being expanded, as
+/// the jump point search does to prune directions).
+#include <algorithm>
 #include <chrono>
 #include <cstddef>
 #include <cstdint>
@@ -20,8 +29,6 @@
 #include <span>
 #include <utility>
 #include <vector>
-
-#include "sitenav/planning/stop_condition.hpp"
 
 namespace sitenav {
 
@@ -51,21 +58,36 @@ struct AStarBudget {
   std::size_t max_expansions = std::numeric_limits<std::size_t>::max();
   double max_time_s = std::numeric_limits<double>::infinity();  ///< [s] the search's own budget
   std::size_t check_interval = 1024;
-  const StopCondition* stop = nullptr;  ///< optional: the query's; true = stop (Cancelled)
+  /// Optional stop predicate (planning passes its query's StopCondition); true = stop
+  /// (Cancelled). Called only every `check_interval` expansions, so a std::function costs
+  /// nothing measurable.
+  std::function<bool()> stop;
   /// Time already spent elsewhere in the same query [s] (counts against max_time_s).
   double elapsed_before_s = 0.0;
 };
 
-struct AStarResult {
+template <class Cost>
+struct BasicAStarResult {
   AStarOutcome outcome = AStarOutcome::NoPath;
   std::uint32_t goal = 0;      ///< the goal state reached (valid when Found)
-  float cost = 0.0f;           ///< g of the goal (valid when Found)
-  std::size_t expansions = 0;  ///< states taken from the open list (stale entries not counted)
+  Cost cost = 0;               ///< g of the goal (valid when Found)
+  std::size_t expansions = 0;  ///< states expanded (the goal and stale entries not counted)
 };
+using AStarResult = BasicAStarResult<float>;
 
-/// Reusable search storage for one thread. 12 bytes per state plus the open list.
-class AStarWorkspace {
+/// The open list's binary heap. Both kinds order by f, then the larger g; they differ only in
+/// which of several entries equal in f and g comes first (a sift-down that stops early versus
+/// std::pop_heap's hole to a leaf). Each search keeps the kind its recorded results came from
+/// (issue 25: behaviour unchanged, the route search's expansions and cells included): the
+/// lattice the sift-down, the route search std::push_heap / std::pop_heap.
+enum class OpenList { SiftDown, StdHeap };
+
+/// Reusable search storage for one thread, for edge costs of type `Cost` (float or double).
+/// 12 bytes per state plus the open list for float.
+template <class Cost, OpenList kOpen = OpenList::SiftDown>
+class BasicAStarWorkspace {
  public:
+  using Result = BasicAStarResult<Cost>;
   static constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
 
   /// Makes room for `n` states (keeps the storage when it is large enough) and starts a new
@@ -80,8 +102,8 @@ class AStarWorkspace {
   }
 
   bool reached(std::uint32_t s) const { return nodes_[s].stamp == stamp_; }
-  float g(std::uint32_t s) const {
-    return reached(s) ? nodes_[s].g : std::numeric_limits<float>::infinity();
+  Cost g(std::uint32_t s) const {
+    return reached(s) ? nodes_[s].g : std::numeric_limits<Cost>::infinity();
   }
   std::uint32_t parent(std::uint32_t s) const { return reached(s) ? nodes_[s].parent : kNone; }
 
@@ -103,27 +125,33 @@ class AStarWorkspace {
   /// cheaper g is found, so the result stays optimal for an admissible heuristic even when float
   /// rounding makes it marginally inconsistent.
   template <class Policy>
-  AStarResult search(const Policy& policy, std::span<const std::uint32_t> starts,
-                     const AStarBudget& budget,
-                     float cost_bound = std::numeric_limits<float>::infinity());
+  Result search(const Policy& policy, std::span<const std::uint32_t> starts,
+                const AStarBudget& budget, Cost cost_bound = std::numeric_limits<Cost>::infinity());
 
  private:
   struct Node {
-    float g;
+    Cost g;
     std::uint32_t parent;
     std::uint32_t stamp;
   };
   struct Entry {
-    float f;
-    float g;
+    Cost f;
+    Cost g;
     std::uint32_t s;
   };
   // Min-heap on f; on equal f the larger g first (deeper states finish ties faster).
   static bool before(const Entry& a, const Entry& b) {
     return a.f < b.f || (a.f == b.f && a.g > b.g);
   }
+  struct Worse {  // std::push_heap's order (a function object, so that it inlines)
+    bool operator()(const Entry& a, const Entry& b) const { return before(b, a); }
+  };
   void push(const Entry& e) {
     heap_.push_back(e);
+    if constexpr (kOpen == OpenList::StdHeap) {
+      std::push_heap(heap_.begin(), heap_.end(), Worse{});
+      return;
+    }
     std::size_t i = heap_.size() - 1;
     while (i > 0) {
       const std::size_t p = (i - 1) / 2;
@@ -133,6 +161,12 @@ class AStarWorkspace {
     }
   }
   Entry pop() {
+    if constexpr (kOpen == OpenList::StdHeap) {
+      std::pop_heap(heap_.begin(), heap_.end(), Worse{});
+      const Entry top = heap_.back();
+      heap_.pop_back();
+      return top;
+    }
     const Entry top = heap_.front();
     heap_.front() = heap_.back();
     heap_.pop_back();
@@ -155,22 +189,27 @@ class AStarWorkspace {
   std::uint32_t stamp_ = 0;
 };
 
+using AStarWorkspace = BasicAStarWorkspace<float>;
+
+template <class Cost, OpenList kOpen>
 template <class Policy>
-AStarResult AStarWorkspace::search(const Policy& policy, std::span<const std::uint32_t> starts,
-                                   const AStarBudget& budget, float cost_bound) {
+BasicAStarResult<Cost> BasicAStarWorkspace<Cost, kOpen>::search(
+    const Policy& policy, std::span<const std::uint32_t> starts, const AStarBudget& budget,
+    Cost cost_bound) {
   using Clock = std::chrono::steady_clock;
   const auto t0 = Clock::now();
-  AStarResult res;
+  Result res;
   reset(policy.stateCount());
   for (const std::uint32_t s : starts) {
-    const float h = policy.heuristic(s);
+    const Cost h = policy.heuristic(s);
     if (!(h < cost_bound)) continue;  // also drops h = +inf (goal unreachable from s)
     auto& nd = nodes_[s];
     if (nd.stamp == stamp_) continue;  // duplicate start
-    nd = {0.0f, AStarWorkspace::kNone, stamp_};
-    push({h, 0.0f, s});
+    nd = {Cost{0}, kNone, stamp_};
+    push({h, Cost{0}, s});
   }
   const std::size_t interval = budget.check_interval == 0 ? 1 : budget.check_interval;
+  const std::size_t max_expansions = budget.max_expansions;  // (kept in a register)
   std::size_t until_check = interval;
   while (!heap_.empty()) {
     const auto e = pop();
@@ -181,14 +220,14 @@ AStarResult AStarWorkspace::search(const Policy& policy, std::span<const std::ui
       res.cost = e.g;
       return res;
     }
-    if (res.expansions >= budget.max_expansions) {
+    if (res.expansions >= max_expansions) {
       res.outcome = AStarOutcome::BudgetExhausted;
       return res;
     }
     ++res.expansions;
     if (--until_check == 0) {
       until_check = interval;
-      if (budget.stop && (*budget.stop)()) {
+      if (budget.stop && budget.stop()) {
         res.outcome = AStarOutcome::Cancelled;
         return res;
       }
@@ -198,11 +237,15 @@ AStarResult AStarWorkspace::search(const Policy& policy, std::span<const std::ui
         return res;
       }
     }
-    policy.expand(e.s, [&](std::uint32_t v, float c) {
-      const float ng = e.g + c;
+    policy.expand(e.s, [&](std::uint32_t v, Cost c, auto... h_known) {
+      const Cost ng = e.g + c;
       auto& nd = nodes_[v];
       if (nd.stamp == stamp_ && !(ng < nd.g)) return;
-      const float h = policy.heuristic(v);
+      Cost h;
+      if constexpr (sizeof...(h_known) == 1)
+        h = (h_known, ...);
+      else
+        h = policy.heuristic(v);
       if (!(ng + h < cost_bound)) return;  // pruned, or h = +inf
       nd = {ng, e.s, stamp_};
       push({ng + h, ng, v});
@@ -210,14 +253,6 @@ AStarResult AStarWorkspace::search(const Policy& policy, std::span<const std::ui
   }
   res.outcome = AStarOutcome::NoPath;
   return res;
-}
-
-/// Free-function spelling of AStarWorkspace::search.
-template <class Policy>
-AStarResult runAStar(const Policy& policy, AStarWorkspace& ws,
-                     std::span<const std::uint32_t> starts, const AStarBudget& budget,
-                     float cost_bound = std::numeric_limits<float>::infinity()) {
-  return ws.search(policy, starts, budget, cost_bound);
 }
 
 }  // namespace sitenav
