@@ -15,9 +15,11 @@
 ///   Cost heuristic(std::uint32_t s);                  // admissible; +inf = goal unreachable
 ///   bool isGoal(std::uint32_t s);
 ///   template <class Emit> void expand(std::uint32_t s, Emit&& emit);  // emit(succ, cost >= 0)
-/// A policy that has a successor's heuristic at hand may pass it, emit(succ, cost, h), h equal
-/// to heuristic(succ) (the jump point search does: its jumps end at known coordinates, which
-/// spares a division per successor).
+/// A policy that can compute a successor's heuristic more cheaply than heuristic(succ) may pass
+/// a callable for it, emit(succ, cost, h_of) with h_of() == heuristic(succ), called only when the
+/// successor is queued (the jump point search does: its jumps end at known coordinates, which
+/// spares a division per successor; with both, its routes took 0.1 % more instructions than its
+/// own loop did, callgrind, `sitenav route --scen` on NewYork_1_512).
 /// A policy may read the workspace it runs on (e.g. parent(s) of the state being expanded, as
 /// the jump point search does to prune directions).
 #include <algorithm>
@@ -237,13 +239,13 @@ BasicAStarResult<Cost> BasicAStarWorkspace<Cost, kOpen>::search(
         return res;
       }
     }
-    policy.expand(e.s, [&](std::uint32_t v, Cost c, auto... h_known) {
+    policy.expand(e.s, [&](std::uint32_t v, Cost c, auto&&... h_of) {
       const Cost ng = e.g + c;
       auto& nd = nodes_[v];
       if (nd.stamp == stamp_ && !(ng < nd.g)) return;
       Cost h;
-      if constexpr (sizeof...(h_known) == 1)
-        h = (h_known, ...);
+      if constexpr (sizeof...(h_of) == 1)
+        h = (h_of(), ...);
       else
         h = policy.heuristic(v);
       if (!(ng + h < cost_bound)) return;  // pruned, or h = +inf

@@ -267,8 +267,10 @@ struct RouteSearch::JumpPolicy {
     return octile(static_cast<int>(s % width) - goal.i, static_cast<int>(s / width) - goal.j);
   }
   bool isGoal(std::uint32_t s) const { return s == target; }
+  // Inlined into the A*'s loop: out of line, the routes took 0.9 % more instructions (callgrind,
+  // `sitenav route --scen` on Berlin_0_256).
   template <class Emit>
-  void expand(std::uint32_t u, Emit&& emit) const {
+  [[gnu::always_inline]] inline void expand(std::uint32_t u, Emit&& emit) const {
     const int ux = static_cast<int>(u % width), uy = static_cast<int>(u / width);
     const std::uint32_t p = ws.parent(u);
     int dirs[8][2];
@@ -280,7 +282,7 @@ struct RouteSearch::JumpPolicy {
           diagonal ? rs.jumpDiagonal(ux, uy, dx, dy, goal) : rs.jumpStraight(ux, uy, dx, dy, goal);
       if (!j.found) continue;
       emit(static_cast<std::uint32_t>(j.y) * width + static_cast<std::uint32_t>(j.x),
-           j.steps * (diagonal ? kSqrt2 : 1.0), octile(j.x - goal.i, j.y - goal.j));
+           j.steps * (diagonal ? kSqrt2 : 1.0), [&] { return octile(j.x - goal.i, j.y - goal.j); });
     }
   }
 };
