@@ -62,7 +62,7 @@ class RouteSearch {
   struct JumpPolicy;
 
   /// (Re)builds the jump-point bit rows/columns when the map's cells changed since the last call
-  /// (the lattice planner reuses one RouteSearch over an overlay map it edits between queries).
+  /// (a caller may edit the map it searches between queries).
   void prepareJumpPoints();
   bool freeCell(int x, int y) const;
   Jump jumpStraight(int x, int y, int dx, int dy, Cell goal) const;
