@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "scenario_yaml.hpp"
+#include "sitenav/io/config_io.hpp"
 #include "sitenav/io/error.hpp"
 #include "sitenav/io/map_io.hpp"
 #include "sitenav/io/scenario_io.hpp"
@@ -136,13 +137,14 @@ std::vector<std::string> split(const std::string& s) {
 /// name throws InputError.
 std::vector<Job> makeJobs(const std::string& families, std::uint64_t first, std::uint64_t last,
                           const std::string& known, const std::vector<std::string>& tmpl_paths,
-                          const std::vector<YAML::Node>& tmpls) {
+                          const std::vector<YAML::Node>& tmpls,
+                          const CrossingSiteOptions& options) {
   std::vector<Job> jobs;
   for (const std::string& name : split(families)) {
     const auto fam = crossingFamilyFromString(name);
     if (!fam) throw InputError("--families: unknown family '" + name + "'");
     for (std::uint64_t seed = first; seed <= last; ++seed) {
-      LiveScenario site = generateCrossingScenario(*fam, seed);
+      LiveScenario site = generateCrossingScenario(*fam, seed, options);
       if (!site.path_exists) continue;
       for (std::size_t k = 0; k < tmpls.size(); ++k)
         for (bool plan : {false, true}) {
@@ -228,7 +230,8 @@ int main(int argc, char** argv) {
   CLI::App app{"evaluation among moving machines on generated crossing yards"};
   std::string templates = "scenarios/heldout/exact.yaml";
   std::string families = "shuttle,pair,corner,parked_start,two_lanes,fast", known = "both";
-  std::string runs_csv_path, dump_dir;
+  std::string runs_csv_path, dump_dir, vehicle_path;
+  CrossingSiteOptions options;
   std::uint64_t first = 1, last = 10;
   int threads = 2;
   app.add_option("--templates", templates, "comma-separated scenario templates (localization)");
@@ -239,13 +242,24 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"off", "on", "both"}));
   app.add_option("--threads", threads)->check(CLI::Range(1, 256));
   app.add_option("--runs-csv", runs_csv_path, "one row per run");
+  app.add_option("--vehicle", vehicle_path, "the machine (vehicle YAML; default Thor)");
+  app.add_option("--resolution", options.resolution_m, "[m] cell size of the yards")
+      ->check(CLI::Range(0.05, 2.0));
   app.add_option("--dump-dir", dump_dir, "write each run as DIR/<family>_<seed>_<loc>_<plan>.yaml");
   CLI11_PARSE(app, argc, argv);
   try {
     const std::vector<std::string> tmpl_paths = split(templates);
     std::vector<YAML::Node> tmpls;
-    for (const std::string& p : tmpl_paths) tmpls.push_back(YAML::LoadFile(p));
-    const std::vector<Job> jobs = makeJobs(families, first, last, known, tmpl_paths, tmpls);
+    if (!vehicle_path.empty()) {
+      vehicle_path = std::filesystem::absolute(vehicle_path).string();
+      options.vehicle = loadVehicleFile(vehicle_path);
+    }
+    for (const std::string& p : tmpl_paths) {
+      tmpls.push_back(YAML::LoadFile(p));
+      if (!vehicle_path.empty()) tmpls.back()["vehicle"] = vehicle_path;
+    }
+    const std::vector<Job> jobs =
+        makeJobs(families, first, last, known, tmpl_paths, tmpls, options);
     if (!dump_dir.empty()) dumpJobs(jobs, dump_dir);
     report(jobs, runJobs(jobs, threads), runs_csv_path);
   } catch (const InputError& e) {

@@ -72,13 +72,13 @@ Mover truckOn(const Lane& lane, double speed, Draw& draw) {
 /// A pose in [x0, x1] x [y0, y1] at least 4 m (footprint to swept area) outside every lane,
 /// clear of the fence; nullopt after many tries.
 std::optional<Pose2> poseOutside(double x0, double x1, double y0, double y1,
-                                 const std::vector<Lane>& lanes, const GridMap& map, Draw& draw) {
-  const VehicleParams thor;
+                                 const std::vector<Lane>& lanes, const GridMap& map,
+                                 const VehicleParams& vehicle, Draw& draw) {
   for (int tries = 0; tries < 200; ++tries) {
     const Pose2 p{draw(x0, x1), draw(y0, y1), draw(-kPi, kPi)};
     bool ok = true;
-    for (const Lane& l : lanes) ok = ok && laneDistance(p, l, thor) >= 4.0;
-    const OrientedBox fp = footprintBox(p, thor);
+    for (const Lane& l : lanes) ok = ok && laneDistance(p, l, vehicle) >= 4.0;
+    const OrientedBox fp = footprintBox(p, vehicle);
     ok = ok && !touchedCell(
                    map, OrientedBox{fp.centre, fp.yaw, fp.half_length + 1.5, fp.half_width + 1.5});
     if (ok) return p;
@@ -87,14 +87,15 @@ std::optional<Pose2> poseOutside(double x0, double x1, double y0, double y1,
 }
 
 /// Piles that stay, clear of the lanes (3 m) and of start and target (15 m).
-void addPiles(LiveScenario& sc, const std::vector<Lane>& lanes, Draw& draw) {
-  const double W = sc.map.width(), H = sc.map.height();
+void addPiles(LiveScenario& sc, const std::vector<Lane>& lanes, const VehicleParams& vehicle,
+              Draw& draw) {
+  const double W = sc.map.width() * sc.map.resolution(), H = sc.map.height() * sc.map.resolution();
   for (int n = static_cast<int>(draw(0.0, 4.0)); n > 0; --n) {
     const SiteBox b{draw(6.0, W - 6.0), draw(6.0, H - 6.0), draw(-kPi, kPi), draw(3.0, 8.0),
                     draw(2.0, 6.0)};
     const OrientedBox ob = toOrientedBox(b);
-    bool clear = distance(ob, footprintBox(sc.start, VehicleParams{})) > 15.0 &&
-                 distance(ob, footprintBox(sc.goal, VehicleParams{})) > 15.0;
+    bool clear = distance(ob, footprintBox(sc.start, vehicle)) > 15.0 &&
+                 distance(ob, footprintBox(sc.goal, vehicle)) > 15.0;
     for (const Lane& l : lanes)
       for (std::size_t i = 1; i < l.path.size(); ++i)
         clear = clear && distance(ob, sweptAlong(l.path[i - 1], l.path[i], l.half_length,
@@ -126,9 +127,21 @@ std::vector<Mover> drawTrucks(CrossingFamily family, const std::vector<Lane>& la
   return movers;
 }
 
-/// Lane i leaves a gap: somewhere at least 10 m from its ends, its trucks keep 4 m away for 30 s
-/// in the first 300 s (a 9 m machine at 1 m/s crosses a 3 m lane with margins in about 15 s).
-bool leavesGap(const std::vector<Lane>& lanes, std::size_t i, const std::vector<Mover>& movers) {
+/// [s] what a lane's gap must last for `vehicle`: 30 s for Thor (a 9 m machine at 1 m/s crosses a
+/// 3 m lane with margins in about 15 s), longer in proportion for a machine that takes longer to
+/// cross (its length, and a crossing speed of at most 0.8 m/s, the default backward cruise).
+double gapNeed(const VehicleParams& vehicle) {
+  const auto crossing = [](const VehicleParams& v) {
+    const double speed = std::min({0.8, v.max_speed_forward, v.max_speed_backward});
+    return (6.0 + v.length_front + v.length_rear) / std::max(0.1, speed) + 4.0;
+  };
+  return 30.0 * std::max(1.0, crossing(vehicle) / crossing(VehicleParams{}));
+}
+
+/// Lane i leaves a gap: somewhere at least 10 m from its ends, its trucks keep 4 m away for
+/// `need_s` in the first 300 s.
+bool leavesGap(const std::vector<Lane>& lanes, std::size_t i, const std::vector<Mover>& movers,
+               double need_s) {
   Mover lane;
   lane.path = lanes[i].path;
   lane.width = 2.0 * lanes[i].half_width;
@@ -140,10 +153,10 @@ bool leavesGap(const std::vector<Lane>& lanes, std::size_t i, const std::vector<
   GapConfig gap;
   gap.clearance_m = 4.0;
   gap.window_s = 300.0;
-  gap.need_s = 30.0;
+  gap.need_s = need_s;
   const LaneGaps g = laneGaps(MoverPath(lane), 0.0, gap, on_it);
   for (std::size_t k = 0; k < g.s.size(); ++k)
-    if (g.s[k] >= 10.0 && g.s[k] <= g.length - 10.0 && g.longest[k] >= 30.0) return true;
+    if (g.s[k] >= 10.0 && g.s[k] <= g.length - 10.0 && g.longest[k] >= need_s) return true;
   return false;
 }
 
@@ -161,13 +174,20 @@ std::optional<CrossingFamily> crossingFamilyFromString(const std::string& s) {
   return std::nullopt;
 }
 
-LiveScenario generateCrossingScenario(CrossingFamily family, std::uint64_t seed) {
+LiveScenario generateCrossingScenario(CrossingFamily family, std::uint64_t seed,
+                                      const CrossingSiteOptions& options) {
   Draw draw(seed * 16 + 7 + static_cast<std::uint64_t>(family));
   // Fast trucks drive long haul roads: their lanes are longer.
   const bool fast = family == CrossingFamily::Fast;
   const double W = std::round(draw(60.0, 110.0)),
                H = std::round(fast ? draw(90.0, 150.0) : draw(50.0, 90.0));
-  LiveScenario sc{GridMap(static_cast<int>(W), static_cast<int>(H), 1.0), {}, {}, {}, true};
+  const double res = options.resolution_m;
+  LiveScenario sc{
+      GridMap(static_cast<int>(std::lround(W / res)), static_cast<int>(std::lround(H / res)), res),
+      {},
+      {},
+      {},
+      true};
   detail::fill(sc.map, 0, 0, W, 0.5);  // the fence
   detail::fill(sc.map, 0, H - 0.5, W, H);
   detail::fill(sc.map, 0, 0, 0.5, H);
@@ -202,26 +222,28 @@ LiveScenario generateCrossingScenario(CrossingFamily family, std::uint64_t seed)
     left_x1 = right_x0 = x;
   }
   const double lane_reach = hl + 2.0;
-  const auto start = poseOutside(2.0, left_x1 - lane_reach, 2.0, H - 2.0, lanes, sc.map, draw);
-  const auto goal = poseOutside(right_x0 + lane_reach, W - 2.0, 2.0, right_y1, lanes, sc.map, draw);
+  const VehicleParams& v = options.vehicle;
+  const auto start = poseOutside(2.0, left_x1 - lane_reach, 2.0, H - 2.0, lanes, sc.map, v, draw);
+  const auto goal =
+      poseOutside(right_x0 + lane_reach, W - 2.0, 2.0, right_y1, lanes, sc.map, v, draw);
   if (!start || !goal) {
     sc.path_exists = false;
     return sc;
   }
   sc.start = *start;
   sc.goal = *goal;
-  addPiles(sc, lanes, draw);
+  addPiles(sc, lanes, v, draw);
   // Trucks drawn until every lane leaves a gap (the machine must be able to cross somewhere).
   for (int tries = 0; tries < 20; ++tries) {
     sc.dynamics.movers = drawTrucks(family, lanes, draw);
     bool gaps = true;
     for (std::size_t i = 0; i < lanes.size(); ++i)
-      gaps = gaps && leavesGap(lanes, i, sc.dynamics.movers);
+      gaps = gaps && leavesGap(lanes, i, sc.dynamics.movers, gapNeed(v));
     if (gaps) break;
     if (tries == 19) sc.path_exists = false;
   }
   if (!sc.path_exists) return sc;
-  sc.path_exists = !detail::plannedRoute(sc.map, sc.start, sc.goal).empty();
+  sc.path_exists = !detail::plannedRoute(sc.map, sc.start, sc.goal, v).empty();
   return sc;
 }
 

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <random>
 
+#include "sitenav/core/vehicle.hpp"
 #include "sitenav/grid/grid_map.hpp"
 #include "sitenav/trajectory/trajectory.hpp"
 
@@ -29,8 +30,10 @@ inline void fill(GridMap& map, double x0, double y0, double x1, double y1) {
     for (int i = std::max(0, a.i); i <= std::min(map.width() - 1, b.i); ++i) map.set(i, j, true);
 }
 
-/// The route Thor would take on the static site (the default planner, a 30 s budget so that the
-/// generator does not depend on the machine's load); empty when there is none.
-Trajectory plannedRoute(const GridMap& map, const Pose2& start, const Pose2& goal);
+/// The route the machine (default: Thor) would take on the static site (the default planner, a
+/// 30 s budget so that the generator does not depend on the machine's load); empty when there is
+/// none.
+Trajectory plannedRoute(const GridMap& map, const Pose2& start, const Pose2& goal,
+                        const VehicleParams& vehicle = VehicleParams{});
 
 }  // namespace sitenav::detail

@@ -42,13 +42,13 @@ Pose2 poseAlong(const Trajectory& t, double s) {
 
 namespace detail {
 /// The route the machine would take on the static site (the default planner).
-Trajectory plannedRoute(const GridMap& map, const Pose2& start, const Pose2& goal) {
-  const VehicleParams thor;
+Trajectory plannedRoute(const GridMap& map, const Pose2& start, const Pose2& goal,
+                        const VehicleParams& vehicle) {
   PlannerConfig pc;
   TrajectoryConfig tc;
-  applyVehicleMargins(thor, pc, tc);
+  applyVehicleMargins(vehicle, pc, tc);
   pc.time_budget_s = 30.0;  // the generator must not depend on the machine's load
-  auto pm = std::make_shared<const PlanningMap>(map, thor, pc);
+  auto pm = std::make_shared<const PlanningMap>(map, vehicle, pc);
   const PlanResult r = Planner(pm, pc, tc).plan(start, goal);
   return r ? r.trajectory : Trajectory{};
 }

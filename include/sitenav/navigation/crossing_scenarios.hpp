@@ -7,6 +7,7 @@
 #include <optional>
 #include <string>
 
+#include "sitenav/core/vehicle.hpp"
 #include "sitenav/navigation/live_scenarios.hpp"
 
 namespace sitenav {
@@ -23,8 +24,18 @@ enum class CrossingFamily {
 const char* toString(CrossingFamily f);
 std::optional<CrossingFamily> crossingFamilyFromString(const std::string& s);
 
+/// The machine and the cell size the site is drawn for: the yard, its lanes and trucks are the
+/// same in metres for every machine and cell size; the start and target keep the machine's
+/// footprint >= 4 m outside every lane, and the route is planned for it.
+struct CrossingSiteOptions {
+  VehicleParams vehicle{};    ///< default: Thor
+  double resolution_m = 1.0;  ///< [m] cell size
+};
+
 /// The site with its lanes' movers (Mover::plan_known false; the caller may publish the plans).
-/// path_exists: a route on the static site exists (the movers leave gaps).
-LiveScenario generateCrossingScenario(CrossingFamily family, std::uint64_t seed);
+/// path_exists: a route on the static site exists (the movers leave gaps long enough for the
+/// machine to cross: 30 s for Thor, longer for a longer or slower machine).
+LiveScenario generateCrossingScenario(CrossingFamily family, std::uint64_t seed,
+                                      const CrossingSiteOptions& options = {});
 
 }  // namespace sitenav
