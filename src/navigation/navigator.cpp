@@ -679,7 +679,36 @@ Command Navigator::driveStep(const NavigatorInput& in) {
   return c;
 }
 
-NavigatorOutput Navigator::step(const NavigatorInput& in) {
+const NavigatorInput& Navigator::carriedOn(const NavigatorInput& in, NavigatorInput& scratch) {
+  const Estimate& e = in.estimate;
+  const Vec2 reported = e.pose.position();
+  if (!config_.dead_reckon_held_fix || !(e.fix_age_s > 0.0) || !held_fix_ ||
+      reported != held_fix_->reported) {
+    held_fix_ = HeldFix{reported, e.positionSigma(), Vec2::Zero(), 0.0};  // the localizer's own
+    return in;
+  }
+  // The localizer still reports the position of its last fix: the machine drove on since, by the
+  // measured speed (signed: reversing moves it backward) along the reported heading.
+  HeldFix& h = *held_fix_;
+  const double step = in.measured_speed * std::max(0.0, in.dt);
+  h.driven += step * Vec2(std::cos(e.pose.yaw), std::sin(e.pose.yaw));
+  h.path += std::abs(step);
+  if (h.path == 0.0) return in;
+  scratch = in;
+  scratch.estimate.pose.x += h.driven.x();
+  scratch.estimate.pose.y += h.driven.y();
+  const double sigma = h.sigma + config_.dead_reckon_drift * h.path;
+  if (sigma < e.positionSigma())
+    scratch.estimate.covariance.topLeftCorner<2, 2>() = sigma * sigma * Eigen::Matrix2d::Identity();
+  return scratch;
+}
+
+NavigatorOutput Navigator::step(const NavigatorInput& raw) {
+  NavigatorInput scratch;
+  return stepWith(carriedOn(raw, scratch));
+}
+
+NavigatorOutput Navigator::stepWith(const NavigatorInput& in) {
   NavigatorOutput out;
   if (isFinal(state_)) {
     out.command = brake();

@@ -144,3 +144,38 @@ TEST(Contacts, ABoxDroppedOnTheMachineIsACollisionWithThatBox) {
   EXPECT_EQ(r.collision->index, 0);
   EXPECT_NEAR(r.collision->t, 2.0, 0.06);
 }
+
+TEST(HeldFixes, TheSimpleLocalizerInAnOutageNeverTakesTheMachineIntoALane) {
+  // The paper's simple localization holds its last fix: in an outage the estimate stands while
+  // the machine drives on. The navigator carries a held fix on by dead reckoning
+  // (NavigatorConfig::dead_reckon_held_fix); without it, these runs drove blind into the lane
+  // (a 0.25 m yard, outages from 23.5 s while the machine approaches the lane) and were hit.
+  int ran = 0, touched_blind = 0;
+  for (const CrossingFamily family : {CrossingFamily::Fast, CrossingFamily::Shuttle}) {
+    CrossingSiteOptions options;
+    options.resolution_m = 0.25;
+    const LiveScenario s = generateCrossingScenario(family, 90009, options);
+    ASSERT_TRUE(s.path_exists) << toString(family);
+    for (const double outage_s : {20.0, 35.0}) {
+      NavigationProblem p = problemOf(s, true);
+      SimulationConfig c;
+      c.max_time = 900.0;
+      c.seed = 9049262509609099052ULL;
+      c.localization = LocalizationMode::Simple;
+      c.sensors.gnss.enabled = true;
+      c.sensors.gnss.episodes = {GnssEpisode{23.5, outage_s, GnssQuality::None}};
+      const SimResult r = simulateNavigation(p, c);
+      const std::string what = std::string(toString(family)) + " outage " +
+                               std::to_string(outage_s) + " s: " + r.message;
+      EXPECT_GT(closestOverTrace(r, p), 0.0) << what;
+      EXPECT_FALSE(r.collision.has_value()) << what;
+      EXPECT_EQ(r.mover_contacts, 0) << what;
+      ++ran;
+      // The same run from the held fix as it is: the case the rule is for.
+      p.navigator.dead_reckon_held_fix = false;
+      touched_blind += simulateNavigation(p, c).mover_contacts > 0;
+    }
+  }
+  EXPECT_EQ(ran, 4);
+  EXPECT_GE(touched_blind, 1) << "no run needs the rule: the test no longer tests it";
+}

@@ -91,6 +91,19 @@ struct NavigatorConfig {
   /// blocked pose (or to the end of that segment) and keeps the rest of the old plan, verified
   /// on the map as known now; when that fails, it plans to the goal. 0: always to the goal.
   double rejoin_after_m = 15.0;
+  /// A localizer that holds its last position fix until the next one (the paper's `simple`: the
+  /// latest GNSS fix as it is) reports a position that stands still while the machine drives;
+  /// in an outage the machine would plan, follow and decide about movers from where it was.
+  /// true: while the estimate's position stays exactly where it was with a fix older than 0
+  /// (a localizer that predicts never does that while the machine moves), the navigator carries
+  /// it on by the measured speed along the estimate's heading (dead reckoning), its position
+  /// sigma the one at the fix plus dead_reckon_drift per metre driven (when that is smaller than
+  /// the localizer's own); the next fix that moves the position ends it (docs/NAVIGATION.md,
+  /// "Held fixes").
+  bool dead_reckon_held_fix = true;
+  /// [m per m] the position sigma dead reckoning adds per metre driven: wheel-radius and
+  /// heading errors of a few percent (the odometry's scale error, the yaw's sigma) with room.
+  double dead_reckon_drift = 0.05;
   /// [s] yielding this long to movers that stand still (below 0.1 m/s, with an id): they are
   /// taken into the map as obstacles (their rectangle grown by up to mover_margin_m) and planned
   /// around until they move again. 0: never (a parked mover blocks after blocked_after_s).
@@ -273,6 +286,18 @@ class Navigator {
   std::unique_ptr<PathFollower> follower_;
   Pose2 goal_;
   Pose2 pose_;  ///< the estimate of the present cycle
+  /// The held fix carried on by dead reckoning (NavigatorConfig::dead_reckon_held_fix): the
+  /// position the localizer reports and what the machine drove since it has held it.
+  struct HeldFix {
+    Vec2 reported = Vec2::Zero();
+    double sigma = 0.0;          ///< [m] the position sigma of the fix
+    Vec2 driven = Vec2::Zero();  ///< [m] displacement since
+    double path = 0.0;           ///< [m] distance driven since
+  };
+  std::optional<HeldFix> held_fix_;
+  /// The estimate with a held fix carried on (HeldFix); `in` itself when there is none.
+  const NavigatorInput& carriedOn(const NavigatorInput& in, NavigatorInput& scratch);
+  NavigatorOutput stepWith(const NavigatorInput& in);
   NavState state_ = NavState::Planning;
   PlanResult last_plan_;
   std::vector<ReplanRecord> replans_;
