@@ -289,6 +289,7 @@ ControllerConfig readControllerConfig(const YAML::Node& node, const std::string&
       {"correction_distance", &ControllerConfig::correction_distance, 0.0, 1000.0},
       {"correction_max_sigma_share", &ControllerConfig::correction_max_sigma_share, 0.0, 100.0},
       {"uncertainty_k", &ControllerConfig::uncertainty_k, 0.0, 100.0},
+      {"uncertainty_k_in_corridor", &ControllerConfig::uncertainty_k_in_corridor, 0.0, 100.0},
       {"uncertainty_clearance_m", &ControllerConfig::uncertainty_clearance_m, 0.0, 100.0},
       {"uncertainty_wait_max_s", &ControllerConfig::uncertainty_wait_max_s, 0.0, 86400.0},
       {"uncertainty_horizon", &ControllerConfig::uncertainty_horizon, 0.0, 1000.0},

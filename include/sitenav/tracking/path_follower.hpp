@@ -98,7 +98,8 @@ class PathFollower {
   /// Whether the follower may stand for its own reasons where it is now: its settle hold and the
   /// hold at a segment's start for the uncertainty to fit (the navigator forbids them where the
   /// machine must not stand, in a mover's lane). The uncertainty rule itself (never drive where the
-  /// uncertainty-grown footprint does not fit the site) stays.
+  /// uncertainty-grown footprint does not fit the site) stays, with
+  /// ControllerConfig::uncertainty_k_in_corridor sigma where waits are not allowed.
   void allowWaits(bool allowed) { waits_allowed_ = allowed; }
   /// [s] time stood waiting for the uncertainty to fit.
   double uncertainWaitTime() const { return wait_time_; }
