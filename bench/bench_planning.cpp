@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdint>
 #include <map>
 #include <memory>
 #include <random>
@@ -160,13 +161,36 @@ void BM_ProvenNoPath(benchmark::State& state) {
   state.counters["planning_ms"] = r.stats.planning_time_ms;
 }
 
-// Issue 12: the one-off free-space heuristic table (one of the four a process computes).
+// Issues 12 and 28: the one-off free-space heuristic tables. Arguments: block length [cm] and
+// cost set (0 the defaults; 1 costlier turns, gear changes and reversing: turn 4, gear change
+// 60, backward factor 4). BM_FreeSpaceTable is one table (goal heading E, forward arrival);
+// BM_FreeSpaceTables all four a cost set can need (goal heading parity x arrival gear).
+SearchConfig freeSpaceCosts(std::int64_t set) {
+  SearchConfig c;
+  if (set == 1) {
+    c.turn_cost = 4.0;
+    c.gear_change_cost = 60.0;
+    c.backward_factor = 4.0;
+  }
+  return c;
+}
 void BM_FreeSpaceTable(benchmark::State& state) {
-  const SearchConfig c;
+  const SearchConfig c = freeSpaceCosts(state.range(1));
+  const double block = static_cast<double>(state.range(0)) / 100.0;
   for (auto _ : state) {
-    const FreeSpaceTable t(c, 4.0, 0, 1, FreeSpaceTable::kMargin);
+    const FreeSpaceTable t(c, block, 0, 1, FreeSpaceTable::kMargin);
     benchmark::DoNotOptimize(t.at(3, 2, 1, 0));
   }
+}
+void BM_FreeSpaceTables(benchmark::State& state) {
+  const SearchConfig c = freeSpaceCosts(state.range(1));
+  const double block = static_cast<double>(state.range(0)) / 100.0;
+  for (auto _ : state)
+    for (int parity : {0, 1})
+      for (int gear : {1, -1}) {
+        const FreeSpaceTable t(c, block, parity, gear, FreeSpaceTable::kMargin);
+        benchmark::DoNotOptimize(t.at(3, 2, 1, 0));
+      }
 }
 
 // Issue 12, "the hybrid search's collision test": what the hybrid search asks for every
@@ -257,7 +281,13 @@ void BM_ExactClearanceNearObstacles(benchmark::State& state) {
 
 BENCHMARK(BM_HybridPrimitiveCheck)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ExactClearanceNearObstacles)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_FreeSpaceTable)->Unit(benchmark::kMillisecond);
+// Block lengths: Thor's 4 m, the TPCAP car's 3 m, 1 m, the 0.5 m robot's 0.5 m and 12 m.
+BENCHMARK(BM_FreeSpaceTable)
+    ->ArgsProduct({{400, 300, 100, 50, 1200}, {0, 1}})
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FreeSpaceTables)
+    ->ArgsProduct({{400, 300, 100, 50, 1200}, {0, 1}})
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ProvenNoPath)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Prepare)->Arg(250)->Arg(500)->Arg(1000)->Arg(2000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PrepareSpace)->Arg(250)->Arg(1000)->Unit(benchmark::kMillisecond);

@@ -3,13 +3,203 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <limits>
+#include <queue>
+#include <utility>
 #include <vector>
 
 #include "free_space_defaults.hpp"
 #include "planning/lattice.hpp"
 
 namespace sitenav {
+
+namespace {
+
+// The backward search of one free-space table over the window of radius R around the goal
+// block, padded by a border of states that are never improved (d = -inf): no bounds checks, and
+// each predecessor is a fixed index offset (offset_) with its motion's cost (cost_).
+// The lattice is symmetric under the reflection through the goal heading's axis: it maps the goal
+// state onto itself and each motion onto one of bit-identical cost (same step length, turn and
+// gear), so mirror states have the same cost-to-go, bit for bit (it is the unique solution of
+// d(u) = min over motions u -> v of d(v) + c, all c > 0, whatever the order of the relaxations).
+// Only the states on one side of the axis (cross(axis, offset) >= 0) are searched: a predecessor
+// on the other side is replaced by its mirror image (mirror_), and a state within two cells of
+// the axis also relaxes the predecessors of its mirror image (twin_), which may lie on the
+// searched side. Half the states, the same values as the whole window (test_heuristic.cpp).
+class FreeSpaceSearch {
+ public:
+  FreeSpaceSearch(const SearchConfig& config, double block_length, int goal_heading, int R);
+  // The search from the goal state; false when the costs allow no bucket width.
+  bool run(int arrival_gear);
+  // The cost-to-go of the state at (dx, dy, lo = h * 2 + gi) [m], +inf if unreachable.
+  double at(int dx, int dy, unsigned lo) const {
+    const std::size_t c = cell(dx, dy);
+    const std::int32_t m = mirror_[c];
+    return m < 0 ? d_[c * 16 + lo] : d_[static_cast<std::size_t>(m) * 16 + mirror_lo_[lo]];
+  }
+
+ private:
+  std::size_t cell(int dx, int dy) const {
+    return static_cast<std::size_t>(dy + R_ + 1) * static_cast<std::size_t>(P_) +
+           static_cast<std::size_t>(dx + R_ + 1);
+  }
+  void buildMotions(const SearchConfig& config, double block_length);
+  void buildMirror(int goal_heading);
+  template <bool kMirror, class Push>
+  void relax(std::uint32_t v, double dv, Push& push) {
+    const unsigned lo = v & 15u;
+    for (int j = 0; j < count_[lo]; ++j) {
+      const double nd = dv + cost_[lo][j];
+      std::size_t u = static_cast<std::size_t>(static_cast<std::ptrdiff_t>(v) + offset_[lo][j]);
+      if constexpr (kMirror) {
+        const std::int32_t m = mirror_[u >> 4];
+        if (m >= 0) u = static_cast<std::size_t>(m) * 16u + mirror_lo_[u & 15u];
+      }
+      if (nd < d_[u]) {
+        d_[u] = nd;
+        push(static_cast<std::uint32_t>(u), nd);
+      }
+    }
+  }
+  template <class Push>
+  void expand(std::uint32_t v, double dv, Push& push) {
+    const std::int32_t t = twin_[v >> 4];
+    if (t == kFar) return relax<false>(v, dv, push);
+    relax<true>(v, dv, push);
+    if (t >= 0) relax<true>(static_cast<std::uint32_t>(t) * 16u + mirror_lo_[v & 15u], dv, push);
+  }
+  void dial(std::uint32_t g0, std::size_t buckets);
+  void dijkstra(std::uint32_t g0);
+
+  static constexpr std::size_t kMaxBuckets = 4096;
+  static constexpr std::int32_t kFar = -2;  ///< twin_: far from the axis (no mirroring)
+  int R_ = 0, P_ = 0, goal_heading_ = 0;
+  double width_ = 0.0, max_cost_ = 0.0;
+  std::vector<double> d_;
+  std::vector<std::int32_t> mirror_;  ///< per cell: its mirror cell when not searched, else -1
+  /// per searched cell: its mirror cell when 1-2 cells from the axis, -1 on it, kFar farther
+  std::vector<std::int32_t> twin_;
+  std::uint8_t mirror_lo_[16] = {};  ///< h * 2 + gi of the mirror image
+  int count_[16] = {};
+  double cost_[16][6] = {};
+  std::ptrdiff_t offset_[16][6] = {};
+};
+
+FreeSpaceSearch::FreeSpaceSearch(const SearchConfig& config, double block_length, int goal_heading,
+                                 int R)
+    : R_(R), P_(2 * R + 3), goal_heading_(goal_heading) {
+  buildMotions(config, block_length);
+  buildMirror(goal_heading);
+  const std::size_t n = static_cast<std::size_t>(P_) * static_cast<std::size_t>(P_) * 16u;
+  d_.assign(n, -std::numeric_limits<double>::infinity());
+  for (int y = -R; y <= R; ++y)
+    std::fill(d_.begin() + static_cast<std::ptrdiff_t>(cell(-R, y) * 16),
+              d_.begin() + static_cast<std::ptrdiff_t>((cell(R, y) + 1) * 16),
+              std::numeric_limits<double>::infinity());
+}
+
+void FreeSpaceSearch::buildMotions(const SearchConfig& config, double block_length) {
+  const lattice::Costs costs(config, block_length);
+  width_ = block_length * std::min(1.0, costs.backward_factor);
+  for (unsigned lo = 0; lo < 16; ++lo) {
+    const int h = static_cast<int>(lo >> 1), gi = static_cast<int>(lo & 1u);
+    const int g = gi == 0 ? 1 : -1;
+    if (gi == 1 && !config.allow_backward) continue;
+    // v = (cell, h, gi) was reached by a motion of gear g into heading h from cell - g d(h).
+    const std::ptrdiff_t from = -g * (lattice::kStepY[static_cast<std::size_t>(h)] * P_ +
+                                      lattice::kStepX[static_cast<std::size_t>(h)]);
+    for (int turn = -1; turn <= 1; ++turn) {
+      const int ph = lattice::turnHeading(h, -turn);
+      for (int pgi = 0; pgi < (config.allow_backward ? 2 : 1); ++pgi) {
+        const lattice::Motion m{static_cast<std::int8_t>(g), static_cast<std::int8_t>(turn)};
+        const int j = count_[lo]++;
+        cost_[lo][j] = costs.motion(pgi == 0 ? 1 : -1, m, ph);
+        offset_[lo][j] = from * 16 + (ph * 2 + pgi) - static_cast<std::ptrdiff_t>(lo);
+        max_cost_ = std::max(max_cost_, cost_[lo][j]);
+      }
+    }
+  }
+}
+
+void FreeSpaceSearch::buildMirror(int goal_heading) {
+  const std::size_t cells = static_cast<std::size_t>(P_) * static_cast<std::size_t>(P_);
+  mirror_.assign(cells, -1);
+  twin_.assign(cells, kFar);
+  const int ax = lattice::kStepX[static_cast<std::size_t>(goal_heading)];
+  const int ay = lattice::kStepY[static_cast<std::size_t>(goal_heading)];
+  for (int y = -R_ - 1; y <= R_ + 1; ++y)
+    for (int x = -R_ - 1; x <= R_ + 1; ++x) {
+      // The reflection through the axis of heading goal_heading (at 45 * goal_heading degrees).
+      const int q = goal_heading & 3;
+      const int mx = q == 0 ? x : q == 1 ? y : q == 2 ? -x : -y;
+      const int my = q == 0 ? -y : q == 1 ? x : q == 2 ? y : -x;
+      const int side = ax * y - ay * x;  // which side of the axis; a step changes it by <= 2
+      const auto m = static_cast<std::int32_t>(cell(mx, my));
+      if (side < 0)
+        mirror_[cell(x, y)] = m;
+      else if (side == 0)
+        twin_[cell(x, y)] = -1;
+      else if (side <= 2)
+        twin_[cell(x, y)] = m;
+    }
+  for (unsigned lo = 0; lo < 16; ++lo)
+    mirror_lo_[lo] = static_cast<std::uint8_t>(
+        ((2 * goal_heading - static_cast<int>(lo >> 1) + 16) & 7) * 2 + static_cast<int>(lo & 1u));
+}
+
+void FreeSpaceSearch::dial(std::uint32_t g0, std::size_t nb) {
+  // Dial's bucket queue: every motion costs at least width_, so a state in bucket k only
+  // improves states in later buckets, at most max_cost_ / width_ ahead (a ring of nb buckets).
+  const double inv_width = 1.0 / width_;
+  const std::size_t mask = nb - 1;
+  std::vector<std::vector<std::uint32_t>> buckets(nb);
+  std::size_t pending = 1;
+  buckets[0].push_back(g0);
+  const auto push = [&](std::uint32_t u, double nd) {
+    buckets[static_cast<std::size_t>(nd * inv_width) & mask].push_back(u);
+    ++pending;
+  };
+  for (std::size_t k = 0; pending > 0; ++k) {
+    std::vector<std::uint32_t>& b = buckets[k & mask];
+    for (std::size_t q = 0; q < b.size(); ++q) {
+      const std::uint32_t v = b[q];
+      const double dv = d_[v];
+      if (static_cast<std::size_t>(dv * inv_width) == k) expand(v, dv, push);  // else stale
+    }
+    pending -= b.size();
+    b.clear();
+  }
+}
+
+void FreeSpaceSearch::dijkstra(std::uint32_t g0) {
+  using Entry = std::pair<double, std::uint32_t>;
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> heap;
+  heap.push({0.0, g0});
+  const auto push = [&](std::uint32_t u, double nd) { heap.push({nd, u}); };
+  while (!heap.empty()) {
+    const auto [dv, v] = heap.top();
+    heap.pop();
+    if (dv == d_[v]) expand(v, dv, push);  // else stale
+  }
+}
+
+bool FreeSpaceSearch::run(int arrival_gear) {
+  if (!(width_ > 0.0)) return false;
+  const auto g0 =
+      static_cast<std::uint32_t>(cell(0, 0) * 16u + static_cast<std::size_t>(goal_heading_ * 2) +
+                                 (arrival_gear > 0 ? 0u : 1u));
+  d_[g0] = 0.0;
+  std::size_t nb = 1;  // a power of two > max_cost_ / width_ + 2 (rounding of the bucket index)
+  while (nb <= kMaxBuckets && static_cast<double>(nb) < max_cost_ / width_ + 3.0) nb <<= 1;
+  if (nb <= kMaxBuckets)
+    dial(g0, nb);
+  else
+    dijkstra(g0);  // costs far apart (a gear change of thousands of blocks): a heap instead
+  return true;
+}
+
+}  // namespace
 
 FreeSpaceTable::FreeSpaceTable(const SearchConfig& config, double block_length, int goal_heading,
                                int arrival_gear, int margin, bool use_symmetry)
@@ -20,95 +210,20 @@ FreeSpaceTable::FreeSpaceTable(const SearchConfig& config, double block_length, 
 
 std::vector<float> FreeSpaceTable::compute(const SearchConfig& config, double block_length,
                                            int goal_heading, int arrival_gear, int margin) {
-  const int R = kRadius + margin;
-  const int side = 2 * R + 1;
-  const std::size_t n = static_cast<std::size_t>(side) * static_cast<std::size_t>(side) * 16u;
-  std::vector<double> d(n, std::numeric_limits<double>::infinity());
-  const lattice::Costs costs(config, block_length);
-  // The cost of each predecessor motion, by (heading reached h, its gear bit gi, turn, the
-  // predecessor's gear bit pgi): 96 values instead of a cost evaluation per relaxation.
-  double motion_cost[8][2][3][2];
-  for (int h = 0; h < 8; ++h)
-    for (int gi = 0; gi < 2; ++gi)
-      for (int turn = -1; turn <= 1; ++turn)
-        for (int pgi = 0; pgi < 2; ++pgi) {
-          const lattice::Motion m{static_cast<std::int8_t>(gi == 0 ? 1 : -1),
-                                  static_cast<std::int8_t>(turn)};
-          motion_cost[h][gi][turn + 1][pgi] =
-              costs.motion(pgi == 0 ? 1 : -1, m, lattice::turnHeading(h, -turn));
-        }
-  // Backward Dijkstra with a bucket queue (Dial): every motion costs at least `width`, so a
-  // state in bucket k can only improve states in later buckets, and a bucket's states are final
-  // when it is reached. Exact, and without the heap's log factor.
-  const double width = block_length * std::min(1.0, costs.backward_factor);
-  if (!(width > 0.0)) return {};
-  const double inv_width = 1.0 / width;
-  std::vector<std::vector<std::uint32_t>> buckets(1);
-  const auto push = [&](std::size_t v, double dv) {
-    const auto k = static_cast<std::size_t>(dv * inv_width);
-    if (k >= buckets.size()) buckets.resize(k + 1);
-    buckets[k].push_back(static_cast<std::uint32_t>(v));
-  };
-  // Block offsets of each cell of the window (no division per relaxation).
-  std::vector<std::int16_t> cell_dx(static_cast<std::size_t>(side) *
-                                    static_cast<std::size_t>(side)),
-      cell_dy(cell_dx.size());
-  for (int y = 0; y < side; ++y)
-    for (int x = 0; x < side; ++x) {
-      cell_dx[static_cast<std::size_t>(y) * static_cast<std::size_t>(side) +
-              static_cast<std::size_t>(x)] = static_cast<std::int16_t>(x - R);
-      cell_dy[static_cast<std::size_t>(y) * static_cast<std::size_t>(side) +
-              static_cast<std::size_t>(x)] = static_cast<std::int16_t>(y - R);
-    }
-  const std::size_t g0 = idx(0, 0, goal_heading, arrival_gear > 0 ? 0 : 1, R);
-  d[g0] = 0.0;
-  push(g0, 0.0);
-  for (std::size_t k = 0; k < buckets.size(); ++k) {
-    for (std::size_t q = 0; q < buckets[k].size(); ++q) {
-      const std::size_t v = buckets[k][q];
-      const double dv = d[v];
-      if (static_cast<std::size_t>(dv * inv_width) != k)
-        continue;  // stale: improved into an earlier bucket
-      const int gi = static_cast<int>(v & 1u), h = static_cast<int>((v >> 1) & 7u);
-      if (gi == 1 && !config.allow_backward) continue;
-      const std::size_t cell = v >> 4;
-      const int dx = cell_dx[cell], dy = cell_dy[cell];
-      const int g = gi == 0 ? 1 : -1;
-      // v was reached by a motion of gear g into heading h from (dx, dy) - g d(h).
-      const int px = dx - g * lattice::kStepX[static_cast<std::size_t>(h)];
-      const int py = dy - g * lattice::kStepY[static_cast<std::size_t>(h)];
-      if (px < -R || px > R || py < -R || py > R) continue;
-      for (int turn = -1; turn <= 1; ++turn) {
-        const int ph = lattice::turnHeading(h, -turn);
-        for (int pgi = 0; pgi < (config.allow_backward ? 2 : 1); ++pgi) {
-          const double nd = dv + motion_cost[h][gi][turn + 1][pgi];
-          const std::size_t u = idx(px, py, ph, pgi, R);
-          if (nd < d[u]) {
-            d[u] = nd;
-            push(u, nd);
-          }
-        }
-      }
-    }
-    std::vector<std::uint32_t>().swap(buckets[k]);  // done: free it
-  }
-  return cropped(d, R);
-}
-
-std::vector<float> FreeSpaceTable::cropped(const std::vector<double>& d, int R) {
+  FreeSpaceSearch search(config, block_length, goal_heading, kRadius + margin);
+  if (!search.run(arrival_gear)) return {};
+  // The inner square, in float. Unreachable inside the window (e.g. backward states when backward
+  // is not allowed): no information rather than +inf, so the table never prunes.
   const int r = kRadius;
   std::vector<float> cost(
       static_cast<std::size_t>(2 * r + 1) * static_cast<std::size_t>(2 * r + 1) * 16u, 0.0f);
   for (int dy = -r; dy <= r; ++dy)
     for (int dx = -r; dx <= r; ++dx)
-      for (int h = 0; h < 8; ++h)
-        for (int gi = 0; gi < 2; ++gi) {
-          const double v = d[idx(dx, dy, h, gi, R)];
-          // Unreachable inside the window (e.g. backward states when backward is not allowed):
-          // no information rather than +inf, so the table never prunes.
-          cost[idx(dx, dy, h, gi, r)] =
-              std::isfinite(v) ? static_cast<float>(v * (1.0 - 1e-5)) : 0.0f;
-        }
+      for (unsigned lo = 0; lo < 16; ++lo) {
+        const double v = search.at(dx, dy, lo);
+        cost[idx(dx, dy, 0, 0, r) + lo] =
+            std::isfinite(v) ? static_cast<float>(v * (1.0 - 1e-5)) : 0.0f;
+      }
   return cost;
 }
 

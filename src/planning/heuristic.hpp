@@ -18,7 +18,9 @@ namespace sitenav {
 /// nothing of the turns and gear changes a maneuver needs. Built once per cost set by a backward
 /// Dijkstra over a window `radius + margin` blocks wide (the margin keeps every optimal free-space
 /// path from the inner square inside the window; a test compares with a larger window) and
-/// shared by all threads (immutable).
+/// shared by all threads (immutable). The search covers only the half of the window on one side
+/// of the goal heading's axis (the lattice is mirror-symmetric about it): ~0.1-0.2 ms a table
+/// for any costs and block length (docs/BENCHMARKS.md, `BM_FreeSpaceTable`).
 class FreeSpaceTable {
  public:
   static constexpr int kRadius = 10;  ///< [blocks] half side of the square the table answers
@@ -36,8 +38,8 @@ class FreeSpaceTable {
   FreeSpaceTable(const SearchConfig& config, double block_length, int goal_heading,
                  int arrival_gear, int margin, bool use_symmetry = true);
 
-  /// The raw table (the computed E or NE goal heading's frame), for the build-time
-  /// precomputation of the default tables (tools/gen_free_space_tables.cpp).
+  /// The raw table (the computed goal heading's frame), for the build-time precomputation of the
+  /// default tables (tools/gen_free_space_tables.cpp) and the tests (bit for bit).
   const std::vector<float>& values() const { return *cost_; }
 
   /// Cost-to-go [m] of the state at block offset (dx, dy) from the goal block, heading h, gear
@@ -58,8 +60,6 @@ class FreeSpaceTable {
       : cost_(std::move(cost)), rot_(rot) {}
   static std::vector<float> compute(const SearchConfig& config, double block_length,
                                     int goal_heading, int arrival_gear, int margin);
-  // The window of radius kRadius of a table `d` computed on radius R (kRadius + margin).
-  static std::vector<float> cropped(const std::vector<double>& d, int R);
   static std::size_t idx(int dx, int dy, int h, int gi, int r) {
     const int side = 2 * r + 1;
     return ((static_cast<std::size_t>(dy + r) * static_cast<std::size_t>(side) +

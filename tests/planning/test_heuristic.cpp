@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <functional>
 #include <limits>
 #include <queue>
@@ -208,6 +210,49 @@ TEST(Heuristic, FreeSpaceTableSatisfiesBellmansEquation) {
             ++checked;
           }
     EXPECT_GT(checked, 2800u);
+  }
+}
+
+// The tables are the same, bit for bit, as those of the whole-window Dial search before the
+// mirror-symmetric half-window search (issue 28): FNV-1a hashes of the float bits of the 16
+// tables (goal headings 0..7 computed directly, both arrival gears) of each cost set, recorded
+// with the library before the change (the defaults at Thor's 4 m blocks and other block lengths,
+// costlier and free turns and gear changes, cheap reversing, forward only, and a gear change of
+// 100 000 blocks that takes the heap instead of the buckets).
+TEST(Heuristic, FreeSpaceTablesEqualThoseOfTheWholeWindowSearch) {
+  struct Case {
+    double block, backward, turn, gear;
+    bool allow_backward;
+    std::uint64_t hash;
+  };
+  const Case cases[] = {
+      {4, 2, 1, 20, true, 0xf4487ec69a1655d7ull},  {0.5, 2, 1, 20, true, 0x8828fc72732b510bull},
+      {1, 2, 1, 20, true, 0xac979c274522b0efull},  {3, 2, 1, 20, true, 0x81e9228de0137e37ull},
+      {12, 2, 1, 20, true, 0x3752c173350dcaebull}, {4, 4, 4, 60, true, 0xb78deea3442bb643ull},
+      {4, 1, 2.5, 5, true, 0x8389c89a553e458bull}, {2, 0.5, 0, 0, true, 0xb5b3cd857c4ecb6bull},
+      {4, 2, 1, 20, false, 0x4a396b085b01765full}, {0.05, 2, 1, 5000, true, 0x116a7cc8b4e87823ull},
+  };
+  for (const Case& k : cases) {
+    SearchConfig c;
+    c.backward_factor = k.backward;
+    c.turn_cost = k.turn;
+    c.gear_change_cost = k.gear;
+    c.allow_backward = k.allow_backward;
+    std::uint64_t h = 1469598103934665603ull;
+    for (int gh = 0; gh < 8; ++gh)
+      for (int arr : {1, -1}) {
+        const FreeSpaceTable t(c, k.block, gh, arr, FreeSpaceTable::kMargin, false);
+        for (float f : t.values()) {
+          std::uint32_t bits = 0;
+          std::memcpy(&bits, &f, sizeof bits);
+          for (int i = 0; i < 4; ++i) {
+            h ^= (bits >> (8 * i)) & 0xffu;
+            h *= 1099511628211ull;
+          }
+        }
+      }
+    EXPECT_EQ(h, k.hash) << "block " << k.block << " backward " << k.backward << " turn " << k.turn
+                         << " gear " << k.gear << " allow_backward " << k.allow_backward;
   }
 }
 
