@@ -44,19 +44,7 @@ find_package(Threads REQUIRED)
 file(GLOB_RECURSE SITENAV_CORE_SOURCES CONFIGURE_DEPENDS
   src/core/*.cpp src/grid/*.cpp src/planning/*.cpp src/trajectory/*.cpp
   src/tracking/*.cpp src/navigation/*.cpp src/simulation/*.cpp src/localization/*.cpp)
-# The free-space heuristic tables of the default costs, computed at build time by the library's
-# own code (src/planning/free_space_defaults.hpp).
-add_executable(gen_free_space_tables tools/gen_free_space_tables.cpp src/planning/heuristic.cpp)
-target_include_directories(gen_free_space_tables PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include
-                           ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(gen_free_space_tables PRIVATE Eigen3::Eigen)
-set(SITENAV_FREE_SPACE_DEFAULTS ${CMAKE_CURRENT_BINARY_DIR}/generated/free_space_defaults.cpp)
-add_custom_command(OUTPUT ${SITENAV_FREE_SPACE_DEFAULTS}
-  COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_CURRENT_BINARY_DIR}/generated
-  COMMAND gen_free_space_tables ${SITENAV_FREE_SPACE_DEFAULTS}
-  DEPENDS gen_free_space_tables
-  COMMENT "Precomputing the default free-space heuristic tables")
-add_library(sitenav ${SITENAV_CORE_SOURCES} ${SITENAV_FREE_SPACE_DEFAULTS})
+add_library(sitenav ${SITENAV_CORE_SOURCES})
 add_library(sitenav::sitenav ALIAS sitenav)
 target_include_directories(sitenav PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_include_directories(sitenav PUBLIC

@@ -94,7 +94,7 @@ void BM_Plan(benchmark::State& state) {
   double expansions = 0.0, ok = 0.0, trivial = 0.0, peak_mb = 0.0;
   std::size_t runs = 0;
   LatticeWorkspace ws;
-  ws.prepare(pm, {});  // size the scratch once
+  ws.prepare(pm);  // size the scratch once
   for (auto _ : state) {
     for (const auto& [s, g] : queries) {
       const double c0 = cpu_ms();

@@ -5,11 +5,11 @@
 #include <cstdint>
 #include <functional>
 #include <limits>
+#include <mutex>
 #include <queue>
 #include <utility>
 #include <vector>
 
-#include "free_space_defaults.hpp"
 #include "planning/lattice.hpp"
 
 namespace sitenav {
@@ -237,26 +237,24 @@ std::shared_ptr<const FreeSpaceTable> FreeSpaceTables::get(const SearchConfig& c
                                                            double block_length, int goal_heading,
                                                            int arrival_gear) {
   const int parity = goal_heading & 1;
-  const auto keyOf = [&](const SearchConfig& c, double length) {
-    return Key{length, c.backward_factor, c.turn_cost, c.gear_change_cost, c.allow_backward,
-               parity, arrival_gear};
-  };
-  const Key key = keyOf(config, block_length);
-  // The default costs' tables were computed at build time (free_space_defaults.hpp).
-  const bool precomputed = key == keyOf(SearchConfig{}, detail::kPrecomputedBlockLength);
-  if (tables_.size() > 512) tables_.clear();  // many cost sets (tests sweeping them): bounded
-  auto& slot = tables_[key];
-  if (!slot) {
-    const std::vector<float>* pre =
-        precomputed ? detail::precomputedFreeSpaceTable(parity, arrival_gear) : nullptr;
-    if (pre)
-      slot = std::shared_ptr<const std::vector<float>>(std::shared_ptr<void>(),
-                                                       pre);  // static: not owned
-    else
+  const Key key{block_length,          config.backward_factor,
+                config.turn_cost,      config.gear_change_cost,
+                config.allow_backward, parity,
+                arrival_gear};
+  std::shared_ptr<const std::vector<float>> table;
+  {
+    // Computed under the lock: a thread asking for a table another is computing waits for it
+    // (one computation, ~0.1 ms) instead of computing it again.
+    const std::lock_guard<std::mutex> lock(mutex_);
+    if (tables_.size() > 512) tables_.clear();  // many cost sets (tests sweeping them): bounded
+    std::shared_ptr<const std::vector<float>>& slot = tables_[key];
+    if (!slot)
       slot = std::make_shared<const std::vector<float>>(FreeSpaceTable::compute(
           config, block_length, parity, arrival_gear, FreeSpaceTable::kMargin));
+    table = slot;
   }
-  return std::shared_ptr<const FreeSpaceTable>(new FreeSpaceTable(slot, goal_heading / 2));
+  return std::shared_ptr<const FreeSpaceTable>(
+      new FreeSpaceTable(std::move(table), goal_heading / 2));
 }
 
 }  // namespace sitenav

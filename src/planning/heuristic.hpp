@@ -3,6 +3,7 @@
 /// field it is combined with is grid/distance_field.hpp).
 #include <map>
 #include <memory>
+#include <mutex>
 #include <tuple>
 #include <vector>
 
@@ -27,9 +28,9 @@ class FreeSpaceTable {
   static constexpr int kMargin = 6;   ///< [blocks] extra window beyond the radius
 
   /// The table for this goal heading (0..7), arrival gear (+1 / -1) and the cost terms of
-  /// `config` at `block_length` [m], computed now (or the build-time one of the default costs;
-  /// FreeSpaceTables keeps them for a caller). The lattice is symmetric under 90-degree
-  /// rotations, so only the E and NE goal headings are computed; the others rotate.
+  /// `config` at `block_length` [m], computed now (FreeSpaceTables keeps them for a caller). The
+  /// lattice is symmetric under 90-degree rotations, so only the E and NE goal headings are
+  /// computed; the others rotate.
   static std::shared_ptr<const FreeSpaceTable> get(const SearchConfig& config, double block_length,
                                                    int goal_heading, int arrival_gear);
 
@@ -38,8 +39,7 @@ class FreeSpaceTable {
   FreeSpaceTable(const SearchConfig& config, double block_length, int goal_heading,
                  int arrival_gear, int margin, bool use_symmetry = true);
 
-  /// The raw table (the computed goal heading's frame), for the build-time precomputation of the
-  /// default tables (tools/gen_free_space_tables.cpp) and the tests (bit for bit).
+  /// The raw table (the computed goal heading's frame), for the tests (bit for bit).
   const std::vector<float>& values() const { return *cost_; }
 
   /// Cost-to-go [m] of the state at block offset (dx, dy) from the goal block, heading h, gear
@@ -73,9 +73,13 @@ class FreeSpaceTable {
   int rot_ = 0;  ///< quarter turns from the computed heading to the goal heading
 };
 
-/// The free-space tables of one caller (a lattice workspace): each computed when first asked
-/// for and kept for the next queries (the default costs' are the build-time tables). Owned by
-/// its caller: no process-wide cache. Not thread-safe.
+/// The free-space tables of one owner: a Planner's workspace pool, shared by the workspaces of
+/// its concurrent queries (and by its copies, withChanges), or a lone LatticeWorkspace. Each
+/// (cost set, block length, goal heading parity, arrival gear) is computed when a query first
+/// asks for it and kept for the next queries: a process pays only for the tables its queries
+/// touch, at most four per cost set (~0.1 ms each, docs/BENCHMARKS.md). Caller-owned working
+/// memory: no process-wide cache. Thread-safe: get() takes a mutex, and a table is computed
+/// once even when several threads ask for it at the same time.
 class FreeSpaceTables {
  public:
   /// As FreeSpaceTable::get, kept.
@@ -84,6 +88,7 @@ class FreeSpaceTables {
 
  private:
   using Key = std::tuple<double, double, double, double, bool, int, int>;
+  std::mutex mutex_;  ///< guards tables_
   std::map<Key, std::shared_ptr<const std::vector<float>>> tables_;
 };
 

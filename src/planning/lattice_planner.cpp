@@ -29,7 +29,7 @@ struct detail::LatticeScratch {
   std::vector<std::uint32_t> seen;  ///< generation stamps of the reverse reachability check
   std::uint32_t seen_stamp = 0;
   std::vector<std::uint32_t> frontier;
-  FreeSpaceTables tables;
+  std::shared_ptr<FreeSpaceTables> tables;  ///< never null; maybe shared with other workspaces
 
   std::size_t bytes() const {
     return astar.bytes() + field.capacity() * sizeof(float) + blocks.cellCount() +
@@ -38,7 +38,11 @@ struct detail::LatticeScratch {
   }
 };
 
-LatticeWorkspace::LatticeWorkspace() : impl_(std::make_unique<detail::LatticeScratch>()) {}
+LatticeWorkspace::LatticeWorkspace() : LatticeWorkspace(std::make_shared<FreeSpaceTables>()) {}
+LatticeWorkspace::LatticeWorkspace(std::shared_ptr<FreeSpaceTables> tables)
+    : impl_(std::make_unique<detail::LatticeScratch>()) {
+  impl_->tables = tables ? std::move(tables) : std::make_shared<FreeSpaceTables>();
+}
 LatticeWorkspace::~LatticeWorkspace() = default;
 LatticeWorkspace::LatticeWorkspace(LatticeWorkspace&&) noexcept = default;
 LatticeWorkspace& LatticeWorkspace::operator=(LatticeWorkspace&&) noexcept = default;
@@ -221,7 +225,7 @@ struct ArrivalOutcome {
 
 }  // namespace
 
-void LatticeWorkspace::prepare(const PlanningMap& map, const SearchConfig& config) {
+void LatticeWorkspace::prepare(const PlanningMap& map) {
   detail::LatticeScratch& ws = *impl_;
   ws.blocks = map.blocks();
   ws.mask.assign(ws.blocks);
@@ -230,9 +234,6 @@ void LatticeWorkspace::prepare(const PlanningMap& map, const SearchConfig& confi
   pol.init(ws.mask);
   ws.astar.reset(pol.stateCount());
   if (ws.seen.size() < pol.stateCount()) ws.seen.resize(pol.stateCount(), 0);
-  for (int parity : {0, 1})
-    for (int gear : {1, -1})
-      if (gear > 0 || config.allow_backward) ws.tables.get(config, map.blockLength(), parity, gear);
 }
 
 namespace {
@@ -334,7 +335,7 @@ void searchArrival(LatticeQuery& q, Gear arr, ArrivalOutcome& out,
   out.usable = true;
   out.approach_cost = q.approach * (arr == Gear::Forward ? 1.0 : config.backward_factor);
   const Cell gb = blockOfPosition(q.map, alt);
-  const auto table = ws.tables.get(config, q.block_len, q.goal_h, sign(arr));
+  const auto table = ws.tables->get(config, q.block_len, q.goal_h, sign(arr));
   // A bound without obstacles first: when even the free-space lattice cost (or the octile
   // distance) plus the approach cannot beat the path in hand, skip the field and the search.
   double lb = octileBlocks(q.sb, gb) * q.block_len * std::min(1.0, config.backward_factor);

@@ -129,7 +129,7 @@ Planner::Planner(std::shared_ptr<const PlanningMap> map, SearchConfig config,
   if (!trajectoryConfigValid(traj_config_)) config_error_ = "invalid trajectory configuration";
   buildStrategies();
   workspaces_ = std::make_shared<WorkspacePool>();
-  workspaces_->prepared(space_->map(), config_);  // the first query pays no allocation
+  workspaces_->prepared(space_->map());  // the first query pays no allocation
 }
 
 Planner Planner::withChanges(const GridMap& original, const CellRect& changed,

@@ -146,29 +146,33 @@ TEST(Heuristic, FreeSpaceTableDoesNotDependOnTheWindow) {
   EXPECT_GT(t.at(0, 0, 4, 0), 20.0f);
 }
 
-// The default costs' tables are precomputed at build time (tools/gen_free_space_tables.cpp):
-// FreeSpaceTable::get returns them, and they equal what the library computes now, entry by
-// entry, for every goal heading and arrival gear; other cost sets are still computed.
-TEST(Heuristic, PrecomputedDefaultTablesEqualTheComputedOnes) {
+// FreeSpaceTables computes a table when first asked for and then hands out the same one: for the
+// four goal headings of a parity and an arrival gear, and for the same costs asked again; other
+// costs or block lengths get their own. The kept tables equal a fresh computation.
+TEST(Heuristic, FreeSpaceTablesAreComputedOnceAndKept) {
+  FreeSpaceTables tables;
   const SearchConfig d;
   for (int gh = 0; gh < 8; ++gh)
     for (int arr : {1, -1}) {
-      const auto pre = FreeSpaceTable::get(d, 4.0, gh, arr);
+      const auto kept = tables.get(d, 4.0, gh, arr);
+      EXPECT_EQ(&kept->values(), &tables.get(d, 4.0, gh & 1, arr)->values());
       const FreeSpaceTable now(d, 4.0, gh, arr, FreeSpaceTable::kMargin);
       const int r = FreeSpaceTable::kRadius;
       for (int dy = -r; dy <= r; ++dy)
         for (int dx = -r; dx <= r; ++dx)
           for (int h = 0; h < 8; ++h)
             for (int gi = 0; gi < 2; ++gi)
-              ASSERT_EQ(pre->at(dx, dy, h, gi), now.at(dx, dy, h, gi))
+              ASSERT_EQ(kept->at(dx, dy, h, gi), now.at(dx, dy, h, gi))
                   << gh << " " << arr << " " << dx << "," << dy;
     }
+  EXPECT_NE(&tables.get(d, 4.0, 0, 1)->values(), &tables.get(d, 4.0, 0, -1)->values());
+  EXPECT_NE(&tables.get(d, 4.0, 0, 1)->values(), &tables.get(d, 3.0, 0, 1)->values());
   SearchConfig other = d;
   other.turn_cost = 2.5;
-  const auto t = FreeSpaceTable::get(other, 4.0, 0, 1);
+  const auto t = tables.get(other, 4.0, 0, 1);
   EXPECT_EQ(t->at(2, 3, 1, 0),
             FreeSpaceTable(other, 4.0, 0, 1, FreeSpaceTable::kMargin).at(2, 3, 1, 0));
-  EXPECT_NE(t->at(2, 3, 1, 0), FreeSpaceTable::get(d, 4.0, 0, 1)->at(2, 3, 1, 0));
+  EXPECT_NE(t->at(2, 3, 1, 0), tables.get(d, 4.0, 0, 1)->at(2, 3, 1, 0));
 }
 
 // The table is the exact free-space cost-to-go: at every state whose successors stay inside the

@@ -10,6 +10,7 @@
 #include <utility>
 #include <vector>
 
+#include "planning/heuristic.hpp"
 #include "sitenav/core/parallel.hpp"
 #include "sitenav/planning/planner.hpp"
 #include "sitenav/planning/site_generator.hpp"
@@ -131,8 +132,9 @@ TEST_F(PlannerThreads, OnePlannerSharedByThreadsPlansAsOneThread) {
   expectSame(oneByOne(planner, queries), onThreads(planner, queries, 4));
 }
 
-// Costs of no precomputed heuristic table: every workspace computes its tables while the other
-// threads plan; a new planner, so its pool starts with one workspace and grows under load.
+// Costs other than the defaults, and a new planner: its pool starts with one workspace and grows
+// under load, and the free-space heuristic tables the workspaces share are computed by whichever
+// thread's query first needs one, while the other threads plan.
 TEST_F(PlannerThreads, WorkspacesMadeAndFilledConcurrentlyPlanAsOneThread) {
   PlannerConfig c = config();
   c.turn_cost = 0.7;
@@ -151,6 +153,33 @@ TEST_F(PlannerThreads, WorkspacesMadeAndFilledConcurrentlyPlanAsOneThread) {
     queued[static_cast<std::size_t>(i)] = outcomeOf(again.plan(q.first, q.second));
   });
   expectSame(one, queued);
+}
+
+// The free-space tables of one owner asked for by several threads at once: each table computed
+// once, every thread handed the same one, equal to a computation on one thread.
+TEST(FreeSpaceTablesThreads, ConcurrentFirstRequestsComputeEachTableOnce) {
+  SearchConfig c;
+  c.turn_cost = 1.5;
+  c.gear_change_cost = 12.0;
+  FreeSpaceTables tables;
+  constexpr int kThreads = 4;
+  std::vector<std::vector<const std::vector<float>*>> seen(kThreads);
+  std::vector<std::thread> pool;
+  for (int t = 0; t < kThreads; ++t)
+    pool.emplace_back([&, t] {
+      for (int gh = 0; gh < 8; ++gh)
+        for (int arr : {1, -1})
+          seen[static_cast<std::size_t>(t)].push_back(
+              &tables.get(c, 2.0, (gh + 3 * t) & 7, arr)->values());
+    });
+  for (std::thread& th : pool) th.join();
+  std::set<const std::vector<float>*> distinct;
+  for (const auto& s : seen) distinct.insert(s.begin(), s.end());
+  EXPECT_EQ(distinct.size(), 4u);  // goal heading parity x arrival gear
+  for (int parity : {0, 1})
+    for (int arr : {1, -1})
+      EXPECT_EQ(tables.get(c, 2.0, parity, arr)->values(),
+                FreeSpaceTable(c, 2.0, parity, arr, FreeSpaceTable::kMargin).values());
 }
 
 }  // namespace

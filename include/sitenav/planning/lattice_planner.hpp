@@ -66,21 +66,25 @@ struct LatticePlanResult {
 namespace detail {
 struct LatticeScratch;  // lattice_planner.cpp
 }
+class FreeSpaceTables;  // the heuristic's free-space tables (internal: planning/heuristic.hpp)
 
 /// The lattice's working memory for one query at a time: the query's block map, the heuristic's
-/// distance field, the A* storage and the free-space tables of the costs it met. Owned by the
-/// caller (the Planner keeps one per concurrent query; nothing is thread_local or global): one
-/// workspace must not serve two queries at once. Reused, a query allocates only when it meets
-/// a larger map than any before.
+/// distance field, the A* storage, and the free-space heuristic tables of the costs it met
+/// (computed when a query first needs one, then kept). Owned by the caller (the Planner keeps
+/// one per concurrent query, all sharing the Planner's tables; nothing is thread_local or
+/// global): one workspace must not serve two queries at once. Reused, a query allocates only
+/// when it meets a larger map than any before.
 class LatticeWorkspace {
  public:
-  LatticeWorkspace();
+  LatticeWorkspace();  ///< with tables of its own
+  /// With `tables` shared with other workspaces (thread-safe; a Planner's pool).
+  explicit LatticeWorkspace(std::shared_ptr<FreeSpaceTables> tables);
   ~LatticeWorkspace();
   LatticeWorkspace(LatticeWorkspace&&) noexcept;
   LatticeWorkspace& operator=(LatticeWorkspace&&) noexcept;
-  /// Sizes the storage for `map` and computes the free-space tables of `config`'s costs, so
-  /// that the first query on a site pays no allocation: part of preparing a site.
-  void prepare(const PlanningMap& map, const SearchConfig& config);
+  /// Sizes the storage for `map`, so that the first query on a site pays no allocation: part of
+  /// preparing a site. (The free-space tables are computed by the queries that need them.)
+  void prepare(const PlanningMap& map);
   std::size_t bytes() const;  ///< [bytes] held
   detail::LatticeScratch& scratch() { return *impl_; }
 
