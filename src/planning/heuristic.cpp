@@ -14,6 +14,16 @@
 
 namespace sitenav {
 
+/// The storage of the free-space searches of one owner, reused table after table: a fresh
+/// process pays its pages once (a page fault costs ~8 us on the 2-core VM, about what the search
+/// of a whole table costs), not once per table.
+struct detail::FreeSpaceScratch {
+  std::unique_ptr<double[]> d;  ///< cost-to-go per state; only the searched half is written
+  std::size_t d_size = 0;
+  std::vector<std::int32_t> mirror, twin;           ///< per cell (FreeSpaceSearch)
+  std::vector<std::vector<std::uint32_t>> buckets;  ///< Dial's ring, empty between searches
+};
+
 namespace {
 
 // The backward search of one free-space table over the window of radius R around the goal
@@ -29,7 +39,8 @@ namespace {
 // searched side. Half the states, the same values as the whole window (test_heuristic.cpp).
 class FreeSpaceSearch {
  public:
-  FreeSpaceSearch(const SearchConfig& config, double block_length, int goal_heading, int R);
+  FreeSpaceSearch(const SearchConfig& config, double block_length, int goal_heading, int R,
+                  detail::FreeSpaceScratch& scratch);
   // The search from the goal state; false when the costs allow no bucket width.
   bool run(int arrival_gear);
   // The cost-to-go of the state at (dx, dy, lo = h * 2 + gi) [m], +inf if unreachable.
@@ -76,10 +87,11 @@ class FreeSpaceSearch {
   static constexpr std::int32_t kFar = -2;  ///< twin_: far from the axis (no mirroring)
   int R_ = 0, P_ = 0, goal_heading_ = 0;
   double width_ = 0.0, max_cost_ = 0.0;
-  std::vector<double> d_;
-  std::vector<std::int32_t> mirror_;  ///< per cell: its mirror cell when not searched, else -1
+  detail::FreeSpaceScratch& scratch_;
+  double* d_ = nullptr;                   ///< scratch_.d
+  const std::int32_t* mirror_ = nullptr;  ///< per cell: its mirror cell when not searched, or -1
   /// per searched cell: its mirror cell when 1-2 cells from the axis, -1 on it, kFar farther
-  std::vector<std::int32_t> twin_;
+  const std::int32_t* twin_ = nullptr;
   std::uint8_t mirror_lo_[16] = {};  ///< h * 2 + gi of the mirror image
   int count_[16] = {};
   double cost_[16][6] = {};
@@ -87,16 +99,26 @@ class FreeSpaceSearch {
 };
 
 FreeSpaceSearch::FreeSpaceSearch(const SearchConfig& config, double block_length, int goal_heading,
-                                 int R)
-    : R_(R), P_(2 * R + 3), goal_heading_(goal_heading) {
+                                 int R, detail::FreeSpaceScratch& scratch)
+    : R_(R), P_(2 * R + 3), goal_heading_(goal_heading), scratch_(scratch) {
   buildMotions(config, block_length);
   buildMirror(goal_heading);
   const std::size_t n = static_cast<std::size_t>(P_) * static_cast<std::size_t>(P_) * 16u;
-  d_.assign(n, -std::numeric_limits<double>::infinity());
-  for (int y = -R; y <= R; ++y)
-    std::fill(d_.begin() + static_cast<std::ptrdiff_t>(cell(-R, y) * 16),
-              d_.begin() + static_cast<std::ptrdiff_t>((cell(R, y) + 1) * 16),
-              std::numeric_limits<double>::infinity());
+  if (scratch.d_size < n) {
+    scratch.d.reset(new double[n]);  // not initialised: the other half's pages stay untouched
+    scratch.d_size = n;
+  }
+  d_ = scratch.d.get();
+  // The searched half only: +inf inside the window, -inf on its border (never improved).
+  for (int y = -R - 1; y <= R + 1; ++y)
+    for (int x = -R - 1; x <= R + 1; ++x) {
+      const std::size_t c = cell(x, y);
+      if (mirror_[c] >= 0) continue;
+      const bool border = x < -R || x > R || y < -R || y > R;
+      std::fill(d_ + c * 16, d_ + c * 16 + 16,
+                border ? -std::numeric_limits<double>::infinity()
+                       : std::numeric_limits<double>::infinity());
+    }
 }
 
 void FreeSpaceSearch::buildMotions(const SearchConfig& config, double block_length) {
@@ -124,8 +146,12 @@ void FreeSpaceSearch::buildMotions(const SearchConfig& config, double block_leng
 
 void FreeSpaceSearch::buildMirror(int goal_heading) {
   const std::size_t cells = static_cast<std::size_t>(P_) * static_cast<std::size_t>(P_);
-  mirror_.assign(cells, -1);
-  twin_.assign(cells, kFar);
+  std::vector<std::int32_t>& mirror = scratch_.mirror;
+  std::vector<std::int32_t>& twin = scratch_.twin;
+  mirror.assign(cells, -1);
+  twin.assign(cells, kFar);
+  mirror_ = mirror.data();
+  twin_ = twin.data();
   const int ax = lattice::kStepX[static_cast<std::size_t>(goal_heading)];
   const int ay = lattice::kStepY[static_cast<std::size_t>(goal_heading)];
   for (int y = -R_ - 1; y <= R_ + 1; ++y)
@@ -137,11 +163,11 @@ void FreeSpaceSearch::buildMirror(int goal_heading) {
       const int side = ax * y - ay * x;  // which side of the axis; a step changes it by <= 2
       const auto m = static_cast<std::int32_t>(cell(mx, my));
       if (side < 0)
-        mirror_[cell(x, y)] = m;
+        mirror[cell(x, y)] = m;
       else if (side == 0)
-        twin_[cell(x, y)] = -1;
+        twin[cell(x, y)] = -1;
       else if (side <= 2)
-        twin_[cell(x, y)] = m;
+        twin[cell(x, y)] = m;
     }
   for (unsigned lo = 0; lo < 16; ++lo)
     mirror_lo_[lo] = static_cast<std::uint8_t>(
@@ -153,7 +179,8 @@ void FreeSpaceSearch::dial(std::uint32_t g0, std::size_t nb) {
   // improves states in later buckets, at most max_cost_ / width_ ahead (a ring of nb buckets).
   const double inv_width = 1.0 / width_;
   const std::size_t mask = nb - 1;
-  std::vector<std::vector<std::uint32_t>> buckets(nb);
+  std::vector<std::vector<std::uint32_t>>& buckets = scratch_.buckets;  // all empty
+  if (buckets.size() < nb) buckets.resize(nb);
   std::size_t pending = 1;
   buckets[0].push_back(g0);
   const auto push = [&](std::uint32_t u, double nd) {
@@ -204,13 +231,16 @@ bool FreeSpaceSearch::run(int arrival_gear) {
 FreeSpaceTable::FreeSpaceTable(const SearchConfig& config, double block_length, int goal_heading,
                                int arrival_gear, int margin, bool use_symmetry)
     : rot_(use_symmetry ? goal_heading / 2 : 0) {
-  cost_ = std::make_shared<const std::vector<float>>(compute(
-      config, block_length, use_symmetry ? goal_heading % 2 : goal_heading, arrival_gear, margin));
+  detail::FreeSpaceScratch scratch;
+  cost_ = std::make_shared<const std::vector<float>>(
+      compute(config, block_length, use_symmetry ? goal_heading % 2 : goal_heading, arrival_gear,
+              margin, scratch));
 }
 
 std::vector<float> FreeSpaceTable::compute(const SearchConfig& config, double block_length,
-                                           int goal_heading, int arrival_gear, int margin) {
-  FreeSpaceSearch search(config, block_length, goal_heading, kRadius + margin);
+                                           int goal_heading, int arrival_gear, int margin,
+                                           detail::FreeSpaceScratch& scratch) {
+  FreeSpaceSearch search(config, block_length, goal_heading, kRadius + margin, scratch);
   if (!search.run(arrival_gear)) return {};
   // The inner square, in float. Unreachable inside the window (e.g. backward states when backward
   // is not allowed): no information rather than +inf, so the table never prunes.
@@ -233,6 +263,9 @@ std::shared_ptr<const FreeSpaceTable> FreeSpaceTable::get(const SearchConfig& co
   return FreeSpaceTables().get(config, block_length, goal_heading, arrival_gear);
 }
 
+FreeSpaceTables::FreeSpaceTables() : scratch_(std::make_unique<detail::FreeSpaceScratch>()) {}
+FreeSpaceTables::~FreeSpaceTables() = default;
+
 std::shared_ptr<const FreeSpaceTable> FreeSpaceTables::get(const SearchConfig& config,
                                                            double block_length, int goal_heading,
                                                            int arrival_gear) {
@@ -250,7 +283,7 @@ std::shared_ptr<const FreeSpaceTable> FreeSpaceTables::get(const SearchConfig& c
     std::shared_ptr<const std::vector<float>>& slot = tables_[key];
     if (!slot)
       slot = std::make_shared<const std::vector<float>>(FreeSpaceTable::compute(
-          config, block_length, parity, arrival_gear, FreeSpaceTable::kMargin));
+          config, block_length, parity, arrival_gear, FreeSpaceTable::kMargin, *scratch_));
     table = slot;
   }
   return std::shared_ptr<const FreeSpaceTable>(

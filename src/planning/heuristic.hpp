@@ -12,6 +12,10 @@
 
 namespace sitenav {
 
+namespace detail {
+struct FreeSpaceScratch;  // heuristic.cpp: the searches' storage, reused
+}
+
 /// Heading- and gear-aware part of the heuristic (the "non-holonomic without obstacles" idea of
 /// Hybrid A*): the exact lattice cost-to-go in free space from every state within `radius` blocks
 /// of the goal state to it, for one goal heading, arrival gear and cost set. Obstacles only make
@@ -59,7 +63,8 @@ class FreeSpaceTable {
   FreeSpaceTable(std::shared_ptr<const std::vector<float>> cost, int rot)
       : cost_(std::move(cost)), rot_(rot) {}
   static std::vector<float> compute(const SearchConfig& config, double block_length,
-                                    int goal_heading, int arrival_gear, int margin);
+                                    int goal_heading, int arrival_gear, int margin,
+                                    detail::FreeSpaceScratch& scratch);
   static std::size_t idx(int dx, int dy, int h, int gi, int r) {
     const int side = 2 * r + 1;
     return ((static_cast<std::size_t>(dy + r) * static_cast<std::size_t>(side) +
@@ -82,14 +87,17 @@ class FreeSpaceTable {
 /// once even when several threads ask for it at the same time.
 class FreeSpaceTables {
  public:
+  FreeSpaceTables();
+  ~FreeSpaceTables();
   /// As FreeSpaceTable::get, kept.
   std::shared_ptr<const FreeSpaceTable> get(const SearchConfig& config, double block_length,
                                             int goal_heading, int arrival_gear);
 
  private:
   using Key = std::tuple<double, double, double, double, bool, int, int>;
-  std::mutex mutex_;  ///< guards tables_
+  std::mutex mutex_;  ///< guards tables_ and scratch_
   std::map<Key, std::shared_ptr<const std::vector<float>>> tables_;
+  std::unique_ptr<detail::FreeSpaceScratch> scratch_;  ///< the searches' storage, reused
 };
 
 }  // namespace sitenav
