@@ -164,7 +164,8 @@ void BM_ProvenNoPath(benchmark::State& state) {
 // Issues 12 and 28: the one-off free-space heuristic tables. Arguments: block length [cm] and
 // cost set (0 the defaults; 1 costlier turns, gear changes and reversing: turn 4, gear change
 // 60, backward factor 4). BM_FreeSpaceTable is one table (goal heading E, forward arrival);
-// BM_FreeSpaceTables all four a cost set can need (goal heading parity x arrival gear).
+// BM_FreeSpaceTables all four a cost set can need (goal heading parity x arrival gear), as a
+// new Planner's FreeSpaceTables computes them.
 SearchConfig freeSpaceCosts(std::int64_t set) {
   SearchConfig c;
   if (set == 1) {
@@ -185,12 +186,11 @@ void BM_FreeSpaceTable(benchmark::State& state) {
 void BM_FreeSpaceTables(benchmark::State& state) {
   const SearchConfig c = freeSpaceCosts(state.range(1));
   const double block = static_cast<double>(state.range(0)) / 100.0;
-  for (auto _ : state)
+  for (auto _ : state) {
+    FreeSpaceTables tables;  // a new owner, as a process's Planner: the scratch reused in it
     for (int parity : {0, 1})
-      for (int gear : {1, -1}) {
-        const FreeSpaceTable t(c, block, parity, gear, FreeSpaceTable::kMargin);
-        benchmark::DoNotOptimize(t.at(3, 2, 1, 0));
-      }
+      for (int gear : {1, -1}) benchmark::DoNotOptimize(tables.get(c, block, parity, gear));
+  }
 }
 
 // Issue 12, "the hybrid search's collision test": what the hybrid search asks for every
