@@ -82,9 +82,9 @@ class FreeSpaceTable {
 /// its concurrent queries (and by its copies, withChanges), or a lone LatticeWorkspace. Each
 /// (cost set, block length, goal heading parity, arrival gear) is computed when a query first
 /// asks for it and kept for the next queries: a process pays only for the tables its queries
-/// touch, at most four per cost set (~0.1 ms each, docs/BENCHMARKS.md). Caller-owned working
-/// memory: no process-wide cache. Thread-safe: get() takes a mutex, and a table is computed
-/// once even when several threads ask for it at the same time.
+/// touch, at most four per cost set and block length (0.10-0.14 ms each warm, docs/BENCHMARKS.md).
+/// Caller-owned working memory: no process-wide cache. Thread-safe: get() takes a mutex, and a
+/// table is computed once even when several threads ask for it at the same time.
 class FreeSpaceTables {
  public:
   FreeSpaceTables();
