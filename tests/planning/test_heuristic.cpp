@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <functional>
 #include <limits>
 #include <queue>
@@ -144,29 +146,33 @@ TEST(Heuristic, FreeSpaceTableDoesNotDependOnTheWindow) {
   EXPECT_GT(t.at(0, 0, 4, 0), 20.0f);
 }
 
-// The default costs' tables are precomputed at build time (tools/gen_free_space_tables.cpp):
-// FreeSpaceTable::get returns them, and they equal what the library computes now, entry by
-// entry, for every goal heading and arrival gear; other cost sets are still computed.
-TEST(Heuristic, PrecomputedDefaultTablesEqualTheComputedOnes) {
+// FreeSpaceTables computes a table when first asked for and then hands out the same one: for the
+// four goal headings of a parity and an arrival gear, and for the same costs asked again; other
+// costs or block lengths get their own. The kept tables equal a fresh computation.
+TEST(Heuristic, FreeSpaceTablesAreComputedOnceAndKept) {
+  FreeSpaceTables tables;
   const SearchConfig d;
   for (int gh = 0; gh < 8; ++gh)
     for (int arr : {1, -1}) {
-      const auto pre = FreeSpaceTable::get(d, 4.0, gh, arr);
+      const auto kept = tables.get(d, 4.0, gh, arr);
+      EXPECT_EQ(&kept->values(), &tables.get(d, 4.0, gh & 1, arr)->values());
       const FreeSpaceTable now(d, 4.0, gh, arr, FreeSpaceTable::kMargin);
       const int r = FreeSpaceTable::kRadius;
       for (int dy = -r; dy <= r; ++dy)
         for (int dx = -r; dx <= r; ++dx)
           for (int h = 0; h < 8; ++h)
             for (int gi = 0; gi < 2; ++gi)
-              ASSERT_EQ(pre->at(dx, dy, h, gi), now.at(dx, dy, h, gi))
+              ASSERT_EQ(kept->at(dx, dy, h, gi), now.at(dx, dy, h, gi))
                   << gh << " " << arr << " " << dx << "," << dy;
     }
+  EXPECT_NE(&tables.get(d, 4.0, 0, 1)->values(), &tables.get(d, 4.0, 0, -1)->values());
+  EXPECT_NE(&tables.get(d, 4.0, 0, 1)->values(), &tables.get(d, 3.0, 0, 1)->values());
   SearchConfig other = d;
   other.turn_cost = 2.5;
-  const auto t = FreeSpaceTable::get(other, 4.0, 0, 1);
+  const auto t = tables.get(other, 4.0, 0, 1);
   EXPECT_EQ(t->at(2, 3, 1, 0),
             FreeSpaceTable(other, 4.0, 0, 1, FreeSpaceTable::kMargin).at(2, 3, 1, 0));
-  EXPECT_NE(t->at(2, 3, 1, 0), FreeSpaceTable::get(d, 4.0, 0, 1)->at(2, 3, 1, 0));
+  EXPECT_NE(t->at(2, 3, 1, 0), tables.get(d, 4.0, 0, 1)->at(2, 3, 1, 0));
 }
 
 // The table is the exact free-space cost-to-go: at every state whose successors stay inside the
@@ -208,6 +214,49 @@ TEST(Heuristic, FreeSpaceTableSatisfiesBellmansEquation) {
             ++checked;
           }
     EXPECT_GT(checked, 2800u);
+  }
+}
+
+// The tables are the same, bit for bit, as those of the whole-window Dial search before the
+// mirror-symmetric half-window search (issue 28): FNV-1a hashes of the float bits of the 16
+// tables (goal headings 0..7 computed directly, both arrival gears) of each cost set, recorded
+// with the library before the change (the defaults at Thor's 4 m blocks and other block lengths,
+// costlier and free turns and gear changes, cheap reversing, forward only, and a gear change of
+// 100 000 blocks that takes the heap instead of the buckets).
+TEST(Heuristic, FreeSpaceTablesEqualThoseOfTheWholeWindowSearch) {
+  struct Case {
+    double block, backward, turn, gear;
+    bool allow_backward;
+    std::uint64_t hash;
+  };
+  const Case cases[] = {
+      {4, 2, 1, 20, true, 0xf4487ec69a1655d7ull},  {0.5, 2, 1, 20, true, 0x8828fc72732b510bull},
+      {1, 2, 1, 20, true, 0xac979c274522b0efull},  {3, 2, 1, 20, true, 0x81e9228de0137e37ull},
+      {12, 2, 1, 20, true, 0x3752c173350dcaebull}, {4, 4, 4, 60, true, 0xb78deea3442bb643ull},
+      {4, 1, 2.5, 5, true, 0x8389c89a553e458bull}, {2, 0.5, 0, 0, true, 0xb5b3cd857c4ecb6bull},
+      {4, 2, 1, 20, false, 0x4a396b085b01765full}, {0.05, 2, 1, 5000, true, 0x116a7cc8b4e87823ull},
+  };
+  for (const Case& k : cases) {
+    SearchConfig c;
+    c.backward_factor = k.backward;
+    c.turn_cost = k.turn;
+    c.gear_change_cost = k.gear;
+    c.allow_backward = k.allow_backward;
+    std::uint64_t h = 1469598103934665603ull;
+    for (int gh = 0; gh < 8; ++gh)
+      for (int arr : {1, -1}) {
+        const FreeSpaceTable t(c, k.block, gh, arr, FreeSpaceTable::kMargin, false);
+        for (float f : t.values()) {
+          std::uint32_t bits = 0;
+          std::memcpy(&bits, &f, sizeof bits);
+          for (int i = 0; i < 4; ++i) {
+            h ^= (bits >> (8 * i)) & 0xffu;
+            h *= 1099511628211ull;
+          }
+        }
+      }
+    EXPECT_EQ(h, k.hash) << "block " << k.block << " backward " << k.backward << " turn " << k.turn
+                         << " gear " << k.gear << " allow_backward " << k.allow_backward;
   }
 }
 
