@@ -1,5 +1,7 @@
 #include "sitenav/grid/block_map.hpp"
 
+#include <algorithm>
+#include <cstdint>
 #include <stdexcept>
 
 namespace sitenav {
@@ -11,12 +13,16 @@ GridMap makeBlockMap(const GridMap& grid, int k) {
   GridMap blocks(bw, bh, grid.resolution() * k, grid.origin());
   auto& out = blocks.mutableData();
   const auto& in = grid.data();
+  const int w = grid.width();
   for (int j = 0; j < grid.height(); ++j) {
-    const std::size_t row = grid.index(0, j);
-    const std::size_t brow = blocks.index(0, j / k);
-    for (int i = 0; i < grid.width(); ++i)
-      if (in[row + static_cast<std::size_t>(i)] != 0)
-        out[brow + static_cast<std::size_t>(i / k)] = 1;
+    const std::uint8_t* row = &in[grid.index(0, j)];
+    std::uint8_t* brow = &out[blocks.index(0, j / k)];
+    for (int bi = 0, i0 = 0; bi < bw; ++bi, i0 += k) {  // a block is occupied by any of its cells
+      const int i1 = std::min(i0 + k, w);
+      std::uint8_t any = 0;
+      for (int i = i0; i < i1; ++i) any |= row[i];
+      if (any != 0) brow[bi] = 1;
+    }
   }
   // Blocks that reach beyond the map edge hold outside (occupied) cells.
   if (grid.width() % k != 0)

@@ -39,40 +39,74 @@ AxleCells AxleCells::withChanges(const FootprintChecker& checker, const CellRect
   return out;
 }
 
+namespace {
+
+// Row `x` of `n` words dilated horizontally by `d` bits (every bit set within d of a set bit),
+// into `out`, in O(log d) passes: a row dilated by m, ORed with itself shifted by t <= 2m + 1
+// both ways, is the row dilated by m + t. `tmp`: scratch of n words.
+void dilateRow(const std::uint64_t* x, int n, int d, std::uint64_t* out, std::uint64_t* tmp) {
+  std::copy_n(x, n, out);
+  const auto at = [&](int k) { return k >= 0 && k < n ? tmp[k] : std::uint64_t{0}; };
+  for (int m = 0; m < d;) {
+    const int t = std::min(2 * m + 1, d - m), q = t / 64, b = t % 64;
+    std::copy_n(out, n, tmp);
+    for (int k = 0; k < n; ++k) {
+      const std::uint64_t up = b ? (at(k - q) << b) | (at(k - q - 1) >> (64 - b)) : at(k - q);
+      const std::uint64_t down = b ? (at(k + q) >> b) | (at(k + q + 1) << (64 - b)) : at(k + q);
+      out[k] |= up | down;
+    }
+    m += t;
+  }
+}
+
+}  // namespace
+
 void AxleCells::update(const PaddedBits& occ, const CellRect& padded) {
-  // A cell is blocked when an occupied padded cell lies in its disc: per row, the occupancy of
-  // the disc's rows dilated by their half-widths, a 64-bit word at a time. Rows beyond the
-  // frame need no test (the frame row is nearer and at least as wide in the disc).
+  // A cell is blocked when an occupied padded cell lies in its disc. The disc's half-width
+  // hw(dy) falls as |dy| grows, so with V_y the rows J - y .. J + y ORed and the levels
+  // h_1 > h_2 > ... of hw reached up to |dy| <= y_1 < y_2 < ...:
+  //   blocked = D_h1(V_y1) | D_h2(V_y2) | ... = D_hK(V_yK | D_(hK-1 - hK)(... | D_(h1 - h2)(V_y1)))
+  // (D_h: dilation by h columns, D_a D_b = D_(a+b), D distributes over OR), a few word passes
+  // per row whatever the disc. Rows beyond the frame need no test (the frame row is nearer and
+  // at least as wide in the disc).
   const int pw = occ.width, ph = occ.height;
   const CellRect r = padded.clipped(pw, ph);
-  const int words = occ.words;
-  const auto shifted = [&](const std::uint64_t* row, int w, int s) {  // columns I - s and I + s
-    if (s >= 64) {  // a very fine map: whole words (rarely)
-      const int q = s / 64, b = s % 64;
-      const auto at = [&](int k) { return k >= 0 && k < words ? row[k] : std::uint64_t{0}; };
-      const std::uint64_t left = b ? (at(w - q) << b) | (at(w - q - 1) >> (64 - b)) : at(w - q);
-      const std::uint64_t right = b ? (at(w + q) >> b) | (at(w + q + 1) << (64 - b)) : at(w + q);
-      return left | right;
-    }
-    const std::uint64_t left = (row[w] << s) | (w > 0 ? row[w - 1] >> (64 - s) : 0);
-    const std::uint64_t right = (row[w] >> s) | (w + 1 < words ? row[w + 1] << (64 - s) : 0);
-    return left | right;
-  };
+  if (r.empty()) return;
+  const int g = static_cast<int>(disc_.size() / 2);
+  // Words the dilation of the rectangle's columns reads (a bit reaches at most g columns).
+  const int w0 = std::max(0, std::max(r.i0, 1) - g) >> 6;
+  const int w1 = std::min(occ.words - 1, (std::min(r.i1, pw - 2) + g) >> 6);
+  const int n = w1 - w0 + 1;
+  std::vector<std::uint64_t> v(n), acc(n), tmp(n), dil(n);
   for (int J = std::max(r.j0, 1); J <= std::min(r.j1, ph - 2); ++J) {
-    for (int w = std::max(r.i0, 1) >> 6; w <= std::min(r.i1, pw - 2) >> 6; ++w) {
-      std::uint64_t blocked = 0;
-      for (const auto& [dy, hw] : disc_) {
-        const int row = J + dy;
+    std::fill(v.begin(), v.end(), 0);
+    bool started = false;
+    for (int k = 0; k <= g; ++k) {
+      const int dy = disc_[static_cast<std::size_t>(g + k)].first;  // 0 .. g
+      const int hw = disc_[static_cast<std::size_t>(g + k)].second;
+      for (int row : {J + dy, J - dy}) {  // V grows by its rows
         if (row < 0 || row >= ph) continue;
-        const std::uint64_t* bits = occ.row(row);
-        std::uint64_t d = bits[w];
-        for (int sft = 1; sft <= hw; ++sft) d |= shifted(bits, w, sft);
-        blocked |= d;
+        const std::uint64_t* bits = occ.row(row) + w0;
+        for (int i = 0; i < n; ++i) v[i] |= bits[i];
       }
-      const int lo = std::max({r.i0, 1, w * 64}), hi = std::min({r.i1, pw - 2, w * 64 + 63});
-      std::uint8_t* out = &mask_.free[static_cast<std::size_t>(J) * pw];
-      for (int I = lo; I <= hi; ++I) out[I] = ((blocked >> (I & 63)) & 1u) ? 0 : 1;
+      const int next_hw = k < g ? disc_[static_cast<std::size_t>(g + k + 1)].second : -1;
+      if (next_hw == hw) continue;  // V_y of this level is not complete yet
+      if (!started) {
+        acc = v;
+        started = true;
+      } else {
+        for (int i = 0; i < n; ++i) acc[i] |= v[i];
+      }
+      // acc = V_y | D(...): dilate by the step down to the next level (the last: by hw).
+      const int step = next_hw < 0 ? hw : hw - next_hw;
+      if (step > 0) {
+        dilateRow(acc.data(), n, step, dil.data(), tmp.data());
+        acc.swap(dil);
+      }
     }
+    const int lo = std::max(r.i0, 1), hi = std::min(r.i1, pw - 2);
+    std::uint8_t* out = &mask_.free[static_cast<std::size_t>(J) * pw];
+    for (int I = lo; I <= hi; ++I) out[I] = ((acc[(I >> 6) - w0] >> (I & 63)) & 1u) ? 0 : 1;
   }
 }
 

@@ -16,6 +16,23 @@ void checkAxleSize(const AxleCells& axle, const GridMap& map, const char* who) {
     throw std::invalid_argument(std::string(who) + ": the axle cells are not of the map's size");
 }
 
+// Refuses a finer fallback whose lattice would exceed the memory limit (docs/FORMATS.md,
+// "Memory limits"), before its block map is built.
+void checkFallbackLimit(const GridMap& map, int block_size, int div) {
+  const auto states = [&](int b) { return latticeStates(map.width(), map.height(), b / div); };
+  if (states(block_size) <= prep_limits::kMaxLatticeStates) return;
+  int fits = block_size;
+  while (states(fits) > prep_limits::kMaxLatticeStates) ++fits;
+  throw std::invalid_argument(
+      "trajectory.fallback_block_divisors: the finer fallback of block size " +
+      std::to_string(block_size / div) + " (block_size_cells " + std::to_string(block_size) +
+      " / " + std::to_string(div) + ") on a " + std::to_string(map.width()) + " x " +
+      std::to_string(map.height()) + " map gives " + std::to_string(states(block_size)) +
+      " lattice states, over the limit of " + std::to_string(prep_limits::kMaxLatticeStates) +
+      " (docs/FORMATS.md \"Memory limits\"): drop the divisor " + std::to_string(div) +
+      " or use a block_size_cells of at least " + std::to_string(fits));
+}
+
 }  // namespace
 
 ConfigurationSpace::ConfigurationSpace(std::shared_ptr<const PlanningMap> map,
@@ -25,18 +42,18 @@ ConfigurationSpace::ConfigurationSpace(std::shared_ptr<const PlanningMap> map,
                                        std::shared_ptr<const AxleCells> axle)
     : map_(std::move(map)), checker_(std::move(checker)), axle_(std::move(axle)) {
   if (!map_) throw std::invalid_argument("Planner: null PlanningMap");
+  for (int div : finer_divisors)  // before anything of the site's size is built
+    if (div > 1 && map_->blockSize() / div >= 1 && map_->blockSize() / div != map_->blockSize())
+      checkFallbackLimit(map_->original(), map_->blockSize(), div);
   if (!checker_)
-    checker_ = std::make_shared<const FootprintChecker>(map_->original(), map_->vehicle());
+    checker_ = std::make_shared<const FootprintChecker>(map_->sharedOriginal(), map_->vehicle());
   if (checker_->map().width() != map_->original().width() ||
       checker_->map().height() != map_->original().height())
     throw std::invalid_argument("Planner: the checker is not of the map's size");
   if (!axle_) axle_ = std::make_shared<const AxleCells>(*checker_);
   checkAxleSize(*axle_, map_->original(), "Planner");
   const auto add = [this](int k) {
-    SiteConfig c;
-    c.block_size_cells = k;
-    c.growth_cells = map_->growth();
-    fallbacks_.push_back(std::make_shared<const PlanningMap>(map_->original(), map_->vehicle(), c));
+    fallbacks_.push_back(std::make_shared<const PlanningMap>(*map_, k));
   };
   for (int div : finer_divisors) {
     const int k = map_->blockSize() / std::max(div, 1);
@@ -53,10 +70,10 @@ ConfigurationSpace ConfigurationSpace::withChanges(const GridMap& original, cons
   ConfigurationSpace out = *this;
   out.map_ = std::make_shared<const PlanningMap>(map_->withChanges(original, changed));
   for (auto& f : out.fallbacks_)
-    f = std::make_shared<const PlanningMap>(f->withChanges(original, changed));
-  out.checker_ =
-      checker ? std::move(checker)
-              : std::make_shared<const FootprintChecker>(checker_->withChanges(original, changed));
+    f = std::make_shared<const PlanningMap>(f->withChangesOf(*out.map_, changed));
+  out.checker_ = checker ? std::move(checker)
+                         : std::make_shared<const FootprintChecker>(
+                               checker_->withChanges(out.map_->sharedOriginal(), changed));
   if (out.checker_->map().width() != original.width() ||
       out.checker_->map().height() != original.height())
     throw std::invalid_argument("Planner::withChanges: the checker is not of the map's size");
@@ -70,6 +87,7 @@ bool ConfigurationSpace::mayConnect(const Pose2& start, const Pose2& goal, doubl
   const FootprintChecker& fc = *checker_;
   if (!fc.prepared()) return true;
   const GridMap& map = fc.map();
+  const ObstacleField& field = obstacles();
   const VehicleParams& vehicle = fc.vehicle();
   const int pw = map.width() + 2, ph = map.height() + 2;  // padded (one cell of frame)
   const double res = map.resolution();
@@ -87,11 +105,11 @@ bool ConfigurationSpace::mayConnect(const Pose2& start, const Pose2& goal, doubl
     for (int di = -n; di <= n; ++di)
       if (double(di) * di + double(dj) * dj <= r_cells * r_cells) offsets.emplace_back(di, dj);
   const auto passable = [&](int I, int J) {  // padded cell (I, J): corners (I, J) .. (I + 1, J + 1)
-    if (std::max({fc.cornerDistance(I, J), fc.cornerDistance(I + 1, J), fc.cornerDistance(I, J + 1),
-                  fc.cornerDistance(I + 1, J + 1)}) > r_cells)
+    if (std::max({field.cornerDistance(I, J), field.cornerDistance(I + 1, J),
+                  field.cornerDistance(I, J + 1), field.cornerDistance(I + 1, J + 1)}) > r_cells)
       return true;
     for (const auto& [di, dj] : offsets)
-      if (map.occupied(I - 1 + di, J - 1 + dj)) return false;  // (outside the map: occupied)
+      if (field.occupied(I + di, J + dj)) return false;  // (beyond the map: occupied)
     return true;
   };
   const auto centreCell = [&](const Pose2& p) {

@@ -5,44 +5,13 @@
 #include <bit>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <span>
 #include <stdexcept>
+#include <utility>
 
 namespace sitenav {
 namespace {
-
-constexpr double kInf = 1e20;
-
-// 1-D squared Euclidean distance transform of sampled function f (Felzenszwalb & Huttenlocher,
-// lower envelope of parabolas), O(n).
-void edt1d(const double* f, int n, double* d, int* v, double* z) {
-  int k = 0;
-  v[0] = 0;
-  z[0] = -kInf;
-  z[1] = kInf;
-  for (int q = 1; q < n; ++q) {
-    double s;
-    for (;;) {
-      const int p = v[k];
-      s = ((f[q] + double(q) * q) - (f[p] + double(p) * p)) / (2.0 * (q - p));
-      if (s <= z[k]) {  // z[0] = -inf ends the loop at k = 0
-        --k;
-        continue;
-      }
-      break;
-    }
-    ++k;
-    v[k] = q;
-    z[k] = s;
-    z[k + 1] = kInf;
-  }
-  k = 0;
-  for (int q = 0; q < n; ++q) {
-    while (z[k + 1] < double(q)) ++k;
-    const double dq = double(q - v[k]);
-    d[q] = dq * dq + f[v[k]];
-  }
-}
 
 struct Rect {
   Vec2 c, f, l;
@@ -276,18 +245,34 @@ std::vector<CheckPose> trajectoryCheckPoses(const Trajectory& trajectory, double
 
 FootprintChecker::FootprintChecker(const GridMap& original, const VehicleParams& vehicle,
                                    double field_cap_m)
-    : map_(original), vehicle_(vehicle), field_cap_m_(field_cap_m) {
-  if (!(field_cap_m > 0.0))
-    throw std::invalid_argument("FootprintChecker: field_cap_m must be > 0");
-  const int w = map_.width(), h = map_.height();
-  pw_ = w + 2;
-  ph_ = h + 2;
-  occ_.reset(pw_, ph_);
-  boundary_.reset(pw_, ph_);
-  const CellRect all{0, 0, pw_ - 1, ph_ - 1};
-  updateCells(all);
-  vdist_.resize(static_cast<std::size_t>(pw_ + 1) * static_cast<std::size_t>(ph_ + 1));
-  updateField(CellRect{0, 0, pw_, ph_}, CellRect{0, 0, pw_, ph_});
+    : FootprintChecker(std::make_shared<const GridMap>(original), vehicle, field_cap_m) {}
+
+FootprintChecker::FootprintChecker(std::shared_ptr<const GridMap> original,
+                                   const VehicleParams& vehicle, double field_cap_m)
+    : FootprintChecker(original, vehicle, [&] {
+        if (!(field_cap_m > 0.0))
+          throw std::invalid_argument("FootprintChecker: field_cap_m must be > 0");
+        if (!original) throw std::invalid_argument("FootprintChecker: null map");
+        return std::make_shared<const ObstacleField>(*original, field_cap_m);
+      }()) {}
+
+FootprintChecker::FootprintChecker(const GridMap& original, const VehicleParams& vehicle,
+                                   std::shared_ptr<const ObstacleField> obstacles)
+    : FootprintChecker(std::make_shared<const GridMap>(original), vehicle, std::move(obstacles)) {}
+
+FootprintChecker::FootprintChecker(std::shared_ptr<const GridMap> original,
+                                   const VehicleParams& vehicle,
+                                   std::shared_ptr<const ObstacleField> obstacles)
+    : map_(std::move(original)), vehicle_(vehicle) {
+  if (!map_) throw std::invalid_argument("FootprintChecker: null map");
+  res_ = map_->resolution();
+  org_ = map_->origin();
+  if (!obstacles) throw std::invalid_argument("FootprintChecker: null obstacle field");
+  if (obstacles->paddedWidth() != map_->width() + 2 ||
+      obstacles->paddedHeight() != map_->height() + 2 ||
+      obstacles->resolution() != map_->resolution() || obstacles->origin() != map_->origin())
+    throw std::invalid_argument("FootprintChecker: the obstacle field is of another map");
+  attach(std::move(obstacles));
   // Discs along the centre line, each piece at most 0.45 widths long: the radius exceeds the
   // half width by < 0.12 m for Thor, so the bound stays tight beside lateral obstacles.
   const double len = vehicle_.length(), wid = std::max(vehicle_.width, 1e-3);
@@ -298,99 +283,50 @@ FootprintChecker::FootprintChecker(const GridMap& original, const VehicleParams&
   r_far_ = vehicle_.footprintRadius();
 }
 
-void FootprintChecker::updateCells(const CellRect& padded) {
-  // Occupancy (padded cells) in the rectangle, then the boundary one cell around it.
-  for (int J = padded.j0; J <= padded.j1; ++J)
-    for (int I = padded.i0; I <= padded.i1; ++I) occ_.set(I, J, map_.occupied(I - 1, J - 1));
-  const CellRect b = padded.grown(1).clipped(pw_, ph_);
-  // Beyond the padded frame everything is occupied.
-  const auto freeAt = [&](int a, int c) {
-    return a >= 0 && c >= 0 && a < pw_ && c < ph_ && !occ_.test(a, c);
-  };
-  for (int J = b.j0; J <= b.j1; ++J)
-    for (int I = b.i0; I <= b.i1; ++I) {
-      boundary_.set(I, J,
-                    occ_.test(I, J) && (freeAt(I - 1, J) || freeAt(I + 1, J) || freeAt(I, J - 1) ||
-                                        freeAt(I, J + 1)));
-    }
-}
-
-void FootprintChecker::updateField(const CellRect& from, const CellRect& write) {
-  // Distance at the cell corners: the point of an obstacle square nearest to a corner of the
-  // grid is a corner of that square, so the exact distance to the squares is the distance to
-  // the nearest corner that touches an occupied cell (outside the padded map: occupied). The
-  // transform runs over the corners `from` (every site that can matter to `write`) and stores
-  // the corners `write`, at most field_cap_m_.
-  const int vw = pw_ + 1;
-  auto occupiedPadded = [&](int I, int J) {
-    return I < 0 || J < 0 || I >= pw_ || J >= ph_ || occ_.test(I, J);
-  };
-  const int fw = from.i1 - from.i0 + 1, fh = from.j1 - from.j0 + 1;
-  const std::size_t n = static_cast<std::size_t>(fw) * static_cast<std::size_t>(fh);
-  std::vector<double> f(n);
-  for (int b = 0; b < fh; ++b)
-    for (int a = 0; a < fw; ++a) {
-      const int A = a + from.i0, B = b + from.j0;
-      const bool site = occupiedPadded(A - 1, B - 1) || occupiedPadded(A, B - 1) ||
-                        occupiedPadded(A - 1, B) || occupiedPadded(A, B);
-      f[static_cast<std::size_t>(b) * fw + a] = site ? 0.0 : kInf;
-    }
-  // Separable EDT: columns, then rows.
-  const int m = std::max(fw, fh);
-  std::vector<double> line(m), out(m), z(m + 1);
-  std::vector<int> v(m);
-  for (int a = 0; a < fw; ++a) {
-    for (int b = 0; b < fh; ++b) line[b] = f[static_cast<std::size_t>(b) * fw + a];
-    edt1d(line.data(), fh, out.data(), v.data(), z.data());
-    for (int b = 0; b < fh; ++b) f[static_cast<std::size_t>(b) * fw + a] = out[b];
-  }
-  const double cap = field_cap_m_ / map_.resolution();  // [cells]
-  for (int b = write.j0; b <= write.j1; ++b) {
-    double* row = &f[static_cast<std::size_t>(b - from.j0) * fw];
-    edt1d(row, fw, out.data(), v.data(), z.data());
-    for (int a = write.i0; a <= write.i1; ++a) {
-      const double d = std::min(std::sqrt(out[a - from.i0]), cap);
-      float fd = static_cast<float>(d);
-      if (double(fd) > d) fd = std::nextafter(fd, 0.0f);  // stay a lower bound
-      vdist_[static_cast<std::size_t>(b) * vw + a] = fd;
-    }
-  }
+void FootprintChecker::attach(std::shared_ptr<const ObstacleField> obstacles) {
+  obstacles_ = std::move(obstacles);
+  pw_ = obstacles_->paddedWidth();
+  ph_ = obstacles_->paddedHeight();
+  occ_ = &obstacles_->occupancy();
+  boundary_ = &obstacles_->boundary();
+  vdist_ = obstacles_->cornerRow(0);
 }
 
 FootprintChecker FootprintChecker::withChanges(const GridMap& map, const CellRect& changed) const {
-  if (map.width() != map_.width() || map.height() != map_.height() ||
-      map.resolution() != map_.resolution() || map.origin() != map_.origin())
+  return withChanges(std::make_shared<const GridMap>(map), changed);
+}
+
+FootprintChecker FootprintChecker::withChanges(std::shared_ptr<const GridMap> map,
+                                               const CellRect& changed) const {
+  if (!map) throw std::invalid_argument("FootprintChecker::withChanges: null map");
+  const GridMap& mine = this->map();
+  if (map->width() != mine.width() || map->height() != mine.height() ||
+      map->resolution() != mine.resolution() || map->origin() != mine.origin())
     throw std::invalid_argument(
         "FootprintChecker::withChanges: the changed map has another size or frame");
-  if (!std::isfinite(field_cap_m_) || vdist_.empty())
-    return FootprintChecker(map, vehicle_, field_cap_m_);
+  if (!obstacles_) return FootprintChecker(std::move(map), vehicle_, kNoCap);
   FootprintChecker out = *this;
-  out.map_ = map;
-  const CellRect cells =
-      CellRect{changed.i0 + 1, changed.j0 + 1, changed.i1 + 1, changed.j1 + 1}.clipped(pw_, ph_);
-  if (cells.empty()) return out;
-  out.updateCells(cells);
-  // A changed cell changes the sites at its four corners; a corner's capped distance depends
-  // only on the sites within the cap, so the corners within the cap of those sites are
-  // rewritten from the sites within the cap of them.
-  const int c = static_cast<int>(std::ceil(field_cap_m_ / map_.resolution())) + 1;
-  const CellRect sites{cells.i0, cells.j0, cells.i1 + 1, cells.j1 + 1};
-  const CellRect write = sites.grown(c).clipped(pw_ + 1, ph_ + 1);
-  out.updateField(write.grown(c).clipped(pw_ + 1, ph_ + 1), write);
+  out.attach(std::make_shared<const ObstacleField>(obstacles_->withChanges(*map, changed)));
+  out.map_ = std::move(map);
   return out;
 }
 
+const GridMap& FootprintChecker::map() const {
+  static const GridMap kNone;
+  return map_ ? *map_ : kNone;
+}
+
 double FootprintChecker::pointDistance(const Vec2& x) const {
-  const double res = map_.resolution();
+  const double res = res_;
   // Corner lattice coordinates: corner (a, b) is at origin + res * (a - 1, b - 1).
-  const double gx = (x.x() - map_.origin().x()) / res + 1.0;
-  const double gy = (x.y() - map_.origin().y()) / res + 1.0;
+  const double gx = (x.x() - org_.x()) / res + 1.0;
+  const double gy = (x.y() - org_.y()) / res + 1.0;
   if (!(gx >= 0.0 && gy >= 0.0 && gx <= pw_ && gy <= ph_)) return 0.0;  // beyond the frame
   const int a = std::min(static_cast<int>(gx), pw_ - 1),
             b = std::min(static_cast<int>(gy), ph_ - 1);
   const double fx = gx - a, fy = gy - b, ex = 1.0 - fx, ey = 1.0 - fy;
   const std::size_t vw = static_cast<std::size_t>(pw_) + 1;
-  const float* d0 = &vdist_[static_cast<std::size_t>(b) * vw + a];
+  const float* d0 = vdist_ + static_cast<std::size_t>(b) * vw + a;
   const float* d1 = d0 + vw;
   // The distance is 1-Lipschitz: every corner of the point's cell gives a lower bound.
   const double d = std::max(
@@ -409,12 +345,12 @@ double FootprintChecker::lowerBound(const Vec2& p, const Vec2& f, double stop_be
 }
 
 double FootprintChecker::clearanceLowerBound(const Pose2& pose) const {
-  if (vdist_.empty()) return -std::numeric_limits<double>::infinity();
+  if (!vdist_) return -std::numeric_limits<double>::infinity();
   return lowerBound(pose.position(), pose.heading(), -std::numeric_limits<double>::infinity());
 }
 
 double FootprintChecker::clearanceAbove(const AxlePose& pose, double accept, double cap) const {
-  if (vdist_.empty()) return -std::numeric_limits<double>::infinity();
+  if (!vdist_) return -std::numeric_limits<double>::infinity();
   const Vec2& p = pose.position;
   const Vec2& f = pose.heading;
   const double lb = lowerBound(p, f, accept);  // stops as soon as it is no more than `accept`
@@ -424,29 +360,29 @@ double FootprintChecker::clearanceAbove(const AxlePose& pose, double accept, dou
 
 int FootprintChecker::paddedCell(double v, double org, int n) const {
   // Clamped before the int conversion, which then truncates a non-negative value: the floor.
-  const double c = (v - org) / map_.resolution() + 1.0;
+  const double c = (v - org) / res_ + 1.0;
   return c >= 0.0 ? static_cast<int>(std::min(c, double(n - 1))) : 0;
 }
 
 double FootprintChecker::beyondFrame(const Vec2& lo, const Vec2& hi) const {
-  const double res = map_.resolution();
-  const Vec2 o = map_.origin();
+  const double res = res_;
+  const Vec2 o = org_;
   const Vec2 mlo = o - Vec2(res, res);
-  const Vec2 mhi = o + Vec2((map_.width() + 1) * res, (map_.height() + 1) * res);
+  const Vec2 mhi = o + Vec2(((pw_ - 2) + 1) * res, ((ph_ - 2) + 1) * res);
   return std::max({mlo.x() - lo.x(), mlo.y() - lo.y(), hi.x() - mhi.x(), hi.y() - mhi.y()});
 }
 
 bool FootprintChecker::freeAt(const Vec2& x) const {
-  const Vec2 o = map_.origin();
-  return !occ_.test(paddedCell(x.x(), o.x(), pw_), paddedCell(x.y(), o.y(), ph_));
+  const Vec2 o = org_;
+  return !occ_->test(paddedCell(x.x(), o.x(), pw_), paddedCell(x.y(), o.y(), ph_));
 }
 
 template <class Dist>
 double FootprintChecker::scanSquares(const PaddedBits& cells, const Vec2& lo, const Vec2& hi,
                                      double cap, double stop_below, Dist&& dist,
                                      Vec2* nearest) const {
-  const double res = map_.resolution(), h = 0.5 * res;
-  const Vec2 o = map_.origin();
+  const double res = res_, h = 0.5 * res;
+  const Vec2 o = org_;
   // Padded cell range of the box grown by the cap (the box is inside the padded map).
   const int i0 = paddedCell(lo.x() - cap, o.x(), pw_), i1 = paddedCell(hi.x() + cap, o.x(), pw_);
   const int j0 = paddedCell(lo.y() - cap, o.y(), ph_), j1 = paddedCell(hi.y() + cap, o.y(), ph_);
@@ -476,7 +412,7 @@ double FootprintChecker::scanSquares(const PaddedBits& cells, const Vec2& lo, co
 }
 
 double FootprintChecker::exactClearance(const Vec2& p, const Vec2& f, double cap) const {
-  const double res = map_.resolution(), h = 0.5 * res;
+  const double res = res_, h = 0.5 * res;
   const Rect r = rectOf(vehicle_, p, f);
   const Vec2 ext = (r.hl * r.f).cwiseAbs() + (r.hw * r.l).cwiseAbs();
   const Vec2 lo = r.c - ext, hi = r.c + ext;
@@ -504,16 +440,16 @@ double FootprintChecker::exactClearance(const Vec2& p, const Vec2& f, double cap
   // A footprint that touches no boundary square and whose centre lies in a free cell touches
   // no obstacle (it cannot reach an inner square without crossing the boundary), and its
   // nearest obstacle point lies on a boundary square: the boundary alone gives the exact value.
-  const double on_boundary = scanSquares(boundary_, lo, hi, cap, kNoStop, dist);
+  const double on_boundary = scanSquares(*boundary_, lo, hi, cap, kNoStop, dist);
   if (on_boundary >= 0.0 && freeAt(r.c)) return on_boundary;
-  return scanSquares(occ_, lo, hi, cap, kNoStop, dist);  // an overlap: its depth over every square
+  return scanSquares(*occ_, lo, hi, cap, kNoStop, dist);  // an overlap: its depth over every square
 }
 
 double FootprintChecker::sweptClearance(std::span<const AxlePose> poses, double cap,
                                         double stop_below, Vec2* nearest) const {
-  const double res = map_.resolution(), h = 0.5 * res;
+  const double res = res_, h = 0.5 * res;
   if (nearest) *nearest = Vec2::Constant(std::numeric_limits<double>::quiet_NaN());
-  if (vdist_.empty() || poses.empty()) return -std::numeric_limits<double>::infinity();
+  if (!vdist_ || poses.empty()) return -std::numeric_limits<double>::infinity();
   if (poses.size() > kMaxSweptPoses)
     throw std::invalid_argument("FootprintChecker::sweptClearance: more than 4 poses");
   const Hull hull = footprintHull(vehicle_, poses);
@@ -524,7 +460,7 @@ double FootprintChecker::sweptClearance(std::span<const AxlePose> poses, double 
   // As in exactClearance: the boundary squares alone decide, given one free point inside (the
   // first footprint's centre); a value below max(stop_below, 0) ends the scan.
   const double on_boundary =
-      scanSquares(boundary_, hull.lo, hull.hi, cap, std::max(stop_below, 0.0), dist, nearest);
+      scanSquares(*boundary_, hull.lo, hull.hi, cap, std::max(stop_below, 0.0), dist, nearest);
   const AxlePose& p = poses.front();
   const Vec2 centre = p.position + 0.5 * (vehicle_.length_front - vehicle_.length_rear) * p.heading;
   return on_boundary >= 0.0 && freeAt(centre) ? on_boundary : -res;
@@ -532,12 +468,11 @@ double FootprintChecker::sweptClearance(std::span<const AxlePose> poses, double 
 
 double FootprintChecker::squareDistance(const AxlePose& pose, const Vec2& square,
                                         double cut) const {
-  return rectSquareDistance(rectOf(vehicle_, pose.position, pose.heading), square,
-                            0.5 * map_.resolution(), cut);
+  return rectSquareDistance(rectOf(vehicle_, pose.position, pose.heading), square, 0.5 * res_, cut);
 }
 
 double FootprintChecker::clearance(const Pose2& pose, double cap) const {
-  if (vdist_.empty()) return -std::numeric_limits<double>::infinity();
+  if (!vdist_) return -std::numeric_limits<double>::infinity();
   const Vec2 p = pose.position(), f = pose.heading();
   const double lb = lowerBound(p, f, cap);
   if (lb >= cap) return lb;
@@ -587,7 +522,7 @@ struct FootprintChecker::CheckWalk {
     req = opt.required_clearance_m;
     limit = req + std::max(opt.exact_below_m, 0.0);
     klimit = out.curvature_limit;
-    have_map = !fc.vdist_.empty();
+    have_map = fc.vdist_ != nullptr;
   }
 
   static CheckViolation violation(const CheckPose& cp, double value) {

@@ -1,14 +1,16 @@
 #pragma once
 /// \file The prepared site as the planner's searches see it (issue 25): one object per site that
 /// owns the grown map and the block map (PlanningMap), the fallback block maps of the
-/// strategies, the footprint checker of the original map (its obstacle masks and distance
-/// field), the axle cells of the hybrid search's route field and the 2-D reachability proof,
-/// all updated together by withChanges. Immutable: any number of planners and threads share one.
+/// strategies, the obstacle bit rows and the distance field of the original map
+/// (grid/ObstacleField: the footprint checker only reads them), the axle cells of the hybrid
+/// search's route field and the 2-D reachability proof, all updated together by withChanges.
+/// Immutable: any number of planners and threads share one.
 #include <memory>
 #include <vector>
 
 #include "sitenav/core/pose.hpp"
 #include "sitenav/grid/grid_map.hpp"
+#include "sitenav/grid/obstacle_field.hpp"
 #include "sitenav/planning/axle_cells.hpp"
 #include "sitenav/planning/planning_map.hpp"
 #include "sitenav/trajectory/footprint_checker.hpp"
@@ -42,6 +44,9 @@ class ConfigurationSpace {
   const std::shared_ptr<const PlanningMap>& mapPtr() const { return map_; }
   /// The fallback block maps: the finer ones first, then the coarser ones.
   const std::vector<std::shared_ptr<const PlanningMap>>& fallbacks() const { return fallbacks_; }
+  /// The obstacle bit rows and the exact distance field of the original map (shared with the
+  /// checker, which reads them).
+  const ObstacleField& obstacles() const { return *checker_->obstacles(); }
   const FootprintChecker& checker() const { return *checker_; }
   const std::shared_ptr<const FootprintChecker>& checkerPtr() const { return checker_; }
   /// Where the rear axle of a clear pose may lie (the hybrid search's route field).

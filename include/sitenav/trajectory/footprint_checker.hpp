@@ -5,12 +5,14 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <span>
 #include <vector>
 
 #include "sitenav/core/pose.hpp"
 #include "sitenav/core/vehicle.hpp"
 #include "sitenav/grid/grid_map.hpp"
+#include "sitenav/grid/obstacle_field.hpp"
 #include "sitenav/grid/padded_bits.hpp"
 #include "sitenav/trajectory/trajectory.hpp"
 
@@ -104,6 +106,15 @@ class FootprintChecker {
   /// everywhere). \throws std::invalid_argument for a cap <= 0.
   FootprintChecker(const GridMap& original, const VehicleParams& vehicle,
                    double field_cap_m = std::numeric_limits<double>::infinity());
+  /// As above on a shared map (not copied). \throws std::invalid_argument for a null map.
+  FootprintChecker(std::shared_ptr<const GridMap> original, const VehicleParams& vehicle,
+                   double field_cap_m = std::numeric_limits<double>::infinity());
+  /// The checker that reads `obstacles` (of `original`, e.g. the configuration space's), shared.
+  /// \throws std::invalid_argument for a null map or field, or a field of another size or frame.
+  FootprintChecker(const GridMap& original, const VehicleParams& vehicle,
+                   std::shared_ptr<const ObstacleField> obstacles);
+  FootprintChecker(std::shared_ptr<const GridMap> original, const VehicleParams& vehicle,
+                   std::shared_ptr<const ObstacleField> obstacles);
 
   /// The checker of `map` (this checker's size and frame), which differs from this checker's
   /// map only inside `changed` (cells): with a finite field cap only the cells and distances the
@@ -111,7 +122,9 @@ class FootprintChecker {
   /// equals FootprintChecker(map, vehicle, cap). With an infinite cap it is built from scratch.
   /// \throws std::invalid_argument for a map of another size or frame.
   FootprintChecker withChanges(const GridMap& map, const CellRect& changed) const;
-  double fieldCap() const { return field_cap_m_; }  ///< [m]
+  /// As above on a shared map (not copied).
+  FootprintChecker withChanges(std::shared_ptr<const GridMap> map, const CellRect& changed) const;
+  double fieldCap() const { return obstacles_ ? obstacles_->cap() : kNoCap; }  ///< [m]
 
   /// Smallest distance [m] between the footprint rectangle at `pose` and an obstacle cell
   /// (a square of the map's resolution, or anything outside the map); negative = penetration
@@ -154,17 +167,16 @@ class FootprintChecker {
   /// [0, height + 2] (the map's cell (i, j) has corners (i + 1, j + 1) .. (i + 2, j + 2)), to the
   /// nearest obstacle square, at most the field cap: the field the lower bounds read (and the
   /// configuration space's reachability proof).
-  float cornerDistance(int I, int J) const {
-    return vdist_[static_cast<std::size_t>(J) * (static_cast<std::size_t>(pw_) + 1) +
-                  static_cast<std::size_t>(I)];
-  }
+  float cornerDistance(int I, int J) const { return obstacles_->cornerDistance(I, J); }
   /// False for a default-constructed checker (no map: every clearance is -inf).
-  bool prepared() const { return !vdist_.empty(); }
+  bool prepared() const { return vdist_ != nullptr; }
   const VehicleParams& vehicle() const { return vehicle_; }
-  const GridMap& map() const { return map_; }
+  const GridMap& map() const;  ///< (an empty map when not prepared)
   /// The padded occupancy: bit (I, J) is the map's cell (I - 1, J - 1), the one-cell frame is
   /// occupied (e.g. for the planner's AxleCells). Updated by withChanges().
-  const PaddedBits& occupancy() const { return occ_; }
+  const PaddedBits& occupancy() const { return obstacles_->occupancy(); }
+  /// The obstacle bits and distance field this checker reads (null when not prepared).
+  const std::shared_ptr<const ObstacleField>& obstacles() const { return obstacles_; }
   /// [m] distance from the rear axle to the farthest footprint point: turning by dpsi moves no
   /// footprint point further than reach() * dpsi.
   double reach() const { return r_far_; }
@@ -186,22 +198,19 @@ class FootprintChecker {
   // Lower bound; stops early (returning a value <= stop_below) once one disc is that close.
   double lowerBound(const Vec2& p, const Vec2& f, double stop_below) const;
   double pointDistance(const Vec2& x) const;  // lower bound of distance x -> obstacle squares [m]
-  // occ_ in the padded-cell rectangle and boundary_ one cell around it, from map_.
-  void updateCells(const CellRect& padded);
-  // The distance field at the corners `write`, from the sites at the corners `from`.
-  void updateField(const CellRect& from, const CellRect& write);
+  // The cached views of obstacles_ (set with it).
+  void attach(std::shared_ptr<const ObstacleField> obstacles);
+  static constexpr double kNoCap = std::numeric_limits<double>::infinity();
 
-  GridMap map_;
+  std::shared_ptr<const GridMap> map_;
   VehicleParams vehicle_;
-  double field_cap_m_ = std::numeric_limits<double>::infinity();
-  int pw_ = 0, ph_ = 0;  // padded size (map + one cell frame)
-  PaddedBits occ_;       // padded occupancy
-  // Occupied padded cells with a free 4-neighbour (the obstacles' boundary): the nearest point
-  // of the obstacles to a footprint that touches none of them lies on one of these.
-  PaddedBits boundary_;
-
-  std::vector<float> vdist_;    // (pw_+1) x (ph_+1) cell corners: exact distance to the nearest
-                                // obstacle square [cells]
+  double res_ = 1.0;         // map_->resolution()
+  Vec2 org_ = Vec2::Zero();  // map_->origin()
+  std::shared_ptr<const ObstacleField> obstacles_;
+  int pw_ = 0, ph_ = 0;                   // padded size (map + one cell frame)
+  const PaddedBits* occ_ = nullptr;       // obstacles_->occupancy()
+  const PaddedBits* boundary_ = nullptr;  // obstacles_->boundary()
+  const float* vdist_ = nullptr;          // obstacles_->cornerRow(0): (pw_+1) x (ph_+1) corners
   std::vector<double> disc_x_;  // disc centres on the centre line, forward of the rear axle [m]
   double disc_radius_ = 0.0;    // [m]
   double r_far_ = 0.0;          // [m] farthest footprint point from the rear axle
