@@ -350,7 +350,7 @@ RasterImage readImageFile(const std::string& path, std::size_t max_cells) {
   const std::size_t declared = hd.binary ? 1 + n * (hd.maxval < 256 ? 1 : 2) : 8 * n + kHeadBytes;
   const std::size_t total = hd.data_offset + declared;
   if (total > bytes.size())
-    bytes += file.read(total - bytes.size());
+    file.readAppend(bytes, total - bytes.size());
   else
     bytes.resize(total);
   return decodePgm(bytes, path, max_cells);

@@ -3,6 +3,7 @@
 
 #include <sys/stat.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 
@@ -46,9 +47,22 @@ InputFile::InputFile(const std::string& path) : path_(path) {
 
 std::string InputFile::read(std::size_t n) {
   std::string out;
+  readAppend(out, n);
+  return out;
+}
+
+void InputFile::readAppend(std::string& out, std::size_t n) {
+  const std::size_t start = out.size();
+  // `n` is often a limit rather than a size: reserve what the file holds (one byte more shows
+  // a file that grew since stat()), so that the chunks below never move the buffer.
+  const long at = std::ftell(file_.get());
+  const std::size_t left = at >= 0 && static_cast<std::size_t>(at) <= size_
+                               ? size_ - static_cast<std::size_t>(at) + 1
+                               : 0;
+  out.reserve(start + std::min(n, left));
   constexpr std::size_t kChunk = std::size_t{1} << 20;
-  while (out.size() < n) {
-    const std::size_t want = std::min(kChunk, n - out.size());
+  while (out.size() - start < n) {
+    const std::size_t want = std::min(kChunk, n - (out.size() - start));
     const std::size_t old = out.size();
     out.resize(old + want);
     const std::size_t got = std::fread(out.data() + old, 1, want, file_.get());
@@ -58,7 +72,6 @@ std::string InputFile::read(std::size_t n) {
       break;
     }
   }
-  return out;
 }
 
 void InputFile::rewind() { std::rewind(file_.get()); }

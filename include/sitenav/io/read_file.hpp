@@ -33,6 +33,9 @@ class InputFile {
   std::size_t size() const { return size_; }
   /// Reads up to `n` more bytes (fewer at the end of the file). \throws InputError on a read error
   std::string read(std::size_t n);
+  /// read(n), appended to `out` (no second buffer and no copy as it grows: room for what the
+  /// file still holds is reserved first).
+  void readAppend(std::string& out, std::size_t n);
   /// The C stream (for libraries that read incrementally, e.g. libpng), positioned after the
   /// bytes read so far.
   std::FILE* stream() const { return file_.get(); }
