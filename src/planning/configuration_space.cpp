@@ -16,21 +16,11 @@ void checkAxleSize(const AxleCells& axle, const GridMap& map, const char* who) {
     throw std::invalid_argument(std::string(who) + ": the axle cells are not of the map's size");
 }
 
-// Refuses a finer fallback whose lattice would exceed the memory limit (docs/FORMATS.md,
-// "Memory limits"), before its block map is built.
-void checkFallbackLimit(const GridMap& map, int block_size, int div) {
-  const auto states = [&](int b) { return latticeStates(map.width(), map.height(), b / div); };
-  if (states(block_size) <= prep_limits::kMaxLatticeStates) return;
-  int fits = block_size;
-  while (states(fits) > prep_limits::kMaxLatticeStates) ++fits;
-  throw std::invalid_argument(
-      "trajectory.fallback_block_divisors: the finer fallback of block size " +
-      std::to_string(block_size / div) + " (block_size_cells " + std::to_string(block_size) +
-      " / " + std::to_string(div) + ") on a " + std::to_string(map.width()) + " x " +
-      std::to_string(map.height()) + " map gives " + std::to_string(states(block_size)) +
-      " lattice states, over the limit of " + std::to_string(prep_limits::kMaxLatticeStates) +
-      " (docs/FORMATS.md \"Memory limits\"): drop the divisor " + std::to_string(div) +
-      " or use a block_size_cells of at least " + std::to_string(fits));
+// Whether a finer fallback's lattice stays within the memory limit (docs/FORMATS.md, "Memory
+// limits"); one beyond it is not built (the site's own block map and the other fallbacks
+// remain), so that a site the limit allows at its own block size stays usable.
+bool fallbackFits(const GridMap& map, int k) {
+  return latticeStates(map.width(), map.height(), k) <= prep_limits::kMaxLatticeStates;
 }
 
 }  // namespace
@@ -42,9 +32,6 @@ ConfigurationSpace::ConfigurationSpace(std::shared_ptr<const PlanningMap> map,
                                        std::shared_ptr<const AxleCells> axle)
     : map_(std::move(map)), checker_(std::move(checker)), axle_(std::move(axle)) {
   if (!map_) throw std::invalid_argument("Planner: null PlanningMap");
-  for (int div : finer_divisors)  // before anything of the site's size is built
-    if (div > 1 && map_->blockSize() / div >= 1 && map_->blockSize() / div != map_->blockSize())
-      checkFallbackLimit(map_->original(), map_->blockSize(), div);
   if (!checker_)
     checker_ = std::make_shared<const FootprintChecker>(map_->sharedOriginal(), map_->vehicle());
   if (checker_->map().width() != map_->original().width() ||
@@ -57,7 +44,7 @@ ConfigurationSpace::ConfigurationSpace(std::shared_ptr<const PlanningMap> map,
   };
   for (int div : finer_divisors) {
     const int k = map_->blockSize() / std::max(div, 1);
-    if (div <= 1 || k < 1 || k == map_->blockSize()) continue;
+    if (div <= 1 || k < 1 || k == map_->blockSize() || !fallbackFits(map_->original(), k)) continue;
     add(k);
   }
   for (int inc : coarser_increments)

@@ -182,11 +182,11 @@ def test_the_gil_is_released_while_simulating():
 
 
 def test_the_gil_is_released_while_preparing_and_planning():
-    # A 1500 x 1500 cell map of 0.1 m: preparing the site takes a good part of a second.
-    occ = yard(1500, 1500)
-    occ[600:650, 200:1300] = True
+    # A 3000 x 3000 cell map of 0.1 m: preparing the site takes a few tenths of a second.
+    occ = yard(3000, 3000)
+    occ[1200:1300, 400:2600] = True
     m = sitenav.GridMap.from_array(occ, resolution=0.1)
-    queries = [((10, 10, 0), (140, 140, math.pi / 2)), ((20, 100, 0), (120, 30, math.pi))] * 3
+    queries = [((20, 20, 0), (280, 280, math.pi / 2)), ((40, 200, 0), (240, 60, math.pi))] * 3
 
     def prepare_and_plan():
         p = sitenav.Planner(m, config={"time_budget_s": 30})
