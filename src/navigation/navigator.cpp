@@ -664,12 +664,17 @@ void Navigator::standStep(const NavigatorInput& in, bool standing, double dt) {
 Command Navigator::driveStep(const NavigatorInput& in) {
   // The follower's own holds (settling, waiting for the uncertainty at a segment's start) only
   // where the machine may stand.
-  if (guard_.tracks() > 0)
+  if (guard_.tracks() > 0) {
     follower_->allowWaits(guard_.mayStandAt(
         in.estimate.pose, in.t,
         controller_.uncertainty_k * in.estimate.footprintSigma(vehicle_.footprintRadius())));
-  else
+    // In a lane proper: the footprint reaches a mover's corridor without the guard's margin.
+    follower_->setInMoverLane(
+        !guard_.mayStandAt(in.estimate.pose, in.t, -guard_.config().margin_m));
+  } else {
     follower_->allowWaits(true);
+    follower_->setInMoverLane(false);
+  }
   Command c = follower_->step(in.estimate, in.measured_speed, in.dt);
   remaining_ = c.remaining;
   last_steering_ = c.steering;

@@ -264,10 +264,10 @@ void PathFollower::applyUncertainty(Command& cmd, const Tick& in) {
   // Hysteresis: a machine that stopped for its uncertainty moves on only when one more sigma
   // fits (so it does not creep along the edge of the bound, stopping and going), unless waiting
   // has stopped helping; then the bound itself is enough.
-  // Where it must not stand (a mover's lane) the rule keeps fewer sigma: standing is the risk.
-  const double k = waits_allowed_ ? config_.uncertainty_k + (wait_ && !wait_->stalled ? 1.0 : 0.0)
-                                  : std::min(config_.uncertainty_k,
-                                             std::max(0.0, config_.uncertainty_k_in_corridor));
+  // In a mover's lane the rule keeps fewer sigma: standing there is the risk.
+  const double k = in_mover_lane_ ? std::min(config_.uncertainty_k,
+                                             std::max(0.0, config_.uncertainty_k_in_corridor))
+                                  : config_.uncertainty_k + (wait_ && !wait_->stalled ? 1.0 : 0.0);
   const double cap = uncertaintySpeedCap(in.pose, in.sigma_fp, k, in.along, in.v_stop);
   // Below creep speed the machine follows the cap down only while it still rolls: a cap that
   // stays just above zero must not keep it inching for ever outside the (bounded) wait.

@@ -85,9 +85,10 @@ struct ControllerConfig {
   // only when (k + 1) sigma_fp fits, or k sigma_fp once waiting no longer shrinks sigma_fp. Needs
   // the site map (PathFollower's clearance checker); 0 = off (the paper's follower).
   double uncertainty_k = 3.0;  ///< [-] k (3: 0.13 % one-sided per look for an honest sigma)
-  /// [-] k where the machine must not stand (PathFollower::allowWaits(false): in a mover's lane;
-  /// min(uncertainty_k, this), no hysteresis): stopping there to wait for a better fix is the
-  /// larger risk, so the rule stops the machine only where even this many sigma do not fit.
+  /// [-] k where the machine's footprint (by the estimate) lies in a mover's lane proper
+  /// (PathFollower::setInMoverLane; min(uncertainty_k, this), no hysteresis): stopping there to
+  /// wait for a better fix is the larger risk, so the rule stops the machine only where even
+  /// this many sigma do not fit.
   double uncertainty_k_in_corridor = 1.0;
   double uncertainty_clearance_m = 0.05;  ///< [m] what the grown footprint keeps
   double uncertainty_wait_max_s = 300.0;  ///< [s] longest wait for the uncertainty to fit

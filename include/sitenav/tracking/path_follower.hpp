@@ -98,9 +98,12 @@ class PathFollower {
   /// Whether the follower may stand for its own reasons where it is now: its settle hold and the
   /// hold at a segment's start for the uncertainty to fit (the navigator forbids them where the
   /// machine must not stand, in a mover's lane). The uncertainty rule itself (never drive where the
-  /// uncertainty-grown footprint does not fit the site) stays, with
-  /// ControllerConfig::uncertainty_k_in_corridor sigma where waits are not allowed.
+  /// uncertainty-grown footprint does not fit the site) stays.
   void allowWaits(bool allowed) { waits_allowed_ = allowed; }
+  /// The machine's footprint (by the estimate) lies in a mover's lane proper (the navigator
+  /// tells): standing there is the larger risk, so the uncertainty rule keeps
+  /// ControllerConfig::uncertainty_k_in_corridor sigma there instead of uncertainty_k.
+  void setInMoverLane(bool in_lane) { in_mover_lane_ = in_lane; }
   /// [s] time stood waiting for the uncertainty to fit.
   double uncertainWaitTime() const { return wait_time_; }
 
@@ -187,7 +190,8 @@ class PathFollower {
     bool stalled = false;          ///< waiting stopped shrinking sigma_fp once (no hysteresis then)
   };
 
-  bool waits_allowed_ = true;  ///< allowWaits()
+  bool waits_allowed_ = true;   ///< allowWaits()
+  bool in_mover_lane_ = false;  ///< setInMoverLane()
   Trajectory trajectory_;
   VehicleParams vehicle_;
   ControllerConfig config_;
