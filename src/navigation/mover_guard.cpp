@@ -258,6 +258,15 @@ double MoverGuard::corridorDistance(const Pose2& pose, int mover_id, double t) c
              : corridorDistance(BoxAxes(footprintBox(pose, vehicle_)), it->second, t);
 }
 
+double MoverGuard::standingRoom(const Pose2& pose, double t) const {
+  const BoxAxes fp(footprintBox(pose, vehicle_));
+  double room = kInf;
+  for (const auto& [id, tr] : tracks_)
+    room = std::min(room, corridorDistance(fp, tr, t) -
+                              (tr.plan && !tr.deviated ? config_.plan_tolerance_m : 0.0));
+  return room;
+}
+
 bool MoverGuard::standable(const BoxAxes& fp, double t, double margin, int* who) const {
   for (const auto& [id, tr] : tracks_) {
     const double need = margin + (tr.plan && !tr.deviated ? config_.plan_tolerance_m : 0.0);

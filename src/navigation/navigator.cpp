@@ -491,9 +491,9 @@ MachineOnPlan Navigator::machineOnPlan(const NavigatorInput& in) const {
   m.speed = in.measured_speed;
   // The footprint the machine may really occupy: k sigma_fp, as the follower's uncertainty rule
   // (ControllerConfig::uncertainty_k; sigma_fp = sigma_pos + r sigma_yaw).
-  m.sigma_m = controller_.uncertainty_k * in.estimate.footprintSigma(vehicle_.footprintRadius());
-  m.position = in.estimate.pose.position();
-  m.yaw = in.estimate.pose.yaw;
+  m.sigma_m = controller_.uncertainty_k * estimate_.footprintSigma(vehicle_.footprintRadius());
+  m.position = estimate_.pose.position();
+  m.yaw = estimate_.pose.yaw;
   return m;
 }
 
@@ -514,7 +514,7 @@ void Navigator::lookAtMovers(const NavigatorInput& in) {
     }
     yields_.back().t_end = in.t;
     if (standing && !yields_.back().hold_pose) {
-      yields_.back().hold_pose = in.estimate.pose;
+      yields_.back().hold_pose = estimate_.pose;
       // Standing at the hold: when the published plans leave no gap for this crossing, cross
       // elsewhere.
       if (config_.choose_crossings && guard_.planFollowed(decision_.mover))
@@ -636,7 +636,7 @@ bool Navigator::yieldToMovers(const NavigatorInput& in, double dt) {
   // gap that long blocks like a closed passage (naming it).
   const YieldRecord& rec = yields_.back();
   if (config_.parked_mover_after_s > 0.0 && in.t - yield_since_ >= config_.parked_mover_after_s &&
-      rec.reason == YieldReason::InWay && parkMovers(movers_, in.estimate, rec.mover, in.t)) {
+      rec.reason == YieldReason::InWay && parkMovers(movers_, estimate_, rec.mover, in.t)) {
     decision_ = GuardDecision{};
   } else if (in.t - yield_since_ >= yieldLimit(rec.mover)) {
     state_ = NavState::Blocked;
@@ -649,7 +649,7 @@ bool Navigator::yieldToMovers(const NavigatorInput& in, double dt) {
 void Navigator::standStep(const NavigatorInput& in, bool standing, double dt) {
   if (state_ == NavState::Planning) {
     // Brake to a stop, then plan from where the machine stands (it stops before any gear change).
-    if (standing) tryPlan(in.estimate.pose, in.t, plan_cause_);
+    if (standing) tryPlan(estimate_.pose, in.t, plan_cause_);
     return;
   }
   // Waiting for a plan.
@@ -657,7 +657,7 @@ void Navigator::standStep(const NavigatorInput& in, bool standing, double dt) {
   if (no_path_since_ >= 0.0 && in.t - no_path_since_ >= config_.blocked_after_s) {
     state_ = NavState::Blocked;
   } else if (standing && (in.t >= next_retry_ || reopened_)) {
-    tryPlan(in.estimate.pose, in.t, reopened_ ? ReplanCause::Reopened : ReplanCause::Retry);
+    tryPlan(estimate_.pose, in.t, reopened_ ? ReplanCause::Reopened : ReplanCause::Retry);
   }
 }
 
@@ -665,17 +665,17 @@ Command Navigator::driveStep(const NavigatorInput& in) {
   // The follower's own holds (settling, waiting for the uncertainty at a segment's start) only
   // where the machine may stand.
   if (guard_.tracks() > 0) {
-    follower_->allowWaits(guard_.mayStandAt(
-        in.estimate.pose, in.t,
-        controller_.uncertainty_k * in.estimate.footprintSigma(vehicle_.footprintRadius())));
+    const double room = guard_.standingRoom(estimate_.pose, in.t);
+    follower_->allowWaits(room > guard_.config().margin_m +
+                                     controller_.uncertainty_k *
+                                         estimate_.footprintSigma(vehicle_.footprintRadius()));
     // In a lane proper: the footprint reaches a mover's corridor without the guard's margin.
-    follower_->setInMoverLane(
-        !guard_.mayStandAt(in.estimate.pose, in.t, -guard_.config().margin_m));
+    follower_->setInMoverLane(!(room > 0.0));
   } else {
     follower_->allowWaits(true);
     follower_->setInMoverLane(false);
   }
-  Command c = follower_->step(in.estimate, in.measured_speed, in.dt);
+  Command c = follower_->step(estimate_, in.measured_speed, in.dt);
   remaining_ = c.remaining;
   last_steering_ = c.steering;
   last_gear_ = c.gear;
@@ -684,13 +684,13 @@ Command Navigator::driveStep(const NavigatorInput& in) {
   return c;
 }
 
-const NavigatorInput& Navigator::carriedOn(const NavigatorInput& in, NavigatorInput& scratch) {
+Estimate Navigator::carriedOn(const NavigatorInput& in) {
   const Estimate& e = in.estimate;
   const Vec2 reported = e.pose.position();
   if (!config_.dead_reckon_held_fix || !(e.fix_age_s > 0.0) || !held_fix_ ||
       reported != held_fix_->reported) {
     held_fix_ = HeldFix{reported, e.positionSigma(), Vec2::Zero(), 0.0};  // the localizer's own
-    return in;
+    return e;
   }
   // The localizer still reports the position of its last fix: the machine drove on since, by the
   // measured speed (signed: reversing moves it backward) along the reported heading.
@@ -698,22 +698,17 @@ const NavigatorInput& Navigator::carriedOn(const NavigatorInput& in, NavigatorIn
   const double step = in.measured_speed * std::max(0.0, in.dt);
   h.driven += step * Vec2(std::cos(e.pose.yaw), std::sin(e.pose.yaw));
   h.path += std::abs(step);
-  if (h.path == 0.0) return in;
-  scratch = in;
-  scratch.estimate.pose.x += h.driven.x();
-  scratch.estimate.pose.y += h.driven.y();
+  Estimate out = e;
+  if (h.path == 0.0) return out;
+  out.pose.x += h.driven.x();
+  out.pose.y += h.driven.y();
   const double sigma = h.sigma + config_.dead_reckon_drift * h.path;
   if (sigma < e.positionSigma())
-    scratch.estimate.covariance.topLeftCorner<2, 2>() = sigma * sigma * Eigen::Matrix2d::Identity();
-  return scratch;
+    out.covariance.topLeftCorner<2, 2>() = sigma * sigma * Eigen::Matrix2d::Identity();
+  return out;
 }
 
-NavigatorOutput Navigator::step(const NavigatorInput& raw) {
-  NavigatorInput scratch;
-  return stepWith(carriedOn(raw, scratch));
-}
-
-NavigatorOutput Navigator::stepWith(const NavigatorInput& in) {
+NavigatorOutput Navigator::step(const NavigatorInput& in) {
   NavigatorOutput out;
   if (isFinal(state_)) {
     out.command = brake();
@@ -721,14 +716,15 @@ NavigatorOutput Navigator::stepWith(const NavigatorInput& in) {
     out.state = state_;
     return out;
   }
-  pose_ = in.estimate.pose;
+  estimate_ = carriedOn(in);
+  pose_ = estimate_.pose;
   applyChanges(in.changes);
   movers_ = unparkMovers(in.movers);
   const bool standing = std::abs(in.measured_speed) < std::max(controller_.standstill_speed, 0.02);
   const double dt = std::max(0.0, in.dt);
-  trackWhileYielding(in.estimate);
+  trackWhileYielding(estimate_);
   guard_.observe(in.t, in.movers);  // parked ones too: they may start at any moment
-  chooseCrossings(in.t, in.estimate.pose);
+  chooseCrossings(in.t, estimate_.pose);
   if (yieldToMovers(in, dt)) {
     out.command = brake();
   } else if (state_ == NavState::Planning || state_ == NavState::Waiting) {

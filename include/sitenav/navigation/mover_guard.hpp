@@ -160,6 +160,9 @@ class MoverGuard {
   bool mayStandAt(const Pose2& pose, double t, double margin) const {
     return standable(BoxAxes(footprintBox(pose, vehicle_)), t, config_.margin_m + margin, nullptr);
   }
+  /// [m] how much more than nothing the machine at `pose` keeps from every mover's corridor (a
+  /// published plan's less its tolerance): mayStandAt(pose, t, m) is room > margin_m + m.
+  double standingRoom(const Pose2& pose, double t) const;
   /// True when the mover of this id is predicted by its published plan (not deviated).
   bool planFollowed(int mover_id) const;
   int tracks() const { return static_cast<int>(tracks_.size()); }

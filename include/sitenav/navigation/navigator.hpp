@@ -295,9 +295,9 @@ class Navigator {
     double path = 0.0;           ///< [m] distance driven since
   };
   std::optional<HeldFix> held_fix_;
-  /// The estimate with a held fix carried on (HeldFix); `in` itself when there is none.
-  const NavigatorInput& carriedOn(const NavigatorInput& in, NavigatorInput& scratch);
-  NavigatorOutput stepWith(const NavigatorInput& in);
+  /// The estimate with a held fix carried on (HeldFix); in.estimate itself when there is none.
+  Estimate carriedOn(const NavigatorInput& in);
+  Estimate estimate_;  ///< the estimate of the present cycle, a held fix carried on
   NavState state_ = NavState::Planning;
   PlanResult last_plan_;
   std::vector<ReplanRecord> replans_;
