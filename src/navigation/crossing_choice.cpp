@@ -80,13 +80,16 @@ LaneGaps laneGaps(const MoverPath& lane, double t, const GapConfig& config,
   return out;
 }
 
-std::optional<double> bestCrossing(const LaneGaps& gaps, double end_margin,
-                                   const std::vector<double>& tried, double spacing) {
+namespace {
+
+std::optional<double> bestAmong(const LaneGaps& gaps, double end_margin,
+                                const std::vector<double>& tried, double spacing, bool with_room) {
   std::optional<double> soonest, longest;
   double arrival = std::numeric_limits<double>::infinity(), gap = -1.0;
   for (std::size_t k = 0; k < gaps.s.size(); ++k) {
     const double s = gaps.s[k];
     if (s < end_margin || s > gaps.length - end_margin) continue;
+    if (with_room && k < gaps.roomy.size() && !gaps.roomy[k]) continue;
     if (!std::all_of(tried.begin(), tried.end(),
                      [&](double x) { return std::abs(x - s) > spacing; }))
       continue;
@@ -102,6 +105,43 @@ std::optional<double> bestCrossing(const LaneGaps& gaps, double end_margin,
     }
   }
   return soonest ? soonest : longest;
+}
+
+}  // namespace
+
+std::optional<double> bestCrossing(const LaneGaps& gaps, double end_margin,
+                                   const std::vector<double>& tried, double spacing) {
+  const auto roomy = bestAmong(gaps, end_margin, tried, spacing, true);
+  return roomy ? roomy : bestAmong(gaps, end_margin, tried, spacing, false);
+}
+
+std::pair<Vec2, Vec2> lanePoint(const Mover& m, double s) {
+  double acc = 0.0;
+  for (std::size_t i = 1; i < m.path.size(); ++i) {
+    const Vec2 a = m.path[i - 1], b = m.path[i];
+    const double len = (b - a).norm();
+    if (len > 0.0 && (s <= acc + len || i + 1 == m.path.size())) {
+      const Vec2 u = (b - a) / len;
+      return {a + (s - acc) * u, u};
+    }
+    acc += len;
+  }
+  return {m.path.empty() ? Vec2::Zero() : m.path.front(), Vec2::UnitX()};
+}
+
+void markRoom(LaneGaps& gaps, const Mover& lane, double axle_off, double room,
+              const std::function<double(const Pose2&)>& clearance) {
+  gaps.roomy.assign(gaps.s.size(), true);
+  for (std::size_t k = 0; k < gaps.s.size(); ++k) {
+    const auto [p, u] = lanePoint(lane, gaps.s[k]);
+    const Vec2 n(-u.y(), u.x());
+    for (const double side : {-1.0, 1.0}) {
+      // Square to the lane, heading away from it, its rear just out of the corridor.
+      const Vec2 axle = p + side * axle_off * n;
+      if (!(clearance(Pose2{axle.x(), axle.y(), std::atan2(side * n.y(), side * n.x())}) >= room))
+        gaps.roomy[k] = false;
+    }
+  }
 }
 
 std::vector<SiteBox> laneStretch(const Mover& m, double s0, double s1, double width) {

@@ -302,7 +302,15 @@ LaneGaps Navigator::gapsOf(const LaneChoice& lane, double t, const Vec2& machine
   gap.machine_speed = controller_.cruise_speed_forward;
   gap.goal = goal_.position();
   gap.need_s = lane.need_s;
-  return laneGaps(MoverPath(lane.plan), t, gap, known);
+  LaneGaps gaps = laneGaps(MoverPath(lane.plan), t, gap, known);
+  if (config_.crossing_room_m > 0.0 && site_checker_) {
+    // Room beside the lane: the footprint just out of the corridor, square to it, either side.
+    const double axle_off = 0.5 * lane.plan.width + crossingKeep() + vehicle_.length_rear;
+    const double cap = config_.crossing_room_m + 1.0;
+    markRoom(gaps, lane.plan, axle_off, config_.crossing_room_m,
+             [&](const Pose2& p) { return site_checker_->clearance(p, cap); });
+  }
+  return gaps;
 }
 
 void Navigator::checkExposure(double t) {

@@ -7,6 +7,7 @@
 
 #include "sitenav/navigation/crossing_choice.hpp"
 #include "sitenav/navigation/mover_guard.hpp"
+#include "sitenav/trajectory/footprint_checker.hpp"
 #include "sitenav/trajectory/local_interpolation.hpp"
 
 using namespace sitenav;
@@ -176,13 +177,21 @@ TEST(MoverGuard, RandomTrucksNeverLetTheMachineStopInTheirLane) {
   EXPECT_GT(holds, 30);
 }
 
-TEST(CrossingChoice, AShuttleLeavesItsLongestGapsNearTheEnds) {
+namespace {
+/// An 8 x 3 m truck shuttling at 2 m/s from a to b and back.
+Mover shuttle(const Vec2& a, const Vec2& b) {
   Mover m;
   m.length = 8.0;
   m.width = 3.0;
   m.speed = 2.0;
   m.loop = true;
-  m.path = {Vec2(0.0, 0.0), Vec2(0.0, 80.0)};
+  m.path = {a, b};
+  return m;
+}
+}  // namespace
+
+TEST(CrossingChoice, AShuttleLeavesItsLongestGapsNearTheEnds) {
+  const Mover m = shuttle(Vec2(0.0, 0.0), Vec2(0.0, 80.0));
   const LaneGaps g = laneGaps(MoverPath(m), 0.0);
   ASSERT_FALSE(g.s.empty());
   EXPECT_NEAR(g.length, 80.0, 1e-9);
@@ -214,6 +223,49 @@ TEST(CrossingChoice, AShuttleLeavesItsLongestGapsNearTheEnds) {
   const auto next = bestCrossing(h, 8.0, {*best}, 10.0);
   ASSERT_TRUE(next.has_value());
   EXPECT_GT(std::abs(*next - *best), 10.0);
+}
+
+TEST(CrossingChoice, ACrossingBesideAPileIsChosenOnlyWhenNoneHasRoom) {
+  // A lane on x = 30 from y = 4 to 56 in a 60 x 60 m yard; a pile 6 m east of the lane's edge
+  // at y = 7..9: Thor (9 m long) square to the lane there cannot stand clear of both.
+  GridMap map(60, 60, 1.0);
+  for (int i = 38; i < 44; ++i)
+    for (int j = 7; j < 9; ++j) map.set(i, j, true);
+  const VehicleParams thor;
+  const FootprintChecker checker(map, thor);
+  const Mover m = shuttle(Vec2(30.0, 4.0), Vec2(30.0, 56.0));
+  // The machine comes from the south-west and goes south-east: the soonest crossing is in the
+  // south.
+  GapConfig c;
+  c.machine = Vec2(10.0, 8.0);
+  c.machine_speed = 1.4;
+  c.goal = Vec2(55.0, 8.0);
+  c.need_s = 15.0;
+  LaneGaps g = laneGaps(MoverPath(m), 0.0, c);
+  const double axle_off = 0.5 * m.width + 1.5 + thor.length_rear;
+  markRoom(g, m, axle_off, 1.5, [&](const Pose2& p) { return checker.clearance(p, 3.0); });
+  ASSERT_EQ(g.roomy.size(), g.s.size());
+  for (std::size_t k = 0; k < g.s.size(); ++k) {
+    const double y = 4.0 + g.s[k];
+    // Beside the pile (within the machine's half width and 1.5 m of it): no room.
+    if (y > 7.0 - 0.5 * thor.width - 1.4 && y < 9.0 + 0.5 * thor.width + 1.4) {
+      EXPECT_FALSE(g.roomy[k]) << "y = " << y;
+    }
+    if (y > 9.0 + 0.5 * thor.width + 1.6 && y < 50.0) EXPECT_TRUE(g.roomy[k]) << "y = " << y;
+  }
+  // Without the rule the soonest crossing is beside the pile; with it, north of it.
+  LaneGaps off = g;
+  off.roomy.clear();
+  const auto plain = bestCrossing(off, 3.0, {}, 1.0);
+  ASSERT_TRUE(plain.has_value());
+  EXPECT_LT(4.0 + *plain, 9.0 + 0.5 * thor.width + 1.4);
+  const auto best = bestCrossing(g, 3.0, {}, 1.0);
+  ASSERT_TRUE(best.has_value());
+  EXPECT_GT(4.0 + *best, 9.0 + 0.5 * thor.width + 1.4);
+  // No point with room: the gaps alone decide (as without the rule).
+  LaneGaps none = g;
+  none.roomy.assign(g.s.size(), false);
+  EXPECT_EQ(bestCrossing(none, 3.0, {}, 1.0), plain);
 }
 
 TEST(CrossingChoice, LaneStretchesCoverTheLaneAndReachBeyondItsEnds) {

@@ -6,7 +6,9 @@
 /// every mover keeps away. The navigator picks the crossing with the longest gap (clear of the
 /// lane's ends, where the machine could not cross square) and takes the rest of the lane into its
 /// map, so that the planner routes the crossing there.
+#include <functional>
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include "sitenav/navigation/site_changes.hpp"
@@ -35,6 +37,8 @@ struct LaneGaps {
   /// (infinity: no such gap in the window).
   std::vector<double> arrival;
   double length = 0.0;  ///< [m] of the polyline
+  /// Per point: a crossing there has room beside the lane (markRoom; empty: every point has).
+  std::vector<bool> roomy;
 };
 
 /// The gaps along `lane`'s polyline from time t over the window; `occupants` are the movers that
@@ -42,9 +46,20 @@ struct LaneGaps {
 LaneGaps laneGaps(const MoverPath& lane, double t, const GapConfig& config = {},
                   const std::vector<MoverPath>& occupants = {});
 
+/// The point of `mover`'s polyline at arc length s (beyond its ends: on straight) and the
+/// polyline's direction there.
+std::pair<Vec2, Vec2> lanePoint(const Mover& mover, double s);
+
+/// Marks every point of `gaps` whose crossing has room: `clearance(pose)` >= room for the
+/// machine's pose square to the lane on either side, heading away from it, its rear axle
+/// `axle_off` off the lane's axis (where it approaches from and where it leaves to).
+void markRoom(LaneGaps& gaps, const Mover& lane, double axle_off, double room,
+              const std::function<double(const Pose2&)>& clearance);
+
 /// The arc length of the best crossing among the points at least `end_margin` from the lane's
-/// ends and farther than `spacing` from every `tried` one: the earliest arrival at the goal, else
-/// (no gap of need_s anywhere) the longest gap; none when no point qualifies.
+/// ends and farther than `spacing` from every `tried` one, with room (LaneGaps::roomy) where any
+/// such point has it: the earliest arrival at the goal, else (no gap of need_s anywhere) the
+/// longest gap; none when no point qualifies.
 std::optional<double> bestCrossing(const LaneGaps& gaps, double end_margin,
                                    const std::vector<double>& tried, double spacing);
 

@@ -69,6 +69,11 @@ struct NavigatorConfig {
   /// the lane is taken into the map there (not the ends), so that the route crosses where a gap
   /// comes (docs/NAVIGATION.md, "Choosing the crossing"). false: cross where the route does.
   bool choose_crossings = true;
+  /// [m] a crossing is chosen where the machine, square to the lane just outside the mover's
+  /// corridor on either side, keeps at least this from the site's obstacles: beside a pile or
+  /// the fence the follower's uncertainty rule may stop it half out of the lane when the fix
+  /// degrades while it crosses. Where no point of the lane has that room, the gaps alone decide.
+  double crossing_room_m = 1.5;
   /// [s] holding this long for a mover with a published plan ends blocked (its plan leaves gaps
   /// that come; blocked_after_s is for movers whose plan is unknown)
   double known_plan_wait_s = 600.0;
