@@ -156,11 +156,13 @@ class OmplHarness {
     return out;
   }
 
- private:
+  /// [m] the checker's inflation for motion checks every `step` metres (see the constructor).
   static double inflation(const VehicleParams& v, double step) {
     const double r_corner = std::hypot(std::max(v.length_front, v.length_rear), v.width / 2.0);
     return 0.5 * step * (1.0 + r_corner / v.minTurningRadius());
   }
+
+ private:
   void setState(ompl::base::ScopedState<>& s, const Pose2& p) const {
     auto* se2 = s->as<ompl::base::SE2StateSpace::StateType>();
     se2->setX(p.x);

@@ -10,12 +10,23 @@
 /// sampled densely and judged by the same code: length, gear changes, curvature by finite
 /// differences within a piece, and the project's footprint clearance against the original map.
 ///
-/// Usage: peer_compare --out runs.csv [--sets sites,parallel,tpcap] [--budgets 0.1,1,5]
+/// The families across machines and resolutions (issue 28 point 5; bench/peers/families.hpp):
+/// `indoor` (a 0.5 m robot at 0.05 m on generated floors and the ROS maps), `parking` (a 4 m car
+/// at 0.05 and 0.1 m in generated lots), `truck` (the 12 m truck at 0.25 m on generated yards),
+/// `thor_res` (Thor at 0.25, 0.5 and 1 m on the same yards); --set-seed seeds them apart from
+/// OMPL (tune on some seeds, report on others), --family-queries / --family-maps size them, and
+/// --ompl-budgets gives a planner its own budgets (e.g. rrtconnect=5,bitstar=1:5). RRT*'s and
+/// BIT*'s --budget-queries limit applies per family there as on the sites.
+///
+/// Usage: peer_compare --out runs.csv [--sets sites,parallel,tpcap,indoor,parking,truck,thor_res]
+///   [--budgets 0.1,1,5] [--ompl-budgets rrtconnect=5,bitstar=1:5] [--set-seed S]
+///   [--family-queries 20] [--family-maps 4] [--ros-dir DIR] [--robot-vehicle YAML]
+///   [--car-vehicle YAML] [--truck-vehicle YAML]
 ///   [--budget-queries 1=50,5=10] [--site-queries 100] [--parallel-variants 5]
 ///   [--tpcap-dir DIR] [--tpcap-vehicle vehicles/tpcap_car.yaml] [--tpcap-res 0.1] [--tpcap-block
 ///   12] [--tpcap-growth 3] [--tpcap-sweep]
 ///   [--seed 1] [--planners sitenav,rrtstar,bitstar,rrtconnect] [--sitenav-config planner.yaml]
-///   [--self-check]
+///   [--dump-maps DIR] [--self-check]
 #include <ompl/util/Console.h>
 #include <ompl/util/RandomNumbers.h>
 
@@ -33,12 +44,14 @@
 #include <string>
 #include <vector>
 
+#include "families.hpp"
 #include "footprint_grid.hpp"
 #include "ompl_harness.hpp"
 #include "path_metrics.hpp"
 #include "problems.hpp"
 #include "sitenav/io/config_io.hpp"
 #include "sitenav/io/error.hpp"
+#include "sitenav/io/map_io.hpp"
 #include "sitenav/planning/planner.hpp"
 #include "sitenav/planning/planning_map.hpp"
 #include "sitenav/trajectory/footprint_checker.hpp"
@@ -71,7 +84,27 @@ struct Options {
   std::string sitenav_config;
   unsigned seed = 1;
   bool self_check = false;
+  std::string dump_maps;  ///< write every family map there as a ROS map (yaml + pgm), to look at
+  // The families across machines and resolutions (issue 28 point 5).
+  unsigned set_seed = 0;    ///< seeds the families' maps and queries; 0 = --seed
+  int family_queries = 20;  ///< queries per family (and per cell size)
+  int family_maps = 4;      ///< generated maps per family
+  std::string ros_dir;      ///< ROS maps for `indoor`; empty = $SITENAV_DATA/ros_maps or default
+  std::string robot_vehicle = std::string(SITENAV_SOURCE_DIR) + "/vehicles/small_robot.yaml";
+  std::string car_vehicle = std::string(SITENAV_SOURCE_DIR) + "/vehicles/car4.yaml";
+  std::string truck_vehicle = std::string(SITENAV_SOURCE_DIR) + "/vehicles/truck12.yaml";
+  /// Planner ("rrtconnect", "rrtstar", "bitstar") -> its own budgets [s], instead of --budgets.
+  std::map<std::string, std::vector<double>> ompl_budgets;
+  unsigned familySeed() const { return set_seed != 0 ? set_seed : seed; }
+  std::string rosDir() const {
+    if (!ros_dir.empty()) return ros_dir;
+    if (const char* d = std::getenv("SITENAV_DATA")) return std::string(d) + "/ros_maps";
+    return std::string(SITENAV_SOURCE_DIR) + "/../shared/data/ros_maps";
+  }
 };
+
+const std::set<std::string> kSetNames = {"sites",   "parallel", "tpcap",   "indoor",
+                                         "parking", "truck",    "thor_res"};
 
 std::vector<std::string> splitList(const std::string& s) {
   std::vector<std::string> out;
@@ -99,6 +132,57 @@ int parseCount(const std::string& flag, const std::string& v) {
   return static_cast<int>(d);
 }
 
+const char* const kUsage =
+    "usage: peer_compare --out runs.csv [--sets "
+    "sites,parallel,tpcap,indoor,parking,truck,thor_res] [--budgets "
+    "0.1,1,5] [--ompl-budgets rrtconnect=5,bitstar=1:5] [--set-seed S] "
+    "[--family-queries 20] [--family-maps 4] [--ros-dir DIR] [--robot-vehicle "
+    "YAML] [--car-vehicle YAML] [--truck-vehicle YAML] "
+    "[--budget-queries 1=50,5=10] [--site-queries 100] "
+    "[--parallel-variants 5] [--tpcap-dir DIR] [--tpcap-res 0.1] [--seed 1] "
+    "[--tpcap-vehicle YAML] [--tpcap-block CELLS] [--tpcap-growth CELLS] "
+    "[--tpcap-sweep] [--sitenav-config YAML] "
+    "[--planners sitenav,rrtstar,bitstar,rrtconnect] [--dump-maps DIR] [--self-check]\n";
+
+/// The families' flags (issue 28 point 5); false when `a` is none of them.
+template <class Value>
+bool parseFamilyOption(Options& o, const std::string& a, Value&& value) {
+  if (a == "--ompl-budgets") {
+    o.ompl_budgets.clear();
+    for (const auto& item : splitList(value())) {
+      const auto eq = item.find('=');
+      const std::string name = item.substr(0, eq);
+      if (eq == std::string::npos ||
+          (name != "rrtconnect" && name != "rrtstar" && name != "bitstar"))
+        throw InputError("--ompl-budgets", "expected planner=b[:b...], got '" + item + "'");
+      std::stringstream ss(item.substr(eq + 1));
+      std::string b;
+      while (std::getline(ss, b, ':')) {
+        const double d = parseDouble("--ompl-budgets", b);
+        if (!(d > 0)) throw InputError("--ompl-budgets", "budgets must be > 0 s");
+        o.ompl_budgets[name].push_back(d);
+      }
+    }
+  } else if (a == "--set-seed")
+    o.set_seed = static_cast<unsigned>(parseCount(a, value()));
+  else if (a == "--family-queries")
+    o.family_queries = parseCount(a, value());
+  else if (a == "--family-maps") {
+    o.family_maps = parseCount(a, value());
+    if (o.family_maps < 1) throw InputError(a, "at least one map");
+  } else if (a == "--ros-dir")
+    o.ros_dir = value();
+  else if (a == "--robot-vehicle")
+    o.robot_vehicle = value();
+  else if (a == "--car-vehicle")
+    o.car_vehicle = value();
+  else if (a == "--truck-vehicle")
+    o.truck_vehicle = value();
+  else
+    return false;
+  return true;
+}
+
 Options parseOptions(int argc, char** argv) {
   Options o;
   for (int k = 1; k < argc; ++k) {
@@ -107,14 +191,17 @@ Options parseOptions(int argc, char** argv) {
       if (k + 1 >= argc) throw InputError(a, "needs a value");
       return argv[++k];
     };
+    if (parseFamilyOption(o, a, value)) continue;
     if (a == "--out")
       o.out = value();
     else if (a == "--sets") {
       const auto l = splitList(value());
       o.sets = {l.begin(), l.end()};
       for (const auto& s : o.sets)
-        if (s != "sites" && s != "parallel" && s != "tpcap")
-          throw InputError("--sets", "unknown set '" + s + "' (sites, parallel, tpcap)");
+        if (!kSetNames.count(s))
+          throw InputError("--sets", "unknown set '" + s +
+                                         "' (sites, parallel, tpcap, indoor, parking, truck, "
+                                         "thor_res)");
     } else if (a == "--planners") {
       const auto l = splitList(value());
       o.planners = {l.begin(), l.end()};
@@ -160,13 +247,10 @@ Options parseOptions(int argc, char** argv) {
       o.sitenav_config = value();
     else if (a == "--self-check")
       o.self_check = true;
+    else if (a == "--dump-maps")
+      o.dump_maps = value();
     else if (a == "--help" || a == "-h") {
-      std::cout << "usage: peer_compare --out runs.csv [--sets sites,parallel,tpcap] [--budgets "
-                   "0.1,1,5] [--budget-queries 1=50,5=10] [--site-queries 100] "
-                   "[--parallel-variants 5] [--tpcap-dir DIR] [--tpcap-res 0.1] [--seed 1] "
-                   "[--tpcap-vehicle YAML] [--tpcap-block CELLS] [--tpcap-growth CELLS] "
-                   "[--tpcap-sweep] [--sitenav-config YAML] "
-                   "[--planners sitenav,rrtstar,bitstar,rrtconnect] [--self-check]\n";
+      std::cout << kUsage;
       std::exit(0);
     } else
       throw InputError(a, "unknown option (see --help)");
@@ -290,9 +374,150 @@ sp::ProblemSet tpcapSet(const Options& opt) {
   return set;
 }
 
+/// [m] OMPL's motion-check spacing on a family map of cell size `res`: a fifth of a cell, at
+/// most 0.1 m (the sites' spacing at 1 m).
+double checkStepAt(double res) { return std::min(0.1, res / 5.0); }
+
+/// [m] the OMPL checker's inflation at cell size `res`: start and goal footprints of a family's
+/// queries are clear by this much.
+double marginAt(const VehicleParams& v, double res) {
+  return sp::OmplHarness::inflation(v, checkStepAt(res));
+}
+
+/// A family's set: its machine, the judge's clearance rule for sitenav (as on the sites), the
+/// planner defaults for that machine and cell size, and the length variant.
+sp::ProblemSet familySet(const Options& opt, const std::string& name, const VehicleParams& v) {
+  sp::ProblemSet set;
+  set.name = name;
+  set.vehicle = v;
+  set.sitenav_traj.required_clearance_m = 0.0;
+  applySettings(opt, set);
+  addLengthVariant(set);
+  return set;
+}
+
+/// Every map's OMPL check spacing from its cell size.
+void setCheckSteps(sp::ProblemSet& set) {
+  for (sp::MapCase& mc : set.maps) mc.ompl_check_step = checkStepAt(mc.map->resolution());
+}
+
+int perMap(const Options& opt) {
+  return (opt.family_queries + opt.family_maps - 1) / opt.family_maps;
+}
+
+/// `indoor`: the 0.5 m robot at 0.05 m on generated floors (--family-queries over --family-maps
+/// floors) and on the ROS maps at 0.05 m (--family-queries over all of them), when present.
+sp::ProblemSet indoorSet(const Options& opt) {
+  sp::ProblemSet set = familySet(opt, "indoor", sitenav::loadVehicleFile(opt.robot_vehicle));
+  const double res = 0.05;
+  const double margin = marginAt(set.vehicle, res);
+  set.maps = sp::indoorFloors(opt.family_maps, perMap(opt), opt.familySeed(), set.vehicle,
+                              set.sitenav_config, res, margin);
+  if (opt.ros_dir != "-")  // "-": no ROS maps
+    for (auto& mc : sp::rosMaps(opt.rosDir(), opt.family_queries, opt.familySeed(), set.vehicle,
+                                set.sitenav_config, res, margin))
+      set.maps.push_back(std::move(mc));
+  setCheckSteps(set);
+  return set;
+}
+
+/// `parking`: the 4 m car in the same generated lots at 0.05 m and at 0.1 m.
+sp::ProblemSet parkingSet(const Options& opt) {
+  sp::ProblemSet set = familySet(opt, "parking", sitenav::loadVehicleFile(opt.car_vehicle));
+  for (const double res : {0.05, 0.1})
+    for (auto& mc : sp::parkingLots(opt.family_maps, perMap(opt), opt.familySeed(), set.vehicle,
+                                    res, marginAt(set.vehicle, res)))
+      set.maps.push_back(std::move(mc));
+  setCheckSteps(set);
+  return set;
+}
+
+/// `truck` (the 12 m truck at 0.25 m) and `thor_res` (Thor at 1, 0.5 and 0.25 m, the same yards
+/// and queries at each): generated yards scaled to the machine.
+sp::ProblemSet yardSet(const Options& opt, const std::string& name, const std::string& family,
+                       const VehicleParams& v, const std::vector<double>& resolutions) {
+  sp::ProblemSet set = familySet(opt, name, v);
+  set.maps =
+      sp::yards(family, opt.family_maps, perMap(opt), opt.familySeed(), v, set.sitenav_config,
+                resolutions, [&](double res) { return marginAt(v, res); });
+  setCheckSteps(set);
+  return set;
+}
+
+sp::ProblemSet truckSet(const Options& opt) {
+  return yardSet(opt, "truck", "truck", sitenav::loadVehicleFile(opt.truck_vehicle), {0.25});
+}
+
+sp::ProblemSet thorResSet(const Options& opt) {
+  return yardSet(opt, "thor_res", "thor", VehicleParams{}, {1.0, 0.5, 0.25});
+}
+
+/// The 20 TPCAP cases: start and goal footprints free on the rasterised map? (printed)
+void printTpcapCases(const Options& opt) {
+  const sp::ProblemSet set = tpcapSet(opt);
+  for (const auto& mc : set.maps) {
+    const sp::FootprintGrid fg(*mc.map, set.vehicle, 0.0);
+    const sp::OmplHarness h(*mc.map, set.vehicle, set.ompl_check_step, 0.05);
+    const auto& q = mc.queries[0];
+    std::fprintf(stderr,
+                 "%s: %dx%d cells, %zu occupied, start %s / %s, goal %s / %s (footprint / "
+                 "OMPL-inflated by %.3f m)\n",
+                 mc.id.c_str(), mc.map->width(), mc.map->height(), mc.map->occupiedCount(),
+                 fg.collides(q.start) ? "COLLIDES" : "free",
+                 h.grid().collides(q.start) ? "COLLIDES" : "free",
+                 fg.collides(q.goal) ? "COLLIDES" : "free",
+                 h.grid().collides(q.goal) ? "COLLIDES" : "free", h.inflationMargin());
+  }
+}
+
+/// The families (issue 28 point 5), one small instance each (the ROS maps only with --sets
+/// indoor): queries posed, every start and goal footprint clear by the OMPL margin and judged
+/// clear by the project's footprint checker, the same yard queries at every cell size.
+bool selfCheckFamilies(const Options& opt) {
+  bool ok = true;
+  auto expect = [&](bool cond, const std::string& what) {
+    if (!cond) {
+      std::fprintf(stderr, "self-check FAILED: %s\n", what.c_str());
+      ok = false;
+    }
+  };
+  Options small = opt;
+  small.family_maps = 1;
+  small.family_queries = 6;
+  if (!opt.sets.count("indoor")) small.ros_dir = "-";
+  for (const auto make : {&indoorSet, &parkingSet, &truckSet, &thorResSet}) {
+    const sp::ProblemSet set = make(small);
+    std::set<double> resolutions;
+    for (const sp::MapCase& mc : set.maps) {
+      resolutions.insert(mc.map->resolution());
+      const sp::FootprintGrid fg(*mc.map, set.vehicle, marginAt(set.vehicle, mc.map->resolution()));
+      const sitenav::FootprintChecker checker(*mc.map, set.vehicle);
+      int clear = 0;
+      for (const sp::Query& q : mc.queries)
+        clear += !fg.collides(q.start) && !fg.collides(q.goal) &&
+                 checker.clearance(q.start) > 0.0 && checker.clearance(q.goal) > 0.0;
+      std::fprintf(stderr, "%s %s: %dx%d cells at %g m, %zu occupied, %zu queries, %d clear\n",
+                   set.name.c_str(), mc.id.c_str(), mc.map->width(), mc.map->height(),
+                   mc.map->resolution(), mc.map->occupiedCount(), mc.queries.size(), clear);
+      expect(clear == static_cast<int>(mc.queries.size()), mc.id + ": every pose clear");
+      expect(mc.family.rfind("indoor_ros", 0) == 0 || mc.queries.size() >= 4,
+             mc.id + ": at least 4 of 6 queries posed");
+    }
+    expect(!set.maps.empty(), set.name + ": maps generated");
+    if (set.name == "thor_res") {
+      expect(resolutions.size() == 3, "thor_res: three cell sizes");
+      for (const sp::MapCase& mc : set.maps)
+        expect(mc.queries.size() == set.maps[0].queries.size(),
+               mc.id + ": the same queries at every cell size");
+    }
+  }
+  return ok;
+}
+
 /// Checks the bench's own pieces before any figure is trusted: the TPCAP loader (good and
 /// malformed rows), the rasteriser (a known square), the fast footprint test against its brute
-/// force reference on random poses, and start/goal validity of the 20 cases (printed).
+/// force reference on random poses, start/goal validity of the 20 cases (printed) and the
+/// families' generators.
 bool selfCheck(const Options& opt) {
   bool ok = true;
   auto expect = [&](bool cond, const std::string& what) {
@@ -357,23 +582,8 @@ bool selfCheck(const Options& opt) {
                std::abs(file.max_steering - want.max_steering) < 1e-9,
            opt.tpcap_vehicle + " matches the TPCAP car (2.8 m, 0.96 / 0.929 m, 1.942 m, 0.75 rad)");
   }
-  // The 20 TPCAP cases: start and goal footprints free on the rasterised map?
-  if (opt.sets.count("tpcap")) {
-    const sp::ProblemSet set = tpcapSet(opt);
-    for (const auto& mc : set.maps) {
-      const sp::FootprintGrid fg(*mc.map, set.vehicle, 0.0);
-      const sp::OmplHarness h(*mc.map, set.vehicle, set.ompl_check_step, 0.05);
-      const auto& q = mc.queries[0];
-      std::fprintf(stderr,
-                   "%s: %dx%d cells, %zu occupied, start %s / %s, goal %s / %s (footprint / "
-                   "OMPL-inflated by %.3f m)\n",
-                   mc.id.c_str(), mc.map->width(), mc.map->height(), mc.map->occupiedCount(),
-                   fg.collides(q.start) ? "COLLIDES" : "free",
-                   h.grid().collides(q.start) ? "COLLIDES" : "free",
-                   fg.collides(q.goal) ? "COLLIDES" : "free",
-                   h.grid().collides(q.goal) ? "COLLIDES" : "free", h.inflationMargin());
-    }
-  }
+  if (opt.sets.count("tpcap")) printTpcapCases(opt);
+  ok = selfCheckFamilies(opt) && ok;
   std::fprintf(stderr, "self-check %s\n", ok ? "passed" : "FAILED");
   return ok;
 }
@@ -386,7 +596,9 @@ struct Row {
   std::string status;
   double time_ms = 0.0, solve_ms = 0.0, prep_ms = 0.0;
   sp::PathMetrics m;
-  std::string note;  ///< the planner's own message (sitenav), free text
+  std::string note;           ///< the planner's own message (sitenav), free text
+  std::string family;         ///< the map's family (the set's name where it has none)
+  double resolution_m = 0.0;  ///< [m] the map's cell size
 };
 
 /// Free text as one CSV field: quoted, inner quotes doubled, line breaks flattened.
@@ -408,7 +620,8 @@ class CsvLog {
   explicit CsvLog(const std::string& path) : out_(path) {
     if (!out_) throw InputError(path, "cannot write the CSV log");
     out_ << "set,problem,planner,budget_s,success,status,time_ms,solve_ms,prep_ms,length_m,"
-            "direction_changes,min_clearance_m,max_curvature,end_pos_err_m,end_yaw_err_deg,note\n";
+            "direction_changes,min_clearance_m,max_curvature,end_pos_err_m,end_yaw_err_deg,note,"
+            "family,resolution_m\n";
   }
   void write(const Row& r) {
     char buf[512];
@@ -426,7 +639,7 @@ class CsvLog {
          << (has_path ? std::to_string(r.m.direction_changes) : "") << ','
          << num(r.m.min_clearance_m) << ',' << num(r.m.max_curvature) << ','
          << num(r.m.end_position_error_m) << ',' << num(sitenav::rad2deg(r.m.end_yaw_error_rad))
-         << ',' << csvText(r.note) << '\n';
+         << ',' << csvText(r.note) << ',' << r.family << ',' << r.resolution_m << '\n';
     out_.flush();
   }
 
@@ -449,40 +662,68 @@ double msSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
+/// The budgets `planner` runs: its own (--ompl-budgets) or the common ones (--budgets).
+const std::vector<double>& budgetsOf(const Options& opt, const std::string& planner) {
+  const auto own = opt.ompl_budgets.find(planner);
+  return own != opt.ompl_budgets.end() ? own->second : opt.budgets;
+}
+
+/// --dump-maps: the map as a ROS map and its queries as CSV, to look at.
+void dumpMap(const Options& opt, const sp::MapCase& mc) {
+  sitenav::saveRosMap(*mc.map, opt.dump_maps + "/" + mc.id + ".yaml");
+  std::ofstream q(opt.dump_maps + "/" + mc.id + "_queries.csv");
+  q << "id,start_x,start_y,start_yaw,goal_x,goal_y,goal_yaw\n";
+  for (const sp::Query& x : mc.queries)
+    q << x.id << ',' << x.start.x << ',' << x.start.y << ',' << x.start.yaw << ',' << x.goal.x
+      << ',' << x.goal.y << ',' << x.goal.yaw << '\n';
+}
+
+/// sitenav's per-site preparation (region growing, block map, the planner's own footprint
+/// checker) happens once per map, like the OMPL checker's, and is logged apart as prep_ms.
+struct SitenavSide {
+  std::string name;
+  double budget_s;
+  std::optional<sitenav::Planner> planner;
+  double prep_ms = 0.0;
+};
+
+std::vector<SitenavSide> prepareSitenav(const sp::ProblemSet& set, const Options& opt,
+                                        const GridMap& map) {
+  std::vector<SitenavSide> sitenavs;
+  if (!opt.planners.count("sitenav")) return sitenavs;
+  std::vector<sp::ProblemSet::SitenavVariant> all = {
+      {"sitenav", set.sitenav_config, set.sitenav_traj}};
+  all.insert(all.end(), set.sitenav_variants.begin(), set.sitenav_variants.end());
+  for (const auto& v : all) {
+    SitenavSide side{v.name, v.config.max_time_s, std::nullopt, 0.0};
+    const auto t_prep = std::chrono::steady_clock::now();
+    side.planner.emplace(std::make_shared<const sitenav::PlanningMap>(map, set.vehicle, v.config),
+                         v.config, v.traj);
+    side.prep_ms = msSince(t_prep);
+    sitenavs.push_back(std::move(side));
+  }
+  return sitenavs;
+}
+
 void runSet(const sp::ProblemSet& set, const Options& opt, CsvLog& log) {
-  const double spacing =
-      std::min(0.05, set.maps.empty() ? 0.05 : set.maps[0].map->resolution() / 2);
   std::size_t done = 0;
   const std::size_t total = set.queryCount();
+  // --budget-queries limits RRT* and BIT* on the sites and the families (not on the parallel
+  // moves and TPCAP cases, which run every budget on every problem).
+  const bool limited = set.name != "parallel" && set.name != "tpcap";
   for (const sp::MapCase& mc : set.maps) {
+    if (!opt.dump_maps.empty()) dumpMap(opt, mc);
+    if (mc.queries.empty()) continue;
     const GridMap& map = *mc.map;
-    auto t_prep = std::chrono::steady_clock::now();
-    const sp::OmplHarness ompl(map, set.vehicle, set.ompl_check_step, spacing);
+    const double spacing = std::min(0.05, map.resolution() / 2);
+    const std::string family = mc.family.empty() ? set.name : mc.family;
+    const auto t_prep = std::chrono::steady_clock::now();
+    const sp::OmplHarness ompl(map, set.vehicle,
+                               mc.ompl_check_step > 0 ? mc.ompl_check_step : set.ompl_check_step,
+                               spacing);
     const double ompl_prep_ms = msSince(t_prep);
     const Judge judge(map, set.vehicle);
-    // sitenav's per-site preparation (region growing, block map, the planner's own footprint
-    // checker) happens once per map, like the OMPL checker's, and is logged apart as prep_ms.
-    struct SitenavSide {
-      std::string name;
-      double budget_s;
-      std::optional<sitenav::Planner> planner;
-      double prep_ms = 0.0;
-    };
-    std::vector<SitenavSide> sitenavs;
-    if (opt.planners.count("sitenav")) {
-      std::vector<sp::ProblemSet::SitenavVariant> all = {
-          {"sitenav", set.sitenav_config, set.sitenav_traj}};
-      all.insert(all.end(), set.sitenav_variants.begin(), set.sitenav_variants.end());
-      for (const auto& v : all) {
-        SitenavSide side{v.name, v.config.max_time_s, std::nullopt, 0.0};
-        t_prep = std::chrono::steady_clock::now();
-        side.planner.emplace(
-            std::make_shared<const sitenav::PlanningMap>(map, set.vehicle, v.config), v.config,
-            v.traj);
-        side.prep_ms = msSince(t_prep);
-        sitenavs.push_back(std::move(side));
-      }
-    }
+    const std::vector<SitenavSide> sitenavs = prepareSitenav(set, opt, map);
     for (const sp::Query& q : mc.queries) {
       ++done;
       std::fprintf(stderr, "[%s %zu/%zu] %s\n", set.name.c_str(), done, total, q.id.c_str());
@@ -496,6 +737,8 @@ void runSet(const sp::ProblemSet& set, const Options& opt, CsvLog& log) {
         r.planner = side.name;
         r.budget_s = side.budget_s;
         r.prep_ms = side.prep_ms;
+        r.family = family;
+        r.resolution_m = map.resolution();
         if (res.status != sitenav::PlanStatus::Ok) {
           r.status = sitenav::toString(res.status);
           r.note = res.message;
@@ -511,8 +754,8 @@ void runSet(const sp::ProblemSet& set, const Options& opt, CsvLog& log) {
         const sp::OmplPlanner which = planner == "rrtconnect" ? sp::OmplPlanner::RRTConnect
                                       : planner == "rrtstar"  ? sp::OmplPlanner::RRTstar
                                                               : sp::OmplPlanner::BITstar;
-        for (double budget : opt.budgets) {
-          if (which != sp::OmplPlanner::RRTConnect && set.name == "sites") {
+        for (double budget : budgetsOf(opt, planner)) {
+          if (which != sp::OmplPlanner::RRTConnect && limited) {
             const auto limit = opt.budget_queries.find(budget);
             if (limit != opt.budget_queries.end() && q.rank >= limit->second) continue;
           }
@@ -526,6 +769,8 @@ void runSet(const sp::ProblemSet& set, const Options& opt, CsvLog& log) {
           r.solve_ms = run.solve_ms;
           r.prep_ms = ompl_prep_ms;
           r.note = run.status;
+          r.family = family;
+          r.resolution_m = map.resolution();
           if (!run.exact) {
             r.status = "no_solution";
           } else {
@@ -561,6 +806,10 @@ int main(int argc, char** argv) {
     if (opt.sets.count("sites")) runSet(sitesSet(opt), opt, log);
     if (opt.sets.count("parallel")) runSet(parallelSet(opt), opt, log);
     if (opt.sets.count("tpcap")) runSet(tpcapSet(opt), opt, log);
+    if (opt.sets.count("indoor")) runSet(indoorSet(opt), opt, log);
+    if (opt.sets.count("parking")) runSet(parkingSet(opt), opt, log);
+    if (opt.sets.count("truck")) runSet(truckSet(opt), opt, log);
+    if (opt.sets.count("thor_res")) runSet(thorResSet(opt), opt, log);
     std::fprintf(stderr, "peer_compare: done in %.1f s -> %s\n", msSince(t0) / 1000.0,
                  opt.out.c_str());
   } catch (const InputError& e) {

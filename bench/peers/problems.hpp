@@ -33,6 +33,10 @@ struct MapCase {
   std::string id;
   std::shared_ptr<const GridMap> map;
   std::vector<Query> queries;
+  /// The family it belongs to (the CSV's `family` column; empty: the set's name).
+  std::string family;
+  /// [m] OMPL motion-check spacing on this map (0: the set's ompl_check_step).
+  double ompl_check_step = 0.0;
 };
 
 struct ProblemSet {

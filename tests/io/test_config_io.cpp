@@ -54,7 +54,7 @@ TEST(ConfigIo, ThorYamlEqualsBuiltInDefaults) {
 }
 
 TEST(ConfigIo, OtherVehicleFilesLoad) {
-  for (const char* f : {"small_robot.yaml", "tpcap_car.yaml"}) {
+  for (const char* f : {"small_robot.yaml", "tpcap_car.yaml", "car4.yaml", "truck12.yaml"}) {
     const auto p = test::sourceDir() / "vehicles" / f;
     if (!std::filesystem::exists(p)) continue;
     const VehicleParams v = loadVehicleFile(p.string());
@@ -64,6 +64,12 @@ TEST(ConfigIo, OtherVehicleFilesLoad) {
       loadVehicleFile((test::sourceDir() / "vehicles" / "small_robot.yaml").string());
   EXPECT_NEAR(r.length(), 0.5, 1e-12);
   EXPECT_DOUBLE_EQ(r.arrival_tolerance_m, 0.02);
+  // The peer benchmark's parking family (issue 28 point 5) assumes a 4 m car, radius 2-4 m.
+  const VehicleParams car =
+      loadVehicleFile((test::sourceDir() / "vehicles" / "car4.yaml").string());
+  EXPECT_NEAR(car.length(), 4.0, 1e-12);
+  EXPECT_GT(car.minTurningRadius(), 2.0);
+  EXPECT_LT(car.minTurningRadius(), 4.0);
 }
 
 TEST(ConfigIo, ArrivalToleranceScalesWithTheMachineWhenNotGiven) {
