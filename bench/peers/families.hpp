@@ -309,12 +309,22 @@ inline std::vector<MapCase> parkingLots(int n_maps, int per_map, std::uint64_t s
     mc.id = "lot" + std::to_string(m) + "_" + rs;
     mc.family = "parking";
     for (int q = 0, tries = 0; q < per_map && tries < 200 * per_map; ++tries) {
-      const int kind = q % 6;
-      const bool parallel = kind >= 4;
-      std::vector<const Bay*> cand;
-      for (const Bay& b : lot->bays)
-        if (b.free && b.parallel == parallel) cand.push_back(&b);
+      // The kinds in turn (shifted by one per lot), a parallel kind replaced by the
+      // 90-degree one where the lot has no free parallel bay.
+      int kind = (q + m) % 6;
+      auto freeBays = [&](bool parallel) {
+        std::vector<const Bay*> cand;
+        for (const Bay& b : lot->bays)
+          if (b.free && b.parallel == parallel) cand.push_back(&b);
+        return cand;
+      };
+      std::vector<const Bay*> cand = freeBays(kind >= 4);
+      if (cand.empty() && kind >= 4) {
+        kind -= 4;
+        cand = freeBays(false);
+      }
       if (cand.empty()) break;
+      const bool parallel = kind >= 4;
       const Bay& b = *cand[std::uniform_int_distribution<std::size_t>(0, cand.size() - 1)(rng)];
       const Vec2 c(0.5 * (b.x0 + b.x1), 0.5 * (b.y0 + b.y1));
       const bool tail = kind == 1 || kind == 3;
