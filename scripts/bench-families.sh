@@ -7,7 +7,7 @@
 #   defaults below (--set-seed and --out are always set here). The ROS maps are read from
 #   $SITENAV_DATA/ros_maps (default ../shared/data/ros_maps); without them `indoor` has the
 #   generated floors only.
-# Defaults (about 15 minutes on one core): 20 queries per family and cell size over 4 maps;
+# Defaults (520-553 s on the shared 2-core machine at load 4-6): 20 queries per family and cell size over 4 maps;
 # RRTConnect with 5 s, BIT* with 1 s on every query and 5 s on the first 10 of each family.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"

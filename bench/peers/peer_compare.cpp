@@ -452,6 +452,17 @@ sp::ProblemSet thorResSet(const Options& opt) {
   return yardSet(opt, "thor_res", "thor", VehicleParams{}, {1.0, 0.5, 0.25});
 }
 
+/// One self-check expectation after another: a failed one is printed and remembered.
+struct SelfCheck {
+  bool ok = true;
+  void operator()(bool cond, const std::string& what) {
+    if (!cond) {
+      std::fprintf(stderr, "self-check FAILED: %s\n", what.c_str());
+      ok = false;
+    }
+  }
+};
+
 /// The 20 TPCAP cases: start and goal footprints free on the rasterised map? (printed)
 void printTpcapCases(const Options& opt) {
   const sp::ProblemSet set = tpcapSet(opt);
@@ -474,13 +485,7 @@ void printTpcapCases(const Options& opt) {
 /// indoor): queries posed, every start and goal footprint clear by the OMPL margin and judged
 /// clear by the project's footprint checker, the same yard queries at every cell size.
 bool selfCheckFamilies(const Options& opt) {
-  bool ok = true;
-  auto expect = [&](bool cond, const std::string& what) {
-    if (!cond) {
-      std::fprintf(stderr, "self-check FAILED: %s\n", what.c_str());
-      ok = false;
-    }
-  };
+  SelfCheck expect;
   Options small = opt;
   small.family_maps = 1;
   small.family_queries = 6;
@@ -511,7 +516,7 @@ bool selfCheckFamilies(const Options& opt) {
                mc.id + ": the same queries at every cell size");
     }
   }
-  return ok;
+  return expect.ok;
 }
 
 /// Checks the bench's own pieces before any figure is trusted: the TPCAP loader (good and
@@ -519,13 +524,7 @@ bool selfCheckFamilies(const Options& opt) {
 /// force reference on random poses, start/goal validity of the 20 cases (printed) and the
 /// families' generators.
 bool selfCheck(const Options& opt) {
-  bool ok = true;
-  auto expect = [&](bool cond, const std::string& what) {
-    if (!cond) {
-      std::fprintf(stderr, "self-check FAILED: %s\n", what.c_str());
-      ok = false;
-    }
-  };
+  SelfCheck expect;
   // Loader: a valid row with one triangle, and rows that must be rejected with InputError.
   const sp::TpcapCase c = sp::parseTpcap("1,2,0.5,3,4,7,1,3,0,0,1,0,0,1\n", "inline");
   expect(c.polygons.size() == 1 && c.polygons[0].size() == 3, "parse triangle");
@@ -583,9 +582,9 @@ bool selfCheck(const Options& opt) {
            opt.tpcap_vehicle + " matches the TPCAP car (2.8 m, 0.96 / 0.929 m, 1.942 m, 0.75 rad)");
   }
   if (opt.sets.count("tpcap")) printTpcapCases(opt);
-  ok = selfCheckFamilies(opt) && ok;
-  std::fprintf(stderr, "self-check %s\n", ok ? "passed" : "FAILED");
-  return ok;
+  expect.ok = selfCheckFamilies(opt) && expect.ok;
+  std::fprintf(stderr, "self-check %s\n", expect.ok ? "passed" : "FAILED");
+  return expect.ok;
 }
 
 /// One CSV row.
