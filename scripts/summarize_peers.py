@@ -22,6 +22,11 @@ SET_TITLES = {
     "sites": "Generated construction sites (Thor, 1 m cells)",
     "parallel": "Parallel moves of Figs. 13-14 (Thor, 1 m cells)",
     "tpcap": "TPCAP parking cases (passenger car, 0.1 m cells)",
+    # The families of issue 28 point 5 (per family and cell size: scripts/summarize_families.py).
+    "indoor": "Indoor floors and ROS maps (0.5 m robot, 0.05 m cells)",
+    "parking": "Generated parking lots (4 m car, 0.05 and 0.1 m cells)",
+    "truck": "Generated yards (12 m truck, 0.25 m cells)",
+    "thor_res": "Generated yards (Thor, 1, 0.5 and 0.25 m cells)",
 }
 PLANNER_ORDER = ["sitenav", "sitenav_length", "ompl_rrtconnect", "ompl_rrtstar", "ompl_bitstar"]
 
