@@ -65,6 +65,12 @@ using sitenav::VehicleParams;
 
 namespace {
 
+/// The public benchmark data: $SITENAV_DATA, else ../shared/data beside the source tree.
+std::string dataDir() {
+  if (const char* d = std::getenv("SITENAV_DATA")) return d;
+  return std::string(SITENAV_SOURCE_DIR) + "/../shared/data";
+}
+
 struct Options {
   std::string out;  ///< the CSV log (required unless --self-check)
   std::set<std::string> sets = {"sites", "parallel", "tpcap"};
@@ -74,7 +80,7 @@ struct Options {
   std::map<double, int> budget_queries;
   int site_queries = 100;
   int parallel_variants = 5;
-  std::string tpcap_dir = std::string(SITENAV_SOURCE_DIR) + "/../shared/data/tpcap";
+  std::string tpcap_dir = dataDir() + "/tpcap";
   double tpcap_res = 0.1;
   std::string tpcap_vehicle = std::string(SITENAV_SOURCE_DIR) + "/vehicles/tpcap_car.yaml";
   int tpcap_block = 0;       ///< sitenav block size on TPCAP [cells]; 0 = planner default
@@ -96,11 +102,7 @@ struct Options {
   /// Planner ("rrtconnect", "rrtstar", "bitstar") -> its own budgets [s], instead of --budgets.
   std::map<std::string, std::vector<double>> ompl_budgets;
   unsigned familySeed() const { return set_seed != 0 ? set_seed : seed; }
-  std::string rosDir() const {
-    if (!ros_dir.empty()) return ros_dir;
-    if (const char* d = std::getenv("SITENAV_DATA")) return std::string(d) + "/ros_maps";
-    return std::string(SITENAV_SOURCE_DIR) + "/../shared/data/ros_maps";
-  }
+  std::string rosDir() const { return ros_dir.empty() ? dataDir() + "/ros_maps" : ros_dir; }
 };
 
 const std::set<std::string> kSetNames = {"sites",   "parallel", "tpcap",   "indoor",
