@@ -544,13 +544,33 @@ GuardDecision MoverGuard::chooseWhenDenied(double t, const MachineOnPlan& machin
   if (standing && leave && firstLikelyContact(here, t, false) < kInf &&
       firstLikelyContact(drive_, t, false) == kInf)
     d.action = GuardAction::EmergencyGo;
-  // The published plans over the whole horizon.
+  // The published plans over the whole horizon; driving on, the machine holds again where it
+  // first may (not on into the next lane: the next look decides that).
   if (drive_.back().tau < config_.horizon_s) driveOn(machine, drive_, config_.horizon_s);
-  const double go_hit = firstLikelyContact(drive_, t, true);
+  escapeOn(drive_, t, plain, escape_);
+  const double go_hit = firstLikelyContact(escape_, t, true);
   const double stay_hit = firstLikelyContact(stopping, t, true);
   if (go_hit > stay_hit + kClearly) d.action = GuardAction::EmergencyGo;
   if (stay_hit > go_hit + kClearly) d.action = stop;
   return d;
+}
+
+void MoverGuard::escapeOn(const std::vector<Sample>& drive, double t, double margin,
+                          std::vector<Sample>& out) const {
+  out.clear();
+  std::vector<Sample> braking;
+  for (std::size_t j = 1; j < drive.size(); ++j) {
+    const Sample& x = drive[j];
+    const double length = lengths_[static_cast<std::size_t>(x.segment)];
+    const double stop_s =
+        std::min(length, x.s + x.v * config_.reaction_s + stoppingDistance(x.v, vehicle_));
+    if (!standable(footprintAt(x.segment, stop_s), t, margin, nullptr)) continue;
+    brakeFrom(x, config_.reaction_s, braking);
+    out.assign(drive.begin(), drive.begin() + static_cast<std::ptrdiff_t>(j));
+    out.insert(out.end(), braking.begin(), braking.end());
+    return;
+  }
+  out = drive;
 }
 
 double MoverGuard::firstLikelyContact(const std::vector<Sample>& path, double t,

@@ -141,6 +141,36 @@ TEST(MoverGuard, APublishedPlanIsPredictedUntilTheMoverLeavesIt) {
   EXPECT_FALSE(guard.planFollowed(0));
 }
 
+TEST(MoverGuard, CaughtInALaneItDrivesOutToStandBeforeTheNextNotStopsInIt) {
+  // Pair 80110 (RTK float): mid-lane with a wide uncertainty, no hold outside every corridor is
+  // left. Driving on along the whole plan would meet the second lane's truck (9 s) later than
+  // standing meets the first's (11 s); but driving on, the machine stands again between the
+  // lanes, where neither truck comes: it must drive out, not stop in the lane.
+  StraightPlan plan;
+  const VehicleParams thor;
+  MoverGuard guard(thor, ControllerConfig{});
+  guard.setPlan(plan.trajectory, plan.profile);
+  const auto published = [](const Vec2& from, const Vec2& to, int id) {
+    Mover m;
+    m.length = 8.0;
+    m.width = 3.0;
+    m.speed = 2.0;
+    m.path = {from, to};
+    m.plan_known = true;
+    MoverState s = moverAt(m, 0.0);
+    s.id = id;
+    s.plan = m;
+    return s;
+  };
+  guard.observe(0.0, {published(Vec2(30.0, -28.0), Vec2(30.0, 200.0), 0),
+                      published(Vec2(50.0, 22.0), Vec2(50.0, -200.0), 1)});
+  MachineOnPlan m = at(31.0, 0.5);  // its rear (3 m behind the axle) in the first lane
+  m.sigma_m = 3.0;
+  const GuardDecision d = guard.decide(0.0, m);
+  EXPECT_FALSE(d.can_hold);
+  EXPECT_EQ(d.action, GuardAction::EmergencyGo);
+}
+
 TEST(MoverGuard, StandingBesideALaneIsAllowedStandingInItIsNot) {
   StraightPlan plan;
   MoverGuard guard(VehicleParams{}, ControllerConfig{});

@@ -246,6 +246,11 @@ class MoverGuard {
   /// not within the horizon: what makes a contact certain for the emergency choice.
   /// `published_only`: only the movers on their published plans.
   double firstLikelyContact(const std::vector<Sample>& path, double t, bool published_only) const;
+  /// Driving on as a machine does that holds again as soon as it may: `drive` up to the first
+  /// sample from which braking ends standable (with `margin`), then that braking; all of `drive`
+  /// when there is none.
+  void escapeOn(const std::vector<Sample>& drive, double t, double margin,
+                std::vector<Sample>& out) const;
   /// Driving on must be safe with `margin` + `extra`; a hold, with `margin`.
   GuardDecision decideWith(double t, const MachineOnPlan& machine, double margin, double extra,
                            double min_advance) const;
@@ -264,8 +269,8 @@ class MoverGuard {
   std::vector<std::vector<float>> clear_;  ///< [m] their clearance to the site (capped)
   std::vector<double> lengths_;            ///< per segment
   std::map<int, Track> tracks_;
-  int next_anonymous_ = -1000000;              ///< ids for movers perceived without one
-  mutable std::vector<Sample> drive_, brake_;  ///< working memory of decide()
+  int next_anonymous_ = -1000000;                       ///< ids for movers perceived without one
+  mutable std::vector<Sample> drive_, brake_, escape_;  ///< working memory of decide()
 };
 
 }  // namespace sitenav
