@@ -678,7 +678,7 @@ Command Navigator::driveStep(const NavigatorInput& in) {
                                      controller_.uncertainty_k *
                                          estimate_.footprintSigma(vehicle_.footprintRadius()));
     // In a lane proper: the footprint reaches a mover's corridor without the guard's margin.
-    follower_->setInMoverLane(!(room > 0.0));
+    follower_->setInMoverLane(!(room > 0.0), decision_.action == GuardAction::EmergencyGo);
   } else {
     follower_->allowWaits(true);
     follower_->setInMoverLane(false);

@@ -265,9 +265,11 @@ void PathFollower::applyUncertainty(Command& cmd, const Tick& in) {
   // fits (so it does not creep along the edge of the bound, stopping and going), unless waiting
   // has stopped helping; then the bound itself is enough.
   // In a mover's lane the rule keeps fewer sigma: standing there is the risk.
-  const double k = in_mover_lane_ ? std::min(config_.uncertainty_k,
-                                             std::max(0.0, config_.uncertainty_k_in_corridor))
-                                  : config_.uncertainty_k + (wait_ && !wait_->stalled ? 1.0 : 0.0);
+  const double k =
+      must_leave_ ? 0.0
+      : in_mover_lane_
+          ? std::min(config_.uncertainty_k, std::max(0.0, config_.uncertainty_k_in_corridor))
+          : config_.uncertainty_k + (wait_ && !wait_->stalled ? 1.0 : 0.0);
   const double cap = uncertaintySpeedCap(in.pose, in.sigma_fp, k, in.along, in.v_stop);
   // Below creep speed the machine follows the cap down only while it still rolls: a cap that
   // stays just above zero must not keep it inching for ever outside the (bounded) wait.

@@ -31,7 +31,8 @@ struct Outcome {
 Outcome driveBy(
     const std::function<std::pair<double, double>(double, bool)>& law,
     const ControllerConfig& cfg = {},
-    const std::function<double(double)>& lateral_offset = [](double) { return 0.0; }) {
+    const std::function<double(double)>& lateral_offset = [](double) { return 0.0; },
+    const std::function<void(PathFollower&)>& before_step = {}) {
   GridMap map(60, 30, 1.0);
   for (int i = 20; i < 26; ++i) map.set(i, 17, true);
   const VehicleParams vehicle;
@@ -52,6 +53,7 @@ Outcome driveBy(
     e.covariance(0, 0) = e.covariance(1, 1) = sigma * sigma;
     e.covariance(2, 2) = 1e-10;
     e.fix_age_s = age;
+    if (before_step) before_step(f);
     const Command c = f.step(e, e.speed, k == 0 ? 0.0 : 0.05);
     o.t = t;
     if (c.status == FollowerStatus::WaitingForLocalization)
@@ -77,6 +79,33 @@ TEST(UncertaintyWait, FixesThatNoLongerShrinkSigmaEndTheWait) {
   EXPECT_EQ(o.abort, AbortReason::Localization);
   EXPECT_LT(o.final_x + 6.0, 20.0);  // stopped before the wall piece
   EXPECT_LT(o.t, 60.0);              // two checks without progress, not the 300 s bound
+}
+
+TEST(UncertaintyWait, InAMoversLaneWithTheMoverComingOnlyTheEstimateMustFit) {
+  // sigma 0.8 m: neither 3 nor 1 sigma (+ 0.05 m) fits the 0.725 m; the estimate itself does.
+  const auto law = [](double, bool) { return std::make_pair(0.8, 0.0); };
+  const auto none = [](double) { return 0.0; };
+  const Outcome outside = driveBy(law);
+  EXPECT_EQ(outside.status, FollowerStatus::StoppedUncertain);
+  // In a lane proper (uncertainty_k_in_corridor, 1; no waits where the machine must not stand,
+  // as the navigator says there): it still stops before the wall piece.
+  const auto lane = [](bool must_leave) {
+    return [must_leave](PathFollower& f) {
+      f.allowWaits(false);
+      f.setInMoverLane(true, must_leave);
+    };
+  };
+  const Outcome in_lane = driveBy(law, {}, none, lane(false));
+  EXPECT_EQ(in_lane.status, FollowerStatus::StoppedUncertain);
+  EXPECT_LT(in_lane.final_x + 6.0, 20.0);
+  // The guard says drive on (standing is the certain contact): it drives past.
+  const Outcome leave = driveBy(law, {}, none, lane(true));
+  EXPECT_EQ(leave.status, FollowerStatus::Reached);
+  EXPECT_LT(leave.waiting_max_x, 0.0);
+  // Outside a lane the guard's word does not lift the rule.
+  const Outcome beside =
+      driveBy(law, {}, none, [](PathFollower& f) { f.setInMoverLane(false, true); });
+  EXPECT_EQ(beside.status, FollowerStatus::StoppedUncertain);
 }
 
 TEST(UncertaintyWait, AnOutageIsWaitedOutUntilTheFixReturns) {

@@ -88,7 +88,8 @@ struct ControllerConfig {
   /// [-] k where the machine's footprint (by the estimate) lies in a mover's lane proper
   /// (PathFollower::setInMoverLane; min(uncertainty_k, this), no hysteresis): stopping there to
   /// wait for a better fix is the larger risk, so the rule stops the machine only where even
-  /// this many sigma do not fit.
+  /// this many sigma do not fit. Where the guard says drive on out of the lane (a mover is
+  /// coming: PathFollower::setInMoverLane's must_leave), none: only the estimate's footprint.
   double uncertainty_k_in_corridor = 1.0;
   double uncertainty_clearance_m = 0.05;  ///< [m] what the grown footprint keeps
   double uncertainty_wait_max_s = 300.0;  ///< [s] longest wait for the uncertainty to fit

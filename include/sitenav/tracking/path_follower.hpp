@@ -103,7 +103,12 @@ class PathFollower {
   /// The machine's footprint (by the estimate) lies in a mover's lane proper (the navigator
   /// tells): standing there is the larger risk, so the uncertainty rule keeps
   /// ControllerConfig::uncertainty_k_in_corridor sigma there instead of uncertainty_k.
-  void setInMoverLane(bool in_lane) { in_mover_lane_ = in_lane; }
+  /// `must_leave`: a mover is coming and standing is the certain contact (the navigator's guard
+  /// says drive on): the rule keeps no sigma there, only that the estimate's footprint fits.
+  void setInMoverLane(bool in_lane, bool must_leave = false) {
+    in_mover_lane_ = in_lane;
+    must_leave_ = in_lane && must_leave;
+  }
   /// [s] time stood waiting for the uncertainty to fit.
   double uncertainWaitTime() const { return wait_time_; }
 
@@ -192,6 +197,7 @@ class PathFollower {
 
   bool waits_allowed_ = true;   ///< allowWaits()
   bool in_mover_lane_ = false;  ///< setInMoverLane()
+  bool must_leave_ = false;     ///< setInMoverLane()
   Trajectory trajectory_;
   VehicleParams vehicle_;
   ControllerConfig config_;
