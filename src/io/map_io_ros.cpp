@@ -3,9 +3,11 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <limits>
+#include <optional>
 
 #include "map_io_detail.hpp"
 #include "sitenav/io/error.hpp"
@@ -301,6 +303,9 @@ png_image newPng() {
 
 constexpr unsigned char kPngMagic[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
 
+// The head of an image file read first: magic bytes, and the whole PGM header with its comments.
+constexpr std::size_t kPgmHeadBytes = std::size_t{64} << 10;
+
 bool isPng(const std::string& bytes) {
   return bytes.size() >= 8 && std::memcmp(bytes.data(), kPngMagic, 8) == 0;
 }
@@ -324,9 +329,7 @@ RasterImage decodeImage(const std::string& bytes, const std::string& src, std::s
 
 RasterImage readImageFile(const std::string& path, std::size_t max_cells) {
   InputFile file(path);
-  // The header: magic bytes, and the whole PGM header with its comments.
-  constexpr std::size_t kHeadBytes = std::size_t{64} << 10;
-  std::string bytes = file.read(kHeadBytes);
+  std::string bytes = file.read(kPgmHeadBytes);
   if (isPng(bytes)) {
     // libpng reads the stream chunk by chunk up to IEND: what follows is never read.
     file.rewind();
@@ -347,7 +350,7 @@ RasterImage readImageFile(const std::string& path, std::size_t max_cells) {
   // What the header declares, and no more: P5 one or two bytes per pixel after one separator;
   // P2 at most 8 characters per sample (5 digits and separators) plus 64 KiB for comments.
   const std::size_t n = hd.width * hd.height;
-  const std::size_t declared = hd.binary ? 1 + n * (hd.maxval < 256 ? 1 : 2) : 8 * n + kHeadBytes;
+  const std::size_t declared = hd.binary ? 1 + n * (hd.maxval < 256 ? 1 : 2) : 8 * n + kPgmHeadBytes;
   const std::size_t total = hd.data_offset + declared;
   if (total > bytes.size())
     file.readAppend(bytes, total - bytes.size());
@@ -357,6 +360,33 @@ RasterImage readImageFile(const std::string& path, std::size_t max_cells) {
 }
 
 // --- pixels -> occupancy ---
+
+namespace {
+
+/// The cell of every gray sample 0 .. max_value (map_server's rule, as rosImageToGrid applies it
+/// to each pixel of a colour image).
+std::vector<std::uint8_t> grayTable(const RosMapMetadata& meta, int max_value,
+                                    std::uint8_t unknown) {
+  std::vector<std::uint8_t> table(static_cast<std::size_t>(max_value) + 1);
+  const double maxv = max_value;
+  for (int v = 0; v <= max_value; ++v) {
+    std::uint8_t out = unknown;
+    if (meta.mode == RosMapMode::Raw) {
+      if (v <= 100) {
+        const double p = v / 100.0;
+        out = p > meta.occupied_thresh ? 1 : (p < meta.free_thresh ? 0 : unknown);
+      }
+    } else {
+      const double shade = v / maxv;
+      const double p = meta.negate ? shade : 1.0 - shade;
+      out = p > meta.occupied_thresh ? 1 : (p < meta.free_thresh ? 0 : unknown);
+    }
+    table[static_cast<std::size_t>(v)] = out;
+  }
+  return table;
+}
+
+}  // namespace
 
 GridMap rosImageToGrid(const RosMapMetadata& meta, const RasterImage& image, const std::string& src,
                        const MapLoadOptions& options) {
@@ -376,21 +406,7 @@ GridMap rosImageToGrid(const RosMapMetadata& meta, const RasterImage& image, con
   auto& cells = map.mutableData();
   if (ch == 1) {
     // Gray images (the usual case): one table lookup per pixel, same rule as below.
-    std::vector<std::uint8_t> table(static_cast<std::size_t>(image.max_value) + 1);
-    for (int v = 0; v <= image.max_value; ++v) {
-      std::uint8_t out = unknown;
-      if (meta.mode == RosMapMode::Raw) {
-        if (v <= 100) {
-          const double p = v / 100.0;
-          out = p > meta.occupied_thresh ? 1 : (p < meta.free_thresh ? 0 : unknown);
-        }
-      } else {
-        const double shade = v / maxv;
-        const double p = meta.negate ? shade : 1.0 - shade;
-        out = p > meta.occupied_thresh ? 1 : (p < meta.free_thresh ? 0 : unknown);
-      }
-      table[static_cast<std::size_t>(v)] = out;
-    }
+    const std::vector<std::uint8_t> table = grayTable(meta, image.max_value, unknown);
     for (std::size_t r = 0; r < h; ++r) {
       const std::uint16_t* src_row = &image.samples[r * w];
       std::uint8_t* dst =
@@ -428,6 +444,102 @@ GridMap rosImageToGrid(const RosMapMetadata& meta, const RasterImage& image, con
   return map;
 }
 
+namespace {
+
+// --- the direct readers: gray images straight into the grid ---
+// The usual maps (8-bit binary PGM, gray PNG without alpha) are read into the grid's own rows
+// and mapped through the 256-entry gray table in place: no copy of the file, no 16-bit image.
+// Anything else, or anything wrong with the file, is left to the general path
+// (readImageFile + rosImageToGrid), which reads the file again and names the fault: the cells
+// and every error message are the same either way.
+
+bool fitsLimits(std::size_t w, std::size_t h, const MapLoadOptions& options) {
+  const std::size_t side = std::min(options.max_side, MapLoadOptions{}.max_side);
+  return w > 0 && h > 0 && w <= side && h <= side && w <= options.max_cells / h;
+}
+
+/// Every cell through the table (entries 0 .. 255); false if one was `kBad`.
+constexpr std::uint8_t kBad = 2;
+bool mapCells(std::uint8_t* cells, std::size_t n, const std::vector<std::uint8_t>& table) {
+  std::uint8_t seen = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    cells[k] = table[cells[k]];
+    seen |= cells[k];
+  }
+  return (seen & kBad) == 0;
+}
+
+std::optional<GridMap> readGrayPgm(InputFile& file, const std::string& head,
+                                   const RosMapMetadata& meta, const MapLoadOptions& options) {
+  if (head.size() < 2 || head[0] != 'P' || head[1] != '5') return std::nullopt;
+  const PgmHeader hd = parsePgmHeader(head, file.path(), options.max_cells);
+  const std::size_t w = hd.width, h = hd.height, start = hd.data_offset + 1;
+  const char sep = head[hd.data_offset];
+  if (hd.maxval > 255 || !fitsLimits(w, h, options) ||
+      (sep != ' ' && sep != '\t' && sep != '\n' && sep != '\r') || file.size() < start ||
+      file.size() - start < w * h)
+    return std::nullopt;
+  std::vector<std::uint8_t> table =
+      grayTable(meta, hd.maxval, options.unknown_is_occupied ? 1 : 0);
+  table.resize(256, kBad);  // a sample above maxval: the general path refuses it
+  GridMap map(static_cast<int>(w), static_cast<int>(h), meta.resolution, meta.origin);
+  std::uint8_t* cells = map.mutableData().data();
+  const std::size_t in_head = std::min(w * h, head.size() - start);
+  for (std::size_t r = 0; r < h; ++r) {
+    std::uint8_t* dst = cells + (h - 1 - r) * w;  // image row 0 is the top
+    const std::size_t k = r * w;
+    const std::size_t got = k < in_head ? std::min(w, in_head - k) : 0;
+    if (got > 0) std::memcpy(dst, head.data() + start + k, got);
+    if (got < w && std::fread(dst + got, 1, w - got, file.stream()) != w - got)
+      return std::nullopt;
+    if (!mapCells(dst, w, table)) return std::nullopt;
+  }
+  return map;
+}
+
+std::optional<GridMap> readGrayPng(InputFile& file, const RosMapMetadata& meta,
+                                   const MapLoadOptions& options) {
+  file.rewind();
+  png_image png = newPng();
+  if (!png_image_begin_read_from_stdio(&png, file.stream())) {
+    png_image_free(&png);
+    return std::nullopt;
+  }
+  const std::size_t w = png.width, h = png.height;
+  if ((png.format & (PNG_FORMAT_FLAG_COLOR | PNG_FORMAT_FLAG_ALPHA)) != 0 ||
+      !fitsLimits(w, h, options)) {
+    png_image_free(&png);
+    return std::nullopt;
+  }
+  png.format = PNG_FORMAT_GRAY;
+  GridMap map(static_cast<int>(w), static_cast<int>(h), meta.resolution, meta.origin);
+  std::vector<std::uint8_t>& cells = map.mutableData();
+  // A negative stride: the bottom image row first, as the grid's row 0.
+  const bool read = png_image_finish_read(&png, nullptr, cells.data(),
+                                          -static_cast<png_int_32>(w), nullptr) != 0;
+  png_image_free(&png);
+  if (!read) return std::nullopt;
+  const std::vector<std::uint8_t> table =
+      grayTable(meta, 255, options.unknown_is_occupied ? 1 : 0);
+  mapCells(cells.data(), cells.size(), table);
+  return map;
+}
+
+/// The map of a gray image read directly, or nothing (then the general path reads it).
+std::optional<GridMap> readGrayDirect(const std::string& path, const RosMapMetadata& meta,
+                                      const MapLoadOptions& options) {
+  try {
+    InputFile file(path);
+    const std::string head = file.read(kPgmHeadBytes);
+    if (isPng(head)) return readGrayPng(file, meta, options);
+    return readGrayPgm(file, head, meta, options);
+  } catch (const InputError&) {
+    return std::nullopt;
+  }
+}
+
+}  // namespace
+
 GridMap loadRosMap(const std::string& yaml_path, const MapLoadOptions& options) {
   const RosMapMetadata meta =
       parseRosMapYaml(readFileBytes(yaml_path, file_limits::kSettings), yaml_path);
@@ -435,6 +547,7 @@ GridMap loadRosMap(const std::string& yaml_path, const MapLoadOptions& options) 
   if (image_path.is_relative())
     image_path = std::filesystem::path(yaml_path).parent_path() / image_path;
   const std::string ip = image_path.string();
+  if (std::optional<GridMap> direct = readGrayDirect(ip, meta, options)) return std::move(*direct);
   RasterImage image;
   try {
     image = readImageFile(ip, options.max_cells);
