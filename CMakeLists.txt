@@ -45,6 +45,10 @@ file(GLOB_RECURSE SITENAV_CORE_SOURCES CONFIGURE_DEPENDS
   src/core/*.cpp src/grid/*.cpp src/planning/*.cpp src/trajectory/*.cpp
   src/tracking/*.cpp src/navigation/*.cpp src/simulation/*.cpp src/localization/*.cpp)
 add_library(sitenav ${SITENAV_CORE_SOURCES})
+# The distance field's per-corner sqrt and selects vectorize only without errno and FP traps
+# (neither changes a value: src/grid/obstacle_field.cpp, cornerValue).
+set_source_files_properties(src/grid/obstacle_field.cpp PROPERTIES
+  COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")
 add_library(sitenav::sitenav ALIAS sitenav)
 target_include_directories(sitenav PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_include_directories(sitenav PUBLIC

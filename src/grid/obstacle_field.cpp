@@ -1,7 +1,6 @@
 #include "sitenav/grid/obstacle_field.hpp"
 
 #include <algorithm>
-#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
@@ -54,14 +53,18 @@ void rowTransform(const T* g2, int n, T* d2, int* s, int* t) {
 }
 
 // The stored distance [cells] of a squared distance d2: min(sqrt(d2), cap) rounded down to a
-// float (a lower bound), without a branch (the loops over a row vectorize).
+// float (a lower bound), without a branch: the loops over a row vectorize (this file is built
+// with -fno-math-errno -fno-trapping-math, which change no value, so that sqrt and the selects
+// need no branch).
 template <class T>
 inline float cornerValue(T d2, double cap) {
-  const double d = std::min(std::sqrt(static_cast<double>(d2)), cap);
+  const double s = std::sqrt(static_cast<double>(d2));
+  const double d = s < cap ? s : cap;
   const float fd = static_cast<float>(d);
-  // Where fd > d, the next float towards 0 (fd > d >= 0: fd is positive, its bits minus one).
-  return std::bit_cast<float>(std::bit_cast<std::uint32_t>(fd) -
-                              static_cast<std::uint32_t>(double(fd) > d));
+  // Where fd > d, the next float towards 0: fd > d >= 1 is a positive normal float, and
+  // fd * (1 - 2^-24) rounds to the float just below it (below a power of two too).
+  const float below = fd * 0x1.fffffep-1f;
+  return static_cast<double>(fd) > d ? below : fd;
 }
 
 }  // namespace
