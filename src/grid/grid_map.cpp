@@ -5,15 +5,33 @@
 #include <cstdio>
 #include <stdexcept>
 
+#ifdef __linux__
+#include <sys/mman.h>
+#endif
+
 namespace sitenav {
+
+void assignLarge(std::vector<std::uint8_t>& v, std::size_t n, std::uint8_t value) {
+  constexpr std::size_t kHuge = std::size_t{2} << 20;
+  if (n >= 2 * kHuge && v.capacity() < n) {
+    std::vector<std::uint8_t>().swap(v);
+    v.reserve(n);  // not yet touched: the advice applies to the first fill
+#ifdef __linux__
+    const auto at = reinterpret_cast<std::uintptr_t>(v.data());
+    const std::uintptr_t begin = (at + kHuge - 1) / kHuge * kHuge, end = (at + n) / kHuge * kHuge;
+    if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
+#endif
+  }
+  v.assign(n, value);
+}
 
 GridMap::GridMap(int width, int height, double resolution, Vec2 origin, bool fill_occupied)
     : width_(width), height_(height), resolution_(resolution), origin_(std::move(origin)) {
   if (width < 0 || height < 0) throw std::invalid_argument("GridMap: negative size");
   if (!(resolution > 0.0) || !std::isfinite(resolution))
     throw std::invalid_argument("GridMap: resolution must be positive");
-  cells_.assign(static_cast<std::size_t>(width) * static_cast<std::size_t>(height),
-                fill_occupied ? 1 : 0);
+  assignLarge(cells_, static_cast<std::size_t>(width) * static_cast<std::size_t>(height),
+              fill_occupied ? 1 : 0);
 }
 
 Cell GridMap::worldToCell(double x, double y) const {

@@ -32,6 +32,11 @@ struct CellRect {
   friend bool operator==(const CellRect&, const CellRect&) = default;
 };
 
+/// `v` as `n` copies of `value`; storage of 4 MiB and more is first offered to the kernel as
+/// transparent huge pages, so that filling it costs one page fault per 2 MiB instead of per
+/// 4 KiB (on a virtual machine most of the time of filling a fresh map). Advice only.
+void assignLarge(std::vector<std::uint8_t>& v, std::size_t n, std::uint8_t value);
+
 /// Binary occupancy grid with a resolution and a world origin (the lower-left corner of cell
 /// (0, 0)). Cell centre = origin + ((i + 0.5) res, (j + 0.5) res). Anything outside is occupied.
 class GridMap {
