@@ -46,9 +46,12 @@ void rowTransform(const T* g2, int n, T* d2, int* s, int* t) {
       t[q] = static_cast<int>(w);
     }
   }
-  for (int u = n - 1; u >= 0; --u) {
-    d2[u] = f(u, s[q]);
-    if (u == t[q]) --q;
+  // Parabola s[k] is the lowest on [t[k], t[k + 1]) (t[0] = 0, t strictly increasing): a loop
+  // without a branch per corner over each such run.
+  for (int k = 0; k <= q; ++k) {
+    const int lo = t[k], hi = k < q ? t[k + 1] : n, sk = s[k];
+    const T gk = g2[sk];
+    for (int u = lo; u < hi; ++u) d2[u] = (T(u) - sk) * (T(u) - sk) + gk;
   }
 }
 
