@@ -70,6 +70,27 @@ inline float cornerValue(T d2, double cap) {
   return static_cast<double>(fd) > d ? below : fd;
 }
 
+// A corner row of the whole field in int32, from its upward column distances `up`: the
+// downward column pass in floats (exact, as the integer pass of updateField: the frame keeps
+// every distance below 2^15, and kNoSite + 1 rounds to kNoSite), in a loop that vectorizes; the
+// row transform; the stored values into `out` (which may be `up`: it is read first).
+struct NarrowRow {
+  float* down;  // the downward distances of the row above, updated
+  std::int32_t* g2;
+  std::int32_t* d2;
+  int* s;
+  int* t;
+  void run(const float* up, int n, double cap, float* out) const {
+    for (int a = 0; a < n; ++a) {
+      down[a] = up[a] == 0.0f ? 0.0f : std::min(down[a] + 1.0f, static_cast<float>(kNoSite));
+      const auto g = static_cast<std::int32_t>(std::min(up[a], down[a]));
+      g2[a] = g * g;
+    }
+    rowTransform(g2, n, d2, s, t);
+    for (int a = 0; a < n; ++a) out[a] = cornerValue(d2[a], cap);
+  }
+};
+
 }  // namespace
 
 void* allocateGrid(std::size_t bytes) {
@@ -205,9 +226,15 @@ void ObstacleField::updateField(const CellRect& from, const CellRect& write) {
   std::vector<std::int64_t> down(static_cast<std::size_t>(fw), kNoSite), g2(down.size()),
       d2(down.size());
   std::vector<std::int32_t> g2n(narrow ? down.size() : 0), d2n(g2n.size());
+  std::vector<float> down_f(g2n.size(), static_cast<float>(kNoSite));
   std::vector<int> s(down.size()), t(down.size());
   for (int b = fh - 1; b >= 0; --b) {
     const float* up = upRow(b);
+    if (narrow) {  // (from = write: every corner of the row)
+      NarrowRow{down_f.data(), g2n.data(), d2n.data(), s.data(), t.data()}.run(
+          up, fw, cap, &dist_[static_cast<std::size_t>(from.j0 + b) * vw]);
+      continue;
+    }
     for (int a = 0; a < fw; ++a) {
       const auto u = static_cast<std::int64_t>(up[a]);
       down[a] = u == 0 ? 0 : std::min(down[a] + 1, kNoSite);
@@ -217,14 +244,8 @@ void ObstacleField::updateField(const CellRect& from, const CellRect& write) {
     const int B = from.j0 + b;
     if (B < write.j0 || B > write.j1) continue;
     float* out = &dist_[static_cast<std::size_t>(B) * vw];
-    if (narrow) {  // (from = write: every corner of the row)
-      for (int a = 0; a < fw; ++a) g2n[a] = static_cast<std::int32_t>(g2[a]);
-      rowTransform(g2n.data(), fw, d2n.data(), s.data(), t.data());
-      for (int a = 0; a < fw; ++a) out[a] = cornerValue(d2n[a], cap);
-    } else {
-      rowTransform(g2.data(), fw, d2.data(), s.data(), t.data());
-      for (int A = write.i0; A <= write.i1; ++A) out[A] = cornerValue(d2[A - from.i0], cap);
-    }
+    rowTransform(g2.data(), fw, d2.data(), s.data(), t.data());
+    for (int A = write.i0; A <= write.i1; ++A) out[A] = cornerValue(d2[A - from.i0], cap);
   }
 }
 
