@@ -350,7 +350,8 @@ RasterImage readImageFile(const std::string& path, std::size_t max_cells) {
   // What the header declares, and no more: P5 one or two bytes per pixel after one separator;
   // P2 at most 8 characters per sample (5 digits and separators) plus 64 KiB for comments.
   const std::size_t n = hd.width * hd.height;
-  const std::size_t declared = hd.binary ? 1 + n * (hd.maxval < 256 ? 1 : 2) : 8 * n + kPgmHeadBytes;
+  const std::size_t declared =
+      hd.binary ? 1 + n * (hd.maxval < 256 ? 1 : 2) : 8 * n + kPgmHeadBytes;
   const std::size_t total = hd.data_offset + declared;
   if (total > bytes.size())
     file.readAppend(bytes, total - bytes.size());
@@ -479,8 +480,7 @@ std::optional<GridMap> readGrayPgm(InputFile& file, const std::string& head,
       (sep != ' ' && sep != '\t' && sep != '\n' && sep != '\r') || file.size() < start ||
       file.size() - start < w * h)
     return std::nullopt;
-  std::vector<std::uint8_t> table =
-      grayTable(meta, hd.maxval, options.unknown_is_occupied ? 1 : 0);
+  std::vector<std::uint8_t> table = grayTable(meta, hd.maxval, options.unknown_is_occupied ? 1 : 0);
   table.resize(256, kBad);  // a sample above maxval: the general path refuses it
   GridMap map(static_cast<int>(w), static_cast<int>(h), meta.resolution, meta.origin);
   std::uint8_t* cells = map.mutableData().data();
@@ -490,8 +490,7 @@ std::optional<GridMap> readGrayPgm(InputFile& file, const std::string& head,
     const std::size_t k = r * w;
     const std::size_t got = k < in_head ? std::min(w, in_head - k) : 0;
     if (got > 0) std::memcpy(dst, head.data() + start + k, got);
-    if (got < w && std::fread(dst + got, 1, w - got, file.stream()) != w - got)
-      return std::nullopt;
+    if (got < w && std::fread(dst + got, 1, w - got, file.stream()) != w - got) return std::nullopt;
     if (!mapCells(dst, w, table)) return std::nullopt;
   }
   return map;
@@ -515,12 +514,11 @@ std::optional<GridMap> readGrayPng(InputFile& file, const RosMapMetadata& meta,
   GridMap map(static_cast<int>(w), static_cast<int>(h), meta.resolution, meta.origin);
   std::vector<std::uint8_t>& cells = map.mutableData();
   // A negative stride: the bottom image row first, as the grid's row 0.
-  const bool read = png_image_finish_read(&png, nullptr, cells.data(),
-                                          -static_cast<png_int_32>(w), nullptr) != 0;
+  const bool read =
+      png_image_finish_read(&png, nullptr, cells.data(), -static_cast<png_int_32>(w), nullptr) != 0;
   png_image_free(&png);
   if (!read) return std::nullopt;
-  const std::vector<std::uint8_t> table =
-      grayTable(meta, 255, options.unknown_is_occupied ? 1 : 0);
+  const std::vector<std::uint8_t> table = grayTable(meta, 255, options.unknown_is_occupied ? 1 : 0);
   mapCells(cells.data(), cells.size(), table);
   return map;
 }

@@ -22,8 +22,8 @@ AxleCells::AxleCells(const FootprintChecker& checker) {
   mask_.width = map.width();
   mask_.height = map.height();
   mask_.stride = occ.width;
-  assignLarge(mask_.free, static_cast<std::size_t>(occ.width) * static_cast<std::size_t>(occ.height),
-              0);
+  assignLarge(mask_.free,
+              static_cast<std::size_t>(occ.width) * static_cast<std::size_t>(occ.height), 0);
   update(occ, CellRect{0, 0, occ.width - 1, occ.height - 1});
 }
 
