@@ -1,7 +1,6 @@
 #include "sitenav/grid/obstacle_field.hpp"
 
 #include <algorithm>
-#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
@@ -47,22 +46,50 @@ void rowTransform(const T* g2, int n, T* d2, int* s, int* t) {
       t[q] = static_cast<int>(w);
     }
   }
-  for (int u = n - 1; u >= 0; --u) {
-    d2[u] = f(u, s[q]);
-    if (u == t[q]) --q;
+  // Parabola s[k] is the lowest on [t[k], t[k + 1]) (t[0] = 0, t strictly increasing): a loop
+  // without a branch per corner over each such run.
+  for (int k = 0; k <= q; ++k) {
+    const int lo = t[k], hi = k < q ? t[k + 1] : n, sk = s[k];
+    const T gk = g2[sk];
+    for (int u = lo; u < hi; ++u) d2[u] = (T(u) - sk) * (T(u) - sk) + gk;
   }
 }
 
 // The stored distance [cells] of a squared distance d2: min(sqrt(d2), cap) rounded down to a
-// float (a lower bound), without a branch (the loops over a row vectorize).
+// float (a lower bound), without a branch: the loops over a row vectorize (this file is built
+// with -fno-math-errno -fno-trapping-math, which change no value, so that sqrt and the selects
+// need no branch).
 template <class T>
 inline float cornerValue(T d2, double cap) {
-  const double d = std::min(std::sqrt(static_cast<double>(d2)), cap);
+  const double s = std::sqrt(static_cast<double>(d2));
+  const double d = s < cap ? s : cap;
   const float fd = static_cast<float>(d);
-  // Where fd > d, the next float towards 0 (fd > d >= 0: fd is positive, its bits minus one).
-  return std::bit_cast<float>(std::bit_cast<std::uint32_t>(fd) -
-                              static_cast<std::uint32_t>(double(fd) > d));
+  // Where fd > d, the next float towards 0: fd > d >= 1 is a positive normal float, and
+  // fd * (1 - 2^-24) rounds to the float just below it (below a power of two too).
+  const float below = fd * 0x1.fffffep-1f;
+  return static_cast<double>(fd) > d ? below : fd;
 }
+
+// A corner row of the whole field in int32, from its upward column distances `up`: the
+// downward column pass in floats (exact, as the integer pass of updateField: the frame keeps
+// every distance below 2^15, and kNoSite + 1 rounds to kNoSite), in a loop that vectorizes; the
+// row transform; the stored values into `out` (which may be `up`: it is read first).
+struct NarrowRow {
+  float* down;  // the downward distances of the row above, updated
+  std::int32_t* g2;
+  std::int32_t* d2;
+  int* s;
+  int* t;
+  void run(const float* up, int n, double cap, float* out) const {
+    for (int a = 0; a < n; ++a) {
+      down[a] = up[a] == 0.0f ? 0.0f : std::min(down[a] + 1.0f, static_cast<float>(kNoSite));
+      const auto g = static_cast<std::int32_t>(std::min(up[a], down[a]));
+      g2[a] = g * g;
+    }
+    rowTransform(g2, n, d2, s, t);
+    for (int a = 0; a < n; ++a) out[a] = cornerValue(d2[a], cap);
+  }
+};
 
 }  // namespace
 
@@ -199,9 +226,15 @@ void ObstacleField::updateField(const CellRect& from, const CellRect& write) {
   std::vector<std::int64_t> down(static_cast<std::size_t>(fw), kNoSite), g2(down.size()),
       d2(down.size());
   std::vector<std::int32_t> g2n(narrow ? down.size() : 0), d2n(g2n.size());
+  std::vector<float> down_f(g2n.size(), static_cast<float>(kNoSite));
   std::vector<int> s(down.size()), t(down.size());
   for (int b = fh - 1; b >= 0; --b) {
     const float* up = upRow(b);
+    if (narrow) {  // (from = write: every corner of the row)
+      NarrowRow{down_f.data(), g2n.data(), d2n.data(), s.data(), t.data()}.run(
+          up, fw, cap, &dist_[static_cast<std::size_t>(from.j0 + b) * vw]);
+      continue;
+    }
     for (int a = 0; a < fw; ++a) {
       const auto u = static_cast<std::int64_t>(up[a]);
       down[a] = u == 0 ? 0 : std::min(down[a] + 1, kNoSite);
@@ -211,14 +244,8 @@ void ObstacleField::updateField(const CellRect& from, const CellRect& write) {
     const int B = from.j0 + b;
     if (B < write.j0 || B > write.j1) continue;
     float* out = &dist_[static_cast<std::size_t>(B) * vw];
-    if (narrow) {  // (from = write: every corner of the row)
-      for (int a = 0; a < fw; ++a) g2n[a] = static_cast<std::int32_t>(g2[a]);
-      rowTransform(g2n.data(), fw, d2n.data(), s.data(), t.data());
-      for (int a = 0; a < fw; ++a) out[a] = cornerValue(d2n[a], cap);
-    } else {
-      rowTransform(g2.data(), fw, d2.data(), s.data(), t.data());
-      for (int A = write.i0; A <= write.i1; ++A) out[A] = cornerValue(d2[A - from.i0], cap);
-    }
+    rowTransform(g2.data(), fw, d2.data(), s.data(), t.data());
+    for (int A = write.i0; A <= write.i1; ++A) out[A] = cornerValue(d2[A - from.i0], cap);
   }
 }
 
