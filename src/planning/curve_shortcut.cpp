@@ -336,6 +336,8 @@ std::optional<std::vector<CurvePath>> shortcutAnchors(const std::vector<PathAnch
                                                       const FootprintChecker& checker,
                                                       const CurveRules& rules, double slack) {
   if (auto chain = shortcutGreedy(anchors, checker, rules, slack, false)) return chain;
+  // Between two anchors there are no intermediate gears to keep: the repeat would be the same.
+  if (anchors.size() <= 2) return std::nullopt;
   return shortcutGreedy(anchors, checker, rules, slack, true);
 }
 

@@ -192,7 +192,7 @@ std::vector<Planner::CurveCandidate> Planner::curveCandidates(
 
 bool Planner::planCurves(const std::vector<PathAnchor>& anchors, double slack,
                          const std::vector<Gear>& arrivals, double final_straight_m,
-                         PlanResult& res, const StopCondition& stop) const {
+                         PlanResult& res, const StopCondition& stop, double* rank_out) const {
   const TrajectoryConfig& tc = traj_config_;
   if (anchors.size() < 2) return false;
   CurveRules rules = curveRules(1.0);  // the radius is set per factor below
@@ -228,6 +228,7 @@ bool Planner::planCurves(const std::vector<PathAnchor>& anchors, double slack,
       res.stats.analytic_shot = shot;
       res.stats.path_cost = cost;
       res.stats.smoothed_segments = 0;
+      if (rank_out) *rank_out = rank;
       return true;
     }
   }
@@ -293,7 +294,8 @@ double Planner::finalStraight(const PlanningMap& pmap) const {
       config_.approach_distance.value_or(2.0 * pmap.blockLength()));
 }
 
-std::optional<PlanResult> Planner::checkEnds(const Pose2& start, const Pose2& goal) const {
+std::optional<PlanResult> Planner::checkEnds(const Pose2& start, const Pose2& goal,
+                                             std::pair<double, double>* clearance) const {
   PlanResult r;
   const auto decided = [&r](PlanStatus st, PlanReason why, std::string msg) {
     r.status = st;
@@ -321,7 +323,7 @@ std::optional<PlanResult> Planner::checkEnds(const Pose2& start, const Pose2& go
   // The end poses are fixed: if their footprints are too close, no search can help. Every
   // trajectory passes through them, and its proof (verify) needs its finest margin there too.
   const double required = requiredClearance();
-  double cs = 0.0;
+  double cs = 0.0, cg = 0.0;
   for (const auto& [p, is_start] : {std::pair{&start, true}, std::pair{&goal, false}}) {
     const char* name = is_start ? "start" : "target";
     if (m.occupiedAt(p->position())) {
@@ -330,7 +332,7 @@ std::optional<PlanResult> Planner::checkEnds(const Pose2& start, const Pose2& go
       continue;
     }
     const double c = space_->checker().clearance(*p, required + 1.0);
-    if (is_start) cs = c;
+    (is_start ? cs : cg) = c;
     if (c <= required + fineMargin())
       note(is_start ? PlanReason::StartFootprintTooClose : PlanReason::GoalFootprintBlocked,
            footprintText(name, c, nearestObstacle(space_->checker(), *p, std::max(c, 0.0))));
@@ -344,6 +346,7 @@ std::optional<PlanResult> Planner::checkEnds(const Pose2& start, const Pose2& go
     return decided(start_fails ? PlanStatus::StartOccupied : PlanStatus::GoalOccupied, *first, msg);
   }
   // Already there (to rounding): nothing to drive.
+  if (clearance) *clearance = {cs, cg};
   constexpr double kSamePosition = 1e-6;  // [m]
   constexpr double kSameYaw = 1e-6;       // [rad]
   if ((start.position() - goal.position()).norm() <= kSamePosition &&
@@ -359,6 +362,10 @@ std::vector<Gear> Planner::arrivalGears() const {
   std::vector<Gear> arrivals = {Gear::Forward};
   if (config_.allow_backward) arrivals.push_back(Gear::Backward);
   return arrivals;
+}
+
+std::vector<Gear> Planner::arrivalGears(const QueryOptions& options) const {
+  return options.arrival ? std::vector<Gear>{*options.arrival} : arrivalGears();
 }
 
 // Splines for the lattice path's gear segments (the paper's, then smoothed and repaired): every

@@ -110,12 +110,18 @@ TEST_F(PlanCli, WritesEveryPlanJsonKey) {
   EXPECT_FALSE(st.at("trivial").get<bool>());
 }
 
-TEST_F(PlanCli, SvgPictureAndTrivialPlan) {
+// A straight drive in the open: the direct curve (one straight) before any search, the same
+// 30 m the paper's trivial path (Fig. 6) drove.
+TEST_F(PlanCli, SvgPictureAndStraightPlan) {
   const CliRun r = run("--map " + path("site.grid") + " --start 10,40,0 --goal 40,40,0 --image " +
                        path("plan.svg") + " -o " + path("p.json"));
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(slurp(path("plan.svg")).find("<svg"), std::string::npos);
-  EXPECT_TRUE(nlohmann::json::parse(slurp(path("p.json"))).at("stats").at("trivial").get<bool>());
+  const auto st = nlohmann::json::parse(slurp(path("p.json"))).at("stats");
+  EXPECT_EQ(st.at("strategy").get<std::string>(), "analytic_shot");
+  EXPECT_NEAR(st.at("length_m").get<double>(), 30.0, 1e-6);
+  EXPECT_EQ(st.at("direction_changes").get<int>(), 0);
+  EXPECT_EQ(st.at("expansions").get<int>(), 0);
 }
 
 TEST_F(PlanCli, PlanningFailureIsExit1) {

@@ -69,3 +69,21 @@ TEST(Deadline, CancelStillStopsTheQuery) {
   EXPECT_EQ(r.status, PlanStatus::BudgetExhausted) << r.message;
   EXPECT_LT(r.stats.planning_time_ms, 1000.0);
 }
+
+// No strategy's failure costs more than its share of the deadline: on this query, which no
+// strategy can decide in time, every run keeps within its share (to the searches' polling
+// interval and a scheduling slice), the first search is given a part of the budget only, and
+// the strategies after it still run.
+TEST(Deadline, EveryStrategyKeepsItsShare) {
+  PlannerConfig c;
+  c.time_budget_s = 0.2;
+  const PlanResult r = Planner(narrowDeadEnd(), c).plan(kStart, kGoal);
+  EXPECT_EQ(r.status, PlanStatus::BudgetExhausted) << r.message;
+  EXPECT_EQ(r.reason, PlanReason::Deadline);
+  ASSERT_GE(r.attempts.size(), 3u) << r.message;
+  for (const StrategyAttempt& a : r.attempts)
+    EXPECT_LE(a.time_ms, a.share_ms * 1.1 + 5.0) << toString(a.strategy);
+  EXPECT_EQ(r.attempts[0].strategy, PlanStrategy::AnalyticShot);
+  EXPECT_LT(r.attempts[1].share_ms, 0.9 * 1e3 * c.time_budget_s);
+  EXPECT_LE(r.stats.planning_time_ms, 1e3 * c.time_budget_s * 1.1 + 5.0);
+}

@@ -74,15 +74,24 @@ TrajectoryConfig paperOnly() {
 
 }  // namespace
 
+// The paper's method alone takes the trivial path (Fig. 6); the full planner's direct curve is
+// the same 40 m straight, found before any search.
 TEST(Planner, Fig11ForwardInTheOpenIsTrivial) {
-  const Planner p(prepare(openField(100, 60)));
+  const auto map = prepare(openField(100, 60));
   const Pose2 s{20, 30, 0}, g{60, 30, 0};
-  const PlanResult r = p.plan(s, g);
-  expectValidPlan(r, p, s, g);
+  const Planner paper(map, {}, paperOnly());
+  const PlanResult r = paper.plan(s, g);
+  expectValidPlan(r, paper, s, g);
   EXPECT_TRUE(r.stats.trivial);
   EXPECT_EQ(r.stats.expansions, 0u);
   EXPECT_EQ(r.stats.repairs, 0);
   EXPECT_NEAR(r.stats.length_m, 40.0, 1e-6);
+  const Planner full(map);
+  const PlanResult c = full.plan(s, g);
+  expectValidPlan(c, full, s, g);
+  EXPECT_EQ(c.strategy, PlanStrategy::AnalyticShot) << c.message;
+  EXPECT_EQ(c.stats.expansions, 0u);
+  EXPECT_NEAR(c.stats.length_m, 40.0, 1e-6);
 }
 
 TEST(Planner, Fig12aAroundAnObstacleForwardOnly) {
@@ -167,7 +176,7 @@ TEST(Planner, StartInsideGrownObstaclesButFootprintClear) {
   EXPECT_EQ(planLattice(p.map(), p.config(), s, g).status, PlanStatus::StartOccupied);
   const PlanResult r = p.plan(s, g);
   expectValidPlan(r, p, s, g);
-  EXPECT_NE(r.message.find("start_occupied"), std::string::npos) << r.message;
+  EXPECT_EQ(r.strategy, PlanStrategy::AnalyticShot) << r.message;
   EXPECT_EQ(Planner(p.mapPtr(), wide, paperOnly()).plan(s, g).status, PlanStatus::StartOccupied);
 }
 
@@ -399,12 +408,58 @@ void expectOnlyWith(const std::shared_ptr<const PlanningMap>& map, const Pose2& 
 
 }  // namespace
 
+// A block between the ends stops every short direct curve: on a map coarse against the machine
+// (Thor at 1 m) the lattice is the first search, and the plan is its.
 TEST(Strategies, LatticeFirst) {
+  GridMap m = openField(100, 60);
+  fillRect(m, 40, 10, 50, 50);
+  const Planner p(prepare(std::move(m)));
+  const Pose2 s{20.0, 30.0, 0.0}, g{75.0, 30.0, 0.0};
+  const PlanResult r = p.plan(s, g);
+  expectValidPlan(r, p, s, g);
+  EXPECT_EQ(r.strategy, PlanStrategy::LatticeCurves) << r.message;
+  ASSERT_EQ(r.attempts.size(), 2u);
+  EXPECT_EQ(r.attempts[0].strategy, PlanStrategy::AnalyticShot);
+  EXPECT_NE(r.attempts[0].status, PlanStatus::Ok);
+  EXPECT_EQ(r.attempts[1].strategy, PlanStrategy::Lattice);
+}
+
+// The cheapest complete proof first: a query one curve solves gets it before any search (no
+// lattice, no expansions), within the direct curve's share of the deadline.
+TEST(Strategies, TheDirectCurveComesBeforeAnySearch) {
   const Planner p(prepare(openField(100, 60)));
   const Pose2 s{20.0, 20.0, 0.0}, g{70.0, 40.0, kPi / 2};
   const PlanResult r = p.plan(s, g);
   expectValidPlan(r, p, s, g);
-  EXPECT_EQ(r.strategy, PlanStrategy::LatticeCurves);
+  EXPECT_EQ(r.strategy, PlanStrategy::AnalyticShot) << r.message;
+  EXPECT_TRUE(r.stats.analytic_shot);
+  EXPECT_EQ(r.stats.expansions, 0u);
+  ASSERT_EQ(r.attempts.size(), 1u);
+  EXPECT_EQ(r.attempts[0].strategy, PlanStrategy::AnalyticShot);
+  EXPECT_LE(r.attempts[0].share_ms, 0.05 * 1e3 * p.config().time_budget_s);
+  // The lattice's own plan is no shorter than the direct curve by more than its slack.
+  const PlanResult lat = Planner(p.mapPtr(), only({StrategyKind::Lattice})).plan(s, g);
+  ASSERT_TRUE(lat) << lat.message;
+  EXPECT_LE(r.stats.path_cost, lat.stats.path_cost + p.map().blockLength() + 1e-9);
+  // Without the analytic shot among the allowed strategies no direct curve is tried.
+  const PlanResult none = Planner(p.mapPtr(), only({StrategyKind::Lattice})).plan(s, g);
+  ASSERT_FALSE(none.attempts.empty());
+  EXPECT_EQ(none.attempts[0].strategy, PlanStrategy::Lattice);
+}
+
+// A direct curve that would have to loop round what blocks the short ones is no sensible
+// answer: a wall across the way leaves only long curves, and the searches plan round it.
+TEST(Strategies, ABlockedDirectCurveLeavesItToTheSearches) {
+  GridMap m = openField(120, 80);
+  fillRect(m, 55, 1, 60, 65);  // a wall with a gap at the top
+  const Planner p(prepare(std::move(m)));
+  const Pose2 s{30.0, 20.0, 0.0}, g{90.0, 20.0, 0.0};
+  const PlanResult r = p.plan(s, g);
+  expectValidPlan(r, p, s, g);
+  EXPECT_NE(r.strategy, PlanStrategy::AnalyticShot) << r.message;
+  ASSERT_GE(r.attempts.size(), 2u);
+  EXPECT_EQ(r.attempts[0].strategy, PlanStrategy::AnalyticShot);
+  EXPECT_NE(r.attempts[0].status, PlanStatus::Ok);
 }
 
 // A wall with an 8 m gap: the grown gap is narrower than one 4 m block wherever it lies, so the

@@ -7,6 +7,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "sitenav/core/path.hpp"
@@ -108,6 +109,15 @@ struct PlanStats {
   double path_cost = 0.0;
 };
 
+/// One strategy run of a query (Planner::plan): what it was, how it ended, the time it took and
+/// the share of the deadline it was given (docs/PLANNING.md, "The strategies and the deadline").
+struct StrategyAttempt {
+  PlanStrategy strategy = PlanStrategy::None;
+  PlanStatus status = PlanStatus::NoPath;
+  double time_ms = 0.0;   ///< [ms] wall time of the run
+  double share_ms = 0.0;  ///< [ms] the share of the query's deadline it was given
+};
+
 struct PlanResult {
   PlanStatus status = PlanStatus::NoPath;
   PlanReason reason = PlanReason::None;        ///< why it failed (None when ok)
@@ -118,6 +128,9 @@ struct PlanResult {
   PlanStats stats;
   TrajectoryCheck check;             ///< verification of `trajectory` (or of the last attempt)
   std::vector<Cell> blocked_blocks;  ///< blocks added by repair (block-map cells)
+  /// Every strategy that ran, in order (the direct curve first when it ran); empty when the
+  /// query was decided before any strategy (checkEnds, an invalid configuration).
+  std::vector<StrategyAttempt> attempts;
   explicit operator bool() const { return status == PlanStatus::Ok; }
 };
 
@@ -202,6 +215,18 @@ class Planner {
   /// `list` less the strategies the trajectory settings leave out (curve_shortcut false: the
   /// curve strategies; hybrid_fallback false: hybrid_search): the list alone decides what runs.
   std::vector<PlanStrategy> runnable(const std::vector<PlanStrategy>& list) const;
+  /// The typed findings about the query before any search (ends, cell size against the
+  /// machine), from the end clearances checkEnds measured.
+  Findings survey(const Problem& q, double start_clearance, double goal_clearance) const;
+  /// The allowed strategies `list` (the direct curve left out: it runs first) in the order the
+  /// findings make most likely to succeed.
+  std::vector<PlanStrategy> order(const std::vector<PlanStrategy>& list, const Findings& f) const;
+  /// The direct curve start -> goal when it is a sensible answer (docs/PLANNING.md, "The
+  /// cheapest proof first"): a verified plan, or a failed result.
+  PlanResult directCurve(const Problem& q, const StopCondition& stop) const;
+  /// Runs the strategies of `list` in order, each within its share of what is left.
+  PlanResult runStrategies(const std::vector<PlanStrategy>& list, const Problem& q, Findings& f,
+                           const StopCondition& stop, std::vector<StrategyAttempt>& attempts) const;
   PlanResult unreachable(const Findings& f, double elapsed_ms) const;
   /// The failure of a query no strategy solved, one status for what they found together:
   /// budget_exhausted when the deadline (`expired`) ended the pipeline or a search stopped on
@@ -210,6 +235,8 @@ class Planner {
   PlanResult failure(Findings& f, bool expired, double elapsed_ms) const;
   void buildStrategies();  // strategies_ and list_, once per planner
   std::vector<Gear> arrivalGears() const;
+  /// The arrival gears a query allows: its forced arrival, or arrivalGears().
+  std::vector<Gear> arrivalGears(const QueryOptions& options) const;
   PlanResult planOn(const PlanningMap& map, const Pose2& start, const Pose2& goal,
                     const QueryOptions& options, const StopCondition& stop,
                     LatticeWorkspace& ws) const;
@@ -231,14 +258,18 @@ class Planner {
   /// The checks of the end poses before any search: finite and on the map, their cells free in
   /// the original map, their footprints with the required clearance; and a start equal to the
   /// target (a zero-length plan). A result when the query is decided by them.
-  std::optional<PlanResult> checkEnds(const Pose2& start, const Pose2& goal) const;
+  /// `clearance`: the footprint clearances measured at the start and the target (capped at the
+  /// requirement + 1 m), when the ends pass.
+  std::optional<PlanResult> checkEnds(const Pose2& start, const Pose2& goal,
+                                      std::pair<double, double>* clearance = nullptr) const;
   /// Curves through `anchors` (curve_shortcut.hpp), verified; fills `res` and returns true when
   /// an attempt passes the full check.
   /// `arrivals`: the arrival gears to try (the cheapest passing one wins); the curves end
   /// `final_straight_m` before the target, a straight drive in the arrival gear finishes.
+  /// `rank` (optional): the plan's cost less the final straight's worth when it has one.
   bool planCurves(const std::vector<PathAnchor>& anchors, double slack,
                   const std::vector<Gear>& arrivals, double final_straight_m, PlanResult& res,
-                  const StopCondition& stop) const;
+                  const StopCondition& stop, double* rank = nullptr) const;
   struct CurveCandidate {
     double rank;  // cost, less the straight's worth when the plan ends with the final straight
     double cost;

@@ -11,8 +11,10 @@
 
 namespace sitenav {
 
-/// The strategies of Planner::plan, tried in the order of PlannerConfig::strategies until one
-/// gives a verified plan (docs/PLANNING.md, "The strategies"): the listable values of the one
+/// The strategies of Planner::plan, the ones PlannerConfig::strategies allows: the direct curve
+/// first (with analytic_shot), then the search the query's findings favour, then the others in
+/// the listed order, until one gives a verified plan (docs/PLANNING.md, "The strategies"): the
+/// listable values of the one
 /// strategy enum, PlanStrategy (plan_status.hpp) — Lattice, HybridSearch, FinerBlocks,
 /// CoarserBlocks, AnalyticShot, RotatedHeading — which also names what gave a plan.
 using StrategyKind = PlanStrategy;
@@ -53,7 +55,8 @@ struct SearchConfig {
   /// [s] one deadline for the whole Planner::plan call: every strategy gets what is left, none
   /// starts without time for it; the call returns within about this (docs/PLANNING.md).
   double time_budget_s = 1.0;
-  /// The strategies in the order they are tried (docs/PLANNING.md, "The strategies").
+  /// The strategies allowed, in the order they are tried after the direct curve and the first
+  /// search the findings choose (docs/PLANNING.md, "The strategies").
   std::vector<StrategyKind> strategies = {StrategyKind::Lattice,      StrategyKind::HybridSearch,
                                           StrategyKind::FinerBlocks,  StrategyKind::CoarserBlocks,
                                           StrategyKind::AnalyticShot, StrategyKind::RotatedHeading};
