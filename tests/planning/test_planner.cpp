@@ -516,6 +516,36 @@ TEST(Strategies, RotatedHeadingArrivesAlongTheCorridor) {
                  StrategyKind::RotatedHeading, PlanStrategy::RotatedHeading);
 }
 
+// The first search from the query's findings: the same site at 1 m and at 0.25 m with a target
+// 0.45 m beside a wall and the direct curve blocked. At 1 m (4-cell blocks) the lattice searches
+// first; at 0.25 m (16-cell blocks, a map fine against the machine) the tight target puts the
+// hybrid search first. Both plan.
+TEST(Strategies, AFineMapWithATightEndSearchesWithTheHybridSearchFirst) {
+  for (const double res : {1.0, 0.25}) {
+    GridMap m(static_cast<int>(100 / res), static_cast<int>(60 / res), res);
+    const auto wall = [&](double x0, double y0, double x1, double y1) {
+      for (int j = 0; j < m.height(); ++j)
+        for (int i = 0; i < m.width(); ++i) {
+          const Vec2 c = m.cellCenter(i, j);
+          if (c.x() >= x0 && c.x() < x1 && c.y() >= y0 && c.y() < y1) m.set(i, j, true);
+        }
+    };
+    wall(0, 0, 100, 1), wall(0, 59, 100, 60), wall(0, 0, 1, 60), wall(99, 0, 100, 60);
+    wall(45, 0, 48, 40);  // the direct curves cross it
+    const VehicleParams v;
+    const Pose2 s{20.0, 20.0, 0.0}, g{75.0, 10.0, 0.0};
+    wall(60, 0, 95, 10.0 - 0.5 * v.width - v.safety_margin_m - 0.45);  // beside the target
+    const Planner p(std::make_shared<const PlanningMap>(std::move(m), v));
+    const PlanResult r = p.plan(s, g);
+    expectValidPlan(r, p, s, g);
+    ASSERT_GE(r.attempts.size(), 2u) << res << ": " << r.message;
+    EXPECT_NE(r.attempts[0].status, PlanStatus::Ok) << res;
+    EXPECT_EQ(r.attempts[1].strategy,
+              res < 0.5 ? PlanStrategy::HybridSearch : PlanStrategy::Lattice)
+        << res << ": " << r.message;
+  }
+}
+
 TEST(Strategies, NamesRoundTrip) {
   for (StrategyKind k : PlannerConfig{}.strategies)
     EXPECT_EQ(strategyKindFromString(toString(k)), k);
