@@ -429,10 +429,10 @@ PlanResult Planner::directCurve(const Problem& q, const StopCondition& stop) con
   const double slack = traj_config_.curve_cost_slack_m.value_or(space_->map().blockLength());
   const double straight = finalStraight(space_->map());
   // A sensible answer, not a loop round what blocks the short ones: at most the slack dearer
-  // than any path can be; or about as short as any path can be and, ranked as the planner ranks
-  // (the final straight counted at its worth), dearer than that by at most one gear change (the
-  // bound cannot tell a manoeuvre's one cusp or backward leg from a path without). Dearer
-  // candidates are not tried.
+  // than any path can be; or a manoeuvre with a cusp about as short as any path can be and,
+  // ranked as the planner ranks (the final straight counted at its worth), dearer than that by
+  // at most one gear change (the bound cannot tell its cusp and backward leg from a path
+  // without). Dearer candidates are not tried.
   const double worth = traj_config_.curve_final_straight_worth * straight;
   const double most = cost_bound + config_.gear_change_cost + worth;
   double rank = 0.0;
@@ -441,7 +441,8 @@ PlanResult Planner::directCurve(const Problem& q, const StopCondition& stop) con
     return r;
   const double worth_taken = r.stats.path_cost - rank;  // 0 without the final straight
   if (r.stats.path_cost <= cost_bound + slack + 1e-9 ||
-      (r.stats.length_m - worth_taken <= kDirectLengthFactor * shortest + 1e-9 &&
+      (r.stats.direction_changes > 0 &&
+       r.stats.length_m - worth_taken <= kDirectLengthFactor * shortest + 1e-9 &&
        rank <= cost_bound + config_.gear_change_cost + slack + 1e-9)) {
     r.status = PlanStatus::Ok;
     r.strategy = PlanStrategy::AnalyticShot;

@@ -428,7 +428,7 @@ TEST(Strategies, LatticeFirst) {
 // lattice, no expansions), within the direct curve's share of the deadline.
 TEST(Strategies, TheDirectCurveComesBeforeAnySearch) {
   const Planner p(prepare(openField(100, 60)));
-  const Pose2 s{20.0, 20.0, 0.0}, g{70.0, 40.0, kPi / 2};
+  const Pose2 s{20.0, 20.0, 0.0}, g{70.0, 24.0, 0.0};
   const PlanResult r = p.plan(s, g);
   expectValidPlan(r, p, s, g);
   EXPECT_EQ(r.strategy, PlanStrategy::AnalyticShot) << r.message;
