@@ -74,15 +74,24 @@ TrajectoryConfig paperOnly() {
 
 }  // namespace
 
+// The paper's method alone takes the trivial path (Fig. 6); the full planner's direct curve is
+// the same 40 m straight, found before any search.
 TEST(Planner, Fig11ForwardInTheOpenIsTrivial) {
-  const Planner p(prepare(openField(100, 60)));
+  const auto map = prepare(openField(100, 60));
   const Pose2 s{20, 30, 0}, g{60, 30, 0};
-  const PlanResult r = p.plan(s, g);
-  expectValidPlan(r, p, s, g);
+  const Planner paper(map, {}, paperOnly());
+  const PlanResult r = paper.plan(s, g);
+  expectValidPlan(r, paper, s, g);
   EXPECT_TRUE(r.stats.trivial);
   EXPECT_EQ(r.stats.expansions, 0u);
   EXPECT_EQ(r.stats.repairs, 0);
   EXPECT_NEAR(r.stats.length_m, 40.0, 1e-6);
+  const Planner full(map);
+  const PlanResult c = full.plan(s, g);
+  expectValidPlan(c, full, s, g);
+  EXPECT_EQ(c.strategy, PlanStrategy::AnalyticShot) << c.message;
+  EXPECT_EQ(c.stats.expansions, 0u);
+  EXPECT_NEAR(c.stats.length_m, 40.0, 1e-6);
 }
 
 TEST(Planner, Fig12aAroundAnObstacleForwardOnly) {
@@ -167,7 +176,7 @@ TEST(Planner, StartInsideGrownObstaclesButFootprintClear) {
   EXPECT_EQ(planLattice(p.map(), p.config(), s, g).status, PlanStatus::StartOccupied);
   const PlanResult r = p.plan(s, g);
   expectValidPlan(r, p, s, g);
-  EXPECT_NE(r.message.find("start_occupied"), std::string::npos) << r.message;
+  EXPECT_EQ(r.strategy, PlanStrategy::AnalyticShot) << r.message;
   EXPECT_EQ(Planner(p.mapPtr(), wide, paperOnly()).plan(s, g).status, PlanStatus::StartOccupied);
 }
 
@@ -399,12 +408,58 @@ void expectOnlyWith(const std::shared_ptr<const PlanningMap>& map, const Pose2& 
 
 }  // namespace
 
+// A block between the ends stops every short direct curve: on a map coarse against the machine
+// (Thor at 1 m) the lattice is the first search, and the plan is its.
 TEST(Strategies, LatticeFirst) {
-  const Planner p(prepare(openField(100, 60)));
-  const Pose2 s{20.0, 20.0, 0.0}, g{70.0, 40.0, kPi / 2};
+  GridMap m = openField(100, 60);
+  fillRect(m, 40, 10, 50, 50);
+  const Planner p(prepare(std::move(m)));
+  const Pose2 s{20.0, 30.0, 0.0}, g{75.0, 30.0, 0.0};
   const PlanResult r = p.plan(s, g);
   expectValidPlan(r, p, s, g);
-  EXPECT_EQ(r.strategy, PlanStrategy::LatticeCurves);
+  EXPECT_EQ(r.strategy, PlanStrategy::LatticeCurves) << r.message;
+  ASSERT_EQ(r.attempts.size(), 2u);
+  EXPECT_EQ(r.attempts[0].strategy, PlanStrategy::AnalyticShot);
+  EXPECT_NE(r.attempts[0].status, PlanStatus::Ok);
+  EXPECT_EQ(r.attempts[1].strategy, PlanStrategy::Lattice);
+}
+
+// The cheapest complete proof first: a query one curve solves gets it before any search (no
+// lattice, no expansions), within the direct curve's share of the deadline.
+TEST(Strategies, TheDirectCurveComesBeforeAnySearch) {
+  const Planner p(prepare(openField(100, 60)));
+  const Pose2 s{20.0, 20.0, 0.0}, g{70.0, 24.0, 0.0};
+  const PlanResult r = p.plan(s, g);
+  expectValidPlan(r, p, s, g);
+  EXPECT_EQ(r.strategy, PlanStrategy::AnalyticShot) << r.message;
+  EXPECT_TRUE(r.stats.analytic_shot);
+  EXPECT_EQ(r.stats.expansions, 0u);
+  ASSERT_EQ(r.attempts.size(), 1u);
+  EXPECT_EQ(r.attempts[0].strategy, PlanStrategy::AnalyticShot);
+  EXPECT_LE(r.attempts[0].share_ms, 0.05 * 1e3 * p.config().time_budget_s);
+  // The lattice's own plan is no shorter than the direct curve by more than its slack.
+  const PlanResult lat = Planner(p.mapPtr(), only({StrategyKind::Lattice})).plan(s, g);
+  ASSERT_TRUE(lat) << lat.message;
+  EXPECT_LE(r.stats.path_cost, lat.stats.path_cost + p.map().blockLength() + 1e-9);
+  // Without the analytic shot among the allowed strategies no direct curve is tried.
+  const PlanResult none = Planner(p.mapPtr(), only({StrategyKind::Lattice})).plan(s, g);
+  ASSERT_FALSE(none.attempts.empty());
+  EXPECT_EQ(none.attempts[0].strategy, PlanStrategy::Lattice);
+}
+
+// A direct curve that would have to loop round what blocks the short ones is no sensible
+// answer: a wall across the way leaves only long curves, and the searches plan round it.
+TEST(Strategies, ABlockedDirectCurveLeavesItToTheSearches) {
+  GridMap m = openField(120, 80);
+  fillRect(m, 55, 1, 60, 65);  // a wall with a gap at the top
+  const Planner p(prepare(std::move(m)));
+  const Pose2 s{30.0, 20.0, 0.0}, g{90.0, 20.0, 0.0};
+  const PlanResult r = p.plan(s, g);
+  expectValidPlan(r, p, s, g);
+  EXPECT_NE(r.strategy, PlanStrategy::AnalyticShot) << r.message;
+  ASSERT_GE(r.attempts.size(), 2u);
+  EXPECT_EQ(r.attempts[0].strategy, PlanStrategy::AnalyticShot);
+  EXPECT_NE(r.attempts[0].status, PlanStatus::Ok);
 }
 
 // A wall with an 8 m gap: the grown gap is narrower than one 4 m block wherever it lies, so the
@@ -459,6 +514,36 @@ TEST(Strategies, RotatedHeadingArrivesAlongTheCorridor) {
   fillRect(m, 0, 24, 100, 34);  // y 24..33
   expectOnlyWith(prepare(std::move(m)), {15.0, 17.0, 0.0}, {60.0, 17.0, kPi / 2},
                  StrategyKind::RotatedHeading, PlanStrategy::RotatedHeading);
+}
+
+// The first search from the query's findings: the same site at 1 m and at 0.25 m with a target
+// 0.45 m beside a wall and the direct curve blocked. At 1 m (4-cell blocks) the lattice searches
+// first; at 0.25 m (16-cell blocks, a map fine against the machine) the tight target puts the
+// hybrid search first. Both plan.
+TEST(Strategies, AFineMapWithATightEndSearchesWithTheHybridSearchFirst) {
+  for (const double res : {1.0, 0.25}) {
+    GridMap m(static_cast<int>(100 / res), static_cast<int>(60 / res), res);
+    const auto wall = [&](double x0, double y0, double x1, double y1) {
+      for (int j = 0; j < m.height(); ++j)
+        for (int i = 0; i < m.width(); ++i) {
+          const Vec2 c = m.cellCenter(i, j);
+          if (c.x() >= x0 && c.x() < x1 && c.y() >= y0 && c.y() < y1) m.set(i, j, true);
+        }
+    };
+    wall(0, 0, 100, 1), wall(0, 59, 100, 60), wall(0, 0, 1, 60), wall(99, 0, 100, 60);
+    wall(45, 0, 48, 40);  // the direct curves cross it
+    const VehicleParams v;
+    const Pose2 s{20.0, 20.0, 0.0}, g{75.0, 10.0, 0.0};
+    wall(60, 0, 95, 10.0 - 0.5 * v.width - v.safety_margin_m - 0.45);  // beside the target
+    const Planner p(std::make_shared<const PlanningMap>(std::move(m), v));
+    const PlanResult r = p.plan(s, g);
+    expectValidPlan(r, p, s, g);
+    ASSERT_GE(r.attempts.size(), 2u) << res << ": " << r.message;
+    EXPECT_NE(r.attempts[0].status, PlanStatus::Ok) << res;
+    EXPECT_EQ(r.attempts[1].strategy,
+              res < 0.5 ? PlanStrategy::HybridSearch : PlanStrategy::Lattice)
+        << res << ": " << r.message;
+  }
 }
 
 TEST(Strategies, NamesRoundTrip) {
