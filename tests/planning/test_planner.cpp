@@ -442,9 +442,8 @@ TEST(Strategies, TheDirectCurveComesBeforeAnySearch) {
   ASSERT_TRUE(lat) << lat.message;
   EXPECT_LE(r.stats.path_cost, lat.stats.path_cost + p.map().blockLength() + 1e-9);
   // Without the analytic shot among the allowed strategies no direct curve is tried.
-  const PlanResult none = Planner(p.mapPtr(), only({StrategyKind::Lattice})).plan(s, g);
-  ASSERT_FALSE(none.attempts.empty());
-  EXPECT_EQ(none.attempts[0].strategy, PlanStrategy::Lattice);
+  ASSERT_FALSE(lat.attempts.empty());
+  EXPECT_EQ(lat.attempts[0].strategy, PlanStrategy::Lattice);
 }
 
 // A direct curve that would have to loop round what blocks the short ones is no sensible
