@@ -585,20 +585,23 @@ bool Navigator::tryPlan(const Pose2& pose, double t, ReplanCause cause) {
     nextCrossings(-1);
     return false;
   }
+  follow(last_plan_);
+  // (After the plan is taken: a crossing chosen again for it plans through that one.)
+  if (!lanes_.empty()) checkExposure(t);
+  no_path_since_ = -1.0;
+  return true;
+}
+
+void Navigator::follow(const PlanResult& plan) {
   if (follower_) {
     corrections_ += follower_->corrections();
     uncertain_wait_s_ += follower_->uncertainWaitTime();
   }
-  follower_ =
-      std::make_unique<PathFollower>(last_plan_.trajectory, vehicle_, controller_, site_checker_);
+  follower_ = std::make_unique<PathFollower>(plan.trajectory, vehicle_, controller_, site_checker_);
   guard_.setPlan(follower_->trajectory(), follower_->speedProfile(), site_checker_.get());
-  plans_.push_back(last_plan_.trajectory);
-  if (!lanes_.empty()) checkExposure(t);
-  no_path_since_ = -1.0;
-  remaining_ =
-      last_plan_.trajectory.empty() ? 0.0 : last_plan_.trajectory.segments().front().curve.length();
+  plans_.push_back(plan.trajectory);
+  remaining_ = plan.trajectory.empty() ? 0.0 : plan.trajectory.segments().front().curve.length();
   state_ = NavState::Driving;
-  return true;
 }
 
 Command Navigator::brake() const {

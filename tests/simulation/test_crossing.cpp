@@ -179,3 +179,22 @@ TEST(HeldFixes, TheSimpleLocalizerInAnOutageNeverTakesTheMachineIntoALane) {
   EXPECT_EQ(ran, 4);
   EXPECT_GE(touched_blind, 1) << "no run needs the rule: the test no longer tests it";
 }
+
+TEST(CrossingChoice, ACrossingChosenAgainForTheSlowerPlanIsPlannedThrough) {
+  // A fast truck's published plan (tuning yard 80011): the plan through the first crossing
+  // needs longer than the gaps were chosen for, so the crossing is chosen again at once. That
+  // choice must be planned through (it once was not: the plan made before it was driven and the
+  // machine waited 600 s for a gap that never came).
+  const LiveScenario s = generateCrossingScenario(CrossingFamily::Fast, 80011);
+  ASSERT_TRUE(s.path_exists);
+  const NavigationProblem p = problemOf(s, true);
+  SimulationConfig c;
+  c.max_time = 900.0;
+  c.seed = 80011;
+  const SimResult r = simulateNavigation(p, c);
+  EXPECT_EQ(r.status, SimStatus::Reached) << r.message;
+  int chosen_again = 0;
+  for (const ReplanRecord& rec : r.replan_records)
+    chosen_again += rec.cause == ReplanCause::Crossing && rec.t < 1.0 && rec.ok;
+  EXPECT_GE(chosen_again, 2);  // the lane's first choice, and the one for the slower plan
+}

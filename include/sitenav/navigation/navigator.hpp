@@ -262,6 +262,8 @@ class Navigator {
   /// The guard's look: drive on or hold; opens and closes yield records.
   void lookAtMovers(const NavigatorInput& in);
   bool tryPlan(const Pose2& pose, double t, ReplanCause cause);
+  /// The machine follows `plan` from now on (the guard looks at it).
+  void follow(const PlanResult& plan);
   Command brake() const;
   /// Yielding (the follower not stepped): the progress along the segment from the estimate.
   void trackWhileYielding(const Estimate& estimate);
