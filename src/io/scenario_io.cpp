@@ -352,6 +352,7 @@ void readScenarioSettings(const Fields& top, const std::string& source, const st
         {"choose_crossings", &NavigatorConfig::choose_crossings},
         {"crossing_room_m", &NavigatorConfig::crossing_room_m, 0.0, 100.0},
         {"known_plan_wait_s", &NavigatorConfig::known_plan_wait_s, 0.0, 86400.0},
+        {"retreat_max_m", &NavigatorConfig::retreat_max_m, 0.0, 1000.0},
         {"dead_reckon_held_fix", &NavigatorConfig::dead_reckon_held_fix},
         {"dead_reckon_drift", &NavigatorConfig::dead_reckon_drift, 0.0, 1.0},
     };

@@ -4,6 +4,9 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
+
+#include "sitenav/trajectory/local_interpolation.hpp"
 
 namespace sitenav {
 
@@ -41,6 +44,10 @@ const char* toString(ReplanCause c) {
       return "retry";
     case ReplanCause::Reopened:
       return "reopened";
+    case ReplanCause::Retreat:
+      return "retreat";
+    case ReplanCause::Resume:
+      return "resume";
   }
   return "unknown";
 }
@@ -509,8 +516,10 @@ void Navigator::lookAtMovers(const NavigatorInput& in) {
   if (!guard_.samples(follower_->trajectory()))
     guard_.setPlan(follower_->trajectory(), follower_->speedProfile(), site_checker_.get());
   const MachineOnPlan machine = machineOnPlan(in);
-  const bool holding = state_ == NavState::Yielding;
+  // (Standing at the start of the plan after a retreat is holding too.)
+  const bool holding = state_ == NavState::Yielding || resumed_;
   decision_ = guard_.decide(in.t, machine, holding);
+  if (decision_.drives()) resumed_ = false;
   const bool standing = std::abs(in.measured_speed) < std::max(controller_.standstill_speed, 0.02);
   if (!decision_.drives()) {
     if (!holding) {
@@ -585,23 +594,107 @@ bool Navigator::tryPlan(const Pose2& pose, double t, ReplanCause cause) {
     nextCrossings(-1);
     return false;
   }
-  follow(last_plan_);
+  follow(last_plan_.trajectory);
   // (After the plan is taken: a crossing chosen again for it plans through that one.)
   if (!lanes_.empty()) checkExposure(t);
   no_path_since_ = -1.0;
   return true;
 }
 
-void Navigator::follow(const PlanResult& plan) {
+void Navigator::follow(const Trajectory& trajectory) {
   if (follower_) {
     corrections_ += follower_->corrections();
     uncertain_wait_s_ += follower_->uncertainWaitTime();
   }
-  follower_ = std::make_unique<PathFollower>(plan.trajectory, vehicle_, controller_, site_checker_);
+  follower_ = std::make_unique<PathFollower>(trajectory, vehicle_, controller_, site_checker_);
   guard_.setPlan(follower_->trajectory(), follower_->speedProfile(), site_checker_.get());
-  plans_.push_back(plan.trajectory);
-  remaining_ = plan.trajectory.empty() ? 0.0 : plan.trajectory.segments().front().curve.length();
+  plans_.push_back(trajectory);
+  remaining_ = trajectory.empty() ? 0.0 : trajectory.segments().front().curve.length();
   state_ = NavState::Driving;
+}
+
+void Navigator::recordDriven(const Command& c) {
+  // The plan's pose where the follower is (the estimate may jump; the plan was verified).
+  constexpr double kStep = 0.5;  // [m]
+  if (retreating_ || !follower_ || follower_->trajectory().empty()) return;
+  const auto& seg = follower_->trajectory().segments()[static_cast<std::size_t>(c.segment)];
+  const Pose2 pose = seg.poseAt(seg.curve.length() - c.remaining);
+  if (!driven_.empty() && (pose.position() - driven_.back().pose.position()).norm() < kStep &&
+      driven_.back().gear == seg.direction)
+    return;
+  driven_.push_back(DrivenPose{pose, seg.direction});
+  // Past where the last retreat began (its length and a little more along the way): the hold it
+  // interrupted is over.
+  if (retreat_yield_since_ && (resumed_m_ += kStep) > retreat_m_ + 2.0)
+    retreat_yield_since_.reset();
+  const auto keep = static_cast<std::size_t>(config_.retreat_max_m / kStep) + 4;
+  if (driven_.size() > 2 * keep)
+    driven_.erase(driven_.begin(), driven_.end() - static_cast<std::ptrdiff_t>(keep));
+}
+
+double Navigator::standingNeed() const {
+  return guard_.config().margin_m + guard_.config().resume_margin_m +
+         controller_.uncertainty_k * estimate_.footprintSigma(vehicle_.footprintRadius());
+}
+
+std::optional<Trajectory> Navigator::wayBack(std::size_t to) const {
+  // One segment in the other gear through the plan's poses from the machine back to `to`
+  // (about 2 m apart), verified on the site as known now.
+  constexpr double kSpacing = 2.0;  // [m]
+  PathSegment back{opposite(driven_.back().gear), {driven_.back().pose}};
+  for (std::size_t i = driven_.size() - 1; i-- > to;) {
+    const bool last = i == to;
+    if (last || (driven_[i].pose.position() - back.waypoints.back().position()).norm() >= kSpacing)
+      back.waypoints.push_back(driven_[i].pose);
+  }
+  try {
+    Trajectory way({interpolateSegment(back)});
+    if (route_->ordinary().verify(way).clearanceOk()) return way;
+  } catch (const std::invalid_argument&) {
+  }
+  return std::nullopt;
+}
+
+bool Navigator::retreat(double t) {
+  // Back the way driven, in the other gear, as far as the machine drove in this one: the first
+  // pose (from the machine on) a stop at is outside every corridor with the margins of a resumed
+  // drive and a spare; the guard looks at the way back as at any plan.
+  constexpr int kTries = 3;
+  constexpr double kSpare = 1.0;  // [m] beyond the margins: a corridor that grows a little
+  if (driven_.size() < 2) return false;
+  const double need = standingNeed() + kSpare;
+  const Gear gear = driven_.back().gear;
+  // Never into another corridor on the way: the room may only grow (less a little noise).
+  const double here = guard_.standingRoom(driven_.back().pose, t);
+  double back = 0.0;
+  int tries = 0;
+  for (std::size_t i = driven_.size() - 1; i-- > 0 && tries < kTries;) {
+    back += (driven_[i + 1].pose.position() - driven_[i].pose.position()).norm();
+    if (back > config_.retreat_max_m || driven_[i].gear != gear) break;
+    const double room = guard_.standingRoom(driven_[i].pose, t);
+    if (room < here - 0.1) break;
+    if (!(room > need)) continue;
+    ++tries;
+    const auto t0 = Clock::now();
+    const std::optional<Trajectory> way = wayBack(i);
+    ReplanRecord rec;
+    rec.t = t;
+    rec.cause = ReplanCause::Retreat;
+    rec.planning_time_ms = msSince(t0);
+    rec.ok = way.has_value();
+    replans_.push_back(rec);
+    if (!way) continue;
+    follow(*way);
+    driven_.resize(i + 1);  // the way back is driven again: what lies behind it is behind
+    retreat_m_ = back;
+    resumed_m_ = 0.0;
+    if (!retreat_yield_since_) retreat_yield_since_ = yield_since_;
+    retreating_ = true;
+    mover_check_t_ = -1e9;  // the guard looks at the retreat at once
+    decision_ = GuardDecision{};
+    return true;
+  }
+  return false;
 }
 
 Command Navigator::brake() const {
@@ -640,7 +733,20 @@ bool Navigator::yieldToMovers(const NavigatorInput& in, double dt) {
     state_ = NavState::Driving;
     return false;
   }
-  if (state_ != NavState::Yielding) yield_since_ = in.t;
+  // Held where a mover's corridor came to reach (no hold is left here, for a second): back off
+  // (planned standing; the measured speed of a machine that stands is noisy).
+  const bool standing = std::abs(in.measured_speed) < std::max(controller_.standstill_speed, 0.02);
+  // (A mover with a published plan: its corridor is known from the start, the hold chosen for it.)
+  const bool cornered = decision_.action == GuardAction::Hold && !decision_.can_hold &&
+                        !guard_.planFollowed(decision_.mover) &&
+                        !(guard_.standingRoom(estimate_.pose, in.t) > guard_.config().margin_m);
+  if (!cornered) cornered_since_.reset();
+  if (cornered && !cornered_since_) cornered_since_ = in.t;
+  constexpr double kCornered = 1.0;  // [s]
+  if (cornered && standing && !retreating_ && config_.retreat_max_m > 0.0 &&
+      in.t - *cornered_since_ >= kCornered && retreat(in.t))
+    return true;
+  if (state_ != NavState::Yielding) yield_since_ = retreat_yield_since_.value_or(in.t);
   state_ = NavState::Yielding;
   wait_s_ += dt;
   // A mover that stands in the way is taken into the map and planned around; one that leaves no
@@ -688,10 +794,18 @@ Command Navigator::driveStep(const NavigatorInput& in) {
   }
   Command c = follower_->step(estimate_, in.measured_speed, in.dt);
   remaining_ = c.remaining;
+  recordDriven(c);
   last_steering_ = c.steering;
   last_gear_ = c.gear;
-  if (isFinal(c.status))
+  if (isFinal(c.status) && retreating_) {
+    // Backed off: the plan to the goal again, from where the machine stands.
+    retreating_ = false;
+    state_ = NavState::Planning;
+    plan_cause_ = ReplanCause::Resume;
+    resumed_ = true;
+  } else if (isFinal(c.status)) {
     state_ = c.status == FollowerStatus::Reached ? NavState::Reached : NavState::Stopped;
+  }
   return c;
 }
 

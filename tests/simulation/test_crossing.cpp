@@ -198,3 +198,31 @@ TEST(CrossingChoice, ACrossingChosenAgainForTheSlowerPlanIsPlannedThrough) {
     chosen_again += rec.cause == ReplanCause::Crossing && rec.t < 1.0 && rec.ok;
   EXPECT_GE(chosen_again, 2);  // the lane's first choice, and the one for the slower plan
 }
+
+TEST(Retreat, AHoldThatATurnedTrucksLineCameToCoverIsLeftBackwards) {
+  // Held-out corner yard 95036, the truck's plan unknown: the machine holds before the truck's
+  // first leg, close to its corner. The truck turns onto the second leg, whose line runs through
+  // the hold; it drives out and back. Waiting there, the machine at last drove off into the first
+  // leg as the truck turned onto it (a contact at 84 s). Now it backs off the way it came.
+  const LiveScenario s = generateCrossingScenario(CrossingFamily::Corner, 95036);
+  ASSERT_TRUE(s.path_exists);
+  const NavigationProblem p = problemOf(s, false);
+  SimulationConfig c;
+  c.max_time = 600.0;
+  c.seed = 95036;
+  const SimResult r = simulateNavigation(p, c);
+  EXPECT_FALSE(r.collision.has_value()) << r.message;
+  EXPECT_EQ(r.mover_contacts, 0);
+  EXPECT_GT(closestOverTrace(r, p), 0.0);
+  int retreats = 0;
+  for (const ReplanRecord& rec : r.replan_records)
+    retreats += rec.cause == ReplanCause::Retreat && rec.ok;
+  EXPECT_GE(retreats, 1);
+  EXPECT_TRUE(r.status == SimStatus::Reached || r.status == SimStatus::Blocked) << r.message;
+
+  // With no retreat allowed, the old behaviour: the contact (the scenario still shows it).
+  NavigationProblem no_retreat = p;
+  no_retreat.navigator.retreat_max_m = 0.0;
+  const SimResult old = simulateNavigation(no_retreat, c);
+  EXPECT_TRUE(old.collision.has_value()) << old.message;
+}

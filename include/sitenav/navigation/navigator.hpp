@@ -46,8 +46,11 @@ enum class ReplanCause {
   Crossing,     ///< a lane's crossing was chosen or given up
   Retry,        ///< no path before: tried again after replan_retry_s
   Reopened,     ///< a box went while there was no path
+  Retreat,      ///< standing where a mover's corridor came to reach: back off the way it came
+  Resume,       ///< after a retreat: the plan to the goal again
 };
-/// "initial" | "blocked" | "parked_mover" | "crossing" | "retry" | "reopened".
+/// "initial" | "blocked" | "parked_mover" | "crossing" | "retry" | "reopened" | "retreat" |
+/// "resume".
 const char* toString(ReplanCause c);
 
 /// Defaults in this one place (docs/NAVIGATION.md, "Parameters").
@@ -113,6 +116,10 @@ struct NavigatorConfig {
   /// taken into the map as obstacles (their rectangle grown by up to mover_margin_m) and planned
   /// around until they move again. 0: never (a parked mover blocks after blocked_after_s).
   double parked_mover_after_s = 10.0;
+  /// [m] holding where a mover's corridor came to reach the machine (an unknown mover turned:
+  /// its line now runs through the hold), the machine backs off along the way it drove, at most
+  /// this far, to the first pose where it may stand (docs/NAVIGATION.md, "Backing off"). 0: never.
+  double retreat_max_m = 30.0;
 };
 
 /// A change of the site since the last cycle: a box that appeared (`add`) or went.
@@ -263,7 +270,16 @@ class Navigator {
   void lookAtMovers(const NavigatorInput& in);
   bool tryPlan(const Pose2& pose, double t, ReplanCause cause);
   /// The machine follows `plan` from now on (the guard looks at it).
-  void follow(const PlanResult& plan);
+  void follow(const Trajectory& trajectory);
+  /// Standing where a mover's corridor reaches: a plan back along the way driven to the first
+  /// pose where it may stand (retreat_max_m); true when the machine follows one now.
+  bool retreat(double t);
+  /// The way driven (driven_): the plan's pose where the follower is, every 0.5 m.
+  void recordDriven(const Command& c);
+  /// The way back from the machine to driven_[to], verified; none when it does not fit.
+  std::optional<Trajectory> wayBack(std::size_t to) const;
+  /// Where the machine may stand for the guard now: its margins with the estimate's uncertainty.
+  double standingNeed() const;
   Command brake() const;
   /// Yielding (the follower not stepped): the progress along the segment from the estimate.
   void trackWhileYielding(const Estimate& estimate);
@@ -315,8 +331,22 @@ class Navigator {
   double no_path_since_ = -1.0, next_retry_ = 0.0;
   bool reopened_ = false;  ///< a box went since the last failed plan: retry now
   double wait_s_ = 0.0;
-  double yield_since_ = 0.0;     ///< [s] start of the current yield
-  double mover_check_t_ = -1e9;  ///< [s] the last mover look
+  double yield_since_ = 0.0;  ///< [s] start of the current yield
+  /// [s] the start of the yield a retreat interrupted: the hold after it goes on counting
+  std::optional<double> retreat_yield_since_;
+  double retreat_m_ = 0.0;  ///< [m] the last retreat's length along the way driven
+  double resumed_m_ = 0.0;  ///< [m] driven since it ended
+  bool retreating_ = false;
+  bool resumed_ = false;  ///< planned after a retreat: the guard looks as at a hold until it drives
+  std::optional<double>
+      cornered_since_;  ///< [s] standing where no hold is left, since   ///< the plan followed is a
+                        ///< retreat (its end: plan to the goal)
+  struct DrivenPose {
+    Pose2 pose;
+    Gear gear = Gear::Forward;
+  };
+  std::vector<DrivenPose> driven_;  ///< the way driven (retreat_max_m of it), the last now
+  double mover_check_t_ = -1e9;     ///< [s] the last mover look
   MoverGuard guard_;
   GuardDecision decision_;  ///< the guard's last look
   std::vector<YieldRecord> yields_;
