@@ -180,6 +180,26 @@ TEST(HeldFixes, TheSimpleLocalizerInAnOutageNeverTakesTheMachineIntoALane) {
   EXPECT_GE(touched_blind, 1) << "no run needs the rule: the test no longer tests it";
 }
 
+namespace {
+
+/// One generated crossing yard, run (the localization exact, the simulation seeded by the seed).
+SimResult runYard(const NavigationProblem& p, std::uint64_t seed, double max_time = 900.0) {
+  SimulationConfig c;
+  c.max_time = max_time;
+  c.seed = seed;
+  return simulateNavigation(p, c);
+}
+
+/// How many of the run's plans after the first were made for `cause` (and before `before`).
+int plansFor(const SimResult& r, ReplanCause cause, double before = 1e300) {
+  int n = 0;
+  for (const ReplanRecord& rec : r.replan_records)
+    n += rec.cause == cause && rec.t < before && rec.ok;
+  return n;
+}
+
+}  // namespace
+
 TEST(CrossingChoice, ACrossingChosenAgainForTheSlowerPlanIsPlannedThrough) {
   // A fast truck's published plan (tuning yard 80011): the plan through the first crossing
   // needs longer than the gaps were chosen for, so the crossing is chosen again at once. That
@@ -187,16 +207,10 @@ TEST(CrossingChoice, ACrossingChosenAgainForTheSlowerPlanIsPlannedThrough) {
   // machine waited 600 s for a gap that never came).
   const LiveScenario s = generateCrossingScenario(CrossingFamily::Fast, 80011);
   ASSERT_TRUE(s.path_exists);
-  const NavigationProblem p = problemOf(s, true);
-  SimulationConfig c;
-  c.max_time = 900.0;
-  c.seed = 80011;
-  const SimResult r = simulateNavigation(p, c);
+  const SimResult r = runYard(problemOf(s, true), 80011);
   EXPECT_EQ(r.status, SimStatus::Reached) << r.message;
-  int chosen_again = 0;
-  for (const ReplanRecord& rec : r.replan_records)
-    chosen_again += rec.cause == ReplanCause::Crossing && rec.t < 1.0 && rec.ok;
-  EXPECT_GE(chosen_again, 2);  // the lane's first choice, and the one for the slower plan
+  // the lane's first choice, and the one for the slower plan
+  EXPECT_GE(plansFor(r, ReplanCause::Crossing, 1.0), 2);
 }
 
 TEST(Retreat, AHoldThatATurnedTrucksLineCameToCoverIsLeftBackwards) {
@@ -207,22 +221,16 @@ TEST(Retreat, AHoldThatATurnedTrucksLineCameToCoverIsLeftBackwards) {
   const LiveScenario s = generateCrossingScenario(CrossingFamily::Corner, 95036);
   ASSERT_TRUE(s.path_exists);
   const NavigationProblem p = problemOf(s, false);
-  SimulationConfig c;
-  c.max_time = 600.0;
-  c.seed = 95036;
-  const SimResult r = simulateNavigation(p, c);
+  const SimResult r = runYard(p, 95036, 600.0);
   EXPECT_FALSE(r.collision.has_value()) << r.message;
   EXPECT_EQ(r.mover_contacts, 0);
   EXPECT_GT(closestOverTrace(r, p), 0.0);
-  int retreats = 0;
-  for (const ReplanRecord& rec : r.replan_records)
-    retreats += rec.cause == ReplanCause::Retreat && rec.ok;
-  EXPECT_GE(retreats, 1);
+  EXPECT_GE(plansFor(r, ReplanCause::Retreat), 1);
   EXPECT_TRUE(r.status == SimStatus::Reached || r.status == SimStatus::Blocked) << r.message;
 
   // With no retreat allowed, the old behaviour: the contact (the scenario still shows it).
   NavigationProblem no_retreat = p;
   no_retreat.navigator.retreat_max_m = 0.0;
-  const SimResult old = simulateNavigation(no_retreat, c);
+  const SimResult old = runYard(no_retreat, 95036, 600.0);
   EXPECT_TRUE(old.collision.has_value()) << old.message;
 }
