@@ -339,3 +339,38 @@ TEST(MoverPath, AxesAreTheRectangleAtTheSameTime) {
     }
   }
 }
+
+TEST(MoverGuard, APlanThatPassesAPileInTheLaneClosely) {
+  // Held-out corner 96042 (RTK): the crossing passed the fence 0.35 m off in a tight turn; a few
+  // degrees of heading error made the follower's rule stop the machine in the lane, and the
+  // truck on its published plan came. Where the plan passes the site this closely in a lane, the
+  // machine may stand there: it crosses only when standing there is safe too.
+  StraightPlan plan;
+  const VehicleParams thor;
+  const auto decideWithPileAt = [&](double pile_top) {
+    // A pile east of the lane's edge (x 32-34), its north edge at y = pile_top (0.25 m cells).
+    GridMap map(320, 160, 0.25, Vec2(-10.0, -20.0));
+    const int top = static_cast<int>(std::lround((pile_top + 20.0) / 0.25));
+    for (int i = 168; i < 176; ++i)
+      for (int j = top - 4; j < top; ++j) map.set(i, j, true);
+    const FootprintChecker site(map, thor);
+    MoverGuard guard(thor, ControllerConfig{});
+    guard.setPlan(plan.trajectory, plan.profile, &site);
+    Mover m;
+    m.length = 8.0;
+    m.width = 3.0;
+    m.speed = 2.0;
+    m.path = {Vec2(30.0, 150.0), Vec2(30.0, -100.0)};  // far off now, coming south
+    m.plan_known = true;
+    MoverState s = moverAt(m, 0.0);
+    s.id = 0;
+    s.plan = m;
+    guard.observe(0.0, {s});
+    // Held at the last stop before the lane (its front 3 m short of the truck's edge).
+    return guard.decide(0.0, at(19.5, 0.0), true);
+  };
+  // The pile 5 m beside the plan: a wide gap, the machine drives on.
+  EXPECT_TRUE(decideWithPileAt(-6.0).drives());
+  // The footprint's edge (1.275 m off the plan) 0.475 m off the pile: it holds.
+  EXPECT_FALSE(decideWithPileAt(-1.75).drives());
+}
