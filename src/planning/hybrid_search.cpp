@@ -85,7 +85,21 @@ class RouteField {
     solver.compute(mask_, mask_.index(gc.i / k_, gc.j / k_), dist_);
     if (k_ == 1 || !axle_->free[axle_->index(gc.i, gc.j)] || blocked(start.position())) return;
     fine_bound_ = static_cast<float>(kFineRadius / res);
-    solver.compute(*axle_, axle_->index(gc.i, gc.j), fine_dist_, fine_bound_);
+    // Only a window round the goal: a route shorter than the bound stays within it (an 8-connected
+    // route is no shorter than its Chebyshev extent), so every distance below the bound is the
+    // same as on the whole map, and every cell outside holds the bound as there.
+    const int r = static_cast<int>(std::ceil(fine_bound_)) + 2;
+    win_i0_ = std::max(0, gc.i - r);
+    win_j0_ = std::max(0, gc.j - r);
+    window_.width = std::min(map.width() - 1, gc.i + r) - win_i0_ + 1;
+    window_.height = std::min(map.height() - 1, gc.j + r) - win_j0_ + 1;
+    window_.stride = window_.width + 2;
+    window_.free.assign(static_cast<std::size_t>(window_.stride) * (window_.height + 2), 0);
+    for (int j = 0; j < window_.height; ++j)
+      std::copy_n(
+          axle_->free.begin() + static_cast<std::ptrdiff_t>(axle_->index(win_i0_, win_j0_ + j)),
+          window_.width, window_.free.begin() + static_cast<std::ptrdiff_t>(window_.index(0, j)));
+    solver.compute(window_, window_.index(gc.i - win_i0_, gc.j - win_j0_), fine_dist_, fine_bound_);
   }
   /// Route length [m] from the cell of p less two cells of slack (the exact axle positions lie
   /// anywhere in their cells); kInf where the 2-D route is blocked; 0 without information.
@@ -98,7 +112,10 @@ class RouteField {
     const double coarse = std::max(0.0, (static_cast<double>(d) - 2.0) * res_);
     if (fine_dist_.empty()) return coarse;
     // (Every cell farther than the bound holds it, blocked ones too: no infinity here.)
-    const float f = fine_dist_[axle_->index(c.i, c.j)];
+    const int wi = c.i - win_i0_, wj = c.j - win_j0_;
+    const float f = wi >= 0 && wj >= 0 && wi < window_.width && wj < window_.height
+                        ? fine_dist_[window_.index(wi, wj)]
+                        : fine_bound_;
     const double fine = std::max(0.0, (static_cast<double>(f) - 2.0) * map_->resolution());
     return f < fine_bound_ ? fine : std::max(fine, coarse);  // beyond the bound, both are bounds
   }
@@ -118,7 +135,9 @@ class RouteField {
   int k_ = 1;         // map cells per coarse cell and axis
   PaddedMask mask_;
   std::vector<float> dist_;
-  std::vector<float> fine_dist_;  // on the map's cells (k > 1), unreached cells at the bound
+  PaddedMask window_;             // the axle mask round the goal, kFineRadius and 2 cells
+  int win_i0_ = 0, win_j0_ = 0;   // the window's first cell on the map
+  std::vector<float> fine_dist_;  // on the window's cells (k > 1), unreached cells at the bound
   float fine_bound_ = 0.0f;       // [cells] that bound
 };
 
