@@ -595,6 +595,7 @@ bool Navigator::tryPlan(const Pose2& pose, double t, ReplanCause cause) {
     return false;
   }
   follow(last_plan_.trajectory);
+  retreating_ = false;  // a plan to the goal (a change or a crossing may come while backing off)
   // (After the plan is taken: a crossing chosen again for it plans through that one.)
   if (!lanes_.empty()) checkExposure(t);
   no_path_since_ = -1.0;
