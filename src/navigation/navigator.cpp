@@ -520,7 +520,7 @@ void Navigator::lookAtMovers(const NavigatorInput& in) {
   const bool holding = state_ == NavState::Yielding || resumed_;
   decision_ = guard_.decide(in.t, machine, holding);
   if (decision_.drives()) resumed_ = false;
-  const bool standing = std::abs(in.measured_speed) < std::max(controller_.standstill_speed, 0.02);
+  const bool standing = standsStill(in);
   if (!decision_.drives()) {
     if (!holding) {
       YieldRecord rec;
@@ -633,6 +633,10 @@ void Navigator::recordDriven(const Command& c) {
     driven_.erase(driven_.begin(), driven_.end() - static_cast<std::ptrdiff_t>(keep));
 }
 
+bool Navigator::standsStill(const NavigatorInput& in) const {
+  return std::abs(in.measured_speed) < std::max(controller_.standstill_speed, 0.02);
+}
+
 double Navigator::standingNeed() const {
   return guard_.config().margin_m + guard_.config().resume_margin_m +
          controller_.uncertainty_k * estimate_.footprintSigma(vehicle_.footprintRadius());
@@ -736,7 +740,7 @@ bool Navigator::yieldToMovers(const NavigatorInput& in, double dt) {
   }
   // Held where a mover's corridor came to reach (no hold is left here, for a second): back off
   // (planned standing; the measured speed of a machine that stands is noisy).
-  const bool standing = std::abs(in.measured_speed) < std::max(controller_.standstill_speed, 0.02);
+  const bool standing = standsStill(in);
   // (A mover with a published plan: its corridor is known from the start, the hold chosen for it.)
   const bool cornered = decision_.action == GuardAction::Hold && !decision_.can_hold &&
                         !guard_.planFollowed(decision_.mover) &&
@@ -846,7 +850,7 @@ NavigatorOutput Navigator::step(const NavigatorInput& in) {
   pose_ = estimate_.pose;
   applyChanges(in.changes);
   movers_ = unparkMovers(in.movers);
-  const bool standing = std::abs(in.measured_speed) < std::max(controller_.standstill_speed, 0.02);
+  const bool standing = standsStill(in);
   const double dt = std::max(0.0, in.dt);
   trackWhileYielding(estimate_);
   guard_.observe(in.t, in.movers);  // parked ones too: they may start at any moment

@@ -280,6 +280,8 @@ class Navigator {
   std::optional<Trajectory> wayBack(std::size_t to) const;
   /// Where the machine may stand for the guard now: its margins with the estimate's uncertainty.
   double standingNeed() const;
+  /// The machine stands (its measured speed below the follower's standstill speed).
+  bool standsStill(const NavigatorInput& in) const;
   Command brake() const;
   /// Yielding (the follower not stepped): the progress along the segment from the estimate.
   void trackWhileYielding(const Estimate& estimate);
@@ -334,13 +336,11 @@ class Navigator {
   double yield_since_ = 0.0;  ///< [s] start of the current yield
   /// [s] the start of the yield a retreat interrupted: the hold after it goes on counting
   std::optional<double> retreat_yield_since_;
-  double retreat_m_ = 0.0;  ///< [m] the last retreat's length along the way driven
-  double resumed_m_ = 0.0;  ///< [m] driven since it ended
-  bool retreating_ = false;
+  double retreat_m_ = 0.0;   ///< [m] the last retreat's length along the way driven
+  double resumed_m_ = 0.0;   ///< [m] driven since it ended
+  bool retreating_ = false;  ///< the plan followed is a retreat (its end: plan to the goal)
   bool resumed_ = false;  ///< planned after a retreat: the guard looks as at a hold until it drives
-  std::optional<double>
-      cornered_since_;  ///< [s] standing where no hold is left, since   ///< the plan followed is a
-                        ///< retreat (its end: plan to the goal)
+  std::optional<double> cornered_since_;  ///< [s] standing where no hold is left, since
   struct DrivenPose {
     Pose2 pose;
     Gear gear = Gear::Forward;
