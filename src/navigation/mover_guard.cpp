@@ -547,15 +547,20 @@ GuardDecision MoverGuard::chooseWhenDenied(double t, const MachineOnPlan& machin
   const GuardAction stop = standing ? GuardAction::Hold : GuardAction::EmergencyStop;
   d.action = leave && !standing ? GuardAction::EmergencyGo : stop;
   // (the drive on as far as the walk looked)
-  if (standing && leave && firstLikelyContact(here, t, false) < kInf &&
-      firstLikelyContact(drive_, t, false) == kInf)
-    d.action = GuardAction::EmergencyGo;
+  const bool go_off = standing && leave && firstLikelyContact(here, t, Likely::Velocity) < kInf &&
+                      firstLikelyContact(drive_, t, Likely::Velocity) == kInf;
   // The published plans over the whole horizon; driving on, the machine holds again where it
   // first may (not on into the next lane: the next look decides that).
   if (drive_.back().tau < config_.horizon_s) driveOn(machine, drive_, config_.horizon_s);
   escapeOn(drive_, t, plain, escape_);
-  const double go_hit = firstLikelyContact(escape_, t, true);
-  const double stay_hit = firstLikelyContact(stopping, t, true);
+  // Driving off must also avoid the movers' likely ways round the tracks they were seen to
+  // drive, on to where it may hold again: a truck heading for a corner of its track may turn
+  // round it onto the drive (held-out corner 97106, a 4 m car standing in the line of the
+  // truck's second leg drove off into the first as the truck turned onto it).
+  if (go_off && firstLikelyContact(escape_, t, Likely::VelocityOrTrack) == kInf)
+    d.action = GuardAction::EmergencyGo;
+  const double go_hit = firstLikelyContact(escape_, t, Likely::PublishedPlans);
+  const double stay_hit = firstLikelyContact(stopping, t, Likely::PublishedPlans);
   if (go_hit > stay_hit + kClearly) d.action = GuardAction::EmergencyGo;
   if (stay_hit > go_hit + kClearly) d.action = stop;
   return d;
@@ -580,7 +585,7 @@ void MoverGuard::escapeOn(const std::vector<Sample>& drive, double t, double mar
 }
 
 double MoverGuard::firstLikelyContact(const std::vector<Sample>& path, double t,
-                                      bool published_only) const {
+                                      Likely model) const {
   for (double tau = 0.0; tau <= config_.horizon_s + 1e-9; tau += config_.time_step_s) {
     const auto it = std::lower_bound(path.begin(), path.end(), tau,
                                      [](const Sample& x, double v) { return x.tau < v; });
@@ -590,13 +595,36 @@ double MoverGuard::firstLikelyContact(const std::vector<Sample>& path, double t,
         if (overlap(fp, planBox(tr, t, tau))) return tau;
         continue;
       }
-      if (published_only) continue;
+      if (model == Likely::PublishedPlans) continue;
+      const double dt = std::max(0.0, t + tau - tr.t_seen);
       OrientedBox moved = tr.last.box;
-      moved.centre += tr.last.velocity * std::max(0.0, t + tau - tr.t_seen);
+      moved.centre += tr.last.velocity * dt;
       if (overlap(fp, BoxAxes(moved))) return tau;
+      if (model == Likely::VelocityOrTrack &&
+          meetsSeenTrack(fp, tr, tr.last.velocity.norm() * (dt + config_.time_margin_s)))
+        return tau;
     }
   }
   return kInf;
+}
+
+bool MoverGuard::meetsSeenTrack(const BoxAxes& fp, const Track& tr, double reach) const {
+  const Vec2 c = tr.last.box.centre;
+  for (const Track::Run& r : tr.runs) {
+    if (r.hi <= r.lo) continue;
+    // The run's stretch within `reach` of c: a chord of the disc round c.
+    const Vec2 a = r.origin + r.lo * r.dir;
+    const double along = (c - a).dot(r.dir);
+    const double across2 = (c - a).squaredNorm() - along * along;
+    if (across2 > reach * reach) continue;
+    const double half = std::sqrt(reach * reach - across2);
+    const double lo = std::max(0.0, along - half), hi = std::min(r.hi - r.lo, along + half);
+    if (hi < lo) continue;
+    const OrientedBox swept = sitenav::sweptAlong(a + lo * r.dir, a + hi * r.dir,
+                                                  tr.last.box.half_length, tr.last.box.half_width);
+    if (overlap(fp, BoxAxes(swept))) return true;
+  }
+  return false;
 }
 
 GuardDecision MoverGuard::decide(double t, const MachineOnPlan& machine, bool holding) const {

@@ -1,5 +1,6 @@
 // The navigation problem of a generated site for the simulation tests (test_navigation,
-// test_crossing): Thor with its margins, a planning budget that tests planning, not the deadline.
+// test_crossing): the machine (Thor unless told) with its margins, a planning budget that tests
+// planning, not the deadline.
 #pragma once
 
 #include <memory>
@@ -10,8 +11,10 @@
 namespace sitenav::testing_support {
 
 /// `known`: the site publishes every mover's plan.
-inline NavigationProblem problemOf(const LiveScenario& s, bool known) {
+inline NavigationProblem problemOf(const LiveScenario& s, bool known,
+                                   const VehicleParams& vehicle = {}) {
   NavigationProblem p;
+  p.vehicle = vehicle;
   p.map = std::make_shared<const GridMap>(s.map);
   p.start = s.start;
   p.goal = s.goal;

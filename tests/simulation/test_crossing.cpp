@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "live_problem.hpp"
+#include "sitenav/io/config_io.hpp"
 #include "sitenav/navigation/crossing_scenarios.hpp"
 #include "sitenav/simulation/navigation_sim.hpp"
 
@@ -228,9 +229,35 @@ TEST(Retreat, AHoldThatATurnedTrucksLineCameToCoverIsLeftBackwards) {
   EXPECT_GE(plansFor(r, ReplanCause::Retreat), 1);
   EXPECT_TRUE(r.status == SimStatus::Reached || r.status == SimStatus::Blocked) << r.message;
 
-  // With no retreat allowed, the old behaviour: the contact (the scenario still shows it).
+  // With no retreat allowed the machine stays where the truck's line came to cover it: it once
+  // drove off from there into the first leg (a contact at 84 s), which the emergency choice now
+  // refuses too (the truck may come round the corner of its track, EmergencyChoice below); it
+  // still stands nearer the truck than the machine that backed off.
   NavigationProblem no_retreat = p;
   no_retreat.navigator.retreat_max_m = 0.0;
   const SimResult old = runYard(no_retreat, 95036, 600.0);
-  EXPECT_TRUE(old.collision.has_value()) << old.message;
+  EXPECT_EQ(plansFor(old, ReplanCause::Retreat), 0);
+  EXPECT_FALSE(old.collision.has_value()) << old.message;
+  EXPECT_LT(closestOverTrace(old, no_retreat) + 1.0, closestOverTrace(r, p));
+}
+
+TEST(EmergencyChoice, DrivingOffAvoidsTheWayRoundATrucksCorner) {
+  // Held-out corner yard 97106, a 4 m car at 0.25 m, the truck's plan unknown: the car's route
+  // runs in the line of the truck's second leg. Standing at its hold before the first leg while
+  // the truck came back along the second towards the corner, on at its velocity the truck would
+  // have met the car, driving off would not: the car drove off into the first leg as the truck
+  // turned round the corner onto it (a contact at 154 s). Driving off must avoid the track the
+  // truck was seen to drive as well; the car waits and ends `blocked`, never a contact.
+  CrossingSiteOptions options;
+  options.vehicle = loadVehicleFile(std::string(SITENAV_SOURCE_DIR) + "/vehicles/tpcap_car.yaml");
+  options.resolution_m = 0.25;
+  const LiveScenario s = generateCrossingScenario(CrossingFamily::Corner, 97106, options);
+  ASSERT_TRUE(s.path_exists);
+  const NavigationProblem p = problemOf(s, false, options.vehicle);
+  const SimResult r = runYard(p, 97106, 400.0);
+  EXPECT_FALSE(r.collision.has_value()) << r.message;
+  EXPECT_EQ(r.mover_contacts, 0);
+  EXPECT_GT(closestOverTrace(r, p), 0.0);
+  EXPECT_TRUE(r.status == SimStatus::Reached || r.status == SimStatus::Blocked) << r.message;
+  ASSERT_FALSE(r.yield_records.empty());  // it held for the truck: the case the rule is for
 }

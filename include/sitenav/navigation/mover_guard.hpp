@@ -241,11 +241,21 @@ class MoverGuard {
   /// [s] the first time the machine along `path` (then standing at its end) is unsafe;
   /// infinity when not within the horizon.
   double firstUnsafe(const std::vector<Sample>& path, double t, double margin) const;
+  /// What a mover is likely to do, for the emergency choice.
+  enum class Likely {
+    PublishedPlans,  ///< only the movers on their published plans, on them
+    Velocity,        ///< those, and the others on at their present velocities
+    /// those, and the others also anywhere on the track they were seen to drive that they reach
+    /// at their speed (a truck that shuttles drives its track back, round its corners)
+    VelocityOrTrack,
+  };
   /// [s] the first time the machine along `path` (then standing at its end) overlaps a mover as
-  /// it is likely to move (its published plan, else on at its present velocity); infinity when
-  /// not within the horizon: what makes a contact certain for the emergency choice.
-  /// `published_only`: only the movers on their published plans.
-  double firstLikelyContact(const std::vector<Sample>& path, double t, bool published_only) const;
+  /// it is likely to move (`model`); infinity when not within the horizon: what makes a contact
+  /// certain for the emergency choice.
+  double firstLikelyContact(const std::vector<Sample>& path, double t, Likely model) const;
+  /// The footprint meets the part of the unknown mover's seen track within `reach` of where it
+  /// was seen (straight-line distance, a lower bound of the distance along the track).
+  bool meetsSeenTrack(const BoxAxes& fp, const Track& tr, double reach) const;
   /// Driving on as a machine does that holds again as soon as it may: `drive` up to the first
   /// sample from which braking ends standable (with `margin`), then that braking; all of `drive`
   /// when there is none.
