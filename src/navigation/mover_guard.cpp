@@ -212,8 +212,45 @@ void MoverGuard::observe(double t, const std::vector<MoverState>& movers) {
         if (r.hi > r.lo)
           tr.run_boxes.emplace_back(
               sweptAlong(r.origin + r.lo * r.dir, r.origin + r.hi * r.dir, wide));
+      updateArea(tr);
     }
   }
+}
+
+void MoverGuard::updateArea(Track& tr) {
+  // Lines are the runs at least as long as the mover (and 8 m): shorter ones are where it turned
+  // from one line onto the next. Two runs lie on one line when their axes are within 10 degrees
+  // and the second's middle is within 1.5 m of the first's line (out and back is one line; a
+  // corner, two).
+  constexpr double kMinLine = 8.0;                  // [m]
+  constexpr double kSameAxis = 10.0 * kPi / 180.0;  // [rad]
+  constexpr double kSameLine = 1.5;                 // [m]
+  const OrientedBox& b = tr.last.box;
+  const double min_line = std::max(kMinLine, 2.0 * b.half_length);
+  std::vector<const Track::Run*> lines;
+  tr.roams = false;
+  for (const Track::Run& r : tr.runs) {
+    if (r.hi - r.lo < min_line) continue;
+    const Vec2 mid = r.origin + 0.5 * (r.lo + r.hi) * r.dir;
+    const bool known = std::any_of(lines.begin(), lines.end(), [&](const Track::Run* l) {
+      const Vec2 d = mid - l->origin;
+      return axisDifference(std::atan2(r.dir.y(), r.dir.x()), std::atan2(l->dir.y(), l->dir.x())) <
+                 kSameAxis &&
+             std::abs(l->dir.x() * d.y() - l->dir.y() * d.x()) < kSameLine;
+    });
+    if (known) continue;
+    lines.push_back(&r);
+    if (lines.size() > 2) tr.roams = true;
+  }
+  if (!tr.roams) return;
+  tr.area_lo = tr.area_hi = b.centre;
+  for (const Track::Run& r : tr.runs)
+    for (const double s : {r.lo, r.hi}) {
+      tr.area_lo = tr.area_lo.cwiseMin(r.origin + s * r.dir);
+      tr.area_hi = tr.area_hi.cwiseMax(r.origin + s * r.dir);
+    }
+  tr.area_lo.array() -= halfDiagonal(b);
+  tr.area_hi.array() += halfDiagonal(b);
 }
 
 bool MoverGuard::planFollowed(int mover_id) const {
@@ -250,6 +287,7 @@ double MoverGuard::corridorDistance(const BoxAxes& fp, const Track& tr, double t
       std::abs((fp.c - tr.line.c).dot(tr.line.w)) - fp.halfDiagonal() - tr.line.hw;
   d = across > kCorridorNear ? across : distance(fp, tr.line);
   for (const BoxAxes& r : tr.run_boxes) d = std::min(d, distance(fp, r));
+  if (tr.roams) d = std::min(d, std::max(0.0, boxDistance(fp, tr.area_lo, tr.area_hi)));
   return d;
 }
 

@@ -374,3 +374,31 @@ TEST(MoverGuard, APlanThatPassesAPileInTheLaneClosely) {
   // The footprint's edge (1.275 m off the plan) 0.475 m off the pile: it holds.
   EXPECT_FALSE(decideWithPileAt(-1.75).drives());
 }
+
+TEST(MoverGuard, AMoverSeenOnThreeLinesMayTurnAnywhereInTheAreaItDrives) {
+  // A circuit or a loader working an area (unseen probe yards, 25 December): the heading lines
+  // and the track seen leave the middle of the area free, where the mover turns next. Seen on a
+  // third line, the area the track spans is its corridor too.
+  MoverGuard guard(VehicleParams{}, ControllerConfig{});
+  const auto seen = [](const Vec2& c, const Vec2& v) {
+    MoverState m;
+    m.box = OrientedBox{c, std::atan2(v.y(), v.x()), 3.0, 1.5};
+    m.velocity = v;
+    m.id = 0;
+    m.max_speed = 2.0;
+    return m;
+  };
+  double t = 0.0;
+  const auto drive = [&](const Vec2& from, const Vec2& to) {
+    const Vec2 v = 2.0 * (to - from).normalized();
+    for (double s = 0.0; s <= (to - from).norm(); s += 1.0, t += 0.5)
+      guard.observe(t, {seen(from + s * (to - from).normalized(), v)});
+  };
+  const Pose2 inside{14.0, 45.0, 0.0};  // 15 m from the first and third lines, 14 m from the second
+  drive(Vec2(0.0, 30.0), Vec2(40.0, 30.0));
+  drive(Vec2(40.0, 30.0), Vec2(40.0, 60.0));
+  EXPECT_TRUE(guard.mayStandAt(inside, t, 0.0)) << "two lines (a corner): their corridors only";
+  drive(Vec2(40.0, 60.0), Vec2(28.0, 60.0));
+  EXPECT_FALSE(guard.mayStandAt(inside, t, 0.0));
+  EXPECT_TRUE(guard.mayStandAt(Pose2{-20.0, 45.0, 0.0}, t, 0.0)) << "outside the area";
+}

@@ -213,8 +213,15 @@ class MoverGuard {
     std::vector<Run> runs;
     Vec2 anchor = Vec2::Zero();  ///< the history's last recorded centre
     bool anchored = false;
+    /// Unknown plan, seen on more than two lines (a circuit, a loader working an area): it may
+    /// turn anywhere in the area it was seen to drive. Its corridor then also holds that area's
+    /// bounding box [area_lo, area_hi], grown by its half diagonal.
+    bool roams = false;
+    Vec2 area_lo = Vec2::Zero(), area_hi = Vec2::Zero();
   };
   void recordHistory(Track& tr, const MoverState& m) const;
+  /// Track::roams and its area, from the track seen.
+  static void updateArea(Track& tr);
   /// [m] the site clearance of the footprint at arc length s of segment i (capped at 5 m).
   double clearanceAt(int segment, double s) const;
   /// The machine's footprint at arc length s of segment i, from the sampled plan.
