@@ -307,6 +307,17 @@ double MoverGuard::standingRoom(const Pose2& pose, double t) const {
   return room;
 }
 
+bool MoverGuard::apartToStand(const Sample& x, double t, double margin) const {
+  for (const auto& [id, tr] : tracks_) {
+    if (tr.plan && !tr.deviated) continue;
+    const double elapsed =
+        std::max(0.0, t + x.tau - tr.t_seen) + config_.time_margin_s + config_.near_time_s;
+    const double gap = margin + tr.v_max * elapsed + tr.rot;
+    if (!(centreBound(x.box, tr.box) > gap || distance(x.box, tr.box) > gap)) return false;
+  }
+  return true;
+}
+
 bool MoverGuard::standable(const BoxAxes& fp, double t, double margin, int* who) const {
   for (const auto& [id, tr] : tracks_) {
     const double need = margin + (tr.plan && !tr.deviated ? config_.plan_tolerance_m : 0.0);
@@ -542,7 +553,7 @@ GuardDecision MoverGuard::decideWith(double t, const MachineOnPlan& machine, dou
     if (x.segment == machine.segment && stop_s - machine.s < min_advance) continue;
     if (!standable(footprintAt(x.segment, stop_s), t, margin, nullptr)) continue;
     brakeFrom(x, config_.reaction_s, brake_);
-    if (brakeIsSafe(t, margin)) return d;
+    if (brakeIsSafe(t, margin) && apartToStand(brake_.back(), t, margin)) return d;
   }
   d.mover = who;
   return chooseWhenDenied(t, machine, hold_margin, d);

@@ -66,10 +66,14 @@ TEST(MoverGuard, ATruckNearTheCrossingMakesTheMachineHoldBeforeTheLane) {
   StraightPlan plan;
   MoverGuard guard(VehicleParams{}, ControllerConfig{});
   guard.setPlan(plan.trajectory, plan.profile);
-  // The truck 12 m from the crossing, its plan unknown: it may be anywhere 2 m/s takes it.
-  guard.observe(0.0, {truckAt(12.0, 2.0)});
-  // Far before the lane the machine drives on (it can still stop before the lane) ...
+  // The truck 40 m from the crossing, its plan unknown: far before the lane the machine drives
+  // on (it can still stop before the lane, apart from where the truck can soon be) ...
+  guard.observe(0.0, {truckAt(40.0, 2.0)});
   EXPECT_EQ(guard.decide(0.0, at(2.0, 1.4)).action, GuardAction::Go);
+  // ... but not with the truck 12 m from it: wherever it could stop, the truck, which may be
+  // anywhere 2 m/s takes it, could be within 5 s of the machine standing there.
+  guard.observe(0.0, {truckAt(12.0, 2.0)});
+  EXPECT_EQ(guard.decide(0.0, at(2.0, 1.4)).action, GuardAction::Hold);
   // ... standing just before it, it holds: the truck could reach the crossing before it leaves.
   const GuardDecision d = guard.decide(0.0, at(beforeLane(1.2), 0.0));
   EXPECT_EQ(d.action, GuardAction::Hold);

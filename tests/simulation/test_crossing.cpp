@@ -231,14 +231,13 @@ TEST(Retreat, AHoldThatATurnedTrucksLineCameToCoverIsLeftBackwards) {
 
   // With no retreat allowed the machine stays where the truck's line came to cover it: it once
   // drove off from there into the first leg (a contact at 84 s), which the emergency choice now
-  // refuses too (the truck may come round the corner of its track, EmergencyChoice below); it
-  // still stands nearer the truck than the machine that backed off.
+  // refuses too (the truck may come round the corner of its track, EmergencyChoice below), and
+  // holds are now chosen apart from where the truck can soon be (UnseenMovers below).
   NavigationProblem no_retreat = p;
   no_retreat.navigator.retreat_max_m = 0.0;
   const SimResult old = runYard(no_retreat, 95036, 600.0);
   EXPECT_EQ(plansFor(old, ReplanCause::Retreat), 0);
   EXPECT_FALSE(old.collision.has_value()) << old.message;
-  EXPECT_LT(closestOverTrace(old, no_retreat) + 1.0, closestOverTrace(r, p));
 }
 
 TEST(EmergencyChoice, DrivingOffAvoidsTheWayRoundATrucksCorner) {
@@ -260,4 +259,36 @@ TEST(EmergencyChoice, DrivingOffAvoidsTheWayRoundATrucksCorner) {
   EXPECT_GT(closestOverTrace(r, p), 0.0);
   EXPECT_TRUE(r.status == SimStatus::Reached || r.status == SimStatus::Blocked) << r.message;
   ASSERT_FALSE(r.yield_records.empty());  // it held for the truck: the case the rule is for
+}
+
+TEST(UnseenMovers, AHoldIsChosenApartFromWhereAMoverOfUnknownPlanCanSoonBe) {
+  // A yard outside the generator's families (probe yard circuit 10, 25 December): a 9.5 m truck
+  // drives a closed circuit at 1.9 m/s, its plan unknown; Thor must cross two of its sides. The
+  // machine drove on in hops to holds beside the circuit's lines, the last with its nose where
+  // the truck, turning the circuit's corner, drove down the side not yet seen (a contact at
+  // 46.6 s). A hold must now keep out of where the mover can be 5 s (near_time_s) after the
+  // machine stands there: it waits farther off, and the run ends `blocked`, never a contact.
+  auto map = std::make_shared<GridMap>(160, 88, 0.5);
+  for (int i = 0; i < map->width(); ++i) map->set(i, 0, true), map->set(i, map->height() - 1, true);
+  for (int j = 0; j < map->height(); ++j) map->set(0, j, true), map->set(map->width() - 1, j, true);
+  NavigationProblem p;
+  p.map = map;
+  p.start = Pose2{9.0, 22.496, deg2rad(36.23)};
+  p.goal = Pose2{71.986, 17.867, deg2rad(-3.18)};
+  applyVehicleMargins(p.vehicle, p.planner, p.trajectory);
+  p.planner.time_budget_s = 30.0;
+  Mover truck;
+  truck.length = 9.47;
+  truck.width = 2.96;
+  truck.speed = 1.9;
+  truck.start_t = 2.8;
+  truck.loop = true;
+  truck.path = {Vec2(27.428, 6.734), Vec2(51.431, 6.734), Vec2(51.431, 35.03), Vec2(27.428, 35.03),
+                Vec2(27.428, 6.734)};
+  p.dynamics.movers = {truck};
+  const SimResult r = runYard(p, 71, 300.0);
+  EXPECT_FALSE(r.collision.has_value()) << r.message;
+  EXPECT_EQ(r.mover_contacts, 0);
+  EXPECT_GT(closestOverTrace(r, p), 0.0);
+  EXPECT_TRUE(r.status == SimStatus::Reached || r.status == SimStatus::Blocked) << r.message;
 }

@@ -242,6 +242,9 @@ class MoverGuard {
   bool brakeIsSafe(double t, double margin) const;
   GuardDecision chooseWhenDenied(double t, const MachineOnPlan& machine, double margin,
                                  GuardDecision d) const;
+  /// True when the machine standing as sample x keeps out of where every mover of unknown plan
+  /// can be near_time_s after it arrives.
+  bool apartToStand(const Sample& x, double t, double margin) const;
   /// True when the machine may stand at this footprint (outside every corridor).
   bool standable(const BoxAxes& fp, double t, double margin, int* who) const;
   double corridorDistance(const BoxAxes& fp, const Track& tr, double t) const;
