@@ -606,7 +606,13 @@ GuardDecision MoverGuard::chooseWhenDenied(double t, const MachineOnPlan& machin
   // drive, on to where it may hold again: a truck heading for a corner of its track may turn
   // round it onto the drive (held-out corner 97106, a 4 m car standing in the line of the
   // truck's second leg drove off into the first as the truck turned onto it).
-  if (go_off && firstLikelyContact(escape_, t, Likely::VelocityOrTrack) == kInf)
+  // Backing off out of the area of a mover that roams: standing in it is no safer than the way
+  // out (the mover may turn anywhere in it), unless the way out meets a mover as it is likely to
+  // move.
+  const auto by = tracks_.find(d.mover);
+  const bool out_of_area =
+      machine.backing_off && by != tracks_.end() && by->second.roams && go >= stay;
+  if ((go_off || out_of_area) && firstLikelyContact(escape_, t, Likely::VelocityOrTrack) == kInf)
     d.action = GuardAction::EmergencyGo;
   const double go_hit = firstLikelyContact(escape_, t, Likely::PublishedPlans);
   const double stay_hit = firstLikelyContact(stopping, t, Likely::PublishedPlans);

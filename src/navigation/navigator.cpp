@@ -509,6 +509,7 @@ MachineOnPlan Navigator::machineOnPlan(const NavigatorInput& in) const {
   m.sigma_m = controller_.uncertainty_k * estimate_.footprintSigma(vehicle_.footprintRadius());
   m.position = estimate_.pose.position();
   m.yaw = estimate_.pose.yaw;
+  m.backing_off = retreating_;
   return m;
 }
 
@@ -667,6 +668,15 @@ bool Navigator::retreat(double t) {
   constexpr int kTries = 3;
   constexpr double kSpare = 1.0;  // [m] beyond the margins: a corridor that grows a little
   if (driven_.size() < 2) return false;
+  // From where the machine is on its plan: the last pose recorded may lie up to half a metre
+  // behind it, which the follower would creep to.
+  const auto& seg =
+      follower_->trajectory().segments()[static_cast<std::size_t>(follower_->segment())];
+  const Pose2 now =
+      seg.poseAt(std::clamp(seg.curve.length() - remaining_, 0.0, seg.curve.length()));
+  if (seg.direction == driven_.back().gear &&
+      (now.position() - driven_.back().pose.position()).norm() > 0.05)
+    driven_.push_back(DrivenPose{now, seg.direction});
   const double need = standingNeed() + kSpare;
   const Gear gear = driven_.back().gear;
   // Never into another corridor on the way: the room may only grow (less a little noise).

@@ -261,34 +261,62 @@ TEST(EmergencyChoice, DrivingOffAvoidsTheWayRoundATrucksCorner) {
   ASSERT_FALSE(r.yield_records.empty());  // it held for the truck: the case the rule is for
 }
 
-TEST(UnseenMovers, AHoldIsChosenApartFromWhereAMoverOfUnknownPlanCanSoonBe) {
-  // A yard outside the generator's families (probe yard circuit 10, 25 December): a 9.5 m truck
-  // drives a closed circuit at 1.9 m/s, its plan unknown; Thor must cross two of its sides. The
-  // machine drove on in hops to holds beside the circuit's lines, the last with its nose where
-  // the truck, turning the circuit's corner, drove down the side not yet seen (a contact at
-  // 46.6 s). A hold must now keep out of where the mover can be 5 s (near_time_s) after the
-  // machine stands there: it waits farther off, and the run ends `blocked`, never a contact.
+namespace {
+
+/// A fenced 80 x 44 m yard at 0.5 m (outside the generator's families) with one truck of unknown
+/// plan driving the closed circuit of the rectangle [x0, x1] x [y0, y1], Thor from start to goal.
+NavigationProblem circuitYard(const Pose2& start, const Pose2& goal, double length, double width,
+                              double speed, double start_t, const Vec2& lo, const Vec2& hi) {
   auto map = std::make_shared<GridMap>(160, 88, 0.5);
   for (int i = 0; i < map->width(); ++i) map->set(i, 0, true), map->set(i, map->height() - 1, true);
   for (int j = 0; j < map->height(); ++j) map->set(0, j, true), map->set(map->width() - 1, j, true);
   NavigationProblem p;
   p.map = map;
-  p.start = Pose2{9.0, 22.496, deg2rad(36.23)};
-  p.goal = Pose2{71.986, 17.867, deg2rad(-3.18)};
+  p.start = start;
+  p.goal = goal;
   applyVehicleMargins(p.vehicle, p.planner, p.trajectory);
   p.planner.time_budget_s = 30.0;
   Mover truck;
-  truck.length = 9.47;
-  truck.width = 2.96;
-  truck.speed = 1.9;
-  truck.start_t = 2.8;
+  truck.length = length;
+  truck.width = width;
+  truck.speed = speed;
+  truck.start_t = start_t;
   truck.loop = true;
-  truck.path = {Vec2(27.428, 6.734), Vec2(51.431, 6.734), Vec2(51.431, 35.03), Vec2(27.428, 35.03),
-                Vec2(27.428, 6.734)};
+  truck.path = {lo, Vec2(hi.x(), lo.y()), hi, Vec2(lo.x(), hi.y()), lo};
   p.dynamics.movers = {truck};
-  const SimResult r = runYard(p, 71, 300.0);
+  return p;
+}
+
+void expectNoContact(const NavigationProblem& p, std::uint64_t seed) {
+  const SimResult r = runYard(p, seed, 300.0);
   EXPECT_FALSE(r.collision.has_value()) << r.message;
   EXPECT_EQ(r.mover_contacts, 0);
   EXPECT_GT(closestOverTrace(r, p), 0.0);
   EXPECT_TRUE(r.status == SimStatus::Reached || r.status == SimStatus::Blocked) << r.message;
+}
+
+}  // namespace
+
+TEST(UnseenMovers, AHoldIsChosenApartFromWhereAMoverOfUnknownPlanCanSoonBe) {
+  // Probe yard circuit 10 (25 December): a 9.5 m truck drives a closed circuit at 1.9 m/s, its
+  // plan unknown; Thor must cross two of its sides. The machine drove on in hops to holds beside
+  // the circuit's lines, the last with its nose where the truck, turning the circuit's corner,
+  // drove down the side not yet seen (a contact at 46.6 s). A hold must now keep out of where the
+  // mover can be 5 s (near_time_s) after the machine stands there: it waits farther off.
+  expectNoContact(
+      circuitYard(Pose2{9.0, 22.496, deg2rad(36.23)}, Pose2{71.986, 17.867, deg2rad(-3.18)}, 9.47,
+                  2.96, 1.9, 2.8, Vec2(27.428, 6.734), Vec2(51.431, 35.03)),
+      71);
+}
+
+TEST(UnseenMovers, BackingOffOutOfTheAreaOfAMoverThatRoams) {
+  // Probe yard circuit 34: seen on its third side, the truck may turn anywhere in the circuit's
+  // area, where the machine holds; it backs off, but the way back was no safer than standing by
+  // the truck's reach, and the machine stood until the truck came down the fourth side (a
+  // contact at 54.2 s). Out of the area of a mover that roams it now backs off when the way back
+  // is no less safe than standing and meets no mover as it is likely to move.
+  expectNoContact(
+      circuitYard(Pose2{10.047, 17.348, deg2rad(-27.61)}, Pose2{69.097, 12.269, deg2rad(11.06)},
+                  8.09, 3.16, 2.56, 15.1, Vec2(27.174, 7.53), Vec2(52.686, 38.493)),
+      239);
 }

@@ -111,6 +111,9 @@ struct MachineOnPlan {
   double sigma_m = 0.0;  ///< [m] k sigma_fp: the estimate's footprint uncertainty, k included
   Vec2 position = Vec2::Zero();  ///< [m] the estimated rear axle
   double yaw = 0.0;              ///< [rad] the estimated heading
+  /// The plan is the way back out of a corridor that came to reach the machine (the Navigator's
+  /// "Backing off").
+  bool backing_off = false;
 };
 
 class MoverGuard {
