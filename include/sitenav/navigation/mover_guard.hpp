@@ -12,7 +12,8 @@
 ///   rectangle turning about any point it drives to stays inside). Where it may WAIT, the
 ///   machine keeps out of its corridor: its footprint swept along its heading line both ways
 ///   (it may stop and reverse) max_speed * horizon far, turning on the spot, and the track it was
-///   seen to drive.
+///   seen to drive; seen on more than two lines (it roams: a circuit, a loader working an area),
+///   also the bounding box of that track.
 /// - **known plan** (the site publishes it, MoverState::plan): it is predicted exactly, its
 ///   predicted footprint grown by plan_tolerance_m; its corridor is its path swept by its
 ///   footprint. A perceived position or heading off the plan by more than the tolerance sends the
@@ -21,7 +22,8 @@
 /// The decision (MoverGuard::decide): the machine drives on when, along its plan at the planned
 /// speeds (stops and gear changes included), its footprint grown by the margin stays out of every
 /// mover's reach until a point from which braking (reaction, lag, deceleration) ends at a pose
-/// outside every corridor, at least one look and the reaction time ahead. Otherwise it holds: it
+/// outside every corridor and apart from where each mover of unknown plan can be near_time_s
+/// after the machine stands there, at least one look and the reaction time ahead. Otherwise it holds: it
 /// brakes now when that stop lies outside every corridor (a hold pose before the region, its
 /// stopping distance included) or stays where it stands. Committed to a crossing (no stop
 /// outside a corridor is left before it), it completes it; when even that is no longer safe (the
