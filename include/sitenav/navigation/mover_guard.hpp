@@ -23,9 +23,9 @@
 /// speeds (stops and gear changes included), its footprint grown by the margin stays out of every
 /// mover's reach until a point from which braking (reaction, lag, deceleration) ends at a pose
 /// outside every corridor and apart from where each mover of unknown plan can be near_time_s
-/// after the machine stands there, at least one look and the reaction time ahead. Otherwise it holds: it
-/// brakes now when that stop lies outside every corridor (a hold pose before the region, its
-/// stopping distance included) or stays where it stands. Committed to a crossing (no stop
+/// after the machine stands there, at least one look and the reaction time ahead. Otherwise it
+/// holds: it brakes now when that stop lies outside every corridor (a hold pose before the region,
+/// its stopping distance included) or stays where it stands. Committed to a crossing (no stop
 /// outside a corridor is left before it), it completes it; when even that is no longer safe (the
 /// machine slower than planned), it drives on unless driving on meets a mover at its present
 /// velocity while stopping does not: an emergency stop only where contact is otherwise certain.
