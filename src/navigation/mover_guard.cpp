@@ -64,6 +64,11 @@ double axisDifference(double a, double b) {
 OrientedBox sweptAlong(const Vec2& p0, const Vec2& p1, const OrientedBox& shape) {
   return sitenav::sweptAlong(p0, p1, shape.half_length, shape.half_width);
 }
+/// The rectangles are farther apart than `gap` (the cheap bound from the centres first).
+bool apart(const BoxAxes& a, const BoxAxes& b, double gap) {
+  return centreBound(a, b) > gap || distance(a, b) > gap;
+}
+
 /// [m] a corridor farther than this (a bound) is not measured exactly: every margin is smaller
 constexpr double kCorridorNear = 20.0;
 
@@ -121,7 +126,7 @@ double MoverGuard::clearanceAt(int segment, double s) const {
 // ----------------------------------------------------------------------------------------------
 // Tracks
 
-void MoverGuard::recordHistory(Track& tr, const MoverState& m) const {
+bool MoverGuard::recordHistory(Track& tr, const MoverState& m) const {
   constexpr double kRecordStep = 1.0;  // [m] the history records the centre this often
   constexpr double kOffLine = 0.3;     // [m] a centre this far off the run's line starts a new one
   constexpr std::size_t kMaxRuns = 256;
@@ -130,9 +135,9 @@ void MoverGuard::recordHistory(Track& tr, const MoverState& m) const {
     tr.anchor = c;
     tr.anchored = true;
     tr.runs.push_back(Track::Run{c, Vec2(std::cos(m.box.yaw), std::sin(m.box.yaw)), 0.0, 0.0});
-    return;
+    return true;
   }
-  if ((c - tr.anchor).norm() < kRecordStep) return;
+  if ((c - tr.anchor).norm() < kRecordStep) return false;
   Track::Run& run = tr.runs.back();
   const Vec2 d = c - run.origin;
   const double across = std::abs(run.dir.x() * d.y() - run.dir.y() * d.x());
@@ -146,6 +151,7 @@ void MoverGuard::recordHistory(Track& tr, const MoverState& m) const {
     if (tr.runs.size() > kMaxRuns) tr.runs.erase(tr.runs.begin());
   }
   tr.anchor = c;
+  return true;
 }
 
 void MoverGuard::observe(double t, const std::vector<MoverState>& movers) {
@@ -186,7 +192,7 @@ void MoverGuard::observe(double t, const std::vector<MoverState>& movers) {
           axisDifference(want.box.yaw, m.box.yaw) > tol_yaw)
         tr.deviated = true;  // for good: the published plan no longer tells what it does
     }
-    if (m.id >= 0) recordHistory(tr, m);
+    if (m.id >= 0 && recordHistory(tr, m)) countLines(tr);
     tr.box = BoxAxes(m.box);
     if (!tr.plan || tr.deviated) {
       // Unknown: its heading line both ways, as far as it goes (it may stop and reverse; the
@@ -212,21 +218,25 @@ void MoverGuard::observe(double t, const std::vector<MoverState>& movers) {
         if (r.hi > r.lo)
           tr.run_boxes.emplace_back(
               sweptAlong(r.origin + r.lo * r.dir, r.origin + r.hi * r.dir, wide));
-      updateArea(tr);
+      if (tr.roams) {
+        // The area it drives: the track seen and where it is, grown by its half diagonal.
+        const double r = halfDiagonal(m.box);
+        tr.area_lo = tr.runs_lo.cwiseMin(m.box.centre).array() - r;
+        tr.area_hi = tr.runs_hi.cwiseMax(m.box.centre).array() + r;
+      }
     }
   }
 }
 
-void MoverGuard::updateArea(Track& tr) {
+void MoverGuard::countLines(Track& tr) {
   // Lines are the runs at least as long as the mover (and 8 m): shorter ones are where it turned
   // from one line onto the next. Two runs lie on one line when their axes are within 10 degrees
   // and the second's middle is within 1.5 m of the first's line (out and back is one line; a
   // corner, two).
-  constexpr double kMinLine = 8.0;                  // [m]
-  constexpr double kSameAxis = 10.0 * kPi / 180.0;  // [rad]
-  constexpr double kSameLine = 1.5;                 // [m]
-  const OrientedBox& b = tr.last.box;
-  const double min_line = std::max(kMinLine, 2.0 * b.half_length);
+  constexpr double kMinLine = 8.0;  // [m]
+  const double same_axis = std::cos(10.0 * kPi / 180.0);
+  constexpr double kSameLine = 1.5;  // [m]
+  const double min_line = std::max(kMinLine, 2.0 * tr.last.box.half_length);
   std::vector<const Track::Run*> lines;
   tr.roams = false;
   for (const Track::Run& r : tr.runs) {
@@ -234,8 +244,7 @@ void MoverGuard::updateArea(Track& tr) {
     const Vec2 mid = r.origin + 0.5 * (r.lo + r.hi) * r.dir;
     const bool known = std::any_of(lines.begin(), lines.end(), [&](const Track::Run* l) {
       const Vec2 d = mid - l->origin;
-      return axisDifference(std::atan2(r.dir.y(), r.dir.x()), std::atan2(l->dir.y(), l->dir.x())) <
-                 kSameAxis &&
+      return std::abs(r.dir.dot(l->dir)) > same_axis &&
              std::abs(l->dir.x() * d.y() - l->dir.y() * d.x()) < kSameLine;
     });
     if (known) continue;
@@ -243,14 +252,12 @@ void MoverGuard::updateArea(Track& tr) {
     if (lines.size() > 2) tr.roams = true;
   }
   if (!tr.roams) return;
-  tr.area_lo = tr.area_hi = b.centre;
+  tr.runs_lo = tr.runs_hi = tr.runs.front().origin + tr.runs.front().lo * tr.runs.front().dir;
   for (const Track::Run& r : tr.runs)
     for (const double s : {r.lo, r.hi}) {
-      tr.area_lo = tr.area_lo.cwiseMin(r.origin + s * r.dir);
-      tr.area_hi = tr.area_hi.cwiseMax(r.origin + s * r.dir);
+      tr.runs_lo = tr.runs_lo.cwiseMin(r.origin + s * r.dir);
+      tr.runs_hi = tr.runs_hi.cwiseMax(r.origin + s * r.dir);
     }
-  tr.area_lo.array() -= halfDiagonal(b);
-  tr.area_hi.array() += halfDiagonal(b);
 }
 
 bool MoverGuard::planFollowed(int mover_id) const {
@@ -310,10 +317,8 @@ double MoverGuard::standingRoom(const Pose2& pose, double t) const {
 bool MoverGuard::apartToStand(const Sample& x, double t, double margin) const {
   for (const auto& [id, tr] : tracks_) {
     if (tr.plan && !tr.deviated) continue;
-    const double elapsed =
-        std::max(0.0, t + x.tau - tr.t_seen) + config_.time_margin_s + config_.near_time_s;
-    const double gap = margin + tr.v_max * elapsed + tr.rot;
-    if (!(centreBound(x.box, tr.box) > gap || distance(x.box, tr.box) > gap)) return false;
+    if (!apart(x.box, tr.box, unknownReach(tr, t + x.tau, config_.near_time_s, margin)))
+      return false;
   }
   return true;
 }
@@ -344,12 +349,16 @@ bool MoverGuard::reachClear(const Sample& x, const Track& tr, double t, double m
     b = &planBox(tr, t, x.tau);
     gap -= 0.5 * sweep;
   } else {
-    // The footprint grown at max_speed for the time since it was seen, and the turning allowance.
-    const double elapsed = std::max(0.0, at - tr.t_seen) + config_.time_margin_s + half_step;
-    gap = margin + tr.v_max * elapsed + tr.rot;
+    gap = unknownReach(tr, at, half_step, margin);
   }
   gap += 0.5 * sweep;
-  return centreBound(x.box, *b) > gap || distance(x.box, *b) > gap;
+  return apart(x.box, *b, gap);
+}
+
+double MoverGuard::unknownReach(const Track& tr, double at, double extra_s, double margin) const {
+  // The footprint grown at max_speed for the time since it was seen, and the turning allowance.
+  const double elapsed = std::max(0.0, at - tr.t_seen) + config_.time_margin_s + extra_s;
+  return margin + tr.v_max * elapsed + tr.rot;
 }
 
 const BoxAxes& MoverGuard::planBox(const Track& tr, double t, double tau) const {
@@ -609,9 +618,9 @@ GuardDecision MoverGuard::chooseWhenDenied(double t, const MachineOnPlan& machin
   // Backing off out of the area of a mover that roams: standing in it is no safer than the way
   // out (the mover may turn anywhere in it), unless the way out meets a mover as it is likely to
   // move.
-  const auto by = tracks_.find(d.mover);
+  const auto by = machine.backing_off ? tracks_.find(d.mover) : tracks_.end();
   const bool out_of_area =
-      machine.backing_off && by != tracks_.end() && by->second.roams && go >= stay;
+      by != tracks_.end() && by->second.roams && !planFollowed(d.mover) && go >= stay;
   if ((go_off || out_of_area) && firstLikelyContact(escape_, t, Likely::VelocityOrTrack) == kInf)
     d.action = GuardAction::EmergencyGo;
   const double go_hit = firstLikelyContact(escape_, t, Likely::PublishedPlans);

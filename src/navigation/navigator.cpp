@@ -619,12 +619,11 @@ void Navigator::recordDriven(const Command& c) {
   // The plan's pose where the follower is (the estimate may jump; the plan was verified).
   constexpr double kStep = 0.5;  // [m]
   if (retreating_ || !follower_ || follower_->trajectory().empty()) return;
-  const auto& seg = follower_->trajectory().segments()[static_cast<std::size_t>(c.segment)];
-  const Pose2 pose = seg.poseAt(seg.curve.length() - c.remaining);
-  if (!driven_.empty() && (pose.position() - driven_.back().pose.position()).norm() < kStep &&
-      driven_.back().gear == seg.direction)
+  const DrivenPose here = planPose(c.segment, c.remaining);
+  if (!driven_.empty() && (here.pose.position() - driven_.back().pose.position()).norm() < kStep &&
+      driven_.back().gear == here.gear)
     return;
-  driven_.push_back(DrivenPose{pose, seg.direction});
+  driven_.push_back(here);
   // Past where the last retreat began (its length and a little more along the way): the hold it
   // interrupted is over.
   if (retreat_yield_since_ && (resumed_m_ += kStep) > retreat_m_ + 2.0)
@@ -632,6 +631,12 @@ void Navigator::recordDriven(const Command& c) {
   const auto keep = static_cast<std::size_t>(config_.retreat_max_m / kStep) + 4;
   if (driven_.size() > 2 * keep)
     driven_.erase(driven_.begin(), driven_.end() - static_cast<std::ptrdiff_t>(keep));
+}
+
+Navigator::DrivenPose Navigator::planPose(int segment, double remaining) const {
+  const auto& seg = follower_->trajectory().segments()[static_cast<std::size_t>(segment)];
+  const double length = seg.curve.length();
+  return DrivenPose{seg.poseAt(std::clamp(length - remaining, 0.0, length)), seg.direction};
 }
 
 bool Navigator::standsStill(const NavigatorInput& in) const {
@@ -670,13 +675,10 @@ bool Navigator::retreat(double t) {
   if (driven_.size() < 2) return false;
   // From where the machine is on its plan: the last pose recorded may lie up to half a metre
   // behind it, which the follower would creep to.
-  const auto& seg =
-      follower_->trajectory().segments()[static_cast<std::size_t>(follower_->segment())];
-  const Pose2 now =
-      seg.poseAt(std::clamp(seg.curve.length() - remaining_, 0.0, seg.curve.length()));
-  if (seg.direction == driven_.back().gear &&
-      (now.position() - driven_.back().pose.position()).norm() > 0.05)
-    driven_.push_back(DrivenPose{now, seg.direction});
+  const DrivenPose now = planPose(follower_->segment(), remaining_);
+  if (now.gear == driven_.back().gear &&
+      (now.pose.position() - driven_.back().pose.position()).norm() > 0.05)
+    driven_.push_back(now);
   const double need = standingNeed() + kSpare;
   const Gear gear = driven_.back().gear;
   // Never into another corridor on the way: the room may only grow (less a little noise).

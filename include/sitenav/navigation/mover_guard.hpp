@@ -222,11 +222,13 @@ class MoverGuard {
     /// turn anywhere in the area it was seen to drive. Its corridor then also holds that area's
     /// bounding box [area_lo, area_hi], grown by its half diagonal.
     bool roams = false;
+    Vec2 runs_lo = Vec2::Zero(), runs_hi = Vec2::Zero();  ///< roams: the runs' bounding box
     Vec2 area_lo = Vec2::Zero(), area_hi = Vec2::Zero();
   };
-  void recordHistory(Track& tr, const MoverState& m) const;
-  /// Track::roams and its area, from the track seen.
-  static void updateArea(Track& tr);
+  /// Records the centre of `m` in the track's history; true when the history changed.
+  bool recordHistory(Track& tr, const MoverState& m) const;
+  /// Track::roams and the runs' bounding box, from the track seen (when it changes).
+  static void countLines(Track& tr);
   /// [m] the site clearance of the footprint at arc length s of segment i (capped at 5 m).
   double clearanceAt(int segment, double s) const;
   /// The machine's footprint at arc length s of segment i, from the sampled plan.
@@ -239,6 +241,9 @@ class MoverGuard {
   /// True when sample x at time t + x.tau keeps out of the mover's reach. `sweep`: the machine's
   /// travel since the last sample (its footprint grows by half).
   bool reachClear(const Sample& x, const Track& tr, double t, double margin, double sweep) const;
+  /// [m] how far the footprint of an unknown mover may reach at time `at` (`extra_s` later):
+  /// `margin`, max_speed for the time since it was seen and the turning allowance.
+  double unknownReach(const Track& tr, double at, double extra_s, double margin) const;
   /// The published plan's rectangle at time t + tau (cached per decide time t).
   const BoxAxes& planBox(const Track& tr, double t, double tau) const;
   /// Per mover, out of its reach or outside its corridor (the mover that denies it: `who`).

@@ -345,6 +345,8 @@ class Navigator {
     Pose2 pose;
     Gear gear = Gear::Forward;
   };
+  /// The plan's pose and gear `remaining` before the end of the follower's segment `segment`.
+  DrivenPose planPose(int segment, double remaining) const;
   std::vector<DrivenPose> driven_;  ///< the way driven (retreat_max_m of it), the last now
   double mover_check_t_ = -1e9;     ///< [s] the last mover look
   MoverGuard guard_;
