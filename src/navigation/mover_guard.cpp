@@ -524,9 +524,12 @@ GuardDecision MoverGuard::decideWith(double t, const MachineOnPlan& machine, dou
     const double sweep = j > 0 && drive_[j - 1].segment == x.segment
                              ? std::abs(x.s - drive_[j - 1].s) + spacing_
                              : spacing_;
-    // With an uncertain estimate the follower may stand long where the plan stops (a gear
-    // change: it waits for the uncertainty to fit the next segment; the settle stop before the
-    // target): such a stop must be one the machine may stand at.
+    // With an uncertain estimate the follower may stand long where the plan stops at a gear
+    // change (the uncertainty rule may keep it there): such a stop must be one the machine may
+    // stand at. (Its own holds, the settle stop before the target and the start hold, it makes
+    // only where the machine may stand: Navigator::driveStep forbids them elsewhere, and a settle
+    // stop in a lane is passed, held-out shuttle 99019 and 17 more of 35 blocked with correlated
+    // GNSS.)
     // And where the grown footprint does not fit the site, it waits for the estimate to settle.
     // Where the plan passes this close to the site, the follower's rule may stop the machine
     // whatever the sigma: a heading a few degrees off the plan's in a tight turn takes the
@@ -534,9 +537,7 @@ GuardDecision MoverGuard::decideWith(double t, const MachineOnPlan& machine, dou
     const double tight = std::max(controller_.uncertainty_clearance_m + kTightTracking,
                                   machine.sigma_m + controller_.uncertainty_clearance_m + 0.1);
     const bool may_wait =
-        (waits && ((x.end && x.segment != last) ||
-                   (x.segment == last && controller_.settle &&
-                    std::abs(x.s - (lengths_.back() - controller_.settle_distance)) <= 0.5))) ||
+        (waits && x.end && x.segment != last) ||
         ((waits || controller_.uncertainty_k > 0.0) && clearanceAt(x.segment, x.s) < tight);
     if (!safe(x, t, margin, sweep, &who) || (may_wait && !standable(x.box, t, margin, &who))) {
       break;

@@ -14,13 +14,14 @@ using namespace sitenav;
 
 namespace {
 
-/// A straight plan along y = 0 from x = 0 to x = 60 (forward), and its speed profile.
+/// A straight plan along y = 0 from x = 0 to x = `end` (forward, waypoints `step` apart), and
+/// its speed profile.
 struct StraightPlan {
   Trajectory trajectory;
   SpeedProfile profile;
-  StraightPlan() {
+  explicit StraightPlan(double end = 60.0, double step = 10.0) {
     std::vector<Pose2> poses;
-    for (double x = 0.0; x <= 60.0; x += 10.0) poses.push_back(Pose2{x, 0.0, 0.0});
+    for (double x = 0.0; x <= end + 1e-9; x += step) poses.push_back(Pose2{x, 0.0, 0.0});
     TrajectorySegment seg;
     seg.direction = Gear::Forward;
     seg.curve = interpolateWaypoints(poses, Gear::Forward);
@@ -38,6 +39,25 @@ MoverState truckAt(double y, double v, int id = 0) {
   m.id = id;
   m.max_speed = 2.0;
   return m;
+}
+
+/// A truck 8 x 3 m at 2 m/s on the path from `a` to `b`, its plan published.
+Mover publishedTruck(const Vec2& a, const Vec2& b) {
+  Mover m;
+  m.length = 8.0;
+  m.width = 3.0;
+  m.speed = 2.0;
+  m.path = {a, b};
+  m.plan_known = true;
+  return m;
+}
+
+/// What the site reports of `m` (id 0) at time t: where it is and its plan.
+MoverState withPlan(const Mover& m, double t = 0.0) {
+  MoverState s = moverAt(m, t);
+  s.id = 0;
+  s.plan = m;
+  return s;
 }
 
 MachineOnPlan at(double s, double speed) {
@@ -117,15 +137,8 @@ TEST(MoverGuard, APublishedPlanIsPredictedUntilTheMoverLeavesIt) {
   StraightPlan plan;
   MoverGuard guard(VehicleParams{}, ControllerConfig{});
   guard.setPlan(plan.trajectory, plan.profile);
-  Mover m;
-  m.length = 8.0;
-  m.width = 3.0;
-  m.speed = 2.0;
-  m.path = {Vec2(30.0, 12.0), Vec2(30.0, 200.0)};  // drives away north, then stands
-  m.plan_known = true;
-  MoverState s = moverAt(m, 0.0);
-  s.id = 0;
-  s.plan = m;
+  Mover m = publishedTruck(Vec2(30.0, 12.0), Vec2(30.0, 200.0));  // drives away north, then stands
+  MoverState s = withPlan(m);
   guard.observe(0.0, {s});
   EXPECT_TRUE(guard.planFollowed(0));
   // Known to drive away: the machine at the lane's edge may cross now (unknown, it may not).
@@ -155,15 +168,8 @@ TEST(MoverGuard, CaughtInALaneItDrivesOutToStandBeforeTheNextNotStopsInIt) {
   MoverGuard guard(thor, ControllerConfig{});
   guard.setPlan(plan.trajectory, plan.profile);
   const auto published = [](const Vec2& from, const Vec2& to, int id) {
-    Mover m;
-    m.length = 8.0;
-    m.width = 3.0;
-    m.speed = 2.0;
-    m.path = {from, to};
-    m.plan_known = true;
-    MoverState s = moverAt(m, 0.0);
+    MoverState s = withPlan(publishedTruck(from, to));
     s.id = id;
-    s.plan = m;
     return s;
   };
   guard.observe(0.0, {published(Vec2(30.0, -28.0), Vec2(30.0, 200.0), 0),
@@ -377,6 +383,29 @@ TEST(MoverGuard, APlanThatPassesAPileInTheLaneClosely) {
   EXPECT_TRUE(decideWithPileAt(-6.0).drives());
   // The footprint's edge (1.275 m off the plan) 0.475 m off the pile: it holds.
   EXPECT_FALSE(decideWithPileAt(-1.75).drives());
+}
+
+TEST(MoverGuard, ASettleStopInTheLaneIsNoReasonToWait) {
+  // Held-out shuttle 99019 (correlated GNSS, the truck's plan published): the target 5 m past the
+  // lane put the settle stop (8 m before it) in the lane; the guard took it for a stop the
+  // follower may make there and waited 600 s for a gap that could never come. The follower makes
+  // no hold where the machine may not stand (Settle.NoHoldWhereTheMachineMayNotStand): the
+  // crossing goes when the gap allows it.
+  const StraightPlan plan(38.0, 9.5);
+  MoverGuard guard(VehicleParams{}, ControllerConfig{});
+  guard.setPlan(plan.trajectory, plan.profile);
+  Mover m = publishedTruck(Vec2(30.0, 200.0), Vec2(30.0, -100.0));  // far off, coming south
+  guard.observe(0.0, {withPlan(m)});
+  MachineOnPlan standing = at(19.5, 0.0);  // held before the lane, its front 3 m short of it
+  standing.sigma_m = 0.3;  // an uncertain estimate (k sigma): the follower would settle
+  // The settle stop (rear axle at 30) is in the lane, the target (rear at 38) 4 m past its edge.
+  EXPECT_LT(guard.corridorDistance(Pose2{30.0, 0.0, 0.0}, 0, 0.0), 0.0 + 1e-9);
+  EXPECT_GT(guard.corridorDistance(Pose2{38.0, 0.0, 0.0}, 0, 0.0), 3.0);
+  EXPECT_TRUE(guard.decide(0.0, standing, true).drives());
+  // The truck 20 s from the crossing: no gap, it holds (the guard still looks).
+  m.path = {Vec2(30.0, 40.0), Vec2(30.0, -100.0)};
+  guard.observe(0.0, {withPlan(m)});
+  EXPECT_FALSE(guard.decide(0.0, standing, true).drives());
 }
 
 TEST(MoverGuard, AMoverSeenOnThreeLinesMayTurnAnywhereInTheAreaItDrives) {

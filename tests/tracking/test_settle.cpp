@@ -25,10 +25,11 @@ struct Drive {
 };
 
 /// A straight 30 m forward segment along x from (0, 0). `sigma(t, standing, sigma_prev)`
-/// returns the position sigma to report at each control period.
+/// returns the position sigma to report at each control period; `waits(x)` whether the follower
+/// may make its own holds with the machine at x (PathFollower::allowWaits; default everywhere).
 Drive drive(const ControllerConfig& cfg, double sigma0,
             const std::function<double(double, bool, double)>& sigma_law,
-            double lateral_offset = 0.0) {
+            double lateral_offset = 0.0, const std::function<bool(double)>& waits = {}) {
   std::vector<PathSegment> segs{{Gear::Forward, {{0, 0, 0}, {10, 0, 0}, {20, 0, 0}, {30, 0, 0}}}};
   PathFollower f(interpolatePath(segs), VehicleParams{}, cfg);
   VehicleModel m(VehicleParams{}, 0.01);
@@ -48,6 +49,7 @@ Drive drive(const ControllerConfig& cfg, double sigma0,
     e.covariance.setZero();
     e.covariance(0, 0) = e.covariance(1, 1) = sigma * sigma;
     e.covariance(2, 2) = 1e-8;
+    if (waits) f.allowWaits(waits(m.state().pose.x));
     const Command c = f.step(e, e.speed, k == 0 ? 0.0 : 0.05);
     if (c.status == FollowerStatus::Settling && !was_settling && d.settle_along < 0.0)
       d.settle_along = m.state().pose.x;
@@ -87,6 +89,19 @@ TEST(Settle, HoldsBeforeTheTargetUntilTheEstimateHasSettled) {
   EXPECT_GT(d.settle_time, 34.0);
   EXPECT_LT(d.settle_time, 40.0);
   EXPECT_NEAR(d.final_x, 30.0, 0.05);
+}
+
+TEST(Settle, NoHoldWhereTheMachineMayNotStand) {
+  // The navigator forbids the follower's own holds in a mover's lane (x 18-26 here, the settle
+  // stop at 22): the machine passes the settle stop and does not settle after it either (the
+  // mover guard relies on it: a settle stop in a lane is no reason to wait for a gap).
+  const ControllerConfig cfg;
+  const Drive d = drive(cfg, 0.06, averaging, 0.0, [](double x) { return x < 18.0 || x > 26.0; });
+  EXPECT_EQ(d.status, FollowerStatus::Reached);
+  EXPECT_LT(d.settle_along, 0.0);
+  EXPECT_EQ(d.settle_time, 0.0);
+  // Where waits are allowed, the same drive settles at 22.
+  EXPECT_NEAR(drive(cfg, 0.06, averaging).settle_along, 30.0 - cfg.settle_distance, 0.3);
 }
 
 TEST(Settle, HoldIsBoundedInTime) {
