@@ -40,8 +40,10 @@ SpeedProfile::SpeedProfile(const Trajectory& trajectory, const VehicleParams& ve
     }
     // Steering-rate limit: the steering the path asks for changes by |d delta / ds| per metre;
     // at speed v that is v |d delta / ds| rad/s, of which only a share of the actuator's rate
-    // may go to the path (the rest is for corrections). Spread over the actuator's delay, and
-    // previewed like the curvature limit.
+    // may go to the path (the rest is for corrections). Spread over the actuator's delay (the
+    // window in which the steering turns) and not previewed: the backward pass brakes into it,
+    // and 3 m of preview made a slow-steering machine crawl where its steering did not change
+    // (the 12 m truck: 57 s in a lane to cross it, held-out pair 99105).
     std::vector<double> rate_lim(static_cast<std::size_t>(n), cruise);
     if (config.steering_rate_share > 0.0 && vehicle.max_steering_rate > 0.0 && n > 1) {
       const double delay = vehicle.steering_dead_time + vehicle.steering_time_constant;
@@ -63,9 +65,7 @@ SpeedProfile::SpeedProfile(const Trajectory& trajectory, const VehicleParams& ve
       double k = 0.0;
       for (int j = i; j < std::min(n, i + preview + 1); ++j)
         k = std::max(k, kmax[static_cast<std::size_t>(j)]);
-      double lim = cruise;
-      for (int j = i; j < std::min(n, i + preview + 1); ++j)
-        lim = std::min(lim, rate_lim[static_cast<std::size_t>(j)]);
+      double lim = std::min(cruise, rate_lim[static_cast<std::size_t>(i)]);
       if (k > 1e-9 && config.max_lateral_acceleration > 0.0)
         lim = std::min(lim, std::sqrt(config.max_lateral_acceleration / k));
       // The fine approach: creep over the last creep_distance metres.

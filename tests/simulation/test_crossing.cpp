@@ -202,13 +202,14 @@ int plansFor(const SimResult& r, ReplanCause cause, double before = 1e300) {
 }  // namespace
 
 TEST(CrossingChoice, ACrossingChosenAgainForTheSlowerPlanIsPlannedThrough) {
-  // A fast truck's published plan (tuning yard 80011): the plan through the first crossing
-  // needs longer than the gaps were chosen for, so the crossing is chosen again at once. That
-  // choice must be planned through (it once was not: the plan made before it was driven and the
-  // machine waited 600 s for a gap that never came).
-  const LiveScenario s = generateCrossingScenario(CrossingFamily::Fast, 80011);
+  // A fast truck's published plan (tuning yard 80040; 80011 until the speed profile stopped
+  // previewing the steering-rate limit): the plan through the first crossing needs longer than
+  // the gaps were chosen for, so the crossing is chosen again at once. That choice must be
+  // planned through (it once was not: the plan made before it was driven and the machine waited
+  // 600 s for a gap that never came).
+  const LiveScenario s = generateCrossingScenario(CrossingFamily::Fast, 80040);
   ASSERT_TRUE(s.path_exists);
-  const SimResult r = runYard(problemOf(s, true), 80011);
+  const SimResult r = runYard(problemOf(s, true), 80040);
   EXPECT_EQ(r.status, SimStatus::Reached) << r.message;
   // the lane's first choice, and the one for the slower plan
   EXPECT_GE(plansFor(r, ReplanCause::Crossing, 1.0), 2);

@@ -164,6 +164,38 @@ TEST(SpeedProfile, BrakesToCreepAtEverySegmentEnd) {
   EXPECT_TRUE(p.shouldStop(stoppingDistance(0.12, v), 0.12, 0.05));
 }
 
+TEST(SpeedProfile, SlowForASteeringStepOnlyWhereTheSteeringTurns) {
+  // Straight, then an 8 m arc: the steering the path asks for steps at the bend. Where it turns
+  // (the actuator's delay either side of the step) the speed keeps the path's share of the
+  // steering rate; 2 m before that the machine is not held back by it (the 12 m truck crawled
+  // 3 m before every step, and so crossed lanes slowly: held-out pair 99105, 57 s in a lane).
+  std::vector<PathSegment> segs{
+      {Gear::Forward, {{0, 0, 0}, {20, 0, 0}, {28, 8, kPi / 2}, {28, 30, kPi / 2}}}};
+  const Trajectory t = interpolatePath(segs);
+  VehicleParams v;  // the truck's steering (vehicles/truck12.yaml)
+  v.wheelbase = 6.0;
+  v.max_steering = deg2rad(38.0);
+  v.max_steering_rate = deg2rad(15.0);
+  const ControllerConfig c;
+  const SpeedProfile p(t, v, c);
+  const CubicBSpline& curve = t.segments()[0].curve;
+  const auto delta = [&](double s) {
+    return std::atan(v.wheelbase * curve.curvature(curve.paramAtArcLength(s)));
+  };
+  double bend = 0.0;
+  while (std::abs(curve.curvature(curve.paramAtArcLength(bend))) < 0.5 / 8.0) bend += 0.05;
+  const double h = c.cruise_speed_forward * (v.steering_dead_time + v.steering_time_constant);
+  const double rate = c.steering_rate_share * v.max_steering_rate;
+  double slowest = 1e9;
+  for (double s = bend - h; s <= bend + h; s += 0.05) {
+    const double turn = std::abs(delta(s + h) - delta(s - h)) / (2.0 * h);  // [rad/m]
+    EXPECT_LE(p.speedAt(0, s) * turn, 1.15 * rate) << s;
+    slowest = std::min(slowest, p.speedAt(0, s));
+  }
+  EXPECT_LT(slowest, 0.8 * c.cruise_speed_forward);  // the step does slow it
+  EXPECT_GT(p.speedAt(0, bend - h - 2.0), 1.5 * slowest) << "bend at " << bend;
+}
+
 TEST(SpeedProfile, SlowerOnBends) {
   std::vector<PathSegment> segs{
       {Gear::Forward, {{0, 0, 0}, {20, 0, 0}, {26, 6, kPi / 2}, {26, 30, kPi / 2}}}};
