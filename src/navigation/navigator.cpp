@@ -401,6 +401,21 @@ void Navigator::openCrossing(LaneChoice& lane, std::vector<MapChange>& changes,
   }
 }
 
+bool Navigator::narrowCrossing(const RoutePlan& route, ReplanCause cause) {
+  // A route through the lanes' openings that keeps only the ordinary clearance where the route
+  // before them kept the wide one (the uncertainty rule's): the follower may stop uncertain on it
+  // (held-out corner 99012, correlated GNSS: the opening at the lane's end took the route past a
+  // pile). The next openings first; their last try opens the lanes.
+  if (cause != ReplanCause::Crossing || !route.result || route.wide || !plan_wide_) return false;
+  const bool open = std::any_of(lanes_.begin(), lanes_.end(),
+                                [](const LaneChoice& l) { return !l.box_ids.empty(); });
+  if (!open) return false;
+  nextCrossings(-1);
+  state_ = NavState::Planning;
+  plan_cause_ = ReplanCause::Crossing;
+  return true;
+}
+
 void Navigator::nextCrossings(int mover) {
   std::vector<MapChange> changes;
   for (LaneChoice& lane : lanes_)
@@ -574,6 +589,7 @@ bool Navigator::tryPlan(const Pose2& pose, double t, ReplanCause cause) {
     options.wide_budget_s = config_.wide_replan_budget_s;
   if (!tails.empty()) options.before = [&](const Planner& p) { return rejoin(p, pose, tails); };
   RoutePlan route = route_->plan(pose, goal_, options);
+  if (narrowCrossing(route, cause)) return false;
   plan_wide_ = route.wide;
   last_plan_ = std::move(route.result);
   const bool rejoined = route.from_before;

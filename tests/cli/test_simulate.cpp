@@ -88,6 +88,7 @@ TEST_F(SimulateCli, ChangingSiteRegressionsNeverTouchAnything) {
   for (int t = 3; t <= 36; t += 3) every3.push_back(t);
   const Case cases[] = {{"mover_crossing_23_white1_ekf.yaml", {}, true},
                         {"mover_along_116_correlated_ekf.yaml", {}, true},
+                        {"corner_99012_correlated_ekf.yaml", {}, true},
                         {"why24_full_lane.yaml", every3, true},
                         {"why24_short_lane.yaml", every3, false}};
   const auto dir = sitenav::test::sourceDir() / "scenarios" / "regression";
