@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace sitenav {
 
@@ -14,6 +15,46 @@ double stoppingDistance(double speed, const VehicleParams& vehicle) {
   if (v <= v_sat) return v * tau;
   return (v * v - v_sat * v_sat) / (2.0 * a) + v_sat * tau;
 }
+
+namespace {
+
+/// Steering-rate limit per profile point: the steering the path asks for (`delta`, one per
+/// `spacing` metres) changes by |d delta / ds| per metre; at speed v that is v |d delta / ds|
+/// rad/s, of which only a share of the actuator's rate may go to the path (the rest is for
+/// corrections). Spread over the actuator's delay (the window in which the steering turns) and
+/// held from where the curvature feedforward starts steering for it (feedforward_preview_time at
+/// cruise), not over the curvature limit's 3 m: that made a slowly steering machine crawl where
+/// its steering did not change (the 12 m truck: 57 s in a lane to cross it, held-out pair
+/// 99105). Without any preview the machine came to a step too fast to follow it (probe circuit
+/// 156: Thor touched the fence).
+std::vector<double> steeringRateLimits(const std::vector<double>& delta, double cruise,
+                                       double spacing, const VehicleParams& vehicle,
+                                       const ControllerConfig& config) {
+  const int n = static_cast<int>(delta.size());
+  std::vector<double> at(delta.size(), cruise);
+  if (!(config.steering_rate_share > 0.0) || !(vehicle.max_steering_rate > 0.0) || n < 2) return at;
+  const double delay = vehicle.steering_dead_time + vehicle.steering_time_constant;
+  const int w =
+      std::max(1, static_cast<int>(std::ceil(std::max(cruise * delay, spacing) / spacing)));
+  for (int i = 0; i < n; ++i) {
+    const int a = std::max(0, i - w), b = std::min(n - 1, i + w);
+    const double dd =
+        std::abs(delta[static_cast<std::size_t>(b)] - delta[static_cast<std::size_t>(a)]);
+    if (b > a && dd > 1e-9)
+      at[static_cast<std::size_t>(i)] =
+          config.steering_rate_share * vehicle.max_steering_rate * (b - a) * spacing / dd;
+  }
+  const int preview = static_cast<int>(
+      std::ceil(std::max(0.0, config.feedforward_preview_time) * cruise / spacing));
+  std::vector<double> held(delta.size(), cruise);
+  for (int i = 0; i < n; ++i)
+    for (int j = i; j < std::min(n, i + preview + 1); ++j)
+      held[static_cast<std::size_t>(i)] =
+          std::min(held[static_cast<std::size_t>(i)], at[static_cast<std::size_t>(j)]);
+  return held;
+}
+
+}  // namespace
 
 SpeedProfile::SpeedProfile(const Trajectory& trajectory, const VehicleParams& vehicle,
                            const ControllerConfig& config)
@@ -38,28 +79,8 @@ SpeedProfile::SpeedProfile(const Trajectory& trajectory, const VehicleParams& ve
       kmax[static_cast<std::size_t>(i)] = std::abs(k);
       delta[static_cast<std::size_t>(i)] = std::atan(vehicle.wheelbase * k);
     }
-    // Steering-rate limit: the steering the path asks for changes by |d delta / ds| per metre;
-    // at speed v that is v |d delta / ds| rad/s, of which only a share of the actuator's rate
-    // may go to the path (the rest is for corrections). Spread over the actuator's delay (the
-    // window in which the steering turns) and not previewed: the backward pass brakes into it,
-    // and 3 m of preview made a slow-steering machine crawl where its steering did not change
-    // (the 12 m truck: 57 s in a lane to cross it, held-out pair 99105).
-    std::vector<double> rate_lim(static_cast<std::size_t>(n), cruise);
-    if (config.steering_rate_share > 0.0 && vehicle.max_steering_rate > 0.0 && n > 1) {
-      const double delay = vehicle.steering_dead_time + vehicle.steering_time_constant;
-      const int w =
-          std::max(1, static_cast<int>(std::ceil(std::max(cruise * delay, spacing_) / spacing_)));
-      for (int i = 0; i < n; ++i) {
-        const int a = std::max(0, i - w), b = std::min(n - 1, i + w);
-        if (b == a) continue;
-        const double dd =
-            std::abs(delta[static_cast<std::size_t>(b)] - delta[static_cast<std::size_t>(a)]);
-        const double ds = (b - a) * spacing_;
-        if (dd > 1e-9)
-          rate_lim[static_cast<std::size_t>(i)] =
-              config.steering_rate_share * vehicle.max_steering_rate * ds / dd;
-      }
-    }
+    const std::vector<double> rate_lim =
+        steeringRateLimits(delta, cruise, spacing_, vehicle, config);
     const int preview = static_cast<int>(std::ceil(config.curvature_preview / spacing_));
     for (int i = 0; i < n; ++i) {
       double k = 0.0;

@@ -166,9 +166,10 @@ TEST(SpeedProfile, BrakesToCreepAtEverySegmentEnd) {
 
 TEST(SpeedProfile, SlowForASteeringStepOnlyWhereTheSteeringTurns) {
   // Straight, then an 8 m arc: the steering the path asks for steps at the bend. Where it turns
-  // (the actuator's delay either side of the step) the speed keeps the path's share of the
-  // steering rate; 2 m before that the machine is not held back by it (the 12 m truck crawled
-  // 3 m before every step, and so crossed lanes slowly: held-out pair 99105, 57 s in a lane).
+  // (the actuator's delay either side of the step, from where the curvature feedforward starts
+  // steering for it) the speed keeps the path's share of the steering rate; 2 m before that the
+  // machine is not held back by it (the 12 m truck crawled 3 m before every step, and so crossed
+  // lanes slowly: held-out pair 99105, 57 s in a lane).
   std::vector<PathSegment> segs{
       {Gear::Forward, {{0, 0, 0}, {20, 0, 0}, {28, 8, kPi / 2}, {28, 30, kPi / 2}}}};
   const Trajectory t = interpolatePath(segs);
@@ -193,7 +194,7 @@ TEST(SpeedProfile, SlowForASteeringStepOnlyWhereTheSteeringTurns) {
     slowest = std::min(slowest, p.speedAt(0, s));
   }
   EXPECT_LT(slowest, 0.8 * c.cruise_speed_forward);  // the step does slow it
-  EXPECT_GT(p.speedAt(0, bend - h - 2.0), 1.5 * slowest) << "bend at " << bend;
+  EXPECT_GT(p.speedAt(0, bend - h - 2.0), 1.3 * slowest) << "bend at " << bend;
 }
 
 TEST(SpeedProfile, SlowerOnBends) {
