@@ -86,6 +86,12 @@ double WindowIntegral::push(double value, double dt) {
 }
 
 // --- look-ahead and errors ----------------------------------------------------------------------
+ControllerConfig forMachine(ControllerConfig config, const VehicleParams& vehicle) {
+  const double r = vehicle.minTurningRadius();
+  if (std::isfinite(r) && r > 0.0) config.look_ahead_base = std::min(config.look_ahead_base, r);
+  return config;
+}
+
 Vec2 lookAheadPoint(const Pose2& pose, double speed, Gear gear, const ControllerConfig& config) {
   // Equation 10 in the RCS, turned along the direction of travel.
   const double l = config.look_ahead_base + config.look_ahead_speed * std::abs(speed);

@@ -53,9 +53,9 @@ PathFollower::PathFollower(Trajectory trajectory, const VehicleParams& vehicle,
                            std::shared_ptr<const FootprintChecker> site)
     : trajectory_(std::move(trajectory)),
       vehicle_(vehicle),
-      config_(config),
-      profile_(trajectory_, vehicle, config),
-      controller_(vehicle, config),
+      config_(forMachine(config, vehicle)),
+      profile_(trajectory_, vehicle, config_),
+      controller_(vehicle, config_),
       speed_filter_(std::max(1, config.speed_filter_samples)),
       site_(std::move(site)) {
   footprint_radius_ = vehicle.footprintRadius();

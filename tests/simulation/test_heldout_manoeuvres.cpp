@@ -8,12 +8,14 @@
 #include "sitenav/io/scenario_io.hpp"
 #include "sitenav/planning/site_generator.hpp"
 #include "sitenav/simulation/monte_carlo.hpp"
+#include "support/test_data.hpp"
 
 using namespace sitenav;
 
 namespace {
 
-io::Scenario scenarioFor(const Manoeuvre& m, const std::string& localization) {
+io::Scenario scenarioFor(const Manoeuvre& m, const std::string& localization,
+                         const std::string& extra = "") {
   char text[512];
   std::snprintf(text, sizeof text,
                 "map: generated.grid\nstart: { x: %.17g, y: %.17g, yaw_deg: %.17g }\n"
@@ -21,13 +23,13 @@ io::Scenario scenarioFor(const Manoeuvre& m, const std::string& localization) {
                 "simulation: { max_time_s: 900, seed: 5 }\n",
                 m.start.x, m.start.y, rad2deg(m.start.yaw), m.goal.x, m.goal.y, rad2deg(m.goal.yaw),
                 localization.c_str());
-  return io::parseScenario(text, "heldout.yaml", ".");
+  return io::parseScenario(text + extra, "heldout.yaml", ".");
 }
 
 std::vector<SimResult> drive(ManoeuvreFamily f, std::uint64_t seed, const std::string& loc,
-                             int runs) {
+                             int runs, const std::string& extra = "") {
   const Manoeuvre m = generateManoeuvre(f, seed);
-  const io::Scenario sc = scenarioFor(m, loc);
+  const io::Scenario sc = scenarioFor(m, loc, extra);
   const PreparedRun p = io::prepareScenario(sc, m.map);
   EXPECT_TRUE(static_cast<bool>(p.plan)) << toString(f) << " " << seed << ": " << p.plan.message;
   if (!p.plan) return {};
@@ -54,6 +56,25 @@ TEST(HeldoutManoeuvres, ExactLocalizationEndsOnTheMark) {
       }
     }
   }
+}
+
+TEST(HeldoutManoeuvres, TheSmallRobotFollowsItsTightTurns) {
+  // The 0.5 m robot (0.43 m turning radius) with the follower's defaults, which are Thor's: a
+  // 2.5 m look-ahead cut its turns (closed loop, seeds 10001-10010: bay 10009 hit a container,
+  // dead_end 10001, 10002 and 10005 looped off the plan to the lateral abort). The look-ahead is
+  // now at most the turning radius (forMachine).
+  const std::string robot =
+      "vehicle: " + (sitenav::test::sourceDir() / "vehicles" / "small_robot.yaml").string() + "\n";
+  const std::pair<ManoeuvreFamily, std::uint64_t> cases[] = {{ManoeuvreFamily::Bay, 10009},
+                                                             {ManoeuvreFamily::DeadEnd, 10001},
+                                                             {ManoeuvreFamily::DeadEnd, 10002},
+                                                             {ManoeuvreFamily::DeadEnd, 10005}};
+  for (const auto& [f, seed] : cases)
+    for (const SimResult& r : drive(f, seed, "{ mode: exact }", 1, robot)) {
+      EXPECT_EQ(r.status, SimStatus::Reached) << toString(f) << " " << seed << ": " << r.message;
+      EXPECT_GT(r.min_clearance_m, 0.0) << toString(f) << " " << seed;
+      EXPECT_LE(r.max_lateral_error_m, 0.25) << toString(f) << " " << seed;
+    }
 }
 
 static void expectNeverTouches(const std::string& mode) {

@@ -6,7 +6,9 @@ namespace sitenav {
 
 struct ControllerConfig {
   // --- look-ahead point, equation 10: l = (l_b + l_v |v|, 0) in the RCS --------------------------
-  double look_ahead_base = 2.5;   ///< l_b [m] static part (covers the steering dead time and lag)
+  /// l_b [m] static part (covers the steering dead time and lag); the follower caps it at the
+  /// machine's minimum turning radius (forMachine, lateral_controller.hpp)
+  double look_ahead_base = 2.5;
   double look_ahead_speed = 1.0;  ///< l_v [s] speed-proportional part
 
   // --- steering law, equation 11

@@ -50,6 +50,13 @@ class WindowIntegral {
   double time_ = 0.0;
 };
 
+/// `config` for `vehicle`: the look-ahead base l_b at most the machine's minimum turning radius
+/// (a look-ahead beyond it leaves the tightest turn the machine can drive, and the controller cut
+/// it: the 0.5 m robot, 0.43 m radius, with Thor's 2.5 m looped off its plans and hit a
+/// container, closed-loop bay 10009 and dead_end 10001). Thor's, the 4 m car's and the 12 m
+/// truck's radii exceed 2.5 m: unchanged. PathFollower drives with it.
+ControllerConfig forMachine(ControllerConfig config, const VehicleParams& vehicle);
+
 /// The look-ahead point of equation 10 in the world: (l_b + l_v |v|) along the direction of
 /// travel from the rear axle — ahead when driving forward, behind the rear axle when reversing.
 Vec2 lookAheadPoint(const Pose2& pose, double speed, Gear gear, const ControllerConfig& config);
