@@ -365,13 +365,17 @@ void Navigator::dropLaneBoxes(LaneChoice& lane, std::vector<MapChange>& changes)
   lane.box_ids.clear();
 }
 
+namespace {
+constexpr int kMaxCrossingTries =
+    4;  // crossings tried per lane: then the route crosses where it does
+}  // namespace
+
 void Navigator::openCrossing(LaneChoice& lane, std::vector<MapChange>& changes,
                              std::optional<double> choice) {
-  constexpr int kMaxTries = 4;  // crossings tried per lane: then the route crosses where it does
   dropLaneBoxes(lane, changes);
   if (lane.at) lane.tried.push_back(*lane.at);
   lane.at.reset();
-  if (static_cast<int>(lane.tried.size()) >= kMaxTries) return;
+  if (static_cast<int>(lane.tried.size()) >= kMaxCrossingTries) return;
   // The opening: the machine square to the lane with what both keep apart and room to steer,
   // clear of the lane's ends. The rest of the lane goes into the map as wide as the mover and
   // what the machine keeps from it, so that the route keeps off the lane but where it crosses.
@@ -405,12 +409,16 @@ bool Navigator::narrowCrossing(const RoutePlan& route, ReplanCause cause) {
   // A route through the lanes' openings that keeps only the ordinary clearance where the route
   // before them kept the wide one (the uncertainty rule's): the follower may stop uncertain on it
   // (held-out corner 99012, correlated GNSS: the opening at the lane's end took the route past a
-  // pile). The next openings first; their last try opens the lanes.
+  // pile). The next opening of each lane that has one left; a lane's last opening is kept,
+  // narrow or not (emptying the lane would leave the route no chosen crossing at all: no gate,
+  // no gap timing).
   if (cause != ReplanCause::Crossing || !route.result || route.wide || !plan_wide_) return false;
-  const bool open = std::any_of(lanes_.begin(), lanes_.end(),
-                                [](const LaneChoice& l) { return !l.box_ids.empty(); });
-  if (!open) return false;
-  nextCrossings(-1);
+  std::vector<MapChange> changes;
+  for (LaneChoice& lane : lanes_)
+    if (!lane.box_ids.empty() && static_cast<int>(lane.tried.size()) + 1 < kMaxCrossingTries)
+      openCrossing(lane, changes);
+  if (changes.empty()) return false;
+  applyChanges(changes, false);
   state_ = NavState::Planning;
   plan_cause_ = ReplanCause::Crossing;
   return true;

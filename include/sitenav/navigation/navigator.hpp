@@ -259,8 +259,8 @@ class Navigator {
                     std::optional<double> choice = std::nullopt);
   /// The next crossing of the mover's lane (mover < 0: of every lane with an opening).
   void nextCrossings(int mover);
-  /// A crossing plan that lost the wide route the plan before it kept: the next crossings
-  /// instead (true: planning again), while any lane has an opening.
+  /// A crossing plan that lost the wide route the plan before it kept: the next opening of every
+  /// lane that has one left instead (true: planning again); the last ones are kept.
   bool narrowCrossing(const RoutePlan& route, ReplanCause cause);
   /// Standing at a hold for a mover whose plan leaves no gap for this crossing within two of its
   /// lane periods: the next crossing, and a plan through it.
