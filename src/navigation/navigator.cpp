@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <stdexcept>
 
@@ -366,8 +367,8 @@ void Navigator::dropLaneBoxes(LaneChoice& lane, std::vector<MapChange>& changes)
 }
 
 namespace {
-constexpr int kMaxCrossingTries =
-    4;  // crossings tried per lane: then the route crosses where it does
+// Crossings tried per lane: then the route crosses where it does.
+constexpr int kMaxCrossingTries = 4;
 }  // namespace
 
 void Navigator::openCrossing(LaneChoice& lane, std::vector<MapChange>& changes,
@@ -413,22 +414,28 @@ bool Navigator::narrowCrossing(const RoutePlan& route, ReplanCause cause) {
   // narrow or not (emptying the lane would leave the route no chosen crossing at all: no gate,
   // no gap timing).
   if (cause != ReplanCause::Crossing || !route.result || route.wide || !plan_wide_) return false;
-  std::vector<MapChange> changes;
-  for (LaneChoice& lane : lanes_)
-    if (!lane.box_ids.empty() && static_cast<int>(lane.tried.size()) + 1 < kMaxCrossingTries)
-      openCrossing(lane, changes);
-  if (changes.empty()) return false;
-  applyChanges(changes, false);
+  if (!moveCrossings([](const LaneChoice& lane) {
+        return !lane.box_ids.empty() && static_cast<int>(lane.tried.size()) + 1 < kMaxCrossingTries;
+      }))
+    return false;
   state_ = NavState::Planning;
   plan_cause_ = ReplanCause::Crossing;
   return true;
 }
 
 void Navigator::nextCrossings(int mover) {
+  moveCrossings([&](const LaneChoice& lane) {
+    return (mover < 0 && !lane.box_ids.empty()) || lane.mover == mover;
+  });
+}
+
+bool Navigator::moveCrossings(const std::function<bool(const LaneChoice&)>& which) {
   std::vector<MapChange> changes;
   for (LaneChoice& lane : lanes_)
-    if ((mover < 0 && !lane.box_ids.empty()) || lane.mover == mover) openCrossing(lane, changes);
-  if (!changes.empty()) applyChanges(changes, false);  // a box went: a retry comes at once
+    if (which(lane)) openCrossing(lane, changes);
+  if (changes.empty()) return false;
+  applyChanges(changes, false);  // a box went: a retry comes at once
+  return true;
 }
 
 void Navigator::avoidCrossing(const NavigatorInput& in, const MachineOnPlan& machine) {

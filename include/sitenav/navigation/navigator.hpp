@@ -4,6 +4,7 @@
 /// plan and the follower. Struct in (the time, the pose estimate, map changes since the last
 /// cycle, the perceived movers), struct out (the command and the navigator's state); no I/O.
 /// The simulator drives it, and so could a real machine.
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -259,6 +260,8 @@ class Navigator {
                     std::optional<double> choice = std::nullopt);
   /// The next crossing of the mover's lane (mover < 0: of every lane with an opening).
   void nextCrossings(int mover);
+  /// The next crossing of every lane `which` selects; true when the map changed (then applied).
+  bool moveCrossings(const std::function<bool(const LaneChoice&)>& which);
   /// A crossing plan that lost the wide route the plan before it kept: the next opening of every
   /// lane that has one left instead (true: planning again); the last ones are kept.
   bool narrowCrossing(const RoutePlan& route, ReplanCause cause);
