@@ -54,7 +54,7 @@ PathFollower::PathFollower(Trajectory trajectory, const VehicleParams& vehicle,
     : trajectory_(std::move(trajectory)),
       vehicle_(vehicle),
       config_(forMachine(config, vehicle)),
-      profile_(trajectory_, vehicle, config_),
+      profile_(trajectory_, vehicle, config_, site.get()),
       controller_(vehicle, config_),
       speed_filter_(std::max(1, config.speed_filter_samples)),
       site_(std::move(site)) {
@@ -95,7 +95,7 @@ void PathFollower::reset() {
         trajectory_.segments().begin(),
         trajectory_.segments().begin() + static_cast<std::ptrdiff_t>(original_segments_));
     trajectory_ = Trajectory(std::move(segs));
-    profile_ = SpeedProfile(trajectory_, vehicle_, config_);
+    profile_ = SpeedProfile(trajectory_, vehicle_, config_, site_.get());
   }
   corrections_ = 0;
   wait_.reset();
@@ -379,7 +379,8 @@ bool PathFollower::startCorrection(const Pose2& pose, double sigma_fp) {
   std::vector<TrajectorySegment> segs = trajectory_.segments();
   for (TrajectorySegment& s : *found) segs.push_back(std::move(s));
   trajectory_ = Trajectory(std::move(segs));
-  profile_ = SpeedProfile(trajectory_, vehicle_, config_);  // allocates: once per correction
+  profile_ =
+      SpeedProfile(trajectory_, vehicle_, config_, site_.get());  // allocates: once per correction
   ++corrections_;
   startSegment(segment_ + 1, pose);
   return true;

@@ -27,7 +27,8 @@ namespace {
 /// its steering did not change (the 12 m truck: 57 s in a lane to cross it, held-out pair
 /// 99105). Without any preview the machine came to a step too fast to follow it (probe circuit
 /// 156: Thor touched the fence).
-std::vector<double> steeringRateLimits(const std::vector<double>& delta, double cruise,
+std::vector<double> steeringRateLimits(const std::vector<double>& delta,
+                                       const std::vector<bool>& tight, double cruise,
                                        double spacing, const VehicleParams& vehicle,
                                        const ControllerConfig& config) {
   const int n = static_cast<int>(delta.size());
@@ -37,7 +38,11 @@ std::vector<double> steeringRateLimits(const std::vector<double>& delta, double 
   const int w =
       std::max(1, static_cast<int>(std::ceil(std::max(cruise * delay, spacing) / spacing)));
   for (int i = 0; i < n; ++i) {
-    const int a = std::max(0, i - w), b = std::min(n - 1, i + w);
+    int a = std::max(0, i - w), b = std::min(n - 1, i + w);
+    // Beside an obstacle the steering must follow the step where it is, not spread it over the
+    // lag window (which lets the heading overshoot by the window's share of the turn).
+    if (std::any_of(tight.begin() + a, tight.begin() + b + 1, [](bool x) { return x; }))
+      a = std::max(0, i - 1), b = std::min(n - 1, i + 1);
     const double dd =
         std::abs(delta[static_cast<std::size_t>(b)] - delta[static_cast<std::size_t>(a)]);
     if (b > a && dd > 1e-9)
@@ -57,7 +62,7 @@ std::vector<double> steeringRateLimits(const std::vector<double>& delta, double 
 }  // namespace
 
 SpeedProfile::SpeedProfile(const Trajectory& trajectory, const VehicleParams& vehicle,
-                           const ControllerConfig& config)
+                           const ControllerConfig& config, const FootprintChecker* site)
     : vehicle_(vehicle), config_(config), spacing_(std::max(0.01, config.profile_spacing)) {
   const double creep = std::max(1e-3, config.creep_speed);
   for (const TrajectorySegment& seg : trajectory.segments()) {
@@ -72,15 +77,19 @@ SpeedProfile::SpeedProfile(const Trajectory& trajectory, const VehicleParams& ve
     // so the machine is already slow when the bend (and the steering rate it needs) arrives.
     std::vector<double> kmax(static_cast<std::size_t>(n), 0.0),
         delta(static_cast<std::size_t>(n), 0.0);
+    std::vector<bool> tight(static_cast<std::size_t>(n), false);
+    const double tight_m = site ? config.tight_steering_clearance : 0.0;
     for (int i = 0; i < n; ++i) {
       const double s = std::min(len, i * spacing_);
       if (seg.curve.empty()) continue;
       const double k = seg.curve.curvature(seg.curve.paramAtArcLength(s));
       kmax[static_cast<std::size_t>(i)] = std::abs(k);
       delta[static_cast<std::size_t>(i)] = std::atan(vehicle.wheelbase * k);
+      if (tight_m > 0.0)
+        tight[static_cast<std::size_t>(i)] = site->clearance(seg.poseAt(s), tight_m) < tight_m;
     }
     const std::vector<double> rate_lim =
-        steeringRateLimits(delta, cruise, spacing_, vehicle, config);
+        steeringRateLimits(delta, tight, cruise, spacing_, vehicle, config);
     const int preview = static_cast<int>(std::ceil(config.curvature_preview / spacing_));
     for (int i = 0; i < n; ++i) {
       double k = 0.0;

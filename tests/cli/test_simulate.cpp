@@ -89,6 +89,7 @@ TEST_F(SimulateCli, ChangingSiteRegressionsNeverTouchAnything) {
   const Case cases[] = {{"mover_crossing_23_white1_ekf.yaml", {}, true},
                         {"mover_along_116_correlated_ekf.yaml", {}, true},
                         {"corner_99012_correlated_ekf.yaml", {}, true},
+                        {"fast_90108_exact.yaml", {}, true},
                         {"why24_full_lane.yaml", every3, true},
                         {"why24_short_lane.yaml", every3, false}};
   const auto dir = sitenav::test::sourceDir() / "scenarios" / "regression";

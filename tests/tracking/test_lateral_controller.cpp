@@ -4,8 +4,10 @@
 
 #include <cmath>
 
+#include "sitenav/grid/grid_map.hpp"
 #include "sitenav/tracking/lateral_controller.hpp"
 #include "sitenav/tracking/speed_profile.hpp"
+#include "sitenav/trajectory/footprint_checker.hpp"
 #include "sitenav/trajectory/local_interpolation.hpp"
 
 using namespace sitenav;
@@ -195,6 +197,54 @@ TEST(SpeedProfile, SlowForASteeringStepOnlyWhereTheSteeringTurns) {
   }
   EXPECT_LT(slowest, 0.8 * c.cruise_speed_forward);  // the step does slow it
   EXPECT_GT(p.speedAt(0, bend - h - 2.0), 1.3 * slowest) << "bend at " << bend;
+}
+
+TEST(SpeedProfile, ASteeringStepBesideAnObstacleIsDrivenAtACreep) {
+  // A left-right flip at 6 m radius (a curvature step), once in the open and once with a wall
+  // less than a metre outside the footprint there. Over the actuator's lag window the limit lets
+  // the machine through the flip at ~0.2 m/s, and its heading overshoots by the window's share of
+  // the turn (held-out fast 90108: 5 degrees, the front into the fence); beside the wall the step
+  // is taken over one profile step: a creep.
+  // The planner's poses every 0.5 m: a left arc of 6 m radius, then at once a right one.
+  constexpr double r = 6.0, step = 0.5 / r;
+  std::vector<Pose2> poses;
+  for (double a = 0.0; a < 0.8; a += step)  // left about (10, 16)
+    poses.push_back({10.0 + r * std::sin(a), 16.0 - r * std::cos(a), a});
+  const Pose2 flip = poses.back();
+  const Vec2 centre = flip.position() + r * Vec2(std::sin(flip.yaw), -std::cos(flip.yaw));
+  for (double a = step; a < 0.8; a += step)  // right about `centre`
+    poses.push_back({centre.x() - r * std::sin(flip.yaw - a),
+                     centre.y() + r * std::cos(flip.yaw - a), flip.yaw - a});
+  const Trajectory t = interpolatePath({{Gear::Forward, poses}});
+  const VehicleParams v;
+  const ControllerConfig c;
+  GridMap open(40, 40, 1.0), walled(40, 40, 1.0);
+  const FootprintChecker open_site(open, v);
+  // A wall on the outside of the flip, just clear of the footprint there.
+  const Vec2 out = flip.position() + 2.8 * Vec2(-std::sin(flip.yaw), std::cos(flip.yaw));
+  walled.set(static_cast<int>(out.x()), static_cast<int>(out.y()), true);
+  const FootprintChecker walled_site(walled, v);
+  const CubicBSpline& curve = t.segments()[0].curve;
+  double bend = 0.0;
+  while (curve.curvature(curve.paramAtArcLength(bend)) > 0.0) bend += 0.05;
+  const double near = walled_site.clearance(t.segments()[0].poseAt(bend));
+  ASSERT_GT(near, 0.0);
+  ASSERT_LT(near, c.tight_steering_clearance);
+  const SpeedProfile plain(t, v, c), in_open(t, v, c, &open_site), beside(t, v, c, &walled_site);
+  double plain_min = 1e9, open_min = 1e9, beside_min = 1e9;
+  for (double s = bend - 1.0; s <= bend + 1.0; s += 0.05) {
+    plain_min = std::min(plain_min, plain.speedAt(0, s));
+    open_min = std::min(open_min, in_open.speedAt(0, s));
+    beside_min = std::min(beside_min, beside.speedAt(0, s));
+  }
+  EXPECT_DOUBLE_EQ(open_min, plain_min);  // nothing near: the lag window
+  EXPECT_GT(plain_min, 1.5 * c.creep_speed);
+  EXPECT_LE(beside_min, c.creep_speed + 1e-9);
+  // Off: the lag window everywhere.
+  ControllerConfig off = c;
+  off.tight_steering_clearance = 0.0;
+  const SpeedProfile beside_off(t, v, off, &walled_site);
+  EXPECT_DOUBLE_EQ(beside_off.speedAt(0, bend), plain.speedAt(0, bend));
 }
 
 TEST(SpeedProfile, SlowerOnBends) {

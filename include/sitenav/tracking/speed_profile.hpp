@@ -6,6 +6,7 @@
 
 #include "sitenav/core/vehicle.hpp"
 #include "sitenav/tracking/controller_config.hpp"
+#include "sitenav/trajectory/footprint_checker.hpp"
 #include "sitenav/trajectory/trajectory.hpp"
 
 namespace sitenav {
@@ -20,8 +21,10 @@ double stoppingDistance(double speed, const VehicleParams& vehicle);
 class SpeedProfile {
  public:
   SpeedProfile() = default;
+  /// With `site`, the steering-rate limit is taken over one profile step where the footprint
+  /// keeps less than ControllerConfig::tight_steering_clearance from it.
   SpeedProfile(const Trajectory& trajectory, const VehicleParams& vehicle,
-               const ControllerConfig& config = {});
+               const ControllerConfig& config = {}, const FootprintChecker* site = nullptr);
 
   /// Planned speed magnitude [m/s] at arc length s [m] of segment `segment` (linear interpolation,
   /// s clamped to the segment). Positive everywhere so the machine always reaches the end; the
