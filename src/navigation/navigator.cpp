@@ -234,7 +234,8 @@ void Navigator::chooseCrossings(double t, const Pose2& machine) {
   std::vector<MapChange> changes;
   // A mover that left its plan: its lane's choice no longer tells anything.
   for (auto it = lanes_.begin(); it != lanes_.end();) {
-    if (guard_.planFollowed(it->mover)) {
+    if (std::all_of(it->movers.begin(), it->movers.end(),
+                    [&](int id) { return guard_.planFollowed(id); })) {
       ++it;
       continue;
     }
@@ -260,8 +261,10 @@ void Navigator::chooseCrossings(double t, const Pose2& machine) {
       continue;
     }
     crossing_checked_.push_back(m.id);
+    if (joinLane(m, t, changes)) continue;
     LaneChoice lane;
     lane.mover = m.id;
+    lane.movers = {m.id};
     lane.plan = *m.plan;
     // The machine's crossing: the lane's width and what both keep apart, its own length, at the
     // slower cruise speed (the route may reverse), its start from a hold; a fifth spare. The
@@ -280,6 +283,42 @@ void Navigator::chooseCrossings(double t, const Pose2& machine) {
   if (changes.empty()) return;
   applyChanges(changes, false);
   if (state_ == NavState::Planning) plan_cause_ = ReplanCause::Crossing;
+}
+
+namespace {
+/// True when every vertex of `inner`'s path lies within `reach` of `outer`'s polyline.
+bool runsAlong(const Mover& inner, const Mover& outer, double reach) {
+  const auto near = [&](const Vec2& p) {
+    for (std::size_t i = 0; i + 1 < outer.path.size(); ++i) {
+      const Vec2 a = outer.path[i], d = outer.path[i + 1] - a;
+      const double u =
+          d.squaredNorm() > 0.0 ? std::clamp((p - a).dot(d) / d.squaredNorm(), 0.0, 1.0) : 0.0;
+      if ((a + u * d - p).norm() <= reach) return true;
+    }
+    return outer.path.size() == 1 && (outer.path.front() - p).norm() <= reach;
+  };
+  return std::all_of(inner.path.begin(), inner.path.end(), near);
+}
+}  // namespace
+
+bool Navigator::joinLane(const MoverState& m, double t, std::vector<MapChange>& changes) {
+  for (LaneChoice& lane : lanes_) {
+    const double reach = 0.5 * std::min(lane.plan.width, m.plan->width);
+    const bool inside = runsAlong(*m.plan, lane.plan, reach);
+    const bool covers = runsAlong(lane.plan, *m.plan, reach);
+    if (!inside && !covers) continue;
+    lane.movers.push_back(m.id);
+    if (!inside && MoverPath(*m.plan).length() > lane.gaps.length) {
+      // The longer path is the lane: its ends are where the crossing must keep off.
+      lane.mover = m.id;
+      lane.plan = *m.plan;
+      lane.gaps = gapsOf(lane, t, pose_.position(), occupantsOf(lane.plan));
+      lane.at.reset();
+      openCrossing(lane, changes);
+    }
+    return true;
+  }
+  return false;
 }
 
 std::vector<MoverPath> Navigator::occupantsOf(const Mover& lane) const {
@@ -425,7 +464,7 @@ bool Navigator::narrowCrossing(const RoutePlan& route, ReplanCause cause) {
 
 void Navigator::nextCrossings(int mover) {
   moveCrossings([&](const LaneChoice& lane) {
-    return (mover < 0 && !lane.box_ids.empty()) || lane.mover == mover;
+    return (mover < 0 && !lane.box_ids.empty()) || lane.drives(mover);
   });
 }
 
@@ -441,7 +480,7 @@ bool Navigator::moveCrossings(const std::function<bool(const LaneChoice&)>& whic
 void Navigator::avoidCrossing(const NavigatorInput& in, const MachineOnPlan& machine) {
   const int mover = decision_.mover;
   const auto lane = std::find_if(lanes_.begin(), lanes_.end(),
-                                 [&](const LaneChoice& l) { return l.mover == mover; });
+                                 [&](const LaneChoice& l) { return l.drives(mover); });
   if (lane == lanes_.end() || !lane->at) return;
   // Two lane periods, at least a minute: a gap of a shuttling truck comes by then or never.
   const MoverPath path(lane->plan);

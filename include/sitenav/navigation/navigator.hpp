@@ -229,6 +229,9 @@ class Navigator {
   /// lane is in the map) and the crossings given up.
   struct LaneChoice {
     int mover = -1;
+    /// Every mover on this lane (mover among them): two trucks shuttling on one lane share its
+    /// crossing (an opening per truck would leave the route none, held-out pair 90019).
+    std::vector<int> movers;
     Mover plan;
     LaneGaps gaps;
     std::vector<double> tried;  ///< [m] along the lane
@@ -236,6 +239,9 @@ class Navigator {
     std::vector<int> box_ids;
     double need_s = 0.0;  ///< [s] the crossing time the gaps were chosen for
     int rechecks = 0;     ///< choices made again for a slower crossing
+    bool drives(int id) const {
+      return std::find(movers.begin(), movers.end(), id) != movers.end();
+    }
   };
   LaneGaps gapsOf(const LaneChoice& lane, double t, const Vec2& machine,
                   const std::vector<MoverPath>& known) const;
@@ -247,6 +253,9 @@ class Navigator {
   /// Chooses the crossing of every lane of a newly seen mover with a published plan (and drops
   /// the choice of a mover that left its plan).
   void chooseCrossings(double t, const Pose2& machine);
+  /// Takes mover `m` into the choice of a lane its path runs along (either path within the other's
+  /// corridor); false when it drives a lane of its own.
+  bool joinLane(const MoverState& m, double t, std::vector<MapChange>& changes);
   /// [m] what the machine keeps from a mover with a published plan (margin and tolerance).
   double crossingKeep() const;
   /// [m] half the width of a lane's opening.
