@@ -276,7 +276,7 @@ ControllerConfig readControllerConfig(const YAML::Node& node, const std::string&
       {"max_lateral_acceleration", &ControllerConfig::max_lateral_acceleration, 0.0, 20.0, true},
       {"curvature_preview", &ControllerConfig::curvature_preview, 0.0, 100.0},
       {"steering_rate_share", &ControllerConfig::steering_rate_share, 0.0, 1.0},
-      {"tight_steering_clearance", &ControllerConfig::tight_steering_clearance, 0.0, 100.0},
+      {"steering_overshoot_margin", &ControllerConfig::steering_overshoot_margin, 0.0, 100.0},
       {"profile_spacing", &ControllerConfig::profile_spacing, 0.01, 10.0},
       {"creep_speed", &ControllerConfig::creep_speed, 0.0, 10.0, true},
       {"creep_distance", &ControllerConfig::creep_distance, 0.0, 100.0},

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 namespace sitenav {
@@ -28,7 +29,7 @@ namespace {
 /// 99105). Without any preview the machine came to a step too fast to follow it (probe circuit
 /// 156: Thor touched the fence).
 std::vector<double> steeringRateLimits(const std::vector<double>& delta,
-                                       const std::vector<bool>& tight, double cruise,
+                                       const std::vector<double>& clear, double cruise,
                                        double spacing, const VehicleParams& vehicle,
                                        const ControllerConfig& config) {
   const int n = static_cast<int>(delta.size());
@@ -37,17 +38,32 @@ std::vector<double> steeringRateLimits(const std::vector<double>& delta,
   const double delay = vehicle.steering_dead_time + vehicle.steering_time_constant;
   const int w =
       std::max(1, static_cast<int>(std::ceil(std::max(cruise * delay, spacing) / spacing)));
+  const auto limit = [&](int a, int b, double* dd) {
+    *dd = std::abs(delta[static_cast<std::size_t>(b)] - delta[static_cast<std::size_t>(a)]);
+    return b > a && *dd > 1e-9
+               ? config.steering_rate_share * vehicle.max_steering_rate * (b - a) * spacing / *dd
+               : cruise;
+  };
+  const double r = vehicle.footprintRadius();
   for (int i = 0; i < n; ++i) {
-    int a = std::max(0, i - w), b = std::min(n - 1, i + w);
-    // Beside an obstacle the steering must follow the step where it is, not spread it over the
-    // lag window (which lets the heading overshoot by the window's share of the turn).
-    if (std::any_of(tight.begin() + a, tight.begin() + b + 1, [](bool x) { return x; }))
-      a = std::max(0, i - 1), b = std::min(n - 1, i + 1);
-    const double dd =
-        std::abs(delta[static_cast<std::size_t>(b)] - delta[static_cast<std::size_t>(a)]);
-    if (b > a && dd > 1e-9)
-      at[static_cast<std::size_t>(i)] =
-          config.steering_rate_share * vehicle.max_steering_rate * (b - a) * spacing / dd;
+    const int a = std::max(0, i - w), b = std::min(n - 1, i + w);
+    double dd = 0.0;
+    const double v = limit(a, b, &dd);
+    at[static_cast<std::size_t>(i)] = v;
+    if (!(config.steering_overshoot_margin > 0.0) || dd <= 1e-9) continue;
+    // Spread over the lag window, the steering turns late: the heading overshoots by about the
+    // curvature step times half the distance driven while it turns (the delay and the ramp at
+    // the actuator's full rate), and the footprint's far corner by r times that. Where the site
+    // leaves less room than that (and a margin), the step is taken where it is: at a creep
+    // (crossing yard fast 90108: a full-lock flip 0.32 m from the fence, 5 degrees over).
+    const double dk = std::abs(std::tan(delta[static_cast<std::size_t>(b)]) -
+                               std::tan(delta[static_cast<std::size_t>(a)])) /
+                      std::max(1e-6, vehicle.wheelbase);
+    const double lag = v * (delay + 0.5 * dd / vehicle.max_steering_rate);
+    const double overshoot = r * dk * 0.5 * lag;
+    const double room = *std::min_element(clear.begin() + a, clear.begin() + b + 1);
+    if (room < overshoot + config.steering_overshoot_margin)
+      at[static_cast<std::size_t>(i)] = limit(std::max(0, i - 1), std::min(n - 1, i + 1), &dd);
   }
   const int preview = static_cast<int>(
       std::ceil(std::max(0.0, config.feedforward_preview_time) * cruise / spacing));
@@ -77,19 +93,20 @@ SpeedProfile::SpeedProfile(const Trajectory& trajectory, const VehicleParams& ve
     // so the machine is already slow when the bend (and the steering rate it needs) arrives.
     std::vector<double> kmax(static_cast<std::size_t>(n), 0.0),
         delta(static_cast<std::size_t>(n), 0.0);
-    std::vector<bool> tight(static_cast<std::size_t>(n), false);
-    const double tight_m = site ? config.tight_steering_clearance : 0.0;
+    constexpr double kInf = std::numeric_limits<double>::infinity();
+    std::vector<double> clear(static_cast<std::size_t>(n), kInf);
+    constexpr double kRoomCap = 3.0;  // [m] more than any overshoot a lag window allows
     for (int i = 0; i < n; ++i) {
       const double s = std::min(len, i * spacing_);
       if (seg.curve.empty()) continue;
       const double k = seg.curve.curvature(seg.curve.paramAtArcLength(s));
       kmax[static_cast<std::size_t>(i)] = std::abs(k);
       delta[static_cast<std::size_t>(i)] = std::atan(vehicle.wheelbase * k);
-      if (tight_m > 0.0)
-        tight[static_cast<std::size_t>(i)] = site->clearance(seg.poseAt(s), tight_m) < tight_m;
+      if (site && config.steering_overshoot_margin > 0.0)
+        clear[static_cast<std::size_t>(i)] = site->clearance(seg.poseAt(s), kRoomCap);
     }
     const std::vector<double> rate_lim =
-        steeringRateLimits(delta, tight, cruise, spacing_, vehicle, config);
+        steeringRateLimits(delta, clear, cruise, spacing_, vehicle, config);
     const int preview = static_cast<int>(std::ceil(config.curvature_preview / spacing_));
     for (int i = 0; i < n; ++i) {
       double k = 0.0;

@@ -201,11 +201,11 @@ TEST(SpeedProfile, SlowForASteeringStepOnlyWhereTheSteeringTurns) {
 
 TEST(SpeedProfile, ASteeringStepBesideAnObstacleIsDrivenAtACreep) {
   // A left-right flip at 6 m radius (a curvature step), once in the open and once with a wall
-  // less than a metre outside the footprint there. Over the actuator's lag window the limit lets
-  // the machine through the flip at ~0.2 m/s, and its heading overshoots by the window's share of
-  // the turn (held-out fast 90108: 5 degrees, the front into the fence); beside the wall the step
-  // is taken over one profile step: a creep.
-  // The planner's poses every 0.5 m: a left arc of 6 m radius, then at once a right one.
+  // less than half a metre outside the footprint there. Over the actuator's lag window the limit
+  // lets the machine through the flip at ~0.2 m/s, and its heading overshoots by the window's share
+  // of the turn (held-out fast 90108: 5 degrees, the front into the fence); beside the wall the
+  // step is taken over one profile step: a creep. The planner's poses every 0.5 m: a left arc of 6
+  // m radius, then at once a right one.
   constexpr double r = 6.0, step = 0.5 / r;
   std::vector<Pose2> poses;
   for (double a = 0.0; a < 0.8; a += step)  // left about (10, 16)
@@ -229,7 +229,7 @@ TEST(SpeedProfile, ASteeringStepBesideAnObstacleIsDrivenAtACreep) {
   while (curve.curvature(curve.paramAtArcLength(bend)) > 0.0) bend += 0.05;
   const double near = walled_site.clearance(t.segments()[0].poseAt(bend));
   ASSERT_GT(near, 0.0);
-  ASSERT_LT(near, c.tight_steering_clearance);
+  ASSERT_LT(near, 0.5);
   const SpeedProfile plain(t, v, c), in_open(t, v, c, &open_site), beside(t, v, c, &walled_site);
   double plain_min = 1e9, open_min = 1e9, beside_min = 1e9;
   for (double s = bend - 1.0; s <= bend + 1.0; s += 0.05) {
@@ -242,7 +242,7 @@ TEST(SpeedProfile, ASteeringStepBesideAnObstacleIsDrivenAtACreep) {
   EXPECT_LE(beside_min, c.creep_speed + 1e-9);
   // Off: the lag window everywhere.
   ControllerConfig off = c;
-  off.tight_steering_clearance = 0.0;
+  off.steering_overshoot_margin = 0.0;
   const SpeedProfile beside_off(t, v, off, &walled_site);
   EXPECT_DOUBLE_EQ(beside_off.speedAt(0, bend), plain.speedAt(0, bend));
 }

@@ -45,11 +45,11 @@ struct ControllerConfig {
   /// demand: v <= share * rate / |d delta / ds|, with delta = atan(wheelbase * k) along the path,
   /// so a curvature step is driven slowly enough to steer through it. 0 = no such limit.
   double steering_rate_share = 0.5;
-  /// [m] where the footprint keeps less than this from the site (the follower's map), the
-  /// steering-rate limit takes |d delta| over one profile step instead of the actuator's lag
-  /// window: a curvature step beside an obstacle is driven at a creep, so the heading cannot
-  /// overshoot into it (held-out fast 90108: a left-right flip 0.32 m from the fence). 0 = off.
-  double tight_steering_clearance = 1.0;
+  /// [m] spread over the actuator's lag window, a curvature step makes the heading overshoot
+  /// (about the step times half the distance driven while the steering turns, times the footprint
+  /// radius at the far corner); where the site (the follower's map) leaves less room than that
+  /// plus this margin, the step is taken over one profile step: at a creep. 0 = off.
+  double steering_overshoot_margin = 0.15;
   double profile_spacing = 0.25;  ///< [m] resolution of the precomputed speed profile
   double creep_speed = 0.12;      ///< [m/s] final fine approach speed at each segment end
   double creep_distance = 1.0;    ///< [m] length of the fine approach before a stop

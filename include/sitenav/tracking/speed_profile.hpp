@@ -22,7 +22,8 @@ class SpeedProfile {
  public:
   SpeedProfile() = default;
   /// With `site`, the steering-rate limit is taken over one profile step where the footprint
-  /// keeps less than ControllerConfig::tight_steering_clearance from it.
+  /// keeps less from it than the heading overshoot of the lag window allows
+  /// (ControllerConfig::steering_overshoot_margin).
   SpeedProfile(const Trajectory& trajectory, const VehicleParams& vehicle,
                const ControllerConfig& config = {}, const FootprintChecker* site = nullptr);
 
