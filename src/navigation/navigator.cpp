@@ -266,16 +266,16 @@ void Navigator::chooseCrossings(double t, const Pose2& machine) {
     lane.mover = m.id;
     lane.movers = {m.id};
     lane.plan = *m.plan;
-    // The machine's crossing: the lane's width and what both keep apart, its own length, at the
+    // The machine's crossing: the lane's width and what both keep apart (with the estimate's
+    // uncertainty, as the guard keeps it), its own length, at the
     // slower cruise speed (the route may reverse), its start from a hold; a fifth spare. The
     // plan through the crossing tells better (checkExposure).
     const double cruise =
         std::min(controller_.cruise_speed_forward, controller_.cruise_speed_backward);
     lane.need_s =
-        1.2 *
-        ((m.plan->width + 2.0 * crossingKeep() + vehicle_.length_front + vehicle_.length_rear) /
-             std::max(0.1, cruise) +
-         4.0);
+        1.2 * ((m.plan->width + 2.0 * gapKeep() + vehicle_.length_front + vehicle_.length_rear) /
+                   std::max(0.1, cruise) +
+               4.0);
     lane.gaps = gapsOf(lane, t, machine.position(), occupantsOf(*m.plan));
     lanes_.push_back(std::move(lane));
     openCrossing(lanes_.back(), changes);
@@ -344,7 +344,7 @@ std::vector<MoverPath> Navigator::occupantsOf(const Mover& lane) const {
 LaneGaps Navigator::gapsOf(const LaneChoice& lane, double t, const Vec2& machine,
                            const std::vector<MoverPath>& known) const {
   GapConfig gap;
-  gap.clearance_m = crossingKeep() + 0.5 * vehicle_.width + 0.5;
+  gap.clearance_m = gapKeep() + 0.5 * vehicle_.width + 0.5;
   gap.machine = machine;
   gap.machine_speed = controller_.cruise_speed_forward;
   gap.goal = goal_.position();
@@ -398,6 +398,11 @@ double Navigator::openingHalfWidth() const {
 
 double Navigator::crossingKeep() const {
   return config_.mover_margin_m + config_.mover_plan_tolerance_m;
+}
+
+double Navigator::gapKeep() const {
+  return crossingKeep() +
+         controller_.uncertainty_k * estimate_.footprintSigma(vehicle_.footprintRadius());
 }
 
 void Navigator::dropLaneBoxes(LaneChoice& lane, std::vector<MapChange>& changes) {

@@ -258,6 +258,9 @@ class Navigator {
   bool joinLane(const MoverState& m, double t, std::vector<MapChange>& changes);
   /// [m] what the machine keeps from a mover with a published plan (margin and tolerance).
   double crossingKeep() const;
+  /// [m] the same with the estimate's uncertainty, k sigma_fp, as the guard keeps it: what a gap
+  /// must leave for the machine to use it.
+  double gapKeep() const;
   /// [m] half the width of a lane's opening.
   double openingHalfWidth() const;
   /// [m] an opening lies at least this far from a lane's ends.
