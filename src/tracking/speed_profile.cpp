@@ -45,26 +45,32 @@ std::vector<double> steeringRateLimits(const std::vector<double>& delta,
                : cruise;
   };
   const double r = vehicle.footprintRadius();
+  std::vector<double> tight(delta.size(), cruise);
   for (int i = 0; i < n; ++i) {
     const int a = std::max(0, i - w), b = std::min(n - 1, i + w);
     double dd = 0.0;
-    const double v = limit(a, b, &dd);
+    const double v = std::min(cruise, limit(a, b, &dd));
     at[static_cast<std::size_t>(i)] = v;
     if (!(config.steering_overshoot_margin > 0.0) || dd <= 1e-9) continue;
-    // Spread over the lag window, the steering turns late: the heading overshoots by about the
-    // curvature step times half the distance driven while it turns (the delay and the ramp at
-    // the actuator's full rate), and the footprint's far corner by r times that. Where the site
-    // leaves less room than that (and a margin), the step is taken where it is: at a creep
+    // While the steering turns late (its delay, then the ramp at the actuator's full rate) the
+    // machine drives on the old curvature: the heading overshoots by about the step in
+    // curvature times half that distance, the footprint's far corner by r times it. Where the
+    // site leaves less room, the whole window is driven slowly enough for the overshoot to fit
     // (crossing yard fast 90108: a full-lock flip 0.32 m from the fence, 5 degrees over).
     const double dk = std::abs(std::tan(delta[static_cast<std::size_t>(b)]) -
                                std::tan(delta[static_cast<std::size_t>(a)])) /
                       std::max(1e-6, vehicle.wheelbase);
-    const double lag = v * (delay + 0.5 * dd / vehicle.max_steering_rate);
-    const double overshoot = r * dk * 0.5 * lag;
-    const double room = *std::min_element(clear.begin() + a, clear.begin() + b + 1);
-    if (room < overshoot + config.steering_overshoot_margin)
-      at[static_cast<std::size_t>(i)] = limit(std::max(0, i - 1), std::min(n - 1, i + 1), &dd);
+    const double turn_s = delay + dd / vehicle.max_steering_rate;
+    const double room = *std::min_element(clear.begin() + a, clear.begin() + b + 1) -
+                        config.steering_overshoot_margin;
+    if (r * dk * 0.5 * v * turn_s <= room) continue;
+    const double fits = std::max(0.0, 2.0 * room / (r * dk)) / turn_s;  // [m/s]
+    for (int j = a; j <= b; ++j)
+      tight[static_cast<std::size_t>(j)] = std::min(tight[static_cast<std::size_t>(j)], fits);
   }
+  for (int i = 0; i < n; ++i)
+    at[static_cast<std::size_t>(i)] =
+        std::min(at[static_cast<std::size_t>(i)], tight[static_cast<std::size_t>(i)]);
   const int preview = static_cast<int>(
       std::ceil(std::max(0.0, config.feedforward_preview_time) * cruise / spacing));
   std::vector<double> held(delta.size(), cruise);

@@ -203,9 +203,9 @@ TEST(SpeedProfile, ASteeringStepBesideAnObstacleIsDrivenAtACreep) {
   // A left-right flip at 6 m radius (a curvature step), once in the open and once with a wall
   // less than half a metre outside the footprint there. Over the actuator's lag window the limit
   // lets the machine through the flip at ~0.2 m/s, and its heading overshoots by the window's share
-  // of the turn (held-out fast 90108: 5 degrees, the front into the fence); beside the wall the
-  // step is taken over one profile step: a creep. The planner's poses every 0.5 m: a left arc of 6
-  // m radius, then at once a right one.
+  // of the turn (crossing yard fast 90108: 5 degrees, the front into the fence); beside the wall
+  // the window is driven slowly enough for the overshoot to fit: a creep. The planner's poses
+  // every 0.5 m: a left arc of 6 m radius, then at once a right one.
   constexpr double r = 6.0, step = 0.5 / r;
   std::vector<Pose2> poses;
   for (double a = 0.0; a < 0.8; a += step)  // left about (10, 16)

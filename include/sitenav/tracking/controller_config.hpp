@@ -48,7 +48,8 @@ struct ControllerConfig {
   /// [m] spread over the actuator's lag window, a curvature step makes the heading overshoot
   /// (about the step times half the distance driven while the steering turns, times the footprint
   /// radius at the far corner); where the site (the follower's map) leaves less room than that
-  /// plus this margin, the step is taken over one profile step: at a creep. 0 = off.
+  /// plus this margin, the lag window is driven slowly enough for it to fit (at least at a
+  /// creep). 0 = off.
   double steering_overshoot_margin = 0.15;
   double profile_spacing = 0.25;  ///< [m] resolution of the precomputed speed profile
   double creep_speed = 0.12;      ///< [m/s] final fine approach speed at each segment end

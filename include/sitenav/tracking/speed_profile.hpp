@@ -21,8 +21,8 @@ double stoppingDistance(double speed, const VehicleParams& vehicle);
 class SpeedProfile {
  public:
   SpeedProfile() = default;
-  /// With `site`, the steering-rate limit is taken over one profile step where the footprint
-  /// keeps less from it than the heading overshoot of the lag window allows
+  /// With `site`, a curvature step is driven slowly enough for the heading overshoot of the
+  /// steering's lag to fit the room the site leaves
   /// (ControllerConfig::steering_overshoot_margin).
   SpeedProfile(const Trajectory& trajectory, const VehicleParams& vehicle,
                const ControllerConfig& config = {}, const FootprintChecker* site = nullptr);
