@@ -232,13 +232,18 @@ bool Navigator::parkMovers(const std::vector<MoverState>& movers, const Estimate
 
 void Navigator::chooseCrossings(double t, const Pose2& machine) {
   std::vector<MapChange> changes;
-  // A mover that left its plan: its lane's choice no longer tells anything.
+  // A mover that left its plan: its lane's choice no longer tells anything; the others on the
+  // lane are chosen for again.
   for (auto it = lanes_.begin(); it != lanes_.end();) {
     if (std::all_of(it->movers.begin(), it->movers.end(),
                     [&](int id) { return guard_.planFollowed(id); })) {
       ++it;
       continue;
     }
+    for (const int id : it->movers)
+      if (guard_.planFollowed(id))
+        crossing_checked_.erase(std::remove(crossing_checked_.begin(), crossing_checked_.end(), id),
+                                crossing_checked_.end());
     dropLaneBoxes(*it, changes);
     it = lanes_.erase(it);
   }
@@ -262,22 +267,7 @@ void Navigator::chooseCrossings(double t, const Pose2& machine) {
     }
     crossing_checked_.push_back(m.id);
     if (joinLane(m, t, changes)) continue;
-    LaneChoice lane;
-    lane.mover = m.id;
-    lane.movers = {m.id};
-    lane.plan = *m.plan;
-    // The machine's crossing: the lane's width and what both keep apart (with the estimate's
-    // uncertainty, as the guard keeps it), its own length, at the
-    // slower cruise speed (the route may reverse), its start from a hold; a fifth spare. The
-    // plan through the crossing tells better (checkExposure).
-    const double cruise =
-        std::min(controller_.cruise_speed_forward, controller_.cruise_speed_backward);
-    lane.need_s =
-        1.2 * ((m.plan->width + 2.0 * gapKeep() + vehicle_.length_front + vehicle_.length_rear) /
-                   std::max(0.1, cruise) +
-               4.0);
-    lane.gaps = gapsOf(lane, t, machine.position(), occupantsOf(*m.plan));
-    lanes_.push_back(std::move(lane));
+    lanes_.push_back(newLane(m.id, *m.plan, t, machine.position()));
     openCrossing(lanes_.back(), changes);
   }
   if (changes.empty()) return;
@@ -285,8 +275,29 @@ void Navigator::chooseCrossings(double t, const Pose2& machine) {
   if (state_ == NavState::Planning) plan_cause_ = ReplanCause::Crossing;
 }
 
+Navigator::LaneChoice Navigator::newLane(int mover, const Mover& plan, double t,
+                                         const Vec2& machine) const {
+  LaneChoice lane;
+  lane.mover = mover;
+  lane.movers = {mover};
+  lane.plan = plan;
+  // The machine's crossing: the lane's width and what both keep apart (with the estimate's
+  // uncertainty, as the guard keeps it), its own length, at the slower cruise speed (the route
+  // may reverse), its start from a hold; a fifth spare. The plan through the crossing tells
+  // better (checkExposure).
+  const double cruise =
+      std::min(controller_.cruise_speed_forward, controller_.cruise_speed_backward);
+  lane.need_s =
+      1.2 * ((plan.width + 2.0 * gapKeep() + vehicle_.length_front + vehicle_.length_rear) /
+                 std::max(0.1, cruise) +
+             4.0);
+  lane.gaps = gapsOf(lane, t, machine, occupantsOf(plan));
+  return lane;
+}
+
 namespace {
-/// True when every vertex of `inner`'s path lies within `reach` of `outer`'s polyline.
+/// True when `inner`'s path (its vertices and points every `reach` metres between them) lies
+/// within `reach` of `outer`'s polyline.
 bool runsAlong(const Mover& inner, const Mover& outer, double reach) {
   const auto near = [&](const Vec2& p) {
     for (std::size_t i = 0; i + 1 < outer.path.size(); ++i) {
@@ -297,7 +308,15 @@ bool runsAlong(const Mover& inner, const Mover& outer, double reach) {
     }
     return outer.path.size() == 1 && (outer.path.front() - p).norm() <= reach;
   };
-  return std::all_of(inner.path.begin(), inner.path.end(), near);
+  if (inner.path.empty() || !(reach > 0.0)) return false;
+  if (!near(inner.path.front())) return false;
+  for (std::size_t i = 0; i + 1 < inner.path.size(); ++i) {
+    const Vec2 a = inner.path[i], d = inner.path[i + 1] - a;
+    const int steps = static_cast<int>(std::ceil(d.norm() / reach));
+    for (int k = 1; k <= steps; ++k)
+      if (!near(a + d * (static_cast<double>(k) / steps))) return false;
+  }
+  return true;
 }
 }  // namespace
 
@@ -305,17 +324,17 @@ bool Navigator::joinLane(const MoverState& m, double t, std::vector<MapChange>& 
   for (LaneChoice& lane : lanes_) {
     const double reach = 0.5 * std::min(lane.plan.width, m.plan->width);
     const bool inside = runsAlong(*m.plan, lane.plan, reach);
-    const bool covers = runsAlong(lane.plan, *m.plan, reach);
-    if (!inside && !covers) continue;
-    lane.movers.push_back(m.id);
-    if (!inside && MoverPath(*m.plan).length() > lane.gaps.length) {
-      // The longer path is the lane: its ends are where the crossing must keep off.
-      lane.mover = m.id;
-      lane.plan = *m.plan;
-      lane.gaps = gapsOf(lane, t, pose_.position(), occupantsOf(lane.plan));
-      lane.at.reset();
-      openCrossing(lane, changes);
-    }
+    if (!inside && !runsAlong(lane.plan, *m.plan, reach)) continue;
+    // Chosen again with the newcomer's passes (and on the longer path: its ends are where the
+    // crossing must keep off), as a lane not tried yet.
+    const bool longer = !inside && MoverPath(*m.plan).length() > lane.gaps.length;
+    std::vector<int> members = lane.movers;
+    members.push_back(m.id);
+    dropLaneBoxes(lane, changes);
+    lane = longer ? newLane(m.id, *m.plan, t, pose_.position())
+                  : newLane(lane.mover, lane.plan, t, pose_.position());
+    lane.movers = std::move(members);
+    openCrossing(lane, changes);
     return true;
   }
   return false;
@@ -366,7 +385,7 @@ void Navigator::checkExposure(double t) {
   for (LaneChoice& lane : lanes_) {
     if (!lane.at || lane.rechecks >= kMaxRechecks) continue;
     MachineOnPlan start;
-    const auto e = guard_.exposure(start, lane.mover, crossingKeep());
+    const auto e = guard_.exposure(start, lane.mover, gapKeep());
     if (!e || 1.15 * *e <= lane.need_s) continue;
     // The plan crosses slower than the gaps were chosen for: choose again for what it needs.
     ++lane.rechecks;

@@ -4,6 +4,7 @@
 /// plan and the follower. Struct in (the time, the pose estimate, map changes since the last
 /// cycle, the perceived movers), struct out (the command and the navigator's state); no I/O.
 /// The simulator drives it, and so could a real machine.
+#include <algorithm>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -253,6 +254,8 @@ class Navigator {
   /// Chooses the crossing of every lane of a newly seen mover with a published plan (and drops
   /// the choice of a mover that left its plan).
   void chooseCrossings(double t, const Pose2& machine);
+  /// A lane's choice for `mover` on its published `plan`: the crossing time it needs and the gaps.
+  LaneChoice newLane(int mover, const Mover& plan, double t, const Vec2& machine) const;
   /// Takes mover `m` into the choice of a lane its path runs along (either path within the other's
   /// corridor); false when it drives a lane of its own.
   bool joinLane(const MoverState& m, double t, std::vector<MapChange>& changes);
