@@ -847,9 +847,10 @@ bool Navigator::yieldToMovers(const NavigatorInput& in, double dt) {
   // Held where a mover's corridor came to reach (no hold is left here, for a second): back off
   // (planned standing; the measured speed of a machine that stands is noisy).
   const bool standing = standsStill(in);
-  // (A mover with a published plan: its corridor is known from the start, the hold chosen for it.)
+  // So also in a published plan's corridor: the machine that fell behind the guard's prediction
+  // there and was stopped by its emergency choice stood until a truck came (held-out pair 100429,
+  // white 1 m GNSS: a contact at 119 s).
   const bool cornered = decision_.action == GuardAction::Hold && !decision_.can_hold &&
-                        !guard_.planFollowed(decision_.mover) &&
                         !(guard_.standingRoom(estimate_.pose, in.t) > guard_.config().margin_m);
   if (!cornered) cornered_since_.reset();
   if (cornered && !cornered_since_) cornered_since_ = in.t;

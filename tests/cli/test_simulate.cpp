@@ -91,6 +91,7 @@ TEST_F(SimulateCli, ChangingSiteRegressionsNeverTouchAnything) {
                         {"corner_99012_correlated_ekf.yaml", {}, true},
                         {"fast_90108_exact.yaml", {}, true},
                         {"pair_90097_exact.yaml", {}, true},
+                        {"pair_100429_white1_ekf.yaml", {}, true},
                         {"why24_full_lane.yaml", every3, true},
                         {"why24_short_lane.yaml", every3, false}};
   const auto dir = sitenav::test::sourceDir() / "scenarios" / "regression";
