@@ -118,7 +118,7 @@ Navigator::Navigator(const GridMap& site, const VehicleParams& vehicle,
 
 const PlanResult& Navigator::setGoal(const Pose2& goal, const Pose2& pose, double t) {
   goal_ = goal;
-  pose_ = pose;
+  estimate_.pose = pose;  // until the first cycle's estimate
   follower_.reset();
   no_path_since_ = -1.0;
   tryPlan(pose, t, ReplanCause::Initial);
@@ -331,8 +331,8 @@ bool Navigator::joinLane(const MoverState& m, double t, std::vector<MapChange>& 
     std::vector<int> members = lane.movers;
     members.push_back(m.id);
     dropLaneBoxes(lane, changes);
-    lane = longer ? newLane(m.id, *m.plan, t, pose_.position())
-                  : newLane(lane.mover, lane.plan, t, pose_.position());
+    lane = longer ? newLane(m.id, *m.plan, t, estimate_.pose.position())
+                  : newLane(lane.mover, lane.plan, t, estimate_.pose.position());
     lane.movers = std::move(members);
     openCrossing(lane, changes);
     return true;
@@ -390,7 +390,7 @@ void Navigator::checkExposure(double t) {
     // The plan crosses slower than the gaps were chosen for: choose again for what it needs.
     ++lane.rechecks;
     lane.need_s = 1.15 * *e;
-    lane.gaps = gapsOf(lane, t, pose_.position(), occupantsOf(lane.plan));
+    lane.gaps = gapsOf(lane, t, estimate_.pose.position(), occupantsOf(lane.plan));
     const double was = *lane.at;
     const double half = openingHalfWidth();
     const auto next = bestCrossing(lane.gaps, crossingEndMargin(), lane.tried, half);
@@ -457,7 +457,8 @@ void Navigator::openCrossing(LaneChoice& lane, std::vector<MapChange>& changes,
     boxes.push_back(b);
   // Nothing where the machine stands or where it goes: the plan starts and ends there, and the
   // follower keeps its clearance to the map.
-  const OrientedBox here = footprintBox(pose_, vehicle_), there = footprintBox(goal_, vehicle_);
+  const OrientedBox here = footprintBox(estimate_.pose, vehicle_),
+                    there = footprintBox(goal_, vehicle_);
   const double clear = crossingKeep() + 1.0;
   for (const SiteBox& b : boxes) {
     const OrientedBox ob = toOrientedBox(b);
@@ -954,7 +955,6 @@ NavigatorOutput Navigator::step(const NavigatorInput& in) {
     return out;
   }
   estimate_ = carriedOn(in);
-  pose_ = estimate_.pose;
   applyChanges(in.changes);
   movers_ = unparkMovers(in.movers);
   const bool standing = standsStill(in);

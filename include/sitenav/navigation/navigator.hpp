@@ -331,7 +331,6 @@ class Navigator {
   std::vector<std::pair<int, SiteBox>> boxes_;  ///< active added boxes
   std::unique_ptr<PathFollower> follower_;
   Pose2 goal_;
-  Pose2 pose_;  ///< the estimate of the present cycle
   /// The held fix carried on by dead reckoning (NavigatorConfig::dead_reckon_held_fix): the
   /// position the localizer reports and what the machine drove since it has held it.
   struct HeldFix {
@@ -343,7 +342,9 @@ class Navigator {
   std::optional<HeldFix> held_fix_;
   /// The estimate with a held fix carried on (HeldFix); in.estimate itself when there is none.
   Estimate carriedOn(const NavigatorInput& in);
-  Estimate estimate_;  ///< the estimate of the present cycle, a held fix carried on
+  /// The estimate of the present cycle, a held fix carried on (before the first cycle: the pose
+  /// setGoal was given); the one pose of the machine the navigator keeps.
+  Estimate estimate_;
   NavState state_ = NavState::Planning;
   PlanResult last_plan_;
   std::vector<ReplanRecord> replans_;
