@@ -230,7 +230,7 @@ bool Navigator::parkMovers(const std::vector<MoverState>& movers, const Estimate
   return true;
 }
 
-void Navigator::chooseCrossings(double t, const Pose2& machine) {
+void Navigator::chooseCrossings(double t) {
   std::vector<MapChange> changes;
   // A mover that left its plan: its lane's choice no longer tells anything; the others on the
   // lane are chosen for again.
@@ -267,7 +267,7 @@ void Navigator::chooseCrossings(double t, const Pose2& machine) {
     }
     crossing_checked_.push_back(m.id);
     if (joinLane(m, t, changes)) continue;
-    lanes_.push_back(newLane(m.id, *m.plan, t, machine.position()));
+    lanes_.push_back(newLane(m.id, *m.plan, t));
     openCrossing(lanes_.back(), changes);
   }
   if (changes.empty()) return;
@@ -275,8 +275,7 @@ void Navigator::chooseCrossings(double t, const Pose2& machine) {
   if (state_ == NavState::Planning) plan_cause_ = ReplanCause::Crossing;
 }
 
-Navigator::LaneChoice Navigator::newLane(int mover, const Mover& plan, double t,
-                                         const Vec2& machine) const {
+Navigator::LaneChoice Navigator::newLane(int mover, const Mover& plan, double t) const {
   LaneChoice lane;
   lane.mover = mover;
   lane.movers = {mover};
@@ -291,7 +290,7 @@ Navigator::LaneChoice Navigator::newLane(int mover, const Mover& plan, double t,
       1.2 * ((plan.width + 2.0 * gapKeep() + vehicle_.length_front + vehicle_.length_rear) /
                  std::max(0.1, cruise) +
              4.0);
-  lane.gaps = gapsOf(lane, t, machine, occupantsOf(plan));
+  lane.gaps = gapsOf(lane, t, estimate_.pose.position(), occupantsOf(plan));
   return lane;
 }
 
@@ -331,8 +330,7 @@ bool Navigator::joinLane(const MoverState& m, double t, std::vector<MapChange>& 
     std::vector<int> members = lane.movers;
     members.push_back(m.id);
     dropLaneBoxes(lane, changes);
-    lane = longer ? newLane(m.id, *m.plan, t, estimate_.pose.position())
-                  : newLane(lane.mover, lane.plan, t, estimate_.pose.position());
+    lane = longer ? newLane(m.id, *m.plan, t) : newLane(lane.mover, lane.plan, t);
     lane.movers = std::move(members);
     openCrossing(lane, changes);
     return true;
@@ -961,7 +959,7 @@ NavigatorOutput Navigator::step(const NavigatorInput& in) {
   const double dt = std::max(0.0, in.dt);
   trackWhileYielding(estimate_);
   guard_.observe(in.t, in.movers);  // parked ones too: they may start at any moment
-  chooseCrossings(in.t, estimate_.pose);
+  chooseCrossings(in.t);
   if (yieldToMovers(in, dt)) {
     out.command = brake();
   } else if (state_ == NavState::Planning || state_ == NavState::Waiting) {

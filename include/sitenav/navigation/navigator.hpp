@@ -253,9 +253,10 @@ class Navigator {
   void checkExposure(double t);
   /// Chooses the crossing of every lane of a newly seen mover with a published plan (and drops
   /// the choice of a mover that left its plan).
-  void chooseCrossings(double t, const Pose2& machine);
-  /// A lane's choice for `mover` on its published `plan`: the crossing time it needs and the gaps.
-  LaneChoice newLane(int mover, const Mover& plan, double t, const Vec2& machine) const;
+  void chooseCrossings(double t);
+  /// A lane's choice for `mover` on its published `plan`: the crossing time it needs and the gaps
+  /// from where the machine is now.
+  LaneChoice newLane(int mover, const Mover& plan, double t) const;
   /// Takes mover `m` into the choice of a lane its path runs along (either path within the other's
   /// corridor); false when it drives a lane of its own.
   bool joinLane(const MoverState& m, double t, std::vector<MapChange>& changes);
